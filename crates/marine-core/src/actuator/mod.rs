@@ -226,6 +226,12 @@ pub struct ThrusterBank {
     alpha: Vec<f64>,
     faults: Vec<Fault>,
     latched: Vec<Option<f64>>,
+    /// Columns `config_column(alpha_i, l_x,i, l_y,i)`, recomputed when `alpha_i` changes.
+    cols: Vec<Vector3<f64>>,
+    /// Step `dt` of the cached lag coefficients (NaN: none yet).
+    lag_dt: f64,
+    /// `1 - exp(-dt / T_i)` for `lag_dt` (first-order thrust response).
+    lag_a: Vec<f64>,
 }
 
 impl ThrusterBank {
@@ -238,8 +244,19 @@ impl ThrusterBank {
             s.validate(&format!("thrusters[{i}]"))?;
         }
         let n = specs.len();
-        let alpha = specs.iter().map(|s| s.alpha0).collect();
-        Ok(Self { specs, f: vec![0.0; n], f_eff: vec![0.0; n], alpha, faults: Vec::new(), latched: Vec::new() })
+        let alpha: Vec<f64> = specs.iter().map(|s| s.alpha0).collect();
+        let cols = specs.iter().zip(&alpha).map(|(s, &a)| config_column(a, s.l_x, s.l_y)).collect();
+        Ok(Self {
+            specs,
+            f: vec![0.0; n],
+            f_eff: vec![0.0; n],
+            alpha,
+            faults: Vec::new(),
+            latched: Vec::new(),
+            cols,
+            lag_dt: f64::NAN,
+            lag_a: vec![0.0; n],
+        })
     }
 
     /// Six-thruster supply-vessel layout of thesis Table 4.1 (76.2 m hull): port/starboard main
@@ -356,6 +373,9 @@ impl ThrusterBank {
         }
         self.f.copy_from_slice(f);
         self.alpha.copy_from_slice(alpha);
+        for (i, s) in self.specs.iter().enumerate() {
+            self.cols[i] = config_column(self.alpha[i], s.l_x, s.l_y);
+        }
         self.f_eff.copy_from_slice(f);
         Ok(())
     }
@@ -411,6 +431,12 @@ impl ThrusterBank {
                 format!("length {} (one per thruster)", self.len()),
             ));
         }
+        if dt.to_bits() != self.lag_dt.to_bits() {
+            for (a, s) in self.lag_a.iter_mut().zip(&self.specs) {
+                *a = if s.time_constant > 0.0 { -(-dt / s.time_constant).exp_m1() } else { 1.0 };
+            }
+            self.lag_dt = dt;
+        }
         for i in 0..self.len() {
             if !f_cmd[i].is_finite() || !alpha_cmd[i].is_finite() {
                 return Err(MarineError::numerical(
@@ -424,7 +450,7 @@ impl ThrusterBank {
             let s = &self.specs[i];
             let target = f_cmd[i].clamp(s.f_min, s.f_max);
             if s.time_constant > 0.0 {
-                let a = -(-dt / s.time_constant).exp_m1();
+                let a = self.lag_a[i];
                 self.f[i] += a * (target - self.f[i]);
                 // guard against rounding outside the box
                 self.f[i] = self.f[i].clamp(s.f_min, s.f_max);
@@ -432,6 +458,7 @@ impl ThrusterBank {
                 self.f[i] = target;
             }
             if s.steerable() {
+                let alpha_old = self.alpha[i];
                 let max_step = s.alpha_rate_max * dt;
                 if s.unlimited_rotation() {
                     let delta = ssa(alpha_cmd[i] - self.alpha[i]).clamp(-max_step, max_step);
@@ -440,6 +467,9 @@ impl ThrusterBank {
                     let goal = alpha_cmd[i].clamp(s.alpha_min, s.alpha_max);
                     let delta = (goal - self.alpha[i]).clamp(-max_step, max_step);
                     self.alpha[i] = (self.alpha[i] + delta).clamp(s.alpha_min, s.alpha_max);
+                }
+                if self.alpha[i].to_bits() != alpha_old.to_bits() {
+                    self.cols[i] = config_column(self.alpha[i], s.l_x, s.l_y);
                 }
             }
         }
@@ -475,8 +505,8 @@ impl ThrusterBank {
     /// Generalised thrust `tau = T(alpha) (u + f)` (N, N, N m, body frame); allocation-free.
     pub fn tau(&self) -> Vector3<f64> {
         let mut tau = Vector3::zeros();
-        for (i, s) in self.specs.iter().enumerate() {
-            tau += config_column(self.alpha[i], s.l_x, s.l_y) * self.f_eff[i];
+        for (col, f) in self.cols.iter().zip(&self.f_eff) {
+            tau += col * *f;
         }
         tau
     }
@@ -484,8 +514,8 @@ impl ThrusterBank {
     /// Current configuration matrix T(alpha).
     pub fn configuration_matrix(&self) -> DMatrix<f64> {
         let mut t = DMatrix::zeros(3, self.len());
-        for (i, s) in self.specs.iter().enumerate() {
-            t.set_column(i, &config_column(self.alpha[i], s.l_x, s.l_y));
+        for (i, col) in self.cols.iter().enumerate() {
+            t.set_column(i, col);
         }
         t
     }

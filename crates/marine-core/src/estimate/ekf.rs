@@ -119,6 +119,8 @@ pub struct Ekf {
     m_inv_d: Matrix3<f64>,
     m_inv_t: DMatrix<f64>,
     a_wd: DMatrix<f64>,
+    a_w6: SMatrix<f64, 6, 6>,
+    q_w6: SMatrix<f64, 6, 6>,
     q_wd: DMatrix<f64>,
     qc_l: DMatrix<f64>,
     a_l: DMatrix<f64>,
@@ -143,10 +145,26 @@ pub struct Ekf {
     reused: u64,
 }
 
-/// max |x_i| over a slice (a plain loop; nalgebra's `amax` tracks indices).
+/// max |x_i| over a slice (four lanes, so that it vectorises; NaN entries are skipped as by
+/// `f64::max`).
 #[inline]
 fn amax(x: &[f64]) -> f64 {
-    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    let mut m = [0.0_f64; 4];
+    let chunks = x.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            let a = c[k].abs();
+            if a > m[k] {
+                m[k] = a;
+            }
+        }
+    }
+    let mut r = m[0].max(m[1]).max(m[2].max(m[3]));
+    for v in rest {
+        r = r.max(v.abs());
+    }
+    r
 }
 
 /// In-place Cholesky of the symmetric `w` (upper form `w = U^T U`, U written into the upper
@@ -156,25 +174,40 @@ fn chol_in_place(w: &mut DMatrix<f64>) -> std::result::Result<(), (usize, f64)> 
     let n = w.nrows();
     let a = w.as_mut_slice();
     for j in 0..n {
-        let cj = &mut a[j * n..j * n + n];
-        let d = cj[j] - cj[..j].iter().map(|u| u * u).sum::<f64>();
+        // columns 0..=j are final after step j; later columns are updated against column j
+        let (done, rest) = a.split_at_mut((j + 1) * n);
+        let cj = &mut done[j * n..];
+        let d = cj[j] - dot(&cj[..j], &cj[..j]);
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return Err((j, d));
         }
         let l = d.sqrt();
         cj[j] = l;
-        let cj_copy: [f64; 64] = {
-            let mut c = [0.0; 64];
-            c[..j].copy_from_slice(&cj[..j]);
-            c
-        };
-        for i in j + 1..n {
-            let ci = &mut a[i * n..i * n + n];
-            let s = ci[j] - cj_copy[..j].iter().zip(&ci[..j]).map(|(x, y)| x * y).sum::<f64>();
-            ci[j] = s / l;
+        let inv_l = 1.0 / l;
+        let uj = &cj[..j];
+        for ci in rest.chunks_exact_mut(n) {
+            ci[j] = (ci[j] - dot(uj, &ci[..j])) * inv_l;
         }
     }
     Ok(())
+}
+
+/// Plain dot product of two equal-length slices (four accumulators, auto-vectorised).
+#[inline]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, xr) = x.split_at(x.len() - x.len() % 4);
+    let (yc, yr) = y.split_at(xc.len());
+    for (a, b) in xc.chunks_exact(4).zip(yc.chunks_exact(4)) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (a, b) in xr.iter().zip(yr) {
+        s += a * b;
+    }
+    s
 }
 
 fn not_pd(context: &str, p: &DMatrix<f64>, j: usize, pivot: f64) -> MarineError {
@@ -289,6 +322,8 @@ impl Ekf {
             n,
             nd,
             nu_idx: 12 + nd,
+            a_w6: SMatrix::<f64, 6, 6>::from_fn(|i, j| a_wd[(i, j)]),
+            q_w6: SMatrix::<f64, 6, 6>::from_fn(|i, j| q_wd[(i, j)]),
             a_wd,
             q_wd,
             qc_l,
@@ -393,6 +428,12 @@ impl Ekf {
 
     /// Time update with the input `u` (n_u entries, held over the sample): `x(k+1|k)`, `P(k+1|k)`.
     pub fn predict(&mut self, u: &[f64]) -> Result<()> {
+        self.predict_impl(u, true)
+    }
+
+    /// [`Self::predict`]; `check_pd = false` leaves out the Cholesky check of `P(k+1|k)` (symmetrised
+    /// all the same) for [`Self::step`], which checks the covariance after its update.
+    fn predict_impl(&mut self, u: &[f64], check_pd: bool) -> Result<()> {
         check::len("ekf.u", u.len(), self.n_u())?;
         check::all_finite("ekf.u", u)?;
         let nl = 9 + self.nd;
@@ -468,7 +509,8 @@ impl Ekf {
                 self.have_disc = true;
             }
         }
-        self.symmetrise_and_check("ekf.predict")
+        self.symmetrise();
+        if check_pd { self.check_pd("ekf.predict") } else { Ok(()) }
     }
 
     /// `P <- A_D P A_D^T + Q_D` with the stored `A_D` (WF block constant, LF block of the last
@@ -574,6 +616,8 @@ impl Ekf {
         let mut ad = term;
         let mut y = SMatrix::<f64, L, L>::from_fn(|i, j| self.qc_l[(i, j)] * h);
         let mut qd = y;
+        // running sums of max|term| and max|y| bound max|ad| and max|qd| from above
+        let (mut bound_ad, mut bound_qd) = (1.0, amax(y.as_slice()));
         for k in 1..=30_u32 {
             term = right_mul(&term, h / f64::from(k), false);
             ad += term;
@@ -581,9 +625,15 @@ impl Ekf {
             let w = right_mul(&y, h / (f64::from(k) + 1.0), true);
             y = w + w.transpose();
             qd += y;
-            // the stopping rule of `discretise_series`
-            if amax(term.as_slice()) <= 1e-17 * amax(ad.as_slice())
-                && amax(y.as_slice()) <= 1e-17 * amax(qd.as_slice()).max(f64::MIN_POSITIVE)
+            // the stopping rule of `discretise_series`; the exact maxima of ad and qd are only
+            // needed once the terms are below 1e-17 of their upper bounds (same decision)
+            let (t_max, y_max) = (amax(term.as_slice()), amax(y.as_slice()));
+            bound_ad += t_max;
+            bound_qd += y_max;
+            if t_max <= 1e-17 * bound_ad
+                && y_max <= 1e-17 * bound_qd.max(f64::MIN_POSITIVE)
+                && t_max <= 1e-17 * amax(ad.as_slice())
+                && y_max <= 1e-17 * amax(qd.as_slice()).max(f64::MIN_POSITIVE)
             {
                 break;
             }
@@ -594,30 +644,20 @@ impl Ekf {
     /// `P <- blockdiag(A_w, ad) P blockdiag(A_w, ad)^T + blockdiag(Q_w, qd)` by blocks; stores
     /// `ad`, `qd` as the LF discretisation in use.
     fn propagate_fixed<const L: usize>(&mut self, ad: &SMatrix<f64, L, L>, qd: &SMatrix<f64, L, L>) {
-        let aw = SMatrix::<f64, 6, 6>::from_fn(|i, j| self.a_wd[(i, j)]);
-        let pww = SMatrix::<f64, 6, 6>::from_fn(|i, j| self.p[(i, j)]);
-        let pwl = SMatrix::<f64, 6, L>::from_fn(|i, j| self.p[(i, 6 + j)]);
-        let pll = SMatrix::<f64, L, L>::from_fn(|i, j| self.p[(6 + i, 6 + j)]);
-        let pww = aw * pww * aw.transpose();
+        let aw = &self.a_w6;
+        let pww: SMatrix<f64, 6, 6> = self.p.fixed_view::<6, 6>(0, 0).into_owned();
+        let pwl: SMatrix<f64, 6, L> = self.p.fixed_view::<6, L>(0, 6).into_owned();
+        let pll: SMatrix<f64, L, L> = self.p.fixed_view::<L, L>(6, 6).into_owned();
+        let pww = aw * pww * aw.transpose() + self.q_w6;
         let pwl = aw * pwl * ad.transpose();
         let pll = ad * pll * ad.transpose() + qd;
-        for i in 0..6 {
-            for j in 0..6 {
-                self.p[(i, j)] = pww[(i, j)] + self.q_wd[(i, j)];
-            }
-            for j in 0..L {
-                self.p[(i, 6 + j)] = pwl[(i, j)];
-                self.p[(6 + j, i)] = pwl[(i, j)];
-            }
-        }
-        for i in 0..L {
-            for j in 0..L {
-                self.p[(6 + i, 6 + j)] = pll[(i, j)];
-                self.a_ld[(i, j)] = ad[(i, j)];
-                self.q_ld[(i, j)] = qd[(i, j)];
-                self.a_d[(6 + i, 6 + j)] = ad[(i, j)];
-            }
-        }
+        self.p.fixed_view_mut::<6, 6>(0, 0).copy_from(&pww);
+        self.p.fixed_view_mut::<6, L>(0, 6).copy_from(&pwl);
+        self.p.fixed_view_mut::<L, 6>(6, 0).copy_from(&pwl.transpose());
+        self.p.fixed_view_mut::<L, L>(6, 6).copy_from(&pll);
+        self.a_ld.copy_from(ad);
+        self.q_ld.copy_from(qd);
+        self.a_d.fixed_view_mut::<L, L>(6, 6).copy_from(ad);
     }
 
     fn x_buf(&self) -> [f64; 64] {
@@ -626,7 +666,7 @@ impl Ekf {
         b
     }
 
-    fn symmetrise_and_check(&mut self, context: &str) -> Result<()> {
+    fn symmetrise(&mut self) {
         let n = self.n;
         let p = self.p.as_mut_slice();
         for j in 0..n {
@@ -636,6 +676,11 @@ impl Ekf {
                 p[i * n + j] = v;
             }
         }
+    }
+
+    /// Cholesky of the (symmetric) P: [`MarineError::Numerical`] with the pivot and the smallest
+    /// eigenvalue if it is not positive definite.
+    fn check_pd(&mut self, context: &str) -> Result<()> {
         self.chol.copy_from(&self.p);
         chol_in_place(&mut self.chol).map_err(|(j, piv)| not_pd(context, &self.p, j, piv))
     }
@@ -741,32 +786,50 @@ impl Ekf {
             self.x[i] += (0..3).map(|j| self.k[(i, j)] * yu[j]).sum::<f64>();
         }
         self.x[8] = ssa(self.x[8]);
-        // Joseph: P - K (P H^T)^T - (P H^T) K^T + K S K^T   (S = H P H^T + R, full)
-        let mut ks = DMatrixView3::new();
-        for i in 0..n {
-            for j in 0..3 {
-                ks.set(i, j, (0..3).map(|l| self.k[(i, l)] * s[(l, j)]).sum());
-            }
-        }
-        for i in 0..n {
-            for j in 0..n {
-                let mut v = self.p[(i, j)];
-                for l in 0..3 {
-                    v += -self.k[(i, l)] * self.pht[(j, l)] - self.pht[(i, l)] * self.k[(j, l)]
-                        + ks.get(i, l) * self.k[(j, l)];
+        // Joseph: P - K (P H^T)^T - (P H^T) K^T + K S K^T   (S = H P H^T + R, full), on the lower
+        // triangle (column-major, contiguous in i) and mirrored: the result is symmetric by construction
+        let mut ks = [[0.0; 64]; 3];
+        {
+            let kc = self.k.as_slice();
+            for (l, ksl) in ks.iter_mut().enumerate() {
+                for (i, v) in ksl[..n].iter_mut().enumerate() {
+                    *v = (0..3).map(|m| kc[m * n + i] * s[(m, l)]).sum();
                 }
-                self.tmp[(i, j)] = v;
             }
         }
-        std::mem::swap(&mut self.p, &mut self.tmp);
-        self.symmetrise_and_check("ekf.update")?;
+        let kc = self.k.as_slice();
+        let (k0, k1, k2) = (&kc[..n], &kc[n..2 * n], &kc[2 * n..3 * n]);
+        let hc = self.pht.as_slice();
+        let (h0, h1, h2) = (&hc[..n], &hc[n..2 * n], &hc[2 * n..3 * n]);
+        let (s0, s1, s2) = (&ks[0][..n], &ks[1][..n], &ks[2][..n]);
+        let p = self.p.as_mut_slice();
+        for j in 0..n {
+            let (kj, hj) = ([k0[j], k1[j], k2[j]], [h0[j], h1[j], h2[j]]);
+            for i in j..n {
+                let v = p[j * n + i]
+                    + (-k0[i] * hj[0] - h0[i] * kj[0] + s0[i] * kj[0])
+                    + (-k1[i] * hj[1] - h1[i] * kj[1] + s1[i] * kj[1])
+                    + (-k2[i] * hj[2] - h2[i] * kj[2] + s2[i] * kj[2]);
+                p[j * n + i] = v;
+                p[i * n + j] = v;
+            }
+        }
+        self.check_pd("ekf.update")?;
         Ok(self.last)
     }
 
-    /// One full step: `predict(u)` then `update(z, available)`.
+    /// One full step: `predict(u)` then `update(z, available)`. The covariance is checked positive
+    /// definite once per step: after the update (Joseph form, eq 4.18), or after the prediction when
+    /// no row is used. `P(k+1|k) = A_D P A_D^T + Q_D` is positive definite whenever `P(k|k)` is
+    /// (`A_D = exp(A_c h)` is invertible, `Q_D >= 0`), so a loss of definiteness in either half
+    /// is reported at the same step (with the context `ekf.update` if it comes from the prediction).
     pub fn step(&mut self, u: &[f64], z: &[f64; 3], available: &[bool; 3]) -> Result<UpdateReport> {
-        self.predict(u)?;
-        self.update(z, available)
+        self.predict_impl(u, false)?;
+        let r = self.update(z, available)?;
+        if r.dof == 0 {
+            self.check_pd("ekf.predict")?;
+        }
+        Ok(r)
     }
 
     /// Reuse of the LF discretisation (eqs 4.14, 4.17): with `tol = 0` (the default) `A_D` and
@@ -872,23 +935,6 @@ impl Ekf {
     /// Configuration in use.
     pub fn config(&self) -> &EkfConfig {
         &self.cfg
-    }
-}
-
-/// Small fixed buffer for K S (N x 3, N <= 64) without allocation.
-struct DMatrixView3 {
-    data: [[f64; 3]; 64],
-}
-
-impl DMatrixView3 {
-    fn new() -> Self {
-        Self { data: [[0.0; 3]; 64] }
-    }
-    fn set(&mut self, i: usize, j: usize, v: f64) {
-        self.data[i][j] = v;
-    }
-    fn get(&self, i: usize, j: usize) -> f64 {
-        self.data[i][j]
     }
 }
 

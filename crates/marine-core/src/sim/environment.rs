@@ -47,6 +47,12 @@ impl WindLoad {
     #[inline]
     pub fn tau(&self, u: f64, v: f64, psi: f64) -> Vector3<f64> {
         let (s, c) = (self.beta_w - psi).sin_cos();
+        self.tau_rel(u, v, s, c)
+    }
+
+    /// [`WindLoad::tau`] with `s = sin(beta_w - psi)` and `c = cos(beta_w - psi)` given.
+    #[inline]
+    pub fn tau_rel(&self, u: f64, v: f64, s: f64, c: f64) -> Vector3<f64> {
         let u_rw = u - self.speed * c;
         let v_rw = v - self.speed * s;
         let l = self.model.loads_unchecked(self.rho_a, u_rw.hypot(v_rw), -v_rw.atan2(u_rw));
@@ -115,6 +121,8 @@ pub struct BasicEnvironment {
     wf_ad: [Matrix2<f64>; 3],
     wf_l: [Matrix2<f64>; 3],
     names: Vec<String>,
+    /// `(sin, cos)` of the wind direction `beta_w` (0, 1 without wind).
+    wind_sc: (f64, f64),
 }
 
 impl BasicEnvironment {
@@ -176,7 +184,6 @@ impl BasicEnvironment {
         let v_c = Vector2::new(c, s) * spec.current_speed;
         let names = ["bias_north", "bias_east", "bias_yaw"].iter().map(|s| (*s).to_owned()).collect();
         Ok(Self {
-            spec,
             v_c,
             rng,
             dt,
@@ -187,6 +194,8 @@ impl BasicEnvironment {
             wf_ad,
             wf_l,
             names,
+            wind_sc: spec.wind.as_ref().map_or((0.0, 1.0), |w| w.beta_w.sin_cos()),
+            spec,
         })
     }
 
@@ -221,6 +230,20 @@ impl Environment for BasicEnvironment {
         let b = rot_z(eta[2]).transpose() * self.bias();
         match &self.spec.wind {
             Some(w) => b + w.tau(nu[0], nu[1], eta[2]),
+            None => b,
+        }
+    }
+
+    /// `sin(beta_w - psi)`, `cos(beta_w - psi)` from the stored `sin`/`cos` of `beta_w` and the
+    /// given ones of `psi` (angle-difference formulas): no trigonometric call per stage.
+    fn tau_env_sc(&self, _t: f64, _eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        let bn = self.bias();
+        let b = Vector3::new(c * bn[0] + s * bn[1], -s * bn[0] + c * bn[1], bn[2]);
+        match &self.spec.wind {
+            Some(w) => {
+                let (sb, cb) = self.wind_sc;
+                b + w.tau_rel(nu[0], nu[1], sb * c - cb * s, cb * c + sb * s)
+            }
             None => b,
         }
     }

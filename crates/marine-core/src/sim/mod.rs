@@ -26,9 +26,9 @@ use nalgebra::{Vector2, Vector3, Vector6};
 
 use crate::actuator::ThrusterBank;
 use crate::error::{MarineError, Result, check};
-use crate::integrate::rk4_step;
 use crate::sensor::{Sensor, SensorSpec};
 use crate::vessel::Vessel3;
+use crate::vessel::rotate_sin_cos;
 
 pub use environment::{BasicEnvironment, BasicEnvironmentSpec, WfDof, WindLoad};
 pub use pid::{Feedback, PidDp, PidGains, PinvAllocator};
@@ -90,6 +90,12 @@ pub trait Environment: Send {
     /// Slowly varying load on the hull, body frame (N, N, N m): wind, second-order wave drift,
     /// bias `R(psi)^T b` (eq 4.3), or first-order wave loads if waves are modelled as loads.
     fn tau_env(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>) -> Vector3<f64>;
+    /// [`Environment::tau_env`] with `s = sin(psi)`, `c = cos(psi)` of `psi = eta[2]` given (the
+    /// engine's RK4 shares them with the kinematics); the default ignores them.
+    fn tau_env_sc(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        let _ = (s, c);
+        self.tau_env(t, eta, nu)
+    }
     /// Current velocity in `n`, `[V_N, V_E]` (m/s); enters through `nu_r` (eq 2.29).
     fn current_n(&self, t: f64) -> Vector2<f64>;
     /// Wave-frequency motion `[N, E, psi]` (m, m, rad) added to the output (Fig 2.1, eq 4.9).
@@ -298,6 +304,34 @@ impl Simulation {
         names
     }
 
+    /// One classical RK4 step of the plant (eqs 4.1-4.2) with the environment's loads at each stage
+    /// (same stages and weights as [`crate::integrate::rk4_step`]). `sin`/`cos` of the stage headings
+    /// are shared by the kinematics and [`Environment::tau_env_sc`] and obtained from those of the
+    /// step's first stage by the angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
+    #[inline]
+    fn plant_rk4(&self, x: &Vector6<f64>, tau_thr: &Vector3<f64>, t: f64, dt: f64) -> Vector6<f64> {
+        let env = &self.environment;
+        let vessel = &self.vessel;
+        let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
+            let e = Vector3::new(xs[0], xs[1], xs[2]);
+            let n = Vector3::new(xs[3], xs[4], xs[5]);
+            let tau = tau_thr + env.tau_env_sc(ts, &e, &n, s, c);
+            vessel.state_dot_sc(xs, s, c, &tau, &env.current_n(ts))
+        };
+        let (s1, c1) = x[2].sin_cos();
+        let k1 = f(t, x, s1, c1);
+        let x2 = x + k1 * (0.5 * dt);
+        let (s2, c2) = rotate_sin_cos(s1, c1, x[2], x2[2]);
+        let k2 = f(t + 0.5 * dt, &x2, s2, c2);
+        let x3 = x + k2 * (0.5 * dt);
+        let (s3, c3) = rotate_sin_cos(s1, c1, x[2], x3[2]);
+        let k3 = f(t + 0.5 * dt, &x3, s3, c3);
+        let x4 = x + k3 * dt;
+        let (s4, c4) = rotate_sin_cos(s1, c1, x[2], x4[2]);
+        let k4 = f(t + dt, &x4, s4, c4);
+        x + (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0)
+    }
+
     /// Runs the simulation (consuming it: thrusters, environment and controller carry state, so
     /// a run is one use); see the module documentation for the order of operations.
     pub fn run(mut self) -> Result<Trajectory> {
@@ -413,15 +447,7 @@ impl Simulation {
                 break;
             }
             self.environment.advance(t, dt)?;
-            let env = &self.environment;
-            let vessel = &self.vessel;
-            let mut f = |ts: f64, xs: &Vector6<f64>| {
-                let e = Vector3::new(xs[0], xs[1], xs[2]);
-                let n = Vector3::new(xs[3], xs[4], xs[5]);
-                let tau = tau_thr + env.tau_env(ts, &e, &n);
-                vessel.state_dot(xs, &tau, &env.current_n(ts))
-            };
-            x = rk4_step(&mut f, t, &x, dt);
+            x = self.plant_rk4(&x, &tau_thr, t, dt);
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(MarineError::numerical(
                     "sim.run",

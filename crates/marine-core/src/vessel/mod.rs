@@ -405,7 +405,14 @@ impl Vessel3 {
 
     /// [`Vessel3::state_dot`] with `sin(psi)`, `cos(psi)` given.
     #[inline(always)]
-    fn state_dot_sc(&self, x: &Vector6<f64>, s: f64, c: f64, tau: &Vector3<f64>, v_c_n: &Vector2<f64>) -> Vector6<f64> {
+    pub(crate) fn state_dot_sc(
+        &self,
+        x: &Vector6<f64>,
+        s: f64,
+        c: f64,
+        tau: &Vector3<f64>,
+        v_c_n: &Vector2<f64>,
+    ) -> Vector6<f64> {
         let (u, v, r) = (x[3], x[4], x[5]);
         let nu_c = Vector3::new(c * v_c_n[0] + s * v_c_n[1], -s * v_c_n[0] + c * v_c_n[1], 0.0);
         let nu_dot = self.nu_dot(&Vector3::new(u, v, r), &nu_c, tau);
@@ -417,7 +424,7 @@ impl Vessel3 {
 /// `d = psi1 - psi0` up to `d^7` / `d^6` when `|d| <= 1e-2` (truncation error below `1e-18`),
 /// otherwise `psi1.sin_cos()`.
 #[inline]
-fn rotate_sin_cos(s0: f64, c0: f64, psi0: f64, psi1: f64) -> (f64, f64) {
+pub(crate) fn rotate_sin_cos(s0: f64, c0: f64, psi0: f64, psi1: f64) -> (f64, f64) {
     let d = psi1 - psi0;
     if d.abs() <= 1e-2 {
         let d2 = d * d;
