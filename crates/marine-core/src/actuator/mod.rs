@@ -525,6 +525,7 @@ impl ThrusterBank {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use nalgebra::DVector;
 
     #[test]
     fn factorisation_a_b_equals_t() {
@@ -542,6 +543,28 @@ mod tests {
             bm[(2 * i + 1, i)] = a[i].sin();
         }
         assert_relative_eq!(am * bm, t, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn cached_columns_follow_the_slewing_angles() {
+        // tau() and T(alpha) use columns cached when alpha changes: they must equal the
+        // columns of eq (5.1) at the current angles while the azimuths slew, stop and change dt
+        let mut b = ThrusterBank::cybership3().unwrap();
+        let (lx, ly) = ([-0.789, -0.789, 0.636], [-0.11, 0.11, 0.0]);
+        for k in 0..400 {
+            let dt = if k < 200 { 0.01 } else { 0.02 };
+            let cmd_a = if k < 150 { [2.5, -1.0, 0.7] } else { [0.3, 0.3, -2.9] };
+            b.step(f64::from(k) * dt, dt, &[5.0, -3.0, 2.0], &cmd_a).unwrap();
+            let t = configuration_matrix(b.alpha(), &lx, &ly).unwrap();
+            let f = DVector::from_column_slice(b.thrust_delivered());
+            assert_relative_eq!(b.configuration_matrix(), t, epsilon = 1e-15);
+            assert_relative_eq!(b.tau(), Vector3::from_column_slice((t * f).as_slice()), epsilon = 1e-13);
+        }
+        // lag coefficient recomputed for the new dt: exact first-order response from the state
+        let f0 = b.thrust()[0];
+        b.step(8.0, 0.05, &[10.0, 0.0, 0.0], &[0.3, 0.3, -2.9]).unwrap();
+        let a = 1.0 - (-0.05_f64 / 0.2).exp(); // CyberShip 3 thruster time constant 0.2 s
+        assert_relative_eq!(b.thrust()[0], f0 + a * (10.0 - f0), epsilon = 1e-12);
     }
 
     #[test]

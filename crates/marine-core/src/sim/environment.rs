@@ -286,4 +286,25 @@ mod tests {
         let expected = rot_z(eta[2]).transpose() * Vector3::new(1e4, 2e4, 3e5) + Vector3::new(l[0], l[1], l[3]);
         assert_relative_eq!(env.tau_env(0.0, &eta, &nu), expected, max_relative = 1e-14);
     }
+
+    #[test]
+    fn shared_sin_cos_gives_the_same_load() {
+        // tau_env_sc (angle-difference formulas from sin/cos of psi) equals tau_env at any heading
+        let model = WindModel::Blendermann(
+            Blendermann::new(ShipType::OffshoreSupplyVessel.params(), 300.0, 900.0, 76.2, 7.0, 5.0).unwrap(),
+        );
+        let w = WindLoad { model, speed: 15.0, beta_w: -2.3, rho_a: 1.225 };
+        let spec =
+            BasicEnvironmentSpec { bias_mean: Vector3::new(-4e4, 2e4, 3e5), wind: Some(w), ..Default::default() };
+        let env = BasicEnvironment::new(spec, 0.1, 1, 10).unwrap();
+        for k in 0..64 {
+            let psi = -7.0 + 0.23 * f64::from(k);
+            let eta = Vector3::new(1.0, 2.0, psi);
+            let nu = Vector3::new(0.3 - 0.01 * f64::from(k), -0.2, 0.01);
+            let (s, c) = psi.sin_cos();
+            let a = env.tau_env(0.0, &eta, &nu);
+            let b = env.tau_env_sc(0.0, &eta, &nu, s, c);
+            assert_relative_eq!(a, b, epsilon = 1e-9 * a.amax(), max_relative = 1e-12);
+        }
+    }
 }

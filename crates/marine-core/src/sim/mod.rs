@@ -514,6 +514,32 @@ mod tests {
     }
 
     #[test]
+    fn plant_step_equals_the_generic_rk4() {
+        // the engine's RK4 (shared sin/cos, angle-addition series) against integrate::rk4_step on
+        // tau_env + state_dot, for slow and fast yaw rates (series and libm branches)
+        let mut sim = supply_sim(5);
+        for _ in 0..20 {
+            sim.environment.advance(0.0, 0.05).unwrap();
+        }
+        let tau_thr = Vector3::new(2e5, -1e5, 3e6);
+        for k in 0..200 {
+            let r = if k % 2 == 0 { 0.004 } else { 0.9 };
+            let x = Vector6::new(3.0, -2.0, -3.0 + 0.031 * f64::from(k), 0.4, -0.3, r * (f64::from(k % 5) - 2.0));
+            let fast = sim.plant_rk4(&x, &tau_thr, 1.0, 0.05);
+            let env = &sim.environment;
+            let mut f = |ts: f64, xs: &Vector6<f64>| {
+                let e = Vector3::new(xs[0], xs[1], xs[2]);
+                let n = Vector3::new(xs[3], xs[4], xs[5]);
+                sim.vessel.state_dot(xs, &(tau_thr + env.tau_env(ts, &e, &n)), &env.current_n(ts))
+            };
+            let slow = crate::integrate::rk4_step(&mut f, 1.0, &x, 0.05);
+            for i in 0..6 {
+                assert!((fast[i] - slow[i]).abs() <= 1e-13 * (1.0 + slow[i].abs()), "k {k} i {i}: {fast} vs {slow}");
+            }
+        }
+    }
+
+    #[test]
     fn bad_grid_is_config_error() {
         let mut s = supply_sim(1);
         s.config.control_dt = 0.075;
