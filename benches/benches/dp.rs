@@ -46,7 +46,50 @@ fn ekf(estimate_d: bool) -> Ekf {
     Ekf::new(cfg, &DVector::zeros(n), &DMatrix::identity(n, n)).unwrap()
 }
 
+/// The 21-state filter of the issue: supply vessel, one input-disturbance state per thruster of the
+/// six-thruster layout of Table 4.1 (`d` entering through `T_bar`, eq 4.9).
+fn ekf_supply_n21() -> Ekf {
+    let v = Vessel3::supply().unwrap();
+    let t_bar = marine_core::fdi::config::supply_six_thrusters().t_bar;
+    let m = *v.M();
+    let cfg = EkfConfig {
+        m,
+        d: v.linearised_damping(),
+        t_bar: DMatrix::from_fn(3, 6, |i, j| t_bar[(i, j)]),
+        estimate_d: true,
+        omega0: Vector3::repeat(0.8),
+        zeta: Vector3::repeat(0.1),
+        sigma_w: Vector3::new(1.0, 1.0, 0.02),
+        q_w: Vector3::repeat(1.0),
+        q_b: Vector3::new((1e-3 * m[(0, 0)]).powi(2), (1e-3 * m[(1, 1)]).powi(2), (1e-3 * m[(2, 2)]).powi(2)),
+        q_d: vec![1e6; 6],
+        q_nu: Vector3::new((1e-2 * m[(0, 0)]).powi(2), (1e-2 * m[(1, 1)]).powi(2), (1e-2 * m[(2, 2)]).powi(2)),
+        r: Vector3::new(1.0, 1.0, 1e-4),
+        h: 0.2,
+        gain_form: GainForm::Exact,
+        gate_probability: Some(0.9999),
+        linearise_at: LinearisePoint::Prior,
+    };
+    let mut p0 = DMatrix::identity(21, 21);
+    for i in 9..12 {
+        p0[(i, i)] = 1e10;
+    }
+    for i in 12..18 {
+        p0[(i, i)] = 1e8;
+    }
+    Ekf::new(cfg, &DVector::zeros(21), &p0).unwrap()
+}
+
 fn bench_ekf(c: &mut Criterion) {
+    let mut f21 = ekf_supply_n21();
+    let mut k21 = 0_u32;
+    c.bench_function("ekf_predict_update_n21_supply", |b| {
+        b.iter(|| {
+            k21 = k21.wrapping_add(1);
+            let z = [0.3 * f64::from(k21 % 7), -0.2, 0.001];
+            black_box(f21.step(&[1e4, 1e4, -5e3, 5e3, 2e3, 1e3], &z, &[true, true, k21 % 2 == 0]).unwrap());
+        });
+    });
     for (name, est_d) in [("ekf_predict_update_n15", false), ("ekf_predict_update_n18", true)] {
         let mut f = ekf(est_d);
         let mut k = 0_u32;

@@ -5,10 +5,14 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use crate::error::{MarineError, Result};
 
-/// Smallest signed angle: wraps `angle` (rad) to `[-pi, pi)` (MSS `ssa`).
+/// Smallest signed angle: wraps `angle` (rad) to `[-pi, pi)` (MSS `ssa`). Angles already in
+/// `[-pi, pi)` are returned unchanged (no rounding from the shift by pi).
 #[inline]
 pub fn ssa(angle: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    if (-PI..PI).contains(&angle) {
+        return angle;
+    }
     let a = (angle + PI).rem_euclid(TAU) - PI;
     // rem_euclid can return TAU itself for tiny negative inputs after rounding
     if a >= PI { a - TAU } else { a }
