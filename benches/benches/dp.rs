@@ -87,7 +87,7 @@ fn bench_ekf(c: &mut Criterion) {
         b.iter(|| {
             k21 = k21.wrapping_add(1);
             let z = [0.3 * f64::from(k21 % 7), -0.2, 0.001];
-            black_box(f21.step(&[1e4, 1e4, -5e3, 5e3, 2e3, 1e3], &z, &[true, true, k21 % 2 == 0]).unwrap());
+            black_box(f21.step(&[1e4, 1e4, -5e3, 5e3, 2e3, 1e3], &z, &[true, true, k21.is_multiple_of(2)]).unwrap());
         });
     });
     for (name, est_d) in [("ekf_predict_update_n15", false), ("ekf_predict_update_n18", true)] {
