@@ -1,20 +1,79 @@
 //! The DP loop (EKF + DTVSC / PID + allocation) at full scale in a moderate sea (issue 6 item 5):
-//! station keeping stays bounded. Bounds (after the 300 s start-up, 1200 s, seed 1): supply
-//! 1.5 m and 1.5 deg (GNSS noise 0.3 m, WF std 0.1 m), OSV 15 m and 15 deg (a loose bound: see
-//! `dpsystem::fullscale` for why the OSV holds station poorly).
+//! station keeping stays bounded. Errors of the true LF position after the 300 s start-up,
+//! 1200 s, seeds 1-3 (`dpsystem::fullscale` docs, DESIGN.md §4 "osvfs").
+//!
+//! Bounds: supply 1.5 m and 1.5 deg (GNSS noise 0.3 m, WF std 0.1 m; achieved <= 0.73 m /
+//! 0.59 deg). OSV (fixed-angle azimuths, yaw gains that keep the hull's yaw damping): the achieved
+//! maxima over seeds 1-3 are DTVSC 1.12 m / 0.40 deg and PID 0.98 m / 0.11 deg; the bounds are
+//! those times at most 1.5. Before the fix the OSV drifted 6-23 m / 7-12 deg.
 
-use marine_core::dpsystem::fullscale::{FullScaleOptions, run, station_keeping_error};
+use marine_core::dpsystem::fullscale::{FullScaleOptions, OSV_AZIMUTH_FIXED, run, station_keeping_error};
 
 #[test]
 fn supply_and_osv_keep_station_within_the_bounds() {
-    for (vessel, d_max, psi_max_deg) in [("supply", 1.5, 1.5), ("osv", 15.0, 15.0)] {
-        for law in ["dtvsc", "pid"] {
-            let t = run(&FullScaleOptions::new(vessel, law, 1)).unwrap();
+    let cases = [
+        ("supply", "dtvsc", 1.5, 1.5),
+        ("supply", "pid", 1.5, 1.5),
+        ("osv", "dtvsc", 1.5, 0.6),
+        ("osv", "pid", 1.4, 0.15),
+    ];
+    for (vessel, law, d_max, psi_max_deg) in cases {
+        for seed in 1..=3 {
+            let t = run(&FullScaleOptions::new(vessel, law, seed)).unwrap();
             let (d, p, rms) = station_keeping_error(&t, 300.0).unwrap();
-            assert!(d < d_max && p.to_degrees() < psi_max_deg, "{vessel} {law}: {d} m, {} deg", p.to_degrees());
-            assert!(rms > 0.0 && rms <= d, "{vessel} {law}: rms {rms} vs max {d}");
+            assert!(
+                d < d_max && p.to_degrees() < psi_max_deg,
+                "{vessel} {law} seed {seed}: {d} m, {} deg (bounds {d_max} m, {psi_max_deg} deg)",
+                p.to_degrees()
+            );
+            assert!(rms > 0.0 && rms <= d, "{vessel} {law} seed {seed}: rms {rms} vs max {d}");
         }
     }
+}
+
+/// The OSV's allocation in fixed-angle operation: the azimuths stay at +-45 deg for the whole run
+/// and the thrust commands reproduce the force demand exactly through the configuration matrix
+/// written here from the MSS `osv.m` geometry (tunnels at x = 37, 35 m; azimuths at (-41.5, +-7) m),
+/// column `[cos a; sin a; l_x sin a - l_y cos a]` (eq 5.1).
+#[test]
+fn osv_fixed_angle_allocation_meets_the_demand() {
+    assert_eq!(OSV_AZIMUTH_FIXED, [std::f64::consts::FRAC_PI_4, -std::f64::consts::FRAC_PI_4]);
+    let mut o = FullScaleOptions::new("osv", "pid", 2);
+    o.duration = 400.0;
+    let t = run(&o).unwrap();
+    let col = |n: &str| t.column(n).unwrap();
+    let thr = [
+        ("bow_tunnel_1", 37.0, 0.0, std::f64::consts::FRAC_PI_2),
+        ("bow_tunnel_2", 35.0, 0.0, std::f64::consts::FRAC_PI_2),
+        ("stern_azimuth_1", -41.5, 7.0, std::f64::consts::FRAC_PI_4),
+        ("stern_azimuth_2", -41.5, -7.0, -std::f64::consts::FRAC_PI_4),
+    ];
+    for name in ["stern_azimuth_1", "stern_azimuth_2"] {
+        let a = col(&format!("alpha_{name}"));
+        let a0 = thr.iter().find(|x| x.0 == name).unwrap().3;
+        assert!(a.iter().all(|x| (x - a0).abs() < 1e-12), "{name} left its fixed angle");
+    }
+    let f: Vec<Vec<f64>> = thr.iter().map(|x| col(&format!("f_cmd_{}", x.0))).collect();
+    let tau_c: Vec<Vec<f64>> = ["x", "y", "n"].iter().map(|c| col(&format!("ctrl_tau_c_{c}"))).collect();
+    let mut checked = 0;
+    for k in 1..t.rows {
+        let mut tau = [0.0; 3];
+        for (i, &(_, lx, ly, a)) in thr.iter().enumerate() {
+            let (s, c) = f64::sin_cos(a);
+            tau[0] += c * f[i][k];
+            tau[1] += s * f[i][k];
+            tau[2] += (lx * s - ly * c) * f[i][k];
+        }
+        for j in 0..3 {
+            let scale = if j == 2 { 1e6 } else { 1e3 };
+            assert!((tau[j] - tau_c[j][k]).abs() < 1e-6 * scale, "row {k} dof {j}: {} vs {}", tau[j], tau_c[j][k]);
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, t.rows - 1);
+    // the demand is not trivially zero: the mean sway demand balances the ~85 kN mean load
+    let mean_y = tau_c[1].iter().sum::<f64>() / t.rows as f64;
+    assert!(mean_y < -50e3, "mean sway demand {mean_y} N");
 }
 
 #[test]

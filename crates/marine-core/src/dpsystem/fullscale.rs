@@ -25,7 +25,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::actuator::ThrusterBank;
+use crate::actuator::{ThrusterBank, ThrusterSpec};
 use crate::control::{Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidGains, ReferenceFilter, design_gains};
 use crate::dpsystem::{Allocation, DpSystem, Estimator, Law, ekf_initial_state};
 use crate::error::{MarineError, Result};
@@ -76,15 +76,37 @@ impl FullScaleOptions {
     }
 }
 
-fn vessel_and_bank(name: &str) -> Result<(Vessel3, ThrusterBank, f64, f64)> {
+/// Azimuth angles of the OSV's stern azimuths in fixed-angle operation, rad: starboard unit
+/// (`l_y = +7 m`) at +45 deg, port unit at -45 deg (DESIGN.md §4 "osvfs").
+pub const OSV_AZIMUTH_FIXED: [f64; 2] = [std::f64::consts::FRAC_PI_4, -std::f64::consts::FRAC_PI_4];
+
+/// The vessel, the engine's thruster bank, the thruster list the allocation sees, and the wind
+/// areas `A_F`, `A_L` (m^2).
+///
+/// OSV: the stern azimuths run at the fixed angles [`OSV_AZIMUTH_FIXED`] (the engine's bank keeps
+/// their 0.2 rad/s slew, starting at those angles; the allocation sees them as fixed-direction
+/// thrusters with reversible thrust, `K |n| n`, +-420 / +-655 kN). The pseudo-inverse over freely
+/// rotating azimuths demands `alpha = atan2(t_y, t_x)` with `f = |t|`, so a sign change of the
+/// demand is a 180 deg turn (15.7 s at 0.2 rad/s) while full thrust is delivered in the old
+/// direction.
+fn vessel_and_bank(name: &str) -> Result<(Vessel3, ThrusterBank, Vec<ThrusterSpec>, f64, f64)> {
     match name {
-        "supply" => Ok((
-            Vessel3::supply()?,
-            ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?,
-            300.0,
-            900.0,
-        )),
-        "osv" => Ok((Vessel3::osv()?, ThrusterBank::osv()?, 400.0, 1200.0)),
+        "supply" => {
+            let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
+            let specs = bank.specs().to_vec();
+            Ok((Vessel3::supply()?, bank, specs, 300.0, 900.0))
+        }
+        "osv" => {
+            let mut specs = ThrusterBank::osv()?.specs().to_vec();
+            for (s, a) in specs[2..].iter_mut().zip(OSV_AZIMUTH_FIXED) {
+                s.alpha0 = a;
+            }
+            let bank = ThrusterBank::new(specs.clone())?;
+            for s in &mut specs[2..] {
+                (s.alpha_rate_max, s.alpha_min, s.alpha_max) = (0.0, s.alpha0, s.alpha0);
+            }
+            Ok((Vessel3::osv()?, bank, specs, 400.0, 1200.0))
+        }
         other => Err(MarineError::config("vessel", other, "\"supply\" or \"osv\"")),
     }
 }
@@ -155,11 +177,59 @@ pub fn ekf_for_vessel(
     Ekf::new(cfg, &ekf_initial_state(n, &Vector3::zeros()), &p0)
 }
 
+/// DTVSC velocity-loop bandwidth target, rad/s (below the 2-5 s thruster lags).
+const OMEGA_V: f64 = 0.1;
+/// PID natural frequency, rad/s.
+const PID_W_N: f64 = 0.05;
+/// PID integral pole as a fraction of `w_n` (0.3: a 67 s integral time constant, so that the
+/// start-up offset has decayed by the 300 s start of the error statistics; 0.1, Fossen's rule of
+/// thumb, leaves a 200 s pole and the OSV still 1.5 m off at 300 s).
+const PID_INTEGRAL_RATIO: f64 = 0.3;
+
+/// Open-loop bandwidth `D_ii / M_ii` (1/s) of each DOF of the linearised hull.
+fn hull_bandwidth(v: &Vessel3) -> Vector3<f64> {
+    let (m, d) = (v.M(), v.linearised_damping());
+    Vector3::from_fn(|i, _| d[(i, i)] / m[(i, i)])
+}
+
+/// DTVSC reaching bandwidth per DOF: `max(OMEGA_V, D_ii / M_ii)`. A target below the hull's own
+/// bandwidth makes the law cancel the hull damping (`lambda_u > F_ii`: positive velocity feedback
+/// `~ (1 - omega_v M_ii / D_ii) D_ii`, which for the OSV's yaw, `D_66 / M_66 = 1 1/s`, is
+/// `0.9 D_66 = 3.1e9 N m s` on the EKF's yaw-rate estimate).
+fn dtvsc_bandwidth(v: &Vessel3) -> Vector3<f64> {
+    hull_bandwidth(v).map(|b| b.max(OMEGA_V))
+}
+
+/// PID gains: pole placement (`w_n = PID_W_N`, `zeta = 1`, integral pole `PID_INTEGRAL_RATIO w_n`) for the
+/// DOFs whose hull is slower than the target (`D_ii / M_ii < 2 zeta w_n + p`); a DOF whose
+/// damping dominates (OSV yaw) gets the PI law of the first-order model `D_ii nu_i = tau_i`,
+/// `K_p = 2 zeta w_n D_ii`, `K_i = w_n^2 D_ii`, `K_d = 0`, decoupled from the other DOFs, instead of
+/// the pole placement's `K_d = M_ii (2 zeta w_n + p) - D_ii < 0` (damping cancellation).
+fn pid_gains(v: &Vessel3) -> Result<PidGains> {
+    let (zeta, ratio) = (1.0, PID_INTEGRAL_RATIO);
+    let d = v.linearised_damping();
+    let mut g = PidGains::pole_placement(v.M(), &d, &Vector3::repeat(PID_W_N), &Vector3::repeat(zeta), ratio)?;
+    let hb = hull_bandwidth(v);
+    for i in 0..3 {
+        if hb[i] >= PID_W_N * (2.0 * zeta + ratio) {
+            for j in 0..3 {
+                for k in [&mut g.kp, &mut g.kd, &mut g.ki] {
+                    k[(i, j)] = 0.0;
+                    k[(j, i)] = 0.0;
+                }
+            }
+            g.kp[(i, i)] = 2.0 * zeta * PID_W_N * d[(i, i)];
+            g.ki[(i, i)] = PID_W_N * PID_W_N * d[(i, i)];
+        }
+    }
+    Ok(g)
+}
+
 fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
     match law {
         "dtvsc" => {
             let (lambda1, lambda2, lambda_u, k_i) =
-                design_gains(CONTROL_DT, &Vector3::repeat(0.1), &Vector3::zeros(), &Vector3::repeat(1e-3))?;
+                design_gains(CONTROL_DT, &dtvsc_bandwidth(v), &Vector3::zeros(), &Vector3::repeat(1e-3))?;
             Ok(Law::Dtvsc {
                 ctrl: Box::new(Dtvsc::new(DtvscConfig {
                     m: *v.M(),
@@ -174,16 +244,7 @@ fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
                 k_p: Vector3::repeat(0.03),
             })
         }
-        "pid" => {
-            let gains = PidGains::pole_placement(
-                v.M(),
-                &v.linearised_damping(),
-                &Vector3::repeat(0.05),
-                &Vector3::repeat(1.0),
-                0.1,
-            )?;
-            Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains, h: CONTROL_DT })?)))
-        }
+        "pid" => Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains: pid_gains(v)?, h: CONTROL_DT })?))),
         other => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
     }
 }
@@ -196,10 +257,10 @@ pub fn run(opts: &FullScaleOptions) -> Result<Trajectory> {
             return Err(MarineError::config(f, x, "a finite value >= 0"));
         }
     }
-    let (v, bank, a_f, a_l) = vessel_and_bank(&opts.vessel)?;
+    let (v, bank, alloc_specs, a_f, a_l) = vessel_and_bank(&opts.vessel)?;
     let law = build_law(&v, &opts.law)?;
     let est = Estimator::Ekf(Box::new(build_ekf(&v, opts.hs)?));
-    let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(bank.specs())?));
+    let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(&alloc_specs)?));
     let reference =
         ReferenceFilter::new(&Vector3::repeat(0.02), &Vector3::repeat(1.0), CONTROL_DT, None, &Vector3::zeros())?;
     let ctrl = DpSystem::new(law, alloc, est, reference, bank.specs().len())?;
@@ -254,4 +315,53 @@ pub fn station_keeping_error(t: &Trajectory, t_from: f64) -> Result<(f64, f64, f
         return Err(MarineError::config("t_from", t_from, "a time inside the trajectory"));
     }
     Ok((dmax, pmax, (s2 / cnt).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Yaw-moment demand per unit yaw-rate estimate (N m s) of a fresh DTVSC at rest.
+    fn dtvsc_yaw_rate_gain(v: &Vessel3) -> f64 {
+        let tau_n = |r: f64| {
+            let Law::Dtvsc { mut ctrl, .. } = build_law(v, "dtvsc").unwrap() else { unreachable!() };
+            ctrl.step(&Vector3::new(0.0, 0.0, r), &Vector3::zeros(), 0.0, &Vector3::zeros()).unwrap().tau[2]
+        };
+        (tau_n(1e-3) - tau_n(-1e-3)) / 2e-3
+    }
+
+    #[test]
+    fn dtvsc_keeps_the_osv_yaw_damping_and_is_unchanged_for_the_supply() {
+        let osv = Vessel3::osv().unwrap();
+        let d66 = osv.linearised_damping()[(2, 2)];
+        // reaching pole at the hull's own yaw pole: no velocity feedback left (the old design,
+        // omega_v = 0.1 rad/s, fed back about +(1 - 0.1 M_66 / D_66) D_66 = +0.9 D_66)
+        assert!(dtvsc_yaw_rate_gain(&osv).abs() < 0.05 * d66, "{}", dtvsc_yaw_rate_gain(&osv) / d66);
+        let bw = dtvsc_bandwidth(&osv);
+        assert!((bw[2] - 1.0).abs() < 1e-12 && bw[0] == OMEGA_V && bw[1] == OMEGA_V, "{bw:?}");
+        assert_eq!(dtvsc_bandwidth(&Vessel3::supply().unwrap()), Vector3::repeat(OMEGA_V));
+    }
+
+    #[test]
+    fn pid_yaw_of_the_osv_is_a_pi_on_the_damping_model() {
+        let osv = Vessel3::osv().unwrap();
+        let (m, d) = (osv.M()[(2, 2)], osv.linearised_damping()[(2, 2)]);
+        let g = pid_gains(&osv).unwrap();
+        let (kp, ki) = (g.kp[(2, 2)], g.ki[(2, 2)]);
+        assert_eq!(g.kd[(2, 2)], 0.0);
+        for j in 0..2 {
+            for k in [&g.kp, &g.kd, &g.ki] {
+                assert_eq!((k[(2, j)], k[(j, 2)]), (0.0, 0.0));
+            }
+        }
+        // D s^2 + K_p s + K_i has the double root -w_n ...
+        assert!((kp / (2.0 * d) - PID_W_N).abs() < 1e-15);
+        assert!((kp * kp - 4.0 * d * ki).abs() < 1e-12 * kp * kp);
+        // ... and M s^3 + D s^2 + K_p s + K_i is Hurwitz (Routh: D K_p > M K_i)
+        assert!(d * kp > m * ki);
+        // surge and sway, and every supply DOF, keep the pole placement (positive K_d)
+        let sup = pid_gains(&Vessel3::supply().unwrap()).unwrap();
+        assert!(g.kd[(0, 0)] > 0.0 && g.kd[(1, 1)] > 0.0);
+        assert!((0..3).all(|i| sup.kd[(i, i)] > 0.0));
+    }
 }
