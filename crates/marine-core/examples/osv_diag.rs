@@ -10,6 +10,14 @@ use marine_core::sim::PinvAllocator;
 use marine_core::vessel::Vessel3;
 use nalgebra::{Vector2, Vector3};
 
+/// `println!` through a locked stdout handle (the crate denies `clippy::print_stdout`).
+macro_rules! say {
+    ($($a:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($a)*).expect("stdout");
+    }};
+}
+
 fn rms(x: impl Iterator<Item = f64>) -> f64 {
     let (mut s, mut n) = (0.0, 0.0);
     for v in x {
@@ -29,12 +37,16 @@ fn main() {
     let opts = FullScaleOptions::new(vessel, law, seed);
     let t = run(&opts).unwrap();
     let (d, p, rms_d) = station_keeping_error(&t, 300.0).unwrap();
-    println!("{vessel} {law} seed {seed}: max {d:.2} m, {:.2} deg, rms {rms_d:.2} m", p.to_degrees());
+    say!(
+        "{vessel} {law} seed {seed}: max {d:.2} m, {:.2} deg, rms {rms_d:.2} m (exact {d:.4} m {:.4} deg)",
+        p.to_degrees(),
+        p.to_degrees()
+    );
     if dump {
-        println!("{:?}", t.names);
+        say!("{:?}", t.names);
         for k in 0..t.rows {
             let row: Vec<String> = t.names.iter().map(|n| format!("{:.6e}", t.column(n).unwrap()[k])).collect();
-            println!("{}", row.join(" "));
+            say!("{}", row.join(" "));
         }
         return;
     }
@@ -54,7 +66,7 @@ fn main() {
     let load0 = b - v.hydro_forces(&(-Vessel3::nu_current(0.0, &v_c)));
     let tcn = c("ctrl_tau_c_n");
     let dtcn = rms(late.iter().skip(1).map(|&k| tcn[k] - tcn[k - 1]));
-    println!(
+    say!(
         "  mean env load at rest (wind + current) [{:.1} kN, {:.1} kN, {:.2} MN m]; tau_c_n rms {:.2} MN m, 1-s increments rms {:.2} MN m",
         load0[0] / 1e3,
         load0[1] / 1e3,
@@ -66,7 +78,7 @@ fn main() {
     for (dm, dl, u) in [("ctrl_tau_c_x", "tau_x", 1e3), ("ctrl_tau_c_y", "tau_y", 1e3), ("ctrl_tau_c_n", "tau_n", 1e6)]
     {
         let (a, bb) = (c(dm), c(dl));
-        println!(
+        say!(
             "  {dl}: demand rms {:.1}, delivered-demand rms {:.1}, max {:.1} ({})",
             rms(late.iter().map(|&k| a[k])) / u,
             rms(late.iter().map(|&k| bb[k] - a[k])) / u,
@@ -96,15 +108,21 @@ fn main() {
             err[i].push(e);
         }
     }
-    println!("  samples at a thrust limit (of {}): {:?}", late.len(), sat);
+    say!("  samples at a thrust limit (of {}): {:?}", late.len(), sat);
     for i in 2..4 {
-        println!(
-            "  {}: |alpha_pinv - alpha| rms {:.1} deg, max {:.1} deg, > 90 deg in {:.1} % of samples",
-            names[i],
-            rms(err[i].iter().copied()).to_degrees(),
-            err[i].iter().copied().fold(0.0, f64::max).to_degrees(),
-            100.0 * flips[i] as f64 / late.len() as f64
-        );
+        let a = c(&format!("alpha_{}", names[i]));
+        let moved = late.iter().map(|&k| ssa(a[k] - a[late[0]]).abs()).fold(0.0, f64::max);
+        if moved < 1e-9 {
+            say!("  {}: held at {:.1} deg (fixed-angle operation)", names[i], a[late[0]].to_degrees());
+        } else {
+            say!(
+                "  {}: |alpha_pinv - alpha| rms {:.1} deg, max {:.1} deg, > 90 deg in {:.1} % of samples",
+                names[i],
+                rms(err[i].iter().copied()).to_degrees(),
+                err[i].iter().copied().fold(0.0, f64::max).to_degrees(),
+                100.0 * flips[i] as f64 / late.len() as f64
+            );
+        }
     }
     // 4. EKF LF errors and bias vs the true slowly varying load (NED): b_true = R (tau_env - hydro(nu_r) + D nu)
     let d_lin = v.linearised_damping();
@@ -112,11 +130,11 @@ fn main() {
         [("ctrl_north_hat", "north", 1.0), ("ctrl_east_hat", "east", 1.0), ("ctrl_psi_hat", "psi", 57.29577951308232)]
     {
         let (a, bb) = (c(h), c(tr));
-        println!("  EKF {tr} error rms {:.3}", rms(late.iter().map(|&k| (a[k] - bb[k]) * u)));
+        say!("  EKF {tr} error rms {:.3}", rms(late.iter().map(|&k| (a[k] - bb[k]) * u)));
     }
     for (h, tr, u) in [("ctrl_u_hat", "u", 1e3), ("ctrl_v_hat", "v", 1e3), ("ctrl_r_hat", "r", 1e3)] {
         let (a, bb) = (c(h), c(tr));
-        println!(
+        say!(
             "  EKF {tr} error rms {:.3} e-3 (truth rms {:.3} e-3)",
             rms(late.iter().map(|&k| (a[k] - bb[k]) * u)),
             rms(late.iter().map(|&k| bb[k] * u))
@@ -139,7 +157,7 @@ fn main() {
     for j in 0..3 {
         let u = if j == 2 { 1e6 } else { 1e3 };
         let mean = bt[j].iter().sum::<f64>() / bt[j].len() as f64;
-        println!(
+        say!(
             "  bias[{j}]: truth mean {:.2}, truth std {:.2}, b_hat - truth rms {:.2} ({})",
             mean / u,
             rms(bt[j].iter().map(|x| x - mean)) / u,
@@ -164,5 +182,5 @@ fn main() {
         .collect();
     let refs: Vec<&CapThruster> = caps.iter().collect();
     let bal = max_scale(&refs, &load0, &Vector3::zeros()).unwrap();
-    println!("  static capability: the bank holds {:.1} x the mean load", bal.s);
+    say!("  static capability: the bank holds {:.1} x the mean load", bal.s);
 }

@@ -2,19 +2,19 @@
 //! station keeping stays bounded. Errors of the true LF position after the 300 s start-up,
 //! 1200 s, seeds 1-3 (`dpsystem::fullscale` docs, DESIGN.md §4 "osvfs").
 //!
-//! Bounds: supply 1.5 m and 1.5 deg (GNSS noise 0.3 m, WF std 0.1 m; achieved <= 0.73 m /
-//! 0.59 deg). OSV (fixed-angle azimuths, yaw gains that keep the hull's yaw damping): the achieved
-//! maxima over seeds 1-3 are DTVSC 1.12 m / 0.40 deg and PID 0.98 m / 0.11 deg; the bounds are
-//! those times at most 1.5. Before the fix the OSV drifted 6-23 m / 7-12 deg.
+//! Achieved maxima over seeds 1-3 (distance, heading): supply DTVSC 0.68 m / 0.37 deg, PID
+//! 0.62 m / 0.27 deg; OSV (fixed-angle azimuths, yaw gains that keep the hull's yaw damping,
+//! consistent EKF yaw process noise) DTVSC 1.13 m / 0.28 deg, PID 0.99 m / 0.10 deg. Each bound
+//! is at most 1.5 times the achieved value. Before the fix the OSV drifted 6-23 m / 6-12 deg.
 
 use marine_core::dpsystem::fullscale::{FullScaleOptions, OSV_AZIMUTH_FIXED, run, station_keeping_error};
 
 #[test]
 fn supply_and_osv_keep_station_within_the_bounds() {
     let cases = [
-        ("supply", "dtvsc", 1.5, 1.5),
-        ("supply", "pid", 1.5, 1.5),
-        ("osv", "dtvsc", 1.5, 0.6),
+        ("supply", "dtvsc", 1.0, 0.55),
+        ("supply", "pid", 0.9, 0.4),
+        ("osv", "dtvsc", 1.5, 0.4),
         ("osv", "pid", 1.4, 0.15),
     ];
     for (vessel, law, d_max, psi_max_deg) in cases {

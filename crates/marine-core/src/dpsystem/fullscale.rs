@@ -1,7 +1,7 @@
 //! The Ch. 5 DP loop (EKF + DTVSC or PID + allocation) on the full-scale supply vessel and the
 //! OSV in a moderate sea (issue 6, item 5): station keeping at the origin.
 //!
-//! Choices (none of these are in the thesis; DESIGN.md §4 "dpcase2"):
+//! Choices (none of these are in the thesis; DESIGN.md §4 "dpcase2" and "osvfs"):
 //! * **Sea** ("moderate", WMO sea state 4 upper half): `H_s = 2 m`, WF peak `w_0 = 0.8 rad/s`
 //!   (`T_p ~ 7.9 s`), eq (4.4) WF motion with `lambda = 0.1` and stationary std `0.05 H_s`
 //!   (north, east) and `0.1 deg H_s / 1 m` (yaw). Wind 10 m/s and current 0.5 m/s, both towards
@@ -11,17 +11,27 @@
 //!   per sqrt(s), 300 s.
 //! * **Loop**: plant step 0.05 s, control and EKF at 0.2 s; GNSS 1 Hz (0.3 m), compass 10 Hz
 //!   (0.2 deg); reference filter `w = 0.02 rad/s`; weighted pseudo-inverse allocation over the
-//!   vessel's own thruster bank (fixed tunnels and mains, azimuths); DTVSC gains by
-//!   [`crate::control::design_gains`] with `omega_v = 0.1 rad/s` (below the 3-5 s thruster lags),
-//!   surface roots 0, `omega_i = 1e-3 1/s^2`, `K_p = 0.03 1/s`; PID by pole placement
-//!   `w_n = 0.05 rad/s`, `zeta = 1`.
-//! * **EKF**: WF model matched to the simulated sea; `q_b = (1e-3 M_ii)^2` (yaw:
-//!   `(1e-3 sqrt(M_33 M_22))^2`), `q_nu = (1e-2 M_ii)^2` (force densities covering the thruster
-//!   lags and slewing), R = the sensor variances.
-//! * Results (seeds 1-3, 1200 s, max after 300 s): supply DTVSC 0.6-0.7 m / 0.4-0.7 deg, PID
-//!   1.3-1.7 m / 0.5-0.8 deg; the OSV holds position only to 6-23 m / 7-12 deg with both laws (not
-//!   investigated further: its 0.2 rad/s azimuth slew against the pseudo-inverse's angle demands
-//!   and the cross-flow drag the linear EKF model lacks are the suspects).
+//!   vessel's own thruster bank (fixed tunnels and mains; the supply's azimuths at +-45 deg; the
+//!   OSV's stern azimuths in fixed-angle operation at +-45 deg, [`OSV_AZIMUTH_FIXED`]).
+//! * **Laws**: DTVSC gains by [`crate::control::design_gains`] with the reaching bandwidth
+//!   `omega_v,i = max(0.1 rad/s, D_ii / M_ii)` (0.1 rad/s is below the 2-5 s thruster lags; a DOF
+//!   whose hull is faster, the OSV's yaw with `D_66 / M_66 = 1 1/s`, keeps its own damping instead
+//!   of having 90 % of it cancelled), surface roots 0, `omega_i = 1e-3 1/s^2`, `K_p = 0.03 1/s`;
+//!   PID by pole placement `w_n = 0.05 rad/s`, `zeta = 1`, integral pole `0.3 w_n`, except that a
+//!   DOF whose damping dominates (`D_ii / M_ii >= 2.3 w_n`: OSV yaw) gets the PI law of
+//!   `D_ii nu_i = tau_i` with a double pole at `-w_n` and `K_d = 0`.
+//! * **EKF**: WF model matched to the simulated sea; `q_b = (1e-3 M_ii)^2`, `q_nu = (1e-2 M_ii)^2`
+//!   (force densities covering the thruster lags), yaw entries with `sqrt(M_33 M_22)` in place of
+//!   `M_ii` (a moment at the lever `sqrt(M_33 / M_22)`); R = the sensor variances.
+//! * Results (seeds 1-5, 1200 s, max after 300 s; `cargo run --release -p marine-core --example
+//!   osv_diag -- osv dtvsc 1 v` prints these and the diagnostics): supply DTVSC 0.52-0.68 m /
+//!   0.26-0.37 deg, PID 0.35-0.62 m / 0.21-0.29 deg; OSV DTVSC 0.63-1.13 m / 0.16-0.31 deg, PID
+//!   0.47-0.99 m / 0.06-0.10 deg. Before (free azimuths, damping-cancelling yaw gains, yaw
+//!   `q_nu = (1e-2 M_33)^2`, PID integral pole `0.1 w_n`) the OSV drifted 6-23 m / 6-12 deg: the
+//!   EKF's yaw-rate estimate was 20x noisier than the true yaw rate, the yaw gains fed it back with
+//!   `+0.9 D_66 = 3.1e9 N m s` (yaw-moment demand 11-12 MN m rms against a 0.13 MN m mean load),
+//!   and the pseudo-inverse turned the stern azimuths after that demand at 0.2 rad/s (angle error
+//!   73-81 deg rms, > 90 deg a quarter of the time), delivering the thrust the wrong way.
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -134,7 +144,8 @@ fn build_ekf(v: &Vessel3, hs: f64) -> Result<Ekf> {
 /// `T_bar = I`: the input is the commanded generalised force) with the tuning of this module:
 /// WF model `w0` (rad/s), relative damping `lambda`, stationary WF standard deviations `wf_std`
 /// (m, m, rad; floored at 1e-6), measurement variances `r` (m^2, m^2, rad^2), sample time `h` (s);
-/// bias random walk `(1e-3 M_ii)^2`, velocity process noise `(1e-2 M_ii)^2` (covers the thruster lags).
+/// bias random walk `(1e-3 M_ii)^2`, velocity process noise `(1e-2 M_ii)^2` (covers the thruster
+/// lags), yaw entries of both `(1e-3 sqrt(M_33 M_22))^2`, `(1e-2 sqrt(M_33 M_22))^2` (N^2 m^2 s).
 pub fn ekf_for_vessel(
     v: &Vessel3,
     w0: f64,
@@ -161,8 +172,14 @@ pub fn ekf_for_vessel(
             (1e-3 * m[(2, 2)].sqrt() * m[(1, 1)].sqrt()).powi(2),
         ),
         q_d: vec![],
-        // force density covering the thruster lags: ~ (1e-3 g M)^2 s
-        q_nu: Vector3::new((1e-2 * m[(0, 0)]).powi(2), (1e-2 * m[(1, 1)]).powi(2), (1e-2 * m[(2, 2)]).powi(2)),
+        // force density covering the thruster lags: ~ (1e-3 g M)^2 s; the yaw moment density is
+        // that force at the lever sqrt(M_33 / M_22) (as q_b; DESIGN.md §4 "osvfs": `(1e-2 M_33)^2`,
+        // a force at a 500 m lever for the OSV, made the yaw-rate estimate 20x noisier than the truth)
+        q_nu: Vector3::new(
+            (1e-2 * m[(0, 0)]).powi(2),
+            (1e-2 * m[(1, 1)]).powi(2),
+            (1e-2 * m[(2, 2)].sqrt() * m[(1, 1)].sqrt()).powi(2),
+        ),
         r: *r,
         h,
         gain_form: GainForm::Exact,
