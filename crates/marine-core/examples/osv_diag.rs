@@ -4,7 +4,7 @@
 //! capability margin. `cargo run --release -p marine-core --example osv_diag -- osv dtvsc 1`.
 use marine_core::actuator::ThrusterBank;
 use marine_core::capability::{CapThruster, ThrusterKind as CapKind, max_scale};
-use marine_core::dpsystem::fullscale::{FullScaleOptions, run, station_keeping_error, wind_bias};
+use marine_core::dpsystem::fullscale::{FullScaleOptions, OSV_AZIMUTH_FIXED, run, station_keeping_error, wind_bias};
 use marine_core::math::{rot_z, ssa};
 use marine_core::sim::PinvAllocator;
 use marine_core::vessel::Vessel3;
@@ -182,5 +182,16 @@ fn main() {
         .collect();
     let refs: Vec<&CapThruster> = caps.iter().collect();
     let bal = max_scale(&refs, &load0, &Vector3::zeros()).unwrap();
-    say!("  static capability: the bank holds {:.1} x the mean load", bal.s);
+    // the same with the stern azimuths fixed at OSV_AZIMUTH_FIXED (reversible thrust)
+    let mut fixed = caps.clone();
+    for (t, (s, a)) in fixed[2..].iter_mut().zip(bank.specs()[2..].iter().zip(OSV_AZIMUTH_FIXED)) {
+        t.kind = CapKind::Fixed { alpha: a, f_min: s.f_min, f_max: s.f_max };
+    }
+    let refs: Vec<&CapThruster> = fixed.iter().collect();
+    let bal_fixed = max_scale(&refs, &load0, &Vector3::zeros()).unwrap();
+    say!(
+        "  static capability: the bank holds {:.1} x the mean load ({:.1} x with the azimuths fixed)",
+        bal.s,
+        bal_fixed.s
+    );
 }

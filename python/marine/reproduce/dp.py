@@ -135,7 +135,8 @@ def run(report: Report) -> None:
 
     report.heading("Full scale: supply vessel and OSV, moderate sea")
     report.text(
-        "The same loop (EKF + DTVSC / PID + pseudo-inverse allocation) keeping station at the origin: "
+        "The same loop (EKF + DTVSC / PID + pseudo-inverse allocation; the OSV's stern azimuths at fixed "
+        "+-45 deg, DESIGN.md section 4 'osvfs') keeping station at the origin: "
         "H_s = 2 m, w_0 = 0.8 rad/s, wind 10 m/s, current 0.5 m/s, control 0.2 s, 1200 s "
         "(marine_core::dpsystem::fullscale). Errors of the true LF position after 300 s, seed "
         f"{seeds[0]}."
