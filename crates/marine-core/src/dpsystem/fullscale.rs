@@ -1,7 +1,7 @@
 //! The Ch. 5 DP loop (EKF + DTVSC or PID + allocation) on the full-scale supply vessel and the
 //! OSV in a moderate sea (issue 6, item 5): station keeping at the origin.
 //!
-//! Choices (none of these are in the thesis; DESIGN.md §4 "dpcase2"):
+//! Choices (none of these are in the thesis; DESIGN.md §4 "dpcase2" and "osvfs"):
 //! * **Sea** ("moderate", WMO sea state 4 upper half): `H_s = 2 m`, WF peak `w_0 = 0.8 rad/s`
 //!   (`T_p ~ 7.9 s`), eq (4.4) WF motion with `lambda = 0.1` and stationary std `0.05 H_s`
 //!   (north, east) and `0.1 deg H_s / 1 m` (yaw). Wind 10 m/s and current 0.5 m/s, both towards
@@ -11,21 +11,31 @@
 //!   per sqrt(s), 300 s.
 //! * **Loop**: plant step 0.05 s, control and EKF at 0.2 s; GNSS 1 Hz (0.3 m), compass 10 Hz
 //!   (0.2 deg); reference filter `w = 0.02 rad/s`; weighted pseudo-inverse allocation over the
-//!   vessel's own thruster bank (fixed tunnels and mains, azimuths); DTVSC gains by
-//!   [`crate::control::design_gains`] with `omega_v = 0.1 rad/s` (below the 3-5 s thruster lags),
-//!   surface roots 0, `omega_i = 1e-3 1/s^2`, `K_p = 0.03 1/s`; PID by pole placement
-//!   `w_n = 0.05 rad/s`, `zeta = 1`.
-//! * **EKF**: WF model matched to the simulated sea; `q_b = (1e-3 M_ii)^2` (yaw:
-//!   `(1e-3 sqrt(M_33 M_22))^2`), `q_nu = (1e-2 M_ii)^2` (force densities covering the thruster
-//!   lags and slewing), R = the sensor variances.
-//! * Results (seeds 1-3, 1200 s, max after 300 s): supply DTVSC 0.6-0.7 m / 0.4-0.7 deg, PID
-//!   1.3-1.7 m / 0.5-0.8 deg; the OSV holds position only to 6-23 m / 7-12 deg with both laws (not
-//!   investigated further: its 0.2 rad/s azimuth slew against the pseudo-inverse's angle demands
-//!   and the cross-flow drag the linear EKF model lacks are the suspects).
+//!   vessel's own thruster bank (fixed tunnels and mains; the supply's azimuths at +-45 deg; the
+//!   OSV's stern azimuths in fixed-angle operation at +-45 deg, [`OSV_AZIMUTH_FIXED`]).
+//! * **Laws**: DTVSC gains by [`crate::control::design_gains`] with the reaching bandwidth
+//!   `omega_v,i = max(0.1 rad/s, D_ii / M_ii)` (0.1 rad/s is below the 2-5 s thruster lags; a DOF
+//!   whose hull is faster, the OSV's yaw with `D_66 / M_66 = 1 1/s`, keeps its own damping instead
+//!   of having 90 % of it cancelled), surface roots 0, `omega_i = 1e-3 1/s^2`, `K_p = 0.03 1/s`;
+//!   PID by pole placement `w_n = 0.05 rad/s`, `zeta = 1`, integral pole `0.3 w_n`, except that a
+//!   DOF whose damping dominates (`D_ii / M_ii >= 2.3 w_n`: OSV yaw) gets the PI law of
+//!   `D_ii nu_i = tau_i` with a double pole at `-w_n` and `K_d = 0`.
+//! * **EKF**: WF model matched to the simulated sea; `q_b = (1e-3 M_ii)^2`, `q_nu = (1e-2 M_ii)^2`
+//!   (force densities covering the thruster lags), yaw entries with `sqrt(M_33 M_22)` in place of
+//!   `M_ii` (a moment at the lever `sqrt(M_33 / M_22)`); R = the sensor variances.
+//! * Results (seeds 1-5, 1200 s, max after 300 s; `cargo run --release -p marine-core --example
+//!   osv_diag -- osv dtvsc 1 v` prints these and the diagnostics): supply DTVSC 0.52-0.68 m /
+//!   0.26-0.37 deg, PID 0.35-0.62 m / 0.21-0.29 deg; OSV DTVSC 0.63-1.13 m / 0.16-0.31 deg, PID
+//!   0.47-0.99 m / 0.06-0.10 deg. Before (free azimuths, damping-cancelling yaw gains, yaw
+//!   `q_nu = (1e-2 M_33)^2`, PID integral pole `0.1 w_n`) the OSV drifted 6-23 m / 6-12 deg: the
+//!   EKF's yaw-rate estimate was 20x noisier than the true yaw rate, the yaw gains fed it back with
+//!   `+0.9 D_66 = 3.1e9 N m s` (yaw-moment demand 11-12 MN m rms against a 0.13 MN m mean load),
+//!   and the pseudo-inverse turned the stern azimuths after that demand at 0.2 rad/s (angle error
+//!   73-81 deg rms, > 90 deg a quarter of the time), delivering the thrust the wrong way.
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::actuator::ThrusterBank;
+use crate::actuator::{ThrusterBank, ThrusterSpec};
 use crate::control::{Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidGains, ReferenceFilter, design_gains};
 use crate::dpsystem::{Allocation, DpSystem, Estimator, Law, ekf_initial_state};
 use crate::error::{MarineError, Result};
@@ -76,15 +86,37 @@ impl FullScaleOptions {
     }
 }
 
-fn vessel_and_bank(name: &str) -> Result<(Vessel3, ThrusterBank, f64, f64)> {
+/// Azimuth angles of the OSV's stern azimuths in fixed-angle operation, rad: starboard unit
+/// (`l_y = +7 m`) at +45 deg, port unit at -45 deg (DESIGN.md §4 "osvfs").
+pub const OSV_AZIMUTH_FIXED: [f64; 2] = [std::f64::consts::FRAC_PI_4, -std::f64::consts::FRAC_PI_4];
+
+/// The vessel, the engine's thruster bank, the thruster list the allocation sees, and the wind
+/// areas `A_F`, `A_L` (m^2).
+///
+/// OSV: the stern azimuths run at the fixed angles [`OSV_AZIMUTH_FIXED`] (the engine's bank keeps
+/// their 0.2 rad/s slew, starting at those angles; the allocation sees them as fixed-direction
+/// thrusters with reversible thrust, `K |n| n`, +-420 / +-655 kN). The pseudo-inverse over freely
+/// rotating azimuths demands `alpha = atan2(t_y, t_x)` with `f = |t|`, so a sign change of the
+/// demand is a 180 deg turn (15.7 s at 0.2 rad/s) while full thrust is delivered in the old
+/// direction.
+fn vessel_and_bank(name: &str) -> Result<(Vessel3, ThrusterBank, Vec<ThrusterSpec>, f64, f64)> {
     match name {
-        "supply" => Ok((
-            Vessel3::supply()?,
-            ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?,
-            300.0,
-            900.0,
-        )),
-        "osv" => Ok((Vessel3::osv()?, ThrusterBank::osv()?, 400.0, 1200.0)),
+        "supply" => {
+            let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
+            let specs = bank.specs().to_vec();
+            Ok((Vessel3::supply()?, bank, specs, 300.0, 900.0))
+        }
+        "osv" => {
+            let mut specs = ThrusterBank::osv()?.specs().to_vec();
+            for (s, a) in specs[2..].iter_mut().zip(OSV_AZIMUTH_FIXED) {
+                s.alpha0 = a;
+            }
+            let bank = ThrusterBank::new(specs.clone())?;
+            for s in &mut specs[2..] {
+                (s.alpha_rate_max, s.alpha_min, s.alpha_max) = (0.0, s.alpha0, s.alpha0);
+            }
+            Ok((Vessel3::osv()?, bank, specs, 400.0, 1200.0))
+        }
         other => Err(MarineError::config("vessel", other, "\"supply\" or \"osv\"")),
     }
 }
@@ -112,7 +144,8 @@ fn build_ekf(v: &Vessel3, hs: f64) -> Result<Ekf> {
 /// `T_bar = I`: the input is the commanded generalised force) with the tuning of this module:
 /// WF model `w0` (rad/s), relative damping `lambda`, stationary WF standard deviations `wf_std`
 /// (m, m, rad; floored at 1e-6), measurement variances `r` (m^2, m^2, rad^2), sample time `h` (s);
-/// bias random walk `(1e-3 M_ii)^2`, velocity process noise `(1e-2 M_ii)^2` (covers the thruster lags).
+/// bias random walk `(1e-3 M_ii)^2`, velocity process noise `(1e-2 M_ii)^2` (covers the thruster
+/// lags), yaw entries of both `(1e-3 sqrt(M_33 M_22))^2`, `(1e-2 sqrt(M_33 M_22))^2` (N^2 m^2 s).
 pub fn ekf_for_vessel(
     v: &Vessel3,
     w0: f64,
@@ -139,8 +172,14 @@ pub fn ekf_for_vessel(
             (1e-3 * m[(2, 2)].sqrt() * m[(1, 1)].sqrt()).powi(2),
         ),
         q_d: vec![],
-        // force density covering the thruster lags: ~ (1e-3 g M)^2 s
-        q_nu: Vector3::new((1e-2 * m[(0, 0)]).powi(2), (1e-2 * m[(1, 1)]).powi(2), (1e-2 * m[(2, 2)]).powi(2)),
+        // force density covering the thruster lags: ~ (1e-3 g M)^2 s; the yaw moment density is
+        // that force at the lever sqrt(M_33 / M_22) (as q_b; DESIGN.md §4 "osvfs": `(1e-2 M_33)^2`,
+        // a force at a 500 m lever for the OSV, made the yaw-rate estimate 20x noisier than the truth)
+        q_nu: Vector3::new(
+            (1e-2 * m[(0, 0)]).powi(2),
+            (1e-2 * m[(1, 1)]).powi(2),
+            (1e-2 * m[(2, 2)].sqrt() * m[(1, 1)].sqrt()).powi(2),
+        ),
         r: *r,
         h,
         gain_form: GainForm::Exact,
@@ -155,11 +194,59 @@ pub fn ekf_for_vessel(
     Ekf::new(cfg, &ekf_initial_state(n, &Vector3::zeros()), &p0)
 }
 
+/// DTVSC velocity-loop bandwidth target, rad/s (below the 2-5 s thruster lags).
+const OMEGA_V: f64 = 0.1;
+/// PID natural frequency, rad/s.
+const PID_W_N: f64 = 0.05;
+/// PID integral pole as a fraction of `w_n` (0.3: a 67 s integral time constant, so that the
+/// start-up offset has decayed by the 300 s start of the error statistics; 0.1, Fossen's rule of
+/// thumb, leaves a 200 s pole and the OSV still 1.5 m off at 300 s).
+const PID_INTEGRAL_RATIO: f64 = 0.3;
+
+/// Open-loop bandwidth `D_ii / M_ii` (1/s) of each DOF of the linearised hull.
+fn hull_bandwidth(v: &Vessel3) -> Vector3<f64> {
+    let (m, d) = (v.M(), v.linearised_damping());
+    Vector3::from_fn(|i, _| d[(i, i)] / m[(i, i)])
+}
+
+/// DTVSC reaching bandwidth per DOF: `max(OMEGA_V, D_ii / M_ii)`. A target below the hull's own
+/// bandwidth makes the law cancel the hull damping (`lambda_u > F_ii`: positive velocity feedback
+/// `~ (1 - omega_v M_ii / D_ii) D_ii`, which for the OSV's yaw, `D_66 / M_66 = 1 1/s`, is
+/// `0.9 D_66 = 3.1e9 N m s` on the EKF's yaw-rate estimate).
+fn dtvsc_bandwidth(v: &Vessel3) -> Vector3<f64> {
+    hull_bandwidth(v).map(|b| b.max(OMEGA_V))
+}
+
+/// PID gains: pole placement (`w_n = PID_W_N`, `zeta = 1`, integral pole `PID_INTEGRAL_RATIO w_n`) for the
+/// DOFs whose hull is slower than the target (`D_ii / M_ii < 2 zeta w_n + p`); a DOF whose
+/// damping dominates (OSV yaw) gets the PI law of the first-order model `D_ii nu_i = tau_i`,
+/// `K_p = 2 zeta w_n D_ii`, `K_i = w_n^2 D_ii`, `K_d = 0`, decoupled from the other DOFs, instead of
+/// the pole placement's `K_d = M_ii (2 zeta w_n + p) - D_ii < 0` (damping cancellation).
+fn pid_gains(v: &Vessel3) -> Result<PidGains> {
+    let (zeta, ratio) = (1.0, PID_INTEGRAL_RATIO);
+    let d = v.linearised_damping();
+    let mut g = PidGains::pole_placement(v.M(), &d, &Vector3::repeat(PID_W_N), &Vector3::repeat(zeta), ratio)?;
+    let hb = hull_bandwidth(v);
+    for i in 0..3 {
+        if hb[i] >= PID_W_N * (2.0 * zeta + ratio) {
+            for j in 0..3 {
+                for k in [&mut g.kp, &mut g.kd, &mut g.ki] {
+                    k[(i, j)] = 0.0;
+                    k[(j, i)] = 0.0;
+                }
+            }
+            g.kp[(i, i)] = 2.0 * zeta * PID_W_N * d[(i, i)];
+            g.ki[(i, i)] = PID_W_N * PID_W_N * d[(i, i)];
+        }
+    }
+    Ok(g)
+}
+
 fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
     match law {
         "dtvsc" => {
             let (lambda1, lambda2, lambda_u, k_i) =
-                design_gains(CONTROL_DT, &Vector3::repeat(0.1), &Vector3::zeros(), &Vector3::repeat(1e-3))?;
+                design_gains(CONTROL_DT, &dtvsc_bandwidth(v), &Vector3::zeros(), &Vector3::repeat(1e-3))?;
             Ok(Law::Dtvsc {
                 ctrl: Box::new(Dtvsc::new(DtvscConfig {
                     m: *v.M(),
@@ -174,16 +261,7 @@ fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
                 k_p: Vector3::repeat(0.03),
             })
         }
-        "pid" => {
-            let gains = PidGains::pole_placement(
-                v.M(),
-                &v.linearised_damping(),
-                &Vector3::repeat(0.05),
-                &Vector3::repeat(1.0),
-                0.1,
-            )?;
-            Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains, h: CONTROL_DT })?)))
-        }
+        "pid" => Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains: pid_gains(v)?, h: CONTROL_DT })?))),
         other => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
     }
 }
@@ -196,10 +274,10 @@ pub fn run(opts: &FullScaleOptions) -> Result<Trajectory> {
             return Err(MarineError::config(f, x, "a finite value >= 0"));
         }
     }
-    let (v, bank, a_f, a_l) = vessel_and_bank(&opts.vessel)?;
+    let (v, bank, alloc_specs, a_f, a_l) = vessel_and_bank(&opts.vessel)?;
     let law = build_law(&v, &opts.law)?;
     let est = Estimator::Ekf(Box::new(build_ekf(&v, opts.hs)?));
-    let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(bank.specs())?));
+    let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(&alloc_specs)?));
     let reference =
         ReferenceFilter::new(&Vector3::repeat(0.02), &Vector3::repeat(1.0), CONTROL_DT, None, &Vector3::zeros())?;
     let ctrl = DpSystem::new(law, alloc, est, reference, bank.specs().len())?;
@@ -254,4 +332,53 @@ pub fn station_keeping_error(t: &Trajectory, t_from: f64) -> Result<(f64, f64, f
         return Err(MarineError::config("t_from", t_from, "a time inside the trajectory"));
     }
     Ok((dmax, pmax, (s2 / cnt).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Yaw-moment demand per unit yaw-rate estimate (N m s) of a fresh DTVSC at rest.
+    fn dtvsc_yaw_rate_gain(v: &Vessel3) -> f64 {
+        let tau_n = |r: f64| {
+            let Law::Dtvsc { mut ctrl, .. } = build_law(v, "dtvsc").unwrap() else { unreachable!() };
+            ctrl.step(&Vector3::new(0.0, 0.0, r), &Vector3::zeros(), 0.0, &Vector3::zeros()).unwrap().tau[2]
+        };
+        (tau_n(1e-3) - tau_n(-1e-3)) / 2e-3
+    }
+
+    #[test]
+    fn dtvsc_keeps_the_osv_yaw_damping_and_is_unchanged_for_the_supply() {
+        let osv = Vessel3::osv().unwrap();
+        let d66 = osv.linearised_damping()[(2, 2)];
+        // reaching pole at the hull's own yaw pole: no velocity feedback left (the old design,
+        // omega_v = 0.1 rad/s, fed back about +(1 - 0.1 M_66 / D_66) D_66 = +0.9 D_66)
+        assert!(dtvsc_yaw_rate_gain(&osv).abs() < 0.05 * d66, "{}", dtvsc_yaw_rate_gain(&osv) / d66);
+        let bw = dtvsc_bandwidth(&osv);
+        assert!((bw[2] - 1.0).abs() < 1e-12 && bw[0] == OMEGA_V && bw[1] == OMEGA_V, "{bw:?}");
+        assert_eq!(dtvsc_bandwidth(&Vessel3::supply().unwrap()), Vector3::repeat(OMEGA_V));
+    }
+
+    #[test]
+    fn pid_yaw_of_the_osv_is_a_pi_on_the_damping_model() {
+        let osv = Vessel3::osv().unwrap();
+        let (m, d) = (osv.M()[(2, 2)], osv.linearised_damping()[(2, 2)]);
+        let g = pid_gains(&osv).unwrap();
+        let (kp, ki) = (g.kp[(2, 2)], g.ki[(2, 2)]);
+        assert_eq!(g.kd[(2, 2)], 0.0);
+        for j in 0..2 {
+            for k in [&g.kp, &g.kd, &g.ki] {
+                assert_eq!((k[(2, j)], k[(j, 2)]), (0.0, 0.0));
+            }
+        }
+        // D s^2 + K_p s + K_i has the double root -w_n ...
+        assert!((kp / (2.0 * d) - PID_W_N).abs() < 1e-15);
+        assert!((kp * kp - 4.0 * d * ki).abs() < 1e-12 * kp * kp);
+        // ... and M s^3 + D s^2 + K_p s + K_i is Hurwitz (Routh: D K_p > M K_i)
+        assert!(d * kp > m * ki);
+        // surge and sway, and every supply DOF, keep the pole placement (positive K_d)
+        let sup = pid_gains(&Vessel3::supply().unwrap()).unwrap();
+        assert!(g.kd[(0, 0)] > 0.0 && g.kd[(1, 1)] > 0.0);
+        assert!((0..3).all(|i| sup.kd[(i, i)] > 0.0));
+    }
 }
