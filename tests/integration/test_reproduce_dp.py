@@ -55,17 +55,32 @@ def test_cs3_case_reaches_setpoint_and_ise_matches_numpy() -> None:
         _core.run_cs3_case(4, "pid", 1)
 
 
-def test_fullscale_supply_station_keeping_is_bounded() -> None:
-    """Supply vessel, moderate sea: the LF position stays within 1.5 m of the set-point after the
-    start-up and the heading within 1.5 deg (GNSS noise 0.3 m, WF std 0.1 m)."""
+@pytest.mark.parametrize(
+    ("vessel", "law", "max_m", "max_deg"),
+    [
+        ("supply", "dtvsc", 1.0, 0.55),
+        ("supply", "pid", 0.9, 0.4),
+        ("osv", "dtvsc", 1.5, 0.4),
+        ("osv", "pid", 1.4, 0.15),
+    ],
+)
+def test_fullscale_station_keeping_is_bounded(vessel: str, law: str, max_m: float, max_deg: float) -> None:
+    """Full-scale vessel, moderate sea (Hs 2 m, wind 10 m/s, current 0.5 m/s): after the 300 s
+    start-up the LF position and heading stay within the bounds of `tests/dp_fullscale.rs` (1.5x the
+    maxima over seeds 1-3 of 1200 s runs; a 900 s run is a prefix of the same realisation)."""
     import numpy as np
 
     from marine import _core
 
-    names, data = _core.run_fullscale_case("supply", "dtvsc", 1, duration=900.0)
+    names, data = _core.run_fullscale_case(vessel, law, 1, duration=900.0)
     col = {n: data[:, j] for j, n in enumerate(names)}
     late = col["t"] >= 300.0
-    assert np.hypot(col["north"][late], col["east"][late]).max() < 1.5
-    assert np.degrees(np.abs(col["psi"][late])).max() < 1.5
+    assert np.hypot(col["north"][late], col["east"][late]).max() < max_m
+    assert np.degrees(np.abs(col["psi"][late])).max() < max_deg
+
+
+def test_fullscale_bad_vessel_is_an_error() -> None:
+    from marine import _core
+
     with pytest.raises(Exception, match="vessel"):
         _core.run_fullscale_case("tanker", "pid", 1)
