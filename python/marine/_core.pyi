@@ -736,6 +736,7 @@ def run_fullscale_case(
     hs: float = 2.0,
     wind_speed: float = 10.0,
     current_speed: float = 0.5,
+    free_azimuths: bool = False,
 ) -> tuple[list[str], _F64]: ...
 
 @final

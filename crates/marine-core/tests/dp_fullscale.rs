@@ -83,3 +83,38 @@ fn bad_vessel_and_sea_are_config_errors() {
     o.hs = -1.0;
     assert!(run(&o).unwrap_err().to_string().contains("hs"));
 }
+
+/// The option with free stern azimuths: the engine turns them at most 0.2 rad/s (the OSV bank's
+/// slew limit, checked between the 1 s samples of the log), they do move, and the loop (with the
+/// same laws and EKF) keeps station as well as in fixed-angle operation.
+#[test]
+fn osv_with_free_azimuths_respects_the_slew_and_stays_bounded() {
+    // achieved over seeds 1-3 (900 s): DTVSC 0.90 m / 0.27 deg, PID 0.59 m / 0.11 deg; bounds 1.5x
+    for (law, seed, d_max, psi_max_deg) in [
+        ("dtvsc", 1, 1.35, 0.4),
+        ("dtvsc", 2, 1.35, 0.4),
+        ("dtvsc", 3, 1.35, 0.4),
+        ("pid", 1, 0.9, 0.16),
+        ("pid", 2, 0.9, 0.16),
+        ("pid", 3, 0.9, 0.16),
+    ] {
+        let mut o = FullScaleOptions::new("osv", law, seed);
+        o.free_azimuths = true;
+        o.duration = 900.0;
+        let t = run(&o).unwrap();
+        let time = t.column("t").unwrap();
+        let mut moved = 0.0_f64;
+        for name in ["stern_azimuth_1", "stern_azimuth_2"] {
+            let a = t.column(&format!("alpha_{name}")).unwrap();
+            for k in 1..t.rows {
+                let da =
+                    (a[k] - a[k - 1] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+                assert!(da.abs() <= 0.2 * (time[k] - time[k - 1]) + 1e-12, "{law} {name}: {da} rad in one sample");
+                moved = moved.max(da.abs());
+            }
+        }
+        assert!(moved > 0.01, "{law}: the azimuths did not turn");
+        let (d, p, _) = station_keeping_error(&t, 300.0).unwrap();
+        assert!(d < d_max && p.to_degrees() < psi_max_deg, "{law} seed {seed}: {d} m, {} deg", p.to_degrees());
+    }
+}

@@ -348,7 +348,7 @@ fn run_cs3_case<'py>(
 /// Full-scale station keeping (supply vessel or OSV) in a moderate sea with the Ch. 5 DP loop
 /// (`marine_core::dpsystem::fullscale`); returns (channel names, data) sampled at 1 s.
 #[pyfunction]
-#[pyo3(signature = (vessel, law, seed, duration = 1200.0, hs = 2.0, wind_speed = 10.0, current_speed = 0.5))]
+#[pyo3(signature = (vessel, law, seed, duration = 1200.0, hs = 2.0, wind_speed = 10.0, current_speed = 0.5, free_azimuths = false))]
 #[allow(clippy::too_many_arguments)]
 fn run_fullscale_case<'py>(
     py: Python<'py>,
@@ -359,9 +359,17 @@ fn run_fullscale_case<'py>(
     hs: f64,
     wind_speed: f64,
     current_speed: f64,
+    free_azimuths: bool,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     use marine_core::dpsystem::fullscale::{FullScaleOptions, run};
-    let opts = FullScaleOptions { duration, hs, wind_speed, current_speed, ..FullScaleOptions::new(vessel, law, seed) };
+    let opts = FullScaleOptions {
+        duration,
+        hs,
+        wind_speed,
+        current_speed,
+        free_azimuths,
+        ..FullScaleOptions::new(vessel, law, seed)
+    };
     let traj = py.detach(|| run(&opts)).py()?;
     let cols = traj.names.len();
     Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))

@@ -69,6 +69,10 @@ pub struct FullScaleOptions {
     pub wind_speed: f64,
     /// Current speed, m/s.
     pub current_speed: f64,
+    /// OSV only: let the allocation turn the stern azimuths (0.2 rad/s slew, angles demanded by the
+    /// pseudo-inverse) instead of the fixed-angle operation [`OSV_AZIMUTH_FIXED`] (default `false`).
+    /// The supply vessel's azimuths are fixed by its layout (Table 4.1) either way.
+    pub free_azimuths: bool,
 }
 
 impl FullScaleOptions {
@@ -82,6 +86,7 @@ impl FullScaleOptions {
             hs: 2.0,
             wind_speed: 10.0,
             current_speed: 0.5,
+            free_azimuths: false,
         }
     }
 }
@@ -99,12 +104,17 @@ pub const OSV_AZIMUTH_FIXED: [f64; 2] = [std::f64::consts::FRAC_PI_4, -std::f64:
 /// rotating azimuths demands `alpha = atan2(t_y, t_x)` with `f = |t|`, so a sign change of the
 /// demand is a 180 deg turn (15.7 s at 0.2 rad/s) while full thrust is delivered in the old
 /// direction.
-fn vessel_and_bank(name: &str) -> Result<(Vessel3, ThrusterBank, Vec<ThrusterSpec>, f64, f64)> {
+fn vessel_and_bank(name: &str, free_azimuths: bool) -> Result<(Vessel3, ThrusterBank, Vec<ThrusterSpec>, f64, f64)> {
     match name {
         "supply" => {
             let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
             let specs = bank.specs().to_vec();
             Ok((Vessel3::supply()?, bank, specs, 300.0, 900.0))
+        }
+        "osv" if free_azimuths => {
+            let bank = ThrusterBank::osv()?;
+            let specs = bank.specs().to_vec();
+            Ok((Vessel3::osv()?, bank, specs, 400.0, 1200.0))
         }
         "osv" => {
             let mut specs = ThrusterBank::osv()?.specs().to_vec();
@@ -274,7 +284,7 @@ pub fn run(opts: &FullScaleOptions) -> Result<Trajectory> {
             return Err(MarineError::config(f, x, "a finite value >= 0"));
         }
     }
-    let (v, bank, alloc_specs, a_f, a_l) = vessel_and_bank(&opts.vessel)?;
+    let (v, bank, alloc_specs, a_f, a_l) = vessel_and_bank(&opts.vessel, opts.free_azimuths)?;
     let law = build_law(&v, &opts.law)?;
     let est = Estimator::Ekf(Box::new(build_ekf(&v, opts.hs)?));
     let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(&alloc_specs)?));
