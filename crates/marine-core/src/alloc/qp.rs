@@ -1,30 +1,45 @@
 //! Constrained thrust allocation as a second-order-cone QP solved by Clarabel.
 //!
-//! Variables `x = [t (2n); s_plus (3); s_minus (3)]`: the extended thrusts `t_i = f_i [cos a_i; sin a_i]`
-//! (eq 4.66) and the slack `s = s_plus - s_minus` on the generalised force. Problem per step:
+//! Variables `x = [x_1 .. x_n (2 each); e]`: the normalised extended thrusts `x_i = t_i / f_max,i`,
+//! `t_i = f_i [cos a_i; sin a_i]` (eq 4.66), and an epigraph variable `e` of the slack norm. The
+//! slack `z = tau_s - G x` on the normalised generalised force `tau_s = tau / sigma`
+//! (`G = diag(1/sigma) A diag(f_max)`, eq 4.67) is eliminated. Problem per step:
 //!
 //! ```text
-//! min  1/2 sum_i w_i |t_i / f_max,i|^2 + 1/2 w_c sum_i |(t_i - t_i,prev) / f_max,i|^2
-//!      + rho sum_j |s_j| / sigma_j + 1/2 w_s sum_j (s_j / sigma_j)^2
-//! s.t. A t + s = tau                                  (zero cone, eq 4.67 with slack)
-//!      |t_i| <= f_max,i                               (second-order cone: thrust circle)
-//!      t_i in the convex sector S_i(k)                (two half-planes: azimuth rate, forbidden sectors)
-//!      s_plus, s_minus >= 0
+//! min  1/2 sum_i w_i |x_i|^2 + 1/2 w_c sum_i |x_i - x_i,prev|^2 + rho e + 1/2 w_s |tau_s - G x|^2
+//! s.t. |tau_s - G x| <= e                              (second-order cone, dimension 4: slack)
+//!      |x_i| <= 1                                       (second-order cone: thrust circle)
+//!      x_i in the convex sector S_i(k)                 (two half-planes: azimuth rate, forbidden sectors)
 //! ```
 //!
-//! `sigma_j` normalises the slack (sum of f_max for forces, sum of f_max |l_i| for the moment). The
-//! L1 term is an exact penalty: for `rho` above the Lagrange multipliers, `s = 0` whenever `tau` is
-//! attainable; the quadratic term makes the infeasible case a weighted least-squares fit.
+//! `sigma_j` normalises the generalised force (sum of f_max for forces, sum of f_max |l_i| for the
+//! moment). The 2-norm slack term `rho |z|` is an exact penalty: for `rho` above the norm of the
+//! multiplier of `G x = tau_s`, `z = 0` whenever `tau` is attainable; when it is not, both slack
+//! terms are increasing functions of `|z|`, so the result is the (sigma-weighted) least-squares fit
+//! of `tau` over the attainable set, up to the small thrust-cost terms.
 //!
 //! Sector S_i(k): the admissible azimuths reachable in one step, `[a_prev - r h, a_prev + r h]` minus
 //! the forbidden sectors, restricted to the connected interval containing `a_prev` and, when that
 //! interval spans more than pi, to the half-plane of span pi inside it closest to being centred on
-//! `a_prev` (convexification, conservative). No rate limit and no forbidden sector: no constraint.
+//! `a_prev` (convexification, conservative). No rate limit and no forbidden sector: the two rows are
+//! kept as `0 <= 1`.
+//!
+//! Formulation choices (the "qpfast" subsection of DESIGN.md §4): the normalisation makes every
+//! coefficient O(1) (the 6-azimuth bench needs 8-9 instead of ~19 interior-point iterations); the
+//! elimination of the equality and of the split slack `s_plus - s_minus` of an L1 penalty cuts the
+//! KKT system from `7n + 15` to `7n + 5` rows; the slack becomes isotropic (2-norm) instead of L1.
 //!
 //! Warm re-solve: one `DefaultSolver` is built at construction and kept; each step updates `q`
-//! (change penalty), `b` (tau) and the values of `A` (sector rows) in place with a fixed sparsity
-//! pattern (`update_q`, `update_b`, `update_A`), so the KKT symbolic factorisation and all solver
-//! workspaces are reused. Clarabel (interior point) restarts its iterates from its own initial point.
+//! (change penalty, `-w_s G^T tau_s`), `b` (tau, inactive sector rows) and the values of `A` (sector
+//! rows) in place with a fixed sparsity pattern (`update_q`, `update_b`, `update_A`), so the KKT
+//! symbolic factorisation and all solver workspaces are reused. Clarabel (interior point) restarts
+//! its iterates from its own initial point.
+//!
+//! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` has no defined direction; it
+//! turns (within its admissible interval of the step) towards the descent direction of the
+//! objective at `t_i = 0`, so that a thruster whose useful direction lies outside its rate-limited
+//! sector is not locked out (with the angle held, an unused thruster never turns and the demand
+//! stays unmet, e.g. CyberShip 3 with sway demand and thrusters starting at 0 rad).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -61,13 +76,15 @@ pub struct QpConfig {
     pub h: f64,
     /// Clarabel iteration limit.
     pub max_iter: u32,
-    /// Clarabel feasibility and gap tolerance.
+    /// Clarabel feasibility tolerance (primal and dual residuals, relative).
     pub tol: f64,
+    /// Clarabel duality-gap tolerance (absolute and relative).
+    pub tol_gap: f64,
 }
 
 impl QpConfig {
     /// Defaults for `n` thrusters with limits `f_max`: no rate limits, no forbidden sectors,
-    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`.
+    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`, `tol_gap = 1e-8`.
     pub fn new(f_max: &[f64], h: f64) -> Self {
         let n = f_max.len();
         Self {
@@ -82,6 +99,7 @@ impl QpConfig {
             h,
             max_iter: 50,
             tol: 1e-10,
+            tol_gap: 1e-8,
         }
     }
 }
@@ -96,6 +114,10 @@ pub struct QpAllocator {
     a_nz: Vec<f64>,
     /// nzval positions of the sector rows: per thruster `[tx_row1, tx_row2, ty_row1, ty_row2]`.
     sector_idx: Vec<[usize; 4]>,
+    /// Scaled equality matrix G per thruster: `[G(0, tx), G(2, tx), G(1, ty), G(2, ty)]`.
+    g_eq: Vec<[f64; 4]>,
+    /// First row of the slack cone.
+    r_slk: usize,
     q: Vec<f64>,
     b: Vec<f64>,
     alpha_prev: Vec<f64>,
@@ -160,6 +182,7 @@ impl QpAllocator {
         check::positive("alloc.qp.w_slack", cfg.w_slack)?;
         check::positive("alloc.qp.h", cfg.h)?;
         check::positive("alloc.qp.tol", cfg.tol)?;
+        check::positive("alloc.qp.tol_gap", cfg.tol_gap)?;
         if cfg.max_iter == 0 {
             return Err(MarineError::config("alloc.qp.max_iter", 0, ">= 1"));
         }
@@ -168,38 +191,51 @@ impl QpAllocator {
         let msum: f64 = (0..n).map(|i| cfg.f_max[i] * geom.lx()[i].hypot(geom.ly()[i])).sum::<f64>().max(1e-6 * fsum);
         let sigma = Vector3::new(fsum, fsum, msum);
 
-        let nx = 2 * n + 6;
-        // rows: 0..3 equality, 3..9 slack >= 0, 9..9+2n sector half-planes, then 3 SOC rows per thruster
-        let r_sec = 9;
-        let r_soc = 9 + 2 * n;
+        // scaled equality matrix G (3 x 2n): G x = tau / sigma for x_i = t_i / f_max,i; per thruster
+        // [G(0, tx), G(2, tx), G(1, ty), G(2, ty)]
+        let g_eq: Vec<[f64; 4]> = (0..n)
+            .map(|i| {
+                let fm = cfg.f_max[i];
+                [fm / sigma[0], -geom.ly()[i] * fm / sigma[2], fm / sigma[1], geom.lx()[i] * fm / sigma[2]]
+            })
+            .collect();
+        // column c of G as (row, value) pairs
+        let g_col = |c: usize| -> [(usize, f64); 2] {
+            let g = g_eq[c / 2];
+            if c % 2 == 0 { [(0, g[0]), (2, g[1])] } else { [(1, g[2]), (2, g[3])] }
+        };
+
+        let nx = 2 * n + 1;
+        // rows: 0..2n sector half-planes, then the slack cone (e, tau/sigma - G x) (4 rows), then
+        // 3 SOC rows per thruster
+        let r_slk = 2 * n;
+        let r_soc = r_slk + 4;
         let m = r_soc + 3 * n;
 
-        // P (upper triangular, CSC)
+        // P (upper triangular, CSC): diag(w_i + w_c) + w_s G^T G on x, nothing on e
         let mut p_colptr = vec![0usize];
         let mut p_row = Vec::new();
         let mut p_val = Vec::new();
-        for i in 0..n {
-            let d = (cfg.w_thrust[i] + cfg.w_change) / (cfg.f_max[i] * cfg.f_max[i]);
-            for c in 0..2 {
-                p_row.push(2 * i + c);
-                p_val.push(d);
-                p_colptr.push(p_row.len());
+        for c in 0..2 * n {
+            for r in 0..=c {
+                let mut v = 0.0;
+                for (ra, va) in g_col(r) {
+                    for (rb, vb) in g_col(c) {
+                        if ra == rb {
+                            v += va * vb;
+                        }
+                    }
+                }
+                v *= cfg.w_slack;
+                if r == c {
+                    v += cfg.w_thrust[c / 2] + cfg.w_change;
+                }
+                p_row.push(r);
+                p_val.push(v);
             }
-        }
-        for j in 0..3 {
-            // s_plus_j column
-            p_row.push(2 * n + j);
-            p_val.push(cfg.w_slack / (sigma[j] * sigma[j]));
             p_colptr.push(p_row.len());
         }
-        for j in 0..3 {
-            // s_minus_j column: coupling with s_plus_j, then diagonal
-            p_row.push(2 * n + j);
-            p_val.push(-cfg.w_slack / (sigma[j] * sigma[j]));
-            p_row.push(2 * n + 3 + j);
-            p_val.push(cfg.w_slack / (sigma[j] * sigma[j]));
-            p_colptr.push(p_row.len());
-        }
+        p_colptr.push(p_row.len());
         let P = CscMatrix::new(nx, nx, p_colptr, p_row, p_val);
 
         // A (CSC)
@@ -207,43 +243,34 @@ impl QpAllocator {
         let mut rows = Vec::new();
         let mut vals = Vec::new();
         let mut sector_idx = vec![[0usize; 4]; n];
-        for i in 0..n {
-            // t_x,i: eq rows 0 and 2, sector rows, SOC row 1 of thruster i
-            rows.extend_from_slice(&[0, 2, r_sec + 2 * i, r_sec + 2 * i + 1, r_soc + 3 * i + 1]);
-            vals.extend_from_slice(&[1.0, -geom.ly()[i], 0.0, 0.0, -1.0]);
-            sector_idx[i][0] = vals.len() - 3;
-            sector_idx[i][1] = vals.len() - 2;
-            colptr.push(rows.len());
-            // t_y,i
-            rows.extend_from_slice(&[1, 2, r_sec + 2 * i, r_sec + 2 * i + 1, r_soc + 3 * i + 2]);
-            vals.extend_from_slice(&[1.0, geom.lx()[i], 0.0, 0.0, -1.0]);
-            sector_idx[i][2] = vals.len() - 3;
-            sector_idx[i][3] = vals.len() - 2;
-            colptr.push(rows.len());
-        }
-        for j in 0..3 {
-            rows.extend_from_slice(&[j, 3 + j]);
-            vals.extend_from_slice(&[1.0, -1.0]);
+        for c in 0..2 * n {
+            let i = c / 2;
+            // sector rows (values set per step), slack-cone rows (+G), thruster SOC row (-1)
+            sector_idx[i][2 * (c % 2)] = vals.len();
+            sector_idx[i][2 * (c % 2) + 1] = vals.len() + 1;
+            rows.extend_from_slice(&[2 * i, 2 * i + 1]);
+            vals.extend_from_slice(&[0.0, 0.0]);
+            for (r, v) in g_col(c) {
+                rows.push(r_slk + 1 + r);
+                vals.push(v);
+            }
+            rows.push(r_soc + 3 * i + 1 + c % 2);
+            vals.push(-1.0);
             colptr.push(rows.len());
         }
-        for j in 0..3 {
-            rows.extend_from_slice(&[j, 6 + j]);
-            vals.extend_from_slice(&[-1.0, -1.0]);
-            colptr.push(rows.len());
-        }
+        rows.push(r_slk);
+        vals.push(-1.0);
+        colptr.push(rows.len());
         let a_nz = vals.clone();
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
         let mut q = vec![0.0; nx];
-        for j in 0..3 {
-            q[2 * n + j] = cfg.rho_slack / sigma[j];
-            q[2 * n + 3 + j] = cfg.rho_slack / sigma[j];
-        }
+        q[2 * n] = cfg.rho_slack;
         let mut b = vec![0.0; m];
         for i in 0..n {
-            b[r_soc + 3 * i] = cfg.f_max[i];
+            b[r_soc + 3 * i] = 1.0;
         }
-        let mut cones = vec![SupportedConeT::ZeroConeT(3), SupportedConeT::NonnegativeConeT(6 + 2 * n)];
+        let mut cones = vec![SupportedConeT::NonnegativeConeT(2 * n), SupportedConeT::SecondOrderConeT(4)];
         cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
 
         let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
@@ -252,11 +279,14 @@ impl QpAllocator {
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
             .tol_feas(cfg.tol)
-            .tol_gap_abs(cfg.tol)
-            .tol_gap_rel(cfg.tol)
-            // the KKT system (~40 rows, regularised LDL) is solved to ~1e-15 without iterative
+            .tol_gap_abs(cfg.tol_gap)
+            .tol_gap_rel(cfg.tol_gap)
+            // the KKT system (~30 rows, regularised LDL) is solved to ~1e-15 without iterative
             // refinement; refinement costs ~30 % of the solve (callgrind) for no change of the result
             .iterative_refinement_enable(false)
+            // 0.995 instead of 0.99: -0.8 iterations per warm solve (8.3 instead of 9.1) on the
+            // qp_warm benches, no failure seen
+            .max_step_fraction(0.995)
             .build()
             .map_err(|e| MarineError::config("alloc.qp.settings", e, "valid Clarabel settings"))?;
         let solver = DefaultSolver::new(&P, &q, &A, &b, &cones, settings)
@@ -271,6 +301,8 @@ impl QpAllocator {
             solver,
             a_nz,
             sector_idx,
+            g_eq,
+            r_slk,
             q,
             b,
             alpha_prev,
@@ -318,8 +350,8 @@ impl QpAllocator {
 
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
-    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (held at the previous angle when
-    /// `|t_i| < 1e-9 f_max,i`), then projected on the step's admissible interval and `f_i = |t_i|`
+    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`,
+    /// the descent direction of the module docs, or the previous angle when that is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
     /// capped at `f_max,i`; both projections only remove interior-point residue of order `tol`.
     /// `tau_achieved = T(alpha) f` and `slack = tau - tau_achieved` are computed from the returned
     /// `(alpha, f)`. Errors: [`MarineError::Solver`] if Clarabel does not return `Solved` or
@@ -344,18 +376,27 @@ impl QpAllocator {
                 self.a_nz[idx[1]] = -sh;
                 self.a_nz[idx[2]] = -cl;
                 self.a_nz[idx[3]] = ch;
+                self.b[2 * i] = 0.0;
+                self.b[2 * i + 1] = 0.0;
             } else {
+                // inactive rows 0 <= 1: kept in the pattern, strictly interior (a zero row with
+                // zero right-hand side would pin its slack at the cone boundary)
                 for &k in &idx {
                     self.a_nz[k] = 0.0;
                 }
+                self.b[2 * i] = 1.0;
+                self.b[2 * i + 1] = 1.0;
             }
         }
-        for i in 0..n {
-            let s2 = self.cfg.w_change / (self.cfg.f_max[i] * self.cfg.f_max[i]);
-            self.q[2 * i] = -s2 * self.t_prev[2 * i];
-            self.q[2 * i + 1] = -s2 * self.t_prev[2 * i + 1];
+        let ts = Vector3::new(tau[0] / self.sigma[0], tau[1] / self.sigma[1], tau[2] / self.sigma[2]);
+        let ws = self.cfg.w_slack;
+        for (i, g) in self.g_eq.iter().enumerate() {
+            // q = -w_c x_prev - w_s G^T tau_s (from the expanded quadratic slack)
+            self.q[2 * i] = -self.cfg.w_change * self.t_prev[2 * i] - ws * (g[0] * ts[0] + g[1] * ts[2]);
+            self.q[2 * i + 1] = -self.cfg.w_change * self.t_prev[2 * i + 1] - ws * (g[2] * ts[1] + g[3] * ts[2]);
         }
-        self.b[..3].copy_from_slice(tau.as_slice());
+        let r = self.r_slk;
+        self.b[r + 1..r + 4].copy_from_slice(ts.as_slice());
         let upd =
             |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
         self.solver.update_A(&self.a_nz).map_err(upd)?;
@@ -375,20 +416,42 @@ impl QpAllocator {
                 ),
             ));
         }
+        // scaled residual G x - tau_s and the slack-cone dual (for the idle-thruster rule)
+        let mut res = -ts;
+        for (i, g) in self.g_eq.iter().enumerate() {
+            let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
+            res[0] += g[0] * xx;
+            res[1] += g[2] * xy;
+            res[2] += g[1] * xx + g[3] * xy;
+        }
+        let zs = Vector3::new(sol.z[r + 1], sol.z[r + 2], sol.z[r + 3]);
+        let wr = res * ws + zs;
         for i in 0..n {
-            let (tx, ty) = (sol.x[2 * i], sol.x[2 * i + 1]);
-            let mag = tx.hypot(ty);
             let fmax = self.cfg.f_max[i];
+            let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
+            let (tx, ty) = (fmax * xx, fmax * xy);
+            let mag = tx.hypot(ty);
             let mut a = self.alpha_prev[i];
             if mag >= 1e-9 * fmax {
                 let rel = ssa(ty.atan2(tx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
                 a = ssa(self.alpha_prev[i] + rel);
+            } else {
+                // idle thruster: turn (within this step's interval) towards the descent direction
+                // -grad_x_i of the objective plus the slack-cone term at t_i = 0, so that an unused
+                // thruster is not locked out of a direction it cannot reach while idle
+                let g = self.g_eq[i];
+                let gx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * wr[0] + g[1] * wr[2]);
+                let gy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * wr[1] + g[3] * wr[2]);
+                if gx.hypot(gy) > 1e-6 * (self.cfg.w_thrust[i] + self.cfg.w_change) {
+                    let rel = ssa(gy.atan2(gx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
+                    a = ssa(self.alpha_prev[i] + rel);
+                }
             }
             self.out.alpha[i] = a;
             self.out.f[i] = mag.min(fmax);
             self.out.saturated[i] = mag >= fmax * (1.0 - 1e-6);
-            self.t_prev[2 * i] = tx;
-            self.t_prev[2 * i + 1] = ty;
+            self.t_prev[2 * i] = xx;
+            self.t_prev[2 * i + 1] = xy;
             self.alpha_prev[i] = a;
         }
         self.out.scale = 1.0;
@@ -467,7 +530,76 @@ mod tests {
         let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
         let tau = Vector3::new(5.0, 2.0, 1.0);
         let out = qp.allocate(&tau).unwrap();
-        assert_relative_eq!(out.tau_achieved, tau, epsilon = 1e-7);
+        // independent: T(alpha) f from the closed form of eq (5.1)
+        let t = cs3().t_matrix(out.alpha.as_slice()).unwrap();
+        assert_relative_eq!(t * &out.f, DVector::from_column_slice(tau.as_slice()), epsilon = 1e-9);
+    }
+
+    #[test]
+    fn idle_thrusters_turn_out_of_a_rate_limited_lock() {
+        // all thrusters start at 0 rad with 0.05 rad/step; a sway + yaw demand is attainable only
+        // after the aft pair and the bow thruster turned (they have no thrust in their initial sector)
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.rate_max = vec![0.5; 3];
+        cfg.w_change = 0.1;
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let tau = Vector3::new(5.0, 4.0, 1.0);
+        let first = qp.allocate(&tau).unwrap().slack.norm();
+        assert!(first > 1.0, "the first step cannot meet the demand: slack {first}");
+        for _ in 0..200 {
+            qp.allocate(&tau).unwrap();
+        }
+        let out = qp.output();
+        let t = cs3().t_matrix(out.alpha.as_slice()).unwrap();
+        let achieved = t * &out.f;
+        for j in 0..3 {
+            assert!((achieved[j] - tau[j]).abs() <= 1e-9 * 53.8, "dof {j}: {} vs {}", achieved[j], tau[j]);
+        }
+    }
+
+    #[test]
+    fn saturated_surge_is_the_least_squares_fit() {
+        // the attainable surge force is at most sum f_max (all thrusters forward, zero yaw moment:
+        // the aft pair is symmetric, the bow thruster on the centre line); the projection of
+        // (100, 0, 0) on the attainable set is that point (its normal cone is the +X axis)
+        let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
+        let out = qp.allocate(&Vector3::new(100.0, 0.0, 0.0)).unwrap();
+        assert_relative_eq!(out.tau_achieved, Vector3::new(53.8, 0.0, 0.0), epsilon = 1e-6);
+        for (f, m) in out.f.iter().zip([21.9, 21.9, 10.0]) {
+            assert!(*f <= m && *f >= m * (1.0 - 1e-7), "{f} vs {m}");
+        }
+    }
+
+    #[test]
+    fn limits_rates_and_forbidden_sectors_hold_under_random_demands() {
+        use rand::RngExt;
+        use rand::SeedableRng;
+        let f_max = [21.9, 21.9, 10.0];
+        let mut cfg = QpConfig::new(&f_max, 0.1);
+        cfg.rate_max = vec![0.3, 0.3, 0.5];
+        cfg.w_change = 0.1;
+        let (lo, hi) = (PI / 2.0 - 0.4, PI / 2.0 + 0.4);
+        cfg.forbidden = vec![vec![(2.8, -2.8)], vec![], vec![(lo, hi)]];
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut prev = vec![0.0; 3];
+        for k in 0..300 {
+            let tau = Vector3::new(
+                40.0 * (rng.random::<f64>() - 0.5),
+                30.0 * (rng.random::<f64>() - 0.5),
+                10.0 * (rng.random::<f64>() - 0.5),
+            );
+            let out = qp.allocate(&tau).unwrap().clone();
+            for i in 0..3 {
+                assert!(out.f[i] <= f_max[i], "step {k} thruster {i}: f {}", out.f[i]);
+                assert!(ssa(out.alpha[i] - prev[i]).abs() <= [0.03, 0.03, 0.05][i] + 1e-12, "step {k} rate {i}");
+            }
+            assert!(out.alpha[0].abs() <= 2.8 + 1e-12, "step {k}: thruster 0 at {}", out.alpha[0]);
+            assert!(!(out.alpha[2] > lo + 1e-12 && out.alpha[2] < hi - 1e-12), "step {k}: bow at {}", out.alpha[2]);
+            // exact accounting: achieved + slack = demand
+            assert_relative_eq!(out.tau_achieved + out.slack, tau, epsilon = 1e-12);
+            prev.copy_from_slice(out.alpha.as_slice());
+        }
     }
 
     #[test]

@@ -1,0 +1,68 @@
+//! Fixed-work driver for instruction counts of the warm QP allocations (the benches' demand
+//! sequences): `cargo run --release -p marine-benches --example qp_icount -- <case> <steps>` with
+//! case `qp3`, `qp6` or `fixed6`; run under `valgrind --tool=callgrind` with steps = 0 and N and
+//! difference the totals. Prints the Clarabel iteration histogram and the worst relative demand residual over the second half (steady state).
+
+use marine_core::alloc::{AzimuthGeometry, QpAllocator, QpConfig};
+use nalgebra::Vector3;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let case = args.get(1).map_or("qp3", String::as_str);
+    let steps: u32 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let mut hist = [0_u32; 64];
+    let mut worst = 0.0_f64;
+    match case {
+        "qp3" | "qp6" => {
+            let (g, mut cfg) = if case == "qp3" {
+                (
+                    AzimuthGeometry::new(&[-0.789, -0.789, 0.636], &[-0.11, 0.11, 0.0]).unwrap(),
+                    QpConfig::new(&[21.9, 21.9, 10.0], 0.1),
+                )
+            } else {
+                (
+                    AzimuthGeometry::new(&[-30.0, -30.0, -10.0, 10.0, 30.0, 30.0], &[-8.0, 8.0, 0.0, 0.0, -3.0, 3.0])
+                        .unwrap(),
+                    QpConfig::new(&[2e5; 6], 0.1),
+                )
+            };
+            let n = g.n();
+            cfg.rate_max = vec![if n == 3 { 0.5 } else { 0.2 }; n];
+            cfg.w_change = 0.1;
+            if let Ok(v) = std::env::var("QP_RHO") {
+                cfg.rho_slack = v.parse().unwrap();
+            }
+            if let Ok(v) = std::env::var("QP_WS") {
+                cfg.w_slack = v.parse().unwrap();
+            }
+            let mut qp = QpAllocator::new(g, cfg).unwrap();
+            for k in 0..steps {
+                let tau = if n == 3 {
+                    let s = f64::from(k % 100) * 0.01;
+                    Vector3::new(5.0 + s, 2.0 - s, 1.0)
+                } else {
+                    let s = f64::from(k % 100) * 1e3;
+                    Vector3::new(2e5 + s, 1e5 - s, 1e6)
+                };
+                let out = qp.allocate(&tau).unwrap().clone();
+                if std::env::var("QP_TRACE").is_ok() {
+                    println!(
+                        "{k} {:?} {:?} {:?} {}",
+                        out.alpha.as_slice(),
+                        out.f.as_slice(),
+                        (out.tau_achieved - tau).as_slice(),
+                        qp.last_solve().1
+                    );
+                }
+                if k >= steps / 2 {
+                    worst = worst.max((out.tau_achieved - tau).amax() / tau.amax());
+                }
+                let it = qp.last_solve().1 as usize;
+                hist[it.min(63)] += 1;
+            }
+        }
+        _ => panic!("unknown case {case}"),
+    }
+    let h: Vec<String> = hist.iter().enumerate().filter(|(_, c)| **c > 0).map(|(i, c)| format!("{i}:{c}")).collect();
+    println!("{case} steps {steps} iterations {} worst relative |T f - tau| {worst:e}", h.join(" "));
+}
