@@ -1,16 +1,18 @@
-//! Benchmarks of the DP blocks: EKF predict+update, DTVSC step, DLS allocation, warm QP allocation,
+//! Benchmarks of the DP blocks: EKF predict+update, DTVSC step, DLS allocation, warm QP allocations
+//! (azimuths; fixed-direction supply thrusters with pairs),
 //! and the full 2000 s CyberShip 3 case.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use marine_core::alloc::{AzimuthGeometry, QpAllocator, QpConfig, dls_pinv_apply};
+use marine_core::alloc::{AzimuthGeometry, FixedQpAllocator, FixedQpConfig, QpAllocator, QpConfig, dls_pinv_apply};
 use marine_core::control::{Dtvsc, DtvscConfig, IntegralMode};
 use marine_core::dpsystem::Estimator;
 use marine_core::dpsystem::cs3::{
     Cs3Options, DtvscDesign, build_allocation_at, build_dtvsc_designed, build_ekf_for_case, run_case, run_case_with,
 };
 use marine_core::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
+use marine_core::fdi::config::{PAIRS, supply_six_thrusters};
 use marine_core::vessel::Vessel3;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
@@ -113,6 +115,22 @@ fn bench_alloc(c: &mut Criterion) {
             k = k.wrapping_add(1);
             let s = f64::from(k % 100) * 1e3;
             black_box(qp6.allocate(&Vector3::new(2e5 + s, 1e5 - s, 1e6)).unwrap());
+        });
+    });
+
+    // supply vessel, six fixed-direction thrusters (fdi::config, Table 4.1) with the pairs of eq 4.7,
+    // thrust rate limits and a change penalty: issue 6 target <= 50 us
+    let sc = supply_six_thrusters();
+    let mut fcfg = FixedQpConfig::new(DMatrix::from_fn(3, 6, |r, i| sc.t_bar[(r, i)]), &sc.u_min, &sc.u_max, 0.1);
+    fcfg.pairs = PAIRS.to_vec();
+    fcfg.rate_max = vec![2e5; 6];
+    fcfg.w_change = 0.1;
+    let mut fqp = FixedQpAllocator::new(fcfg).unwrap();
+    c.bench_function("qp_warm_6_thrusters_supply", |b| {
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            let s = f64::from(k % 100) * 1e3;
+            black_box(fqp.allocate(&Vector3::new(2e5 + s, 5e4 - 0.5 * s, 1e6 + 10.0 * s)).unwrap());
         });
     });
 }

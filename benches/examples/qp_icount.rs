@@ -3,7 +3,9 @@
 //! case `qp3`, `qp6` or `fixed6`; run under `valgrind --tool=callgrind` with steps = 0 and N and
 //! difference the totals. Prints the Clarabel iteration histogram and the worst relative demand residual over the second half (steady state).
 
-use marine_core::alloc::{AzimuthGeometry, QpAllocator, QpConfig};
+use marine_core::alloc::{AzimuthGeometry, FixedQpAllocator, FixedQpConfig, QpAllocator, QpConfig};
+use marine_core::fdi::config::{PAIRS, supply_six_thrusters};
+use nalgebra::DMatrix;
 use nalgebra::Vector3;
 
 fn main() {
@@ -29,12 +31,6 @@ fn main() {
             let n = g.n();
             cfg.rate_max = vec![if n == 3 { 0.5 } else { 0.2 }; n];
             cfg.w_change = 0.1;
-            if let Ok(v) = std::env::var("QP_RHO") {
-                cfg.rho_slack = v.parse().unwrap();
-            }
-            if let Ok(v) = std::env::var("QP_WS") {
-                cfg.w_slack = v.parse().unwrap();
-            }
             let mut qp = QpAllocator::new(g, cfg).unwrap();
             for k in 0..steps {
                 let tau = if n == 3 {
@@ -45,20 +41,29 @@ fn main() {
                     Vector3::new(2e5 + s, 1e5 - s, 1e6)
                 };
                 let out = qp.allocate(&tau).unwrap().clone();
-                if std::env::var("QP_TRACE").is_ok() {
-                    println!(
-                        "{k} {:?} {:?} {:?} {}",
-                        out.alpha.as_slice(),
-                        out.f.as_slice(),
-                        (out.tau_achieved - tau).as_slice(),
-                        qp.last_solve().1
-                    );
-                }
                 if k >= steps / 2 {
                     worst = worst.max((out.tau_achieved - tau).amax() / tau.amax());
                 }
                 let it = qp.last_solve().1 as usize;
                 hist[it.min(63)] += 1;
+            }
+        }
+        "fixed6" => {
+            let sc = supply_six_thrusters();
+            let mut cfg =
+                FixedQpConfig::new(DMatrix::from_fn(3, 6, |r, i| sc.t_bar[(r, i)]), &sc.u_min, &sc.u_max, 0.1);
+            cfg.pairs = PAIRS.to_vec();
+            cfg.rate_max = vec![2e5; 6];
+            cfg.w_change = 0.1;
+            let mut a = FixedQpAllocator::new(cfg).unwrap();
+            for k in 0..steps {
+                let s = f64::from(k % 100) * 1e3;
+                let tau = Vector3::new(2e5 + s, 5e4 - 0.5 * s, 1e6 + 10.0 * s);
+                let out = a.allocate(&tau).unwrap().clone();
+                if k >= steps / 2 {
+                    worst = worst.max((out.tau_achieved - tau).amax() / tau.amax());
+                }
+                hist[(a.last_solve().1 as usize).min(63)] += 1;
             }
         }
         _ => panic!("unknown case {case}"),

@@ -10,14 +10,18 @@
 //!   (eqs 4.72-4.73) and DLS superposition (eqs 4.75-4.76).
 //! * [`QpAllocator`]: constrained convex allocation solved by Clarabel (thrust circles, azimuth
 //!   rates, forbidden sectors, slack).
+//! * [`FixedQpAllocator`]: constrained allocation for fixed-direction thrusters `tau = T_bar u`
+//!   (eq 4.6): box and rate limits, equality pairs (eq 4.7), slack; Clarabel.
 //! * [`saturate_uniform`]: the saturation rule used by the static/dynamic allocators.
 //!
 //! Saturation is never silent: every allocator returns an [`AllocOutput`] with the achieved
 //! generalised force `T(alpha) f`, the unmet part (slack), per-thruster saturation flags and the
 //! scale factor applied.
 
+mod fixed_qp;
 mod qp;
 
+pub use fixed_qp::{FixedQpAllocator, FixedQpConfig, FixedQpOutput};
 pub use qp::{QpAllocator, QpConfig};
 
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
