@@ -8,6 +8,7 @@ use marine_core::fdi::config::{PAIRS, supply_six_thrusters};
 use nalgebra::DMatrix;
 use nalgebra::Vector3;
 
+#[allow(clippy::print_stdout)] // a command-line driver: its output is the report
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let case = args.get(1).map_or("qp3", String::as_str);
@@ -30,6 +31,10 @@ fn main() {
             };
             let n = g.n();
             cfg.rate_max = vec![if n == 3 { 0.5 } else { 0.2 }; n];
+            // QP_NORATE=1: no rate limits (no sector rows active; compares formulations on one problem)
+            if std::env::var("QP_NORATE").is_ok() {
+                cfg.rate_max = vec![f64::INFINITY; n];
+            }
             cfg.w_change = 0.1;
             let mut qp = QpAllocator::new(g, cfg).unwrap();
             for k in 0..steps {

@@ -838,6 +838,35 @@ class QpAllocator:
     def alpha(self) -> _F64: ...
     def reset(self, alpha: _F64) -> None: ...
 
+_FixedStep = tuple[_F64, _F64, _F64, list[bool]]
+_FixedRun = tuple[_F64, _F64, _F64, npt.NDArray[np.bool_]]
+
+@final
+class FixedQpAllocator:
+    def __new__(
+        cls,
+        t_bar: _F64,
+        u_min: _F64,
+        u_max: _F64,
+        h: float,
+        rate_max: _F64 | None = None,
+        pairs: list[tuple[int, int]] | None = None,
+        w_thrust: _F64 | None = None,
+        w_change: float = 0.0,
+        rho_slack: float = 1e3,
+        w_slack: float = 1e4,
+        max_iter: int = 50,
+        tol: float = 1e-10,
+        tol_gap: float = 1e-8,
+    ) -> FixedQpAllocator: ...
+    def allocate(self, tau: _F64) -> _FixedStep: ...
+    def run(self, tau: _F64) -> _FixedRun: ...
+    def last_solve(self) -> tuple[str, int]: ...
+    def n_groups(self) -> int: ...
+    def slack_scale(self) -> _F64: ...
+    def u(self) -> _F64: ...
+    def reset(self, u: _F64) -> None: ...
+
 # ---- fdi (fdi.rs) ------------------------------------------------------------------------
 
 # ---- capability (capability.rs) ----------------------------------------------------------

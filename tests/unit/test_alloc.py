@@ -207,6 +207,68 @@ def test_qp_forbidden_sectors_never_entered(seed: int) -> None:
     assert not np.any(np.abs(a1) > 2.8 + 1e-9)
 
 
+def test_qp_feasible_demand_is_the_weighted_minimum_norm_allocation() -> None:
+    # no circle active: the QP optimum is t = F^2 A^T (A F^2 A^T)^-1 tau (weights 1 / f_max^2)
+    f2 = np.diag(np.repeat(FMAX**2, 2))
+    a = np_a()
+    for tau in ([5.0, 2.0, 1.0], [-3.0, 4.0, -2.0]):
+        r = qp().allocate(tau)
+        t = (f2 @ a.T @ np.linalg.solve(a @ f2 @ a.T, np.asarray(tau))).reshape(3, 2)
+        np.testing.assert_allclose(r.f, np.hypot(t[:, 0], t[:, 1]), atol=1e-8)
+        np.testing.assert_allclose(np.angle(np.exp(1j * (r.alpha - np.arctan2(t[:, 1], t[:, 0])))), 0.0, atol=1e-8)
+
+
+# supply vessel, Table 4.1 layout (fdi::config): positions (m), angles (rad), limits (N)
+SUP_X = np.array([-33.0, -33.0, 32.0, -30.0, 24.0, -26.0])
+SUP_Y = np.array([-5.0, 5.0, 0.0, 0.0, 0.0, 0.0])
+SUP_A = np.radians([0.0, 0.0, 90.0, 90.0, 45.0, -45.0])
+SUP_LO = np.array([-250e3, -250e3, -150e3, -150e3, -200e3, -200e3])
+SUP_HI = np.array([400e3, 400e3, 150e3, 150e3, 200e3, 200e3])
+SUP_T = np.vstack([np.cos(SUP_A), np.sin(SUP_A), SUP_X * np.sin(SUP_A) - SUP_Y * np.cos(SUP_A)])  # eq (4.6)
+
+
+def test_fixed_qp_matches_scipy_and_the_pair_solve() -> None:
+    from scipy.optimize import minimize
+
+    c = np.maximum(np.abs(SUP_LO), np.abs(SUP_HI))
+    for tau in (np.array([9e5, 1e5, 2e6]), np.array([3e5, 2.5e5, -4e6])):
+        r = dp.FixedQpAllocator(SUP_T, SUP_LO, SUP_HI, 0.1).allocate(tau)
+        # same objective (normalised thrust, unit weights), T u = tau, box; SLSQP
+        ref = minimize(
+            lambda v: 0.5 * float(v @ v),
+            np.zeros(6),
+            jac=lambda v: v,
+            constraints=[
+                {
+                    "type": "eq",
+                    "fun": lambda v, tau=tau: (SUP_T @ (v * c) - tau) / 1e5,
+                    "jac": lambda v: SUP_T * c / 1e5,
+                }
+            ],
+            bounds=list(zip(SUP_LO / c, SUP_HI / c, strict=True)),
+            method="SLSQP",
+            options={"ftol": 1e-15, "maxiter": 500},
+        )
+        assert ref.success
+        np.testing.assert_allclose(r.u, ref.x * c, atol=1e-6 * c.max())
+        sigma = np.abs(SUP_T) @ c  # per-DOF capacity
+        assert np.all(np.abs(SUP_T @ r.u - tau) <= 1e-9 * sigma), SUP_T @ r.u - tau
+        assert np.all(r.u >= SUP_LO) and np.all(r.u <= SUP_HI)
+    # the first demand saturates both main propellers (upper limit), a box-active case
+    assert dp.FixedQpAllocator(SUP_T, SUP_LO, SUP_HI, 0.1).allocate([9e5, 1e5, 2e6]).at_limit[:2].all()
+    # pairs (eq 4.7): the unique solution of (T_bar P) v = tau
+    pairs = [(0, 1), (2, 3), (4, 5)]
+    p = np.zeros((6, 3))
+    for k, (i, j) in enumerate(pairs):
+        p[i, k] = p[j, k] = 1.0
+    tau = np.array([2e5, 5e4, 1e6])
+    alloc = dp.FixedQpAllocator(SUP_T, SUP_LO, SUP_HI, 0.1, pairs=pairs)
+    assert alloc.n_groups == 3
+    np.testing.assert_allclose(alloc.allocate(tau).u, p @ np.linalg.solve(SUP_T @ p, tau), atol=1e-9 * c.max())
+    with pytest.raises(marine.ConfigError, match="u_min"):
+        dp.FixedQpAllocator(SUP_T, SUP_HI, SUP_LO, 0.1)
+
+
 def test_qp_errors() -> None:
     with pytest.raises(marine.ConfigError, match="alpha0"):
         qp(forbidden=[[], [], [(-0.5, 0.5)]])

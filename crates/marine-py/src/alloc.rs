@@ -1,8 +1,9 @@
-//! Bindings of `marine_core::alloc`: configuration matrix, DLS, static / dynamic / QP allocators.
+//! Bindings of `marine_core::alloc`: configuration matrix, DLS, static / dynamic / QP allocators,
+//! fixed-direction QP allocator.
 
 use marine_core::alloc::{
-    AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig, QpAllocator as CoreQp, QpConfig,
-    StaticAllocator as CoreStatic, dls_pinv_apply,
+    AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig, FixedQpAllocator as CoreFixedQp,
+    FixedQpConfig, FixedQpOutput, QpAllocator as CoreQp, QpConfig, StaticAllocator as CoreStatic, dls_pinv_apply,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -363,6 +364,143 @@ impl QpAllocator {
     }
 }
 
+type FixedStep<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Vec<bool>);
+type FixedRun<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, numpy::PyArray2<bool>>,
+);
+
+fn fixed_out_to_py<'py>(py: Python<'py>, o: &FixedQpOutput) -> FixedStep<'py> {
+    (
+        to_py1(py, o.u.as_slice().to_vec()),
+        to_py1(py, o.tau_achieved.as_slice().to_vec()),
+        to_py1(py, o.slack.as_slice().to_vec()),
+        o.at_limit.clone(),
+    )
+}
+
+/// Constrained QP allocation (Clarabel) for fixed-direction thrusters `tau = T_bar u` (eq 4.6):
+/// box and rate limits, equality pairs (eq 4.7), slack.
+#[pyclass(module = "marine._core")]
+struct FixedQpAllocator {
+    inner: CoreFixedQp,
+    n: usize,
+}
+
+#[pymethods]
+impl FixedQpAllocator {
+    #[new]
+    #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8))]
+    fn new(
+        t_bar: PyReadonlyArray2<'_, f64>,
+        u_min: PyReadonlyArray1<'_, f64>,
+        u_max: PyReadonlyArray1<'_, f64>,
+        h: f64,
+        rate_max: Option<PyReadonlyArray1<'_, f64>>,
+        pairs: Option<Vec<(usize, usize)>>,
+        w_thrust: Option<PyReadonlyArray1<'_, f64>>,
+        w_change: f64,
+        rho_slack: f64,
+        w_slack: f64,
+        max_iter: u32,
+        tol: f64,
+        tol_gap: f64,
+    ) -> PyResult<Self> {
+        let t = dmat("t_bar", &t_bar)?;
+        let n = t.ncols();
+        // limits: finiteness checked by the core (named fields)
+        let lo: Vec<f64> = u_min.as_array().iter().copied().collect();
+        let hi: Vec<f64> = u_max.as_array().iter().copied().collect();
+        let mut cfg = FixedQpConfig::new(t, &lo, &hi, h);
+        if let Some(r) = rate_max {
+            // inf allowed: copy without the finiteness check
+            cfg.rate_max = r.as_array().iter().copied().collect();
+        }
+        if let Some(p) = pairs {
+            cfg.pairs = p.into_iter().map(|(a, b)| [a, b]).collect();
+        }
+        if let Some(w) = w_thrust {
+            cfg.w_thrust = vec_finite("w_thrust", &w)?;
+        }
+        cfg.w_change = w_change;
+        cfg.rho_slack = rho_slack;
+        cfg.w_slack = w_slack;
+        cfg.max_iter = max_iter;
+        cfg.tol = tol;
+        cfg.tol_gap = tol_gap;
+        Ok(Self { inner: CoreFixedQp::new(cfg).py()?, n })
+    }
+
+    /// Allocates `tau` (N, N, N m): returns (u, tau_achieved, slack, at_limit).
+    fn allocate<'py>(&mut self, py: Python<'py>, tau: PyReadonlyArray1<'py, f64>) -> PyResult<FixedStep<'py>> {
+        let tau: Vector3<f64> = svec("tau", &tau)?;
+        let inner = &mut self.inner;
+        py.detach(|| inner.allocate(&tau).map(|_| ())).py()?;
+        Ok(fixed_out_to_py(py, self.inner.output()))
+    }
+
+    /// Allocates each row of `tau` (steps, 3): returns (u, tau_achieved, slack, at_limit) histories.
+    fn run<'py>(&mut self, py: Python<'py>, tau: PyReadonlyArray2<'py, f64>) -> PyResult<FixedRun<'py>> {
+        let ts = taus(&tau)?;
+        let n = self.n;
+        let steps = ts.len();
+        let inner = &mut self.inner;
+        let (u, ta, sl, lim) = py
+            .detach(|| {
+                let (mut u, mut ta, mut sl, mut lim) = (
+                    Vec::with_capacity(steps * n),
+                    Vec::with_capacity(steps * 3),
+                    Vec::with_capacity(steps * 3),
+                    Vec::with_capacity(steps * n),
+                );
+                for t in &ts {
+                    let o = inner.allocate(t)?;
+                    u.extend_from_slice(o.u.as_slice());
+                    ta.extend_from_slice(o.tau_achieved.as_slice());
+                    sl.extend_from_slice(o.slack.as_slice());
+                    lim.extend_from_slice(&o.at_limit);
+                }
+                Ok::<_, marine_core::MarineError>((u, ta, sl, lim))
+            })
+            .py()?;
+        let lim = numpy::ndarray::Array2::from_shape_vec((steps, n), lim)
+            .map_err(|e| config_err("at_limit", e, "a consistent shape"))?;
+        Ok((
+            rows_to_py2(py, steps, n, u)?,
+            rows_to_py2(py, steps, 3, ta)?,
+            rows_to_py2(py, steps, 3, sl)?,
+            numpy::IntoPyArray::into_pyarray(lim, py),
+        ))
+    }
+
+    /// (status, iterations) of the last Clarabel solve.
+    fn last_solve(&self) -> (String, u32) {
+        self.inner.last_solve()
+    }
+
+    /// Number of independent unknowns after the pair elimination.
+    fn n_groups(&self) -> usize {
+        self.inner.n_groups()
+    }
+
+    /// Generalised-force normalisation sigma (N, N, N m).
+    fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.inner.slack_scale().as_slice().to_vec())
+    }
+
+    /// Previous-step thrusts (N).
+    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.inner.u().to_vec())
+    }
+
+    /// Sets the previous thrusts (N; within limits, equal within pairs).
+    fn reset(&mut self, u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        self.inner.reset(&vec_finite("u", &u)?).py()
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(alloc_t_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(alloc_a_matrix, m)?)?;
@@ -370,5 +508,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StaticAllocator>()?;
     m.add_class::<DynamicAllocator>()?;
     m.add_class::<QpAllocator>()?;
+    m.add_class::<FixedQpAllocator>()?;
     Ok(())
 }

@@ -21,6 +21,9 @@ __all__ = [
     "AllocResult",
     "AllocRun",
     "DynamicAllocator",
+    "FixedQpAllocator",
+    "FixedQpResult",
+    "FixedQpRun",
     "QpAllocator",
     "StaticAllocator",
     "a_matrix",
@@ -214,7 +217,7 @@ class QpAllocator:
     alpha0 : initial angles, rad (outside forbidden sectors)
     w_thrust : weights on the normalised thrust, shape (n,)
     w_change : weight on the change of normalised extended thrust
-    rho_slack, w_slack : L1 and quadratic weights on the normalised slack
+    rho_slack, w_slack : 2-norm (exact penalty) and quadratic weights on the normalised slack
     max_iter, tol : Clarabel iteration limit and tolerance
 
     Raises
@@ -280,3 +283,123 @@ class QpAllocator:
     def reset(self, alpha: npt.ArrayLike) -> None:
         """Set the azimuth angles (rad) and forget the previous thrust."""
         self._c.reset(_arr(alpha))
+
+
+@dataclass(frozen=True)
+class FixedQpResult:
+    """One fixed-direction allocation step.
+
+    Attributes
+    ----------
+    u : thrusts, N, shape (n,)
+    tau_achieved : T_bar u, (N, N, N m)
+    slack : demand - tau_achieved, (N, N, N m)
+    at_limit : thrusters at a box limit, shape (n,)
+    """
+
+    u: F64
+    tau_achieved: F64
+    slack: F64
+    at_limit: npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class FixedQpRun:
+    """Histories of a batch fixed-direction allocation: arrays of shape (steps, n) or (steps, 3)."""
+
+    u: F64
+    tau_achieved: F64
+    slack: F64
+    at_limit: npt.NDArray[np.bool_]
+
+
+class FixedQpAllocator:
+    """Constrained allocation QP (Clarabel) for fixed-direction thrusters, tau = T_bar u (eq 4.6).
+
+    Minimises the weighted normalised thrust, its change, and the 2-norm plus quadratic slack on the
+    normalised generalised force, subject to box limits, optional thrust rate limits and optional
+    equality pairs u_a = u_b (eq 4.7, eliminated exactly).
+
+    Parameters
+    ----------
+    t_bar : thruster configuration matrix, shape (3, n): column i is the force (N, N, N m) per N of thrust i
+    u_min, u_max : thrust limits, N, shape (n,), u_min < u_max (asymmetric allowed)
+    h : sample time, s
+    rate_max : thrust rate limits, N/s, shape (n,) (inf = none); None: no limits
+    pairs : index pairs (a, b), zero-based, with u_a = u_b; e.g. [(0, 1), (2, 3), (4, 5)] (eq 4.7)
+    w_thrust : weights on the normalised thrust u_i / max(|u_min,i|, |u_max,i|), shape (n,)
+    w_change : weight on the change of normalised thrust between steps
+    rho_slack, w_slack : 2-norm (exact penalty) and quadratic weights on the normalised slack
+    max_iter, tol, tol_gap : Clarabel iteration limit, feasibility and gap tolerances
+
+    Raises
+    ------
+    ConfigError
+        on inconsistent sizes, non-finite values, u_min >= u_max, bad pairs.
+    SolverError
+        from :meth:`allocate` when Clarabel does not converge (status and iterations in the message).
+    """
+
+    def __init__(
+        self,
+        t_bar: npt.ArrayLike,
+        u_min: npt.ArrayLike,
+        u_max: npt.ArrayLike,
+        h: float,
+        rate_max: npt.ArrayLike | None = None,
+        pairs: Sequence[tuple[int, int]] | None = None,
+        w_thrust: npt.ArrayLike | None = None,
+        w_change: float = 0.0,
+        rho_slack: float = 1e3,
+        w_slack: float = 1e4,
+        max_iter: int = 50,
+        tol: float = 1e-10,
+        tol_gap: float = 1e-8,
+    ) -> None:
+        self._c = _core.FixedQpAllocator(
+            _arr(np.atleast_2d(t_bar)),
+            _arr(u_min),
+            _arr(u_max),
+            float(h),
+            None if rate_max is None else _arr(rate_max),
+            None if pairs is None else [(int(a), int(b)) for a, b in pairs],
+            None if w_thrust is None else _arr(w_thrust),
+            float(w_change),
+            float(rho_slack),
+            float(w_slack),
+            int(max_iter),
+            float(tol),
+            float(tol_gap),
+        )
+
+    def allocate(self, tau: npt.ArrayLike) -> FixedQpResult:
+        """Allocate one demand tau (N, N, N m)."""
+        u, ta, sl, lim = self._c.allocate(_arr(tau))
+        return FixedQpResult(u, ta, sl, np.asarray(lim, dtype=np.bool_))
+
+    def run(self, tau: npt.ArrayLike) -> FixedQpRun:
+        """Allocate each row of tau, shape (steps, 3)."""
+        return FixedQpRun(*self._c.run(_arr(np.atleast_2d(tau))))
+
+    def last_solve(self) -> tuple[str, int]:
+        """(Clarabel status, iterations) of the last solve."""
+        return self._c.last_solve()
+
+    @property
+    def n_groups(self) -> int:
+        """Number of independent unknowns after the pair elimination."""
+        return self._c.n_groups()
+
+    @property
+    def slack_scale(self) -> F64:
+        """Generalised-force normalisation sigma (N, N, N m)."""
+        return self._c.slack_scale()
+
+    @property
+    def u(self) -> F64:
+        """Previous-step thrusts, N."""
+        return self._c.u()
+
+    def reset(self, u: npt.ArrayLike) -> None:
+        """Set the previous thrusts (N; within limits, equal within pairs)."""
+        self._c.reset(_arr(u))

@@ -17,8 +17,9 @@
 //!
 //! ```text
 //! min  1/2 sum_i w_i (u_i / c_i)^2 + 1/2 w_c sum_i ((u_i - u_i,prev) / c_i)^2 + rho e + 1/2 w_s |z|^2
-//! s.t. z = tau_s - G y,  |z| <= e                       (second-order cone of dimension 4)
-//!      lo_g(k) <= c_g y_g <= hi_g(k)                    (2 n_g non-negative rows)
+//! s.t. G y + z = tau_s                                  (zero cone: eq 4.6 with slack)
+//!      |z| <= e                                         (second-order cone of dimension 4)
+//!      lo_g(k) / c_g <= y_g <= hi_g(k) / c_g            (2 n_g non-negative rows)
 //! ```
 //!
 //! `tau_s = tau / sigma`, `sigma_j = sum_i c_i |T_bar[j, i]|` (the DOF's capacity; floored at
@@ -27,8 +28,8 @@
 //! and `rho` exceeds the multiplier norm), and both slack terms grow with `|z|`, so an unattainable
 //! demand gives the sigma-weighted least-squares fit over the attainable set.
 //!
-//! Warm re-solve: one Clarabel `DefaultSolver` is kept; each step updates `q` (change penalty and
-//! `-w_s G^T tau_s`) and `b` (box and rate windows) in place; `P` and `A` never change. The first
+//! Warm re-solve: one Clarabel `DefaultSolver` is kept; each step updates `q` (change penalty) and
+//! `b` (demand, box and rate windows) in place; `P` and `A` never change. The first
 //! step's previous thrust is the projection of 0 on the boxes (or [`FixedQpAllocator::reset`]).
 
 use clarabel::algebra::CscMatrix;
@@ -123,8 +124,6 @@ pub struct FixedQpAllocator {
     /// Box of each group at the current step (N).
     slo: Vec<f64>,
     shi: Vec<f64>,
-    /// G (3 x n_g), column-major.
-    g: DMatrix<f64>,
     sigma: Vector3<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
@@ -265,45 +264,45 @@ impl FixedQpAllocator {
             }
         }
 
-        let nx = ng + 1;
-        // rows: 0..ng lower box (c_g y - lo >= 0 -> -c_g y + s = -lo), ng..2ng upper box
-        // (hi - c_g y >= 0), then the slack cone (e, tau_s - G y)
-        let r_slk = 2 * ng;
+        let nx = ng + 4;
+        // variables: y (ng), z (3), e; rows: 0..3 equality G y + z = tau_s, 3..3+ng lower box
+        // (y - lo / c_g >= 0 -> -y + s = -lo / c_g), 3+ng..3+2ng upper box (hi / c_g - y >= 0),
+        // then the slack cone (e, z)
+        let r_slk = 3 + 2 * ng;
         let m = r_slk + 4;
 
-        // P upper: diag(sum_i in g (w_i + w_c) (c_g / c_i)^2) + w_s G^T G
+        // P (diagonal): sum_i in g (w_i + w_c) (c_g / c_i)^2 on y, w_s on z, nothing on e
         let mut pdiag = vec![0.0; ng];
         for i in 0..n {
             let r = cg[group[i]] / ci[i];
             pdiag[group[i]] += (cfg.w_thrust[i] + cfg.w_change) * r * r;
         }
+        pdiag.extend_from_slice(&[cfg.w_slack; 3]);
         let mut p_colptr = vec![0usize];
         let mut p_row = Vec::new();
-        let mut p_val = Vec::new();
-        for c in 0..ng {
-            for r in 0..=c {
-                let mut v = cfg.w_slack * g.column(r).dot(&g.column(c));
-                if r == c {
-                    v += pdiag[c];
-                }
-                p_row.push(r);
-                p_val.push(v);
+        for c in 0..nx {
+            if c < ng + 3 {
+                p_row.push(c);
             }
             p_colptr.push(p_row.len());
         }
-        p_colptr.push(p_row.len());
-        let P = CscMatrix::new(nx, nx, p_colptr, p_row, p_val);
+        let P = CscMatrix::new(nx, nx, p_colptr, p_row, pdiag);
 
         let mut colptr = vec![0usize];
         let mut rows = Vec::new();
         let mut vals = Vec::new();
         for c in 0..ng {
-            rows.extend_from_slice(&[c, ng + c]);
-            vals.extend_from_slice(&[-cg[c], cg[c]]);
             for j in 0..3 {
-                rows.push(r_slk + 1 + j);
+                rows.push(j);
                 vals.push(g[(j, c)]);
             }
+            rows.extend_from_slice(&[3 + c, 3 + ng + c]);
+            vals.extend_from_slice(&[-1.0, 1.0]);
+            colptr.push(rows.len());
+        }
+        for j in 0..3 {
+            rows.extend_from_slice(&[j, r_slk + 1 + j]);
+            vals.extend_from_slice(&[1.0, -1.0]);
             colptr.push(rows.len());
         }
         rows.push(r_slk);
@@ -312,9 +311,13 @@ impl FixedQpAllocator {
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
         let mut q = vec![0.0; nx];
-        q[ng] = cfg.rho_slack;
+        q[ng + 3] = cfg.rho_slack;
         let b = vec![0.0; m];
-        let cones = [SupportedConeT::NonnegativeConeT(2 * ng), SupportedConeT::SecondOrderConeT(4)];
+        let cones = [
+            SupportedConeT::ZeroConeT(3),
+            SupportedConeT::NonnegativeConeT(2 * ng),
+            SupportedConeT::SecondOrderConeT(4),
+        ];
 
         let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
             .verbose(false)
@@ -348,7 +351,6 @@ impl FixedQpAllocator {
             shi: ghi.clone(),
             glo,
             ghi,
-            g,
             sigma,
             q,
             b,
@@ -386,21 +388,19 @@ impl FixedQpAllocator {
             hi[gi] = hi[gi].min(self.u_prev[i] + d);
         }
         for gi in 0..ng {
-            self.b[gi] = -lo[gi];
-            self.b[ng + gi] = hi[gi];
+            self.b[3 + gi] = -lo[gi] / self.cg[gi];
+            self.b[3 + ng + gi] = hi[gi] / self.cg[gi];
         }
-        let ts = Vector3::new(tau[0] / self.sigma[0], tau[1] / self.sigma[1], tau[2] / self.sigma[2]);
-        let ws = self.cfg.w_slack;
-        for gi in 0..ng {
-            self.q[gi] = -ws * self.g.column(gi).dot(&ts);
+        for j in 0..3 {
+            self.b[j] = tau[j] / self.sigma[j];
         }
+        self.q[..ng].iter_mut().for_each(|x| *x = 0.0);
         if self.cfg.w_change > 0.0 {
             for i in 0..n {
                 let gi = self.group[i];
                 self.q[gi] -= self.cfg.w_change * self.cg[gi] * self.u_prev[i] / (self.ci[i] * self.ci[i]);
             }
         }
-        self.b[2 * ng + 1..2 * ng + 4].copy_from_slice(ts.as_slice());
         let upd =
             |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
         self.solver.update_q(&self.q).map_err(upd)?;
@@ -460,14 +460,14 @@ impl FixedQpAllocator {
         check::all_finite("alloc.fixed_qp.u", u)?;
         for i in 0..n {
             check::in_range(&format!("alloc.fixed_qp.u[{i}]"), u[i], self.cfg.u_min[i], self.cfg.u_max[i])?;
-            if let Some(k) = (0..i).find(|&k| self.group[k] == self.group[i]) {
-                if u[k].to_bits() != u[i].to_bits() {
-                    return Err(MarineError::config(
-                        format!("alloc.fixed_qp.u[{i}]"),
-                        u[i],
-                        format!("equal to its paired u[{k}] = {}", u[k]),
-                    ));
-                }
+            if let Some(k) = (0..i).find(|&k| self.group[k] == self.group[i])
+                && u[k].to_bits() != u[i].to_bits()
+            {
+                return Err(MarineError::config(
+                    format!("alloc.fixed_qp.u[{i}]"),
+                    u[i],
+                    format!("equal to its paired u[{k}] = {}", u[k]),
+                ));
             }
         }
         self.u_prev.copy_from_slice(u);
@@ -680,7 +680,7 @@ mod tests {
         let c = ThrusterConfig::from_geometry(
             &[-30.0, -30.0, 30.0, -28.0, 20.0, -20.0],
             &[-4.0, 4.0, 0.0, 0.0, 0.0, 0.0],
-            &[0.0, 0.0, 1.5707963267948966, 1.5707963267948966, 0.7, -0.7],
+            &[0.0, 0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, 0.7, -0.7],
             &[-1e5; 6],
             &[1e5; 6],
         )

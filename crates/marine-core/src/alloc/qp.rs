@@ -35,7 +35,8 @@
 //! symbolic factorisation and all solver workspaces are reused. Clarabel (interior point) restarts
 //! its iterates from its own initial point.
 //!
-//! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` has no defined direction; it
+//! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` and below `1e-6` times the
+//! largest thrust of the step has no defined direction (interior-point residue); it
 //! turns (within its admissible interval of the step) towards the descent direction of the
 //! objective at `t_i = 0`, so that a thruster whose useful direction lies outside its rate-limited
 //! sector is not locked out (with the angle held, an unused thruster never turns and the demand
@@ -116,8 +117,6 @@ pub struct QpAllocator {
     sector_idx: Vec<[usize; 4]>,
     /// Scaled equality matrix G per thruster: `[G(0, tx), G(2, tx), G(1, ty), G(2, ty)]`.
     g_eq: Vec<[f64; 4]>,
-    /// First row of the slack cone.
-    r_slk: usize,
     q: Vec<f64>,
     b: Vec<f64>,
     alpha_prev: Vec<f64>,
@@ -202,40 +201,28 @@ impl QpAllocator {
         // column c of G as (row, value) pairs
         let g_col = |c: usize| -> [(usize, f64); 2] {
             let g = g_eq[c / 2];
-            if c % 2 == 0 { [(0, g[0]), (2, g[1])] } else { [(1, g[2]), (2, g[3])] }
+            if c.is_multiple_of(2) { [(0, g[0]), (2, g[1])] } else { [(1, g[2]), (2, g[3])] }
         };
 
-        let nx = 2 * n + 1;
-        // rows: 0..2n sector half-planes, then the slack cone (e, tau/sigma - G x) (4 rows), then
-        // 3 SOC rows per thruster
-        let r_slk = 2 * n;
+        let nx = 2 * n + 4;
+        // variables: x (2n), z (3), e; rows: 0..3 equality G x + z = tau_s, 3..3+2n sector
+        // half-planes, then the slack cone (e, z) (4 rows), then 3 SOC rows per thruster
+        let r_sec = 3;
+        let r_slk = r_sec + 2 * n;
         let r_soc = r_slk + 4;
         let m = r_soc + 3 * n;
 
-        // P (upper triangular, CSC): diag(w_i + w_c) + w_s G^T G on x, nothing on e
+        // P (upper triangular, CSC): diag(w_i + w_c) on x, w_s on z, nothing on e
         let mut p_colptr = vec![0usize];
         let mut p_row = Vec::new();
         let mut p_val = Vec::new();
-        for c in 0..2 * n {
-            for r in 0..=c {
-                let mut v = 0.0;
-                for (ra, va) in g_col(r) {
-                    for (rb, vb) in g_col(c) {
-                        if ra == rb {
-                            v += va * vb;
-                        }
-                    }
-                }
-                v *= cfg.w_slack;
-                if r == c {
-                    v += cfg.w_thrust[c / 2] + cfg.w_change;
-                }
-                p_row.push(r);
-                p_val.push(v);
+        for c in 0..nx {
+            if c < 2 * n + 3 {
+                p_row.push(c);
+                p_val.push(if c < 2 * n { cfg.w_thrust[c / 2] + cfg.w_change } else { cfg.w_slack });
             }
             p_colptr.push(p_row.len());
         }
-        p_colptr.push(p_row.len());
         let P = CscMatrix::new(nx, nx, p_colptr, p_row, p_val);
 
         // A (CSC)
@@ -245,17 +232,22 @@ impl QpAllocator {
         let mut sector_idx = vec![[0usize; 4]; n];
         for c in 0..2 * n {
             let i = c / 2;
-            // sector rows (values set per step), slack-cone rows (+G), thruster SOC row (-1)
-            sector_idx[i][2 * (c % 2)] = vals.len();
-            sector_idx[i][2 * (c % 2) + 1] = vals.len() + 1;
-            rows.extend_from_slice(&[2 * i, 2 * i + 1]);
-            vals.extend_from_slice(&[0.0, 0.0]);
+            // equality rows (G), sector rows (values set per step), thruster SOC row (-1)
             for (r, v) in g_col(c) {
-                rows.push(r_slk + 1 + r);
+                rows.push(r);
                 vals.push(v);
             }
+            sector_idx[i][2 * (c % 2)] = vals.len();
+            sector_idx[i][2 * (c % 2) + 1] = vals.len() + 1;
+            rows.extend_from_slice(&[r_sec + 2 * i, r_sec + 2 * i + 1]);
+            vals.extend_from_slice(&[0.0, 0.0]);
             rows.push(r_soc + 3 * i + 1 + c % 2);
             vals.push(-1.0);
+            colptr.push(rows.len());
+        }
+        for j in 0..3 {
+            rows.extend_from_slice(&[j, r_slk + 1 + j]);
+            vals.extend_from_slice(&[1.0, -1.0]);
             colptr.push(rows.len());
         }
         rows.push(r_slk);
@@ -265,12 +257,16 @@ impl QpAllocator {
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
         let mut q = vec![0.0; nx];
-        q[2 * n] = cfg.rho_slack;
+        q[2 * n + 3] = cfg.rho_slack;
         let mut b = vec![0.0; m];
         for i in 0..n {
             b[r_soc + 3 * i] = 1.0;
         }
-        let mut cones = vec![SupportedConeT::NonnegativeConeT(2 * n), SupportedConeT::SecondOrderConeT(4)];
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(3),
+            SupportedConeT::NonnegativeConeT(2 * n),
+            SupportedConeT::SecondOrderConeT(4),
+        ];
         cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
 
         let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
@@ -302,7 +298,6 @@ impl QpAllocator {
             a_nz,
             sector_idx,
             g_eq,
-            r_slk,
             q,
             b,
             alpha_prev,
@@ -327,11 +322,12 @@ impl QpAllocator {
         for &(s, e) in &self.cfg.forbidden[i] {
             let w = (e - s).rem_euclid(2.0 * PI);
             let a = ssa(s - ap);
-            if a > 0.0 {
+            // a = 0: a_prev on the sector's start, the sector lies ahead (counter-clockwise)
+            if a >= 0.0 {
                 hi = hi.min(a);
                 lo = lo.max(a + w - 2.0 * PI);
             } else {
-                // a <= 0: the sector lies behind (its end <= 0 as a_prev is admissible)
+                // a < 0: the sector lies behind (its end <= 0 as a_prev is admissible)
                 lo = lo.max((a + w).min(0.0));
                 hi = hi.min(a + 2.0 * PI);
             }
@@ -350,8 +346,9 @@ impl QpAllocator {
 
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
-    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`,
-    /// the descent direction of the module docs, or the previous angle when that is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
+    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`
+    /// and `< 1e-6 max_k |t_k|`, the descent direction of the module docs, or the previous angle when
+    /// that is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
     /// capped at `f_max,i`; both projections only remove interior-point residue of order `tol`.
     /// `tau_achieved = T(alpha) f` and `slack = tau - tau_achieved` are computed from the returned
     /// `(alpha, f)`. Errors: [`MarineError::Solver`] if Clarabel does not return `Solved` or
@@ -376,27 +373,24 @@ impl QpAllocator {
                 self.a_nz[idx[1]] = -sh;
                 self.a_nz[idx[2]] = -cl;
                 self.a_nz[idx[3]] = ch;
-                self.b[2 * i] = 0.0;
-                self.b[2 * i + 1] = 0.0;
+                self.b[3 + 2 * i] = 0.0;
+                self.b[3 + 2 * i + 1] = 0.0;
             } else {
                 // inactive rows 0 <= 1: kept in the pattern, strictly interior (a zero row with
                 // zero right-hand side would pin its slack at the cone boundary)
                 for &k in &idx {
                     self.a_nz[k] = 0.0;
                 }
-                self.b[2 * i] = 1.0;
-                self.b[2 * i + 1] = 1.0;
+                self.b[3 + 2 * i] = 1.0;
+                self.b[3 + 2 * i + 1] = 1.0;
             }
         }
-        let ts = Vector3::new(tau[0] / self.sigma[0], tau[1] / self.sigma[1], tau[2] / self.sigma[2]);
-        let ws = self.cfg.w_slack;
-        for (i, g) in self.g_eq.iter().enumerate() {
-            // q = -w_c x_prev - w_s G^T tau_s (from the expanded quadratic slack)
-            self.q[2 * i] = -self.cfg.w_change * self.t_prev[2 * i] - ws * (g[0] * ts[0] + g[1] * ts[2]);
-            self.q[2 * i + 1] = -self.cfg.w_change * self.t_prev[2 * i + 1] - ws * (g[2] * ts[1] + g[3] * ts[2]);
+        for i in 0..2 * n {
+            self.q[i] = -self.cfg.w_change * self.t_prev[i];
         }
-        let r = self.r_slk;
-        self.b[r + 1..r + 4].copy_from_slice(ts.as_slice());
+        for j in 0..3 {
+            self.b[j] = tau[j] / self.sigma[j];
+        }
         let upd =
             |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
         self.solver.update_A(&self.a_nz).map_err(upd)?;
@@ -416,32 +410,27 @@ impl QpAllocator {
                 ),
             ));
         }
-        // scaled residual G x - tau_s and the slack-cone dual (for the idle-thruster rule)
-        let mut res = -ts;
-        for (i, g) in self.g_eq.iter().enumerate() {
-            let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
-            res[0] += g[0] * xx;
-            res[1] += g[2] * xy;
-            res[2] += g[1] * xx + g[3] * xy;
-        }
-        let zs = Vector3::new(sol.z[r + 1], sol.z[r + 2], sol.z[r + 3]);
-        let wr = res * ws + zs;
+        // multiplier of the equality rows (for the idle-thruster rule)
+        let y = Vector3::new(sol.z[0], sol.z[1], sol.z[2]);
+        // largest thrust of the solution: "idle" is relative to it, so that a tiny demand (all
+        // thrusts tiny) is still allocated with exact directions
+        let mag_max = (0..n).map(|i| self.cfg.f_max[i] * sol.x[2 * i].hypot(sol.x[2 * i + 1])).fold(0.0, f64::max);
         for i in 0..n {
             let fmax = self.cfg.f_max[i];
             let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
             let (tx, ty) = (fmax * xx, fmax * xy);
             let mag = tx.hypot(ty);
             let mut a = self.alpha_prev[i];
-            if mag >= 1e-9 * fmax {
+            if mag >= 1e-9 * fmax || mag >= 1e-6 * mag_max {
                 let rel = ssa(ty.atan2(tx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
                 a = ssa(self.alpha_prev[i] + rel);
             } else {
                 // idle thruster: turn (within this step's interval) towards the descent direction
-                // -grad_x_i of the objective plus the slack-cone term at t_i = 0, so that an unused
-                // thruster is not locked out of a direction it cannot reach while idle
+                // -(grad_x_i objective + G_i^T y) at t_i = 0, so that an unused thruster is not
+                // locked out of a direction it cannot reach while idle
                 let g = self.g_eq[i];
-                let gx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * wr[0] + g[1] * wr[2]);
-                let gy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * wr[1] + g[3] * wr[2]);
+                let gx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * y[0] + g[1] * y[2]);
+                let gy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * y[1] + g[3] * y[2]);
                 if gx.hypot(gy) > 1e-6 * (self.cfg.w_thrust[i] + self.cfg.w_change) {
                     let rel = ssa(gy.atan2(gx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
                     a = ssa(self.alpha_prev[i] + rel);
@@ -558,6 +547,21 @@ mod tests {
     }
 
     #[test]
+    fn a_thruster_on_a_sector_start_does_not_step_into_it() {
+        // thruster 0 starts on the start (2.8 rad) of the forbidden arc through pi; a demand
+        // astern pulls it towards pi, which it must not enter
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.forbidden = vec![vec![(2.8, -2.8)], vec![], vec![]];
+        cfg.alpha0 = vec![2.8, 0.0, 0.0];
+        cfg.rate_max = vec![1.0; 3];
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        for _ in 0..20 {
+            let out = qp.allocate(&Vector3::new(-30.0, 0.5, 0.0)).unwrap();
+            assert!(out.alpha[0].abs() <= 2.8 + 1e-12, "thruster 0 at {}", out.alpha[0]);
+        }
+    }
+
+    #[test]
     fn saturated_surge_is_the_least_squares_fit() {
         // the attainable surge force is at most sum f_max (all thrusters forward, zero yaw moment:
         // the aft pair is symmetric, the bow thruster on the centre line); the projection of
@@ -582,7 +586,7 @@ mod tests {
         cfg.forbidden = vec![vec![(2.8, -2.8)], vec![], vec![(lo, hi)]];
         let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let mut prev = vec![0.0; 3];
+        let mut prev = [0.0; 3];
         for k in 0..300 {
             let tau = Vector3::new(
                 40.0 * (rng.random::<f64>() - 0.5),
