@@ -35,6 +35,11 @@
 //! symbolic factorisation and all solver workspaces are reused. Clarabel (interior point) restarts
 //! its iterates from its own initial point.
 //!
+//! Robustness: about one warm solve in 1e4 on CyberShip 3 demands stalls (zero residuals, duality
+//! gap stuck at a few %; also with the earlier formulation); the step is then re-solved by a
+//! second, pre-built solver with other settings (no equilibration, step fraction 0.99, iterative
+//! refinement), see [`QpAllocator::fallback_use`].
+//!
 //! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` and below `1e-6` times the
 //! largest thrust of the step has no defined direction (interior-point residue); it
 //! turns (within its admissible interval of the step) towards the descent direction of the
@@ -128,6 +133,10 @@ pub struct QpAllocator {
     out: AllocOutput,
     last_iterations: u32,
     last_status: SolverStatus,
+    /// Second solver (other settings) used when the primary does not converge.
+    fallback: DefaultSolver<f64>,
+    last_fallback: bool,
+    fallbacks: u64,
 }
 
 impl std::fmt::Debug for QpAllocator {
@@ -285,7 +294,16 @@ impl QpAllocator {
             .max_step_fraction(0.995)
             .build()
             .map_err(|e| MarineError::config("alloc.qp.settings", e, "valid Clarabel settings"))?;
+        // fallback for the rare stalls of the primary (duality gap stuck at a few % with zero
+        // residuals, ~1 in 1e4 warm solves on CyberShip 3 demands, also before the reformulation):
+        // no equilibration, step fraction 0.99, iterative refinement on
+        let mut fb_settings = settings.clone();
+        fb_settings.equilibrate_enable = false;
+        fb_settings.max_step_fraction = 0.99;
+        fb_settings.iterative_refinement_enable = true;
         let solver = DefaultSolver::new(&P, &q, &A, &b, &cones, settings)
+            .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
+        let fallback = DefaultSolver::new(&P, &q, &A, &b, &cones, fb_settings)
             .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
 
         let alpha_prev: Vec<f64> = cfg.alpha0.iter().map(|&a| ssa(a)).collect();
@@ -310,6 +328,9 @@ impl QpAllocator {
             cfg,
             last_iterations: 0,
             last_status: SolverStatus::Unsolved,
+            fallback,
+            last_fallback: false,
+            fallbacks: 0,
         })
     }
 
@@ -397,16 +418,27 @@ impl QpAllocator {
         self.solver.update_q(&self.q).map_err(upd)?;
         self.solver.update_b(&self.b).map_err(upd)?;
         self.solver.solve();
-        let sol = &self.solver.solution;
+        let solved = |st: SolverStatus| matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let primary = (self.solver.solution.status, self.solver.solution.iterations);
+        self.last_fallback = false;
+        if !solved(primary.0) {
+            self.fallback.update_A(&self.a_nz).map_err(upd)?;
+            self.fallback.update_q(&self.q).map_err(upd)?;
+            self.fallback.update_b(&self.b).map_err(upd)?;
+            self.fallback.solve();
+            self.last_fallback = true;
+            self.fallbacks += 1;
+        }
+        let sol = if self.last_fallback { &self.fallback.solution } else { &self.solver.solution };
         self.last_status = sol.status;
         self.last_iterations = sol.iterations;
-        if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        if !solved(sol.status) {
             return Err(solver_err(
                 sol.status,
                 sol.iterations,
                 format!(
-                    "r_prim = {:e}, r_dual = {:e}, tau = [{}, {}, {}]",
-                    sol.r_prim, sol.r_dual, tau[0], tau[1], tau[2]
+                    "r_prim = {:e}, r_dual = {:e}, cost = {:e} (dual {:e}), tau = [{}, {}, {}]; primary solve {:?} after {}",
+                    sol.r_prim, sol.r_dual, sol.obj_val, sol.obj_val_dual, tau[0], tau[1], tau[2], primary.0, primary.1
                 ),
             ));
         }
@@ -454,9 +486,14 @@ impl QpAllocator {
         (i < self.geom.n()).then(|| (self.lo_abs[i], self.hi_abs[i]))
     }
 
-    /// Status and iteration count of the last Clarabel solve.
+    /// Status and iteration count of the last Clarabel solve (of the fallback solver when it was used).
     pub fn last_solve(&self) -> (String, u32) {
         (format!("{:?}", self.last_status), self.last_iterations)
+    }
+
+    /// Whether the last step needed the fallback solver, and how many steps did so in total.
+    pub fn fallback_use(&self) -> (bool, u64) {
+        (self.last_fallback, self.fallbacks)
     }
 
     /// Slack normalisation `sigma` (N, N, N m).
