@@ -11,7 +11,7 @@ fn main() {
     for alloc in ["dynamic", "qp"] {
         for seed in 1..=3 {
             let mut o = Cs3Options::new(case, law, seed);
-            o.allocation = alloc.to_owned();
+            alloc.clone_into(&mut o.allocation);
             let t0 = std::time::Instant::now();
             match run_case(&o) {
                 Ok(t) => {

@@ -599,6 +599,31 @@ mod tests {
     }
 
     #[test]
+    fn a_long_random_walk_of_small_demands_never_fails() {
+        // CyberShip 3 settings of the case study; the primary solver stalls about once in 1e4
+        // steps on such demands (xorshift walk, seed fixed: at step 6132 on x86-64, where the
+        // earlier formulation stalled as well), the fallback must take over
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.rate_max = vec![1.0; 3];
+        cfg.w_change = 0.1;
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            f64::from(u32::try_from(state >> 32).unwrap()) / 4_294_967_296.0
+        };
+        let mut tau = Vector3::zeros();
+        for k in 0..7000 {
+            tau += Vector3::new(rnd() - 0.5, rnd() - 0.5, 0.3 * (rnd() - 0.5)) * 0.3;
+            tau *= 0.99;
+            let out = qp.allocate(&tau).unwrap_or_else(|e| panic!("step {k}: {e}"));
+            assert!(out.f.iter().zip([21.9, 21.9, 10.0]).all(|(f, m)| *f <= m));
+        }
+    }
+
+    #[test]
     fn saturated_surge_is_the_least_squares_fit() {
         // the attainable surge force is at most sum f_max (all thrusters forward, zero yaw moment:
         // the aft pair is symmetric, the bow thruster on the centre line); the projection of
