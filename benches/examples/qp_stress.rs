@@ -27,7 +27,12 @@ fn main() {
         tau += Vector3::new(rnd() - 0.5, rnd() - 0.5, 0.3 * (rnd() - 0.5)) * 0.3;
         tau *= 0.99;
         match qp.allocate(&tau) {
-            Ok(_) => hist[(qp.last_solve().1 as usize).min(63)] += 1,
+            Ok(_) => {
+                hist[(qp.last_solve().1 as usize).min(63)] += 1;
+                if qp.fallback_use().0 {
+                    println!("step {k}: fallback {:?}", qp.last_solve());
+                }
+            }
             Err(e) => {
                 fails += 1;
                 if fails < 5 {
@@ -35,6 +40,30 @@ fn main() {
                 }
             }
         }
+    }
+    // the supply six-thruster allocator with pairs and rate limits under a random walk too
+    let sc = marine_core::fdi::config::supply_six_thrusters();
+    let mut fcfg = marine_core::alloc::FixedQpConfig::new(
+        nalgebra::DMatrix::from_fn(3, 6, |r, i| sc.t_bar[(r, i)]),
+        &sc.u_min,
+        &sc.u_max,
+        0.1,
+    );
+    fcfg.rate_max = vec![2e5; 6];
+    fcfg.w_change = 0.1;
+    for pairs in [false, true] {
+        fcfg.pairs = if pairs { marine_core::fdi::config::PAIRS.to_vec() } else { Vec::new() };
+        let mut fq = marine_core::alloc::FixedQpAllocator::new(fcfg.clone()).unwrap();
+        let mut ffails = 0;
+        let mut t = Vector3::zeros();
+        for _ in 0..steps {
+            t += Vector3::new(rnd() - 0.5, rnd() - 0.5, 10.0 * (rnd() - 0.5)) * 6e4;
+            t *= 0.99;
+            if fq.allocate(&t).is_err() {
+                ffails += 1;
+            }
+        }
+        println!("fixed (pairs {pairs}): fails {ffails}");
     }
     let h: Vec<String> = hist.iter().enumerate().filter(|(_, c)| **c > 0).map(|(i, c)| format!("{i}:{c}")).collect();
     println!("fails {fails} iterations {}", h.join(" "));

@@ -624,6 +624,20 @@ mod tests {
     }
 
     #[test]
+    fn cybership3_case_with_qp_allocation_reaches_its_setpoint() {
+        // thesis Ch. 5 case 1 (DTVSC, EKF, 2000 s) with allocation "qp", seed 2 (which ended in a
+        // Clarabel MaxIterations error before the fallback): final errors as in tests/dp_cs3.rs
+        use crate::dpsystem::cs3::{Cs3Options, case_setpoints, run_case};
+        let mut o = Cs3Options::new(1, "dtvsc", 2);
+        "qp".clone_into(&mut o.allocation);
+        let t = run_case(&o).unwrap();
+        let sp = case_setpoints(1).unwrap().at(1e9);
+        let last = |c: &str| *t.column(c).unwrap().last().unwrap();
+        let e = [last("north") - sp[0], last("east") - sp[1], last("psi") - sp[2]];
+        assert!(e[0].abs() < 0.1 && e[1].abs() < 0.1 && e[2].abs() < 2f64.to_radians(), "{e:?}");
+    }
+
+    #[test]
     fn saturated_surge_is_the_least_squares_fit() {
         // the attainable surge force is at most sum f_max (all thrusters forward, zero yaw moment:
         // the aft pair is symmetric, the bow thruster on the centre line); the projection of
