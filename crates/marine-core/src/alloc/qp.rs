@@ -1,20 +1,21 @@
 //! Constrained thrust allocation as a second-order-cone QP solved by Clarabel.
 //!
-//! Variables `x = [x_1 .. x_n (2 each); e]`: the normalised extended thrusts `x_i = t_i / f_max,i`,
-//! `t_i = f_i [cos a_i; sin a_i]` (eq 4.66), and an epigraph variable `e` of the slack norm. The
-//! slack `z = tau_s - G x` on the normalised generalised force `tau_s = tau / sigma`
-//! (`G = diag(1/sigma) A diag(f_max)`, eq 4.67) is eliminated. Problem per step:
+//! Variables `[x_1 .. x_n (2 each); z (3); e]`: the normalised extended thrusts `x_i = t_i / f_max,i`,
+//! `t_i = f_i [cos a_i; sin a_i]` (eq 4.66), the slack `z` on the normalised generalised force
+//! `tau_s = tau / sigma` and an epigraph variable `e` of its norm (`G = diag(1/sigma) A diag(f_max)`,
+//! eq 4.67). Problem per step:
 //!
 //! ```text
-//! min  1/2 sum_i w_i |x_i|^2 + 1/2 w_c sum_i |x_i - x_i,prev|^2 + rho e + 1/2 w_s |tau_s - G x|^2
-//! s.t. |tau_s - G x| <= e                              (second-order cone, dimension 4: slack)
+//! min  1/2 sum_i w_i |x_i|^2 + 1/2 w_c sum_i |x_i - x_i,prev|^2 + rho e + 1/2 w_s |z|^2
+//! s.t. G x + z = tau_s                                  (zero cone: eq 4.67 with slack)
+//!      |z| <= e                                         (second-order cone, dimension 4)
 //!      |x_i| <= 1                                       (second-order cone: thrust circle)
 //!      x_i in the convex sector S_i(k)                 (two half-planes: azimuth rate, forbidden sectors)
 //! ```
 //!
 //! `sigma_j` normalises the generalised force (sum of f_max for forces, sum of f_max |l_i| for the
 //! moment). The 2-norm slack term `rho |z|` is an exact penalty: for `rho` above the norm of the
-//! multiplier of `G x = tau_s`, `z = 0` whenever `tau` is attainable; when it is not, both slack
+//! multiplier of the equality, `z = 0` whenever `tau` is attainable; when it is not, both slack
 //! terms are increasing functions of `|z|`, so the result is the (sigma-weighted) least-squares fit
 //! of `tau` over the attainable set, up to the small thrust-cost terms.
 //!
@@ -26,11 +27,13 @@
 //!
 //! Formulation choices (the "qpfast" subsection of DESIGN.md §4): the normalisation makes every
 //! coefficient O(1) (the 6-azimuth bench needs 8-9 instead of ~19 interior-point iterations); the
-//! elimination of the equality and of the split slack `s_plus - s_minus` of an L1 penalty cuts the
-//! KKT system from `7n + 15` to `7n + 5` rows; the slack becomes isotropic (2-norm) instead of L1.
+//! single slack cone replaces the L1 split `s_plus - s_minus` (KKT `7n + 11` instead of `7n + 15`
+//! rows); the slack becomes isotropic (2-norm) instead of L1. Eliminating `z` would save 6 more rows
+//! but puts the constant `w_s |tau_s|^2 / 2` into the objective, and Clarabel's relative-gap test
+//! then stops before the thrusts are optimal.
 //!
 //! Warm re-solve: one `DefaultSolver` is built at construction and kept; each step updates `q`
-//! (change penalty, `-w_s G^T tau_s`), `b` (tau, inactive sector rows) and the values of `A` (sector
+//! (change penalty), `b` (tau, inactive sector rows) and the values of `A` (sector
 //! rows) in place with a fixed sparsity pattern (`update_q`, `update_b`, `update_A`), so the KKT
 //! symbolic factorisation and all solver workspaces are reused. Clarabel (interior point) restarts
 //! its iterates from its own initial point.
@@ -74,7 +77,7 @@ pub struct QpConfig {
     pub w_thrust: Vec<f64>,
     /// Weight w_c (>= 0) on the change of normalised extended thrust between steps.
     pub w_change: f64,
-    /// L1 slack weight rho (> 0), on the normalised slack.
+    /// Weight rho (> 0) of the 2-norm of the normalised slack (exact penalty).
     pub rho_slack: f64,
     /// Quadratic slack weight w_s (> 0), on the normalised slack.
     pub w_slack: f64,
