@@ -1,30 +1,54 @@
 //! Constrained thrust allocation as a second-order-cone QP solved by Clarabel.
 //!
-//! Variables `x = [t (2n); s_plus (3); s_minus (3)]`: the extended thrusts `t_i = f_i [cos a_i; sin a_i]`
-//! (eq 4.66) and the slack `s = s_plus - s_minus` on the generalised force. Problem per step:
+//! Variables `[x_1 .. x_n (2 each); z (3); e]`: the normalised extended thrusts `x_i = t_i / f_max,i`,
+//! `t_i = f_i [cos a_i; sin a_i]` (eq 4.66), the slack `z` on the normalised generalised force
+//! `tau_s = tau / sigma` and an epigraph variable `e` of its norm (`G = diag(1/sigma) A diag(f_max)`,
+//! eq 4.67). Problem per step:
 //!
 //! ```text
-//! min  1/2 sum_i w_i |t_i / f_max,i|^2 + 1/2 w_c sum_i |(t_i - t_i,prev) / f_max,i|^2
-//!      + rho sum_j |s_j| / sigma_j + 1/2 w_s sum_j (s_j / sigma_j)^2
-//! s.t. A t + s = tau                                  (zero cone, eq 4.67 with slack)
-//!      |t_i| <= f_max,i                               (second-order cone: thrust circle)
-//!      t_i in the convex sector S_i(k)                (two half-planes: azimuth rate, forbidden sectors)
-//!      s_plus, s_minus >= 0
+//! min  1/2 sum_i w_i |x_i|^2 + 1/2 w_c sum_i |x_i - x_i,prev|^2 + rho e + 1/2 w_s |z|^2
+//! s.t. G x + z = tau_s                                  (zero cone: eq 4.67 with slack)
+//!      |z| <= e                                         (second-order cone, dimension 4)
+//!      |x_i| <= 1                                       (second-order cone: thrust circle)
+//!      x_i in the convex sector S_i(k)                 (two half-planes: azimuth rate, forbidden sectors)
 //! ```
 //!
-//! `sigma_j` normalises the slack (sum of f_max for forces, sum of f_max |l_i| for the moment). The
-//! L1 term is an exact penalty: for `rho` above the Lagrange multipliers, `s = 0` whenever `tau` is
-//! attainable; the quadratic term makes the infeasible case a weighted least-squares fit.
+//! `sigma_j` normalises the generalised force (sum of f_max for forces, sum of f_max |l_i| for the
+//! moment). The 2-norm slack term `rho |z|` is an exact penalty: for `rho` above the norm of the
+//! multiplier of the equality, `z = 0` whenever `tau` is attainable; when it is not, both slack
+//! terms are increasing functions of `|z|`, so the result is the (sigma-weighted) least-squares fit
+//! of `tau` over the attainable set, up to the small thrust-cost terms.
 //!
 //! Sector S_i(k): the admissible azimuths reachable in one step, `[a_prev - r h, a_prev + r h]` minus
 //! the forbidden sectors, restricted to the connected interval containing `a_prev` and, when that
 //! interval spans more than pi, to the half-plane of span pi inside it closest to being centred on
-//! `a_prev` (convexification, conservative). No rate limit and no forbidden sector: no constraint.
+//! `a_prev` (convexification, conservative). No rate limit and no forbidden sector: the two rows are
+//! kept as `0 <= 1`.
+//!
+//! Formulation choices (the "qpfast" subsection of DESIGN.md §4): the normalisation makes every
+//! coefficient O(1) (the 6-azimuth bench needs 8-9 instead of ~19 interior-point iterations); the
+//! single slack cone replaces the L1 split `s_plus - s_minus` (KKT `7n + 11` instead of `7n + 15`
+//! rows); the slack becomes isotropic (2-norm) instead of L1. Eliminating `z` would save 6 more rows
+//! but puts the constant `w_s |tau_s|^2 / 2` into the objective, and Clarabel's relative-gap test
+//! then stops before the thrusts are optimal.
 //!
 //! Warm re-solve: one `DefaultSolver` is built at construction and kept; each step updates `q`
-//! (change penalty), `b` (tau) and the values of `A` (sector rows) in place with a fixed sparsity
-//! pattern (`update_q`, `update_b`, `update_A`), so the KKT symbolic factorisation and all solver
-//! workspaces are reused. Clarabel (interior point) restarts its iterates from its own initial point.
+//! (change penalty), `b` (tau, inactive sector rows) and the values of `A` (sector
+//! rows) in place with a fixed sparsity pattern (`update_q`, `update_b`, `update_A`), so the KKT
+//! symbolic factorisation and all solver workspaces are reused. Clarabel (interior point) restarts
+//! its iterates from its own initial point.
+//!
+//! Robustness: about one warm solve in 1e4 on CyberShip 3 demands stalls (zero residuals, duality
+//! gap stuck at a few %; also with the earlier formulation); the step is then re-solved by a
+//! second, pre-built solver with other settings (no equilibration, step fraction 0.99, iterative
+//! refinement), see [`QpAllocator::fallback_use`].
+//!
+//! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` and below `1e-6` times the
+//! largest thrust of the step has no defined direction (interior-point residue); it
+//! turns (within its admissible interval of the step) towards the descent direction of the
+//! objective at `t_i = 0`, so that a thruster whose useful direction lies outside its rate-limited
+//! sector is not locked out (with the angle held, an unused thruster never turns and the demand
+//! stays unmet, e.g. CyberShip 3 with sway demand and thrusters starting at 0 rad).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -53,7 +77,7 @@ pub struct QpConfig {
     pub w_thrust: Vec<f64>,
     /// Weight w_c (>= 0) on the change of normalised extended thrust between steps.
     pub w_change: f64,
-    /// L1 slack weight rho (> 0), on the normalised slack.
+    /// Weight rho (> 0) of the 2-norm of the normalised slack (exact penalty).
     pub rho_slack: f64,
     /// Quadratic slack weight w_s (> 0), on the normalised slack.
     pub w_slack: f64,
@@ -61,13 +85,15 @@ pub struct QpConfig {
     pub h: f64,
     /// Clarabel iteration limit.
     pub max_iter: u32,
-    /// Clarabel feasibility and gap tolerance.
+    /// Clarabel feasibility tolerance (primal and dual residuals, relative).
     pub tol: f64,
+    /// Clarabel duality-gap tolerance (absolute and relative).
+    pub tol_gap: f64,
 }
 
 impl QpConfig {
     /// Defaults for `n` thrusters with limits `f_max`: no rate limits, no forbidden sectors,
-    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`.
+    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`, `tol_gap = 1e-8`.
     pub fn new(f_max: &[f64], h: f64) -> Self {
         let n = f_max.len();
         Self {
@@ -82,6 +108,7 @@ impl QpConfig {
             h,
             max_iter: 50,
             tol: 1e-10,
+            tol_gap: 1e-8,
         }
     }
 }
@@ -96,6 +123,8 @@ pub struct QpAllocator {
     a_nz: Vec<f64>,
     /// nzval positions of the sector rows: per thruster `[tx_row1, tx_row2, ty_row1, ty_row2]`.
     sector_idx: Vec<[usize; 4]>,
+    /// Scaled equality matrix G per thruster: `[G(0, tx), G(2, tx), G(1, ty), G(2, ty)]`.
+    g_eq: Vec<[f64; 4]>,
     q: Vec<f64>,
     b: Vec<f64>,
     alpha_prev: Vec<f64>,
@@ -107,6 +136,10 @@ pub struct QpAllocator {
     out: AllocOutput,
     last_iterations: u32,
     last_status: SolverStatus,
+    /// Second solver (other settings) used when the primary does not converge.
+    fallback: DefaultSolver<f64>,
+    last_fallback: bool,
+    fallbacks: u64,
 }
 
 impl std::fmt::Debug for QpAllocator {
@@ -160,6 +193,7 @@ impl QpAllocator {
         check::positive("alloc.qp.w_slack", cfg.w_slack)?;
         check::positive("alloc.qp.h", cfg.h)?;
         check::positive("alloc.qp.tol", cfg.tol)?;
+        check::positive("alloc.qp.tol_gap", cfg.tol_gap)?;
         if cfg.max_iter == 0 {
             return Err(MarineError::config("alloc.qp.max_iter", 0, ">= 1"));
         }
@@ -168,36 +202,37 @@ impl QpAllocator {
         let msum: f64 = (0..n).map(|i| cfg.f_max[i] * geom.lx()[i].hypot(geom.ly()[i])).sum::<f64>().max(1e-6 * fsum);
         let sigma = Vector3::new(fsum, fsum, msum);
 
-        let nx = 2 * n + 6;
-        // rows: 0..3 equality, 3..9 slack >= 0, 9..9+2n sector half-planes, then 3 SOC rows per thruster
-        let r_sec = 9;
-        let r_soc = 9 + 2 * n;
+        // scaled equality matrix G (3 x 2n): G x = tau / sigma for x_i = t_i / f_max,i; per thruster
+        // [G(0, tx), G(2, tx), G(1, ty), G(2, ty)]
+        let g_eq: Vec<[f64; 4]> = (0..n)
+            .map(|i| {
+                let fm = cfg.f_max[i];
+                [fm / sigma[0], -geom.ly()[i] * fm / sigma[2], fm / sigma[1], geom.lx()[i] * fm / sigma[2]]
+            })
+            .collect();
+        // column c of G as (row, value) pairs
+        let g_col = |c: usize| -> [(usize, f64); 2] {
+            let g = g_eq[c / 2];
+            if c.is_multiple_of(2) { [(0, g[0]), (2, g[1])] } else { [(1, g[2]), (2, g[3])] }
+        };
+
+        let nx = 2 * n + 4;
+        // variables: x (2n), z (3), e; rows: 0..3 equality G x + z = tau_s, 3..3+2n sector
+        // half-planes, then the slack cone (e, z) (4 rows), then 3 SOC rows per thruster
+        let r_sec = 3;
+        let r_slk = r_sec + 2 * n;
+        let r_soc = r_slk + 4;
         let m = r_soc + 3 * n;
 
-        // P (upper triangular, CSC)
+        // P (upper triangular, CSC): diag(w_i + w_c) on x, w_s on z, nothing on e
         let mut p_colptr = vec![0usize];
         let mut p_row = Vec::new();
         let mut p_val = Vec::new();
-        for i in 0..n {
-            let d = (cfg.w_thrust[i] + cfg.w_change) / (cfg.f_max[i] * cfg.f_max[i]);
-            for c in 0..2 {
-                p_row.push(2 * i + c);
-                p_val.push(d);
-                p_colptr.push(p_row.len());
+        for c in 0..nx {
+            if c < 2 * n + 3 {
+                p_row.push(c);
+                p_val.push(if c < 2 * n { cfg.w_thrust[c / 2] + cfg.w_change } else { cfg.w_slack });
             }
-        }
-        for j in 0..3 {
-            // s_plus_j column
-            p_row.push(2 * n + j);
-            p_val.push(cfg.w_slack / (sigma[j] * sigma[j]));
-            p_colptr.push(p_row.len());
-        }
-        for j in 0..3 {
-            // s_minus_j column: coupling with s_plus_j, then diagonal
-            p_row.push(2 * n + j);
-            p_val.push(-cfg.w_slack / (sigma[j] * sigma[j]));
-            p_row.push(2 * n + 3 + j);
-            p_val.push(cfg.w_slack / (sigma[j] * sigma[j]));
             p_colptr.push(p_row.len());
         }
         let P = CscMatrix::new(nx, nx, p_colptr, p_row, p_val);
@@ -207,43 +242,43 @@ impl QpAllocator {
         let mut rows = Vec::new();
         let mut vals = Vec::new();
         let mut sector_idx = vec![[0usize; 4]; n];
-        for i in 0..n {
-            // t_x,i: eq rows 0 and 2, sector rows, SOC row 1 of thruster i
-            rows.extend_from_slice(&[0, 2, r_sec + 2 * i, r_sec + 2 * i + 1, r_soc + 3 * i + 1]);
-            vals.extend_from_slice(&[1.0, -geom.ly()[i], 0.0, 0.0, -1.0]);
-            sector_idx[i][0] = vals.len() - 3;
-            sector_idx[i][1] = vals.len() - 2;
-            colptr.push(rows.len());
-            // t_y,i
-            rows.extend_from_slice(&[1, 2, r_sec + 2 * i, r_sec + 2 * i + 1, r_soc + 3 * i + 2]);
-            vals.extend_from_slice(&[1.0, geom.lx()[i], 0.0, 0.0, -1.0]);
-            sector_idx[i][2] = vals.len() - 3;
-            sector_idx[i][3] = vals.len() - 2;
+        for c in 0..2 * n {
+            let i = c / 2;
+            // equality rows (G), sector rows (values set per step), thruster SOC row (-1)
+            for (r, v) in g_col(c) {
+                rows.push(r);
+                vals.push(v);
+            }
+            sector_idx[i][2 * (c % 2)] = vals.len();
+            sector_idx[i][2 * (c % 2) + 1] = vals.len() + 1;
+            rows.extend_from_slice(&[r_sec + 2 * i, r_sec + 2 * i + 1]);
+            vals.extend_from_slice(&[0.0, 0.0]);
+            rows.push(r_soc + 3 * i + 1 + c % 2);
+            vals.push(-1.0);
             colptr.push(rows.len());
         }
         for j in 0..3 {
-            rows.extend_from_slice(&[j, 3 + j]);
+            rows.extend_from_slice(&[j, r_slk + 1 + j]);
             vals.extend_from_slice(&[1.0, -1.0]);
             colptr.push(rows.len());
         }
-        for j in 0..3 {
-            rows.extend_from_slice(&[j, 6 + j]);
-            vals.extend_from_slice(&[-1.0, -1.0]);
-            colptr.push(rows.len());
-        }
+        rows.push(r_slk);
+        vals.push(-1.0);
+        colptr.push(rows.len());
         let a_nz = vals.clone();
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
         let mut q = vec![0.0; nx];
-        for j in 0..3 {
-            q[2 * n + j] = cfg.rho_slack / sigma[j];
-            q[2 * n + 3 + j] = cfg.rho_slack / sigma[j];
-        }
+        q[2 * n + 3] = cfg.rho_slack;
         let mut b = vec![0.0; m];
         for i in 0..n {
-            b[r_soc + 3 * i] = cfg.f_max[i];
+            b[r_soc + 3 * i] = 1.0;
         }
-        let mut cones = vec![SupportedConeT::ZeroConeT(3), SupportedConeT::NonnegativeConeT(6 + 2 * n)];
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(3),
+            SupportedConeT::NonnegativeConeT(2 * n),
+            SupportedConeT::SecondOrderConeT(4),
+        ];
         cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
 
         let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
@@ -252,14 +287,26 @@ impl QpAllocator {
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
             .tol_feas(cfg.tol)
-            .tol_gap_abs(cfg.tol)
-            .tol_gap_rel(cfg.tol)
-            // the KKT system (~40 rows, regularised LDL) is solved to ~1e-15 without iterative
+            .tol_gap_abs(cfg.tol_gap)
+            .tol_gap_rel(cfg.tol_gap)
+            // the KKT system (~30 rows, regularised LDL) is solved to ~1e-15 without iterative
             // refinement; refinement costs ~30 % of the solve (callgrind) for no change of the result
             .iterative_refinement_enable(false)
+            // 0.995 instead of 0.99: -0.8 iterations per warm solve (8.3 instead of 9.1) on the
+            // qp_warm benches, no failure seen
+            .max_step_fraction(0.995)
             .build()
             .map_err(|e| MarineError::config("alloc.qp.settings", e, "valid Clarabel settings"))?;
+        // fallback for the rare stalls of the primary (duality gap stuck at a few % with zero
+        // residuals, ~1 in 1e4 warm solves on CyberShip 3 demands, also before the reformulation):
+        // no equilibration, step fraction 0.99, iterative refinement on
+        let mut fb_settings = settings.clone();
+        fb_settings.equilibrate_enable = false;
+        fb_settings.max_step_fraction = 0.99;
+        fb_settings.iterative_refinement_enable = true;
         let solver = DefaultSolver::new(&P, &q, &A, &b, &cones, settings)
+            .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
+        let fallback = DefaultSolver::new(&P, &q, &A, &b, &cones, fb_settings)
             .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
 
         let alpha_prev: Vec<f64> = cfg.alpha0.iter().map(|&a| ssa(a)).collect();
@@ -271,6 +318,7 @@ impl QpAllocator {
             solver,
             a_nz,
             sector_idx,
+            g_eq,
             q,
             b,
             alpha_prev,
@@ -283,6 +331,9 @@ impl QpAllocator {
             cfg,
             last_iterations: 0,
             last_status: SolverStatus::Unsolved,
+            fallback,
+            last_fallback: false,
+            fallbacks: 0,
         })
     }
 
@@ -295,11 +346,12 @@ impl QpAllocator {
         for &(s, e) in &self.cfg.forbidden[i] {
             let w = (e - s).rem_euclid(2.0 * PI);
             let a = ssa(s - ap);
-            if a > 0.0 {
+            // a = 0: a_prev on the sector's start, the sector lies ahead (counter-clockwise)
+            if a >= 0.0 {
                 hi = hi.min(a);
                 lo = lo.max(a + w - 2.0 * PI);
             } else {
-                // a <= 0: the sector lies behind (its end <= 0 as a_prev is admissible)
+                // a < 0: the sector lies behind (its end <= 0 as a_prev is admissible)
                 lo = lo.max((a + w).min(0.0));
                 hi = hi.min(a + 2.0 * PI);
             }
@@ -318,8 +370,9 @@ impl QpAllocator {
 
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
-    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (held at the previous angle when
-    /// `|t_i| < 1e-9 f_max,i`), then projected on the step's admissible interval and `f_i = |t_i|`
+    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`
+    /// and `< 1e-6 max_k |t_k|`, the descent direction of the module docs, or the previous angle when
+    /// that is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
     /// capped at `f_max,i`; both projections only remove interior-point residue of order `tol`.
     /// `tau_achieved = T(alpha) f` and `slack = tau - tau_achieved` are computed from the returned
     /// `(alpha, f)`. Errors: [`MarineError::Solver`] if Clarabel does not return `Solved` or
@@ -344,51 +397,85 @@ impl QpAllocator {
                 self.a_nz[idx[1]] = -sh;
                 self.a_nz[idx[2]] = -cl;
                 self.a_nz[idx[3]] = ch;
+                self.b[3 + 2 * i] = 0.0;
+                self.b[3 + 2 * i + 1] = 0.0;
             } else {
+                // inactive rows 0 <= 1: kept in the pattern, strictly interior (a zero row with
+                // zero right-hand side would pin its slack at the cone boundary)
                 for &k in &idx {
                     self.a_nz[k] = 0.0;
                 }
+                self.b[3 + 2 * i] = 1.0;
+                self.b[3 + 2 * i + 1] = 1.0;
             }
         }
-        for i in 0..n {
-            let s2 = self.cfg.w_change / (self.cfg.f_max[i] * self.cfg.f_max[i]);
-            self.q[2 * i] = -s2 * self.t_prev[2 * i];
-            self.q[2 * i + 1] = -s2 * self.t_prev[2 * i + 1];
+        for i in 0..2 * n {
+            self.q[i] = -self.cfg.w_change * self.t_prev[i];
         }
-        self.b[..3].copy_from_slice(tau.as_slice());
+        for j in 0..3 {
+            self.b[j] = tau[j] / self.sigma[j];
+        }
         let upd =
             |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
         self.solver.update_A(&self.a_nz).map_err(upd)?;
         self.solver.update_q(&self.q).map_err(upd)?;
         self.solver.update_b(&self.b).map_err(upd)?;
         self.solver.solve();
-        let sol = &self.solver.solution;
+        let solved = |st: SolverStatus| matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let primary = (self.solver.solution.status, self.solver.solution.iterations);
+        self.last_fallback = false;
+        if !solved(primary.0) {
+            self.fallback.update_A(&self.a_nz).map_err(upd)?;
+            self.fallback.update_q(&self.q).map_err(upd)?;
+            self.fallback.update_b(&self.b).map_err(upd)?;
+            self.fallback.solve();
+            self.last_fallback = true;
+            self.fallbacks += 1;
+        }
+        let sol = if self.last_fallback { &self.fallback.solution } else { &self.solver.solution };
         self.last_status = sol.status;
         self.last_iterations = sol.iterations;
-        if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        if !solved(sol.status) {
             return Err(solver_err(
                 sol.status,
                 sol.iterations,
                 format!(
-                    "r_prim = {:e}, r_dual = {:e}, tau = [{}, {}, {}]",
-                    sol.r_prim, sol.r_dual, tau[0], tau[1], tau[2]
+                    "r_prim = {:e}, r_dual = {:e}, cost = {:e} (dual {:e}), tau = [{}, {}, {}]; primary solve {:?} after {}",
+                    sol.r_prim, sol.r_dual, sol.obj_val, sol.obj_val_dual, tau[0], tau[1], tau[2], primary.0, primary.1
                 ),
             ));
         }
+        // multiplier of the equality rows (for the idle-thruster rule)
+        let y = Vector3::new(sol.z[0], sol.z[1], sol.z[2]);
+        // largest thrust of the solution: "idle" is relative to it, so that a tiny demand (all
+        // thrusts tiny) is still allocated with exact directions
+        let mag_max = (0..n).map(|i| self.cfg.f_max[i] * sol.x[2 * i].hypot(sol.x[2 * i + 1])).fold(0.0, f64::max);
         for i in 0..n {
-            let (tx, ty) = (sol.x[2 * i], sol.x[2 * i + 1]);
-            let mag = tx.hypot(ty);
             let fmax = self.cfg.f_max[i];
+            let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
+            let (tx, ty) = (fmax * xx, fmax * xy);
+            let mag = tx.hypot(ty);
             let mut a = self.alpha_prev[i];
-            if mag >= 1e-9 * fmax {
+            if mag >= 1e-9 * fmax || mag >= 1e-6 * mag_max {
                 let rel = ssa(ty.atan2(tx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
                 a = ssa(self.alpha_prev[i] + rel);
+            } else {
+                // idle thruster: turn (within this step's interval) towards the descent direction
+                // -(grad_x_i objective + G_i^T y) at t_i = 0, so that an unused thruster is not
+                // locked out of a direction it cannot reach while idle
+                let g = self.g_eq[i];
+                let gx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * y[0] + g[1] * y[2]);
+                let gy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * y[1] + g[3] * y[2]);
+                if gx.hypot(gy) > 1e-6 * (self.cfg.w_thrust[i] + self.cfg.w_change) {
+                    let rel = ssa(gy.atan2(gx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
+                    a = ssa(self.alpha_prev[i] + rel);
+                }
             }
             self.out.alpha[i] = a;
             self.out.f[i] = mag.min(fmax);
             self.out.saturated[i] = mag >= fmax * (1.0 - 1e-6);
-            self.t_prev[2 * i] = tx;
-            self.t_prev[2 * i + 1] = ty;
+            self.t_prev[2 * i] = xx;
+            self.t_prev[2 * i + 1] = xy;
             self.alpha_prev[i] = a;
         }
         self.out.scale = 1.0;
@@ -402,9 +489,14 @@ impl QpAllocator {
         (i < self.geom.n()).then(|| (self.lo_abs[i], self.hi_abs[i]))
     }
 
-    /// Status and iteration count of the last Clarabel solve.
+    /// Status and iteration count of the last Clarabel solve (of the fallback solver when it was used).
     pub fn last_solve(&self) -> (String, u32) {
         (format!("{:?}", self.last_status), self.last_iterations)
+    }
+
+    /// Whether the last step needed the fallback solver, and how many steps did so in total.
+    pub fn fallback_use(&self) -> (bool, u64) {
+        (self.last_fallback, self.fallbacks)
     }
 
     /// Slack normalisation `sigma` (N, N, N m).
@@ -467,7 +559,130 @@ mod tests {
         let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
         let tau = Vector3::new(5.0, 2.0, 1.0);
         let out = qp.allocate(&tau).unwrap();
-        assert_relative_eq!(out.tau_achieved, tau, epsilon = 1e-7);
+        // independent: T(alpha) f from the closed form of eq (5.1)
+        let t = cs3().t_matrix(out.alpha.as_slice()).unwrap();
+        assert_relative_eq!(t * &out.f, DVector::from_column_slice(tau.as_slice()), epsilon = 1e-9);
+    }
+
+    #[test]
+    fn idle_thrusters_turn_out_of_a_rate_limited_lock() {
+        // all thrusters start at 0 rad with 0.05 rad/step; a sway + yaw demand is attainable only
+        // after the aft pair and the bow thruster turned (they have no thrust in their initial sector)
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.rate_max = vec![0.5; 3];
+        cfg.w_change = 0.1;
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let tau = Vector3::new(5.0, 4.0, 1.0);
+        let first = qp.allocate(&tau).unwrap().slack.norm();
+        assert!(first > 1.0, "the first step cannot meet the demand: slack {first}");
+        for _ in 0..200 {
+            qp.allocate(&tau).unwrap();
+        }
+        let out = qp.output();
+        let t = cs3().t_matrix(out.alpha.as_slice()).unwrap();
+        let achieved = t * &out.f;
+        for j in 0..3 {
+            assert!((achieved[j] - tau[j]).abs() <= 1e-9 * 53.8, "dof {j}: {} vs {}", achieved[j], tau[j]);
+        }
+    }
+
+    #[test]
+    fn a_thruster_on_a_sector_start_does_not_step_into_it() {
+        // thruster 0 starts on the start (2.8 rad) of the forbidden arc through pi; a demand
+        // astern pulls it towards pi, which it must not enter
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.forbidden = vec![vec![(2.8, -2.8)], vec![], vec![]];
+        cfg.alpha0 = vec![2.8, 0.0, 0.0];
+        cfg.rate_max = vec![1.0; 3];
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        for _ in 0..20 {
+            let out = qp.allocate(&Vector3::new(-30.0, 0.5, 0.0)).unwrap();
+            assert!(out.alpha[0].abs() <= 2.8 + 1e-12, "thruster 0 at {}", out.alpha[0]);
+        }
+    }
+
+    #[test]
+    fn a_long_random_walk_of_small_demands_never_fails() {
+        // CyberShip 3 settings of the case study; the primary solver stalls about once in 1e4
+        // steps on such demands (xorshift walk, seed fixed: at step 6132 on x86-64, where the
+        // earlier formulation stalled as well), the fallback must take over
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.rate_max = vec![1.0; 3];
+        cfg.w_change = 0.1;
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            f64::from(u32::try_from(state >> 32).unwrap()) / 4_294_967_296.0
+        };
+        let mut tau = Vector3::zeros();
+        for k in 0..7000 {
+            tau += Vector3::new(rnd() - 0.5, rnd() - 0.5, 0.3 * (rnd() - 0.5)) * 0.3;
+            tau *= 0.99;
+            let out = qp.allocate(&tau).unwrap_or_else(|e| panic!("step {k}: {e}"));
+            assert!(out.f.iter().zip([21.9, 21.9, 10.0]).all(|(f, m)| *f <= m));
+        }
+    }
+
+    #[test]
+    fn cybership3_case_with_qp_allocation_reaches_its_setpoint() {
+        // thesis Ch. 5 case 1 (DTVSC, EKF, 2000 s) with allocation "qp", seed 2 (which ended in a
+        // Clarabel MaxIterations error before the fallback): final errors as in tests/dp_cs3.rs
+        use crate::dpsystem::cs3::{Cs3Options, case_setpoints, run_case};
+        let mut o = Cs3Options::new(1, "dtvsc", 2);
+        "qp".clone_into(&mut o.allocation);
+        let t = run_case(&o).unwrap();
+        let sp = case_setpoints(1).unwrap().at(1e9);
+        let last = |c: &str| *t.column(c).unwrap().last().unwrap();
+        let e = [last("north") - sp[0], last("east") - sp[1], last("psi") - sp[2]];
+        assert!(e[0].abs() < 0.1 && e[1].abs() < 0.1 && e[2].abs() < 2f64.to_radians(), "{e:?}");
+    }
+
+    #[test]
+    fn saturated_surge_is_the_least_squares_fit() {
+        // the attainable surge force is at most sum f_max (all thrusters forward, zero yaw moment:
+        // the aft pair is symmetric, the bow thruster on the centre line); the projection of
+        // (100, 0, 0) on the attainable set is that point (its normal cone is the +X axis)
+        let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
+        let out = qp.allocate(&Vector3::new(100.0, 0.0, 0.0)).unwrap();
+        assert_relative_eq!(out.tau_achieved, Vector3::new(53.8, 0.0, 0.0), epsilon = 1e-6);
+        for (f, m) in out.f.iter().zip([21.9, 21.9, 10.0]) {
+            assert!(*f <= m && *f >= m * (1.0 - 1e-7), "{f} vs {m}");
+        }
+    }
+
+    #[test]
+    fn limits_rates_and_forbidden_sectors_hold_under_random_demands() {
+        use rand::RngExt;
+        use rand::SeedableRng;
+        let f_max = [21.9, 21.9, 10.0];
+        let mut cfg = QpConfig::new(&f_max, 0.1);
+        cfg.rate_max = vec![0.3, 0.3, 0.5];
+        cfg.w_change = 0.1;
+        let (lo, hi) = (PI / 2.0 - 0.4, PI / 2.0 + 0.4);
+        cfg.forbidden = vec![vec![(2.8, -2.8)], vec![], vec![(lo, hi)]];
+        let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut prev = [0.0; 3];
+        for k in 0..300 {
+            let tau = Vector3::new(
+                40.0 * (rng.random::<f64>() - 0.5),
+                30.0 * (rng.random::<f64>() - 0.5),
+                10.0 * (rng.random::<f64>() - 0.5),
+            );
+            let out = qp.allocate(&tau).unwrap().clone();
+            for i in 0..3 {
+                assert!(out.f[i] <= f_max[i], "step {k} thruster {i}: f {}", out.f[i]);
+                assert!(ssa(out.alpha[i] - prev[i]).abs() <= [0.03, 0.03, 0.05][i] + 1e-12, "step {k} rate {i}");
+            }
+            assert!(out.alpha[0].abs() <= 2.8 + 1e-12, "step {k}: thruster 0 at {}", out.alpha[0]);
+            assert!(!(out.alpha[2] > lo + 1e-12 && out.alpha[2] < hi - 1e-12), "step {k}: bow at {}", out.alpha[2]);
+            // exact accounting: achieved + slack = demand
+            assert_relative_eq!(out.tau_achieved + out.slack, tau, epsilon = 1e-12);
+            prev.copy_from_slice(out.alpha.as_slice());
+        }
     }
 
     #[test]
