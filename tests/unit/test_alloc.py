@@ -276,5 +276,11 @@ def test_qp_errors() -> None:
         dp.QpAllocator(LX, LY, [1.0, -1.0, 1.0], 0.1)
     with pytest.raises(marine.SolverError, match="MaxIterations"):
         qp(max_iter=1).allocate([5.0, 2.0, 1.0])
+    with pytest.raises(marine.ConfigError, match="tol_gap"):
+        qp(tol_gap=0.0)
+    # a solve within the iteration limit needs no backup solver
+    q = qp()
+    q.allocate([5.0, 2.0, 1.0])
+    assert q.fallback_use() == (False, 0)
     with pytest.raises(marine.ConfigError):
         dp.StaticAllocator(LX, LY[:2], FMAX, 0.1)

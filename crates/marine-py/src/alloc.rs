@@ -272,7 +272,7 @@ struct QpAllocator {
 #[pymethods]
 impl QpAllocator {
     #[new]
-    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10))]
+    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8))]
     fn new(
         lx: PyReadonlyArray1<'_, f64>,
         ly: PyReadonlyArray1<'_, f64>,
@@ -287,6 +287,7 @@ impl QpAllocator {
         w_slack: f64,
         max_iter: u32,
         tol: f64,
+        tol_gap: f64,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
@@ -309,6 +310,7 @@ impl QpAllocator {
         cfg.w_slack = w_slack;
         cfg.max_iter = max_iter;
         cfg.tol = tol;
+        cfg.tol_gap = tol_gap;
         Ok(Self { inner: CoreQp::new(g, cfg).py()?, n })
     }
 
@@ -345,6 +347,11 @@ impl QpAllocator {
     /// (status, iterations) of the last Clarabel solve.
     fn last_solve(&self) -> (String, u32) {
         self.inner.last_solve()
+    }
+
+    /// (whether the last step needed the backup solver, number of steps that did so).
+    fn fallback_use(&self) -> (bool, u64) {
+        self.inner.fallback_use()
     }
 
     /// Current azimuth angles (rad).

@@ -218,7 +218,7 @@ class QpAllocator:
     w_thrust : weights on the normalised thrust, shape (n,)
     w_change : weight on the change of normalised extended thrust
     rho_slack, w_slack : 2-norm (exact penalty) and quadratic weights on the normalised slack
-    max_iter, tol : Clarabel iteration limit and tolerance
+    max_iter, tol, tol_gap : Clarabel iteration limit, feasibility and gap tolerances
 
     Raises
     ------
@@ -241,6 +241,7 @@ class QpAllocator:
         w_slack: float = 1e4,
         max_iter: int = 50,
         tol: float = 1e-10,
+        tol_gap: float = 1e-8,
     ) -> None:
         fb = None if forbidden is None else [[(float(a), float(b)) for a, b in s] for s in forbidden]
         self._c = _core.QpAllocator(
@@ -257,6 +258,7 @@ class QpAllocator:
             float(w_slack),
             int(max_iter),
             float(tol),
+            float(tol_gap),
         )
 
     def allocate(self, tau: npt.ArrayLike) -> AllocResult:
@@ -274,6 +276,10 @@ class QpAllocator:
     def last_solve(self) -> tuple[str, int]:
         """(Clarabel status, iterations) of the last solve."""
         return self._c.last_solve()
+
+    def fallback_use(self) -> tuple[bool, int]:
+        """(whether the last step needed the backup solver, number of steps that did so)."""
+        return self._c.fallback_use()
 
     @property
     def alpha(self) -> F64:
