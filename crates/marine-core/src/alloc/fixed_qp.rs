@@ -33,11 +33,10 @@
 //! step's previous thrust is the projection of 0 on the boxes (or [`FixedQpAllocator::reset`]).
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector, Vector3};
 
+use super::{clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 
 /// Settings of [`FixedQpAllocator`]. Thrusts in N, rates in N/s.
@@ -137,10 +136,6 @@ impl std::fmt::Debug for FixedQpAllocator {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("FixedQpAllocator").field("cfg", &self.cfg).finish_non_exhaustive()
     }
-}
-
-fn solver_err(status: SolverStatus, iterations: u32, detail: impl Into<String>) -> MarineError {
-    MarineError::solver("clarabel", format!("{status:?}"), iterations, detail)
 }
 
 fn find(parent: &mut [usize], i: usize) -> usize {
@@ -319,18 +314,7 @@ impl FixedQpAllocator {
             SupportedConeT::SecondOrderConeT(4),
         ];
 
-        let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(cfg.max_iter)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .tol_feas(cfg.tol)
-            .tol_gap_abs(cfg.tol_gap)
-            .tol_gap_rel(cfg.tol_gap)
-            .iterative_refinement_enable(false)
-            .max_step_fraction(0.995)
-            .build()
-            .map_err(|e| MarineError::config("alloc.fixed_qp.settings", e, "valid Clarabel settings"))?;
+        let settings = clarabel_settings("alloc.fixed_qp.settings", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
         let solver = DefaultSolver::new(&P, &q, &A, &b, &cones, settings)
             .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
 

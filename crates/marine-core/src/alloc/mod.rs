@@ -29,6 +29,37 @@ use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
+/// Clarabel settings shared by the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]):
+/// feasibility tolerance `tol`, absolute and relative gap tolerance `tol_gap`, no presolve, the
+/// sparsity pattern kept (in-place data updates), no iterative refinement (the ~30-row regularised
+/// LDL is solved to ~1e-15 without it; refinement cost ~30 % of a solve in callgrind for no change
+/// of the result), step fraction 0.995 (-0.8 iterations per warm solve against 0.99 on the
+/// `qp_warm` benches). `field` names the caller in the error.
+fn clarabel_settings(
+    field: &str,
+    max_iter: u32,
+    tol: f64,
+    tol_gap: f64,
+) -> Result<clarabel::solver::DefaultSettings<f64>> {
+    clarabel::solver::DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(max_iter)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .tol_feas(tol)
+        .tol_gap_abs(tol_gap)
+        .tol_gap_rel(tol_gap)
+        .iterative_refinement_enable(false)
+        .max_step_fraction(0.995)
+        .build()
+        .map_err(|e| MarineError::config(field, e, "valid Clarabel settings"))
+}
+
+/// A Clarabel failure as [`MarineError::Solver`] with its status and iteration count.
+fn solver_err(status: clarabel::solver::SolverStatus, iterations: u32, detail: impl Into<String>) -> MarineError {
+    MarineError::solver("clarabel", format!("{status:?}"), iterations, detail)
+}
+
 /// Positions of `n` azimuth thrusters in the body frame (m): `lx` forward, `ly` starboard.
 ///
 /// Column i of `T(alpha)` is `[cos a_i; sin a_i; l_x,i sin a_i - l_y,i cos a_i]` (eq 5.1),

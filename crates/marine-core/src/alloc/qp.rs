@@ -51,13 +51,11 @@
 //! stays unmet, e.g. CyberShip 3 with sway demand and thrusters starting at 0 rad).
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DVector, Vector3};
 use std::f64::consts::PI;
 
-use super::{AllocOutput, AzimuthGeometry};
+use super::{AllocOutput, AzimuthGeometry, clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -146,10 +144,6 @@ impl std::fmt::Debug for QpAllocator {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("QpAllocator").field("geom", &self.geom).field("cfg", &self.cfg).finish_non_exhaustive()
     }
-}
-
-fn solver_err(status: SolverStatus, iterations: u32, detail: impl Into<String>) -> MarineError {
-    MarineError::solver("clarabel", format!("{status:?}"), iterations, detail)
 }
 
 impl QpAllocator {
@@ -281,22 +275,7 @@ impl QpAllocator {
         ];
         cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
 
-        let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(cfg.max_iter)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .tol_feas(cfg.tol)
-            .tol_gap_abs(cfg.tol_gap)
-            .tol_gap_rel(cfg.tol_gap)
-            // the KKT system (~30 rows, regularised LDL) is solved to ~1e-15 without iterative
-            // refinement; refinement costs ~30 % of the solve (callgrind) for no change of the result
-            .iterative_refinement_enable(false)
-            // 0.995 instead of 0.99: -0.8 iterations per warm solve (8.3 instead of 9.1) on the
-            // qp_warm benches, no failure seen
-            .max_step_fraction(0.995)
-            .build()
-            .map_err(|e| MarineError::config("alloc.qp.settings", e, "valid Clarabel settings"))?;
+        let settings = clarabel_settings("alloc.qp.settings", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
         // fallback for the rare stalls of the primary (duality gap stuck at a few % with zero
         // residuals, ~1 in 1e4 warm solves on CyberShip 3 demands, also before the reformulation):
         // no equilibration, step fraction 0.99, iterative refinement on
