@@ -35,6 +35,7 @@ def test_reproduce_dp_writes_report_and_pngs(tmp_path: Path, monkeypatch: pytest
     assert "| 1 | DTVSC |" in report and "| 0.0023 | 7.4700e-06 | 1.5100e-05 |" in report
     assert "mean ± std over 1 seeds" in report
     assert "| supply | DTVSC |" in report and "| osv | PID |" in report
+    assert "| 1 | qp |" in report and "| 3 | pinv |" in report
 
 
 def test_cs3_case_reaches_setpoint_and_ise_matches_numpy() -> None:

@@ -40,13 +40,13 @@ def _n_seeds() -> int:
     return max(1, int(os.environ.get("MARINE_DP_SEEDS", "5")))
 
 
-def _run(case: int, law: str, seed: int, state_feedback: bool = False) -> dict[str, _F64]:
+def _run(case: int, law: str, seed: int, state_feedback: bool = False, allocation: str = "dynamic") -> dict[str, _F64]:
     if state_feedback:
         names, data = _core.run_cs3_case(
             case, law, seed, estimator="state", allocation="pinv", control_dt=0.5, gains="fixed"
         )
     else:
-        names, data = _core.run_cs3_case(case, law, seed)
+        names, data = _core.run_cs3_case(case, law, seed, allocation=allocation)
     return {n: data[:, j] for j, n in enumerate(names)}
 
 
@@ -131,6 +131,22 @@ def run(report: Report) -> None:
         ["case", "law", "ISE n [m^2]", "ISE e [m^2]", "ISE psi [rad^2]"],
         rows,
         caption=f"State feedback (true LF state, pseudo-inverse, h = 0.5 s, fixed surface), seed {seeds[0]}",
+    )
+
+    # beyond the thesis: the allocation inside the same loop (DTVSC + EKF, 10 Hz)
+    rows = []
+    for case in (1, 3):
+        for alloc in ("dynamic", "qp", "pinv"):
+            e = np.array([_errors(_run(case, "dtvsc", sd, allocation=alloc), "_d") for sd in seeds[:3]])
+            rows.append([str(case), alloc, *(f"{x:.3g}" for x in e.mean(axis=0))])
+    report.table(
+        ["case", "allocation", "ISE n [m^2]", "ISE e [m^2]", "ISE psi [rad^2]"],
+        rows,
+        caption=(
+            f"Allocation in the loop (DTVSC + EKF at 0.1 s, smoothed reference, mean over {min(3, len(seeds))} "
+            "seeds): dynamic LP+HP+DLS (thesis Sec 4.6), Clarabel QP with thrust circles and 1 rad/s "
+            "azimuth rate, pseudo-inverse with saturation"
+        ),
     )
 
     report.heading("Full scale: supply vessel and OSV, moderate sea")
