@@ -137,8 +137,8 @@ def run(report: Report) -> None:
     rows = []
     for case in (1, 3):
         for alloc in ("dynamic", "qp", "pinv"):
-            e = np.array([_errors(_run(case, "dtvsc", sd, allocation=alloc), "_d") for sd in seeds[:3]])
-            rows.append([str(case), alloc, *(f"{x:.3g}" for x in e.mean(axis=0))])
+            ise = np.array([_errors(_run(case, "dtvsc", sd, allocation=alloc), "_d") for sd in seeds[:3]])
+            rows.append([str(case), alloc, *(f"{x:.3g}" for x in ise.mean(axis=0))])
     report.table(
         ["case", "allocation", "ISE n [m^2]", "ISE e [m^2]", "ISE psi [rad^2]"],
         rows,
