@@ -36,7 +36,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use super::{clarabel_settings, solver_err};
+use super::{check_qp_weights, clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 
 /// Settings of [`FixedQpAllocator`]. Thrusts in N, rates in N/s.
@@ -186,15 +186,8 @@ impl FixedQpAllocator {
                 return Err(MarineError::config(format!("alloc.fixed_qp.rate_max[{i}]"), r, "> 0 (N/s) or inf"));
             }
         }
-        check::non_negative("alloc.fixed_qp.w_change", cfg.w_change)?;
-        check::positive("alloc.fixed_qp.rho_slack", cfg.rho_slack)?;
-        check::positive("alloc.fixed_qp.w_slack", cfg.w_slack)?;
-        check::positive("alloc.fixed_qp.h", cfg.h)?;
-        check::positive("alloc.fixed_qp.tol", cfg.tol)?;
-        check::positive("alloc.fixed_qp.tol_gap", cfg.tol_gap)?;
-        if cfg.max_iter == 0 {
-            return Err(MarineError::config("alloc.fixed_qp.max_iter", 0, ">= 1"));
-        }
+        check_qp_weights("alloc.fixed_qp", cfg.w_change, cfg.rho_slack, cfg.w_slack, cfg.h)?;
+        let settings = clarabel_settings("alloc.fixed_qp", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
 
         // groups: transitive closure of the pairs
         let mut parent: Vec<usize> = (0..n).collect();
@@ -314,7 +307,6 @@ impl FixedQpAllocator {
             SupportedConeT::SecondOrderConeT(4),
         ];
 
-        let settings = clarabel_settings("alloc.fixed_qp.settings", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
         let solver = DefaultSolver::new(&P, &q, &A, &b, &cones, settings)
             .map_err(|e| solver_err(SolverStatus::Unsolved, 0, format!("setup failed: {e}")))?;
 

@@ -29,18 +29,24 @@ use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
-/// Clarabel settings shared by the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]):
-/// feasibility tolerance `tol`, absolute and relative gap tolerance `tol_gap`, no presolve, the
-/// sparsity pattern kept (in-place data updates), no iterative refinement (the ~30-row regularised
-/// LDL is solved to ~1e-15 without it; refinement cost ~30 % of a solve in callgrind for no change
-/// of the result), step fraction 0.995 (-0.8 iterations per warm solve against 0.99 on the
-/// `qp_warm` benches). `field` names the caller in the error.
+/// Clarabel settings shared by the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]), after
+/// checking `tol`, `tol_gap` (> 0) and `max_iter` (>= 1) under the field prefix `prefix`
+/// (`alloc.qp`, `alloc.fixed_qp`): feasibility tolerance `tol`, absolute and relative gap
+/// tolerance `tol_gap`, no presolve, the sparsity pattern kept (in-place data updates), no
+/// iterative refinement (the ~30-row regularised LDL is solved to ~1e-15 without it; refinement
+/// cost ~30 % of a solve in callgrind for no change of the result), step fraction 0.995 (-0.8
+/// iterations per warm solve against 0.99 on the `qp_warm` benches).
 fn clarabel_settings(
-    field: &str,
+    prefix: &str,
     max_iter: u32,
     tol: f64,
     tol_gap: f64,
 ) -> Result<clarabel::solver::DefaultSettings<f64>> {
+    check::positive(&format!("{prefix}.tol"), tol)?;
+    check::positive(&format!("{prefix}.tol_gap"), tol_gap)?;
+    if max_iter == 0 {
+        return Err(MarineError::config(format!("{prefix}.max_iter"), 0, ">= 1"));
+    }
     clarabel::solver::DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iter)
@@ -52,7 +58,17 @@ fn clarabel_settings(
         .iterative_refinement_enable(false)
         .max_step_fraction(0.995)
         .build()
-        .map_err(|e| MarineError::config(field, e, "valid Clarabel settings"))
+        .map_err(|e| MarineError::config(format!("{prefix}.settings"), e, "valid Clarabel settings"))
+}
+
+/// Checks the cost weights and the sample time shared by the allocation QPs: `w_change >= 0`,
+/// `rho_slack`, `w_slack`, `h > 0` (fields under `prefix`).
+fn check_qp_weights(prefix: &str, w_change: f64, rho_slack: f64, w_slack: f64, h: f64) -> Result<()> {
+    check::non_negative(&format!("{prefix}.w_change"), w_change)?;
+    check::positive(&format!("{prefix}.rho_slack"), rho_slack)?;
+    check::positive(&format!("{prefix}.w_slack"), w_slack)?;
+    check::positive(&format!("{prefix}.h"), h)?;
+    Ok(())
 }
 
 /// A Clarabel failure as [`MarineError::Solver`] with its status and iteration count.

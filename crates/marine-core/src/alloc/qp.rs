@@ -55,7 +55,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DVector, Vector3};
 use std::f64::consts::PI;
 
-use super::{AllocOutput, AzimuthGeometry, clarabel_settings, solver_err};
+use super::{AllocOutput, AzimuthGeometry, check_qp_weights, clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -182,15 +182,8 @@ impl QpAllocator {
                 }
             }
         }
-        check::non_negative("alloc.qp.w_change", cfg.w_change)?;
-        check::positive("alloc.qp.rho_slack", cfg.rho_slack)?;
-        check::positive("alloc.qp.w_slack", cfg.w_slack)?;
-        check::positive("alloc.qp.h", cfg.h)?;
-        check::positive("alloc.qp.tol", cfg.tol)?;
-        check::positive("alloc.qp.tol_gap", cfg.tol_gap)?;
-        if cfg.max_iter == 0 {
-            return Err(MarineError::config("alloc.qp.max_iter", 0, ">= 1"));
-        }
+        check_qp_weights("alloc.qp", cfg.w_change, cfg.rho_slack, cfg.w_slack, cfg.h)?;
+        let settings = clarabel_settings("alloc.qp", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
 
         let fsum: f64 = cfg.f_max.iter().sum();
         let msum: f64 = (0..n).map(|i| cfg.f_max[i] * geom.lx()[i].hypot(geom.ly()[i])).sum::<f64>().max(1e-6 * fsum);
@@ -275,7 +268,6 @@ impl QpAllocator {
         ];
         cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
 
-        let settings = clarabel_settings("alloc.qp.settings", cfg.max_iter, cfg.tol, cfg.tol_gap)?;
         // fallback for the rare stalls of the primary (duality gap stuck at a few % with zero
         // residuals, ~1 in 1e4 warm solves on CyberShip 3 demands, also before the reformulation):
         // no equilibration, step fraction 0.99, iterative refinement on
