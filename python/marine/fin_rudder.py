@@ -58,9 +58,14 @@ class RunTimes(ConfigModel):
 
 
 class VesselSection(ConfigModel):
-    """``[vessel]``: cruise speed of the naval vessel."""
+    """``[vessel]``: cruise speed of the naval vessel.
 
-    speed: float = Field(7.0, gt=0, le=15.0, description="U, m/s")
+    The reduced model is the MSS naval vessel linearised at cruise speed; its rudder and fin lift
+    grow with U^2, so below 1 m/s the surfaces keep under 2 % of their 7 m/s authority and the
+    controller designs (which divide by that authority) stop meaning anything. Hence 1-15 m/s.
+    """
+
+    speed: float = Field(7.0, ge=1.0, le=15.0, description="U, m/s (1 to 15)")
 
 
 class SeaSection(ConfigModel):

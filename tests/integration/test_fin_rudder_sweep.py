@@ -147,6 +147,15 @@ def test_bad_definitions_name_the_field(tmp_path: Path, section: str, key: str, 
         run_scenario(str(p), tmp_path / "o")
 
 
+@pytest.mark.parametrize("speed", ["1e-300", "0.5", "15.5"])
+def test_speed_outside_the_model_range_is_refused(tmp_path: Path, speed: str) -> None:
+    # below 1 m/s the U^2 rudder/fin lift leaves the designs without authority (finite, meaningless)
+    p = tmp_path / "slow.toml"
+    p.write_text(SHORT.replace("[sea]\n", f"[vessel]\nspeed = {speed}\n\n[sea]\n", 1))
+    with pytest.raises(ConfigError, match=r"vessel\.speed"):
+        run_scenario(str(p), tmp_path / "o")
+
+
 def test_sweep_of_an_unknown_key_is_a_config_error(tmp_path: Path) -> None:
     p = tmp_path / "bad.toml"
     p.write_text(SHORT.replace('"sea.hs" = {', '"sea.wave_height" = {'))

@@ -55,7 +55,7 @@ pub enum MarineError {
 impl MarineError {
     /// A configuration error: `field` got `value`, expected `expected`.
     pub fn config(field: impl Into<String>, value: impl fmt::Display, expected: impl Into<String>) -> Self {
-        Self::Config { field: field.into(), value: value.to_string(), expected: expected.into() }
+        Self::Config { field: field.into(), value: compact_number(value.to_string()), expected: expected.into() }
     }
 
     /// A numerical error in `context` with `detail`.
@@ -95,6 +95,18 @@ impl MarineError {
             Self::Numerical { .. } => ErrorKind::Numerical,
             Self::Solver { .. } => ErrorKind::Solver,
         }
+    }
+}
+
+/// A number that `Display` wrote out digit by digit (`1e300` as 301 digits, `1e-300` as 300
+/// zeros) in scientific notation instead; any other text unchanged.
+fn compact_number(text: String) -> String {
+    if text.len() <= 24 {
+        return text;
+    }
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() => format!("{x:e}"),
+        _ => text,
     }
 }
 
@@ -180,6 +192,23 @@ mod tests {
         assert!(check::finite("x", f64::NAN).is_err());
         assert!(check::non_negative("x", f64::INFINITY).is_err());
         assert!(check::in_range("x", 0.5, 0.0, 1.0).is_ok());
+    }
+
+    #[test]
+    fn huge_and_tiny_values_are_written_compactly() {
+        let e = check::in_range("wave.hs", 1e300, 0.0, 30.0).unwrap_err();
+        assert!(e.to_string().ends_with("got 1e300"), "{e}");
+        let e = check::positive("dt", -1e-300).unwrap_err();
+        assert!(e.to_string().ends_with("got -1e-300"), "{e}");
+        // ordinary numbers and non-numeric values keep their Display form
+        assert!(check::positive("x", -2.5).unwrap_err().to_string().ends_with("got -2.5"));
+        let long_text = "a value that is not a number but is long";
+        assert!(MarineError::config("f", long_text, "x").to_string().ends_with(long_text));
+        // the parsed value is the same number: no information is lost
+        assert_eq!(
+            compact_number((1.234_567_890_123_456_7e200_f64).to_string()).parse::<f64>().unwrap(),
+            1.234_567_890_123_456_7e200
+        );
     }
 
     #[test]

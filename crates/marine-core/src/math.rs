@@ -19,9 +19,26 @@ pub fn ssa(angle: f64) -> f64 {
 }
 
 /// Saturation of `x` to `[-limit, limit]` (MSS `sat`), `limit >= 0`.
+///
+/// Equal to `x.clamp(-limit, limit)` for a valid limit, but never panics: a NaN `x` stays NaN
+/// (so the finite-result checks downstream see it) and an invalid limit (negative or NaN) gives
+/// a value the caller's validation rejects instead of an abort.
 #[inline]
 pub fn sat(x: f64, limit: f64) -> f64 {
-    x.clamp(-limit, limit)
+    clamp(x, -limit, limit)
+}
+
+/// `x` limited to `[lo, hi]`: equal to `f64::clamp` when `lo <= hi`, but without its panic for
+/// inverted or NaN bounds (then `x` is compared with `hi` first). A NaN `x` stays NaN.
+#[inline]
+pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x > hi {
+        hi
+    } else if x < lo {
+        lo
+    } else {
+        x
+    }
 }
 
 /// Rotation about z, the 3-DOF kinematic matrix R(psi) of eq (4.2):

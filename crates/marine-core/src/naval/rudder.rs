@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::error::{MarineError, Result, check};
+use crate::math;
 
 /// Rudder lift and its lever arms (eq 3.51).
 ///
@@ -119,9 +120,9 @@ impl RudderMachinery {
     /// Continuous-time rate `delta_dot` (rad/s) at angle `delta` for command `cmd` (rad).
     #[inline]
     pub fn rate(&self, delta: f64, cmd: f64) -> f64 {
-        let target = cmd.clamp(-self.max_angle, self.max_angle);
+        let target = math::sat(cmd, self.max_angle);
         if self.time_constant > 0.0 {
-            ((target - delta) / self.time_constant).clamp(-self.max_rate, self.max_rate)
+            math::sat((target - delta) / self.time_constant, self.max_rate)
         } else {
             // infinitely fast lag: the rate limit alone (bang-bang towards the target)
             if target == delta { 0.0 } else { (target - delta).signum() * self.max_rate }
@@ -137,6 +138,7 @@ impl RudderMachinery {
     /// Response to a command series (one value per step of `h`), starting at `delta0`; returns
     /// the angle after each step (same length as `cmd`).
     pub fn response(&self, delta0: f64, cmd: &[f64], h: f64) -> Result<Vec<f64>> {
+        Self::new(self.max_angle, self.max_rate, self.time_constant)?;
         check::positive("h", h)?;
         check::all_finite("cmd", cmd)?;
         if !(delta0.is_finite() && delta0.abs() <= self.max_angle) {
@@ -156,10 +158,12 @@ impl RudderMachinery {
 /// Exact first-order-lag increment towards the clamped target, limited to `rate h`.
 #[inline]
 pub(crate) fn lag_rate_step(z: f64, cmd: f64, max: f64, rate: f64, tau: f64, h: f64) -> f64 {
-    let target = cmd.clamp(-max, max);
+    // `math::clamp`, not `f64::clamp`: the limits come from public fields, and an inverted or
+    // NaN limit must not abort the interpreter (the validated entry points reject it).
+    let target = math::sat(cmd, max);
     let frac = if tau > 0.0 { -(-h / tau).exp_m1() } else { 1.0 };
     let max_move = rate * h;
-    let mv = ((target - z) * frac).clamp(-max_move, max_move);
+    let mv = math::sat((target - z) * frac, max_move);
     z + mv
 }
 
@@ -186,6 +190,20 @@ mod tests {
         let m = RudderMachinery::new(1.0, 100.0, 0.5).unwrap();
         let d = m.step(0.0, 0.1, 0.2);
         assert!((d - 0.1 * (1.0 - (-0.4f64).exp())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_public_fields_give_an_error_not_a_panic() {
+        // the fields are public, so a caller can build machinery that `new` would refuse
+        let m = RudderMachinery { max_angle: -0.1, max_rate: f64::NAN, time_constant: 0.1 };
+        let d = m.step(0.0, 0.3, 0.05);
+        let r = m.rate(0.0, 0.3);
+        assert!(d.is_finite() || d.is_nan());
+        assert!(r.is_finite() || r.is_nan());
+        let err = m.response(0.0, &[0.3], 0.05).unwrap_err();
+        assert!(err.to_string().contains("rudder_machinery.max_angle"), "{err}");
+        // a NaN command stays NaN (seen by the finite checks) instead of being clipped to a limit
+        assert!(RudderMachinery::default().step(0.0, f64::NAN, 0.05).is_nan());
     }
 
     #[test]

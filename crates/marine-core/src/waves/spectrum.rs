@@ -419,11 +419,12 @@ impl Spectrum {
         edges.push(hi);
         edges.sort_by(f64::total_cmp);
         edges.dedup();
+        let named = |e: MarineError| e.context(&format!("spectral moment m{n} (Hs = {:e} m)", self.hs()));
         let mut total = 0.0;
         for w in edges.windows(2) {
-            total += quad::integrate(f, w[0], w[1], 0.0, MOMENT_REL_TOL * 0.1)?;
+            total += quad::integrate(f, w[0], w[1], 0.0, MOMENT_REL_TOL * 0.1).map_err(named)?;
         }
-        total += quad::integrate_to_inf(f, hi, 0.0, MOMENT_REL_TOL)?;
+        total += quad::integrate_to_inf(f, hi, 0.0, MOMENT_REL_TOL).map_err(named)?;
         Ok(total)
     }
 
@@ -448,7 +449,9 @@ impl Spectrum {
         edges.sort_by(f64::total_cmp);
         let mut total = 0.0;
         for w in edges.windows(2) {
-            total += quad::integrate(f, w[0], w[1], 0.0, MOMENT_REL_TOL * 0.1)?;
+            total += quad::integrate(f, w[0], w[1], 0.0, MOMENT_REL_TOL * 0.1).map_err(|e| {
+                e.context(&format!("spectral band moment m{n} on [{lo}, {hi}] rad/s (Hs = {:e} m)", self.hs()))
+            })?;
         }
         Ok(total)
     }

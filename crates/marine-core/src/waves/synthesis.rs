@@ -466,7 +466,10 @@ fn equal_energy_edges(spec: &Spectrum, lo: f64, hi: f64, n: usize) -> Result<Vec
     let grid: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
     let mut cum = vec![0.0; m + 1];
     for i in 0..m {
-        cum[i + 1] = cum[i] + quad::integrate(|w| spec.density(w), grid[i], grid[i + 1], 0.0, 1e-12)?;
+        cum[i + 1] = cum[i]
+            + quad::integrate(|w| spec.density(w), grid[i], grid[i + 1], 0.0, 1e-12).map_err(|e| {
+                e.context(&format!("equal-energy band edges of the spectrum with Hs = {:e} m", spec.hs()))
+            })?;
     }
     let total = cum[m];
     if total.is_nan() || total <= 0.0 {
