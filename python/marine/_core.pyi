@@ -1,7 +1,8 @@
 # Hand-written stubs of the Rust extension marine._core, checked by `python -m mypy.stubtest marine._core`.
 # One section per domain (same order as crates/marine-py/src/lib.rs); keep edits inside your section.
 
-from typing import Any, Literal, final
+from collections.abc import Sequence
+from typing import Any, Literal, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -58,6 +59,10 @@ class Spectrum:
     def mpm_coefficients(self) -> tuple[float, float] | None: ...
     def jonswap_alpha(self) -> float | None: ...
     def torsethaugen_parts(self) -> list[tuple[float, float, float]] | None: ...
+    @overload
+    def __call__(self, omega: float) -> float: ...
+    @overload
+    def __call__(self, omega: npt.ArrayLike) -> _F64: ...
     def density(self, omega: _F64) -> _F64: ...
     def slope_density(self, omega: _F64) -> _F64: ...
     def moment(self, n: int) -> float: ...
@@ -123,7 +128,27 @@ class WaveField:
         t0: float = 0.0,
         with_slope: bool = False,
         recurrence: bool = True,
-    ) -> tuple[_F64, _F64, _F64]: ...
+    ) -> WaveSeries: ...
+
+@final
+class WaveSeries:
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def elevation(self) -> _F64: ...
+    @property
+    def slope_x(self) -> _F64 | None: ...
+    @property
+    def slope_y(self) -> _F64 | None: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def t0(self) -> float: ...
+    def __len__(self) -> int: ...
+    def summary(self) -> dict[str, Any]: ...
+    def to_pandas(self) -> Any: ...
+    def plot(self, ax: Any = None) -> Any: ...
+    def _repr_html_(self) -> str: ...
 
 @final
 class RaoTable:
@@ -135,7 +160,7 @@ class RaoTable:
     def interpolate(self, omega: float, chi: float) -> tuple[_F64, _F64] | None: ...
 
 def first_order_series(
-    rao: RaoTable,
+    table: RaoTable,
     field: WaveField,
     psi: float,
     scale: float,
@@ -266,9 +291,49 @@ class Vessel3:
     def hydro_forces(self, nu_r: _F64) -> _F64: ...
 
 @final
-class Thrusters:
+class Thruster:
     def __new__(
         cls,
+        name: str,
+        kind: str,
+        l_x: float,
+        l_y: float,
+        f_min: float,
+        f_max: float,
+        time_constant: float = 0.0,
+        alpha0: float | None = None,
+        alpha_min: float = ...,
+        alpha_max: float = ...,
+        alpha_rate_max: float = 0.0,
+    ) -> Thruster: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def l_x(self) -> float: ...
+    @property
+    def l_y(self) -> float: ...
+    @property
+    def f_min(self) -> float: ...
+    @property
+    def f_max(self) -> float: ...
+    @property
+    def time_constant(self) -> float: ...
+    @property
+    def alpha0(self) -> float: ...
+    @property
+    def alpha_min(self) -> float: ...
+    @property
+    def alpha_max(self) -> float: ...
+    @property
+    def alpha_rate_max(self) -> float: ...
+
+@final
+class Thrusters:
+    def __new__(cls, thrusters: Sequence[Thruster]) -> Thrusters: ...
+    @staticmethod
+    def from_lists(
         names: list[str],
         kinds: list[str],
         l_x: list[float],
@@ -281,6 +346,8 @@ class Thrusters:
         alpha_max: list[float],
         alpha_rate_max: list[float],
     ) -> Thrusters: ...
+    @property
+    def thrusters(self) -> list[Thruster]: ...
     @staticmethod
     def supply_table_4_1(alpha5: float, alpha6: float) -> Thrusters: ...
     @staticmethod
@@ -313,18 +380,18 @@ def froude_scale(mat: _F64, lam: float, is_damping: bool) -> _F64: ...
 class PidController:
     def __new__(
         cls,
-        kp: list[float],
-        ki: list[float],
-        kd: list[float],
-        integral_limit: list[float] | None = None,
+        kp: float | Sequence[float],
+        ki: float | Sequence[float],
+        kd: float | Sequence[float],
+        integral_limit: float | Sequence[float] | None = None,
         feedback: str = "state",
         filter_time_constant: float = 10.0,
     ) -> PidController: ...
     @staticmethod
     def from_bandwidth(
         vessel: Vessel3,
-        omega_n: list[float],
-        zeta: float = 0.9,
+        omega_n: float | Sequence[float],
+        zeta: float | Sequence[float] = ...,
         feedback: str = "state",
         filter_time_constant: float = 10.0,
     ) -> PidController: ...
@@ -341,12 +408,12 @@ class BasicEnvironment:
         cls,
         current_speed: float = 0.0,
         current_direction: float = 0.0,
-        bias_mean: list[float] | None = None,
-        bias_noise: list[float] | None = None,
-        bias_time_constant: list[float] | None = None,
-        wf_w0: list[float] | None = None,
-        wf_lambda: list[float] | None = None,
-        wf_sigma: list[float] | None = None,
+        bias_mean: float | Sequence[float] | None = None,
+        bias_noise: float | Sequence[float] | None = None,
+        bias_time_constant: float | Sequence[float] | None = None,
+        wf_w0: float | Sequence[float] | None = None,
+        wf_lambda: float | Sequence[float] | None = None,
+        wf_sigma: float | Sequence[float] | None = None,
         wind_speed: float = 0.0,
         wind_direction_from: float = 0.0,
         wind_ship_type: str = "offshore_supply_vessel",

@@ -40,6 +40,7 @@ from pydantic import Field, model_validator
 from marine import _core
 from marine._core import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
 from marine.config import ConfigModel, pair, validate
+from marine.results import Result
 from marine.runners import RunResult
 from marine.sweep.engine import RunOutput
 from marine.sweep.spec import RunSpec, apply_overrides
@@ -296,9 +297,35 @@ def run_batch(
     ]
 
 
-class ZigZagResult(dict[str, Any]):
+class ZigZagResult(Result, dict[str, Any]):
     """A zig-zag result: ``channels``, ``data`` (rows x channels), ``reversal_times`` (s),
-    ``overshoots`` (rad), ``initial_turning_time`` (s), ``period`` (s)."""
+    ``overshoots`` (rad), ``initial_turning_time`` (s), ``period`` (s).
+
+    ``to_pandas()`` gives one row per logged step, ``plot()`` heading and rudder angle against time.
+    """
+
+    def to_pandas(self) -> Any:
+        """One row per logged step, one column per channel (SI units, rad)."""
+        import pandas as pd
+
+        return pd.DataFrame(np.asarray(self["data"]), columns=list(self["channels"]))
+
+    def summary(self) -> dict[str, Any]:
+        """First overshoot (rad), period (s) and the number of rudder reversals."""
+        ov = list(self.get("overshoots", []))
+        return {
+            "first_overshoot": float(ov[0]) if ov else float("nan"),
+            "period": self.get("period"),
+            "reversals": len(list(self.get("reversal_times", []))),
+        }
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Heading ``psi`` and rudder ``delta`` (where logged) against ``t``; returns the axes."""
+        from marine.results import plot_frame
+
+        df = self.to_pandas()
+        cols = [c for c in df.columns if c in ("psi", "delta", "delta_c")]
+        return plot_frame(df, x="t" if "t" in df.columns else None, columns=cols or None, ax=ax)
 
 
 def zigzag(

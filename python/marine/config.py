@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
@@ -51,10 +52,12 @@ __all__ = [
     "RunSection",
     "WaveSection",
     "WindSection",
+    "bundled_scenarios",
     "check_steps",
     "format_validation_error",
     "load_toml",
     "pair",
+    "resolve_scenario",
     "triple",
     "validate",
 ]
@@ -217,14 +220,58 @@ def _depth(data: Any) -> int:
     return deepest
 
 
+def bundled_scenarios() -> dict[str, Path]:
+    """Example scenarios shipped inside the package (``marine scenarios``): name -> path."""
+    root = resources.files("marine.scenarios")
+    out = {}
+    for entry in root.iterdir():
+        if entry.name.endswith(".toml"):
+            out[entry.name.removesuffix(".toml")] = Path(str(entry))
+    return dict(sorted(out.items()))
+
+
+def resolve_scenario(name_or_path: str | Path) -> Path:
+    """A path to an existing file, or the name of a bundled scenario (with or without ``.toml``).
+
+    An existing file wins over a bundled scenario of the same name, as in the command line.
+
+    Raises
+    ------
+    ConfigError
+        Neither an existing file nor a bundled name; the message lists the bundled names.
+    """
+    p = Path(name_or_path)
+    if p.is_file():
+        return p
+    bundled = bundled_scenarios()
+    key = str(name_or_path).removesuffix(".toml")
+    if key in bundled:
+        return bundled[key]
+    raise ConfigError(
+        f"scenario: expected a TOML file or one of the bundled scenarios {list(bundled)}, got {str(name_or_path)!r}"
+    )
+
+
 def load_toml(path: str | Path) -> dict[str, Any]:
     """Read a UTF-8 TOML scenario file; every problem becomes one :class:`ConfigError` naming the file.
+
+    ``path`` is a file, or the name of a bundled scenario (``"capability_osv"`` or
+    ``"capability_osv.toml"``, see :func:`bundled_scenarios`) when no such file exists: the same
+    resolution as the command line, from any working directory.
 
     Refused: a missing or unreadable file, more than :data:`MAX_FILE_BYTES`, bytes that are not
     UTF-8 (UTF-16, binary), NUL characters, a TOML syntax error (with line and column), nesting
     deeper than :data:`MAX_DEPTH`. A UTF-8 byte-order mark is skipped.
+
+    Examples
+    --------
+    >>> from marine.config import load_toml
+    >>> load_toml("capability_osv")["kind"]
+    'capability'
     """
     p = Path(path)
+    if not p.exists() and p.name == str(path) and str(path).removesuffix(".toml") in bundled_scenarios():
+        p = bundled_scenarios()[str(path).removesuffix(".toml")]
     expected = "expected a UTF-8 TOML file"
     try:
         with p.open("rb") as f:

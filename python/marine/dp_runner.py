@@ -265,7 +265,7 @@ def _thrusters(sc: DpScenario) -> Thrusters:
         bank = thrusters_for(sc.vessel.model, np.deg2rad(th.azimuth_angles_deg))
     else:
         c = th.custom
-        bank = Thrusters(
+        bank = Thrusters.from_lists(
             [e.name for e in c],
             [e.kind for e in c],
             [e.x for e in c],

@@ -23,11 +23,10 @@ import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any, Protocol, cast
 
-from marine.config import load_toml
+from marine.config import bundled_scenarios, load_toml, resolve_scenario
 from marine.errors import ConfigError
 
 __all__ = [
@@ -70,30 +69,6 @@ class _Runner(Protocol):
 
 class _Check(Protocol):
     def __call__(self, data: dict[str, Any], seed: int | None, source: str) -> None: ...
-
-
-def bundled_scenarios() -> dict[str, Path]:
-    """Example scenarios shipped inside the package: name -> path."""
-    root = resources.files("marine.scenarios")
-    out = {}
-    for entry in root.iterdir():
-        if entry.name.endswith(".toml"):
-            out[entry.name.removesuffix(".toml")] = Path(str(entry))
-    return dict(sorted(out.items()))
-
-
-def resolve_scenario(name_or_path: str) -> Path:
-    """A path to an existing file, or the name of a bundled scenario (with or without .toml)."""
-    p = Path(name_or_path)
-    if p.is_file():
-        return p
-    bundled = bundled_scenarios()
-    key = name_or_path.removesuffix(".toml")
-    if key in bundled:
-        return bundled[key]
-    raise ConfigError(
-        f"scenario: expected a TOML file or one of the bundled scenarios {list(bundled)}, got {name_or_path!r}"
-    )
 
 
 def _load(name_or_path: str) -> tuple[Path, dict[str, Any], str]:

@@ -29,6 +29,7 @@ import numpy.typing as npt
 
 from marine import _core
 from marine._core import BasicEnvironment, PidController, SensorSpec, Thrusters, Vessel3
+from marine.results import Result
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -45,14 +46,26 @@ _F = npt.NDArray[np.float64]
 ControllerLike = PidController | Callable[[dict[str, Any]], tuple[Any, Any]]
 
 
-@dataclass(frozen=True)
-class SimResult(Mapping[str, _F]):
+@dataclass(frozen=True, repr=False)
+class SimResult(Result, Mapping[str, _F]):
     """Named channels of a run (SI units, rad); ``result["north"]`` is a view, not a copy.
 
     Attributes
     ----------
-    names : channel names, in column order
-    data : array of shape (rows, len(names))
+    names : tuple of str
+        Channel names, in column order (``t`` in s, ``north``/``east`` in m, ``psi`` in rad, ...).
+    data : numpy.ndarray
+        Array of shape (rows, len(names)), SI units.
+
+    Examples
+    --------
+    >>> from marine.sim import PidController, simulate
+    >>> from marine.vessels import Thrusters, Vessel3
+    >>> v = Vessel3.builtin("supply")
+    >>> r = simulate(v, Thrusters.supply_table_4_1(0.0, 0.0), PidController.from_bandwidth(v, 0.08),
+    ...              dt=0.1, control_dt=0.1, duration=2.0)
+    >>> float(r["t"][-1]), r.to_pandas().shape[0]
+    (2.0, 21)
     """
 
     names: tuple[str, ...]
@@ -82,6 +95,18 @@ class SimResult(Mapping[str, _F]):
         import pandas as pd
 
         return pd.DataFrame(self.data, columns=list(self.names))
+
+    def summary(self) -> dict[str, Any]:
+        """Rows, channels and the time span (s)."""
+        t = self.data[:, self.names.index("t")] if "t" in self.names and len(self.data) else np.zeros(1)
+        return {"rows": self.data.shape[0], "channels": len(self.names), "t_end": float(t[-1])}
+
+    def plot(self, ax: Any = None, columns: list[str] | None = None, **kwargs: Any) -> Any:
+        """``columns`` (default: ``north``, ``east`` and ``psi`` where logged) against ``t``; returns the axes."""
+        from marine.results import plot_frame
+
+        cols: list[str] = columns if columns is not None else [c for c in ("north", "east", "psi") if c in self.names]
+        return plot_frame(self.to_pandas(), x="t", columns=cols, ax=ax)
 
     def to_parquet(self, path: str | Path, decimate: int = 1) -> Path:
         """Writes the channels (every ``decimate``-th row) to a Parquet file with pyarrow."""

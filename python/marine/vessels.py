@@ -17,9 +17,10 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Thrusters, Vessel3, configuration_matrix, froude_scale
+from marine._core import Thruster, Thrusters, Vessel3, configuration_matrix, froude_scale
 
 __all__ = [
+    "Thruster",
     "Thrusters",
     "Vessel3",
     "configuration_matrix",

@@ -36,6 +36,7 @@ __all__ = [
     "G",
     "RaoTable",
     "WaveField",
+    "WaveSeries",
     "drift_table",
     "first_order_response",
     "mean_drift",
@@ -68,6 +69,8 @@ RHO_WATER = _core.RHO_WATER
 Spectrum = _core.Spectrum
 #: The Rust wave-field class (seeded sum of sinusoids; build it with :func:`wave_field`).
 WaveField = _core.WaveField
+#: What ``WaveField.time_series`` returns: ``t``, ``elevation``, ``slope_x``/``slope_y`` (or None).
+WaveSeries = _core.WaveSeries
 #: The Rust RAO / drift table class (build it with :func:`rao_table` / :func:`drift_table`).
 RaoTable = _core.RaoTable
 
@@ -407,7 +410,7 @@ def _scale(normalised: bool, rho: float, g: float) -> float:
 
 
 def first_order_response(
-    rao: RaoTable,
+    table: RaoTable,
     field: WaveField,
     psi: float,
     dt: float,
@@ -428,7 +431,7 @@ def first_order_response(
     load tables (``normalised=True``, thesis), 1 for dimensional tables or motion RAOs.
     """
     return _core.first_order_series(
-        rao,
+        table,
         field,
         float(psi),
         _scale(normalised, rho, G),

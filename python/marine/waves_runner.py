@@ -121,7 +121,9 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
     n = int(math.floor(duration / dt + 1e-9)) + 1
     course = math.radians(sc.probe.heading_deg)
     vx, vy = sc.probe.speed * math.cos(course), sc.probe.speed * math.sin(course)
-    e, sx, sy = field.time_series(dt, n, x0=sc.probe.x, y0=sc.probe.y, vx=vx, vy=vy, with_slope=True)
+    rec = field.time_series(dt, n, x0=sc.probe.x, y0=sc.probe.y, vx=vx, vy=vy, with_slope=True)
+    e, sx, sy = rec.elevation, rec.slope_x, rec.slope_y
+    assert sx is not None and sy is not None
     for name, a in (("elevation", e), ("slope_x", sx), ("slope_y", sy)):
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:

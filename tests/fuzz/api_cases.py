@@ -48,6 +48,8 @@ SKIP = {
     # its sizes (components, seeds, steps) are capped in the core and tested in test_capability_timedomain
     "TimeDomainProblem.__new__",
     "TimeDomainProblem.intensities",
+    # draws a matplotlib figure; covered by tests/unit/test_results_api.py
+    "WaveSeries.plot",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
@@ -174,6 +176,12 @@ def _dp_job() -> Any:
     )  # fmt: skip
 
 
+def _azimuth() -> Any:
+    from marine import _core as c
+
+    return c.Thruster("az", "azimuth", -30.0, 0.0, 0.0, 2e5, 1.0, alpha_rate_max=0.2)
+
+
 THRUSTER_LISTS: dict[str, Callable[[], Any]] = {
     "names": lambda: ["a", "b", "c"],
     "kinds": lambda: ["tunnel", "tunnel", "azimuth"],
@@ -195,7 +203,9 @@ THRUSTER_LISTS: dict[str, Callable[[], Any]] = {
 }
 
 OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
-    "Thrusters.__new__": THRUSTER_LISTS,
+    "Thrusters.from_lists": THRUSTER_LISTS,
+    "Thrusters.__new__": {"thrusters": lambda: [instance_factories()["Thruster"](), _azimuth()]},
+    "Thruster.__new__": {"name": lambda: "bow", "kind": lambda: "tunnel", "f_min": lambda: -1e5, "f_max": lambda: 1e5},
     "CapabilityProblem.__new__": THRUSTER_LISTS,
     "simulate_dp_batch": {"jobs": lambda: [_dp_job(), _dp_job()]},
     "rolldamp_setups": {"config": dict},
@@ -315,6 +325,8 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "WindLoadModel": lambda: c.WindLoadModel.isherwood(76.2, 18.8, 900.0, 300.0, 100.0, 100.0, 30.0, 2),
         "Vessel3": lambda: c.Vessel3.builtin("supply"),
         "Thrusters": lambda: c.Thrusters.supply_table_4_1(0.0, 0.0),
+        "Thruster": lambda: c.Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5, 1.0),
+        "WaveSeries": lambda: field().time_series(0.5, 8, with_slope=True),
         "PidController": lambda: c.PidController([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8]),
         "BasicEnvironment": lambda: c.BasicEnvironment(),
         "SensorSpec": lambda: c.SensorSpec("gnss", 1.0, [0.1, 0.1]),
@@ -371,7 +383,7 @@ def _kind(ann: str) -> str:
         return "float"
     if a == "bool":
         return "bool"
-    if a.startswith("list[float]") or a.startswith("tuple[float"):
+    if a.startswith("list[float]") or a.startswith("tuple[float") or a.startswith("float|Sequence[float]"):
         return "float_list"
     if a.startswith("list[int]"):
         return "int_list"

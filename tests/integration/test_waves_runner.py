@@ -50,7 +50,7 @@ def test_runner_end_to_end(tmp_path: Path) -> None:
         beta=waves.propagation_direction(0.0),
         seed=3,
     )
-    ref, _, _ = f.time_series(0.2, 15001)
+    ref = f.time_series(0.2, 15001).elevation
     assert np.array_equal(e, ref)
     # Hs of the record near 2.5 (sampling variability of a 3000 s record: a few %)
     assert res.summary["hs_record"] == pytest.approx(2.5, rel=0.05)

@@ -40,7 +40,7 @@ def test_supply_layout_matches_table_4_1_structure() -> None:
 
 
 def test_first_order_thrust_response() -> None:
-    th = Thrusters(["m"], ["main"], [0.0], [0.0], [-1e3], [2e3], [4.0], [0.0], [0.0], [0.0], [0.0])
+    th = Thrusters.from_lists(["m"], ["main"], [0.0], [0.0], [-1e3], [2e3], [4.0], [0.0], [0.0], [0.0], [0.0])
     n, dt = 500, 0.02
     u, fe, _ = th.run_commands(0.0, dt, np.full((n, 1), 1e3), np.zeros((n, 1)))
     t = dt * np.arange(1, n + 1)
@@ -56,7 +56,7 @@ def test_first_order_thrust_response() -> None:
 )
 def test_limits_and_rates_never_exceeded(f_cmd: np.ndarray, a_cmd: np.ndarray, tc: float, rate: float) -> None:
     dt = 0.1
-    th = Thrusters(
+    th = Thrusters.from_lists(
         ["a", "b", "c"],
         ["azimuth", "azimuth", "tunnel"],
         [-1.0, -1.0, 1.0],
@@ -121,11 +121,11 @@ def test_fault_changes_exactly_the_target(target: int, kind: str, value: float, 
 
 def test_bad_thrusters_raise_config_error() -> None:
     with pytest.raises(marine.ConfigError, match=r"thrusters\[0\]\.f_max"):
-        Thrusters(["m"], ["main"], [0.0], [0.0], [1.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
+        Thrusters.from_lists(["m"], ["main"], [0.0], [0.0], [1.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
     with pytest.raises(marine.ConfigError, match=r"thrusters\[0\]\.kind"):
-        Thrusters(["m"], ["jet"], [0.0], [0.0], [0.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
+        Thrusters.from_lists(["m"], ["jet"], [0.0], [0.0], [0.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
     with pytest.raises(marine.ConfigError, match="l_y"):
-        Thrusters(["m"], ["main"], [0.0], [], [0.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
+        Thrusters.from_lists(["m"], ["main"], [0.0], [], [0.0], [1.0], [1.0], [0.0], [0.0], [0.0], [0.0])
     th = thrusters_for("cybership3")
     with pytest.raises(marine.ConfigError, match=r"faults\[0\]\.thruster"):
         th.add_fault(3, "loss", 0.0)

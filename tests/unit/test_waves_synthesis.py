@@ -15,6 +15,12 @@ from marine import waves
 G = 9.81
 
 
+def _channels(rec: waves.WaveSeries) -> list[np.ndarray]:
+    """Elevation and both slopes of a series recorded with ``with_slope=True``."""
+    assert rec.slope_x is not None and rec.slope_y is not None
+    return [rec.t, rec.elevation, rec.slope_x, rec.slope_y]
+
+
 def mpm_ref(w: np.ndarray, hs: float, t1: float) -> np.ndarray:
     return 172.75 * hs**2 / t1**4 / w**5 * np.exp(-691.0 / t1**4 / w**4)
 
@@ -45,7 +51,7 @@ def test_long_record_variance_matches_m0() -> None:
     f = waves.wave_field(s, n_components=400, omega_min=0.2, omega_max=3.0, seed=42)
     inband = s.moment_band(0, 0.2, 3.0)
     assert f.variance() == pytest.approx(inband, rel=0.02)
-    e, _, _ = f.time_series(0.5, 400_000)
+    e = f.time_series(0.5, 400_000).elevation
     assert float(np.var(e)) == pytest.approx(s.moment(0), rel=0.03)
 
 
@@ -61,9 +67,9 @@ def test_seed_reproducibility() -> None:
     a = waves.wave_field(s, seed=5).time_series(0.2, 2000, with_slope=True)
     b = waves.wave_field(s, seed=5).time_series(0.2, 2000, with_slope=True)
     c = waves.wave_field(s, seed=6).time_series(0.2, 2000, with_slope=True)
-    for x, y in zip(a, b, strict=True):
+    for x, y in zip(_channels(a), _channels(b), strict=True):
         assert np.array_equal(x, y)
-    assert not np.allclose(a[0], c[0])
+    assert not np.allclose(a.elevation, c.elevation)
 
 
 def test_recurrence_matches_direct_and_numpy() -> None:
@@ -72,7 +78,7 @@ def test_recurrence_matches_direct_and_numpy() -> None:
     kw = {"x0": 50.0, "y0": -20.0, "vx": 4.0, "vy": 2.0, "t0": 10.0, "with_slope": True}
     rec = f.time_series(0.1, 20_000, recurrence=True, **kw)
     direct = f.time_series(0.1, 20_000, recurrence=False, **kw)
-    for r, d in zip(rec, direct, strict=True):
+    for r, d in zip(_channels(rec), _channels(direct), strict=True):
         assert np.max(np.abs(r - d)) < 1e-12
     # independent numpy evaluation of eq (2.15) and the slope (2.5) on the moving track
     t = 10.0 + 0.1 * np.arange(0, 20_000, 997)
@@ -85,8 +91,9 @@ def test_recurrence_matches_direct_and_numpy() -> None:
     )
     zeta = (f.amplitude * np.cos(ph)).sum(axis=1)
     sx = (f.amplitude * f.wave_number * np.cos(f.direction) * np.sin(ph)).sum(axis=1)
-    np.testing.assert_allclose(rec[0][::997], zeta, atol=1e-9)
-    np.testing.assert_allclose(rec[1][::997], sx, atol=1e-9)
+    assert rec.slope_x is not None
+    np.testing.assert_allclose(rec.elevation[::997], zeta, atol=1e-9)
+    np.testing.assert_allclose(rec.slope_x[::997], sx, atol=1e-9)
     e2, sx2, _ = f.sample(x, y, t)
     np.testing.assert_allclose(e2, zeta, atol=1e-10)
     np.testing.assert_allclose(sx2, sx, atol=1e-10)

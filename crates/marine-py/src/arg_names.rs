@@ -251,6 +251,7 @@ named!(
     theta,
     threads,
     thruster,
+    thrusters,
     tilt,
     time_constant,
     tol,

@@ -316,6 +316,41 @@ impl<'py, T: numpy::Element, D: numpy::ndarray::Dimension> Arg<'py> for numpy::P
     }
 }
 
+/// A value per degree of freedom given as one scalar (the same for every DOF) or as a sequence of
+/// exactly `N` values: the one rule for per-DOF arguments (gains, bandwidths, damping ratios) of
+/// the whole binding. Anything else is a `ConfigError` naming the argument, what was received and
+/// "a float or a sequence of N floats".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerDof<const N: usize>(pub [f64; N]);
+
+impl<const N: usize> PerDof<N> {
+    /// The values as an nalgebra vector.
+    pub fn vector(&self) -> SVector<f64, N> {
+        SVector::<f64, N>::from_column_slice(&self.0)
+    }
+}
+
+impl<'py, const N: usize> Arg<'py> for PerDof<N> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let what = format!("a float or a sequence of {N} floats (one per DOF)");
+        let is_scalar = ob.is_instance_of::<pyo3::types::PyFloat>()
+            || ob.is_instance_of::<pyo3::types::PyInt>()
+            || ob.cast::<numpy::PyUntypedArray>().is_ok_and(|a| a.ndim() == 0);
+        if is_scalar && !ob.is_instance_of::<pyo3::types::PyBool>() {
+            return f64::extract_arg(name, ob).map(|x| Self([x; N]));
+        }
+        let xs = items(name, ob, &what)?;
+        if xs.len() != N {
+            return Err(config_err(name, format!("length {}", xs.len()), &what));
+        }
+        let mut out = [0.0; N];
+        for (i, x) in xs.iter().enumerate() {
+            out[i] = f64::extract_arg(&format!("{name}[{i}]"), x)?;
+        }
+        Ok(Self(out))
+    }
+}
+
 /// One extractor per argument name (the name is what the error reports).
 pub mod arg {
     use super::Arg;

@@ -18,7 +18,26 @@ fn map1<'py>(
     to_py1(py, vec_finite("omega", a)?.into_iter().map(f).collect())
 }
 
-/// A validated one-sided wave spectrum S(omega) [m^2 s], omega in rad/s.
+/// A validated one-sided wave spectrum S(omega), m^2 s, of the frequency omega, rad/s.
+///
+/// Build one with ``marine.waves.spectrum(kind, hs, tp=...)`` or the static constructors
+/// ``Spectrum.mpm``, ``Spectrum.jonswap``, ``Spectrum.pierson_moskowitz``,
+/// ``Spectrum.torsethaugen``. The spectrum is callable: ``spec(omega)`` is ``spec.density(omega)``
+/// for a float or an array of any shape.
+///
+/// Attributes
+/// ----------
+/// kind : str
+///     ``"mpm"``, ``"pm"``, ``"jonswap"`` or ``"torsethaugen"``.
+/// hs : float
+///     Significant wave height, m.
+///
+/// Examples
+/// --------
+/// >>> from marine import waves
+/// >>> s = waves.spectrum("jonswap", 3.0, tp=9.0)
+/// >>> round(s.hs, 6), s(0.7) > 0
+/// (3.0, True)
 #[pyclass(frozen, from_py_object, name = "Spectrum", module = "marine._core")]
 #[derive(Clone)]
 pub struct PySpectrum {
@@ -133,6 +152,23 @@ impl PySpectrum {
             Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(|p| (p.hs, p.tp, p.gamma)).collect()),
             _ => None,
         }
+    }
+
+    /// S(omega), m^2 s: the spectrum is callable, ``spec(omega)`` is ``spec.density(omega)``.
+    ///
+    /// ``omega`` is a float (returns a float) or an array of frequencies, rad/s (returns an
+    /// array of the same shape).
+    fn __call__<'py>(&self, py: Python<'py>, omega: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        if omega.is_instance_of::<pyo3::types::PyFloat>() || omega.is_instance_of::<pyo3::types::PyInt>() {
+            let w = <f64 as crate::convert::Arg<'py>>::extract_arg("omega", omega)?;
+            return Ok(crate::convert::finite_f64(self.inner.density(w))?.into_pyobject(py)?.into_any());
+        }
+        let np = py.import("numpy")?;
+        let a = np.call_method1("asarray", (omega, "float64"))?;
+        let shape = a.getattr("shape")?;
+        let flat = np.call_method1("ascontiguousarray", (a.call_method1("reshape", (-1,))?,))?;
+        let flat: PyReadonlyArray1<'py, f64> = crate::convert::arg::omega(&flat)?;
+        map1(py, &flat, |w| self.inner.density(w))?.call_method1("reshape", (shape,))
     }
 
     /// S(omega), m^2 s.
@@ -298,6 +334,32 @@ fn wmo_sea_states() -> Vec<(u8, &'static str, f64, f64)> {
 // ------------------------------------------------------------------------------- synthesis
 
 /// A seeded realisation of an irregular sea (sum of sinusoids, eqs 2.10-2.15).
+///
+/// Constructor arguments
+/// ---------------------
+/// spectrum : Spectrum
+///     The wave spectrum S(omega), m^2 s.
+/// n_components : int
+///     Number of frequencies N (times ``n_directions`` components in all).
+/// omega_min, omega_max : float
+///     Frequency band, rad/s.
+/// discretisation : {"uniform", "random_in_band", "equal_energy"}
+///     How the band is split (uniform repeats after 2 pi / d omega).
+/// beta : float
+///     Mean propagation direction (towards), rad.
+/// spreading_s : float, optional
+///     cos-2s directional spreading exponent; None = long-crested.
+/// n_directions : int
+///     Directions of the spreading.
+/// seed : int
+///     Seed of every random draw (0 .. 2^64 - 1): same seed, bit-identical field.
+///
+/// Examples
+/// --------
+/// >>> from marine import waves
+/// >>> f = waves.WaveField(waves.spectrum("jonswap", 2.0, tp=8.0), n_components=100, seed=1)
+/// >>> len(f)
+/// 100
 #[pyclass(frozen, name = "WaveField", module = "marine._core")]
 pub struct PyWaveField {
     pub inner: WaveField,
@@ -417,11 +479,41 @@ impl PyWaveField {
         Ok((to_py1(py, s.elevation)?, to_py1(py, s.slope_x)?, to_py1(py, s.slope_y)?))
     }
 
-    /// Time series at t0 + m dt, m < n, at a point moving with constant velocity.
+    /// Time series at ``t0 + m dt``, ``m < n``, at a point moving with constant velocity.
+    ///
+    /// Parameters
+    /// ----------
+    /// dt : float
+    ///     Sample interval, s (> 0).
+    /// n : int
+    ///     Number of samples.
+    /// x0, y0 : float
+    ///     Start of the point, m (NED north, east).
+    /// vx, vy : float
+    ///     Velocity of the point, m/s (NED).
+    /// t0 : float
+    ///     Time of the first sample, s.
+    /// with_slope : bool
+    ///     Also the slopes d eta / dx, d eta / dy (rad); otherwise they are ``None``.
+    /// recurrence : bool
+    ///     Rotation recurrence (fast) instead of direct sin/cos per sample.
+    ///
+    /// Returns
+    /// -------
+    /// WaveSeries
+    ///     ``t`` (s), ``elevation`` (m), ``slope_x`` / ``slope_y`` (rad or None), ``to_pandas()``,
+    ///     ``plot()``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from marine import waves
+    /// >>> s = waves.wave_field(waves.spectrum("jonswap", 2.0, tp=8.0), seed=1).time_series(0.5, 4)
+    /// >>> len(s), s.slope_x is None
+    /// (4, True)
     #[pyo3(signature = (dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0, with_slope = false, recurrence = true))]
-    fn time_series<'py>(
+    fn time_series(
         &self,
-        py: Python<'py>,
+        py: Python<'_>,
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
@@ -431,10 +523,146 @@ impl PyWaveField {
         #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
         with_slope: bool,
         recurrence: bool,
-    ) -> PyResult<Series<'py>> {
+    ) -> PyResult<PyWaveSeries> {
         let f = &self.inner;
         let s = py.detach(|| f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence)).py()?;
-        Ok((to_py1(py, s.elevation)?, to_py1(py, s.slope_x)?, to_py1(py, s.slope_y)?))
+        crate::convert::finite_result(s.elevation.iter().chain(&s.slope_x).chain(&s.slope_y).copied())?;
+        let (slope_x, slope_y) = if with_slope { (Some(s.slope_x), Some(s.slope_y)) } else { (None, None) };
+        Ok(PyWaveSeries { t0, dt, elevation: s.elevation, slope_x, slope_y })
+    }
+}
+
+/// Wave elevation (and, if asked for, slopes) sampled at ``t0 + m dt`` at one moving point.
+///
+/// Attributes
+/// ----------
+/// t : numpy.ndarray
+///     Sample times, s.
+/// elevation : numpy.ndarray
+///     Surface elevation, m (positive up).
+/// slope_x, slope_y : numpy.ndarray or None
+///     Surface slopes d eta / dx (north), d eta / dy (east), rad; ``None`` unless
+///     ``with_slope=True``.
+/// dt, t0 : float
+///     Sample interval and first time, s.
+///
+/// ``to_pandas()`` gives one row per sample; ``plot()`` draws the elevation against time.
+///
+/// Examples
+/// --------
+/// >>> from marine import waves
+/// >>> rec = waves.wave_field(waves.spectrum("mpm", 2.0, t1=7.0), seed=2).time_series(0.5, 8, t0=1.0)
+/// >>> rec.t.tolist()[:3], rec.slope_x is None
+/// ([1.0, 1.5, 2.0], True)
+#[pyclass(frozen, name = "WaveSeries", module = "marine._core")]
+pub struct PyWaveSeries {
+    t0: f64,
+    dt: f64,
+    elevation: Vec<f64>,
+    slope_x: Option<Vec<f64>>,
+    slope_y: Option<Vec<f64>>,
+}
+
+impl PyWaveSeries {
+    fn times(&self) -> Vec<f64> {
+        (0..self.elevation.len()).map(|m| self.t0 + m as f64 * self.dt).collect()
+    }
+
+    fn hs_estimate(&self) -> f64 {
+        let n = self.elevation.len().max(1) as f64;
+        let mean = self.elevation.iter().sum::<f64>() / n;
+        4.0 * (self.elevation.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / n).sqrt()
+    }
+}
+
+#[pymethods]
+impl PyWaveSeries {
+    /// Sample times t0 + m dt, s.
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1_raw(py, self.times())
+    }
+
+    /// Surface elevation, m.
+    #[getter]
+    fn elevation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1_raw(py, self.elevation.clone())
+    }
+
+    /// Slope d eta / dx (north), rad; None unless requested.
+    #[getter]
+    fn slope_x<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.slope_x.clone().map(|v| to_py1_raw(py, v))
+    }
+
+    /// Slope d eta / dy (east), rad; None unless requested.
+    #[getter]
+    fn slope_y<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.slope_y.clone().map(|v| to_py1_raw(py, v))
+    }
+
+    /// Sample interval, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Time of the first sample, s.
+    #[getter]
+    fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    fn __len__(&self) -> usize {
+        self.elevation.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "WaveSeries(n={}, dt={} s, t0={} s, 4*std(elevation)={:.4} m, slopes={})",
+            self.elevation.len(),
+            self.dt,
+            self.t0,
+            self.hs_estimate(),
+            self.slope_x.is_some()
+        )
+    }
+
+    /// Few numbers describing the series: n, dt (s), 4 std(elevation) (m).
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("n", self.elevation.len())?;
+        d.set_item("dt", self.dt)?;
+        d.set_item("hs_estimate", self.hs_estimate())?;
+        Ok(d)
+    }
+
+    /// One row per sample: ``t`` (s), ``elevation`` (m) and, if present, ``slope_x``, ``slope_y`` (rad).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("t", self.t(py))?;
+        d.set_item("elevation", self.elevation(py))?;
+        if let (Some(x), Some(y)) = (self.slope_x(py), self.slope_y(py)) {
+            d.set_item("slope_x", x)?;
+            d.set_item("slope_y", y)?;
+        }
+        py.import("pandas")?.getattr("DataFrame")?.call1((d,))
+    }
+
+    /// Elevation (and slopes) against time on ``ax`` (default: a new figure); returns the axes.
+    #[pyo3(signature = (ax = None))]
+    fn plot<'py>(&self, py: Python<'py>, ax: Option<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+        let kw = pyo3::types::PyDict::new(py);
+        kw.set_item("ax", ax)?;
+        py.import("marine.results")?.getattr("plot_frame")?.call((self.to_pandas(py)?,), Some(&kw))
+    }
+
+    fn _repr_html_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("marine.results")?.getattr("frame_html")?.call1((
+            "WaveSeries",
+            self.summary(py)?,
+            self.to_pandas(py)?,
+        ))
     }
 }
 
@@ -532,11 +760,11 @@ fn outside(s: &str) -> PyResult<Outside> {
 
 /// First-order loads / motions (eq 2.16 first term): array (n, n_dof).
 #[pyfunction]
-#[pyo3(signature = (rao, field, psi, scale, dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
+#[pyo3(signature = (table, field, psi, scale, dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
     outside = "error", recurrence = true))]
 fn first_order_series<'py>(
     py: Python<'py>,
-    rao: &PyRaoTable,
+    table: &PyRaoTable,
     field: &PyWaveField,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
@@ -551,7 +779,7 @@ fn first_order_series<'py>(
     recurrence: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let o = self::outside(outside)?;
-    let (r, f) = (&rao.inner, &field.inner);
+    let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)).py()?;
     rows_to_py2(py, n, r.n_dof(), out)
@@ -601,6 +829,7 @@ fn slowly_varying_drift_series<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySpectrum>()?;
     m.add_class::<PyWaveField>()?;
+    m.add_class::<PyWaveSeries>()?;
     m.add_class::<PyRaoTable>()?;
     m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
     m.add_function(wrap_pyfunction!(mean_drift, m)?)?;

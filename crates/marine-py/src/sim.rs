@@ -18,81 +18,122 @@ use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods}
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{rows_to_py2, svec, to_py1, vec_finite};
+use crate::convert::{PerDof, rows_to_py2, svec, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
-fn vec3(name: &str, v: Option<Vec<f64>>, default: f64) -> PyResult<Vector3<f64>> {
-    match v {
-        None => Ok(Vector3::repeat(default)),
-        Some(v) if v.len() == 3 => Ok(Vector3::new(v[0], v[1], v[2])),
-        Some(v) => Err(config_err(name, format!("length {}", v.len()), "length 3 (surge/north, sway/east, yaw)")),
-    }
+fn vec3(v: Option<PerDof<3>>, default: f64) -> Vector3<f64> {
+    v.map_or(Vector3::repeat(default), |v| v.vector())
 }
 
 /// Built-in body-frame PID station-keeping controller with pseudo-inverse allocation.
+///
+/// Constructor arguments
+/// ---------------------
+/// kp : float or sequence of 3 floats
+///     Proportional gains per DOF (surge, sway, yaw), N/m, N/m, N m/rad; one float is used for
+///     every DOF.
+/// ki : float or sequence of 3 floats
+///     Integral gains, N/(m s), N/(m s), N m/(rad s).
+/// kd : float or sequence of 3 floats
+///     Derivative gains, N s/m, N s/m, N m s/rad.
+/// integral_limit : float or sequence of 3 floats, optional
+///     Anti-windup clamp of the integral term, N, N, N m (default: no clamp, ``inf``).
+/// feedback : {"state", "measured"}
+///     ``"state"``: the true low-frequency state; ``"measured"``: low-passed measurements.
+/// filter_time_constant : float
+///     Time constant of that low-pass filter, s.
+///
+/// Raises
+/// ------
+/// ConfigError
+///     A negative gain, a sequence that is not of length 3, an unknown feedback.
+///
+/// Examples
+/// --------
+/// >>> from marine.sim import PidController
+/// >>> PidController(kp=1e5, ki=1e3, kd=[1e6, 1e6, 1e8]).kp
+/// [100000.0, 100000.0, 100000.0]
 #[pyclass(module = "marine._core", name = "PidController", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyPid {
     gains: PidGains,
 }
 
+fn parse_feedback(feedback: &str) -> PyResult<Feedback> {
+    match feedback {
+        "state" => Ok(Feedback::State),
+        "measured" => Ok(Feedback::Measured),
+        other => Err(config_err("controller.feedback", other, "'state' or 'measured'")),
+    }
+}
+
 #[pymethods]
 impl PyPid {
-    /// Gains per DOF (surge, sway, yaw): kp (N/m, N m/rad), ki, kd; integral_limit (N, N m);
-    /// feedback "state" (true LF state) or "measured" (low-passed measurements).
     #[new]
     #[pyo3(signature = (kp, ki, kd, integral_limit = None, feedback = "state", filter_time_constant = 10.0))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::integral_limit)] integral_limit: Option<Vec<f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::integral_limit)] integral_limit: Option<PerDof<3>>,
         feedback: &str,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let feedback = match feedback {
-            "state" => Feedback::State,
-            "measured" => Feedback::Measured,
-            other => return Err(config_err("controller.feedback", other, "'state' or 'measured'")),
-        };
         let gains = PidGains {
-            kp: vec3("controller.kp", Some(kp), 0.0)?,
-            ki: vec3("controller.ki", Some(ki), 0.0)?,
-            kd: vec3("controller.kd", Some(kd), 0.0)?,
-            integral_limit: vec3("controller.integral_limit", integral_limit, f64::INFINITY)?,
-            feedback,
+            kp: kp.vector(),
+            ki: ki.vector(),
+            kd: kd.vector(),
+            integral_limit: integral_limit.map_or(Vector3::repeat(f64::INFINITY), |l| l.vector()),
+            feedback: parse_feedback(feedback)?,
             filter_time_constant,
         };
         gains.validate().py()?;
         Ok(Self { gains })
     }
 
-    /// Gains by pole placement per DOF (natural frequency omega_n rad/s, damping zeta).
+    /// Gains by pole placement per DOF: kp = m w^2, kd = 2 zeta w m - d, ki = kp w / 10.
+    ///
+    /// Parameters
+    /// ----------
+    /// vessel : Vessel3
+    ///     The model whose mass (diagonal of M) and linearised damping are used.
+    /// omega_n : float or sequence of 3 floats
+    ///     Closed-loop natural frequency per DOF (surge, sway, yaw), rad/s (> 0).
+    /// zeta : float or sequence of 3 floats
+    ///     Relative damping per DOF, - (> 0).
+    /// feedback : {"state", "measured"}
+    ///     See :class:`PidController`.
+    /// filter_time_constant : float
+    ///     s.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from marine.sim import PidController
+    /// >>> from marine.vessels import Vessel3
+    /// >>> pid = PidController.from_bandwidth(Vessel3.builtin("supply"), 0.08, zeta=[0.9, 0.9, 1.0])
+    /// >>> len(pid.kp)
+    /// 3
     #[staticmethod]
-    #[pyo3(signature = (vessel, omega_n, zeta = 0.9, feedback = "state", filter_time_constant = 10.0))]
+    #[pyo3(signature = (vessel, omega_n, zeta = PerDof([0.9; 3]), feedback = "state", filter_time_constant = 10.0))]
     fn from_bandwidth(
         vessel: &PyVessel3,
-        #[pyo3(from_py_with = crate::convert::arg::omega_n)] omega_n: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::omega_n)] omega_n: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
         feedback: &str,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let w = vec3("controller.omega_n", Some(omega_n), 0.0)?;
+        let (w, z) = (omega_n.vector(), zeta.vector());
         for i in 0..3 {
             if !(w[i].is_finite() && w[i] > 0.0) {
                 return Err(config_err(&format!("controller.omega_n[{i}]"), w[i], "a frequency > 0 rad/s"));
             }
+            if !(z[i].is_finite() && z[i] > 0.0) {
+                return Err(config_err(&format!("controller.zeta[{i}]"), z[i], "a damping ratio > 0"));
+            }
         }
-        if !(zeta.is_finite() && zeta > 0.0) {
-            return Err(config_err("controller.zeta", zeta, "a damping ratio > 0"));
-        }
-        let mut g = PidGains::from_bandwidth(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, zeta);
-        g.feedback = match feedback {
-            "state" => Feedback::State,
-            "measured" => Feedback::Measured,
-            other => return Err(config_err("controller.feedback", other, "'state' or 'measured'")),
-        };
+        let mut g = PidGains::from_bandwidth_per_dof(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, &z);
+        g.feedback = parse_feedback(feedback)?;
         g.filter_time_constant = filter_time_constant;
         g.validate().py()?;
         Ok(Self { gains: g })
@@ -117,7 +158,33 @@ impl PyPid {
     }
 }
 
-/// Built-in environment: constant current, eq (4.3) bias, eq (4.4) WF motion.
+/// Built-in environment: constant current, eq (4.3) bias, eq (4.4) WF motion, optional wind.
+///
+/// Constructor arguments
+/// ---------------------
+/// current_speed : float
+///     m/s.
+/// current_direction : float
+///     Direction the current flows towards, rad (NED, clockwise from north).
+/// bias_mean, bias_noise, bias_time_constant : float or sequence of 3 floats, optional
+///     Slowly varying bias of eq (4.3) in NED: mean (N, N, N m), noise intensity (per sqrt(s)),
+///     time constant (s; ``inf`` = Wiener process).
+/// wf_w0, wf_lambda, wf_sigma : float or sequence of 3 floats, optional
+///     Wave-frequency motion of eq (4.4) per DOF: peak frequency (rad/s), relative damping (-),
+///     standard deviation (m, m, rad).
+/// wind_speed : float
+///     Mean wind speed, m/s (0 = no wind).
+/// wind_direction_from : float
+///     Direction the wind comes from, rad.
+/// wind_ship_type : str
+///     Blendermann ship type.
+/// wind_areas : sequence of 5 floats, optional
+///     A_F (m^2), A_L (m^2), L_oa (m), s_H (m), s_L (m); needed when ``wind_speed > 0``.
+///
+/// Examples
+/// --------
+/// >>> from marine.sim import BasicEnvironment
+/// >>> env = BasicEnvironment(current_speed=0.5, wf_sigma=0.2)
 #[pyclass(module = "marine._core", name = "BasicEnvironment", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyEnvironment {
@@ -128,7 +195,7 @@ pub struct PyEnvironment {
 impl PyEnvironment {
     /// current_speed (m/s), current_direction (rad, flowing towards), bias_mean (N, N, N m in n),
     /// bias_noise (per sqrt(s)), bias_time_constant (s, inf = Wiener), WF per DOF: wf_w0 (rad/s),
-    /// wf_lambda (-), wf_sigma (m, m, rad).
+    /// wf_lambda (-), wf_sigma (m, m, rad). Every per-DOF argument is one float (all DOFs) or 3.
     #[new]
     #[pyo3(signature = (current_speed = 0.0, current_direction = 0.0, bias_mean = None, bias_noise = None,
                         bias_time_constant = None, wf_w0 = None, wf_lambda = None, wf_sigma = None,
@@ -137,12 +204,12 @@ impl PyEnvironment {
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::current_speed)] current_speed: f64,
         #[pyo3(from_py_with = crate::convert::arg::current_direction)] current_direction: f64,
-        #[pyo3(from_py_with = crate::convert::arg::bias_mean)] bias_mean: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::bias_noise)] bias_noise: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::bias_time_constant)] bias_time_constant: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_w0)] wf_w0: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_sigma)] wf_sigma: Option<Vec<f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::bias_mean)] bias_mean: Option<PerDof<3>>,
+        #[pyo3(from_py_with = crate::convert::arg::bias_noise)] bias_noise: Option<PerDof<3>>,
+        #[pyo3(from_py_with = crate::convert::arg::bias_time_constant)] bias_time_constant: Option<PerDof<3>>,
+        #[pyo3(from_py_with = crate::convert::arg::wf_w0)] wf_w0: Option<PerDof<3>>,
+        #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: Option<PerDof<3>>,
+        #[pyo3(from_py_with = crate::convert::arg::wf_sigma)] wf_sigma: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
         #[pyo3(from_py_with = crate::convert::arg::wind_direction_from)] wind_direction_from: f64,
         wind_ship_type: &str,
@@ -175,15 +242,15 @@ impl PyEnvironment {
         } else {
             return Err(config_err("wind.speed", wind_speed, "a speed >= 0 m/s"));
         };
-        let w0 = vec3("wf.w0", wf_w0, 0.8)?;
-        let lam = vec3("wf.lambda", wf_lambda, 0.1)?;
-        let sig = vec3("wf.sigma", wf_sigma, 0.0)?;
+        let w0 = vec3(wf_w0, 0.8);
+        let lam = vec3(wf_lambda, 0.1);
+        let sig = vec3(wf_sigma, 0.0);
         let spec = BasicEnvironmentSpec {
             current_speed,
             current_direction,
-            bias_mean: vec3("bias.mean", bias_mean, 0.0)?,
-            bias_noise: vec3("bias.noise", bias_noise, 0.0)?,
-            bias_time_constant: vec3("bias.time_constant", bias_time_constant, f64::INFINITY)?,
+            bias_mean: vec3(bias_mean, 0.0),
+            bias_noise: vec3(bias_noise, 0.0),
+            bias_time_constant: vec3(bias_time_constant, f64::INFINITY),
             wf: [0, 1, 2].map(|i| WfDof { w0: w0[i], lambda: lam[i], sigma: sig[i] }),
             wind,
         };

@@ -12,6 +12,30 @@ use crate::convert::{rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2
 use crate::errors::{IntoPyResult, config_err};
 
 /// A validated 3-DOF DP vessel model (surge, sway, yaw).
+///
+/// ``M nu_r_dot + C(nu_r) nu_r + D nu_r + d_NL(nu_r) = tau`` with the state
+/// ``x = [N, E, psi, u, v, r]`` (m, m, rad, m/s, m/s, rad/s).
+///
+/// Constructor arguments
+/// ---------------------
+/// name : str
+///     Label.
+/// length : float
+///     Length between perpendiculars, m.
+/// M : numpy.ndarray, shape (3, 3)
+///     Mass and added mass, kg, kg m, kg m^2 (symmetric positive definite).
+/// D : numpy.ndarray, shape (3, 3)
+///     Linear damping, kg/s, kg m/s, kg m^2/s.
+///
+/// Use ``Vessel3.builtin("supply" | "osv" | "cybership3")`` for the built-in hulls.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> from marine.vessels import Vessel3
+/// >>> v = Vessel3("box", 50.0, np.diag([1e6, 1.5e6, 2e8]), np.diag([1e4, 2e4, 1e7]))
+/// >>> v.length
+/// 50.0
 #[pyclass(module = "marine._core", name = "Vessel3", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyVessel3 {
@@ -138,7 +162,194 @@ fn froude_scale<'py>(
     to_py2(py, &core_froude(&m, lam, is_damping))
 }
 
+fn kind_name(k: ThrusterKind) -> &'static str {
+    match k {
+        ThrusterKind::MainPropeller => "main",
+        ThrusterKind::Tunnel => "tunnel",
+        ThrusterKind::Azimuth => "azimuth",
+    }
+}
+
+/// One thruster of a :class:`Thrusters` bank (SI units, radians).
+///
+/// Constructor arguments
+/// ---------------------
+/// name : str
+///     Name (used in channel names).
+/// kind : {"main", "tunnel", "azimuth"}
+///     Fixed main propeller, tunnel thruster, or azimuth thruster (angle follows its command).
+/// l_x, l_y : float
+///     Position from the origin, m (forward, starboard).
+/// f_min, f_max : float
+///     Thrust limits, N (``f_min < f_max``; ``f_min < 0`` for reverse thrust).
+/// time_constant : float
+///     First-order thrust response, s (0 = instantaneous).
+/// alpha0 : float, optional
+///     Fixed angle (main, tunnel) or initial angle (azimuth), rad; default pi/2 for a tunnel
+///     thruster (thrust to starboard), 0 otherwise.
+/// alpha_min, alpha_max : float
+///     Azimuth angle limits, rad (a range of 2 pi or more: unlimited rotation).
+/// alpha_rate_max : float
+///     Azimuth rate limit, rad/s (0 = angle held at ``alpha0``).
+///
+/// Examples
+/// --------
+/// >>> from marine.vessels import Thruster, Thrusters
+/// >>> bank = Thrusters([Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5),
+/// ...                   Thruster("main", "main", -30.0, 0.0, -2e5, 4e5, time_constant=4.0)])
+/// >>> len(bank), bank.names[1]
+/// (2, 'main')
+#[pyclass(module = "marine._core", name = "Thruster", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyThruster {
+    pub spec: ThrusterSpec,
+}
+
+impl<'py> crate::convert::Arg<'py> for PyThruster {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        ob.extract::<PyThruster>().map_err(|_| {
+            let ty = ob.get_type().name().map_or_else(|_| "?".into(), |s| s.to_string());
+            config_err(name, format!("a {ty}"), "a marine.vessels.Thruster")
+        })
+    }
+}
+
+#[pymethods]
+impl PyThruster {
+    #[new]
+    #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = 0.0, alpha0 = None,
+                        alpha_min = -std::f64::consts::PI, alpha_max = std::f64::consts::PI, alpha_rate_max = 0.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        name: String,
+        kind: &str,
+        #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: f64,
+        #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: f64,
+        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: f64,
+        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: f64,
+        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: f64,
+        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: f64,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: f64,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: f64,
+    ) -> PyResult<Self> {
+        let kind = ThrusterKind::parse(&format!("thruster {name:?}.kind"), kind).py()?;
+        let alpha0 = alpha0.unwrap_or(if kind == ThrusterKind::Tunnel { std::f64::consts::FRAC_PI_2 } else { 0.0 });
+        let spec = ThrusterSpec {
+            name,
+            kind,
+            l_x,
+            l_y,
+            f_min,
+            f_max,
+            time_constant,
+            alpha0,
+            alpha_min,
+            alpha_max,
+            alpha_rate_max,
+        };
+        // the bank checks every invariant of one thruster
+        ThrusterBank::new(vec![spec.clone()]).py()?;
+        Ok(Self { spec })
+    }
+
+    /// Name.
+    #[getter]
+    fn name(&self) -> String {
+        self.spec.name.clone()
+    }
+    /// "main", "tunnel" or "azimuth".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        kind_name(self.spec.kind)
+    }
+    /// Longitudinal position, m (forward).
+    #[getter]
+    fn l_x(&self) -> f64 {
+        self.spec.l_x
+    }
+    /// Lateral position, m (starboard).
+    #[getter]
+    fn l_y(&self) -> f64 {
+        self.spec.l_y
+    }
+    /// Lowest thrust, N.
+    #[getter]
+    fn f_min(&self) -> f64 {
+        self.spec.f_min
+    }
+    /// Highest thrust, N.
+    #[getter]
+    fn f_max(&self) -> f64 {
+        self.spec.f_max
+    }
+    /// Thrust time constant, s.
+    #[getter]
+    fn time_constant(&self) -> f64 {
+        self.spec.time_constant
+    }
+    /// Fixed or initial angle, rad.
+    #[getter]
+    fn alpha0(&self) -> f64 {
+        self.spec.alpha0
+    }
+    /// Lower azimuth limit, rad.
+    #[getter]
+    fn alpha_min(&self) -> f64 {
+        self.spec.alpha_min
+    }
+    /// Upper azimuth limit, rad.
+    #[getter]
+    fn alpha_max(&self) -> f64 {
+        self.spec.alpha_max
+    }
+    /// Azimuth rate limit, rad/s.
+    #[getter]
+    fn alpha_rate_max(&self) -> f64 {
+        self.spec.alpha_rate_max
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.spec == other.spec
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.spec;
+        format!(
+            "Thruster({:?}, {:?}, l_x={}, l_y={}, f_min={}, f_max={}, time_constant={}, alpha0={}, \
+             alpha_min={}, alpha_max={}, alpha_rate_max={})",
+            s.name,
+            kind_name(s.kind),
+            s.l_x,
+            s.l_y,
+            s.f_min,
+            s.f_max,
+            s.time_constant,
+            s.alpha0,
+            s.alpha_min,
+            s.alpha_max,
+            s.alpha_rate_max
+        )
+    }
+}
+
 /// A bank of thrusters with first-order thrust dynamics, limits, azimuth rates and faults.
+///
+/// Constructor arguments
+/// ---------------------
+/// thrusters : sequence of Thruster
+///     One record per thruster (1 .. 64), in allocation order.
+///
+/// See also ``Thrusters.supply_table_4_1``, ``Thrusters.cybership3``, ``Thrusters.osv`` (the
+/// built-in layouts) and ``Thrusters.from_lists`` (one list per field). Forces in N, angles in
+/// rad, positions in m.
+///
+/// Examples
+/// --------
+/// >>> from marine.vessels import Thruster, Thrusters
+/// >>> bank = Thrusters([Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5)])
+/// >>> round(bank.thrusters[0].alpha0, 6)   # a tunnel thruster pushes to starboard
+/// 1.570796
 #[pyclass(module = "marine._core", name = "Thrusters", from_py_object)]
 #[derive(Clone)]
 pub struct PyThrusters {
@@ -155,10 +366,23 @@ fn list_len(field: &str, got: usize, n: usize) -> PyResult<()> {
 
 #[pymethods]
 impl PyThrusters {
-    /// Thrusters from per-thruster lists (SI units, radians).
     #[new]
+    fn new(#[pyo3(from_py_with = crate::convert::arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
+        if thrusters.len() > marine_core::caps::MAX_THRUSTERS {
+            return Err(config_err(
+                "thrusters",
+                format!("{} thrusters", thrusters.len()),
+                &format!("at most {}", marine_core::caps::MAX_THRUSTERS),
+            ));
+        }
+        Ok(Self { inner: ThrusterBank::new(thrusters.into_iter().map(|t| t.spec).collect()).py()? })
+    }
+
+    /// Thrusters from one list per field (SI units, radians), in the order of :class:`Thruster`.
+    #[staticmethod]
     #[pyo3(signature = (names, kinds, l_x, l_y, f_min, f_max, time_constant, alpha0, alpha_min, alpha_max, alpha_rate_max))]
-    fn new(
+    #[allow(clippy::too_many_arguments)]
+    fn from_lists(
         names: Vec<String>,
         kinds: Vec<String>,
         #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: Vec<f64>,
@@ -203,6 +427,17 @@ impl PyThrusters {
             });
         }
         Ok(Self { inner: ThrusterBank::new(specs).py()? })
+    }
+
+    /// One :class:`Thruster` record per thruster.
+    #[getter]
+    fn thrusters(&self) -> Vec<PyThruster> {
+        self.inner.specs().iter().map(|s| PyThruster { spec: s.clone() }).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        let rows: Vec<String> = self.thrusters().iter().map(|t| format!("    {},", t.__repr__())).collect();
+        format!("Thrusters([\n{}\n])", rows.join("\n"))
     }
 
     /// Six-thruster supply-vessel layout of Table 4.1, azimuths fixed at alpha5, alpha6 (rad).
@@ -379,6 +614,7 @@ impl PyThrusters {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVessel3>()?;
+    m.add_class::<PyThruster>()?;
     m.add_class::<PyThrusters>()?;
     m.add_function(wrap_pyfunction!(configuration_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(froude_scale, m)?)?;

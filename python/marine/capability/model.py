@@ -87,21 +87,39 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import MAX_LIST, MAX_SEEDS, MAX_STEPS, SEED_MAX, ConfigModel, check_steps, pair, triple, validate
+from marine.config import (
+    MAX_LIST,
+    MAX_SEEDS,
+    MAX_STEPS,
+    SEED_MAX,
+    ConfigModel,
+    check_steps,
+    load_toml,
+    pair,
+    triple,
+    validate,
+)
 from marine.errors import ConfigError
+from marine.results import Result
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    import pandas as pd
 
 __all__ = [
     "BEAUFORT_WMO",
     "BUILTIN_VESSELS",
     "CapabilityResult",
     "CapabilityScenario",
+    "as_scenario",
     "build_problem",
     "current_vessel",
     "drift_coefficients",
@@ -544,9 +562,31 @@ def build_problem(sc: CapabilityScenario) -> _core.CapabilityProblem:
     )
 
 
-@dataclass
-class CapabilityResult:
-    """Capability polars: intact, every single failure, failure groups, worst-case envelope."""
+@dataclass(repr=False)
+class CapabilityResult(Result):
+    """Capability polars: intact, every single failure, failure groups, worst-case envelope.
+
+    Attributes
+    ----------
+    directions_deg : numpy.ndarray
+        Directions the environment comes from, deg (0 = ahead, 90 = starboard).
+    intact : numpy.ndarray
+        Highest environment level held with every thruster, per direction (Beaufort number for
+        the default relation).
+    single : dict of str to numpy.ndarray
+        Thruster name -> the level held with that thruster failed.
+    groups : dict of str to numpy.ndarray
+        ``"a+b"`` -> the level held with the failure group failed.
+    utilisation : numpy.ndarray or None
+        Per direction and thruster, thrust used over its maximum at the intact limit, -.
+
+    Examples
+    --------
+    >>> from marine.capability import run_capability
+    >>> res = run_capability("capability_osv", failures=False)
+    >>> df = res.to_pandas()           # one row per direction
+    >>> ax = res.plot()                # the polar plot
+    """
 
     directions_deg: F64
     intact: F64
@@ -562,12 +602,85 @@ class CapabilityResult:
         out: F64 = np.min(np.vstack(list(self.single.values())), axis=0)
         return out
 
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per direction: ``direction_deg``, ``intact``, ``fail:NAME``, ``group:A+B``,
+        ``worst_single``."""
+        from marine.capability.report import result_table
+
+        return result_table(self)
+
+    def summary(self) -> dict[str, Any]:
+        """Directions, lowest intact and worst-single-failure levels, number of failure cases."""
+        return {
+            "directions": len(self.directions_deg),
+            "intact_min": float(np.min(self.intact)),
+            "worst_single_min": float(np.min(self.worst_single)),
+            "failures": len(self.single) + len(self.groups),
+        }
+
+    def plot(self, ax: Any = None, title: str = "DP capability", **kwargs: Any) -> Any:
+        """The polar capability plot (level held versus direction); returns the polar axes.
+
+        ``ax`` is ignored (the plot needs polar axes of its own).
+        """
+        from marine.capability.report import polar_figure
+
+        return polar_figure(self, title).axes[0]
+
+
+def as_scenario(
+    scenario: CapabilityScenario | dict[str, Any] | str | Path, source: str | None = None
+) -> CapabilityScenario:
+    """A validated :class:`CapabilityScenario` from a model (returned as is), a dict shaped like the
+    file, a TOML file or the name of a bundled scenario (``"capability_osv"``)."""
+    if isinstance(scenario, CapabilityScenario):
+        return scenario
+    if isinstance(scenario, dict):
+        return validate(CapabilityScenario, scenario, source=source)
+    if isinstance(scenario, str) or hasattr(scenario, "__fspath__"):
+        data = load_toml(scenario)
+        data.pop("sweep", None)
+        _check_kind(data)
+        return validate(CapabilityScenario, data, source=source or str(scenario))
+    raise ConfigError(
+        "scenario: expected a CapabilityScenario, a dict, a TOML path or a bundled scenario name, "
+        f"got {type(scenario).__name__}"
+    )
+
 
 def run_capability(
-    data: dict[str, Any], failures: bool = True, source: str | None = None, threads: int = 1
+    scenario: CapabilityScenario | dict[str, Any] | str | Path,
+    failures: bool = True,
+    source: str | None = None,
+    threads: int = 1,
 ) -> CapabilityResult:
-    """Validate a capability file and compute its polars (on ``threads`` rayon threads)."""
-    sc = validate(CapabilityScenario, data, source=source)
+    """Compute the static capability polars of a vessel (on ``threads`` rayon threads).
+
+    Parameters
+    ----------
+    scenario : CapabilityScenario, dict, str or path
+        A validated model (build one with ``CapabilityScenario(vessel=..., thrusters=[...])``, no
+        file needed), a dict shaped like the file, a TOML file or a bundled scenario name.
+    failures : bool
+        Also compute every single-thruster failure and the failure groups.
+    source : str, optional
+        File name used in error messages.
+    threads : int
+        Worker threads (1 .. 256).
+
+    Returns
+    -------
+    CapabilityResult
+        ``.to_pandas()``, ``.plot()``; ``intact`` and ``worst_single`` per direction.
+
+    Examples
+    --------
+    >>> from marine.capability import run_capability
+    >>> res = run_capability("capability_osv", failures=False)
+    >>> bool(res.intact.min() > 0)
+    True
+    """
+    sc = as_scenario(scenario, source)
     prob = build_problem(sc)
     step = sc.analysis.direction_step_deg
     dirs_deg = np.arange(0.0, 360.0 - 1e-9, step)

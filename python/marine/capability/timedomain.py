@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -41,13 +41,19 @@ from marine.capability.model import (
     RHO_WATER,
     CapabilityScenario,
     G,
+    as_scenario,
     build_problem,
     drift_coefficients,
     relation_of,
     wind_model,
 )
-from marine.config import validate
 from marine.errors import ConfigError
+from marine.results import Result
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    import pandas as pd
 
 __all__ = ["TimeDomainResult", "build_time_domain", "footprint_positions", "run_time_domain"]
 
@@ -154,8 +160,8 @@ def build_time_domain(sc: CapabilityScenario, seeds: list[int] | None = None) ->
     )
 
 
-@dataclass
-class TimeDomainResult:
+@dataclass(repr=False)
+class TimeDomainResult(Result):
     """Time-domain limits per direction, with the static (Level-1 style) limits for comparison.
 
     Attributes
@@ -169,6 +175,14 @@ class TimeDomainResult:
     static : static intact limit at the same directions (same loads, same relation)
     seeds : the seeds used
     footprints : direction (deg) -> per-seed (north, east) positions at the limiting level
+
+    ``to_pandas()`` gives one row per direction, ``plot()`` both polars.
+
+    Examples
+    --------
+    >>> from marine.capability import run_time_domain
+    >>> res = run_time_domain("capability_supply", direction_step_deg=180.0, seeds=[1])  # doctest: +SKIP
+    >>> res.to_pandas()[["direction_deg", "time_domain", "static"]]  # doctest: +SKIP
     """
 
     directions_deg: F64
@@ -188,6 +202,27 @@ class TimeDomainResult:
             out: F64 = np.where(self.static > 0, self.level / self.static, np.nan)
         return out
 
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per direction: time-domain and static limits, ratio, footprint statistics."""
+        from marine.capability.report import time_domain_table
+
+        return time_domain_table(self)
+
+    def summary(self) -> dict[str, Any]:
+        """Directions, seeds, lowest time-domain and static limits."""
+        return {
+            "directions": len(self.directions_deg),
+            "seeds": len(self.seeds),
+            "level_min": float(np.min(self.level)),
+            "static_min": float(np.min(self.static)),
+        }
+
+    def plot(self, ax: Any = None, title: str = "DP capability, time domain", **kwargs: Any) -> Any:
+        """Static and time-domain polars on one polar plot; returns the polar axes (``ax`` ignored)."""
+        from marine.capability.report import time_domain_polar_figure
+
+        return time_domain_polar_figure(self, title).axes[0]
+
 
 def footprint_positions(
     prob: _core.TimeDomainProblem, beta: float, level: float, threads: int = 1
@@ -197,7 +232,7 @@ def footprint_positions(
 
 
 def run_time_domain(
-    data: dict[str, Any],
+    data: CapabilityScenario | dict[str, Any] | str | Path,
     source: str | None = None,
     threads: int = 2,
     direction_step_deg: float | None = None,
@@ -207,8 +242,12 @@ def run_time_domain(
 ) -> TimeDomainResult:
     """Validate a capability file and compute the time-domain limits (one direction at a time,
     ``progress(done, total)`` after each); footprints kept for ``footprint_directions_deg``
-    (default: the direction with the lowest time-domain limit)."""
-    sc = validate(CapabilityScenario, data, source=source)
+    (default: the direction with the lowest time-domain limit).
+
+    ``data`` is a validated :class:`CapabilityScenario`, a dict shaped like the file, a TOML file
+    or a bundled scenario name (as for :func:`marine.capability.run_capability`).
+    """
+    sc = as_scenario(data, source)
     td = sc.time_domain
     step = direction_step_deg if direction_step_deg is not None else td.direction_step_deg
     if not 0.0 < step <= 180.0:

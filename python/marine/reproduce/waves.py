@@ -63,7 +63,8 @@ def _fig_2_6(report: Report) -> None:
 
     s = waves.spectrum("mpm", hs=2.5, t1=8.0)
     f = waves.wave_field(s, n_components=50, omega_min=0.2, omega_max=2.0, discretisation="uniform", seed=2013)
-    e, slope, _ = f.time_series(0.05, 4001, with_slope=True)
+    rec = f.time_series(0.05, 4001, with_slope=True)
+    e, slope = rec.elevation, rec.slope_x
     t = 0.05 * np.arange(4001)
     k_amp = f.omega**2 / waves.G * f.amplitude  # slope amplitude k_i zeta_i (deep water), rad
     fig = Figure(figsize=(8, 6))

@@ -29,7 +29,7 @@ from marine.rrd.limits import (
     triangle_coefficients,
 )
 from marine.rrd.plant import RollPlant, k_roll_estimate
-from marine.rrd.tf import TransferFunction, closed_loop_poles
+from marine.rrd.tf import TransferFunction, as_transfer_function, closed_loop_poles
 
 __all__ = [
     "TAU_H_DEFAULT",
@@ -41,6 +41,7 @@ __all__ = [
     "RrdController",
     "TransferFunction",
     "analyse_loop",
+    "as_transfer_function",
     "assess_specification",
     "band_m2_bound",
     "closed_loop_poles",

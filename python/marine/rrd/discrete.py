@@ -15,7 +15,7 @@ import numpy.typing as npt
 from marine import _core
 from marine.errors import ConfigError
 from marine.rrd.imc import RrdController
-from marine.rrd.tf import TransferFunction
+from marine.rrd.tf import LtiLike, as_transfer_function
 
 F64 = npt.NDArray[np.float64]
 
@@ -36,6 +36,13 @@ class DiscreteController:
     A, B, C, D : continuous-time state-space matrices (C(s) = C (sI - A)^-1 B + D)
     ts : sampling time, s
     method : ``"zoh"`` or ``"tustin"``
+
+    Examples
+    --------
+    >>> from marine.rrd import DiscreteController
+    >>> lag = DiscreteController([[-1.0]], [[1.0]], [[1.0]], [[0.0]], ts=0.1)   # 1/(s + 1)
+    >>> round(lag.step(1.0), 12), round(lag.step(1.0), 12)
+    (0.0, 0.095162581964)
     """
 
     def __init__(
@@ -45,10 +52,14 @@ class DiscreteController:
 
     @classmethod
     def from_transfer_function(
-        cls, tf: TransferFunction, ts: float, method: Method = "zoh", gain: float = 1.0
+        cls, tf: LtiLike, ts: float, method: Method = "zoh", gain: float = 1.0
     ) -> DiscreteController:
-        """Controllable-canonical realisation of ``gain * tf`` (must be proper)."""
-        A, B, C, D = tf.ss()
+        """Controllable-canonical realisation of ``gain * tf`` (must be proper).
+
+        ``tf`` is a :class:`marine.rrd.TransferFunction`, a python-control ``TransferFunction`` /
+        ``StateSpace``, a scipy ``lti`` or a ``(num, den)`` pair (:func:`marine.rrd.tf.as_transfer_function`).
+        """
+        A, B, C, D = as_transfer_function(tf).ss()
         return cls(A, B, gain * C, gain * D, ts, method)
 
     @classmethod

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -33,7 +33,7 @@ from scipy.optimize import minimize_scalar
 
 from marine.errors import ConfigError
 from marine.rrd.plant import RollPlant
-from marine.rrd.tf import TransferFunction, closed_loop_poles
+from marine.rrd.tf import LtiLike, TransferFunction, as_transfer_function, closed_loop_poles
 
 F64 = npt.NDArray[np.float64]
 C128 = npt.NDArray[np.complex128]
@@ -138,10 +138,38 @@ def loop_gain(
 
 @dataclass(frozen=True)
 class RrdController:
-    """A roll-damping controller: ``delta = -C_phi(s) phi = -C_phidot(s) p`` (rad rudder)."""
+    """A roll-damping controller: ``delta = -C_phi(s) phi = -C_phidot(s) p`` (rad rudder).
+
+    Parameters
+    ----------
+    c_phi : TransferFunction or any SISO system
+        C_phi(s), rad rudder per rad roll; a python-control or scipy system is converted by
+        :func:`marine.rrd.tf.as_transfer_function`.
+    name : str
+        Label in reports.
+
+    Examples
+    --------
+    >>> import scipy.signal as sig
+    >>> from marine.rrd import RrdController
+    >>> c = RrdController(sig.TransferFunction([2.0, 0.0], [1.0, 1.0]))
+    >>> c.to_scipy().num.tolist()
+    [2.0, 0.0]
+    """
 
     c_phi: TransferFunction
     name: str = "controller"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "c_phi", as_transfer_function(self.c_phi))
+
+    def to_control(self, feedback: Literal["angle", "rate"] = "angle") -> Any:
+        """C_phi (``"angle"``) or C_phidot (``"rate"``) as a python-control ``TransferFunction``."""
+        return (self.c_phi if feedback == "angle" else self.c_phidot).to_control()
+
+    def to_scipy(self, feedback: Literal["angle", "rate"] = "angle") -> Any:
+        """C_phi (``"angle"``) or C_phidot (``"rate"``) as a ``scipy.signal.TransferFunction``."""
+        return (self.c_phi if feedback == "angle" else self.c_phidot).to_scipy()
 
     @property
     def c_phidot(self) -> TransferFunction:
@@ -155,17 +183,16 @@ class RrdController:
         """C_phi(j w), rad rudder per rad roll."""
         return self.c_phi.freqresp(w)
 
-    def sensitivity(self, plant: RollPlant | TransferFunction, w: npt.ArrayLike) -> C128:
-        """S(j w) = 1/(1 + C_phi G)."""
-        g = plant.freqresp(w)
+    def sensitivity(self, plant: RollPlant | LtiLike, w: npt.ArrayLike) -> C128:
+        """S(j w) = 1/(1 + C_phi G); ``plant`` a :class:`RollPlant` or any SISO system."""
+        g = plant.freqresp(w) if isinstance(plant, RollPlant) else as_transfer_function(plant).freqresp(w)
         return np.asarray(1.0 / (1.0 + self.freqresp(w) * g))
 
-    def closed_loop_poles(self, plant: RollPlant | TransferFunction) -> C128:
-        """Closed-loop poles from Dc Dg + Nc Ng (no cancellation)."""
-        g = plant if isinstance(plant, TransferFunction) else TransferFunction(plant.num, plant.den)
-        return closed_loop_poles(self.c_phi, g)
+    def closed_loop_poles(self, plant: RollPlant | LtiLike) -> C128:
+        """Closed-loop poles from Dc Dg + Nc Ng (no cancellation); ``plant`` any SISO system."""
+        return closed_loop_poles(self.c_phi, as_transfer_function(plant))
 
-    def is_stable(self, plant: RollPlant | TransferFunction, margin: float = 0.0) -> bool:
+    def is_stable(self, plant: RollPlant | LtiLike, margin: float = 0.0) -> bool:
         """All closed-loop poles with real part < -margin."""
         return bool(np.all(self.closed_loop_poles(plant).real < -margin))
 

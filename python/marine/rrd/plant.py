@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -81,6 +82,13 @@ class RollPlant:
     p1, p2 : real poles at -p1, -p2, rad/s (> 0)
     w_phi : natural frequency of the roll mode, rad/s (> 0)
     zeta_phi : relative damping of the roll mode, - (0 < zeta_phi < 1)
+
+    Examples
+    --------
+    >>> from marine.rrd import RollPlant
+    >>> g = RollPlant.naval_15kn()
+    >>> bool(g.q1 > 0), g.to_scipy().den.size
+    (True, 5)
     """
 
     k_roll: float
@@ -159,6 +167,18 @@ class RollPlant:
         """G_phi(j w) for frequencies ``w`` (rad/s)."""
         s = 1j * np.asarray(w, dtype=np.float64)
         return np.asarray(np.polyval(self.num, s) / np.polyval(self.den, s), dtype=np.complex128)
+
+    def to_control(self) -> Any:
+        """G_phi as a python-control ``TransferFunction`` (needs the optional ``control`` package)."""
+        from marine.rrd.tf import TransferFunction
+
+        return TransferFunction(self.num, self.den).to_control()
+
+    def to_scipy(self) -> Any:
+        """G_phi as a ``scipy.signal.TransferFunction``."""
+        from marine.rrd.tf import TransferFunction
+
+        return TransferFunction(self.num, self.den).to_scipy()
 
     def ss(self) -> tuple[F64, F64, F64, F64]:
         """Controllable-canonical state-space (A, B, C, D) of G_phi (scipy.signal.tf2ss)."""

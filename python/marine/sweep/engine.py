@@ -28,6 +28,7 @@ import pyarrow.parquet as pq
 
 from marine.config import load_toml
 from marine.errors import ConfigError
+from marine.results import Result
 from marine.sweep.spec import (
     MAX_BATCH_SIZE,
     MAX_WORKERS,
@@ -142,9 +143,13 @@ def _write_table(table: pa.Table, path: Path) -> None:
     write_atomic(path, lambda tmp: pq.write_table(table, tmp))
 
 
-@dataclass
-class SweepResult:
-    """Where a sweep wrote its results, and what it did."""
+@dataclass(repr=False)
+class SweepResult(Result):
+    """Where a sweep wrote its results, and what it did.
+
+    ``to_pandas()`` reads every batch table (one row per run: index, seed, parameters, metrics);
+    ``plot()`` draws each metric against the run index.
+    """
 
     out: Path
     n_runs: int
@@ -155,6 +160,20 @@ class SweepResult:
     files: list[Path] = field(default_factory=list)
     #: batches found incomplete or unreadable on ``resume`` (discarded and recomputed)
     batches_repaired: list[int] = field(default_factory=list)
+
+    def to_pandas(self) -> Any:
+        """One row per run, sorted by run index (reads ``batches/*.parquet``)."""
+        return load_results(self.out).to_pandas()
+
+    def summary(self) -> dict[str, Any]:
+        """Runs, batches run and skipped, wall time (s), the output folder."""
+        return {
+            "out": str(self.out),
+            "n_runs": self.n_runs,
+            "batches_run": self.batches_run,
+            "batches_skipped": self.batches_skipped,
+            "seconds": self.seconds,
+        }
 
 
 def _batches(n_runs: int, batch_size: int) -> list[list[int]]:

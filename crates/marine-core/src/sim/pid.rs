@@ -134,12 +134,23 @@ impl PidGains {
         omega_n: &Vector3<f64>,
         zeta: f64,
     ) -> Self {
+        Self::from_bandwidth_per_dof(M, D, omega_n, &Vector3::repeat(zeta))
+    }
+
+    /// [`PidGains::from_bandwidth`] with one damping ratio per DOF (surge, sway, yaw).
+    #[allow(non_snake_case)]
+    pub fn from_bandwidth_per_dof(
+        M: &nalgebra::Matrix3<f64>,
+        D: &nalgebra::Matrix3<f64>,
+        omega_n: &Vector3<f64>,
+        zeta: &Vector3<f64>,
+    ) -> Self {
         let mut kp = Vector3::zeros();
         let mut kd = Vector3::zeros();
         let mut ki = Vector3::zeros();
         for i in 0..3 {
             kp[i] = M[(i, i)] * omega_n[i] * omega_n[i];
-            kd[i] = (2.0 * zeta * omega_n[i] * M[(i, i)] - D[(i, i)]).max(0.0);
+            kd[i] = (2.0 * zeta[i] * omega_n[i] * M[(i, i)] - D[(i, i)]).max(0.0);
             ki[i] = kp[i] * omega_n[i] / 10.0;
         }
         Self {
