@@ -81,6 +81,8 @@ nav:
       - Sweeps: guide/sweeps.md
       - DP capability: guide/capability.md
   - Conventions and units: conventions.md
+  - Architecture: ARCHITECTURE.md
+  - Ambiguity register: ambiguities.md
   - Reference:
       - Scenario files: reference/scenarios.md
       - Command line: reference/cli.md
