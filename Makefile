@@ -8,7 +8,7 @@ BIN := $(VENV)/bin
 export MPLBACKEND := Agg
 export CARGO_TERM_COLOR := never
 
-.PHONY: demo check venv develop rust-checks rust-test py-test docs lint bench reproduce wheel wheel-smoke
+.PHONY: demo check venv develop rust-checks rust-test py-test docs examples lint bench reproduce wheel wheel-smoke
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -43,7 +43,13 @@ py-test: develop
 docs: develop
 	NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true $(BIN)/mkdocs build --strict
 
-check: rust-checks rust-test py-test docs wheel-smoke
+check: rust-checks rust-test py-test docs examples wheel-smoke
+
+# The paired examples (examples/rust/<feature>.rs and examples/python/<feature>.py), short horizons.
+EXAMPLES := waves allocation capability
+examples: develop
+	for e in $(EXAMPLES); do cargo run -q -p marine-core --example $$e > /dev/null || exit 1; \
+		$(BIN)/python examples/python/$$e.py > /dev/null || exit 1; done
 
 # The abi3 wheel and the sdist, into dist/.
 wheel: venv
