@@ -57,6 +57,7 @@ __all__ = [
     "format_validation_error",
     "load_toml",
     "pair",
+    "per_dof",
     "resolve_scenario",
     "triple",
     "validate",
@@ -338,6 +339,34 @@ class RunSection(ConfigModel):
         if self.duration < self.dt:
             raise ValueError(f"duration >= dt (duration = {self.duration}, dt = {self.dt})")
         return self
+
+
+def per_dof(name: str, value: Any, n: int = 3) -> Any:
+    """``value`` as a float64 array of ``n`` entries: one number is used for every DOF, a sequence
+    must have exactly ``n`` finite entries (the rule of every per-DOF argument, Python and Rust).
+
+    Raises
+    ------
+    ConfigError
+        Naming ``name``, what was received and "a float or a sequence of n floats".
+
+    Examples
+    --------
+    >>> per_dof("zeta", 0.9).tolist()
+    [0.9, 0.9, 0.9]
+    """
+    import numpy as np
+
+    what = f"a float or a sequence of {n} floats (one per DOF)"
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name}: expected {what}, got {value!r}") from None
+    if isinstance(value, bool) or a.ndim > 1 or (a.ndim == 1 and a.size != n):
+        raise ConfigError(f"{name}: expected {what}, got {value!r}")
+    if not np.all(np.isfinite(a)):
+        raise ConfigError(f"{name}: expected finite values, got {value!r}")
+    return np.ascontiguousarray(np.broadcast_to(a, (n,)))
 
 
 def check_steps(duration: float, dt: float, decimate: int, where: str) -> None:

@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
+from marine.config import per_dof
 
 F64 = npt.NDArray[np.float64]
 
@@ -29,6 +30,14 @@ __all__ = [
 
 def _arr(x: npt.ArrayLike) -> F64:
     return np.ascontiguousarray(x, dtype=np.float64)
+
+
+def _gain(name: str, x: npt.ArrayLike) -> F64:
+    """A (3, 3) gain matrix from a matrix, one value per DOF (diagonal) or one value (times I)."""
+    a = np.asarray(x, dtype=np.float64)
+    if a.ndim == 2:
+        return _arr(a)
+    return _arr(np.diag(per_dof(name, x)))
 
 
 def control_model(M: npt.ArrayLike, D: npt.ArrayLike, h: float) -> tuple[F64, F64]:  # noqa: N803
@@ -95,12 +104,12 @@ class Dtvsc:
             _arr(M),
             _arr(D),
             float(h),
-            _arr(np.broadcast_to(lambda1, 3)),
-            _arr(np.broadcast_to(lambda2, 3)),
-            _arr(np.broadcast_to(lambda_u, 3)),
-            _arr(np.broadcast_to(gamma, 3)),
+            per_dof("lambda1", lambda1),
+            per_dof("lambda2", lambda2),
+            per_dof("lambda_u", lambda_u),
+            per_dof("gamma", gamma),
             integral,
-            None if k_i is None else _arr(np.broadcast_to(k_i, 3)),
+            None if k_i is None else per_dof("k_i", k_i),
         )
 
     def step(
@@ -147,11 +156,11 @@ class ReferenceFilter:
         v_max: npt.ArrayLike | None = None,
     ) -> None:
         self._c = _core.ReferenceFilter(
-            _arr(np.broadcast_to(omega, 3)),
-            _arr(np.broadcast_to(zeta, 3)),
+            per_dof("omega", omega),
+            per_dof("zeta", zeta),
             float(h),
             _arr(eta0),
-            None if v_max is None else _arr(np.broadcast_to(v_max, 3)),
+            None if v_max is None else per_dof("v_max", v_max),
         )
 
     def step(self, r: npt.ArrayLike) -> tuple[F64, F64, F64]:
@@ -169,7 +178,7 @@ class ReferenceFilter:
 
 def velocity_reference(eta: npt.ArrayLike, eta_d: npt.ArrayLike, eta_d_dot: npt.ArrayLike, k_p: npt.ArrayLike) -> F64:
     """nu* = R(psi)^T (eta_d_dot + K_p (eta_d - eta)) with the heading error wrapped (k_p in 1/s)."""
-    return _core.velocity_reference(_arr(eta), _arr(eta_d), _arr(eta_d_dot), _arr(np.broadcast_to(k_p, 3)))
+    return _core.velocity_reference(_arr(eta), _arr(eta_d), _arr(eta_d_dot), per_dof("k_p", k_p))
 
 
 def pid_pole_placement(
@@ -180,9 +189,7 @@ def pid_pole_placement(
     integral_ratio: float = 0.1,
 ) -> tuple[F64, F64, F64]:
     """PID gains (Kp, Kd, Ki) placing per-DOF poles at (s^2 + 2 zeta w_n s + w_n^2)(s + integral_ratio w_n)."""
-    return _core.pid_pole_placement(
-        _arr(M), _arr(D), _arr(np.broadcast_to(w_n, 3)), _arr(np.broadcast_to(zeta, 3)), float(integral_ratio)
-    )
+    return _core.pid_pole_placement(_arr(M), _arr(D), per_dof("w_n", w_n), per_dof("zeta", zeta), float(integral_ratio))
 
 
 class Pid:
@@ -190,12 +197,13 @@ class Pid:
 
     Parameters
     ----------
-    kp, kd, ki : body-frame gain matrices, shape (3, 3)
+    kp, kd, ki : body-frame gains: a (3, 3) matrix, one value per DOF (a diagonal matrix) or one
+        value for every DOF (N/m, N s/m, N/(m s) in surge and sway; N m/rad, ... in yaw)
     h : sample time of the integrator, s
     """
 
     def __init__(self, kp: npt.ArrayLike, kd: npt.ArrayLike, ki: npt.ArrayLike, h: float) -> None:
-        self._c = _core.Pid(_arr(kp), _arr(kd), _arr(ki), float(h))
+        self._c = _core.Pid(_gain("kp", kp), _gain("kd", kd), _gain("ki", ki), float(h))
 
     @classmethod
     def pole_placement(
