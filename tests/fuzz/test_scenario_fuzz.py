@@ -103,6 +103,7 @@ def _cheap(name: str, data: dict[str, Any]) -> dict[str, Any] | None:
 
 
 def _schemas() -> dict[str, dict[str, Any]]:
+    from marine.autopilot import AutopilotScenario
     from marine.capability.model import CapabilityScenario
     from marine.dp_runner import DpScenario
     from marine.fin_rudder import FinRudderScenario
@@ -113,6 +114,7 @@ def _schemas() -> dict[str, dict[str, Any]]:
         "waves": WavesScenario.model_json_schema(),
         "fin_rudder": FinRudderScenario.model_json_schema(),
         "capability": CapabilityScenario.model_json_schema(),
+        "autopilot": AutopilotScenario.model_json_schema(),
     }
 
 
@@ -216,7 +218,17 @@ def _get(data: Any, path: tuple[str | int, ...]) -> Any:
 
 
 def _set(data: dict[str, Any], path: tuple[str | int, ...], value: Any, delete: bool = False) -> bool:
-    """Set (or delete) ``path``, creating tables on the way; False when the path cannot exist."""
+    """Set (or delete) ``path``, creating tables on the way; False (and ``data`` unchanged) when the
+    path cannot exist."""
+    trial = copy.deepcopy(data)
+    if not _set_in(trial, path, value, delete):
+        return False
+    data.clear()
+    data.update(trial)
+    return True
+
+
+def _set_in(data: dict[str, Any], path: tuple[str | int, ...], value: Any, delete: bool) -> bool:
     node: Any = data
     for part in path[:-1]:
         if isinstance(part, int):
@@ -307,7 +319,9 @@ def structural_case(draw: st.DrawFn, cheap: bool) -> tuple[str, dict[str, Any], 
             else:
                 _set(data, path, draw(st.one_of(WRONG, NONFINITE, NUMBERS, HUGE)))
         elif op == "schema":
-            paths = SCHEMA_PATHS.get(kind) or SCHEMA_PATHS["dp"]
+            paths = SCHEMA_PATHS.get(kind, [])
+            if not paths:
+                continue
             if cheap:
                 paths = [(p, s) for p, s in paths if p[0] not in ("run", "time_domain", "output")]
             path, leaf = draw(st.sampled_from(paths))
@@ -393,6 +407,13 @@ def _settings(n: int) -> Any:
         database=None,
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
     )
+
+
+def test_every_kind_is_fuzzed() -> None:
+    # a kind without its schema here would get no schema-driven mutations
+    from marine.runners import KINDS
+
+    assert set(SCHEMAS) == set(KINDS)
 
 
 def test_fuzz_seed_is_printed(capsys: pytest.CaptureFixture[str]) -> None:
