@@ -263,7 +263,15 @@ class Vessel3:
     def nonlinear(self) -> bool: ...
     def linearised_damping(self) -> _F64: ...
     def state_dot(self, x: _F64, tau: _F64, v_c_n: _F64 | None = None) -> _F64: ...
+    def rk4_step(self, x: _F64, tau: _F64, h: float, v_c_n: _F64 | None = None) -> _F64: ...
     def hydro_forces(self, nu_r: _F64) -> _F64: ...
+
+@final
+class VesselBatch:
+    def __new__(cls, vessel: Vessel3, n: int) -> VesselBatch: ...
+    @property
+    def n(self) -> int: ...
+    def step(self, x: _F64, tau: _F64, h: float, v_c_n: _F64 | None = None) -> None: ...
 
 @final
 class Thrusters:
@@ -369,8 +377,8 @@ def simulate(
     vessel: Vessel3,
     thrusters: Thrusters,
     controller: Any,
-    environment: BasicEnvironment,
-    setpoints: _F64,
+    environment: BasicEnvironment | None = None,
+    setpoints: _F64 | None = None,
     *,
     dt: float,
     control_dt: float,
@@ -382,6 +390,9 @@ def simulate(
     gnss: SensorSpec | None = None,
     compass: SensorSpec | None = None,
     velocity: SensorSpec | None = None,
+    channels: list[str] | None = None,
+    tau_ext: _F64 | None = None,
+    tau_ext_t: _F64 | None = None,
 ) -> tuple[list[str], _F64]: ...
 
 @final

@@ -10,16 +10,28 @@ either the built-in :class:`PidController` or any Python callable ``f(meas) -> (
 ``meas`` given to a Python controller is a dict with ``k``, ``t``, ``eta_m`` (measured
 [N, E, psi] incl. WF motion and noise), ``eta_new`` (which entries are fresh), ``nu_m``,
 ``nu_new``, ``eta``/``nu`` (true LF state), ``eta_ref``, ``thrust`` (delivered, N) and
-``alpha`` (rad).
+``alpha`` (rad). The dict and its numpy arrays are made once per run and refreshed in place
+before every call (no allocation per step): **they are only valid during the call**; copy
+(``meas["eta"].copy()``) whatever you keep.
 
 The result is a :class:`SimResult`: named channels as numpy views of one ``(rows, channels)``
-array, convertible to pandas and writable to Parquet (pyarrow) or CSV. Same inputs and seed
-give bit-identical output.
+array (stored column by column, so each channel is contiguous), convertible to pandas and
+writable to Parquet (pyarrow) or CSV. ``channels=`` records only the named channels. Same
+inputs and seed give bit-identical output.
+
+An external load ``tau_ext`` (body frame, N, N, N m) can be added to the environment's load:
+one row per plant step, or rows at their own times ``tau_ext_t``; it is interpolated linearly
+in time at every RK4 stage and appears in the ``tau_env_*`` channels.
+
+Beyond one run: :func:`simulate_batch` runs many seeds and/or vessels with the built-in PID in
+one Rust call (threads, GIL released) and returns numpy arrays of metrics;
+:class:`VesselBatch` steps N vessels held in an ``(N, 6)`` array by one RK4 step per call, and
+``Vessel3.rk4_step(x, tau, h)`` is the single-vessel step.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -28,17 +40,21 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import BasicEnvironment, PidController, SensorSpec, Thrusters, Vessel3
+from marine._core import BasicEnvironment, PidController, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine.errors import ConfigError
 
 if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = [
     "BasicEnvironment",
+    "BatchResult",
     "PidController",
     "SensorSpec",
     "SimResult",
+    "VesselBatch",
     "simulate",
+    "simulate_batch",
 ]
 
 _F = npt.NDArray[np.float64]
@@ -102,6 +118,15 @@ class SimResult(Mapping[str, _F]):
         return p
 
 
+def _f64(name: str, x: npt.ArrayLike | None) -> _F | None:
+    if x is None:
+        return None
+    try:
+        return np.ascontiguousarray(x, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name}: expected an array of numbers, got {type(x).__name__}") from None
+
+
 def simulate(
     vessel: Vessel3,
     thrusters: Thrusters,
@@ -119,6 +144,9 @@ def simulate(
     gnss: SensorSpec | None = None,
     compass: SensorSpec | None = None,
     velocity: SensorSpec | None = None,
+    channels: Sequence[str] | None = None,
+    tau_ext: npt.ArrayLike | None = None,
+    tau_ext_t: npt.ArrayLike | None = None,
 ) -> SimResult:
     """Runs a closed-loop DP simulation.
 
@@ -126,7 +154,8 @@ def simulate(
     ----------
     vessel : 3-DOF model
     thrusters : thruster bank (copied; faults added to it apply)
-    controller : :class:`PidController` or callable ``f(meas: dict) -> (thrust (n,), alpha (n,))``
+    controller : :class:`PidController` or callable ``f(meas: dict) -> (thrust (n,), alpha (n,))``;
+        ``meas`` and its arrays are reused between calls (valid only during the call)
     environment : built-in environment (default: calm, no current)
     setpoints : rows ``[t_start s, north m, east m, psi rad]``, first ``t_start <= 0``
         (default: hold the origin)
@@ -138,33 +167,195 @@ def simulate(
     eta0, nu0 : initial [N, E, psi] (m, rad) and [u, v, r] (m/s, rad/s)
     gnss, compass, velocity : sensor specs (defaults: GNSS 1 Hz 0.5 m, compass 10 Hz 0.1 deg, each
         at most 1/dt; no velocity sensor)
+    channels : names of the channels to record, in this order (default: all)
+    tau_ext : external body-frame load (rows, 3) [X N, Y N, N N m] added to the environment's
+        load: ``duration/dt + 1`` rows on the plant grid ``t = k dt``, or any number of rows at
+        the times ``tau_ext_t``; linear interpolation in time
+    tau_ext_t : (rows,) strictly increasing sample times of ``tau_ext``, s, covering
+        ``[0, duration]``
 
     Returns
     -------
     SimResult
+
+    Examples
+    --------
+    >>> from marine.vessels import supply, thrusters_for
+    >>> v = supply()
+    >>> ctrl = PidController.from_bandwidth(v, [0.05, 0.05, 0.06], 0.9)
+    >>> tau = np.tile([2e4, 0.0, 0.0], (1001, 1))  # 20 kN surge push, every step of 100 s at 0.1 s
+    >>> r = simulate(v, thrusters_for("supply"), ctrl, dt=0.1, control_dt=0.1, duration=100.0, tau_ext=tau)
+    >>> float(r["tau_env_x"][-1])
+    20000.0
     """
-    env = environment if environment is not None else BasicEnvironment()
-    # default sensors never sample faster than the plant step
-    if gnss is None:
-        gnss = SensorSpec("gnss", min(1.0, 1.0 / dt), [0.5, 0.5])
-    if compass is None:
-        compass = SensorSpec("compass", min(10.0, 1.0 / dt), [float(np.deg2rad(0.1))])
-    sp = np.zeros((1, 4)) if setpoints is None else np.atleast_2d(np.asarray(setpoints, dtype=np.float64))
     names, data = _core.simulate(
         vessel,
         thrusters,
         controller,
-        env,
-        np.ascontiguousarray(sp),
+        environment,
+        None if setpoints is None else np.atleast_2d(_f64("setpoints", setpoints)),
         dt=dt,
         control_dt=control_dt,
         duration=duration,
         decimate=decimate,
         seed=seed,
-        eta0=None if eta0 is None else np.ascontiguousarray(eta0, dtype=np.float64),
-        nu0=None if nu0 is None else np.ascontiguousarray(nu0, dtype=np.float64),
+        eta0=_f64("eta0", eta0),
+        nu0=_f64("nu0", nu0),
         gnss=gnss,
         compass=compass,
         velocity=velocity,
+        channels=None if channels is None else list(channels),
+        tau_ext=_f64("tau_ext", tau_ext),
+        tau_ext_t=_f64("tau_ext_t", tau_ext_t),
     )
-    return SimResult(tuple(names), data)
+    # columnar (channels, rows) from Rust; the transpose is a view (each channel contiguous)
+    return SimResult(tuple(names), data.T)
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Metrics of a batch of DP runs: ``metrics[name]`` is an ``(n_runs,)`` array (SI, rad).
+
+    Attributes
+    ----------
+    names : metric names (``marine._core.DP_METRIC_NAMES``): ISE (m^2, rad^2), RMS errors (m, rad),
+        max excursion (m), max heading error (rad), RMS delivered thrust (N), peak thrust / rating
+    values : array (n_runs, len(names)), run order
+    seeds : (n_runs,) root seed of each run
+    trajectories : per run, a :class:`SimResult` if ``record`` asked for it, else None
+    """
+
+    names: tuple[str, ...]
+    values: _F
+    seeds: npt.NDArray[np.uint64]
+    trajectories: tuple[SimResult | None, ...]
+
+    def __getitem__(self, key: str) -> _F:
+        try:
+            j = self.names.index(key)
+        except ValueError:
+            raise KeyError(f"no metric {key!r}; metrics: {list(self.names)}") from None
+        col: _F = self.values[:, j]
+        return col
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per run (``seed`` plus the metrics)."""
+        import pandas as pd
+
+        df = pd.DataFrame(self.values, columns=list(self.names))
+        df.insert(0, "seed", self.seeds)
+        return df
+
+
+def _per_run(name: str, x: Any, n: int) -> list[Any]:
+    if isinstance(x, list | tuple):
+        if len(x) != n:
+            raise ConfigError(f"{name}: expected one value or {n} (one per run), got {len(x)}")
+        return list(x)
+    return [x] * n
+
+
+def _rows(name: str, x: npt.ArrayLike | None, n: int, width: int) -> list[_F | None]:
+    if x is None:
+        return [None] * n
+    a = _f64(name, x)
+    assert a is not None
+    if a.ndim == 1 and a.shape == (width,):
+        return [a] * n
+    if a.shape != (n, width):
+        raise ConfigError(f"{name}: expected shape ({width},) or ({n}, {width}), got {a.shape}")
+    return [np.ascontiguousarray(a[i]) for i in range(n)]
+
+
+def simulate_batch(
+    vessel: Vessel3 | Sequence[Vessel3],
+    thrusters: Thrusters | Sequence[Thrusters],
+    controller: PidController | Sequence[PidController],
+    environment: BasicEnvironment | Sequence[BasicEnvironment] | None = None,
+    setpoints: npt.ArrayLike | None = None,
+    *,
+    seeds: npt.ArrayLike,
+    dt: float,
+    control_dt: float,
+    duration: float,
+    decimate: int = 1,
+    eta0: npt.ArrayLike | None = None,
+    nu0: npt.ArrayLike | None = None,
+    gnss: SensorSpec | None = None,
+    compass: SensorSpec | None = None,
+    velocity: SensorSpec | None = None,
+    t0: float | None = None,
+    record: npt.ArrayLike | bool = False,
+    threads: int = 1,
+) -> BatchResult:
+    """Runs many closed-loop DP runs with the built-in PID in one Rust call; numpy in, numpy out.
+
+    One run per entry of ``seeds``. ``vessel``, ``thrusters``, ``controller`` and ``environment``
+    are one object for every run or a list with one per run; ``eta0``/``nu0`` are ``(3,)`` or
+    ``(n_runs, 3)``. The runs execute on ``threads`` threads with the GIL released; each is a pure
+    function of its inputs, so the result is bit-identical for any thread count and equals
+    :func:`simulate` run by run.
+
+    Parameters
+    ----------
+    seeds : (n_runs,) non-negative integer root seeds
+    t0 : start of the metric window, s (default ``min(duration / 2, 200)``)
+    record : keep the trajectory of every run (True) or of the runs where the ``(n_runs,)`` bool
+        array is True
+    threads : worker threads (>= 1)
+    (the other parameters as in :func:`simulate`)
+
+    Returns
+    -------
+    BatchResult
+
+    Examples
+    --------
+    >>> from marine.vessels import supply, thrusters_for
+    >>> v = supply()
+    >>> pid = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    >>> env = BasicEnvironment(bias_noise=[500.0, 500.0, 5e3])
+    >>> b = simulate_batch(v, thrusters_for("supply"), pid, env, seeds=np.arange(4), dt=0.1, control_dt=0.5,
+    ...                    duration=300.0, eta0=[2.0, -1.0, 0.05])
+    >>> b["rms_north"].shape
+    (4,)
+    """
+    s = np.asarray(seeds)
+    if s.ndim != 1 or s.size == 0 or not np.issubdtype(s.dtype, np.integer) or (s < 0).any():
+        raise ConfigError(f"seeds: expected a non-empty 1-D array of integers >= 0, got {s.dtype} shape {s.shape}")
+    n = int(s.size)
+    vs, ths, cs = _per_run("vessel", vessel, n), _per_run("thrusters", thrusters, n), _per_run("controller", controller, n)
+    envs = _per_run("environment", environment, n)
+    e0, n0 = _rows("eta0", eta0, n, 3), _rows("nu0", nu0, n, 3)
+    rec = np.broadcast_to(np.asarray(record, dtype=bool), (n,)) if np.ndim(record) == 0 else np.asarray(record)
+    if rec.shape != (n,) or rec.dtype != bool:
+        raise ConfigError(f"record: expected a bool or a bool array of shape ({n},), got shape {rec.shape}")
+    sp = np.zeros((1, 4)) if setpoints is None else np.atleast_2d(_f64("setpoints", setpoints))
+    window = min(duration / 2.0, 200.0) if t0 is None else t0
+    jobs = [
+        _core.DpJob(
+            vs[i],
+            ths[i],
+            cs[i],
+            envs[i] if envs[i] is not None else BasicEnvironment(),
+            sp,
+            dt=dt,
+            control_dt=control_dt,
+            duration=duration,
+            decimate=decimate,
+            seed=int(s[i]),
+            eta0=e0[i],
+            nu0=n0[i],
+            gnss=gnss,
+            compass=compass,
+            velocity=velocity,
+            t0=window,
+            record=bool(rec[i]),
+        )
+        for i in range(n)
+    ]
+    outs = _core.simulate_dp_batch(jobs, threads)
+    names = tuple(_core.DP_METRIC_NAMES)
+    values = np.array([[o[k] for k in names] for o in outs], dtype=np.float64).reshape(n, len(names))
+    trajs = tuple(SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None for o in outs)
+    return BatchResult(names, values, s.astype(np.uint64), trajs)

@@ -9,16 +9,16 @@ use marine_core::metrics;
 use marine_core::sensor::SensorSpec;
 use marine_core::sim::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
 use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Feedback, Measurements, PidDp, PidGains,
-    SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad,
+    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Environment, ExternalLoad, Feedback, Measurements,
+    PidDp, PidGains, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad, WithExternalLoad,
 };
 use marine_core::wind::{Blendermann, ShipType, WindModel, flow_direction_from_met};
 use nalgebra::Vector3;
-use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{rows_to_py2, svec, to_py1, vec_finite};
+use crate::convert::{rows_to_py2, svec, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -227,49 +227,115 @@ impl PySensorSpec {
 }
 
 /// Adapter: a Python callable `f(meas: dict) -> (thrust, alpha)` called once per control sample
-/// (re-acquires the GIL; slower than a Rust controller).
+/// (re-acquires the GIL). The dict and its arrays are built once per run and refreshed in place
+/// before every call: all float arrays are views of one float64 buffer, the two flag arrays views
+/// of one bool buffer (two borrows and two scalar objects per call, no new arrays). The views are
+/// only valid during the call: the next call overwrites them (copy what you keep).
 struct PyCallableController {
     func: Py<PyAny>,
     n: usize,
     err: Arc<Mutex<Option<PyErr>>>,
     names: Vec<String>,
+    /// `(dict, float buffer, bool buffer)`, made at the first call.
+    views: Option<(Py<PyDict>, Py<PyArray1<f64>>, Py<PyArray1<bool>>)>,
+}
+
+/// Float-buffer layout of the controller dict: name, offset, length (`n` = thrusters).
+fn view_layout(n: usize) -> [(&'static str, usize, usize); 7] {
+    [
+        ("eta_m", 0, 3),
+        ("nu_m", 3, 3),
+        ("eta", 6, 3),
+        ("nu", 9, 3),
+        ("eta_ref", 12, 3),
+        ("thrust", 15, n),
+        ("alpha", 15 + n, n),
+    ]
 }
 
 impl PyCallableController {
-    fn call(&self, k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> PyResult<()> {
+    fn make_views(&self, py: Python<'_>) -> PyResult<(Py<PyDict>, Py<PyArray1<f64>>, Py<PyArray1<bool>>)> {
+        let fbuf = PyArray1::<f64>::zeros(py, 15 + 2 * self.n, false);
+        let bbuf = PyArray1::<bool>::zeros(py, 6, false);
+        let d = PyDict::new(py);
+        for (name, off, len) in view_layout(self.n) {
+            d.set_item(name, fbuf.get_item(pyo3::types::PySlice::new(py, off as isize, (off + len) as isize, 1))?)?;
+        }
+        d.set_item("eta_new", bbuf.get_item(pyo3::types::PySlice::new(py, 0, 3, 1))?)?;
+        d.set_item("nu_new", bbuf.get_item(pyo3::types::PySlice::new(py, 3, 6, 1))?)?;
+        Ok((d.unbind(), fbuf.unbind(), bbuf.unbind()))
+    }
+
+    fn call(&mut self, k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> PyResult<()> {
         Python::attach(|py| {
-            let d = PyDict::new(py);
+            if self.views.is_none() {
+                self.views = Some(self.make_views(py)?);
+            }
+            let Some((d, fbuf, bbuf)) = self.views.as_ref() else { unreachable!("views were just made") };
+            let n = self.n;
+            {
+                let f = fbuf.bind(py);
+                let mut w =
+                    f.try_readwrite().map_err(|e| config_err("controller meas", e, "arrays not held borrowed"))?;
+                let buf = w.as_slice_mut().map_err(|e| config_err("controller meas", e, "a contiguous buffer"))?;
+                for (src, off) in
+                    [(&meas.eta_m, 0), (&meas.nu_m, 3), (&meas.eta, 6), (&meas.nu, 9), (&meas.eta_ref, 12)]
+                {
+                    buf[off..off + 3].copy_from_slice(src.as_slice());
+                }
+                buf[15..15 + n].copy_from_slice(&meas.thrust);
+                buf[15 + n..15 + 2 * n].copy_from_slice(&meas.alpha);
+                let b = bbuf.bind(py);
+                let mut wb =
+                    b.try_readwrite().map_err(|e| config_err("controller meas", e, "arrays not held borrowed"))?;
+                let fl = wb.as_slice_mut().map_err(|e| config_err("controller meas", e, "a contiguous buffer"))?;
+                fl[..3].copy_from_slice(&meas.eta_new);
+                fl[3..].copy_from_slice(&meas.nu_new);
+            }
+            let d = d.bind(py);
             d.set_item("k", k)?;
             d.set_item("t", t)?;
-            d.set_item("eta_m", to_py1(py, meas.eta_m.as_slice().to_vec())?)?;
-            d.set_item("eta_new", meas.eta_new.to_vec())?;
-            d.set_item("nu_m", to_py1(py, meas.nu_m.as_slice().to_vec())?)?;
-            d.set_item("nu_new", meas.nu_new.to_vec())?;
-            d.set_item("eta", to_py1(py, meas.eta.as_slice().to_vec())?)?;
-            d.set_item("nu", to_py1(py, meas.nu.as_slice().to_vec())?)?;
-            d.set_item("eta_ref", to_py1(py, meas.eta_ref.as_slice().to_vec())?)?;
-            d.set_item("thrust", to_py1(py, meas.thrust.clone())?)?;
-            d.set_item("alpha", to_py1(py, meas.alpha.clone())?)?;
             let out = self.func.bind(py).call1((d,))?;
-            let (f, a): (Vec<f64>, Vec<f64>) = out.extract().map_err(|_| {
+            let bad = || {
                 config_err(
                     "controller return value",
                     "an object that is not (thrust, alpha)",
                     "a tuple of two sequences of floats",
                 )
-            })?;
-            if f.len() != self.n || a.len() != self.n {
+            };
+            let (fo, ao): (Bound<'_, PyAny>, Bound<'_, PyAny>) = out.extract().map_err(|_| bad())?;
+            let nf = read_floats(&fo, &mut cmd.thrust).map_err(|_| bad())?;
+            let na = read_floats(&ao, &mut cmd.alpha).map_err(|_| bad())?;
+            if nf != n || na != n {
                 return Err(config_err(
                     "controller return value",
-                    format!("lengths {} and {}", f.len(), a.len()),
-                    &format!("{} thrusts and {} angles", self.n, self.n),
+                    format!("lengths {nf} and {na}"),
+                    &format!("{n} thrusts and {n} angles"),
                 ));
             }
-            cmd.thrust.copy_from_slice(&f);
-            cmd.alpha.copy_from_slice(&a);
             Ok(())
         })
     }
+}
+
+/// Copies a float64 array (fast path) or any sequence of floats into `out` if the lengths match;
+/// returns the length found (`out` untouched on a mismatch).
+fn read_floats(ob: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<usize> {
+    if let Ok(a) = ob.cast::<PyArray1<f64>>() {
+        let r = a.try_readonly().map_err(|e| config_err("controller return value", e, "a readable array"))?;
+        let v = r.as_array();
+        if v.len() == out.len() {
+            for (o, x) in out.iter_mut().zip(v.iter()) {
+                *o = *x;
+            }
+        }
+        return Ok(v.len());
+    }
+    let v: Vec<f64> = ob.extract()?;
+    if v.len() == out.len() {
+        out.copy_from_slice(&v);
+    }
+    Ok(v.len())
 }
 
 impl Controller for PyCallableController {
@@ -294,9 +360,11 @@ impl Controller for PyCallableController {
 }
 
 /// Validated set-points, time grid and sensors of one run (shared by `simulate` and `DpJob`).
+/// No set-points: hold the origin. No GNSS/compass spec: the defaults (GNSS 1 Hz 0.5 m, compass
+/// 10 Hz 0.1 deg), each at most 1/dt.
 #[allow(clippy::too_many_arguments)]
 fn run_parts(
-    setpoints: &PyReadonlyArray2<'_, f64>,
+    setpoints: Option<&PyReadonlyArray2<'_, f64>>,
     dt: f64,
     control_dt: f64,
     duration: f64,
@@ -308,17 +376,23 @@ fn run_parts(
     compass: Option<PySensorSpec>,
     velocity: Option<PySensorSpec>,
 ) -> PyResult<(Setpoints, SimConfig, SensorSuiteSpec)> {
-    let sp = setpoints.as_array();
-    if setpoints.shape().len() != 2 || setpoints.shape()[1] != 4 {
-        return Err(config_err(
-            "setpoints",
-            format!("shape {:?}", setpoints.shape()),
-            "shape (k, 4): t_start, north, east, psi",
-        ));
-    }
-    let times: Vec<f64> = (0..sp.nrows()).map(|r| sp[[r, 0]]).collect();
-    let values: Vec<Vector3<f64>> = (0..sp.nrows()).map(|r| Vector3::new(sp[[r, 1]], sp[[r, 2]], sp[[r, 3]])).collect();
-    let setpoints = Setpoints::new(times, values).py()?;
+    let setpoints = match setpoints {
+        None => Setpoints::constant(Vector3::zeros()),
+        Some(setpoints) => {
+            let sp = setpoints.as_array();
+            if setpoints.shape().len() != 2 || setpoints.shape()[1] != 4 {
+                return Err(config_err(
+                    "setpoints",
+                    format!("shape {:?}", setpoints.shape()),
+                    "shape (k, 4): t_start, north, east, psi",
+                ));
+            }
+            let times: Vec<f64> = (0..sp.nrows()).map(|r| sp[[r, 0]]).collect();
+            let values: Vec<Vector3<f64>> =
+                (0..sp.nrows()).map(|r| Vector3::new(sp[[r, 1]], sp[[r, 2]], sp[[r, 3]])).collect();
+            Setpoints::new(times, values).py()?
+        }
+    };
     let config = SimConfig {
         dt,
         control_dt,
@@ -335,28 +409,31 @@ fn run_parts(
         },
     };
     config.grid().py()?;
-    let mut sensors = SensorSuiteSpec::default();
-    if let Some(g) = gnss {
-        sensors.gnss = g.spec;
-    }
-    if let Some(c) = compass {
-        sensors.compass = c.spec;
-    }
-    sensors.velocity = velocity.map(|v| v.spec);
+    // default sensors never sample faster than the plant step
+    let sensors = SensorSuiteSpec {
+        gnss: gnss.map_or_else(|| SensorSpec::white("gnss", 1.0_f64.min(1.0 / dt), &[0.5, 0.5]), |g| g.spec),
+        compass: compass
+            .map_or_else(|| SensorSpec::white("compass", 10.0_f64.min(1.0 / dt), &[0.1_f64.to_radians()]), |c| c.spec),
+        velocity: velocity.map(|v| v.spec),
+    };
     Ok((setpoints, config, sensors))
 }
 
-/// Runs a closed-loop DP simulation; returns (channel names, data (rows, channels)).
+/// Runs a closed-loop DP simulation; returns (channel names, data (channels, rows)), columnar:
+/// `data[j]` is channel `names[j]`. `channels` selects and orders the recorded channels (default
+/// all); `tau_ext` (rows, 3) is an external body-frame load, on the plant grid (`duration/dt + 1`
+/// rows) or at the times `tau_ext_t`, interpolated linearly and added to `tau_env`.
 #[pyfunction]
-#[pyo3(signature = (vessel, thrusters, controller, environment, setpoints, *, dt, control_dt, duration,
-                    decimate = 1, seed = 0, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None))]
+#[pyo3(signature = (vessel, thrusters, controller, environment = None, setpoints = None, *, dt, control_dt, duration,
+                    decimate = 1, seed = 0, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None,
+                    channels = None, tau_ext = None, tau_ext_t = None))]
 fn simulate<'py>(
     py: Python<'py>,
     vessel: &PyVessel3,
     thrusters: &PyThrusters,
     controller: &Bound<'py, PyAny>,
-    environment: &PyEnvironment,
-    #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: PyReadonlyArray2<'py, f64>,
+    environment: Option<&PyEnvironment>,
+    #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: Option<PyReadonlyArray2<'py, f64>>,
     #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
@@ -367,10 +444,37 @@ fn simulate<'py>(
     gnss: Option<PySensorSpec>,
     compass: Option<PySensorSpec>,
     velocity: Option<PySensorSpec>,
+    #[pyo3(from_py_with = crate::convert::arg::channels)] channels: Option<Vec<String>>,
+    #[pyo3(from_py_with = crate::convert::arg::tau_ext)] tau_ext: Option<PyReadonlyArray2<'py, f64>>,
+    #[pyo3(from_py_with = crate::convert::arg::tau_ext_t)] tau_ext_t: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let (setpoints, config, sensors) =
-        run_parts(&setpoints, dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
-    let env = BasicEnvironment::new(environment.spec.clone(), dt, seed, 10).py()?;
+        run_parts(setpoints.as_ref(), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
+    let spec = environment.map_or_else(BasicEnvironmentSpec::default, |e| e.spec.clone());
+    let basic = BasicEnvironment::new(spec, dt, seed, 10).py()?;
+    let env: Box<dyn Environment> = match (tau_ext, tau_ext_t) {
+        (None, None) => Box::new(basic),
+        (None, Some(_)) => return Err(config_err("tau_ext_t", "an array", "None unless tau_ext is given")),
+        (Some(tau), times) => {
+            let (n_steps, _) = config.grid().py()?;
+            let shape = tau.shape();
+            if shape[1] != 3 {
+                return Err(config_err(
+                    "tau_ext",
+                    format!("shape {shape:?}"),
+                    "shape (rows, 3): body-frame X (N), Y (N), N (N m)",
+                ));
+            }
+            let rows = marine_core::caps::at_most("tau_ext", shape[0], marine_core::caps::MAX_ELEMENTS / 3).py()?;
+            let a = tau.as_array();
+            let values: Vec<Vector3<f64>> = (0..rows).map(|r| Vector3::new(a[[r, 0]], a[[r, 1]], a[[r, 2]])).collect();
+            let load = match times {
+                None => ExternalLoad::on_grid(values, dt, n_steps).py()?,
+                Some(t) => ExternalLoad::with_times(t.as_array().to_vec(), values, duration).py()?,
+            };
+            Box::new(WithExternalLoad::new(Box::new(basic), load))
+        }
+    };
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
     let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<PyPid>() {
@@ -381,6 +485,7 @@ fn simulate<'py>(
             n: bank.len(),
             err: err_slot.clone(),
             names: Vec::new(),
+            views: None,
         })
     } else {
         return Err(config_err(
@@ -389,9 +494,9 @@ fn simulate<'py>(
             "a PidController or a callable f(meas) -> (thrust, alpha)",
         ));
     };
-    let sim = Simulation::new(vessel.inner.clone(), bank, sensors, Box::new(env), ctrl, setpoints, config);
-    let result = py.detach(move || sim.run());
-    let traj = match result {
+    let sim = Simulation::new(vessel.inner.clone(), bank, sensors, env, ctrl, setpoints, config);
+    let result = py.detach(move || sim.run_columns(channels.as_deref()));
+    let rec = match result {
         Ok(t) => t,
         Err(e) => {
             if let Some(pe) = err_slot.lock().ok().and_then(|mut s| s.take()) {
@@ -400,8 +505,8 @@ fn simulate<'py>(
             return Err(crate::errors::to_py_err(e));
         }
     };
-    let cols = traj.names.len();
-    Ok((traj.names, rows_to_py2(py, traj.rows, cols, traj.data)?))
+    let cols = rec.names.len();
+    Ok((rec.names, rows_to_py2(py, cols, rec.rows, rec.data)?))
 }
 
 /// One run of a DP batch with the built-in PID: the arguments of `simulate` plus the metric
@@ -439,7 +544,7 @@ impl PyDpJob {
         record: bool,
     ) -> PyResult<Self> {
         let (setpoints, config, sensors) =
-            run_parts(&setpoints, dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
+            run_parts(Some(&setpoints), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
         if !(t0.is_finite() && t0 >= 0.0 && t0 < duration) {
             return Err(config_err("t0", t0, &format!("a window start in [0, duration = {duration}) s")));
         }

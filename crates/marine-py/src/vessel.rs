@@ -5,7 +5,7 @@ use marine_core::actuator::{
 };
 use marine_core::vessel::{Vessel3, froude_scale as core_froude};
 use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
@@ -96,6 +96,34 @@ impl PyVessel3 {
         to_py1(py, self.inner.state_dot(&x, &tau, &vc).as_slice().to_vec())
     }
 
+    /// One classical RK4 step of length h (s) of `state_dot` with tau (body, N, N, N m) and the NED
+    /// current v_c_n (m/s) held: returns the new x = [N, E, psi, u, v, r] (Rust
+    /// `Vessel3::rk4_step`, one libm sin_cos per step).
+    #[pyo3(signature = (x, tau, h, v_c_n = None))]
+    fn rk4_step<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if h.is_nan() || h <= 0.0 {
+            return Err(config_err("h", h, "a step > 0 s"));
+        }
+        let x: Vector6<f64> = fast_vec("x", &x)?;
+        let tau: Vector3<f64> = fast_vec("tau", &tau)?;
+        let vc: Vector2<f64> = match v_c_n {
+            Some(v) => fast_vec("v_c_n", &v)?,
+            None => Vector2::zeros(),
+        };
+        let y = self.inner.rk4_step(&x, &tau, &vc, h);
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(numerical_err("Vessel3.rk4_step", &format!("state entry {i} is {} after the step", y[i])));
+        }
+        Ok(PyArray1::from_slice(py, y.as_slice()))
+    }
+
     /// Hydrodynamic load C(nu_r) nu_r + D nu_r + d_NL(nu_r) (N, N, N m).
     fn hydro_forces<'py>(
         &self,
@@ -108,6 +136,121 @@ impl PyVessel3 {
 
     fn __repr__(&self) -> String {
         format!("Vessel3(name={:?}, length={})", self.inner.name(), self.inner.length())
+    }
+}
+
+/// A length-`N` finite vector from a 1-D array without an intermediate `Vec` (contiguous fast
+/// path; strided arrays are read element-wise).
+fn fast_vec<const N: usize>(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<nalgebra::SVector<f64, N>> {
+    let v = a.as_array();
+    if v.len() != N {
+        return Err(config_err(name, format!("shape ({},)", v.len()), &format!("shape ({N},)")));
+    }
+    let out = nalgebra::SVector::<f64, N>::from_iterator(v.iter().copied());
+    if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+        return Err(config_err(&format!("{name}[{i}]"), out[i], "a finite number"));
+    }
+    Ok(out)
+}
+
+fn numerical_err(context: &str, detail: &str) -> PyErr {
+    crate::errors::to_py_err(marine_core::MarineError::numerical(context, detail))
+}
+
+/// Batch stepping of N copies of one vessel model whose states live in a numpy array: one
+/// `step` call advances every row of `x` (N, 6) in place by one RK4 step of `Vessel3::rk4_step`
+/// with its own tau (N, 3) and optional current v_c_n (N, 2). Work buffer preallocated at
+/// construction; the GIL is released while stepping.
+#[pyclass(module = "marine._core", name = "VesselBatch", frozen)]
+pub struct PyVesselBatch {
+    vessel: Vessel3,
+    n: usize,
+    buf: std::sync::Mutex<Vec<f64>>,
+}
+
+#[pymethods]
+impl PyVesselBatch {
+    #[new]
+    fn new(vessel: &PyVessel3, #[pyo3(from_py_with = crate::convert::arg::n)] n: usize) -> PyResult<Self> {
+        let n = marine_core::caps::count("n", n, marine_core::caps::MAX_ELEMENTS / 6).py()?;
+        Ok(Self { vessel: vessel.inner.clone(), n, buf: std::sync::Mutex::new(vec![0.0; 6 * n]) })
+    }
+
+    /// Number of vessels N.
+    #[getter]
+    fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Advances every row of x (N, 6), C-contiguous float64, in place by one step of h (s).
+    /// Inputs are checked before anything is written; if any new state is non-finite, x is left
+    /// unchanged and a NumericalError names the first such vessel.
+    #[pyo3(signature = (x, tau, h, v_c_n = None))]
+    fn step(
+        &self,
+        py: Python<'_>,
+        x: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<()> {
+        if h.is_nan() || h <= 0.0 {
+            return Err(config_err("h", h, "a step > 0 s"));
+        }
+        let n = self.n;
+        let shape_err = |name: &str, got: &[usize], cols: usize| {
+            config_err(name, format!("shape {got:?}"), &format!("shape ({n}, {cols}), C-contiguous float64"))
+        };
+        let xa = x.cast::<PyArray2<f64>>().map_err(|_| config_err("x", "not a 2-D float64 array", "a (N, 6) array"))?;
+        let mut xw = xa.try_readwrite().map_err(|e| config_err("x", e, "a writeable array not borrowed elsewhere"))?;
+        if xw.shape() != [n, 6] {
+            return Err(shape_err("x", xw.shape(), 6));
+        }
+        if tau.shape() != [n, 3] {
+            return Err(shape_err("tau", tau.shape(), 3));
+        }
+        let xs = xw.as_slice_mut().map_err(|_| shape_err("x", &[n, 6], 6))?;
+        let ts = tau.as_slice().map_err(|_| shape_err("tau", &[n, 3], 3))?;
+        let vs = match &v_c_n {
+            Some(v) if v.shape() != [n, 2] => return Err(shape_err("v_c_n", v.shape(), 2)),
+            Some(v) => Some(v.as_slice().map_err(|_| shape_err("v_c_n", &[n, 2], 2))?),
+            None => None,
+        };
+        for (name, vals, w) in [("x", &*xs, 6), ("tau", ts, 3)].into_iter().chain(vs.map(|v| ("v_c_n", v, 2))) {
+            if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
+                return Err(config_err(&format!("{name}[{}, {}]", k / w, k % w), vals[k], "a finite number"));
+            }
+        }
+        let mut guard = self.buf.lock().map_err(|_| numerical_err("VesselBatch.step", "work buffer poisoned"))?;
+        let buf: &mut [f64] = &mut guard;
+        let vessel = &self.vessel;
+        let bad = py.detach(|| {
+            let mut bad = None;
+            for i in 0..n {
+                let xi = Vector6::from_column_slice(&xs[6 * i..6 * i + 6]);
+                let ti = Vector3::from_column_slice(&ts[3 * i..3 * i + 3]);
+                let vi = vs.map_or_else(Vector2::zeros, |v| Vector2::new(v[2 * i], v[2 * i + 1]));
+                let y = vessel.rk4_step(&xi, &ti, &vi, h);
+                if bad.is_none() && y.iter().any(|v| !v.is_finite()) {
+                    bad = Some(i);
+                }
+                buf[6 * i..6 * i + 6].copy_from_slice(y.as_slice());
+            }
+            if bad.is_none() {
+                xs.copy_from_slice(buf);
+            }
+            bad
+        });
+        match bad {
+            None => Ok(()),
+            Some(i) => Err(numerical_err(
+                "VesselBatch.step",
+                &format!(
+                    "vessel {i}: non-finite state after the step ({:?}); x left unchanged",
+                    &buf[6 * i..6 * i + 6]
+                ),
+            )),
+        }
     }
 }
 
@@ -380,6 +523,7 @@ impl PyThrusters {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVessel3>()?;
     m.add_class::<PyThrusters>()?;
+    m.add_class::<PyVesselBatch>()?;
     m.add_function(wrap_pyfunction!(configuration_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(froude_scale, m)?)?;
     Ok(())

@@ -123,6 +123,11 @@ pub struct BasicEnvironment {
     names: Vec<String>,
     /// `(sin, cos)` of the wind direction `beta_w` (0, 1 without wind).
     wind_sc: (f64, f64),
+    /// Whether any noise source is on (bias noise or a WF DOF with `sigma > 0`): a calm
+    /// environment draws nothing per step (its states stay exactly at zero).
+    noisy: bool,
+    /// Per WF DOF: `sigma > 0` (an off DOF keeps `xi = 0` exactly and is not propagated).
+    wf_on: [bool; 3],
 }
 
 impl BasicEnvironment {
@@ -163,21 +168,25 @@ impl BasicEnvironment {
             check::positive(&format!("wf[{i}].w0"), w.w0)?;
             check::positive(&format!("wf[{i}].lambda"), w.lambda)?;
             check::non_negative(&format!("wf[{i}].sigma"), w.sigma)?;
+            if w.sigma == 0.0 {
+                // off: xi stays 0 (it starts at 0 and has no input), so no discretisation
+                continue;
+            }
             let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0]);
             let kw = 2.0 * w.lambda * w.w0 * w.sigma;
             let qc = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, kw * kw]);
             let (ad, qd) = van_loan_q(&a, &qc, dt)?;
             wf_ad[i] = Matrix2::from_fn(|r, c| ad[(r, c)]);
-            if w.sigma > 0.0 {
-                let q2 = Matrix2::from_fn(|r, c| qd[(r, c)]);
-                wf_l[i] = q2.cholesky().map(|c| c.l()).ok_or_else(|| {
-                    MarineError::numerical(
-                        "environment.wf",
-                        format!("discrete WF covariance of DOF {i} not positive definite: {q2:?}"),
-                    )
-                })?;
-            }
+            let q2 = Matrix2::from_fn(|r, c| qd[(r, c)]);
+            wf_l[i] = q2.cholesky().map(|c| c.l()).ok_or_else(|| {
+                MarineError::numerical(
+                    "environment.wf",
+                    format!("discrete WF covariance of DOF {i} not positive definite: {q2:?}"),
+                )
+            })?;
         }
+        let wf_on = [0, 1, 2].map(|i| spec.wf[i].sigma > 0.0);
+        let noisy = b_std.iter().any(|&s| s != 0.0) || wf_on.iter().any(|&on| on);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream);
         let (s, c) = spec.current_direction.sin_cos();
@@ -195,6 +204,8 @@ impl BasicEnvironment {
             wf_l,
             names,
             wind_sc: spec.wind.as_ref().map_or((0.0, 1.0), |w| w.beta_w.sin_cos()),
+            noisy,
+            wf_on,
             spec,
         })
     }
@@ -215,13 +226,21 @@ impl Environment for BasicEnvironment {
         if (dt - self.dt).abs() > 1e-12 * self.dt {
             return Err(MarineError::config("environment.dt", dt, format!("the step {} s it was built for", self.dt)));
         }
+        if !self.noisy {
+            // calm: x_b and xi are exactly 0 and stay so (no input); nothing to draw
+            return Ok(());
+        }
+        // the draw sequence is fixed (3 bias + 6 WF per step) whatever is switched off, so the
+        // realisation of one source does not depend on whether another is on
         for i in 0..3 {
             let z: f64 = self.rng.sample(StandardNormal);
             self.x_b[i] = self.b_phi[i] * self.x_b[i] + self.b_std[i] * z;
         }
         for i in 0..3 {
             let z = Vector2::new(self.rng.sample(StandardNormal), self.rng.sample(StandardNormal));
-            self.xi[i] = self.wf_ad[i] * self.xi[i] + self.wf_l[i] * z;
+            if self.wf_on[i] {
+                self.xi[i] = self.wf_ad[i] * self.xi[i] + self.wf_l[i] * z;
+            }
         }
         Ok(())
     }
@@ -285,6 +304,40 @@ mod tests {
         let l = model.loads_on_ship(1.225, nu[0], nu[1], eta[2], 12.0, 2.0).unwrap();
         let expected = rot_z(eta[2]).transpose() * Vector3::new(1e4, 2e4, 3e5) + Vector3::new(l[0], l[1], l[3]);
         assert_relative_eq!(env.tau_env(0.0, &eta, &nu), expected, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn calm_environment_draws_nothing_and_off_dofs_stay_at_zero() {
+        // calm: advancing leaves the random stream where it was (the next draw is the first one)
+        let mut calm = BasicEnvironment::new(BasicEnvironmentSpec::default(), 0.1, 4, 10).unwrap();
+        let mut fresh = calm.rng.clone();
+        for _ in 0..10 {
+            calm.advance(0.0, 0.1).unwrap();
+        }
+        let (a, b): (f64, f64) = (calm.rng.sample(StandardNormal), fresh.sample(StandardNormal));
+        assert_eq!(a.to_bits(), b.to_bits());
+        assert_eq!(calm.motion_wf(0.0), Vector3::zeros());
+        // one WF DOF on: the other two stay exactly 0, the draws are consumed (9 per step)
+        let spec = BasicEnvironmentSpec {
+            wf: [
+                WfDof { w0: 0.8, lambda: 0.1, sigma: 0.0 },
+                WfDof { w0: 0.8, lambda: 0.1, sigma: 1.0 },
+                WfDof { w0: 0.8, lambda: 0.1, sigma: 0.0 },
+            ],
+            ..Default::default()
+        };
+        let mut env = BasicEnvironment::new(spec, 0.1, 4, 10).unwrap();
+        let mut rng = env.rng.clone();
+        for _ in 0..10 {
+            env.advance(0.0, 0.1).unwrap();
+        }
+        let wf = env.motion_wf(0.0);
+        assert!(wf[0] == 0.0 && wf[2] == 0.0 && wf[1] != 0.0, "{wf}");
+        for _ in 0..90 {
+            let _: f64 = rng.sample(StandardNormal);
+        }
+        let (a, b): (f64, f64) = (env.rng.sample(StandardNormal), rng.sample(StandardNormal));
+        assert_eq!(a.to_bits(), b.to_bits());
     }
 
     #[test]

@@ -20,6 +20,7 @@
 
 pub mod batch;
 pub mod environment;
+pub mod external;
 pub mod pid;
 
 use nalgebra::{Vector2, Vector3, Vector6};
@@ -31,6 +32,7 @@ use crate::vessel::Vessel3;
 use crate::vessel::rotate_sin_cos;
 
 pub use environment::{BasicEnvironment, BasicEnvironmentSpec, WfDof, WindLoad};
+pub use external::{ExternalLoad, WithExternalLoad};
 pub use pid::{Feedback, PidDp, PidGains, PinvAllocator};
 
 /// What a controller sees at a control sample.
@@ -125,8 +127,11 @@ impl Setpoints {
         if times[0] > 0.0 {
             return Err(MarineError::config("setpoints[0].t_start", times[0], "<= 0 (a set-point from the start)"));
         }
-        for (i, v) in values.iter().enumerate() {
-            check::all_finite(&format!("setpoints[{i}]"), v.as_slice())?;
+        // one pass, no allocation; the field name is only formatted for the first bad entry
+        if let Some((i, j)) =
+            values.iter().enumerate().find_map(|(i, v)| v.iter().position(|x| !x.is_finite()).map(|j| (i, j)))
+        {
+            return Err(MarineError::config(format!("setpoints[{i}][{j}]"), values[i][j], "a finite number"));
         }
         Ok(Self { times, values })
     }
@@ -236,6 +241,49 @@ impl Trajectory {
     }
 }
 
+/// Recorded channels of a run, columnar: channel `j` is `data[j * rows..(j + 1) * rows]`
+/// (what [`Simulation::run_columns`] returns; one allocation of `channels x rows`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// Channel names (the selected ones, in the order asked for).
+    pub names: Vec<String>,
+    /// Channel-major data.
+    pub data: Vec<f64>,
+    /// Number of rows (recorded steps).
+    pub rows: usize,
+}
+
+impl Recording {
+    /// Column `name` as a slice (None if absent).
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let j = self.names.iter().position(|n| n == name)?;
+        Some(&self.data[j * self.rows..(j + 1) * self.rows])
+    }
+}
+
+/// Where the engine writes a recorded row.
+enum Sink {
+    /// Row-major, all channels ([`Trajectory`]).
+    Rows(Vec<f64>),
+    /// Channel-major, selected channels `sel` (indices into the full row), `rows` rows reserved.
+    Cols { data: Vec<f64>, sel: Vec<usize>, rows: usize, r: usize },
+}
+
+impl Sink {
+    #[inline]
+    fn push(&mut self, row: &[f64]) {
+        match self {
+            Self::Rows(d) => d.extend_from_slice(row),
+            Self::Cols { data, sel, rows, r } => {
+                for (jj, &j) in sel.iter().enumerate() {
+                    data[jj * *rows + *r] = row[j];
+                }
+                *r += 1;
+            }
+        }
+    }
+}
+
 /// A configured closed-loop simulation.
 pub struct Simulation {
     vessel: Vessel3,
@@ -334,8 +382,59 @@ impl Simulation {
     }
 
     /// Runs the simulation (consuming it: thrusters, environment and controller carry state, so
-    /// a run is one use); see the module documentation for the order of operations.
-    pub fn run(mut self) -> Result<Trajectory> {
+    /// a run is one use); see the module documentation for the order of operations. Every channel
+    /// of [`Simulation::channel_names`], row-major.
+    pub fn run(self) -> Result<Trajectory> {
+        let (n_steps, _) = self.config.grid()?;
+        let names = self.channel_names();
+        let n_rows = (n_steps / self.config.decimate as u64 + 1) as usize;
+        let data = crate::caps::reserve("run.duration", crate::caps::elements("run.duration", n_rows, names.len())?)?;
+        let n_cols = names.len();
+        match self.run_into(Sink::Rows(data))? {
+            Sink::Rows(data) => Ok(Trajectory { names, rows: data.len() / n_cols, data }),
+            Sink::Cols { .. } => unreachable!("run_into returns the sink it was given"),
+        }
+    }
+
+    /// Runs the simulation recording only `channels` (names of [`Simulation::channel_names`], in
+    /// the order given; `None` = all), columnar, in one allocation of `channels x rows`. The
+    /// values are those of [`Simulation::run`] (same arithmetic; only the layout differs).
+    pub fn run_columns(self, channels: Option<&[String]>) -> Result<Recording> {
+        let (n_steps, _) = self.config.grid()?;
+        let all = self.channel_names();
+        let sel: Vec<usize> = match channels {
+            None => (0..all.len()).collect(),
+            Some(want) => {
+                if want.is_empty() {
+                    return Err(MarineError::config("channels", "an empty list", "at least one channel name"));
+                }
+                let mut sel = Vec::with_capacity(want.len());
+                for (i, w) in want.iter().enumerate() {
+                    let j = all.iter().position(|n| n == w).ok_or_else(|| {
+                        MarineError::config(format!("channels[{i}]"), format!("{w:?}"), format!("one of {all:?}"))
+                    })?;
+                    if sel.contains(&j) {
+                        return Err(MarineError::config(format!("channels[{i}]"), format!("{w:?}"), "no repeats"));
+                    }
+                    sel.push(j);
+                }
+                sel
+            }
+        };
+        let names: Vec<String> = sel.iter().map(|&j| all[j].clone()).collect();
+        let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
+        let data = crate::caps::zeros("run.duration", crate::caps::elements("run.duration", rows, sel.len())?)?;
+        match self.run_into(Sink::Cols { data, sel, rows, r: 0 })? {
+            Sink::Cols { data, rows, r, .. } => {
+                debug_assert_eq!(r, rows);
+                Ok(Recording { names, data, rows })
+            }
+            Sink::Rows(_) => unreachable!("run_into returns the sink it was given"),
+        }
+    }
+
+    /// The engine loop, writing each recorded row into `sink`.
+    fn run_into(mut self, mut sink: Sink) -> Result<Sink> {
         let cfg = self.config.clone();
         let (n_steps, ratio) = cfg.grid()?;
         let dt = cfg.dt;
@@ -346,12 +445,9 @@ impl Simulation {
             Some(s) => Some(Sensor::new(s.clone(), 3, dt, cfg.seed, 3)?),
             None => None,
         };
-        let names = self.channel_names();
-        let n_cols = names.len();
         let n_env = self.environment.log_names().len();
         let n_ctrl = self.controller.log_names().len();
-        let n_rows = (n_steps / cfg.decimate as u64 + 1) as usize;
-        let mut data = crate::caps::reserve("run.duration", crate::caps::elements("run.duration", n_rows, n_cols)?)?;
+        let n_cols = 22 + 3 * nt + n_env + n_ctrl;
         let mut row = vec![0.0; n_cols];
 
         let mut x = Vector6::new(cfg.eta0[0], cfg.eta0[1], cfg.eta0[2], cfg.nu0[0], cfg.nu0[1], cfg.nu0[2]);
@@ -442,7 +538,7 @@ impl Simulation {
                 self.environment.log(&mut row[c..c + n_env]);
                 c += n_env;
                 self.controller.log(&mut row[c..c + n_ctrl]);
-                data.extend_from_slice(&row);
+                sink.push(&row);
             }
             if k == n_steps {
                 break;
@@ -457,7 +553,7 @@ impl Simulation {
             }
             self.thrusters.step(t, dt, &cmd.thrust, &cmd.alpha)?;
         }
-        Ok(Trajectory { names, rows: data.len() / n_cols, data })
+        Ok(sink)
     }
 }
 
@@ -537,6 +633,84 @@ mod tests {
             for i in 0..6 {
                 assert!((fast[i] - slow[i]).abs() <= 1e-13 * (1.0 + slow[i].abs()), "k {k} i {i}: {fast} vs {slow}");
             }
+        }
+    }
+
+    #[test]
+    fn columns_equal_the_row_major_run_bit_for_bit() {
+        let full = supply_sim(8).run().unwrap();
+        let all = supply_sim(8).run_columns(None).unwrap();
+        assert_eq!(all.names, full.names);
+        for name in &full.names {
+            let a = full.column(name).unwrap();
+            assert_eq!(
+                a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                all.column(name).unwrap().iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                "{name}"
+            );
+        }
+        let want: Vec<String> = ["psi", "t", "f_cmd_bow_azimuth"].iter().map(|s| (*s).to_owned()).collect();
+        let sel = supply_sim(8).run_columns(Some(&want)).unwrap();
+        assert_eq!(sel.names, want);
+        assert_eq!(sel.data.len(), 3 * full.rows);
+        for name in &want {
+            assert_eq!(sel.column(name).unwrap(), full.column(name).unwrap().as_slice(), "{name}");
+        }
+        let e = supply_sim(8).run_columns(Some(&["nope".to_owned()])).err().unwrap().to_string();
+        assert!(e.starts_with("channels[0]") && e.contains("nope"), "{e}");
+        let e = supply_sim(8).run_columns(Some(&["t".to_owned(), "t".to_owned()])).err().unwrap().to_string();
+        assert!(e.starts_with("channels[1]"), "{e}");
+    }
+
+    #[test]
+    fn constant_external_load_gives_the_linear_steady_state() {
+        // zero thrust, calm, no current: M nu_dot + D nu = tau_ext, so nu -> D^-1 tau_ext (the supply
+        // model is linear); the logged tau_env is tau_ext
+        struct Zero(Vec<String>);
+        impl Controller for Zero {
+            fn step(&mut self, _: u64, _: f64, _: &Measurements, cmd: &mut Commands) -> Result<()> {
+                cmd.thrust.iter_mut().for_each(|f| *f = 0.0);
+                Ok(())
+            }
+            fn log_names(&self) -> &[String] {
+                &self.0
+            }
+            fn log(&self, _: &mut [f64]) {}
+        }
+        let v = Vessel3::supply().unwrap();
+        let th = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
+        let tau = Vector3::new(2e4, -1e4, 0.0);
+        let dt = 0.1;
+        let n_steps = 40000;
+        let load = ExternalLoad::on_grid(vec![tau; n_steps + 1], dt, n_steps as u64).unwrap();
+        let env = BasicEnvironment::new(BasicEnvironmentSpec::default(), dt, 1, 10).unwrap();
+        let cfg = SimConfig {
+            dt,
+            control_dt: dt,
+            duration: dt * n_steps as f64,
+            decimate: 500,
+            seed: 1,
+            eta0: Vector3::zeros(),
+            nu0: Vector3::zeros(),
+        };
+        let sim = Simulation::new(
+            v.clone(),
+            th,
+            SensorSuiteSpec::default(),
+            Box::new(WithExternalLoad::new(Box::new(env), load)),
+            Box::new(Zero(Vec::new())),
+            Setpoints::constant(Vector3::zeros()),
+            cfg,
+        );
+        let r = sim.run_columns(None).unwrap();
+        let nu_ss = v.D().try_inverse().unwrap() * tau;
+        let last = r.rows - 1;
+        for (i, ch) in ["u", "v", "r"].iter().enumerate() {
+            let x = r.column(ch).unwrap()[last];
+            assert!((x - nu_ss[i]).abs() <= 1e-6 * nu_ss.amax(), "{ch}: {x} vs {}", nu_ss[i]);
+        }
+        for (i, ch) in ["tau_env_x", "tau_env_y", "tau_env_n"].iter().enumerate() {
+            assert!(r.column(ch).unwrap().iter().all(|&x| x == tau[i]), "{ch}");
         }
     }
 
