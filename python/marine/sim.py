@@ -118,13 +118,15 @@ class SimResult(Mapping[str, _F]):
         return p
 
 
-def _f64(name: str, x: npt.ArrayLike | None) -> _F | None:
-    if x is None:
-        return None
+def _arr(name: str, x: npt.ArrayLike) -> _F:
     try:
         return np.ascontiguousarray(x, dtype=np.float64)
     except (TypeError, ValueError):
         raise ConfigError(f"{name}: expected an array of numbers, got {type(x).__name__}") from None
+
+
+def _f64(name: str, x: npt.ArrayLike | None) -> _F | None:
+    return None if x is None else _arr(name, x)
 
 
 def simulate(
@@ -193,7 +195,7 @@ def simulate(
         thrusters,
         controller,
         environment,
-        None if setpoints is None else np.atleast_2d(_f64("setpoints", setpoints)),
+        None if setpoints is None else np.atleast_2d(_arr("setpoints", setpoints)),
         dt=dt,
         control_dt=control_dt,
         duration=duration,
@@ -258,8 +260,7 @@ def _per_run(name: str, x: Any, n: int) -> list[Any]:
 def _rows(name: str, x: npt.ArrayLike | None, n: int, width: int) -> list[_F | None]:
     if x is None:
         return [None] * n
-    a = _f64(name, x)
-    assert a is not None
+    a = _arr(name, x)
     if a.ndim == 1 and a.shape == (width,):
         return [a] * n
     if a.shape != (n, width):
@@ -324,13 +325,17 @@ def simulate_batch(
     if s.ndim != 1 or s.size == 0 or not np.issubdtype(s.dtype, np.integer) or (s < 0).any():
         raise ConfigError(f"seeds: expected a non-empty 1-D array of integers >= 0, got {s.dtype} shape {s.shape}")
     n = int(s.size)
-    vs, ths, cs = _per_run("vessel", vessel, n), _per_run("thrusters", thrusters, n), _per_run("controller", controller, n)
+    vs, ths, cs = (
+        _per_run("vessel", vessel, n),
+        _per_run("thrusters", thrusters, n),
+        _per_run("controller", controller, n),
+    )
     envs = _per_run("environment", environment, n)
     e0, n0 = _rows("eta0", eta0, n, 3), _rows("nu0", nu0, n, 3)
     rec = np.broadcast_to(np.asarray(record, dtype=bool), (n,)) if np.ndim(record) == 0 else np.asarray(record)
     if rec.shape != (n,) or rec.dtype != bool:
         raise ConfigError(f"record: expected a bool or a bool array of shape ({n},), got shape {rec.shape}")
-    sp = np.zeros((1, 4)) if setpoints is None else np.atleast_2d(_f64("setpoints", setpoints))
+    sp = np.zeros((1, 4)) if setpoints is None else np.atleast_2d(_arr("setpoints", setpoints))
     window = min(duration / 2.0, 200.0) if t0 is None else t0
     jobs = [
         _core.DpJob(

@@ -270,7 +270,11 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "j_6dof": {"eta": lambda: np.zeros(6)},
     "roll_time_series": {"chi": lambda: np.ones(1), "u": lambda: np.ones(1)},
     "simulate": {"controller": lambda: instance_factories()["PidController"]()},
-    "VesselBatch.step": {"x": lambda: np.zeros((8, 6)), "tau": lambda: np.ones((8, 3)), "v_c_n": lambda: np.zeros((8, 2))},
+    "VesselBatch.step": {
+        "x": lambda: np.zeros((8, 6)),
+        "tau": lambda: np.ones((8, 3)),
+        "v_c_n": lambda: np.zeros((8, 2)),
+    },
     "FdiChain.__new__": {"psa": lambda: np.ones((3, 3)), "leu": lambda: np.ones(3)},
     "StaticAllocator.run": {"tau": lambda: np.ones((5, 3))},
     "DynamicAllocator.run": {"tau": lambda: np.ones((5, 3))},

@@ -68,7 +68,9 @@ def test_vessel_batch_equals_single_steps_and_checks_inputs() -> None:
     v = supply()
     rng = np.random.default_rng(1)
     n = 7
-    x = np.ascontiguousarray(np.column_stack([rng.normal(0, 5, (n, 2)), rng.uniform(-3, 3, n), rng.normal(0, 0.3, (n, 3))]))
+    x = np.ascontiguousarray(
+        np.column_stack([rng.normal(0, 5, (n, 2)), rng.uniform(-3, 3, n), rng.normal(0, 0.3, (n, 3))])
+    )
     tau = rng.normal(0, 1e5, (n, 3))
     vc = rng.normal(0, 0.3, (n, 2))
     b = VesselBatch(v, n)
