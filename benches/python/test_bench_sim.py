@@ -126,9 +126,7 @@ def test_closed_loop_600s_rust(benchmark: Any) -> None:
 @pytest.mark.benchmark(group="closed_loop")
 def test_closed_loop_600s_rust_4_channels(benchmark: Any) -> None:
     benchmark.pedantic(
-        lambda: simulate(
-            V, TH, PID, dt=0.02, control_dt=0.02, duration=600.0, channels=["t", "north", "east", "psi"]
-        ),
+        lambda: simulate(V, TH, PID, dt=0.02, control_dt=0.02, duration=600.0, channels=["t", "north", "east", "psi"]),
         rounds=15,
         warmup_rounds=1,
     )

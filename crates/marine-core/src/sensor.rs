@@ -46,18 +46,35 @@ impl SensorSpec {
 
     /// Validates the fields against `n_channels` channels.
     pub fn validate(&self, n_channels: usize) -> Result<()> {
+        // field names are formatted only for a failing check (this runs once per simulation)
         let p = &self.name;
-        check::positive(&format!("{p}.rate_hz"), self.rate_hz)?;
-        check::len(&format!("{p}.noise_std"), self.noise_std.len(), n_channels)?;
-        check::len(&format!("{p}.bias"), self.bias.len(), n_channels)?;
-        check::len(&format!("{p}.random_walk"), self.random_walk.len(), n_channels)?;
+        let at = |field: &str| format!("{p}.{field}");
+        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0) {
+            check::positive(&at("rate_hz"), self.rate_hz)?;
+        }
+        for (field, len) in
+            [("noise_std", self.noise_std.len()), ("bias", self.bias.len()), ("random_walk", self.random_walk.len())]
+        {
+            if len != n_channels {
+                check::len(&at(field), len, n_channels)?;
+            }
+        }
         for i in 0..n_channels {
-            check::non_negative(&format!("{p}.noise_std[{i}]"), self.noise_std[i])?;
-            check::finite(&format!("{p}.bias[{i}]"), self.bias[i])?;
-            check::non_negative(&format!("{p}.random_walk[{i}]"), self.random_walk[i])?;
+            let (w, b, r) = (self.noise_std[i], self.bias[i], self.random_walk[i]);
+            if !(w.is_finite() && w >= 0.0) {
+                check::non_negative(&format!("{p}.noise_std[{i}]"), w)?;
+            }
+            if !b.is_finite() {
+                check::finite(&format!("{p}.bias[{i}]"), b)?;
+            }
+            if !(r.is_finite() && r >= 0.0) {
+                check::non_negative(&format!("{p}.random_walk[{i}]"), r)?;
+            }
         }
         for (i, &(a, b)) in self.dropouts.iter().enumerate() {
-            check::finite(&format!("{p}.dropouts[{i}][0]"), a)?;
+            if !a.is_finite() {
+                check::finite(&format!("{p}.dropouts[{i}][0]"), a)?;
+            }
             if b.is_nan() || b <= a {
                 return Err(MarineError::config(format!("{p}.dropouts[{i}][1]"), b, format!("> start = {a}")));
             }

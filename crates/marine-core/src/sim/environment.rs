@@ -140,7 +140,11 @@ impl BasicEnvironment {
         let mut b_phi = Vector3::zeros();
         let mut b_std = Vector3::zeros();
         for i in 0..3 {
-            let q = check::non_negative(&format!("bias.noise[{i}]"), spec.bias_noise[i])?;
+            let q = spec.bias_noise[i];
+            if !(q.is_finite() && q >= 0.0) {
+                // the field name is formatted only on failure (construction runs once per simulation)
+                check::non_negative(&format!("bias.noise[{i}]"), q)?;
+            }
             let tb = spec.bias_time_constant[i];
             if tb.is_nan() || tb <= 0.0 {
                 return Err(MarineError::config(
@@ -165,9 +169,15 @@ impl BasicEnvironment {
         let mut wf_ad = [Matrix2::zeros(); 3];
         let mut wf_l = [Matrix2::zeros(); 3];
         for (i, w) in spec.wf.iter().enumerate() {
-            check::positive(&format!("wf[{i}].w0"), w.w0)?;
-            check::positive(&format!("wf[{i}].lambda"), w.lambda)?;
-            check::non_negative(&format!("wf[{i}].sigma"), w.sigma)?;
+            if !(w.w0.is_finite() && w.w0 > 0.0) {
+                check::positive(&format!("wf[{i}].w0"), w.w0)?;
+            }
+            if !(w.lambda.is_finite() && w.lambda > 0.0) {
+                check::positive(&format!("wf[{i}].lambda"), w.lambda)?;
+            }
+            if !(w.sigma.is_finite() && w.sigma >= 0.0) {
+                check::non_negative(&format!("wf[{i}].sigma"), w.sigma)?;
+            }
             if w.sigma == 0.0 {
                 // off: xi stays 0 (it starts at 0 and has no input), so no discretisation
                 continue;

@@ -338,18 +338,22 @@ impl Simulation {
 
     /// Channel names of the output of [`Simulation::run`].
     pub fn channel_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = BASE_CHANNELS.iter().map(|s| (*s).to_owned()).collect();
-        for s in self.thrusters.specs() {
-            names.push(format!("f_{}", s.name));
+        // prefix + name by concatenation (no formatting machinery; this runs once per simulation)
+        let cat = |prefix: &str, name: &str| {
+            let mut s = String::with_capacity(prefix.len() + name.len());
+            s.push_str(prefix);
+            s.push_str(name);
+            s
+        };
+        let specs = self.thrusters.specs();
+        let (env, ctrl) = (self.environment.log_names(), self.controller.log_names());
+        let mut names = Vec::with_capacity(BASE_CHANNELS.len() + 3 * specs.len() + env.len() + ctrl.len());
+        names.extend(BASE_CHANNELS.iter().map(|s| (*s).to_owned()));
+        for prefix in ["f_", "f_cmd_", "alpha_"] {
+            names.extend(specs.iter().map(|s| cat(prefix, &s.name)));
         }
-        for s in self.thrusters.specs() {
-            names.push(format!("f_cmd_{}", s.name));
-        }
-        for s in self.thrusters.specs() {
-            names.push(format!("alpha_{}", s.name));
-        }
-        names.extend(self.environment.log_names().iter().map(|n| format!("env_{n}")));
-        names.extend(self.controller.log_names().iter().map(|n| format!("ctrl_{n}")));
+        names.extend(env.iter().map(|n| cat("env_", n)));
+        names.extend(ctrl.iter().map(|n| cat("ctrl_", n)));
         names
     }
 

@@ -155,9 +155,12 @@ impl PidGains {
     /// Validates the gains.
     pub fn validate(&self) -> Result<()> {
         for i in 0..3 {
-            check::non_negative(&format!("controller.kp[{i}]"), self.kp[i])?;
-            check::non_negative(&format!("controller.ki[{i}]"), self.ki[i])?;
-            check::non_negative(&format!("controller.kd[{i}]"), self.kd[i])?;
+            // field names formatted only on failure (runs once per simulation)
+            for (name, g) in [("kp", self.kp[i]), ("ki", self.ki[i]), ("kd", self.kd[i])] {
+                if !(g.is_finite() && g >= 0.0) {
+                    check::non_negative(&format!("controller.{name}[{i}]"), g)?;
+                }
+            }
             let l = self.integral_limit[i];
             if l.is_nan() || l < 0.0 {
                 return Err(MarineError::config(
