@@ -162,7 +162,11 @@ pub fn rows_to_py2<'py>(
     cols: usize,
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    finite_result(data.iter().copied())?;
+    // branch-free pass first (vectorises; the simulation tables are millions of values), the
+    // indexed search only to name the first bad entry
+    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
+        finite_result(data.iter().copied())?;
+    }
     Array2::from_shape_vec((rows, cols), data)
         .map(|a| a.into_pyarray(py))
         .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
