@@ -44,8 +44,11 @@ X0 = np.array([1.0, -2.0, 0.3, 0.5, -0.1, 0.01])
 TAU = np.array([1e5, -2e4, 3e6])
 
 
+_M_LIST, _D_LIST = MINV.tolist(), D.tolist()
+
+
 def _float_rk4(x: list[float], tau: list[float], h: float) -> list[float]:
-    m, d = MINV.tolist(), D.tolist()
+    m, d = _M_LIST, _D_LIST
 
     def f(s: list[float]) -> list[float]:
         c, sn = math.cos(s[2]), math.sin(s[2])
