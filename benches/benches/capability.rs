@@ -6,9 +6,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marine_core::actuator::ThrusterBank;
+use marine_core::capability::timedomain::Feedback;
 use marine_core::capability::timedomain::{Gust, SeedStatistic, TdConfig, TdEnvironmentSpec, TimeDomain};
 use marine_core::capability::{CapThruster, Capability, EnvRelation, EnvironmentModel, LoadTable, ThrusterKind};
-use marine_core::sim::Feedback;
 use marine_core::vessel::Vessel3;
 use marine_core::waves::RaoTable;
 use marine_core::wind::{Blendermann, ShipType, WindModel};

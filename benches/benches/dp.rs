@@ -5,13 +5,14 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use marine_core::actuator::ThrusterBank;
 use marine_core::alloc::{AzimuthGeometry, FixedQpAllocator, FixedQpConfig, QpAllocator, QpConfig, dls_pinv_apply};
-use marine_core::control::{Dtvsc, DtvscConfig, IntegralMode};
-use marine_core::dpsystem::Estimator;
+use marine_core::control::{Dtvsc, DtvscConfig, IntegralMode, ReferenceFilter};
+use marine_core::dpsystem::{DpSystem, Estimator};
 use marine_core::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
 use marine_core::fdi::config::{PAIRS, supply_six_thrusters};
 use marine_core::studies::dp_cs3::{
-    Cs3Options, DtvscDesign, build_allocation_at, build_dtvsc_designed, build_ekf_for_case, run_case, run_case_with,
+    Cs3Options, DtvscDesign, allocation_spec, ekf_spec_for_case, law_spec, run_case, run_case_with,
 };
 use marine_core::vessel::Vessel3;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -198,11 +199,17 @@ fn bench_case(c: &mut Criterion) {
     g.bench_function("cs3_case1_2000s_ekf_dynamic_dtvsc_redisc1e-3", |b| {
         b.iter(|| {
             let v = Vessel3::cybership3().unwrap();
-            let mut ekf = build_ekf_for_case(&v, opts.control_dt, 1).unwrap();
+            let h = opts.control_dt;
+            let mut ekf = ekf_spec_for_case(1).unwrap().build(&v, h).unwrap();
             ekf.set_rediscretise_tolerance(1e-3).unwrap();
-            let law = build_dtvsc_designed(&v, opts.control_dt, &DtvscDesign::default()).unwrap();
-            let alloc = build_allocation_at("dynamic", opts.control_dt).unwrap();
-            black_box(run_case_with(&opts, law, alloc, Estimator::Ekf(Box::new(ekf))).unwrap());
+            let law = law_spec("dtvsc", Some(&DtvscDesign::default())).unwrap().build(&v, h).unwrap();
+            let bank = ThrusterBank::cybership3().unwrap();
+            let alloc = allocation_spec("dynamic").unwrap().build(bank.specs(), h).unwrap();
+            let reference =
+                ReferenceFilter::new(&Vector3::repeat(0.05), &Vector3::repeat(1.0), h, None, &Vector3::zeros())
+                    .unwrap();
+            let sys = DpSystem::new(law, alloc, Estimator::Ekf(Box::new(ekf)), Some(reference), 3).unwrap();
+            black_box(run_case_with(&opts, sys).unwrap());
         });
     });
     g.finish();

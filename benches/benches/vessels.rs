@@ -3,9 +3,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marine_core::actuator::ThrusterBank;
+use marine_core::control::PidGains;
+use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, PidGainSpec};
 use marine_core::integrate::rk4_step;
 use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, PidDp, PidGains, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof,
+    BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof,
 };
 use marine_core::vessel::Vessel3;
 use nalgebra::{Vector2, Vector3, Vector6};
@@ -31,7 +33,13 @@ fn dp_run(c: &mut Criterion) {
         let v = Vessel3::supply().unwrap();
         let th = ThrusterBank::supply_table_4_1(0.785, -0.785).unwrap();
         let gains = PidGains::from_bandwidth(v.M(), v.D(), &Vector3::repeat(0.08), 0.9);
-        let ctrl = PidDp::new(gains, th.specs(), 0.5).unwrap();
+        let spec = DpSystemSpec::station_keeping(
+            PidGainSpec::Gains(gains),
+            Vector3::repeat(f64::INFINITY),
+            EstimatorSpec::State,
+            0.5,
+        );
+        let ctrl = DpSystem::build(&spec, &v, th.specs()).unwrap();
         let spec = BasicEnvironmentSpec {
             current_speed: 0.4,
             current_direction: 1.0,

@@ -3,9 +3,9 @@
 //! delivered generalised force, saturation, EKF errors against the truth, and the static
 //! capability margin. `cargo run --release -p marine-core --example osv_diag -- osv dtvsc 1`.
 use marine_core::actuator::ThrusterBank;
+use marine_core::alloc::PinvAllocator;
 use marine_core::capability::{CapThruster, ThrusterKind as CapKind, max_scale};
 use marine_core::math::{rot_z, ssa};
-use marine_core::sim::PinvAllocator;
 use marine_core::studies::dp_fullscale::{FullScaleOptions, OSV_AZIMUTH_FIXED, run, station_keeping_error};
 use marine_core::vessel::Vessel3;
 use nalgebra::{Vector2, Vector3};

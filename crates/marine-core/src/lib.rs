@@ -49,6 +49,7 @@ pub mod fdi;
 pub mod dpsystem;
 
 // DP capability analysis (DNV-ST-0111 Level 1 style), beyond the thesis
+pub mod batch;
 pub mod capability;
 
 // Course keeping and manoeuvring: autopilots, wave filtering, zig-zag tests (issue 20)

@@ -1,13 +1,12 @@
 //! Closed-loop DP on CyberShip 3: reference filter + EKF + DTVSC / PID + allocation in the engine.
 
 use marine_core::actuator::ThrusterBank;
-use marine_core::control::ReferenceFilter;
-use marine_core::dpsystem::{DpSystem, Estimator};
+use marine_core::dpsystem::{DpLog, DpSystem, DpSystemSpec, EstimatorSpec};
 use marine_core::sensor::SensorSpec;
 use marine_core::sim::{
     BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, Trajectory, WfDof,
 };
-use marine_core::studies::dp_cs3::{CONTROL_DT as H, build_allocation, build_ekf, build_law};
+use marine_core::studies::dp_cs3::{CONTROL_DT as H, allocation_spec, ekf_spec, law_spec, reference_spec};
 use marine_core::vessel::Vessel3;
 use nalgebra::Vector3;
 
@@ -16,12 +15,15 @@ use nalgebra::Vector3;
 fn run(law: &str, estimator: &str, alloc: &str, seed: u64) -> Trajectory {
     let v = Vessel3::cybership3().unwrap();
     let bank = ThrusterBank::cybership3().unwrap();
-    let law = build_law(&v, law).unwrap();
-    let alloc = build_allocation(alloc).unwrap();
-    let est = if estimator == "ekf" { Estimator::Ekf(Box::new(build_ekf(&v).unwrap())) } else { Estimator::State };
-    let reference =
-        ReferenceFilter::new(&Vector3::repeat(0.05), &Vector3::repeat(1.0), H, None, &Vector3::zeros()).unwrap();
-    let ctrl = DpSystem::new(law, alloc, est, reference, 3).unwrap();
+    let spec = DpSystemSpec {
+        estimator: if estimator == "ekf" { EstimatorSpec::Ekf(ekf_spec()) } else { EstimatorSpec::State },
+        law: law_spec(law, None).unwrap(),
+        allocation: allocation_spec(alloc).unwrap(),
+        reference: Some(reference_spec()),
+        h: H,
+        log: DpLog::Full,
+    };
+    let ctrl = DpSystem::build(&spec, &v, bank.specs()).unwrap();
     let env_spec = BasicEnvironmentSpec {
         current_speed: 0.05,
         current_direction: 0.8,

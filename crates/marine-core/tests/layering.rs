@@ -44,6 +44,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("sim", 3),
     ("course", 3),
     // analyses
+    ("batch", 4),
     ("capability", 4),
     // the thesis experiments
     ("studies", 5),

@@ -2,9 +2,9 @@
 //! capability).
 
 use marine_core::actuator::{ThrusterKind as SimThrusterKind, ThrusterSpec};
+use marine_core::capability::timedomain::Feedback;
 use marine_core::capability::timedomain::{Footprint, Gust, SeedStatistic, TdConfig, TdEnvironmentSpec, TimeDomain};
 use marine_core::capability::{CapThruster, Capability, EnvRelation, EnvironmentModel, LoadTable, ThrusterKind};
-use marine_core::sim::Feedback;
 use marine_core::vessel::Vessel3;
 use marine_core::waves::RaoTable;
 use marine_core::wind::{Blendermann, BlendermannParams, Isherwood, WindModel};

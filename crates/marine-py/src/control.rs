@@ -271,7 +271,7 @@ impl Pid {
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Self> {
         let gains = PidGains { kp: smat("kp", &kp)?, kd: smat("kd", &kd)?, ki: smat("ki", &ki)? };
-        Ok(Self { inner: CorePid::new(PidConfig { gains, h }).py()? })
+        Ok(Self { inner: CorePid::new(PidConfig { gains, h, form: control::PidForm::Ned }).py()? })
     }
 
     /// One step: returns tau (body frame, N, N, N m).

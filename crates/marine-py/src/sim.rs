@@ -4,13 +4,15 @@
 
 use std::sync::{Arc, Mutex};
 
+use marine_core::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
+use marine_core::control::PidGains;
+use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, LowPass, PidGainSpec};
 use marine_core::error::MarineError;
 use marine_core::metrics;
 use marine_core::sensor::SensorSpec;
-use marine_core::sim::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
 use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Feedback, Measurements, PidDp, PidGains,
-    SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad,
+    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Measurements, SensorSuiteSpec, Setpoints, SimConfig,
+    Simulation, WfDof, WindLoad,
 };
 use marine_core::wind::{Blendermann, ShipType, WindModel, flow_direction_from_met};
 use nalgebra::Vector3;
@@ -35,6 +37,29 @@ fn vec3(name: &str, v: Option<Vec<f64>>, default: f64) -> PyResult<Vector3<f64>>
 #[derive(Clone)]
 pub struct PyPid {
     gains: PidGains,
+    integral_limit: Vector3<f64>,
+    estimator: EstimatorSpec,
+}
+
+/// `"state"` (true LF state) or `"measured"` (low-pass of time constant `filter_time_constant`).
+fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpec> {
+    match name {
+        "state" => Ok(EstimatorSpec::State),
+        "measured" => Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant }),
+        other => Err(config_err("controller.feedback", other, "'state' or 'measured'")),
+    }
+}
+
+impl PyPid {
+    /// The built-in station keeping of these gains sampled at `control_dt` (s).
+    fn system(&self, control_dt: f64) -> DpSystemSpec {
+        DpSystemSpec::station_keeping(
+            PidGainSpec::Gains(self.gains),
+            self.integral_limit,
+            self.estimator.clone(),
+            control_dt,
+        )
+    }
 }
 
 #[pymethods]
@@ -51,21 +76,16 @@ impl PyPid {
         feedback: &str,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let feedback = match feedback {
-            "state" => Feedback::State,
-            "measured" => Feedback::Measured,
-            other => return Err(config_err("controller.feedback", other, "'state' or 'measured'")),
-        };
-        let gains = PidGains {
-            kp: vec3("controller.kp", Some(kp), 0.0)?,
-            ki: vec3("controller.ki", Some(ki), 0.0)?,
-            kd: vec3("controller.kd", Some(kd), 0.0)?,
-            integral_limit: vec3("controller.integral_limit", integral_limit, f64::INFINITY)?,
-            feedback,
-            filter_time_constant,
-        };
-        gains.validate().py()?;
-        Ok(Self { gains })
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        let gains = PidGains::diagonal(
+            &vec3("controller.kp", Some(kp), 0.0)?,
+            &vec3("controller.kd", Some(kd), 0.0)?,
+            &vec3("controller.ki", Some(ki), 0.0)?,
+        );
+        let integral_limit = vec3("controller.integral_limit", integral_limit, f64::INFINITY)?;
+        gains.check_body(&integral_limit).py()?;
+        LowPass::new(filter_time_constant, 1.0).py()?;
+        Ok(Self { gains, integral_limit, estimator })
     }
 
     /// Gains by pole placement per DOF (natural frequency omega_n rad/s, damping zeta).
@@ -87,33 +107,30 @@ impl PyPid {
         if !(zeta.is_finite() && zeta > 0.0) {
             return Err(config_err("controller.zeta", zeta, "a damping ratio > 0"));
         }
-        let mut g = PidGains::from_bandwidth(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, zeta);
-        g.feedback = match feedback {
-            "state" => Feedback::State,
-            "measured" => Feedback::Measured,
-            other => return Err(config_err("controller.feedback", other, "'state' or 'measured'")),
-        };
-        g.filter_time_constant = filter_time_constant;
-        g.validate().py()?;
-        Ok(Self { gains: g })
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        let gains = PidGains::from_bandwidth(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, zeta);
+        let integral_limit = Vector3::repeat(f64::INFINITY);
+        gains.check_body(&integral_limit).py()?;
+        LowPass::new(filter_time_constant, 1.0).py()?;
+        Ok(Self { gains, integral_limit, estimator })
     }
 
     /// Proportional gains.
     #[getter]
     fn kp(&self) -> Vec<f64> {
-        self.gains.kp.as_slice().to_vec()
+        self.gains.kp.diagonal().as_slice().to_vec()
     }
 
     /// Integral gains.
     #[getter]
     fn ki(&self) -> Vec<f64> {
-        self.gains.ki.as_slice().to_vec()
+        self.gains.ki.diagonal().as_slice().to_vec()
     }
 
     /// Derivative gains.
     #[getter]
     fn kd(&self) -> Vec<f64> {
-        self.gains.kd.as_slice().to_vec()
+        self.gains.kd.diagonal().as_slice().to_vec()
     }
 }
 
@@ -374,7 +391,7 @@ fn simulate<'py>(
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
     let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<PyPid>() {
-        Box::new(PidDp::new(pid.get().gains.clone(), bank.specs(), control_dt).py()?)
+        Box::new(DpSystem::build(&pid.get().system(control_dt), &vessel.inner, bank.specs()).py()?)
     } else if controller.is_callable() {
         Box::new(PyCallableController {
             func: controller.clone().unbind(),
@@ -448,7 +465,7 @@ impl PyDpJob {
             thrusters: thrusters.inner.clone(),
             sensors,
             environment: environment.spec.clone(),
-            gains: controller.gains.clone(),
+            system: controller.system(control_dt),
             setpoints,
             config,
             t0,

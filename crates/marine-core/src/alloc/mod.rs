@@ -12,6 +12,8 @@
 //!   rates, forbidden sectors, slack).
 //! * [`FixedQpAllocator`]: constrained allocation for fixed-direction thrusters `tau = T_bar u`
 //!   (eq 4.6): box and rate limits, equality pairs (eq 4.7), slack; Clarabel.
+//! * [`PinvAllocator`]: weighted pseudo-inverse over any thruster bank (fixed-direction thrusters
+//!   and azimuths), thrusts saturated afterwards.
 //! * [`saturate_uniform`]: the saturation rule used by the static/dynamic allocators.
 //!
 //! Saturation is never silent: every allocator returns an [`AllocOutput`] with the achieved
@@ -19,9 +21,11 @@
 //! scale factor applied.
 
 mod fixed_qp;
+mod pinv;
 mod qp;
 
 pub use fixed_qp::{FixedQpAllocator, FixedQpConfig, FixedQpOutput};
+pub use pinv::PinvAllocator;
 pub use qp::{QpAllocator, QpConfig};
 
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};

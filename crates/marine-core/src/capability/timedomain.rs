@@ -8,7 +8,8 @@
 //!
 //! * the vessel model ([`Vessel3`], current through `nu_r`, eq 2.29) and its thrusters
 //!   ([`ThrusterBank`]: first-order thrust response, saturation, azimuth rate limits);
-//! * the built-in controller [`PidDp`] (body-frame PID, pole placement `omega_n`, `zeta`;
+//! * the built-in station keeping of [`DpSystemSpec::station_keeping`] (body-frame PID, gains
+//!   [`crate::control::PidGains::from_bandwidth`] with `omega_n`, `zeta`;
 //!   weighted pseudo-inverse allocation with saturation afterwards) fed by the default sensor
 //!   suite (GNSS 1 Hz, 0.5 m noise; compass), with state or low-passed measured feedback;
 //! * wind: the coefficient model ([`WindModel`], Isherwood or Blendermann) with the relative
@@ -42,14 +43,15 @@ use rayon::prelude::*;
 
 use super::EnvRelation;
 use crate::actuator::{ThrusterBank, ThrusterSpec};
-use crate::control::ReferenceFilter;
-use crate::dpsystem::ekf_for_vessel;
-use crate::dpsystem::{Allocation as DpAllocation, DpSystem, Estimator, Law};
+use crate::control::PidForm;
+use crate::dpsystem::{
+    AllocSpec, DpLog, DpSystem, DpSystemSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec, ReferenceSpec,
+};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 use crate::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, Controller, Environment, Feedback, PidDp, PidGains, PinvAllocator,
-    SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad,
+    BasicEnvironment, BasicEnvironmentSpec, Environment, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof,
+    WindLoad,
 };
 use crate::vessel::Vessel3;
 use crate::waves::{
@@ -160,6 +162,16 @@ pub struct TdConfig {
     /// run's WF motion and sensors, MIMO PID by pole placement with `omega_n`, `zeta`, integral
     /// ratio 0.1, pseudo-inverse allocation).
     pub ekf: bool,
+}
+
+/// Signals the built-in PID uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Feedback {
+    /// True low-frequency eta and nu.
+    State,
+    /// Measured eta through a first-order low-pass of time constant `filter_time_constant`
+    /// ([`EstimatorSpec::LowPass`]).
+    Measured,
 }
 
 /// Footprint of one run.
@@ -417,8 +429,7 @@ impl TimeDomain {
             return Err(MarineError::config("time_domain.drift", d.n_dof(), "a 3-DOF (surge, sway, yaw) table"));
         }
         // controller and grid
-        let gains = Self::gains_of(&vessel, c);
-        PidDp::new(gains, &thrusters, c.control_dt)?;
+        DpSystem::build(&Self::station_keeping(c), &vessel, &thrusters)?;
         let probe = SimConfig {
             dt: c.dt,
             control_dt: c.control_dt,
@@ -432,11 +443,13 @@ impl TimeDomain {
         Ok(Self { vessel, thrusters, env, config })
     }
 
-    fn gains_of(vessel: &Vessel3, c: &TdConfig) -> PidGains {
-        let mut g = PidGains::from_bandwidth(vessel.M(), &vessel.linearised_damping(), &c.omega_n, c.zeta);
-        g.feedback = c.feedback;
-        g.filter_time_constant = c.filter_time_constant;
-        g
+    fn station_keeping(c: &TdConfig) -> DpSystemSpec {
+        let estimator = match c.feedback {
+            Feedback::State => EstimatorSpec::State,
+            Feedback::Measured => EstimatorSpec::LowPass { time_constant: c.filter_time_constant },
+        };
+        let gains = PidGainSpec::Bandwidth { omega_n: c.omega_n, zeta: c.zeta };
+        DpSystemSpec::station_keeping(gains, Vector3::repeat(f64::INFINITY), estimator, c.control_dt)
     }
 
     /// The run settings.
@@ -546,7 +559,7 @@ impl TimeDomain {
     }
 
     /// The EKF-based loop of [`TdConfig::ekf`] for a run whose environment is `env`.
-    fn ekf_controller(&self, env: &TdEnvironment) -> Result<DpSystem> {
+    fn ekf_spec(&self, env: &TdEnvironment) -> DpSystemSpec {
         let c = &self.config;
         let wf = env.basic.spec().wf;
         let wf_std = Vector3::from_fn(|i, _| wf[i].sigma * (wf[i].lambda * wf[i].w0).sqrt());
@@ -556,19 +569,22 @@ impl TimeDomain {
             sensors.gnss.noise_std[1].powi(2),
             sensors.compass.noise_std[0].powi(2),
         );
-        let ekf = ekf_for_vessel(&self.vessel, wf[0].w0, wf[0].lambda, &wf_std, &r, c.control_dt)?;
-        let gains = crate::control::PidGains::pole_placement(
-            self.vessel.M(),
-            &self.vessel.linearised_damping(),
-            &c.omega_n,
-            &Vector3::repeat(c.zeta),
-            0.1,
-        )?;
-        let law = Law::Pid(Box::new(crate::control::Pid::new(crate::control::PidConfig { gains, h: c.control_dt })?));
-        let alloc = DpAllocation::Pinv(Box::new(PinvAllocator::new(&self.thrusters)?));
-        let reference =
-            ReferenceFilter::new(&Vector3::repeat(0.02), &Vector3::repeat(1.0), c.control_dt, None, &Vector3::zeros())?;
-        DpSystem::new(law, alloc, Estimator::Ekf(Box::new(ekf)), reference, self.thrusters.len())
+        DpSystemSpec {
+            estimator: EstimatorSpec::Ekf(EkfSpec::Scaled { w0: wf[0].w0, lambda: wf[0].lambda, wf_std, r }),
+            law: LawSpec::Pid {
+                gains: PidGainSpec::PolePlacement {
+                    w_n: c.omega_n,
+                    zeta: Vector3::repeat(c.zeta),
+                    integral_ratio: 0.1,
+                    pi_where_damped: false,
+                },
+                form: PidForm::Ned,
+            },
+            allocation: AllocSpec::Pinv,
+            reference: Some(ReferenceSpec::uniform(0.02)),
+            h: c.control_dt,
+            log: DpLog::Full,
+        }
     }
 
     /// Simulates one run at direction `beta` (rad, from, relative to the bow), level `level`
@@ -578,11 +594,8 @@ impl TimeDomain {
         check::finite("level", level)?;
         let c = &self.config;
         let env = self.environment(beta, level, seed)?;
-        let ctrl: Box<dyn Controller> = if c.ekf {
-            Box::new(self.ekf_controller(&env)?)
-        } else {
-            Box::new(PidDp::new(Self::gains_of(&self.vessel, c), &self.thrusters, c.control_dt)?)
-        };
+        let spec = if c.ekf { self.ekf_spec(&env) } else { Self::station_keeping(c) };
+        let ctrl = Box::new(DpSystem::build(&spec, &self.vessel, &self.thrusters)?);
         let cfg = SimConfig {
             dt: c.dt,
             control_dt: c.control_dt,

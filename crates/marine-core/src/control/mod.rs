@@ -20,5 +20,5 @@ mod reference;
 pub use autopilot::{HeadingReference, HeadingSetpoint, Nomoto, PidHeading, PidHeadingGains};
 pub use dtvsc::{Dtvsc, DtvscConfig, DtvscOutput, IntegralMode, control_model, design_gains};
 pub use heading_smc::{HeadingSmc, HeadingSmcGains};
-pub use pid::{Pid, PidConfig, PidGains};
+pub use pid::{Pid, PidConfig, PidForm, PidGains};
 pub use reference::{ReferenceFilter, velocity_reference};

@@ -1,5 +1,7 @@
-//! Nonlinear MIMO PID dynamic-positioning controller (baseline of thesis Ch. 5; gains not given
-//! there, §8 #16), with pole-placement gains and optional wind feed-forward.
+//! The DP PID law (baseline of thesis Ch. 5; gains not given there, §8 #16): pole-placement or
+//! bandwidth gains, optional wind feed-forward, and two forms ([`PidForm`]): the nonlinear MIMO
+//! PID with the integral in NED, and the body-frame PID with anti-windup of the built-in
+//! station-keeping controller (scenario kind `dp`, sweeps, time-domain capability).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -45,6 +47,69 @@ impl PidGains {
         let di = Matrix3::from_diagonal(&Vector3::from_fn(|i, _| w_n[i] * w_n[i] * p[i]));
         Ok(Self { kp: m * dp, kd: m * dd - d, ki: m * di })
     }
+
+    /// Fossen's rule of thumb on each decoupled DOF `m s^2 + (d + K_d) s + K_p` (diagonal gains):
+    /// `K_p = m omega_n^2`, `K_d = max(0, 2 zeta omega_n m - d)`, `K_i = K_p omega_n / 10`, with
+    /// `m = M_ii`, `d = D_ii`.
+    pub fn from_bandwidth(m: &Matrix3<f64>, d: &Matrix3<f64>, omega_n: &Vector3<f64>, zeta: f64) -> Self {
+        let mut kp = Vector3::zeros();
+        let mut kd = Vector3::zeros();
+        let mut ki = Vector3::zeros();
+        for i in 0..3 {
+            kp[i] = m[(i, i)] * omega_n[i] * omega_n[i];
+            kd[i] = (2.0 * zeta * omega_n[i] * m[(i, i)] - d[(i, i)]).max(0.0);
+            ki[i] = kp[i] * omega_n[i] / 10.0;
+        }
+        Self::diagonal(&kp, &kd, &ki)
+    }
+
+    /// Checks the gains of the body-frame form ([`PidForm::Body`]): diagonal, finite and >= 0,
+    /// and the anti-windup bounds `integral_limit` >= 0 (inf = none); errors name
+    /// `controller.kp[i]` etc.
+    pub fn check_body(&self, integral_limit: &Vector3<f64>) -> Result<()> {
+        for i in 0..3 {
+            for (name, k) in [("kp", &self.kp), ("ki", &self.ki), ("kd", &self.kd)] {
+                check::non_negative(&format!("controller.{name}[{i}]"), k[(i, i)])?;
+                if let Some(j) = (0..3).find(|&j| j != i && k[(i, j)] != 0.0) {
+                    return Err(MarineError::config(
+                        format!("controller.{name}[{i}][{j}]"),
+                        k[(i, j)],
+                        "0 (the body-frame PID has decoupled gains)",
+                    ));
+                }
+            }
+            let l = integral_limit[i];
+            if l.is_nan() || l < 0.0 {
+                return Err(MarineError::config(
+                    format!("controller.integral_limit[{i}]"),
+                    l,
+                    "a number >= 0 (inf = none)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Decoupled gains `diag(kp)`, `diag(kd)`, `diag(ki)`.
+    pub fn diagonal(kp: &Vector3<f64>, kd: &Vector3<f64>, ki: &Vector3<f64>) -> Self {
+        Self { kp: Matrix3::from_diagonal(kp), kd: Matrix3::from_diagonal(kd), ki: Matrix3::from_diagonal(ki) }
+    }
+}
+
+/// Where the PID integrates and what it differentiates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PidForm {
+    /// Nonlinear MIMO PID: integral of the NED error, derivative of the error
+    /// `R^T (R nu - eta_d_dot)`, no anti-windup.
+    Ned,
+    /// Body-frame station-keeping PID (Fossen 2021 ch. 12 without wave filter): integral of the
+    /// body-frame error `R^T e` bounded so that `|K_i,ii int e_i| <= integral_limit_i` (N, N, N m;
+    /// inf = none; needs diagonal gains), derivative on the velocity `nu`:
+    /// `tau = -(K_p R^T e + K_i int R^T e dt + K_d nu)`.
+    Body {
+        /// Bound of the integral force per DOF (anti-windup), N, N, N m.
+        integral_limit: Vector3<f64>,
+    },
 }
 
 /// Configuration of [`Pid`].
@@ -54,6 +119,8 @@ pub struct PidConfig {
     pub gains: PidGains,
     /// Sample time (s, > 0) of the integrator (forward Euler).
     pub h: f64,
+    /// Form of the law.
+    pub form: PidForm,
 }
 
 /// Nonlinear MIMO PID:
@@ -73,6 +140,9 @@ impl Pid {
     /// Builds the controller; gains must be finite.
     pub fn new(cfg: PidConfig) -> Result<Self> {
         check::positive("pid.h", cfg.h)?;
+        if let PidForm::Body { integral_limit } = cfg.form {
+            cfg.gains.check_body(&integral_limit)?;
+        }
         for (name, k) in [("pid.kp", &cfg.gains.kp), ("pid.kd", &cfg.gains.kd), ("pid.ki", &cfg.gains.ki)] {
             check::all_finite(name, k.as_slice())?;
         }
@@ -99,20 +169,41 @@ impl Pid {
             check::all_finite(name, v.as_slice())?;
         }
         let r = rot_z(eta[2]);
-        let mut e = eta - eta_d;
-        e[2] = ssa(e[2]);
-        let e_dot = r * nu - eta_d_dot;
-        let rt = r.transpose();
         let g = &self.cfg.gains;
-        let tau = -(g.kp * (rt * e) + g.kd * (rt * e_dot) + g.ki * (rt * self.z)) - tau_wind_hat;
-        self.z += e * self.cfg.h;
+        let tau = match self.cfg.form {
+            PidForm::Ned => {
+                let mut e = eta - eta_d;
+                e[2] = ssa(e[2]);
+                let e_dot = r * nu - eta_d_dot;
+                let rt = r.transpose();
+                let tau = -(g.kp * (rt * e) + g.kd * (rt * e_dot) + g.ki * (rt * self.z)) - tau_wind_hat;
+                self.z += e * self.cfg.h;
+                tau
+            }
+            PidForm::Body { integral_limit } => {
+                let d = Vector3::new(eta[0] - eta_d[0], eta[1] - eta_d[1], ssa(eta[2] - eta_d[2]));
+                let e = r.transpose() * d;
+                for i in 0..3 {
+                    let ki = g.ki[(i, i)];
+                    if ki > 0.0 {
+                        let lim = integral_limit[i] / ki;
+                        self.z[i] = (self.z[i] + e[i] * self.cfg.h).clamp(-lim, lim);
+                    }
+                }
+                let kp = g.kp.diagonal();
+                let ki = g.ki.diagonal();
+                let kd = g.kd.diagonal();
+                -(kp.component_mul(&e) + ki.component_mul(&self.z) + kd.component_mul(nu)) - tau_wind_hat
+            }
+        };
         if tau.iter().any(|x| !x.is_finite()) {
             return Err(MarineError::numerical("pid.step", format!("non-finite demand {tau:?}")));
         }
         Ok(tau)
     }
 
-    /// Integrator state `int e dt` (NED; m s, m s, rad s).
+    /// Integrator state `int e dt` (NED for [`PidForm::Ned`], body frame for [`PidForm::Body`];
+    /// m s, m s, rad s).
     pub fn integral(&self) -> Vector3<f64> {
         self.z
     }

@@ -14,14 +14,27 @@
 //! 3. the law computes the force demand `tau_c`: DTVSC with `nu* = R^T (eta_d_dot + K_p (eta_d - eta_hat))`
 //!    (position feedback into the velocity reference, §8 #16), or PID;
 //! 4. the allocator maps `tau_c` to thrusts and azimuth angles (commands for the thrusters).
+//!
+//! Without a reference filter ([`DpSystemSpec::reference`] `None`) the set-point is used as it is
+//! (`eta_d = eta_ref`, `eta_d_dot = 0`): the built-in station keeping of the scenario kind `dp`.
+//! A system is described by a [`DpSystemSpec`] and assembled by [`DpSystem::build`] (module
+//! [`spec`]), the only place where an EKF, a law or an allocator is built from a vessel.
+
+pub mod spec;
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::alloc::{DynamicAllocator, QpAllocator, StaticAllocator};
+pub use spec::{
+    AllocSpec, DpLog, DpSystemSpec, DtvscGains, DynamicSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec,
+    ReferenceSpec,
+};
+
+use crate::alloc::{DynamicAllocator, FixedQpAllocator, PinvAllocator, QpAllocator, StaticAllocator};
 use crate::control::{Dtvsc, Pid, ReferenceFilter, velocity_reference};
 use crate::error::{MarineError, Result};
 use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
-use crate::sim::{Commands, Controller, Measurements, PinvAllocator};
+use crate::math::{rot_z, ssa};
+use crate::sim::{Commands, Controller, Measurements};
 use crate::vessel::Vessel3;
 
 /// DP control law.
@@ -34,7 +47,7 @@ pub enum Law {
         /// Position feedback gain of `nu*`.
         k_p: Vector3<f64>,
     },
-    /// Nonlinear MIMO PID baseline.
+    /// PID ([`crate::control::PidForm`]: NED MIMO or body-frame station keeping).
     Pid(Box<Pid>),
 }
 
@@ -48,6 +61,8 @@ pub enum Allocation {
     Qp(Box<QpAllocator>),
     /// Weighted pseudo-inverse over the vessel's thruster bank (any thruster types).
     Pinv(Box<PinvAllocator>),
+    /// Fixed-direction QP over thrusters held at the angles `alpha` (rad).
+    FixedQp(Box<FixedQpAllocator>, Vec<f64>),
 }
 
 /// State estimate source.
@@ -56,6 +71,42 @@ pub enum Estimator {
     State,
     /// Wave-filtering EKF (multi-rate).
     Ekf(Box<Ekf>),
+    /// Measured pose (GNSS + compass) through a first-order low-pass of time constant `time_constant`
+    /// (s) sampled every `h` (s); the velocity is the filter's own derivative `(eta_m - eta_f) / T_f`
+    /// rotated into the body frame.
+    LowPass(LowPass),
+}
+
+/// State of [`Estimator::LowPass`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowPass {
+    time_constant: f64,
+    h: f64,
+    eta_f: Vector3<f64>,
+    started: bool,
+}
+
+impl LowPass {
+    /// A filter of time constant `time_constant` (s, > 0) sampled every `h` (s).
+    pub fn new(time_constant: f64, h: f64) -> Result<Self> {
+        crate::error::check::positive("controller.filter_time_constant", time_constant)?;
+        crate::error::check::positive("control_dt", h)?;
+        Ok(Self { time_constant, h, eta_f: Vector3::zeros(), started: false })
+    }
+
+    fn step(&mut self, eta_m: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let mut y = *eta_m;
+        if !self.started {
+            self.eta_f = y;
+            self.started = true;
+        }
+        // continuous heading for the filter
+        y[2] = self.eta_f[2] + ssa(y[2] - self.eta_f[2]);
+        let a = -(-self.h / self.time_constant).exp_m1();
+        let eta_dot = (y - self.eta_f) / self.time_constant;
+        self.eta_f += (y - self.eta_f) * a;
+        (self.eta_f, rot_z(self.eta_f[2]).transpose() * eta_dot)
+    }
 }
 
 /// Channels logged by [`DpSystem`].
@@ -86,12 +137,16 @@ pub const LOG_NAMES: [&str; 24] = [
     "v_d",
 ];
 
+/// Channels logged by [`DpSystem`] with [`DpLog::Demand`].
+pub const DEMAND_LOG_NAMES: [&str; 3] = ["tau_cmd_x", "tau_cmd_y", "tau_cmd_n"];
+
 /// The assembled DP system (a [`Controller`] of the engine).
 pub struct DpSystem {
     law: Law,
     alloc: Allocation,
     est: Estimator,
-    reference: ReferenceFilter,
+    reference: Option<ReferenceFilter>,
+    full_log: bool,
     tau_prev: Vector3<f64>,
     log_names: Vec<String>,
     log: [f64; 24],
@@ -100,12 +155,13 @@ pub struct DpSystem {
 }
 
 impl DpSystem {
-    /// Assembles the system; `n_thrusters` is the size of the engine's thruster bank.
+    /// Assembles the system; `n_thrusters` is the size of the engine's thruster bank; without a
+    /// reference filter the set-point is used directly. Logs [`LOG_NAMES`].
     pub fn new(
         law: Law,
         alloc: Allocation,
         est: Estimator,
-        reference: ReferenceFilter,
+        reference: Option<ReferenceFilter>,
         n_thrusters: usize,
     ) -> Result<Self> {
         if let Estimator::Ekf(e) = &est
@@ -122,6 +178,7 @@ impl DpSystem {
             alloc,
             est,
             reference,
+            full_log: true,
             tau_prev: Vector3::zeros(),
             log_names: LOG_NAMES.iter().map(|s| (*s).to_owned()).collect(),
             log: [0.0; 24],
@@ -154,15 +211,37 @@ impl DpSystem {
                 cmd.alpha.copy_from_slice(&self.a_buf);
                 Ok(*tau)
             }
+            Allocation::FixedQp(a, alpha) => {
+                let out = a.allocate(tau)?;
+                cmd.thrust.copy_from_slice(out.u.as_slice());
+                cmd.alpha.copy_from_slice(alpha);
+                Ok(out.tau_achieved)
+            }
         }
+    }
+
+    /// Logs only the force demand, as [`DEMAND_LOG_NAMES`] (the built-in station keeping).
+    fn log_demand_only(&mut self) {
+        self.full_log = false;
+        self.log_names = DEMAND_LOG_NAMES.iter().map(|s| (*s).to_owned()).collect();
     }
 }
 
 impl Controller for DpSystem {
     fn step(&mut self, _k: u64, _t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
-        let (eta_d, eta_d_dot, _) = self.reference.step(&meas.eta_ref)?;
+        let (eta_d, eta_d_dot) = match &mut self.reference {
+            Some(r) => {
+                let (eta_d, eta_d_dot, _) = r.step(&meas.eta_ref)?;
+                (eta_d, eta_d_dot)
+            }
+            None => (meas.eta_ref, Vector3::zeros()),
+        };
         let (eta_hat, nu_hat, b_hat, nis) = match &mut self.est {
             Estimator::State => (meas.eta, meas.nu, Vector3::zeros(), f64::NAN),
+            Estimator::LowPass(f) => {
+                let (eta, nu) = f.step(&meas.eta_m);
+                (eta, nu, Vector3::zeros(), f64::NAN)
+            }
             Estimator::Ekf(ekf) => {
                 let z = [meas.eta_m[0], meas.eta_m[1], meas.eta_m[2]];
                 let rep = ekf.step(self.tau_prev.as_slice(), &z, &meas.eta_new)?;
@@ -177,12 +256,17 @@ impl Controller for DpSystem {
             }
             Law::Pid(pid) => {
                 let tau = pid.step(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &Vector3::zeros())?;
-                (tau, Vector3::zeros(), crate::math::rot_z(eta_hat[2]).transpose() * eta_d_dot)
+                (tau, Vector3::zeros(), Vector3::zeros())
             }
         };
         let tau_a = self.allocate(&tau_c, cmd)?;
         self.tau_prev = tau_a;
         let l = &mut self.log;
+        if !self.full_log {
+            l[0..3].copy_from_slice(tau_c.as_slice());
+            return Ok(());
+        }
+        let nu_d = if let Law::Pid(_) = self.law { rot_z(eta_hat[2]).transpose() * eta_d_dot } else { nu_d };
         l[0..3].copy_from_slice(eta_d.as_slice());
         l[3..6].copy_from_slice(eta_hat.as_slice());
         l[6..9].copy_from_slice(nu_hat.as_slice());
@@ -201,7 +285,7 @@ impl Controller for DpSystem {
     }
 
     fn log(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.log);
+        out.copy_from_slice(&self.log[..out.len()]);
     }
 }
 

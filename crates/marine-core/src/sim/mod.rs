@@ -18,9 +18,7 @@
 //! Everything runs in Rust; one run is a pure function of its inputs and seed (bit-identical
 //! reruns). Memory is one preallocated `f64` buffer of `rows x channels`.
 
-pub mod batch;
 pub mod environment;
-pub mod pid;
 
 use nalgebra::{Vector2, Vector3, Vector6};
 
@@ -31,7 +29,6 @@ use crate::vessel::Vessel3;
 use crate::vessel::rotate_sin_cos;
 
 pub use environment::{BasicEnvironment, BasicEnvironmentSpec, WfDof, WindLoad};
-pub use pid::{Feedback, PidDp, PidGains, PinvAllocator};
 
 /// What a controller sees at a control sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -469,8 +466,14 @@ mod tests {
     fn supply_sim(seed: u64) -> Simulation {
         let v = Vessel3::supply().unwrap();
         let th = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
-        let gains = PidGains::from_bandwidth(v.M(), v.D(), &Vector3::new(0.05, 0.05, 0.06), 0.9);
-        let ctrl = PidDp::new(gains, th.specs(), 0.1).unwrap();
+        let gains = crate::control::PidGains::from_bandwidth(v.M(), v.D(), &Vector3::new(0.05, 0.05, 0.06), 0.9);
+        let spec = crate::dpsystem::DpSystemSpec::station_keeping(
+            crate::dpsystem::PidGainSpec::Gains(gains),
+            Vector3::repeat(f64::INFINITY),
+            crate::dpsystem::EstimatorSpec::State,
+            0.1,
+        );
+        let ctrl = crate::dpsystem::DpSystem::build(&spec, &v, th.specs()).unwrap();
         let spec = BasicEnvironmentSpec {
             current_speed: 0.3,
             current_direction: 1.0,

@@ -14,9 +14,9 @@
 //!   stationary standard deviation `0.1 H_s` in north and east and `0.5 deg * H_s / 0.1 m` in yaw
 //!   (the intensity of [`crate::sim::WfDof`] is `sigma = std / sqrt(lambda w_0)`).
 //! * **Control** (default, [`Cs3Options::new`]): control and EKF at `h = 0.1 s` (issue 6), the
-//!   EKF tuned per case ([`build_ekf_for_case`]) in the loop, dynamic LP+HP+DLS allocation with the
+//!   EKF tuned per case ([`ekf_spec_for_case`]) in the loop, dynamic LP+HP+DLS allocation with the
 //!   thrusters' lower limit (`DynamicAllocator::set_thrust_min`), DTVSC gains placed for h by
-//!   [`design_gains`] ([`DtvscDesign::default`]). The fixed surface tuned at 0.5 s (roots 0.5,
+//!   [`crate::control::design_gains`] ([`DtvscDesign::default`]). The fixed surface tuned at 0.5 s (roots 0.5,
 //!   0.7, `lambda_u = 0.3`) is a `~M/h` high-gain loop at 0.1 s and diverges; the analysis is in
 //!   DESIGN.md §4 "dpcase2". The earlier state-feedback configuration (true LF state, weighted
 //!   pseudo-inverse, 0.5 s, fixed surface) is [`Cs3Options::state_feedback`].
@@ -24,20 +24,21 @@
 //!   `eta_d` of the reference filter; [`case_ise`] reports both that and the ISE against the
 //!   step set-point. Heading errors are wrapped to (-pi, pi] and in rad.
 
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::Vector3;
 
 use crate::actuator::ThrusterBank;
-use crate::alloc::{AzimuthGeometry, DynamicAllocator, DynamicConfig, QpAllocator, QpConfig};
-use crate::control::{Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidGains, ReferenceFilter, design_gains};
-use crate::dpsystem::{Allocation, DpSystem, Estimator, Law, ekf_initial_state};
+use crate::alloc::AzimuthGeometry;
+use crate::control::{IntegralMode, PidForm};
+use crate::dpsystem::{
+    AllocSpec, DpLog, DpSystem, DpSystemSpec, DtvscGains, DynamicSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec,
+    ReferenceSpec,
+};
 use crate::error::{MarineError, Result};
-use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
 use crate::math::ssa;
 use crate::metrics::ise;
 use crate::sensor::SensorSpec;
 use crate::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, PinvAllocator, SensorSuiteSpec, Setpoints, SimConfig, Simulation,
-    Trajectory, WfDof,
+    BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, Trajectory, WfDof,
 };
 use crate::vessel::{Vessel3, catalogue};
 
@@ -66,13 +67,13 @@ pub struct Cs3Options {
     pub duration: f64,
     /// Control (and EKF) sample time h, s; a multiple of [`SIM_DT`].
     pub control_dt: f64,
-    /// DTVSC gains: `Some` placed by [`design_gains`] for `control_dt`; `None`: the fixed
+    /// DTVSC gains: `Some` placed by [`crate::control::design_gains`] for `control_dt`; `None`: the fixed
     /// surface of the 0.5 s configuration (lambda1 = -1.2, lambda2 = 0.35, lambda_u = 0.3,
     /// K_I = 0.02), unstable at 0.1 s.
     pub dtvsc: Option<DtvscDesign>,
 }
 
-/// Continuous-time targets of the DTVSC gains ([`design_gains`]), the same in every DOF.
+/// Continuous-time targets of the DTVSC gains ([`crate::control::design_gains`]), the same in every DOF.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DtvscDesign {
     /// Velocity-loop bandwidth (rad/s): `lambda_u = exp(-omega_v h)`.
@@ -92,7 +93,7 @@ impl Default for DtvscDesign {
 
 impl Cs3Options {
     /// Default configuration for `case`, `law` and `seed` (issue 6): EKF in the loop (tuned per
-    /// case, [`build_ekf_for_case`]), dynamic LP+HP+DLS allocation with the thrusters' lower limit,
+    /// case, [`ekf_spec_for_case`]), dynamic LP+HP+DLS allocation with the thrusters' lower limit,
     /// control and EKF at [`EKF_CONTROL_DT`], DTVSC gains from [`DtvscDesign::default`], 2000 s.
     pub fn new(case: u8, law: &str, seed: u64) -> Self {
         Self {
@@ -178,40 +179,28 @@ pub fn cs3_geometry() -> Result<AzimuthGeometry> {
     AzimuthGeometry::new(&catalogue::CS3_THRUSTER_X, &catalogue::CS3_THRUSTER_Y)
 }
 
-/// The case study's wave-filtering EKF (T_bar = I_3, generalised-force input).
-pub fn build_ekf(v: &Vessel3) -> Result<Ekf> {
-    build_ekf_at(v, CONTROL_DT)
+/// Measurement variances of the simulated GNSS (0.02 m) and compass (0.5 deg).
+fn sensor_variances() -> Vector3<f64> {
+    Vector3::new(0.02f64.powi(2), 0.02f64.powi(2), 0.5f64.to_radians().powi(2))
 }
 
-/// [`build_ekf`] sampled at `h` (s).
-pub fn build_ekf_at(v: &Vessel3, h: f64) -> Result<Ekf> {
-    let cfg = EkfConfig {
-        m: *v.M(),
-        d: v.linearised_damping(),
-        t_bar: DMatrix::identity(3, 3),
-        estimate_d: false,
+/// The case study's fixed EKF tuning (the state-feedback-era filter of `tests/dp_closed_loop.rs`):
+/// WF model 1.1 rad/s, 0.1, intensities (0.02, 0.02, 0.005), `q_b = (0.01, 0.01, 0.001)`,
+/// `q_nu = (1e-4, 1e-4, 1e-5)`, R = the sensor variances, `P0 = 1e-2 I` (bias states 1).
+pub fn ekf_spec() -> EkfSpec {
+    EkfSpec::Tuned {
         omega0: Vector3::repeat(1.1),
         zeta: Vector3::repeat(0.1),
         sigma_w: Vector3::new(0.02, 0.02, 0.005),
-        q_w: Vector3::repeat(1.0),
         q_b: Vector3::new(0.01, 0.01, 0.001),
-        q_d: vec![],
         q_nu: Vector3::new(1e-4, 1e-4, 1e-5),
-        r: Vector3::new(0.02f64.powi(2), 0.02f64.powi(2), 0.5f64.to_radians().powi(2)),
-        h,
-        gain_form: GainForm::Exact,
-        gate_probability: None,
-        linearise_at: LinearisePoint::Prior,
-    };
-    let n = 15;
-    let mut p0 = DMatrix::<f64>::identity(n, n) * 1e-2;
-    for i in 9..12 {
-        p0[(i, i)] = 1.0;
+        r: sensor_variances(),
+        p0_pose: 1e-2,
+        p0_bias: Vector3::repeat(1.0),
     }
-    Ekf::new(cfg, &ekf_initial_state(n, &Vector3::zeros()), &p0)
 }
 
-/// The wave-filtering EKF tuned for `case` (Table 5.2) and sampled at `h` (s).
+/// The wave-filtering EKF tuned for `case` (Table 5.2).
 ///
 /// WF model (eq 4.4) matched to the simulated sea of [`case_environment`]: `w_0` of Table 5.2,
 /// `zeta = lambda = 0.1`, unit `q_w` and `sigma_w = std / sqrt(zeta w_0)` (the stationary std of
@@ -222,172 +211,147 @@ pub fn build_ekf_at(v: &Vessel3, h: f64) -> Result<Ekf> {
 /// (surge, sway) and `(0.02 N m)^2 s` (yaw), covering the thruster lag and azimuth slewing the
 /// filter's input `T(alpha) f` ignores. Sensor noise `R` = the simulated GNSS (0.02 m) and
 /// compass (0.5 deg) variances.
-pub fn build_ekf_for_case(v: &Vessel3, h: f64, case: u8) -> Result<Ekf> {
+pub fn ekf_spec_for_case(case: u8) -> Result<EkfSpec> {
     let (hs, w0, _, _) = case_sea_state(case)?;
     let zeta = 0.1;
     let std = Vector3::new(0.1 * hs, 0.1 * hs, 0.5f64.to_radians() * hs / 0.1);
-    let cfg = EkfConfig {
-        m: *v.M(),
-        d: v.linearised_damping(),
-        t_bar: DMatrix::identity(3, 3),
-        estimate_d: false,
+    Ok(EkfSpec::Tuned {
         omega0: Vector3::repeat(w0),
         zeta: Vector3::repeat(zeta),
         sigma_w: std / (zeta * w0).sqrt(),
-        q_w: Vector3::repeat(1.0),
         q_b: Vector3::new(0.02f64.powi(2), 0.02f64.powi(2), 0.005f64.powi(2)) * 10.0,
-        q_d: vec![],
         q_nu: Vector3::new(0.05f64.powi(2), 0.05f64.powi(2), 0.02f64.powi(2)),
-        r: Vector3::new(0.02f64.powi(2), 0.02f64.powi(2), 0.5f64.to_radians().powi(2)),
-        h,
-        gain_form: GainForm::Exact,
-        gate_probability: None,
-        linearise_at: LinearisePoint::Prior,
-    };
-    let n = 15;
-    let mut p0 = DMatrix::<f64>::identity(n, n) * 1e-2;
-    for i in 9..12 {
-        p0[(i, i)] = 1.0;
-    }
-    Ekf::new(cfg, &ekf_initial_state(n, &Vector3::zeros()), &p0)
-}
-
-/// The case study's DP law, `"dtvsc"` or `"pid"`, sampled at the case-study control step.
-pub fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
-    build_law_at(v, law, CONTROL_DT)
-}
-
-/// [`build_law`] sampled at `h` (s).
-pub fn build_law_at(v: &Vessel3, law: &str, h: f64) -> Result<Law> {
-    match law {
-        "dtvsc" => Ok(Law::Dtvsc {
-            ctrl: Box::new(Dtvsc::new(DtvscConfig {
-                m: *v.M(),
-                d: v.linearised_damping(),
-                h,
-                lambda1: Vector3::repeat(-1.2),
-                lambda2: Vector3::repeat(0.35),
-                lambda_u: Vector3::repeat(0.3),
-                gamma: Vector3::repeat(1e-4),
-                integral: IntegralMode::Velocity(Vector3::repeat(0.02)),
-            })?),
-            k_p: Vector3::repeat(0.1),
-        }),
-        "pid" => {
-            let gains = PidGains::pole_placement(
-                v.M(),
-                &v.linearised_damping(),
-                &Vector3::repeat(0.15),
-                &Vector3::repeat(1.0),
-                0.1,
-            )?;
-            Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains, h })?)))
-        }
-        other => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
-    }
-}
-
-/// DTVSC with gains placed by [`design_gains`] for the sample time `h` (s); sector
-/// `gamma = 1e-4`, velocity-form integral action, position gain `K_p = 0.1 1/s` in `nu*`.
-pub fn build_dtvsc_designed(v: &Vessel3, h: f64, d: &DtvscDesign) -> Result<Law> {
-    let (lambda1, lambda2, lambda_u, k_i) =
-        design_gains(h, &Vector3::repeat(d.omega_v), &Vector3::repeat(d.surface_root), &Vector3::repeat(d.omega_i))?;
-    Ok(Law::Dtvsc {
-        ctrl: Box::new(Dtvsc::new(DtvscConfig {
-            m: *v.M(),
-            d: v.linearised_damping(),
-            h,
-            lambda1,
-            lambda2,
-            lambda_u,
-            gamma: Vector3::repeat(1e-4),
-            integral: IntegralMode::Velocity(k_i),
-        })?),
-        k_p: Vector3::repeat(0.1),
+        r: sensor_variances(),
+        p0_pose: 1e-2,
+        p0_bias: Vector3::repeat(1.0),
     })
 }
 
-/// The case study's allocation, `"pinv"`, `"dynamic"` or `"qp"`.
-pub fn build_allocation(allocation: &str) -> Result<Allocation> {
-    build_allocation_at(allocation, CONTROL_DT)
+/// The case study's DP law, `"dtvsc"` or `"pid"`: DTVSC with gains placed by [`crate::control::design_gains`]
+/// for the sample time when `design` is given, else the fixed surface of the 0.5 s configuration
+/// (lambda1 = -1.2, lambda2 = 0.35, lambda_u = 0.3, K_I = 0.02); sector `gamma = 1e-4`,
+/// velocity-form integral, `K_p = 0.1 1/s` in `nu*`. PID by pole placement `w_n = 0.15 rad/s`,
+/// `zeta = 1`, integral pole `0.1 w_n`.
+pub fn law_spec(law: &str, design: Option<&DtvscDesign>) -> Result<LawSpec> {
+    let dtvsc = |gains| LawSpec::Dtvsc { gains, gamma: Vector3::repeat(1e-4), k_p: Vector3::repeat(0.1) };
+    match (law, design) {
+        ("dtvsc", Some(d)) => Ok(dtvsc(DtvscGains::Designed {
+            omega_v: Vector3::repeat(d.omega_v),
+            surface_root: Vector3::repeat(d.surface_root),
+            omega_i: Vector3::repeat(d.omega_i),
+        })),
+        ("dtvsc", None) => Ok(dtvsc(DtvscGains::Fixed {
+            lambda1: Vector3::repeat(-1.2),
+            lambda2: Vector3::repeat(0.35),
+            lambda_u: Vector3::repeat(0.3),
+            integral: IntegralMode::Velocity(Vector3::repeat(0.02)),
+        })),
+        ("pid", _) => Ok(LawSpec::Pid {
+            gains: PidGainSpec::PolePlacement {
+                w_n: Vector3::repeat(0.15),
+                zeta: Vector3::repeat(1.0),
+                integral_ratio: 0.1,
+                pi_where_damped: false,
+            },
+            form: PidForm::Ned,
+        }),
+        (other, _) => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
+    }
 }
 
-/// [`build_allocation`] sampled at `h` (s).
-pub fn build_allocation_at(allocation: &str, h: f64) -> Result<Allocation> {
-    let f_max = catalogue::CS3_F_MAX;
+/// The case study's allocation, `"pinv"`, `"dynamic"` (LP 10 s, band-pass 0.63 rad/s, DLS 0.1,
+/// thrusters' lower limit) or `"qp"` (slew 1 rad/s, angle-change weight 0.1).
+pub fn allocation_spec(allocation: &str) -> Result<AllocSpec> {
     match allocation {
-        "pinv" => Ok(Allocation::Pinv(Box::new(PinvAllocator::new(ThrusterBank::cybership3()?.specs())?))),
-        "dynamic" => {
-            let mut a = DynamicAllocator::new(
-                cs3_geometry()?,
-                &f_max,
-                &DynamicConfig {
-                    lp_time_constant: Vector3::repeat(10.0),
-                    hp_omega_n: Vector3::repeat(0.63),
-                    hp_zeta: Vector3::repeat(1.0),
-                    hp_gain: None,
-                    dls_lambda: 0.1,
-                    jacobian_lambda: 0.1,
-                    h,
-                },
-            )?;
-            let f_min: Vec<f64> = ThrusterBank::cybership3()?.specs().iter().map(|s| s.f_min).collect();
-            a.set_thrust_min(&f_min)?;
-            Ok(Allocation::Dynamic(Box::new(a)))
-        }
-        "qp" => {
-            let mut qp = QpConfig::new(&f_max, h);
-            qp.rate_max = vec![1.0; 3];
-            qp.w_change = 0.1;
-            Ok(Allocation::Qp(Box::new(QpAllocator::new(cs3_geometry()?, qp)?)))
-        }
+        "pinv" => Ok(AllocSpec::Pinv),
+        "dynamic" => Ok(AllocSpec::Dynamic(DynamicSpec {
+            lp_time_constant: Vector3::repeat(10.0),
+            hp_omega_n: Vector3::repeat(0.63),
+            hp_zeta: Vector3::repeat(1.0),
+            hp_gain: None,
+            dls_lambda: 0.1,
+            jacobian_lambda: 0.1,
+            thrust_min: true,
+        })),
+        "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1 }),
         other => Err(MarineError::config("allocation", other, "\"pinv\", \"dynamic\" or \"qp\"")),
+    }
+}
+
+/// Reference filter of the case study: 0.05 rad/s, critically damped.
+pub fn reference_spec() -> ReferenceSpec {
+    ReferenceSpec::uniform(0.05)
+}
+
+impl Cs3Options {
+    /// The DP system of these options, sampled at `control_dt`.
+    pub fn system_spec(&self) -> Result<DpSystemSpec> {
+        check_case(self.case)?;
+        let law = law_spec(&self.law, self.dtvsc.as_ref())?;
+        let allocation = allocation_spec(&self.allocation)?;
+        let estimator = match self.estimator.as_str() {
+            "state" => EstimatorSpec::State,
+            "ekf" => EstimatorSpec::Ekf(ekf_spec_for_case(self.case)?),
+            other => return Err(MarineError::config("estimator", other, "\"state\" or \"ekf\"")),
+        };
+        Ok(DpSystemSpec {
+            estimator,
+            law,
+            allocation,
+            reference: Some(reference_spec()),
+            h: self.control_dt,
+            log: DpLog::Full,
+        })
     }
 }
 
 /// Runs one case of the Ch. 5 study; returns the engine's [`Trajectory`] (decimated to 0.1 s;
 /// controller channels prefixed `ctrl_`, e.g. `ctrl_north_d`, `ctrl_s_u`).
 pub fn run_case(opts: &Cs3Options) -> Result<Trajectory> {
-    check_case(opts.case)?;
-    let h = opts.control_dt;
-    let v = Vessel3::cybership3()?;
-    let law = match (&opts.dtvsc, opts.law.as_str()) {
-        (Some(d), "dtvsc") => build_dtvsc_designed(&v, h, d)?,
-        _ => build_law_at(&v, &opts.law, h)?,
-    };
-    let alloc = build_allocation_at(&opts.allocation, h)?;
-    let est = match opts.estimator.as_str() {
-        "state" => Estimator::State,
-        "ekf" => Estimator::Ekf(Box::new(build_ekf_for_case(&v, h, opts.case)?)),
-        other => return Err(MarineError::config("estimator", other, "\"state\" or \"ekf\"")),
-    };
-    run_case_with(opts, law, alloc, est)
+    run_case_spec(opts.case, opts.seed, opts.duration, &opts.system_spec()?)
 }
 
-/// Runs one case with caller-built law, allocation and estimator (all sampled at
-/// `opts.control_dt`); `opts.law`, `opts.estimator`, `opts.allocation` are ignored.
-pub fn run_case_with(opts: &Cs3Options, law: Law, alloc: Allocation, est: Estimator) -> Result<Trajectory> {
+/// Runs case `case` of Table 5.1 with seed `seed` for `duration` s under the DP system `spec`
+/// (sampled at `spec.h`, a multiple of [`SIM_DT`]).
+pub fn run_case_spec(case: u8, seed: u64, duration: f64, spec: &DpSystemSpec) -> Result<Trajectory> {
+    check_case(case)?;
+    check_control_dt(spec.h)?;
+    let v = Vessel3::cybership3()?;
+    let bank = ThrusterBank::cybership3()?;
+    let ctrl = DpSystem::build(spec, &v, bank.specs())?;
+    simulate(case, seed, duration, spec.h, ctrl)
+}
+
+/// Runs one case with a caller-assembled DP system sampled at `opts.control_dt`;
+/// `opts.law`, `opts.estimator`, `opts.allocation` and `opts.dtvsc` are ignored.
+pub fn run_case_with(opts: &Cs3Options, system: DpSystem) -> Result<Trajectory> {
     check_case(opts.case)?;
-    let h = opts.control_dt;
+    check_control_dt(opts.control_dt)?;
+    simulate(opts.case, opts.seed, opts.duration, opts.control_dt, system)
+}
+
+fn check_control_dt(h: f64) -> Result<()> {
     let ratio = h / SIM_DT;
     if !(h.is_finite() && ratio >= 0.999 && (ratio - ratio.round()).abs() < 1e-9) {
         return Err(MarineError::config("control_dt", h, format!("a positive multiple of the {SIM_DT} s plant step")));
     }
+    Ok(())
+}
+
+fn simulate(case: u8, seed: u64, duration: f64, h: f64, ctrl: DpSystem) -> Result<Trajectory> {
     let v = Vessel3::cybership3()?;
-    let sp = case_setpoints(opts.case)?;
-    let reference = ReferenceFilter::new(&Vector3::repeat(0.05), &Vector3::repeat(1.0), h, None, &Vector3::zeros())?;
+    let sp = case_setpoints(case)?;
     let bank = ThrusterBank::cybership3()?;
-    let ctrl = DpSystem::new(law, alloc, est, reference, bank.specs().len())?;
     let cfg = SimConfig {
         dt: SIM_DT,
         control_dt: h,
-        duration: opts.duration,
+        duration,
         decimate: 10,
-        seed: opts.seed,
+        seed,
         eta0: Vector3::zeros(),
         nu0: Vector3::zeros(),
     };
-    let env = BasicEnvironment::new(case_environment(opts.case)?, cfg.dt, opts.seed, 10)?;
+    let env = BasicEnvironment::new(case_environment(case)?, cfg.dt, seed, 10)?;
     let sensors = SensorSuiteSpec {
         gnss: SensorSpec::white("gnss", 1.0, &[0.02, 0.02]),
         compass: SensorSpec::white("compass", 10.0, &[0.5f64.to_radians()]),

@@ -36,14 +36,14 @@
 use nalgebra::Vector3;
 
 use crate::actuator::{ThrusterBank, ThrusterSpec};
-use crate::control::{Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidGains, ReferenceFilter, design_gains};
-use crate::dpsystem::{Allocation, DpSystem, Estimator, Law, ekf_for_vessel};
+use crate::control::PidForm;
+use crate::dpsystem::{
+    AllocSpec, DpLog, DpSystem, DpSystemSpec, DtvscGains, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec, ReferenceSpec,
+};
 use crate::error::{MarineError, Result};
-use crate::estimate::Ekf;
 use crate::sensor::SensorSpec;
 use crate::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, PinvAllocator, SensorSuiteSpec, Setpoints, SimConfig, Simulation,
-    Trajectory, WfDof,
+    BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, Trajectory, WfDof,
 };
 use crate::vessel::{Vessel3, catalogue};
 use crate::wind::mean_wind_bias;
@@ -142,9 +142,10 @@ fn wf_std(hs: f64) -> Vector3<f64> {
     Vector3::new(0.05 * hs, 0.05 * hs, 0.1f64.to_radians() * hs)
 }
 
-fn build_ekf(v: &Vessel3, hs: f64) -> Result<Ekf> {
+/// The full-scale EKF tuning ([`EkfSpec::Scaled`]) for the sea of significant height `hs` (m).
+pub fn ekf_spec(hs: f64) -> EkfSpec {
     let r = Vector3::new(0.3f64.powi(2), 0.3f64.powi(2), 0.2f64.to_radians().powi(2));
-    ekf_for_vessel(v, W0, LAMBDA, &wf_std(hs), &r, CONTROL_DT)
+    EkfSpec::Scaled { w0: W0, lambda: LAMBDA, wf_std: wf_std(hs), r }
 }
 
 /// DTVSC velocity-loop bandwidth target, rad/s (below the 2-5 s thruster lags).
@@ -170,51 +171,36 @@ fn dtvsc_bandwidth(v: &Vessel3) -> Vector3<f64> {
     hull_bandwidth(v).map(|b| b.max(OMEGA_V))
 }
 
-/// PID gains: pole placement (`w_n = PID_W_N`, `zeta = 1`, integral pole `PID_INTEGRAL_RATIO w_n`) for the
-/// DOFs whose hull is slower than the target (`D_ii / M_ii < 2 zeta w_n + p`); a DOF whose
-/// damping dominates (OSV yaw) gets the PI law of the first-order model `D_ii nu_i = tau_i`,
-/// `K_p = 2 zeta w_n D_ii`, `K_i = w_n^2 D_ii`, `K_d = 0`, decoupled from the other DOFs, instead of
-/// the pole placement's `K_d = M_ii (2 zeta w_n + p) - D_ii < 0` (damping cancellation).
-fn pid_gains(v: &Vessel3) -> Result<PidGains> {
-    let (zeta, ratio) = (1.0, PID_INTEGRAL_RATIO);
-    let d = v.linearised_damping();
-    let mut g = PidGains::pole_placement(v.M(), &d, &Vector3::repeat(PID_W_N), &Vector3::repeat(zeta), ratio)?;
-    let hb = hull_bandwidth(v);
-    for i in 0..3 {
-        if hb[i] >= PID_W_N * (2.0 * zeta + ratio) {
-            for j in 0..3 {
-                for k in [&mut g.kp, &mut g.kd, &mut g.ki] {
-                    k[(i, j)] = 0.0;
-                    k[(j, i)] = 0.0;
-                }
-            }
-            g.kp[(i, i)] = 2.0 * zeta * PID_W_N * d[(i, i)];
-            g.ki[(i, i)] = PID_W_N * PID_W_N * d[(i, i)];
-        }
-    }
-    Ok(g)
-}
-
-fn build_law(v: &Vessel3, law: &str) -> Result<Law> {
+/// The full-scale law for the vessel `v`, `"dtvsc"` or `"pid"`.
+///
+/// DTVSC: gains placed by [`crate::control::design_gains`] for [`CONTROL_DT`] with the reaching
+/// bandwidth `max(OMEGA_V, D_ii / M_ii)`, surface roots 0, `omega_i = 1e-3 1/s^2`, sector `1e-5`,
+/// `K_p = 0.03 1/s`. PID: pole placement (`w_n = PID_W_N`, `zeta = 1`, integral pole
+/// `PID_INTEGRAL_RATIO w_n`) for the DOFs whose hull is slower than the target
+/// (`D_ii / M_ii < 2 zeta w_n + p`); a DOF whose damping dominates (OSV yaw) gets the PI law of the
+/// first-order model `D_ii nu_i = tau_i`, `K_p = 2 zeta w_n D_ii`, `K_i = w_n^2 D_ii`, `K_d = 0`,
+/// decoupled from the other DOFs, instead of the pole placement's `K_d = M_ii (2 zeta w_n + p) - D_ii < 0`
+/// (damping cancellation; [`PidGainSpec::PolePlacement`] with `pi_where_damped`).
+pub fn law_spec(v: &Vessel3, law: &str) -> Result<LawSpec> {
     match law {
-        "dtvsc" => {
-            let (lambda1, lambda2, lambda_u, k_i) =
-                design_gains(CONTROL_DT, &dtvsc_bandwidth(v), &Vector3::zeros(), &Vector3::repeat(1e-3))?;
-            Ok(Law::Dtvsc {
-                ctrl: Box::new(Dtvsc::new(DtvscConfig {
-                    m: *v.M(),
-                    d: v.linearised_damping(),
-                    h: CONTROL_DT,
-                    lambda1,
-                    lambda2,
-                    lambda_u,
-                    gamma: Vector3::repeat(1e-5),
-                    integral: IntegralMode::Velocity(k_i),
-                })?),
-                k_p: Vector3::repeat(0.03),
-            })
-        }
-        "pid" => Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains: pid_gains(v)?, h: CONTROL_DT })?))),
+        "dtvsc" => Ok(LawSpec::Dtvsc {
+            gains: DtvscGains::Designed {
+                omega_v: dtvsc_bandwidth(v),
+                surface_root: Vector3::zeros(),
+                omega_i: Vector3::repeat(1e-3),
+            },
+            gamma: Vector3::repeat(1e-5),
+            k_p: Vector3::repeat(0.03),
+        }),
+        "pid" => Ok(LawSpec::Pid {
+            gains: PidGainSpec::PolePlacement {
+                w_n: Vector3::repeat(PID_W_N),
+                zeta: Vector3::repeat(1.0),
+                integral_ratio: PID_INTEGRAL_RATIO,
+                pi_where_damped: true,
+            },
+            form: PidForm::Ned,
+        }),
         other => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
     }
 }
@@ -228,12 +214,15 @@ pub fn run(opts: &FullScaleOptions) -> Result<Trajectory> {
         }
     }
     let (v, bank, alloc_specs, a_f, a_l) = vessel_and_bank(&opts.vessel, opts.free_azimuths)?;
-    let law = build_law(&v, &opts.law)?;
-    let est = Estimator::Ekf(Box::new(build_ekf(&v, opts.hs)?));
-    let alloc = Allocation::Pinv(Box::new(PinvAllocator::new(&alloc_specs)?));
-    let reference =
-        ReferenceFilter::new(&Vector3::repeat(0.02), &Vector3::repeat(1.0), CONTROL_DT, None, &Vector3::zeros())?;
-    let ctrl = DpSystem::new(law, alloc, est, reference, bank.specs().len())?;
+    let spec = DpSystemSpec {
+        estimator: EstimatorSpec::Ekf(ekf_spec(opts.hs)),
+        law: law_spec(&v, &opts.law)?,
+        allocation: AllocSpec::Pinv,
+        reference: Some(ReferenceSpec::uniform(0.02)),
+        h: CONTROL_DT,
+        log: DpLog::Full,
+    };
+    let ctrl = DpSystem::build(&spec, &v, &alloc_specs)?;
     let beta = 45f64.to_radians();
     let b = mean_wind_bias(crate::RHO_AIR, opts.wind_speed, beta, a_f, a_l, v.length());
     let k = (LAMBDA * W0).sqrt();
@@ -291,10 +280,16 @@ pub fn station_keeping_error(t: &Trajectory, t_from: f64) -> Result<(f64, f64, f
 mod tests {
     use super::*;
 
+    fn pid_gains(v: &Vessel3) -> crate::control::PidGains {
+        let LawSpec::Pid { gains, .. } = law_spec(v, "pid").unwrap() else { unreachable!() };
+        crate::dpsystem::spec::pid_gains(&gains, v).unwrap()
+    }
+
     /// Yaw-moment demand per unit yaw-rate estimate (N m s) of a fresh DTVSC at rest.
     fn dtvsc_yaw_rate_gain(v: &Vessel3) -> f64 {
         let tau_n = |r: f64| {
-            let Law::Dtvsc { mut ctrl, .. } = build_law(v, "dtvsc").unwrap() else { unreachable!() };
+            let law = law_spec(v, "dtvsc").unwrap().build(v, CONTROL_DT).unwrap();
+            let crate::dpsystem::Law::Dtvsc { mut ctrl, .. } = law else { unreachable!() };
             ctrl.step(&Vector3::new(0.0, 0.0, r), &Vector3::zeros(), 0.0, &Vector3::zeros()).unwrap().tau[2]
         };
         (tau_n(1e-3) - tau_n(-1e-3)) / 2e-3
@@ -316,7 +311,7 @@ mod tests {
     fn pid_yaw_of_the_osv_is_a_pi_on_the_damping_model() {
         let osv = Vessel3::osv().unwrap();
         let (m, d) = (osv.M()[(2, 2)], osv.linearised_damping()[(2, 2)]);
-        let g = pid_gains(&osv).unwrap();
+        let g = pid_gains(&osv);
         let (kp, ki) = (g.kp[(2, 2)], g.ki[(2, 2)]);
         assert_eq!(g.kd[(2, 2)], 0.0);
         for j in 0..2 {
@@ -330,7 +325,7 @@ mod tests {
         // ... and M s^3 + D s^2 + K_p s + K_i is Hurwitz (Routh: D K_p > M K_i)
         assert!(d * kp > m * ki);
         // surge and sway, and every supply DOF, keep the pole placement (positive K_d)
-        let sup = pid_gains(&Vessel3::supply().unwrap()).unwrap();
+        let sup = pid_gains(&Vessel3::supply().unwrap());
         assert!(g.kd[(0, 0)] > 0.0 && g.kd[(1, 1)] > 0.0);
         assert!((0..3).all(|i| sup.kd[(i, i)] > 0.0));
     }

@@ -58,16 +58,16 @@
 //!   alarm and the chain is reset (no reconfiguration): the campaign measures false alarms without
 //!   letting them change the experiment.
 
-use nalgebra::{DMatrix, SMatrix, Vector3};
+use nalgebra::{SMatrix, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use crate::actuator::{Fault, FaultKind, ThrusterBank};
-use crate::control::{Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidGains, velocity_reference};
-use crate::dpsystem::ekf_initial_state;
+use crate::control::{IntegralMode, PidForm, velocity_reference};
+use crate::dpsystem::{DtvscGains, EkfSpec, Law, LawSpec, PidGainSpec};
 use crate::error::{MarineError, Result, check};
-use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
+use crate::estimate::Ekf;
 use crate::fdi::config::{N_THR, SUPPLY_U_MAX, SUPPLY_U_MIN, TBar, Thrust, ThrusterConfig, supply_six_thrusters};
 use crate::fdi::cusum::{estimate_noise, threshold_for_arl};
 use crate::fdi::isolation::{CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, TableIsolator};
@@ -480,16 +480,11 @@ pub const FTC_LOG: [&str; 20] = [
     "armed",
 ];
 
-enum LawState {
-    Dtvsc(Box<Dtvsc>, Vector3<f64>),
-    Pid(Box<Pid>),
-}
-
 /// Fault-tolerant DP controller: EKF -> DTVSC/PID -> reconfigurable allocation (c0..c6), with the
 /// FDI chain on the measured velocity and the modelled thrust (module documentation).
 pub struct FtcController {
     ekf: Ekf,
-    law: LawState,
+    law: Law,
     recon: Reconfigurator,
     chain: FdiChain,
     iso: DirectionalIsolator,
@@ -531,60 +526,48 @@ pub struct FtcController {
     log: [f64; 20],
 }
 
-fn supply_ekf(v: &Vessel3, sea: &SeaState, tu: &LoopTuning, h: f64) -> Result<Ekf> {
+/// The campaign's EKF tuning: WF model of the sea (`zeta = 0.1`), `q_b`, `q_nu` and the position
+/// variance of [`LoopTuning`], compass variance (0.1 deg)^2, `P0 = 1e-2 I` except the bias states
+/// `(2e5 N)^2, (2e5 N)^2, (2e6 N m)^2`.
+pub fn ekf_spec(sea: &SeaState, tu: &LoopTuning) -> EkfSpec {
     let zeta = 0.1;
-    let cfg = EkfConfig {
-        m: *v.M(),
-        d: v.linearised_damping(),
-        t_bar: DMatrix::identity(3, 3),
-        estimate_d: false,
+    EkfSpec::Tuned {
         omega0: Vector3::repeat(sea.w0),
         zeta: Vector3::repeat(zeta),
         sigma_w: Vector3::from_fn(|i, _| sea.wf_std[i].max(1e-6) / (zeta * sea.w0).sqrt()),
-        q_w: Vector3::repeat(1.0),
         q_b: Vector3::from_column_slice(&tu.q_b),
-        q_d: vec![],
         q_nu: Vector3::from_column_slice(&tu.q_nu),
         r: Vector3::new(tu.r_pos.powi(2), tu.r_pos.powi(2), 0.1f64.to_radians().powi(2)),
-        h,
-        gain_form: GainForm::Exact,
-        gate_probability: None,
-        linearise_at: LinearisePoint::Prior,
-    };
-    let n = 15;
-    let mut p0 = DMatrix::<f64>::identity(n, n) * 1e-2;
-    for (i, s) in [(9, 2e5), (10, 2e5), (11, 2e6)] {
-        p0[(i, i)] = s * s;
+        p0_pose: 1e-2,
+        p0_bias: Vector3::new(2e5f64 * 2e5, 2e5 * 2e5, 2e6 * 2e6),
     }
-    Ekf::new(cfg, &ekf_initial_state(n, &Vector3::zeros()), &p0)
 }
 
-fn build_law(v: &Vessel3, law: CampaignLaw, tu: &LoopTuning, h: f64) -> Result<LawState> {
-    Ok(match law {
-        CampaignLaw::Dtvsc => LawState::Dtvsc(
-            Box::new(Dtvsc::new(DtvscConfig {
-                m: *v.M(),
-                d: v.linearised_damping(),
-                h,
+/// The campaign's law: DTVSC with the fixed surface of [`LoopTuning::lambda`], bias integral
+/// mode, sector `1e-4` and `K_p` of the tuning; or the PID by pole placement (`w_n` of the tuning,
+/// `zeta = 1`, integral pole `0.1 w_n`).
+pub fn law_spec(law: CampaignLaw, tu: &LoopTuning) -> LawSpec {
+    match law {
+        CampaignLaw::Dtvsc => LawSpec::Dtvsc {
+            gains: DtvscGains::Fixed {
                 lambda1: Vector3::repeat(tu.lambda[0]),
                 lambda2: Vector3::repeat(tu.lambda[1]),
                 lambda_u: Vector3::repeat(tu.lambda[2]),
-                gamma: Vector3::repeat(1e-4),
                 integral: IntegralMode::Bias,
-            })?),
-            Vector3::repeat(tu.k_p),
-        ),
-        CampaignLaw::Pid => {
-            let gains = PidGains::pole_placement(
-                v.M(),
-                &v.linearised_damping(),
-                &Vector3::repeat(tu.pid_w_n),
-                &Vector3::repeat(1.0),
-                0.1,
-            )?;
-            LawState::Pid(Box::new(Pid::new(PidConfig { gains, h })?))
-        }
-    })
+            },
+            gamma: Vector3::repeat(1e-4),
+            k_p: Vector3::repeat(tu.k_p),
+        },
+        CampaignLaw::Pid => LawSpec::Pid {
+            gains: PidGainSpec::PolePlacement {
+                w_n: Vector3::repeat(tu.pid_w_n),
+                zeta: Vector3::repeat(1.0),
+                integral_ratio: 0.1,
+                pi_where_damped: false,
+            },
+            form: PidForm::Ned,
+        },
+    }
 }
 
 impl FtcController {
@@ -600,8 +583,8 @@ impl FtcController {
         let decay = (-a * h).exp();
         let beta = -(-a * h).exp_m1() / a;
         Ok(Self {
-            ekf: supply_ekf(&v, &spec.sea, &spec.tuning, h)?,
-            law: build_law(&v, spec.law, &spec.tuning, h)?,
+            ekf: ekf_spec(&spec.sea, &spec.tuning).build(&v, h)?,
+            law: law_spec(spec.law, &spec.tuning).build(&v, h)?,
             recon: Reconfigurator::new(cfg.clone(), RECONFIG_YAW_SCALE_M)?,
             chain,
             iso: DirectionalIsolator::new(&cfg.t_bar, fdi.yaw_scale_m, fdi.max_sine)?,
@@ -673,11 +656,11 @@ impl Controller for FtcController {
         // 2. law (station keeping at the origin)
         let zero = Vector3::zeros();
         let tau_c = match &mut self.law {
-            LawState::Dtvsc(ctrl, k_p) => {
+            Law::Dtvsc { ctrl, k_p } => {
                 let nu_star = velocity_reference(&eta_hat, &zero, &zero, k_p);
                 ctrl.step(&nu_hat, &nu_star, eta_hat[2], &b_hat)?.tau
             }
-            LawState::Pid(pid) => {
+            Law::Pid(pid) => {
                 let ff = crate::math::rot_z(eta_hat[2]).transpose() * b_hat;
                 pid.step(&eta_hat, &nu_hat, &zero, &zero, &ff)?
             }

@@ -1,6 +1,7 @@
 //! Batch of independent closed-loop DP simulations for Monte Carlo sweeps (scenario kind `dp`).
 //!
-//! Every job is a complete [`Simulation`] with the built-in body-frame PID ([`PidDp`]) and its own
+//! Every job is a complete [`Simulation`] with its DP system ([`DpSystemSpec`], the built-in
+//! body-frame PID of [`DpSystemSpec::station_keeping`] for the scenario kind `dp`) and its own
 //! seed; a job is reduced to [`DpRunMetrics`] (the trajectory is dropped unless the job asks to
 //! keep it), so the memory of a batch is bounded by the threads in flight, not by the sweep.
 //! The jobs run on an explicit rayon `ThreadPool` and results are collected in job order; each
@@ -8,14 +9,14 @@
 
 use rayon::prelude::*;
 
-use super::{
-    BasicEnvironment, BasicEnvironmentSpec, PidDp, PidGains, SensorSuiteSpec, Setpoints, SimConfig, Simulation,
-    Trajectory,
-};
 use crate::actuator::ThrusterBank;
+use crate::dpsystem::{DpSystem, DpSystemSpec};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 use crate::metrics::{ise, max_excursion, rms};
+use crate::sim::{
+    BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, Trajectory,
+};
 use crate::vessel::Vessel3;
 
 /// Stream of the built-in environment's random draws (the sensors use streams 1-3).
@@ -32,8 +33,8 @@ pub struct DpJob {
     pub sensors: SensorSuiteSpec,
     /// Built-in environment (current, bias, wave-frequency motion, wind).
     pub environment: BasicEnvironmentSpec,
-    /// PID gains of the built-in controller.
-    pub gains: PidGains,
+    /// The DP system (its sample time is `config.control_dt`).
+    pub system: DpSystemSpec,
     /// Set-points.
     pub setpoints: Setpoints,
     /// Time grid, seed, initial state.
@@ -169,7 +170,7 @@ pub fn dp_metrics(traj: &Trajectory, t0: f64, ratings: &[f64]) -> Result<DpRunMe
 pub fn run_dp_job(job: &DpJob) -> Result<DpBatchOutput> {
     job.config.grid()?;
     let env = BasicEnvironment::new(job.environment.clone(), job.config.dt, job.config.seed, ENVIRONMENT_STREAM)?;
-    let ctrl = PidDp::new(job.gains.clone(), job.thrusters.specs(), job.config.control_dt)?;
+    let ctrl = DpSystem::build(&job.system, &job.vessel, job.thrusters.specs())?;
     let ratings: Vec<f64> = job.thrusters.specs().iter().map(|s| s.f_min.abs().max(s.f_max.abs())).collect();
     let sim = Simulation::new(
         job.vessel.clone(),
@@ -203,7 +204,13 @@ mod tests {
     fn job(seed: u64) -> DpJob {
         let vessel = Vessel3::supply().unwrap();
         let thrusters = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
-        let gains = PidGains::from_bandwidth(vessel.M(), vessel.D(), &Vector3::repeat(0.08), 0.9);
+        let gains = crate::control::PidGains::from_bandwidth(vessel.M(), vessel.D(), &Vector3::repeat(0.08), 0.9);
+        let system = DpSystemSpec::station_keeping(
+            crate::dpsystem::PidGainSpec::Gains(gains),
+            Vector3::repeat(f64::INFINITY),
+            crate::dpsystem::EstimatorSpec::State,
+            0.5,
+        );
         let environment = BasicEnvironmentSpec {
             bias_noise: Vector3::new(500.0, 500.0, 5000.0),
             wf: [WfDof { w0: 0.8, lambda: 0.1, sigma: 1.0 }; 3],
@@ -214,7 +221,7 @@ mod tests {
             thrusters,
             sensors: SensorSuiteSpec::default(),
             environment,
-            gains,
+            system,
             setpoints: Setpoints::new(vec![0.0, 100.0], vec![Vector3::zeros(), Vector3::new(5.0, 0.0, 0.0)]).unwrap(),
             config: SimConfig {
                 dt: 0.1,
