@@ -47,6 +47,7 @@ KINDS: dict[str, str] = {
     "waves": "marine.waves_runner:run",
     "capability": "marine.capability.sweep:run",
     "dp": "marine.dp_runner:run",
+    "dp_study": "marine.dp_study:run",
     "fin_rudder": "marine.fin_rudder:run",
     "autopilot": "marine.autopilot:run",
 }

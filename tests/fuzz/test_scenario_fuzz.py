@@ -96,6 +96,9 @@ def _cheap(name: str, data: dict[str, Any]) -> dict[str, Any] | None:
         run.update(duration=30.0, dt=0.5, control_dt=0.5, decimate=1)
         d["wave"] = {**d.get("wave", {}), "n_components": 16, "repetition": "ignore"}
         d["wave"].pop("spreading", None)
+    elif kind == "dp_study":
+        d.pop("run")
+        d.setdefault("study", {}).update(duration=20.0, t_metrics=0.0)
     elif kind == "fin_rudder":
         run.update(duration=40.0, dt=0.01, t_on=10.0, decimate=10)
         d.setdefault("heading", {})["step_time"] = 20.0
@@ -105,11 +108,13 @@ def _cheap(name: str, data: dict[str, Any]) -> dict[str, Any] | None:
 def _schemas() -> dict[str, dict[str, Any]]:
     from marine.capability.model import CapabilityScenario
     from marine.dp_runner import DpScenario
+    from marine.dp_study import DpStudyScenario
     from marine.fin_rudder import FinRudderScenario
     from marine.waves_runner import WavesScenario
 
     return {
         "dp": DpScenario.model_json_schema(),
+        "dp_study": DpStudyScenario.model_json_schema(),
         "waves": WavesScenario.model_json_schema(),
         "fin_rudder": FinRudderScenario.model_json_schema(),
         "capability": CapabilityScenario.model_json_schema(),

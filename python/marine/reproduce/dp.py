@@ -13,6 +13,9 @@ ISE convention (spec §8 #25): ``ISE_j = 1/(t_f - t_0) int (eta_d,j - eta_j)^2 d
 smoothed reference ``eta_d`` of the reference filter (the only reading under which the
 thesis' e-values are possible); the ISE against the step set-point is reported too. Heading in rad^2.
 
+Every CyberShip 3 run is the bundled scenario ``dp_cs3`` (kind ``dp_study``) with the case, law,
+seed and DP system switched; the full-scale runs are ``dp_supply_fullscale`` and ``dp_osv_fullscale``.
+
 Environment variable: ``MARINE_DP_SEEDS`` (number of seeds, default 5).
 """
 
@@ -24,9 +27,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from marine import _core
+from marine import dp_study
+from marine.config import load_toml
 from marine.data import published
 from marine.reproduce.report import Report
+from marine.runners import resolve_scenario
 
 SECTION = "dp"
 TITLE = "Dynamic positioning of CyberShip 3: DTVSC vs PID (Ch. 5, Table 5.3, Figs 4.3, 5.2-5.4)"
@@ -41,13 +46,14 @@ def _n_seeds() -> int:
 
 
 def _run(case: int, law: str, seed: int, state_feedback: bool = False, allocation: str = "dynamic") -> dict[str, _F64]:
+    """One run of the bundled scenario ``dp_cs3`` with case, law, seed and system switched."""
+    data = load_toml(resolve_scenario("dp_cs3"))
+    data["study"].update(case=case, seed=seed)
+    data["system"].update(law=law, allocation=allocation)
     if state_feedback:
-        names, data = _core.run_cs3_case(
-            case, law, seed, estimator="state", allocation="pinv", control_dt=0.5, gains="fixed"
-        )
-    else:
-        names, data = _core.run_cs3_case(case, law, seed, allocation=allocation)
-    return {n: data[:, j] for j, n in enumerate(names)}
+        data["system"].update(estimator="state", allocation="pinv", control_dt=0.5)
+        data["system"]["dtvsc"]["gains"] = "fixed"
+    return dp_study.simulate(dp_study.validate_scenario(data))
 
 
 def _ise(t: _F64, e: _F64) -> float:
@@ -161,8 +167,10 @@ def run(report: Report) -> None:
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
     for k, vessel in enumerate(("supply", "osv")):
         for law in _LAWS:
-            names, data = _core.run_fullscale_case(vessel, law, seeds[0])
-            tr = {n: data[:, j] for j, n in enumerate(names)}
+            sc = load_toml(resolve_scenario(f"dp_{vessel}_fullscale"))
+            sc["study"]["seed"] = seeds[0]
+            sc["system"]["law"] = law
+            tr = dp_study.simulate(dp_study.validate_scenario(sc))
             late = tr["t"] >= 300.0
             dist = np.hypot(tr["north"][late], tr["east"][late])
             psi = np.degrees(np.abs(np.angle(np.exp(1j * tr["psi"][late]))))

@@ -49,6 +49,7 @@ __all__ = ["BATCH_KINDS", "RunOutput", "SweepResult", "batch_table", "load_resul
 BATCH_KINDS: dict[str, str] = {
     "capability": "marine.capability.sweep:run_batch",
     "dp": "marine.dp_runner:run_batch",
+    "dp_study": "marine.dp_study:run_batch",
     "fin_rudder": "marine.fin_rudder:run_batch",
     "autopilot": "marine.autopilot:run_batch",
 }

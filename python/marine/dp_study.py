@@ -1,0 +1,211 @@
+"""The thesis DP configurations as scenario files: scenario kind ``dp_study`` (``marine run`` / ``marine sweep``).
+
+One file names a thesis DP experiment and the DP system that runs it; the simulation is the core's
+``studies::dp_cs3`` (thesis Ch. 5, CyberShip 3, Tables 5.1-5.2) or ``studies::dp_fullscale``
+(supply vessel / OSV in a moderate sea), the DP system is assembled by ``DpSystem::build`` from
+the ``[system]`` choices. Sections (unknown keys are errors)::
+
+    kind = "dp_study"
+    title = "..."
+    [study]   vessel = "cybership3" | "supply" | "osv"; case (1-3, Table 5.1; CyberShip 3);
+              seed; duration (s); t_metrics (start of the metrics window, s)
+    [system]  estimator = "ekf" | "state"; law = "dtvsc" | "pid";
+              allocation = "dynamic" | "pinv" | "qp"; control_dt (s)
+    [system.dtvsc]  gains = "designed" | "fixed"; omega_v (rad/s), surface_root, omega_i (1/s^2)
+    [sea]     full-scale vessels: hs (m), wind_speed (m/s), current_speed (m/s), free_azimuths
+
+The full-scale study has one DP system (EKF, pseudo-inverse over the vessel's thrusters, 0.2 s):
+another choice there is a :class:`~marine.errors.ConfigError` naming the field.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+import pyarrow as pa
+import pyarrow.parquet as pq
+from pydantic import Field, model_validator
+
+from marine import _core
+from marine.config import ConfigModel, validate
+from marine.runners import RunResult
+from marine.sweep.engine import RunOutput
+from marine.sweep.spec import RunSpec, apply_overrides
+
+__all__ = ["METRICS", "DpStudyScenario", "check", "run", "run_batch", "simulate", "validate_scenario"]
+
+_F64 = npt.NDArray[np.float64]
+
+#: Metrics of one run over ``[t_metrics, duration]`` (m^2, rad^2; m; rad).
+METRICS = (
+    "ise_north",
+    "ise_east",
+    "ise_psi",
+    "final_error_north",
+    "final_error_east",
+    "final_error_psi",
+    "max_excursion",
+)
+
+
+class StudySection(ConfigModel):
+    vessel: Literal["cybership3", "supply", "osv"] = "cybership3"
+    case: int = Field(default=1, ge=1, le=3)
+    seed: int = Field(default=1, ge=0, lt=2**63)
+    duration: float = Field(default=2000.0, gt=0.0, le=1e6)
+    t_metrics: float = Field(default=0.0, ge=0.0)
+
+
+class DtvscSection(ConfigModel):
+    gains: Literal["designed", "fixed"] = "designed"
+    omega_v: float = Field(default=1.0, gt=0.0, allow_inf_nan=False)
+    surface_root: float = Field(default=0.0, ge=0.0, lt=1.0)
+    omega_i: float = Field(default=0.01, ge=0.0, allow_inf_nan=False)
+
+
+class SystemSection(ConfigModel):
+    estimator: Literal["ekf", "state"] = "ekf"
+    law: Literal["dtvsc", "pid"] = "dtvsc"
+    allocation: Literal["dynamic", "pinv", "qp"] = "dynamic"
+    control_dt: float = Field(default=0.1, gt=0.0, le=10.0)
+    dtvsc: DtvscSection = DtvscSection()
+
+
+class SeaSection(ConfigModel):
+    hs: float = Field(default=2.0, ge=0.0, le=30.0)
+    wind_speed: float = Field(default=10.0, ge=0.0, le=100.0)
+    current_speed: float = Field(default=0.5, ge=0.0, le=10.0)
+    free_azimuths: bool = False
+
+
+class DpStudyScenario(ConfigModel):
+    kind: Literal["dp_study"]
+    title: str = ""
+    study: StudySection = StudySection()
+    system: SystemSection = SystemSection()
+    sea: SeaSection | None = None
+
+    @model_validator(mode="after")
+    def _combination(self) -> DpStudyScenario:
+        st, sy = self.study, self.system
+        if st.t_metrics >= st.duration:
+            raise ValueError(f"study.t_metrics: expected a time < duration = {st.duration} s, got {st.t_metrics}")
+        if st.vessel == "cybership3":
+            if self.sea is not None:
+                raise ValueError("sea: the CyberShip 3 cases take their sea from Table 5.2 (remove [sea])")
+            return self
+        fixed = {"estimator": "ekf", "allocation": "pinv", "control_dt": 0.2}
+        for k, v in fixed.items():
+            if getattr(sy, k) != v:
+                raise ValueError(
+                    f"system.{k}: the full-scale study ({st.vessel}) runs {k} = {v!r} only, got {getattr(sy, k)!r}"
+                )
+        if "dtvsc" in sy.model_fields_set:
+            raise ValueError(
+                "system.dtvsc: the full-scale DTVSC gains follow the vessel's hull (remove [system.dtvsc])"
+            )
+        return self
+
+
+def validate_scenario(data: dict[str, Any]) -> DpStudyScenario:
+    """The validated scenario (a :class:`~marine.errors.ConfigError` naming the field otherwise)."""
+    return validate(DpStudyScenario, data)
+
+
+def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
+    """The trajectory of the scenario's run (channels of the core engine, controller's prefixed ``ctrl_``)."""
+    st, sy = sc.study, sc.system
+    sd = st.seed if seed is None else seed
+    if st.vessel == "cybership3":
+        d = sy.dtvsc
+        names, data = _core.run_cs3_case(
+            st.case,
+            sy.law,
+            sd,
+            estimator=sy.estimator,
+            allocation=sy.allocation,
+            duration=st.duration,
+            control_dt=sy.control_dt,
+            gains=d.gains,
+            omega_v=d.omega_v,
+            surface_root=d.surface_root,
+            omega_i=d.omega_i,
+        )
+    else:
+        sea = sc.sea or SeaSection()
+        names, data = _core.run_fullscale_case(
+            st.vessel,
+            sy.law,
+            sd,
+            duration=st.duration,
+            hs=sea.hs,
+            wind_speed=sea.wind_speed,
+            current_speed=sea.current_speed,
+            free_azimuths=sea.free_azimuths,
+        )
+    return {n: data[:, j] for j, n in enumerate(names)}
+
+
+def _metrics(tr: dict[str, _F64], t_metrics: float) -> dict[str, float]:
+    sel = tr["t"] >= t_metrics
+    t = tr["t"][sel]
+    out: dict[str, float] = {}
+    errs = {}
+    for c in ("north", "east", "psi"):
+        e = tr[f"{c}_ref"][sel] - tr[c][sel]
+        if c == "psi":
+            e = np.angle(np.exp(1j * e))
+        errs[c] = e
+        out[f"ise_{c}"] = _core.ise(t, e)
+        out[f"final_error_{c}"] = float(e[-1])
+    out["max_excursion"] = float(np.max(np.hypot(errs["north"], errs["east"])))
+    return out
+
+
+def check(data: dict[str, Any], seed: int | None, source: str) -> None:
+    """``marine validate``: the file's sections and the combination of its DP system choices."""
+    validate_scenario(data)
+
+
+def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
+    """``marine run`` for a ``dp_study`` file: the trajectory table and the metrics."""
+    sc = validate_scenario(data)
+    tr = simulate(sc, seed)
+    m = _metrics(tr, sc.study.t_metrics)
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / "timeseries.parquet"
+    sd = sc.study.seed if seed is None else seed
+    pq.write_table(pa.table(tr).replace_schema_metadata({"seed": str(sd), "source": source}), p)
+    md = out / "summary.md"
+    sy = sc.system
+    lines = [
+        f"# {sc.title or 'DP study'}",
+        "",
+        f"{sc.study.vessel}, case {sc.study.case}, seed {sd}, {sc.study.duration:g} s: estimator {sy.estimator}, "
+        f"law {sy.law}, allocation {sy.allocation}, control {sy.control_dt:g} s. Errors set-point - LF pose "
+        f"after {sc.study.t_metrics:g} s (heading in rad).",
+        "",
+        "| metric | value |",
+        "|---|---|",
+        *(f"| {k} | {v:.6g} |" for k, v in m.items()),
+        "",
+    ]
+    md.write_text("\n".join(lines))
+    return RunResult(out, [p, md], m)
+
+
+def run_batch(
+    scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
+) -> list[RunOutput]:
+    """``marine sweep``: one core run per run spec (``RunSpec.params`` override scenario keys,
+    ``RunSpec.seed`` is the run's seed); ``threads`` is unused (each run is one core call)."""
+    outs = []
+    for r in runs:
+        sc = validate_scenario(apply_overrides(scenario, r.params, create=True))
+        tr = simulate(sc, r.seed)
+        series = {k: v[::decimate] for k, v in tr.items()} if r.index in keep else None
+        outs.append(RunOutput(_metrics(tr, sc.study.t_metrics), series))
+    return outs
