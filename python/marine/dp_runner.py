@@ -92,14 +92,6 @@ class VesselSection(ConfigModel):
         return self
 
 
-#: Assumed above-water areas per built-in vessel: A_F, A_L (m^2), L_oa, s_H, s_L (m).
-WIND_AREAS: dict[str, list[float]] = {
-    "supply": [300.0, 900.0, 76.2, 7.0, 5.0],
-    "osv": [350.0, 1000.0, 83.0, 7.0, 5.0],
-    "cybership3": [0.1, 0.35, 2.27, 0.12, 0.05],
-}
-
-
 class ThrusterEntry(ConfigModel):
     """One ``[[thrusters.custom]]`` entry."""
 
@@ -319,7 +311,7 @@ def _parts(sc: DpScenario, seed: int) -> tuple[tuple[Any, ...], dict[str, Any]]:
         wind_speed=w.speed,
         wind_direction_from=math.radians(w.direction_deg),
         wind_ship_type=sc.vessel.wind_ship_type,
-        wind_areas=sc.vessel.wind_areas or WIND_AREAS[sc.vessel.model],
+        wind_areas=sc.vessel.wind_areas,
     )
     g, cp = sc.sensors.gnss, sc.sensors.compass
     gnss = SensorSpec("gnss", g.rate_hz, [g.noise_std] * 2, g.bias, [g.random_walk] * 2, g.dropouts)
@@ -365,7 +357,7 @@ def validate_scenario(data: dict[str, Any]) -> DpScenario:
     return validate(DpScenario, data)
 
 
-#: Metrics of one run in a sweep (``marine_core::sim::batch::DP_METRIC_NAMES``; SI, rad).
+#: Metrics of one run in a sweep (``marine_core::batch::DP_METRIC_NAMES``; SI, rad).
 SWEEP_METRICS: tuple[str, ...] = tuple(_core.DP_METRIC_NAMES)
 
 

@@ -258,7 +258,26 @@ def test_wind_load_enters_tau_env_at_rest() -> None:
     assert r["tau_env_x"][0] < 0
     assert abs(r["tau_env_y"][0]) < 1e-9 * abs(r["tau_env_x"][0])
     with pytest.raises(marine.ConfigError, match="wind.areas"):
-        BasicEnvironment(wind_speed=10.0)
+        BasicEnvironment(wind_speed=10.0, wind_areas=[300.0, 900.0, 76.2])
+
+
+def test_wind_on_a_built_in_hull_needs_no_areas() -> None:
+    # issue 19 section 3 item 3: each built-in hull brings its own wind geometry
+    # (vessel::catalogue::wind_hull); before, BasicEnvironment(wind_speed > 0) without areas was a ConfigError
+    from marine import _core
+
+    th = thrusters_for("supply")
+    ctrl = _constant(np.zeros(6), th.alpha)
+    own = BasicEnvironment(wind_speed=10.0, wind_direction_from=0.5)
+    given = BasicEnvironment(wind_speed=10.0, wind_direction_from=0.5, wind_areas=[300.0, 900.0, 76.2, 7.0, 5.0])
+    a = simulate(supply(), th, ctrl, own, dt=0.1, control_dt=0.1, duration=5.0)
+    b = simulate(supply(), th, ctrl, given, dt=0.1, control_dt=0.1, duration=5.0)
+    assert np.array_equal(a.data, b.data)
+    assert a["tau_env_x"][0] != 0.0
+    # a vessel that is not built in has no areas to bring
+    custom = _core.Vessel3("barge", 50.0, supply().M, supply().D)
+    with pytest.raises(marine.ConfigError, match="wind.areas"):
+        simulate(custom, th, ctrl, own, dt=0.1, control_dt=0.1, duration=1.0)
 
 
 def test_measured_feedback_pid_filters_wave_motion() -> None:

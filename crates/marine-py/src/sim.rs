@@ -14,6 +14,7 @@ use marine_core::sim::{
     BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Measurements, SensorSuiteSpec, Setpoints, SimConfig,
     Simulation, WfDof, WindLoad,
 };
+use marine_core::vessel::catalogue::SUPPLY_WIND_HULL;
 use marine_core::wind::{Blendermann, ShipType, WindModel, flow_direction_from_met};
 use nalgebra::Vector3;
 use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -139,6 +140,43 @@ impl PyPid {
 #[derive(Clone)]
 pub struct PyEnvironment {
     spec: BasicEnvironmentSpec,
+    /// Wind asked for without areas: (ship type, speed m/s, direction from rad), resolved with the
+    /// built-in hull's geometry when the vessel is known (`spec_for`).
+    hull_wind: Option<(String, f64, f64)>,
+}
+
+fn wind_load(ship_type: &str, speed: f64, direction_from: f64, a: &[f64]) -> PyResult<WindLoad> {
+    if a.len() != 5 {
+        return Err(config_err("wind.areas", format!("length {}", a.len()), "length 5: A_F, A_L, L_oa, s_H, s_L"));
+    }
+    let p = ShipType::from_name(ship_type).py()?.params();
+    let model = WindModel::Blendermann(Blendermann::new(p, a[0], a[1], a[2], a[3], a[4]).py()?);
+    if !direction_from.is_finite() {
+        return Err(config_err("wind.direction", direction_from, "a finite angle in rad"));
+    }
+    Ok(WindLoad { model, speed, beta_w: flow_direction_from_met(direction_from), rho_a: marine_core::RHO_AIR })
+}
+
+impl PyEnvironment {
+    /// The environment for `vessel`: wind without areas takes the built-in hull's
+    /// (`vessel::catalogue::wind_hull`).
+    fn spec_for(&self, vessel: &marine_core::vessel::Vessel3) -> PyResult<BasicEnvironmentSpec> {
+        let mut spec = self.spec.clone();
+        if let Some((ship, speed, dir)) = &self.hull_wind {
+            let a = marine_core::vessel::catalogue::wind_hull(vessel.name()).ok_or_else(|| {
+                config_err(
+                    "wind.areas",
+                    "None",
+                    &format!(
+                        "[A_F m^2, A_L m^2, L_oa m, s_H m, s_L m] for the vessel {:?} (built-in areas only for supply, osv, cybership3)",
+                        vessel.name()
+                    ),
+                )
+            })?;
+            spec.wind = Some(wind_load(ship, *speed, *dir, &a)?);
+        }
+        Ok(spec)
+    }
 }
 
 #[pymethods]
@@ -165,30 +203,17 @@ impl PyEnvironment {
         wind_ship_type: &str,
         #[pyo3(from_py_with = crate::convert::arg::wind_areas)] wind_areas: Option<Vec<f64>>,
     ) -> PyResult<Self> {
-        let wind = if wind_speed > 0.0 {
-            let a = wind_areas.ok_or_else(|| {
-                config_err("wind.areas", "None", "[A_F m^2, A_L m^2, L_oa m, s_H m, s_L m] when wind speed > 0")
-            })?;
-            if a.len() != 5 {
-                return Err(config_err(
-                    "wind.areas",
-                    format!("length {}", a.len()),
-                    "length 5: A_F, A_L, L_oa, s_H, s_L",
-                ));
+        let (wind, hull_wind) = if wind_speed > 0.0 {
+            match wind_areas {
+                Some(a) => (Some(wind_load(wind_ship_type, wind_speed, wind_direction_from, &a)?), None),
+                None => {
+                    // checked now with a built-in hull's geometry; the vessel's own at run time
+                    wind_load(wind_ship_type, wind_speed, wind_direction_from, &SUPPLY_WIND_HULL)?;
+                    (None, Some((wind_ship_type.to_owned(), wind_speed, wind_direction_from)))
+                }
             }
-            let p = ShipType::from_name(wind_ship_type).py()?.params();
-            let model = WindModel::Blendermann(Blendermann::new(p, a[0], a[1], a[2], a[3], a[4]).py()?);
-            if !wind_direction_from.is_finite() {
-                return Err(config_err("wind.direction", wind_direction_from, "a finite angle in rad"));
-            }
-            Some(WindLoad {
-                model,
-                speed: wind_speed,
-                beta_w: flow_direction_from_met(wind_direction_from),
-                rho_a: marine_core::RHO_AIR,
-            })
         } else if wind_speed == 0.0 {
-            None
+            (None, None)
         } else {
             return Err(config_err("wind.speed", wind_speed, "a speed >= 0 m/s"));
         };
@@ -206,7 +231,7 @@ impl PyEnvironment {
         };
         // validate now (step 1 s, any seed)
         BasicEnvironment::new(spec.clone(), 1.0, 0, 0).py()?;
-        Ok(Self { spec })
+        Ok(Self { spec, hull_wind })
     }
 }
 
@@ -387,7 +412,7 @@ fn simulate<'py>(
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let (setpoints, config, sensors) =
         run_parts(&setpoints, dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
-    let env = BasicEnvironment::new(environment.spec.clone(), dt, seed, 10).py()?;
+    let env = BasicEnvironment::new(environment.spec_for(&vessel.inner)?, dt, seed, 10).py()?;
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
     let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<PyPid>() {
@@ -464,7 +489,7 @@ impl PyDpJob {
             vessel: vessel.inner.clone(),
             thrusters: thrusters.inner.clone(),
             sensors,
-            environment: environment.spec.clone(),
+            environment: environment.spec_for(&vessel.inner)?,
             system: controller.system(control_dt),
             setpoints,
             config,

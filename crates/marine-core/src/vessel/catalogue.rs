@@ -58,6 +58,28 @@ pub const CS3_WIND_LENGTH: f64 = 2.275;
 /// Frontal and lateral wind areas `[A_F, A_L]` of the OSV, m^2.
 pub const OSV_WIND_AREAS: [f64; 2] = [400.0, 1200.0];
 
+/// Above-water geometry of the supply vessel for the Blendermann wind model of the engine
+/// (`[A_F m^2, A_L m^2, L_oa m, s_H m, s_L m]`; assumed, kind `dp`).
+pub const SUPPLY_WIND_HULL: [f64; 5] = [300.0, 900.0, 76.2, 7.0, 5.0];
+/// Above-water geometry of the OSV for the Blendermann wind model (assumed). Its areas are not the
+/// 400 / 1200 m^2 of the full-scale study's mean bias ([`OSV_WIND_AREAS`]): two assumptions, kept
+/// apart so that neither study's numbers move.
+pub const OSV_WIND_HULL: [f64; 5] = [350.0, 1000.0, 83.0, 7.0, 5.0];
+/// Above-water geometry of CyberShip 3 (model scale) for the Blendermann wind model (assumed; the
+/// Ch. 5 case study's mean bias uses [`CS3_WIND_AREAS`] and [`CS3_WIND_LENGTH`]).
+pub const CS3_WIND_HULL: [f64; 5] = [0.1, 0.35, 2.27, 0.12, 0.05];
+
+/// The Blendermann wind geometry `[A_F, A_L, L_oa, s_H, s_L]` of a built-in hull by its
+/// [`Vessel3::name`](super::Vessel3::name) (`None` for another vessel).
+pub fn wind_hull(vessel: &str) -> Option<[f64; 5]> {
+    match vessel {
+        "supply" => Some(SUPPLY_WIND_HULL),
+        "osv" => Some(OSV_WIND_HULL),
+        "cybership3" => Some(CS3_WIND_HULL),
+        _ => None,
+    }
+}
+
 impl ThrusterBank {
     /// Six-thruster supply-vessel layout of thesis Table 4.1 (76.2 m hull): port/starboard main
     /// propellers, bow/aft tunnel thrusters and bow/aft azimuth thrusters held at fixed angles
