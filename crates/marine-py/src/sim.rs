@@ -204,13 +204,12 @@ impl PyEnvironment {
         #[pyo3(from_py_with = crate::convert::arg::wind_areas)] wind_areas: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let (wind, hull_wind) = if wind_speed > 0.0 {
-            match wind_areas {
-                Some(a) => (Some(wind_load(wind_ship_type, wind_speed, wind_direction_from, &a)?), None),
-                None => {
-                    // checked now with a built-in hull's geometry; the vessel's own at run time
-                    wind_load(wind_ship_type, wind_speed, wind_direction_from, &SUPPLY_WIND_HULL)?;
-                    (None, Some((wind_ship_type.to_owned(), wind_speed, wind_direction_from)))
-                }
+            if let Some(a) = wind_areas {
+                (Some(wind_load(wind_ship_type, wind_speed, wind_direction_from, &a)?), None)
+            } else {
+                // checked now with a built-in hull's geometry; the vessel's own at run time
+                wind_load(wind_ship_type, wind_speed, wind_direction_from, &SUPPLY_WIND_HULL)?;
+                (None, Some((wind_ship_type.to_owned(), wind_speed, wind_direction_from)))
             }
         } else if wind_speed == 0.0 {
             (None, None)
