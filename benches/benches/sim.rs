@@ -6,10 +6,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marine_core::actuator::ThrusterBank;
+use marine_core::control::PidGains;
+use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, PidGainSpec};
 use marine_core::sensor::SensorSpec;
-use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, PidDp, PidGains, SensorSuiteSpec, Setpoints, SimConfig, Simulation,
-};
+use marine_core::sim::{BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation};
 use marine_core::vessel::Vessel3;
 use nalgebra::{Vector2, Vector3, Vector6};
 use std::hint::black_box;
@@ -19,7 +19,13 @@ fn issue_case(duration: f64) -> Simulation {
     let v = Vessel3::supply().unwrap();
     let th = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
     let gains = PidGains::from_bandwidth(v.M(), &v.linearised_damping(), &Vector3::new(0.05, 0.05, 0.06), 0.9);
-    let ctrl = PidDp::new(gains, th.specs(), dt).unwrap();
+    let spec = DpSystemSpec::station_keeping(
+        PidGainSpec::Gains(gains),
+        Vector3::repeat(f64::INFINITY),
+        EstimatorSpec::State,
+        dt,
+    );
+    let ctrl = DpSystem::build(&spec, &v, th.specs()).unwrap();
     let env = BasicEnvironment::new(BasicEnvironmentSpec::default(), dt, 0, 10).unwrap();
     let sensors = SensorSuiteSpec {
         gnss: SensorSpec::white("gnss", 1.0, &[0.5, 0.5]),

@@ -4,21 +4,24 @@
 
 use std::sync::{Arc, Mutex};
 
+use marine_core::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
+use marine_core::control::PidGains;
+use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, LowPass, PidGainSpec};
 use marine_core::error::MarineError;
 use marine_core::metrics;
 use marine_core::sensor::SensorSpec;
-use marine_core::sim::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
 use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Environment, ExternalLoad, Feedback, Measurements,
-    PidDp, PidGains, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad, WithExternalLoad,
+    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Environment, ExternalLoad, Measurements,
+    SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof, WindLoad, WithExternalLoad,
 };
+use marine_core::vessel::catalogue::SUPPLY_WIND_HULL;
 use marine_core::wind::{Blendermann, ShipType, WindModel, flow_direction_from_met};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{PerDof, rows_to_py2, svec, to_py1, vec_finite};
+use crate::convert::{PerDof, rows_to_py2, svec, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -58,13 +61,28 @@ fn vec3(v: Option<PerDof<3>>, default: f64) -> Vector3<f64> {
 #[derive(Clone)]
 pub struct PyPid {
     gains: PidGains,
+    integral_limit: Vector3<f64>,
+    estimator: EstimatorSpec,
 }
 
-fn parse_feedback(feedback: &str) -> PyResult<Feedback> {
-    match feedback {
-        "state" => Ok(Feedback::State),
-        "measured" => Ok(Feedback::Measured),
+/// `"state"` (true LF state) or `"measured"` (low-pass of time constant `filter_time_constant`).
+fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpec> {
+    match name {
+        "state" => Ok(EstimatorSpec::State),
+        "measured" => Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant }),
         other => Err(config_err("controller.feedback", other, "'state' or 'measured'")),
+    }
+}
+
+impl PyPid {
+    /// The built-in station keeping of these gains sampled at `control_dt` (s).
+    fn system(&self, control_dt: f64) -> DpSystemSpec {
+        DpSystemSpec::station_keeping(
+            PidGainSpec::Gains(self.gains),
+            self.integral_limit,
+            self.estimator.clone(),
+            control_dt,
+        )
     }
 }
 
@@ -80,16 +98,12 @@ impl PyPid {
         feedback: &str,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let gains = PidGains {
-            kp: kp.vector(),
-            ki: ki.vector(),
-            kd: kd.vector(),
-            integral_limit: integral_limit.map_or(Vector3::repeat(f64::INFINITY), |l| l.vector()),
-            feedback: parse_feedback(feedback)?,
-            filter_time_constant,
-        };
-        gains.validate().py()?;
-        Ok(Self { gains })
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        let gains = PidGains::diagonal(&kp.vector(), &kd.vector(), &ki.vector());
+        let integral_limit = vec3(integral_limit, f64::INFINITY);
+        gains.check_body(&integral_limit).py()?;
+        LowPass::new(filter_time_constant, 1.0).py()?;
+        Ok(Self { gains, integral_limit, estimator })
     }
 
     /// Gains by pole placement per DOF: kp = m w^2, kd = 2 zeta w m - d, ki = kp w / 10.
@@ -132,29 +146,30 @@ impl PyPid {
                 return Err(config_err(&format!("controller.zeta[{i}]"), z[i], "a damping ratio > 0"));
             }
         }
-        let mut g = PidGains::from_bandwidth_per_dof(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, &z);
-        g.feedback = parse_feedback(feedback)?;
-        g.filter_time_constant = filter_time_constant;
-        g.validate().py()?;
-        Ok(Self { gains: g })
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        let gains = PidGains::from_bandwidth_per_dof(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, &z);
+        let integral_limit = Vector3::repeat(f64::INFINITY);
+        gains.check_body(&integral_limit).py()?;
+        LowPass::new(filter_time_constant, 1.0).py()?;
+        Ok(Self { gains, integral_limit, estimator })
     }
 
     /// Proportional gains.
     #[getter]
     fn kp(&self) -> Vec<f64> {
-        self.gains.kp.as_slice().to_vec()
+        self.gains.kp.diagonal().as_slice().to_vec()
     }
 
     /// Integral gains.
     #[getter]
     fn ki(&self) -> Vec<f64> {
-        self.gains.ki.as_slice().to_vec()
+        self.gains.ki.diagonal().as_slice().to_vec()
     }
 
     /// Derivative gains.
     #[getter]
     fn kd(&self) -> Vec<f64> {
-        self.gains.kd.as_slice().to_vec()
+        self.gains.kd.diagonal().as_slice().to_vec()
     }
 }
 
@@ -189,6 +204,43 @@ impl PyPid {
 #[derive(Clone)]
 pub struct PyEnvironment {
     spec: BasicEnvironmentSpec,
+    /// Wind asked for without areas: (ship type, speed m/s, direction from rad), resolved with the
+    /// built-in hull's geometry when the vessel is known (`spec_for`).
+    hull_wind: Option<(String, f64, f64)>,
+}
+
+fn wind_load(ship_type: &str, speed: f64, direction_from: f64, a: &[f64]) -> PyResult<WindLoad> {
+    if a.len() != 5 {
+        return Err(config_err("wind.areas", format!("length {}", a.len()), "length 5: A_F, A_L, L_oa, s_H, s_L"));
+    }
+    let p = ShipType::from_name(ship_type).py()?.params();
+    let model = WindModel::Blendermann(Blendermann::new(p, a[0], a[1], a[2], a[3], a[4]).py()?);
+    if !direction_from.is_finite() {
+        return Err(config_err("wind.direction", direction_from, "a finite angle in rad"));
+    }
+    Ok(WindLoad { model, speed, beta_w: flow_direction_from_met(direction_from), rho_a: marine_core::RHO_AIR })
+}
+
+impl PyEnvironment {
+    /// The environment for `vessel`: wind without areas takes the built-in hull's
+    /// (`vessel::catalogue::wind_hull`).
+    fn spec_for(&self, vessel: &marine_core::vessel::Vessel3) -> PyResult<BasicEnvironmentSpec> {
+        let mut spec = self.spec.clone();
+        if let Some((ship, speed, dir)) = &self.hull_wind {
+            let a = marine_core::vessel::catalogue::wind_hull(vessel.name()).ok_or_else(|| {
+                config_err(
+                    "wind.areas",
+                    "None",
+                    &format!(
+                        "[A_F m^2, A_L m^2, L_oa m, s_H m, s_L m] for the vessel {:?} (built-in areas only for supply, osv, cybership3)",
+                        vessel.name()
+                    ),
+                )
+            })?;
+            spec.wind = Some(wind_load(ship, *speed, *dir, &a)?);
+        }
+        Ok(spec)
+    }
 }
 
 #[pymethods]
@@ -215,30 +267,16 @@ impl PyEnvironment {
         wind_ship_type: &str,
         #[pyo3(from_py_with = crate::convert::arg::wind_areas)] wind_areas: Option<Vec<f64>>,
     ) -> PyResult<Self> {
-        let wind = if wind_speed > 0.0 {
-            let a = wind_areas.ok_or_else(|| {
-                config_err("wind.areas", "None", "[A_F m^2, A_L m^2, L_oa m, s_H m, s_L m] when wind speed > 0")
-            })?;
-            if a.len() != 5 {
-                return Err(config_err(
-                    "wind.areas",
-                    format!("length {}", a.len()),
-                    "length 5: A_F, A_L, L_oa, s_H, s_L",
-                ));
+        let (wind, hull_wind) = if wind_speed > 0.0 {
+            if let Some(a) = wind_areas {
+                (Some(wind_load(wind_ship_type, wind_speed, wind_direction_from, &a)?), None)
+            } else {
+                // checked now with a built-in hull's geometry; the vessel's own at run time
+                wind_load(wind_ship_type, wind_speed, wind_direction_from, &SUPPLY_WIND_HULL)?;
+                (None, Some((wind_ship_type.to_owned(), wind_speed, wind_direction_from)))
             }
-            let p = ShipType::from_name(wind_ship_type).py()?.params();
-            let model = WindModel::Blendermann(Blendermann::new(p, a[0], a[1], a[2], a[3], a[4]).py()?);
-            if !wind_direction_from.is_finite() {
-                return Err(config_err("wind.direction", wind_direction_from, "a finite angle in rad"));
-            }
-            Some(WindLoad {
-                model,
-                speed: wind_speed,
-                beta_w: flow_direction_from_met(wind_direction_from),
-                rho_a: marine_core::RHO_AIR,
-            })
         } else if wind_speed == 0.0 {
-            None
+            (None, None)
         } else {
             return Err(config_err("wind.speed", wind_speed, "a speed >= 0 m/s"));
         };
@@ -256,7 +294,7 @@ impl PyEnvironment {
         };
         // validate now (step 1 s, any seed)
         BasicEnvironment::new(spec.clone(), 1.0, 0, 0).py()?;
-        Ok(Self { spec })
+        Ok(Self { spec, hull_wind })
     }
 }
 
@@ -517,7 +555,10 @@ fn simulate<'py>(
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let (setpoints, config, sensors) =
         run_parts(setpoints.as_ref(), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
-    let spec = environment.map_or_else(BasicEnvironmentSpec::default, |e| e.spec.clone());
+    let spec = match environment {
+        Some(e) => e.spec_for(&vessel.inner)?,
+        None => BasicEnvironmentSpec::default(),
+    };
     let basic = BasicEnvironment::new(spec, dt, seed, 10).py()?;
     let env: Box<dyn Environment> = match (tau_ext, tau_ext_t) {
         (None, None) => Box::new(basic),
@@ -545,7 +586,7 @@ fn simulate<'py>(
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
     let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<PyPid>() {
-        Box::new(PidDp::new(pid.get().gains.clone(), bank.specs(), control_dt).py()?)
+        Box::new(DpSystem::build(&pid.get().system(control_dt), &vessel.inner, bank.specs()).py()?)
     } else if controller.is_callable() {
         Box::new(PyCallableController {
             func: controller.clone().unbind(),
@@ -619,8 +660,8 @@ impl PyDpJob {
             vessel: vessel.inner.clone(),
             thrusters: thrusters.inner.clone(),
             sensors,
-            environment: environment.spec.clone(),
-            gains: controller.gains.clone(),
+            environment: environment.spec_for(&vessel.inner)?,
+            system: controller.system(control_dt),
             setpoints,
             config,
             t0,
