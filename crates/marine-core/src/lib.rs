@@ -21,6 +21,8 @@ pub mod quaternion;
 // Environment (thesis Ch. 2, Sec 4.2.2)
 pub mod current;
 pub mod disturbance;
+// Hydrodynamic databases (BEM import) and the 6-DOF Cummins vessel (issue 18)
+pub mod hydro;
 pub mod seakeeping;
 pub mod waves;
 pub mod wind;

@@ -32,6 +32,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("actuator", 1),
     ("sensor", 1),
     ("naval", 1),
+    ("hydro", 1),
     // blocks: estimators, laws, allocators, diagnosis, roll-damping laws
     ("estimate", 2),
     ("control", 2),

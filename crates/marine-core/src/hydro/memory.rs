@@ -1,0 +1,628 @@
+//! Fluid memory: the radiation kernel `K(jw) = B(w) + jw (A(w) - A(inf))` (Ogilvie 1964), the
+//! Fourier transform of the retardation function `k(t) = (2/pi) int_0^inf B(w) cos(w t) dw`,
+//! fitted per DOF pair to a rational transfer function and realised as a state space
+//! (Perez & Fossen 2008, frequency-domain identification).
+//!
+//! Fit of one pair (scalar data `K_k` at `w_k`):
+//! * normalisation `s~ = s / w_s` (`w_s` the geometric mean of the band) and `K~ = K / max|K|`;
+//! * model `P(s~)/Q(s~)`, `Q` monic of order `n`, `P` of degree `n - 1` with `P(0) = 0`
+//!   (`K(0) = 0` and relative degree 1, the structure of a radiation kernel);
+//! * Sanathanan-Koerner iteration: linear least squares of `P - K~ Q` weighted by `1/|Q_prev|`,
+//!   at most `max_iterations`, stopped when the relative coefficient change is below 1e-10;
+//! * stability forced: roots of `Q` with a positive real part are reflected into the left half
+//!   plane, then `P` is refitted with `Q` fixed;
+//! * order: the smallest `n` in `2..=max_order` whose error `max_k |K^(jw_k) - K_k| / max_k |K_k|`
+//!   is <= `tol` and (diagonal pairs) whose real part is >= 0 on a grid from `w_min/10` to
+//!   `10 w_max` (passivity of the diagonal); otherwise a `NumericalError` with the best error.
+//! * Passivity of the whole kernel: the symmetric part of `Re K^(jw)` must be positive
+//!   semidefinite on that grid (smallest eigenvalue >= -1e-6 of the largest diagonal).
+//!
+//! Pairs whose data never exceed `coupling_threshold * sqrt(max|K_ii| max|K_jj|)` are dropped
+//! (no coupling); `K_ij` and `K_ji` share one fit of their mean (the kernel is symmetric).
+//! Realisation: controllable canonical form `x' = A x + b nu_j`, `mu_i += c^T x` (and
+//! `mu_j += c^T x` for `i != j`), with `A = w_s A~`, `b = w_s b~`, `c = max|K| c~`.
+
+use nalgebra::{Complex, DMatrix, DVector, Matrix6};
+
+use super::data::{DOF_NAMES, HydroData};
+use crate::error::{MarineError, Result, check};
+
+/// Options of [`FluidMemory::fit`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    /// Highest order tried per pair (2..=20, default 10).
+    pub max_order: usize,
+    /// Accepted error relative to max |K| over the band (default 0.01).
+    pub tol: f64,
+    /// Sanathanan-Koerner iteration cap (1..=500, default 50).
+    pub max_iterations: usize,
+    /// Couplings smaller than this fraction of the diagonal scale are dropped (default 1e-3).
+    pub coupling_threshold: f64,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self { max_order: 10, tol: 0.01, max_iterations: 50, coupling_threshold: 1e-3 }
+    }
+}
+
+/// One fitted DOF pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairFit {
+    /// Influenced DOF.
+    pub i: usize,
+    /// Radiating DOF.
+    pub j: usize,
+    /// Model order.
+    pub order: usize,
+    /// State matrix (companion form, physical time), `order x order`.
+    pub a: DMatrix<f64>,
+    /// Input vector.
+    pub b: DVector<f64>,
+    /// Output vector.
+    pub c: DVector<f64>,
+    /// Error of the fit relative to max |K| over the band.
+    pub rel_error: f64,
+    /// SK iterations used at the accepted order.
+    pub iterations: usize,
+}
+
+impl PairFit {
+    /// `K^(jw) = c^T (jw I - A)^{-1} b`.
+    pub fn response(&self, w: f64) -> Complex<f64> {
+        let n = self.order;
+        let m = DMatrix::from_fn(n, n, |r, k| Complex::new(-self.a[(r, k)], if r == k { w } else { 0.0 }));
+        let rhs = DVector::from_fn(n, |r, _| Complex::from(self.b[r]));
+        match m.lu().solve(&rhs) {
+            Some(x) => (0..n).map(|r| x[r] * self.c[r]).sum(),
+            None => Complex::new(f64::NAN, f64::NAN),
+        }
+    }
+
+    /// Impulse response `c^T e^{A t} b` (the fitted retardation function), t >= 0.
+    pub fn impulse(&self, t: f64) -> Result<f64> {
+        let e = crate::math::expm("fluid_memory.impulse", &(&self.a * t))?;
+        Ok(self.c.dot(&(e * &self.b)))
+    }
+
+    /// Eigenvalues of `A` (the poles).
+    pub fn poles(&self) -> Vec<Complex<f64>> {
+        self.a.clone().complex_eigenvalues().iter().copied().collect()
+    }
+}
+
+/// The fitted fluid-memory model of a database.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluidMemory {
+    pairs: Vec<PairFit>,
+    n_states: usize,
+    min_passivity_eigenvalue: f64,
+}
+
+/// Direct cosine transform of sampled damping, `k(t) = (2/pi) int B(w) cos(w t) dw` over the
+/// sampled band (trapezoidal rule, B taken as 0 outside the band).
+pub fn retardation_from_damping(omega: &[f64], b: &[f64], t: f64) -> f64 {
+    let mut s = 0.0;
+    for k in 1..omega.len() {
+        let h = omega[k] - omega[k - 1];
+        s += 0.5 * h * (b[k] * (omega[k] * t).cos() + b[k - 1] * (omega[k - 1] * t).cos());
+    }
+    2.0 / std::f64::consts::PI * s
+}
+
+fn poly_eval(coef: &[f64], s: Complex<f64>) -> Complex<f64> {
+    coef.iter().rev().fold(Complex::from(0.0), |acc, &c| acc * s + c)
+}
+
+/// Monic polynomial (ascending coefficients, leading 1 included) from its roots.
+fn poly_from_roots(roots: &[Complex<f64>]) -> Vec<f64> {
+    let mut p = vec![Complex::from(1.0)];
+    for r in roots {
+        let mut q = vec![Complex::from(0.0); p.len() + 1];
+        for (k, &c) in p.iter().enumerate() {
+            q[k + 1] += c;
+            q[k] -= c * r;
+        }
+        p = q;
+    }
+    p.iter().map(|c| c.re).collect()
+}
+
+struct Scalar {
+    num: Vec<f64>, // ascending, length n, num[0] = 0
+    den: Vec<f64>, // ascending, length n + 1, monic
+    iterations: usize,
+}
+
+/// Least squares of the linearised problem. `den_fixed`: refit only the numerator.
+fn sk_solve(w: &[f64], k: &[Complex<f64>], n: usize, weight: &[f64], den_fixed: Option<&[f64]>) -> Option<Scalar> {
+    let nw = w.len();
+    let np = n - 1; // p_1..p_{n-1}
+    let nq = if den_fixed.is_some() { 0 } else { n }; // q_0..q_{n-1}
+    let mut m = DMatrix::<f64>::zeros(2 * nw, np + nq);
+    let mut rhs = DVector::<f64>::zeros(2 * nw);
+    for r in 0..nw {
+        let s = Complex::new(0.0, w[r]);
+        let wt = weight[r];
+        for p in 0..np {
+            let v = s.powi((p + 1) as i32) * wt;
+            m[(2 * r, p)] = v.re;
+            m[(2 * r + 1, p)] = v.im;
+        }
+        let target = if let Some(den) = den_fixed {
+            k[r] * poly_eval(den, s) * wt
+        } else {
+            for q in 0..n {
+                let v = -k[r] * s.powi(q as i32) * wt;
+                m[(2 * r, np + q)] = v.re;
+                m[(2 * r + 1, np + q)] = v.im;
+            }
+            k[r] * s.powi(n as i32) * wt
+        };
+        rhs[2 * r] = target.re;
+        rhs[2 * r + 1] = target.im;
+    }
+    // column scaling for conditioning
+    let scale: Vec<f64> = (0..m.ncols()).map(|c| m.column(c).norm().max(1e-300)).collect();
+    for (c, s) in scale.iter().enumerate() {
+        m.column_mut(c).scale_mut(1.0 / s);
+    }
+    let x = m.svd(true, true).solve(&rhs, 1e-13).ok()?;
+    let mut num = vec![0.0; n];
+    for p in 0..np {
+        num[p + 1] = x[p] / scale[p];
+    }
+    let den = if let Some(d) = den_fixed {
+        d.to_vec()
+    } else {
+        let mut d: Vec<f64> = (0..n).map(|q| x[np + q] / scale[np + q]).collect();
+        d.push(1.0);
+        d
+    };
+    if num.iter().chain(den.iter()).any(|v| !v.is_finite()) {
+        return None;
+    }
+    Some(Scalar { num, den, iterations: 0 })
+}
+
+fn companion_roots(den: &[f64]) -> Vec<Complex<f64>> {
+    let n = den.len() - 1;
+    let a = DMatrix::from_fn(n, n, |r, c| {
+        if r + 1 == c {
+            1.0
+        } else if r == n - 1 {
+            -den[c]
+        } else {
+            0.0
+        }
+    });
+    a.complex_eigenvalues().iter().copied().collect()
+}
+
+fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize) -> Option<Scalar> {
+    let mut weight = vec![1.0; w.len()];
+    let mut prev: Option<Vec<f64>> = None;
+    let mut best: Option<Scalar> = None;
+    let mut used = 0;
+    for it in 0..max_iter {
+        used = it + 1;
+        let sol = sk_solve(w, k, n, &weight, None)?;
+        for (r, &wr) in w.iter().enumerate() {
+            let q = poly_eval(&sol.den, Complex::new(0.0, wr)).norm();
+            weight[r] = 1.0 / q.max(1e-300);
+        }
+        let change = prev.as_ref().map_or(f64::INFINITY, |p| {
+            let d: f64 = p.iter().zip(&sol.den).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+            d / sol.den.iter().map(|v| v * v).sum::<f64>().sqrt()
+        });
+        prev = Some(sol.den.clone());
+        best = Some(sol);
+        if change < 1e-10 {
+            break;
+        }
+    }
+    let sol = best?;
+    // force stability: reflect right-half-plane roots
+    let roots: Vec<Complex<f64>> = companion_roots(&sol.den)
+        .into_iter()
+        .map(|r| if r.re >= 0.0 { Complex::new(-r.re.abs().max(1e-6), r.im) } else { r })
+        .collect();
+    let den = poly_from_roots(&roots);
+    for (r, &wr) in w.iter().enumerate() {
+        weight[r] = 1.0 / poly_eval(&den, Complex::new(0.0, wr)).norm().max(1e-300);
+    }
+    let mut out = sk_solve(w, k, n, &weight, Some(&den))?;
+    out.iterations = used;
+    Some(out)
+}
+
+/// Frequency grid of the passivity check.
+fn passivity_grid(w_lo: f64, w_hi: f64) -> Vec<f64> {
+    let (a, b) = ((w_lo / 10.0).ln(), (w_hi * 10.0).ln());
+    (0..400).map(|i| (a + (b - a) * f64::from(i) / 399.0).exp()).collect()
+}
+
+impl FluidMemory {
+    /// Fits every significant DOF pair of `data` (see the module doc).
+    pub fn fit(data: &HydroData, opts: &FitOptions) -> Result<Self> {
+        if !(2..=20).contains(&opts.max_order) {
+            return Err(MarineError::config("fit.max_order", opts.max_order, "an order in 2..=20"));
+        }
+        if !(1..=500).contains(&opts.max_iterations) {
+            return Err(MarineError::config("fit.max_iterations", opts.max_iterations, "1..=500"));
+        }
+        check::in_range("fit.tol", opts.tol, 1e-12, 1.0)?;
+        check::in_range("fit.coupling_threshold", opts.coupling_threshold, 0.0, 1.0)?;
+        let w = data.omega();
+        if w.len() < 4 {
+            return Err(MarineError::config("omega", format!("{} frequencies", w.len()), "at least 4 to fit K(jw)"));
+        }
+        let a_inf = data.added_mass_inf();
+        let kdata = |i: usize, j: usize| -> Vec<Complex<f64>> {
+            w.iter()
+                .enumerate()
+                .map(|(r, &wr)| {
+                    let b = 0.5 * (data.damping()[r][(i, j)] + data.damping()[r][(j, i)]);
+                    let a = 0.5 * (data.added_mass()[r][(i, j)] + data.added_mass()[r][(j, i)]) - a_inf[(i, j)];
+                    Complex::new(b, wr * a)
+                })
+                .collect()
+        };
+        let kmax: Vec<f64> = (0..6).map(|d| kdata(d, d).iter().map(|c| c.norm()).fold(0.0, f64::max)).collect();
+        let w_s = (w[0] * w[w.len() - 1]).sqrt();
+        let wn: Vec<f64> = w.iter().map(|x| x / w_s).collect();
+        let grid = passivity_grid(w[0], w[w.len() - 1]);
+        let mut pairs = Vec::new();
+        for i in 0..6 {
+            for j in i..6 {
+                let kd = kdata(i, j);
+                let ks = kd.iter().map(|c| c.norm()).fold(0.0, f64::max);
+                let scale = (kmax[i] * kmax[j]).sqrt();
+                if ks == 0.0 || (i != j && ks <= opts.coupling_threshold * scale) {
+                    continue;
+                }
+                let kn: Vec<Complex<f64>> = kd.iter().map(|c| c / ks).collect();
+                let mut best: Option<PairFit> = None;
+                for n in 2..=opts.max_order {
+                    let Some(sc) = fit_scalar(&wn, &kn, n, opts.max_iterations) else { continue };
+                    let fit = realise(i, j, &sc, w_s, ks);
+                    let err = kd.iter().zip(w).map(|(kk, &wr)| (fit.response(wr) - kk).norm()).fold(0.0, f64::max) / ks;
+                    if !err.is_finite() {
+                        continue;
+                    }
+                    let passive = i != j || grid.iter().all(|&g| fit.response(g).re >= -1e-9 * ks);
+                    let fit = PairFit { rel_error: err, ..fit };
+                    let better = best.as_ref().is_none_or(|b| err < b.rel_error);
+                    if passive && err <= opts.tol {
+                        best = Some(fit);
+                        break;
+                    }
+                    if passive && better {
+                        best = Some(fit);
+                    }
+                }
+                match best {
+                    Some(f) if f.rel_error <= opts.tol => pairs.push(f),
+                    Some(f) => {
+                        return Err(MarineError::numerical(
+                            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+                            format!(
+                                "best passive fit has error {:.4} of max|K| = {ks:e} at order {} (tol {}, max_order {})",
+                                f.rel_error, f.order, opts.tol, opts.max_order
+                            ),
+                        ));
+                    }
+                    None => {
+                        return Err(MarineError::numerical(
+                            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+                            format!("no stable passive fit up to order {}", opts.max_order),
+                        ));
+                    }
+                }
+            }
+        }
+        let n_states = pairs.iter().map(|p| if p.i == p.j { p.order } else { 2 * p.order }).sum();
+        let mut fm = Self { pairs, n_states, min_passivity_eigenvalue: 0.0 };
+        let mut worst = f64::INFINITY;
+        let dmax = kmax.iter().copied().fold(0.0, f64::max);
+        for &g in &grid {
+            let re = fm.kernel(g).map(|c| c.re);
+            let sym = (re + re.transpose()) * 0.5;
+            // scale DOFs so mixed units do not hide a negative eigenvalue
+            let d = Matrix6::from_diagonal(&nalgebra::Vector6::from_fn(|k, _| 1.0 / kmax[k].max(1e-300 * dmax).sqrt()));
+            let ev = (d * sym * d).symmetric_eigenvalues().min();
+            worst = worst.min(ev);
+        }
+        if worst < -1e-6 {
+            return Err(MarineError::numerical(
+                "fluid_memory.passivity",
+                format!("symmetric part of Re K(jw) has eigenvalue {worst:e} (scaled) on [w_min/10, 10 w_max]"),
+            ));
+        }
+        fm.min_passivity_eigenvalue = worst;
+        Ok(fm)
+    }
+
+    /// The fitted pairs.
+    pub fn pairs(&self) -> &[PairFit] {
+        &self.pairs
+    }
+    /// Total number of states of the realisation (an off-diagonal pair has two copies: one
+    /// driven by `nu_j` into `mu_i`, one by `nu_i` into `mu_j`).
+    pub fn n_states(&self) -> usize {
+        self.n_states
+    }
+    /// Smallest (DOF-scaled) eigenvalue of the symmetric part of Re K^ on the check grid.
+    pub fn min_passivity_eigenvalue(&self) -> f64 {
+        self.min_passivity_eigenvalue
+    }
+
+    /// The fitted kernel matrix `K^(jw)`.
+    pub fn kernel(&self, w: f64) -> Matrix6<Complex<f64>> {
+        let mut k = Matrix6::from_element(Complex::from(0.0));
+        for p in &self.pairs {
+            let v = p.response(w);
+            k[(p.i, p.j)] = v;
+            k[(p.j, p.i)] = v;
+        }
+        k
+    }
+
+    /// The fitted retardation function matrix `k^(t)`.
+    pub fn retardation(&self, t: f64) -> Result<Matrix6<f64>> {
+        let mut k = Matrix6::zeros();
+        for p in &self.pairs {
+            let v = p.impulse(t)?;
+            k[(p.i, p.j)] = v;
+            k[(p.j, p.i)] = v;
+        }
+        Ok(k)
+    }
+
+    /// Largest real part of all poles (< 0: stable).
+    pub fn max_pole_real_part(&self) -> f64 {
+        self.pairs.iter().flat_map(PairFit::poles).map(|p| p.re).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+fn realise(i: usize, j: usize, sc: &Scalar, w_s: f64, ks: f64) -> PairFit {
+    let n = sc.den.len() - 1;
+    let a = DMatrix::from_fn(n, n, |r, c| {
+        let v = if r + 1 == c {
+            1.0
+        } else if r == n - 1 {
+            -sc.den[c]
+        } else {
+            0.0
+        };
+        v * w_s
+    });
+    let mut b = DVector::zeros(n);
+    b[n - 1] = w_s;
+    let c = DVector::from_fn(n, |r, _| sc.num[r] * ks);
+    PairFit { i, j, order: n, a, b, c, rel_error: f64::NAN, iterations: sc.iterations }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::hydro::data::{HydroInput, Tolerances};
+    use nalgebra::{Matrix3, Vector3, Vector6};
+
+    /// One second-order passive term `c s / (s^2 + 2 z w0 s + w0^2)`.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Term {
+        pub c: f64,
+        pub z: f64,
+        pub w0: f64,
+    }
+
+    impl Term {
+        fn k(&self, w: f64) -> Complex<f64> {
+            let s = Complex::new(0.0, w);
+            s * self.c / (s * s + s * (2.0 * self.z * self.w0) + self.w0 * self.w0)
+        }
+        /// Impulse response of c s/(s^2 + 2 z w0 s + w0^2) (underdamped, z < 1).
+        fn impulse(&self, t: f64) -> f64 {
+            let wd = self.w0 * (1.0 - self.z * self.z).sqrt();
+            let a = self.z * self.w0;
+            self.c * (-a * t).exp() * ((wd * t).cos() - a / wd * (wd * t).sin())
+        }
+    }
+
+    /// A synthetic, Kramers-Kronig consistent database: K(s) = sum_m v_m v_m^T k_m(s) + diag
+    /// terms; A(w) = A(inf) + Im K / w, B(w) = Re K. Couplings: sway-roll, surge-pitch.
+    pub(crate) struct Synthetic {
+        pub diag: [[Term; 2]; 6],
+        pub coupled: Vec<(Vector6<f64>, Term)>,
+    }
+
+    pub(crate) fn synthetic(coupled: bool) -> Synthetic {
+        let t = |c: f64, z: f64, w0: f64| Term { c, z, w0 };
+        let diag = [
+            [t(4.0e4, 0.7, 0.8), t(1.0e4, 0.5, 2.0)],
+            [t(1.2e5, 0.6, 0.9), t(3.0e4, 0.5, 2.2)],
+            [t(3.0e6, 0.6, 1.1), t(5.0e5, 0.4, 2.5)],
+            [t(2.0e6, 0.6, 1.2), t(6.0e5, 0.5, 2.6)],
+            [t(1.5e9, 0.6, 1.0), t(3.0e8, 0.5, 2.4)],
+            [t(3.0e7, 0.6, 0.9), t(8.0e6, 0.5, 2.3)],
+        ];
+        let coupled = if coupled {
+            vec![
+                (Vector6::new(0.0, 60.0, 0.0, -300.0, 0.0, 0.0), t(10.0, 0.6, 1.0)),
+                (Vector6::new(40.0, 0.0, 0.0, 0.0, 800.0, 0.0), t(5.0, 0.7, 1.3)),
+            ]
+        } else {
+            Vec::new()
+        };
+        Synthetic { diag, coupled }
+    }
+
+    impl Synthetic {
+        pub(crate) fn k(&self, w: f64) -> Matrix6<Complex<f64>> {
+            let mut k = Matrix6::from_element(Complex::from(0.0));
+            for d in 0..6 {
+                k[(d, d)] = self.diag[d][0].k(w) + self.diag[d][1].k(w);
+            }
+            for (v, term) in &self.coupled {
+                let kv = term.k(w);
+                for r in 0..6 {
+                    for c in 0..6 {
+                        k[(r, c)] += kv * (v[r] * v[c]);
+                    }
+                }
+            }
+            k
+        }
+        pub(crate) fn impulse(&self, i: usize, j: usize, t: f64) -> f64 {
+            let mut s = 0.0;
+            if i == j {
+                s += self.diag[i][0].impulse(t) + self.diag[i][1].impulse(t);
+            }
+            for (v, term) in &self.coupled {
+                s += v[i] * v[j] * term.impulse(t);
+            }
+            s
+        }
+    }
+
+    /// A 60 m x 20 m x 8 m-draught barge-like body with the synthetic kernel; excitation smooth
+    /// and made up (any smooth complex function serves the comparisons).
+    pub(crate) fn synthetic_input(coupled: bool, omega: &[f64]) -> HydroInput {
+        let syn = synthetic(coupled);
+        let heading: Vec<f64> = (0..12).map(|k| f64::from(k) * std::f64::consts::PI / 6.0).collect();
+        let a_inf = Matrix6::from_diagonal(&Vector6::new(1.0e6, 6.0e6, 8.0e6, 5.0e7, 1.5e9, 1.2e9))
+            + if coupled {
+                let mut m = Matrix6::zeros();
+                m[(1, 3)] = 2.0e6;
+                m[(3, 1)] = 2.0e6;
+                m[(0, 4)] = -3.0e6;
+                m[(4, 0)] = -3.0e6;
+                m
+            } else {
+                Matrix6::zeros()
+            };
+        let mass = 9.0e6;
+        let mp = MassProperties_for(mass, if coupled { -1.0 } else { 0.0 });
+        let m_rb = mp.m_rb().unwrap();
+        let mut c = Matrix6::zeros();
+        c[(2, 2)] = 1025.0 * 9.81 * 1200.0;
+        c[(3, 3)] = mass * 9.81 * 2.0;
+        c[(4, 4)] = mass * 9.81 * 60.0;
+        let mut added = Vec::new();
+        let mut damping = Vec::new();
+        let mut ex_re = Vec::new();
+        let mut ex_im = Vec::new();
+        let mut drift = Vec::new();
+        for &w in omega {
+            let k = syn.k(w);
+            let a = a_inf + k.map(|z| z.im) / w;
+            let b = k.map(|z| z.re);
+            added.extend(a.transpose().iter());
+            damping.extend(b.transpose().iter());
+            let kw = w * w / 9.81;
+            for &h in &heading {
+                let (ch, sh) = (h.cos(), h.sin());
+                let att = (-kw * 4.0).exp();
+                let f = [
+                    Complex::from_polar(2.0e5 * ch * att * w, 0.4),
+                    Complex::from_polar(6.0e5 * sh * att * w, -0.3),
+                    Complex::from_polar(1.2e7 * att * (1.0 + 0.2 * ch), -0.2 * w),
+                    Complex::from_polar(4.0e6 * sh * att, 0.5),
+                    Complex::from_polar(2.0e8 * ch * att * w, 1.2),
+                    Complex::from_polar(5.0e7 * (2.0 * h).sin() * att * w, -0.8),
+                ];
+                for z in f {
+                    ex_re.push(z.re);
+                    ex_im.push(z.im);
+                }
+                let d = 1.0e3 * (-kw).exp();
+                drift.extend([d * ch, d * sh, 0.0, 0.0, 0.0, 10.0 * d * (2.0 * h).sin()]);
+            }
+        }
+        HydroInput {
+            omega: omega.to_vec(),
+            heading,
+            added_mass: added,
+            damping,
+            added_mass_inf: a_inf.transpose().iter().copied().collect(),
+            hydrostatic: c.transpose().iter().copied().collect(),
+            m_rb: m_rb.transpose().iter().copied().collect(),
+            excitation_re: ex_re,
+            excitation_im: ex_im,
+            drift,
+            rho: 1025.0,
+            g: 9.81,
+            depth: f64::INFINITY,
+            reference_point: [0.0; 3],
+        }
+    }
+
+    #[allow(non_snake_case)]
+    pub(crate) fn MassProperties_for(mass: f64, z_g: f64) -> crate::hydro::data::MassProperties {
+        crate::hydro::data::MassProperties {
+            mass,
+            r_g: Vector3::new(0.0, 0.0, z_g),
+            inertia_cg: Matrix3::from_diagonal(&Vector3::new(
+                mass * 7.0f64.powi(2),
+                mass * 15.0f64.powi(2),
+                mass * 16.0f64.powi(2),
+            )),
+        }
+    }
+
+    pub(crate) fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+        (0..n).map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64).collect()
+    }
+
+    #[test]
+    fn fit_is_within_5_percent_stable_and_passive() {
+        let w = grid(0.05, 4.0, 80);
+        let data = HydroData::new(&synthetic_input(true, &w), &Tolerances::default()).unwrap();
+        let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
+        // 6 diagonals + sway-roll + surge-pitch
+        assert_eq!(fm.pairs().len(), 8, "{:?}", fm.pairs().iter().map(|p| (p.i, p.j)).collect::<Vec<_>>());
+        let syn = synthetic(true);
+        for p in fm.pairs() {
+            let kmax = w.iter().map(|&x| syn.k(x)[(p.i, p.j)].norm()).fold(0.0, f64::max);
+            for &x in &w {
+                let e = (p.response(x) - syn.k(x)[(p.i, p.j)]).norm() / kmax;
+                assert!(e < 0.05, "pair ({}, {}) at w = {x}: error {e}", p.i, p.j);
+            }
+        }
+        assert!(fm.max_pole_real_part() < 0.0, "{}", fm.max_pole_real_part());
+        assert!(fm.min_passivity_eigenvalue() >= -1e-6);
+    }
+
+    #[test]
+    fn retardation_from_fit_matches_the_cosine_transform_of_b() {
+        // fine, wide grid so the truncated cosine transform converges (B ~ 1/w at high w)
+        let w = grid(0.01, 40.0, 4000);
+        let data = HydroData::new(&synthetic_input(false, &w), &Tolerances::default()).unwrap();
+        let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
+        let syn = synthetic(false);
+        for d in [2usize, 3] {
+            let b: Vec<f64> = data.damping().iter().map(|m| m[(d, d)]).collect();
+            let k0 = syn.impulse(d, d, 0.0);
+            for t in [0.5, 1.0, 2.0, 4.0, 8.0] {
+                let direct = retardation_from_damping(&w, &b, t);
+                let fitted = fm.retardation(t).unwrap()[(d, d)];
+                // independent reference: the analytic impulse response of the kernel
+                let exact = syn.impulse(d, d, t);
+                assert!((fitted - exact).abs() < 0.01 * k0, "dof {d} t {t}: fit {fitted} exact {exact}");
+                assert!((direct - fitted).abs() < 0.02 * k0, "dof {d} t {t}: direct {direct} fit {fitted}");
+            }
+        }
+    }
+
+    #[test]
+    fn fit_options_are_checked() {
+        let w = grid(0.05, 4.0, 20);
+        let data = HydroData::new(&synthetic_input(false, &w), &Tolerances::default()).unwrap();
+        let e = FluidMemory::fit(&data, &FitOptions { max_order: 40, ..FitOptions::default() }).unwrap_err();
+        assert!(e.to_string().contains("fit.max_order"));
+        // an order cap below the kernel's order cannot meet a tight tolerance: error with numbers
+        let e = FluidMemory::fit(&data, &FitOptions { max_order: 2, tol: 1e-6, ..FitOptions::default() }).unwrap_err();
+        assert!(e.to_string().contains("best passive fit has error"), "{e}");
+    }
+}
