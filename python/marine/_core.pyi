@@ -1208,3 +1208,108 @@ def hs_fully_developed(u19_5: float) -> float: ...
 def wind_speed_fully_developed(hs: float) -> float: ...
 def peak_frequency_fully_developed(u19_5: float) -> float: ...
 def jonswap_fetch(u10: float, fetch: float, omega: _F64 | None = None) -> dict[str, Any]: ...
+
+# ---- hydro: BEM databases and the 6-DOF Cummins vessel (hydro.rs, issue 18) ---------------
+@final
+class HydroData:
+    def __new__(
+        cls,
+        omega: _F64,
+        heading: _F64,
+        added_mass: _F64,
+        damping: _F64,
+        added_mass_inf: _F64,
+        hydrostatic: _F64,
+        m_rb: _F64,
+        excitation_re: _F64,
+        excitation_im: _F64,
+        drift: _F64 | None = None,
+        rho: float = 1025.0,
+        g: float = 9.81,
+        depth: float = ...,
+        reference_point: tuple[float, float, float] = ...,
+        symmetry_tol: float = 0.05,
+        negative_damping_tol: float = 1e-06,
+    ) -> HydroData: ...
+    @property
+    def dof_names(self) -> list[str]: ...
+    @property
+    def omega(self) -> _F64: ...
+    @property
+    def heading(self) -> _F64: ...
+    @property
+    def added_mass(self) -> _F64: ...
+    @property
+    def damping(self) -> _F64: ...
+    @property
+    def added_mass_inf(self) -> _F64: ...
+    @property
+    def hydrostatic(self) -> _F64: ...
+    @property
+    def m_rb(self) -> _F64: ...
+    @property
+    def excitation(self) -> tuple[_F64, _F64]: ...
+    @property
+    def drift(self) -> _F64 | None: ...
+    @property
+    def rho(self) -> float: ...
+    @property
+    def g(self) -> float: ...
+    @property
+    def depth(self) -> float: ...
+    @property
+    def reference_point(self) -> tuple[float, float, float]: ...
+    def motion_rao(self, d_lin: _F64 | None = None) -> tuple[_F64, _F64]: ...
+    def natural_frequency(self, dof: int) -> float | None: ...
+
+def rigid_body_mass_matrix(mass: float, r_g: _F64, inertia_cg: _F64) -> _F64: ...
+
+@final
+class FluidMemory:
+    def __new__(
+        cls,
+        data: HydroData,
+        max_order: int = 10,
+        tol: float = 0.01,
+        max_iterations: int = 50,
+        coupling_threshold: float = 0.001,
+    ) -> FluidMemory: ...
+    @property
+    def pairs(self) -> list[tuple[int, int, int, float]]: ...
+    @property
+    def n_states(self) -> int: ...
+    @property
+    def max_pole_real_part(self) -> float: ...
+    @property
+    def min_passivity_eigenvalue(self) -> float: ...
+    def kernel(self, omega: _F64) -> tuple[_F64, _F64]: ...
+    def retardation(self, t: _F64) -> _F64: ...
+
+@final
+class CumminsVessel:
+    def __new__(
+        cls,
+        data: HydroData,
+        memory: FluidMemory,
+        d_lin: _F64 | None = None,
+        d_quad: _F64 | None = None,
+        kinematics: str = ...,
+        coriolis: bool = True,
+        current: tuple[float, float, float] = ...,
+    ) -> CumminsVessel: ...
+    @property
+    def n_memory_states(self) -> int: ...
+    def simulate(
+        self,
+        eta0: _F64,
+        nu0: _F64,
+        h: float,
+        n_steps: int,
+        decimate: int = 1,
+        field: WaveField | None = None,
+        x0: float = 0.0,
+        y0: float = 0.0,
+        psi0: float = 0.0,
+        tau: _F64 | None = None,
+        outside: str = ...,
+    ) -> dict[str, Any]: ...

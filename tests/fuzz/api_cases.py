@@ -48,6 +48,17 @@ SKIP = {
     # its sizes (components, seeds, steps) are capped in the core and tested in test_capability_timedomain
     "TimeDomainProblem.__new__",
     "TimeDomainProblem.intensities",
+    # hydro (issue 18): need a consistent 6-DOF database (shapes (n, 6, 6), (n, m, 6)) that random
+    # arrays never make; their validation is tested in tests/unit/test_hydro_readers.py and the
+    # Rust hydro::data / memory tests. TODO(hydro): an instance factory from a synthetic database.
+    "HydroData.__new__",
+    "HydroData.motion_rao",
+    "HydroData.natural_frequency",
+    "FluidMemory.__new__",
+    "FluidMemory.kernel",
+    "FluidMemory.retardation",
+    "CumminsVessel.__new__",
+    "CumminsVessel.simulate",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]

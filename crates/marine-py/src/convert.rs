@@ -211,8 +211,8 @@ int_arg!(u8, u16, u32, u64, usize, i32, i64);
 
 /// Arguments whose float entries may be infinite: a documented "no limit" (`t_end = inf`: the
 /// fault never ends; `integral_limit = inf`: no anti-windup clamp; `bias_time_constant = inf`:
-/// a Wiener bias). Every other float argument must be finite.
-const INF_OK: &[&str] = &["t_end", "integral_limit", "bias_time_constant"];
+/// a Wiener bias; `depth = inf`: deep water). Every other float argument must be finite.
+const INF_OK: &[&str] = &["t_end", "integral_limit", "bias_time_constant", "depth"];
 /// Arguments whose float entries may be NaN: a documented "absent" (`z`: a missing measurement).
 const NAN_OK: &[&str] = &["z"];
 

@@ -21,6 +21,7 @@ mod course;
 mod environment;
 mod estimate;
 mod fdi;
+mod hydro;
 mod mathfns;
 mod naval;
 mod quaternion;
@@ -60,5 +61,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     wave_filter::register(m)?;
     course::register(m)?;
     seastate::register(m)?;
+    // BEM import and the 6-DOF Cummins vessel (issue 18)
+    hydro::register(m)?;
     Ok(())
 }

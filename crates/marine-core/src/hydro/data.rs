@@ -31,7 +31,7 @@ pub const MAX_HEADINGS: usize = 720;
 /// Tolerances of the consistency checks (relative, see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
-    /// Allowed asymmetry of A and B relative to the pair scale (default 0.01).
+    /// Allowed asymmetry of A and B relative to the pair scale (default 0.05: coarse BEM meshes give 1-2 %).
     pub symmetry: f64,
     /// Allowed negative diagonal damping relative to the largest |B_ii| (default 1e-6).
     pub negative_damping: f64,
@@ -39,7 +39,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { symmetry: 1e-2, negative_damping: 1e-6 }
+        Self { symmetry: 5e-2, negative_damping: 1e-6 }
     }
 }
 

@@ -1,0 +1,407 @@
+//! Bindings of `marine_core::hydro`: the hydrodynamic database, the fluid-memory fit and the
+//! 6-DOF Cummins vessel.
+
+use marine_core::hydro::cummins::natural_frequency;
+use marine_core::hydro::{
+    CumminsOptions, CumminsVessel, FitOptions, FluidMemory, HydroData, HydroInput, Kinematics, MassProperties,
+    Tolerances, WaveLoads,
+};
+use marine_core::waves::Outside;
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{
+    IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{finite_result, smat, svec, to_py1, to_py2, vec_finite};
+use crate::environment::PyWaveField;
+use crate::errors::{IntoPyResult, config_err};
+
+fn flat(name: &str, a: &[f64]) -> PyResult<Vec<f64>> {
+    if let Some(i) = a.iter().position(|x| !x.is_finite()) {
+        return Err(config_err(&format!("{name}[flat {i}]"), a[i], "a finite number"));
+    }
+    Ok(a.to_vec())
+}
+
+fn arr3(name: &str, a: &PyReadonlyArray3<'_, f64>, last: [usize; 2]) -> PyResult<Vec<f64>> {
+    let s = a.shape();
+    if s[1] != last[0] || s[2] != last[1] {
+        return Err(config_err(name, format!("shape {s:?}"), &format!("shape (n_omega, {}, {})", last[0], last[1])));
+    }
+    let v: Vec<f64> = a.as_array().iter().copied().collect();
+    flat(name, &v)
+}
+
+fn mat6_vec(name: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<f64>> {
+    let m: Matrix6<f64> = smat(name, a)?;
+    Ok(m.transpose().iter().copied().collect())
+}
+
+fn out3<'py>(
+    py: Python<'py>,
+    mats: impl Iterator<Item = Matrix6<f64>>,
+    n: usize,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let mut v = Vec::with_capacity(n * 36);
+    for m in mats {
+        v.extend(m.transpose().iter());
+    }
+    finite_result(v.iter().copied())?;
+    Ok(Array3::from_shape_vec((n, 6, 6), v).expect("n x 6 x 6").into_pyarray(py))
+}
+
+/// A validated hydrodynamic database (SI, body axes x fwd / y stbd / z down, DOF order surge..yaw,
+/// time factor e^{+i w t}, headings "from" relative to the bow, clockwise).
+#[pyclass(frozen, name = "HydroData", module = "marine._core")]
+pub struct PyHydroData {
+    pub inner: HydroData,
+}
+
+#[pymethods]
+impl PyHydroData {
+    #[new]
+    #[pyo3(signature = (omega, heading, added_mass, damping, added_mass_inf, hydrostatic, m_rb, excitation_re,
+        excitation_im, drift = None, rho = 1025.0, g = 9.81, depth = f64::INFINITY, reference_point = (0.0, 0.0, 0.0),
+        symmetry_tol = 5e-2, negative_damping_tol = 1e-6))]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::added_mass)] added_mass: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::damping)] damping: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::added_mass_inf)] added_mass_inf: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::hydrostatic)] hydrostatic: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::m_rb)] m_rb: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::excitation_re)] excitation_re: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::excitation_im)] excitation_im: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<PyReadonlyArray3<'_, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
+        #[pyo3(from_py_with = crate::convert::arg::g)] g: f64,
+        #[pyo3(from_py_with = crate::convert::arg::depth)] depth: f64,
+        #[pyo3(from_py_with = crate::convert::arg::reference_point)] reference_point: (f64, f64, f64),
+        #[pyo3(from_py_with = crate::convert::arg::symmetry_tol)] symmetry_tol: f64,
+        #[pyo3(from_py_with = crate::convert::arg::negative_damping_tol)] negative_damping_tol: f64,
+    ) -> PyResult<Self> {
+        let nh = heading.len();
+        let input = HydroInput {
+            omega: vec_finite("omega", &omega)?,
+            heading: vec_finite("heading", &heading)?,
+            added_mass: arr3("added_mass", &added_mass, [6, 6])?,
+            damping: arr3("damping", &damping, [6, 6])?,
+            added_mass_inf: mat6_vec("added_mass_inf", &added_mass_inf)?,
+            hydrostatic: mat6_vec("hydrostatic", &hydrostatic)?,
+            m_rb: mat6_vec("m_rb", &m_rb)?,
+            excitation_re: arr3("excitation_re", &excitation_re, [nh, 6])?,
+            excitation_im: arr3("excitation_im", &excitation_im, [nh, 6])?,
+            drift: match drift {
+                Some(d) => arr3("drift", &d, [nh, 6])?,
+                None => Vec::new(),
+            },
+            rho,
+            g,
+            depth,
+            reference_point: [reference_point.0, reference_point.1, reference_point.2],
+        };
+        let tol = Tolerances { symmetry: symmetry_tol, negative_damping: negative_damping_tol };
+        Ok(Self { inner: HydroData::new(&input, &tol).py()? })
+    }
+
+    /// DOF names in order.
+    #[getter]
+    #[allow(clippy::unused_self)]
+    fn dof_names(&self) -> Vec<&'static str> {
+        marine_core::hydro::DOF_NAMES.to_vec()
+    }
+    #[getter]
+    fn omega<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        to_py1(py, self.inner.omega().to_vec())
+    }
+    #[getter]
+    fn heading<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        to_py1(py, self.inner.heading().to_vec())
+    }
+    #[getter]
+    fn added_mass<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        out3(py, self.inner.added_mass().iter().copied(), self.inner.omega().len())
+    }
+    #[getter]
+    fn damping<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        out3(py, self.inner.damping().iter().copied(), self.inner.omega().len())
+    }
+    #[getter]
+    fn added_mass_inf<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, self.inner.added_mass_inf())
+    }
+    #[getter]
+    fn hydrostatic<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, self.inner.hydrostatic())
+    }
+    #[getter]
+    fn m_rb<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, self.inner.m_rb())
+    }
+    /// (real, imaginary) parts of the excitation, each (n_omega, n_heading, 6).
+    #[getter]
+    fn excitation<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
+        let (nw, nh) = (self.inner.omega().len(), self.inner.heading().len());
+        let re = Array3::from_shape_fn((nw, nh, 6), |(i, j, d)| self.inner.excitation(i, j)[d].re);
+        let im = Array3::from_shape_fn((nw, nh, 6), |(i, j, d)| self.inner.excitation(i, j)[d].im);
+        finite_result(re.iter().chain(im.iter()).copied())?;
+        Ok((re.into_pyarray(py), im.into_pyarray(py)))
+    }
+    /// Mean drift (n_omega, n_heading, 6), or None.
+    #[getter]
+    fn drift<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<f64>>>> {
+        if !self.inner.has_drift() {
+            return Ok(None);
+        }
+        let (nw, nh) = (self.inner.omega().len(), self.inner.heading().len());
+        let a = Array3::from_shape_fn((nw, nh, 6), |(i, j, d)| self.inner.drift(i, j).map_or(0.0, |v| v[d]));
+        finite_result(a.iter().copied())?;
+        Ok(Some(a.into_pyarray(py)))
+    }
+    #[getter]
+    fn rho(&self) -> f64 {
+        self.inner.rho()
+    }
+    #[getter]
+    fn g(&self) -> f64 {
+        self.inner.g()
+    }
+    #[getter]
+    fn depth(&self) -> f64 {
+        self.inner.depth()
+    }
+    #[getter]
+    fn reference_point(&self) -> (f64, f64, f64) {
+        let r = self.inner.reference_point();
+        (r[0], r[1], r[2])
+    }
+
+    /// Frequency-domain motion RAO per m amplitude, (real, imag) each (n_omega, n_heading, 6),
+    /// with extra linear damping `d_lin` (6x6, default 0).
+    #[pyo3(signature = (d_lin = None))]
+    fn motion_rao<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<PyReadonlyArray2<'py, f64>>,
+    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
+        let d: Matrix6<f64> = match d_lin {
+            Some(a) => smat("d_lin", &a)?,
+            None => Matrix6::zeros(),
+        };
+        let (nw, nh) = (self.inner.omega().len(), self.inner.heading().len());
+        let mut re = Array3::zeros((nw, nh, 6));
+        let mut im = Array3::zeros((nw, nh, 6));
+        for i in 0..nw {
+            for j in 0..nh {
+                let x = self.inner.motion_rao(i, j, &d).py()?;
+                for k in 0..6 {
+                    re[(i, j, k)] = x[k].re;
+                    im[(i, j, k)] = x[k].im;
+                }
+            }
+        }
+        finite_result(re.iter().chain(im.iter()).copied())?;
+        Ok((re.into_pyarray(py), im.into_pyarray(py)))
+    }
+
+    /// Undamped natural frequency of DOF `dof` (0..6), rad/s, by the fixed point
+    /// w = sqrt(C/(M_RB + A(w))); None without restoring or outside the grid.
+    fn natural_frequency(&self, #[pyo3(from_py_with = crate::convert::arg::dof)] dof: usize) -> PyResult<Option<f64>> {
+        if dof >= 6 {
+            return Err(config_err("dof", dof, "a DOF index in 0..6"));
+        }
+        Ok(natural_frequency(&self.inner, dof))
+    }
+}
+
+/// Rigid-body mass matrix at the reference point from mass (kg), CG `r_g` (m, body) and the
+/// inertia tensor about the CG (kg m^2).
+#[pyfunction]
+fn rigid_body_mass_matrix<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::mass)] mass: f64,
+    #[pyo3(from_py_with = crate::convert::arg::r_g)] r_g: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::inertia_cg)] inertia_cg: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let r: Vector3<f64> = svec("r_g", &r_g)?;
+    let i: Matrix3<f64> = smat("inertia_cg", &inertia_cg)?;
+    to_py2(py, &MassProperties { mass, r_g: r, inertia_cg: i }.m_rb().py()?)
+}
+
+/// The fluid-memory model fitted to a database.
+#[pyclass(frozen, name = "FluidMemory", module = "marine._core")]
+pub struct PyFluidMemory {
+    pub inner: FluidMemory,
+}
+
+#[pymethods]
+impl PyFluidMemory {
+    #[new]
+    #[pyo3(signature = (data, max_order = 10, tol = 0.01, max_iterations = 50, coupling_threshold = 1e-3))]
+    fn new(
+        py: Python<'_>,
+        data: &PyHydroData,
+        #[pyo3(from_py_with = crate::convert::arg::max_order)] max_order: usize,
+        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
+        #[pyo3(from_py_with = crate::convert::arg::max_iterations)] max_iterations: usize,
+        #[pyo3(from_py_with = crate::convert::arg::coupling_threshold)] coupling_threshold: f64,
+    ) -> PyResult<Self> {
+        let o = FitOptions { max_order, tol, max_iterations, coupling_threshold };
+        let d = data.inner.clone();
+        Ok(Self { inner: py.detach(move || FluidMemory::fit(&d, &o)).py()? })
+    }
+
+    /// (i, j, order, relative error) of each fitted pair.
+    #[getter]
+    fn pairs(&self) -> Vec<(usize, usize, usize, f64)> {
+        self.inner.pairs().iter().map(|p| (p.i, p.j, p.order, p.rel_error)).collect()
+    }
+    #[getter]
+    fn n_states(&self) -> usize {
+        self.inner.n_states()
+    }
+    #[getter]
+    fn max_pole_real_part(&self) -> f64 {
+        self.inner.max_pole_real_part()
+    }
+    #[getter]
+    fn min_passivity_eigenvalue(&self) -> f64 {
+        self.inner.min_passivity_eigenvalue()
+    }
+
+    /// Fitted kernel K(jw) at `omega`: (real, imag), each (n, 6, 6).
+    fn kernel<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
+        let w = vec_finite("omega", &omega)?;
+        marine_core::caps::at_most("omega", w.len(), marine_core::caps::MAX_ELEMENTS / 36).py()?;
+        let ks: Vec<_> = w.iter().map(|&x| self.inner.kernel(x)).collect();
+        let re = out3(py, ks.iter().map(|k| k.map(|c| c.re)), w.len())?;
+        let im = out3(py, ks.iter().map(|k| k.map(|c| c.im)), w.len())?;
+        Ok((re, im))
+    }
+
+    /// Fitted retardation function k(t) at times `t` (s): (n, 6, 6).
+    fn retardation<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let t = vec_finite("t", &t)?;
+        marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 36).py()?;
+        let ks = t.iter().map(|&x| self.inner.retardation(x)).collect::<marine_core::Result<Vec<_>>>().py()?;
+        out3(py, ks.into_iter(), t.len())
+    }
+}
+
+fn rows<'py>(py: Python<'py>, v: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let a = Array2::from_shape_fn((v.len(), 6), |(i, j)| v[i][j]);
+    finite_result(a.iter().copied())?;
+    Ok(a.into_pyarray(py))
+}
+
+/// The 6-DOF Cummins vessel of a database and its fitted fluid memory.
+#[pyclass(frozen, name = "CumminsVessel", module = "marine._core")]
+pub struct PyCumminsVessel {
+    inner: CumminsVessel,
+    data: HydroData,
+}
+
+#[pymethods]
+impl PyCumminsVessel {
+    /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
+    #[new]
+    #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = "euler".to_string(), coriolis = true,
+        current = (0.0, 0.0, 0.0)))]
+    fn new(
+        data: &PyHydroData,
+        memory: &PyFluidMemory,
+        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::d_quad)] d_quad: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: String,
+        #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: bool,
+        #[pyo3(from_py_with = crate::convert::arg::current)] current: (f64, f64, f64),
+    ) -> PyResult<Self> {
+        let kinematics = match kinematics.as_str() {
+            "euler" => Kinematics::Euler,
+            "quaternion" => Kinematics::Quaternion,
+            other => return Err(config_err("kinematics", other, "'euler' or 'quaternion'")),
+        };
+        let m6 = |name: &str, a: Option<PyReadonlyArray2<'_, f64>>| -> PyResult<Matrix6<f64>> {
+            a.map_or(Ok(Matrix6::zeros()), |a| smat(name, &a))
+        };
+        let opts = CumminsOptions {
+            d_lin: m6("d_lin", d_lin)?,
+            d_quad: m6("d_quad", d_quad)?,
+            kinematics,
+            coriolis,
+            current: Vector3::new(current.0, current.1, current.2),
+        };
+        let inner = CumminsVessel::new(&data.inner, &memory.inner, &opts).py()?;
+        Ok(Self { inner, data: data.inner.clone() })
+    }
+
+    #[getter]
+    fn n_memory_states(&self) -> usize {
+        self.inner.n_memory_states()
+    }
+
+    /// Simulates `n_steps` of `h` s (RK4) from `eta0`, `nu0` under the wave `field` (optional;
+    /// first-order loads and mean drift at the mean position `(x0, y0)` and heading `psi0`) plus
+    /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the
+    /// database. Returns {t, eta (n, 6), nu (n, 6)} every `decimate` steps.
+    #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = 1, field = None, x0 = 0.0, y0 = 0.0, psi0 = 0.0,
+        tau = None, outside = "error".to_string()))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
+        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
+        field: Option<&PyWaveField>,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let eta0: Vector6<f64> = svec("eta0", &eta0)?;
+        let nu0: Vector6<f64> = svec("nu0", &nu0)?;
+        let tau: Vector6<f64> = match tau {
+            Some(t) => svec("tau", &t)?,
+            None => Vector6::zeros(),
+        };
+        let outside = match outside.as_str() {
+            "error" => Outside::Error,
+            "zero" => Outside::Zero,
+            other => return Err(config_err("outside", other, "'error' or 'zero'")),
+        };
+        let loads = match field {
+            Some(f) => Some(WaveLoads::new(&self.data, &f.inner, x0, y0, psi0, outside).py()?),
+            None => None,
+        };
+        let v = &self.inner;
+        let traj = py.detach(|| v.simulate(&eta0, &nu0, loads.as_ref(), &tau, h, n_steps, decimate)).py()?;
+        let d = PyDict::new(py);
+        d.set_item("t", to_py1(py, traj.t)?)?;
+        d.set_item("eta", rows(py, &traj.eta)?)?;
+        d.set_item("nu", rows(py, &traj.nu)?)?;
+        Ok(d)
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyHydroData>()?;
+    m.add_class::<PyFluidMemory>()?;
+    m.add_class::<PyCumminsVessel>()?;
+    m.add_function(wrap_pyfunction!(rigid_body_mass_matrix, m)?)?;
+    Ok(())
+}

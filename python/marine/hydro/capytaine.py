@@ -1,0 +1,139 @@
+"""Reader of Capytaine datasets (xarray in memory, or NetCDF as ``capytaine.export_dataset`` writes it).
+
+Capytaine's conventions (CAPYTAINE_NOTES; checked again by tests/unit/test_hydro_readers.py):
+time factor ``exp(-i w t)`` (conjugated here), ``wave_direction`` rad of propagation towards,
+counter-clockwise from +x with z up (converted with :func:`from_source_heading`), z up / y port
+(mirrored with ``SIGN``), matrices ``[influenced_dof, radiating_dof]`` selected by label, complex
+values in NetCDF as a leading ``complex`` dimension (``re``, ``im``), ``omega = inf`` carries
+A(inf) and ``omega = 0`` is dropped, moments and the inertia matrix about the rotation centre.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from marine._core import HydroData
+from marine.errors import ConfigError
+from marine.hydro.core import F64, SIGN, check_sizes, from_source_heading, make_hydro_data
+
+DOFS = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
+
+
+def _complex(da: Any) -> Any:
+    """A complex DataArray from Capytaine's real/imag ``complex`` dimension (if present)."""
+    if "complex" in da.dims:
+        labels = [str(v) for v in da.coords["complex"].values] if "complex" in da.coords else ["re", "im"]
+        re = da.isel(complex=labels.index("re"))
+        im = da.isel(complex=labels.index("im"))
+        return re + 1j * im
+    return da
+
+
+def _dofs(da: Any, name: str, dims: tuple[str, ...]) -> Any:
+    for d in dims:
+        if d not in da.dims:
+            raise ConfigError(f"capytaine.{name}: expected dimension {d!r}, got dims {tuple(da.dims)}")
+        labels = [str(v) for v in da.coords[d].values]
+        missing = [x for x in DOFS if x not in labels]
+        if missing:
+            raise ConfigError(f"capytaine.{name}.{d}: expected the rigid-body DOFs {DOFS}, missing {missing}")
+        da = da.sel({d: DOFS})
+    return da
+
+
+def read_capytaine(
+    source: str | Path | Any,
+    *,
+    m_rb: F64 | None = None,
+    symmetry_tol: float = 5e-2,
+) -> HydroData:
+    """A :class:`HydroData` from a Capytaine dataset or NetCDF file.
+
+    ``m_rb``: the rigid-body mass matrix at the rotation centre in the project's axes (z down),
+    overriding the dataset's ``inertia_matrix`` (Capytaine's ``compute_rigid_body_inertia`` is
+    wrong for a clipped hull whose rotation centre is below the waterline: give it explicitly).
+    """
+    import xarray as xr
+
+    if isinstance(source, (str, Path)):
+        path = Path(source)
+        if not path.is_file():
+            raise ConfigError(f"capytaine.file: expected an existing NetCDF file, got {str(path)!r}")
+        try:
+            ds = xr.open_dataset(path).load()
+        except (OSError, ValueError) as e:
+            raise ConfigError(f"capytaine.file: expected a NetCDF dataset, got {str(path)!r} ({e})") from None
+    else:
+        ds = source
+    present = sorted(str(v) for v in ds.data_vars)
+    for v in ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness"):
+        if v not in ds:
+            raise ConfigError(f"capytaine.{v}: expected the variable in the dataset, got {present}")
+    if "omega" not in ds.dims:
+        raise ConfigError(f"capytaine.omega: expected 'omega' as a dimension, got dims {tuple(ds.dims)}")
+    if "wave_direction" not in ds.dims:
+        raise ConfigError("capytaine.wave_direction: expected 'wave_direction' as a dimension (excitation per heading)")
+    if float(ds["forward_speed"].values) != 0.0 if "forward_speed" in ds.coords else False:
+        raise ConfigError(f"capytaine.forward_speed: expected 0, got {float(ds['forward_speed'].values)}")
+    omega_all = np.asarray(ds["omega"].values, dtype=np.float64)
+    n_beta = int(ds.sizes["wave_direction"])
+    check_sizes("capytaine", omega_all.size, n_beta)
+    finite = np.isfinite(omega_all) & (omega_all > 0.0)
+    if not np.any(np.isinf(omega_all)):
+        raise ConfigError("capytaine.omega: expected omega = inf among the frequencies (A(inf) for the fluid memory)")
+    i_inf = int(np.flatnonzero(np.isinf(omega_all))[0])
+    order = np.argsort(omega_all[finite])
+    idx = np.flatnonzero(finite)[order]
+    omega = omega_all[idx]
+
+    s2 = np.outer(SIGN, SIGN)
+    am = _dofs(ds["added_mass"], "added_mass", ("influenced_dof", "radiating_dof"))
+    am = am.transpose("omega", "influenced_dof", "radiating_dof").values
+    bd = _dofs(ds["radiation_damping"], "radiation_damping", ("influenced_dof", "radiating_dof"))
+    bd = bd.transpose("omega", "influenced_dof", "radiating_dof").values
+    added_mass = am[idx] * s2
+    damping = bd[idx] * s2
+    added_mass_inf = am[i_inf] * s2
+    ex = _dofs(_complex(ds["excitation_force"]), "excitation_force", ("influenced_dof",))
+    ex = np.conj(ex.transpose("omega", "wave_direction", "influenced_dof").values[idx]) * SIGN
+    c = _dofs(ds["hydrostatic_stiffness"], "hydrostatic_stiffness", ("influenced_dof", "radiating_dof"))
+    c = c.transpose("influenced_dof", "radiating_dof").values * s2
+    if m_rb is None:
+        if "inertia_matrix" not in ds:
+            raise ConfigError("capytaine.inertia_matrix: expected the variable, or pass m_rb")
+        mi = _dofs(ds["inertia_matrix"], "inertia_matrix", ("influenced_dof", "radiating_dof"))
+        m_rb = mi.transpose("influenced_dof", "radiating_dof").values * s2
+    drift = None
+    for name in ds.data_vars:
+        da = ds[name]
+        if "drift" in str(name) and "influenced_dof" in da.dims and "omega" in da.dims:
+            da = _complex(da)
+            if "wave_direction" in da.dims:
+                arr = _dofs(da, str(name), ("influenced_dof",)).transpose("omega", "wave_direction", "influenced_dof")
+                drift = np.real(arr.values[idx]) * SIGN
+                break
+    beta = np.asarray(ds["wave_direction"].values, dtype=np.float64)
+    rc = (0.0, 0.0, 0.0)
+    if "rotation_center" in ds.coords or "rotation_center" in ds:
+        r = np.asarray(ds["rotation_center"].values, dtype=np.float64).ravel()
+        rc = (float(r[0]), float(-r[1]), float(-r[2]))
+    depth = float(ds["water_depth"].values) if "water_depth" in ds.coords or "water_depth" in ds else float("inf")
+    return make_hydro_data(
+        omega=omega,
+        heading=from_source_heading(beta),
+        added_mass=added_mass,
+        damping=damping,
+        added_mass_inf=added_mass_inf,
+        hydrostatic=c,
+        m_rb=np.asarray(m_rb, dtype=np.float64),
+        excitation=ex,
+        drift=drift,
+        rho=float(ds["rho"].values),
+        g=float(ds["g"].values),
+        depth=depth,
+        reference_point=rc,
+        symmetry_tol=symmetry_tol,
+    )

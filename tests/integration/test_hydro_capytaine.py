@@ -1,0 +1,86 @@
+"""Capytaine as a real dependency: mesh and solve a box barge, import it, check it against
+hydrostatics and long-wave limits, and read Capytaine's own WAMIT export back."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from marine.hydro import read_capytaine, read_wamit
+from marine.hydro.barge import BEAM, DRAUGHT, LENGTH, RHO, mass_properties
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def barge(tmp_path_factory: pytest.TempPathFactory) -> tuple[object, Path]:
+    pytest.importorskip("capytaine")
+    import capytaine as cpt
+
+    from marine.hydro.barge import box_barge_dataset
+
+    omega = np.concatenate([np.linspace(0.1, 2.0, 12), [np.inf]])
+    ds = box_barge_dataset(omega, [0.0, 45.0, 90.0, 180.0, 270.0], resolution=(16, 6, 3))
+    out = tmp_path_factory.mktemp("barge")
+    cpt.export_dataset(str(out / "barge.nc"), ds)
+    from capytaine.io.wamit import export_to_wamit
+
+    export_to_wamit(ds, str(out / "barge"), exports=("1", "3", "hst"))
+    return ds, out
+
+
+# Capytaine's surge-pitch damping on these coarse meshes is asymmetric by up to ~15 % of the pair
+# scale below 2 rad/s (more above): the import tolerance is raised for it, and the fluid memory
+# fits the symmetric mean (docs/decisions/hydro.md).
+SYM_TOL = 0.2
+
+
+def test_capytaine_import_matches_hydrostatics_and_long_waves(barge: tuple[object, Path]) -> None:
+    _, out = barge
+    d = read_capytaine(out / "barge.nc", symmetry_tol=SYM_TOL)
+    g = d.g
+    # waterplane stiffness rho g L B, and the body's mass (given explicitly)
+    assert d.hydrostatic[2, 2] == pytest.approx(RHO * g * LENGTH * BEAM, rel=1e-6)
+    m, _, _ = mass_properties()
+    assert d.m_rb[0, 0] == pytest.approx(m)
+    re, im = d.excitation
+    # long waves: heave force -> -C33 (z down: the body is lifted), in phase with the crest
+    i_head = int(np.argmin(np.abs(d.heading - 0.0)))
+    f3 = complex(re[0, i_head, 2], im[0, i_head, 2])
+    assert f3.real / d.hydrostatic[2, 2] == pytest.approx(-1.0, abs=0.03)
+    assert abs(f3.imag) < 0.03 * d.hydrostatic[2, 2]
+    # head seas: no sway, roll, yaw (symmetry)
+    assert np.max(np.abs(re[:, i_head, [1, 3, 5]])) < 1e-6 * np.max(np.abs(re[:, i_head, 2]))
+    # heave RAO tends to -1 (z down) at low frequency
+    rr, ri = d.motion_rao()
+    assert rr[0, i_head, 2] == pytest.approx(-1.0, abs=0.03)
+
+
+def test_capytaine_wamit_export_reads_back_to_the_same_model(barge: tuple[object, Path]) -> None:
+    _, out = barge
+    a = read_capytaine(out / "barge.nc", symmetry_tol=SYM_TOL)
+    b = read_wamit(out / "barge", m_rb=a.m_rb, rho=a.rho, g=a.g, ij_order="capytaine", symmetry_tol=SYM_TOL)
+    # Capytaine writes 7 significant digits (%12.6e): that is the agreement the files allow
+    for name in ("omega", "heading", "added_mass", "damping", "added_mass_inf", "hydrostatic"):
+        x, y = getattr(a, name), getattr(b, name)
+        scale = np.max(np.abs(x))
+        np.testing.assert_allclose(y, x, rtol=2e-6, atol=2e-6 * scale, err_msg=name)
+    (xr, xi), (yr, yi) = a.excitation, b.excitation
+    scale = np.max(np.hypot(xr, xi))
+    np.testing.assert_allclose(yr, xr, atol=2e-6 * scale)
+    np.testing.assert_allclose(yi, xi, atol=2e-6 * scale)
+
+
+def test_bundled_box_barge_imports() -> None:
+    from importlib import resources
+
+    path = resources.files("marine.data") / "hydro" / "box_barge.nc"
+    pytest.importorskip("xarray")
+    d = read_capytaine(Path(str(path)), symmetry_tol=SYM_TOL)
+    assert d.omega.size == 20 and d.heading.size == 12
+    assert d.hydrostatic[2, 2] == pytest.approx(RHO * d.g * LENGTH * BEAM, rel=1e-6)
+    w_heave = d.natural_frequency(2)
+    assert w_heave is not None and 0.5 < w_heave < 3.0
+    assert DRAUGHT > 0

@@ -1,0 +1,213 @@
+"""WAMIT and Capytaine readers: conventions checked on files whose dimensional content is known."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from marine.errors import ConfigError, MarineError
+from marine.hydro import from_source_heading, read_capytaine, read_wamit, write_wamit
+from marine.hydro.core import make_hydro_data
+
+RHO, G, L = 1000.0, 9.8, 2.0
+M_RB = np.diag([1e3, 1e3, 1e3, 1e4, 2e4, 2e4])
+
+
+def _wamit_files(stem: Path, drop_mode: int | None = None) -> None:
+    """One frequency (T = 2 pi s, w = 1 rad/s), headings 180 and 90 deg, known non-dimensional values."""
+    a_inf = {(i, i): 1.0 for i in range(1, 7)}
+    rows = [f"0.0 {i} {j} {v}" for (i, j), v in a_inf.items()]
+    rows.append("-1.0 1 1 9.0")  # omega = 0: dropped
+    per = 2 * np.pi
+    a = {(i, i): 1.0 for i in range(1, 7)}
+    a[(3, 3)] = 0.5
+    a[(1, 5)] = a[(5, 1)] = 0.2
+    b = {(i, i): 0.01 for i in range(1, 7)}
+    b[(3, 3)] = 0.1
+    for (i, j), v in a.items():
+        rows.append(f"{per!r} {i} {j} {v} {b.get((i, j), 0.0)}")
+    stem.with_suffix(".1").write_text("\n".join(rows) + "\n")
+    rows = []
+    for beta in (180.0, 90.0):
+        for i in range(1, 7):
+            if i == drop_mode and beta == 90.0:
+                continue
+            re, im = (1.0, 0.5) if i == 3 else (0.0, 0.0)
+            if i == 2 and beta == 90.0:
+                re, im = 0.3, 0.0
+            rows.append(f"{per!r} {beta} {i} {abs(re + 1j * im)} 0.0 {re} {im}")
+    stem.with_suffix(".3").write_text("\n".join(rows) + "\n")
+    stem.with_suffix(".hst").write_text("3 3 3.0\n4 4 1.5\n5 5 20.0\n")
+
+
+def test_wamit_dimensionalisation_frame_and_headings(tmp_path: Path) -> None:
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    d = read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+    assert d.omega.tolist() == pytest.approx([1.0], rel=1e-15)
+    # WAMIT BETA 180 (towards -x: from the bow) -> 0; BETA 90 (towards +y = port) -> from starboard
+    assert d.heading.tolist() == pytest.approx([0.0, np.pi / 2], abs=1e-12)
+    A, B = d.added_mass[0], d.damping[0]
+    assert A[2, 2] == pytest.approx(0.5 * RHO * L**3)
+    assert B[2, 2] == pytest.approx(0.1 * RHO * L**3 * 1.0)
+    # surge-pitch: L^4 and the z-up -> z-down sign (+1 * -1)
+    assert A[0, 4] == pytest.approx(-0.2 * RHO * L**4)
+    assert A[3, 3] == pytest.approx(1.0 * RHO * L**5)
+    assert d.added_mass_inf[5, 5] == pytest.approx(RHO * L**5)
+    C = d.hydrostatic
+    assert C[2, 2] == pytest.approx(3.0 * RHO * G * L**2)
+    assert C[3, 3] == pytest.approx(1.5 * RHO * G * L**4)
+    re, im = d.excitation
+    # heave force (z up) (1 + 0.5i) rho g A L^2 -> z down: negated; e^{+iwt} kept
+    assert re[0, 0, 2] == pytest.approx(-RHO * G * L**2)
+    assert im[0, 0, 2] == pytest.approx(-0.5 * RHO * G * L**2)
+    # sway force (y port) -> y starboard: negated
+    assert re[0, 1, 1] == pytest.approx(-0.3 * RHO * G * L**2)
+
+
+def test_wamit_missing_mode_is_rejected(tmp_path: Path) -> None:
+    stem = tmp_path / "body"
+    _wamit_files(stem, drop_mode=4)
+    with pytest.raises(ConfigError, match=r"missing modes \[4\]"):
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+
+
+def test_wamit_asymmetric_added_mass_is_rejected(tmp_path: Path) -> None:
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    text = stem.with_suffix(".1").read_text().replace(" 5 1 0.2 ", " 5 1 0.9 ")
+    stem.with_suffix(".1").write_text(text)
+    with pytest.raises(ConfigError, match=r"added_mass\[0\]\[surge\]\[pitch\]"):
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+
+
+def _random_data(seed: int) -> object:
+    rng = np.random.default_rng(seed)
+    nw, nh = 7, 5
+    omega = np.sort(rng.uniform(0.2, 3.0, nw))
+    heading = np.sort(rng.uniform(0.0, 2 * np.pi, nh))
+
+    def sym(scale: float, n: int) -> np.ndarray:
+        x = rng.normal(size=(n, 6, 6))
+        return (x + np.transpose(x, (0, 2, 1))) * scale + np.eye(6) * 10 * scale
+
+    a = sym(1e3, nw)
+    b = np.abs(sym(1e2, nw))
+    ex = rng.normal(size=(nw, nh, 6)) + 1j * rng.normal(size=(nw, nh, 6))
+    return make_hydro_data(
+        omega=omega,
+        heading=heading,
+        added_mass=a,
+        damping=b,
+        added_mass_inf=sym(1e3, 1)[0],
+        hydrostatic=sym(1e4, 1)[0],
+        m_rb=np.diag([5e4, 5e4, 5e4, 1e6, 2e6, 2e6]),
+        excitation=ex * 1e4,
+        drift=rng.normal(size=(nw, nh, 6)) * 1e2,
+        rho=1025.0,
+        g=9.81,
+        depth=float("inf"),
+        reference_point=(0.0, 0.0, 0.0),
+    )
+
+
+@pytest.mark.parametrize("ulen", [1.0, 3.5])
+def test_wamit_write_read_round_trip(tmp_path: Path, ulen: float) -> None:
+    d = _random_data(3)
+    write_wamit(d, tmp_path / "x", ulen=ulen)  # type: ignore[arg-type]
+    r = read_wamit(tmp_path / "x", m_rb=d.m_rb, ulen=ulen, rho=d.rho, g=d.g)  # type: ignore[attr-defined]
+    for name in ("omega", "heading", "added_mass", "damping", "added_mass_inf", "hydrostatic", "drift"):
+        np.testing.assert_allclose(getattr(r, name), getattr(d, name), rtol=1e-12, atol=1e-9, err_msg=name)
+    np.testing.assert_allclose(r.excitation, d.excitation, rtol=1e-12, atol=1e-9)  # type: ignore[attr-defined]
+
+
+def _fake_capytaine(shuffle: bool) -> object:
+    """A dataset laid out as Capytaine 3.0 writes it (complex as a leading re/im dimension)."""
+    xr = pytest.importorskip("xarray")
+    dofs = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
+    order = [3, 0, 5, 1, 4, 2] if shuffle else list(range(6))
+    lab = [dofs[k] for k in order]
+    omega = np.array([0.0, 0.5, 1.0, np.inf])
+    beta = np.radians([0.0, 90.0])
+    a = np.zeros((4, 6, 6))
+    b = np.zeros((4, 6, 6))
+    for k in range(4):
+        a[k] = np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]) * (1 + k)
+        b[k] = np.diag([0.1, 0.2, 0.3, 0.4, 0.5, 0.6]) * (k if k < 3 else 0)
+    a[:, 1, 3] = a[:, 3, 1] = 0.7  # sway-roll (z up, y port): sign of the product (-1)(+1) flips
+    ex = np.zeros((4, 2, 6), dtype=complex)
+    ex[:, :, 2] = 2.0 + 1.0j  # heave, e^{-iwt}
+    ex[:, 1, 1] = 0.5 - 0.25j  # sway at beta = 90 deg
+    ex[0] = np.nan
+    ex[3] = np.nan
+    a_l = a[:, order][:, :, order]
+    b_l = b[:, order][:, :, order]
+    ex_l = ex[:, :, order]
+    c = np.diag([0, 0, 10.0, 20.0, 30.0, 0])[order][:, order]
+    ds = xr.Dataset(
+        {
+            "added_mass": (("omega", "influenced_dof", "radiating_dof"), a_l),
+            "radiation_damping": (("omega", "influenced_dof", "radiating_dof"), b_l),
+            "excitation_force": (
+                ("complex", "omega", "wave_direction", "influenced_dof"),
+                np.stack([ex_l.real, ex_l.imag]),
+            ),
+            "hydrostatic_stiffness": (("influenced_dof", "radiating_dof"), c),
+            "inertia_matrix": (("influenced_dof", "radiating_dof"), np.eye(6)[order][:, order] * 100.0),
+        },
+        coords={
+            "omega": omega,
+            "wave_direction": beta,
+            "influenced_dof": lab,
+            "radiating_dof": lab,
+            "complex": ["re", "im"],
+            "rho": 1025.0,
+            "g": 9.81,
+            "water_depth": np.inf,
+            "forward_speed": 0.0,
+            "rotation_center": ("space_coordinate", [1.0, 2.0, 3.0]),
+        },
+    )
+    return ds
+
+
+@pytest.mark.parametrize("shuffle", [False, True])
+def test_capytaine_conventions(shuffle: bool, tmp_path: Path) -> None:
+    ds = _fake_capytaine(shuffle)
+    path = tmp_path / "c.nc"
+    pytest.importorskip("netCDF4")
+    ds.to_netcdf(path)  # type: ignore[attr-defined]
+    d = read_capytaine(path)
+    assert d.omega.tolist() == [0.5, 1.0]  # omega = 0 dropped, inf -> A(inf)
+    assert d.added_mass_inf[2, 2] == pytest.approx(12.0)
+    assert d.added_mass[1, 4, 4] == pytest.approx(15.0)
+    assert d.damping[1, 3, 3] == pytest.approx(0.8)
+    assert d.added_mass[0, 1, 3] == pytest.approx(-0.7)
+    # beta 0 (towards +x: following seas) -> from astern (pi); beta 90 (towards port) -> from starboard
+    assert d.heading.tolist() == pytest.approx([np.pi / 2, np.pi])
+    re, im = d.excitation
+    # heave z up (2 + i) e^{-iwt} -> e^{+iwt}: 2 - i -> z down: -2 + i
+    assert (re[0, 1, 2], im[0, 1, 2]) == pytest.approx((-2.0, 1.0))
+    # sway y port (0.5 - 0.25i) at beta 90 (heading index 0 = pi/2) -> (0.5 + 0.25i) -> y stbd: negated
+    assert (re[1, 0, 1], im[1, 0, 1]) == pytest.approx((-0.5, -0.25))
+    assert d.hydrostatic[3, 3] == pytest.approx(20.0)
+    assert d.reference_point == pytest.approx((1.0, -2.0, -3.0))
+
+
+def test_capytaine_without_infinite_frequency_is_rejected() -> None:
+    ds = _fake_capytaine(False)
+    ds = ds.isel(omega=[0, 1, 2])  # type: ignore[attr-defined]
+    with pytest.raises(ConfigError, match="omega = inf"):
+        read_capytaine(ds)
+
+
+def test_from_source_heading_mirrors_not_shifts() -> None:
+    beta = np.radians([0.0, 45.0, 90.0, 180.0, 270.0])
+    assert np.degrees(from_source_heading(beta)).tolist() == pytest.approx([180.0, 135.0, 90.0, 0.0, 270.0])
+
+
+def test_missing_file_is_a_config_error(tmp_path: Path) -> None:
+    with pytest.raises(MarineError, match="existing"):
+        read_wamit(tmp_path / "nope", m_rb=M_RB)
