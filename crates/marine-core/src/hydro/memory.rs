@@ -199,7 +199,13 @@ fn companion_roots(den: &[f64]) -> Vec<Complex<f64>> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
-fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize) -> Option<Scalar> {
+fn fit_scalar(
+    w: &[f64],
+    k: &[Complex<f64>],
+    n: usize,
+    max_iter: usize,
+    passive_grid: Option<&[f64]>,
+) -> Option<Scalar> {
     let mut weight = vec![1.0; w.len()];
     let mut prev: Option<Vec<f64>> = None;
     let mut best: Option<Scalar> = None;
@@ -233,7 +239,96 @@ fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize) -> Optio
     }
     let mut out = sk_solve(w, k, n, &weight, Some(&den))?;
     out.iterations = used;
+    if let Some(grid) = passive_grid {
+        out = enforce_passivity(w, k, n, &weight, &den, grid, out)?;
+    }
     Some(out)
+}
+
+/// `Re P(jw)/Q(jw)` of a normalised scalar fit.
+fn real_part(sc: &Scalar, w: f64) -> f64 {
+    let s = Complex::new(0.0, w);
+    (poly_eval(&sc.num, s) / poly_eval(&sc.den, s)).re
+}
+
+/// Passivity of a diagonal pair enforced on the numerator (the poles fixed): `Re K^(jw)` is
+/// linear in the numerator coefficients, so the weighted least squares of the numerator becomes
+/// a small QP with `Re K^(jw_g) >= 0` on every passivity grid point (Clarabel, at most 200
+/// iterations); `None` if the QP is not solved.
+fn enforce_passivity(
+    w: &[f64],
+    k: &[Complex<f64>],
+    n: usize,
+    weight: &[f64],
+    den: &[f64],
+    grid: &[f64],
+    first: Scalar,
+) -> Option<Scalar> {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+    if grid.iter().all(|&g| real_part(&first, g) >= 0.0) {
+        return Some(first);
+    }
+    let np = n - 1;
+    let mut m = DMatrix::<f64>::zeros(2 * w.len(), np);
+    let mut rhs = DVector::<f64>::zeros(2 * w.len());
+    for (r, &wr) in w.iter().enumerate() {
+        let s = Complex::new(0.0, wr);
+        for p in 0..np {
+            let v = s.powi((p + 1) as i32) * weight[r];
+            m[(2 * r, p)] = v.re;
+            m[(2 * r + 1, p)] = v.im;
+        }
+        let t = k[r] * poly_eval(den, s) * weight[r];
+        rhs[2 * r] = t.re;
+        rhs[2 * r + 1] = t.im;
+    }
+    let scale: Vec<f64> = (0..np).map(|c| m.column(c).norm().max(1e-300)).collect();
+    for (c, sv) in scale.iter().enumerate() {
+        m.column_mut(c).scale_mut(1.0 / sv);
+    }
+    let pm = m.transpose() * &m;
+    let q: Vec<f64> = (-(m.transpose() * &rhs)).iter().copied().collect();
+    let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+    for c in 0..np {
+        for r in 0..=c {
+            rowval.push(r);
+            nzval.push(pm[(r, c)]);
+        }
+        colptr.push(rowval.len());
+    }
+    let p_csc = CscMatrix::new(np, np, colptr, rowval, nzval);
+    // A x + s = b, s >= 0 with A = -G, b = 0: G x >= 0
+    let g_rows: Vec<Vec<f64>> = grid
+        .iter()
+        .map(|&g| {
+            let s = Complex::new(0.0, g);
+            let qv = poly_eval(den, s);
+            (0..np).map(|p| (s.powi((p + 1) as i32) / qv).re / scale[p]).collect()
+        })
+        .collect();
+    let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+    for c in 0..np {
+        for (r, row) in g_rows.iter().enumerate() {
+            rowval.push(r);
+            nzval.push(-row[c]);
+        }
+        colptr.push(rowval.len());
+    }
+    let a_csc = CscMatrix::new(grid.len(), np, colptr, rowval, nzval);
+    let b = vec![0.0; grid.len()];
+    let cones = [SupportedConeT::NonnegativeConeT(grid.len())];
+    let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).build().ok()?;
+    let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings).ok()?;
+    solver.solve();
+    if !matches!(solver.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return None;
+    }
+    let mut num = vec![0.0; n];
+    for p in 0..np {
+        num[p + 1] = solver.solution.x[p] / scale[p];
+    }
+    Some(Scalar { num, den: den.to_vec(), iterations: first.iterations })
 }
 
 /// Frequency grid of the passivity check.
@@ -272,6 +367,7 @@ impl FluidMemory {
         let w_s = (w[0] * w[w.len() - 1]).sqrt();
         let wn: Vec<f64> = w.iter().map(|x| x / w_s).collect();
         let grid = passivity_grid(w[0], w[w.len() - 1]);
+        let grid_n: Vec<f64> = grid.iter().map(|g| g / w_s).collect();
         let mut pairs = Vec::new();
         for i in 0..6 {
             for j in i..6 {
@@ -284,7 +380,8 @@ impl FluidMemory {
                 let kn: Vec<Complex<f64>> = kd.iter().map(|c| c / ks).collect();
                 let mut best: Option<PairFit> = None;
                 for n in 2..=opts.max_order {
-                    let Some(sc) = fit_scalar(&wn, &kn, n, opts.max_iterations) else { continue };
+                    let pg = if i == j { Some(grid_n.as_slice()) } else { None };
+                    let Some(sc) = fit_scalar(&wn, &kn, n, opts.max_iterations, pg) else { continue };
                     let fit = realise(i, j, &sc, w_s, ks);
                     let err = kd.iter().zip(w).map(|(kk, &wr)| (fit.response(wr) - kk).norm()).fold(0.0, f64::max) / ks;
                     if !err.is_finite() {
@@ -612,6 +709,37 @@ pub(crate) mod tests {
                 assert!((fitted - exact).abs() < 0.01 * k0, "dof {d} t {t}: fit {fitted} exact {exact}");
                 assert!((direct - fitted).abs() < 0.02 * k0, "dof {d} t {t}: direct {direct} fit {fitted}");
             }
+        }
+    }
+
+    /// Heave of the bundled Capytaine box barge (20 x 8 x 2 m, 0.1..2 rad/s): K(jw) is still
+    /// large at the end of the band, so unconstrained fits of order > 2 go active (Re K < 0)
+    /// beyond it; the numerator constraint must give a passive fit within 5 %.
+    #[test]
+    fn truncated_bem_heave_kernel_fits_passively() {
+        let re = [
+            1.332e3, 1.017e4, 3.164e4, 6.676e4, 1.123e5, 1.624e5, 2.109e5, 2.529e5, 2.857e5, 3.080e5, 3.199e5, 3.216e5,
+            3.131e5, 2.945e5, 2.676e5, 2.363e5, 2.047e5, 1.751e5, 1.484e5, 1.245e5,
+        ];
+        let im = [
+            3.234e4, 6.859e4, 1.051e5, 1.353e5, 1.530e5, 1.552e5, 1.418e5, 1.154e5, 7.949e4, 3.764e4, -7.159e3,
+            -5.272e4, -9.723e4, -1.377e5, -1.709e5, -1.943e5, -2.090e5, -2.172e5, -2.210e5, -2.220e5,
+        ];
+        let w: Vec<f64> = (1..=20).map(|k| 0.1 * f64::from(k)).collect();
+        let mut input = synthetic_input(false, &w);
+        let a_inf = 5.541e5;
+        input.added_mass_inf[2 * 6 + 2] = a_inf;
+        for (r, &wr) in w.iter().enumerate() {
+            input.added_mass[r * 36 + 14] = a_inf + im[r] / wr;
+            input.damping[r * 36 + 14] = re[r];
+        }
+        let data = HydroData::new(&input, &Tolerances::default()).unwrap();
+        let fm = FluidMemory::fit(&data, &FitOptions { tol: 0.05, ..FitOptions::default() }).unwrap();
+        let p = fm.pairs().iter().find(|p| p.i == 2 && p.j == 2).unwrap();
+        assert!(p.rel_error <= 0.05, "{}", p.rel_error);
+        assert!(fm.max_pole_real_part() < 0.0);
+        for g in passivity_grid(0.1, 2.0) {
+            assert!(p.response(g).re >= -1e-9 * 3.3e5, "Re K({g}) = {}", p.response(g).re);
         }
     }
 
