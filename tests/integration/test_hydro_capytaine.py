@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from marine._core import CumminsVessel, FluidMemory
 from marine.hydro import read_capytaine, read_wamit
 from marine.hydro.barge import BEAM, DRAUGHT, LENGTH, RHO, mass_properties
 
@@ -56,6 +57,14 @@ def test_capytaine_import_matches_hydrostatics_and_long_waves(barge: tuple[objec
     # heave RAO tends to -1 (z down) at low frequency
     rr, ri = d.motion_rao()
     assert rr[0, i_head, 2] == pytest.approx(-1.0, abs=0.03)
+    # fluid memory of real BEM data (band-limited: the passivity QP keeps Re K >= 0 beyond it).
+    # Diagonal kernels only: with the surge-pitch / sway-roll couplings of this coarse mesh the
+    # coupled kernel fails the matrix passivity check (eigenvalue -2.5e-2, a known open item).
+    fm = FluidMemory(d, tol=0.05, coupling_threshold=1.0)
+    assert [p[:2] for p in fm.pairs] == [(k, k) for k in range(6)]
+    assert fm.max_pole_real_part < 0.0
+    assert fm.min_passivity_eigenvalue >= -1e-6
+    CumminsVessel(d, fm)
 
 
 def test_capytaine_wamit_export_reads_back_to_the_same_model(barge: tuple[object, Path]) -> None:
