@@ -156,7 +156,14 @@ pub fn roll_rao(omega: f64, chi: f64, u: f64, w0: f64, zeta: f64) -> Complex<f64
 #[inline]
 fn rao_at_encounter(we: f64, chi: f64, w0: f64, zeta: f64) -> Complex<f64> {
     let num = chi.sin() * w0 * w0;
-    Complex::new(num, 0.0) / Complex::new(w0 * w0 - we * we, 2.0 * zeta * w0 * we)
+    let den = Complex::new(w0 * w0 - we * we, 2.0 * zeta * w0 * we);
+    if den.re.is_finite() && den.im.is_finite() {
+        return Complex::new(num, 0.0) / den;
+    }
+    // |we| so large that we^2 overflows (a wave frequency ~1e154 rad/s or more): the same
+    // quotient with numerator and denominator divided by we^2, which tends to 0 as it should
+    let r = w0 / we;
+    Complex::new(num / we / we, 0.0) / Complex::new(r * r - 1.0, 2.0 * zeta * r)
 }
 
 /// Roll spectrum of eq (3.1) on the wave-frequency grid `omega` for elevation spectrum
@@ -539,6 +546,21 @@ pub const LANES: usize = 8;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn roll_rao_tends_to_zero_at_overflowing_frequencies() {
+        // |RAO| <= |sin chi| w0^2 / |w0^2 - we^2| for large we: ~ 1e-300 and below, never NaN
+        for w in [1e160, -1e300, 1e300, f64::MAX] {
+            let r = roll_rao(w, 1.0, 1.0, 1.0, 1.0);
+            assert!(r.re.is_finite() && r.im.is_finite() && r.norm() < 1e-300, "omega = {w:e}: {r}");
+        }
+        // ordinary frequencies keep the direct quotient
+        let r = roll_rao(0.8, 1.0, 5.0, 0.6, 0.1);
+        let we = encounter_frequency(0.8, 5.0, 1.0);
+        let direct =
+            Complex::new(1f64.sin() * 0.6 * 0.6, 0.0) / Complex::new(0.6 * 0.6 - we * we, 2.0 * 0.1 * 0.6 * we);
+        assert_eq!(r, direct);
+    }
     use approx::assert_relative_eq;
     use std::f64::consts::PI;
 

@@ -2,6 +2,7 @@
 
 use marine_core::current::{self, SlowCurrent};
 use marine_core::disturbance::{BiasModel, WaveFrequencyModel, WfParams};
+use marine_core::error::MarineError;
 use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveResponse};
 use marine_core::wind::{
     self, Blendermann, BlendermannParams, GustSpectrum, GustingWind, Isherwood, ShipType, WindModel,
@@ -333,13 +334,15 @@ fn roll_rao<'py>(
     let w = vec_finite("omega", &omega)?;
     let zeros = vec![0.0; w.len()];
     seakeeping::roll_spectrum(&w, &zeros, chi, u, w0, zeta).py()?;
-    let out: Vec<Complex64> = w
-        .iter()
-        .map(|&x| {
-            let r = seakeeping::roll_rao(x, chi, u, w0, zeta);
-            Complex64::new(r.re, r.im)
-        })
-        .collect();
+    let mut out: Vec<Complex64> = Vec::with_capacity(w.len());
+    for (i, &x) in w.iter().enumerate() {
+        let r = seakeeping::roll_rao(x, chi, u, w0, zeta);
+        if !(r.re.is_finite() && r.im.is_finite()) {
+            let e = MarineError::numerical("roll_rao", format!("non-finite RAO {r} at omega[{i}] = {x:e} rad/s"));
+            return Err(e).py();
+        }
+        out.push(Complex64::new(r.re, r.im));
+    }
     Ok(out.into_pyarray(py))
 }
 
