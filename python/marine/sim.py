@@ -322,14 +322,19 @@ def simulate_batch(
     function of its inputs, so the result is bit-identical for any thread count and equals
     :func:`simulate` run by run.
 
+    The parameters not listed below are those of :func:`simulate`.
+
     Parameters
     ----------
-    seeds : (n_runs,) non-negative integer root seeds
-    t0 : start of the metric window, s (default ``min(duration / 2, 200)``)
-    record : keep the trajectory of every run (True) or of the runs where the ``(n_runs,)`` bool
-        array is True
-    threads : worker threads (>= 1)
-    (the other parameters as in :func:`simulate`)
+    seeds : array_like of int
+        ``(n_runs,)`` non-negative integer root seeds.
+    t0 : float, optional
+        Start of the metric window, s (default ``min(duration / 2, 200)``).
+    record : bool or array_like of bool
+        Keep the trajectory of every run (True) or of the runs where the ``(n_runs,)`` bool
+        array is True.
+    threads : int
+        Worker threads (>= 1).
 
     Returns
     -------
