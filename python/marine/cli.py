@@ -6,6 +6,7 @@ marine reproduce [SECTION ...] [--out DIR]
 marine sweep SCENARIO.toml [--out DIR] [--workers N]
 marine capability VESSEL.toml [--out DIR] [--threads N]
 marine scenarios
+marine vessel import FILE --out DIR [--mass KG --cog X Y Z --radii-of-gyration RXX RYY RZZ]
 
 Errors: every :class:`marine.MarineError` (bad input, numerical failure, solver failure) and every
 :class:`OSError` (missing, unreadable or unwritable path, disk full) is printed as one line
@@ -310,6 +311,64 @@ def scenarios() -> None:
 
     for name, path in bundled_scenarios().items():
         typer.echo(f"{name:24s} {path}")
+
+
+vessel_app = typer.Typer(
+    help="Imported vessels: hydrodynamic databases from BEM codes (Capytaine .nc, WAMIT stems).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+app.add_typer(vessel_app, name="vessel")
+
+
+@vessel_app.command("import")
+def vessel_import(
+    file: Annotated[str, typer.Argument(help="Capytaine NetCDF (.nc) or WAMIT stem (stem.1, .3, .hst).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Report folder (must be new or empty, see --force).")] = Path(
+        "vessel"
+    ),
+    mass: Annotated[
+        float | None,
+        typer.Option(callback=_float_range(1e-6, 1e12), help="Mass, kg (with --cog and --radii-of-gyration)."),
+    ] = None,
+    cog: Annotated[
+        tuple[float, float, float] | None,
+        typer.Option(help="CG x y z (body axes, z down) from the database's reference point, m."),
+    ] = None,
+    radii_of_gyration: Annotated[
+        tuple[float, float, float] | None, typer.Option(help="Radii of gyration r_xx r_yy r_zz about the CG, m.")
+    ] = None,
+    tol: Annotated[
+        float, typer.Option(callback=_float_range(1e-6, 0.5), help="Fluid-memory fit tolerance (max error / max|K|).")
+    ] = 5e-2,
+    max_order: Annotated[int, typer.Option(callback=_int_range(2, 10), help="Highest fit order per pair.")] = 10,
+    coupling_threshold: Annotated[
+        float,
+        typer.Option(
+            callback=_float_range(0.0, 1.0),
+            help="Fit couplings above this fraction of the diagonals (1: diagonals only).",
+        ),
+    ] = 1.0,
+    symmetry_tol: Annotated[
+        float, typer.Option(callback=_float_range(0.0, 1.0), help="Accepted asymmetry of A and B (of the pair scale).")
+    ] = 5e-2,
+    force: Annotated[bool, typer.Option("--force", help="Replace a non-empty --out folder once complete.")] = False,
+) -> None:
+    """Import a BEM database and write a report: natural periods, fluid-memory fit (order and error
+    per DOF pair) and plots of A(w), B(w), the force RAOs and the fitted kernel against the data.
+    Mass properties come from the file (Capytaine inertia_matrix) unless given as options."""
+    from marine.hydro.vessel import load_hydro, mass_matrix, write_import_report
+    from marine.runners import staged_output
+
+    m_rb = mass_matrix(mass, cog, radii_of_gyration)
+    data = load_hydro(file, m_rb=m_rb, symmetry_tol=symmetry_tol)
+    with staged_output(out, force) as tmp:
+        files = write_import_report(
+            data, tmp, source=Path(file).name, max_order=max_order, tol=tol, coupling_threshold=coupling_threshold
+        )
+    _say(f"wrote {len(files)} files to {out}")
 
 
 def _one_line(msg: str) -> str:

@@ -1,0 +1,285 @@
+"""An imported vessel: loading a BEM database with its mass properties, the import report
+(``marine vessel import``) and the horizontal 3-DOF projection used by the DP runners.
+
+Decisions and numbers: docs/decisions/hydro.md (sections "Import report" and "3-DOF projection").
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from marine._core import FluidMemory, HydroData, Vessel3, rigid_body_mass_matrix
+from marine.errors import ConfigError
+from marine.hydro.capytaine import read_capytaine
+from marine.hydro.core import F64
+from marine.hydro.wamit import read_wamit
+
+__all__ = [
+    "HORIZONTAL",
+    "horizontal_vessel",
+    "load_hydro",
+    "mass_matrix",
+    "natural_periods",
+    "write_import_report",
+]
+
+#: Surge, sway and yaw: the DOFs of the horizontal projection.
+HORIZONTAL = (0, 1, 5)
+#: Finest / coarsest kernel plot grid.
+_N_PLOT = 400
+_WAMIT_EXT = (".1", ".3", ".hst")
+
+
+def mass_matrix(
+    mass: float | None, cog: Sequence[float] | None, radii_of_gyration: Sequence[float] | None
+) -> F64 | None:
+    """``M_RB`` at the reference point from mass (kg), CG (body axes, z down, m, relative to the
+    database's reference point) and radii of gyration about the CG (m); None when none is given."""
+    given = {"mass": mass, "cog": cog, "radii_of_gyration": radii_of_gyration}
+    if all(v is None for v in given.values()):
+        return None
+    missing = [k for k, v in given.items() if v is None]
+    if missing:
+        raise ConfigError(
+            f"vessel.{missing[0]}: expected mass, cog and radii_of_gyration together, got only "
+            + ", ".join(f"vessel.{k}" for k, v in given.items() if v is not None)
+        )
+    assert mass is not None and cog is not None and radii_of_gyration is not None
+    if not (math.isfinite(mass) and mass > 0):
+        raise ConfigError(f"vessel.mass: expected a finite mass > 0 kg, got {mass}")
+    for name, vec in (("cog", cog), ("radii_of_gyration", radii_of_gyration)):
+        if len(vec) != 3 or not all(math.isfinite(x) for x in vec):
+            raise ConfigError(f"vessel.{name}: expected 3 finite numbers (m), got {list(vec)}")
+    if any(r <= 0 for r in radii_of_gyration):
+        raise ConfigError(f"vessel.radii_of_gyration: expected 3 numbers > 0 m, got {list(radii_of_gyration)}")
+    inertia = np.diag([mass * r * r for r in radii_of_gyration])
+    return np.asarray(rigid_body_mass_matrix(mass, np.asarray(cog, dtype=np.float64), inertia))
+
+
+def load_hydro(
+    path: str | Path,
+    *,
+    m_rb: F64 | None = None,
+    symmetry_tol: float = 5e-2,
+) -> HydroData:
+    """A database from a Capytaine NetCDF file (``*.nc``) or a WAMIT stem (``stem`` with ``stem.1``,
+    ``stem.3``, ``stem.hst``). ``m_rb`` overrides the file's inertia (required for WAMIT, which has none)."""
+    try:
+        return _load(Path(path), m_rb, symmetry_tol)
+    except ConfigError as e:
+        if "expected a symmetric matrix within" in str(e):
+            raise ConfigError(
+                f"{e} (vessel.symmetry_tol = {symmetry_tol:g}: raise it to accept the source's asymmetry)"
+            ) from None
+        raise
+
+
+def _load(p: Path, m_rb: F64 | None, symmetry_tol: float) -> HydroData:
+    if p.suffix == ".nc":
+        try:
+            return read_capytaine(p, m_rb=m_rb, symmetry_tol=symmetry_tol)
+        except ConfigError as e:
+            if str(e).startswith("capytaine.inertia_matrix"):
+                raise ConfigError(
+                    f"vessel.mass: the file {str(p)!r} has no inertia_matrix; expected the mass properties "
+                    "(--mass, --cog, --radii-of-gyration, or [vessel] mass/cog/radii_of_gyration)"
+                ) from None
+            raise
+    stem = p.with_suffix("") if p.suffix in _WAMIT_EXT else p
+    missing = [ext for ext in _WAMIT_EXT if not Path(f"{stem}{ext}").is_file()]
+    if missing:
+        raise ConfigError(
+            f"vessel.hydro: expected a Capytaine .nc file or a WAMIT stem with {', '.join(_WAMIT_EXT)}, "
+            f"got {str(p)!r} (missing {', '.join(f'{stem}{m}' for m in missing)})"
+        )
+    if m_rb is None:
+        raise ConfigError(
+            f"vessel.mass: WAMIT output {str(stem)!r} has no mass properties; expected them "
+            "(--mass, --cog, --radii-of-gyration, or [vessel] mass/cog/radii_of_gyration)"
+        )
+    return read_wamit(stem, m_rb=m_rb, symmetry_tol=symmetry_tol)
+
+
+def natural_periods(data: HydroData) -> dict[int, tuple[float, float, float]]:
+    """Per DOF with restoring (``C_ii > 0``): (w_n rad/s, T_n s, A_ii(w_n)) of the undamped
+    uncoupled natural frequency ``w_n = sqrt(C_ii / (M_ii + A_ii(w_n)))`` (fixed point in the core)."""
+    out: dict[int, tuple[float, float, float]] = {}
+    a = np.asarray(data.added_mass)
+    w = np.asarray(data.omega)
+    for i in range(6):
+        wn = data.natural_frequency(i)
+        if wn is not None:
+            out[i] = (wn, 2.0 * math.pi / wn, float(np.interp(wn, w, a[:, i, i])))
+    return out
+
+
+def horizontal_vessel(
+    data: HydroData,
+    *,
+    name: str = "imported",
+    length: float,
+    added_mass: str = "low_frequency",
+    omega_low: float | None = None,
+    d_user: F64 | None = None,
+) -> Vessel3:
+    """The 3-DOF (surge, sway, yaw) linear DP vessel of a database, rows and columns 0, 1, 5 of the
+    6x6 matrices: ``M = sym(M_RB + A)`` with ``A = A(omega_low)`` (``added_mass = "low_frequency"``,
+    the default) or ``A(inf)`` (``"infinite"``), and ``D = sym(B(omega_low)) + d_user``.
+    ``omega_low`` defaults to the lowest frequency of the data; values inside the data's range are
+    interpolated linearly (docs/decisions/hydro.md, "3-DOF projection")."""
+    if added_mass not in ("low_frequency", "infinite"):
+        raise ConfigError(f"vessel.added_mass: expected 'low_frequency' or 'infinite', got {added_mass!r}")
+    w = np.asarray(data.omega)
+    wl = float(w[0]) if omega_low is None else float(omega_low)
+    if not (math.isfinite(wl) and w[0] <= wl <= w[-1]):
+        raise ConfigError(
+            f"vessel.low_frequency: expected a frequency in the data's range [{w[0]:g}, {w[-1]:g}] rad/s, got {wl}"
+        )
+    ix = np.ix_(HORIZONTAL, HORIZONTAL)
+
+    def at(mats: F64) -> F64:
+        flat = mats[:, ix[0], ix[1]].reshape(len(w), 9)
+        return np.array([np.interp(wl, w, flat[:, k]) for k in range(9)]).reshape(3, 3)
+
+    a = np.asarray(data.added_mass_inf)[ix] if added_mass == "infinite" else at(np.asarray(data.added_mass))
+    m = np.asarray(data.m_rb)[ix] + a
+    b = at(np.asarray(data.damping))
+    d = 0.5 * (b + b.T)
+    if d_user is not None:
+        du = np.asarray(d_user, dtype=np.float64)
+        if du.shape != (3, 3) or not np.all(np.isfinite(du)):
+            raise ConfigError(f"vessel.damping: expected a finite 3x3 matrix, got shape {du.shape}")
+        d = d + du
+    return Vessel3(name, length, 0.5 * (m + m.T), d)
+
+
+def write_import_report(
+    data: HydroData,
+    out: Path,
+    *,
+    source: str,
+    max_order: int = 10,
+    tol: float = 5e-2,
+    coupling_threshold: float = 1.0,
+) -> list[Path]:
+    """``summary.md`` (natural periods, fluid-memory orders and errors) and PNG plots of A(w), B(w),
+    the force RAOs and the fitted kernel into ``out`` (which must exist). Raises the fit's
+    :class:`marine.NumericalError` when no order meets ``tol``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fm = FluidMemory(data, max_order=max_order, tol=tol, coupling_threshold=coupling_threshold)
+    names = data.dof_names
+    w = np.asarray(data.omega)
+    a = np.asarray(data.added_mass)
+    b = np.asarray(data.damping)
+    a_inf = np.asarray(data.added_mass_inf)
+    wg = np.geomspace(w[0], w[-1], _N_PLOT)
+    k_re, k_im = (np.asarray(x) for x in fm.kernel(wg))
+    pairs = fm.pairs
+    files: list[Path] = []
+
+    def save(fig: object, name: str) -> None:
+        p = out / name
+        fig.savefig(p, dpi=110, bbox_inches="tight")  # type: ignore[attr-defined]
+        plt.close(fig)  # type: ignore[arg-type]
+        files.append(p)
+
+    # A(w) and B(w): source samples, and the fitted model's A = A(inf) + Im K / w, B = Re K
+    for key, vals, title, unit in (("added_mass", a, "added mass A", "A"), ("damping", b, "radiation damping B", "B")):
+        fig, axs = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+        for i, ax in enumerate(axs.ravel()):
+            ax.plot(w, vals[:, i, i], "o", ms=3, label="source data")
+            fitted = any(p[0] == i and p[1] == i for p in pairs)
+            if fitted:
+                model = a_inf[i, i] + k_im[:, i, i] / wg if key == "added_mass" else k_re[:, i, i]
+                ax.plot(wg, model, "-", lw=1, label="fluid-memory fit")
+            if key == "added_mass":
+                ax.axhline(a_inf[i, i], color="k", ls="--", lw=0.8, label="A(inf)")
+            ax.set_title(f"{unit}[{names[i]}, {names[i]}]")
+            ax.grid(True, alpha=0.3)
+        for ax in axs[-1]:
+            ax.set_xlabel("omega [rad/s]")
+        axs[0, 0].legend(fontsize=7)
+        fig.suptitle(f"{source}: {title} (SI, about the reference point)")
+        save(fig, f"{key}.png")
+
+    # force RAOs per DOF, every heading
+    ex_re, ex_im = (np.asarray(x) for x in data.excitation)
+    mag = np.hypot(ex_re, ex_im)
+    heading = np.degrees(np.asarray(data.heading))
+    fig, axs = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    for i, ax in enumerate(axs.ravel()):
+        for k, h in enumerate(heading):
+            ax.plot(w, mag[:, k, i], ".-", ms=3, lw=0.8, label=f"{h:.0f} deg")
+        ax.set_title(f"|F {names[i]}| per m wave amplitude")
+        ax.grid(True, alpha=0.3)
+    for ax in axs[-1]:
+        ax.set_xlabel("omega [rad/s]")
+    axs[0, 0].legend(fontsize=6, ncol=2, title="from")
+    fig.suptitle(f"{source}: first-order excitation (source data)")
+    save(fig, "force_rao.png")
+
+    # fitted kernel K(jw) vs the data K = B + jw (A - A(inf))
+    fig, axs = plt.subplots(len(pairs), 2, figsize=(10, 2.6 * max(len(pairs), 1)), squeeze=False)
+    for r, (i, j, order, err) in enumerate(pairs):
+        bij = 0.5 * (b[:, i, j] + b[:, j, i])
+        aij = 0.5 * (a[:, i, j] + a[:, j, i]) - 0.5 * (a_inf[i, j] + a_inf[j, i])
+        axs[r, 0].plot(w, bij, "o", ms=3, label="data Re K = B")
+        axs[r, 0].plot(wg, k_re[:, i, j], "-", lw=1, label=f"fit, order {order}")
+        axs[r, 1].plot(w, w * aij, "o", ms=3, label="data Im K = w (A - A(inf))")
+        axs[r, 1].plot(wg, k_im[:, i, j], "-", lw=1, label=f"fit (error {err:.2%})")
+        for ax in axs[r]:
+            ax.set_title(f"K[{names[i]}, {names[j]}]")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+    for ax in axs[-1]:
+        ax.set_xlabel("omega [rad/s]")
+    fig.suptitle(f"{source}: fluid-memory kernel K(jw), fit vs data")
+    save(fig, "kernel.png")
+
+    periods = natural_periods(data)
+    m_rb = np.asarray(data.m_rb)
+    c = np.asarray(data.hydrostatic)
+    lines = [
+        f"# Imported vessel: {source}",
+        "",
+        f"{len(w)} frequencies {w[0]:g}..{w[-1]:g} rad/s, {len(heading)} headings (from, deg): "
+        + ", ".join(f"{h:g}" for h in heading)
+        + f"; rho = {data.rho:g} kg/m^3, g = {data.g:g} m/s^2, reference point "
+        f"{tuple(round(x, 6) + 0.0 for x in data.reference_point)} m (z down).",
+        "",
+        "## Natural periods",
+        "",
+        "Undamped, uncoupled: w_n = sqrt(C_ii / (M_ii + A_ii(w_n))) (fixed point), per DOF with restoring.",
+        "",
+        "| DOF | C_ii | M_ii | A_ii(w_n) | w_n [rad/s] | T_n [s] |",
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {names[i]} | {c[i, i]:.6g} | {m_rb[i, i]:.6g} | {ai:.6g} | {wn:.6g} | {tn:.6g} |"
+        for i, (wn, tn, ai) in periods.items()
+    ]
+    lines += [
+        "",
+        "## Fluid memory",
+        "",
+        f"Fit of K(jw) = B(w) + jw (A(w) - A(inf)) per DOF pair, tol {tol:g}, max order {max_order}, "
+        f"coupling threshold {coupling_threshold:g}; {fm.n_states} states, largest pole real part "
+        f"{fm.max_pole_real_part:.4g} rad/s, smallest passivity eigenvalue {fm.min_passivity_eigenvalue:.3g}.",
+        "",
+        "| pair | order | max error / max abs K |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {names[i]}-{names[j]} | {order} | {err:.4g} |" for i, j, order, err in pairs]
+    lines += ["", "Files: " + ", ".join(f"`{f.name}`" for f in files), ""]
+    p = out / "summary.md"
+    p.write_text("\n".join(lines), encoding="utf-8")
+    files.append(p)
+    return files
