@@ -6,6 +6,11 @@ Sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
     title = "..."
     [run]            duration, dt, control_dt, seed, decimate          (marine.config.RunSection)
     [vessel]         model = "supply" | "osv" | "cybership3"; eta0 = [N, E, psi_deg]
+                     or hydro = "file.nc" | "wamit_stem" (path relative to the scenario file), length (m),
+                     added_mass = "low_frequency" | "infinite", low_frequency (rad/s), damping = [X_u, Y_v, N_r],
+                     mass/cog/radii_of_gyration (when the file has none), symmetry_tol
+                     (surge/sway/yaw projection of the imported database, marine.hydro.vessel.horizontal_vessel;
+                     needs [thrusters] layout = "custom")
     [thrusters]      layout = "default" | "custom"; azimuth_angles_deg (supply); [[thrusters.custom]]
     [[faults]]       thruster (0-based), kind = "loss" | "stall" | "effectiveness", t_start, t_end, value
     [sensors.gnss]   rate_hz, noise_std (m), bias (m), random_walk (m/sqrt(s)), dropouts = [[t0, t1], ...]
@@ -69,9 +74,33 @@ MAX_THRUSTERS = 64
 
 
 class VesselSection(ConfigModel):
-    """``[vessel]``: built-in model and initial pose."""
+    """``[vessel]``: built-in model or imported database, and initial pose."""
 
     model: Literal["supply", "osv", "cybership3"] = "supply"
+    hydro: str | None = Field(
+        None, description="Capytaine .nc file or WAMIT stem, relative to the scenario file (replaces model)"
+    )
+    length: float | None = Field(None, gt=0, le=1e4, description="hull length, m (with hydro)")
+    added_mass: Literal["low_frequency", "infinite"] = Field(
+        "low_frequency", description="A(low_frequency) or A(inf) in the 3-DOF mass matrix (with hydro)"
+    )
+    low_frequency: float | None = Field(
+        None, gt=0, le=100, description="rad/s of A and B (default: the lowest frequency of the data)"
+    )
+    damping: list[Annotated[float, Field(ge=0, le=1e12)]] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.0],
+        min_length=3,
+        max_length=3,
+        description="user linear damping added to B(low_frequency): [X_u N s/m, Y_v N s/m, N_r N m s/rad]",
+    )
+    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia")
+    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
+        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
+    )
+    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
+        None, min_length=3, max_length=3, description="about the CG, m"
+    )
+    symmetry_tol: float = Field(5e-2, ge=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
     eta0: list[Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[N m, E m, psi]"
     )
@@ -89,6 +118,12 @@ class VesselSection(ConfigModel):
                 raise ValueError(
                     f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {self.wind_areas})"
                 )
+        if self.hydro is None:
+            extra = [k for k in ("length", "low_frequency", "mass", "cog", "radii_of_gyration") if getattr(self, k)]
+            if extra:
+                raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
+        elif self.length is None:
+            raise ValueError("length (m) of the hull with hydro = 'file'")
         return self
 
 
@@ -242,6 +277,15 @@ class DpScenario(ConfigModel):
     wave_motion: WaveMotionSection = Field(default_factory=lambda: WaveMotionSection())
     output: OutputSection = Field(default_factory=lambda: OutputSection())
 
+    @model_validator(mode="after")
+    def _imported(self) -> DpScenario:
+        if self.vessel.hydro is not None:
+            if self.thrusters.layout != "custom":
+                raise ValueError("thrusters.layout = 'custom' (with [[thrusters.custom]]) for an imported vessel.hydro")
+            if self.wind.speed > 0 and self.vessel.wind_areas is None:
+                raise ValueError("vessel.wind_areas for wind.speed > 0 with an imported vessel.hydro")
+        return self
+
     @field_validator("setpoints")
     @classmethod
     def _setpoints(cls, v: list[SetpointEntry]) -> list[SetpointEntry]:
@@ -249,6 +293,35 @@ class DpScenario(ConfigModel):
         if not ts or ts[0] != 0.0 or any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
             raise ValueError(f"t_start strictly increasing from 0 (got {ts})")
         return v
+
+
+def hydro_path(hydro: str, source: str | None) -> Path:
+    """``[vessel] hydro`` resolved against the scenario file's folder (against the working folder
+    when the scenario has no file)."""
+    p = Path(hydro)
+    if not p.is_absolute() and source:
+        p = Path(source).parent / p
+    return p
+
+
+def imported_vessel(v: VesselSection, source: str | None) -> Vessel3:
+    """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel)."""
+    from marine.hydro.vessel import horizontal_vessel, load_hydro, mass_matrix
+
+    assert v.hydro is not None and v.length is not None
+    data = load_hydro(
+        hydro_path(v.hydro, source),
+        m_rb=mass_matrix(v.mass, v.cog, v.radii_of_gyration),
+        symmetry_tol=v.symmetry_tol,
+    )
+    return horizontal_vessel(
+        data,
+        name=Path(v.hydro).stem,
+        length=v.length,
+        added_mass=v.added_mass,
+        omega_low=v.low_frequency,
+        d_user=np.diag(v.damping),
+    )
 
 
 def _thrusters(sc: DpScenario) -> Thrusters:
@@ -283,9 +356,10 @@ def _controller(sc: DpScenario, vessel: Vessel3) -> PidController:
     return PidController.from_bandwidth(vessel, omega, c.zeta, c.feedback, c.filter_time_constant)
 
 
-def _parts(sc: DpScenario, seed: int) -> tuple[tuple[Any, ...], dict[str, Any]]:
-    """Positional and keyword arguments of :func:`marine.sim.simulate` for ``sc`` and ``seed``."""
-    vessel = Vessel3.builtin(sc.vessel.model)
+def _parts(sc: DpScenario, seed: int, source: str | None = None) -> tuple[tuple[Any, ...], dict[str, Any]]:
+    """Positional and keyword arguments of :func:`marine.sim.simulate` for ``sc`` and ``seed``
+    (``source``: the scenario file, against which ``[vessel] hydro`` is resolved)."""
+    vessel = Vessel3.builtin(sc.vessel.model) if sc.vessel.hydro is None else imported_vessel(sc.vessel, source)
     bank = _thrusters(sc)
     ctrl = _controller(sc, vessel)
     wm = sc.wave_motion
@@ -341,9 +415,9 @@ def _parts(sc: DpScenario, seed: int) -> tuple[tuple[Any, ...], dict[str, Any]]:
     return (vessel, bank, ctrl, env, sp), kwargs
 
 
-def build(sc: DpScenario, seed: int) -> SimResult:
+def build(sc: DpScenario, seed: int, source: str | None = None) -> SimResult:
     """Runs a validated scenario with ``seed``; returns the channels."""
-    args, kwargs = _parts(sc, seed)
+    args, kwargs = _parts(sc, seed, source)
     return simulate(*args, **kwargs)
 
 
@@ -458,14 +532,14 @@ def check(data: dict[str, Any], seed: int | None, source: str) -> None:
     """``marine validate``: validate and build every model object (vessel, thrusters, controller,
     environment, sensors) without simulating."""
     sc = validate(DpScenario, data, source=source)
-    _parts(sc, sc.run.seed if seed is None else seed)
+    _parts(sc, sc.run.seed if seed is None else seed, source)
 
 
 def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
     """Validate a ``dp`` scenario, simulate, write tables, plots and ``summary.md`` into ``out``."""
     sc = validate(DpScenario, data, source=source)
     s = sc.run.seed if seed is None else seed
-    res = build(sc, s)
+    res = build(sc, s, source)
     out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
     if sc.output.parquet:
@@ -486,7 +560,8 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
     lines = [
         f"# {sc.title}",
         "",
-        f"Scenario `{source}`, seed {s}, vessel `{sc.vessel.model}`, {sc.run.duration:g} s at dt = {sc.run.dt:g} s, "
+        f"Scenario `{source}`, seed {s}, vessel `{sc.vessel.hydro or sc.vessel.model}`, "
+        f"{sc.run.duration:g} s at dt = {sc.run.dt:g} s, "
         f"controller every {sc.run.control_dt:g} s.",
         "",
         f"Metrics from t = {t_settle:g} s (ISE = 1/(tf - t0) int e^2 dt, thesis Ch. 5):",

@@ -62,6 +62,9 @@ def _bundled() -> dict[str, dict[str, Any]]:
     for p in sorted((ROOT / "scenarios").glob("*.toml")):
         with p.open("rb") as f:
             out[p.stem] = tomllib.load(f)
+        hydro = out[p.stem].get("vessel", {}).get("hydro")
+        if isinstance(hydro, str):  # relative to the bundled file; the cases are written elsewhere
+            out[p.stem]["vessel"]["hydro"] = str((p.parent / hydro).resolve())
     thesis_kind = {"dp_cybership3": "dp", "fin_rudder_roll_damping": "fin_rudder", "sea_states": "waves"}
     for p in sorted((ROOT / "data" / "thesis").glob("*.toml")):
         with p.open("rb") as f:

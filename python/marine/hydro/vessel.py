@@ -80,6 +80,8 @@ def load_hydro(
 
 def _load(p: Path, m_rb: F64 | None, symmetry_tol: float) -> HydroData:
     if p.suffix == ".nc":
+        if not p.is_file():
+            raise ConfigError(f"vessel.hydro: expected an existing Capytaine .nc file, got {str(p)!r}")
         try:
             return read_capytaine(p, m_rb=m_rb, symmetry_tol=symmetry_tol)
         except ConfigError as e:
