@@ -78,7 +78,10 @@ class VesselSection(ConfigModel):
 
     model: Literal["supply", "osv", "cybership3"] = "supply"
     hydro: str | None = Field(
-        None, description="Capytaine .nc file or WAMIT stem, relative to the scenario file (replaces model)"
+        None,
+        min_length=1,
+        max_length=4096,
+        description="Capytaine .nc file or WAMIT stem, relative to the scenario file (replaces model)",
     )
     length: float | None = Field(None, gt=0, le=1e4, description="hull length, m (with hydro)")
     added_mass: Literal["low_frequency", "infinite"] = Field(
@@ -100,7 +103,7 @@ class VesselSection(ConfigModel):
     radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
         None, min_length=3, max_length=3, description="about the CG, m"
     )
-    symmetry_tol: float = Field(5e-2, ge=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
+    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
     eta0: list[Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[N m, E m, psi]"
     )

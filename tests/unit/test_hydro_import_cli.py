@@ -143,6 +143,11 @@ def test_missing_file_and_failed_fit_leave_nothing(capsys: pytest.CaptureFixture
     out = tmp_path / "r"
     code, err = _marine(capsys, "vessel", "import", str(tmp_path / "nope"), "--out", str(out))
     assert code == 2 and re.match(r"error: vessel\.hydro: expected a Capytaine \.nc file", err), err
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(b"not a netcdf file")
+    code, err = _marine(capsys, "vessel", "import", str(bad), "--out", str(out))
+    assert code == 2 and re.match(r"error: vessel\.hydro '.*bad\.nc': capytaine\.file: expected a NetCDF", err), err
+    bad.unlink()
     code, err = _marine(
         capsys,
         "vessel",

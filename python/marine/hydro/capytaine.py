@@ -62,8 +62,17 @@ def read_capytaine(
         path = Path(source)
         if not path.is_file():
             raise ConfigError(f"capytaine.file: expected an existing NetCDF file, got {str(path)!r}")
+        with path.open("rb") as f:
+            magic = f.read(8)
+        # the netCDF C library can crash the process on a damaged file: only known headers reach it
+        if not (magic[:3] == b"CDF" or magic == b"\x89HDF\r\n\x1a\n"):
+            raise ConfigError(
+                f"capytaine.file: expected a NetCDF dataset (CDF or HDF5 header), got {str(path)!r} "
+                f"starting with {magic!r}"
+            )
         try:
-            ds = xr.open_dataset(path).load()
+            with xr.open_dataset(path) as src:  # closed here: a handle left to the GC crashed a later open
+                ds = src.load()
         except (OSError, ValueError) as e:
             raise ConfigError(f"capytaine.file: expected a NetCDF dataset, got {str(path)!r} ({e})") from None
     else:

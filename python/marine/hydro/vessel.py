@@ -71,11 +71,12 @@ def load_hydro(
     try:
         return _load(Path(path), m_rb, symmetry_tol)
     except ConfigError as e:
-        if "expected a symmetric matrix within" in str(e):
-            raise ConfigError(
-                f"{e} (vessel.symmetry_tol = {symmetry_tol:g}: raise it to accept the source's asymmetry)"
-            ) from None
-        raise
+        msg = str(e)
+        if msg.startswith("vessel."):
+            raise
+        if "expected a symmetric matrix within" in msg:
+            msg += f" (vessel.symmetry_tol = {symmetry_tol:g}: raise it to accept the source's asymmetry)"
+        raise ConfigError(f"vessel.hydro {str(path)!r}: {msg}") from None
 
 
 def _load(p: Path, m_rb: F64 | None, symmetry_tol: float) -> HydroData:
