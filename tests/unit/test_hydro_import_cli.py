@@ -178,3 +178,18 @@ def test_default_symmetry_tolerance_refuses_the_barge_and_says_which_option(
     assert len(lines) == 1 and "expected a symmetric matrix within 0.05" in lines[0], err
     assert "vessel.symmetry_tol = 0.05" in lines[0]
     assert not out.exists()
+
+
+def test_bundled_database_by_name_and_a_local_file_wins(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from marine import ConfigError
+    from marine.hydro.vessel import load_hydro
+
+    monkeypatch.chdir(tmp_path)
+    by_name = load_hydro("box_barge", symmetry_tol=0.2)
+    by_path = read_capytaine(BARGE, symmetry_tol=0.2)
+    assert np.array_equal(np.asarray(by_name.omega), np.asarray(by_path.omega))
+    assert np.array_equal(np.asarray(by_name.added_mass), np.asarray(by_path.added_mass))
+    # a file of that name in the working folder is read instead (here: not NetCDF, so refused)
+    (tmp_path / "box_barge.nc").write_bytes(b"not a netcdf file")
+    with pytest.raises(ConfigError, match="box_barge.nc"):
+        load_hydro("box_barge.nc", symmetry_tol=0.2)

@@ -69,7 +69,7 @@ def load_hydro(
     """A database from a Capytaine NetCDF file (``*.nc``) or a WAMIT stem (``stem`` with ``stem.1``,
     ``stem.3``, ``stem.hst``). ``m_rb`` overrides the file's inertia (required for WAMIT, which has none)."""
     try:
-        return _load(Path(path), m_rb, symmetry_tol)
+        return _load(_bundled(Path(path)), m_rb, symmetry_tol)
     except ConfigError as e:
         msg = str(e)
         if msg.startswith("vessel."):
@@ -77,6 +77,18 @@ def load_hydro(
         if "expected a symmetric matrix within" in msg:
             msg += f" (vessel.symmetry_tol = {symmetry_tol:g}: raise it to accept the source's asymmetry)"
         raise ConfigError(f"vessel.hydro {str(path)!r}: {msg}") from None
+
+
+#: Databases shipped with marine (``marine/data/hydro``), usable by name (``box_barge``).
+BUNDLED_HYDRO = Path(__file__).resolve().parent.parent / "data" / "hydro"
+
+
+def _bundled(p: Path) -> Path:
+    """``p`` itself when it exists (a local file wins), else a bundled database of that name."""
+    if p.exists() or any(Path(f"{p}{ext}").exists() for ext in _WAMIT_EXT) or len(p.parts) != 1:
+        return p
+    candidate = BUNDLED_HYDRO / (p.name if p.suffix == ".nc" else f"{p.name}.nc")
+    return candidate if candidate.is_file() else p
 
 
 def _load(p: Path, m_rb: F64 | None, symmetry_tol: float) -> HydroData:
