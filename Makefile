@@ -8,7 +8,7 @@ BIN := $(VENV)/bin
 export MPLBACKEND := Agg
 export CARGO_TERM_COLOR := never
 
-.PHONY: demo check venv develop rust-checks rust-test py-test docs examples lint bench reproduce wheel wheel-smoke
+.PHONY: demo check check-rust check-py venv develop rust-checks rust-test py-test docs examples examples-rust lint bench reproduce wheel wheel-smoke
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -43,13 +43,33 @@ py-test: develop
 docs: develop
 	NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true $(BIN)/mkdocs build --strict
 
-check: rust-checks rust-test py-test docs examples wheel-smoke
+# Two chains side by side on two cores: the Rust chain (clippy, cargo test, the Rust examples; all in
+# target/debug) and the Python chain (the release build, pytest, the docs, the wheel smoke; target/release).
+# Cargo locks each profile directory separately, so the chains never wait on each other, and each fills the
+# core the other leaves idle (the fat-LTO link and pytest are single-threaded). Lines of the two chains
+# interleave in the log; each line is whole. Within a chain the steps run in order.
+check:
+	$(MAKE) -j2 --output-sync=line check-rust check-py
+
+check-rust:
+	$(MAKE) rust-checks
+	$(MAKE) rust-test
+	$(MAKE) examples-rust
+
+check-py:
+	$(MAKE) py-test
+	$(MAKE) docs
+	$(MAKE) wheel-smoke
 
 # The paired examples (examples/rust/<feature>.rs and examples/python/<feature>.py), short horizons.
+# `make check` runs the Rust ones (`examples-rust`, with the test profile that `cargo test` has already
+# built them with); pytest runs the Python ones (tests/docs/test_examples.py).
 EXAMPLES := waves allocation capability
-examples: develop
-	for e in $(EXAMPLES); do cargo run -q -p marine-core --example $$e > /dev/null || exit 1; \
-		$(BIN)/python examples/python/$$e.py > /dev/null || exit 1; done
+examples: develop examples-rust
+	for e in $(EXAMPLES); do $(BIN)/python examples/python/$$e.py > /dev/null || exit 1; done
+
+examples-rust:
+	for e in $(EXAMPLES); do cargo run -q --profile test -p marine-core --example $$e > /dev/null || exit 1; done
 
 # The abi3 wheel and the sdist, into dist/.
 wheel: venv

@@ -30,14 +30,14 @@ from typing import Any
 import numpy as np
 import pytest
 
-from marine.sim import PidController, VesselBatch, simulate
+from marine.sim import Pid, VesselBatch, simulate
 from marine.vessels import supply, thrusters_for
 
 pytestmark = pytest.mark.benchmark
 
 V = supply()
 TH = thrusters_for("supply")
-PID = PidController.from_bandwidth(V, [0.05, 0.05, 0.06], 0.9)
+PID = Pid.from_bandwidth(V, [0.05, 0.05, 0.06], 0.9)
 MINV = np.linalg.inv(V.M)
 D = V.D
 X0 = np.array([1.0, -2.0, 0.3, 0.5, -0.1, 0.01])

@@ -30,6 +30,7 @@ def integrate_linear(A: _F64, x0: _F64, h: float, n_steps: int, method: Literal[
 # ---- environment (environment.rs) --------------------------------------------------------
 
 _B = npt.NDArray[np.bool_]
+_Gain3 = float | Sequence[float] | Sequence[Sequence[float]] | _F64
 
 @final
 class Spectrum:
@@ -385,32 +386,6 @@ def froude_scale(mat: _F64, lam: float, is_damping: bool) -> _F64: ...
 
 # ---- sim (sim.rs) ------------------------------------------------------------------------
 @final
-class PidController:
-    def __new__(
-        cls,
-        kp: float | Sequence[float],
-        ki: float | Sequence[float],
-        kd: float | Sequence[float],
-        integral_limit: float | Sequence[float] | None = None,
-        feedback: str = "state",
-        filter_time_constant: float = 10.0,
-    ) -> PidController: ...
-    @staticmethod
-    def from_bandwidth(
-        vessel: Vessel3,
-        omega_n: float | Sequence[float],
-        zeta: float | Sequence[float] = ...,
-        feedback: str = "state",
-        filter_time_constant: float = 10.0,
-    ) -> PidController: ...
-    @property
-    def kp(self) -> list[float]: ...
-    @property
-    def ki(self) -> list[float]: ...
-    @property
-    def kd(self) -> list[float]: ...
-
-@final
 class BasicEnvironment:
     def __new__(
         cls,
@@ -468,7 +443,7 @@ class DpJob:
         cls,
         vessel: Vessel3,
         thrusters: Thrusters,
-        controller: PidController,
+        controller: Pid,
         environment: BasicEnvironment,
         setpoints: _F64,
         *,
@@ -855,11 +830,61 @@ class ReferenceFilter:
 
 @final
 class Pid:
-    def __new__(cls, kp: _F64, kd: _F64, ki: _F64, h: float) -> Pid: ...
-    def step(self, eta: _F64, nu: _F64, eta_d: _F64, eta_d_dot: _F64, tau_wind_hat: _F64 | None = None) -> _F64: ...
+    def __new__(
+        cls,
+        kp: _Gain3,
+        ki: _Gain3,
+        kd: _Gain3,
+        *,
+        h: float | None = None,
+        form: str = "body",
+        integral_limit: float | Sequence[float] | None = None,
+        feedback: str = "state",
+        filter_time_constant: float = 10.0,
+    ) -> Pid: ...
+    @staticmethod
+    def from_bandwidth(
+        vessel: Vessel3,
+        omega_n: float | Sequence[float],
+        zeta: float | Sequence[float] = ...,
+        *,
+        h: float | None = None,
+        feedback: str = "state",
+        filter_time_constant: float = 10.0,
+    ) -> Pid: ...
+    @staticmethod
+    def pole_placement(
+        M: _F64,
+        D: _F64,
+        w_n: float | Sequence[float],
+        zeta: float | Sequence[float],
+        *,
+        h: float | None = None,
+        integral_ratio: float = 0.1,
+        feedback: str = "state",
+        filter_time_constant: float = 10.0,
+    ) -> Pid: ...
+    def step(
+        self,
+        eta: Sequence[float] | _F64,
+        nu: Sequence[float] | _F64,
+        eta_d: Sequence[float] | _F64,
+        eta_d_dot: Sequence[float] | _F64 | None = None,
+        tau_wind_hat: Sequence[float] | _F64 | None = None,
+    ) -> _F64: ...
     @property
     def integral(self) -> _F64: ...
     def reset(self) -> None: ...
+    @property
+    def kp(self) -> _F64: ...
+    @property
+    def ki(self) -> _F64: ...
+    @property
+    def kd(self) -> _F64: ...
+    @property
+    def form(self) -> str: ...
+    @property
+    def h(self) -> float | None: ...
 
 # ---- alloc (alloc.rs) --------------------------------------------------------------------
 _AllocStep = tuple[_F64, _F64, _F64, _F64, list[bool], float]

@@ -52,7 +52,7 @@ from marine.config import (
 from marine.errors import ConfigError, NumericalError
 from marine.metrics import dp_metrics
 from marine.runners import RunResult
-from marine.sim import BasicEnvironment, PidController, SensorSpec, SimResult, simulate
+from marine.sim import BasicEnvironment, Pid, SensorSpec, SimResult, simulate
 from marine.sweep.engine import RunOutput
 from marine.sweep.spec import RunSpec, apply_overrides
 from marine.vessels import Thrusters, Vessel3, thrusters_for
@@ -351,12 +351,19 @@ def _thrusters(sc: DpScenario) -> Thrusters:
     return bank
 
 
-def _controller(sc: DpScenario, vessel: Vessel3) -> PidController:
+def _controller(sc: DpScenario, vessel: Vessel3) -> Pid:
     c = sc.controller
     if c.kp is not None and c.ki is not None and c.kd is not None:
-        return PidController(c.kp, c.ki, c.kd, c.integral_limit, c.feedback, c.filter_time_constant)
+        return Pid(
+            c.kp,
+            c.ki,
+            c.kd,
+            integral_limit=c.integral_limit,
+            feedback=c.feedback,
+            filter_time_constant=c.filter_time_constant,
+        )
     omega = c.omega_n if c.omega_n is not None else [0.08, 0.08, 0.08]
-    return PidController.from_bandwidth(vessel, omega, c.zeta, c.feedback, c.filter_time_constant)
+    return Pid.from_bandwidth(vessel, omega, c.zeta, feedback=c.feedback, filter_time_constant=c.filter_time_constant)
 
 
 def _parts(sc: DpScenario, seed: int, source: str | None = None) -> tuple[tuple[Any, ...], dict[str, Any]]:

@@ -4,8 +4,9 @@
 first-order dynamics and faults, the built-in environment (constant current, eq 4.3 bias,
 eq 4.4 wave-frequency motion added to the output), GNSS/compass (and optional velocity)
 sensors at their own rates, and a controller sampled every ``control_dt``. The controller is
-either the built-in :class:`PidController` or any Python callable ``f(meas) -> (thrust, alpha)``
-(called once per control sample from the Rust loop; much slower than a Rust controller).
+either the built-in PID (:class:`marine.dp.Pid`, also ``marine.sim.Pid``) or any Python callable
+``f(meas) -> (thrust, alpha)`` (called once per control sample from the Rust loop; much slower
+than a Rust controller).
 
 ``meas`` given to a Python controller is a dict with ``k``, ``t``, ``eta_m`` (measured
 [N, E, psi] incl. WF motion and noise), ``eta_new`` (which entries are fresh), ``nu_m``,
@@ -40,7 +41,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import BasicEnvironment, PidController, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine._core import BasicEnvironment, Pid, SensorSpec, Thrusters, Vessel3, VesselBatch
 from marine.errors import ConfigError
 from marine.results import Result
 
@@ -50,7 +51,7 @@ if TYPE_CHECKING:
 __all__ = [
     "BasicEnvironment",
     "BatchResult",
-    "PidController",
+    "Pid",
     "SensorSpec",
     "SimResult",
     "VesselBatch",
@@ -59,7 +60,21 @@ __all__ = [
 ]
 
 _F = npt.NDArray[np.float64]
-ControllerLike = PidController | Callable[[dict[str, Any]], tuple[Any, Any]]
+ControllerLike = Pid | Callable[[dict[str, Any]], tuple[Any, Any]]
+
+
+def __getattr__(name: str) -> Any:
+    # `PidController` was the name of the simulation's PID before the one `marine.dp.Pid`
+    if name == "PidController":
+        import warnings
+
+        warnings.warn(
+            "marine.sim.PidController is marine.dp.Pid (one PID class): use Pid(kp, ki, kd, ...)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return Pid
+    raise AttributeError(f"module 'marine.sim' has no attribute {name!r}")
 
 
 @dataclass(frozen=True, repr=False)
@@ -75,10 +90,10 @@ class SimResult(Result, Mapping[str, _F]):
 
     Examples
     --------
-    >>> from marine.sim import PidController, simulate
+    >>> from marine.sim import Pid, simulate
     >>> from marine.vessels import Thrusters, Vessel3
     >>> v = Vessel3.builtin("supply")
-    >>> r = simulate(v, Thrusters.supply_table_4_1(0.0, 0.0), PidController.from_bandwidth(v, 0.08),
+    >>> r = simulate(v, Thrusters.supply_table_4_1(0.0, 0.0), Pid.from_bandwidth(v, 0.08),
     ...              dt=0.1, control_dt=0.1, duration=2.0)
     >>> float(r["t"][-1]), r.to_pandas().shape[0]
     (2.0, 21)
@@ -181,7 +196,7 @@ def simulate(
     ----------
     vessel : 3-DOF model
     thrusters : thruster bank (copied; faults added to it apply)
-    controller : :class:`PidController` or callable ``f(meas: dict) -> (thrust (n,), alpha (n,))``;
+    controller : :class:`marine.dp.Pid` or callable ``f(meas: dict) -> (thrust (n,), alpha (n,))``;
         ``meas`` and its arrays are reused between calls (valid only during the call)
     environment : built-in environment (default: calm, no current)
     setpoints : rows ``[t_start s, north m, east m, psi rad]``, first ``t_start <= 0``
@@ -209,7 +224,7 @@ def simulate(
     --------
     >>> from marine.vessels import supply, thrusters_for
     >>> v = supply()
-    >>> ctrl = PidController.from_bandwidth(v, [0.05, 0.05, 0.06], 0.9)
+    >>> ctrl = Pid.from_bandwidth(v, [0.05, 0.05, 0.06], 0.9)
     >>> tau = np.tile([2e4, 0.0, 0.0], (1001, 1))  # 20 kN surge push, every step of 100 s at 0.1 s
     >>> r = simulate(v, thrusters_for("supply"), ctrl, dt=0.1, control_dt=0.1, duration=100.0, tau_ext=tau)
     >>> float(r["tau_env_x"][-1])
@@ -296,7 +311,7 @@ def _rows(name: str, x: npt.ArrayLike | None, n: int, width: int) -> list[_F | N
 def simulate_batch(
     vessel: Vessel3 | Sequence[Vessel3],
     thrusters: Thrusters | Sequence[Thrusters],
-    controller: PidController | Sequence[PidController],
+    controller: Pid | Sequence[Pid],
     environment: BasicEnvironment | Sequence[BasicEnvironment] | None = None,
     setpoints: npt.ArrayLike | None = None,
     *,
@@ -344,7 +359,7 @@ def simulate_batch(
     --------
     >>> from marine.vessels import supply, thrusters_for
     >>> v = supply()
-    >>> pid = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    >>> pid = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     >>> env = BasicEnvironment(bias_noise=[500.0, 500.0, 5e3])
     >>> b = simulate_batch(v, thrusters_for("supply"), pid, env, seeds=np.arange(4), dt=0.1, control_dt=0.5,
     ...                    duration=300.0, eta0=[2.0, -1.0, 0.05])

@@ -18,7 +18,7 @@ import pytest
 from marine import config, results, waves
 from marine.capability import CapabilityResult, TimeDomainResult, run_capability
 from marine.rrd import DiscreteController, RollPlant, RrdController, TransferFunction, tf
-from marine.sim import BasicEnvironment, PidController, SimResult
+from marine.sim import BasicEnvironment, Pid, SimResult
 from marine.vessels import Thruster, Thrusters, Vessel3
 
 #: Public classes a new user meets first, and whether they are Rust classes.
@@ -26,7 +26,7 @@ CLASSES: list[tuple[Any, bool]] = [
     (Vessel3, True),
     (Thruster, True),
     (Thrusters, True),
-    (PidController, True),
+    (Pid, True),
     (BasicEnvironment, True),
     (waves.Spectrum, True),
     (waves.WaveField, True),
@@ -65,7 +65,8 @@ def test_help_shows_arguments_units_and_an_example(cls: Any, rust: bool) -> None
 def _examples() -> list[tuple[str, Any]]:
     objs: list[tuple[str, Any]] = [(c.__name__, c) for c, _ in CLASSES]
     objs += [
-        ("PidController.from_bandwidth", PidController.from_bandwidth),
+        ("Pid.from_bandwidth", Pid.from_bandwidth),
+        ("Pid.pole_placement", Pid.pole_placement),
         ("WaveField.time_series", waves.WaveField.time_series),
         ("load_toml", config.load_toml),
         ("run_capability", run_capability),

@@ -182,9 +182,16 @@ def _dp_job() -> Any:
 
     return c.DpJob(
         c.Vessel3.builtin("supply"), c.Thrusters.supply_table_4_1(0.0, 0.0),
-        c.PidController([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8]), c.BasicEnvironment(),
+        c.Pid([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8]), c.BasicEnvironment(),
         np.array([[0.0, 0.0, 0.0, 0.0]]), dt=0.1, control_dt=0.1, duration=5.0,
     )  # fmt: skip
+
+
+def _pid_spec() -> Any:
+    """A Pid without a sample time: the controller of `simulate` at whatever control_dt is drawn."""
+    from marine import _core as c
+
+    return c.Pid([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8])
 
 
 def _azimuth() -> Any:
@@ -272,7 +279,7 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "ReducedModel.jacobian_f": {"x": lambda: np.zeros(5)},
     "ReducedModel.t_hyd": {"x": lambda: np.zeros(5)},
     "ReducedModel.simulate": {"x0": lambda: np.zeros(5)},
-    "Pid.__new__": {"kp": lambda: np.eye(3), "kd": lambda: np.eye(3), "ki": lambda: np.eye(3)},
+    "Pid.__new__": {"kp": lambda: np.eye(3), "kd": lambda: np.eye(3), "ki": lambda: np.eye(3), "h": lambda: 0.1},
     "ReferenceFilter.__new__": {"omega": lambda: np.full(3, 0.1)},
     "ReferenceFilter.run": {"r": lambda: np.zeros((5, 3))},
     "RaoTable.__new__": {**_RAO, "heading": lambda: np.array([0.0, math.pi])},
@@ -290,7 +297,7 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "ise": {"e": lambda: np.ones(21)},
     "j_6dof": {"eta": lambda: np.zeros(6)},
     "roll_time_series": {"chi": lambda: np.ones(1), "u": lambda: np.ones(1)},
-    "simulate": {"controller": lambda: instance_factories()["PidController"]()},
+    "simulate": {"controller": lambda: _pid_spec()},
     "VesselBatch.step": {
         "x": lambda: np.zeros((8, 6)),
         "tau": lambda: np.ones((8, 3)),
@@ -344,7 +351,9 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "Thrusters": lambda: c.Thrusters.supply_table_4_1(0.0, 0.0),
         "Thruster": lambda: c.Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5, 1.0),
         "WaveSeries": lambda: field().time_series(0.5, 8, with_slope=True),
-        "PidController": lambda: c.PidController([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8]),
+        # h = 1e-3: the sample time of the regression runs in test_api_fuzz.py (simulate and DpJob take
+        # a Pid whose h is None or their control_dt)
+        "Pid": lambda: c.Pid([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8], h=1e-3),
         "BasicEnvironment": lambda: c.BasicEnvironment(),
         "SensorSpec": lambda: c.SensorSpec("gnss", 1.0, [0.1, 0.1]),
         "RudderGeometry": lambda: c.RudderGeometry(),
@@ -358,7 +367,6 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "Ekf": ekf,
         "Dtvsc": lambda: c.Dtvsc(M3, D3, 0.1, np.full(3, 1.0), np.full(3, 0.2), np.full(3, 0.5), np.full(3, 0.1)),
         "ReferenceFilter": lambda: c.ReferenceFilter(np.full(3, 0.1), np.ones(3), 0.1, np.zeros(3)),
-        "Pid": lambda: c.Pid(np.eye(3), np.eye(3), np.eye(3) * 0.1, 0.1),
         "StaticAllocator": lambda: c.StaticAllocator(*geom(), 0.1),
         "DynamicAllocator": lambda: c.DynamicAllocator(*geom(), 0.1, np.ones(3), np.ones(3), np.full(3, 0.7)),
         "QpAllocator": lambda: c.QpAllocator(*geom(), 0.1),

@@ -106,7 +106,7 @@ REGRESSIONS = {
     "dp run of 1e10 steps": (
         "j = api_cases._dp_job()\n"
         "result = _core.simulate(_core.Vessel3.builtin('supply'), _core.Thrusters.supply_table_4_1(0.0, 0.0),"
-        " make['PidController'](), _core.BasicEnvironment(), np.zeros((1, 4)), dt=1e-3, control_dt=1e-3,"
+        " make['Pid'](), _core.BasicEnvironment(), np.zeros((1, 4)), dt=1e-3, control_dt=1e-3,"
         " duration=1e7)",
         "ConfigError",
         "run.duration",

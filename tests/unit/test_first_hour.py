@@ -18,7 +18,7 @@ import pytest
 import marine
 from marine import waves
 from marine.config import bundled_scenarios, load_toml, resolve_scenario
-from marine.sim import BasicEnvironment, PidController
+from marine.sim import BasicEnvironment, Pid, simulate
 from marine.vessels import Thruster, Thrusters, Vessel3, supply
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -66,38 +66,42 @@ def test_readme_python_example_runs_outside_the_source_tree(tmp_path: Path, monk
 
 
 def test_pid_scalar_gains_equal_repeated_gains() -> None:
-    a = PidController(kp=2e5, ki=1e3, kd=3e6, integral_limit=5e4)
-    b = PidController([2e5] * 3, [1e3] * 3, [3e6] * 3, [5e4] * 3)
-    assert (a.kp, a.ki, a.kd) == (b.kp, b.ki, b.kd) == ([2e5] * 3, [1e3] * 3, [3e6] * 3)
-    c = PidController(np.float64(2e5), (1e3, 1e3, 1e3), np.array([3e6, 3e6, 3e6]))
-    assert (c.kp, c.ki, c.kd) == (a.kp, a.ki, a.kd)
+    a = Pid(kp=2e5, ki=1e3, kd=3e6, integral_limit=5e4)
+    b = Pid([2e5] * 3, [1e3] * 3, [3e6] * 3, integral_limit=[5e4] * 3)
+    c = Pid(np.float64(2e5), (1e3, 1e3, 1e3), np.array([3e6, 3e6, 3e6]))
+    d = Pid(np.diag([2e5] * 3), [[1e3, 0, 0], [0, 1e3, 0], [0, 0, 1e3]], 3e6)
+    for p in (b, c, d):
+        for got, want in ((p.kp, a.kp), (p.ki, a.ki), (p.kd, a.kd)):
+            np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(a.kp, np.diag([2e5] * 3))
 
 
 def test_from_bandwidth_scalar_or_per_dof_omega_and_zeta() -> None:
     v = supply()
-    scalar = PidController.from_bandwidth(v, 0.08, 0.9)
-    lists = PidController.from_bandwidth(v, [0.08] * 3, [0.9] * 3)
-    assert (scalar.kp, scalar.kd, scalar.ki) == (lists.kp, lists.kd, lists.ki)
+    scalar = Pid.from_bandwidth(v, 0.08, 0.9)
+    lists = Pid.from_bandwidth(v, [0.08] * 3, [0.9] * 3)
+    for got, want in ((scalar.kp, lists.kp), (scalar.kd, lists.kd), (scalar.ki, lists.ki)):
+        np.testing.assert_array_equal(got, want)
     # per-DOF zeta: kd_i = 2 zeta_i w m_ii - d_ii (pole placement on m s^2 + (d + kd) s + kp)
     zeta = [0.7, 0.9, 1.2]
-    g = PidController.from_bandwidth(v, 0.08, zeta)
+    g = Pid.from_bandwidth(v, 0.08, zeta)
     m = np.diag(v.M)
     d = np.diag(v.linearised_damping())
     np.testing.assert_allclose(
-        g.kd, [max(2 * z * 0.08 * mi - di, 0.0) for z, mi, di in zip(zeta, m, d, strict=True)], rtol=1e-14
+        np.diag(g.kd), [max(2 * z * 0.08 * mi - di, 0.0) for z, mi, di in zip(zeta, m, d, strict=True)], rtol=1e-14
     )
-    np.testing.assert_allclose(g.kp, m * 0.08**2, rtol=1e-14)
+    np.testing.assert_allclose(np.diag(g.kp), m * 0.08**2, rtol=1e-14)
 
 
 @pytest.mark.parametrize(
     ("call", "field"),
     [
-        (lambda: PidController([1.0, 2.0], 0.0, 0.0), "kp"),
-        (lambda: PidController(1.0, "x", 0.0), "ki"),
-        (lambda: PidController(1.0, 0.0, True), "kd"),
-        (lambda: PidController.from_bandwidth(supply(), [0.1] * 4), "omega_n"),
-        (lambda: PidController.from_bandwidth(supply(), 0.1, [0.9, 0.9]), "zeta"),
-        (lambda: PidController.from_bandwidth(supply(), 0.1, -1.0), "zeta[0]"),
+        (lambda: Pid([1.0, 2.0], 0.0, 0.0), "kp"),
+        (lambda: Pid(1.0, "x", 0.0), "ki"),
+        (lambda: Pid(1.0, 0.0, True), "kd"),
+        (lambda: Pid.from_bandwidth(supply(), [0.1] * 4), "omega_n"),
+        (lambda: Pid.from_bandwidth(supply(), 0.1, [0.9, 0.9]), "zeta"),
+        (lambda: Pid.from_bandwidth(supply(), 0.1, -1.0), "zeta[0]"),
         (lambda: BasicEnvironment(wf_w0=[0.8, 0.8]), "wf_w0"),
     ],
 )
@@ -113,10 +117,8 @@ def test_environment_per_dof_scalars() -> None:
     from marine.sim import simulate
 
     kw = {"dt": 0.1, "control_dt": 0.1, "duration": 20.0, "seed": 4}
-    a = simulate(v, th, PidController.from_bandwidth(v, 0.08), BasicEnvironment(wf_sigma=0.5, bias_noise=1e3), **kw)
-    b = simulate(
-        v, th, PidController.from_bandwidth(v, 0.08), BasicEnvironment(wf_sigma=[0.5] * 3, bias_noise=[1e3] * 3), **kw
-    )
+    a = simulate(v, th, Pid.from_bandwidth(v, 0.08), BasicEnvironment(wf_sigma=0.5, bias_noise=1e3), **kw)
+    b = simulate(v, th, Pid.from_bandwidth(v, 0.08), BasicEnvironment(wf_sigma=[0.5] * 3, bias_noise=[1e3] * 3), **kw)
     assert np.array_equal(a.data, b.data)
 
 
@@ -205,16 +207,67 @@ def test_dp_blocks_take_the_same_per_dof_shapes() -> None:
     kp = np.diag(pid_pole_placement(M, D, 0.1, 0.9)[0])
     np.testing.assert_allclose(kp, np.diag(M) * 0.01 * (1 + 2 * 0.9 * 0.1), rtol=1e-12)
     z, e = np.zeros(3), np.array([1.0, -2.0, 0.1])
-    scalar = Pid(1e4, [2e5, 2e5, 2e5], 10.0, 0.1).step(e, z, z)
-    matrix = Pid(1e4 * np.eye(3), 2e5 * np.eye(3), 10.0 * np.eye(3), 0.1).step(e, z, z)
+    scalar = Pid(1e4, 10.0, [2e5, 2e5, 2e5], h=0.1, form="ned").step(e, z, z)
+    matrix = Pid(1e4 * np.eye(3), 10.0 * np.eye(3), 2e5 * np.eye(3), h=0.1, form="ned").step(e, z, z)
     np.testing.assert_array_equal(scalar, matrix)
     a = ReferenceFilter(0.1, 0.9, 0.1).run(np.ones((5, 3)))
     b = ReferenceFilter([0.1] * 3, [0.9] * 3, 0.1).run(np.ones((5, 3)))
     np.testing.assert_array_equal(a[0], b[0])
     for call, field in [
         (lambda: pid_pole_placement(M, D, [0.1, 0.1], 0.9), "w_n"),
-        (lambda: Pid([1.0, 2.0], 1.0, 1.0, 0.1), "kp"),
+        (lambda: Pid([1.0, 2.0], 1.0, 1.0, h=0.1), "kp"),
         (lambda: ReferenceFilter(0.1, [0.9] * 4, 0.1), "zeta"),
     ]:
         with pytest.raises(marine.ConfigError, match=field):
             call()
+
+
+# ----------------------------------------------------------------- 4. one PID class
+
+
+def test_one_pid_class_steps_and_drives_the_simulation() -> None:
+    import marine.dp
+    import marine.sim
+    from marine import _core
+
+    assert marine.sim.Pid is marine.dp.Pid is _core.Pid
+    assert not hasattr(_core, "PidController")
+    with pytest.warns(DeprecationWarning, match=r"marine\.dp\.Pid"):
+        assert marine.sim.PidController is marine.dp.Pid  # type: ignore[attr-defined]
+    # the Pid given to `simulate` is the law the engine runs: stepping the same object from Python
+    # on the logged true state and set point gives the logged force demand, sample for sample
+    v = Vessel3.builtin("supply")
+    th = Thrusters.supply_table_4_1(0.0, 0.0)
+    h = 0.1
+    pid = marine.dp.Pid.from_bandwidth(v, 0.08, h=h)
+    sp = np.array([[0.0, 5.0, -3.0, 0.2]])
+    r = simulate(v, th, pid, BasicEnvironment(current_speed=0.3), sp, dt=h, control_dt=h, duration=60.0)
+    state = np.column_stack([r[c] for c in ("north", "east", "psi", "u", "v", "r")])
+    ref = np.column_stack([r[c] for c in ("north_ref", "east_ref", "psi_ref")])
+    tau = np.column_stack([r[c] for c in ("ctrl_tau_cmd_x", "ctrl_tau_cmd_y", "ctrl_tau_cmd_n")])
+    # row k logs the demand computed at t_k from the state at t_k; the last row (t = duration) is
+    # recorded after the last control step. Same law, same arithmetic: identical numbers.
+    got = np.array([pid.step(x[:3], x[3:], e) for x, e in zip(state[:-1], ref[:-1], strict=True)])
+    np.testing.assert_array_equal(got, tau[:-1])
+    assert np.abs(tau).max() > 1e4  # a real demand, not zeros on both sides
+
+
+def test_pid_forms_and_sample_time_are_checked() -> None:
+    v = Vessel3.builtin("supply")
+    th = Thrusters.supply_table_4_1(0.0, 0.0)
+    ned = Pid.pole_placement(v.M, v.linearised_damping(), 0.08, 0.9)
+    assert ned.form == "ned" and ned.h is None
+    sp = np.array([[0.0, 2.0, 1.0, 0.0]])
+    r = simulate(v, th, ned, None, sp, dt=0.05, control_dt=0.1, duration=600.0)
+    # no disturbance: the NED law's closed loop settles on the set point (poles at 0.08 rad/s)
+    np.testing.assert_allclose([r["north"][-1], r["east"][-1]], [2.0, 1.0], atol=0.05)
+    for call, field in [
+        (lambda: simulate(v, th, Pid(1e5, 0.0, 1e6, h=0.2), None, sp, dt=0.05, control_dt=0.1, duration=1.0), "h"),
+        (lambda: Pid(1e5, 0.0, 1e6, form="ned", integral_limit=1.0), "integral_limit"),
+        (lambda: Pid(1e5, 0.0, 1e6, form="neds"), "form"),
+        (lambda: Pid([[1.0, 2.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], 0.0, 0.0), "kp[0][1]"),
+        (lambda: Pid(1e5, 0.0, 1e6).step([0.0] * 3, [0.0] * 3, [0.0] * 3), "h"),
+    ]:
+        with pytest.raises(marine.ConfigError, match=re.escape(field)):
+            call()
+    assert "form='body'" in repr(Pid(1.0, 2.0, 3.0)).replace('"', "'")

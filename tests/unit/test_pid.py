@@ -43,7 +43,7 @@ def test_pid_law_formula(v: list[float]) -> None:
     a = np.array(v)
     eta, nu, eta_d, eta_d_dot, w = a[:3], a[3:6], a[6:9], a[9:12], a[12:15]
     kp, kd, ki = dp.pid_pole_placement(M, D, 0.1, 0.9, 0.1)
-    pid = dp.Pid(kp, kd, ki, 0.1)
+    pid = dp.Pid(kp, ki, kd, h=0.1, form="ned")
     e = eta - eta_d
     e[2] = np.angle(np.exp(1j * e[2]))
     r = rot(eta[2])
@@ -57,7 +57,7 @@ def test_pid_law_formula(v: list[float]) -> None:
 
 def test_pid_rejects_constant_bias() -> None:
     h = 0.1
-    pid = dp.Pid.pole_placement(M, D, 0.3, 1.0, h, integral_ratio=0.2)
+    pid = dp.Pid.pole_placement(M, D, 0.3, 1.0, h=h, integral_ratio=0.2)
     b_ned = np.array([2.0, -1.0, 0.05])
     eta_d = np.array([2.0, 1.0, 0.3])
     x = np.zeros(6)

@@ -19,7 +19,7 @@ from marine.capability import (
     run_capability,
 )
 from marine.config import load_toml
-from marine.sim import PidController, SimResult, simulate
+from marine.sim import Pid, SimResult, simulate
 from marine.vessels import Thrusters, Vessel3
 
 
@@ -94,7 +94,7 @@ def test_sim_result() -> None:
     r = simulate(
         v,
         Thrusters.supply_table_4_1(0.0, 0.0),
-        PidController.from_bandwidth(v, 0.08),
+        Pid.from_bandwidth(v, 0.08),
         dt=0.1,
         control_dt=0.1,
         duration=5.0,

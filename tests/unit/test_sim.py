@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import marine
-from marine.sim import BasicEnvironment, PidController, SensorSpec, simulate
+from marine.sim import BasicEnvironment, Pid, SensorSpec, simulate
 from marine.vessels import supply, thrusters_for
 
 
@@ -21,7 +21,7 @@ def _pid_run(seed: int, **kw: Any) -> marine.sim.SimResult:
         bias_noise=[300.0, 300.0, 3e3],
         wf_sigma=[1.0, 1.0, 0.02],
     )
-    ctrl = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    ctrl = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     return simulate(v, thrusters_for("supply"), ctrl, env, dt=0.1, control_dt=0.5, duration=600.0, seed=seed, **kw)
 
 
@@ -154,7 +154,7 @@ def test_python_controller_matches_rust_pid_structure_and_errors_propagate() -> 
 def test_grid_errors() -> None:
     v = supply()
     th = thrusters_for("supply")
-    ctrl = PidController.from_bandwidth(v, [0.08, 0.08, 0.08])
+    ctrl = Pid.from_bandwidth(v, [0.08, 0.08, 0.08])
     with pytest.raises(marine.ConfigError, match="run.control_dt"):
         simulate(v, th, ctrl, dt=0.1, control_dt=0.25, duration=10.0)
     with pytest.raises(marine.ConfigError, match=r"setpoints\[0\]\.t_start"):
@@ -175,7 +175,7 @@ def test_grid_errors() -> None:
 def test_memory_bound_2000s_at_100hz() -> None:
     v = supply()
     th = thrusters_for("supply")
-    r = simulate(v, th, PidController.from_bandwidth(v, [0.08] * 3), dt=0.01, control_dt=0.1, duration=2000.0)
+    r = simulate(v, th, Pid.from_bandwidth(v, [0.08] * 3), dt=0.01, control_dt=0.1, duration=2000.0)
     assert r.data.shape == (200001, len(r.names))
     per_30 = r.data.nbytes / len(r.names) * 30
     assert per_30 < 100e6
@@ -202,7 +202,7 @@ def test_azimuth_vessels_reach_setpoint(name: str, omega: float, vc: float, tol:
 
     v = Vessel3.builtin(name)
     th = thrusters_for(name)
-    ctrl = PidController.from_bandwidth(v, [omega] * 3, 0.9)
+    ctrl = Pid.from_bandwidth(v, [omega] * 3, 0.9)
     env = BasicEnvironment(current_speed=vc, current_direction=0.5)
     sp = np.array([[0.0, 0.0, 0.0, 0.0], [100.0, 2.0, 1.0, np.deg2rad(20.0)]])
     r = simulate(v, th, ctrl, env, sp, dt=0.05, control_dt=0.1, duration=800.0, eta0=np.array([1.0, -1.0, 0.2]))
@@ -284,7 +284,7 @@ def test_measured_feedback_pid_filters_wave_motion() -> None:
     # feedback on low-passed GNSS/compass (with WF motion): holds the set-point within the WF amplitude
     v = supply()
     env = BasicEnvironment(current_speed=0.2, wf_sigma=[1.5, 1.5, 0.02])
-    ctrl = PidController.from_bandwidth(v, [0.04, 0.04, 0.04], 1.0, feedback="measured", filter_time_constant=4.0)
+    ctrl = Pid.from_bandwidth(v, [0.04, 0.04, 0.04], 1.0, feedback="measured", filter_time_constant=4.0)
     r = simulate(
         v, thrusters_for("supply"), ctrl, env, dt=0.1, control_dt=0.5, duration=1500.0, eta0=np.array([4.0, 3.0, 0.1])
     )

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import marine
-from marine.sim import BasicEnvironment, PidController, Vessel3, VesselBatch, simulate, simulate_batch
+from marine.sim import BasicEnvironment, Pid, Vessel3, VesselBatch, simulate, simulate_batch
 from marine.vessels import supply, thrusters_for
 
 
@@ -98,7 +98,7 @@ def test_vessel_batch_equals_single_steps_and_checks_inputs() -> None:
 def _pid_case(**kw: Any) -> marine.sim.SimResult:
     v = supply()
     env = BasicEnvironment(current_speed=0.3, bias_mean=[5e4, -3e4, 1e6], bias_noise=[300.0, 300.0, 3e3])
-    ctrl = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    ctrl = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     return simulate(v, thrusters_for("supply"), ctrl, env, dt=0.1, control_dt=0.5, duration=200.0, seed=2, **kw)
 
 
@@ -152,7 +152,7 @@ def test_constant_external_load_gives_the_linear_steady_state() -> None:
 def test_external_load_on_the_grid_equals_the_same_load_at_its_own_times() -> None:
     # a load linear in time: grid samples and two end samples describe the same function
     v = supply()
-    ctrl = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    ctrl = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     dt, duration = 0.1, 100.0
     t = np.arange(round(duration / dt) + 1) * dt
     f = np.column_stack([1e3 * t, -5e2 * t, 2e3 * t])
@@ -183,7 +183,7 @@ def test_external_load_on_the_grid_equals_the_same_load_at_its_own_times() -> No
 )
 def test_bad_external_loads_are_config_errors(kw: dict[str, Any], match: str) -> None:
     v = supply()
-    ctrl = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    ctrl = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     with pytest.raises(marine.ConfigError, match=match):
         simulate(v, thrusters_for("supply"), ctrl, dt=0.1, control_dt=0.5, duration=100.0, **kw)
 
@@ -191,7 +191,7 @@ def test_bad_external_loads_are_config_errors(kw: dict[str, Any], match: str) ->
 def test_batch_metrics_equal_single_runs_and_any_thread_count() -> None:
     v = supply()
     th = thrusters_for("supply")
-    pid = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    pid = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     env = BasicEnvironment(bias_noise=[500.0, 500.0, 5e3], wf_sigma=[0.5, 0.5, 0.01])
     kw: dict[str, Any] = {"dt": 0.1, "control_dt": 0.5, "duration": 300.0}
     eta0 = np.array([[2.0, -1.0, 0.05], [0.0, 1.0, 0.0], [1.0, 1.0, -0.1]])
@@ -218,7 +218,7 @@ def test_batch_metrics_equal_single_runs_and_any_thread_count() -> None:
 
 def test_batch_rejects_bad_inputs() -> None:
     v = supply()
-    pid = PidController.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
+    pid = Pid.from_bandwidth(v, [0.08, 0.08, 0.08], 0.9)
     kw: dict[str, Any] = {"dt": 0.1, "control_dt": 0.5, "duration": 50.0}
     with pytest.raises(marine.ConfigError, match="seeds"):
         simulate_batch(v, thrusters_for("supply"), pid, seeds=[-1], **kw)

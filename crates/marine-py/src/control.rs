@@ -1,15 +1,17 @@
 //! Bindings of `marine_core::control`: DTVSC, reference filter, velocity reference, PID.
 
 use marine_core::control::{
-    self, Dtvsc as CoreDtvsc, DtvscConfig, IntegralMode, Pid as CorePid, PidConfig, PidGains,
+    self, Dtvsc as CoreDtvsc, DtvscConfig, IntegralMode, Pid as CorePid, PidConfig, PidForm, PidGains,
     ReferenceFilter as CoreRef,
 };
+use marine_core::dpsystem::{EstimatorSpec, LowPass};
 use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{smat, svec, to_py1, to_py2, to_py2_raw};
+use crate::convert::{Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
+use crate::vessel::PyVessel3;
 
 fn v3<'py>(py: Python<'py>, v: &Vector3<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, v.as_slice().to_vec())
@@ -255,54 +257,303 @@ fn pid_pole_placement<'py>(
     Ok((to_py2(py, &g.kp)?, to_py2(py, &g.kd)?, to_py2(py, &g.ki)?))
 }
 
-/// Nonlinear MIMO PID DP controller with optional wind feed-forward.
+/// `"body"` (station keeping with anti-windup) or `"ned"` (the thesis' nonlinear MIMO PID).
+fn pid_form(form: &str, integral_limit: Option<PerDof<3>>) -> PyResult<PidForm> {
+    match (form, integral_limit) {
+        ("body", lim) => {
+            Ok(PidForm::Body { integral_limit: lim.map_or(Vector3::repeat(f64::INFINITY), |l| l.vector()) })
+        }
+        ("ned", None) => Ok(PidForm::Ned),
+        ("ned", Some(_)) => Err(config_err(
+            "integral_limit",
+            "a limit with form = 'ned'",
+            "None: the NED form has no anti-windup clamp (use form = 'body')",
+        )),
+        (other, _) => Err(config_err("form", other, "'body' or 'ned'")),
+    }
+}
+
+/// `"state"` (true LF state) or `"measured"` (low-pass of time constant `filter_time_constant`).
+fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpec> {
+    LowPass::new(filter_time_constant, 1.0).py()?;
+    match name {
+        "state" => Ok(EstimatorSpec::State),
+        "measured" => Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant }),
+        other => Err(config_err("feedback", other, "'state' or 'measured'")),
+    }
+}
+
+/// The one PID of marine: a controller block you can step, and the controller of
+/// :func:`marine.sim.simulate` (the law of the built-in station keeping, with pseudo-inverse
+/// allocation).
+///
+/// Two forms of the law (``form``):
+///
+/// * ``"body"`` (default): body-frame station keeping with anti-windup,
+///   ``tau = -(Kp R^T e + Ki int R^T e dt + Kd nu)``; diagonal gains;
+///   ``|Ki_ii int e_i| <= integral_limit_i``.
+/// * ``"ned"``: the thesis' nonlinear MIMO PID,
+///   ``tau = -(Kp R^T e + Kd R^T e_dot + Ki R^T int e) - tau_wind_hat`` with the integral kept in NED
+///   and ``e_dot = R nu - eta_d_dot``; full gain matrices; no anti-windup.
+///
+/// ``e = eta - eta_d`` (NED, heading wrapped). Forward-Euler integral with sample time ``h``.
+///
+/// Constructor arguments
+/// ---------------------
+/// kp, ki, kd : float, sequence of 3 floats or (3, 3) matrix
+///     Proportional (N/m, N/m, N m/rad), integral (N/(m s), N/(m s), N m/(rad s)) and derivative
+///     (N s/m, N s/m, N m s/rad) gains, body frame: one value for every DOF, one per DOF (a
+///     diagonal matrix) or a full matrix (``form = "ned"`` only).
+/// h : float, optional
+///     Sample time of the integral, s (> 0). Needed by :meth:`step`; in ``simulate`` the
+///     controller runs at ``control_dt`` (``h``, when given, must equal it).
+/// form : {"body", "ned"}
+///     The law, see above.
+/// integral_limit : float or sequence of 3 floats, optional
+///     Anti-windup bound of the integral force per DOF, N, N, N m (``form = "body"``; default
+///     ``inf``: none).
+/// feedback : {"state", "measured"}
+///     What ``simulate`` feeds the law: the true low-frequency state, or the measurements
+///     low-passed with ``filter_time_constant``.
+/// filter_time_constant : float
+///     s (> 0).
+///
+/// Raises
+/// ------
+/// ConfigError
+///     A negative or non-finite gain, a shape that is not a scalar, 3 values or 3 x 3, a
+///     non-diagonal gain with ``form = "body"``, an unknown form or feedback.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> from marine.dp import Pid
+/// >>> pid = Pid(kp=1e5, ki=1e3, kd=[1e6, 1e6, 1e8], h=0.1)
+/// >>> np.diag(pid.kp).tolist()
+/// [100000.0, 100000.0, 100000.0]
+/// >>> # 1 m north of the set point: -(kp e + ki h e) = -(1e5 + 1e3 * 0.1) N in surge
+/// >>> float(pid.step(eta=[1.0, 0.0, 0.0], nu=[0.0, 0.0, 0.0], eta_d=[0.0, 0.0, 0.0])[0])
+/// -100100.0
 #[pyclass(module = "marine._core")]
-struct Pid {
-    inner: CorePid,
+pub struct Pid {
+    pub(crate) gains: PidGains,
+    pub(crate) form: PidForm,
+    pub(crate) estimator: EstimatorSpec,
+    pub(crate) h: Option<f64>,
+    stepper: Option<CorePid>,
+}
+
+impl Pid {
+    fn build(gains: PidGains, form: PidForm, estimator: EstimatorSpec, h: Option<f64>) -> PyResult<Self> {
+        // the core checks the gains (finite; diagonal and non-negative with the body form); h = 1
+        // stands in when the PID is only a controller specification for `simulate`
+        let core = CorePid::new(PidConfig { gains, h: h.unwrap_or(1.0), form }).py()?;
+        Ok(Self { gains, form, estimator, h, stepper: h.map(|_| core) })
+    }
 }
 
 #[pymethods]
 impl Pid {
     #[new]
+    #[pyo3(signature = (kp, ki, kd, *, h = None, form = "body", integral_limit = None, feedback = "state",
+                        filter_time_constant = 10.0))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: Gain3,
+        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: Gain3,
+        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: Gain3,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
+        form: &str,
+        #[pyo3(from_py_with = crate::convert::arg::integral_limit)] integral_limit: Option<PerDof<3>>,
+        feedback: &str,
+        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let gains = PidGains { kp: smat("kp", &kp)?, kd: smat("kd", &kd)?, ki: smat("ki", &ki)? };
-        Ok(Self { inner: CorePid::new(PidConfig { gains, h, form: control::PidForm::Ned }).py()? })
+        let form = pid_form(form, integral_limit)?;
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        Self::build(PidGains { kp: kp.0, kd: kd.0, ki: ki.0 }, form, estimator, h)
     }
 
-    /// One step: returns tau (body frame, N, N, N m).
-    #[pyo3(signature = (eta, nu, eta_d, eta_d_dot, tau_wind_hat = None))]
+    /// Body-form gains by pole placement per DOF on the diagonal of M and the linearised
+    /// damping: kp = m w^2, kd = 2 zeta w m - d, ki = kp w / 10.
+    ///
+    /// Parameters
+    /// ----------
+    /// vessel : Vessel3
+    ///     The model whose mass (diagonal of M) and linearised damping are used.
+    /// omega_n : float or sequence of 3 floats
+    ///     Closed-loop natural frequency per DOF (surge, sway, yaw), rad/s (> 0).
+    /// zeta : float or sequence of 3 floats
+    ///     Relative damping per DOF, - (> 0).
+    /// h, feedback, filter_time_constant
+    ///     As for :class:`Pid`.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from marine.dp import Pid
+    /// >>> from marine.vessels import Vessel3
+    /// >>> Pid.from_bandwidth(Vessel3.builtin("supply"), 0.08, zeta=[0.9, 0.9, 1.0]).kp.shape
+    /// (3, 3)
+    #[staticmethod]
+    #[pyo3(signature = (vessel, omega_n, zeta = PerDof([0.9; 3]), *, h = None, feedback = "state",
+                        filter_time_constant = 10.0))]
+    fn from_bandwidth(
+        vessel: &PyVessel3,
+        #[pyo3(from_py_with = crate::convert::arg::omega_n)] omega_n: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
+        feedback: &str,
+        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+    ) -> PyResult<Self> {
+        let (w, z) = (omega_n.vector(), zeta.vector());
+        for i in 0..3 {
+            if !(w[i].is_finite() && w[i] > 0.0) {
+                return Err(config_err(&format!("omega_n[{i}]"), w[i], "a frequency > 0 rad/s"));
+            }
+            if !(z[i].is_finite() && z[i] > 0.0) {
+                return Err(config_err(&format!("zeta[{i}]"), z[i], "a damping ratio > 0"));
+            }
+        }
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        let gains = PidGains::from_bandwidth_per_dof(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, &z);
+        Self::build(gains, PidForm::Body { integral_limit: Vector3::repeat(f64::INFINITY) }, estimator, h)
+    }
+
+    /// NED-form gains placing the per-DOF closed-loop poles at
+    /// (s^2 + 2 zeta w_n s + w_n^2)(s + integral_ratio w_n) for the model (M, D) (full matrices).
+    ///
+    /// Parameters
+    /// ----------
+    /// M, D : (3, 3) arrays
+    ///     Mass (kg, kg m, kg m^2) and linear damping matrices.
+    /// w_n : float or sequence of 3 floats
+    ///     Natural frequencies, rad/s.
+    /// zeta : float or sequence of 3 floats
+    ///     Relative damping, -.
+    /// h : float, optional
+    ///     Sample time, s.
+    /// integral_ratio : float
+    ///     Integral pole over w_n, -.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from marine.dp import Pid
+    /// >>> Pid.pole_placement(np.eye(3), np.zeros((3, 3)), 0.3, 1.0, h=0.1).form
+    /// 'ned'
+    #[staticmethod]
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (M, D, w_n, zeta, *, h = None, integral_ratio = 0.1, feedback = "state",
+                        filter_time_constant = 10.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn pole_placement(
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::integral_ratio)] integral_ratio: f64,
+        feedback: &str,
+        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+    ) -> PyResult<Self> {
+        let gains =
+            PidGains::pole_placement(&smat("M", &M)?, &smat("D", &D)?, &w_n.vector(), &zeta.vector(), integral_ratio)
+                .py()?;
+        let estimator = feedback_spec(feedback, filter_time_constant)?;
+        Self::build(gains, PidForm::Ned, estimator, h)
+    }
+
+    /// One step: the force demand tau (body frame, N, N, N m) for the position eta (m, m, rad),
+    /// the velocity nu (m/s, m/s, rad/s), the set point eta_d and its rate eta_d_dot (default 0)
+    /// and a wind-load estimate tau_wind_hat (body frame) to feed forward (default 0).
+    #[pyo3(signature = (eta, nu, eta_d, eta_d_dot = None, tau_wind_hat = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_d)] eta_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_d_dot)] eta_d_dot: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau_wind_hat)] tau_wind_hat: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: [f64; 3],
+        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: [f64; 3],
+        #[pyo3(from_py_with = crate::convert::arg::eta_d)] eta_d: [f64; 3],
+        #[pyo3(from_py_with = crate::convert::arg::eta_d_dot)] eta_d_dot: Option<[f64; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::tau_wind_hat)] tau_wind_hat: Option<[f64; 3]>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w: Vector3<f64> =
-            tau_wind_hat.map(|w| svec("tau_wind_hat", &w)).transpose()?.unwrap_or_else(Vector3::zeros);
-        let tau = self
-            .inner
-            .step(&svec("eta", &eta)?, &svec("nu", &nu)?, &svec("eta_d", &eta_d)?, &svec("eta_d_dot", &eta_d_dot)?, &w)
+        let Some(core) = self.stepper.as_mut() else {
+            return Err(config_err("h", "None", "a sample time > 0 s: build the Pid with h= to step it"));
+        };
+        let v = |a: [f64; 3]| Vector3::from(a);
+        let tau = core
+            .step(
+                &v(eta),
+                &v(nu),
+                &v(eta_d),
+                &eta_d_dot.map_or_else(Vector3::zeros, v),
+                &tau_wind_hat.map_or_else(Vector3::zeros, v),
+            )
             .py()?;
         v3(py, &tau)
     }
 
-    /// Integrator state (NED, m s, m s, rad s).
+    /// Integrator state int e dt (NED for the ned form, body frame for the body form; m s, m s,
+    /// rad s).
     #[getter]
     fn integral<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        v3(py, &self.inner.integral())
+        v3(py, &self.stepper.as_ref().map_or_else(Vector3::zeros, CorePid::integral))
     }
 
     /// Zeroes the integrator.
     fn reset(&mut self) {
-        self.inner.reset();
+        if let Some(c) = self.stepper.as_mut() {
+            c.reset();
+        }
+    }
+
+    /// Proportional gain matrix (3, 3), body frame.
+    #[getter]
+    fn kp<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, &self.gains.kp)
+    }
+
+    /// Integral gain matrix (3, 3).
+    #[getter]
+    fn ki<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, &self.gains.ki)
+    }
+
+    /// Derivative gain matrix (3, 3).
+    #[getter]
+    fn kd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_py2(py, &self.gains.kd)
+    }
+
+    /// ``"body"`` or ``"ned"``.
+    #[getter]
+    fn form(&self) -> &'static str {
+        match self.form {
+            PidForm::Body { .. } => "body",
+            PidForm::Ned => "ned",
+        }
+    }
+
+    /// Sample time, s, or None.
+    #[getter]
+    fn h(&self) -> Option<f64> {
+        self.h
+    }
+
+    fn __repr__(&self) -> String {
+        let d = |m: &Matrix3<f64>| {
+            if (0..3).all(|i| (0..3).all(|j| i == j || m[(i, j)] == 0.0)) {
+                format!("{:?}", m.diagonal().as_slice())
+            } else {
+                format!("{:?}", m.transpose().as_slice().chunks(3).collect::<Vec<_>>())
+            }
+        };
+        format!(
+            "Pid(form={:?}, kp={}, ki={}, kd={}, h={:?})",
+            self.form(),
+            d(&self.gains.kp),
+            d(&self.gains.ki),
+            d(&self.gains.kd),
+            self.h
+        )
     }
 }
 

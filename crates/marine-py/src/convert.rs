@@ -355,6 +355,39 @@ impl<'py, const N: usize> Arg<'py> for PerDof<N> {
     }
 }
 
+/// A 3-DOF gain given as one scalar (the same on every DOF), one value per DOF (a diagonal
+/// matrix) or a full 3 x 3 matrix (nested sequences or a 2-D array): the one rule for PID gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gain3(pub nalgebra::Matrix3<f64>);
+
+impl<'py> Arg<'py> for Gain3 {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let what = "a float, a sequence of 3 floats (one per DOF) or a 3 x 3 matrix";
+        let is_matrix = ob.cast::<numpy::PyUntypedArray>().is_ok_and(|a| a.ndim() == 2)
+            || (!ob.is_instance_of::<pyo3::types::PyString>()
+                && ob.get_item(0).is_ok_and(|r| {
+                    !r.is_instance_of::<pyo3::types::PyString>()
+                        && (r.cast::<numpy::PyUntypedArray>().is_ok_and(|a| a.ndim() == 1) || r.try_iter().is_ok())
+                }));
+        if !is_matrix {
+            let d = PerDof::<3>::extract_arg(name, ob).map_err(|_| config_err(name, describe(ob), what))?;
+            return Ok(Self(nalgebra::Matrix3::from_diagonal(&d.vector())));
+        }
+        let rows = items(name, ob, what)?;
+        if rows.len() != 3 {
+            return Err(config_err(name, format!("{} rows", rows.len()), what));
+        }
+        let mut m = nalgebra::Matrix3::zeros();
+        for (i, r) in rows.iter().enumerate() {
+            let row = <[f64; 3]>::extract_arg(&format!("{name}[{i}]"), r)?;
+            for (j, x) in row.iter().enumerate() {
+                m[(i, j)] = *x;
+            }
+        }
+        Ok(Self(m))
+    }
+}
+
 /// One extractor per argument name (the name is what the error reports).
 pub mod arg {
     use super::Arg;

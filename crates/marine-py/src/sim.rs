@@ -5,8 +5,7 @@
 use std::sync::{Arc, Mutex};
 
 use marine_core::batch::{DP_METRIC_NAMES, DpJob, run_dp_batch};
-use marine_core::control::PidGains;
-use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, LowPass, PidGainSpec};
+use marine_core::dpsystem::{DpSystem, DpSystemSpec, LawSpec, PidGainSpec};
 use marine_core::error::MarineError;
 use marine_core::metrics;
 use marine_core::sensor::SensorSpec;
@@ -21,6 +20,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArra
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::control::Pid;
 use crate::convert::{PerDof, rows_to_py2, svec, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
@@ -29,148 +29,26 @@ fn vec3(v: Option<PerDof<3>>, default: f64) -> Vector3<f64> {
     v.map_or(Vector3::repeat(default), |v| v.vector())
 }
 
-/// Built-in body-frame PID station-keeping controller with pseudo-inverse allocation.
-///
-/// Constructor arguments
-/// ---------------------
-/// kp : float or sequence of 3 floats
-///     Proportional gains per DOF (surge, sway, yaw), N/m, N/m, N m/rad; one float is used for
-///     every DOF.
-/// ki : float or sequence of 3 floats
-///     Integral gains, N/(m s), N/(m s), N m/(rad s).
-/// kd : float or sequence of 3 floats
-///     Derivative gains, N s/m, N s/m, N m s/rad.
-/// integral_limit : float or sequence of 3 floats, optional
-///     Anti-windup clamp of the integral term, N, N, N m (default: no clamp, ``inf``).
-/// feedback : {"state", "measured"}
-///     ``"state"``: the true low-frequency state; ``"measured"``: low-passed measurements.
-/// filter_time_constant : float
-///     Time constant of that low-pass filter, s.
-///
-/// Raises
-/// ------
-/// ConfigError
-///     A negative gain, a sequence that is not of length 3, an unknown feedback.
-///
-/// Examples
-/// --------
-/// >>> from marine.sim import PidController
-/// >>> PidController(kp=1e5, ki=1e3, kd=[1e6, 1e6, 1e8]).kp
-/// [100000.0, 100000.0, 100000.0]
-#[pyclass(module = "marine._core", name = "PidController", frozen, from_py_object)]
-#[derive(Clone)]
-pub struct PyPid {
-    gains: PidGains,
-    integral_limit: Vector3<f64>,
-    estimator: EstimatorSpec,
-}
-
-/// `"state"` (true LF state) or `"measured"` (low-pass of time constant `filter_time_constant`).
-fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpec> {
-    match name {
-        "state" => Ok(EstimatorSpec::State),
-        "measured" => Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant }),
-        other => Err(config_err("controller.feedback", other, "'state' or 'measured'")),
+/// The built-in station keeping of `pid` (its law and feedback, pseudo-inverse allocation)
+/// sampled at `control_dt` (s); the PID's own `h`, when set, must equal `control_dt`.
+pub(crate) fn pid_system(pid: &Pid, control_dt: f64) -> PyResult<DpSystemSpec> {
+    if let Some(h) = pid.h
+        && (h - control_dt).abs() > 1e-12 * control_dt.abs()
+    {
+        return Err(config_err(
+            "controller.h",
+            h,
+            &format!("None or control_dt = {control_dt} s (the controller runs every control_dt)"),
+        ));
     }
-}
-
-impl PyPid {
-    /// The built-in station keeping of these gains sampled at `control_dt` (s).
-    fn system(&self, control_dt: f64) -> DpSystemSpec {
-        DpSystemSpec::station_keeping(
-            PidGainSpec::Gains(self.gains),
-            self.integral_limit,
-            self.estimator.clone(),
-            control_dt,
-        )
-    }
-}
-
-#[pymethods]
-impl PyPid {
-    #[new]
-    #[pyo3(signature = (kp, ki, kd, integral_limit = None, feedback = "state", filter_time_constant = 10.0))]
-    fn new(
-        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::integral_limit)] integral_limit: Option<PerDof<3>>,
-        feedback: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
-    ) -> PyResult<Self> {
-        let estimator = feedback_spec(feedback, filter_time_constant)?;
-        let gains = PidGains::diagonal(&kp.vector(), &kd.vector(), &ki.vector());
-        let integral_limit = vec3(integral_limit, f64::INFINITY);
-        gains.check_body(&integral_limit).py()?;
-        LowPass::new(filter_time_constant, 1.0).py()?;
-        Ok(Self { gains, integral_limit, estimator })
-    }
-
-    /// Gains by pole placement per DOF: kp = m w^2, kd = 2 zeta w m - d, ki = kp w / 10.
-    ///
-    /// Parameters
-    /// ----------
-    /// vessel : Vessel3
-    ///     The model whose mass (diagonal of M) and linearised damping are used.
-    /// omega_n : float or sequence of 3 floats
-    ///     Closed-loop natural frequency per DOF (surge, sway, yaw), rad/s (> 0).
-    /// zeta : float or sequence of 3 floats
-    ///     Relative damping per DOF, - (> 0).
-    /// feedback : {"state", "measured"}
-    ///     See :class:`PidController`.
-    /// filter_time_constant : float
-    ///     s.
-    ///
-    /// Examples
-    /// --------
-    /// >>> from marine.sim import PidController
-    /// >>> from marine.vessels import Vessel3
-    /// >>> pid = PidController.from_bandwidth(Vessel3.builtin("supply"), 0.08, zeta=[0.9, 0.9, 1.0])
-    /// >>> len(pid.kp)
-    /// 3
-    #[staticmethod]
-    #[pyo3(signature = (vessel, omega_n, zeta = PerDof([0.9; 3]), feedback = "state", filter_time_constant = 10.0))]
-    fn from_bandwidth(
-        vessel: &PyVessel3,
-        #[pyo3(from_py_with = crate::convert::arg::omega_n)] omega_n: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
-        feedback: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
-    ) -> PyResult<Self> {
-        let (w, z) = (omega_n.vector(), zeta.vector());
-        for i in 0..3 {
-            if !(w[i].is_finite() && w[i] > 0.0) {
-                return Err(config_err(&format!("controller.omega_n[{i}]"), w[i], "a frequency > 0 rad/s"));
-            }
-            if !(z[i].is_finite() && z[i] > 0.0) {
-                return Err(config_err(&format!("controller.zeta[{i}]"), z[i], "a damping ratio > 0"));
-            }
-        }
-        let estimator = feedback_spec(feedback, filter_time_constant)?;
-        let gains = PidGains::from_bandwidth_per_dof(vessel.inner.M(), &vessel.inner.linearised_damping(), &w, &z);
-        let integral_limit = Vector3::repeat(f64::INFINITY);
-        gains.check_body(&integral_limit).py()?;
-        LowPass::new(filter_time_constant, 1.0).py()?;
-        Ok(Self { gains, integral_limit, estimator })
-    }
-
-    /// Proportional gains.
-    #[getter]
-    fn kp(&self) -> Vec<f64> {
-        self.gains.kp.diagonal().as_slice().to_vec()
-    }
-
-    /// Integral gains.
-    #[getter]
-    fn ki(&self) -> Vec<f64> {
-        self.gains.ki.diagonal().as_slice().to_vec()
-    }
-
-    /// Derivative gains.
-    #[getter]
-    fn kd(&self) -> Vec<f64> {
-        self.gains.kd.diagonal().as_slice().to_vec()
-    }
+    let mut spec = DpSystemSpec::station_keeping(
+        PidGainSpec::Gains(pid.gains),
+        Vector3::repeat(f64::INFINITY),
+        pid.estimator.clone(),
+        control_dt,
+    );
+    spec.law = LawSpec::Pid { gains: PidGainSpec::Gains(pid.gains), form: pid.form };
+    Ok(spec)
 }
 
 /// Built-in environment: constant current, eq (4.3) bias, eq (4.4) WF motion, optional wind.
@@ -585,8 +463,8 @@ fn simulate<'py>(
     };
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
-    let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<PyPid>() {
-        Box::new(DpSystem::build(&pid.get().system(control_dt), &vessel.inner, bank.specs()).py()?)
+    let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<Pid>() {
+        Box::new(DpSystem::build(&pid_system(&pid.borrow(), control_dt)?, &vessel.inner, bank.specs()).py()?)
     } else if controller.is_callable() {
         Box::new(PyCallableController {
             func: controller.clone().unbind(),
@@ -599,7 +477,7 @@ fn simulate<'py>(
         return Err(config_err(
             "controller",
             "a non-callable object",
-            "a PidController or a callable f(meas) -> (thrust, alpha)",
+            "a marine.dp.Pid or a callable f(meas) -> (thrust, alpha)",
         ));
     };
     let sim = Simulation::new(vessel.inner.clone(), bank, sensors, env, ctrl, setpoints, config);
@@ -635,7 +513,7 @@ impl PyDpJob {
     fn new(
         vessel: &PyVessel3,
         thrusters: &PyThrusters,
-        controller: &PyPid,
+        controller: PyRef<'_, Pid>,
         environment: &PyEnvironment,
         #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
@@ -661,7 +539,7 @@ impl PyDpJob {
             thrusters: thrusters.inner.clone(),
             sensors,
             environment: environment.spec_for(&vessel.inner)?,
-            system: controller.system(control_dt),
+            system: pid_system(&controller, control_dt)?,
             setpoints,
             config,
             t0,
@@ -742,7 +620,6 @@ fn max_excursion(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyPid>()?;
     m.add_class::<PyEnvironment>()?;
     m.add_class::<PySensorSpec>()?;
     m.add_class::<PyDpJob>()?;

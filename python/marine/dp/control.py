@@ -32,14 +32,6 @@ def _arr(x: npt.ArrayLike) -> F64:
     return np.ascontiguousarray(x, dtype=np.float64)
 
 
-def _gain(name: str, x: npt.ArrayLike) -> F64:
-    """A (3, 3) gain matrix from a matrix, one value per DOF (diagonal) or one value (times I)."""
-    a = np.asarray(x, dtype=np.float64)
-    if a.ndim == 2:
-        return _arr(a)
-    return _arr(np.diag(per_dof(name, x)))
-
-
 def control_model(M: npt.ArrayLike, D: npt.ArrayLike, h: float) -> tuple[F64, F64]:  # noqa: N803
     """ZOH control model (eqs 4.21-4.23): F = expm(-M^-1 D h), G_0 = int_0^h expm(-M^-1 D s) ds M^-1."""
     return _core.dtvsc_control_model(_arr(M), _arr(D), float(h))
@@ -192,50 +184,6 @@ def pid_pole_placement(
     return _core.pid_pole_placement(_arr(M), _arr(D), per_dof("w_n", w_n), per_dof("zeta", zeta), float(integral_ratio))
 
 
-class Pid:
-    """Nonlinear MIMO PID: tau = -(Kp R^T e + Kd R^T e_dot + Ki R^T int e) - tau_wind_hat.
-
-    Parameters
-    ----------
-    kp, kd, ki : body-frame gains: a (3, 3) matrix, one value per DOF (a diagonal matrix) or one
-        value for every DOF (N/m, N s/m, N/(m s) in surge and sway; N m/rad, ... in yaw)
-    h : sample time of the integrator, s
-    """
-
-    def __init__(self, kp: npt.ArrayLike, kd: npt.ArrayLike, ki: npt.ArrayLike, h: float) -> None:
-        self._c = _core.Pid(_gain("kp", kp), _gain("kd", kd), _gain("ki", ki), float(h))
-
-    @classmethod
-    def pole_placement(
-        cls,
-        M: npt.ArrayLike,  # noqa: N803
-        D: npt.ArrayLike,  # noqa: N803
-        w_n: npt.ArrayLike,
-        zeta: npt.ArrayLike,
-        h: float,
-        integral_ratio: float = 0.1,
-    ) -> Pid:
-        """Build with :func:`pid_pole_placement` gains."""
-        kp, kd, ki = pid_pole_placement(M, D, w_n, zeta, integral_ratio)
-        return cls(kp, kd, ki, h)
-
-    def step(
-        self,
-        eta: npt.ArrayLike,
-        nu: npt.ArrayLike,
-        eta_d: npt.ArrayLike,
-        eta_d_dot: npt.ArrayLike = (0.0, 0.0, 0.0),
-        tau_wind_hat: npt.ArrayLike | None = None,
-    ) -> F64:
-        """Force demand (N, N, N m) for position eta, velocity nu, desired eta_d and eta_d_dot."""
-        w = None if tau_wind_hat is None else _arr(tau_wind_hat)
-        return self._c.step(_arr(eta), _arr(nu), _arr(eta_d), _arr(eta_d_dot), w)
-
-    @property
-    def integral(self) -> F64:
-        """Integrator state int e dt (NED)."""
-        return self._c.integral
-
-    def reset(self) -> None:
-        """Zero the integrator."""
-        self._c.reset()
+#: The one PID of marine (body-frame station keeping or the thesis' NED MIMO law), a block to step
+#: and the controller of :func:`marine.sim.simulate`; see ``help(marine.dp.Pid)``.
+Pid = _core.Pid
