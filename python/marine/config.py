@@ -412,6 +412,10 @@ class WaveSection(ConfigModel):
     normalisation: Literal["none", "dnv", "exact"] | None = Field(
         None, description="JONSWAP normalisation; overrides dnv_normalisation when given"
     )
+    torsethaugen_model: Literal["2004", "1996"] | None = Field(
+        None,
+        description="Torsethaugen: '2004' (simplified, DNV-RP-C205 3.5.7; the default) or '1996' (full model)",
+    )
     sigma_a: float = Field(0.07, gt=0, le=1, description="JONSWAP width below the peak, -")
     sigma_b: float = Field(0.09, gt=0, le=1, description="JONSWAP width above the peak, -")
     repetition: Literal["ignore", "error"] = Field(
@@ -441,6 +445,8 @@ class WaveSection(ConfigModel):
             )
         if self.omega_max <= self.omega_min:
             raise ValueError(f"omega_max > omega_min (got omega_min = {self.omega_min}, omega_max = {self.omega_max})")
+        if self.torsethaugen_model is not None and self.spectrum != "torsethaugen":
+            raise ValueError(f"torsethaugen_model only with spectrum 'torsethaugen' (got spectrum {self.spectrum!r})")
         if self.spectrum == "none":
             return self
         if self.hs <= 0 and self.spectrum != "pm":

@@ -5,7 +5,8 @@ Sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
     kind = "dp"
     title = "..."
     [run]            duration, dt, control_dt, seed, decimate          (marine.config.RunSection)
-    [vessel]         model = "supply" | "osv" | "cybership3"; eta0 = [N, E, psi_deg]
+    [vessel]         model = "supply" | "osv" | "cybership3"; eta0 = [N, E, psi_deg];
+                     surge_blend = "exp" | "tanh" (osv only)
                      or hydro = "file.nc" | "wamit_stem" (path relative to the scenario file), length (m),
                      added_mass = "low_frequency" | "infinite", low_frequency (rad/s), damping = [X_u, Y_v, N_r],
                      mass/cog/radii_of_gyration (when the file has none), symmetry_tol
@@ -77,6 +78,9 @@ class VesselSection(ConfigModel):
     """``[vessel]``: built-in model or imported database, and initial pose."""
 
     model: Literal["supply", "osv", "cybership3"] = "supply"
+    surge_blend: Literal["exp", "tanh"] | None = Field(
+        None, description="osv surge-damping blend: 'exp' exp(-5 u^2) (default) or 'tanh' 1 - tanh(u/2)"
+    )
     hydro: str | None = Field(
         None,
         min_length=1,
@@ -121,6 +125,8 @@ class VesselSection(ConfigModel):
                 raise ValueError(
                     f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {self.wind_areas})"
                 )
+        if self.surge_blend is not None and (self.model != "osv" or self.hydro is not None):
+            raise ValueError(f"surge_blend only with model = 'osv' (got model {self.model!r}, hydro {self.hydro!r})")
         if self.hydro is None:
             extra = [k for k in ("length", "low_frequency", "mass", "cog", "radii_of_gyration") if getattr(self, k)]
             if extra:
@@ -362,7 +368,11 @@ def _controller(sc: DpScenario, vessel: Vessel3) -> PidController:
 def _parts(sc: DpScenario, seed: int, source: str | None = None) -> tuple[tuple[Any, ...], dict[str, Any]]:
     """Positional and keyword arguments of :func:`marine.sim.simulate` for ``sc`` and ``seed``
     (``source``: the scenario file, against which ``[vessel] hydro`` is resolved)."""
-    vessel = Vessel3.builtin(sc.vessel.model) if sc.vessel.hydro is None else imported_vessel(sc.vessel, source)
+    vessel = (
+        Vessel3.builtin(sc.vessel.model, sc.vessel.surge_blend)
+        if sc.vessel.hydro is None
+        else imported_vessel(sc.vessel, source)
+    )
     bank = _thrusters(sc)
     ctrl = _controller(sc, vessel)
     wm = sc.wave_motion

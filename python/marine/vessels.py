@@ -14,6 +14,8 @@ All models obey ``M nu_r_dot + C(nu_r) nu_r + D nu_r + d_NL(nu_r) = tau`` with
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import numpy.typing as npt
 
@@ -37,9 +39,14 @@ def supply() -> Vessel3:
     return Vessel3.builtin("supply")
 
 
-def osv() -> Vessel3:
-    """Nonlinear offshore supply vessel (L = 83 m) reduced to 3 DOF (MSS ``osv.m``)."""
-    return Vessel3.builtin("osv")
+def osv(surge_blend: Literal["exp", "tanh"] = "exp") -> Vessel3:
+    """Nonlinear offshore supply vessel (L = 83 m) reduced to 3 DOF (MSS ``osv.m``).
+
+    ``surge_blend`` chooses sigma of the surge damping ``X = sigma Xu u + (1 - sigma) Xuu |u| u``:
+    ``"exp"`` (``exp(-5 u^2)``, default) or ``"tanh"`` (``1 - tanh(u/2)``, current MSS
+    ``forceSurgeDamping``); see ``docs/decisions/vessels.md``.
+    """
+    return Vessel3.builtin("osv", surge_blend)
 
 
 def cybership3() -> Vessel3:

@@ -38,6 +38,7 @@ __all__ = [
     "WaveField",
     "WaveSeries",
     "drift_table",
+    "first_order_derivative",
     "first_order_response",
     "mean_drift",
     "rao_table",
@@ -75,6 +76,10 @@ WaveSeries = _core.WaveSeries
 RaoTable = _core.RaoTable
 
 SpectrumKind = Literal["mpm", "pm", "jonswap", "torsethaugen"]
+#: Torsethaugen parameterisation: ``"2004"`` (simplified, DNV-RP-C205; default) or ``"1996"`` (full).
+TorsethaugenModel = Literal["2004", "1996"]
+#: RAO interpolation convention (``"amplitude_phase"`` is the default).
+RaoInterpolation = Literal["amplitude_phase", "real_imaginary"]
 Normalisation = Literal["none", "dnv", "exact"]
 
 
@@ -101,6 +106,7 @@ def spectrum(
     sigma_a: float = 0.07,
     sigma_b: float = 0.09,
     normalisation: Normalisation = "dnv",
+    torsethaugen_model: TorsethaugenModel = "2004",
 ) -> Spectrum:
     """Build a validated wave spectrum.
 
@@ -109,7 +115,7 @@ def spectrum(
     kind
         ``"mpm"`` (ITTC / Modified Pierson-Moskowitz, eq 2.7), ``"pm"`` (Pierson-Moskowitz,
         fully developed, from ``wind_speed`` at 19.5 m or one period), ``"jonswap"``,
-        ``"torsethaugen"`` (Torsethaugen & Haver 2004).
+        ``"torsethaugen"`` (double peaked, see ``torsethaugen_model``).
     hs
         Significant wave height, m (for ``"pm"`` implied by the wind speed: leave 0).
     t1, tz, tp, w0
@@ -121,6 +127,9 @@ def spectrum(
         JONSWAP peak enhancement and widths below / above the peak.
     normalisation
         JONSWAP: ``"none"``, ``"dnv"`` (1 - 0.287 ln gamma) or ``"exact"`` (Hm0 = Hs).
+    torsethaugen_model
+        ``"2004"`` (Torsethaugen & Haver 2004 simplified model, DNV-RP-C205 3.5.7; default) or
+        ``"1996"`` (Torsethaugen 1996 full model, SINTEF STF22 A96204).
 
     Returns
     -------
@@ -164,7 +173,7 @@ def spectrum(
     if kind == "torsethaugen":
         if tp is None or len(periods) != 1:
             raise ConfigError(f"wave: expected only tp for spectrum 'torsethaugen', got {sorted(periods)}")
-        return _core.Spectrum.torsethaugen(float(hs), float(tp))
+        return _core.Spectrum.torsethaugen(float(hs), float(tp), torsethaugen_model)
     raise ConfigError(f"wave.spectrum: expected one of 'mpm', 'pm', 'jonswap', 'torsethaugen', got {kind!r}")
 
 
@@ -185,6 +194,7 @@ def spectrum_from_config(wave: WaveSection) -> Spectrum | None:
         sigma_a=wave.sigma_a,
         sigma_b=wave.sigma_b,
         normalisation=norm,
+        torsethaugen_model=wave.torsethaugen_model or "2004",
     )
 
 
@@ -377,7 +387,14 @@ def _table_arrays(
     return w, h, out
 
 
-def rao_table(omega: npt.ArrayLike, heading: npt.ArrayLike, amplitude: npt.ArrayLike, phase: npt.ArrayLike) -> RaoTable:
+def rao_table(
+    omega: npt.ArrayLike,
+    heading: npt.ArrayLike,
+    amplitude: npt.ArrayLike,
+    phase: npt.ArrayLike,
+    *,
+    interpolation: RaoInterpolation = "amplitude_phase",
+) -> RaoTable:
     """A first-order force or motion RAO table.
 
     Parameters
@@ -390,11 +407,15 @@ def rao_table(omega: npt.ArrayLike, heading: npt.ArrayLike, amplitude: npt.Array
     amplitude, phase
         Arrays of shape (n_omega, n_heading, n_dof) (or (n_omega, n_heading) for one DOF):
         |F| (per unit amplitude; normalised by rho g for loads as in eq 2.16) and arg F, rad.
+    interpolation
+        Between nodes (linear in frequency and, periodically, in heading): ``"amplitude_phase"``
+        (default; amplitude and phase, the phase along the shortest arc) or ``"real_imaginary"``
+        (real and imaginary parts). Both give the node values at the nodes.
     """
     w, h, a = _table_arrays(omega, heading, {"amplitude": amplitude, "phase": phase})
     if a["amplitude"].shape != a["phase"].shape:
         raise ConfigError(f"rao.phase: expected shape {a['amplitude'].shape}, got {a['phase'].shape}")
-    return _core.RaoTable(w, h, a["amplitude"], a["phase"])
+    return _core.RaoTable(w, h, a["amplitude"], a["phase"], interpolation)
 
 
 def drift_table(omega: npt.ArrayLike, heading: npt.ArrayLike, coefficient: npt.ArrayLike) -> RaoTable:
@@ -437,6 +458,46 @@ def first_order_response(
         _scale(normalised, rho, G),
         float(dt),
         int(n),
+        float(start[0]),
+        float(start[1]),
+        float(velocity[0]),
+        float(velocity[1]),
+        float(t0),
+        outside,
+    )
+
+
+def first_order_derivative(
+    table: RaoTable,
+    field: WaveField,
+    psi: float,
+    dt: float,
+    n: int,
+    *,
+    order: Literal[0, 1, 2] = 1,
+    start: tuple[float, float] = (0.0, 0.0),
+    velocity: tuple[float, float] = (0.0, 0.0),
+    t0: float = 0.0,
+    normalised: bool = False,
+    rho: float = RHO_WATER,
+    outside: Literal["error", "zero"] = "error",
+) -> F64:
+    """Wave-frequency velocities (``order=1``) or accelerations (``order=2``) from motion RAOs, shape (n, n_dof).
+
+    The exact time derivatives of :func:`first_order_response`: each component
+    ``Re(c e^{i phi_k(t)})`` becomes ``Re(i w_e c e^{i phi_k})`` (velocity) and
+    ``Re(-w_e^2 c e^{i phi_k})`` (acceleration), ``w_e`` the encounter frequency of the point
+    moving at ``velocity``. ``order=0`` gives the positions (exact ``sin``/``cos`` per sample).
+    Motion RAOs are dimensional, so ``normalised`` defaults to False (scale 1).
+    """
+    return _core.first_order_derivative_series(
+        table,
+        field,
+        float(psi),
+        _scale(normalised, rho, G),
+        float(dt),
+        int(n),
+        order,
         float(start[0]),
         float(start[1]),
         float(velocity[0]),

@@ -275,14 +275,20 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "Pid.__new__": {"kp": lambda: np.eye(3), "kd": lambda: np.eye(3), "ki": lambda: np.eye(3)},
     "ReferenceFilter.__new__": {"omega": lambda: np.full(3, 0.1)},
     "ReferenceFilter.run": {"r": lambda: np.zeros((5, 3))},
-    "RaoTable.__new__": {**_RAO, "heading": lambda: np.array([0.0, math.pi])},
+    "RaoTable.__new__": {
+        **_RAO,
+        "heading": lambda: np.array([0.0, math.pi]),
+        "interpolation": lambda: "real_imaginary",
+    },
     "RaoTable.drift": {"heading": lambda: np.array([0.0, math.pi]), "coefficient": lambda: np.ones((12, 2, 1))},
     "Spectrum.moment": {"n": lambda: 2},
     "Spectrum.mpm": {"tp": lambda: 9.0},
     "Thrusters.add_fault": {"kind": lambda: "loss", "thruster": lambda: 0},
     "Thrusters.run_commands": {"f_cmd": lambda: np.zeros((5, 6)), "alpha_cmd": lambda: np.zeros((5, 6))},
     "TimeDomainProblem.__new__": {"thrusters": lambda: [("a", "fixed", 30.0, 0.0, -1e5, 1e5, 1.5707963, 1.0, 0.0)]},
-    "Vessel3.builtin": {"name": lambda: "supply"},
+    "Vessel3.builtin": {"name": lambda: "osv", "surge_blend": lambda: "tanh"},
+    "Spectrum.torsethaugen": {"model": lambda: "1996"},
+    "first_order_derivative_series": {"order": lambda: 1},
     "blendermann_params": {"ship_type": lambda: "destroyer"},
     "chi2_quantile": {"p": lambda: 0.5},
     "cusum_threshold_for_arl": {"arl0": lambda: 100.0},
@@ -308,7 +314,13 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
 }
 for _t, _o in _MORE.items():
     OVERRIDES[_t] = {**OVERRIDES.get(_t, {}), **_o}
-for _t in ("first_order_series", "mean_drift", "slowly_varying_drift_series", "RaoTable.interpolate"):
+for _t in (
+    "first_order_series",
+    "first_order_derivative_series",
+    "mean_drift",
+    "slowly_varying_drift_series",
+    "RaoTable.interpolate",
+):
     OVERRIDES[_t] = {**OVERRIDES.get(_t, {})}
 
 

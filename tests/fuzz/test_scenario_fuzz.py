@@ -77,6 +77,11 @@ def _bundled() -> dict[str, dict[str, Any]]:
         "run": {"duration": 60.0, "dt": 0.5, "control_dt": 0.5},
         "wave": {"spectrum": "jonswap", "hs": 2.0, "tp": 8.0, "n_components": 32, "repetition": "ignore"},
     }
+    out["min_waves_torsethaugen_1996"] = {
+        "kind": "waves",
+        "run": {"duration": 60.0, "dt": 0.5, "control_dt": 0.5},
+        "wave": {"spectrum": "torsethaugen", "hs": 3.0, "tp": 12.0, "torsethaugen_model": "1996", "n_components": 32},
+    }
     out["min_fin_rudder"] = {"kind": "fin_rudder", "run": {"duration": 40.0, "t_on": 10.0}}
     return out
 

@@ -168,6 +168,77 @@ def test_torsethaugen_formulas() -> None:
     assert sw.hm0() == pytest.approx(2.0, rel=0.03)
 
 
+def _t96_reference(w: np.ndarray, hs: float, tp: float) -> np.ndarray:
+    """Torsethaugen (1996), SINTEF STF22 A96204, written out independently with scipy's Gamma."""
+    tf, n = 6.6 * hs ** (1 / 3), 0.5 * math.sqrt(hs) + 3.2
+
+    def g0(nn: float, mm: float) -> float:
+        b = (nn - 1) / mm
+        return float(mm * (nn / mm) ** b / gamma_fn(b))
+
+    def a_gamma(nn: float, mm: float, g: float) -> float:
+        f1 = 4.1 * (nn - 2 * mm**0.28 + 5.3) ** (-1.45 * mm**0.1 + 0.96)
+        f2 = (2.2 * mm**-3.3 + 0.57) * nn ** (-0.58 * mm**0.37 + 0.53) - 1.04 * mm**-1.9 + 0.94
+        return (1 + f1 * math.log(g) ** f2) / g
+
+    def part(h: float, t: float, g: float, nn: float, mm: float) -> np.ndarray:
+        f = w * t / (2 * np.pi)
+        sig = np.where(f <= 1, 0.07, 0.09)
+        shape = f**-nn * np.exp(-(nn / mm) * f**-mm) * g ** np.exp(-((f - 1) ** 2) / (2 * sig**2))
+        return h**2 * t / 16 * g0(nn, mm) * a_gamma(nn, mm, g) * shape / (2 * np.pi)
+
+    kg = 35 * (1 + 3.5 * math.exp(-hs))
+    if tp <= tf:
+        eps = min(max((tf - tp) / (tf - 2 * math.sqrt(hs)), 0.0), 1.0)
+        rw = 0.3 * math.exp(-((eps / 0.5) ** 2)) + 0.7
+        hw = rw * hs
+        gw = max(kg * (2 * math.pi * hw / (G * tp**2)) ** 0.857, 1.0)
+        return part(hw, tp, gw, n, 4.0) + part(math.sqrt(1 - rw**2) * hs, tf + 2.0, 1.0, n, 4.0)
+    eps = min(max((tp - tf) / (25 - tf), 0.0), 1.0)
+    rs = 0.4 * math.exp(-((eps / 0.3) ** 2)) + 0.6
+    hw = math.sqrt(1 - rs**2) * hs
+    mw = 4 * (1 - 0.7 * math.exp(-hs / 3))
+    tpw = (g0(n, mw) * hw**2 / (16 * 0.08 * (1 - math.exp(-hs / 3)) * 0.4**n)) ** (1 / (n - 1))
+    gs = max(kg * (2 * math.pi * hs / (G * tf**2)) ** 0.857 * (1 + 6 * eps), 1.0)
+    return part(rs * hs, tp, gs, n, 4.0) + part(hw, tpw, 1.0, n, mw)
+
+
+@pytest.mark.parametrize(("hs", "tp"), [(4.0, 7.0), (4.0, 15.0), (1.0, 3.0), (9.0, 20.0), (0.5, 12.0)])
+def test_torsethaugen_1996_against_the_published_formulas(hs: float, tp: float) -> None:
+    s = waves.spectrum("torsethaugen", hs=hs, tp=tp, torsethaugen_model="1996")
+    assert s.torsethaugen_model() == "1996"
+    w = np.linspace(0.05, 4.0, 400)
+    np.testing.assert_allclose(s.density(w), _t96_reference(w, hs, tp), rtol=1e-11, atol=1e-300)
+    # m0 = Hs^2/16 within the fit of A_gamma (documented: Hm0 within 2.3 %)
+    assert s.hm0() == pytest.approx(hs, rel=0.023)
+    parts = s.torsethaugen_parts()
+    assert parts is not None and parts[0][1] == tp  # the primary peak is the given Tp
+
+
+def test_torsethaugen_model_choice_and_errors() -> None:
+    old = waves.spectrum("torsethaugen", hs=3.0, tp=9.0)
+    assert old.torsethaugen_model() == "2004"
+    assert waves.spectrum("jonswap", hs=3.0, tp=9.0).torsethaugen_model() is None
+    shapes = waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1996").torsethaugen_shapes()
+    assert shapes is not None and shapes[0][0] == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
+    with pytest.raises(marine.ConfigError, match=r"wave\.torsethaugen_model.*1997"):
+        waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1997")  # type: ignore[arg-type]
+    with pytest.raises(marine.ConfigError, match=r"wave\.tp"):
+        waves.spectrum("torsethaugen", hs=3.0, tp=26.0, torsethaugen_model="1996")
+    with pytest.raises(marine.ConfigError, match=r"wave\.hs"):
+        waves.spectrum("torsethaugen", hs=-1.0, tp=9.0, torsethaugen_model="1996")
+    # scenario files: [wave] torsethaugen_model, only with spectrum = "torsethaugen"
+    sec = validate(WaveSection, {"spectrum": "torsethaugen", "hs": 3.0, "tp": 9.0, "torsethaugen_model": "1996"})
+    spec = waves.spectrum_from_config(sec)
+    assert spec is not None and spec.torsethaugen_model() == "1996"
+    sec = validate(WaveSection, {"spectrum": "torsethaugen", "hs": 3.0, "tp": 9.0})
+    spec = waves.spectrum_from_config(sec)
+    assert spec is not None and spec.torsethaugen_model() == "2004"
+    assert np.array_equal(spec.density(np.linspace(0.1, 3, 50)), old.density(np.linspace(0.1, 3, 50)))
+    with pytest.raises(marine.ConfigError, match="torsethaugen_model"):
+        validate(WaveSection, {"spectrum": "jonswap", "hs": 3.0, "tp": 9.0, "torsethaugen_model": "1996"})
+
+
 def test_wmo_codes() -> None:
     assert [r.code for r in waves.wmo_table()] == list(range(10))
     cases = {0.0: 0, 0.05: 1, 0.1: 2, 0.3: 2, 0.5: 3, 1.0: 3, 1.25: 4, 2.4: 4, 2.5: 5, 3.99: 5, 4.0: 6, 9.0: 8, 14.0: 9}

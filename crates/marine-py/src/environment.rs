@@ -2,13 +2,22 @@
 //! synthesis and RAO loads (below). No physics here: conversion, validation of shapes, GIL release.
 
 use marine_core::waves::{
-    self, Discretisation, JonswapNormalisation, Outside, RaoTable, Spectrum, Spreading, SynthesisOptions, WaveField,
+    self, Discretisation, JonswapNormalisation, Outside, RaoInterpolation, RaoTable, Spectrum, Spreading,
+    SynthesisOptions, TorsethaugenModel, WaveField,
 };
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
+
+fn torsethaugen_model(s: &str) -> PyResult<TorsethaugenModel> {
+    match s {
+        "2004" => Ok(TorsethaugenModel::Simplified2004),
+        "1996" => Ok(TorsethaugenModel::Full1996),
+        other => Err(config_err("wave.torsethaugen_model", other, "'2004' (simplified, default) or '1996' (full)")),
+    }
+}
 
 fn map1<'py>(
     py: Python<'py>,
@@ -112,13 +121,17 @@ impl PySpectrum {
         Ok(Self { inner: Spectrum::jonswap(hs, tp, gamma, sigma_a, sigma_b, n).py()? })
     }
 
-    /// Torsethaugen & Haver (2004) double-peaked spectrum.
+    /// Torsethaugen double-peaked spectrum: model "2004" (Torsethaugen & Haver 2004 simplified,
+    /// DNV-RP-C205 3.5.7; default) or "1996" (Torsethaugen 1996, SINTEF STF22 A96204, full model).
     #[staticmethod]
+    #[pyo3(signature = (hs, tp, model = "2004".to_owned()))]
     fn torsethaugen(
         #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
+        #[pyo3(from_py_with = crate::convert::arg::model)] model: String,
     ) -> PyResult<Self> {
-        Ok(Self { inner: Spectrum::torsethaugen(hs, tp).py()? })
+        let m = torsethaugen_model(&model)?;
+        Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
     }
 
     /// Formula name.
@@ -142,6 +155,23 @@ impl PySpectrum {
     fn jonswap_alpha(&self) -> Option<f64> {
         match &self.inner {
             Spectrum::Jonswap(j) => Some(j.alpha()),
+            _ => None,
+        }
+    }
+
+    /// Torsethaugen model "2004" or "1996" (None for other spectra).
+    fn torsethaugen_model(&self) -> Option<&'static str> {
+        match &self.inner {
+            Spectrum::Torsethaugen { model: TorsethaugenModel::Simplified2004, .. } => Some("2004"),
+            Spectrum::Torsethaugen { model: TorsethaugenModel::Full1996, .. } => Some("1996"),
+            _ => None,
+        }
+    }
+
+    /// Torsethaugen part exponents and normalisations [(N, M, G0, A_gamma), ...] (None for other spectra).
+    fn torsethaugen_shapes(&self) -> Option<Vec<(f64, f64, f64, f64)>> {
+        match &self.inner {
+            Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(|p| (p.n, p.m, p.g0, p.a_gamma)).collect()),
             _ => None,
         }
     }
@@ -691,14 +721,18 @@ pub struct PyRaoTable {
 
 #[pymethods]
 impl PyRaoTable {
-    /// Complex RAO: amplitude and phase arrays of shape (n_omega, n_heading, n_dof).
+    /// Complex RAO: amplitude and phase arrays of shape (n_omega, n_heading, n_dof);
+    /// ``interpolation`` "amplitude_phase" (default) or "real_imaginary".
     #[new]
+    #[pyo3(signature = (omega, heading, amplitude, phase, interpolation = "amplitude_phase".to_owned()))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::interpolation)] interpolation: String,
     ) -> PyResult<Self> {
+        let mode = RaoInterpolation::parse("rao.interpolation", &interpolation).py()?;
         let w = vec_finite("rao.omega", &omega)?;
         let h = vec_finite("rao.heading", &heading)?;
         let (a, shape) = flat3("rao.amplitude", &amplitude, None)?;
@@ -710,7 +744,7 @@ impl PyRaoTable {
             ));
         }
         let (p, _) = flat3("rao.phase", &phase, Some(shape))?;
-        Ok(Self { inner: RaoTable::new(&w, &h, shape[2], &a, &p).py()? })
+        Ok(Self { inner: RaoTable::new(&w, &h, shape[2], &a, &p).py()?.with_interpolation(mode) })
     }
 
     /// Signed drift coefficients of shape (n_omega, n_heading, n_dof).
@@ -737,6 +771,12 @@ impl PyRaoTable {
     #[getter]
     fn n_dof(&self) -> usize {
         self.inner.n_dof()
+    }
+
+    /// Interpolation convention: "amplitude_phase" or "real_imaginary".
+    #[getter]
+    fn interpolation(&self) -> &'static str {
+        self.inner.interpolation().name()
     }
 
     /// Interpolated (amplitude, phase) per DOF, or None outside the frequency range.
@@ -782,6 +822,35 @@ fn first_order_series<'py>(
     let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)).py()?;
+    rows_to_py2(py, n, r.n_dof(), out)
+}
+
+/// Wave-frequency velocities (order 1) or accelerations (order 2) from motion RAOs (order 0:
+/// positions, exact sin/cos per sample): array (n, n_dof).
+#[pyfunction]
+#[pyo3(signature = (table, field, psi, scale, dt, n, order, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
+    outside = "error".to_owned()))]
+fn first_order_derivative_series<'py>(
+    py: Python<'py>,
+    table: &PyRaoTable,
+    field: &PyWaveField,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
+    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
+    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = crate::convert::arg::order)] order: u32,
+    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: f64,
+    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: f64,
+    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let o = self::outside(&outside)?;
+    let (r, f) = (&table.inner, &field.inner);
+    let out = py
+        .detach(|| waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order))
+        .py()?;
     rows_to_py2(py, n, r.n_dof(), out)
 }
 
@@ -832,6 +901,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWaveSeries>()?;
     m.add_class::<PyRaoTable>()?;
     m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
+    m.add_function(wrap_pyfunction!(first_order_derivative_series, m)?)?;
     m.add_function(wrap_pyfunction!(mean_drift, m)?)?;
     m.add_function(wrap_pyfunction!(slowly_varying_drift_series, m)?)?;
     m.add_function(wrap_pyfunction!(encounter_frequency, m)?)?;

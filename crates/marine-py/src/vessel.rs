@@ -3,7 +3,7 @@
 use marine_core::actuator::{
     Fault, FaultKind, ThrusterBank, ThrusterKind, ThrusterSpec, configuration_matrix as core_tmat,
 };
-use marine_core::vessel::{Vessel3, froude_scale as core_froude};
+use marine_core::vessel::{SurgeBlend, Vessel3, froude_scale as core_froude};
 use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -59,10 +59,35 @@ impl PyVessel3 {
         Ok(Self { inner: Vessel3::linear(name, length, m, d).py()? })
     }
 
-    /// A built-in model: "supply", "osv" or "cybership3".
+    /// A built-in model: "supply", "osv" or "cybership3". ``surge_blend`` (osv only): "exp"
+    /// (sigma = exp(-5 u^2), default) or "tanh" (sigma = 1 - tanh(u/2)).
     #[staticmethod]
-    fn builtin(name: &str) -> PyResult<Self> {
-        Ok(Self { inner: Vessel3::by_name(name).py()? })
+    #[pyo3(signature = (name, surge_blend = None))]
+    fn builtin(
+        name: &str,
+        #[pyo3(from_py_with = crate::convert::arg::surge_blend)] surge_blend: Option<String>,
+    ) -> PyResult<Self> {
+        match surge_blend {
+            None => Ok(Self { inner: Vessel3::by_name(name).py()? }),
+            Some(b) if name == "osv" => {
+                let blend = SurgeBlend::parse("vessel.surge_blend", &b).py()?;
+                Ok(Self { inner: Vessel3::osv_with(blend).py()? })
+            }
+            Some(b) => Err(config_err(
+                "vessel.surge_blend",
+                b,
+                &format!("no surge_blend for vessel {name:?} (only the 'osv' has a blended surge damping)"),
+            )),
+        }
+    }
+
+    /// Surge-damping blend of the osv ("exp" or "tanh"); None for linear vessels.
+    #[getter]
+    fn surge_blend(&self) -> Option<&'static str> {
+        match self.inner.hydro() {
+            marine_core::vessel::Hydro::Osv(o) => Some(o.surge_blend.name()),
+            marine_core::vessel::Hydro::Linear => None,
+        }
     }
 
     /// Model name.

@@ -85,6 +85,41 @@ pub enum Hydro {
     Osv(Box<OsvTerms>),
 }
 
+/// Blending `sigma(u_r)` of the OSV surge damping `X = sigma Xu u_r + (1 - sigma) Xuu |u_r| u_r`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SurgeBlend {
+    /// `sigma = exp(-alpha u_r^2)`, `alpha = 5 s^2/m^2`: MSS `forceSurgeDamping.m` before the
+    /// 2024 revision (its header still documents this form). Default: symmetric in `u_r`, so the
+    /// damping is dissipative (`X u_r <= 0`) at every speed, ahead and astern.
+    #[default]
+    Exp,
+    /// `sigma = 1 - tanh(u_r/u_cross)`, `u_cross = 2 m/s`: the blend of the current MSS
+    /// `forceSurgeDamping.m` (and its PythonVehicleSimulator port), Fossen's OSV model.
+    /// Not symmetric: for `u_r < 0`, `sigma > 1` and the quadratic part changes sign (it pushes);
+    /// with the OSV's `Xu`, `Xuu` the total stays dissipative astern down to `u_r` of about
+    /// -6.1 m/s and feeds energy in beyond (`X u_r > 0`; tested).
+    Tanh,
+}
+
+impl SurgeBlend {
+    /// Parse `"exp"` / `"tanh"` (error names `field`).
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "exp" => Ok(Self::Exp),
+            "tanh" => Ok(Self::Tanh),
+            other => Err(MarineError::config(field, other, "'exp' (exp(-5 u^2), default) or 'tanh' (1 - tanh(u/2))")),
+        }
+    }
+
+    /// The name accepted by [`SurgeBlend::parse`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Exp => "exp",
+            Self::Tanh => "tanh",
+        }
+    }
+}
+
 /// Nonlinear terms of the 3-DOF OSV model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OsvTerms {
@@ -96,8 +131,12 @@ pub struct OsvTerms {
     pub x_u: f64,
     /// Quadratic surge damping Xuu (< 0), kg/m.
     pub x_uu: f64,
-    /// Blending exponent alpha of sigma = exp(-alpha u_r^2) (MSS: 5), s^2/m^2.
+    /// Blending function of the linear and quadratic surge damping.
+    pub surge_blend: SurgeBlend,
+    /// Blending exponent alpha of sigma = exp(-alpha u_r^2) (MSS: 5), s^2/m^2 ([`SurgeBlend::Exp`]).
     pub blend_alpha: f64,
+    /// Crossover speed u_cross of sigma = 1 - tanh(u_r/u_cross) (MSS: 2 m/s), m/s ([`SurgeBlend::Tanh`]).
+    pub blend_u_cross: f64,
     /// Length for the cross-flow strips, m.
     pub length: f64,
     /// Draft, m.
@@ -108,6 +147,25 @@ pub struct OsvTerms {
     pub rho: f64,
     /// Number of strips (MSS `crossFlowDrag`: 20; n + 1 stations from -L/2 to L/2).
     pub n_strips: usize,
+}
+
+impl OsvTerms {
+    /// Blending function `sigma(u_r)` of [`OsvTerms::surge_blend`], -.
+    #[inline]
+    pub fn blend(&self, u_r: f64) -> f64 {
+        match self.surge_blend {
+            SurgeBlend::Exp => (-self.blend_alpha * u_r * u_r).exp(),
+            SurgeBlend::Tanh => 1.0 - (u_r / self.blend_u_cross).tanh(),
+        }
+    }
+
+    /// Surge damping force `X = sigma Xu u_r + (1 - sigma) Xuu |u_r| u_r` (N; acts on the
+    /// right-hand side, opposing `u_r` where dissipative).
+    #[inline]
+    pub fn surge_damping(&self, u: f64) -> f64 {
+        let sigma = self.blend(u);
+        sigma * self.x_u * u + (1.0 - sigma) * self.x_uu * u.abs() * u
+    }
 }
 
 /// A validated 3-DOF DP vessel model: `M nu_r_dot + C(nu_r) nu_r + D nu_r + d_NL(nu_r) = tau`.
@@ -261,7 +319,13 @@ impl Vessel3 {
     /// surge damping `X = sigma Xu u_r + (1 - sigma) Xuu |u_r| u_r`, `sigma = exp(-5 u_r^2)`
     /// (MSS `forceSurgeDamping`); Hoerner cross-flow drag in sway and yaw ([`cross_flow_drag`]).
     /// Dropped: heave, roll, pitch and their restoring (G), and the roll-sway-yaw couplings of M.
+    /// The blend is [`SurgeBlend::Exp`]; [`Vessel3::osv_with`] chooses it.
     pub fn osv() -> Result<Self> {
+        Self::osv_with(SurgeBlend::Exp)
+    }
+
+    /// [`Vessel3::osv`] with the surge-damping blend `surge_blend`.
+    pub fn osv_with(surge_blend: SurgeBlend) -> Result<Self> {
         let m_rb = mat(&data::OSV_MRB3);
         let m_a = mat(&data::OSV_MA3);
         let d = Matrix3::from_diagonal(&Vector3::new(0.0, data::OSV_D22, data::OSV_D66));
@@ -270,7 +334,9 @@ impl Vessel3 {
             m_a,
             x_u: data::OSV_XU,
             x_uu: data::OSV_XUU,
+            surge_blend,
             blend_alpha: 5.0,
+            blend_u_cross: 2.0,
             length: data::OSV_L,
             draft: data::OSV_T,
             cd_2d: data::OSV_CD_2D,
@@ -352,8 +418,7 @@ impl Vessel3 {
             Hydro::Osv(o) => {
                 let c = m2c_3dof(&o.m_rb, nu_r) + m2c_3dof(&o.m_a, nu_r);
                 let u = nu_r[0];
-                let sigma = (-o.blend_alpha * u * u).exp();
-                let x = sigma * o.x_u * u + (1.0 - sigma) * o.x_uu * u.abs() * u;
+                let x = o.surge_damping(u);
                 let cf = cross_flow_drag(o.length, o.draft, o.cd_2d, o.rho, o.n_strips, nu_r);
                 c * nu_r + lin - Vector3::new(x, 0.0, 0.0) - cf
             }
@@ -442,6 +507,56 @@ pub(crate) fn rotate_sin_cos(s0: f64, c0: f64, psi0: f64, psi1: f64) -> (f64, f6
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    fn osv_terms(v: &Vessel3) -> &OsvTerms {
+        match v.hydro() {
+            Hydro::Osv(o) => o,
+            Hydro::Linear => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn osv_surge_blends_follow_their_formulas() {
+        let (xu, xuu) = (data::OSV_XU, data::OSV_XUU);
+        let exp = Vessel3::osv_with(SurgeBlend::Exp).unwrap();
+        let tanh = Vessel3::osv_with(SurgeBlend::Tanh).unwrap();
+        // default unchanged: osv() is the exp(-5 u^2) model
+        assert_eq!(Vessel3::osv().unwrap(), exp);
+        assert_eq!(SurgeBlend::default(), SurgeBlend::Exp);
+        for u in [-3.0, -0.7, -0.1, 0.0, 0.05, 0.3, 1.0, 2.5, 6.0] {
+            let f = |sigma: f64| sigma * xu * u + (1.0 - sigma) * xuu * f64::abs(u) * u;
+            let want_exp = f(f64::exp(-5.0 * u * u));
+            let want_tanh = f(1.0 - f64::tanh(u / 2.0));
+            // pure surge: C(nu) nu = 0 and no cross flow, so the hydrodynamic force is -X
+            let nu = Vector3::new(u, 0.0, 0.0);
+            assert_relative_eq!(-exp.hydro_forces(&nu)[0], want_exp, max_relative = 1e-13, epsilon = 1e-9);
+            assert_relative_eq!(-tanh.hydro_forces(&nu)[0], want_tanh, max_relative = 1e-13, epsilon = 1e-9);
+            assert_eq!(exp.hydro_forces(&nu)[1], 0.0);
+        }
+        // both blends are 1 at rest: the same linearised damping
+        assert_eq!(exp.linearised_damping(), tanh.linearised_damping());
+        assert_eq!(osv_terms(&tanh).blend(0.0), 1.0);
+        assert_eq!(SurgeBlend::parse("vessel.surge_blend", "tanh").unwrap(), SurgeBlend::Tanh);
+        assert!(SurgeBlend::parse("vessel.surge_blend", "cosh").unwrap_err().to_string().contains("cosh"));
+    }
+
+    #[test]
+    fn osv_surge_blend_dissipation() {
+        // exp form: X u <= 0 at every speed; tanh form: dissipative ahead and down to about
+        // -6.1 m/s astern, energy-feeding beyond (the published form's asymmetry)
+        let exp = Vessel3::osv_with(SurgeBlend::Exp).unwrap();
+        let tanh = Vessel3::osv_with(SurgeBlend::Tanh).unwrap();
+        for k in -100..=100 {
+            let u = 0.1 * f64::from(k);
+            assert!(osv_terms(&exp).surge_damping(u) * u <= 0.0, "exp u {u}");
+        }
+        for u in [-6.0, -3.0, -1.0, 0.5, 3.0, 10.0] {
+            assert!(osv_terms(&tanh).surge_damping(u) * u < 0.0, "tanh u {u}");
+        }
+        for u in [-6.2, -8.0, -10.0] {
+            assert!(osv_terms(&tanh).surge_damping(u) * u > 0.0, "tanh u {u}");
+        }
+    }
 
     #[test]
     fn fast_rk4_step_equals_the_generic_step_to_rounding() {

@@ -18,7 +18,10 @@ pub use encounter::{
     EncounterSpectrum, encounter_frequency, encounter_jacobian, encounter_spectrum, max_encounter_frequency,
     singular_frequency, wave_frequencies,
 };
-pub use rao::{Outside, RaoTable, first_order_series, mean_drift, slowly_varying_drift_series};
-pub use spectrum::{JonswapNormalisation, Spectrum};
+pub use rao::{
+    Outside, RaoInterpolation, RaoTable, first_order_derivative_series, first_order_series, mean_drift,
+    slowly_varying_drift_series,
+};
+pub use spectrum::{JonswapNormalisation, Spectrum, TorsethaugenModel};
 pub use synthesis::{Discretisation, Spreading, SynthesisOptions, WaveField, WaveSeries};
 pub use wmo::{SeaStateCode, WMO_SEA_STATES, sea_state_code};

@@ -8,8 +8,13 @@
 //! direction of the component and `psi` the vessel heading.
 //!
 //! Interpolation: linear in frequency; linear in heading with wrap-around at 2 pi (the segment
-//! from the last heading to the first + 2 pi); amplitudes linearly, phases linearly along the
-//! shortest arc (`ssa` of the difference), so a phase jump across +-pi is not smeared through 0.
+//! from the last heading to the first + 2 pi). Two published conventions for the complex value
+//! ([`RaoInterpolation`]): amplitudes linearly and phases linearly along the shortest arc (`ssa`
+//! of the difference, so a phase jump across +-pi is not smeared through 0; the default, exact
+//! for an amplitude and a phase linear in frequency), or the real and imaginary parts linearly
+//! (exact for a complex RAO linear in frequency; no phase unwrapping needed; the amplitude dips
+//! between nodes whose phases differ). Both return the node values exactly at the nodes.
+//! Signed drift tables are real: both conventions interpolate the signed value linearly.
 //! Frequencies outside the table are an error ([`Outside::Error`], default) or give zero
 //! response ([`Outside::Zero`]).
 //!
@@ -41,6 +46,35 @@ pub enum Outside {
     Zero,
 }
 
+/// How the complex RAO value is interpolated between table nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RaoInterpolation {
+    /// Amplitude linearly, phase linearly along the shortest arc (default).
+    #[default]
+    AmplitudePhase,
+    /// Real and imaginary parts linearly.
+    RealImaginary,
+}
+
+impl RaoInterpolation {
+    /// Parse `"amplitude_phase"` / `"real_imaginary"` (error names `field`).
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "amplitude_phase" => Ok(Self::AmplitudePhase),
+            "real_imaginary" => Ok(Self::RealImaginary),
+            other => Err(MarineError::config(field, other, "'amplitude_phase' or 'real_imaginary'")),
+        }
+    }
+
+    /// The name accepted by [`RaoInterpolation::parse`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::AmplitudePhase => "amplitude_phase",
+            Self::RealImaginary => "real_imaginary",
+        }
+    }
+}
+
 /// An RAO (or drift-coefficient) table: amplitude and phase per frequency x heading x DOF.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RaoTable {
@@ -49,6 +83,11 @@ pub struct RaoTable {
     n_dof: usize,
     amp: Vec<f64>,
     phase: Vec<f64>,
+    signed: bool,
+    interpolation: RaoInterpolation,
+    /// `amp cos(phase)`, `amp sin(phase)` (for [`RaoInterpolation::RealImaginary`]).
+    re: Vec<f64>,
+    im: Vec<f64>,
 }
 
 impl RaoTable {
@@ -110,7 +149,30 @@ impl RaoTable {
             }
             None => vec![0.0; n],
         };
-        Ok(Self { omega: omega.to_vec(), heading: heading.to_vec(), n_dof, amp: amp.to_vec(), phase })
+        let re = amp.iter().zip(&phase).map(|(a, p)| a * p.cos()).collect();
+        let im = amp.iter().zip(&phase).map(|(a, p)| a * p.sin()).collect();
+        Ok(Self {
+            omega: omega.to_vec(),
+            heading: heading.to_vec(),
+            n_dof,
+            amp: amp.to_vec(),
+            phase,
+            signed,
+            interpolation: RaoInterpolation::AmplitudePhase,
+            re,
+            im,
+        })
+    }
+
+    /// The same table interpolated by `interpolation` (drift tables are real: unaffected).
+    pub fn with_interpolation(mut self, interpolation: RaoInterpolation) -> Self {
+        self.interpolation = interpolation;
+        self
+    }
+
+    /// The interpolation convention of the table.
+    pub fn interpolation(&self) -> RaoInterpolation {
+        self.interpolation
     }
 
     /// Number of outputs per frequency/heading.
@@ -153,6 +215,23 @@ impl RaoTable {
         };
         let mut amp = Vec::with_capacity(self.n_dof);
         let mut ph = Vec::with_capacity(self.n_dof);
+        // at a node (th = 0 and tw = 0 or 1) both conventions take the amplitude/phase branch below,
+        // so they return identical values there
+        let at_node = th == 0.0 && (tw == 0.0 || tw == 1.0);
+        if self.interpolation == RaoInterpolation::RealImaginary && !self.signed && !at_node {
+            for d in 0..self.n_dof {
+                let lerp = |v: &[f64], i: usize| {
+                    let a0 = v[self.idx(i, j0, d)];
+                    a0 + th * (v[self.idx(i, j1, d)] - a0)
+                };
+                let (r0, r1) = (lerp(&self.re, i0), lerp(&self.re, i1));
+                let (m0, m1) = (lerp(&self.im, i0), lerp(&self.im, i1));
+                let (re, im) = (r0 + tw * (r1 - r0), m0 + tw * (m1 - m0));
+                amp.push(re.hypot(im));
+                ph.push(ssa(im.atan2(re)));
+            }
+            return Some((amp, ph));
+        }
         for d in 0..self.n_dof {
             let lerp_a = |i: usize| {
                 let a0 = self.amp[self.idx(i, j0, d)];
@@ -443,6 +522,80 @@ mod tests {
         let (a3, _) = t.interpolate(1.0, 45f64.to_radians()).unwrap();
         assert!((a3[0] - 6.5).abs() < 1e-12);
         assert!(t.interpolate(2.0, 0.0).is_none());
+    }
+
+    fn table_1d(omega: &[f64], amp: &[f64], ph: &[f64], mode: RaoInterpolation) -> RaoTable {
+        RaoTable::new(omega, &[0.0], 1, amp, ph).unwrap().with_interpolation(mode)
+    }
+
+    #[test]
+    fn both_interpolations_agree_at_the_nodes() {
+        let t = table();
+        let c = t.clone().with_interpolation(RaoInterpolation::RealImaginary);
+        for &w in &[0.5, 1.5] {
+            for h in [0.0_f64, 90.0, 180.0, 270.0] {
+                let (a0, p0) = t.interpolate(w, h.to_radians()).unwrap();
+                let (a1, p1) = c.interpolate(w, h.to_radians()).unwrap();
+                assert_eq!((a0, p0), (a1, p1), "node w {w} heading {h}");
+            }
+        }
+    }
+
+    #[test]
+    fn real_imaginary_is_exact_for_a_linear_complex_rao() {
+        // H(w) = (0.3 + 1.1 w) + i (-2 + 1.7 w): nodes at 0.4, 1.0, 2.2 (phases cross +-pi/2 and 0)
+        let h = |w: f64| (0.3 + 1.1 * w, -2.0 + 1.7 * w);
+        let omega = [0.4, 1.0, 2.2];
+        let amp: Vec<f64> = omega.iter().map(|&w| f64::hypot(h(w).0, h(w).1)).collect();
+        let ph: Vec<f64> = omega.iter().map(|&w| h(w).1.atan2(h(w).0)).collect();
+        let ri = table_1d(&omega, &amp, &ph, RaoInterpolation::RealImaginary);
+        let ap = table_1d(&omega, &amp, &ph, RaoInterpolation::AmplitudePhase);
+        let mut ap_err = 0.0_f64;
+        for k in 0..=100 {
+            let w = 0.4 + 1.8 * f64::from(k) / 100.0;
+            let (re, im) = h(w);
+            let (a, p) = ri.interpolate(w, 0.0).unwrap();
+            assert!((a[0] - re.hypot(im)).abs() < 1e-14, "w {w}");
+            assert!(ssa(p[0] - im.atan2(re)).abs() < 1e-13, "w {w}");
+            let (a2, _) = ap.interpolate(w, 0.0).unwrap();
+            ap_err = ap_err.max((a2[0] - re.hypot(im)).abs());
+        }
+        // amplitude/phase interpolation is not exact here (the amplitude is not linear in w)
+        assert!(ap_err > 1e-3, "{ap_err}");
+    }
+
+    #[test]
+    fn amplitude_phase_is_exact_for_linear_amplitude_and_phase() {
+        // |H| = 0.5 + 2 w, arg H = 2.5 + 1.5 w (crosses +pi: stored wrapped)
+        let omega = [0.2, 0.6, 1.4];
+        let amp: Vec<f64> = omega.iter().map(|w| 0.5 + 2.0 * w).collect();
+        let ph: Vec<f64> = omega.iter().map(|w| ssa(2.5 + 1.5 * w)).collect();
+        let ap = table_1d(&omega, &amp, &ph, RaoInterpolation::AmplitudePhase);
+        for k in 0..=60 {
+            let w = 0.2 + 1.2 * f64::from(k) / 60.0;
+            let (a, p) = ap.interpolate(w, 0.0).unwrap();
+            assert!((a[0] - (0.5 + 2.0 * w)).abs() < 1e-14, "w {w}");
+            assert!(ssa(p[0] - (2.5 + 1.5 * w)).abs() < 1e-14, "w {w}: {}", p[0]);
+        }
+    }
+
+    #[test]
+    fn real_imaginary_phase_wrapping() {
+        // phases 3.0 and -3.0 straddle +-pi: the mean of e^{3i} and e^{-3i} is cos(3) < 0, phase pi
+        let ri = table_1d(&[0.5, 1.5], &[1.0, 1.0], &[3.0, -3.0], RaoInterpolation::RealImaginary);
+        let (a, p) = ri.interpolate(1.0, 0.0).unwrap();
+        assert!((a[0] - 3f64.cos().abs()).abs() < 1e-15);
+        assert!(ssa(p[0] - PI).abs() < 1e-15, "{}", p[0]);
+        // heading wrap-around in re/im: 315 deg between 270 deg and 360 = 0 deg
+        let t = table().with_interpolation(RaoInterpolation::RealImaginary);
+        let (a, _) = t.interpolate(0.5, 315f64.to_radians()).unwrap();
+        let (a2, _) = t.interpolate(0.5, -45f64.to_radians()).unwrap();
+        assert_eq!(a, a2);
+        // drift tables are real and signed: unaffected by the convention
+        let d = RaoTable::drift(&[0.5, 1.5], &[0.0], 1, &[-1.0, 3.0]).unwrap();
+        let dri = d.clone().with_interpolation(RaoInterpolation::RealImaginary);
+        assert_eq!(d.interpolate(1.0, 0.0), dri.interpolate(1.0, 0.0));
+        assert!(RaoInterpolation::parse("rao.interpolation", "cubic").is_err());
     }
 
     #[test]

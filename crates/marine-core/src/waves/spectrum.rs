@@ -59,7 +59,23 @@ pub struct Jonswap {
     normalisation: JonswapNormalisation,
 }
 
-/// One component of the Torsethaugen spectrum (generalised JONSWAP with N = M = 4).
+/// Which published parameterisation of the Torsethaugen double-peaked spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TorsethaugenModel {
+    /// Torsethaugen & Haver (2004) simplified model as in DNV-RP-C205 Sec 3.5.7 (default):
+    /// parts with `N = M = 4`, `G0 = 3.26`, `A_gamma = (1 + 1.1 ln(gamma)^1.19)/gamma`.
+    Simplified2004,
+    /// Torsethaugen (1996), SINTEF report STF22 A96204: parts with `N = 0.5 sqrt(Hs) + 3.2`,
+    /// `M = 4` (the secondary wind sea of a swell-dominated sea `M = 4 (1 - 0.7 exp(-Hs/3))`),
+    /// exact `G0(N, M)`, the fitted `A_gamma(N, M, gamma)`, `gamma` with the `1 + 3.5 exp(-Hs)`
+    /// factor and the wind-sea peak period of a swell-dominated sea from its high-frequency tail.
+    Full1996,
+}
+
+/// One component of the Torsethaugen spectrum: a generalised JONSWAP
+/// `S = (Hs^2 Tp/16) G0 A_gamma fn^-N exp(-(N/M) fn^-M) gamma^r / (2 pi)`, `fn = w Tp/(2 pi)`,
+/// `r = exp(-(fn - 1)^2/(2 sigma^2))`, `sigma = 0.07` (fn <= 1) / `0.09`. Its density peaks at
+/// `fn = 1` (`w = 2 pi/Tp`) for any `N`, `M`, `gamma`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorsethaugenPart {
     /// Significant wave height of the component, m.
@@ -68,6 +84,15 @@ pub struct TorsethaugenPart {
     pub tp: f64,
     /// Peak enhancement of the component, -.
     pub gamma: f64,
+    /// High-frequency exponent `N`, -.
+    pub n: f64,
+    /// Spectral-width exponent `M`, -.
+    pub m: f64,
+    /// Shape normalisation `G0` (2004: 3.26 as published; 1996: exact `M (N/M)^((N-1)/M) / Gamma((N-1)/M)`).
+    pub g0: f64,
+    /// Peak-enhancement normalisation `A_gamma` actually applied, -.
+    pub a_gamma: f64,
+    model: TorsethaugenModel,
 }
 
 /// A validated wave spectrum (one-sided, elevation, rad/s).
@@ -84,7 +109,7 @@ pub enum Spectrum {
     },
     /// JONSWAP (DNV-RP-C205).
     Jonswap(Jonswap),
-    /// Torsethaugen & Haver (2004) double-peaked spectrum.
+    /// Torsethaugen double-peaked spectrum (2004 simplified or 1996 full model).
     Torsethaugen {
         /// Total significant wave height, m.
         hs: f64,
@@ -94,6 +119,8 @@ pub enum Spectrum {
         parts: [TorsethaugenPart; 2],
         /// `true` when wind sea dominates (`Tp <= Tpf = 6.6 Hs^(1/3)`).
         wind_dominated: bool,
+        /// The parameterisation used.
+        model: TorsethaugenModel,
     },
 }
 
@@ -167,23 +194,93 @@ impl Jonswap {
     }
 }
 
+/// `ln Gamma(x)` for `x > 0` (Lanczos approximation, g = 7, 9 coefficients; relative error
+/// below 1e-14 on the arguments used here, tested against Gamma(1/4), Gamma(3/4), n!).
+fn ln_gamma(x: f64) -> f64 {
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // reflection Gamma(x) Gamma(1 - x) = pi / sin(pi x)
+        return (PI / (PI * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * TAU.ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// Exact shape normalisation of a generalised JONSWAP part: `int_0^inf fn^-N exp(-(N/M) fn^-M) dfn
+/// = Gamma((N-1)/M) (N/M)^(-(N-1)/M) / M`, so `G0 = M (N/M)^((N-1)/M) / Gamma((N-1)/M)` (N > 1, M > 0).
+fn g0_exact(n: f64, m: f64) -> f64 {
+    let b = (n - 1.0) / m;
+    (m.ln() + b * (n / m).ln() - ln_gamma(b)).exp()
+}
+
+/// Fitted peak-enhancement normalisation of Torsethaugen (1996):
+/// `A_gamma = (1 + f1 ln(gamma)^f2)/gamma`, `f1 = 4.1 (N - 2 M^0.28 + 5.3)^(0.96 - 1.45 M^0.1)`,
+/// `f2 = (2.2 M^-3.3 + 0.57) N^(0.53 - 0.58 M^0.37) + 0.94 - 1.04 M^-1.9` (fitted for
+/// 3 <= N <= 50, 2 <= M <= 9.5, 1 <= gamma <= 20; `A_gamma = 1` exactly for `gamma = 1`).
+fn a_gamma_1996(n: f64, m: f64, gamma: f64) -> f64 {
+    if gamma == 1.0 {
+        return 1.0;
+    }
+    let f1 = 4.1 * (n - 2.0 * m.powf(0.28) + 5.3).powf(0.96 - 1.45 * m.powf(0.1));
+    let f2 = (2.2 * m.powf(-3.3) + 0.57) * n.powf(0.53 - 0.58 * m.powf(0.37)) + 0.94 - 1.04 * m.powf(-1.9);
+    (1.0 + f1 * gamma.ln().powf(f2)) / gamma
+}
+
 impl TorsethaugenPart {
-    /// Component density at `w` (rad/s), m^2 s: `S = E G0 A_gamma fn^-4 exp(-fn^-4) gamma^r / (2 pi)`,
-    /// `E = Hs^2 Tp/16`, `fn = w Tp/(2 pi)`, `G0 = 3.26`, `A_gamma = (1 + 1.1 ln(gamma)^1.19)/gamma`.
+    /// A 2004-form part (`N = M = 4`, `G0 = 3.26`, `A_gamma = (1 + 1.1 ln(gamma)^1.19)/gamma`).
+    fn simplified(hs: f64, tp: f64, gamma: f64) -> Self {
+        let a_gamma = (1.0 + 1.1 * gamma.ln().powf(1.19)) / gamma;
+        Self { hs, tp, gamma, n: 4.0, m: 4.0, g0: 3.26, a_gamma, model: TorsethaugenModel::Simplified2004 }
+    }
+
+    /// A 1996-form part with exponents `n`, `m` (exact `G0`, fitted `A_gamma`).
+    fn full(hs: f64, tp: f64, gamma: f64, n: f64, m: f64) -> Self {
+        let (g0, a_gamma) = (g0_exact(n, m), a_gamma_1996(n, m, gamma));
+        Self { hs, tp, gamma, n, m, g0, a_gamma, model: TorsethaugenModel::Full1996 }
+    }
+
+    /// Component density at `w` (rad/s), m^2 s: `S = E G0 A_gamma fn^-N exp(-(N/M) fn^-M) gamma^r / (2 pi)`,
+    /// `E = Hs^2 Tp/16`, `fn = w Tp/(2 pi)` (see [`TorsethaugenPart`]; 2004 form: `N = M = 4`,
+    /// `G0 = 3.26`, `A_gamma = (1 + 1.1 ln(gamma)^1.19)/gamma`). The 1996 form is evaluated in
+    /// logarithms (large `N` would overflow `fn^-N`).
     pub fn density(&self, w: f64) -> f64 {
         if w <= 0.0 || !w.is_finite() || self.hs == 0.0 {
             return 0.0;
+        }
+        if self.model == TorsethaugenModel::Full1996 {
+            let f = w * self.tp / TAU;
+            let x = f.powf(-self.m);
+            let sigma = if f <= 1.0 { 0.07 } else { 0.09 };
+            let r = (-(f - 1.0) * (f - 1.0) / (2.0 * sigma * sigma)).exp();
+            let e = self.hs * self.hs * self.tp / 16.0;
+            let ln_s =
+                (e * self.g0 * self.a_gamma / TAU).ln() - self.n * f.ln() - self.n / self.m * x + r * self.gamma.ln();
+            return if ln_s < -745.0 { 0.0 } else { ln_s.exp() };
         }
         let f = w * self.tp / TAU;
         let f4 = f.powi(4);
         if 1.0 / f4 > 700.0 {
             return 0.0;
         }
-        let a_gamma = (1.0 + 1.1 * self.gamma.ln().powf(1.19)) / self.gamma;
         let sigma = if f <= 1.0 { 0.07 } else { 0.09 };
         let r = (-(f - 1.0) * (f - 1.0) / (2.0 * sigma * sigma)).exp();
         let e = self.hs * self.hs * self.tp / 16.0;
-        e * 3.26 * a_gamma / f4 * (-1.0 / f4).exp() * self.gamma.powf(r) / TAU
+        e * 3.26 * self.a_gamma / f4 * (-1.0 / f4).exp() * self.gamma.powf(r) / TAU
     }
 }
 
@@ -299,8 +396,8 @@ impl Spectrum {
             let h2 = (1.0 - rw * rw).max(0.0).sqrt() * hs;
             (
                 [
-                    TorsethaugenPart { hs: h1, tp, gamma: kg(h1, tp).max(1.0) },
-                    TorsethaugenPart { hs: h2, tp: tpf + 2.0, gamma: 1.0 },
+                    TorsethaugenPart::simplified(h1, tp, kg(h1, tp).max(1.0)),
+                    TorsethaugenPart::simplified(h2, tpf + 2.0, 1.0),
                 ],
                 true,
             )
@@ -310,18 +407,102 @@ impl Spectrum {
             let h1 = rs * hs;
             let h2 = (1.0 - rs * rs).max(0.0).sqrt() * hs;
             let g1 = (kg(h1, tpf) * (1.0 + 6.0 * eps_u)).max(1.0);
-            (
-                [
-                    TorsethaugenPart { hs: h1, tp, gamma: g1 },
-                    TorsethaugenPart { hs: h2, tp: 6.6 * h2.cbrt(), gamma: 1.0 },
-                ],
-                false,
-            )
+            ([TorsethaugenPart::simplified(h1, tp, g1), TorsethaugenPart::simplified(h2, 6.6 * h2.cbrt(), 1.0)], false)
         };
         if parts[1].hs > 0.0 && !(parts[1].tp.is_finite() && parts[1].tp > 0.0) {
             return Err(MarineError::numerical("torsethaugen", format!("secondary peak period {}", parts[1].tp)));
         }
-        Ok(Self::Torsethaugen { hs, tp, parts, wind_dominated: wind })
+        Ok(Self::Torsethaugen { hs, tp, parts, wind_dominated: wind, model: TorsethaugenModel::Simplified2004 })
+    }
+
+    /// Torsethaugen double-peaked spectrum in the chosen parameterisation
+    /// ([`Spectrum::torsethaugen`] for 2004, [`Spectrum::torsethaugen_1996`] for 1996).
+    pub fn torsethaugen_with(hs: f64, tp: f64, model: TorsethaugenModel) -> Result<Self> {
+        match model {
+            TorsethaugenModel::Simplified2004 => Self::torsethaugen(hs, tp),
+            TorsethaugenModel::Full1996 => Self::torsethaugen_1996(hs, tp),
+        }
+    }
+
+    /// Torsethaugen (1996) double-peaked spectrum from `Hs` (m) and `Tp` (s): the full model of
+    /// K. Torsethaugen, "Model for a doubly peaked wave spectrum", SINTEF report STF22 A96204
+    /// (1996), parameters fitted to Statfjord (northern North Sea) spectra, Hs 0.5-11 m,
+    /// Tp 3.5-19 s. Constants (all from that report, as implemented by Norsk Hydro in MSS
+    /// `torsetSpectrum.m` and in WAFO `torsethaugen.m`, which agree):
+    /// `a_f = 6.6 s m^-1/3`, `a_e = 2 s m^-1/2`, `a_u = 25 s`, `a_10 = 0.7`, `a_1 = 0.5`,
+    /// `a_20 = 0.6`, `a_2 = 0.3`, `a_3 = 6`, `k_g = 35`, `k_g0 = 3.5`, `k_g1 = 1 m`, `r = 0.857`,
+    /// `k_0 = 0.5 m^-1/2`, `k_00 = 3.2`, `M_0 = 4`, `b_1 = 2 s`, `b_2 = 0.7`, `b_3 = 3 m`,
+    /// `s_0 = 0.08 m^2 s`, `s_1 = 3 m`; `sigma = 0.07 / 0.09`.
+    ///
+    /// `Tf = a_f Hs^(1/3)`, `N = k_0 sqrt(Hs) + k_00`, `gamma_0(H, T) = k_g (1 + k_g0 exp(-Hs/k_g1))
+    /// (2 pi H/(g T^2))^r`.
+    /// Wind dominated (`Tp <= Tf`): `Tl = a_e sqrt(Hs)`, `eps_l = (Tf - Tp)/(Tf - Tl)` clamped to
+    /// [0, 1], `Rw = (1 - a_10) exp(-(eps_l/a_1)^2) + a_10`; wind sea `H = Rw Hs`, `Tp`,
+    /// `gamma = gamma_0(Rw Hs, Tp)`, `(N, M_0)`; swell `H = sqrt(1 - Rw^2) Hs`, `Tp = Tf + b_1`,
+    /// `gamma = 1`, `(N, M_0)`.
+    /// Swell dominated (`Tp > Tf`): `eps_u = (Tp - Tf)/(a_u - Tf)` clamped to [0, 1],
+    /// `Rs = (1 - a_20) exp(-(eps_u/a_2)^2) + a_20`; swell `H = Rs Hs`, `Tp`,
+    /// `gamma = gamma_0(Hs, Tf) (1 + a_3 eps_u)`, `(N, M_0)`; wind sea `H = sqrt(1 - Rs^2) Hs`,
+    /// `M = M_0 (1 - b_2 exp(-Hs/b_3))`, `gamma = 1`, and its peak period from the
+    /// high-frequency level `Tp = (G0 H^2/(16 s_0 (1 - exp(-Hs/s_1)) 0.4^N))^(1/(N-1))`.
+    /// `G0` is the exact normalisation of the shape, `A_gamma` the report's fit
+    /// (see [`TorsethaugenPart`]); `gamma` is limited below by 1 and `eps` clamped to [0, 1]
+    /// (WAFO's convention outside the fitted range). Hm0 matches Hs within 2.3 % (the fitted
+    /// `A_gamma`; tested over Hs 0.5-11 m, Tp 3.5-24 s). `Tp` must be < `a_u` = 25 s.
+    pub fn torsethaugen_1996(hs: f64, tp: f64) -> Result<Self> {
+        check::positive("wave.hs", hs)?;
+        check::positive("wave.tp", tp)?;
+        if tp >= 25.0 {
+            return Err(MarineError::config(
+                "wave.tp",
+                tp,
+                "a peak period < 25 s (upper limit Tu of the Torsethaugen model)",
+            ));
+        }
+        let tf = 6.6 * hs.cbrt();
+        let n = 0.5 * hs.sqrt() + 3.2;
+        let gamma0 = |h: f64, t: f64| 35.0 * (1.0 + 3.5 * (-hs).exp()) * (TAU * h / (G * t * t)).powf(0.857);
+        let (parts, wind) = if tp <= tf {
+            let tl = 2.0 * hs.sqrt();
+            let eps_l = if tf > tl { ((tf - tp) / (tf - tl)).clamp(0.0, 1.0) } else { 0.0 };
+            let rw = 0.3 * (-(eps_l / 0.5).powi(2)).exp() + 0.7;
+            let (hw, hsw) = (rw * hs, (1.0 - rw * rw).max(0.0).sqrt() * hs);
+            (
+                [
+                    TorsethaugenPart::full(hw, tp, gamma0(hw, tp).max(1.0), n, 4.0),
+                    TorsethaugenPart::full(hsw, tf + 2.0, 1.0, n, 4.0),
+                ],
+                true,
+            )
+        } else {
+            let eps_u = ((tp - tf) / (25.0 - tf)).clamp(0.0, 1.0);
+            let rs = 0.4 * (-(eps_u / 0.3).powi(2)).exp() + 0.6;
+            let (hsw, hw) = (rs * hs, (1.0 - rs * rs).max(0.0).sqrt() * hs);
+            let mw = 4.0 * (1.0 - 0.7 * (-hs / 3.0).exp());
+            let g0w = g0_exact(n, mw);
+            let s4 = 0.08 * (1.0 - (-hs / 3.0).exp());
+            let tpw = (g0w * hw * hw / (16.0 * s4 * 0.4f64.powf(n))).powf(1.0 / (n - 1.0));
+            (
+                [
+                    TorsethaugenPart::full(hsw, tp, (gamma0(hs, tf) * (1.0 + 6.0 * eps_u)).max(1.0), n, 4.0),
+                    TorsethaugenPart::full(hw, tpw, 1.0, n, mw),
+                ],
+                false,
+            )
+        };
+        for (i, p) in parts.iter().enumerate() {
+            let ok = [p.tp, p.gamma, p.g0, p.a_gamma].iter().all(|x| x.is_finite() && *x > 0.0);
+            if p.hs > 0.0 && !ok {
+                return Err(MarineError::numerical(
+                    "torsethaugen 1996",
+                    format!(
+                        "part {i} of Hs = {hs} m, Tp = {tp} s: Tp = {}, gamma = {}, G0 = {}, A_gamma = {}",
+                        p.tp, p.gamma, p.g0, p.a_gamma
+                    ),
+                ));
+            }
+        }
+        Ok(Self::Torsethaugen { hs, tp, parts, wind_dominated: wind, model: TorsethaugenModel::Full1996 })
     }
 
     // ------------------------------------------------------------------ evaluation
@@ -635,6 +816,139 @@ mod tests {
             }
         }
         assert!(Spectrum::torsethaugen(4.0, 30.0).is_err());
+    }
+
+    #[test]
+    fn ln_gamma_matches_known_values() {
+        assert!(rel(ln_gamma(0.75).exp(), GAMMA_3_4) < 1e-14);
+        assert!(rel(ln_gamma(0.25).exp(), GAMMA_1_4) < 1e-14);
+        assert!(rel(ln_gamma(0.5).exp(), PI.sqrt()) < 1e-14);
+        assert!(rel(ln_gamma(5.0).exp(), 24.0) < 1e-14);
+        assert!(rel(ln_gamma(11.0).exp(), 3_628_800.0) < 1e-13);
+        // the 2004 G0 = 3.26 is the exact value for N = M = 4 rounded: 4 / Gamma(3/4)
+        assert!((g0_exact(4.0, 4.0) - 4.0 / GAMMA_3_4).abs() < 1e-13);
+        assert!((g0_exact(4.0, 4.0) - 3.26).abs() < 5e-3);
+    }
+
+    fn t96(hs: f64, tp: f64) -> (Spectrum, [TorsethaugenPart; 2], bool) {
+        let s = Spectrum::torsethaugen_1996(hs, tp).unwrap();
+        let Spectrum::Torsethaugen { parts, wind_dominated, model, .. } = &s else { unreachable!() };
+        assert_eq!(*model, TorsethaugenModel::Full1996);
+        let (p, w) = (*parts, *wind_dominated);
+        (s, p, w)
+    }
+
+    #[test]
+    fn torsethaugen_1996_unit_gamma_part_has_exact_m0() {
+        // G0 normalises the generalised JONSWAP shape exactly: m0 = H^2/16 for gamma = 1, any N, M
+        for (n, m) in [(3.5, 4.0), (4.2, 4.0), (5.0, 1.7), (8.0, 3.0)] {
+            let part = TorsethaugenPart::full(2.0, 9.0, 1.0, n, m);
+            let zero = TorsethaugenPart::full(0.0, 5.0, 1.0, n, m);
+            let s = Spectrum::Torsethaugen {
+                hs: 2.0,
+                tp: 9.0,
+                parts: [part, zero],
+                wind_dominated: true,
+                model: TorsethaugenModel::Full1996,
+            };
+            assert!(rel(s.moment(0).unwrap(), 0.25) < 1e-9, "N {n} M {m}: {}", s.moment(0).unwrap());
+        }
+    }
+
+    #[test]
+    fn torsethaugen_1996_m0_is_hs2_over_16_within_the_fit() {
+        // Hs^2 = H1^2 + H2^2 exactly; the fitted A_gamma leaves |m0/(Hs^2/16) - 1| <= 4.6e-2
+        // (Hs 0.5 m, Tp 5 s; Hm0 within 2.3 %) over Hs 0.5-11 m and Tp 3.5-24 s (scipy quad, 1e-10)
+        let mut worst = 0.0_f64;
+        for hs in [0.5, 1.0, 2.0, 4.0, 7.0, 11.0] {
+            for tp in [3.5, 5.0, 7.0, 9.0, 11.0, 13.0, 16.0, 19.0, 24.0] {
+                let (s, parts, _) = t96(hs, tp);
+                assert!(rel(parts[0].hs.hypot(parts[1].hs), hs) < 1e-12);
+                let m0 = s.moment(0).unwrap();
+                worst = worst.max(rel(m0, hs * hs / 16.0));
+            }
+        }
+        assert!(worst < 5e-2, "worst relative m0 error {worst}");
+        assert!(worst > 1e-2, "the fitted A_gamma is approximate: {worst}");
+    }
+
+    fn argmax(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+        let (mut a, mut b) = (lo, hi);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..200 {
+            let c = b - r * (b - a);
+            let d = a + r * (b - a);
+            if f(c) > f(d) { b = d } else { a = c }
+        }
+        0.5 * (a + b)
+    }
+
+    #[test]
+    fn torsethaugen_1996_part_peaks_and_regimes() {
+        // wind dominated (Tp < Tf = 6.6 Hs^(1/3) = 10.48 s for Hs = 4): the primary part is the wind
+        // sea at Tp, the swell part peaks at Tf + 2 s; swell dominated: the wind sea is shorter
+        for (hs, tp, wind) in [(4.0, 7.0, true), (4.0, 15.0, false), (1.0, 4.0, true), (7.0, 18.0, false)] {
+            let (_, parts, w) = t96(hs, tp);
+            assert_eq!(w, wind);
+            let tf = 6.6 * f64::cbrt(hs);
+            assert_eq!(parts[0].tp, tp);
+            if wind {
+                assert!(rel(parts[1].tp, tf + 2.0) < 1e-15 && parts[1].tp > tp);
+            } else {
+                assert!(parts[1].tp < tp);
+            }
+            for p in parts {
+                // d/dfn [fn^-N exp(-(N/M) fn^-M)] = 0 at fn = 1 and gamma^r is stationary there
+                let wp = TAU / p.tp;
+                let got = argmax(|w| p.density(w), 0.5 * wp, 2.0 * wp);
+                assert!(rel(got, wp) < 1e-6, "{hs} {tp}: {got} vs {wp}");
+            }
+        }
+    }
+
+    #[test]
+    fn torsethaugen_limits_and_continuity() {
+        let hs = 3.0_f64;
+        let tf = 6.6 * hs.cbrt();
+        for model in [TorsethaugenModel::Simplified2004, TorsethaugenModel::Full1996] {
+            // at Tp = Tf all energy is in one peak (eps = 0, R = 1)
+            let s = Spectrum::torsethaugen_with(hs, tf, model).unwrap();
+            let Spectrum::Torsethaugen { parts, .. } = &s else { unreachable!() };
+            assert_eq!(parts[1].hs, 0.0);
+            assert!(rel(parts[0].hs, hs) < 1e-15);
+            // continuity of S(omega) across the regime boundary
+            let lo = Spectrum::torsethaugen_with(hs, tf * (1.0 - 1e-9), model).unwrap();
+            let hi = Spectrum::torsethaugen_with(hs, tf * (1.0 + 1e-9), model).unwrap();
+            // (dS/dTp ~ N f^-M S/Tp is bounded by a few times the peak density over Tp)
+            let peak = lo.density(TAU / tf);
+            for i in 1..200 {
+                let w = 0.02 * f64::from(i);
+                let (a, b) = (lo.density(w), hi.density(w));
+                assert!((a - b).abs() <= 1e-7 * peak, "{model:?} w {w}: {a} vs {b}");
+            }
+        }
+        // far limits of the energy split (1996): eps_l = 1 at Tp = Tl, eps_u -> 1 at Tp -> 25 s
+        let tl = 2.0 * hs.sqrt();
+        let (_, p, _) = t96(hs, tl);
+        assert!(rel(p[0].hs, hs * (0.7 + 0.3 * (-4.0f64).exp())) < 1e-13);
+        let (_, p, _) = t96(hs, 25.0 - 1e-12);
+        assert!(rel(p[0].hs, hs * (0.6 + 0.4 * (-1.0f64 / 0.09).exp())) < 1e-9);
+    }
+
+    #[test]
+    fn torsethaugen_1996_bad_input() {
+        for (hs, tp, field) in [
+            (0.0, 8.0, "wave.hs"),
+            (-1.0, 8.0, "wave.hs"),
+            (f64::NAN, 8.0, "wave.hs"),
+            (2.0, 0.0, "wave.tp"),
+            (2.0, 25.0, "wave.tp"),
+            (2.0, f64::INFINITY, "wave.tp"),
+        ] {
+            let e = Spectrum::torsethaugen_1996(hs, tp).unwrap_err();
+            assert_eq!(e.kind(), crate::error::ErrorKind::Config, "{e}");
+            assert!(e.to_string().starts_with(field), "{e}");
+        }
     }
 
     #[test]
