@@ -32,8 +32,9 @@ rust-checks:
 rust-test:
 	cargo test --workspace --exclude marine-py
 
+# The docs' code blocks (tests/docs/test_code_blocks.py) run in `wheel-smoke`, against the installed wheel.
 py-test: develop
-	$(BIN)/python -m pytest -m "not benchmark" -q
+	$(BIN)/python -m pytest -m "not benchmark" -q --ignore=tests/docs/test_code_blocks.py
 	$(BIN)/python -m mypy.stubtest marine._core --allowlist .stubtest-allowlist
 	$(BIN)/ruff check python tests
 	$(BIN)/ruff format --check python tests
@@ -78,16 +79,23 @@ wheel: venv
 	$(BIN)/maturin sdist --out dist
 
 # Install the built wheel into a fresh venv outside the source tree and use it there, so that a
-# wheel that misses data files or scenarios fails.
+# wheel that misses data files or scenarios fails: the CLI, then every code block of the docs and
+# the README's Python example, run by pytest with the wheel's marine (the repo's python/ is not on
+# the path there).
 SMOKE := $(shell mktemp -u -d /tmp/marine-wheel-smoke.XXXXXX)
 wheel-smoke: wheel
 	$(PYTHON) -m venv $(SMOKE)
 	$(SMOKE)/bin/pip install -q dist/*.whl
-	cd $(SMOKE) && MPLBACKEND=Agg bin/python -c "import marine, marine._core; print('marine', marine.__version__)"
+	cd $(SMOKE) && MPLBACKEND=Agg bin/python -c "import marine, marine._core; print('marine', marine.__version__); \
+		assert not marine.__file__.startswith('$(CURDIR)'), marine.__file__"
 	cd $(SMOKE) && bin/marine --help > /dev/null
 	cd $(SMOKE) && bin/marine scenarios > /dev/null
 	cd $(SMOKE) && bin/marine run dp_supply_station_keeping --out run
 	test -f $(SMOKE)/run/summary.md
+	$(SMOKE)/bin/pip install -q "$$(ls dist/*.whl)[hydro]" "pytest>=9" "hypothesis>=6.100"
+	cd $(SMOKE) && MPLBACKEND=Agg bin/python -m pytest -q -p no:cacheprovider -c $(CURDIR)/pyproject.toml \
+		--rootdir=$(CURDIR) -o addopts="" $(CURDIR)/tests/docs/test_code_blocks.py \
+		$(CURDIR)/tests/unit/test_first_hour.py::test_readme_python_example_runs_outside_the_source_tree
 	rm -rf $(SMOKE)
 
 bench:
