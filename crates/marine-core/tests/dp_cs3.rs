@@ -87,3 +87,54 @@ fn bad_case_is_a_config_error() {
     o.allocation = "magic".into();
     assert!(run_case(&o).is_err());
 }
+
+/// Thesis Table 5.3 (published_results.toml `table_5_3`): (n, e, psi) per case, DTVSC then PID.
+const TABLE_5_3_DTVSC: [[f64; 3]; 3] =
+    [[0.0023, 7.47e-6, 1.51e-5], [0.0073, 2.1e-5, 3.64e-5], [0.0057, 5.2e-6, 1.51e-5]];
+const TABLE_5_3_PID: [[f64; 3]; 3] = [[0.03, 7.99e-6, 1.61e-5], [0.07, 2.13e-5, 3.98e-5], [0.024, 5.88e-6, 1.62e-5]];
+
+#[test]
+#[allow(clippy::print_stdout)] // the 18 ratios are reported with --nocapture
+fn thesis_setting_against_table_5_3() {
+    // the headline of `marine reproduce dp` (Cs3Options::thesis, seed 1): DTVSC < PID in all 9 pairs,
+    // n >> e, and the entries docs/decisions/dp.md#dpthesis lists as reached within a factor 2
+    // (n: both laws except case 3 DTVSC; psi: DTVSC cases 2 and 3); e and the PID's psi are
+    // 3-70x above the thesis there (the north load coupled through the heading, reported with numbers)
+    let within = |case: usize, law: &str, j: usize| match (law, j) {
+        ("pid", 0) => true,
+        ("dtvsc", 0) => case != 3,
+        ("dtvsc", 2) => case != 1,
+        _ => false,
+    };
+    for case in 1..=3usize {
+        let mut ise = Vec::new();
+        for (law, table) in [("dtvsc", TABLE_5_3_DTVSC), ("pid", TABLE_5_3_PID)] {
+            let o = Cs3Options::thesis(u8::try_from(case).unwrap(), law, 1);
+            let t = run_case(&o).unwrap();
+            let i = case_ise(&t).unwrap().smoothed;
+            for j in 0..3 {
+                let ratio = i[j] / table[case - 1][j];
+                println!("case {case} {law} dof {j}: ISE {:.3e}, marine/thesis {ratio:.2}", i[j]);
+                if within(case, law, j) {
+                    assert!(
+                        (0.5..=2.0).contains(&ratio),
+                        "case {case} {law} dof {j}: {} vs {}",
+                        i[j],
+                        table[case - 1][j]
+                    );
+                }
+            }
+            // n >> e (thesis: 300-1100x; here >= 30x)
+            assert!(i[0] > 30.0 * i[1], "case {case} {law}: n {} vs e {}", i[0], i[1]);
+            if case == 3 {
+                // reversible thrusters: the signed thrusts of Fig 5.4(c)-(d)
+                let f = t.column("f_aft_port").unwrap();
+                assert!(f.iter().any(|&x| x < -0.05), "no negative thrust on the aft port azimuth");
+            }
+            ise.push(i);
+        }
+        for j in 0..3 {
+            assert!(ise[0][j] < ise[1][j], "case {case} dof {j}: DTVSC {:?} vs PID {:?}", ise[0], ise[1]);
+        }
+    }
+}

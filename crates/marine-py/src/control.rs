@@ -307,12 +307,17 @@ impl Pid {
 }
 
 /// Runs one case (1-3) of the thesis Ch. 5 CyberShip 3 DP study (2000 s); returns (channel
-/// names, data (rows, channels)) sampled at 0.1 s. Defaults: EKF, dynamic allocation, control
-/// at 0.1 s, designed DTVSC gains; `gains = "fixed"` uses the 0.5 s surface (roots 0.5, 0.7).
+/// names, data (rows, channels)) sampled at 0.1 s. `setting = "extension"` (default): EKF,
+/// dynamic allocation with f >= 0, control at 0.1 s, designed DTVSC gains, wind and current
+/// towards 45 deg; `gains = "fixed"` uses the 0.5 s surface (roots 0.5, 0.7). `setting =
+/// "thesis"`: the thesis' setting (`Cs3Options::thesis`: state feedback, reversible thrusters,
+/// environment along north, PID with reference feed-forward). `None` arguments take the setting's
+/// value; `slow_loads = false` switches the slowly varying (Gauss-Markov) loads off.
 #[pyfunction]
 #[pyo3(signature = (
-    case, law, seed, estimator = "ekf", allocation = "dynamic", duration = 2000.0, control_dt = 0.1,
-    gains = "designed", omega_v = 1.0, surface_root = 0.0, omega_i = 0.01
+    case, law, seed, estimator = None, allocation = None, duration = 2000.0, control_dt = None,
+    gains = "designed", omega_v = 1.0, surface_root = 0.0, omega_i = 0.01, setting = "extension",
+    slow_loads = true
 ))]
 #[allow(clippy::too_many_arguments)]
 fn run_cs3_case<'py>(
@@ -320,14 +325,16 @@ fn run_cs3_case<'py>(
     case: u8,
     law: &str,
     seed: u64,
-    estimator: &str,
-    allocation: &str,
+    estimator: Option<&str>,
+    allocation: Option<&str>,
     duration: f64,
-    control_dt: f64,
+    control_dt: Option<f64>,
     gains: &str,
     omega_v: f64,
     surface_root: f64,
     omega_i: f64,
+    setting: &str,
+    slow_loads: bool,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     use marine_core::studies::dp_cs3::{Cs3Options, DtvscDesign};
     let dtvsc = match gains {
@@ -335,14 +342,25 @@ fn run_cs3_case<'py>(
         "fixed" => None,
         other => return Err(crate::errors::config_err("gains", other, "\"designed\" or \"fixed\"")),
     };
-    let opts = Cs3Options {
-        estimator: estimator.to_owned(),
-        allocation: allocation.to_owned(),
-        duration,
-        control_dt,
-        dtvsc,
-        ..Cs3Options::new(case, law, seed)
+    let mut opts = match setting {
+        "extension" => Cs3Options::new(case, law, seed),
+        "thesis" => Cs3Options::thesis(case, law, seed),
+        other => return Err(crate::errors::config_err("setting", other, "\"extension\" or \"thesis\"")),
     };
+    if let Some(e) = estimator {
+        e.clone_into(&mut opts.estimator);
+    }
+    if let Some(a) = allocation {
+        a.clone_into(&mut opts.allocation);
+    }
+    if let Some(h) = control_dt {
+        opts.control_dt = h;
+    }
+    opts.duration = duration;
+    opts.dtvsc = dtvsc;
+    if !slow_loads {
+        opts.bias_noise = [0.0; 3];
+    }
     let traj = py.detach(|| marine_core::studies::dp_cs3::run_case(&opts)).py()?;
     let cols = traj.names.len();
     Ok((traj.names, crate::convert::trajectory_to_py2(py, traj.rows, cols, traj.data)?))

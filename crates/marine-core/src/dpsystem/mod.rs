@@ -22,7 +22,7 @@
 
 pub mod spec;
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 pub use spec::{
     AllocSpec, DpLog, DpSystemSpec, DtvscGains, DynamicSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec,
@@ -152,6 +152,8 @@ pub struct DpSystem {
     log: [f64; 24],
     f_buf: Vec<f64>,
     a_buf: Vec<f64>,
+    /// Reference feed-forward of the PID ([`LawSpec::PidFeedforward`]): `(M, D)` of the design model.
+    pid_ff: Option<(Matrix3<f64>, Matrix3<f64>)>,
 }
 
 impl DpSystem {
@@ -184,6 +186,7 @@ impl DpSystem {
             log: [0.0; 24],
             f_buf: vec![0.0; n_thrusters],
             a_buf: vec![0.0; n_thrusters],
+            pid_ff: None,
         })
     }
 
@@ -229,12 +232,9 @@ impl DpSystem {
 
 impl Controller for DpSystem {
     fn step(&mut self, _k: u64, _t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
-        let (eta_d, eta_d_dot) = match &mut self.reference {
-            Some(r) => {
-                let (eta_d, eta_d_dot, _) = r.step(&meas.eta_ref)?;
-                (eta_d, eta_d_dot)
-            }
-            None => (meas.eta_ref, Vector3::zeros()),
+        let (eta_d, eta_d_dot, eta_d_ddot) = match &mut self.reference {
+            Some(r) => r.step(&meas.eta_ref)?,
+            None => (meas.eta_ref, Vector3::zeros(), Vector3::zeros()),
         };
         let (eta_hat, nu_hat, b_hat, nis) = match &mut self.est {
             Estimator::State => (meas.eta, meas.nu, Vector3::zeros(), f64::NAN),
@@ -255,7 +255,19 @@ impl Controller for DpSystem {
                 (out.tau, out.s, nu_star)
             }
             Law::Pid(pid) => {
-                let tau = pid.step(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &Vector3::zeros())?;
+                // reference feed-forward `M nu_d_dot + D nu_d` with `nu_d = R(psi)^T eta_d_dot`,
+                // `nu_d_dot = R^T eta_d_ddot - S(r) R^T eta_d_dot`, passed as a negative "wind" load
+                let ff = match &self.pid_ff {
+                    Some((m, d)) => {
+                        let rt = rot_z(eta_hat[2]).transpose();
+                        let nu_d = rt * eta_d_dot;
+                        let r = nu_hat[2];
+                        let nu_d_dot = rt * eta_d_ddot - Vector3::new(-r * nu_d[1], r * nu_d[0], 0.0);
+                        -(m * nu_d_dot + d * nu_d)
+                    }
+                    None => Vector3::zeros(),
+                };
+                let tau = pid.step(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff)?;
                 (tau, Vector3::zeros(), Vector3::zeros())
             }
         };

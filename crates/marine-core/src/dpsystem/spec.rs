@@ -133,6 +133,14 @@ pub enum LawSpec {
         /// NED MIMO or body-frame form.
         form: PidForm,
     },
+    /// NED MIMO PID ([`PidForm::Ned`]) plus the reference model's feed-forward
+    /// `M nu_d_dot + D nu_d` (`nu_d = R(psi)^T eta_d_dot`, `M` and linearised `D` of the vessel):
+    /// the PID "with reference feed-forward" of DP practice, which tracks the reference
+    /// trajectory of a move as the DTVSC does through `nu*`.
+    PidFeedforward {
+        /// Gains.
+        gains: PidGainSpec,
+    },
 }
 
 /// Gains of the DTVSC.
@@ -386,6 +394,7 @@ impl LawSpec {
             LawSpec::Pid { gains, form } => {
                 Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains: pid_gains(&gains, v)?, h, form })?)))
             }
+            LawSpec::PidFeedforward { gains } => LawSpec::Pid { gains, form: PidForm::Ned }.build(v, h),
         }
     }
 }
@@ -463,6 +472,9 @@ impl DpSystem {
             None => None,
         };
         let mut sys = Self::new(law, alloc, est, reference, thrusters.len())?;
+        if let LawSpec::PidFeedforward { .. } = spec.law {
+            sys.pid_ff = Some((*v.M(), v.linearised_damping()));
+        }
         // a steerable azimuth with (almost) no demand keeps its angle: start from the bank's
         for (a, s) in sys.a_buf.iter_mut().zip(thrusters) {
             *a = s.alpha0;

@@ -33,7 +33,7 @@ use crate::dpsystem::{
     AllocSpec, DpLog, DpSystem, DpSystemSpec, DtvscGains, DynamicSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec,
     ReferenceSpec,
 };
-use crate::error::{MarineError, Result};
+use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 use crate::metrics::ise;
 use crate::sensor::SensorSpec;
@@ -49,6 +49,17 @@ pub const CONTROL_DT: f64 = 0.5;
 pub const EKF_CONTROL_DT: f64 = 0.1;
 /// Simulation step of the case study, s.
 pub const SIM_DT: f64 = 0.01;
+
+/// Reference-filter natural frequency of the thesis setting ([`Cs3Options::thesis`]), rad/s.
+pub const THESIS_REFERENCE_OMEGA: f64 = 0.05;
+/// DTVSC position gain of the thesis setting, 1/s.
+pub const THESIS_K_P: f64 = 0.1;
+/// PID pole-placement natural frequency of the thesis setting, rad/s.
+pub const THESIS_PID_W_N: f64 = 0.15;
+/// Intensity of the slowly varying north load of the thesis setting per m/s of the Table 5.2
+/// wind speed, N/sqrt(s) per m/s (0.12 N/sqrt(s) in cases 1 and 3, 0.24 in case 2): calibrated on
+/// one entry, Table 5.3 case 1 DTVSC n (the thesis gives no drift-load magnitude).
+pub const THESIS_BIAS_NOISE_PER_WIND: f64 = 0.08;
 
 /// Options of one case-study run.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +82,22 @@ pub struct Cs3Options {
     /// surface of the 0.5 s configuration (lambda1 = -1.2, lambda2 = 0.35, lambda_u = 0.3,
     /// K_I = 0.02), unstable at 0.1 s.
     pub dtvsc: Option<DtvscDesign>,
+    /// Direction (rad, NED, towards) of the wind, the current and the slowly varying loads.
+    pub env_direction: f64,
+    /// Intensity of the slowly varying (Gauss-Markov) loads in north, east (N/sqrt(s)) and yaw
+    /// (N m/sqrt(s)).
+    pub bias_noise: [f64; 3],
+    /// Natural frequency of the reference filter, rad/s (critically damped, every DOF).
+    pub reference_omega: f64,
+    /// Position gain `K_p` (1/s) of the DTVSC velocity reference `nu*`.
+    pub k_p: f64,
+    /// PID pole-placement natural frequency `w_n`, rad/s (`zeta = 1`, integral pole `0.1 w_n`).
+    pub pid_w_n: f64,
+    /// PID with the reference model's feed-forward ([`LawSpec::PidFeedforward`]).
+    pub pid_feedforward: bool,
+    /// Reversible CyberShip 3 thrusters (`f_min = -f_max`, [`ThrusterBank::cybership3_reversible`])
+    /// instead of `f_min = 0`.
+    pub reversible: bool,
 }
 
 /// Continuous-time targets of the DTVSC gains ([`crate::control::design_gains`]), the same in every DOF.
@@ -105,6 +132,34 @@ impl Cs3Options {
             duration: 2000.0,
             control_dt: EKF_CONTROL_DT,
             dtvsc: Some(DtvscDesign::default()),
+            env_direction: 45f64.to_radians(),
+            bias_noise: [0.02, 0.02, 0.005],
+            reference_omega: 0.05,
+            k_p: 0.1,
+            pid_w_n: 0.15,
+            pid_feedforward: false,
+            reversible: false,
+        }
+    }
+
+    /// The thesis' setting of Ch. 5 (the headline of `marine reproduce dp`; choices in
+    /// `docs/decisions/dp.md#dpthesis`): state feedback ("Here we assume state feedback"),
+    /// dynamic LP+HP+DLS allocation (Sec 4.6 with the Ch. 5 filter constants) over reversible
+    /// thrusters (eqs 4.69/4.71, Fig 5.4), control at [`EKF_CONTROL_DT`] with the designed DTVSC,
+    /// environment along north so that it loads n and not e (Ch. 5: "quartering sea. This
+    /// affects the index for the n direction, which is therefore considerably bigger compared to
+    /// e"), and the values of [`THESIS_REFERENCE_OMEGA`], [`THESIS_K_P`], [`THESIS_PID_W_N`].
+    pub fn thesis(case: u8, law: &str, seed: u64) -> Self {
+        Self {
+            estimator: "state".to_owned(),
+            env_direction: 0.0,
+            bias_noise: [THESIS_BIAS_NOISE_PER_WIND * case_sea_state(case).map_or(0.0, |c| c.2), 0.0, 0.0],
+            reference_omega: THESIS_REFERENCE_OMEGA,
+            k_p: THESIS_K_P,
+            pid_w_n: THESIS_PID_W_N,
+            pid_feedforward: true,
+            reversible: catalogue::CS3_REVERSIBLE_THESIS,
+            ..Self::new(case, law, seed)
         }
     }
 
@@ -155,10 +210,16 @@ pub fn case_sea_state(case: u8) -> Result<(f64, f64, f64, f64)> {
     Ok(if case == 2 { (0.3, 1.0003, 3.0, 0.1) } else { (0.1, 1.1109, 1.5, 0.05) })
 }
 
-/// Environment of `case` (Table 5.2 with the module's documented wind and WF models).
+/// Environment of `case` (Table 5.2 with the module's documented wind and WF models), wind and
+/// current towards 45 deg.
 pub fn case_environment(case: u8) -> Result<BasicEnvironmentSpec> {
+    case_environment_towards(case, 45f64.to_radians(), [0.02, 0.02, 0.005])
+}
+
+/// Environment of `case` with wind and current towards `beta` (rad, NED) and slowly varying loads
+/// of intensity `bias_noise` (north, east N/sqrt(s); yaw N m/sqrt(s)).
+pub fn case_environment_towards(case: u8, beta: f64, bias_noise: [f64; 3]) -> Result<BasicEnvironmentSpec> {
     let (hs, w0, vw, vc) = case_sea_state(case)?;
-    let beta = 45f64.to_radians();
     let lambda = 0.1;
     let k = (lambda * w0).sqrt();
     let std = [0.1 * hs, 0.1 * hs, 0.5f64.to_radians() * hs / 0.1];
@@ -167,7 +228,7 @@ pub fn case_environment(case: u8) -> Result<BasicEnvironmentSpec> {
         current_speed: vc,
         current_direction: beta,
         bias_mean: wind_bias(vw, beta),
-        bias_noise: Vector3::new(0.02, 0.02, 0.005),
+        bias_noise: Vector3::from(bias_noise),
         bias_time_constant: Vector3::repeat(300.0),
         wf,
         ..BasicEnvironmentSpec::default()
@@ -233,7 +294,19 @@ pub fn ekf_spec_for_case(case: u8) -> Result<EkfSpec> {
 /// velocity-form integral, `K_p = 0.1 1/s` in `nu*`. PID by pole placement `w_n = 0.15 rad/s`,
 /// `zeta = 1`, integral pole `0.1 w_n`.
 pub fn law_spec(law: &str, design: Option<&DtvscDesign>) -> Result<LawSpec> {
-    let dtvsc = |gains| LawSpec::Dtvsc { gains, gamma: Vector3::repeat(1e-4), k_p: Vector3::repeat(0.1) };
+    law_spec_tuned(law, design, 0.1, 0.15, false)
+}
+
+/// [`law_spec`] with the DTVSC position gain `k_p` (1/s), the PID natural frequency `pid_w_n`
+/// (rad/s) and, with `pid_feedforward`, the PID's reference feed-forward.
+pub fn law_spec_tuned(
+    law: &str,
+    design: Option<&DtvscDesign>,
+    k_p: f64,
+    pid_w_n: f64,
+    pid_feedforward: bool,
+) -> Result<LawSpec> {
+    let dtvsc = |gains| LawSpec::Dtvsc { gains, gamma: Vector3::repeat(1e-4), k_p: Vector3::repeat(k_p) };
     match (law, design) {
         ("dtvsc", Some(d)) => Ok(dtvsc(DtvscGains::Designed {
             omega_v: Vector3::repeat(d.omega_v),
@@ -246,15 +319,19 @@ pub fn law_spec(law: &str, design: Option<&DtvscDesign>) -> Result<LawSpec> {
             lambda_u: Vector3::repeat(0.3),
             integral: IntegralMode::Velocity(Vector3::repeat(0.02)),
         })),
-        ("pid", _) => Ok(LawSpec::Pid {
-            gains: PidGainSpec::PolePlacement {
-                w_n: Vector3::repeat(0.15),
+        ("pid", _) => {
+            let gains = PidGainSpec::PolePlacement {
+                w_n: Vector3::repeat(pid_w_n),
                 zeta: Vector3::repeat(1.0),
                 integral_ratio: 0.1,
                 pi_where_damped: false,
-            },
-            form: PidForm::Ned,
-        }),
+            };
+            Ok(if pid_feedforward {
+                LawSpec::PidFeedforward { gains }
+            } else {
+                LawSpec::Pid { gains, form: PidForm::Ned }
+            })
+        }
         (other, _) => Err(MarineError::config("law", other, "\"dtvsc\" or \"pid\"")),
     }
 }
@@ -262,6 +339,12 @@ pub fn law_spec(law: &str, design: Option<&DtvscDesign>) -> Result<LawSpec> {
 /// The case study's allocation, `"pinv"`, `"dynamic"` (LP 10 s, band-pass 0.63 rad/s, DLS 0.1,
 /// thrusters' lower limit) or `"qp"` (slew 1 rad/s, angle-change weight 0.1).
 pub fn allocation_spec(allocation: &str) -> Result<AllocSpec> {
+    allocation_spec_with(allocation, true)
+}
+
+/// [`allocation_spec`]; `thrust_min` selects whether the dynamic allocation respects the thrusters'
+/// lower limits (off for reversible thrusters: the DLS thrusts of eq (4.76) are signed).
+pub fn allocation_spec_with(allocation: &str, thrust_min: bool) -> Result<AllocSpec> {
     match allocation {
         "pinv" => Ok(AllocSpec::Pinv),
         "dynamic" => Ok(AllocSpec::Dynamic(DynamicSpec {
@@ -271,7 +354,7 @@ pub fn allocation_spec(allocation: &str) -> Result<AllocSpec> {
             hp_gain: None,
             dls_lambda: 0.1,
             jacobian_lambda: 0.1,
-            thrust_min: true,
+            thrust_min,
         })),
         "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1 }),
         other => Err(MarineError::config("allocation", other, "\"pinv\", \"dynamic\" or \"qp\"")),
@@ -287,8 +370,8 @@ impl Cs3Options {
     /// The DP system of these options, sampled at `control_dt`.
     pub fn system_spec(&self) -> Result<DpSystemSpec> {
         check_case(self.case)?;
-        let law = law_spec(&self.law, self.dtvsc.as_ref())?;
-        let allocation = allocation_spec(&self.allocation)?;
+        let law = law_spec_tuned(&self.law, self.dtvsc.as_ref(), self.k_p, self.pid_w_n, self.pid_feedforward)?;
+        let allocation = allocation_spec_with(&self.allocation, !self.reversible)?;
         let estimator = match self.estimator.as_str() {
             "state" => EstimatorSpec::State,
             "ekf" => EstimatorSpec::Ekf(ekf_spec_for_case(self.case)?),
@@ -298,7 +381,7 @@ impl Cs3Options {
             estimator,
             law,
             allocation,
-            reference: Some(reference_spec()),
+            reference: Some(ReferenceSpec::uniform(self.reference_omega)),
             h: self.control_dt,
             log: DpLog::Full,
         })
@@ -308,18 +391,25 @@ impl Cs3Options {
 /// Runs one case of the Ch. 5 study; returns the engine's [`Trajectory`] (decimated to 0.1 s;
 /// controller channels prefixed `ctrl_`, e.g. `ctrl_north_d`, `ctrl_s_u`).
 pub fn run_case(opts: &Cs3Options) -> Result<Trajectory> {
-    run_case_spec(opts.case, opts.seed, opts.duration, &opts.system_spec()?)
+    check_case(opts.case)?;
+    check_control_dt(opts.control_dt)?;
+    let v = Vessel3::cybership3()?;
+    let bank = opts.bank()?;
+    let ctrl = DpSystem::build(&opts.system_spec()?, &v, bank.specs())?;
+    simulate(opts, bank, ctrl)
 }
 
 /// Runs case `case` of Table 5.1 with seed `seed` for `duration` s under the DP system `spec`
-/// (sampled at `spec.h`, a multiple of [`SIM_DT`]).
+/// (sampled at `spec.h`, a multiple of [`SIM_DT`]), in the environment and with the thrusters of
+/// [`Cs3Options::new`].
 pub fn run_case_spec(case: u8, seed: u64, duration: f64, spec: &DpSystemSpec) -> Result<Trajectory> {
+    let opts = Cs3Options { duration, control_dt: spec.h, ..Cs3Options::new(case, "dtvsc", seed) };
     check_case(case)?;
     check_control_dt(spec.h)?;
     let v = Vessel3::cybership3()?;
-    let bank = ThrusterBank::cybership3()?;
+    let bank = opts.bank()?;
     let ctrl = DpSystem::build(spec, &v, bank.specs())?;
-    simulate(case, seed, duration, spec.h, ctrl)
+    simulate(&opts, bank, ctrl)
 }
 
 /// Runs one case with a caller-assembled DP system sampled at `opts.control_dt`;
@@ -327,7 +417,7 @@ pub fn run_case_spec(case: u8, seed: u64, duration: f64, spec: &DpSystemSpec) ->
 pub fn run_case_with(opts: &Cs3Options, system: DpSystem) -> Result<Trajectory> {
     check_case(opts.case)?;
     check_control_dt(opts.control_dt)?;
-    simulate(opts.case, opts.seed, opts.duration, opts.control_dt, system)
+    simulate(opts, opts.bank()?, system)
 }
 
 fn check_control_dt(h: f64) -> Result<()> {
@@ -338,20 +428,35 @@ fn check_control_dt(h: f64) -> Result<()> {
     Ok(())
 }
 
-fn simulate(case: u8, seed: u64, duration: f64, h: f64, ctrl: DpSystem) -> Result<Trajectory> {
+impl Cs3Options {
+    /// The simulated thrusters: [`ThrusterBank::cybership3_reversible`] of `reversible`.
+    pub fn bank(&self) -> Result<ThrusterBank> {
+        ThrusterBank::cybership3_reversible(self.reversible)
+    }
+
+    /// The environment of these options ([`case_environment_towards`]).
+    pub fn environment(&self) -> Result<BasicEnvironmentSpec> {
+        check::finite("env_direction", self.env_direction)?;
+        for (name, q) in ["bias_noise[0]", "bias_noise[1]", "bias_noise[2]"].iter().zip(self.bias_noise) {
+            check::non_negative(name, q)?;
+        }
+        case_environment_towards(self.case, self.env_direction, self.bias_noise)
+    }
+}
+
+fn simulate(opts: &Cs3Options, bank: ThrusterBank, ctrl: DpSystem) -> Result<Trajectory> {
     let v = Vessel3::cybership3()?;
-    let sp = case_setpoints(case)?;
-    let bank = ThrusterBank::cybership3()?;
+    let sp = case_setpoints(opts.case)?;
     let cfg = SimConfig {
         dt: SIM_DT,
-        control_dt: h,
-        duration,
+        control_dt: opts.control_dt,
+        duration: opts.duration,
         decimate: 10,
-        seed,
+        seed: opts.seed,
         eta0: Vector3::zeros(),
         nu0: Vector3::zeros(),
     };
-    let env = BasicEnvironment::new(case_environment(case)?, cfg.dt, seed, 10)?;
+    let env = BasicEnvironment::new(opts.environment()?, cfg.dt, opts.seed, 10)?;
     let sensors = SensorSuiteSpec {
         gnss: SensorSpec::white("gnss", 1.0, &[0.02, 0.02]),
         compass: SensorSpec::white("compass", 10.0, &[0.5f64.to_radians()]),

@@ -50,6 +50,9 @@ pub const CS3_THRUSTER_X: [f64; 3] = [-0.789, -0.789, 0.636];
 pub const CS3_THRUSTER_Y: [f64; 3] = [-0.11, 0.11, 0.0];
 /// CyberShip 3 maximum thrusts (N), Ch. 5.
 pub const CS3_F_MAX: [f64; 3] = [21.9, 21.9, 10.0];
+/// Whether the thesis' CyberShip 3 thrusters are reversible: yes (signed `f = B^T t` of eq (4.71) with
+/// the `arctan` angle of eq (4.69); Fig 5.4(c)-(d) shows thrusts of both signs).
+pub const CS3_REVERSIBLE_THESIS: bool = true;
 /// Frontal and lateral wind areas `[A_F, A_L]` of CyberShip 3 (model scale), m^2.
 pub const CS3_WIND_AREAS: [f64; 2] = [0.15, 0.6];
 /// Length of the CyberShip 3 wind yaw moment, m.
@@ -127,11 +130,20 @@ impl ThrusterBank {
     /// reverse thrust, time constants or slew rates: assumed `f_min = 0` (azimuths rotate
     /// instead of reversing), thrust time constant 0.2 s and slew rate 1 rad/s (DESIGN.md §4).
     pub fn cybership3() -> Result<Self> {
+        Self::cybership3_reversible(false)
+    }
+
+    /// CyberShip 3 thrusters as [`ThrusterBank::cybership3`], reversible (`f_min = -f_max`) when
+    /// `reversible`. Thesis Ch. 5 reads reversible ([`CS3_REVERSIBLE_THESIS`]): eq (4.69) gives the
+    /// angle by `arctan(t_y / t_x)` (not atan2) and eq (4.71) the thrust by `f = B^T t`, signed, and
+    /// Fig 5.4(c)-(d) plots thrusts between -2 and 2 N.
+    pub fn cybership3_reversible(reversible: bool) -> Result<Self> {
         let (x, y, f) = (CS3_THRUSTER_X, CS3_THRUSTER_Y, CS3_F_MAX);
+        let f_min = |i: usize| if reversible { -f[i] } else { 0.0 };
         Self::new(vec![
-            ThrusterSpec::azimuth("aft_port", x[0], y[0], 0.0, f[0], 0.2, 1.0),
-            ThrusterSpec::azimuth("aft_starboard", x[1], y[1], 0.0, f[1], 0.2, 1.0),
-            ThrusterSpec::azimuth("fore", x[2], y[2], 0.0, f[2], 0.2, 1.0),
+            ThrusterSpec::azimuth("aft_port", x[0], y[0], f_min(0), f[0], 0.2, 1.0),
+            ThrusterSpec::azimuth("aft_starboard", x[1], y[1], f_min(1), f[1], 0.2, 1.0),
+            ThrusterSpec::azimuth("fore", x[2], y[2], f_min(2), f[2], 0.2, 1.0),
         ])
     }
 
