@@ -8,8 +8,11 @@ the ``[system]`` choices. Sections (unknown keys are errors)::
     kind = "dp_study"
     title = "..."
     [study]   vessel = "cybership3" | "supply" | "osv"; case (1-3, Table 5.1; CyberShip 3);
-              seed; duration (s); t_metrics (start of the metrics window, s)
-    [system]  estimator = "ekf" | "state"; law = "dtvsc" | "pid";
+              seed; duration (s); t_metrics (start of the metrics window, s);
+              slow_loads (CyberShip 3: the slowly varying Gauss-Markov loads on, default true)
+    [system]  setting = "extension" | "thesis" (CyberShip 3: the preset the other keys override;
+              "thesis" is ``Cs3Options::thesis``, docs/decisions/dp.md#dpthesis);
+              estimator = "ekf" | "state"; law = "dtvsc" | "pid";
               allocation = "dynamic" | "pinv" | "qp"; control_dt (s)
     [system.dtvsc]  gains = "designed" | "fixed"; omega_v (rad/s), surface_root, omega_i (1/s^2)
     [sea]     full-scale vessels: hs (m), wind_speed (m/s), current_speed (m/s), free_azimuths
@@ -57,6 +60,7 @@ class StudySection(ConfigModel):
     seed: int = Field(default=1, ge=0, lt=2**63)
     duration: float = Field(default=2000.0, gt=0.0, le=1e6)
     t_metrics: float = Field(default=0.0, ge=0.0)
+    slow_loads: bool = True
 
 
 class DtvscSection(ConfigModel):
@@ -67,6 +71,7 @@ class DtvscSection(ConfigModel):
 
 
 class SystemSection(ConfigModel):
+    setting: Literal["extension", "thesis"] = "extension"
     estimator: Literal["ekf", "state"] = "ekf"
     law: Literal["dtvsc", "pid"] = "dtvsc"
     allocation: Literal["dynamic", "pinv", "qp"] = "dynamic"
@@ -103,6 +108,10 @@ class DpStudyScenario(ConfigModel):
                 raise ValueError(
                     f"system.{k}: the full-scale study ({st.vessel}) runs {k} = {v!r} only, got {getattr(sy, k)!r}"
                 )
+        if sy.setting != "extension":
+            raise ValueError(f"system.setting: the full-scale study ({st.vessel}) has no {sy.setting!r} setting")
+        if not st.slow_loads:
+            raise ValueError(f"study.slow_loads: the full-scale study ({st.vessel}) keeps its slowly varying loads")
         if "dtvsc" in sy.model_fields_set:
             raise ValueError(
                 "system.dtvsc: the full-scale DTVSC gains follow the vessel's hull (remove [system.dtvsc])"
@@ -121,18 +130,22 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
     sd = st.seed if seed is None else seed
     if st.vessel == "cybership3":
         d = sy.dtvsc
+        # the thesis preset decides what the file does not set
+        given = sy.model_fields_set if sy.setting == "thesis" else set(SystemSection.model_fields)
         names, data = _core.run_cs3_case(
             st.case,
             sy.law,
             sd,
-            estimator=sy.estimator,
-            allocation=sy.allocation,
+            estimator=sy.estimator if "estimator" in given else None,
+            allocation=sy.allocation if "allocation" in given else None,
             duration=st.duration,
-            control_dt=sy.control_dt,
+            control_dt=sy.control_dt if "control_dt" in given else None,
             gains=d.gains,
             omega_v=d.omega_v,
             surface_root=d.surface_root,
             omega_i=d.omega_i,
+            setting=sy.setting,
+            slow_loads=st.slow_loads,
         )
     else:
         sea = sc.sea or SeaSection()

@@ -34,6 +34,16 @@ def test_reproduce_dp_writes_report_and_pngs(tmp_path: Path, monkeypatch: pytest
     # thesis Table 5.3 numbers printed beside ours
     assert "| 1 | DTVSC |" in report and "| 0.0023 | 7.4700e-06 | 1.5100e-05 |" in report
     assert "mean ± std over 1 seeds" in report
+    # headline in the thesis' setting: the 18 Table 5.3 entries in the agreement table, with a
+    # factor-2 verdict each, and the EKF configuration as the extension
+    assert "Table 5.3, thesis setting (smoothed reference)" in report
+    assert "Extension (EKF in the loop), smoothed reference" in report
+    rows = [ln for ln in report.splitlines() if ln.startswith("| Table 5.3 case ")]
+    assert len(rows) == 18, rows
+    assert all("+100 % / -50 %" in r for r in rows)
+    assert all(("reproduced" in r) or ("differs, because marine/thesis = " in r) for r in rows)
+    assert "DTVSC has the lower smoothed-reference ISE in 9 of 9 entries" in report
+    assert "Fig 5.4: case 3 (thesis setting)" in report
     assert "| supply | DTVSC |" in report and "| osv | PID |" in report
     assert "| 1 | qp |" in report and "| 3 | pinv |" in report
 

@@ -30,6 +30,26 @@ def test_marine_run_of_the_bundled_cs3_scenario_is_the_old_run_cs3_case_bit_for_
     assert last == {"north": 10.014973505422597, "east": 9.98813084641897, "psi": 0.34332260672334786}
 
 
+def test_the_thesis_scenario_is_the_thesis_preset_and_its_unset_keys_follow_it() -> None:
+    # dp_cs3_thesis states case 3, DTVSC, seed 1 with the preset's own estimator/allocation/step
+    data = load_toml(resolve_scenario("dp_cs3_thesis"))
+    data["study"]["duration"] = 60.0
+    tr = simulate(validate_scenario(data))
+    names, ref = _core.run_cs3_case(3, "dtvsc", 1, duration=60.0, setting="thesis")
+    assert np.array_equal(np.column_stack([tr[n] for n in names]), ref, equal_nan=True)
+    # a file that sets only the setting gets the preset (state feedback), not the kind's "ekf" default
+    bare = {"kind": "dp_study", "study": {"case": 3, "seed": 1, "duration": 60.0}, "system": {"setting": "thesis"}}
+    tr2 = simulate(validate_scenario(bare))
+    assert np.array_equal(np.column_stack([tr2[n] for n in names]), ref, equal_nan=True)
+    # the state feedback shows in the log: the controller's estimate is the true LF pose
+    # (every row but the last, which the engine writes after the last control sample)
+    assert np.array_equal(tr["ctrl_north_hat"][:-1], tr["north"][:-1])
+    # reversible thrusters (eq 4.71 f = B^T t): the start-up already commands reverse thrust
+    assert min(tr["f_aft_port"].min(), tr["f_aft_starboard"].min(), tr["f_fore"].min()) < 0.0
+    with pytest.raises(ConfigError, match="setting"):
+        _core.run_cs3_case(3, "dtvsc", 1, duration=10.0, setting="paper")
+
+
 def test_the_system_is_switchable_in_the_file() -> None:
     data = load_toml(resolve_scenario("dp_cs3"))
     d = copy.deepcopy(data)

@@ -1,6 +1,10 @@
 //! The CyberShip 3 case study of thesis Ch. 5 (Tables 5.1-5.3, Figs 4.3, 5.2-5.4): three
 //! set-point cases in wind, current and waves, DTVSC vs PID, 2000 s.
 //!
+//! Two settings: [`Cs3Options::thesis`], the thesis' own (state feedback, reversible thrusters,
+//! environment along north, PID with reference feed-forward; `docs/decisions/dp.md#dpthesis`), and
+//! [`Cs3Options::new`], the EKF in the loop described below (the "extension").
+//!
 //! Choices where the thesis is silent (see DESIGN.md §4 "dpcase"):
 //! * **Wind** (Table 5.2 gives only the speed `V_w`): a constant NED bias
 //!   `b = 1/2 rho_a V_w^2 [A_F C_X cos(beta); A_L C_Y sin(beta); A_L L C_N sin(2 beta)]` with
