@@ -99,7 +99,7 @@ fn thesis_setting_against_table_5_3() {
     // the headline of `marine reproduce dp` (Cs3Options::thesis, seed 1): DTVSC < PID in all 9 pairs,
     // n >> e, and the entries docs/decisions/dp.md#dpthesis lists as reached within a factor 2
     // (n: both laws except case 3 DTVSC; psi: DTVSC cases 2 and 3); e and the PID's psi are
-    // 3-70x above the thesis there (the north load coupled through the heading, reported with numbers)
+    // 5-72x above the thesis there (the north load coupled through the heading, reported with numbers)
     let within = |case: usize, law: &str, j: usize| match (law, j) {
         ("pid", 0) => true,
         ("dtvsc", 0) => case != 3,
@@ -124,7 +124,7 @@ fn thesis_setting_against_table_5_3() {
                     );
                 }
             }
-            // n >> e (thesis: 300-1100x; here >= 30x)
+            // n >> e (thesis: 300-4100x; here >= 30x for seed 1)
             assert!(i[0] > 30.0 * i[1], "case {case} {law}: n {} vs e {}", i[0], i[1]);
             if case == 3 {
                 // reversible thrusters: the signed thrusts of Fig 5.4(c)-(d)
