@@ -143,8 +143,9 @@ def _agreement(report: Report, ise: dict[tuple[int, str], _F64], quiet: dict[tup
                 elif q / th > _FACTOR:
                     why = (
                         f"marine/thesis = {ours / th:.2f}; already {q / th:.2f} x the thesis without the slowly "
-                        f"varying load ({k} = {q:.2e}: tracking the moves through the 10 s LP stage of the "
-                        f"allocation and the start from parallel azimuths); the north load, coupled into {k} "
+                        f"varying load ({k} = {q:.2e}: the lag of either law behind the 0.05 rad/s reference during "
+                        f"the moves, as large with pseudo-inverse allocation, and the start from parallel "
+                        f"azimuths); the north load, coupled into {k} "
                         f"through the heading (psi_d 20-49 deg) and the sway-yaw coupling of M and D, adds the rest"
                     )
                 else:
