@@ -27,6 +27,7 @@ fn bench_fdi(c: &mut Criterion) {
         window: 50,
         yaw_scale_m: 10.0,
         max_sine: 0.25,
+        leu_reading: fdi::LeuReading::Normalised,
     };
     let mut chain = FdiChain::new(&m, &d, &cfg.t_bar, &chain_cfg).unwrap();
     let u = Thrust::from_element(5e4);

@@ -191,6 +191,7 @@ def design_fdi_chain(
     nu_cap_sigma: float = 6.0,
     yaw_scale_m: float = 10.0,
     max_sine: float = 0.25,
+    leu_reading: Literal["normalised", "sign"] = "normalised",
 ) -> FdiChain:
     """Builds an :class:`FdiChain` whose CUSUMs are designed from a fault-free record.
 
@@ -212,6 +213,10 @@ def design_fdi_chain(
     window, skip : int
         Isolation window (samples after the first alarm) and initial samples ignored when
         estimating mu0, sigma (filter start-up).
+    leu_reading : "normalised" or "sign"
+        Reading of Table 4.4's Leu1/Leu2 rows (docs/decisions/fdi.md): "sign" = up/down alarm of
+        the yaw Luenberger residual as printed; "normalised" = the same relative to the direction
+        of the PSA group's force alarm, so the table holds for faults of either sign.
     """
     m = np.ascontiguousarray(M, dtype=np.float64)
     d = np.ascontiguousarray(D, dtype=np.float64)
@@ -232,7 +237,7 @@ def design_fdi_chain(
     mu0, sigma = estimate_noise(np.ascontiguousarray(rl))
     nu_l = min(0.5 * float(yaw[yaw > 1e-9 * yaw.max()].min()), nu_cap_sigma * sigma)
     leu = np.array([mu0, sigma, nu_l, cusum_threshold_for_arl(arl0, sigma, nu_l)])
-    return FdiChain(m, d, t, a, lam_a, h, np.array(rows), leu, window, yaw_scale_m, max_sine)
+    return FdiChain(m, d, t, a, lam_a, h, np.array(rows), leu, window, yaw_scale_m, max_sine, leu_reading)
 
 
 # ---- closed-loop fault campaign ---------------------------------------------------------------
@@ -263,7 +268,7 @@ def campaign_design(spec: dict[str, Any] | None = None, threads: int | None = No
 
     Returns a dict: ``a`` (parity pole, rad/s), ``lambda`` (Luenberger poles, rad/s), ``h`` (s),
     ``psa`` (3 x [mu0, sigma, nu, h] for r_psa in N, N, N m s), ``leu`` ([mu0, sigma, nu, h] of the
-    yaw Luenberger residual, rad/s), ``window``, ``yaw_scale_m`` (m), ``max_sine``.
+    yaw Luenberger residual, rad/s), ``window``, ``yaw_scale_m`` (m), ``max_sine``, ``leu_reading``.
     """
     return _core.fdi_campaign_design(spec, _threads(threads))
 
@@ -281,10 +286,12 @@ def campaign(
         Overrides of the defaults (unknown keys raise :class:`marine.ConfigError`): ``duration``,
         ``dt``, ``control_dt``, ``t_arm``, ``t_fault_min``, ``t_fault_max`` (s); ``thrusters``
         (zero-based indices); ``stall_fractions`` (fractions of the rating, default
-        [-0.25, -0.1, 0.5]); ``n_seeds`` (per fault case), ``n_fault_free``, ``master_seed``;
+        [-0.25, -0.1, 0.35]); ``n_seeds`` (per fault case), ``n_fault_free``, ``master_seed``;
         ``false_alarms_per_hour`` (design, 1/h), ``change_sigmas``, ``parity_pole`` (rad/s),
         ``window``, ``confirm`` (samples), ``law`` ("dtvsc" or "pid"), ``n_calibration``,
-        ``velocity_noise`` (m/s, m/s, rad/s), ``k_p`` (1/s), ``pid_w_n`` (rad/s), ``track_time`` (s).
+        ``velocity_noise`` (m/s, m/s, rad/s), ``k_p`` (1/s), ``pid_w_n`` (rad/s), ``track_time`` (s);
+        ``leu_reading`` ("normalised", default, or "sign": how Table 4.4's Leu1/Leu2 rows are read
+        from the yaw Luenberger residual, docs/decisions/fdi.md).
     threads : int, optional
         Rayon threads (default ``MARINE_THREADS`` or 2).
     design : dict, optional
@@ -295,7 +302,11 @@ def campaign(
     (DataFrame, dict)
         One row per run: ``run``, ``seed``, ``thruster`` (-1 = fault-free), ``kind``
         ("none"/"loss"/"stall"), ``stall_value`` (N), ``t_fault`` (s), ``detected``,
-        ``detection_delay`` (s), ``isolated`` / ``table_isolated`` (index, -1 = none),
+        ``detection_delay`` (s), ``isolated`` (directional isolator, index, -1 = none),
+        ``table_isolated`` (Table 4.4 logic in the design's Leu reading, scored at the end of the
+        chain's own window in the run with c0 kept), ``table_isolated_sign`` /
+        ``table_isolated_normalised`` (each reading), ``table_alm_sign`` / ``table_alm_normalised``
+        (the decided alarm vector as bits PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2),
         ``isolated_correct``, ``false_alarms``, ``stall_estimate`` (N), ``max_pos_before`` (m),
         ``max_pos_reconf``, ``max_psi_reconf`` (m, rad; with reconfiguration),
         ``max_pos_noreconf``, ``max_psi_noreconf`` (c0 kept), ``monitored`` (false-alarm exposure,
@@ -324,7 +335,9 @@ def campaign_run(
     ``thruster=None`` is fault-free; ``stall=None`` a complete loss, else the stall thrust (N,
     within the thruster's limits). Columns: the engine's channels (``t``, ``north``, ``east``,
     ``psi``, thrusts ``f_*``, ...) and the controller's ``ctrl_r_psa_x/y/n``, ``ctrl_g_pos_*``,
-    ``ctrl_g_neg_*`` (CUSUM statistics), ``ctrl_detected``, ``ctrl_isolated``, ...
+    ``ctrl_g_neg_*``, ``ctrl_g_leu_up/down`` (CUSUM statistics **before** the reset that follows an
+    alarm, so the alarm sample shows the threshold crossing), ``ctrl_detected``, ``ctrl_t_detect``,
+    ``ctrl_isolated``, ...
     """
     import pandas as pd
 
@@ -335,7 +348,8 @@ def campaign_run(
 def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:
     """Per thruster (1-based, thesis numbering) and fault (loss / stall value) of a campaign table:
     runs, detection rate, median and max detection delay (s), isolation rate, Table 4.4
-    isolation rate, false alarms per hour (over the monitored time), max position excursion with
+    isolation rate (design's Leu reading; ``table_4_4_sign_rate`` / ``table_4_4_normalised_rate``
+    for each reading), false alarms per hour (over the monitored time), max position excursion with
     and without reconfiguration (m), max heading excursion with reconfiguration (deg)."""
     import pandas as pd
 
@@ -354,6 +368,8 @@ def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:
                 "delay_max_s": float(g["detection_delay"].max()),
                 "isolation_rate": float(g["isolated_correct"].mean()),
                 "table_4_4_rate": float((g["table_isolated"] == g["thruster"]).mean()),
+                "table_4_4_sign_rate": float((g["table_isolated_sign"] == g["thruster"]).mean()),
+                "table_4_4_normalised_rate": float((g["table_isolated_normalised"] == g["thruster"]).mean()),
                 "false_alarms_per_h": float(g["false_alarms"].sum()) / hours if hours > 0 else float("nan"),
                 "max_pos_reconf_m": float(g["max_pos_reconf"].max()),
                 "max_pos_noreconf_m": float(g["max_pos_noreconf"].max()),
@@ -373,6 +389,8 @@ def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:
                 "delay_max_s": float("nan"),
                 "isolation_rate": float("nan"),
                 "table_4_4_rate": float("nan"),
+                "table_4_4_sign_rate": float("nan"),
+                "table_4_4_normalised_rate": float("nan"),
                 "false_alarms_per_h": float(free["false_alarms"].sum()) / hours,
                 "max_pos_reconf_m": float(free["max_pos_reconf"].max()),
                 "max_pos_noreconf_m": float(free["max_pos_noreconf"].max()),

@@ -156,7 +156,12 @@ def test_chain_isolates_every_thruster_loss(i: int, tunnel_sign: float) -> None:
     f = np.zeros((n, 6))
     f[k_f:, i] = -u[k_f:, i]
     nu = simulate(u, f, np.zeros(3), noise, 100 + i)
-    out = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50).run(nu, u)
+    # the sign reading of Leu1/Leu2 (as printed); the normalised reading is checked below
+    out = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50, leu_reading="sign").run(nu, u)
+    # normalised reading (default): Table 4.4 isolates thrusters 1-4 whatever the fault's sign
+    norm = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50).run(nu, u)
+    assert norm["table_fault"][-1] == (i if i < 4 else -1)
+    np.testing.assert_array_equal(norm["table_fault_sign"], out["table_fault"])
     assert not out["detected"][:k_f].any(), "false alarm before the fault"
     assert out["detected"][k_f + 20], "not detected within 2 s"
     # beyond the thesis: the directional test isolates all six, including the azimuths

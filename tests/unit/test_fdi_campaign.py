@@ -179,3 +179,109 @@ def test_bad_runs_raise_config_error() -> None:
         fdi.stall_value(0, 2.0)
     assert fdi.stall_value(0, -0.25) == pytest.approx(-62.5e3)
     assert fdi.stall_value(2, 0.5) == pytest.approx(75e3)
+
+
+# ---- issue 17 §4: Table 4.4 in the closed loop, the figure's CUSUM -----------------------------
+
+#: Campaign of thrusters 1-4 only (the thesis' claim), two seeds per fault class.
+SPEC_14: dict[str, Any] = {"thrusters": [0, 1, 2, 3], "n_seeds": 2, "n_fault_free": 1, "master_seed": 20130121}
+
+
+@pytest.fixture(scope="module")
+def campaign_14() -> tuple[pd.DataFrame, dict[str, Any]]:
+    return fdi.campaign(SPEC_14, threads=2)
+
+
+def test_table_4_4_in_the_closed_loop_against_the_thesis_claim(
+    campaign_14: tuple[pd.DataFrame, dict[str, Any]],
+) -> None:
+    """Thesis Sec 4.5.4 claims faults on thrusters 1-4 are isolated by Table 4.4 (issue 17 §4 target
+    >= 95 %), scored here on the chain's own full window (c0 kept). Measured with 20 seeds
+    (`marine reproduce fdi`): normalised Leu reading 84.4 %, sign reading 42.5 %. The claim holds for
+    the faults that keep their sign and load the yaw residual (main-propeller stalls at -25 % and
+    +35 % of the rating: 100 % here, 97.5-100 % with 20 seeds); it fails for main-propeller losses
+    (about 31 kN lost, 5 m arm: the yaw change is ~1 sigma of r_psa,3 against the CUSUM's 4-sigma
+    design change) and for tunnel faults whose sign changes with the chattering DTVSC command
+    (both Leu rows latched). Tolerances: the reduced campaign (2 seeds, 32 runs) must stay within
+    10 points of the 20-seed rate and keep the 30-point gain over the sign reading."""
+    df, design = campaign_14
+    assert design["leu_reading"] == "normalised"
+    f = df[df["thruster"] >= 0]
+    assert len(f) == 4 * 4 * SPEC_14["n_seeds"]
+    rate = (f["table_isolated_normalised"] == f["thruster"]).mean()
+    sign = (f["table_isolated_sign"] == f["thruster"]).mean()
+    assert rate >= 0.844 - 0.10, f[f["table_isolated_normalised"] != f["thruster"]]
+    assert rate - sign >= 0.30
+    np.testing.assert_array_equal(f["table_isolated"], f["table_isolated_normalised"])
+    mains = f[(f["thruster"] <= 1) & (f["kind"] == "stall") & (f["stall_value"].abs() > 50e3)]
+    assert len(mains) == 2 * 2 * SPEC_14["n_seeds"]
+    assert (mains["table_isolated_normalised"] == mains["thruster"]).all(), mains
+
+
+def test_sign_reading_points_at_the_partner_for_faults_of_the_other_sign(
+    campaign_14: tuple[pd.DataFrame, dict[str, Any]],
+) -> None:
+    """Leu1/Leu2 as up/down alarms (sign reading) make a sign test: Table 4.4 then holds for
+    f1, f2 < 0 and f3, f4 > 0 (derived from the layout and the table, test_fdi.py) and gives the
+    pair partner otherwise. In the moderate sea every thruster pushes positively under c0 (mains
+    ~31 kN, tunnels ~25 kN to starboard: required thrust (100 kN, 50 kN, 1 MN m), module doc), so a
+    loss or a negative stall has f < 0 and the +35 % stall (140 kN mains, 52.5 kN tunnels) f > 0."""
+    df, _ = campaign_14
+    f = df[df["thruster"] >= 0]
+    ok = f[f["table_isolated_normalised"] == f["thruster"]]
+    positive = (ok["kind"] == "stall") & (ok["stall_value"] > 0)
+    reference = np.where(ok["thruster"] < 2, ~positive, positive)
+    expected = np.where(reference, ok["thruster"], ok["thruster"] ^ 1)
+    np.testing.assert_array_equal(ok["table_isolated_sign"], expected)
+    # the alarm vectors of the two readings differ exactly by the exchange of Leu1 and Leu2
+    swap = ok["table_alm_sign"] != ok["table_alm_normalised"]
+    np.testing.assert_array_equal(swap, ~reference)
+    s, n = ok["table_alm_sign"].to_numpy(), ok["table_alm_normalised"].to_numpy()
+    np.testing.assert_array_equal((s & 7), (n & 7))
+    np.testing.assert_array_equal(
+        np.where(~reference, ((s >> 3) & 1) << 1 | ((s >> 4) & 1), (s >> 3) & 3), (n >> 3) & 3
+    )
+
+
+def test_figure_case_is_a_campaign_case_and_its_cusum_crosses_the_threshold_at_the_alarm(
+    campaign_14: tuple[pd.DataFrame, dict[str, Any]],
+) -> None:
+    """Issue 17 §5: the FDI figure draws a campaign case and logs the CUSUM before reset, so the
+    statistic crosses h at the first alarm and nowhere between arming and the alarm."""
+    from marine.reproduce import fdi as rep
+
+    df, design = campaign_14
+    tr, out, row = rep.figure_run(df, design)
+    thr, frac = rep.FIGURE_CASE
+    assert int(row["thruster"]) == thr and row["stall_value"] == pytest.approx(fdi.stall_value(thr, frac))
+    # the same run as the campaign row
+    assert out["t_fault"] == row["t_fault"]
+    assert out["detection_delay"] == pytest.approx(row["detection_delay"], abs=1e-12)
+    assert out["isolated"] == row["isolated"] == thr
+    t = tr["t"].to_numpy()
+    g = np.column_stack(
+        [np.maximum(tr[f"ctrl_g_pos_{c}"], tr[f"ctrl_g_neg_{c}"]) / design["psa"][j][3] for j, c in enumerate("xyn")]
+    ).max(axis=1)
+    t_alarm = out["t_fault"] + out["detection_delay"]
+    k = int(np.argmin(np.abs(t - t_alarm)))
+    assert abs(t[k] - t_alarm) < 1e-9
+    assert g[k] > 1.0
+    assert (g[(t > 150.0) & (t < t_alarm - 1e-9)] <= 1.0).all()
+
+
+def test_long_run_sigma_of_an_ar1_sequence() -> None:
+    """Bartlett long-run sigma of the report (false-alarm cause): white -> sigma; AR(1)
+    x_k = phi x_{k-1} + e_k (unit innovations) -> long-run variance 1/(1 - phi)^2 = 25 at phi = 0.8
+    (Bartlett bias at L = 200 about -2 %, sampling sd about 2 % with 8 x 1e5 samples)."""
+    from scipy.signal import lfilter
+
+    from marine.reproduce.fdi import long_run_sigma
+
+    rng = np.random.default_rng(3)
+    e = rng.standard_normal((8, 100_000))
+    assert long_run_sigma(e, 0) == pytest.approx(1.0, rel=0.01)
+    phi = 0.8
+    x = lfilter([1.0], [1.0, -phi], e, axis=1)[:, 1000:]
+    assert long_run_sigma(x, 200) ** 2 == pytest.approx(1.0 / (1 - phi) ** 2, rel=0.08)
+    # the marginal variance is only 1/(1 - phi^2): a white-noise design under-states it 9-fold
+    assert long_run_sigma(x, 0) ** 2 == pytest.approx(1.0 / (1 - phi**2), rel=0.03)

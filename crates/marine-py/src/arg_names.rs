@@ -155,6 +155,7 @@ named!(
     laws,
     length,
     leu,
+    leu_reading,
     level,
     lo,
     lp_time_constant,

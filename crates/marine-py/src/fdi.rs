@@ -396,7 +396,7 @@ fn cusum_params(name: &str, v: &[f64]) -> PyResult<fdi::CusumParams> {
 #[pymethods]
 impl FdiChain {
     #[new]
-    #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = 10.0, max_sine = 0.25))]
+    #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = 10.0, max_sine = 0.25, leu_reading = None))]
     #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
@@ -410,6 +410,7 @@ impl FdiChain {
         #[pyo3(from_py_with = crate::convert::arg::window)] window: usize,
         #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: f64,
         #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: f64,
+        #[pyo3(from_py_with = crate::convert::arg::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
         let m: Matrix3<f64> = smat("M", &M)?;
         let d: Matrix3<f64> = smat("D", &D)?;
@@ -425,13 +426,16 @@ impl FdiChain {
             window,
             yaw_scale_m,
             max_sine,
+            leu_reading: leu_reading.as_deref().map_or(Ok(fdi::LeuReading::Normalised), fdi::LeuReading::parse).py()?,
         };
         Ok(Self { inner: fdi::FdiChain::new(&m, &d, &tbar(&t_bar)?, &cfg).py()? })
     }
 
     /// Runs over (n, 3) measurements and (n, 6) commands. Returns a dict of per-sample arrays:
     /// r_psa (n, 3), r_lue (n, 3), raw (n, 3) bool, leu_raw (n, 2) bool, alm (n, 5) bool,
-    /// detected (n,) bool, decided (n,) bool, table_fault (n,) int (-1 = none), fault (n,) int (-1 = none).
+    /// detected (n,) bool, decided (n,) bool, table_fault (n,) int (-1 = none; the chain's Leu reading),
+    /// table_fault_sign / table_fault_normalised (n,) int (each reading), fault (n,) int (-1 = none),
+    /// g_psa (n, 6) = [g+, g-] of r_psa_1..3 and g_leu (n, 2) = [g+, g-] of r_Lue,3, before reset.
     fn run<'py>(
         &mut self,
         py: Python<'py>,
@@ -463,6 +467,12 @@ impl FdiChain {
         d.set_item("detected", Array1::from_iter(o.iter().map(|x| x.detected)).into_pyarray(py))?;
         d.set_item("decided", Array1::from_iter(o.iter().map(|x| x.decided)).into_pyarray(py))?;
         d.set_item("table_fault", Array1::from_iter(o.iter().map(|x| idx(x.table_fault))).into_pyarray(py))?;
+        for (r, key) in ["table_fault_sign", "table_fault_normalised"].iter().enumerate() {
+            d.set_item(key, Array1::from_iter(o.iter().map(|x| idx(x.table_fault_by_reading[r]))).into_pyarray(py))?;
+        }
+        let g: Vec<f64> = o.iter().flat_map(|x| x.g_psa.iter().flatten().copied()).collect();
+        d.set_item("g_psa", rows_to_py2(py, n, 6, g)?)?;
+        d.set_item("g_leu", rows_to_py2(py, n, 2, o.iter().flat_map(|x| x.g_leu).collect())?)?;
         d.set_item("fault", Array1::from_iter(o.iter().map(|x| idx(x.fault))).into_pyarray(py))?;
         Ok(d)
     }
@@ -518,7 +528,7 @@ impl Reconfigurator {
 use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, FaultCase};
 
 /// Keys accepted by the campaign spec dict (all optional; defaults of `CampaignSpec::default`).
-const CAMPAIGN_KEYS: [&str; 22] = [
+const CAMPAIGN_KEYS: [&str; 23] = [
     "duration",
     "dt",
     "control_dt",
@@ -541,6 +551,7 @@ const CAMPAIGN_KEYS: [&str; 22] = [
     "k_p",
     "pid_w_n",
     "track_time",
+    "leu_reading",
 ];
 
 fn item<'py, T: for<'a> FromPyObject<'a, 'py>>(d: &Bound<'py, PyDict>, k: &str, what: &str) -> PyResult<Option<T>> {
@@ -611,6 +622,9 @@ fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignSpec> {
     if let Some(v) = item::<u64>(d, "master_seed", "an integer in [0, 2^64)")? {
         s.master_seed = v;
     }
+    if let Some(v) = item::<String>(d, "leu_reading", "\"sign\" or \"normalised\"")? {
+        s.leu_reading = fdi::LeuReading::parse(&v).py()?;
+    }
     if let Some(v) = item::<String>(d, "law", "\"dtvsc\" or \"pid\"")? {
         s.law = CampaignLaw::parse(&v).py()?;
     }
@@ -632,6 +646,7 @@ fn design_to_py<'py>(py: Python<'py>, c: &fdi::FdiChainConfig) -> PyResult<Bound
     d.set_item("window", c.window)?;
     d.set_item("yaw_scale_m", c.yaw_scale_m)?;
     d.set_item("max_sine", c.max_sine)?;
+    d.set_item("leu_reading", c.leu_reading.name())?;
     Ok(d)
 }
 
@@ -658,6 +673,11 @@ fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
     }
     let leu: Vec<f64> = get("leu")?.extract().map_err(|_| config_err("design.leu", "?", "4 floats"))?;
     let window: usize = get("window")?.extract().map_err(|_| config_err("design.window", "?", "an integer >= 0"))?;
+    let reading: String = get("leu_reading")?
+        .extract()
+        .map_err(|_| config_err("design.leu_reading", "?", "\"sign\" or \"normalised\""))?;
+    let leu_reading = fdi::LeuReading::parse(&reading)
+        .map_err(|_| config_err("design.leu_reading", &reading, "\"sign\" or \"normalised\""))?;
     Ok(fdi::FdiChainConfig {
         a: ex("a")?,
         lambda: lam,
@@ -671,6 +691,7 @@ fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
         window,
         yaw_scale_m: ex("yaw_scale_m")?,
         max_sine: ex("max_sine")?,
+        leu_reading,
     })
 }
 
@@ -732,6 +753,10 @@ fn fdi_campaign<'py>(
     d.set_item("detection_delay", to_py1_nan(py, t.detection_delay))?;
     d.set_item("isolated", i64s(py, &t.isolated))?;
     d.set_item("table_isolated", i64s(py, &t.table_isolated))?;
+    d.set_item("table_isolated_sign", i64s(py, &t.table_isolated_sign))?;
+    d.set_item("table_isolated_normalised", i64s(py, &t.table_isolated_normalised))?;
+    d.set_item("table_alm_sign", i64s(py, &t.table_alm_sign))?;
+    d.set_item("table_alm_normalised", i64s(py, &t.table_alm_normalised))?;
     d.set_item("false_alarms", i64s(py, &t.false_alarms.iter().map(|&k| i64::from(k)).collect::<Vec<_>>()))?;
     d.set_item("stall_estimate", to_py1_nan(py, t.stall_estimate))?;
     d.set_item("max_pos_before", to_py1_nan(py, t.max_pos_before))?;
@@ -786,6 +811,10 @@ fn fdi_campaign_run<'py>(
     d.set_item("detection_delay", o.detection_delay)?;
     d.set_item("isolated", o.isolated)?;
     d.set_item("table_isolated", o.table_isolated)?;
+    d.set_item("table_isolated_sign", o.table_isolated_by_reading[0])?;
+    d.set_item("table_isolated_normalised", o.table_isolated_by_reading[1])?;
+    d.set_item("table_alm_sign", o.table_alm[0])?;
+    d.set_item("table_alm_normalised", o.table_alm[1])?;
     d.set_item("false_alarms", o.false_alarms)?;
     d.set_item("stall_estimate", o.stall_estimate)?;
     d.set_item("reconfigured", o.reconfigured)?;

@@ -6,8 +6,15 @@ DTVSC + EKF; the FDI chain (parity and Luenberger residuals, CUSUM, directional 
 isolation) watches it and the bank c0..c6 (eq 4.63) takes over after isolation. For every
 thruster: complete loss and stall at -25 %, -10 % and +35 % of its rating, injected at a seeded
 random time in [200, 350] s of a 600 s run, simulated with and without reconfiguration; plus
-fault-free runs for the false-alarm rate (the single example run stalls thruster 2 at +50 %).
-Everything runs in Rust (``marine.fdi.campaign``).
+fault-free runs for the false-alarm rate. The time-history figure redraws one campaign case
+(thruster 2 stalled at +35 % of its rating, the first seed of that case). Everything per step runs
+in Rust (``marine.fdi.campaign``).
+
+The thesis' Table 4.4 logic is scored on the chain's own full isolation window (60 samples after
+the first alarm) in the run with c0 kept, in both readings of its Leu1/Leu2 rows
+(docs/decisions/fdi.md, ambiguity §8 #21); the false-alarm rate is reported beside the design
+value with its cause measured on the fault-free residuals (autocorrelation, ARL at lowered
+thresholds).
 
 Environment variables: ``MARINE_FDI_SEEDS`` (seeds per fault case, default 20; 1 gives a quick
 report), ``MARINE_THREADS`` (rayon threads, default 2).
@@ -17,7 +24,7 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import pandas as pd
@@ -25,11 +32,92 @@ import pandas as pd
 from marine import fdi
 from marine.reproduce.report import Report
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
 SECTION = "fdi"
 TITLE = "Fault-tolerant DP: closed-loop FDI and reconfiguration campaign (Sec 4.5, Tables 4.3-4.4, Figs 4.4-4.6)"
 
 #: Stated bound (DESIGN.md §4 fdicamp) for correctly isolated single failures, m.
 POSITION_BOUND_M = 10.0
+
+#: Design false-alarm rate of the campaign's CUSUMs (1/h).
+DESIGN_FA_PER_H = 0.1
+
+#: Issue 17 §4 target: share of single faults on thrusters 1-4 isolated by the Table 4.4 logic.
+TABLE_4_4_TARGET = 0.95
+
+#: Thruster (zero-based) and stall fraction of the case drawn in the time-history figure.
+FIGURE_CASE = (1, 0.35)
+
+#: Bartlett lag windows (samples) at which the long-run sigma of the residuals is evaluated.
+LONG_RUN_LAGS = (0, 2, 10, 40, 120)
+
+#: Fractions of the designed threshold at which the actual false-alarm ARL is counted.
+THRESHOLD_FRACTIONS = (0.2, 0.3, 0.4, 0.5)
+
+ALARM_NAMES = ("PSA1", "PSA2", "PSA3", "Leu1", "Leu2")
+
+
+def alarm_text(bits: int) -> str:
+    """The alarm vector coded as ``PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2`` as text."""
+    if bits < 0:
+        return "no decision"
+    on = [n for j, n in enumerate(ALARM_NAMES) if bits >> j & 1]
+    return "+".join(on) if on else "none"
+
+
+def table_4_4_failures(df: pd.DataFrame) -> dict[str, int]:
+    """Runs on thrusters 1-4 not isolated by Table 4.4 (normalised reading), by decided alarm vector:
+    no PSA group (the parity alarms do not form a Table 4.3 pattern in the window), both Leu rows,
+    no Leu row, partner (a single Leu row of the other thruster)."""
+    f14 = df[df["thruster"].between(0, 3)]
+    bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
+    bits = bad["table_alm_normalised"].to_numpy()
+    psa = bits & 7
+    leu = (bits >> 3) & 3
+    group = np.isin(psa, (1, 2, 4))
+    return {
+        "runs": len(f14),
+        "failed": len(bad),
+        "no_psa_group": int(np.count_nonzero(~group)),
+        "both_leu": int(np.count_nonzero(group & (leu == 3))),
+        "no_leu": int(np.count_nonzero(group & (leu == 0))),
+        "partner": int(np.count_nonzero(group & np.isin(leu, (1, 2)))),
+        "main_losses": int(np.count_nonzero((bad["thruster"] <= 1) & (bad["kind"] == "loss"))),
+        "tunnels": int(np.count_nonzero(bad["thruster"].between(2, 3))),
+    }
+
+
+def table_4_4_rates(df: pd.DataFrame) -> dict[str, float]:
+    """Share of faults on thrusters 1-4 isolated by Table 4.4 in each Leu reading, and on 5-6."""
+    f14 = df[df["thruster"].between(0, 3)]
+    f56 = df[df["thruster"].between(4, 5)]
+    return {
+        "normalised": float((f14["table_isolated_normalised"] == f14["thruster"]).mean()),
+        "sign": float((f14["table_isolated_sign"] == f14["thruster"]).mean()),
+        "azimuths": float((f56["table_isolated_normalised"] == f56["thruster"]).mean()),
+    }
+
+
+def long_run_sigma(x: npt.NDArray[np.float64], lags: int) -> float:
+    """Bartlett long-run standard deviation of the records ``x`` (runs, samples), already centred."""
+    n = x.shape[1]
+    g = [float(np.mean(x[:, k:] * x[:, : n - k])) for k in range(lags + 1)]
+    v = g[0] + 2.0 * sum((1.0 - k / (lags + 1.0)) * g[k] for k in range(1, lags + 1))
+    return float(np.sqrt(max(v, 0.0)))
+
+
+def predicted_rate_per_h(design: dict[str, Any], sigma_lr: list[float], h_scale: float = 1.0) -> float:
+    """False alarms per hour of the three two-sided parity CUSUMs from Siegmund's ARL with the
+    residuals' long-run sigmas (diffusion approximation of ``fdi_campaign::threshold_long_run``)."""
+    rate = 0.0
+    for j in range(3):
+        _, sigma, nu, h = design["psa"][j]
+        s = sigma_lr[j]
+        arl_one = fdi.siegmund_arl(-nu / (2 * s), h_scale * h * sigma**2 / (nu * s))
+        rate += 2.0 / arl_one * 3600.0 / design["h"]
+    return rate
 
 
 def _n_seeds() -> int:
@@ -76,27 +164,54 @@ def _summary_table(report: Report, s: pd.DataFrame) -> None:
     report.table(header, rows, caption="Campaign per thruster (thesis numbering) and fault")
 
 
-def _history_figure(report: Report, design: dict[str, Any], seed: int) -> None:
+def figure_case(df: pd.DataFrame) -> pd.Series:
+    """The campaign row drawn in the time-history figure: the first seed of :data:`FIGURE_CASE`."""
+    thr, frac = FIGURE_CASE
+    stall = fdi.stall_value(thr, frac)
+    rows = df[(df["thruster"] == thr) & (df["kind"] == "stall") & np.isclose(df["stall_value"], stall)]
+    return rows.iloc[0]
+
+
+def figure_run(df: pd.DataFrame, design: dict[str, Any]) -> tuple[pd.DataFrame, dict[str, Any], pd.Series]:
+    """Time history (with reconfiguration) of the figure's campaign case, its outcome and its row."""
+    row = figure_case(df)
+    tr, out = fdi.campaign_run(
+        int(row["seed"]), thruster=int(row["thruster"]), stall=float(row["stall_value"]), design=design
+    )
+    return tr, out, row
+
+
+def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> None:
     import matplotlib.pyplot as plt
 
-    stall = fdi.stall_value(1, 0.5)
-    with_r, out = fdi.campaign_run(seed, thruster=1, stall=stall, design=design)
-    without, _ = fdi.campaign_run(seed, thruster=1, stall=stall, reconfigure=False, design=design)
+    with_r, out, row = figure_run(df, design)
+    without, _ = fdi.campaign_run(
+        int(row["seed"]),
+        thruster=int(row["thruster"]),
+        stall=float(row["stall_value"]),
+        reconfigure=False,
+        design=design,
+    )
     t = with_r["t"].to_numpy()
+    t_alarm = out["t_fault"] + out["detection_delay"]
     fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
     for c, lab, sc in (("x", "r_psa,1 [kN s]", 1e-3), ("y", "r_psa,2 [kN s]", 1e-3), ("n", "r_psa,3 [MN m s]", 1e-6)):
         ax[0].plot(t, with_r[f"ctrl_r_psa_{c}"] * sc, label=lab, lw=0.8)
     ax[0].set_ylabel("parity residual")
     ax[0].legend(fontsize=8)
+    peak = 1.0
     for j, c in enumerate(("x", "y", "n")):
         h = design["psa"][j][3]
-        ax[1].plot(
-            t, np.maximum(with_r[f"ctrl_g_pos_{c}"], with_r[f"ctrl_g_neg_{c}"]) / h, label=f"max(g+, g-) r{j + 1} / h"
-        )
+        g = np.maximum(with_r[f"ctrl_g_pos_{c}"].to_numpy(), with_r[f"ctrl_g_neg_{c}"].to_numpy()) / h
+        peak = max(peak, float(g[(t >= t_alarm - 30) & (t <= t_alarm + 30)].max()))
+        ax[1].plot(t, g, label=f"max(g+, g-) r_psa,{j + 1} / h (before reset)")
+    g_leu = np.maximum(with_r["ctrl_g_leu_up"].to_numpy(), with_r["ctrl_g_leu_down"].to_numpy()) / design["leu"][3]
+    ax[1].plot(t, g_leu, "k:", lw=0.8, label="max(g+, g-) r_Lue,3 / h")
     ax[1].axhline(1.0, color="k", ls="--", label="threshold")
+    ax[1].axvline(t_alarm, color="m", lw=0.8, label=f"first alarm {t_alarm:.1f} s")
     ax[1].set_ylabel("CUSUM / threshold")
-    ax[1].set_ylim(0, 1.5)
-    ax[1].legend(fontsize=8)
+    ax[1].set_ylim(0, 1.15 * peak)
+    ax[1].legend(fontsize=7, loc="upper left")
     for tr, lab in ((with_r, "with reconfiguration"), (without, "c0 kept")):
         ax[2].plot(t, np.hypot(tr["north"], tr["east"]), label=lab)
         ax[3].plot(t, np.degrees(tr["psi"]), label=lab)
@@ -107,12 +222,17 @@ def _history_figure(report: Report, design: dict[str, Any], seed: int) -> None:
         a.axvline(out["t_fault"], color="r", lw=0.8)
         a.grid(True)
     ax[2].legend()
+    thr, frac = FIGURE_CASE
     report.figure(
         fig,
         "fdi_time_history",
-        f"Starboard main propeller (thruster 2) stalled at {stall / 1e3:.0f} kN at t = {out['t_fault']:.1f} s "
-        f"(seed {seed}): residuals, CUSUM statistics / threshold, excursion with and without reconfiguration; "
-        f"detected after {out['detection_delay']:.1f} s, isolated thruster {out['isolated'] + 1}",
+        f"Campaign case: thruster {thr + 1} (starboard main propeller) stalled at +{100 * frac:.0f} % of its rating "
+        f"({row['stall_value'] / 1e3:.0f} kN) at t = {out['t_fault']:.1f} s "
+        f"(run {int(row['run'])}, seed {int(row['seed'])}): "
+        f"residuals, CUSUM statistics before reset / threshold (the crossing at the first alarm is drawn), excursion "
+        f"with and without reconfiguration; detected after {out['detection_delay']:.1f} s, isolated thruster "
+        f"{out['isolated'] + 1} (campaign row: delay {row['detection_delay']:.1f} s, "
+        f"isolated {int(row['isolated']) + 1})",
     )
 
 
@@ -177,11 +297,176 @@ def _law_comparison(report: Report, df: pd.DataFrame, seeds: int) -> None:
     )
 
 
+def _table_4_4_section(report: Report, df: pd.DataFrame) -> dict[str, float]:
+    """Table 4.4 per fault class in both Leu readings, and what the failures look like."""
+    faulty = df[df["thruster"] >= 0]
+    rows = []
+    for key, g in faulty.groupby(["thruster", "kind", faulty["stall_value"].fillna(0.0)], sort=True):
+        thr, kind, stall = cast("tuple[int, str, float]", key)
+        wrong = g[g["table_isolated_normalised"] != g["thruster"]]
+        counts = wrong.groupby(["table_alm_normalised", "table_isolated_normalised"]).size()
+        parts = []
+        for k2, n in counts.items():
+            b, t = cast("tuple[int, int]", k2)
+            parts.append(f"{n}x {alarm_text(int(b))} -> {'none' if int(t) < 0 else f'thruster {int(t) + 1}'}")
+        why = ", ".join(parts)
+        rows.append(
+            [
+                int(thr) + 1,
+                "loss" if kind == "loss" else f"stall {stall / 1e3:+.1f} kN",
+                len(g),
+                f"{100 * (g['table_isolated_normalised'] == g['thruster']).mean():.0f} %",
+                f"{100 * (g['table_isolated_sign'] == g['thruster']).mean():.0f} %",
+                f"{100 * (g['table_isolated_sign'] == (g['thruster'] ^ 1)).mean():.0f} %",
+                f"{100 * (g['isolated'] == g['thruster']).mean():.0f} %",
+                why or "-",
+            ]
+        )
+    report.heading("Table 4.4 in the closed loop")
+    report.text(
+        "Each isolator is scored on its own window: the directional isolator at its confirmed decision "
+        "(10 consecutive samples, it drives the reconfiguration), the Table 4.4 logic at the end of the "
+        "chain's 60-sample (30 s) window in the run with c0 kept, so that no decision changes the loop "
+        "before the table's alarms are complete. *Sign* reads Leu1/Leu2 as the up/down alarm of the yaw "
+        "Luenberger residual as printed; *normalised* reads them relative to the direction of the PSA "
+        "group's force alarm, so that a fault of either sign gives its thruster's column "
+        "(docs/decisions/fdi.md). The last column lists the decided alarm vectors of the runs the "
+        "normalised reading does not isolate."
+    )
+    report.table(
+        [
+            "thruster",
+            "fault",
+            "runs",
+            "Table 4.4 (normalised)",
+            "Table 4.4 (sign)",
+            "sign reading -> partner",
+            "directional",
+            "not isolated by Table 4.4 (normalised): alarm vector -> decision",
+        ],
+        rows,
+        caption="Isolation per fault class (thesis numbering)",
+    )
+    fails = table_4_4_failures(faulty)
+    report.text(
+        f"Of {fails['runs']} faults on thrusters 1-4, {fails['failed']} are not isolated by Table 4.4 (normalised): "
+        f"{fails['no_psa_group']} without a Table 4.3 parity pattern in the window, {fails['both_leu']} with both "
+        f"Leu rows, {fails['no_leu']} without a Leu row, {fails['partner']} pointing at the partner; "
+        f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. Why: (1) a "
+        "main propeller carries about 31 kN under c0 in this sea and acts at a 5 m arm, so its loss changes r_psa,3 "
+        "by about 5 m x 31 kN / a = 0.8 MN m s, i.e. about 1 sigma (sigma 0.79 MN m s), against the CUSUM's "
+        "4-sigma design change: the yaw alarms that PSA1 (a1 & a3) and Leu need do not come within 30 s. "
+        "(2) The DTVSC tunnel command chatters (between about -15 and +90 kN within a few seconds), so a "
+        "loss f = -u changes sign inside the window and the yaw CUSUM alarms both ways: a sign test, in "
+        "either reading, cannot give one Leu row. The directional isolator (running mean of the residual "
+        "direction) isolates these runs."
+    )
+    return table_4_4_rates(faulty) | {f"fail_{k}": float(v) for k, v in fails.items()}
+
+
+def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> tuple[float, float]:
+    """Measured false-alarm rate beside the design and its cause, measured on fault-free residuals."""
+    hours = float(df["monitored"].sum()) / 3600.0
+    n_fa = int(df["false_alarms"].sum())
+    fa_rate = n_fa / hours
+    from scipy import stats
+
+    lo = stats.chi2.ppf(0.025, 2 * n_fa) / 2 / hours if n_fa > 0 else 0.0
+    hi = stats.chi2.ppf(0.975, 2 * n_fa + 2) / 2 / hours
+    free = df[df["thruster"] < 0]
+    t_arm = 150.0
+    recs: list[npt.NDArray[np.float64]] = []
+    for seed in free["seed"]:
+        tr, _ = fdi.campaign_run(int(seed), design=design)
+        keep = tr["t"].to_numpy() > t_arm
+        recs.append(tr.loc[keep, ["ctrl_r_psa_x", "ctrl_r_psa_y", "ctrl_r_psa_n"]].to_numpy())
+    n = min(len(r) for r in recs)
+    x = np.stack([r[:n] for r in recs])  # runs, samples, 3
+    mu = np.array([design["psa"][j][0] for j in range(3)])
+    xc = x - mu
+    h_s = float(design["h"])
+    rec_h = x.shape[0] * n * h_s / 3600.0
+    # autocorrelation of each residual (average over runs)
+    acf_lags = (1, 2, 5, 10, 20, 40, 80)
+    acf_rows = []
+    for j, name in enumerate(("r_psa,1", "r_psa,2", "r_psa,3")):
+        g0 = float(np.mean(xc[:, :, j] ** 2))
+        acf = [float(np.mean(xc[:, k:, j] * xc[:, : n - k, j])) / g0 for k in acf_lags]
+        acf_rows.append([name, *[f"{a:.2f}" for a in acf]])
+    report.heading("False alarms: design vs measured, and why")
+    report.text(
+        f"Design {DESIGN_FA_PER_H:g} false alarms per hour (three two-sided parity CUSUMs; Siegmund's ARL with the "
+        f"2-lag Bartlett long-run sigma of 8 calibration runs). Measured: {n_fa} false alarms in {hours:.1f} h "
+        f"armed = {fa_rate:.2f} /h (Poisson 95 % interval {lo:.2f}-{hi:.2f} /h). The cause is measured on the "
+        f"residual records of the {x.shape[0]} fault-free campaign runs ({rec_h:.1f} h after arming)."
+    )
+    report.table(
+        ["residual", *[f"lag {k} ({k * h_s:g} s)" for k in acf_lags]],
+        acf_rows,
+        caption="Autocorrelation of the fault-free parity residuals: far from white beyond the 2 lags the design uses",
+    )
+    pred = []
+    for lags in LONG_RUN_LAGS:
+        s_lr = [long_run_sigma(xc[:, :, j], lags) for j in range(3)]
+        pred.append(
+            [
+                f"{lags}" + (" (design)" if lags == 2 else " (white)" if lags == 0 else ""),
+                *[f"{s_lr[j] / design['psa'][j][1]:.2f}" for j in range(3)],
+                f"{predicted_rate_per_h(design, s_lr):.3g}",
+            ]
+        )
+    report.table(
+        ["Bartlett lags", "sigma_lr / sigma r1", "r2", "r3", "predicted false alarms [1/h] at the designed h"],
+        pred,
+        caption="Long-run sigma of the actual residuals and Siegmund's prediction with it",
+    )
+    # empirical ARL at lowered thresholds (Rust CUSUM over the records, reset after each alarm)
+    emp = []
+    for frac in THRESHOLD_FRACTIONS:
+        count = 0
+        for j in range(3):
+            m0, sigma, nu, h = design["psa"][j]
+            for r in x[:, :, j]:
+                c = fdi.Cusum(m0, sigma, nu, frac * h, "both")
+                _, _, up, down = c.run(np.ascontiguousarray(r))
+                count += int(np.count_nonzero(up | down))
+        s2 = [long_run_sigma(xc[:, :, j], 2) for j in range(3)]
+        s40 = [long_run_sigma(xc[:, :, j], 40) for j in range(3)]
+        emp.append(
+            [
+                f"{frac:.2f} h",
+                f"{count / rec_h:.3g}",
+                f"{predicted_rate_per_h(design, s2, frac):.3g}",
+                f"{predicted_rate_per_h(design, s40, frac):.3g}",
+            ]
+        )
+    report.table(
+        ["threshold", "counted on the records [1/h]", "Siegmund, 2-lag sigma (design model)", "Siegmund, 40-lag sigma"],
+        emp,
+        caption="False-alarm rate of the actual residuals at lowered thresholds beside the design model",
+    )
+    rho_max = max(abs(float(v)) for row in acf_rows for v in row[1:])
+    s_design = [long_run_sigma(xc[:, :, j], 2) / design["psa"][j][1] for j in range(3)]
+    s_long = [long_run_sigma(xc[:, :, j], 40) / design["psa"][j][1] for j in range(3)]
+    report.text(
+        f"Measured cause: the per-lag autocorrelation is small (|rho| <= {rho_max:.2f} at lags 1-80), so the "
+        "short-lag (Gaussian, nearly white) model of the design fits the first seconds, but the long-run sigma "
+        f"grows with the window (2 lags: {', '.join(f'{v:.2f}' for v in s_design)}; 40 lags: "
+        f"{', '.join(f'{v:.2f}' for v in s_long)} x sigma for r_psa,1-3): a slow residue of the environment "
+        "load that the tracker does not remove. Siegmund's ARL at the designed threshold is very sensitive to "
+        "that variance (predicted rates above), and the rates counted on the actual records at lowered "
+        "thresholds show which model the residual follows; the measured campaign rate is reported as measured, "
+        "beside the design value."
+    )
+    return fa_rate, DESIGN_FA_PER_H
+
+
 def run(report: Report) -> None:
-    """Campaign table, thesis claims, time history and excursion box plot."""
+    """Campaign table, Table 4.4 in the loop, false alarms, time history and excursion box plot."""
     seeds = _n_seeds()
     t0 = time.perf_counter()
-    df, design = fdi.campaign({"n_seeds": seeds, "n_fault_free": max(seeds, 2)}, threads=_threads())
+    spec = {"n_seeds": seeds, "n_fault_free": max(seeds, 2), "false_alarms_per_hour": DESIGN_FA_PER_H}
+    df, design = fdi.campaign(spec, threads=_threads())
     wall = time.perf_counter() - t0
     faulty = df[df["thruster"] >= 0]
     free = df[df["thruster"] < 0]
@@ -191,7 +476,7 @@ def run(report: Report) -> None:
         f"{wall:.1f} s on {_threads()} threads. DP law DTVSC (Theorem 1) + EKF; FDI on the measured "
         "velocity and the thrust command passed through the nominal actuator model; CUSUM design from "
         "fault-free calibration runs for 0.1 false alarms per hour (Siegmund, short-lag long-run sigma). "
-        "Choices: DESIGN.md §4 fdicamp and the rustdoc of `marine_core::studies::fdi_campaign`."
+        "Choices: docs/decisions/fdi.md and the rustdoc of `marine_core::studies::fdi_campaign`."
     )
     s = fdi.campaign_summary(df)
     report.heading("Detection, isolation and excursion per thruster and fault")
@@ -199,11 +484,9 @@ def run(report: Report) -> None:
     det = float(faulty["detected"].mean())
     iso14 = float(faulty[faulty["thruster"] <= 3]["isolated_correct"].mean())
     iso56 = float(faulty[faulty["thruster"] >= 4]["isolated_correct"].mean())
-    tab14 = float(
-        (faulty[faulty["thruster"] <= 3]["table_isolated"] == faulty[faulty["thruster"] <= 3]["thruster"]).mean()
-    )
+    rates = _table_4_4_section(report, df)
+    fa_rate, fa_design = _false_alarm_section(report, df, design)
     hours = float(df["monitored"].sum()) / 3600.0
-    fa_rate = float(df["false_alarms"].sum()) / hours
     ok = faulty[faulty["isolated_correct"]]
     report.heading("Beside the thesis' claims")
     report.table(
@@ -213,35 +496,73 @@ def run(report: Report) -> None:
             [
                 "thrusters 1-4 isolable (Table 4.4)",
                 "yes",
-                f"directional {100 * iso14:.1f} %, Table 4.4 logic {100 * tab14:.1f} %",
+                f"Table 4.4 logic {100 * rates['normalised']:.1f} % (normalised Leu reading), "
+                f"{100 * rates['sign']:.1f} % (sign reading); directional {100 * iso14:.1f} %",
             ],
-            ["azimuths 5, 6 isolable", "no (identical columns)", f"directional {100 * iso56:.1f} %"],
+            [
+                "azimuths 5, 6 not isolable by Table 4.4",
+                "no (identical columns)",
+                f"Table 4.4 {100 * rates['azimuths']:.1f} %; directional {100 * iso56:.1f} %",
+            ],
             [
                 "DP class 2: no loss of position after a single failure",
                 "yes (claimed, no numbers)",
                 f"max {ok['max_pos_reconf'].max():.2f} m (correctly isolated runs), "
                 f"{faulty['max_pos_reconf'].max():.2f} m (all); c0 kept: {faulty['max_pos_noreconf'].max():.2f} m",
             ],
-            ["false alarms", "not given", f"{fa_rate:.2f} per hour over {hours:.1f} h armed (design 0.1)"],
+            [
+                "false alarms",
+                "not given",
+                f"{fa_rate:.2f} per hour over {hours:.1f} h armed beside the design {fa_design:.1f} /h (cause above)",
+            ],
         ],
     )
-    report.compare("detection rate", det, 1.0, "all single failures", "-")
-    report.compare("isolation rate thrusters 1-4 (directional)", iso14, 1.0, "Table 4.4 claim", "-")
-    report.compare("isolation rate thrusters 1-4 (Table 4.4 logic)", tab14, 1.0, "Leu1/Leu2 = sign of r_Lue,3", "-")
-    report.compare("isolation rate azimuths (directional)", iso56, None, "thesis: not isolable", "-")
+    report.compare(
+        "detection rate, all single thruster faults", 100 * det, 100.0, "every run, after the onset", "%", tol=1.0
+    )
+    report.compare(
+        "Table 4.4: thrusters 1-4 isolated (normalised Leu reading)",
+        100 * rates["normalised"],
+        100.0,
+        "chain's full window, c0 kept",
+        "%",
+        tol=100 * (1 - TABLE_4_4_TARGET),
+        because=(
+            f"{int(rates['fail_failed'])} of {int(rates['fail_runs'])} runs decide on an alarm vector outside "
+            f"the table: {int(rates['fail_main_losses'])} main-propeller losses (yaw change ~1 sigma of r_psa,3, "
+            f"no a3/Leu alarm in 30 s), {int(rates['fail_tunnels'])} tunnel faults (loss under a chattering "
+            "command changes sign in the window: both Leu rows); see the Table 4.4 section"
+        ),
+    )
+    report.compare(
+        "Table 4.4: thrusters 1-4 isolated (sign reading as printed)",
+        100 * rates["sign"],
+        100.0,
+        "chain's full window, c0 kept",
+        "%",
+        tol=100 * (1 - TABLE_4_4_TARGET),
+        because=(
+            "Leu1/Leu2 as up/down alarms are a sign test: Table 4.4 holds for f1, f2 < 0 and f3, f4 > 0 only; "
+            "the tunnels push to starboard here (loss f < 0) and the +35 % stalls have f > 0 on the mains, "
+            "so those classes point at the partner (Table 4.4 section)"
+        ),
+    )
+    report.compare(
+        "Table 4.4: azimuths 5, 6 isolated (thesis: not isolable)",
+        100 * rates["azimuths"],
+        0.0,
+        "identical columns f5 = f6",
+        "%",
+        tol=0.0,
+        claim="at_most",
+    )
+    report.compare("isolation rate thrusters 1-4 (directional, beyond the thesis)", iso14, None, "", "-")
+    report.compare("isolation rate azimuths (directional, beyond the thesis)", iso56, None, "thesis: not isolable", "-")
     report.compare("median detection delay", float(faulty["detection_delay"].median()), None, "", "s")
     report.compare("max position excursion with reconfiguration", float(faulty["max_pos_reconf"].max()), None, "", "m")
     report.compare("max position excursion, c0 kept", float(faulty["max_pos_noreconf"].max()), None, "", "m")
-    report.compare("false alarms per hour", fa_rate, None, "design 0.1 /h", "1/h")
-    report.text(
-        "The Table 4.4 logic needs, within the isolation window, the PSA pattern of Table 4.3 and the "
-        "Leu1/Leu2 sign printed for the thruster (Leu1/Leu2 = up/down CUSUM alarm on the yaw Luenberger "
-        "residual, §8 #21-22). A sign test depends on the sign of the fault and the window is cut short by "
-        "the early directional decision, so in the closed loop it isolates only the share shown; the "
-        "directional isolator uses the direction of the parity residual, which does not depend on the "
-        "size or sign of the fault (and separates the azimuths, which Table 4.4 cannot)."
-    )
+    report.compare("false alarms per hour (design 0.1 /h)", fa_rate, None, "thesis gives none; cause above", "1/h")
     _law_comparison(report, df, seeds)
     report.heading("Time history and excursions")
-    _history_figure(report, design, seed=int(df["seed"].iloc[0]))
+    _history_figure(report, df, design)
     _boxplot(report, df)

@@ -5,13 +5,22 @@
 //!   column i of Table 4.4 ([`TableIsolator`]). The PSA rows are derived from the raw CUSUM alarms
 //!   a_j on the parity residuals r_psa_j ([`psa_alarms`]): `PSA1 = a1 & !a2 & a3`,
 //!   `PSA2 = a2 & !a1 & a3`, `PSA3 = a1 & a2 & a3`; applied to Table 4.3 this gives rows 1-3 of Table 4.4.
-//! * Leu1 / Leu2 (undefined in the thesis, §8 #21) are defined here as the upward / downward
-//!   alarms of a two-sided CUSUM on the yaw component of the Luenberger residual `r_Lue,3`.
-//!   Consequence (proved by the tests): for the loss of a thruster producing positive thrust
-//!   (f_i = -u_i < 0) the signature equals columns f1, f2, f5, f6 of Table 4.4; for f3, f4 it is
-//!   obtained when the tunnel thrusters push to port (u < 0). No definition can reproduce rows 4-5
-//!   independently of the operating point: no linear residual vanishes on f1, f4, f5 and f6 (those
-//!   columns of T_bar span R^3), so Leu1/Leu2 must be sign tests, and a sign test depends on the sign of f.
+//! * Leu1 / Leu2 (undefined in the thesis, §8 #21) come from the upward / downward alarms of a
+//!   two-sided CUSUM on the yaw component of the Luenberger residual `r_Lue,3`. No linear residual
+//!   can give rows 4-5 (no row vector vanishes on f1, f4, f5 and f6: those columns of T_bar span
+//!   R^3), so Leu1/Leu2 are sign tests. Two readings ([`LeuReading`]):
+//!   - [`LeuReading::Sign`]: Leu1 = up, Leu2 = down, as printed. The signature of thruster i then
+//!     depends on the sign of its fault f_i: with this layout Table 4.4 holds for f1, f2, f5, f6 < 0
+//!     (loss of forward thrust) and f3, f4 > 0 (loss of a tunnel pushing to port); a fault of the
+//!     other sign points at the pair partner.
+//!   - [`LeuReading::Normalised`] (default): the table's Leu rows are read as the yaw direction of
+//!     a fault of the table's *reference sign* (the sign above, derived in [`FdiChain::new`] from
+//!     T_bar, M and Table 4.4, not hard-coded). A fault of the other sign reverses the pair's force
+//!     residual too, so when the force CUSUM of the PSA group (r_psa_1 for {1,2} and {5,6}, r_psa_2
+//!     for {3,4}) first alarmed in the direction opposite to the reference, Leu1 and Leu2 are
+//!     exchanged. The signature of thruster i is then its Table 4.4 column for a fault of either
+//!     sign and any operating point, as long as the fault keeps its sign over the window.
+//! * Alarms are collected from the first parity alarm on, over `window` samples.
 //! * The text's example "thruster 1 isolated when PSA1 = 1 and Leu1 = 1" matches column f2 of the
 //!   table (§8 #22); the table is implemented as printed.
 //! * [`DirectionalIsolator`]: for a single additive fault the parity residual is
@@ -149,6 +158,35 @@ impl DirectionalIsolator {
     }
 }
 
+/// How the Leu1 / Leu2 rows of Table 4.4 are read from the yaw Luenberger residual (module doc, §8 #21).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LeuReading {
+    /// Leu1 = upward, Leu2 = downward CUSUM alarm on r_Lue,3 (as printed; depends on the fault's sign).
+    Sign = 0,
+    /// Up/down exchanged when the PSA group's force CUSUM first alarmed against the reference direction.
+    #[default]
+    Normalised = 1,
+}
+
+impl LeuReading {
+    /// Parses `"sign"` or `"normalised"`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "sign" => Ok(Self::Sign),
+            "normalised" => Ok(Self::Normalised),
+            other => Err(MarineError::config("fdi.leu_reading", other, "\"sign\" or \"normalised\"")),
+        }
+    }
+
+    /// The name accepted by [`LeuReading::parse`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sign => "sign",
+            Self::Normalised => "normalised",
+        }
+    }
+}
+
 /// Parameters of one CUSUM of the chain (eq 4.62): residual units for mu0, sigma, nu.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CusumParams {
@@ -181,6 +219,8 @@ pub struct FdiChainConfig {
     pub yaw_scale_m: f64,
     /// Angle acceptance (sine) of [`DirectionalIsolator`].
     pub max_sine: f64,
+    /// Reading of the Leu1 / Leu2 rows used for `alm` and `table_fault`.
+    pub leu_reading: LeuReading,
 }
 
 /// Output of one [`FdiChain`] sample.
@@ -194,14 +234,24 @@ pub struct FdiOutput {
     pub raw: [bool; 3],
     /// Raw Leu1 (up), Leu2 (down) alarms at this sample.
     pub leu_raw: [bool; 2],
-    /// Latched alarm vector [PSA1, PSA2, PSA3, Leu1, Leu2] (Table 4.4 order) since the first alarm.
+    /// CUSUM decision functions of this sample **before reset** `[g+, g-]` of r_psa_1..3 (an
+    /// alarm sample shows the value that crossed the threshold).
+    pub g_psa: [[f64; 2]; 3],
+    /// `[g+, g-]` of r_Lue,3 before reset.
+    pub g_leu: [f64; 2],
+    /// Latched alarm vector [PSA1, PSA2, PSA3, Leu1, Leu2] (Table 4.4 order) since the first alarm,
+    /// Leu rows in the configured [`LeuReading`] (normalised ones once decided).
     pub alm: [bool; 5],
     /// A fault has been detected (some alarm since the last reset).
     pub detected: bool,
     /// The isolation decision has been taken (window elapsed).
     pub decided: bool,
-    /// Decision of the thesis' Table 4.4 logic (None: no unique column).
+    /// Decision of the thesis' Table 4.4 logic in the configured reading (None: no unique column).
     pub table_fault: Option<usize>,
+    /// Table 4.4 decision in each reading: `[Sign, Normalised]`.
+    pub table_fault_by_reading: [Option<usize>; 2],
+    /// Latched alarm vector in each reading `[Sign, Normalised]` (frozen at the decision).
+    pub alm_by_reading: [[bool; 5]; 2],
     /// Decision of the directional isolator inside the PSA group (None: ambiguous / not yet).
     pub fault: Option<usize>,
 }
@@ -217,10 +267,53 @@ pub struct FdiChain {
     table: TableIsolator,
     directional: DirectionalIsolator,
     window: usize,
+    reading: LeuReading,
+    /// Reference direction (+1 / -1) of the force alarm of each PSA group for which the table's
+    /// Leu rows hold (None: the table is not consistent within that pair for this T_bar).
+    force_ref: [Option<f64>; 3],
+    /// Parity row carrying each group's force ([`force_row`]).
+    force_rows: [usize; 3],
     latched: [bool; 3],
     latched_leu: [bool; 2],
+    /// Direction (+1 up, -1 down) of the first alarm of each parity CUSUM in the window.
+    first_dir: [f64; 3],
     countdown: Option<usize>,
-    decision: Option<(Option<usize>, Option<usize>)>,
+    decision: Option<Decision>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Decision {
+    alms: [[bool; 5]; 2],
+    table: [Option<usize>; 2],
+    fault: Option<usize>,
+}
+
+/// Parity row that carries the force of group g (X for the mains and azimuths, Y for the tunnels):
+/// the larger of |T_bar[0, i]|, |T_bar[1, i]| for the group's first thruster.
+fn force_row(t_bar: &TBar, g: usize) -> usize {
+    let i = super::config::PAIRS[g][0];
+    if t_bar[(1, i)].abs() > t_bar[(0, i)].abs() { 1 } else { 0 }
+}
+
+/// Reference force-alarm direction of each pair (module doc, [`LeuReading::Normalised`]): the
+/// sign of f_i for which the yaw Luenberger response of thruster i (`yaw_gain[i]` per newton)
+/// alarms on the Leu row that Table 4.4 prints for it, times the sign of the group's force row.
+fn reference_directions(t_bar: &TBar, yaw_gain: &[f64; N_THR]) -> [Option<f64>; 3] {
+    let mut out = [None; 3];
+    for (g, o) in out.iter_mut().enumerate() {
+        let j = force_row(t_bar, g);
+        let dirs: Vec<f64> = super::config::PAIRS[g]
+            .iter()
+            .map(|&i| {
+                let f_sign = if TABLE_4_4[3][i] == (yaw_gain[i] > 0.0) { 1.0 } else { -1.0 };
+                f_sign * t_bar[(j, i)].signum()
+            })
+            .collect();
+        if dirs[0] == dirs[1] && yaw_gain.iter().all(|y| *y != 0.0) {
+            *o = Some(dirs[0]);
+        }
+    }
+    out
 }
 
 impl FdiChain {
@@ -233,19 +326,57 @@ impl FdiChain {
         cfg: &FdiChainConfig,
     ) -> Result<Self> {
         let mk = |p: &CusumParams| Cusum::new(p.mu0, p.sigma, p.nu, p.h, Direction::Both);
+        let luen = LuenbergerResidual::new(M, D, t_bar, &cfg.lambda, cfg.h)?;
+        let gain = luen.steady_gain();
+        let force_ref = reference_directions(t_bar, &std::array::from_fn(|i| gain[(2, i)]));
+        if cfg.leu_reading == LeuReading::Normalised
+            && let Some(g) = (0..3).find(|&g| force_ref[g].is_none())
+        {
+            return Err(MarineError::config(
+                "fdi.leu_reading",
+                "normalised",
+                format!(
+                    "a T_bar whose pair {:?} has one reference fault sign for Table 4.4's Leu rows (use \"sign\")",
+                    super::config::PAIRS[g].map(|i| i + 1)
+                ),
+            ));
+        }
         Ok(Self {
             parity: ParityResidual::new(M, D, t_bar, cfg.a, cfg.h)?,
-            luen: LuenbergerResidual::new(M, D, t_bar, &cfg.lambda, cfg.h)?,
+            luen,
             cusum_psa: [mk(&cfg.psa[0])?, mk(&cfg.psa[1])?, mk(&cfg.psa[2])?],
             cusum_leu: mk(&cfg.leu)?,
             table: TableIsolator::default(),
             directional: DirectionalIsolator::new(t_bar, cfg.yaw_scale_m, cfg.max_sine)?,
             window: cfg.window,
+            reading: cfg.leu_reading,
+            force_ref,
+            force_rows: std::array::from_fn(|g| force_row(t_bar, g)),
             latched: [false; 3],
             latched_leu: [false; 2],
+            first_dir: [0.0; 3],
             countdown: None,
             decision: None,
         })
+    }
+
+    /// Alarm vectors `[Sign, Normalised]` of the latched alarms (module doc, [`LeuReading`]).
+    fn alarm_vectors(&self) -> [[bool; 5]; 2] {
+        let psa = psa_alarms(self.latched);
+        let [up, down] = self.latched_leu;
+        let sign = [psa[0], psa[1], psa[2], up, down];
+        let group = match psa {
+            [true, false, false] => Some(0),
+            [false, true, false] => Some(1),
+            [false, false, true] => Some(2),
+            _ => None,
+        };
+        let swap = group.is_some_and(|g| {
+            let observed = self.first_dir[self.force_rows[g]];
+            self.force_ref[g].is_some_and(|r| observed != 0.0 && observed != r)
+        });
+        let norm = if swap { [psa[0], psa[1], psa[2], down, up] } else { sign };
+        [sign, norm]
     }
 
     /// One sample: measured nu (m/s, m/s, rad/s) and the command u (N) held over the next interval.
@@ -253,43 +384,66 @@ impl FdiChain {
         let r_psa = self.parity.step(nu_meas, u_cmd)?;
         let r_lue = self.luen.step(nu_meas, u_cmd)?;
         let mut raw = [false; 3];
+        let mut g_psa = [[0.0; 2]; 3];
+        let mut dir = [0.0; 3];
         for j in 0..3 {
-            raw[j] = self.cusum_psa[j].step(r_psa[j])?.alarm();
+            let c = self.cusum_psa[j].step(r_psa[j])?;
+            raw[j] = c.alarm();
+            g_psa[j] = [c.g_pos, c.g_neg];
+            dir[j] = if c.alarm_up {
+                1.0
+            } else if c.alarm_down {
+                -1.0
+            } else {
+                0.0
+            };
         }
         let l = self.cusum_leu.step(r_lue[2])?;
         let leu_raw = [l.alarm_up, l.alarm_down];
         if self.decision.is_none() {
-            for j in 0..3 {
-                self.latched[j] |= raw[j];
-            }
-            self.latched_leu[0] |= leu_raw[0];
-            self.latched_leu[1] |= leu_raw[1];
             if self.countdown.is_none() && raw.iter().any(|&a| a) {
                 self.countdown = Some(self.window);
             }
+            // alarms are collected over the window only (a Leu alarm before the first parity alarm
+            // would otherwise stay latched from the arming on)
+            if self.countdown.is_some() {
+                for j in 0..3 {
+                    self.latched[j] |= raw[j];
+                    if self.first_dir[j] == 0.0 {
+                        self.first_dir[j] = dir[j];
+                    }
+                }
+                self.latched_leu[0] |= leu_raw[0];
+                self.latched_leu[1] |= leu_raw[1];
+            }
             if let Some(c) = self.countdown {
                 if c == 0 {
-                    let psa = psa_alarms(self.latched);
-                    let alm = [psa[0], psa[1], psa[2], self.latched_leu[0], self.latched_leu[1]];
-                    let table_fault = self.table.isolate(&alm);
-                    let fault = self.directional.isolate(&r_psa, psa_group(psa));
-                    self.decision = Some((table_fault, fault));
+                    let alms = self.alarm_vectors();
+                    let table = [self.table.isolate(&alms[0]), self.table.isolate(&alms[1])];
+                    let fault = self.directional.isolate(&r_psa, psa_group(psa_alarms(self.latched)));
+                    self.decision = Some(Decision { alms, table, fault });
                 } else {
                     self.countdown = Some(c - 1);
                 }
             }
         }
-        let psa = psa_alarms(self.latched);
-        let (table_fault, fault) = self.decision.unwrap_or((None, None));
+        let (alms, table, fault) = match self.decision {
+            Some(d) => (d.alms, d.table, d.fault),
+            None => (self.alarm_vectors(), [None; 2], None),
+        };
         Ok(FdiOutput {
             r_psa,
             r_lue,
             raw,
             leu_raw,
-            alm: [psa[0], psa[1], psa[2], self.latched_leu[0], self.latched_leu[1]],
+            g_psa,
+            g_leu: [l.g_pos, l.g_neg],
+            alm: alms[self.reading as usize],
+            alm_by_reading: alms,
             detected: self.countdown.is_some(),
             decided: self.decision.is_some(),
-            table_fault,
+            table_fault: table[self.reading as usize],
+            table_fault_by_reading: table,
             fault,
         })
     }
@@ -310,6 +464,7 @@ impl FdiChain {
     pub fn reset_decision(&mut self) {
         self.latched = [false; 3];
         self.latched_leu = [false; 2];
+        self.first_dir = [0.0; 3];
         self.countdown = None;
         self.decision = None;
         for c in &mut self.cusum_psa {
@@ -384,6 +539,7 @@ mod tests {
             window: 30,
             yaw_scale_m: 10.0,
             max_sine: 0.25,
+            leu_reading: LeuReading::Sign,
         };
         let mut chain = FdiChain::new(&M, &D, &cfg.t_bar, &chain_cfg).unwrap();
         let u = Thrust::from_column_slice(&[8e4, 8e4, 5e4, 5e4, 5e4, 5e4]);
@@ -404,6 +560,92 @@ mod tests {
         assert_eq!(out.alm, [false, false, true, false, true]); // column f5 = column f6 of Table 4.4
         assert_eq!(out.table_fault, None);
         assert_eq!(out.fault, Some(5));
+    }
+
+    /// Noise-free plant sampled by the Van Loan ZOH; fault `f` (N, constant) on thruster `i` from
+    /// sample 200 under the commands `u`; returns the last output after 400 samples.
+    #[allow(non_snake_case)]
+    fn run_fault(u: &Thrust, i: usize, f: f64, reading: LeuReading) -> FdiOutput {
+        use nalgebra::{DMatrix, Matrix3};
+        let M = Matrix3::new(6764400.0, 0.0, 0.0, 0.0, 11341200.0, -34015680.0, 0.0, -34015680.0, 4452378192.0);
+        let D = Matrix3::new(77071.05, 0.0, 0.0, 0.0, 254678.9, -2034159.1, 0.0, -672584.9, 385007267.6);
+        let cfg = supply_six_thrusters();
+        let h = 0.1;
+        let a = -M.try_inverse().unwrap() * D;
+        let b = M.try_inverse().unwrap() * cfg.t_bar;
+        let (ad, bd) = crate::math::zoh(
+            &DMatrix::from_column_slice(3, 3, a.as_slice()),
+            &DMatrix::from_column_slice(3, 6, b.as_slice()),
+            h,
+        )
+        .unwrap();
+        let p = CusumParams { mu0: 0.0, sigma: 1e3, nu: 5e3, h: 20.0 };
+        let chain_cfg = FdiChainConfig {
+            a: 0.5,
+            lambda: [0.2; 3],
+            h,
+            psa: [p, p, CusumParams { sigma: 1e4, nu: 5e4, ..p }],
+            leu: CusumParams { mu0: 0.0, sigma: 1e-6, nu: 5e-6, h: 20.0 },
+            window: 30,
+            yaw_scale_m: 10.0,
+            max_sine: 0.25,
+            leu_reading: reading,
+        };
+        let mut chain = FdiChain::new(&M, &D, &cfg.t_bar, &chain_cfg).unwrap();
+        let mut nu = nalgebra::DVector::<f64>::zeros(3);
+        let mut out = None;
+        for k in 0..400 {
+            let mut uf = *u;
+            if k >= 200 {
+                uf[i] += f;
+            }
+            out = Some(chain.step(&Vector3::new(nu[0], nu[1], nu[2]), u).unwrap());
+            nu = &ad * &nu + &bd * nalgebra::DVector::from_column_slice(uf.as_slice());
+        }
+        out.unwrap()
+    }
+
+    #[test]
+    fn normalised_leu_reading_isolates_thrusters_1_to_4_for_either_fault_sign() {
+        // tunnels pushing to starboard and to port; faults: loss (f = -u) and stuck at 160 % of the
+        // command (f = +0.6 u); the sign reading points at the partner for one of the signs
+        for tunnel in [5e4, -5e4] {
+            let u = Thrust::from_column_slice(&[8e4, 8e4, tunnel, tunnel, 5e4, 5e4]);
+            for i in 0..4 {
+                for f in [-u[i], 0.6 * u[i]] {
+                    let norm = run_fault(&u, i, f, LeuReading::Normalised);
+                    let sign = run_fault(&u, i, f, LeuReading::Sign);
+                    assert!(norm.decided && sign.decided);
+                    assert_eq!(norm.table_fault, Some(i), "thruster {i}, f {f}, alm {:?}", norm.alm);
+                    assert_eq!(norm.table_fault_by_reading, sign.table_fault_by_reading);
+                    // sign reading: Table 4.4 holds for the reference signs f1, f2 < 0, f3, f4 > 0
+                    let reference = if i < 2 { f < 0.0 } else { f > 0.0 };
+                    assert_eq!(sign.table_fault, Some(if reference { i } else { i ^ 1 }), "thruster {i}, f {f}");
+                }
+            }
+            // azimuths stay non-isolable by the table in both readings (identical columns f5 = f6)
+            for i in [4, 5] {
+                for f in [-u[i], 4e4] {
+                    let out = run_fault(&u, i, f, LeuReading::Normalised);
+                    assert_eq!(out.table_fault_by_reading, [None, None]);
+                    assert_eq!(out.fault, Some(i));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn reference_directions_follow_from_the_layout_and_the_table() {
+        // Luenberger yaw gains of the supply layout: 1 +, 2 -, 3 +, 4 -, 5 +, 6 + (per newton)
+        let t = supply_six_thrusters().t_bar;
+        let yaw = [1.0, -1.0, 1.0, -1.0, 1.0, 1.0];
+        // mains: Table 4.4 gives f1 Leu2 (down), f2 Leu1 (up) -> reference f < 0, X row +1 -> -1;
+        // tunnels: f3 Leu1, f4 Leu2 -> f > 0, Y row +1 -> +1; azimuths: Leu2 both -> f < 0 -> -1
+        assert_eq!(reference_directions(&t, &yaw), [Some(-1.0), Some(1.0), Some(-1.0)]);
+        // a layout in which both members of a pair turn the same way has no single reference sign
+        assert_eq!(reference_directions(&t, &[1.0, 1.0, 1.0, -1.0, 1.0, 1.0])[0], None);
+        assert_eq!(LeuReading::parse("sign").unwrap(), LeuReading::Sign);
+        assert!(LeuReading::parse("up").unwrap_err().to_string().contains("fdi.leu_reading"));
     }
 
     #[test]

@@ -171,6 +171,20 @@ impl LuenbergerResidual {
         Ok(-m_inv * D + Matrix3::from_diagonal(&Vector3::new(lambda[0], lambda[1], lambda[2])))
     }
 
+    /// Steady residual per newton of constant fault (3 x 6):
+    /// `(I - diag(exp(-lambda h)))^-1 W M^-1 T_bar`, from `r_{k+1} = diag(exp(-lambda h)) r_k + W M^-1 T_bar f`.
+    pub fn steady_gain(&self) -> SMatrix<f64, 3, N_THR> {
+        let decay = self.phi - self.l;
+        let mut g = self.gamma;
+        for r in 0..3 {
+            let s = 1.0 - decay[(r, r)];
+            for i in 0..N_THR {
+                g[(r, i)] /= s;
+            }
+        }
+        g
+    }
+
     /// One sample: returns r_k = y_k - nu_hat_k and advances nu_hat with the command u_k (N).
     pub fn step(&mut self, nu_meas: &Vector3<f64>, u_cmd: &Thrust) -> Result<Vector3<f64>> {
         check_sample(nu_meas, u_cmd)?;

@@ -70,7 +70,7 @@ use crate::error::{MarineError, Result, check};
 use crate::estimate::Ekf;
 use crate::fdi::config::{N_THR, SUPPLY_U_MAX, SUPPLY_U_MIN, TBar, Thrust, ThrusterConfig, supply_six_thrusters};
 use crate::fdi::cusum::{estimate_noise, threshold_for_arl};
-use crate::fdi::isolation::{CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, TableIsolator};
+use crate::fdi::isolation::{CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, LeuReading};
 use crate::fdi::reconfig::{FaultKind as LawFault, Reconfigurator, ThrusterFault};
 use crate::math::ssa;
 use crate::sensor::SensorSpec;
@@ -248,6 +248,8 @@ pub struct CampaignSpec {
     pub n_calibration: usize,
     /// Loop tuning.
     pub tuning: LoopTuning,
+    /// Reading of Table 4.4's Leu1 / Leu2 rows for `table_isolated` (both readings are reported).
+    pub leu_reading: LeuReading,
 }
 
 impl Default for CampaignSpec {
@@ -274,6 +276,7 @@ impl Default for CampaignSpec {
             velocity_noise: [0.005, 0.005, 0.01f64.to_radians()],
             n_calibration: 8,
             tuning: LoopTuning::default(),
+            leu_reading: LeuReading::Normalised,
         }
     }
 }
@@ -374,8 +377,14 @@ pub struct RunOutcome {
     pub detection_delay: f64,
     /// Thruster isolated by the directional isolator (-1: none / ambiguous / not detected).
     pub isolated: i64,
-    /// Thruster isolated by the Table 4.4 logic (-1: none).
+    /// Thruster isolated by the Table 4.4 logic in the design's Leu reading at the end of the
+    /// chain's own window (-1: none).
     pub table_isolated: i64,
+    /// Table 4.4 decision in each Leu reading `[sign, normalised]` (-1: none).
+    pub table_isolated_by_reading: [i64; 2],
+    /// Alarm vector of that decision as bits `PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2`, in
+    /// each reading `[sign, normalised]` (-1: no decision).
+    pub table_alm: [i64; 2],
     /// False alarms (alarms starting before the onset; every alarm of a fault-free run).
     pub false_alarms: u32,
     /// Estimated fixed thrust of the isolated thruster (N), NaN if none.
@@ -411,8 +420,17 @@ pub struct CampaignTable {
     pub detection_delay: Vec<f64>,
     /// Directional isolation (-1 none).
     pub isolated: Vec<i64>,
-    /// Table 4.4 isolation (-1 none).
+    /// Table 4.4 isolation in the design's Leu reading (-1 none), scored on the chain's own full
+    /// window in the run with c0 kept (no isolator's decision changes the loop before it).
     pub table_isolated: Vec<i64>,
+    /// Table 4.4 isolation with the sign reading of Leu1 / Leu2 (same run and window).
+    pub table_isolated_sign: Vec<i64>,
+    /// Table 4.4 isolation with the normalised reading (same run and window).
+    pub table_isolated_normalised: Vec<i64>,
+    /// Alarm vector of the sign-reading decision (bits, [`RunOutcome::table_alm`]).
+    pub table_alm_sign: Vec<i64>,
+    /// Alarm vector of the normalised-reading decision (bits).
+    pub table_alm_normalised: Vec<i64>,
     /// False alarms.
     pub false_alarms: Vec<u32>,
     /// Estimated fixed thrust of the isolated thruster (N).
@@ -456,8 +474,9 @@ fn pair_inverse(cfg: &ThrusterConfig) -> Result<SMatrix<f64, N_THR, 3>> {
 /// was given up first and drifted by 30 deg after a main-propeller stall at 200 kN).
 pub const RECONFIG_YAW_SCALE_M: f64 = 10.0;
 
-/// Log channels of [`FtcController`].
-pub const FTC_LOG: [&str; 20] = [
+/// Log channels of [`FtcController`]. The CUSUM statistics `g_*` are the values **before** the
+/// reset that follows an alarm, so an alarm sample shows the crossing of the threshold.
+pub const FTC_LOG: [&str; 24] = [
     "r_psa_x",
     "r_psa_y",
     "r_psa_n",
@@ -474,6 +493,10 @@ pub const FTC_LOG: [&str; 20] = [
     "t_detect",
     "isolated",
     "table_isolated",
+    "table_isolated_sign",
+    "table_isolated_normalised",
+    "table_alm_sign",
+    "table_alm_normalised",
     "false_alarms",
     "reconfigured",
     "stall_estimate",
@@ -488,7 +511,6 @@ pub struct FtcController {
     recon: Reconfigurator,
     chain: FdiChain,
     iso: DirectionalIsolator,
-    table: TableIsolator,
     confirm: usize,
     window: usize,
     streak: (Option<usize>, usize),
@@ -519,11 +541,14 @@ pub struct FtcController {
     t_detect: f64,
     isolated: i64,
     table_isolated: i64,
+    table_by_reading: [i64; 2],
+    table_alm: [i64; 2],
+    table_done: bool,
     false_alarms: u32,
     stall_estimate: f64,
     active: Option<ThrusterFault>,
     names: Vec<String>,
-    log: [f64; 20],
+    log: [f64; 24],
 }
 
 /// The campaign's EKF tuning: WF model of the sea (`zeta = 0.1`), `q_b`, `q_nu` and the position
@@ -588,7 +613,6 @@ impl FtcController {
             recon: Reconfigurator::new(cfg.clone(), RECONFIG_YAW_SCALE_M)?,
             chain,
             iso: DirectionalIsolator::new(&cfg.t_bar, fdi.yaw_scale_m, fdi.max_sine)?,
-            table: TableIsolator::default(),
             confirm: spec.confirm,
             window: spec.window,
             streak: (None, 0),
@@ -619,11 +643,14 @@ impl FtcController {
             t_detect: f64::NAN,
             isolated: -1,
             table_isolated: -1,
+            table_by_reading: [-1; 2],
+            table_alm: [-1; 2],
+            table_done: false,
             false_alarms: 0,
             stall_estimate: f64::NAN,
             active: None,
             names: FTC_LOG.iter().map(|s| (*s).to_owned()).collect(),
-            log: [0.0; 20],
+            log: [0.0; 24],
         })
     }
 
@@ -732,7 +759,6 @@ impl Controller for FtcController {
                         self.detected = true;
                         self.t_detect = self.t_first;
                         self.isolated = fault.map_or(-1, |i| i as i64);
-                        self.table_isolated = self.table.isolate(&out.alm).map_or(-1, |i| i as i64);
                         if let Some(i) = fault {
                             self.set_fault(i);
                         }
@@ -742,25 +768,38 @@ impl Controller for FtcController {
                 self.tau_env_hat += eps * (self.h / self.track_time);
             }
         }
-        // 6. log
-        let (g, gl) = self.chain.cusum_states();
+        // the thesis' Table 4.4 logic is scored on the chain's own full window (not at the early
+        // directional decision, when the Leu CUSUM may not have alarmed yet)
+        if self.detected && !self.table_done && out.decided {
+            self.table_done = true;
+            let idx = |x: Option<usize>| x.map_or(-1, |i| i as i64);
+            self.table_isolated = idx(out.table_fault);
+            self.table_by_reading = out.table_fault_by_reading.map(idx);
+            let bits = |a: &[bool; 5]| a.iter().enumerate().map(|(j, &b)| i64::from(b) << j).sum::<i64>();
+            self.table_alm = out.alm_by_reading.map(|a| bits(&a));
+        }
+        // 6. log (CUSUM statistics before reset)
         let l = &mut self.log;
         l[0..3].copy_from_slice(out.r_psa.as_slice());
         l[3] = out.r_lue[2];
         for j in 0..3 {
-            l[4 + 2 * j] = g[j].0;
-            l[5 + 2 * j] = g[j].1;
+            l[4 + 2 * j] = out.g_psa[j][0];
+            l[5 + 2 * j] = out.g_psa[j][1];
         }
-        l[10] = gl.0;
-        l[11] = gl.1;
+        l[10] = out.g_leu[0];
+        l[11] = out.g_leu[1];
         l[12] = f64::from(u8::from(self.detected));
         l[13] = self.t_detect;
         l[14] = self.isolated as f64;
         l[15] = self.table_isolated as f64;
-        l[16] = f64::from(self.false_alarms);
-        l[17] = f64::from(u8::from(self.reconfigure && self.active.is_some()));
-        l[18] = self.stall_estimate;
-        l[19] = f64::from(u8::from(self.armed));
+        l[16] = self.table_by_reading[0] as f64;
+        l[17] = self.table_by_reading[1] as f64;
+        l[18] = self.table_alm[0] as f64;
+        l[19] = self.table_alm[1] as f64;
+        l[20] = f64::from(self.false_alarms);
+        l[21] = f64::from(u8::from(self.reconfigure && self.active.is_some()));
+        l[22] = self.stall_estimate;
+        l[23] = f64::from(u8::from(self.armed));
         Ok(())
     }
 
@@ -850,6 +889,8 @@ fn outcome_of(traj: &Trajectory, spec: &CampaignSpec, t_fault: f64) -> Result<Ru
         detection_delay: if detected { t_detect - t_fault } else { f64::NAN },
         isolated: last("isolated")? as i64,
         table_isolated: last("table_isolated")? as i64,
+        table_isolated_by_reading: [last("table_isolated_sign")? as i64, last("table_isolated_normalised")? as i64],
+        table_alm: [last("table_alm_sign")? as i64, last("table_alm_normalised")? as i64],
         false_alarms: last("false_alarms")? as u32,
         stall_estimate: last("stall_estimate")?,
         reconfigured: last("reconfigured")? > 0.5,
@@ -910,6 +951,7 @@ fn calibration_config(spec: &CampaignSpec) -> FdiChainConfig {
         window: spec.window,
         yaw_scale_m: 10.0,
         max_sine: 0.25,
+        leu_reading: spec.leu_reading,
     }
 }
 
@@ -1022,7 +1064,13 @@ pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: 
         t.detected.push(w.detected);
         t.detection_delay.push(w.detection_delay);
         t.isolated.push(w.isolated);
-        t.table_isolated.push(w.table_isolated);
+        // Table 4.4 on its own full window: the c0-kept run (the reconfigured run switches to c_i
+        // at the early directional decision, which removes the fault signal from the residuals)
+        t.table_isolated.push(wo.table_isolated);
+        t.table_isolated_sign.push(wo.table_isolated_by_reading[0]);
+        t.table_isolated_normalised.push(wo.table_isolated_by_reading[1]);
+        t.table_alm_sign.push(wo.table_alm[0]);
+        t.table_alm_normalised.push(wo.table_alm[1]);
         t.false_alarms.push(w.false_alarms);
         t.stall_estimate.push(w.stall_estimate);
         t.max_pos_before.push(w.max_pos_before);
