@@ -199,7 +199,7 @@ def test_table_4_4_in_the_closed_loop_against_the_thesis_claim(
     >= 95 %), scored here on the chain's own full window (c0 kept). Measured with 20 seeds
     (`marine reproduce fdi`): normalised Leu reading 84.4 %, sign reading 42.5 %. The claim holds for
     the faults that keep their sign and load the yaw residual (main-propeller stalls at -25 % and
-    +35 % of the rating: 100 % here, 97.5-100 % with 20 seeds); it fails for main-propeller losses
+    +35 % of the rating: 100 % here, 95-100 % per class with 20 seeds); it fails for main-propeller losses
     (about 31 kN lost, 5 m arm: the yaw change is ~1 sigma of r_psa,3 against the CUSUM's 4-sigma
     design change) and for tunnel faults whose sign changes with the chattering DTVSC command
     (both Leu rows latched). Tolerances: the reduced campaign (2 seeds, 32 runs) must stay within

@@ -422,6 +422,7 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
     )
     # empirical ARL at lowered thresholds (Rust CUSUM over the records, reset after each alarm)
     emp = []
+    ratios = []
     for frac in THRESHOLD_FRACTIONS:
         count = 0
         for j in range(3):
@@ -432,6 +433,7 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
                 count += int(np.count_nonzero(up | down))
         s2 = [long_run_sigma(xc[:, :, j], 2) for j in range(3)]
         s40 = [long_run_sigma(xc[:, :, j], 40) for j in range(3)]
+        ratios.append(count / rec_h / predicted_rate_per_h(design, s2, frac))
         emp.append(
             [
                 f"{frac:.2f} h",
@@ -453,10 +455,17 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
         "short-lag (Gaussian, nearly white) model of the design fits the first seconds, but the long-run sigma "
         f"grows with the window (2 lags: {', '.join(f'{v:.2f}' for v in s_design)}; 40 lags: "
         f"{', '.join(f'{v:.2f}' for v in s_long)} x sigma for r_psa,1-3): a slow residue of the environment "
-        "load that the tracker does not remove. Siegmund's ARL at the designed threshold is very sensitive to "
-        "that variance (predicted rates above), and the rates counted on the actual records at lowered "
-        "thresholds show which model the residual follows; the measured campaign rate is reported as measured, "
-        "beside the design value."
+        "load that the tracker does not remove. Two effects follow, both measured here: (1) the design's "
+        "2-lag sigma comes from 8 calibration runs; the same model with these records predicts "
+        f"{predicted_rate_per_h(design, [long_run_sigma(xc[:, :, j], 2) for j in range(3)]):.2f} /h instead of "
+        f"{DESIGN_FA_PER_H:g} /h (Siegmund's ARL is exponential in h / sigma_lr, so a few per cent of sigma give "
+        "a factor of a few); (2) the counted rate relative to that model rises with the threshold ("
+        + ", ".join(f"{r:.2f}" for r in ratios)
+        + f" at {', '.join(f'{f:g}' for f in THRESHOLD_FRACTIONS)} h): the long alarm-free runs that a low "
+        "rate needs are shortened by the slow residue, whose excursions the white-noise ARL does not contain, "
+        f"so at the full threshold the measured {fa_rate:.2f} /h exceeds the model. Lowering "
+        "`false_alarms_per_hour` trades delay for fewer alarms; a design on the long-lag sigma would "
+        "over-correct (last column)."
     )
     return fa_rate, DESIGN_FA_PER_H
 

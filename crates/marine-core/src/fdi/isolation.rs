@@ -292,7 +292,7 @@ struct Decision {
 /// the larger of |T_bar[0, i]|, |T_bar[1, i]| for the group's first thruster.
 fn force_row(t_bar: &TBar, g: usize) -> usize {
     let i = super::config::PAIRS[g][0];
-    if t_bar[(1, i)].abs() > t_bar[(0, i)].abs() { 1 } else { 0 }
+    usize::from(t_bar[(1, i)].abs() > t_bar[(0, i)].abs())
 }
 
 /// Reference force-alarm direction of each pair (module doc, [`LeuReading::Normalised`]): the

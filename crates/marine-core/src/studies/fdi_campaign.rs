@@ -51,7 +51,8 @@
 //! * **Isolation** by the directional isolator (all six thrusters) on the running mean of
 //!   `r_psa - mu0` since the first alarm: decided when it returns the same unique thruster on
 //!   [`CampaignSpec::confirm`] = 10 consecutive samples, else by the chain at the end of the window
-//!   (60 samples); the Table 4.4 decision is reported beside it. The fixed value of the failed
+//!   (60 samples). The Table 4.4 decision is scored on the chain's own full window (taken when
+//!   it ends) in the run with c0 kept, in both Leu readings ([`LeuReading`], spec `leu_reading`). The fixed value of the failed
 //!   thruster for c_i is estimated from the first alarm on and refined until the window ends: `v_hat = mean(u_i) + (c_i^T S^2 eps_mean)/|S c_i|^2`, `S = diag(1, 1, 1/10 m)`;
 //!   `|v_hat| < 10 %` of the thruster's rating -> loss (fixed to 0), else stall at `v_hat`.
 //! * **False alarms**: an alarm whose first sample precedes the fault onset is counted as a false
@@ -772,9 +773,8 @@ impl Controller for FtcController {
         // directional decision, when the Leu CUSUM may not have alarmed yet)
         if self.detected && !self.table_done && out.decided {
             self.table_done = true;
-            let idx = |x: Option<usize>| x.map_or(-1, |i| i as i64);
-            self.table_isolated = idx(out.table_fault);
-            self.table_by_reading = out.table_fault_by_reading.map(idx);
+            self.table_isolated = index_or_none(out.table_fault);
+            self.table_by_reading = out.table_fault_by_reading.map(index_or_none);
             let bits = |a: &[bool; 5]| a.iter().enumerate().map(|(j, &b)| i64::from(b) << j).sum::<i64>();
             self.table_alm = out.alm_by_reading.map(|a| bits(&a));
         }
@@ -810,6 +810,11 @@ impl Controller for FtcController {
     fn log(&self, out: &mut [f64]) {
         out.copy_from_slice(&self.log);
     }
+}
+
+/// Zero-based index as i64, -1 for None (the campaign's "no decision").
+fn index_or_none(x: Option<usize>) -> i64 {
+    x.map_or(-1, |i| i as i64)
 }
 
 /// Fault onset of the run with `seed`: uniform in `[t_fault_min, t_fault_max]`, ChaCha8 stream 77,
