@@ -30,3 +30,10 @@ def test_reproduce_fdi_writes_report_and_pngs(tmp_path: Path, monkeypatch: pytes
     assert report.count("| 1 | ") + report.count("| 2 | ") >= 8
     assert "| none | none | 2 |" in report
     assert "every single thruster failure detected" in report and "no (identical columns)" in report
+    # issue 17 §4: Table 4.4 per fault class in both Leu readings, false alarms beside the design
+    # with their measured cause, and the report ends with the agreement table
+    assert "## Table 4.4 in the closed loop" in report and "Table 4.4 (sign)" in report
+    assert "## False alarms: design vs measured, and why" in report and "Bartlett lags" in report
+    tail = report.rstrip().split("\n## ")[-1]
+    assert tail.startswith("Numbers beside the thesis: agreement table")
+    assert "Table 4.4: thrusters 1-4 isolated (normalised Leu reading)" in tail

@@ -200,12 +200,15 @@ def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) ->
     ax[0].set_ylabel("parity residual")
     ax[0].legend(fontsize=8)
     peak = 1.0
+    # the CUSUMs are held at 0 before arming (reset every sample): not drawn there
+    armed = np.where(with_r["ctrl_armed"].to_numpy() > 0.5, 1.0, np.nan)
     for j, c in enumerate(("x", "y", "n")):
         h = design["psa"][j][3]
-        g = np.maximum(with_r[f"ctrl_g_pos_{c}"].to_numpy(), with_r[f"ctrl_g_neg_{c}"].to_numpy()) / h
-        peak = max(peak, float(g[(t >= t_alarm - 30) & (t <= t_alarm + 30)].max()))
+        g = armed * np.maximum(with_r[f"ctrl_g_pos_{c}"].to_numpy(), with_r[f"ctrl_g_neg_{c}"].to_numpy()) / h
+        peak = max(peak, float(np.nanmax(g[(t >= t_alarm - 30) & (t <= t_alarm + 30)])))
         ax[1].plot(t, g, label=f"max(g+, g-) r_psa,{j + 1} / h (before reset)")
-    g_leu = np.maximum(with_r["ctrl_g_leu_up"].to_numpy(), with_r["ctrl_g_leu_down"].to_numpy()) / design["leu"][3]
+    g_leu = armed * np.maximum(with_r["ctrl_g_leu_up"].to_numpy(), with_r["ctrl_g_leu_down"].to_numpy())
+    g_leu /= design["leu"][3]
     ax[1].plot(t, g_leu, "k:", lw=0.8, label="max(g+, g-) r_Lue,3 / h")
     ax[1].axhline(1.0, color="k", ls="--", label="threshold")
     ax[1].axvline(t_alarm, color="m", lw=0.8, label=f"first alarm {t_alarm:.1f} s")
