@@ -156,6 +156,7 @@ named!(
     laws,
     length,
     leu,
+    leu_reading,
     level,
     lo,
     lp_time_constant,
