@@ -103,6 +103,16 @@ REGRESSIONS = {
         "ConfigError",
         "n_steps",
     ),
+    "empty state, 2^32 + 1 steps (hung)": (
+        "result = _core.integrate_linear(np.zeros((0, 0)), np.zeros(0), 0.1, 2**32 + 1)",
+        "ConfigError",
+        "x0",
+    ),
+    "wave period 1e-300 (moment over [0, 1.6e301])": (
+        "result = _core.Spectrum.jonswap(3.5, 1e-300)",
+        "ConfigError",
+        "wave.tp",
+    ),
     "dp run of 1e10 steps": (
         "j = api_cases._dp_job()\n"
         "result = _core.simulate(_core.Vessel3.builtin('supply'), _core.Thrusters.supply_table_4_1(0.0, 0.0),"

@@ -108,6 +108,9 @@ fn integrate_linear<'py>(
         "euler" => false,
         other => return Err(config_err("method", other, "'rk4' or 'euler'")),
     };
+    // an empty state holds no values, so the element cap alone would let 2^32 empty steps run
+    caps::count("x0 (state dimension)", n, caps::MAX_ELEMENTS).py()?;
+    caps::at_most("n_steps", n_steps, caps::MAX_STEPS as usize).py()?;
     let len = caps::elements("n_steps", n_steps.saturating_add(1), n).py()?;
     let mut data: Vec<f64> = caps::reserve("n_steps", len).py()?;
     let out = py.detach(move || {

@@ -74,7 +74,7 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, abs_tol: f64, rel_tol: 
         let total: f64 = parts.iter().map(|p| p.2).sum();
         let err: f64 = parts.iter().map(|p| p.3).sum();
         if !total.is_finite() || !err.is_finite() {
-            return Err(MarineError::numerical("quadrature", format!("non-finite integrand on [{a}, {b}]")));
+            return Err(MarineError::numerical("quadrature", format!("non-finite integrand on [{a:.6e}, {b:.6e}]")));
         }
         if err <= abs_tol.max(rel_tol * total.abs()) {
             return Ok(total);

@@ -284,6 +284,20 @@ impl TorsethaugenPart {
     }
 }
 
+/// Wave periods accepted by the spectrum constructors, s: from basin ripples of model tests to
+/// the longest swell with margin; outside, the peak frequency `2 pi / T` or its fourth power
+/// leaves the range where the moments can be integrated (a `tp = 1e-300` put the spectral peak
+/// at 6e300 rad/s).
+pub const PERIOD_RANGE: (f64, f64) = (0.01, 1000.0);
+
+fn period(field: &str, t: f64) -> Result<f64> {
+    if t.is_finite() && (PERIOD_RANGE.0..=PERIOD_RANGE.1).contains(&t) {
+        Ok(t)
+    } else {
+        Err(MarineError::config(field, t, format!("a wave period in [{}, {}] s", PERIOD_RANGE.0, PERIOD_RANGE.1)))
+    }
+}
+
 impl Spectrum {
     // ------------------------------------------------------------------ constructors
 
@@ -292,7 +306,7 @@ impl Spectrum {
     /// `Tp = 1.29582 T1`.)
     pub fn mpm_t1(hs: f64, t1: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.t1", t1)?;
+        period("wave.t1", t1)?;
         Ok(Self::Mpm(Mpm { hs, b: 691.0 / t1.powi(4) }))
     }
 
@@ -300,14 +314,14 @@ impl Spectrum {
     /// `B = 16 pi^3 / Tz^4` (exact, from `m2 = A sqrt(pi B)/(4B)`).
     pub fn mpm_tz(hs: f64, tz: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.tz", tz)?;
+        period("wave.tz", tz)?;
         Ok(Self::Mpm(Mpm { hs, b: 16.0 * PI.powi(3) / tz.powi(4) }))
     }
 
     /// ITTC / MPM from `Hs` (m) and the peak period `Tp` (s): `B = (5/4) (2 pi/Tp)^4`.
     pub fn mpm_tp(hs: f64, tp: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.tp", tp)?;
+        period("wave.tp", tp)?;
         Self::mpm_w0(hs, TAU / tp).map_err(|_| MarineError::config("wave.tp", tp, "a finite number > 0"))
     }
 
@@ -315,7 +329,7 @@ impl Spectrum {
     /// `A = (5/16) Hs^2 w0^4`, `B = (5/4) w0^4`.
     pub fn mpm_w0(hs: f64, w0: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.w0", w0)?;
+        check::in_range("wave.w0", w0, TAU / PERIOD_RANGE.1, TAU / PERIOD_RANGE.0)?;
         Ok(Self::Mpm(Mpm { hs, b: 1.25 * w0.powi(4) }))
     }
 
@@ -346,7 +360,7 @@ impl Spectrum {
         normalisation: JonswapNormalisation,
     ) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.tp", tp)?;
+        period("wave.tp", tp)?;
         check::in_range("wave.gamma", gamma, 1.0, 20.0)?;
         check::in_range("wave.sigma_a", sigma_a, 1e-3, 1.0)?;
         check::in_range("wave.sigma_b", sigma_b, 1e-3, 1.0)?;
@@ -378,7 +392,7 @@ impl Spectrum {
     /// young seas with tiny Hs). `Tp` must lie in `(0, 25)` s.
     pub fn torsethaugen(hs: f64, tp: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.tp", tp)?;
+        period("wave.tp", tp)?;
         if tp >= 25.0 {
             return Err(MarineError::config(
                 "wave.tp",
@@ -451,7 +465,7 @@ impl Spectrum {
     /// `A_gamma`; tested over Hs 0.5-11 m, Tp 3.5-24 s). `Tp` must be < `a_u` = 25 s.
     pub fn torsethaugen_1996(hs: f64, tp: f64) -> Result<Self> {
         check::positive("wave.hs", hs)?;
-        check::positive("wave.tp", tp)?;
+        period("wave.tp", tp)?;
         if tp >= 25.0 {
             return Err(MarineError::config(
                 "wave.tp",
