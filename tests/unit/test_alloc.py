@@ -275,7 +275,9 @@ def test_qp_errors() -> None:
     with pytest.raises(marine.ConfigError, match="f_max"):
         dp.QpAllocator(LX, LY, [1.0, -1.0, 1.0], 0.1)
     with pytest.raises(marine.SolverError, match="MaxIterations"):
-        qp(max_iter=1).allocate([5.0, 2.0, 1.0])
+        qp(max_iter=1, solver="clarabel").allocate([5.0, 2.0, 1.0])
+    with pytest.raises(marine.ConfigError, match="alloc.qp.solver"):
+        qp(solver="simplex")
     with pytest.raises(marine.ConfigError, match="tol_gap"):
         qp(tol_gap=0.0)
     # a solve within the iteration limit needs no backup solver

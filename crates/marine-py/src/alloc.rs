@@ -3,7 +3,8 @@
 
 use marine_core::alloc::{
     AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig, FixedQpAllocator as CoreFixedQp,
-    FixedQpConfig, FixedQpOutput, QpAllocator as CoreQp, QpConfig, StaticAllocator as CoreStatic, dls_pinv_apply,
+    FixedQpConfig, FixedQpOutput, QpAllocator as CoreQp, QpConfig, QpSolver, StaticAllocator as CoreStatic,
+    dls_pinv_apply,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -283,7 +284,20 @@ impl DynamicAllocator {
     }
 }
 
-/// Constrained QP allocation (Clarabel): thrust circles, azimuth rates, forbidden sectors, slack.
+/// QP solver by name: "active_set" (Clarabel as fallback) or "clarabel".
+fn qp_solver(name: &str) -> PyResult<QpSolver> {
+    match name {
+        "active_set" => Ok(QpSolver::ActiveSet),
+        "clarabel" => Ok(QpSolver::Clarabel),
+        other => Err(crate::errors::to_py_err(marine_core::MarineError::config(
+            "alloc.qp.solver",
+            other,
+            "\"active_set\" or \"clarabel\"",
+        ))),
+    }
+}
+
+/// Constrained QP allocation (active set, Clarabel fallback): thrust circles, azimuth rates, forbidden sectors, slack.
 #[pyclass(module = "marine._core")]
 struct QpAllocator {
     inner: CoreQp,
@@ -293,7 +307,7 @@ struct QpAllocator {
 #[pymethods]
 impl QpAllocator {
     #[new]
-    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8))]
+    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = "active_set".to_string()))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -309,6 +323,7 @@ impl QpAllocator {
         #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: u32,
         #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
         #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: f64,
+        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: String,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
@@ -332,6 +347,7 @@ impl QpAllocator {
         cfg.max_iter = max_iter;
         cfg.tol = tol;
         cfg.tol_gap = tol_gap;
+        cfg.solver = qp_solver(&solver)?;
         Ok(Self { inner: CoreQp::new(g, cfg).py()?, n })
     }
 

@@ -257,6 +257,7 @@ named!(
     sigma_w,
     signature,
     sin_tol,
+    solver,
     speed,
     speed_sigma,
     spreading_s,

@@ -205,7 +205,7 @@ class DynamicAllocator:
 
 
 class QpAllocator:
-    """Constrained allocation QP (Clarabel): thrust circles, azimuth rates, forbidden sectors, slack.
+    """Constrained allocation QP: thrust circles, azimuth rates, forbidden sectors, slack.
 
     Parameters
     ----------
@@ -218,12 +218,14 @@ class QpAllocator:
     w_thrust : weights on the normalised thrust, shape (n,)
     w_change : weight on the change of normalised extended thrust
     rho_slack, w_slack : 2-norm (exact penalty) and quadratic weights on the normalised slack
-    max_iter, tol, tol_gap : Clarabel iteration limit, feasibility and gap tolerances
+    max_iter, tol, tol_gap : iteration limit (of each solver), Clarabel feasibility and gap tolerances
+    solver : "active_set" (default: dense dual active-set method, Clarabel as checked fallback)
+        or "clarabel" (interior point only)
 
     Raises
     ------
     SolverError
-        from :meth:`allocate` when Clarabel does not converge (status and iterations in the message).
+        from :meth:`allocate` when no solver converges (status and iterations in the message).
     """
 
     def __init__(
@@ -242,6 +244,7 @@ class QpAllocator:
         max_iter: int = 50,
         tol: float = 1e-10,
         tol_gap: float = 1e-8,
+        solver: str = "active_set",
     ) -> None:
         fb = None if forbidden is None else [[(float(a), float(b)) for a, b in s] for s in forbidden]
         self._c = _core.QpAllocator(
@@ -259,6 +262,7 @@ class QpAllocator:
             int(max_iter),
             float(tol),
             float(tol_gap),
+            str(solver),
         )
 
     def allocate(self, tau: npt.ArrayLike) -> AllocResult:

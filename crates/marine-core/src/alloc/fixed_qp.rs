@@ -28,15 +28,19 @@
 //! and `rho` exceeds the multiplier norm), and both slack terms grow with `|z|`, so an unattainable
 //! demand gives the sigma-weighted least-squares fit over the attainable set.
 //!
-//! Warm re-solve: one Clarabel `DefaultSolver` is kept; each step updates `q` (change penalty) and
-//! `b` (demand, box and rate windows) in place; `P` and `A` never change. The first
+//! Solver: by default the dual active-set method of `alloc::active_set` (each group a scalar block,
+//! its projection a clamp to the step's box), warm-started from the previous multiplier, with
+//! Clarabel as the checked fallback ([`FixedQpAllocator::fallback_use`]); [`QpSolver::Clarabel`]
+//! selects Clarabel only. Clarabel warm re-solve: one `DefaultSolver` is kept; each step updates `q`
+//! (change penalty) and `b` (demand, box and rate windows) in place; `P` and `A` never change. The first
 //! step's previous thrust is the projection of 0 on the boxes (or [`FixedQpAllocator::reset`]).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::{check_qp_weights, clarabel_settings, solver_err};
+use super::active_set::{self, BlockSum, DualFailure};
+use super::{QpSolver, check_qp_weights, clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 
 /// Settings of [`FixedQpAllocator`]. Thrusts in N, rates in N/s.
@@ -63,7 +67,10 @@ pub struct FixedQpConfig {
     pub w_slack: f64,
     /// Sample time h (s, > 0).
     pub h: f64,
-    /// Clarabel iteration limit (>= 1).
+    /// Solver (default [`QpSolver::ActiveSet`], Clarabel as its checked fallback).
+    pub solver: QpSolver,
+    /// Iteration limit of each solver (active-set Newton iterations; Clarabel interior-point
+    /// iterations), >= 1.
     pub max_iter: u32,
     /// Clarabel feasibility tolerance (> 0).
     pub tol: f64,
@@ -73,7 +80,8 @@ pub struct FixedQpConfig {
 
 impl FixedQpConfig {
     /// Defaults for `T_bar` (3 x n) and limits: no rate limits, no pairs, `w_i = 1`, `w_c = 0`,
-    /// `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`, `tol_gap = 1e-8`.
+    /// `rho = 1e3`, `w_s = 1e4`, the active-set solver with Clarabel fallback, `max_iter = 50`,
+    /// `tol = 1e-10`, `tol_gap = 1e-8`.
     pub fn new(t_bar: DMatrix<f64>, u_min: &[f64], u_max: &[f64], h: f64) -> Self {
         let n = t_bar.ncols();
         Self {
@@ -87,6 +95,7 @@ impl FixedQpConfig {
             rho_slack: 1e3,
             w_slack: 1e4,
             h,
+            solver: QpSolver::ActiveSet,
             max_iter: 50,
             tol: 1e-10,
             tol_gap: 1e-8,
@@ -128,8 +137,18 @@ pub struct FixedQpAllocator {
     b: Vec<f64>,
     u_prev: Vec<f64>,
     out: FixedQpOutput,
+    /// Diagonal of P on y (the group weights W_g).
+    pdiag: Vec<f64>,
+    /// Columns of G, one per group.
+    gcols: Vec<[f64; 3]>,
+    /// Solution of the step: normalised group thrusts y_g.
+    xs: Vec<f64>,
+    /// Multiplier of the equality rows (active-set sign, warm start).
+    y_dual: Vector3<f64>,
     last_iterations: u32,
     last_status: SolverStatus,
+    last_fallback: bool,
+    fallbacks: u64,
 }
 
 impl std::fmt::Debug for FixedQpAllocator {
@@ -265,6 +284,7 @@ impl FixedQpAllocator {
             let r = cg[group[i]] / ci[i];
             pdiag[group[i]] += (cfg.w_thrust[i] + cfg.w_change) * r * r;
         }
+        let pdiag_y = pdiag.clone();
         pdiag.extend_from_slice(&[cfg.w_slack; 3]);
         let mut p_colptr = vec![0usize];
         let mut p_row = Vec::new();
@@ -332,8 +352,14 @@ impl FixedQpAllocator {
             b,
             u_prev,
             out,
+            pdiag: pdiag_y,
+            gcols: (0..ng).map(|c| [g[(0, c)], g[(1, c)], g[(2, c)]]).collect(),
+            xs: vec![0.0; ng],
+            y_dual: Vector3::zeros(),
             last_iterations: 0,
             last_status: SolverStatus::Unsolved,
+            last_fallback: false,
+            fallbacks: 0,
         })
     }
 
@@ -377,27 +403,28 @@ impl FixedQpAllocator {
                 self.q[gi] -= self.cfg.w_change * self.cg[gi] * self.u_prev[i] / (self.ci[i] * self.ci[i]);
             }
         }
-        let upd =
-            |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
-        self.solver.update_q(&self.q).map_err(upd)?;
-        self.solver.update_b(&self.b).map_err(upd)?;
-        self.solver.solve();
-        let sol = &self.solver.solution;
-        self.last_status = sol.status;
-        self.last_iterations = sol.iterations;
-        if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-            return Err(solver_err(
-                sol.status,
-                sol.iterations,
-                format!(
-                    "r_prim = {:e}, r_dual = {:e}, tau = [{}, {}, {}]",
-                    sol.r_prim, sol.r_dual, tau[0], tau[1], tau[2]
-                ),
-            ));
+        let tau_s = Vector3::new(self.b[0], self.b[1], self.b[2]);
+        self.last_fallback = false;
+        let mut failure = None;
+        if self.cfg.solver == QpSolver::ActiveSet {
+            match self.solve_active_set(&tau_s) {
+                Ok(it) => {
+                    self.last_status = SolverStatus::Solved;
+                    self.last_iterations = it;
+                }
+                Err(e) => failure = Some(e),
+            }
+        }
+        if self.cfg.solver == QpSolver::Clarabel || failure.is_some() {
+            self.solve_clarabel(tau, failure.as_ref())?;
+            if failure.is_some() {
+                self.last_fallback = true;
+                self.fallbacks += 1;
+            }
         }
         for i in 0..n {
             let gi = self.group[i];
-            let u = (self.cg[gi] * sol.x[gi]).clamp(self.slo[gi], self.shi[gi]);
+            let u = (self.cg[gi] * self.xs[gi]).clamp(self.slo[gi], self.shi[gi]);
             self.out.u[i] = u;
             let tol = 1e-7 * self.ci[i];
             self.out.at_limit[i] = u <= self.cfg.u_min[i] + tol || u >= self.cfg.u_max[i] - tol;
@@ -412,6 +439,100 @@ impl FixedQpAllocator {
         self.out.tau_achieved = ta;
         self.out.slack = tau - self.out.tau_achieved;
         Ok(&self.out)
+    }
+
+    /// The step's QP by the dual active-set method (module `active_set`; each group a scalar
+    /// block clamped to its box), warm-started from the previous multiplier, then checked (box
+    /// and duality gap). Writes `xs`; returns the Newton iterations.
+    fn solve_active_set(&mut self, tau_s: &Vector3<f64>) -> std::result::Result<u32, DualFailure> {
+        let ng = self.cg.len();
+        let (gcols, pdiag, q, b) = (&self.gcols, &self.pdiag, &self.q, &self.b);
+        let xs = &mut self.xs;
+        let eval = |y: &Vector3<f64>| -> BlockSum {
+            let mut s = BlockSum::zero();
+            for k in 0..ng {
+                let g = gcols[k];
+                let w = pdiag[k];
+                let v = -q[k] + g[0] * y[0] + g[1] * y[1] + g[2] * y[2];
+                let (lo, hi) = (-b[3 + k], b[3 + ng + k]);
+                let u = v / w;
+                let (x, j) = if u <= lo {
+                    (lo, 0.0)
+                } else if u >= hi {
+                    (hi, 0.0)
+                } else {
+                    (u, 1.0 / w)
+                };
+                xs[k] = x;
+                s.conj += v * x - 0.5 * w * x * x;
+                for r in 0..3 {
+                    s.gx[r] += g[r] * x;
+                }
+                if j > 0.0 {
+                    s.h += Matrix3::from_fn(|r, c| g[r] * g[c] * j);
+                }
+            }
+            s
+        };
+        let sol =
+            active_set::solve(&self.y_dual, tau_s, self.cfg.rho_slack, self.cfg.w_slack, self.cfg.max_iter, eval)?;
+        let fail = |status| DualFailure { status, iterations: sol.iterations, residual: 0.0 };
+        let mut primal = 0.0;
+        let mut zf = *tau_s;
+        for k in 0..ng {
+            let x = self.xs[k];
+            if !(x >= -self.b[3 + k] && x <= self.b[3 + ng + k]) {
+                return Err(fail("KktCheckFailed(box)"));
+            }
+            primal += 0.5 * self.pdiag[k] * x * x + self.q[k] * x;
+            for r in 0..3 {
+                zf[r] -= self.gcols[k][r] * x;
+            }
+        }
+        let nz = zf.norm();
+        primal += self.cfg.rho_slack * nz + 0.5 * self.cfg.w_slack * nz * nz;
+        let gap = primal - sol.dual;
+        let bound = 1e-9 * (1.0 + primal.abs() + sol.dual.abs())
+            + 10.0 * (sol.y.norm() + self.cfg.rho_slack) * (zf - sol.z).amax();
+        if gap.abs().partial_cmp(&bound) != Some(std::cmp::Ordering::Less) && gap.abs() != bound {
+            return Err(fail("KktCheckFailed(duality gap)"));
+        }
+        self.y_dual = sol.y;
+        Ok(sol.iterations)
+    }
+
+    /// The step's QP by Clarabel (`q`, `b` set by the caller); `prior` is the active-set failure
+    /// that led here, if any (named in the error). Writes `xs` and the warm-start multiplier.
+    fn solve_clarabel(&mut self, tau: &Vector3<f64>, prior: Option<&DualFailure>) -> Result<()> {
+        let upd =
+            |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
+        self.solver.update_q(&self.q).map_err(upd)?;
+        self.solver.update_b(&self.b).map_err(upd)?;
+        self.solver.solve();
+        let sol = &self.solver.solution;
+        self.last_status = sol.status;
+        self.last_iterations = sol.iterations;
+        if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+            let before = prior.map(|e| format!("; {e}")).unwrap_or_default();
+            return Err(solver_err(
+                sol.status,
+                sol.iterations,
+                format!(
+                    "r_prim = {:e}, r_dual = {:e}, tau = [{}, {}, {}]{before}",
+                    sol.r_prim, sol.r_dual, tau[0], tau[1], tau[2]
+                ),
+            ));
+        }
+        let ng = self.cg.len();
+        self.xs.copy_from_slice(&sol.x[..ng]);
+        self.y_dual = -Vector3::new(sol.z[0], sol.z[1], sol.z[2]);
+        Ok(())
+    }
+
+    /// Whether the last step needed the Clarabel fallback of the active-set solver, and how many
+    /// steps did so in total.
+    pub fn fallback_use(&self) -> (bool, u64) {
+        (self.last_fallback, self.fallbacks)
     }
 
     /// Status and iteration count of the last Clarabel solve.
@@ -639,8 +760,10 @@ mod tests {
 
     #[test]
     fn unsolved_status_is_a_solver_error_with_numbers() {
+        // Clarabel's path (the active-set method converges in one Newton step on this demand)
         let mut cfg = supply_cfg(false);
         cfg.max_iter = 1;
+        cfg.solver = QpSolver::Clarabel;
         let mut a = FixedQpAllocator::new(cfg).unwrap();
         let before = a.u().to_vec();
         let err = a.allocate(&Vector3::new(2e5, 5e4, 1e6)).unwrap_err();

@@ -20,6 +20,7 @@
 //! generalised force `T(alpha) f`, the unmet part (slack), per-thruster saturation flags and the
 //! scale factor applied.
 
+mod active_set;
 mod fixed_qp;
 mod pinv;
 mod qp;
@@ -32,6 +33,23 @@ use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
+
+/// Solver of the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]).
+///
+/// `ActiveSet` (default): the small dense dual Newton / active-set method of `alloc::active_set`
+/// (exact thrust circles, warm-started from the previous step's multiplier and active set), with
+/// Clarabel as the checked fallback when it does not converge within `max_iter` iterations or its
+/// KKT check fails (counted by `fallback_use`). `Clarabel`: the interior-point solver only (its
+/// own fallback settings for stalls, as before). Same answers to 1e-8 in normalised thrust
+/// (`docs/decisions/alloc.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum QpSolver {
+    /// Dual active-set (semismooth Newton) solver, Clarabel as fallback.
+    #[default]
+    ActiveSet,
+    /// Clarabel (interior point) only.
+    Clarabel,
+}
 
 /// Clarabel settings shared by the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]), after
 /// checking `tol`, `tol_gap` (> 0) and `max_iter` (>= 1) under the field prefix `prefix`

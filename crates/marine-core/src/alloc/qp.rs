@@ -52,10 +52,11 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 use std::f64::consts::PI;
 
-use super::{AllocOutput, AzimuthGeometry, check_qp_weights, clarabel_settings, solver_err};
+use super::active_set::{self, BlockSum, DualFailure};
+use super::{AllocOutput, AzimuthGeometry, QpSolver, check_qp_weights, clarabel_settings, solver_err};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -81,7 +82,10 @@ pub struct QpConfig {
     pub w_slack: f64,
     /// Sample time h (s, > 0).
     pub h: f64,
-    /// Clarabel iteration limit.
+    /// Solver (default [`QpSolver::ActiveSet`], Clarabel as its checked fallback).
+    pub solver: QpSolver,
+    /// Iteration limit of each solver (active-set Newton iterations; Clarabel interior-point
+    /// iterations), >= 1.
     pub max_iter: u32,
     /// Clarabel feasibility tolerance (primal and dual residuals, relative).
     pub tol: f64,
@@ -91,7 +95,8 @@ pub struct QpConfig {
 
 impl QpConfig {
     /// Defaults for `n` thrusters with limits `f_max`: no rate limits, no forbidden sectors,
-    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, `max_iter = 50`, `tol = 1e-10`, `tol_gap = 1e-8`.
+    /// `w_i = 1`, `w_c = 0`, `rho = 1e3`, `w_s = 1e4`, the active-set solver with Clarabel fallback,
+    /// `max_iter = 50`, `tol = 1e-10`, `tol_gap = 1e-8`.
     pub fn new(f_max: &[f64], h: f64) -> Self {
         let n = f_max.len();
         Self {
@@ -104,6 +109,7 @@ impl QpConfig {
             rho_slack: 1e3,
             w_slack: 1e4,
             h,
+            solver: QpSolver::ActiveSet,
             max_iter: 50,
             tol: 1e-10,
             tol_gap: 1e-8,
@@ -132,8 +138,17 @@ pub struct QpAllocator {
     lo_abs: Vec<f64>,
     hi_abs: Vec<f64>,
     out: AllocOutput,
+    /// Sector directions of the step per thruster: `[cos lo, sin lo, cos hi, sin hi]` (absolute angles).
+    dirs: Vec<[f64; 4]>,
+    /// Whether thruster i has sector rows this step.
+    cons: Vec<bool>,
+    /// Solution of the step: normalised extended thrusts x (2n).
+    xs: Vec<f64>,
+    /// Multiplier of the equality rows in Clarabel's sign (`W x - c = -G^T y_eq` for a free thruster).
+    y_eq: Vector3<f64>,
     last_iterations: u32,
     last_status: SolverStatus,
+    last_active_set: bool,
     /// Second solver (other settings) used when the primary does not converge.
     fallback: DefaultSolver<f64>,
     last_fallback: bool,
@@ -299,9 +314,14 @@ impl QpAllocator {
             lo_abs: vec![-PI; n],
             hi_abs: vec![PI; n],
             out,
+            dirs: vec![[1.0, 0.0, 1.0, 0.0]; n],
+            cons: vec![false; n],
+            xs: vec![0.0; 2 * n],
+            y_eq: Vector3::zeros(),
             cfg,
             last_iterations: 0,
             last_status: SolverStatus::Unsolved,
+            last_active_set: false,
             fallback,
             last_fallback: false,
             fallbacks: 0,
@@ -339,6 +359,81 @@ impl QpAllocator {
         (lo, hi, constrained)
     }
 
+    /// Sets the step's sectors (`lo`, `hi`, their directions and flags) from the previous angles
+    /// and returns the normalised demand `tau_s`.
+    fn prepare(&mut self, tau: &Vector3<f64>) -> Vector3<f64> {
+        let n = self.geom.n();
+        for i in 0..n {
+            let (lo, hi, constrained) = self.sector(i);
+            self.lo[i] = lo;
+            self.hi[i] = hi;
+            let (alo, ahi) = (self.alpha_prev[i] + lo, self.alpha_prev[i] + hi);
+            self.lo_abs[i] = alo;
+            self.hi_abs[i] = ahi;
+            let (sl, cl) = alo.sin_cos();
+            let (sh, ch) = ahi.sin_cos();
+            self.dirs[i] = [cl, sl, ch, sh];
+            self.cons[i] = constrained;
+        }
+        tau.component_div(&self.sigma)
+    }
+
+    /// Both solvers on this step's problem (state unchanged): the normalised extended thrusts x
+    /// (2n) of the active-set method, or its failure, and of a reference Clarabel solve with the
+    /// tolerances `tol` (feasibility and gap, 200 iterations) on a copy of the step's state.
+    #[cfg(test)]
+    #[allow(clippy::type_complexity)]
+    fn solve_both(
+        &mut self,
+        tau: &Vector3<f64>,
+        tol: f64,
+    ) -> (std::result::Result<Vec<f64>, DualFailure>, Vec<f64>, SolverStatus, [f64; 2]) {
+        let mut cfg = self.cfg.clone();
+        cfg.tol = tol;
+        cfg.tol_gap = tol;
+        cfg.max_iter = 200;
+        cfg.solver = QpSolver::Clarabel;
+        let mut reference = QpAllocator::new(self.geom.clone(), cfg).unwrap();
+        reference.alpha_prev.copy_from_slice(&self.alpha_prev);
+        reference.t_prev.copy_from_slice(&self.t_prev);
+        let tau_r = reference.prepare(tau);
+        reference.solve_clarabel(tau, &tau_r, None).unwrap();
+        let tau_s = self.prepare(tau);
+        let y_keep = self.y_eq;
+        let a = self.solve_active_set(&tau_s).map(|_| self.xs.clone());
+        self.y_eq = y_keep;
+        let f_ref = self.objective(&reference.xs, &tau_s).0;
+        let f_as = a.as_ref().map_or(f64::NAN, |x| self.objective(x, &tau_s).0);
+        (a, reference.xs, reference.last_status, [f_as, f_ref])
+    }
+
+    /// Primal objective of `x` for this step, the largest constraint violation and `|z|`.
+    #[cfg(test)]
+    fn objective(&self, x: &[f64], tau_s: &Vector3<f64>) -> (f64, f64, f64) {
+        let qp = self;
+        let n = qp.geom.n();
+        let wc = qp.cfg.w_change;
+        let mut p = 0.0;
+        let mut zf = *tau_s;
+        let mut viol = 0.0_f64;
+        for i in 0..n {
+            let (px, py) = (x[2 * i], x[2 * i + 1]);
+            let w = qp.cfg.w_thrust[i] + wc;
+            p += 0.5 * w * (px * px + py * py) - wc * (qp.t_prev[2 * i] * px + qp.t_prev[2 * i + 1] * py);
+            let g = qp.g_eq[i];
+            zf[0] -= g[0] * px;
+            zf[1] -= g[2] * py;
+            zf[2] -= g[1] * px + g[3] * py;
+            viol = viol.max(px.hypot(py) - 1.0);
+            if qp.cons[i] {
+                let [cl, sl, ch, sh] = qp.dirs[i];
+                viol = viol.max(-(cl * py - sl * px)).max(-(px * sh - py * ch));
+            }
+        }
+        let nz = zf.norm();
+        (p + qp.cfg.rho_slack * nz + 0.5 * qp.cfg.w_slack * nz * nz, viol, nz)
+    }
+
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
     /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`
@@ -350,80 +445,35 @@ impl QpAllocator {
     /// `AlmostSolved` (status and iterations in the error); the previous angles are kept.
     pub fn allocate(&mut self, tau: &Vector3<f64>) -> Result<&AllocOutput> {
         check::all_finite("alloc.qp.tau", tau.as_slice())?;
+        let tau_s = self.prepare(tau);
         let n = self.geom.n();
-        for i in 0..n {
-            let (lo, hi, constrained) = self.sector(i);
-            self.lo[i] = lo;
-            self.hi[i] = hi;
-            let (alo, ahi) = (self.alpha_prev[i] + lo, self.alpha_prev[i] + hi);
-            self.lo_abs[i] = alo;
-            self.hi_abs[i] = ahi;
-            let idx = self.sector_idx[i];
-            if constrained {
-                // cross(d_lo, t) = cos(lo) t_y - sin(lo) t_x >= 0 -> row: sin(lo) t_x - cos(lo) t_y + s = 0
-                // cross(t, d_hi) = sin(hi) t_x - cos(hi) t_y >= 0 -> row: -sin(hi) t_x + cos(hi) t_y + s = 0
-                let (sl, cl) = alo.sin_cos();
-                let (sh, ch) = ahi.sin_cos();
-                self.a_nz[idx[0]] = sl;
-                self.a_nz[idx[1]] = -sh;
-                self.a_nz[idx[2]] = -cl;
-                self.a_nz[idx[3]] = ch;
-                self.b[3 + 2 * i] = 0.0;
-                self.b[3 + 2 * i + 1] = 0.0;
-            } else {
-                // inactive rows 0 <= 1: kept in the pattern, strictly interior (a zero row with
-                // zero right-hand side would pin its slack at the cone boundary)
-                for &k in &idx {
-                    self.a_nz[k] = 0.0;
+        self.last_fallback = false;
+        let mut failure = None;
+        if self.cfg.solver == QpSolver::ActiveSet {
+            match self.solve_active_set(&tau_s) {
+                Ok(it) => {
+                    self.last_active_set = true;
+                    self.last_status = SolverStatus::Solved;
+                    self.last_iterations = it;
                 }
-                self.b[3 + 2 * i] = 1.0;
-                self.b[3 + 2 * i + 1] = 1.0;
+                Err(e) => failure = Some(e),
             }
         }
-        for i in 0..2 * n {
-            self.q[i] = -self.cfg.w_change * self.t_prev[i];
+        if self.cfg.solver == QpSolver::Clarabel || failure.is_some() {
+            self.last_active_set = false;
+            self.solve_clarabel(tau, &tau_s, failure.as_ref())?;
+            if failure.is_some() && !self.last_fallback {
+                self.last_fallback = true;
+                self.fallbacks += 1;
+            }
         }
-        for j in 0..3 {
-            self.b[j] = tau[j] / self.sigma[j];
-        }
-        let upd =
-            |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
-        self.solver.update_A(&self.a_nz).map_err(upd)?;
-        self.solver.update_q(&self.q).map_err(upd)?;
-        self.solver.update_b(&self.b).map_err(upd)?;
-        self.solver.solve();
-        let solved = |st: SolverStatus| matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved);
-        let primary = (self.solver.solution.status, self.solver.solution.iterations);
-        self.last_fallback = false;
-        if !solved(primary.0) {
-            self.fallback.update_A(&self.a_nz).map_err(upd)?;
-            self.fallback.update_q(&self.q).map_err(upd)?;
-            self.fallback.update_b(&self.b).map_err(upd)?;
-            self.fallback.solve();
-            self.last_fallback = true;
-            self.fallbacks += 1;
-        }
-        let sol = if self.last_fallback { &self.fallback.solution } else { &self.solver.solution };
-        self.last_status = sol.status;
-        self.last_iterations = sol.iterations;
-        if !solved(sol.status) {
-            return Err(solver_err(
-                sol.status,
-                sol.iterations,
-                format!(
-                    "r_prim = {:e}, r_dual = {:e}, cost = {:e} (dual {:e}), tau = [{}, {}, {}]; primary solve {:?} after {}",
-                    sol.r_prim, sol.r_dual, sol.obj_val, sol.obj_val_dual, tau[0], tau[1], tau[2], primary.0, primary.1
-                ),
-            ));
-        }
-        // multiplier of the equality rows (for the idle-thruster rule)
-        let y = Vector3::new(sol.z[0], sol.z[1], sol.z[2]);
+        let y = self.y_eq;
         // largest thrust of the solution: "idle" is relative to it, so that a tiny demand (all
         // thrusts tiny) is still allocated with exact directions
-        let mag_max = (0..n).map(|i| self.cfg.f_max[i] * sol.x[2 * i].hypot(sol.x[2 * i + 1])).fold(0.0, f64::max);
+        let mag_max = (0..n).map(|i| self.cfg.f_max[i] * self.xs[2 * i].hypot(self.xs[2 * i + 1])).fold(0.0, f64::max);
         for i in 0..n {
             let fmax = self.cfg.f_max[i];
-            let (xx, xy) = (sol.x[2 * i], sol.x[2 * i + 1]);
+            let (xx, xy) = (self.xs[2 * i], self.xs[2 * i + 1]);
             let (tx, ty) = (fmax * xx, fmax * xy);
             let mag = tx.hypot(ty);
             let mut a = self.alpha_prev[i];
@@ -453,6 +503,187 @@ impl QpAllocator {
         self.out.tau_achieved = self.geom.tau_of(self.out.alpha.as_slice(), self.out.f.as_slice());
         self.out.slack = tau - self.out.tau_achieved;
         Ok(&self.out)
+    }
+
+    /// Solves the step's QP by the dual active-set method (module `active_set`), warm-started
+    /// from the previous multiplier, and checks the result: thrust circles and sector rows hold to
+    /// 1e-12, primal and dual objectives agree (duality gap within rounding and the stopping
+    /// residual). Writes `xs` and `y_eq`; returns the Newton iterations.
+    fn solve_active_set(&mut self, tau_s: &Vector3<f64>) -> std::result::Result<u32, DualFailure> {
+        let n = self.geom.n();
+        let wc = self.cfg.w_change;
+        let (g_eq, dirs, cons, t_prev, w_thrust) =
+            (&self.g_eq, &self.dirs, &self.cons, &self.t_prev, &self.cfg.w_thrust);
+        let xs = &mut self.xs;
+        let eval = |y: &Vector3<f64>| -> BlockSum {
+            let mut s = BlockSum::zero();
+            for i in 0..n {
+                let g = g_eq[i];
+                let w = w_thrust[i] + wc;
+                let vx = wc * t_prev[2 * i] + g[0] * y[0] + g[1] * y[2];
+                let vy = wc * t_prev[2 * i + 1] + g[2] * y[1] + g[3] * y[2];
+                let (ux, uy) = (vx / w, vy / w);
+                // projection on the sector cone: p and its Jacobian (None = identity)
+                let (mut px, mut py) = (ux, uy);
+                let mut jk: Option<[f64; 3]> = None;
+                if cons[i] {
+                    let [cl, sl, ch, sh] = dirs[i];
+                    let inside = cl * uy - sl * ux >= 0.0 && ux * sh - uy * ch >= 0.0;
+                    if !inside {
+                        let a = cl * ux + sl * uy;
+                        let b = ch * ux + sh * uy;
+                        if a <= 0.0 && b <= 0.0 {
+                            (px, py) = (0.0, 0.0);
+                            jk = Some([0.0; 3]);
+                        } else if a >= b {
+                            (px, py) = (a * cl, a * sl);
+                            jk = Some([cl * cl, cl * sl, sl * sl]);
+                        } else {
+                            (px, py) = (b * ch, b * sh);
+                            jk = Some([ch * ch, ch * sh, sh * sh]);
+                        }
+                    }
+                }
+                // then on the unit circle (exact for a cone and a disk centred on its apex)
+                let r = px.hypot(py);
+                let m = if r > 1.0 {
+                    px /= r;
+                    py /= r;
+                    match jk {
+                        // on the arc: (I - x x^T) / r; at a corner (ray and arc): 0
+                        None => [(1.0 - px * px) / (r * w), -px * py / (r * w), (1.0 - py * py) / (r * w)],
+                        Some(_) => [0.0; 3],
+                    }
+                } else {
+                    match jk {
+                        None => [1.0 / w, 0.0, 1.0 / w],
+                        Some(j) => [j[0] / w, j[1] / w, j[2] / w],
+                    }
+                };
+                xs[2 * i] = px;
+                xs[2 * i + 1] = py;
+                s.conj += vx * px + vy * py - 0.5 * w * (px * px + py * py);
+                s.gx[0] += g[0] * px;
+                s.gx[1] += g[2] * py;
+                s.gx[2] += g[1] * px + g[3] * py;
+                let (g0, g1, g2, g3) = (g[0], g[1], g[2], g[3]);
+                let h02 = g0 * (g1 * m[0] + g3 * m[1]);
+                let h12 = g2 * (g1 * m[1] + g3 * m[2]);
+                let h01 = g0 * g2 * m[1];
+                s.h += Matrix3::new(
+                    g0 * g0 * m[0],
+                    h01,
+                    h02,
+                    h01,
+                    g2 * g2 * m[2],
+                    h12,
+                    h02,
+                    h12,
+                    g1 * g1 * m[0] + 2.0 * g1 * g3 * m[1] + g3 * g3 * m[2],
+                );
+            }
+            s
+        };
+        let y0 = -self.y_eq;
+        let sol = active_set::solve(&y0, tau_s, self.cfg.rho_slack, self.cfg.w_slack, self.cfg.max_iter, eval)?;
+        // KKT check of the returned point: primal feasibility of the blocks, and the duality gap
+        let fail = |status| DualFailure { status, iterations: sol.iterations, residual: 0.0 };
+        let mut primal = 0.0;
+        let mut zf = *tau_s;
+        for i in 0..n {
+            let (px, py) = (self.xs[2 * i], self.xs[2 * i + 1]);
+            if (px * px + py * py).partial_cmp(&(1.0 + 1e-12)).is_none_or(|o| o == std::cmp::Ordering::Greater) {
+                return Err(fail("KktCheckFailed(thrust circle)"));
+            }
+            if self.cons[i] {
+                let [cl, sl, ch, sh] = self.dirs[i];
+                if cl * py - sl * px < -1e-12 || px * sh - py * ch < -1e-12 {
+                    return Err(fail("KktCheckFailed(sector)"));
+                }
+            }
+            let w = self.cfg.w_thrust[i] + wc;
+            primal += 0.5 * w * (px * px + py * py) - wc * (self.t_prev[2 * i] * px + self.t_prev[2 * i + 1] * py);
+            let g = self.g_eq[i];
+            zf[0] -= g[0] * px;
+            zf[1] -= g[2] * py;
+            zf[2] -= g[1] * px + g[3] * py;
+        }
+        let nz = zf.norm();
+        primal += self.cfg.rho_slack * nz + 0.5 * self.cfg.w_slack * nz * nz;
+        let gap = primal - sol.dual;
+        let bound = 1e-9 * (1.0 + primal.abs() + sol.dual.abs())
+            + 10.0 * (sol.y.norm() + self.cfg.rho_slack) * (zf - sol.z).amax();
+        if gap.abs().partial_cmp(&bound) != Some(std::cmp::Ordering::Less) && gap.abs() != bound {
+            return Err(fail("KktCheckFailed(duality gap)"));
+        }
+        self.y_eq = -sol.y;
+        Ok(sol.iterations)
+    }
+
+    /// Solves the step's QP by Clarabel (the second Clarabel solver when the first does not
+    /// converge); `prior` is the active-set failure that led here, if any (named in the error).
+    /// Writes `xs` and `y_eq`.
+    fn solve_clarabel(&mut self, tau: &Vector3<f64>, tau_s: &Vector3<f64>, prior: Option<&DualFailure>) -> Result<()> {
+        let n = self.geom.n();
+        for i in 0..n {
+            let idx = self.sector_idx[i];
+            if self.cons[i] {
+                // cross(d_lo, t) = cos(lo) t_y - sin(lo) t_x >= 0 -> row: sin(lo) t_x - cos(lo) t_y + s = 0
+                // cross(t, d_hi) = sin(hi) t_x - cos(hi) t_y >= 0 -> row: -sin(hi) t_x + cos(hi) t_y + s = 0
+                let [cl, sl, ch, sh] = self.dirs[i];
+                self.a_nz[idx[0]] = sl;
+                self.a_nz[idx[1]] = -sh;
+                self.a_nz[idx[2]] = -cl;
+                self.a_nz[idx[3]] = ch;
+                self.b[3 + 2 * i] = 0.0;
+                self.b[3 + 2 * i + 1] = 0.0;
+            } else {
+                // inactive rows 0 <= 1: kept in the pattern, strictly interior (a zero row with
+                // zero right-hand side would pin its slack at the cone boundary)
+                for &k in &idx {
+                    self.a_nz[k] = 0.0;
+                }
+                self.b[3 + 2 * i] = 1.0;
+                self.b[3 + 2 * i + 1] = 1.0;
+            }
+        }
+        for i in 0..2 * n {
+            self.q[i] = -self.cfg.w_change * self.t_prev[i];
+        }
+        self.b[..3].copy_from_slice(tau_s.as_slice());
+        let upd =
+            |e: clarabel::solver::DataUpdateError| solver_err(SolverStatus::Unsolved, 0, format!("data update: {e}"));
+        self.solver.update_A(&self.a_nz).map_err(upd)?;
+        self.solver.update_q(&self.q).map_err(upd)?;
+        self.solver.update_b(&self.b).map_err(upd)?;
+        self.solver.solve();
+        let solved = |st: SolverStatus| matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let primary = (self.solver.solution.status, self.solver.solution.iterations);
+        if !solved(primary.0) {
+            self.fallback.update_A(&self.a_nz).map_err(upd)?;
+            self.fallback.update_q(&self.q).map_err(upd)?;
+            self.fallback.update_b(&self.b).map_err(upd)?;
+            self.fallback.solve();
+            self.last_fallback = true;
+            self.fallbacks += 1;
+        }
+        let sol = if self.last_fallback { &self.fallback.solution } else { &self.solver.solution };
+        self.last_status = sol.status;
+        self.last_iterations = sol.iterations;
+        if !solved(sol.status) {
+            let before = prior.map(|e| format!("; {e}")).unwrap_or_default();
+            return Err(solver_err(
+                sol.status,
+                sol.iterations,
+                format!(
+                    "r_prim = {:e}, r_dual = {:e}, cost = {:e} (dual {:e}), tau = [{}, {}, {}]; primary solve {:?} after {}{before}",
+                    sol.r_prim, sol.r_dual, sol.obj_val, sol.obj_val_dual, tau[0], tau[1], tau[2], primary.0, primary.1
+                ),
+            ));
+        }
+        self.xs.copy_from_slice(&sol.x[..2 * n]);
+        self.y_eq = Vector3::new(sol.z[0], sol.z[1], sol.z[2]);
+        Ok(())
     }
 
     /// Admissible azimuth interval of thruster `i` at the last step, `(lo, hi)` (rad, unwrapped: `lo <= hi`, around the previous angle).
@@ -526,10 +757,50 @@ mod tests {
             .unwrap()
     }
 
+    /// Agreement of the two solvers, `|x_active_set - x_clarabel|_inf` over the 2n normalised
+    /// extended thrusts (`t_i / f_max,i`, dimensionless), against a reference Clarabel solve at
+    /// tolerances `REF_TOL`. The active-set answer stops at a residual of 1e-12 of the normalised
+    /// equality and minimises the Lagrangian exactly; Clarabel's error limits the comparison. With
+    /// the defaults of `QpConfig::new` (1e-10 / 1e-8) Clarabel's thrusts are up to ~1e-5 from the
+    /// optimum when the slack or a sector is active (2.8e-6 on the rate-lock case, 2.3e-5 on the
+    /// random sectors); at 1e-12 the lock case drops to 3.4e-8, at 1e-14 to 1.4e-9, converging on
+    /// the active-set answer, but even at 1e-14 with status `Solved` Clarabel differs by up to
+    /// 8.2e-8 on the random-sector steps, so 1e-8 (the figure) is below the reference's
+    /// own accuracy: AGREE = 2e-7. Where Clarabel reports only `AlmostSolved` (its reduced
+    /// tolerances) its answer can be far off (2e-3 on step 432 of the random walk, with a larger
+    /// objective): there only the objective test applies. On every step the active-set objective
+    /// must not exceed Clarabel's by more than Clarabel's infeasibility can gain (its circle and
+    /// equality residuals, ~1e-10, times the multipliers up to 1e4: measured up to 1.3e-8 relative;
+    /// allowance 1e-7 relative).
+    const AGREE: f64 = 2e-7;
+    const REF_TOL: f64 = 1e-14;
+
+    /// Both solvers on the allocator's current step; panics with the numbers when they differ.
+    /// Returns the difference (0 where the reference is only `AlmostSolved`), or -1 where the
+    /// active-set method did not converge (the allocator then uses Clarabel: callers bound how
+    /// often that happens).
+    fn agree(qp: &mut QpAllocator, tau: &Vector3<f64>, what: &str) -> f64 {
+        let (a, c, status, [f_as, f_ref]) = qp.solve_both(tau, REF_TOL);
+        let Ok(a) = a else {
+            return -1.0;
+        };
+        // allowance: rho times the stopping residual 1e-12 of the slack, and Clarabel's gain from
+        // its own infeasibility (see AGREE)
+        let allow = 1e-12 * qp.cfg.rho_slack + 1e-7 * f_ref.abs();
+        assert!(f_as <= f_ref + allow, "{what}: objective {f_as:e} above Clarabel's {f_ref:e}");
+        if status != SolverStatus::Solved {
+            return 0.0;
+        }
+        let d = a.iter().zip(&c).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(d <= AGREE, "{what}: |x_as - x_clarabel|_inf = {d:e}, tau = {tau:?}\n{a:?}\n{c:?}");
+        d
+    }
+
     #[test]
     fn feasible_demand_is_met() {
         let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
         let tau = Vector3::new(5.0, 2.0, 1.0);
+        agree(&mut qp, &tau, "feasible");
         let out = qp.allocate(&tau).unwrap();
         // independent: T(alpha) f from the closed form of eq (5.1)
         let t = cs3().t_matrix(out.alpha.as_slice()).unwrap();
@@ -545,9 +816,11 @@ mod tests {
         cfg.w_change = 0.1;
         let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
         let tau = Vector3::new(5.0, 4.0, 1.0);
+        agree(&mut qp, &tau, "lock step 0");
         let first = qp.allocate(&tau).unwrap().slack.norm();
         assert!(first > 1.0, "the first step cannot meet the demand: slack {first}");
-        for _ in 0..200 {
+        for k in 0..200 {
+            agree(&mut qp, &tau, &format!("lock step {}", k + 1));
             qp.allocate(&tau).unwrap();
         }
         let out = qp.output();
@@ -567,7 +840,8 @@ mod tests {
         cfg.alpha0 = vec![2.8, 0.0, 0.0];
         cfg.rate_max = vec![1.0; 3];
         let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
-        for _ in 0..20 {
+        for k in 0..20 {
+            agree(&mut qp, &Vector3::new(-30.0, 0.5, 0.0), &format!("sector start step {k}"));
             let out = qp.allocate(&Vector3::new(-30.0, 0.5, 0.0)).unwrap();
             assert!(out.alpha[0].abs() <= 2.8 + 1e-12, "thruster 0 at {}", out.alpha[0]);
         }
@@ -593,6 +867,7 @@ mod tests {
         for k in 0..7000 {
             tau += Vector3::new(rnd() - 0.5, rnd() - 0.5, 0.3 * (rnd() - 0.5)) * 0.3;
             tau *= 0.99;
+            agree(&mut qp, &tau, &format!("walk step {k}"));
             let out = qp.allocate(&tau).unwrap_or_else(|e| panic!("step {k}: {e}"));
             assert!(out.f.iter().zip([21.9, 21.9, 10.0]).all(|(f, m)| *f <= m));
         }
@@ -608,7 +883,9 @@ mod tests {
         let t = run_case(&o).unwrap();
         let sp = case_setpoints(1).unwrap().at(1e9);
         let last = |c: &str| *t.column(c).unwrap().last().unwrap();
-        let e = [last("north") - sp[0], last("east") - sp[1], last("psi") - sp[2]];
+        // heading error wrapped (an angle; with the active-set solver the saturated transient of
+        // this seed turns the vessel through two extra turns before it settles)
+        let e = [last("north") - sp[0], last("east") - sp[1], ssa(last("psi") - sp[2])];
         assert!(e[0].abs() < 0.1 && e[1].abs() < 0.1 && e[2].abs() < 2f64.to_radians(), "{e:?}");
     }
 
@@ -618,6 +895,7 @@ mod tests {
         // the aft pair is symmetric, the bow thruster on the centre line); the projection of
         // (100, 0, 0) on the attainable set is that point (its normal cone is the +X axis)
         let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
+        agree(&mut qp, &Vector3::new(100.0, 0.0, 0.0), "saturated surge");
         let out = qp.allocate(&Vector3::new(100.0, 0.0, 0.0)).unwrap();
         assert_relative_eq!(out.tau_achieved, Vector3::new(53.8, 0.0, 0.0), epsilon = 1e-6);
         for (f, m) in out.f.iter().zip([21.9, 21.9, 10.0]) {
@@ -644,6 +922,7 @@ mod tests {
                 30.0 * (rng.random::<f64>() - 0.5),
                 10.0 * (rng.random::<f64>() - 0.5),
             );
+            agree(&mut qp, &tau, &format!("limits step {k}"));
             let out = qp.allocate(&tau).unwrap().clone();
             for i in 0..3 {
                 assert!(out.f[i] <= f_max[i], "step {k} thruster {i}: f {}", out.f[i]);
@@ -661,6 +940,7 @@ mod tests {
     fn infeasible_demand_gives_slack() {
         let mut qp = QpAllocator::new(cs3(), QpConfig::new(&[21.9, 21.9, 10.0], 0.1)).unwrap();
         let tau = Vector3::new(100.0, 0.0, 0.0);
+        agree(&mut qp, &tau, "infeasible");
         let out = qp.allocate(&tau).unwrap();
         assert!(out.slack[0] > 40.0);
         assert!(out.f.iter().zip([21.9, 21.9, 10.0]).all(|(f, m)| *f <= m));
@@ -672,9 +952,76 @@ mod tests {
         cfg.rate_max = vec![0.5; 3];
         let mut qp = QpAllocator::new(cs3(), cfg).unwrap();
         let before = qp.alpha().to_vec();
+        agree(&mut qp, &Vector3::new(0.0, 10.0, 0.0), "rate limit");
         let out = qp.allocate(&Vector3::new(0.0, 10.0, 0.0)).unwrap();
         for i in 0..3 {
             assert!(ssa(out.alpha[i] - before[i]).abs() <= 0.05 + 1e-12);
         }
+    }
+
+    #[test]
+    fn active_set_equals_clarabel_on_random_problems() {
+        // seeded random problems: 3 (CyberShip 3) or 6 azimuths, random rate limits (some none),
+        // forbidden sectors, change penalties and demands up to 3x the capacity (unattainable),
+        // stepped in closed loop by the active-set allocator; at every step both solvers solve the
+        // same data (normalised thrusts compared in the inf-norm, AGREE above)
+        use rand::RngExt;
+        use rand::SeedableRng;
+        let mut worst = 0.0_f64;
+        let (mut steps, mut failed) = (0_u32, 0_u32);
+        for seed in 0..40_u64 {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1000 + seed);
+            let six = seed % 2 == 1;
+            let (geom, f_max) = if six {
+                (
+                    AzimuthGeometry::new(&[-30.0, -30.0, -10.0, 10.0, 30.0, 30.0], &[-8.0, 8.0, 0.0, 0.0, -3.0, 3.0])
+                        .unwrap(),
+                    vec![2e5, 2e5, 1.5e5, 1.5e5, 1e5, 1e5],
+                )
+            } else {
+                (cs3(), vec![21.9, 21.9, 10.0])
+            };
+            let n = f_max.len();
+            let mut cfg = QpConfig::new(&f_max, 0.1);
+            cfg.rate_max = (0..n)
+                .map(|_| if rng.random::<f64>() < 0.2 { f64::INFINITY } else { 0.1 + 2.0 * rng.random::<f64>() })
+                .collect();
+            cfg.w_change = [0.0, 0.1, 1.0][(seed % 3) as usize];
+            cfg.w_thrust = (0..n).map(|_| 0.5 + rng.random::<f64>()).collect();
+            // a forbidden sector (width 0.3-1.5 rad) on some thrusters, alpha0 outside it
+            cfg.forbidden = (0..n)
+                .map(|_| {
+                    if rng.random::<f64>() < 0.5 {
+                        let s = PI * (2.0 * rng.random::<f64>() - 1.0);
+                        vec![(s, ssa(s + 0.3 + 1.2 * rng.random::<f64>()))]
+                    } else {
+                        vec![]
+                    }
+                })
+                .collect();
+            cfg.alpha0 = cfg.forbidden.iter().map(|f| f.first().map_or(0.0, |&(s, _)| ssa(s - 0.1))).collect();
+            let mut qp = QpAllocator::new(geom, cfg).unwrap();
+            let cap = qp.slack_scale();
+            let mut tau = Vector3::zeros();
+            for k in 0..150 {
+                // random walk with occasional jumps; amplitude up to 3x capacity
+                if rng.random::<f64>() < 0.05 {
+                    tau = Vector3::from_fn(|j, _| cap[j] * 3.0 * (rng.random::<f64>() - 0.5) * [1.0, 1.0, 0.3][j]);
+                } else {
+                    tau += Vector3::from_fn(|j, _| cap[j] * 0.05 * (rng.random::<f64>() - 0.5) * [1.0, 1.0, 0.3][j]);
+                }
+                let d = agree(&mut qp, &tau, &format!("seed {seed} step {k}"));
+                worst = worst.max(d);
+                qp.allocate(&tau).unwrap();
+                // the allocator falls back to Clarabel exactly when the comparison saw a failure
+                assert_eq!(qp.fallback_use().0, d < 0.0, "seed {seed} step {k}");
+                failed += u32::from(d < 0.0);
+                steps += 1;
+            }
+        }
+        eprintln!("active set vs Clarabel over {steps} steps: max |dx|_inf = {worst:e}, {failed} fallbacks");
+        // measured: 4 of 6000 steps (the Newton iteration stalls on a kink of the dual); the
+        // fallback is for rare steps, not a second solver in regular use
+        assert!(failed * 500 <= steps, "{failed} fallbacks in {steps} steps");
     }
 }
