@@ -6,7 +6,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marine_core::actuator::ThrusterBank;
-use marine_core::alloc::{AzimuthGeometry, FixedQpAllocator, FixedQpConfig, QpAllocator, QpConfig, dls_pinv_apply};
+use marine_core::alloc::{
+    AzimuthGeometry, FixedQpAllocator, FixedQpConfig, QpAllocator, QpConfig, QpSolver, dls_pinv_apply,
+};
 use marine_core::control::{Dtvsc, DtvscConfig, IntegralMode, ReferenceFilter};
 use marine_core::dpsystem::{DpSystem, Estimator};
 use marine_core::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
@@ -140,45 +142,97 @@ fn bench_alloc(c: &mut Criterion) {
     let mut f = [0.0; 3];
     c.bench_function("dls_3_azimuths", |b| b.iter(|| dls_pinv_apply(black_box(&t), &tau, 0.1, &mut f).unwrap()));
 
-    let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
-    cfg.rate_max = vec![0.5; 3];
-    cfg.w_change = 0.1;
-    let mut qp = QpAllocator::new(g, cfg).unwrap();
-    let mut k = 0_u32;
-    c.bench_function("qp_warm_3_azimuths", |b| {
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            let s = f64::from(k % 100) * 0.01;
-            black_box(qp.allocate(&Vector3::new(5.0 + s, 2.0 - s, 1.0)).unwrap());
+    // warm QP allocations, each with the active-set solver (default) and with Clarabel only, in
+    // the same run (issue 21 targets: <= 15 us for 3 azimuths, <= 25 us for 6)
+    for (suffix, solver) in [("", QpSolver::ActiveSet), ("_clarabel", QpSolver::Clarabel)] {
+        let mut cfg = QpConfig::new(&[21.9, 21.9, 10.0], 0.1);
+        cfg.rate_max = vec![0.5; 3];
+        cfg.w_change = 0.1;
+        cfg.solver = solver;
+        let mut qp = QpAllocator::new(g.clone(), cfg).unwrap();
+        let mut k = 0_u32;
+        c.bench_function(&format!("qp_warm_3_azimuths{suffix}"), |b| {
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                let s = f64::from(k % 100) * 0.01;
+                black_box(qp.allocate(&Vector3::new(5.0 + s, 2.0 - s, 1.0)).unwrap());
+            });
         });
-    });
 
+        let mut qp6 = qp6_allocator(solver);
+        c.bench_function(&format!("qp_warm_6_azimuths{suffix}"), |b| {
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                let s = f64::from(k % 100) * 1e3;
+                black_box(qp6.allocate(&Vector3::new(2e5 + s, 1e5 - s, 1e6)).unwrap());
+            });
+        });
+
+        // supply vessel, six fixed-direction thrusters (fdi::config, Table 4.1) with the pairs of
+        // eq 4.7, thrust rate limits and a change penalty: issue 6 target <= 50 us
+        let sc = supply_six_thrusters();
+        let mut fcfg = FixedQpConfig::new(DMatrix::from_fn(3, 6, |r, i| sc.t_bar[(r, i)]), &sc.u_min, &sc.u_max, 0.1);
+        fcfg.pairs = PAIRS.to_vec();
+        fcfg.rate_max = vec![2e5; 6];
+        fcfg.w_change = 0.1;
+        fcfg.solver = solver;
+        let mut fqp = FixedQpAllocator::new(fcfg).unwrap();
+        c.bench_function(&format!("qp_warm_6_thrusters_supply{suffix}"), |b| {
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                let s = f64::from(k % 100) * 1e3;
+                black_box(fqp.allocate(&Vector3::new(2e5 + s, 5e4 - 0.5 * s, 1e6 + 10.0 * s)).unwrap());
+            });
+        });
+    }
+}
+
+/// Six azimuths (supply-vessel scale) with rate limits and a change penalty.
+fn qp6_allocator(solver: QpSolver) -> QpAllocator {
     let g6 = AzimuthGeometry::new(&[-30.0, -30.0, -10.0, 10.0, 30.0, 30.0], &[-8.0, 8.0, 0.0, 0.0, -3.0, 3.0]).unwrap();
     let mut cfg6 = QpConfig::new(&[2e5; 6], 0.1);
     cfg6.rate_max = vec![0.2; 6];
     cfg6.w_change = 0.1;
-    let mut qp6 = QpAllocator::new(g6, cfg6).unwrap();
-    c.bench_function("qp_warm_6_azimuths", |b| {
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            let s = f64::from(k % 100) * 1e3;
-            black_box(qp6.allocate(&Vector3::new(2e5 + s, 1e5 - s, 1e6)).unwrap());
-        });
-    });
+    cfg6.solver = solver;
+    QpAllocator::new(g6, cfg6).unwrap()
+}
 
-    // supply vessel, six fixed-direction thrusters (fdi::config, Table 4.1) with the pairs of eq 4.7,
-    // thrust rate limits and a change penalty: issue 6 target <= 50 us
-    let sc = supply_six_thrusters();
-    let mut fcfg = FixedQpConfig::new(DMatrix::from_fn(3, 6, |r, i| sc.t_bar[(r, i)]), &sc.u_min, &sc.u_max, 0.1);
-    fcfg.pairs = PAIRS.to_vec();
-    fcfg.rate_max = vec![2e5; 6];
-    fcfg.w_change = 0.1;
-    let mut fqp = FixedQpAllocator::new(fcfg).unwrap();
-    c.bench_function("qp_warm_6_thrusters_supply", |b| {
+/// One full DP control cycle (issue 21 target <= 40 us): the 21-state supply EKF (predict with
+/// the LF discretisation of the step, update), the DTVSC law on the estimate, and the QP
+/// allocation over six azimuths (active set).
+fn bench_dp_cycle(c: &mut Criterion) {
+    let v = Vessel3::supply().unwrap();
+    let mut ekf = ekf_supply_n21();
+    let cfg = DtvscConfig {
+        m: *v.M(),
+        d: v.linearised_damping(),
+        h: 0.2,
+        lambda1: Vector3::repeat(-0.5),
+        lambda2: Vector3::repeat(0.06),
+        lambda_u: Vector3::repeat(0.5),
+        gamma: Vector3::repeat(1e-3),
+        integral: IntegralMode::Velocity(Vector3::repeat(0.1)),
+    };
+    let mut ctl = Dtvsc::new(cfg).unwrap();
+    let mut qp6 = qp6_allocator(QpSolver::ActiveSet);
+    let mut u = [0.0; 6];
+    let mut k = 0_u32;
+    let nu_star = Vector3::new(0.1, 0.0, 0.0);
+    c.bench_function("dp_cycle_ekf21_dtvsc_qp6", |b| {
         b.iter(|| {
             k = k.wrapping_add(1);
-            let s = f64::from(k % 100) * 1e3;
-            black_box(fqp.allocate(&Vector3::new(2e5 + s, 5e4 - 0.5 * s, 1e6 + 10.0 * s)).unwrap());
+            let z = [0.3 * f64::from(k % 7), -0.2, 0.001];
+            black_box(ekf.step(&u, &z, &[true, true, true]).unwrap());
+            // the law's input depends on the estimate (LF position, scaled down so that the law stays
+            // in its linear regime on this synthetic measurement sequence)
+            let eta = ekf.eta_lf();
+            let nu = eta.map(|e| e.clamp(-0.5, 0.5)) * 1e-3 + Vector3::new(0.3, -0.1, 0.01) * 1e-3 * f64::from(k % 5);
+            let tau = ctl.step(&nu, &nu_star, 0.2, &Vector3::zeros()).unwrap().tau;
+            let out = qp6.allocate(&tau).unwrap();
+            for (ui, fi) in u.iter_mut().zip(out.f.iter()) {
+                *ui = *fi * 1e-3;
+            }
+            black_box(out.f[0])
         });
     });
 }
@@ -215,5 +269,5 @@ fn bench_case(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_ekf, bench_dtvsc, bench_alloc, bench_case);
+criterion_group!(benches, bench_ekf, bench_dtvsc, bench_alloc, bench_dp_cycle, bench_case);
 criterion_main!(benches);
