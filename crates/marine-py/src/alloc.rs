@@ -307,7 +307,7 @@ struct QpAllocator {
 #[pymethods]
 impl QpAllocator {
     #[new]
-    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = "active_set".to_string()))]
+    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -323,7 +323,7 @@ impl QpAllocator {
         #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: u32,
         #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
         #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: f64,
-        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: String,
+        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
@@ -347,7 +347,7 @@ impl QpAllocator {
         cfg.max_iter = max_iter;
         cfg.tol = tol;
         cfg.tol_gap = tol_gap;
-        cfg.solver = qp_solver(&solver)?;
+        cfg.solver = qp_solver(solver.as_deref().unwrap_or("active_set"))?;
         Ok(Self { inner: CoreQp::new(g, cfg).py()?, n })
     }
 
