@@ -22,15 +22,15 @@ demo: venv
 	$(BIN)/marine reproduce waves --out results/report
 
 develop: venv
-	VIRTUAL_ENV=$(abspath $(VENV)) $(BIN)/maturin develop --release --extras test -q
+	+VIRTUAL_ENV=$(abspath $(VENV)) $(BIN)/maturin develop --release --extras test -q
 
 rust-checks:
 	cargo fmt --all --check
-	cargo clippy --workspace --all-targets -- -D warnings
+	+cargo clippy --workspace --all-targets -- -D warnings
 	! cargo tree -p marine-core -e normal | grep -q pyo3
 
 rust-test:
-	cargo test --workspace --exclude marine-py
+	+cargo test --workspace --exclude marine-py
 
 # The docs' code blocks (tests/docs/test_code_blocks.py) run in `wheel-smoke`, against the installed wheel.
 py-test: develop
@@ -47,7 +47,8 @@ docs: develop
 # Two chains side by side on two cores: the Rust chain (clippy, cargo test, the Rust examples; all in
 # target/debug) and the Python chain (the release build, pytest, the docs, the wheel smoke; target/release).
 # Cargo locks each profile directory separately, so the chains never wait on each other, and each fills the
-# core the other leaves idle (the fat-LTO link and pytest are single-threaded). Lines of the two chains
+# core the other leaves idle (the fat-LTO link and pytest are single-threaded); cargo and maturin lines
+# (`+`) share make's jobserver, so the total stays at two jobs. Lines of the two chains
 # interleave in the log; each line is whole. Within a chain the steps run in order.
 check:
 	$(MAKE) -j2 --output-sync=line check-rust check-py
@@ -70,12 +71,12 @@ examples: develop examples-rust
 	for e in $(EXAMPLES); do $(BIN)/python examples/python/$$e.py > /dev/null || exit 1; done
 
 examples-rust:
-	for e in $(EXAMPLES); do cargo run -q --profile test -p marine-core --example $$e > /dev/null || exit 1; done
+	+for e in $(EXAMPLES); do cargo run -q --profile test -p marine-core --example $$e > /dev/null || exit 1; done
 
 # The abi3 wheel and the sdist, into dist/.
 wheel: venv
 	rm -rf dist
-	$(BIN)/maturin build --release --out dist -q
+	+$(BIN)/maturin build --release --out dist -q
 	$(BIN)/maturin sdist --out dist
 
 # Install the built wheel into a fresh venv outside the source tree and use it there, so that a

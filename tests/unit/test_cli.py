@@ -404,8 +404,9 @@ def test_validate_accepts_every_bundled_scenario(capsys: pytest.CaptureFixture[s
         (DP + "[[setpoints]]\nt_start = 0.0\nnorth = 1e300\n", "setpoints[0].north"),
         (DP + "[[setpoints]]\nt_start = 5.0\n", "setpoints: expected t_start strictly increasing"),
         (WAVES.replace("hs = 2.0", "hs = 1e-300"), "wave.hs: expected a sea state with energy"),  # was: tz = nan
-        (WAVES.replace("tp = 8.0", "tp = 1e-9"), "wave.omega_min/omega_max"),  # was: hs_record = 0, tz = nan
-        (WAVES.replace("tp = 8.0", "tp = 1e9"), "wave.omega_min/omega_max"),  # was: hs_record = 4e-15
+        # was: hs_record = 0, tz = nan; then refused by the band check; now by the period range
+        (WAVES.replace("tp = 8.0", "tp = 1e-9"), "wave.tp: expected a wave period in [0.01, 1000] s"),
+        (WAVES.replace("tp = 8.0", "tp = 1e9"), "wave.tp: expected a wave period in [0.01, 1000] s"),  # hs_record 4e-15
         (WAVES + "omega_max = 1e300\n", "wave.omega_max: expected a number <= 100"),  # was: hs_record = nan
         # the core refused these naming its own parameter (blendermann.s_l), not the scenario key
         (
