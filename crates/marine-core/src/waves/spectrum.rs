@@ -298,6 +298,21 @@ fn period(field: &str, t: f64) -> Result<f64> {
     }
 }
 
+/// `Hs` > 0 and `Tp` in the period range and below the upper limit `Tu = 25 s` of both
+/// Torsethaugen models.
+fn torsethaugen_inputs(hs: f64, tp: f64) -> Result<()> {
+    check::positive("wave.hs", hs)?;
+    period("wave.tp", tp)?;
+    if tp >= 25.0 {
+        return Err(MarineError::config(
+            "wave.tp",
+            tp,
+            "a peak period < 25 s (upper limit Tu of the Torsethaugen model)",
+        ));
+    }
+    Ok(())
+}
+
 impl Spectrum {
     // ------------------------------------------------------------------ constructors
 
@@ -391,15 +406,7 @@ impl Spectrum {
     /// `gamma1` is limited below by 1 (a documented choice: the formula can give < 1 for steep
     /// young seas with tiny Hs). `Tp` must lie in `(0, 25)` s.
     pub fn torsethaugen(hs: f64, tp: f64) -> Result<Self> {
-        check::positive("wave.hs", hs)?;
-        period("wave.tp", tp)?;
-        if tp >= 25.0 {
-            return Err(MarineError::config(
-                "wave.tp",
-                tp,
-                "a peak period < 25 s (upper limit Tu of the Torsethaugen model)",
-            ));
-        }
+        torsethaugen_inputs(hs, tp)?;
         let tpf = 6.6 * hs.cbrt();
         let kg = |h: f64, t: f64| 35.0 * (TAU * h / (G * t * t)).powf(6.0 / 7.0);
         let (parts, wind) = if tp <= tpf {
@@ -464,15 +471,7 @@ impl Spectrum {
     /// (WAFO's convention outside the fitted range). Hm0 matches Hs within 2.3 % (the fitted
     /// `A_gamma`; tested over Hs 0.5-11 m, Tp 3.5-24 s). `Tp` must be < `a_u` = 25 s.
     pub fn torsethaugen_1996(hs: f64, tp: f64) -> Result<Self> {
-        check::positive("wave.hs", hs)?;
-        period("wave.tp", tp)?;
-        if tp >= 25.0 {
-            return Err(MarineError::config(
-                "wave.tp",
-                tp,
-                "a peak period < 25 s (upper limit Tu of the Torsethaugen model)",
-            ));
-        }
+        torsethaugen_inputs(hs, tp)?;
         let tf = 6.6 * hs.cbrt();
         let n = 0.5 * hs.sqrt() + 3.2;
         let gamma0 = |h: f64, t: f64| 35.0 * (1.0 + 3.5 * (-hs).exp()) * (TAU * h / (G * t * t)).powf(0.857);
