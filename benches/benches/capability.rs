@@ -5,28 +5,18 @@ use std::f64::consts::PI;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use marine_core::actuator::ThrusterBank;
+use marine_core::actuator::{ThrusterBank, ThrusterKind, ThrusterSpec};
 use marine_core::capability::timedomain::Feedback;
 use marine_core::capability::timedomain::{Gust, SeedStatistic, TdConfig, TdEnvironmentSpec, TimeDomain};
-use marine_core::capability::{CapThruster, Capability, EnvRelation, EnvironmentModel, LoadTable, ThrusterKind};
+use marine_core::capability::{Capability, EnvRelation, EnvironmentModel, LoadTable};
 use marine_core::vessel::Vessel3;
 use marine_core::waves::RaoTable;
 use marine_core::wind::{Blendermann, ShipType, WindModel};
 use nalgebra::Vector3;
 
 fn problem() -> Capability {
-    let tunnel = |name: &str, x: f64| CapThruster {
-        name: name.into(),
-        x,
-        y: 0.0,
-        kind: ThrusterKind::Fixed { alpha: PI / 2.0, f_min: -3e5, f_max: 3e5 },
-    };
-    let az = |name: &str, y: f64, f: f64| CapThruster {
-        name: name.into(),
-        x: -41.5,
-        y,
-        kind: ThrusterKind::Azimuth { f_max: f, forbidden: vec![], reduced: vec![] },
-    };
+    let tunnel = |name: &str, x: f64| ThrusterSpec::fixed(name, ThrusterKind::Tunnel, x, 0.0, PI / 2.0, -3e5, 3e5, 0.0);
+    let az = |name: &str, y: f64, f: f64| ThrusterSpec::azimuth(name, -41.5, y, 0.0, f, 0.0, 0.0);
     let angles: Vec<f64> = (0..72).map(|k| f64::from(k) * PI / 36.0).collect();
     let table = |cx: f64, cy: f64, cn: f64| {
         LoadTable::new(
@@ -50,7 +40,7 @@ fn problem() -> Capability {
         relation: EnvRelation::new(level, wind, hs, vec![0.75; 13]).unwrap(),
         dynamic_allowance: 0.0,
     };
-    Capability::new(vec![tunnel("t1", 37.0), tunnel("t2", 35.0), az("a1", 7.0, 4.2e5), az("a2", -7.0, 6.55e5)], env)
+    Capability::new(&[tunnel("t1", 37.0), tunnel("t2", 35.0), az("a1", 7.0, 4.2e5), az("a2", -7.0, 6.55e5)], env)
         .unwrap()
 }
 

@@ -4,23 +4,16 @@
 //!
 //! Run: `cargo run -p marine-core --example capability`. Python twin: `examples/python/capability.py`.
 
-use marine_core::capability::{CapThruster, Capability, EnvRelation, EnvironmentModel, LoadTable, ThrusterKind};
+use marine_core::actuator::{ThrusterKind, ThrusterSpec};
+use marine_core::capability::{Capability, EnvRelation, EnvironmentModel, LoadTable};
 use std::io::Write as _;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut so = std::io::stdout().lock();
-    let az = |name: &str, y: f64| CapThruster {
-        name: name.into(),
-        x: -35.0,
-        y,
-        kind: ThrusterKind::Azimuth { f_max: 5e5, forbidden: vec![], reduced: vec![] },
-    };
-    let bow = CapThruster {
-        name: "bow".into(),
-        x: 35.0,
-        y: 0.0,
-        kind: ThrusterKind::Fixed { alpha: std::f64::consts::FRAC_PI_2, f_min: -2e5, f_max: 2e5 },
-    };
+    // one thruster description (the same the simulation uses): name, position x/y (m),
+    // thrust limits (N), time constant (s), azimuth rate (rad/s; none needed for a static analysis)
+    let az = |name: &str, y: f64| ThrusterSpec::azimuth(name, -35.0, y, 0.0, 5e5, 0.0, 0.0);
+    let bow = ThrusterSpec::fixed("bow", ThrusterKind::Tunnel, 35.0, 0.0, std::f64::consts::FRAC_PI_2, -2e5, 2e5, 0.0);
     // wind loads per (m/s)^2 from 0.5 rho_a A c(beta): X from ahead, Y and N on the beam
     let angles: Vec<f64> = (0..36).map(|k| f64::from(k) * 10f64.to_radians()).collect();
     let (a_f, a_l, l) = (300.0, 900.0, 80.0);
@@ -42,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         relation,
         dynamic_allowance: 0.0,
     };
-    let cap = Capability::new(vec![bow, az("az_p", -6.0), az("az_s", 6.0)], env)?;
+    let cap = Capability::new(&[bow, az("az_p", -6.0), az("az_s", 6.0)], env)?;
     let dirs: Vec<f64> = (0..12).map(|k| f64::from(k) * 30f64.to_radians()).collect();
     let intact = cap.polar(&dirs, &[], 1e-3)?;
     let no_bow = cap.polar(&dirs, &[0], 1e-3)?;

@@ -22,10 +22,8 @@ thruster i is index i - 1). Faults are additive (eq 4.8): ``tau = T_bar (u + f)`
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
-from importlib import resources
 from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
@@ -118,10 +116,9 @@ def supply_six_thrusters() -> ThrusterConfig:
 
 
 def supply_mass_damping() -> tuple[F64, F64]:
-    """Mass M and linear damping D (3 x 3, SI) of the MSS supply vessel (bundled data)."""
-    text = resources.files("marine.data").joinpath("vessels/supply_parameters.json").read_text()
-    d = json.loads(text)["derived_matrices"]
-    return np.array(d["M"]["value"], dtype=np.float64), np.array(d["D"]["value"], dtype=np.float64)
+    """Mass M and linear damping D (3 x 3, SI) of the MSS supply vessel: the core's ``Vessel3.builtin("supply")``."""
+    v = _core.Vessel3.builtin("supply")
+    return v.M, v.D
 
 
 def table_4_4() -> npt.NDArray[np.bool_]:

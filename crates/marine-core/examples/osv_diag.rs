@@ -2,9 +2,9 @@
 //! station-keeping error, yaw-moment demand, azimuth angle vs demanded angle, demanded vs
 //! delivered generalised force, saturation, EKF errors against the truth, and the static
 //! capability margin. `cargo run --release -p marine-core --example osv_diag -- osv dtvsc 1`.
-use marine_core::actuator::ThrusterBank;
+use marine_core::actuator::{ThrusterBank, ThrusterSpec};
 use marine_core::alloc::PinvAllocator;
-use marine_core::capability::{CapThruster, ThrusterKind as CapKind, max_scale};
+use marine_core::capability::{CapThruster, max_scale};
 use marine_core::math::{rot_z, ssa};
 use marine_core::studies::dp_fullscale::{FullScaleOptions, OSV_AZIMUTH_FIXED, run, station_keeping_error};
 use marine_core::vessel::Vessel3;
@@ -167,26 +167,13 @@ fn main() {
         );
     }
     // 5. static capability: largest scale of the mean load the bank can hold
-    let caps: Vec<CapThruster> = bank
-        .specs()
-        .iter()
-        .map(|s| CapThruster {
-            name: s.name.clone(),
-            x: s.l_x,
-            y: s.l_y,
-            kind: if s.steerable() {
-                CapKind::Azimuth { f_max: s.f_max, forbidden: vec![], reduced: vec![] }
-            } else {
-                CapKind::Fixed { alpha: s.alpha0, f_min: s.f_min, f_max: s.f_max }
-            },
-        })
-        .collect();
+    let caps: Vec<CapThruster> = bank.specs().iter().map(CapThruster::of).collect();
     let refs: Vec<&CapThruster> = caps.iter().collect();
     let bal = max_scale(&refs, &load0, &Vector3::zeros()).unwrap();
-    // the same with the stern azimuths fixed at OSV_AZIMUTH_FIXED (reversible thrust)
+    // the same with the stern azimuths held at OSV_AZIMUTH_FIXED (reversible thrust)
     let mut fixed = caps.clone();
     for (t, (s, a)) in fixed[2..].iter_mut().zip(bank.specs()[2..].iter().zip(OSV_AZIMUTH_FIXED)) {
-        t.kind = CapKind::Fixed { alpha: a, f_min: s.f_min, f_max: s.f_max };
+        *t = CapThruster::of(&ThrusterSpec { alpha0: a, alpha_min: a, alpha_max: a, alpha_rate_max: 0.0, ..s.clone() });
     }
     let refs: Vec<&CapThruster> = fixed.iter().collect();
     let bal_fixed = max_scale(&refs, &load0, &Vector3::zeros()).unwrap();

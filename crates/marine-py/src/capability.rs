@@ -1,10 +1,10 @@
 //! Bindings of `marine_core::capability` (static DP capability, consequence check, time-domain
 //! capability).
 
-use marine_core::actuator::{ThrusterKind as SimThrusterKind, ThrusterSpec};
+use marine_core::actuator::{ThrusterKind, ThrusterSpec};
 use marine_core::capability::timedomain::Feedback;
 use marine_core::capability::timedomain::{Footprint, Gust, SeedStatistic, TdConfig, TdEnvironmentSpec, TimeDomain};
-use marine_core::capability::{CapThruster, Capability, EnvRelation, EnvironmentModel, LoadTable, ThrusterKind};
+use marine_core::capability::{Capability, EnvRelation, EnvironmentModel, LoadTable};
 use marine_core::vessel::Vessel3;
 use marine_core::waves::RaoTable;
 use marine_core::wind::{Blendermann, BlendermannParams, Isherwood, WindModel};
@@ -67,16 +67,17 @@ impl CapabilityProblem {
         }
         let mut th = Vec::with_capacity(n);
         for i in 0..n {
-            let kind = match kinds[i].as_str() {
-                "azimuth" => ThrusterKind::Azimuth {
-                    f_max: f_max[i],
+            th.push(match kinds[i].as_str() {
+                "azimuth" => ThrusterSpec {
                     forbidden: forbidden[i].clone(),
                     reduced: reduced[i].clone(),
+                    ..ThrusterSpec::azimuth(&names[i], x[i], y[i], 0.0, f_max[i], 0.0, 0.0)
                 },
-                "fixed" => ThrusterKind::Fixed { alpha: alpha[i], f_min: f_min[i], f_max: f_max[i] },
+                "fixed" => {
+                    ThrusterSpec::fixed(&names[i], ThrusterKind::Azimuth, x[i], y[i], alpha[i], f_min[i], f_max[i], 0.0)
+                }
                 other => return Err(config_err(&format!("thrusters[{i}].kind"), other, "'azimuth' or 'fixed'")),
-            };
-            th.push(CapThruster { name: names[i].clone(), x: x[i], y: y[i], kind });
+            });
         }
         let env = EnvironmentModel {
             wind: table("wind", wind)?,
@@ -87,7 +88,7 @@ impl CapabilityProblem {
             relation: EnvRelation::new(relation.0, relation.1, relation.2, relation.3).py()?,
             dynamic_allowance,
         };
-        Ok(Self { inner: Capability::new(th, env).py()? })
+        Ok(Self { inner: Capability::new(&th, env).py()? })
     }
 
     /// Environmental load (X, Y, N) at relative direction beta (rad, from) and level.
@@ -185,21 +186,9 @@ type Positions<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 fn td_thruster(i: usize, t: TdThruster) -> PyResult<ThrusterSpec> {
     let (name, kind, x, y, alpha, f_min, f_max, tc, rate) = t;
     Ok(match kind.as_str() {
-        "main" => ThrusterSpec::fixed(&name, SimThrusterKind::MainPropeller, x, y, alpha, f_min, f_max, tc),
-        "tunnel" => ThrusterSpec::fixed(&name, SimThrusterKind::Tunnel, x, y, alpha, f_min, f_max, tc),
-        "fixed" => ThrusterSpec {
-            name,
-            kind: SimThrusterKind::Azimuth,
-            l_x: x,
-            l_y: y,
-            f_min,
-            f_max,
-            time_constant: tc,
-            alpha0: alpha,
-            alpha_min: alpha,
-            alpha_max: alpha,
-            alpha_rate_max: 0.0,
-        },
+        "main" => ThrusterSpec::fixed(&name, ThrusterKind::MainPropeller, x, y, alpha, f_min, f_max, tc),
+        "tunnel" => ThrusterSpec::fixed(&name, ThrusterKind::Tunnel, x, y, alpha, f_min, f_max, tc),
+        "fixed" => ThrusterSpec::fixed(&name, ThrusterKind::Azimuth, x, y, alpha, f_min, f_max, tc),
         "azimuth" => ThrusterSpec::azimuth(&name, x, y, 0.0, f_max, tc, rate),
         other => {
             return Err(config_err(&format!("thrusters[{i}].kind"), other, "'main', 'tunnel', 'fixed' or 'azimuth'"));

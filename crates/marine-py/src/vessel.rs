@@ -415,6 +415,8 @@ impl PyThruster {
             alpha_min,
             alpha_max,
             alpha_rate_max,
+            forbidden: Vec::new(),
+            reduced: Vec::new(),
         };
         // the bank checks every invariant of one thruster
         ThrusterBank::new(vec![spec.clone()]).py()?;
@@ -592,6 +594,8 @@ impl PyThrusters {
                 alpha_min: alpha_min[i],
                 alpha_max: alpha_max[i],
                 alpha_rate_max: alpha_rate_max[i],
+                forbidden: Vec::new(),
+                reduced: Vec::new(),
             });
         }
         Ok(Self { inner: ThrusterBank::new(specs).py()? })

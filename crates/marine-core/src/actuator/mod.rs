@@ -63,6 +63,15 @@ pub struct ThrusterSpec {
     pub alpha_max: f64,
     /// Azimuth rate limit, rad/s (0 = azimuth held at `alpha0`).
     pub alpha_rate_max: f64,
+    /// Forbidden azimuth sectors `(start, end)` (rad, counter-clockwise from `start` to `end`),
+    /// e.g. to keep the jet off a neighbour or the hull. Read by the static capability analysis
+    /// (its projection of this description adds the complement of `[alpha_min, alpha_max]`);
+    /// the plant and the allocators do not apply them. Empty for most thrusters.
+    pub forbidden: Vec<(f64, f64)>,
+    /// Reduced-thrust azimuth sectors `(start, end, factor)` (rad, rad, -): the maximum thrust is
+    /// `factor * f_max` there (thruster-thruster or thruster-hull interaction). Read by the static
+    /// capability analysis only, like `forbidden`.
+    pub reduced: Vec<(f64, f64, f64)>,
 }
 
 impl ThrusterSpec {
@@ -89,6 +98,8 @@ impl ThrusterSpec {
             alpha_min: alpha,
             alpha_max: alpha,
             alpha_rate_max: 0.0,
+            forbidden: Vec::new(),
+            reduced: Vec::new(),
         }
     }
 
@@ -115,6 +126,8 @@ impl ThrusterSpec {
             alpha_min: -PI,
             alpha_max: PI,
             alpha_rate_max,
+            forbidden: Vec::new(),
+            reduced: Vec::new(),
         }
     }
 
@@ -123,7 +136,14 @@ impl ThrusterSpec {
         self.kind == ThrusterKind::Azimuth && self.alpha_rate_max > 0.0
     }
 
-    fn unlimited_rotation(&self) -> bool {
+    /// Whether the azimuth may point in more than one direction (an azimuth with
+    /// `alpha_max > alpha_min`; the rate limit does not matter for a static analysis).
+    pub fn free_direction(&self) -> bool {
+        self.kind == ThrusterKind::Azimuth && self.alpha_max > self.alpha_min
+    }
+
+    /// Whether the azimuth range covers a full turn (`alpha_max - alpha_min >= 2 pi`).
+    pub fn unlimited_rotation(&self) -> bool {
         self.alpha_max - self.alpha_min >= std::f64::consts::TAU
     }
 
@@ -153,6 +173,30 @@ impl ThrusterSpec {
                 format!("{field}.alpha0"),
                 self.alpha0,
                 format!("within [alpha_min, alpha_max] = [{}, {}]", self.alpha_min, self.alpha_max),
+            ));
+        }
+        for (k, (a, e)) in self.forbidden.iter().enumerate() {
+            check::finite(&format!("{field}.forbidden[{k}].start"), *a)?;
+            check::finite(&format!("{field}.forbidden[{k}].end"), *e)?;
+            let w = (e - a).rem_euclid(std::f64::consts::TAU);
+            if w <= 0.0 || w >= std::f64::consts::TAU - 1e-9 {
+                return Err(MarineError::config(
+                    format!("{field}.forbidden[{k}]"),
+                    format!("({a}, {e})"),
+                    "a sector of positive width smaller than 2 pi",
+                ));
+            }
+        }
+        for (k, (a, e, fac)) in self.reduced.iter().enumerate() {
+            check::finite(&format!("{field}.reduced[{k}].start"), *a)?;
+            check::finite(&format!("{field}.reduced[{k}].end"), *e)?;
+            check::in_range(&format!("{field}.reduced[{k}].factor"), *fac, 0.0, 1.0)?;
+        }
+        if !self.free_direction() && !(self.forbidden.is_empty() && self.reduced.is_empty()) {
+            return Err(MarineError::config(
+                format!("{field}.forbidden"),
+                format!("{} forbidden and {} reduced sectors", self.forbidden.len(), self.reduced.len()),
+                "no sectors on a thruster with a fixed direction",
             ));
         }
         if self.kind != ThrusterKind::Azimuth && self.alpha_rate_max > 0.0 {
@@ -480,6 +524,25 @@ mod tests {
     }
 
     #[test]
+    fn supply_bank_is_the_table_4_1_choice() {
+        use crate::vessel::catalogue::{SUPPLY_U_MAX, SUPPLY_U_MIN, SUPPLY_X, SUPPLY_Y};
+        let a = 45f64.to_radians();
+        let b = ThrusterBank::supply_table_4_1(a, -a).unwrap();
+        let t = b.configuration_matrix();
+        for i in 0..6 {
+            let s = &b.specs()[i];
+            assert_eq!((s.l_x, s.l_y, s.f_min, s.f_max), (SUPPLY_X[i], SUPPLY_Y[i], SUPPLY_U_MIN[i], SUPPLY_U_MAX[i]));
+        }
+        // documented values (Table 4.1 choice): yaw arms 5, -5, 32, -30, 24 sin 45, 26 sin 45
+        let s45 = std::f64::consts::FRAC_1_SQRT_2;
+        let yaw = [5.0, -5.0, 32.0, -30.0, 24.0 * s45, 26.0 * s45];
+        for i in 0..6 {
+            assert!((t[(2, i)] - yaw[i]).abs() < 1e-12, "yaw arm {i}");
+        }
+        assert!(ThrusterBank::supply_table_4_1(f64::NAN, 0.0).is_err());
+    }
+
+    #[test]
     fn cached_columns_follow_the_slewing_angles() {
         // tau() and T(alpha) use columns cached when alpha changes: they must equal the
         // columns of eq (5.1) at the current angles while the azimuths slew, stop and change dt
@@ -518,30 +581,6 @@ mod tests {
             b.step(f64::from(k) * 0.01, 0.01, &[1.0], &[0.0]).unwrap();
         }
         assert_relative_eq!(b.thrust()[0], 1.0 - (-1.0_f64 / 0.5).exp(), epsilon = 1e-12);
-    }
-
-    #[test]
-    fn supply_bank_is_the_fdi_layout() {
-        use crate::fdi::config::supply_six_thrusters;
-        use crate::vessel::catalogue::{SUPPLY_U_MAX, SUPPLY_U_MIN, SUPPLY_X, SUPPLY_Y};
-        let a = 45f64.to_radians();
-        let b = ThrusterBank::supply_table_4_1(a, -a).unwrap();
-        let t_fdi = supply_six_thrusters().t_bar;
-        let t = b.configuration_matrix();
-        for i in 0..6 {
-            let s = &b.specs()[i];
-            assert_eq!((s.l_x, s.l_y, s.f_min, s.f_max), (SUPPLY_X[i], SUPPLY_Y[i], SUPPLY_U_MIN[i], SUPPLY_U_MAX[i]));
-            for r in 0..3 {
-                assert!((t[(r, i)] - t_fdi[(r, i)]).abs() < 1e-12, "({r}, {i})");
-            }
-        }
-        // documented values (Table 4.1 choice): yaw arms 5, -5, 32, -30, 24 sin 45, 26 sin 45
-        let s45 = std::f64::consts::FRAC_1_SQRT_2;
-        let yaw = [5.0, -5.0, 32.0, -30.0, 24.0 * s45, 26.0 * s45];
-        for i in 0..6 {
-            assert!((t[(2, i)] - yaw[i]).abs() < 1e-12, "yaw arm {i}");
-        }
-        assert!(ThrusterBank::supply_table_4_1(f64::NAN, 0.0).is_err());
     }
 
     #[test]

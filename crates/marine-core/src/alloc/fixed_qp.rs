@@ -2,7 +2,7 @@
 //! propellers, fixed-angle azimuths), solved by Clarabel: `tau = T_bar u` (eq 4.6).
 //!
 //! Each thruster i produces the generalised force `T_bar[:, i] u_i` (N, N, N m per N of thrust
-//! u_i, e.g. [`crate::fdi::config::ThrusterConfig::t_bar`]). Constraints per step k:
+//! u_i, e.g. the supply vessel's `T_bar` of eq 4.6). Constraints per step k:
 //!
 //! * box limits `lo_i <= u_i <= hi_i` (N, asymmetric allowed: astern thrust of a propeller);
 //! * optional rate limits `|u_i(k) - u_i(k-1)| <= r_i h` (N/s times the sample time);
@@ -586,14 +586,32 @@ impl FixedQpAllocator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fdi::config::{PAIRS, ThrusterConfig, supply_six_thrusters};
+    use crate::actuator::ThrusterBank;
+    use crate::vessel::catalogue::{SUPPLY_ALPHA_DEG, SUPPLY_PAIRS as PAIRS};
     use nalgebra::Matrix3;
     use rand::{RngExt, SeedableRng};
 
+    /// The supply vessel of Table 4.1 (azimuths held at their catalogue angles): configuration
+    /// matrix and thrust limits, as the FDI model of Ch. 4 sees it.
+    struct Supply {
+        t_bar: DMatrix<f64>,
+        u_min: Vec<f64>,
+        u_max: Vec<f64>,
+    }
+
+    fn supply() -> Supply {
+        let bank =
+            ThrusterBank::supply_table_4_1(SUPPLY_ALPHA_DEG[4].to_radians(), SUPPLY_ALPHA_DEG[5].to_radians()).unwrap();
+        Supply {
+            t_bar: bank.configuration_matrix(),
+            u_min: bank.specs().iter().map(|s| s.f_min).collect(),
+            u_max: bank.specs().iter().map(|s| s.f_max).collect(),
+        }
+    }
+
     fn supply_cfg(pairs: bool) -> FixedQpConfig {
-        let c = supply_six_thrusters();
-        let t = DMatrix::from_fn(3, 6, |r, i| c.t_bar[(r, i)]);
-        let mut cfg = FixedQpConfig::new(t, &c.u_min, &c.u_max, 0.1);
+        let c = supply();
+        let mut cfg = FixedQpConfig::new(c.t_bar, &c.u_min, &c.u_max, 0.1);
         if pairs {
             cfg.pairs = PAIRS.to_vec();
         }
@@ -601,8 +619,7 @@ mod tests {
     }
 
     fn t_bar() -> DMatrix<f64> {
-        let c = supply_six_thrusters();
-        DMatrix::from_fn(3, 6, |r, i| c.t_bar[(r, i)])
+        supply().t_bar
     }
 
     fn assert_meets(u: &DVector<f64>, tau: &Vector3<f64>, scale: &Vector3<f64>) {
@@ -625,7 +642,7 @@ mod tests {
     fn pairs_equal_and_match_the_direct_c0_solve() {
         let mut a = FixedQpAllocator::new(supply_cfg(true)).unwrap();
         assert_eq!(a.n_groups(), 3);
-        let c = supply_six_thrusters();
+        let c = supply();
         // independent: eq (4.7) u = P v with T_bar P v = tau, solved by LU (nalgebra)
         let tp = Matrix3::from_fn(|r, p| c.t_bar[(r, PAIRS[p][0])] + c.t_bar[(r, PAIRS[p][1])]);
         for tau in [Vector3::new(2e5, 5e4, 1e6), Vector3::new(-1e5, 1e5, -3e6), Vector3::new(3e5, -8e4, 2e6)] {
@@ -645,18 +662,12 @@ mod tests {
                 );
             }
             assert_meets(&out.u, &tau, &a.slack_scale());
-            // and the bank's law c0 (fdi::reconfig) gives the same thrusts
-            let c0 = crate::fdi::reconfig::Reconfigurator::new(c.clone(), 10.0).unwrap().allocate(&tau, None).unwrap();
-            assert!(c0.exact);
-            for i in 0..6 {
-                assert!((out.u[i] - c0.u[i]).abs() <= 1e-9 * c.u_max[i]);
-            }
         }
     }
 
     #[test]
     fn limits_and_rates_never_violated_under_random_demands() {
-        let c = supply_six_thrusters();
+        let c = supply();
         for pairs in [false, true] {
             let mut cfg = supply_cfg(pairs);
             cfg.rate_max = vec![2e5, 2e5, 1e5, 1e5, 1.5e5, 1.5e5];
@@ -702,11 +713,11 @@ mod tests {
         // T u_max when S^2 (p - T u_max) = c has T_i . c > 0 for every column (normal cone of that
         // vertex); c = (1, 0.5, 1e-3) does for the supply T_bar, so p = T u_max + S^-2 c / k
         let mut a = FixedQpAllocator::new(supply_cfg(false)).unwrap();
-        let c = supply_six_thrusters();
+        let c = supply();
         let s = a.slack_scale();
         let cdir = Vector3::new(1.0, 0.5, 1e-3);
         for i in 0..6 {
-            assert!(c.column(i).dot(&cdir) > 0.0);
+            assert!((0..3).map(|r| c.t_bar[(r, i)] * cdir[r]).sum::<f64>() > 0.0);
         }
         let u_max = DVector::from_column_slice(&c.u_max);
         let vertex = t_bar() * &u_max;
@@ -771,29 +782,5 @@ mod tests {
         let msg = err.to_string();
         assert!(msg.contains("MaxIterations") && msg.contains("r_prim") && msg.contains("200000"), "{msg}");
         assert_eq!(a.u(), &before[..]);
-    }
-
-    #[test]
-    fn thruster_config_with_any_geometry_round_trips() {
-        // a symmetric layout built through ThrusterConfig::from_geometry, pairs kept
-        let c = ThrusterConfig::from_geometry(
-            &[-30.0, -30.0, 30.0, -28.0, 20.0, -20.0],
-            &[-4.0, 4.0, 0.0, 0.0, 0.0, 0.0],
-            &[0.0, 0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, 0.7, -0.7],
-            &[-1e5; 6],
-            &[1e5; 6],
-        )
-        .unwrap();
-        let t = DMatrix::from_fn(3, 6, |r, i| c.t_bar[(r, i)]);
-        let mut cfg = FixedQpConfig::new(t.clone(), &c.u_min, &c.u_max, 0.1);
-        cfg.pairs = PAIRS.to_vec();
-        let mut a = FixedQpAllocator::new(cfg).unwrap();
-        let tau = Vector3::new(5e4, 2e4, 3e5);
-        let out = a.allocate(&tau).unwrap().clone();
-        let got = t * &out.u;
-        let s = a.slack_scale();
-        for j in 0..3 {
-            assert!((got[j] - tau[j]).abs() <= 1e-9 * s[j]);
-        }
     }
 }

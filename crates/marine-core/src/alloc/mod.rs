@@ -31,6 +31,7 @@ pub use qp::{QpAllocator, QpConfig};
 
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 
+use crate::actuator::ThrusterSpec;
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -120,6 +121,14 @@ impl AzimuthGeometry {
         check::all_finite("alloc.lx", lx)?;
         check::all_finite("alloc.ly", ly)?;
         Ok(Self { lx: lx.to_vec(), ly: ly.to_vec() })
+    }
+
+    /// The allocation projection of thruster descriptions (the plant's [`ThrusterSpec`]s):
+    /// their positions `(l_x, l_y)`; the angles are the allocator's unknowns.
+    pub fn of(thrusters: &[ThrusterSpec]) -> Result<Self> {
+        let lx: Vec<f64> = thrusters.iter().map(|s| s.l_x).collect();
+        let ly: Vec<f64> = thrusters.iter().map(|s| s.l_y).collect();
+        Self::new(&lx, &ly)
     }
 
     /// Number of thrusters n.

@@ -63,19 +63,15 @@ impl Capability {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{CapThruster, EnvRelation, EnvironmentModel, ThrusterKind};
+    use super::super::{EnvRelation, EnvironmentModel};
     use super::*;
+    use crate::actuator::ThrusterSpec;
     use approx::assert_relative_eq;
 
     #[test]
     fn two_co_located_azimuths_hold_until_the_weaker_one_saturates() {
         // both azimuths at the origin: after losing the stronger one, |F| <= 300 N can be held
-        let az = |n: &str, f: f64| CapThruster {
-            name: n.into(),
-            x: 0.0,
-            y: 0.0,
-            kind: ThrusterKind::Azimuth { f_max: f, forbidden: vec![], reduced: vec![] },
-        };
+        let az = |n: &str, f: f64| ThrusterSpec::azimuth(n, 0.0, 0.0, 0.0, f, 0.0, 0.0);
         let env = EnvironmentModel {
             wind: None,
             drift: None,
@@ -85,7 +81,7 @@ mod tests {
             relation: EnvRelation::new(vec![0.0], vec![0.0], vec![0.0], vec![0.0]).unwrap(),
             dynamic_allowance: 0.0,
         };
-        let cap = Capability::new(vec![az("a", 300.0), az("b", 500.0)], env).unwrap();
+        let cap = Capability::new(&[az("a", 300.0), az("b", 500.0)], env).unwrap();
         let tau: Vec<Vector3<f64>> =
             [100.0, 250.0, 299.0, 301.0, 450.0].iter().map(|m: &f64| Vector3::new(m * 0.6, -m * 0.8, 0.0)).collect();
         let c = cap.consequence_series(&tau, &[vec![0], vec![1]]).unwrap();

@@ -26,8 +26,9 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 pub use solve::{Balance, S_CAP, max_scale};
-pub use thrusters::{CapThruster, Piece, ThrusterKind};
+pub use thrusters::{CapThruster, ForceSet, Piece};
 
+use crate::actuator::ThrusterSpec;
 use crate::error::{MarineError, Result, check};
 use crate::vessel::Vessel3;
 
@@ -217,8 +218,9 @@ pub struct Capability {
 }
 
 impl Capability {
-    /// Validates thrusters and environment.
-    pub fn new(thrusters: Vec<CapThruster>, env: EnvironmentModel) -> Result<Self> {
+    /// Validates the thruster descriptions and the environment; the analysis reads each
+    /// thruster through its capability projection [`CapThruster::of`].
+    pub fn new(thrusters: &[ThrusterSpec], env: EnvironmentModel) -> Result<Self> {
         crate::caps::at_most("thrusters", thrusters.len(), crate::caps::MAX_THRUSTERS)?;
         if thrusters.is_empty() {
             return Err(MarineError::config("thrusters", "an empty list", "at least one thruster"));
@@ -226,6 +228,7 @@ impl Capability {
         for (i, t) in thrusters.iter().enumerate() {
             t.validate(&format!("thrusters[{i}]"))?;
         }
+        let thrusters: Vec<CapThruster> = thrusters.iter().map(CapThruster::of).collect();
         check::non_negative("dynamic_allowance", env.dynamic_allowance)?;
         check::finite("current_offset", env.current_offset)?;
         Ok(Self { thrusters, env })
@@ -333,9 +336,9 @@ impl Capability {
 }
 
 fn thrust_rating(t: &CapThruster) -> f64 {
-    match t.kind {
-        ThrusterKind::Azimuth { f_max, .. } => f_max,
-        ThrusterKind::Fixed { f_min, f_max, .. } => f_max.max(-f_min),
+    match t.set {
+        ForceSet::Azimuth { f_max, .. } => f_max,
+        ForceSet::Fixed { f_min, f_max, .. } => f_max.max(-f_min),
     }
 }
 
@@ -345,13 +348,8 @@ mod tests {
     use approx::assert_relative_eq;
     use std::f64::consts::PI;
 
-    fn azimuth(name: &str, x: f64, y: f64, f_max: f64) -> CapThruster {
-        CapThruster {
-            name: name.into(),
-            x,
-            y,
-            kind: ThrusterKind::Azimuth { f_max, forbidden: vec![], reduced: vec![] },
-        }
+    fn azimuth(name: &str, x: f64, y: f64, f_max: f64) -> ThrusterSpec {
+        ThrusterSpec::azimuth(name, x, y, 0.0, f_max, 0.0, 0.0)
     }
 
     fn wind_only(cx: f64) -> EnvironmentModel {
@@ -374,7 +372,7 @@ mod tests {
     #[test]
     fn hand_computable_single_thruster_case() {
         // one azimuth at the origin, F = 1000 N; wind load |tau| = c V^2 with c = 2.5 -> V* = sqrt(F/c) = 20 m/s
-        let cap = Capability::new(vec![azimuth("a", 0.0, 0.0, 1000.0)], wind_only(2.5)).unwrap();
+        let cap = Capability::new(&[azimuth("a", 0.0, 0.0, 1000.0)], wind_only(2.5)).unwrap();
         let (l, limited, b) = cap.limit(PI / 18.0 * 5.0, &[], 1e-9).unwrap();
         assert!(limited);
         assert_relative_eq!(l, 20.0, epsilon = 1e-7);
@@ -386,7 +384,7 @@ mod tests {
     #[test]
     fn hostile_levels_and_tolerances_are_errors_not_panics_or_hangs() {
         // issue 14: a NaN level indexed out of bounds; tol = 1e-300 never ended the bisection
-        let cap = Capability::new(vec![azimuth("a", 0.0, 0.0, 1000.0)], wind_only(2.5)).unwrap();
+        let cap = Capability::new(&[azimuth("a", 0.0, 0.0, 1000.0)], wind_only(2.5)).unwrap();
         assert_eq!(cap.env.relation.at(f64::NAN), cap.env.relation.at(0.0)); // the table's floor
         let e = cap.balance(0.3, f64::NAN, &[]).unwrap_err();
         assert!(e.to_string().starts_with("level:"), "{e}");
@@ -409,7 +407,7 @@ mod tests {
         let y: Vec<f64> = angles.iter().map(|a| -a.sin()).collect();
         let n: Vec<f64> = angles.iter().map(|a| -3.0 * (2.0 * a).sin()).collect();
         env.wind = Some(LoadTable::new("wind", angles, x, y, n).unwrap());
-        let cap = Capability::new(th, env).unwrap();
+        let cap = Capability::new(&th, env).unwrap();
         let dirs: Vec<f64> = (0..36).map(|k| f64::from(k) * PI / 18.0).collect();
         let polar = cap.polar(&dirs, &[], 1e-6).unwrap();
         for k in 1..18 {
@@ -421,7 +419,7 @@ mod tests {
     fn removing_a_thruster_never_increases_capability() {
         let th =
             vec![azimuth("p", -10.0, -2.0, 500.0), azimuth("s", -10.0, 2.0, 500.0), azimuth("b", 12.0, 0.0, 300.0)];
-        let cap = Capability::new(th, wind_only(1.0)).unwrap();
+        let cap = Capability::new(&th, wind_only(1.0)).unwrap();
         let dirs: Vec<f64> = (0..12).map(|k| f64::from(k) * PI / 6.0).collect();
         let full = cap.polar(&dirs, &[], 1e-6).unwrap();
         for f in 0..3 {

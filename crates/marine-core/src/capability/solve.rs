@@ -9,7 +9,7 @@ use clarabel::solver::{
 };
 use nalgebra::Vector3;
 
-use super::thrusters::{CapThruster, Piece, ThrusterKind};
+use super::thrusters::{CapThruster, ForceSet, Piece};
 use crate::error::{MarineError, Result};
 
 /// Upper bound on the scale `s` (a load that needs no thrust has capability "unbounded", reported
@@ -89,9 +89,9 @@ pub fn max_scale(active: &[&CapThruster], tau_env: &Vector3<f64>, tau_fixed: &Ve
 }
 
 fn rating(t: &CapThruster) -> f64 {
-    match t.kind {
-        ThrusterKind::Azimuth { f_max, .. } => f_max,
-        ThrusterKind::Fixed { f_min, f_max, .. } => f_max.max(-f_min),
+    match t.set {
+        ForceSet::Azimuth { f_max, .. } => f_max,
+        ForceSet::Fixed { f_min, f_max, .. } => f_max.max(-f_min),
     }
 }
 
@@ -120,9 +120,9 @@ fn solve_one(
     let mut n = 0;
     for t in active {
         col.push(n);
-        n += match t.kind {
-            ThrusterKind::Azimuth { .. } => 2,
-            ThrusterKind::Fixed { .. } => 1,
+        n += match t.set {
+            ForceSet::Azimuth { .. } => 2,
+            ForceSet::Fixed { .. } => 1,
         };
     }
     let s_col = n;
@@ -139,14 +139,14 @@ fn solve_one(
     // rows 0..3: equality  sum T_i t_i + s tau = -tau_fixed   (A x + z = b with z = 0)
     for (k, t) in active.iter().enumerate() {
         let j = col[k];
-        match t.kind {
-            ThrusterKind::Azimuth { .. } => {
+        match t.set {
+            ForceSet::Azimuth { .. } => {
                 push(0, j, 1.0);
                 push(1, j + 1, 1.0);
                 push(2, j, -t.y / l_ref);
                 push(2, j + 1, t.x / l_ref);
             }
-            ThrusterKind::Fixed { alpha, .. } => {
+            ForceSet::Fixed { alpha, .. } => {
                 let (sa, ca) = alpha.sin_cos();
                 push(0, j, ca);
                 push(1, j, sa);
@@ -170,8 +170,8 @@ fn solve_one(
     n_nonneg += 2;
     for (k, t) in active.iter().enumerate() {
         let j = col[k];
-        match t.kind {
-            ThrusterKind::Fixed { f_min, f_max, .. } => {
+        match t.set {
+            ForceSet::Fixed { f_min, f_max, .. } => {
                 push(row, j, 1.0);
                 b.push(f_max / f_ref);
                 push(row + 1, j, -1.0);
@@ -179,7 +179,7 @@ fn solve_one(
                 row += 2;
                 n_nonneg += 2;
             }
-            ThrusterKind::Azimuth { .. } => {
+            ForceSet::Azimuth { .. } => {
                 let p = pieces[k][choice[k]];
                 if p.width < std::f64::consts::TAU - 1e-12 {
                     // angle(t) >= a: left normal of a, (-sin a, cos a) . t >= 0
@@ -201,7 +201,7 @@ fn solve_one(
     // second-order cones: (r; tx; ty) with b - A x = (r, tx, ty)
     let mut n_soc = 0;
     for (k, t) in active.iter().enumerate() {
-        if let ThrusterKind::Azimuth { .. } = t.kind {
+        if let ForceSet::Azimuth { .. } = t.set {
             let j = col[k];
             let p = pieces[k][choice[k]];
             b.push(p.radius / f_ref);
@@ -252,9 +252,9 @@ fn solve_one(
             let thrust = active
                 .iter()
                 .enumerate()
-                .map(|(k, t)| match t.kind {
-                    ThrusterKind::Azimuth { .. } => (sol.x[col[k]] * f_ref, sol.x[col[k] + 1] * f_ref),
-                    ThrusterKind::Fixed { alpha, .. } => {
+                .map(|(k, t)| match t.set {
+                    ForceSet::Azimuth { .. } => (sol.x[col[k]] * f_ref, sol.x[col[k] + 1] * f_ref),
+                    ForceSet::Fixed { alpha, .. } => {
                         let (sa, ca) = alpha.sin_cos();
                         (sol.x[col[k]] * ca * f_ref, sol.x[col[k]] * sa * f_ref)
                     }
@@ -280,12 +280,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn azimuth(x: f64, y: f64, f_max: f64) -> CapThruster {
-        CapThruster {
-            name: "a".into(),
-            x,
-            y,
-            kind: ThrusterKind::Azimuth { f_max, forbidden: vec![], reduced: vec![] },
-        }
+        CapThruster { name: "a".into(), x, y, set: ForceSet::Azimuth { f_max, forbidden: vec![], reduced: vec![] } }
     }
 
     #[test]
@@ -315,7 +310,7 @@ mod tests {
             name: "m".into(),
             x: -5.0,
             y: 0.0,
-            kind: ThrusterKind::Fixed { alpha: 0.0, f_min: -20.0, f_max: 100.0 },
+            set: ForceSet::Fixed { alpha: 0.0, f_min: -20.0, f_max: 100.0 },
         };
         // load pushes the vessel forward (+x): thruster must pull back, limited to 20 N
         let r = max_scale(&[&main], &Vector3::new(10.0, 0.0, 0.0), &Vector3::zeros()).unwrap();
@@ -330,7 +325,7 @@ mod tests {
             name: "a".into(),
             x: 0.0,
             y: 0.0,
-            kind: ThrusterKind::Azimuth { f_max: 10.0, forbidden: vec![(-0.5, 0.5)], reduced: vec![] },
+            set: ForceSet::Azimuth { f_max: 10.0, forbidden: vec![(-0.5, 0.5)], reduced: vec![] },
         };
         // the load needs thrust straight ahead (alpha = 0), which is forbidden: only the sector edges help,
         // but an edge thrust also has a sway component that cannot be cancelled -> s = 0

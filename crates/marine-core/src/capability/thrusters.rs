@@ -8,24 +8,26 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::error::{MarineError, Result, check};
+use crate::actuator::ThrusterSpec;
 
-/// A thruster as seen by the static capability analysis.
+/// A thruster as seen by the static capability analysis: the projection [`CapThruster::of`] of
+/// the one thruster description, [`ThrusterSpec`] (the plant, the allocators and the FDI model
+/// read the same description through their own projections).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CapThruster {
     /// Name used in reports.
-    pub name: String,
+    pub(crate) name: String,
     /// Longitudinal position from the origin of the body frame, m (forward positive).
-    pub x: f64,
+    pub(crate) x: f64,
     /// Transverse position, m (starboard positive).
-    pub y: f64,
+    pub(crate) y: f64,
     /// Its attainable force set.
-    pub kind: ThrusterKind,
+    pub(crate) set: ForceSet,
 }
 
 /// Attainable force set of one thruster.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ThrusterKind {
+pub enum ForceSet {
     /// Azimuth thruster: force of magnitude up to `f_max` in any direction `alpha = atan2(t_y, t_x)`
     /// except the `forbidden` sectors `[start, end]` (rad, counter-clockwise from `start` to `end`
     /// in the `alpha` sense); inside the `reduced` sectors `(start, end, factor)` the maximum is
@@ -73,50 +75,44 @@ fn in_sector(angle: f64, start: f64, end: f64) -> bool {
 }
 
 impl CapThruster {
-    /// Validates the thruster data.
-    pub fn validate(&self, field: &str) -> Result<()> {
-        check::finite(&format!("{field}.x"), self.x)?;
-        check::finite(&format!("{field}.y"), self.y)?;
-        match &self.kind {
-            ThrusterKind::Azimuth { f_max, forbidden, reduced } => {
-                check::positive(&format!("{field}.f_max"), *f_max)?;
-                for (k, (s, e)) in forbidden.iter().enumerate() {
-                    check::finite(&format!("{field}.forbidden[{k}].start"), *s)?;
-                    check::finite(&format!("{field}.forbidden[{k}].end"), *e)?;
-                    let w = norm_angle(e - s);
-                    if w <= 0.0 || w >= TAU - 1e-9 {
-                        return Err(MarineError::config(
-                            format!("{field}.forbidden[{k}]"),
-                            format!("({s}, {e})"),
-                            "a sector of positive width smaller than 2 pi",
-                        ));
-                    }
-                }
-                for (k, (s, e, fac)) in reduced.iter().enumerate() {
-                    check::finite(&format!("{field}.reduced[{k}].start"), *s)?;
-                    check::finite(&format!("{field}.reduced[{k}].end"), *e)?;
-                    check::in_range(&format!("{field}.reduced[{k}].factor"), *fac, 0.0, 1.0)?;
-                }
+    /// The capability projection of a thruster description: an azimuth whose angle may move
+    /// ([`ThrusterSpec::free_direction`]) has a disc of radius `f_max` (reverse thrust adds
+    /// nothing to a disc), minus its `forbidden` sectors and minus the complement of
+    /// `[alpha_min, alpha_max]` when the range is less than a full turn, with its `reduced`
+    /// sectors; any other thruster (main propeller, tunnel, azimuth held at `alpha0`) has the
+    /// segment `f (cos alpha0, sin alpha0)`, `f_min <= f <= f_max`. `spec` is taken as validated
+    /// ([`ThrusterSpec::validate`]).
+    pub fn of(spec: &ThrusterSpec) -> Self {
+        let set = if spec.free_direction() {
+            let mut forbidden = spec.forbidden.clone();
+            if !spec.unlimited_rotation() {
+                forbidden.push((spec.alpha_max, spec.alpha_min));
             }
-            ThrusterKind::Fixed { alpha, f_min, f_max } => {
-                check::finite(&format!("{field}.alpha"), *alpha)?;
-                check::finite(&format!("{field}.f_min"), *f_min)?;
-                check::finite(&format!("{field}.f_max"), *f_max)?;
-                if f_min >= f_max {
-                    return Err(MarineError::config(
-                        format!("{field}.f_min"),
-                        f_min,
-                        format!("f_min < f_max = {f_max}"),
-                    ));
-                }
-            }
-        }
-        Ok(())
+            ForceSet::Azimuth { f_max: spec.f_max, forbidden, reduced: spec.reduced.clone() }
+        } else {
+            ForceSet::Fixed { alpha: spec.alpha0, f_min: spec.f_min, f_max: spec.f_max }
+        };
+        Self { name: spec.name.clone(), x: spec.l_x, y: spec.l_y, set }
+    }
+
+    /// Name used in reports.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Position `(x, y)` in the body frame, m.
+    pub fn position(&self) -> (f64, f64) {
+        (self.x, self.y)
+    }
+
+    /// The attainable force set.
+    pub fn set(&self) -> &ForceSet {
+        &self.set
     }
 
     /// Convex pieces of an azimuth's attainable set (empty for a fixed thruster).
     pub fn pieces(&self) -> Vec<Piece> {
-        let ThrusterKind::Azimuth { f_max, forbidden, reduced } = &self.kind else {
+        let ForceSet::Azimuth { f_max, forbidden, reduced } = &self.set else {
             return Vec::new();
         };
         if forbidden.is_empty() && reduced.is_empty() {
@@ -177,14 +173,14 @@ impl CapThruster {
 
     /// Whether the thrust vector `(tx, ty)` is attainable (within `tol` N).
     pub fn attainable(&self, tx: f64, ty: f64, tol: f64) -> bool {
-        match &self.kind {
-            ThrusterKind::Fixed { alpha, f_min, f_max } => {
+        match &self.set {
+            ForceSet::Fixed { alpha, f_min, f_max } => {
                 let (s, c) = alpha.sin_cos();
                 let along = tx * c + ty * s;
                 let across = -tx * s + ty * c;
                 across.abs() <= tol && along >= f_min - tol && along <= f_max + tol
             }
-            ThrusterKind::Azimuth { .. } => {
+            ForceSet::Azimuth { .. } => {
                 let mag = tx.hypot(ty);
                 if mag <= tol {
                     return true;
@@ -209,13 +205,14 @@ impl CapThruster {
 mod tests {
     use super::*;
 
+    fn az_spec(forbidden: Vec<(f64, f64)>, reduced: Vec<(f64, f64, f64)>) -> ThrusterSpec {
+        ThrusterSpec { forbidden, reduced, ..ThrusterSpec::azimuth("az", 0.0, 0.0, 0.0, 10.0, 0.0, 0.0) }
+    }
+
     fn az(forbidden: Vec<(f64, f64)>, reduced: Vec<(f64, f64, f64)>) -> CapThruster {
-        CapThruster {
-            name: "az".into(),
-            x: 0.0,
-            y: 0.0,
-            kind: ThrusterKind::Azimuth { f_max: 10.0, forbidden, reduced },
-        }
+        let s = az_spec(forbidden, reduced);
+        s.validate("az").unwrap();
+        CapThruster::of(&s)
     }
 
     #[test]
@@ -249,14 +246,43 @@ mod tests {
     }
 
     #[test]
-    fn invalid_data_names_the_field() {
-        let t = CapThruster {
-            name: "t".into(),
-            x: 0.0,
-            y: 0.0,
-            kind: ThrusterKind::Fixed { alpha: 0.0, f_min: 5.0, f_max: 1.0 },
+    fn invalid_sectors_name_the_field() {
+        let e = az_spec(vec![(0.5, 0.5)], vec![]).validate("thrusters[0]").unwrap_err().to_string();
+        assert!(e.starts_with("thrusters[0].forbidden[0]"), "{e}");
+        let e = az_spec(vec![], vec![(0.0, 1.0, 1.5)]).validate("thrusters[0]").unwrap_err().to_string();
+        assert!(e.starts_with("thrusters[0].reduced[0].factor"), "{e}");
+        let tunnel = ThrusterSpec {
+            forbidden: vec![(0.0, 1.0)],
+            ..ThrusterSpec::fixed("t", crate::actuator::ThrusterKind::Tunnel, 0.0, 0.0, PI / 2.0, -1.0, 1.0, 0.0)
         };
-        let e = t.validate("thrusters[0]").unwrap_err().to_string();
-        assert!(e.starts_with("thrusters[0].f_min"), "{e}");
+        let e = tunnel.validate("thrusters[1]").unwrap_err().to_string();
+        assert!(e.starts_with("thrusters[1].forbidden") && e.contains("fixed direction"), "{e}");
+    }
+
+    #[test]
+    fn projection_of_a_limited_azimuth_forbids_the_rest_of_the_turn() {
+        // an azimuth limited to [-90, +90] deg can push forward and sideways but not astern
+        let s = ThrusterSpec { alpha_min: -PI / 2.0, alpha_max: PI / 2.0, ..az_spec(vec![], vec![]) };
+        s.validate("az").unwrap();
+        let t = CapThruster::of(&s);
+        assert!(t.attainable(9.9, 0.0, 1e-9));
+        assert!(t.attainable(0.0, -9.9, 1e-9));
+        assert!(!t.attainable(-1.0, 0.0, 1e-9));
+        let total: f64 = t.pieces().iter().map(|q| q.width).sum();
+        assert!((total - PI).abs() < 1e-12, "{total}");
+    }
+
+    #[test]
+    fn projection_of_a_fixed_thruster_is_its_reversible_segment() {
+        let s = ThrusterSpec::fixed("t", crate::actuator::ThrusterKind::Tunnel, 3.0, 0.0, PI / 2.0, -2.0, 5.0, 1.0);
+        let t = CapThruster::of(&s);
+        assert_eq!(t.set(), &ForceSet::Fixed { alpha: PI / 2.0, f_min: -2.0, f_max: 5.0 });
+        assert_eq!(t.position(), (3.0, 0.0));
+        assert!(t.pieces().is_empty());
+        assert!(t.attainable(0.0, -2.0, 1e-9) && t.attainable(0.0, 5.0, 1e-9));
+        assert!(!t.attainable(0.0, 5.1, 1e-9) && !t.attainable(1.0, 0.0, 1e-9));
+        // an azimuth held at its angle (zero range) projects to the same kind of segment
+        let held = ThrusterSpec::fixed("h", crate::actuator::ThrusterKind::Azimuth, 0.0, 0.0, 0.3, -1.0, 4.0, 0.0);
+        assert_eq!(CapThruster::of(&held).set(), &ForceSet::Fixed { alpha: 0.3, f_min: -1.0, f_max: 4.0 });
     }
 }

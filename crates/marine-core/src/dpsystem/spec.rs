@@ -400,9 +400,7 @@ impl LawSpec {
 }
 
 fn azimuths(thrusters: &[ThrusterSpec]) -> Result<(AzimuthGeometry, Vec<f64>)> {
-    let lx: Vec<f64> = thrusters.iter().map(|s| s.l_x).collect();
-    let ly: Vec<f64> = thrusters.iter().map(|s| s.l_y).collect();
-    Ok((AzimuthGeometry::new(&lx, &ly)?, thrusters.iter().map(|s| s.f_max).collect()))
+    Ok((AzimuthGeometry::of(thrusters)?, thrusters.iter().map(|s| s.f_max).collect()))
 }
 
 impl AllocSpec {

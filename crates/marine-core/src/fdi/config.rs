@@ -20,6 +20,7 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
+use crate::actuator::{ThrusterBank, ThrusterSpec, config_column};
 use crate::error::{MarineError, Result, check};
 pub use crate::vessel::catalogue::{
     SUPPLY_ALPHA_DEG, SUPPLY_N_THRUSTERS, SUPPLY_NAMES, SUPPLY_TIME_CONSTANT, SUPPLY_U_MAX, SUPPLY_U_MIN, SUPPLY_X,
@@ -32,8 +33,9 @@ pub const N_THR: usize = SUPPLY_N_THRUSTERS;
 pub type TBar = SMatrix<f64, 3, N_THR>;
 /// Thrust vector u (6), N.
 pub type Thrust = SMatrix<f64, N_THR, 1>;
-/// The symmetric pairs of eq (4.7), zero-based: (1, 2), (3, 4), (5, 6).
-pub const PAIRS: [[usize; 2]; 3] = [[0, 1], [2, 3], [4, 5]];
+/// The symmetric pairs of eq (4.7), zero-based: (1, 2), (3, 4), (5, 6) (the supply vessel's,
+/// [`crate::vessel::catalogue::SUPPLY_PAIRS`]).
+pub const PAIRS: [[usize; 2]; 3] = crate::vessel::catalogue::SUPPLY_PAIRS;
 
 /// A six-thruster configuration: `T_bar` (eq 4.6) and thrust limits, with the pairs of eq (4.7).
 #[derive(Debug, Clone, PartialEq)]
@@ -47,27 +49,27 @@ pub struct ThrusterConfig {
 }
 
 impl ThrusterConfig {
-    /// Builds `T_bar` from positions `(x_i, y_i)` (m, body frame) and angles `alpha_i` (rad) by
-    /// `T_bar[:, i] = [cos a_i, sin a_i, x_i sin a_i - y_i cos a_i]` (eq 4.6, N = x F_y - y F_x).
-    pub fn from_geometry(
-        x: &[f64; N_THR],
-        y: &[f64; N_THR],
-        alpha: &[f64; N_THR],
-        u_min: &[f64; N_THR],
-        u_max: &[f64; N_THR],
-    ) -> Result<Self> {
-        check::all_finite("thrusters.x", x)?;
-        check::all_finite("thrusters.y", y)?;
-        check::all_finite("thrusters.alpha", alpha)?;
-        let t_bar = TBar::from_fn(|r, i| {
-            let (s, c) = alpha[i].sin_cos();
-            match r {
-                0 => c,
-                1 => s,
-                _ => x[i] * s - y[i] * c,
+    /// The FDI projection of six thruster descriptions (the plant's [`ThrusterSpec`]s): column
+    /// i of `T_bar` is `config_column(alpha0_i, l_x,i, l_y,i) = [cos a_i, sin a_i, x_i sin a_i -
+    /// y_i cos a_i]` (eq 4.6, N = x F_y - y F_x) and the limits are `[f_min_i, f_max_i]`. The
+    /// directions must be fixed (eq 4.6 is a constant matrix): an azimuth free to turn is refused.
+    pub fn of(specs: &[ThrusterSpec]) -> Result<Self> {
+        check::len("thrusters", specs.len(), N_THR)?;
+        for (i, s) in specs.iter().enumerate() {
+            s.validate(&format!("thrusters[{i}]"))?;
+            if s.free_direction() {
+                return Err(MarineError::config(
+                    format!("thrusters[{i}].alpha_max"),
+                    s.alpha_max,
+                    format!("alpha_min = {} (a fixed direction: T_bar of eq 4.6 is constant)", s.alpha_min),
+                ));
             }
-        });
-        Self::new(t_bar, u_min, u_max)
+        }
+        let mut t_bar = TBar::zeros();
+        for (i, s) in specs.iter().enumerate() {
+            t_bar.set_column(i, &config_column(s.alpha0, s.l_x, s.l_y));
+        }
+        Self::new(t_bar, &std::array::from_fn(|i| specs[i].f_min), &std::array::from_fn(|i| specs[i].f_max))
     }
 
     /// Wraps a given `T_bar` (3 x 6) and limits; checks finiteness, `u_min < u_max`, and that the
@@ -135,8 +137,9 @@ impl ThrusterConfig {
 /// Resulting `T_bar` (eq 4.6), rows X, Y, N:
 /// `[1, 1, 0, 0, c, c; 0, 0, 1, 1, s, -s; 5, -5, 32, -30, 24 s, 26 s]`, `c = s = 1/sqrt(2)`.
 pub fn supply_six_thrusters() -> ThrusterConfig {
-    let alpha = SUPPLY_ALPHA_DEG.map(f64::to_radians);
-    ThrusterConfig::from_geometry(&SUPPLY_X, &SUPPLY_Y, &alpha, &SUPPLY_U_MIN, &SUPPLY_U_MAX)
+    let [a5, a6] = [SUPPLY_ALPHA_DEG[4].to_radians(), SUPPLY_ALPHA_DEG[5].to_radians()];
+    ThrusterBank::supply_table_4_1(a5, a6)
+        .and_then(|bank| ThrusterConfig::of(bank.specs()))
         .expect("the built-in supply configuration is valid")
 }
 
@@ -183,9 +186,16 @@ mod tests {
     fn bad_limits_and_singular_pairs_are_rejected() {
         let mut lo = SUPPLY_U_MIN;
         lo[3] = 1e6;
-        let alpha = SUPPLY_ALPHA_DEG.map(f64::to_radians);
-        let e = ThrusterConfig::from_geometry(&SUPPLY_X, &SUPPLY_Y, &alpha, &lo, &SUPPLY_U_MAX).unwrap_err();
+        let e = ThrusterConfig::new(supply_six_thrusters().t_bar, &lo, &SUPPLY_U_MAX).unwrap_err();
         assert!(e.to_string().contains("u_max[3]"), "{e}");
+        // the projection wants six thrusters of fixed direction
+        let bank = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
+        let e = ThrusterConfig::of(&bank.specs()[..5]).unwrap_err();
+        assert!(e.to_string().starts_with("thrusters:"), "{e}");
+        let mut specs = bank.specs().to_vec();
+        specs[4] = ThrusterSpec::azimuth("az", 24.0, 0.0, -2e5, 2e5, 4.0, 0.1);
+        let e = ThrusterConfig::of(&specs).unwrap_err();
+        assert!(e.to_string().starts_with("thrusters[4].alpha_max"), "{e}");
         let e = ThrusterConfig::new(TBar::zeros(), &SUPPLY_U_MIN, &SUPPLY_U_MAX).unwrap_err();
         assert!(e.to_string().contains("T_bar P"), "{e}");
     }

@@ -7,9 +7,9 @@
 //!   2 starboard main propeller (angle 0), 3 bow and 4 aft tunnel (90 deg), 5 bow and 6 aft
 //!   azimuth at fixed angles. The thesis gives neither arms nor azimuth angles nor limits (§8
 //!   #19-20): [`SUPPLY_X`], [`SUPPLY_Y`], [`SUPPLY_ALPHA_DEG`], [`SUPPLY_U_MIN`],
-//!   [`SUPPLY_U_MAX`] and [`SUPPLY_TIME_CONSTANT`] are a documented choice. The FDI model
-//!   ([`crate::fdi::config::supply_six_thrusters`]) and the simulated bank
-//!   ([`ThrusterBank::supply_table_4_1`]) both read them.
+//!   [`SUPPLY_U_MAX`] and [`SUPPLY_TIME_CONSTANT`] are a documented choice, with the pairs of
+//!   eq (4.7) ([`SUPPLY_PAIRS`]). The simulated bank ([`ThrusterBank::supply_table_4_1`]) is
+//!   built from them; the FDI model of Ch. 4 is its projection (`fdi::ThrusterConfig::of`).
 //! * **CyberShip 3** (thesis Ch. 5, `dp_cybership3.toml`): three azimuths at
 //!   ([`CS3_THRUSTER_X`], [`CS3_THRUSTER_Y`]) with [`CS3_F_MAX`].
 //! * **OSV** (MSS `osv.m`): two bow tunnels and two stern azimuths ([`ThrusterBank::osv`]).
@@ -37,6 +37,9 @@ pub const SUPPLY_U_MAX: [f64; SUPPLY_N_THRUSTERS] = [400e3, 400e3, 150e3, 150e3,
 /// Chosen first-order thrust time constants (s) of the simulated thrusters
 /// ([`ThrusterBank::supply_table_4_1`]): main 5 s, tunnels 3 s, azimuths 4 s.
 pub const SUPPLY_TIME_CONSTANT: [f64; SUPPLY_N_THRUSTERS] = [5.0, 5.0, 3.0, 3.0, 4.0, 4.0];
+/// The symmetric thruster pairs of eq (4.7), zero-based: (1, 2) mains, (3, 4) tunnels, (5, 6)
+/// azimuths; the FDI model and the fixed-direction allocator tie each pair to one thrust.
+pub const SUPPLY_PAIRS: [[usize; 2]; 3] = [[0, 1], [2, 3], [4, 5]];
 /// Thruster names (channel names of the simulated bank), Table 4.1 order.
 pub const SUPPLY_NAMES: [&str; SUPPLY_N_THRUSTERS] =
     ["port_main", "starboard_main", "bow_tunnel", "aft_tunnel", "bow_azimuth", "aft_azimuth"];
@@ -91,7 +94,7 @@ impl ThrusterBank {
     /// [`SUPPLY_TIME_CONSTANT`]): mains at (-33, -/+5) m, [-250, 400] kN, T = 5 s; bow/aft tunnels at
     /// x = +32 / -30 m, +-150 kN, T = 3 s; bow/aft azimuths on the centre line at x = +24 / -26 m,
     /// +-200 kN, T = 4 s. With `alpha5 = +45 deg`, `alpha6 = -45 deg` the configuration matrix
-    /// equals `fdi::supply_six_thrusters().t_bar` (tested).
+    /// is the FDI model's `T_bar` (tests/thruster_projections.rs).
     pub fn supply_table_4_1(alpha5: f64, alpha6: f64) -> Result<Self> {
         check::finite("alpha5", alpha5)?;
         check::finite("alpha6", alpha6)?;
