@@ -192,7 +192,8 @@ impl ThrusterSpec {
             check::finite(&format!("{field}.reduced[{k}].end"), *e)?;
             check::in_range(&format!("{field}.reduced[{k}].factor"), *fac, 0.0, 1.0)?;
         }
-        if !self.free_direction() && !(self.forbidden.is_empty() && self.reduced.is_empty()) {
+        let has_sectors = !self.forbidden.is_empty() || !self.reduced.is_empty();
+        if has_sectors && !self.free_direction() {
             return Err(MarineError::config(
                 format!("{field}.forbidden"),
                 format!("{} forbidden and {} reduced sectors", self.forbidden.len(), self.reduced.len()),
