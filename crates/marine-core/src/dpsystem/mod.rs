@@ -13,7 +13,12 @@
 //!    since the previous sample (multi-rate, eq 4.19);
 //! 3. the law computes the force demand `tau_c`: DTVSC with `nu* = R^T (eta_d_dot + K_p (eta_d - eta_hat))`
 //!    (position feedback into the velocity reference, §8 #16), or PID;
-//! 4. the allocator maps `tau_c` to thrusts and azimuth angles (commands for the thrusters).
+//! 4. the allocator maps `tau_c` to thrusts and azimuth angles (commands for the thrusters);
+//! 5. an optional [`Supervisor`] (the FDI chain of Ch. 4: `studies::fdi_campaign::FdiSupervisor`)
+//!    sees the measurements and the commands; it names the thruster fault the reconfigurable
+//!    allocation ([`Allocation::Reconfig`], the bank c0..c6 of eq 4.63) takes into account from
+//!    the next sample on, and may give the generalised force the estimator is to take as applied
+//!    over the coming sample (e.g. from a nominal actuator model) instead of the allocator's.
 //!
 //! Without a reference filter ([`DpSystemSpec::reference`] `None`) the set-point is used as it is
 //! (`eta_d = eta_ref`, `eta_d_dot = 0`): the built-in station keeping of the scenario kind `dp`.
@@ -33,6 +38,7 @@ use crate::alloc::{DynamicAllocator, FixedQpAllocator, PinvAllocator, QpAllocato
 use crate::control::{Dtvsc, Pid, ReferenceFilter, velocity_reference};
 use crate::error::{MarineError, Result};
 use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
+use crate::fdi::{Reconfigurator, ThrusterFault};
 use crate::math::{rot_z, ssa};
 use crate::sim::{Commands, Controller, Measurements};
 use crate::vessel::Vessel3;
@@ -63,6 +69,40 @@ pub enum Allocation {
     Pinv(Box<PinvAllocator>),
     /// Fixed-direction QP over thrusters held at the angles `alpha` (rad).
     FixedQp(Box<FixedQpAllocator>, Vec<f64>),
+    /// The reconfiguration bank c0..c6 of eq (4.63) over six fixed-direction thrusters held at
+    /// the angles `alpha` (rad): c0 while `fault` is `None`, else the law of that fault (set by the
+    /// [`Supervisor`]).
+    Reconfig {
+        /// The bank.
+        bank: Box<Reconfigurator>,
+        /// The fault the allocation accounts for.
+        fault: Option<ThrusterFault>,
+        /// The thrusters' fixed angles, rad.
+        alpha: Vec<f64>,
+    },
+}
+
+/// What a [`Supervisor`] decides after watching one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Supervision {
+    /// The thruster fault the allocation is to account for from the next sample on (only an
+    /// [`Allocation::Reconfig`] acts on it; `None`: nominal allocation).
+    pub fault: Option<ThrusterFault>,
+    /// The generalised force (N, N, N m) the estimator is to take as applied over the coming
+    /// sample (`None`: the allocator's achieved force).
+    pub tau_applied: Option<Vector3<f64>>,
+}
+
+/// A supervisor of the DP loop, called at every control sample after the allocation with the
+/// measurements and the commands (the FDI chain of thesis Ch. 4 is one). It may keep its own
+/// channels, logged after the DP system's.
+pub trait Supervisor: Send {
+    /// Watches sample `t` (s): the measurements and the commands just allocated.
+    fn observe(&mut self, t: f64, meas: &Measurements, cmd: &Commands) -> Result<Supervision>;
+    /// Names of the supervisor's logged channels.
+    fn log_names(&self) -> &[String];
+    /// Current values of those channels.
+    fn log(&self, out: &mut [f64]);
 }
 
 /// State estimate source.
@@ -154,6 +194,11 @@ pub struct DpSystem {
     a_buf: Vec<f64>,
     /// Reference feed-forward of the PID ([`LawSpec::PidFeedforward`]): `(M, D)` of the design model.
     pid_ff: Option<(Matrix3<f64>, Matrix3<f64>)>,
+    /// Bias feed-forward of the PID ([`LawSpec::PidBiasFeedforward`]): `R(psi_hat)^T b_hat`.
+    pid_bias_ff: bool,
+    supervisor: Option<Box<dyn Supervisor>>,
+    /// The system's channel count (the supervisor's follow in `log_names`).
+    n_own_log: usize,
 }
 
 impl DpSystem {
@@ -187,7 +232,17 @@ impl DpSystem {
             f_buf: vec![0.0; n_thrusters],
             a_buf: vec![0.0; n_thrusters],
             pid_ff: None,
+            pid_bias_ff: false,
+            supervisor: None,
+            n_own_log: LOG_NAMES.len(),
         })
+    }
+
+    /// Installs the supervisor of the loop (its channels are logged after the system's).
+    pub fn set_supervisor(&mut self, supervisor: Box<dyn Supervisor>) {
+        self.log_names.truncate(self.n_own_log);
+        self.log_names.extend(supervisor.log_names().iter().cloned());
+        self.supervisor = Some(supervisor);
     }
 
     fn allocate(&mut self, tau: &Vector3<f64>, cmd: &mut Commands) -> Result<Vector3<f64>> {
@@ -220,6 +275,12 @@ impl DpSystem {
                 cmd.alpha.copy_from_slice(alpha);
                 Ok(out.tau_achieved)
             }
+            Allocation::Reconfig { bank, fault, alpha } => {
+                let out = bank.allocate(tau, *fault)?;
+                cmd.thrust.copy_from_slice(out.u.as_slice());
+                cmd.alpha.copy_from_slice(alpha);
+                Ok(out.tau)
+            }
         }
     }
 
@@ -227,11 +288,15 @@ impl DpSystem {
     fn log_demand_only(&mut self) {
         self.full_log = false;
         self.log_names = DEMAND_LOG_NAMES.iter().map(|s| (*s).to_owned()).collect();
+        self.n_own_log = DEMAND_LOG_NAMES.len();
+        if let Some(s) = &self.supervisor {
+            self.log_names.extend(s.log_names().iter().cloned());
+        }
     }
 }
 
 impl Controller for DpSystem {
-    fn step(&mut self, _k: u64, _t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
+    fn step(&mut self, _k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
         let (eta_d, eta_d_dot, eta_d_ddot) = match &mut self.reference {
             Some(r) => r.step(&meas.eta_ref)?,
             None => (meas.eta_ref, Vector3::zeros(), Vector3::zeros()),
@@ -258,6 +323,7 @@ impl Controller for DpSystem {
                 // reference feed-forward `M nu_d_dot + D nu_d` with `nu_d = R(psi)^T eta_d_dot`,
                 // `nu_d_dot = R^T eta_d_ddot - S(r) R^T eta_d_dot`, passed as a negative "wind" load
                 let ff = match &self.pid_ff {
+                    _ if self.pid_bias_ff => rot_z(eta_hat[2]).transpose() * b_hat,
                     Some((m, d)) => {
                         let rt = rot_z(eta_hat[2]).transpose();
                         let nu_d = rt * eta_d_dot;
@@ -273,6 +339,15 @@ impl Controller for DpSystem {
         };
         let tau_a = self.allocate(&tau_c, cmd)?;
         self.tau_prev = tau_a;
+        if let Some(sup) = &mut self.supervisor {
+            let s = sup.observe(t, meas, cmd)?;
+            if let Some(tau) = s.tau_applied {
+                self.tau_prev = tau;
+            }
+            if let Allocation::Reconfig { fault, .. } = &mut self.alloc {
+                *fault = s.fault;
+            }
+        }
         let l = &mut self.log;
         if !self.full_log {
             l[0..3].copy_from_slice(tau_c.as_slice());
@@ -297,7 +372,11 @@ impl Controller for DpSystem {
     }
 
     fn log(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.log[..out.len()]);
+        let n = self.n_own_log;
+        out[..n].copy_from_slice(&self.log[..n]);
+        if let Some(s) = &self.supervisor {
+            s.log(&mut out[n..]);
+        }
     }
 }
 

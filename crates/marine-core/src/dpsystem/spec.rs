@@ -16,6 +16,7 @@ use crate::control::{
 };
 use crate::error::{MarineError, Result, check};
 use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
+use crate::fdi::{Reconfigurator, ThrusterConfig};
 use crate::vessel::Vessel3;
 
 /// A complete DP system: estimator -> law -> allocation, sampled every `h` seconds behind a
@@ -141,6 +142,13 @@ pub enum LawSpec {
         /// Gains.
         gains: PidGainSpec,
     },
+    /// NED MIMO PID ([`PidForm::Ned`]) plus the estimated bias as feed-forward,
+    /// `R(psi_hat)^T b_hat` (the fault campaign of Ch. 4: the EKF's slowly-varying environment
+    /// estimate compensated directly, the integral left for the rest).
+    PidBiasFeedforward {
+        /// Gains.
+        gains: PidGainSpec,
+    },
 }
 
 /// Gains of the DTVSC.
@@ -224,6 +232,14 @@ pub enum AllocSpec {
         /// Weight of the thrust change.
         w_change: f64,
     },
+    /// The reconfiguration bank c0..c6 of eq (4.63) (thesis Sec 4.5, Fig 4.6) over six
+    /// fixed-direction thrusters with the pairs of eq (4.7): c0 until a [`super::Supervisor`]
+    /// names a fault, then that fault's law; saturated demands fall back to the weighted fit with
+    /// the yaw row scaled by `1 / yaw_scale_m`.
+    Reconfig {
+        /// Length scale of the yaw row in the saturated fallback, m.
+        yaw_scale_m: f64,
+    },
 }
 
 /// Parameters of the dynamic allocation (thesis Sec 4.6, [`DynamicConfig`] without `h`).
@@ -273,12 +289,12 @@ impl DpSystemSpec {
                 "\"pinv\" or \"fixed_qp\" (static, dynamic and qp allocate steerable azimuths only)",
             ));
         }
-        if let AllocSpec::FixedQp { .. } = self.allocation
+        if let AllocSpec::FixedQp { .. } | AllocSpec::Reconfig { .. } = self.allocation
             && let Some(s) = thrusters.iter().find(|s| s.steerable())
         {
             return Err(MarineError::config(
                 "dp.allocation",
-                format!("fixed_qp with the steerable azimuth {:?}", s.name),
+                format!("{} with the steerable azimuth {:?}", self.allocation.name(), s.name),
                 "\"pinv\", \"dynamic\" or \"qp\" (fixed_qp keeps every thruster at its angle)",
             ));
         }
@@ -295,6 +311,7 @@ impl AllocSpec {
             Self::Dynamic(_) => "dynamic",
             Self::Qp { .. } => "qp",
             Self::FixedQp { .. } => "fixed_qp",
+            Self::Reconfig { .. } => "reconfig",
         }
     }
 }
@@ -394,7 +411,9 @@ impl LawSpec {
             LawSpec::Pid { gains, form } => {
                 Ok(Law::Pid(Box::new(Pid::new(PidConfig { gains: pid_gains(&gains, v)?, h, form })?)))
             }
-            LawSpec::PidFeedforward { gains } => LawSpec::Pid { gains, form: PidForm::Ned }.build(v, h),
+            LawSpec::PidFeedforward { gains } | LawSpec::PidBiasFeedforward { gains } => {
+                LawSpec::Pid { gains, form: PidForm::Ned }.build(v, h)
+            }
         }
     }
 }
@@ -447,6 +466,11 @@ impl AllocSpec {
                 cfg.w_change = *w_change;
                 Allocation::FixedQp(Box::new(FixedQpAllocator::new(cfg)?), thrusters.iter().map(|s| s.alpha0).collect())
             }
+            AllocSpec::Reconfig { yaw_scale_m } => Allocation::Reconfig {
+                bank: Box::new(Reconfigurator::new(ThrusterConfig::of(thrusters)?, *yaw_scale_m)?),
+                fault: None,
+                alpha: thrusters.iter().map(|s| s.alpha0).collect(),
+            },
         })
     }
 }
@@ -470,8 +494,10 @@ impl DpSystem {
             None => None,
         };
         let mut sys = Self::new(law, alloc, est, reference, thrusters.len())?;
-        if let LawSpec::PidFeedforward { .. } = spec.law {
-            sys.pid_ff = Some((*v.M(), v.linearised_damping()));
+        match spec.law {
+            LawSpec::PidFeedforward { .. } => sys.pid_ff = Some((*v.M(), v.linearised_damping())),
+            LawSpec::PidBiasFeedforward { .. } => sys.pid_bias_ff = true,
+            _ => {}
         }
         // a steerable azimuth with (almost) no demand keeps its angle: start from the bank's
         for (a, s) in sys.a_buf.iter_mut().zip(thrusters) {

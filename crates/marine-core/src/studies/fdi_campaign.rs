@@ -4,7 +4,9 @@
 //! Luenberger residuals, CUSUM, isolation) watches the loop and the reconfiguration bank c0..c6
 //! (eq 4.63) takes over the allocation after an isolated thruster fault.
 //!
-//! One run ([`simulate_run`]) is the engine [`Simulation`] with [`FtcController`]; a campaign
+//! One run ([`simulate_run`]) is the engine [`Simulation`] with the DP system of [`system_spec`]
+//! ([`DpSystem::build`]: EKF, law, the reconfiguration bank as its allocation) supervised by the
+//! FDI chain ([`FdiSupervisor`], a [`Supervisor`] of the DP system); a campaign
 //! ([`run_campaign`]) is every thruster x {loss, stall at each level} x seeds, plus fault-free runs,
 //! each fault run simulated with and without reconfiguration, in parallel on an explicit rayon
 //! pool. Run `i` uses the seed [`run_seed`]`(master, i)` (SplitMix64 finaliser of
@@ -65,19 +67,21 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use crate::actuator::{Fault, FaultKind, ThrusterBank};
-use crate::control::{IntegralMode, PidForm, velocity_reference};
-use crate::dpsystem::{DtvscGains, EkfSpec, Law, LawSpec, PidGainSpec};
+use crate::control::IntegralMode;
+use crate::dpsystem::{
+    AllocSpec, DpLog, DpSystem, DpSystemSpec, DtvscGains, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec, Supervision,
+    Supervisor,
+};
 use crate::error::{MarineError, Result, check};
-use crate::estimate::Ekf;
 use crate::fdi::config::{N_THR, SUPPLY_U_MAX, SUPPLY_U_MIN, TBar, Thrust, ThrusterConfig, supply_six_thrusters};
 use crate::fdi::cusum::{estimate_noise, threshold_for_arl};
 use crate::fdi::isolation::{CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, LeuReading};
-use crate::fdi::reconfig::{FaultKind as LawFault, Reconfigurator, ThrusterFault};
+use crate::fdi::reconfig::{FaultKind as LawFault, ThrusterFault};
 use crate::math::ssa;
 use crate::sensor::SensorSpec;
 use crate::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, Commands, Controller, Measurements, SensorSuiteSpec, Setpoints, SimConfig,
-    Simulation, Trajectory, WfDof,
+    BasicEnvironment, BasicEnvironmentSpec, Commands, Measurements, SensorSuiteSpec, Setpoints, SimConfig, Simulation,
+    Trajectory, WfDof,
 };
 use crate::vessel::Vessel3;
 
@@ -475,7 +479,7 @@ fn pair_inverse(cfg: &ThrusterConfig) -> Result<SMatrix<f64, N_THR, 3>> {
 /// was given up first and drifted by 30 deg after a main-propeller stall at 200 kN).
 pub const RECONFIG_YAW_SCALE_M: f64 = 10.0;
 
-/// Log channels of [`FtcController`]. The CUSUM statistics `g_*` are the values **before** the
+/// Log channels of [`FdiSupervisor`] (after the DP system's `tau_cmd_x/y/n`). The CUSUM statistics `g_*` are the values **before** the
 /// reset that follows an alarm, so an alarm sample shows the crossing of the threshold.
 pub const FTC_LOG: [&str; 24] = [
     "r_psa_x",
@@ -504,12 +508,11 @@ pub const FTC_LOG: [&str; 24] = [
     "armed",
 ];
 
-/// Fault-tolerant DP controller: EKF -> DTVSC/PID -> reconfigurable allocation (c0..c6), with the
-/// FDI chain on the measured velocity and the modelled thrust (module documentation).
-pub struct FtcController {
-    ekf: Ekf,
-    law: Law,
-    recon: Reconfigurator,
+/// The FDI chain of Ch. 4 as the [`Supervisor`] of the fault-tolerant DP system (EKF ->
+/// DTVSC/PID -> [`AllocSpec::Reconfig`], assembled by [`DpSystem::build`]): it watches the
+/// measured velocity and the commanded thrust through the nominal actuator model, detects and
+/// isolates a thruster fault, and hands it to the reconfigurable allocation (module documentation).
+pub struct FdiSupervisor {
     chain: FdiChain,
     iso: DirectionalIsolator,
     confirm: usize,
@@ -526,7 +529,6 @@ pub struct FtcController {
     t_fault: f64,
     track_time: f64,
     reconfigure: bool,
-    tau_prev: Vector3<f64>,
     tau_env_hat: Vector3<f64>,
     r_prev: Vector3<f64>,
     decay: f64,
@@ -570,8 +572,8 @@ pub fn ekf_spec(sea: &SeaState, tu: &LoopTuning) -> EkfSpec {
 }
 
 /// The campaign's law: DTVSC with the fixed surface of [`LoopTuning::lambda`], bias integral
-/// mode, sector `1e-4` and `K_p` of the tuning; or the PID by pole placement (`w_n` of the tuning,
-/// `zeta = 1`, integral pole `0.1 w_n`).
+/// mode, sector `1e-4` and `K_p` of the tuning; or the NED PID by pole placement (`w_n` of the
+/// tuning, `zeta = 1`, integral pole `0.1 w_n`) with the EKF bias as feed-forward.
 pub fn law_spec(law: CampaignLaw, tu: &LoopTuning) -> LawSpec {
     match law {
         CampaignLaw::Dtvsc => LawSpec::Dtvsc {
@@ -584,22 +586,35 @@ pub fn law_spec(law: CampaignLaw, tu: &LoopTuning) -> LawSpec {
             gamma: Vector3::repeat(1e-4),
             k_p: Vector3::repeat(tu.k_p),
         },
-        CampaignLaw::Pid => LawSpec::Pid {
+        CampaignLaw::Pid => LawSpec::PidBiasFeedforward {
             gains: PidGainSpec::PolePlacement {
                 w_n: Vector3::repeat(tu.pid_w_n),
                 zeta: Vector3::repeat(1.0),
                 integral_ratio: 0.1,
                 pi_where_damped: false,
             },
-            form: PidForm::Ned,
         },
     }
 }
 
-impl FtcController {
-    /// Builds the controller for `spec`, chain configuration `fdi`, fault onset `t_fault`
+/// The campaign's DP system: the EKF of [`ekf_spec`], the law of [`law_spec`] and the
+/// reconfiguration bank ([`AllocSpec::Reconfig`], yaw scale [`RECONFIG_YAW_SCALE_M`]) at the
+/// control step, logging the force demand (the supervisor's channels follow).
+pub fn system_spec(spec: &CampaignSpec) -> DpSystemSpec {
+    DpSystemSpec {
+        estimator: EstimatorSpec::Ekf(ekf_spec(&spec.sea, &spec.tuning)),
+        law: law_spec(spec.law, &spec.tuning),
+        allocation: AllocSpec::Reconfig { yaw_scale_m: RECONFIG_YAW_SCALE_M },
+        reference: None,
+        h: spec.control_dt,
+        log: DpLog::Demand,
+    }
+}
+
+impl FdiSupervisor {
+    /// Builds the supervisor for `spec`, chain configuration `fdi`, fault onset `t_fault`
     /// (`f64::INFINITY` for a fault-free run; used only to classify alarms as false) and
-    /// `reconfigure` (switch to c_i after isolation, else keep c0).
+    /// `reconfigure` (hand the isolated fault to the allocation, else keep c0).
     pub fn new(spec: &CampaignSpec, fdi: &FdiChainConfig, t_fault: f64, reconfigure: bool) -> Result<Self> {
         let v = Vessel3::supply()?;
         let cfg = supply_six_thrusters();
@@ -609,9 +624,6 @@ impl FtcController {
         let decay = (-a * h).exp();
         let beta = -(-a * h).exp_m1() / a;
         Ok(Self {
-            ekf: ekf_spec(&spec.sea, &spec.tuning).build(&v, h)?,
-            law: law_spec(spec.law, &spec.tuning).build(&v, h)?,
-            recon: Reconfigurator::new(cfg.clone(), RECONFIG_YAW_SCALE_M)?,
             chain,
             iso: DirectionalIsolator::new(&cfg.t_bar, fdi.yaw_scale_m, fdi.max_sine)?,
             confirm: spec.confirm,
@@ -628,7 +640,6 @@ impl FtcController {
             t_fault,
             track_time: spec.tuning.track_time,
             reconfigure,
-            tau_prev: Vector3::zeros(),
             tau_env_hat: Vector3::zeros(),
             r_prev: Vector3::zeros(),
             decay,
@@ -675,28 +686,10 @@ impl FtcController {
     }
 }
 
-impl Controller for FtcController {
-    fn step(&mut self, _k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
-        // 1. estimate
-        let z = [meas.eta_m[0], meas.eta_m[1], meas.eta_m[2]];
-        self.ekf.step(self.tau_prev.as_slice(), &z, &meas.eta_new)?;
-        let (eta_hat, nu_hat, b_hat) = (self.ekf.eta_lf(), self.ekf.nu_lf(), self.ekf.bias());
-        // 2. law (station keeping at the origin)
-        let zero = Vector3::zeros();
-        let tau_c = match &mut self.law {
-            Law::Dtvsc { ctrl, k_p } => {
-                let nu_star = velocity_reference(&eta_hat, &zero, &zero, k_p);
-                ctrl.step(&nu_hat, &nu_star, eta_hat[2], &b_hat)?.tau
-            }
-            Law::Pid(pid) => {
-                let ff = crate::math::rot_z(eta_hat[2]).transpose() * b_hat;
-                pid.step(&eta_hat, &nu_hat, &zero, &zero, &ff)?
-            }
-        };
-        // 3. allocation c0 or c_i (decision of the previous sample)
-        let alloc = self.recon.allocate(&tau_c, if self.reconfigure { self.active } else { None })?;
-        cmd.thrust.copy_from_slice(alloc.u.as_slice());
-        cmd.alpha.copy_from_slice(&meas.alpha);
+impl Supervisor for FdiSupervisor {
+    fn observe(&mut self, t: f64, meas: &Measurements, cmd: &Commands) -> Result<Supervision> {
+        // steps 1-3 (estimate, law, allocation with c0 or the c_i decided at the previous sample)
+        // are the DP system's; the supervisor starts from the commands
         // 4. nominal actuator model: thrust held over each plant step of the coming interval
         let mut u_mean = Thrust::zeros();
         for j in 0..self.n_sub {
@@ -706,7 +699,7 @@ impl Controller for FtcController {
             self.model.step(t + j as f64 * self.dt, self.dt, &cmd.thrust, &cmd.alpha)?;
         }
         u_mean /= self.n_sub as f64;
-        self.tau_prev = self.t_bar * u_mean;
+        let tau_applied = self.t_bar * u_mean;
         // 5. FDI on measured nu and modelled thrust with the environment compensation
         let u_aug = u_mean + self.q_pair * self.tau_env_hat;
         let out = self.chain.step(&meas.nu_m, &u_aug)?;
@@ -800,7 +793,7 @@ impl Controller for FtcController {
         l[21] = f64::from(u8::from(self.reconfigure && self.active.is_some()));
         l[22] = self.stall_estimate;
         l[23] = f64::from(u8::from(self.armed));
-        Ok(())
+        Ok(Supervision { fault: if self.reconfigure { self.active } else { None }, tau_applied: Some(tau_applied) })
     }
 
     fn log_names(&self) -> &[String] {
@@ -845,7 +838,8 @@ pub fn simulate_run(
         let kind = case.stall.map_or(FaultKind::Loss, FaultKind::StallAt);
         bank.add_fault(Fault { thruster: i, kind, t_start: t_fault, t_end: f64::INFINITY })?;
     }
-    let ctrl = FtcController::new(spec, fdi, t_fault, reconfigure)?;
+    let mut ctrl = DpSystem::build(&system_spec(spec), &v, bank.specs())?;
+    ctrl.set_supervisor(Box::new(FdiSupervisor::new(spec, fdi, t_fault, reconfigure)?));
     let env = BasicEnvironment::new(spec.sea.environment()?, spec.dt, seed, 10)?;
     let sensors = SensorSuiteSpec {
         gnss: SensorSpec::white("gnss", 1.0, &[0.5, 0.5]),
@@ -1091,6 +1085,7 @@ pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fdi::Reconfigurator;
 
     #[test]
     fn splitmix_matches_the_reference_values() {
