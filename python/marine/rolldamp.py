@@ -27,6 +27,7 @@ from marine.seakeeping import WAVE_OMEGA_MAX
 
 __all__ = [
     "LAWS",
+    "THESIS_HEADING_REFERENCE",
     "StudyConfig",
     "analyse",
     "from_scenario",
@@ -43,6 +44,11 @@ LAWS: tuple[str, ...] = ("mimo_smc", "rudder_pid", "fin_pd", "open")
 
 _F = npt.NDArray[np.float64]
 
+#: Heading reference model of the Fig 3.12 reading: ``(w rad/s, zeta, r_max rad/s, a_max rad/s^2)``
+#: = (0.1, 1, 1.5 deg/s, 0.5 deg/s^2), the course autopilot's default reference model; the same
+#: values as ``HeadingReferenceSpec::thesis()`` in Rust.
+THESIS_HEADING_REFERENCE: tuple[float, float, float, float] = (0.1, 1.0, math.radians(1.5), math.radians(0.5))
+
 
 @dataclass(frozen=True)
 class StudyConfig:
@@ -55,6 +61,11 @@ class StudyConfig:
     chis : encounter angles, rad (45, 90, 135 deg; 0 = following seas)
     h, duration, t_on, t_step, psi_ref : step s, length s, controller start s, heading step time s,
         heading reference after the step rad (0.01, 1000, 300, 600, 10 deg)
+    heading_reference : ``(w rad/s, zeta, r_max rad/s, a_max rad/s^2)`` of the third-order heading
+        reference model (rate and acceleration limits; ``marine_core::control::autopilot``) that turns
+        the heading set-point step into the desired heading ``psi_d``, or ``None`` for the bare step.
+        Default :data:`THESIS_HEADING_REFERENCE` (the course autopilot's reference model): the reading
+        closest to the Fig 3.12 caption, which a bare step contradicts (``docs/decisions/rolldamp.md``)
     record_every : record every n-th step in :func:`run_case` (10 -> 10 Hz)
     rudder_max_angle, rudder_max_rate, rudder_time_constant : rad, rad/s, s (40 deg, 20 deg/s, 0.1)
     fin_limits : ``"force"`` (default: the printed 1e7 N, 1.5e5 N/s, which the Fig 3.12 caption says
@@ -82,6 +93,7 @@ class StudyConfig:
     t_on: float = 300.0
     t_step: float = 600.0
     psi_ref: float = math.radians(10.0)
+    heading_reference: tuple[float, float, float, float] | None = THESIS_HEADING_REFERENCE
     record_every: int = 10
     rudder_max_angle: float = math.radians(40.0)
     rudder_max_rate: float = math.radians(20.0)

@@ -8,9 +8,12 @@ from typing import Any
 import numpy as np
 import pytest
 
+import marine
 from marine import rolldamp as rd
 
-CFG = rd.StudyConfig(record_every=1)
+# the bare set-point step (no heading reference model) drives the yaw surface out of its boundary
+# layer at 600 s, which the reaching test below needs; the default reference model is tested at the end
+CFG = rd.StudyConfig(record_every=1, heading_reference=None)
 
 
 @pytest.fixture(scope="module")
@@ -128,3 +131,53 @@ def test_rao_moment_disturbance_option() -> None:
     rc = rd.run_case(cfg, 0, 0, 4)
     np.testing.assert_array_equal(rc["w"], ro["w"])  # same realisation for the same seed
     assert rc["rms_phi"] < 0.8 * ro["rms_phi"]  # ~35 % RSR: the broadband RAO moment saturates the fins
+
+
+def test_heading_reference_is_the_triple_pole_step_response() -> None:
+    # zeta = 1 makes eq 12.11 (s + w)^3 psi_d = w^3 psi_ref: below its limits the desired heading after the
+    # set-point step is psi_ref (1 - e^{-w tau} (1 + w tau + (w tau)^2 / 2)) (exact ZOH of a held step)
+    cfg = rd.StudyConfig(seas=((0.3, 6.0),), chis=(math.radians(90.0),), duration=450.0, t_step=350.0, record_every=1)
+    w, zeta, r_max, a_max = cfg.heading_reference or (0.0, 0.0, 0.0, 0.0)
+    assert zeta == 1.0
+    r = rd.run_case(cfg, 0, 0, 2)
+    t, psi_d = r["t"], r["psi_d"]
+    first = int(np.argmax(t >= cfg.t_step - 1e-9))
+    tau = np.maximum(t - t[first], 0.0)
+    want = cfg.psi_ref * (1.0 - np.exp(-w * tau) * (1.0 + w * tau + 0.5 * (w * tau) ** 2))
+    np.testing.assert_allclose(psi_d, want, rtol=0, atol=1e-12)
+    # the 10-deg step stays inside the rate and acceleration limits (so the linear response is exact)
+    rate = np.diff(psi_d) / cfg.h
+    assert np.max(np.abs(rate)) < r_max and np.max(np.abs(np.diff(rate) / cfg.h)) < a_max
+
+
+def test_heading_reference_limits_hold_and_none_gives_the_bare_step() -> None:
+    base = {"seas": ((0.3, 6.0),), "chis": (math.radians(90.0),), "duration": 420.0, "t_step": 350.0}
+    r_max, a_max = math.radians(0.1), math.radians(0.01)
+    r = rd.run_case(rd.StudyConfig(**base, record_every=1, heading_reference=(0.1, 1.0, r_max, a_max)), 0, 0, 2)
+    rate = np.diff(r["psi_d"]) / 0.01
+    assert np.max(rate) <= r_max * (1 + 1e-12)
+    assert np.max(rate) > 0.99 * r_max  # the limit is reached, so it is the limit that holds the rate
+    # from rest, the acceleration limit needs at least r_max / a_max = 10 s to reach that rate
+    t_fast = r["t"][1:][rate > 0.99 * r_max][0]
+    assert t_fast - 350.0 >= 0.99 * r_max / a_max
+    s = rd.run_case(rd.StudyConfig(**base, record_every=1, heading_reference=None), 0, 0, 2)
+    np.testing.assert_array_equal(s["psi_d"], np.where(s["t"] >= 350.0, math.radians(10.0), 0.0))
+    with pytest.raises(marine.ConfigError, match="heading_reference"):
+        rd.run_case(rd.StudyConfig(extra={"heading_reference": [0.1, 1.0]}), 0, 0, 1)
+    with pytest.raises(marine.ConfigError, match="reference.r_max"):
+        rd.run_case(rd.StudyConfig(heading_reference=(0.1, 1.0, -1.0, 0.1)), 0, 0, 1)
+
+
+def test_fig_3_12_run_keeps_the_fins_within_the_thesis_bound() -> None:
+    # Fig 3.12 (sea state 5, 45 deg): fin force within 6e4 N and far from the 1e7 N limit; the heading
+    # reference model keeps the rudder far from its 40-deg limit at the set-point step (bare step: ~25 deg)
+    cfg = rd.from_scenario()
+    r = rd.run_case(cfg, 3, 0, 1)
+    assert r["peak_u"][1] <= 6.0e4
+    assert r["peak_u"][1] <= 0.01 * r["limits"][1][0]
+    t = r["t"]
+    step = (t >= cfg.t_step) & (t < cfg.t_step + 100.0)
+    rudder = np.degrees(np.abs(r["u"][:, 0]))
+    bare = rd.run_case(rd.from_scenario(heading_reference=None), 3, 0, 1)
+    assert np.max(rudder[step]) < 0.5 * np.max(np.degrees(np.abs(bare["u"][step, 0])))
+    assert math.degrees(r["peak_u"][0]) < 0.25 * 40.0

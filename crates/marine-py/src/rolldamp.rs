@@ -9,7 +9,7 @@ use marine_core::naval::{FinLimits, RudderMachinery};
 use marine_core::rolldamp::disturbance::roll_spectral_rms;
 use marine_core::rolldamp::zero_dynamics::simulate_zero_output;
 use marine_core::studies::fin_rudder::{DisturbanceKind, NavalStudy, StudyConfig, analyse};
-use marine_core::studies::fin_rudder_case::CaseRun;
+use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec};
 use nalgebra::Vector5;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -27,6 +27,7 @@ const KEYS: &[&str] = &[
     "t_on",
     "t_step",
     "psi_ref",
+    "heading_reference",
     "record_every",
     "rudder_max_angle",
     "rudder_max_rate",
@@ -113,6 +114,27 @@ fn study_config(d: &Bound<'_, PyDict>) -> PyResult<StudyConfig> {
     tl.t_on = get_f(d, "t_on", tl.t_on)?;
     tl.t_step = get_f(d, "t_step", tl.t_step)?;
     tl.psi_ref = get_f(d, "psi_ref", tl.psi_ref)?;
+    if let Some(v) = d.get_item("heading_reference")? {
+        tl.heading_reference = if v.is_none() {
+            None
+        } else {
+            let xs: Vec<f64> = v.extract().map_err(|_| {
+                config_err("heading_reference", &v, "None or [w rad/s, zeta, r_max rad/s, a_max rad/s^2]")
+            })?;
+            match xs.as_slice() {
+                [w, zeta, r_max, a_max] => {
+                    Some(HeadingReferenceSpec { w: *w, zeta: *zeta, r_max: *r_max, a_max: *a_max })
+                }
+                _ => {
+                    return Err(config_err(
+                        "heading_reference",
+                        format!("length {}", xs.len()),
+                        "None or 4 floats [w rad/s, zeta, r_max rad/s, a_max rad/s^2]",
+                    ));
+                }
+            }
+        };
+    }
     if let Some(v) = d.get_item("record_every")? {
         tl.record_every = v.extract().map_err(|_| config_err("record_every", &v, "an int >= 0"))?;
     }

@@ -58,6 +58,67 @@ THRESHOLD_FRACTIONS = (0.2, 0.3, 0.4, 0.5)
 
 ALARM_NAMES = ("PSA1", "PSA2", "PSA3", "Leu1", "Leu2")
 
+#: Thruster channel names of the campaign trajectories (thesis numbering 1-6).
+THRUSTER_NAMES = ("port_main", "starboard_main", "bow_tunnel", "aft_tunnel", "bow_azimuth", "aft_azimuth")
+
+#: Seconds before the onset over which the pre-fault thrust and residual means are taken.
+PRE_FAULT_S = 30.0
+
+
+def failure_category(bits: int) -> str:
+    """Why a decided Table 4.4 alarm vector (bits ``PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2``) is not
+    its thruster's column: ``no PSA group`` (the parity alarms form no Table 4.3 pattern), ``both Leu``,
+    ``no Leu`` or ``partner`` (one Leu row, the pair partner's)."""
+    psa, leu = bits & 7, (bits >> 3) & 3
+    if psa not in (1, 2, 4):
+        return "no PSA group"
+    return {3: "both Leu", 0: "no Leu"}.get(leu, "partner")
+
+
+def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
+    """Measured evidence for every run on thrusters 1-4 that Table 4.4 (normalised reading) does not
+    isolate, from the same run with c0 kept: the faulty thruster's actual thrust before the onset
+    (mean over :data:`PRE_FAULT_S`), its command range in the chain's window (a loss f = -u changes
+    sign with it), and the change of each residual's mean from before the onset to the window, in
+    units of its designed sigma (the CUSUMs are designed for a change of nu / sigma)."""
+    f14 = df[df["thruster"].between(0, 3)]
+    bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
+    h = float(design["h"])
+    rows = []
+    for _, row in bad.iterrows():
+        thr = int(row["thruster"])
+        stall = None if row["kind"] == "loss" else float(row["stall_value"])
+        tr, out = fdi.campaign_run(int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, design=design)
+        t = tr["t"].to_numpy()
+        t_alarm = float(out["t_fault"]) + float(out["detection_delay"])
+        pre = (t >= float(out["t_fault"]) - PRE_FAULT_S) & (t < float(out["t_fault"]))
+        win = (t >= t_alarm) & (t < t_alarm + int(design["window"]) * h)
+        name = THRUSTER_NAMES[thr]
+        cmd = tr[f"f_cmd_{name}"].to_numpy()[win]
+        shift = {}
+        for j, c in enumerate(("x", "y", "n")):
+            r = tr[f"ctrl_r_psa_{c}"].to_numpy()
+            shift[f"shift_r{j + 1}"] = (float(np.mean(r[win])) - float(np.mean(r[pre]))) / float(design["psa"][j][1])
+        r = tr["ctrl_r_lue_r"].to_numpy()
+        shift["shift_leu"] = (float(np.mean(r[win])) - float(np.mean(r[pre]))) / float(design["leu"][1])
+        rows.append(
+            {
+                "thruster": thr,
+                "kind": row["kind"],
+                "stall_value": row["stall_value"],
+                "category": failure_category(int(row["table_alm_normalised"])),
+                "f_pre": float(np.mean(tr[f"f_{name}"].to_numpy()[pre])),
+                "cmd_min": float(np.min(cmd)),
+                "cmd_max": float(np.max(cmd)),
+                **shift,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def _class_label(kind: str, stall: float) -> str:
+    return "loss" if kind == "loss" else f"stall {stall / 1e3:+.1f} kN"
+
 
 def alarm_text(bits: int) -> str:
     """The alarm vector coded as ``PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2`` as text."""
@@ -300,7 +361,7 @@ def _law_comparison(report: Report, df: pd.DataFrame, seeds: int) -> None:
     )
 
 
-def _table_4_4_section(report: Report, df: pd.DataFrame) -> dict[str, float]:
+def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> dict[str, Any]:
     """Table 4.4 per fault class in both Leu readings, and what the failures look like."""
     faulty = df[df["thruster"] >= 0]
     rows = []
@@ -351,20 +412,89 @@ def _table_4_4_section(report: Report, df: pd.DataFrame) -> dict[str, float]:
         caption="Isolation per fault class (thesis numbering)",
     )
     fails = table_4_4_failures(faulty)
+    ev = failure_evidence(faulty, design)
+    nu_sigma = [float(design["psa"][j][2] / design["psa"][j][1]) for j in range(3)]
+    nu_leu = float(design["leu"][2] / design["leu"][1])
+    ev_rows = []
+    summary = []
+    if len(ev):
+        for key, g in ev.groupby(["thruster", "kind", ev["stall_value"].fillna(0.0)], sort=True):
+            thr, kind, stall = cast("tuple[int, str, float]", key)
+            n_class = int(
+                (
+                    (faulty["thruster"] == thr)
+                    & (faulty["kind"] == kind)
+                    & (faulty["stall_value"].fillna(0.0) == stall)
+                ).sum()
+            )
+            cats = g["category"].value_counts()
+            cat_text = ", ".join(f"{n} {c}" for c, n in cats.items())
+            flips = int(((g["cmd_min"] < 0) & (g["cmd_max"] > 0)).sum())
+            med = {k: float(np.median(np.abs(g[k]))) for k in ("shift_r1", "shift_r2", "shift_r3", "shift_leu")}
+            f_pre = float(np.median(np.abs(g["f_pre"])))
+            ev_rows.append(
+                [
+                    int(thr) + 1,
+                    _class_label(kind, stall),
+                    f"{len(g)} of {n_class}",
+                    cat_text,
+                    f"{f_pre / 1e3:.1f}",
+                    f"{med['shift_r1']:.2f}",
+                    f"{med['shift_r2']:.2f}",
+                    f"{med['shift_r3']:.2f}",
+                    f"{med['shift_leu']:.2f}",
+                    f"{flips} of {len(g)}",
+                ]
+            )
+            summary.append(
+                f"thruster {int(thr) + 1} {_class_label(kind, stall)}: {len(g)} of {n_class} ({cat_text}; thrust "
+                f"before the onset {f_pre / 1e3:.0f} kN, mean shift of r_psa,3 {med['shift_r3']:.1f} sigma and of "
+                f"r_Lue {med['shift_leu']:.1f} sigma against the designed {nu_sigma[2]:.1f} / {nu_leu:.1f} sigma"
+                + (f"; command changes sign in the window in {flips} runs" if flips else "")
+                + ")"
+            )
+        report.table(
+            [
+                "thruster",
+                "fault",
+                "not isolated",
+                "why (decided alarm vector)",
+                "|thrust| before onset [kN] (median)",
+                "|shift r_psa,1| / sigma",
+                "|shift r_psa,2| / sigma",
+                "|shift r_psa,3| / sigma",
+                "|shift r_Lue| / sigma",
+                "command changes sign in the window",
+            ],
+            ev_rows,
+            caption="Measured evidence for the runs Table 4.4 (normalised) does not isolate, from the same runs with "
+            f"c0 kept: shift = mean in the chain's window minus mean over the {PRE_FAULT_S:g} s before the onset, "
+            f"in units of the designed sigma; the CUSUMs are designed for a change of nu = "
+            f"{', '.join(f'{v:.1f}' for v in nu_sigma)} sigma (r_psa,1-3) and {nu_leu:.1f} sigma (r_Lue)",
+        )
     report.text(
         f"Of {fails['runs']} faults on thrusters 1-4, {fails['failed']} are not isolated by Table 4.4 (normalised): "
         f"{fails['no_psa_group']} without a Table 4.3 parity pattern in the window, {fails['both_leu']} with both "
         f"Leu rows, {fails['no_leu']} without a Leu row, {fails['partner']} pointing at the partner; "
-        f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. Why: (1) a "
-        "main propeller carries about 31 kN under c0 in this sea and acts at a 5 m arm, so its loss changes r_psa,3 "
-        "by about 5 m x 31 kN / a = 0.8 MN m s, i.e. about 1 sigma (sigma 0.79 MN m s), against the CUSUM's "
-        "4-sigma design change: the yaw alarms that PSA1 (a1 & a3) and Leu need do not come within 30 s. "
-        "(2) The DTVSC tunnel command chatters (between about -15 and +90 kN within a few seconds), so a "
-        "loss f = -u changes sign inside the window and the yaw CUSUM alarms both ways: a sign test, in "
-        "either reading, cannot give one Leu row. The directional isolator (running mean of the residual "
-        "direction) isolates these runs."
+        f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. By class "
+        "(median over the class' failures, table above): "
+        + ("; ".join(summary) if summary else "none")
+        + ". A fault whose residual shift is well below the designed change leaves the yaw CUSUMs (PSA1 needs "
+        "a1 & a3, every column needs one Leu row) short of their threshold within the 30 s window; a tunnel "
+        "command that changes sign in the window makes the loss f = -u change sign, and the yaw CUSUM alarms "
+        "both ways. The directional isolator (running mean of the residual direction) isolates these runs."
     )
-    return table_4_4_rates(faulty) | {f"fail_{k}": float(v) for k, v in fails.items()}
+    rates_out: dict[str, Any] = dict(table_4_4_rates(faulty)) | {f"fail_{k}": float(v) for k, v in fails.items()}
+    rates_out["summary"] = "; ".join(summary)
+    f14 = faulty[faulty["thruster"].between(0, 3)]
+    partner = f14[f14["table_isolated_sign"] == (f14["thruster"] ^ 1)]
+    sign_parts = []
+    for key, g in partner.groupby(["thruster", "kind", partner["stall_value"].fillna(0.0)], sort=True):
+        thr, kind, stall = cast("tuple[int, str, float]", key)
+        sign_parts.append(f"thruster {int(thr) + 1} {_class_label(kind, stall)} {len(g)}")
+    rates_out["sign_partner"] = len(partner)
+    rates_out["sign_summary"] = ", ".join(sign_parts) if sign_parts else "none"
+    return rates_out
 
 
 def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> tuple[float, float]:
@@ -496,7 +626,7 @@ def run(report: Report) -> None:
     det = float(faulty["detected"].mean())
     iso14 = float(faulty[faulty["thruster"] <= 3]["isolated_correct"].mean())
     iso56 = float(faulty[faulty["thruster"] >= 4]["isolated_correct"].mean())
-    rates = _table_4_4_section(report, df)
+    rates = _table_4_4_section(report, df, design)
     fa_rate, fa_design = _false_alarm_section(report, df, design)
     hours = float(df["monitored"].sum()) / 3600.0
     ok = faulty[faulty["isolated_correct"]]
@@ -541,9 +671,9 @@ def run(report: Report) -> None:
         tol=100 * (1 - TABLE_4_4_TARGET),
         because=(
             f"{int(rates['fail_failed'])} of {int(rates['fail_runs'])} runs decide on an alarm vector outside "
-            f"the table: {int(rates['fail_main_losses'])} main-propeller losses (yaw change ~1 sigma of r_psa,3, "
-            f"no a3/Leu alarm in 30 s), {int(rates['fail_tunnels'])} tunnel faults (loss under a chattering "
-            "command changes sign in the window: both Leu rows); see the Table 4.4 section"
+            f"the table ({int(rates['fail_no_psa_group'])} no PSA group, {int(rates['fail_both_leu'])} both Leu rows, "
+            f"{int(rates['fail_no_leu'])} no Leu row, {int(rates['fail_partner'])} partner); by class: "
+            f"{rates['summary']} (measured in the Table 4.4 section)"
         ),
     )
     report.compare(
@@ -554,9 +684,10 @@ def run(report: Report) -> None:
         "%",
         tol=100 * (1 - TABLE_4_4_TARGET),
         because=(
-            "Leu1/Leu2 as up/down alarms are a sign test: Table 4.4 holds for f1, f2 < 0 and f3, f4 > 0 only; "
-            "the tunnels push to starboard here (loss f < 0) and the +35 % stalls have f > 0 on the mains, "
-            "so those classes point at the partner (Table 4.4 section)"
+            f"Leu1/Leu2 as up/down alarms are a sign test: Table 4.4 holds for f1, f2 < 0 and f3, f4 > 0 only; "
+            f"{int(rates['sign_partner'])} of {int(rates['fail_runs'])} runs point at the pair partner, by class: "
+            f"{rates['sign_summary']} (the tunnels push to starboard here, so a loss has f < 0, and the +35 % "
+            "stalls have f > 0 on the mains)"
         ),
     )
     report.compare(

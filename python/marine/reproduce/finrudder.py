@@ -90,6 +90,37 @@ def _table(report: Report, rows: dict[str, Any], cases: list[int], tab: dict[str
     report.table(header, out, caption=f"{name}: RSR [%] = 100 (1 - S_c/S_u), mean ± std over {seeds} seeds")
 
 
+def _reference_text(cfg: rd.StudyConfig) -> str:
+    """How the desired heading is made from the set-point step (``StudyConfig.heading_reference``)."""
+    if cfg.heading_reference is None:
+        return "desired heading = the bare set-point step (heading_reference = None)"
+    w, zeta, r_max, a_max = cfg.heading_reference
+    return (
+        f"desired heading from the third-order heading reference model (w = {w:g} rad/s, zeta = {zeta:g}, "
+        f"|r_d| <= {math.degrees(r_max):g} deg/s, |a_d| <= {math.degrees(a_max):g} deg/s^2: the course autopilot's "
+        "default, `heading_reference`; the thesis names no reference filter, the bare step is the option "
+        "heading_reference = None)"
+    )
+
+
+def _rudder_windows(r: dict[str, Any], c: rd.StudyConfig) -> dict[str, float]:
+    """Rudder |delta| (deg) of a recorded run: peak at switch-on (10 s), in the 100 s after the heading
+    step, elsewhere after switch-on, 99th percentile after switch-on, RMS after switch-on."""
+    t = r["t"]
+    u = np.degrees(np.abs(r["u"][:, 0]))
+    on = t >= c.t_on
+    start = on & (t < c.t_on + 10.0)
+    step = (t >= c.t_step) & (t < c.t_step + 100.0)
+    rest = on & ~start & ~step
+    return {
+        "start": float(np.max(u[start])),
+        "step": float(np.max(u[step])),
+        "rest": float(np.max(u[rest])),
+        "p99": float(np.percentile(u[on & ~start], 99.0)),
+        "rms": float(np.sqrt(np.mean(u[on] ** 2))),
+    }
+
+
 def run(report: Report) -> None:
     """Analysis, Tables 3.3/3.4, Figs 3.11-3.13."""
     import matplotlib.pyplot as plt
@@ -99,7 +130,9 @@ def run(report: Report) -> None:
     cfg = rd.from_scenario()
     report.text(
         "Set-up (Sec 3.2.8, `fin_rudder_roll_damping.toml`): U = 7 m/s, 1000 s at 100 Hz (RK4), controller on at "
-        "300 s, heading step 0 -> 10 deg at 600 s; rudder 40 deg, 20 deg/s; fins limited by the printed force "
+        "300 s, heading set-point 0 -> 10 deg at 600 s, "
+        + _reference_text(cfg)
+        + "; rudder 40 deg, 20 deg/s; fins limited by the printed force "
         "limits 1e7 N, 1.5e5 N/s (the Fig 3.12 caption says the fins never reach them, so that is what the thesis "
         "ran; spec section 8 #10). The angle-based reading (stall 28.8 deg, 23 deg/s through the lift curve: "
         "5.8e4 N, 4.6e4 N/s at 7 m/s) is run below as an option. Disturbance: unit white noise through "
@@ -183,41 +216,51 @@ def run(report: Report) -> None:
     r12 = rd.run_case(cfg, 3, 0, seeds[0])
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     ax[0].plot(r12["t"], np.degrees(r12["u"][:, 0]), lw=0.7)
+    for y in (-5.0, 5.0):
+        ax[0].axhline(y, color="k", ls="--", lw=0.6)
     ax[0].set_ylabel("rudder [deg]")
     ax[1].plot(r12["t"], r12["u"][:, 1], lw=0.7)
     ax[1].set_ylabel("fin force N_fins [N]")
     ax[1].set_xlabel("t [s]")
-    report.figure(fig, "fig3_12_effort", "Fig 3.12: rudder angle and fin force, sea state 5, chi = 45 deg")
+    report.figure(
+        fig,
+        "fig3_12_effort",
+        "Fig 3.12: rudder angle and fin force, sea state 5, chi = 45 deg (dashed: the caption's 5 deg)",
+    )
     tc = pub["text_claims"]
     lim = np.asarray(r12["limits"], dtype=np.float64)
-    late = r12["t"] > cfg.t_step + 60
-    rud_deg = np.degrees(np.abs(r12["u"][:, 0]))
     fin_n = np.abs(r12["u"][:, 1])
-    on = r12["t"] >= cfg.t_on
-    step_win = (r12["t"] >= cfg.t_step) & (r12["t"] < cfg.t_step + 60)
-    rud_rms = float(np.sqrt(np.mean(rud_deg[on] ** 2)))
+    tune = _rudder_tuning(report, cfg, seeds[0])
+    w = tune["default"]
+    bare, calm = tune["bare step"], tune["no yaw disturbance"]
     report.text(
-        f"Fig 3.12 run (seed {seeds[0]}): rudder peak {math.degrees(r12['peak_u'][0]):.2f} deg (limit "
-        f"{math.degrees(lim[0, 0]):.0f} deg), {float(np.max(rud_deg[step_win])):.2f} deg in the 60 s after the "
-        f"heading step, {float(np.max(rud_deg[on & ~step_win])):.2f} deg elsewhere; rudder RMS {rud_rms:.2f} deg "
-        f"over {cfg.t_on:g}..{cfg.duration:g} s. Fin force peak {r12['peak_u'][1]:.4g} N, i.e. "
+        f"Fig 3.12 run (seed {seeds[0]}): rudder peak {w['start']:.2f} deg in the first 10 s after switch-on, "
+        f"{w['step']:.2f} deg in the 100 s after the heading set-point step (bare step: {bare['step']:.2f} deg), "
+        f"{w['rest']:.2f} deg elsewhere; 99th percentile {w['p99']:.2f} deg, RMS {w['rms']:.2f} deg over "
+        f"{cfg.t_on:g}..{cfg.duration:g} s. Fin force peak {r12['peak_u'][1]:.4g} N, i.e. "
         f"{100 * r12['peak_u'][1] / lim[1, 0]:.2g} % of the limit {lim[1, 0]:.3g} N "
         f"({100 * float(np.mean(fin_n >= 0.999 * lim[1, 0])):.2g} % of the samples at the limit): the fins are "
-        "not saturated."
+        "not saturated, and the rudder (limit 40 deg) is not either. The reference model removes the step's "
+        f"share of the rudder ({bare['step']:.1f} -> {w['step']:.1f} deg); what stays above 5 deg is wave-driven: "
+        f"without the assumed yaw disturbance the rudder still peaks at {calm['rest']:.2f} deg outside the step "
+        f"window (99th percentile {calm['p99']:.2f} deg), the rudder's share of the roll damping under the "
+        "decoupling matrix of eq 3.60."
     )
-    peak = math.degrees(r12["peak_u"][0])
     report.compare(
         "Fig 3.12 rudder peak",
-        peak,
+        math.degrees(r12["peak_u"][0]),
         tc["fig3_12_rudder_peak_deg"],
-        "max |delta| over 0..1000 s",
+        "max |delta| over 0..1000 s, heading reference model on the step",
         "deg",
         tol=0.0,
         relative=False,
         claim="at_most",
-        because=f"the heading step at {cfg.t_step:g} s drives the yaw surface s2 (peak "
-        f"{float(np.max(rud_deg[step_win])):.1f} deg in the following 60 s); the thesis gives neither the yaw "
-        "gains nor a reference filter",
+        because=f"the reference model cuts the step's peak from {bare['step']:.1f} to {w['step']:.1f} deg (the turn "
+        f"on top of the wave response); the rest is wave-driven: {w['start']:.1f} deg at switch-on, {w['rest']:.1f} "
+        f"deg elsewhere, 99th percentile {w['p99']:.1f} deg, and with the assumed yaw disturbance (0.1 |sin 2 chi| x "
+        f"roll-rate RMS; the thesis has no yaw RAO) set to 0 still "
+        f"{max(calm['start'], calm['step'], calm['rest']):.1f} deg (99th percentile {calm['p99']:.1f} deg): the "
+        "rudder's share of the roll damping; the thesis gives neither the gains nor its yaw disturbance",
     )
     report.compare(
         "Fig 3.12 fin force peak",
@@ -232,17 +275,16 @@ def run(report: Report) -> None:
     )
     report.compare(
         "Fig 3.12 rudder peak after the step",
-        math.degrees(np.max(np.abs(r12["u"][late, 0]))),
+        w["rest_after"],
         tc["fig3_12_rudder_peak_deg"],
-        "max |delta| over 660..1000 s",
+        f"max |delta| over {cfg.t_step + 100:g}..{cfg.duration:g} s",
         "deg",
         tol=0.0,
         relative=False,
         claim="at_most",
-        because="the assumed yaw disturbance (0.1 |sin 2 chi| x roll-rate RMS) is largest at 45 deg",
+        because=f"wave-driven: {calm['rest_after']:.2f} deg without the assumed yaw disturbance (0.1 |sin 2 chi| x "
+        f"roll-rate RMS, largest at 45 deg), {w['rest_after']:.2f} deg with it",
     )
-
-    _rudder_tuning(report, cfg, seeds[0])
 
     # Fig 3.13: eta(t) and q(eta)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
@@ -259,48 +301,62 @@ def run(report: Report) -> None:
     report.figure(fig, "fig3_13_zero_dynamics", "Fig 3.13: internal dynamics eta(t) and the zero dynamics q(0, eta)")
 
 
-def _rudder_tuning(report: Report, cfg: rd.StudyConfig, seed: int) -> None:
-    """Rudder peak of the Fig 3.12 run against the (unstated) yaw-channel tuning."""
+def _rudder_tuning(report: Report, cfg: rd.StudyConfig, seed: int) -> dict[str, dict[str, float]]:
+    """Rudder of the Fig 3.12 run against the heading reference and the (unstated) yaw-channel tuning."""
     from dataclasses import replace
 
     rows = []
-    variants: list[tuple[str, rd.StudyConfig]] = [
-        ("default (lambda2 0.1, epsilon2 0.01)", cfg),
-        ("lambda2 0.05", replace(cfg, smc_lambda=(cfg.smc_lambda[0], 0.05))),
-        ("epsilon2 0.05", replace(cfg, smc_epsilon=(cfg.smc_epsilon[0], 0.05))),
-        ("epsilon2 0.1", replace(cfg, smc_epsilon=(cfg.smc_epsilon[0], 0.1))),
-        ("yaw disturbance x 0.5", replace(cfg, yaw_rate_ratio=0.5 * cfg.yaw_rate_ratio)),
+    out: dict[str, dict[str, float]] = {}
+    variants: list[tuple[str, str, rd.StudyConfig]] = [
+        ("default", "default (reference model, lambda2 0.1, epsilon2 0.01)", cfg),
+        ("bare step", "bare step (heading_reference = None)", replace(cfg, heading_reference=None)),
+        ("no yaw disturbance", "reference, yaw disturbance 0", replace(cfg, yaw_rate_ratio=0.0)),
+        (
+            "half yaw disturbance",
+            "reference, yaw disturbance x 0.5",
+            replace(cfg, yaw_rate_ratio=0.5 * cfg.yaw_rate_ratio),
+        ),
+        ("lambda2 0.05", "reference, lambda2 0.05", replace(cfg, smc_lambda=(cfg.smc_lambda[0], 0.05))),
+        ("epsilon2 0.05", "reference, epsilon2 0.05", replace(cfg, smc_epsilon=(cfg.smc_epsilon[0], 0.05))),
     ]
-    for label, c in variants:
+    for key, label, c in variants:
         r = rd.run_case(c, 3, 0, seed)
         t = r["t"]
-        u = np.degrees(np.abs(r["u"][:, 0]))
-        on = t >= c.t_on
-        step = (t >= c.t_step) & (t < c.t_step + 60)
-        psi_err = np.degrees(np.abs(r["x"][:, 4] - r["psi_d"]))
+        w = _rudder_windows(r, c)
+        w["rest_after"] = float(np.max(np.degrees(np.abs(r["u"][t >= c.t_step + 100.0, 0]))))
+        psi_err = np.degrees(np.abs(r["x"][:, 4] - c.psi_ref))
         settle = t[(t >= c.t_step) & (psi_err > 1.0)]
+        w["settle"] = float(settle[-1] - c.t_step) if settle.size else 0.0
+        out[key] = w
         rows.append(
             [
                 label,
-                round(float(np.max(u[step])), 2),
-                round(float(np.max(u[on & ~step])), 2),
-                round(float(np.sqrt(np.mean(u[on] ** 2))), 2),
-                round(float(settle[-1] - c.t_step), 1) if settle.size else 0.0,
+                round(w["start"], 2),
+                round(w["step"], 2),
+                round(w["rest"], 2),
+                round(w["p99"], 2),
+                round(w["rms"], 2),
+                round(w["settle"], 1),
                 round(math.degrees(r["rms_phi"]), 3),
+                f"{r['peak_u'][1]:.3g}",
             ]
         )
     report.table(
         [
-            "yaw channel",
-            "rudder peak 600-660 s [deg]",
+            "heading reference / yaw channel",
+            "rudder peak at switch-on (10 s) [deg]",
+            "peak in the 100 s after the step [deg]",
             "peak elsewhere [deg]",
-            "rudder RMS [deg]",
-            "heading within 1 deg after [s]",
+            "99th percentile [deg]",
+            "RMS [deg]",
+            "heading within 1 deg of 10 deg after [s]",
             "roll RMS [deg]",
+            "fin peak [N]",
         ],
         rows,
-        caption="Fig 3.12 run (sea state 5, 45 deg): the rudder against the yaw-channel settings the thesis does not "
-        "give. The 10-deg heading step with a step reference drives the yaw surface s2 = r cos(phi) + lambda2 "
-        "psi_tilde to lambda2 x 10 deg at once; the rudder stays within 5 deg only with a much softer yaw channel "
-        "(or a reference filter, which the thesis does not mention) at the price of a slower heading change",
+        caption="Fig 3.12 run (sea state 5, 45 deg): the rudder against the heading reference and the yaw-channel "
+        "settings the thesis does not give. A bare 10-deg step puts lambda2 x 10 deg into the yaw surface "
+        "s2 = r cos(phi) + lambda2 psi_tilde at once; the reference model spreads it over about a minute. "
+        "The rest of the rudder activity is the wave response (yaw disturbance and the rudder's share of roll)",
     )
+    return out

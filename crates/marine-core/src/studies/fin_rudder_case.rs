@@ -4,9 +4,12 @@
 //! Time line (scenario `fin_rudder_roll_damping.toml`): fixed-step RK4 with step `h`; the wave
 //! disturbance `w_H` and the actuator positions are held constant over each step (zero-order hold);
 //! the controller is evaluated once per step on the measured state (no sensor noise), is off
-//! (commands zero, actuators driven back to zero) for `t < t_on`, and the heading reference steps
-//! from 0 to `psi_ref` at `t_step`. The plant state keeps the heading `psi` in `x[4]`; controllers
-//! receive `x[4] = psi_tilde = ssa(psi - psi_d)`.
+//! (commands zero, actuators driven back to zero) for `t < t_on`, and the heading set-point steps
+//! from 0 to `psi_ref` at `t_step`. The desired heading `psi_d` is either that step itself
+//! (`heading_reference = None`) or the step passed through the third-order heading reference
+//! model with rate and acceleration limits of [`crate::control::autopilot::HeadingReference`]
+//! (Fossen 2021 eq. 12.11, [`HeadingReferenceSpec`]). The plant state keeps the heading `psi` in
+//! `x[4]`; controllers receive `x[4] = psi_tilde = ssa(psi - psi_d)`.
 //!
 //! Metric (eq 3.86): `RSR = 100 (1 - S_c / S_u)`, `S` = RMS of roll (and of roll rate) over
 //! `[t_on, t_end]`, controlled run vs an uncontrolled run with the **same seed** (same disturbance
@@ -19,6 +22,7 @@
 use nalgebra::{SVector, Vector2};
 use rayon::prelude::*;
 
+use crate::control::autopilot::HeadingReference;
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 use crate::rolldamp::affine::AffineSystem;
@@ -63,6 +67,34 @@ impl Servo for RateLimitedServo {
     }
 }
 
+/// Third-order heading reference model on the heading set-point (bandwidth, damping, limits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingReferenceSpec {
+    /// Bandwidth `w`, rad/s (> 0).
+    pub w: f64,
+    /// Relative damping `zeta` (> 0).
+    pub zeta: f64,
+    /// Yaw-rate limit `r_max`, rad/s (> 0).
+    pub r_max: f64,
+    /// Yaw-acceleration limit `a_max`, rad/s^2 (> 0).
+    pub a_max: f64,
+}
+
+impl HeadingReferenceSpec {
+    /// The reading used for the thesis' Fig 3.12 run (docs/decisions/rolldamp.md): the course
+    /// autopilot's default reference model (`course::run`), `w = 0.1` rad/s, `zeta = 1`,
+    /// `r_max = 1.5 deg/s`, `a_max = 0.5 deg/s^2` (the 10-deg step stays in its linear range:
+    /// peak rate 0.27 deg/s, peak acceleration 0.023 deg/s^2).
+    pub fn thesis() -> Self {
+        Self { w: 0.1, zeta: 1.0, r_max: 1.5f64.to_radians(), a_max: 0.5f64.to_radians() }
+    }
+
+    /// The reference model at rest at `psi0`, stepped every `h` s.
+    pub fn build(&self, h: f64, psi0: f64) -> Result<HeadingReference> {
+        HeadingReference::new(self.w, self.zeta, self.r_max, self.a_max, h, psi0)
+    }
+}
+
 /// Time line of one run (s, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timeline {
@@ -76,14 +108,25 @@ pub struct Timeline {
     pub t_step: f64,
     /// Heading reference after the step, rad.
     pub psi_ref: f64,
+    /// Heading reference model on the set-point step (`None`: `psi_d` is the step itself).
+    pub heading_reference: Option<HeadingReferenceSpec>,
     /// Record every `record_every`-th step (0 = record nothing).
     pub record_every: usize,
 }
 
 impl Timeline {
-    /// The thesis' time line: 1000 s at 100 Hz, controller on at 300 s, 10 deg step at 600 s.
+    /// The thesis' time line: 1000 s at 100 Hz, controller on at 300 s, 10 deg step at 600 s
+    /// through the heading reference model [`HeadingReferenceSpec::thesis`].
     pub fn thesis(record_every: usize) -> Self {
-        Self { h: 0.01, duration: 1000.0, t_on: 300.0, t_step: 600.0, psi_ref: 10f64.to_radians(), record_every }
+        Self {
+            h: 0.01,
+            duration: 1000.0,
+            t_on: 300.0,
+            t_step: 600.0,
+            psi_ref: 10f64.to_radians(),
+            heading_reference: Some(HeadingReferenceSpec::thesis()),
+            record_every,
+        }
     }
 
     /// Validates the fields.
@@ -93,6 +136,9 @@ impl Timeline {
         check::in_range("timeline.t_on", self.t_on, 0.0, self.duration)?;
         check::non_negative("timeline.t_step", self.t_step)?;
         check::finite("timeline.psi_ref", self.psi_ref)?;
+        if let Some(r) = &self.heading_reference {
+            r.build(self.h, 0.0)?;
+        }
         if self.duration / self.h > 1e9 {
             return Err(MarineError::config("timeline.h", self.h, "a step giving at most 1e9 steps"));
         }
@@ -202,11 +248,16 @@ where
     };
     let mut x = SVector::<f64, 5>::zeros();
     let mut act = Vector2::<f64>::zeros();
+    let mut reference = tl.heading_reference.map(|r| r.build(h, 0.0)).transpose()?;
     let (mut s_phi, mut s_p, mut n_win) = (0.0, 0.0, 0usize);
     for k in 0..n {
         let t = h * k as f64;
         let w = dist.next_value();
-        let psi_d = if t >= tl.t_step { tl.psi_ref } else { 0.0 };
+        let set_point = if t >= tl.t_step { tl.psi_ref } else { 0.0 };
+        let psi_d = match &mut reference {
+            Some(r) => r.step(set_point)[0],
+            None => set_point,
+        };
         let mut xc = x;
         xc[4] = ssa(x[4] - psi_d);
         let on = t >= tl.t_on;
