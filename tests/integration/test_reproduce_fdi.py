@@ -37,3 +37,4 @@ def test_reproduce_fdi_writes_report_and_pngs(tmp_path: Path, monkeypatch: pytes
     tail = report.rstrip().split("\n## ")[-1]
     assert tail.startswith("Numbers beside the thesis: agreement table")
     assert "Table 4.4: thrusters 1-4 isolated (normalised Leu reading)" in tail
+    assert "without a reason with numbers" not in tail and "differs (not explained)" not in tail

@@ -29,3 +29,8 @@ def test_reproduce_finrudder_writes_report_and_pngs(tmp_path: Path, monkeypatch:
     assert "| RSR(phi) thesis | 89.05 | 95.23 | 93.91 |" in report
     assert "| RSR(phi) thesis | 86.87 | 90.88 | 93.36 |" in report
     assert "mean ± std over 2 seeds" in report
+    # the agreement table ends the report and every row that differs says why, with numbers
+    tail = report.rsplit("## ", 1)[-1]
+    assert tail.startswith("Numbers beside the thesis: agreement table")
+    assert "without a reason with numbers" not in tail and "differs (not explained)" not in tail
+    assert "| Fig 3.12 rudder peak |" in tail and "| Fig 3.12 fin force peak |" in tail

@@ -80,3 +80,15 @@ def test_markdown_counts_and_report_ends_with_the_table(tmp_path: Path) -> None:
     text = rep.write().read_text(encoding="utf-8")
     assert text.rstrip().splitlines()[-1].startswith("| RSR 45 | 86 | 86.87 | -0.87 pt | 3 pt | reproduced |")
     assert "Numbers without a thesis value" in text
+
+
+def test_summary_names_the_rows_that_differ_without_numbers() -> None:
+    t = AgreementTable()
+    t.add(Agreement("a", 1.0, 1.0))
+    t.add(Agreement("b", 3.0, 1.0, because="reason 3 vs 1"))
+    assert t.rows[1].explained and t.rows[0].explained
+    assert "1 differ, each with its reason and numbers." in t.markdown()
+    t.add(Agreement("c", 3.0, 1.0, because="not given in the thesis"))
+    t.add(Agreement("d", 3.0, 1.0))
+    assert not t.rows[2].explained and not t.rows[3].explained
+    assert "2 differ without a reason with numbers: c; d." in t.markdown()

@@ -86,6 +86,11 @@ class Agreement:
         return (d if self.claim == "at_most" else abs(d)) <= self.tol * (1 + 1e-12)
 
     @property
+    def explained(self) -> bool:
+        """Reproduced, or differs with a reason that carries a number (a digit in ``because``)."""
+        return self.reproduced or any(ch.isdigit() for ch in self.because)
+
+    @property
     def verdict(self) -> str:
         """``reproduced`` or ``differs, because ...`` (``differs (not explained)`` without a reason)."""
         if self.reproduced:
@@ -130,10 +135,18 @@ class AgreementTable:
         """The table with a heading and a one-line summary; empty string when there are no rows."""
         if not self.rows:
             return ""
+        bare = [r.quantity for r in self.rows if not r.explained]
+        n_diff = len(self.rows) - self.n_reproduced
+        why = (
+            f" {n_diff} differ, each with its reason and numbers."
+            if not bare
+            else f" {len(bare)} differ without a reason with numbers: {'; '.join(bare)}."
+        )
         out = [
             f"## {heading}",
             "",
-            f"{self.n_reproduced} of {len(self.rows)} thesis numbers reproduced within their tolerance.",
+            f"{self.n_reproduced} of {len(self.rows)} thesis numbers reproduced within their tolerance."
+            + (why if n_diff else ""),
             "",
             "| quantity | marine | thesis | difference | tolerance | verdict | unit | convention |",
             "|---|---|---|---|---|---|---|---|",

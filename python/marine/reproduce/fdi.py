@@ -78,8 +78,9 @@ def failure_category(bits: int) -> str:
 def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
     """Measured evidence for every run on thrusters 1-4 that Table 4.4 (normalised reading) does not
     isolate, from the same run with c0 kept: the faulty thruster's actual thrust before the onset
-    (mean over :data:`PRE_FAULT_S`), its command range in the chain's window (a loss f = -u changes
-    sign with it), and the change of each residual's mean from before the onset to the window, in
+    (mean over :data:`PRE_FAULT_S`), the range of the fault's effect ``v - u`` in the chain's window
+    (``v`` = 0 for a loss, the stall thrust otherwise; ``u`` the command), and the change of each
+    residual's mean from before the onset to the window, in
     units of its designed sigma (the CUSUMs are designed for a change of nu / sigma)."""
     f14 = df[df["thruster"].between(0, 3)]
     bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
@@ -94,7 +95,7 @@ def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
         pre = (t >= float(out["t_fault"]) - PRE_FAULT_S) & (t < float(out["t_fault"]))
         win = (t >= t_alarm) & (t < t_alarm + int(design["window"]) * h)
         name = THRUSTER_NAMES[thr]
-        cmd = tr[f"f_cmd_{name}"].to_numpy()[win]
+        effect = (0.0 if stall is None else stall) - tr[f"f_cmd_{name}"].to_numpy()[win]
         shift = {}
         for j, c in enumerate(("x", "y", "n")):
             r = tr[f"ctrl_r_psa_{c}"].to_numpy()
@@ -108,8 +109,8 @@ def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
                 "stall_value": row["stall_value"],
                 "category": failure_category(int(row["table_alm_normalised"])),
                 "f_pre": float(np.mean(tr[f"f_{name}"].to_numpy()[pre])),
-                "cmd_min": float(np.min(cmd)),
-                "cmd_max": float(np.max(cmd)),
+                "effect_min": float(np.min(effect)),
+                "effect_max": float(np.max(effect)),
                 **shift,
             }
         )
@@ -429,7 +430,7 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
             )
             cats = g["category"].value_counts()
             cat_text = ", ".join(f"{n} {c}" for c, n in cats.items())
-            flips = int(((g["cmd_min"] < 0) & (g["cmd_max"] > 0)).sum())
+            flips = int(((g["effect_min"] < 0) & (g["effect_max"] > 0)).sum())
             med = {k: float(np.median(np.abs(g[k]))) for k in ("shift_r1", "shift_r2", "shift_r3", "shift_leu")}
             f_pre = float(np.median(np.abs(g["f_pre"])))
             ev_rows.append(
@@ -450,7 +451,7 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
                 f"thruster {int(thr) + 1} {_class_label(kind, stall)}: {len(g)} of {n_class} ({cat_text}; thrust "
                 f"before the onset {f_pre / 1e3:.0f} kN, mean shift of r_psa,3 {med['shift_r3']:.1f} sigma and of "
                 f"r_Lue {med['shift_leu']:.1f} sigma against the designed {nu_sigma[2]:.1f} / {nu_leu:.1f} sigma"
-                + (f"; command changes sign in the window in {flips} runs" if flips else "")
+                + (f"; the fault's effect v - u changes sign in the window in {flips} runs" if flips else "")
                 + ")"
             )
         report.table(
@@ -464,7 +465,7 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
                 "|shift r_psa,2| / sigma",
                 "|shift r_psa,3| / sigma",
                 "|shift r_Lue| / sigma",
-                "command changes sign in the window",
+                "fault effect v - u changes sign in the window",
             ],
             ev_rows,
             caption="Measured evidence for the runs Table 4.4 (normalised) does not isolate, from the same runs with "
@@ -480,9 +481,10 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
         "(median over the class' failures, table above): "
         + ("; ".join(summary) if summary else "none")
         + ". A fault whose residual shift is well below the designed change leaves the yaw CUSUMs (PSA1 needs "
-        "a1 & a3, every column needs one Leu row) short of their threshold within the 30 s window; a tunnel "
-        "command that changes sign in the window makes the loss f = -u change sign, and the yaw CUSUM alarms "
-        "both ways. The directional isolator (running mean of the residual direction) isolates these runs."
+        "a1 & a3, every column needs one Leu row) short of their threshold within the 30 s window; when the "
+        "command u crosses the fixed value v in the window (v = 0 for a loss; the DTVSC command chatters), the "
+        "fault's effect v - u changes sign and the yaw CUSUM alarms both ways. The directional isolator "
+        "(running mean of the residual direction) isolates these runs."
     )
     rates_out: dict[str, Any] = dict(table_4_4_rates(faulty)) | {f"fail_{k}": float(v) for k, v in fails.items()}
     rates_out["summary"] = "; ".join(summary)

@@ -212,6 +212,8 @@ def run(report: Report) -> None:
     t_opt = time.perf_counter() - t0
     cew = optimise_rrd(plant, cew_settings(st))
     mv = mv_controller(plant)
+    t32 = published()["table_3_2"]
+    mv_cal, mv_sweep = _calibrated_mv(plant, float(t32["MV_CLOC"][1]), mv)
     report.text(
         f"S_des: zeta_d = {sdes.zeta_d:.5f} (smallest meeting M1 on the band; beta_s complex), zeta_s = "
         f"{sdes.zeta_s:.5f}; tau_h = {st.tau_h} s. Optimisation: SLSQP from {st.n_starts} Sobol starts, grid "
@@ -233,13 +235,28 @@ def run(report: Report) -> None:
         f"(`mv_controller`): wave-roll model at w0 = 0.957 rad/s with the roll damping 0.122, rudder weight "
         f"rho = {mv.rho:.4g} set by bisection so that the predicted rudder-rate RMS at beam seas is "
         f"{math.degrees(mv.rate_rms):.3f} deg/s <= {math.degrees(mv.rate_rms_max):.3f} deg/s (a third of the "
-        f"20 deg/s limit; constraint {'active' if mv.constraint_active else 'inactive'})."
+        f"20 deg/s limit; constraint {'active' if mv.constraint_active else 'inactive'}). The thesis does not give "
+        "its benchmark's constraint level, and this form damps far more at that level (linear "
+        f"{mv_sweep[0][2]:.1f} / {mv_sweep[0][3]:.1f} % at 90 / 135 deg against the thesis' "
+        f"{t32['MV_CLOC'][1]:g} / {t32['MV_CLOC'][2]:g} %), so the Table 3.2 benchmark row uses the one free "
+        f"parameter set from one thesis number: the rate-RMS constraint {math.degrees(mv_cal.rate_rms_max):.3f} "
+        f"deg/s (rho = {mv_cal.rho:.4g}) at which the linear beam-sea roll reduction equals the thesis' "
+        f"{t32['MV_CLOC'][1]:g} %; its 135-deg and 45-deg entries are then predictions. The 6.67 deg/s design is "
+        "kept as an extra row."
+    )
+    report.table(
+        ["rate-RMS constraint [deg/s]", "rho", *[f"RR lin {c:g} deg [%]" for c in CHIS]],
+        [[round(r[0], 3), f"{r[1]:.4g}", *[round(v, 2) for v in r[2:]]] for r in mv_sweep[1:]],
+        "The benchmark (minimum roll variance with a rudder-rate variance constraint, LQG form) against its "
+        f"constraint level: linear roll reduction (thesis: {' / '.join(f'{v:g}' for v in t32['MV_CLOC'])} % at "
+        f"{' / '.join(f'{c:g}' for c in CHIS)} deg)",
     )
     designs: list[tuple[str, RrdController, F64 | None, str | None]] = [
         ("IMC (nominal)", imc, np.array([1.0, Q1, 0.0, 1.0]), None),
         ("Opt-RRD", opt.controller, opt.x, "Opt_RRD"),
         ("Opt-RRD-CEW", cew.controller, cew.x, "Opt_RRD_CEW"),
-        ("MV benchmark (MV-CLOC role)", mv.controller, None, "MV_CLOC"),
+        ("MV benchmark (MV-CLOC role)", mv_cal.controller, None, "MV_CLOC"),
+        (f"MV, rate RMS <= {math.degrees(mv.rate_rms_max):.2f} deg/s", mv.controller, None, None),
     ]
     rows = []
     for name, c, x in ((n, c, x) for n, c, x, _ in designs):
@@ -294,7 +311,7 @@ def run(report: Report) -> None:
     water = _waterbed_design(plant, st.n_starts)
     report.figure(
         plot_sensitivities(
-            [imc, opt.controller, cew.controller, mv.controller, water],
+            [imc, opt.controller, cew.controller, mv_cal.controller, water],
             plant,
             BAND,
             WS,
@@ -338,7 +355,7 @@ def run(report: Report) -> None:
         + ", ".join(f"{c:g} deg: {r:.3f} deg" for c, r in zip(CHIS, rms_ol, strict=True))
         + " (Fig 3.4: 1.4475 / 2.7346 / 1.1721 deg)."
     )
-    _time_domain(report, published()["table_3_2"], designs, sweep, bound, mv, plant)
+    _time_domain(report, published()["table_3_2"], designs, sweep, bound, mv_cal, plant)
 
 
 _WATERBED_STYLE: dict[str, object] = {"color": "0.35", "ls": "none", "marker": "o", "ms": 3, "markevery": 40}
@@ -401,6 +418,51 @@ def _alpha_sweep(
     return out
 
 
+def _calibrated_mv(plant: RollPlant, rr_beam: float, default: MvDesign) -> tuple[MvDesign, list[list[float]]]:
+    """The benchmark whose rudder-rate-RMS constraint gives the linear beam-sea roll reduction ``rr_beam`` %
+    (Illinois regula falsi on the constraint level between the bracketing points of 2, 3 deg/s and the
+    ``default`` design's, to 0.02 points, 8 steps at most), and the linear roll reduction against the
+    constraint level (first row: the default constraint)."""
+
+    def row(d: MvDesign) -> list[float]:
+        rr = [roll_reduction_linear(math.radians(c), partial(d.controller.sensitivity, plant)) for c in CHIS]
+        return [math.degrees(d.rate_rms_max), d.rho, *rr]
+
+    grid = [(math.radians(v), mv_controller(plant, rate_rms_max=math.radians(v))) for v in (2.0, 3.0)]
+    grid.append((default.rate_rms_max, default))
+    rows = [row(d) for _, d in grid]
+    pts = [(c, r[3], d) for (c, d), r in zip(grid, rows, strict=True)]
+    pairs = [(p, q) for p, q in zip(pts, pts[1:], strict=False) if p[1] <= rr_beam <= q[1]]
+    if not pairs:
+        raise MarineError(
+            f"MV benchmark: beam-sea linear RR {rr_beam} % outside [{pts[0][1]:.2f}, {pts[-1][1]:.2f}] % over "
+            f"rate-RMS constraints [{math.degrees(pts[0][0]):.2f}, {math.degrees(pts[-1][0]):.2f}] deg/s"
+        )
+    (c0, r0, d0), (c1, r1, d1) = pairs[0]
+    best = min(((r0, d0), (r1, d1)), key=lambda p: abs(p[0] - rr_beam))
+    side = 0
+    for _ in range(8):
+        if abs(best[0] - rr_beam) < 0.02:
+            break
+        c = c0 + (rr_beam - r0) * (c1 - c0) / (r1 - r0)
+        d = mv_controller(plant, rate_rms_max=c)
+        r = row(d)[3]
+        if abs(r - rr_beam) < abs(best[0] - rr_beam):
+            best = (r, d)
+        if r < rr_beam:
+            c0, r0 = c, r
+            if side == -1:
+                r1 = rr_beam + 0.5 * (r1 - rr_beam)
+            side = -1
+        else:
+            c1, r1 = c, r
+            if side == 1:
+                r0 = rr_beam + 0.5 * (r0 - rr_beam)
+            side = 1
+    cal = best[1]
+    return cal, [rows[-1], *sorted([*rows[:-1], row(cal)])]
+
+
 def _time_domain(
     report: Report,
     t32: dict,  # type: ignore[type-arg]
@@ -415,7 +477,7 @@ def _time_domain(
     report.heading("Roll reduction, time domain on the nonlinear vessel (Table 3.2, Fig 3.8)")
     ctrls = []
     for name, c, _, key in designs:
-        fb: Literal["angle", "rate"] = "angle" if key == "MV_CLOC" else "rate"
+        fb: Literal["angle", "rate"] = "angle" if name.startswith("MV") else "rate"
         ctrls.append((name, DiscreteController.from_controller(c, TS, "tustin", feedback=fb), key, fb))
     rows = []
     extremes = [0.0, 0.0]
@@ -493,8 +555,8 @@ def _time_domain(
             if key == "MV_CLOC":
                 why += (
                     "; the thesis does not describe MV-CLOC (its constraint level is unknown): this is the "
-                    f"closest published form with a rate-RMS constraint of "
-                    f"{math.degrees(mv.rate_rms_max):.2f} deg/s, which damps more than the thesis' benchmark"
+                    f"closest published form with its rate-RMS constraint ({math.degrees(mv.rate_rms_max):.3f} "
+                    "deg/s) set so that the linear beam-sea RR equals the thesis' 90-deg entry"
                 )
             elif key == "Opt_RRD_CEW" and chi != 45.0:
                 why += (
@@ -508,7 +570,8 @@ def _time_domain(
                 f"Table 3.2 RR(phi) {name}, chi = {chi:g} deg",
                 ours,
                 th,
-                f"nonlinear vessel, mean of {n_seeds} seeds x {duration:g} s",
+                f"nonlinear vessel, mean of {n_seeds} seeds x {duration:g} s"
+                + ("; constraint level set from the thesis' 90-deg entry (linear RR)" if key == "MV_CLOC" else ""),
                 "%",
                 tol=TOL_RR,
                 because=why,
