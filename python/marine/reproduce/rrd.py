@@ -483,6 +483,7 @@ def _time_domain(
     extremes = [0.0, 0.0]
     keep: dict[str, object] = {}
     results: dict[tuple[str, float], float] = {}
+    spread: dict[tuple[str, float], float] = {}
     sat: dict[tuple[str, float], float] = {}
     ols = {chi: [run_rrd(math.radians(chi), s, duration=duration, ts=TS) for s in range(n_seeds)] for chi in CHIS}
     for chi in CHIS:
@@ -499,6 +500,7 @@ def _time_domain(
                 if s == 0 and chi == 45.0:
                     keep[name] = cl
             results[(name, chi)] = float(np.mean(rr))
+            spread[(name, chi)] = float(np.std(rr))
             sat[(name, chi)] = 100 * float(np.mean(fsat))
             thesis: float | str = "-" if key is None else float(t32[key][CHIS.index(chi)])
             rows.append(
@@ -576,15 +578,33 @@ def _time_domain(
                 tol=TOL_RR,
                 because=why,
             )
-    report.text(
-        "Ordering of Table 3.2 (CEW > Opt-RRD > benchmark): "
-        + "; ".join(
-            f"{chi:g} deg: CEW {results[('Opt-RRD-CEW', chi)]:.1f}, Opt-RRD {results[('Opt-RRD', chi)]:.1f}, "
-            f"MV {results[('MV benchmark (MV-CLOC role)', chi)]:.1f} %"
-            for chi in CHIS
-        )
-        + "."
-    )
+    mv_name, cew, optn = "MV benchmark (MV-CLOC role)", "Opt-RRD-CEW", "Opt-RRD"
+    keys = ("Opt_RRD", "Opt_RRD_CEW", "MV_CLOC")
+
+    def _ordering(chi: float) -> str:
+        c, o, m = (results[(n, chi)] for n in (cew, optn, mv_name))
+        text = f"{chi:g} deg: CEW {c:.1f}, Opt-RRD {o:.1f}, MV {m:.1f} %"
+        if c > o > m:
+            return text + " (holds)"
+        why = []
+        thesis_above = any(float(t32[k][CHIS.index(chi)]) > bound.get(chi, 100.0) for k in keys)
+        if thesis_above and max(c, o, m) < bound[chi]:
+            sd = max(spread[(n, chi)] for n in (cew, optn, mv_name))
+            why.append(
+                f"all three below the {bound[chi]:.1f} % that removing all in-band roll could reach, seed spread "
+                f"up to {sd:.1f} points over {n_seeds} seeds; the thesis' entries at this angle exceed that bound"
+            )
+        if c <= o:
+            why.append(
+                f"CEW <= Opt-RRD: linear {lin[(cew, chi)]:.1f} vs {lin[(optn, chi)]:.1f} %, the notch CEW gives up "
+                f"costs more than the saturation it avoids (Opt-RRD {lin[(optn, chi)] - o:.1f} points below its linear "
+                f"estimate, {sat[(optn, chi)]:.2g} % of the time at the rate limit)"
+            )
+        if o <= m:
+            why.append(f"Opt-RRD <= benchmark by {m - o:.1f} points")
+        return text + " (does not hold: " + "; ".join(why) + ")"
+
+    report.text("Ordering of Table 3.2 (CEW > Opt-RRD > benchmark): " + "; ".join(_ordering(chi) for chi in CHIS) + ".")
     report.figure(
         _plot_fig3_8(keep),
         "fig3_8_time_series",
