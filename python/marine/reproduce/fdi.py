@@ -75,18 +75,20 @@ def failure_category(bits: int) -> str:
     return {3: "both Leu", 0: "no Leu"}.get(leu, "partner")
 
 
-def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
-    """Measured evidence for every run on thrusters 1-4 that Table 4.4 (normalised reading) does not
-    isolate, from the same run with c0 kept: the faulty thruster's actual thrust before the onset
-    (mean over :data:`PRE_FAULT_S`), the range of the fault's effect ``v - u`` in the chain's window
-    (``v`` = 0 for a loss, the stall thrust otherwise; ``u`` the command), and the change of each
-    residual's mean from before the onset to the window, in
-    units of its designed sigma (the CUSUMs are designed for a change of nu / sigma)."""
+def failure_evidence(df: pd.DataFrame, design: dict[str, Any], only_failed: bool = False) -> pd.DataFrame:
+    """Measured evidence for the runs on thrusters 1-4 (``isolated``: whether Table 4.4, normalised
+    reading, isolates the run; ``only_failed``: the others only), from the same run with c0 kept: the
+    faulty thruster's actual thrust before the onset (mean over :data:`PRE_FAULT_S`), the fault's effect
+    ``v - u`` in the chain's window (``v`` = 0 for a loss, the stall thrust otherwise; ``u`` the
+    command): its mean and the share of the window in which it has the other sign, and the change of
+    each residual's mean from before the onset to the window, in units of its designed sigma (the
+    CUSUMs are designed for a change of nu / sigma)."""
     f14 = df[df["thruster"].between(0, 3)]
-    bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
+    if only_failed:
+        f14 = f14[f14["table_isolated_normalised"] != f14["thruster"]]
     h = float(design["h"])
     rows = []
-    for _, row in bad.iterrows():
+    for _, row in f14.iterrows():
         thr = int(row["thruster"])
         stall = None if row["kind"] == "loss" else float(row["stall_value"])
         tr, out = fdi.campaign_run(int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, design=design)
@@ -109,8 +111,9 @@ def failure_evidence(df: pd.DataFrame, design: dict[str, Any]) -> pd.DataFrame:
                 "stall_value": row["stall_value"],
                 "category": failure_category(int(row["table_alm_normalised"])),
                 "f_pre": float(np.mean(tr[f"f_{name}"].to_numpy()[pre])),
-                "effect_min": float(np.min(effect)),
-                "effect_max": float(np.max(effect)),
+                "isolated": bool(row["table_isolated_normalised"] == row["thruster"]),
+                "effect_mean": float(np.mean(effect)),
+                "effect_other_sign": float(np.mean(np.sign(effect) == -np.sign(np.mean(effect)))),
                 **shift,
             }
         )
@@ -418,73 +421,69 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
     nu_leu = float(design["leu"][2] / design["leu"][1])
     ev_rows = []
     summary = []
-    if len(ev):
-        for key, g in ev.groupby(["thruster", "kind", ev["stall_value"].fillna(0.0)], sort=True):
-            thr, kind, stall = cast("tuple[int, str, float]", key)
-            n_class = int(
-                (
-                    (faulty["thruster"] == thr)
-                    & (faulty["kind"] == kind)
-                    & (faulty["stall_value"].fillna(0.0) == stall)
-                ).sum()
+
+    def med(g: pd.DataFrame, k: str, scale: float = 1.0) -> str:
+        return "-" if g.empty else f"{float(np.median(np.abs(g[k]))) / scale:.2f}"
+
+    for key, g in ev.groupby(["thruster", "kind", ev["stall_value"].fillna(0.0)], sort=True):
+        thr, kind, stall = cast("tuple[int, str, float]", key)
+        bad, ok = g[~g["isolated"]], g[g["isolated"]]
+        if bad.empty:
+            continue
+        cat_text = ", ".join(f"{n} {c}" for c, n in bad["category"].value_counts().items())
+        pair = {
+            k: f"{med(bad, k, sc)} / {med(ok, k, sc)}"
+            for k, sc in (
+                ("f_pre", 1e3),
+                ("shift_r1", 1.0),
+                ("shift_r3", 1.0),
+                ("shift_leu", 1.0),
+                ("effect_mean", 1e3),
+                ("effect_other_sign", 0.01),
             )
-            cats = g["category"].value_counts()
-            cat_text = ", ".join(f"{n} {c}" for c, n in cats.items())
-            flips = int(((g["effect_min"] < 0) & (g["effect_max"] > 0)).sum())
-            med = {k: float(np.median(np.abs(g[k]))) for k in ("shift_r1", "shift_r2", "shift_r3", "shift_leu")}
-            f_pre = float(np.median(np.abs(g["f_pre"])))
-            ev_rows.append(
-                [
-                    int(thr) + 1,
-                    _class_label(kind, stall),
-                    f"{len(g)} of {n_class}",
-                    cat_text,
-                    f"{f_pre / 1e3:.1f}",
-                    f"{med['shift_r1']:.2f}",
-                    f"{med['shift_r2']:.2f}",
-                    f"{med['shift_r3']:.2f}",
-                    f"{med['shift_leu']:.2f}",
-                    f"{flips} of {len(g)}",
-                ]
-            )
-            summary.append(
-                f"thruster {int(thr) + 1} {_class_label(kind, stall)}: {len(g)} of {n_class} ({cat_text}; thrust "
-                f"before the onset {f_pre / 1e3:.0f} kN, mean shift of r_psa,3 {med['shift_r3']:.1f} sigma and of "
-                f"r_Lue {med['shift_leu']:.1f} sigma against the designed {nu_sigma[2]:.1f} / {nu_leu:.1f} sigma"
-                + (f"; the fault's effect v - u changes sign in the window in {flips} runs" if flips else "")
-                + ")"
-            )
+        }
+        ev_rows.append([int(thr) + 1, _class_label(kind, stall), f"{len(bad)} of {len(g)}", cat_text, *pair.values()])
+        summary.append(
+            f"thruster {int(thr) + 1} {_class_label(kind, stall)}: {len(bad)} of {len(g)} ({cat_text}; failed / "
+            f"isolated runs: shift of r_psa,1 {pair['shift_r1']}, r_psa,3 {pair['shift_r3']}, r_Lue "
+            f"{pair['shift_leu']} sigma against the designed {nu_sigma[2]:.1f} / {nu_leu:.1f}; |v - u| "
+            f"{pair['effect_mean']} kN, of the other sign {pair['effect_other_sign']} % of the window)"
+        )
+    if ev_rows:
         report.table(
             [
                 "thruster",
                 "fault",
                 "not isolated",
                 "why (decided alarm vector)",
-                "|thrust| before onset [kN] (median)",
+                "|thrust| before onset [kN]",
                 "|shift r_psa,1| / sigma",
-                "|shift r_psa,2| / sigma",
                 "|shift r_psa,3| / sigma",
                 "|shift r_Lue| / sigma",
-                "fault effect v - u changes sign in the window",
+                "|mean v - u| in the window [kN]",
+                "v - u of the other sign [% of the window]",
             ],
             ev_rows,
-            caption="Measured evidence for the runs Table 4.4 (normalised) does not isolate, from the same runs with "
-            f"c0 kept: shift = mean in the chain's window minus mean over the {PRE_FAULT_S:g} s before the onset, "
-            f"in units of the designed sigma; the CUSUMs are designed for a change of nu = "
-            f"{', '.join(f'{v:.1f}' for v in nu_sigma)} sigma (r_psa,1-3) and {nu_leu:.1f} sigma (r_Lue)",
+            caption="Measured evidence per fault class with runs that Table 4.4 (normalised) does not isolate, from "
+            "the same runs with c0 kept; each cell: median over the failed / the isolated runs of the class. Shift "
+            f"= mean in the chain's window minus mean over the {PRE_FAULT_S:g} s before the onset, in units of the "
+            f"designed sigma; the CUSUMs are designed for a change of nu = "
+            f"{', '.join(f'{v:.1f}' for v in nu_sigma)} sigma (r_psa,1-3) and {nu_leu:.1f} sigma (r_Lue). v - u is "
+            "the fault's effect on the thrust (v = 0 for a loss, the stall thrust otherwise; u the command)",
         )
     report.text(
         f"Of {fails['runs']} faults on thrusters 1-4, {fails['failed']} are not isolated by Table 4.4 (normalised): "
         f"{fails['no_psa_group']} without a Table 4.3 parity pattern in the window, {fails['both_leu']} with both "
         f"Leu rows, {fails['no_leu']} without a Leu row, {fails['partner']} pointing at the partner; "
         f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. By class "
-        "(median over the class' failures, table above): "
+        "(medians, failed / isolated runs, table above): "
         + ("; ".join(summary) if summary else "none")
-        + ". A fault whose residual shift is well below the designed change leaves the yaw CUSUMs (PSA1 needs "
-        "a1 & a3, every column needs one Leu row) short of their threshold within the 30 s window; when the "
-        "command u crosses the fixed value v in the window (v = 0 for a loss; the DTVSC command chatters), the "
-        "fault's effect v - u changes sign and the yaw CUSUM alarms both ways. The directional isolator "
-        "(running mean of the residual direction) isolates these runs."
+        + ". Reading: a main-propeller loss moves r_psa,1 but r_psa,3 by well under the designed change, so a1 "
+        "alarms without a3 and the PSA1 pattern (a1 & a3) is incomplete in the 30 s window; in the tunnel "
+        "classes the DTVSC command chatters, so the fault's effect v - u spends part of the window with the "
+        "other sign, more in the failed runs than in the isolated ones, and with a smaller mean, so the yaw "
+        "CUSUM alarms both ways (both Leu rows) or the wrong way (partner). The directional isolator (running "
+        "mean of the residual direction) isolates these runs."
     )
     rates_out: dict[str, Any] = dict(table_4_4_rates(faulty)) | {f"fail_{k}": float(v) for k, v in fails.items()}
     rates_out["summary"] = "; ".join(summary)
