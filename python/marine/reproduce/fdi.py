@@ -58,6 +58,71 @@ THRESHOLD_FRACTIONS = (0.2, 0.3, 0.4, 0.5)
 
 ALARM_NAMES = ("PSA1", "PSA2", "PSA3", "Leu1", "Leu2")
 
+#: Thruster channel names of the campaign trajectories (thesis numbering 1-6).
+THRUSTER_NAMES = ("port_main", "starboard_main", "bow_tunnel", "aft_tunnel", "bow_azimuth", "aft_azimuth")
+
+#: Seconds before the onset over which the pre-fault thrust and residual means are taken.
+PRE_FAULT_S = 30.0
+
+
+def failure_category(bits: int) -> str:
+    """Why a decided Table 4.4 alarm vector (bits ``PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2``) is not
+    its thruster's column: ``no PSA group`` (the parity alarms form no Table 4.3 pattern), ``both Leu``,
+    ``no Leu`` or ``partner`` (one Leu row, the pair partner's)."""
+    psa, leu = bits & 7, (bits >> 3) & 3
+    if psa not in (1, 2, 4):
+        return "no PSA group"
+    return {3: "both Leu", 0: "no Leu"}.get(leu, "partner")
+
+
+def failure_evidence(df: pd.DataFrame, design: dict[str, Any], only_failed: bool = False) -> pd.DataFrame:
+    """Measured evidence for the runs on thrusters 1-4 (``isolated``: whether Table 4.4, normalised
+    reading, isolates the run; ``only_failed``: the others only), from the same run with c0 kept: the
+    faulty thruster's actual thrust before the onset (mean over :data:`PRE_FAULT_S`), the fault's effect
+    ``v - u`` in the chain's window (``v`` = 0 for a loss, the stall thrust otherwise; ``u`` the
+    command): its mean and the share of the window in which it has the other sign, and the change of
+    each residual's mean from before the onset to the window, in units of its designed sigma (the
+    CUSUMs are designed for a change of nu / sigma)."""
+    f14 = df[df["thruster"].between(0, 3)]
+    if only_failed:
+        f14 = f14[f14["table_isolated_normalised"] != f14["thruster"]]
+    h = float(design["h"])
+    rows = []
+    for _, row in f14.iterrows():
+        thr = int(row["thruster"])
+        stall = None if row["kind"] == "loss" else float(row["stall_value"])
+        tr, out = fdi.campaign_run(int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, design=design)
+        t = tr["t"].to_numpy()
+        t_alarm = float(out["t_fault"]) + float(out["detection_delay"])
+        pre = (t >= float(out["t_fault"]) - PRE_FAULT_S) & (t < float(out["t_fault"]))
+        win = (t >= t_alarm) & (t < t_alarm + int(design["window"]) * h)
+        name = THRUSTER_NAMES[thr]
+        effect = (0.0 if stall is None else stall) - tr[f"f_cmd_{name}"].to_numpy()[win]
+        shift = {}
+        for j, c in enumerate(("x", "y", "n")):
+            r = tr[f"ctrl_r_psa_{c}"].to_numpy()
+            shift[f"shift_r{j + 1}"] = (float(np.mean(r[win])) - float(np.mean(r[pre]))) / float(design["psa"][j][1])
+        r = tr["ctrl_r_lue_r"].to_numpy()
+        shift["shift_leu"] = (float(np.mean(r[win])) - float(np.mean(r[pre]))) / float(design["leu"][1])
+        rows.append(
+            {
+                "thruster": thr,
+                "kind": row["kind"],
+                "stall_value": row["stall_value"],
+                "category": failure_category(int(row["table_alm_normalised"])),
+                "f_pre": float(np.mean(tr[f"f_{name}"].to_numpy()[pre])),
+                "isolated": bool(row["table_isolated_normalised"] == row["thruster"]),
+                "effect_mean": float(np.mean(effect)),
+                "effect_other_sign": float(np.mean(np.sign(effect) == -np.sign(np.mean(effect)))),
+                **shift,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def _class_label(kind: str, stall: float) -> str:
+    return "loss" if kind == "loss" else f"stall {stall / 1e3:+.1f} kN"
+
 
 def alarm_text(bits: int) -> str:
     """The alarm vector coded as ``PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2`` as text."""
@@ -300,7 +365,7 @@ def _law_comparison(report: Report, df: pd.DataFrame, seeds: int) -> None:
     )
 
 
-def _table_4_4_section(report: Report, df: pd.DataFrame) -> dict[str, float]:
+def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> dict[str, Any]:
     """Table 4.4 per fault class in both Leu readings, and what the failures look like."""
     faulty = df[df["thruster"] >= 0]
     rows = []
@@ -351,20 +416,86 @@ def _table_4_4_section(report: Report, df: pd.DataFrame) -> dict[str, float]:
         caption="Isolation per fault class (thesis numbering)",
     )
     fails = table_4_4_failures(faulty)
+    ev = failure_evidence(faulty, design)
+    nu_sigma = [float(design["psa"][j][2] / design["psa"][j][1]) for j in range(3)]
+    nu_leu = float(design["leu"][2] / design["leu"][1])
+    ev_rows = []
+    summary = []
+
+    def med(g: pd.DataFrame, k: str, scale: float = 1.0) -> str:
+        return "-" if g.empty else f"{float(np.median(np.abs(g[k]))) / scale:.2f}"
+
+    for key, g in ev.groupby(["thruster", "kind", ev["stall_value"].fillna(0.0)], sort=True):
+        thr, kind, stall = cast("tuple[int, str, float]", key)
+        bad, ok = g[~g["isolated"]], g[g["isolated"]]
+        if bad.empty:
+            continue
+        cat_text = ", ".join(f"{n} {c}" for c, n in bad["category"].value_counts().items())
+        pair = {
+            k: f"{med(bad, k, sc)} / {med(ok, k, sc)}"
+            for k, sc in (
+                ("f_pre", 1e3),
+                ("shift_r1", 1.0),
+                ("shift_r3", 1.0),
+                ("shift_leu", 1.0),
+                ("effect_mean", 1e3),
+                ("effect_other_sign", 0.01),
+            )
+        }
+        ev_rows.append([int(thr) + 1, _class_label(kind, stall), f"{len(bad)} of {len(g)}", cat_text, *pair.values()])
+        summary.append(
+            f"thruster {int(thr) + 1} {_class_label(kind, stall)}: {len(bad)} of {len(g)} ({cat_text}; failed / "
+            f"isolated runs: shift of r_psa,1 {pair['shift_r1']}, r_psa,3 {pair['shift_r3']}, r_Lue "
+            f"{pair['shift_leu']} sigma against the designed {nu_sigma[2]:.1f} / {nu_leu:.1f}; |v - u| "
+            f"{pair['effect_mean']} kN, of the other sign {pair['effect_other_sign']} % of the window)"
+        )
+    if ev_rows:
+        report.table(
+            [
+                "thruster",
+                "fault",
+                "not isolated",
+                "why (decided alarm vector)",
+                "|thrust| before onset [kN]",
+                "|shift r_psa,1| / sigma",
+                "|shift r_psa,3| / sigma",
+                "|shift r_Lue| / sigma",
+                "|mean v - u| in the window [kN]",
+                "v - u of the other sign [% of the window]",
+            ],
+            ev_rows,
+            caption="Measured evidence per fault class with runs that Table 4.4 (normalised) does not isolate, from "
+            "the same runs with c0 kept; each cell: median over the failed / the isolated runs of the class. Shift "
+            f"= mean in the chain's window minus mean over the {PRE_FAULT_S:g} s before the onset, in units of the "
+            f"designed sigma; the CUSUMs are designed for a change of nu = "
+            f"{', '.join(f'{v:.1f}' for v in nu_sigma)} sigma (r_psa,1-3) and {nu_leu:.1f} sigma (r_Lue). v - u is "
+            "the fault's effect on the thrust (v = 0 for a loss, the stall thrust otherwise; u the command)",
+        )
     report.text(
         f"Of {fails['runs']} faults on thrusters 1-4, {fails['failed']} are not isolated by Table 4.4 (normalised): "
         f"{fails['no_psa_group']} without a Table 4.3 parity pattern in the window, {fails['both_leu']} with both "
         f"Leu rows, {fails['no_leu']} without a Leu row, {fails['partner']} pointing at the partner; "
-        f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. Why: (1) a "
-        "main propeller carries about 31 kN under c0 in this sea and acts at a 5 m arm, so its loss changes r_psa,3 "
-        "by about 5 m x 31 kN / a = 0.8 MN m s, i.e. about 1 sigma (sigma 0.79 MN m s), against the CUSUM's "
-        "4-sigma design change: the yaw alarms that PSA1 (a1 & a3) and Leu need do not come within 30 s. "
-        "(2) The DTVSC tunnel command chatters (between about -15 and +90 kN within a few seconds), so a "
-        "loss f = -u changes sign inside the window and the yaw CUSUM alarms both ways: a sign test, in "
-        "either reading, cannot give one Leu row. The directional isolator (running mean of the residual "
-        "direction) isolates these runs."
+        f"{fails['main_losses']} of them are main-propeller losses and {fails['tunnels']} tunnel faults. By class "
+        "(medians, failed / isolated runs, table above): "
+        + ("; ".join(summary) if summary else "none")
+        + ". Reading: a main-propeller loss moves r_psa,1 but r_psa,3 by well under the designed change, so a1 "
+        "alarms without a3 and the PSA1 pattern (a1 & a3) is incomplete in the 30 s window; in the tunnel "
+        "classes the DTVSC command chatters, so the fault's effect v - u spends part of the window with the "
+        "other sign, more in the failed runs than in the isolated ones, and with a smaller mean, so the yaw "
+        "CUSUM alarms both ways (both Leu rows) or the wrong way (partner). The directional isolator (running "
+        "mean of the residual direction) isolates these runs."
     )
-    return table_4_4_rates(faulty) | {f"fail_{k}": float(v) for k, v in fails.items()}
+    rates_out: dict[str, Any] = dict(table_4_4_rates(faulty)) | {f"fail_{k}": float(v) for k, v in fails.items()}
+    rates_out["summary"] = "; ".join(summary)
+    f14 = faulty[faulty["thruster"].between(0, 3)]
+    partner = f14[f14["table_isolated_sign"] == (f14["thruster"] ^ 1)]
+    sign_parts = []
+    for key, g in partner.groupby(["thruster", "kind", partner["stall_value"].fillna(0.0)], sort=True):
+        thr, kind, stall = cast("tuple[int, str, float]", key)
+        sign_parts.append(f"thruster {int(thr) + 1} {_class_label(kind, stall)} {len(g)}")
+    rates_out["sign_partner"] = len(partner)
+    rates_out["sign_summary"] = ", ".join(sign_parts) if sign_parts else "none"
+    return rates_out
 
 
 def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any]) -> tuple[float, float]:
@@ -496,7 +627,7 @@ def run(report: Report) -> None:
     det = float(faulty["detected"].mean())
     iso14 = float(faulty[faulty["thruster"] <= 3]["isolated_correct"].mean())
     iso56 = float(faulty[faulty["thruster"] >= 4]["isolated_correct"].mean())
-    rates = _table_4_4_section(report, df)
+    rates = _table_4_4_section(report, df, design)
     fa_rate, fa_design = _false_alarm_section(report, df, design)
     hours = float(df["monitored"].sum()) / 3600.0
     ok = faulty[faulty["isolated_correct"]]
@@ -541,9 +672,9 @@ def run(report: Report) -> None:
         tol=100 * (1 - TABLE_4_4_TARGET),
         because=(
             f"{int(rates['fail_failed'])} of {int(rates['fail_runs'])} runs decide on an alarm vector outside "
-            f"the table: {int(rates['fail_main_losses'])} main-propeller losses (yaw change ~1 sigma of r_psa,3, "
-            f"no a3/Leu alarm in 30 s), {int(rates['fail_tunnels'])} tunnel faults (loss under a chattering "
-            "command changes sign in the window: both Leu rows); see the Table 4.4 section"
+            f"the table ({int(rates['fail_no_psa_group'])} no PSA group, {int(rates['fail_both_leu'])} both Leu rows, "
+            f"{int(rates['fail_no_leu'])} no Leu row, {int(rates['fail_partner'])} partner); by class: "
+            f"{rates['summary']} (measured in the Table 4.4 section)"
         ),
     )
     report.compare(
@@ -554,9 +685,10 @@ def run(report: Report) -> None:
         "%",
         tol=100 * (1 - TABLE_4_4_TARGET),
         because=(
-            "Leu1/Leu2 as up/down alarms are a sign test: Table 4.4 holds for f1, f2 < 0 and f3, f4 > 0 only; "
-            "the tunnels push to starboard here (loss f < 0) and the +35 % stalls have f > 0 on the mains, "
-            "so those classes point at the partner (Table 4.4 section)"
+            f"Leu1/Leu2 as up/down alarms are a sign test: Table 4.4 holds for f1, f2 < 0 and f3, f4 > 0 only; "
+            f"{int(rates['sign_partner'])} of {int(rates['fail_runs'])} runs point at the pair partner, by class: "
+            f"{rates['sign_summary']} (the tunnels push to starboard here, so a loss has f < 0, and the +35 % "
+            "stalls have f > 0 on the mains)"
         ),
     )
     report.compare(
