@@ -1,7 +1,7 @@
 """The scenario file reference, generated from the pydantic models of every scenario kind.
 
-The kinds are read from :data:`marine.runners.KINDS`; the model of a kind is the
-:class:`marine.config.ConfigModel` subclass whose ``kind`` field is ``Literal[kind]``. Every
+The kinds are read from :data:`marine.kinds.KINDS`; the model of a kind is its ``scenario``
+(the :class:`marine.config.ConfigModel` whose ``kind`` field is ``Literal[kind]``). Every
 field of every (nested) section becomes one table row: key, type, default, range (from the
 field's constraints), unit (from its description or its ``_deg``/``_hz`` suffix) and description.
 """
@@ -36,23 +36,10 @@ def _config_model() -> type[BaseModel]:
 
 
 def scenario_models() -> dict[str, type[BaseModel]]:
-    """kind -> its top-level model, for every kind in :data:`marine.runners.KINDS`."""
-    from marine.runners import KINDS
+    """kind -> its top-level model, for every kind in :data:`marine.kinds.KINDS`."""
+    from marine.kinds import KINDS
 
-    out: dict[str, type[BaseModel]] = {}
-    for kind, spec in KINDS.items():
-        runner_module = importlib.import_module(spec.split(":")[0])
-        candidates = []
-        for cls in _all_subclasses(_config_model()):
-            f = cls.model_fields.get("kind")
-            if f is not None and get_origin(f.annotation) is Literal and get_args(f.annotation) == (kind,):
-                candidates.append(cls)
-        in_runner = [c for c in candidates if getattr(runner_module, c.__name__, None) is c]
-        chosen = in_runner or candidates
-        if len(set(chosen)) != 1:
-            raise RuntimeError(f"scenario kind {kind!r}: expected one model with kind: Literal[{kind!r}], got {chosen}")
-        out[kind] = chosen[0]
-    return out
+    return {name: kind.scenario for name, kind in KINDS.items()}
 
 
 def sweep_model() -> type[BaseModel]:
@@ -370,7 +357,7 @@ def render() -> str:
         "# Scenario file reference",
         "",
         "Generated at build time from the pydantic models of the scenario kinds registered in "
-        "`marine.runners.KINDS` (the table of each section follows its model, so it cannot drift). "
+        "`marine.kinds.KINDS` (the table of each section follows its model, so it cannot drift). "
         "A scenario file is TOML; its top-level `kind` selects the model. Unknown keys are errors, "
         "NaN and infinity are refused, and every error names the key path, the value and what was "
         "expected. Units are SI and angles radians, except in keys ending `_deg`.",

@@ -28,6 +28,7 @@ zig-zag results and plots; a sweep batch runs all its cases in one Rust call (ra
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -40,10 +41,8 @@ from pydantic import Field, model_validator
 from marine import _core
 from marine._core import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
 from marine.config import ConfigModel, pair, validate
-from marine.results import Result
-from marine.runners import RunResult
-from marine.sweep.engine import RunOutput
-from marine.sweep.spec import RunSpec, apply_overrides
+from marine.metrics import declare, pick
+from marine.results import Result, RunOutput, RunResult
 
 __all__ = [
     "FILTERS",
@@ -64,19 +63,20 @@ __all__ = [
 
 FILTERS = ("none", "notch", "adaptive_notch", "ekf")
 
-#: metrics of one run, in order (rad, rad/s; omega in rad/s)
-METRICS = (
-    "rms_heading_error",
-    "rms_rudder",
-    "rms_rudder_rate",
-    "max_rudder",
-    "rms_estimate_error",
-    "std_psi_w",
-    "course_change_overshoot",
-    "omega_e_peak",
-    "omega_hat_final",
-    "nomoto_k",
-    "nomoto_t",
+#: metrics of one run over ``t >= t_metrics``, for ``marine run`` and ``marine sweep`` alike
+#: (``marine_core::course::run::AutopilotRun::metrics``)
+METRICS = declare(
+    ("rms_heading_error", "rad", "RMS heading error psi_d - psi"),
+    ("rms_rudder", "rad", "RMS rudder angle"),
+    ("rms_rudder_rate", "rad/s", "RMS rudder rate"),
+    ("max_rudder", "rad", "peak |rudder angle|"),
+    ("rms_estimate_error", "rad", "RMS error of the filtered heading against the low-frequency heading"),
+    ("std_psi_w", "rad", "standard deviation of the wave-frequency yaw"),
+    ("course_change_overshoot", "rad", "overshoot of the course change"),
+    ("omega_e_peak", "rad/s", "peak encounter frequency of the yaw motion"),
+    ("omega_hat_final", "rad/s", "final online estimate of the encounter frequency"),
+    ("nomoto_k", "1/s", "Nomoto gain K the controller and the filter were designed on"),
+    ("nomoto_t", "s", "Nomoto time constant T"),
 )
 
 
@@ -273,27 +273,23 @@ def _series(o: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_batch(
-    scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
+    scenarios: Sequence[AutopilotScenario], seeds: Sequence[int], record: Sequence[bool], threads: int, decimate: int
 ) -> list[RunOutput]:
     """Metrics of every run of a batch, computed in one Rust call on ``threads`` threads.
 
     Parameters
     ----------
-    scenario : the ``autopilot`` scenario dict (without ``[sweep]``)
-    runs : run specs; ``RunSpec.params`` override scenario keys, ``RunSpec.seed`` seeds the waves
-        and the compass noise (the scenario's ``run.seed`` is ignored in a sweep)
+    scenarios : one validated scenario per run (the sweep's values applied)
+    seeds : seed of the waves and the compass noise of each run (the scenario's ``run.seed`` is
+        ignored in a sweep)
+    record : per run, whether its time series are returned (every ``decimate``-th step)
     threads : rayon threads
-    keep : run indices whose time series are returned (every ``decimate``-th step)
     decimate : decimation of the kept time series
     """
-    cfgs = []
-    for r in runs:
-        sc = validate_scenario(apply_overrides(scenario, r.params, create=True))
-        cfgs.append(core_config(sc, decimate if r.index in keep else 0))
-    outs = _core.autopilot_batch(cfgs, [r.seed for r in runs], threads)
+    cfgs = [core_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
+    outs = _core.autopilot_batch(cfgs, list(seeds), threads)
     return [
-        RunOutput({k: float(o["metrics"][k]) for k in METRICS}, _series(o) if r.index in keep else None)
-        for r, o in zip(runs, outs, strict=True)
+        RunOutput(pick(o["metrics"], METRICS), _series(o) if rec else None) for rec, o in zip(record, outs, strict=True)
     ]
 
 
@@ -415,15 +411,16 @@ def _plots(title: str, ts: dict[str, npt.NDArray[np.float64]], zz: dict[str, Zig
     return files
 
 
-def check(data: dict[str, Any], seed: int | None, source: str) -> None:
-    """``marine validate``: validate the file and build the core configuration, without simulating."""
-    sc = validate_scenario(data)
+def check(sc: AutopilotScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: build the core configuration of a validated scenario, without simulating."""
     core_config(sc, sc.run.decimate)
 
 
-def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
-    """``marine run`` for an ``autopilot`` file: recorded run, filter comparison, zig-zags, plots."""
-    sc = validate_scenario(data)
+def run(sc: AutopilotScenario, out: Path, seed: int | None, source: str) -> RunResult:
+    """``marine run`` for an ``autopilot`` file: recorded run, filter comparison, zig-zags, plots.
+
+    The summary is :data:`METRICS` (as in a sweep) followed by the zig-zag numbers of the naval
+    vessel (``zigzag_<test>_overshoot1_deg``, ``..._overshoot2_deg``, ``..._period``)."""
     sd = sc.run.seed if seed is None else seed
     main = _core.autopilot_run(core_config(sc, sc.run.decimate), sd)
     ts = _series(main)
@@ -447,7 +444,7 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
                 time_constant=sc.rudder.time_constant,
                 decimate=max(1, round(0.5 / sc.zigzag.dt)),
             )
-    summary = {k: float(main["metrics"][k]) for k in METRICS}
+    summary = pick(main["metrics"], METRICS)
     for name, z in zz.items():
         ov = list(z["overshoots"]) + [math.nan, math.nan]
         summary[f"zigzag_{name}_overshoot1_deg"] = math.degrees(ov[0])

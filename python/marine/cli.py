@@ -261,13 +261,14 @@ def capability(
     """Static DP capability polars (intact, single failures, worst single failure) and a report;
     with --time-domain also closed-loop limits per direction, both polars on one plot, footprints."""
     from marine.capability import run_capability, write_capability_report
-    from marine.config import load_toml
-    from marine.runners import resolve_scenario
+    from marine.capability.model import CapabilityScenario
+    from marine.config import load_toml, resolve_scenario, validate
 
     path = resolve_scenario(vessel)
     data = load_toml(path)
     title = str(data.get("title") or path.stem)
-    res = run_capability(data, failures=failures, source=str(path), threads=threads)
+    sc = validate(CapabilityScenario, data, source=str(path))  # once: both analyses take the model
+    res = run_capability(sc, failures=failures, source=str(path), threads=threads)
     files = write_capability_report(res, out, title)
     _say(f"wrote {len(files)} files to {out}")
     _say(f"  intact: min level {res.intact.min():.2f}; worst single failure: min {res.worst_single.min():.2f}", "")
@@ -277,8 +278,6 @@ def capability(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from marine.capability import run_time_domain, write_time_domain_report
-    from marine.capability.model import CapabilityScenario
-    from marine.config import validate
 
     seed_list = list(range(1, seeds + 1)) if seeds is not None else None
     with Progress(
@@ -296,10 +295,9 @@ def capability(
             bar.update(task, completed=done, total=total)
 
         td = run_time_domain(
-            data, source=str(path), threads=threads, direction_step_deg=step_deg, seeds=seed_list, progress=progress
+            sc, source=str(path), threads=threads, direction_step_deg=step_deg, seeds=seed_list, progress=progress
         )
-    limit = validate(CapabilityScenario, data, source=str(path)).time_domain.radius_limit
-    files = write_time_domain_report(td, out, title, limit)
+    files = write_time_domain_report(td, out, title, sc.time_domain.radius_limit)
     _say(f"wrote {len(files)} time-domain files to {out}")
     _say(f"  time domain: min level {td.level.min():.2f}; time-domain/static ratio min {np.nanmin(td.ratio):.2f}", "")
 

@@ -32,6 +32,7 @@ The built-in environment stands for wind, drift and current as eq (4.3)-(4.4) de
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -51,14 +52,13 @@ from marine.config import (
     validate,
 )
 from marine.errors import ConfigError, NumericalError
-from marine.metrics import dp_metrics
-from marine.runners import RunResult
+from marine.metrics import declare, pick
+from marine.results import RunOutput, RunResult
 from marine.sim import BasicEnvironment, Pid, SensorSpec, SimResult, simulate
-from marine.sweep.engine import RunOutput
-from marine.sweep.spec import RunSpec, apply_overrides
 from marine.vessels import Thrusters, Vessel3, thrusters_for
 
 __all__ = [
+    "METRICS",
     "SWEEP_METRICS",
     "DpScenario",
     "build",
@@ -451,44 +451,65 @@ def validate_scenario(data: dict[str, Any]) -> DpScenario:
     return validate(DpScenario, data)
 
 
-#: Metrics of one run in a sweep (``marine_core::batch::DP_METRIC_NAMES``; SI, rad).
+#: Metrics of one run over ``[min(duration / 2, 200 s), duration]``, for ``marine run`` and
+#: ``marine sweep`` alike: ``marine_core::batch::DpRunMetrics`` (order of ``_core.DP_METRIC_NAMES``).
+METRICS = declare(
+    ("ise_north", "m^2", "ISE of the north error, 1/(tf - t0) int e^2 dt (thesis Ch. 5)"),
+    ("ise_east", "m^2", "ISE of the east error"),
+    ("ise_psi", "rad^2", "ISE of the heading error (wrapped to (-pi, pi])"),
+    ("rms_north", "m", "RMS north error"),
+    ("rms_east", "m", "RMS east error"),
+    ("rms_psi", "rad", "RMS heading error"),
+    ("max_excursion", "m", "largest horizontal distance to the set-point"),
+    ("max_heading_error", "rad", "largest |heading error|"),
+    ("rms_thrust", "N", "RMS delivered thrust over thrusters and rows"),
+    ("max_thrust_ratio", "1", "largest |delivered thrust| / rating (1 = at a limit)"),
+)
+
+#: Names of :data:`METRICS` (``marine_core::batch::DP_METRIC_NAMES``).
 SWEEP_METRICS: tuple[str, ...] = tuple(_core.DP_METRIC_NAMES)
 
 
+def _simulate_jobs(
+    scenarios: Sequence[DpScenario],
+    seeds: Sequence[int],
+    record: Sequence[bool],
+    threads: int,
+    source: str | None = None,
+) -> list[dict[str, Any]]:
+    """One core DP job per scenario (simulation and :data:`METRICS` in Rust, GIL released)."""
+    jobs = []
+    for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
+        args, kwargs = _parts(sc, seed, source)
+        jobs.append(_core.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
+    return _core.simulate_dp_batch(jobs, threads)
+
+
 def run_batch(
-    scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
+    scenarios: Sequence[DpScenario], seeds: Sequence[int], record: Sequence[bool], threads: int, decimate: int
 ) -> list[RunOutput]:
     """Metrics of every run of a ``dp`` sweep batch, simulated in one Rust call on ``threads`` threads.
 
     Parameters
     ----------
-    scenario : the ``dp`` scenario dict (without ``[sweep]``)
-    runs : run specs; ``RunSpec.params`` override scenario keys, ``RunSpec.seed`` is the run's
-        root seed (the scenario's ``run.seed`` is ignored in a sweep)
+    scenarios : one validated scenario per run (the sweep's values applied)
+    seeds : root seed of each run (the scenario's ``run.seed`` is ignored in a sweep)
+    record : per run, whether its trajectory is returned (every ``decimate``-th recorded row)
     threads : rayon threads (the GIL is released)
-    keep : run indices whose trajectory is returned (every ``decimate``-th recorded row)
     decimate : decimation of the returned time series (on top of ``run.decimate``)
 
     Returns
     -------
     list of RunOutput
-        metrics :data:`SWEEP_METRICS` over ``[min(duration/2, 200 s), duration]``: ISE (m^2, rad^2),
-        RMS errors (m, rad), max excursion (m), max heading error (rad), RMS delivered thrust (N),
-        peak thrust / rating (-).
+        :data:`METRICS` over ``[min(duration/2, 200 s), duration]``.
     """
-    jobs = []
-    for r in runs:
-        sc = validate_scenario(apply_overrides(scenario, r.params, create=True))
-        args, kwargs = _parts(sc, r.seed)
-        jobs.append(_core.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=r.index in keep))
-    outs = _core.simulate_dp_batch(jobs, threads)
     res = []
-    for o in outs:
+    for o in _simulate_jobs(scenarios, seeds, record, threads):
         ts = None
         if "data" in o:
             data = np.asarray(o["data"])[::decimate]
             ts = {n: data[:, j] for j, n in enumerate(o["names"])}
-        res.append(RunOutput({k: float(o[k]) for k in SWEEP_METRICS}, ts))
+        res.append(RunOutput(pick(o, METRICS), ts))
     return res
 
 
@@ -548,18 +569,21 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     return files
 
 
-def check(data: dict[str, Any], seed: int | None, source: str) -> None:
-    """``marine validate``: validate and build every model object (vessel, thrusters, controller,
-    environment, sensors) without simulating."""
-    sc = validate(DpScenario, data, source=source)
+def check(sc: DpScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: build every model object (vessel, thrusters, controller, environment,
+    sensors) of a validated scenario without simulating."""
     _parts(sc, sc.run.seed if seed is None else seed, source)
 
 
-def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
-    """Validate a ``dp`` scenario, simulate, write tables, plots and ``summary.md`` into ``out``."""
-    sc = validate(DpScenario, data, source=source)
+def run(sc: DpScenario, out: Path, seed: int | None, source: str) -> RunResult:
+    """Simulate a validated ``dp`` scenario, write tables, plots and ``summary.md`` into ``out``.
+
+    The run is the sweep's job (one core call: trajectory and :data:`METRICS`), so a sweep run
+    with the same values and seed reports the same numbers.
+    """
     s = sc.run.seed if seed is None else seed
-    res = build(sc, s, source)
+    o = _simulate_jobs([sc], [s], [True], 1, source)[0]
+    res = SimResult(tuple(o["names"]), np.asarray(o["data"]))
     out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
     if sc.output.parquet:
@@ -569,9 +593,7 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
     if sc.output.plots:
         files.extend(_plots(res, out, sc.title))
     t_settle = metric_window_start(sc)
-    m = dp_metrics(dict(res), t0=t_settle)
-    thrust_cols = [n for n in res.names if n.startswith("f_") and not n.startswith("f_cmd_")]
-    m["rms_thrust_kN"] = float(np.sqrt(np.mean(np.square(np.stack([res[n] for n in thrust_cols]))))) / 1e3
+    m = pick(o, METRICS)
     bad = [k for k, v in m.items() if not math.isfinite(v)]
     if bad:
         raise NumericalError(
@@ -586,10 +608,10 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
         "",
         f"Metrics from t = {t_settle:g} s (ISE = 1/(tf - t0) int e^2 dt, thesis Ch. 5):",
         "",
-        "| metric | value |",
-        "|---|---|",
+        "| metric | value | unit |",
+        "|---|---|---|",
     ]
-    lines += [f"| {k} | {v:.6g} |" for k, v in m.items()]
+    lines += [f"| {d.name} | {m[d.name]:.6g} | {d.unit} |" for d in METRICS]
     lines += ["", "Files: " + ", ".join(f"`{f.name}`" for f in files), ""]
     p = out / "summary.md"
     p.write_text("\n".join(lines), encoding="utf-8")

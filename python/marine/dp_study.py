@@ -23,6 +23,7 @@ another choice there is a :class:`~marine.errors.ConfigError` naming the field.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -34,23 +35,23 @@ from pydantic import Field, model_validator
 
 from marine import _core
 from marine.config import ConfigModel, validate
-from marine.runners import RunResult
-from marine.sweep.engine import RunOutput
-from marine.sweep.spec import RunSpec, apply_overrides
+from marine.metrics import declare
+from marine.results import RunOutput, RunResult
 
 __all__ = ["METRICS", "DpStudyScenario", "check", "run", "run_batch", "simulate", "validate_scenario"]
 
 _F64 = npt.NDArray[np.float64]
 
-#: Metrics of one run over ``[t_metrics, duration]`` (m^2, rad^2; m; rad).
-METRICS = (
-    "ise_north",
-    "ise_east",
-    "ise_psi",
-    "final_error_north",
-    "final_error_east",
-    "final_error_psi",
-    "max_excursion",
+#: Metrics of one run over ``[t_metrics, duration]`` (errors set-point - LF pose, heading wrapped),
+#: for ``marine run`` and ``marine sweep`` alike (:func:`_metrics`).
+METRICS = declare(
+    ("ise_north", "m^2", "ISE of the north error, 1/(tf - t0) int e^2 dt (thesis Ch. 5)"),
+    ("final_error_north", "m", "north error at the last row"),
+    ("ise_east", "m^2", "ISE of the east error"),
+    ("final_error_east", "m", "east error at the last row"),
+    ("ise_psi", "rad^2", "ISE of the heading error"),
+    ("final_error_psi", "rad", "heading error at the last row"),
+    ("max_excursion", "m", "largest horizontal distance to the set-point"),
 )
 
 
@@ -178,14 +179,13 @@ def _metrics(tr: dict[str, _F64], t_metrics: float) -> dict[str, float]:
     return out
 
 
-def check(data: dict[str, Any], seed: int | None, source: str) -> None:
-    """``marine validate``: the file's sections and the combination of its DP system choices."""
-    validate_scenario(data)
+def check(sc: DpStudyScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: nothing beyond the validation of the file's sections and of the
+    combination of its DP system choices (done by the model)."""
 
 
-def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
+def run(sc: DpStudyScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run`` for a ``dp_study`` file: the trajectory table and the metrics."""
-    sc = validate_scenario(data)
     tr = simulate(sc, seed)
     m = _metrics(tr, sc.study.t_metrics)
     out.mkdir(parents=True, exist_ok=True)
@@ -211,14 +211,13 @@ def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunRe
 
 
 def run_batch(
-    scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
+    scenarios: Sequence[DpStudyScenario], seeds: Sequence[int], record: Sequence[bool], threads: int, decimate: int
 ) -> list[RunOutput]:
-    """``marine sweep``: one core run per run spec (``RunSpec.params`` override scenario keys,
-    ``RunSpec.seed`` is the run's seed); ``threads`` is unused (each run is one core call)."""
+    """``marine sweep``: one core run per scenario with its seed; ``threads`` is unused (each run
+    is one core call)."""
     outs = []
-    for r in runs:
-        sc = validate_scenario(apply_overrides(scenario, r.params, create=True))
-        tr = simulate(sc, r.seed)
-        series = {k: v[::decimate] for k, v in tr.items()} if r.index in keep else None
+    for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
+        tr = simulate(sc, seed)
+        series = {k: v[::decimate] for k, v in tr.items()} if rec else None
         outs.append(RunOutput(_metrics(tr, sc.study.t_metrics), series))
     return outs

@@ -22,6 +22,7 @@ bit-identical for any thread count, and run ``i`` depends only on its parameters
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -32,12 +33,11 @@ from pydantic import Field, model_validator
 
 from marine import _core
 from marine.config import MAX_STEPS, SEED_MAX, ConfigModel, check_steps, validate
+from marine.metrics import declare, pick
+from marine.results import RunOutput, RunResult
 from marine.rolldamp import LAWS, StudyConfig
-from marine.runners import RunResult
-from marine.sweep.engine import RunOutput
-from marine.sweep.spec import RunSpec, apply_overrides
 
-__all__ = ["FinRudderScenario", "check", "run", "run_batch", "validate_scenario"]
+__all__ = ["METRICS", "FinRudderScenario", "check", "run", "run_batch", "validate_scenario"]
 
 
 class RunTimes(ConfigModel):
@@ -130,19 +130,21 @@ def study_config(sc: FinRudderScenario, record_every: int) -> dict[str, Any]:
     return cfg.to_dict()
 
 
-_METRICS = (
-    "rsr_phi",
-    "rsr_p",
-    "rms_phi",
-    "rms_phi_open",
-    "rms_p",
-    "rms_p_open",
-    "max_rudder_angle",
-    "max_rudder_rate",
-    "max_fin_force",
-    "max_fin_force_rate",
-    "target_rms_phi",
-    "omega_e",
+#: Metrics of one run over ``[t_on, duration]`` (``marine_core::studies::fin_rudder_batch::BatchMetrics``),
+#: for ``marine run`` and ``marine sweep`` alike.
+METRICS = declare(
+    ("rsr_phi", "%", "roll reduction RSR of roll (eq 3.86)"),
+    ("rsr_p", "%", "RSR of roll rate"),
+    ("rms_phi", "rad", "controlled roll RMS"),
+    ("rms_phi_open", "rad", "uncontrolled roll RMS (same seed)"),
+    ("rms_p", "rad/s", "controlled roll-rate RMS"),
+    ("rms_p_open", "rad/s", "uncontrolled roll-rate RMS"),
+    ("max_rudder_angle", "rad", "peak |rudder angle|"),
+    ("max_rudder_rate", "rad/s", "peak |rudder rate|"),
+    ("max_fin_force", "N", "peak |fin force| N_fins"),
+    ("max_fin_force_rate", "N/s", "peak |fin force rate|"),
+    ("target_rms_phi", "rad", "RAO-model roll RMS the disturbance is tuned to"),
+    ("omega_e", "rad/s", "encounter frequency of the spectral peak"),
 )
 
 
@@ -166,45 +168,36 @@ def _series(s: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_batch(
-    scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
+    scenarios: Sequence[FinRudderScenario], seeds: Sequence[int], record: Sequence[bool], threads: int, decimate: int
 ) -> list[RunOutput]:
     """Metrics of every run of a batch, computed in one Rust call on ``threads`` threads.
 
     Parameters
     ----------
-    scenario : the ``fin_rudder`` scenario dict (without ``[sweep]``)
-    runs : run specs; ``RunSpec.params`` override scenario keys, ``RunSpec.seed`` is the
-        disturbance seed (the scenario's ``run.seed`` is ignored in a sweep)
+    scenarios : one validated scenario per run (the sweep's values applied)
+    seeds : disturbance seed of each run (the scenario's ``run.seed`` is ignored in a sweep)
+    record : per run, whether its controlled run is recorded (every ``decimate``-th step)
     threads : rayon threads
-    keep : run indices whose controlled run is recorded (every ``decimate``-th step)
     decimate : decimation of the recorded time series
     """
-    cfgs, laws, seeds = [], [], []
-    for r in runs:
-        sc = validate_scenario(apply_overrides(scenario, r.params, create=True))
-        cfgs.append(study_config(sc, decimate if r.index in keep else 0))
-        laws.append(LAWS.index(sc.controller.type))
-        seeds.append(r.seed)
-    outs = _core.rolldamp_batch(cfgs, laws, seeds, threads)
-    return [
-        RunOutput({k: float(o[k]) for k in _METRICS}, _series(o["series"]) if "series" in o else None) for o in outs
-    ]
+    cfgs = [study_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
+    laws = [LAWS.index(sc.controller.type) for sc in scenarios]
+    outs = _core.rolldamp_batch(cfgs, laws, list(seeds), threads)
+    return [RunOutput(pick(o, METRICS), _series(o["series"]) if "series" in o else None) for o in outs]
 
 
-def check(data: dict[str, Any], seed: int | None, source: str) -> None:
-    """``marine validate``: validate the file and build the run's configuration, without simulating."""
-    sc = validate(FinRudderScenario, data, source=source)
+def check(sc: FinRudderScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: build the run's configuration of a validated scenario, without simulating."""
     study_config(sc, sc.run.decimate)
 
 
-def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
+def run(sc: FinRudderScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run`` for a ``fin_rudder`` file: recorded run (Parquet) and a Markdown summary."""
-    sc = validate(FinRudderScenario, data, source=source)
     sd = sc.run.seed if seed is None else seed
     o = _core.rolldamp_batch([study_config(sc, sc.run.decimate)], [LAWS.index(sc.controller.type)], [sd], 2)[0]
     ts = out / "fin_rudder_timeseries.parquet"
     pq.write_table(pa.table(_series(o["series"])), ts)
-    summary = {k: float(o[k]) for k in _METRICS}
+    summary = pick(o, METRICS)
     md = out / "summary.md"
     lines = [
         f"# {sc.title or Path(source).stem}",

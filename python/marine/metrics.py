@@ -3,22 +3,53 @@
 * ISE (thesis Ch. 5): ``1/(t_f - t_0) int e(t)^2 dt`` (trapezoidal rule);
 * RMS; roll reduction RR = RSR (eq 3.86) ``100 (1 - rms(controlled)/rms(uncontrolled))`` %;
 * maximum horizontal excursion from the set-point.
+
+:class:`Metric` declares a number a scenario kind reports per run (name, unit, meaning); each kind
+declares its tuple once, next to the code that computes it, and ``marine run`` and ``marine sweep``
+both report it (:mod:`marine.kinds`).
 """
 
 from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from marine import _core
 
-__all__ = ["dp_metrics", "ise", "max_excursion", "rms", "roll_reduction", "rsr"]
+__all__ = ["Metric", "declare", "dp_metrics", "ise", "max_excursion", "pick", "rms", "roll_reduction", "rsr"]
 
 _F = npt.NDArray[np.float64]
 
 
 def _a(x: npt.ArrayLike) -> _F:
     return np.ascontiguousarray(x, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One number a scenario kind reports per run: name, SI unit (``"1"`` for a ratio or a count,
+    ``"%"``; ``"deg"`` only for names ending ``_deg``) and what it is."""
+
+    name: str
+    unit: str
+    description: str
+    #: reported only when the scenario asks for it (e.g. capability's time-domain limits)
+    optional: bool = False
+
+
+def declare(*rows: tuple[str, str, str] | tuple[str, str, str, bool]) -> tuple[Metric, ...]:
+    """Metric declarations from ``(name, unit, description[, optional])`` rows."""
+    return tuple(Metric(*r) for r in rows)
+
+
+def pick(values: Mapping[str, Any], declared: tuple[Metric, ...]) -> dict[str, float]:
+    """The declared metrics, in declaration order and as floats, from a mapping that holds them
+    (an optional metric absent from ``values`` is left out)."""
+    return {m.name: float(values[m.name]) for m in declared if not (m.optional and m.name not in values)}
 
 
 def ise(t: npt.ArrayLike, e: npt.ArrayLike) -> float:
@@ -60,7 +91,9 @@ def max_excursion(
 
 
 def dp_metrics(channels: dict[str, _F], t0: float = 0.0) -> dict[str, float]:
-    """DP metrics of a simulation result from ``t0`` (s) on.
+    """DP metrics of a simulation result from ``t0`` (s) on (a helper for a :class:`~marine.sim.SimResult`;
+    ``marine run`` and ``marine sweep`` report the core's ``DP_METRIC_NAMES`` of the run instead,
+    :data:`marine.dp_runner.METRICS`).
 
     Parameters
     ----------

@@ -18,12 +18,14 @@ Examples
 from __future__ import annotations
 
 import html
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["Result", "frame_html", "plot_frame"]
+__all__ = ["Result", "RunOutput", "RunResult", "frame_html", "plot_frame"]
 
 #: Rows shown by the Jupyter display (head and tail).
 HTML_ROWS = 10
@@ -85,3 +87,21 @@ class Result:
 
     def _repr_html_(self) -> str:
         return frame_html(type(self).__name__, self.summary(), self.to_pandas())
+
+
+@dataclass
+class RunResult:
+    """What ``marine run`` wrote: the output folder, its files and the run's metrics (the kind's
+    :attr:`marine.kinds.Kind.metrics`, then any run-only numbers)."""
+
+    out: Path
+    files: list[Path] = field(default_factory=list)
+    summary: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class RunOutput:
+    """What one run of a sweep batch returns: the kind's metrics, optional decimated time series."""
+
+    metrics: dict[str, float]
+    timeseries: dict[str, Any] | None = None

@@ -1,10 +1,10 @@
-"""Scenario kinds and their runners (``marine run``, ``marine validate``).
+"""``marine run`` and ``marine validate`` of a scenario file, and the output folder of a run.
 
-A scenario file's top-level ``kind`` selects a runner ``run(data, out, seed, source)``; each
-runner validates its own sections (see :mod:`marine.config`) and writes its results (Parquet/CSV
-tables, PNG plots, a Markdown summary) into ``out``. Runners are imported lazily. Each kind also
-has ``check(data, seed, source)``: validation plus the construction of every model object (the
-Rust constructors check their own invariants) without simulating.
+A scenario file's top-level ``kind`` selects its :class:`marine.kinds.Kind`; the kind validates the
+file into its model (:meth:`~marine.kinds.Kind.validate`), then ``run(scenario, out, seed, source)``
+writes its results (Parquet/CSV tables, PNG plots, a Markdown summary) into ``out``, and
+``check(scenario, seed, source)`` builds every model object (the Rust constructors check their own
+invariants) without simulating.
 
 Results are written into a temporary sibling folder of ``out`` and renamed to ``out`` when the run
 has finished (:func:`staged_output`): a refused or failed run leaves nothing behind, a killed run
@@ -16,21 +16,21 @@ complete.
 from __future__ import annotations
 
 import errno
-import importlib
 import os
 import shutil
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, cast
+from typing import Any
 
+from marine import kinds
 from marine.config import bundled_scenarios, load_toml, resolve_scenario
 from marine.errors import ConfigError
+from marine.kinds import KINDS, Kind
+from marine.results import RunResult
 
 __all__ = [
-    "CHECKS",
     "KINDS",
     "RunResult",
     "bundled_scenarios",
@@ -41,66 +41,29 @@ __all__ = [
     "staged_output",
 ]
 
-#: kind -> "module:function"
-KINDS: dict[str, str] = {
-    "waves": "marine.waves_runner:run",
-    "capability": "marine.capability.sweep:run",
-    "dp": "marine.dp_runner:run",
-    "dp_study": "marine.dp_study:run",
-    "fin_rudder": "marine.fin_rudder:run",
-    "autopilot": "marine.autopilot:run",
-}
 
-#: kind -> "module:function" of the check without simulation (``marine validate``)
-CHECKS: dict[str, str] = {k: v.removesuffix(":run") + ":check" for k, v in KINDS.items()}
-
-
-@dataclass
-class RunResult:
-    """What a runner wrote."""
-
-    out: Path
-    files: list[Path] = field(default_factory=list)
-    summary: dict[str, float] = field(default_factory=dict)
-
-
-class _Runner(Protocol):
-    def __call__(self, data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult: ...
-
-
-class _Check(Protocol):
-    def __call__(self, data: dict[str, Any], seed: int | None, source: str) -> None: ...
-
-
-def _load(name_or_path: str) -> tuple[Path, dict[str, Any], str]:
+def _load(name_or_path: str) -> tuple[Path, Kind[Any], dict[str, Any]]:
+    """The file, its kind and its contents (without ``[sweep]``)."""
     path = resolve_scenario(name_or_path)
     data = load_toml(path)
     data.pop("sweep", None)  # a [sweep] table is for `marine sweep`; one run ignores it
-    kind = data.get("kind")
-    if not isinstance(kind, str) or kind not in KINDS:
-        raise ConfigError(f"kind: expected one of {sorted(KINDS)}, got {kind!r} (in {path})")
-    return path, data, kind
-
-
-def _function(spec: str) -> Any:
-    mod_name, func = spec.split(":")
-    return getattr(importlib.import_module(mod_name), func)
+    return path, kinds.get(data.get("kind"), path), data
 
 
 def check_scenario(name_or_path: str, seed: int | None = None) -> str:
     """Validate a scenario file and build its models without simulating; returns its kind."""
-    path, data, kind = _load(name_or_path)
-    cast(_Check, _function(CHECKS[kind]))(data, seed, str(path))
-    return kind
+    path, kind, data = _load(name_or_path)
+    kind.check(kind.validate(data, str(path)), seed, str(path))
+    return kind.name
 
 
 def run_scenario(name_or_path: str, out: Path, seed: int | None = None, force: bool = False) -> RunResult:
-    """Load, validate and run a scenario file; results go into ``out`` (see :func:`staged_output`)."""
-    path, data, kind = _load(name_or_path)
-    runner = cast(_Runner, _function(KINDS[kind]))
+    """Load, validate and run a scenario file; results go into ``out`` (see :func:`staged_output`:
+    ``out`` is checked before the file's sections are)."""
+    path, kind, data = _load(name_or_path)
     out = Path(out)
     with staged_output(out, force) as tmp:
-        res = runner(data, tmp, seed, str(path))
+        res = kind.run(kind.validate(data, str(path)), tmp, seed, str(path))
     return RunResult(out=out, files=[out / f.relative_to(tmp) for f in res.files], summary=res.summary)
 
 

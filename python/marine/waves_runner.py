@@ -23,9 +23,23 @@ from pydantic import Field, model_validator
 from marine import waves
 from marine.config import MAX_WAVE_WORK, ConfigModel, RunSection, WaveSection, validate
 from marine.errors import ConfigError, NumericalError
-from marine.runners import RunResult
+from marine.metrics import declare
+from marine.results import RunResult
 
-__all__ = ["ProbeSection", "WavesScenario", "check", "run"]
+__all__ = ["METRICS", "ProbeSection", "WavesScenario", "check", "run", "validate_scenario"]
+
+#: What ``marine run`` reports of a synthesised sea state (the kind has no sweeps).
+METRICS = declare(
+    ("hs_record", "m", "Hs = 4 std of the recorded elevation"),
+    ("hs_spectrum", "m", "Hm0 = 4 sqrt(m0) of the target spectrum"),
+    ("hs_components", "m", "Hs of the synthesised components, 4 sqrt(sum a_i^2 / 2)"),
+    ("tz_spectrum", "s", "zero-crossing period of the spectrum, 2 pi sqrt(m0 / m2)"),
+    ("tp_spectrum", "s", "peak period of the spectrum"),
+    ("t1_spectrum", "s", "mean period of the spectrum, 2 pi m0 / m1"),
+    ("wmo_code", "1", "WMO sea-state code of hs_spectrum (Table 2.2)"),
+    ("n_components", "1", "number of synthesised components"),
+    ("tz_record", "s", "mean zero up-crossing period of the record (absent without an up-crossing)", True),
+)
 
 
 class ProbeSection(ConfigModel):
@@ -72,9 +86,8 @@ def _zero_upcrossing_period(e: np.ndarray, dt: float) -> float | None:
 
 
 def _prepare(
-    data: dict[str, Any], seed: int | None, source: str
+    sc: WavesScenario, seed: int | None, source: str
 ) -> tuple[WavesScenario, int, waves.Spectrum, waves.WaveField]:
-    sc = validate(WavesScenario, data, source=source)
     sd = sc.run.seed if seed is None else seed
     spec = waves.spectrum_from_config(sc.wave)
     if spec is None:
@@ -103,20 +116,26 @@ def _prepare(
     return sc, sd, spec, field
 
 
-def check(data: dict[str, Any], seed: int | None, source: str) -> None:
-    """``marine validate``: validate, build the spectrum and the wave field, without synthesising."""
-    _prepare(data, seed, source)
+def validate_scenario(data: dict[str, Any]) -> WavesScenario:
+    """Validates a ``waves`` scenario dict; errors name the key path."""
+    return validate(WavesScenario, data)
 
 
-def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
-    """Validate ``data``, synthesise the sea state, write tables, plots and a summary into ``out``."""
+def check(sc: WavesScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: build the spectrum and the wave field of a validated scenario, without
+    synthesising."""
+    _prepare(sc, seed, source)
+
+
+def run(sc: WavesScenario, out: Path, seed: int | None, source: str) -> RunResult:
+    """Synthesise the sea state of a validated scenario, write tables, plots and a summary into ``out``."""
     import pyarrow as pa
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
     from matplotlib.figure import Figure
     from scipy import signal
 
-    sc, seed, spec, field = _prepare(data, seed, source)
+    sc, seed, spec, field = _prepare(sc, seed, source)
     dt, duration = sc.run.dt, sc.run.duration
     n = int(math.floor(duration / dt + 1e-9)) + 1
     course = math.radians(sc.probe.heading_deg)

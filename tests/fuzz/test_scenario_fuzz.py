@@ -114,21 +114,10 @@ def _cheap(name: str, data: dict[str, Any]) -> dict[str, Any] | None:
 
 
 def _schemas() -> dict[str, dict[str, Any]]:
-    from marine.autopilot import AutopilotScenario
-    from marine.capability.model import CapabilityScenario
-    from marine.dp_runner import DpScenario
-    from marine.dp_study import DpStudyScenario
-    from marine.fin_rudder import FinRudderScenario
-    from marine.waves_runner import WavesScenario
+    """The JSON schema of every registered kind's scenario model (``marine.kinds``)."""
+    from marine.kinds import KINDS
 
-    return {
-        "dp": DpScenario.model_json_schema(),
-        "dp_study": DpStudyScenario.model_json_schema(),
-        "waves": WavesScenario.model_json_schema(),
-        "fin_rudder": FinRudderScenario.model_json_schema(),
-        "capability": CapabilityScenario.model_json_schema(),
-        "autopilot": AutopilotScenario.model_json_schema(),
-    }
+    return {name: kind.scenario.model_json_schema() for name, kind in KINDS.items()}
 
 
 SCHEMAS = _schemas()
@@ -423,10 +412,11 @@ def _settings(n: int) -> Any:
 
 
 def test_every_kind_is_fuzzed() -> None:
-    # a kind without its schema here would get no schema-driven mutations
-    from marine.runners import KINDS
+    # schema-driven mutations start from a base of the same kind: a kind without one is not fuzzed
+    from marine.kinds import KINDS
 
     assert set(SCHEMAS) == set(KINDS)
+    assert {d.get("kind") for d in BASES.values()} >= set(KINDS)
 
 
 def test_fuzz_seed_is_printed(capsys: pytest.CaptureFixture[str]) -> None:

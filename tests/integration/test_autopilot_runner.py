@@ -8,9 +8,10 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from marine import ConfigError
-from marine.runners import KINDS, bundled_scenarios, run_scenario
-from marine.sweep.engine import BATCH_KINDS, load_results, run_sweep
+from marine import ConfigError, autopilot
+from marine.kinds import KINDS, SWEEP_KINDS
+from marine.runners import bundled_scenarios, run_scenario
+from marine.sweep.engine import load_results, run_sweep
 
 SHORT = """
 kind = "autopilot"
@@ -38,8 +39,8 @@ timeseries_decimate = 20
 
 
 def test_kind_is_registered_and_bundled() -> None:
-    assert KINDS["autopilot"] == "marine.autopilot:run"
-    assert BATCH_KINDS["autopilot"] == "marine.autopilot:run_batch"
+    assert KINDS["autopilot"].run is autopilot.run
+    assert SWEEP_KINDS["autopilot"].run_batch is autopilot.run_batch
     assert "autopilot_naval_course_keeping" in bundled_scenarios()
 
 

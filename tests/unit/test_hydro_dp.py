@@ -110,7 +110,7 @@ def test_bad_imported_vessel_names_the_field(edit: Any, needle: str) -> None:
     data = copy.deepcopy(_scenario())
     edit(data)
     with pytest.raises(ConfigError) as exc:
-        check(data, None, str(SCENARIO))  # what `marine validate` runs
+        check(validate_scenario(data), None, str(SCENARIO))  # what `marine validate` runs
     assert needle in str(exc.value)
 
 

@@ -11,8 +11,16 @@ import numpy as np
 import pytest
 
 import marine
-from marine.dp_runner import run
-from marine.runners import KINDS, bundled_scenarios, run_scenario
+from marine import dp_runner
+from marine.kinds import KINDS
+from marine.results import RunResult
+from marine.runners import bundled_scenarios, run_scenario
+
+
+def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
+    """What `marine run` does with a ``dp`` file's contents: validate, then run the model."""
+    kind = KINDS["dp"]
+    return kind.run(kind.validate(data, source), out, seed, source)
 
 
 def _base() -> dict[str, Any]:
@@ -22,7 +30,7 @@ def _base() -> dict[str, Any]:
 
 
 def test_kind_registered() -> None:
-    assert KINDS["dp"] == "marine.dp_runner:run"
+    assert KINDS["dp"].run is dp_runner.run
 
 
 @pytest.mark.parametrize(

@@ -42,6 +42,18 @@ def test_run_seed_is_splitmix64_of_the_stream() -> None:
         assert run_seed(12345, i) == splitmix64_reference(12345, i)
 
 
+def test_sweep_seeds_are_the_core_rule() -> None:
+    # one rule, in Rust: the sweep's seeds are marine._core.run_seed, and they equal SplitMix64
+    # written from its definition, wrapping at 2**64 included
+    assert run_seed is marine._core.run_seed
+    for root in (0, 1, 7, 20130121, 2**63, 2**64 - 1):
+        sweep, _ = parse_sweep(scen(n_runs=40, root_seed=root))
+        runs = expand(sweep, root, [0, 1, 2, 39])
+        assert [r.seed for r in runs] == [splitmix64_reference(root, i) for i in (0, 1, 2, 39)]
+    with pytest.raises(marine.ConfigError, match=r"root_seed: expected an integer in \[0, 18446744073709551615\]"):
+        run_seed(-1, 0)
+
+
 @pytest.mark.parametrize(
     ("sweep", "needle"),
     [

@@ -1,7 +1,9 @@
-//! Explicit rayon thread pools for batches of independent runs.
+//! Explicit rayon thread pools for batches of independent runs, and the seed of each run.
 //!
 //! Every batch in the crate (sweeps, studies, campaigns) runs its jobs on a pool built here and
-//! collects the results in job order, so its output does not depend on the thread count.
+//! collects the results in job order, so its output does not depend on the thread count. Run
+//! `i` of a batch with root seed `r` draws from [`run_seed`]`(r, i)`, the one seed rule of the
+//! project (`marine.sweep` and the FDI campaign call it through `marine._core.run_seed`).
 
 use crate::error::{MarineError, Result};
 
@@ -21,8 +23,26 @@ pub fn pool(threads: usize) -> Result<rayon::ThreadPool> {
         .map_err(|e| MarineError::config("threads", threads, format!("a buildable thread pool ({e})")))
 }
 
+/// Seed of run `index` of a batch with root seed `root`: the SplitMix64 finaliser of
+/// `root + (index + 1) * 0x9E3779B97F4A7C15` (wrapping), i.e. output `index` of Vigna's SplitMix64
+/// generator started at state `root`. A run's seed depends only on `(root, index)`, so any run
+/// can be re-run alone.
+pub fn run_seed(root: u64, index: u64) -> u64 {
+    let mut z = root.wrapping_add(index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn run_seed_matches_the_splitmix64_reference_values() {
+        // SplitMix64 with state 0 (Vigna's reference): first outputs 0xE220A8397B1DCDAF, 0x6E789E6AA1B965F4
+        assert_eq!(super::run_seed(0, 0), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(super::run_seed(0, 1), 0x6E78_9E6A_A1B9_65F4);
+    }
+
     #[test]
     fn pool_has_the_asked_threads_and_zero_is_an_error() {
         assert_eq!(super::pool(3).unwrap().current_num_threads(), 3);

@@ -243,6 +243,7 @@ named!(
     rho,
     rho_a,
     rho_slack,
+    root_seed,
     rudder,
     s,
     s_elev,

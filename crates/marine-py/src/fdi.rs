@@ -824,15 +824,6 @@ fn fdi_campaign_run<'py>(
     Ok((cols, d))
 }
 
-/// SplitMix64 run seed of the campaign (`master + (index + 1) * golden`, then the finaliser).
-#[pyfunction]
-fn fdi_campaign_seed(
-    #[pyo3(from_py_with = crate::convert::arg::master)] master: u64,
-    #[pyo3(from_py_with = crate::convert::arg::index)] index: u64,
-) -> u64 {
-    camp::run_seed(master, index)
-}
-
 /// Stall thrust (N) of thruster `i` at `fraction` of its rating.
 #[pyfunction]
 fn fdi_stall_value(
@@ -868,7 +859,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fdi_campaign_design, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_seed, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
     Ok(())
 }

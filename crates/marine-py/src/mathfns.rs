@@ -1,13 +1,24 @@
-//! Bindings of `marine_core::{math, kinematics, integrate}`.
+//! Bindings of `marine_core::{math, kinematics, integrate, parallel}`.
 
 use marine_core::caps;
-use marine_core::{kinematics, math};
+use marine_core::{kinematics, math, parallel};
 use nalgebra::{DVector, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
+
+/// Seed of run `index` of a batch with root seed `root_seed` (both in [0, 2**64)): the SplitMix64
+/// finaliser of `root_seed + (index + 1) * 0x9E3779B97F4A7C15` (wrapping), the one seed rule of
+/// `marine.sweep` and the FDI campaign.
+#[pyfunction]
+fn run_seed(
+    #[pyo3(from_py_with = crate::convert::arg::root_seed)] root_seed: u64,
+    #[pyo3(from_py_with = crate::convert::arg::index)] index: u64,
+) -> u64 {
+    parallel::run_seed(root_seed, index)
+}
 
 /// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).
 #[pyfunction]
@@ -135,6 +146,7 @@ fn integrate_linear<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run_seed, m)?)?;
     m.add_function(wrap_pyfunction!(ssa, m)?)?;
     m.add_function(wrap_pyfunction!(rzyx, m)?)?;
     m.add_function(wrap_pyfunction!(tzyx, m)?)?;

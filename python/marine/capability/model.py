@@ -350,7 +350,7 @@ class TimeDomainSection(ConfigModel):
     jonswap_gamma: float = Field(3.3, ge=1, le=20)
     wf_std_per_hs: triple = (0.1, 0.1, 0.002)
     wf_lambda: float = Field(0.1, gt=0)
-    in_sweep: bool = Field(False, description="add the time-domain limits to the sweep metrics")
+    in_sweep: bool = Field(False, description="add the time-domain limits to the metrics (marine run and marine sweep)")
 
     @model_validator(mode="after")
     def _grid(self) -> TimeDomainSection:

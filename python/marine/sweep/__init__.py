@@ -5,12 +5,11 @@ See :mod:`marine.sweep.spec` for the ``[sweep]`` table and :func:`run_sweep` for
 
 from __future__ import annotations
 
-from marine.sweep.engine import BATCH_KINDS, RunOutput, SweepResult, load_results, run_sweep
+from marine.sweep.engine import RunOutput, SweepResult, load_results, run_sweep
 from marine.sweep.spec import RunSpec, SweepSection, apply_overrides, expand, parse_sweep, run_seed
 from marine.sweep.store import SweepIOError, SweepLockedError
 
 __all__ = [
-    "BATCH_KINDS",
     "RunOutput",
     "RunSpec",
     "SweepIOError",

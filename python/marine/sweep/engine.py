@@ -15,20 +15,20 @@
 
 from __future__ import annotations
 
-import importlib
 import json
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, cast
+from typing import Any
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from marine.config import load_toml
+from marine import kinds
+from marine.config import load_toml, resolve_scenario, validate
 from marine.errors import ConfigError
-from marine.results import Result
+from marine.results import Result, RunOutput
 from marine.sweep.spec import (
     MAX_BATCH_SIZE,
     MAX_WORKERS,
@@ -44,50 +44,12 @@ from marine.sweep.store import SweepIOError, SweepLock, io_errors, remove_tempor
 #: s a Dask sweep waits with no worker at the scheduler before it fails (``no_worker_timeout``)
 NO_WORKER_TIMEOUT_S = 120.0
 
-__all__ = ["BATCH_KINDS", "RunOutput", "SweepResult", "batch_table", "load_results", "run_sweep"]
-
-#: scenario kind -> "module:function" implementing :class:`BatchFn`
-BATCH_KINDS: dict[str, str] = {
-    "capability": "marine.capability.sweep:run_batch",
-    "dp": "marine.dp_runner:run_batch",
-    "dp_study": "marine.dp_study:run_batch",
-    "fin_rudder": "marine.fin_rudder:run_batch",
-    "autopilot": "marine.autopilot:run_batch",
-}
+__all__ = ["RunOutput", "SweepResult", "batch_table", "load_results", "run_sweep"]
 
 
-@dataclass
-class RunOutput:
-    """What one run of a batch returns: scalar metrics, optional decimated time series."""
-
-    metrics: dict[str, float]
-    timeseries: dict[str, Any] | None = None
-
-
-class BatchFn(Protocol):
-    """``run_batch(scenario, runs, threads, keep, decimate) -> [RunOutput]`` (same order as runs)."""
-
-    def __call__(
-        self, scenario: dict[str, Any], runs: list[RunSpec], threads: int, keep: set[int], decimate: int
-    ) -> list[RunOutput]: ...
-
-
-def _batch_module(kind: str) -> tuple[Any, str]:
-    if kind not in BATCH_KINDS:
-        raise ConfigError(f"kind: expected a kind that supports sweeps {sorted(BATCH_KINDS)}, got {kind!r}")
-    mod, func = BATCH_KINDS[kind].split(":")
-    return importlib.import_module(mod), func
-
-
-def _batch_fn(kind: str) -> BatchFn:
-    mod, func = _batch_module(kind)
-    return cast(BatchFn, getattr(mod, func))
-
-
-def _validator(kind: str) -> Callable[[dict[str, Any]], object] | None:
-    """The kind's ``validate_scenario(data)`` if its batch module defines one."""
-    mod, _ = _batch_module(kind)
-    return cast(Callable[[dict[str, Any]], object] | None, getattr(mod, "validate_scenario", None))
+def _validator(kind: str) -> Callable[[dict[str, Any]], object]:
+    """The validation of a sweepable kind's scenario (a ConfigError for a kind without sweeps)."""
+    return kinds.get_sweepable(kind).validate
 
 
 def _version() -> str:
@@ -127,13 +89,16 @@ def _compute_batch(
     meta: dict[str, str],
 ) -> tuple[pa.Table, dict[int, dict[str, Any]]]:
     """Compute one batch (runs in a worker process or locally). Pure function of its arguments."""
-    from marine.config import validate
-
+    kind = kinds.get_sweepable(str(scenario["kind"]))
+    assert kind.run_batch is not None
     sweep = validate(SweepSection, sweep_data, prefix="sweep")
     runs = expand(sweep, root_seed, indices)
     keep = set(sweep.keep_timeseries) & set(indices)
-    base = {k: v for k, v in scenario.items() if k != "sweep"}  # runners validate the scenario without it
-    outputs = _batch_fn(str(scenario["kind"]))(base, runs, threads, keep, sweep.timeseries_decimate)
+    base = {k: v for k, v in scenario.items() if k != "sweep"}  # the kind's model has no [sweep]
+    scenarios = [kind.validate(apply_overrides(base, r.params, create=True)) for r in runs]
+    outputs = kind.run_batch(
+        scenarios, [r.seed for r in runs], [r.index in keep for r in runs], threads, sweep.timeseries_decimate
+    )
     if len(outputs) != len(runs):
         raise ConfigError(f"run_batch: expected {len(runs)} outputs, got {len(outputs)}")
     ts = {r.index: o.timeseries for r, o in zip(runs, outputs, strict=True) if o.timeseries is not None}
@@ -277,8 +242,6 @@ def _check_args(workers: int, bs: int, n_runs: int, only: list[int] | None) -> N
 def _validate_runs(data: dict[str, Any], sweep: SweepSection, root: int, indices: list[int]) -> None:
     """Expand every run and validate its scenario: an invalid drawn value fails before any write."""
     validator = _validator(str(data.get("kind")))
-    if validator is None:
-        return
     base = {k: v for k, v in data.items() if k != "sweep"}
     for r in expand(sweep, root, indices):
         try:
@@ -329,8 +292,6 @@ def run_sweep(
     progress : callback ``(runs_done, runs_total)``
     no_worker_timeout : s; on Dask, fail if the scheduler has had no worker this long
     """
-    from marine.runners import resolve_scenario
-
     t0 = time.perf_counter()
     path = resolve_scenario(str(scenario))
     data = load_toml(path)

@@ -23,7 +23,9 @@ Semantics (documented choices):
   from its own generator ``numpy.random.Generator(PCG64(SeedSequence([root_seed, i, 0x5EED])))``,
   one draw per parameter in key order: a run's parameters depend only on ``(root_seed, i)``.
 * The simulation seed of run ``i`` is :func:`run_seed` ``(root_seed, i)`` (SplitMix64 of
-  ``root_seed + (i + 1) * 0x9E3779B97F4A7C15``), so any run can be re-run alone.
+  ``root_seed + (i + 1) * 0x9E3779B97F4A7C15``), so any run can be re-run alone. The rule is the
+  core's ``marine_core::parallel::run_seed`` (``marine._core.run_seed``), the one the FDI campaign
+  and every Rust batch use.
 
 Caps (checked when the table is validated, before anything is expanded, allocated or written;
 see ``docs/decisions/sweep.md``):
@@ -56,6 +58,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from marine._core import run_seed
 from marine.config import ConfigModel, validate
 from marine.errors import ConfigError
 
@@ -76,8 +79,6 @@ __all__ = [
     "sweep_hash",
 ]
 
-_MASK = (1 << 64) - 1
-
 #: most runs in one sweep (the expanded run list is held in memory: ~1 kB per run)
 MAX_RUNS = 1_000_000
 #: most runs per batch (one batch's outputs and table are held in memory at once)
@@ -92,14 +93,6 @@ MAX_KEEP_TIMESERIES = 1_000
 MAX_DECIMATE = 1_000_000
 #: most rayon threads (local) or Dask worker processes (``--workers``)
 MAX_WORKERS = 256
-
-
-def run_seed(root_seed: int, index: int) -> int:
-    """Simulation seed of run ``index``: SplitMix64 finaliser of ``root + (index + 1) * golden``."""
-    z = (root_seed + (index + 1) * 0x9E3779B97F4A7C15) & _MASK
-    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK
-    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK
-    return z ^ (z >> 31)
 
 
 class Uniform(ConfigModel):

@@ -8,7 +8,7 @@
 //! ([`run_campaign`]) is every thruster x {loss, stall at each level} x seeds, plus fault-free runs,
 //! each fault run simulated with and without reconfiguration, in parallel on an explicit rayon
 //! pool. Run `i` uses the seed [`run_seed`]`(master, i)` (SplitMix64 finaliser of
-//! `master + (i + 1) 0x9E3779B97F4A7C15`, the rule of `marine.sweep`), so a run depends only on
+//! `master + (i + 1) 0x9E3779B97F4A7C15`, the rule of every batch), so a run depends only on
 //! `(spec, i)` and the table is bit-identical for any number of threads.
 //!
 //! Choices (the thesis gives no campaign; DESIGN.md §4 "fdicamp"):
@@ -81,14 +81,8 @@ use crate::sim::{
 };
 use crate::vessel::Vessel3;
 
-/// SplitMix64 finaliser of `master + (index + 1) * 0x9E3779B97F4A7C15` (wrapping): the seed of run
-/// `index` (same rule as `marine.sweep.run_seed`).
-pub fn run_seed(master: u64, index: u64) -> u64 {
-    let mut z = master.wrapping_add(index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+/// The seed of run `index` of the campaign (the project's one seed rule, [`crate::parallel::run_seed`]).
+pub use crate::parallel::run_seed;
 
 /// DP law of the campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -1091,13 +1085,6 @@ pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn splitmix_matches_the_reference_values() {
-        // SplitMix64 with state 0 (Vigna's reference): first outputs 0xE220A8397B1DCDAF, 0x6E789E6AA1B965F4
-        assert_eq!(run_seed(0, 0), 0xE220_A839_7B1D_CDAF);
-        assert_eq!(run_seed(0, 1), 0x6E78_9E6A_A1B9_65F4);
-    }
 
     #[test]
     fn every_law_of_the_bank_meets_the_moderate_sea_within_limits() {
