@@ -117,7 +117,7 @@ def _schemas() -> dict[str, dict[str, Any]]:
     """The JSON schema of every registered kind's scenario model (``marine.kinds``)."""
     from marine.kinds import KINDS
 
-    return {name: kind.scenario.model_json_schema() for name, kind in KINDS.items()}
+    return {name: kind.schema() for name, kind in KINDS.items()}
 
 
 SCHEMAS = _schemas()

@@ -1,4 +1,4 @@
-"""The :class:`Kind` record of a scenario kind and its :class:`Metric` declarations.
+"""The :class:`Kind` record of a scenario kind (its metrics are :class:`marine.metrics.Metric` rows).
 
 This module imports nothing of the kinds themselves: the kind modules (``marine.kinds.dp``, ...)
 import it and their runner modules (``marine.dp_runner``, ...); no runner module imports
@@ -57,6 +57,10 @@ class Kind(Generic[S]):
     def validate(self, data: dict[str, Any], source: str | None = None) -> S:
         """The validated scenario (a :class:`~marine.errors.ConfigError` naming every bad key)."""
         return validate(self.scenario, data, source=source if self.source_in_errors else None)
+
+    def schema(self) -> dict[str, Any]:
+        """The JSON schema of :attr:`scenario` (what the scenario fuzz mutates)."""
+        return self.scenario.model_json_schema()
 
     @property
     def metric_names(self) -> tuple[str, ...]:
