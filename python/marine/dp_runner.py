@@ -476,13 +476,21 @@ def _simulate_jobs(
     record: Sequence[bool],
     threads: int,
     source: str | None = None,
-) -> list[dict[str, Any]]:
-    """One core DP job per scenario (simulation and :data:`METRICS` in Rust, GIL released)."""
+) -> list[tuple[dict[str, float], SimResult | None]]:
+    """One core DP job per scenario, simulated and reduced to :data:`METRICS` in Rust (GIL
+    released); per job its metrics and, if ``record``, its trajectory.
+
+    The core answers one dict per job (metric name -> value, ``names`` and ``data`` of a recorded
+    trajectory): this is the one place that reads it.
+    """
     jobs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
         args, kwargs = _parts(sc, seed, source)
         jobs.append(_core.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
-    return _core.simulate_dp_batch(jobs, threads)
+    return [
+        (pick(o, METRICS), SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None)
+        for o in _core.simulate_dp_batch(jobs, threads)
+    ]
 
 
 def run_batch(
@@ -504,12 +512,12 @@ def run_batch(
         :data:`METRICS` over ``[min(duration/2, 200 s), duration]``.
     """
     res = []
-    for o in _simulate_jobs(scenarios, seeds, record, threads):
+    for m, traj in _simulate_jobs(scenarios, seeds, record, threads):
         ts = None
-        if "data" in o:
-            data = np.asarray(o["data"])[::decimate]
-            ts = {n: data[:, j] for j, n in enumerate(o["names"])}
-        res.append(RunOutput(pick(o, METRICS), ts))
+        if traj is not None:
+            data = traj.data[::decimate]
+            ts = {n: data[:, j] for j, n in enumerate(traj.names)}
+        res.append(RunOutput(m, ts))
     return res
 
 
@@ -582,8 +590,8 @@ def run(sc: DpScenario, out: Path, seed: int | None, source: str) -> RunResult:
     with the same values and seed reports the same numbers.
     """
     s = sc.run.seed if seed is None else seed
-    o = _simulate_jobs([sc], [s], [True], 1, source)[0]
-    res = SimResult(tuple(o["names"]), np.asarray(o["data"]))
+    m, res = _simulate_jobs([sc], [s], [True], 1, source)[0]
+    assert res is not None  # recorded
     out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
     if sc.output.parquet:
@@ -593,7 +601,6 @@ def run(sc: DpScenario, out: Path, seed: int | None, source: str) -> RunResult:
     if sc.output.plots:
         files.extend(_plots(res, out, sc.title))
     t_settle = metric_window_start(sc)
-    m = pick(o, METRICS)
     bad = [k for k, v in m.items() if not math.isfinite(v)]
     if bad:
         raise NumericalError(

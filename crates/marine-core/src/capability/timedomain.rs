@@ -278,12 +278,10 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
     v[i] + (h - i as f64) * (v[i + 1] - v[i])
 }
 
-/// SplitMix64 finaliser, used to derive independent seeds of the stochastic inputs of a run.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+/// SplitMix64 of `z` (the project's seed rule, [`crate::parallel::run_seed`]`(z, 0)`), used to
+/// derive independent seeds of the stochastic inputs of a run.
+fn mix(z: u64) -> u64 {
+    crate::parallel::run_seed(z, 0)
 }
 
 /// The environment of one run (see the module documentation).
