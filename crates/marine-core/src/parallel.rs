@@ -1,9 +1,10 @@
 //! Explicit rayon thread pools for batches of independent runs, and the seed of each run.
 //!
 //! Every batch in the crate (sweeps, studies, campaigns) runs its jobs on a pool built here and
-//! collects the results in job order, so its output does not depend on the thread count. Run
-//! `i` of a batch with root seed `r` draws from [`run_seed`]`(r, i)`, the one seed rule of the
-//! project (`marine.sweep` and the FDI campaign call it through `marine._core.run_seed`).
+//! collects the results in job order, so its output does not depend on the thread count. Where a
+//! batch derives the seed of run `i` from a root seed `r`, it is [`run_seed`]`(r, i)`, the one
+//! seed rule of the project: the FDI campaign and the time-domain capability call it here,
+//! `marine.sweep` through `marine._core.run_seed`.
 
 use crate::error::{MarineError, Result};
 
