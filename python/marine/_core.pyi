@@ -811,6 +811,7 @@ def run_cs3_case(
     omega_i: float = 0.01,
     setting: str = "extension",
     slow_loads: bool = True,
+    qp_solver: str = "active_set",
 ) -> tuple[list[str], _F64]: ...
 def run_fullscale_case(
     vessel: str,
@@ -976,6 +977,74 @@ class QpAllocator:
     def alpha(self) -> _F64: ...
     def reset(self, alpha: _F64) -> None: ...
 
+_DpOut = tuple[_F64, _F64, _F64]
+
+@final
+class DpLoop:
+    def __new__(
+        cls,
+        vessel: str | Vessel3,
+        thrusters: Thrusters | None = None,
+        *,
+        control_dt: float,
+        law: str | Pid | None = None,
+        estimator: str | None = None,
+        allocation: str = "pinv",
+        reference_omega: float | None = None,
+        qp_solver: str = "active_set",
+        filter_time_constant: float = 10.0,
+        hs: float = 2.0,
+    ) -> DpLoop: ...
+    @staticmethod
+    def cs3_case(
+        case: int,
+        law: str,
+        *,
+        estimator: str | None = None,
+        allocation: str | None = None,
+        control_dt: float | None = None,
+        gains: str = "designed",
+        omega_v: float = 1.0,
+        surface_root: float = 0.0,
+        omega_i: float = 0.01,
+        setting: str = "extension",
+        qp_solver: str = "active_set",
+    ) -> DpLoop: ...
+    def step(
+        self,
+        eta_ref: _F64 | Sequence[float],
+        eta: _F64 | Sequence[float] | None = None,
+        nu: _F64 | Sequence[float] | None = None,
+        eta_m: _F64 | Sequence[float] | None = None,
+        eta_new: Sequence[bool] | None = None,
+    ) -> _DpOut: ...
+    def reset(self) -> None: ...
+    @property
+    def control_dt(self) -> float: ...
+    @property
+    def n_thrusters(self) -> int: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def estimator(self) -> str: ...
+    def log_names(self) -> list[str]: ...
+    def log(self) -> _F64: ...
+
+@final
+class DpLoopBatch:
+    def __new__(cls, dp_loop: DpLoop, n: int, *, threads: int = 1) -> DpLoopBatch: ...
+    @property
+    def n(self) -> int: ...
+    def step(
+        self,
+        eta_ref: _F64,
+        eta: _F64 | None = None,
+        nu: _F64 | None = None,
+        eta_m: _F64 | None = None,
+        eta_new: npt.NDArray[np.bool_] | None = None,
+    ) -> _DpOut: ...
+    def reset(self) -> None: ...
+
 _FixedStep = tuple[_F64, _F64, _F64, list[bool]]
 _FixedRun = tuple[_F64, _F64, _F64, npt.NDArray[np.bool_]]
 
@@ -996,6 +1065,7 @@ class FixedQpAllocator:
         max_iter: int = 50,
         tol: float = 1e-10,
         tol_gap: float = 1e-8,
+        solver: str | None = None,
     ) -> FixedQpAllocator: ...
     def allocate(self, tau: _F64) -> _FixedStep: ...
     def run(self, tau: _F64) -> _FixedRun: ...

@@ -13,7 +13,9 @@ the ``[system]`` choices. Sections (unknown keys are errors)::
     [system]  setting = "extension" | "thesis" (CyberShip 3: the preset the other keys override;
               "thesis" is ``Cs3Options::thesis``, docs/decisions/dp.md#dpthesis);
               estimator = "ekf" | "state"; law = "dtvsc" | "pid";
-              allocation = "dynamic" | "pinv" | "qp"; control_dt (s)
+              allocation = "dynamic" | "pinv" | "qp"; control_dt (s);
+              qp_solver = "active_set" | "clarabel" (allocation = "qp" only; default "active_set":
+              the dense active-set solver with Clarabel as its checked fallback)
     [system.dtvsc]  gains = "designed" | "fixed"; omega_v (rad/s), surface_root, omega_i (1/s^2)
     [sea]     full-scale vessels: hs (m), wind_speed (m/s), current_speed (m/s), free_azimuths
 
@@ -75,6 +77,7 @@ class SystemSection(ConfigModel):
     estimator: Literal["ekf", "state"] = "ekf"
     law: Literal["dtvsc", "pid"] = "dtvsc"
     allocation: Literal["dynamic", "pinv", "qp"] = "dynamic"
+    qp_solver: Literal["active_set", "clarabel"] = "active_set"
     control_dt: float = Field(default=0.1, gt=0.0, le=10.0)
     dtvsc: DtvscSection = DtvscSection()
 
@@ -98,6 +101,10 @@ class DpStudyScenario(ConfigModel):
         st, sy = self.study, self.system
         if st.t_metrics >= st.duration:
             raise ValueError(f"study.t_metrics: expected a time < duration = {st.duration} s, got {st.t_metrics}")
+        if "qp_solver" in sy.model_fields_set and sy.allocation != "qp":
+            raise ValueError(
+                f"system.qp_solver: a QP solver applies to allocation = 'qp' only, got allocation = {sy.allocation!r}"
+            )
         if st.vessel == "cybership3":
             if self.sea is not None:
                 raise ValueError("sea: the CyberShip 3 cases take their sea from Table 5.2 (remove [sea])")
@@ -146,6 +153,7 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
             omega_i=d.omega_i,
             setting=sy.setting,
             slow_loads=st.slow_loads,
+            qp_solver=sy.qp_solver,
         )
     else:
         sea = sc.sea or SeaSection()

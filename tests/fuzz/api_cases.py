@@ -318,6 +318,35 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "WaveField.sample": {"x": lambda: np.zeros(3), "t": lambda: np.zeros(3)},
     "gusting_wind": {"kind": lambda: "harris", "omega_max": lambda: 2.0, "omega_min": lambda: 0.1},
     "FinGeometry.lift": {"alpha": lambda: 0.1},
+    "DpLoop.__new__": {
+        "vessel": lambda: "supply",
+        "law": lambda: "pid",
+        "estimator": lambda: "state",
+        "allocation": lambda: "pinv",
+        "qp_solver": lambda: "active_set",
+    },
+    "DpLoop.cs3_case": {
+        "law": lambda: "dtvsc",
+        "estimator": lambda: "ekf",
+        "allocation": lambda: "dynamic",
+        "gains": lambda: "designed",
+        "setting": lambda: "extension",
+        "qp_solver": lambda: "active_set",
+    },
+    "DpLoop.step": {
+        "eta_ref": lambda: np.zeros(3),
+        "eta": lambda: np.array([1.0, -1.0, 0.1]),
+        "nu": lambda: np.zeros(3),
+        "eta_m": lambda: np.array([1.0, -1.0, 0.1]),
+        "eta_new": lambda: [True, True, True],
+    },
+    "DpLoopBatch.step": {
+        "eta_ref": lambda: np.zeros((4, 3)),
+        "eta": lambda: np.ones((4, 3)),
+        "nu": lambda: np.zeros((4, 3)),
+        "eta_m": lambda: np.ones((4, 3)),
+        "eta_new": lambda: np.ones((4, 3), dtype=bool),
+    },
 }
 for _t, _o in _MORE.items():
     OVERRIDES[_t] = {**OVERRIDES.get(_t, {}), **_o}
@@ -360,6 +389,8 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "WindLoadModel": lambda: c.WindLoadModel.isherwood(76.2, 18.8, 900.0, 300.0, 100.0, 100.0, 30.0, 2),
         "Vessel3": lambda: c.Vessel3.builtin("supply"),
         "VesselBatch": lambda: c.VesselBatch(c.Vessel3.builtin("supply"), 8),
+        "DpLoop": lambda: c.DpLoop("supply", control_dt=0.5, law="pid"),
+        "DpLoopBatch": lambda: c.DpLoopBatch(c.DpLoop("supply", control_dt=0.5, law="pid"), 4),
         "Thrusters": lambda: c.Thrusters.supply_table_4_1(0.0, 0.0),
         "Thruster": lambda: c.Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5, 1.0),
         "WaveSeries": lambda: field().time_series(0.5, 8, with_slope=True),

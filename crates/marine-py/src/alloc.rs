@@ -286,15 +286,7 @@ impl DynamicAllocator {
 
 /// QP solver by name: "active_set" (Clarabel as fallback) or "clarabel".
 fn qp_solver(name: &str) -> PyResult<QpSolver> {
-    match name {
-        "active_set" => Ok(QpSolver::ActiveSet),
-        "clarabel" => Ok(QpSolver::Clarabel),
-        other => Err(crate::errors::to_py_err(marine_core::MarineError::config(
-            "alloc.qp.solver",
-            other,
-            "\"active_set\" or \"clarabel\"",
-        ))),
-    }
+    QpSolver::parse("alloc.qp.solver", name).py()
 }
 
 /// Constrained QP allocation (active set, Clarabel fallback): thrust circles, azimuth rates, forbidden sectors, slack.
@@ -436,8 +428,9 @@ fn fixed_out_to_py<'py>(py: Python<'py>, o: &FixedQpOutput) -> PyResult<FixedSte
     ))
 }
 
-/// Constrained QP allocation (Clarabel) for fixed-direction thrusters `tau = T_bar u` (eq 4.6):
-/// box and rate limits, equality pairs (eq 4.7), slack.
+/// Constrained QP allocation for fixed-direction thrusters `tau = T_bar u` (eq 4.6): box and
+/// rate limits, equality pairs (eq 4.7), slack; `solver` "active_set" (default, Clarabel as
+/// fallback) or "clarabel".
 #[pyclass(module = "marine._core")]
 struct FixedQpAllocator {
     inner: CoreFixedQp,
@@ -447,7 +440,7 @@ struct FixedQpAllocator {
 #[pymethods]
 impl FixedQpAllocator {
     #[new]
-    #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8))]
+    #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
@@ -462,6 +455,7 @@ impl FixedQpAllocator {
         #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: u32,
         #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
         #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: f64,
+        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let t = dmat("t_bar", &t_bar)?;
         let n = t.ncols();
@@ -485,6 +479,7 @@ impl FixedQpAllocator {
         cfg.max_iter = max_iter;
         cfg.tol = tol;
         cfg.tol_gap = tol_gap;
+        cfg.solver = QpSolver::parse("alloc.fixed_qp.solver", solver.as_deref().unwrap_or("active_set")).py()?;
         Ok(Self { inner: CoreFixedQp::new(cfg).py()?, n })
     }
 

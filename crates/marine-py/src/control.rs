@@ -563,12 +563,13 @@ impl Pid {
 /// towards 45 deg; `gains = "fixed"` uses the 0.5 s surface (roots 0.5, 0.7). `setting =
 /// "thesis"`: the thesis' setting (`Cs3Options::thesis`: state feedback, reversible thrusters,
 /// environment along north, PID with reference feed-forward). `None` arguments take the setting's
-/// value; `slow_loads = false` switches the slowly varying (Gauss-Markov) loads off.
+/// value; `slow_loads = false` switches the slowly varying (Gauss-Markov) loads off; `qp_solver`
+/// ("active_set" or "clarabel") solves the `allocation = "qp"` problem.
 #[pyfunction]
 #[pyo3(signature = (
     case, law, seed, estimator = None, allocation = None, duration = 2000.0, control_dt = None,
     gains = "designed", omega_v = 1.0, surface_root = 0.0, omega_i = 0.01, setting = "extension",
-    slow_loads = true
+    slow_loads = true, qp_solver = "active_set"
 ))]
 #[allow(clippy::too_many_arguments)]
 fn run_cs3_case<'py>(
@@ -586,29 +587,23 @@ fn run_cs3_case<'py>(
     omega_i: f64,
     setting: &str,
     slow_loads: bool,
+    qp_solver: &str,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    use marine_core::studies::dp_cs3::{Cs3Options, DtvscDesign};
-    let dtvsc = match gains {
-        "designed" => Some(DtvscDesign { omega_v, surface_root, omega_i }),
-        "fixed" => None,
-        other => return Err(crate::errors::config_err("gains", other, "\"designed\" or \"fixed\"")),
-    };
-    let mut opts = match setting {
-        "extension" => Cs3Options::new(case, law, seed),
-        "thesis" => Cs3Options::thesis(case, law, seed),
-        other => return Err(crate::errors::config_err("setting", other, "\"extension\" or \"thesis\"")),
-    };
-    if let Some(e) = estimator {
-        e.clone_into(&mut opts.estimator);
-    }
-    if let Some(a) = allocation {
-        a.clone_into(&mut opts.allocation);
-    }
-    if let Some(h) = control_dt {
-        opts.control_dt = h;
-    }
+    let mut opts = crate::dpsystem::cs3_options(
+        case,
+        law,
+        seed,
+        estimator,
+        allocation,
+        control_dt,
+        gains,
+        omega_v,
+        surface_root,
+        omega_i,
+        setting,
+        qp_solver,
+    )?;
     opts.duration = duration;
-    opts.dtvsc = dtvsc;
     if !slow_loads {
         opts.bias_noise = [0.0; 3];
     }

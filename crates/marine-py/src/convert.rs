@@ -355,6 +355,31 @@ impl<'py, const N: usize> Arg<'py> for PerDof<N> {
     }
 }
 
+/// A finite 3-vector from a 1-D float64 array (read in place, no intermediate `Vec`: the
+/// per-step fast path) or any sequence of 3 floats; a wrong length or a non-finite entry is a
+/// `ConfigError` naming the argument (and the entry).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fast3(pub [f64; 3]);
+
+impl<'py> Arg<'py> for Fast3 {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let v: [f64; 3] = if let Ok(a) = ob.cast::<numpy::PyArray1<f64>>() {
+            let r = numpy::PyArrayMethods::try_readonly(a).map_err(|e| config_err(name, e, "a readable array"))?;
+            let view = r.as_array();
+            if view.len() != 3 {
+                return Err(config_err(name, format!("shape ({},)", view.len()), "shape (3,)"));
+            }
+            [view[0], view[1], view[2]]
+        } else {
+            <[f64; 3]>::extract_arg(name, ob)?
+        };
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(config_err(&format!("{name}[{i}]"), v[i], "a finite number"));
+        }
+        Ok(Self(v))
+    }
+}
+
 /// A 3-DOF gain given as one scalar (the same on every DOF), one value per DOF (a diagonal
 /// matrix) or a full 3 x 3 matrix (nested sequences or a 2-D array): the one rule for PID gains.
 #[derive(Debug, Clone, Copy, PartialEq)]

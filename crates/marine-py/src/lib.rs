@@ -18,6 +18,7 @@ mod alloc;
 mod capability;
 mod control;
 mod course;
+mod dpsystem;
 mod environment;
 mod estimate;
 mod fdi;
@@ -48,6 +49,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     weather::register(m)?;
     vessel::register(m)?;
     sim::register(m)?;
+    dpsystem::register(m)?;
     naval::register(m)?;
     rolldamp::register(m)?;
     rrd::register(m)?;

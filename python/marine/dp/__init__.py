@@ -3,6 +3,11 @@
 Each block is usable alone and vessel-independent: M, D, thruster positions and limits are
 parameters. Per-step work runs in Rust; batch ``run`` methods avoid Python loops.
 
+:class:`DpLoop` steps the whole assembled loop (reference -> estimator -> law -> allocation, built
+by the core's ``DpSystem::build`` as ``simulate`` and the ``dp_study`` kind build theirs) one
+control sample per call, with reused output arrays; :class:`DpLoopBatch` steps N copies held in
+numpy arrays per call.
+
 Example
 -------
 >>> import numpy as np
@@ -15,6 +20,7 @@ Example
 
 from __future__ import annotations
 
+from marine._core import DpLoop, DpLoopBatch
 from marine.dp.alloc import (
     AllocResult,
     AllocRun,
@@ -42,6 +48,8 @@ from marine.dp.ekf import Ekf, EkfRun, UpdateReport, chi2_quantile, discretise, 
 __all__ = [
     "AllocResult",
     "AllocRun",
+    "DpLoop",
+    "DpLoopBatch",
     "Dtvsc",
     "DtvscStep",
     "DynamicAllocator",

@@ -340,12 +340,14 @@ class FixedQpAllocator:
     w_thrust : weights on the normalised thrust u_i / max(|u_min,i|, |u_max,i|), shape (n,)
     w_change : weight on the change of normalised thrust between steps
     rho_slack, w_slack : 2-norm (exact penalty) and quadratic weights on the normalised slack
-    max_iter, tol, tol_gap : Clarabel iteration limit, feasibility and gap tolerances
+    max_iter, tol, tol_gap : iteration limit (of each solver), Clarabel feasibility and gap tolerances
+    solver : "active_set" (default: dense dual active-set method, Clarabel as checked fallback)
+        or "clarabel" (Clarabel only), as for :class:`QpAllocator`
 
     Raises
     ------
     ConfigError
-        on inconsistent sizes, non-finite values, u_min >= u_max, bad pairs.
+        on inconsistent sizes, non-finite values, u_min >= u_max, bad pairs, an unknown solver.
     SolverError
         from :meth:`allocate` when Clarabel does not converge (status and iterations in the message).
     """
@@ -365,6 +367,7 @@ class FixedQpAllocator:
         max_iter: int = 50,
         tol: float = 1e-10,
         tol_gap: float = 1e-8,
+        solver: str = "active_set",
     ) -> None:
         self._c = _core.FixedQpAllocator(
             _arr(np.atleast_2d(t_bar)),
@@ -380,6 +383,7 @@ class FixedQpAllocator:
             int(max_iter),
             float(tol),
             float(tol_gap),
+            str(solver),
         )
 
     def allocate(self, tau: npt.ArrayLike) -> FixedQpResult:

@@ -51,6 +51,28 @@ pub enum QpSolver {
     Clarabel,
 }
 
+impl QpSolver {
+    /// The solver named `name` (`"active_set"` or `"clarabel"`); otherwise a one-line `Config`
+    /// error naming `field`.
+    pub fn parse(field: &str, name: &str) -> crate::error::Result<Self> {
+        match name {
+            "active_set" => Ok(Self::ActiveSet),
+            "clarabel" => Ok(Self::Clarabel),
+            other => {
+                Err(crate::error::MarineError::config(field, format!("{other:?}"), "\"active_set\" or \"clarabel\""))
+            }
+        }
+    }
+
+    /// The name [`QpSolver::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ActiveSet => "active_set",
+            Self::Clarabel => "clarabel",
+        }
+    }
+}
+
 /// Clarabel settings shared by the allocation QPs ([`QpAllocator`], [`FixedQpAllocator`]), after
 /// checking `tol`, `tol_gap` (> 0) and `max_iter` (>= 1) under the field prefix `prefix`
 /// (`alloc.qp`, `alloc.fixed_qp`): feasibility tolerance `tol`, absolute and relative gap

@@ -223,6 +223,20 @@ impl DpSystem {
         }
     }
 
+    /// The force demand `tau_c` (body frame, N, N, N m) of the last [`Controller::step`] (zeros
+    /// before the first): the law's output, before allocation (the `tau_c_*` / `tau_cmd_*` log
+    /// channel).
+    pub fn demand(&self) -> Vector3<f64> {
+        let o = if self.full_log { 12 } else { 0 };
+        Vector3::new(self.log[o], self.log[o + 1], self.log[o + 2])
+    }
+
+    /// The generalised force the allocation delivers for the last demand, `T(alpha) f` (the
+    /// `tau_a_*` log channel; the EKF's input at the next sample).
+    pub fn tau_achieved(&self) -> Vector3<f64> {
+        self.tau_prev
+    }
+
     /// Logs only the force demand, as [`DEMAND_LOG_NAMES`] (the built-in station keeping).
     fn log_demand_only(&mut self) {
         self.full_log = false;

@@ -9,7 +9,7 @@ use super::{Allocation, DpSystem, Estimator, Law, LowPass, ekf_initial_state};
 use crate::actuator::{ThrusterSpec, config_column};
 use crate::alloc::{
     AzimuthGeometry, DynamicAllocator, DynamicConfig, FixedQpAllocator, FixedQpConfig, PinvAllocator, QpAllocator,
-    QpConfig, StaticAllocator,
+    QpConfig, QpSolver, StaticAllocator,
 };
 use crate::control::{
     Dtvsc, DtvscConfig, IntegralMode, Pid, PidConfig, PidForm, PidGains, ReferenceFilter, design_gains,
@@ -211,18 +211,23 @@ pub enum AllocSpec {
     },
     /// Sec 4.6: LP static + HP dynamic allocation with DLS (azimuths only).
     Dynamic(DynamicSpec),
-    /// Constrained QP (Clarabel) over the azimuths: slew limits `rate_max` (rad/s, one per
-    /// thruster, or the same for all when of length 1) and angle-change weight `w_change`.
+    /// Constrained QP over the azimuths: slew limits `rate_max` (rad/s, one per thruster, or the
+    /// same for all when of length 1), angle-change weight `w_change`, solved by `solver`
+    /// (dense active set with Clarabel as fallback, or Clarabel alone).
     Qp {
         /// Azimuth slew limits, rad/s.
         rate_max: Vec<f64>,
         /// Weight of the angle change.
         w_change: f64,
+        /// QP solver.
+        solver: QpSolver,
     },
     /// Fixed-direction QP (eq 4.62 with box limits) over the thrusters at their fixed angles.
     FixedQp {
         /// Weight of the thrust change.
         w_change: f64,
+        /// QP solver.
+        solver: QpSolver,
     },
 }
 
@@ -432,14 +437,15 @@ impl AllocSpec {
                 }
                 Allocation::Dynamic(Box::new(a))
             }
-            AllocSpec::Qp { rate_max, w_change } => {
+            AllocSpec::Qp { rate_max, w_change, solver } => {
                 let (geom, f_max) = azimuths(thrusters)?;
                 let mut qp = QpConfig::new(&f_max, h);
                 qp.rate_max = if rate_max.len() == 1 { vec![rate_max[0]; f_max.len()] } else { rate_max.clone() };
                 qp.w_change = *w_change;
+                qp.solver = *solver;
                 Allocation::Qp(Box::new(QpAllocator::new(geom, qp)?))
             }
-            AllocSpec::FixedQp { w_change } => {
+            AllocSpec::FixedQp { w_change, solver } => {
                 let t_bar = DMatrix::from_fn(3, thrusters.len(), |i, j| {
                     config_column(thrusters[j].alpha0, thrusters[j].l_x, thrusters[j].l_y)[i]
                 });
@@ -447,6 +453,7 @@ impl AllocSpec {
                 let u_max: Vec<f64> = thrusters.iter().map(|s| s.f_max).collect();
                 let mut cfg = FixedQpConfig::new(t_bar, &u_min, &u_max, h);
                 cfg.w_change = *w_change;
+                cfg.solver = *solver;
                 Allocation::FixedQp(Box::new(FixedQpAllocator::new(cfg)?), thrusters.iter().map(|s| s.alpha0).collect())
             }
         })
@@ -509,16 +516,19 @@ mod tests {
         let v = Vessel3::supply().unwrap();
         let bank = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
         let dynamic = crate::studies::dp_cs3::allocation_spec("dynamic").unwrap();
-        for a in [dynamic, AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1 }] {
+        for a in [dynamic, AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1, solver: QpSolver::ActiveSet }] {
             let e = DpSystem::build(&spec(a), &v, bank.specs()).err().unwrap().to_string();
             assert!(e.starts_with("dp.allocation") && !e.contains('\n'), "{e}");
         }
         let cs3 = ThrusterBank::cybership3().unwrap();
-        let e =
-            DpSystem::build(&spec(AllocSpec::FixedQp { w_change: 0.0 }), &Vessel3::cybership3().unwrap(), cs3.specs())
-                .err()
-                .unwrap()
-                .to_string();
+        let e = DpSystem::build(
+            &spec(AllocSpec::FixedQp { w_change: 0.0, solver: QpSolver::ActiveSet }),
+            &Vessel3::cybership3().unwrap(),
+            cs3.specs(),
+        )
+        .err()
+        .unwrap()
+        .to_string();
         assert!(e.starts_with("dp.allocation") && e.contains("fixed_qp"), "{e}");
     }
 
@@ -533,7 +543,8 @@ mod tests {
         let t = configuration_matrix(&alpha, &lx, &ly).unwrap();
         let u0 = nalgebra::DVector::from_iterator(s.len(), s.iter().map(|t| 0.2 * t.f_max));
         let tau = t.clone() * &u0;
-        let mut sys = DpSystem::build(&spec(AllocSpec::FixedQp { w_change: 0.0 }), &v, s).unwrap();
+        let mut sys =
+            DpSystem::build(&spec(AllocSpec::FixedQp { w_change: 0.0, solver: QpSolver::ActiveSet }), &v, s).unwrap();
         let mut cmd = Commands { thrust: vec![0.0; s.len()], alpha: vec![9.0; s.len()] };
         let got = sys.allocate(&Vector3::new(tau[0], tau[1], tau[2]), &mut cmd).unwrap();
         let u = nalgebra::DVector::from_column_slice(&cmd.thrust);

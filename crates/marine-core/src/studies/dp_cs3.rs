@@ -31,7 +31,7 @@
 use nalgebra::Vector3;
 
 use crate::actuator::ThrusterBank;
-use crate::alloc::AzimuthGeometry;
+use crate::alloc::{AzimuthGeometry, QpSolver};
 use crate::control::{IntegralMode, PidForm};
 use crate::dpsystem::{
     AllocSpec, DpLog, DpSystem, DpSystemSpec, DtvscGains, DynamicSpec, EkfSpec, EstimatorSpec, LawSpec, PidGainSpec,
@@ -102,6 +102,8 @@ pub struct Cs3Options {
     /// Reversible CyberShip 3 thrusters (`f_min = -f_max`, [`ThrusterBank::cybership3_reversible`])
     /// instead of `f_min = 0`.
     pub reversible: bool,
+    /// Solver of the `"qp"` allocation (default the active set with Clarabel as fallback).
+    pub qp_solver: QpSolver,
 }
 
 /// Continuous-time targets of the DTVSC gains ([`crate::control::design_gains`]), the same in every DOF.
@@ -143,6 +145,7 @@ impl Cs3Options {
             pid_w_n: 0.15,
             pid_feedforward: false,
             reversible: false,
+            qp_solver: QpSolver::ActiveSet,
         }
     }
 
@@ -360,7 +363,7 @@ pub fn allocation_spec_with(allocation: &str, thrust_min: bool) -> Result<AllocS
             jacobian_lambda: 0.1,
             thrust_min,
         })),
-        "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1 }),
+        "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1, solver: QpSolver::ActiveSet }),
         other => Err(MarineError::config("allocation", other, "\"pinv\", \"dynamic\" or \"qp\"")),
     }
 }
@@ -375,7 +378,10 @@ impl Cs3Options {
     pub fn system_spec(&self) -> Result<DpSystemSpec> {
         check_case(self.case)?;
         let law = law_spec_tuned(&self.law, self.dtvsc.as_ref(), self.k_p, self.pid_w_n, self.pid_feedforward)?;
-        let allocation = allocation_spec_with(&self.allocation, !self.reversible)?;
+        let mut allocation = allocation_spec_with(&self.allocation, !self.reversible)?;
+        if let AllocSpec::Qp { solver, .. } = &mut allocation {
+            *solver = self.qp_solver;
+        }
         let estimator = match self.estimator.as_str() {
             "state" => EstimatorSpec::State,
             "ekf" => EstimatorSpec::Ekf(ekf_spec_for_case(self.case)?),

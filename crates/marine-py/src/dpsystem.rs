@@ -1,0 +1,642 @@
+//! Bindings of `marine_core::dpsystem`: a whole DP loop (reference -> estimator -> law ->
+//! allocation) stepped from Python, one system (`DpLoop`) or N systems held in numpy arrays
+//! (`DpLoopBatch`). Both are built by the core's one builder `DpSystem::build`; the per-step
+//! path reuses one `Measurements`, one `Commands` and the output arrays made at construction.
+
+use marine_core::actuator::{ThrusterBank, ThrusterSpec};
+use marine_core::alloc::QpSolver;
+use marine_core::dpsystem::{AllocSpec, DpLog, DpSystem, DpSystemSpec, EstimatorSpec, LawSpec, ReferenceSpec};
+use marine_core::error::{MarineError, Result as CoreResult};
+use marine_core::sim::{Commands, Controller, Measurements};
+use marine_core::studies::{dp_cs3, dp_fullscale};
+use marine_core::vessel::Vessel3;
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::control::Pid;
+use crate::convert::Fast3;
+use crate::errors::{IntoPyResult, config_err};
+use crate::vessel::{PyThrusters, PyVessel3};
+
+/// The CyberShip 3 case-study options of `run_cs3_case` and `DpLoop.cs3_case` (one reading of
+/// the arguments for both): `None` takes the setting's value.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn cs3_options(
+    case: u8,
+    law: &str,
+    seed: u64,
+    estimator: Option<&str>,
+    allocation: Option<&str>,
+    control_dt: Option<f64>,
+    gains: &str,
+    omega_v: f64,
+    surface_root: f64,
+    omega_i: f64,
+    setting: &str,
+    qp_solver: &str,
+) -> PyResult<dp_cs3::Cs3Options> {
+    use dp_cs3::{Cs3Options, DtvscDesign};
+    let dtvsc = match gains {
+        "designed" => Some(DtvscDesign { omega_v, surface_root, omega_i }),
+        "fixed" => None,
+        other => return Err(config_err("gains", other, "\"designed\" or \"fixed\"")),
+    };
+    let mut opts = match setting {
+        "extension" => Cs3Options::new(case, law, seed),
+        "thesis" => Cs3Options::thesis(case, law, seed),
+        other => return Err(config_err("setting", other, "\"extension\" or \"thesis\"")),
+    };
+    if let Some(e) = estimator {
+        e.clone_into(&mut opts.estimator);
+    }
+    if let Some(a) = allocation {
+        a.clone_into(&mut opts.allocation);
+    }
+    if let Some(h) = control_dt {
+        opts.control_dt = h;
+    }
+    opts.dtvsc = dtvsc;
+    opts.qp_solver = QpSolver::parse("qp_solver", qp_solver).py()?;
+    Ok(opts)
+}
+
+/// What a system reads from the measurements (by its estimator).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Feed {
+    /// True LF pose and velocity (`eta`, `nu`).
+    State,
+    /// Measured pose (`eta_m`) through the low-pass.
+    Measured,
+    /// Measured pose and freshness flags (`eta_m`, `eta_new`) into the EKF.
+    Ekf,
+}
+
+impl Feed {
+    fn of(spec: &DpSystemSpec) -> Self {
+        match spec.estimator {
+            EstimatorSpec::State => Self::State,
+            EstimatorSpec::LowPass { .. } => Self::Measured,
+            EstimatorSpec::Ekf(_) => Self::Ekf,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::State => "'state'",
+            Self::Measured => "'measured'",
+            Self::Ekf => "'ekf'",
+        }
+    }
+}
+
+/// The recipe of a loop: spec, design vessel and the thrusters the allocation sees.
+#[derive(Clone)]
+struct Recipe {
+    spec: DpSystemSpec,
+    vessel: Vessel3,
+    thrusters: Vec<ThrusterSpec>,
+}
+
+impl Recipe {
+    fn build(&self) -> CoreResult<DpSystem> {
+        DpSystem::build(&self.spec, &self.vessel, &self.thrusters)
+    }
+}
+
+/// One system with its reused measurement and command buffers.
+struct Slot {
+    sys: DpSystem,
+    meas: Measurements,
+    cmd: Commands,
+}
+
+impl Slot {
+    fn new(r: &Recipe) -> CoreResult<Self> {
+        let n = r.thrusters.len();
+        let alpha0: Vec<f64> = r.thrusters.iter().map(|s| s.alpha0).collect();
+        Ok(Self {
+            sys: r.build()?,
+            meas: Measurements {
+                t: 0.0,
+                eta_m: Vector3::zeros(),
+                eta_new: [false; 3],
+                nu_m: Vector3::zeros(),
+                nu_new: [false; 3],
+                eta: Vector3::zeros(),
+                nu: Vector3::zeros(),
+                eta_ref: Vector3::zeros(),
+                thrust: vec![0.0; n],
+                alpha: alpha0.clone(),
+            },
+            cmd: Commands { thrust: vec![0.0; n], alpha: alpha0 },
+        })
+    }
+
+    /// One control sample `k` at `t = k h`; `pose` is `eta` (state feedback) or `eta_m`.
+    fn step(
+        &mut self,
+        k: u64,
+        h: f64,
+        eta_ref: [f64; 3],
+        pose: [f64; 3],
+        nu: [f64; 3],
+        eta_new: [bool; 3],
+    ) -> CoreResult<()> {
+        let m = &mut self.meas;
+        m.t = k as f64 * h;
+        m.eta_ref = Vector3::from(eta_ref);
+        m.eta = Vector3::from(pose);
+        m.eta_m = m.eta;
+        m.nu = Vector3::from(nu);
+        m.eta_new = eta_new;
+        self.sys.step(k, m.t, m, &mut self.cmd)?;
+        let tau = self.sys.demand();
+        if let Some(x) = tau.iter().chain(&self.cmd.thrust).chain(&self.cmd.alpha).find(|x| !x.is_finite()) {
+            return Err(MarineError::numerical(
+                "DpLoop.step",
+                format!(
+                    "non-finite command ({x}) at sample {k}: tau {:?}, thrust {:?}",
+                    tau.as_slice(),
+                    self.cmd.thrust
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn builtin_bank(name: &str) -> PyResult<ThrusterBank> {
+    match name {
+        "supply" => ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians()).py(),
+        "osv" => ThrusterBank::osv().py(),
+        "cybership3" | "cs3" => ThrusterBank::cybership3().py(),
+        other => Err(config_err("vessel", other, "one of 'supply', 'osv', 'cybership3' or a Vessel3")),
+    }
+}
+
+fn estimator_spec(name: &str, filter_time_constant: f64, hs: f64) -> PyResult<EstimatorSpec> {
+    match name {
+        "state" => Ok(EstimatorSpec::State),
+        "measured" => {
+            marine_core::dpsystem::LowPass::new(filter_time_constant, 1.0).py()?;
+            Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant })
+        }
+        "ekf" => {
+            if !(hs.is_finite() && hs >= 0.0) {
+                return Err(config_err("hs", hs, "a significant wave height >= 0 m"));
+            }
+            Ok(EstimatorSpec::Ekf(dp_fullscale::ekf_spec(hs)))
+        }
+        other => Err(config_err("estimator", other, "'state', 'measured' or 'ekf'")),
+    }
+}
+
+fn allocation_spec(name: &str, solver: QpSolver) -> PyResult<AllocSpec> {
+    match name {
+        "static" => Ok(AllocSpec::Static { lp_time_constant: None }),
+        "fixed_qp" => Ok(AllocSpec::FixedQp { w_change: 0.0, solver }),
+        "pinv" | "dynamic" | "qp" => {
+            let mut a = dp_cs3::allocation_spec(name).py()?;
+            if let AllocSpec::Qp { solver: s, .. } = &mut a {
+                *s = solver;
+            }
+            Ok(a)
+        }
+        other => Err(config_err("allocation", other, "'pinv', 'static', 'dynamic', 'qp' or 'fixed_qp'")),
+    }
+}
+
+type Out1<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+fn write1(a: &Bound<'_, PyArray1<f64>>, v: &[f64]) -> PyResult<()> {
+    let mut w = a.try_readwrite().map_err(|e| config_err("DpLoop output", e, "output arrays not held borrowed"))?;
+    w.as_slice_mut().map_err(|e| config_err("DpLoop output", e, "a contiguous output array"))?.copy_from_slice(v);
+    Ok(())
+}
+
+/// A whole DP loop stepped from Python: reference filter (optional) -> estimator (state
+/// feedback, low-passed measurements or the wave-filtering EKF) -> law (PID or DTVSC) ->
+/// thrust allocation (pinv, static, dynamic, qp or fixed_qp), assembled by the core's
+/// ``DpSystem::build`` exactly as ``simulate`` and the ``dp_study`` kind assemble theirs.
+///
+/// ``step`` returns ``(tau, thrust, alpha)``: the force demand (body, N, N, N m) and the thrust
+/// (N) and azimuth (rad) command per thruster. The three arrays are made once and overwritten
+/// by every step (copy what you keep).
+#[pyclass(module = "marine._core", name = "DpLoop")]
+pub struct PyDpLoop {
+    recipe: Recipe,
+    feed: Feed,
+    slot: Slot,
+    k: u64,
+    out: (Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray1<f64>>),
+}
+
+impl PyDpLoop {
+    fn from_recipe(py: Python<'_>, recipe: Recipe) -> PyResult<Self> {
+        let slot = Slot::new(&recipe).py()?;
+        let n = recipe.thrusters.len();
+        let out = (
+            PyArray1::<f64>::zeros(py, 3, false).unbind(),
+            PyArray1::<f64>::zeros(py, n, false).unbind(),
+            PyArray1::from_slice(py, &slot.cmd.alpha).unbind(),
+        );
+        Ok(Self { feed: Feed::of(&recipe.spec), recipe, slot, k: 0, out })
+    }
+}
+
+/// Reads the pose, velocity and flags a system of `feed` needs (named errors for missing ones).
+fn needed(
+    feed: Feed,
+    eta: Option<Fast3>,
+    nu: Option<Fast3>,
+    eta_m: Option<Fast3>,
+    eta_new: Option<[bool; 3]>,
+) -> PyResult<([f64; 3], [f64; 3], [bool; 3])> {
+    let missing = |f: &str, what: &str| config_err(f, "None", &format!("{what} for estimator {}", feed.name()));
+    match feed {
+        Feed::State => {
+            let e = eta.ok_or_else(|| missing("eta", "the true LF pose [N, E, psi] (m, m, rad)"))?;
+            let n = nu.ok_or_else(|| missing("nu", "the true body velocity [u, v, r] (m/s, m/s, rad/s)"))?;
+            Ok((e.0, n.0, [false; 3]))
+        }
+        Feed::Measured | Feed::Ekf => {
+            let e = eta_m.ok_or_else(|| missing("eta_m", "the measured pose [N, E, psi] (m, m, rad)"))?;
+            Ok((e.0, [0.0; 3], eta_new.unwrap_or([true; 3])))
+        }
+    }
+}
+
+#[pymethods]
+impl PyDpLoop {
+    #[new]
+    #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = "pinv",
+                        reference_omega = None, qp_solver = "active_set", filter_time_constant = 10.0, hs = 2.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        vessel: &Bound<'_, PyAny>,
+        thrusters: Option<&PyThrusters>,
+        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
+        law: Option<&Bound<'_, PyAny>>,
+        estimator: Option<&str>,
+        allocation: &str,
+        #[pyo3(from_py_with = crate::convert::arg::reference_omega)] reference_omega: Option<f64>,
+        qp_solver: &str,
+        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
+    ) -> PyResult<Self> {
+        let (v, bank) = if let Ok(name) = vessel.extract::<String>() {
+            let v = Vessel3::by_name(&name).map_err(|_| {
+                config_err("vessel", format!("{name:?}"), "one of 'supply', 'osv', 'cybership3' or a Vessel3")
+            })?;
+            (
+                v,
+                match thrusters {
+                    Some(t) => t.inner.clone(),
+                    None => builtin_bank(&name)?,
+                },
+            )
+        } else if let Ok(pv) = vessel.cast::<PyVessel3>() {
+            let t = thrusters.ok_or_else(|| {
+                config_err("thrusters", "None", "a Thrusters bank (needed with a Vessel3; built-in names have one)")
+            })?;
+            (pv.borrow().inner.clone(), t.inner.clone())
+        } else {
+            return Err(config_err(
+                "vessel",
+                "an object that is neither a str nor a Vessel3",
+                "a built-in name or a Vessel3",
+            ));
+        };
+        let solver = QpSolver::parse("qp_solver", qp_solver).py()?;
+        let (law, default_est) = match law {
+            None => return Err(config_err("law", "None", "'pid', 'dtvsc' or a marine.dp.Pid")),
+            Some(l) => {
+                if let Ok(pid) = l.cast::<Pid>() {
+                    let spec = crate::sim::pid_system(&pid.borrow(), control_dt)?;
+                    (spec.law, Some(spec.estimator))
+                } else if let Ok(name) = l.extract::<String>() {
+                    (dp_fullscale::law_spec(&v, &name).py()?, None)
+                } else {
+                    return Err(config_err(
+                        "law",
+                        "an object that is neither a str nor a Pid",
+                        "'pid', 'dtvsc' or a marine.dp.Pid",
+                    ));
+                }
+            }
+        };
+        let est = match (estimator, default_est) {
+            (Some(e), _) => estimator_spec(e, filter_time_constant, hs)?,
+            (None, Some(e)) => e,
+            (None, None) => EstimatorSpec::State,
+        };
+        let reference = match reference_omega {
+            None => None,
+            Some(w) if w.is_finite() && w > 0.0 => Some(ReferenceSpec::uniform(w)),
+            Some(w) => return Err(config_err("reference_omega", w, "None or a natural frequency > 0 rad/s")),
+        };
+        let log = if matches!(law, LawSpec::Pid { form: marine_core::control::PidForm::Body { .. }, .. }) {
+            DpLog::Demand
+        } else {
+            DpLog::Full
+        };
+        let spec = DpSystemSpec {
+            estimator: est,
+            law,
+            allocation: allocation_spec(allocation, solver)?,
+            reference,
+            h: control_dt,
+            log,
+        };
+        Self::from_recipe(py, Recipe { spec, vessel: v, thrusters: bank.specs().to_vec() })
+    }
+
+    /// The DP loop of a CyberShip 3 case-study run (``run_cs3_case``, scenario kind ``dp_study``),
+    /// built from the same options: stepping it on that run's logged measurements reproduces the
+    /// run's logged commands.
+    #[staticmethod]
+    #[pyo3(signature = (case, law, *, estimator = None, allocation = None, control_dt = None, gains = "designed",
+                        omega_v = 1.0, surface_root = 0.0, omega_i = 0.01, setting = "extension", qp_solver = "active_set"))]
+    #[allow(clippy::too_many_arguments)]
+    fn cs3_case(
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::case)] case: u8,
+        law: &str,
+        estimator: Option<&str>,
+        allocation: Option<&str>,
+        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
+        gains: &str,
+        #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: f64,
+        #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: f64,
+        #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: f64,
+        setting: &str,
+        qp_solver: &str,
+    ) -> PyResult<Self> {
+        let opts = cs3_options(
+            case,
+            law,
+            0,
+            estimator,
+            allocation,
+            control_dt,
+            gains,
+            omega_v,
+            surface_root,
+            omega_i,
+            setting,
+            qp_solver,
+        )?;
+        let spec = opts.system_spec().py()?;
+        let bank = opts.bank().py()?;
+        Self::from_recipe(py, Recipe { spec, vessel: Vessel3::cybership3().py()?, thrusters: bank.specs().to_vec() })
+    }
+
+    /// One control sample: the set-point ``eta_ref`` [N, E, psi] (m, m, rad) and what the
+    /// estimator reads: ``eta`` and ``nu`` (true LF pose and body velocity; estimator
+    /// ``'state'``) or ``eta_m`` (measured pose; ``'measured'`` and ``'ekf'``) with ``eta_new``
+    /// (which of its entries are fresh since the last sample; default all). Arguments the
+    /// estimator does not read are ignored. Returns the reused ``(tau, thrust, alpha)`` arrays.
+    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: Fast3,
+        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<Fast3>,
+        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<Fast3>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<Fast3>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<[bool; 3]>,
+    ) -> PyResult<Out1<'py>> {
+        let (pose, nu, flags) = needed(self.feed, eta, nu, eta_m, eta_new)?;
+        self.slot.step(self.k, self.recipe.spec.h, eta_ref.0, pose, nu, flags).py()?;
+        self.k += 1;
+        let (t, f, a) = (self.out.0.bind(py), self.out.1.bind(py), self.out.2.bind(py));
+        write1(t, self.slot.sys.demand().as_slice())?;
+        write1(f, &self.slot.cmd.thrust)?;
+        write1(a, &self.slot.cmd.alpha)?;
+        Ok((t.clone(), f.clone(), a.clone()))
+    }
+
+    /// Back to the state after construction (rebuilt from its spec: filters, integrators,
+    /// allocator and sample counter).
+    fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
+        self.slot = Slot::new(&self.recipe).py()?;
+        self.k = 0;
+        write1(self.out.0.bind(py), &[0.0; 3])?;
+        write1(self.out.1.bind(py), &self.slot.cmd.thrust)?;
+        write1(self.out.2.bind(py), &self.slot.cmd.alpha)
+    }
+
+    /// Control sample time, s.
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.recipe.spec.h
+    }
+
+    /// Number of thrusters.
+    #[getter]
+    fn n_thrusters(&self) -> usize {
+        self.recipe.thrusters.len()
+    }
+
+    /// Control samples stepped since construction or the last reset.
+    #[getter]
+    fn samples(&self) -> u64 {
+        self.k
+    }
+
+    /// What ``step`` reads: ``'state'`` (eta, nu), ``'measured'`` or ``'ekf'`` (eta_m, eta_new).
+    #[getter]
+    fn estimator(&self) -> &'static str {
+        match self.feed {
+            Feed::State => "state",
+            Feed::Measured => "measured",
+            Feed::Ekf => "ekf",
+        }
+    }
+
+    /// Names of the system's log channels (``log()`` order).
+    fn log_names(&self) -> Vec<String> {
+        self.slot.sys.log_names().to_vec()
+    }
+
+    /// The system's log channels after the last step (NaN where a channel has no value, e.g.
+    /// ``nis`` without an EKF).
+    fn log<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let mut v = vec![0.0; self.slot.sys.log_names().len()];
+        self.slot.sys.log(&mut v);
+        crate::convert::to_py1_nan(py, v)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "DpLoop(estimator={:?}, allocation={:?}, control_dt={}, thrusters={})",
+            self.estimator(),
+            self.recipe.spec.allocation.name(),
+            self.recipe.spec.h,
+            self.recipe.thrusters.len()
+        )
+    }
+}
+
+/// N copies of one :class:`DpLoop` stepped together, their measurements and commands in numpy
+/// arrays (the Monte Carlo and reinforcement-learning use case). Each system is the loop's own
+/// (built fresh by ``DpSystem::build``); one ``step`` advances all N by one control sample with
+/// the GIL released, on ``threads`` threads. The systems are independent, so the result is
+/// bit-identical whatever the thread count and equals N single loops stepped alike.
+#[pyclass(module = "marine._core", name = "DpLoopBatch")]
+pub struct PyDpLoopBatch {
+    recipe: Recipe,
+    feed: Feed,
+    slots: Vec<Slot>,
+    k: u64,
+    pool: Option<rayon::ThreadPool>,
+    out: (Py<PyArray2<f64>>, Py<PyArray2<f64>>, Py<PyArray2<f64>>),
+}
+
+fn rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<&'a [f64]> {
+    let bad = || config_err(name, format!("shape {:?}", a.shape()), &format!("shape ({n}, 3), C-contiguous float64"));
+    if a.shape() != [n, 3] {
+        return Err(bad());
+    }
+    let s = a.as_slice().map_err(|_| bad())?;
+    if let Some(k) = s.iter().position(|v| !v.is_finite()) {
+        return Err(config_err(&format!("{name}[{}, {}]", k / 3, k % 3), s[k], "a finite number"));
+    }
+    Ok(s)
+}
+
+impl PyDpLoopBatch {
+    fn fill_outputs(&self, py: Python<'_>) -> PyResult<()> {
+        let nt = self.recipe.thrusters.len();
+        let (t, f, a) = (self.out.0.bind(py), self.out.1.bind(py), self.out.2.bind(py));
+        let mut tw = t.try_readwrite().map_err(|e| config_err("DpLoopBatch output", e, "arrays not held borrowed"))?;
+        let mut fw = f.try_readwrite().map_err(|e| config_err("DpLoopBatch output", e, "arrays not held borrowed"))?;
+        let mut aw = a.try_readwrite().map_err(|e| config_err("DpLoopBatch output", e, "arrays not held borrowed"))?;
+        let ts = tw.as_slice_mut().map_err(|e| config_err("DpLoopBatch output", e, "contiguous arrays"))?;
+        let fs = fw.as_slice_mut().map_err(|e| config_err("DpLoopBatch output", e, "contiguous arrays"))?;
+        let as_ = aw.as_slice_mut().map_err(|e| config_err("DpLoopBatch output", e, "contiguous arrays"))?;
+        for (i, s) in self.slots.iter().enumerate() {
+            let d = if self.k == 0 { Vector3::zeros() } else { s.sys.demand() };
+            ts[3 * i..3 * i + 3].copy_from_slice(d.as_slice());
+            fs[nt * i..nt * (i + 1)].copy_from_slice(&s.cmd.thrust);
+            as_[nt * i..nt * (i + 1)].copy_from_slice(&s.cmd.alpha);
+        }
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PyDpLoopBatch {
+    #[new]
+    #[pyo3(signature = (dp_loop, n, *, threads = 1))]
+    fn new(
+        py: Python<'_>,
+        dp_loop: PyRef<'_, PyDpLoop>,
+        #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+    ) -> PyResult<Self> {
+        let n = marine_core::caps::count("n", n, 100_000).py()?;
+        let pool = if threads == 1 { None } else { Some(marine_core::parallel::pool(threads).py()?) };
+        let recipe = dp_loop.recipe.clone();
+        let nt = recipe.thrusters.len();
+        marine_core::caps::elements("n", n, nt.max(3)).py()?;
+        let slots = (0..n).map(|_| Slot::new(&recipe)).collect::<CoreResult<Vec<_>>>().py()?;
+        let out = (
+            PyArray2::<f64>::zeros(py, [n, 3], false).unbind(),
+            PyArray2::<f64>::zeros(py, [n, nt], false).unbind(),
+            PyArray2::<f64>::zeros(py, [n, nt], false).unbind(),
+        );
+        let b = Self { feed: dp_loop.feed, recipe, slots, k: 0, pool, out };
+        b.fill_outputs(py)?;
+        Ok(b)
+    }
+
+    /// Number of systems N.
+    #[getter]
+    fn n(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// One control sample of every system: row i of ``eta_ref`` (N, 3) and of ``eta``/``nu``
+    /// (estimator ``'state'``) or ``eta_m`` with ``eta_new`` (N, 3) bool (``'measured'``,
+    /// ``'ekf'``; default all fresh) is system i's measurement. Returns the reused arrays
+    /// ``(tau (N, 3), thrust (N, n_thrusters), alpha (N, n_thrusters))``. Inputs are checked
+    /// before any system steps; an error in a system names it (the batch should then be reset).
+    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
+    ) -> PyResult<Out2<'py>> {
+        let n = self.slots.len();
+        let feed = self.feed;
+        let missing = |f: &str| config_err(f, "None", &format!("an ({n}, 3) array for estimator {}", feed.name()));
+        let r = rows("eta_ref", &eta_ref, n)?;
+        let (pose, vel) = match feed {
+            Feed::State => (
+                rows("eta", eta.as_ref().ok_or_else(|| missing("eta"))?, n)?,
+                Some(rows("nu", nu.as_ref().ok_or_else(|| missing("nu"))?, n)?),
+            ),
+            Feed::Measured | Feed::Ekf => (rows("eta_m", eta_m.as_ref().ok_or_else(|| missing("eta_m"))?, n)?, None),
+        };
+        let flags: Option<&[bool]> = match (&eta_new, feed) {
+            (Some(f), Feed::Measured | Feed::Ekf) => {
+                let bad = || {
+                    config_err(
+                        "eta_new",
+                        format!("shape {:?}", f.shape()),
+                        &format!("shape ({n}, 3), C-contiguous bool"),
+                    )
+                };
+                if f.shape() != [n, 3] {
+                    return Err(bad());
+                }
+                Some(f.as_slice().map_err(|_| bad())?)
+            }
+            _ => None,
+        };
+        let (k, h) = (self.k, self.recipe.spec.h);
+        let one = |i: usize, s: &mut Slot| -> CoreResult<()> {
+            let a3 = |x: &[f64]| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];
+            let fl = flags.map_or([true; 3], |f| [f[3 * i], f[3 * i + 1], f[3 * i + 2]]);
+            s.step(k, h, a3(r), a3(pose), vel.map_or([0.0; 3], a3), fl).map_err(|e| e.context(&format!("system {i}")))
+        };
+        let slots = &mut self.slots;
+        let pool = self.pool.as_ref();
+        let res: CoreResult<()> = py.detach(|| match pool {
+            None => slots.iter_mut().enumerate().try_for_each(|(i, s)| one(i, s)),
+            Some(p) => p.install(|| {
+                use rayon::prelude::*;
+                // every system steps; the lowest failing index is reported
+                let errs: Vec<Option<MarineError>> =
+                    slots.par_iter_mut().enumerate().map(|(i, s)| one(i, s).err()).collect();
+                errs.into_iter().flatten().next().map_or(Ok(()), Err)
+            }),
+        });
+        self.k += 1;
+        res.py()?;
+        self.fill_outputs(py)?;
+        Ok((self.out.0.bind(py).clone(), self.out.1.bind(py).clone(), self.out.2.bind(py).clone()))
+    }
+
+    /// Every system back to its state after construction.
+    fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
+        let recipe = &self.recipe;
+        self.slots = (0..self.slots.len()).map(|_| Slot::new(recipe)).collect::<CoreResult<Vec<_>>>().py()?;
+        self.k = 0;
+        self.fill_outputs(py)
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyDpLoop>()?;
+    m.add_class::<PyDpLoopBatch>()?;
+    Ok(())
+}
