@@ -16,6 +16,9 @@ Groups (compare the medians within a group):
   numpy loop of the same case (body-frame PID on the true state, pseudo-inverse allocation,
   first-order thrusters, RK4; timed over 3,000 steps, so its median is x10 for 30,000);
 * ``fixed``: a one-step ``simulate`` (the per-call fixed cost);
+* ``dploop``: ``DpLoop.step`` (supply, body PID, pinv, state feedback) against the same sample
+  composed from the Python blocks (``Pid.step`` and a numpy pseudo-inverse); ``dploop_batch``:
+  ``DpLoopBatch.step`` of 1000 such loops against 1000 ``DpLoop.step`` calls;
 * ``hook``: the same run with a trivial Python controller at every step, 3,000 steps (the hook
   cost per call is (this - the PID run of 3,000 steps) / 3,000).
 
@@ -180,3 +183,43 @@ def test_hook_3000_steps(benchmark: Any) -> None:
 @pytest.mark.benchmark(group="hook")
 def test_pid_3000_steps(benchmark: Any) -> None:
     benchmark.pedantic(_issue_case, args=(60.0,), rounds=15, warmup_rounds=1)
+
+
+# ---- dploop: one control sample of the whole DP loop (supply, body PID, pinv, state feedback)
+DP_ETA, DP_NU, DP_REF = np.array([1.0, -2.0, 0.05]), np.array([0.1, -0.05, 0.001]), np.zeros(3)
+
+
+def _dp_loop() -> Any:
+    from marine.dp import DpLoop
+
+    return DpLoop(V, TH, control_dt=0.1, law=Pid.from_bandwidth(V, [0.05, 0.05, 0.06], 0.9))
+
+
+@pytest.mark.benchmark(group="dploop")
+def test_dploop_step_rust(benchmark: Any) -> None:
+    dp = _dp_loop()
+    benchmark(lambda: dp.step(DP_REF, eta=DP_ETA, nu=DP_NU))
+
+
+@pytest.mark.benchmark(group="dploop")
+def test_dploop_step_python_blocks(benchmark: Any) -> None:
+    """The sample composed in Python: Pid.step, then unweighted pseudo-inverse thrusts in numpy (the
+    same work as the loop's weighted pseudo-inverse, not the same numbers)."""
+    pid = Pid.from_bandwidth(V, [0.05, 0.05, 0.06], 0.9, h=0.1)
+    pinv = np.linalg.pinv(TH.configuration_matrix())
+    benchmark(lambda: pinv @ pid.step(eta=DP_ETA, nu=DP_NU, eta_d=DP_REF))
+
+
+@pytest.mark.benchmark(group="dploop_batch")
+def test_dploop_batch_1000_rust(benchmark: Any) -> None:
+    from marine.dp import DpLoopBatch
+
+    b = DpLoopBatch(_dp_loop(), N)
+    eta, nu, ref = np.tile(DP_ETA, (N, 1)), np.tile(DP_NU, (N, 1)), np.zeros((N, 3))
+    benchmark(lambda: b.step(ref, eta=eta, nu=nu))
+
+
+@pytest.mark.benchmark(group="dploop_batch")
+def test_dploop_1000_single_steps(benchmark: Any) -> None:
+    loops = [_dp_loop() for _ in range(N)]
+    benchmark(lambda: [dp.step(DP_REF, eta=DP_ETA, nu=DP_NU) for dp in loops])

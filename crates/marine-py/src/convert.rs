@@ -355,24 +355,31 @@ impl<'py, const N: usize> Arg<'py> for PerDof<N> {
     }
 }
 
-/// A finite 3-vector from a 1-D float64 array (read in place, no intermediate `Vec`: the
-/// per-step fast path) or any sequence of 3 floats; a wrong length or a non-finite entry is a
+/// A finite `N`-vector from a 1-D float64 array, read element by element without a borrow of
+/// the array (`get_owned`: no borrow-registry entry, no intermediate `Vec`; the per-step fast
+/// path), or from any sequence of `N` floats; a wrong length or a non-finite entry is a
 /// `ConfigError` naming the argument (and the entry).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fast3(pub [f64; 3]);
+pub struct FastVec<const N: usize>(pub [f64; N]);
 
-impl<'py> Arg<'py> for Fast3 {
+/// [`FastVec`] of a 3-DOF quantity.
+pub type Fast3 = FastVec<3>;
+
+impl<'py, const N: usize> Arg<'py> for FastVec<N> {
     fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
-        let v: [f64; 3] = if let Ok(a) = ob.cast::<numpy::PyArray1<f64>>() {
-            let r = numpy::PyArrayMethods::try_readonly(a).map_err(|e| config_err(name, e, "a readable array"))?;
-            let view = r.as_array();
-            if view.len() != 3 {
-                return Err(config_err(name, format!("shape ({},)", view.len()), "shape (3,)"));
+        let mut v = [0.0; N];
+        if let Ok(a) = ob.cast::<numpy::PyArray1<f64>>() {
+            let len = numpy::PyUntypedArrayMethods::len(a);
+            if len != N {
+                return Err(config_err(name, format!("shape ({len},)"), &format!("shape ({N},)")));
             }
-            [view[0], view[1], view[2]]
+            for (i, x) in v.iter_mut().enumerate() {
+                *x = numpy::PyArrayMethods::get_owned(a, [i])
+                    .ok_or_else(|| config_err(name, "an unreadable entry", "a readable array"))?;
+            }
         } else {
-            <[f64; 3]>::extract_arg(name, ob)?
-        };
+            v = <[f64; N]>::extract_arg(name, ob)?;
+        }
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             return Err(config_err(&format!("{name}[{i}]"), v[i], "a finite number"));
         }

@@ -210,12 +210,6 @@ fn allocation_spec(name: &str, solver: QpSolver) -> PyResult<AllocSpec> {
 type Out1<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
 
-fn write1(a: &Bound<'_, PyArray1<f64>>, v: &[f64]) -> PyResult<()> {
-    let mut w = a.try_readwrite().map_err(|e| config_err("DpLoop output", e, "output arrays not held borrowed"))?;
-    w.as_slice_mut().map_err(|e| config_err("DpLoop output", e, "a contiguous output array"))?.copy_from_slice(v);
-    Ok(())
-}
-
 /// A whole DP loop stepped from Python: reference filter (optional) -> estimator (state
 /// feedback, low-passed measurements or the wave-filtering EKF) -> law (PID or DTVSC) ->
 /// thrust allocation (pinv, static, dynamic, qp or fixed_qp), assembled by the core's
@@ -230,6 +224,9 @@ pub struct PyDpLoop {
     feed: Feed,
     slot: Slot,
     k: u64,
+    /// One float64 buffer `[tau (3), thrust (n), alpha (n)]` (one borrow per step) and the three
+    /// views of it that `step` returns.
+    buf: Py<PyArray1<f64>>,
     out: (Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray1<f64>>),
 }
 
@@ -237,12 +234,27 @@ impl PyDpLoop {
     fn from_recipe(py: Python<'_>, recipe: Recipe) -> PyResult<Self> {
         let slot = Slot::new(&recipe).py()?;
         let n = recipe.thrusters.len();
-        let out = (
-            PyArray1::<f64>::zeros(py, 3, false).unbind(),
-            PyArray1::<f64>::zeros(py, n, false).unbind(),
-            PyArray1::from_slice(py, &slot.cmd.alpha).unbind(),
-        );
-        Ok(Self { feed: Feed::of(&recipe.spec), recipe, slot, k: 0, out })
+        let buf = PyArray1::<f64>::zeros(py, 3 + 2 * n, false);
+        let view = |a: usize, b: usize| -> PyResult<Py<PyArray1<f64>>> {
+            let v = buf.get_item(pyo3::types::PySlice::new(py, a as isize, b as isize, 1))?;
+            Ok(v.cast_into::<PyArray1<f64>>()?.unbind())
+        };
+        let out = (view(0, 3)?, view(3, 3 + n)?, view(3 + n, 3 + 2 * n)?);
+        let me = Self { feed: Feed::of(&recipe.spec), recipe, slot, k: 0, buf: buf.unbind(), out };
+        me.write_out(py, &[0.0; 3])?;
+        Ok(me)
+    }
+
+    /// Copies `tau` and the slot's commands into the output buffer (one borrow).
+    fn write_out(&self, py: Python<'_>, tau: &[f64]) -> PyResult<()> {
+        let n = self.slot.cmd.thrust.len();
+        let b = self.buf.bind(py);
+        let mut w = b.try_readwrite().map_err(|e| config_err("DpLoop output", e, "output arrays not held borrowed"))?;
+        let s = w.as_slice_mut().map_err(|e| config_err("DpLoop output", e, "a contiguous output buffer"))?;
+        s[..3].copy_from_slice(tau);
+        s[3..3 + n].copy_from_slice(&self.slot.cmd.thrust);
+        s[3 + n..].copy_from_slice(&self.slot.cmd.alpha);
+        Ok(())
     }
 }
 
@@ -412,11 +424,8 @@ impl PyDpLoop {
         let (pose, nu, flags) = needed(self.feed, eta, nu, eta_m, eta_new)?;
         self.slot.step(self.k, self.recipe.spec.h, eta_ref.0, pose, nu, flags).py()?;
         self.k += 1;
-        let (t, f, a) = (self.out.0.bind(py), self.out.1.bind(py), self.out.2.bind(py));
-        write1(t, self.slot.sys.demand().as_slice())?;
-        write1(f, &self.slot.cmd.thrust)?;
-        write1(a, &self.slot.cmd.alpha)?;
-        Ok((t.clone(), f.clone(), a.clone()))
+        self.write_out(py, self.slot.sys.demand().as_slice())?;
+        Ok((self.out.0.bind(py).clone(), self.out.1.bind(py).clone(), self.out.2.bind(py).clone()))
     }
 
     /// Back to the state after construction (rebuilt from its spec: filters, integrators,
@@ -424,9 +433,7 @@ impl PyDpLoop {
     fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
         self.slot = Slot::new(&self.recipe).py()?;
         self.k = 0;
-        write1(self.out.0.bind(py), &[0.0; 3])?;
-        write1(self.out.1.bind(py), &self.slot.cmd.thrust)?;
-        write1(self.out.2.bind(py), &self.slot.cmd.alpha)
+        self.write_out(py, &[0.0; 3])
     }
 
     /// Control sample time, s.

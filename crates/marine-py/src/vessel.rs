@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{FastVec, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 /// A validated 3-DOF DP vessel model (surge, sway, yaw).
@@ -152,20 +152,17 @@ impl PyVessel3 {
     fn rk4_step<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::x)] x: FastVec<6>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: FastVec<3>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<FastVec<2>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if h.is_nan() || h <= 0.0 {
             return Err(config_err("h", h, "a step > 0 s"));
         }
-        let x: Vector6<f64> = fast_vec("x", &x)?;
-        let tau: Vector3<f64> = fast_vec("tau", &tau)?;
-        let vc: Vector2<f64> = match v_c_n {
-            Some(v) => fast_vec("v_c_n", &v)?,
-            None => Vector2::zeros(),
-        };
+        let x = Vector6::from(x.0);
+        let tau = Vector3::from(tau.0);
+        let vc: Vector2<f64> = v_c_n.map_or_else(Vector2::zeros, |v| Vector2::from(v.0));
         let y = self.inner.rk4_step(&x, &tau, &vc, h);
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(numerical_err("Vessel3.rk4_step", &format!("state entry {i} is {} after the step", y[i])));
@@ -186,20 +183,6 @@ impl PyVessel3 {
     fn __repr__(&self) -> String {
         format!("Vessel3(name={:?}, length={})", self.inner.name(), self.inner.length())
     }
-}
-
-/// A length-`N` finite vector from a 1-D array without an intermediate `Vec` (contiguous fast
-/// path; strided arrays are read element-wise).
-fn fast_vec<const N: usize>(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<nalgebra::SVector<f64, N>> {
-    let v = a.as_array();
-    if v.len() != N {
-        return Err(config_err(name, format!("shape ({},)", v.len()), &format!("shape ({N},)")));
-    }
-    let out = nalgebra::SVector::<f64, N>::from_iterator(v.iter().copied());
-    if let Some(i) = out.iter().position(|x| !x.is_finite()) {
-        return Err(config_err(&format!("{name}[{i}]"), out[i], "a finite number"));
-    }
-    Ok(out)
 }
 
 fn numerical_err(context: &str, detail: &str) -> PyErr {
