@@ -218,6 +218,34 @@ type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'p
 /// ``step`` returns ``(tau, thrust, alpha)``: the force demand (body, N, N, N m) and the thrust
 /// (N) and azimuth (rad) command per thruster. The three arrays are made once and overwritten
 /// by every step (copy what you keep).
+///
+/// Constructor arguments
+/// ---------------------
+/// vessel : str or Vessel3
+///     A built-in name ("supply", "osv", "cybership3": its own thruster bank by default) or a
+///     design model (then ``thrusters`` is needed).
+/// thrusters : Thrusters, optional
+///     The thrusters the allocation sees.
+/// control_dt : float
+///     Control (and EKF) sample time, s (> 0).
+/// law : str or Pid
+///     "pid" or "dtvsc" (the vessel-scaled rules of the full-scale study) or a ``Pid`` (its gains
+///     and form, and its feedback as the default estimator).
+/// estimator : {"state", "measured", "ekf"}, optional
+///     True LF state, low-passed measurements (``filter_time_constant``, s) or the 15-state
+///     wave-filtering EKF (full-scale tuning for the sea of significant height ``hs``, m).
+/// allocation : {"pinv", "static", "dynamic", "qp", "fixed_qp"}
+///     Thrust allocation; "qp" solved by ``qp_solver`` ("active_set" or "clarabel").
+/// reference_omega : float, optional
+///     Natural frequency of a critically damped reference filter, rad/s (None: the set-point).
+///
+/// Examples
+/// --------
+/// >>> from marine.dp import DpLoop
+/// >>> dp = DpLoop("supply", control_dt=0.5, law="pid")
+/// >>> tau, thrust, alpha = dp.step([0.0, 0.0, 0.0], eta=[1.0, 0.0, 0.0], nu=[0.0, 0.0, 0.0])
+/// >>> bool(tau[0] < 0.0), thrust.shape
+/// (True, (6,))
 #[pyclass(module = "marine._core", name = "DpLoop")]
 pub struct PyDpLoop {
     recipe: Recipe,
