@@ -355,6 +355,38 @@ impl<'py, const N: usize> Arg<'py> for PerDof<N> {
     }
 }
 
+/// A finite `N`-vector from a 1-D float64 array, read element by element without a borrow of
+/// the array (`get_owned`: no borrow-registry entry, no intermediate `Vec`; the per-step fast
+/// path), or from any sequence of `N` floats; a wrong length or a non-finite entry is a
+/// `ConfigError` naming the argument (and the entry).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastVec<const N: usize>(pub [f64; N]);
+
+/// [`FastVec`] of a 3-DOF quantity.
+pub type Fast3 = FastVec<3>;
+
+impl<'py, const N: usize> Arg<'py> for FastVec<N> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let mut v = [0.0; N];
+        if let Ok(a) = ob.cast::<numpy::PyArray1<f64>>() {
+            let len = numpy::PyUntypedArrayMethods::len(a);
+            if len != N {
+                return Err(config_err(name, format!("shape ({len},)"), &format!("shape ({N},)")));
+            }
+            for (i, x) in v.iter_mut().enumerate() {
+                *x = numpy::PyArrayMethods::get_owned(a, [i])
+                    .ok_or_else(|| config_err(name, "an unreadable entry", "a readable array"))?;
+            }
+        } else {
+            v = <[f64; N]>::extract_arg(name, ob)?;
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(config_err(&format!("{name}[{i}]"), v[i], "a finite number"));
+        }
+        Ok(Self(v))
+    }
+}
+
 /// A 3-DOF gain given as one scalar (the same on every DOF), one value per DOF (a diagonal
 /// matrix) or a full 3 x 3 matrix (nested sequences or a 2-D array): the one rule for PID gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
