@@ -44,6 +44,7 @@ fn problem() -> Capability {
     let env = EnvironmentModel {
         wind: Some(table(93.0, 367.0, 3800.0)),
         drift: Some(table(5.6e3, 2.6e4, 0.0)),
+        drift_levels: None,
         current: Some(table(4.6e3, 1.9e5, 8.7e5)),
         current_hull: None,
         current_offset: 0.0,

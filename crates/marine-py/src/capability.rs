@@ -30,7 +30,7 @@ fn table(field: &str, t: Table) -> PyResult<Option<LoadTable>> {
 #[pymethods]
 impl CapabilityProblem {
     #[new]
-    #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=0.0, dynamic_allowance=0.0, current_vessel=None))]
+    #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=0.0, dynamic_allowance=0.0, current_vessel=None, drift_levels=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         names: Vec<String>,
@@ -49,6 +49,7 @@ impl CapabilityProblem {
         #[pyo3(from_py_with = crate::convert::arg::current_offset)] current_offset: f64,
         #[pyo3(from_py_with = crate::convert::arg::dynamic_allowance)] dynamic_allowance: f64,
         current_vessel: Option<String>,
+        drift_levels: Option<Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>>,
     ) -> PyResult<Self> {
         let n = names.len();
         for (field, len) in [
@@ -81,6 +82,14 @@ impl CapabilityProblem {
         let env = EnvironmentModel {
             wind: table("wind", wind)?,
             drift: table("drift", drift)?,
+            drift_levels: drift_levels
+                .map(|ts| {
+                    ts.into_iter()
+                        .enumerate()
+                        .map(|(k, (a, x, y, n))| LoadTable::new(&format!("drift_levels[{k}]"), a, x, y, n).py())
+                        .collect::<PyResult<Vec<_>>>()
+                })
+                .transpose()?,
             current: table("current", current)?,
             current_hull: current_vessel.map(|n| Vessel3::by_name(&n)).transpose().py()?,
             current_offset,

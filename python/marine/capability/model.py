@@ -123,7 +123,10 @@ __all__ = [
     "build_problem",
     "current_vessel",
     "drift_coefficients",
+    "imported_data",
+    "imported_drift",
     "load_tables",
+    "loads_note",
     "pm_peak_period",
     "relation_of",
     "run_capability",
@@ -180,9 +183,28 @@ class VesselSection(ConfigModel):
         None, ge=0, description="s_H: height of the centroid of A_L above the waterline, m (default A_L / (2 L))"
     )
     lateral_centroid_x: float = Field(0.0, description="s_L: centroid of A_L forward of the main section, m")
+    hydro: str | None = Field(
+        None,
+        min_length=1,
+        max_length=4096,
+        description="imported vessel: Capytaine .nc file or WAMIT stem, relative to the scenario file "
+        "(gives the mean wave drift; docs/decisions/hydro.md, 'Capability of an imported vessel')",
+    )
+    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia (WAMIT)")
+    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
+        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
+    )
+    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
+        None, min_length=3, max_length=3, description="about the CG, m"
+    )
+    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
 
     @model_validator(mode="after")
     def _centroid(self) -> VesselSection:
+        if self.hydro is None:
+            extra = [k for k in ("mass", "cog", "radii_of_gyration") if getattr(self, k) is not None]
+            if extra:
+                raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
         if not -self.length <= self.lateral_centroid_x <= self.length:
             raise ValueError(
                 f"lateral_centroid_x within [-length, length] = [{-self.length:g}, {self.length:g}] m "
@@ -273,6 +295,13 @@ class LoadsSection(ConfigModel):
     current_cy: float = 0.9
     current_cn: float = 0.05
     drift_reflection: float = Field(0.5, ge=0, le=1)
+    drift_gamma: float = Field(
+        1.0,
+        ge=1,
+        le=20,
+        description="JONSWAP peak enhancement of the sea of each level for the drift of an imported vessel "
+        "(1 = Pierson-Moskowitz, matching the relation's default Tp)",
+    )
     wind: TableSection | None = None
     current: TableSection | None = None
     drift: TableSection | None = None
@@ -378,12 +407,38 @@ class CapabilityScenario(ConfigModel):
                 f"loads.isherwood.centroid_from_bow <= vessel.length = {self.vessel.length:g} m "
                 f"(got {ih.centroid_from_bow:g})"
             )
+        if self.vessel.hydro is not None:
+            _check_imported(self)
         n = len(self.thrusters)
         for g in self.analysis.failure_groups:
             bad = [i for i in g if not 0 <= i < n]
             if bad:
                 raise ValueError(f"failure group indices in [0, {n}) (got {g})")
         return self
+
+
+#: Quadratic current-drag coefficients an imported vessel must state (no default for a BEM hull).
+CURRENT_COEFFICIENTS = ("current_cx", "current_cy", "current_cn")
+
+
+def _check_imported(sc: CapabilityScenario) -> None:
+    """An imported vessel (``[vessel] hydro``): the current load is the quadratic cross-flow model
+    with the user's coefficients (or a table), never the built-in hull models."""
+    ld = sc.loads
+    if ld.current_model == "vessel":
+        raise ValueError(
+            "loads.current_model = 'cross_flow' (or 'auto') for an imported vessel.hydro, got 'vessel': the "
+            "potential-flow database carries no viscous current drag (give current_cx, current_cy, current_cn "
+            "or a [loads.current] table)"
+        )
+    if ld.current is None and sc.environment.include_current:
+        missing = [k for k in CURRENT_COEFFICIENTS if k not in ld.model_fields_set]
+        if missing:
+            raise ValueError(
+                f"loads.{missing[0]}: expected the quadratic current-drag coefficients "
+                f"{', '.join(CURRENT_COEFFICIENTS)} stated for an imported vessel.hydro (the database has no "
+                "viscous current drag; the stand-in defaults are for ship hulls), or a [loads.current] table"
+            )
 
 
 _ANG = np.radians(np.arange(0.0, 360.0, 5.0))
@@ -443,6 +498,8 @@ def wind_model(sc: CapabilityScenario) -> tuple[str, list[float]] | None:
 def current_vessel(sc: CapabilityScenario) -> str | None:
     """Name of the built-in hull model whose hydrodynamics give the current load, or None."""
     model = sc.loads.current_model
+    if sc.vessel.hydro is not None:
+        return None  # an imported vessel: cross-flow coefficients or a table (_check_imported)
     if model == "auto":
         return sc.vessel.name if sc.vessel.name in BUILTIN_VESSELS else None
     if model == "vessel":
@@ -508,6 +565,8 @@ def load_tables(sc: CapabilityScenario) -> dict[str, tuple[list[float], list[flo
         )
     if ld.drift is not None:
         out["drift"] = _table(ld.drift)
+    elif v.hydro is not None:
+        out["drift"] = None  # from the database, per level (imported_drift)
     else:
         # F = rho g D sum A_k^2 with sum A_k^2 = Hs^2 / 8 (see the module documentation)
         d = drift_coefficients(sc, b) * (RHO_WATER * G / 8.0)
@@ -536,11 +595,77 @@ def relation_of(sc: CapabilityScenario) -> tuple[list[float], list[float], list[
     return lev, vw, hs, vc, [pm_peak_period(h) for h in hs]
 
 
-def build_problem(sc: CapabilityScenario) -> _core.CapabilityProblem:
-    """The Rust capability problem of a validated scenario."""
+def imported_data(sc: CapabilityScenario, source: str | None = None) -> _core.HydroData:
+    """The database of ``[vessel] hydro`` (relative paths against the folder of ``source``, the
+    scenario file)."""
+    from marine.hydro.vessel import hydro_path, load_hydro, mass_matrix
+
+    v = sc.vessel
+    if v.hydro is None:
+        raise ConfigError("vessel.hydro: expected an imported vessel (a Capytaine .nc file or WAMIT stem), got none")
+    return load_hydro(
+        hydro_path(v.hydro, source),
+        m_rb=mass_matrix(v.mass, v.cog, v.radii_of_gyration),
+        symmetry_tol=v.symmetry_tol,
+    )
+
+
+def imported_drift(
+    sc: CapabilityScenario, data: _core.HydroData
+) -> list[tuple[list[float], list[float], list[float], list[float]]] | None:
+    """Mean wave drift (X, Y, N) of an imported vessel at every level of the relation, per heading
+    of the database: ``2 int S(w) D(w, beta) dw`` (:func:`marine.hydro.vessel.mean_drift_load`) for
+    a JONSWAP sea (``loads.drift_gamma``) of the level's Hs and Tp; None when the database has no
+    drift coefficients (the drift is then zero, stated in the report)."""
+    from marine.hydro.vessel import HORIZONTAL, mean_drift_load
+
+    if data.drift is None:
+        return None
+    _, _, hs, _, tp = relation_of(sc)
+    angles = np.asarray(data.heading).tolist()
+    out = []
+    for h, t in zip(hs, tp, strict=True):
+        f = mean_drift_load(data, h, t, sc.loads.drift_gamma)[:, list(HORIZONTAL)]
+        out.append((angles, f[:, 0].tolist(), f[:, 1].tolist(), f[:, 2].tolist()))
+    return out
+
+
+def loads_note(sc: CapabilityScenario, source: str | None = None) -> str:
+    """The load models of an imported vessel, for the report ("" for a built-in hull)."""
+    v, ld = sc.vessel, sc.loads
+    if v.hydro is None:
+        return ""
+    if not sc.environment.include_drift:
+        drift = "excluded (environment.include_drift = false)"
+    elif ld.drift is not None:
+        drift = "from the [loads.drift] table"
+    elif imported_data(sc, source).drift is None:
+        drift = "**zero**: the database has no mean-drift coefficients"
+    else:
+        drift = f"2 int S(w) D(w, beta) dw of the database, JONSWAP gamma = {ld.drift_gamma:g} at each level's Hs, Tp"
+    current = (
+        "from the [loads.current] table"
+        if ld.current is not None
+        else f"quadratic cross flow, c_xc = {ld.current_cx:g}, c_yc = {ld.current_cy:g}, c_nc = {ld.current_cn:g}"
+    )
+    return (
+        f"Imported vessel `{v.hydro}` (docs/decisions/hydro.md, 'Capability of an imported vessel'): "
+        f"mean wave drift {drift}; current load {current}; wind load `{ld.wind_model}`. "
+        "Thruster positions are relative to the database's reference point."
+    )
+
+
+def build_problem(sc: CapabilityScenario, source: str | None = None) -> _core.CapabilityProblem:
+    """The Rust capability problem of a validated scenario (``source``: the scenario file, against
+    whose folder a relative ``[vessel] hydro`` is resolved)."""
     res = [t.resolved() for t in sc.thrusters]
     rel = relation_of(sc)[:4]
     tables = load_tables(sc)
+    drift_levels = (
+        imported_drift(sc, imported_data(sc, source))
+        if sc.vessel.hydro is not None and sc.loads.drift is None and sc.environment.include_drift
+        else None
+    )
     hull = current_vessel(sc) if sc.environment.include_current and sc.loads.current is None else None
     return _core.CapabilityProblem(
         [t.name for t in sc.thrusters],
@@ -559,6 +684,7 @@ def build_problem(sc: CapabilityScenario) -> _core.CapabilityProblem:
         current_offset=math.radians(sc.environment.current_offset_deg),
         dynamic_allowance=sc.environment.dynamic_allowance,
         current_vessel=hull,
+        drift_levels=drift_levels,
     )
 
 
@@ -681,7 +807,7 @@ def run_capability(
     True
     """
     sc = as_scenario(scenario, source)
-    prob = build_problem(sc)
+    prob = build_problem(sc, source if source is not None else _file_of(scenario))
     step = sc.analysis.direction_step_deg
     dirs_deg = np.arange(0.0, 360.0 - 1e-9, step)
     dirs = np.radians(dirs_deg).tolist()
@@ -694,6 +820,15 @@ def run_capability(
         for g in sc.analysis.failure_groups:
             res.groups["+".join(sc.thrusters[i].name for i in g)] = prob.polar(dirs, list(g), tol, threads)[0]
     return res
+
+
+def _file_of(scenario: object) -> str | None:
+    """The scenario file of a TOML path argument (a bundled name resolves to its file), else None."""
+    if isinstance(scenario, str) or hasattr(scenario, "__fspath__"):
+        from marine.config import resolve_scenario
+
+        return str(resolve_scenario(str(scenario)))
+    return None
 
 
 def _check_kind(data: dict[str, Any]) -> None:

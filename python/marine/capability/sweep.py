@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from marine.capability.model import CapabilityScenario, build_problem, run_capability
+from marine.capability.model import CapabilityScenario, build_problem, loads_note, run_capability
 from marine.capability.report import write_capability_report
 from marine.capability.timedomain import run_time_domain
 from marine.config import validate
@@ -72,13 +72,14 @@ def run_batch(
 
 def check(data: dict[str, Any], seed: int | None, source: str) -> None:
     """``marine validate``: validate the file and build the Rust capability problem, without solving."""
-    build_problem(validate(CapabilityScenario, data, source=source))
+    build_problem(validate(CapabilityScenario, data, source=source), source)
 
 
 def run(data: dict[str, Any], out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run`` for a capability file: polars with failures, table and report."""
     res = run_capability(data, failures=True, source=source, threads=2)
-    files = write_capability_report(res, out, str(data.get("title") or Path(source).stem))
+    note = loads_note(validate(CapabilityScenario, data, source=source), source)
+    files = write_capability_report(res, out, str(data.get("title") or Path(source).stem), notes=note)
     return RunResult(
         out,
         files,

@@ -61,6 +61,12 @@ F64 = npt.NDArray[np.float64]
 
 
 def _check(sc: CapabilityScenario) -> None:
+    if sc.vessel.hydro is not None:
+        raise ConfigError(
+            f"vessel.hydro: the time-domain analysis simulates a built-in 3-DOF hull model {list(BUILTIN_VESSELS)}; "
+            f"an imported vessel ({sc.vessel.hydro!r}) has the static analysis only (marine run / marine capability "
+            "without --time-domain)"
+        )
     if sc.vessel.name not in BUILTIN_VESSELS:
         raise ConfigError(
             f"vessel.name: expected one of {list(BUILTIN_VESSELS)} for the time-domain analysis (the hull "

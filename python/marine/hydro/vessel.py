@@ -21,8 +21,10 @@ from marine.hydro.wamit import read_wamit
 __all__ = [
     "HORIZONTAL",
     "horizontal_vessel",
+    "hydro_path",
     "load_hydro",
     "mass_matrix",
+    "mean_drift_load",
     "natural_periods",
     "write_import_report",
 ]
@@ -32,6 +34,47 @@ HORIZONTAL = (0, 1, 5)
 #: Finest / coarsest kernel plot grid.
 _N_PLOT = 400
 _WAMIT_EXT = (".1", ".3", ".hst")
+
+
+#: Frequency points of the drift integral over the database's band.
+_N_DRIFT = 4001
+
+
+def hydro_path(hydro: str | Path, source: str | Path | None) -> Path:
+    """``[vessel] hydro`` resolved against the folder of the scenario file ``source`` (as given
+    when ``hydro`` is absolute or there is no scenario file)."""
+    p = Path(hydro)
+    if not p.is_absolute() and source:
+        p = Path(source).parent / p
+    return p
+
+
+def mean_drift_load(data: HydroData, hs: float, tp: float, gamma: float = 1.0) -> F64:
+    """Mean second-order wave force (n_heading, 6) of a long-crested JONSWAP sea (``hs`` m,
+    ``tp`` s, peak enhancement ``gamma``; 1 = Pierson-Moskowitz) from each heading of the data:
+    ``F = 2 int S(w) D(w, theta) dw`` (the time mean of ``sum_k a_k^2 D(w_k)`` with
+    ``a_k^2 = 2 S(w_k) dw``), ``D`` the drift per m^2 of amplitude interpolated linearly in ``w`` on
+    the database's band and the trapezoidal rule on 4001 points; the spectrum outside the band
+    (where ``D`` is unknown) is left out. Zero for ``hs = 0``; a ConfigError without drift data."""
+    from marine._core import Spectrum
+
+    d = data.drift
+    if d is None:
+        raise ConfigError("vessel.hydro: expected a database with mean-drift coefficients, got none")
+    if not (math.isfinite(hs) and hs >= 0):
+        raise ConfigError(f"hs: expected a significant wave height >= 0 m, got {hs}")
+    drift = np.asarray(d)
+    w = np.asarray(data.omega)
+    if hs == 0:
+        return np.zeros((drift.shape[1], 6))
+    spec = Spectrum.jonswap(hs, tp, gamma)
+    wg = np.linspace(w[0], w[-1], _N_DRIFT)
+    s = np.asarray(spec(wg), dtype=np.float64)
+    out = np.empty((drift.shape[1], 6))
+    for k in range(drift.shape[1]):
+        for j in range(6):
+            out[k, j] = 2.0 * np.trapezoid(s * np.interp(wg, w, drift[:, k, j]), wg)
+    return out
 
 
 def mass_matrix(

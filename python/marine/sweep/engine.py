@@ -37,6 +37,7 @@ from marine.sweep.spec import (
     apply_overrides,
     expand,
     parse_sweep,
+    resolve_file_keys,
     sweep_hash,
 )
 from marine.sweep.store import SweepIOError, SweepLock, io_errors, remove_temporaries, write_atomic, write_json
@@ -340,6 +341,7 @@ def run_sweep(
     _check_args(workers, bs, sweep.n_runs, idx)
     _validate_runs(data, sweep, root, idx if idx is not None else list(range(sweep.n_runs)))
     h = sweep_hash(data)
+    data = resolve_file_keys(data, path)  # after the hash: it must not depend on where the file lives
     meta = {
         "marine.version": _version(),
         "marine.sweep_hash": h,

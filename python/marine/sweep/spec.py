@@ -51,6 +51,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -72,6 +73,7 @@ __all__ = [
     "apply_overrides",
     "expand",
     "get_path",
+    "resolve_file_keys",
     "run_seed",
     "sweep_hash",
 ]
@@ -272,6 +274,22 @@ def get_path(data: dict[str, Any], path: str) -> Any:
             )
         node = nxt
     return node
+
+
+#: Scenario keys holding a file path relative to the scenario file (``[vessel] hydro`` of kinds
+#: ``dp`` and ``capability``).
+FILE_KEYS: tuple[tuple[str, str], ...] = (("vessel", "hydro"),)
+
+
+def resolve_file_keys(data: dict[str, Any], scenario_file: Path) -> dict[str, Any]:
+    """A copy of ``data`` whose relative :data:`FILE_KEYS` paths are joined to the folder of
+    ``scenario_file``, as ``marine run`` resolves them (a batch gets the scenario without its file)."""
+    out = copy.deepcopy(data)
+    for section, key in FILE_KEYS:
+        node = out.get(section)
+        if isinstance(node, dict) and isinstance(node.get(key), str) and not Path(node[key]).is_absolute():
+            node[key] = str(scenario_file.parent / node[key])
+    return out
 
 
 def apply_overrides(data: dict[str, Any], params: dict[str, Any], create: bool = False) -> dict[str, Any]:

@@ -79,6 +79,7 @@ mod tests {
         let env = EnvironmentModel {
             wind: None,
             drift: None,
+            drift_levels: None,
             current: None,
             current_hull: None,
             current_offset: 0.0,

@@ -131,6 +131,20 @@ impl EnvRelation {
         Ok(self.interp(v, l))
     }
 
+    /// Interpolation bracket of level `l`: `(k, k2, w)` with the value `(1 - w) v[k] + w v[k2]`
+    /// (held constant outside the table; a NaN level is held at the bottom).
+    fn bracket(&self, l: f64) -> (usize, usize, f64) {
+        let n = self.level.len();
+        if n == 1 || l.partial_cmp(&self.level[0]) != Some(std::cmp::Ordering::Greater) {
+            return (0, 0, 0.0);
+        }
+        if l >= self.level[n - 1] {
+            return (n - 1, n - 1, 0.0);
+        }
+        let k = self.level.partition_point(|&a| a <= l).saturating_sub(1);
+        (k, k + 1, (l - self.level[k]) / (self.level[k + 1] - self.level[k]))
+    }
+
     fn interp(&self, v: &[f64], l: f64) -> f64 {
         let n = self.level.len();
         // a NaN level (no bracket exists) is held at the bottom of the table like l <= lo
@@ -158,6 +172,11 @@ pub struct EnvironmentModel {
     pub wind: Option<LoadTable>,
     /// Mean wave drift load per m^2 of Hs^2.
     pub drift: Option<LoadTable>,
+    /// Mean wave drift load at each level of the relation, N, N, N m (not per unit intensity: e.g.
+    /// `2 int S(w) D(w, beta) dw` of that level's sea spectrum and a database's drift coefficients
+    /// `D`), piecewise linear in the level between the relation's levels and held outside them.
+    /// One table per level of `relation`; added to `drift` if both are given.
+    pub drift_levels: Option<Vec<LoadTable>>,
     /// Current load per (m/s)^2 of current speed (stand-in or user table).
     pub current: Option<LoadTable>,
     /// Current load from the vessel's own hydrodynamic model ([`Vessel3::hydro_forces`]): a hull
@@ -184,6 +203,10 @@ impl EnvironmentModel {
         }
         if let Some(d) = &self.drift {
             t += d.at(beta) * (hs * hs);
+        }
+        if let Some(d) = &self.drift_levels {
+            let (k, k2, w) = self.relation.bracket(l);
+            t += d[k].at(beta) * (1.0 - w) + d[k2].at(beta) * w;
         }
         if let Some(c) = &self.current {
             t += c.at(beta + self.current_offset) * (vc * vc);
@@ -228,6 +251,9 @@ impl Capability {
         }
         check::non_negative("dynamic_allowance", env.dynamic_allowance)?;
         check::finite("current_offset", env.current_offset)?;
+        if let Some(d) = &env.drift_levels {
+            check::len("drift_levels", d.len(), env.relation.levels().len())?;
+        }
         Ok(Self { thrusters, env })
     }
 
@@ -363,6 +389,7 @@ mod tests {
         EnvironmentModel {
             wind: Some(LoadTable::new("wind", angles, x, y, n).unwrap()),
             drift: None,
+            drift_levels: None,
             current: None,
             current_hull: None,
             current_offset: 0.0,
@@ -430,6 +457,25 @@ mod tests {
                 assert!(failed.level[k] <= full.level[k] + 1e-6, "failure {f} dir {k}");
             }
         }
+    }
+
+    #[test]
+    fn drift_per_level_is_interpolated_in_the_level_and_sized_to_the_relation() {
+        // levels 0, 10, 20 with drifts 0, 100 N and 400 N (from ahead, pushing aft): at level 15 the
+        // load is the mean 250 N; one thruster of 200 N holds up to level 10 + 10 (200 - 100) / 300
+        let mut env = wind_only(0.0);
+        env.relation = EnvRelation::new(vec![0.0, 10.0, 20.0], vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]).unwrap();
+        let iso = |f: f64| LoadTable::new("d", vec![0.0], vec![-f], vec![0.0], vec![0.0]).unwrap();
+        env.drift_levels = Some(vec![iso(0.0), iso(100.0), iso(400.0)]);
+        assert_relative_eq!(env.tau(0.3, 15.0)[0], -250.0, epsilon = 1e-12);
+        assert_relative_eq!(env.tau(0.3, 25.0)[0], -400.0, epsilon = 1e-12);
+        let cap = Capability::new(vec![azimuth("a", 0.0, 0.0, 200.0)], env.clone()).unwrap();
+        let (l, limited, _) = cap.limit(0.0, &[], 1e-9).unwrap();
+        assert!(limited);
+        assert_relative_eq!(l, 10.0 + 10.0 / 3.0, epsilon = 1e-7);
+        env.drift_levels = Some(vec![iso(0.0)]);
+        let e = Capability::new(vec![azimuth("a", 0.0, 0.0, 200.0)], env).unwrap_err();
+        assert!(e.to_string().starts_with("drift_levels"), "{e}");
     }
 
     #[test]
