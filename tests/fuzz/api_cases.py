@@ -50,17 +50,6 @@ SKIP = {
     "TimeDomainProblem.intensities",
     # draws a matplotlib figure; covered by tests/unit/test_results_api.py
     "WaveSeries.plot",
-    # hydro (issue 18): need a consistent 6-DOF database (shapes (n, 6, 6), (n, m, 6)) that random
-    # arrays never make; their validation is tested in tests/unit/test_hydro_readers.py and the
-    # Rust hydro::data / memory tests. TODO(hydro): an instance factory from a synthetic database.
-    "HydroData.__new__",
-    "HydroData.motion_rao",
-    "HydroData.natural_frequency",
-    "FluidMemory.__new__",
-    "FluidMemory.kernel",
-    "FluidMemory.retardation",
-    "CumminsVessel.__new__",
-    "CumminsVessel.simulate",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
@@ -239,6 +228,39 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "FdiChain.__new__": {"t_bar": lambda: np.ones((3, 6)), "lam": lambda: np.ones(3), "a": lambda: 0.5},
 }
 
+
+def hydro_arrays() -> dict[str, Any]:
+    """A small consistent 6-DOF database (issue 18): per DOF the radiation kernel
+    ``K(s) = c s / (s^2 + 2 zeta w0 s + w0^2)`` (``K(0) = 0``, relative degree 1, passive), so
+    ``B = Re K(jw)`` and ``A = A(inf) + Im K(jw) / w``; restoring in heave, roll and pitch."""
+    w = np.linspace(0.1, 4.0, 16)
+    heading = np.array([0.0, math.pi / 2, math.pi, 1.5 * math.pi])
+    m = np.array([3e5, 3e5, 3e5, 2e6, 1e7, 1e7])
+    c = 0.5 * m
+    k = c[None, :] * 1j * w[:, None] / (-(w[:, None] ** 2) + 1j * w[:, None] + 1.0)  # w0 = 1, zeta = 0.5
+    a_inf = np.diag(0.3 * m)
+    added = np.zeros((w.size, 6, 6))
+    damp = np.zeros((w.size, 6, 6))
+    for i in range(6):
+        added[:, i, i] = a_inf[i, i] + k[:, i].imag / w
+        damp[:, i, i] = k[:, i].real
+    ex = np.ones((w.size, heading.size, 6)) * 1e4 * np.exp(-0.5 * w)[:, None, None]
+    return {
+        "omega": w,
+        "heading": heading,
+        "added_mass": added,
+        "damping": damp,
+        "added_mass_inf": a_inf,
+        "hydrostatic": np.diag([0.0, 0.0, 1.6e6, 4e6, 2e7, 0.0]),
+        "m_rb": np.diag(m),
+        "excitation_re": ex,
+        "excitation_im": 0.5 * ex,
+        "drift": np.ones((w.size, heading.size, 6)) * 1e2,
+    }
+
+
+_HYDRO = {k: (lambda v=v: np.copy(v)) for k, v in hydro_arrays().items()}
+
 _T6 = lambda: np.hstack([np.eye(3), np.eye(3)])  # noqa: E731
 _GEOM = {"lx": lambda: np.array([-33.0, -33.0, 32.0, -30.0]), "ly": lambda: np.array([-5.0, 5.0, 0.0, 0.0]),
          "f_max": lambda: np.full(4, 1e5)}  # fmt: skip
@@ -318,6 +340,18 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
     "WaveField.sample": {"x": lambda: np.zeros(3), "t": lambda: np.zeros(3)},
     "gusting_wind": {"kind": lambda: "harris", "omega_max": lambda: 2.0, "omega_min": lambda: 0.1},
     "FinGeometry.lift": {"alpha": lambda: 0.1},
+    "HydroData.__new__": _HYDRO,
+    "HydroData.natural_frequency": {"dof": lambda: 2},
+    "HydroData.motion_rao": {"d_lin": lambda: np.zeros((6, 6))},
+    "FluidMemory.kernel": {"omega": lambda: np.linspace(0.1, 4.0, 8)},
+    "FluidMemory.retardation": {"t": lambda: np.linspace(0.0, 20.0, 8)},
+    "CumminsVessel.__new__": {"d_lin": lambda: np.zeros((6, 6)), "d_quad": lambda: np.zeros((6, 6))},
+    "CumminsVessel.simulate": {
+        "eta0": lambda: np.zeros(6),
+        "nu0": lambda: np.zeros(6),
+        "tau": lambda: np.zeros(6),
+        "outside": lambda: "zero",
+    },
 }
 for _t, _o in _MORE.items():
     OVERRIDES[_t] = {**OVERRIDES.get(_t, {}), **_o}
@@ -349,6 +383,8 @@ def _instances() -> dict[str, Callable[[], Any]]:
             wind=([0.0, math.pi], [1e2, -1e2], [1e2, 1e2], [0.0, 0.0]),
         )  # fmt: skip
 
+    hydro = lambda: c.HydroData(**{k: f() for k, f in _HYDRO.items()})  # noqa: E731
+    memory = lambda: c.FluidMemory(hydro(), max_order=4, tol=0.05)  # noqa: E731
     spectrum = lambda: c.Spectrum.jonswap(2.0, 9.0)  # noqa: E731
     geom = lambda: (_GEOM["lx"](), _GEOM["ly"](), _GEOM["f_max"]())  # noqa: E731
     field = lambda: c.WaveField(spectrum(), n_components=16, seed=1)  # noqa: E731
@@ -384,6 +420,9 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "QpAllocator": lambda: c.QpAllocator(*geom(), 0.1),
         "FixedQpAllocator": lambda: c.FixedQpAllocator(*c.supply_six_thrusters(), 0.1),
         "CapabilityProblem": cap,
+        "HydroData": hydro,
+        "FluidMemory": memory,
+        "CumminsVessel": lambda: c.CumminsVessel(hydro(), memory()),
         "ParityResidual": lambda: c.ParityResidual(M3, D3, np.ones((3, 6)), 0.5, 0.1),
         "LuenbergerResidual": lambda: c.LuenbergerResidual(M3, D3, np.ones((3, 6)), np.ones(3), 0.1),
         "Cusum": lambda: c.Cusum(0.0, 1.0, 1.0, 5.0),
