@@ -1,1 +1,3 @@
 //! Criterion benchmarks of marine-core live in `benches/benches/*.rs` (`cargo bench -p marine-benches`).
+
+pub mod hydro;

@@ -1427,6 +1427,10 @@ class CumminsVessel:
         kinematics: str = ...,
         coriolis: bool = True,
         current: tuple[float, float, float] = ...,
+        wind: WindLoadModel | None = None,
+        wind_speed: float = 0.0,
+        wind_direction: float = 0.0,
+        rho_a: float = ...,
     ) -> CumminsVessel: ...
     @property
     def n_memory_states(self) -> int: ...
@@ -1443,4 +1447,15 @@ class CumminsVessel:
         psi0: float = 0.0,
         tau: _F64 | None = None,
         outside: str = ...,
+        slow_drift: bool = False,
     ) -> dict[str, Any]: ...
+    def wave_loads(
+        self,
+        field: WaveField,
+        t: _F64,
+        x0: float = 0.0,
+        y0: float = 0.0,
+        psi0: float = 0.0,
+        slow_drift: bool = False,
+        outside: str = ...,
+    ) -> _F64: ...

@@ -61,6 +61,20 @@ pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
     let (spsi, cpsi) = psi.sin_cos();
+    rzyx_sc(sphi, cphi, sth, cth, spsi, cpsi)
+}
+
+/// [`rzyx`] and [`tzyx`] from one evaluation of the sines and cosines (bit-identical to the two
+/// calls; the error of `tzyx` at theta = +-90 deg).
+pub fn rzyx_tzyx(phi: f64, theta: f64, psi: f64) -> Result<(Matrix3<f64>, Matrix3<f64>)> {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (spsi, cpsi) = psi.sin_cos();
+    Ok((rzyx_sc(sphi, cphi, sth, cth, spsi, cpsi), tzyx_sc(sphi, cphi, sth, cth, theta)?))
+}
+
+#[inline]
+fn rzyx_sc(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Matrix3<f64> {
     Matrix3::new(
         cpsi * cth,
         -spsi * cphi + cpsi * sth * sphi,
@@ -80,6 +94,11 @@ pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 pub fn tzyx(phi: f64, theta: f64) -> Result<Matrix3<f64>> {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
+    tzyx_sc(sphi, cphi, sth, cth, theta)
+}
+
+#[inline]
+fn tzyx_sc(sphi: f64, cphi: f64, sth: f64, cth: f64, theta: f64) -> Result<Matrix3<f64>> {
     if cth.abs() < 1e-9 {
         return Err(MarineError::numerical(
             "tzyx",

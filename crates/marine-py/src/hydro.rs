@@ -3,8 +3,8 @@
 
 use marine_core::hydro::cummins::natural_frequency;
 use marine_core::hydro::{
-    CumminsOptions, CumminsVessel, FitOptions, FluidMemory, HydroData, HydroInput, Kinematics, MassProperties,
-    Tolerances, WaveLoads,
+    CumminsOptions, CumminsVessel, CumminsWind, FitOptions, FluidMemory, HydroData, HydroInput, Kinematics,
+    MassProperties, Tolerances, WaveLoads,
 };
 use marine_core::waves::Outside;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -15,7 +15,7 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{finite_result, smat, svec, to_py1, to_py2, vec_finite};
+use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
 use crate::environment::PyWaveField;
 use crate::errors::{IntoPyResult, config_err};
 
@@ -318,7 +318,8 @@ impl PyCumminsVessel {
     /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
     #[new]
     #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = "euler".to_string(), coriolis = true,
-        current = (0.0, 0.0, 0.0)))]
+        current = (0.0, 0.0, 0.0), wind = None, wind_speed = 0.0, wind_direction = 0.0, rho_a = marine_core::RHO_AIR))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         data: &PyHydroData,
         memory: &PyFluidMemory,
@@ -327,6 +328,10 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: String,
         #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: bool,
         #[pyo3(from_py_with = crate::convert::arg::current)] current: (f64, f64, f64),
+        wind: Option<PyRef<'_, crate::weather::WindLoadModel>>,
+        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
+        #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: f64,
+        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
     ) -> PyResult<Self> {
         let kinematics = match kinematics.as_str() {
             "euler" => Kinematics::Euler,
@@ -342,6 +347,12 @@ impl PyCumminsVessel {
             kinematics,
             coriolis,
             current: Vector3::new(current.0, current.1, current.2),
+            wind: wind.map(|w| CumminsWind {
+                model: w.inner.clone(),
+                rho_a,
+                speed: wind_speed,
+                direction: wind_direction,
+            }),
         };
         let inner = CumminsVessel::new(&data.inner, &memory.inner, &opts).py()?;
         Ok(Self { inner, data: data.inner.clone() })
@@ -357,7 +368,7 @@ impl PyCumminsVessel {
     /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the
     /// database. Returns {t, eta (n, 6), nu (n, 6)} every `decimate` steps.
     #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = 1, field = None, x0 = 0.0, y0 = 0.0, psi0 = 0.0,
-        tau = None, outside = "error".to_string()))]
+        tau = None, outside = "error".to_string(), slow_drift = false))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -372,6 +383,7 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
         #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray1<'py, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let eta0: Vector6<f64> = svec("eta0", &eta0)?;
         let nu0: Vector6<f64> = svec("nu0", &nu0)?;
@@ -385,7 +397,9 @@ impl PyCumminsVessel {
             other => return Err(config_err("outside", other, "'error' or 'zero'")),
         };
         let loads = match field {
-            Some(f) => Some(WaveLoads::new(&self.data, &f.inner, x0, y0, psi0, outside).py()?),
+            Some(f) => {
+                Some(WaveLoads::new(&self.data, &f.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift))
+            }
             None => None,
         };
         let v = &self.inner;
@@ -395,6 +409,41 @@ impl PyCumminsVessel {
         d.set_item("eta", rows(py, &traj.eta)?)?;
         d.set_item("nu", rows(py, &traj.nu)?)?;
         Ok(d)
+    }
+
+    /// Wave loads (n, 6) of `field` at times `t` (s): first order plus the mean drift, or plus
+    /// Newman's slowly-varying drift (`slow_drift`), at the mean position `(x0, y0)` and heading
+    /// `psi0`; `outside` as in `simulate`.
+    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, slow_drift = false, outside = "error".to_string()))]
+    #[allow(clippy::too_many_arguments)]
+    fn wave_loads<'py>(
+        &self,
+        py: Python<'py>,
+        field: &PyWaveField,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let t = vec_finite("t", &t)?;
+        marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
+        let outside = match outside.as_str() {
+            "error" => Outside::Error,
+            "zero" => Outside::Zero,
+            other => return Err(config_err("outside", other, "'error' or 'zero'")),
+        };
+        let loads = WaveLoads::new(&self.data, &field.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift);
+        let flat: Vec<f64> = py.detach(|| {
+            t.iter()
+                .flat_map(|&s| {
+                    let f = loads.first_order(s) + loads.second_order(s);
+                    [f[0], f[1], f[2], f[3], f[4], f[5]]
+                })
+                .collect()
+        });
+        rows_to_py2(py, t.len(), 6, flat)
     }
 }
 

@@ -55,8 +55,8 @@ fn blendermann_params(ship_type: &str) -> PyResult<(f64, f64, f64, f64, f64)> {
 
 /// Wind load model (Isherwood 1972 or Blendermann 1994) with the ship's areas.
 #[pyclass(frozen, module = "marine._core")]
-struct WindLoadModel {
-    inner: WindModel,
+pub(crate) struct WindLoadModel {
+    pub(crate) inner: WindModel,
 }
 
 #[pymethods]

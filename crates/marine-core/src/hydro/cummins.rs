@@ -5,7 +5,8 @@
 //! state space of [`FluidMemory`], `nu_r = nu - [R^T v_c; 0]` (constant NED current `v_c`; its
 //! body-frame rate is neglected), `D_q |nu_r| nu_r` meaning `sum_j D_q[i][j] |nu_r,j| nu_r,j`,
 //! Coriolis of Fossen 2021 eq 3.63 from `M_RB` and the symmetric part of `A(inf)` (optional),
-//! and linear restoring `C eta` with `eta = [x, y, z, phi, theta, psi]` (zero-speed seakeeping).
+//! linear restoring `C eta` with `eta = [x, y, z, phi, theta, psi]` (zero-speed seakeeping), and
+//! optionally the mean wind of [`CumminsWind`] on surge, sway, roll and yaw.
 //! Kinematics: `eta_dot = J(eta) nu` with Euler angles (singular at theta = +-pi/2, an error), or
 //! position + unit quaternion (`q_dot = T(q) w`, renormalised after each step).
 //!
@@ -13,7 +14,7 @@
 //! `tau_wave(t) = Re sum_k a_k F(w_k, theta_k) e^{i (w_k t - k_k (x0 cos b_k + y0 sin b_k) + eps_k)}`
 //! with `theta_k = (b_k + pi - psi0) mod 2 pi` the "from" heading relative to the bow of the
 //! component travelling towards `b_k` (the [`WaveField`] convention); mean drift
-//! `sum_k a_k^2 D(w_k, theta_k)`. Integration: classical RK4 at fixed `h`, loads sampled at
+//! `sum_k a_k^2 D(w_k, theta_k)`, or Newman's slowly-varying drift ([`WaveLoads::with_slow_drift`]). Integration: classical RK4 at fixed `h`, loads sampled at
 //! `t`, `t + h/2`, `t + h` (rotating phasors re-anchored every 128 half steps).
 
 use std::f64::consts::{PI, TAU};
@@ -24,9 +25,10 @@ use super::data::HydroData;
 use super::memory::FluidMemory;
 use crate::caps;
 use crate::error::{MarineError, Result, check};
-use crate::math::{rzyx, smtrx, tzyx};
+use crate::math::rzyx_tzyx;
 use crate::quaternion::{euler2q, q2euler, rquat, tquat};
 use crate::waves::{Outside, WaveField};
+use crate::wind::WindModel;
 
 /// Attitude representation of the state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,8 +39,23 @@ pub enum Kinematics {
     Quaternion,
 }
 
+/// Mean wind on the 6-DOF vessel: the project's wind-load models ([`WindModel`], eqs 2.26-2.27)
+/// from the relative wind of the body velocities `u`, `v` and the heading `psi`, giving
+/// `[X, Y, K, N]` on surge, sway, roll and yaw (the same load as the 3-DOF vessels' wind).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CumminsWind {
+    /// Wind coefficients and areas.
+    pub model: WindModel,
+    /// Air density, kg/m^3.
+    pub rho_a: f64,
+    /// Wind speed, m/s.
+    pub speed: f64,
+    /// Direction the wind flows towards, NED, rad.
+    pub direction: f64,
+}
+
 /// Options of [`CumminsVessel::new`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CumminsOptions {
     /// Additional linear (viscous) damping, N s/m, ...
     pub d_lin: Matrix6<f64>,
@@ -50,6 +67,8 @@ pub struct CumminsOptions {
     pub coriolis: bool,
     /// Current velocity in NED (north, east, down), m/s.
     pub current: Vector3<f64>,
+    /// Mean wind (none: no wind load).
+    pub wind: Option<CumminsWind>,
 }
 
 impl Default for CumminsOptions {
@@ -60,6 +79,7 @@ impl Default for CumminsOptions {
             kinematics: Kinematics::Euler,
             coriolis: true,
             current: Vector3::zeros(),
+            wind: None,
         }
     }
 }
@@ -84,15 +104,44 @@ pub struct CumminsVessel {
     opts: CumminsOptions,
     blocks: Vec<Block>,
     n_mem: usize,
+    /// `d_quad`, `d_lin`, `current` not all zero (their terms are skipped when zero: the same
+    /// result up to the sign of exact zeros).
+    has_d_quad: bool,
+    has_d_lin: bool,
+    has_current: bool,
 }
 
-/// Coriolis-centripetal matrix of a 6x6 inertia (Fossen 2021 eq 3.63).
+/// `C(M, nu) nu` of [`m2c`] without forming the matrix, in the order of nalgebra's
+/// matrix-vector product of the 6x6 (column by column, the structural zeros adding exact zeros),
+/// so bit-identical to `m2c(M, nu) * nu` (test `coriolis_product_is_bit_identical`).
+#[allow(non_snake_case)]
+fn m2c_times(M: &Matrix6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+    let nu1 = nu.fixed_rows::<3>(0);
+    let nu2 = nu.fixed_rows::<3>(3);
+    let a = M.fixed_view::<3, 3>(0, 0) * nu1 + M.fixed_view::<3, 3>(0, 3) * nu2;
+    let b = M.fixed_view::<3, 3>(3, 0) * nu1 + M.fixed_view::<3, 3>(3, 3) * nu2;
+    // -S(a) = [[0, a2, -a1], [-a2, 0, a0], [a1, -a0, 0]], the same for b
+    let (x0, x1, x2, x3, x4, x5) = (nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]);
+    Vector6::new(
+        a[2] * x4 + -a[1] * x5,
+        -a[2] * x3 + a[0] * x5,
+        a[1] * x3 + -a[0] * x4,
+        ((a[2] * x1 + -a[1] * x2) + b[2] * x4) + -b[1] * x5,
+        ((-a[2] * x0 + a[0] * x2) + -b[2] * x3) + b[0] * x5,
+        ((a[1] * x0 + -a[0] * x1) + b[1] * x3) + -b[0] * x4,
+    )
+}
+
+/// Coriolis-centripetal matrix of a 6x6 inertia (Fossen 2021 eq 3.63); the right-hand side uses
+/// its product [`m2c_times`].
+#[cfg(test)]
 #[allow(non_snake_case)]
 fn m2c(M: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
     let nu1 = nu.fixed_rows::<3>(0);
     let nu2 = nu.fixed_rows::<3>(3);
     let a = M.fixed_view::<3, 3>(0, 0) * nu1 + M.fixed_view::<3, 3>(0, 3) * nu2;
     let b = M.fixed_view::<3, 3>(3, 0) * nu1 + M.fixed_view::<3, 3>(3, 3) * nu2;
+    use crate::math::smtrx;
     let sa = smtrx(&a);
     let mut c = Matrix6::zeros();
     c.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sa));
@@ -118,6 +167,11 @@ impl CumminsVessel {
         check::all_finite("d_lin", opts.d_lin.as_slice())?;
         check::all_finite("d_quad", opts.d_quad.as_slice())?;
         check::all_finite("current", opts.current.as_slice())?;
+        if let Some(w) = &opts.wind {
+            check::positive("wind.rho_a", w.rho_a)?;
+            check::non_negative("wind.speed", w.speed)?;
+            check::finite("wind.direction", w.direction)?;
+        }
         for d in 0..6 {
             check::non_negative(&format!("d_lin[{d}][{d}]"), opts.d_lin[(d, d)])?;
             check::non_negative(&format!("d_quad[{d}][{d}]"), opts.d_quad[(d, d)])?;
@@ -146,7 +200,18 @@ impl CumminsVessel {
             }
         }
         let n_mem = blocks.iter().map(|b| b.n).sum();
-        Ok(Self { m_rb: *data.m_rb(), a_inf_sym, m_inv, c: *data.hydrostatic(), opts: *opts, blocks, n_mem })
+        Ok(Self {
+            m_rb: *data.m_rb(),
+            a_inf_sym,
+            m_inv,
+            c: *data.hydrostatic(),
+            opts: opts.clone(),
+            blocks,
+            n_mem,
+            has_d_quad: opts.d_quad != Matrix6::zeros(),
+            has_d_lin: opts.d_lin != Matrix6::zeros(),
+            has_current: opts.current != Vector3::zeros(),
+        })
     }
 
     /// Number of fluid-memory states.
@@ -197,51 +262,67 @@ impl CumminsVessel {
         let (r, t_att, angles) = match self.opts.kinematics {
             Kinematics::Euler => {
                 let (phi, theta, psi) = (x[3], x[4], x[5]);
-                (rzyx(phi, theta, psi), None, (phi, theta, psi))
+                let (r, t) = rzyx_tzyx(phi, theta, psi)?;
+                (r, Err(t), (phi, theta, psi))
             }
             Kinematics::Quaternion => {
                 let q = Vector4::new(x[3], x[4], x[5], x[6]);
-                (rquat(&q), Some(tquat(&q)), q2euler(&q)?)
+                (rquat(&q), Ok(tquat(&q)), q2euler(&q)?)
             }
         };
         let o = 3 + self.att_len();
         let nu = Vector6::from_column_slice(&x[o..o + 6]);
-        let vc = r.transpose() * self.opts.current;
-        let nu_r = nu - Vector6::new(vc[0], vc[1], vc[2], 0.0, 0.0, 0.0);
+        let nu_r = if self.has_current {
+            let vc = r.transpose() * self.opts.current;
+            nu - Vector6::new(vc[0], vc[1], vc[2], 0.0, 0.0, 0.0)
+        } else {
+            nu
+        };
         // fluid memory
         let mut mu = Vector6::zeros();
         let mut off = o + 6;
         for b in &self.blocks {
             let xs = &x[off..off + b.n];
+            let dxs = &mut dx[off..off + b.n];
             let u = nu_r[b.input];
             let mut y = 0.0;
-            for k in 0..b.n {
-                let row = &b.a[k * b.n..(k + 1) * b.n];
-                let mut s = b.b[k] * u;
+            for ((((row, &bk), &ck), &xk), dk) in b.a.chunks_exact(b.n).zip(&b.b).zip(&b.c).zip(xs).zip(dxs.iter_mut())
+            {
+                let mut s = bk * u;
                 for (a, xv) in row.iter().zip(xs) {
                     s += a * xv;
                 }
-                dx[off + k] = s;
-                y += b.c[k] * xs[k];
+                *dk = s;
+                y += ck * xk;
             }
             mu[b.output] += y;
             off += b.n;
         }
         let eta_lin = Vector6::new(x[0], x[1], x[2], angles.0, angles.1, angles.2);
-        let mut f = tau - self.c * eta_lin - mu - self.opts.d_lin * nu_r;
-        if self.opts.d_quad != Matrix6::zeros() {
+        let mut f = tau - self.c * eta_lin - mu;
+        if self.has_d_lin {
+            f -= self.opts.d_lin * nu_r;
+        }
+        if self.has_d_quad {
             f -= self.opts.d_quad * nu_r.map(|v| v.abs() * v);
         }
         if self.opts.coriolis {
-            f -= m2c(&self.m_rb, &nu) * nu + m2c(&self.a_inf_sym, &nu_r) * nu_r;
+            f -= m2c_times(&self.m_rb, &nu) + m2c_times(&self.a_inf_sym, &nu_r);
+        }
+        if let Some(w) = &self.opts.wind {
+            let l = w.model.loads_on_ship(w.rho_a, nu[0], nu[1], angles.2, w.speed, w.direction)?;
+            f[0] += l[0];
+            f[1] += l[1];
+            f[3] += l[2];
+            f[5] += l[3];
         }
         let nu_dot = self.m_inv * f;
         let v = r * nu.fixed_rows::<3>(0);
         dx[..3].copy_from_slice(v.as_slice());
         let w = Vector3::new(nu[3], nu[4], nu[5]);
         match t_att {
-            None => dx[3..6].copy_from_slice((tzyx(angles.0, angles.1)? * w).as_slice()),
-            Some(t) => dx[3..7].copy_from_slice((t * w).as_slice()),
+            Err(t) => dx[3..6].copy_from_slice((t * w).as_slice()),
+            Ok(t) => dx[3..7].copy_from_slice((t * w).as_slice()),
         }
         dx[o..o + 6].copy_from_slice(nu_dot.as_slice());
         Ok(())
@@ -311,7 +392,7 @@ impl CumminsVessel {
         out.eta.push(e);
         out.nu.push(v);
         let mut phasors = waves.map(|w| w.phasors(0.5 * h));
-        let base = waves.map_or(Vector6::zeros(), |w| w.drift) + tau;
+        let base = waves.map_or(Vector6::zeros(), |w| if w.slow { Vector6::zeros() } else { w.drift }) + tau;
         let sample = |p: &mut Option<Phasors<'_>>| -> Vector6<f64> {
             match p {
                 None => base,
@@ -355,11 +436,17 @@ pub struct StepWork {
 #[derive(Debug, Clone, PartialEq)]
 pub struct WaveLoads {
     omega: Vec<f64>,
-    // G_k per DOF, structure of arrays: g_re[d][k], g_im[d][k]
-    g_re: [Vec<f64>; 6],
-    g_im: [Vec<f64>; 6],
+    // G_k of the 6 DOFs per component (array of structures: the sum over k runs the 6 DOFs side
+    // by side, each DOF still summed in the order of k)
+    g_re: Vec<[f64; 6]>,
+    g_im: Vec<[f64; 6]>,
     /// Mean drift force, body frame.
     pub drift: Vector6<f64>,
+    // Newman: c_k = a_k sqrt(|D_k|) e^{i phase_k} per DOF, and whether D_k >= 0
+    c_re: [Vec<f64>; 6],
+    c_im: [Vec<f64>; 6],
+    c_pos: [Vec<bool>; 6],
+    slow: bool,
 }
 
 impl WaveLoads {
@@ -370,10 +457,11 @@ impl WaveLoads {
         check::finite("psi0", psi0)?;
         let n = field.len();
         caps::at_most("wave components", n, caps::MAX_COMPONENTS)?;
-        let mut g_re: [Vec<f64>; 6] = Default::default();
-        let mut g_im: [Vec<f64>; 6] = Default::default();
+        let mut g_re: Vec<[f64; 6]> = Vec::with_capacity(n);
+        let mut g_im: Vec<[f64; 6]> = Vec::with_capacity(n);
         let mut omega = Vec::with_capacity(n);
         let mut drift = Vector6::zeros();
+        let (mut c_re, mut c_im, mut c_pos): ([Vec<f64>; 6], [Vec<f64>; 6], [Vec<bool>; 6]) = Default::default();
         for k in 0..n {
             let (w, a, b, eps, kk) = (
                 field.omega()[k],
@@ -399,16 +487,65 @@ impl WaveLoads {
                     }
                 }
             };
-            let ph = Complex::from_polar(a, eps - kk * (x0 * b.cos() + y0 * b.sin()));
+            let phase = eps - kk * (x0 * b.cos() + y0 * b.sin());
+            let ph = Complex::from_polar(a, phase);
             omega.push(w);
+            let (mut gr, mut gi) = ([0.0; 6], [0.0; 6]);
             for d6 in 0..6 {
                 let gk = f[d6] * ph;
-                g_re[d6].push(gk.re);
-                g_im[d6].push(gk.im);
+                gr[d6] = gk.re;
+                gi[d6] = gk.im;
             }
+            g_re.push(gr);
+            g_im.push(gi);
             drift += d * (a * a);
+            let unit = Complex::from_polar(1.0, phase);
+            for d6 in 0..6 {
+                let c = unit * (a * d[d6].abs().sqrt());
+                c_re[d6].push(c.re);
+                c_im[d6].push(c.im);
+                c_pos[d6].push(d[d6] >= 0.0);
+            }
         }
-        Ok(Self { omega, g_re, g_im, drift })
+        Ok(Self { omega, g_re, g_im, drift, c_re, c_im, c_pos, slow: false })
+    }
+
+    /// The same loads with Newman's slowly-varying drift in place of the constant mean drift
+    /// (`slow = true`): `F_d(t) = |sum_{D_dk >= 0} c_dk e^{i w_k t}|^2 - |sum_{D_dk < 0} c_dk e^{i w_k t}|^2`,
+    /// `c_dk = a_k sqrt(|D_d(w_k, theta_k)|) e^{i phase_k}` (the O(N) form of `T_jk = sqrt(T_jj T_kk)`
+    /// of `marine_core::waves::rao`; pairs of opposite sign dropped); its time mean is the mean drift.
+    pub fn with_slow_drift(mut self, slow: bool) -> Self {
+        self.slow = slow;
+        self
+    }
+
+    /// Whether the drift is Newman's slowly-varying drift.
+    pub fn slow_drift(&self) -> bool {
+        self.slow
+    }
+
+    /// Second-order load at time `t`: the slowly-varying drift (direct evaluation), or the mean drift.
+    pub fn second_order(&self, t: f64) -> Vector6<f64> {
+        if !self.slow {
+            return self.drift;
+        }
+        let (zr, zi): (Vec<f64>, Vec<f64>) = self.omega.iter().map(|w| (w * t).sin_cos()).map(|(s, c)| (c, s)).unzip();
+        self.newman(&zr, &zi)
+    }
+
+    fn newman(&self, zr: &[f64], zi: &[f64]) -> Vector6<f64> {
+        let mut out = Vector6::zeros();
+        for d in 0..6 {
+            let mut acc = [0.0_f64; 4]; // (re+, im+, re-, im-)
+            for k in 0..zr.len() {
+                let (cr, ci) = (self.c_re[d][k], self.c_im[d][k]);
+                let o = if self.c_pos[d][k] { 0 } else { 2 };
+                acc[o] += cr * zr[k] - ci * zi[k];
+                acc[o + 1] += cr * zi[k] + ci * zr[k];
+            }
+            out[d] = (acc[0] * acc[0] + acc[1] * acc[1]) - (acc[2] * acc[2] + acc[3] * acc[3]);
+        }
+        out
     }
 
     /// First-order load at time `t` (direct evaluation).
@@ -417,7 +554,7 @@ impl WaveLoads {
         for (k, &w) in self.omega.iter().enumerate() {
             let (s, c) = (w * t).sin_cos();
             for d in 0..6 {
-                out[d] += self.g_re[d][k] * c - self.g_im[d][k] * s;
+                out[d] += self.g_re[k][d] * c - self.g_im[k][d] * s;
             }
         }
         out
@@ -458,23 +595,24 @@ impl Phasors<'_> {
                 self.zi[k] = s;
             }
         } else {
-            for k in 0..self.zr.len() {
-                let (a, b) = (self.zr[k], self.zi[k]);
-                self.zr[k] = a * self.rr[k] - b * self.ri[k];
-                self.zi[k] = a * self.ri[k] + b * self.rr[k];
+            for (((zr, zi), &rr), &ri) in self.zr.iter_mut().zip(self.zi.iter_mut()).zip(&self.rr).zip(&self.ri) {
+                let (a, b) = (*zr, *zi);
+                *zr = a * rr - b * ri;
+                *zi = a * ri + b * rr;
             }
         }
     }
 
     fn value(&self) -> Vector6<f64> {
-        let mut out = Vector6::zeros();
-        for d in 0..6 {
-            let (gr, gi) = (&self.loads.g_re[d], &self.loads.g_im[d]);
-            let mut s = 0.0;
-            for k in 0..self.zr.len() {
-                s += gr[k] * self.zr[k] - gi[k] * self.zi[k];
+        let mut acc = [0.0_f64; 6];
+        for (((gr, gi), &zr), &zi) in self.loads.g_re.iter().zip(&self.loads.g_im).zip(&self.zr).zip(&self.zi) {
+            for d in 0..6 {
+                acc[d] += gr[d] * zr - gi[d] * zi;
             }
-            out[d] = s;
+        }
+        let mut out = Vector6::from(acc);
+        if self.loads.slow {
+            out += self.loads.newman(&self.zr, &self.zi);
         }
         out
     }
@@ -545,6 +683,53 @@ mod tests {
         let s = ata.lu().solve(&atb).unwrap();
         // x = Re(X e^{iwt}) = Re X cos - Im X sin
         Complex::new(s[2], -s[3])
+    }
+
+    #[test]
+    fn newman_drift_of_one_component_is_its_mean_drift() {
+        let (data, _) = vessel(false, Kinematics::Euler, &Matrix6::zeros());
+        let s = crate::waves::Spectrum::jonswap(2.0, 8.0, 3.3, 0.07, 0.09, crate::waves::JonswapNormalisation::Dnv)
+            .unwrap();
+        let o = crate::waves::SynthesisOptions {
+            n_components: 1,
+            omega_min: 0.7,
+            omega_max: 0.9,
+            discretisation: crate::waves::Discretisation::RandomInBand,
+            beta: 2.5,
+            spreading: None,
+            seed: 3,
+        };
+        let field = WaveField::new(&s, &o).unwrap();
+        let loads = WaveLoads::new(&data, &field, 3.0, -2.0, 0.3, Outside::Error).unwrap().with_slow_drift(true);
+        assert!(loads.drift.norm() > 0.0);
+        for t in [0.0, 1.7, 55.0, 1e4] {
+            let f = loads.second_order(t);
+            assert!((f - loads.drift).norm() <= 1e-12 * loads.drift.norm(), "{t}: {f} vs {}", loads.drift);
+        }
+    }
+
+    #[test]
+    fn coriolis_product_is_bit_identical() {
+        // m2c_times replaces m2c(M, nu) * nu in the right-hand side: the same floating-point
+        // operations in the same order, checked exactly on random inertias and velocities
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut draw = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let scale = [1e6, 1e5, 1e9, 3.0][(draw().abs() * 3.99) as usize];
+            let m = Matrix6::from_fn(|_, _| draw() * scale);
+            let m = (m + m.transpose()) * 0.5;
+            let nu = Vector6::from_fn(|_, _| draw() * 3.0);
+            let want = m2c(&m, &nu) * nu;
+            let got = m2c_times(&m, &nu);
+            for d in 0..6 {
+                assert_eq!(got[d].to_bits(), want[d].to_bits(), "dof {d}: {} vs {}", got[d], want[d]);
+            }
+        }
     }
 
     #[test]

@@ -19,6 +19,6 @@ pub mod cummins;
 pub mod data;
 pub mod memory;
 
-pub use cummins::{CumminsOptions, CumminsVessel, Kinematics, WaveLoads};
+pub use cummins::{CumminsOptions, CumminsVessel, CumminsWind, Kinematics, WaveLoads};
 pub use data::{DOF_NAMES, HydroData, HydroInput, MassProperties, Tolerances};
 pub use memory::{FitOptions, FluidMemory, PairFit, retardation_from_damping};
