@@ -36,6 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let env = EnvironmentModel {
         wind: Some(wind),
         drift: None,
+        drift_levels: None,
         current: None,
         current_hull: None,
         current_offset: 0.0,
