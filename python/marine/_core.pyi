@@ -1101,6 +1101,7 @@ class CapabilityProblem:
         current_offset: float = 0.0,
         dynamic_allowance: float = 0.0,
         current_vessel: str | None = None,
+        drift_levels: list[tuple[list[float], list[float], list[float], list[float]]] | None = None,
     ) -> CapabilityProblem: ...
     def tau_env(self, beta: float, level: float) -> _F64: ...
     def balance(self, beta: float, level: float, failed: list[int] = ...) -> tuple[float, _F64]: ...
@@ -1496,6 +1497,10 @@ class CumminsVessel:
         kinematics: str = ...,
         coriolis: bool = True,
         current: tuple[float, float, float] = ...,
+        wind: WindLoadModel | None = None,
+        wind_speed: float = 0.0,
+        wind_direction: float = 0.0,
+        rho_a: float = ...,
     ) -> CumminsVessel: ...
     @property
     def n_memory_states(self) -> int: ...
@@ -1512,4 +1517,15 @@ class CumminsVessel:
         psi0: float = 0.0,
         tau: _F64 | None = None,
         outside: str = ...,
+        slow_drift: bool = False,
     ) -> dict[str, Any]: ...
+    def wave_loads(
+        self,
+        field: WaveField,
+        t: _F64,
+        x0: float = 0.0,
+        y0: float = 0.0,
+        psi0: float = 0.0,
+        slow_drift: bool = False,
+        outside: str = ...,
+    ) -> _F64: ...

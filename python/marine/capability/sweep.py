@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from marine.capability.model import CapabilityResult, CapabilityScenario, build_problem, run_capability
+from marine.capability.model import CapabilityResult, CapabilityScenario, build_problem, loads_note, run_capability
 from marine.capability.report import write_capability_report
 from marine.capability.timedomain import run_time_domain
 from marine.config import validate
@@ -90,11 +90,11 @@ def run_batch(
 
 def check(sc: CapabilityScenario, seed: int | None, source: str) -> None:
     """``marine validate``: build the Rust capability problem of a validated scenario, without solving."""
-    build_problem(sc)
+    build_problem(sc, source)
 
 
 def run(sc: CapabilityScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run`` for a capability file: polars with failures, table, report and :data:`METRICS`."""
     res = run_capability(sc, failures=True, source=source, threads=2)
-    files = write_capability_report(res, out, sc.title or Path(source).stem)
+    files = write_capability_report(res, out, sc.title or Path(source).stem, notes=loads_note(sc, source))
     return RunResult(out, files, _metrics_of(sc, res, seed))
