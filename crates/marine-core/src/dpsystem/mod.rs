@@ -96,7 +96,7 @@ pub struct Supervision {
 /// A supervisor of the DP loop, called at every control sample after the allocation with the
 /// measurements and the commands (the FDI chain of thesis Ch. 4 is one). It may keep its own
 /// channels, logged after the DP system's.
-pub trait Supervisor: Send {
+pub trait Supervisor: Send + Sync {
     /// Watches sample `t` (s): the measurements and the commands just allocated.
     fn observe(&mut self, t: f64, meas: &Measurements, cmd: &Commands) -> Result<Supervision>;
     /// Names of the supervisor's logged channels.
