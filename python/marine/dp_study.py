@@ -108,7 +108,10 @@ class DpStudyScenario(ConfigModel):
             )
         if st.vessel == "cybership3":
             if self.sea is not None:
-                raise ValueError("sea: the CyberShip 3 cases take their sea from Table 5.2 (remove [sea])")
+                raise ValueError(
+                    "sea: the CyberShip 3 cases (study.vessel = 'cybership3') take their sea from Table 5.2 "
+                    "(remove [sea])"
+                )
             return self
         fixed = {"estimator": "ekf", "allocation": "pinv", "control_dt": 0.2}
         for k, v in fixed.items():

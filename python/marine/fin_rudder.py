@@ -35,7 +35,7 @@ from marine import _core
 from marine.config import MAX_STEPS, SEED_MAX, ConfigModel, check_steps, validate
 from marine.metrics import declare, pick
 from marine.results import RunOutput, RunResult
-from marine.rolldamp import LAWS, StudyConfig
+from marine.rolldamp import LAWS, THESIS_HEADING_REFERENCE, StudyConfig
 
 __all__ = ["METRICS", "FinRudderScenario", "check", "run", "run_batch", "validate_scenario"]
 
@@ -87,6 +87,11 @@ class HeadingSection(ConfigModel):
 
     step_time: float = Field(600.0, ge=0, description="s")
     step_deg: float = Field(10.0, ge=-90.0, le=90.0, description="deg")
+    reference_model: bool = Field(
+        True,
+        description="smooth the step through the course autopilot's third-order reference model "
+        "(marine.rolldamp.THESIS_HEADING_REFERENCE); false: the bare step",
+    )
 
 
 class ActuatorSection(ConfigModel):
@@ -126,6 +131,7 @@ def study_config(sc: FinRudderScenario, record_every: int) -> dict[str, Any]:
         psi_ref=math.radians(sc.heading.step_deg),
         record_every=record_every,
         fin_limits=sc.actuators.fin_limits,
+        heading_reference=THESIS_HEADING_REFERENCE if sc.heading.reference_model else None,
     )
     return cfg.to_dict()
 

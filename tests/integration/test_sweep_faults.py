@@ -174,6 +174,8 @@ def test_fin_rudder_sweep_with_a_constant_metric_is_summarised(tmp_path: Path) -
     text = resolve_scenario("fin_rudder_sweep").read_text()
     text = text.replace("duration = 1000.0", "duration = 30.0").replace("t_on = 300.0", "t_on = 10.0")
     text = text.replace("step_time = 600.0", "step_time = 20.0")
+    # the bare heading step (no reference model) saturates the rudder rate in every run
+    text = text.replace("[heading]", "[heading]\nreference_model = false")
     p = tmp_path / "fr.toml"
     p.write_text(text)
     r = cli("sweep", str(p), "--out", str(tmp_path / "sw"), "--workers", "2")

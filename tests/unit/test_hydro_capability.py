@@ -150,7 +150,8 @@ def test_bad_imported_capability_names_the_field(edit: Any, needle: str) -> None
     data = _scenario()
     edit(data)
     with pytest.raises(ConfigError) as exc:
-        check(data, None, str(SCENARIO))  # what `marine validate` runs
+        # what `marine validate` runs: the kind validates the file, then checks the model
+        check(validate(CapabilityScenario, data, source=str(SCENARIO)), None, str(SCENARIO))
     assert needle in str(exc.value)
 
 
