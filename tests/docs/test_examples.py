@@ -17,7 +17,7 @@ RS = sorted((ROOT / "examples" / "rust").glob("*.rs"))
 
 
 def test_examples_are_paired_and_registered() -> None:
-    assert {p.stem for p in PY} == {p.stem for p in RS} >= {"waves", "allocation", "capability"}
+    assert {p.stem for p in PY} == {p.stem for p in RS} >= {"waves", "allocation", "capability", "dp_loop", "fdi"}
     cargo = tomllib.loads((ROOT / "crates" / "marine-core" / "Cargo.toml").read_text(encoding="utf-8"))
     registered = {e["name"]: e["path"] for e in cargo.get("example", [])}
     for p in RS:

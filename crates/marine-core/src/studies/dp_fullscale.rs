@@ -23,8 +23,8 @@
 //! * **EKF**: WF model matched to the simulated sea; `q_b = (1e-3 M_ii)^2`, `q_nu = (1e-2 M_ii)^2`
 //!   (force densities covering the thruster lags), yaw entries with `sqrt(M_33 M_22)` in place of
 //!   `M_ii` (a moment at the lever `sqrt(M_33 / M_22)`); R = the sensor variances.
-//! * Results (seeds 1-5, 1200 s, max after 300 s; `cargo run --release -p marine-core --example
-//!   osv_diag -- osv dtvsc 1 v` prints these and the diagnostics): supply DTVSC 0.52-0.68 m /
+//! * Results (seeds 1-5, 1200 s, max after 300 s; `marine run dp_supply_fullscale` /
+//!   `dp_osv_fullscale` with `--seed`, `[system] law` and `[study] duration` set): supply DTVSC 0.52-0.68 m /
 //!   0.26-0.37 deg, PID 0.35-0.62 m / 0.21-0.29 deg; OSV DTVSC 0.63-1.13 m / 0.16-0.31 deg, PID
 //!   0.47-0.99 m / 0.06-0.10 deg. Before (free azimuths, damping-cancelling yaw gains, yaw
 //!   `q_nu = (1e-2 M_33)^2`, PID integral pole `0.1 w_n`) the OSV drifted 6-23 m / 6-12 deg: the
