@@ -688,16 +688,96 @@ def naval_default_params() -> dict[str, float]: ...
 
 # ---- rolldamp (rolldamp.rs) --------------------------------------------------------------
 
-def rolldamp_analyse(speed: float, x0: _F64, eta_max: float = 2.0, n: int = 41) -> dict[str, Any]: ...
-def rolldamp_zero_output_sim(speed: float, x0: _F64, h: float, n: int, pole: float = 1.0) -> _F64: ...
-def rolldamp_setups(config: dict[str, Any]) -> list[dict[str, Any]]: ...
-def rolldamp_run(config: dict[str, Any], case: int, law: int, seed: int) -> dict[str, Any]: ...
-def rolldamp_study(config: dict[str, Any], seeds: list[int], threads: int = 1) -> dict[str, Any]: ...
+@final
+class FinRudderSpec:
+    def __new__(
+        cls,
+        *,
+        speed: float,
+        seas: Sequence[tuple[float, float]],
+        chis: Sequence[float],
+        h: float,
+        duration: float,
+        t_on: float,
+        t_step: float,
+        psi_ref: float,
+        heading_reference: tuple[float, float, float, float] | None,
+        record_every: int,
+        rudder_max_angle: float,
+        rudder_max_rate: float,
+        rudder_time_constant: float,
+        fin_limits: Literal["angle", "force"],
+        fin_max_angle: float,
+        fin_max_rate: float,
+        fin_max_force: float,
+        fin_max_force_rate: float,
+        fin_time_constant: float,
+        rao_w0: float,
+        roll_w_max: float,
+        disturbance: Literal["filter", "rao"],
+        filter_lambda: float,
+        yaw_rate_ratio: float,
+        rao_n: int,
+        rao_w_min: float,
+        rao_w_max: float,
+        smc_lambda: tuple[float, float],
+        smc_epsilon: tuple[float, float],
+        smc_bandwidth: tuple[float, float],
+        smc_eta: tuple[float, float],
+        smc_rho_f: float,
+        smc_d_f: tuple[float, float],
+        smc_delta_g: float,
+        w_sigma_factor: float,
+        nominal_delta_f: float,
+        nominal_delta_g: tuple[float, float],
+        pid: tuple[float, float, float],
+        fin_pd: tuple[float, float],
+    ) -> FinRudderSpec: ...
+
+@final
+class FinRudderMetrics:
+    @property
+    def rsr_phi(self) -> float: ...
+    @property
+    def rsr_p(self) -> float: ...
+    @property
+    def rms_phi(self) -> float: ...
+    @property
+    def rms_phi_open(self) -> float: ...
+    @property
+    def rms_p(self) -> float: ...
+    @property
+    def rms_p_open(self) -> float: ...
+    @property
+    def max_rudder_angle(self) -> float: ...
+    @property
+    def max_rudder_rate(self) -> float: ...
+    @property
+    def max_fin_force(self) -> float: ...
+    @property
+    def max_fin_force_rate(self) -> float: ...
+    @property
+    def target_rms_phi(self) -> float: ...
+    @property
+    def omega_e(self) -> float: ...
+
+@final
+class FinRudderRun:
+    @property
+    def metrics(self) -> FinRudderMetrics: ...
+    @property
+    def series(self) -> dict[str, Any] | None: ...
+
+def rolldamp_analyse(speed: float, x0: _F64, eta_max: float, n: int) -> dict[str, Any]: ...
+def rolldamp_zero_output_sim(speed: float, x0: _F64, h: float, n: int, pole: float) -> _F64: ...
+def rolldamp_setups(spec: FinRudderSpec) -> list[dict[str, Any]]: ...
+def rolldamp_run(spec: FinRudderSpec, case: int, law: int, seed: int) -> dict[str, Any]: ...
+def rolldamp_study(spec: FinRudderSpec, seeds: list[int], threads: int) -> dict[str, Any]: ...
 def rolldamp_batch(
-    configs: list[dict[str, Any]], laws: list[int], seeds: list[int], threads: int = 1
-) -> list[dict[str, Any]]: ...
+    specs: list[FinRudderSpec], laws: list[int], seeds: list[int], threads: int
+) -> list[FinRudderRun]: ...
 def rolldamp_roll_spectral_rms(
-    hs: float, t1: float, chi: float, speed: float, w0: float, zeta: float, w_max: float = 5.0, n: int = 20001
+    hs: float, t1: float, chi: float, speed: float, w0: float, zeta: float, w_max: float, n: int
 ) -> tuple[float, float]: ...
 
 # ---- rrd (rrd.rs) ------------------------------------------------------------------------
@@ -1395,16 +1475,99 @@ def zigzag(
     speed: float,
     delta: float,
     psi_switch: float,
-    h: float = 0.05,
-    duration: float = 300.0,
-    decimate: int = 1,
-    nomoto: tuple[float, float] | None = None,
-    max_angle: float = 0.6981317007977318,
-    max_rate: float = 0.3490658503988659,
-    time_constant: float = 0.1,
+    *,
+    h: float,
+    duration: float,
+    decimate: int,
+    nomoto: tuple[float, float] | None,
+    max_angle: float,
+    max_rate: float,
+    time_constant: float,
 ) -> dict[str, Any]: ...
-def autopilot_run(config: dict[str, Any], seed: int) -> dict[str, Any]: ...
-def autopilot_batch(configs: list[dict[str, Any]], seeds: list[int], threads: int) -> list[dict[str, Any]]: ...
+
+@final
+class AutopilotSpec:
+    def __new__(
+        cls,
+        *,
+        plant: Literal["naval", "nomoto"],
+        nomoto_k: float,
+        nomoto_t: float,
+        speed: float,
+        controller: Literal["pid", "smc"],
+        w_n: float,
+        zeta: float,
+        integral_ratio: float,
+        smc_lambda: float,
+        smc_k_d: float,
+        smc_k_sigma: float,
+        smc_phi: float,
+        filter: Literal["none", "notch", "adaptive_notch", "ekf"],
+        notch_zeta: float,
+        t_lp: float,
+        ekf_lambda: float,
+        ekf_q_r: float,
+        ekf_q_b: float,
+        ref_w: float,
+        ref_zeta: float,
+        r_max: float,
+        a_max: float,
+        changes: Sequence[tuple[float, float]],
+        hs: float,
+        t1: float,
+        chi: float,
+        yaw_rao: float,
+        n_components: int,
+        w_min: float,
+        w_max: float,
+        roll_waves: bool,
+        compass_sigma: float,
+        compass_every: int,
+        max_angle: float,
+        max_rate: float,
+        time_constant: float,
+        h: float,
+        duration: float,
+        t_metrics: float,
+        decimate: int,
+    ) -> AutopilotSpec: ...
+
+@final
+class AutopilotMetrics:
+    @property
+    def rms_heading_error(self) -> float: ...
+    @property
+    def rms_rudder(self) -> float: ...
+    @property
+    def rms_rudder_rate(self) -> float: ...
+    @property
+    def max_rudder(self) -> float: ...
+    @property
+    def rms_estimate_error(self) -> float: ...
+    @property
+    def std_psi_w(self) -> float: ...
+    @property
+    def course_change_overshoot(self) -> float: ...
+    @property
+    def omega_e_peak(self) -> float: ...
+    @property
+    def omega_hat_final(self) -> float: ...
+    @property
+    def nomoto_k(self) -> float: ...
+    @property
+    def nomoto_t(self) -> float: ...
+
+@final
+class AutopilotRun:
+    @property
+    def metrics(self) -> AutopilotMetrics: ...
+    @property
+    def channels(self) -> list[str]: ...
+    @property
+    def series(self) -> _F64: ...
+
+def autopilot_run(spec: AutopilotSpec, seed: int) -> AutopilotRun: ...
+def autopilot_batch(specs: list[AutopilotSpec], seeds: list[int], threads: int) -> list[AutopilotRun]: ...
 def hs_fully_developed(u19_5: float) -> float: ...
 def wind_speed_fully_developed(hs: float) -> float: ...
 def peak_frequency_fully_developed(u19_5: float) -> float: ...

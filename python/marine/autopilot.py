@@ -61,7 +61,12 @@ __all__ = [
     "zigzag",
 ]
 
-FILTERS = ("none", "notch", "adaptive_notch", "ekf")
+#: a wave filter between the compass and the autopilot
+FilterType = Literal["none", "notch", "adaptive_notch", "ekf"]
+FILTERS: tuple[FilterType, ...] = ("none", "notch", "adaptive_notch", "ekf")
+
+#: frequency band of the seaway's wave components ``(w_min, w_max)``, rad/s
+WAVE_BAND = (0.2, 3.0)
 
 #: metrics of one run over ``t >= t_metrics``, for ``marine run`` and ``marine sweep`` alike
 #: (``marine_core::course::run::AutopilotRun::metrics``)
@@ -141,7 +146,7 @@ class ControllerSection(ConfigModel):
 class FilterSection(ConfigModel):
     """``[filter]``: wave filter between the compass and the autopilot."""
 
-    type: Literal["none", "notch", "adaptive_notch", "ekf"] = "ekf"
+    type: FilterType = "ekf"
     notch_zeta: float = Field(0.1, ge=0, lt=1.0, description="notch depth")
     t_lp: float = Field(2.0, gt=0, le=100.0, description="low-pass time constant, s")
     ekf_lambda: float = Field(0.1, gt=0, le=1.0, description="EKF wave-model damping")
@@ -222,54 +227,62 @@ def validate_scenario(data: dict[str, Any]) -> AutopilotScenario:
     return validate(AutopilotScenario, data)
 
 
-def core_config(sc: AutopilotScenario, decimate: int, filter_type: str | None = None) -> dict[str, Any]:
-    """The flat SI/rad configuration of :func:`marine._core.autopilot_run` for a scenario."""
+def core_config(sc: AutopilotScenario, decimate: int, filter_type: FilterType | None = None) -> _core.AutopilotSpec:
+    """The core's spec (SI/rad) of one run of a validated scenario, built field by field.
+
+    Parameters
+    ----------
+    sc : the scenario
+    decimate : keep every n-th step of the series (0: no series)
+    filter_type : another wave filter than the scenario's (the filter comparison of ``marine run``)
+    """
     c, f, r = sc.controller, sc.filter, sc.reference
-    return {
-        "plant": sc.vessel.model,
-        "nomoto_k": sc.vessel.nomoto_k,
-        "nomoto_t": sc.vessel.nomoto_t,
-        "speed": sc.vessel.speed,
-        "controller": c.type,
-        "w_n": c.w_n,
-        "zeta": c.zeta,
-        "integral_ratio": c.integral_ratio,
-        "smc_lambda": c.lam,
-        "smc_k_d": c.k_d,
-        "smc_k_sigma": c.k_sigma,
-        "smc_phi": c.phi,
-        "filter": filter_type or f.type,
-        "notch_zeta": f.notch_zeta,
-        "t_lp": f.t_lp,
-        "ekf_lambda": f.ekf_lambda,
-        "ekf_q_r": f.q_r,
-        "ekf_q_b": f.q_b,
-        "ref_w": r.w,
-        "ref_zeta": r.zeta,
-        "r_max": math.radians(r.r_max_deg),
-        "a_max": math.radians(r.a_max_deg),
-        "changes": [(t, math.radians(p)) for t, p in sc.course.changes_deg],
-        "hs": sc.sea.hs,
-        "t1": sc.sea.t1,
-        "chi": math.radians(sc.sea.encounter_deg),
-        "yaw_rao": sc.sea.yaw_rao,
-        "n_components": sc.sea.n_components,
-        "roll_waves": sc.sea.roll_waves,
-        "compass_sigma": math.radians(sc.compass.sigma_deg),
-        "compass_every": sc.compass.every,
-        "max_angle": math.radians(sc.rudder.max_angle_deg),
-        "max_rate": math.radians(sc.rudder.max_rate_deg),
-        "time_constant": sc.rudder.time_constant,
-        "h": sc.run.dt,
-        "duration": sc.run.duration,
-        "t_metrics": sc.run.t_metrics,
-        "decimate": decimate,
-    }
+    return _core.AutopilotSpec(
+        plant=sc.vessel.model,
+        nomoto_k=sc.vessel.nomoto_k,
+        nomoto_t=sc.vessel.nomoto_t,
+        speed=sc.vessel.speed,
+        controller=c.type,
+        w_n=c.w_n,
+        zeta=c.zeta,
+        integral_ratio=c.integral_ratio,
+        smc_lambda=c.lam,
+        smc_k_d=c.k_d,
+        smc_k_sigma=c.k_sigma,
+        smc_phi=c.phi,
+        filter=filter_type or f.type,
+        notch_zeta=f.notch_zeta,
+        t_lp=f.t_lp,
+        ekf_lambda=f.ekf_lambda,
+        ekf_q_r=f.q_r,
+        ekf_q_b=f.q_b,
+        ref_w=r.w,
+        ref_zeta=r.zeta,
+        r_max=math.radians(r.r_max_deg),
+        a_max=math.radians(r.a_max_deg),
+        changes=[(t, math.radians(p)) for t, p in sc.course.changes_deg],
+        hs=sc.sea.hs,
+        t1=sc.sea.t1,
+        chi=math.radians(sc.sea.encounter_deg),
+        yaw_rao=sc.sea.yaw_rao,
+        n_components=sc.sea.n_components,
+        w_min=WAVE_BAND[0],
+        w_max=WAVE_BAND[1],
+        roll_waves=sc.sea.roll_waves,
+        compass_sigma=math.radians(sc.compass.sigma_deg),
+        compass_every=sc.compass.every,
+        max_angle=math.radians(sc.rudder.max_angle_deg),
+        max_rate=math.radians(sc.rudder.max_rate_deg),
+        time_constant=sc.rudder.time_constant,
+        h=sc.run.dt,
+        duration=sc.run.duration,
+        t_metrics=sc.run.t_metrics,
+        decimate=decimate,
+    )
 
 
-def _series(o: dict[str, Any]) -> dict[str, Any]:
-    data = np.asarray(o["series"])
-    return {name: data[:, i] for i, name in enumerate(o["channels"])}
+def _series(o: _core.AutopilotRun) -> dict[str, Any]:
+    return {name: o.series[:, i] for i, name in enumerate(o.channels)}
 
 
 def run_batch(
@@ -289,7 +302,7 @@ def run_batch(
     cfgs = [core_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
     outs = _core.autopilot_batch(cfgs, list(seeds), threads)
     return [
-        RunOutput(pick(o["metrics"], METRICS), _series(o) if rec else None) for rec, o in zip(record, outs, strict=True)
+        RunOutput(pick(o.metrics, METRICS), _series(o) if rec else None) for rec, o in zip(record, outs, strict=True)
     ]
 
 
@@ -444,7 +457,7 @@ def run(sc: AutopilotScenario, out: Path, seed: int | None, source: str) -> RunR
                 time_constant=sc.rudder.time_constant,
                 decimate=max(1, round(0.5 / sc.zigzag.dt)),
             )
-    summary = pick(main["metrics"], METRICS)
+    summary = pick(main.metrics, METRICS)
     for name, z in zz.items():
         ov = list(z["overshoots"]) + [math.nan, math.nan]
         summary[f"zigzag_{name}_overshoot1_deg"] = math.degrees(ov[0])
@@ -480,10 +493,10 @@ def run(sc: AutopilotScenario, out: Path, seed: int | None, source: str) -> RunR
         "|---|---|---|---|---|---|",
     ]
     for f, o in zip(FILTERS, comp, strict=True):
-        m = o["metrics"]
+        m = o.metrics
         lines.append(
-            f"| {f} | {deg(m['rms_heading_error']):.3f} | {deg(m['rms_rudder']):.3f} | "
-            f"{deg(m['rms_rudder_rate']):.3f} | {deg(m['max_rudder']):.2f} | {deg(m['rms_estimate_error']):.3f} |"
+            f"| {f} | {deg(m.rms_heading_error):.3f} | {deg(m.rms_rudder):.3f} | "
+            f"{deg(m.rms_rudder_rate):.3f} | {deg(m.max_rudder):.2f} | {deg(m.rms_estimate_error):.3f} |"
         )
     lines += [
         "",

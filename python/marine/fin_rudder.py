@@ -118,8 +118,9 @@ def validate_scenario(data: dict[str, Any]) -> FinRudderScenario:
     return validate(FinRudderScenario, data)
 
 
-def study_config(sc: FinRudderScenario, record_every: int) -> dict[str, Any]:
-    """Flat Rust config of one run (one sea state, one angle)."""
+def study_config(sc: FinRudderScenario, record_every: int) -> _core.FinRudderSpec:
+    """The core's spec of one run (one sea state, one angle): the scenario's values over the
+    thesis set-up of :class:`~marine.rolldamp.StudyConfig`."""
     cfg = StudyConfig(
         speed=sc.vessel.speed,
         seas=((sc.sea.hs, sc.sea.t1),),
@@ -133,7 +134,7 @@ def study_config(sc: FinRudderScenario, record_every: int) -> dict[str, Any]:
         fin_limits=sc.actuators.fin_limits,
         heading_reference=THESIS_HEADING_REFERENCE if sc.heading.reference_model else None,
     )
-    return cfg.to_dict()
+    return cfg.spec()
 
 
 #: Metrics of one run over ``[t_on, duration]`` (``marine_core::studies::fin_rudder_batch::BatchMetrics``),
@@ -189,7 +190,7 @@ def run_batch(
     cfgs = [study_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
     laws = [LAWS.index(sc.controller.type) for sc in scenarios]
     outs = _core.rolldamp_batch(cfgs, laws, list(seeds), threads)
-    return [RunOutput(pick(o, METRICS), _series(o["series"]) if "series" in o else None) for o in outs]
+    return [RunOutput(pick(o.metrics, METRICS), None if o.series is None else _series(o.series)) for o in outs]
 
 
 def check(sc: FinRudderScenario, seed: int | None, source: str) -> None:
@@ -201,9 +202,10 @@ def run(sc: FinRudderScenario, out: Path, seed: int | None, source: str) -> RunR
     """``marine run`` for a ``fin_rudder`` file: recorded run (Parquet) and a Markdown summary."""
     sd = sc.run.seed if seed is None else seed
     o = _core.rolldamp_batch([study_config(sc, sc.run.decimate)], [LAWS.index(sc.controller.type)], [sd], 2)[0]
+    assert o.series is not None  # recorded: decimate >= 1
     ts = out / "fin_rudder_timeseries.parquet"
-    pq.write_table(pa.table(_series(o["series"])), ts)
-    summary = pick(o, METRICS)
+    pq.write_table(pa.table(_series(o.series)), ts)
+    summary = pick(o.metrics, METRICS)
     md = out / "summary.md"
     lines = [
         f"# {sc.title or Path(source).stem}",

@@ -46,10 +46,21 @@ def declare(*rows: tuple[str, str, str] | tuple[str, str, str, bool]) -> tuple[M
     return tuple(Metric(*r) for r in rows)
 
 
-def pick(values: Mapping[str, Any], declared: tuple[Metric, ...]) -> dict[str, float]:
-    """The declared metrics, in declaration order and as floats, from a mapping that holds them
-    (an optional metric absent from ``values`` is left out)."""
-    return {m.name: float(values[m.name]) for m in declared if not (m.optional and m.name not in values)}
+def pick(values: Mapping[str, Any] | object, declared: tuple[Metric, ...]) -> dict[str, float]:
+    """The declared metrics, in declaration order and as floats, from a mapping that holds them or
+    an object with one attribute per metric (a frozen result class of ``marine._core``); an
+    optional metric absent from ``values`` is left out.
+
+    Examples
+    --------
+    >>> pick({"b": 2, "a": 1}, declare(("a", "m", "first"), ("b", "m", "second")))
+    {'a': 1.0, 'b': 2.0}
+    """
+    if isinstance(values, Mapping):
+        return {m.name: float(values[m.name]) for m in declared if not (m.optional and m.name not in values)}
+    return {
+        m.name: float(getattr(values, m.name)) for m in declared if not (m.optional and not hasattr(values, m.name))
+    }
 
 
 def ise(t: npt.ArrayLike, e: npt.ArrayLike) -> float:

@@ -1,7 +1,8 @@
 """Fin + rudder roll damping and course keeping by MIMO variable-structure control.
 
 Thesis Sec 3.2 (eqs 3.42-3.86), specification sections 2.4 and 3.8. Every per-step computation
-runs in Rust (``marine._core.rolldamp_*``); this module builds configurations, runs the
+runs in Rust (``marine._core.rolldamp_*``); this module holds the configuration and its defaults
+(:class:`StudyConfig`, sent to Rust once as a typed :meth:`StudyConfig.spec`), runs the
 analysis, single recorded runs and the seeds x cases x controllers study, and summarises them.
 
 Units are SI and angles radians, except in names ending ``_deg``.
@@ -14,7 +15,7 @@ loop (actuators held at zero).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, fields
 from typing import Any, Literal
 
 import numpy as np
@@ -124,18 +125,22 @@ class StudyConfig:
     nominal_delta_g: tuple[float, float] = (-0.1, 0.1)
     pid: tuple[float, float, float] = (0.1, 0.9, 0.02)
     fin_pd: tuple[float, float] = (0.0, 1.0)
-    extra: dict[str, Any] = field(default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        """Flat dict passed to the Rust core (lists instead of tuples)."""
-        d = asdict(self)
-        d.pop("extra")
-        d["seas"] = [list(s) for s in self.seas]
-        for k, v in list(d.items()):
-            if isinstance(v, tuple):
-                d[k] = list(v)
-        d.update(self.extra)
-        return d
+    def spec(self) -> _core.FinRudderSpec:
+        """The configuration as the core's typed spec (built field by field; validated there).
+
+        Raises
+        ------
+        ConfigError
+            Naming the field with a wrong type, length or value.
+
+        Examples
+        --------
+        >>> from marine.rolldamp import StudyConfig
+        >>> type(StudyConfig(seas=((2.5, 7.5),)).spec()).__name__
+        'FinRudderSpec'
+        """
+        return _core.FinRudderSpec(**{f.name: getattr(self, f.name) for f in fields(self)})
 
     @property
     def cases(self) -> list[tuple[float, float, float]]:
@@ -220,7 +225,7 @@ def zero_output_simulation(speed: float, x0: _F, h: float, n: int, pole: float =
 
 def setups(config: StudyConfig | None = None) -> list[dict[str, Any]]:
     """Per-case disturbance set-up: RAO roll targets, filter frequency and gains, std of w_H."""
-    return _core.rolldamp_setups((config or StudyConfig()).to_dict())
+    return _core.rolldamp_setups((config or StudyConfig()).spec())
 
 
 def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, Any]:
@@ -243,7 +248,7 @@ def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, A
     """
     if not 0 <= case < len(config.cases):
         raise ConfigError(f"case: expected an index in [0, {len(config.cases)}), got {case}")
-    return _core.rolldamp_run(config.to_dict(), case, law, seed)
+    return _core.rolldamp_run(config.spec(), case, law, seed)
 
 
 def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[str, npt.NDArray[Any]]:
@@ -259,7 +264,7 @@ def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[s
     """
     if not seeds:
         raise ConfigError("seeds: expected at least one seed, got []")
-    raw = _core.rolldamp_study(config.to_dict(), [int(s) for s in seeds], threads)
+    raw = _core.rolldamp_study(config.spec(), [int(s) for s in seeds], threads)
     return {k: np.asarray(v) for k, v in raw.items()}
 
 

@@ -215,7 +215,6 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "Thruster.__new__": {"name": lambda: "bow", "kind": lambda: "tunnel", "f_min": lambda: -1e5, "f_max": lambda: 1e5},
     "CapabilityProblem.__new__": THRUSTER_LISTS,
     "simulate_dp_batch": {"jobs": lambda: [_dp_job(), _dp_job()]},
-    "rolldamp_setups": {"config": dict},
     "WindLoadModel.blendermann": {"params": lambda: (0.55, 0.9, 0.4, 0.14, 1.0)},
     "TimeDomainProblem.__new__": {
         "vessel": lambda: "supply",
@@ -396,6 +395,7 @@ for _t in (
 
 def _instances() -> dict[str, Callable[[], Any]]:
     from marine import _core as c
+    from marine import autopilot, rolldamp
 
     def ekf() -> Any:
         return c.Ekf(
@@ -468,6 +468,11 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "HeadingReference": lambda: c.HeadingReference(0.1, 1.0, 0.02, 0.002, 0.1),
         "PidHeading": lambda: c.PidHeading(-0.318, 23.7, 0.05, 0.1),
         "HeadingSmc": lambda: c.HeadingSmc(-0.318, 23.7, 0.1, 0.5, 0.5, 0.05, 0.1),
+        # the scenario kinds' typed specs, with short time lines
+        "FinRudderSpec": lambda: rolldamp.StudyConfig(duration=20.0, t_on=5.0, t_step=10.0).spec(),
+        "AutopilotSpec": lambda: autopilot.core_config(
+            autopilot.validate_scenario({"kind": "autopilot", "run": {"duration": 20.0, "t_metrics": 10.0}}), 0
+        ),
     }
 
 

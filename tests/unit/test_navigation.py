@@ -160,8 +160,8 @@ def test_bad_inputs_raise_config_errors_naming_the_field() -> None:
         WaveFreqObserver(0.1, w0=10.0)
     with pytest.raises(ConfigError, match="nomoto.k"):
         PidHeading(0.0, 10.0, 0.1, 0.1)
-    with pytest.raises(ConfigError, match="unknown"):
-        _core.autopilot_run({"bogus": 1.0}, 0)
+    with pytest.raises(ConfigError, match="spec"):
+        _core.autopilot_run({"bogus": 1.0}, 0)  # a dict is not the typed spec
 
 
 def test_fully_developed_sea_matches_the_pm_spectrum_moment() -> None:

@@ -121,13 +121,13 @@ def test_setups_match_encounter_frequency_and_roll_target() -> None:
 
 def test_bad_configuration_is_a_config_error() -> None:
     with pytest.raises(marine.ConfigError, match="smc_lambda"):
-        rd.run_case(rd.StudyConfig(extra={"smc_lambda": [1.0]}), 0, 0, 1)
+        rd.run_case(rd.StudyConfig(smc_lambda=(1.0,)), 0, 0, 1)
     with pytest.raises(marine.ConfigError, match="smc.lambda"):
         rd.run_case(rd.StudyConfig(smc_lambda=(-1.0, 0.1)), 0, 0, 1)
-    with pytest.raises(marine.ConfigError, match="bogus"):
-        rd.setups(rd.StudyConfig(extra={"bogus": 1.0}))
+    with pytest.raises(TypeError, match="bogus"):  # the spec has typed fields: no unknown key gets through
+        rd.StudyConfig(bogus=1.0)
     with pytest.raises(marine.ConfigError, match="fin_limits"):
-        rd.setups(rd.StudyConfig(extra={"fin_limits": "magic"}))
+        rd.setups(rd.StudyConfig(fin_limits="magic"))
     with pytest.raises(marine.ConfigError, match="case"):
         rd.run_case(rd.StudyConfig(), 6, 0, 1)
     with pytest.raises(marine.ConfigError, match="seeds"):

@@ -163,7 +163,7 @@ def test_heading_reference_limits_hold_and_none_gives_the_bare_step() -> None:
     s = rd.run_case(rd.StudyConfig(**base, record_every=1, heading_reference=None), 0, 0, 2)
     np.testing.assert_array_equal(s["psi_d"], np.where(s["t"] >= 350.0, math.radians(10.0), 0.0))
     with pytest.raises(marine.ConfigError, match="heading_reference"):
-        rd.run_case(rd.StudyConfig(extra={"heading_reference": [0.1, 1.0]}), 0, 0, 1)
+        rd.run_case(rd.StudyConfig(heading_reference=(0.1, 1.0)), 0, 0, 1)
     with pytest.raises(marine.ConfigError, match="reference.r_max"):
         rd.run_case(rd.StudyConfig(heading_reference=(0.1, 1.0, -1.0, 0.1)), 0, 0, 1)
 

@@ -306,6 +306,13 @@ impl<'py, A: Arg<'py>, B: Arg<'py>, C: Arg<'py>> Arg<'py> for (A, B, C) {
     }
 }
 
+impl<'py, T: pyo3::PyClass> Arg<'py> for PyRef<'py, T> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        ob.extract()
+            .map_err(|_| config_err(name, describe(ob), &format!("a marine._core.{}", <T as pyo3::PyClass>::NAME)))
+    }
+}
+
 impl<'py, T: numpy::Element, D: numpy::ndarray::Dimension> Arg<'py> for numpy::PyReadonlyArray<'py, T, D> {
     fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
         let expected = || {
@@ -435,3 +442,30 @@ pub mod arg {
     }
     include!("arg_names.rs");
 }
+
+/// A frozen Python class with one `f64` attribute per field of a core result struct of `f64`s
+/// (`get_all`: no hand-written getters) and `From<&Core>`; `repr` lists the fields.
+macro_rules! f64_record {
+    ($(#[$doc:meta])* $py:ident = $name:literal from $core:ty { $($f:ident),* $(,)? }) => {
+        $(#[$doc])*
+        #[pyclass(name = $name, module = "marine._core", frozen, get_all)]
+        pub struct $py {
+            $(pub $f: f64,)*
+        }
+
+        impl From<&$core> for $py {
+            fn from(c: &$core) -> Self {
+                Self { $($f: c.$f,)* }
+            }
+        }
+
+        #[pymethods]
+        impl $py {
+            fn __repr__(&self) -> String {
+                let fields: Vec<String> = vec![$(format!("{}={:?}", stringify!($f), self.$f)),*];
+                format!("{}({})", $name, fields.join(", "))
+            }
+        }
+    };
+}
+pub(crate) use f64_record;

@@ -14,7 +14,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Nomoto (K, T) of the MSS naval vessel at speed (m/s), from the linearised model.
@@ -257,7 +257,7 @@ fn zigzag_dict<'py>(py: Python<'py>, z: ZigZag) -> PyResult<Bound<'py, PyDict>> 
 /// Zig-zag test (rudder delta, switch heading psi_switch, rad) of the naval vessel at speed, or
 /// of a Nomoto plant (k, t) when both are given.
 #[pyfunction]
-#[pyo3(signature = (speed, delta, psi_switch, h = 0.05, duration = 300.0, decimate = 1, nomoto = None, max_angle = 0.6981317007977318, max_rate = 0.3490658503988659, time_constant = 0.1))]
+#[pyo3(signature = (speed, delta, psi_switch, *, h, duration, decimate, nomoto, max_angle, max_rate, time_constant))]
 fn zigzag<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
@@ -284,196 +284,177 @@ fn zigzag<'py>(
     zigzag_dict(py, z)
 }
 
-const KEYS: [&str; 38] = [
-    "plant",
-    "nomoto_k",
-    "nomoto_t",
-    "speed",
-    "controller",
-    "w_n",
-    "zeta",
-    "integral_ratio",
-    "smc_lambda",
-    "smc_k_d",
-    "smc_k_sigma",
-    "smc_phi",
-    "filter",
-    "notch_zeta",
-    "t_lp",
-    "ekf_lambda",
-    "ekf_q_r",
-    "ekf_q_b",
-    "ref_w",
-    "ref_zeta",
-    "r_max",
-    "a_max",
-    "changes",
-    "hs",
-    "t1",
-    "chi",
-    "yaw_rao",
-    "n_components",
-    "w_min",
-    "w_max",
-    "roll_waves",
-    "compass_sigma",
-    "compass_every",
-    "max_angle",
-    "max_rate",
-    "time_constant",
-    "h",
-    "duration",
-];
-const KEYS2: [&str; 2] = ["t_metrics", "decimate"];
+/// The configuration of one closed-loop autopilot run (``marine_core::course::AutopilotConfig``),
+/// SI units and radians, every field given: :func:`marine.autopilot.core_config` builds it from a
+/// validated scenario (which holds the defaults). ``plant`` ``"naval"`` | ``"nomoto"`` (``nomoto_k``
+/// 1/s, ``nomoto_t`` s); ``controller`` ``"pid"`` (``w_n`` rad/s, ``zeta``, ``integral_ratio``) |
+/// ``"smc"`` (``smc_lambda`` rad/s, ``smc_k_d`` 1/s, ``smc_k_sigma`` 1/s^2, ``smc_phi`` rad/s);
+/// ``filter`` ``"none"`` | ``"notch"`` | ``"adaptive_notch"`` (``notch_zeta``, ``t_lp`` s) | ``"ekf"``
+/// (``ekf_lambda``, ``ekf_q_r``, ``ekf_q_b``); reference model ``ref_w`` rad/s, ``ref_zeta``,
+/// ``r_max`` rad/s, ``a_max`` rad/s^2; ``changes`` [(time s, heading rad)]; sea ``hs`` m, ``t1`` s,
+/// ``chi`` rad, ``yaw_rao`` rad/rad, ``n_components`` on [``w_min``, ``w_max``] rad/s,
+/// ``roll_waves``; compass ``compass_sigma`` rad every ``compass_every`` steps; rudder
+/// ``max_angle`` rad, ``max_rate`` rad/s, ``time_constant`` s; ``h``, ``duration``, ``t_metrics``
+/// s; ``decimate`` (0: no series).
+#[pyclass(name = "AutopilotSpec", module = "marine._core", frozen)]
+struct PyAutopilotSpec {
+    inner: AutopilotConfig,
+}
 
-fn f(d: &Bound<'_, PyDict>, k: &str, default: f64) -> PyResult<f64> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<f64>().map_err(|_| config_err(k, v, "a float")),
-        None => Ok(default),
+#[pymethods]
+impl PyAutopilotSpec {
+    #[new]
+    #[pyo3(signature = (*, plant, nomoto_k, nomoto_t, speed, controller, w_n, zeta, integral_ratio, smc_lambda,
+                        smc_k_d, smc_k_sigma, smc_phi, filter, notch_zeta, t_lp, ekf_lambda, ekf_q_r, ekf_q_b, ref_w,
+                        ref_zeta, r_max, a_max, changes, hs, t1, chi, yaw_rao, n_components, w_min, w_max,
+                        roll_waves, compass_sigma, compass_every, max_angle, max_rate, time_constant, h, duration,
+                        t_metrics, decimate))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = arg::plant)] plant: String,
+        #[pyo3(from_py_with = arg::nomoto_k)] nomoto_k: f64,
+        #[pyo3(from_py_with = arg::nomoto_t)] nomoto_t: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::controller)] controller: String,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: f64,
+        #[pyo3(from_py_with = arg::smc_lambda)] smc_lambda: f64,
+        #[pyo3(from_py_with = arg::smc_k_d)] smc_k_d: f64,
+        #[pyo3(from_py_with = arg::smc_k_sigma)] smc_k_sigma: f64,
+        #[pyo3(from_py_with = arg::smc_phi)] smc_phi: f64,
+        #[pyo3(from_py_with = arg::filter)] filter: String,
+        #[pyo3(from_py_with = arg::notch_zeta)] notch_zeta: f64,
+        #[pyo3(from_py_with = arg::t_lp)] t_lp: f64,
+        #[pyo3(from_py_with = arg::ekf_lambda)] ekf_lambda: f64,
+        #[pyo3(from_py_with = arg::ekf_q_r)] ekf_q_r: f64,
+        #[pyo3(from_py_with = arg::ekf_q_b)] ekf_q_b: f64,
+        #[pyo3(from_py_with = arg::ref_w)] ref_w: f64,
+        #[pyo3(from_py_with = arg::ref_zeta)] ref_zeta: f64,
+        #[pyo3(from_py_with = arg::r_max)] r_max: f64,
+        #[pyo3(from_py_with = arg::a_max)] a_max: f64,
+        #[pyo3(from_py_with = arg::changes)] changes: Vec<(f64, f64)>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::t1)] t1: f64,
+        #[pyo3(from_py_with = arg::chi)] chi: f64,
+        #[pyo3(from_py_with = arg::yaw_rao)] yaw_rao: f64,
+        #[pyo3(from_py_with = arg::n_components)] n_components: usize,
+        #[pyo3(from_py_with = arg::w_min)] w_min: f64,
+        #[pyo3(from_py_with = arg::w_max)] w_max: f64,
+        #[pyo3(from_py_with = arg::roll_waves)] roll_waves: bool,
+        #[pyo3(from_py_with = arg::compass_sigma)] compass_sigma: f64,
+        #[pyo3(from_py_with = arg::compass_every)] compass_every: usize,
+        #[pyo3(from_py_with = arg::max_angle)] max_angle: f64,
+        #[pyo3(from_py_with = arg::max_rate)] max_rate: f64,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::duration)] duration: f64,
+        #[pyo3(from_py_with = arg::t_metrics)] t_metrics: f64,
+        #[pyo3(from_py_with = arg::decimate)] decimate: usize,
+    ) -> PyResult<Self> {
+        let plant = match plant.as_str() {
+            "naval" => PlantKind::Naval,
+            "nomoto" => PlantKind::Nomoto { k: nomoto_k, t: nomoto_t },
+            other => return Err(config_err("plant", other, "'naval' or 'nomoto'")),
+        };
+        let controller = match controller.as_str() {
+            "pid" => ControllerKind::Pid { w_n, zeta, integral_ratio },
+            "smc" => ControllerKind::Smc(HeadingSmcGains {
+                lambda: smc_lambda,
+                k_d: smc_k_d,
+                k_sigma: smc_k_sigma,
+                phi: smc_phi,
+            }),
+            other => return Err(config_err("controller", other, "'pid' or 'smc'")),
+        };
+        let filter = match filter.as_str() {
+            "none" => FilterKind::None,
+            "notch" | "adaptive_notch" => {
+                FilterKind::NotchLowPass { zeta: notch_zeta, t_lp, adaptive: filter == "adaptive_notch" }
+            }
+            "ekf" => FilterKind::Ekf { lambda: ekf_lambda, q: [ekf_q_r, ekf_q_b] },
+            other => return Err(config_err("filter", other, "'none', 'notch', 'adaptive_notch' or 'ekf'")),
+        };
+        let inner = AutopilotConfig {
+            plant,
+            speed,
+            controller,
+            filter,
+            reference: [ref_w, ref_zeta, r_max, a_max],
+            changes,
+            hs,
+            t1,
+            chi,
+            yaw_rao,
+            n_components,
+            w_band: [w_min, w_max],
+            roll_waves,
+            compass_sigma,
+            compass_every,
+            machinery: RudderMachinery::new(max_angle, max_rate, time_constant).py()?,
+            h,
+            duration,
+            t_metrics,
+            decimate,
+        };
+        Ok(Self { inner })
     }
 }
 
-fn u(d: &Bound<'_, PyDict>, k: &str, default: usize) -> PyResult<usize> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<usize>().map_err(|_| config_err(k, v, "an integer >= 0")),
-        None => Ok(default),
+crate::convert::f64_record! {
+    /// Metrics of one autopilot run over ``t >= t_metrics`` (``marine_core::course::AutopilotMetrics``):
+    /// ``rms_heading_error``, ``rms_rudder``, ``max_rudder``, ``rms_estimate_error``, ``std_psi_w``,
+    /// ``course_change_overshoot`` (rad), ``rms_rudder_rate``, ``omega_e_peak``, ``omega_hat_final``
+    /// (rad/s), ``nomoto_k`` (1/s), ``nomoto_t`` (s).
+    PyAutopilotMetrics = "AutopilotMetrics" from marine_core::course::AutopilotMetrics {
+        rms_heading_error, rms_rudder, rms_rudder_rate, max_rudder, rms_estimate_error, std_psi_w,
+        course_change_overshoot, omega_e_peak, omega_hat_final, nomoto_k, nomoto_t,
     }
 }
 
-fn s(d: &Bound<'_, PyDict>, k: &str, default: &str) -> PyResult<String> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<String>().map_err(|_| config_err(k, v, "a string")),
-        None => Ok(default.to_string()),
-    }
+/// One autopilot run: its ``metrics``, the ``channels`` names and the ``series`` (rows x channels;
+/// 0 rows when ``decimate`` = 0).
+#[pyclass(name = "AutopilotRun", module = "marine._core", frozen, get_all)]
+struct PyAutopilotRun {
+    metrics: Py<PyAutopilotMetrics>,
+    channels: Vec<&'static str>,
+    series: Py<PyArray2<f64>>,
 }
 
-fn autopilot_config(d: &Bound<'_, PyDict>) -> PyResult<AutopilotConfig> {
-    for (k, _) in d.iter() {
-        let ks: String = k.extract()?;
-        if !KEYS.contains(&ks.as_str()) && !KEYS2.contains(&ks.as_str()) {
-            return Err(config_err(&ks, "an unknown key", &format!("one of {KEYS:?} {KEYS2:?}")));
-        }
-    }
-    let c0 = AutopilotConfig::default();
-    let plant = match s(d, "plant", "naval")?.as_str() {
-        "naval" => PlantKind::Naval,
-        "nomoto" => PlantKind::Nomoto { k: f(d, "nomoto_k", 0.1)?, t: f(d, "nomoto_t", 20.0)? },
-        other => return Err(config_err("plant", other, "'naval' or 'nomoto'")),
-    };
-    let controller = match s(d, "controller", "pid")?.as_str() {
-        "pid" => ControllerKind::Pid {
-            w_n: f(d, "w_n", 0.1)?,
-            zeta: f(d, "zeta", 1.0)?,
-            integral_ratio: f(d, "integral_ratio", 0.1)?,
-        },
-        "smc" => ControllerKind::Smc(HeadingSmcGains {
-            lambda: f(d, "smc_lambda", 0.1)?,
-            k_d: f(d, "smc_k_d", 0.1)?,
-            k_sigma: f(d, "smc_k_sigma", 0.001)?,
-            phi: f(d, "smc_phi", 0.01)?,
-        }),
-        other => return Err(config_err("controller", other, "'pid' or 'smc'")),
-    };
-    let filter = match s(d, "filter", "ekf")?.as_str() {
-        "none" => FilterKind::None,
-        "notch" | "adaptive_notch" => FilterKind::NotchLowPass {
-            zeta: f(d, "notch_zeta", 0.1)?,
-            t_lp: f(d, "t_lp", 2.0)?,
-            adaptive: s(d, "filter", "")? == "adaptive_notch",
-        },
-        "ekf" => {
-            FilterKind::Ekf { lambda: f(d, "ekf_lambda", 0.1)?, q: [f(d, "ekf_q_r", 1e-8)?, f(d, "ekf_q_b", 1e-9)?] }
-        }
-        other => return Err(config_err("filter", other, "'none', 'notch', 'adaptive_notch' or 'ekf'")),
-    };
-    let changes: Vec<(f64, f64)> = match d.get_item("changes")? {
-        Some(v) => v.extract().map_err(|_| config_err("changes", &v, "a list of (time s, heading rad) pairs"))?,
-        None => c0.changes.clone(),
-    };
-    let roll_waves = match d.get_item("roll_waves")? {
-        Some(v) => v.extract::<bool>().map_err(|_| config_err("roll_waves", &v, "a bool"))?,
-        None => c0.roll_waves,
-    };
-    let m0 = c0.machinery;
-    Ok(AutopilotConfig {
-        plant,
-        speed: f(d, "speed", c0.speed)?,
-        controller,
-        filter,
-        reference: [
-            f(d, "ref_w", c0.reference[0])?,
-            f(d, "ref_zeta", c0.reference[1])?,
-            f(d, "r_max", c0.reference[2])?,
-            f(d, "a_max", c0.reference[3])?,
-        ],
-        changes,
-        hs: f(d, "hs", c0.hs)?,
-        t1: f(d, "t1", c0.t1)?,
-        chi: f(d, "chi", c0.chi)?,
-        yaw_rao: f(d, "yaw_rao", c0.yaw_rao)?,
-        n_components: u(d, "n_components", c0.n_components)?,
-        w_band: [f(d, "w_min", c0.w_band[0])?, f(d, "w_max", c0.w_band[1])?],
-        roll_waves,
-        compass_sigma: f(d, "compass_sigma", c0.compass_sigma)?,
-        compass_every: u(d, "compass_every", c0.compass_every)?,
-        machinery: RudderMachinery::new(
-            f(d, "max_angle", m0.max_angle)?,
-            f(d, "max_rate", m0.max_rate)?,
-            f(d, "time_constant", m0.time_constant)?,
-        )
-        .py()?,
-        h: f(d, "h", c0.h)?,
-        duration: f(d, "duration", c0.duration)?,
-        t_metrics: f(d, "t_metrics", c0.t_metrics)?,
-        decimate: u(d, "decimate", c0.decimate)?,
+fn run_out(py: Python<'_>, r: AutopilotRun) -> PyResult<PyAutopilotRun> {
+    Ok(PyAutopilotRun {
+        metrics: Py::new(py, PyAutopilotMetrics::from(&r.metrics))?,
+        channels: AUTOPILOT_CHANNELS.to_vec(),
+        series: rows_to_py2(py, r.rows, AUTOPILOT_CHANNELS.len(), r.data)?.unbind(),
     })
 }
 
-fn run_dict<'py>(py: Python<'py>, r: AutopilotRun) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let m = PyDict::new(py);
-    for (k, v) in &r.metrics {
-        m.set_item(*k, *v)?;
-    }
-    d.set_item("metrics", m)?;
-    d.set_item("channels", AUTOPILOT_CHANNELS.to_vec())?;
-    d.set_item("series", rows_to_py2(py, r.rows, AUTOPILOT_CHANNELS.len(), r.data)?)?;
-    Ok(d)
-}
-
-/// One closed-loop autopilot run (flat config dict, SI/rad) with seed: {metrics, channels, series}.
+/// One closed-loop autopilot run of `spec` with `seed`.
 #[pyfunction]
 fn autopilot_run<'py>(
     py: Python<'py>,
-    config: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyAutopilotSpec>,
     #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let config = config.cast::<PyDict>().map_err(|_| config_err("config", "not a dict", "a config dict"))?;
-    let cfg = autopilot_config(config)?;
-    let r = py.detach(|| course::autopilot_run(&cfg, seed)).py()?;
-    run_dict(py, r)
+) -> PyResult<PyAutopilotRun> {
+    let cfg = spec.inner.clone();
+    let r = py.detach(move || course::autopilot_run(&cfg, seed)).py()?;
+    run_out(py, r)
 }
 
 /// A batch of runs on `threads` threads (results in input order, thread-count independent).
 #[pyfunction]
 fn autopilot_batch<'py>(
     py: Python<'py>,
-    configs: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = arg::specs)] specs: Vec<PyRef<'py, PyAutopilotSpec>>,
     #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let configs: Vec<Bound<'py, PyDict>> =
-        configs.extract().map_err(|_| config_err("configs", "not a list of dicts", "a list of config dicts"))?;
-    if configs.len() > 1_000_000 {
-        return Err(config_err("configs", configs.len(), "at most 1e6 runs per batch"));
+) -> PyResult<Vec<PyAutopilotRun>> {
+    if specs.len() > 1_000_000 {
+        return Err(config_err("specs", specs.len(), "at most 1e6 runs per batch"));
     }
-    let cfgs = configs
-        .iter()
-        .enumerate()
-        .map(|(i, c)| autopilot_config(c).map_err(|e| config_err(&format!("configs[{i}]"), e, "a valid config")))
-        .collect::<PyResult<Vec<_>>>()?;
+    let cfgs: Vec<AutopilotConfig> = specs.iter().map(|s| s.inner.clone()).collect();
     let runs = py.detach(|| course::autopilot_batch(&cfgs, &seeds, threads)).py()?;
-    runs.into_iter().map(|r| run_dict(py, r)).collect()
+    runs.into_iter().map(|r| run_out(py, r)).collect()
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -485,5 +466,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<HeadingReference>()?;
     m.add_class::<PidHeading>()?;
     m.add_class::<HeadingSmc>()?;
+    m.add_class::<PyAutopilotSpec>()?;
+    m.add_class::<PyAutopilotMetrics>()?;
+    m.add_class::<PyAutopilotRun>()?;
     Ok(())
 }

@@ -1,201 +1,151 @@
 //! Bindings of `marine_core::rolldamp`: analysis of the naval vessel's affine model, the
 //! fin/rudder case study (one recorded run, the batch), RAO roll targets.
 //!
-//! Study configurations cross the boundary as a flat `dict` (SI units, radians; see
-//! `marine.rolldamp.StudyConfig`); unknown keys are a `ConfigError`.
+//! A study configuration crosses the boundary once, as a [`PyFinRudderSpec`] built field by field
+//! by `marine.rolldamp.StudyConfig.spec` (SI units, radians); the binding holds no defaults.
 
 use marine_core::naval::ReducedModel;
 use marine_core::naval::{FinLimits, RudderMachinery};
 use marine_core::rolldamp::disturbance::roll_spectral_rms;
+use marine_core::rolldamp::smc::SmcParams;
 use marine_core::rolldamp::zero_dynamics::simulate_zero_output;
 use marine_core::studies::fin_rudder::{DisturbanceKind, NavalStudy, StudyConfig, analyse};
-use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec};
+use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec, Timeline};
 use nalgebra::Vector5;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{rows_to_py2, svec, to_py1};
+use crate::convert::{arg, rows_to_py2, svec, to_py1};
 use crate::errors::{IntoPyResult, config_err};
 
-const KEYS: &[&str] = &[
-    "speed",
-    "seas",
-    "chis",
-    "h",
-    "duration",
-    "t_on",
-    "t_step",
-    "psi_ref",
-    "heading_reference",
-    "record_every",
-    "rudder_max_angle",
-    "rudder_max_rate",
-    "rudder_time_constant",
-    "fin_limits",
-    "fin_max_angle",
-    "fin_max_rate",
-    "fin_max_force",
-    "fin_max_force_rate",
-    "fin_time_constant",
-    "rao_w0",
-    "roll_w_max",
-    "disturbance",
-    "filter_lambda",
-    "yaw_rate_ratio",
-    "rao_n",
-    "rao_w_min",
-    "rao_w_max",
-    "smc_lambda",
-    "smc_bandwidth",
-    "smc_epsilon",
-    "smc_eta",
-    "smc_rho_f",
-    "smc_d_f",
-    "smc_delta_g",
-    "w_sigma_factor",
-    "nominal_delta_f",
-    "nominal_delta_g",
-    "pid",
-    "fin_pd",
-];
-
-fn get_f(d: &Bound<'_, PyDict>, k: &str, default: f64) -> PyResult<f64> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<f64>().map_err(|_| config_err(k, v, "a float")),
-        None => Ok(default),
-    }
+/// The fin/rudder case-study configuration (``marine_core::studies::fin_rudder::StudyConfig``), SI
+/// units and radians, every field given: :class:`marine.rolldamp.StudyConfig` holds the defaults
+/// and builds it (:meth:`~marine.rolldamp.StudyConfig.spec`); the fields are documented there.
+/// A wrong type or length is a ``ConfigError`` naming the field, and the whole configuration is
+/// validated here (``StudyConfig::validate``).
+#[pyclass(name = "FinRudderSpec", module = "marine._core", frozen)]
+pub struct PyFinRudderSpec {
+    inner: StudyConfig,
 }
 
-fn get_arr<const N: usize>(d: &Bound<'_, PyDict>, k: &str, default: [f64; N]) -> PyResult<[f64; N]> {
-    match d.get_item(k)? {
-        Some(v) => {
-            let xs: Vec<f64> = v.extract().map_err(|_| config_err(k, &v, &format!("a list of {N} floats")))?;
-            xs.try_into().map_err(|xs: Vec<f64>| config_err(k, format!("length {}", xs.len()), &format!("length {N}")))
-        }
-        None => Ok(default),
-    }
-}
-
-fn get_s(d: &Bound<'_, PyDict>, k: &str, default: &str) -> PyResult<String> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<String>().map_err(|_| config_err(k, v, "a string")),
-        None => Ok(default.to_owned()),
-    }
-}
-
-/// Builds a core `StudyConfig` from the flat dict (defaults = `StudyConfig::thesis()`).
-fn study_config(d: &Bound<'_, PyDict>) -> PyResult<StudyConfig> {
-    for k in d.keys() {
-        let ks: String = k.extract()?;
-        if !KEYS.contains(&ks.as_str()) {
-            return Err(config_err(&ks, "unknown key", &format!("one of {KEYS:?}")));
-        }
-    }
-    let mut c = StudyConfig::thesis();
-    c.speed = get_f(d, "speed", c.speed)?;
-    if let Some(v) = d.get_item("seas")? {
-        let s: Vec<Vec<f64>> = v.extract().map_err(|_| config_err("seas", &v, "a list of [hs, t1] pairs"))?;
-        c.seas = s
-            .iter()
-            .enumerate()
-            .map(|(i, p)| match p.as_slice() {
-                [hs, t1] => Ok((*hs, *t1)),
-                _ => Err(config_err(&format!("seas[{i}]"), format!("{p:?}"), "a pair [hs, t1]")),
-            })
-            .collect::<PyResult<_>>()?;
-    }
-    if let Some(v) = d.get_item("chis")? {
-        c.chis = v.extract().map_err(|_| config_err("chis", &v, "a list of angles in rad"))?;
-    }
-    let tl = &mut c.timeline;
-    tl.h = get_f(d, "h", tl.h)?;
-    tl.duration = get_f(d, "duration", tl.duration)?;
-    tl.t_on = get_f(d, "t_on", tl.t_on)?;
-    tl.t_step = get_f(d, "t_step", tl.t_step)?;
-    tl.psi_ref = get_f(d, "psi_ref", tl.psi_ref)?;
-    if let Some(v) = d.get_item("heading_reference")? {
-        tl.heading_reference = if v.is_none() {
-            None
-        } else {
-            let xs: Vec<f64> = v.extract().map_err(|_| {
-                config_err("heading_reference", &v, "None or [w rad/s, zeta, r_max rad/s, a_max rad/s^2]")
-            })?;
-            match xs.as_slice() {
-                [w, zeta, r_max, a_max] => {
-                    Some(HeadingReferenceSpec { w: *w, zeta: *zeta, r_max: *r_max, a_max: *a_max })
-                }
-                _ => {
-                    return Err(config_err(
-                        "heading_reference",
-                        format!("length {}", xs.len()),
-                        "None or 4 floats [w rad/s, zeta, r_max rad/s, a_max rad/s^2]",
-                    ));
-                }
-            }
+#[pymethods]
+impl PyFinRudderSpec {
+    #[new]
+    #[pyo3(signature = (*, speed, seas, chis, h, duration, t_on, t_step, psi_ref, heading_reference, record_every,
+                        rudder_max_angle, rudder_max_rate, rudder_time_constant, fin_limits, fin_max_angle,
+                        fin_max_rate, fin_max_force, fin_max_force_rate, fin_time_constant, rao_w0, roll_w_max,
+                        disturbance, filter_lambda, yaw_rate_ratio, rao_n, rao_w_min, rao_w_max, smc_lambda,
+                        smc_epsilon, smc_bandwidth, smc_eta, smc_rho_f, smc_d_f, smc_delta_g, w_sigma_factor,
+                        nominal_delta_f, nominal_delta_g, pid, fin_pd))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::seas)] seas: Vec<(f64, f64)>,
+        #[pyo3(from_py_with = arg::chis)] chis: Vec<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::duration)] duration: f64,
+        #[pyo3(from_py_with = arg::t_on)] t_on: f64,
+        #[pyo3(from_py_with = arg::t_step)] t_step: f64,
+        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: f64,
+        #[pyo3(from_py_with = arg::heading_reference)] heading_reference: Option<[f64; 4]>,
+        #[pyo3(from_py_with = arg::record_every)] record_every: usize,
+        #[pyo3(from_py_with = arg::rudder_max_angle)] rudder_max_angle: f64,
+        #[pyo3(from_py_with = arg::rudder_max_rate)] rudder_max_rate: f64,
+        #[pyo3(from_py_with = arg::rudder_time_constant)] rudder_time_constant: f64,
+        #[pyo3(from_py_with = arg::fin_limits)] fin_limits: String,
+        #[pyo3(from_py_with = arg::fin_max_angle)] fin_max_angle: f64,
+        #[pyo3(from_py_with = arg::fin_max_rate)] fin_max_rate: f64,
+        #[pyo3(from_py_with = arg::fin_max_force)] fin_max_force: f64,
+        #[pyo3(from_py_with = arg::fin_max_force_rate)] fin_max_force_rate: f64,
+        #[pyo3(from_py_with = arg::fin_time_constant)] fin_time_constant: f64,
+        #[pyo3(from_py_with = arg::rao_w0)] rao_w0: f64,
+        #[pyo3(from_py_with = arg::roll_w_max)] roll_w_max: f64,
+        #[pyo3(from_py_with = arg::disturbance)] disturbance: String,
+        #[pyo3(from_py_with = arg::filter_lambda)] filter_lambda: f64,
+        #[pyo3(from_py_with = arg::yaw_rate_ratio)] yaw_rate_ratio: f64,
+        #[pyo3(from_py_with = arg::rao_n)] rao_n: usize,
+        #[pyo3(from_py_with = arg::rao_w_min)] rao_w_min: f64,
+        #[pyo3(from_py_with = arg::rao_w_max)] rao_w_max: f64,
+        #[pyo3(from_py_with = arg::smc_lambda)] smc_lambda: [f64; 2],
+        #[pyo3(from_py_with = arg::smc_epsilon)] smc_epsilon: [f64; 2],
+        #[pyo3(from_py_with = arg::smc_bandwidth)] smc_bandwidth: [f64; 2],
+        #[pyo3(from_py_with = arg::smc_eta)] smc_eta: [f64; 2],
+        #[pyo3(from_py_with = arg::smc_rho_f)] smc_rho_f: f64,
+        #[pyo3(from_py_with = arg::smc_d_f)] smc_d_f: [f64; 2],
+        #[pyo3(from_py_with = arg::smc_delta_g)] smc_delta_g: f64,
+        #[pyo3(from_py_with = arg::w_sigma_factor)] w_sigma_factor: f64,
+        #[pyo3(from_py_with = arg::nominal_delta_f)] nominal_delta_f: f64,
+        #[pyo3(from_py_with = arg::nominal_delta_g)] nominal_delta_g: [f64; 2],
+        #[pyo3(from_py_with = arg::pid)] pid: (f64, f64, f64),
+        #[pyo3(from_py_with = arg::fin_pd)] fin_pd: (f64, f64),
+    ) -> PyResult<Self> {
+        let fin_limits = match fin_limits.as_str() {
+            "angle" => FinLimits::Angle { max_angle: fin_max_angle, max_rate: fin_max_rate },
+            "force" => FinLimits::Force { max_force: fin_max_force, max_force_rate: fin_max_force_rate },
+            other => return Err(config_err("fin_limits", other, "'angle' or 'force'")),
         };
+        let disturbance = match disturbance.as_str() {
+            "filter" => DisturbanceKind::Filter { lambda: filter_lambda, yaw_rate_ratio },
+            "rao" => DisturbanceKind::Rao { n: rao_n, w_min: rao_w_min, w_max: rao_w_max },
+            other => return Err(config_err("disturbance", other, "'filter' or 'rao'")),
+        };
+        let heading_reference =
+            heading_reference.map(|[w, zeta, r_max, a_max]| HeadingReferenceSpec { w, zeta, r_max, a_max });
+        let inner = StudyConfig {
+            speed,
+            seas,
+            chis,
+            timeline: Timeline { h, duration, t_on, t_step, psi_ref, heading_reference, record_every },
+            rudder: RudderMachinery::new(rudder_max_angle, rudder_max_rate, rudder_time_constant).py()?,
+            fin_limits,
+            fin_time_constant,
+            rao_w0,
+            roll_w_max,
+            disturbance,
+            smc: SmcParams {
+                lambda: smc_lambda,
+                epsilon: smc_epsilon,
+                bandwidth: smc_bandwidth,
+                eta: smc_eta,
+                rho_f: smc_rho_f,
+                d_f: smc_d_f,
+                delta_g: smc_delta_g,
+                w_bound: [0.0; 2], // set per case from w_sigma_factor
+            },
+            w_sigma_factor,
+            nominal_delta_f,
+            nominal_delta_g,
+            pid,
+            fin_pd,
+        };
+        inner.validate().py()?;
+        Ok(Self { inner })
     }
-    if let Some(v) = d.get_item("record_every")? {
-        tl.record_every = v.extract().map_err(|_| config_err("record_every", &v, "an int >= 0"))?;
+}
+
+crate::convert::f64_record! {
+    /// Metrics of one fin/rudder run over ``[t_on, duration]`` (``BatchMetrics``): ``rsr_phi``,
+    /// ``rsr_p`` (%, eq 3.86), ``rms_phi``, ``rms_phi_open`` (rad), ``rms_p``, ``rms_p_open``
+    /// (rad/s), ``max_rudder_angle`` (rad), ``max_rudder_rate`` (rad/s), ``max_fin_force`` (N),
+    /// ``max_fin_force_rate`` (N/s), ``target_rms_phi`` (rad), ``omega_e`` (rad/s).
+    PyFinRudderMetrics = "FinRudderMetrics" from marine_core::studies::fin_rudder_batch::BatchMetrics {
+        rsr_phi, rsr_p, rms_phi, rms_phi_open, rms_p, rms_p_open, max_rudder_angle, max_rudder_rate,
+        max_fin_force, max_fin_force_rate, target_rms_phi, omega_e,
     }
-    let r = c.rudder;
-    c.rudder = RudderMachinery::new(
-        get_f(d, "rudder_max_angle", r.max_angle)?,
-        get_f(d, "rudder_max_rate", r.max_rate)?,
-        get_f(d, "rudder_time_constant", r.time_constant)?,
-    )
-    .py()?;
-    c.fin_limits = match get_s(d, "fin_limits", "angle")?.as_str() {
-        "angle" => FinLimits::Angle {
-            max_angle: get_f(d, "fin_max_angle", 28.8f64.to_radians())?,
-            max_rate: get_f(d, "fin_max_rate", 23f64.to_radians())?,
-        },
-        "force" => FinLimits::Force {
-            max_force: get_f(d, "fin_max_force", 1.0e7)?,
-            max_force_rate: get_f(d, "fin_max_force_rate", 1.5e5)?,
-        },
-        other => return Err(config_err("fin_limits", other, "'angle' or 'force'")),
-    };
-    c.fin_time_constant = get_f(d, "fin_time_constant", c.fin_time_constant)?;
-    c.rao_w0 = get_f(d, "rao_w0", c.rao_w0)?;
-    c.roll_w_max = get_f(d, "roll_w_max", c.roll_w_max)?;
-    c.disturbance = match get_s(d, "disturbance", "filter")?.as_str() {
-        "filter" => DisturbanceKind::Filter {
-            lambda: get_f(d, "filter_lambda", 0.1)?,
-            yaw_rate_ratio: get_f(d, "yaw_rate_ratio", 0.1)?,
-        },
-        "rao" => {
-            let n = match d.get_item("rao_n")? {
-                Some(v) => v.extract().map_err(|_| config_err("rao_n", &v, "an int >= 2"))?,
-                None => 200,
-            };
-            DisturbanceKind::Rao { n, w_min: get_f(d, "rao_w_min", 0.2)?, w_max: get_f(d, "rao_w_max", 3.0)? }
-        }
-        other => return Err(config_err("disturbance", other, "'filter' or 'rao'")),
-    };
-    let s = &mut c.smc;
-    s.lambda = get_arr(d, "smc_lambda", s.lambda)?;
-    s.epsilon = get_arr(d, "smc_epsilon", s.epsilon)?;
-    s.bandwidth = get_arr(d, "smc_bandwidth", s.bandwidth)?;
-    s.eta = get_arr(d, "smc_eta", s.eta)?;
-    s.rho_f = get_f(d, "smc_rho_f", s.rho_f)?;
-    s.d_f = get_arr(d, "smc_d_f", s.d_f)?;
-    s.delta_g = get_f(d, "smc_delta_g", s.delta_g)?;
-    c.w_sigma_factor = get_f(d, "w_sigma_factor", c.w_sigma_factor)?;
-    c.nominal_delta_f = get_f(d, "nominal_delta_f", c.nominal_delta_f)?;
-    c.nominal_delta_g = get_arr(d, "nominal_delta_g", c.nominal_delta_g)?;
-    let p = get_arr(d, "pid", [c.pid.0, c.pid.1, c.pid.2])?;
-    c.pid = (p[0], p[1], p[2]);
-    let f = get_arr(d, "fin_pd", [c.fin_pd.0, c.fin_pd.1])?;
-    c.fin_pd = (f[0], f[1]);
-    c.validate().py()?;
-    Ok(c)
+}
+
+/// One run of :func:`rolldamp_batch`: its ``metrics`` and, if recorded, its ``series`` (the
+/// channels of :func:`rolldamp_run`, a dict of arrays; None otherwise).
+#[pyclass(name = "FinRudderRun", module = "marine._core", frozen, get_all)]
+pub struct PyFinRudderRun {
+    metrics: Py<PyFinRudderMetrics>,
+    series: Option<Py<PyDict>>,
 }
 
 /// Relative degree, decoupling matrix, internal coordinate and zero dynamics of the naval
 /// vessel's reduced model at speed `speed` (m/s) and state `x0`.
 #[pyfunction]
-#[pyo3(signature = (speed, x0, eta_max = 2.0, n = 41))]
 fn rolldamp_analyse<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
@@ -232,7 +182,6 @@ fn rolldamp_analyse<'py>(
 /// Simulates the vessel held on `y = 0` by the zeroing input of the normal form (eq 3.78),
 /// from the state with `xi = 0` and thesis internal coordinate `eta0`; returns `(n + 1, 5)` states.
 #[pyfunction]
-#[pyo3(signature = (speed, x0, h, n, pole = 1.0))]
 fn rolldamp_zero_output_sim<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
@@ -253,8 +202,11 @@ fn rolldamp_zero_output_sim<'py>(
 
 /// Per-case set-up of a study: RAO targets, filter frequency, gains, disturbance std.
 #[pyfunction]
-fn rolldamp_setups<'py>(py: Python<'py>, config: &Bound<'py, PyDict>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let cfg = study_config(config)?;
+fn rolldamp_setups<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let cfg = spec.inner.clone();
     let st = py.detach(|| NavalStudy::new(cfg)).py()?;
     st.setups
         .iter()
@@ -298,13 +250,13 @@ fn run_to_dict<'py>(py: Python<'py>, r: CaseRun) -> PyResult<Bound<'py, PyDict>>
 #[pyfunction]
 fn rolldamp_run<'py>(
     py: Python<'py>,
-    config: &Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
     #[pyo3(from_py_with = crate::convert::arg::case)] case: usize,
     #[pyo3(from_py_with = crate::convert::arg::law)] law: usize,
     #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     use marine_core::studies::fin_rudder_case::Servo;
-    let cfg = study_config(config)?;
+    let cfg = spec.inner.clone();
     let (run, lim) = py
         .detach(|| -> marine_core::Result<_> {
             let st = NavalStudy::new(cfg)?;
@@ -320,14 +272,13 @@ fn rolldamp_run<'py>(
 /// The whole study (every case x seed x controller) on `threads` threads. Returns a dict of
 /// equal-length arrays (one entry per row, ordered case, seed, controller).
 #[pyfunction]
-#[pyo3(signature = (config, seeds, threads = 1))]
 fn rolldamp_study<'py>(
     py: Python<'py>,
-    config: &Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
     #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = study_config(config)?;
+    let cfg = spec.inner.clone();
     let rows = py
         .detach(|| -> marine_core::Result<_> {
             let st = NavalStudy::new(cfg)?;
@@ -353,59 +304,41 @@ fn rolldamp_study<'py>(
     Ok(d)
 }
 
-/// A batch of independent runs (`marine_core::studies::fin_rudder_batch`): one flat config dict (one sea
-/// state, one angle; `record_every` > 0 records the controlled run), controller and seed per run,
-/// on `threads` threads (GIL released). Returns one dict per run: metrics, and `series` if recorded.
+/// A batch of independent runs (`marine_core::studies::fin_rudder_batch`): one spec per run (one
+/// sea state, one angle; `record_every` > 0 records the controlled run), controller and seed per
+/// run, on `threads` threads (GIL released). Returns one `FinRudderRun` per run, in order.
 #[pyfunction]
-#[pyo3(signature = (configs, laws, seeds, threads = 1))]
 fn rolldamp_batch<'py>(
     py: Python<'py>,
-    configs: Vec<Bound<'py, PyDict>>,
+    #[pyo3(from_py_with = arg::specs)] specs: Vec<PyRef<'py, PyFinRudderSpec>>,
     #[pyo3(from_py_with = crate::convert::arg::laws)] laws: Vec<usize>,
     #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-) -> PyResult<Vec<Bound<'py, PyDict>>> {
+) -> PyResult<Vec<PyFinRudderRun>> {
     use marine_core::studies::fin_rudder_batch::{BatchRun, run_batch};
-    if laws.len() != configs.len() || seeds.len() != configs.len() {
+    if laws.len() != specs.len() || seeds.len() != specs.len() {
         return Err(config_err(
             "laws/seeds",
             format!("{} laws, {} seeds", laws.len(), seeds.len()),
-            &format!("one per config ({})", configs.len()),
+            &format!("one per spec ({})", specs.len()),
         ));
     }
-    let runs = configs
+    let runs: Vec<BatchRun> = specs
         .iter()
         .zip(laws.iter().zip(&seeds))
-        .map(|(c, (&law, &seed))| Ok(BatchRun { config: study_config(c)?, law, seed }))
-        .collect::<PyResult<Vec<_>>>()?;
+        .map(|(c, (&law, &seed))| BatchRun { config: c.inner.clone(), law, seed })
+        .collect();
     let outs = py.detach(|| run_batch(&runs, threads)).py()?;
     outs.into_iter()
         .map(|o| {
-            let m = &o.metrics;
-            let d = PyDict::new(py);
-            d.set_item("rsr_phi", m.rsr_phi)?;
-            d.set_item("rsr_p", m.rsr_p)?;
-            d.set_item("rms_phi", m.rms_phi)?;
-            d.set_item("rms_phi_open", m.rms_phi_open)?;
-            d.set_item("rms_p", m.rms_p)?;
-            d.set_item("rms_p_open", m.rms_p_open)?;
-            d.set_item("max_rudder_angle", m.max_rudder_angle)?;
-            d.set_item("max_rudder_rate", m.max_rudder_rate)?;
-            d.set_item("max_fin_force", m.max_fin_force)?;
-            d.set_item("max_fin_force_rate", m.max_fin_force_rate)?;
-            d.set_item("target_rms_phi", m.target_rms_phi)?;
-            d.set_item("omega_e", m.omega_e)?;
-            if let Some(r) = o.series {
-                d.set_item("series", run_to_dict(py, r)?)?;
-            }
-            Ok(d)
+            let series = o.series.map(|r| run_to_dict(py, r).map(Bound::unbind)).transpose()?;
+            Ok(PyFinRudderRun { metrics: Py::new(py, PyFinRudderMetrics::from(&o.metrics))?, series })
         })
         .collect()
 }
 
 /// Spectral RMS of roll (rad) and roll rate (rad/s) of the RAO model (eqs 3.1, 3.16).
 #[pyfunction]
-#[pyo3(signature = (hs, t1, chi, speed, w0, zeta, w_max = 5.0, n = 20001))]
 fn rolldamp_roll_spectral_rms(
     #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
     #[pyo3(from_py_with = crate::convert::arg::t1)] t1: f64,
@@ -427,5 +360,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rolldamp_study, m)?)?;
     m.add_function(wrap_pyfunction!(rolldamp_batch, m)?)?;
     m.add_function(wrap_pyfunction!(rolldamp_roll_spectral_rms, m)?)?;
+    m.add_class::<PyFinRudderSpec>()?;
+    m.add_class::<PyFinRudderMetrics>()?;
+    m.add_class::<PyFinRudderRun>()?;
     Ok(())
 }

@@ -8,8 +8,8 @@
 mod run;
 
 pub use run::{
-    AUTOPILOT_CHANNELS, AutopilotConfig, AutopilotRun, ControllerKind, FilterKind, PlantKind, autopilot_batch,
-    autopilot_run,
+    AUTOPILOT_CHANNELS, AutopilotConfig, AutopilotMetrics, AutopilotRun, ControllerKind, FilterKind, PlantKind,
+    autopilot_batch, autopilot_run,
 };
 
 use nalgebra::{Matrix4, Vector4};

@@ -166,6 +166,33 @@ impl Default for AutopilotConfig {
 pub const AUTOPILOT_CHANNELS: [&str; 12] =
     ["t", "psi", "psi_d", "psi_meas", "psi_hat", "r", "r_hat", "delta", "delta_cmd", "phi", "psi_w", "omega_hat"];
 
+/// Metrics of one [`autopilot_run`] over `t >= t_metrics`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AutopilotMetrics {
+    /// RMS heading error `ssa(psi - psi_d)`, rad.
+    pub rms_heading_error: f64,
+    /// RMS rudder angle, rad.
+    pub rms_rudder: f64,
+    /// RMS rudder rate `(delta_k - delta_{k-1}) / h`, rad/s.
+    pub rms_rudder_rate: f64,
+    /// Peak |rudder angle|, rad.
+    pub max_rudder: f64,
+    /// RMS error of the filtered heading against the low-frequency heading, rad.
+    pub rms_estimate_error: f64,
+    /// Standard deviation of the wave-frequency yaw, rad.
+    pub std_psi_w: f64,
+    /// Overshoot beyond the new heading of the first course change (>= 0; 0 without one), rad.
+    pub course_change_overshoot: f64,
+    /// Peak encounter frequency of the yaw motion, rad/s.
+    pub omega_e_peak: f64,
+    /// Final online estimate of the encounter frequency, rad/s.
+    pub omega_hat_final: f64,
+    /// Nomoto gain K the controller and the filter were designed on, 1/s.
+    pub nomoto_k: f64,
+    /// Nomoto time constant T, s.
+    pub nomoto_t: f64,
+}
+
 /// Result of [`autopilot_run`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct AutopilotRun {
@@ -173,8 +200,8 @@ pub struct AutopilotRun {
     pub data: Vec<f64>,
     /// Rows of `data`.
     pub rows: usize,
-    /// Metric names and values (rad, rad/s, rad/s).
-    pub metrics: Vec<(&'static str, f64)>,
+    /// Metrics over `t >= t_metrics`.
+    pub metrics: AutopilotMetrics,
     /// Nomoto model the controller and EKF were designed on.
     pub nomoto: Nomoto,
     /// Peak encounter frequency of the yaw motion, rad/s.
@@ -430,19 +457,19 @@ pub fn autopilot_run(cfg: &AutopilotConfig, seed: u64) -> Result<AutopilotRun> {
         plant.step(delta, h).map_err(|er| er.context(&format!("t = {t} s")))?;
     }
     let c = cnt.max(1) as f64;
-    let metrics = vec![
-        ("rms_heading_error", (s_e / c).sqrt()),
-        ("rms_rudder", (s_d / c).sqrt()),
-        ("rms_rudder_rate", (s_dr / c).sqrt()),
-        ("max_rudder", d_max),
-        ("rms_estimate_error", (s_est / c).sqrt()),
-        ("std_psi_w", sigma_w),
-        ("course_change_overshoot", if first_change.is_some() { overshoot.max(0.0) } else { 0.0 }),
-        ("omega_e_peak", w_e),
-        ("omega_hat_final", observer.omega()),
-        ("nomoto_k", nomoto.k),
-        ("nomoto_t", nomoto.t),
-    ];
+    let metrics = AutopilotMetrics {
+        rms_heading_error: (s_e / c).sqrt(),
+        rms_rudder: (s_d / c).sqrt(),
+        rms_rudder_rate: (s_dr / c).sqrt(),
+        max_rudder: d_max,
+        rms_estimate_error: (s_est / c).sqrt(),
+        std_psi_w: sigma_w,
+        course_change_overshoot: if first_change.is_some() { overshoot.max(0.0) } else { 0.0 },
+        omega_e_peak: w_e,
+        omega_hat_final: observer.omega(),
+        nomoto_k: nomoto.k,
+        nomoto_t: nomoto.t,
+    };
     Ok(AutopilotRun { rows: data.len() / AUTOPILOT_CHANNELS.len(), data, metrics, nomoto, omega_e_peak: w_e })
 }
 
@@ -464,17 +491,13 @@ pub fn autopilot_batch(cfgs: &[AutopilotConfig], seeds: &[u64], threads: usize) 
 mod tests {
     use super::*;
 
-    fn metric(r: &AutopilotRun, name: &str) -> f64 {
-        r.metrics.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).unwrap()
-    }
-
     #[test]
     fn calm_water_course_change_settles_on_the_new_heading() {
         let cfg = AutopilotConfig { hs: 0.0, compass_sigma: 0.0, duration: 900.0, ..AutopilotConfig::default() };
         let r = autopilot_run(&cfg, 1).unwrap();
         let last = &r.data[(r.rows - 1) * 12..];
         assert!((last[1] - 30f64.to_radians()).abs() < 0.2f64.to_radians(), "psi {}", last[1].to_degrees());
-        assert!(metric(&r, "course_change_overshoot") < 3f64.to_radians());
+        assert!(r.metrics.course_change_overshoot < 3f64.to_radians());
     }
 
     #[test]
@@ -490,9 +513,9 @@ mod tests {
             3,
         )
         .unwrap();
-        let rr = metric(&raw, "rms_rudder_rate");
-        assert!(metric(&ekf, "rms_rudder_rate") < 0.5 * rr, "{} vs {rr}", metric(&ekf, "rms_rudder_rate"));
-        assert!(metric(&notch, "rms_rudder_rate") < rr);
+        let rr = raw.metrics.rms_rudder_rate;
+        assert!(ekf.metrics.rms_rudder_rate < 0.5 * rr, "{} vs {rr}", ekf.metrics.rms_rudder_rate);
+        assert!(notch.metrics.rms_rudder_rate < rr);
         // batch = single runs, any thread count
         let b1 = autopilot_batch(&[base.clone(), base.clone()], &[3, 4], 1).unwrap();
         let b2 = autopilot_batch(&[base.clone(), base], &[3, 4], 2).unwrap();
