@@ -17,6 +17,7 @@ Examples
 
 from __future__ import annotations
 
+import abc
 import html
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -66,12 +67,15 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-class Result:
-    """Base of the result classes: ``to_pandas()``, ``plot()``, ``repr`` and ``_repr_html_``."""
+class Result(abc.ABC):
+    """Base of the result classes: ``to_pandas()``, ``plot()``, ``repr`` and ``_repr_html_``.
 
+    A subclass must define :meth:`to_pandas` (it cannot be instantiated otherwise).
+    """
+
+    @abc.abstractmethod
     def to_pandas(self) -> pd.DataFrame:
         """The result as a DataFrame (copies the data)."""
-        raise NotImplementedError
 
     def summary(self) -> dict[str, Any]:
         """The few numbers that describe the result (shown by ``repr``)."""

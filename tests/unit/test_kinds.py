@@ -178,3 +178,17 @@ def test_sweep_of_a_kind_without_sweeps_names_the_sweepable_ones(tmp_path: Path)
     with pytest.raises(ConfigError) as exc:
         run_sweep(_write(d, tmp_path / "w.toml"), tmp_path / "out")
     assert str(exc.value) == f"kind: expected a kind that supports sweeps {sorted(SWEEP_KINDS)}, got 'waves'"
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_a_validation_error_names_the_scenario_file(kind: str, tmp_path: Path) -> None:
+    """``marine validate`` / ``marine run`` of any kind: the message starts with the file, then the key."""
+    from marine import ConfigError
+    from marine.runners import check_scenario
+
+    path = _write({"kind": kind, "not_a_section": 1}, tmp_path / f"{kind}_bad.toml")
+    with pytest.raises(ConfigError) as exc:
+        check_scenario(str(path))
+    lines = str(exc.value).splitlines()
+    assert lines[0] == f"invalid scenario {path}:"
+    assert any(line.startswith("not_a_section:") for line in lines[1:])

@@ -158,3 +158,14 @@ def test_zigzag_result() -> None:
     assert list(df.columns) == list(z["channels"])
     np.testing.assert_array_equal(df.to_numpy(), np.asarray(z["data"]))
     _check_result(z, ["t"])
+
+
+def test_a_result_class_must_define_to_pandas() -> None:
+    from marine.results import Result
+
+    class NoFrame(Result):
+        pass
+
+    with pytest.raises(TypeError, match="to_pandas"):
+        NoFrame()
+    assert Result.to_pandas.__isabstractmethod__

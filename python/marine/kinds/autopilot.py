@@ -11,5 +11,4 @@ KIND = Kind(
     metrics=autopilot.METRICS,
     run_batch=autopilot.run_batch,
     run_extras="zig-zag tests of the naval vessel: zigzag_<test>_overshoot1_deg, _overshoot2_deg (deg), _period (s)",
-    source_in_errors=False,
 )

@@ -50,13 +50,11 @@ class Kind(Generic[S]):
     run_batch: BatchFn[S] | None = None
     #: what ``marine run`` reports after the metrics (not in a sweep table)
     run_extras: str = ""
-    #: ``marine run`` / ``marine validate`` name the file in a validation error
-    #: (``invalid scenario PATH:``); False for the kinds whose messages never did
-    source_in_errors: bool = True
 
     def validate(self, data: dict[str, Any], source: str | None = None) -> S:
-        """The validated scenario (a :class:`~marine.errors.ConfigError` naming every bad key)."""
-        return validate(self.scenario, data, source=source if self.source_in_errors else None)
+        """The validated scenario; a :class:`~marine.errors.ConfigError` naming every bad key,
+        after ``invalid scenario SOURCE:`` when the file ``source`` is given."""
+        return validate(self.scenario, data, source=source)
 
     def schema(self) -> dict[str, Any]:
         """The JSON schema of :attr:`scenario` (what the scenario fuzz mutates)."""

@@ -10,5 +10,4 @@ KIND = Kind(
     check=dp_study.check,
     metrics=dp_study.METRICS,
     run_batch=dp_study.run_batch,
-    source_in_errors=False,
 )

@@ -33,14 +33,6 @@ CONNECT_TIMEOUT_S = 30.0
 POLL_S = 1.0
 
 
-def _task(
-    scenario: dict[str, Any], sweep_data: dict[str, Any], root: int, indices: list[int], meta: dict[str, str]
-) -> tuple[pa.Table, dict[int, dict[str, Any]]]:
-    from marine.sweep.engine import _compute_batch
-
-    return _compute_batch(scenario, sweep_data, root, indices, 1, meta)
-
-
 class DaskExecutor:
     """A Dask client (and, without ``scheduler``, its embedded ``LocalCluster``)."""
 
@@ -82,6 +74,7 @@ class DaskExecutor:
 
     def run(
         self,
+        compute: Callable[..., tuple[pa.Table, dict[int, dict[str, Any]]]],
         scenario: dict[str, Any],
         sweep_data: dict[str, Any],
         root: int,
@@ -91,16 +84,21 @@ class DaskExecutor:
         finish: Callable[[int, pa.Table, dict[int, dict[str, Any]]], None],
         no_worker_timeout: float,
     ) -> None:
-        """Run the pending batches, calling ``finish(b, table, ts)`` as each completes."""
+        """Run the pending batches, calling ``finish(b, table, ts)`` as each completes.
+
+        ``compute(scenario, sweep_data, root, indices, threads, meta) -> (table, ts)`` computes one
+        batch in a worker (one thread each): a module-level function, so that Dask ships it by name.
+        """
         done: queue.Queue[Any] = queue.Queue()
         todo = {}
         for b in pending:
             fut = self.client.submit(
-                _task,
+                compute,
                 scenario,
                 sweep_data,
                 root,
                 batches[b],
+                1,
                 meta,
                 key=f"marine-batch-{meta['marine.sweep_hash'][:12]}-{b}",
                 retries=2,

@@ -29,6 +29,7 @@ from marine import kinds
 from marine.config import load_toml, resolve_scenario, validate
 from marine.errors import ConfigError
 from marine.results import Result, RunOutput
+from marine.sweep.distributed import DaskExecutor
 from marine.sweep.spec import (
     MAX_BATCH_SIZE,
     MAX_WORKERS,
@@ -40,7 +41,17 @@ from marine.sweep.spec import (
     resolve_file_keys,
     sweep_hash,
 )
-from marine.sweep.store import SweepIOError, SweepLock, io_errors, remove_temporaries, write_atomic, write_json
+from marine.sweep.store import (
+    SweepIOError,
+    SweepLock,
+    io_errors,
+    load_results,
+    read_table_or_none,
+    remove_temporaries,
+    write_atomic,
+    write_json,
+)
+from marine.sweep.summary import summarise as summarise_folder
 
 #: s a Dask sweep waits with no worker at the scheduler before it fails (``no_worker_timeout``)
 NO_WORKER_TIMEOUT_S = 120.0
@@ -155,16 +166,6 @@ def _ts_path(out: Path, i: int) -> Path:
     return out / "timeseries" / f"run-{i:06d}.parquet"
 
 
-def _readable(path: Path) -> pa.Table | None:
-    """The table in ``path``, or None if it is missing, truncated or otherwise unreadable."""
-    if not path.is_file():
-        return None
-    try:
-        return pq.read_table(path)
-    except (OSError, pa.ArrowException):
-        return None
-
-
 def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> str:
     """``"done"`` if every artefact of batch ``b`` (its table and the time series of its kept runs)
     is present and readable, ``"missing"`` if none was written, ``"broken"`` otherwise.
@@ -172,7 +173,7 @@ def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> 
     A readable table of another sweep or batching is an error, not a repair.
     """
     path = _batch_path(out, b)
-    table = _readable(path)
+    table = read_table_or_none(path)
     if table is None:
         return "broken" if path.exists() else "missing"
     got = (table.schema.metadata or {}).get(b"marine.sweep_hash", b"").decode()
@@ -181,7 +182,7 @@ def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> 
             f"{path}: holds runs {table.column('run').to_pylist()[:3]}... of sweep {got[:12] or '?'}, "
             f"expected runs {runs[:3]}... of sweep {h[:12]}; use a new --out for a different sweep"
         )
-    if any(_readable(_ts_path(out, i)) is None for i in sorted(keep & set(runs))):
+    if any(read_table_or_none(_ts_path(out, i)) is None for i in sorted(keep & set(runs))):
         return "broken"
     return "done"
 
@@ -312,8 +313,6 @@ def run_sweep(
     sweep_data = data["sweep"]
     dask = None
     if scheduler is not None or use_dask:
-        from marine.sweep.distributed import DaskExecutor
-
         dask = DaskExecutor(workers, scheduler)  # ConfigError / SweepIOError before anything is written
     try:
         _prepare_out(out)
@@ -415,7 +414,7 @@ def _run_locked(
             table, ts = _compute_batch(data, sweep_data, root, batches[b], workers, meta)
             finish(b, table, ts)
     else:
-        dask.run(data, sweep_data, root, batches, pending, meta, finish, no_worker_timeout)
+        dask.run(_compute_batch, data, sweep_data, root, batches, pending, meta, finish, no_worker_timeout)
 
     result = SweepResult(
         out,
@@ -428,21 +427,5 @@ def _run_locked(
         repaired,
     )
     if summarise:
-        from marine.sweep.summary import summarise as _summ
-
-        result.files += _summ(out)
+        result.files += summarise_folder(out)
     return result
-
-
-def load_results(out: Path) -> pa.Table:
-    """All batches of a sweep folder as one table sorted by run index."""
-    files = sorted((out / "batches").glob("batch-*.parquet"))
-    if not files:
-        raise ConfigError(f"sweep folder: expected batches/*.parquet in {out}, found none")
-    tables = []
-    for f in files:
-        t = _readable(f)
-        if t is None:
-            raise SweepIOError(f"{f}: unreadable batch (truncated?); rerun the sweep with --resume to recompute it")
-        tables.append(t)
-    return pa.concat_tables(tables).sort_by("run")

@@ -22,7 +22,10 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from marine.errors import MarineError
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from marine.errors import ConfigError, MarineError
 
 __all__ = ["SweepIOError", "SweepLock", "SweepLockedError", "io_errors", "remove_temporaries", "write_atomic"]
 
@@ -179,3 +182,27 @@ class SweepLock:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def read_table_or_none(path: Path) -> pa.Table | None:
+    """The table in ``path``, or None if it is missing, truncated or otherwise unreadable."""
+    if not path.is_file():
+        return None
+    try:
+        return pq.read_table(path)
+    except (OSError, pa.ArrowException):
+        return None
+
+
+def load_results(out: Path) -> pa.Table:
+    """All batches of a sweep folder as one table sorted by run index."""
+    files = sorted((out / "batches").glob("batch-*.parquet"))
+    if not files:
+        raise ConfigError(f"sweep folder: expected batches/*.parquet in {out}, found none")
+    tables = []
+    for f in files:
+        t = read_table_or_none(f)
+        if t is None:
+            raise SweepIOError(f"{f}: unreadable batch (truncated?); rerun the sweep with --resume to recompute it")
+        tables.append(t)
+    return pa.concat_tables(tables).sort_by("run")

@@ -7,6 +7,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from marine.sweep.store import load_results
+
 __all__ = ["histogram_bins", "sensitivity", "summarise", "summary_table"]
 
 
@@ -86,8 +88,6 @@ def sensitivity(df: pd.DataFrame, params: list[str], metrics: list[str]) -> pd.D
 def summarise(out: Path) -> list[Path]:
     """Write ``summary.csv``, ``summary.md``, ``sensitivity.csv`` and PNG plots into ``out``."""
     import matplotlib.pyplot as plt
-
-    from marine.sweep.engine import load_results
 
     df = load_results(out).to_pandas()
     params = [c for c in df.columns if c.startswith("param.")]
