@@ -235,6 +235,15 @@ def core_config(sc: AutopilotScenario, decimate: int, filter_type: FilterType | 
     sc : the scenario
     decimate : keep every n-th step of the series (0: no series)
     filter_type : another wave filter than the scenario's (the filter comparison of ``marine run``)
+
+    Examples
+    --------
+    >>> from marine import _core
+    >>> from marine.autopilot import core_config, validate_scenario
+    >>> sc = validate_scenario({"kind": "autopilot", "run": {"duration": 60.0, "t_metrics": 30.0}})
+    >>> run = _core.autopilot_run(core_config(sc, 0, "none"), seed=1)
+    >>> run.channels[:3], run.metrics.nomoto_t > 0.0
+    (['t', 'psi', 'psi_d'], True)
     """
     c, f, r = sc.controller, sc.filter, sc.reference
     return _core.AutopilotSpec(
@@ -366,6 +375,13 @@ def zigzag(
     -------
     ZigZagResult
         overshoot angles in rad (first, second, ...), reversal times and period in s.
+
+    Examples
+    --------
+    >>> from marine.autopilot import zigzag
+    >>> z = zigzag(7.0, 10.0, 10.0, duration=200.0)
+    >>> z.summary()["reversals"] >= 2, bool(z["overshoots"][0] > 0.0)
+    (True, True)
     """
     out = _core.zigzag(
         speed,

@@ -53,6 +53,7 @@ def pick(values: Mapping[str, Any] | object, declared: tuple[Metric, ...]) -> di
 
     Examples
     --------
+    >>> from marine.metrics import declare, pick
     >>> pick({"b": 2, "a": 1}, declare(("a", "m", "first"), ("b", "m", "second")))
     {'a': 1.0, 'b': 2.0}
     """

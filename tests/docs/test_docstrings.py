@@ -16,7 +16,10 @@ from typing import Any
 import pytest
 
 from marine import config, results, waves
+from marine.autopilot import core_config, zigzag
 from marine.capability import CapabilityResult, TimeDomainResult, run_capability
+from marine.metrics import pick
+from marine.rolldamp import StudyConfig
 from marine.rrd import DiscreteController, RollPlant, RrdController, TransferFunction, tf
 from marine.sim import BasicEnvironment, Pid, SimResult
 from marine.vessels import Thruster, Thrusters, Vessel3
@@ -72,6 +75,10 @@ def _examples() -> list[tuple[str, Any]]:
         ("run_capability", run_capability),
         ("marine.results", results),
         ("marine.rrd.tf", tf),
+        ("StudyConfig.spec", StudyConfig.spec),
+        ("core_config", core_config),
+        ("zigzag", zigzag),
+        ("metrics.pick", pick),
     ]
     return objs
 
