@@ -50,6 +50,11 @@ SKIP = {
     "TimeDomainProblem.intensities",
     # draws a matplotlib figure; covered by tests/unit/test_results_api.py
     "WaveSeries.plot",
+    # frozen results with fields only (no constructor, no method): made by the runs that return them
+    "AutopilotMetrics",
+    "AutopilotRun",
+    "FinRudderMetrics",
+    "FinRudderRun",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
