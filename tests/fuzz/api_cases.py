@@ -50,6 +50,11 @@ SKIP = {
     "TimeDomainProblem.intensities",
     # draws a matplotlib figure; covered by tests/unit/test_results_api.py
     "WaveSeries.plot",
+    # frozen results with fields only (no constructor, no method): made by the runs that return them
+    "AutopilotMetrics",
+    "AutopilotRun",
+    "FinRudderMetrics",
+    "FinRudderRun",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
@@ -215,7 +220,6 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "Thruster.__new__": {"name": lambda: "bow", "kind": lambda: "tunnel", "f_min": lambda: -1e5, "f_max": lambda: 1e5},
     "CapabilityProblem.__new__": THRUSTER_LISTS,
     "simulate_dp_batch": {"jobs": lambda: [_dp_job(), _dp_job()]},
-    "rolldamp_setups": {"config": dict},
     "WindLoadModel.blendermann": {"params": lambda: (0.55, 0.9, 0.4, 0.14, 1.0)},
     "TimeDomainProblem.__new__": {
         "vessel": lambda: "supply",
@@ -396,6 +400,7 @@ for _t in (
 
 def _instances() -> dict[str, Callable[[], Any]]:
     from marine import _core as c
+    from marine import autopilot, rolldamp
 
     def ekf() -> Any:
         return c.Ekf(
@@ -468,6 +473,11 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "HeadingReference": lambda: c.HeadingReference(0.1, 1.0, 0.02, 0.002, 0.1),
         "PidHeading": lambda: c.PidHeading(-0.318, 23.7, 0.05, 0.1),
         "HeadingSmc": lambda: c.HeadingSmc(-0.318, 23.7, 0.1, 0.5, 0.5, 0.05, 0.1),
+        # the scenario kinds' typed specs, with short time lines
+        "FinRudderSpec": lambda: rolldamp.StudyConfig(duration=20.0, t_on=5.0, t_step=10.0).spec(),
+        "AutopilotSpec": lambda: autopilot.core_config(
+            autopilot.validate_scenario({"kind": "autopilot", "run": {"duration": 20.0, "t_metrics": 10.0}}), 0
+        ),
     }
 
 
