@@ -31,6 +31,8 @@ NONFINITE_OK = {
     # WMO Table 2.2: the last code ("phenomenal", Hs > 14 m) has no upper bound
     "wmo_sea_states": re.compile(r"result\[9\]\[3\]"),
     "sea_state_code": re.compile(r"result\[3\]"),
+    # infinite water depth is deep water: the default and Capytaine's own value for it
+    "HydroData.__new__": re.compile(r"result\.depth"),
 }
 
 CODE = "import api_cases\nresult = api_cases.invoke(target, seed)"
