@@ -467,7 +467,7 @@ class DpJob:
         cls,
         vessel: Vessel3,
         thrusters: Thrusters,
-        controller: Pid,
+        controller: Pid | DpLoop,
         environment: BasicEnvironment,
         setpoints: _F64,
         *,
@@ -995,6 +995,8 @@ class DpLoop:
         qp_solver: str = "active_set",
         filter_time_constant: float = 10.0,
         hs: float = 2.0,
+        ekf_wave: tuple[float, float, Sequence[float]] | None = None,
+        ekf_r: Sequence[float] | None = None,
     ) -> DpLoop: ...
     @staticmethod
     def cs3_case(
@@ -1011,6 +1013,14 @@ class DpLoop:
         setting: str = "extension",
         qp_solver: str = "active_set",
     ) -> DpLoop: ...
+    @staticmethod
+    def fdi_campaign(
+        spec: dict[str, Any] | None = None,
+        design: dict[str, Any] | None = None,
+        *,
+        t_fault: float = ...,
+        reconfigure: bool = True,
+    ) -> DpLoop: ...
     def step(
         self,
         eta_ref: _F64 | Sequence[float],
@@ -1018,6 +1028,8 @@ class DpLoop:
         nu: _F64 | Sequence[float] | None = None,
         eta_m: _F64 | Sequence[float] | None = None,
         eta_new: Sequence[bool] | None = None,
+        nu_m: _F64 | Sequence[float] | None = None,
+        t: float | None = None,
     ) -> _DpOut: ...
     def reset(self) -> None: ...
     @property
@@ -1245,6 +1257,7 @@ def fdi_campaign_run(
     design: dict[str, Any] | None = None,
 ) -> tuple[dict[str, _F64], dict[str, Any]]: ...
 def fdi_stall_value(thruster: int, fraction: float) -> float: ...
+def fdi_campaign_check(spec: dict[str, Any] | None = None) -> None: ...
 
 # ---- course keeping and navigation, issue 20 (quaternion.rs, wave_filter.rs, course.rs) ------
 

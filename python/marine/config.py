@@ -34,6 +34,9 @@ from pydantic import (
 from marine.errors import ConfigError
 
 __all__ = [
+    "AllocationName",
+    "DtvscSection",
+    "SystemSection",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
     "MAX_LIST",
@@ -478,3 +481,52 @@ class CurrentSection(ConfigModel):
 
     speed: float = Field(0.0, ge=0, description="current speed, m/s")
     direction_deg: float = Field(0.0, ge=-360, le=360, description="direction the current flows towards, deg")
+
+
+class DtvscSection(ConfigModel):
+    """``[system.dtvsc]``: DTVSC gains placed for the control sample time (CyberShip 3 ``dp_study``)."""
+
+    gains: Literal["designed", "fixed"] = Field(
+        "designed", description="'designed' for control_dt, or 'fixed' (the 0.5 s surface of the thesis)"
+    )
+    omega_v: float = Field(1.0, gt=0.0, allow_inf_nan=False, description="velocity-loop bandwidth, rad/s")
+    surface_root: float = Field(0.0, ge=0.0, lt=1.0, description="double root of the sliding surface")
+    omega_i: float = Field(0.01, ge=0.0, allow_inf_nan=False, description="integral gain, 1/s^2")
+
+
+#: ``[system] allocation`` values.
+AllocationName = Literal["dynamic", "pinv", "qp", "fixed_qp", "static", "reconfig"]
+
+
+class SystemSection(ConfigModel):
+    """``[system]``: the DP system, estimator -> law -> allocation (``DpSystemSpec`` of the core).
+
+    One model for the scenario kinds ``dp`` and ``dp_study``; a key left out takes the kind's
+    (and vessel's) own choice, and each kind refuses, naming the field, what it does not run.
+    Which thruster layouts an allocation takes (``static``, ``dynamic`` and ``qp`` steerable
+    azimuths only, ``fixed_qp`` and ``reconfig``, the bank c0..c6 of eq 4.63, fixed-direction
+    thrusters only) is checked by the core's ``DpSystemSpec::check``.
+    """
+
+    setting: Literal["extension", "thesis"] = Field(
+        "extension", description="CyberShip 3 dp_study: the preset the other keys override"
+    )
+    estimator: Literal["ekf", "state"] | None = Field(
+        None, description="'ekf' (15-state wave-filtering EKF) or 'state' (true LF state); None: the kind's"
+    )
+    law: Literal["dtvsc", "pid"] | None = Field(None, description="'dtvsc' (Theorem 1) or 'pid'; None: the kind's")
+    allocation: AllocationName | None = Field(None, description="thrust allocation; None: the kind's")
+    qp_solver: Literal["active_set", "clarabel"] = Field(
+        "active_set", description="solver of allocation 'qp' / 'fixed_qp' (active set, Clarabel as fallback)"
+    )
+    control_dt: float | None = Field(None, gt=0.0, le=10.0, description="control and EKF sample time, s")
+    dtvsc: DtvscSection = Field(default_factory=lambda: DtvscSection())
+
+    @model_validator(mode="after")
+    def _solver(self) -> SystemSection:
+        if "qp_solver" in self.model_fields_set and self.allocation not in ("qp", "fixed_qp"):
+            raise ValueError(
+                f"system.qp_solver: a QP solver applies to allocation = 'qp' or 'fixed_qp' only, "
+                f"got allocation = {self.allocation!r}"
+            )
+        return self

@@ -17,6 +17,9 @@ Sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
     [sensors.gnss]   rate_hz, noise_std (m), bias (m), random_walk (m/sqrt(s)), dropouts = [[t0, t1], ...]
     [sensors.compass] rate_hz, noise_std_deg, bias_deg, random_walk_deg, dropouts
     [controller]     type = "pid"; omega_n (rad/s, 3), zeta; or kp/ki/kd; feedback; integral_limit
+    [system]         estimator = "state" | "ekf"; law = "pid" | "dtvsc"; allocation = "pinv" |
+                     "fixed_qp" | "static" | "dynamic" | "qp"; qp_solver (marine.config.SystemSection,
+                     the model of kind dp_study too; absent: the [controller] PID alone, see below)
     [[setpoints]]    t_start, north, east, heading_deg
     [current]        speed, direction_deg (flowing towards)               (marine.config.CurrentSection)
     [wind]           speed, direction_deg (coming from), coefficients = "blendermann", gust_spectrum = "none"
@@ -27,6 +30,23 @@ Sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
 
 The built-in environment stands for wind, drift and current as eq (4.3)-(4.4) describe them
 (bias + second-order wave-frequency motion superposed on the output, Fig 2.1).
+
+``[system]`` assembles the DP system with the core's ``DpSystem::build`` (through
+:class:`marine.dp.DpLoop`), sampled every ``run.control_dt`` on the set-point itself:
+
+* ``estimator`` (default ``"state"``): the true LF state, or the 15-state wave-filtering EKF with
+  the full-scale rules scaled with the vessel's inertia, its WF model the file's
+  ``[wave_motion]`` (``w0``, ``damping``, stationary std ``sigma sqrt(damping w0)``) and its
+  measurement variances the ``[sensors]`` noise (which must then be > 0);
+* ``law`` (default ``"pid"``): the ``[controller]`` PID (its gains and integral limit), or the
+  DTVSC with gains placed for ``run.control_dt`` by the vessel-hull rule of the full-scale study
+  (``studies::dp_fullscale::law_spec``; ``[controller]`` keys are then errors);
+* ``allocation`` (default ``"pinv"``): ``static``, ``dynamic`` and ``qp`` allocate steerable
+  azimuths only, ``fixed_qp`` fixed-direction thrusters only (``DpSystemSpec::check``).
+
+``[system]`` with ``law = "pid"``, ``estimator = "state"``, ``allocation = "pinv"`` is the
+``[controller]`` run, bit for bit. ``setting``, ``control_dt`` and ``[system.dtvsc]`` belong to
+kind ``dp_study`` and are errors here.
 """
 
 from __future__ import annotations
@@ -47,10 +67,12 @@ from marine.config import (
     ConfigModel,
     CurrentSection,
     RunSection,
+    SystemSection,
     WindSection,
     pair,
     validate,
 )
+from marine.dp import DpLoop
 from marine.errors import ConfigError, NumericalError
 from marine.metrics import declare, pick
 from marine.results import RunOutput, RunResult
@@ -279,6 +301,7 @@ class DpScenario(ConfigModel):
     faults: list[FaultEntry] = Field(default_factory=list, max_length=MAX_LIST)
     sensors: SensorsSection = Field(default_factory=lambda: SensorsSection())
     controller: ControllerSection = Field(default_factory=lambda: ControllerSection())
+    system: SystemSection | None = None
     setpoints: list[SetpointEntry] = Field(default_factory=lambda: [SetpointEntry(t_start=0.0)], max_length=MAX_LIST)
     current: CurrentSection = Field(default_factory=lambda: CurrentSection())
     wind: WindSection = Field(default_factory=lambda: WindSection())
@@ -293,7 +316,40 @@ class DpScenario(ConfigModel):
                 raise ValueError("thrusters.layout = 'custom' (with [[thrusters.custom]]) for an imported vessel.hydro")
             if self.wind.speed > 0 and self.vessel.wind_areas is None:
                 raise ValueError("vessel.wind_areas for wind.speed > 0 with an imported vessel.hydro")
+        if self.system is not None:
+            self._system_fits()
         return self
+
+    def _system_fits(self) -> None:
+        """What kind ``dp`` runs of the shared ``[system]`` model (module docs)."""
+        sy, c = self.system, self.controller
+        assert sy is not None
+        for k, why in (
+            ("setting", "the thesis preset is the CyberShip 3 study's (kind dp_study)"),
+            ("control_dt", "kind 'dp' samples the DP system every run.control_dt"),
+            ("dtvsc", "the DTVSC gains of kind 'dp' follow the vessel's hull"),
+        ):
+            if k in sy.model_fields_set:
+                raise ValueError(f"system.{k}: {why} (remove system.{k})")
+        if "feedback" in c.model_fields_set or "filter_time_constant" in c.model_fields_set:
+            raise ValueError(
+                "controller.feedback: with [system] the estimator is system.estimator ('state' or 'ekf'; "
+                "remove controller.feedback and controller.filter_time_constant)"
+            )
+        if sy.law == "dtvsc":
+            given = sorted(c.model_fields_set - {"type"})
+            if given:
+                raise ValueError(
+                    f"controller.{given[0]}: the [controller] PID gains apply to system.law = 'pid', got 'dtvsc'"
+                )
+        if sy.estimator == "ekf":
+            g, cp = self.sensors.gnss, self.sensors.compass
+            for name, v in (("gnss.noise_std", g.noise_std), ("compass.noise_std_deg", cp.noise_std_deg)):
+                if v <= 0:
+                    raise ValueError(
+                        f"sensors.{name}: system.estimator = 'ekf' weighs the measurements by the sensor "
+                        f"variances, expected a noise > 0, got {v}"
+                    )
 
     @field_validator("setpoints")
     @classmethod
@@ -372,6 +428,39 @@ def _controller(sc: DpScenario, vessel: Vessel3) -> Pid:
     return Pid.from_bandwidth(vessel, omega, c.zeta, feedback=c.feedback, filter_time_constant=c.filter_time_constant)
 
 
+def _system(sc: DpScenario, vessel: Vessel3, bank: Thrusters) -> DpLoop:
+    """The ``[system]`` DP loop (module docs), built by the core's ``DpSystem::build``."""
+    sy = sc.system
+    assert sy is not None
+    est = sy.estimator or "state"
+    kw: dict[str, Any] = {}
+    if est == "ekf":
+        wm, g, cp = sc.wave_motion, sc.sensors.gnss, sc.sensors.compass
+        k = math.sqrt(wm.damping * wm.w0)  # stationary std of eq (4.4) per unit intensity
+        kw["ekf_wave"] = (
+            wm.w0,
+            wm.damping,
+            [k * wm.sigma_north, k * wm.sigma_east, k * math.radians(wm.sigma_yaw_deg)],
+        )
+        kw["ekf_r"] = [g.noise_std**2, g.noise_std**2, math.radians(cp.noise_std_deg) ** 2]
+    allocation = sy.allocation or "pinv"
+    law: Pid | str = _controller(sc, vessel) if (sy.law or "pid") == "pid" else "dtvsc"
+    try:
+        return DpLoop(
+            vessel,
+            bank,
+            control_dt=sc.run.control_dt,
+            law=law,
+            estimator=est,
+            allocation=allocation,
+            qp_solver=sy.qp_solver,
+            **kw,
+        )
+    except ConfigError as e:  # the core's DpSystemSpec::check names dp.allocation
+        field = "system.allocation" if str(e).startswith("dp.allocation") else "system"
+        raise ConfigError(f"{field}: {e}") from None
+
+
 def _parts(sc: DpScenario, seed: int, source: str | None = None) -> tuple[tuple[Any, ...], dict[str, Any]]:
     """Positional and keyword arguments of :func:`marine.sim.simulate` for ``sc`` and ``seed``
     (``source``: the scenario file, against which ``[vessel] hydro`` is resolved)."""
@@ -381,7 +470,7 @@ def _parts(sc: DpScenario, seed: int, source: str | None = None) -> tuple[tuple[
         else imported_vessel(sc.vessel, source)
     )
     bank = _thrusters(sc)
-    ctrl = _controller(sc, vessel)
+    ctrl: Pid | DpLoop = _controller(sc, vessel) if sc.system is None else _system(sc, vessel, bank)
     wm = sc.wave_motion
     b = sc.bias
     w = sc.wind

@@ -10,10 +10,12 @@ the ``[system]`` choices. Sections (unknown keys are errors)::
     [study]   vessel = "cybership3" | "supply" | "osv"; case (1-3, Table 5.1; CyberShip 3);
               seed; duration (s); t_metrics (start of the metrics window, s);
               slow_loads (CyberShip 3: the slowly varying Gauss-Markov loads on, default true)
-    [system]  setting = "extension" | "thesis" (CyberShip 3: the preset the other keys override;
+    [system]  :class:`marine.config.SystemSection` (the same model as kind ``dp``; a key left out
+              takes the study's choice: CyberShip 3 ekf, dtvsc, dynamic, 0.1 s):
+              setting = "extension" | "thesis" (CyberShip 3: the preset the other keys override;
               "thesis" is ``Cs3Options::thesis``, docs/decisions/dp.md#dpthesis);
               estimator = "ekf" | "state"; law = "dtvsc" | "pid";
-              allocation = "dynamic" | "pinv" | "qp"; control_dt (s);
+              allocation = "dynamic" | "pinv" | "qp" (CyberShip 3); control_dt (s);
               qp_solver = "active_set" | "clarabel" (allocation = "qp" only; default "active_set":
               the dense active-set solver with Clarabel as its checked fallback)
     [system.dtvsc]  gains = "designed" | "fixed"; omega_v (rad/s), surface_root, omega_i (1/s^2)
@@ -36,7 +38,7 @@ import pyarrow.parquet as pq
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import ConfigModel, validate
+from marine.config import ConfigModel, SystemSection, validate
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
 
@@ -66,28 +68,15 @@ class StudySection(ConfigModel):
     slow_loads: bool = True
 
 
-class DtvscSection(ConfigModel):
-    gains: Literal["designed", "fixed"] = "designed"
-    omega_v: float = Field(default=1.0, gt=0.0, allow_inf_nan=False)
-    surface_root: float = Field(default=0.0, ge=0.0, lt=1.0)
-    omega_i: float = Field(default=0.01, ge=0.0, allow_inf_nan=False)
-
-
-class SystemSection(ConfigModel):
-    setting: Literal["extension", "thesis"] = "extension"
-    estimator: Literal["ekf", "state"] = "ekf"
-    law: Literal["dtvsc", "pid"] = "dtvsc"
-    allocation: Literal["dynamic", "pinv", "qp"] = "dynamic"
-    qp_solver: Literal["active_set", "clarabel"] = "active_set"
-    control_dt: float = Field(default=0.1, gt=0.0, le=10.0)
-    dtvsc: DtvscSection = DtvscSection()
-
-
 class SeaSection(ConfigModel):
     hs: float = Field(default=2.0, ge=0.0, le=30.0)
     wind_speed: float = Field(default=10.0, ge=0.0, le=100.0)
     current_speed: float = Field(default=0.5, ge=0.0, le=10.0)
     free_azimuths: bool = False
+
+
+#: The allocations of the CyberShip 3 study (``studies::dp_cs3::allocation_spec``).
+CS3_ALLOCATIONS = ("dynamic", "pinv", "qp")
 
 
 class DpStudyScenario(ConfigModel):
@@ -102,20 +91,22 @@ class DpStudyScenario(ConfigModel):
         st, sy = self.study, self.system
         if st.t_metrics >= st.duration:
             raise ValueError(f"study.t_metrics: expected a time < duration = {st.duration} s, got {st.t_metrics}")
-        if "qp_solver" in sy.model_fields_set and sy.allocation != "qp":
-            raise ValueError(
-                f"system.qp_solver: a QP solver applies to allocation = 'qp' only, got allocation = {sy.allocation!r}"
-            )
         if st.vessel == "cybership3":
             if self.sea is not None:
                 raise ValueError(
                     "sea: the CyberShip 3 cases (study.vessel = 'cybership3') take their sea from Table 5.2 "
                     "(remove [sea])"
                 )
+            if sy.allocation not in (None, *CS3_ALLOCATIONS):
+                raise ValueError(
+                    f"system.allocation: the CyberShip 3 study allocates with one of {CS3_ALLOCATIONS}, "
+                    f"got {sy.allocation!r}"
+                )
             return self
+        # None: the full-scale study's own choice
         fixed = {"estimator": "ekf", "allocation": "pinv", "control_dt": 0.2}
         for k, v in fixed.items():
-            if getattr(sy, k) != v:
+            if getattr(sy, k) not in (None, v):
                 raise ValueError(
                     f"system.{k}: the full-scale study ({st.vessel}) runs {k} = {v!r} only, got {getattr(sy, k)!r}"
                 )
@@ -141,16 +132,15 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
     sd = st.seed if seed is None else seed
     if st.vessel == "cybership3":
         d = sy.dtvsc
-        # the thesis preset decides what the file does not set
-        given = sy.model_fields_set if sy.setting == "thesis" else set(SystemSection.model_fields)
+        # a key left out (None) takes the setting's value (Cs3Options::new: ekf, dynamic, 0.1 s)
         names, data = _core.run_cs3_case(
             st.case,
-            sy.law,
+            sy.law or "dtvsc",
             sd,
-            estimator=sy.estimator if "estimator" in given else None,
-            allocation=sy.allocation if "allocation" in given else None,
+            estimator=sy.estimator,
+            allocation=sy.allocation,
             duration=st.duration,
-            control_dt=sy.control_dt if "control_dt" in given else None,
+            control_dt=sy.control_dt,
             gains=d.gains,
             omega_v=d.omega_v,
             surface_root=d.surface_root,
@@ -163,7 +153,7 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
         sea = sc.sea or SeaSection()
         names, data = _core.run_fullscale_case(
             st.vessel,
-            sy.law,
+            sy.law or "dtvsc",
             sd,
             duration=st.duration,
             hs=sea.hs,
@@ -208,8 +198,9 @@ def run(sc: DpStudyScenario, out: Path, seed: int | None, source: str) -> RunRes
     lines = [
         f"# {sc.title or 'DP study'}",
         "",
-        f"{sc.study.vessel}, case {sc.study.case}, seed {sd}, {sc.study.duration:g} s: estimator {sy.estimator}, "
-        f"law {sy.law}, allocation {sy.allocation}, control {sy.control_dt:g} s. Errors set-point - LF pose "
+        f"{sc.study.vessel}, case {sc.study.case}, seed {sd}, {sc.study.duration:g} s: estimator "
+        f"{sy.estimator or 'default'}, law {sy.law or 'dtvsc'}, allocation {sy.allocation or 'default'}, control "
+        f"{'default' if sy.control_dt is None else f'{sy.control_dt:g} s'}. Errors set-point - LF pose "
         f"after {sc.study.t_metrics:g} s (heading in rad).",
         "",
         "| metric | value |",

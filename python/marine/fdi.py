@@ -62,8 +62,10 @@ __all__ = [
     "campaign_run",
     "campaign_seed",
     "campaign_summary",
+    "check_campaign",
     "cusum_arl",
     "cusum_threshold_for_arl",
+    "default_threads",
     "design_cusum",
     "design_fdi_chain",
     "estimate_noise",
@@ -247,6 +249,17 @@ def _threads(threads: int | None) -> int:
     if threads is not None:
         return int(threads)
     return max(1, int(os.environ.get("MARINE_THREADS", "2")))
+
+
+def default_threads() -> int:
+    """Rayon threads of a campaign: ``MARINE_THREADS`` or 2."""
+    return _threads(None)
+
+
+def check_campaign(spec: dict[str, Any] | None = None) -> None:
+    """Validates a campaign ``spec`` (keys of :func:`campaign`) without running it; a
+    :class:`marine.ConfigError` names the field."""
+    _core.fdi_campaign_check(spec)
 
 
 def campaign_seed(master: int, index: int) -> int:

@@ -41,7 +41,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import BasicEnvironment, Pid, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine._core import BasicEnvironment, DpLoop, Pid, SensorSpec, Thrusters, Vessel3, VesselBatch
 from marine.errors import ConfigError
 from marine.results import Result
 
@@ -60,7 +60,7 @@ __all__ = [
 ]
 
 _F = npt.NDArray[np.float64]
-ControllerLike = Pid | Callable[[dict[str, Any]], tuple[Any, Any]]
+ControllerLike = Pid | DpLoop | Callable[[dict[str, Any]], tuple[Any, Any]]
 
 
 def __getattr__(name: str) -> Any:
@@ -196,8 +196,10 @@ def simulate(
     ----------
     vessel : 3-DOF model
     thrusters : thruster bank (copied; faults added to it apply)
-    controller : :class:`marine.dp.Pid` or callable ``f(meas: dict) -> (thrust (n,), alpha (n,))``;
-        ``meas`` and its arrays are reused between calls (valid only during the call)
+    controller : :class:`marine.dp.Pid`, :class:`marine.dp.DpLoop` (its DP system, built anew for
+        this vessel and bank; its ``control_dt`` and thruster count must match) or callable
+        ``f(meas: dict) -> (thrust (n,), alpha (n,))``; ``meas`` and its arrays are reused between
+        calls (valid only during the call)
     environment : built-in environment (default: calm, no current)
     setpoints : rows ``[t_start s, north m, east m, psi rad]``, first ``t_start <= 0``
         (default: hold the origin)

@@ -21,7 +21,7 @@ Cost (the file runs in < 4 minutes on a loaded 2-core machine): every case runs
 set runs ``marine run`` on cheap bases (dp with 20 s simulated and no plots, waves with 30 s and 16
 components, fin_rudder with 40 s) with mutations outside ``[run]`` (the grid's caps are exercised by
 the validate cases; a mutated grid could legally ask for minutes of simulation). Capability runs
-(polar solves) are validated only.
+(polar solves) and fault campaigns (hundreds of runs) are validated only.
 
 Each case calls ``marine.cli.main(argv)`` in the isolated worker of :mod:`isolate` (3 GiB
 address-space limit, a time limit per case): an abort or a segfault is a ``crash``, a time-out a
@@ -94,7 +94,7 @@ def _cheap(name: str, data: dict[str, Any]) -> dict[str, Any] | None:
     d = copy.deepcopy(data)
     d.pop("sweep", None)
     kind = d.get("kind")
-    if name.startswith("thesis_") or kind == "capability":
+    if name.startswith("thesis_") or kind in ("capability", "fdi_campaign"):  # polar solves, 500+ runs
         return None
     run = d.setdefault("run", {})
     if kind == "dp":

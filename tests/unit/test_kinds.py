@@ -59,6 +59,12 @@ def _short(name: str) -> dict[str, Any]:
     elif kind == "autopilot":
         d["run"].update(duration=120.0, t_metrics=60.0)
         d["zigzag"].update(tests_deg=[[10.0, 10.0]], duration=60.0)
+    elif kind == "fdi_campaign":
+        # one loss of a main propeller and one of an azimuth (both isolation shares defined), one
+        # fault-free run, two calibration runs; 400 s with the onset in [200, 250] s
+        d["run"].update(duration=400.0)
+        d["faults"].update(thrusters=[0, 4], stall_fractions=[], t_fault_max=250.0, n_seeds=1, n_fault_free=1)
+        d["fdi"].update(n_calibration=2)
     return d
 
 
@@ -86,11 +92,12 @@ BASES = {
     "fin_rudder": "fin_rudder_sweep",
     "capability": "capability_osv",
     "autopilot": "autopilot_naval_course_keeping",
+    "fdi_campaign": "fdi_campaign",
 }
 
 
 def test_every_kind_is_registered_once_with_its_parts() -> None:
-    assert set(KINDS) == {"dp", "dp_study", "waves", "fin_rudder", "capability", "autopilot"}
+    assert set(KINDS) == {"dp", "dp_study", "waves", "fin_rudder", "capability", "autopilot", "fdi_campaign"}
     assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves"}
     for name, k in KINDS.items():
         assert k.name == name
@@ -113,7 +120,15 @@ def test_no_registry_loads_modules_by_string() -> None:
         tree = ast.parse((PKG / rel).read_text(encoding="utf-8"))
         imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert "importlib" not in imported, rel
-    runners = ("dp_runner.py", "dp_study.py", "waves_runner.py", "fin_rudder.py", "autopilot.py", "capability/sweep.py")
+    runners = (
+        "dp_runner.py",
+        "dp_study.py",
+        "waves_runner.py",
+        "fin_rudder.py",
+        "autopilot.py",
+        "capability/sweep.py",
+        "fdi_runner.py",
+    )
     for rel in runners:
         tree = ast.parse((PKG / rel).read_text(encoding="utf-8"))
         mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}

@@ -5,14 +5,19 @@
 
 use marine_core::actuator::{ThrusterBank, ThrusterSpec};
 use marine_core::alloc::QpSolver;
-use marine_core::dpsystem::{AllocSpec, DpLog, DpSystem, DpSystemSpec, EstimatorSpec, LawSpec, ReferenceSpec};
+use marine_core::dpsystem::{
+    AllocSpec, DpLog, DpSystem, DpSystemSpec, EkfSpec, EstimatorSpec, LawSpec, ReferenceSpec,
+};
 use marine_core::error::{MarineError, Result as CoreResult};
+use marine_core::fdi::FdiChainConfig;
+use marine_core::studies::fdi_campaign::CampaignSpec;
 use marine_core::sim::{Commands, Controller, Measurements};
-use marine_core::studies::{dp_cs3, dp_fullscale};
+use marine_core::studies::{dp_cs3, dp_fullscale, fdi_campaign};
 use marine_core::vessel::Vessel3;
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::control::Pid;
 use crate::convert::Fast3;
@@ -90,17 +95,34 @@ impl Feed {
     }
 }
 
-/// The recipe of a loop: spec, design vessel and the thrusters the allocation sees.
+/// The FDI supervisor of a fault-campaign loop (`studies::fdi_campaign::FdiSupervisor`): its
+/// campaign, CUSUM design, fault onset (s; classifies alarms as false) and reconfiguration switch.
+#[derive(Clone)]
+struct FdiRecipe {
+    campaign: CampaignSpec,
+    design: FdiChainConfig,
+    t_fault: f64,
+    reconfigure: bool,
+}
+
+/// The recipe of a loop: spec, design vessel and the thrusters the allocation sees, and the
+/// optional FDI supervisor.
 #[derive(Clone)]
 struct Recipe {
     spec: DpSystemSpec,
     vessel: Vessel3,
     thrusters: Vec<ThrusterSpec>,
+    fdi: Option<FdiRecipe>,
 }
 
 impl Recipe {
     fn build(&self) -> CoreResult<DpSystem> {
-        DpSystem::build(&self.spec, &self.vessel, &self.thrusters)
+        let mut sys = DpSystem::build(&self.spec, &self.vessel, &self.thrusters)?;
+        if let Some(f) = &self.fdi {
+            let sup = fdi_campaign::FdiSupervisor::new(&f.campaign, &f.design, f.t_fault, f.reconfigure)?;
+            sys.set_supervisor(Box::new(sup));
+        }
+        Ok(sys)
     }
 }
 
@@ -133,22 +155,27 @@ impl Slot {
         })
     }
 
-    /// One control sample `k` at `t = k h`; `pose` is `eta` (state feedback) or `eta_m`.
+    /// One control sample `k` at `t` (default `k h`); `pose` is `eta` (state feedback) or
+    /// `eta_m`; `nu_m` the measured velocity (a supervisor's input).
+    #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
         k: u64,
         h: f64,
+        t: Option<f64>,
         eta_ref: [f64; 3],
         pose: [f64; 3],
         nu: [f64; 3],
+        nu_m: [f64; 3],
         eta_new: [bool; 3],
     ) -> CoreResult<()> {
         let m = &mut self.meas;
-        m.t = k as f64 * h;
+        m.t = t.unwrap_or(k as f64 * h);
         m.eta_ref = Vector3::from(eta_ref);
         m.eta = Vector3::from(pose);
         m.eta_m = m.eta;
         m.nu = Vector3::from(nu);
+        m.nu_m = Vector3::from(nu_m);
         m.eta_new = eta_new;
         self.sys.step(k, m.t, m, &mut self.cmd)?;
         let tau = self.sys.demand();
@@ -175,19 +202,52 @@ fn builtin_bank(name: &str) -> PyResult<ThrusterBank> {
     }
 }
 
-fn estimator_spec(name: &str, filter_time_constant: f64, hs: f64) -> PyResult<EstimatorSpec> {
+/// The EKF's WF model and measurement variances given as `ekf_wave = (w0, lambda, wf_std)` and
+/// `ekf_r` (the full-scale rules of `ekf_for_vessel` with them), else those of the sea `hs`.
+struct EkfTuning {
+    hs: f64,
+    wave: Option<(f64, f64, [f64; 3])>,
+    r: Option<[f64; 3]>,
+}
+
+impl EkfTuning {
+    fn spec(&self) -> PyResult<EkfSpec> {
+        let hs = self.hs;
+        if !(hs.is_finite() && hs >= 0.0) {
+            return Err(config_err("hs", hs, "a significant wave height >= 0 m"));
+        }
+        let base = dp_fullscale::ekf_spec(hs);
+        let EkfSpec::Scaled { mut w0, mut lambda, mut wf_std, mut r } = base else { return Ok(base) };
+        if let Some((w, l, std)) = self.wave {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(config_err("ekf_wave[0]", w, "a WF natural frequency w0 > 0 rad/s"));
+            }
+            if !(l.is_finite() && l > 0.0) {
+                return Err(config_err("ekf_wave[1]", l, "a WF relative damping lambda > 0"));
+            }
+            if let Some(i) = std.iter().position(|s| !(s.is_finite() && *s >= 0.0)) {
+                return Err(config_err(&format!("ekf_wave[2][{i}]"), std[i], "a stationary WF std >= 0 (m, m, rad)"));
+            }
+            (w0, lambda, wf_std) = (w, l, Vector3::from(std));
+        }
+        if let Some(v) = self.r {
+            if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
+                return Err(config_err(&format!("ekf_r[{i}]"), v[i], "a measurement variance > 0 (m^2, m^2, rad^2)"));
+            }
+            r = Vector3::from(v);
+        }
+        Ok(EkfSpec::Scaled { w0, lambda, wf_std, r })
+    }
+}
+
+fn estimator_spec(name: &str, filter_time_constant: f64, ekf: &EkfTuning) -> PyResult<EstimatorSpec> {
     match name {
         "state" => Ok(EstimatorSpec::State),
         "measured" => {
             marine_core::dpsystem::LowPass::new(filter_time_constant, 1.0).py()?;
             Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant })
         }
-        "ekf" => {
-            if !(hs.is_finite() && hs >= 0.0) {
-                return Err(config_err("hs", hs, "a significant wave height >= 0 m"));
-            }
-            Ok(EstimatorSpec::Ekf(dp_fullscale::ekf_spec(hs)))
-        }
+        "ekf" => Ok(EstimatorSpec::Ekf(ekf.spec()?)),
         other => Err(config_err("estimator", other, "'state', 'measured' or 'ekf'")),
     }
 }
@@ -195,6 +255,7 @@ fn estimator_spec(name: &str, filter_time_constant: f64, hs: f64) -> PyResult<Es
 fn allocation_spec(name: &str, solver: QpSolver) -> PyResult<AllocSpec> {
     match name {
         "static" => Ok(AllocSpec::Static { lp_time_constant: None }),
+        "reconfig" => Ok(AllocSpec::Reconfig { yaw_scale_m: fdi_campaign::RECONFIG_YAW_SCALE_M }),
         "fixed_qp" => Ok(AllocSpec::FixedQp { w_change: 0.0, solver }),
         "pinv" | "dynamic" | "qp" => {
             let mut a = dp_cs3::allocation_spec(name).py()?;
@@ -203,7 +264,7 @@ fn allocation_spec(name: &str, solver: QpSolver) -> PyResult<AllocSpec> {
             }
             Ok(a)
         }
-        other => Err(config_err("allocation", other, "'pinv', 'static', 'dynamic', 'qp' or 'fixed_qp'")),
+        other => Err(config_err("allocation", other, "'pinv', 'static', 'dynamic', 'qp', 'fixed_qp' or 'reconfig'")),
     }
 }
 
@@ -234,10 +295,16 @@ type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'p
 /// estimator : {"state", "measured", "ekf"}, optional
 ///     True LF state, low-passed measurements (``filter_time_constant``, s) or the 15-state
 ///     wave-filtering EKF (full-scale tuning for the sea of significant height ``hs``, m).
-/// allocation : {"pinv", "static", "dynamic", "qp", "fixed_qp"}
-///     Thrust allocation; "qp" solved by ``qp_solver`` ("active_set" or "clarabel").
+/// allocation : {"pinv", "static", "dynamic", "qp", "fixed_qp", "reconfig"}
+///     Thrust allocation; "qp" solved by ``qp_solver`` ("active_set" or "clarabel"); "reconfig"
+///     the bank c0..c6 of eq (4.63) over six fixed-direction thrusters (c0 without a supervisor).
 /// reference_omega : float, optional
 ///     Natural frequency of a critically damped reference filter, rad/s (None: the set-point).
+/// ekf_wave : (float, float, sequence of 3 floats), optional
+///     The EKF's WF model ``(w0 rad/s, lambda, stationary WF std [m, m, rad])`` instead of that
+///     of ``hs`` (the full-scale rules scaled with the vessel's inertia keep the rest).
+/// ekf_r : sequence of 3 floats, optional
+///     The EKF's measurement variances (m^2, m^2, rad^2) instead of the full-scale sensors'.
 ///
 /// Examples
 /// --------
@@ -259,6 +326,11 @@ pub struct PyDpLoop {
 }
 
 impl PyDpLoop {
+    /// The loop's DP-system spec (what `simulate` and `DpJob` build for their own vessel and bank).
+    pub(crate) fn spec(&self) -> &DpSystemSpec {
+        &self.recipe.spec
+    }
+
     fn from_recipe(py: Python<'_>, recipe: Recipe) -> PyResult<Self> {
         let slot = Slot::new(&recipe).py()?;
         let n = recipe.thrusters.len();
@@ -312,7 +384,8 @@ fn needed(
 impl PyDpLoop {
     #[new]
     #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = "pinv",
-                        reference_omega = None, qp_solver = "active_set", filter_time_constant = 10.0, hs = 2.0))]
+                        reference_omega = None, qp_solver = "active_set", filter_time_constant = 10.0, hs = 2.0,
+                        ekf_wave = None, ekf_r = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -326,6 +399,8 @@ impl PyDpLoop {
         qp_solver: &str,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
         #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
+        #[pyo3(from_py_with = crate::convert::arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
+        #[pyo3(from_py_with = crate::convert::arg::ekf_r)] ekf_r: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let (v, bank) = if let Ok(name) = vessel.extract::<String>() {
             let v = Vessel3::by_name(&name).map_err(|_| {
@@ -369,7 +444,7 @@ impl PyDpLoop {
             }
         };
         let est = match (estimator, default_est) {
-            (Some(e), _) => estimator_spec(e, filter_time_constant, hs)?,
+            (Some(e), _) => estimator_spec(e, filter_time_constant, &EkfTuning { hs, wave: ekf_wave, r: ekf_r })?,
             (None, Some(e)) => e,
             (None, None) => EstimatorSpec::State,
         };
@@ -391,7 +466,7 @@ impl PyDpLoop {
             h: control_dt,
             log,
         };
-        Self::from_recipe(py, Recipe { spec, vessel: v, thrusters: bank.specs().to_vec() })
+        Self::from_recipe(py, Recipe { spec, vessel: v, thrusters: bank.specs().to_vec(), fdi: None })
     }
 
     /// The DP loop of a CyberShip 3 case-study run (``run_cs3_case``, scenario kind ``dp_study``),
@@ -431,15 +506,58 @@ impl PyDpLoop {
         )?;
         let spec = opts.system_spec().py()?;
         let bank = opts.bank().py()?;
-        Self::from_recipe(py, Recipe { spec, vessel: Vessel3::cybership3().py()?, thrusters: bank.specs().to_vec() })
+        Self::from_recipe(
+            py,
+            Recipe { spec, vessel: Vessel3::cybership3().py()?, thrusters: bank.specs().to_vec(), fdi: None },
+        )
+    }
+
+    /// The fault-tolerant DP loop of a fault-campaign run (``marine.fdi.campaign_run``, scenario
+    /// kind ``fdi_campaign``): EKF -> DTVSC or PID -> the reconfiguration bank c0..c6 of eq (4.63)
+    /// of the supply vessel's six thrusters, with the FDI chain of thesis Ch. 4 as its supervisor
+    /// (``studies::fdi_campaign::FdiSupervisor``), built from the same ``spec`` (keys of
+    /// ``marine.fdi.campaign``) and CUSUM ``design`` (``marine.fdi.campaign_design``; None: designed
+    /// here from the spec's calibration runs). ``t_fault`` (s) only classifies alarms as false
+    /// (``inf``: a fault-free run); ``reconfigure = False`` keeps c0. ``step`` then needs
+    /// ``eta_m``, ``eta_new``, the measured velocity ``nu_m`` and the run's sample time ``t``:
+    /// stepping it on a campaign run's logged measurements reproduces the run's commands, and
+    /// ``log()`` holds the supervisor's channels after the force demand.
+    #[staticmethod]
+    #[pyo3(signature = (spec = None, design = None, *, t_fault = f64::INFINITY, reconfigure = true))]
+    fn fdi_campaign(
+        py: Python<'_>,
+        spec: Option<&Bound<'_, PyDict>>,
+        design: Option<&Bound<'_, PyDict>>,
+        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: f64,
+        reconfigure: bool,
+    ) -> PyResult<Self> {
+        let campaign = crate::fdi::campaign_spec(spec)?;
+        if t_fault.is_nan() {
+            return Err(config_err("t_fault", t_fault, "a fault onset in s (inf: a fault-free run)"));
+        }
+        let design = match design {
+            Some(d) => crate::fdi::design_from(d)?,
+            None => py.detach(|| fdi_campaign::design_fdi(&campaign, 1)).py()?,
+        };
+        let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians()).py()?;
+        let recipe = Recipe {
+            spec: fdi_campaign::system_spec(&campaign),
+            vessel: Vessel3::supply().py()?,
+            thrusters: bank.specs().to_vec(),
+            fdi: Some(FdiRecipe { campaign, design, t_fault, reconfigure }),
+        };
+        Self::from_recipe(py, recipe)
     }
 
     /// One control sample: the set-point ``eta_ref`` [N, E, psi] (m, m, rad) and what the
     /// estimator reads: ``eta`` and ``nu`` (true LF pose and body velocity; estimator
     /// ``'state'``) or ``eta_m`` (measured pose; ``'measured'`` and ``'ekf'``) with ``eta_new``
-    /// (which of its entries are fresh since the last sample; default all). Arguments the
-    /// estimator does not read are ignored. Returns the reused ``(tau, thrust, alpha)`` arrays.
-    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None))]
+    /// (which of its entries are fresh since the last sample; default all); ``nu_m`` (measured
+    /// body velocity, m/s, m/s, rad/s; needed by an FDI supervisor) and ``t`` (the sample's time,
+    /// s; default ``samples * control_dt``). Arguments the loop does not read are ignored.
+    /// Returns the reused ``(tau, thrust, alpha)`` arrays.
+    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
+    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -448,9 +566,27 @@ impl PyDpLoop {
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<Fast3>,
         #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<Fast3>,
         #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<[bool; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<Fast3>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
     ) -> PyResult<Out1<'py>> {
         let (pose, nu, flags) = needed(self.feed, eta, nu, eta_m, eta_new)?;
-        self.slot.step(self.k, self.recipe.spec.h, eta_ref.0, pose, nu, flags).py()?;
+        let nu_m = match (&self.recipe.fdi, nu_m) {
+            (_, Some(v)) => v.0,
+            (Some(_), None) => {
+                return Err(config_err(
+                    "nu_m",
+                    "None",
+                    "the measured body velocity [u, v, r] (m/s, m/s, rad/s) for the FDI supervisor",
+                ));
+            }
+            (None, None) => [0.0; 3],
+        };
+        if let Some(t) = t
+            && !t.is_finite()
+        {
+            return Err(config_err("t", t, "a finite sample time in s"));
+        }
+        self.slot.step(self.k, self.recipe.spec.h, t, eta_ref.0, pose, nu, nu_m, flags).py()?;
         self.k += 1;
         self.write_out(py, self.slot.sys.demand().as_slice())?;
         Ok((self.out.0.bind(py).clone(), self.out.1.bind(py).clone(), self.out.2.bind(py).clone()))
@@ -472,7 +608,7 @@ impl PyDpLoop {
 
     /// Number of thrusters.
     #[getter]
-    fn n_thrusters(&self) -> usize {
+    pub(crate) fn n_thrusters(&self) -> usize {
         self.recipe.thrusters.len()
     }
 
@@ -576,6 +712,13 @@ impl PyDpLoopBatch {
         let n = marine_core::caps::count("n", n, 100_000).py()?;
         let pool = if threads == 1 { None } else { Some(marine_core::parallel::pool(threads).py()?) };
         let recipe = dp_loop.recipe.clone();
+        if recipe.fdi.is_some() {
+            return Err(config_err(
+                "dp_loop",
+                "a loop with an FDI supervisor",
+                "a loop without one (step a DpLoop.fdi_campaign loop on its own: it reads nu_m)",
+            ));
+        }
         let nt = recipe.thrusters.len();
         marine_core::caps::elements("n", n, nt.max(3)).py()?;
         let slots = (0..n).map(|_| Slot::new(&recipe)).collect::<CoreResult<Vec<_>>>().py()?;
@@ -641,7 +784,8 @@ impl PyDpLoopBatch {
         let one = |i: usize, s: &mut Slot| -> CoreResult<()> {
             let a3 = |x: &[f64]| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];
             let fl = flags.map_or([true; 3], |f| [f[3 * i], f[3 * i + 1], f[3 * i + 2]]);
-            s.step(k, h, a3(r), a3(pose), vel.map_or([0.0; 3], a3), fl).map_err(|e| e.context(&format!("system {i}")))
+            s.step(k, h, None, a3(r), a3(pose), vel.map_or([0.0; 3], a3), [0.0; 3], fl)
+                .map_err(|e| e.context(&format!("system {i}")))
         };
         let slots = &mut self.slots;
         let pool = self.pool.as_ref();

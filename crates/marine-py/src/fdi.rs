@@ -570,7 +570,7 @@ fn count(d: &Bound<'_, PyDict>, k: &str, default: usize) -> PyResult<usize> {
 }
 
 /// Builds a validated `CampaignSpec` from a flat dict (unknown keys are errors).
-fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignSpec> {
+pub(crate) fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignSpec> {
     let mut s = CampaignSpec::default();
     let Some(d) = d else { return Ok(s) };
     for k in d.keys() {
@@ -657,7 +657,7 @@ fn cusum_from(name: &str, v: &[f64]) -> PyResult<fdi::CusumParams> {
     Ok(fdi::CusumParams { mu0: v[0], sigma: v[1], nu: v[2], h: v[3] })
 }
 
-fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
+pub(crate) fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
     let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
         d.get_item(k)?.ok_or_else(|| config_err(&format!("design.{k}"), "missing", "a key of fdi_campaign_design()"))
     };
@@ -824,6 +824,13 @@ fn fdi_campaign_run<'py>(
     Ok((cols, d))
 }
 
+/// Validates a campaign spec dict (the checks of `fdi_campaign`, nothing run).
+#[pyfunction]
+#[pyo3(signature = (spec = None))]
+fn fdi_campaign_check(spec: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    campaign_spec(spec).map(|_| ())
+}
+
 /// Stall thrust (N) of thruster `i` at `fraction` of its rating.
 #[pyfunction]
 fn fdi_stall_value(
@@ -860,5 +867,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
+    m.add_function(wrap_pyfunction!(fdi_campaign_check, m)?)?;
     Ok(())
 }

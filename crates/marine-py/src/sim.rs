@@ -21,7 +21,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::control::Pid;
-use crate::convert::{PerDof, rows_to_py2, svec, vec_finite};
+use crate::dpsystem::PyDpLoop;
+use crate::convert::{PerDof, svec, trajectory_to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -49,6 +50,33 @@ pub(crate) fn pid_system(pid: &Pid, control_dt: f64) -> PyResult<DpSystemSpec> {
     );
     spec.law = LawSpec::Pid { gains: PidGainSpec::Gains(pid.gains), form: pid.form };
     Ok(spec)
+}
+
+/// The DP system of a `simulate` / `DpJob` controller sampled at `control_dt` (s): a
+/// `marine.dp.Pid` (the built-in station keeping) or a `marine.dp.DpLoop` (its spec, built for
+/// the run's vessel and thrusters); `None` for anything else.
+fn system_of(controller: &Bound<'_, PyAny>, control_dt: f64, n_thrusters: usize) -> PyResult<Option<DpSystemSpec>> {
+    if let Ok(pid) = controller.cast::<Pid>() {
+        return pid_system(&pid.borrow(), control_dt).map(Some);
+    }
+    let Ok(dp) = controller.cast::<PyDpLoop>() else { return Ok(None) };
+    let dp = dp.borrow();
+    let spec = dp.spec();
+    if (spec.h - control_dt).abs() > 1e-12 * control_dt.abs() {
+        return Err(config_err(
+            "controller.control_dt",
+            spec.h,
+            &format!("control_dt = {control_dt} s (the DP loop runs every control_dt)"),
+        ));
+    }
+    if dp.n_thrusters() != n_thrusters {
+        return Err(config_err(
+            "controller.n_thrusters",
+            dp.n_thrusters(),
+            &format!("the run's {n_thrusters} thrusters (build the DpLoop with the run's bank)"),
+        ));
+    }
+    Ok(Some(spec.clone()))
 }
 
 /// Built-in environment: constant current, eq (4.3) bias, eq (4.4) WF motion, optional wind.
@@ -463,8 +491,8 @@ fn simulate<'py>(
     };
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
-    let ctrl: Box<dyn Controller> = if let Ok(pid) = controller.cast::<Pid>() {
-        Box::new(DpSystem::build(&pid_system(&pid.borrow(), control_dt)?, &vessel.inner, bank.specs()).py()?)
+    let ctrl: Box<dyn Controller> = if let Some(spec) = system_of(controller, control_dt, bank.len())? {
+        Box::new(DpSystem::build(&spec, &vessel.inner, bank.specs()).py()?)
     } else if controller.is_callable() {
         Box::new(PyCallableController {
             func: controller.clone().unbind(),
@@ -477,7 +505,7 @@ fn simulate<'py>(
         return Err(config_err(
             "controller",
             "a non-callable object",
-            "a marine.dp.Pid or a callable f(meas) -> (thrust, alpha)",
+            "a marine.dp.Pid, a marine.dp.DpLoop or a callable f(meas) -> (thrust, alpha)",
         ));
     };
     let sim = Simulation::new(vessel.inner.clone(), bank, sensors, env, ctrl, setpoints, config);
@@ -492,10 +520,11 @@ fn simulate<'py>(
         }
     };
     let cols = rec.names.len();
-    Ok((rec.names, rows_to_py2(py, cols, rec.rows, rec.data)?))
+    Ok((rec.names, trajectory_to_py2(py, cols, rec.rows, rec.data)?))
 }
 
-/// One run of a DP batch with the built-in PID: the arguments of `simulate` plus the metric
+/// One run of a DP batch with the built-in PID (a `Pid`) or any DP system (a `DpLoop`, its
+/// spec built for this run's vessel and thrusters): the arguments of `simulate` plus the metric
 /// window start `t0` (s) and whether to keep the trajectory (`record`).
 #[pyclass(module = "marine._core", name = "DpJob", frozen, from_py_object)]
 #[derive(Clone)]
@@ -513,7 +542,7 @@ impl PyDpJob {
     fn new(
         vessel: &PyVessel3,
         thrusters: &PyThrusters,
-        controller: PyRef<'_, Pid>,
+        controller: &Bound<'_, PyAny>,
         environment: &PyEnvironment,
         #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
@@ -534,12 +563,15 @@ impl PyDpJob {
         if !(t0.is_finite() && t0 >= 0.0 && t0 < duration) {
             return Err(config_err("t0", t0, &format!("a window start in [0, duration = {duration}) s")));
         }
+        let system = system_of(controller, control_dt, thrusters.inner.len())?.ok_or_else(|| {
+            config_err("controller", "an object that is neither a Pid nor a DpLoop", "a marine.dp.Pid or a marine.dp.DpLoop")
+        })?;
         let job = DpJob {
             vessel: vessel.inner.clone(),
             thrusters: thrusters.inner.clone(),
             sensors,
             environment: environment.spec_for(&vessel.inner)?,
-            system: pid_system(&controller, control_dt)?,
+            system,
             setpoints,
             config,
             t0,
@@ -568,7 +600,7 @@ fn simulate_dp_batch<'py>(
         if let Some(t) = o.trajectory {
             let cols = t.names.len();
             d.set_item("names", t.names)?;
-            d.set_item("data", rows_to_py2(py, t.rows, cols, t.data)?)?;
+            d.set_item("data", trajectory_to_py2(py, t.rows, cols, t.data)?)?;
         }
         res.push(d);
     }

@@ -16,8 +16,12 @@ the first alarm) in the run with c0 kept, in both readings of its Leu1/Leu2 rows
 value with its cause measured on the fault-free residuals (autocorrelation, ARL at lowered
 thresholds).
 
-Environment variables: ``MARINE_FDI_SEEDS`` (seeds per fault case, default 20; 1 gives a quick
-report), ``MARINE_THREADS`` (rayon threads, default 2).
+The campaign is the bundled scenario ``fdi_campaign`` (kind ``fdi_campaign``,
+:mod:`marine.fdi_runner`): every number of the report comes from that file.
+
+Environment variables: ``MARINE_FDI_SEEDS`` (seeds per fault case instead of the file's
+``faults.n_seeds``, with ``max(seeds, 2)`` fault-free runs; 1 gives a quick report),
+``MARINE_THREADS`` (rayon threads, default 2).
 """
 
 from __future__ import annotations
@@ -29,7 +33,8 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 import pandas as pd
 
-from marine import fdi
+from marine import fdi, fdi_runner
+from marine.config import load_toml, resolve_scenario
 from marine.reproduce.report import Report
 
 if TYPE_CHECKING:
@@ -41,8 +46,24 @@ TITLE = "Fault-tolerant DP: closed-loop FDI and reconfiguration campaign (Sec 4.
 #: Stated bound (DESIGN.md §4 fdicamp) for correctly isolated single failures, m.
 POSITION_BOUND_M = 10.0
 
-#: Design false-alarm rate of the campaign's CUSUMs (1/h).
-DESIGN_FA_PER_H = 0.1
+#: The bundled scenario of the campaign.
+SCENARIO = "fdi_campaign"
+
+
+def campaign_spec() -> dict[str, Any]:
+    """The campaign of the report: the bundled scenario's spec (``MARINE_FDI_SEEDS``, when set,
+    replaces its seeds per case and fault-free runs)."""
+    sc = fdi_runner.validate_scenario(load_toml(resolve_scenario(SCENARIO)))
+    spec = fdi_runner.campaign_spec(sc)
+    env = os.environ.get("MARINE_FDI_SEEDS")
+    if env is not None:
+        seeds = max(1, int(env))
+        spec.update(n_seeds=seeds, n_fault_free=max(seeds, 2))
+    return spec
+
+
+#: Design false-alarm rate of the campaign's CUSUMs (1/h), the bundled scenario's.
+DESIGN_FA_PER_H = float(campaign_spec()["false_alarms_per_hour"])
 
 #: Issue 17 §4 target: share of single faults on thrusters 1-4 isolated by the Table 4.4 logic.
 TABLE_4_4_TARGET = 0.95
@@ -91,7 +112,9 @@ def failure_evidence(df: pd.DataFrame, design: dict[str, Any], only_failed: bool
     for _, row in f14.iterrows():
         thr = int(row["thruster"])
         stall = None if row["kind"] == "loss" else float(row["stall_value"])
-        tr, out = fdi.campaign_run(int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, design=design)
+        tr, out = fdi.campaign_run(
+            int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, spec=campaign_spec(), design=design
+        )
         t = tr["t"].to_numpy()
         t_alarm = float(out["t_fault"]) + float(out["detection_delay"])
         pre = (t >= float(out["t_fault"]) - PRE_FAULT_S) & (t < float(out["t_fault"]))
@@ -185,10 +208,6 @@ def predicted_rate_per_h(design: dict[str, Any], sigma_lr: list[float], h_scale:
     return rate
 
 
-def _n_seeds() -> int:
-    return max(1, int(os.environ.get("MARINE_FDI_SEEDS", "20")))
-
-
 def _threads() -> int:
     return max(1, int(os.environ.get("MARINE_THREADS", "2")))
 
@@ -241,7 +260,11 @@ def figure_run(df: pd.DataFrame, design: dict[str, Any]) -> tuple[pd.DataFrame, 
     """Time history (with reconfiguration) of the figure's campaign case, its outcome and its row."""
     row = figure_case(df)
     tr, out = fdi.campaign_run(
-        int(row["seed"]), thruster=int(row["thruster"]), stall=float(row["stall_value"]), design=design
+        int(row["seed"]),
+        thruster=int(row["thruster"]),
+        stall=float(row["stall_value"]),
+        spec=campaign_spec(),
+        design=design,
     )
     return tr, out, row
 
@@ -255,6 +278,7 @@ def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) ->
         thruster=int(row["thruster"]),
         stall=float(row["stall_value"]),
         reconfigure=False,
+        spec=campaign_spec(),
         design=design,
     )
     t = with_r["t"].to_numpy()
@@ -345,8 +369,8 @@ def _law_row(name: str, df: pd.DataFrame) -> list[Any]:
     ]
 
 
-def _law_comparison(report: Report, df: pd.DataFrame, seeds: int) -> None:
-    pid, _ = fdi.campaign({"n_seeds": seeds, "n_fault_free": max(seeds, 2), "law": "pid"}, threads=_threads())
+def _law_comparison(report: Report, df: pd.DataFrame, spec: dict[str, Any]) -> None:
+    pid, _ = fdi.campaign({**spec, "law": "pid"}, threads=_threads())
     report.heading("DTVSC vs PID (same faults, seeds and FDI)")
     report.table(
         [
@@ -508,10 +532,11 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
     lo = stats.chi2.ppf(0.025, 2 * n_fa) / 2 / hours if n_fa > 0 else 0.0
     hi = stats.chi2.ppf(0.975, 2 * n_fa + 2) / 2 / hours
     free = df[df["thruster"] < 0]
-    t_arm = 150.0
+    spec = campaign_spec()
+    t_arm = float(spec["t_arm"])
     recs: list[npt.NDArray[np.float64]] = []
     for seed in free["seed"]:
-        tr, _ = fdi.campaign_run(int(seed), design=design)
+        tr, _ = fdi.campaign_run(int(seed), spec=spec, design=design)
         keep = tr["t"].to_numpy() > t_arm
         recs.append(tr.loc[keep, ["ctrl_r_psa_x", "ctrl_r_psa_y", "ctrl_r_psa_n"]].to_numpy())
     n = min(len(r) for r in recs)
@@ -606,19 +631,21 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
 
 def run(report: Report) -> None:
     """Campaign table, Table 4.4 in the loop, false alarms, time history and excursion box plot."""
-    seeds = _n_seeds()
+    spec = campaign_spec()
+    seeds = int(spec["n_seeds"])
     t0 = time.perf_counter()
-    spec = {"n_seeds": seeds, "n_fault_free": max(seeds, 2), "false_alarms_per_hour": DESIGN_FA_PER_H}
     df, design = fdi.campaign(spec, threads=_threads())
     wall = time.perf_counter() - t0
     faulty = df[df["thruster"] >= 0]
     free = df[df["thruster"] < 0]
+    law = "PID" if spec.get("law") == "pid" else "DTVSC (Theorem 1)"
     report.text(
         f"{len(df)} runs ({len(faulty)} faulty x 2 with/without reconfiguration, {len(free)} fault-free, "
-        f"{seeds} seeds per fault) of 600 s at a 0.1 s plant step and 0.5 s control/FDI sample in "
-        f"{wall:.1f} s on {_threads()} threads. DP law DTVSC (Theorem 1) + EKF; FDI on the measured "
-        "velocity and the thrust command passed through the nominal actuator model; CUSUM design from "
-        "fault-free calibration runs for 0.1 false alarms per hour (Siegmund, short-lag long-run sigma). "
+        f"{seeds} seeds per fault) of {spec['duration']:g} s at a {spec['dt']:g} s plant step and "
+        f"{spec['control_dt']:g} s control/FDI sample in {wall:.1f} s on {_threads()} threads (scenario "
+        f"`{SCENARIO}`). DP law {law} + EKF; FDI on the measured velocity and the thrust command passed "
+        "through the nominal actuator model; CUSUM design from fault-free calibration runs "
+        f"for {DESIGN_FA_PER_H:g} false alarms per hour (Siegmund, short-lag long-run sigma). "
         "Choices: docs/decisions/fdi.md and the rustdoc of `marine_core::studies::fdi_campaign`."
     )
     s = fdi.campaign_summary(df)
@@ -706,7 +733,7 @@ def run(report: Report) -> None:
     report.compare("max position excursion with reconfiguration", float(faulty["max_pos_reconf"].max()), None, "", "m")
     report.compare("max position excursion, c0 kept", float(faulty["max_pos_noreconf"].max()), None, "", "m")
     report.compare("false alarms per hour (design 0.1 /h)", fa_rate, None, "thesis gives none; cause above", "1/h")
-    _law_comparison(report, df, seeds)
+    _law_comparison(report, df, spec)
     report.heading("Time history and excursions")
     _history_figure(report, df, design)
     _boxplot(report, df)

@@ -474,8 +474,9 @@ fn pair_inverse(cfg: &ThrusterConfig) -> Result<SMatrix<f64, N_THR, 3>> {
 pub const RECONFIG_YAW_SCALE_M: f64 = 10.0;
 
 /// Log channels of [`FdiSupervisor`] (after the DP system's `tau_cmd_x/y/n`). The CUSUM statistics `g_*` are the values **before** the
-/// reset that follows an alarm, so an alarm sample shows the crossing of the threshold.
-pub const FTC_LOG: [&str; 24] = [
+/// reset that follows an alarm, so an alarm sample shows the crossing of the threshold; `y_u`,
+/// `y_v`, `y_r` are the measured velocity the chain read (its input `y = nu_m`, m/s, m/s, rad/s).
+pub const FTC_LOG: [&str; 27] = [
     "r_psa_x",
     "r_psa_y",
     "r_psa_n",
@@ -500,6 +501,9 @@ pub const FTC_LOG: [&str; 24] = [
     "reconfigured",
     "stall_estimate",
     "armed",
+    "y_u",
+    "y_v",
+    "y_r",
 ];
 
 /// The FDI chain of Ch. 4 as the [`Supervisor`] of the fault-tolerant DP system (EKF ->
@@ -545,7 +549,7 @@ pub struct FdiSupervisor {
     stall_estimate: f64,
     active: Option<ThrusterFault>,
     names: Vec<String>,
-    log: [f64; 24],
+    log: [f64; 27],
 }
 
 /// The campaign's EKF tuning: WF model of the sea (`zeta = 0.1`), `q_b`, `q_nu` and the position
@@ -656,7 +660,7 @@ impl FdiSupervisor {
             stall_estimate: f64::NAN,
             active: None,
             names: FTC_LOG.iter().map(|s| (*s).to_owned()).collect(),
-            log: [0.0; 24],
+            log: [0.0; 27],
         })
     }
 
@@ -787,6 +791,7 @@ impl Supervisor for FdiSupervisor {
         l[21] = f64::from(u8::from(self.reconfigure && self.active.is_some()));
         l[22] = self.stall_estimate;
         l[23] = f64::from(u8::from(self.armed));
+        l[24..27].copy_from_slice(meas.nu_m.as_slice());
         Ok(Supervision { fault: if self.reconfigure { self.active } else { None }, tau_applied: Some(tau_applied) })
     }
 

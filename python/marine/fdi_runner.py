@@ -1,0 +1,236 @@
+"""The fault campaign of thesis Sec 4.5 as a scenario file: kind ``fdi_campaign`` (``marine run`` /
+``marine sweep`` / ``marine reproduce fdi``).
+
+One file states the campaign the core's ``studies::fdi_campaign`` runs (``CampaignSpec``): the
+vessel, the fault list (thrusters, stall levels, onset window, seeds), the FDI tuning and whether
+the reported excursions are those with reconfiguration or with c0 kept. Every faulty case is
+simulated both ways (the comparison is the campaign's point); ``[fdi] reconfigure`` picks which
+excursion the metrics report. A key left out takes the core's ``CampaignSpec::default`` (the
+defaults live there, once). Sections (unknown keys are errors)::
+
+    kind = "fdi_campaign"
+    title = "..."
+    [vessel]    model = "supply" (the six fixed-direction thrusters of Table 4.1, the FDI's layout)
+    [run]       duration, dt, control_dt (s), seed (master seed of the per-run seeds)
+    [faults]    thrusters (zero-based 0..5), stall_fractions (of the rating, each in [-1, 1]; a
+                complete loss is always one case), t_fault_min, t_fault_max (s), n_seeds (per
+                case), n_fault_free
+    [fdi]       t_arm (s), false_alarms_per_hour (1/h), change_sigmas, parity_pole (rad/s), window,
+                confirm (samples), n_calibration, leu_reading = "normalised" | "sign",
+                velocity_noise (m/s, m/s, rad/s), reconfigure (bool, default true)
+    [system]    marine.config.SystemSection: law = "dtvsc" | "pid" (the campaign's estimator is
+                the EKF and its allocation the reconfiguration bank, allocation = "reconfig")
+    [tuning]    k_p (1/s), pid_w_n (rad/s), track_time (s)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import pandas as pd
+from pydantic import BeforeValidator, Field, model_validator
+
+from marine import fdi
+from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, validate
+from marine.metrics import declare
+from marine.results import RunOutput, RunResult
+
+__all__ = ["METRICS", "FdiCampaignScenario", "campaign_spec", "check", "run", "run_batch", "validate_scenario"]
+
+#: Thrusters of the campaign's vessel (Table 4.1).
+N_THRUSTERS = 6
+
+_Std = Annotated[float, Field(gt=0, le=10)]
+#: Three noise stds (a TOML array becomes a tuple).
+_Stds = Annotated[tuple[_Std, _Std, _Std], BeforeValidator(lambda v: tuple(v) if isinstance(v, list) else v)]
+
+#: Metrics of one campaign, for ``marine run`` and ``marine sweep`` alike (:func:`metrics`).
+METRICS = declare(
+    ("detection_rate", "1", "share of the faulty runs detected after the onset"),
+    ("isolation_rate_1_4", "1", "share of the faults on thrusters 1-4 isolated correctly (directional)"),
+    ("isolation_rate_5_6", "1", "share of the faults on the azimuths 5-6 isolated correctly (directional)"),
+    ("median_detection_delay", "s", "median detection delay of the detected faulty runs"),
+    ("max_excursion", "m", "largest position excursion after the fault ([fdi] reconfigure: with, else c0 kept)"),
+    ("false_alarms_per_hour", "1/h", "alarms before the onset (or in fault-free runs) per armed hour"),
+)
+
+
+class VesselSection(ConfigModel):
+    """``[vessel]``: the campaign's vessel."""
+
+    model: Literal["supply"] = Field("supply", description="the supply vessel with the six thrusters of Table 4.1")
+
+
+class RunSection(ConfigModel):
+    """``[run]``: time grid and master seed of every run."""
+
+    duration: float | None = Field(None, gt=0, le=1e5, description="run duration, s")
+    dt: float | None = Field(None, gt=0, le=10, description="plant step, s")
+    control_dt: float | None = Field(None, gt=0, le=10, description="control / FDI sample, s (multiple of dt)")
+    seed: int | None = Field(None, ge=0, le=SEED_MAX, description="master seed of the per-run seeds")
+
+
+class FaultsSection(ConfigModel):
+    """``[faults]``: the fault list of the campaign."""
+
+    thrusters: list[Annotated[int, Field(ge=0, lt=N_THRUSTERS)]] | None = Field(
+        None, max_length=N_THRUSTERS, description="faulty thrusters, zero-based"
+    )
+    stall_fractions: list[Annotated[float, Field(ge=-1.0, le=1.0)]] | None = Field(
+        None, max_length=16, description="stall levels as fractions of the rating (beside the complete loss)"
+    )
+    t_fault_min: float | None = Field(None, ge=0, description="earliest onset, s")
+    t_fault_max: float | None = Field(None, ge=0, description="latest onset, s")
+    n_seeds: int | None = Field(None, ge=1, le=MAX_SEEDS, description="seeds per fault case")
+    n_fault_free: int | None = Field(None, ge=0, le=MAX_SEEDS, description="fault-free runs")
+
+
+class FdiSection(ConfigModel):
+    """``[fdi]``: detector and isolator tuning, and which excursion is reported."""
+
+    t_arm: float | None = Field(None, ge=0, description="the CUSUMs are armed from this time, s")
+    false_alarms_per_hour: float | None = Field(None, gt=0, le=3600, description="design false-alarm rate, 1/h")
+    change_sigmas: float | None = Field(None, gt=0, le=100, description="CUSUM change in residual stds")
+    parity_pole: float | None = Field(None, gt=0, le=100, description="parity filter pole, rad/s")
+    window: int | None = Field(None, ge=0, le=100_000, description="isolation window, samples")
+    confirm: int | None = Field(None, ge=1, le=100_000, description="confirming samples of an early decision")
+    n_calibration: int | None = Field(None, ge=1, le=MAX_SEEDS, description="fault-free calibration runs")
+    leu_reading: Literal["normalised", "sign"] | None = Field(None, description="reading of Table 4.4's Leu rows")
+    velocity_noise: _Stds | None = Field(None, description="velocity measurement noise std, m/s, m/s, rad/s")
+    reconfigure: bool = Field(True, description="metrics from the runs with reconfiguration (false: c0 kept)")
+
+
+class TuningSection(ConfigModel):
+    """``[tuning]``: the campaign loop's gains."""
+
+    k_p: float | None = Field(None, gt=0, le=10, description="DTVSC position gain of nu*, 1/s")
+    pid_w_n: float | None = Field(None, gt=0, le=10, description="PID natural frequency, rad/s")
+    track_time: float | None = Field(None, gt=0, le=1e4, description="set-point tracking time, s")
+
+
+class FdiCampaignScenario(ConfigModel):
+    """A whole ``kind = "fdi_campaign"`` scenario file."""
+
+    kind: Literal["fdi_campaign"]
+    title: str = "Fault campaign"
+    vessel: VesselSection = Field(default_factory=lambda: VesselSection())
+    run: RunSection = Field(default_factory=lambda: RunSection())
+    faults: FaultsSection = Field(default_factory=lambda: FaultsSection())
+    fdi: FdiSection = Field(default_factory=lambda: FdiSection())
+    system: SystemSection = Field(default_factory=lambda: SystemSection())
+    tuning: TuningSection = Field(default_factory=lambda: TuningSection())
+
+    @model_validator(mode="after")
+    def _system(self) -> FdiCampaignScenario:
+        sy = self.system
+        for k, v in (("estimator", "ekf"), ("allocation", "reconfig")):
+            if getattr(sy, k) not in (None, v):
+                raise ValueError(f"system.{k}: the fault campaign runs {k} = {v!r} only, got {getattr(sy, k)!r}")
+        for k in ("setting", "control_dt", "dtvsc", "qp_solver"):
+            if k in sy.model_fields_set:
+                raise ValueError(f"system.{k}: not a choice of the fault campaign (control_dt is run.control_dt)")
+        return self
+
+
+def validate_scenario(data: dict[str, Any]) -> FdiCampaignScenario:
+    """The validated scenario (a :class:`~marine.errors.ConfigError` naming the field otherwise)."""
+    return validate(FdiCampaignScenario, data)
+
+
+def campaign_spec(sc: FdiCampaignScenario, seed: int | None = None) -> dict[str, Any]:
+    """The ``spec`` dict of :func:`marine.fdi.campaign` for the file (its stated keys only; the core
+    checks the combination, e.g. ``t_arm <= t_fault_min <= t_fault_max < duration``); ``seed``
+    replaces ``run.seed``."""
+    spec: dict[str, Any] = {}
+    r, f, d, t = sc.run, sc.faults, sc.fdi, sc.tuning
+    for k in ("duration", "dt", "control_dt"):
+        spec[k] = getattr(r, k)
+    spec["master_seed"] = r.seed if seed is None else seed
+    for k in ("thrusters", "stall_fractions", "t_fault_min", "t_fault_max", "n_seeds", "n_fault_free"):
+        spec[k] = getattr(f, k)
+    for k in ("t_arm", "false_alarms_per_hour", "change_sigmas", "parity_pole", "window", "confirm"):
+        spec[k] = getattr(d, k)
+    spec["n_calibration"] = d.n_calibration
+    spec["leu_reading"] = d.leu_reading
+    spec["velocity_noise"] = None if d.velocity_noise is None else list(d.velocity_noise)
+    spec["law"] = sc.system.law
+    for k in ("k_p", "pid_w_n", "track_time"):
+        spec[k] = getattr(t, k)
+    return {k: v for k, v in spec.items() if v is not None}
+
+
+def metrics(df: pd.DataFrame, reconfigure: bool) -> dict[str, float]:
+    """:data:`METRICS` of a campaign table (:func:`marine.fdi.campaign`)."""
+    faulty = df[df["thruster"] >= 0]
+    det = faulty[faulty["detected"]]
+    hours = float(df["monitored"].sum()) / 3600.0
+
+    def share(sel: pd.DataFrame) -> float:
+        return float(sel["isolated_correct"].mean()) if len(sel) else float("nan")
+
+    return {
+        "detection_rate": float(faulty["detected"].mean()) if len(faulty) else float("nan"),
+        "isolation_rate_1_4": share(faulty[faulty["thruster"] <= 3]),
+        "isolation_rate_5_6": share(faulty[faulty["thruster"] >= 4]),
+        "median_detection_delay": float(det["detection_delay"].median()) if len(det) else float("nan"),
+        "max_excursion": float(faulty["max_pos_reconf" if reconfigure else "max_pos_noreconf"].max())
+        if len(faulty)
+        else float("nan"),
+        "false_alarms_per_hour": float(df["false_alarms"].sum()) / hours if hours > 0 else float("nan"),
+    }
+
+
+def check(sc: FdiCampaignScenario, seed: int | None, source: str) -> None:
+    """``marine validate``: the core validates the campaign spec (no run)."""
+    fdi.check_campaign(campaign_spec(sc, seed))
+
+
+def _threads() -> int:
+    return fdi.default_threads()
+
+
+def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> RunResult:
+    """``marine run``: the campaign table (Parquet), the CUSUM design and the metrics."""
+    spec = campaign_spec(sc, seed)
+    df, design = fdi.campaign(spec, threads=_threads())
+    m = metrics(df, sc.fdi.reconfigure)
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / "campaign.parquet"
+    df.to_parquet(p)
+    md = out / "summary.md"
+    lines = [
+        f"# {sc.title}",
+        "",
+        f"Scenario `{source}`: {len(df)} runs ({int((df['thruster'] >= 0).sum())} faulty, "
+        f"{int((df['thruster'] < 0).sum())} fault-free), law {sc.system.law or 'dtvsc'}, metrics "
+        f"{'with' if sc.fdi.reconfigure else 'without'} reconfiguration. CUSUM threshold h = "
+        + ", ".join(f"{row[3]:.4g}" for row in design["psa"])
+        + " (PSA1-3).",
+        "",
+        "| metric | value | unit |",
+        "|---|---|---|",
+        *(f"| {d.name} | {m[d.name]:.6g} | {d.unit} |" for d in METRICS),
+        "",
+    ]
+    md.write_text("\n".join(lines), encoding="utf-8")
+    return RunResult(out, [p, md], m)
+
+
+def run_batch(
+    scenarios: Sequence[FdiCampaignScenario],
+    seeds: Sequence[int],
+    record: Sequence[bool],
+    threads: int,
+    decimate: int,
+) -> list[RunOutput]:
+    """``marine sweep``: one campaign per scenario (its master seed the sweep's), on ``threads``
+    threads; a recorded run returns its campaign table as the series."""
+    outs = []
+    for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
+        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads)
+        series = {c: np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
+        outs.append(RunOutput(metrics(df, sc.fdi.reconfigure), series if rec else None))
+    return outs
