@@ -231,6 +231,6 @@ def run_batch(
     outs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
         df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads)
-        series = {c: np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
+        series = {str(c): np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
         outs.append(RunOutput(metrics(df, sc.fdi.reconfigure), series if rec else None))
     return outs

@@ -5,13 +5,11 @@
 
 use marine_core::actuator::{ThrusterBank, ThrusterSpec};
 use marine_core::alloc::QpSolver;
-use marine_core::dpsystem::{
-    AllocSpec, DpLog, DpSystem, DpSystemSpec, EkfSpec, EstimatorSpec, LawSpec, ReferenceSpec,
-};
+use marine_core::dpsystem::{AllocSpec, DpLog, DpSystem, DpSystemSpec, EkfSpec, EstimatorSpec, LawSpec, ReferenceSpec};
 use marine_core::error::{MarineError, Result as CoreResult};
 use marine_core::fdi::FdiChainConfig;
-use marine_core::studies::fdi_campaign::CampaignSpec;
 use marine_core::sim::{Commands, Controller, Measurements};
+use marine_core::studies::fdi_campaign::CampaignSpec;
 use marine_core::studies::{dp_cs3, dp_fullscale, fdi_campaign};
 use marine_core::vessel::Vessel3;
 use nalgebra::Vector3;

@@ -21,8 +21,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::control::Pid;
-use crate::dpsystem::PyDpLoop;
 use crate::convert::{PerDof, svec, trajectory_to_py2, vec_finite};
+use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -564,7 +564,11 @@ impl PyDpJob {
             return Err(config_err("t0", t0, &format!("a window start in [0, duration = {duration}) s")));
         }
         let system = system_of(controller, control_dt, thrusters.inner.len())?.ok_or_else(|| {
-            config_err("controller", "an object that is neither a Pid nor a DpLoop", "a marine.dp.Pid or a marine.dp.DpLoop")
+            config_err(
+                "controller",
+                "an object that is neither a Pid nor a DpLoop",
+                "a marine.dp.Pid or a marine.dp.DpLoop",
+            )
         })?;
         let job = DpJob {
             vessel: vessel.inner.clone(),
