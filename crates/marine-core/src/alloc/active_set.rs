@@ -184,6 +184,28 @@ pub(crate) fn solve<F: FnMut(&Vector3<f64>) -> BlockSum>(
     unreachable!("the loop returns at it == max_iter")
 }
 
+/// The duality-gap part of the KKT check of a converged point, for both allocators: `primal` is
+/// the blocks' part of the primal objective at `x(y)` and `zf = tau_s - G x(y)` the slack that
+/// `x(y)` leaves. With the slack terms of `zf` added, primal and dual objective must agree within
+/// rounding (`1e-9` relative) plus what the stopping residual `zf - z(y)` can account for (its
+/// size times `10 (|y| + rho)`, a bound on the slack terms' slope).
+pub(crate) fn check_gap(
+    sol: &DualSolution,
+    primal: f64,
+    zf: &Vector3<f64>,
+    rho: f64,
+    w_s: f64,
+) -> std::result::Result<(), DualFailure> {
+    let nz = zf.norm();
+    let primal = primal + rho * nz + 0.5 * w_s * nz * nz;
+    let gap = primal - sol.dual;
+    let bound = 1e-9 * (1.0 + primal.abs() + sol.dual.abs()) + 10.0 * (sol.y.norm() + rho) * (zf - sol.z).amax();
+    if gap.abs().partial_cmp(&bound) != Some(std::cmp::Ordering::Less) && gap.abs() != bound {
+        return Err(DualFailure { status: "KktCheckFailed(duality gap)", iterations: sol.iterations, residual: 0.0 });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

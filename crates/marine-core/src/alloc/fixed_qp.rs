@@ -489,14 +489,7 @@ impl FixedQpAllocator {
                 zf[r] -= self.gcols[k][r] * x;
             }
         }
-        let nz = zf.norm();
-        primal += self.cfg.rho_slack * nz + 0.5 * self.cfg.w_slack * nz * nz;
-        let gap = primal - sol.dual;
-        let bound = 1e-9 * (1.0 + primal.abs() + sol.dual.abs())
-            + 10.0 * (sol.y.norm() + self.cfg.rho_slack) * (zf - sol.z).amax();
-        if gap.abs().partial_cmp(&bound) != Some(std::cmp::Ordering::Less) && gap.abs() != bound {
-            return Err(fail("KktCheckFailed(duality gap)"));
-        }
+        active_set::check_gap(&sol, primal, &zf, self.cfg.rho_slack, self.cfg.w_slack)?;
         self.y_dual = sol.y;
         Ok(sol.iterations)
     }

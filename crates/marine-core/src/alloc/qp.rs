@@ -43,12 +43,20 @@
 //! second, pre-built solver with other settings (no equilibration, step fraction 0.99, iterative
 //! refinement), see [`QpAllocator::fallback_use`].
 //!
-//! Idle thrusters: a thruster whose solved thrust is below `1e-9 f_max` and below `1e-6` times the
-//! largest thrust of the step has no defined direction (interior-point residue); it
-//! turns (within its admissible interval of the step) towards the descent direction of the
-//! objective at `t_i = 0`, so that a thruster whose useful direction lies outside its rate-limited
-//! sector is not locked out (with the angle held, an unused thruster never turns and the demand
-//! stays unmet, e.g. CyberShip 3 with sway demand and thrusters starting at 0 rad).
+//! Idle thrusters: a thruster is idle when its solved thrust is exactly zero, or below
+//! `1e-9 f_max` and below `1e-6` times the largest thrust of the step (interior-point residue), or
+//! when `v_i = c_i + G_i^T y` (its minimiser of the Lagrangian without limits, times `W_i`; `y`
+//! the multiplier of the equality) lies in the polar cone of its step's sector, where the exact
+//! optimal thrust is zero (the demand it could help with is more than pi/2 beyond both edges of
+//! its reachable arc). An idle thruster has no defined direction; it turns, within its admissible
+//! interval of the step, towards `v_i` (the descent direction of the objective at `t_i = 0`; the
+//! long way round when the short way crosses a forbidden sector), so that a thruster whose useful
+//! direction lies outside its rate-limited sector is not locked out. With the angle held (or
+//! taken from `atan2(0, 0)`), an unused thruster never turns and the demand stays unmet: CyberShip
+//! 3 with sway demand and thrusters starting at 0 rad, and a demand behind every thruster (then
+//! every thrust is exactly 0). The rule depends on the solution only through `y` and the
+//! zero/non-zero thrust pattern, so both solvers turn idle thrusters alike (Clarabel's residue
+//! thrusts in the polar cone carry no direction).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -332,6 +340,23 @@ impl QpAllocator {
     /// returns `(lo, hi, constrained)`.
     fn sector(&self, i: usize) -> (f64, f64, bool) {
         let d = (self.cfg.rate_max[i] * self.cfg.h).min(PI);
+        let (mut lo, mut hi) = self.free_arc(i, d);
+        let constrained = d < PI || !self.cfg.forbidden[i].is_empty();
+        if !constrained {
+            return (-PI, PI, false);
+        }
+        if hi - lo > PI {
+            let c = 0.0_f64.clamp(lo + PI / 2.0, hi - PI / 2.0);
+            lo = c - PI / 2.0;
+            hi = c + PI / 2.0;
+        }
+        (lo, hi, constrained)
+    }
+
+    /// The admissible arc of thruster i within `[-d, d]` of its previous angle (relative, `lo <= 0
+    /// <= hi`): `[-d, d]` minus the forbidden sectors, the connected part containing the previous
+    /// angle. `d = 2 pi` gives the whole free arc (no rate limit).
+    fn free_arc(&self, i: usize, d: f64) -> (f64, f64) {
         let (mut lo, mut hi) = (-d, d);
         let ap = self.alpha_prev[i];
         for &(s, e) in &self.cfg.forbidden[i] {
@@ -347,16 +372,23 @@ impl QpAllocator {
                 hi = hi.min(a + 2.0 * PI);
             }
         }
-        let constrained = d < PI || !self.cfg.forbidden[i].is_empty();
-        if !constrained {
-            return (-PI, PI, false);
+        (lo, hi)
+    }
+
+    /// The step's turn of an idle thruster i towards the absolute direction `target` (rad),
+    /// relative to its previous angle and within the step's interval `[lo, hi]`: the short way
+    /// round, or the long way when the short way crosses a forbidden sector and the long way
+    /// reaches `target` (a target inside a forbidden sector: the short way, to the sector's edge).
+    fn turn_towards(&self, i: usize, target: f64) -> f64 {
+        let mut rel = ssa(target - self.alpha_prev[i]);
+        if !self.cfg.forbidden[i].is_empty() {
+            let (flo, fhi) = self.free_arc(i, 2.0 * PI);
+            let other = if rel > 0.0 { rel - 2.0 * PI } else { rel + 2.0 * PI };
+            if !(flo..=fhi).contains(&rel) && (flo..=fhi).contains(&other) {
+                rel = other;
+            }
         }
-        if hi - lo > PI {
-            let c = 0.0_f64.clamp(lo + PI / 2.0, hi - PI / 2.0);
-            lo = c - PI / 2.0;
-            hi = c + PI / 2.0;
-        }
-        (lo, hi, constrained)
+        rel.clamp(self.lo[i], self.hi[i])
     }
 
     /// Sets the step's sectors (`lo`, `hi`, their directions and flags) from the previous angles
@@ -402,43 +434,48 @@ impl QpAllocator {
         let y_keep = self.y_eq;
         let a = self.solve_active_set(&tau_s).map(|_| self.xs.clone());
         self.y_eq = y_keep;
-        let f_ref = self.objective(&reference.xs, &tau_s).0;
-        let f_as = a.as_ref().map_or(f64::NAN, |x| self.objective(x, &tau_s).0);
+        let f_ref = self.objective(&reference.xs, &tau_s);
+        let f_as = a.as_ref().map_or(f64::NAN, |x| self.objective(x, &tau_s));
         (a, reference.xs, reference.last_status, [f_as, f_ref])
     }
 
-    /// Primal objective of `x` for this step, the largest constraint violation and `|z|`.
+    /// Primal objective of `x` for this step.
     #[cfg(test)]
-    fn objective(&self, x: &[f64], tau_s: &Vector3<f64>) -> (f64, f64, f64) {
-        let qp = self;
-        let n = qp.geom.n();
-        let wc = qp.cfg.w_change;
+    fn objective(&self, x: &[f64], tau_s: &Vector3<f64>) -> f64 {
+        let (p, _, _, zf) = self.primal_blocks(x, tau_s);
+        let nz = zf.norm();
+        p + self.cfg.rho_slack * nz + 0.5 * self.cfg.w_slack * nz * nz
+    }
+
+    /// The thrusters' part of the primal objective at `x` (2n normalised extended thrusts) for
+    /// this step, the largest circle violation `|x_i|^2 - 1`, the largest sector-row violation
+    /// and the slack `tau_s - G x` that `x` leaves.
+    fn primal_blocks(&self, x: &[f64], tau_s: &Vector3<f64>) -> (f64, f64, f64, Vector3<f64>) {
+        let wc = self.cfg.w_change;
         let mut p = 0.0;
         let mut zf = *tau_s;
-        let mut viol = 0.0_f64;
-        for i in 0..n {
+        let (mut circle, mut sector) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for i in 0..self.geom.n() {
             let (px, py) = (x[2 * i], x[2 * i + 1]);
-            let w = qp.cfg.w_thrust[i] + wc;
-            p += 0.5 * w * (px * px + py * py) - wc * (qp.t_prev[2 * i] * px + qp.t_prev[2 * i + 1] * py);
-            let g = qp.g_eq[i];
+            let w = self.cfg.w_thrust[i] + wc;
+            p += 0.5 * w * (px * px + py * py) - wc * (self.t_prev[2 * i] * px + self.t_prev[2 * i + 1] * py);
+            let g = self.g_eq[i];
             zf[0] -= g[0] * px;
             zf[1] -= g[2] * py;
             zf[2] -= g[1] * px + g[3] * py;
-            viol = viol.max(px.hypot(py) - 1.0);
-            if qp.cons[i] {
-                let [cl, sl, ch, sh] = qp.dirs[i];
-                viol = viol.max(-(cl * py - sl * px)).max(-(px * sh - py * ch));
+            circle = circle.max(px * px + py * py - 1.0);
+            if self.cons[i] {
+                let [cl, sl, ch, sh] = self.dirs[i];
+                sector = sector.max(-(cl * py - sl * px)).max(-(px * sh - py * ch));
             }
         }
-        let nz = zf.norm();
-        (p + qp.cfg.rho_slack * nz + 0.5 * qp.cfg.w_slack * nz * nz, viol, nz)
+        (p, circle, sector, zf)
     }
 
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
-    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, `|t_i| < 1e-9 f_max,i`
-    /// and `< 1e-6 max_k |t_k|`, the descent direction of the module docs, or the previous angle when
-    /// that is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
+    /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, see the module docs,
+    /// the turn towards `v_i`, or the previous angle when `|v_i|` is ~0), then projected on the step's admissible interval and `f_i = |t_i|`
     /// capped at `f_max,i`; both projections only remove interior-point residue of order `tol`.
     /// `tau_achieved = T(alpha) f` and `slack = tau - tau_achieved` are computed from the returned
     /// `(alpha, f)`. Errors: [`MarineError::Solver`] if Clarabel does not return `Solved` or
@@ -476,21 +513,30 @@ impl QpAllocator {
             let (xx, xy) = (self.xs[2 * i], self.xs[2 * i + 1]);
             let (tx, ty) = (fmax * xx, fmax * xy);
             let mag = tx.hypot(ty);
+            // v = c_i + G_i^T y: the thruster's minimiser of the Lagrangian without its limits is
+            // v / W_i, and its optimal thrust is the projection of that on the step's sector and
+            // circle; -v is the gradient of the objective at t_i = 0
+            let g = self.g_eq[i];
+            let vx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * y[0] + g[1] * y[2]);
+            let vy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * y[1] + g[3] * y[2]);
+            let nv = vx.hypot(vy);
+            let wants = nv > 1e-6 * (self.cfg.w_thrust[i] + self.cfg.w_change);
+            // v in the polar cone of the sector (more than pi/2 beyond both edges, margin 1e-9
+            // rad): the exact optimal thrust is 0, whatever residue the solver returned
+            let polar = self.cons[i] && wants && {
+                let [cl, sl, ch, sh] = self.dirs[i];
+                cl * vx + sl * vy < -1e-9 * nv && ch * vx + sh * vy < -1e-9 * nv
+            };
+            let idle = mag == 0.0 || (mag < 1e-9 * fmax && mag < 1e-6 * mag_max) || polar;
             let mut a = self.alpha_prev[i];
-            if mag >= 1e-9 * fmax || mag >= 1e-6 * mag_max {
+            if !idle {
                 let rel = ssa(ty.atan2(tx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
                 a = ssa(self.alpha_prev[i] + rel);
-            } else {
-                // idle thruster: turn (within this step's interval) towards the descent direction
-                // -(grad_x_i objective + G_i^T y) at t_i = 0, so that an unused thruster is not
+            } else if wants {
+                // idle thruster: turn (within this step's interval) towards v, the direction in
+                // which thrust would lower the objective, so that an unused thruster is not
                 // locked out of a direction it cannot reach while idle
-                let g = self.g_eq[i];
-                let gx = self.cfg.w_change * self.t_prev[2 * i] - (g[0] * y[0] + g[1] * y[2]);
-                let gy = self.cfg.w_change * self.t_prev[2 * i + 1] - (g[2] * y[1] + g[3] * y[2]);
-                if gx.hypot(gy) > 1e-6 * (self.cfg.w_thrust[i] + self.cfg.w_change) {
-                    let rel = ssa(gy.atan2(gx) - self.alpha_prev[i]).clamp(self.lo[i], self.hi[i]);
-                    a = ssa(self.alpha_prev[i] + rel);
-                }
+                a = ssa(self.alpha_prev[i] + self.turn_towards(i, vy.atan2(vx)));
             }
             self.out.alpha[i] = a;
             self.out.f[i] = mag.min(fmax);
@@ -588,34 +634,14 @@ impl QpAllocator {
         let sol = active_set::solve(&y0, tau_s, self.cfg.rho_slack, self.cfg.w_slack, self.cfg.max_iter, eval)?;
         // KKT check of the returned point: primal feasibility of the blocks, and the duality gap
         let fail = |status| DualFailure { status, iterations: sol.iterations, residual: 0.0 };
-        let mut primal = 0.0;
-        let mut zf = *tau_s;
-        for i in 0..n {
-            let (px, py) = (self.xs[2 * i], self.xs[2 * i + 1]);
-            if (px * px + py * py).partial_cmp(&(1.0 + 1e-12)).is_none_or(|o| o == std::cmp::Ordering::Greater) {
-                return Err(fail("KktCheckFailed(thrust circle)"));
-            }
-            if self.cons[i] {
-                let [cl, sl, ch, sh] = self.dirs[i];
-                if cl * py - sl * px < -1e-12 || px * sh - py * ch < -1e-12 {
-                    return Err(fail("KktCheckFailed(sector)"));
-                }
-            }
-            let w = self.cfg.w_thrust[i] + wc;
-            primal += 0.5 * w * (px * px + py * py) - wc * (self.t_prev[2 * i] * px + self.t_prev[2 * i + 1] * py);
-            let g = self.g_eq[i];
-            zf[0] -= g[0] * px;
-            zf[1] -= g[2] * py;
-            zf[2] -= g[1] * px + g[3] * py;
+        let (primal, circle, sector, zf) = self.primal_blocks(&self.xs, tau_s);
+        if !(circle <= 1e-12) {
+            return Err(fail("KktCheckFailed(thrust circle)"));
         }
-        let nz = zf.norm();
-        primal += self.cfg.rho_slack * nz + 0.5 * self.cfg.w_slack * nz * nz;
-        let gap = primal - sol.dual;
-        let bound = 1e-9 * (1.0 + primal.abs() + sol.dual.abs())
-            + 10.0 * (sol.y.norm() + self.cfg.rho_slack) * (zf - sol.z).amax();
-        if gap.abs().partial_cmp(&bound) != Some(std::cmp::Ordering::Less) && gap.abs() != bound {
-            return Err(fail("KktCheckFailed(duality gap)"));
+        if !(sector <= 1e-12) {
+            return Err(fail("KktCheckFailed(sector)"));
         }
+        active_set::check_gap(&sol, primal, &zf, self.cfg.rho_slack, self.cfg.w_slack)?;
         self.y_eq = -sol.y;
         Ok(sol.iterations)
     }
@@ -831,6 +857,80 @@ mod tests {
         }
     }
 
+    /// One azimuth at the origin (no moment), f_max 10 N, rate 0.5 rad/s at h = 0.1 s (0.05 rad per
+    /// step), starting at 0 rad, forbidden sectors `forbidden`, `solver`; a constant demand of 6 N
+    /// towards `theta`, stepped `steps` times. Returns the angles and thrusts of every step.
+    fn single_thruster_run(
+        solver: QpSolver,
+        forbidden: Vec<(f64, f64)>,
+        theta: f64,
+        steps: usize,
+    ) -> (Vec<f64>, Vec<f64>, Vector3<f64>) {
+        let geom = AzimuthGeometry::new(&[0.0], &[0.0]).unwrap();
+        let mut cfg = QpConfig::new(&[10.0], 0.1);
+        cfg.rate_max = vec![0.5];
+        cfg.forbidden = vec![forbidden];
+        cfg.solver = solver;
+        let mut qp = QpAllocator::new(geom, cfg).unwrap();
+        let tau = Vector3::new(6.0 * theta.cos(), 6.0 * theta.sin(), 0.0);
+        let (mut alpha, mut f) = (Vec::new(), Vec::new());
+        for k in 0..steps {
+            if solver == QpSolver::ActiveSet {
+                agree(&mut qp, &tau, &format!("single thruster step {k}"));
+            }
+            let out = qp.allocate(&tau).unwrap();
+            alpha.push(out.alpha[0]);
+            f.push(out.f[0]);
+        }
+        (alpha, f, qp.output().tau_achieved)
+    }
+
+    #[test]
+    fn an_idle_thruster_turns_at_its_rate_limit_towards_a_demand_behind_it() {
+        // demand of 6 N towards 2.98 rad, thruster at 0 rad, 0.05 rad per step: the exact optimum
+        // of each step is f = 0 while the demand is more than pi/2 beyond the reachable arc (the
+        // deadlock of an angle held there), thrust along the arc's edge once it is within pi/2, and
+        // the demand itself once it is inside the arc: alpha_k = min(0.05 k, 2.98), reached at
+        // step ceil(2.98 / 0.05) = 60, with f = 6 N and no slack from then on
+        let theta = 2.98;
+        for solver in [QpSolver::ActiveSet, QpSolver::Clarabel] {
+            let (alpha, f, achieved) = single_thruster_run(solver, vec![], theta, 62);
+            // the active-set thrusts are exact; Clarabel's carry its interior-point residue,
+            // within 1e-5 of f_max (the accuracy stated for its default tolerances)
+            let (tol_a, tol_f) = if solver == QpSolver::ActiveSet { (1e-12, 0.0) } else { (1e-6, 1e-4) };
+            for (k, (&a, &fk)) in alpha.iter().zip(&f).enumerate() {
+                let step = (k + 1) as f64;
+                let expect = (0.05 * step).min(theta);
+                assert!((a - expect).abs() <= tol_a, "{solver:?} step {}: alpha {a} vs {expect}", k + 1);
+                if theta - 0.05 * step > PI / 2.0 + 1e-9 {
+                    assert!(fk <= tol_f, "{solver:?} step {}: f {fk} (demand behind the arc)", k + 1);
+                } else if k + 1 < 60 {
+                    assert!(fk > 1e-3 && fk < 6.0, "{solver:?} step {}: f {fk} (edge of the arc)", k + 1);
+                }
+            }
+            assert_eq!(alpha.iter().position(|&a| (a - theta).abs() <= tol_a), Some(59), "{solver:?}");
+            assert!((f[61] - 6.0).abs() <= 1e-9 * 6.0 + tol_f * 10.0, "{solver:?}: f {}", f[61]);
+            let tau = Vector3::new(6.0 * theta.cos(), 6.0 * theta.sin(), 0.0);
+            assert!((achieved - tau).amax() <= 1e-9 * 6.0 + tol_f * 10.0, "{solver:?}: {achieved:?}");
+        }
+    }
+
+    #[test]
+    fn an_idle_thruster_turns_the_long_way_round_a_forbidden_sector() {
+        // as above with a forbidden sector (0.5, 1.0) on the short way from 0 to the demand at
+        // 2 rad: the thruster turns the other way at its rate limit, alpha_k = -0.05 k (wrapped)
+        // until it reaches 2 - 2 pi, at step ceil((2 pi - 2) / 0.05) = 86
+        let theta = 2.0;
+        let (alpha, f, achieved) = single_thruster_run(QpSolver::ActiveSet, vec![(0.5, 1.0)], theta, 88);
+        for (k, &a) in alpha.iter().enumerate() {
+            let expect = ssa((-0.05 * (k + 1) as f64).max(theta - 2.0 * PI));
+            assert!(ssa(a - expect).abs() <= 1e-12, "step {}: alpha {a} vs {expect}", k + 1);
+        }
+        assert!(alpha[..84].iter().all(|&a| ssa(a - theta).abs() > 0.05), "reached early");
+        assert!((alpha[85] - theta).abs() <= 1e-12 && (f[87] - 6.0).abs() <= 6e-9, "{} {}", alpha[85], f[87]);
+        assert!((achieved - Vector3::new(6.0 * theta.cos(), 6.0 * theta.sin(), 0.0)).amax() <= 6e-9);
+    }
+
     #[test]
     fn a_thruster_on_a_sector_start_does_not_step_into_it() {
         // thruster 0 starts on the start (2.8 rad) of the forbidden arc through pi; a demand
@@ -887,6 +987,41 @@ mod tests {
         // this seed turns the vessel through two extra turns before it settles)
         let e = [last("north") - sp[0], last("east") - sp[1], ssa(last("psi") - sp[2])];
         assert!(e[0].abs() < 0.1 && e[1].abs() < 0.1 && e[2].abs() < 2f64.to_radians(), "{e:?}");
+    }
+
+    #[test]
+    fn cybership3_state_feedback_case_holds_position_with_either_solver() {
+        // thesis Ch. 5 case 1, DTVSC, state feedback, allocation "qp", seed 3, first 400 s: the
+        // start-up demand points behind every thruster's reachable arc (thrusters parallel at
+        // 0 rad), where each step's exact optimum is zero thrust. Before idle thrusters turned
+        // towards v_i in that case, the active-set run had no thrust for 191 s and drifted 13 m
+        // from the reference, while Clarabel's residue turned the thrusters (0.059 m). Reference:
+        // the same loop with the unconstrained pseudo-inverse allocation (no rate limit in the
+        // allocation, the plant's azimuth rates only): the QP may not hold position more than 25 %
+        // worse than that (measured 1.0x); the two solvers differ by Clarabel's accuracy (~1e-5 of
+        // the normalised thrusts at its defaults, docs/decisions/dp.md) fed through the loop:
+        // within 5 mm (measured 1.3 mm over 2000 s)
+        use crate::studies::dp_cs3::{Cs3Options, run_case};
+        let run = |alloc: &str, solver: QpSolver| {
+            let mut o = Cs3Options::new(1, "dtvsc", 3);
+            "state".clone_into(&mut o.estimator);
+            alloc.clone_into(&mut o.allocation);
+            o.qp_solver = solver;
+            o.duration = 400.0;
+            let t = run_case(&o).unwrap();
+            let col = |c: &str| t.column(c).unwrap();
+            let (n, e, nd, ed) = (col("north"), col("east"), col("ctrl_north_d"), col("ctrl_east_d"));
+            let err = (0..t.rows).map(|k| (n[k] - nd[k]).hypot(e[k] - ed[k])).fold(0.0, f64::max);
+            (n, e, err)
+        };
+        let (.., reference) = run("pinv", QpSolver::ActiveSet);
+        let (n_a, e_a, err_a) = run("qp", QpSolver::ActiveSet);
+        let (n_c, e_c, err_c) = run("qp", QpSolver::Clarabel);
+        for (what, err) in [("active set", err_a), ("clarabel", err_c)] {
+            assert!(err <= 1.25 * reference, "{what}: max position error {err} m, pinv {reference} m");
+        }
+        let d = n_a.iter().zip(&n_c).chain(e_a.iter().zip(&e_c)).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(d <= 5e-3, "solvers differ by {d} m");
     }
 
     #[test]
