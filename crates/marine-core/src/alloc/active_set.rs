@@ -26,7 +26,8 @@
 //!
 //! Iteration: Newton steps `(H + eps I) dy = grad D` (3 x 3 Cholesky, `eps` a 1e-15 relative
 //! regularisation for pieces where the Jacobian is singular), the step length capped at
-//! `10 (rho + |y|)`, Armijo backtracking on `D` (at most 40 halvings); it stops when
+//! `10 (rho + |y|)`, Armijo backtracking on `D` (at most 40 halvings; a step that halves the
+//! residual is also taken when `D` falls by no more than its rounding error); it stops when
 //! `|grad D|_inf <= 1e-12 max(1, |tau_s|_inf)`. Every iterate is primal-feasible for the blocks and
 //! minimises the Lagrangian exactly, so the stopping residual is the only KKT violation (`x(y)` is
 //! the exact optimum of the problem with `tau_s` moved by that residual). Warm start: the caller
@@ -87,6 +88,9 @@ pub(crate) struct DualSolution {
 struct Point {
     y: Vector3<f64>,
     d: f64,
+    /// Magnitude of the terms that make up `d` (`|y| (|tau_s| + |G x|) + |conj| + psi`): `d`'s
+    /// rounding error is a small multiple of `eps` times this, not of `|d|` (the terms cancel).
+    d_scale: f64,
     grad: Vector3<f64>,
     hess: Matrix3<f64>,
     z: Vector3<f64>,
@@ -109,7 +113,8 @@ fn point<F: FnMut(&Vector3<f64>) -> BlockSum>(
     } else {
         (Vector3::zeros(), Matrix3::zeros(), 0.0)
     };
-    Point { y, d: y.dot(tau_s) - s.conj - psi, grad: tau_s - s.gx - z, hess: s.h + jz, z }
+    let d_scale = ny * (tau_s.norm() + s.gx.norm()) + s.conj.abs() + psi;
+    Point { y, d: y.dot(tau_s) - s.conj - psi, d_scale, grad: tau_s - s.gx - z, hess: s.h + jz, z }
 }
 
 /// Maximises the dual from `y0`. `eval(y)` minimises the Lagrangian over the blocks (writing
@@ -167,8 +172,11 @@ pub(crate) fn solve<F: FnMut(&Vector3<f64>) -> BlockSum>(
             let trial = point(cur.y + dy * t, tau_s, rho, w_s, &mut eval);
             let armijo = trial.d >= cur.d + 1e-4 * t * slope;
             // near the solution D changes by less than its rounding error: accept a step that
-            // halves the residual without decreasing D beyond that error
-            let flat = trial.d >= cur.d - 1e-14 * (1.0 + cur.d.abs()) && trial.grad.amax() <= 0.5 * r;
+            // halves the residual without decreasing D beyond that error (of the size of D's
+            // terms, which cancel: bounding it by |D| rejected full Newton steps that solved the
+            // problem, and the iteration then stalled on 1e-11 residuals until its cap)
+            let flat =
+                trial.d >= cur.d - 1e-14 * (1.0 + cur.d_scale.max(trial.d_scale)) && trial.grad.amax() <= 0.5 * r;
             if armijo || flat {
                 cur = trial;
                 accepted = true;

@@ -1155,8 +1155,10 @@ mod tests {
             }
         }
         eprintln!("active set vs Clarabel over {steps} steps: max |dx|_inf = {worst:e}, {failed} fallbacks");
-        // measured: 4 of 6000 steps (the Newton iteration stalls on a kink of the dual); the
-        // fallback is for rare steps, not a second solver in regular use
-        assert!(failed * 500 <= steps, "{failed} fallbacks in {steps} steps");
+        // measured: none of the 6000 steps (4 before the line search's rounding allowance was
+        // taken from the size of the dual's terms: full Newton steps that solved the problem were
+        // rejected and the iteration stalled at residuals of 1e-11 until its cap); the fallback
+        // is for rare steps, not a second solver in regular use
+        assert_eq!(failed, 0, "{failed} fallbacks in {steps} steps");
     }
 }
