@@ -983,8 +983,9 @@ mod tests {
         let t = run_case(&o).unwrap();
         let sp = case_setpoints(1).unwrap().at(1e9);
         let last = |c: &str| *t.column(c).unwrap().last().unwrap();
-        // heading error wrapped (an angle; with the active-set solver the saturated transient of
-        // this seed turns the vessel through two extra turns before it settles)
+        // heading error wrapped (an angle: before idle thrusters with zero thrust turned towards
+        // v, the active-set run of this seed's saturated transient turned the vessel through two
+        // extra turns before it settled; now it ends 5.7e-4 rad from the set-point, unwrapped)
         let e = [last("north") - sp[0], last("east") - sp[1], ssa(last("psi") - sp[2])];
         assert!(e[0].abs() < 0.1 && e[1].abs() < 0.1 && e[2].abs() < 2f64.to_radians(), "{e:?}");
     }
