@@ -150,7 +150,16 @@ pub mod check {
     }
 
     /// Every entry of `xs` must be finite.
+    #[inline]
     pub fn all_finite(field: &str, xs: &[f64]) -> Result<()> {
+        // inlined test, out-of-line error: the per-step input checks of the controllers cost
+        // ~40 instructions per call as a call returning the error enum (15 calls per PID step)
+        if xs.iter().all(|x| x.is_finite()) { Ok(()) } else { not_all_finite(field, xs) }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_all_finite(field: &str, xs: &[f64]) -> Result<()> {
         match xs.iter().position(|x| !x.is_finite()) {
             None => Ok(()),
             Some(i) => Err(MarineError::config(format!("{field}[{i}]"), xs[i], "a finite number")),

@@ -149,18 +149,23 @@ impl ThrusterSpec {
 
     /// Validates every field; `field` is the prefix (`thrusters[2]`).
     pub fn validate(&self, field: &str) -> Result<()> {
-        check::finite(&format!("{field}.l_x"), self.l_x)?;
-        check::finite(&format!("{field}.l_y"), self.l_y)?;
-        check::finite(&format!("{field}.f_min"), self.f_min)?;
-        check::finite(&format!("{field}.f_max"), self.f_max)?;
+        // the field name is formatted only when a check fails (a bank is validated on every
+        // build and copy: ten names per thruster were ~35k instructions of a one-step simulate)
+        let named = |name: &str, x: f64, check: fn(&str, f64) -> Result<f64>| -> Result<f64> {
+            check("", x).or_else(|_| check(&format!("{field}.{name}"), x))
+        };
+        named("l_x", self.l_x, check::finite)?;
+        named("l_y", self.l_y, check::finite)?;
+        named("f_min", self.f_min, check::finite)?;
+        named("f_max", self.f_max, check::finite)?;
         if self.f_max <= self.f_min {
             return Err(MarineError::config(format!("{field}.f_max"), self.f_max, format!("> f_min = {}", self.f_min)));
         }
-        check::non_negative(&format!("{field}.time_constant"), self.time_constant)?;
-        check::finite(&format!("{field}.alpha0"), self.alpha0)?;
-        check::non_negative(&format!("{field}.alpha_rate_max"), self.alpha_rate_max)?;
-        check::finite(&format!("{field}.alpha_min"), self.alpha_min)?;
-        check::finite(&format!("{field}.alpha_max"), self.alpha_max)?;
+        named("time_constant", self.time_constant, check::non_negative)?;
+        named("alpha0", self.alpha0, check::finite)?;
+        named("alpha_rate_max", self.alpha_rate_max, check::non_negative)?;
+        named("alpha_min", self.alpha_min, check::finite)?;
+        named("alpha_max", self.alpha_max, check::finite)?;
         if self.alpha_max < self.alpha_min {
             return Err(MarineError::config(
                 format!("{field}.alpha_max"),
