@@ -635,10 +635,10 @@ impl QpAllocator {
         // KKT check of the returned point: primal feasibility of the blocks, and the duality gap
         let fail = |status| DualFailure { status, iterations: sol.iterations, residual: 0.0 };
         let (primal, circle, sector, zf) = self.primal_blocks(&self.xs, tau_s);
-        if !(circle <= 1e-12) {
+        if circle.is_nan() || circle > 1e-12 {
             return Err(fail("KktCheckFailed(thrust circle)"));
         }
-        if !(sector <= 1e-12) {
+        if sector.is_nan() || sector > 1e-12 {
             return Err(fail("KktCheckFailed(sector)"));
         }
         active_set::check_gap(&sol, primal, &zf, self.cfg.rho_slack, self.cfg.w_slack)?;
