@@ -72,22 +72,29 @@ def _holds_station(res: Any, t_from: float, bound: float) -> float:
 
 
 @pytest.mark.parametrize(
-    ("law", "allocation"),
-    [("dtvsc", "qp"), ("pid", "qp"), ("dtvsc", "dynamic"), ("dtvsc", "pinv")],
+    ("law", "allocation", "eta0"),
+    [
+        ("dtvsc", "qp", [-3.0, 2.0, -5.0]),
+        ("pid", "qp", [-3.0, 2.0, -5.0]),
+        ("dtvsc", "qp", [3.0, -2.0, 5.0]),
+        ("pid", "qp", [3.0, -2.0, 5.0]),
+        ("dtvsc", "dynamic", [-3.0, 2.0, -5.0]),
+        ("dtvsc", "pinv", [-3.0, 2.0, -5.0]),
+    ],
 )
-def test_dtvsc_and_qp_on_the_barge_hold_station(law: str, allocation: str) -> None:
+def test_dtvsc_and_qp_on_the_barge_hold_station(law: str, allocation: str, eta0: list[float]) -> None:
     """The imported barge (four azimuths) starts sqrt(3^2 + 2^2) = 3.6 m off its set-point with
     state feedback and no wave motion on the state. Station kept: from 600 s (18 position time
     constants 1/K_p of the DTVSC's nu*, 1/0.03 s = 33 s, and 48 of the PID's 0.08 rad/s) the LF
     position stays within 10 % of the initial offset (a first-order decay of 18 time constants
     leaves e^-18 of it; the bound leaves room for the current's load).
 
-    The barge starts south-west of the set-point (the file's start mirrored), so the first demand
-    is ahead, where its non-reversible azimuths point at 0 deg: the QP, linearised at zero thrust,
-    has no gradient in the angle and keeps zero thrust against a first demand astern (noted in
-    docs/decisions/dpsystem.md)."""
+    Two starts: south-west of the set-point (the first demand is ahead, where the non-reversible
+    azimuths point at 0 deg) and the file's own start north-east of it, whose first demand is
+    astern of every azimuth: the QP's exact optimum there is zero thrust, and only its idle-thruster
+    rule (turn towards the demand at the rate limit, docs/decisions/dp.md) gets the azimuths round."""
     d = _file("dp_barge_station_keeping", 900.0)
-    d["vessel"]["eta0"] = [-3.0, 2.0, -5.0]
+    d["vessel"]["eta0"] = eta0
     if law == "dtvsc":
         for k in ("omega_n", "zeta", "feedback"):
             d["controller"].pop(k, None)
