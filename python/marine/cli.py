@@ -116,7 +116,8 @@ def run(
     res = run_scenario(scenario, out, seed, force=force)
     _say(f"wrote {len(res.files)} files to {res.out}")
     for k, v in res.summary.items():
-        _say(f"  {k} = {v:.6g}", style="")
+        # NaN: a metric over no runs (e.g. the isolation share of a thruster group with no fault)
+        _say(f"  {k} = {'n/a' if math.isnan(v) else format(v, '.6g')}", style="")
 
 
 @app.command()

@@ -25,6 +25,7 @@ defaults live there, once). Sections (unknown keys are errors)::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -49,10 +50,10 @@ _Stds = Annotated[tuple[_Std, _Std, _Std], BeforeValidator(lambda v: tuple(v) if
 
 #: Metrics of one campaign, for ``marine run`` and ``marine sweep`` alike (:func:`metrics`).
 METRICS = declare(
-    ("detection_rate", "1", "share of the faulty runs detected after the onset"),
-    ("isolation_rate_1_4", "1", "share of the faults on thrusters 1-4 isolated correctly (directional)"),
-    ("isolation_rate_5_6", "1", "share of the faults on the azimuths 5-6 isolated correctly (directional)"),
-    ("median_detection_delay", "s", "median detection delay of the detected faulty runs"),
+    ("detection_rate", "1", "share of the faulty runs detected after the onset (n/a: no faulty run)"),
+    ("isolation_rate_1_4", "1", "share of the faults on thrusters 1-4 isolated correctly (n/a: none faulty)"),
+    ("isolation_rate_5_6", "1", "share of the faults on the azimuths 5-6 isolated correctly (n/a: none faulty)"),
+    ("median_detection_delay", "s", "median detection delay of the detected faulty runs (n/a: none detected)"),
     ("max_excursion", "m", "largest position excursion after the fault ([fdi] reconfigure: with, else c0 kept)"),
     ("false_alarms_per_hour", "1/h", "alarms before the onset (or in fault-free runs) per armed hour"),
 )
@@ -192,6 +193,11 @@ def _threads() -> int:
     return fdi.default_threads()
 
 
+def _cell(v: float) -> str:
+    """A metric for the summary table: NaN (a share or median over no runs) is written n/a."""
+    return "n/a (no such runs)" if math.isnan(v) else f"{v:.6g}"
+
+
 def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run``: the campaign table (Parquet), the CUSUM design and the metrics."""
     spec = campaign_spec(sc, seed)
@@ -212,7 +218,7 @@ def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> Ru
         "",
         "| metric | value | unit |",
         "|---|---|---|",
-        *(f"| {d.name} | {m[d.name]:.6g} | {d.unit} |" for d in METRICS),
+        *(f"| {d.name} | {_cell(m[d.name])} | {d.unit} |" for d in METRICS),
         "",
     ]
     md.write_text("\n".join(lines), encoding="utf-8")

@@ -80,6 +80,22 @@ def test_marine_run_writes_the_table_and_its_metrics(tmp_path: Path) -> None:
     assert 0.0 <= m["detection_rate"] <= 1.0 and m["false_alarms_per_hour"] >= 0.0
 
 
+def test_a_share_over_no_runs_is_not_applicable_in_the_summary(tmp_path: Path) -> None:
+    # faults on a main propeller only: the azimuth group 5-6 has no faulty run, so its isolation
+    # share is undefined (NaN in the table, "n/a" in summary.md); the other shares are finite
+    d = _bundled()
+    d["faults"].update(thrusters=[0], stall_fractions=[], n_seeds=1, n_fault_free=0)
+    d["fdi"]["n_calibration"] = 2
+    p = tmp_path / "c.toml"
+    p.write_text(_toml(d))
+    res = run_scenario(str(p), tmp_path / "out")
+    m = res.summary
+    assert np.isnan(m["isolation_rate_5_6"])
+    assert all(np.isfinite(m[k]) for k in ("detection_rate", "isolation_rate_1_4", "max_excursion"))
+    text = (tmp_path / "out" / "summary.md").read_text()
+    assert "| isolation_rate_5_6 | n/a (no such runs) | 1 |" in text and "nan" not in text
+
+
 def _toml(d: dict[str, Any]) -> str:
     def v(x: Any) -> str:
         if isinstance(x, bool):
