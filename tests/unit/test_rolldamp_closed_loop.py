@@ -164,7 +164,8 @@ def test_heading_reference_limits_hold_and_none_gives_the_bare_step() -> None:
     np.testing.assert_array_equal(s["psi_d"], np.where(s["t"] >= 350.0, math.radians(10.0), 0.0))
     with pytest.raises(marine.ConfigError, match="heading_reference"):
         rd.run_case(rd.StudyConfig(heading_reference=(0.1, 1.0)), 0, 0, 1)
-    with pytest.raises(marine.ConfigError, match="reference.r_max"):
+    # the reference model's field under the StudyConfig field that holds it
+    with pytest.raises(marine.ConfigError, match=r"^heading_reference: reference\.r_max: expected .*got -1"):
         rd.run_case(rd.StudyConfig(heading_reference=(0.1, 1.0, -1.0, 0.1)), 0, 0, 1)
 
 

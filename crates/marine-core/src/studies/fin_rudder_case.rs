@@ -137,7 +137,8 @@ impl Timeline {
         check::non_negative("timeline.t_step", self.t_step)?;
         check::finite("timeline.psi_ref", self.psi_ref)?;
         if let Some(r) = &self.heading_reference {
-            r.build(self.h, 0.0)?;
+            // the reference model's own field names (`reference.w`), under the field that holds it
+            r.build(self.h, 0.0).map_err(|e| e.context("heading_reference"))?;
         }
         if self.duration / self.h > 1e9 {
             return Err(MarineError::config("timeline.h", self.h, "a step giving at most 1e9 steps"));
