@@ -12,10 +12,18 @@
 //! * stability forced: roots of `Q` with a positive real part are reflected into the left half
 //!   plane, then `P` is refitted with `Q` fixed;
 //! * order: the smallest `n` in `2..=max_order` whose error `max_k |K^(jw_k) - K_k| / max_k |K_k|`
-//!   is <= `tol` and (diagonal pairs) whose real part is >= 0 on a grid from `w_min/10` to
-//!   `10 w_max` (passivity of the diagonal); otherwise a `NumericalError` with the best error.
-//! * Passivity of the whole kernel: the symmetric part of `Re K^(jw)` must be positive
-//!   semidefinite on that grid (smallest eigenvalue >= -1e-6 of the largest diagonal).
+//!   is <= `tol`; otherwise a `NumericalError` with the best error;
+//! * passivity, enforced on the numerator with the poles fixed (`Re K^(jw)` is linear in the
+//!   numerator, so its least squares becomes a QP): a diagonal `K_ii` gets `Re K^_ii >= 0` on a
+//!   grid of 400 points from `w_min/10` to `10 w_max` and on both asymptotes (the leading terms
+//!   `L w^2` at `w -> 0` and `H / w^2` at `w -> inf` of `Re K^`, linear in the numerator); the
+//!   diagonals are fitted first, then each coupling `K_ij` gets
+//!   `|Re K^_ij| <= sqrt(Re K^_ii Re K^_jj / (n_i n_j))` on the grid and on both asymptotes
+//!   (`n_i` the number of couplings of DOF `i`, margin 1e-3): each 2x2 block
+//!   `[[K_ii/n_i, K_ij], [K_ij, K_jj/n_j]]` is then positive semidefinite, and so is their sum,
+//!   the symmetric part of `Re K^(jw)`;
+//! * check of the whole kernel: that symmetric part must be positive semidefinite on the grid
+//!   (smallest DOF-scaled eigenvalue >= -1e-6).
 //!
 //! Pairs whose data never exceed `coupling_threshold * sqrt(max|K_ii| max|K_jj|)` are dropped
 //! (no coupling); `K_ij` and `K_ji` share one fit of their mean (the kernel is symmetric).
@@ -199,13 +207,18 @@ fn companion_roots(den: &[f64]) -> Vec<Complex<f64>> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
-fn fit_scalar(
-    w: &[f64],
-    k: &[Complex<f64>],
-    n: usize,
-    max_iter: usize,
-    passive_grid: Option<&[f64]>,
-) -> Option<Scalar> {
+/// Passivity constraints of one scalar fit, in the pair's normalised units (frequency `w / w_s`,
+/// kernel `K / max|K|`); the poles are fixed when they apply, so every constraint is linear in
+/// the numerator.
+enum Bound<'a> {
+    /// A diagonal pair: `Re K^ >= 0` on the grid and on both asymptotes
+    /// ([`low_row`], [`high_row`]).
+    Diagonal { grid: &'a [f64] },
+    /// A coupling: `|Re K^(jw_g)| <= r[g]` on the grid, `|low| <= r_low`, `|high| <= r_high`.
+    Coupling { grid: &'a [f64], r: &'a [f64], r_low: f64, r_high: f64 },
+}
+
+fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize, bound: &Bound<'_>) -> Option<Scalar> {
     let mut weight = vec![1.0; w.len()];
     let mut prev: Option<Vec<f64>> = None;
     let mut best: Option<Scalar> = None;
@@ -239,8 +252,9 @@ fn fit_scalar(
     }
     let mut out = sk_solve(w, k, n, &weight, Some(&den))?;
     out.iterations = used;
-    if let Some(grid) = passive_grid {
-        out = enforce_passivity(w, k, n, &weight, &den, grid, out)?;
+    let rows = constraint_rows(&den, bound);
+    if !rows.is_empty() {
+        out = constrained_numerator(w, k, n, &weight, &den, &rows, out)?;
     }
     Some(out)
 }
@@ -251,22 +265,84 @@ fn real_part(sc: &Scalar, w: f64) -> f64 {
     (poly_eval(&sc.num, s) / poly_eval(&sc.den, s)).re
 }
 
-/// Passivity of a diagonal pair enforced on the numerator (the poles fixed): `Re K^(jw)` is
-/// linear in the numerator coefficients, so the weighted least squares of the numerator becomes
-/// a small QP with `Re K^(jw_g) >= 0` on every passivity grid point (Clarabel, at most 200
-/// iterations); `None` if the QP is not solved.
-fn enforce_passivity(
+/// Coefficients over `p_1..p_{n-1}` of `Re P(jw)/Q(jw)` (linear in the numerator).
+fn re_row(den: &[f64], w: f64) -> Vec<f64> {
+    let n = den.len() - 1;
+    let s = Complex::new(0.0, w);
+    let q = poly_eval(den, s);
+    (1..n).map(|p| (s.powi(p as i32) / q).re).collect()
+}
+
+/// Low-frequency asymptote: `Re P(jw)/Q(jw) = L w^2 + O(w^4)` with
+/// `L = (p_1 q_1 - p_2 q_0) / q_0^2` (`P(0) = 0`); the coefficients of `L` over `p_1..p_{n-1}`.
+fn low_row(den: &[f64]) -> Vec<f64> {
+    let n = den.len() - 1;
+    let mut row = vec![0.0; n - 1];
+    row[0] = den[1] / (den[0] * den[0]);
+    if n > 2 {
+        row[1] = -1.0 / den[0];
+    }
+    row
+}
+
+/// High-frequency asymptote: `Re P(jw)/Q(jw) = H / w^2 + O(w^-4)` with
+/// `H = p_{n-1} q_{n-1} - p_{n-2}` (`Q` monic, relative degree 1); its coefficients.
+fn high_row(den: &[f64]) -> Vec<f64> {
+    let n = den.len() - 1;
+    let mut row = vec![0.0; n - 1];
+    row[n - 2] = den[n - 1];
+    if n > 2 {
+        row[n - 3] = -1.0;
+    }
+    row
+}
+
+fn dot(a: &[f64], num: &[f64]) -> f64 {
+    a.iter().zip(&num[1..]).map(|(x, y)| x * y).sum()
+}
+
+/// The rows `a . p <= b` of `bound` for the poles `den`.
+fn constraint_rows(den: &[f64], bound: &Bound<'_>) -> Vec<(Vec<f64>, f64)> {
+    let neg = |v: Vec<f64>| v.into_iter().map(|x| -x).collect::<Vec<f64>>();
+    let mut rows = Vec::new();
+    match bound {
+        Bound::Diagonal { grid } => {
+            for &g in *grid {
+                rows.push((neg(re_row(den, g)), 0.0));
+            }
+            rows.push((neg(low_row(den)), 0.0));
+            rows.push((neg(high_row(den)), 0.0));
+        }
+        Bound::Coupling { grid, r, r_low, r_high } => {
+            for (&g, &rg) in grid.iter().zip(r.iter()) {
+                let row = re_row(den, g);
+                rows.push((neg(row.clone()), rg));
+                rows.push((row, rg));
+            }
+            for (row, b) in [(low_row(den), *r_low), (high_row(den), *r_high)] {
+                rows.push((neg(row.clone()), b));
+                rows.push((row, b));
+            }
+        }
+    }
+    rows
+}
+
+/// Passivity enforced on the numerator with the poles fixed: the weighted least squares of the
+/// numerator becomes a small QP with the linear constraints `rows` (Clarabel, at most 200
+/// iterations); `first` itself when it already satisfies them, `None` if the QP is not solved.
+fn constrained_numerator(
     w: &[f64],
     k: &[Complex<f64>],
     n: usize,
     weight: &[f64],
     den: &[f64],
-    grid: &[f64],
+    rows: &[(Vec<f64>, f64)],
     first: Scalar,
 ) -> Option<Scalar> {
     use clarabel::algebra::CscMatrix;
     use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-    if grid.iter().all(|&g| real_part(&first, g) >= 0.0) {
+    if rows.iter().all(|(a, b)| dot(a, &first.num) <= *b) {
         return Some(first);
     }
     let np = n - 1;
@@ -298,26 +374,18 @@ fn enforce_passivity(
         colptr.push(rowval.len());
     }
     let p_csc = CscMatrix::new(np, np, colptr, rowval, nzval);
-    // A x + s = b, s >= 0 with A = -G, b = 0: G x >= 0
-    let g_rows: Vec<Vec<f64>> = grid
-        .iter()
-        .map(|&g| {
-            let s = Complex::new(0.0, g);
-            let qv = poly_eval(den, s);
-            (0..np).map(|p| (s.powi((p + 1) as i32) / qv).re / scale[p]).collect()
-        })
-        .collect();
+    // A x + s = b, s >= 0: A x <= b, x the scaled numerator
     let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
     for c in 0..np {
-        for (r, row) in g_rows.iter().enumerate() {
+        for (r, (a, _)) in rows.iter().enumerate() {
             rowval.push(r);
-            nzval.push(-row[c]);
+            nzval.push(a[c] / scale[c]);
         }
         colptr.push(rowval.len());
     }
-    let a_csc = CscMatrix::new(grid.len(), np, colptr, rowval, nzval);
-    let b = vec![0.0; grid.len()];
-    let cones = [SupportedConeT::NonnegativeConeT(grid.len())];
+    let a_csc = CscMatrix::new(rows.len(), np, colptr, rowval, nzval);
+    let b: Vec<f64> = rows.iter().map(|(_, b)| *b).collect();
+    let cones = [SupportedConeT::NonnegativeConeT(rows.len())];
     let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).build().ok()?;
     let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings).ok()?;
     solver.solve();
@@ -331,14 +399,83 @@ fn enforce_passivity(
     Some(Scalar { num, den: den.to_vec(), iterations: first.iterations })
 }
 
-/// Frequency grid of the passivity check.
+/// Frequency grid of the passivity constraints and check: 400 points, log-spaced on
+/// `[w_lo / 10, 10 w_hi]`.
 fn passivity_grid(w_lo: f64, w_hi: f64) -> Vec<f64> {
     let (a, b) = ((w_lo / 10.0).ln(), (w_hi * 10.0).ln());
     (0..400).map(|i| (a + (b - a) * f64::from(i) / 399.0).exp()).collect()
 }
 
+/// Relative margin of a coupling's passivity bound (the 2x2 block's determinant stays
+/// `>= 2e-3 K_ii K_jj / (n_i n_j)` where the bound is active).
+const COUPLING_MARGIN: f64 = 1e-3;
+
+/// The accepted fit of one pair (the smallest order within `tol`, else the most accurate).
+struct PairResult {
+    fit: PairFit,
+    scalar: Scalar,
+    ks: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn fit_pair(
+    i: usize,
+    j: usize,
+    kd: &[Complex<f64>],
+    ks: f64,
+    w: &[f64],
+    wn: &[f64],
+    w_s: f64,
+    grid: &[f64],
+    opts: &FitOptions,
+    bound: &Bound<'_>,
+) -> Result<PairResult> {
+    let kn: Vec<Complex<f64>> = kd.iter().map(|c| c / ks).collect();
+    let mut best: Option<PairResult> = None;
+    for n in 2..=opts.max_order {
+        let Some(sc) = fit_scalar(wn, &kn, n, opts.max_iterations, bound) else { continue };
+        let fit = realise(i, j, &sc, w_s, ks);
+        let err = kd.iter().zip(w).map(|(kk, &wr)| (fit.response(wr) - kk).norm()).fold(0.0, f64::max) / ks;
+        if !err.is_finite() {
+            continue;
+        }
+        let passive = i != j || grid.iter().all(|&g| fit.response(g).re >= -1e-9 * ks);
+        let fit = PairFit { rel_error: err, ..fit };
+        let better = best.as_ref().is_none_or(|b| err < b.fit.rel_error);
+        if passive && (better || err <= opts.tol) {
+            best = Some(PairResult { fit, scalar: sc, ks });
+            if err <= opts.tol {
+                break;
+            }
+        }
+    }
+    match best {
+        Some(b) if b.fit.rel_error <= opts.tol => Ok(b),
+        Some(b) => Err(MarineError::numerical(
+            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+            format!(
+                "best passive fit has error {:.4} of max|K| = {ks:e} at order {} (tol {}, max_order {}){}",
+                b.fit.rel_error,
+                b.fit.order,
+                opts.tol,
+                opts.max_order,
+                if i == j {
+                    ""
+                } else {
+                    " (a coupling bounded by its diagonals: |Re K_ij| <= sqrt(Re K_ii Re K_jj / (n_i n_j)))"
+                }
+            ),
+        )),
+        None => Err(MarineError::numerical(
+            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+            format!("no stable passive fit up to order {}", opts.max_order),
+        )),
+    }
+}
+
 impl FluidMemory {
-    /// Fits every significant DOF pair of `data` (see the module doc).
+    /// Fits every significant DOF pair of `data` (see the module doc): the diagonals first, then
+    /// each coupling within the passivity bound of its two fitted diagonals.
     pub fn fit(data: &HydroData, opts: &FitOptions) -> Result<Self> {
         if !(2..=20).contains(&opts.max_order) {
             return Err(MarineError::config("fit.max_order", opts.max_order, "an order in 2..=20"));
@@ -368,68 +505,54 @@ impl FluidMemory {
         let wn: Vec<f64> = w.iter().map(|x| x / w_s).collect();
         let grid = passivity_grid(w[0], w[w.len() - 1]);
         let grid_n: Vec<f64> = grid.iter().map(|g| g / w_s).collect();
-        let mut pairs = Vec::new();
+        // the couplings kept, and how many each DOF has (its diagonal is shared among them)
+        let mut couplings = Vec::new();
+        let mut n_couplings = [0usize; 6];
         for i in 0..6 {
-            for j in i..6 {
-                let kd = kdata(i, j);
-                let ks = kd.iter().map(|c| c.norm()).fold(0.0, f64::max);
-                let scale = (kmax[i] * kmax[j]).sqrt();
-                if ks == 0.0 || (i != j && ks <= opts.coupling_threshold * scale) {
-                    continue;
-                }
-                let kn: Vec<Complex<f64>> = kd.iter().map(|c| c / ks).collect();
-                let mut best: Option<PairFit> = None;
-                for n in 2..=opts.max_order {
-                    let pg = if i == j { Some(grid_n.as_slice()) } else { None };
-                    let Some(sc) = fit_scalar(&wn, &kn, n, opts.max_iterations, pg) else { continue };
-                    let fit = realise(i, j, &sc, w_s, ks);
-                    let err = kd.iter().zip(w).map(|(kk, &wr)| (fit.response(wr) - kk).norm()).fold(0.0, f64::max) / ks;
-                    if !err.is_finite() {
-                        continue;
-                    }
-                    let passive = i != j || grid.iter().all(|&g| fit.response(g).re >= -1e-9 * ks);
-                    let fit = PairFit { rel_error: err, ..fit };
-                    let better = best.as_ref().is_none_or(|b| err < b.rel_error);
-                    if passive && err <= opts.tol {
-                        best = Some(fit);
-                        break;
-                    }
-                    if passive && better {
-                        best = Some(fit);
-                    }
-                }
-                match best {
-                    Some(f) if f.rel_error <= opts.tol => pairs.push(f),
-                    Some(f) => {
-                        return Err(MarineError::numerical(
-                            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
-                            format!(
-                                "best passive fit has error {:.4} of max|K| = {ks:e} at order {} (tol {}, max_order {})",
-                                f.rel_error, f.order, opts.tol, opts.max_order
-                            ),
-                        ));
-                    }
-                    None => {
-                        return Err(MarineError::numerical(
-                            format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
-                            format!("no stable passive fit up to order {}", opts.max_order),
-                        ));
-                    }
+            for j in i + 1..6 {
+                let ks = kdata(i, j).iter().map(|c| c.norm()).fold(0.0, f64::max);
+                if ks > 0.0 && ks > opts.coupling_threshold * (kmax[i] * kmax[j]).sqrt() {
+                    couplings.push((i, j, ks));
+                    n_couplings[i] += 1;
+                    n_couplings[j] += 1;
                 }
             }
         }
+        let mut diag: Vec<Option<PairResult>> = Vec::with_capacity(6);
+        for d in 0..6 {
+            if kmax[d] == 0.0 {
+                diag.push(None);
+                continue;
+            }
+            let bound = Bound::Diagonal { grid: &grid_n };
+            diag.push(Some(fit_pair(d, d, &kdata(d, d), kmax[d], w, &wn, w_s, &grid, opts, &bound)?));
+        }
+        let mut pairs: Vec<PairFit> = Vec::new();
+        for &(i, j, ks) in &couplings {
+            // 2x2 block [[K_ii / n_i, K_ij], [K_ij, K_jj / n_j]] positive semidefinite: the blocks
+            // sum to the symmetric part of Re K
+            let split = (n_couplings[i] * n_couplings[j]) as f64;
+            let (r, r_low, r_high) = match (&diag[i], &diag[j]) {
+                (Some(a), Some(b)) => {
+                    let geo = |x: f64, y: f64| (x.max(0.0) * y.max(0.0) / split).sqrt() / ks * (1.0 - COUPLING_MARGIN);
+                    let r: Vec<f64> = grid_n
+                        .iter()
+                        .map(|&g| geo(a.ks * real_part(&a.scalar, g), b.ks * real_part(&b.scalar, g)))
+                        .collect();
+                    let low = |p: &PairResult| p.ks * dot(&low_row(&p.scalar.den), &p.scalar.num);
+                    let high = |p: &PairResult| p.ks * dot(&high_row(&p.scalar.den), &p.scalar.num);
+                    (r, geo(low(a), low(b)), geo(high(a), high(b)))
+                }
+                _ => (vec![0.0; grid_n.len()], 0.0, 0.0),
+            };
+            let bound = Bound::Coupling { grid: &grid_n, r: &r, r_low, r_high };
+            pairs.push(fit_pair(i, j, &kdata(i, j), ks, w, &wn, w_s, &grid, opts, &bound)?.fit);
+        }
+        pairs.extend(diag.into_iter().flatten().map(|p| p.fit));
+        pairs.sort_by_key(|p| (p.i, p.j));
         let n_states = pairs.iter().map(|p| if p.i == p.j { p.order } else { 2 * p.order }).sum();
         let mut fm = Self { pairs, n_states, min_passivity_eigenvalue: 0.0 };
-        let mut worst = f64::INFINITY;
-        let dmax = kmax.iter().copied().fold(0.0, f64::max);
-        for &g in &grid {
-            let re = fm.kernel(g).map(|c| c.re);
-            let sym = (re + re.transpose()) * 0.5;
-            // scale DOFs so mixed units do not hide a negative eigenvalue
-            let d = Matrix6::from_diagonal(&nalgebra::Vector6::from_fn(|k, _| 1.0 / kmax[k].max(1e-300 * dmax).sqrt()));
-            let ev = (d * sym * d).symmetric_eigenvalues().min();
-            worst = worst.min(ev);
-        }
+        let worst = fm.passivity_eigenvalue(&grid, &kmax);
         if worst < -1e-6 {
             return Err(MarineError::numerical(
                 "fluid_memory.passivity",
@@ -438,6 +561,22 @@ impl FluidMemory {
         }
         fm.min_passivity_eigenvalue = worst;
         Ok(fm)
+    }
+
+    /// Smallest eigenvalue of the symmetric part of `Re K^(jw)` over `grid`, the DOFs scaled by
+    /// `1 / sqrt(kscale)` so that mixed units do not hide a negative eigenvalue.
+    pub fn passivity_eigenvalue(&self, grid: &[f64], kscale: &[f64]) -> f64 {
+        let dmax = kscale.iter().copied().fold(0.0, f64::max);
+        let d = Matrix6::from_diagonal(&nalgebra::Vector6::from_fn(|k, _| {
+            1.0 / kscale.get(k).copied().unwrap_or(1.0).max(1e-300 * dmax).max(1e-300).sqrt()
+        }));
+        let mut worst = f64::INFINITY;
+        for &g in grid {
+            let re = self.kernel(g).map(|c| c.re);
+            let sym = (re + re.transpose()) * 0.5;
+            worst = worst.min((d * sym * d).symmetric_eigenvalues().min());
+        }
+        worst
     }
 
     /// The fitted pairs.
@@ -741,6 +880,117 @@ pub(crate) mod tests {
         for g in passivity_grid(0.1, 2.0) {
             assert!(p.response(g).re >= -1e-9 * 3.3e5, "Re K({g}) = {}", p.response(g).re);
         }
+    }
+
+    /// A database whose sway-roll block is exactly at the edge of passivity: `K_11`, `K_33` and
+    /// `K_13` all come from one rank-one term `v v^T k(s)` (det Re K = 0 at every frequency),
+    /// with the coupling data scaled by `excess` (> 1: the data themselves are not passive).
+    fn edge_input(excess: f64, omega: &[f64]) -> HydroInput {
+        let mut input = synthetic_input(false, omega);
+        let t = Term { c: 10.0, z: 0.6, w0: 1.0 };
+        let v = [0.0, 60.0, 0.0, -300.0, 0.0, 0.0];
+        let a_inf = 2.0e6;
+        input.added_mass_inf[6 + 3] = a_inf;
+        input.added_mass_inf[3 * 6 + 1] = a_inf;
+        for (r, &w) in omega.iter().enumerate() {
+            let kt = t.k(w);
+            for &(i, j) in &[(1usize, 1usize), (3, 3), (1, 3), (3, 1)] {
+                let scale = if i == j { 1.0 } else { excess };
+                let kk = kt * (v[i] * v[j] * scale);
+                let a = if i == j { input.added_mass_inf[i * 6 + i] } else { a_inf };
+                input.damping[r * 36 + i * 6 + j] = kk.re;
+                input.added_mass[r * 36 + i * 6 + j] = a + kk.im / w;
+            }
+        }
+        input
+    }
+
+    fn dense_grid(lo: f64, hi: f64) -> Vec<f64> {
+        let (a, b) = (lo.ln(), hi.ln());
+        (0..20000).map(|i| (a + (b - a) * f64::from(i) / 19999.0).exp()).collect()
+    }
+
+    fn kscale(data: &HydroData) -> Vec<f64> {
+        let w = data.omega();
+        (0..6)
+            .map(|d| {
+                w.iter()
+                    .enumerate()
+                    .map(|(r, &x)| {
+                        Complex::new(
+                            data.damping()[r][(d, d)],
+                            x * (data.added_mass()[r][(d, d)] - data.added_mass_inf()[(d, d)]),
+                        )
+                        .norm()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    }
+
+    /// The analytic positive-real example at the edge of passivity: the coupled fit stays within
+    /// 5 % of the data and passive on a dense grid three decades beyond the band on both sides
+    /// (20000 points, the constraint grid has 400 on one decade beyond).
+    #[test]
+    fn coupled_fit_at_the_edge_of_passivity_is_passive_beyond_the_band() {
+        let w = grid(0.05, 4.0, 80);
+        for excess in [1.0, 1.03] {
+            let data = HydroData::new(&edge_input(excess, &w), &Tolerances::default()).unwrap();
+            let fm = FluidMemory::fit(&data, &FitOptions { tol: 0.05, ..FitOptions::default() }).unwrap();
+            let p = fm.pairs().iter().find(|p| (p.i, p.j) == (1, 3)).expect("the sway-roll coupling is fitted");
+            // the data's own coupling, the mean of ij and ji
+            let kmax = w
+                .iter()
+                .enumerate()
+                .map(|(r, &x)| {
+                    Complex::new(data.damping()[r][(1, 3)], x * (data.added_mass()[r][(1, 3)] - 2.0e6)).norm()
+                })
+                .fold(0.0, f64::max);
+            for (r, &x) in w.iter().enumerate() {
+                let k = Complex::new(data.damping()[r][(1, 3)], x * (data.added_mass()[r][(1, 3)] - 2.0e6));
+                let e = (p.response(x) - k).norm() / kmax;
+                // excess 3 %: the passive coupling is at most the diagonals' geometric mean, 3 % below the data
+                assert!(e < 0.05, "excess {excess}, w = {x}: error {e}");
+            }
+            assert!(fm.max_pole_real_part() < 0.0);
+            let dense = dense_grid(0.05e-3, 4.0e3);
+            let ev = fm.passivity_eigenvalue(&dense, &kscale(&data));
+            assert!(ev >= -1e-9, "excess {excess}: smallest scaled eigenvalue {ev:e} on the dense grid");
+        }
+    }
+
+    /// Coupling data far outside the passive set (30 % above the diagonals' geometric mean): no
+    /// passive fit within the tolerance, and the error names the coupling and the bound.
+    #[test]
+    fn strongly_non_passive_coupling_data_are_refused() {
+        let w = grid(0.05, 4.0, 80);
+        let data =
+            HydroData::new(&edge_input(1.3, &w), &Tolerances { symmetry: 0.5, ..Tolerances::default() }).unwrap();
+        let e = FluidMemory::fit(&data, &FitOptions { tol: 0.05, ..FitOptions::default() }).unwrap_err().to_string();
+        assert!(e.contains("fluid_memory.fit[sway][roll]") && e.contains("bounded by its diagonals"), "{e}");
+    }
+
+    /// The coupled synthetic kernel (sway-roll, surge-pitch): the fitted coupling retardation
+    /// functions equal the analytic impulse responses and the cosine transform of `B_ij`.
+    #[test]
+    fn coupled_retardation_matches_the_cosine_transform_of_b() {
+        let w = grid(0.01, 40.0, 4000);
+        let data = HydroData::new(&synthetic_input(true, &w), &Tolerances::default()).unwrap();
+        let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
+        let syn = synthetic(true);
+        for (i, j) in [(1usize, 3usize), (0, 4)] {
+            let b: Vec<f64> = data.damping().iter().map(|m| 0.5 * (m[(i, j)] + m[(j, i)])).collect();
+            let k0 = syn.impulse(i, j, 0.0).abs();
+            for t in [0.5, 1.0, 2.0, 4.0, 8.0] {
+                let direct = retardation_from_damping(&w, &b, t);
+                let fitted = fm.retardation(t).unwrap()[(i, j)];
+                let exact = syn.impulse(i, j, t);
+                assert!((fitted - exact).abs() < 0.01 * k0, "({i}, {j}) t {t}: fit {fitted} exact {exact}");
+                assert!((direct - fitted).abs() < 0.02 * k0, "({i}, {j}) t {t}: direct {direct} fit {fitted}");
+            }
+        }
+        let dense = dense_grid(0.01e-3, 40.0e3);
+        assert!(fm.passivity_eigenvalue(&dense, &kscale(&data)) >= -1e-9);
     }
 
     #[test]
