@@ -1119,7 +1119,7 @@ class CapabilityProblem:
 class TimeDomainProblem:
     def __new__(
         cls,
-        vessel: str,
+        vessel: str | Vessel3,
         thrusters: list[tuple[str, str, float, float, float, float, float, float, float]],
         relation: tuple[list[float], list[float], list[float], list[float]],
         tp: list[float],
@@ -1501,6 +1501,7 @@ class CumminsVessel:
         wind_speed: float = 0.0,
         wind_direction: float = 0.0,
         rho_a: float = ...,
+        stiffness: _F64 | None = None,
     ) -> CumminsVessel: ...
     @property
     def n_memory_states(self) -> int: ...
@@ -1518,6 +1519,8 @@ class CumminsVessel:
         tau: _F64 | None = None,
         outside: str = ...,
         slow_drift: bool = False,
+        first_order: bool = True,
+        drift: bool = True,
     ) -> dict[str, Any]: ...
     def wave_loads(
         self,
@@ -1527,5 +1530,15 @@ class CumminsVessel:
         y0: float = 0.0,
         psi0: float = 0.0,
         slow_drift: bool = False,
+        outside: str = ...,
+        part: str = ...,
+    ) -> _F64: ...
+    def wave_motions(
+        self,
+        field: WaveField,
+        t: _F64,
+        x0: float = 0.0,
+        y0: float = 0.0,
+        psi0: float = 0.0,
         outside: str = ...,
     ) -> _F64: ...

@@ -238,7 +238,7 @@ impl TimeDomainProblem {
     #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind=None, rho_a=1.225, gust=("harris".to_owned(), 0.0026, 1800.0), gust_components=64, gust_band=(0.005, 0.6), drift=None, drift_scale=1025.0 * 9.81, wave_components=64, wave_band=(0.2, 2.5), jonswap_gamma=3.3, wf_std_per_hs=(0.1, 0.1, 0.002), wf_lambda=0.1, current=true, current_offset=0.0, ramp=200.0, dt=0.1, control_dt=0.1, duration=1200.0, transient=600.0, decimate=10, radius_limit=5.0, heading_limit=0.05, seeds=vec![1, 2], quantile=None, omega_n=(0.06, 0.06, 0.08), zeta=0.9, feedback="state".to_owned(), filter_time_constant=10.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        vessel: &str,
+        vessel: &Bound<'_, PyAny>,
         thrusters: Vec<TdThruster>,
         relation: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Vec<f64>,
@@ -271,7 +271,14 @@ impl TimeDomainProblem {
         feedback: String,
         #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
-        let v = Vessel3::by_name(vessel).py()?;
+        // a built-in hull by name, or a Vessel3 (the projection of an imported database)
+        let v = match vessel.extract::<String>() {
+            Ok(name) => Vessel3::by_name(&name).py()?,
+            Err(_) => match vessel.cast::<crate::vessel::PyVessel3>() {
+                Ok(v) => v.get().inner.clone(),
+                Err(_) => return Err(config_err("vessel", vessel.repr()?, "a built-in hull name or a Vessel3")),
+            },
+        };
         let specs = thrusters.into_iter().enumerate().map(|(i, t)| td_thruster(i, t)).collect::<PyResult<Vec<_>>>()?;
         let wind = wind.map(|(k, p)| wind_model(&k, &p)).transpose()?;
         let gust = match gust.0.as_str() {

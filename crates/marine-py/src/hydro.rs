@@ -318,7 +318,8 @@ impl PyCumminsVessel {
     /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
     #[new]
     #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = "euler".to_string(), coriolis = true,
-        current = (0.0, 0.0, 0.0), wind = None, wind_speed = 0.0, wind_direction = 0.0, rho_a = marine_core::RHO_AIR))]
+        current = (0.0, 0.0, 0.0), wind = None, wind_speed = 0.0, wind_direction = 0.0, rho_a = marine_core::RHO_AIR,
+        stiffness = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         data: &PyHydroData,
@@ -332,6 +333,7 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
         #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: f64,
         #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = crate::convert::arg::stiffness)] stiffness: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<Self> {
         let kinematics = match kinematics.as_str() {
             "euler" => Kinematics::Euler,
@@ -353,6 +355,7 @@ impl PyCumminsVessel {
                 speed: wind_speed,
                 direction: wind_direction,
             }),
+            stiffness: m6("stiffness", stiffness)?,
         };
         let inner = CumminsVessel::new(&data.inner, &memory.inner, &opts).py()?;
         Ok(Self { inner, data: data.inner.clone() })
@@ -366,9 +369,11 @@ impl PyCumminsVessel {
     /// Simulates `n_steps` of `h` s (RK4) from `eta0`, `nu0` under the wave `field` (optional;
     /// first-order loads and mean drift at the mean position `(x0, y0)` and heading `psi0`) plus
     /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the
-    /// database. Returns {t, eta (n, 6), nu (n, 6)} every `decimate` steps.
+    /// database; `first_order = False` leaves out the first-order loads (the low-frequency model
+    /// of motion-RAO superposition), `drift = False` the second-order ones. Returns
+    /// {t, eta (n, 6), nu (n, 6)} every `decimate` steps.
     #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = 1, field = None, x0 = 0.0, y0 = 0.0, psi0 = 0.0,
-        tau = None, outside = "error".to_string(), slow_drift = false))]
+        tau = None, outside = "error".to_string(), slow_drift = false, first_order = true, drift = true))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -384,6 +389,8 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray1<'py, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
         #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
+        #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: bool,
+        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let eta0: Vector6<f64> = svec("eta0", &eta0)?;
         let nu0: Vector6<f64> = svec("nu0", &nu0)?;
@@ -398,7 +405,15 @@ impl PyCumminsVessel {
         };
         let loads = match field {
             Some(f) => {
-                Some(WaveLoads::new(&self.data, &f.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift))
+                let mut l =
+                    WaveLoads::new(&self.data, &f.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift);
+                if !first_order {
+                    l = l.without_first_order();
+                }
+                if !drift {
+                    l = l.without_drift();
+                }
+                Some(l)
             }
             None => None,
         };
@@ -413,8 +428,10 @@ impl PyCumminsVessel {
 
     /// Wave loads (n, 6) of `field` at times `t` (s): first order plus the mean drift, or plus
     /// Newman's slowly-varying drift (`slow_drift`), at the mean position `(x0, y0)` and heading
-    /// `psi0`; `outside` as in `simulate`.
-    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, slow_drift = false, outside = "error".to_string()))]
+    /// `psi0`; `outside` as in `simulate`; `part` in {"total", "first", "second"} (first order only,
+    /// second order only).
+    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, slow_drift = false, outside = "error".to_string(),
+        part = "total".to_string()))]
     #[allow(clippy::too_many_arguments)]
     fn wave_loads<'py>(
         &self,
@@ -426,8 +443,15 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
         #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
         #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+        #[pyo3(from_py_with = crate::convert::arg::part)] part: String,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let t = vec_finite("t", &t)?;
+        let (first, second) = match part.as_str() {
+            "total" => (true, true),
+            "first" => (true, false),
+            "second" => (false, true),
+            other => return Err(config_err("part", other, "'total', 'first' or 'second'")),
+        };
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let outside = match outside.as_str() {
             "error" => Outside::Error,
@@ -438,7 +462,48 @@ impl PyCumminsVessel {
         let flat: Vec<f64> = py.detach(|| {
             t.iter()
                 .flat_map(|&s| {
-                    let f = loads.first_order(s) + loads.second_order(s);
+                    let mut f = Vector6::zeros();
+                    if first {
+                        f += loads.first_order(s);
+                    }
+                    if second {
+                        f += loads.second_order(s);
+                    }
+                    [f[0], f[1], f[2], f[3], f[4], f[5]]
+                })
+                .collect()
+        });
+        rows_to_py2(py, t.len(), 6, flat)
+    }
+
+    /// First-order wave-frequency motions (n, 6) `[x, y, z, phi, theta, psi]` of `field` at times
+    /// `t` (s) by motion-RAO superposition: the RAO solved from the data at each component
+    /// frequency with this vessel's `d_lin` and `stiffness` (docs/decisions/hydro.md).
+    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, outside = "error".to_string()))]
+    #[allow(clippy::too_many_arguments)]
+    fn wave_motions<'py>(
+        &self,
+        py: Python<'py>,
+        field: &PyWaveField,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let t = vec_finite("t", &t)?;
+        marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
+        let outside = match outside.as_str() {
+            "error" => Outside::Error,
+            "zero" => Outside::Zero,
+            other => return Err(config_err("outside", other, "'error' or 'zero'")),
+        };
+        let o = self.inner.options();
+        let m = WaveLoads::motions(&self.data, &field.inner, x0, y0, psi0, outside, &o.d_lin, &o.stiffness).py()?;
+        let flat: Vec<f64> = py.detach(|| {
+            t.iter()
+                .flat_map(|&s| {
+                    let f = m.first_order(s);
                     [f[0], f[1], f[2], f[3], f[4], f[5]]
                 })
                 .collect()

@@ -69,6 +69,9 @@ pub struct CumminsOptions {
     pub current: Vector3<f64>,
     /// Mean wind (none: no wind load).
     pub wind: Option<CumminsWind>,
+    /// Additional linear restoring (a mooring, N/m, N m/rad), added to the hydrostatic `C`: the
+    /// same `C eta` with NED `eta` (small angles).
+    pub stiffness: Matrix6<f64>,
 }
 
 impl Default for CumminsOptions {
@@ -80,6 +83,7 @@ impl Default for CumminsOptions {
             coriolis: true,
             current: Vector3::zeros(),
             wind: None,
+            stiffness: Matrix6::zeros(),
         }
     }
 }
@@ -167,12 +171,14 @@ impl CumminsVessel {
         check::all_finite("d_lin", opts.d_lin.as_slice())?;
         check::all_finite("d_quad", opts.d_quad.as_slice())?;
         check::all_finite("current", opts.current.as_slice())?;
+        check::all_finite("stiffness", opts.stiffness.as_slice())?;
         if let Some(w) = &opts.wind {
             check::positive("wind.rho_a", w.rho_a)?;
             check::non_negative("wind.speed", w.speed)?;
             check::finite("wind.direction", w.direction)?;
         }
         for d in 0..6 {
+            check::non_negative(&format!("stiffness[{d}][{d}]"), opts.stiffness[(d, d)])?;
             check::non_negative(&format!("d_lin[{d}][{d}]"), opts.d_lin[(d, d)])?;
             check::non_negative(&format!("d_quad[{d}][{d}]"), opts.d_quad[(d, d)])?;
         }
@@ -204,7 +210,7 @@ impl CumminsVessel {
             m_rb: *data.m_rb(),
             a_inf_sym,
             m_inv,
-            c: *data.hydrostatic(),
+            c: data.hydrostatic() + opts.stiffness,
             opts: opts.clone(),
             blocks,
             n_mem,
@@ -212,6 +218,11 @@ impl CumminsVessel {
             has_d_lin: opts.d_lin != Matrix6::zeros(),
             has_current: opts.current != Vector3::zeros(),
         })
+    }
+
+    /// The options the vessel was built with.
+    pub fn options(&self) -> &CumminsOptions {
+        &self.opts
     }
 
     /// Number of fluid-memory states.
@@ -452,6 +463,48 @@ pub struct WaveLoads {
 impl WaveLoads {
     /// Loads of `field` on a vessel at mean position `(x0, y0)` (NED, m) and heading `psi0` (rad).
     pub fn new(data: &HydroData, field: &WaveField, x0: f64, y0: f64, psi0: f64, outside: Outside) -> Result<Self> {
+        Self::build(data, field, x0, y0, psi0, outside, |w, theta| Ok(data.excitation_at(w, theta)))
+    }
+
+    /// First-order wave-frequency **motions** of `field` in place of the loads (motion-RAO
+    /// superposition): `x(t) = Re sum_k a_k X(w_k, theta_k) e^{i (w_k t + phase_k)}`, `X` solved
+    /// from the data at each component frequency, `(-w^2 (M_RB + A(w)) + i w (B(w) + d_lin) +
+    /// C + stiffness) X = F(w, theta)` (A, B, F linear in `w` and heading between the data's
+    /// points, as for the loads); `first_order(t)` then gives `[x, y, z, phi, theta, psi]` per m
+    /// of wave amplitude times the amplitudes. The drift (mean and Newman) stays a load.
+    #[allow(clippy::too_many_arguments)]
+    pub fn motions(
+        data: &HydroData,
+        field: &WaveField,
+        x0: f64,
+        y0: f64,
+        psi0: f64,
+        outside: Outside,
+        d_lin: &Matrix6<f64>,
+        stiffness: &Matrix6<f64>,
+    ) -> Result<Self> {
+        check::all_finite("d_lin", d_lin.as_slice())?;
+        check::all_finite("stiffness", stiffness.as_slice())?;
+        let c = data.hydrostatic() + stiffness;
+        Self::build(data, field, x0, y0, psi0, outside, |w, theta| {
+            let (Some((f, d)), Some((a, b))) = (data.excitation_at(w, theta), data.radiation_at(w)) else {
+                return Ok(None);
+            };
+            let x = super::data::solve_rao(w, &(data.m_rb() + a), &(b + d_lin), &c, &f)?;
+            Ok(Some((x, d)))
+        })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn build(
+        data: &HydroData,
+        field: &WaveField,
+        x0: f64,
+        y0: f64,
+        psi0: f64,
+        outside: Outside,
+        transfer: impl Fn(f64, f64) -> Result<Option<(Vector6<Complex<f64>>, Vector6<f64>)>>,
+    ) -> Result<Self> {
         check::finite("x0", x0)?;
         check::finite("y0", y0)?;
         check::finite("psi0", psi0)?;
@@ -471,7 +524,7 @@ impl WaveLoads {
                 field.wave_number()[k],
             );
             let theta = (b + PI - psi0).rem_euclid(TAU);
-            let Some((f, d)) = data.excitation_at(w, theta) else {
+            let Some((f, d)) = transfer(w, theta)? else {
                 match outside {
                     Outside::Zero => continue,
                     Outside::Error => {
@@ -516,6 +569,20 @@ impl WaveLoads {
     /// of `marine_core::waves::rao`; pairs of opposite sign dropped); its time mean is the mean drift.
     pub fn with_slow_drift(mut self, slow: bool) -> Self {
         self.slow = slow;
+        self
+    }
+
+    /// The same with the first-order part set to zero (the low-frequency model of motion-RAO
+    /// superposition keeps the drift only).
+    pub fn without_first_order(mut self) -> Self {
+        self.g_re.iter_mut().chain(self.g_im.iter_mut()).for_each(|g| *g = [0.0; 6]);
+        self
+    }
+
+    /// The same with the second-order part (mean and slowly-varying drift) set to zero.
+    pub fn without_drift(mut self) -> Self {
+        self.drift = Vector6::zeros();
+        self.c_re.iter_mut().chain(self.c_im.iter_mut()).for_each(|c| c.iter_mut().for_each(|v| *v = 0.0));
         self
     }
 

@@ -136,6 +136,7 @@ fn poly_from_roots(roots: &[Complex<f64>]) -> Vec<f64> {
     p.iter().map(|c| c.re).collect()
 }
 
+#[derive(Clone)]
 struct Scalar {
     num: Vec<f64>, // ascending, length n, num[0] = 0
     den: Vec<f64>, // ascending, length n + 1, monic
@@ -211,14 +212,107 @@ fn companion_roots(den: &[f64]) -> Vec<Complex<f64>> {
 /// kernel `K / max|K|`); the poles are fixed when they apply, so every constraint is linear in
 /// the numerator.
 enum Bound<'a> {
+    /// No constraint (a coupling fitted jointly with its diagonals afterwards).
+    Free,
     /// A diagonal pair: `Re K^ >= 0` on the grid and on both asymptotes
     /// ([`low_row`], [`high_row`]).
-    Diagonal { grid: &'a [f64] },
-    /// A coupling: `|Re K^(jw_g)| <= r[g]` on the grid, `|low| <= r_low`, `|high| <= r_high`.
-    Coupling { grid: &'a [f64], r: &'a [f64], r_low: f64, r_high: f64 },
+    Diagonal,
+    /// A coupling of scale `ks` between the fitted diagonals `a` (scale `ka`) and `b` (`kb`),
+    /// their DOFs having `split = n_i n_j` couplings between them:
+    /// `|Re K^_ij| <= sqrt(Re K^_ii Re K^_jj / split)` on the grid and both asymptotes.
+    Coupling { a: &'a Scalar, ka: f64, b: &'a Scalar, kb: f64, ks: f64, split: f64 },
 }
 
-fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize, bound: &Bound<'_>) -> Option<Scalar> {
+impl Bound<'_> {
+    /// `sqrt(x y / split) / ks` less the margin (x, y physical, clipped at 0).
+    fn geo(&self, x: f64, y: f64) -> f64 {
+        match self {
+            Bound::Free | Bound::Diagonal => 0.0,
+            Bound::Coupling { ks, split, .. } => {
+                (x.max(0.0) * y.max(0.0) / split).sqrt() / ks * (1.0 - COUPLING_MARGIN)
+            }
+        }
+    }
+    /// The bound on `|Re K~_ij|` at the normalised frequency `g` (0 for a diagonal).
+    fn radius(&self, g: f64) -> f64 {
+        match self {
+            Bound::Free | Bound::Diagonal => 0.0,
+            Bound::Coupling { a, ka, b, kb, .. } => self.geo(ka * real_part(a, g), kb * real_part(b, g)),
+        }
+    }
+    /// The bounds on the coupling's low- and high-frequency asymptote coefficients.
+    fn asymptotes(&self) -> (f64, f64) {
+        match self {
+            Bound::Free | Bound::Diagonal => (0.0, 0.0),
+            Bound::Coupling { a, ka, b, kb, .. } => {
+                let low = |p: &Scalar| dot(&low_row(&p.den), &p.num);
+                let high = |p: &Scalar| dot(&high_row(&p.den), &p.num);
+                (self.geo(ka * low(a), kb * low(b)), self.geo(ka * high(a), kb * high(b)))
+            }
+        }
+    }
+    /// Points where `sc` breaks the bound: on `dense`, and at the refined local minima of the
+    /// margin between its points.
+    fn violations(&self, sc: &Scalar, dense: &[f64]) -> Vec<f64> {
+        match self {
+            Bound::Free => Vec::new(),
+            Bound::Diagonal => breaches(|g| real_part(sc, g), dense),
+            Bound::Coupling { .. } => breaches(|g| self.radius(g) - real_part(sc, g).abs(), dense),
+        }
+    }
+}
+
+/// Points where `margin < -1e-12`: the points of `dense`, and the local minima of `margin`
+/// between them (golden-section search on each bracket of a sampled local minimum below 1e-2).
+fn breaches(margin: impl Fn(f64) -> f64, dense: &[f64]) -> Vec<f64> {
+    let m: Vec<f64> = dense.iter().map(|&g| margin(g)).collect();
+    let mut out: Vec<f64> = dense.iter().zip(&m).filter(|(_, v)| **v < -1e-12).map(|(g, _)| *g).collect();
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    for k in 1..dense.len().saturating_sub(1) {
+        if !(m[k] <= m[k - 1] && m[k] <= m[k + 1] && m[k] < 1e-2) {
+            continue;
+        }
+        let (mut a, mut b) = (dense[k - 1].ln(), dense[k + 1].ln());
+        let f = |x: f64| margin(x.exp());
+        let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
+        let (mut fc, mut fd) = (f(c), f(d));
+        for _ in 0..40 {
+            if fc < fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - phi * (b - a);
+                fc = f(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + phi * (b - a);
+                fd = f(d);
+            }
+        }
+        let x = 0.5 * (a + b);
+        if f(x) < -1e-12 {
+            out.push(x.exp());
+        }
+    }
+    out
+}
+
+/// Cutting-plane rounds of the passivity QP: the constraint grid grows by the points of the
+/// dense check grid where the previous solution breaks the bound.
+const MAX_PASSIVITY_ROUNDS: usize = 8;
+
+#[allow(clippy::too_many_arguments)]
+fn fit_scalar(
+    w: &[f64],
+    k: &[Complex<f64>],
+    n: usize,
+    max_iter: usize,
+    bound: &Bound<'_>,
+    grid: &[f64],
+    dense: &[f64],
+) -> Option<Scalar> {
     let mut weight = vec![1.0; w.len()];
     let mut prev: Option<Vec<f64>> = None;
     let mut best: Option<Scalar> = None;
@@ -250,11 +344,18 @@ fn fit_scalar(w: &[f64], k: &[Complex<f64>], n: usize, max_iter: usize, bound: &
     for (r, &wr) in w.iter().enumerate() {
         weight[r] = 1.0 / poly_eval(&den, Complex::new(0.0, wr)).norm().max(1e-300);
     }
-    let mut out = sk_solve(w, k, n, &weight, Some(&den))?;
-    out.iterations = used;
-    let rows = constraint_rows(&den, bound);
-    if !rows.is_empty() {
-        out = constrained_numerator(w, k, n, &weight, &den, &rows, out)?;
+    let first = sk_solve(w, k, n, &weight, Some(&den))?;
+    let iterations = used;
+    let mut points = grid.to_vec();
+    let mut out = Scalar { iterations, ..first.clone() };
+    for _ in 0..MAX_PASSIVITY_ROUNDS {
+        let rows = constraint_rows(&den, bound, &points);
+        out = constrained_numerator(w, k, n, &weight, &den, &rows, Scalar { iterations, ..first.clone() })?;
+        let bad = bound.violations(&out, dense);
+        if bad.is_empty() {
+            break;
+        }
+        points.extend(bad);
     }
     Some(out)
 }
@@ -301,25 +402,28 @@ fn dot(a: &[f64], num: &[f64]) -> f64 {
     a.iter().zip(&num[1..]).map(|(x, y)| x * y).sum()
 }
 
-/// The rows `a . p <= b` of `bound` for the poles `den`.
-fn constraint_rows(den: &[f64], bound: &Bound<'_>) -> Vec<(Vec<f64>, f64)> {
+/// The rows `a . p <= b` of `bound` for the poles `den` on the normalised frequencies `grid`.
+fn constraint_rows(den: &[f64], bound: &Bound<'_>, grid: &[f64]) -> Vec<(Vec<f64>, f64)> {
     let neg = |v: Vec<f64>| v.into_iter().map(|x| -x).collect::<Vec<f64>>();
     let mut rows = Vec::new();
     match bound {
-        Bound::Diagonal { grid } => {
-            for &g in *grid {
+        Bound::Free => {}
+        Bound::Diagonal => {
+            for &g in grid {
                 rows.push((neg(re_row(den, g)), 0.0));
             }
             rows.push((neg(low_row(den)), 0.0));
             rows.push((neg(high_row(den)), 0.0));
         }
-        Bound::Coupling { grid, r, r_low, r_high } => {
-            for (&g, &rg) in grid.iter().zip(r.iter()) {
+        Bound::Coupling { .. } => {
+            for &g in grid {
                 let row = re_row(den, g);
+                let rg = bound.radius(g);
                 rows.push((neg(row.clone()), rg));
                 rows.push((row, rg));
             }
-            for (row, b) in [(low_row(den), *r_low), (high_row(den), *r_high)] {
+            let (r_low, r_high) = bound.asymptotes();
+            for (row, b) in [(low_row(den), r_low), (high_row(den), r_high)] {
                 rows.push((neg(row.clone()), b));
                 rows.push((row, b));
             }
@@ -399,11 +503,177 @@ fn constrained_numerator(
     Some(Scalar { num, den: den.to_vec(), iterations: first.iterations })
 }
 
+/// The weighted, column-scaled least squares `M x ~ rhs` of a numerator with the poles `den`
+/// fixed (the rows of [`constrained_numerator`]); returns `(M, rhs, column scales)`.
+fn numerator_lsq(w: &[f64], k: &[Complex<f64>], den: &[f64]) -> (DMatrix<f64>, DVector<f64>, Vec<f64>) {
+    let np = den.len() - 2;
+    let mut m = DMatrix::<f64>::zeros(2 * w.len(), np);
+    let mut rhs = DVector::<f64>::zeros(2 * w.len());
+    for (r, &wr) in w.iter().enumerate() {
+        let s = Complex::new(0.0, wr);
+        let q = poly_eval(den, s);
+        let wt = 1.0 / q.norm().max(1e-300);
+        for p in 0..np {
+            let v = s.powi((p + 1) as i32) * wt;
+            m[(2 * r, p)] = v.re;
+            m[(2 * r + 1, p)] = v.im;
+        }
+        let t = k[r] * q * wt;
+        rhs[2 * r] = t.re;
+        rhs[2 * r + 1] = t.im;
+    }
+    let scale: Vec<f64> = (0..np).map(|c| m.column(c).norm().max(1e-300)).collect();
+    for (c, sv) in scale.iter().enumerate() {
+        m.column_mut(c).scale_mut(1.0 / sv);
+    }
+    (m, rhs, scale)
+}
+
+/// Joint passive refit of a 2x2 block `[[K_ii, K_ij], [K_ij, K_jj]]` whose DOFs have no other
+/// coupling: the three numerators (each pair's poles fixed) minimise the sum of the three
+/// normalised least squares subject to `[[Re K_ii / k_i, Re K_ij / sqrt(k_i k_j)], [., Re K_jj / k_j]]`
+/// positive semidefinite (the diagonals less the margin) on the grid and on both asymptotes: one
+/// second-order cone `||(2 c, a - b)|| <= a + b` per point (Clarabel, at most 200 iterations),
+/// cutting planes from the dense grid. `fits[q]`: (normalised data, scale `max|K|`, unconstrained fit)
+/// of `ii`, `jj`, `ij`. `None` if the cone program is not solved.
+fn joint_block(
+    w: &[f64],
+    fits: [(&[Complex<f64>], f64, &Scalar); 3],
+    grid: &[f64],
+    dense: &[f64],
+) -> Option<[Scalar; 3]> {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+    let lsq: Vec<_> = fits.iter().map(|(k, _, sc)| numerator_lsq(w, k, &sc.den)).collect();
+    let np: Vec<usize> = fits.iter().map(|(_, _, sc)| sc.den.len() - 2).collect();
+    let off = [0, np[0], np[0] + np[1]];
+    let nx = np.iter().sum::<usize>();
+    let (ki, kj, kij) = (fits[0].1, fits[1].1, fits[2].1);
+    // normalised entries of the PSD test: a = Re K~_ii, b = Re K~_jj, c = Re K~_ij kij / sqrt(ki kj)
+    let cfac = kij / (ki * kj).sqrt();
+    let keep = 1.0 - COUPLING_MARGIN;
+    let block = |nums: [&[f64]; 3], g: f64| -> (f64, f64, f64) {
+        let r = |q: usize| dot(&re_row(&fits[q].2.den, g), nums[q]);
+        (r(0) * keep, r(1) * keep, r(2) * cfac)
+    };
+    let min_eig = |(a, b, c): (f64, f64, f64)| 0.5 * (a + b) - (0.25 * (a - b) * (a - b) + c * c).sqrt();
+    let first = [&fits[0].2.num[..], &fits[1].2.num[..], &fits[2].2.num[..]];
+    let ok = |nums: [&[f64]; 3], pts: &[f64]| breaches(|g| min_eig(block(nums, g)), pts).is_empty();
+    let asym_ok = |nums: [&[f64]; 3]| {
+        [low_row as fn(&[f64]) -> Vec<f64>, high_row].iter().all(|f| {
+            let v = |q: usize| dot(&f(&fits[q].2.den), nums[q]);
+            min_eig((v(0) * keep, v(1) * keep, v(2) * cfac)) >= -1e-12
+        })
+    };
+    if ok(first, dense) && asym_ok(first) {
+        return Some([fits[0].2.clone(), fits[1].2.clone(), fits[2].2.clone()]);
+    }
+    // objective: sum of the three least squares
+    let mut pm = DMatrix::<f64>::zeros(nx, nx);
+    let mut qv = vec![0.0; nx];
+    for q in 0..3 {
+        let (m, rhs, _) = &lsq[q];
+        let mtm = m.transpose() * m;
+        let mtr = m.transpose() * rhs;
+        for r in 0..np[q] {
+            qv[off[q] + r] = -mtr[r];
+            for c in 0..np[q] {
+                pm[(off[q] + r, off[q] + c)] = mtm[(r, c)];
+            }
+        }
+    }
+    let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+    for c in 0..nx {
+        for r in 0..=c {
+            if pm[(r, c)] != 0.0 || r == c {
+                rowval.push(r);
+                nzval.push(pm[(r, c)]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    let p_csc = CscMatrix::new(nx, nx, colptr, rowval, nzval);
+    // one cone row triple per point: coefficient rows over x for (a, b, c)
+    let triple = |rows: [Vec<f64>; 3]| -> [Vec<f64>; 3] {
+        let mut out = [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]];
+        let f = [keep, keep, cfac];
+        for q in 0..3 {
+            for p in 0..np[q] {
+                out[q][off[q] + p] = rows[q][p] * f[q] / lsq[q].2[p];
+            }
+        }
+        out
+    };
+    let mut points = grid.to_vec();
+    let mut best: Option<[Scalar; 3]> = None;
+    for _ in 0..MAX_PASSIVITY_ROUNDS {
+        let mut cones_rows: Vec<[Vec<f64>; 3]> = points
+            .iter()
+            .map(|&g| triple([re_row(&fits[0].2.den, g), re_row(&fits[1].2.den, g), re_row(&fits[2].2.den, g)]))
+            .collect();
+        for f in [low_row as fn(&[f64]) -> Vec<f64>, high_row] {
+            cones_rows.push(triple([f(&fits[0].2.den), f(&fits[1].2.den), f(&fits[2].2.den)]));
+        }
+        // s = -A x in the cone (t, u1, u2) = (a + b, 2 c, a - b)
+        let n_rows = 3 * cones_rows.len();
+        let mut a_dense = DMatrix::<f64>::zeros(n_rows, nx);
+        for (k, [ra, rb, rc]) in cones_rows.iter().enumerate() {
+            for x in 0..nx {
+                a_dense[(3 * k, x)] = -(ra[x] + rb[x]);
+                a_dense[(3 * k + 1, x)] = -2.0 * rc[x];
+                a_dense[(3 * k + 2, x)] = -(ra[x] - rb[x]);
+            }
+        }
+        let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+        for c in 0..nx {
+            for r in 0..n_rows {
+                if a_dense[(r, c)] != 0.0 {
+                    rowval.push(r);
+                    nzval.push(a_dense[(r, c)]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let a_csc = CscMatrix::new(n_rows, nx, colptr, rowval, nzval);
+        let b = vec![0.0; n_rows];
+        let cones: Vec<SupportedConeT<f64>> =
+            (0..cones_rows.len()).map(|_| SupportedConeT::SecondOrderConeT(3)).collect();
+        let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).build().ok()?;
+        let mut solver = DefaultSolver::new(&p_csc, &qv, &a_csc, &b, &cones, settings).ok()?;
+        solver.solve();
+        if !matches!(solver.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+            return best;
+        }
+        let out: [Scalar; 3] = std::array::from_fn(|q| {
+            let mut num = vec![0.0; np[q] + 1];
+            for p in 0..np[q] {
+                num[p + 1] = solver.solution.x[off[q] + p] / lsq[q].2[p];
+            }
+            Scalar { num, den: fits[q].2.den.clone(), iterations: fits[q].2.iterations }
+        });
+        let nums = [&out[0].num[..], &out[1].num[..], &out[2].num[..]];
+        let bad = breaches(|g| min_eig(block(nums, g)), dense);
+        best = Some(out);
+        if bad.is_empty() {
+            break;
+        }
+        points.extend(bad);
+    }
+    best
+}
+
 /// Frequency grid of the passivity constraints and check: 400 points, log-spaced on
 /// `[w_lo / 10, 10 w_hi]`.
 fn passivity_grid(w_lo: f64, w_hi: f64) -> Vec<f64> {
     let (a, b) = ((w_lo / 10.0).ln(), (w_hi * 10.0).ln());
     (0..400).map(|i| (a + (b - a) * f64::from(i) / 399.0).exp()).collect()
+}
+
+/// Check grid of passivity (and the cutting planes of the QP): 4000 points, log-spaced on
+/// `[w_lo / 10, 10 w_hi]` (0.1 % spacing).
+fn dense_grid(w_lo: f64, w_hi: f64) -> Vec<f64> {
+    let (a, b) = ((w_lo / 10.0).ln(), (w_hi * 10.0).ln());
+    (0..4000).map(|i| (a + (b - a) * f64::from(i) / 3999.0).exp()).collect()
 }
 
 /// Relative margin of a coupling's passivity bound (the 2x2 block's determinant stays
@@ -427,13 +697,16 @@ fn fit_pair(
     wn: &[f64],
     w_s: f64,
     grid: &[f64],
+    grid_n: &[f64],
+    dense_n: &[f64],
     opts: &FitOptions,
+    target: f64,
     bound: &Bound<'_>,
 ) -> Result<PairResult> {
     let kn: Vec<Complex<f64>> = kd.iter().map(|c| c / ks).collect();
     let mut best: Option<PairResult> = None;
     for n in 2..=opts.max_order {
-        let Some(sc) = fit_scalar(wn, &kn, n, opts.max_iterations, bound) else { continue };
+        let Some(sc) = fit_scalar(wn, &kn, n, opts.max_iterations, bound, grid_n, dense_n) else { continue };
         let fit = realise(i, j, &sc, w_s, ks);
         let err = kd.iter().zip(w).map(|(kk, &wr)| (fit.response(wr) - kk).norm()).fold(0.0, f64::max) / ks;
         if !err.is_finite() {
@@ -442,9 +715,9 @@ fn fit_pair(
         let passive = i != j || grid.iter().all(|&g| fit.response(g).re >= -1e-9 * ks);
         let fit = PairFit { rel_error: err, ..fit };
         let better = best.as_ref().is_none_or(|b| err < b.fit.rel_error);
-        if passive && (better || err <= opts.tol) {
+        if passive && better {
             best = Some(PairResult { fit, scalar: sc, ks });
-            if err <= opts.tol {
+            if err <= target {
                 break;
             }
         }
@@ -505,6 +778,8 @@ impl FluidMemory {
         let wn: Vec<f64> = w.iter().map(|x| x / w_s).collect();
         let grid = passivity_grid(w[0], w[w.len() - 1]);
         let grid_n: Vec<f64> = grid.iter().map(|g| g / w_s).collect();
+        let dense = dense_grid(w[0], w[w.len() - 1]);
+        let dense_n: Vec<f64> = dense.iter().map(|g| g / w_s).collect();
         // the couplings kept, and how many each DOF has (its diagonal is shared among them)
         let mut couplings = Vec::new();
         let mut n_couplings = [0usize; 6];
@@ -524,39 +799,116 @@ impl FluidMemory {
                 diag.push(None);
                 continue;
             }
-            let bound = Bound::Diagonal { grid: &grid_n };
-            diag.push(Some(fit_pair(d, d, &kdata(d, d), kmax[d], w, &wn, w_s, &grid, opts, &bound)?));
+            let target = opts.tol;
+            let (kd, gs) = (kdata(d, d), (&grid_n[..], &dense_n[..]));
+            diag.push(Some(fit_pair(
+                d,
+                d,
+                &kd,
+                kmax[d],
+                w,
+                &wn,
+                w_s,
+                &grid,
+                gs.0,
+                gs.1,
+                opts,
+                target,
+                &Bound::Diagonal,
+            )?));
         }
         let mut pairs: Vec<PairFit> = Vec::new();
+        let error = |f: &PairFit, kd: &[Complex<f64>], ks: f64| {
+            kd.iter().zip(w).map(|(kk, &wr)| (f.response(wr) - kk).norm()).fold(0.0, f64::max) / ks
+        };
         for &(i, j, ks) in &couplings {
-            // 2x2 block [[K_ii / n_i, K_ij], [K_ij, K_jj / n_j]] positive semidefinite: the blocks
-            // sum to the symmetric part of Re K
-            let split = (n_couplings[i] * n_couplings[j]) as f64;
-            let (r, r_low, r_high) = match (&diag[i], &diag[j]) {
-                (Some(a), Some(b)) => {
-                    let geo = |x: f64, y: f64| (x.max(0.0) * y.max(0.0) / split).sqrt() / ks * (1.0 - COUPLING_MARGIN);
-                    let r: Vec<f64> = grid_n
-                        .iter()
-                        .map(|&g| geo(a.ks * real_part(&a.scalar, g), b.ks * real_part(&b.scalar, g)))
-                        .collect();
-                    let low = |p: &PairResult| p.ks * dot(&low_row(&p.scalar.den), &p.scalar.num);
-                    let high = |p: &PairResult| p.ks * dot(&high_row(&p.scalar.den), &p.scalar.num);
-                    (r, geo(low(a), low(b)), geo(high(a), high(b)))
-                }
-                _ => (vec![0.0; grid_n.len()], 0.0, 0.0),
+            let (Some(a), Some(b)) = (&diag[i], &diag[j]) else {
+                return Err(MarineError::numerical(
+                    format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+                    "a coupling of a DOF without radiation damping (not passive)",
+                ));
             };
-            let bound = Bound::Coupling { grid: &grid_n, r: &r, r_low, r_high };
-            pairs.push(fit_pair(i, j, &kdata(i, j), ks, w, &wn, w_s, &grid, opts, &bound)?.fit);
+            let kd = kdata(i, j);
+            if n_couplings[i] > 1 || n_couplings[j] > 1 {
+                // 2x2 block [[K_ii / n_i, K_ij], [K_ij, K_jj / n_j]] positive semidefinite with the
+                // diagonals fixed: the blocks sum to the symmetric part of Re K
+                let split = (n_couplings[i] * n_couplings[j]) as f64;
+                let bound = Bound::Coupling { a: &a.scalar, ka: a.ks, b: &b.scalar, kb: b.ks, ks, split };
+                pairs.push(fit_pair(i, j, &kd, ks, w, &wn, w_s, &grid, &grid_n, &dense_n, opts, opts.tol, &bound)?.fit);
+                continue;
+            }
+            // the only coupling of both DOFs: the block refitted jointly (a cone program)
+            let (kdi, kdj) = (kdata(i, i), kdata(j, j));
+            let norm = |kd: &[Complex<f64>], s: f64| kd.iter().map(|c| c / s).collect::<Vec<_>>();
+            let (kni, knj, kn) = (norm(&kdi, kmax[i]), norm(&kdj, kmax[j]), norm(&kd, ks));
+            let mut best: Option<(f64, [PairResult; 3])> = None;
+            for n in 2..=opts.max_order {
+                let Some(sc) = fit_scalar(&wn, &kn, n, opts.max_iterations, &Bound::Free, &grid_n, &dense_n) else {
+                    continue;
+                };
+                let fits = [(&kni[..], kmax[i], &a.scalar), (&knj[..], kmax[j], &b.scalar), (&kn[..], ks, &sc)];
+                let Some([si, sj, sij]) = joint_block(&wn, fits, &grid_n, &dense_n) else { continue };
+                let mk = |p: usize, q: usize, sc: Scalar, kd: &[Complex<f64>], k: f64| {
+                    let f = realise(p, q, &sc, w_s, k);
+                    let e = error(&f, kd, k);
+                    PairResult { fit: PairFit { rel_error: e, ..f }, scalar: sc, ks: k }
+                };
+                let r = [mk(i, i, si, &kdi, kmax[i]), mk(j, j, sj, &kdj, kmax[j]), mk(i, j, sij, &kd, ks)];
+                let worst = r.iter().map(|p| p.fit.rel_error).fold(0.0, f64::max);
+                if !worst.is_finite() {
+                    continue;
+                }
+                let done = worst <= opts.tol;
+                if best.as_ref().is_none_or(|(e, _)| worst < *e) {
+                    best = Some((worst, r));
+                }
+                if done {
+                    break;
+                }
+            }
+            match best {
+                Some((e, [ri, rj, rij])) if e <= opts.tol => {
+                    diag[i] = Some(ri);
+                    diag[j] = Some(rj);
+                    pairs.push(rij.fit);
+                }
+                Some((e, r)) => {
+                    return Err(MarineError::numerical(
+                        format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+                        format!(
+                            "best passive joint fit of the block ({0}, {0}), ({1}, {1}), ({0}, {1}) has error {e:.4} of max|K| \
+                             (errors {2:.4}, {3:.4}, {4:.4}; tol {5}, max_order {6}; the block is bounded by \
+                             Re K_ij^2 <= Re K_ii Re K_jj)",
+                            DOF_NAMES[i],
+                            DOF_NAMES[j],
+                            r[0].fit.rel_error,
+                            r[1].fit.rel_error,
+                            r[2].fit.rel_error,
+                            opts.tol,
+                            opts.max_order
+                        ),
+                    ));
+                }
+                None => {
+                    return Err(MarineError::numerical(
+                        format!("fluid_memory.fit[{}][{}]", DOF_NAMES[i], DOF_NAMES[j]),
+                        format!("no stable passive joint fit up to order {}", opts.max_order),
+                    ));
+                }
+            }
         }
         pairs.extend(diag.into_iter().flatten().map(|p| p.fit));
         pairs.sort_by_key(|p| (p.i, p.j));
         let n_states = pairs.iter().map(|p| if p.i == p.j { p.order } else { 2 * p.order }).sum();
         let mut fm = Self { pairs, n_states, min_passivity_eigenvalue: 0.0 };
-        let worst = fm.passivity_eigenvalue(&grid, &kmax);
+        let worst = fm.passivity_eigenvalue(&dense, &kmax);
         if worst < -1e-6 {
             return Err(MarineError::numerical(
                 "fluid_memory.passivity",
-                format!("symmetric part of Re K(jw) has eigenvalue {worst:e} (scaled) on [w_min/10, 10 w_max]"),
+                format!(
+                    "symmetric part of Re K(jw) has eigenvalue {worst:e} (scaled) on [w_min/10, 10 w_max] ({} points)",
+                    dense.len()
+                ),
             ));
         }
         fm.min_passivity_eigenvalue = worst;
@@ -967,7 +1319,7 @@ pub(crate) mod tests {
         let data =
             HydroData::new(&edge_input(1.3, &w), &Tolerances { symmetry: 0.5, ..Tolerances::default() }).unwrap();
         let e = FluidMemory::fit(&data, &FitOptions { tol: 0.05, ..FitOptions::default() }).unwrap_err().to_string();
-        assert!(e.contains("fluid_memory.fit[sway][roll]") && e.contains("bounded by its diagonals"), "{e}");
+        assert!(e.contains("fluid_memory.fit[sway][roll]") && e.contains("Re K_ij^2 <= Re K_ii Re K_jj"), "{e}");
     }
 
     /// The coupled synthetic kernel (sway-roll, surge-pitch): the fitted coupling retardation
