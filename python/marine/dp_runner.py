@@ -304,18 +304,9 @@ class DpScenario(ConfigModel):
         return v
 
 
-def hydro_path(hydro: str, source: str | None) -> Path:
-    """``[vessel] hydro`` resolved against the scenario file's folder (against the working folder
-    when the scenario has no file)."""
-    p = Path(hydro)
-    if not p.is_absolute() and source:
-        p = Path(source).parent / p
-    return p
-
-
 def imported_vessel(v: VesselSection, source: str | None) -> Vessel3:
     """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel)."""
-    from marine.hydro.vessel import horizontal_vessel, load_hydro, mass_matrix
+    from marine.hydro.vessel import horizontal_vessel, hydro_path, load_hydro, mass_matrix
 
     assert v.hydro is not None and v.length is not None
     data = load_hydro(

@@ -42,8 +42,10 @@ from marine.capability.model import (
     CapabilityScenario,
     G,
     as_scenario,
+    _file_of,
     build_problem,
     drift_coefficients,
+    imported_data,
     relation_of,
     wind_model,
 )
@@ -62,12 +64,13 @@ F64 = npt.NDArray[np.float64]
 
 def _check(sc: CapabilityScenario) -> None:
     if sc.vessel.hydro is not None:
-        raise ConfigError(
-            f"vessel.hydro: the time-domain analysis simulates a built-in 3-DOF hull model {list(BUILTIN_VESSELS)}; "
-            f"an imported vessel ({sc.vessel.hydro!r}) has the static analysis only (marine run / marine capability "
-            "without --time-domain)"
-        )
-    if sc.vessel.name not in BUILTIN_VESSELS:
+        if sc.environment.include_current:
+            raise ConfigError(
+                "environment.include_current: the time-domain analysis of an imported vessel "
+                f"({sc.vessel.hydro!r}) simulates its surge/sway/yaw projection, whose current load is the linear "
+                "damping D nu_r, not the static analysis's quadratic cross flow; expected include_current = false"
+            )
+    elif sc.vessel.name not in BUILTIN_VESSELS:
         raise ConfigError(
             f"vessel.name: expected one of {list(BUILTIN_VESSELS)} for the time-domain analysis (the hull "
             f"model is simulated), got {sc.vessel.name!r}"
@@ -117,9 +120,38 @@ def _drift_table(sc: CapabilityScenario) -> tuple[list[float], list[float], list
     return omega, chi.tolist(), coeff.ravel().tolist()
 
 
-def build_time_domain(sc: CapabilityScenario, seeds: list[int] | None = None) -> _core.TimeDomainProblem:
-    """The Rust time-domain problem of a validated scenario (``seeds`` overrides the file's)."""
+def _imported(
+    sc: CapabilityScenario, source: str | None
+) -> tuple[_core.Vessel3, tuple[list[float], list[float], list[float]] | None]:
+    """The surge/sway/yaw projection of ``[vessel] hydro`` (:func:`marine.hydro.vessel.horizontal_vessel`,
+    ``A(w_low)``, ``B(w_low)``) and its drift table: the database's ``D(w, theta)`` (surge, sway, yaw,
+    dimensional per m^2, so ``drift_scale = 1``) on the encounter angle ``chi = theta + pi``."""
+    from marine.hydro.vessel import HORIZONTAL, horizontal_vessel
+
+    data = imported_data(sc, source)
+    vessel = horizontal_vessel(data, name=sc.vessel.name, length=sc.vessel.length)
+    if data.drift is None or not sc.environment.include_drift:
+        return vessel, None
+    d = np.asarray(data.drift)[:, :, list(HORIZONTAL)]  # (n_omega, n_heading, 3)
+    chi = np.mod(np.asarray(data.heading) + np.pi, 2.0 * np.pi)
+    order = np.argsort(chi, kind="stable")
+    return vessel, (np.asarray(data.omega).tolist(), chi[order].tolist(), d[:, order, :].ravel().tolist())
+
+
+def build_time_domain(
+    sc: CapabilityScenario, seeds: list[int] | None = None, source: str | None = None
+) -> _core.TimeDomainProblem:
+    """The Rust time-domain problem of a validated scenario (``seeds`` overrides the file's;
+    ``source``: the scenario file, against whose folder a relative ``[vessel] hydro`` is resolved).
+    An imported vessel is simulated as its surge/sway/yaw projection (docs/decisions/hydro.md,
+    "Time-domain capability of an imported vessel")."""
     _check(sc)
+    vessel: str | _core.Vessel3 = sc.vessel.name
+    drift = _drift_table(sc) if sc.environment.include_drift else None
+    drift_scale = RHO_WATER * G
+    if sc.vessel.hydro is not None:
+        vessel, drift = _imported(sc, source)
+        drift_scale = 1.0
     td, env = sc.time_domain, sc.environment
     level, vw, hs, vc, tp = relation_of(sc)
     wm = wind_model(sc) if env.include_wind else None
@@ -131,7 +163,7 @@ def build_time_domain(sc: CapabilityScenario, seeds: list[int] | None = None) ->
         else ("none", 0.0, 0.0)
     )
     return _core.TimeDomainProblem(
-        sc.vessel.name,
+        vessel,
         _thrusters(sc),
         (level, vw, hs, vc),
         tp,
@@ -140,8 +172,8 @@ def build_time_domain(sc: CapabilityScenario, seeds: list[int] | None = None) ->
         gust=gust,
         gust_components=td.gust_components,
         gust_band=td.gust_band,
-        drift=_drift_table(sc) if env.include_drift else None,
-        drift_scale=RHO_WATER * G,
+        drift=drift,
+        drift_scale=drift_scale,
         wave_components=td.wave_components,
         wave_band=td.wave_band,
         jonswap_gamma=td.jonswap_gamma,
@@ -258,14 +290,15 @@ def run_time_domain(
     step = direction_step_deg if direction_step_deg is not None else td.direction_step_deg
     if not 0.0 < step <= 180.0:
         raise ConfigError(f"time_domain.direction_step_deg: expected a step in (0, 180] deg, got {step}")
-    prob = build_time_domain(sc, seeds)
+    src = source if source is not None else _file_of(data)
+    prob = build_time_domain(sc, seeds, src)
     dirs_deg = np.arange(0.0, 360.0 - 1e-9, step)
     rows = []
     for k, d in enumerate(dirs_deg):
         rows.append(prob.limit(math.radians(float(d)), td.tolerance, threads))
         if progress is not None:
             progress(k + 1, len(dirs_deg))
-    static = build_problem(sc).polar(np.radians(dirs_deg).tolist(), [], sc.analysis.tolerance, threads)[0]
+    static = build_problem(sc, src).polar(np.radians(dirs_deg).tolist(), [], sc.analysis.tolerance, threads)[0]
     res = TimeDomainResult(
         directions_deg=dirs_deg,
         level=np.array([r[0] for r in rows]),

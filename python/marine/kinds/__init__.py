@@ -17,7 +17,7 @@ from __future__ import annotations
 from typing import Any
 
 from marine.errors import ConfigError
-from marine.kinds import autopilot, capability, dp, dp_study, fin_rudder, waves
+from marine.kinds import autopilot, capability, dp, dp_study, fin_rudder, hydro, waves
 from marine.kinds.base import Kind
 from marine.metrics import Metric
 
@@ -25,7 +25,8 @@ __all__ = ["KINDS", "SWEEP_KINDS", "Kind", "Metric", "get", "get_sweepable"]
 
 #: name -> kind, every scenario kind of ``marine run`` / ``marine validate``
 KINDS: dict[str, Kind[Any]] = {
-    k.name: k for k in (waves.KIND, capability.KIND, dp.KIND, dp_study.KIND, fin_rudder.KIND, autopilot.KIND)
+    k.name: k
+    for k in (waves.KIND, capability.KIND, dp.KIND, dp_study.KIND, fin_rudder.KIND, autopilot.KIND, hydro.KIND)
 }
 
 #: the kinds with ``run_batch`` (``marine sweep``)

@@ -676,6 +676,10 @@ fn dense_grid(w_lo: f64, w_hi: f64) -> Vec<f64> {
     (0..4000).map(|i| (a + (b - a) * f64::from(i) / 3999.0).exp()).collect()
 }
 
+/// Fraction of `tol` a diagonal with couplings aims for (the smallest order reaching it, else
+/// the most accurate order within `tol`): the joint refit of its block starts from its poles.
+const COUPLED_DIAGONAL_TOL: f64 = 0.2;
+
 /// Relative margin of a coupling's passivity bound (the 2x2 block's determinant stays
 /// `>= 2e-3 K_ii K_jj / (n_i n_j)` where the bound is active).
 const COUPLING_MARGIN: f64 = 1e-3;
@@ -799,7 +803,8 @@ impl FluidMemory {
                 diag.push(None);
                 continue;
             }
-            let target = opts.tol;
+            // a coupled diagonal is refitted jointly with its coupling: start from a closer fit
+            let target = if n_couplings[d] > 0 { opts.tol * COUPLED_DIAGONAL_TOL } else { opts.tol };
             let (kd, gs) = (kdata(d, d), (&grid_n[..], &dense_n[..]));
             diag.push(Some(fit_pair(
                 d,

@@ -1,0 +1,254 @@
+"""Kind ``hydro``: the imported vessel in 6 DOF in a scenario (``marine run``).
+
+Independent values:
+
+* a current on a moored vessel: the steady offset is the static balance
+  ``k x = D_l v_c + D_q |v_c| v_c`` per horizontal DOF (no Coriolis; the radiation kernel has
+  ``K(0) = 0``, so the fluid memory carries no steady load);
+* the time mean of Newman's drift force of a long seeded run against the frequency-domain mean
+  drift ``2 int S D dw``, within ``4 sqrt(sigma_T^2 + sigma_N^2)``: ``sigma_T^2 = 8 pi int (S D)^2 dw / T`` is the
+  variance of the time mean of the difference-frequency terms over the run length ``T`` (random
+  phases, ``|c_k|^2 = 2 S D dw``, ``int sinc^2(mu T / 2) dmu = 2 pi / T``), and
+  ``sigma_N^2 = d^3 int f'^2 dw / 12`` the variance of the random-in-band sum of ``f = 2 S D``
+  (one frequency uniform in each band of width ``d``: unbiased);
+* motion-RAO superposition of one regular component against the RAO solved here with numpy from
+  the database (linear in frequency), and the Cummins force path's steady state against it.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from marine import _core
+from marine.errors import ConfigError
+from marine.hydro import read_capytaine, write_wamit
+from marine.hydro.barge import mass_properties
+from marine.hydro.runner import build, validate_scenario
+from marine.kinds import KINDS
+from marine.runners import resolve_scenario, run_scenario
+
+BARGE = Path(str(resources.files("marine.data") / "hydro" / "box_barge.nc"))
+SYM = 0.2
+SCENARIO = resolve_scenario("hydro_barge_seakeeping")
+
+
+def _scenario() -> dict[str, Any]:
+    with SCENARIO.open("rb") as f:
+        d = tomllib.load(f)
+    d["vessel"]["hydro"] = str(BARGE)
+    return d
+
+
+def _write(d: dict[str, Any], path: Path) -> Path:
+    lines = []
+    for k, v in d.items():
+        if not isinstance(v, dict):
+            lines.append(f"{k} = {_toml(v)}")
+    for k, v in d.items():
+        if isinstance(v, dict):
+            lines.append(f"[{k}]")
+            lines += [f"{kk} = {_toml(vv)}" for kk, vv in v.items()]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _toml(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\") + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    return repr(v)
+
+
+def _drift(w: np.ndarray) -> np.ndarray:
+    """D(w) per m^2 (6 DOFs), one sign over the band in surge and sway."""
+    return np.stack([800.0 * w**2, -2500.0 * w, 0 * w, 0 * w, 0 * w, 4000.0 * (w - 1.0)], axis=-1)
+
+
+def _with_drift(tmp: Path) -> Path:
+    """The bundled barge with the drift coefficients of :func:`_drift`, as a WAMIT set (stem)."""
+    src = read_capytaine(BARGE, symmetry_tol=SYM)
+    w = np.asarray(src.omega)
+    nh = len(src.heading)
+    re, im = src.excitation
+    data = _core.HydroData(
+        src.omega, src.heading, src.added_mass, src.damping, src.added_mass_inf, src.hydrostatic, src.m_rb,
+        re, im, drift=np.repeat(_drift(w)[:, None, :], nh, axis=1), rho=src.rho, g=src.g,
+        reference_point=src.reference_point, symmetry_tol=SYM,
+    )  # fmt: skip
+    stem = tmp / "barge_drift"
+    write_wamit(data, stem)
+    return stem
+
+
+def _mass_keys() -> dict[str, Any]:
+    m, cg, inertia = mass_properties()
+    return {
+        "mass": m,
+        "cog": [cg[0], -cg[1], -cg[2]],
+        "radii_of_gyration": [math.sqrt(i / m) for i in inertia],
+    }
+
+
+def test_the_kind_is_registered_and_its_bundled_file_runs(tmp_path: Path) -> None:
+    assert "hydro" in KINDS
+    d = _scenario()
+    d["run"]["duration"] = 60.0
+    res = run_scenario(str(_write(d, tmp_path / "s.toml")), tmp_path / "out")
+    names = {f.name for f in res.files}
+    assert {"timeseries.parquet", "timeseries.csv", "summary.md", "timeseries.png"} <= names
+    tab = pq.read_table(tmp_path / "out" / "timeseries.parquet")
+    assert tab.column_names[:7] == ["t", "x", "y", "z", "phi", "theta", "psi"]
+    assert tab.num_rows == 60.0 / d["run"]["dt"] / d["run"]["decimate"] + 1
+    text = (tmp_path / "out" / "summary.md").read_text()
+    # the bundled barge has no drift coefficients: zero, and said so
+    assert "no mean-drift coefficients" in text
+    assert res.summary["drift_x_mean"] == 0.0
+    # the coupled fluid memory is used (sway-roll, surge-pitch)
+    assert "sway-roll" in text.lower() and "surge-pitch" in text.lower()
+    assert np.isfinite(list(res.summary.values())).all()
+    assert res.summary["std_heave"] > 0
+
+
+def test_moored_vessel_in_a_current_settles_at_the_static_balance(tmp_path: Path) -> None:
+    d = _scenario()
+    d["run"].update(duration=900.0, dt=0.1, decimate=10)
+    d["wave"] = {"spectrum": "none"}
+    d["wind"] = {"speed": 0.0}
+    d["vessel"].update(
+        coriolis=False,
+        damping=[8.0e4, 1.2e5, 0.0, 2.0e5, 0.0, 4.0e6],
+        quadratic_damping=[8.0e3, 2.0e4, 0.0, 0.0, 0.0, 0.0],
+        mooring=[2.0e3, 5.0e3, 2.0e5],
+    )
+    d["current"] = {"speed": 0.4, "direction_deg": 30.0}
+    run_scenario(str(_write(d, tmp_path / "s.toml")), tmp_path / "out")
+    tab = pq.read_table(tmp_path / "out" / "timeseries.parquet").to_pandas()
+    vc = 0.4 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
+    dl = np.array([8.0e4, 1.2e5])
+    dq = np.array([8.0e3, 2.0e4])
+    k = np.array([2.0e3, 5.0e3])
+    want = (dl * vc + dq * np.abs(vc) * vc) / k
+    got = np.array([tab["x"].iloc[-1], tab["y"].iloc[-1]])
+    # surge/sway damping ratio >= 0.7 and 900 s >> 2 pi / w_n (~90 s): the transient is below 1e-4
+    np.testing.assert_allclose(got, want, rtol=1e-3)
+
+
+def test_time_mean_drift_of_a_long_run_is_the_spectral_integral(tmp_path: Path) -> None:
+    stem = _with_drift(tmp_path)
+    hs, tp, band, n, duration = 2.0, 8.0, (0.3, 2.0), 300, 100000.0
+    d = _scenario()
+    d["vessel"] = {"hydro": str(stem), "symmetry_tol": SYM, **_mass_keys(),
+                   "damping": [5e4, 8e4, 0.0, 2e5, 0.0, 4e6], "mooring": [2e3, 5e3, 2e5]}  # fmt: skip
+    d["run"] = {"duration": duration, "dt": 0.25, "control_dt": 0.25, "seed": 7, "decimate": 8}
+    d["wave"] = {"spectrum": "jonswap", "hs": hs, "tp": tp, "gamma": 3.3, "direction_deg": 180.0,
+                 "n_components": n, "omega_min": band[0], "omega_max": band[1]}  # fmt: skip
+    d["wave_loads"] = {"drift": "newman", "response": "force"}
+    d["wind"] = {"speed": 0.0}
+    d["current"] = {"speed": 0.0}
+    path = _write(d, tmp_path / "s.toml")
+    res = run_scenario(str(path), tmp_path / "out")
+    # independent frequency-domain value: the scenario's spectrum, the analytic D, a fine trapezoid
+    spec = build(validate_scenario(d), None, str(path)).spectrum
+    wg = np.linspace(*band, 200001)
+    sg = np.asarray(spec(wg))
+    for dof, key in ((0, "x"), (1, "y")):
+        f = 2.0 * sg * _drift(wg)[:, dof]
+        integral = float(np.trapezoid(f, wg))
+        sigma = math.sqrt(8.0 * math.pi * float(np.trapezoid((sg * _drift(wg)[:, dof]) ** 2, wg)) / duration)
+        # random-in-band: unbiased (w_k uniform in its band), variance <= d^3 int f'^2 dw / 12
+        dw = (band[1] - band[0]) / n
+        sigma_n = math.sqrt(dw**3 * float(np.trapezoid(np.gradient(f, wg) ** 2, wg)) / 12.0)
+        tol = 4.0 * math.hypot(sigma, sigma_n)
+        got = res.summary[f"drift_{key}_mean"]
+        assert abs(got - integral) <= tol, (key, got, integral, sigma, sigma_n)
+        # the run's own frequency-domain value: the same integral of D linear between the data's points
+        w_data = np.asarray(read_capytaine(BARGE, symmetry_tol=SYM).omega)
+        d_lin = np.interp(wg, w_data, _drift(w_data)[:, dof])
+        assert res.summary[f"drift_{key}_spectral"] == pytest.approx(float(np.trapezoid(2 * sg * d_lin, wg)), rel=1e-6)
+        assert tol < 0.15 * abs(integral)  # the check has teeth
+
+
+def _rao_numpy(data: _core.HydroData, w: float, ih: int, d_lin: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """RAO per m amplitude at ``w`` (linear in frequency between the data's points), heading index ``ih``."""
+    om = np.asarray(data.omega)
+    a = np.array([[np.interp(w, om, np.asarray(data.added_mass)[:, i, j]) for j in range(6)] for i in range(6)])
+    b = np.array([[np.interp(w, om, np.asarray(data.damping)[:, i, j]) for j in range(6)] for i in range(6)])
+    re, im = (np.asarray(x)[:, ih, :] for x in data.excitation)
+    f = np.array([np.interp(w, om, re[:, i]) + 1j * np.interp(w, om, im[:, i]) for i in range(6)])
+    z = -(w**2) * (np.asarray(data.m_rb) + a) + 1j * w * (b + d_lin) + np.asarray(data.hydrostatic) + k
+    return np.linalg.solve(z, f)
+
+
+def _harmonic(t: np.ndarray, x: np.ndarray, w: float) -> complex:
+    """Complex amplitude X of x = Re(X e^{iwt}) + c0 + c1 t by least squares."""
+    m = np.stack([np.ones_like(t), t - t[0], np.cos(w * t), np.sin(w * t)], axis=1)
+    s = np.linalg.lstsq(m, x, rcond=None)[0]
+    return complex(s[2], -s[3])
+
+
+def test_motion_rao_path_equals_the_rao_and_agrees_with_the_force_path(tmp_path: Path) -> None:
+    data = read_capytaine(BARGE, symmetry_tol=SYM)
+    heading = np.asarray(data.heading)
+    ih = 2  # a heading of the database: no heading interpolation in either path
+    w = 0.83  # between two grid frequencies
+    damping = [5e4, 8e4, 0.0, 3e5, 0.0, 4e6]
+    mooring = [2e3, 5e3, 2e5]
+    d_lin = np.diag(damping)
+    k = np.zeros((6, 6))
+    k[0, 0], k[1, 1], k[5, 5] = mooring
+    want = _rao_numpy(data, w, ih, d_lin, k)
+    base = _scenario()
+    base["vessel"].update(damping=damping, mooring=mooring, quadratic_damping=[0.0] * 6)
+    base["wind"] = {"speed": 0.0}
+    base["current"] = {"speed": 0.0}
+    base["wave"] = {"spectrum": "jonswap", "hs": 0.002, "tp": 2 * math.pi / w, "n_components": 1,
+                    "omega_min": w - 1e-9, "omega_max": w + 1e-9,
+                    "direction_deg": math.degrees(float(heading[ih]))}  # fmt: skip
+    base["wave_loads"] = {"drift": "none"}
+    period = 2 * math.pi / w
+    base["run"] = {"duration": 600.0, "dt": period / 100, "control_dt": period / 100, "seed": 3, "decimate": 1}
+    out = {}
+    for resp in ("motion_rao", "force"):
+        d = copy.deepcopy(base)
+        d["wave_loads"]["response"] = resp
+        run_scenario(str(_write(d, tmp_path / f"{resp}.toml")), tmp_path / resp)
+        out[resp] = pq.read_table(tmp_path / resp / "timeseries.parquet").to_pandas()
+    field = build(validate_scenario(base), None, None).field  # the run's seeded component
+    a, phase, wk = float(field.amplitude[0]), float(field.phase[0]), float(field.omega[0])
+    cols = ["x", "y", "z", "phi", "theta", "psi"]
+    t = out["motion_rao"]["t"].to_numpy()
+    scale_t, scale_r = np.abs(want[:3]).max(), np.abs(want[3:]).max()
+    for dof, c in enumerate(cols):
+        expect = np.real(a * want[dof] * np.exp(1j * (wk * t + phase)))
+        got = out["motion_rao"][c].to_numpy()
+        # superposition: exactly the RAO (round-off of the 6x6 solve and the phase at t ~ 600 s)
+        np.testing.assert_allclose(got, expect, rtol=0, atol=1e-9 * a * (scale_t if dof < 3 else scale_r))
+        # the Cummins force path in the steady state (last 8 periods) within the issue's 2 %
+        tf = out["force"]["t"].to_numpy()
+        sel = tf >= tf[-1] - 8 * period
+        x_f = _harmonic(tf[sel], out["force"][c].to_numpy()[sel], wk) / a * np.exp(-1j * phase)
+        ref = max(abs(want[dof]), 1e-3 * (scale_t if dof < 3 else scale_r))
+        assert abs(x_f - want[dof]) / ref < 0.02, (c, x_f, want[dof])
+
+
+def test_scenario_errors_name_the_key() -> None:
+    d = _scenario()
+    d["wind"] = {"speed": 5.0, "coefficients": "isherwood"}
+    with pytest.raises(ConfigError, match="wind.coefficients"):
+        validate_scenario(d)
+    d = _scenario()
+    del d["vessel"]["wind_areas"]
+    with pytest.raises(ConfigError, match="wind_areas"):
+        validate_scenario(d)
