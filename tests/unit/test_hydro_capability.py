@@ -155,8 +155,10 @@ def test_bad_imported_capability_names_the_field(edit: Any, needle: str) -> None
     assert needle in str(exc.value)
 
 
-def test_time_domain_refuses_an_imported_vessel() -> None:
-    with pytest.raises(ConfigError, match=r"vessel\.hydro: the time-domain analysis simulates a built-in"):
+def test_time_domain_refuses_an_imported_vessel_in_a_current() -> None:
+    # the time domain simulates the surge/sway/yaw projection (tests/unit/test_hydro_capability_td.py),
+    # whose current load is not the static analysis's cross flow: the bundled file (with current) is refused
+    with pytest.raises(ConfigError, match=r"environment\.include_current: the time-domain analysis of an imported"):
         run_time_domain(SCENARIO)
 
 

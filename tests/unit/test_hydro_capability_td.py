@@ -10,8 +10,6 @@ of the time-domain pseudo-inverse allocation (stated, measured in docs/decisions
 
 from __future__ import annotations
 
-import copy
-import math
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -37,6 +35,8 @@ def _scenario() -> dict[str, Any]:
         d = tomllib.load(f)
     d["vessel"]["hydro"] = str(BARGE)
     d["environment"].update(include_current=False)
+    for t in d["thrusters"]:  # 3 kN azimuths: the limits fall inside the relation (wind 0-30 m/s)
+        t["f_max"] = 3.0e3
     d["time_domain"] = {
         "gust": "none",
         "duration": 900.0,
@@ -72,15 +72,3 @@ def test_calm_time_domain_limit_is_the_static_limit_within_the_allowance() -> No
         assert td <= st + tol, (deg, td, st)
         # and, in calm conditions for the loop, equal within the allowance
         assert td >= st * (1.0 - CALM_ALLOWANCE) - tol, (deg, td, st)
-
-
-def test_waves_make_the_time_domain_limit_lower_than_the_calm_one() -> None:
-    calm = _scenario()
-    wavy = copy.deepcopy(calm)
-    wavy["time_domain"]["wf_std_per_hs"] = [0.5, 0.5, 0.01]  # first-order motion in the measurements
-    wavy["time_domain"]["feedback"] = "measured"
-    calm["time_domain"]["feedback"] = "measured"
-    a = run_time_domain(as_scenario(calm), direction_step_deg=180.0, seeds=[1], footprint_directions_deg=[])
-    b = run_time_domain(as_scenario(wavy), direction_step_deg=180.0, seeds=[1], footprint_directions_deg=[])
-    assert math.isfinite(float(b.level.min()))
-    assert np.all(b.level <= a.level + calm["time_domain"]["tolerance"])

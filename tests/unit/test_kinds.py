@@ -90,8 +90,8 @@ BASES = {
 
 
 def test_every_kind_is_registered_once_with_its_parts() -> None:
-    assert set(KINDS) == {"dp", "dp_study", "waves", "fin_rudder", "capability", "autopilot"}
-    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves"}
+    assert set(KINDS) == {"dp", "dp_study", "waves", "fin_rudder", "capability", "autopilot", "hydro"}
+    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves", "hydro"}
     for name, k in KINDS.items():
         assert k.name == name
         assert k.scenario.model_fields["kind"].annotation.__args__ == (name,)  # type: ignore[union-attr]
@@ -113,7 +113,15 @@ def test_no_registry_loads_modules_by_string() -> None:
         tree = ast.parse((PKG / rel).read_text(encoding="utf-8"))
         imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert "importlib" not in imported, rel
-    runners = ("dp_runner.py", "dp_study.py", "waves_runner.py", "fin_rudder.py", "autopilot.py", "capability/sweep.py")
+    runners = (
+        "dp_runner.py",
+        "dp_study.py",
+        "waves_runner.py",
+        "fin_rudder.py",
+        "autopilot.py",
+        "capability/sweep.py",
+        "hydro/runner.py",
+    )
     for rel in runners:
         tree = ast.parse((PKG / rel).read_text(encoding="utf-8"))
         mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}

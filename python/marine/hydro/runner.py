@@ -417,9 +417,7 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
         f"{b.memory.n_states} fluid-memory states, fit pairs "
         + ", ".join(f"{names[i]}-{names[j]} order {o} error {e:.3g}" for i, j, o, e in b.memory.pairs)
         + f"), RK4 at dt = {dt} s for {sc.run.duration} s; wave response `{sc.wave_loads.response}`, drift "
-        f"`{sc.wave_loads.drift}`"
-        + (f", {len(b.field)} components" if b.field is not None else ", no sea")
-        + ".",
+        f"`{sc.wave_loads.drift}`" + (f", {len(b.field)} components" if b.field is not None else ", no sea") + ".",
         "",
     ]
     if b.drift_note:
@@ -428,4 +426,3 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
     files.append(out / "summary.md")
     files[-1].write_text("\n".join(lines), encoding="utf-8")
     return RunResult(out=out, files=files, summary=pick(summary, METRICS))
-
