@@ -823,6 +823,7 @@ impl FluidMemory {
             )?));
         }
         let mut pairs: Vec<PairFit> = Vec::new();
+        let mut scalars: Vec<(usize, usize, Scalar, f64)> = Vec::new();
         let error = |f: &PairFit, kd: &[Complex<f64>], ks: f64| {
             kd.iter().zip(w).map(|(kk, &wr)| (f.response(wr) - kk).norm()).fold(0.0, f64::max) / ks
         };
@@ -839,7 +840,9 @@ impl FluidMemory {
                 // diagonals fixed: the blocks sum to the symmetric part of Re K
                 let split = (n_couplings[i] * n_couplings[j]) as f64;
                 let bound = Bound::Coupling { a: &a.scalar, ka: a.ks, b: &b.scalar, kb: b.ks, ks, split };
-                pairs.push(fit_pair(i, j, &kd, ks, w, &wn, w_s, &grid, &grid_n, &dense_n, opts, opts.tol, &bound)?.fit);
+                let r = fit_pair(i, j, &kd, ks, w, &wn, w_s, &grid, &grid_n, &dense_n, opts, opts.tol, &bound)?;
+                scalars.push((i, j, r.scalar, r.ks));
+                pairs.push(r.fit);
                 continue;
             }
             // the only coupling of both DOFs: the block refitted jointly (a cone program)
@@ -875,6 +878,7 @@ impl FluidMemory {
                 Some((e, [ri, rj, rij])) if e <= opts.tol => {
                     diag[i] = Some(ri);
                     diag[j] = Some(rj);
+                    scalars.push((i, j, rij.scalar, rij.ks));
                     pairs.push(rij.fit);
                 }
                 Some((e, r)) => {
@@ -902,11 +906,33 @@ impl FluidMemory {
                 }
             }
         }
-        pairs.extend(diag.into_iter().flatten().map(|p| p.fit));
+        for p in diag.into_iter().flatten() {
+            scalars.push((p.fit.i, p.fit.i, p.scalar, p.ks));
+            pairs.push(p.fit);
+        }
         pairs.sort_by_key(|p| (p.i, p.j));
         let n_states = pairs.iter().map(|p| if p.i == p.j { p.order } else { 2 * p.order }).sum();
         let mut fm = Self { pairs, n_states, min_passivity_eigenvalue: 0.0 };
-        let worst = fm.passivity_eigenvalue(&dense, &kmax);
+        // the check from the polynomials (cheap): eigenvalues on the 400-point grid, a Cholesky
+        // test on the 4000 points (eigenvalues only where it fails)
+        let dmax = kmax.iter().copied().fold(0.0, f64::max);
+        let dsc: Vec<f64> = kmax.iter().map(|k| 1.0 / k.max(1e-300 * dmax).max(1e-300).sqrt()).collect();
+        let scaled = |g: f64| {
+            let mut m = Matrix6::<f64>::zeros();
+            for (i, j, sc, ks) in &scalars {
+                let v = ks * real_part(sc, g / w_s) * dsc[*i] * dsc[*j];
+                m[(*i, *j)] = v;
+                m[(*j, *i)] = v;
+            }
+            m
+        };
+        let mut worst = grid.iter().map(|&g| scaled(g).symmetric_eigenvalues().min()).fold(f64::INFINITY, f64::min);
+        for &g in &dense {
+            let m = scaled(g);
+            if (m + Matrix6::identity() * 1e-6).cholesky().is_none() {
+                worst = worst.min(m.symmetric_eigenvalues().min());
+            }
+        }
         if worst < -1e-6 {
             return Err(MarineError::numerical(
                 "fluid_memory.passivity",
