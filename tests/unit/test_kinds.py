@@ -97,8 +97,17 @@ BASES = {
 
 
 def test_every_kind_is_registered_once_with_its_parts() -> None:
-    assert set(KINDS) == {"dp", "dp_study", "waves", "fin_rudder", "capability", "autopilot", "fdi_campaign"}
-    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves"}
+    assert set(KINDS) == {
+        "dp",
+        "dp_study",
+        "waves",
+        "fin_rudder",
+        "capability",
+        "autopilot",
+        "fdi_campaign",
+        "hydro",
+    }
+    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves", "hydro"}
     for name, k in KINDS.items():
         assert k.name == name
         assert k.scenario.model_fields["kind"].annotation.__args__ == (name,)  # type: ignore[union-attr]
@@ -128,6 +137,7 @@ def test_no_registry_loads_modules_by_string() -> None:
         "autopilot.py",
         "capability/sweep.py",
         "fdi_runner.py",
+        "hydro/runner.py",
     )
     for rel in runners:
         tree = ast.parse((PKG / rel).read_text(encoding="utf-8"))
