@@ -407,6 +407,16 @@ def test_divergent_simulation_is_numerical_error() -> None:
         vessel.simulate(np.array([1e150, 0, 0, 0, 0, 0, 0, 0]), 10.0, 50)
 
 
+@pytest.mark.parametrize("n_steps", [2**63, 100_000_001, 2**26])
+def test_a_step_count_beyond_the_caps_is_refused_before_allocating(n_steps: int) -> None:
+    # 2**63 once overflowed the input buffer's size (a Rust panic); 1e8 + 1 is one above MAX_STEPS;
+    # 2**26 steps x 8 states is above MAX_ELEMENTS (2**26)
+    with pytest.raises(marine.ConfigError, match=r"^n_steps: "):
+        naval.mss_vessel().simulate(np.zeros(8), 0.1, n_steps)
+    with pytest.raises(marine.ConfigError, match=r"^n_steps: "):
+        naval.ReducedModel(5.0).simulate(np.zeros(5), 0.1, n_steps)
+
+
 def test_seaway_run_wave_moment_matches_the_mpm_slope_spectrum() -> None:
     """k_wave std = rho g Vol GM_t sin(chi) sqrt(sum S_slope(w_i) dw) (eqs 3.12-3.16), numpy reference."""
     from marine.naval import load_parameters, seaway_run

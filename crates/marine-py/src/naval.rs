@@ -538,6 +538,9 @@ impl PyNavalVessel {
         #[pyo3(from_py_with = crate::convert::arg::n_fins)] n_fins: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0: nv::Vector8 = svec("x0", &x0)?;
+        // the core's caps, before the input buffers below are allocated
+        marine_core::caps::count("n_steps", n_steps, marine_core::caps::MAX_STEPS as usize).py()?;
+        marine_core::caps::elements("n_steps", n_steps.saturating_add(1), 8).py()?;
         let tau_v = match tau {
             None => vec![0.0; 4 * n_steps],
             Some(t) => {
@@ -778,6 +781,9 @@ impl PyReducedModel {
         #[pyo3(from_py_with = crate::convert::arg::w_h)] w_h: Option<PyReadonlyArray2<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0: Vector5<f64> = svec("x0", &x0)?;
+        // the core's caps, before the input buffers below are allocated
+        marine_core::caps::count("n_steps", n_steps, marine_core::caps::MAX_STEPS as usize).py()?;
+        marine_core::caps::elements("n_steps", n_steps.saturating_add(1), 8).py()?;
         let take = |name: &str, a: Option<PyReadonlyArray2<'py, f64>>| -> PyResult<Vec<f64>> {
             match a {
                 None => Ok(vec![0.0; 2 * n_steps]),
