@@ -252,3 +252,142 @@ def test_scenario_errors_name_the_key() -> None:
     del d["vessel"]["wind_areas"]
     with pytest.raises(ConfigError, match="wind_areas"):
         validate_scenario(d)
+
+
+# --- motion RAOs of a WAMIT .4 file (``[wave_loads] motion_rao_source = "file"``) ---------------
+#
+# Independent source: Capytaine's own RAO solve ``capytaine.post_pro.rao`` of the bundled barge's
+# dataset ((-w^2 (M + A) - i w B + C) x = F, its exp(-i w t) convention, z up), written as a WAMIT
+# ``.4`` with Capytaine's own WAMIT line formatter (conjugates to exp(+i w t); PER, BETA towards in
+# degrees, MOD, PHA, RE, IM; Capytaine 3.0's ``export_to_wamit`` writes no ``.4``). The formatter
+# prints RE and IM as ``%12.6e`` (7 significant digits: each within 5e-7 of its own magnitude) and PER
+# as ``%12.6e`` (the file's frequency nodes within 5e-7 relative of the data's).
+
+RAO_DIGITS = 5e-7
+
+
+def _capytaine_rao_file(path: Path, ulen: float) -> None:
+    """The ``.4`` of Capytaine's RAO of the bundled barge, non-dimensionalised with ``ulen``."""
+    pytest.importorskip("capytaine")
+    import xarray as xr
+    from capytaine.io.wamit import _format_excitation_line
+    from capytaine.io.xarray import merge_complex_values
+    from capytaine.post_pro.rao import rao
+
+    with xr.open_dataset(BARGE) as src:
+        ds = merge_complex_values(src.load())
+    ds = ds.sel(omega=ds.omega.values[np.isfinite(ds.omega.values) & (ds.omega.values > 0)])
+    dofs = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
+    x = rao(ds).transpose("omega", "wave_direction", "radiating_dof").sel(radiating_dof=dofs)
+    lines = []
+    for a, w in enumerate(ds.omega.values):
+        for b, beta in enumerate(ds.wave_direction.values):
+            for i in range(6):
+                xi = complex(x.values[a, b, i]) * ulen ** (1 if i >= 3 else 0)
+                lines.append(_format_excitation_line(2 * np.pi / w, float(np.degrees(beta)), i + 1, xi))
+    path.write_text("".join(lines))
+
+
+def test_wamit_rao_file_of_capytaine_equals_the_solved_rao(tmp_path: Path) -> None:
+    from marine.hydro.wamit import read_wamit_rao
+
+    ulen = 20.0  # ULEN = the barge's length: rotations are scaled by 1 / L on reading
+    _capytaine_rao_file(tmp_path / "b.4", ulen)
+    w_f, th_f, x_f = read_wamit_rao(tmp_path / "b.4", ulen=ulen)
+    data = read_capytaine(BARGE, symmetry_tol=SYM)
+    w, th = np.asarray(data.omega), np.asarray(data.heading)
+    np.testing.assert_allclose(w_f, w, rtol=RAO_DIGITS)  # PER printed to 7 digits
+    rr, ri = data.motion_rao()
+    want = np.asarray(rr) + 1j * np.asarray(ri)
+    # the file's headings ("from", sorted) against the data's: BETA printed to 1e-6 deg
+    idx = [int(np.argmin(np.abs(np.angle(np.exp(1j * (th_f - h)))))) for h in th]
+    np.testing.assert_allclose(th_f[idx], th, atol=1e-7)
+    got = x_f[:, idx, :]
+    # each printed part within 5e-7 of itself; 1e-9 of the DOF's largest value for the two solves
+    scale = np.abs(want).max(axis=(0, 1))
+    bound = RAO_DIGITS * (np.abs(want.real) + np.abs(want.imag)) + 1e-9 * scale
+    assert np.all(np.abs(got - want) <= bound), np.max(np.abs(got - want) / bound)
+    # sign and phase: a free-floating body follows long waves, heave -> 1 up (z down: -1) with zero
+    # phase, within the inertia and draught terms w^2 (M33 + A33) / C33 + k T of the lowest frequency
+    w0 = w[0]
+    m33 = float(data.m_rb[2, 2] + np.asarray(data.added_mass)[0, 2, 2])
+    long_wave = w0**2 * m33 / data.hydrostatic[2, 2] + w0**2 / data.g * 2.0
+    raw = [r.split() for r in (tmp_path / "b.4").read_text().splitlines()]
+    heave0 = [r for r in raw if int(r[2]) == 3 and abs(float(r[0]) - 2 * np.pi / w0) < 1e-5 * 2 * np.pi / w0]
+    assert len(heave0) == len(th)
+    for r in heave0:
+        assert abs(float(r[3]) - 1.0) < long_wave and abs(math.radians(float(r[4]))) < long_wave, r
+    np.testing.assert_allclose(got[0, :, 2], -1.0, atol=long_wave)
+    assert long_wave < 0.01
+
+
+def _kind_with_rao_file(tmp_path: Path, source: str) -> dict[str, Any]:
+    """The barge as a WAMIT stem with the ``.4`` of Capytaine's RAO; one regular component from a
+    database heading at a database frequency; no damping, mooring, wind, current or drift (the
+    ``.4`` holds the free-floating RAOs)."""
+    data = read_capytaine(BARGE, symmetry_tol=SYM)
+    stem = tmp_path / "barge"
+    write_wamit(data, stem)
+    _capytaine_rao_file(tmp_path / "barge.4", 1.0)
+    w = float(np.asarray(data.omega)[8])
+    d = _scenario()
+    d["vessel"] = {"hydro": str(stem), "symmetry_tol": SYM, **_mass_keys()}
+    d["wind"] = {"speed": 0.0}
+    d["current"] = {"speed": 0.0}
+    h = 2.0**-10  # one component at the band's midpoint: w
+    d["wave"] = {"spectrum": "jonswap", "hs": 0.002, "tp": 2 * math.pi / w, "n_components": 1,
+                 "omega_min": w - h, "omega_max": w + h, "discretisation": "equal_energy",
+                 "direction_deg": math.degrees(float(np.asarray(data.heading)[2]))}  # fmt: skip
+    d["wave_loads"] = {"drift": "none", "response": "motion_rao", "motion_rao_source": source}
+    d["run"] = {"duration": 300.0, "dt": 0.05, "seed": 3, "decimate": 2}
+    return d
+
+
+def test_motion_rao_path_from_the_file_equals_the_solved_path(tmp_path: Path) -> None:
+    from marine.hydro.wamit import read_wamit_rao
+
+    data = read_capytaine(BARGE, symmetry_tol=SYM)
+    out = {}
+    for source in ("solved", "file"):
+        d = _kind_with_rao_file(tmp_path, source)
+        if source == "solved":
+            # the WAMIT stem's mass properties are the dataset's (so both solve the same system)
+            b = build(validate_scenario(d), None, None)
+            np.testing.assert_allclose(b.data.m_rb, data.m_rb, rtol=1e-12, atol=1e-6)
+        res = run_scenario(str(_write(d, tmp_path / f"{source}.toml")), tmp_path / source)
+        out[source] = pq.read_table(tmp_path / source / "timeseries.parquet").to_pandas()
+        if source == "file":
+            assert "barge.4" in (tmp_path / source / "summary.md").read_text()
+        assert np.isfinite(list(res.summary.values())).all()
+    field = build(validate_scenario(d), None, None).field
+    assert field is not None
+    a, wk = float(field.amplitude[0]), float(field.omega[0])
+    w = np.asarray(data.omega)
+    k = 8
+    assert abs(wk - w[k]) < 1e-14
+    # the file's node k sits within 5e-7 relative of w_k: its interpolation mixes in the neighbour
+    # with the weight |w_k - w_file,k| / (spacing); plus the printed digits of the node itself
+    w_f, _, x_f = read_wamit_rao(tmp_path / "barge.4")
+    rr, ri = data.motion_rao()
+    x = np.asarray(rr)[:, 2, :] + 1j * np.asarray(ri)[:, 2, :]
+    mix = abs(wk - w_f[k]) / min(w_f[k + 1] - w_f[k], w_f[k] - w_f[k - 1])
+    per_dof = RAO_DIGITS * (np.abs(x[k].real) + np.abs(x[k].imag)) + mix * np.maximum(
+        np.abs(x[k + 1] - x[k]), np.abs(x[k - 1] - x[k])
+    )
+    scale = np.abs(x[k])
+    assert np.allclose(np.asarray(x_f)[k, :, :].shape, (len(data.heading), 6))
+    for dof, c in enumerate(["x", "y", "z", "phi", "theta", "psi"]):
+        got, want = out["file"][c].to_numpy(), out["solved"][c].to_numpy()
+        assert np.abs(want).max() > 0.5 * a * scale[dof] or scale[dof] < 1e-6 * scale.max()
+        tol = a * (per_dof[dof] + 1e-9 * scale.max())
+        np.testing.assert_allclose(got, want, rtol=0, atol=tol, err_msg=c)
+
+
+def test_motion_rao_file_without_a_4_file_names_the_field(tmp_path: Path) -> None:
+    d = _scenario()
+    d["wave_loads"] = {"response": "motion_rao", "motion_rao_source": "file"}
+    with pytest.raises(ConfigError, match=r"wave_loads\.motion_rao_source.*\.4"):
+        build(validate_scenario(d), None, None)
+    d["wave_loads"] = {"response": "force", "motion_rao_source": "file"}
+    with pytest.raises(ConfigError, match=r"motion_rao_source"):
+        validate_scenario(d)

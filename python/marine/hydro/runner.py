@@ -15,9 +15,12 @@ response path), ``[wind]`` (mean wind, Blendermann coefficients on ``[vessel] wi
 
 The wave-frequency response (``[wave_loads] response``): ``"force"`` integrates the first-order
 wave loads of the force RAOs in Cummins' equation; ``"motion_rao"`` integrates the low-frequency
-model (drift, wind, current, mooring) and adds the first-order motions of the motion RAOs solved
-from the data (superposition; the velocities are the low-frequency ones). Decisions and numbers:
-docs/decisions/hydro.md ("Kind hydro").
+model (drift, wind, current, mooring) and adds the first-order motions of the motion RAOs
+(superposition; the velocities are the low-frequency ones): solved from the data with ``[vessel]
+damping`` and ``mooring`` (``[wave_loads] motion_rao_source = "solved"``, the default), or read from
+the WAMIT ``.4`` file next to the ``[vessel] hydro`` stem (``"file"``, :func:`motion_rao_table`; the
+file's RAOs are used as printed: ``[vessel] damping`` and ``mooring`` do not enter them). Decisions and
+numbers: docs/decisions/hydro.md ("Kind hydro").
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from pydantic import Field, model_validator
 
 from marine import _core, waves
 from marine.config import MAX_POSITION, ConfigModel, CurrentSection, RunSection, WaveSection, WindSection, validate
-from marine.errors import NumericalError
+from marine.errors import ConfigError, NumericalError
 from marine.hydro.core import F64
 from marine.metrics import declare, pick
 from marine.results import RunResult
@@ -45,6 +48,7 @@ __all__ = [
     "build",
     "check",
     "frequency_domain_drift",
+    "motion_rao_table",
     "run",
     "validate_scenario",
 ]
@@ -153,6 +157,10 @@ class WaveLoadsSection(ConfigModel):
     outside: Literal["error", "zero"] = Field(
         "error", description="wave components outside the database's frequencies: an error, or left out"
     )
+    motion_rao_source: Literal["solved", "file"] = Field(
+        "solved",
+        description="motion RAOs of response = 'motion_rao': solved from the data, or the WAMIT .4 file of the stem",
+    )
 
 
 class HydroScenario(ConfigModel):
@@ -177,6 +185,11 @@ class HydroScenario(ConfigModel):
                 raise ValueError(f"wind.coefficients = 'blendermann' for kind 'hydro' (got {self.wind.coefficients!r})")
             if self.wind.gust_spectrum != "none":
                 raise ValueError(f"wind.gust_spectrum = 'none' for kind 'hydro' (got {self.wind.gust_spectrum!r})")
+        if self.wave_loads.motion_rao_source == "file" and self.wave_loads.response != "motion_rao":
+            raise ValueError(
+                "wave_loads.motion_rao_source = 'file' is used by response = 'motion_rao' "
+                f"(got response = {self.wave_loads.response!r})"
+            )
         n_dir = 1 if self.wave.spreading is None else self.wave.spreading.n_directions
         n_comp = 0 if self.wave.spectrum == "none" else self.wave.n_components * n_dir
         if n_comp > 10_000:
@@ -197,6 +210,56 @@ def _wind_model(v: HydroVesselSection) -> _core.WindLoadModel:
     params = _core.blendermann_params(v.wind_ship_type)
     a_f, a_l, l_oa, s_h, s_l = v.wind_areas
     return _core.WindLoadModel.blendermann(params, a_f, a_l, l_oa, s_h, s_l)
+
+
+#: Extensions of a WAMIT stem's files (``[vessel] hydro`` may name the stem or one of them).
+_WAMIT_FILES = (".1", ".3", ".hst", ".4")
+
+
+def motion_rao_table(hydro: Path) -> tuple[_core.RaoTable, Path]:
+    """The motion RAOs of the WAMIT ``.4`` file of the stem ``hydro`` as a :class:`marine._core.RaoTable`
+    for :func:`marine._core.first_order_series`, and the file's path.
+
+    Parameters
+    ----------
+    hydro : Path
+        The resolved ``[vessel] hydro``: a WAMIT stem, or one of its ``.1``/``.3``/``.hst``/``.4`` files.
+
+    Returns
+    -------
+    tuple
+        ``(table, path)``: the table holds :func:`marine.hydro.wamit.read_wamit_rao`'s RAOs (time
+        factor ``exp(+i w t)``, z down, per m amplitude, ``ULEN = 1`` as the database), its headings the
+        encounter angle ``chi = theta - pi`` of :class:`marine._core.RaoTable` (``theta`` "from"), real
+        and imaginary parts interpolated linearly in frequency and in heading (periodic), as the
+        database's tables; a frequency outside the file's range is refused or left out by
+        ``[wave_loads] outside``.
+
+    Raises
+    ------
+    marine.ConfigError
+        Naming ``wave_loads.motion_rao_source`` when there is no ``.4`` file (a Capytaine ``.nc``
+        has none), and ``vessel.hydro`` for a malformed one.
+    """
+    from marine.hydro.wamit import read_wamit_rao
+
+    stem = hydro.with_suffix("") if hydro.suffix in _WAMIT_FILES else hydro
+    path = Path(f"{stem}.4")
+    if hydro.suffix == ".nc" or not path.is_file():
+        raise ConfigError(
+            "wave_loads.motion_rao_source: expected a WAMIT stem with a .4 motion-RAO file for 'file', "
+            f"got vessel.hydro {str(hydro)!r} (no {str(path)!r}); use 'solved'"
+        )
+    try:
+        omega, theta, rao = read_wamit_rao(path)
+    except ConfigError as e:
+        raise ConfigError(f"vessel.hydro {str(path)!r}: {e}") from None
+    chi = np.mod(theta - math.pi, 2 * math.pi)
+    chi[chi >= 2 * math.pi] = 0.0
+    order = np.argsort(chi, kind="stable")
+    rao = rao[:, order, :]
+    table = _core.RaoTable(omega, chi[order], np.abs(rao), np.angle(rao), interpolation="real_imaginary")
+    return table, path
 
 
 class _Built:
@@ -239,6 +302,10 @@ class _Built:
         e = np.asarray(v.eta0, dtype=np.float64)
         self.eta0 = np.concatenate([e[:3], np.radians(e[3:])])
         self.seed = seed
+        self.rao_file: Path | None = None
+        self.rao_table: _core.RaoTable | None = None
+        if sc.wave_loads.response == "motion_rao" and sc.wave_loads.motion_rao_source == "file":
+            self.rao_table, self.rao_file = motion_rao_table(hydro_path(v.hydro, source))
         if self.field is not None and self.data.drift is None and sc.wave_loads.drift != "none":
             self.drift_note = "the database has no mean-drift coefficients: the second-order load is **zero**"
         else:
@@ -246,6 +313,19 @@ class _Built:
         if self.field is not None:
             # components outside the data: fail here (validate) rather than after the fit
             self.loads(np.array([0.0]), sc, part="second")
+            if self.rao_table is not None:
+                self.file_motions(1.0, 1, sc)
+
+    def file_motions(self, dt: float, n: int, sc: HydroScenario) -> F64:
+        """First-order motions (n, 6) at ``t = m dt`` by superposition of the ``.4`` file's motion
+        RAOs (``first_order_series``, exact sin/cos per sample)."""
+        assert self.field is not None and self.rao_table is not None
+        return np.asarray(
+            _core.first_order_series(
+                self.rao_table, self.field, float(self.eta0[5]), 1.0, dt, n, x0=float(self.eta0[0]),
+                y0=float(self.eta0[1]), outside=sc.wave_loads.outside, recurrence=False,
+            )
+        )  # fmt: skip
 
     def loads(self, t: F64, sc: HydroScenario, part: str, slow: bool | None = None) -> F64:
         """Wave loads (n, 6) of the scenario's sea at times ``t`` (zeros without a sea)."""
@@ -333,12 +413,16 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
     nu = np.asarray(traj["nu"])
     if motion:
         assert b.field is not None
-        eta += np.asarray(
-            b.vessel.wave_motions(
-                b.field, t, x0=float(b.eta0[0]), y0=float(b.eta0[1]), psi0=float(b.eta0[5]),
-                outside=sc.wave_loads.outside,
-            )
-        )  # fmt: skip
+        if b.rao_table is None:
+            eta += np.asarray(
+                b.vessel.wave_motions(
+                    b.field, t, x0=float(b.eta0[0]), y0=float(b.eta0[1]), psi0=float(b.eta0[5]),
+                    outside=sc.wave_loads.outside,
+                )
+            )  # fmt: skip
+        else:
+            # the output samples are t = m dt decimate (the file's RAOs need the uniform grid)
+            eta += b.file_motions(dt * dec, len(t), sc)
     drift = b.loads(t, sc, "second")
     bad = ~np.isfinite(eta).all(axis=1)
     if bad.any():
@@ -416,7 +500,13 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
         f"Scenario `{source}`, seed {b.seed}, imported vessel `{sc.vessel.hydro}` in 6 DOF (Cummins, "
         f"{b.memory.n_states} fluid-memory states, fit pairs "
         + ", ".join(f"{names[i]}-{names[j]} order {o} error {e:.3g}" for i, j, o, e in b.memory.pairs)
-        + f"), RK4 at dt = {dt} s for {sc.run.duration} s; wave response `{sc.wave_loads.response}`, drift "
+        + f"), RK4 at dt = {dt} s for {sc.run.duration} s; wave response `{sc.wave_loads.response}`"
+        + (
+            f" (motion RAOs of `{b.rao_file.name}` as printed: [vessel] damping and mooring not in them)"
+            if b.rao_file is not None
+            else ""
+        )
+        + ", drift "
         f"`{sc.wave_loads.drift}`" + (f", {len(b.field)} components" if b.field is not None else ", no sea") + ".",
         "",
     ]
