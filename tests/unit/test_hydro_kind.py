@@ -391,3 +391,38 @@ def test_motion_rao_file_without_a_4_file_names_the_field(tmp_path: Path) -> Non
     d["wave_loads"] = {"response": "force", "motion_rao_source": "file"}
     with pytest.raises(ConfigError, match=r"motion_rao_source"):
         validate_scenario(d)
+
+
+def test_motion_rao_file_outside_its_frequencies_is_refused_or_left_out(tmp_path: Path) -> None:
+    d = _kind_with_rao_file(tmp_path, "file")
+    # keep the .4 rows of periods above 2 pi / 0.85 s: the component at 0.9 rad/s is outside the file
+    path = tmp_path / "barge.4"
+    rows = [r for r in path.read_text().splitlines() if float(r.split()[0]) > 2 * math.pi / 0.85]
+    path.write_text("\n".join(rows) + "\n")
+    with pytest.raises(
+        ConfigError, match=r"wave_loads\.motion_rao_source = 'file'.*omega\[0\].*RAO table.*got 0\.(9|8999)"
+    ):
+        build(validate_scenario(d), None, None)
+    d["wave_loads"]["outside"] = "zero"
+    d["run"]["duration"] = 20.0
+    run_scenario(str(_write(d, tmp_path / "zero.toml")), tmp_path / "zero")
+    z = pq.read_table(tmp_path / "zero" / "timeseries.parquet").column("z").to_numpy()
+    assert np.all(z == 0.0)  # no first-order motion and no low-frequency load
+
+
+def test_wamit_rao_file_rows_are_checked(tmp_path: Path) -> None:
+    from marine.hydro.wamit import read_wamit_rao
+
+    _capytaine_rao_file(tmp_path / "b.4", 1.0)
+    rows = (tmp_path / "b.4").read_text().splitlines()
+    # WAMIT's zero- and infinite-frequency rows (PER -1, 0) are dropped, not divided by
+    extra = [f"{per} 0.0 {i} 1.0 0.0 1.0 0.0" for per in (-1.0, 0.0) for i in range(1, 7)]
+    (tmp_path / "c.4").write_text("\n".join(extra + rows) + "\n")
+    w_b, _, x_b = read_wamit_rao(tmp_path / "b.4")
+    w_c, _, x_c = read_wamit_rao(tmp_path / "c.4")
+    np.testing.assert_array_equal(w_c, w_b)
+    np.testing.assert_array_equal(x_c, x_b)
+    # a missing mode is named, not read as zero
+    (tmp_path / "d.4").write_text("\n".join(r for r in rows if r.split()[2] != "4") + "\n")
+    with pytest.raises(ConfigError, match=r"wamit\.d\.4: expected all 6 modes.*missing modes \[4\]"):
+        read_wamit_rao(tmp_path / "d.4")

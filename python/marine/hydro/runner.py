@@ -314,7 +314,10 @@ class _Built:
             # components outside the data: fail here (validate) rather than after the fit
             self.loads(np.array([0.0]), sc, part="second")
             if self.rao_table is not None:
-                self.file_motions(1.0, 1, sc)
+                try:
+                    self.file_motions(1.0, 1, sc)
+                except ConfigError as e:
+                    raise ConfigError(f"wave_loads.motion_rao_source = 'file' ({self.rao_file}): {e}") from None
 
     def file_motions(self, dt: float, n: int, sc: HydroScenario) -> F64:
         """First-order motions (n, 6) at ``t = m dt`` by superposition of the ``.4`` file's motion

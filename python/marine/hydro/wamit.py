@@ -192,19 +192,37 @@ def read_wamit(
 
 def read_wamit_rao(path: str | Path, *, ulen: float = 1.0, period_column: str = "period") -> tuple[F64, F64, C128]:
     """Motion RAO of a WAMIT ``.4`` file: (omega ascending, heading "from", RAO (n_omega, n_heading, 6)),
-    dimensional per m amplitude (rad/m for rotations), project axes."""
-    rows = _table(Path(path), 7)
+    dimensional per m amplitude (rad/m for rotations), project axes. Rows of the zero and infinite
+    frequency (``PER`` -1 and 0) are dropped; every frequency and heading needs all 6 modes."""
+    if period_column not in ("period", "omega"):
+        raise ConfigError(f"wamit.period_column: expected 'period' or 'omega', got {period_column!r}")
+    if not (np.isfinite(ulen) and ulen > 0):
+        raise ConfigError(f"wamit.ulen: expected a finite number > 0, got {ulen}")
+    name = Path(path).name
+    rows = [r for r in _table(Path(path), 7) if r[0] > 0.0]
+    if not rows:
+        raise ConfigError(f"wamit.{name}: expected rows at finite frequencies (PER > 0), got none")
     ws = sorted({_key(_omega(r[0], period_column)) for r in rows})
     betas = sorted({round(r[1], 9) for r in rows})
     check_sizes("wamit", len(ws), len(betas))
     out: C128 = np.zeros((len(ws), len(betas), 6), dtype=np.complex128)
+    seen = np.zeros((len(ws), len(betas), 6), dtype=bool)
     wi = {q: a for a, q in enumerate(ws)}
     bi = {b: k for k, b in enumerate(betas)}
-    for r in rows:
+    for n, r in enumerate(rows, start=1):
         i = int(r[2]) - 1
         if not 0 <= i < 6:
-            raise ConfigError(f"wamit.{Path(path).name}: expected mode I in 1..6, got {r[2]:g}")
-        out[wi[_key(_omega(r[0], period_column))], bi[round(r[1], 9)], i] = (r[5] + 1j * r[6]) / ulen ** int(ROT[i])
+            raise ConfigError(f"wamit.{name}: expected mode I in 1..6, got {r[2]:g} (row {n})")
+        a, b = wi[_key(_omega(r[0], period_column))], bi[round(r[1], 9)]
+        out[a, b, i] = (r[5] + 1j * r[6]) / ulen ** int(ROT[i])
+        seen[a, b, i] = True
+    if not seen.all():
+        a, b = (int(x) for x in np.argwhere(~seen.all(axis=2))[0])
+        missing = [int(m) + 1 for m in np.flatnonzero(~seen[a, b])]
+        raise ConfigError(
+            f"wamit.{name}: expected all 6 modes at omega {ws[a]:.6g} rad/s, heading {betas[b]:g} deg; "
+            f"missing modes {missing}"
+        )
     theta = from_source_heading(np.radians(np.array(betas)))
     order = np.argsort(theta, kind="stable")
     return np.array(ws), theta[order], (out * SIGN)[:, order, :]
