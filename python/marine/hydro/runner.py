@@ -269,6 +269,11 @@ class _Built:
         from marine.hydro.vessel import hydro_path, load_hydro, mass_matrix
 
         v = sc.vessel
+        # the .4 file first: a missing one fails before the database is loaded and fitted
+        self.rao_file: Path | None = None
+        self.rao_table: _core.RaoTable | None = None
+        if sc.wave_loads.response == "motion_rao" and sc.wave_loads.motion_rao_source == "file":
+            self.rao_table, self.rao_file = motion_rao_table(hydro_path(v.hydro, source))
         self.data = load_hydro(
             hydro_path(v.hydro, source),
             m_rb=mass_matrix(v.mass, v.cog, v.radii_of_gyration),
@@ -302,10 +307,6 @@ class _Built:
         e = np.asarray(v.eta0, dtype=np.float64)
         self.eta0 = np.concatenate([e[:3], np.radians(e[3:])])
         self.seed = seed
-        self.rao_file: Path | None = None
-        self.rao_table: _core.RaoTable | None = None
-        if sc.wave_loads.response == "motion_rao" and sc.wave_loads.motion_rao_source == "file":
-            self.rao_table, self.rao_file = motion_rao_table(hydro_path(v.hydro, source))
         if self.field is not None and self.data.drift is None and sc.wave_loads.drift != "none":
             self.drift_note = "the database has no mean-drift coefficients: the second-order load is **zero**"
         else:
