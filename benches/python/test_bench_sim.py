@@ -153,7 +153,7 @@ def _numpy_closed_loop(n_steps: int) -> np.ndarray:
         rt = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
         e = rt @ (-x[:3])
         integ += e * h
-        tau_c = kp * e + ki * integ - kd * x[3:]
+        tau_c = kp @ e + ki @ integ - kd @ x[3:]  # Pid.kp/ki/kd are (3, 3) gain matrices
         f_cmd = pinv @ tau_c
         tau = t_mat @ f
         x = _numpy_rk4_batch(x[None, :], tau[None, :], h)[0]
