@@ -372,6 +372,15 @@ def per_dof(name: str, value: Any, n: int = 3) -> Any:
     return np.ascontiguousarray(np.broadcast_to(a, (n,)))
 
 
+def check_wind_areas(areas: list[float] | None) -> None:
+    """``[vessel] wind_areas`` ``[A_F, A_L, L_oa, s_H, s_L]`` of every vessel section (ValueError if not
+    A_F, A_L, L_oa > 0, s_H >= 0 and s_L in [-L_oa, L_oa]); None passes (the model's default)."""
+    if areas is not None:
+        a_f, a_l, l_oa, s_h, s_l = areas
+        if not (a_f > 0 and a_l > 0 and l_oa > 0 and s_h >= 0 and -l_oa <= s_l <= l_oa):
+            raise ValueError(f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {areas})")
+
+
 def check_steps(duration: float, dt: float, decimate: int, where: str) -> None:
     """Refuse a time grid above :data:`MAX_STEPS` steps or :data:`MAX_RECORDED` recorded samples."""
     steps = duration / dt

@@ -69,6 +69,7 @@ from marine.config import (
     RunSection,
     SystemSection,
     WindSection,
+    check_wind_areas,
     pair,
     validate,
 )
@@ -141,12 +142,7 @@ class VesselSection(ConfigModel):
 
     @model_validator(mode="after")
     def _areas(self) -> VesselSection:
-        if self.wind_areas is not None:
-            a_f, a_l, l_oa, s_h, s_l = self.wind_areas
-            if not (a_f > 0 and a_l > 0 and l_oa > 0 and s_h >= 0 and -l_oa <= s_l <= l_oa):
-                raise ValueError(
-                    f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {self.wind_areas})"
-                )
+        check_wind_areas(self.wind_areas)
         if self.surge_blend is not None and (self.model != "osv" or self.hydro is not None):
             raise ValueError(f"surge_blend only with model = 'osv' (got model {self.model!r}, hydro {self.hydro!r})")
         if self.hydro is None:

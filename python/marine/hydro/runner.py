@@ -33,7 +33,16 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from marine import _core, waves
-from marine.config import MAX_POSITION, ConfigModel, CurrentSection, RunSection, WaveSection, WindSection, validate
+from marine.config import (
+    MAX_POSITION,
+    ConfigModel,
+    CurrentSection,
+    RunSection,
+    WaveSection,
+    WindSection,
+    check_wind_areas,
+    validate,
+)
 from marine.errors import ConfigError, NumericalError
 from marine.hydro.core import F64
 from marine.metrics import declare, pick
@@ -124,12 +133,7 @@ class HydroVesselSection(ConfigModel):
 
     @model_validator(mode="after")
     def _areas(self) -> HydroVesselSection:
-        if self.wind_areas is not None:
-            a_f, a_l, l_oa, s_h, s_l = self.wind_areas
-            if not (a_f > 0 and a_l > 0 and l_oa > 0 and s_h >= 0 and -l_oa <= s_l <= l_oa):
-                raise ValueError(
-                    f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {self.wind_areas})"
-                )
+        check_wind_areas(self.wind_areas)
         if any(abs(a) >= 80.0 for a in self.eta0[3:5]):
             raise ValueError(f"eta0 roll and pitch within +-80 deg (got {self.eta0[3:5]})")
         return self
