@@ -302,7 +302,12 @@ def campaign(
         ``window``, ``confirm`` (samples), ``law`` ("dtvsc" or "pid"), ``n_calibration``,
         ``velocity_noise`` (m/s, m/s, rad/s), ``k_p`` (1/s), ``pid_w_n`` (rad/s), ``track_time`` (s);
         ``leu_reading`` ("normalised", default, or "sign": how Table 4.4's Leu1/Leu2 rows are read
-        from the yaw Luenberger residual, docs/decisions/fdi.md).
+        from the yaw Luenberger residual, docs/decisions/fdi.md); ``sea`` (a dict: ``w0`` rad/s,
+        ``wf_damping``, ``wf_std`` m, m, rad, ``bias_mean`` and ``bias_std`` N, N, N m,
+        ``bias_time_constant`` s, ``current_speed`` m/s, ``current_direction`` rad) and ``ekf`` (a
+        dict: ``wf_damping``, ``q_b`` and ``q_nu`` N^2/s, N^2/s, N^2 m^2/s, ``r_pos`` m,
+        ``r_heading`` rad, ``p0_pose``, ``p0_bias_std`` N, N, N m); a key left out takes the
+        core's default (``_core.fdi_campaign_defaults()``).
     threads : int, optional
         Rayon threads (default ``MARINE_THREADS`` or 2).
     design : dict, optional

@@ -21,6 +21,16 @@ defaults live there, once). Sections (unknown keys are errors)::
     [system]    marine.config.SystemSection: law = "dtvsc" | "pid" (the campaign's estimator is
                 the EKF and its allocation the reconfiguration bank, allocation = "reconfig")
     [tuning]    k_p (1/s), pid_w_n (rad/s), track_time (s)
+    [sea]       w0 (rad/s), wf_damping, wf_std (m, m, rad): the WF motion of eq (4.4) on the
+                measurements; bias_mean (N, N, N m), bias_std (N, N, N m), bias_time_constant (s):
+                the NED bias of eq (4.3); current_speed (m/s), current_direction (rad, towards)
+    [ekf]       wf_damping, q_b, q_nu (N^2/s, N^2/s, N^2 m^2/s), r_pos (m), r_heading (rad),
+                p0_pose, p0_bias_std (N, N, N m): the wave-filtering EKF (its WF model takes the
+                sea's w0 and wf_std)
+
+The ``[sea]`` and ``[ekf]`` defaults are the core's (``SeaState::moderate``,
+``EkfTuning::default``, read once at import through ``_core.fdi_campaign_defaults``), so the
+models below show the values a file that leaves a key out runs with.
 """
 
 from __future__ import annotations
@@ -34,7 +44,7 @@ import numpy as np
 import pandas as pd
 from pydantic import BeforeValidator, Field, model_validator
 
-from marine import fdi
+from marine import _core, fdi
 from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, validate
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
@@ -44,9 +54,14 @@ __all__ = ["METRICS", "FdiCampaignScenario", "campaign_spec", "check", "run", "r
 #: Thrusters of the campaign's vessel (Table 4.1).
 N_THRUSTERS = 6
 
+
+def _tuple(v: Any) -> Any:
+    return tuple(v) if isinstance(v, list) else v
+
+
 _Std = Annotated[float, Field(gt=0, le=10)]
 #: Three noise stds (a TOML array becomes a tuple).
-_Stds = Annotated[tuple[_Std, _Std, _Std], BeforeValidator(lambda v: tuple(v) if isinstance(v, list) else v)]
+_Stds = Annotated[tuple[_Std, _Std, _Std], BeforeValidator(_tuple)]
 
 #: Metrics of one campaign, for ``marine run`` and ``marine sweep`` alike (:func:`metrics`).
 METRICS = declare(
@@ -112,6 +127,56 @@ class TuningSection(ConfigModel):
     track_time: float | None = Field(None, gt=0, le=1e4, description="set-point tracking time, s")
 
 
+#: The core's defaults of ``[sea]`` and ``[ekf]`` (stated once, in ``studies::fdi_campaign``).
+_DEFAULTS: dict[str, dict[str, Any]] = _core.fdi_campaign_defaults()
+
+
+def _default(section: str, key: str) -> Any:
+    v = _DEFAULTS[section][key]
+    return tuple(v) if isinstance(v, list) else v
+
+
+_WfStd = Annotated[float, Field(ge=0, le=10)]
+_Force = Annotated[float, Field(ge=-1e9, le=1e9)]
+_ForceStd = Annotated[float, Field(ge=0, le=1e9)]
+_PositiveForceStd = Annotated[float, Field(gt=0, le=1e9)]
+_Density = Annotated[float, Field(ge=0, le=1e16)]
+_WfStds = Annotated[tuple[_WfStd, _WfStd, _WfStd], BeforeValidator(_tuple)]
+_Forces = Annotated[tuple[_Force, _Force, _Force], BeforeValidator(_tuple)]
+_ForceStds = Annotated[tuple[_ForceStd, _ForceStd, _ForceStd], BeforeValidator(_tuple)]
+_PositiveForceStds = Annotated[tuple[_PositiveForceStd, _PositiveForceStd, _PositiveForceStd], BeforeValidator(_tuple)]
+_Densities = Annotated[tuple[_Density, _Density, _Density], BeforeValidator(_tuple)]
+
+
+class SeaSection(ConfigModel):
+    """``[sea]``: the campaign's environment (WF motion, NED bias, current)."""
+
+    w0: float = Field(_default("sea", "w0"), gt=0, le=10, description="WF peak frequency of eq (4.4), rad/s")
+    wf_damping: float = Field(_default("sea", "wf_damping"), gt=0, le=1, description="WF relative damping")
+    wf_std: _WfStds = Field(_default("sea", "wf_std"), description="stationary WF std, m, m, rad")
+    bias_mean: _Forces = Field(_default("sea", "bias_mean"), description="mean NED bias b0, N, N, N m")
+    bias_std: _ForceStds = Field(_default("sea", "bias_std"), description="std of the bias variation, N, N, N m")
+    bias_time_constant: float = Field(
+        _default("sea", "bias_time_constant"), gt=0, le=1e6, description="bias variation time constant, s"
+    )
+    current_speed: float = Field(_default("sea", "current_speed"), ge=0, le=5, description="current speed, m/s")
+    current_direction: float = Field(
+        _default("sea", "current_direction"), ge=-2 * math.pi, le=2 * math.pi, description="current towards, rad"
+    )
+
+
+class EkfSection(ConfigModel):
+    """``[ekf]``: the campaign's wave-filtering EKF (WF model: the sea's ``w0`` and ``wf_std``)."""
+
+    wf_damping: float = Field(_default("ekf", "wf_damping"), gt=0, le=1, description="EKF WF relative damping")
+    q_b: _Densities = Field(_default("ekf", "q_b"), description="bias spectral densities, N^2/s, N^2/s, N^2 m^2/s")
+    q_nu: _Densities = Field(_default("ekf", "q_nu"), description="velocity process noise, N^2/s, N^2/s, N^2 m^2/s")
+    r_pos: float = Field(_default("ekf", "r_pos"), gt=0, le=100, description="position measurement std, m")
+    r_heading: float = Field(_default("ekf", "r_heading"), gt=0, le=1, description="heading measurement std, rad")
+    p0_pose: float = Field(_default("ekf", "p0_pose"), gt=0, le=1e6, description="initial pose/velocity/WF variance")
+    p0_bias_std: _PositiveForceStds = Field(_default("ekf", "p0_bias_std"), description="initial bias std, N, N, N m")
+
+
 class FdiCampaignScenario(ConfigModel):
     """A whole ``kind = "fdi_campaign"`` scenario file."""
 
@@ -123,6 +188,8 @@ class FdiCampaignScenario(ConfigModel):
     fdi: FdiSection = Field(default_factory=lambda: FdiSection())
     system: SystemSection = Field(default_factory=lambda: SystemSection())
     tuning: TuningSection = Field(default_factory=lambda: TuningSection())
+    sea: SeaSection = Field(default_factory=lambda: SeaSection())
+    ekf: EkfSection = Field(default_factory=lambda: EkfSection())
 
     @model_validator(mode="after")
     def _system(self) -> FdiCampaignScenario:
@@ -160,6 +227,8 @@ def campaign_spec(sc: FdiCampaignScenario, seed: int | None = None) -> dict[str,
     spec["law"] = sc.system.law
     for k in ("k_p", "pid_w_n", "track_time"):
         spec[k] = getattr(t, k)
+    spec["sea"] = {k: list(v) if isinstance(v, tuple) else v for k, v in sc.sea.model_dump().items()}
+    spec["ekf"] = {k: list(v) if isinstance(v, tuple) else v for k, v in sc.ekf.model_dump().items()}
     return {k: v for k, v in spec.items() if v is not None}
 
 

@@ -189,3 +189,27 @@ def test_marine_validate_refuses_an_allocation_the_thrusters_cannot_take(tmp_pat
     msg = r"^system\.allocation: dp\.allocation: expected .* got qp with the fixed"
     with pytest.raises(marine.ConfigError, match=msg):
         check_scenario(str(p))
+
+
+def test_every_allocation_name_is_offered_by_the_core_and_a_misfit_names_those_that_fit() -> None:
+    """The file's allocation names (``config.AllocationName``) are the core's list: an unknown name
+    is refused with all of them, and a misfit (an azimuth allocation on the supply's fixed
+    thrusters; ``reconfig`` on CyberShip 3's azimuths) offers exactly those that take the
+    thrusters (pinv on any; fixed_qp and reconfig fixed directions; static, dynamic, qp azimuths)."""
+    import typing
+
+    from marine.config import AllocationName
+    from marine.dp import DpLoop
+
+    names = typing.get_args(AllocationName)
+    with pytest.raises(marine.ConfigError) as e:
+        DpLoop("supply", control_dt=0.5, law="pid", allocation="nope")
+    msg = str(e.value)
+    assert msg.startswith("allocation:") and all(f'"{n}"' in msg for n in names), msg
+    assert msg.count('"') == 2 * len(names), msg  # no name the file does not know
+    fixed, steerable = {"pinv", "fixed_qp", "reconfig"}, {"pinv", "static", "dynamic", "qp"}
+    for vessel, alloc, fits in (("supply", "qp", fixed), ("cybership3", "reconfig", steerable)):
+        with pytest.raises(marine.ConfigError) as e:
+            DpLoop(vessel, control_dt=0.5, law="pid", allocation=alloc)
+        offer = str(e.value).split("expected ")[1].split(" (")[0]
+        assert {n for n in names if f'"{n}"' in offer} == fits, str(e.value)

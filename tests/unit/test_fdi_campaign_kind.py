@@ -113,9 +113,63 @@ def _toml(d: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def test_the_sea_and_ekf_defaults_are_the_core_s_and_the_bundled_file_states_them() -> None:
+    core = marine._core.fdi_campaign_defaults()
+    default = fdi_runner.validate_scenario({"kind": "fdi_campaign"})
+    bundled = fdi_runner.validate_scenario(_bundled())
+    for section in ("sea", "ekf"):
+        model = {k: list(v) if isinstance(v, tuple) else v for k, v in getattr(default, section).model_dump().items()}
+        assert model == core[section]
+        assert getattr(bundled, section) == getattr(default, section)
+        assert set(_bundled()[section]) == set(core[section])  # the file states every key
+
+
+def test_a_sea_key_reaches_the_run() -> None:
+    """``[sea] wf_std`` is the stationary std of the WF motion added to the position measurement:
+    the measured-minus-true north of a run has the variance of the WF motion plus the GNSS noise
+    (0.5 m std, independent), sqrt(2^2 + 0.5^2) = 2.06 m with wf_std 2 m (a 400 s record of a
+    0.8 rad/s motion: ~50 periods, so 20 % covers the sampling spread of the std)."""
+    d = _bundled()
+    d["faults"].update(SMALL)
+    d["fdi"]["n_calibration"] = 1
+    d["run"]["duration"] = 400.0
+    d["faults"].update(t_fault_min=200.0, t_fault_max=250.0)
+    d["sea"]["wf_std"] = [2.0, 2.0, 0.0]
+    spec = fdi_runner.campaign_spec(fdi_runner.validate_scenario(d))
+    tr, _ = fdi.campaign_run(2, spec=spec)
+    err = (tr["north_m"] - tr["north"]).to_numpy()[::2]  # GNSS at 1 Hz: one row in two is fresh
+    assert abs(float(np.std(err)) / np.hypot(2.0, 0.5) - 1.0) < 0.2, float(np.std(err))
+
+
+@pytest.mark.parametrize(
+    ("spec", "field", "value"),
+    [
+        ({"sea": {"w0": -0.8}}, "campaign.sea.w0", "-0.8"),
+        ({"sea": {"wf_std": [0.25, -1.0, 0.01]}}, "campaign.sea.wf_std[1]", "-1"),
+        ({"sea": {"hs": 2.5}}, "campaign.sea.hs", "unknown key"),
+        ({"sea": {"bias_mean": [1.0, 2.0]}}, "campaign.sea.bias_mean", "[1.0, 2.0]"),
+        ({"ekf": {"r_pos": 0.0}}, "campaign.ekf.r_pos", "0"),
+        ({"ekf": {"p0_bias_std": [2e5, 0.0, 2e6]}}, "campaign.ekf.p0_bias_std[1]", "0"),
+        ({"ekf": 3.0}, "campaign.ekf", "3.0"),
+    ],
+)
+def test_the_core_refuses_bad_sea_and_ekf_values_naming_field_and_value(spec: dict, field: str, value: str) -> None:
+    with pytest.raises(marine.ConfigError) as e:
+        fdi.check_campaign(spec)
+    msg = str(e.value)
+    assert msg.startswith(field + ":") and "expected" in msg and value in msg and "\n" not in msg, msg
+
+
 @pytest.mark.parametrize(
     ("section", "change", "field"),
     [
+        ("sea", {"w0": 0.0}, "sea.w0"),
+        ("sea", {"wf_std": [0.25, 0.25, -0.01]}, "sea.wf_std[2]"),
+        ("sea", {"current_speed": -0.5}, "sea.current_speed"),
+        ("sea", {"hs": 2.5}, "sea.hs"),
+        ("ekf", {"q_b": [1e8, -1.0, 6.25e10]}, "ekf.q_b[1]"),
+        ("ekf", {"r_heading": 0.0}, "ekf.r_heading"),
+        ("ekf", {"p0_bias_std": [2e5, 2e5, 0.0]}, "ekf.p0_bias_std[2]"),
         ("system", {"allocation": "pinv"}, "system.allocation"),
         ("system", {"estimator": "state"}, "system.estimator"),
         ("system", {"control_dt": 0.2}, "system.control_dt"),
@@ -179,5 +233,63 @@ def test_an_fdi_loop_needs_the_measured_velocity() -> None:
     dp = DpLoop.fdi_campaign({"n_calibration": 1})
     with pytest.raises(marine.ConfigError, match="^nu_m:"):
         dp.step([0.0, 0.0, 0.0], eta_m=[0.0, 0.0, 0.0])
-    with pytest.raises(marine.ConfigError, match="^dp_loop:"):
-        marine.dp.DpLoopBatch(dp, 2)
+    b = marine.dp.DpLoopBatch(dp, 2)
+    with pytest.raises(marine.ConfigError, match="^nu_m:"):
+        b.step(np.zeros((2, 3)), eta_m=np.zeros((2, 3)))
+    with pytest.raises(marine.ConfigError, match="^t_fault:"):
+        marine.dp.DpLoopBatch(dp, 2, t_fault=[200.0])
+    with pytest.raises(marine.ConfigError, match="^t_fault:"):
+        marine.dp.DpLoopBatch(DpLoop("supply", control_dt=0.5, law="pid"), 2, t_fault=[200.0, 300.0])
+
+
+def test_a_batch_of_fdi_loops_equals_single_loops_for_any_thread_count() -> None:
+    """Three fault-tolerant loops, each fed its own campaign run's measurements (thruster 2 stalls
+    at +35 %, three seeds, three onsets): the batch gives each single loop's commands and
+    supervisor channels bit for bit on 1, 2 and 3 threads, and isolates the fault in each."""
+    spec = {"duration": 400.0, "t_fault_max": 250.0, "n_calibration": 2}
+    design = fdi.campaign_design(spec, threads=1)
+    stall = fdi.stall_value(1, 0.35)
+    runs = [fdi.campaign_run(seed, thruster=1, stall=stall, spec=spec, design=design) for seed in (3, 4, 5)]
+    onsets = [out["t_fault"] for _, out in runs]
+    assert len(set(onsets)) == 3  # three different onsets: each supervisor classifies by its own
+    n, steps = len(runs), len(runs[0][0]) - 1
+
+    def rows(j: int, cols: list[str]) -> np.ndarray:
+        return np.array([tr.iloc[j][cols].to_numpy(dtype=float) for tr, _ in runs])
+
+    inputs = []
+    for j in range(steps):
+        inputs.append(
+            {
+                "eta_ref": rows(j, ["north_ref", "east_ref", "psi_ref"]),
+                "eta_m": rows(j, ["north_m", "east_m", "psi_m"]),
+                "eta_new": np.array([[j % 2 == 0, j % 2 == 0, True]] * n),
+                "nu_m": rows(j, ["ctrl_y_u", "ctrl_y_v", "ctrl_y_r"]),
+                "t": float(runs[0][0].iloc[j]["t"]),
+            }
+        )
+    singles = [DpLoop.fdi_campaign(spec, design, t_fault=t) for t in onsets]
+    names = singles[0].log_names()
+    want_out = np.empty((steps, n, 3 + 2 * 6))
+    want_log = np.empty((steps, n, len(names)))
+    for j, x in enumerate(inputs):
+        for i, s in enumerate(singles):
+            out = s.step(
+                x["eta_ref"][i], eta_m=x["eta_m"][i], eta_new=x["eta_new"][i].tolist(), nu_m=x["nu_m"][i], t=x["t"]
+            )
+            want_out[j, i] = np.concatenate(out)
+            want_log[j, i] = s.log()
+    proto = DpLoop.fdi_campaign(spec, design)
+    for threads in (1, 2, 3):
+        b = marine.dp.DpLoopBatch(proto, n, threads=threads, t_fault=onsets)
+        assert b.log_names() == names
+        for j, x in enumerate(inputs):
+            out = b.step(**x)
+            assert np.array_equal(np.concatenate(out, axis=1), want_out[j]), f"threads {threads}, sample {j}"
+            assert np.array_equal(b.log(), want_log[j], equal_nan=True), f"threads {threads}, sample {j}"
+    # the single loops are the campaign runs' own loops (their thrust is the runs' command) ...
+    for i, (tr, _) in enumerate(runs):
+        f_cmd = tr[[c for c in tr.columns if c.startswith("f_cmd_")]].to_numpy()[:steps]
+        assert np.array_equal(want_out[:, i, 3:9], f_cmd)
+    # ... and every one isolates thruster 2 (index 1)
+    assert np.all(want_log[-1, :, names.index("isolated")] == 1.0)

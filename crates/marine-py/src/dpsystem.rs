@@ -114,10 +114,12 @@ struct Recipe {
 }
 
 impl Recipe {
-    fn build(&self) -> CoreResult<DpSystem> {
+    /// The system; `t_fault` replaces the FDI supervisor's fault onset (a batch's per-system one).
+    fn build(&self, t_fault: Option<f64>) -> CoreResult<DpSystem> {
         let mut sys = DpSystem::build(&self.spec, &self.vessel, &self.thrusters)?;
         if let Some(f) = &self.fdi {
-            let sup = fdi_campaign::FdiSupervisor::new(&f.campaign, &f.design, f.t_fault, f.reconfigure)?;
+            let onset = t_fault.unwrap_or(f.t_fault);
+            let sup = fdi_campaign::FdiSupervisor::new(&f.campaign, &f.design, onset, f.reconfigure)?;
             sys.set_supervisor(Box::new(sup));
         }
         Ok(sys)
@@ -132,11 +134,11 @@ struct Slot {
 }
 
 impl Slot {
-    fn new(r: &Recipe) -> CoreResult<Self> {
+    fn new(r: &Recipe, t_fault: Option<f64>) -> CoreResult<Self> {
         let n = r.thrusters.len();
         let alpha0: Vec<f64> = r.thrusters.iter().map(|s| s.alpha0).collect();
         Ok(Self {
-            sys: r.build()?,
+            sys: r.build(t_fault)?,
             meas: Measurements {
                 t: 0.0,
                 eta_m: Vector3::zeros(),
@@ -193,7 +195,7 @@ impl Slot {
 
 fn builtin_bank(name: &str) -> PyResult<ThrusterBank> {
     match name {
-        "supply" => ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians()).py(),
+        "supply" => ThrusterBank::supply().py(),
         "osv" => ThrusterBank::osv().py(),
         "cybership3" | "cs3" => ThrusterBank::cybership3().py(),
         other => Err(config_err("vessel", other, "one of 'supply', 'osv', 'cybership3' or a Vessel3")),
@@ -251,19 +253,11 @@ fn estimator_spec(name: &str, filter_time_constant: f64, ekf: &EkfTuning) -> PyR
 }
 
 fn allocation_spec(name: &str, solver: QpSolver) -> PyResult<AllocSpec> {
-    match name {
-        "static" => Ok(AllocSpec::Static { lp_time_constant: None }),
-        "reconfig" => Ok(AllocSpec::Reconfig { yaw_scale_m: fdi_campaign::RECONFIG_YAW_SCALE_M }),
-        "fixed_qp" => Ok(AllocSpec::FixedQp { w_change: 0.0, solver }),
-        "pinv" | "dynamic" | "qp" => {
-            let mut a = dp_cs3::allocation_spec(name).py()?;
-            if let AllocSpec::Qp { solver: s, .. } = &mut a {
-                *s = solver;
-            }
-            Ok(a)
-        }
-        other => Err(config_err("allocation", other, "'pinv', 'static', 'dynamic', 'qp', 'fixed_qp' or 'reconfig'")),
+    let mut a = dp_cs3::allocation_spec(name).py()?;
+    if let AllocSpec::Qp { solver: s, .. } | AllocSpec::FixedQp { solver: s, .. } = &mut a {
+        *s = solver;
     }
+    Ok(a)
 }
 
 type Out1<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
@@ -330,7 +324,7 @@ impl PyDpLoop {
     }
 
     fn from_recipe(py: Python<'_>, recipe: Recipe) -> PyResult<Self> {
-        let slot = Slot::new(&recipe).py()?;
+        let slot = Slot::new(&recipe, None).py()?;
         let n = recipe.thrusters.len();
         let buf = PyArray1::<f64>::zeros(py, 3 + 2 * n, false);
         let view = |a: usize, b: usize| -> PyResult<Py<PyArray1<f64>>> {
@@ -537,7 +531,7 @@ impl PyDpLoop {
             Some(d) => crate::fdi::design_from(d)?,
             None => py.detach(|| fdi_campaign::design_fdi(&campaign, 1)).py()?,
         };
-        let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians()).py()?;
+        let bank = ThrusterBank::supply().py()?;
         let recipe = Recipe {
             spec: fdi_campaign::system_spec(&campaign),
             vessel: Vessel3::supply().py()?,
@@ -593,7 +587,7 @@ impl PyDpLoop {
     /// Back to the state after construction (rebuilt from its spec: filters, integrators,
     /// allocator and sample counter).
     fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
-        self.slot = Slot::new(&self.recipe).py()?;
+        self.slot = Slot::new(&self.recipe, None).py()?;
         self.k = 0;
         self.write_out(py, &[0.0; 3])
     }
@@ -655,9 +649,15 @@ impl PyDpLoop {
 /// (built fresh by ``DpSystem::build``); one ``step`` advances all N by one control sample with
 /// the GIL released, on ``threads`` threads. The systems are independent, so the result is
 /// bit-identical whatever the thread count and equals N single loops stepped alike.
+///
+/// A loop with the FDI supervisor (``DpLoop.fdi_campaign``) gives N fault-tolerant loops, each
+/// with its own supervisor: ``t_fault`` (N onsets, s; default the loop's) classifies each
+/// system's alarms, ``step`` then needs ``nu_m`` and ``log()`` holds every system's channels.
 #[pyclass(module = "marine._core", name = "DpLoopBatch")]
 pub struct PyDpLoopBatch {
     recipe: Recipe,
+    /// Per-system fault onsets of the FDI supervisors (None: the recipe's).
+    t_fault: Option<Vec<f64>>,
     feed: Feed,
     slots: Vec<Slot>,
     k: u64,
@@ -675,6 +675,11 @@ fn rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<
         return Err(config_err(&format!("{name}[{}, {}]", k / 3, k % 3), s[k], "a finite number"));
     }
     Ok(s)
+}
+
+/// N systems of `recipe`, system i's FDI onset `t_fault[i]` when given.
+fn build_slots(recipe: &Recipe, t_fault: Option<&[f64]>, n: usize) -> CoreResult<Vec<Slot>> {
+    (0..n).map(|i| Slot::new(recipe, t_fault.map(|t| t[i]))).collect()
 }
 
 impl PyDpLoopBatch {
@@ -700,32 +705,41 @@ impl PyDpLoopBatch {
 #[pymethods]
 impl PyDpLoopBatch {
     #[new]
-    #[pyo3(signature = (dp_loop, n, *, threads = 1))]
+    #[pyo3(signature = (dp_loop, n, *, threads = 1, t_fault = None))]
     fn new(
         py: Python<'_>,
         dp_loop: PyRef<'_, PyDpLoop>,
         #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
         #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, 100_000).py()?;
         let pool = if threads == 1 { None } else { Some(marine_core::parallel::pool(threads).py()?) };
         let recipe = dp_loop.recipe.clone();
-        if recipe.fdi.is_some() {
-            return Err(config_err(
-                "dp_loop",
-                "a loop with an FDI supervisor",
-                "a loop without one (step a DpLoop.fdi_campaign loop on its own: it reads nu_m)",
-            ));
+        if let Some(tf) = &t_fault {
+            if recipe.fdi.is_none() {
+                return Err(config_err("t_fault", "onsets", "None for a loop without an FDI supervisor"));
+            }
+            if tf.len() != n {
+                return Err(config_err(
+                    "t_fault",
+                    format!("{} onsets", tf.len()),
+                    &format!("{n} onsets (one a system)"),
+                ));
+            }
+            if let Some(i) = tf.iter().position(|t| t.is_nan()) {
+                return Err(config_err(&format!("t_fault[{i}]"), tf[i], "a fault onset in s (inf: a fault-free run)"));
+            }
         }
         let nt = recipe.thrusters.len();
         marine_core::caps::elements("n", n, nt.max(3)).py()?;
-        let slots = (0..n).map(|_| Slot::new(&recipe)).collect::<CoreResult<Vec<_>>>().py()?;
+        let slots = build_slots(&recipe, t_fault.as_deref(), n).py()?;
         let out = (
             PyArray2::<f64>::zeros(py, [n, 3], false).unbind(),
             PyArray2::<f64>::zeros(py, [n, nt], false).unbind(),
             PyArray2::<f64>::zeros(py, [n, nt], false).unbind(),
         );
-        let b = Self { feed: dp_loop.feed, recipe, slots, k: 0, pool, out };
+        let b = Self { feed: dp_loop.feed, recipe, t_fault, slots, k: 0, pool, out };
         b.fill_outputs(py)?;
         Ok(b)
     }
@@ -741,7 +755,10 @@ impl PyDpLoopBatch {
     /// ``'ekf'``; default all fresh) is system i's measurement. Returns the reused arrays
     /// ``(tau (N, 3), thrust (N, n_thrusters), alpha (N, n_thrusters))``. Inputs are checked
     /// before any system steps; an error in a system names it (the batch should then be reset).
-    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None))]
+    /// ``nu_m`` (N, 3), the measured body velocity, is read by an FDI supervisor (needed then);
+    /// ``t`` is the sample's time (s, every system's; default ``k * control_dt``).
+    #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
+    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -750,6 +767,8 @@ impl PyDpLoopBatch {
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
+        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
     ) -> PyResult<Out2<'py>> {
         let n = self.slots.len();
         let feed = self.feed;
@@ -778,11 +797,27 @@ impl PyDpLoopBatch {
             }
             _ => None,
         };
+        let vel_m = match (&self.recipe.fdi, &nu_m) {
+            (Some(_), None) => {
+                return Err(config_err(
+                    "nu_m",
+                    "None",
+                    &format!("an ({n}, 3) array of measured body velocities for the FDI supervisors"),
+                ));
+            }
+            (Some(_), Some(a)) => Some(rows("nu_m", a, n)?),
+            (None, _) => None,
+        };
+        if let Some(t) = t
+            && !t.is_finite()
+        {
+            return Err(config_err("t", t, "a finite sample time in s"));
+        }
         let (k, h) = (self.k, self.recipe.spec.h);
         let one = |i: usize, s: &mut Slot| -> CoreResult<()> {
             let a3 = |x: &[f64]| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];
             let fl = flags.map_or([true; 3], |f| [f[3 * i], f[3 * i + 1], f[3 * i + 2]]);
-            s.step(k, h, None, a3(r), a3(pose), vel.map_or([0.0; 3], a3), [0.0; 3], fl)
+            s.step(k, h, t, a3(r), a3(pose), vel.map_or([0.0; 3], a3), vel_m.map_or([0.0; 3], a3), fl)
                 .map_err(|e| e.context(&format!("system {i}")))
         };
         let slots = &mut self.slots;
@@ -805,10 +840,24 @@ impl PyDpLoopBatch {
 
     /// Every system back to its state after construction.
     fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
-        let recipe = &self.recipe;
-        self.slots = (0..self.slots.len()).map(|_| Slot::new(recipe)).collect::<CoreResult<Vec<_>>>().py()?;
+        self.slots = build_slots(&self.recipe, self.t_fault.as_deref(), self.slots.len()).py()?;
         self.k = 0;
         self.fill_outputs(py)
+    }
+
+    /// Names of the systems' log channels (the columns of ``log()``).
+    fn log_names(&self) -> Vec<String> {
+        self.slots.first().map(|s| s.sys.log_names().to_vec()).unwrap_or_default()
+    }
+
+    /// Every system's log channels after the last step, (N, channels) (NaN: no value).
+    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let c = self.log_names().len();
+        let mut v = vec![0.0; self.slots.len() * c];
+        for (i, s) in self.slots.iter().enumerate() {
+            s.sys.log(&mut v[i * c..(i + 1) * c]);
+        }
+        crate::convert::trajectory_to_py2(py, self.slots.len(), c, v)
     }
 }
 

@@ -36,8 +36,40 @@ fn rows(name: &str, a: &PyReadonlyArray2<'_, f64>, c: usize) -> PyResult<(usize,
     Ok((s[0], v))
 }
 
-fn same_len(n_y: usize, n_u: usize) -> PyResult<()> {
-    if n_y == n_u { Ok(()) } else { Err(config_err("u", format!("{n_u} rows"), &format!("{n_y} rows to match nu"))) }
+/// `step` over (n, 3) measurements `nu` and (n, 6) commands `u`, GIL released: its n outputs.
+fn run_rows<'py, T: Send>(
+    py: Python<'py>,
+    nu: &PyReadonlyArray2<'py, f64>,
+    u: &PyReadonlyArray2<'py, f64>,
+    mut step: impl FnMut(&Vector3<f64>, &fdi::Thrust) -> marine_core::Result<T> + Send,
+) -> PyResult<Vec<T>> {
+    let (n, y) = rows("nu", nu, 3)?;
+    let (n_u, uu) = rows("u", u, 6)?;
+    if n != n_u {
+        return Err(config_err("u", format!("{n_u} rows"), &format!("{n} rows to match nu")));
+    }
+    py.detach(move || {
+        (0..n)
+            .map(|k| {
+                step(
+                    &Vector3::from_column_slice(&y[3 * k..3 * k + 3]),
+                    &fdi::Thrust::from_column_slice(&uu[6 * k..6 * k + 6]),
+                )
+            })
+            .collect::<marine_core::Result<Vec<T>>>()
+    })
+    .py()
+}
+
+/// A residual generator's `step` over the rows of `nu` and `u`: the (n, 3) residuals.
+fn run_residual<'py>(
+    py: Python<'py>,
+    nu: &PyReadonlyArray2<'py, f64>,
+    u: &PyReadonlyArray2<'py, f64>,
+    step: impl FnMut(&Vector3<f64>, &fdi::Thrust) -> marine_core::Result<Vector3<f64>> + Send,
+) -> PyResult<Py2<'py>> {
+    let r = run_rows(py, nu, u, step)?;
+    rows_to_py2(py, r.len(), 3, r.iter().flat_map(|x| x.iter().copied()).collect())
 }
 
 /// Six-thruster supply configuration of Table 4.1: returns (t_bar (3, 6), u_min (6,), u_max (6,)) in N.
@@ -100,22 +132,8 @@ impl ParityResidual {
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Py2<'py>> {
-        let (n, y) = rows("nu", &nu, 3)?;
-        let (nu_rows, uu) = rows("u", &u, 6)?;
-        same_len(n, nu_rows)?;
         let inner = &mut self.inner;
-        let out = py.detach(move || -> marine_core::Result<Vec<f64>> {
-            let mut out = Vec::with_capacity(3 * n);
-            for k in 0..n {
-                let r = inner.step(
-                    &Vector3::from_column_slice(&y[3 * k..3 * k + 3]),
-                    &fdi::Thrust::from_column_slice(&uu[6 * k..6 * k + 6]),
-                )?;
-                out.extend(r.iter());
-            }
-            Ok(out)
-        });
-        rows_to_py2(py, n, 3, out.py()?)
+        run_residual(py, &nu, &u, |y, u| inner.step(y, u))
     }
 
     /// Forgets the state (the next sample re-initialises r = 0).
@@ -166,22 +184,8 @@ impl LuenbergerResidual {
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Py2<'py>> {
-        let (n, y) = rows("nu", &nu, 3)?;
-        let (nu_rows, uu) = rows("u", &u, 6)?;
-        same_len(n, nu_rows)?;
         let inner = &mut self.inner;
-        let out = py.detach(move || -> marine_core::Result<Vec<f64>> {
-            let mut out = Vec::with_capacity(3 * n);
-            for k in 0..n {
-                let r = inner.step(
-                    &Vector3::from_column_slice(&y[3 * k..3 * k + 3]),
-                    &fdi::Thrust::from_column_slice(&uu[6 * k..6 * k + 6]),
-                )?;
-                out.extend(r.iter());
-            }
-            Ok(out)
-        });
-        rows_to_py2(py, n, 3, out.py()?)
+        run_residual(py, &nu, &u, |y, u| inner.step(y, u))
     }
 
     /// Forgets the state (the next sample re-initialises nu_hat = nu).
@@ -386,13 +390,6 @@ struct FdiChain {
     inner: fdi::FdiChain,
 }
 
-fn cusum_params(name: &str, v: &[f64]) -> PyResult<fdi::CusumParams> {
-    if v.len() != 4 {
-        return Err(config_err(name, format!("length {}", v.len()), "[mu0, sigma, nu, h]"));
-    }
-    Ok(fdi::CusumParams { mu0: v[0], sigma: v[1], nu: v[2], h: v[3] })
-}
-
 #[pymethods]
 impl FdiChain {
     #[new]
@@ -416,13 +413,13 @@ impl FdiChain {
         let d: Matrix3<f64> = smat("D", &D)?;
         let l: Vector3<f64> = svec("lam", &lam)?;
         let p: nalgebra::SMatrix<f64, 3, 4> = smat("psa", &psa)?;
-        let rowp = |i: usize| cusum_params(&format!("psa[{i}]"), &[p[(i, 0)], p[(i, 1)], p[(i, 2)], p[(i, 3)]]);
+        let rowp = |i: usize| cusum_from(&format!("psa[{i}]"), &[p[(i, 0)], p[(i, 1)], p[(i, 2)], p[(i, 3)]]);
         let cfg = fdi::FdiChainConfig {
             a,
             lambda: [l[0], l[1], l[2]],
             h,
             psa: [rowp(0)?, rowp(1)?, rowp(2)?],
-            leu: cusum_params("leu", &vec_finite("leu", &leu)?)?,
+            leu: cusum_from("leu", &vec_finite("leu", &leu)?)?,
             window,
             yaw_scale_m,
             max_sine,
@@ -442,21 +439,9 @@ impl FdiChain {
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (n, y) = rows("nu", &nu, 3)?;
-        let (nu_rows, uu) = rows("u", &u, 6)?;
-        same_len(n, nu_rows)?;
         let inner = &mut self.inner;
-        let outs = py.detach(move || -> marine_core::Result<Vec<fdi::FdiOutput>> {
-            let mut v = Vec::with_capacity(n);
-            for k in 0..n {
-                v.push(inner.step(
-                    &Vector3::from_column_slice(&y[3 * k..3 * k + 3]),
-                    &fdi::Thrust::from_column_slice(&uu[6 * k..6 * k + 6]),
-                )?);
-            }
-            Ok(v)
-        });
-        let o = outs.py()?;
+        let o = run_rows(py, &nu, &u, |y, u| inner.step(y, u))?;
+        let n = o.len();
         let idx = |x: Option<usize>| x.map_or(-1, |i| i as i64);
         let d = PyDict::new(py);
         d.set_item("r_psa", Array2::from_shape_fn((n, 3), |(k, j)| o[k].r_psa[j]).into_pyarray(py))?;
@@ -525,10 +510,10 @@ impl Reconfigurator {
 
 // ---- closed-loop fault campaign (studies::fdi_campaign) ------------------------------------------------
 
-use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, FaultCase};
+use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, EkfTuning, FaultCase, SeaState};
 
 /// Keys accepted by the campaign spec dict (all optional; defaults of `CampaignSpec::default`).
-const CAMPAIGN_KEYS: [&str; 23] = [
+const CAMPAIGN_KEYS: [&str; 25] = [
     "duration",
     "dt",
     "control_dt",
@@ -552,7 +537,103 @@ const CAMPAIGN_KEYS: [&str; 23] = [
     "pid_w_n",
     "track_time",
     "leu_reading",
+    "sea",
+    "ekf",
 ];
+
+/// Keys of the spec's `sea` table (`SeaState`): scalars, then triples.
+const SEA_KEYS: ([&str; 5], [&str; 3]) = (
+    ["w0", "wf_damping", "bias_time_constant", "current_speed", "current_direction"],
+    ["wf_std", "bias_mean", "bias_std"],
+);
+
+/// Keys of the spec's `ekf` table (`EkfTuning`): scalars, then triples.
+const EKF_KEYS: ([&str; 4], [&str; 3]) =
+    (["wf_damping", "r_pos", "r_heading", "p0_pose"], ["q_b", "q_nu", "p0_bias_std"]);
+
+/// Fills the scalars and triples of a sub-table `campaign.<name>` (unknown keys are errors).
+fn table<const S: usize, const T: usize>(
+    d: &Bound<'_, PyDict>,
+    name: &str,
+    keys: ([&str; S], [&str; T]),
+    scalars: [&mut f64; S],
+    triples: [&mut [f64; 3]; T],
+) -> PyResult<()> {
+    let Some(v) = d.get_item(name)? else { return Ok(()) };
+    let t = v.cast::<PyDict>().map_err(|_| config_err(&format!("campaign.{name}"), &v, "a table (dict)"))?;
+    for k in t.keys() {
+        let ks: String = k.extract()?;
+        if !keys.0.contains(&ks.as_str()) && !keys.1.contains(&ks.as_str()) {
+            let all: Vec<&str> = keys.0.iter().chain(&keys.1).copied().collect();
+            return Err(config_err(&format!("campaign.{name}.{ks}"), "unknown key", &format!("one of {all:?}")));
+        }
+    }
+    for (k, x) in keys.0.iter().zip(scalars) {
+        if let Some(v) = t.get_item(k)? {
+            *x = v.extract().map_err(|_| config_err(&format!("campaign.{name}.{k}"), &v, "a float"))?;
+        }
+    }
+    for (k, x) in keys.1.iter().zip(triples) {
+        if let Some(v) = t.get_item(k)? {
+            *x = v.extract().map_err(|_| config_err(&format!("campaign.{name}.{k}"), &v, "a list of 3 floats"))?;
+        }
+    }
+    Ok(())
+}
+
+fn sea_table(d: &Bound<'_, PyDict>, s: &mut SeaState) -> PyResult<()> {
+    let SeaState { w0, wf_damping, wf_std, bias_mean, bias_std, bias_time_constant, current_speed, current_direction } =
+        s;
+    table(
+        d,
+        "sea",
+        SEA_KEYS,
+        [w0, wf_damping, bias_time_constant, current_speed, current_direction],
+        [wf_std, bias_mean, bias_std],
+    )
+}
+
+fn ekf_table(d: &Bound<'_, PyDict>, e: &mut EkfTuning) -> PyResult<()> {
+    let EkfTuning { wf_damping, q_b, q_nu, r_pos, r_heading, p0_pose, p0_bias_std } = e;
+    table(d, "ekf", EKF_KEYS, [wf_damping, r_pos, r_heading, p0_pose], [q_b, q_nu, p0_bias_std])
+}
+
+fn sea_dict<'py>(py: Python<'py>, s: &SeaState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let [a, b, c, e, f] = SEA_KEYS.0;
+    for (k, v) in
+        [(a, s.w0), (b, s.wf_damping), (c, s.bias_time_constant), (e, s.current_speed), (f, s.current_direction)]
+    {
+        d.set_item(k, v)?;
+    }
+    for (k, v) in SEA_KEYS.1.iter().zip([s.wf_std, s.bias_mean, s.bias_std]) {
+        d.set_item(k, v.to_vec())?;
+    }
+    Ok(d)
+}
+
+fn ekf_dict<'py>(py: Python<'py>, e: &EkfTuning) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in EKF_KEYS.0.iter().zip([e.wf_damping, e.r_pos, e.r_heading, e.p0_pose]) {
+        d.set_item(k, v)?;
+    }
+    for (k, v) in EKF_KEYS.1.iter().zip([e.q_b, e.q_nu, e.p0_bias_std]) {
+        d.set_item(k, v.to_vec())?;
+    }
+    Ok(d)
+}
+
+/// The core's defaults of the campaign's sea state and EKF tuning (`SeaState::moderate`,
+/// `EkfTuning::default`): `{"sea": {...}, "ekf": {...}}`, the keys of the spec's `sea` and `ekf`
+/// tables (SI: rad/s, m, rad, N, N m, s).
+#[pyfunction]
+fn fdi_campaign_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let s = CampaignSpec::default();
+    let d = PyDict::new(py);
+    d.set_item("sea", sea_dict(py, &s.sea)?)?;
+    d.set_item("ekf", ekf_dict(py, &s.ekf)?)?;
+    Ok(d)
+}
 
 fn item<'py, T: for<'a> FromPyObject<'a, 'py>>(d: &Bound<'py, PyDict>, k: &str, what: &str) -> PyResult<Option<T>> {
     match d.get_item(k)? {
@@ -628,6 +709,8 @@ pub(crate) fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignS
     if let Some(v) = item::<String>(d, "law", "\"dtvsc\" or \"pid\"")? {
         s.law = CampaignLaw::parse(&v).py()?;
     }
+    sea_table(d, &mut s.sea)?;
+    ekf_table(d, &mut s.ekf)?;
     s.validate().py()?;
     Ok(s)
 }
@@ -868,5 +951,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign_check, m)?)?;
+    m.add_function(wrap_pyfunction!(fdi_campaign_defaults, m)?)?;
     Ok(())
 }

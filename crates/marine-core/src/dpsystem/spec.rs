@@ -282,28 +282,66 @@ impl DpSystemSpec {
     }
 
     /// Checks the combination before anything is built: a one-line [`MarineError::Config`]
-    /// naming the field.
+    /// naming the field; the allocations it offers instead are those of [`ALLOCATIONS`] that
+    /// take the thruster it names.
     pub fn check(&self, thrusters: &[ThrusterSpec]) -> Result<()> {
         check::positive("control_dt", self.h)?;
-        let azimuth_only =
-            matches!(self.allocation, AllocSpec::Static { .. } | AllocSpec::Dynamic(_) | AllocSpec::Qp { .. });
-        if azimuth_only && let Some(s) = thrusters.iter().find(|s| !s.steerable()) {
+        let takes = self.allocation.takes();
+        let misfit = thrusters.iter().find(|s| match takes {
+            Takes::Any => false,
+            Takes::Steerable => !s.steerable(),
+            Takes::FixedDirection => s.steerable(),
+        });
+        if let Some(s) = misfit {
+            let (what, other) = if s.steerable() {
+                ("the steerable azimuth", Takes::FixedDirection)
+            } else {
+                ("the fixed-direction thruster", Takes::Steerable)
+            };
+            let why = if other == Takes::Steerable {
+                "allocate steerable azimuths only"
+            } else {
+                "keep every thruster at its angle"
+            };
             return Err(MarineError::config(
                 "dp.allocation",
-                format!("{} with the fixed-direction thruster {:?}", self.allocation.name(), s.name),
-                "\"pinv\" or \"fixed_qp\" (static, dynamic and qp allocate steerable azimuths only)",
-            ));
-        }
-        if let AllocSpec::FixedQp { .. } | AllocSpec::Reconfig { .. } = self.allocation
-            && let Some(s) = thrusters.iter().find(|s| s.steerable())
-        {
-            return Err(MarineError::config(
-                "dp.allocation",
-                format!("{} with the steerable azimuth {:?}", self.allocation.name(), s.name),
-                "\"pinv\", \"dynamic\" or \"qp\" (fixed_qp keeps every thruster at its angle)",
+                format!("{} with {what} {:?}", self.allocation.name(), s.name),
+                format!("{} ({} {why})", allocation_names(|t| t != other), allocation_names(|t| t == other)),
             ));
         }
         Ok(())
+    }
+}
+
+/// The thrusters an allocation takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Takes {
+    /// Any thruster (the pseudo-inverse of the configuration matrix at the thrusters' angles).
+    Any,
+    /// Steerable azimuths only (the angle is an allocation variable).
+    Steerable,
+    /// Fixed-direction thrusters only (every thruster kept at its angle).
+    FixedDirection,
+}
+
+/// Every allocation of [`AllocSpec`] by its scenario-file name, with the thrusters it takes:
+/// the one list behind every "expected" of an allocation name (a test checks it is complete).
+pub const ALLOCATIONS: [(&str, Takes); 6] = [
+    ("pinv", Takes::Any),
+    ("static", Takes::Steerable),
+    ("dynamic", Takes::Steerable),
+    ("qp", Takes::Steerable),
+    ("fixed_qp", Takes::FixedDirection),
+    ("reconfig", Takes::FixedDirection),
+];
+
+/// The names of [`ALLOCATIONS`] whose thrusters satisfy `keep`, as `"a", "b" or "c"`.
+pub fn allocation_names(keep: impl Fn(Takes) -> bool) -> String {
+    let names: Vec<String> = ALLOCATIONS.iter().filter(|(_, t)| keep(*t)).map(|(n, _)| format!("{n:?}")).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
     }
 }
 
@@ -318,6 +356,11 @@ impl AllocSpec {
             Self::FixedQp { .. } => "fixed_qp",
             Self::Reconfig { .. } => "reconfig",
         }
+    }
+
+    /// The thrusters the variant takes ([`ALLOCATIONS`]).
+    pub fn takes(&self) -> Takes {
+        ALLOCATIONS.iter().find(|(n, _)| *n == self.name()).map_or(Takes::Any, |(_, t)| *t)
     }
 }
 
@@ -554,6 +597,63 @@ mod tests {
         .unwrap()
         .to_string();
         assert!(e.starts_with("dp.allocation") && e.contains("fixed_qp"), "{e}");
+    }
+
+    #[test]
+    fn the_allocation_list_is_complete_and_every_refusal_offers_the_allocations_that_fit() {
+        // one value of every variant (the match fails to compile when a variant is added)
+        let dynamic = crate::studies::dp_cs3::allocation_spec("dynamic").unwrap();
+        let all = [
+            AllocSpec::Pinv,
+            AllocSpec::Static { lp_time_constant: None },
+            dynamic,
+            AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1, solver: QpSolver::ActiveSet },
+            AllocSpec::FixedQp { w_change: 0.0, solver: QpSolver::ActiveSet },
+            AllocSpec::Reconfig { yaw_scale_m: 10.0 },
+        ];
+        for a in &all {
+            match a {
+                AllocSpec::Pinv
+                | AllocSpec::Static { .. }
+                | AllocSpec::Dynamic(_)
+                | AllocSpec::Qp { .. }
+                | AllocSpec::FixedQp { .. }
+                | AllocSpec::Reconfig { .. } => {}
+            }
+        }
+        let names: Vec<&str> = all.iter().map(AllocSpec::name).collect();
+        assert_eq!(names, ALLOCATIONS.map(|(n, _)| n).to_vec());
+        // fixed-direction thrusters (supply, Table 4.1) and steerable azimuths (CyberShip 3)
+        let supply = (Vessel3::supply().unwrap(), ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap());
+        let cs3 = (Vessel3::cybership3().unwrap(), ThrusterBank::cybership3().unwrap());
+        let mut offered = std::collections::BTreeSet::new();
+        for a in all {
+            for (v, bank) in [&supply, &cs3] {
+                let refused = bank.specs().iter().any(|s| match a.takes() {
+                    Takes::Any => false,
+                    Takes::Steerable => !s.steerable(),
+                    Takes::FixedDirection => s.steerable(),
+                });
+                let Err(e) = DpSystem::build(&spec(a.clone()), v, bank.specs()) else {
+                    assert!(!refused, "{} accepted", a.name());
+                    continue;
+                };
+                let e = e.to_string();
+                assert!(refused && e.starts_with("dp.allocation") && !e.contains('\n'), "{e}");
+                // the expected part names every allocation that takes these thrusters, and no other
+                let expected = e.split("expected ").nth(1).unwrap_or_default();
+                let offer = expected.split(" (").next().unwrap_or_default();
+                let steerable = bank.specs()[0].steerable();
+                for (n, t) in ALLOCATIONS {
+                    let fits = t == Takes::Any || (t == Takes::Steerable) == steerable;
+                    assert_eq!(offer.contains(&format!("{n:?}")), fits, "{n} in {e}");
+                    if fits {
+                        offered.insert(n);
+                    }
+                }
+            }
+        }
+        assert_eq!(offered.len(), ALLOCATIONS.len(), "{offered:?}");
     }
 
     #[test]

@@ -137,8 +137,7 @@ impl ThrusterConfig {
 /// Resulting `T_bar` (eq 4.6), rows X, Y, N:
 /// `[1, 1, 0, 0, c, c; 0, 0, 1, 1, s, -s; 5, -5, 32, -30, 24 s, 26 s]`, `c = s = 1/sqrt(2)`.
 pub fn supply_six_thrusters() -> ThrusterConfig {
-    let [a5, a6] = [SUPPLY_ALPHA_DEG[4].to_radians(), SUPPLY_ALPHA_DEG[5].to_radians()];
-    ThrusterBank::supply_table_4_1(a5, a6)
+    ThrusterBank::supply()
         .and_then(|bank| ThrusterConfig::of(bank.specs()))
         .expect("the built-in supply configuration is valid")
 }

@@ -343,8 +343,11 @@ pub fn law_spec_tuned(
     }
 }
 
-/// The case study's allocation, `"pinv"`, `"dynamic"` (LP 10 s, band-pass 0.63 rad/s, DLS 0.1,
-/// thrusters' lower limit) or `"qp"` (slew 1 rad/s, angle-change weight 0.1).
+/// An allocation by its name in [`crate::dpsystem::spec::ALLOCATIONS`] with the case study's
+/// parameters: `"pinv"`, `"static"` (no low-pass), `"dynamic"` (LP 10 s, band-pass 0.63 rad/s,
+/// DLS 0.1, thrusters' lower limit), `"qp"` (slew 1 rad/s, angle-change weight 0.1),
+/// `"fixed_qp"` (no change weight) or `"reconfig"` (the bank c0..c6 with the fault campaign's
+/// yaw scale [`crate::studies::fdi_campaign::RECONFIG_YAW_SCALE_M`]); QPs by the active set.
 pub fn allocation_spec(allocation: &str) -> Result<AllocSpec> {
     allocation_spec_with(allocation, true)
 }
@@ -364,7 +367,10 @@ pub fn allocation_spec_with(allocation: &str, thrust_min: bool) -> Result<AllocS
             thrust_min,
         })),
         "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1, solver: QpSolver::ActiveSet }),
-        other => Err(MarineError::config("allocation", other, "\"pinv\", \"dynamic\" or \"qp\"")),
+        "static" => Ok(AllocSpec::Static { lp_time_constant: None }),
+        "fixed_qp" => Ok(AllocSpec::FixedQp { w_change: 0.0, solver: QpSolver::ActiveSet }),
+        "reconfig" => Ok(AllocSpec::Reconfig { yaw_scale_m: super::fdi_campaign::RECONFIG_YAW_SCALE_M }),
+        other => Err(MarineError::config("allocation", other, crate::dpsystem::spec::allocation_names(|_| true))),
     }
 }
 

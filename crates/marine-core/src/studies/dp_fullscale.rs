@@ -108,7 +108,7 @@ pub const OSV_AZIMUTH_FIXED: [f64; 2] = [std::f64::consts::FRAC_PI_4, -std::f64:
 fn vessel_and_bank(name: &str, free_azimuths: bool) -> Result<(Vessel3, ThrusterBank, Vec<ThrusterSpec>, f64, f64)> {
     match name {
         "supply" => {
-            let bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
+            let bank = ThrusterBank::supply()?;
             let specs = bank.specs().to_vec();
             let [a_f, a_l] = catalogue::SUPPLY_WIND_AREAS;
             Ok((Vessel3::supply()?, bank, specs, a_f, a_l))

@@ -108,13 +108,14 @@ impl CampaignLaw {
     }
 }
 
-/// Environment of the campaign (see the module documentation for the moderate sea).
+/// Environment of the campaign (file section `[sea]` of the kind `fdi_campaign`; the defaults,
+/// [`SeaState::moderate`], are the moderate sea of the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeaState {
-    /// Significant wave height (m), documentation only (the WF std below are derived from it).
-    pub hs: f64,
-    /// Dominating wave frequency w0 (rad/s) of eq (4.4).
+    /// Dominating wave frequency w0 (rad/s) of the WF motion of eq (4.4).
     pub w0: f64,
+    /// Relative damping lambda of the WF motion of eq (4.4).
+    pub wf_damping: f64,
     /// Stationary std of the WF motion (m, m, rad) added to the measurements (eq 4.4).
     pub wf_std: [f64; 3],
     /// Mean NED bias b0 (N, N, N m): wind + mean wave drift (eq 4.3).
@@ -130,11 +131,12 @@ pub struct SeaState {
 }
 
 impl SeaState {
-    /// The documented moderate sea (module documentation).
+    /// The documented moderate sea (module documentation; Hs = 2.5 m, of which the WF std is
+    /// 0.1 Hs).
     pub fn moderate() -> Self {
         Self {
-            hs: 2.5,
             w0: 0.8,
+            wf_damping: 0.1,
             wf_std: [0.25, 0.25, 0.5f64.to_radians()],
             bias_mean: [-60e3, -50e3, -1.0e6],
             bias_std: [5e3, 5e3, 50e3],
@@ -144,15 +146,26 @@ impl SeaState {
         }
     }
 
-    fn environment(&self) -> Result<BasicEnvironmentSpec> {
-        check::positive("sea.w0", self.w0)?;
-        check::positive("sea.bias_time_constant", self.bias_time_constant)?;
-        let lambda = 0.1;
-        let k = (lambda * self.w0).sqrt();
-        let mut wf = [WfDof { w0: self.w0, lambda, sigma: 0.0 }; 3];
+    /// Checks every field (errors name `campaign.sea.<field>`, the value and what was expected).
+    pub fn validate(&self) -> Result<()> {
+        let f = |k: &str| format!("campaign.sea.{k}");
+        check::positive(&f("w0"), self.w0)?;
+        check::positive(&f("wf_damping"), self.wf_damping)?;
+        check::positive(&f("bias_time_constant"), self.bias_time_constant)?;
+        check::non_negative(&f("current_speed"), self.current_speed)?;
+        check::finite(&f("current_direction"), self.current_direction)?;
         for i in 0..3 {
-            wf[i].sigma = check::non_negative(&format!("sea.wf_std[{i}]"), self.wf_std[i])? / k;
+            check::non_negative(&f(&format!("wf_std[{i}]")), self.wf_std[i])?;
+            check::finite(&f(&format!("bias_mean[{i}]")), self.bias_mean[i])?;
+            check::non_negative(&f(&format!("bias_std[{i}]")), self.bias_std[i])?;
         }
+        Ok(())
+    }
+
+    fn environment(&self) -> Result<BasicEnvironmentSpec> {
+        self.validate()?;
+        let k = (self.wf_damping * self.w0).sqrt();
+        let wf = [0, 1, 2].map(|i| WfDof { w0: self.w0, lambda: self.wf_damping, sigma: self.wf_std[i] / k });
         let q = Vector3::from_fn(|i, _| self.bias_std[i] * (2.0 / self.bias_time_constant).sqrt());
         Ok(BasicEnvironmentSpec {
             current_speed: self.current_speed,
@@ -166,7 +179,58 @@ impl SeaState {
     }
 }
 
-/// Loop tuning of the campaign (DP law, EKF, environment tracker of the FDI).
+/// Tuning of the campaign's wave-filtering EKF (file section `[ekf]`; [`ekf_spec`]). Its WF
+/// model takes the sea's `w0` and WF std ([`SeaState`]) with its own damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EkfTuning {
+    /// Relative damping zeta of the EKF's WF model.
+    pub wf_damping: f64,
+    /// Bias spectral densities q_b (N^2/s, N^2/s, N^2 m^2/s).
+    pub q_b: [f64; 3],
+    /// Velocity process-noise densities q_nu (N^2/s, N^2/s, N^2 m^2/s).
+    pub q_nu: [f64; 3],
+    /// Position measurement std (m) (GNSS noise of the simulation is 0.5 m).
+    pub r_pos: f64,
+    /// Heading measurement std (rad) (compass noise of the simulation is 0.1 deg).
+    pub r_heading: f64,
+    /// Initial variance of the pose, velocity and WF states.
+    pub p0_pose: f64,
+    /// Initial std of the bias states (N, N, N m).
+    pub p0_bias_std: [f64; 3],
+}
+
+impl Default for EkfTuning {
+    fn default() -> Self {
+        Self {
+            wf_damping: 0.1,
+            q_b: [1e4f64.powi(2), 1e4f64.powi(2), 2.5e5f64.powi(2)],
+            q_nu: [1e3f64.powi(2), 1e3f64.powi(2), 1e5f64.powi(2)],
+            r_pos: 0.5,
+            r_heading: 0.1f64.to_radians(),
+            p0_pose: 1e-2,
+            p0_bias_std: [2e5, 2e5, 2e6],
+        }
+    }
+}
+
+impl EkfTuning {
+    /// Checks every field (errors name `campaign.ekf.<field>`, the value and what was expected).
+    pub fn validate(&self) -> Result<()> {
+        let f = |k: &str| format!("campaign.ekf.{k}");
+        check::positive(&f("wf_damping"), self.wf_damping)?;
+        check::positive(&f("r_pos"), self.r_pos)?;
+        check::positive(&f("r_heading"), self.r_heading)?;
+        check::positive(&f("p0_pose"), self.p0_pose)?;
+        for i in 0..3 {
+            check::non_negative(&f(&format!("q_b[{i}]")), self.q_b[i])?;
+            check::non_negative(&f(&format!("q_nu[{i}]")), self.q_nu[i])?;
+            check::positive(&f(&format!("p0_bias_std[{i}]")), self.p0_bias_std[i])?;
+        }
+        Ok(())
+    }
+}
+
+/// Loop tuning of the campaign (DP law, environment tracker of the FDI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopTuning {
     /// Position feedback gain K_p of the DTVSC velocity reference (1/s).
@@ -175,27 +239,13 @@ pub struct LoopTuning {
     pub lambda: [f64; 3],
     /// PID pole-placement natural frequency (rad/s).
     pub pid_w_n: f64,
-    /// EKF bias spectral densities q_b (N^2/s, N^2/s, N^2 m^2/s).
-    pub q_b: [f64; 3],
-    /// EKF velocity process-noise densities q_nu (N^2/s, N^2/s, N^2 m^2/s).
-    pub q_nu: [f64; 3],
-    /// EKF position measurement std (m) (GNSS noise of the simulation is 0.5 m).
-    pub r_pos: f64,
     /// Time constant (s) of the FDI environment-load tracker after arming.
     pub track_time: f64,
 }
 
 impl Default for LoopTuning {
     fn default() -> Self {
-        Self {
-            k_p: 0.03,
-            lambda: [-1.6, 0.64, 0.1],
-            pid_w_n: 0.06,
-            q_b: [1e4f64.powi(2), 1e4f64.powi(2), 2.5e5f64.powi(2)],
-            q_nu: [1e3f64.powi(2), 1e3f64.powi(2), 1e5f64.powi(2)],
-            r_pos: 0.5,
-            track_time: 60.0,
-        }
+        Self { k_p: 0.03, lambda: [-1.6, 0.64, 0.1], pid_w_n: 0.06, track_time: 60.0 }
     }
 }
 
@@ -241,6 +291,8 @@ pub struct CampaignSpec {
     pub law: CampaignLaw,
     /// Environment.
     pub sea: SeaState,
+    /// EKF tuning.
+    pub ekf: EkfTuning,
     /// White-noise std of the velocity measurement (m/s, m/s, rad/s).
     pub velocity_noise: [f64; 3],
     /// Number of fault-free calibration runs of the CUSUM design.
@@ -272,6 +324,7 @@ impl Default for CampaignSpec {
             confirm: 10,
             law: CampaignLaw::Dtvsc,
             sea: SeaState::moderate(),
+            ekf: EkfTuning::default(),
             velocity_noise: [0.005, 0.005, 0.01f64.to_radians()],
             n_calibration: 8,
             tuning: LoopTuning::default(),
@@ -326,8 +379,8 @@ impl CampaignSpec {
         if self.n_calibration == 0 {
             return Err(MarineError::config("campaign.n_calibration", 0, "at least 1 calibration run"));
         }
-        self.sea.environment()?;
-        Ok(())
+        self.sea.validate()?;
+        self.ekf.validate()
     }
 
     /// Control samples per plant step ratio.
@@ -552,20 +605,20 @@ pub struct FdiSupervisor {
     log: [f64; 27],
 }
 
-/// The campaign's EKF tuning: WF model of the sea (`zeta = 0.1`), `q_b`, `q_nu` and the position
-/// variance of [`LoopTuning`], compass variance (0.1 deg)^2, `P0 = 1e-2 I` except the bias states
-/// `(2e5 N)^2, (2e5 N)^2, (2e6 N m)^2`.
-pub fn ekf_spec(sea: &SeaState, tu: &LoopTuning) -> EkfSpec {
-    let zeta = 0.1;
+/// The campaign's EKF: WF model of the sea (`w0`, WF std) with the damping of [`EkfTuning`],
+/// its process noise, measurement variances and diagonal `P0` (the bias states from their std).
+pub fn ekf_spec(sea: &SeaState, ekf: &EkfTuning) -> EkfSpec {
+    let zeta = ekf.wf_damping;
+    let var = |s: f64| s * s;
     EkfSpec::Tuned {
         omega0: Vector3::repeat(sea.w0),
         zeta: Vector3::repeat(zeta),
         sigma_w: Vector3::from_fn(|i, _| sea.wf_std[i].max(1e-6) / (zeta * sea.w0).sqrt()),
-        q_b: Vector3::from_column_slice(&tu.q_b),
-        q_nu: Vector3::from_column_slice(&tu.q_nu),
-        r: Vector3::new(tu.r_pos.powi(2), tu.r_pos.powi(2), 0.1f64.to_radians().powi(2)),
-        p0_pose: 1e-2,
-        p0_bias: Vector3::new(2e5f64 * 2e5, 2e5 * 2e5, 2e6 * 2e6),
+        q_b: Vector3::from_column_slice(&ekf.q_b),
+        q_nu: Vector3::from_column_slice(&ekf.q_nu),
+        r: Vector3::new(ekf.r_pos.powi(2), ekf.r_pos.powi(2), ekf.r_heading.powi(2)),
+        p0_pose: ekf.p0_pose,
+        p0_bias: Vector3::from_fn(|i, _| var(ekf.p0_bias_std[i])),
     }
 }
 
@@ -600,7 +653,7 @@ pub fn law_spec(law: CampaignLaw, tu: &LoopTuning) -> LawSpec {
 /// control step, logging the force demand (the supervisor's channels follow).
 pub fn system_spec(spec: &CampaignSpec) -> DpSystemSpec {
     DpSystemSpec {
-        estimator: EstimatorSpec::Ekf(ekf_spec(&spec.sea, &spec.tuning)),
+        estimator: EstimatorSpec::Ekf(ekf_spec(&spec.sea, &spec.ekf)),
         law: law_spec(spec.law, &spec.tuning),
         allocation: AllocSpec::Reconfig { yaw_scale_m: RECONFIG_YAW_SCALE_M },
         reference: None,
@@ -628,7 +681,7 @@ impl FdiSupervisor {
             window: spec.window,
             streak: (None, 0),
             mu0: Vector3::new(fdi.psa[0].mu0, fdi.psa[1].mu0, fdi.psa[2].mu0),
-            model: ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?,
+            model: ThrusterBank::supply()?,
             t_bar: cfg.t_bar,
             q_pair: pair_inverse(&cfg)?,
             n_sub: spec.ratio(),
@@ -832,7 +885,7 @@ pub fn simulate_run(
     case.validate()?;
     let t_fault = if case.thruster.is_some() { fault_time(spec, seed) } else { f64::INFINITY };
     let v = Vessel3::supply()?;
-    let mut bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
+    let mut bank = ThrusterBank::supply()?;
     if let Some(i) = case.thruster {
         let kind = case.stall.map_or(FaultKind::Loss, FaultKind::StallAt);
         bank.add_fault(Fault { thruster: i, kind, t_start: t_fault, t_end: f64::INFINITY })?;
@@ -1135,6 +1188,23 @@ mod tests {
         let c = FaultCase { thruster: Some(2), stall: Some(2e5) };
         assert!(c.validate().unwrap_err().to_string().contains("fault.stall"));
         assert!(FaultCase { thruster: Some(9), stall: None }.validate().is_err());
+    }
+
+    #[test]
+    fn bad_sea_and_ekf_values_name_the_field_the_value_and_the_expectation() {
+        let mut s = CampaignSpec::default();
+        s.sea.w0 = -0.8;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.starts_with("campaign.sea.w0: expected") && e.contains("-0.8"), "{e}");
+        let mut s = CampaignSpec::default();
+        s.sea.bias_std[2] = f64::NAN;
+        assert!(s.validate().unwrap_err().to_string().starts_with("campaign.sea.bias_std[2]"));
+        let mut s = CampaignSpec::default();
+        s.ekf.r_pos = 0.0;
+        assert!(s.validate().unwrap_err().to_string().starts_with("campaign.ekf.r_pos"));
+        let mut s = CampaignSpec::default();
+        s.ekf.p0_bias_std[0] = -1.0;
+        assert!(s.validate().unwrap_err().to_string().starts_with("campaign.ekf.p0_bias_std[0]"));
     }
 
     #[test]

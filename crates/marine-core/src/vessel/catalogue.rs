@@ -87,6 +87,13 @@ pub fn wind_hull(vessel: &str) -> Option<[f64; 5]> {
 }
 
 impl ThrusterBank {
+    /// The supply vessel's bank of Table 4.1 with the azimuths at their chosen angles
+    /// [`SUPPLY_ALPHA_DEG`] (+45 deg, -45 deg): the FDI model's layout (one home for the studies
+    /// and the bindings that run it).
+    pub fn supply() -> Result<Self> {
+        Self::supply_table_4_1(SUPPLY_ALPHA_DEG[4].to_radians(), SUPPLY_ALPHA_DEG[5].to_radians())
+    }
+
     /// Six-thruster supply-vessel layout of thesis Table 4.1 (76.2 m hull): port/starboard main
     /// propellers, bow/aft tunnel thrusters and bow/aft azimuth thrusters held at fixed angles
     /// `alpha5`, `alpha6` (rad). Lever arms, limits and time constants are the documented choice
