@@ -1230,6 +1230,7 @@ class TimeDomainProblem:
         wf_lambda: float = 0.1,
         current: bool = True,
         current_offset: float = 0.0,
+        cross_flow: tuple[float, float, float] | None = None,
         ramp: float = 200.0,
         dt: float = 0.1,
         control_dt: float = 0.1,
@@ -1324,9 +1325,14 @@ class Reconfigurator:
     def __new__(cls, t_bar: _F64, u_min: _F64, u_max: _F64, yaw_scale_m: float = 76.2) -> Reconfigurator: ...
     def allocate(self, tau: _F64, fault: int | None = None, stall: float | None = None) -> tuple[_F64, _F64, bool]: ...
 
-def fdi_campaign_design(spec: dict[str, Any] | None = None, threads: int = 1) -> dict[str, Any]: ...
+def fdi_campaign_design(
+    spec: dict[str, Any] | None = None, threads: int = 1, plant: FdiPlant | None = None
+) -> dict[str, Any]: ...
 def fdi_campaign(
-    spec: dict[str, Any] | None = None, threads: int = 1, design: dict[str, Any] | None = None
+    spec: dict[str, Any] | None = None,
+    threads: int = 1,
+    design: dict[str, Any] | None = None,
+    plant: FdiPlant | None = None,
 ) -> tuple[dict[str, npt.NDArray[Any]], dict[str, Any]]: ...
 def fdi_campaign_run(
     seed: int,
@@ -1335,6 +1341,7 @@ def fdi_campaign_run(
     reconfigure: bool = True,
     spec: dict[str, Any] | None = None,
     design: dict[str, Any] | None = None,
+    plant: FdiPlant | None = None,
 ) -> tuple[dict[str, _F64], dict[str, Any]]: ...
 def fdi_stall_value(thruster: int, fraction: float) -> float: ...
 def fdi_campaign_check(spec: dict[str, Any] | None = None) -> None: ...
@@ -1587,6 +1594,10 @@ def peak_frequency_fully_developed(u19_5: float) -> float: ...
 def jonswap_fetch(u10: float, fetch: float, omega: _F64 | None = None) -> dict[str, Any]: ...
 
 # ---- hydro: BEM databases and the 6-DOF Cummins vessel (hydro.rs, issue 18) ---------------
+@final
+class FdiPlant:
+    def __new__(cls, vessel: Vessel3, thrusters: Thrusters, sea: dict[str, Any]) -> FdiPlant: ...
+
 @final
 class HydroData:
     def __new__(

@@ -274,20 +274,24 @@ def stall_value(thruster: int, fraction: float) -> float:
     return _core.fdi_stall_value(int(thruster), float(fraction))
 
 
-def campaign_design(spec: dict[str, Any] | None = None, threads: int | None = None) -> dict[str, Any]:
-    """CUSUM design of the campaign from its fault-free calibration runs.
+def campaign_design(
+    spec: dict[str, Any] | None = None, threads: int | None = None, plant: _core.FdiPlant | None = None
+) -> dict[str, Any]:
+    """CUSUM design of the campaign from its fault-free calibration runs (of ``plant``, default
+    the supply vessel: see :func:`campaign`).
 
     Returns a dict: ``a`` (parity pole, rad/s), ``lambda`` (Luenberger poles, rad/s), ``h`` (s),
     ``psa`` (3 x [mu0, sigma, nu, h] for r_psa in N, N, N m s), ``leu`` ([mu0, sigma, nu, h] of the
     yaw Luenberger residual, rad/s), ``window``, ``yaw_scale_m`` (m), ``max_sine``, ``leu_reading``.
     """
-    return _core.fdi_campaign_design(spec, _threads(threads))
+    return _core.fdi_campaign_design(spec, _threads(threads), plant)
 
 
 def campaign(
     spec: dict[str, Any] | None = None,
     threads: int | None = None,
     design: dict[str, Any] | None = None,
+    plant: _core.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Runs the fault campaign in Rust (rayon over runs; bit-identical for any ``threads``).
 
@@ -307,6 +311,10 @@ def campaign(
         Rayon threads (default ``MARINE_THREADS`` or 2).
     design : dict, optional
         CUSUM design from :func:`campaign_design` (default: designed from the spec).
+    plant : marine._core.FdiPlant, optional
+        Another vessel with six fixed-direction thrusters in the pairs of eq (4.7), its sea and
+        EKF tuning (default: the supply vessel of Table 4.1 in the campaign's moderate sea), e.g.
+        an imported hydrodynamic database (:func:`marine.hydro.fdi.fdi_plant`).
 
     Returns
     -------
@@ -325,7 +333,7 @@ def campaign(
     """
     import pandas as pd
 
-    cols, des = _core.fdi_campaign(spec, _threads(threads), design)
+    cols, des = _core.fdi_campaign(spec, _threads(threads), design, plant)
     df = pd.DataFrame(cols)
     df["kind"] = df["kind"].map(KIND_NAMES)
     df["isolated_correct"] = (df["thruster"] >= 0) & (df["isolated"] == df["thruster"])
@@ -340,8 +348,10 @@ def campaign_run(
     reconfigure: bool = True,
     spec: dict[str, Any] | None = None,
     design: dict[str, Any] | None = None,
+    plant: _core.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """One campaign run: time history (one row per control sample) and its outcome.
+    """One campaign run: time history (one row per control sample) and its outcome (on
+    ``plant``, default the supply vessel: see :func:`campaign`).
 
     ``thruster=None`` is fault-free; ``stall=None`` a complete loss, else the stall thrust (N,
     within the thruster's limits). Columns: the engine's channels (``t``, ``north``, ``east``,
@@ -352,7 +362,7 @@ def campaign_run(
     """
     import pandas as pd
 
-    cols, out = _core.fdi_campaign_run(int(seed), thruster, stall, reconfigure, spec, design)
+    cols, out = _core.fdi_campaign_run(int(seed), thruster, stall, reconfigure, spec, design, plant)
     return pd.DataFrame(cols), out
 
 

@@ -10,7 +10,9 @@ defaults live there, once). Sections (unknown keys are errors)::
 
     kind = "fdi_campaign"
     title = "..."
-    [vessel]    model = "supply" (the six fixed-direction thrusters of Table 4.1, the FDI's layout)
+    [vessel]    model = "supply" (the six fixed-direction thrusters of Table 4.1, the FDI's layout),
+                or hydro = "file.nc" | "wamit_stem" with length, [[vessel.thrusters]] (six fixed) and
+                [vessel.sea]: an imported vessel (marine.hydro.fdi, issue 18)
     [run]       duration, dt, control_dt (s), seed (master seed of the per-run seeds)
     [faults]    thrusters (zero-based 0..5), stall_fractions (of the rating, each in [-1, 1]; a
                 complete loss is always one case), t_fault_min, t_fault_max (s), n_seeds (per
@@ -36,6 +38,8 @@ from pydantic import BeforeValidator, Field, model_validator
 
 from marine import fdi
 from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, validate
+from marine.hydro.fdi import FdiVesselSection as VesselSection
+from marine.hydro.fdi import fdi_plant
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
 
@@ -57,12 +61,6 @@ METRICS = declare(
     ("max_excursion", "m", "largest position excursion after the fault ([fdi] reconfigure: with, else c0 kept)"),
     ("false_alarms_per_hour", "1/h", "alarms before the onset (or in fault-free runs) per armed hour"),
 )
-
-
-class VesselSection(ConfigModel):
-    """``[vessel]``: the campaign's vessel."""
-
-    model: Literal["supply"] = Field("supply", description="the supply vessel with the six thrusters of Table 4.1")
 
 
 class RunSection(ConfigModel):
@@ -187,6 +185,7 @@ def metrics(df: pd.DataFrame, reconfigure: bool) -> dict[str, float]:
 def check(sc: FdiCampaignScenario, seed: int | None, source: str) -> None:
     """``marine validate``: the core validates the campaign spec (no run)."""
     fdi.check_campaign(campaign_spec(sc, seed))
+    fdi_plant(sc.vessel, source)
 
 
 def _threads() -> int:
@@ -201,7 +200,7 @@ def _cell(v: float) -> str:
 def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run``: the campaign table (Parquet), the CUSUM design and the metrics."""
     spec = campaign_spec(sc, seed)
-    df, design = fdi.campaign(spec, threads=_threads())
+    df, design = fdi.campaign(spec, threads=_threads(), plant=fdi_plant(sc.vessel, source))
     m = metrics(df, sc.fdi.reconfigure)
     out.mkdir(parents=True, exist_ok=True)
     p = out / "campaign.parquet"
@@ -210,7 +209,7 @@ def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> Ru
     lines = [
         f"# {sc.title}",
         "",
-        f"Scenario `{source}`: {len(df)} runs ({int((df['thruster'] >= 0).sum())} faulty, "
+        f"Scenario `{source}`, vessel `{sc.vessel.hydro or sc.vessel.model}`: {len(df)} runs ({int((df['thruster'] >= 0).sum())} faulty, "
         f"{int((df['thruster'] < 0).sum())} fault-free), law {sc.system.law or 'dtvsc'}, metrics "
         f"{'with' if sc.fdi.reconfigure else 'without'} reconfiguration. CUSUM threshold h = "
         + ", ".join(f"{row[3]:.4g}" for row in design["psa"])
@@ -236,7 +235,7 @@ def run_batch(
     threads; a recorded run returns its campaign table as the series."""
     outs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
-        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads)
+        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads, plant=fdi_plant(sc.vessel, None))
         series = {str(c): np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
         outs.append(RunOutput(metrics(df, sc.fdi.reconfigure), series if rec else None))
     return outs

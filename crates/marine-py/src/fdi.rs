@@ -632,6 +632,20 @@ pub(crate) fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignS
     Ok(s)
 }
 
+/// The campaign spec and plant: the supply vessel's, or `plant`'s vessel, thrusters, sea and EKF
+/// tuning (`crate::hydro::PyFdiPlant`, an imported vessel).
+fn spec_and_plant(
+    spec: Option<&Bound<'_, PyDict>>,
+    plant: Option<PyRef<'_, crate::hydro::PyFdiPlant>>,
+) -> PyResult<(CampaignSpec, camp::Plant)> {
+    let mut s = campaign_spec(spec)?;
+    let p = match plant {
+        Some(p) => p.apply(&mut s)?,
+        None => camp::Plant::supply().py()?,
+    };
+    Ok((s, p))
+}
+
 fn cusum_row(p: &fdi::CusumParams) -> Vec<f64> {
     vec![p.mu0, p.sigma, p.nu, p.h]
 }
@@ -710,36 +724,38 @@ fn bools<'py>(py: Python<'py>, v: &[bool]) -> Bound<'py, numpy::PyArray1<bool>> 
 /// CUSUM design of the campaign from fault-free calibration runs: dict with keys a, lambda, h,
 /// psa (3 x [mu0, sigma, nu, h]), leu ([mu0, sigma, nu, h]), window, yaw_scale_m, max_sine.
 #[pyfunction]
-#[pyo3(signature = (spec = None, threads = 1))]
+#[pyo3(signature = (spec = None, threads = 1, plant = None))]
 fn fdi_campaign_design<'py>(
     py: Python<'py>,
     spec: Option<&Bound<'py, PyDict>>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = campaign_spec(spec)?;
-    let c = py.detach(|| camp::design_fdi(&s, threads)).py()?;
+    let (s, p) = spec_and_plant(spec, plant)?;
+    let c = py.detach(|| camp::design_fdi_on(&p, &s, threads)).py()?;
     design_to_py(py, &c)
 }
 
 /// Full fault campaign (Rust, rayon over runs, GIL released): returns (table columns dict, design dict).
 #[pyfunction]
-#[pyo3(signature = (spec = None, threads = 1, design = None))]
+#[pyo3(signature = (spec = None, threads = 1, design = None, plant = None))]
 fn fdi_campaign<'py>(
     py: Python<'py>,
     spec: Option<&Bound<'py, PyDict>>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
     design: Option<&Bound<'py, PyDict>>,
+    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let s = campaign_spec(spec)?;
+    let (s, p) = spec_and_plant(spec, plant)?;
     let given = design.map(design_from).transpose()?;
     // campaign table: NaN marks "not applicable" (no fault in the run, not detected, not estimated)
     let (t, c) = py
         .detach(|| -> marine_core::error::Result<_> {
             let c = match given {
                 Some(c) => c,
-                None => camp::design_fdi(&s, threads)?,
+                None => camp::design_fdi_on(&p, &s, threads)?,
             };
-            Ok((camp::run_campaign_with(&s, &c, threads)?, c))
+            Ok((camp::run_campaign_on(&p, &s, &c, threads)?, c))
         })
         .py()?;
     let d = PyDict::new(py);
@@ -771,7 +787,8 @@ fn fdi_campaign<'py>(
 /// One campaign run: returns (trajectory columns dict, outcome dict). `thruster = None` is a
 /// fault-free run; `stall = None` a complete loss; `design = None` designs the CUSUMs first.
 #[pyfunction]
-#[pyo3(signature = (seed, thruster = None, stall = None, reconfigure = true, spec = None, design = None))]
+#[pyo3(signature = (seed, thruster = None, stall = None, reconfigure = true, spec = None, design = None, plant = None))]
+#[allow(clippy::too_many_arguments)]
 fn fdi_campaign_run<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
@@ -780,23 +797,27 @@ fn fdi_campaign_run<'py>(
     reconfigure: bool,
     spec: Option<&Bound<'py, PyDict>>,
     design: Option<&Bound<'py, PyDict>>,
+    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let s = campaign_spec(spec)?;
+    let imported = plant.is_some();
+    let (s, p) = spec_and_plant(spec, plant)?;
     let thruster = match thruster {
         Some(i) if !(0..6).contains(&i) => return Err(config_err("fault.thruster", i, "a thruster index 0..5")),
         Some(i) => Some(i as usize),
         None => None,
     };
     let case = FaultCase { thruster, stall };
-    case.validate().py()?;
+    if !imported {
+        case.validate().py()?; // the plant's own limits are checked by simulate_run_on
+    }
     let given = design.map(design_from).transpose()?;
     let (traj, o) = py
         .detach(|| -> marine_core::error::Result<_> {
             let c = match given {
                 Some(c) => c,
-                None => camp::design_fdi(&s, 1)?,
+                None => camp::design_fdi_on(&p, &s, 1)?,
             };
-            camp::simulate_run(&s, &c, &case, seed, reconfigure)
+            camp::simulate_run_on(&p, &s, &c, &case, seed, reconfigure)
         })
         .py()?;
     let cols = PyDict::new(py);

@@ -512,7 +512,119 @@ impl PyCumminsVessel {
     }
 }
 
+// ---- the FDI campaign on an imported vessel (studies::fdi_campaign::Plant, issue 18) ------------
+
+use marine_core::studies::fdi_campaign::{CampaignSpec, Plant, SeaState};
+
+/// Keys of the ``sea`` dict of :class:`FdiPlant`.
+const FDI_SEA_KEYS: [&str; 10] = [
+    "bias_mean",
+    "bias_std",
+    "bias_time_constant",
+    "wf_std",
+    "w0",
+    "current_speed",
+    "current_direction",
+    "q_b",
+    "q_nu",
+    "r_pos",
+];
+
+fn sea_item<'py>(d: &Bound<'py, PyDict>, k: &str) -> PyResult<Bound<'py, PyAny>> {
+    d.get_item(k)?.ok_or_else(|| config_err(&format!("sea.{k}"), "missing", "a key of FdiPlant's sea"))
+}
+
+fn sea_f64(d: &Bound<'_, PyDict>, k: &str, min: f64) -> PyResult<f64> {
+    let v = sea_item(d, k)?;
+    let x: f64 = v.extract().map_err(|_| config_err(&format!("sea.{k}"), &v, "a float"))?;
+    if !x.is_finite() || x < min {
+        return Err(config_err(&format!("sea.{k}"), x, &format!("a finite float >= {min}")));
+    }
+    Ok(x)
+}
+
+fn sea_3(d: &Bound<'_, PyDict>, k: &str, min: f64) -> PyResult<[f64; 3]> {
+    let v = sea_item(d, k)?;
+    let x: Vec<f64> = v.extract().map_err(|_| config_err(&format!("sea.{k}"), &v, "3 floats"))?;
+    let x: [f64; 3] = x
+        .try_into()
+        .map_err(|x: Vec<f64>| config_err(&format!("sea.{k}"), format!("length {}", x.len()), "length 3"))?;
+    for (i, &xi) in x.iter().enumerate() {
+        if !xi.is_finite() || xi < min {
+            return Err(config_err(&format!("sea.{k}[{i}]"), xi, &format!("a finite float >= {min}")));
+        }
+    }
+    Ok(x)
+}
+
+/// The vessel, six fixed-direction thrusters and loads of a fault campaign on a vessel other
+/// than the supply vessel (``studies::fdi_campaign::Plant``; the ``plant`` argument of
+/// ``fdi_campaign``, ``fdi_campaign_design`` and ``fdi_campaign_run``).
+///
+/// ``sea`` (all keys required): ``bias_mean`` (N, N, N m, NED), ``bias_std`` (N, N, N m),
+/// ``bias_time_constant`` (s), ``wf_std`` (m, m, rad), ``w0`` (rad/s), ``current_speed`` (m/s),
+/// ``current_direction`` (rad, towards), and the EKF's ``q_b``, ``q_nu`` (N^2/s, N^2/s, N^2 m^2/s)
+/// and ``r_pos`` (m): the campaign's sea and tuning are the 76.2 m supply vessel's.
+#[pyclass(module = "marine._core", name = "FdiPlant", frozen)]
+pub struct PyFdiPlant {
+    plant: Plant,
+    sea: SeaState,
+    q_b: [f64; 3],
+    q_nu: [f64; 3],
+    r_pos: f64,
+}
+
+#[pymethods]
+impl PyFdiPlant {
+    #[new]
+    #[pyo3(signature = (vessel, thrusters, sea))]
+    fn new(
+        vessel: PyRef<'_, crate::vessel::PyVessel3>,
+        thrusters: PyRef<'_, crate::vessel::PyThrusters>,
+        sea: &Bound<'_, PyDict>,
+    ) -> PyResult<Self> {
+        for k in sea.keys() {
+            let ks: String = k.extract()?;
+            if !FDI_SEA_KEYS.contains(&ks.as_str()) {
+                return Err(config_err(&format!("sea.{ks}"), "unknown key", &format!("one of {FDI_SEA_KEYS:?}")));
+            }
+        }
+        let plant = Plant::new(vessel.inner.clone(), thrusters.inner.clone()).py()?;
+        let bias_mean = sea_3(sea, "bias_mean", f64::NEG_INFINITY)?;
+        let sea_state = SeaState {
+            hs: 0.0, // documentation only in the campaign
+            w0: sea_f64(sea, "w0", f64::MIN_POSITIVE)?,
+            wf_std: sea_3(sea, "wf_std", 0.0)?,
+            bias_mean,
+            bias_std: sea_3(sea, "bias_std", 0.0)?,
+            bias_time_constant: sea_f64(sea, "bias_time_constant", f64::MIN_POSITIVE)?,
+            current_speed: sea_f64(sea, "current_speed", 0.0)?,
+            current_direction: sea_f64(sea, "current_direction", f64::NEG_INFINITY)?,
+        };
+        Ok(Self {
+            plant,
+            sea: sea_state,
+            q_b: sea_3(sea, "q_b", f64::MIN_POSITIVE)?,
+            q_nu: sea_3(sea, "q_nu", f64::MIN_POSITIVE)?,
+            r_pos: sea_f64(sea, "r_pos", f64::MIN_POSITIVE)?,
+        })
+    }
+}
+
+impl PyFdiPlant {
+    /// The plant, and `s` with this plant's sea and EKF tuning (validated).
+    pub(crate) fn apply(&self, s: &mut CampaignSpec) -> PyResult<Plant> {
+        s.sea = self.sea;
+        s.tuning.q_b = self.q_b;
+        s.tuning.q_nu = self.q_nu;
+        s.tuning.r_pos = self.r_pos;
+        s.validate().py()?;
+        Ok(self.plant.clone())
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyFdiPlant>()?;
     m.add_class::<PyHydroData>()?;
     m.add_class::<PyFluidMemory>()?;
     m.add_class::<PyCumminsVessel>()?;

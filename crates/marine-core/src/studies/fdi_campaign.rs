@@ -73,7 +73,7 @@ use crate::dpsystem::{
     Supervisor,
 };
 use crate::error::{MarineError, Result, check};
-use crate::fdi::config::{N_THR, SUPPLY_U_MAX, SUPPLY_U_MIN, TBar, Thrust, ThrusterConfig, supply_six_thrusters};
+use crate::fdi::config::{N_THR, SUPPLY_U_MAX, SUPPLY_U_MIN, TBar, Thrust, ThrusterConfig};
 use crate::fdi::cusum::{estimate_noise, threshold_for_arl};
 use crate::fdi::isolation::{CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, LeuReading};
 use crate::fdi::reconfig::{FaultKind as LawFault, ThrusterFault};
@@ -548,8 +548,51 @@ pub struct FdiSupervisor {
     false_alarms: u32,
     stall_estimate: f64,
     active: Option<ThrusterFault>,
+    u_min: [f64; N_THR],
+    u_max: [f64; N_THR],
     names: Vec<String>,
     log: [f64; 27],
+}
+
+/// The vessel and thruster bank of a campaign run: the supply vessel with the six thrusters of
+/// Table 4.1 ([`Plant::supply`], the campaign's), or any [`Vessel3`] with six fixed-direction
+/// thrusters in the pairs of eq (4.7) (issue 18: the surge/sway/yaw projection of an imported
+/// hydrodynamic database with its own layout). The FDI residuals, the isolator, the nominal
+/// actuator model and the reconfiguration bank all take `M`, `D` and `T_bar` from it.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    vessel: Vessel3,
+    bank: ThrusterBank,
+    cfg: ThrusterConfig,
+}
+
+impl Plant {
+    /// `vessel` with the fault-free `bank` (six fixed-direction thrusters, `T_bar P` invertible:
+    /// [`ThrusterConfig::of`]).
+    pub fn new(vessel: Vessel3, bank: ThrusterBank) -> Result<Self> {
+        let cfg = ThrusterConfig::of(bank.specs())?;
+        Ok(Self { vessel, bank, cfg })
+    }
+
+    /// The campaign's supply vessel and Table 4.1 bank (azimuths at +-45 deg).
+    pub fn supply() -> Result<Self> {
+        Self::new(Vessel3::supply()?, ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?)
+    }
+
+    /// Stall thrust (N) of `thruster` at `fraction` of its rating (see [`CampaignSpec::stall_fractions`]).
+    pub fn stall_value(&self, thruster: usize, fraction: f64) -> f64 {
+        let c = &self.cfg;
+        if fraction >= 0.0 { fraction * c.u_max[thruster] } else { -fraction * c.u_min[thruster] }
+    }
+
+    fn check_case(&self, case: &FaultCase) -> Result<()> {
+        match (case.thruster, case.stall) {
+            (None, Some(_)) => Err(MarineError::config("fault.stall", "a stall value", "no stall without a thruster")),
+            (Some(i), _) if i >= N_THR => Err(MarineError::config("fault.thruster", i, "a thruster index 0..5")),
+            (Some(i), Some(v)) => check::in_range("fault.stall", v, self.cfg.u_min[i], self.cfg.u_max[i]).map(|_| ()),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The campaign's EKF tuning: WF model of the sea (`zeta = 0.1`), `q_b`, `q_nu` and the position
@@ -614,8 +657,18 @@ impl FdiSupervisor {
     /// (`f64::INFINITY` for a fault-free run; used only to classify alarms as false) and
     /// `reconfigure` (hand the isolated fault to the allocation, else keep c0).
     pub fn new(spec: &CampaignSpec, fdi: &FdiChainConfig, t_fault: f64, reconfigure: bool) -> Result<Self> {
-        let v = Vessel3::supply()?;
-        let cfg = supply_six_thrusters();
+        Self::on(&Plant::supply()?, spec, fdi, t_fault, reconfigure)
+    }
+
+    /// [`FdiSupervisor::new`] for the vessel and thrusters of `plant`.
+    pub fn on(
+        plant: &Plant,
+        spec: &CampaignSpec,
+        fdi: &FdiChainConfig,
+        t_fault: f64,
+        reconfigure: bool,
+    ) -> Result<Self> {
+        let (v, cfg) = (&plant.vessel, &plant.cfg);
         let h = spec.control_dt;
         let chain = FdiChain::new(v.M(), &v.linearised_damping(), &cfg.t_bar, fdi)?;
         let a = chain.parity_pole();
@@ -628,9 +681,9 @@ impl FdiSupervisor {
             window: spec.window,
             streak: (None, 0),
             mu0: Vector3::new(fdi.psa[0].mu0, fdi.psa[1].mu0, fdi.psa[2].mu0),
-            model: ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?,
+            model: plant.bank.clone(),
             t_bar: cfg.t_bar,
-            q_pair: pair_inverse(&cfg)?,
+            q_pair: pair_inverse(cfg)?,
             n_sub: spec.ratio(),
             dt: spec.dt,
             h,
@@ -659,6 +712,8 @@ impl FdiSupervisor {
             false_alarms: 0,
             stall_estimate: f64::NAN,
             active: None,
+            u_min: cfg.u_min,
+            u_max: cfg.u_max,
             names: FTC_LOG.iter().map(|s| (*s).to_owned()).collect(),
             log: [0.0; 27],
         })
@@ -669,7 +724,7 @@ impl FdiSupervisor {
     fn set_fault(&mut self, i: usize) {
         let v = self.estimate_fixed_value(i);
         self.stall_estimate = v;
-        let rating = SUPPLY_U_MAX[i].max(-SUPPLY_U_MIN[i]);
+        let rating = self.u_max[i].max(-self.u_min[i]);
         let kind = if v.abs() < 0.1 * rating { LawFault::Loss } else { LawFault::Stall(v) };
         self.active = Some(ThrusterFault { index: i, kind });
     }
@@ -680,7 +735,7 @@ impl FdiSupervisor {
         let s = Vector3::new(1.0, 1.0, 0.1);
         let c = self.t_bar.column(i).component_mul(&s);
         let f = c.dot(&eps.component_mul(&s)) / c.norm_squared();
-        (self.u_sum[i] / n + f).clamp(SUPPLY_U_MIN[i], SUPPLY_U_MAX[i])
+        (self.u_sum[i] / n + f).clamp(self.u_min[i], self.u_max[i])
     }
 }
 
@@ -830,15 +885,29 @@ pub fn simulate_run(
 ) -> Result<(Trajectory, RunOutcome)> {
     spec.validate()?;
     case.validate()?;
+    simulate_run_on(&Plant::supply()?, spec, fdi, case, seed, reconfigure)
+}
+
+/// [`simulate_run`] on the vessel and thrusters of `plant` (`case.stall` within its limits).
+pub fn simulate_run_on(
+    plant: &Plant,
+    spec: &CampaignSpec,
+    fdi: &FdiChainConfig,
+    case: &FaultCase,
+    seed: u64,
+    reconfigure: bool,
+) -> Result<(Trajectory, RunOutcome)> {
+    spec.validate()?;
+    plant.check_case(case)?;
     let t_fault = if case.thruster.is_some() { fault_time(spec, seed) } else { f64::INFINITY };
-    let v = Vessel3::supply()?;
-    let mut bank = ThrusterBank::supply_table_4_1(45f64.to_radians(), -45f64.to_radians())?;
+    let v = plant.vessel.clone();
+    let mut bank = plant.bank.clone();
     if let Some(i) = case.thruster {
         let kind = case.stall.map_or(FaultKind::Loss, FaultKind::StallAt);
         bank.add_fault(Fault { thruster: i, kind, t_start: t_fault, t_end: f64::INFINITY })?;
     }
     let mut ctrl = DpSystem::build(&system_spec(spec), &v, bank.specs())?;
-    ctrl.set_supervisor(Box::new(FdiSupervisor::new(spec, fdi, t_fault, reconfigure)?));
+    ctrl.set_supervisor(Box::new(FdiSupervisor::on(plant, spec, fdi, t_fault, reconfigure)?));
     let env = BasicEnvironment::new(spec.sea.environment()?, spec.dt, seed, 10)?;
     let sensors = SensorSuiteSpec {
         gnss: SensorSpec::white("gnss", 1.0, &[0.5, 0.5]),
@@ -957,6 +1026,11 @@ fn calibration_config(spec: &CampaignSpec) -> FdiChainConfig {
 /// mu0 and sigma of r_psa_1..3 and r_Lue,3 after arming, `nu = change_sigmas sigma`, thresholds from
 /// Siegmund's ARL for the design false-alarm rate.
 pub fn design_fdi(spec: &CampaignSpec, threads: usize) -> Result<FdiChainConfig> {
+    design_fdi_on(&Plant::supply()?, spec, threads)
+}
+
+/// [`design_fdi`] from calibration runs of `plant`.
+pub fn design_fdi_on(plant: &Plant, spec: &CampaignSpec, threads: usize) -> Result<FdiChainConfig> {
     spec.validate()?;
     let pool = crate::parallel::pool(threads)?;
     let base = calibration_config(spec);
@@ -964,7 +1038,9 @@ pub fn design_fdi(spec: &CampaignSpec, threads: usize) -> Result<FdiChainConfig>
     let runs: Vec<Result<Trajectory>> = pool.install(|| {
         (0..spec.n_calibration as u64)
             .into_par_iter()
-            .map(|j| simulate_run(spec, &base, &case, run_seed(spec.master_seed ^ 0xCA1B, j), false).map(|r| r.0))
+            .map(|j| {
+                simulate_run_on(plant, spec, &base, &case, run_seed(spec.master_seed ^ 0xCA1B, j), false).map(|r| r.0)
+            })
             .collect()
     });
     // samples per residual and run (runs kept apart for the autocovariances)
@@ -996,6 +1072,10 @@ pub fn design_fdi(spec: &CampaignSpec, threads: usize) -> Result<FdiChainConfig>
 /// The run list of a campaign: for each thruster, loss then each stall level, `n_seeds` runs each;
 /// then `n_fault_free` fault-free runs. Returns `(case, kind code)` per run.
 pub fn campaign_cases(spec: &CampaignSpec) -> Vec<(FaultCase, u8)> {
+    campaign_cases_with(spec, stall_value)
+}
+
+fn campaign_cases_with(spec: &CampaignSpec, stall: impl Fn(usize, f64) -> f64) -> Vec<(FaultCase, u8)> {
     let mut out = Vec::new();
     for &i in &spec.thrusters {
         for _ in 0..spec.n_seeds {
@@ -1003,7 +1083,7 @@ pub fn campaign_cases(spec: &CampaignSpec) -> Vec<(FaultCase, u8)> {
         }
         for &f in &spec.stall_fractions {
             for _ in 0..spec.n_seeds {
-                out.push((FaultCase { thruster: Some(i), stall: Some(stall_value(i, f)) }, 2));
+                out.push((FaultCase { thruster: Some(i), stall: Some(stall(i, f)) }, 2));
             }
         }
     }
@@ -1023,8 +1103,18 @@ pub fn run_campaign(spec: &CampaignSpec, threads: usize) -> Result<CampaignResul
 
 /// Runs the campaign with a given chain configuration.
 pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: usize) -> Result<CampaignTable> {
+    run_campaign_on(&Plant::supply()?, spec, design, threads)
+}
+
+/// [`run_campaign_with`] on the vessel and thrusters of `plant` (stall levels of its ratings).
+pub fn run_campaign_on(
+    plant: &Plant,
+    spec: &CampaignSpec,
+    design: &FdiChainConfig,
+    threads: usize,
+) -> Result<CampaignTable> {
     spec.validate()?;
-    let cases = campaign_cases(spec);
+    let cases = campaign_cases_with(spec, |i, f| plant.stall_value(i, f));
     // jobs: (run index, reconfigure)
     let jobs: Vec<(usize, bool)> = cases
         .iter()
@@ -1035,7 +1125,8 @@ pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: 
     let results: Vec<Result<RunOutcome>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(i, rec)| {
-                simulate_run(spec, design, &cases[i].0, run_seed(spec.master_seed, i as u64), rec).map(|r| r.1)
+                simulate_run_on(plant, spec, design, &cases[i].0, run_seed(spec.master_seed, i as u64), rec)
+                    .map(|r| r.1)
             })
             .collect()
     });
@@ -1085,6 +1176,7 @@ pub fn run_campaign_with(spec: &CampaignSpec, design: &FdiChainConfig, threads: 
 mod tests {
     use super::*;
     use crate::fdi::Reconfigurator;
+    use crate::fdi::config::supply_six_thrusters;
 
     #[test]
     fn every_law_of_the_bank_meets_the_moderate_sea_within_limits() {

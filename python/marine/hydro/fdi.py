@@ -1,0 +1,157 @@
+"""The fault campaign (kind ``fdi_campaign``) on an imported vessel (issue 18).
+
+``[vessel] hydro = "file.nc"`` (or a WAMIT stem) replaces the campaign's supply vessel by the
+surge/sway/yaw projection of the database (:func:`marine.hydro.vessel.horizontal_vessel`, the DP
+vessel of kind ``dp``), with its own six fixed-direction thrusters ``[[vessel.thrusters]]`` in the
+pairs (1, 2), (3, 4), (5, 6) of eq (4.7) and its own loads ``[vessel.sea]`` (the campaign's sea and
+EKF tuning are the 76.2 m supply vessel's). The DP system (EKF -> law -> reconfiguration bank
+c0..c6), the FDI supervisor and the CUSUM design from calibration runs are the campaign's
+(``studies::fdi_campaign::Plant``), nothing is copied. Sections::
+
+    [vessel]            hydro, length (m), added_mass, low_frequency (rad/s), damping = [X_u, Y_v, N_r],
+                        mass/cog/radii_of_gyration (when the file has none), symmetry_tol
+    [[vessel.thrusters]] six: name, kind = "main" | "tunnel" | "azimuth" (fixed), x, y (m from the
+                        database's reference point), alpha_deg (fixed direction), f_min, f_max (N),
+                        time_constant (s)
+    [vessel.sea]        bias_mean (N, N, N m, NED), bias_std (N, N, N m), bias_time_constant (s),
+                        wf_std = [m, m, deg], w0 (rad/s), current_speed (m/s),
+                        current_direction_deg (flowing towards), q_b, q_nu (EKF, N^2/s, N^2/s,
+                        N^2 m^2/s), r_pos (EKF position std, m)
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from marine import _core
+from marine.config import ConfigModel
+
+__all__ = ["FdiSea", "FdiThruster", "FdiVesselSection", "fdi_plant"]
+
+_Load = Annotated[float, Field(ge=-1e9, le=1e9)]
+_Pos = Annotated[float, Field(gt=0, le=1e15)]
+_NonNeg = Annotated[float, Field(ge=0, le=1e9)]
+
+
+class FdiThruster(ConfigModel):
+    """One ``[[vessel.thrusters]]`` entry: a fixed-direction thruster (eq 4.6 is a constant matrix)."""
+
+    name: str = Field(min_length=1, max_length=64)
+    kind: Literal["main", "tunnel", "azimuth"]
+    x: float = Field(ge=-1e4, le=1e4, description="l_x from the reference point, m (forward)")
+    y: float = Field(ge=-1e4, le=1e4, description="l_y from the reference point, m (starboard)")
+    alpha_deg: float = Field(0.0, ge=-360, le=360, description="fixed thrust direction, deg")
+    f_min: float = Field(ge=-1e9, le=1e9, description="lowest thrust, N")
+    f_max: float = Field(ge=-1e9, le=1e9, description="highest thrust, N")
+    time_constant: float = Field(1.0, ge=0, le=1e3, description="first-order thrust time constant, s")
+
+
+class FdiSea(ConfigModel):
+    """``[vessel.sea]``: the imported vessel's loads and EKF tuning (module docs)."""
+
+    bias_mean: list[_Load] = Field(min_length=3, max_length=3, description="N, N, N m (NED)")
+    bias_std: list[_NonNeg] = Field(min_length=3, max_length=3, description="N, N, N m")
+    bias_time_constant: float = Field(300.0, gt=0, le=1e6, description="s")
+    wf_std: list[_NonNeg] = Field(min_length=3, max_length=3, description="m, m, deg")
+    w0: float = Field(0.8, gt=0, le=10, description="rad/s")
+    current_speed: float = Field(0.0, ge=0, le=10, description="m/s")
+    current_direction_deg: float = Field(0.0, ge=-360, le=360, description="flowing towards, deg")
+    q_b: list[_Pos] = Field(min_length=3, max_length=3, description="EKF bias densities")
+    q_nu: list[_Pos] = Field(min_length=3, max_length=3, description="EKF velocity densities")
+    r_pos: float = Field(0.5, gt=0, le=100, description="EKF position std, m")
+
+
+class FdiVesselSection(ConfigModel):
+    """``[vessel]`` of kind ``fdi_campaign``: the supply vessel, or an imported database."""
+
+    model: Literal["supply"] = Field("supply", description="the supply vessel with the six thrusters of Table 4.1")
+    hydro: str | None = Field(
+        None, min_length=1, max_length=4096, description="Capytaine .nc or WAMIT stem (replaces model)"
+    )
+    length: float | None = Field(None, gt=0, le=1e4, description="hull length, m (with hydro)")
+    added_mass: Literal["low_frequency", "infinite"] = "low_frequency"
+    low_frequency: float | None = Field(None, gt=0, le=100, description="rad/s of A and B")
+    damping: list[Annotated[float, Field(ge=0, le=1e12)]] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[X_u, Y_v, N_r]"
+    )
+    mass: float | None = Field(None, gt=0, le=1e12)
+    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(None, min_length=3, max_length=3)
+    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(None, min_length=3, max_length=3)
+    symmetry_tol: float = Field(5e-2, gt=0, le=1)
+    thrusters: list[FdiThruster] = Field(default_factory=list, max_length=6)
+    sea: FdiSea | None = None
+
+    @model_validator(mode="after")
+    def _imported(self) -> FdiVesselSection:
+        if self.hydro is None:
+            given = [k for k in ("length", "mass", "cog", "radii_of_gyration", "sea") if getattr(self, k) is not None]
+            if self.thrusters:
+                given.append("thrusters")
+            if given:
+                raise ValueError(f"{', '.join(given)} only with hydro = 'file' (an imported vessel)")
+            return self
+        if self.length is None:
+            raise ValueError("length (m) of the hull with hydro = 'file'")
+        if len(self.thrusters) != 6:
+            raise ValueError(
+                f"thrusters: expected six [[vessel.thrusters]] (the pairs of eq 4.7), got {len(self.thrusters)}"
+            )
+        if self.sea is None:
+            raise ValueError("sea: [vessel.sea] (the imported vessel's loads and EKF tuning) with hydro = 'file'")
+        return self
+
+
+def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.FdiPlant | None:
+    """The campaign plant of ``v`` (None: the supply vessel): the database's surge/sway/yaw
+    projection, the six thrusters and the sea; ``hydro`` resolved against the scenario file."""
+    if v.hydro is None:
+        return None
+    from marine.hydro.vessel import horizontal_vessel, hydro_path, load_hydro, mass_matrix
+    from marine.vessels import Thrusters
+
+    assert v.length is not None and v.sea is not None
+    data = load_hydro(
+        hydro_path(v.hydro, source), m_rb=mass_matrix(v.mass, v.cog, v.radii_of_gyration), symmetry_tol=v.symmetry_tol
+    )
+    vessel = horizontal_vessel(
+        data,
+        name=Path(v.hydro).stem,
+        length=v.length,
+        added_mass=v.added_mass,
+        omega_low=v.low_frequency,
+        d_user=np.diag(v.damping),
+    )
+    th = v.thrusters
+    a = [math.radians(t.alpha_deg) for t in th]
+    bank = Thrusters.from_lists(
+        [t.name for t in th],
+        [t.kind for t in th],
+        [t.x for t in th],
+        [t.y for t in th],
+        [t.f_min for t in th],
+        [t.f_max for t in th],
+        [t.time_constant for t in th],
+        a,
+        a,
+        a,
+        [0.0] * len(th),
+    )
+    s = v.sea
+    sea = {
+        "bias_mean": list(s.bias_mean),
+        "bias_std": list(s.bias_std),
+        "bias_time_constant": s.bias_time_constant,
+        "wf_std": [s.wf_std[0], s.wf_std[1], math.radians(s.wf_std[2])],
+        "w0": s.w0,
+        "current_speed": s.current_speed,
+        "current_direction": math.radians(s.current_direction_deg),
+        "q_b": list(s.q_b),
+        "q_nu": list(s.q_nu),
+        "r_pos": s.r_pos,
+    }
+    return _core.FdiPlant(vessel, bank, sea)
