@@ -21,7 +21,6 @@ import pytest
 from marine import _core, cli
 from marine.capability.model import CapabilityScenario, build_problem, pm_peak_period, run_capability
 from marine.capability.sweep import check
-from marine.capability.timedomain import run_time_domain
 from marine.config import load_toml, validate
 from marine.errors import ConfigError
 from marine.hydro import read_capytaine, write_wamit
@@ -155,11 +154,23 @@ def test_bad_imported_capability_names_the_field(edit: Any, needle: str) -> None
     assert needle in str(exc.value)
 
 
-def test_time_domain_refuses_an_imported_vessel_in_a_current() -> None:
-    # the time domain simulates the surge/sway/yaw projection (tests/unit/test_hydro_capability_td.py),
-    # whose current load is not the static analysis's cross flow: the bundled file (with current) is refused
-    with pytest.raises(ConfigError, match=r"environment\.include_current: the time-domain analysis of an imported"):
-        run_time_domain(SCENARIO)
+def test_time_domain_of_an_imported_vessel_in_a_current_uses_the_static_cross_flow() -> None:
+    # the bundled file (with current) builds a time-domain problem whose current load is the
+    # quadratic cross flow of its [loads] coefficients (k_x = rho B T c_xc / 2, k_y = rho L T c_yc / 2,
+    # k_n = rho L^2 T c_nc), by hand from the file (the limits: tests/unit/test_hydro_capability_td.py)
+    from marine.capability.timedomain import _cross_flow, build_time_domain
+
+    d = _scenario()
+    sc = validate(CapabilityScenario, d)
+    build_time_domain(sc, source=str(SCENARIO))
+    v, ld = d["vessel"], d["loads"]
+    rho = 1025.0
+    by_hand = (
+        0.5 * rho * v["beam"] * v["draft"] * ld["current_cx"],
+        0.5 * rho * v["length"] * v["draft"] * ld["current_cy"],
+        rho * v["length"] ** 2 * v["draft"] * ld["current_cn"],
+    )
+    assert _cross_flow(sc) == pytest.approx(by_hand, rel=1e-12)
 
 
 def test_sweep_resolves_a_relative_hydro_path_against_the_scenario_file(

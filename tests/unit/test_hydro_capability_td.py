@@ -54,11 +54,42 @@ def _scenario() -> dict[str, Any]:
     return d
 
 
-def test_imported_vessel_with_current_is_refused() -> None:
+def test_time_domain_limit_in_a_current_is_the_static_limit_within_the_allowance() -> None:
+    # current alone (no wind): the time domain applies the static analysis's quadratic cross flow
+    # on the relative velocity (docs/decisions/hydro.md), so the held level's mean balance is the
+    # static one: never above it, and within the calm allowance of it, at beam and astern
     d = _scenario()
-    d["environment"]["include_current"] = True
-    with pytest.raises(ConfigError, match="environment.include_current"):
-        run_time_domain(as_scenario(d), direction_step_deg=180.0)
+    d["environment"].update(include_current=True, include_wind=False)
+    res = run_time_domain(as_scenario(d), direction_step_deg=90.0, seeds=[1], footprint_directions_deg=[])
+    tol = d["time_domain"]["tolerance"] + d["analysis"]["tolerance"]
+    seen = set()
+    for k, deg in enumerate(res.directions_deg):
+        td, st = float(res.level[k]), float(res.static[k])
+        assert np.isfinite(td) and np.isfinite(st)
+        assert td <= st + tol, (deg, td, st)
+        if float(deg) in (90.0, 180.0):
+            seen.add(float(deg))
+            assert st < 10.0, (deg, st)  # a limit inside the relation: the current decides it
+            assert td >= st * (1.0 - CALM_ALLOWANCE) - tol, (deg, td, st)
+    assert seen == {90.0, 180.0}
+
+
+def test_cross_flow_coefficients_are_the_static_current_table() -> None:
+    # at rest in a current from b the time domain's load -k (V cos b |V cos b|, V sin b |V sin b|,
+    # V^2 cos b sin b) equals the static table's entries at the same angle (marine.capability.model)
+    from marine.capability.model import load_tables
+    from marine.capability.timedomain import _cross_flow
+
+    d = _scenario()
+    d["environment"].update(include_current=True)
+    sc = as_scenario(d)
+    k = _cross_flow(sc)
+    assert k is not None
+    b, x, y, n = (np.asarray(c) for c in load_tables(sc)["current"])  # type: ignore[index]
+    c, s = np.cos(b), np.sin(b)
+    np.testing.assert_allclose(-k[0] * c * np.abs(c), x, rtol=1e-12, atol=1e-12 * np.max(np.abs(x)))
+    np.testing.assert_allclose(-k[1] * s * np.abs(s), y, rtol=1e-12, atol=1e-12 * np.max(np.abs(y)))
+    np.testing.assert_allclose(-k[2] * c * s, n, rtol=1e-12, atol=1e-12 * np.max(np.abs(n)))
 
 
 def test_calm_time_domain_limit_is_the_static_limit_within_the_allowance() -> None:

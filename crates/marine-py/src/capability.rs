@@ -235,7 +235,7 @@ pub struct TimeDomainProblem {
 #[pymethods]
 impl TimeDomainProblem {
     #[new]
-    #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind=None, rho_a=1.225, gust=("harris".to_owned(), 0.0026, 1800.0), gust_components=64, gust_band=(0.005, 0.6), drift=None, drift_scale=1025.0 * 9.81, wave_components=64, wave_band=(0.2, 2.5), jonswap_gamma=3.3, wf_std_per_hs=(0.1, 0.1, 0.002), wf_lambda=0.1, current=true, current_offset=0.0, ramp=200.0, dt=0.1, control_dt=0.1, duration=1200.0, transient=600.0, decimate=10, radius_limit=5.0, heading_limit=0.05, seeds=vec![1, 2], quantile=None, omega_n=(0.06, 0.06, 0.08), zeta=0.9, feedback="state".to_owned(), filter_time_constant=10.0))]
+    #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind=None, rho_a=1.225, gust=("harris".to_owned(), 0.0026, 1800.0), gust_components=64, gust_band=(0.005, 0.6), drift=None, drift_scale=1025.0 * 9.81, wave_components=64, wave_band=(0.2, 2.5), jonswap_gamma=3.3, wf_std_per_hs=(0.1, 0.1, 0.002), wf_lambda=0.1, current=true, current_offset=0.0, cross_flow=None, ramp=200.0, dt=0.1, control_dt=0.1, duration=1200.0, transient=600.0, decimate=10, radius_limit=5.0, heading_limit=0.05, seeds=vec![1, 2], quantile=None, omega_n=(0.06, 0.06, 0.08), zeta=0.9, feedback="state".to_owned(), filter_time_constant=10.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &Bound<'_, PyAny>,
@@ -256,6 +256,7 @@ impl TimeDomainProblem {
         #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: f64,
         current: bool,
         #[pyo3(from_py_with = crate::convert::arg::current_offset)] current_offset: f64,
+        cross_flow: Option<(f64, f64, f64)>,
         #[pyo3(from_py_with = crate::convert::arg::ramp)] ramp: f64,
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
@@ -308,6 +309,17 @@ impl TimeDomainProblem {
             wf_std_per_hs: Vector3::new(wf_std_per_hs.0, wf_std_per_hs.1, wf_std_per_hs.2),
             wf_lambda,
             current,
+            cross_flow: match cross_flow {
+                Some((kx, ky, kn)) => {
+                    for (name, k) in [("x", kx), ("y", ky), ("n", kn)] {
+                        if !k.is_finite() {
+                            return Err(config_err(&format!("time_domain.cross_flow.k_{name}"), k, "a finite number"));
+                        }
+                    }
+                    Some(Vector3::new(kx, ky, kn))
+                }
+                None => None,
+            },
             current_offset,
             relation: EnvRelation::new(relation.0, relation.1, relation.2, relation.3).py()?,
             tp,

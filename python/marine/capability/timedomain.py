@@ -64,12 +64,7 @@ F64 = npt.NDArray[np.float64]
 
 def _check(sc: CapabilityScenario) -> None:
     if sc.vessel.hydro is not None:
-        if sc.environment.include_current:
-            raise ConfigError(
-                "environment.include_current: the time-domain analysis of an imported vessel "
-                f"({sc.vessel.hydro!r}) simulates its surge/sway/yaw projection, whose current load is the linear "
-                "damping D nu_r, not the static analysis's quadratic cross flow; expected include_current = false"
-            )
+        pass  # the projection; its current load is the static analysis's cross flow (_cross_flow)
     elif sc.vessel.name not in BUILTIN_VESSELS:
         raise ConfigError(
             f"vessel.name: expected one of {list(BUILTIN_VESSELS)} for the time-domain analysis (the hull "
@@ -93,7 +88,7 @@ def _check(sc: CapabilityScenario) -> None:
             "loads.wind_model: expected 'blendermann' or 'isherwood' for the time-domain analysis "
             "(got 'fossen_simplified')"
         )
-    if sc.environment.include_current and ld.current_model == "cross_flow":
+    if sc.environment.include_current and ld.current_model == "cross_flow" and sc.vessel.hydro is None:
         raise ConfigError(
             "loads.current_model: expected 'vessel' or 'auto' for the time-domain analysis (the current acts "
             "through the hull model), got 'cross_flow'"
@@ -136,6 +131,23 @@ def _imported(
     chi = np.mod(np.asarray(data.heading) + np.pi, 2.0 * np.pi)
     order = np.argsort(chi, kind="stable")
     return vessel, (np.asarray(data.omega).tolist(), chi[order].tolist(), d[:, order, :].ravel().tolist())
+
+
+def _cross_flow(sc: CapabilityScenario) -> tuple[float, float, float] | None:
+    """``(k_x, k_y, k_n)`` of the static analysis's quadratic cross flow for an imported vessel
+    (``X = -k_x u_r |u_r|``, ``Y = -k_y v_r |v_r|``, ``N = -k_n u_r v_r`` on the relative velocity,
+    ``k_x = rho B T c_xc / 2``, ``k_y = rho L T c_yc / 2``, ``k_n = rho L^2 T c_nc``: at rest in a
+    current from ``b`` exactly ``marine.capability.model.load_tables``' ``-q_c B T c_xc cos b |cos b|``,
+    ``-q_c L T c_yc sin b |sin b|``, ``-q_c L^2 T c_nc sin 2b``); None for a built-in hull (its
+    own model) or without current."""
+    if sc.vessel.hydro is None or not sc.environment.include_current:
+        return None
+    v, ld = sc.vessel, sc.loads
+    return (
+        0.5 * RHO_WATER * v.beam * v.draft * ld.current_cx,
+        0.5 * RHO_WATER * v.length * v.draft * ld.current_cy,
+        RHO_WATER * v.length**2 * v.draft * ld.current_cn,
+    )
 
 
 def build_time_domain(
@@ -181,6 +193,7 @@ def build_time_domain(
         wf_lambda=td.wf_lambda,
         current=env.include_current,
         current_offset=math.radians(env.current_offset_deg),
+        cross_flow=_cross_flow(sc),
         ramp=td.ramp,
         dt=td.dt,
         control_dt=td.control_dt,

@@ -107,8 +107,15 @@ pub struct TdEnvironmentSpec {
     pub wf_std_per_hs: Vector3<f64>,
     /// Relative damping `lambda` of the WF model.
     pub wf_lambda: f64,
-    /// Whether the current acts (through the vessel model).
+    /// Whether the current acts (through the vessel model, or the cross flow below).
     pub current: bool,
+    /// Quadratic cross-flow current load `[k_x, k_y, k_n]` on the relative velocity
+    /// `nu_r = nu - R(psi)^T v_c`: `X = -k_x u_r |u_r|`, `Y = -k_y v_r |v_r|`, `N = -k_n u_r v_r`
+    /// (`k_x = rho B T c_xc / 2`, `k_y = rho L T c_yc / 2`, `k_n = rho L^2 T c_nc`: the static
+    /// analysis's cross flow, `N = -q_c L^2 T c_nc sin 2b`). With it the hull model sees no
+    /// current (its `D` acts on the velocity over ground): an imported vessel's projection
+    /// (issue 18), whose linear `D nu_r` is no drag law. `None`: the current through the hull.
+    pub cross_flow: Option<Vector3<f64>>,
     /// Direction of the current relative to wind and waves, rad.
     pub current_offset: f64,
     /// Level -> wind speed, Hs, current speed.
@@ -293,6 +300,7 @@ struct TdEnvironment {
     drift: Vec<Vector3<f64>>,
     dt: f64,
     v_c: Vector2<f64>,
+    cross_flow: Option<Vector3<f64>>,
     ramp: f64,
     names: Vec<String>,
 }
@@ -330,11 +338,20 @@ impl Environment for TdEnvironment {
         if let Some(w) = &self.wind {
             tau += w.tau(nu[0], nu[1], eta[2]);
         }
-        tau * self.ramp_at(t)
+        let mut tau = tau * self.ramp_at(t);
+        if let Some(k) = &self.cross_flow {
+            // the current (ramped in) relative to the hull: nu_r = nu - R(psi)^T v_c
+            let v = self.v_c * self.ramp_at(t);
+            let (s, c) = eta[2].sin_cos();
+            let u_r = nu[0] - (c * v[0] + s * v[1]);
+            let v_r = nu[1] - (-s * v[0] + c * v[1]);
+            tau += Vector3::new(-k[0] * u_r * u_r.abs(), -k[1] * v_r * v_r.abs(), -k[2] * u_r * v_r);
+        }
+        tau
     }
 
     fn current_n(&self, t: f64) -> Vector2<f64> {
-        self.v_c * self.ramp_at(t)
+        if self.cross_flow.is_some() { Vector2::zeros() } else { self.v_c * self.ramp_at(t) }
     }
 
     fn motion_wf(&self, t: f64) -> Vector3<f64> {
@@ -551,6 +568,7 @@ impl TimeDomain {
             drift,
             dt: c.dt,
             v_c,
+            cross_flow: e.cross_flow,
             ramp: e.ramp,
             names: vec!["wind_speed".to_owned()],
         })
@@ -736,6 +754,7 @@ mod tests {
             wf_std_per_hs: Vector3::new(0.1, 0.1, 0.002),
             wf_lambda: 0.1,
             current: true,
+            cross_flow: None,
             current_offset: 0.0,
             relation: EnvRelation::new(
                 level,
