@@ -65,6 +65,11 @@ def _short(name: str) -> dict[str, Any]:
         d["run"].update(duration=400.0)
         d["faults"].update(thrusters=[0, 4], stall_fractions=[], t_fault_max=250.0, n_seeds=1, n_fault_free=1)
         d["fdi"].update(n_calibration=2)
+    elif kind == "hydro":
+        d["run"].update(duration=20.0)
+        d["wave"].update(n_components=30)
+        # the bundled database by its absolute path (the scenario file moves to tmp)
+        d["vessel"]["hydro"] = str(PKG / "data" / "hydro" / "box_barge.nc")
     return d
 
 
@@ -93,6 +98,7 @@ BASES = {
     "capability": "capability_osv",
     "autopilot": "autopilot_naval_course_keeping",
     "fdi_campaign": "fdi_campaign",
+    "hydro": "hydro_barge_sweep",
 }
 
 
@@ -107,7 +113,7 @@ def test_every_kind_is_registered_once_with_its_parts() -> None:
         "fdi_campaign",
         "hydro",
     }
-    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves", "hydro"}
+    assert set(SWEEP_KINDS) == set(BASES) == set(KINDS) - {"waves"}
     for name, k in KINDS.items():
         assert k.name == name
         assert k.scenario.model_fields["kind"].annotation.__args__ == (name,)  # type: ignore[union-attr]

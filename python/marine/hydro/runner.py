@@ -26,6 +26,7 @@ numbers: docs/decisions/hydro.md ("Kind hydro").
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -46,7 +47,7 @@ from marine.config import (
 from marine.errors import ConfigError, NumericalError
 from marine.hydro.core import F64
 from marine.metrics import declare, pick
-from marine.results import RunResult
+from marine.results import RunOutput, RunResult
 
 __all__ = [
     "METRICS",
@@ -59,10 +60,11 @@ __all__ = [
     "frequency_domain_drift",
     "motion_rao_table",
     "run",
+    "run_batch",
     "validate_scenario",
 ]
 
-#: What ``marine run`` reports of a 6-DOF run (the kind has no sweeps).
+#: What ``marine run`` and ``marine sweep`` report of a 6-DOF run.
 METRICS = declare(
     ("mean_x", "m", "time mean of the north position"),
     ("mean_y", "m", "time mean of the east position"),
@@ -392,13 +394,9 @@ def frequency_domain_drift(data: _core.HydroData, spectrum: Any, theta: float, b
     return np.array([2.0 * np.trapezoid(sg * np.interp(wg, w, d_theta[:, j]), wg) for j in range(6)])
 
 
-def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResult:
-    """Simulate a validated scenario; tables, a plot and a summary into ``out``."""
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
-    import pyarrow.parquet as pq
-    from matplotlib.figure import Figure
-
+def _simulate(sc: HydroScenario, seed: int | None, source: str | None) -> tuple[_Built, F64, F64, F64, F64]:
+    """One run of a validated scenario: the built models and ``t``, ``eta`` (n, 6), ``nu`` (n, 6) and
+    the second-order load (n, 6) at the output samples (all per-step work in Rust)."""
     b = build(sc, seed, source)
     dt, dec = sc.run.dt, sc.run.decimate
     n_steps = int(math.floor(sc.run.duration / dt + 1e-9))
@@ -435,26 +433,11 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
     bad = ~np.isfinite(eta).all(axis=1)
     if bad.any():
         raise NumericalError(f"hydro: non-finite motion at t = {t[np.argmax(bad)]:g} s")
+    return b, t, eta, nu, drift
 
-    cols = {"t": t}
-    for k, name in enumerate(("x", "y", "z", "phi", "theta", "psi")):
-        cols[name] = eta[:, k]
-    for k, name in enumerate(("u", "v", "w", "p", "q", "r")):
-        cols[name] = nu[:, k]
-    cols["drift_x"], cols["drift_y"], cols["drift_n"] = drift[:, 0], drift[:, 1], drift[:, 5]
-    out.mkdir(parents=True, exist_ok=True)
-    table = pa.table(cols).replace_schema_metadata(
-        {
-            "seed": str(b.seed),
-            "source": source,
-            "units": "t s, x y z m, phi theta psi rad, u v w m/s, p q r rad/s, drift_x drift_y N, drift_n N m",
-        }
-    )
-    files = [out / "timeseries.parquet", out / "timeseries.csv"]
-    pq.write_table(table, files[0])
-    pacsv.write_csv(table, files[1])
 
-    # metrics
+def _metrics(sc: HydroScenario, b: _Built, eta: F64, drift: F64) -> dict[str, float]:
+    """:data:`METRICS` of one run (the optional spectral drift only for a long-crested sea with drift)."""
     # the mean drift of the components (the constant second-order load), sum a_k^2 D(w_k, theta_k)
     mean_comp = b.loads(np.array([0.0]), sc, "second", slow=False)[0]
     summary: dict[str, float] = {
@@ -479,6 +462,79 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
     bad_keys = [k for k, v in summary.items() if not math.isfinite(v)]
     if bad_keys:
         raise NumericalError(f"hydro: non-finite summary {', '.join(f'{k} = {summary[k]}' for k in bad_keys)}")
+    return summary
+
+
+#: Time-series columns of a run (``timeseries.parquet``; a sweep's kept series).
+_MOTIONS = ("x", "y", "z", "phi", "theta", "psi")
+_VELOCITIES = ("u", "v", "w", "p", "q", "r")
+
+
+def _columns(t: F64, eta: F64, nu: F64, drift: F64) -> dict[str, F64]:
+    cols = {"t": t}
+    for k, name in enumerate(_MOTIONS):
+        cols[name] = eta[:, k]
+    for k, name in enumerate(_VELOCITIES):
+        cols[name] = nu[:, k]
+    cols["drift_x"], cols["drift_y"], cols["drift_n"] = drift[:, 0], drift[:, 1], drift[:, 5]
+    return cols
+
+
+def run_batch(
+    scenarios: Sequence[HydroScenario], seeds: Sequence[int], record: Sequence[bool], threads: int, decimate: int
+) -> list[RunOutput]:
+    """Metrics of every run of a ``hydro`` sweep batch (``marine sweep``).
+
+    Parameters
+    ----------
+    scenarios : one validated scenario per run (the sweep's values applied; ``[vessel] hydro``
+        already resolved against the scenario file by the sweep)
+    seeds : root seed of each run (the scenario's ``run.seed`` is ignored in a sweep)
+    record : per run, whether its time series is returned (every ``decimate``-th output row)
+    threads : unused: each run is one Rust simulation, the batch's runs follow one another (a run
+        depends only on its scenario and seed, so the table is the same for any worker count)
+    decimate : decimation of the returned time series (on top of ``run.decimate``)
+
+    Returns
+    -------
+    list of RunOutput
+        :data:`METRICS` as ``marine run`` reports them (the optional spectral drift only for a
+        long-crested sea with drift: a sweep must not mix those with other seas, whose rows would
+        have other columns; the engine refuses such a batch).
+    """
+    del threads
+    out = []
+    for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
+        b, t, eta, nu, drift = _simulate(sc, seed, None)
+        m = pick(_metrics(sc, b, eta, drift), METRICS)
+        ts = {k: v[::decimate] for k, v in _columns(t, eta, nu, drift).items()} if rec else None
+        out.append(RunOutput(m, ts))
+    return out
+
+
+def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResult:
+    """Simulate a validated scenario; tables, a plot and a summary into ``out``."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+    from matplotlib.figure import Figure
+
+    b, t, eta, nu, drift = _simulate(sc, seed, source)
+    dt = sc.run.dt
+    cols = _columns(t, eta, nu, drift)
+    out.mkdir(parents=True, exist_ok=True)
+    table = pa.table(cols).replace_schema_metadata(
+        {
+            "seed": str(b.seed),
+            "source": source,
+            "units": "t s, x y z m, phi theta psi rad, u v w m/s, p q r rad/s, drift_x drift_y N, drift_n N m",
+        }
+    )
+    files = [out / "timeseries.parquet", out / "timeseries.csv"]
+    pq.write_table(table, files[0])
+    pacsv.write_csv(table, files[1])
+
+    summary = _metrics(sc, b, eta, drift)
 
     fig = Figure(figsize=(9, 7))
     axs = fig.subplots(3, 1, sharex=True)

@@ -9,4 +9,5 @@ KIND = Kind(
     run=runner.run,
     check=runner.check,
     metrics=runner.METRICS,
+    run_batch=runner.run_batch,
 )
