@@ -4,6 +4,7 @@ hydrostatics and long-wave limits, and read Capytaine's own WAMIT export back.""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -80,6 +81,71 @@ def test_capytaine_wamit_export_reads_back_to_the_same_model(barge: tuple[object
     scale = np.max(np.hypot(xr, xi))
     np.testing.assert_allclose(yr, xr, atol=2e-6 * scale)
     np.testing.assert_allclose(yi, xi, atol=2e-6 * scale)
+
+
+def _printed(ds: Any) -> Any:
+    """The dataset with every value Capytaine 3.0's ``export_to_wamit`` writes replaced by the
+    number its file holds, dimensional again as the WAMIT reader makes it (ULEN = 1): the
+    formatter of ``capytaine.io.wamit`` (``%12.6e`` for PER and the coefficients, ``%12.6f`` for
+    BETA in degrees), its normalisations (``A / rho``, ``B / (w rho)``, ``conj(F) / (rho g)``,
+    ``C / (rho g)``) and the reader's ``2 pi / PER``, ``x rho``, ``(re + i im) rho g``."""
+    e = lambda x: float(f"{x:12.6e}")  # noqa: E731
+    p = ds.copy(deep=True)
+    rho, g = float(ds["rho"].values), float(ds["g"].values)
+    w = np.asarray(ds["omega"].values, dtype=np.float64)
+    per = np.asarray(ds["period"].values, dtype=np.float64)
+    fin = np.isfinite(w) & (w > 0)
+    wp = w.copy()
+    wp[fin] = [2.0 * np.pi / e(t) for t in per[fin]]
+    am = p["added_mass"].transpose("omega", "influenced_dof", "radiating_dof")
+    bd = p["radiation_damping"].transpose("omega", "influenced_dof", "radiating_dof")
+    a_v, b_v = am.values.copy(), bd.values.copy()
+    for k in range(len(w)):
+        for i in range(6):
+            for j in range(6):
+                a_v[k, i, j] = e(a_v[k, i, j] / (rho * 1.0)) * rho * 1.0
+                if fin[k]:
+                    b_v[k, i, j] = e(b_v[k, i, j] / (w[k] * (rho * 1.0))) * rho * 1.0 * wp[k]
+    p["added_mass"] = am.copy(data=a_v)
+    p["radiation_damping"] = bd.copy(data=b_v)
+    ex = p["excitation_force"].transpose("omega", "wave_direction", "influenced_dof")
+    x_v = ex.values.copy()
+    for idx in np.ndindex(x_v.shape):
+        if fin[idx[0]]:
+            fc = np.conj(x_v[idx] / (rho * g * 1.0 * 1.0))
+            x_v[idx] = np.conj((e(fc.real) + 1j * e(fc.imag)) * rho * g * 1.0)
+    p["excitation_force"] = ex.copy(data=x_v)
+    c = p["hydrostatic_stiffness"]
+    c_v = c.values.copy()
+    for idx in np.ndindex(c_v.shape):
+        c_v[idx] = e(c_v[idx] / (rho * g * 1.0)) * rho * g * 1.0
+    p["hydrostatic_stiffness"] = c.copy(data=c_v)
+    beta = np.asarray(ds["wave_direction"].values, dtype=np.float64)
+    beta_p = np.radians([round(float(f"{np.degrees(b):12.6f}"), 9) for b in beta])
+    return p.assign_coords(omega=wp, wave_direction=beta_p)
+
+
+def test_capytaine_wamit_export_is_the_netcdf_model_at_the_printed_digits(barge: tuple[object, Path]) -> None:
+    # Capytaine 3.0 writes WAMIT files with fixed format specs (no precision option), so the 1e-9
+    # of the issue holds between the WAMIT files and the NetCDF data rounded as the files print
+    # them: the WAMIT reader (and its conventions: transposed I J, conjugation, mirror, heading)
+    # adds no error of its own
+    ds, out = barge
+    a = read_capytaine(_printed(ds), symmetry_tol=SYM_TOL)
+    b = read_wamit(out / "barge", m_rb=a.m_rb, rho=a.rho, g=a.g, ij_order="capytaine", symmetry_tol=SYM_TOL)
+    for name in ("omega", "heading", "added_mass", "damping", "added_mass_inf", "hydrostatic"):
+        x, y = np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
+        np.testing.assert_allclose(y, x, rtol=1e-9, atol=1e-9 * np.max(np.abs(x)), err_msg=name)
+    (xr, xi), (yr, yi) = a.excitation, b.excitation
+    scale = np.max(np.hypot(xr, xi))
+    np.testing.assert_allclose(yr, xr, rtol=1e-9, atol=1e-9 * scale)
+    np.testing.assert_allclose(yi, xi, rtol=1e-9, atol=1e-9 * scale)
+    # and the printing is what separates the unrounded models: 7 significant digits, 5e-7 of an
+    # entry (B: PER printed too, twice that)
+    u = read_capytaine(out / "barge.nc", symmetry_tol=SYM_TOL)
+    x, y = np.asarray(u.added_mass), np.asarray(b.added_mass)
+    big = np.abs(x) > 1e-3 * np.max(np.abs(x))
+    assert np.max(np.abs(y - x)[big] / np.abs(x)[big]) <= 5e-7
 
 
 def test_bundled_box_barge_imports() -> None:
