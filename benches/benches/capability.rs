@@ -97,6 +97,7 @@ fn time_domain() -> TimeDomain {
         wf_std_per_hs: Vector3::new(0.1, 0.1, 0.002),
         wf_lambda: 0.1,
         current: true,
+        cross_flow: None,
         current_offset: 0.0,
         relation: EnvRelation::new(level, vw, hs, vec![0.75; 13]).unwrap(),
         tp,

@@ -209,7 +209,8 @@ def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> Ru
     lines = [
         f"# {sc.title}",
         "",
-        f"Scenario `{source}`, vessel `{sc.vessel.hydro or sc.vessel.model}`: {len(df)} runs ({int((df['thruster'] >= 0).sum())} faulty, "
+        f"Scenario `{source}`, vessel `{sc.vessel.hydro or sc.vessel.model}`: {len(df)} runs "
+        f"({int((df['thruster'] >= 0).sum())} faulty, "
         f"{int((df['thruster'] < 0).sum())} fault-free), law {sc.system.law or 'dtvsc'}, metrics "
         f"{'with' if sc.fdi.reconfigure else 'without'} reconfiguration. CUSUM threshold h = "
         + ", ".join(f"{row[3]:.4g}" for row in design["psa"])
@@ -235,7 +236,8 @@ def run_batch(
     threads; a recorded run returns its campaign table as the series."""
     outs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
-        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads, plant=fdi_plant(sc.vessel, None))
+        plant = fdi_plant(sc.vessel, None)  # the sweep resolved [vessel] hydro already
+        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads, plant=plant)
         series = {str(c): np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
         outs.append(RunOutput(metrics(df, sc.fdi.reconfigure), series if rec else None))
     return outs

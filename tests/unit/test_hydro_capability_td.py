@@ -16,11 +16,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pytest
 
 from marine.capability import run_time_domain
 from marine.capability.model import as_scenario
-from marine.errors import ConfigError
 from marine.runners import resolve_scenario
 
 BARGE = Path(str(resources.files("marine.data") / "hydro" / "box_barge.nc"))

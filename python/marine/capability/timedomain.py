@@ -11,12 +11,14 @@ the problem from the vessel file and orchestrates the directions (for a progress
 
 Models (see the Rust module documentation for the equations): the vessel's own hull model
 (``[vessel] name`` must be a built-in hull: supply, osv, cybership3; current enters through the
-relative velocity), thrusters with ``time_constant`` and ``rate_deg_s`` (first-order thrust,
-saturation, slew limits), the built-in PID DP controller with pseudo-inverse allocation (which
-does not know the attainable sets exactly, so it can only do as well as the static optimum or
-worse), the same wind model as the static analysis plus Harris/NORSOK gusts, a JONSWAP sea with
-the Newman slowly-varying drift of the same drift coefficients as the static analysis, and the
-eq (4.4) wave-frequency motion in the measurements.
+relative velocity) or the surge/sway/yaw projection of ``[vessel] hydro`` (whose current load is the
+static analysis's quadratic cross flow on the relative velocity, :func:`_cross_flow`), thrusters
+with ``time_constant`` and ``rate_deg_s`` (first-order thrust, saturation, slew limits), the
+built-in PID DP controller with pseudo-inverse allocation (which does not know the attainable sets
+exactly, so it can only do as well as the static optimum or worse), the same wind model as the
+static analysis plus Harris/NORSOK gusts, a JONSWAP sea with the Newman slowly-varying drift of the
+same drift coefficients as the static analysis, and the eq (4.4) wave-frequency motion in the
+measurements.
 
 Choices: the vessel holds heading 0 at the origin; loads and current ramp in over ``ramp``
 seconds; every seed is used at every level (common random numbers) so the bisection sees a
