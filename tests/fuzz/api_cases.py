@@ -55,6 +55,13 @@ SKIP = {
     "AutopilotRun",
     "FinRudderMetrics",
     "FinRudderRun",
+    "AllocResult",
+    "AllocRun",
+    "FixedQpResult",
+    "FixedQpRun",
+    "DtvscStep",
+    "UpdateReport",
+    "EkfRun",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]

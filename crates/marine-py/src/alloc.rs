@@ -1,5 +1,5 @@
 //! Bindings of `marine_core::alloc`: configuration matrix, DLS, static / dynamic / QP allocators,
-//! fixed-direction QP allocator.
+//! fixed-direction QP allocator. These classes are the public `marine.dp` allocators.
 
 use marine_core::alloc::{
     AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig, FixedQpAllocator as CoreFixedQp,
@@ -7,93 +7,151 @@ use marine_core::alloc::{
     dls_pinv_apply,
 };
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
+use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-type StepOut<'py> = (
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Vec<bool>,
-    f64,
-);
-type RunOut<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, numpy::PyArray2<bool>>,
-);
+/// One allocation step (a frozen result).
+///
+/// Attributes
+/// ----------
+/// alpha : numpy.ndarray, shape (n,)
+///     Azimuth angles, rad.
+/// f : numpy.ndarray, shape (n,)
+///     Thrusts, N.
+/// tau_achieved : numpy.ndarray, shape (3,)
+///     T(alpha) f, (N, N, N m).
+/// slack : numpy.ndarray, shape (3,)
+///     Demand - tau_achieved, (N, N, N m): saturation is reported, never silent.
+/// saturated : numpy.ndarray of bool, shape (n,)
+///     Thrusters at their limit.
+/// scale : float
+///     Uniform scale factor applied by saturation (1 = none).
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct AllocResult {
+    alpha: Py<PyArray1<f64>>,
+    f: Py<PyArray1<f64>>,
+    tau_achieved: Py<PyArray1<f64>>,
+    slack: Py<PyArray1<f64>>,
+    saturated: Py<PyArray1<bool>>,
+    scale: f64,
+}
+
+/// Histories of a batch allocation (a frozen result): one row per demand.
+///
+/// Attributes
+/// ----------
+/// alpha, f : numpy.ndarray, shape (steps, n)
+///     Azimuth angles (rad) and thrusts (N).
+/// tau_achieved, slack : numpy.ndarray, shape (steps, 3)
+///     Achieved force and unmet part, (N, N, N m).
+/// saturated : numpy.ndarray of bool, shape (steps, n)
+///     Thrusters at their limit.
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct AllocRun {
+    alpha: Py<PyArray2<f64>>,
+    f: Py<PyArray2<f64>>,
+    tau_achieved: Py<PyArray2<f64>>,
+    slack: Py<PyArray2<f64>>,
+    saturated: Py<PyArray2<bool>>,
+}
 
 fn geometry(lx: &PyReadonlyArray1<'_, f64>, ly: &PyReadonlyArray1<'_, f64>) -> PyResult<AzimuthGeometry> {
     AzimuthGeometry::new(&vec_finite("lx", lx)?, &vec_finite("ly", ly)?).py()
 }
 
-fn out_to_py<'py>(py: Python<'py>, o: &AllocOutput) -> PyResult<StepOut<'py>> {
-    Ok((
-        to_py1(py, o.alpha.as_slice().to_vec())?,
-        to_py1(py, o.f.as_slice().to_vec())?,
-        to_py1(py, o.tau_achieved.as_slice().to_vec())?,
-        to_py1(py, o.slack.as_slice().to_vec())?,
-        o.saturated.clone(),
-        o.scale,
-    ))
+fn result(py: Python<'_>, o: &AllocOutput) -> PyResult<AllocResult> {
+    Ok(AllocResult {
+        alpha: to_py1(py, o.alpha.as_slice().to_vec())?.unbind(),
+        f: to_py1(py, o.f.as_slice().to_vec())?.unbind(),
+        tau_achieved: to_py1(py, o.tau_achieved.as_slice().to_vec())?.unbind(),
+        slack: to_py1(py, o.slack.as_slice().to_vec())?.unbind(),
+        saturated: o.saturated.clone().into_pyarray(py).unbind(),
+        scale: o.scale,
+    })
 }
 
-/// Buffers for a batch run.
-struct RunBuf {
-    n: usize,
-    alpha: Vec<f64>,
-    f: Vec<f64>,
-    tau: Vec<f64>,
-    slack: Vec<f64>,
-    sat: Vec<bool>,
+/// A (steps, n) bool history as a numpy array.
+fn bools2(py: Python<'_>, steps: usize, n: usize, v: Vec<bool>) -> PyResult<Py<PyArray2<bool>>> {
+    let a = numpy::ndarray::Array2::from_shape_vec((steps, n), v)
+        .map_err(|e| config_err("saturated", e, "a consistent shape"))?;
+    Ok(a.into_pyarray(py).unbind())
 }
 
-impl RunBuf {
-    fn new(steps: usize, n: usize) -> Self {
-        Self {
-            n,
-            alpha: Vec::with_capacity(steps * n),
-            f: Vec::with_capacity(steps * n),
-            tau: Vec::with_capacity(steps * 3),
-            slack: Vec::with_capacity(steps * 3),
-            sat: Vec::with_capacity(steps * n),
-        }
-    }
-    fn push(&mut self, o: &AllocOutput) {
-        self.alpha.extend_from_slice(o.alpha.as_slice());
-        self.f.extend_from_slice(o.f.as_slice());
-        self.tau.extend_from_slice(o.tau_achieved.as_slice());
-        self.slack.extend_from_slice(o.slack.as_slice());
-        self.sat.extend_from_slice(&o.saturated);
-    }
-    fn into_py(self, py: Python<'_>, steps: usize) -> PyResult<RunOut<'_>> {
-        let sat = numpy::ndarray::Array2::from_shape_vec((steps, self.n), self.sat)
-            .map_err(|e| config_err("saturated", e, "a consistent shape"))?;
-        Ok((
-            rows_to_py2(py, steps, self.n, self.alpha)?,
-            rows_to_py2(py, steps, self.n, self.f)?,
-            rows_to_py2(py, steps, 3, self.tau)?,
-            rows_to_py2(py, steps, 3, self.slack)?,
-            numpy::IntoPyArray::into_pyarray(sat, py),
-        ))
-    }
-}
-
+/// The rows of `tau` (steps, 3) as demands.
 fn taus(tau: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Vector3<f64>>> {
     let m = dmat("tau", tau)?;
     if m.ncols() != 3 {
-        return Err(config_err("tau", format!("shape {:?}", tau.shape()), "shape (steps, 3)"));
+        return Err(config_err("tau", format!("shape ({}, {})", m.nrows(), m.ncols()), "shape (steps, 3)"));
     }
     Ok((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect())
 }
 
-/// Configuration matrix T(alpha) (3 x n) of eq (5.1) for azimuths at (lx, ly) (m), alpha (rad).
+/// An azimuth allocator stepped by a batch `run`.
+trait AzimuthStep: Send {
+    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput>;
+}
+
+impl AzimuthStep for CoreStatic {
+    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
+        self.step(tau)
+    }
+}
+
+impl AzimuthStep for CoreDynamic {
+    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
+        self.step(tau)
+    }
+}
+
+impl AzimuthStep for CoreQp {
+    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
+        self.allocate(tau)
+    }
+}
+
+/// Steps an azimuth allocator through the rows of `tau` without the GIL.
+fn run_azimuth(
+    py: Python<'_>,
+    tau: &PyReadonlyArray2<'_, f64>,
+    n: usize,
+    a: &mut impl AzimuthStep,
+) -> PyResult<AllocRun> {
+    let ts = taus(tau)?;
+    let steps = ts.len();
+    let (mut alpha, mut f, mut ta, mut sl, mut sat) =
+        (Vec::with_capacity(steps * n), Vec::with_capacity(steps * n), Vec::new(), Vec::new(), Vec::new());
+    py.detach(|| {
+        for t in &ts {
+            let o = a.step_out(t)?;
+            alpha.extend_from_slice(o.alpha.as_slice());
+            f.extend_from_slice(o.f.as_slice());
+            ta.extend_from_slice(o.tau_achieved.as_slice());
+            sl.extend_from_slice(o.slack.as_slice());
+            sat.extend_from_slice(&o.saturated);
+        }
+        Ok::<_, marine_core::MarineError>(())
+    })
+    .py()?;
+    Ok(AllocRun {
+        alpha: rows_to_py2(py, steps, n, alpha)?.unbind(),
+        f: rows_to_py2(py, steps, n, f)?.unbind(),
+        tau_achieved: rows_to_py2(py, steps, 3, ta)?.unbind(),
+        slack: rows_to_py2(py, steps, 3, sl)?.unbind(),
+        saturated: bools2(py, steps, n, sat)?,
+    })
+}
+
+/// Configuration matrix T(alpha), shape (3, n), eq (5.1).
+///
+/// Parameters
+/// ----------
+/// lx, ly : array_like, shape (n,)
+///     Thruster positions, m (x forward, y starboard).
+/// alpha : array_like, shape (n,)
+///     Azimuth angles, rad.
 #[pyfunction]
 fn alloc_t_matrix<'py>(
     py: Python<'py>,
@@ -105,7 +163,7 @@ fn alloc_t_matrix<'py>(
     to_py2(py, &g.t_matrix(&vec_finite("alpha", &alpha)?).py()?)
 }
 
-/// Extended-thrust matrix A (3 x 2n) of eq (5.2).
+/// Extended-thrust matrix A, shape (3, 2n), eq (5.2): tau = A t (lx, ly in m).
 #[pyfunction]
 fn alloc_a_matrix<'py>(
     py: Python<'py>,
@@ -115,7 +173,16 @@ fn alloc_a_matrix<'py>(
     to_py2(py, &geometry(&lx, &ly)?.a_matrix())
 }
 
-/// Damped-least-squares thrusts f = T^T (T T^T + lambda^2 I)^-1 tau (eq 4.76).
+/// Damped-least-squares thrusts f = T^T (T T^T + lam^2 I)^-1 tau, eq (4.76).
+///
+/// Parameters
+/// ----------
+/// T : array_like, shape (3, n)
+///     Configuration matrix.
+/// tau : array_like, shape (3,)
+///     Demand, (N, N, N m).
+/// lam : float
+///     Damping (>= 0); 0 gives the pseudo-inverse (NumericalError if T is rank deficient).
 #[pyfunction]
 #[allow(non_snake_case)]
 fn alloc_dls<'py>(
@@ -131,7 +198,21 @@ fn alloc_dls<'py>(
     to_py1(py, f)
 }
 
-/// Static allocation (eqs 4.69-4.71) with the optional eq (4.70) low-pass demand filter.
+/// Static allocation (eqs 4.69-4.71) with the eq (4.70) low-pass demand filter.
+///
+/// t = A^+ tau_bar (minimum norm), alpha_i = atan2(t_y,i, t_x,i), f_i = |t_i|, then uniform
+/// scaling if a thrust exceeds its limit.
+///
+/// Parameters
+/// ----------
+/// lx, ly : array_like, shape (n,)
+///     Thruster positions, m.
+/// f_max : array_like, shape (n,)
+///     Thrust limits, N.
+/// h : float
+///     Sample time, s.
+/// lp_time_constant : array_like, shape (3,), optional
+///     Low-pass time constants T_i, s (Ch. 5: 10 s); None disables the filter.
 #[pyclass(module = "marine._core")]
 struct StaticAllocator {
     inner: CoreStatic,
@@ -155,36 +236,23 @@ impl StaticAllocator {
         Ok(Self { inner: CoreStatic::new(g, &vec_finite("f_max", &f_max)?, tc.as_ref(), h).py()? })
     }
 
-    /// One step: returns (alpha, f, tau_achieved, slack, saturated, scale).
-    fn step<'py>(
+    /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
+    fn step(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<StepOut<'py>> {
-        let tau: Vector3<f64> = svec("tau", &tau)?;
-        let o = self.inner.step(&tau).py()?;
-        out_to_py(py, o)
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
+    ) -> PyResult<AllocResult> {
+        result(py, self.inner.step(&Vector3::from(tau.0)).py()?)
     }
 
-    /// Steps through the rows of `tau` (steps, 3): returns (alpha, f, tau_achieved, slack, saturated) histories.
-    fn run<'py>(
+    /// Allocates each row of tau, shape (steps, 3) (one demand of shape (3,) is one row): an :class:`AllocRun`.
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<RunOut<'py>> {
-        let ts = taus(&tau)?;
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<AllocRun> {
         let n = self.inner.geometry().n();
-        let inner = &mut self.inner;
-        let buf = py
-            .detach(|| {
-                let mut b = RunBuf::new(ts.len(), n);
-                for t in &ts {
-                    b.push(inner.step(t)?);
-                }
-                Ok::<_, marine_core::MarineError>(b)
-            })
-            .py()?;
-        buf.into_py(py, ts.len())
+        run_azimuth(py, &tau, n, &mut self.inner)
     }
 
     /// Sets the low-pass filter state (N, N, N m); ConfigError if the filter is disabled.
@@ -193,17 +261,33 @@ impl StaticAllocator {
         #[pyo3(from_py_with = crate::convert::arg::state)] state: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
         let s: Vector3<f64> = svec("state", &state)?;
-        match self.inner.low_pass_mut() {
-            Some(lp) => {
-                lp.reset(&s);
-                Ok(())
-            }
-            None => Err(config_err("lp_time_constant", "None", "a low-pass filter to reset")),
-        }
+        let lp = self.inner.low_pass_mut();
+        lp.map(|lp| lp.reset(&s)).ok_or_else(|| config_err("lp_time_constant", "None", "a low-pass filter to reset"))
     }
 }
 
-/// Dynamic allocation (eqs 4.72-4.76): LP static part + HP part through the Jacobian + DLS.
+/// Dynamic allocation (eqs 4.72-4.76): LP static part + band-pass part via the Jacobian + DLS.
+///
+/// Parameters
+/// ----------
+/// lx, ly : array_like, shape (n,)
+///     Thruster positions, m.
+/// f_max : array_like, shape (n,)
+///     Thrust limits, N.
+/// h : float
+///     Sample time, s.
+/// lp_time_constant : array_like, shape (3,), optional
+///     LP time constants, s (None: Ch. 5, 10 s).
+/// hp_omega_n : array_like, shape (3,), optional
+///     Band-pass natural frequencies, rad/s (None: Ch. 5, 0.63).
+/// hp_zeta : array_like, shape (3,), optional
+///     Band-pass damping, - (None: Ch. 5, 1).
+/// hp_gain : array_like, shape (3,), optional
+///     Band-pass gains K_i; None = 2 zeta w_n (unit gain at w_n).
+/// dls_lambda : float, optional
+///     DLS damping of eq (4.76), - (None: 0.1).
+/// jacobian_lambda : float, optional
+///     DLS damping of the Jacobian inverse (> 0; None: 0.1).
 #[pyclass(module = "marine._core")]
 struct DynamicAllocator {
     inner: CoreDynamic,
@@ -213,93 +297,134 @@ struct DynamicAllocator {
 #[pymethods]
 impl DynamicAllocator {
     #[new]
-    #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant, hp_omega_n, hp_zeta, hp_gain = None, dls_lambda = 0.1, jacobian_lambda = 0.1))]
+    #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant = None, hp_omega_n = None, hp_zeta = None, hp_gain = None, dls_lambda = None, jacobian_lambda = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lp_time_constant)] lp_time_constant: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_omega_n)] hp_omega_n: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_zeta)] hp_zeta: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_gain)] hp_gain: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::dls_lambda)] dls_lambda: f64,
-        #[pyo3(from_py_with = crate::convert::arg::jacobian_lambda)] jacobian_lambda: f64,
+        #[pyo3(from_py_with = crate::convert::arg::lp_time_constant)] lp_time_constant: Option<[f64; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::hp_omega_n)] hp_omega_n: Option<[f64; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::hp_zeta)] hp_zeta: Option<[f64; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::hp_gain)] hp_gain: Option<[f64; 3]>,
+        #[pyo3(from_py_with = crate::convert::arg::dls_lambda)] dls_lambda: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::jacobian_lambda)] jacobian_lambda: Option<f64>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
+        let d = DynamicConfig::chapter5(h);
         let cfg = DynamicConfig {
-            lp_time_constant: svec("lp_time_constant", &lp_time_constant)?,
-            hp_omega_n: svec("hp_omega_n", &hp_omega_n)?,
-            hp_zeta: svec("hp_zeta", &hp_zeta)?,
-            hp_gain: hp_gain.map(|a| svec("hp_gain", &a)).transpose()?,
-            dls_lambda,
-            jacobian_lambda,
+            lp_time_constant: lp_time_constant.map_or(d.lp_time_constant, Vector3::from),
+            hp_omega_n: hp_omega_n.map_or(d.hp_omega_n, Vector3::from),
+            hp_zeta: hp_zeta.map_or(d.hp_zeta, Vector3::from),
+            hp_gain: hp_gain.map(Vector3::from),
+            dls_lambda: dls_lambda.unwrap_or(d.dls_lambda),
+            jacobian_lambda: jacobian_lambda.unwrap_or(d.jacobian_lambda),
             h,
         };
         Ok(Self { inner: CoreDynamic::new(g, &vec_finite("f_max", &f_max)?, &cfg).py()?, n })
     }
 
-    /// One step: returns (alpha, f, tau_achieved, slack, saturated, scale).
-    fn step<'py>(
+    /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
+    fn step(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<StepOut<'py>> {
-        let tau: Vector3<f64> = svec("tau", &tau)?;
-        let o = self.inner.step(&tau).py()?;
-        out_to_py(py, o)
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
+    ) -> PyResult<AllocResult> {
+        result(py, self.inner.step(&Vector3::from(tau.0)).py()?)
     }
 
-    /// Static part (alpha_bar, f_bar) of the last step, before superposition.
+    /// (alpha_bar, f_bar) of the last step's LP part (rad, N), before superposition.
     fn static_part<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let o = self.inner.static_part();
         (to_py1_raw(py, o.alpha.as_slice().to_vec()), to_py1_raw(py, o.f.as_slice().to_vec()))
     }
 
     /// Band-pass gains K_i in use.
+    #[getter]
     fn hp_gains<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.hp_gains().as_slice().to_vec())
     }
 
-    /// Steps through the rows of `tau` (steps, 3): returns (alpha, f, tau_achieved, slack, saturated) histories.
-    fn run<'py>(
+    /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<RunOut<'py>> {
-        let ts = taus(&tau)?;
-        let n = self.n;
-        let inner = &mut self.inner;
-        let buf = py
-            .detach(|| {
-                let mut b = RunBuf::new(ts.len(), n);
-                for t in &ts {
-                    b.push(inner.step(t)?);
-                }
-                Ok::<_, marine_core::MarineError>(b)
-            })
-            .py()?;
-        buf.into_py(py, ts.len())
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<AllocRun> {
+        run_azimuth(py, &tau, self.n, &mut self.inner)
     }
 }
 
-/// QP solver by name: "active_set" (Clarabel as fallback) or "clarabel".
-fn qp_solver(name: &str) -> PyResult<QpSolver> {
-    QpSolver::parse("alloc.qp.solver", name).py()
-}
-
-/// Constrained QP allocation (active set, Clarabel fallback): thrust circles, azimuth rates, forbidden sectors, slack.
+/// Constrained allocation QP: thrust circles, azimuth rates, forbidden sectors, slack.
+///
+/// Parameters
+/// ----------
+/// lx, ly : array_like, shape (n,)
+///     Thruster positions, m.
+/// f_max : array_like, shape (n,)
+///     Thrust limits, N.
+/// h : float
+///     Sample time, s.
+/// rate_max : array_like, shape (n,), optional
+///     Azimuth rate limits, rad/s (inf = none); None: no limits.
+/// forbidden : list of lists of (float, float), optional
+///     Per thruster the forbidden (start, end) sectors, rad, swept counter-clockwise.
+/// alpha0 : array_like, shape (n,), optional
+///     Initial angles, rad (outside forbidden sectors; None: 0).
+/// w_thrust : array_like, shape (n,), optional
+///     Weights on the normalised thrust, - (None: 1).
+/// w_change : float, optional
+///     Weight on the change of normalised extended thrust, - (None: 0).
+/// rho_slack, w_slack : float, optional
+///     2-norm (exact penalty) and quadratic weights on the normalised slack, - (None: 1e3, 1e4).
+/// max_iter : int, optional
+///     Iteration limit of each solver (None: 50).
+/// tol, tol_gap : float, optional
+///     Clarabel feasibility and gap tolerances, - (None: 1e-10, 1e-8).
+/// solver : {"active_set", "clarabel"}, optional
+///     "active_set" (None: dense dual active-set method, Clarabel as checked fallback) or
+///     "clarabel" (interior point only).
+///
+/// Raises
+/// ------
+/// SolverError
+///     From :meth:`allocate` when no solver converges (status and iterations in the message).
 #[pyclass(module = "marine._core")]
 struct QpAllocator {
     inner: CoreQp,
     n: usize,
 }
 
+/// Overwrites the QP settings shared by both QP allocators where given (None keeps the core default).
+macro_rules! qp_common {
+    ($cfg:ident, $prefix:literal, $rate_max:ident, $w_thrust:ident, $w_change:ident, $rho_slack:ident,
+     $w_slack:ident, $max_iter:ident, $tol:ident, $tol_gap:ident, $solver:ident) => {
+        if let Some(r) = $rate_max {
+            // inf allowed: copy without the finiteness check
+            $cfg.rate_max = r.as_array().iter().copied().collect();
+        }
+        if let Some(w) = $w_thrust {
+            $cfg.w_thrust = vec_finite("w_thrust", &w)?;
+        }
+        $cfg.w_change = $w_change.unwrap_or($cfg.w_change);
+        $cfg.rho_slack = $rho_slack.unwrap_or($cfg.rho_slack);
+        $cfg.w_slack = $w_slack.unwrap_or($cfg.w_slack);
+        $cfg.max_iter = $max_iter.unwrap_or($cfg.max_iter);
+        $cfg.tol = $tol.unwrap_or($cfg.tol);
+        $cfg.tol_gap = $tol_gap.unwrap_or($cfg.tol_gap);
+        if let Some(s) = $solver {
+            $cfg.solver = QpSolver::parse(concat!($prefix, ".solver"), &s).py()?;
+        }
+    };
+}
+
 #[pymethods]
 impl QpAllocator {
     #[new]
-    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = None))]
+    #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -309,79 +434,53 @@ impl QpAllocator {
         #[pyo3(from_py_with = crate::convert::arg::forbidden)] forbidden: Option<Vec<Vec<(f64, f64)>>>,
         #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<PyReadonlyArray1<'_, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: f64,
-        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: u32,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: f64,
+        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: Option<u32>,
+        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
         let mut cfg = QpConfig::new(&vec_finite("f_max", &f_max)?, h);
-        if let Some(r) = rate_max {
-            // inf allowed: copy without the finiteness check
-            cfg.rate_max = r.as_array().iter().copied().collect();
-        }
         if let Some(fb) = forbidden {
             cfg.forbidden = fb;
         }
         if let Some(a) = alpha0 {
             cfg.alpha0 = vec_finite("alpha0", &a)?;
         }
-        if let Some(w) = w_thrust {
-            cfg.w_thrust = vec_finite("w_thrust", &w)?;
-        }
-        cfg.w_change = w_change;
-        cfg.rho_slack = rho_slack;
-        cfg.w_slack = w_slack;
-        cfg.max_iter = max_iter;
-        cfg.tol = tol;
-        cfg.tol_gap = tol_gap;
-        cfg.solver = qp_solver(solver.as_deref().unwrap_or("active_set"))?;
+        qp_common!(cfg, "alloc.qp", rate_max, w_thrust, w_change, rho_slack, w_slack, max_iter, tol, tol_gap, solver);
         Ok(Self { inner: CoreQp::new(g, cfg).py()?, n })
     }
 
-    /// Allocates `tau` (N, N, N m): returns (alpha, f, tau_achieved, slack, saturated, scale).
-    fn allocate<'py>(
+    /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
+    fn allocate(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<StepOut<'py>> {
-        let tau: Vector3<f64> = svec("tau", &tau)?;
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
+    ) -> PyResult<AllocResult> {
         let inner = &mut self.inner;
-        py.detach(|| inner.allocate(&tau).map(|_| ())).py()?;
-        out_to_py(py, self.inner_out())
+        py.detach(|| inner.allocate(&Vector3::from(tau.0)).map(|_| ())).py()?;
+        result(py, self.inner.output())
     }
 
-    /// Allocates each row of `tau` (steps, 3): returns (alpha, f, tau_achieved, slack, saturated) histories.
-    fn run<'py>(
+    /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<RunOut<'py>> {
-        let ts = taus(&tau)?;
-        let n = self.n;
-        let inner = &mut self.inner;
-        let buf = py
-            .detach(|| {
-                let mut b = RunBuf::new(ts.len(), n);
-                for t in &ts {
-                    b.push(inner.allocate(t)?);
-                }
-                Ok::<_, marine_core::MarineError>(b)
-            })
-            .py()?;
-        buf.into_py(py, ts.len())
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<AllocRun> {
+        run_azimuth(py, &tau, self.n, &mut self.inner)
     }
 
-    /// Admissible azimuth interval (lo, hi) (rad, unwrapped around the previous angle) of thruster i at the last step.
+    /// Admissible interval (lo, hi) of thruster i at the last step, rad (unwrapped around the previous angle).
     fn last_sector(&self, #[pyo3(from_py_with = crate::convert::arg::i)] i: usize) -> PyResult<(f64, f64)> {
         self.inner.last_sector(i).ok_or_else(|| config_err("i", i, &format!("a thruster index < {}", self.n)))
     }
 
-    /// (status, iterations) of the last Clarabel solve.
+    /// (Clarabel status, iterations) of the last solve.
     fn last_solve(&self) -> (String, u32) {
         self.inner.last_solve()
     }
@@ -391,7 +490,8 @@ impl QpAllocator {
         self.inner.fallback_use()
     }
 
-    /// Current azimuth angles (rad).
+    /// Current azimuth angles, rad.
+    #[getter]
     fn alpha<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.alpha().to_vec())
     }
@@ -405,32 +505,82 @@ impl QpAllocator {
     }
 }
 
-impl QpAllocator {
-    fn inner_out(&self) -> &AllocOutput {
-        self.inner.output()
-    }
+/// One fixed-direction allocation step (a frozen result).
+///
+/// Attributes
+/// ----------
+/// u : numpy.ndarray, shape (n,)
+///     Thrusts, N.
+/// tau_achieved : numpy.ndarray, shape (3,)
+///     T_bar u, (N, N, N m).
+/// slack : numpy.ndarray, shape (3,)
+///     Demand - tau_achieved, (N, N, N m).
+/// at_limit : numpy.ndarray of bool, shape (n,)
+///     Thrusters at a box limit.
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct FixedQpResult {
+    u: Py<PyArray1<f64>>,
+    tau_achieved: Py<PyArray1<f64>>,
+    slack: Py<PyArray1<f64>>,
+    at_limit: Py<PyArray1<bool>>,
 }
 
-type FixedStep<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Vec<bool>);
-type FixedRun<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, numpy::PyArray2<bool>>,
-);
-
-fn fixed_out_to_py<'py>(py: Python<'py>, o: &FixedQpOutput) -> PyResult<FixedStep<'py>> {
-    Ok((
-        to_py1(py, o.u.as_slice().to_vec())?,
-        to_py1(py, o.tau_achieved.as_slice().to_vec())?,
-        to_py1(py, o.slack.as_slice().to_vec())?,
-        o.at_limit.clone(),
-    ))
+/// Histories of a batch fixed-direction allocation (a frozen result): u and at_limit of shape
+/// (steps, n) (N; bool), tau_achieved and slack of shape (steps, 3) (N, N, N m).
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct FixedQpRun {
+    u: Py<PyArray2<f64>>,
+    tau_achieved: Py<PyArray2<f64>>,
+    slack: Py<PyArray2<f64>>,
+    at_limit: Py<PyArray2<bool>>,
 }
 
-/// Constrained QP allocation for fixed-direction thrusters `tau = T_bar u` (eq 4.6): box and
-/// rate limits, equality pairs (eq 4.7), slack; `solver` "active_set" (default, Clarabel as
-/// fallback) or "clarabel".
+fn fixed_result(py: Python<'_>, o: &FixedQpOutput) -> PyResult<FixedQpResult> {
+    Ok(FixedQpResult {
+        u: to_py1(py, o.u.as_slice().to_vec())?.unbind(),
+        tau_achieved: to_py1(py, o.tau_achieved.as_slice().to_vec())?.unbind(),
+        slack: to_py1(py, o.slack.as_slice().to_vec())?.unbind(),
+        at_limit: o.at_limit.clone().into_pyarray(py).unbind(),
+    })
+}
+
+/// Constrained allocation QP for fixed-direction thrusters, tau = T_bar u (eq 4.6).
+///
+/// Minimises the weighted normalised thrust, its change, and the 2-norm plus quadratic slack on
+/// the normalised generalised force, subject to box limits, optional thrust rate limits and
+/// optional equality pairs u_a = u_b (eq 4.7, eliminated exactly).
+///
+/// Parameters
+/// ----------
+/// t_bar : array_like, shape (3, n)
+///     Thruster configuration matrix: column i is the force (N, N, N m) per N of thrust i.
+/// u_min, u_max : array_like, shape (n,)
+///     Thrust limits, N, u_min < u_max (asymmetric allowed).
+/// h : float
+///     Sample time, s.
+/// rate_max : array_like, shape (n,), optional
+///     Thrust rate limits, N/s (inf = none); None: no limits.
+/// pairs : list of (int, int), optional
+///     Index pairs (a, b), zero-based, with u_a = u_b; e.g. [(0, 1), (2, 3), (4, 5)] (eq 4.7).
+/// w_thrust : array_like, shape (n,), optional
+///     Weights on the normalised thrust u_i / max(|u_min,i|, |u_max,i|), - (None: 1).
+/// w_change : float, optional
+///     Weight on the change of normalised thrust between steps, - (None: 0).
+/// rho_slack, w_slack : float, optional
+///     2-norm (exact penalty) and quadratic weights on the normalised slack, - (None: 1e3, 1e4).
+/// max_iter : int, optional
+///     Iteration limit of each solver (None: 50).
+/// tol, tol_gap : float, optional
+///     Clarabel feasibility and gap tolerances, - (None: 1e-10, 1e-8).
+/// solver : {"active_set", "clarabel"}, optional
+///     As for :class:`QpAllocator` (None: "active_set").
+///
+/// Raises
+/// ------
+/// ConfigError
+///     On inconsistent sizes, non-finite values, u_min >= u_max, bad pairs, an unknown solver.
+/// SolverError
+///     From :meth:`allocate` when Clarabel does not converge (status and iterations in the message).
 #[pyclass(module = "marine._core")]
 struct FixedQpAllocator {
     inner: CoreFixedQp,
@@ -440,7 +590,8 @@ struct FixedQpAllocator {
 #[pymethods]
 impl FixedQpAllocator {
     #[new]
-    #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = 0.0, rho_slack = 1e3, w_slack = 1e4, max_iter = 50, tol = 1e-10, tol_gap = 1e-8, solver = None))]
+    #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
@@ -449,12 +600,12 @@ impl FixedQpAllocator {
         #[pyo3(from_py_with = crate::convert::arg::rate_max)] rate_max: Option<PyReadonlyArray1<'_, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::pairs)] pairs: Option<Vec<(usize, usize)>>,
         #[pyo3(from_py_with = crate::convert::arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: f64,
-        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: u32,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: f64,
+        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: Option<u32>,
+        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let t = dmat("t_bar", &t_bar)?;
@@ -463,92 +614,84 @@ impl FixedQpAllocator {
         let lo: Vec<f64> = u_min.as_array().iter().copied().collect();
         let hi: Vec<f64> = u_max.as_array().iter().copied().collect();
         let mut cfg = FixedQpConfig::new(t, &lo, &hi, h);
-        if let Some(r) = rate_max {
-            // inf allowed: copy without the finiteness check
-            cfg.rate_max = r.as_array().iter().copied().collect();
-        }
         if let Some(p) = pairs {
             cfg.pairs = p.into_iter().map(|(a, b)| [a, b]).collect();
         }
-        if let Some(w) = w_thrust {
-            cfg.w_thrust = vec_finite("w_thrust", &w)?;
-        }
-        cfg.w_change = w_change;
-        cfg.rho_slack = rho_slack;
-        cfg.w_slack = w_slack;
-        cfg.max_iter = max_iter;
-        cfg.tol = tol;
-        cfg.tol_gap = tol_gap;
-        cfg.solver = QpSolver::parse("alloc.fixed_qp.solver", solver.as_deref().unwrap_or("active_set")).py()?;
+        qp_common!(
+            cfg,
+            "alloc.fixed_qp",
+            rate_max,
+            w_thrust,
+            w_change,
+            rho_slack,
+            w_slack,
+            max_iter,
+            tol,
+            tol_gap,
+            solver
+        );
         Ok(Self { inner: CoreFixedQp::new(cfg).py()?, n })
     }
 
-    /// Allocates `tau` (N, N, N m): returns (u, tau_achieved, slack, at_limit).
-    fn allocate<'py>(
+    /// Allocates one demand tau (N, N, N m): a :class:`FixedQpResult`.
+    fn allocate(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<FixedStep<'py>> {
-        let tau: Vector3<f64> = svec("tau", &tau)?;
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
+    ) -> PyResult<FixedQpResult> {
         let inner = &mut self.inner;
-        py.detach(|| inner.allocate(&tau).map(|_| ())).py()?;
-        fixed_out_to_py(py, self.inner.output())
+        py.detach(|| inner.allocate(&Vector3::from(tau.0)).map(|_| ())).py()?;
+        fixed_result(py, self.inner.output())
     }
 
-    /// Allocates each row of `tau` (steps, 3): returns (u, tau_achieved, slack, at_limit) histories.
-    fn run<'py>(
+    /// Allocates each row of tau, shape (steps, 3): a :class:`FixedQpRun`.
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<FixedRun<'py>> {
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<FixedQpRun> {
         let ts = taus(&tau)?;
-        let n = self.n;
-        let steps = ts.len();
+        let (n, steps) = (self.n, ts.len());
         let inner = &mut self.inner;
-        let (u, ta, sl, lim) = py
-            .detach(|| {
-                let (mut u, mut ta, mut sl, mut lim) = (
-                    Vec::with_capacity(steps * n),
-                    Vec::with_capacity(steps * 3),
-                    Vec::with_capacity(steps * 3),
-                    Vec::with_capacity(steps * n),
-                );
-                for t in &ts {
-                    let o = inner.allocate(t)?;
-                    u.extend_from_slice(o.u.as_slice());
-                    ta.extend_from_slice(o.tau_achieved.as_slice());
-                    sl.extend_from_slice(o.slack.as_slice());
-                    lim.extend_from_slice(&o.at_limit);
-                }
-                Ok::<_, marine_core::MarineError>((u, ta, sl, lim))
-            })
-            .py()?;
-        let lim = numpy::ndarray::Array2::from_shape_vec((steps, n), lim)
-            .map_err(|e| config_err("at_limit", e, "a consistent shape"))?;
-        Ok((
-            rows_to_py2(py, steps, n, u)?,
-            rows_to_py2(py, steps, 3, ta)?,
-            rows_to_py2(py, steps, 3, sl)?,
-            numpy::IntoPyArray::into_pyarray(lim, py),
-        ))
+        let (mut u, mut ta, mut sl, mut lim) = (Vec::with_capacity(steps * n), Vec::new(), Vec::new(), Vec::new());
+        py.detach(|| {
+            for t in &ts {
+                let o = inner.allocate(t)?;
+                u.extend_from_slice(o.u.as_slice());
+                ta.extend_from_slice(o.tau_achieved.as_slice());
+                sl.extend_from_slice(o.slack.as_slice());
+                lim.extend_from_slice(&o.at_limit);
+            }
+            Ok::<_, marine_core::MarineError>(())
+        })
+        .py()?;
+        Ok(FixedQpRun {
+            u: rows_to_py2(py, steps, n, u)?.unbind(),
+            tau_achieved: rows_to_py2(py, steps, 3, ta)?.unbind(),
+            slack: rows_to_py2(py, steps, 3, sl)?.unbind(),
+            at_limit: bools2(py, steps, n, lim)?,
+        })
     }
 
-    /// (status, iterations) of the last Clarabel solve.
+    /// (Clarabel status, iterations) of the last solve.
     fn last_solve(&self) -> (String, u32) {
         self.inner.last_solve()
     }
 
     /// Number of independent unknowns after the pair elimination.
+    #[getter]
     fn n_groups(&self) -> usize {
         self.inner.n_groups()
     }
 
     /// Generalised-force normalisation sigma (N, N, N m).
+    #[getter]
     fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.slack_scale().as_slice().to_vec())
     }
 
-    /// Previous-step thrusts (N).
+    /// Previous-step thrusts, N.
+    #[getter]
     fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.u().to_vec())
     }
@@ -567,5 +710,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DynamicAllocator>()?;
     m.add_class::<QpAllocator>()?;
     m.add_class::<FixedQpAllocator>()?;
+    m.add_class::<AllocResult>()?;
+    m.add_class::<AllocRun>()?;
+    m.add_class::<FixedQpResult>()?;
+    m.add_class::<FixedQpRun>()?;
     Ok(())
 }

@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
+use crate::convert::{Fast3, Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::PyVessel3;
 
@@ -17,15 +17,34 @@ fn v3<'py>(py: Python<'py>, v: &Vector3<f64>) -> PyResult<Bound<'py, PyArray1<f6
     to_py1(py, v.as_slice().to_vec())
 }
 
-type DtvscOut<'py> = (
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    [bool; 3],
-);
+/// One DTVSC step (a frozen result).
+///
+/// Attributes
+/// ----------
+/// tau : numpy.ndarray, shape (3,)
+///     Force demand G_0^-1 (tau_bar + tau_i), (N, N, N m).
+/// tau_bar : numpy.ndarray, shape (3,)
+///     tau_eq + tau_n, velocity increment per sample (m/s, m/s, rad/s).
+/// tau_n : numpy.ndarray, shape (3,)
+///     Discontinuous / time-delay term (4.31), velocity-increment units.
+/// tau_i : numpy.ndarray, shape (3,)
+///     Integral term (4.53), velocity-increment units.
+/// s : numpy.ndarray, shape (3,)
+///     Sliding variable (4.26), m/s, m/s, rad/s.
+/// nu_tilde : numpy.ndarray, shape (3,)
+///     nu - nu*, m/s, m/s, rad/s.
+/// outside : tuple of 3 bool
+///     DOFs with abs(s) > gamma.
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct DtvscStep {
+    tau: Py<PyArray1<f64>>,
+    tau_bar: Py<PyArray1<f64>>,
+    tau_n: Py<PyArray1<f64>>,
+    tau_i: Py<PyArray1<f64>>,
+    s: Py<PyArray1<f64>>,
+    nu_tilde: Py<PyArray1<f64>>,
+    outside: (bool, bool, bool),
+}
 
 /// ZOH control model of eqs (4.21)-(4.23): (F, G_0).
 #[pyfunction]
@@ -61,7 +80,29 @@ fn dtvsc_design_gains<'py>(
 type DesignOut<'py> =
     (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
-/// Discrete-time variable-structure controller of Theorem 1 (eqs 4.26-4.34) with integral action (4.53).
+/// Discrete-time variable-structure controller (Theorem 1, eqs 4.26-4.34) with integral action.
+///
+/// Parameters
+/// ----------
+/// M, D : array_like, shape (3, 3)
+///     Nominal mass (kg, kg m, kg m^2) and damping matrices.
+/// h : float
+///     Sample time, s.
+/// lambda1, lambda2 : float or sequence of 3 floats
+///     Surface coefficients per DOF, -; Jury: abs(lambda2) < 1, abs(lambda1) < 1 + lambda2.
+/// lambda_u : float or sequence of 3 floats
+///     Reaching gains, abs(lambda_u) < 1.
+/// gamma : float or sequence of 3 floats
+///     Sector half-widths (m/s, m/s, rad/s), >= 0.
+/// integral : {"none", "velocity", "bias"}, optional
+///     None: "none"; "velocity" needs ``k_i`` (1/s); "bias": tau_I = -G_0 R^T b_hat.
+/// k_i : float or sequence of 3 floats, optional
+///     Integral gains for "velocity", 1/s.
+///
+/// Raises
+/// ------
+/// ConfigError
+///     If the surface is not stable (eq 4.27) or abs(lambda_u) >= 1.
 #[pyclass(module = "marine._core")]
 struct Dtvsc {
     inner: CoreDtvsc,
@@ -70,22 +111,22 @@ struct Dtvsc {
 #[pymethods]
 impl Dtvsc {
     #[new]
-    #[pyo3(signature = (M, D, h, lambda1, lambda2, lambda_u, gamma, integral = "none", k_i = None))]
-    #[allow(non_snake_case)]
+    #[pyo3(signature = (M, D, h, lambda1, lambda2, lambda_u, gamma, integral = None, k_i = None))]
+    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lambda1)] lambda1: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lambda2)] lambda2: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lambda_u)] lambda_u: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PyReadonlyArray1<'_, f64>,
-        integral: &str,
-        #[pyo3(from_py_with = crate::convert::arg::k_i)] k_i: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::lambda1)] lambda1: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::lambda2)] lambda2: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::lambda_u)] lambda_u: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::integral)] integral: Option<String>,
+        #[pyo3(from_py_with = crate::convert::arg::k_i)] k_i: Option<PerDof<3>>,
     ) -> PyResult<Self> {
-        let integral = match (integral, k_i) {
+        let integral = match (integral.as_deref().unwrap_or("none"), k_i) {
             ("none", None) => IntegralMode::None,
-            ("velocity", Some(k)) => IntegralMode::Velocity(svec("k_i", &k)?),
+            ("velocity", Some(k)) => IntegralMode::Velocity(k.vector()),
             ("bias", None) => IntegralMode::Bias,
             ("velocity", None) => return Err(config_err("k_i", "None", "gains (3,) for integral='velocity'")),
             (other, _) => {
@@ -96,38 +137,38 @@ impl Dtvsc {
             m: smat("M", &M)?,
             d: smat("D", &D)?,
             h,
-            lambda1: svec("lambda1", &lambda1)?,
-            lambda2: svec("lambda2", &lambda2)?,
-            lambda_u: svec("lambda_u", &lambda_u)?,
-            gamma: svec("gamma", &gamma)?,
+            lambda1: lambda1.vector(),
+            lambda2: lambda2.vector(),
+            lambda_u: lambda_u.vector(),
+            gamma: gamma.vector(),
             integral,
         };
         Ok(Self { inner: CoreDtvsc::new(cfg).py()? })
     }
 
-    /// One step: returns (tau, tau_bar, tau_n, tau_i, s, nu_tilde, outside).
-    #[pyo3(signature = (nu, nu_star, psi = 0.0, b_hat = None))]
-    fn step<'py>(
+    /// One step with velocity nu, reference nu* (m/s, m/s, rad/s), heading psi (rad; None: 0)
+    /// and NED bias estimate b_hat (None: 0): a :class:`DtvscStep`.
+    #[pyo3(signature = (nu, nu_star, psi = None, b_hat = None))]
+    fn step(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_star)] nu_star: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::b_hat)] b_hat: Option<PyReadonlyArray1<'py, f64>>,
-    ) -> PyResult<DtvscOut<'py>> {
-        let nu: Vector3<f64> = svec("nu", &nu)?;
-        let ns: Vector3<f64> = svec("nu_star", &nu_star)?;
-        let b: Vector3<f64> = b_hat.map(|b| svec("b_hat", &b)).transpose()?.unwrap_or_else(Vector3::zeros);
-        let o = self.inner.step(&nu, &ns, psi, &b).py()?;
-        Ok((
-            v3(py, &o.tau)?,
-            v3(py, &o.tau_bar)?,
-            v3(py, &o.tau_n)?,
-            v3(py, &o.tau_i)?,
-            v3(py, &o.s)?,
-            v3(py, &o.nu_tilde)?,
-            o.outside,
-        ))
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Fast3,
+        #[pyo3(from_py_with = crate::convert::arg::nu_star)] nu_star: Fast3,
+        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::b_hat)] b_hat: Option<Fast3>,
+    ) -> PyResult<DtvscStep> {
+        let b = b_hat.map_or_else(Vector3::zeros, |b| Vector3::from(b.0));
+        let o = self.inner.step(&Vector3::from(nu.0), &Vector3::from(nu_star.0), psi.unwrap_or(0.0), &b).py()?;
+        let [o0, o1, o2] = o.outside;
+        Ok(DtvscStep {
+            tau: v3(py, &o.tau)?.unbind(),
+            tau_bar: v3(py, &o.tau_bar)?.unbind(),
+            tau_n: v3(py, &o.tau_n)?.unbind(),
+            tau_i: v3(py, &o.tau_i)?.unbind(),
+            s: v3(py, &o.s)?.unbind(),
+            nu_tilde: v3(py, &o.nu_tilde)?.unbind(),
+            outside: (o0, o1, o2),
+        })
     }
 
     /// F = expm(-M^-1 D h).
@@ -142,13 +183,27 @@ impl Dtvsc {
         to_py2_raw(py, self.inner.g0())
     }
 
-    /// Forgets the history.
+    /// Forgets the error history, tau_n and tau_I.
     fn reset(&mut self) {
         self.inner.reset();
     }
 }
 
-/// Third-order reference filter for DP set-points.
+/// Third-order reference model per DOF:
+/// eta_d^(3) + (2 zeta + 1) w eta_d^(2) + (2 zeta + 1) w^2 eta_d^(1) + w^3 eta_d = w^3 r.
+///
+/// Parameters
+/// ----------
+/// omega : float or sequence of 3 floats
+///     Bandwidths per DOF, rad/s.
+/// zeta : float or sequence of 3 floats
+///     Damping per DOF, -.
+/// h : float
+///     Sample time, s.
+/// eta0 : array_like, shape (3,), optional
+///     Initial position (m, m, rad); None: 0.
+/// v_max : float or sequence of 3 floats, optional
+///     Velocity limits (m/s, m/s, rad/s); None: none.
 #[pyclass(module = "marine._core")]
 struct ReferenceFilter {
     inner: CoreRef,
@@ -157,31 +212,29 @@ struct ReferenceFilter {
 #[pymethods]
 impl ReferenceFilter {
     #[new]
-    #[pyo3(signature = (omega, zeta, h, eta0, v_max = None))]
+    #[pyo3(signature = (omega, zeta, h, eta0 = None, v_max = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PerDof<3>,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::v_max)] v_max: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<Fast3>,
+        #[pyo3(from_py_with = crate::convert::arg::v_max)] v_max: Option<PerDof<3>>,
     ) -> PyResult<Self> {
-        let v = v_max.map(|v| svec("v_max", &v)).transpose()?;
-        Ok(Self {
-            inner: CoreRef::new(&svec("omega", &omega)?, &svec("zeta", &zeta)?, h, v, &svec("eta0", &eta0)?).py()?,
-        })
+        let eta0 = eta0.map_or_else(Vector3::zeros, |e| Vector3::from(e.0));
+        Ok(Self { inner: CoreRef::new(&omega.vector(), &zeta.vector(), h, v_max.map(|v| v.vector()), &eta0).py()? })
     }
 
-    /// One step towards the set-point r: returns (eta_d, eta_d_dot, eta_d_ddot).
+    /// Advances towards the set-point r (m, m, rad): returns (eta_d, eta_d_dot, eta_d_ddot).
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::r)] r: Fast3,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
-        let (a, b, c) = self.inner.step(&svec("r", &r)?).py()?;
+        let (a, b, c) = self.inner.step(&Vector3::from(r.0)).py()?;
         Ok((v3(py, &a)?, v3(py, &b)?, v3(py, &c)?))
     }
 
-    /// Runs over the rows of r (T, 3): returns (eta_d, eta_d_dot, eta_d_ddot), each (T, 3).
+    /// Filters a set-point record r (T, 3): returns (eta_d, eta_d_dot, eta_d_ddot), each (T, 3).
     fn run<'py>(
         &mut self,
         py: Python<'py>,
@@ -207,13 +260,9 @@ impl ReferenceFilter {
         ))
     }
 
-    /// Resets at rest at eta0.
-    fn reset(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<()> {
-        self.inner.reset(&svec("eta0", &eta0)?);
-        Ok(())
+    /// Restarts at rest at eta0 (m, m, rad).
+    fn reset(&mut self, #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Fast3) {
+        self.inner.reset(&Vector3::from(eta0.0));
     }
 }
 
@@ -650,6 +699,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(velocity_reference, m)?)?;
     m.add_function(wrap_pyfunction!(pid_pole_placement, m)?)?;
     m.add_class::<Dtvsc>()?;
+    m.add_class::<DtvscStep>()?;
     m.add_class::<ReferenceFilter>()?;
     m.add_class::<Pid>()?;
     Ok(())

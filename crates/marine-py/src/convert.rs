@@ -320,7 +320,18 @@ impl<'py, T: numpy::Element, D: numpy::ndarray::Dimension> Arg<'py> for numpy::P
             let dtype = numpy::dtype::<T>(ob.py()).str().map_or_else(|_| "?".into(), |s| s.to_string());
             format!("a {nd}-D numpy array of {dtype}")
         };
-        match ob.cast::<numpy::PyArray<T, D>>() {
+        if let Ok(a) = ob.cast::<numpy::PyArray<T, D>>() {
+            return numpy::PyArrayMethods::try_readonly(a).map_err(|e| config_err(name, e, &expected()));
+        }
+        // any other array-like (list, tuple, an array of another real dtype) is converted as
+        // numpy.asarray(ob, dtype) does; a 1-D one given for a 2-D argument is one row
+        // (numpy.atleast_2d), as a single demand given to a batch `run`
+        let np = ob.py().import("numpy")?;
+        let converted = np
+            .call_method1("asarray", (ob, numpy::dtype::<T>(ob.py())))
+            .and_then(|a| if D::NDIM == Some(2) { np.call_method1("atleast_2d", (a,)) } else { Ok(a) })
+            .map_err(|_| config_err(name, describe(ob), &expected()))?;
+        match converted.cast::<numpy::PyArray<T, D>>() {
             Ok(a) => numpy::PyArrayMethods::try_readonly(a).map_err(|e| config_err(name, e, &expected())),
             Err(_) => Err(config_err(name, describe(ob), &expected())),
         }

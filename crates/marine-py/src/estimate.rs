@@ -1,6 +1,6 @@
 //! Bindings of `marine_core::estimate`: the wave-filtering multi-rate EKF and its helpers.
 
-use marine_core::estimate::{self, Ekf as CoreEkf, EkfConfig, GainForm, LinearisePoint, UpdateReport};
+use marine_core::estimate::{self, Ekf as CoreEkf, EkfConfig, GainForm, LinearisePoint, UpdateReport as CoreReport};
 use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -8,14 +8,105 @@ use pyo3::prelude::*;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-type Report<'py> = ([bool; 3], [bool; 2], f64, usize, Bound<'py, PyArray1<f64>>);
-
-fn report<'py>(py: Python<'py>, r: &UpdateReport) -> PyResult<Report<'py>> {
-    crate::convert::finite_f64(r.nis)?;
-    Ok((r.used, r.gated, r.nis, r.dof, to_py1(py, r.innovation.as_slice().to_vec())?))
+/// What one measurement update did (a frozen result).
+///
+/// Attributes
+/// ----------
+/// used : tuple of 3 bool
+///     Rows used (north, east, heading).
+/// gated : tuple of 2 bool
+///     Groups rejected by the chi-square gate (position, heading).
+/// nis : float
+///     Normalised innovation squared of the rows used, -.
+/// dof : int
+///     Number of rows used.
+/// innovation : numpy.ndarray, shape (3,)
+///     m, m, rad (heading wrapped), zero for unused rows.
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct UpdateReport {
+    used: (bool, bool, bool),
+    gated: (bool, bool),
+    nis: f64,
+    dof: usize,
+    innovation: Py<PyArray1<f64>>,
 }
 
-/// Wave-filtering multi-rate EKF on the DP model (4.9)-(4.11), state [xi(6); eta_LF(3); b(3); d(n_d); nu_LF(3)].
+/// Histories of :meth:`Ekf.run` (a frozen result).
+///
+/// Attributes
+/// ----------
+/// x : numpy.ndarray, shape (T, N)
+///     State estimates.
+/// p : numpy.ndarray, shape (T, N, N), or None
+///     Covariances (with ``return_p``).
+/// nis : numpy.ndarray, shape (T,)
+///     Normalised innovation squared per step, -.
+/// gated : numpy.ndarray of bool, shape (T, 2)
+///     Gate rejections (position, heading) per step.
+#[pyclass(module = "marine._core", frozen, get_all)]
+struct EkfRun {
+    x: Py<PyArray2<f64>>,
+    p: Option<Py<PyArray3<f64>>>,
+    nis: Py<PyArray1<f64>>,
+    gated: Py<PyArray2<bool>>,
+}
+
+fn report(py: Python<'_>, r: &CoreReport) -> PyResult<UpdateReport> {
+    crate::convert::finite_f64(r.nis)?;
+    let ([u0, u1, u2], [g0, g1]) = (r.used, r.gated);
+    Ok(UpdateReport {
+        used: (u0, u1, u2),
+        gated: (g0, g1),
+        nis: r.nis,
+        dof: r.dof,
+        innovation: to_py1(py, r.innovation.as_slice().to_vec())?.unbind(),
+    })
+}
+
+/// Wave-filtering multi-rate EKF for DP (thesis Sec 4.3, eqs 4.9-4.19).
+///
+/// State ``x = [xi (6); eta_LF (3); b (3); d (n_d); nu_LF (3)]`` (N = 15 + n_d); SI units,
+/// angles rad; eta and b in NED, nu in body. :meth:`run` processes a whole record in Rust.
+///
+/// Parameters
+/// ----------
+/// M : array_like, shape (3, 3)
+///     Mass matrix incl. added mass, kg and kg m^2.
+/// D : array_like, shape (3, 3)
+///     Linear damping, kg/s, kg m/s, kg m^2/s.
+/// t_bar : array_like, shape (3, n_u)
+///     Input matrix: tau = t_bar u (identity for u = tau).
+/// omega0 : array_like, shape (3,)
+///     Wave peak frequencies per DOF, rad/s.
+/// zeta : array_like, shape (3,)
+///     Wave model damping per DOF, -.
+/// sigma_w : array_like, shape (3,)
+///     Wave intensities per DOF (K_w = 2 zeta omega0 sigma_w).
+/// q_w, q_b, q_nu : array_like, shape (3,)
+///     Process noise spectral densities (wave, bias, velocity).
+/// r : array_like, shape (3,)
+///     Measurement variances (m^2, m^2, rad^2).
+/// h : float
+///     Sample time, s.
+/// x0 : array_like, shape (N,)
+///     Initial state.
+/// p0 : array_like, shape (N, N)
+///     Initial covariance, symmetric positive definite.
+/// estimate_d : bool, optional
+///     Include the input disturbances d (n_d = n_u); None: False.
+/// q_d : array_like, shape (n_u,), optional
+///     Spectral densities of d, required with ``estimate_d``.
+/// gain_form : {"exact", "delta"}, optional
+///     "exact" (None: available rows of H, R) or "delta" (thesis eq 4.19).
+/// gate_probability : float, optional
+///     Chi-square gate probability (e.g. 0.9999); None disables gating.
+/// linearise_at : {"prior", "posterior"}, optional
+///     "prior" (None: eq 4.12, at x(k+1|k)) or "posterior" (at x(k|k)).
+///
+/// Raises
+/// ------
+/// ConfigError
+///     On bad shapes or values; NumericalError if p0 is not positive definite.
 #[pyclass(module = "marine._core")]
 struct Ekf {
     inner: CoreEkf,
@@ -24,8 +115,8 @@ struct Ekf {
 #[pymethods]
 impl Ekf {
     #[new]
-    #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = false, q_d = None, gain_form = "exact", gate_probability = None, linearise_at = "prior"))]
-    #[allow(non_snake_case)]
+    #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
+    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
@@ -40,18 +131,19 @@ impl Ekf {
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::p0)] p0: PyReadonlyArray2<'_, f64>,
-        estimate_d: bool,
+        #[pyo3(from_py_with = crate::convert::arg::estimate_d)] estimate_d: Option<bool>,
         #[pyo3(from_py_with = crate::convert::arg::q_d)] q_d: Option<PyReadonlyArray1<'_, f64>>,
-        gain_form: &str,
+        #[pyo3(from_py_with = crate::convert::arg::gain_form)] gain_form: Option<String>,
         #[pyo3(from_py_with = crate::convert::arg::gate_probability)] gate_probability: Option<f64>,
-        linearise_at: &str,
+        #[pyo3(from_py_with = crate::convert::arg::linearise_at)] linearise_at: Option<String>,
     ) -> PyResult<Self> {
-        let gain_form = match gain_form {
+        let estimate_d = estimate_d.unwrap_or(false);
+        let gain_form = match gain_form.as_deref().unwrap_or("exact") {
             "exact" => GainForm::Exact,
             "delta" => GainForm::Delta,
             other => return Err(config_err("gain_form", other, "'exact' or 'delta'")),
         };
-        let linearise_at = match linearise_at {
+        let linearise_at = match linearise_at.as_deref().unwrap_or("prior") {
             "prior" => LinearisePoint::Prior,
             "posterior" => LinearisePoint::Posterior,
             other => return Err(config_err("linearise_at", other, "'prior' or 'posterior'")),
@@ -87,52 +179,49 @@ impl Ekf {
         self.inner.n()
     }
 
-    /// Time update with input u (n_u).
+    /// Time update with the input u (n_u,), held over the sample.
     fn predict(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.predict(&vec_finite("u", &u)?).py()
     }
 
-    /// Measurement update: z = [north, east, heading] (m, m, rad), available flags (3).
-    /// Returns (used, gated, nis, dof, innovation).
-    fn update<'py>(
+    /// Measurement update with z = (north m, east m, heading rad) and availability flags (3):
+    /// an :class:`UpdateReport`.
+    fn update(
         &mut self,
-        py: Python<'py>,
+        py: Python<'_>,
         #[pyo3(from_py_with = crate::convert::arg::z)] z: [f64; 3],
         #[pyo3(from_py_with = crate::convert::arg::available)] available: [bool; 3],
-    ) -> PyResult<Report<'py>> {
+    ) -> PyResult<UpdateReport> {
         let r = self.inner.update(&z, &available).py()?;
         report(py, &r)
     }
 
-    /// predict(u) then update(z, available).
-    fn step<'py>(
+    /// predict(u) then update(z, available): an :class:`UpdateReport`.
+    fn step(
         &mut self,
-        py: Python<'py>,
+        py: Python<'_>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::z)] z: [f64; 3],
         #[pyo3(from_py_with = crate::convert::arg::available)] available: [bool; 3],
-    ) -> PyResult<Report<'py>> {
+    ) -> PyResult<UpdateReport> {
         let u = vec_finite("u", &u)?;
         let r = self.inner.step(&u, &z, &available).py()?;
         report(py, &r)
     }
 
-    /// Runs predict+update over the rows of u (T, n_u), z (T, 3), available (T, 3) (absent entries of z
-    /// may be NaN). Returns (x history (T, N), P history (T, N, N) or None, nis (T,), gated (T, 2)).
-    #[pyo3(signature = (u, z, available, return_p = false))]
-    fn run<'py>(
+    /// Filters a record: predict + update over the rows of u (T, n_u), z (T, 3) (NaN allowed where
+    /// absent) and available (T, 3) bool; the covariances too with ``return_p`` (None: False).
+    /// An :class:`EkfRun`.
+    #[pyo3(signature = (u, z, available, return_p = None))]
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::z)] z: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::available)] available: PyReadonlyArray2<'py, bool>,
-        return_p: bool,
-    ) -> PyResult<(
-        Bound<'py, PyArray2<f64>>,
-        Option<Bound<'py, PyArray3<f64>>>,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray2<bool>>,
-    )> {
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::z)] z: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::available)] available: PyReadonlyArray2<'_, bool>,
+        #[pyo3(from_py_with = crate::convert::arg::return_p)] return_p: Option<bool>,
+    ) -> PyResult<EkfRun> {
+        let return_p = return_p.unwrap_or(false);
         let u = dmat("u", &u)?;
         let steps = u.nrows();
         if u.ncols() != self.inner.n_u() {
@@ -185,40 +274,45 @@ impl Ekf {
         let p_arr = if return_p {
             let a = numpy::ndarray::Array3::from_shape_vec((steps, n, n), ps)
                 .map_err(|e| config_err("P", e, "a consistent shape"))?;
-            Some(numpy::IntoPyArray::into_pyarray(a, py))
+            Some(numpy::IntoPyArray::into_pyarray(a, py).unbind())
         } else {
             None
         };
         let g = numpy::ndarray::Array2::from_shape_vec((steps, 2), gated)
             .map_err(|e| config_err("gated", e, "a consistent shape"))?;
-        Ok((rows_to_py2(py, steps, n, xs)?, p_arr, to_py1(py, nis)?, numpy::IntoPyArray::into_pyarray(g, py)))
+        Ok(EkfRun {
+            x: rows_to_py2(py, steps, n, xs)?.unbind(),
+            p: p_arr,
+            nis: to_py1(py, nis)?.unbind(),
+            gated: numpy::IntoPyArray::into_pyarray(g, py).unbind(),
+        })
     }
 
-    /// State estimate x (N).
+    /// State estimate, shape (N,).
     #[getter]
     fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.x().as_slice().to_vec())
     }
 
-    /// Covariance P (N, N).
+    /// Covariance, shape (N, N).
     #[getter]
     fn p<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.p())
     }
 
-    /// Gain of the last update (N, 3).
+    /// Kalman gain of the last update, shape (N, 3).
     #[getter]
     fn gain<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.gain())
     }
 
-    /// Discrete transition A_D of the last prediction (N, N).
+    /// Discrete transition of the last prediction, shape (N, N).
     #[getter]
     fn a_d<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.a_d())
     }
 
-    /// Replaces T_bar (3, n_u).
+    /// Replaces the input matrix (3, n_u), e.g. T(alpha) for new azimuth angles.
     fn set_t_bar(
         &mut self,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
@@ -226,7 +320,7 @@ impl Ekf {
         self.inner.set_t_bar(&dmat("t_bar", &t_bar)?).py()
     }
 
-    /// Sets state (N) and covariance (N, N).
+    /// Sets the state (N,) and covariance (N, N).
     fn reset(
         &mut self,
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'_, f64>,
@@ -286,6 +380,8 @@ fn chi2_quantile(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Ekf>()?;
+    m.add_class::<UpdateReport>()?;
+    m.add_class::<EkfRun>()?;
     m.add_function(wrap_pyfunction!(ekf_discretise, m)?)?;
     m.add_function(wrap_pyfunction!(q_d_thesis_series, m)?)?;
     m.add_function(wrap_pyfunction!(chi2_quantile, m)?)?;

@@ -590,6 +590,22 @@ pub struct DynamicConfig {
     pub h: f64,
 }
 
+impl DynamicConfig {
+    /// The thesis Ch. 5 settings at sample time `h` (s): LP time constants 10 s, band-pass
+    /// w_n = 0.63 rad/s and zeta = 1 per DOF, gains `2 zeta w_n`, DLS dampings 0.1.
+    pub fn chapter5(h: f64) -> Self {
+        Self {
+            lp_time_constant: Vector3::repeat(10.0),
+            hp_omega_n: Vector3::repeat(0.63),
+            hp_zeta: Vector3::repeat(1.0),
+            hp_gain: None,
+            dls_lambda: 0.1,
+            jacobian_lambda: 0.1,
+            h,
+        }
+    }
+}
+
 impl DynamicAllocator {
     /// Builds the allocator; `f_max` (N) one per thruster.
     pub fn new(geom: AzimuthGeometry, f_max: &[f64], cfg: &DynamicConfig) -> Result<Self> {
