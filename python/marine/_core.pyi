@@ -557,13 +557,13 @@ class RudderMachinery:
     def time_constant(self) -> float: ...
     def step(self, delta: float, cmd: float, h: float) -> float: ...
     def rate(self, delta: float, cmd: float) -> float: ...
-    def response(self, cmd: _F64, h: float, delta0: float = 0.0) -> _F64: ...
+    def response(self, cmd: _F64, h: float, delta0: float | None = None) -> _F64: ...
 
 @final
 class FinMachinery:
     def __new__(
         cls,
-        limits: Literal["angle", "force"] = "angle",
+        limits: Literal["angle", "force"] | None = None,
         max_angle: float | None = None,
         max_rate: float | None = None,
         max_force: float | None = None,
@@ -582,8 +582,21 @@ class FinMachinery:
     def geometry(self) -> FinGeometry: ...
     def force_limits(self, speed: float) -> tuple[float, float]: ...
     def step(self, n: float, cmd: float, speed: float, h: float) -> float: ...
-    def response(self, cmd: _F64, speed: float, h: float, n0: float = 0.0) -> _F64: ...
+    def response(self, cmd: _F64, speed: float, h: float, n0: float | None = None) -> _F64: ...
     def angle(self, n: float, speed: float) -> float: ...
+
+@final
+class NavalSeawayRun:
+    @property
+    def channels(self) -> list[str]: ...
+    @property
+    def data(self) -> _F64: ...
+    @property
+    def rms_phi(self) -> float: ...
+    @property
+    def rms_p(self) -> float: ...
+    @property
+    def k_wave_std(self) -> float: ...
 
 @final
 class NavalVessel:
@@ -592,7 +605,7 @@ class NavalVessel:
         params: dict[str, float] | None = None,
         rudder: RudderGeometry | None = None,
         fins: FinGeometry | None = None,
-        restoring: Literal["linear", "wall_sided", "table"] = "linear",
+        restoring: Literal["linear", "wall_sided", "table"] | None = None,
         gz_phi: _F64 | None = None,
         gz: _F64 | None = None,
     ) -> NavalVessel: ...
@@ -614,16 +627,16 @@ class NavalVessel:
         hs: float,
         t1: float,
         chi: float,
-        n_components: int = 200,
-        w_min: float = 0.2,
-        w_max: float = 3.0,
-        seed: int = 0,
-        h: float = 0.01,
-        duration: float = 1000.0,
-        decimate: int = 1,
-        rudder: float = 0.0,
-        fin_force: float = 0.0,
-    ) -> tuple[list[str], _F64, dict[str, float]]: ...
+        n_components: int,
+        w_min: float,
+        w_max: float,
+        seed: int,
+        h: float,
+        duration: float,
+        decimate: int,
+        rudder: float,
+        fin_force: float,
+    ) -> NavalSeawayRun: ...
     def simulate(
         self,
         x0: _F64,
@@ -660,7 +673,7 @@ class ReducedModel:
         params: dict[str, float] | None = None,
         rudder: RudderGeometry | None = None,
         fins: FinGeometry | None = None,
-        restoring: Literal["linear", "wall_sided", "table"] = "linear",
+        restoring: Literal["linear", "wall_sided", "table"] | None = None,
         gz_phi: _F64 | None = None,
         gz: _F64 | None = None,
     ) -> ReducedModel: ...
@@ -681,7 +694,7 @@ class ReducedModel:
     def t_cs(self) -> _F64: ...
     def derivative(self, x: _F64, u: _F64, w_h: _F64 | None = None) -> _F64: ...
     def linearise(self, x0: _F64 | None = None) -> tuple[_F64, _F64, _F64, _F64]: ...
-    def input_to_roll(self, input: int = 0) -> SisoTf: ...
+    def input_to_roll(self, input: int) -> SisoTf: ...
     def simulate(self, x0: _F64, h: float, n_steps: int, u: _F64 | None = None, w_h: _F64 | None = None) -> _F64: ...
 
 def naval_default_params() -> dict[str, float]: ...
@@ -766,13 +779,131 @@ class FinRudderRun:
     @property
     def metrics(self) -> FinRudderMetrics: ...
     @property
-    def series(self) -> dict[str, Any] | None: ...
+    def series(self) -> FinRudderSeries | None: ...
 
-def rolldamp_analyse(speed: float, x0: _F64, eta_max: float, n: int) -> dict[str, Any]: ...
+@final
+class FinRudderSeries:
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def x(self) -> _F64: ...
+    @property
+    def psi_d(self) -> _F64: ...
+    @property
+    def u(self) -> _F64: ...
+    @property
+    def u_cmd(self) -> _F64: ...
+    @property
+    def w(self) -> _F64: ...
+    @property
+    def s(self) -> _F64: ...
+    @property
+    def k(self) -> _F64: ...
+    @property
+    def eps(self) -> _F64: ...
+    @property
+    def eta(self) -> _F64: ...
+    @property
+    def rms_phi(self) -> float: ...
+    @property
+    def rms_p(self) -> float: ...
+    @property
+    def peak_u(self) -> list[float]: ...
+    @property
+    def peak_rate(self) -> list[float]: ...
+    @property
+    def limits(self) -> list[list[float]] | None: ...
+
+@final
+class RollDampAnalysis:
+    @property
+    def relative_degree(self) -> list[int]: ...
+    @property
+    def decoupling(self) -> list[list[float]]: ...
+    @property
+    def det(self) -> float: ...
+    @property
+    def rcond(self) -> float: ...
+    @property
+    def geometry_det(self) -> float: ...
+    @property
+    def cos_phi(self) -> float: ...
+    @property
+    def eta_row(self) -> list[float]: ...
+    @property
+    def eta_row_generic(self) -> list[float]: ...
+    @property
+    def lg_eta(self) -> float: ...
+    @property
+    def zd_a(self) -> float: ...
+    @property
+    def zd_b(self) -> float: ...
+    @property
+    def zd_residual_rms(self) -> float: ...
+    @property
+    def zd_q_max(self) -> float: ...
+    @property
+    def zd_eta(self) -> _F64: ...
+    @property
+    def zd_q(self) -> _F64: ...
+    @property
+    def minimum_phase(self) -> bool: ...
+    @property
+    def g(self) -> list[list[float]]: ...
+
+@final
+class FinRudderSetup:
+    @property
+    def hs(self) -> float: ...
+    @property
+    def t1(self) -> float: ...
+    @property
+    def chi(self) -> float: ...
+    @property
+    def target_phi(self) -> float: ...
+    @property
+    def target_p(self) -> float: ...
+    @property
+    def omega_e(self) -> float: ...
+    @property
+    def gains(self) -> list[float]: ...
+    @property
+    def w_std(self) -> list[float]: ...
+
+@final
+class FinRudderStudy:
+    @property
+    def case(self) -> list[int]: ...
+    @property
+    def seed(self) -> list[int]: ...
+    @property
+    def law(self) -> list[int]: ...
+    @property
+    def rms_phi_c(self) -> _F64: ...
+    @property
+    def rms_phi_u(self) -> _F64: ...
+    @property
+    def rms_p_c(self) -> _F64: ...
+    @property
+    def rms_p_u(self) -> _F64: ...
+    @property
+    def rsr_phi(self) -> _F64: ...
+    @property
+    def rsr_p(self) -> _F64: ...
+    @property
+    def peak_rudder(self) -> _F64: ...
+    @property
+    def peak_fin(self) -> _F64: ...
+    @property
+    def peak_rudder_rate(self) -> _F64: ...
+    @property
+    def peak_fin_rate(self) -> _F64: ...
+
+def rolldamp_analyse(speed: float, x0: _F64, eta_max: float, n: int) -> RollDampAnalysis: ...
 def rolldamp_zero_output_sim(speed: float, x0: _F64, h: float, n: int, pole: float) -> _F64: ...
-def rolldamp_setups(spec: FinRudderSpec) -> list[dict[str, Any]]: ...
-def rolldamp_run(spec: FinRudderSpec, case: int, law: int, seed: int) -> dict[str, Any]: ...
-def rolldamp_study(spec: FinRudderSpec, seeds: list[int], threads: int) -> dict[str, Any]: ...
+def rolldamp_setups(spec: FinRudderSpec) -> list[FinRudderSetup]: ...
+def rolldamp_run(spec: FinRudderSpec, case: int, law: int, seed: int) -> FinRudderSeries: ...
+def rolldamp_study(spec: FinRudderSpec, seeds: list[int], threads: int) -> FinRudderStudy: ...
 def rolldamp_batch(
     specs: list[FinRudderSpec], laws: list[int], seeds: list[int], threads: int
 ) -> list[FinRudderRun]: ...
@@ -906,25 +1037,25 @@ def run_cs3_case(
     seed: int,
     estimator: str | None = None,
     allocation: str | None = None,
-    duration: float = 2000.0,
+    duration: float | None = None,
     control_dt: float | None = None,
-    gains: str = "designed",
-    omega_v: float = 1.0,
-    surface_root: float = 0.0,
-    omega_i: float = 0.01,
-    setting: str = "extension",
-    slow_loads: bool = True,
-    qp_solver: str = "active_set",
+    gains: str | None = None,
+    omega_v: float | None = None,
+    surface_root: float | None = None,
+    omega_i: float | None = None,
+    setting: str | None = None,
+    slow_loads: bool | None = None,
+    qp_solver: str | None = None,
 ) -> tuple[list[str], _F64]: ...
 def run_fullscale_case(
     vessel: str,
     law: str,
     seed: int,
-    duration: float = 1200.0,
-    hs: float = 2.0,
-    wind_speed: float = 10.0,
-    current_speed: float = 0.5,
-    free_azimuths: bool = False,
+    duration: float | None = None,
+    hs: float | None = None,
+    wind_speed: float | None = None,
+    current_speed: float | None = None,
+    free_azimuths: bool | None = None,
 ) -> tuple[list[str], _F64]: ...
 
 @final
@@ -988,20 +1119,20 @@ class Pid:
         kd: _Gain3,
         *,
         h: float | None = None,
-        form: str = "body",
+        form: str | None = None,
         integral_limit: float | Sequence[float] | None = None,
-        feedback: str = "state",
-        filter_time_constant: float = 10.0,
+        feedback: str | None = None,
+        filter_time_constant: float | None = None,
     ) -> Pid: ...
     @staticmethod
     def from_bandwidth(
         vessel: Vessel3,
         omega_n: float | Sequence[float],
-        zeta: float | Sequence[float] = ...,
+        zeta: float | Sequence[float] | None = None,
         *,
         h: float | None = None,
-        feedback: str = "state",
-        filter_time_constant: float = 10.0,
+        feedback: str | None = None,
+        filter_time_constant: float | None = None,
     ) -> Pid: ...
     @staticmethod
     def pole_placement(
@@ -1011,9 +1142,9 @@ class Pid:
         zeta: float | Sequence[float],
         *,
         h: float | None = None,
-        integral_ratio: float = 0.1,
-        feedback: str = "state",
-        filter_time_constant: float = 10.0,
+        integral_ratio: float | None = None,
+        feedback: str | None = None,
+        filter_time_constant: float | None = None,
     ) -> Pid: ...
     def step(
         self,
@@ -1283,19 +1414,23 @@ class CapabilityProblem:
         wind: _Table = None,
         drift: _Table = None,
         current: _Table = None,
-        current_offset: float = 0.0,
-        dynamic_allowance: float = 0.0,
+        current_offset: float | None = None,
+        dynamic_allowance: float | None = None,
         current_vessel: str | None = None,
         drift_levels: list[tuple[list[float], list[float], list[float], list[float]]] | None = None,
     ) -> CapabilityProblem: ...
     def tau_env(self, beta: float, level: float) -> _F64: ...
-    def balance(self, beta: float, level: float, failed: list[int] = ...) -> tuple[float, _F64]: ...
+    def balance(self, beta: float, level: float, failed: list[int] | None = None) -> tuple[float, _F64]: ...
     def polar(
-        self, directions: list[float], failed: list[int] = ..., tol: float = 0.0001, threads: int = 1
+        self,
+        directions: list[float],
+        failed: list[int] | None = None,
+        tol: float | None = None,
+        threads: int | None = None,
     ) -> tuple[_F64, list[bool], _F64]: ...
     def consequence(self, beta: float, level: float, groups: list[list[int]]) -> list[float]: ...
     def consequence_series(
-        self, tau: npt.NDArray[np.float64], groups: list[list[int]], threads: int = 1
+        self, tau: npt.NDArray[np.float64], groups: list[list[int]], threads: int
     ) -> tuple[_F64, list[int]]: ...
     @property
     def n_thrusters(self) -> int: ...
@@ -1309,39 +1444,39 @@ class TimeDomainProblem:
         relation: tuple[list[float], list[float], list[float], list[float]],
         tp: list[float],
         *,
-        wind: tuple[str, list[float]] | None = None,
-        rho_a: float = 1.225,
-        gust: tuple[str, float, float] = ...,
-        gust_components: int = 64,
-        gust_band: tuple[float, float] = ...,
-        drift: tuple[list[float], list[float], list[float]] | None = None,
-        drift_scale: float = ...,
-        wave_components: int = 64,
-        wave_band: tuple[float, float] = ...,
-        jonswap_gamma: float = 3.3,
-        wf_std_per_hs: tuple[float, float, float] = ...,
-        wf_lambda: float = 0.1,
-        current: bool = True,
-        current_offset: float = 0.0,
-        ramp: float = 200.0,
-        dt: float = 0.1,
-        control_dt: float = 0.1,
-        duration: float = 1200.0,
-        transient: float = 600.0,
-        decimate: int = 10,
-        radius_limit: float = 5.0,
-        heading_limit: float = 0.05,
-        seeds: list[int] = ...,
-        quantile: float | None = None,
-        omega_n: tuple[float, float, float] = ...,
-        zeta: float = 0.9,
-        feedback: str = ...,
-        filter_time_constant: float = 10.0,
+        wind: tuple[str, list[float]] | None,
+        rho_a: float,
+        gust: tuple[str, float, float],
+        gust_components: int,
+        gust_band: tuple[float, float],
+        drift: tuple[list[float], list[float], list[float]] | None,
+        drift_scale: float,
+        wave_components: int,
+        wave_band: tuple[float, float],
+        jonswap_gamma: float,
+        wf_std_per_hs: tuple[float, float, float],
+        wf_lambda: float,
+        current: bool,
+        current_offset: float,
+        ramp: float,
+        dt: float,
+        control_dt: float,
+        duration: float,
+        transient: float,
+        decimate: int,
+        radius_limit: float,
+        heading_limit: float,
+        seeds: list[int],
+        quantile: float | None,
+        omega_n: tuple[float, float, float],
+        zeta: float,
+        feedback: str,
+        filter_time_constant: float,
     ) -> TimeDomainProblem: ...
     def footprints(
-        self, beta: float, level: float, keep: bool = False, threads: int = 1
+        self, beta: float, level: float, keep: bool | None = None, threads: int | None = None
     ) -> list[tuple[float, float, float, tuple[_F64, _F64]]]: ...
-    def limit(self, beta: float, tol: float = 0.25, threads: int = 1) -> tuple[float, bool, float, float, int]: ...
+    def limit(self, beta: float, tol: float, threads: int) -> tuple[float, bool, float, float, int]: ...
     def intensities(self, level: float) -> tuple[float, float, float, float]: ...
 
 def supply_six_thrusters() -> tuple[_F64, _F64, _F64]: ...
@@ -1530,13 +1665,13 @@ class WaveFreqObserver:
 
 def nomoto_from_naval(speed: float) -> tuple[float, float]: ...
 def pid_heading_gains(
-    k: float, t: float, w_n: float, zeta: float = 1.0, integral_ratio: float = 0.1
+    k: float, t: float, w_n: float, zeta: float | None = None, integral_ratio: float | None = None
 ) -> tuple[float, float, float]: ...
 
 @final
 class HeadingReference:
     def __new__(
-        cls, w: float, zeta: float, r_max: float, a_max: float, h: float, psi0: float = 0.0
+        cls, w: float, zeta: float, r_max: float, a_max: float, h: float, psi0: float | None = None
     ) -> HeadingReference: ...
     def step(self, psi_ref: float) -> _F64: ...
     def run(self, psi_ref: _F64) -> _F64: ...
@@ -1549,11 +1684,11 @@ class PidHeading:
         t: float,
         w_n: float,
         h: float,
-        zeta: float = 1.0,
-        integral_ratio: float = 0.1,
-        max_angle: float = 0.6981317007977318,
+        zeta: float | None = None,
+        integral_ratio: float | None = None,
+        max_angle: float | None = None,
     ) -> PidHeading: ...
-    def step(self, psi: float, r: float, psi_d: float, r_d: float = 0.0, a_d: float = 0.0) -> float: ...
+    def step(self, psi: float, r: float, psi_d: float, r_d: float | None = None, a_d: float | None = None) -> float: ...
     def run(self, psi: _F64, r: _F64, psi_d: _F64, r_d: _F64, a_d: _F64) -> _F64: ...
     @property
     def gains(self) -> tuple[float, float, float]: ...
@@ -1569,9 +1704,9 @@ class HeadingSmc:
         k_sigma: float,
         phi: float,
         h: float,
-        max_angle: float = 0.6981317007977318,
+        max_angle: float | None = None,
     ) -> HeadingSmc: ...
-    def step(self, psi: float, r: float, psi_d: float, r_d: float = 0.0, a_d: float = 0.0) -> float: ...
+    def step(self, psi: float, r: float, psi_d: float, r_d: float | None = None, a_d: float | None = None) -> float: ...
     def run(self, psi: _F64, r: _F64, psi_d: _F64, r_d: _F64, a_d: _F64) -> _F64: ...
     @property
     def surface(self) -> float: ...
@@ -1589,7 +1724,22 @@ def zigzag(
     max_angle: float,
     max_rate: float,
     time_constant: float,
-) -> dict[str, Any]: ...
+) -> ZigZag: ...
+
+@final
+class ZigZag:
+    @property
+    def channels(self) -> list[str]: ...
+    @property
+    def data(self) -> _F64: ...
+    @property
+    def reversal_times(self) -> list[float]: ...
+    @property
+    def overshoots(self) -> list[float]: ...
+    @property
+    def initial_turning_time(self) -> float | None: ...
+    @property
+    def period(self) -> float | None: ...
 
 @final
 class AutopilotSpec:

@@ -395,7 +395,10 @@ def zigzag(
         max_rate=math.radians(max_rate_deg),
         time_constant=time_constant,
     )
-    return ZigZagResult(out)
+    return ZigZagResult({k: getattr(out, k) for k in _ZIGZAG_FIELDS})
+
+
+_ZIGZAG_FIELDS = ("channels", "data", "reversal_times", "overshoots", "initial_turning_time", "period")
 
 
 def _plots(title: str, ts: dict[str, npt.NDArray[np.float64]], zz: dict[str, ZigZagResult], out: Path) -> list[Path]:

@@ -155,16 +155,16 @@ METRICS = declare(
 )
 
 
-def _series(s: dict[str, Any]) -> dict[str, Any]:
-    x, u, uc, w = (np.asarray(s[k]) for k in ("x", "u", "u_cmd", "w"))
+def _series(s: _core.FinRudderSeries) -> dict[str, Any]:
+    x, u, uc, w = s.x, s.u, s.u_cmd, s.w
     return {
-        "t": s["t"],
+        "t": s.t,
         "v": x[:, 0],
         "p": x[:, 1],
         "r": x[:, 2],
         "phi": x[:, 3],
         "psi": x[:, 4],
-        "psi_d": s["psi_d"],
+        "psi_d": s.psi_d,
         "delta_rud": u[:, 0],
         "n_fins": u[:, 1],
         "delta_rud_cmd": uc[:, 0],

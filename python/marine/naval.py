@@ -260,7 +260,7 @@ def seaway_run(
     T1 7.5 s, 7 m/s), 100 Hz, 1000 s. ``rudder_deg`` and ``fin_force`` (N) are held constant.
     """
     v = mss_vessel() if vessel is None else vessel
-    names, data, summary = v.open_loop_run(
+    out = v.open_loop_run(
         speed=speed,
         hs=hs,
         t1=t1,
@@ -275,4 +275,5 @@ def seaway_run(
         rudder=math.radians(rudder_deg),
         fin_force=fin_force,
     )
-    return SeawayRun({n: data[:, j] for j, n in enumerate(names)}, **summary)
+    channels = {n: out.data[:, j] for j, n in enumerate(out.channels)}
+    return SeawayRun(channels, rms_phi=out.rms_phi, rms_p=out.rms_p, k_wave_std=out.k_wave_std)

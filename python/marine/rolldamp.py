@@ -15,6 +15,7 @@ loop (actuators held at zero).
 from __future__ import annotations
 
 import math
+import types
 from dataclasses import dataclass, fields
 from typing import Any, Literal
 
@@ -206,7 +207,7 @@ def analyse(speed: float = 7.0, x0: _F | None = None, eta_max: float = 2.0, n: i
         1/(eta unit s), 1/s), ``zd_eta``, ``zd_q``, ``zd_residual_rms``, ``minimum_phase``, ``g``.
     """
     x = np.zeros(5) if x0 is None else np.ascontiguousarray(x0, dtype=np.float64)
-    return _core.rolldamp_analyse(speed, x, eta_max, n)
+    return _as_dict(_core.rolldamp_analyse(speed, x, eta_max, n))
 
 
 def zero_output_simulation(speed: float, x0: _F, h: float, n: int, pole: float = 1.0) -> _F:
@@ -225,7 +226,7 @@ def zero_output_simulation(speed: float, x0: _F, h: float, n: int, pole: float =
 
 def setups(config: StudyConfig | None = None) -> list[dict[str, Any]]:
     """Per-case disturbance set-up: RAO roll targets, filter frequency and gains, std of w_H."""
-    return _core.rolldamp_setups((config or StudyConfig()).spec())
+    return [_as_dict(s) for s in _core.rolldamp_setups((config or StudyConfig()).spec())]
 
 
 def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, Any]:
@@ -248,7 +249,7 @@ def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, A
     """
     if not 0 <= case < len(config.cases):
         raise ConfigError(f"case: expected an index in [0, {len(config.cases)}), got {case}")
-    return _core.rolldamp_run(config.spec(), case, law, seed)
+    return _as_dict(_core.rolldamp_run(config.spec(), case, law, seed))
 
 
 def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[str, npt.NDArray[Any]]:
@@ -265,7 +266,15 @@ def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[s
     if not seeds:
         raise ConfigError("seeds: expected at least one seed, got []")
     raw = _core.rolldamp_study(config.spec(), [int(s) for s in seeds], threads)
-    return {k: np.asarray(v) for k, v in raw.items()}
+    return {k: np.asarray(v) for k, v in _as_dict(raw).items()}
+
+
+def _as_dict(result: object) -> dict[str, Any]:
+    """The fields of a frozen result of ``marine._core`` as a dict (name -> value); a field that is
+    None is left out."""
+    kinds = (types.GetSetDescriptorType, types.MemberDescriptorType)
+    names = [k for k, v in vars(type(result)).items() if isinstance(v, kinds)]
+    return {k: getattr(result, k) for k in names if getattr(result, k) is not None}
 
 
 def summarise(rows: dict[str, npt.NDArray[Any]], key: str = "rsr_phi") -> dict[tuple[int, int], tuple[float, float]]:

@@ -62,6 +62,12 @@ SKIP = {
     "DtvscStep",
     "UpdateReport",
     "EkfRun",
+    "ZigZag",
+    "NavalSeawayRun",
+    "FinRudderSeries",
+    "RollDampAnalysis",
+    "FinRudderSetup",
+    "FinRudderStudy",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]

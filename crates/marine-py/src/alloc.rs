@@ -10,6 +10,7 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -155,9 +156,9 @@ fn run_azimuth(
 #[pyfunction]
 fn alloc_t_matrix<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let g = geometry(&lx, &ly)?;
     to_py2(py, &g.t_matrix(&vec_finite("alpha", &alpha)?).py()?)
@@ -167,8 +168,8 @@ fn alloc_t_matrix<'py>(
 #[pyfunction]
 fn alloc_a_matrix<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     to_py2(py, &geometry(&lx, &ly)?.a_matrix())
 }
@@ -187,9 +188,9 @@ fn alloc_a_matrix<'py>(
 #[allow(non_snake_case)]
 fn alloc_dls<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::T)] T: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: f64,
+    #[pyo3(from_py_with = arg::T)] T: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::lam)] lam: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let t = dmat("T", &T)?;
     let tau: Vector3<f64> = svec("tau", &tau)?;
@@ -223,13 +224,11 @@ impl StaticAllocator {
     #[new]
     #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lp_time_constant)] lp_time_constant: Option<
-            PyReadonlyArray1<'_, f64>,
-        >,
+        #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::lp_time_constant)] lp_time_constant: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let tc: Option<Vector3<f64>> = lp_time_constant.map(|a| svec("lp_time_constant", &a)).transpose()?;
@@ -237,11 +236,7 @@ impl StaticAllocator {
     }
 
     /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
-    ) -> PyResult<AllocResult> {
+    fn step(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Fast3) -> PyResult<AllocResult> {
         result(py, self.inner.step(&Vector3::from(tau.0)).py()?)
     }
 
@@ -249,17 +244,14 @@ impl StaticAllocator {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
         let n = self.inner.geometry().n();
         run_azimuth(py, &tau, n, &mut self.inner)
     }
 
     /// Sets the low-pass filter state (N, N, N m); ConfigError if the filter is disabled.
-    fn reset_filter(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::state)] state: PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<()> {
+    fn reset_filter(&mut self, #[pyo3(from_py_with = arg::state)] state: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         let s: Vector3<f64> = svec("state", &state)?;
         let lp = self.inner.low_pass_mut();
         lp.map(|lp| lp.reset(&s)).ok_or_else(|| config_err("lp_time_constant", "None", "a low-pass filter to reset"))
@@ -300,16 +292,16 @@ impl DynamicAllocator {
     #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant = None, hp_omega_n = None, hp_zeta = None, hp_gain = None, dls_lambda = None, jacobian_lambda = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lp_time_constant)] lp_time_constant: Option<[f64; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_omega_n)] hp_omega_n: Option<[f64; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_zeta)] hp_zeta: Option<[f64; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::hp_gain)] hp_gain: Option<[f64; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::dls_lambda)] dls_lambda: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::jacobian_lambda)] jacobian_lambda: Option<f64>,
+        #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::lp_time_constant)] lp_time_constant: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::hp_omega_n)] hp_omega_n: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::hp_zeta)] hp_zeta: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::hp_gain)] hp_gain: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::dls_lambda)] dls_lambda: Option<f64>,
+        #[pyo3(from_py_with = arg::jacobian_lambda)] jacobian_lambda: Option<f64>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
@@ -327,11 +319,7 @@ impl DynamicAllocator {
     }
 
     /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
-    ) -> PyResult<AllocResult> {
+    fn step(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Fast3) -> PyResult<AllocResult> {
         result(py, self.inner.step(&Vector3::from(tau.0)).py()?)
     }
 
@@ -351,7 +339,7 @@ impl DynamicAllocator {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
         run_azimuth(py, &tau, self.n, &mut self.inner)
     }
@@ -426,21 +414,21 @@ impl QpAllocator {
     #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::lx)] lx: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ly)] ly: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rate_max)] rate_max: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::forbidden)] forbidden: Option<Vec<Vec<(f64, f64)>>>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: Option<u32>,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
+        #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::rate_max)] rate_max: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::forbidden)] forbidden: Option<Vec<Vec<(f64, f64)>>>,
+        #[pyo3(from_py_with = arg::alpha0)] alpha0: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::w_change)] w_change: Option<f64>,
+        #[pyo3(from_py_with = arg::rho_slack)] rho_slack: Option<f64>,
+        #[pyo3(from_py_with = arg::w_slack)] w_slack: Option<f64>,
+        #[pyo3(from_py_with = arg::max_iter)] max_iter: Option<u32>,
+        #[pyo3(from_py_with = arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = arg::tol_gap)] tol_gap: Option<f64>,
+        #[pyo3(from_py_with = arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
         let n = g.n();
@@ -456,11 +444,7 @@ impl QpAllocator {
     }
 
     /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
-    fn allocate(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
-    ) -> PyResult<AllocResult> {
+    fn allocate(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Fast3) -> PyResult<AllocResult> {
         let inner = &mut self.inner;
         py.detach(|| inner.allocate(&Vector3::from(tau.0)).map(|_| ())).py()?;
         result(py, self.inner.output())
@@ -470,13 +454,13 @@ impl QpAllocator {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
         run_azimuth(py, &tau, self.n, &mut self.inner)
     }
 
     /// Admissible interval (lo, hi) of thruster i at the last step, rad (unwrapped around the previous angle).
-    fn last_sector(&self, #[pyo3(from_py_with = crate::convert::arg::i)] i: usize) -> PyResult<(f64, f64)> {
+    fn last_sector(&self, #[pyo3(from_py_with = arg::i)] i: usize) -> PyResult<(f64, f64)> {
         self.inner.last_sector(i).ok_or_else(|| config_err("i", i, &format!("a thruster index < {}", self.n)))
     }
 
@@ -497,10 +481,7 @@ impl QpAllocator {
     }
 
     /// Sets the azimuth angles (rad) and forgets the previous thrust.
-    fn reset(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<()> {
+    fn reset(&mut self, #[pyo3(from_py_with = arg::alpha)] alpha: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.reset(&vec_finite("alpha", &alpha)?).py()
     }
 }
@@ -593,20 +574,20 @@ impl FixedQpAllocator {
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rate_max)] rate_max: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::pairs)] pairs: Option<Vec<(usize, usize)>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_change)] w_change: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_slack)] rho_slack: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_slack)] w_slack: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_iter)] max_iter: Option<u32>,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tol_gap)] tol_gap: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::solver)] solver: Option<String>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::rate_max)] rate_max: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::pairs)] pairs: Option<Vec<(usize, usize)>>,
+        #[pyo3(from_py_with = arg::w_thrust)] w_thrust: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::w_change)] w_change: Option<f64>,
+        #[pyo3(from_py_with = arg::rho_slack)] rho_slack: Option<f64>,
+        #[pyo3(from_py_with = arg::w_slack)] w_slack: Option<f64>,
+        #[pyo3(from_py_with = arg::max_iter)] max_iter: Option<u32>,
+        #[pyo3(from_py_with = arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = arg::tol_gap)] tol_gap: Option<f64>,
+        #[pyo3(from_py_with = arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let t = dmat("t_bar", &t_bar)?;
         let n = t.ncols();
@@ -634,11 +615,7 @@ impl FixedQpAllocator {
     }
 
     /// Allocates one demand tau (N, N, N m): a :class:`FixedQpResult`.
-    fn allocate(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Fast3,
-    ) -> PyResult<FixedQpResult> {
+    fn allocate(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Fast3) -> PyResult<FixedQpResult> {
         let inner = &mut self.inner;
         py.detach(|| inner.allocate(&Vector3::from(tau.0)).map(|_| ())).py()?;
         fixed_result(py, self.inner.output())
@@ -648,7 +625,7 @@ impl FixedQpAllocator {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<FixedQpRun> {
         let ts = taus(&tau)?;
         let (n, steps) = (self.n, ts.len());
@@ -697,7 +674,7 @@ impl FixedQpAllocator {
     }
 
     /// Sets the previous thrusts (N; within limits, equal within pairs).
-    fn reset(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+    fn reset(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.reset(&vec_finite("u", &u)?).py()
     }
 }

@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::rows_to_py2;
 use crate::errors::{IntoPyResult, config_err};
 
@@ -30,24 +31,24 @@ fn table(field: &str, t: Table) -> PyResult<Option<LoadTable>> {
 #[pymethods]
 impl CapabilityProblem {
     #[new]
-    #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=0.0, dynamic_allowance=0.0, current_vessel=None, drift_levels=None))]
+    #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=None, dynamic_allowance=None, current_vessel=None, drift_levels=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         names: Vec<String>,
         kinds: Vec<String>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::forbidden)] forbidden: Vec<Vec<(f64, f64)>>,
-        #[pyo3(from_py_with = crate::convert::arg::reduced)] reduced: Vec<Vec<(f64, f64, f64)>>,
+        #[pyo3(from_py_with = arg::x)] x: Vec<f64>,
+        #[pyo3(from_py_with = arg::y)] y: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_min)] f_min: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha)] alpha: Vec<f64>,
+        #[pyo3(from_py_with = arg::forbidden)] forbidden: Vec<Vec<(f64, f64)>>,
+        #[pyo3(from_py_with = arg::reduced)] reduced: Vec<Vec<(f64, f64, f64)>>,
         relation: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
         wind: Table,
         drift: Table,
         current: Table,
-        #[pyo3(from_py_with = crate::convert::arg::current_offset)] current_offset: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dynamic_allowance)] dynamic_allowance: f64,
+        #[pyo3(from_py_with = arg::current_offset)] current_offset: Option<f64>,
+        #[pyo3(from_py_with = arg::dynamic_allowance)] dynamic_allowance: Option<f64>,
         current_vessel: Option<String>,
         drift_levels: Option<Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>>,
     ) -> PyResult<Self> {
@@ -93,9 +94,9 @@ impl CapabilityProblem {
                 .transpose()?,
             current: table("current", current)?,
             current_hull: current_vessel.map(|n| Vessel3::by_name(&n)).transpose().py()?,
-            current_offset,
+            current_offset: current_offset.unwrap_or(0.0),
             relation: EnvRelation::new(relation.0, relation.1, relation.2, relation.3).py()?,
-            dynamic_allowance,
+            dynamic_allowance: dynamic_allowance.unwrap_or(0.0),
         };
         Ok(Self { inner: Capability::new(&th, env).py()? })
     }
@@ -104,23 +105,24 @@ impl CapabilityProblem {
     fn tau_env<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::level)] level: f64,
+        #[pyo3(from_py_with = arg::beta)] beta: f64,
+        #[pyo3(from_py_with = arg::level)] level: f64,
     ) -> Bound<'py, PyArray1<f64>> {
         let t = self.inner.environment().tau(beta, level);
         PyArray1::from_vec(py, vec![t[0], t[1], t[2]])
     }
 
     /// Largest attainable scale s of the load at (beta, level) with `failed` thrusters removed,
-    /// and the thrust vectors (n_active, 2).
-    #[pyo3(signature = (beta, level, failed=Vec::new()))]
+    /// and the thrust vectors (n_active, 2); `failed` None: none.
+    #[pyo3(signature = (beta, level, failed=None))]
     fn balance<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::level)] level: f64,
-        #[pyo3(from_py_with = crate::convert::arg::failed)] failed: Vec<usize>,
+        #[pyo3(from_py_with = arg::beta)] beta: f64,
+        #[pyo3(from_py_with = arg::level)] level: f64,
+        #[pyo3(from_py_with = arg::failed)] failed: Option<Vec<usize>>,
     ) -> PyResult<(f64, Bound<'py, PyArray2<f64>>)> {
+        let failed = failed.unwrap_or_default();
         let b = py.detach(|| self.inner.balance(beta, level, &failed)).py()?;
         let n = b.thrust.len();
         let flat: Vec<f64> = b.thrust.iter().flat_map(|(a, c)| [*a, *c]).collect();
@@ -128,17 +130,19 @@ impl CapabilityProblem {
     }
 
     /// Limiting level per direction: (level, limited, utilisation (n_dir, n_thrusters)), on a
-    /// pool of `threads` rayon threads (results independent of the thread count).
-    #[pyo3(signature = (directions, failed=Vec::new(), tol=1e-4, threads=1))]
+    /// pool of `threads` rayon threads (None: 1; results independent of the thread count);
+    /// `failed` None: none; `tol` the level tolerance (None: `Capability::POLAR_TOL`, 1e-4).
+    #[pyo3(signature = (directions, failed=None, tol=None, threads=None))]
     fn polar<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::directions)] directions: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::failed)] failed: Vec<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = arg::directions)] directions: Vec<f64>,
+        #[pyo3(from_py_with = arg::failed)] failed: Option<Vec<usize>>,
+        #[pyo3(from_py_with = arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<bool>, Bound<'py, PyArray2<f64>>)> {
-        let pool = pool(threads)?;
+        let (failed, tol) = (failed.unwrap_or_default(), tol.unwrap_or(Capability::POLAR_TOL));
+        let pool = pool(threads.unwrap_or(1))?;
         let p = py.detach(|| pool.install(|| self.inner.polar(&directions, &failed, tol))).py()?;
         let nt = self.inner.thrusters().len();
         let flat: Vec<f64> = p.utilisation.iter().flatten().copied().collect();
@@ -149,22 +153,21 @@ impl CapabilityProblem {
     fn consequence(
         &self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::level)] level: f64,
-        #[pyo3(from_py_with = crate::convert::arg::groups)] groups: Vec<Vec<usize>>,
+        #[pyo3(from_py_with = arg::beta)] beta: f64,
+        #[pyo3(from_py_with = arg::level)] level: f64,
+        #[pyo3(from_py_with = arg::groups)] groups: Vec<Vec<usize>>,
     ) -> PyResult<Vec<f64>> {
         py.detach(|| self.inner.consequence(beta, level, &groups)).py()
     }
 
     /// Consequence check along a load history `tau` (n, 3) (body frame, N, N, N m): per sample the
     /// smallest balance scale over the failure `groups` and the index of that group.
-    #[pyo3(signature = (tau, groups, threads=1))]
     fn consequence_series<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: numpy::PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::groups)] groups: Vec<Vec<usize>>,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = arg::tau)] tau: numpy::PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::groups)] groups: Vec<Vec<usize>>,
+        #[pyo3(from_py_with = arg::threads)] threads: usize,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<usize>)> {
         let a = tau.as_array();
         if a.ncols() != 3 {
@@ -235,41 +238,41 @@ pub struct TimeDomainProblem {
 #[pymethods]
 impl TimeDomainProblem {
     #[new]
-    #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind=None, rho_a=1.225, gust=("harris".to_owned(), 0.0026, 1800.0), gust_components=64, gust_band=(0.005, 0.6), drift=None, drift_scale=1025.0 * 9.81, wave_components=64, wave_band=(0.2, 2.5), jonswap_gamma=3.3, wf_std_per_hs=(0.1, 0.1, 0.002), wf_lambda=0.1, current=true, current_offset=0.0, ramp=200.0, dt=0.1, control_dt=0.1, duration=1200.0, transient=600.0, decimate=10, radius_limit=5.0, heading_limit=0.05, seeds=vec![1, 2], quantile=None, omega_n=(0.06, 0.06, 0.08), zeta=0.9, feedback="state".to_owned(), filter_time_constant=10.0))]
+    #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind, rho_a, gust, gust_components, gust_band, drift, drift_scale, wave_components, wave_band, jonswap_gamma, wf_std_per_hs, wf_lambda, current, current_offset, ramp, dt, control_dt, duration, transient, decimate, radius_limit, heading_limit, seeds, quantile, omega_n, zeta, feedback, filter_time_constant))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &Bound<'_, PyAny>,
         thrusters: Vec<TdThruster>,
         relation: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Vec<f64>,
+        #[pyo3(from_py_with = arg::tp)] tp: Vec<f64>,
         wind: Option<(String, Vec<f64>)>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = arg::rho_a)] rho_a: f64,
         gust: (String, f64, f64),
-        #[pyo3(from_py_with = crate::convert::arg::gust_components)] gust_components: usize,
+        #[pyo3(from_py_with = arg::gust_components)] gust_components: usize,
         gust_band: (f64, f64),
         drift: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
-        #[pyo3(from_py_with = crate::convert::arg::drift_scale)] drift_scale: f64,
-        #[pyo3(from_py_with = crate::convert::arg::wave_components)] wave_components: usize,
+        #[pyo3(from_py_with = arg::drift_scale)] drift_scale: f64,
+        #[pyo3(from_py_with = arg::wave_components)] wave_components: usize,
         wave_band: (f64, f64),
-        #[pyo3(from_py_with = crate::convert::arg::jonswap_gamma)] jonswap_gamma: f64,
+        #[pyo3(from_py_with = arg::jonswap_gamma)] jonswap_gamma: f64,
         wf_std_per_hs: (f64, f64, f64),
-        #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: f64,
+        #[pyo3(from_py_with = arg::wf_lambda)] wf_lambda: f64,
         current: bool,
-        #[pyo3(from_py_with = crate::convert::arg::current_offset)] current_offset: f64,
-        #[pyo3(from_py_with = crate::convert::arg::ramp)] ramp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-        #[pyo3(from_py_with = crate::convert::arg::transient)] transient: f64,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
-        #[pyo3(from_py_with = crate::convert::arg::radius_limit)] radius_limit: f64,
-        #[pyo3(from_py_with = crate::convert::arg::heading_limit)] heading_limit: f64,
-        #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
-        #[pyo3(from_py_with = crate::convert::arg::quantile)] quantile: Option<f64>,
+        #[pyo3(from_py_with = arg::current_offset)] current_offset: f64,
+        #[pyo3(from_py_with = arg::ramp)] ramp: f64,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: f64,
+        #[pyo3(from_py_with = arg::duration)] duration: f64,
+        #[pyo3(from_py_with = arg::transient)] transient: f64,
+        #[pyo3(from_py_with = arg::decimate)] decimate: usize,
+        #[pyo3(from_py_with = arg::radius_limit)] radius_limit: f64,
+        #[pyo3(from_py_with = arg::heading_limit)] heading_limit: f64,
+        #[pyo3(from_py_with = arg::seeds)] seeds: Vec<u64>,
+        #[pyo3(from_py_with = arg::quantile)] quantile: Option<f64>,
         omega_n: (f64, f64, f64),
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
         feedback: String,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: f64,
     ) -> PyResult<Self> {
         // a built-in hull by name, or a Vessel3 (the projection of an imported database)
         let v = match vessel.extract::<String>() {
@@ -333,30 +336,31 @@ impl TimeDomainProblem {
     }
 
     /// Footprints of every seed at (beta, level): list of (max radius m, 95 % radius m, max
-    /// heading deviation rad, (north, east) positions if `keep`).
-    #[pyo3(signature = (beta, level, keep=false, threads=1))]
+    /// heading deviation rad, (north, east) positions if `keep` (None: False)), on `threads`
+    /// rayon threads (None: 1).
+    #[pyo3(signature = (beta, level, keep=None, threads=None))]
     fn footprints<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::level)] level: f64,
-        keep: bool,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = arg::beta)] beta: f64,
+        #[pyo3(from_py_with = arg::level)] level: f64,
+        #[pyo3(from_py_with = arg::keep)] keep: Option<bool>,
+        #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
     ) -> PyResult<Vec<(f64, f64, f64, Positions<'py>)>> {
-        let pool = pool(threads)?;
+        let keep = keep.unwrap_or(false);
+        let pool = pool(threads.unwrap_or(1))?;
         let f = py.detach(|| pool.install(|| self.inner.footprints(beta, level, keep))).py()?;
         Ok(f.into_iter().map(|x| footprint_tuple(py, x)).collect())
     }
 
     /// Limiting level for one direction: (level, limited, radius statistic m, heading statistic
     /// rad, number of levels simulated).
-    #[pyo3(signature = (beta, tol=0.25, threads=1))]
     fn limit(
         &self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = arg::beta)] beta: f64,
+        #[pyo3(from_py_with = arg::tol)] tol: f64,
+        #[pyo3(from_py_with = arg::threads)] threads: usize,
     ) -> PyResult<(f64, bool, f64, f64, usize)> {
         let pool = pool(threads)?;
         let l = py.detach(|| pool.install(|| self.inner.limit(beta, tol))).py()?;
@@ -364,7 +368,7 @@ impl TimeDomainProblem {
     }
 
     /// `(wind speed m/s, Hs m, current m/s, Tp s)` at a level.
-    fn intensities(&self, #[pyo3(from_py_with = crate::convert::arg::level)] level: f64) -> (f64, f64, f64, f64) {
+    fn intensities(&self, #[pyo3(from_py_with = arg::level)] level: f64) -> (f64, f64, f64, f64) {
         self.inner.intensities(level)
     }
 }

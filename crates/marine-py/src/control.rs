@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{Fast3, Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::PyVessel3;
@@ -51,9 +52,9 @@ struct DtvscStep {
 #[allow(non_snake_case)]
 fn dtvsc_control_model<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
     let m: Matrix3<f64> = smat("M", &M)?;
     let d: Matrix3<f64> = smat("D", &D)?;
@@ -67,10 +68,10 @@ fn dtvsc_control_model<'py>(
 #[pyfunction]
 fn dtvsc_design_gains<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::omega_v)] omega_v: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::surface_root)] surface_root: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::omega_i)] omega_i: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<DesignOut<'py>> {
     let (a, b, c) = (svec("omega_v", &omega_v)?, svec("surface_root", &surface_root)?, svec("omega_i", &omega_i)?);
     let (l1, l2, lu, ki) = control::design_gains(h, &a, &b, &c).py()?;
@@ -114,15 +115,15 @@ impl Dtvsc {
     #[pyo3(signature = (M, D, h, lambda1, lambda2, lambda_u, gamma, integral = None, k_i = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lambda1)] lambda1: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::lambda2)] lambda2: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::lambda_u)] lambda_u: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::integral)] integral: Option<String>,
-        #[pyo3(from_py_with = crate::convert::arg::k_i)] k_i: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::lambda1)] lambda1: PerDof<3>,
+        #[pyo3(from_py_with = arg::lambda2)] lambda2: PerDof<3>,
+        #[pyo3(from_py_with = arg::lambda_u)] lambda_u: PerDof<3>,
+        #[pyo3(from_py_with = arg::gamma)] gamma: PerDof<3>,
+        #[pyo3(from_py_with = arg::integral)] integral: Option<String>,
+        #[pyo3(from_py_with = arg::k_i)] k_i: Option<PerDof<3>>,
     ) -> PyResult<Self> {
         let integral = match (integral.as_deref().unwrap_or("none"), k_i) {
             ("none", None) => IntegralMode::None,
@@ -152,10 +153,10 @@ impl Dtvsc {
     fn step(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Fast3,
-        #[pyo3(from_py_with = crate::convert::arg::nu_star)] nu_star: Fast3,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::b_hat)] b_hat: Option<Fast3>,
+        #[pyo3(from_py_with = arg::nu)] nu: Fast3,
+        #[pyo3(from_py_with = arg::nu_star)] nu_star: Fast3,
+        #[pyo3(from_py_with = arg::psi)] psi: Option<f64>,
+        #[pyo3(from_py_with = arg::b_hat)] b_hat: Option<Fast3>,
     ) -> PyResult<DtvscStep> {
         let b = b_hat.map_or_else(Vector3::zeros, |b| Vector3::from(b.0));
         let o = self.inner.step(&Vector3::from(nu.0), &Vector3::from(nu_star.0), psi.unwrap_or(0.0), &b).py()?;
@@ -214,11 +215,11 @@ impl ReferenceFilter {
     #[new]
     #[pyo3(signature = (omega, zeta, h, eta0 = None, v_max = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::v_max)] v_max: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::omega)] omega: PerDof<3>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: PerDof<3>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::eta0)] eta0: Option<Fast3>,
+        #[pyo3(from_py_with = arg::v_max)] v_max: Option<PerDof<3>>,
     ) -> PyResult<Self> {
         let eta0 = eta0.map_or_else(Vector3::zeros, |e| Vector3::from(e.0));
         Ok(Self { inner: CoreRef::new(&omega.vector(), &zeta.vector(), h, v_max.map(|v| v.vector()), &eta0).py()? })
@@ -228,7 +229,7 @@ impl ReferenceFilter {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Fast3,
+        #[pyo3(from_py_with = arg::r)] r: Fast3,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
         let (a, b, c) = self.inner.step(&Vector3::from(r.0)).py()?;
         Ok((v3(py, &a)?, v3(py, &b)?, v3(py, &c)?))
@@ -238,7 +239,7 @@ impl ReferenceFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
         let rm = crate::convert::dmat("r", &r)?;
         if rm.ncols() != 3 {
@@ -261,7 +262,7 @@ impl ReferenceFilter {
     }
 
     /// Restarts at rest at eta0 (m, m, rad).
-    fn reset(&mut self, #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Fast3) {
+    fn reset(&mut self, #[pyo3(from_py_with = arg::eta0)] eta0: Fast3) {
         self.inner.reset(&Vector3::from(eta0.0));
     }
 }
@@ -270,10 +271,10 @@ impl ReferenceFilter {
 #[pyfunction]
 fn velocity_reference<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::eta)] eta: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::eta_d)] eta_d: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::eta_d_dot)] eta_d_dot: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::k_p)] k_p: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eta)] eta: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eta_d)] eta_d: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eta_d_dot)] eta_d_dot: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::k_p)] k_p: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let v = control::velocity_reference(
         &svec("eta", &eta)?,
@@ -289,11 +290,11 @@ fn velocity_reference<'py>(
 #[allow(non_snake_case)]
 fn pid_pole_placement<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::integral_ratio)] integral_ratio: f64,
+    #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::w_n)] w_n: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::zeta)] zeta: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
     let g = PidGains::pole_placement(
         &smat("M", &M)?,
@@ -322,10 +323,12 @@ fn pid_form(form: &str, integral_limit: Option<PerDof<3>>) -> PyResult<PidForm> 
     }
 }
 
-/// `"state"` (true LF state) or `"measured"` (low-pass of time constant `filter_time_constant`).
-fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpec> {
+/// `"state"` (true LF state; None) or `"measured"` (low-pass of time constant
+/// `filter_time_constant`, s; None: 10 s).
+fn feedback_spec(name: Option<String>, filter_time_constant: Option<f64>) -> PyResult<EstimatorSpec> {
+    let filter_time_constant = filter_time_constant.unwrap_or(10.0);
     LowPass::new(filter_time_constant, 1.0).py()?;
-    match name {
+    match name.as_deref().unwrap_or("state") {
         "state" => Ok(EstimatorSpec::State),
         "measured" => Ok(EstimatorSpec::LowPass { time_constant: filter_time_constant }),
         other => Err(config_err("feedback", other, "'state' or 'measured'")),
@@ -356,16 +359,16 @@ fn feedback_spec(name: &str, filter_time_constant: f64) -> PyResult<EstimatorSpe
 /// h : float, optional
 ///     Sample time of the integral, s (> 0). Needed by :meth:`step`; in ``simulate`` the
 ///     controller runs at ``control_dt`` (``h``, when given, must equal it).
-/// form : {"body", "ned"}
-///     The law, see above.
+/// form : {"body", "ned"}, optional
+///     The law, see above (None: "body").
 /// integral_limit : float or sequence of 3 floats, optional
 ///     Anti-windup bound of the integral force per DOF, N, N, N m (``form = "body"``; default
 ///     ``inf``: none).
-/// feedback : {"state", "measured"}
-///     What ``simulate`` feeds the law: the true low-frequency state, or the measurements
+/// feedback : {"state", "measured"}, optional
+///     What ``simulate`` feeds the law: the true low-frequency state (None), or the measurements
 ///     low-passed with ``filter_time_constant``.
-/// filter_time_constant : float
-///     s (> 0).
+/// filter_time_constant : float, optional
+///     s (> 0; None: 10 s).
 ///
 /// Raises
 /// ------
@@ -404,20 +407,20 @@ impl Pid {
 #[pymethods]
 impl Pid {
     #[new]
-    #[pyo3(signature = (kp, ki, kd, *, h = None, form = "body", integral_limit = None, feedback = "state",
-                        filter_time_constant = 10.0))]
+    #[pyo3(signature = (kp, ki, kd, *, h = None, form = None, integral_limit = None, feedback = None,
+                        filter_time_constant = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::kp)] kp: Gain3,
-        #[pyo3(from_py_with = crate::convert::arg::ki)] ki: Gain3,
-        #[pyo3(from_py_with = crate::convert::arg::kd)] kd: Gain3,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
-        form: &str,
-        #[pyo3(from_py_with = crate::convert::arg::integral_limit)] integral_limit: Option<PerDof<3>>,
-        feedback: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+        #[pyo3(from_py_with = arg::kp)] kp: Gain3,
+        #[pyo3(from_py_with = arg::ki)] ki: Gain3,
+        #[pyo3(from_py_with = arg::kd)] kd: Gain3,
+        #[pyo3(from_py_with = arg::h)] h: Option<f64>,
+        #[pyo3(from_py_with = arg::form)] form: Option<String>,
+        #[pyo3(from_py_with = arg::integral_limit)] integral_limit: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::feedback)] feedback: Option<String>,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: Option<f64>,
     ) -> PyResult<Self> {
-        let form = pid_form(form, integral_limit)?;
+        let form = pid_form(form.as_deref().unwrap_or("body"), integral_limit)?;
         let estimator = feedback_spec(feedback, filter_time_constant)?;
         Self::build(PidGains { kp: kp.0, kd: kd.0, ki: ki.0 }, form, estimator, h)
     }
@@ -431,8 +434,8 @@ impl Pid {
     ///     The model whose mass (diagonal of M) and linearised damping are used.
     /// omega_n : float or sequence of 3 floats
     ///     Closed-loop natural frequency per DOF (surge, sway, yaw), rad/s (> 0).
-    /// zeta : float or sequence of 3 floats
-    ///     Relative damping per DOF, - (> 0).
+    /// zeta : float or sequence of 3 floats, optional
+    ///     Relative damping per DOF, - (> 0; None: 0.9).
     /// h, feedback, filter_time_constant
     ///     As for :class:`Pid`.
     ///
@@ -443,17 +446,17 @@ impl Pid {
     /// >>> Pid.from_bandwidth(Vessel3.builtin("supply"), 0.08, zeta=[0.9, 0.9, 1.0]).kp.shape
     /// (3, 3)
     #[staticmethod]
-    #[pyo3(signature = (vessel, omega_n, zeta = PerDof([0.9; 3]), *, h = None, feedback = "state",
-                        filter_time_constant = 10.0))]
+    #[pyo3(signature = (vessel, omega_n, zeta = None, *, h = None, feedback = None,
+                        filter_time_constant = None))]
     fn from_bandwidth(
         vessel: &PyVessel3,
-        #[pyo3(from_py_with = crate::convert::arg::omega_n)] omega_n: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
-        feedback: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+        #[pyo3(from_py_with = arg::omega_n)] omega_n: PerDof<3>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::h)] h: Option<f64>,
+        #[pyo3(from_py_with = arg::feedback)] feedback: Option<String>,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: Option<f64>,
     ) -> PyResult<Self> {
-        let (w, z) = (omega_n.vector(), zeta.vector());
+        let (w, z) = (omega_n.vector(), zeta.map_or(Vector3::repeat(0.9), |z| z.vector()));
         for i in 0..3 {
             if !(w[i].is_finite() && w[i] > 0.0) {
                 return Err(config_err(&format!("omega_n[{i}]"), w[i], "a frequency > 0 rad/s"));
@@ -480,8 +483,8 @@ impl Pid {
     ///     Relative damping, -.
     /// h : float, optional
     ///     Sample time, s.
-    /// integral_ratio : float
-    ///     Integral pole over w_n, -.
+    /// integral_ratio : float, optional
+    ///     Integral pole over w_n, - (None: 0.1).
     ///
     /// Examples
     /// --------
@@ -491,22 +494,22 @@ impl Pid {
     /// 'ned'
     #[staticmethod]
     #[allow(non_snake_case)]
-    #[pyo3(signature = (M, D, w_n, zeta, *, h = None, integral_ratio = 0.1, feedback = "state",
-                        filter_time_constant = 10.0))]
+    #[pyo3(signature = (M, D, w_n, zeta, *, h = None, integral_ratio = None, feedback = None,
+                        filter_time_constant = None))]
     #[allow(clippy::too_many_arguments)]
     fn pole_placement(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PerDof<3>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::integral_ratio)] integral_ratio: f64,
-        feedback: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
+        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::w_n)] w_n: PerDof<3>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: PerDof<3>,
+        #[pyo3(from_py_with = arg::h)] h: Option<f64>,
+        #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: Option<f64>,
+        #[pyo3(from_py_with = arg::feedback)] feedback: Option<String>,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: Option<f64>,
     ) -> PyResult<Self> {
+        let (m, d) = (smat("M", &M)?, smat("D", &D)?);
         let gains =
-            PidGains::pole_placement(&smat("M", &M)?, &smat("D", &D)?, &w_n.vector(), &zeta.vector(), integral_ratio)
-                .py()?;
+            PidGains::pole_placement(&m, &d, &w_n.vector(), &zeta.vector(), integral_ratio.unwrap_or(0.1)).py()?;
         let estimator = feedback_spec(feedback, filter_time_constant)?;
         Self::build(gains, PidForm::Ned, estimator, h)
     }
@@ -518,11 +521,11 @@ impl Pid {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: [f64; 3],
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: [f64; 3],
-        #[pyo3(from_py_with = crate::convert::arg::eta_d)] eta_d: [f64; 3],
-        #[pyo3(from_py_with = crate::convert::arg::eta_d_dot)] eta_d_dot: Option<[f64; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::tau_wind_hat)] tau_wind_hat: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::eta)] eta: [f64; 3],
+        #[pyo3(from_py_with = arg::nu)] nu: [f64; 3],
+        #[pyo3(from_py_with = arg::eta_d)] eta_d: [f64; 3],
+        #[pyo3(from_py_with = arg::eta_d_dot)] eta_d_dot: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::tau_wind_hat)] tau_wind_hat: Option<[f64; 3]>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let Some(core) = self.stepper.as_mut() else {
             return Err(config_err("h", "None", "a sample time > 0 s: build the Pid with h= to step it"));
@@ -607,18 +610,20 @@ impl Pid {
 }
 
 /// Runs one case (1-3) of the thesis Ch. 5 CyberShip 3 DP study (2000 s); returns (channel
-/// names, data (rows, channels)) sampled at 0.1 s. `setting = "extension"` (default): EKF,
+/// names, data (rows, channels)) sampled at 0.1 s. `setting = "extension"` (None): EKF,
 /// dynamic allocation with f >= 0, control at 0.1 s, designed DTVSC gains, wind and current
 /// towards 45 deg; `gains = "fixed"` uses the 0.5 s surface (roots 0.5, 0.7). `setting =
 /// "thesis"`: the thesis' setting (`Cs3Options::thesis`: state feedback, reversible thrusters,
-/// environment along north, PID with reference feed-forward). `None` arguments take the setting's
-/// value; `slow_loads = false` switches the slowly varying (Gauss-Markov) loads off; `qp_solver`
-/// ("active_set" or "clarabel") solves the `allocation = "qp"` problem.
+/// environment along north, PID with reference feed-forward). Every `None` argument takes the
+/// core's value (`Cs3Options`, `DtvscDesign::default()`: gains "designed", omega_v 1 rad/s,
+/// surface_root 0, omega_i 0.01 rad/s, duration 2000 s); `slow_loads = false` switches the
+/// slowly varying (Gauss-Markov) loads off; `qp_solver` ("active_set" or "clarabel") solves the
+/// `allocation = "qp"` problem.
 #[pyfunction]
 #[pyo3(signature = (
-    case, law, seed, estimator = None, allocation = None, duration = 2000.0, control_dt = None,
-    gains = "designed", omega_v = 1.0, surface_root = 0.0, omega_i = 0.01, setting = "extension",
-    slow_loads = true, qp_solver = "active_set"
+    case, law, seed, estimator = None, allocation = None, duration = None, control_dt = None,
+    gains = None, omega_v = None, surface_root = None, omega_i = None, setting = None,
+    slow_loads = None, qp_solver = None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn run_cs3_case<'py>(
@@ -628,16 +633,17 @@ fn run_cs3_case<'py>(
     seed: u64,
     estimator: Option<&str>,
     allocation: Option<&str>,
-    duration: f64,
+    duration: Option<f64>,
     control_dt: Option<f64>,
-    gains: &str,
-    omega_v: f64,
-    surface_root: f64,
-    omega_i: f64,
-    setting: &str,
-    slow_loads: bool,
-    qp_solver: &str,
+    gains: Option<&str>,
+    omega_v: Option<f64>,
+    surface_root: Option<f64>,
+    omega_i: Option<f64>,
+    setting: Option<&str>,
+    slow_loads: Option<bool>,
+    qp_solver: Option<&str>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    let d = marine_core::studies::dp_cs3::DtvscDesign::default();
     let mut opts = crate::dpsystem::cs3_options(
         case,
         law,
@@ -645,15 +651,17 @@ fn run_cs3_case<'py>(
         estimator,
         allocation,
         control_dt,
-        gains,
-        omega_v,
-        surface_root,
-        omega_i,
-        setting,
-        qp_solver,
+        gains.unwrap_or("designed"),
+        omega_v.unwrap_or(d.omega_v),
+        surface_root.unwrap_or(d.surface_root),
+        omega_i.unwrap_or(d.omega_i),
+        setting.unwrap_or("extension"),
+        qp_solver.unwrap_or("active_set"),
     )?;
-    opts.duration = duration;
-    if !slow_loads {
+    if let Some(t) = duration {
+        opts.duration = t;
+    }
+    if slow_loads == Some(false) {
         opts.bias_noise = [0.0; 3];
     }
     let traj = py.detach(|| marine_core::studies::dp_cs3::run_case(&opts)).py()?;
@@ -662,29 +670,32 @@ fn run_cs3_case<'py>(
 }
 
 /// Full-scale station keeping (supply vessel or OSV) in a moderate sea with the Ch. 5 DP loop
-/// (`marine_core::studies::dp_fullscale`); returns (channel names, data) sampled at 1 s.
+/// (`marine_core::studies::dp_fullscale`); returns (channel names, data) sampled at 1 s. `None`
+/// arguments take `FullScaleOptions::new`'s values (1200 s, Hs 2 m, wind 10 m/s, current 0.5 m/s,
+/// fixed azimuths).
 #[pyfunction]
-#[pyo3(signature = (vessel, law, seed, duration = 1200.0, hs = 2.0, wind_speed = 10.0, current_speed = 0.5, free_azimuths = false))]
+#[pyo3(signature = (vessel, law, seed, duration = None, hs = None, wind_speed = None, current_speed = None, free_azimuths = None))]
 #[allow(clippy::too_many_arguments)]
 fn run_fullscale_case<'py>(
     py: Python<'py>,
     vessel: &str,
     law: &str,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-    #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-    #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-    #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::current_speed)] current_speed: f64,
-    free_azimuths: bool,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::duration)] duration: Option<f64>,
+    #[pyo3(from_py_with = arg::hs)] hs: Option<f64>,
+    #[pyo3(from_py_with = arg::wind_speed)] wind_speed: Option<f64>,
+    #[pyo3(from_py_with = arg::current_speed)] current_speed: Option<f64>,
+    free_azimuths: Option<bool>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     use marine_core::studies::dp_fullscale::{FullScaleOptions, run};
+    let d = FullScaleOptions::new(vessel, law, seed);
     let opts = FullScaleOptions {
-        duration,
-        hs,
-        wind_speed,
-        current_speed,
-        free_azimuths,
-        ..FullScaleOptions::new(vessel, law, seed)
+        duration: duration.unwrap_or(d.duration),
+        hs: hs.unwrap_or(d.hs),
+        wind_speed: wind_speed.unwrap_or(d.wind_speed),
+        current_speed: current_speed.unwrap_or(d.current_speed),
+        free_azimuths: free_azimuths.unwrap_or(d.free_azimuths),
+        ..d
     };
     let traj = py.detach(|| run(&opts)).py()?;
     let cols = traj.names.len();

@@ -7,38 +7,48 @@ use marine_core::control::{
 };
 use marine_core::course::{
     self, AUTOPILOT_CHANNELS, AutopilotConfig, AutopilotRun, ControllerKind, FilterKind, NomotoPlant, PlantKind,
-    ZIGZAG_CHANNELS, ZigZag, ZigZagConfig,
+    ZIGZAG_CHANNELS, ZigZagConfig,
 };
 use marine_core::naval::{NavalVessel, RudderMachinery};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Nomoto (K, T) of the MSS naval vessel at speed (m/s), from the linearised model.
 #[pyfunction]
-fn nomoto_from_naval(#[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64) -> PyResult<(f64, f64)> {
+fn nomoto_from_naval(#[pyo3(from_py_with = arg::speed)] speed: f64) -> PyResult<(f64, f64)> {
     let n = course::nomoto_from_naval(&NavalVessel::mss(), speed).py()?;
     Ok((n.k, n.t))
 }
 
-/// PID heading gains (kp, kd, ki) by exact pole placement on the Nomoto model.
+/// PID heading gains (kp, kd, ki) by exact pole placement on the Nomoto model (k 1/s, t s):
+/// poles at w_n (rad/s) with damping zeta (None: 1) and the integral pole at integral_ratio w_n
+/// (None: 0.1).
 #[pyfunction]
-#[pyo3(signature = (k, t, w_n, zeta = 1.0, integral_ratio = 0.1))]
+#[pyo3(signature = (k, t, w_n, zeta = None, integral_ratio = None))]
 fn pid_heading_gains(
-    #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::integral_ratio)] integral_ratio: f64,
+    #[pyo3(from_py_with = arg::k)] k: f64,
+    #[pyo3(from_py_with = arg::t)] t: f64,
+    #[pyo3(from_py_with = arg::w_n)] w_n: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: Option<f64>,
+    #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: Option<f64>,
 ) -> PyResult<(f64, f64, f64)> {
-    let g = PidHeadingGains::pole_placement(&Nomoto::new(k, t).py()?, w_n, zeta, integral_ratio).py()?;
+    let (zeta, ratio) = (zeta.unwrap_or(PID_ZETA), integral_ratio.unwrap_or(PID_INTEGRAL_RATIO));
+    let g = PidHeadingGains::pole_placement(&Nomoto::new(k, t).py()?, w_n, zeta, ratio).py()?;
     Ok((g.kp, g.kd, g.ki))
 }
 
-/// Third-order heading reference model with rate and acceleration limits.
+/// Damping ratio and integral pole ratio of the PID heading pole placement when none is given.
+const PID_ZETA: f64 = 1.0;
+const PID_INTEGRAL_RATIO: f64 = 0.1;
+/// Rudder limit of the autopilots when none is given: 40 deg, rad.
+const MAX_RUDDER: f64 = 0.698_131_700_797_731_8;
+
+/// Third-order heading reference model with rate and acceleration limits: bandwidth w (rad/s),
+/// damping zeta, rate limit r_max (rad/s), acceleration limit a_max (rad/s^2), sample time h (s),
+/// initial heading psi0 (rad; None: 0).
 #[pyclass(module = "marine._core")]
 struct HeadingReference {
     inner: CoreReference,
@@ -47,23 +57,23 @@ struct HeadingReference {
 #[pymethods]
 impl HeadingReference {
     #[new]
-    #[pyo3(signature = (w, zeta, r_max, a_max, h, psi0 = 0.0))]
+    #[pyo3(signature = (w, zeta, r_max, a_max, h, psi0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::w)] w: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::r_max)] r_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_max)] a_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
+        #[pyo3(from_py_with = arg::w)] w: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::r_max)] r_max: f64,
+        #[pyo3(from_py_with = arg::a_max)] a_max: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
     ) -> PyResult<Self> {
-        Ok(Self { inner: CoreReference::new(w, zeta, r_max, a_max, h, psi0).py()? })
+        Ok(Self { inner: CoreReference::new(w, zeta, r_max, a_max, h, psi0.unwrap_or(0.0)).py()? })
     }
 
     /// [psi_d, r_d, a_d] now, then one step towards psi_ref (rad).
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::psi_ref)] psi_ref: f64,
+        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if !psi_ref.is_finite() {
             return Err(config_err("psi_ref", psi_ref, "a finite angle (rad)"));
@@ -75,7 +85,7 @@ impl HeadingReference {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::psi_ref)] psi_ref: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let r = vec_finite("psi_ref", &psi_ref)?;
         let mut out = Vec::with_capacity(3 * r.len());
@@ -105,7 +115,9 @@ fn finite2(psi: f64, r: f64) -> PyResult<()> {
     Ok(())
 }
 
-/// PID heading autopilot with reference feed-forward (pole-placement gains).
+/// PID heading autopilot with reference feed-forward, gains by pole placement on the Nomoto
+/// model (k 1/s, t s) at w_n (rad/s) with damping zeta (None: 1) and integral pole ratio
+/// (None: 0.1); sample time h (s); rudder limit max_angle (rad; None: 40 deg).
 #[pyclass(module = "marine._core")]
 struct PidHeading {
     inner: CorePid,
@@ -114,44 +126,46 @@ struct PidHeading {
 #[pymethods]
 impl PidHeading {
     #[new]
-    #[pyo3(signature = (k, t, w_n, h, zeta = 1.0, integral_ratio = 0.1, max_angle = 0.6981317007977318))]
+    #[pyo3(signature = (k, t, w_n, h, zeta = None, integral_ratio = None, max_angle = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::integral_ratio)] integral_ratio: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_angle)] max_angle: f64,
+        #[pyo3(from_py_with = arg::k)] k: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: Option<f64>,
+        #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: Option<f64>,
+        #[pyo3(from_py_with = arg::max_angle)] max_angle: Option<f64>,
     ) -> PyResult<Self> {
         let n = Nomoto::new(k, t).py()?;
-        let g = PidHeadingGains::pole_placement(&n, w_n, zeta, integral_ratio).py()?;
-        Ok(Self { inner: CorePid::new(n, g, max_angle, h).py()? })
+        let (zeta, ratio) = (zeta.unwrap_or(PID_ZETA), integral_ratio.unwrap_or(PID_INTEGRAL_RATIO));
+        let g = PidHeadingGains::pole_placement(&n, w_n, zeta, ratio).py()?;
+        Ok(Self { inner: CorePid::new(n, g, max_angle.unwrap_or(MAX_RUDDER), h).py()? })
     }
 
-    /// Rudder command (rad).
-    #[pyo3(signature = (psi, r, psi_d, r_d = 0.0, a_d = 0.0))]
+    /// Rudder command (rad) for heading psi (rad), rate r (rad/s) and the reference psi_d (rad),
+    /// r_d (rad/s; None: 0), a_d (rad/s^2; None: 0).
+    #[pyo3(signature = (psi, r, psi_d, r_d = None, a_d = None))]
     fn step(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi_d)] psi_d: f64,
-        #[pyo3(from_py_with = crate::convert::arg::r_d)] r_d: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_d)] a_d: f64,
+        #[pyo3(from_py_with = arg::psi)] psi: f64,
+        #[pyo3(from_py_with = arg::r)] r: f64,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: f64,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Option<f64>,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Option<f64>,
     ) -> PyResult<f64> {
         finite2(psi, r)?;
-        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d, a_d)?))
+        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d.unwrap_or(0.0), a_d.unwrap_or(0.0))?))
     }
 
     /// Batch of commands over equal-length series.
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (a, b, c, d, e) = (
             vec_finite("psi", &psi)?,
@@ -171,7 +185,9 @@ impl PidHeading {
     }
 }
 
-/// Integral sliding-mode heading autopilot (Nomoto-based, boundary layer).
+/// Integral sliding-mode heading autopilot on the Nomoto model (k 1/s, t s): surface slope lam
+/// (rad/s), gains k_d (1/s), k_sigma (1/s^2), boundary layer phi (rad/s), sample time h (s),
+/// rudder limit max_angle (rad; None: 40 deg).
 #[pyclass(module = "marine._core")]
 struct HeadingSmc {
     inner: CoreSmc,
@@ -180,45 +196,46 @@ struct HeadingSmc {
 #[pymethods]
 impl HeadingSmc {
     #[new]
-    #[pyo3(signature = (k, t, lam, k_d, k_sigma, phi, h, max_angle = 0.6981317007977318))]
+    #[pyo3(signature = (k, t, lam, k_d, k_sigma, phi, h, max_angle = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: f64,
-        #[pyo3(from_py_with = crate::convert::arg::k_d)] k_d: f64,
-        #[pyo3(from_py_with = crate::convert::arg::k_sigma)] k_sigma: f64,
-        #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_angle)] max_angle: f64,
+        #[pyo3(from_py_with = arg::k)] k: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::lam)] lam: f64,
+        #[pyo3(from_py_with = arg::k_d)] k_d: f64,
+        #[pyo3(from_py_with = arg::k_sigma)] k_sigma: f64,
+        #[pyo3(from_py_with = arg::phi)] phi: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::max_angle)] max_angle: Option<f64>,
     ) -> PyResult<Self> {
         let n = Nomoto::new(k, t).py()?;
         let g = HeadingSmcGains { lambda: lam, k_d, k_sigma, phi };
-        Ok(Self { inner: CoreSmc::new(n, g, max_angle, h).py()? })
+        Ok(Self { inner: CoreSmc::new(n, g, max_angle.unwrap_or(MAX_RUDDER), h).py()? })
     }
 
-    /// Rudder command (rad).
-    #[pyo3(signature = (psi, r, psi_d, r_d = 0.0, a_d = 0.0))]
+    /// Rudder command (rad) for heading psi (rad), rate r (rad/s) and the reference psi_d (rad),
+    /// r_d (rad/s; None: 0), a_d (rad/s^2; None: 0).
+    #[pyo3(signature = (psi, r, psi_d, r_d = None, a_d = None))]
     fn step(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi_d)] psi_d: f64,
-        #[pyo3(from_py_with = crate::convert::arg::r_d)] r_d: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_d)] a_d: f64,
+        #[pyo3(from_py_with = arg::psi)] psi: f64,
+        #[pyo3(from_py_with = arg::r)] r: f64,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: f64,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Option<f64>,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Option<f64>,
     ) -> PyResult<f64> {
         finite2(psi, r)?;
-        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d, a_d)?))
+        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d.unwrap_or(0.0), a_d.unwrap_or(0.0))?))
     }
 
     /// Batch of commands over equal-length series.
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (a, b, c, d, e) = (
             vec_finite("psi", &psi)?,
@@ -243,34 +260,36 @@ impl HeadingSmc {
     }
 }
 
-fn zigzag_dict<'py>(py: Python<'py>, z: ZigZag) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("channels", ZIGZAG_CHANNELS.to_vec())?;
-    d.set_item("data", rows_to_py2(py, z.rows, ZIGZAG_CHANNELS.len(), z.data)?)?;
-    d.set_item("reversal_times", z.reversal_times)?;
-    d.set_item("overshoots", z.overshoots)?;
-    d.set_item("initial_turning_time", z.initial_turning_time)?;
-    d.set_item("period", z.period)?;
-    Ok(d)
+/// A zig-zag test (a frozen result): ``channels`` names, ``data`` (rows x channels),
+/// ``reversal_times`` (s), ``overshoots`` (rad; first, second, ...), ``initial_turning_time``
+/// (s, or None) and ``period`` (s, or None).
+#[pyclass(name = "ZigZag", module = "marine._core", frozen, get_all)]
+struct PyZigZag {
+    channels: Vec<&'static str>,
+    data: Py<PyArray2<f64>>,
+    reversal_times: Vec<f64>,
+    overshoots: Vec<f64>,
+    initial_turning_time: Option<f64>,
+    period: Option<f64>,
 }
 
 /// Zig-zag test (rudder delta, switch heading psi_switch, rad) of the naval vessel at speed, or
 /// of a Nomoto plant (k, t) when both are given.
 #[pyfunction]
 #[pyo3(signature = (speed, delta, psi_switch, *, h, duration, decimate, nomoto, max_angle, max_rate, time_constant))]
-fn zigzag<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::psi_switch)] psi_switch: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-    #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
-    #[pyo3(from_py_with = crate::convert::arg::nomoto)] nomoto: Option<(f64, f64)>,
-    #[pyo3(from_py_with = crate::convert::arg::max_angle)] max_angle: f64,
-    #[pyo3(from_py_with = crate::convert::arg::max_rate)] max_rate: f64,
-    #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: f64,
-) -> PyResult<Bound<'py, PyDict>> {
+fn zigzag(
+    py: Python<'_>,
+    #[pyo3(from_py_with = arg::speed)] speed: f64,
+    #[pyo3(from_py_with = arg::delta)] delta: f64,
+    #[pyo3(from_py_with = arg::psi_switch)] psi_switch: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::duration)] duration: f64,
+    #[pyo3(from_py_with = arg::decimate)] decimate: usize,
+    #[pyo3(from_py_with = arg::nomoto)] nomoto: Option<(f64, f64)>,
+    #[pyo3(from_py_with = arg::max_angle)] max_angle: f64,
+    #[pyo3(from_py_with = arg::max_rate)] max_rate: f64,
+    #[pyo3(from_py_with = arg::time_constant)] time_constant: f64,
+) -> PyResult<PyZigZag> {
     let mach = RudderMachinery::new(max_angle, max_rate, time_constant).py()?;
     let cfg = ZigZagConfig { delta, psi_switch, h, duration, decimate };
     let z = match nomoto {
@@ -281,7 +300,14 @@ fn zigzag<'py>(
             py.detach(|| course::zigzag(&mut p, &mach, k.signum(), &cfg)).py()?
         }
     };
-    zigzag_dict(py, z)
+    Ok(PyZigZag {
+        channels: ZIGZAG_CHANNELS.to_vec(),
+        data: rows_to_py2(py, z.rows, ZIGZAG_CHANNELS.len(), z.data)?.unbind(),
+        reversal_times: z.reversal_times,
+        overshoots: z.overshoots,
+        initial_turning_time: z.initial_turning_time,
+        period: z.period,
+    })
 }
 
 /// The configuration of one closed-loop autopilot run (``marine_core::course::AutopilotConfig``),
@@ -434,7 +460,7 @@ fn run_out(py: Python<'_>, r: AutopilotRun) -> PyResult<PyAutopilotRun> {
 fn autopilot_run<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyAutopilotSpec>,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<PyAutopilotRun> {
     let cfg = spec.inner.clone();
     let r = py.detach(move || course::autopilot_run(&cfg, seed)).py()?;
@@ -446,8 +472,8 @@ fn autopilot_run<'py>(
 fn autopilot_batch<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::specs)] specs: Vec<PyRef<'py, PyAutopilotSpec>>,
-    #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+    #[pyo3(from_py_with = arg::seeds)] seeds: Vec<u64>,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
 ) -> PyResult<Vec<PyAutopilotRun>> {
     if specs.len() > 1_000_000 {
         return Err(config_err("specs", specs.len(), "at most 1e6 runs per batch"));
@@ -469,5 +495,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyAutopilotSpec>()?;
     m.add_class::<PyAutopilotMetrics>()?;
     m.add_class::<PyAutopilotRun>()?;
+    m.add_class::<PyZigZag>()?;
     Ok(())
 }

@@ -5,6 +5,7 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -118,24 +119,24 @@ impl Ekf {
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::omega0)] omega0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_w)] sigma_w: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::q_w)] q_w: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::q_b)] q_b: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::q_nu)] q_nu: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::p0)] p0: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::estimate_d)] estimate_d: Option<bool>,
-        #[pyo3(from_py_with = crate::convert::arg::q_d)] q_d: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::gain_form)] gain_form: Option<String>,
-        #[pyo3(from_py_with = crate::convert::arg::gate_probability)] gate_probability: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::linearise_at)] linearise_at: Option<String>,
+        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::omega0)] omega0: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::sigma_w)] sigma_w: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::q_w)] q_w: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::q_b)] q_b: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::q_nu)] q_nu: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::estimate_d)] estimate_d: Option<bool>,
+        #[pyo3(from_py_with = arg::q_d)] q_d: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::gain_form)] gain_form: Option<String>,
+        #[pyo3(from_py_with = arg::gate_probability)] gate_probability: Option<f64>,
+        #[pyo3(from_py_with = arg::linearise_at)] linearise_at: Option<String>,
     ) -> PyResult<Self> {
         let estimate_d = estimate_d.unwrap_or(false);
         let gain_form = match gain_form.as_deref().unwrap_or("exact") {
@@ -180,7 +181,7 @@ impl Ekf {
     }
 
     /// Time update with the input u (n_u,), held over the sample.
-    fn predict(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+    fn predict(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.predict(&vec_finite("u", &u)?).py()
     }
 
@@ -189,8 +190,8 @@ impl Ekf {
     fn update(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::z)] z: [f64; 3],
-        #[pyo3(from_py_with = crate::convert::arg::available)] available: [bool; 3],
+        #[pyo3(from_py_with = arg::z)] z: [f64; 3],
+        #[pyo3(from_py_with = arg::available)] available: [bool; 3],
     ) -> PyResult<UpdateReport> {
         let r = self.inner.update(&z, &available).py()?;
         report(py, &r)
@@ -200,9 +201,9 @@ impl Ekf {
     fn step(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::z)] z: [f64; 3],
-        #[pyo3(from_py_with = crate::convert::arg::available)] available: [bool; 3],
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::z)] z: [f64; 3],
+        #[pyo3(from_py_with = arg::available)] available: [bool; 3],
     ) -> PyResult<UpdateReport> {
         let u = vec_finite("u", &u)?;
         let r = self.inner.step(&u, &z, &available).py()?;
@@ -216,10 +217,10 @@ impl Ekf {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::z)] z: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::available)] available: PyReadonlyArray2<'_, bool>,
-        #[pyo3(from_py_with = crate::convert::arg::return_p)] return_p: Option<bool>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::z)] z: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::available)] available: PyReadonlyArray2<'_, bool>,
+        #[pyo3(from_py_with = arg::return_p)] return_p: Option<bool>,
     ) -> PyResult<EkfRun> {
         let return_p = return_p.unwrap_or(false);
         let u = dmat("u", &u)?;
@@ -313,18 +314,15 @@ impl Ekf {
     }
 
     /// Replaces the input matrix (3, n_u), e.g. T(alpha) for new azimuth angles.
-    fn set_t_bar(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<()> {
+    fn set_t_bar(&mut self, #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
         self.inner.set_t_bar(&dmat("t_bar", &t_bar)?).py()
     }
 
     /// Sets the state (N,) and covariance (N, N).
     fn reset(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::p0)] p0: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<()> {
         let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
         self.inner.reset(&x0, &dmat("p0", &p0)?).py()
@@ -336,9 +334,9 @@ impl Ekf {
 #[allow(non_snake_case)]
 fn ekf_discretise<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::Qc)] Qc: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::Qc)] Qc: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
     let a = dmat("A", &A)?;
     let q = dmat("Qc", &Qc)?;
@@ -362,19 +360,16 @@ fn ekf_discretise<'py>(
 #[allow(non_snake_case)]
 fn q_d_thesis_series<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::Q)] Q: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::Q)] Q: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     to_py2(py, &estimate::q_d_thesis_series(&dmat("A", &A)?, &dmat("Q", &Q)?, h).py()?)
 }
 
 /// Chi-square quantile for 1-3 degrees of freedom.
 #[pyfunction]
-fn chi2_quantile(
-    #[pyo3(from_py_with = crate::convert::arg::p)] p: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dof)] dof: usize,
-) -> PyResult<f64> {
+fn chi2_quantile(#[pyo3(from_py_with = arg::p)] p: f64, #[pyo3(from_py_with = arg::dof)] dof: usize) -> PyResult<f64> {
     estimate::chi2_quantile(p, dof).py()
 }
 

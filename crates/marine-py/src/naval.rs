@@ -8,12 +8,15 @@ use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
+/// The MSS parameters with `params` (MSS name -> value) set and the `restoring` model ("linear"
+/// (None), "wall_sided" or "table" with `gz_phi` rad, `gz` m).
 fn build_params(
     params: Option<HashMap<String, f64>>,
-    restoring: &str,
+    restoring: Option<&str>,
     gz_phi: Option<PyReadonlyArray1<'_, f64>>,
     gz: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<nv::NavalParams> {
@@ -25,7 +28,7 @@ fn build_params(
             p.set(k, map[k]).py()?;
         }
     }
-    p.restoring = match restoring {
+    p.restoring = match restoring.unwrap_or("linear") {
         "linear" => nv::Restoring::Linear,
         "wall_sided" => nv::Restoring::WallSided,
         "table" => {
@@ -60,10 +63,10 @@ impl PyRudderGeometry {
     #[new]
     #[pyo3(signature = (area = None, dcl_dalpha = None, x_r = None, z_r = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::area)] area: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::dcl_dalpha)] dcl_dalpha: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::x_r)] x_r: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::z_r)] z_r: Option<f64>,
+        #[pyo3(from_py_with = arg::area)] area: Option<f64>,
+        #[pyo3(from_py_with = arg::dcl_dalpha)] dcl_dalpha: Option<f64>,
+        #[pyo3(from_py_with = arg::x_r)] x_r: Option<f64>,
+        #[pyo3(from_py_with = arg::z_r)] z_r: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderGeometry::default();
         let g = nv::RudderGeometry::new(
@@ -94,8 +97,8 @@ impl PyRudderGeometry {
     /// Lift per rad, 0.5 rho U|U| A dCL/dalpha (N/rad).
     fn lift_gain(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
     ) -> PyResult<f64> {
         crate::convert::finite_f64(self.inner.lift_gain(rho, speed))
     }
@@ -107,9 +110,9 @@ impl PyRudderGeometry {
     fn tau<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::delta)] delta: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.tau(rho, speed, delta).as_slice().to_vec())
     }
@@ -130,12 +133,12 @@ impl PyFinGeometry {
     #[new]
     #[pyo3(signature = (r_fins = None, x_fins = None, tilt = None, area = None, dcl_dalpha = None, stall_angle = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::r_fins)] r_fins: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::x_fins)] x_fins: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tilt)] tilt: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::area)] area: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::dcl_dalpha)] dcl_dalpha: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::stall_angle)] stall_angle: Option<f64>,
+        #[pyo3(from_py_with = arg::r_fins)] r_fins: Option<f64>,
+        #[pyo3(from_py_with = arg::x_fins)] x_fins: Option<f64>,
+        #[pyo3(from_py_with = arg::tilt)] tilt: Option<f64>,
+        #[pyo3(from_py_with = arg::area)] area: Option<f64>,
+        #[pyo3(from_py_with = arg::dcl_dalpha)] dcl_dalpha: Option<f64>,
+        #[pyo3(from_py_with = arg::stall_angle)] stall_angle: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::FinGeometry::default();
         let g = nv::FinGeometry::new(
@@ -179,24 +182,24 @@ impl PyFinGeometry {
     }
     fn lift_gain(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
     ) -> PyResult<f64> {
         crate::convert::finite_f64(self.inner.lift_gain(rho, speed))
     }
     fn lift(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::alpha)] alpha: f64,
     ) -> PyResult<f64> {
         crate::convert::finite(self.inner.lift(rho, speed, alpha))
     }
     fn angle_for_force(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_fins)] n_fins: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::n_fins)] n_fins: f64,
     ) -> PyResult<f64> {
         self.inner.angle_for_force(rho, speed, n_fins).py()
     }
@@ -217,9 +220,9 @@ impl PyRudderMachinery {
     #[new]
     #[pyo3(signature = (max_angle = None, max_rate = None, time_constant = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::max_angle)] max_angle: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_rate)] max_rate: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::max_angle)] max_angle: Option<f64>,
+        #[pyo3(from_py_with = arg::max_rate)] max_rate: Option<f64>,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderMachinery::default();
         let m = nv::RudderMachinery::new(
@@ -244,32 +247,29 @@ impl PyRudderMachinery {
     }
     fn step(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::cmd)] cmd: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::delta)] delta: f64,
+        #[pyo3(from_py_with = arg::cmd)] cmd: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<f64> {
         // the step clamps by max_rate * h: h <= 0 would invert the bounds
         marine_core::error::check::positive("h", h).py()?;
         crate::convert::finite_f64(self.inner.step(delta, cmd, h))
     }
-    fn rate(
-        &self,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::cmd)] cmd: f64,
-    ) -> f64 {
+    fn rate(&self, #[pyo3(from_py_with = arg::delta)] delta: f64, #[pyo3(from_py_with = arg::cmd)] cmd: f64) -> f64 {
         self.inner.rate(delta, cmd)
     }
-    #[pyo3(signature = (cmd, h, delta0 = 0.0))]
+    /// Angles (rad) for the commands cmd (rad) at step h (s) from delta0 (rad; None: 0).
+    #[pyo3(signature = (cmd, h, delta0 = None))]
     fn response<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::delta0)] delta0: f64,
+        #[pyo3(from_py_with = arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::delta0)] delta0: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let c = vec_finite("cmd", &cmd)?;
         let m = self.inner;
-        let out = py.detach(move || m.response(delta0, &c, h)).py()?;
+        let out = py.detach(move || m.response(delta0.unwrap_or(0.0), &c, h)).py()?;
         to_py1(py, out)
     }
 }
@@ -284,20 +284,20 @@ pub struct PyFinMachinery {
 #[pymethods]
 impl PyFinMachinery {
     #[new]
-    #[pyo3(signature = (limits = "angle", max_angle = None, max_rate = None, max_force = None, max_force_rate = None, time_constant = None, geometry = None, rho = None))]
+    #[pyo3(signature = (limits = None, max_angle = None, max_rate = None, max_force = None, max_force_rate = None, time_constant = None, geometry = None, rho = None))]
     fn new(
-        limits: &str,
-        #[pyo3(from_py_with = crate::convert::arg::max_angle)] max_angle: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_rate)] max_rate: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_force)] max_force: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_force_rate)] max_force_rate: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::limits)] limits: Option<String>,
+        #[pyo3(from_py_with = arg::max_angle)] max_angle: Option<f64>,
+        #[pyo3(from_py_with = arg::max_rate)] max_rate: Option<f64>,
+        #[pyo3(from_py_with = arg::max_force)] max_force: Option<f64>,
+        #[pyo3(from_py_with = arg::max_force_rate)] max_force_rate: Option<f64>,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
         geometry: Option<PyFinGeometry>,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
+        #[pyo3(from_py_with = arg::rho)] rho: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::FinMachinery::default();
         let geo = geometry.map_or(d.geometry, |g| g.inner);
-        let lim = match limits {
+        let lim = match limits.as_deref().unwrap_or("angle") {
             "angle" => {
                 if max_force.is_some() || max_force_rate.is_some() {
                     return Err(config_err("max_force", "given", "None with limits = 'angle'"));
@@ -342,41 +342,53 @@ impl PyFinMachinery {
         PyFinGeometry { inner: self.inner.geometry }
     }
     /// (force limit N, force-rate limit N/s) at speed (m/s).
-    fn force_limits(&self, #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64) -> PyResult<(f64, f64)> {
+    fn force_limits(&self, #[pyo3(from_py_with = arg::speed)] speed: f64) -> PyResult<(f64, f64)> {
         let (lo, hi) = self.inner.force_limits(speed);
         Ok((crate::convert::finite_f64(lo)?, crate::convert::finite_f64(hi)?))
     }
     fn step(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: f64,
-        #[pyo3(from_py_with = crate::convert::arg::cmd)] cmd: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n)] n: f64,
+        #[pyo3(from_py_with = arg::cmd)] cmd: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<f64> {
         marine_core::error::check::positive("h", h).py()?;
         crate::convert::finite_f64(self.inner.step(n, cmd, speed, h))
     }
-    #[pyo3(signature = (cmd, speed, h, n0 = 0.0))]
+    /// Fin forces (N) for the commands cmd (N) at speed (m/s), step h (s), from n0 (N; None: 0).
+    #[pyo3(signature = (cmd, speed, h, n0 = None))]
     fn response<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n0)] n0: f64,
+        #[pyo3(from_py_with = arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n0)] n0: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let c = vec_finite("cmd", &cmd)?;
         let m = self.inner;
-        let out = py.detach(move || m.response(n0, &c, speed, h)).py()?;
+        let out = py.detach(move || m.response(n0.unwrap_or(0.0), &c, speed, h)).py()?;
         to_py1(py, out)
     }
     fn angle(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::n)] n: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
     ) -> PyResult<f64> {
         self.inner.angle(n, speed).py()
     }
+}
+
+/// An open-loop seaway run (a frozen result): ``channels`` names, ``data`` (rows x channels;
+/// SI, rad, ``k_wave`` in N m), ``rms_phi`` (rad), ``rms_p`` (rad/s), ``k_wave_std`` (N m).
+#[pyclass(name = "NavalSeawayRun", module = "marine._core", frozen, get_all)]
+pub struct PySeawayRun {
+    channels: Vec<&'static str>,
+    data: Py<PyArray2<f64>>,
+    rms_phi: f64,
+    rms_p: f64,
+    k_wave_std: f64,
 }
 
 /// Nonlinear 4-DOF naval vessel, x = [u, v, p, r, phi, psi] (+ [n, e]).
@@ -387,28 +399,30 @@ pub struct PyNavalVessel {
 
 #[pymethods]
 impl PyNavalVessel {
-    /// Open-loop run in irregular seas (roll wave moment of eqs 3.12-3.16, constant surge thrust);
-    /// returns (channel names, data (rows, 10), summary dict with rms_phi, rms_p, k_wave_std).
-    #[pyo3(signature = (*, speed, hs, t1, chi, n_components = 200, w_min = 0.2, w_max = 3.0, seed = 0,
-                        h = 0.01, duration = 1000.0, decimate = 1, rudder = 0.0, fin_force = 0.0))]
+    /// Open-loop run in irregular seas (roll wave moment of eqs 3.12-3.16, constant surge thrust)
+    /// at speed (m/s) in an MPM sea (hs m, t1 s, encounter angle chi rad) of n_components seeded
+    /// components on [w_min, w_max] (rad/s), step h (s), duration (s), every decimate-th step kept,
+    /// constant rudder (rad) and fin_force (N): a :class:`NavalSeawayRun`.
+    #[pyo3(signature = (*, speed, hs, t1, chi, n_components, w_min, w_max, seed, h, duration, decimate, rudder,
+                        fin_force))]
     #[allow(clippy::too_many_arguments)]
     fn open_loop_run<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t1)] t1: f64,
-        #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_components)] n_components: usize,
-        #[pyo3(from_py_with = crate::convert::arg::w_min)] w_min: f64,
-        #[pyo3(from_py_with = crate::convert::arg::w_max)] w_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
-        #[pyo3(from_py_with = crate::convert::arg::rudder)] rudder: f64,
-        #[pyo3(from_py_with = crate::convert::arg::fin_force)] fin_force: f64,
-    ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>, HashMap<String, f64>)> {
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::t1)] t1: f64,
+        #[pyo3(from_py_with = arg::chi)] chi: f64,
+        #[pyo3(from_py_with = arg::n_components)] n_components: usize,
+        #[pyo3(from_py_with = arg::w_min)] w_min: f64,
+        #[pyo3(from_py_with = arg::w_max)] w_max: f64,
+        #[pyo3(from_py_with = arg::seed)] seed: u64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::duration)] duration: f64,
+        #[pyo3(from_py_with = arg::decimate)] decimate: usize,
+        #[pyo3(from_py_with = arg::rudder)] rudder: f64,
+        #[pyo3(from_py_with = arg::fin_force)] fin_force: f64,
+    ) -> PyResult<PySeawayRun> {
         let cfg = nv::SeawayConfig {
             speed,
             hs,
@@ -426,27 +440,25 @@ impl PyNavalVessel {
         };
         let model = &self.inner;
         let run = py.detach(|| nv::open_loop_run(model, &cfg)).py()?;
-        let names: Vec<String> = nv::SEAWAY_CHANNELS.iter().map(|s| (*s).to_owned()).collect();
-        let summary: HashMap<String, f64> = [
-            ("rms_phi".to_owned(), run.rms_phi),
-            ("rms_p".to_owned(), run.rms_p),
-            ("k_wave_std".to_owned(), run.k_wave_std),
-        ]
-        .into_iter()
-        .collect();
-        Ok((names, rows_to_py2(py, run.rows, nv::SEAWAY_CHANNELS.len(), run.data)?, summary))
+        Ok(PySeawayRun {
+            channels: nv::SEAWAY_CHANNELS.to_vec(),
+            data: rows_to_py2(py, run.rows, nv::SEAWAY_CHANNELS.len(), run.data)?.unbind(),
+            rms_phi: run.rms_phi,
+            rms_p: run.rms_p,
+            k_wave_std: run.k_wave_std,
+        })
     }
     #[new]
-    #[pyo3(signature = (params = None, rudder = None, fins = None, restoring = "linear", gz_phi = None, gz = None))]
+    #[pyo3(signature = (params = None, rudder = None, fins = None, restoring = None, gz_phi = None, gz = None))]
     fn new(
         params: Option<HashMap<String, f64>>,
         rudder: Option<PyRudderGeometry>,
         fins: Option<PyFinGeometry>,
-        restoring: &str,
-        #[pyo3(from_py_with = crate::convert::arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::restoring)] restoring: Option<String>,
+        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
-        let p = build_params(params, restoring, gz_phi, gz)?;
+        let p = build_params(params, restoring.as_deref(), gz_phi, gz)?;
         let inner = nv::NavalVessel::new(
             p,
             rudder.map_or_else(nv::RudderGeometry::default, |r| r.inner),
@@ -473,8 +485,8 @@ impl PyNavalVessel {
     fn hydrodynamic_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::phi)] phi: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let nu: Vector4<f64> = svec("nu", &nu)?;
         to_py1(py, self.inner.hydrodynamic_forces(&nu, phi).as_slice().to_vec())
@@ -482,7 +494,7 @@ impl PyNavalVessel {
     fn coriolis_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let nu: Vector4<f64> = svec("nu", &nu)?;
         to_py1(py, self.inner.coriolis_forces(&nu).as_slice().to_vec())
@@ -490,9 +502,9 @@ impl PyNavalVessel {
     fn control_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_fins)] n_fins: f64,
+        #[pyo3(from_py_with = arg::u)] u: f64,
+        #[pyo3(from_py_with = arg::delta)] delta: f64,
+        #[pyo3(from_py_with = arg::n_fins)] n_fins: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.control_forces(u, delta, n_fins).as_slice().to_vec())
     }
@@ -500,8 +512,8 @@ impl PyNavalVessel {
     fn state_derivative<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let tau: Vector4<f64> = svec("tau", &tau)?;
         let xs = vec_finite("x", &x)?;
@@ -516,9 +528,9 @@ impl PyNavalVessel {
     fn rk4_step<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector6<f64> = svec("x", &x)?;
         let tau: Vector4<f64> = svec("tau", &tau)?;
@@ -530,12 +542,12 @@ impl PyNavalVessel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: Option<PyReadonlyArray1<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::n_fins)] n_fins: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
+        #[pyo3(from_py_with = arg::tau)] tau: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::delta)] delta: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::n_fins)] n_fins: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0: nv::Vector8 = svec("x0", &x0)?;
         // the core's caps, before the input buffers below are allocated
@@ -627,7 +639,7 @@ impl PySisoTf {
     fn eval<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::w)] w: f64,
+        #[pyo3(from_py_with = arg::w)] w: f64,
     ) -> PyResult<Bound<'py, pyo3::types::PyComplex>> {
         let c = self.inner.eval(w);
         crate::convert::finite_result([c.re, c.im])?;
@@ -644,17 +656,17 @@ pub struct PyReducedModel {
 #[pymethods]
 impl PyReducedModel {
     #[new]
-    #[pyo3(signature = (speed, params = None, rudder = None, fins = None, restoring = "linear", gz_phi = None, gz = None))]
+    #[pyo3(signature = (speed, params = None, rudder = None, fins = None, restoring = None, gz_phi = None, gz = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: f64,
         params: Option<HashMap<String, f64>>,
         rudder: Option<PyRudderGeometry>,
         fins: Option<PyFinGeometry>,
-        restoring: &str,
-        #[pyo3(from_py_with = crate::convert::arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::restoring)] restoring: Option<String>,
+        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
-        let p = build_params(params, restoring, gz_phi, gz)?;
+        let p = build_params(params, restoring.as_deref(), gz_phi, gz)?;
         let inner = nv::ReducedModel::new(
             p,
             speed,
@@ -682,7 +694,7 @@ impl PyReducedModel {
     fn f<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.f(&x).as_slice().to_vec())
@@ -693,7 +705,7 @@ impl PyReducedModel {
     fn h<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.h(&x).as_slice().to_vec())
@@ -701,7 +713,7 @@ impl PyReducedModel {
     fn jacobian_f<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         to_py2(py, &self.inner.jacobian_f(&x))
@@ -712,7 +724,7 @@ impl PyReducedModel {
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         to_py2(py, &self.inner.coriolis_matrix(&x))
@@ -720,7 +732,7 @@ impl PyReducedModel {
     fn t_hyd<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.t_hyd(&x).as_slice().to_vec())
@@ -732,9 +744,9 @@ impl PyReducedModel {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_h)] w_h: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::w_h)] w_h: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector5<f64> = svec("x", &x)?;
         let u: Vector2<f64> = svec("u", &u)?;
@@ -750,7 +762,7 @@ impl PyReducedModel {
     fn linearise<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray2<f64>>,
@@ -765,8 +777,7 @@ impl PyReducedModel {
         Ok((to_py2(py, &A)?, to_py2(py, &B)?, to_py2(py, &C)?, to_py2(py, &D)?))
     }
     /// Input j (0 rudder angle, 1 fin force) -> roll transfer function at x = 0.
-    #[pyo3(signature = (input = 0))]
-    fn input_to_roll(&self, #[pyo3(from_py_with = crate::convert::arg::input)] input: usize) -> PyResult<PySisoTf> {
+    fn input_to_roll(&self, #[pyo3(from_py_with = arg::input)] input: usize) -> PyResult<PySisoTf> {
         Ok(PySisoTf { inner: nv::input_to_roll(&self.inner, input).py()? })
     }
     /// RK4 simulation; u and w_h of shape (n_steps, 2) held over each step (None = zero).
@@ -774,11 +785,11 @@ impl PyReducedModel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::w_h)] w_h: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
+        #[pyo3(from_py_with = arg::u)] u: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::w_h)] w_h: Option<PyReadonlyArray2<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0: Vector5<f64> = svec("x0", &x0)?;
         // the core's caps, before the input buffers below are allocated
@@ -826,6 +837,7 @@ fn naval_default_params() -> HashMap<String, f64> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRudderGeometry>()?;
+    m.add_class::<PySeawayRun>()?;
     m.add_class::<PyFinGeometry>()?;
     m.add_class::<PyRudderMachinery>()?;
     m.add_class::<PyFinMachinery>()?;

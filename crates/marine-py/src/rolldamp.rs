@@ -10,11 +10,10 @@ use marine_core::rolldamp::disturbance::roll_spectral_rms;
 use marine_core::rolldamp::smc::SmcParams;
 use marine_core::rolldamp::zero_dynamics::simulate_zero_output;
 use marine_core::studies::fin_rudder::{DisturbanceKind, NavalStudy, StudyConfig, analyse};
-use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec, Timeline};
+use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec, Servo, Timeline};
 use nalgebra::Vector5;
-use numpy::{PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::convert::{arg, rows_to_py2, svec, to_py1};
 use crate::errors::{IntoPyResult, config_err};
@@ -135,48 +134,135 @@ crate::convert::f64_record! {
     }
 }
 
-/// One run of :func:`rolldamp_batch`: its ``metrics`` and, if recorded, its ``series`` (the
-/// channels of :func:`rolldamp_run`, a dict of arrays; None otherwise).
+/// One run of :func:`rolldamp_batch`: its ``metrics`` and, if recorded, its ``series`` (a
+/// :class:`FinRudderSeries`; None otherwise).
 #[pyclass(name = "FinRudderRun", module = "marine._core", frozen, get_all)]
 pub struct PyFinRudderRun {
     metrics: Py<PyFinRudderMetrics>,
-    series: Option<Py<PyDict>>,
+    series: Option<Py<PyFinRudderSeries>>,
+}
+
+/// One recorded fin/rudder run (a frozen result), at ``1 / (h record_every)`` Hz: ``t`` (s), ``x``
+/// (n, 5) [v m/s, p rad/s, r rad/s, phi rad, psi rad], ``psi_d`` (rad), ``u`` / ``u_cmd`` (n, 2)
+/// [rudder rad, fin force N], ``w`` (n, 2) disturbance, ``s`` / ``k`` / ``eps`` (n, 2) sliding
+/// variables, gains and boundary layers (MIMO), ``eta`` internal coordinate, ``rms_phi`` (rad),
+/// ``rms_p`` (rad/s), ``peak_u`` and ``peak_rate`` [rudder, fins], and ``limits`` [[rudder max
+/// rad, rate rad/s], [fin max N, rate N/s]] (:func:`rolldamp_run`; None in a batch).
+#[pyclass(name = "FinRudderSeries", module = "marine._core", frozen, get_all)]
+pub struct PyFinRudderSeries {
+    t: Py<PyArray1<f64>>,
+    x: Py<PyArray2<f64>>,
+    psi_d: Py<PyArray1<f64>>,
+    u: Py<PyArray2<f64>>,
+    u_cmd: Py<PyArray2<f64>>,
+    w: Py<PyArray2<f64>>,
+    s: Py<PyArray2<f64>>,
+    k: Py<PyArray2<f64>>,
+    eps: Py<PyArray2<f64>>,
+    eta: Py<PyArray1<f64>>,
+    rms_phi: f64,
+    rms_p: f64,
+    peak_u: [f64; 2],
+    peak_rate: [f64; 2],
+    limits: Option<[[f64; 2]; 2]>,
+}
+
+/// The analysis of the reduced model (a frozen result): ``relative_degree``, ``decoupling``
+/// (eq 3.60), ``det``, ``rcond``, ``geometry_det`` (eq 3.61), ``cos_phi`` (eq 3.62), ``eta_row`` =
+/// [alpha, beta, gamma, 0, 0] (eqs 3.71-3.73), ``eta_row_generic``, ``lg_eta`` (max abs L_gj eta),
+/// the zero-dynamics fit q = -a abs(eta) eta - b eta (``zd_a``, ``zd_b``, ``zd_residual_rms``,
+/// ``zd_q_max``, on the grid ``zd_eta`` with values ``zd_q``), ``minimum_phase`` and the input
+/// matrix ``g`` (5 x 2).
+#[pyclass(name = "RollDampAnalysis", module = "marine._core", frozen, get_all)]
+pub struct PyAnalysis {
+    relative_degree: [usize; 2],
+    decoupling: [[f64; 2]; 2],
+    det: f64,
+    rcond: f64,
+    geometry_det: f64,
+    cos_phi: f64,
+    eta_row: [f64; 5],
+    eta_row_generic: [f64; 5],
+    lg_eta: f64,
+    zd_a: f64,
+    zd_b: f64,
+    zd_residual_rms: f64,
+    zd_q_max: f64,
+    zd_eta: Py<PyArray1<f64>>,
+    zd_q: Py<PyArray1<f64>>,
+    minimum_phase: bool,
+    g: [[f64; 2]; 5],
+}
+
+/// The set-up of one case of a study (a frozen result): the sea ``hs`` (m), ``t1`` (s), ``chi``
+/// (rad), the RAO roll targets ``target_phi`` (rad) and ``target_p`` (rad/s), the encounter
+/// frequency ``omega_e`` (rad/s), the disturbance filter ``gains`` and the std ``w_std`` of w_H.
+#[pyclass(name = "FinRudderSetup", module = "marine._core", frozen, get_all)]
+pub struct PySetup {
+    hs: f64,
+    t1: f64,
+    chi: f64,
+    target_phi: f64,
+    target_p: f64,
+    omega_e: f64,
+    gains: [f64; 2],
+    w_std: [f64; 2],
+}
+
+/// The rows of a study (a frozen result), one entry per (case, seed, controller) in that order:
+/// ``case``, ``seed``, ``law``, ``rms_phi_c`` / ``rms_phi_u`` (rad, controlled / uncontrolled),
+/// ``rms_p_c`` / ``rms_p_u`` (rad/s), ``rsr_phi``, ``rsr_p`` (%), ``peak_rudder`` (rad),
+/// ``peak_fin`` (N), ``peak_rudder_rate`` (rad/s), ``peak_fin_rate`` (N/s).
+#[pyclass(name = "FinRudderStudy", module = "marine._core", frozen, get_all)]
+pub struct PyStudy {
+    case: Vec<usize>,
+    seed: Vec<u64>,
+    law: Vec<usize>,
+    rms_phi_c: Py<PyArray1<f64>>,
+    rms_phi_u: Py<PyArray1<f64>>,
+    rms_p_c: Py<PyArray1<f64>>,
+    rms_p_u: Py<PyArray1<f64>>,
+    rsr_phi: Py<PyArray1<f64>>,
+    rsr_p: Py<PyArray1<f64>>,
+    peak_rudder: Py<PyArray1<f64>>,
+    peak_fin: Py<PyArray1<f64>>,
+    peak_rudder_rate: Py<PyArray1<f64>>,
+    peak_fin_rate: Py<PyArray1<f64>>,
 }
 
 /// Relative degree, decoupling matrix, internal coordinate and zero dynamics of the naval
-/// vessel's reduced model at speed `speed` (m/s) and state `x0`.
+/// vessel's reduced model at speed `speed` (m/s) and state `x0`: a :class:`RollDampAnalysis`.
 #[pyfunction]
-fn rolldamp_analyse<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::eta_max)] eta_max: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-) -> PyResult<Bound<'py, PyDict>> {
+fn rolldamp_analyse(
+    py: Python<'_>,
+    #[pyo3(from_py_with = arg::speed)] speed: f64,
+    #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::eta_max)] eta_max: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+) -> PyResult<PyAnalysis> {
     let x0: Vector5<f64> = svec("x0", &x0)?;
     let model = ReducedModel::mss(speed).py()?;
     let a = py.detach(|| analyse(&model, &x0, eta_max, n)).py()?;
-    let d = PyDict::new(py);
-    d.set_item("relative_degree", a.relative_degree.to_vec())?;
-    d.set_item("decoupling", a.decoupling.iter().map(|r| r.to_vec()).collect::<Vec<_>>())?;
-    d.set_item("det", a.det)?;
-    d.set_item("rcond", a.rcond)?;
-    d.set_item("geometry_det", a.geometry_det)?;
-    d.set_item("cos_phi", a.cos_phi)?;
-    d.set_item("eta_row", a.eta_row.to_vec())?;
-    d.set_item("eta_row_generic", a.eta_row_generic.to_vec())?;
-    d.set_item("lg_eta", a.lg_eta)?;
-    let z = &a.zero_dynamics;
-    d.set_item("zd_a", z.a)?;
-    d.set_item("zd_b", z.b)?;
-    d.set_item("zd_residual_rms", z.residual_rms)?;
-    d.set_item("zd_q_max", z.q_max)?;
-    d.set_item("zd_eta", to_py1(py, z.eta.clone())?)?;
-    d.set_item("zd_q", to_py1(py, z.q.clone())?)?;
-    d.set_item("minimum_phase", z.minimum_phase)?;
-    let g = model.g();
-    d.set_item("g", (0..5).map(|i| vec![g[(i, 0)], g[(i, 1)]]).collect::<Vec<_>>())?;
-    Ok(d)
+    let (z, g) = (a.zero_dynamics, model.g());
+    Ok(PyAnalysis {
+        relative_degree: a.relative_degree,
+        decoupling: a.decoupling,
+        det: a.det,
+        rcond: a.rcond,
+        geometry_det: a.geometry_det,
+        cos_phi: a.cos_phi,
+        eta_row: a.eta_row,
+        eta_row_generic: a.eta_row_generic,
+        lg_eta: a.lg_eta,
+        zd_a: z.a,
+        zd_b: z.b,
+        zd_residual_rms: z.residual_rms,
+        zd_q_max: z.q_max,
+        zd_eta: to_py1(py, z.eta)?.unbind(),
+        zd_q: to_py1(py, z.q)?.unbind(),
+        minimum_phase: z.minimum_phase,
+        g: std::array::from_fn(|i| [g[(i, 0)], g[(i, 1)]]),
+    })
 }
 
 /// Simulates the vessel held on `y = 0` by the zeroing input of the normal form (eq 3.78),
@@ -184,11 +270,11 @@ fn rolldamp_analyse<'py>(
 #[pyfunction]
 fn rolldamp_zero_output_sim<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::pole)] pole: f64,
+    #[pyo3(from_py_with = arg::speed)] speed: f64,
+    #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::pole)] pole: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let x0: Vector5<f64> = svec("x0", &x0)?;
     if !(h.is_finite() && h > 0.0) {
@@ -200,108 +286,101 @@ fn rolldamp_zero_output_sim<'py>(
     rows_to_py2(py, xs.len(), 5, data)
 }
 
-/// Per-case set-up of a study: RAO targets, filter frequency, gains, disturbance std.
+/// Per-case set-up of a study: one :class:`FinRudderSetup` per case.
 #[pyfunction]
 fn rolldamp_setups<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
-) -> PyResult<Vec<Bound<'py, PyDict>>> {
+) -> PyResult<Vec<PySetup>> {
     let cfg = spec.inner.clone();
     let st = py.detach(|| NavalStudy::new(cfg)).py()?;
-    st.setups
+    Ok(st
+        .setups
         .iter()
-        .map(|s| {
-            let d = PyDict::new(py);
-            d.set_item("hs", s.sea.0)?;
-            d.set_item("t1", s.sea.1)?;
-            d.set_item("chi", s.sea.2)?;
-            d.set_item("target_phi", s.target_phi)?;
-            d.set_item("target_p", s.target_p)?;
-            d.set_item("omega_e", s.omega_e)?;
-            d.set_item("gains", s.gains.to_vec())?;
-            d.set_item("w_std", s.w_std.to_vec())?;
-            Ok(d)
+        .map(|s| PySetup {
+            hs: s.sea.0,
+            t1: s.sea.1,
+            chi: s.sea.2,
+            target_phi: s.target_phi,
+            target_p: s.target_p,
+            omega_e: s.omega_e,
+            gains: s.gains,
+            w_std: s.w_std,
         })
-        .collect()
+        .collect())
 }
 
-fn run_to_dict<'py>(py: Python<'py>, r: CaseRun) -> PyResult<Bound<'py, PyDict>> {
+fn series(py: Python<'_>, r: CaseRun, limits: Option<[[f64; 2]; 2]>) -> PyResult<PyFinRudderSeries> {
     let n = r.t.len();
-    let d = PyDict::new(py);
-    d.set_item("t", to_py1(py, r.t)?)?;
-    d.set_item("x", rows_to_py2(py, n, 5, r.x.into_iter().flatten().collect())?)?;
-    d.set_item("psi_d", to_py1(py, r.psi_d)?)?;
-    d.set_item("u", rows_to_py2(py, n, 2, r.u.into_iter().flatten().collect())?)?;
-    d.set_item("u_cmd", rows_to_py2(py, n, 2, r.u_cmd.into_iter().flatten().collect())?)?;
-    d.set_item("w", rows_to_py2(py, n, 2, r.w.into_iter().flatten().collect())?)?;
-    d.set_item("s", rows_to_py2(py, n, 2, r.s.into_iter().flatten().collect())?)?;
-    d.set_item("k", rows_to_py2(py, n, 2, r.k.into_iter().flatten().collect())?)?;
-    d.set_item("eps", rows_to_py2(py, n, 2, r.eps.into_iter().flatten().collect())?)?;
-    d.set_item("eta", to_py1(py, r.eta)?)?;
-    d.set_item("rms_phi", r.rms_phi)?;
-    d.set_item("rms_p", r.rms_p)?;
-    d.set_item("peak_u", r.peak_u.to_vec())?;
-    d.set_item("peak_rate", r.peak_rate.to_vec())?;
-    Ok(d)
+    let cols2 = |v: Vec<[f64; 2]>| rows_to_py2(py, n, 2, v.into_iter().flatten().collect()).map(Bound::unbind);
+    Ok(PyFinRudderSeries {
+        t: to_py1(py, r.t)?.unbind(),
+        x: rows_to_py2(py, n, 5, r.x.into_iter().flatten().collect())?.unbind(),
+        psi_d: to_py1(py, r.psi_d)?.unbind(),
+        u: cols2(r.u)?,
+        u_cmd: cols2(r.u_cmd)?,
+        w: cols2(r.w)?,
+        s: cols2(r.s)?,
+        k: cols2(r.k)?,
+        eps: cols2(r.eps)?,
+        eta: to_py1(py, r.eta)?.unbind(),
+        rms_phi: r.rms_phi,
+        rms_p: r.rms_p,
+        peak_u: r.peak_u,
+        peak_rate: r.peak_rate,
+        limits,
+    })
 }
 
 /// One recorded run: case index `case`, controller `law` (0 MIMO, 1 rudder PID, 2 fin PD,
-/// 3 open loop), disturbance `seed`. Also returns the servo limits `[rudder, fins]`.
+/// 3 open loop), disturbance `seed`: a :class:`FinRudderSeries` with the servo limits.
 #[pyfunction]
 fn rolldamp_run<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
-    #[pyo3(from_py_with = crate::convert::arg::case)] case: usize,
-    #[pyo3(from_py_with = crate::convert::arg::law)] law: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-) -> PyResult<Bound<'py, PyDict>> {
-    use marine_core::studies::fin_rudder_case::Servo;
+    #[pyo3(from_py_with = arg::case)] case: usize,
+    #[pyo3(from_py_with = arg::law)] law: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
+) -> PyResult<PyFinRudderSeries> {
     let cfg = spec.inner.clone();
     let (run, lim) = py
         .detach(|| -> marine_core::Result<_> {
             let st = NavalStudy::new(cfg)?;
-            let lim = [st.rudder.limits(), st.fins.limits()];
-            Ok((st.run(case, law, seed)?, lim))
+            let (r, f) = (st.rudder.limits(), st.fins.limits());
+            Ok((st.run(case, law, seed)?, [[r.0, r.1], [f.0, f.1]]))
         })
         .py()?;
-    let d = run_to_dict(py, run)?;
-    d.set_item("limits", vec![vec![lim[0].0, lim[0].1], vec![lim[1].0, lim[1].1]])?;
-    Ok(d)
+    series(py, run, Some(lim))
 }
 
-/// The whole study (every case x seed x controller) on `threads` threads. Returns a dict of
-/// equal-length arrays (one entry per row, ordered case, seed, controller).
+/// The whole study (every case x seed x controller) on `threads` threads: a
+/// :class:`FinRudderStudy` of equal-length columns.
 #[pyfunction]
 fn rolldamp_study<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::spec)] spec: PyRef<'py, PyFinRudderSpec>,
-    #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-) -> PyResult<Bound<'py, PyDict>> {
+    #[pyo3(from_py_with = arg::seeds)] seeds: Vec<u64>,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
+) -> PyResult<PyStudy> {
+    use marine_core::studies::fin_rudder_case::StudyRow;
     let cfg = spec.inner.clone();
-    let rows = py
-        .detach(|| -> marine_core::Result<_> {
-            let st = NavalStudy::new(cfg)?;
-            st.run_all(&seeds, threads)
-        })
-        .py()?;
-    let d = PyDict::new(py);
-    let col =
-        |f: &dyn Fn(&marine_core::studies::fin_rudder_case::StudyRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
-    d.set_item("case", rows.iter().map(|r| r.case).collect::<Vec<_>>())?;
-    d.set_item("seed", rows.iter().map(|r| r.seed).collect::<Vec<_>>())?;
-    d.set_item("law", rows.iter().map(|r| r.law).collect::<Vec<_>>())?;
-    d.set_item("rms_phi_c", to_py1(py, col(&|r| r.rms_phi_c))?)?;
-    d.set_item("rms_phi_u", to_py1(py, col(&|r| r.rms_phi_u))?)?;
-    d.set_item("rms_p_c", to_py1(py, col(&|r| r.rms_p_c))?)?;
-    d.set_item("rms_p_u", to_py1(py, col(&|r| r.rms_p_u))?)?;
-    d.set_item("rsr_phi", to_py1(py, col(&|r| r.rsr_phi))?)?;
-    d.set_item("rsr_p", to_py1(py, col(&|r| r.rsr_p))?)?;
-    d.set_item("peak_rudder", to_py1(py, col(&|r| r.peak_u[0]))?)?;
-    d.set_item("peak_fin", to_py1(py, col(&|r| r.peak_u[1]))?)?;
-    d.set_item("peak_rudder_rate", to_py1(py, col(&|r| r.peak_rate[0]))?)?;
-    d.set_item("peak_fin_rate", to_py1(py, col(&|r| r.peak_rate[1]))?)?;
-    Ok(d)
+    let rows = py.detach(|| NavalStudy::new(cfg)?.run_all(&seeds, threads)).py()?;
+    let col = |f: &dyn Fn(&StudyRow) -> f64| to_py1(py, rows.iter().map(f).collect()).map(Bound::unbind);
+    Ok(PyStudy {
+        case: rows.iter().map(|r| r.case).collect(),
+        seed: rows.iter().map(|r| r.seed).collect(),
+        law: rows.iter().map(|r| r.law).collect(),
+        rms_phi_c: col(&|r| r.rms_phi_c)?,
+        rms_phi_u: col(&|r| r.rms_phi_u)?,
+        rms_p_c: col(&|r| r.rms_p_c)?,
+        rms_p_u: col(&|r| r.rms_p_u)?,
+        rsr_phi: col(&|r| r.rsr_phi)?,
+        rsr_p: col(&|r| r.rsr_p)?,
+        peak_rudder: col(&|r| r.peak_u[0])?,
+        peak_fin: col(&|r| r.peak_u[1])?,
+        peak_rudder_rate: col(&|r| r.peak_rate[0])?,
+        peak_fin_rate: col(&|r| r.peak_rate[1])?,
+    })
 }
 
 /// A batch of independent runs (`marine_core::studies::fin_rudder_batch`): one spec per run (one
@@ -311,9 +390,9 @@ fn rolldamp_study<'py>(
 fn rolldamp_batch<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::specs)] specs: Vec<PyRef<'py, PyFinRudderSpec>>,
-    #[pyo3(from_py_with = crate::convert::arg::laws)] laws: Vec<usize>,
-    #[pyo3(from_py_with = crate::convert::arg::seeds)] seeds: Vec<u64>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+    #[pyo3(from_py_with = arg::laws)] laws: Vec<usize>,
+    #[pyo3(from_py_with = arg::seeds)] seeds: Vec<u64>,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
 ) -> PyResult<Vec<PyFinRudderRun>> {
     use marine_core::studies::fin_rudder_batch::{BatchRun, run_batch};
     if laws.len() != specs.len() || seeds.len() != specs.len() {
@@ -331,7 +410,7 @@ fn rolldamp_batch<'py>(
     let outs = py.detach(|| run_batch(&runs, threads)).py()?;
     outs.into_iter()
         .map(|o| {
-            let series = o.series.map(|r| run_to_dict(py, r).map(Bound::unbind)).transpose()?;
+            let series = o.series.map(|r| series(py, r, None).and_then(|s| Py::new(py, s))).transpose()?;
             Ok(PyFinRudderRun { metrics: Py::new(py, PyFinRudderMetrics::from(&o.metrics))?, series })
         })
         .collect()
@@ -340,14 +419,14 @@ fn rolldamp_batch<'py>(
 /// Spectral RMS of roll (rad) and roll rate (rad/s) of the RAO model (eqs 3.1, 3.16).
 #[pyfunction]
 fn rolldamp_roll_spectral_rms(
-    #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t1)] t1: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w_max)] w_max: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::hs)] hs: f64,
+    #[pyo3(from_py_with = arg::t1)] t1: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::speed)] speed: f64,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::w_max)] w_max: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
 ) -> PyResult<(f64, f64)> {
     crate::convert::finite(roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n))
 }
@@ -363,5 +442,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFinRudderSpec>()?;
     m.add_class::<PyFinRudderMetrics>()?;
     m.add_class::<PyFinRudderRun>()?;
+    m.add_class::<PyFinRudderSeries>()?;
+    m.add_class::<PyAnalysis>()?;
+    m.add_class::<PySetup>()?;
+    m.add_class::<PyStudy>()?;
     Ok(())
 }

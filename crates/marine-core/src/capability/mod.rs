@@ -326,6 +326,9 @@ impl Capability {
         Ok((lo, true, best))
     }
 
+    /// Level tolerance of [`Capability::polar`] when the caller names none.
+    pub const POLAR_TOL: f64 = 1e-4;
+
     /// Capability polar for the `failed` thrusters removed, over `directions` (rad), in parallel
     /// (order and values independent of the thread count).
     pub fn polar(&self, directions: &[f64], failed: &[usize], tol: f64) -> Result<CapabilityPolar> {
