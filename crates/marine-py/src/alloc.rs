@@ -2,9 +2,9 @@
 //! fixed-direction QP allocator. These classes are the public `marine.dp` allocators.
 
 use marine_core::alloc::{
-    AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig, FixedQpAllocator as CoreFixedQp,
-    FixedQpConfig, FixedQpOutput, QpAllocator as CoreQp, QpConfig, QpSolver, StaticAllocator as CoreStatic,
-    dls_pinv_apply,
+    AllocHistory, AllocOutput, AzimuthGeometry, DynamicAllocator as CoreDynamic, DynamicConfig,
+    FixedQpAllocator as CoreFixedQp, FixedQpConfig, FixedQpOutput, QpAllocator as CoreQp, QpConfig, QpSolver,
+    StaticAllocator as CoreStatic, dls_pinv_apply,
 };
 use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -90,58 +90,15 @@ fn taus(tau: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Vector3<f64>>> {
     Ok((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect())
 }
 
-/// An azimuth allocator stepped by a batch `run`.
-trait AzimuthStep: Send {
-    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput>;
-}
-
-impl AzimuthStep for CoreStatic {
-    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
-        self.step(tau)
-    }
-}
-
-impl AzimuthStep for CoreDynamic {
-    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
-        self.step(tau)
-    }
-}
-
-impl AzimuthStep for CoreQp {
-    fn step_out(&mut self, tau: &Vector3<f64>) -> marine_core::Result<&AllocOutput> {
-        self.allocate(tau)
-    }
-}
-
-/// Steps an azimuth allocator through the rows of `tau` without the GIL.
-fn run_azimuth(
-    py: Python<'_>,
-    tau: &PyReadonlyArray2<'_, f64>,
-    n: usize,
-    a: &mut impl AzimuthStep,
-) -> PyResult<AllocRun> {
-    let ts = taus(tau)?;
-    let steps = ts.len();
-    let (mut alpha, mut f, mut ta, mut sl, mut sat) =
-        (Vec::with_capacity(steps * n), Vec::with_capacity(steps * n), Vec::new(), Vec::new(), Vec::new());
-    py.detach(|| {
-        for t in &ts {
-            let o = a.step_out(t)?;
-            alpha.extend_from_slice(o.alpha.as_slice());
-            f.extend_from_slice(o.f.as_slice());
-            ta.extend_from_slice(o.tau_achieved.as_slice());
-            sl.extend_from_slice(o.slack.as_slice());
-            sat.extend_from_slice(&o.saturated);
-        }
-        Ok::<_, marine_core::MarineError>(())
-    })
-    .py()?;
+/// The histories of a batch allocation as numpy arrays.
+fn history(py: Python<'_>, h: AllocHistory) -> PyResult<AllocRun> {
+    let (k, n) = (h.steps, h.n);
     Ok(AllocRun {
-        alpha: rows_to_py2(py, steps, n, alpha)?.unbind(),
-        f: rows_to_py2(py, steps, n, f)?.unbind(),
-        tau_achieved: rows_to_py2(py, steps, 3, ta)?.unbind(),
-        slack: rows_to_py2(py, steps, 3, sl)?.unbind(),
-        saturated: bools2(py, steps, n, sat)?,
+        alpha: rows_to_py2(py, k, n, h.alpha)?.unbind(),
+        f: rows_to_py2(py, k, n, h.f)?.unbind(),
+        tau_achieved: rows_to_py2(py, k, 3, h.tau_achieved)?.unbind(),
+        slack: rows_to_py2(py, k, 3, h.slack)?.unbind(),
+        saturated: bools2(py, k, n, h.saturated)?,
     })
 }
 
@@ -246,8 +203,8 @@ impl StaticAllocator {
         py: Python<'_>,
         #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
-        let n = self.inner.geometry().n();
-        run_azimuth(py, &tau, n, &mut self.inner)
+        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+        history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
     /// Sets the low-pass filter state (N, N, N m); ConfigError if the filter is disabled.
@@ -283,7 +240,6 @@ impl StaticAllocator {
 #[pyclass(module = "marine._core")]
 struct DynamicAllocator {
     inner: CoreDynamic,
-    n: usize,
 }
 
 #[pymethods]
@@ -304,7 +260,6 @@ impl DynamicAllocator {
         #[pyo3(from_py_with = arg::jacobian_lambda)] jacobian_lambda: Option<f64>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
-        let n = g.n();
         let d = DynamicConfig::chapter5(h);
         let cfg = DynamicConfig {
             lp_time_constant: lp_time_constant.map_or(d.lp_time_constant, Vector3::from),
@@ -315,7 +270,7 @@ impl DynamicAllocator {
             jacobian_lambda: jacobian_lambda.unwrap_or(d.jacobian_lambda),
             h,
         };
-        Ok(Self { inner: CoreDynamic::new(g, &vec_finite("f_max", &f_max)?, &cfg).py()?, n })
+        Ok(Self { inner: CoreDynamic::new(g, &vec_finite("f_max", &f_max)?, &cfg).py()? })
     }
 
     /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.
@@ -341,7 +296,8 @@ impl DynamicAllocator {
         py: Python<'_>,
         #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
-        run_azimuth(py, &tau, self.n, &mut self.inner)
+        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+        history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 }
 
@@ -456,7 +412,8 @@ impl QpAllocator {
         py: Python<'_>,
         #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<AllocRun> {
-        run_azimuth(py, &tau, self.n, &mut self.inner)
+        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+        history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
     /// Admissible interval (lo, hi) of thruster i at the last step, rad (unwrapped around the previous angle).
@@ -565,7 +522,6 @@ fn fixed_result(py: Python<'_>, o: &FixedQpOutput) -> PyResult<FixedQpResult> {
 #[pyclass(module = "marine._core")]
 struct FixedQpAllocator {
     inner: CoreFixedQp,
-    n: usize,
 }
 
 #[pymethods]
@@ -590,7 +546,6 @@ impl FixedQpAllocator {
         #[pyo3(from_py_with = arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
         let t = dmat("t_bar", &t_bar)?;
-        let n = t.ncols();
         // limits: finiteness checked by the core (named fields)
         let lo: Vec<f64> = u_min.as_array().iter().copied().collect();
         let hi: Vec<f64> = u_max.as_array().iter().copied().collect();
@@ -611,7 +566,7 @@ impl FixedQpAllocator {
             tol_gap,
             solver
         );
-        Ok(Self { inner: CoreFixedQp::new(cfg).py()?, n })
+        Ok(Self { inner: CoreFixedQp::new(cfg).py()? })
     }
 
     /// Allocates one demand tau (N, N, N m): a :class:`FixedQpResult`.
@@ -627,26 +582,14 @@ impl FixedQpAllocator {
         py: Python<'_>,
         #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<FixedQpRun> {
-        let ts = taus(&tau)?;
-        let (n, steps) = (self.n, ts.len());
-        let inner = &mut self.inner;
-        let (mut u, mut ta, mut sl, mut lim) = (Vec::with_capacity(steps * n), Vec::new(), Vec::new(), Vec::new());
-        py.detach(|| {
-            for t in &ts {
-                let o = inner.allocate(t)?;
-                u.extend_from_slice(o.u.as_slice());
-                ta.extend_from_slice(o.tau_achieved.as_slice());
-                sl.extend_from_slice(o.slack.as_slice());
-                lim.extend_from_slice(&o.at_limit);
-            }
-            Ok::<_, marine_core::MarineError>(())
-        })
-        .py()?;
+        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+        let h = py.detach(|| inner.run(&ts)).py()?;
+        let (k, n) = (h.steps, h.n);
         Ok(FixedQpRun {
-            u: rows_to_py2(py, steps, n, u)?.unbind(),
-            tau_achieved: rows_to_py2(py, steps, 3, ta)?.unbind(),
-            slack: rows_to_py2(py, steps, 3, sl)?.unbind(),
-            at_limit: bools2(py, steps, n, lim)?,
+            u: rows_to_py2(py, k, n, h.u)?.unbind(),
+            tau_achieved: rows_to_py2(py, k, 3, h.tau_achieved)?.unbind(),
+            slack: rows_to_py2(py, k, 3, h.slack)?.unbind(),
+            at_limit: bools2(py, k, n, h.at_limit)?,
         })
     }
 

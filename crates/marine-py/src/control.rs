@@ -245,20 +245,11 @@ impl ReferenceFilter {
         if rm.ncols() != 3 {
             return Err(config_err("r", format!("{} columns", rm.ncols()), "3 columns"));
         }
-        let steps = rm.nrows();
-        let (mut a, mut b, mut c) =
-            (Vec::with_capacity(3 * steps), Vec::with_capacity(3 * steps), Vec::with_capacity(3 * steps));
-        for k in 0..steps {
-            let (x, v, w) = self.inner.step(&Vector3::new(rm[(k, 0)], rm[(k, 1)], rm[(k, 2)])).py()?;
-            a.extend_from_slice(x.as_slice());
-            b.extend_from_slice(v.as_slice());
-            c.extend_from_slice(w.as_slice());
-        }
-        Ok((
-            crate::convert::rows_to_py2(py, steps, 3, a)?,
-            crate::convert::rows_to_py2(py, steps, 3, b)?,
-            crate::convert::rows_to_py2(py, steps, 3, c)?,
-        ))
+        let rs: Vec<Vector3<f64>> = rm.row_iter().map(|x| Vector3::new(x[0], x[1], x[2])).collect();
+        let [a, b, c] = self.inner.run(&rs).py()?;
+        let k = rs.len();
+        let rows = |v| crate::convert::rows_to_py2(py, k, 3, v);
+        Ok((rows(a)?, rows(b)?, rows(c)?))
     }
 
     /// Restarts at rest at eta0 (m, m, rad).

@@ -2,7 +2,7 @@
 
 use marine_core::estimate::{self, Ekf as CoreEkf, EkfConfig, GainForm, LinearisePoint, UpdateReport as CoreReport};
 use nalgebra::{DMatrix, DVector, Matrix3};
-use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::convert::arg;
@@ -222,70 +222,24 @@ impl Ekf {
         #[pyo3(from_py_with = arg::available)] available: PyReadonlyArray2<'_, bool>,
         #[pyo3(from_py_with = arg::return_p)] return_p: Option<bool>,
     ) -> PyResult<EkfRun> {
-        let return_p = return_p.unwrap_or(false);
         let u = dmat("u", &u)?;
-        let steps = u.nrows();
-        if u.ncols() != self.inner.n_u() {
-            return Err(config_err(
-                "u",
-                format!("{} columns", u.ncols()),
-                &format!("{} columns (n_u)", self.inner.n_u()),
-            ));
+        let (za, aa) = (z.as_array(), available.as_array());
+        if za.ncols() != 3 || aa.ncols() != 3 {
+            return Err(config_err("z/available", format!("{:?}/{:?}", za.shape(), aa.shape()), "3 columns"));
         }
-        if z.shape() != [steps, 3] || available.shape() != [steps, 3] {
-            return Err(config_err(
-                "z/available",
-                format!("{:?}/{:?}", z.shape(), available.shape()),
-                &format!("shape ({steps}, 3)"),
-            ));
-        }
-        let za = z.as_array();
-        let aa = available.as_array();
-        let zs: Vec<[f64; 3]> = (0..steps).map(|k| [za[[k, 0]], za[[k, 1]], za[[k, 2]]]).collect();
-        let av: Vec<[bool; 3]> = (0..steps).map(|k| [aa[[k, 0]], aa[[k, 1]], aa[[k, 2]]]).collect();
-        let n = self.inner.n();
+        let zs: Vec<[f64; 3]> = za.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let av: Vec<[bool; 3]> = aa.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
         let inner = &mut self.inner;
-        let (xs, ps, nis, gated) = py
-            .detach(|| {
-                let mut xs = Vec::with_capacity(steps * n);
-                let mut ps = if return_p { Vec::with_capacity(steps * n * n) } else { Vec::new() };
-                let mut nis = Vec::with_capacity(steps);
-                let mut gated = Vec::with_capacity(steps * 2);
-                let mut uk = vec![0.0; u.ncols()];
-                for k in 0..steps {
-                    for j in 0..u.ncols() {
-                        uk[j] = u[(k, j)];
-                    }
-                    let r = inner.step(&uk, &zs[k], &av[k])?;
-                    xs.extend_from_slice(inner.x().as_slice());
-                    if return_p {
-                        let p = inner.p();
-                        for i in 0..n {
-                            for j in 0..n {
-                                ps.push(p[(i, j)]);
-                            }
-                        }
-                    }
-                    nis.push(r.nis);
-                    gated.extend_from_slice(&r.gated);
-                }
-                Ok::<_, marine_core::MarineError>((xs, ps, nis, gated))
-            })
-            .py()?;
-        let p_arr = if return_p {
-            let a = numpy::ndarray::Array3::from_shape_vec((steps, n, n), ps)
-                .map_err(|e| config_err("P", e, "a consistent shape"))?;
-            Some(numpy::IntoPyArray::into_pyarray(a, py).unbind())
-        } else {
-            None
-        };
-        let g = numpy::ndarray::Array2::from_shape_vec((steps, 2), gated)
-            .map_err(|e| config_err("gated", e, "a consistent shape"))?;
+        let h = py.detach(|| inner.run(&u, &zs, &av, return_p.unwrap_or(false))).py()?;
+        let (k, n) = (h.steps, h.n);
+        let p = h.p.map(|p| numpy::ndarray::Array3::from_shape_vec((k, n, n), p).map(|a| a.into_pyarray(py).unbind()));
+        let g = numpy::ndarray::Array2::from_shape_vec((k, 2), h.gated);
+        let shape = |e| config_err("P/gated", e, "a consistent shape");
         Ok(EkfRun {
-            x: rows_to_py2(py, steps, n, xs)?.unbind(),
-            p: p_arr,
-            nis: to_py1(py, nis)?.unbind(),
-            gated: numpy::IntoPyArray::into_pyarray(g, py).unbind(),
+            x: rows_to_py2(py, k, n, h.x)?.unbind(),
+            p: p.transpose().map_err(shape)?,
+            nis: to_py1(py, h.nis)?.unbind(),
+            gated: g.map_err(shape)?.into_pyarray(py).unbind(),
         })
     }
 

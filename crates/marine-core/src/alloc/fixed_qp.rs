@@ -116,6 +116,24 @@ pub struct FixedQpOutput {
     pub at_limit: Vec<bool>,
 }
 
+/// Histories of [`FixedQpAllocator::run`], row-major: `u` and `at_limit` are `steps x n`,
+/// `tau_achieved` and `slack` are `steps x 3`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedQpHistory {
+    /// Number of demands.
+    pub steps: usize,
+    /// Number of thrusters.
+    pub n: usize,
+    /// Thrusts (N).
+    pub u: Vec<f64>,
+    /// Achieved generalised forces (N, N, N m).
+    pub tau_achieved: Vec<f64>,
+    /// Unmet demands (N, N, N m).
+    pub slack: Vec<f64>,
+    /// Thrusters at a box limit.
+    pub at_limit: Vec<bool>,
+}
+
 /// Fixed-direction QP allocator (module docs give the problem).
 pub struct FixedQpAllocator {
     cfg: FixedQpConfig,
@@ -366,6 +384,28 @@ impl FixedQpAllocator {
     /// Number of groups (independent unknowns after the pair elimination).
     pub fn n_groups(&self) -> usize {
         self.cg.len()
+    }
+
+    /// [`FixedQpAllocator::allocate`] through the demands `taus`: the histories; stops at the
+    /// first error.
+    pub fn run(&mut self, taus: &[Vector3<f64>]) -> Result<FixedQpHistory> {
+        let (k, n) = (taus.len(), self.cfg.t_bar.ncols());
+        let mut h = FixedQpHistory {
+            steps: k,
+            n,
+            u: Vec::with_capacity(k * n),
+            tau_achieved: Vec::with_capacity(k * 3),
+            slack: Vec::with_capacity(k * 3),
+            at_limit: Vec::with_capacity(k * n),
+        };
+        for t in taus {
+            let o = self.allocate(t)?;
+            h.u.extend_from_slice(o.u.as_slice());
+            h.tau_achieved.extend_from_slice(o.tau_achieved.as_slice());
+            h.slack.extend_from_slice(o.slack.as_slice());
+            h.at_limit.extend_from_slice(&o.at_limit);
+        }
+        Ok(h)
     }
 
     /// Allocates `tau` (N, N, N m): returns the thrusts, the achieved force `T_bar u` and the slack.

@@ -25,7 +25,7 @@ mod fixed_qp;
 mod pinv;
 mod qp;
 
-pub use fixed_qp::{FixedQpAllocator, FixedQpConfig, FixedQpOutput};
+pub use fixed_qp::{FixedQpAllocator, FixedQpConfig, FixedQpHistory, FixedQpOutput};
 pub use pinv::PinvAllocator;
 pub use qp::{QpAllocator, QpConfig};
 
@@ -347,6 +347,56 @@ pub struct AllocOutput {
     pub scale: f64,
 }
 
+/// Histories of a batch allocation (`run` of the azimuth allocators), row-major: `alpha`, `f`
+/// and `saturated` are `steps x n`, `tau_achieved` and `slack` are `steps x 3`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllocHistory {
+    /// Number of demands.
+    pub steps: usize,
+    /// Number of thrusters.
+    pub n: usize,
+    /// Azimuth angles (rad).
+    pub alpha: Vec<f64>,
+    /// Thrusts (N).
+    pub f: Vec<f64>,
+    /// Achieved generalised forces (N, N, N m).
+    pub tau_achieved: Vec<f64>,
+    /// Unmet demands (N, N, N m).
+    pub slack: Vec<f64>,
+    /// Thrusters at their limit.
+    pub saturated: Vec<bool>,
+}
+
+impl AllocHistory {
+    /// Steps `alloc` through `taus` with `step`, one output row per demand; stops at the first error.
+    fn record<A>(
+        alloc: &mut A,
+        n: usize,
+        taus: &[Vector3<f64>],
+        step: for<'a> fn(&'a mut A, &Vector3<f64>) -> Result<&'a AllocOutput>,
+    ) -> Result<Self> {
+        let k = taus.len();
+        let mut h = Self {
+            steps: k,
+            n,
+            alpha: Vec::with_capacity(k * n),
+            f: Vec::with_capacity(k * n),
+            tau_achieved: Vec::with_capacity(k * 3),
+            slack: Vec::with_capacity(k * 3),
+            saturated: Vec::with_capacity(k * n),
+        };
+        for t in taus {
+            let o = step(alloc, t)?;
+            h.alpha.extend_from_slice(o.alpha.as_slice());
+            h.f.extend_from_slice(o.f.as_slice());
+            h.tau_achieved.extend_from_slice(o.tau_achieved.as_slice());
+            h.slack.extend_from_slice(o.slack.as_slice());
+            h.saturated.extend_from_slice(&o.saturated);
+        }
+        Ok(h)
+    }
+}
+
 impl AllocOutput {
     fn zeros(n: usize) -> Self {
         Self {
@@ -509,6 +559,12 @@ impl StaticAllocator {
         self.lp.as_mut()
     }
 
+    /// [`StaticAllocator::step`] through the demands `taus`: the histories.
+    pub fn run(&mut self, taus: &[Vector3<f64>]) -> Result<AllocHistory> {
+        let n = self.geom.n();
+        AllocHistory::record(self, n, taus, Self::step)
+    }
+
     /// One allocation step for the demand `tau_c` (N, N, N m).
     pub fn step(&mut self, tau_c: &Vector3<f64>) -> Result<&AllocOutput> {
         check::all_finite("alloc.tau", tau_c.as_slice())?;
@@ -654,6 +710,12 @@ impl DynamicAllocator {
         self.hp.gains()
     }
 
+    /// [`DynamicAllocator::step`] through the demands `taus`: the histories.
+    pub fn run(&mut self, taus: &[Vector3<f64>]) -> Result<AllocHistory> {
+        let n = self.stat.geom.n();
+        AllocHistory::record(self, n, taus, Self::step)
+    }
+
     /// One allocation step for the demand `tau_c` (N, N, N m).
     pub fn step(&mut self, tau_c: &Vector3<f64>) -> Result<&AllocOutput> {
         check::all_finite("alloc.tau", tau_c.as_slice())?;
@@ -779,6 +841,26 @@ mod tests {
         let mut f = [0.0; 3];
         assert!(dls_pinv_apply(&t, &Vector3::new(1.0, 1.0, 0.0), 0.0, &mut f).is_err());
         assert!(dls_pinv_apply(&t, &Vector3::new(1.0, 1.0, 0.0), 0.1, &mut f).is_ok());
+    }
+
+    #[test]
+    fn run_is_the_steps_row_by_row() {
+        // property: a batch run equals stepping a fresh allocator through the same demands
+        let taus: Vec<Vector3<f64>> = (0..20).map(|k| Vector3::new(5.0 * (0.3 * k as f64).sin(), 2.0, 0.5)).collect();
+        let cfg = DynamicConfig::chapter5(0.1);
+        let f_max = [21.9, 21.9, 10.0];
+        let h = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap().run(&taus).unwrap();
+        let mut one = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();
+        assert_eq!((h.steps, h.n), (20, 3));
+        for (k, t) in taus.iter().enumerate() {
+            let o = one.step(t).unwrap();
+            assert_eq!(&h.alpha[3 * k..3 * k + 3], o.alpha.as_slice());
+            assert_eq!(&h.f[3 * k..3 * k + 3], o.f.as_slice());
+            assert_eq!(&h.slack[3 * k..3 * k + 3], o.slack.as_slice());
+            assert_eq!(&h.saturated[3 * k..3 * k + 3], o.saturated.as_slice());
+        }
+        let bad = [Vector3::new(1.0, f64::NAN, 0.0)];
+        assert!(StaticAllocator::new(cs3(), &f_max, None, 0.1).unwrap().run(&bad).is_err());
     }
 
     #[test]

@@ -472,6 +472,12 @@ impl QpAllocator {
         (p, circle, sector, zf)
     }
 
+    /// [`QpAllocator::allocate`] through the demands `taus`: the histories.
+    pub fn run(&mut self, taus: &[Vector3<f64>]) -> Result<super::AllocHistory> {
+        let n = self.geom.n();
+        super::AllocHistory::record(self, n, taus, Self::allocate)
+    }
+
     /// Allocates `tau` (N, N, N m); returns the angles, thrusts, achieved force and slack.
     ///
     /// Post-processing: `alpha_i = atan2(t_y,i, t_x,i)` (for an idle thruster, see the module docs,

@@ -73,6 +73,19 @@ impl ReferenceFilter {
         Ok(Self { ad, bd, x, v_max })
     }
 
+    /// [`ReferenceFilter::step`] through the set-points `rs`: `(eta_d, eta_d_dot, eta_d_ddot)`,
+    /// each row-major `rs.len() x 3`; stops at the first error.
+    pub fn run(&mut self, rs: &[Vector3<f64>]) -> Result<[Vec<f64>; 3]> {
+        let mut out = [(); 3].map(|()| Vec::with_capacity(3 * rs.len()));
+        for r in rs {
+            let (a, b, c) = self.step(r)?;
+            out[0].extend_from_slice(a.as_slice());
+            out[1].extend_from_slice(b.as_slice());
+            out[2].extend_from_slice(c.as_slice());
+        }
+        Ok(out)
+    }
+
     /// Advances one sample towards the set-point `r` (m, m, rad); returns
     /// `(eta_d, eta_d_dot, eta_d_ddot)`.
     pub fn step(&mut self, r: &Vector3<f64>) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {

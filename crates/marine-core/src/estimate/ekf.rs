@@ -93,6 +93,23 @@ pub struct EkfConfig {
     pub linearise_at: LinearisePoint,
 }
 
+/// Histories of [`Ekf::run`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct EkfHistory {
+    /// Number of steps.
+    pub steps: usize,
+    /// State dimension N.
+    pub n: usize,
+    /// State estimates, row-major `steps x N`.
+    pub x: Vec<f64>,
+    /// Covariances, row-major `steps x N x N` (when kept).
+    pub p: Option<Vec<f64>>,
+    /// Normalised innovation squared per step.
+    pub nis: Vec<f64>,
+    /// Gate rejections (position, heading) per step, row-major `steps x 2`.
+    pub gated: Vec<bool>,
+}
+
 /// What the last update did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UpdateReport {
@@ -830,6 +847,52 @@ impl Ekf {
             self.check_pd("ekf.predict")?;
         }
         Ok(r)
+    }
+
+    /// [`Ekf::step`] over a record: the rows of `u` (`steps x n_u`), `z` and `available` (one per
+    /// step; entries of `z` whose row is unavailable may be NaN). `keep_p` keeps the covariance of
+    /// every step. Stops at the first error.
+    pub fn run(
+        &mut self,
+        u: &DMatrix<f64>,
+        z: &[[f64; 3]],
+        available: &[[bool; 3]],
+        keep_p: bool,
+    ) -> Result<EkfHistory> {
+        let (steps, n) = (u.nrows(), self.n());
+        if u.ncols() != self.n_u() {
+            return Err(MarineError::config(
+                "u",
+                format!("{} columns", u.ncols()),
+                format!("{} columns (n_u)", self.n_u()),
+            ));
+        }
+        if z.len() != steps || available.len() != steps {
+            let got = format!("{} / {} rows", z.len(), available.len());
+            return Err(MarineError::config("z/available", got, format!("{steps} rows (one per row of u)")));
+        }
+        let mut h = EkfHistory {
+            steps,
+            n,
+            x: Vec::with_capacity(steps * n),
+            p: if keep_p { Some(Vec::with_capacity(steps * n * n)) } else { None },
+            nis: Vec::with_capacity(steps),
+            gated: Vec::with_capacity(steps * 2),
+        };
+        let mut uk = vec![0.0; u.ncols()];
+        for k in 0..steps {
+            for (j, x) in uk.iter_mut().enumerate() {
+                *x = u[(k, j)];
+            }
+            let r = self.step(&uk, &z[k], &available[k])?;
+            h.x.extend_from_slice(self.x.as_slice());
+            if let Some(ps) = h.p.as_mut() {
+                ps.extend((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|ij| self.p[ij]));
+            }
+            h.nis.push(r.nis);
+            h.gated.extend_from_slice(&r.gated);
+        }
+        Ok(h)
     }
 
     /// Reuse of the LF discretisation (eqs 4.14, 4.17): with `tol = 0` (the default) `A_D` and

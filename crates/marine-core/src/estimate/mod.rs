@@ -16,7 +16,7 @@ pub mod heading_ekf;
 pub mod wave_filter;
 pub mod wave_freq_observer;
 
-pub use ekf::{Ekf, EkfConfig, GainForm, LinearisePoint, UpdateReport};
+pub use ekf::{Ekf, EkfConfig, EkfHistory, GainForm, LinearisePoint, UpdateReport};
 pub use heading_ekf::{HeadingEkf, HeadingEkfConfig, HeadingEstimate};
 pub use wave_filter::{FirstOrder, Notch, WaveFilter};
 pub use wave_freq_observer::{WaveFreqObserver, WaveFreqObserverConfig};
