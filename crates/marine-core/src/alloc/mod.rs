@@ -846,7 +846,8 @@ mod tests {
     #[test]
     fn run_is_the_steps_row_by_row() {
         // property: a batch run equals stepping a fresh allocator through the same demands
-        let taus: Vec<Vector3<f64>> = (0..20).map(|k| Vector3::new(5.0 * (0.3 * k as f64).sin(), 2.0, 0.5)).collect();
+        let taus: Vec<Vector3<f64>> =
+            (0..20).map(|k| Vector3::new(5.0 * (0.3 * f64::from(k)).sin(), 2.0, 0.5)).collect();
         let cfg = DynamicConfig::chapter5(0.1);
         let f_max = [21.9, 21.9, 10.0];
         let h = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap().run(&taus).unwrap();

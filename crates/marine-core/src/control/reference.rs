@@ -127,6 +127,23 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
+    fn run_is_the_steps_row_by_row() {
+        // property: the batch run equals stepping a fresh filter; a non-finite set-point is an error
+        let make = || ReferenceFilter::new(&Vector3::repeat(0.2), &Vector3::repeat(1.0), 0.1, None, &Vector3::zeros());
+        let rs: Vec<Vector3<f64>> = (0..50).map(|k| Vector3::new(f64::from(k), 1.0, 0.1)).collect();
+        let [a, b, c] = make().unwrap().run(&rs).unwrap();
+        let mut one = make().unwrap();
+        for (k, r) in rs.iter().enumerate() {
+            let (x, v, w) = one.step(r).unwrap();
+            assert_eq!(
+                (&a[3 * k..3 * k + 3], &b[3 * k..3 * k + 3], &c[3 * k..3 * k + 3]),
+                (x.as_slice(), v.as_slice(), w.as_slice())
+            );
+        }
+        assert!(make().unwrap().run(&[Vector3::new(f64::NAN, 0.0, 0.0)]).is_err());
+    }
+
+    #[test]
     fn unit_dc_gain() {
         let mut rf =
             ReferenceFilter::new(&Vector3::repeat(0.2), &Vector3::repeat(1.0), 0.1, None, &Vector3::zeros()).unwrap();
