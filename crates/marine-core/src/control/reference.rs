@@ -73,6 +73,19 @@ impl ReferenceFilter {
         Ok(Self { ad, bd, x, v_max })
     }
 
+    /// [`ReferenceFilter::step`] through the set-points `rs`: `(eta_d, eta_d_dot, eta_d_ddot)`,
+    /// each row-major `rs.len() x 3`; stops at the first error.
+    pub fn run(&mut self, rs: &[Vector3<f64>]) -> Result<[Vec<f64>; 3]> {
+        let mut out = [(); 3].map(|()| Vec::with_capacity(3 * rs.len()));
+        for r in rs {
+            let (a, b, c) = self.step(r)?;
+            out[0].extend_from_slice(a.as_slice());
+            out[1].extend_from_slice(b.as_slice());
+            out[2].extend_from_slice(c.as_slice());
+        }
+        Ok(out)
+    }
+
     /// Advances one sample towards the set-point `r` (m, m, rad); returns
     /// `(eta_d, eta_d_dot, eta_d_ddot)`.
     pub fn step(&mut self, r: &Vector3<f64>) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
@@ -112,6 +125,23 @@ impl ReferenceFilter {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn run_is_the_steps_row_by_row() {
+        // property: the batch run equals stepping a fresh filter; a non-finite set-point is an error
+        let make = || ReferenceFilter::new(&Vector3::repeat(0.2), &Vector3::repeat(1.0), 0.1, None, &Vector3::zeros());
+        let rs: Vec<Vector3<f64>> = (0..50).map(|k| Vector3::new(f64::from(k), 1.0, 0.1)).collect();
+        let [a, b, c] = make().unwrap().run(&rs).unwrap();
+        let mut one = make().unwrap();
+        for (k, r) in rs.iter().enumerate() {
+            let (x, v, w) = one.step(r).unwrap();
+            assert_eq!(
+                (&a[3 * k..3 * k + 3], &b[3 * k..3 * k + 3], &c[3 * k..3 * k + 3]),
+                (x.as_slice(), v.as_slice(), w.as_slice())
+            );
+        }
+        assert!(make().unwrap().run(&[Vector3::new(f64::NAN, 0.0, 0.0)]).is_err());
+    }
 
     #[test]
     fn unit_dc_gain() {
