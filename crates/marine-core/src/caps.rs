@@ -20,6 +20,9 @@ pub const MAX_THRUSTERS: usize = 64;
 pub const MAX_RUNS: usize = 1_000_000;
 /// Worker threads of one batch.
 pub const MAX_THREADS: usize = 256;
+/// Highest wave frequency (rad/s) of a synthesised wave field: periods down to 0.063 s, far below
+/// any gravity-wave model here; above it the wave number `w^2 / g` of a component overflows.
+pub const MAX_WAVE_FREQUENCY: f64 = 100.0;
 /// Iterations of any bisection / bracketing loop.
 pub const MAX_BISECTIONS: u32 = 200;
 

@@ -111,6 +111,13 @@ impl WaveField {
         }
         check::positive("wave.omega_min", o.omega_min)?;
         check::positive("wave.omega_max", o.omega_max)?;
+        if o.omega_max > crate::caps::MAX_WAVE_FREQUENCY {
+            return Err(MarineError::config(
+                "wave.omega_max",
+                o.omega_max,
+                format!("a frequency <= {} rad/s (caps::MAX_WAVE_FREQUENCY)", crate::caps::MAX_WAVE_FREQUENCY),
+            ));
+        }
         if o.omega_max <= o.omega_min {
             return Err(MarineError::config(
                 "wave.omega_max",
@@ -576,5 +583,10 @@ mod tests {
         o.n_components = 10;
         o.omega_max = 0.1;
         assert!(WaveField::new(&s, &o).unwrap_err().to_string().starts_with("wave.omega_max"));
+        // the wave number w^2 / g of a component must stay finite: 1e300 rad/s is refused by name
+        o.omega_max = 1e300;
+        assert!(WaveField::new(&s, &o).unwrap_err().to_string().starts_with("wave.omega_max"));
+        o.omega_max = crate::caps::MAX_WAVE_FREQUENCY;
+        assert!(WaveField::new(&s, &o).is_ok());
     }
 }
