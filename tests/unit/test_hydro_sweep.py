@@ -99,3 +99,20 @@ def test_a_row_is_the_run_of_the_same_values_and_its_series(scenario: Path, refe
     np.testing.assert_array_equal(ts.column("z").to_numpy(), full.column("z").to_numpy()[::2])
     z = full.column("z").to_numpy()
     assert row["std_heave"] == pytest.approx(float(np.std(z)), rel=1e-12)
+
+
+def test_a_bundled_database_by_name_resolves_from_any_scenario_folder(tmp_path: Path) -> None:
+    # `hydro = "box_barge"` names the bundled database; a sweep (which joins relative paths to the
+    # scenario's folder) and `marine run` must keep that name, while a file of that name beside the
+    # scenario wins over the bundled one
+    from marine.hydro.vessel import hydro_path, load_hydro
+    from marine.sweep.spec import resolve_file_keys
+
+    scenario = tmp_path / "s.toml"
+    got = resolve_file_keys({"vessel": {"hydro": "box_barge"}}, scenario)["vessel"]["hydro"]
+    assert got == "box_barge"
+    assert np.array_equal(np.asarray(load_hydro(got).omega), np.asarray(load_hydro(BARGE).omega))
+    local = tmp_path / "box_barge.nc"
+    local.write_bytes(BARGE.read_bytes())
+    assert hydro_path("box_barge.nc", scenario) == local
+    assert resolve_file_keys({"vessel": {"hydro": "rel/x.nc"}}, scenario)["vessel"]["hydro"] == str(tmp_path / "rel" / "x.nc")

@@ -189,3 +189,13 @@ def test_jonswap_fetch_is_the_hasselmann_spectrum() -> None:
     expect = alpha * g**2 * w**-5 * np.exp(-1.25 * (wp / w) ** 4) * 3.3**r
     np.testing.assert_allclose(out["s_omega"], expect, rtol=1e-12)
     assert out["alpha"] == pytest.approx(alpha, rel=1e-15) and out["wp"] == pytest.approx(wp, rel=1e-15)
+
+
+def test_a_discrete_response_without_a_finite_angle_is_refused_by_name() -> None:
+    # z = exp(j w h) has no angle when w h overflows (the API fuzz's w = 1e300 rad/s at h = 1e300 s);
+    # each filter refuses it, naming the entry, instead of returning NaN
+    w = np.array([1e300, 1.0])
+    for f in (WaveFilter([0.8], 0.05, 0.1, t_lp=2.0), NotchFilter(0.8, 0.05, 0.1), FirstOrderFilter(2.0, 0.1)):
+        with pytest.raises(ConfigError, match=r"w\[0\] \* h"):
+            f.response_discrete(w, 1e300)
+        assert np.all(np.isfinite(f.response_discrete(w[1:], 1e300)))

@@ -26,6 +26,17 @@ fn check_h(h: f64) -> PyResult<f64> {
     if h.is_finite() && h > 0.0 { Ok(h) } else { Err(config_err("h", h, "a finite step > 0 (s)")) }
 }
 
+/// The frequencies of a discrete response at `z = exp(j w h)`: finite, and each `w h` finite (the
+/// angle of `z`; 1e300 rad/s at h = 1e300 s has none).
+fn discrete_grid(w: &PyReadonlyArray1<'_, f64>, h: f64) -> PyResult<(Vec<f64>, f64)> {
+    let h = check_h(h)?;
+    let w = vec_finite("w", w)?;
+    if let Some((i, &wi)) = w.iter().enumerate().find(|&(_, &wi)| !(wi * h).is_finite()) {
+        return Err(config_err(&format!("w[{i}] * h"), wi * h, "a finite angle w h (rad) of z = exp(j w h)"));
+    }
+    Ok((w, h))
+}
+
 /// First-order low-pass 1/(1 + T s) or high-pass T s/(1 + T s), exact ZOH discrete form.
 #[pyclass(module = "marine._core")]
 struct FirstOrderFilter {
@@ -85,8 +96,8 @@ impl FirstOrderFilter {
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        let h = check_h(h)?;
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response_discrete(x, h)))
+        let (w, h) = discrete_grid(&w, h)?;
+        Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
     }
 
     /// (A_d, B_d) of the low-pass state.
@@ -148,8 +159,8 @@ impl NotchFilter {
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        let h = check_h(h)?;
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response_discrete(x, h)))
+        let (w, h) = discrete_grid(&w, h)?;
+        Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
     }
 
     /// (A_d (2x2), B_d (2,)).
@@ -224,8 +235,8 @@ impl WaveFilter {
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        let h = check_h(h)?;
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response_discrete(x, h)))
+        let (w, h) = discrete_grid(&w, h)?;
+        Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
     }
 
     /// Retunes notch i (rad/s).

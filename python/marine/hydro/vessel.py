@@ -42,10 +42,15 @@ _N_DRIFT = 4001
 
 def hydro_path(hydro: str | Path, source: str | Path | None) -> Path:
     """``[vessel] hydro`` resolved against the folder of the scenario file ``source`` (as given
-    when ``hydro`` is absolute or there is no scenario file)."""
+    when ``hydro`` is absolute or there is no scenario file). A bare name with no such file beside
+    the scenario is kept as it is, so a bundled database (``box_barge``) is found by
+    :func:`load_hydro` from any scenario file."""
     p = Path(hydro)
     if not p.is_absolute() and source:
-        p = Path(source).parent / p
+        q = Path(source).parent / p
+        if len(p.parts) == 1 and not _exists(q) and _bundled(p) != p:
+            return p
+        return q
     return p
 
 
@@ -126,9 +131,14 @@ def load_hydro(
 BUNDLED_HYDRO = Path(__file__).resolve().parent.parent / "data" / "hydro"
 
 
+def _exists(p: Path) -> bool:
+    """A file ``p`` or a WAMIT stem ``p`` (``p.1``, ...)."""
+    return p.exists() or any(Path(f"{p}{ext}").exists() for ext in _WAMIT_EXT)
+
+
 def _bundled(p: Path) -> Path:
     """``p`` itself when it exists (a local file wins), else a bundled database of that name."""
-    if p.exists() or any(Path(f"{p}{ext}").exists() for ext in _WAMIT_EXT) or len(p.parts) != 1:
+    if _exists(p) or len(p.parts) != 1:
         return p
     candidate = BUNDLED_HYDRO / (p.name if p.suffix == ".nc" else f"{p.name}.nc")
     return candidate if candidate.is_file() else p

@@ -270,18 +270,21 @@ def get_path(data: dict[str, Any], path: str) -> Any:
 
 
 #: Scenario keys holding a file path relative to the scenario file (``[vessel] hydro`` of kinds
-#: ``dp`` and ``capability``).
+#: ``dp``, ``capability``, ``hydro`` and ``fdi_campaign``), resolved by
+#: :func:`marine.hydro.vessel.hydro_path` (a bundled database's bare name stays as it is).
 FILE_KEYS: tuple[tuple[str, str], ...] = (("vessel", "hydro"),)
 
 
 def resolve_file_keys(data: dict[str, Any], scenario_file: Path) -> dict[str, Any]:
     """A copy of ``data`` whose relative :data:`FILE_KEYS` paths are joined to the folder of
     ``scenario_file``, as ``marine run`` resolves them (a batch gets the scenario without its file)."""
+    from marine.hydro.vessel import hydro_path
+
     out = copy.deepcopy(data)
     for section, key in FILE_KEYS:
         node = out.get(section)
-        if isinstance(node, dict) and isinstance(node.get(key), str) and not Path(node[key]).is_absolute():
-            node[key] = str(scenario_file.parent / node[key])
+        if isinstance(node, dict) and isinstance(node.get(key), str):
+            node[key] = str(hydro_path(node[key], scenario_file))
     return out
 
 
