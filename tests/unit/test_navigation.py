@@ -199,3 +199,12 @@ def test_a_discrete_response_without_a_finite_angle_is_refused_by_name() -> None
         with pytest.raises(ConfigError, match=r"w\[0\] \* h"):
             f.response_discrete(w, 1e300)
         assert np.all(np.isfinite(f.response_discrete(w[1:], 1e300)))
+
+
+def test_a_continuous_response_beyond_the_frequency_cap_is_refused_by_name() -> None:
+    # H(j w) of a second-order section is inf / inf = NaN once w^4 overflows; |w| is capped at
+    # 1e6 rad/s (far above any filter here) and the cap's edge still gives a finite response
+    for f in (WaveFilter([0.8], 0.05, 0.1, t_lp=2.0), NotchFilter(0.8, 0.05, 0.1), FirstOrderFilter(2.0, 0.1)):
+        with pytest.raises(ConfigError, match=r"w\[1\]"):
+            f.response(np.array([1.0, 1e300]))
+        assert np.all(np.isfinite(f.response(np.array([-1e6, 1e6]))))

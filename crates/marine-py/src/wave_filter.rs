@@ -26,6 +26,19 @@ fn check_h(h: f64) -> PyResult<f64> {
     if h.is_finite() && h > 0.0 { Ok(h) } else { Err(config_err("h", h, "a finite step > 0 (s)")) }
 }
 
+/// Highest |w| (rad/s) of a frequency response: far above any filter here, below where `w^4` of a
+/// second-order section's numerator and denominator overflow (NaN = inf / inf).
+const MAX_RESPONSE_W: f64 = 1e6;
+
+/// The frequencies of a continuous response at `s = j w`: finite, `|w| <= MAX_RESPONSE_W`.
+fn continuous_grid(w: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec<f64>> {
+    let w = vec_finite("w", w)?;
+    if let Some((i, &wi)) = w.iter().enumerate().find(|&(_, &wi)| wi.abs() > MAX_RESPONSE_W) {
+        return Err(config_err(&format!("w[{i}]"), wi, &format!("a frequency |w| <= {MAX_RESPONSE_W:e} rad/s")));
+    }
+    Ok(w)
+}
+
 /// The frequencies of a discrete response at `z = exp(j w h)`: finite, and each `w h` finite (the
 /// angle of `z`; 1e300 rad/s at h = 1e300 s has none).
 fn discrete_grid(w: &PyReadonlyArray1<'_, f64>, h: f64) -> PyResult<(Vec<f64>, f64)> {
@@ -86,7 +99,7 @@ impl FirstOrderFilter {
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response(x)))
+        Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
     }
 
     /// Discrete response at z = exp(j w h).
@@ -149,7 +162,7 @@ impl NotchFilter {
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response(x)))
+        Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
     }
 
     /// Discrete response at z = exp(j w h).
@@ -225,7 +238,7 @@ impl WaveFilter {
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        Ok(responses(py, &vec_finite("w", &w)?, |x| self.inner.response(x)))
+        Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
     }
 
     /// Discrete response at z = exp(j w h).
