@@ -131,6 +131,7 @@ impl Sensor {
     }
 
     /// Whether plant step `k` is a sampling instant.
+    #[inline]
     pub fn due(&self, k: u64) -> bool {
         k.is_multiple_of(self.period_steps)
     }
@@ -143,10 +144,16 @@ impl Sensor {
     /// Samples the true values `x` at plant step `k`, time `t`, if due and not in a dropout.
     /// Returns `true` when a new measurement was produced. Draws happen at every due instant
     /// (also during dropouts), so a dropout does not shift the noise sequence that follows.
+    #[inline]
     pub fn sample(&mut self, k: u64, t: f64, x: &[f64]) -> bool {
+        // the test inline, the draws out of line: most plant steps are not sampling instants
         if !self.due(k) {
             return false;
         }
+        self.sample_due(t, x)
+    }
+
+    fn sample_due(&mut self, t: f64, x: &[f64]) -> bool {
         let sq = self.period.sqrt();
         let dropout = self.in_dropout(t);
         for j in 0..self.last.len() {

@@ -17,14 +17,14 @@
 //! "weather": Isherwood / Blendermann coefficients) is added to `tau_env`, evaluated with the
 //! relative wind of the current state at every RK4 stage (no gusts yet).
 
-use nalgebra::{DMatrix, Matrix2, Vector2, Vector3};
+use nalgebra::{DMatrix, Matrix2, Matrix3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use super::Environment;
 use crate::error::{MarineError, Result, check};
-use crate::math::{rot_z, van_loan_q};
+use crate::math::van_loan_q;
 use crate::wind::WindModel;
 
 /// Mean wind acting on the hull: coefficient model with the ship's areas, speed, direction.
@@ -255,8 +255,16 @@ impl Environment for BasicEnvironment {
         Ok(())
     }
 
-    fn tau_env(&self, _t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>) -> Vector3<f64> {
-        let b = rot_z(eta[2]).transpose() * self.bias();
+    fn tau_env(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = eta[2].sin_cos();
+        self.tau_env_exact_sc(t, eta, nu, s, c)
+    }
+
+    /// `R(psi)^T b` with `R` built from the given `sin`/`cos` exactly as `math::rot_z` builds it
+    /// from `psi.sin_cos()` (same products, so the same bits as `tau_env`).
+    fn tau_env_exact_sc(&self, _t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        let r = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+        let b = r.transpose() * self.bias();
         match &self.spec.wind {
             Some(w) => b + w.tau(nu[0], nu[1], eta[2]),
             None => b,
@@ -298,6 +306,7 @@ impl Environment for BasicEnvironment {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::rot_z;
     use crate::wind::{Blendermann, ShipType};
     use approx::assert_relative_eq;
 

@@ -128,6 +128,10 @@ impl Environment for WithExternalLoad {
         self.inner.tau_env_sc(t, eta, nu, s, c) + self.load.at(t)
     }
 
+    fn tau_env_exact_sc(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        self.inner.tau_env_exact_sc(t, eta, nu, s, c) + self.load.at(t)
+    }
+
     fn current_n(&self, t: f64) -> Vector2<f64> {
         self.inner.current_n(t)
     }

@@ -95,6 +95,13 @@ pub trait Environment: Send {
         let _ = (s, c);
         self.tau_env(t, eta, nu)
     }
+    /// [`Environment::tau_env`] with `s = sin(psi)`, `c = cos(psi)` of `psi = eta[2]` given, equal to
+    /// it bit for bit (the engine's recorded load shares the plant step's `sin_cos`); the default
+    /// ignores them.
+    fn tau_env_exact_sc(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        let _ = (s, c);
+        self.tau_env(t, eta, nu)
+    }
     /// Current velocity in `n`, `[V_N, V_E]` (m/s); enters through `nu_r` (eq 2.29).
     fn current_n(&self, t: f64) -> Vector2<f64>;
     /// Wave-frequency motion `[N, E, psi]` (m, m, rad) added to the output (Fig 2.1, eq 4.9).
@@ -142,6 +149,16 @@ impl Setpoints {
     pub fn at(&self, t: f64) -> Vector3<f64> {
         let i = self.times.partition_point(|&s| s <= t);
         self.values[i.saturating_sub(1)]
+    }
+
+    /// [`Setpoints::at`] for non-decreasing `t` from call to call: `i` (start at 0) is the row
+    /// found by the previous call and only moves forward (same value as `at(t)`).
+    #[inline]
+    fn at_from(&self, i: &mut usize, t: f64) -> Vector3<f64> {
+        while *i + 1 < self.times.len() && self.times[*i + 1] <= t {
+            *i += 1;
+        }
+        self.values[*i]
     }
 }
 
@@ -262,8 +279,10 @@ impl Recording {
 enum Sink {
     /// Row-major, all channels ([`Trajectory`]).
     Rows(Vec<f64>),
-    /// Channel-major, selected channels `sel` (indices into the full row), `rows` rows reserved.
-    Cols { data: Vec<f64>, sel: Vec<usize>, rows: usize, r: usize },
+    /// Channel-major, `cols` channels of `rows` rows in the reserved (not yet initialised)
+    /// capacity of `data`: channel `jj` is the full row's entry `sel[jj]` (`None`: `jj` itself).
+    /// `r` rows are written; `data.len()` stays 0 until all are ([`Sink::into_columns`]).
+    Cols { data: Vec<f64>, sel: Option<Vec<usize>>, cols: usize, rows: usize, r: usize },
 }
 
 impl Sink {
@@ -271,12 +290,51 @@ impl Sink {
     fn push(&mut self, row: &[f64]) {
         match self {
             Self::Rows(d) => d.extend_from_slice(row),
-            Self::Cols { data, sel, rows, r } => {
-                for (jj, &j) in sel.iter().enumerate() {
-                    data[jj * *rows + *r] = row[j];
+            Self::Cols { data, sel, cols, rows, r } => {
+                let (rows, i) = (*rows, *r);
+                if i >= rows {
+                    return; // unreachable: the engine pushes exactly `rows` rows
                 }
-                *r += 1;
+                // every cell (jj, i), jj < cols, written once: no zeroing of the buffer beforehand
+                let spare = data.spare_capacity_mut();
+                match sel {
+                    None => {
+                        for jj in 0..*cols {
+                            spare[jj * rows + i].write(row[jj]);
+                        }
+                    }
+                    Some(sel) => {
+                        for (jj, &j) in sel.iter().enumerate().take(*cols) {
+                            spare[jj * rows + i].write(row[j]);
+                        }
+                    }
+                }
+                *r = i + 1;
             }
+        }
+    }
+
+    /// The channel-major buffer once every row is written (`None` otherwise).
+    fn into_columns(self) -> Option<(Vec<f64>, usize)> {
+        match self {
+            Self::Cols { mut data, sel, cols, rows, r } => {
+                let n = cols.checked_mul(rows)?;
+                let complete = r == rows && sel.as_ref().is_none_or(|s| s.len() == cols) && data.capacity() >= n;
+                if !complete {
+                    return None;
+                }
+                // SAFETY: `push` wrote cell `jj * rows + i` for every `jj < cols` (by index, checked
+                // against the capacity; a short `row` or `sel` panics before `r` advances) and every
+                // row `i < rows` (`r` counts the completed rows, one at a time), so the first
+                // `cols * rows <= capacity` elements are initialised; `f64` has no invalid bit patterns
+                // and no drop.
+                #[allow(unsafe_code)]
+                unsafe {
+                    data.set_len(n);
+                }
+                Some((data, rows))
+            }
+            Self::Rows(_) => None,
         }
     }
 }
@@ -335,31 +393,52 @@ impl Simulation {
 
     /// Channel names of the output of [`Simulation::run`].
     pub fn channel_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.n_channels());
         // prefix + name by concatenation (no formatting machinery; this runs once per simulation)
-        let cat = |prefix: &str, name: &str| {
+        self.visit_channel_names(|prefix, name| {
             let mut s = String::with_capacity(prefix.len() + name.len());
             s.push_str(prefix);
             s.push_str(name);
-            s
-        };
-        let specs = self.thrusters.specs();
-        let (env, ctrl) = (self.environment.log_names(), self.controller.log_names());
-        let mut names = Vec::with_capacity(BASE_CHANNELS.len() + 3 * specs.len() + env.len() + ctrl.len());
-        names.extend(BASE_CHANNELS.iter().map(|s| (*s).to_owned()));
-        for prefix in ["f_", "f_cmd_", "alpha_"] {
-            names.extend(specs.iter().map(|s| cat(prefix, &s.name)));
-        }
-        names.extend(env.iter().map(|n| cat("env_", n)));
-        names.extend(ctrl.iter().map(|n| cat("ctrl_", n)));
+            names.push(s);
+        });
         names
+    }
+
+    /// Calls `f(prefix, name)` for every channel of [`Simulation::channel_names`], in order (the
+    /// channel's name is `prefix` followed by `name`), without allocating: a caller holding the
+    /// names of an earlier run can check that they still apply.
+    pub fn visit_channel_names(&self, mut f: impl FnMut(&str, &str)) {
+        BASE_CHANNELS.iter().for_each(|n| f("", n));
+        let specs = self.thrusters.specs();
+        for prefix in ["f_", "f_cmd_", "alpha_"] {
+            specs.iter().for_each(|s| f(prefix, &s.name));
+        }
+        self.environment.log_names().iter().for_each(|n| f("env_", n));
+        self.controller.log_names().iter().for_each(|n| f("ctrl_", n));
+    }
+
+    /// Number of channels of [`Simulation::channel_names`].
+    pub fn n_channels(&self) -> usize {
+        BASE_CHANNELS.len()
+            + 3 * self.thrusters.len()
+            + self.environment.log_names().len()
+            + self.controller.log_names().len()
     }
 
     /// One classical RK4 step of the plant (eqs 4.1-4.2) with the environment's loads at each stage
     /// (same stages and weights as [`crate::integrate::rk4_step`]). `sin`/`cos` of the stage headings
     /// are shared by the kinematics and [`Environment::tau_env_sc`] and obtained from those of the
-    /// step's first stage by the angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
+    /// step's first stage (`(s1, c1) = x[2].sin_cos()`, given: the recorded load shares them) by the
+    /// angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
     #[inline]
-    fn plant_rk4(&self, x: &Vector6<f64>, tau_thr: &Vector3<f64>, t: f64, dt: f64) -> Vector6<f64> {
+    fn plant_rk4(
+        &self,
+        x: &Vector6<f64>,
+        (s1, c1): (f64, f64),
+        tau_thr: &Vector3<f64>,
+        t: f64,
+        dt: f64,
+    ) -> Vector6<f64> {
         let env = &self.environment;
         let vessel = &self.vessel;
         let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
@@ -368,7 +447,6 @@ impl Simulation {
             let tau = tau_thr + env.tau_env_sc(ts, &e, &n, s, c);
             vessel.state_dot_sc(xs, s, c, &tau, &env.current_n(ts))
         };
-        let (s1, c1) = x[2].sin_cos();
         let k1 = f(t, x, s1, c1);
         let x2 = x + k1 * (0.5 * dt);
         let (s2, c2) = rotate_sin_cos(s1, c1, x[2], x2[2]);
@@ -401,37 +479,45 @@ impl Simulation {
     /// the order given; `None` = all), columnar, in one allocation of `channels x rows`. The
     /// values are those of [`Simulation::run`] (same arithmetic; only the layout differs).
     pub fn run_columns(self, channels: Option<&[String]>) -> Result<Recording> {
-        let (n_steps, _) = self.config.grid()?;
         let all = self.channel_names();
-        let sel: Vec<usize> = match channels {
-            None => (0..all.len()).collect(),
-            Some(want) => {
-                if want.is_empty() {
-                    return Err(MarineError::config("channels", "an empty list", "at least one channel name"));
-                }
-                let mut sel = Vec::with_capacity(want.len());
-                for (i, w) in want.iter().enumerate() {
-                    let j = all.iter().position(|n| n == w).ok_or_else(|| {
-                        MarineError::config(format!("channels[{i}]"), format!("{w:?}"), format!("one of {all:?}"))
-                    })?;
-                    if sel.contains(&j) {
-                        return Err(MarineError::config(format!("channels[{i}]"), format!("{w:?}"), "no repeats"));
-                    }
-                    sel.push(j);
-                }
-                sel
-            }
+        let Some(want) = channels else {
+            let (data, rows) = self.run_all_columns()?;
+            return Ok(Recording { names: all, data, rows });
         };
-        let names: Vec<String> = sel.iter().map(|&j| all[j].clone()).collect();
-        let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
-        let data = crate::caps::zeros("run.duration", crate::caps::elements("run.duration", rows, sel.len())?)?;
-        match self.run_into(Sink::Cols { data, sel, rows, r: 0 })? {
-            Sink::Cols { data, rows, r, .. } => {
-                debug_assert_eq!(r, rows);
-                Ok(Recording { names, data, rows })
-            }
-            Sink::Rows(_) => unreachable!("run_into returns the sink it was given"),
+        if want.is_empty() {
+            return Err(MarineError::config("channels", "an empty list", "at least one channel name"));
         }
+        let mut sel = Vec::with_capacity(want.len());
+        for (i, w) in want.iter().enumerate() {
+            let j = all.iter().position(|n| n == w).ok_or_else(|| {
+                MarineError::config(format!("channels[{i}]"), format!("{w:?}"), format!("one of {all:?}"))
+            })?;
+            if sel.contains(&j) {
+                return Err(MarineError::config(format!("channels[{i}]"), format!("{w:?}"), "no repeats"));
+            }
+            sel.push(j);
+        }
+        let names: Vec<String> = sel.iter().map(|&j| all[j].clone()).collect();
+        // all channels in order: no index table per recorded value
+        let sel = if sel.len() == all.len() && sel.iter().enumerate().all(|(i, &j)| i == j) { None } else { Some(sel) };
+        let (data, rows) = self.run_cols(sel)?;
+        Ok(Recording { names, data, rows })
+    }
+
+    /// [`Simulation::run_columns`] of every channel, without the names (the caller knows them,
+    /// e.g. through [`Simulation::visit_channel_names`] before the run): `(data, rows)`, channel `j`
+    /// of [`Simulation::channel_names`] in `data[j * rows..(j + 1) * rows]`.
+    pub fn run_all_columns(self) -> Result<(Vec<f64>, usize)> {
+        self.run_cols(None)
+    }
+
+    fn run_cols(self, sel: Option<Vec<usize>>) -> Result<(Vec<f64>, usize)> {
+        let (n_steps, _) = self.config.grid()?;
+        let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
+        let cols = sel.as_ref().map_or_else(|| self.n_channels(), Vec::len);
+        let data = crate::caps::reserve("run.duration", crate::caps::elements("run.duration", rows, cols)?)?;
+        let sink = self.run_into(Sink::Cols { data, sel, cols, rows, r: 0 })?;
+        sink.into_columns().ok_or_else(|| MarineError::numerical("sim.run", "the recording is incomplete (engine bug)"))
     }
 
     /// The engine loop, writing each recorded row into `sink`.
@@ -466,8 +552,11 @@ impl Simulation {
             alpha: self.thrusters.alpha().to_vec(),
         };
         let mut k_ctrl = 0_u64;
+        let mut i_ref = 0_usize; // set-point row active at t (t only grows: a cursor, no search)
         for k in 0..=n_steps {
             let t = k as f64 * dt;
+            // sin/cos of the heading at t_k: the recorded environment load and the RK4 step's first stage
+            let sc = x[2].sin_cos();
             let eta = Vector3::new(x[0], x[1], x[2]);
             let nu = Vector3::new(x[3], x[4], x[5]);
             let wf = self.environment.motion_wf(t);
@@ -488,7 +577,7 @@ impl Simulation {
                 meas.nu_m = Vector3::from_column_slice(vs.last());
                 meas.nu_new = [true; 3];
             }
-            let eta_ref = self.setpoints.at(t);
+            let eta_ref = self.setpoints.at_from(&mut i_ref, t);
             if k < n_steps && k.is_multiple_of(ratio) {
                 meas.t = t;
                 meas.eta = eta;
@@ -503,32 +592,15 @@ impl Simulation {
             }
             let tau_thr = self.thrusters.tau();
             if k.is_multiple_of(cfg.decimate as u64) {
-                let tau_env = self.environment.tau_env(t, &eta, &nu);
-                let head = [
-                    t,
-                    x[0],
-                    x[1],
-                    x[2],
-                    x[3],
-                    x[4],
-                    x[5],
-                    meas.eta_m[0],
-                    meas.eta_m[1],
-                    meas.eta_m[2],
-                    eta_ref[0],
-                    eta_ref[1],
-                    eta_ref[2],
-                    wf[0],
-                    wf[1],
-                    wf[2],
-                    tau_thr[0],
-                    tau_thr[1],
-                    tau_thr[2],
-                    tau_env[0],
-                    tau_env[1],
-                    tau_env[2],
-                ];
-                row[..22].copy_from_slice(&head);
+                let tau_env = self.environment.tau_env_exact_sc(t, &eta, &nu, sc.0, sc.1);
+                let head = &mut row[..22];
+                head[0] = t;
+                head[1..7].copy_from_slice(x.as_slice());
+                head[7..10].copy_from_slice(meas.eta_m.as_slice());
+                head[10..13].copy_from_slice(eta_ref.as_slice());
+                head[13..16].copy_from_slice(wf.as_slice());
+                head[16..19].copy_from_slice(tau_thr.as_slice());
+                head[19..22].copy_from_slice(tau_env.as_slice());
                 let mut c = 22;
                 row[c..c + nt].copy_from_slice(self.thrusters.thrust_delivered());
                 c += nt;
@@ -545,7 +617,7 @@ impl Simulation {
                 break;
             }
             self.environment.advance(t, dt)?;
-            x = self.plant_rk4(&x, &tau_thr, t, dt);
+            x = self.plant_rk4(&x, sc, &tau_thr, t, dt);
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(MarineError::numerical(
                     "sim.run",
@@ -629,7 +701,7 @@ mod tests {
         for k in 0..200 {
             let r = if k % 2 == 0 { 0.004 } else { 0.9 };
             let x = Vector6::new(3.0, -2.0, -3.0 + 0.031 * f64::from(k), 0.4, -0.3, r * (f64::from(k % 5) - 2.0));
-            let fast = sim.plant_rk4(&x, &tau_thr, 1.0, 0.05);
+            let fast = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05);
             let env = &sim.environment;
             let mut f = |ts: f64, xs: &Vector6<f64>| {
                 let e = Vector3::new(xs[0], xs[1], xs[2]);

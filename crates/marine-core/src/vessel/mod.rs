@@ -412,16 +412,11 @@ impl Vessel3 {
     /// Hydrodynamic forces on the left-hand side, `C(nu_r) nu_r + D nu_r + d_NL(nu_r)` (N, N, N m).
     #[inline]
     pub fn hydro_forces(&self, nu_r: &Vector3<f64>) -> Vector3<f64> {
+        // the linear model inline (four calls per RK4 step), the nonlinear terms out of line
         let lin = self.d * nu_r;
         match &self.hydro {
             Hydro::Linear => lin,
-            Hydro::Osv(o) => {
-                let c = m2c_3dof(&o.m_rb, nu_r) + m2c_3dof(&o.m_a, nu_r);
-                let u = nu_r[0];
-                let x = o.surge_damping(u);
-                let cf = cross_flow_drag(o.length, o.draft, o.cd_2d, o.rho, o.n_strips, nu_r);
-                c * nu_r + lin - Vector3::new(x, 0.0, 0.0) - cf
-            }
+            Hydro::Osv(o) => osv_hydro_forces(o, nu_r, &lin),
         }
     }
 
@@ -485,6 +480,16 @@ impl Vessel3 {
         let nu_dot = self.nu_dot(&Vector3::new(u, v, r), &nu_c, tau);
         Vector6::new(c * u - s * v, s * u + c * v, r, nu_dot[0], nu_dot[1], nu_dot[2])
     }
+}
+
+/// [`Vessel3::hydro_forces`] of the OSV model: `C(nu_r) nu_r + lin - X(u) - cross flow`, `lin = D nu_r`.
+#[inline(never)]
+fn osv_hydro_forces(o: &OsvTerms, nu_r: &Vector3<f64>, lin: &Vector3<f64>) -> Vector3<f64> {
+    let c = m2c_3dof(&o.m_rb, nu_r) + m2c_3dof(&o.m_a, nu_r);
+    let u = nu_r[0];
+    let x = o.surge_damping(u);
+    let cf = cross_flow_drag(o.length, o.draft, o.cd_2d, o.rho, o.n_strips, nu_r);
+    c * nu_r + lin - Vector3::new(x, 0.0, 0.0) - cf
 }
 
 /// `(sin, cos)` of `psi1` from those of `psi0` (`s0`, `c0`): angle addition with a Taylor series of
