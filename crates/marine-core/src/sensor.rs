@@ -130,6 +130,11 @@ impl Sensor {
         &self.spec
     }
 
+    /// Plant steps between two sampling instants (>= 1).
+    pub fn period_steps(&self) -> u64 {
+        self.period_steps
+    }
+
     /// Whether plant step `k` is a sampling instant.
     #[inline]
     pub fn due(&self, k: u64) -> bool {

@@ -553,6 +553,11 @@ impl Simulation {
         };
         let mut k_ctrl = 0_u64;
         let mut i_ref = 0_usize; // set-point row active at t (t only grows: a cursor, no search)
+        // steps until the next sensor sample / control sample / recorded row (k mod period == 0,
+        // by countdown instead of a 64-bit division per test and step)
+        let vel_period = velocity.as_ref().map_or(1, Sensor::period_steps);
+        let (mut to_gnss, mut to_compass, mut to_vel, mut to_ctrl, mut to_rec) = (0_u64, 0_u64, 0_u64, 0_u64, 0_u64);
+        let decimate = cfg.decimate as u64;
         for k in 0..=n_steps {
             let t = k as f64 * dt;
             // sin/cos of the heading at t_k: the recorded environment load and the RK4 step's first stage
@@ -561,24 +566,30 @@ impl Simulation {
             let nu = Vector3::new(x[3], x[4], x[5]);
             let wf = self.environment.motion_wf(t);
             let y = eta + wf;
-            if gnss.sample(k, t, &[y[0], y[1]]) {
+            let due = |left: &mut u64, period: u64| {
+                let now = *left == 0;
+                *left = if now { period - 1 } else { *left - 1 };
+                now
+            };
+            if due(&mut to_gnss, gnss.period_steps()) && gnss.sample(k, t, &[y[0], y[1]]) {
                 meas.eta_m[0] = gnss.last()[0];
                 meas.eta_m[1] = gnss.last()[1];
                 meas.eta_new[0] = true;
                 meas.eta_new[1] = true;
             }
-            if compass.sample(k, t, &[y[2]]) {
+            if due(&mut to_compass, compass.period_steps()) && compass.sample(k, t, &[y[2]]) {
                 meas.eta_m[2] = compass.last()[0];
                 meas.eta_new[2] = true;
             }
             if let Some(vs) = velocity.as_mut()
+                && due(&mut to_vel, vel_period)
                 && vs.sample(k, t, nu.as_slice())
             {
                 meas.nu_m = Vector3::from_column_slice(vs.last());
                 meas.nu_new = [true; 3];
             }
             let eta_ref = self.setpoints.at_from(&mut i_ref, t);
-            if k < n_steps && k.is_multiple_of(ratio) {
+            if due(&mut to_ctrl, ratio) && k < n_steps {
                 meas.t = t;
                 meas.eta = eta;
                 meas.nu = nu;
@@ -591,7 +602,7 @@ impl Simulation {
                 meas.nu_new = [false; 3];
             }
             let tau_thr = self.thrusters.tau();
-            if k.is_multiple_of(cfg.decimate as u64) {
+            if due(&mut to_rec, decimate) {
                 let tau_env = self.environment.tau_env_exact_sc(t, &eta, &nu, sc.0, sc.1);
                 let head = &mut row[..22];
                 head[0] = t;
