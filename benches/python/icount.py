@@ -11,18 +11,25 @@ The set-up (imports, construction, one warm-up call) is the same in both runs.
 Cases: ``zeros3`` (``np.zeros(3)``, for scale), ``rk4`` (``Vessel3.rk4_step``), ``dploop_state``
 (supply PID + pinv, state feedback), ``dploop_ekf`` (CyberShip 3 EKF + DTVSC + dynamic allocation),
 ``dploop_batch1000`` (1000 supply PID loops per call, state feedback), ``simulate1`` (a one-step
-``simulate``, the per-call fixed cost).
+``simulate``, the per-call fixed cost). ``hook_steps`` / ``pid_steps``: one ``simulate`` of N + 1
+steps (dt = control_dt = 0.02 s) with a trivial Python controller / the built-in PID, so the
+difference of two N gives the per-step cost, and that of the two cases the hook's cost per call.
 """
 
 from __future__ import annotations
 
 import sys
+from typing import Any
 
 import numpy as np
 
 from marine.dp import DpLoop, DpLoopBatch, Pid
 from marine.sim import simulate
 from marine.vessels import supply, thrusters_for
+
+
+def _trivial(meas: dict[str, Any]) -> tuple[Any, Any]:
+    return meas["thrust"], meas["alpha"]
 
 
 def main(case: str, n: int) -> None:
@@ -49,6 +56,11 @@ def main(case: str, n: int) -> None:
     elif case == "simulate1":
         pid = Pid.from_bandwidth(v, 0.05, 0.9)
         f = lambda: simulate(v, th, pid, dt=0.1, control_dt=0.1, duration=0.1)  # noqa: E731
+    elif case in ("hook_steps", "pid_steps"):
+        ctrl = _trivial if case == "hook_steps" else Pid.from_bandwidth(v, 0.05, 0.9)
+        simulate(v, th, ctrl, dt=0.02, control_dt=0.02, duration=0.02)  # warm-up
+        simulate(v, th, ctrl, dt=0.02, control_dt=0.02, duration=0.02 * (n + 1))
+        return
     else:
         raise SystemExit(f"unknown case {case!r}")
     f()

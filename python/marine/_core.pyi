@@ -459,7 +459,7 @@ def simulate(
     channels: list[str] | None = None,
     tau_ext: _F64 | None = None,
     tau_ext_t: _F64 | None = None,
-) -> tuple[list[str], _F64]: ...
+) -> tuple[tuple[str, ...], _F64]: ...
 
 @final
 class DpJob:

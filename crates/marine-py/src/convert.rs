@@ -149,7 +149,10 @@ pub fn trajectory_to_py2<'py>(
     cols: usize,
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    finite_result(data.iter().copied().filter(|x| !x.is_nan()))?;
+    // branch-free pass first (vectorises), the indexed search only to name the first bad entry
+    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & !x.is_infinite())) {
+        finite_result(data.iter().copied().filter(|x| !x.is_nan()))?;
+    }
     Array2::from_shape_vec((rows, cols), data)
         .map(|a| a.into_pyarray(py))
         .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))

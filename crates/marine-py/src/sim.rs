@@ -17,8 +17,9 @@ use marine_core::vessel::catalogue::SUPPLY_WIND_HULL;
 use marine_core::wind::{Blendermann, ShipType, WindModel, flow_direction_from_met};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::buffer::PyBuffer;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::control::Pid;
 use crate::convert::{PerDof, svec, trajectory_to_py2, vec_finite};
@@ -238,17 +239,29 @@ impl PySensorSpec {
 }
 
 /// Adapter: a Python callable `f(meas: dict) -> (thrust, alpha)` called once per control sample
-/// (re-acquires the GIL). The dict and its arrays are built once per run and refreshed in place
+/// (the run holds the GIL). The dict and its arrays are built once per run and refreshed in place
 /// before every call: all float arrays are views of one float64 buffer, the two flag arrays views
-/// of one bool buffer (two borrows and two scalar objects per call, no new arrays). The views are
-/// only valid during the call: the next call overwrites them (copy what you keep).
+/// of one bool buffer, both written through buffer exports held for the run (no array borrow, two
+/// scalar objects per call, no new arrays; the returned arrays are read element by element). The views are only valid during
+/// the call: the next call overwrites them (copy what you keep).
 struct PyCallableController {
     func: Py<PyAny>,
     n: usize,
     err: Arc<Mutex<Option<PyErr>>>,
     names: Vec<String>,
-    /// `(dict, float buffer, bool buffer)`, made at the first call.
-    views: Option<(Py<PyDict>, Py<PyArray1<f64>>, Py<PyArray1<bool>>)>,
+    /// The dict and the buffer exports of its float and bool arrays, made at the first call.
+    views: Option<Views>,
+}
+
+/// The controller dict, the buffer-protocol exports of the float64 and bool arrays its entries
+/// view (held for the run: each call writes through them, no borrow of the arrays), and the
+/// staging row of the floats.
+struct Views {
+    dict: Py<PyDict>,
+    floats: PyBuffer<f64>,
+    /// Bytes (0 / 1) under the numpy bool view the flag entries slice.
+    flags: PyBuffer<u8>,
+    row: Vec<f64>,
 }
 
 /// Float-buffer layout of the controller dict: name, offset, length (`n` = thrusters).
@@ -265,16 +278,23 @@ fn view_layout(n: usize) -> [(&'static str, usize, usize); 7] {
 }
 
 impl PyCallableController {
-    fn make_views(&self, py: Python<'_>) -> PyResult<(Py<PyDict>, Py<PyArray1<f64>>, Py<PyArray1<bool>>)> {
+    fn make_views(&self, py: Python<'_>) -> PyResult<Views> {
         let fbuf = PyArray1::<f64>::zeros(py, 15 + 2 * self.n, false);
-        let bbuf = PyArray1::<bool>::zeros(py, 6, false);
+        // the flags: a bool view of a uint8 buffer (the buffer protocol has no bool element type)
+        let bbuf = PyArray1::<u8>::zeros(py, 6, false);
+        let bview = bbuf.call_method1("view", (numpy::dtype::<bool>(py),))?;
         let d = PyDict::new(py);
         for (name, off, len) in view_layout(self.n) {
             d.set_item(name, fbuf.get_item(pyo3::types::PySlice::new(py, off as isize, (off + len) as isize, 1))?)?;
         }
-        d.set_item("eta_new", bbuf.get_item(pyo3::types::PySlice::new(py, 0, 3, 1))?)?;
-        d.set_item("nu_new", bbuf.get_item(pyo3::types::PySlice::new(py, 3, 6, 1))?)?;
-        Ok((d.unbind(), fbuf.unbind(), bbuf.unbind()))
+        d.set_item("eta_new", bview.get_item(pyo3::types::PySlice::new(py, 0, 3, 1))?)?;
+        d.set_item("nu_new", bview.get_item(pyo3::types::PySlice::new(py, 3, 6, 1))?)?;
+        Ok(Views {
+            dict: d.unbind(),
+            floats: PyBuffer::get(fbuf.as_any())?,
+            flags: PyBuffer::get(bbuf.as_any())?,
+            row: vec![0.0; 15 + 2 * self.n],
+        })
     }
 
     fn call(&mut self, k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> PyResult<()> {
@@ -282,28 +302,19 @@ impl PyCallableController {
             if self.views.is_none() {
                 self.views = Some(self.make_views(py)?);
             }
-            let Some((d, fbuf, bbuf)) = self.views.as_ref() else { unreachable!("views were just made") };
+            let Some(v) = self.views.as_mut() else { unreachable!("views were just made") };
             let n = self.n;
-            {
-                let f = fbuf.bind(py);
-                let mut w =
-                    f.try_readwrite().map_err(|e| config_err("controller meas", e, "arrays not held borrowed"))?;
-                let buf = w.as_slice_mut().map_err(|e| config_err("controller meas", e, "a contiguous buffer"))?;
-                for (src, off) in
-                    [(&meas.eta_m, 0), (&meas.nu_m, 3), (&meas.eta, 6), (&meas.nu, 9), (&meas.eta_ref, 12)]
-                {
-                    buf[off..off + 3].copy_from_slice(src.as_slice());
-                }
-                buf[15..15 + n].copy_from_slice(&meas.thrust);
-                buf[15 + n..15 + 2 * n].copy_from_slice(&meas.alpha);
-                let b = bbuf.bind(py);
-                let mut wb =
-                    b.try_readwrite().map_err(|e| config_err("controller meas", e, "arrays not held borrowed"))?;
-                let fl = wb.as_slice_mut().map_err(|e| config_err("controller meas", e, "a contiguous buffer"))?;
-                fl[..3].copy_from_slice(&meas.eta_new);
-                fl[3..].copy_from_slice(&meas.nu_new);
+            let buf = &mut v.row;
+            for (src, off) in [(&meas.eta_m, 0), (&meas.nu_m, 3), (&meas.eta, 6), (&meas.nu, 9), (&meas.eta_ref, 12)] {
+                buf[off..off + 3].copy_from_slice(src.as_slice());
             }
-            let d = d.bind(py);
+            buf[15..15 + n].copy_from_slice(&meas.thrust);
+            buf[15 + n..15 + 2 * n].copy_from_slice(&meas.alpha);
+            v.floats.copy_from_slice(py, buf)?;
+            let (e, u) = (meas.eta_new, meas.nu_new);
+            let fl = [e[0], e[1], e[2], u[0], u[1], u[2]].map(u8::from);
+            v.flags.copy_from_slice(py, &fl)?;
+            let d = v.dict.bind(py);
             d.set_item("k", k)?;
             d.set_item("t", t)?;
             let out = self.func.bind(py).call1((d,))?;
@@ -333,14 +344,16 @@ impl PyCallableController {
 /// returns the length found (`out` untouched on a mismatch).
 fn read_floats(ob: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<usize> {
     if let Ok(a) = ob.cast::<PyArray1<f64>>() {
-        let r = a.try_readonly().map_err(|e| config_err("controller return value", e, "a readable array"))?;
-        let v = r.as_array();
-        if v.len() == out.len() {
-            for (o, x) in out.iter_mut().zip(v.iter()) {
-                *o = *x;
+        // element reads: no entry in the borrow registry (an array borrow costs more than the copy)
+        let len = a.len();
+        if len == out.len() {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = a
+                    .get_owned([i])
+                    .ok_or_else(|| config_err("controller return value", "an unreadable entry", "a readable array"))?;
             }
         }
-        return Ok(v.len());
+        return Ok(len);
     }
     let v: Vec<f64> = ob.extract()?;
     if v.len() == out.len() {
@@ -458,7 +471,7 @@ fn simulate<'py>(
     #[pyo3(from_py_with = crate::convert::arg::channels)] channels: Option<Vec<String>>,
     #[pyo3(from_py_with = crate::convert::arg::tau_ext)] tau_ext: Option<PyReadonlyArray2<'py, f64>>,
     #[pyo3(from_py_with = crate::convert::arg::tau_ext_t)] tau_ext_t: Option<PyReadonlyArray1<'py, f64>>,
-) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyArray2<f64>>)> {
     let (setpoints, config, sensors) =
         run_parts(setpoints.as_ref(), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
     let spec = match environment {
@@ -491,9 +504,11 @@ fn simulate<'py>(
     };
     let bank = thrusters.inner.clone();
     let err_slot = Arc::new(Mutex::new(None));
+    let mut py_ctrl = false;
     let ctrl: Box<dyn Controller> = if let Some(spec) = system_of(controller, control_dt, bank.len())? {
         Box::new(DpSystem::build(&spec, &vessel.inner, bank.specs()).py()?)
     } else if controller.is_callable() {
+        py_ctrl = true;
         Box::new(PyCallableController {
             func: controller.clone().unbind(),
             n: bank.len(),
@@ -509,18 +524,56 @@ fn simulate<'py>(
         ));
     };
     let sim = Simulation::new(vessel.inner.clone(), bank, sensors, env, ctrl, setpoints, config);
-    let result = py.detach(move || sim.run_columns(channels.as_deref()));
-    let rec = match result {
-        Ok(t) => t,
-        Err(e) => {
-            if let Some(pe) = err_slot.lock().ok().and_then(|mut s| s.take()) {
-                return Err(pe);
-            }
-            return Err(crate::errors::to_py_err(e));
-        }
+    let fail = |e: MarineError| match err_slot.lock().ok().and_then(|mut s| s.take()) {
+        Some(pe) => pe,
+        None => crate::errors::to_py_err(e),
     };
-    let cols = rec.names.len();
-    Ok((rec.names, trajectory_to_py2(py, cols, rec.rows, rec.data)?))
+    // a Python controller runs with the GIL held throughout (it takes it at every control sample:
+    // releasing it in between cost more than the rest of the hook); otherwise the run releases it
+    if let Some(channels) = channels {
+        let rec = if py_ctrl {
+            sim.run_columns(Some(&channels))
+        } else {
+            py.detach(move || sim.run_columns(Some(&channels)))
+        }
+        .map_err(fail)?;
+        let cols = rec.names.len();
+        return Ok((PyTuple::new(py, rec.names)?, trajectory_to_py2(py, cols, rec.rows, rec.data)?));
+    }
+    let names = channel_names_tuple(py, &sim)?;
+    let (data, rows) =
+        if py_ctrl { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
+    let cols = names.len();
+    Ok((names, trajectory_to_py2(py, cols, rows, data)?))
+}
+
+/// The channel names of the last `simulate` call with all channels, as Rust strings and as the
+/// Python tuple handed out (immutable, so shared between results).
+static CHANNEL_NAMES: Mutex<Option<(Vec<String>, Py<PyTuple>)>> = Mutex::new(None);
+
+/// `sim`'s channel names as a tuple of str: the tuple of the previous call when the names are the
+/// same (compared without allocating; a repeated run of one configuration builds no strings),
+/// else a new one (then kept for the next call).
+fn channel_names_tuple<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyTuple>> {
+    let mut cache =
+        CHANNEL_NAMES.lock().map_err(|_| config_err("simulate", "a poisoned lock", "an unpoisoned lock"))?;
+    if let Some((names, tuple)) = cache.as_ref() {
+        let (mut i, mut same) = (0, names.len() == sim.n_channels());
+        sim.visit_channel_names(|prefix, name| {
+            same = same
+                && names.get(i).is_some_and(|n| {
+                    n.len() == prefix.len() + name.len() && n.starts_with(prefix) && n.ends_with(name)
+                });
+            i += 1;
+        });
+        if same {
+            return Ok(tuple.bind(py).clone());
+        }
+    }
+    let names = sim.channel_names();
+    let tuple = PyTuple::new(py, &names)?;
+    *cache = Some((names, tuple.clone().unbind()));
+    Ok(tuple)
 }
 
 /// One run of a DP batch with the built-in PID (a `Pid`) or any DP system (a `DpLoop`, its

@@ -249,6 +249,10 @@ impl PyVesselBatch {
             None => None,
         };
         for (name, vals, w) in [("x", &*xs, 6), ("tau", ts, 3)].into_iter().chain(vs.map(|v| ("v_c_n", v, 2))) {
+            // branch-free pass (vectorises), the indexed search only to name the first bad entry
+            if vals.chunks(64).all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite())) {
+                continue;
+            }
             if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
                 return Err(config_err(&format!("{name}[{}, {}]", k / w, k % w), vals[k], "a finite number"));
             }

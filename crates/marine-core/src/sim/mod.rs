@@ -408,13 +408,21 @@ impl Simulation {
     /// channel's name is `prefix` followed by `name`), without allocating: a caller holding the
     /// names of an earlier run can check that they still apply.
     pub fn visit_channel_names(&self, mut f: impl FnMut(&str, &str)) {
-        BASE_CHANNELS.iter().for_each(|n| f("", n));
+        for n in BASE_CHANNELS {
+            f("", n);
+        }
         let specs = self.thrusters.specs();
         for prefix in ["f_", "f_cmd_", "alpha_"] {
-            specs.iter().for_each(|s| f(prefix, &s.name));
+            for s in specs {
+                f(prefix, &s.name);
+            }
         }
-        self.environment.log_names().iter().for_each(|n| f("env_", n));
-        self.controller.log_names().iter().for_each(|n| f("ctrl_", n));
+        for n in self.environment.log_names() {
+            f("env_", n);
+        }
+        for n in self.controller.log_names() {
+            f("ctrl_", n);
+        }
     }
 
     /// Number of channels of [`Simulation::channel_names`].
