@@ -275,59 +275,100 @@ impl Recording {
     }
 }
 
+/// Rows staged per channel before they are copied to the channel-major buffer (see [`Sink::Cols`]).
+const STAGE_ROWS: usize = 64;
+
 /// Where the engine writes a recorded row.
 enum Sink {
     /// Row-major, all channels ([`Trajectory`]).
     Rows(Vec<f64>),
     /// Channel-major, `cols` channels of `rows` rows in the reserved (not yet initialised)
     /// capacity of `data`: channel `jj` is the full row's entry `sel[jj]` (`None`: `jj` itself).
-    /// `r` rows are written; `data.len()` stays 0 until all are ([`Sink::into_columns`]).
-    Cols { data: Vec<f64>, sel: Option<Vec<usize>>, cols: usize, rows: usize, r: usize },
+    /// Rows are first staged in `stage` (`cols x block`, channel-major, `staged` rows) and
+    /// copied out in runs of `block` contiguous values per channel: writing each row straight
+    /// into the `cols` channels is one store per channel into `cols` streams far apart, which the
+    /// memory system handles badly (the 600 s case with 46 channels spent ~9 ms of 25 there). `r`
+    /// rows are in `data`; `data.len()` stays 0 until all are ([`Sink::into_columns`]).
+    Cols {
+        data: Vec<f64>,
+        sel: Option<Vec<usize>>,
+        cols: usize,
+        rows: usize,
+        r: usize,
+        stage: Vec<f64>,
+        /// Rows per stage: `STAGE_ROWS`, or `rows` if fewer (a short run zeroes no large stage).
+        block: usize,
+        staged: usize,
+    },
 }
 
 impl Sink {
+    /// A channel-major sink of `cols` channels and `rows` rows into the reserved `data`.
+    fn cols(data: Vec<f64>, sel: Option<Vec<usize>>, cols: usize, rows: usize) -> Self {
+        let block = STAGE_ROWS.min(rows).max(1);
+        Self::Cols { data, sel, cols, rows, r: 0, stage: vec![0.0; cols * block], block, staged: 0 }
+    }
+
     #[inline]
     fn push(&mut self, row: &[f64]) {
         match self {
             Self::Rows(d) => d.extend_from_slice(row),
-            Self::Cols { data, sel, cols, rows, r } => {
-                let (rows, i) = (*rows, *r);
-                if i >= rows {
-                    return; // unreachable: the engine pushes exactly `rows` rows
+            Self::Cols { sel, cols, rows, r, stage, block, staged, .. } => {
+                let (b, block) = (*staged, *block);
+                if *r + b >= *rows || b >= block {
+                    return; // unreachable: the engine pushes exactly `rows` rows and flushes full stages
                 }
-                // every cell (jj, i), jj < cols, written once: no zeroing of the buffer beforehand
-                let spare = data.spare_capacity_mut();
                 match sel {
                     None => {
-                        for jj in 0..*cols {
-                            spare[jj * rows + i].write(row[jj]);
+                        for (jj, &v) in row[..*cols].iter().enumerate() {
+                            stage[jj * block + b] = v;
                         }
                     }
                     Some(sel) => {
-                        for (jj, &j) in sel.iter().enumerate().take(*cols) {
-                            spare[jj * rows + i].write(row[j]);
+                        for (jj, &j) in sel.iter().enumerate() {
+                            stage[jj * block + b] = row[j];
                         }
                     }
                 }
-                *r = i + 1;
+                *staged = b + 1;
+                if *staged == block {
+                    self.flush();
+                }
             }
         }
     }
 
+    /// Copies the staged rows to the end of each channel's written rows.
+    fn flush(&mut self) {
+        if let Self::Cols { data, cols, rows, r, stage, block, staged, .. } = self {
+            let (rows, r0, nb, block) = (*rows, *r, *staged, *block);
+            // every cell (jj, r0 + i), jj < cols, i < nb, written once: no zeroing of the buffer beforehand
+            let spare = data.spare_capacity_mut();
+            for jj in 0..*cols {
+                let dst = &mut spare[jj * rows + r0..jj * rows + r0 + nb];
+                for (d, &v) in dst.iter_mut().zip(&stage[jj * block..jj * block + nb]) {
+                    d.write(v);
+                }
+            }
+            *r = r0 + nb;
+            *staged = 0;
+        }
+    }
+
     /// The channel-major buffer once every row is written (`None` otherwise).
-    fn into_columns(self) -> Option<(Vec<f64>, usize)> {
+    fn into_columns(mut self) -> Option<(Vec<f64>, usize)> {
+        self.flush();
         match self {
-            Self::Cols { mut data, sel, cols, rows, r } => {
+            Self::Cols { mut data, cols, rows, r, .. } => {
                 let n = cols.checked_mul(rows)?;
-                let complete = r == rows && sel.as_ref().is_none_or(|s| s.len() == cols) && data.capacity() >= n;
-                if !complete {
+                if r != rows || data.capacity() < n {
                     return None;
                 }
-                // SAFETY: `push` wrote cell `jj * rows + i` for every `jj < cols` (by index, checked
-                // against the capacity; a short `row` or `sel` panics before `r` advances) and every
-                // row `i < rows` (`r` counts the completed rows, one at a time), so the first
-                // `cols * rows <= capacity` elements are initialised; `f64` has no invalid bit patterns
-                // and no drop.
+                // SAFETY: `flush` wrote cells `jj * rows + i` for every `jj < cols` and every row
+                // `i < r` (by index, checked against the capacity; each flush covers all `cols`
+                // channels of the rows it adds to `r`), and `r == rows`, so the first
+                // `cols * rows <= capacity` elements are initialised; `f64` has no invalid bit
+                // patterns and no drop.
                 #[allow(unsafe_code)]
                 unsafe {
                     data.set_len(n);
@@ -524,7 +565,7 @@ impl Simulation {
         let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
         let cols = sel.as_ref().map_or_else(|| self.n_channels(), Vec::len);
         let data = crate::caps::reserve("run.duration", crate::caps::elements("run.duration", rows, cols)?)?;
-        let sink = self.run_into(Sink::Cols { data, sel, cols, rows, r: 0 })?;
+        let sink = self.run_into(Sink::cols(data, sel, cols, rows))?;
         sink.into_columns().ok_or_else(|| MarineError::numerical("sim.run", "the recording is incomplete (engine bug)"))
     }
 
