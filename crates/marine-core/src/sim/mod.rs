@@ -802,6 +802,26 @@ mod tests {
     }
 
     #[test]
+    fn staged_columns_equal_the_row_major_run_at_stage_boundaries() {
+        // rows below, at and just above one stage (and a one-row stage) against the row-major
+        // sink, which stages nothing
+        for (duration, rows) in [(0.1, 2), (6.3, 64), (6.4, 65), (12.8, 129)] {
+            let mut a = supply_sim(9);
+            a.config.duration = duration;
+            let full = a.run().unwrap();
+            let mut b = supply_sim(9);
+            b.config.duration = duration;
+            let (data, r) = b.run_all_columns().unwrap();
+            assert_eq!((full.rows, r), (rows, rows), "duration {duration}");
+            for (j, name) in full.names.iter().enumerate() {
+                let col: Vec<u64> = full.column(name).unwrap().iter().map(|v| v.to_bits()).collect();
+                let got: Vec<u64> = data[j * r..(j + 1) * r].iter().map(|v| v.to_bits()).collect();
+                assert_eq!(col, got, "{name}, {rows} rows");
+            }
+        }
+    }
+
+    #[test]
     fn constant_external_load_gives_the_linear_steady_state() {
         // zero thrust, calm, no current: M nu_dot + D nu = tau_ext, so nu -> D^-1 tau_ext (the supply
         // model is linear); the logged tau_env is tau_ext
