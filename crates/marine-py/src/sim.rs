@@ -242,8 +242,8 @@ impl PySensorSpec {
 /// (the run holds the GIL). The dict and its arrays are built once per run and refreshed in place
 /// before every call: all float arrays are views of one float64 buffer, the two flag arrays views
 /// of one bool buffer, both written through buffer exports held for the run (no array borrow, two
-/// scalar objects per call, no new arrays; the returned arrays are read element by element). The views are only valid during
-/// the call: the next call overwrites them (copy what you keep).
+/// scalar objects per call, no new arrays; the returned arrays are read element by element). The
+/// views are only valid during the call: the next call overwrites them (copy what you keep).
 struct PyCallableController {
     func: Py<PyAny>,
     n: usize,
