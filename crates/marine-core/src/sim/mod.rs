@@ -95,6 +95,13 @@ pub trait Environment: Send {
         let _ = (s, c);
         self.tau_env(t, eta, nu)
     }
+    /// [`Environment::tau_env`] with `s = sin(psi)`, `c = cos(psi)` of `psi = eta[2]` given, equal to
+    /// it bit for bit (the engine's recorded load shares the plant step's `sin_cos`); the default
+    /// ignores them.
+    fn tau_env_exact_sc(&self, t: f64, eta: &Vector3<f64>, nu: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+        let _ = (s, c);
+        self.tau_env(t, eta, nu)
+    }
     /// Current velocity in `n`, `[V_N, V_E]` (m/s); enters through `nu_r` (eq 2.29).
     fn current_n(&self, t: f64) -> Vector2<f64>;
     /// Wave-frequency motion `[N, E, psi]` (m, m, rad) added to the output (Fig 2.1, eq 4.9).
@@ -142,6 +149,16 @@ impl Setpoints {
     pub fn at(&self, t: f64) -> Vector3<f64> {
         let i = self.times.partition_point(|&s| s <= t);
         self.values[i.saturating_sub(1)]
+    }
+
+    /// [`Setpoints::at`] for non-decreasing `t` from call to call: `i` (start at 0) is the row
+    /// found by the previous call and only moves forward (same value as `at(t)`).
+    #[inline]
+    fn at_from(&self, i: &mut usize, t: f64) -> Vector3<f64> {
+        while *i + 1 < self.times.len() && self.times[*i + 1] <= t {
+            *i += 1;
+        }
+        self.values[*i]
     }
 }
 
@@ -258,25 +275,107 @@ impl Recording {
     }
 }
 
+/// Rows staged per channel before they are copied to the channel-major buffer (see [`Sink::Cols`]).
+const STAGE_ROWS: usize = 64;
+
 /// Where the engine writes a recorded row.
 enum Sink {
     /// Row-major, all channels ([`Trajectory`]).
     Rows(Vec<f64>),
-    /// Channel-major, selected channels `sel` (indices into the full row), `rows` rows reserved.
-    Cols { data: Vec<f64>, sel: Vec<usize>, rows: usize, r: usize },
+    /// Channel-major, `cols` channels of `rows` rows in the reserved (not yet initialised)
+    /// capacity of `data`: channel `jj` is the full row's entry `sel[jj]` (`None`: `jj` itself).
+    /// Rows are first staged in `stage` (`cols x block`, channel-major, `staged` rows) and
+    /// copied out in runs of `block` contiguous values per channel: writing each row straight
+    /// into the `cols` channels is one store per channel into `cols` streams far apart, which the
+    /// memory system handles badly (the 600 s case with 46 channels spent ~9 ms of 25 there). `r`
+    /// rows are in `data`; `data.len()` stays 0 until all are ([`Sink::into_columns`]).
+    Cols {
+        data: Vec<f64>,
+        sel: Option<Vec<usize>>,
+        cols: usize,
+        rows: usize,
+        r: usize,
+        stage: Vec<f64>,
+        /// Rows per stage: `STAGE_ROWS`, or `rows` if fewer (a short run zeroes no large stage).
+        block: usize,
+        staged: usize,
+    },
 }
 
 impl Sink {
+    /// A channel-major sink of `cols` channels and `rows` rows into the reserved `data`.
+    fn cols(data: Vec<f64>, sel: Option<Vec<usize>>, cols: usize, rows: usize) -> Self {
+        let block = STAGE_ROWS.min(rows).max(1);
+        Self::Cols { data, sel, cols, rows, r: 0, stage: vec![0.0; cols * block], block, staged: 0 }
+    }
+
     #[inline]
     fn push(&mut self, row: &[f64]) {
         match self {
             Self::Rows(d) => d.extend_from_slice(row),
-            Self::Cols { data, sel, rows, r } => {
-                for (jj, &j) in sel.iter().enumerate() {
-                    data[jj * *rows + *r] = row[j];
+            Self::Cols { sel, cols, rows, r, stage, block, staged, .. } => {
+                let (b, block) = (*staged, *block);
+                if *r + b >= *rows || b >= block {
+                    return; // unreachable: the engine pushes exactly `rows` rows and flushes full stages
                 }
-                *r += 1;
+                match sel {
+                    None => {
+                        for (jj, &v) in row[..*cols].iter().enumerate() {
+                            stage[jj * block + b] = v;
+                        }
+                    }
+                    Some(sel) => {
+                        for (jj, &j) in sel.iter().enumerate() {
+                            stage[jj * block + b] = row[j];
+                        }
+                    }
+                }
+                *staged = b + 1;
+                if *staged == block {
+                    self.flush();
+                }
             }
+        }
+    }
+
+    /// Copies the staged rows to the end of each channel's written rows.
+    fn flush(&mut self) {
+        if let Self::Cols { data, cols, rows, r, stage, block, staged, .. } = self {
+            let (rows, r0, nb, block) = (*rows, *r, *staged, *block);
+            // every cell (jj, r0 + i), jj < cols, i < nb, written once: no zeroing of the buffer beforehand
+            let spare = data.spare_capacity_mut();
+            for jj in 0..*cols {
+                let dst = &mut spare[jj * rows + r0..jj * rows + r0 + nb];
+                for (d, &v) in dst.iter_mut().zip(&stage[jj * block..jj * block + nb]) {
+                    d.write(v);
+                }
+            }
+            *r = r0 + nb;
+            *staged = 0;
+        }
+    }
+
+    /// The channel-major buffer once every row is written (`None` otherwise).
+    fn into_columns(mut self) -> Option<(Vec<f64>, usize)> {
+        self.flush();
+        match self {
+            Self::Cols { mut data, cols, rows, r, .. } => {
+                let n = cols.checked_mul(rows)?;
+                if r != rows || data.capacity() < n {
+                    return None;
+                }
+                // SAFETY: `flush` wrote cells `jj * rows + i` for every `jj < cols` and every row
+                // `i < r` (by index, checked against the capacity; each flush covers all `cols`
+                // channels of the rows it adds to `r`), and `r == rows`, so the first
+                // `cols * rows <= capacity` elements are initialised; `f64` has no invalid bit
+                // patterns and no drop.
+                #[allow(unsafe_code)]
+                unsafe {
+                    data.set_len(n);
+                }
+                Some((data, rows))
+            }
+            Self::Rows(_) => None,
         }
     }
 }
@@ -335,31 +434,60 @@ impl Simulation {
 
     /// Channel names of the output of [`Simulation::run`].
     pub fn channel_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.n_channels());
         // prefix + name by concatenation (no formatting machinery; this runs once per simulation)
-        let cat = |prefix: &str, name: &str| {
+        self.visit_channel_names(|prefix, name| {
             let mut s = String::with_capacity(prefix.len() + name.len());
             s.push_str(prefix);
             s.push_str(name);
-            s
-        };
-        let specs = self.thrusters.specs();
-        let (env, ctrl) = (self.environment.log_names(), self.controller.log_names());
-        let mut names = Vec::with_capacity(BASE_CHANNELS.len() + 3 * specs.len() + env.len() + ctrl.len());
-        names.extend(BASE_CHANNELS.iter().map(|s| (*s).to_owned()));
-        for prefix in ["f_", "f_cmd_", "alpha_"] {
-            names.extend(specs.iter().map(|s| cat(prefix, &s.name)));
-        }
-        names.extend(env.iter().map(|n| cat("env_", n)));
-        names.extend(ctrl.iter().map(|n| cat("ctrl_", n)));
+            names.push(s);
+        });
         names
+    }
+
+    /// Calls `f(prefix, name)` for every channel of [`Simulation::channel_names`], in order (the
+    /// channel's name is `prefix` followed by `name`), without allocating: a caller holding the
+    /// names of an earlier run can check that they still apply.
+    pub fn visit_channel_names(&self, mut f: impl FnMut(&str, &str)) {
+        for n in BASE_CHANNELS {
+            f("", n);
+        }
+        let specs = self.thrusters.specs();
+        for prefix in ["f_", "f_cmd_", "alpha_"] {
+            for s in specs {
+                f(prefix, &s.name);
+            }
+        }
+        for n in self.environment.log_names() {
+            f("env_", n);
+        }
+        for n in self.controller.log_names() {
+            f("ctrl_", n);
+        }
+    }
+
+    /// Number of channels of [`Simulation::channel_names`].
+    pub fn n_channels(&self) -> usize {
+        BASE_CHANNELS.len()
+            + 3 * self.thrusters.len()
+            + self.environment.log_names().len()
+            + self.controller.log_names().len()
     }
 
     /// One classical RK4 step of the plant (eqs 4.1-4.2) with the environment's loads at each stage
     /// (same stages and weights as [`crate::integrate::rk4_step`]). `sin`/`cos` of the stage headings
     /// are shared by the kinematics and [`Environment::tau_env_sc`] and obtained from those of the
-    /// step's first stage by the angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
+    /// step's first stage (`(s1, c1) = x[2].sin_cos()`, given: the recorded load shares them) by the
+    /// angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
     #[inline]
-    fn plant_rk4(&self, x: &Vector6<f64>, tau_thr: &Vector3<f64>, t: f64, dt: f64) -> Vector6<f64> {
+    fn plant_rk4(
+        &self,
+        x: &Vector6<f64>,
+        (s1, c1): (f64, f64),
+        tau_thr: &Vector3<f64>,
+        t: f64,
+        dt: f64,
+    ) -> Vector6<f64> {
         let env = &self.environment;
         let vessel = &self.vessel;
         let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
@@ -368,7 +496,6 @@ impl Simulation {
             let tau = tau_thr + env.tau_env_sc(ts, &e, &n, s, c);
             vessel.state_dot_sc(xs, s, c, &tau, &env.current_n(ts))
         };
-        let (s1, c1) = x[2].sin_cos();
         let k1 = f(t, x, s1, c1);
         let x2 = x + k1 * (0.5 * dt);
         let (s2, c2) = rotate_sin_cos(s1, c1, x[2], x2[2]);
@@ -401,37 +528,45 @@ impl Simulation {
     /// the order given; `None` = all), columnar, in one allocation of `channels x rows`. The
     /// values are those of [`Simulation::run`] (same arithmetic; only the layout differs).
     pub fn run_columns(self, channels: Option<&[String]>) -> Result<Recording> {
-        let (n_steps, _) = self.config.grid()?;
         let all = self.channel_names();
-        let sel: Vec<usize> = match channels {
-            None => (0..all.len()).collect(),
-            Some(want) => {
-                if want.is_empty() {
-                    return Err(MarineError::config("channels", "an empty list", "at least one channel name"));
-                }
-                let mut sel = Vec::with_capacity(want.len());
-                for (i, w) in want.iter().enumerate() {
-                    let j = all.iter().position(|n| n == w).ok_or_else(|| {
-                        MarineError::config(format!("channels[{i}]"), format!("{w:?}"), format!("one of {all:?}"))
-                    })?;
-                    if sel.contains(&j) {
-                        return Err(MarineError::config(format!("channels[{i}]"), format!("{w:?}"), "no repeats"));
-                    }
-                    sel.push(j);
-                }
-                sel
-            }
+        let Some(want) = channels else {
+            let (data, rows) = self.run_all_columns()?;
+            return Ok(Recording { names: all, data, rows });
         };
-        let names: Vec<String> = sel.iter().map(|&j| all[j].clone()).collect();
-        let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
-        let data = crate::caps::zeros("run.duration", crate::caps::elements("run.duration", rows, sel.len())?)?;
-        match self.run_into(Sink::Cols { data, sel, rows, r: 0 })? {
-            Sink::Cols { data, rows, r, .. } => {
-                debug_assert_eq!(r, rows);
-                Ok(Recording { names, data, rows })
-            }
-            Sink::Rows(_) => unreachable!("run_into returns the sink it was given"),
+        if want.is_empty() {
+            return Err(MarineError::config("channels", "an empty list", "at least one channel name"));
         }
+        let mut sel = Vec::with_capacity(want.len());
+        for (i, w) in want.iter().enumerate() {
+            let j = all.iter().position(|n| n == w).ok_or_else(|| {
+                MarineError::config(format!("channels[{i}]"), format!("{w:?}"), format!("one of {all:?}"))
+            })?;
+            if sel.contains(&j) {
+                return Err(MarineError::config(format!("channels[{i}]"), format!("{w:?}"), "no repeats"));
+            }
+            sel.push(j);
+        }
+        let names: Vec<String> = sel.iter().map(|&j| all[j].clone()).collect();
+        // all channels in order: no index table per recorded value
+        let sel = if sel.len() == all.len() && sel.iter().enumerate().all(|(i, &j)| i == j) { None } else { Some(sel) };
+        let (data, rows) = self.run_cols(sel)?;
+        Ok(Recording { names, data, rows })
+    }
+
+    /// [`Simulation::run_columns`] of every channel, without the names (the caller knows them,
+    /// e.g. through [`Simulation::visit_channel_names`] before the run): `(data, rows)`, channel `j`
+    /// of [`Simulation::channel_names`] in `data[j * rows..(j + 1) * rows]`.
+    pub fn run_all_columns(self) -> Result<(Vec<f64>, usize)> {
+        self.run_cols(None)
+    }
+
+    fn run_cols(self, sel: Option<Vec<usize>>) -> Result<(Vec<f64>, usize)> {
+        let (n_steps, _) = self.config.grid()?;
+        let rows = (n_steps / self.config.decimate as u64 + 1) as usize;
+        let cols = sel.as_ref().map_or_else(|| self.n_channels(), Vec::len);
+        let data = crate::caps::reserve("run.duration", crate::caps::elements("run.duration", rows, cols)?)?;
+        let sink = self.run_into(Sink::cols(data, sel, cols, rows))?;
+        sink.into_columns().ok_or_else(|| MarineError::numerical("sim.run", "the recording is incomplete (engine bug)"))
     }
 
     /// The engine loop, writing each recorded row into `sink`.
@@ -466,30 +601,44 @@ impl Simulation {
             alpha: self.thrusters.alpha().to_vec(),
         };
         let mut k_ctrl = 0_u64;
+        let mut i_ref = 0_usize; // set-point row active at t (t only grows: a cursor, no search)
+        // steps until the next sensor sample / control sample / recorded row (k mod period == 0,
+        // by countdown instead of a 64-bit division per test and step)
+        let vel_period = velocity.as_ref().map_or(1, Sensor::period_steps);
+        let (mut to_gnss, mut to_compass, mut to_vel, mut to_ctrl, mut to_rec) = (0_u64, 0_u64, 0_u64, 0_u64, 0_u64);
+        let decimate = cfg.decimate as u64;
         for k in 0..=n_steps {
             let t = k as f64 * dt;
+            // sin/cos of the heading at t_k: the recorded environment load and the RK4 step's first stage
+            let sc = x[2].sin_cos();
             let eta = Vector3::new(x[0], x[1], x[2]);
             let nu = Vector3::new(x[3], x[4], x[5]);
             let wf = self.environment.motion_wf(t);
             let y = eta + wf;
-            if gnss.sample(k, t, &[y[0], y[1]]) {
+            let due = |left: &mut u64, period: u64| {
+                let now = *left == 0;
+                *left = if now { period - 1 } else { *left - 1 };
+                now
+            };
+            if due(&mut to_gnss, gnss.period_steps()) && gnss.sample(k, t, &[y[0], y[1]]) {
                 meas.eta_m[0] = gnss.last()[0];
                 meas.eta_m[1] = gnss.last()[1];
                 meas.eta_new[0] = true;
                 meas.eta_new[1] = true;
             }
-            if compass.sample(k, t, &[y[2]]) {
+            if due(&mut to_compass, compass.period_steps()) && compass.sample(k, t, &[y[2]]) {
                 meas.eta_m[2] = compass.last()[0];
                 meas.eta_new[2] = true;
             }
             if let Some(vs) = velocity.as_mut()
+                && due(&mut to_vel, vel_period)
                 && vs.sample(k, t, nu.as_slice())
             {
                 meas.nu_m = Vector3::from_column_slice(vs.last());
                 meas.nu_new = [true; 3];
             }
-            let eta_ref = self.setpoints.at(t);
-            if k < n_steps && k.is_multiple_of(ratio) {
+            let eta_ref = self.setpoints.at_from(&mut i_ref, t);
+            if due(&mut to_ctrl, ratio) && k < n_steps {
                 meas.t = t;
                 meas.eta = eta;
                 meas.nu = nu;
@@ -502,33 +651,16 @@ impl Simulation {
                 meas.nu_new = [false; 3];
             }
             let tau_thr = self.thrusters.tau();
-            if k.is_multiple_of(cfg.decimate as u64) {
-                let tau_env = self.environment.tau_env(t, &eta, &nu);
-                let head = [
-                    t,
-                    x[0],
-                    x[1],
-                    x[2],
-                    x[3],
-                    x[4],
-                    x[5],
-                    meas.eta_m[0],
-                    meas.eta_m[1],
-                    meas.eta_m[2],
-                    eta_ref[0],
-                    eta_ref[1],
-                    eta_ref[2],
-                    wf[0],
-                    wf[1],
-                    wf[2],
-                    tau_thr[0],
-                    tau_thr[1],
-                    tau_thr[2],
-                    tau_env[0],
-                    tau_env[1],
-                    tau_env[2],
-                ];
-                row[..22].copy_from_slice(&head);
+            if due(&mut to_rec, decimate) {
+                let tau_env = self.environment.tau_env_exact_sc(t, &eta, &nu, sc.0, sc.1);
+                let head = &mut row[..22];
+                head[0] = t;
+                head[1..7].copy_from_slice(x.as_slice());
+                head[7..10].copy_from_slice(meas.eta_m.as_slice());
+                head[10..13].copy_from_slice(eta_ref.as_slice());
+                head[13..16].copy_from_slice(wf.as_slice());
+                head[16..19].copy_from_slice(tau_thr.as_slice());
+                head[19..22].copy_from_slice(tau_env.as_slice());
                 let mut c = 22;
                 row[c..c + nt].copy_from_slice(self.thrusters.thrust_delivered());
                 c += nt;
@@ -545,7 +677,7 @@ impl Simulation {
                 break;
             }
             self.environment.advance(t, dt)?;
-            x = self.plant_rk4(&x, &tau_thr, t, dt);
+            x = self.plant_rk4(&x, sc, &tau_thr, t, dt);
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(MarineError::numerical(
                     "sim.run",
@@ -629,7 +761,7 @@ mod tests {
         for k in 0..200 {
             let r = if k % 2 == 0 { 0.004 } else { 0.9 };
             let x = Vector6::new(3.0, -2.0, -3.0 + 0.031 * f64::from(k), 0.4, -0.3, r * (f64::from(k % 5) - 2.0));
-            let fast = sim.plant_rk4(&x, &tau_thr, 1.0, 0.05);
+            let fast = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05);
             let env = &sim.environment;
             let mut f = |ts: f64, xs: &Vector6<f64>| {
                 let e = Vector3::new(xs[0], xs[1], xs[2]);
@@ -667,6 +799,26 @@ mod tests {
         assert!(e.starts_with("channels[0]") && e.contains("nope"), "{e}");
         let e = supply_sim(8).run_columns(Some(&["t".to_owned(), "t".to_owned()])).err().unwrap().to_string();
         assert!(e.starts_with("channels[1]"), "{e}");
+    }
+
+    #[test]
+    fn staged_columns_equal_the_row_major_run_at_stage_boundaries() {
+        // rows below, at and just above one stage (and a one-row stage) against the row-major
+        // sink, which stages nothing
+        for (duration, rows) in [(0.1, 2), (6.3, 64), (6.4, 65), (12.8, 129)] {
+            let mut a = supply_sim(9);
+            a.config.duration = duration;
+            let full = a.run().unwrap();
+            let mut b = supply_sim(9);
+            b.config.duration = duration;
+            let (data, r) = b.run_all_columns().unwrap();
+            assert_eq!((full.rows, r), (rows, rows), "duration {duration}");
+            for (j, name) in full.names.iter().enumerate() {
+                let col: Vec<u64> = full.column(name).unwrap().iter().map(|v| v.to_bits()).collect();
+                let got: Vec<u64> = data[j * r..(j + 1) * r].iter().map(|v| v.to_bits()).collect();
+                assert_eq!(col, got, "{name}, {rows} rows");
+            }
+        }
     }
 
     #[test]
