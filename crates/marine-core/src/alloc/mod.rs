@@ -868,15 +868,7 @@ mod tests {
     fn dynamic_lower_limit_active_set() {
         // demand opposite to the (LP) angles: the plain DLS thrusts go negative; with f_min = 0
         // every thrust is >= 0 and the free thrusters are the DLS solution on the reduced matrix
-        let cfg = DynamicConfig {
-            lp_time_constant: Vector3::repeat(10.0),
-            hp_omega_n: Vector3::repeat(0.63),
-            hp_zeta: Vector3::repeat(1.0),
-            hp_gain: None,
-            dls_lambda: 0.1,
-            jacobian_lambda: 0.1,
-            h: 0.1,
-        };
+        let cfg = DynamicConfig::chapter5(0.1);
         let f_max = [21.9, 21.9, 10.0];
         let mut plain = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();
         let mut lim = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();

@@ -266,6 +266,23 @@ pub struct DynamicSpec {
     pub thrust_min: bool,
 }
 
+impl DynamicSpec {
+    /// The thesis Ch. 5 settings of [`DynamicConfig::chapter5`] (one home of those numbers), with
+    /// or without the thrusters' lower limits.
+    pub fn chapter5(thrust_min: bool) -> Self {
+        let c = DynamicConfig::chapter5(1.0);
+        Self {
+            lp_time_constant: c.lp_time_constant,
+            hp_omega_n: c.hp_omega_n,
+            hp_zeta: c.hp_zeta,
+            hp_gain: c.hp_gain,
+            dls_lambda: c.dls_lambda,
+            jacobian_lambda: c.jacobian_lambda,
+            thrust_min,
+        }
+    }
+}
+
 impl DpSystemSpec {
     /// The built-in station keeping (scenario kind `dp`, sweeps, time-domain capability): the
     /// body-frame PID ([`PidForm::Body`], anti-windup bound `integral_limit`) on the set-point

@@ -357,15 +357,7 @@ pub fn allocation_spec(allocation: &str) -> Result<AllocSpec> {
 pub fn allocation_spec_with(allocation: &str, thrust_min: bool) -> Result<AllocSpec> {
     match allocation {
         "pinv" => Ok(AllocSpec::Pinv),
-        "dynamic" => Ok(AllocSpec::Dynamic(DynamicSpec {
-            lp_time_constant: Vector3::repeat(10.0),
-            hp_omega_n: Vector3::repeat(0.63),
-            hp_zeta: Vector3::repeat(1.0),
-            hp_gain: None,
-            dls_lambda: 0.1,
-            jacobian_lambda: 0.1,
-            thrust_min,
-        })),
+        "dynamic" => Ok(AllocSpec::Dynamic(DynamicSpec::chapter5(thrust_min))),
         "qp" => Ok(AllocSpec::Qp { rate_max: vec![1.0], w_change: 0.1, solver: QpSolver::ActiveSet }),
         "static" => Ok(AllocSpec::Static { lp_time_constant: None }),
         "fixed_qp" => Ok(AllocSpec::FixedQp { w_change: 0.0, solver: QpSolver::ActiveSet }),
