@@ -111,8 +111,13 @@ def test_a_bundled_database_by_name_resolves_from_any_scenario_folder(tmp_path: 
     scenario = tmp_path / "s.toml"
     got = resolve_file_keys({"vessel": {"hydro": "box_barge"}}, scenario)["vessel"]["hydro"]
     assert got == "box_barge"
-    assert np.array_equal(np.asarray(load_hydro(got).omega), np.asarray(load_hydro(BARGE).omega))
+    tol = 0.2  # the barge's B couplings are asymmetric by up to 15 % (as in its bundled scenarios)
+    assert np.array_equal(
+        np.asarray(load_hydro(got, symmetry_tol=tol).omega), np.asarray(load_hydro(BARGE, symmetry_tol=tol).omega)
+    )
     local = tmp_path / "box_barge.nc"
     local.write_bytes(BARGE.read_bytes())
     assert hydro_path("box_barge.nc", scenario) == local
-    assert resolve_file_keys({"vessel": {"hydro": "rel/x.nc"}}, scenario)["vessel"]["hydro"] == str(tmp_path / "rel" / "x.nc")
+    assert resolve_file_keys({"vessel": {"hydro": "rel/x.nc"}}, scenario)["vessel"]["hydro"] == str(
+        tmp_path / "rel" / "x.nc"
+    )

@@ -3,10 +3,10 @@
 ``[vessel] hydro = "file.nc"`` (or a WAMIT stem) replaces the campaign's supply vessel by the
 surge/sway/yaw projection of the database (:func:`marine.hydro.vessel.horizontal_vessel`, the DP
 vessel of kind ``dp``), with its own six fixed-direction thrusters ``[[vessel.thrusters]]`` in the
-pairs (1, 2), (3, 4), (5, 6) of eq (4.7); its loads and EKF tuning are the campaign's ``[sea]`` and
-``[ekf]`` (required with ``hydro``: their defaults are the 76.2 m supply vessel's). The DP system (EKF -> law -> reconfiguration bank
-c0..c6), the FDI supervisor and the CUSUM design from calibration runs are the campaign's
-(``studies::fdi_campaign::Plant``), nothing is copied. Sections::
+pairs (1, 2), (3, 4), (5, 6) of eq (4.7); its loads and EKF tuning are the campaign's ``[sea]``
+and ``[ekf]`` (required with ``hydro``: their defaults are the 76.2 m supply vessel's). The DP
+system (EKF -> law -> reconfiguration bank c0..c6), the FDI supervisor and the CUSUM design from
+calibration runs are the campaign's (``studies::fdi_campaign::Plant``), nothing is copied. Sections::
 
     [vessel]            hydro, length (m), added_mass, low_frequency (rad/s), damping = [X_u, Y_v, N_r],
                         mass/cog/radii_of_gyration (when the file has none), symmetry_tol
