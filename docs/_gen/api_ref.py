@@ -38,8 +38,12 @@ def core_page() -> str:
         "The Rust extension module, built by maturin from `crates/marine-py`. It is private: use "
         "the public modules, which re-export or wrap it. Signatures come from the hand-written "
         "stub `python/marine/_core.pyi` (checked against the binary by `mypy.stubtest` in "
-        "`make check`).\n\n"
+        "`make check`). The classes' numpydoc docstrings come from the binary and their "
+        "constructor signatures from the stub's `__new__`, which griffe does not match to a "
+        "docstring's Parameters section, so that check is off on this page only.\n\n"
         "::: marine._core\n"
         "    options:\n"
         "      filters: ['!^_[^_]']\n"
+        "      docstring_options:\n"
+        "        warn_unknown_params: false\n"
     )
