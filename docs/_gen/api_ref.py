@@ -2,8 +2,8 @@
 
 Modules are discovered from the installed package (names starting with ``_`` are private and
 skipped), so a module that is added, renamed or removed changes the reference with it. The
-compiled core ``marine._core`` gets its own page from its hand-written stub ``_core.pyi``, which
-griffe reads statically; names the public modules re-export from it (``marine.vessels.Vessel3``,
+compiled core ``marine._core`` gets its own page from its hand-written stubs ``_core/*.pyi`` (one
+per submodule), which griffe reads statically; names the public modules re-export from it (``marine.vessels.Vessel3``,
 ...) are rendered from the same stub.
 """
 
@@ -36,14 +36,16 @@ def core_page() -> str:
     return (
         "# `marine._core` (compiled core)\n\n"
         "The Rust extension module, built by maturin from `crates/marine-py`. It is private: use "
-        "the public modules, which re-export or wrap it. Signatures come from the hand-written "
-        "stub `python/marine/_core.pyi` (checked against the binary by `mypy.stubtest` in "
+        "the public modules, which re-export or wrap it. Each submodule `marine._core.<name>` binds "
+        "the core module `marine_core::<name>`. Signatures come from the hand-written "
+        "stubs `python/marine/_core/*.pyi` (checked against the binary by `mypy.stubtest` in "
         "`make check`). The classes' numpydoc docstrings come from the binary and their "
         "constructor signatures from the stub's `__new__`, which griffe does not match to a "
         "docstring's Parameters section, so that check is off on this page only.\n\n"
         "::: marine._core\n"
         "    options:\n"
         "      filters: ['!^_[^_]']\n"
+        "      show_submodules: true\n"
         "      docstring_options:\n"
         "        warn_unknown_params: false\n"
     )

@@ -8,7 +8,7 @@ over the step, then normalised; ``q_dot`` includes Fossen's normalisation feedba
 
 from __future__ import annotations
 
-from marine._core import (
+from marine._core.quaternion import (
     euler2q,
     hmtrx,
     q2euler,

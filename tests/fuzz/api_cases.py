@@ -1,8 +1,10 @@
 """Case generation and checking for the `marine._core` API fuzz (tests/fuzz/test_api_fuzz.py).
 
 Every public callable of `marine._core` (module functions, static constructors, instance methods)
-is enumerated from the module itself; argument kinds come from the hand-written stubs
-`_core.pyi`, so a new function is fuzzed as soon as it has a stub. A case is `(target, seed)`:
+and of its submodules (`marine._core.alloc`, ...) is enumerated from the modules themselves; argument
+kinds come from the hand-written stubs `_core/*.pyi`, so a new function is fuzzed as soon as it
+has a stub. Targets are named by their bare name (`QpAllocator.step`, `t_matrix`): the names are
+unique across the submodules (`flat_core` checks it). A case is `(target, seed)`:
 the worker rebuilds the arguments from the seed (nothing but two strings and an int crosses the
 process boundary), so a failing case replays with `python -m tests.fuzz.api_cases TARGET SEED`.
 
@@ -20,6 +22,7 @@ import inspect
 import math
 import random
 import sys
+import types
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -27,7 +30,31 @@ from typing import Any
 
 import numpy as np
 
-STUB = Path(__file__).resolve().parents[2] / "python" / "marine" / "_core.pyi"
+STUBS = Path(__file__).resolve().parents[2] / "python" / "marine" / "_core"
+
+
+@cache
+def flat_core() -> types.SimpleNamespace:
+    """Every public name of `marine._core` and of its submodules, by bare name.
+
+    Raises if two submodules export the same name (a target would be ambiguous).
+    """
+    from marine import _core
+
+    out: dict[str, Any] = {}
+    where: dict[str, str] = {}
+    for mod_name, mod in [("", _core)] + [
+        (n, m) for n, m in vars(_core).items() if isinstance(m, types.ModuleType) and not n.startswith("_")
+    ]:
+        for name, obj in vars(mod).items():
+            if name.startswith("_") or isinstance(obj, types.ModuleType):
+                continue
+            if name in out and out[name] is not obj:
+                raise RuntimeError(f"marine._core: {name!r} is in both {where[name]!r} and {mod_name!r}")
+            out[name] = obj
+            where[name] = mod_name
+    return types.SimpleNamespace(**out)
+
 
 # Callables never fuzzed, with the reason.
 SKIP = {
@@ -78,7 +105,6 @@ FLOATS = [0.0, -0.0, -1.0, 1e-300, -1e-300, 5e-324, 1e300, -1e300, math.nan, mat
 @cache
 def stub_signatures() -> dict[str, list[tuple[str, str, bool]]]:
     """`qualname -> [(arg, annotation source, has default)]` for every stubbed callable."""
-    tree = ast.parse(STUB.read_text())
     out: dict[str, list[tuple[str, str, bool]]] = {}
 
     def args_of(fn: ast.FunctionDef, skip_first: bool) -> list[tuple[str, str, bool]]:
@@ -97,7 +123,8 @@ def stub_signatures() -> dict[str, list[tuple[str, str, bool]]]:
         ]
         return res
 
-    for node in tree.body:
+    body = [node for f in sorted(STUBS.glob("*.pyi")) for node in ast.parse(f.read_text()).body]
+    for node in body:
         if isinstance(node, ast.FunctionDef):
             out[node.name] = args_of(node, False)
         elif isinstance(node, ast.ClassDef):
@@ -113,13 +140,9 @@ def stub_signatures() -> dict[str, list[tuple[str, str, bool]]]:
 
 
 def targets() -> list[str]:
-    """Every public callable of `marine._core` (found on the module, kinds from the stubs)."""
-    from marine import _core
-
+    """Every public callable of `marine._core` (found on the modules, kinds from the stubs)."""
     found: list[str] = []
-    for name, obj in vars(_core).items():
-        if name.startswith("_"):
-            continue
+    for name, obj in vars(flat_core()).items():
         if inspect.isclass(obj) and obj.__module__.startswith("marine"):
             found.append(f"{name}.__new__")
             for m in dir(obj):
@@ -185,7 +208,7 @@ INT_BY_NAME = {"n": 8, "n_steps": 8, "n_components": 16, "n_directions": 1, "thr
 
 # Per-target overrides of the baseline.
 def _dp_job() -> Any:
-    from marine import _core as c
+    c = flat_core()
 
     return c.DpJob(
         c.Vessel3.builtin("supply"), c.Thrusters.supply_table_4_1(0.0, 0.0),
@@ -196,13 +219,13 @@ def _dp_job() -> Any:
 
 def _pid_spec() -> Any:
     """A Pid without a sample time: the controller of `simulate` at whatever control_dt is drawn."""
-    from marine import _core as c
+    c = flat_core()
 
     return c.Pid([1e5, 1e5, 1e7], [1e2, 1e2, 1e4], [1e6, 1e6, 1e8])
 
 
 def _azimuth() -> Any:
-    from marine import _core as c
+    c = flat_core()
 
     return c.Thruster("az", "azimuth", -30.0, 0.0, 0.0, 2e5, 1.0, alpha_rate_max=0.2)
 
@@ -412,7 +435,7 @@ for _t in (
 
 
 def _instances() -> dict[str, Callable[[], Any]]:
-    from marine import _core as c
+    c = flat_core()
     from marine import autopilot, rolldamp
 
     def ekf() -> Any:
@@ -590,12 +613,10 @@ def extreme(kind: str, rng: random.Random, base: Any) -> Any:
 
 def build(target: str, seed: int) -> tuple[Callable[..., Any], list[Any], dict[str, Any], list[str]]:
     """The callable and arguments of case `(target, seed)`, and the names of the mutated arguments."""
-    from marine import _core
-
     rng = random.Random(f"{target}:{seed}")
     cls_name, _, meth = target.partition(".")
     sig = stub_signatures().get(target, [])
-    obj = getattr(_core, cls_name)
+    obj = getattr(flat_core(), cls_name)
     if meth == "__new__":
         fn: Callable[..., Any] = obj
     elif meth:

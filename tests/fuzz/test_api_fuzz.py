@@ -53,14 +53,13 @@ def violation(target: str, outcome: Outcome) -> str | None:
 
 def test_targets_cover_the_module() -> None:
     """Every public callable is enumerated, and has a stub giving its argument kinds."""
-    from marine import _core
-
     stubs = api_cases.stub_signatures()
     assert len(TARGETS) > 200
     missing = [t for t in TARGETS if t not in stubs]
     assert missing == [], f"callables of marine._core without a stub: {missing}"
     names = {t.split(".")[0] for t in TARGETS}
-    public = {n for n in vars(_core) if not n.startswith("_") and callable(getattr(_core, n))}
+    core = vars(api_cases.flat_core())
+    public = {n for n, obj in core.items() if callable(obj)}
     skipped = {t.split(".")[0] for t in api_cases.SKIP}
     assert public - names - skipped == set()
 
@@ -80,7 +79,7 @@ def test_api_call_is_finite_or_a_marine_error(isolated: Isolated, target: str, s
     assert why is None, f"{why}: " + describe((target, seed), outcome)
 
 
-_SETUP = "import math, numpy as np, api_cases\nfrom marine import _core\nmake = api_cases.instance_factories()\n"
+_SETUP = "import math, numpy as np, api_cases\n_core = api_cases.flat_core()\nmake = api_cases.instance_factories()\n"
 
 # The defects of issue 14, one case each: (code leaving a value in `result`, exception class,
 # text the message must contain: the argument or the numbers).

@@ -7,8 +7,6 @@
 // pyo3 signatures take arrays by value and return PyResult by convention.
 #![allow(clippy::needless_pass_by_value, clippy::unnecessary_wraps)]
 
-// pyo3 signatures take arrays by value and return PyResult by convention.
-
 use pyo3::prelude::*;
 
 mod convert;
@@ -33,6 +31,25 @@ mod sim;
 mod vessel;
 mod wave_filter;
 mod weather;
+
+/// Registers `register`'s functions and classes as the submodule `marine._core.<name>`, named
+/// after the core module it binds (`marine._core.alloc` binds `marine_core::alloc`). A pyo3
+/// submodule is only an attribute, so it also goes into `sys.modules`: `import
+/// marine._core.alloc` and `from marine._core.alloc import QpAllocator` then work. Its classes
+/// declare `module = "marine._core.<name>"`.
+fn add_submodule(
+    parent: &Bound<'_, PyModule>,
+    name: &str,
+    register: fn(&Bound<'_, PyModule>) -> PyResult<()>,
+) -> PyResult<()> {
+    let py = parent.py();
+    let full = format!("marine._core.{name}");
+    let sub = PyModule::new(py, &full)?;
+    register(&sub)?;
+    parent.add(name, &sub)?;
+    py.import("sys")?.getattr("modules")?.set_item(&full, &sub)?;
+    Ok(())
+}
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -59,7 +76,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fdi::register(m)?;
     capability::register(m)?;
     // course keeping and navigation (issue 20)
-    quaternion::register(m)?;
+    add_submodule(m, "quaternion", quaternion::register)?;
     wave_filter::register(m)?;
     course::register(m)?;
     seastate::register(m)?;
