@@ -28,6 +28,7 @@ mod rolldamp;
 mod rrd;
 mod seastate;
 mod sim;
+mod studies;
 mod vessel;
 mod wave_filter;
 mod weather;
@@ -82,5 +83,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     seastate::register(m)?;
     // BEM import and the 6-DOF Cummins vessel (issue 18)
     hydro::register(m)?;
+    // the thesis experiments (marine_core::studies)
+    add_submodule(m, "studies", studies::register)?;
     Ok(())
 }

@@ -9,6 +9,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine._core import quaternion as quaternion
+from marine._core import studies as studies
 
 _F64 = npt.NDArray[np.float64]
 

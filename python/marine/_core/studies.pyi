@@ -1,0 +1,1 @@
+# Stubs of marine._core.studies (crates/marine-py/src/studies/): the thesis experiments.
