@@ -41,7 +41,7 @@ __all__ = [
     "wind_flow_direction_from_met",
 ]
 
-WindLoadModel = _core.WindLoadModel
+WindLoadModel = _core.wind.WindLoadModel
 
 
 def _arr(x: npt.ArrayLike) -> F64:
@@ -75,22 +75,22 @@ def relative_wind(u: float, v: float, psi: float, v_w: float, beta_w: float) -> 
     v_w : wind speed, m/s (>= 0)
     beta_w : direction the wind flows towards, rad (NED, clockwise from north)
     """
-    return RelativeWind(*_core.relative_wind(float(u), float(v), float(psi), float(v_w), float(beta_w)))
+    return RelativeWind(*_core.wind.relative_wind(float(u), float(v), float(psi), float(v_w), float(beta_w)))
 
 
 def wind_flow_direction_from_met(direction_from: float) -> float:
     """Direction the wind flows towards (rad) from the direction it comes from (rad)."""
-    return _core.wind_flow_direction_from_met(float(direction_from))
+    return _core.wind.flow_direction_from_met(float(direction_from))
 
 
 def blendermann_ship_types() -> list[str]:
     """Names of the ship types of Blendermann (1994)."""
-    return _core.blendermann_ship_types()
+    return _core.wind.blendermann_ship_types()
 
 
 def blendermann_params(ship_type: str) -> tuple[float, float, float, float, float]:
     """Published (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa) of a Blendermann ship type."""
-    return _core.blendermann_params(ship_type)
+    return _core.wind.blendermann_params(ship_type)
 
 
 def gust_spectrum(
@@ -107,7 +107,7 @@ def gust_spectrum(
     length : length scale, m (Harris)
     z : height above the sea, m (NORSOK)
     """
-    return _core.gust_spectrum(kind, _arr(omega), float(u10), float(kappa), float(length), float(z))
+    return _core.wind.gust_spectrum(kind, _arr(omega), float(u10), float(kappa), float(length), float(z))
 
 
 def gusting_wind(
@@ -129,14 +129,14 @@ def gusting_wind(
     speed : wind speed, m/s
     variance : variance of the synthesised gust, sum a_i^2 / 2, (m/s)^2
     """
-    return _core.gusting_wind(
+    return _core.wind.gusting_wind(
         kind, float(u10), _arr(t), float(omega_min), float(omega_max), int(n), int(seed), kappa, length, z
     )
 
 
 def current_body(v_c: float, beta_c: float, psi: float) -> tuple[float, float]:
     """Body-frame current (u_c, v_c), m/s (eq 2.28); ``beta_c`` flows-towards direction, rad."""
-    return _core.current_body(float(v_c), float(beta_c), float(psi))
+    return _core.current.current_body(float(v_c), float(beta_c), float(psi))
 
 
 def relative_velocity(nu: npt.ArrayLike, psi: float, v_c: float, beta_c: float) -> tuple[F64, float, float]:
@@ -155,7 +155,7 @@ def relative_velocity(nu: npt.ArrayLike, psi: float, v_c: float, beta_c: float) 
     speed : U_cr, m/s
     beta_r : atan2(v_r, u_r), rad
     """
-    return _core.relative_velocity(_arr(nu), float(psi), float(v_c), float(beta_c))
+    return _core.current.relative_velocity(_arr(nu), float(psi), float(v_c), float(beta_c))
 
 
 def slow_current(
@@ -173,7 +173,7 @@ def slow_current(
     Returns an ``(n, 2)`` array of (speed m/s, flows-towards direction rad) after each step ``h`` (s).
     Bounds: speed in [0, speed + 4 speed_sigma], direction within +-4 direction_sigma.
     """
-    return _core.slow_current(
+    return _core.current.slow_current(
         float(speed),
         float(speed_sigma),
         float(direction),
@@ -187,12 +187,12 @@ def slow_current(
 
 def bias_wiener(q_b: npt.ArrayLike, b0: npt.ArrayLike, h: float, n: int, seed: int) -> F64:
     """Wiener bias b_dot = w_b (eq 4.3), intensities ``q_b``; ``(n, 3)`` values after each step."""
-    return _core.bias_wiener(_arr(q_b), _arr(b0), float(h), int(n), int(seed))
+    return _core.disturbance.bias_wiener(_arr(q_b), _arr(b0), float(h), int(n), int(seed))
 
 
 def bias_gauss_markov(q_b: npt.ArrayLike, t_b: npt.ArrayLike, b0: npt.ArrayLike, h: float, n: int, seed: int) -> F64:
     """First-order Gauss-Markov bias b_dot = -b / T + w_b; ``(n, 3)`` values after each step."""
-    return _core.bias_gauss_markov(_arr(q_b), _arr(t_b), _arr(b0), float(h), int(n), int(seed))
+    return _core.disturbance.bias_gauss_markov(_arr(q_b), _arr(t_b), _arr(b0), float(h), int(n), int(seed))
 
 
 def wave_frequency_motion(
@@ -220,7 +220,9 @@ def wave_frequency_motion(
     -------
     ``(n, 3)`` array of eta_WF after each step.
     """
-    return _core.wave_frequency_motion(_arr(w0), _arr(lam), _arr(sigma_w), float(h), int(n), int(seed), stationary)
+    return _core.disturbance.wave_frequency_motion(
+        _arr(w0), _arr(lam), _arr(sigma_w), float(h), int(n), int(seed), stationary
+    )
 
 
 def wf_stationary_variance(w0: float, lam: float, sigma_w: float) -> float:

@@ -265,7 +265,7 @@ def check_campaign(spec: dict[str, Any] | None = None) -> None:
 def campaign_seed(master: int, index: int) -> int:
     """Seed of run ``index``: SplitMix64 finaliser of ``master + (index + 1) * 0x9E3779B97F4A7C15``
     (the one seed rule, ``marine_core::parallel::run_seed``)."""
-    return _core.run_seed(int(master), int(index))
+    return _core.parallel.run_seed(int(master), int(index))
 
 
 def stall_value(thruster: int, fraction: float) -> float:

@@ -22,37 +22,37 @@ def _arr(x: npt.ArrayLike) -> F64:
 def ssa(angle: npt.ArrayLike) -> F64:
     """Smallest signed angle: wrap ``angle`` (rad) to [-pi, pi)."""
     a = _arr(angle)
-    return _core.ssa(a.reshape(-1)).reshape(a.shape)
+    return _core.math.ssa(a.reshape(-1)).reshape(a.shape)
 
 
 def rzyx(phi: float, theta: float, psi: float) -> F64:
     """Euler-angle rotation matrix R_b^n (zyx convention), angles in rad."""
-    return _core.rzyx(float(phi), float(theta), float(psi))
+    return _core.math.rzyx(float(phi), float(theta), float(psi))
 
 
 def tzyx(phi: float, theta: float) -> F64:
     """Euler-angle attitude transformation T(Theta); raises NumericalError at theta = +-pi/2."""
-    return _core.tzyx(float(phi), float(theta))
+    return _core.math.tzyx(float(phi), float(theta))
 
 
 def smtrx(a: npt.ArrayLike) -> F64:
     """Skew-symmetric matrix S(a) with S(a) b = a x b."""
-    return _core.smtrx(_arr(a))
+    return _core.math.smtrx(_arr(a))
 
 
 def rot_z(psi: float) -> F64:
     """3-DOF rotation R(psi) (thesis eq 4.2)."""
-    return _core.rot_z(float(psi))
+    return _core.math.rot_z(float(psi))
 
 
 def j_6dof(eta: npt.ArrayLike) -> F64:
     """6-DOF kinematic transformation J(eta) = blockdiag(R_zyx, T_zyx)."""
-    return _core.j_6dof(_arr(eta))
+    return _core.kinematics.j_6dof(_arr(eta))
 
 
 def zoh(A: npt.ArrayLike, B: npt.ArrayLike, h: float) -> tuple[F64, F64]:
     """Zero-order-hold discretisation (Van Loan): returns (A_d, B_d); valid for singular A."""
-    return _core.zoh(_arr(np.atleast_2d(A)), _arr(np.atleast_2d(B)), float(h))
+    return _core.math.zoh(_arr(np.atleast_2d(A)), _arr(np.atleast_2d(B)), float(h))
 
 
 def integrate_linear(A: npt.ArrayLike, x0: npt.ArrayLike, h: float, n_steps: int, method: str = "rk4") -> F64:
@@ -61,4 +61,4 @@ def integrate_linear(A: npt.ArrayLike, x0: npt.ArrayLike, h: float, n_steps: int
         from marine.errors import ConfigError
 
         raise ConfigError(f"method: expected 'rk4' or 'euler', got {method!r}")
-    return _core.integrate_linear(_arr(np.atleast_2d(A)), _arr(x0), float(h), int(n_steps), method)  # type: ignore[arg-type]
+    return _core.integrate.linear(_arr(np.atleast_2d(A)), _arr(x0), float(h), int(n_steps), method)  # type: ignore[arg-type]

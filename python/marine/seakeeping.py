@@ -47,9 +47,9 @@ __all__ = [
 ]
 
 G = _core.G
-KNOT = _core.KNOT
-TABLE_3_1_SPEED_KN = tuple(_core.TABLE_3_1_SPEED_KN)
-TABLE_3_1_ZETA = tuple(_core.TABLE_3_1_ZETA)
+KNOT = _core.seakeeping.KNOT
+TABLE_3_1_SPEED_KN = tuple(_core.seakeeping.TABLE_3_1_SPEED_KN)
+TABLE_3_1_ZETA = tuple(_core.seakeeping.TABLE_3_1_ZETA)
 
 #: Upper wave-frequency cut-off of the wave-slope spectrum, rad/s, in every roll computation of
 #: Ch. 3: the seakeeping spectra and realisations (Figs 3.3/3.4), the RRD linear estimate and
@@ -71,7 +71,7 @@ def _arr(x: npt.ArrayLike) -> F64:
 
 def zeta_from_speed(u: float) -> float:
     """Roll damping ratio at forward speed ``u`` (m/s), Table 3.1 with linear interpolation."""
-    return _core.roll_zeta_from_speed(float(u))
+    return _core.seakeeping.roll_zeta_from_speed(float(u))
 
 
 def encounter_frequency(omega: npt.ArrayLike, u: float, chi: float) -> F64:
@@ -111,7 +111,9 @@ class LinearRoll:
         zeta : damping ratio (e.g. :func:`zeta_from_speed`)
         rho : water density, kg/m^3 (1025 assumed; the MSS file has 1014, which does not change w0)
         """
-        a, b, c, *_ = _core.linear_roll_from_hull(float(gm_t), float(boa), float(volume), float(zeta), float(rho))
+        a, b, c, *_ = _core.seakeeping.linear_roll_from_hull(
+            float(gm_t), float(boa), float(volume), float(zeta), float(rho)
+        )
         return cls(a, b, c)
 
     @property
@@ -132,7 +134,7 @@ class LinearRoll:
 
 def roll_rao(omega: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float) -> C128:
     """Roll RAO per unit wave slope (eq 3.16) at wave frequencies ``omega`` (rad/s), complex."""
-    return _core.roll_rao(_arr(omega), float(chi), float(u), float(w0), float(zeta))
+    return _core.seakeeping.roll_rao(_arr(omega), float(chi), float(u), float(w0), float(zeta))
 
 
 def roll_spectrum(
@@ -151,7 +153,7 @@ def roll_spectrum(
     s_phi_wave : |R|^2 S_slope per unit wave frequency, rad^2 s/rad (integrates to the variance)
     s_phi_enc : the same per unit encounter frequency, ``s_phi_wave / |dw_e/domega|``
     """
-    return _core.roll_spectrum(_arr(omega), _arr(s_elev), float(chi), float(u), float(w0), float(zeta))
+    return _core.seakeeping.roll_spectrum(_arr(omega), _arr(s_elev), float(chi), float(u), float(w0), float(zeta))
 
 
 def roll_rms(omega: npt.ArrayLike, s_elev: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float) -> float:
@@ -197,7 +199,7 @@ def roll_time_series(
     ``chi`` and ``u`` per sample (length ``n``) or constant (length 1); the encounter phase
     ``int w_e(chi(t), U(t)) dt`` is integrated online (trapezoidal rule).
     """
-    return _core.roll_time_series(
+    return _core.seakeeping.roll_time_series(
         _arr(omega), _arr(amp), _arr(eps), float(w0), float(zeta), float(h), int(n), _arr(chi), _arr(u)
     )
 
@@ -226,7 +228,7 @@ def roll_ode(
     def opt(x: npt.ArrayLike | None) -> F64 | None:
         return None if x is None else _arr(x)
 
-    return _core.roll_ode(
+    return _core.seakeeping.roll_ode(
         model.a,
         model.b,
         model.c,

@@ -10,6 +10,11 @@
 
 from __future__ import annotations
 
-from marine._core import hs_fully_developed, jonswap_fetch, peak_frequency_fully_developed, wind_speed_fully_developed
+from marine._core.waves import (
+    hs_fully_developed,
+    jonswap_fetch,
+    peak_frequency_fully_developed,
+    wind_speed_fully_developed,
+)
 
 __all__ = ["hs_fully_developed", "jonswap_fetch", "peak_frequency_fully_developed", "wind_speed_fully_developed"]

@@ -67,13 +67,13 @@ G = _core.G
 #: Sea-water density used by default for normalised RAO tables, kg/m^3.
 RHO_WATER = _core.RHO_WATER
 #: The Rust spectrum class (validated; build it with :func:`spectrum`).
-Spectrum = _core.Spectrum
+Spectrum = _core.waves.Spectrum
 #: The Rust wave-field class (seeded sum of sinusoids; build it with :func:`wave_field`).
-WaveField = _core.WaveField
+WaveField = _core.waves.WaveField
 #: What ``WaveField.time_series`` returns: ``t``, ``elevation``, ``slope_x``/``slope_y`` (or None).
-WaveSeries = _core.WaveSeries
+WaveSeries = _core.waves.WaveSeries
 #: The Rust RAO / drift table class (build it with :func:`rao_table` / :func:`drift_table`).
-RaoTable = _core.RaoTable
+RaoTable = _core.waves.RaoTable
 
 SpectrumKind = Literal["mpm", "pm", "jonswap", "torsethaugen"]
 #: Torsethaugen parameterisation: ``"2004"`` (simplified, DNV-RP-C205; default) or ``"1996"`` (full).
@@ -148,7 +148,7 @@ def spectrum(
     if kind == "mpm":
         if len(periods) != 1:
             raise ConfigError(f"wave: expected exactly one of t1, tz, tp, w0 for spectrum 'mpm', got {sorted(periods)}")
-        return _core.Spectrum.mpm(float(hs), **{k: float(v) for k, v in periods.items()})
+        return _core.waves.Spectrum.mpm(float(hs), **{k: float(v) for k, v in periods.items()})
     if kind == "pm":
         if hs:
             raise ConfigError(f"wave.hs: expected 0 for spectrum 'pm' (Hs is implied by the wind speed), got {hs!r}")
@@ -157,23 +157,25 @@ def spectrum(
                 raise ConfigError(
                     f"wave: expected wind_speed or one period for spectrum 'pm', got both ({sorted(periods)})"
                 )
-            return _core.Spectrum.pierson_moskowitz(float(wind_speed))
+            return _core.waves.Spectrum.pierson_moskowitz(float(wind_speed))
         if len(periods) != 1:
             raise ConfigError(
                 f"wave: expected wind_speed or exactly one of t1, tz, tp, w0 for 'pm', got {sorted(periods)}"
             )
         # B of the MPM form from the period (unit Hs: B does not depend on Hs), then U from B = 0.74 (g/U)^4
-        b = _core.Spectrum.mpm(1.0, **{k: float(v) for k, v in periods.items()}).mpm_coefficients()
+        b = _core.waves.Spectrum.mpm(1.0, **{k: float(v) for k, v in periods.items()}).mpm_coefficients()
         assert b is not None
-        return _core.Spectrum.pierson_moskowitz(G * (0.74 / b[1]) ** 0.25)
+        return _core.waves.Spectrum.pierson_moskowitz(G * (0.74 / b[1]) ** 0.25)
     if kind == "jonswap":
         if tp is None or len(periods) != 1:
             raise ConfigError(f"wave: expected only tp for spectrum 'jonswap', got {sorted(periods)}")
-        return _core.Spectrum.jonswap(float(hs), float(tp), float(gamma), float(sigma_a), float(sigma_b), normalisation)
+        return _core.waves.Spectrum.jonswap(
+            float(hs), float(tp), float(gamma), float(sigma_a), float(sigma_b), normalisation
+        )
     if kind == "torsethaugen":
         if tp is None or len(periods) != 1:
             raise ConfigError(f"wave: expected only tp for spectrum 'torsethaugen', got {sorted(periods)}")
-        return _core.Spectrum.torsethaugen(float(hs), float(tp), torsethaugen_model)
+        return _core.waves.Spectrum.torsethaugen(float(hs), float(tp), torsethaugen_model)
     raise ConfigError(f"wave.spectrum: expected one of 'mpm', 'pm', 'jonswap', 'torsethaugen', got {kind!r}")
 
 
@@ -218,27 +220,27 @@ def encounter_frequency(omega: npt.ArrayLike, u: float, chi: float) -> F64:
     chi
         Encounter angle, rad (0 following seas, pi head seas).
     """
-    return _map(_core.encounter_frequency, omega, float(u), float(chi))
+    return _map(_core.waves.encounter_frequency, omega, float(u), float(chi))
 
 
 def encounter_jacobian(omega: npt.ArrayLike, u: float, chi: float) -> F64:
     """``d w_e/d w = 1 - 2 w U cos(chi)/g`` (eq 2.21), dimensionless."""
-    return _map(_core.encounter_jacobian, omega, float(u), float(chi))
+    return _map(_core.waves.encounter_jacobian, omega, float(u), float(chi))
 
 
 def singular_frequency(u: float, chi: float) -> float | None:
     """Wave frequency ``w* = g/(2 U cos chi)`` where ``d w_e/d w = 0`` (rad/s), or None if ``U cos chi <= 0``."""
-    return _core.singular_frequency(float(u), float(chi))
+    return _core.waves.singular_frequency(float(u), float(chi))
 
 
 def max_encounter_frequency(u: float, chi: float) -> float | None:
     """Largest encounter frequency ``g/(4 U cos chi)`` (rad/s), or None if unbounded."""
-    return _core.max_encounter_frequency(float(u), float(chi))
+    return _core.waves.max_encounter_frequency(float(u), float(chi))
 
 
 def wave_frequencies(omega_e: float, u: float, chi: float) -> F64:
     """All wave frequencies (rad/s, ascending) with ``|w_e(w)| = |omega_e|``: up to three (Fig 2.9)."""
-    return _core.wave_frequencies(float(omega_e), float(u), float(chi))
+    return _core.waves.wave_frequencies(float(omega_e), float(u), float(chi))
 
 
 @dataclass(frozen=True)
@@ -266,7 +268,7 @@ def encounter_spectrum(
 ) -> EncounterSpectrum:
     """Map ``spec`` sampled on the wave-frequency grid ``omega`` to encounter frequencies (eq 2.22)."""
     w = _arr(omega).reshape(-1)
-    we, se, mask, ws = _core.encounter_spectrum(w, spec.density(w), float(u), float(chi), float(jacobian_floor))
+    we, se, mask, ws = _core.waves.encounter_spectrum(w, spec.density(w), float(u), float(chi), float(jacobian_floor))
     return EncounterSpectrum(w, we, se, mask, ws)
 
 
@@ -285,12 +287,12 @@ class SeaState:
 
 def sea_state_code(hs: float) -> SeaState:
     """WMO sea-state code of a significant wave height ``hs`` (m), lower-inclusive intervals (§8 #9)."""
-    return SeaState(*_core.sea_state_code(float(hs)))
+    return SeaState(*_core.waves.sea_state_code(float(hs)))
 
 
 def wmo_table() -> list[SeaState]:
     """Table 2.2, codes 0..9."""
-    return [SeaState(*r) for r in _core.wmo_sea_states()]
+    return [SeaState(*r) for r in _core.waves.wmo_sea_states()]
 
 
 # --------------------------------------------------------------------------- synthesis
@@ -332,7 +334,7 @@ def wave_field(
     """
     if not 0 <= int(seed) < 2**64:
         raise ConfigError(f"run.seed: expected an integer in [0, 2^64), got {seed!r}")
-    return _core.WaveField(
+    return _core.waves.WaveField(
         spec,
         int(n_components),
         float(omega_min),
@@ -415,13 +417,13 @@ def rao_table(
     w, h, a = _table_arrays(omega, heading, {"amplitude": amplitude, "phase": phase})
     if a["amplitude"].shape != a["phase"].shape:
         raise ConfigError(f"rao.phase: expected shape {a['amplitude'].shape}, got {a['phase'].shape}")
-    return _core.RaoTable(w, h, a["amplitude"], a["phase"], interpolation)
+    return _core.waves.RaoTable(w, h, a["amplitude"], a["phase"], interpolation)
 
 
 def drift_table(omega: npt.ArrayLike, heading: npt.ArrayLike, coefficient: npt.ArrayLike) -> RaoTable:
     """A signed mean-drift coefficient table D (per unit amplitude squared), shape (n_omega, n_heading, n_dof)."""
     w, h, a = _table_arrays(omega, heading, {"coefficient": coefficient})
-    return _core.RaoTable.drift(w, h, a["coefficient"])
+    return _core.waves.RaoTable.drift(w, h, a["coefficient"])
 
 
 def _scale(normalised: bool, rho: float, g: float) -> float:
@@ -451,7 +453,7 @@ def first_order_response(
     component is seen at its encounter frequency (eq 2.19). ``scale = rho g`` for normalised
     load tables (``normalised=True``, thesis), 1 for dimensional tables or motion RAOs.
     """
-    return _core.first_order_series(
+    return _core.waves.first_order_series(
         table,
         field,
         float(psi),
@@ -490,7 +492,7 @@ def first_order_derivative(
     moving at ``velocity``. ``order=0`` gives the positions (exact ``sin``/``cos`` per sample).
     Motion RAOs are dimensional, so ``normalised`` defaults to False (scale 1).
     """
-    return _core.first_order_derivative_series(
+    return _core.waves.first_order_derivative_series(
         table,
         field,
         float(psi),
@@ -517,7 +519,7 @@ def mean_drift(
     outside: Literal["error", "zero"] = "error",
 ) -> F64:
     """Mean wave drift per DOF, ``scale sum_k D(w_k, chi_k) A_k^2`` (eq 2.16 second term read as a mean, §8 #2)."""
-    return _core.mean_drift(table, field, float(psi), _scale(normalised, rho, G), outside)
+    return _core.waves.mean_drift(table, field, float(psi), _scale(normalised, rho, G), outside)
 
 
 def slowly_varying_drift(
@@ -535,7 +537,7 @@ def slowly_varying_drift(
     outside: Literal["error", "zero"] = "error",
 ) -> F64:
     """Slowly-varying drift by Newman's approximation, shape (n, n_dof); its mean is :func:`mean_drift`."""
-    return _core.slowly_varying_drift_series(
+    return _core.waves.slowly_varying_drift_series(
         table,
         field,
         float(psi),

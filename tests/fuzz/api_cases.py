@@ -263,7 +263,7 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
         "relation": THRUSTER_LISTS["relation"],
         "tp": lambda: [5.0, 9.0],
     },
-    "integrate_linear": {"x0": lambda: np.ones(2)},
+    "linear": {"x0": lambda: np.ones(2)},
     "Ekf.__new__": {"t_bar": lambda: np.eye(3)},
     "FdiChain.__new__": {"t_bar": lambda: np.ones((3, 6)), "lam": lambda: np.ones(3), "a": lambda: 0.5},
 }

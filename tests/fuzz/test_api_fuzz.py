@@ -100,12 +100,12 @@ REGRESSIONS = {
         "seed: expected an integer",
     ),
     "capacity overflow, count 2^63": (
-        "result = _core.integrate_linear(-np.eye(2), np.ones(2), 0.1, 2**63)",
+        "result = _core.linear(-np.eye(2), np.ones(2), 0.1, 2**63)",
         "ConfigError",
         "n_steps",
     ),
     "empty state, 2^32 + 1 steps (hung)": (
-        "result = _core.integrate_linear(np.zeros((0, 0)), np.zeros(0), 0.1, 2**32 + 1)",
+        "result = _core.linear(np.zeros((0, 0)), np.zeros(0), 0.1, 2**32 + 1)",
         "ConfigError",
         "x0",
     ),

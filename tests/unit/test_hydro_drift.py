@@ -44,14 +44,14 @@ def vessel() -> _core.CumminsVessel:
 
 
 def _integral() -> np.ndarray:
-    spec = _core.Spectrum.jonswap(HS, TP)
+    spec = _core.waves.Spectrum.jonswap(HS, TP)
     wg = np.linspace(*BAND, 20001)
     s = np.asarray(spec(wg))
     return np.array([2.0 * np.trapezoid(s * _drift(wg)[:, d], wg) for d in range(6)])
 
 
-def _field(n: int, seed: int) -> _core.WaveField:
-    return _core.WaveField(_core.Spectrum.jonswap(HS, TP), n_components=n, omega_min=BAND[0], omega_max=BAND[1],
+def _field(n: int, seed: int) -> _core.waves.WaveField:
+    return _core.waves.WaveField(_core.waves.Spectrum.jonswap(HS, TP), n_components=n, omega_min=BAND[0], omega_max=BAND[1],
                            beta=math.pi, seed=seed)  # fmt: skip
 
 

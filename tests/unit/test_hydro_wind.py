@@ -20,16 +20,18 @@ BARGE = Path(str(resources.files("marine.data") / "hydro" / "box_barge.nc"))
 
 
 @pytest.fixture(scope="module")
-def barge() -> tuple[_core.HydroData, _core.FluidMemory, _core.WindLoadModel]:
+def barge() -> tuple[_core.HydroData, _core.FluidMemory, _core.wind.WindLoadModel]:
     d = read_capytaine(BARGE, symmetry_tol=0.2)
     fm = _core.FluidMemory(d, tol=0.05, coupling_threshold=1.0)
-    wm = _core.WindLoadModel.blendermann(_core.blendermann_params("offshore_supply_vessel"), 24.0, 60.0, 20.0, 1.5, 2.0)
+    wm = _core.wind.WindLoadModel.blendermann(
+        _core.wind.blendermann_params("offshore_supply_vessel"), 24.0, 60.0, 20.0, 1.5, 2.0
+    )
     return d, fm, wm
 
 
 @pytest.mark.parametrize(("psi", "beta"), [(0.0, math.pi / 2), (0.4, 2.0), (-1.1, -2.9)])
 def test_wind_load_is_the_3dof_wind_model_on_the_horizontal_dofs(
-    barge: tuple[_core.HydroData, _core.FluidMemory, _core.WindLoadModel], psi: float, beta: float
+    barge: tuple[_core.HydroData, _core.FluidMemory, _core.wind.WindLoadModel], psi: float, beta: float
 ) -> None:
     d, fm, wm = barge
     speed, h = 15.0, 1e-4
@@ -48,7 +50,7 @@ def test_wind_load_is_the_3dof_wind_model_on_the_horizontal_dofs(
     assert np.all(still.simulate(eta0, np.zeros(6), h, 1)["nu"][1] == 0.0)
 
 
-def test_bad_wind_names_the_field(barge: tuple[_core.HydroData, _core.FluidMemory, _core.WindLoadModel]) -> None:
+def test_bad_wind_names_the_field(barge: tuple[_core.HydroData, _core.FluidMemory, _core.wind.WindLoadModel]) -> None:
     d, fm, wm = barge
     with pytest.raises(ConfigError, match=r"wind\.speed"):
         _core.CumminsVessel(d, fm, wind=wm, wind_speed=-1.0)

@@ -25,7 +25,7 @@ def test_quaternion_round_trips_and_matches_rzyx(a: tuple[float, float, float]) 
     q = euler2q(*a)
     assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-15)
     r = rquat(q)
-    np.testing.assert_allclose(r, _core.rzyx(*a), atol=1e-14)
+    np.testing.assert_allclose(r, _core.math.rzyx(*a), atol=1e-14)
     np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-14)
     np.testing.assert_allclose(q2euler(q), a, atol=1e-9)
     np.testing.assert_allclose(rot2q(r), q, atol=1e-13)
@@ -48,7 +48,7 @@ def test_quaternion_integration_is_the_axis_angle_rotation() -> None:
 
 def test_hmtrx_and_vex() -> None:
     r = np.array([1.0, -2.0, 0.5])
-    s = _core.smtrx(r)
+    s = _core.math.smtrx(r)
     np.testing.assert_array_equal(vex(s), r)
     h = hmtrx(r)
     v, w = np.array([0.3, 0.1, -0.2]), np.array([0.01, 0.02, -0.05])

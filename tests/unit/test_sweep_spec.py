@@ -43,9 +43,9 @@ def test_run_seed_is_splitmix64_of_the_stream() -> None:
 
 
 def test_sweep_seeds_are_the_core_rule() -> None:
-    # one rule, in Rust: the sweep's seeds are marine._core.run_seed, and they equal SplitMix64
+    # one rule, in Rust: the sweep's seeds are marine._core.parallel.run_seed, and they equal SplitMix64
     # written from its definition, wrapping at 2**64 included
-    assert run_seed is marine._core.run_seed
+    assert run_seed is marine._core.parallel.run_seed
     for root in (0, 1, 7, 20130121, 2**63, 2**64 - 1):
         sweep, _ = parse_sweep(scen(n_runs=40, root_seed=root))
         runs = expand(sweep, root, [0, 1, 2, 39])

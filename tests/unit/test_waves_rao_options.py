@@ -16,7 +16,9 @@ OMEGA = np.array([0.4, 1.0, 2.2])
 
 
 def single(omega: float, amp: float, beta: float, phase: float) -> waves.WaveField:
-    return _core.WaveField.from_components(np.array([omega]), np.array([amp]), np.array([beta]), np.array([phase]))
+    return _core.waves.WaveField.from_components(
+        np.array([omega]), np.array([amp]), np.array([beta]), np.array([phase])
+    )
 
 
 def motion_table(interpolation: waves.RaoInterpolation = "amplitude_phase") -> waves.RaoTable:
@@ -75,7 +77,7 @@ def test_derivative_bad_order_is_a_config_error() -> None:
     t = motion_table()
     f = single(0.9, 1.0, 0.0, 0.0)
     with pytest.raises(marine.ConfigError, match="order"):
-        _core.first_order_derivative_series(t, f, 0.0, 1.0, 0.1, 10, 3)
+        _core.waves.first_order_derivative_series(t, f, 0.0, 1.0, 0.1, 10, 3)
 
 
 def test_interpolations_agree_at_nodes_and_differ_between() -> None:

@@ -36,7 +36,7 @@ ISHERWOOD_ROWS = {
 SHIP = {"l_oa": 76.2, "b": 18.8, "a_l": 553.5, "a_f": 160.7, "a_ss": 120.0, "s": 210.0, "c": 40.0, "m": 1.0}
 
 
-def isherwood() -> marine._core.WindLoadModel:
+def isherwood() -> marine._core.wind.WindLoadModel:
     return env.WindLoadModel.isherwood(*SHIP.values())
 
 

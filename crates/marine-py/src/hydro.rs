@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
-use crate::environment::PyWaveField;
+use crate::waves::PyWaveField;
 use crate::errors::{IntoPyResult, config_err};
 
 fn flat(name: &str, a: &[f64]) -> PyResult<Vec<f64>> {
@@ -329,7 +329,7 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: String,
         #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: bool,
         #[pyo3(from_py_with = crate::convert::arg::current)] current: (f64, f64, f64),
-        wind: Option<PyRef<'_, crate::weather::WindLoadModel>>,
+        wind: Option<PyRef<'_, crate::wind::WindLoadModel>>,
         #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
         #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: f64,
         #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,

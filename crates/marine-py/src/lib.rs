@@ -16,22 +16,27 @@ mod alloc;
 mod capability;
 mod control;
 mod course;
+mod current;
+mod disturbance;
 mod dpsystem;
-mod environment;
 mod estimate;
 mod fdi;
 mod hydro;
-mod mathfns;
+mod integrate;
+mod kinematics;
+mod math;
+mod parallel;
 mod naval;
 mod quaternion;
 mod rolldamp;
 mod rrd;
-mod seastate;
+mod seakeeping;
 mod sim;
 mod studies;
 mod vessel;
 mod wave_filter;
-mod weather;
+mod waves;
+mod wind;
 
 /// Registers `register`'s functions and classes as the submodule `marine._core.<name>`, named
 /// after the core module it binds (`marine._core.alloc` binds `marine_core::alloc`). A pyo3
@@ -55,16 +60,19 @@ fn add_submodule(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    // physical constants and Table 3.1: one home, the core
+    // physical constants: one home, the core
     m.add("G", marine_core::G)?;
     m.add("RHO_WATER", marine_core::RHO_WATER)?;
     m.add("RHO_AIR", marine_core::RHO_AIR)?;
-    m.add("KNOT", marine_core::seakeeping::KNOT)?;
-    m.add("TABLE_3_1_SPEED_KN", marine_core::seakeeping::TABLE_3_1_SPEED_KN.to_vec())?;
-    m.add("TABLE_3_1_ZETA", marine_core::seakeeping::TABLE_3_1_ZETA.to_vec())?;
-    mathfns::register(m)?;
-    environment::register(m)?;
-    weather::register(m)?;
+    add_submodule(m, "math", math::register)?;
+    add_submodule(m, "kinematics", kinematics::register)?;
+    add_submodule(m, "integrate", integrate::register)?;
+    add_submodule(m, "parallel", parallel::register)?;
+    add_submodule(m, "waves", waves::register)?;
+    add_submodule(m, "wind", wind::register)?;
+    add_submodule(m, "current", current::register)?;
+    add_submodule(m, "disturbance", disturbance::register)?;
+    add_submodule(m, "seakeeping", seakeeping::register)?;
     vessel::register(m)?;
     sim::register(m)?;
     dpsystem::register(m)?;
@@ -80,7 +88,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     add_submodule(m, "quaternion", quaternion::register)?;
     wave_filter::register(m)?;
     course::register(m)?;
-    seastate::register(m)?;
     // BEM import and the 6-DOF Cummins vessel (issue 18)
     hydro::register(m)?;
     // the thesis experiments (marine_core::studies)

@@ -463,7 +463,7 @@ def wind_model(sc: CapabilityScenario) -> tuple[str, list[float]] | None:
     """
     v, ld = sc.vessel, sc.loads
     if ld.wind_model == "blendermann":
-        params = list(_core.blendermann_params(ld.blendermann_type))
+        params = list(_core.wind.blendermann_params(ld.blendermann_type))
         s_h = v.lateral_centroid_height
         if s_h is None:
             s_h = 0.5 * v.lateral_wind_area / v.length
@@ -536,9 +536,9 @@ def load_tables(sc: CapabilityScenario) -> dict[str, tuple[list[float], list[flo
     elif wm is not None:
         kind, p = wm
         model = (
-            _core.WindLoadModel.blendermann((p[0], p[1], p[2], p[3], p[4]), *p[5:])
+            _core.wind.WindLoadModel.blendermann((p[0], p[1], p[2], p[3], p[4]), *p[5:])
             if kind == "blendermann"
-            else _core.WindLoadModel.isherwood(*p)
+            else _core.wind.WindLoadModel.isherwood(*p)
         )
         # ship at rest: relative wind = true wind, angle of attack gamma = -b (marine.environment)
         f = model.loads(RHO_AIR, np.ones_like(b), np.ascontiguousarray(-b))

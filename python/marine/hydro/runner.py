@@ -211,20 +211,20 @@ def validate_scenario(data: dict[str, Any]) -> HydroScenario:
     return validate(HydroScenario, data)
 
 
-def _wind_model(v: HydroVesselSection) -> _core.WindLoadModel:
+def _wind_model(v: HydroVesselSection) -> _core.wind.WindLoadModel:
     assert v.wind_areas is not None
-    params = _core.blendermann_params(v.wind_ship_type)
+    params = _core.wind.blendermann_params(v.wind_ship_type)
     a_f, a_l, l_oa, s_h, s_l = v.wind_areas
-    return _core.WindLoadModel.blendermann(params, a_f, a_l, l_oa, s_h, s_l)
+    return _core.wind.WindLoadModel.blendermann(params, a_f, a_l, l_oa, s_h, s_l)
 
 
 #: Extensions of a WAMIT stem's files (``[vessel] hydro`` may name the stem or one of them).
 _WAMIT_FILES = (".1", ".3", ".hst", ".4")
 
 
-def motion_rao_table(hydro: Path) -> tuple[_core.RaoTable, Path]:
-    """The motion RAOs of the WAMIT ``.4`` file of the stem ``hydro`` as a :class:`marine._core.RaoTable`
-    for :func:`marine._core.first_order_series`, and the file's path.
+def motion_rao_table(hydro: Path) -> tuple[_core.waves.RaoTable, Path]:
+    """The motion RAOs of the WAMIT ``.4`` file of the stem ``hydro`` as a :class:`marine._core.waves.RaoTable`
+    for :func:`marine._core.waves.first_order_series`, and the file's path.
 
     Parameters
     ----------
@@ -236,7 +236,7 @@ def motion_rao_table(hydro: Path) -> tuple[_core.RaoTable, Path]:
     tuple
         ``(table, path)``: the table holds :func:`marine.hydro.wamit.read_wamit_rao`'s RAOs (time
         factor ``exp(+i w t)``, z down, per m amplitude, ``ULEN = 1`` as the database), its headings the
-        encounter angle ``chi = theta - pi`` of :class:`marine._core.RaoTable` (``theta`` "from"), real
+        encounter angle ``chi = theta - pi`` of :class:`marine._core.waves.RaoTable` (``theta`` "from"), real
         and imaginary parts interpolated linearly in frequency and in heading (periodic), as the
         database's tables; a frequency outside the file's range is refused or left out by
         ``[wave_loads] outside``.
@@ -264,7 +264,7 @@ def motion_rao_table(hydro: Path) -> tuple[_core.RaoTable, Path]:
     chi[chi >= 2 * math.pi] = 0.0
     order = np.argsort(chi, kind="stable")
     rao = rao[:, order, :]
-    table = _core.RaoTable(omega, chi[order], np.abs(rao), np.angle(rao), interpolation="real_imaginary")
+    table = _core.waves.RaoTable(omega, chi[order], np.abs(rao), np.angle(rao), interpolation="real_imaginary")
     return table, path
 
 
@@ -277,7 +277,7 @@ class _Built:
         v = sc.vessel
         # the .4 file first: a missing one fails before the database is loaded and fitted
         self.rao_file: Path | None = None
-        self.rao_table: _core.RaoTable | None = None
+        self.rao_table: _core.waves.RaoTable | None = None
         if sc.wave_loads.response == "motion_rao" and sc.wave_loads.motion_rao_source == "file":
             self.rao_table, self.rao_file = motion_rao_table(hydro_path(v.hydro, source))
         self.data = load_hydro(
@@ -331,7 +331,7 @@ class _Built:
         RAOs (``first_order_series``, exact sin/cos per sample)."""
         assert self.field is not None and self.rao_table is not None
         return np.asarray(
-            _core.first_order_series(
+            _core.waves.first_order_series(
                 self.rao_table, self.field, float(self.eta0[5]), 1.0, dt, n, x0=float(self.eta0[0]),
                 y0=float(self.eta0[1]), outside=sc.wave_loads.outside, recurrence=False,
             )

@@ -61,7 +61,7 @@ def mean_drift_load(data: HydroData, hs: float, tp: float, gamma: float = 1.0) -
     ``a_k^2 = 2 S(w_k) dw``), ``D`` the drift per m^2 of amplitude interpolated linearly in ``w`` on
     the database's band and the trapezoidal rule on 4001 points; the spectrum outside the band
     (where ``D`` is unknown) is left out. Zero for ``hs = 0``; a ConfigError without drift data."""
-    from marine._core import Spectrum
+    from marine._core.waves import Spectrum
 
     d = data.drift
     if d is None:

@@ -24,7 +24,7 @@ Semantics (documented choices):
   one draw per parameter in key order: a run's parameters depend only on ``(root_seed, i)``.
 * The simulation seed of run ``i`` is :func:`run_seed` ``(root_seed, i)`` (SplitMix64 of
   ``root_seed + (i + 1) * 0x9E3779B97F4A7C15``), so any run can be re-run alone. The rule is the
-  core's ``marine_core::parallel::run_seed`` (``marine._core.run_seed``), the one the FDI campaign
+  core's ``marine_core::parallel::run_seed`` (``marine._core.parallel.run_seed``), the one the FDI campaign
   and every Rust batch use.
 
 Caps (checked when the table is validated, before anything is expanded, allocated or written;
@@ -59,7 +59,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from marine._core import run_seed
+from marine._core.parallel import run_seed
 from marine.config import ConfigModel, validate
 from marine.errors import ConfigError
 

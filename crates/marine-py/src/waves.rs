@@ -1,5 +1,6 @@
-//! Bindings of `marine_core::waves`: spectra, WMO codes, encounter frequency (this file), wave
-//! synthesis and RAO loads (below). No physics here: conversion, validation of shapes, GIL release.
+//! Bindings of `marine_core::waves` (submodule `marine._core.waves`): spectra, WMO codes, encounter
+//! frequency, wave synthesis, RAO loads and the sea-state relations of `waves::seastate` (below). No
+//! physics here: conversion, validation of shapes, GIL release.
 
 use marine_core::waves::{
     self, Discretisation, JonswapNormalisation, Outside, RaoInterpolation, RaoTable, Spectrum, Spreading,
@@ -7,8 +8,9 @@ use marine_core::waves::{
 };
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-use crate::convert::{rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
+use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 fn torsethaugen_model(s: &str) -> PyResult<TorsethaugenModel> {
@@ -47,7 +49,7 @@ fn map1<'py>(
 /// >>> s = waves.spectrum("jonswap", 3.0, tp=9.0)
 /// >>> round(s.hs, 6), s(0.7) > 0
 /// (3.0, True)
-#[pyclass(frozen, from_py_object, name = "Spectrum", module = "marine._core")]
+#[pyclass(frozen, from_py_object, name = "Spectrum", module = "marine._core.waves")]
 #[derive(Clone)]
 pub struct PySpectrum {
     pub inner: Spectrum,
@@ -390,7 +392,7 @@ fn wmo_sea_states() -> Vec<(u8, &'static str, f64, f64)> {
 /// >>> f = waves.WaveField(waves.spectrum("jonswap", 2.0, tp=8.0), n_components=100, seed=1)
 /// >>> len(f)
 /// 100
-#[pyclass(frozen, name = "WaveField", module = "marine._core")]
+#[pyclass(frozen, name = "WaveField", module = "marine._core.waves")]
 pub struct PyWaveField {
     pub inner: WaveField,
 }
@@ -584,7 +586,7 @@ impl PyWaveField {
 /// >>> rec = waves.wave_field(waves.spectrum("mpm", 2.0, t1=7.0), seed=2).time_series(0.5, 8, t0=1.0)
 /// >>> rec.t.tolist()[:3], rec.slope_x is None
 /// ([1.0, 1.5, 2.0], True)
-#[pyclass(frozen, name = "WaveSeries", module = "marine._core")]
+#[pyclass(frozen, name = "WaveSeries", module = "marine._core.waves")]
 pub struct PyWaveSeries {
     t0: f64,
     dt: f64,
@@ -714,7 +716,7 @@ fn flat3(name: &str, a: &PyReadonlyArray3<'_, f64>, shape: Option<[usize; 3]>) -
 }
 
 /// RAO (or drift-coefficient) table over frequency x heading x DOF.
-#[pyclass(frozen, name = "RaoTable", module = "marine._core")]
+#[pyclass(frozen, name = "RaoTable", module = "marine._core.waves")]
 pub struct PyRaoTable {
     pub inner: RaoTable,
 }
@@ -895,6 +897,47 @@ fn slowly_varying_drift_series<'py>(
     rows_to_py2(py, n, r.n_dof(), out)
 }
 
+// ---- sea-state relations (marine_core::waves::seastate) ------------------------------------
+
+/// Significant wave height (m) of the fully developed sea for wind speed at 19.5 m (m/s).
+#[pyfunction]
+fn hs_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+    finite_f64(waves::seastate::hs_fully_developed(u19_5).py()?)
+}
+
+/// Wind speed at 19.5 m (m/s) of the fully developed sea with significant height hs (m).
+#[pyfunction]
+fn wind_speed_fully_developed(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<f64> {
+    finite_f64(waves::seastate::wind_speed_fully_developed(hs).py()?)
+}
+
+/// Peak frequency (rad/s) of the fully developed sea.
+#[pyfunction]
+fn peak_frequency_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+    finite_f64(waves::seastate::peak_frequency_fully_developed(u19_5).py()?)
+}
+
+/// Fetch-limited JONSWAP for wind speed u10 (m/s at 10 m) and fetch (m): {alpha, wp, hs[, s_omega]}.
+#[pyfunction]
+#[pyo3(signature = (u10, fetch, omega = None))]
+fn jonswap_fetch<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
+    #[pyo3(from_py_with = crate::convert::arg::fetch)] fetch: f64,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sea = waves::seastate::jonswap_fetch(u10, fetch).py()?;
+    let d = PyDict::new(py);
+    d.set_item("alpha", finite_f64(sea.alpha)?)?;
+    d.set_item("wp", finite_f64(sea.wp)?)?;
+    d.set_item("hs", finite_f64(sea.hs)?)?;
+    if let Some(w) = omega {
+        let w = vec_finite("omega", &w)?;
+        d.set_item("s_omega", to_py1(py, sea.spectrum.densities(&w))?)?;
+    }
+    Ok(d)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySpectrum>()?;
     m.add_class::<PyWaveField>()?;
@@ -912,5 +955,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(encounter_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(sea_state_code, m)?)?;
     m.add_function(wrap_pyfunction!(wmo_sea_states, m)?)?;
+    m.add_function(wrap_pyfunction!(hs_fully_developed, m)?)?;
+    m.add_function(wrap_pyfunction!(wind_speed_fully_developed, m)?)?;
+    m.add_function(wrap_pyfunction!(peak_frequency_fully_developed, m)?)?;
+    m.add_function(wrap_pyfunction!(jonswap_fetch, m)?)?;
     Ok(())
 }

@@ -1,0 +1,63 @@
+//! Bindings of `marine_core::current`: body-frame and relative current, the slowly varying current.
+
+use marine_core::current::{self, SlowCurrent};
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+use crate::convert::{rows_to_py2, svec, to_py1};
+use crate::errors::IntoPyResult;
+
+type Arr1<'py> = Bound<'py, PyArray1<f64>>;
+type Arr2<'py> = Bound<'py, PyArray2<f64>>;
+
+/// Body-frame current (u_c, v_c) (m/s), eq (2.28); beta_c = direction the current flows towards (rad).
+#[pyfunction]
+fn current_body(
+    #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
+    #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+) -> (f64, f64) {
+    current::current_body(v_c, beta_c, psi)
+}
+
+/// Relative velocity (eq 2.29): returns (nu_r = [u_r, v_r, r], U_cr, beta_r).
+#[pyfunction]
+fn relative_velocity<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
+    #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
+) -> PyResult<(Arr1<'py>, f64, f64)> {
+    let nu: Vector3<f64> = svec("nu", &nu)?;
+    let r = current::relative_velocity(&nu, psi, v_c, beta_c).py()?;
+    Ok((to_py1(py, r.nu_r.as_slice().to_vec())?, r.speed, r.beta_r))
+}
+
+/// Slowly varying current: (n, 2) rows (V_c m/s, beta_c rad) after each step h (s).
+#[pyfunction]
+#[pyo3(signature = (speed, speed_sigma, direction, direction_sigma, time_constant, h, n, seed))]
+fn slow_current<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
+    #[pyo3(from_py_with = crate::convert::arg::speed_sigma)] speed_sigma: f64,
+    #[pyo3(from_py_with = crate::convert::arg::direction)] direction: f64,
+    #[pyo3(from_py_with = crate::convert::arg::direction_sigma)] direction_sigma: f64,
+    #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: f64,
+    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+) -> PyResult<Arr2<'py>> {
+    let mut c = SlowCurrent::new(speed, speed_sigma, direction, direction_sigma, time_constant, seed).py()?;
+    let rows = py.detach(move || c.simulate(h, n)).py()?;
+    let flat: Vec<f64> = rows.iter().flat_map(|&(a, b)| [a, b]).collect();
+    rows_to_py2(py, n, 2, flat)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(current_body, m)?)?;
+    m.add_function(wrap_pyfunction!(relative_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(slow_current, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,82 @@
+//! Bindings of `marine_core::math`: angles, rotations, skew matrices and ZOH discretisation.
+
+use marine_core::math;
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+
+use crate::convert::{dmat, svec, to_py1, to_py2};
+use crate::errors::IntoPyResult;
+
+/// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).
+#[pyfunction]
+fn ssa<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::angle)] angle: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let v: Vec<f64> = angle.as_array().iter().map(|&a| math::ssa(a)).collect();
+    to_py1(py, v)
+}
+
+/// Rotation matrix R_b^n (zyx Euler angles, rad).
+#[pyfunction]
+fn rzyx<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    to_py2(py, &math::rzyx(phi, theta, psi))
+}
+
+/// Attitude transformation T(Theta) (zyx Euler angles, rad).
+#[pyfunction]
+fn tzyx<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    to_py2(py, &math::tzyx(phi, theta).py()?)
+}
+
+/// Skew-symmetric matrix S(a), S(a) b = a x b.
+#[pyfunction]
+fn smtrx<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::a)] a: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let a: Vector3<f64> = svec("a", &a)?;
+    to_py2(py, &math::smtrx(&a))
+}
+
+/// 3-DOF rotation R(psi) of eq (4.2).
+#[pyfunction]
+fn rot_z<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    to_py2(py, &math::rot_z(psi))
+}
+
+/// Zero-order-hold discretisation (Van Loan): returns (A_d, B_d).
+#[pyfunction]
+#[allow(non_snake_case)]
+fn zoh<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::B)] B: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    let (ad, bd) = math::zoh(&dmat("A", &A)?, &dmat("B", &B)?, h).py()?;
+    Ok((to_py2(py, &ad)?, to_py2(py, &bd)?))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(ssa, m)?)?;
+    m.add_function(wrap_pyfunction!(rzyx, m)?)?;
+    m.add_function(wrap_pyfunction!(tzyx, m)?)?;
+    m.add_function(wrap_pyfunction!(smtrx, m)?)?;
+    m.add_function(wrap_pyfunction!(rot_z, m)?)?;
+    m.add_function(wrap_pyfunction!(zoh, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,178 @@
+//! Bindings of `marine_core::seakeeping`: linear roll, roll RAO, spectrum, time series and ODE (thesis Ch. 3)
+//! and Table 3.1.
+
+use marine_core::error::MarineError;
+use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveResponse};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::errors::{IntoPyResult, config_err};
+
+type Arr1<'py> = Bound<'py, PyArray1<f64>>;
+type Arr2<'py> = Bound<'py, PyArray2<f64>>;
+
+/// Roll damping ratio at speed u (m/s), linear interpolation in Table 3.1.
+#[pyfunction]
+fn roll_zeta_from_speed(#[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+    seakeeping::zeta_from_speed(u).py()
+}
+
+/// Linear roll coefficients from hull data (eqs 3.8-3.10): returns (a, b, c, w0, zeta, K).
+#[pyfunction]
+#[pyo3(signature = (gm_t, boa, volume, zeta, rho = 1025.0))]
+fn linear_roll_from_hull(
+    #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
+    #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
+    #[pyo3(from_py_with = crate::convert::arg::volume)] volume: f64,
+    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
+) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
+    let l = LinearRoll::from_hull(&RollHull { gm_t, boa, volume, rho }, zeta).py()?;
+    crate::convert::finite(Ok((l.a, l.b, l.c, l.w0(), l.zeta(), l.gain())))
+}
+
+/// Roll RAO per unit wave slope (eq 3.16) at wave frequencies omega (rad/s): complex array.
+#[pyfunction]
+fn roll_rao<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
+    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+    // same argument checks as the spectrum
+    let w = vec_finite("omega", &omega)?;
+    let zeros = vec![0.0; w.len()];
+    seakeeping::roll_spectrum(&w, &zeros, chi, u, w0, zeta).py()?;
+    let mut out: Vec<Complex64> = Vec::with_capacity(w.len());
+    for (i, &x) in w.iter().enumerate() {
+        let r = seakeeping::roll_rao(x, chi, u, w0, zeta);
+        if !(r.re.is_finite() && r.im.is_finite()) {
+            let e = MarineError::numerical("roll_rao", format!("non-finite RAO {r} at omega[{i}] = {x:e} rad/s"));
+            return Err(e).py();
+        }
+        out.push(Complex64::new(r.re, r.im));
+    }
+    Ok(out.into_pyarray(py))
+}
+
+/// Roll spectrum (eq 3.1) on the wave grid: returns (w_e, S_phi per wave freq, S_phi per encounter freq).
+#[pyfunction]
+fn roll_spectrum<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::s_elev)] s_elev: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
+    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+) -> PyResult<(Arr1<'py>, Arr1<'py>, Arr1<'py>)> {
+    let (we, sw, se) =
+        seakeeping::roll_spectrum(&vec_finite("omega", &omega)?, &vec_finite("s_elev", &s_elev)?, chi, u, w0, zeta)
+            .py()?;
+    Ok((to_py1(py, we)?, to_py1(py, sw)?, to_py1(py, se)?))
+}
+
+fn samples(name: &str, a: &PyReadonlyArray1<'_, f64>, n: usize) -> PyResult<Vec<f64>> {
+    marine_core::caps::elements("n", n, 2).py()?;
+    let v = vec_finite(name, a)?;
+    match v.len() {
+        1 => Ok(vec![v[0]; n]),
+        m if m == n => Ok(v),
+        m => Err(config_err(name, format!("length {m}"), &format!("length 1 or {n}"))),
+    }
+}
+
+/// Roll time series (eq 3.19) at t_k = k h, k = 0..n-1, by RAO superposition with the encounter
+/// phase integrated online; chi, u per sample (length n) or constant (length 1).
+#[pyfunction]
+fn roll_time_series<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Arr1<'py>> {
+    let chi = samples("chi", &chi, n)?;
+    let u = samples("u", &u, n)?;
+    if n == 0 {
+        return Err(config_err("n", n, "at least 1 sample"));
+    }
+    let mut r = RollWaveResponse::new(
+        &vec_finite("omega", &omega)?,
+        &vec_finite("amp", &amp)?,
+        &vec_finite("eps", &eps)?,
+        w0,
+        zeta,
+        chi[0],
+        u[0],
+    )
+    .py()?;
+    let out = py.detach(move || r.time_series(h, &chi, &u)).py()?;
+    to_py1(py, out)
+}
+
+/// Integrates the (nonlinear) roll ODE with RK4 forced by the wave slope of the given components
+/// (f = c * sin(chi) * slope): returns (n, 2) rows [phi, p], t_k = k h.
+#[pyfunction]
+#[pyo3(signature = (a, b, c, h, n, phi0 = 0.0, p0 = 0.0, k_p_abs = 0.0, k_phi3 = 0.0, omega = None, amp = None, eps = None, chi = None, u = None))]
+fn roll_ode<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
+    #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
+    #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
+    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = crate::convert::arg::phi0)] phi0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::p0)] p0: f64,
+    #[pyo3(from_py_with = crate::convert::arg::k_p_abs)] k_p_abs: f64,
+    #[pyo3(from_py_with = crate::convert::arg::k_phi3)] k_phi3: f64,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = crate::convert::arg::u)] u: Option<PyReadonlyArray1<'py, f64>>,
+) -> PyResult<Arr2<'py>> {
+    if n == 0 {
+        return Err(config_err("n", n, "at least 1 sample"));
+    }
+    marine_core::caps::elements("n", n, 2).py()?;
+    let model = RollModel::new(LinearRoll::new(a, b, c).py()?, k_p_abs, k_phi3).py()?;
+    let chi = match chi {
+        Some(x) => samples("chi", &x, n)?,
+        None => vec![std::f64::consts::FRAC_PI_2; n],
+    };
+    let u = match u {
+        Some(x) => samples("u", &x, n)?,
+        None => vec![0.0; n],
+    };
+    let get = |name: &str, x: Option<PyReadonlyArray1<'py, f64>>| -> PyResult<Vec<f64>> {
+        x.map_or_else(|| Ok(Vec::new()), |x| vec_finite(name, &x))
+    };
+    let (omega, amp, eps) = (get("omega", omega)?, get("amp", amp)?, get("eps", eps)?);
+    let l = model.linear;
+    // w0/zeta of the response only matter for its RAO output, unused by the ODE (over-damped ok)
+    let mut waves = RollWaveResponse::new(&omega, &amp, &eps, l.w0(), l.zeta().min(1.0), chi[0], u[0]).py()?;
+    let out = py.detach(move || seakeeping::simulate_roll_ode(&model, &mut waves, [phi0, p0], h, &chi, &u)).py()?;
+    rows_to_py2(py, n, 2, out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("KNOT", seakeeping::KNOT)?;
+    m.add("TABLE_3_1_SPEED_KN", seakeeping::TABLE_3_1_SPEED_KN.to_vec())?;
+    m.add("TABLE_3_1_ZETA", seakeeping::TABLE_3_1_ZETA.to_vec())?;
+    m.add_function(wrap_pyfunction!(roll_zeta_from_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(linear_roll_from_hull, m)?)?;
+    m.add_function(wrap_pyfunction!(roll_rao, m)?)?;
+    m.add_function(wrap_pyfunction!(roll_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(roll_time_series, m)?)?;
+    m.add_function(wrap_pyfunction!(roll_ode, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,202 @@
+//! Bindings of `marine_core::wind`: relative wind, wind loads (Isherwood, Blendermann), gust spectra.
+
+use marine_core::wind::{
+    self, Blendermann, BlendermannParams, GustSpectrum, GustingWind, Isherwood, ShipType, WindModel,
+};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::errors::{IntoPyResult, config_err};
+
+type Arr1<'py> = Bound<'py, PyArray1<f64>>;
+type Arr2<'py> = Bound<'py, PyArray2<f64>>;
+
+/// Relative wind (eq 2.26): returns (u_rw, v_rw, V_rw, gamma_rw); beta_w = direction the wind flows towards (rad).
+#[pyfunction]
+fn relative_wind(
+    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
+    #[pyo3(from_py_with = crate::convert::arg::v)] v: f64,
+    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = crate::convert::arg::v_w)] v_w: f64,
+    #[pyo3(from_py_with = crate::convert::arg::beta_w)] beta_w: f64,
+) -> PyResult<(f64, f64, f64, f64)> {
+    let r = wind::relative_wind(u, v, psi, v_w, beta_w).py()?;
+    Ok((r.u_rw, r.v_rw, r.speed, r.gamma))
+}
+
+/// Wind direction "flows towards" (rad) from the meteorological "comes from" direction (rad).
+#[pyfunction(name = "flow_direction_from_met")]
+fn wind_flow_direction_from_met(
+    #[pyo3(from_py_with = crate::convert::arg::direction_from)] direction_from: f64,
+) -> f64 {
+    wind::flow_direction_from_met(direction_from)
+}
+
+/// Names of the Blendermann (1994) ship types.
+#[pyfunction]
+fn blendermann_ship_types() -> Vec<&'static str> {
+    ShipType::ALL.iter().map(|t| t.name()).collect()
+}
+
+/// Published Blendermann parameters (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa) of a ship type.
+#[pyfunction]
+fn blendermann_params(ship_type: &str) -> PyResult<(f64, f64, f64, f64, f64)> {
+    let p = ShipType::from_name(ship_type).py()?.params();
+    Ok((p.cd_t, p.cd_l_af_bow, p.cd_l_af_stern, p.delta, p.kappa))
+}
+
+/// Wind load model (Isherwood 1972 or Blendermann 1994) with the ship's areas.
+#[pyclass(frozen, module = "marine._core.wind")]
+pub(crate) struct WindLoadModel {
+    pub(crate) inner: WindModel,
+}
+
+#[pymethods]
+impl WindLoadModel {
+    /// Isherwood (1972) model from ship data (m, m^2).
+    #[staticmethod]
+    fn isherwood(
+        #[pyo3(from_py_with = crate::convert::arg::l_oa)] l_oa: f64,
+        #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
+        #[pyo3(from_py_with = crate::convert::arg::a_l)] a_l: f64,
+        #[pyo3(from_py_with = crate::convert::arg::a_f)] a_f: f64,
+        #[pyo3(from_py_with = crate::convert::arg::a_ss)] a_ss: f64,
+        #[pyo3(from_py_with = crate::convert::arg::s)] s: f64,
+        #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
+        #[pyo3(from_py_with = crate::convert::arg::m)] m: f64,
+    ) -> PyResult<Self> {
+        Ok(Self { inner: WindModel::Isherwood(Isherwood::new(l_oa, b, a_l, a_f, a_ss, s, c, m).py()?) })
+    }
+
+    /// Blendermann (1994) model: params = (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa).
+    #[staticmethod]
+    fn blendermann(
+        #[pyo3(from_py_with = crate::convert::arg::params)] params: [f64; 5],
+        #[pyo3(from_py_with = crate::convert::arg::a_f)] a_f: f64,
+        #[pyo3(from_py_with = crate::convert::arg::a_l)] a_l: f64,
+        #[pyo3(from_py_with = crate::convert::arg::l_oa)] l_oa: f64,
+        #[pyo3(from_py_with = crate::convert::arg::s_h)] s_h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::s_l)] s_l: f64,
+    ) -> PyResult<Self> {
+        let p = BlendermannParams {
+            cd_t: params[0],
+            cd_l_af_bow: params[1],
+            cd_l_af_stern: params[2],
+            delta: params[3],
+            kappa: params[4],
+        };
+        Ok(Self { inner: WindModel::Blendermann(Blendermann::new(p, a_f, a_l, l_oa, s_h, s_l).py()?) })
+    }
+
+    /// Coefficients (n, 4): columns C_X, C_Y, C_K, C_N at angles of attack gamma (rad).
+    fn coefficients<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Arr2<'py>> {
+        let g = vec_finite("gamma", &gamma)?;
+        let mut out = Vec::with_capacity(4 * g.len());
+        for &x in &g {
+            let c = self.inner.coefficients(x);
+            out.extend_from_slice(&[c.c_x, c.c_y, c.c_k, c.c_n]);
+        }
+        rows_to_py2(py, g.len(), 4, out)
+    }
+
+    /// Loads (n, 4): X, Y, K, N (N, N m) for relative speeds V_rw (m/s) and angles gamma (rad).
+    fn loads<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Arr2<'py>> {
+        let v = vec_finite("speed", &speed)?;
+        let g = vec_finite("gamma", &gamma)?;
+        if v.len() != g.len() {
+            return Err(config_err("gamma", format!("length {}", g.len()), &format!("length {} (as speed)", v.len())));
+        }
+        let mut out = Vec::with_capacity(4 * v.len());
+        for (&s, &x) in v.iter().zip(&g) {
+            out.extend_from_slice(self.inner.loads(rho_a, s, x).py()?.as_slice());
+        }
+        rows_to_py2(py, v.len(), 4, out)
+    }
+
+    /// Loads [X, Y, K, N] on a ship (u, v m/s; psi rad) in wind V_w (m/s) flowing towards beta_w (rad).
+    fn loads_on_ship<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
+        #[pyo3(from_py_with = crate::convert::arg::v)] v: f64,
+        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+        #[pyo3(from_py_with = crate::convert::arg::v_w)] v_w: f64,
+        #[pyo3(from_py_with = crate::convert::arg::beta_w)] beta_w: f64,
+    ) -> PyResult<Arr1<'py>> {
+        let t = self.inner.loads_on_ship(rho_a, u, v, psi, v_w, beta_w).py()?;
+        to_py1(py, t.as_slice().to_vec())
+    }
+}
+
+fn gust_spectrum_of(kind: &str, u10: f64, kappa: f64, length: f64, z: f64) -> PyResult<GustSpectrum> {
+    let s = match kind {
+        "harris" => GustSpectrum::Harris { u10, kappa, length },
+        "norsok" => GustSpectrum::Norsok { u10, z },
+        other => return Err(config_err("gust.spectrum", other, "'harris' or 'norsok'")),
+    };
+    s.validate().py()?;
+    Ok(s)
+}
+
+/// Gust spectrum S(omega) ((m/s)^2 s/rad) at omega (rad/s); kind 'harris' or 'norsok'.
+#[pyfunction]
+#[pyo3(signature = (kind, omega, u10, kappa = 0.0026, length = 1800.0, z = 10.0))]
+fn gust_spectrum<'py>(
+    py: Python<'py>,
+    kind: &str,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
+    #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
+    #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
+    #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
+) -> PyResult<Arr1<'py>> {
+    let s = gust_spectrum_of(kind, u10, kappa, length, z)?;
+    let w = vec_finite("omega", &omega)?;
+    to_py1(py, w.iter().map(|&x| s.s_omega(x)).collect())
+}
+
+/// Gusting wind speed at times t (s): returns (speed (m/s), synthesised gust variance (m/s)^2).
+#[pyfunction]
+#[pyo3(signature = (kind, u10, t, omega_min, omega_max, n, seed, kappa = 0.0026, length = 1800.0, z = 10.0))]
+fn gusting_wind<'py>(
+    py: Python<'py>,
+    kind: &str,
+    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
+    #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: f64,
+    #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: f64,
+    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
+    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
+    #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
+    #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
+) -> PyResult<(Arr1<'py>, f64)> {
+    let s = gust_spectrum_of(kind, u10, kappa, length, z)?;
+    let ts = vec_finite("t", &t)?;
+    let g = GustingWind::new(&s, omega_min, omega_max, n, seed).py()?;
+    let v = py.detach(|| ts.iter().map(|&x| g.speed(x)).collect::<Vec<f64>>());
+    Ok((to_py1(py, v)?, g.variance()))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(relative_wind, m)?)?;
+    m.add_function(wrap_pyfunction!(wind_flow_direction_from_met, m)?)?;
+    m.add_function(wrap_pyfunction!(blendermann_ship_types, m)?)?;
+    m.add_function(wrap_pyfunction!(blendermann_params, m)?)?;
+    m.add_class::<WindLoadModel>()?;
+    m.add_function(wrap_pyfunction!(gust_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(gusting_wind, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,19 @@
+# Stubs of marine._core.current (crates/marine-py/src/current.rs): ocean current.
+
+import numpy as np
+import numpy.typing as npt
+
+_F64 = npt.NDArray[np.float64]
+
+def current_body(v_c: float, beta_c: float, psi: float) -> tuple[float, float]: ...
+def relative_velocity(nu: _F64, psi: float, v_c: float, beta_c: float) -> tuple[_F64, float, float]: ...
+def slow_current(
+    speed: float,
+    speed_sigma: float,
+    direction: float,
+    direction_sigma: float,
+    time_constant: float,
+    h: float,
+    n: int,
+    seed: int,
+) -> _F64: ...

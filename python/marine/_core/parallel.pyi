@@ -1,0 +1,3 @@
+# Stubs of marine._core.parallel (crates/marine-py/src/parallel.rs): the seed rule of a batch.
+
+def run_seed(root_seed: int, index: int) -> int: ...
