@@ -30,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import (
+from marine._core.fdi import (
     Cusum,
     FdiChain,
     LuenbergerResidual,
@@ -112,8 +112,8 @@ def supply_six_thrusters() -> ThrusterConfig:
     azimuth at x = 24 m (alpha5 = +45 deg), aft azimuth at x = -26 m (alpha6 = -45 deg); the
     thesis does not give them (spec §8 #19-20). Its zero pattern is Table 4.3.
     """
-    t_bar, u_min, u_max = _core.supply_six_thrusters()
-    x, y, alpha = _core.supply_thruster_geometry()
+    t_bar, u_min, u_max = _core.fdi.supply_six_thrusters()
+    x, y, alpha = _core.fdi.supply_thruster_geometry()
     return ThrusterConfig(t_bar, u_min, u_max, x, y, alpha)
 
 
@@ -125,13 +125,13 @@ def supply_mass_damping() -> tuple[F64, F64]:
 
 def table_4_4() -> npt.NDArray[np.bool_]:
     """Table 4.4 as a (5, 6) bool array: rows PSA1, PSA2, PSA3, Leu1, Leu2; columns f1..f6."""
-    return _core.table_4_4()
+    return _core.fdi.table_4_4()
 
 
 def isolate_table(alm: npt.ArrayLike) -> int | None:
     """Exact-match isolation with Table 4.4: zero-based fault index, or None (f5/f6, no match)."""
     a = [bool(x) for x in np.asarray(alm).reshape(-1)]
-    return _core.isolate_table(a)
+    return _core.fdi.isolate_table(a)
 
 
 def isolate_directional(
@@ -146,7 +146,7 @@ def isolate_directional(
     The residual of a fault on thruster i points along ``t_bar[:, i]`` (yaw row divided by
     ``yaw_scale_m``, m); the candidate with angle sine <= ``max_sine`` is returned when unique.
     """
-    return _core.isolate_directional(
+    return _core.fdi.isolate_directional(
         np.ascontiguousarray(t_bar, dtype=np.float64),
         np.ascontiguousarray(r, dtype=np.float64),
         candidates,
@@ -259,7 +259,7 @@ def default_threads() -> int:
 def check_campaign(spec: dict[str, Any] | None = None) -> None:
     """Validates a campaign ``spec`` (keys of :func:`campaign`) without running it; a
     :class:`marine.ConfigError` names the field."""
-    _core.fdi_campaign_check(spec)
+    _core.studies.fdi_campaign_check(spec)
 
 
 def campaign_seed(master: int, index: int) -> int:
@@ -271,7 +271,7 @@ def campaign_seed(master: int, index: int) -> int:
 def stall_value(thruster: int, fraction: float) -> float:
     """Stall thrust (N) of thruster ``thruster`` (zero-based) at ``fraction`` of its rating
     (``f u_max`` for ``f >= 0``, ``|f| u_min`` for ``f < 0``)."""
-    return _core.fdi_stall_value(int(thruster), float(fraction))
+    return _core.studies.fdi_stall_value(int(thruster), float(fraction))
 
 
 def campaign_design(
@@ -284,7 +284,7 @@ def campaign_design(
     ``psa`` (3 x [mu0, sigma, nu, h] for r_psa in N, N, N m s), ``leu`` ([mu0, sigma, nu, h] of the
     yaw Luenberger residual, rad/s), ``window``, ``yaw_scale_m`` (m), ``max_sine``, ``leu_reading``.
     """
-    return _core.fdi_campaign_design(spec, _threads(threads), plant)
+    return _core.studies.fdi_campaign_design(spec, _threads(threads), plant)
 
 
 def campaign(
@@ -311,7 +311,7 @@ def campaign(
         ``bias_time_constant`` s, ``current_speed`` m/s, ``current_direction`` rad) and ``ekf`` (a
         dict: ``wf_damping``, ``q_b`` and ``q_nu`` N^2/s, N^2/s, N^2 m^2/s, ``r_pos`` m,
         ``r_heading`` rad, ``p0_pose``, ``p0_bias_std`` N, N, N m); a key left out takes the
-        core's default (``_core.fdi_campaign_defaults()``).
+        core's default (``_core.studies.fdi_campaign_defaults()``).
     threads : int, optional
         Rayon threads (default ``MARINE_THREADS`` or 2).
     design : dict, optional
@@ -338,7 +338,7 @@ def campaign(
     """
     import pandas as pd
 
-    cols, des = _core.fdi_campaign(spec, _threads(threads), design, plant)
+    cols, des = _core.studies.fdi_campaign(spec, _threads(threads), design, plant)
     df = pd.DataFrame(cols)
     df["kind"] = df["kind"].map(KIND_NAMES)
     df["isolated_correct"] = (df["thruster"] >= 0) & (df["isolated"] == df["thruster"])
@@ -367,7 +367,7 @@ def campaign_run(
     """
     import pandas as pd
 
-    cols, out = _core.fdi_campaign_run(int(seed), thruster, stall, reconfigure, spec, design, plant)
+    cols, out = _core.studies.fdi_campaign_run(int(seed), thruster, stall, reconfigure, spec, design, plant)
     return pd.DataFrame(cols), out
 
 

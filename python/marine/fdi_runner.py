@@ -31,7 +31,7 @@ defaults live there, once). Sections (unknown keys are errors)::
                 sea's w0 and wf_std)
 
 The ``[sea]`` and ``[ekf]`` defaults are the core's (``SeaState::moderate``,
-``EkfTuning::default``, read once at import through ``_core.fdi_campaign_defaults``), so the
+``EkfTuning::default``, read once at import through ``_core.studies.fdi_campaign_defaults``), so the
 models below show the values a file that leaves a key out runs with.
 """
 
@@ -126,7 +126,7 @@ class TuningSection(ConfigModel):
 
 
 #: The core's defaults of ``[sea]`` and ``[ekf]`` (stated once, in ``studies::fdi_campaign``).
-_DEFAULTS: dict[str, dict[str, Any]] = _core.fdi_campaign_defaults()
+_DEFAULTS: dict[str, dict[str, Any]] = _core.studies.fdi_campaign_defaults()
 
 
 def _default(section: str, key: str) -> Any:

@@ -117,7 +117,7 @@ def validate_scenario(data: dict[str, Any]) -> FinRudderScenario:
     return validate(FinRudderScenario, data)
 
 
-def study_config(sc: FinRudderScenario, record_every: int) -> _core.FinRudderSpec:
+def study_config(sc: FinRudderScenario, record_every: int) -> _core.studies.FinRudderSpec:
     """The core's spec of one run (one sea state, one angle): the scenario's values over the
     thesis set-up of :class:`~marine.rolldamp.StudyConfig`."""
     cfg = StudyConfig(
@@ -154,7 +154,7 @@ METRICS = declare(
 )
 
 
-def _series(s: _core.FinRudderSeries) -> dict[str, Any]:
+def _series(s: _core.studies.FinRudderSeries) -> dict[str, Any]:
     x, u, uc, w = s.x, s.u, s.u_cmd, s.w
     return {
         "t": s.t,
@@ -188,7 +188,7 @@ def run_batch(
     """
     cfgs = [study_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
     laws = [LAWS.index(sc.controller.type) for sc in scenarios]
-    outs = _core.rolldamp_batch(cfgs, laws, list(seeds), threads)
+    outs = _core.studies.fin_rudder_batch(cfgs, laws, list(seeds), threads)
     return [RunOutput(pick(o.metrics, METRICS), None if o.series is None else _series(o.series)) for o in outs]
 
 
@@ -200,7 +200,9 @@ def check(sc: FinRudderScenario, seed: int | None, source: str) -> None:
 def run(sc: FinRudderScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run`` for a ``fin_rudder`` file: recorded run (Parquet) and a Markdown summary."""
     sd = sc.run.seed if seed is None else seed
-    o = _core.rolldamp_batch([study_config(sc, sc.run.decimate)], [LAWS.index(sc.controller.type)], [sd], 2)[0]
+    o = _core.studies.fin_rudder_batch([study_config(sc, sc.run.decimate)], [LAWS.index(sc.controller.type)], [sd], 2)[
+        0
+    ]
     assert o.series is not None  # recorded: decimate >= 1
     ts = out / "fin_rudder_timeseries.parquet"
     pq.write_table(pa.table(_series(o.series)), ts)

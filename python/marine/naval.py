@@ -24,7 +24,7 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     import pandas as pd
 
-from marine._core import (
+from marine._core.naval import (
     FinGeometry,
     FinMachinery,
     NavalVessel,
@@ -32,8 +32,8 @@ from marine._core import (
     RudderGeometry,
     RudderMachinery,
     SisoTf,
-    naval_default_params,
 )
+from marine._core.naval import default_params as naval_default_params
 
 F64 = npt.NDArray[np.float64]
 

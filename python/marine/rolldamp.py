@@ -1,7 +1,7 @@
 """Fin + rudder roll damping and course keeping by MIMO variable-structure control.
 
 Thesis Sec 3.2 (eqs 3.42-3.86), specification sections 2.4 and 3.8. Every per-step computation
-runs in Rust (``marine._core.rolldamp_*``); this module holds the configuration and its defaults
+runs in Rust (``marine._core.studies.fin_rudder_*``); this module holds the configuration and its defaults
 (:class:`StudyConfig`, sent to Rust once as a typed :meth:`StudyConfig.spec`), runs the
 analysis, single recorded runs and the seeds x cases x controllers study, and summarises them.
 
@@ -127,7 +127,7 @@ class StudyConfig:
     pid: tuple[float, float, float] = (0.1, 0.9, 0.02)
     fin_pd: tuple[float, float] = (0.0, 1.0)
 
-    def spec(self) -> _core.FinRudderSpec:
+    def spec(self) -> _core.studies.FinRudderSpec:
         """The configuration as the core's typed spec (built field by field; validated there).
 
         Raises
@@ -141,7 +141,7 @@ class StudyConfig:
         >>> type(StudyConfig(seas=((2.5, 7.5),)).spec()).__name__
         'FinRudderSpec'
         """
-        return _core.FinRudderSpec(**{f.name: getattr(self, f.name) for f in fields(self)})
+        return _core.studies.FinRudderSpec(**{f.name: getattr(self, f.name) for f in fields(self)})
 
     @property
     def cases(self) -> list[tuple[float, float, float]]:
@@ -207,7 +207,7 @@ def analyse(speed: float = 7.0, x0: _F | None = None, eta_max: float = 2.0, n: i
         1/(eta unit s), 1/s), ``zd_eta``, ``zd_q``, ``zd_residual_rms``, ``minimum_phase``, ``g``.
     """
     x = np.zeros(5) if x0 is None else np.ascontiguousarray(x0, dtype=np.float64)
-    return _as_dict(_core.rolldamp_analyse(speed, x, eta_max, n))
+    return _as_dict(_core.studies.fin_rudder_analyse(speed, x, eta_max, n))
 
 
 def zero_output_simulation(speed: float, x0: _F, h: float, n: int, pole: float = 1.0) -> _F:
@@ -221,12 +221,12 @@ def zero_output_simulation(speed: float, x0: _F, h: float, n: int, pole: float =
     n : number of RK4 steps
     pole : stabilising pole of the zeroing input, rad/s (removes numerical drift)
     """
-    return _core.rolldamp_zero_output_sim(speed, np.ascontiguousarray(x0, dtype=np.float64), h, n, pole)
+    return _core.rolldamp.zero_output_sim(speed, np.ascontiguousarray(x0, dtype=np.float64), h, n, pole)
 
 
 def setups(config: StudyConfig | None = None) -> list[dict[str, Any]]:
     """Per-case disturbance set-up: RAO roll targets, filter frequency and gains, std of w_H."""
-    return [_as_dict(s) for s in _core.rolldamp_setups((config or StudyConfig()).spec())]
+    return [_as_dict(s) for s in _core.studies.fin_rudder_setups((config or StudyConfig()).spec())]
 
 
 def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, Any]:
@@ -249,7 +249,7 @@ def run_case(config: StudyConfig, case: int, law: int, seed: int) -> dict[str, A
     """
     if not 0 <= case < len(config.cases):
         raise ConfigError(f"case: expected an index in [0, {len(config.cases)}), got {case}")
-    return _as_dict(_core.rolldamp_run(config.spec(), case, law, seed))
+    return _as_dict(_core.studies.fin_rudder_run(config.spec(), case, law, seed))
 
 
 def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[str, npt.NDArray[Any]]:
@@ -265,7 +265,7 @@ def run_study(config: StudyConfig, seeds: list[int], threads: int = 1) -> dict[s
     """
     if not seeds:
         raise ConfigError("seeds: expected at least one seed, got []")
-    raw = _core.rolldamp_study(config.spec(), [int(s) for s in seeds], threads)
+    raw = _core.studies.fin_rudder_study(config.spec(), [int(s) for s in seeds], threads)
     return {k: np.asarray(v) for k, v in _as_dict(raw).items()}
 
 
@@ -312,4 +312,4 @@ def roll_spectral_rms(
         :data:`marine.seakeeping.WAVE_OMEGA_MAX` by default)
     n : quadrature points
     """
-    return _core.rolldamp_roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n)
+    return _core.rolldamp.roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n)

@@ -64,9 +64,9 @@ SKIP = {
     "fdi_campaign",
     "fdi_campaign_design",
     "fdi_campaign_run",
-    "rolldamp_study",
-    "rolldamp_batch",
-    "rolldamp_run",
+    "fin_rudder_study",
+    "fin_rudder_batch",
+    "fin_rudder_run",
     "rrd_evaluate",
     "TimeDomainProblem.footprints",
     "TimeDomainProblem.limit",
@@ -306,8 +306,8 @@ _GEOM = {"lx": lambda: np.array([-33.0, -33.0, 32.0, -30.0]), "ly": lambda: np.a
          "f_max": lambda: np.full(4, 1e5)}  # fmt: skip
 _RAO = {"amplitude": lambda: np.ones((12, 2, 1)), "phase": lambda: np.zeros((12, 2, 1))}
 _MORE: dict[str, dict[str, Callable[[], Any]]] = {
-    "rolldamp_zero_output_sim": {"x0": lambda: np.zeros(5)},
-    "rolldamp_analyse": {"x0": lambda: np.zeros(5)},
+    "zero_output_sim": {"x0": lambda: np.zeros(5)},
+    "fin_rudder_analyse": {"x0": lambda: np.zeros(5)},
     "CapabilityProblem.__new__": {"kinds": lambda: ["fixed", "fixed", "azimuth"]},
     "DiscreteLti.__new__": {"D": lambda: np.zeros((1, 1))},
     "DiscreteLti.run": {"y": lambda: np.ones((5, 1))},

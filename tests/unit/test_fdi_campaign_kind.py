@@ -114,7 +114,7 @@ def _toml(d: dict[str, Any]) -> str:
 
 
 def test_the_sea_and_ekf_defaults_are_the_core_s_and_the_bundled_file_states_them() -> None:
-    core = marine._core.fdi_campaign_defaults()
+    core = marine._core.studies.fdi_campaign_defaults()
     default = fdi_runner.validate_scenario({"kind": "fdi_campaign"})
     bundled = fdi_runner.validate_scenario(_bundled())
     for section in ("sea", "ekf"):

@@ -51,8 +51,8 @@ def _integral() -> np.ndarray:
 
 
 def _field(n: int, seed: int) -> _core.waves.WaveField:
-    return _core.waves.WaveField(_core.waves.Spectrum.jonswap(HS, TP), n_components=n, omega_min=BAND[0], omega_max=BAND[1],
-                           beta=math.pi, seed=seed)  # fmt: skip
+    return _core.waves.WaveField(_core.waves.Spectrum.jonswap(HS, TP), n_components=n, omega_min=BAND[0],
+                                 omega_max=BAND[1], beta=math.pi, seed=seed)  # fmt: skip
 
 
 def test_mean_drift_is_the_spectral_integral(vessel: _core.CumminsVessel) -> None:

@@ -523,12 +523,12 @@ impl PyDpLoop {
         #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: f64,
         reconfigure: bool,
     ) -> PyResult<Self> {
-        let campaign = crate::fdi::campaign_spec(spec)?;
+        let campaign = crate::studies::fdi_campaign::campaign_spec(spec)?;
         if t_fault.is_nan() {
             return Err(config_err("t_fault", t_fault, "a fault onset in s (inf: a fault-free run)"));
         }
         let design = match design {
-            Some(d) => crate::fdi::design_from(d)?,
+            Some(d) => crate::studies::fdi_campaign::design_from(d)?,
             None => py.detach(|| fdi_campaign::design_fdi(&campaign, 1)).py()?,
         };
         let bank = ThrusterBank::supply().py()?;

@@ -76,13 +76,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     vessel::register(m)?;
     sim::register(m)?;
     dpsystem::register(m)?;
-    naval::register(m)?;
-    rolldamp::register(m)?;
-    rrd::register(m)?;
+    add_submodule(m, "naval", naval::register)?;
+    add_submodule(m, "rolldamp", rolldamp::register)?;
+    add_submodule(m, "rrd", rrd::register)?;
     estimate::register(m)?;
     control::register(m)?;
     alloc::register(m)?;
-    fdi::register(m)?;
+    add_submodule(m, "fdi", fdi::register)?;
     capability::register(m)?;
     // course keeping and navigation (issue 20)
     add_submodule(m, "quaternion", quaternion::register)?;

@@ -52,7 +52,7 @@ fn c64_to_py<'py>(py: Python<'py>, v: &[Complex<f64>]) -> Bound<'py, PyArray1<nu
 }
 
 /// Rudder lift and lever arms (eq 3.51), centre of pressure in model-origin body coordinates.
-#[pyclass(name = "RudderGeometry", module = "marine._core", frozen, from_py_object)]
+#[pyclass(name = "RudderGeometry", module = "marine._core.naval", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyRudderGeometry {
     pub inner: nv::RudderGeometry,
@@ -122,7 +122,7 @@ impl PyRudderGeometry {
 }
 
 /// Fin-pair geometry and lift curve (eq 3.52).
-#[pyclass(name = "FinGeometry", module = "marine._core", frozen, from_py_object)]
+#[pyclass(name = "FinGeometry", module = "marine._core.naval", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyFinGeometry {
     pub inner: nv::FinGeometry,
@@ -209,7 +209,7 @@ impl PyFinGeometry {
 }
 
 /// Rudder servo (first-order lag, angle and rate saturation).
-#[pyclass(name = "RudderMachinery", module = "marine._core", frozen, from_py_object)]
+#[pyclass(name = "RudderMachinery", module = "marine._core.naval", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyRudderMachinery {
     pub inner: nv::RudderMachinery,
@@ -275,7 +275,7 @@ impl PyRudderMachinery {
 }
 
 /// Fin servo acting on the fin normal force N_fins, with angle- or force-based limits.
-#[pyclass(name = "FinMachinery", module = "marine._core", frozen, from_py_object)]
+#[pyclass(name = "FinMachinery", module = "marine._core.naval", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyFinMachinery {
     pub inner: nv::FinMachinery,
@@ -382,7 +382,7 @@ impl PyFinMachinery {
 
 /// An open-loop seaway run (a frozen result): ``channels`` names, ``data`` (rows x channels;
 /// SI, rad, ``k_wave`` in N m), ``rms_phi`` (rad), ``rms_p`` (rad/s), ``k_wave_std`` (N m).
-#[pyclass(name = "NavalSeawayRun", module = "marine._core", frozen, get_all)]
+#[pyclass(name = "NavalSeawayRun", module = "marine._core.naval", frozen, get_all)]
 pub struct PySeawayRun {
     channels: Vec<&'static str>,
     data: Py<PyArray2<f64>>,
@@ -392,7 +392,7 @@ pub struct PySeawayRun {
 }
 
 /// Nonlinear 4-DOF naval vessel, x = [u, v, p, r, phi, psi] (+ [n, e]).
-#[pyclass(name = "NavalVessel", module = "marine._core", frozen)]
+#[pyclass(name = "NavalVessel", module = "marine._core.naval", frozen)]
 pub struct PyNavalVessel {
     inner: nv::NavalVessel,
 }
@@ -596,7 +596,7 @@ impl PyNavalVessel {
 }
 
 /// Transfer function G(s) = gain prod(s - z) / prod(s - p).
-#[pyclass(name = "SisoTf", module = "marine._core", frozen)]
+#[pyclass(name = "SisoTf", module = "marine._core.naval", frozen)]
 pub struct PySisoTf {
     inner: nv::SisoTf,
 }
@@ -648,7 +648,7 @@ impl PySisoTf {
 }
 
 /// Reduced sway-roll-yaw affine model at constant speed, x = [v, p, r, phi, psi_tilde].
-#[pyclass(name = "ReducedModel", module = "marine._core", frozen)]
+#[pyclass(name = "ReducedModel", module = "marine._core.naval", frozen)]
 pub struct PyReducedModel {
     inner: nv::ReducedModel,
 }
@@ -830,7 +830,7 @@ impl PyReducedModel {
 }
 
 /// MSS default parameter values by name.
-#[pyfunction]
+#[pyfunction(name = "default_params")]
 fn naval_default_params() -> HashMap<String, f64> {
     params_dict(&nv::NavalParams::default())
 }

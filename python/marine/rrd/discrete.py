@@ -1,4 +1,4 @@
-"""Discrete-time roll-damping controller evaluated per sample in Rust (``marine._core.DiscreteLti``).
+"""Discrete-time roll-damping controller evaluated per sample in Rust (``marine._core.rrd.DiscreteLti``).
 
 A continuous controller ``delta = -C(s) y`` (y = roll angle, or roll rate for the rate form of
 eq 3.35) is realised in state space, discretised at ``ts`` by zero-order hold or Tustin, and
@@ -48,7 +48,7 @@ class DiscreteController:
     def __init__(
         self, A: npt.ArrayLike, B: npt.ArrayLike, C: npt.ArrayLike, D: npt.ArrayLike, ts: float, method: Method = "zoh"
     ) -> None:
-        self._lti = _core.DiscreteLti(_arr2(A), _arr2(B), _arr2(C), _arr2(D), float(ts), method)
+        self._lti = _core.rrd.DiscreteLti(_arr2(A), _arr2(B), _arr2(C), _arr2(D), float(ts), method)
 
     @classmethod
     def from_transfer_function(

@@ -1,6 +1,6 @@
 """Time-domain rudder-roll-damping evaluation on the nonlinear naval vessel (thesis Sec 3.1.8).
 
-Per-step work is in Rust (``marine._core.rrd_evaluate``, ``marine_core::studies::rrd_eval``): the MSS
+Per-step work is in Rust (``marine._core.studies.rrd_evaluate``, ``marine_core::studies::rrd_eval``): the MSS
 4-DOF naval vessel at 15 kn, wave-induced roll of the seakeeping model (eq 3.19, RAO eq 3.16,
 MPM spectrum) added to the vessel's roll by motion superposition (thesis Fig 2.1), a PD heading
 autopilot, the RRD controller (:class:`~marine.rrd.discrete.DiscreteController`, roll-rate
@@ -97,7 +97,7 @@ def run_rrd(
         ``from_controller(..., feedback="rate")``) or roll angle (``"angle"``).
     """
     lti = None if controller is None else controller._lti  # noqa: SLF001 - same package
-    out = _core.rrd_evaluate(
+    out = _core.studies.rrd_evaluate(
         chi,
         seed,
         lti,

@@ -3,6 +3,15 @@
 
 use pyo3::prelude::*;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(crate) mod fdi_campaign;
+mod fin_rudder;
+mod fin_rudder_batch;
+mod rrd_eval;
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    fdi_campaign::register(m)?;
+    fin_rudder::register(m)?;
+    fin_rudder_batch::register(m)?;
+    rrd_eval::register(m)?;
     Ok(())
 }
