@@ -2,7 +2,7 @@
 
 The per-step work runs in Rust (``marine._core``): :class:`PidHeading`, :class:`HeadingSmc`,
 :class:`HeadingReference` (each with ``step`` and a batch ``run``), :func:`zigzag`, and the
-closed-loop course-keeping run in a seaway (:func:`_core.autopilot_run`). This module configures,
+closed-loop course-keeping run in a seaway (:func:`_core.course.autopilot_run`). This module configures,
 reports and plots. Conventions and numbers: ``docs/decisions/navigation.md``.
 
 Scenario sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
@@ -39,7 +39,7 @@ import pyarrow.parquet as pq
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine._core import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
+from marine._core.course import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
 from marine.config import ConfigModel, pair, validate
 from marine.metrics import declare, pick
 from marine.results import Result, RunOutput, RunResult
@@ -227,7 +227,9 @@ def validate_scenario(data: dict[str, Any]) -> AutopilotScenario:
     return validate(AutopilotScenario, data)
 
 
-def core_config(sc: AutopilotScenario, decimate: int, filter_type: FilterType | None = None) -> _core.AutopilotSpec:
+def core_config(
+    sc: AutopilotScenario, decimate: int, filter_type: FilterType | None = None
+) -> _core.course.AutopilotSpec:
     """The core's spec (SI/rad) of one run of a validated scenario, built field by field.
 
     Parameters
@@ -241,12 +243,12 @@ def core_config(sc: AutopilotScenario, decimate: int, filter_type: FilterType | 
     >>> from marine import _core
     >>> from marine.autopilot import core_config, validate_scenario
     >>> sc = validate_scenario({"kind": "autopilot", "run": {"duration": 60.0, "t_metrics": 30.0}})
-    >>> run = _core.autopilot_run(core_config(sc, 0, "none"), seed=1)
+    >>> run = _core.course.autopilot_run(core_config(sc, 0, "none"), seed=1)
     >>> run.channels[:3], run.metrics.nomoto_t > 0.0
     (['t', 'psi', 'psi_d'], True)
     """
     c, f, r = sc.controller, sc.filter, sc.reference
-    return _core.AutopilotSpec(
+    return _core.course.AutopilotSpec(
         plant=sc.vessel.model,
         nomoto_k=sc.vessel.nomoto_k,
         nomoto_t=sc.vessel.nomoto_t,
@@ -290,7 +292,7 @@ def core_config(sc: AutopilotScenario, decimate: int, filter_type: FilterType | 
     )
 
 
-def _series(o: _core.AutopilotRun) -> dict[str, Any]:
+def _series(o: _core.course.AutopilotRun) -> dict[str, Any]:
     return {name: o.series[:, i] for i, name in enumerate(o.channels)}
 
 
@@ -309,7 +311,7 @@ def run_batch(
     decimate : decimation of the kept time series
     """
     cfgs = [core_config(sc, decimate if rec else 0) for sc, rec in zip(scenarios, record, strict=True)]
-    outs = _core.autopilot_batch(cfgs, list(seeds), threads)
+    outs = _core.course.autopilot_batch(cfgs, list(seeds), threads)
     return [
         RunOutput(pick(o.metrics, METRICS), _series(o) if rec else None) for rec, o in zip(record, outs, strict=True)
     ]
@@ -383,7 +385,7 @@ def zigzag(
     >>> z.summary()["reversals"] >= 2, bool(z["overshoots"][0] > 0.0)
     (True, True)
     """
-    out = _core.zigzag(
+    out = _core.course.zigzag(
         speed,
         math.radians(delta_deg),
         math.radians(psi_switch_deg),
@@ -454,14 +456,14 @@ def run(sc: AutopilotScenario, out: Path, seed: int | None, source: str) -> RunR
     The summary is :data:`METRICS` (as in a sweep) followed by the zig-zag numbers of the naval
     vessel (``zigzag_<test>_overshoot1_deg``, ``..._overshoot2_deg``, ``..._period``)."""
     sd = sc.run.seed if seed is None else seed
-    main = _core.autopilot_run(core_config(sc, sc.run.decimate), sd)
+    main = _core.course.autopilot_run(core_config(sc, sc.run.decimate), sd)
     ts = _series(main)
     files: list[Path] = []
     p = out / "autopilot_timeseries.parquet"
     pq.write_table(pa.table(ts), p)
     files.append(p)
     # every filter with the same seed (the sea and the noise are identical)
-    comp = _core.autopilot_batch([core_config(sc, 0, f) for f in FILTERS], [sd] * len(FILTERS), 2)
+    comp = _core.course.autopilot_batch([core_config(sc, 0, f) for f in FILTERS], [sd] * len(FILTERS), 2)
     zz: dict[str, ZigZagResult] = {}
     if sc.vessel.model == "naval":
         for d, s in sc.zigzag.tests_deg:

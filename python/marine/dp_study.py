@@ -133,7 +133,7 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
     if st.vessel == "cybership3":
         d = sy.dtvsc
         # a key left out (None) takes the setting's value (Cs3Options::new: ekf, dynamic, 0.1 s)
-        names, data = _core.run_cs3_case(
+        names, data = _core.studies.run_cs3_case(
             st.case,
             sy.law or "dtvsc",
             sd,
@@ -151,7 +151,7 @@ def simulate(sc: DpStudyScenario, seed: int | None = None) -> dict[str, _F64]:
         )
     else:
         sea = sc.sea or SeaSection()
-        names, data = _core.run_fullscale_case(
+        names, data = _core.studies.run_fullscale_case(
             st.vessel,
             sy.law or "dtvsc",
             sd,

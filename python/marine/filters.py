@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import FirstOrderFilter, HeadingEkf, NotchFilter, WaveFilter, WaveFreqObserver
+from marine._core.estimate import FirstOrderFilter, HeadingEkf, NotchFilter, WaveFilter, WaveFreqObserver
 
 __all__ = [
     "FirstOrderFilter",

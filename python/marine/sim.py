@@ -41,7 +41,9 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import BasicEnvironment, DpLoop, Pid, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine._core import BasicEnvironment, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine._core.control import Pid
+from marine._core.dpsystem import DpLoop
 from marine.errors import ConfigError
 from marine.results import Result
 

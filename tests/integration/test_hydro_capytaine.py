@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from marine._core import CumminsVessel, FluidMemory
+from marine._core.hydro import CumminsVessel, FluidMemory
 from marine.hydro import read_capytaine, read_wamit
 from marine.hydro.barge import BEAM, DRAUGHT, LENGTH, RHO, mass_properties
 

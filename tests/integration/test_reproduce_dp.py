@@ -54,7 +54,7 @@ def test_cs3_case_reaches_setpoint_and_ise_matches_numpy() -> None:
     from marine import _core
     from marine.reproduce.dp import _ise
 
-    names, data = _core.run_cs3_case(3, "pid", 2, duration=600.0)
+    names, data = _core.studies.run_cs3_case(3, "pid", 2, duration=600.0)
     col = {n: data[:, j] for j, n in enumerate(names)}
     # case 3 first window (Table 5.1): (5, 3), heading atan2(3, 5)
     assert abs(col["north"][-1] - 5.0) < 0.1 and abs(col["east"][-1] - 3.0) < 0.1
@@ -63,7 +63,7 @@ def test_cs3_case_reaches_setpoint_and_ise_matches_numpy() -> None:
     e = col["ctrl_north_d"] - col["north"]
     assert _ise(col["t"], e) == pytest.approx(np.trapezoid(e**2, col["t"]) / (col["t"][-1] - col["t"][0]), rel=1e-12)
     with pytest.raises(Exception, match="case"):
-        _core.run_cs3_case(4, "pid", 1)
+        _core.studies.run_cs3_case(4, "pid", 1)
 
 
 @pytest.mark.parametrize(
@@ -83,7 +83,7 @@ def test_fullscale_station_keeping_is_bounded(vessel: str, law: str, max_m: floa
 
     from marine import _core
 
-    names, data = _core.run_fullscale_case(vessel, law, 1, duration=900.0)
+    names, data = _core.studies.run_fullscale_case(vessel, law, 1, duration=900.0)
     col = {n: data[:, j] for j, n in enumerate(names)}
     late = col["t"] >= 300.0
     assert np.hypot(col["north"][late], col["east"][late]).max() < max_m
@@ -94,4 +94,4 @@ def test_fullscale_bad_vessel_is_an_error() -> None:
     from marine import _core
 
     with pytest.raises(Exception, match="vessel"):
-        _core.run_fullscale_case("tanker", "pid", 1)
+        _core.studies.run_fullscale_case("tanker", "pid", 1)

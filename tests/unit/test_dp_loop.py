@@ -58,7 +58,7 @@ def test_stepping_the_logged_measurements_of_simulate_reproduces_its_commands(fe
     ],
 )
 def test_stepping_the_logged_measurements_of_a_dp_study_run_reproduces_its_commands(law: str, kw: dict) -> None:
-    names, d = _core.run_cs3_case(1, law, 3, duration=40.0, **kw)
+    names, d = _core.studies.run_cs3_case(1, law, 3, duration=40.0, **kw)
     dp = DpLoop.cs3_case(1, law, **kw)
     assert dp.control_dt == pytest.approx(0.1)
     col = {n: j for j, n in enumerate(names)}

@@ -20,7 +20,7 @@ def test_marine_run_of_the_bundled_cs3_scenario_is_the_old_run_cs3_case_bit_for_
     # the file states case 2, DTVSC, seed 3, 2000 s with the default (issue 6) DP system
     res = run_scenario("dp_cs3", tmp_path / "out")
     got = pq.read_table(res.out / "timeseries.parquet").to_pydict()
-    names, data = _core.run_cs3_case(2, "dtvsc", 3)
+    names, data = _core.studies.run_cs3_case(2, "dtvsc", 3)
     assert list(got) == names
     for j, n in enumerate(names):
         col = np.asarray(got[n], dtype=np.float64)
@@ -35,7 +35,7 @@ def test_the_thesis_scenario_is_the_thesis_preset_and_its_unset_keys_follow_it()
     data = load_toml(resolve_scenario("dp_cs3_thesis"))
     data["study"]["duration"] = 60.0
     tr = simulate(validate_scenario(data))
-    names, ref = _core.run_cs3_case(3, "dtvsc", 1, duration=60.0, setting="thesis")
+    names, ref = _core.studies.run_cs3_case(3, "dtvsc", 1, duration=60.0, setting="thesis")
     assert np.array_equal(np.column_stack([tr[n] for n in names]), ref, equal_nan=True)
     # a file that sets only the setting gets the preset (state feedback), not the kind's "ekf" default
     bare = {"kind": "dp_study", "study": {"case": 3, "seed": 1, "duration": 60.0}, "system": {"setting": "thesis"}}
@@ -47,7 +47,7 @@ def test_the_thesis_scenario_is_the_thesis_preset_and_its_unset_keys_follow_it()
     # reversible thrusters (eq 4.71 f = B^T t): the start-up already commands reverse thrust
     assert min(tr["f_aft_port"].min(), tr["f_aft_starboard"].min(), tr["f_fore"].min()) < 0.0
     with pytest.raises(ConfigError, match="setting"):
-        _core.run_cs3_case(3, "dtvsc", 1, duration=10.0, setting="paper")
+        _core.studies.run_cs3_case(3, "dtvsc", 1, duration=10.0, setting="paper")
 
 
 def test_the_system_is_switchable_in_the_file() -> None:
@@ -56,7 +56,9 @@ def test_the_system_is_switchable_in_the_file() -> None:
     d["study"]["duration"] = 50.0
     d["system"].update(estimator="state", allocation="pinv", control_dt=0.5, law="pid")
     tr = simulate(validate_scenario(d))
-    names, ref = _core.run_cs3_case(2, "pid", 3, estimator="state", allocation="pinv", duration=50.0, control_dt=0.5)
+    names, ref = _core.studies.run_cs3_case(
+        2, "pid", 3, estimator="state", allocation="pinv", duration=50.0, control_dt=0.5
+    )
     assert np.array_equal(np.column_stack([tr[n] for n in names]), ref, equal_nan=True)
 
 
@@ -105,6 +107,6 @@ def test_marine_sweep_runs_the_cs3_file_with_switched_laws(tmp_path: Path) -> No
     assert table.num_rows == 2 and {"ise_north", "max_excursion"} <= set(table.column_names)
     # each run is the file with its law switched: the core's own run of that law and seed
     for row in table.to_pylist():
-        names, data = _core.run_cs3_case(2, row["param.system.law"], row["seed"], duration=60.0)
+        names, data = _core.studies.run_cs3_case(2, row["param.system.law"], row["seed"], duration=60.0)
         last = data[-1]
         assert row["final_error_north"] == last[names.index("north_ref")] - last[names.index("north")]

@@ -172,7 +172,7 @@ def test_design_gains_place_the_closed_loop_poles(h: float, w_v: float, z: float
     nu* = 0, gamma = 0): its eigenvalues are {exp(-w_v h), z, z} (design_gains' claim)."""
     from marine import _core
 
-    l1, l2, lu, ki = _core.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, z), np.full(3, 0.02))
+    l1, l2, lu, ki = _core.control.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, z), np.full(3, 0.02))
     assert ki[0] == pytest.approx(0.02 * h, rel=1e-15)
     m, d = M[0, 0], D[0, 0]
     f = np.exp(-d / m * h)
@@ -187,4 +187,4 @@ def test_design_gains_place_the_closed_loop_poles(h: float, w_v: float, z: float
     # a double root is found to ~sqrt(machine eps)
     np.testing.assert_allclose(ev, want, atol=1e-7)
     with pytest.raises(marine.ConfigError, match="surface_root"):
-        _core.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, 1.0), np.zeros(3))
+        _core.control.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, 1.0), np.zeros(3))

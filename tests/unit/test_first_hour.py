@@ -230,7 +230,7 @@ def test_one_pid_class_steps_and_drives_the_simulation() -> None:
     import marine.sim
     from marine import _core
 
-    assert marine.sim.Pid is marine.dp.Pid is _core.Pid
+    assert marine.sim.Pid is marine.dp.Pid is _core.control.Pid
     assert not hasattr(_core, "PidController")
     with pytest.warns(DeprecationWarning, match=r"marine\.dp\.Pid"):
         assert marine.sim.PidController is marine.dp.Pid  # type: ignore[attr-defined]

@@ -93,7 +93,7 @@ def _barge_with_drift(tmp_path: Path, d0: np.ndarray) -> Path:
     nw, nh = len(src.omega), len(src.heading)
     drift = np.broadcast_to(d0[None, :, :], (nw, nh, 6)).copy()
     re, im = src.excitation
-    data = _core.HydroData(
+    data = _core.hydro.HydroData(
         src.omega, src.heading, src.added_mass, src.damping, src.added_mass_inf, src.hydrostatic,
         src.m_rb, re, im, drift=drift, rho=src.rho, g=src.g, reference_point=src.reference_point,
         symmetry_tol=0.2,

@@ -26,12 +26,12 @@ TOL = 0.07
 
 
 @pytest.fixture(scope="module")
-def fit() -> tuple[_core.HydroData, _core.FluidMemory]:
+def fit() -> tuple[_core.hydro.HydroData, _core.hydro.FluidMemory]:
     d = read_capytaine(BARGE, symmetry_tol=0.2)
-    return d, _core.FluidMemory(d, tol=TOL, coupling_threshold=1e-3)
+    return d, _core.hydro.FluidMemory(d, tol=TOL, coupling_threshold=1e-3)
 
 
-def _data_kernel(d: _core.HydroData, i: int, j: int) -> np.ndarray:
+def _data_kernel(d: _core.hydro.HydroData, i: int, j: int) -> np.ndarray:
     w = np.asarray(d.omega)
     a, b, ainf = np.asarray(d.added_mass), np.asarray(d.damping), np.asarray(d.added_mass_inf)
     bij = 0.5 * (b[:, i, j] + b[:, j, i])
@@ -39,7 +39,9 @@ def _data_kernel(d: _core.HydroData, i: int, j: int) -> np.ndarray:
     return bij + 1j * w * aij
 
 
-def test_couplings_are_fitted_within_tolerance_of_the_data(fit: tuple[_core.HydroData, _core.FluidMemory]) -> None:
+def test_couplings_are_fitted_within_tolerance_of_the_data(
+    fit: tuple[_core.hydro.HydroData, _core.hydro.FluidMemory],
+) -> None:
     d, fm = fit
     pairs = {(i, j): err for i, j, _, err in fm.pairs}
     assert (0, 4) in pairs and (1, 3) in pairs
@@ -57,13 +59,13 @@ def test_the_issues_5_percent_fails_only_on_the_sway_roll_block() -> None:
     damping couplings are 17 % asymmetric and at the edge of passivity): the error says so."""
     d = read_capytaine(BARGE, symmetry_tol=0.2)
     with pytest.raises(NumericalError, match=r"fluid_memory\.fit\[sway\]\[roll\]: best passive joint fit") as e:
-        _core.FluidMemory(d, tol=0.05, coupling_threshold=1e-3)
+        _core.hydro.FluidMemory(d, tol=0.05, coupling_threshold=1e-3)
     err = float(str(e.value).split("has error ")[1].split(" ")[0])
     assert 0.05 < err < 0.06
 
 
 def test_coupled_kernel_is_stable_and_passive_far_beyond_the_band(
-    fit: tuple[_core.HydroData, _core.FluidMemory],
+    fit: tuple[_core.hydro.HydroData, _core.hydro.FluidMemory],
 ) -> None:
     d, fm = fit
     assert fm.max_pole_real_part < 0.0

@@ -29,18 +29,18 @@ def _drift(w: np.ndarray) -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def vessel() -> _core.CumminsVessel:
+def vessel() -> _core.hydro.CumminsVessel:
     src = read_capytaine(BARGE, symmetry_tol=0.2)
     w = np.asarray(src.omega)
     nh = len(src.heading)
     drift = np.repeat(_drift(w)[:, None, :], nh, axis=1)
     zero = np.zeros((len(w), nh, 6))
-    data = _core.HydroData(
+    data = _core.hydro.HydroData(
         src.omega, src.heading, src.added_mass, src.damping, src.added_mass_inf, src.hydrostatic,
         src.m_rb, zero, zero, drift=drift, rho=src.rho, g=src.g, reference_point=src.reference_point,
         symmetry_tol=0.2,
     )  # fmt: skip
-    return _core.CumminsVessel(data, _core.FluidMemory(data, tol=0.05, coupling_threshold=1.0))
+    return _core.hydro.CumminsVessel(data, _core.hydro.FluidMemory(data, tol=0.05, coupling_threshold=1.0))
 
 
 def _integral() -> np.ndarray:
@@ -55,7 +55,7 @@ def _field(n: int, seed: int) -> _core.WaveField:
                            beta=math.pi, seed=seed)  # fmt: skip
 
 
-def test_mean_drift_is_the_spectral_integral(vessel: _core.CumminsVessel) -> None:
+def test_mean_drift_is_the_spectral_integral(vessel: _core.hydro.CumminsVessel) -> None:
     want = _integral()
     f = vessel.wave_loads(_field(400, 5), np.array([0.0, 123.4]))
     assert np.all(f[0] == f[1])  # constant
@@ -64,7 +64,7 @@ def test_mean_drift_is_the_spectral_integral(vessel: _core.CumminsVessel) -> Non
         assert f[0, d] == pytest.approx(want[d], rel=0.02, abs=0.02 * np.abs(want).max()), d
 
 
-def test_newman_drift_time_mean_is_the_spectral_integral(vessel: _core.CumminsVessel) -> None:
+def test_newman_drift_time_mean_is_the_spectral_integral(vessel: _core.hydro.CumminsVessel) -> None:
     want = _integral()
     field = _field(200, 11)
     t = np.arange(0.0, 20000.0, 0.5)
@@ -76,7 +76,7 @@ def test_newman_drift_time_mean_is_the_spectral_integral(vessel: _core.CumminsVe
         assert np.mean(slow[:, d]) == pytest.approx(want[d], rel=0.04)
 
 
-def test_newman_drift_of_a_single_component_is_the_mean_drift(vessel: _core.CumminsVessel) -> None:
+def test_newman_drift_of_a_single_component_is_the_mean_drift(vessel: _core.hydro.CumminsVessel) -> None:
     field = _field(1, 2)
     t = np.linspace(0.0, 3000.0, 7)
     slow = vessel.wave_loads(field, t, slow_drift=True)

@@ -82,7 +82,7 @@ def _with_drift(tmp: Path) -> Path:
     w = np.asarray(src.omega)
     nh = len(src.heading)
     re, im = src.excitation
-    data = _core.HydroData(
+    data = _core.hydro.HydroData(
         src.omega, src.heading, src.added_mass, src.damping, src.added_mass_inf, src.hydrostatic, src.m_rb,
         re, im, drift=np.repeat(_drift(w)[:, None, :], nh, axis=1), rho=src.rho, g=src.g,
         reference_point=src.reference_point, symmetry_tol=SYM,
@@ -180,7 +180,7 @@ def test_time_mean_drift_of_a_long_run_is_the_spectral_integral(tmp_path: Path) 
         assert tol < 0.15 * abs(integral)  # the check has teeth
 
 
-def _rao_numpy(data: _core.HydroData, w: float, ih: int, d_lin: np.ndarray, k: np.ndarray) -> np.ndarray:
+def _rao_numpy(data: _core.hydro.HydroData, w: float, ih: int, d_lin: np.ndarray, k: np.ndarray) -> np.ndarray:
     """RAO per m amplitude at ``w`` (linear in frequency between the data's points), heading index ``ih``."""
     om = np.asarray(data.omega)
     a = np.array([[np.interp(w, om, np.asarray(data.added_mass)[:, i, j]) for j in range(6)] for i in range(6)])

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from marine._core import CumminsVessel, FluidMemory, WaveField, rigid_body_mass_matrix
+from marine._core import WaveField
+from marine._core.hydro import CumminsVessel, FluidMemory, rigid_body_mass_matrix
 from marine.errors import ConfigError
 from marine.hydro import make_hydro_data
 

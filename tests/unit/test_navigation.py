@@ -161,7 +161,7 @@ def test_bad_inputs_raise_config_errors_naming_the_field() -> None:
     with pytest.raises(ConfigError, match="nomoto.k"):
         PidHeading(0.0, 10.0, 0.1, 0.1)
     with pytest.raises(ConfigError, match="spec"):
-        _core.autopilot_run({"bogus": 1.0}, 0)  # a dict is not the typed spec
+        _core.course.autopilot_run({"bogus": 1.0}, 0)  # a dict is not the typed spec
 
 
 def test_fully_developed_sea_matches_the_pm_spectrum_moment() -> None:

@@ -30,7 +30,7 @@ use crate::errors::{IntoPyResult, config_err};
 ///     Thrusters at their limit.
 /// scale : float
 ///     Uniform scale factor applied by saturation (1 = none).
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.alloc", frozen, get_all)]
 struct AllocResult {
     alpha: Py<PyArray1<f64>>,
     f: Py<PyArray1<f64>>,
@@ -50,7 +50,7 @@ struct AllocResult {
 ///     Achieved force and unmet part, (N, N, N m).
 /// saturated : numpy.ndarray of bool, shape (steps, n)
 ///     Thrusters at their limit.
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.alloc", frozen, get_all)]
 struct AllocRun {
     alpha: Py<PyArray2<f64>>,
     f: Py<PyArray2<f64>>,
@@ -111,7 +111,7 @@ fn history(py: Python<'_>, h: AllocHistory) -> PyResult<AllocRun> {
 /// alpha : array_like, shape (n,)
 ///     Azimuth angles, rad.
 #[pyfunction]
-fn alloc_t_matrix<'py>(
+fn t_matrix<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
@@ -123,7 +123,7 @@ fn alloc_t_matrix<'py>(
 
 /// Extended-thrust matrix A, shape (3, 2n), eq (5.2): tau = A t (lx, ly in m).
 #[pyfunction]
-fn alloc_a_matrix<'py>(
+fn a_matrix<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
@@ -143,7 +143,7 @@ fn alloc_a_matrix<'py>(
 ///     Damping (>= 0); 0 gives the pseudo-inverse (NumericalError if T is rank deficient).
 #[pyfunction]
 #[allow(non_snake_case)]
-fn alloc_dls<'py>(
+fn dls<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::T)] T: PyReadonlyArray2<'py, f64>,
     #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
@@ -171,7 +171,7 @@ fn alloc_dls<'py>(
 ///     Sample time, s.
 /// lp_time_constant : array_like, shape (3,), optional
 ///     Low-pass time constants T_i, s (Ch. 5: 10 s); None disables the filter.
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.alloc")]
 struct StaticAllocator {
     inner: CoreStatic,
 }
@@ -237,7 +237,7 @@ impl StaticAllocator {
 ///     DLS damping of eq (4.76), - (None: 0.1).
 /// jacobian_lambda : float, optional
 ///     DLS damping of the Jacobian inverse (> 0; None: 0.1).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.alloc")]
 struct DynamicAllocator {
     inner: CoreDynamic,
 }
@@ -335,7 +335,7 @@ impl DynamicAllocator {
 /// ------
 /// SolverError
 ///     From :meth:`allocate` when no solver converges (status and iterations in the message).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.alloc")]
 struct QpAllocator {
     inner: CoreQp,
     n: usize,
@@ -455,7 +455,7 @@ impl QpAllocator {
 ///     Demand - tau_achieved, (N, N, N m).
 /// at_limit : numpy.ndarray of bool, shape (n,)
 ///     Thrusters at a box limit.
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.alloc", frozen, get_all)]
 struct FixedQpResult {
     u: Py<PyArray1<f64>>,
     tau_achieved: Py<PyArray1<f64>>,
@@ -465,7 +465,7 @@ struct FixedQpResult {
 
 /// Histories of a batch fixed-direction allocation (a frozen result): u and at_limit of shape
 /// (steps, n) (N; bool), tau_achieved and slack of shape (steps, 3) (N, N, N m).
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.alloc", frozen, get_all)]
 struct FixedQpRun {
     u: Py<PyArray2<f64>>,
     tau_achieved: Py<PyArray2<f64>>,
@@ -519,7 +519,7 @@ fn fixed_result(py: Python<'_>, o: &FixedQpOutput) -> PyResult<FixedQpResult> {
 ///     On inconsistent sizes, non-finite values, u_min >= u_max, bad pairs, an unknown solver.
 /// SolverError
 ///     From :meth:`allocate` when Clarabel does not converge (status and iterations in the message).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.alloc")]
 struct FixedQpAllocator {
     inner: CoreFixedQp,
 }
@@ -623,9 +623,9 @@ impl FixedQpAllocator {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(alloc_t_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(alloc_a_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(alloc_dls, m)?)?;
+    m.add_function(wrap_pyfunction!(t_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(a_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(dls, m)?)?;
     m.add_class::<StaticAllocator>()?;
     m.add_class::<DynamicAllocator>()?;
     m.add_class::<QpAllocator>()?;

@@ -19,7 +19,7 @@ use crate::errors::{IntoPyResult, config_err};
 type Table = Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>;
 
 /// Static DP capability problem: thrusters + environmental load model.
-#[pyclass(frozen, module = "marine._core")]
+#[pyclass(frozen, module = "marine._core.capability")]
 pub struct CapabilityProblem {
     inner: Capability,
 }
@@ -230,7 +230,7 @@ fn footprint_tuple<'py>(py: Python<'py>, f: Footprint) -> (f64, f64, f64, Positi
 }
 
 /// Time-domain (DNV Level-3 style) capability: closed-loop runs, footprints, binary search.
-#[pyclass(frozen, module = "marine._core")]
+#[pyclass(frozen, module = "marine._core.capability")]
 pub struct TimeDomainProblem {
     inner: TimeDomain,
 }

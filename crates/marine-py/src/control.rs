@@ -36,7 +36,7 @@ fn v3<'py>(py: Python<'py>, v: &Vector3<f64>) -> PyResult<Bound<'py, PyArray1<f6
 ///     nu - nu*, m/s, m/s, rad/s.
 /// outside : tuple of 3 bool
 ///     DOFs with abs(s) > gamma.
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.control", frozen, get_all)]
 struct DtvscStep {
     tau: Py<PyArray1<f64>>,
     tau_bar: Py<PyArray1<f64>>,
@@ -104,7 +104,7 @@ type DesignOut<'py> =
 /// ------
 /// ConfigError
 ///     If the surface is not stable (eq 4.27) or abs(lambda_u) >= 1.
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.control")]
 struct Dtvsc {
     inner: CoreDtvsc,
 }
@@ -205,7 +205,7 @@ impl Dtvsc {
 ///     Initial position (m, m, rad); None: 0.
 /// v_max : float or sequence of 3 floats, optional
 ///     Velocity limits (m/s, m/s, rad/s); None: none.
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.control")]
 struct ReferenceFilter {
     inner: CoreRef,
 }
@@ -317,7 +317,7 @@ fn pid_form(form: &str, integral_limit: Option<PerDof<3>>) -> PyResult<PidForm> 
 /// `"state"` (true LF state; None) or `"measured"` (low-pass of time constant
 /// `filter_time_constant`, s; None: 10 s).
 fn feedback_spec(name: Option<String>, filter_time_constant: Option<f64>) -> PyResult<EstimatorSpec> {
-    let filter_time_constant = filter_time_constant.unwrap_or(10.0);
+    let filter_time_constant = filter_time_constant.unwrap_or(LowPass::DEFAULT_TIME_CONSTANT);
     LowPass::new(filter_time_constant, 1.0).py()?;
     match name.as_deref().unwrap_or("state") {
         "state" => Ok(EstimatorSpec::State),
@@ -377,7 +377,7 @@ fn feedback_spec(name: Option<String>, filter_time_constant: Option<f64>) -> PyR
 /// >>> # 1 m north of the set point: -(kp e + ki h e) = -(1e5 + 1e3 * 0.1) N in surge
 /// >>> float(pid.step(eta=[1.0, 0.0, 0.0], nu=[0.0, 0.0, 0.0], eta_d=[0.0, 0.0, 0.0])[0])
 /// -100100.0
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.control")]
 pub struct Pid {
     pub(crate) gains: PidGains,
     pub(crate) form: PidForm,
@@ -600,102 +600,7 @@ impl Pid {
     }
 }
 
-/// Runs one case (1-3) of the thesis Ch. 5 CyberShip 3 DP study (2000 s); returns (channel
-/// names, data (rows, channels)) sampled at 0.1 s. `setting = "extension"` (None): EKF,
-/// dynamic allocation with f >= 0, control at 0.1 s, designed DTVSC gains, wind and current
-/// towards 45 deg; `gains = "fixed"` uses the 0.5 s surface (roots 0.5, 0.7). `setting =
-/// "thesis"`: the thesis' setting (`Cs3Options::thesis`: state feedback, reversible thrusters,
-/// environment along north, PID with reference feed-forward). Every `None` argument takes the
-/// core's value (`Cs3Options`, `DtvscDesign::default()`: gains "designed", omega_v 1 rad/s,
-/// surface_root 0, omega_i 0.01 rad/s, duration 2000 s); `slow_loads = false` switches the
-/// slowly varying (Gauss-Markov) loads off; `qp_solver` ("active_set" or "clarabel") solves the
-/// `allocation = "qp"` problem.
-#[pyfunction]
-#[pyo3(signature = (
-    case, law, seed, estimator = None, allocation = None, duration = None, control_dt = None,
-    gains = None, omega_v = None, surface_root = None, omega_i = None, setting = None,
-    slow_loads = None, qp_solver = None
-))]
-#[allow(clippy::too_many_arguments)]
-fn run_cs3_case<'py>(
-    py: Python<'py>,
-    case: u8,
-    law: &str,
-    seed: u64,
-    estimator: Option<&str>,
-    allocation: Option<&str>,
-    duration: Option<f64>,
-    control_dt: Option<f64>,
-    gains: Option<&str>,
-    omega_v: Option<f64>,
-    surface_root: Option<f64>,
-    omega_i: Option<f64>,
-    setting: Option<&str>,
-    slow_loads: Option<bool>,
-    qp_solver: Option<&str>,
-) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    let d = marine_core::studies::dp_cs3::DtvscDesign::default();
-    let mut opts = crate::dpsystem::cs3_options(
-        case,
-        law,
-        seed,
-        estimator,
-        allocation,
-        control_dt,
-        gains.unwrap_or("designed"),
-        omega_v.unwrap_or(d.omega_v),
-        surface_root.unwrap_or(d.surface_root),
-        omega_i.unwrap_or(d.omega_i),
-        setting.unwrap_or("extension"),
-        qp_solver.unwrap_or("active_set"),
-    )?;
-    if let Some(t) = duration {
-        opts.duration = t;
-    }
-    if slow_loads == Some(false) {
-        opts.bias_noise = [0.0; 3];
-    }
-    let traj = py.detach(|| marine_core::studies::dp_cs3::run_case(&opts)).py()?;
-    let cols = traj.names.len();
-    Ok((traj.names, crate::convert::trajectory_to_py2(py, traj.rows, cols, traj.data)?))
-}
-
-/// Full-scale station keeping (supply vessel or OSV) in a moderate sea with the Ch. 5 DP loop
-/// (`marine_core::studies::dp_fullscale`); returns (channel names, data) sampled at 1 s. `None`
-/// arguments take `FullScaleOptions::new`'s values (1200 s, Hs 2 m, wind 10 m/s, current 0.5 m/s,
-/// fixed azimuths).
-#[pyfunction]
-#[pyo3(signature = (vessel, law, seed, duration = None, hs = None, wind_speed = None, current_speed = None, free_azimuths = None))]
-#[allow(clippy::too_many_arguments)]
-fn run_fullscale_case<'py>(
-    py: Python<'py>,
-    vessel: &str,
-    law: &str,
-    #[pyo3(from_py_with = arg::seed)] seed: u64,
-    #[pyo3(from_py_with = arg::duration)] duration: Option<f64>,
-    #[pyo3(from_py_with = arg::hs)] hs: Option<f64>,
-    #[pyo3(from_py_with = arg::wind_speed)] wind_speed: Option<f64>,
-    #[pyo3(from_py_with = arg::current_speed)] current_speed: Option<f64>,
-    free_azimuths: Option<bool>,
-) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    use marine_core::studies::dp_fullscale::{FullScaleOptions, run};
-    let d = FullScaleOptions::new(vessel, law, seed);
-    let opts = FullScaleOptions {
-        duration: duration.unwrap_or(d.duration),
-        hs: hs.unwrap_or(d.hs),
-        wind_speed: wind_speed.unwrap_or(d.wind_speed),
-        current_speed: current_speed.unwrap_or(d.current_speed),
-        free_azimuths: free_azimuths.unwrap_or(d.free_azimuths),
-        ..d
-    };
-    let traj = py.detach(|| run(&opts)).py()?;
-    let cols = traj.names.len();
-    Ok((traj.names, crate::convert::trajectory_to_py2(py, traj.rows, cols, traj.data)?))
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run_fullscale_case, m)?)?;
-    m.add_function(wrap_pyfunction!(run_cs3_case, m)?)?;
     m.add_function(wrap_pyfunction!(dtvsc_control_model, m)?)?;
     m.add_function(wrap_pyfunction!(dtvsc_design_gains, m)?)?;
     m.add_function(wrap_pyfunction!(velocity_reference, m)?)?;

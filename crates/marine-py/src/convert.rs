@@ -458,11 +458,15 @@ pub mod arg {
 }
 
 /// A frozen Python class with one `f64` attribute per field of a core result struct of `f64`s
-/// (`get_all`: no hand-written getters) and `From<&Core>`; `repr` lists the fields.
+/// (`get_all`: no hand-written getters) and `From<&Core>`; `repr` lists the fields. `in "module"`
+/// names the class's submodule (default `marine._core`).
 macro_rules! f64_record {
     ($(#[$doc:meta])* $py:ident = $name:literal from $core:ty { $($f:ident),* $(,)? }) => {
+        crate::convert::f64_record! { $(#[$doc])* $py = $name in "marine._core" from $core { $($f),* } }
+    };
+    ($(#[$doc:meta])* $py:ident = $name:literal in $module:literal from $core:ty { $($f:ident),* $(,)? }) => {
         $(#[$doc])*
-        #[pyclass(name = $name, module = "marine._core", frozen, get_all)]
+        #[pyclass(name = $name, module = $module, frozen, get_all)]
         pub struct $py {
             $(pub $f: f64,)*
         }

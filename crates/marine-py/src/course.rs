@@ -49,7 +49,7 @@ const MAX_RUDDER: f64 = 0.698_131_700_797_731_8;
 /// Third-order heading reference model with rate and acceleration limits: bandwidth w (rad/s),
 /// damping zeta, rate limit r_max (rad/s), acceleration limit a_max (rad/s^2), sample time h (s),
 /// initial heading psi0 (rad; None: 0).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.course")]
 struct HeadingReference {
     inner: CoreReference,
 }
@@ -118,7 +118,7 @@ fn finite2(psi: f64, r: f64) -> PyResult<()> {
 /// PID heading autopilot with reference feed-forward, gains by pole placement on the Nomoto
 /// model (k 1/s, t s) at w_n (rad/s) with damping zeta (None: 1) and integral pole ratio
 /// (None: 0.1); sample time h (s); rudder limit max_angle (rad; None: 40 deg).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.course")]
 struct PidHeading {
     inner: CorePid,
 }
@@ -188,7 +188,7 @@ impl PidHeading {
 /// Integral sliding-mode heading autopilot on the Nomoto model (k 1/s, t s): surface slope lam
 /// (rad/s), gains k_d (1/s), k_sigma (1/s^2), boundary layer phi (rad/s), sample time h (s),
 /// rudder limit max_angle (rad; None: 40 deg).
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.course")]
 struct HeadingSmc {
     inner: CoreSmc,
 }
@@ -263,7 +263,7 @@ impl HeadingSmc {
 /// A zig-zag test (a frozen result): ``channels`` names, ``data`` (rows x channels),
 /// ``reversal_times`` (s), ``overshoots`` (rad; first, second, ...), ``initial_turning_time``
 /// (s, or None) and ``period`` (s, or None).
-#[pyclass(name = "ZigZag", module = "marine._core", frozen, get_all)]
+#[pyclass(name = "ZigZag", module = "marine._core.course", frozen, get_all)]
 struct PyZigZag {
     channels: Vec<&'static str>,
     data: Py<PyArray2<f64>>,
@@ -322,7 +322,7 @@ fn zigzag(
 /// ``roll_waves``; compass ``compass_sigma`` rad every ``compass_every`` steps; rudder
 /// ``max_angle`` rad, ``max_rate`` rad/s, ``time_constant`` s; ``h``, ``duration``, ``t_metrics``
 /// s; ``decimate`` (0: no series).
-#[pyclass(name = "AutopilotSpec", module = "marine._core", frozen)]
+#[pyclass(name = "AutopilotSpec", module = "marine._core.course", frozen)]
 struct PyAutopilotSpec {
     inner: AutopilotConfig,
 }
@@ -432,7 +432,7 @@ crate::convert::f64_record! {
     /// ``rms_heading_error``, ``rms_rudder``, ``max_rudder``, ``rms_estimate_error``, ``std_psi_w``,
     /// ``course_change_overshoot`` (rad), ``rms_rudder_rate``, ``omega_e_peak``, ``omega_hat_final``
     /// (rad/s), ``nomoto_k`` (1/s), ``nomoto_t`` (s).
-    PyAutopilotMetrics = "AutopilotMetrics" from marine_core::course::AutopilotMetrics {
+    PyAutopilotMetrics = "AutopilotMetrics" in "marine._core.course" from marine_core::course::AutopilotMetrics {
         rms_heading_error, rms_rudder, rms_rudder_rate, max_rudder, rms_estimate_error, std_psi_w,
         course_change_overshoot, omega_e_peak, omega_hat_final, nomoto_k, nomoto_t,
     }
@@ -440,7 +440,7 @@ crate::convert::f64_record! {
 
 /// One autopilot run: its ``metrics``, the ``channels`` names and the ``series`` (rows x channels;
 /// 0 rows when ``decimate`` = 0).
-#[pyclass(name = "AutopilotRun", module = "marine._core", frozen, get_all)]
+#[pyclass(name = "AutopilotRun", module = "marine._core.course", frozen, get_all)]
 struct PyAutopilotRun {
     metrics: Py<PyAutopilotMetrics>,
     channels: Vec<&'static str>,

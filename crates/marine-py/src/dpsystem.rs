@@ -22,48 +22,6 @@ use crate::convert::Fast3;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
-/// The CyberShip 3 case-study options of `run_cs3_case` and `DpLoop.cs3_case` (one reading of
-/// the arguments for both): `None` takes the setting's value.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn cs3_options(
-    case: u8,
-    law: &str,
-    seed: u64,
-    estimator: Option<&str>,
-    allocation: Option<&str>,
-    control_dt: Option<f64>,
-    gains: &str,
-    omega_v: f64,
-    surface_root: f64,
-    omega_i: f64,
-    setting: &str,
-    qp_solver: &str,
-) -> PyResult<dp_cs3::Cs3Options> {
-    use dp_cs3::{Cs3Options, DtvscDesign};
-    let dtvsc = match gains {
-        "designed" => Some(DtvscDesign { omega_v, surface_root, omega_i }),
-        "fixed" => None,
-        other => return Err(config_err("gains", other, "\"designed\" or \"fixed\"")),
-    };
-    let mut opts = match setting {
-        "extension" => Cs3Options::new(case, law, seed),
-        "thesis" => Cs3Options::thesis(case, law, seed),
-        other => return Err(config_err("setting", other, "\"extension\" or \"thesis\"")),
-    };
-    if let Some(e) = estimator {
-        e.clone_into(&mut opts.estimator);
-    }
-    if let Some(a) = allocation {
-        a.clone_into(&mut opts.allocation);
-    }
-    if let Some(h) = control_dt {
-        opts.control_dt = h;
-    }
-    opts.dtvsc = dtvsc;
-    opts.qp_solver = QpSolver::parse("qp_solver", qp_solver).py()?;
-    Ok(opts)
-}
-
 /// What a system reads from the measurements (by its estimator).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Feed {
@@ -285,11 +243,13 @@ type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'p
 ///     "pid" or "dtvsc" (the vessel-scaled rules of the full-scale study) or a ``Pid`` (its gains
 ///     and form, and its feedback as the default estimator).
 /// estimator : {"state", "measured", "ekf"}, optional
-///     True LF state, low-passed measurements (``filter_time_constant``, s) or the 15-state
-///     wave-filtering EKF (full-scale tuning for the sea of significant height ``hs``, m).
-/// allocation : {"pinv", "static", "dynamic", "qp", "fixed_qp", "reconfig"}
-///     Thrust allocation; "qp" solved by ``qp_solver`` ("active_set" or "clarabel"); "reconfig"
-///     the bank c0..c6 of eq (4.63) over six fixed-direction thrusters (c0 without a supervisor).
+///     True LF state, low-passed measurements (``filter_time_constant``, s; None:
+///     ``LowPass::DEFAULT_TIME_CONSTANT``, 10 s) or the 15-state wave-filtering EKF (full-scale
+///     tuning for the sea of significant height ``hs``, m; None: ``FullScaleOptions::new``'s 2 m).
+/// allocation : {"pinv", "static", "dynamic", "qp", "fixed_qp", "reconfig"}, optional
+///     Thrust allocation (None: "pinv"); "qp" solved by ``qp_solver`` ("active_set", None, or
+///     "clarabel"); "reconfig" the bank c0..c6 of eq (4.63) over six fixed-direction thrusters (c0
+///     without a supervisor).
 /// reference_omega : float, optional
 ///     Natural frequency of a critically damped reference filter, rad/s (None: the set-point).
 /// ekf_wave : (float, float, sequence of 3 floats), optional
@@ -305,7 +265,7 @@ type Out2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'p
 /// >>> tau, thrust, alpha = dp.step([0.0, 0.0, 0.0], eta=[1.0, 0.0, 0.0], nu=[0.0, 0.0, 0.0])
 /// >>> bool(tau[0] < 0.0), thrust.shape
 /// (True, (6,))
-#[pyclass(module = "marine._core", name = "DpLoop")]
+#[pyclass(module = "marine._core.dpsystem", name = "DpLoop")]
 pub struct PyDpLoop {
     recipe: Recipe,
     feed: Feed,
@@ -375,8 +335,8 @@ fn needed(
 #[pymethods]
 impl PyDpLoop {
     #[new]
-    #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = "pinv",
-                        reference_omega = None, qp_solver = "active_set", filter_time_constant = 10.0, hs = 2.0,
+    #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = None,
+                        reference_omega = None, qp_solver = None, filter_time_constant = None, hs = None,
                         ekf_wave = None, ekf_r = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -386,11 +346,11 @@ impl PyDpLoop {
         #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
         law: Option<&Bound<'_, PyAny>>,
         estimator: Option<&str>,
-        allocation: &str,
+        allocation: Option<&str>,
         #[pyo3(from_py_with = crate::convert::arg::reference_omega)] reference_omega: Option<f64>,
-        qp_solver: &str,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: f64,
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
+        qp_solver: Option<&str>,
+        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
         #[pyo3(from_py_with = crate::convert::arg::ekf_r)] ekf_r: Option<[f64; 3]>,
     ) -> PyResult<Self> {
@@ -417,7 +377,10 @@ impl PyDpLoop {
                 "a built-in name or a Vessel3",
             ));
         };
-        let solver = QpSolver::parse("qp_solver", qp_solver).py()?;
+        let solver = qp_solver.map_or(Ok(QpSolver::default()), |s| QpSolver::parse("qp_solver", s)).py()?;
+        let filter_time_constant =
+            filter_time_constant.unwrap_or(marine_core::dpsystem::LowPass::DEFAULT_TIME_CONSTANT);
+        let hs = hs.unwrap_or_else(|| dp_fullscale::FullScaleOptions::new("supply", "pid", 0).hs);
         let (law, default_est) = match law {
             None => return Err(config_err("law", "None", "'pid', 'dtvsc' or a marine.dp.Pid")),
             Some(l) => {
@@ -453,7 +416,7 @@ impl PyDpLoop {
         let spec = DpSystemSpec {
             estimator: est,
             law,
-            allocation: allocation_spec(allocation, solver)?,
+            allocation: allocation_spec(allocation.unwrap_or("pinv"), solver)?,
             reference,
             h: control_dt,
             log,
@@ -463,10 +426,12 @@ impl PyDpLoop {
 
     /// The DP loop of a CyberShip 3 case-study run (``run_cs3_case``, scenario kind ``dp_study``),
     /// built from the same options: stepping it on that run's logged measurements reproduces the
-    /// run's logged commands.
+    /// run's logged commands. Every ``None`` takes the value ``run_cs3_case`` takes (``Cs3Options``,
+    /// ``DtvscDesign::default()``: gains "designed", omega_v 1 rad/s, surface_root 0, omega_i
+    /// 0.01 rad/s; setting "extension"; qp_solver "active_set").
     #[staticmethod]
-    #[pyo3(signature = (case, law, *, estimator = None, allocation = None, control_dt = None, gains = "designed",
-                        omega_v = 1.0, surface_root = 0.0, omega_i = 0.01, setting = "extension", qp_solver = "active_set"))]
+    #[pyo3(signature = (case, law, *, estimator = None, allocation = None, control_dt = None, gains = None,
+                        omega_v = None, surface_root = None, omega_i = None, setting = None, qp_solver = None))]
     #[allow(clippy::too_many_arguments)]
     fn cs3_case(
         py: Python<'_>,
@@ -475,14 +440,14 @@ impl PyDpLoop {
         estimator: Option<&str>,
         allocation: Option<&str>,
         #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
-        gains: &str,
-        #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: f64,
-        #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: f64,
-        #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: f64,
-        setting: &str,
-        qp_solver: &str,
+        gains: Option<&str>,
+        #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: Option<f64>,
+        setting: Option<&str>,
+        qp_solver: Option<&str>,
     ) -> PyResult<Self> {
-        let opts = cs3_options(
+        let opts = crate::studies::dp_cs3::cs3_options(
             case,
             law,
             0,
@@ -510,19 +475,20 @@ impl PyDpLoop {
     /// (``studies::fdi_campaign::FdiSupervisor``), built from the same ``spec`` (keys of
     /// ``marine.fdi.campaign``) and CUSUM ``design`` (``marine.fdi.campaign_design``; None: designed
     /// here from the spec's calibration runs). ``t_fault`` (s) only classifies alarms as false
-    /// (``inf``: a fault-free run); ``reconfigure = False`` keeps c0. ``step`` then needs
+    /// (``inf``, None: a fault-free run); ``reconfigure = False`` keeps c0 (None: True). ``step`` then needs
     /// ``eta_m``, ``eta_new``, the measured velocity ``nu_m`` and the run's sample time ``t``:
     /// stepping it on a campaign run's logged measurements reproduces the run's commands, and
     /// ``log()`` holds the supervisor's channels after the force demand.
     #[staticmethod]
-    #[pyo3(signature = (spec = None, design = None, *, t_fault = f64::INFINITY, reconfigure = true))]
+    #[pyo3(signature = (spec = None, design = None, *, t_fault = None, reconfigure = None))]
     fn fdi_campaign(
         py: Python<'_>,
         spec: Option<&Bound<'_, PyDict>>,
         design: Option<&Bound<'_, PyDict>>,
-        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: f64,
-        reconfigure: bool,
+        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<f64>,
+        reconfigure: Option<bool>,
     ) -> PyResult<Self> {
+        let (t_fault, reconfigure) = (t_fault.unwrap_or(f64::INFINITY), reconfigure.unwrap_or(true));
         let campaign = crate::fdi::campaign_spec(spec)?;
         if t_fault.is_nan() {
             return Err(config_err("t_fault", t_fault, "a fault onset in s (inf: a fault-free run)"));
@@ -647,13 +613,13 @@ impl PyDpLoop {
 /// N copies of one :class:`DpLoop` stepped together, their measurements and commands in numpy
 /// arrays (the Monte Carlo and reinforcement-learning use case). Each system is the loop's own
 /// (built fresh by ``DpSystem::build``); one ``step`` advances all N by one control sample with
-/// the GIL released, on ``threads`` threads. The systems are independent, so the result is
+/// the GIL released, on ``threads`` threads (None: 1). The systems are independent, so the result is
 /// bit-identical whatever the thread count and equals N single loops stepped alike.
 ///
 /// A loop with the FDI supervisor (``DpLoop.fdi_campaign``) gives N fault-tolerant loops, each
 /// with its own supervisor: ``t_fault`` (N onsets, s; default the loop's) classifies each
 /// system's alarms, ``step`` then needs ``nu_m`` and ``log()`` holds every system's channels.
-#[pyclass(module = "marine._core", name = "DpLoopBatch")]
+#[pyclass(module = "marine._core.dpsystem", name = "DpLoopBatch")]
 pub struct PyDpLoopBatch {
     recipe: Recipe,
     /// Per-system fault onsets of the FDI supervisors (None: the recipe's).
@@ -705,15 +671,16 @@ impl PyDpLoopBatch {
 #[pymethods]
 impl PyDpLoopBatch {
     #[new]
-    #[pyo3(signature = (dp_loop, n, *, threads = 1, t_fault = None))]
+    #[pyo3(signature = (dp_loop, n, *, threads = None, t_fault = None))]
     fn new(
         py: Python<'_>,
         dp_loop: PyRef<'_, PyDpLoop>,
         #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: Option<usize>,
         #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, 100_000).py()?;
+        let threads = threads.unwrap_or(1);
         let pool = if threads == 1 { None } else { Some(marine_core::parallel::pool(threads).py()?) };
         let recipe = dp_loop.recipe.clone();
         if let Some(tf) = &t_fault {

@@ -1,8 +1,14 @@
-//! Bindings of `marine_core::estimate`: the wave-filtering multi-rate EKF and its helpers.
+//! Bindings of `marine_core::estimate`: the wave-filtering multi-rate EKF and its helpers, and
+//! (`estimate::{wave_filter, heading_ekf, wave_freq_observer}`) the heading wave filters and
+//! observers, each with `step` and a batch `run`.
 
 use marine_core::estimate::{self, Ekf as CoreEkf, EkfConfig, GainForm, LinearisePoint, UpdateReport as CoreReport};
+use marine_core::estimate::{
+    FirstOrder, HeadingEkf as CoreHeadingEkf, HeadingEkfConfig, Notch, WaveFilter as CoreWaveFilter,
+    WaveFreqObserver as CoreObserver, WaveFreqObserverConfig, wave_filter::Response,
+};
 use nalgebra::{DMatrix, DVector, Matrix3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::convert::arg;
@@ -23,7 +29,7 @@ use crate::errors::{IntoPyResult, config_err};
 ///     Number of rows used.
 /// innovation : numpy.ndarray, shape (3,)
 ///     m, m, rad (heading wrapped), zero for unused rows.
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.estimate", frozen, get_all)]
 struct UpdateReport {
     used: (bool, bool, bool),
     gated: (bool, bool),
@@ -44,7 +50,7 @@ struct UpdateReport {
 ///     Normalised innovation squared per step, -.
 /// gated : numpy.ndarray of bool, shape (T, 2)
 ///     Gate rejections (position, heading) per step.
-#[pyclass(module = "marine._core", frozen, get_all)]
+#[pyclass(module = "marine._core.estimate", frozen, get_all)]
 struct EkfRun {
     x: Py<PyArray2<f64>>,
     p: Option<Py<PyArray3<f64>>>,
@@ -108,7 +114,7 @@ fn report(py: Python<'_>, r: &CoreReport) -> PyResult<UpdateReport> {
 /// ------
 /// ConfigError
 ///     On bad shapes or values; NumericalError if p0 is not positive definite.
-#[pyclass(module = "marine._core")]
+#[pyclass(module = "marine._core.estimate")]
 struct Ekf {
     inner: CoreEkf,
 }
@@ -327,6 +333,399 @@ fn chi2_quantile(#[pyo3(from_py_with = arg::p)] p: f64, #[pyo3(from_py_with = ar
     estimate::chi2_quantile(p, dof).py()
 }
 
+// ---- heading wave filters and observers (estimate::{wave_filter, heading_ekf, wave_freq_observer})
+
+fn responses<'py>(py: Python<'py>, w: &[f64], f: impl Fn(f64) -> Response) -> Bound<'py, PyArray1<Complex64>> {
+    let v: Vec<Complex64> = w
+        .iter()
+        .map(|&x| {
+            let (re, im) = f(x);
+            Complex64::new(re, im)
+        })
+        .collect();
+    v.into_pyarray(py)
+}
+
+fn check_h(h: f64) -> PyResult<f64> {
+    if h.is_finite() && h > 0.0 { Ok(h) } else { Err(config_err("h", h, "a finite step > 0 (s)")) }
+}
+
+/// Highest |w| (rad/s) of a frequency response: far above any filter here, below where `w^4` of a
+/// second-order section's numerator and denominator overflow (NaN = inf / inf).
+const MAX_RESPONSE_W: f64 = 1e6;
+
+/// The frequencies of a continuous response at `s = j w`: finite, `|w| <= MAX_RESPONSE_W`.
+fn continuous_grid(w: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec<f64>> {
+    let w = vec_finite("w", w)?;
+    if let Some((i, &wi)) = w.iter().enumerate().find(|&(_, &wi)| wi.abs() > MAX_RESPONSE_W) {
+        return Err(config_err(&format!("w[{i}]"), wi, &format!("a frequency |w| <= {MAX_RESPONSE_W:e} rad/s")));
+    }
+    Ok(w)
+}
+
+/// The frequencies of a discrete response at `z = exp(j w h)`: finite, and each `w h` finite (the
+/// angle of `z`; 1e300 rad/s at h = 1e300 s has none).
+fn discrete_grid(w: &PyReadonlyArray1<'_, f64>, h: f64) -> PyResult<(Vec<f64>, f64)> {
+    let h = check_h(h)?;
+    let w = vec_finite("w", w)?;
+    if let Some((i, &wi)) = w.iter().enumerate().find(|&(_, &wi)| !(wi * h).is_finite()) {
+        return Err(config_err(&format!("w[{i}] * h"), wi * h, "a finite angle w h (rad) of z = exp(j w h)"));
+    }
+    Ok((w, h))
+}
+
+/// The `#[pymethods]` of a linear filter class (`inner` with `step`, `response` and
+/// `response_discrete`): `step`, `response`, `response_discrete`, then the class's own methods.
+macro_rules! filter_methods {
+    ($t:ident { $($own:tt)* }) => {
+        #[pymethods]
+        impl $t {
+            /// Output for input u, then one step.
+            fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+                if !u.is_finite() {
+                    return Err(config_err("u", u, "a finite number"));
+                }
+                Ok(self.inner.step(u))
+            }
+
+            /// Continuous response h(j w) at w (rad/s).
+            fn response<'py>(
+                &self,
+                py: Python<'py>,
+                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
+            ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+                Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
+            }
+
+            /// Discrete response at z = exp(j w h).
+            fn response_discrete<'py>(
+                &self,
+                py: Python<'py>,
+                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
+                #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+            ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+                let (w, h) = discrete_grid(&w, h)?;
+                Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
+            }
+
+            $($own)*
+        }
+    };
+}
+
+/// First-order low-pass 1/(1 + T s) or high-pass T s/(1 + T s), exact ZOH discrete form:
+/// time constant ``t`` (s), step ``h`` (s), ``kind`` "low" (None) or "high", initial state ``x0``
+/// (None: 0, at rest).
+#[pyclass(module = "marine._core.estimate")]
+struct FirstOrderFilter {
+    inner: FirstOrder,
+}
+
+filter_methods! {
+FirstOrderFilter {
+    #[new]
+    #[pyo3(signature = (t, h, kind = None, x0 = None))]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        kind: Option<&str>,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+    ) -> PyResult<Self> {
+        let x0 = x0.unwrap_or(0.0);
+        let inner = match kind.unwrap_or("low") {
+            "low" => FirstOrder::low_pass(t, h, x0),
+            "high" => FirstOrder::high_pass(t, h, x0),
+            other => return Err(config_err("kind", other, "'low' or 'high'")),
+        }
+        .py()?;
+        Ok(Self { inner })
+    }
+
+    /// Filters a series (one sample per step).
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let u = vec_finite("u", &u)?;
+        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+    }
+
+    /// (A_d, B_d) of the low-pass state.
+    fn discrete(&self) -> (f64, f64) {
+        self.inner.discrete()
+    }
+}
+}
+
+/// Notch (s^2 + 2 zeta w_n s + w_n^2)/(s + w_n)^2, exact ZOH discrete form: ``w_n`` rad/s,
+/// ``zeta``, step ``h`` (s), initial input ``u0`` (None: 0, at rest).
+#[pyclass(module = "marine._core.estimate")]
+struct NotchFilter {
+    inner: Notch,
+}
+
+filter_methods! {
+NotchFilter {
+    #[new]
+    #[pyo3(signature = (w_n, zeta, h, u0 = None))]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+    ) -> PyResult<Self> {
+        Ok(Self { inner: Notch::new(w_n, zeta, h, u0.unwrap_or(0.0)).py()? })
+    }
+
+    /// Filters a series.
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let u = vec_finite("u", &u)?;
+        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+    }
+
+    /// (A_d (2x2), B_d (2,)).
+    fn discrete<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>) {
+        let (a, b) = self.inner.discrete();
+        (to_py2_raw(py, &a), to_py1_raw(py, b.as_slice().to_vec()))
+    }
+
+    /// Retunes the notch frequency (rad/s), keeping the state.
+    fn set_frequency(&mut self, #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64) -> PyResult<()> {
+        self.inner.set_frequency(w_n).py()
+    }
+
+    /// Notch frequency, rad/s.
+    #[getter]
+    fn w_n(&self) -> f64 {
+        self.inner.w_n()
+    }
+}
+}
+
+/// Cascaded wave filter: 1-3 notches (``w_n`` rad/s, ``zeta``) then an optional first-order
+/// low-pass (``t_lp`` s; None: none), step ``h`` (s), initial input ``u0`` (None: 0, at rest).
+#[pyclass(module = "marine._core.estimate")]
+struct WaveFilter {
+    inner: CoreWaveFilter,
+}
+
+filter_methods! {
+WaveFilter {
+    #[new]
+    #[pyo3(signature = (w_n, zeta, h, t_lp = None, u0 = None))]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: Vec<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::t_lp)] t_lp: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+    ) -> PyResult<Self> {
+        Ok(Self { inner: CoreWaveFilter::new(&w_n, zeta, t_lp, h, u0.unwrap_or(0.0)).py()? })
+    }
+
+    /// Filters a series.
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let u = vec_finite("u", &u)?;
+        to_py1(py, self.inner.run(&u).py()?)
+    }
+
+    /// Retunes notch i (rad/s).
+    fn set_notch_frequency(
+        &mut self,
+        #[pyo3(from_py_with = crate::convert::arg::i)] i: usize,
+        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
+    ) -> PyResult<()> {
+        self.inner.set_notch_frequency(i, w_n).py()
+    }
+}
+}
+
+/// Five-state heading EKF, state [xi_w, psi_w, psi, r, b]: Nomoto ``k`` (1/s), ``t`` (s) and ``n3``,
+/// WF model ``omega0`` (rad/s), ``lam``, ``k_w``, process noise ``q`` (3), compass variance ``r``
+/// (rad^2), step ``h`` (s), initial heading ``psi0`` (rad) and covariance diagonal ``p0`` (5).
+/// ``None`` takes ``HeadingEkfConfig::default()``'s value: n3 0, lam 0.1, k_w 1, q (1e-4, 1e-8,
+/// 1e-9), r (0.5 deg)^2, psi0 0, p0 (1e-3, 1e-3, 1e-2, 1e-4, 1e-3).
+#[pyclass(module = "marine._core.estimate")]
+struct HeadingEkf {
+    inner: CoreHeadingEkf,
+}
+
+#[pymethods]
+impl HeadingEkf {
+    #[new]
+    #[pyo3(signature = (k, t, omega0, h, n3 = None, lam = None, k_w = None, q = None, r = None, psi0 = None, p0 = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
+        #[pyo3(from_py_with = crate::convert::arg::omega0)] omega0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::n3)] n3: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::k_w)] k_w: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::q)] q: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::p0)] p0: Option<[f64; 5]>,
+    ) -> PyResult<Self> {
+        let d = HeadingEkfConfig::default();
+        let cfg = HeadingEkfConfig {
+            k,
+            t,
+            n3: n3.unwrap_or(d.n3),
+            omega0,
+            lambda: lam.unwrap_or(d.lambda),
+            k_w: k_w.unwrap_or(d.k_w),
+            q: q.map_or(d.q, |q| [q.0, q.1, q.2]),
+            r: r.unwrap_or(d.r),
+            h,
+            psi0: psi0.unwrap_or(d.psi0),
+            p0: p0.unwrap_or(d.p0),
+        };
+        Ok(Self { inner: CoreHeadingEkf::new(cfg).py()? })
+    }
+
+    /// Correction with y (if given), returns the posterior [xi_w, psi_w, psi, r, b], then predicts with delta.
+    #[pyo3(signature = (delta, y = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        to_py1(py, self.inner.step(delta, y).py()?.x_hat.as_slice().to_vec())
+    }
+
+    /// Compass correction; returns the innovation (rad).
+    fn correct(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+        self.inner.correct(y).py()
+    }
+
+    /// Prediction over one step with delta held.
+    fn predict(&mut self, #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64) -> PyResult<()> {
+        self.inner.predict(delta).py()
+    }
+
+    /// Batch: delta (n,), compass y at every `every`-th step (None: every step): (n, 5) posterior
+    /// estimates.
+    #[pyo3(signature = (delta, y, every = None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::every)] every: Option<usize>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let every = every.unwrap_or(1);
+        let d = vec_finite("delta", &delta)?;
+        let yy = vec_finite("y", &y)?;
+        let inner = &mut self.inner;
+        let out = py.detach(|| inner.run(&d, &yy, every)).py()?;
+        rows_to_py2(py, d.len(), 5, out)
+    }
+
+    /// Current state estimate.
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1_raw(py, self.inner.state().as_slice().to_vec())
+    }
+
+    /// Current covariance (5x5).
+    #[getter]
+    fn covariance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        to_py2_raw(py, &self.inner.covariance())
+    }
+
+    /// Discrete process-noise covariance Q_d.
+    #[getter]
+    fn q_d<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        to_py2_raw(py, &self.inner.q_d())
+    }
+
+    /// Transition matrix exp(A h) linearised at yaw rate r (rad/s; None: 0).
+    #[pyo3(signature = (r = None))]
+    fn transition<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
+    ) -> Bound<'py, PyArray2<f64>> {
+        to_py2_raw(py, &self.inner.transition(r.unwrap_or(0.0)))
+    }
+}
+
+/// Adaptive wave-frequency observer (online peak encounter frequency): step ``h`` (s), ``lam``
+/// (rad/s), adaptation gain ``gamma`` (1/s), ``mu``, bounds [``w_min``, ``w_max``] and start ``w0``
+/// (rad/s). ``None`` takes ``WaveFreqObserverConfig::default()``'s value: lam 1, gamma 0.05,
+/// mu 1e-12, bounds [0.2, 3], w0 1.
+#[pyclass(module = "marine._core.estimate")]
+struct WaveFreqObserver {
+    inner: CoreObserver,
+}
+
+#[pymethods]
+impl WaveFreqObserver {
+    #[new]
+    #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::mu)] mu: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w_min)] w_min: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w_max)] w_max: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
+    ) -> PyResult<Self> {
+        let d = WaveFreqObserverConfig::default();
+        let cfg = WaveFreqObserverConfig {
+            lambda: lam.unwrap_or(d.lambda),
+            gamma: gamma.unwrap_or(d.gamma),
+            mu: mu.unwrap_or(d.mu),
+            w_min: w_min.unwrap_or(d.w_min),
+            w_max: w_max.unwrap_or(d.w_max),
+            w0: w0.unwrap_or(d.w0),
+            h,
+        };
+        Ok(Self { inner: CoreObserver::new(cfg).py()? })
+    }
+
+    /// Takes a sample, returns the frequency estimate (rad/s).
+    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+        self.inner.step(y).py()
+    }
+
+    /// Batch: estimates after each sample.
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let y = vec_finite("y", &y)?;
+        let inner = &mut self.inner;
+        to_py1(py, py.detach(|| inner.run(&y)).py()?)
+    }
+
+    /// Current estimate, rad/s.
+    #[getter]
+    fn omega(&self) -> f64 {
+        self.inner.omega()
+    }
+
+    /// Whether the last update was held at a bound.
+    #[getter]
+    fn at_bound(&self) -> bool {
+        self.inner.at_bound()
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Ekf>()?;
     m.add_class::<UpdateReport>()?;
@@ -334,5 +733,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ekf_discretise, m)?)?;
     m.add_function(wrap_pyfunction!(q_d_thesis_series, m)?)?;
     m.add_function(wrap_pyfunction!(chi2_quantile, m)?)?;
+    m.add_class::<FirstOrderFilter>()?;
+    m.add_class::<NotchFilter>()?;
+    m.add_class::<WaveFilter>()?;
+    m.add_class::<HeadingEkf>()?;
+    m.add_class::<WaveFreqObserver>()?;
     Ok(())
 }

@@ -53,9 +53,21 @@ fn out3<'py>(
     Ok(Array3::from_shape_vec((n, 6, 6), v).expect("n x 6 x 6").into_pyarray(py))
 }
 
+/// `outside` of a wave-load method: "error" (None) or "zero" for components outside the database.
+fn outside_of(outside: Option<&str>) -> PyResult<Outside> {
+    match outside.unwrap_or("error") {
+        "error" => Ok(Outside::Error),
+        "zero" => Ok(Outside::Zero),
+        other => Err(config_err("outside", other, "'error' or 'zero'")),
+    }
+}
+
 /// A validated hydrodynamic database (SI, body axes x fwd / y stbd / z down, DOF order surge..yaw,
-/// time factor e^{+i w t}, headings "from" relative to the bow, clockwise).
-#[pyclass(frozen, name = "HydroData", module = "marine._core")]
+/// time factor e^{+i w t}, headings "from" relative to the bow, clockwise). ``None`` arguments:
+/// ``rho`` ``RHO_WATER`` (1025 kg/m^3), ``g`` ``G`` (9.81 m/s^2), ``depth`` inf (deep water),
+/// ``reference_point`` the origin, ``symmetry_tol`` and ``negative_damping_tol``
+/// ``Tolerances::default()`` (5e-2, 1e-6).
+#[pyclass(frozen, name = "HydroData", module = "marine._core.hydro")]
 pub struct PyHydroData {
     pub inner: HydroData,
 }
@@ -63,9 +75,7 @@ pub struct PyHydroData {
 #[pymethods]
 impl PyHydroData {
     #[new]
-    #[pyo3(signature = (omega, heading, added_mass, damping, added_mass_inf, hydrostatic, m_rb, excitation_re,
-        excitation_im, drift = None, rho = 1025.0, g = 9.81, depth = f64::INFINITY, reference_point = (0.0, 0.0, 0.0),
-        symmetry_tol = 5e-2, negative_damping_tol = 1e-6))]
+    #[pyo3(signature = (omega, heading, added_mass, damping, added_mass_inf, hydrostatic, m_rb, excitation_re, excitation_im, drift = None, rho = None, g = None, depth = None, reference_point = None, symmetry_tol = None, negative_damping_tol = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
@@ -77,13 +87,19 @@ impl PyHydroData {
         #[pyo3(from_py_with = crate::convert::arg::excitation_re)] excitation_re: PyReadonlyArray3<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::excitation_im)] excitation_im: PyReadonlyArray3<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<PyReadonlyArray3<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-        #[pyo3(from_py_with = crate::convert::arg::g)] g: f64,
-        #[pyo3(from_py_with = crate::convert::arg::depth)] depth: f64,
-        #[pyo3(from_py_with = crate::convert::arg::reference_point)] reference_point: (f64, f64, f64),
-        #[pyo3(from_py_with = crate::convert::arg::symmetry_tol)] symmetry_tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::negative_damping_tol)] negative_damping_tol: f64,
+        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::g)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::depth)] depth: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::reference_point)] reference_point: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = crate::convert::arg::symmetry_tol)] symmetry_tol: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::negative_damping_tol)] negative_damping_tol: Option<f64>,
     ) -> PyResult<Self> {
+        let rho = rho.unwrap_or(marine_core::RHO_WATER);
+        let g = g.unwrap_or(marine_core::G);
+        let depth = depth.unwrap_or(f64::INFINITY);
+        let reference_point = reference_point.unwrap_or((0.0, 0.0, 0.0));
+        let symmetry_tol = symmetry_tol.unwrap_or(Tolerances::default().symmetry);
+        let negative_damping_tol = negative_damping_tol.unwrap_or(Tolerances::default().negative_damping);
         let nh = heading.len();
         let input = HydroInput {
             omega: vec_finite("omega", &omega)?,
@@ -232,8 +248,9 @@ fn rigid_body_mass_matrix<'py>(
     to_py2(py, &MassProperties { mass, r_g: r, inertia_cg: i }.m_rb().py()?)
 }
 
-/// The fluid-memory model fitted to a database.
-#[pyclass(frozen, name = "FluidMemory", module = "marine._core")]
+/// The fluid-memory model fitted to a database; ``None`` arguments take ``FitOptions::default()``
+/// (max_order 10, tol 0.01, max_iterations 50, coupling_threshold 1e-3).
+#[pyclass(frozen, name = "FluidMemory", module = "marine._core.hydro")]
 pub struct PyFluidMemory {
     pub inner: FluidMemory,
 }
@@ -241,15 +258,19 @@ pub struct PyFluidMemory {
 #[pymethods]
 impl PyFluidMemory {
     #[new]
-    #[pyo3(signature = (data, max_order = 10, tol = 0.01, max_iterations = 50, coupling_threshold = 1e-3))]
+    #[pyo3(signature = (data, max_order = None, tol = None, max_iterations = None, coupling_threshold = None))]
     fn new(
         py: Python<'_>,
         data: &PyHydroData,
-        #[pyo3(from_py_with = crate::convert::arg::max_order)] max_order: usize,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_iterations)] max_iterations: usize,
-        #[pyo3(from_py_with = crate::convert::arg::coupling_threshold)] coupling_threshold: f64,
+        #[pyo3(from_py_with = crate::convert::arg::max_order)] max_order: Option<usize>,
+        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::max_iterations)] max_iterations: Option<usize>,
+        #[pyo3(from_py_with = crate::convert::arg::coupling_threshold)] coupling_threshold: Option<f64>,
     ) -> PyResult<Self> {
+        let max_order = max_order.unwrap_or(FitOptions::default().max_order);
+        let tol = tol.unwrap_or(FitOptions::default().tol);
+        let max_iterations = max_iterations.unwrap_or(FitOptions::default().max_iterations);
+        let coupling_threshold = coupling_threshold.unwrap_or(FitOptions::default().coupling_threshold);
         let o = FitOptions { max_order, tol, max_iterations, coupling_threshold };
         let d = data.inner.clone();
         Ok(Self { inner: py.detach(move || FluidMemory::fit(&d, &o)).py()? })
@@ -306,8 +327,10 @@ fn rows<'py>(py: Python<'py>, v: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArray
     Ok(a.into_pyarray(py))
 }
 
-/// The 6-DOF Cummins vessel of a database and its fitted fluid memory.
-#[pyclass(frozen, name = "CumminsVessel", module = "marine._core")]
+/// The 6-DOF Cummins vessel of a database and its fitted fluid memory. ``None`` arguments take
+/// ``CumminsOptions::default()`` (no extra damping or stiffness, kinematics "euler", coriolis on,
+/// no current), ``wind_speed`` 0 m/s and ``wind_direction`` 0 rad, ``rho_a`` ``RHO_AIR``.
+#[pyclass(frozen, name = "CumminsVessel", module = "marine._core.hydro")]
 pub struct PyCumminsVessel {
     inner: CumminsVessel,
     data: HydroData,
@@ -317,24 +340,28 @@ pub struct PyCumminsVessel {
 impl PyCumminsVessel {
     /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
     #[new]
-    #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = "euler".to_string(), coriolis = true,
-        current = (0.0, 0.0, 0.0), wind = None, wind_speed = 0.0, wind_direction = 0.0, rho_a = marine_core::RHO_AIR,
-        stiffness = None))]
+    #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = None, coriolis = None, current = None, wind = None, wind_speed = None, wind_direction = None, rho_a = None, stiffness = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         data: &PyHydroData,
         memory: &PyFluidMemory,
         #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<PyReadonlyArray2<'_, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::d_quad)] d_quad: Option<PyReadonlyArray2<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: String,
-        #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: bool,
-        #[pyo3(from_py_with = crate::convert::arg::current)] current: (f64, f64, f64),
+        #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: Option<String>,
+        #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: Option<bool>,
+        #[pyo3(from_py_with = crate::convert::arg::current)] current: Option<(f64, f64, f64)>,
         wind: Option<PyRef<'_, crate::weather::WindLoadModel>>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::stiffness)] stiffness: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<Self> {
+        let kinematics = kinematics.unwrap_or_else(|| "euler".to_owned());
+        let coriolis = coriolis.unwrap_or(CumminsOptions::default().coriolis);
+        let current = current.unwrap_or((0.0, 0.0, 0.0));
+        let wind_speed = wind_speed.unwrap_or(0.0);
+        let wind_direction = wind_direction.unwrap_or(0.0);
+        let rho_a = rho_a.unwrap_or(marine_core::RHO_AIR);
         let kinematics = match kinematics.as_str() {
             "euler" => Kinematics::Euler,
             "quaternion" => Kinematics::Quaternion,
@@ -371,9 +398,9 @@ impl PyCumminsVessel {
     /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the
     /// database; `first_order = False` leaves out the first-order loads (the low-frequency model
     /// of motion-RAO superposition), `drift = False` the second-order ones. Returns
-    /// {t, eta (n, 6), nu (n, 6)} every `decimate` steps.
-    #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = 1, field = None, x0 = 0.0, y0 = 0.0, psi0 = 0.0,
-        tau = None, outside = "error".to_string(), slow_drift = false, first_order = true, drift = true))]
+    /// {t, eta (n, 6), nu (n, 6)} every `decimate` steps. `None`: decimate 1, x0 = y0 = psi0 = 0,
+    /// no field or tau, outside "error", slow_drift off, first_order and drift on.
+    #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = None, field = None, x0 = None, y0 = None, psi0 = None, tau = None, outside = None, slow_drift = None, first_order = None, drift = None))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -381,27 +408,30 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
+        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
         field: Option<&PyWaveField>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray1<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
-        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
-        #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: bool,
-        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: bool,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
+        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
+        #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: Option<bool>,
+        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<bool>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let decimate = decimate.unwrap_or(1);
+        let x0 = x0.unwrap_or(0.0);
+        let y0 = y0.unwrap_or(0.0);
+        let psi0 = psi0.unwrap_or(0.0);
+        let outside = outside_of(outside.as_deref())?;
+        let slow_drift = slow_drift.unwrap_or(false);
+        let first_order = first_order.unwrap_or(true);
+        let drift = drift.unwrap_or(true);
         let eta0: Vector6<f64> = svec("eta0", &eta0)?;
         let nu0: Vector6<f64> = svec("nu0", &nu0)?;
         let tau: Vector6<f64> = match tau {
             Some(t) => svec("tau", &t)?,
             None => Vector6::zeros(),
-        };
-        let outside = match outside.as_str() {
-            "error" => Outside::Error,
-            "zero" => Outside::Zero,
-            other => return Err(config_err("outside", other, "'error' or 'zero'")),
         };
         let loads = match field {
             Some(f) => {
@@ -429,22 +459,28 @@ impl PyCumminsVessel {
     /// Wave loads (n, 6) of `field` at times `t` (s): first order plus the mean drift, or plus
     /// Newman's slowly-varying drift (`slow_drift`), at the mean position `(x0, y0)` and heading
     /// `psi0`; `outside` as in `simulate`; `part` in {"total", "first", "second"} (first order only,
-    /// second order only).
-    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, slow_drift = false, outside = "error".to_string(),
-        part = "total".to_string()))]
+    /// second order only). `None`: x0 = y0 = psi0 = 0, slow_drift off, outside "error", part
+    /// "total".
+    #[pyo3(signature = (field, t, x0 = None, y0 = None, psi0 = None, slow_drift = None, outside = None, part = None))]
     #[allow(clippy::too_many_arguments)]
     fn wave_loads<'py>(
         &self,
         py: Python<'py>,
         field: &PyWaveField,
         #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: bool,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
-        #[pyo3(from_py_with = crate::convert::arg::part)] part: String,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
+        #[pyo3(from_py_with = crate::convert::arg::part)] part: Option<String>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let x0 = x0.unwrap_or(0.0);
+        let y0 = y0.unwrap_or(0.0);
+        let psi0 = psi0.unwrap_or(0.0);
+        let slow_drift = slow_drift.unwrap_or(false);
+        let outside = outside_of(outside.as_deref())?;
+        let part = part.unwrap_or_else(|| "total".to_owned());
         let t = vec_finite("t", &t)?;
         let (first, second) = match part.as_str() {
             "total" => (true, true),
@@ -453,11 +489,6 @@ impl PyCumminsVessel {
             other => return Err(config_err("part", other, "'total', 'first' or 'second'")),
         };
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
-        let outside = match outside.as_str() {
-            "error" => Outside::Error,
-            "zero" => Outside::Zero,
-            other => return Err(config_err("outside", other, "'error' or 'zero'")),
-        };
         let loads = WaveLoads::new(&self.data, &field.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift);
         let flat: Vec<f64> = py.detach(|| {
             t.iter()
@@ -478,26 +509,26 @@ impl PyCumminsVessel {
 
     /// First-order wave-frequency motions (n, 6) `[x, y, z, phi, theta, psi]` of `field` at times
     /// `t` (s) by motion-RAO superposition: the RAO solved from the data at each component
-    /// frequency with this vessel's `d_lin` and `stiffness` (docs/decisions/hydro.md).
-    #[pyo3(signature = (field, t, x0 = 0.0, y0 = 0.0, psi0 = 0.0, outside = "error".to_string()))]
+    /// frequency with this vessel's `d_lin` and `stiffness` (docs/decisions/hydro.md). `None`:
+    /// x0 = y0 = psi0 = 0, outside "error".
+    #[pyo3(signature = (field, t, x0 = None, y0 = None, psi0 = None, outside = None))]
     #[allow(clippy::too_many_arguments)]
     fn wave_motions<'py>(
         &self,
         py: Python<'py>,
         field: &PyWaveField,
         #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let x0 = x0.unwrap_or(0.0);
+        let y0 = y0.unwrap_or(0.0);
+        let psi0 = psi0.unwrap_or(0.0);
+        let outside = outside_of(outside.as_deref())?;
         let t = vec_finite("t", &t)?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
-        let outside = match outside.as_str() {
-            "error" => Outside::Error,
-            "zero" => Outside::Zero,
-            other => return Err(config_err("outside", other, "'error' or 'zero'")),
-        };
         let o = self.inner.options();
         let m = WaveLoads::motions(&self.data, &field.inner, x0, y0, psi0, outside, &o.d_lin, &o.stiffness).py()?;
         let flat: Vec<f64> = py.detach(|| {
@@ -520,7 +551,7 @@ use marine_core::studies::fdi_campaign::Plant;
 /// supply vessel (``studies::fdi_campaign::Plant``; the ``plant`` argument of ``fdi_campaign``,
 /// ``fdi_campaign_design`` and ``fdi_campaign_run``). The campaign's sea and EKF tuning are the
 /// spec's ``sea`` and ``ekf`` (the scenario's ``[sea]`` and ``[ekf]``).
-#[pyclass(module = "marine._core", name = "FdiPlant", frozen)]
+#[pyclass(module = "marine._core.hydro", name = "FdiPlant", frozen)]
 pub struct PyFdiPlant {
     pub(crate) plant: Plant,
 }

@@ -30,7 +30,6 @@ mod seastate;
 mod sim;
 mod studies;
 mod vessel;
-mod wave_filter;
 mod weather;
 
 /// Registers `register`'s functions and classes as the submodule `marine._core.<name>`, named
@@ -67,22 +66,21 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     weather::register(m)?;
     vessel::register(m)?;
     sim::register(m)?;
-    dpsystem::register(m)?;
+    add_submodule(m, "dpsystem", dpsystem::register)?;
     naval::register(m)?;
     rolldamp::register(m)?;
     rrd::register(m)?;
-    estimate::register(m)?;
-    control::register(m)?;
-    alloc::register(m)?;
+    add_submodule(m, "estimate", estimate::register)?;
+    add_submodule(m, "control", control::register)?;
+    add_submodule(m, "alloc", alloc::register)?;
     fdi::register(m)?;
-    capability::register(m)?;
+    add_submodule(m, "capability", capability::register)?;
     // course keeping and navigation (issue 20)
     add_submodule(m, "quaternion", quaternion::register)?;
-    wave_filter::register(m)?;
-    course::register(m)?;
+    add_submodule(m, "course", course::register)?;
     seastate::register(m)?;
     // BEM import and the 6-DOF Cummins vessel (issue 18)
-    hydro::register(m)?;
+    add_submodule(m, "hydro", hydro::register)?;
     // the thesis experiments (marine_core::studies)
     add_submodule(m, "studies", studies::register)?;
     Ok(())

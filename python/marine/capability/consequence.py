@@ -6,7 +6,7 @@ The environmental load logged by the simulation engine (channels ``tau_env_x``, 
 over ``window`` seconds (the mean load the thrusters must hold, not the gusts or the wave-frequency
 part), sampled every ``stride`` rows, and for each sample and each failure group the exact
 balance scale ``s`` of the remaining thrusters is computed in Rust
-(:meth:`marine._core.CapabilityProblem.consequence_series`; dynamic allowance applied). The
+(:meth:`marine._core.capability.CapabilityProblem.consequence_series`; dynamic allowance applied). The
 margin is ``min_g s_g``; the alarm is ``margin < 1``, held between samples (zero-order hold).
 Default failure groups: every single thruster plus the file's ``[analysis] failure_groups``.
 Only the logged environmental load is used: the current load, which the engine applies through

@@ -595,7 +595,7 @@ def relation_of(sc: CapabilityScenario) -> tuple[list[float], list[float], list[
     return lev, vw, hs, vc, [pm_peak_period(h) for h in hs]
 
 
-def imported_data(sc: CapabilityScenario, source: str | None = None) -> _core.HydroData:
+def imported_data(sc: CapabilityScenario, source: str | None = None) -> _core.hydro.HydroData:
     """The database of ``[vessel] hydro`` (relative paths against the folder of ``source``, the
     scenario file)."""
     from marine.hydro.vessel import hydro_path, load_hydro, mass_matrix
@@ -611,7 +611,7 @@ def imported_data(sc: CapabilityScenario, source: str | None = None) -> _core.Hy
 
 
 def imported_drift(
-    sc: CapabilityScenario, data: _core.HydroData
+    sc: CapabilityScenario, data: _core.hydro.HydroData
 ) -> list[tuple[list[float], list[float], list[float], list[float]]] | None:
     """Mean wave drift (X, Y, N) of an imported vessel at every level of the relation, per heading
     of the database: ``2 int S(w) D(w, beta) dw`` (:func:`marine.hydro.vessel.mean_drift_load`) for
@@ -655,7 +655,7 @@ def loads_note(sc: CapabilityScenario, source: str | None = None) -> str:
     )
 
 
-def build_problem(sc: CapabilityScenario, source: str | None = None) -> _core.CapabilityProblem:
+def build_problem(sc: CapabilityScenario, source: str | None = None) -> _core.capability.CapabilityProblem:
     """The Rust capability problem of a validated scenario (``source``: the scenario file, against
     whose folder a relative ``[vessel] hydro`` is resolved)."""
     res = [t.resolved() for t in sc.thrusters]
@@ -667,7 +667,7 @@ def build_problem(sc: CapabilityScenario, source: str | None = None) -> _core.Ca
         else None
     )
     hull = current_vessel(sc) if sc.environment.include_current and sc.loads.current is None else None
-    return _core.CapabilityProblem(
+    return _core.capability.CapabilityProblem(
         [t.name for t in sc.thrusters],
         [r[0] for r in res],
         [t.x for t in sc.thrusters],

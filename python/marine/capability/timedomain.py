@@ -154,7 +154,7 @@ def _cross_flow(sc: CapabilityScenario) -> tuple[float, float, float] | None:
 
 def build_time_domain(
     sc: CapabilityScenario, seeds: list[int] | None = None, source: str | None = None
-) -> _core.TimeDomainProblem:
+) -> _core.capability.TimeDomainProblem:
     """The Rust time-domain problem of a validated scenario (``seeds`` overrides the file's;
     ``source``: the scenario file, against whose folder a relative ``[vessel] hydro`` is resolved).
     An imported vessel is simulated as its surge/sway/yaw projection (docs/decisions/hydro.md,
@@ -176,7 +176,7 @@ def build_time_domain(
         if td.gust == "norsok"
         else ("none", 0.0, 0.0)
     )
-    return _core.TimeDomainProblem(
+    return _core.capability.TimeDomainProblem(
         vessel,
         _thrusters(sc),
         (level, vw, hs, vc),
@@ -278,7 +278,7 @@ class TimeDomainResult(Result):
 
 
 def footprint_positions(
-    prob: _core.TimeDomainProblem, beta: float, level: float, threads: int = 1
+    prob: _core.capability.TimeDomainProblem, beta: float, level: float, threads: int = 1
 ) -> list[tuple[F64, F64]]:
     """Per-seed (north, east) low-frequency positions (m) over the footprint window."""
     return [pos for *_, pos in prob.footprints(beta, level, keep=True, threads=threads)]

@@ -20,7 +20,7 @@ Example
 
 from __future__ import annotations
 
-from marine._core import DpLoop, DpLoopBatch
+from marine._core.dpsystem import DpLoop, DpLoopBatch
 from marine.dp.alloc import (
     AllocResult,
     AllocRun,

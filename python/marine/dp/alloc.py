@@ -8,7 +8,7 @@ saturation is reported, never silent.
 
 from __future__ import annotations
 
-from marine._core import (
+from marine._core.alloc import (
     AllocResult,
     AllocRun,
     DynamicAllocator,
@@ -17,10 +17,10 @@ from marine._core import (
     FixedQpRun,
     QpAllocator,
     StaticAllocator,
+    a_matrix,
+    dls,
+    t_matrix,
 )
-from marine._core import alloc_a_matrix as a_matrix
-from marine._core import alloc_dls as dls
-from marine._core import alloc_t_matrix as t_matrix
 
 __all__ = [
     "AllocResult",

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import Dtvsc, DtvscStep, ReferenceFilter
+from marine._core.control import Dtvsc, DtvscStep, ReferenceFilter
 from marine.config import per_dof
 
 F64 = npt.NDArray[np.float64]
@@ -34,12 +34,12 @@ def _arr(x: npt.ArrayLike) -> F64:
 
 def control_model(M: npt.ArrayLike, D: npt.ArrayLike, h: float) -> tuple[F64, F64]:  # noqa: N803
     """ZOH control model (eqs 4.21-4.23): F = expm(-M^-1 D h), G_0 = int_0^h expm(-M^-1 D s) ds M^-1."""
-    return _core.dtvsc_control_model(_arr(M), _arr(D), float(h))
+    return _core.control.dtvsc_control_model(_arr(M), _arr(D), float(h))
 
 
 def velocity_reference(eta: npt.ArrayLike, eta_d: npt.ArrayLike, eta_d_dot: npt.ArrayLike, k_p: npt.ArrayLike) -> F64:
     """nu* = R(psi)^T (eta_d_dot + K_p (eta_d - eta)) with the heading error wrapped (k_p in 1/s)."""
-    return _core.velocity_reference(_arr(eta), _arr(eta_d), _arr(eta_d_dot), per_dof("k_p", k_p))
+    return _core.control.velocity_reference(_arr(eta), _arr(eta_d), _arr(eta_d_dot), per_dof("k_p", k_p))
 
 
 def pid_pole_placement(
@@ -50,9 +50,11 @@ def pid_pole_placement(
     integral_ratio: float = 0.1,
 ) -> tuple[F64, F64, F64]:
     """PID gains (Kp, Kd, Ki) placing per-DOF poles at (s^2 + 2 zeta w_n s + w_n^2)(s + integral_ratio w_n)."""
-    return _core.pid_pole_placement(_arr(M), _arr(D), per_dof("w_n", w_n), per_dof("zeta", zeta), float(integral_ratio))
+    return _core.control.pid_pole_placement(
+        _arr(M), _arr(D), per_dof("w_n", w_n), per_dof("zeta", zeta), float(integral_ratio)
+    )
 
 
 #: The one PID of marine (body-frame station keeping or the thesis' NED MIMO law), a block to step
 #: and the controller of :func:`marine.sim.simulate`; see ``help(marine.dp.Pid)``.
-Pid = _core.Pid
+Pid = _core.control.Pid

@@ -1,4 +1,4 @@
-"""Hydrodynamic databases from BEM codes (issue 18): readers into :class:`marine._core.HydroData`.
+"""Hydrodynamic databases from BEM codes (issue 18): readers into :class:`marine._core.hydro.HydroData`.
 
 Every reader converts the source into the project's conventions (docs/decisions/hydro.md):
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from marine._core import HydroData
+from marine._core.hydro import HydroData
 from marine.errors import ConfigError
 from marine.hydro.core import F64, SIGN, check_sizes, from_source_heading, make_hydro_data
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import HydroData
+from marine._core.hydro import HydroData
 from marine.errors import ConfigError
 
 F64 = npt.NDArray[np.float64]

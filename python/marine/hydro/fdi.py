@@ -84,7 +84,7 @@ class FdiVesselSection(ConfigModel):
         return self
 
 
-def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.FdiPlant | None:
+def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.hydro.FdiPlant | None:
     """The campaign plant of ``v`` (None: the supply vessel): the database's surge/sway/yaw
     projection and the six thrusters; ``hydro`` resolved against the scenario file."""
     if v.hydro is None:
@@ -119,4 +119,4 @@ def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.FdiPlant 
         a,
         [0.0] * len(th),
     )
-    return _core.FdiPlant(vessel, bank)
+    return _core.hydro.FdiPlant(vessel, bank)

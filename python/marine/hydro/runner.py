@@ -286,7 +286,7 @@ class _Built:
             symmetry_tol=v.symmetry_tol,
         )
         fm = sc.fluid_memory
-        self.memory = _core.FluidMemory(
+        self.memory = _core.hydro.FluidMemory(
             self.data, max_order=fm.max_order, tol=fm.tol, coupling_threshold=fm.coupling_threshold
         )
         k = np.zeros((6, 6))
@@ -294,7 +294,7 @@ class _Built:
         c = sc.current
         cur = math.radians(c.direction_deg)
         w = sc.wind
-        self.vessel = _core.CumminsVessel(
+        self.vessel = _core.hydro.CumminsVessel(
             self.data,
             self.memory,
             d_lin=np.diag(np.asarray(v.damping, dtype=np.float64)),
@@ -368,7 +368,7 @@ def check(sc: HydroScenario, seed: int | None, source: str) -> None:
     build(sc, seed, source)
 
 
-def frequency_domain_drift(data: _core.HydroData, spectrum: Any, theta: float, band: tuple[float, float]) -> F64:
+def frequency_domain_drift(data: _core.hydro.HydroData, spectrum: Any, theta: float, band: tuple[float, float]) -> F64:
     """Mean drift (6,) ``2 int S(w) D(w, theta) dw`` of a long-crested sea from the heading ``theta``
     (rad, from, relative to the bow; linear between the data's headings, periodic), over the
     overlap of ``band`` with the data's frequencies (trapezoid, :data:`N_DRIFT_INTEGRAL` points)."""

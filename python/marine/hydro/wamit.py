@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from marine._core import HydroData
+from marine._core.hydro import HydroData
 from marine.errors import ConfigError
 from marine.hydro.core import C128, F64, SIGN, check_sizes, from_source_heading, make_hydro_data
 

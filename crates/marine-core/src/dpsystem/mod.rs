@@ -127,6 +127,10 @@ pub struct LowPass {
 }
 
 impl LowPass {
+    /// The time constant (s) of the measured-pose low-pass when none is given (the binding's
+    /// `DpLoop` and `Pid` feedback "measured").
+    pub const DEFAULT_TIME_CONSTANT: f64 = 10.0;
+
     /// A filter of time constant `time_constant` (s, > 0) sampled every `h` (s).
     pub fn new(time_constant: f64, h: f64) -> Result<Self> {
         crate::error::check::positive("controller.filter_time_constant", time_constant)?;

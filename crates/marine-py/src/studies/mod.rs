@@ -3,6 +3,11 @@
 
 use pyo3::prelude::*;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(crate) mod dp_cs3;
+mod dp_fullscale;
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    dp_cs3::register(m)?;
+    dp_fullscale::register(m)?;
     Ok(())
 }
