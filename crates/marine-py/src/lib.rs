@@ -34,7 +34,6 @@ mod seakeeping;
 mod sim;
 mod studies;
 mod vessel;
-mod wave_filter;
 mod waves;
 mod wind;
 
@@ -75,21 +74,20 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     add_submodule(m, "seakeeping", seakeeping::register)?;
     vessel::register(m)?;
     sim::register(m)?;
-    dpsystem::register(m)?;
+    add_submodule(m, "dpsystem", dpsystem::register)?;
     add_submodule(m, "naval", naval::register)?;
     add_submodule(m, "rolldamp", rolldamp::register)?;
     add_submodule(m, "rrd", rrd::register)?;
-    estimate::register(m)?;
-    control::register(m)?;
-    alloc::register(m)?;
+    add_submodule(m, "estimate", estimate::register)?;
+    add_submodule(m, "control", control::register)?;
+    add_submodule(m, "alloc", alloc::register)?;
     add_submodule(m, "fdi", fdi::register)?;
-    capability::register(m)?;
+    add_submodule(m, "capability", capability::register)?;
     // course keeping and navigation (issue 20)
     add_submodule(m, "quaternion", quaternion::register)?;
-    wave_filter::register(m)?;
-    course::register(m)?;
+    add_submodule(m, "course", course::register)?;
     // BEM import and the 6-DOF Cummins vessel (issue 18)
-    hydro::register(m)?;
+    add_submodule(m, "hydro", hydro::register)?;
     // the thesis experiments (marine_core::studies)
     add_submodule(m, "studies", studies::register)?;
     Ok(())

@@ -6,7 +6,7 @@ from typing import Any, Literal, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import FdiPlant
+from marine._core.hydro import FdiPlant
 from marine._core.rrd import DiscreteLti
 
 _F64 = npt.NDArray[np.float64]
@@ -264,3 +264,31 @@ def fdi_campaign_run(
 def fdi_stall_value(thruster: int, fraction: float) -> float: ...
 def fdi_campaign_check(spec: dict[str, Any] | None = None) -> None: ...
 def fdi_campaign_defaults() -> dict[str, dict[str, Any]]: ...
+
+# ---- DP case studies (studies/dp_cs3.rs, dp_fullscale.rs)
+def run_cs3_case(
+    case: int,
+    law: str,
+    seed: int,
+    estimator: str | None = None,
+    allocation: str | None = None,
+    duration: float | None = None,
+    control_dt: float | None = None,
+    gains: str | None = None,
+    omega_v: float | None = None,
+    surface_root: float | None = None,
+    omega_i: float | None = None,
+    setting: str | None = None,
+    slow_loads: bool | None = None,
+    qp_solver: str | None = None,
+) -> tuple[list[str], _F64]: ...
+def run_fullscale_case(
+    vessel: str,
+    law: str,
+    seed: int,
+    duration: float | None = None,
+    hs: float | None = None,
+    wind_speed: float | None = None,
+    current_speed: float | None = None,
+    free_azimuths: bool | None = None,
+) -> tuple[list[str], _F64]: ...
