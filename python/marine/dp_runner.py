@@ -528,7 +528,7 @@ def validate_scenario(data: dict[str, Any]) -> DpScenario:
 
 
 #: Metrics of one run over ``[min(duration / 2, 200 s), duration]``, for ``marine run`` and
-#: ``marine sweep`` alike: ``marine_core::batch::DpRunMetrics`` (order of ``_core.DP_METRIC_NAMES``).
+#: ``marine sweep`` alike: ``marine_core::batch::DpRunMetrics`` (order of ``_core.sim.DP_METRIC_NAMES``).
 METRICS = declare(
     ("ise_north", "m^2", "ISE of the north error, 1/(tf - t0) int e^2 dt (thesis Ch. 5)"),
     ("ise_east", "m^2", "ISE of the east error"),
@@ -543,7 +543,7 @@ METRICS = declare(
 )
 
 #: Names of :data:`METRICS` (``marine_core::batch::DP_METRIC_NAMES``).
-SWEEP_METRICS: tuple[str, ...] = tuple(_core.DP_METRIC_NAMES)
+SWEEP_METRICS: tuple[str, ...] = tuple(_core.sim.DP_METRIC_NAMES)
 
 
 def _simulate_jobs(
@@ -562,10 +562,10 @@ def _simulate_jobs(
     jobs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
         args, kwargs = _parts(sc, seed, source)
-        jobs.append(_core.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
+        jobs.append(_core.sim.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
     return [
         (pick(o, METRICS), SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None)
-        for o in _core.simulate_dp_batch(jobs, threads)
+        for o in _core.sim.simulate_dp_batch(jobs, threads)
     ]
 
 

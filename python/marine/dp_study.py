@@ -174,7 +174,7 @@ def _metrics(tr: dict[str, _F64], t_metrics: float) -> dict[str, float]:
         if c == "psi":
             e = np.angle(np.exp(1j * e))
         errs[c] = e
-        out[f"ise_{c}"] = _core.ise(t, e)
+        out[f"ise_{c}"] = _core.sim.ise(t, e)
         out[f"final_error_{c}"] = float(e[-1])
     out["max_excursion"] = float(np.max(np.hypot(errs["north"], errs["east"])))
     return out

@@ -119,7 +119,7 @@ def supply_six_thrusters() -> ThrusterConfig:
 
 def supply_mass_damping() -> tuple[F64, F64]:
     """Mass M and linear damping D (3 x 3, SI) of the MSS supply vessel: the core's ``Vessel3.builtin("supply")``."""
-    v = _core.Vessel3.builtin("supply")
+    v = _core.vessel.Vessel3.builtin("supply")
     return v.M, v.D
 
 

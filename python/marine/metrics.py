@@ -77,29 +77,29 @@ def ise(t: npt.ArrayLike, e: npt.ArrayLike) -> float:
     float
         ISE in unit^2 (constant e = 0.1 gives 0.01; a unit sine over whole periods 0.5).
     """
-    return _core.ise(_a(t), _a(e))
+    return _core.sim.ise(_a(t), _a(e))
 
 
 def rms(x: npt.ArrayLike) -> float:
     """Root mean square ``sqrt(mean(x^2))`` of the samples."""
-    return _core.rms(_a(x))
+    return _core.sim.rms(_a(x))
 
 
 def roll_reduction(controlled: npt.ArrayLike, uncontrolled: npt.ArrayLike) -> float:
     """RR = ``100 (1 - rms(controlled) / rms(uncontrolled))``, percent (Sec 3.1.8)."""
-    return _core.roll_reduction(_a(controlled), _a(uncontrolled))
+    return _core.sim.roll_reduction(_a(controlled), _a(uncontrolled))
 
 
 def rsr(controlled: npt.ArrayLike, uncontrolled: npt.ArrayLike) -> float:
     """RSR = ``100 (1 - S_c / S_u)`` with S the RMS roll (eq 3.86), percent; equals RR."""
-    return _core.roll_reduction(_a(controlled), _a(uncontrolled))
+    return _core.sim.roll_reduction(_a(controlled), _a(uncontrolled))
 
 
 def max_excursion(
     north: npt.ArrayLike, east: npt.ArrayLike, north_ref: npt.ArrayLike, east_ref: npt.ArrayLike
 ) -> float:
     """Largest horizontal distance to the reference, m."""
-    return _core.max_excursion(_a(north), _a(east), _a(north_ref), _a(east_ref))
+    return _core.sim.max_excursion(_a(north), _a(east), _a(north_ref), _a(east_ref))
 
 
 def dp_metrics(channels: dict[str, _F], t0: float = 0.0) -> dict[str, float]:

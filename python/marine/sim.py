@@ -41,7 +41,9 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core import BasicEnvironment, DpLoop, Pid, SensorSpec, Thrusters, Vessel3, VesselBatch
+from marine._core import DpLoop, Pid
+from marine._core.sim import BasicEnvironment, SensorSpec
+from marine._core.vessel import Thrusters, Vessel3, VesselBatch
 from marine.errors import ConfigError
 from marine.results import Result
 
@@ -232,7 +234,7 @@ def simulate(
     >>> float(r["tau_env_x"][-1])
     20000.0
     """
-    names, data = _core.simulate(
+    names, data = _core.sim.simulate(
         vessel,
         thrusters,
         controller,
@@ -262,7 +264,7 @@ class BatchResult:
 
     Attributes
     ----------
-    names : metric names (``marine._core.DP_METRIC_NAMES``): ISE (m^2, rad^2), RMS errors (m, rad),
+    names : metric names (``marine._core.sim.DP_METRIC_NAMES``): ISE (m^2, rad^2), RMS errors (m, rad),
         max excursion (m), max heading error (rad), RMS delivered thrust (N), peak thrust / rating
     values : array (n_runs, len(names)), run order
     seeds : (n_runs,) root seed of each run
@@ -385,7 +387,7 @@ def simulate_batch(
     sp = np.zeros((1, 4)) if setpoints is None else np.atleast_2d(_arr("setpoints", setpoints))
     window = min(duration / 2.0, 200.0) if t0 is None else t0
     jobs = [
-        _core.DpJob(
+        _core.sim.DpJob(
             vs[i],
             ths[i],
             cs[i],
@@ -406,8 +408,8 @@ def simulate_batch(
         )
         for i in range(n)
     ]
-    outs = _core.simulate_dp_batch(jobs, threads)
-    names = tuple(_core.DP_METRIC_NAMES)
+    outs = _core.sim.simulate_dp_batch(jobs, threads)
+    names = tuple(_core.sim.DP_METRIC_NAMES)
     values = np.array([[o[k] for k in names] for o in outs], dtype=np.float64).reshape(n, len(names))
     trajs = tuple(SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None for o in outs)
     return BatchResult(names, values, s.astype(np.uint64), trajs)

@@ -19,7 +19,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Thruster, Thrusters, Vessel3, configuration_matrix, froude_scale
+from marine._core.vessel import Thruster, Thrusters, Vessel3, configuration_matrix, froude_scale
 
 __all__ = [
     "Thruster",

@@ -110,7 +110,7 @@ def only(data: dict[str, Any], keep: str) -> dict[str, Any]:
 def test_supply_current_load_is_the_hull_damping(deg: float) -> None:
     # linear hull: a hull at rest in a current from b feels -D V_c [cos b, sin b, 0]
     prob = build_problem(validate(CapabilityScenario, only(bundled("capability_supply"), "current")))
-    d = np.asarray(_core.Vessel3.builtin("supply").D)
+    d = np.asarray(_core.vessel.Vessel3.builtin("supply").D)
     b = math.radians(deg)
     level = 6.0  # beaufort_wmo: current 0.75 m/s at every level
     expected = -d @ np.array([0.75 * math.cos(b), 0.75 * math.sin(b), 0.0])

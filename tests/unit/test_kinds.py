@@ -126,7 +126,7 @@ def test_every_kind_is_registered_once_with_its_parts() -> None:
 
 
 def test_dp_metrics_are_the_core_ones() -> None:
-    assert KINDS["dp"].metric_names == tuple(_core.DP_METRIC_NAMES) == dp_runner.SWEEP_METRICS
+    assert KINDS["dp"].metric_names == tuple(_core.sim.DP_METRIC_NAMES) == dp_runner.SWEEP_METRICS
 
 
 def test_no_registry_loads_modules_by_string() -> None:

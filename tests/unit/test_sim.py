@@ -275,7 +275,7 @@ def test_wind_on_a_built_in_hull_needs_no_areas() -> None:
     assert np.array_equal(a.data, b.data)
     assert a["tau_env_x"][0] != 0.0
     # a vessel that is not built in has no areas to bring
-    custom = _core.Vessel3("barge", 50.0, supply().M, supply().D)
+    custom = _core.vessel.Vessel3("barge", 50.0, supply().M, supply().D)
     with pytest.raises(marine.ConfigError, match="wind.areas"):
         simulate(custom, th, ctrl, own, dt=0.1, control_dt=0.1, duration=1.0)
 

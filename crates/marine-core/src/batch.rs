@@ -45,6 +45,11 @@ pub struct DpJob {
     pub record: bool,
 }
 
+impl DpJob {
+    /// Metric window start of a job given without one: the start of the run, s.
+    pub const WHOLE_RUN: f64 = 0.0;
+}
+
 /// Summary metrics of one DP run over the window `[t0, duration]` (SI, rad).
 ///
 /// Errors are `eta_ref - eta` of the low-frequency pose (heading wrapped to `(-pi, pi]`); ISE is

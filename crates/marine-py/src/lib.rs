@@ -65,8 +65,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     mathfns::register(m)?;
     environment::register(m)?;
     weather::register(m)?;
-    vessel::register(m)?;
-    sim::register(m)?;
+    add_submodule(m, "vessel", vessel::register)?;
+    add_submodule(m, "sim", sim::register)?;
     dpsystem::register(m)?;
     naval::register(m)?;
     rolldamp::register(m)?;

@@ -27,8 +27,8 @@ use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
 
-fn vec3(v: Option<PerDof<3>>, default: f64) -> Vector3<f64> {
-    v.map_or(Vector3::repeat(default), |v| v.vector())
+fn vec3(v: Option<PerDof<3>>, default: Vector3<f64>) -> Vector3<f64> {
+    v.map_or(default, |v| v.vector())
 }
 
 /// The built-in station keeping of `pid` (its law and feedback, pseudo-inverse allocation)
@@ -84,22 +84,27 @@ fn system_of(controller: &Bound<'_, PyAny>, control_dt: f64, n_thrusters: usize)
 ///
 /// Constructor arguments
 /// ---------------------
-/// current_speed : float
-///     m/s.
-/// current_direction : float
-///     Direction the current flows towards, rad (NED, clockwise from north).
+/// Every argument None takes the calm value of ``BasicEnvironmentSpec::default()`` (no current,
+/// no bias, WF off with w0 = 0.8 rad/s, lambda = 0.1, no wind).
+///
+/// current_speed : float, optional
+///     m/s (None: 0).
+/// current_direction : float, optional
+///     Direction the current flows towards, rad (NED, clockwise from north; None: 0).
 /// bias_mean, bias_noise, bias_time_constant : float or sequence of 3 floats, optional
 ///     Slowly varying bias of eq (4.3) in NED: mean (N, N, N m), noise intensity (per sqrt(s)),
-///     time constant (s; ``inf`` = Wiener process).
+///     time constant (s; ``inf`` = Wiener process, also for None).
 /// wf_w0, wf_lambda, wf_sigma : float or sequence of 3 floats, optional
 ///     Wave-frequency motion of eq (4.4) per DOF: peak frequency (rad/s), relative damping (-),
-///     standard deviation (m, m, rad).
-/// wind_speed : float
-///     Mean wind speed, m/s (0 = no wind).
-/// wind_direction_from : float
-///     Direction the wind comes from, rad.
-/// wind_ship_type : str
-///     Blendermann ship type.
+///     standard deviation (m, m, rad; None: 0, the DOF off).
+/// wind_speed : float, optional
+///     Mean wind speed, m/s (0 or None = no wind).
+/// wind_direction_from : float, optional
+///     Direction the wind comes from, rad (None: 0,
+///     ``BasicEnvironmentSpec::DEFAULT_WIND_DIRECTION_FROM``).
+/// wind_ship_type : str, optional
+///     Blendermann ship type (None: "offshore_supply_vessel",
+///     ``BasicEnvironmentSpec::DEFAULT_WIND_SHIP_TYPE``).
 /// wind_areas : sequence of 5 floats, optional
 ///     A_F (m^2), A_L (m^2), L_oa (m), s_H (m), s_L (m); needed when ``wind_speed > 0``.
 ///
@@ -107,7 +112,7 @@ fn system_of(controller: &Bound<'_, PyAny>, control_dt: f64, n_thrusters: usize)
 /// --------
 /// >>> from marine.sim import BasicEnvironment
 /// >>> env = BasicEnvironment(current_speed=0.5, wf_sigma=0.2)
-#[pyclass(module = "marine._core", name = "BasicEnvironment", frozen, from_py_object)]
+#[pyclass(module = "marine._core.sim", name = "BasicEnvironment", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyEnvironment {
     spec: BasicEnvironmentSpec,
@@ -156,24 +161,27 @@ impl PyEnvironment {
     /// bias_noise (per sqrt(s)), bias_time_constant (s, inf = Wiener), WF per DOF: wf_w0 (rad/s),
     /// wf_lambda (-), wf_sigma (m, m, rad). Every per-DOF argument is one float (all DOFs) or 3.
     #[new]
-    #[pyo3(signature = (current_speed = 0.0, current_direction = 0.0, bias_mean = None, bias_noise = None,
+    #[pyo3(signature = (current_speed = None, current_direction = None, bias_mean = None, bias_noise = None,
                         bias_time_constant = None, wf_w0 = None, wf_lambda = None, wf_sigma = None,
-                        wind_speed = 0.0, wind_direction_from = 0.0, wind_ship_type = "offshore_supply_vessel",
-                        wind_areas = None))]
+                        wind_speed = None, wind_direction_from = None, wind_ship_type = None, wind_areas = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::current_speed)] current_speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::current_direction)] current_direction: f64,
+        #[pyo3(from_py_with = crate::convert::arg::current_speed)] current_speed: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::current_direction)] current_direction: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::bias_mean)] bias_mean: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::bias_noise)] bias_noise: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::bias_time_constant)] bias_time_constant: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::wf_w0)] wf_w0: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: Option<PerDof<3>>,
         #[pyo3(from_py_with = crate::convert::arg::wf_sigma)] wf_sigma: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64,
-        #[pyo3(from_py_with = crate::convert::arg::wind_direction_from)] wind_direction_from: f64,
-        wind_ship_type: &str,
+        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::wind_direction_from)] wind_direction_from: Option<f64>,
+        wind_ship_type: Option<&str>,
         #[pyo3(from_py_with = crate::convert::arg::wind_areas)] wind_areas: Option<Vec<f64>>,
     ) -> PyResult<Self> {
+        let calm = BasicEnvironmentSpec::default();
+        let wind_speed = wind_speed.unwrap_or(0.0);
+        let wind_direction_from = wind_direction_from.unwrap_or(BasicEnvironmentSpec::DEFAULT_WIND_DIRECTION_FROM);
+        let wind_ship_type = wind_ship_type.unwrap_or(BasicEnvironmentSpec::DEFAULT_WIND_SHIP_TYPE.name());
         let (wind, hull_wind) = if wind_speed > 0.0 {
             if let Some(a) = wind_areas {
                 (Some(wind_load(wind_ship_type, wind_speed, wind_direction_from, &a)?), None)
@@ -187,15 +195,15 @@ impl PyEnvironment {
         } else {
             return Err(config_err("wind.speed", wind_speed, "a speed >= 0 m/s"));
         };
-        let w0 = vec3(wf_w0, 0.8);
-        let lam = vec3(wf_lambda, 0.1);
-        let sig = vec3(wf_sigma, 0.0);
+        let w0 = vec3(wf_w0, Vector3::from_fn(|i, _| calm.wf[i].w0));
+        let lam = vec3(wf_lambda, Vector3::from_fn(|i, _| calm.wf[i].lambda));
+        let sig = vec3(wf_sigma, Vector3::from_fn(|i, _| calm.wf[i].sigma));
         let spec = BasicEnvironmentSpec {
-            current_speed,
-            current_direction,
-            bias_mean: vec3(bias_mean, 0.0),
-            bias_noise: vec3(bias_noise, 0.0),
-            bias_time_constant: vec3(bias_time_constant, f64::INFINITY),
+            current_speed: current_speed.unwrap_or(calm.current_speed),
+            current_direction: current_direction.unwrap_or(calm.current_direction),
+            bias_mean: vec3(bias_mean, calm.bias_mean),
+            bias_noise: vec3(bias_noise, calm.bias_noise),
+            bias_time_constant: vec3(bias_time_constant, calm.bias_time_constant),
             wf: [0, 1, 2].map(|i| WfDof { w0: w0[i], lambda: lam[i], sigma: sig[i] }),
             wind,
         };
@@ -206,7 +214,7 @@ impl PyEnvironment {
 }
 
 /// A sensor: rate (Hz), white noise std, bias, random walk per channel, dropout windows.
-#[pyclass(module = "marine._core", name = "SensorSpec", frozen, from_py_object)]
+#[pyclass(module = "marine._core.sim", name = "SensorSpec", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PySensorSpec {
     spec: SensorSpec,
@@ -392,8 +400,8 @@ fn run_parts(
     dt: f64,
     control_dt: f64,
     duration: f64,
-    decimate: usize,
-    seed: u64,
+    decimate: Option<usize>,
+    seed: Option<u64>,
     eta0: Option<PyReadonlyArray1<'_, f64>>,
     nu0: Option<PyReadonlyArray1<'_, f64>>,
     gnss: Option<PySensorSpec>,
@@ -421,8 +429,8 @@ fn run_parts(
         dt,
         control_dt,
         duration,
-        decimate,
-        seed,
+        decimate: decimate.unwrap_or(SimConfig::EVERY_STEP),
+        seed: seed.unwrap_or(SimConfig::DEFAULT_SEED),
         eta0: match eta0 {
             Some(a) => svec("eta0", &a)?,
             None => Vector3::zeros(),
@@ -446,10 +454,11 @@ fn run_parts(
 /// Runs a closed-loop DP simulation; returns (channel names, data (channels, rows)), columnar:
 /// `data[j]` is channel `names[j]`. `channels` selects and orders the recorded channels (default
 /// all); `tau_ext` (rows, 3) is an external body-frame load, on the plant grid (`duration/dt + 1`
-/// rows) or at the times `tau_ext_t`, interpolated linearly and added to `tau_env`.
+/// rows) or at the times `tau_ext_t`, interpolated linearly and added to `tau_env`. `decimate`
+/// None: every step (`SimConfig::EVERY_STEP`); `seed` None: 0 (`SimConfig::DEFAULT_SEED`).
 #[pyfunction]
 #[pyo3(signature = (vessel, thrusters, controller, environment = None, setpoints = None, *, dt, control_dt, duration,
-                    decimate = 1, seed = 0, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None,
+                    decimate = None, seed = None, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None,
                     channels = None, tau_ext = None, tau_ext_t = None))]
 fn simulate<'py>(
     py: Python<'py>,
@@ -461,8 +470,8 @@ fn simulate<'py>(
     #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-    #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
+    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
     #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<PyReadonlyArray1<'py, f64>>,
     #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Option<PyReadonlyArray1<'py, f64>>,
     gnss: Option<PySensorSpec>,
@@ -478,7 +487,7 @@ fn simulate<'py>(
         Some(e) => e.spec_for(&vessel.inner)?,
         None => BasicEnvironmentSpec::default(),
     };
-    let basic = BasicEnvironment::new(spec, dt, seed, 10).py()?;
+    let basic = BasicEnvironment::new(spec, dt, config.seed, 10).py()?;
     let env: Box<dyn Environment> = match (tau_ext, tau_ext_t) {
         (None, None) => Box::new(basic),
         (None, Some(_)) => return Err(config_err("tau_ext_t", "an array", "None unless tau_ext is given")),
@@ -578,8 +587,9 @@ fn channel_names_tuple<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound
 
 /// One run of a DP batch with the built-in PID (a `Pid`) or any DP system (a `DpLoop`, its
 /// spec built for this run's vessel and thrusters): the arguments of `simulate` plus the metric
-/// window start `t0` (s) and whether to keep the trajectory (`record`).
-#[pyclass(module = "marine._core", name = "DpJob", frozen, from_py_object)]
+/// window start `t0` (s; None: 0, the whole run, `DpJob::WHOLE_RUN`) and whether to keep the
+/// trajectory (`record`; None: no). `decimate` and `seed` None as in `simulate`.
+#[pyclass(module = "marine._core.sim", name = "DpJob", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyDpJob {
     job: DpJob,
@@ -589,8 +599,8 @@ pub struct PyDpJob {
 impl PyDpJob {
     #[new]
     #[pyo3(signature = (vessel, thrusters, controller, environment, setpoints, *, dt, control_dt, duration,
-                        decimate = 1, seed = 0, eta0 = None, nu0 = None, gnss = None, compass = None,
-                        velocity = None, t0 = 0.0, record = false))]
+                        decimate = None, seed = None, eta0 = None, nu0 = None, gnss = None, compass = None,
+                        velocity = None, t0 = None, record = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &PyVessel3,
@@ -601,16 +611,18 @@ impl PyDpJob {
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: usize,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
+        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
         #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<PyReadonlyArray1<'_, f64>>,
         #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Option<PyReadonlyArray1<'_, f64>>,
         gnss: Option<PySensorSpec>,
         compass: Option<PySensorSpec>,
         velocity: Option<PySensorSpec>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-        record: bool,
+        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+        record: Option<bool>,
     ) -> PyResult<Self> {
+        let t0 = t0.unwrap_or(DpJob::WHOLE_RUN);
+        let record = record.unwrap_or(false);
         let (setpoints, config, sensors) =
             run_parts(Some(&setpoints), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
         if !(t0.is_finite() && t0 >= 0.0 && t0 < duration) {

@@ -36,7 +36,7 @@ use crate::errors::{IntoPyResult, config_err};
 /// >>> v = Vessel3("box", 50.0, np.diag([1e6, 1.5e6, 2e8]), np.diag([1e4, 2e4, 1e7]))
 /// >>> v.length
 /// 50.0
-#[pyclass(module = "marine._core", name = "Vessel3", frozen, from_py_object)]
+#[pyclass(module = "marine._core.vessel", name = "Vessel3", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyVessel3 {
     pub inner: Vessel3,
@@ -193,7 +193,7 @@ fn numerical_err(context: &str, detail: &str) -> PyErr {
 /// `step` call advances every row of `x` (N, 6) in place by one RK4 step of `Vessel3::rk4_step`
 /// with its own tau (N, 3) and optional current v_c_n (N, 2). Work buffer preallocated at
 /// construction; the GIL is released while stepping.
-#[pyclass(module = "marine._core", name = "VesselBatch", frozen)]
+#[pyclass(module = "marine._core.vessel", name = "VesselBatch", frozen)]
 pub struct PyVesselBatch {
     vessel: Vessel3,
     n: usize,
@@ -337,15 +337,17 @@ fn kind_name(k: ThrusterKind) -> &'static str {
 ///     Position from the origin, m (forward, starboard).
 /// f_min, f_max : float
 ///     Thrust limits, N (``f_min < f_max``; ``f_min < 0`` for reverse thrust).
-/// time_constant : float
-///     First-order thrust response, s (0 = instantaneous).
+/// time_constant : float, optional
+///     First-order thrust response, s; None: 0 = instantaneous (``ThrusterSpec::DEFAULT_TIME_CONSTANT``).
 /// alpha0 : float, optional
-///     Fixed angle (main, tunnel) or initial angle (azimuth), rad; default pi/2 for a tunnel
-///     thruster (thrust to starboard), 0 otherwise.
-/// alpha_min, alpha_max : float
-///     Azimuth angle limits, rad (a range of 2 pi or more: unlimited rotation).
-/// alpha_rate_max : float
-///     Azimuth rate limit, rad/s (0 = angle held at ``alpha0``).
+///     Fixed angle (main, tunnel) or initial angle (azimuth), rad; None: pi/2 for a tunnel
+///     thruster (thrust to starboard), 0 otherwise (``ThrusterSpec::default_alpha0``).
+/// alpha_min, alpha_max : float, optional
+///     Azimuth angle limits, rad (a range of 2 pi or more: unlimited rotation); None: -pi and pi
+///     (``ThrusterSpec::DEFAULT_ALPHA_MIN`` / ``DEFAULT_ALPHA_MAX``).
+/// alpha_rate_max : float, optional
+///     Azimuth rate limit, rad/s (0 = angle held at ``alpha0``); None: 0
+///     (``ThrusterSpec::DEFAULT_ALPHA_RATE_MAX``).
 ///
 /// Examples
 /// --------
@@ -354,7 +356,7 @@ fn kind_name(k: ThrusterKind) -> &'static str {
 /// ...                   Thruster("main", "main", -30.0, 0.0, -2e5, 4e5, time_constant=4.0)])
 /// >>> len(bank), bank.names[1]
 /// (2, 'main')
-#[pyclass(module = "marine._core", name = "Thruster", frozen, from_py_object)]
+#[pyclass(module = "marine._core.vessel", name = "Thruster", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyThruster {
     pub spec: ThrusterSpec,
@@ -372,8 +374,8 @@ impl<'py> crate::convert::Arg<'py> for PyThruster {
 #[pymethods]
 impl PyThruster {
     #[new]
-    #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = 0.0, alpha0 = None,
-                        alpha_min = -std::f64::consts::PI, alpha_max = std::f64::consts::PI, alpha_rate_max = 0.0))]
+    #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = None, alpha0 = None,
+                        alpha_min = None, alpha_max = None, alpha_rate_max = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         name: String,
@@ -382,14 +384,18 @@ impl PyThruster {
         #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: f64,
         #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: f64,
         #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: f64,
+        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: f64,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: f64,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: Option<f64>,
     ) -> PyResult<Self> {
         let kind = ThrusterKind::parse(&format!("thruster {name:?}.kind"), kind).py()?;
-        let alpha0 = alpha0.unwrap_or(if kind == ThrusterKind::Tunnel { std::f64::consts::FRAC_PI_2 } else { 0.0 });
+        let alpha0 = alpha0.unwrap_or_else(|| ThrusterSpec::default_alpha0(kind));
+        let time_constant = time_constant.unwrap_or(ThrusterSpec::DEFAULT_TIME_CONSTANT);
+        let alpha_min = alpha_min.unwrap_or(ThrusterSpec::DEFAULT_ALPHA_MIN);
+        let alpha_max = alpha_max.unwrap_or(ThrusterSpec::DEFAULT_ALPHA_MAX);
+        let alpha_rate_max = alpha_rate_max.unwrap_or(ThrusterSpec::DEFAULT_ALPHA_RATE_MAX);
         let spec = ThrusterSpec {
             name,
             kind,
@@ -507,7 +513,7 @@ impl PyThruster {
 /// >>> bank = Thrusters([Thruster("bow", "tunnel", 30.0, 0.0, -1e5, 1e5)])
 /// >>> round(bank.thrusters[0].alpha0, 6)   # a tunnel thruster pushes to starboard
 /// 1.570796
-#[pyclass(module = "marine._core", name = "Thrusters", from_py_object)]
+#[pyclass(module = "marine._core.vessel", name = "Thrusters", from_py_object)]
 #[derive(Clone)]
 pub struct PyThrusters {
     pub inner: ThrusterBank,
@@ -658,14 +664,15 @@ impl PyThrusters {
     }
 
     /// Adds a fault: kind "loss", "stall" (at `value` N, or as is when value is None) or
-    /// "effectiveness" (factor `value` in [0, 1]), active over [t_start, t_end).
-    #[pyo3(signature = (thruster, kind, t_start, t_end = f64::INFINITY, value = None))]
+    /// "effectiveness" (factor `value` in [0, 1]), active over [t_start, t_end); t_end None:
+    /// permanent (`Fault::PERMANENT` = inf).
+    #[pyo3(signature = (thruster, kind, t_start, t_end = None, value = None))]
     fn add_fault(
         &mut self,
         #[pyo3(from_py_with = crate::convert::arg::thruster)] thruster: usize,
         kind: &str,
         #[pyo3(from_py_with = crate::convert::arg::t_start)] t_start: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t_end)] t_end: f64,
+        #[pyo3(from_py_with = crate::convert::arg::t_end)] t_end: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::value)] value: Option<f64>,
     ) -> PyResult<()> {
         let k = match (kind, value) {
@@ -676,6 +683,7 @@ impl PyThrusters {
             ("effectiveness", None) => return Err(config_err("fault.value", "None", "a factor in [0, 1]")),
             (other, _) => return Err(config_err("fault.kind", other, "one of 'loss', 'stall', 'effectiveness'")),
         };
+        let t_end = t_end.unwrap_or(Fault::PERMANENT);
         self.inner.add_fault(Fault { thruster, kind: k, t_start, t_end }).py()
     }
 

@@ -119,7 +119,7 @@ def _drift_table(sc: CapabilityScenario) -> tuple[list[float], list[float], list
 
 def _imported(
     sc: CapabilityScenario, source: str | None
-) -> tuple[_core.Vessel3, tuple[list[float], list[float], list[float]] | None]:
+) -> tuple[_core.vessel.Vessel3, tuple[list[float], list[float], list[float]] | None]:
     """The surge/sway/yaw projection of ``[vessel] hydro`` (:func:`marine.hydro.vessel.horizontal_vessel`,
     ``A(w_low)``, ``B(w_low)``) and its drift table: the database's ``D(w, theta)`` (surge, sway, yaw,
     dimensional per m^2, so ``drift_scale = 1``) on the encounter angle ``chi = theta + pi``."""
@@ -160,7 +160,7 @@ def build_time_domain(
     An imported vessel is simulated as its surge/sway/yaw projection (docs/decisions/hydro.md,
     "Time-domain capability of an imported vessel")."""
     _check(sc)
-    vessel: str | _core.Vessel3 = sc.vessel.name
+    vessel: str | _core.vessel.Vessel3 = sc.vessel.name
     drift = _drift_table(sc) if sc.environment.include_drift else None
     drift_scale = RHO_WATER * G
     if sc.vessel.hydro is not None:

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from marine._core import FluidMemory, HydroData, Vessel3, rigid_body_mass_matrix
+from marine._core import FluidMemory, HydroData, rigid_body_mass_matrix
+from marine._core.vessel import Vessel3
 from marine.errors import ConfigError
 from marine.hydro.capytaine import read_capytaine
 from marine.hydro.core import F64

@@ -75,6 +75,22 @@ pub struct ThrusterSpec {
 }
 
 impl ThrusterSpec {
+    /// Time constant of a thruster given without one: instantaneous thrust, s.
+    pub const DEFAULT_TIME_CONSTANT: f64 = 0.0;
+    /// Lower azimuth limit of a thruster given without one, rad (with [`Self::DEFAULT_ALPHA_MAX`]
+    /// the full circle: unlimited rotation).
+    pub const DEFAULT_ALPHA_MIN: f64 = -std::f64::consts::PI;
+    /// Upper azimuth limit of a thruster given without one, rad.
+    pub const DEFAULT_ALPHA_MAX: f64 = std::f64::consts::PI;
+    /// Azimuth rate limit of a thruster given without one: 0 rad/s, the angle held at `alpha0`.
+    pub const DEFAULT_ALPHA_RATE_MAX: f64 = 0.0;
+
+    /// Angle of a thruster of `kind` given without one, rad: pi/2 for a tunnel thruster (thrust
+    /// to starboard), 0 otherwise.
+    pub fn default_alpha0(kind: ThrusterKind) -> f64 {
+        if kind == ThrusterKind::Tunnel { std::f64::consts::FRAC_PI_2 } else { 0.0 }
+    }
+
     /// A thruster with no azimuth freedom.
     pub fn fixed(
         name: &str,
@@ -240,6 +256,11 @@ pub struct Fault {
     pub t_start: f64,
     /// End time, s (`f64::INFINITY` = permanent).
     pub t_end: f64,
+}
+
+impl Fault {
+    /// End time of a fault given without one: permanent, s.
+    pub const PERMANENT: f64 = f64::INFINITY;
 }
 
 /// Column i of the configuration matrix: `[cos a; sin a; l_x sin a - l_y cos a]` (eq 5.1).

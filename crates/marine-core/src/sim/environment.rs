@@ -90,6 +90,13 @@ pub struct BasicEnvironmentSpec {
     pub wind: Option<WindLoad>,
 }
 
+impl BasicEnvironmentSpec {
+    /// Direction a wind given without one comes from, rad (from north).
+    pub const DEFAULT_WIND_DIRECTION_FROM: f64 = 0.0;
+    /// Blendermann ship type of a wind given without one.
+    pub const DEFAULT_WIND_SHIP_TYPE: crate::wind::ShipType = crate::wind::ShipType::OffshoreSupplyVessel;
+}
+
 impl Default for BasicEnvironmentSpec {
     fn default() -> Self {
         let calm = WfDof { w0: 0.8, lambda: 0.1, sigma: 0.0 };

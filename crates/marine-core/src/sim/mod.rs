@@ -203,6 +203,11 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
+    /// Decimation of a run given without one: every plant step recorded.
+    pub const EVERY_STEP: usize = 1;
+    /// Root seed of a run given without one.
+    pub const DEFAULT_SEED: u64 = 0;
+
     /// Validates the grid; returns `(n_steps, control_ratio)`.
     pub fn grid(&self) -> Result<(u64, u64)> {
         check::positive("run.dt", self.dt)?;
