@@ -11,6 +11,7 @@ from marine._core import DpLoop, Pid
 from marine._core.vessel import Thrusters, Vessel3
 
 _F64 = npt.NDArray[np.float64]
+
 @final
 class BasicEnvironment:
     def __new__(

@@ -8,6 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 _F64 = npt.NDArray[np.float64]
+
 @final
 class Vessel3:
     def __new__(cls, name: str, length: float, M: _F64, D: _F64) -> Vessel3: ...
