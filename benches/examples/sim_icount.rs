@@ -5,7 +5,8 @@
 //! `valgrind --tool=callgrind` with different N; instructions per run = the difference / the
 //! difference of N. Cases: `case600` (the 600 s supply DP case of the issue: dt = control_dt =
 //! 0.02 s, PID + pseudo-inverse, calm, all channels; per step = per run / 30,000), `fixed` (a
-//! one-step run of the same case: the engine's fixed cost).
+//! one-step run of the same case: the engine's fixed cost), `rk4` (10,000 `Vessel3::rk4_step`
+//! calls of the supply vessel with a current: per step = per run / 10,000).
 //!
 //! `... --example sim_icount -- bits`: FNV-1a hash of the `f64` bit patterns of every recorded
 //! value of the 600 s case and of variants with a bias load and noise, WF motion, a current and
@@ -81,10 +82,21 @@ fn main() {
         return;
     }
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
+    if what == "rk4" || what == "rk4_current" {
+        let v = Vessel3::supply().unwrap();
+        let mut x = nalgebra::Vector6::new(1.0, -2.0, 0.3, 0.5, -0.1, 0.01);
+        let tau = Vector3::new(1e5, -2e4, 3e6);
+        let vc = if what == "rk4" { nalgebra::Vector2::zeros() } else { nalgebra::Vector2::new(0.2, -0.1) };
+        for _ in 0..n * 10_000 {
+            x = v.rk4_step(black_box(&x), black_box(&tau), black_box(&vc), 0.1);
+        }
+        black_box(x);
+        return;
+    }
     let duration = match what {
         "case600" => 600.0,
         "fixed" => 0.02,
-        other => panic!("unknown case {other:?} (case600, fixed, bits)"),
+        other => panic!("unknown case {other:?} (case600, fixed, rk4, rk4_current, bits)"),
     };
     for _ in 0..n {
         black_box(case(duration, BasicEnvironmentSpec::default(), 1, 0).run_columns(None).unwrap().rows);

@@ -296,6 +296,15 @@ impl Environment for BasicEnvironment {
         self.v_c
     }
 
+    fn loads_zero(&self) -> bool {
+        // no bias (mean 0, no noise: x_b stays 0), no wind, no current
+        self.spec.bias_mean == Vector3::zeros()
+            && self.b_std.iter().all(|&s| s == 0.0)
+            && self.spec.wind.is_none()
+            && self.v_c[0] == 0.0
+            && self.v_c[1] == 0.0
+    }
+
     fn motion_wf(&self, _t: f64) -> Vector3<f64> {
         Vector3::new(self.xi[0][1], self.xi[1][1], self.xi[2][1])
     }

@@ -104,6 +104,12 @@ pub trait Environment: Send {
     }
     /// Current velocity in `n`, `[V_N, V_E]` (m/s); enters through `nu_r` (eq 2.29).
     fn current_n(&self, t: f64) -> Vector2<f64>;
+    /// True if [`Environment::tau_env_sc`] and [`Environment::current_n`] are zero (entries
+    /// `+-0.0`) at every time: the plant step then evaluates neither (adding a zero load to the
+    /// thrust, which is never `-0.0`, changes no bit). The default says no.
+    fn loads_zero(&self) -> bool {
+        false
+    }
     /// Wave-frequency motion `[N, E, psi]` (m, m, rad) added to the output (Fig 2.1, eq 4.9).
     fn motion_wf(&self, t: f64) -> Vector3<f64>;
     /// Names of logged channels.
@@ -495,7 +501,11 @@ impl Simulation {
     ) -> Vector6<f64> {
         let env = &self.environment;
         let vessel = &self.vessel;
+        let calm = env.loads_zero();
         let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
+            if calm {
+                return vessel.state_dot_sc(xs, s, c, tau_thr, &Vector2::zeros());
+            }
             let e = Vector3::new(xs[0], xs[1], xs[2]);
             let n = Vector3::new(xs[3], xs[4], xs[5]);
             let tau = tau_thr + env.tau_env_sc(ts, &e, &n, s, c);

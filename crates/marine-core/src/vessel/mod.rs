@@ -177,6 +177,38 @@ pub struct Vessel3 {
     m_inv: Matrix3<f64>,
     d: Matrix3<f64>,
     hydro: Hydro,
+    /// `M^-1` and `D` without their surge-sway and surge-yaw entries when those are exactly zero
+    /// (every built-in hull: surge decouples) and the model is linear (see [`SurgeBlock`]).
+    block: Option<SurgeBlock>,
+}
+
+/// The nonzero entries of `M^-1` and `D` of a linear model whose surge row and column are zero
+/// off the diagonal: `[m00, m11, m12, m21, m22]`, `[d00, d11, d12, d21, d22]`. The acceleration
+/// `M^-1 (tau - D nu_r)` from these skips only products with an exact zero, so it equals the
+/// dense product bit for bit except for the sign of an exactly zero result (`0 * x` terms
+/// dropped): 16 of 30 multiplications and additions per evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SurgeBlock {
+    m: [f64; 5],
+    d: [f64; 5],
+}
+
+impl SurgeBlock {
+    fn of(m_inv: &Matrix3<f64>, d: &Matrix3<f64>, hydro: &Hydro) -> Option<Self> {
+        let off = |a: &Matrix3<f64>| a[(0, 1)] == 0.0 && a[(0, 2)] == 0.0 && a[(1, 0)] == 0.0 && a[(2, 0)] == 0.0;
+        let entries = |a: &Matrix3<f64>| [a[(0, 0)], a[(1, 1)], a[(1, 2)], a[(2, 1)], a[(2, 2)]];
+        (matches!(hydro, Hydro::Linear) && off(m_inv) && off(d)).then(|| Self { m: entries(m_inv), d: entries(d) })
+    }
+
+    /// `M^-1 (tau - D nu_r)`.
+    #[inline(always)]
+    fn accel(&self, nu_r: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
+        let ([m00, m11, m12, m21, m22], [d00, d11, d12, d21, d22]) = (self.m, self.d);
+        let w0 = tau[0] - d00 * nu_r[0];
+        let w1 = tau[1] - (d11 * nu_r[1] + d12 * nu_r[2]);
+        let w2 = tau[2] - (d21 * nu_r[1] + d22 * nu_r[2]);
+        Vector3::new(m00 * w0, m11 * w1 + m12 * w2, m21 * w1 + m22 * w2)
+    }
 }
 
 fn mat(a: &[[f64; 3]; 3]) -> Matrix3<f64> {
@@ -292,7 +324,8 @@ impl Vessel3 {
         check_dissipative(&format!("{name}.D"), &D)?;
         let m_inv =
             M.try_inverse().ok_or_else(|| MarineError::numerical(format!("{name}.M"), "singular mass matrix"))?;
-        Ok(Self { name: name.to_owned(), length, m: M, m_inv, d: D, hydro })
+        let block = SurgeBlock::of(&m_inv, &D, &hydro);
+        Ok(Self { name: name.to_owned(), length, m: M, m_inv, d: D, hydro, block })
     }
 
     /// Supply vessel of Fossen, Sagatun and Sorensen (1996), MSS `supply.m` (L = 76.2 m, 6000 t).
@@ -432,7 +465,16 @@ impl Vessel3 {
     pub fn nu_dot(&self, nu: &Vector3<f64>, nu_c: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
         let nu_r = nu - nu_c;
         let nu_c_dot = Vector3::new(nu[2] * nu_c[1], -nu[2] * nu_c[0], 0.0);
-        self.m_inv * (tau - self.hydro_forces(&nu_r)) + nu_c_dot
+        self.accel(&nu_r, tau) + nu_c_dot
+    }
+
+    /// `M^-1 (tau - C nu_r - D nu_r - d_NL)`: the surge-decoupled linear model by [`SurgeBlock`].
+    #[inline(always)]
+    fn accel(&self, nu_r: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
+        match &self.block {
+            Some(b) => b.accel(nu_r, tau),
+            None => self.m_inv * (tau - self.hydro_forces(nu_r)),
+        }
     }
 
     /// State derivative of `x = [N, E, psi, u, v, r]` (eqs 4.1-4.2) under `tau` (body frame)
@@ -476,8 +518,15 @@ impl Vessel3 {
         v_c_n: &Vector2<f64>,
     ) -> Vector6<f64> {
         let (u, v, r) = (x[3], x[4], x[5]);
-        let nu_c = Vector3::new(c * v_c_n[0] + s * v_c_n[1], -s * v_c_n[0] + c * v_c_n[1], 0.0);
-        let nu_dot = self.nu_dot(&Vector3::new(u, v, r), &nu_c, tau);
+        let nu = Vector3::new(u, v, r);
+        // no current: nu_r = nu and no current term (the general form adds only exact zeros:
+        // the same numbers except the sign of an exactly zero velocity given as -0.0)
+        let nu_dot = if v_c_n[0] == 0.0 && v_c_n[1] == 0.0 {
+            self.accel(&nu, tau)
+        } else {
+            let nu_c = Vector3::new(c * v_c_n[0] + s * v_c_n[1], -s * v_c_n[0] + c * v_c_n[1], 0.0);
+            self.nu_dot(&nu, &nu_c, tau)
+        };
         Vector6::new(c * u - s * v, s * u + c * v, r, nu_dot[0], nu_dot[1], nu_dot[2])
     }
 }
