@@ -490,6 +490,7 @@ impl Simulation {
     /// are shared by the kinematics and [`Environment::tau_env_sc`] and obtained from those of the
     /// step's first stage (`(s1, c1) = x[2].sin_cos()`, given: the recorded load shares them) by the
     /// angle-addition series of `Vessel3::rk4_step`: one libm `sin_cos` per step.
+    /// `calm` ([`Environment::loads_zero`], fixed for the run): neither load nor current evaluated.
     #[inline]
     fn plant_rk4(
         &self,
@@ -498,10 +499,10 @@ impl Simulation {
         tau_thr: &Vector3<f64>,
         t: f64,
         dt: f64,
+        calm: bool,
     ) -> Vector6<f64> {
         let env = &self.environment;
         let vessel = &self.vessel;
-        let calm = env.loads_zero();
         let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
             if calm {
                 return vessel.state_dot_sc(xs, s, c, tau_thr, &Vector2::zeros());
@@ -622,6 +623,8 @@ impl Simulation {
         let vel_period = velocity.as_ref().map_or(1, Sensor::period_steps);
         let (mut to_gnss, mut to_compass, mut to_vel, mut to_ctrl, mut to_rec) = (0_u64, 0_u64, 0_u64, 0_u64, 0_u64);
         let decimate = cfg.decimate as u64;
+        // a calm environment's stage loads and current are not evaluated (constant over the run)
+        let calm = self.environment.loads_zero();
         for k in 0..=n_steps {
             let t = k as f64 * dt;
             // sin/cos of the heading at t_k: the recorded environment load and the RK4 step's first stage
@@ -692,7 +695,7 @@ impl Simulation {
                 break;
             }
             self.environment.advance(t, dt)?;
-            x = self.plant_rk4(&x, sc, &tau_thr, t, dt);
+            x = self.plant_rk4(&x, sc, &tau_thr, t, dt, calm);
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(MarineError::numerical(
                     "sim.run",
@@ -776,7 +779,7 @@ mod tests {
         for k in 0..200 {
             let r = if k % 2 == 0 { 0.004 } else { 0.9 };
             let x = Vector6::new(3.0, -2.0, -3.0 + 0.031 * f64::from(k), 0.4, -0.3, r * (f64::from(k % 5) - 2.0));
-            let fast = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05);
+            let fast = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05, sim.environment.loads_zero());
             let env = &sim.environment;
             let mut f = |ts: f64, xs: &Vector6<f64>| {
                 let e = Vector3::new(xs[0], xs[1], xs[2]);
@@ -787,6 +790,33 @@ mod tests {
             for i in 0..6 {
                 assert!((fast[i] - slow[i]).abs() <= 1e-13 * (1.0 + slow[i].abs()), "k {k} i {i}: {fast} vs {slow}");
             }
+        }
+    }
+
+    #[test]
+    fn calm_plant_step_skips_only_zero_loads() {
+        // a calm environment: the step without loads and current equals the step with them bit
+        // for bit (they are +-0 and the thrust is never -0); any load source switches it off
+        let mut sim = supply_sim(5);
+        sim.environment = Box::new(BasicEnvironment::new(BasicEnvironmentSpec::default(), 0.05, 5, 10).unwrap());
+        assert!(sim.environment.loads_zero());
+        for k in 0..200 {
+            let r = if k % 2 == 0 { 0.004 } else { 0.9 };
+            let tau_thr = Vector3::new(2e5 * f64::from(k % 3), 0.0, -3e6 * f64::from(k % 2));
+            let x = Vector6::new(3.0, -2.0, -3.0 + 0.031 * f64::from(k), 0.4, -0.3, r * (f64::from(k % 5) - 2.0));
+            let calm = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05, true);
+            let full = sim.plant_rk4(&x, x[2].sin_cos(), &tau_thr, 1.0, 0.05, false);
+            for i in 0..6 {
+                assert_eq!(calm[i].to_bits(), full[i].to_bits(), "k {k} i {i}: {calm} vs {full}");
+            }
+        }
+        let on = [
+            BasicEnvironmentSpec { current_speed: 0.1, ..BasicEnvironmentSpec::default() },
+            BasicEnvironmentSpec { bias_mean: Vector3::new(0.0, 1.0, 0.0), ..BasicEnvironmentSpec::default() },
+            BasicEnvironmentSpec { bias_noise: Vector3::new(0.0, 0.0, 1.0), ..BasicEnvironmentSpec::default() },
+        ];
+        for spec in on {
+            assert!(!BasicEnvironment::new(spec.clone(), 0.05, 5, 10).unwrap().loads_zero(), "{spec:?}");
         }
     }
 

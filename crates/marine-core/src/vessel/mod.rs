@@ -648,6 +648,36 @@ mod tests {
     }
 
     #[test]
+    fn surge_block_and_zero_current_equal_the_dense_model_bit_for_bit() {
+        // the sparse M^-1 (tau - D nu) of a surge-decoupled hull and the current-free state
+        // derivative drop only products with an exact zero: the dense formula's bits (nonzero
+        // velocities and loads)
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for v in [Vessel3::supply().unwrap(), Vessel3::cybership3().unwrap()] {
+            assert!(v.block.is_some(), "{}", v.name());
+            for _ in 0..500 {
+                let x = Vector6::<f64>::from_fn(|i, _| rng.random_range(-2.0..2.0) * if i == 2 { 3.0 } else { 1.0 });
+                let tau = Vector3::from_fn(|i, _| rng.random_range(-0.1..0.1) * v.M()[(i, i)]);
+                let (s, c) = x[2].sin_cos();
+                let nu = Vector3::new(x[3], x[4], x[5]);
+                let dense = v.m_inv * (tau - v.d * nu);
+                let want = [c * x[3] - s * x[4], s * x[3] + c * x[4], x[5], dense[0], dense[1], dense[2]];
+                let got = v.state_dot(&x, &tau, &Vector2::zeros());
+                for i in 0..6 {
+                    assert_eq!(got[i].to_bits(), want[i].to_bits(), "{} entry {i}", v.name());
+                }
+            }
+        }
+        // a hull with surge coupling, and the nonlinear OSV, keep the dense product
+        let mut m = Vessel3::supply().unwrap().M().clone_owned();
+        m[(0, 1)] = 1e3;
+        m[(1, 0)] = 1e3;
+        assert!(Vessel3::linear("coupled", 76.2, m, *Vessel3::supply().unwrap().D()).unwrap().block.is_none());
+        assert!(Vessel3::osv().unwrap().block.is_none());
+    }
+
+    #[test]
     fn supply_matches_mss_derived_matrices() {
         let v = Vessel3::supply().unwrap();
         // values printed by MSS supply() (data file "derived_matrices")
