@@ -72,8 +72,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     add_submodule(m, "current", current::register)?;
     add_submodule(m, "disturbance", disturbance::register)?;
     add_submodule(m, "seakeeping", seakeeping::register)?;
-    vessel::register(m)?;
-    sim::register(m)?;
+    add_submodule(m, "vessel", vessel::register)?;
+    add_submodule(m, "sim", sim::register)?;
     add_submodule(m, "dpsystem", dpsystem::register)?;
     add_submodule(m, "naval", naval::register)?;
     add_submodule(m, "rolldamp", rolldamp::register)?;

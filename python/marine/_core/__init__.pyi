@@ -21,7 +21,9 @@ from marine._core import quaternion as quaternion
 from marine._core import rolldamp as rolldamp
 from marine._core import rrd as rrd
 from marine._core import seakeeping as seakeeping
+from marine._core import sim as sim
 from marine._core import studies as studies
+from marine._core import vessel as vessel
 from marine._core import waves as waves
 from marine._core import wind as wind
 

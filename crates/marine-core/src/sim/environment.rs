@@ -90,6 +90,13 @@ pub struct BasicEnvironmentSpec {
     pub wind: Option<WindLoad>,
 }
 
+impl BasicEnvironmentSpec {
+    /// Direction a wind given without one comes from, rad (from north).
+    pub const DEFAULT_WIND_DIRECTION_FROM: f64 = 0.0;
+    /// Blendermann ship type of a wind given without one.
+    pub const DEFAULT_WIND_SHIP_TYPE: crate::wind::ShipType = crate::wind::ShipType::OffshoreSupplyVessel;
+}
+
 impl Default for BasicEnvironmentSpec {
     fn default() -> Self {
         let calm = WfDof { w0: 0.8, lambda: 0.1, sigma: 0.0 };
@@ -287,6 +294,15 @@ impl Environment for BasicEnvironment {
 
     fn current_n(&self, _t: f64) -> Vector2<f64> {
         self.v_c
+    }
+
+    fn loads_zero(&self) -> bool {
+        // no bias (mean 0, no noise: x_b stays 0), no wind, no current
+        self.spec.bias_mean == Vector3::zeros()
+            && self.b_std.iter().all(|&s| s == 0.0)
+            && self.spec.wind.is_none()
+            && self.v_c[0] == 0.0
+            && self.v_c[1] == 0.0
     }
 
     fn motion_wf(&self, _t: f64) -> Vector3<f64> {
