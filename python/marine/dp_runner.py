@@ -54,7 +54,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -79,6 +79,9 @@ from marine.metrics import declare, pick
 from marine.results import RunOutput, RunResult
 from marine.sim import BasicEnvironment, Pid, SensorSpec, SimResult, simulate
 from marine.vessels import Thrusters, Vessel3, thrusters_for
+
+if TYPE_CHECKING:
+    from marine.hydro.fdi import FdiThruster, FdiVesselSection
 
 __all__ = [
     "METRICS",
@@ -356,8 +359,9 @@ class DpScenario(ConfigModel):
         return v
 
 
-def imported_vessel(v: VesselSection, source: str | None) -> Vessel3:
-    """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel)."""
+def imported_vessel(v: VesselSection | FdiVesselSection, source: str | Path | None) -> Vessel3:
+    """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel) of kind
+    ``dp`` and of the fault campaign."""
     from marine.hydro.vessel import horizontal_vessel, hydro_path, load_hydro, mass_matrix
 
     assert v.hydro is not None and v.length is not None
@@ -381,23 +385,38 @@ def _thrusters(sc: DpScenario) -> Thrusters:
     if th.layout == "default":
         bank = thrusters_for(sc.vessel.model, np.deg2rad(th.azimuth_angles_deg))
     else:
-        c = th.custom
-        bank = Thrusters.from_lists(
-            [e.name for e in c],
-            [e.kind for e in c],
-            [e.x for e in c],
-            [e.y for e in c],
-            [e.f_min for e in c],
-            [e.f_max for e in c],
-            [e.time_constant for e in c],
-            [math.radians(e.alpha_deg) for e in c],
-            [math.radians(e.alpha_min_deg if e.kind == "azimuth" else e.alpha_deg) for e in c],
-            [math.radians(e.alpha_max_deg if e.kind == "azimuth" else e.alpha_deg) for e in c],
-            [math.radians(e.rate_max_deg_s) for e in c],
-        )
+        bank = custom_thrusters(th.custom)
     for f in sc.faults:  # the core names the entry: faults[k].<field>
         bank.add_fault(f.thruster, f.kind, f.t_start, math.inf if f.t_end is None else f.t_end, f.value)
     return bank
+
+
+def custom_thrusters(rows: Sequence[ThrusterEntry | FdiThruster]) -> Thrusters:
+    """The bank of ``[[thrusters.custom]]`` (kind ``dp``) or ``[[vessel.thrusters]]`` (the fault
+    campaign's, fixed-direction) rows: each at ``alpha_deg``, an azimuth row of kind ``dp`` within
+    [alpha_min_deg, alpha_max_deg] at rate_max_deg_s."""
+
+    def limits(e: ThrusterEntry | FdiThruster) -> tuple[float, float, float]:
+        if not isinstance(e, ThrusterEntry):
+            return e.alpha_deg, e.alpha_deg, 0.0
+        if e.kind == "azimuth":
+            return e.alpha_min_deg, e.alpha_max_deg, e.rate_max_deg_s
+        return e.alpha_deg, e.alpha_deg, e.rate_max_deg_s
+
+    lo, hi, rate = zip(*(limits(e) for e in rows), strict=True)
+    return Thrusters.from_lists(
+        [e.name for e in rows],
+        [e.kind for e in rows],
+        [e.x for e in rows],
+        [e.y for e in rows],
+        [e.f_min for e in rows],
+        [e.f_max for e in rows],
+        [e.time_constant for e in rows],
+        [math.radians(e.alpha_deg) for e in rows],
+        [math.radians(a) for a in lo],
+        [math.radians(a) for a in hi],
+        [math.radians(a) for a in rate],
+    )
 
 
 def _controller(sc: DpScenario, vessel: Vessel3) -> Pid:

@@ -17,21 +17,15 @@ calibration runs are the campaign's (``studies::fdi_campaign::Plant``), nothing 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
 from marine import _core
 from marine.config import ConfigModel
 
 __all__ = ["FdiThruster", "FdiVesselSection", "fdi_plant"]
-
-_Load = Annotated[float, Field(ge=-1e9, le=1e9)]
-_Pos = Annotated[float, Field(gt=0, le=1e15)]
-_NonNeg = Annotated[float, Field(ge=0, le=1e9)]
 
 
 class FdiThruster(ConfigModel):
@@ -89,34 +83,6 @@ def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.FdiPlant 
     projection and the six thrusters; ``hydro`` resolved against the scenario file."""
     if v.hydro is None:
         return None
-    from marine.hydro.vessel import horizontal_vessel, hydro_path, load_hydro, mass_matrix
-    from marine.vessels import Thrusters
+    from marine.dp_runner import custom_thrusters, imported_vessel
 
-    assert v.length is not None
-    data = load_hydro(
-        hydro_path(v.hydro, source), m_rb=mass_matrix(v.mass, v.cog, v.radii_of_gyration), symmetry_tol=v.symmetry_tol
-    )
-    vessel = horizontal_vessel(
-        data,
-        name=Path(v.hydro).stem,
-        length=v.length,
-        added_mass=v.added_mass,
-        omega_low=v.low_frequency,
-        d_user=np.diag(v.damping),
-    )
-    th = v.thrusters
-    a = [math.radians(t.alpha_deg) for t in th]
-    bank = Thrusters.from_lists(
-        [t.name for t in th],
-        [t.kind for t in th],
-        [t.x for t in th],
-        [t.y for t in th],
-        [t.f_min for t in th],
-        [t.f_max for t in th],
-        [t.time_constant for t in th],
-        a,
-        a,
-        a,
-        [0.0] * len(th),
-    )
-    return _core.FdiPlant(vessel, bank)
+    return _core.FdiPlant(imported_vessel(v, source), custom_thrusters(v.thrusters))
