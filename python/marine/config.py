@@ -36,6 +36,9 @@ from marine.errors import ConfigError
 __all__ = [
     "AllocationName",
     "DtvscSection",
+    "HydroCog",
+    "HydroMass",
+    "HydroRadii",
     "SystemSection",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
@@ -53,6 +56,7 @@ __all__ = [
     "ConfigModel",
     "CurrentSection",
     "RunSection",
+    "SymmetryTol",
     "WaveSection",
     "WindSection",
     "bundled_scenarios",
@@ -121,6 +125,18 @@ def _as_tuple(v: Any) -> Any:
 pair = Annotated[tuple[float, float], BeforeValidator(_as_tuple)]
 #: A TOML array of three numbers, as a tuple.
 triple = Annotated[tuple[float, float, float], BeforeValidator(_as_tuple)]
+
+#: ``[vessel]`` keys of an imported database (``hydro = "file"``) that the file may lack, shared by
+#: kinds dp, fdi_campaign, hydro and capability (:func:`marine.hydro.vessel.mass_matrix`).
+HydroMass = Annotated[float | None, Field(gt=0, le=1e12, description="kg, when the database has no inertia")]
+HydroCog = Annotated[
+    list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None,
+    Field(min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"),
+]
+HydroRadii = Annotated[
+    list[Annotated[float, Field(gt=0, le=1e4)]] | None, Field(min_length=3, max_length=3, description="about the CG, m")
+]
+SymmetryTol = Annotated[float, Field(gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")]
 
 
 _EXPECT = {

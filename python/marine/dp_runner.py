@@ -66,7 +66,11 @@ from marine.config import (
     MAX_STEPS,
     ConfigModel,
     CurrentSection,
+    HydroCog,
+    HydroMass,
+    HydroRadii,
     RunSection,
+    SymmetryTol,
     SystemSection,
     WindSection,
     check_wind_areas,
@@ -126,14 +130,10 @@ class VesselSection(ConfigModel):
         max_length=3,
         description="user linear damping added to B(low_frequency): [X_u N s/m, Y_v N s/m, N_r N m s/rad]",
     )
-    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia")
-    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
-    )
-    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="about the CG, m"
-    )
-    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
+    mass: HydroMass = None
+    cog: HydroCog = None
+    radii_of_gyration: HydroRadii = None
+    symmetry_tol: SymmetryTol = 5e-2
     eta0: list[Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[N m, E m, psi]"
     )

@@ -23,7 +23,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import ConfigModel
+from marine.config import ConfigModel, HydroCog, HydroMass, HydroRadii, SymmetryTol
 
 __all__ = ["FdiThruster", "FdiVesselSection", "fdi_plant"]
 
@@ -54,10 +54,10 @@ class FdiVesselSection(ConfigModel):
     damping: list[Annotated[float, Field(ge=0, le=1e12)]] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[X_u, Y_v, N_r]"
     )
-    mass: float | None = Field(None, gt=0, le=1e12)
-    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(None, min_length=3, max_length=3)
-    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(None, min_length=3, max_length=3)
-    symmetry_tol: float = Field(5e-2, gt=0, le=1)
+    mass: HydroMass = None
+    cog: HydroCog = None
+    radii_of_gyration: HydroRadii = None
+    symmetry_tol: SymmetryTol = 5e-2
     thrusters: list[FdiThruster] = Field(default_factory=list, max_length=6)
 
     @model_validator(mode="after")

@@ -38,7 +38,11 @@ from marine.config import (
     MAX_POSITION,
     ConfigModel,
     CurrentSection,
+    HydroCog,
+    HydroMass,
+    HydroRadii,
     RunSection,
+    SymmetryTol,
     WaveSection,
     WindSection,
     check_wind_areas,
@@ -94,14 +98,10 @@ class HydroVesselSection(ConfigModel):
     hydro: str = Field(
         min_length=1, max_length=4096, description="Capytaine .nc file or WAMIT stem, relative to the scenario file"
     )
-    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia")
-    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
-    )
-    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="about the CG, m"
-    )
-    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
+    mass: HydroMass = None
+    cog: HydroCog = None
+    radii_of_gyration: HydroRadii = None
+    symmetry_tol: SymmetryTol = 5e-2
     kinematics: Literal["euler", "quaternion"] = Field("euler", description="attitude representation")
     coriolis: bool = Field(True, description="include C_RB(nu) nu + C_A(nu_r) nu_r")
     damping: list[_Nonneg] = Field(
