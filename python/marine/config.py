@@ -57,6 +57,7 @@ __all__ = [
     "CurrentSection",
     "RunSection",
     "SymmetryTol",
+    "Triple",
     "WaveSection",
     "WindSection",
     "bundled_scenarios",
@@ -123,8 +124,11 @@ def _as_tuple(v: Any) -> Any:
 
 #: A TOML array of two numbers, as a tuple.
 pair = Annotated[tuple[float, float], BeforeValidator(_as_tuple)]
+_T = TypeVar("_T")
+#: A TOML array of three values of one (constrained) type, as a tuple.
+Triple = Annotated[tuple[_T, _T, _T], BeforeValidator(_as_tuple)]
 #: A TOML array of three numbers, as a tuple.
-triple = Annotated[tuple[float, float, float], BeforeValidator(_as_tuple)]
+triple = Triple[float]
 
 #: ``[vessel]`` keys of an imported database (``hydro = "file"``) that the file may lack, shared by
 #: kinds dp, fdi_campaign, hydro and capability (:func:`marine.hydro.vessel.mass_matrix`).

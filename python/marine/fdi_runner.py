@@ -44,10 +44,10 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 import pandas as pd
-from pydantic import BeforeValidator, Field, model_validator
+from pydantic import Field, model_validator
 
 from marine import _core, fdi
-from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, validate
+from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, Triple, validate
 from marine.hydro.fdi import FdiVesselSection as VesselSection
 from marine.hydro.fdi import fdi_plant
 from marine.metrics import declare
@@ -59,13 +59,8 @@ __all__ = ["METRICS", "FdiCampaignScenario", "campaign_spec", "check", "run", "r
 N_THRUSTERS = 6
 
 
-def _tuple(v: Any) -> Any:
-    return tuple(v) if isinstance(v, list) else v
-
-
-_Std = Annotated[float, Field(gt=0, le=10)]
 #: Three noise stds (a TOML array becomes a tuple).
-_Stds = Annotated[tuple[_Std, _Std, _Std], BeforeValidator(_tuple)]
+_Stds = Triple[Annotated[float, Field(gt=0, le=10)]]
 
 #: Metrics of one campaign, for ``marine run`` and ``marine sweep`` alike (:func:`metrics`).
 METRICS = declare(
@@ -134,16 +129,11 @@ def _default(section: str, key: str) -> Any:
     return tuple(v) if isinstance(v, list) else v
 
 
-_WfStd = Annotated[float, Field(ge=0, le=10)]
-_Force = Annotated[float, Field(ge=-1e9, le=1e9)]
-_ForceStd = Annotated[float, Field(ge=0, le=1e9)]
-_PositiveForceStd = Annotated[float, Field(gt=0, le=1e9)]
-_Density = Annotated[float, Field(ge=0, le=1e16)]
-_WfStds = Annotated[tuple[_WfStd, _WfStd, _WfStd], BeforeValidator(_tuple)]
-_Forces = Annotated[tuple[_Force, _Force, _Force], BeforeValidator(_tuple)]
-_ForceStds = Annotated[tuple[_ForceStd, _ForceStd, _ForceStd], BeforeValidator(_tuple)]
-_PositiveForceStds = Annotated[tuple[_PositiveForceStd, _PositiveForceStd, _PositiveForceStd], BeforeValidator(_tuple)]
-_Densities = Annotated[tuple[_Density, _Density, _Density], BeforeValidator(_tuple)]
+_WfStds = Triple[Annotated[float, Field(ge=0, le=10)]]
+_Forces = Triple[Annotated[float, Field(ge=-1e9, le=1e9)]]
+_ForceStds = Triple[Annotated[float, Field(ge=0, le=1e9)]]
+_PositiveForceStds = Triple[Annotated[float, Field(gt=0, le=1e9)]]
+_Densities = Triple[Annotated[float, Field(ge=0, le=1e16)]]
 
 
 class SeaSection(ConfigModel):
