@@ -42,7 +42,7 @@ from marine import _core
 from marine._core import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
 from marine.config import ConfigModel, pair, validate
 from marine.metrics import declare, pick
-from marine.results import Result, RunOutput, RunResult
+from marine.results import Result, RunOutput, RunResult, save_figure
 
 __all__ = [
     "FILTERS",
@@ -422,10 +422,7 @@ def _plots(title: str, ts: dict[str, npt.NDArray[np.float64]], zz: dict[str, Zig
     axs[2].set_ylabel("roll, deg")
     axs[2].set_xlabel("t, s")
     axs[0].set_title(title)
-    p = out / "autopilot_heading.png"
-    fig.savefig(p, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "autopilot_heading.png"))
     if zz:
         fig, axs = plt.subplots(len(zz), 1, figsize=(9, 3.2 * len(zz)), squeeze=False)
         for ax, (name, z) in zip(axs[:, 0], zz.items(), strict=True):
@@ -436,10 +433,7 @@ def _plots(title: str, ts: dict[str, npt.NDArray[np.float64]], zz: dict[str, Zig
             ax.set_title(f"zig-zag {name}")
             ax.legend(fontsize=8)
         axs[-1, 0].set_xlabel("t, s")
-        p = out / "zigzag.png"
-        fig.savefig(p, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(fig, out / "zigzag.png"))
     return files
 
 

@@ -80,7 +80,7 @@ from marine.config import (
 from marine.dp import DpLoop
 from marine.errors import ConfigError, NumericalError
 from marine.metrics import declare, pick
-from marine.results import RunOutput, RunResult
+from marine.results import RunOutput, RunResult, save_figure
 from marine.sim import BasicEnvironment, Pid, SensorSpec, SimResult, simulate
 from marine.vessels import Thrusters, Vessel3, thrusters_for
 
@@ -633,10 +633,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{title}: trajectory (n-e)")
-    p = out / "trajectory.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "trajectory.png", 120))
 
     t = res.t
     fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
@@ -651,10 +648,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     axs[0].legend(loc="best", fontsize=8)
     axs[-1].set_xlabel("t [s]")
     axs[0].set_title(f"{title}: position and heading")
-    p = out / "heading.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "heading.png", 120))
 
     fig, ax = plt.subplots(figsize=(9, 4))
     for n in res.names:
@@ -665,10 +659,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8, ncol=2)
     ax.set_title(f"{title}: thrusts")
-    p = out / "thrusts.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "thrusts.png", 120))
     return files
 
 

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["Result", "RunOutput", "RunResult", "frame_html", "plot_frame"]
+__all__ = ["Result", "RunOutput", "RunResult", "frame_html", "plot_frame", "save_figure"]
 
 #: Rows shown by the Jupyter display (head and tail).
 HTML_ROWS = 10
@@ -52,6 +52,16 @@ def plot_frame(df: pd.DataFrame, x: str | None = None, columns: list[str] | None
         ax.set_ylabel(str(cols[0]))
     ax.grid(True, alpha=0.3)
     return ax
+
+
+def save_figure(fig: Any, path: Path, dpi: int = 110) -> Path:
+    """Write the matplotlib figure ``fig`` to ``path`` (``bbox_inches="tight"``), close it and
+    return ``path``."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return path
 
 
 def frame_html(title: str, summary: dict[str, Any], df: pd.DataFrame) -> str:

@@ -10,6 +10,7 @@ import pandas as pd
 
 from marine.capability.model import CapabilityResult
 from marine.capability.timedomain import TimeDomainResult
+from marine.results import save_figure
 
 __all__ = [
     "footprint_figure",
@@ -63,16 +64,12 @@ def polar_figure(res: CapabilityResult, title: str):  # type: ignore[no-untyped-
 
 def write_capability_report(res: CapabilityResult, out: Path, title: str, notes: str = "") -> list[Path]:
     """Write ``capability.csv``, ``capability.parquet``, ``capability_polar.png`` and ``report.md``."""
-    import matplotlib.pyplot as plt
-
     out.mkdir(parents=True, exist_ok=True)
     df = result_table(res)
     files = [out / "capability.csv", out / "capability.parquet", out / "capability_polar.png", out / "report.md"]
     df.to_csv(files[0], index=False)
     df.to_parquet(files[1], index=False)
-    fig = polar_figure(res, title)
-    fig.savefig(files[2], dpi=110, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(polar_figure(res, title), files[2])
     lines = [
         f"# DP capability: {title}",
         "",
@@ -152,22 +149,14 @@ def footprint_figure(res: TimeDomainResult, direction_deg: float, radius_limit: 
 def write_time_domain_report(res: TimeDomainResult, out: Path, title: str, radius_limit: float) -> list[Path]:
     """Write ``timedomain.csv``/``.parquet``, ``capability_td_polar.png``, one ``footprint_<deg>.png``
     per kept direction and ``report_time_domain.md``."""
-    import matplotlib.pyplot as plt
-
     out.mkdir(parents=True, exist_ok=True)
     df = time_domain_table(res)
     files = [out / "timedomain.csv", out / "timedomain.parquet", out / "capability_td_polar.png"]
     df.to_csv(files[0], index=False)
     df.to_parquet(files[1], index=False)
-    fig = time_domain_polar_figure(res, title)
-    fig.savefig(files[2], dpi=110, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(time_domain_polar_figure(res, title), files[2])
     for d in res.footprints:
-        p = out / f"footprint_{d:.0f}.png"
-        fig = footprint_figure(res, d, radius_limit)
-        fig.savefig(p, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(footprint_figure(res, d, radius_limit), out / f"footprint_{d:.0f}.png"))
     ratio = res.ratio
     lines = [
         f"# Time-domain DP capability: {title}",

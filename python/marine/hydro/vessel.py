@@ -17,6 +17,7 @@ from marine.errors import ConfigError
 from marine.hydro.capytaine import read_capytaine
 from marine.hydro.core import F64
 from marine.hydro.wamit import read_wamit
+from marine.results import save_figure
 
 __all__ = [
     "HORIZONTAL",
@@ -254,10 +255,7 @@ def write_import_report(
     files: list[Path] = []
 
     def save(fig: object, name: str) -> None:
-        p = out / name
-        fig.savefig(p, dpi=110, bbox_inches="tight")  # type: ignore[attr-defined]
-        plt.close(fig)  # type: ignore[arg-type]
-        files.append(p)
+        files.append(save_figure(fig, out / name))
 
     # A(w) and B(w): source samples, and the fitted model's A = A(inf) + Im K / w, B = Re K
     for key, vals, title, unit in (("added_mass", a, "added mass A", "A"), ("damping", b, "radiation damping B", "B")):

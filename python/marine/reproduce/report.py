@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
 from marine.reproduce.agreement import Agreement, AgreementTable, fmt_number
+from marine.results import save_figure
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -51,11 +52,7 @@ class Report:
 
     def figure(self, fig: Figure, name: str, caption: str) -> Path:
         """Save ``fig`` as ``name``.png and reference it."""
-        import matplotlib.pyplot as plt
-
-        path = self.folder / f"{name}.png"
-        fig.savefig(path, dpi=110, bbox_inches="tight")
-        plt.close(fig)
+        path = save_figure(fig, self.folder / f"{name}.png")
         self._blocks.append(f"![{caption}]({path.name})\n\n*{caption}*\n")
         return path
 

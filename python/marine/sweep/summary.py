@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from marine.results import save_figure
 from marine.sweep.store import load_results
 
 __all__ = ["histogram_bins", "sensitivity", "summarise", "summary_table"]
@@ -147,10 +148,7 @@ def summarise(out: Path) -> list[Path]:
             ax.axis("off")
         fig.suptitle("metric histograms")
         fig.tight_layout()
-        p = out / "histograms.png"
-        fig.savefig(p, dpi=100, bbox_inches="tight")
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(fig, out / "histograms.png", 100))
     num_params = [q for q in params if pd.api.types.is_numeric_dtype(df[q])]
     if num_params and n:
         fig, axes = plt.subplots(n, len(num_params), figsize=(3.2 * len(num_params), 2.6 * n), squeeze=False)
@@ -163,10 +161,7 @@ def summarise(out: Path) -> list[Path]:
                 if j == 0:
                     ax.set_ylabel(m, fontsize=8)
         fig.tight_layout()
-        p = out / "scatter.png"
-        fig.savefig(p, dpi=100, bbox_inches="tight")
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(fig, out / "scatter.png", 100))
         fig, ax = plt.subplots(figsize=(1.5 + 1.2 * len(metrics), max(3.0, 1.5 + 0.5 * len(num_params))))
         vals = sens.loc[num_params, metrics].to_numpy(dtype=float)
         im = ax.imshow(np.nan_to_num(vals), cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
@@ -175,8 +170,5 @@ def summarise(out: Path) -> list[Path]:
         fig.colorbar(im, ax=ax, label="Spearman rho")
         ax.set_title("sensitivity")
         fig.tight_layout()
-        p = out / "sensitivity.png"
-        fig.savefig(p, dpi=100, bbox_inches="tight")
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(fig, out / "sensitivity.png", 100))
     return files
