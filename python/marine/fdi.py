@@ -252,7 +252,7 @@ def _threads(threads: int | None) -> int:
 
 
 def default_threads() -> int:
-    """Rayon threads of a campaign: ``MARINE_THREADS`` or 2."""
+    """Rayon threads of a campaign (and of the reproduce sections): ``MARINE_THREADS`` or 2."""
     return _threads(None)
 
 

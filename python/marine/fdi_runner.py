@@ -254,10 +254,6 @@ def check(sc: FdiCampaignScenario, seed: int | None, source: str) -> None:
     fdi_plant(sc.vessel, source)
 
 
-def _threads() -> int:
-    return fdi.default_threads()
-
-
 def _cell(v: float) -> str:
     """A metric for the summary table: NaN (a share or median over no runs) is written n/a."""
     return "n/a (no such runs)" if math.isnan(v) else f"{v:.6g}"
@@ -266,7 +262,7 @@ def _cell(v: float) -> str:
 def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run``: the campaign table (Parquet), the CUSUM design and the metrics."""
     spec = campaign_spec(sc, seed)
-    df, design = fdi.campaign(spec, threads=_threads(), plant=fdi_plant(sc.vessel, source))
+    df, design = fdi.campaign(spec, plant=fdi_plant(sc.vessel, source))
     m = metrics(df, sc.fdi.reconfigure)
     out.mkdir(parents=True, exist_ok=True)
     p = out / "campaign.parquet"

@@ -208,10 +208,6 @@ def predicted_rate_per_h(design: dict[str, Any], sigma_lr: list[float], h_scale:
     return rate
 
 
-def _threads() -> int:
-    return max(1, int(os.environ.get("MARINE_THREADS", "2")))
-
-
 def _summary_table(report: Report, s: pd.DataFrame) -> None:
     header = [
         "thruster",
@@ -370,7 +366,7 @@ def _law_row(name: str, df: pd.DataFrame) -> list[Any]:
 
 
 def _law_comparison(report: Report, df: pd.DataFrame, spec: dict[str, Any]) -> None:
-    pid, _ = fdi.campaign({**spec, "law": "pid"}, threads=_threads())
+    pid, _ = fdi.campaign({**spec, "law": "pid"})
     report.heading("DTVSC vs PID (same faults, seeds and FDI)")
     report.table(
         [
@@ -634,7 +630,7 @@ def run(report: Report) -> None:
     spec = campaign_spec()
     seeds = int(spec["n_seeds"])
     t0 = time.perf_counter()
-    df, design = fdi.campaign(spec, threads=_threads())
+    df, design = fdi.campaign(spec)
     wall = time.perf_counter() - t0
     faulty = df[df["thruster"] >= 0]
     free = df[df["thruster"] < 0]
@@ -642,7 +638,7 @@ def run(report: Report) -> None:
     report.text(
         f"{len(df)} runs ({len(faulty)} faulty x 2 with/without reconfiguration, {len(free)} fault-free, "
         f"{seeds} seeds per fault) of {spec['duration']:g} s at a {spec['dt']:g} s plant step and "
-        f"{spec['control_dt']:g} s control/FDI sample in {wall:.1f} s on {_threads()} threads (scenario "
+        f"{spec['control_dt']:g} s control/FDI sample in {wall:.1f} s on {fdi.default_threads()} threads (scenario "
         f"`{SCENARIO}`). DP law {law} + EKF; FDI on the measured velocity and the thrust command passed "
         "through the nominal actuator model; CUSUM design from fault-free calibration runs "
         f"for {DESIGN_FA_PER_H:g} false alarms per hour (Siegmund, short-lag long-run sigma). "

@@ -19,6 +19,7 @@ import numpy as np
 
 from marine import rolldamp as rd
 from marine.data import published
+from marine.fdi import default_threads
 from marine.reproduce.report import Report
 
 SECTION = "finrudder"
@@ -29,10 +30,6 @@ _LAW_LABEL = {0: "MIMO SMC (eq 3.85)", 1: "rudder PID", 2: "fin PD"}
 
 def _n_seeds() -> int:
     return max(2, int(os.environ.get("MARINE_FINRUDDER_SEEDS", "10")))
-
-
-def _threads() -> int:
-    return max(1, int(os.environ.get("MARINE_THREADS", "2")))
 
 
 def _analysis(report: Report) -> dict[str, Any]:
@@ -173,7 +170,7 @@ def run(report: Report) -> None:
         "rad/s",
     )
 
-    rows = rd.run_study(cfg, seeds, threads=_threads())
+    rows = rd.run_study(cfg, seeds, threads=default_threads())
     report.heading("Tables 3.3 and 3.4")
     _table(report, rows, [0, 1, 2], pub["table_3_3"], "Table 3.3 (SS3)", len(seeds))
     _table(report, rows, [3, 4, 5], pub["table_3_4"], "Table 3.4 (SS5)", len(seeds))
@@ -184,7 +181,7 @@ def run(report: Report) -> None:
     )
 
     fseeds = seeds[: max(2, len(seeds) // 2)]
-    frows = rd.run_study(rd.from_scenario(fin_limits="angle"), fseeds, threads=_threads())
+    frows = rd.run_study(rd.from_scenario(fin_limits="angle"), fseeds, threads=default_threads())
     fs = rd.summarise(frows, "rsr_phi")
     report.table(
         ["law", *(f"case {c}" for c in range(6))],
