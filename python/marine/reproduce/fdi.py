@@ -161,17 +161,11 @@ def table_4_4_failures(df: pd.DataFrame) -> dict[str, int]:
     no Leu row, partner (a single Leu row of the other thruster)."""
     f14 = df[df["thruster"].between(0, 3)]
     bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
-    bits = bad["table_alm_normalised"].to_numpy()
-    psa = bits & 7
-    leu = (bits >> 3) & 3
-    group = np.isin(psa, (1, 2, 4))
+    cats = [failure_category(int(b)) for b in bad["table_alm_normalised"]]
     return {
         "runs": len(f14),
         "failed": len(bad),
-        "no_psa_group": int(np.count_nonzero(~group)),
-        "both_leu": int(np.count_nonzero(group & (leu == 3))),
-        "no_leu": int(np.count_nonzero(group & (leu == 0))),
-        "partner": int(np.count_nonzero(group & np.isin(leu, (1, 2)))),
+        **{c.replace(" ", "_").lower(): cats.count(c) for c in ("no PSA group", "both Leu", "no Leu", "partner")},
         "main_losses": int(np.count_nonzero((bad["thruster"] <= 1) & (bad["kind"] == "loss"))),
         "tunnels": int(np.count_nonzero(bad["thruster"].between(2, 3))),
     }
