@@ -35,30 +35,40 @@ def result_table(res: CapabilityResult) -> pd.DataFrame:
     return pd.DataFrame(cols)
 
 
-def polar_figure(res: CapabilityResult, title: str):  # type: ignore[no-untyped-def]
-    """Polar capability plot: Beaufort level held versus the direction the environment comes from."""
+def _polar_axes(directions_deg: np.ndarray) -> tuple[Any, Any, np.ndarray]:
+    """A capability polar (0 deg = from ahead at the top, clockwise) and its closed angle array, rad."""
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=(6.5, 6.5))
     ax: Any = fig.add_subplot(projection="polar")
     ax.set_theta_zero_location("N")
     ax.set_theta_direction(-1)
-    th = np.radians(np.append(res.directions_deg, res.directions_deg[0]))
+    return fig, ax, np.radians(_closed(directions_deg))
 
-    def closed(v: np.ndarray) -> np.ndarray:
-        return np.append(v, v[0])
 
-    ax.plot(th, closed(res.intact), color="k", lw=2.2, label="intact")
-    for k, v in res.single.items():
-        ax.plot(th, closed(v), lw=0.9, alpha=0.8, label=f"fail {k}")
-    for k, v in res.groups.items():
-        ax.plot(th, closed(v), lw=1.2, ls="--", label=f"group {k}")
-    if res.single:
-        ax.fill(th, closed(res.worst_single), color="tab:red", alpha=0.15, label="worst single failure")
+def _finish_polar(ax: Any, title: str) -> None:
     ax.set_rlim(0, 12.5)
     ax.set_rticks(range(0, 13, 2))
     ax.set_title(title, pad=18)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
+
+
+def _closed(v: np.ndarray) -> np.ndarray:
+    """``v`` with its first value appended (a closed polar curve)."""
+    return np.append(v, v[0])
+
+
+def polar_figure(res: CapabilityResult, title: str):  # type: ignore[no-untyped-def]
+    """Polar capability plot: Beaufort level held versus the direction the environment comes from."""
+    fig, ax, th = _polar_axes(res.directions_deg)
+    ax.plot(th, _closed(res.intact), color="k", lw=2.2, label="intact")
+    for k, v in res.single.items():
+        ax.plot(th, _closed(v), lw=0.9, alpha=0.8, label=f"fail {k}")
+    for k, v in res.groups.items():
+        ax.plot(th, _closed(v), lw=1.2, ls="--", label=f"group {k}")
+    if res.single:
+        ax.fill(th, _closed(res.worst_single), color="tab:red", alpha=0.15, label="worst single failure")
+    _finish_polar(ax, title)
     return fig
 
 
@@ -112,19 +122,10 @@ def time_domain_table(res: TimeDomainResult) -> pd.DataFrame:
 
 def time_domain_polar_figure(res: TimeDomainResult, title: str):  # type: ignore[no-untyped-def]
     """Both polars on one capability plot: static (Level-1 style) and time-domain limits."""
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=(6.5, 6.5))
-    ax: Any = fig.add_subplot(projection="polar")
-    ax.set_theta_zero_location("N")
-    ax.set_theta_direction(-1)
-    th = np.radians(np.append(res.directions_deg, res.directions_deg[0]))
-    ax.plot(th, np.append(res.static, res.static[0]), color="k", lw=2.0, label="static (intact)")
-    ax.plot(th, np.append(res.level, res.level[0]), color="tab:blue", lw=2.0, marker="o", label="time domain")
-    ax.set_rlim(0, 12.5)
-    ax.set_rticks(range(0, 13, 2))
-    ax.set_title(title, pad=18)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
+    fig, ax, th = _polar_axes(res.directions_deg)
+    ax.plot(th, _closed(res.static), color="k", lw=2.0, label="static (intact)")
+    ax.plot(th, _closed(res.level), color="tab:blue", lw=2.0, marker="o", label="time domain")
+    _finish_polar(ax, title)
     return fig
 
 
