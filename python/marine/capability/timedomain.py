@@ -65,9 +65,8 @@ F64 = npt.NDArray[np.float64]
 
 
 def _check(sc: CapabilityScenario) -> None:
-    if sc.vessel.hydro is not None:
-        pass  # the projection; its current load is the static analysis's cross flow (_cross_flow)
-    elif sc.vessel.name not in BUILTIN_VESSELS:
+    # an imported vessel (hydro) is its projection, its current load the static cross flow (_cross_flow)
+    if sc.vessel.hydro is None and sc.vessel.name not in BUILTIN_VESSELS:
         raise ConfigError(
             f"vessel.name: expected one of {list(BUILTIN_VESSELS)} for the time-domain analysis (the hull "
             f"model is simulated), got {sc.vessel.name!r}"
