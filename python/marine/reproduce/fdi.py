@@ -395,7 +395,7 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
         rows.append(
             [
                 int(thr) + 1,
-                "loss" if kind == "loss" else f"stall {stall / 1e3:+.1f} kN",
+                _class_label(kind, stall),
                 len(g),
                 f"{100 * (g['table_isolated_normalised'] == g['thruster']).mean():.0f} %",
                 f"{100 * (g['table_isolated_sign'] == g['thruster']).mean():.0f} %",
