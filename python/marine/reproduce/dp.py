@@ -44,10 +44,11 @@ def _n_seeds() -> int:
     return max(1, int(os.environ.get("MARINE_DP_SEEDS", "5")))
 
 
-def _run_thesis(case: int, law: str, seed: int) -> dict[str, _F64]:
-    """One run of the bundled scenario ``dp_cs3_thesis`` (the thesis' setting) with case, law and seed switched."""
+def _run_thesis(case: int, law: str, seed: int, **study: Any) -> dict[str, _F64]:
+    """One run of the bundled scenario ``dp_cs3_thesis`` (the thesis' setting) with case, law, seed and
+    the ``[study]`` keys ``study`` switched."""
     data = load_toml(resolve_scenario("dp_cs3_thesis"))
-    data["study"].update(case=case, seed=seed)
+    data["study"].update(case=case, seed=seed, **study)
     data["system"].update(law=law)
     return dp_study.simulate(dp_study.validate_scenario(data))
 
@@ -116,14 +117,6 @@ def _collect(
     return smoothed, step, keep
 
 
-def _no_slow_loads(case: int, law: str, seed: int) -> dict[str, _F64]:
-    """The thesis setting without the slowly varying loads (the set-point moves and mean loads only)."""
-    data = load_toml(resolve_scenario("dp_cs3_thesis"))
-    data["study"].update(case=case, seed=seed, slow_loads=False)
-    data["system"].update(law=law)
-    return dp_study.simulate(dp_study.validate_scenario(data))
-
-
 def _agreement(report: Report, ise: dict[tuple[int, str], _F64], quiet: dict[tuple[int, str], list[float]]) -> None:
     """The 18 Table 5.3 entries of the thesis setting, factor-2 verdicts with the reason where they miss."""
     pub: dict[str, Any] = published()["table_5_3"]
@@ -186,7 +179,12 @@ def run(report: Report) -> None:
         "smoothed reference eta_d (spec §8 #25), heading in rad^2; 2000 s per run."
     )
     smoothed, step, keep = _collect(_run_thesis, seeds)
-    quiet = {(case, law): _errors(_no_slow_loads(case, law, seeds[0]), "_d") for case in (1, 2, 3) for law in _LAWS}
+    # the thesis setting without the slowly varying loads (the set-point moves and mean loads only)
+    quiet = {
+        (case, law): _errors(_run_thesis(case, law, seeds[0], slow_loads=False), "_d")
+        for case in (1, 2, 3)
+        for law in _LAWS
+    }
     report.heading("Table 5.3: ISE in the thesis' setting")
     _table(report, smoothed, f"Table 5.3, thesis setting (smoothed reference): mean ± std over {len(seeds)} seeds")
     _table(report, step, f"Thesis setting against the step set-point: mean ± std over {len(seeds)} seeds")
