@@ -21,6 +21,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from marine.seakeeping import KNOT
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -57,9 +59,6 @@ __all__ = [
     "seaway_run",
     "uncoupled_roll_frequency",
 ]
-
-KNOT = 1852.0 / 3600.0
-"""One knot in m/s."""
 
 # JSON names that are not model parameters (rudder data and unused constants/derived values).
 _SKIP_PREFIXES = ("rudder.",)

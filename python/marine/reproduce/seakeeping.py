@@ -18,7 +18,7 @@ TITLE = "Sec 3.1.2 - roll seakeeping model: RAO, roll spectra and realisations (
 
 CHI_DEG = (45.0, 90.0, 135.0)
 U = 15.0 * sk.KNOT  # 15 kn, m/s
-RHO = 1025.0  # [ASSUMED] sea water; w0 does not depend on it
+RHO = waves.RHO_WATER  # [ASSUMED] sea water (1025 kg/m^3); w0 does not depend on it
 SEED = 20130101  # root seed of the realisations
 DURATION = 200.0  # s, as Fig 3.4
 H = 0.1  # s, output step of the realisations

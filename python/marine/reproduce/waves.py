@@ -16,11 +16,10 @@ import numpy as np
 from marine import waves
 from marine.data import published, thesis_scenario
 from marine.reproduce.report import Report
+from marine.seakeeping import KNOT
 
 SECTION = "waves"
 TITLE = "Ch. 2: wave spectra, synthesis, encounter frequency (Sec 2.3, Table 2.2)"
-
-KN = 1852.0 / 3600.0
 
 # spec §1.3 reference table: (id, Hs, T1) -> (A, B, w_p, S(w_p), slope peak w, S_slope(peak), Tz, Tp, code)
 SPEC_TABLE = {
@@ -122,7 +121,7 @@ def _fig_2_9(report: Report) -> None:
         for chi_deg in (0.0, 45.0, 90.0, 135.0, 180.0):
             if chi_deg not in (45.0, 135.0) and speed_kn != 15.0:
                 continue
-            u, chi = speed_kn * KN, math.radians(chi_deg)
+            u, chi = speed_kn * KNOT, math.radians(chi_deg)
             (line,) = ax.plot(
                 w, waves.encounter_frequency(w, u, chi), lw=1, label=f"{speed_kn:g} kn, chi {chi_deg:g} deg"
             )
@@ -136,7 +135,7 @@ def _fig_2_9(report: Report) -> None:
     ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
     report.figure(fig, "fig2_9_encounter", "Fig 2.9: encounter frequency (eq 2.19); dots: singular points w* (eq 2.22)")
-    u, chi = 15 * KN, math.radians(45)
+    u, chi = 15 * KNOT, math.radians(45)
     report.compare(
         "w* (15 kn, chi 45 deg)", waves.singular_frequency(u, chi) or math.nan, 0.89893, "spec §1.7", "rad/s"
     )
