@@ -50,6 +50,7 @@ __all__ = [
     "MAX_SEEDS",
     "MAX_STEPS",
     "MAX_THREADS",
+    "MAX_THRUSTERS",
     "MAX_WAVE_COMPONENTS",
     "MAX_WAVE_WORK",
     "SEED_MAX",
@@ -98,6 +99,8 @@ MAX_THREADS = 256
 MAX_SEEDS = 1000
 #: Most entries of a list in a scenario file (set-points, faults, dropouts, table rows, ...).
 MAX_LIST = 10_000
+#: Most thrusters of a custom layout (kind ``dp``) or of a capability file.
+MAX_THRUSTERS = 64
 #: Largest scenario file read, bytes.
 MAX_FILE_BYTES = 16 * 2**20
 #: Deepest nesting of arrays and tables in a scenario file.

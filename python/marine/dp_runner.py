@@ -64,6 +64,7 @@ from marine.config import (
     MAX_LIST,
     MAX_POSITION,
     MAX_STEPS,
+    MAX_THRUSTERS,
     ConfigModel,
     CurrentSection,
     HydroCog,
@@ -98,10 +99,6 @@ __all__ = [
     "run_batch",
     "validate_scenario",
 ]
-
-
-#: Most thrusters of a custom layout.
-MAX_THRUSTERS = 64
 
 
 class VesselSection(ConfigModel):

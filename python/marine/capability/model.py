@@ -98,6 +98,7 @@ from marine.config import (
     MAX_LIST,
     MAX_SEEDS,
     MAX_STEPS,
+    MAX_THRUSTERS,
     SEED_MAX,
     ConfigModel,
     HydroCog,
@@ -162,8 +163,6 @@ def pm_peak_period(hs: float) -> float:
     return max(1.0, 2.0 * math.pi / 0.877 * math.sqrt(hs / (0.21 * G)))
 
 
-#: Most thrusters of a capability file.
-MAX_THRUSTERS = 64
 #: Most failure groups (each is one more polar).
 MAX_FAILURE_GROUPS = 256
 #: Most gust or wave components of a time-domain run.
