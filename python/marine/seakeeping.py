@@ -25,6 +25,7 @@ import numpy.typing as npt
 
 from marine import _core
 from marine.errors import ConfigError
+from marine.waves import RHO_WATER
 
 F64 = npt.NDArray[np.float64]
 C128 = npt.NDArray[np.complex128]
@@ -100,7 +101,7 @@ class LinearRoll:
     c: float
 
     @classmethod
-    def from_hull(cls, gm_t: float, boa: float, volume: float, zeta: float, rho: float = 1025.0) -> LinearRoll:
+    def from_hull(cls, gm_t: float, boa: float, volume: float, zeta: float, rho: float = RHO_WATER) -> LinearRoll:
         """Coefficients from hull data (eqs 3.8-3.10).
 
         Parameters

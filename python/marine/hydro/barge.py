@@ -7,9 +7,11 @@ from typing import Any
 
 import numpy as np
 
+from marine.waves import RHO_WATER
+
 #: Hull of the example barge: length, beam, draught (m); CG at the waterline on the centreline.
 LENGTH, BEAM, DRAUGHT, HULL_HEIGHT = 20.0, 8.0, 2.0, 3.0
-RHO = 1025.0
+RHO = RHO_WATER
 
 
 def mass_properties() -> tuple[float, tuple[float, float, float], tuple[float, float, float]]:

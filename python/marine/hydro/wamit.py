@@ -28,6 +28,7 @@ import numpy as np
 from marine._core import HydroData
 from marine.errors import ConfigError
 from marine.hydro.core import C128, F64, SIGN, check_sizes, from_source_heading, make_hydro_data
+from marine.waves import RHO_WATER, G
 
 ROT = np.array([False, False, False, True, True, True])
 #: Cap on the size of one WAMIT file read (bytes), checked before reading.
@@ -73,8 +74,8 @@ def read_wamit(
     *,
     m_rb: F64,
     ulen: float = 1.0,
-    rho: float = 1025.0,
-    g: float = 9.81,
+    rho: float = RHO_WATER,
+    g: float = G,
     depth: float = float("inf"),
     period_column: str = "period",
     ij_order: str = "wamit",
