@@ -19,7 +19,7 @@ import numpy.typing as npt
 
 from marine import _core
 from marine.rrd.discrete import DiscreteController
-from marine.seakeeping import WAVE_OMEGA_MAX
+from marine.seakeeping import KNOT, WAVE_OMEGA_MAX
 
 F64 = npt.NDArray[np.float64]
 
@@ -67,7 +67,7 @@ def run_rrd(
     t1: float = 7.5,
     w0: float = 0.95718,
     zeta: float = 0.122,
-    speed: float = 15.0 * 1852.0 / 3600.0,
+    speed: float = 15.0 * KNOT,
     n_components: int = 400,
     omega_max: float = WAVE_OMEGA_MAX,
     autopilot_kp: float = 1.0,

@@ -25,7 +25,7 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from marine.seakeeping import WAVE_OMEGA_MAX, roll_rao
+from marine.seakeeping import KNOT, WAVE_OMEGA_MAX, roll_rao
 from marine.waves import encounter_frequency, spectrum
 
 F64 = npt.NDArray[np.float64]
@@ -38,7 +38,7 @@ def roll_variance(
     s_of_w: Callable[[F64], npt.NDArray[np.complex128]] | None = None,
     hs: float = 1.0,
     t1: float = 7.5,
-    speed: float = 15 * 1852 / 3600,
+    speed: float = 15 * KNOT,
     w0: float = 0.95718,
     zeta: float = 0.122,
     w_grid: F64 | None = None,

@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine.errors import ConfigError
+from marine.seakeeping import KNOT
 
 F64 = npt.NDArray[np.float64]
 C128 = npt.NDArray[np.complex128]
@@ -37,7 +38,7 @@ THESIS_Q1 = 0.1794
 
 
 def k_roll_estimate(
-    speed: float = 15.0 * 1852.0 / 3600.0,
+    speed: float = 15.0 * KNOT,
     rho: float = 1014.0,
     rudder_area: float = 1.5,
     dcl_per_deg: float = 0.054,
