@@ -55,8 +55,22 @@ def plot_frame(df: pd.DataFrame, x: str | None = None, columns: list[str] | None
 
 
 def save_figure(fig: Any, path: Path, dpi: int = 110) -> Path:
-    """Write the matplotlib figure ``fig`` to ``path`` (``bbox_inches="tight"``), close it and
-    return ``path``."""
+    """Write a matplotlib figure to a PNG file and close it (the run reports' one way to save a plot).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure; closed afterwards (``pyplot.close``).
+    path : pathlib.Path
+        Output file.
+    dpi : int
+        Resolution, dots per inch (the bounding box is ``"tight"``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     import matplotlib.pyplot as plt
 
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
