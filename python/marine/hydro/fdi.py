@@ -85,4 +85,6 @@ def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.FdiPlant 
         return None
     from marine.dp_runner import custom_thrusters, imported_vessel
 
-    return _core.FdiPlant(imported_vessel(v, source), custom_thrusters(v.thrusters))
+    vessel = imported_vessel(v, source)
+    bank = custom_thrusters(v.thrusters)
+    return _core.FdiPlant(vessel, bank)
