@@ -36,6 +36,9 @@ from marine.errors import ConfigError
 __all__ = [
     "AllocationName",
     "DtvscSection",
+    "HydroCog",
+    "HydroMass",
+    "HydroRadii",
     "SystemSection",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
@@ -47,12 +50,15 @@ __all__ = [
     "MAX_SEEDS",
     "MAX_STEPS",
     "MAX_THREADS",
+    "MAX_THRUSTERS",
     "MAX_WAVE_COMPONENTS",
     "MAX_WAVE_WORK",
     "SEED_MAX",
     "ConfigModel",
     "CurrentSection",
     "RunSection",
+    "SymmetryTol",
+    "Triple",
     "WaveSection",
     "WindSection",
     "bundled_scenarios",
@@ -93,6 +99,8 @@ MAX_THREADS = 256
 MAX_SEEDS = 1000
 #: Most entries of a list in a scenario file (set-points, faults, dropouts, table rows, ...).
 MAX_LIST = 10_000
+#: Most thrusters of a custom layout (kind ``dp``) or of a capability file.
+MAX_THRUSTERS = 64
 #: Largest scenario file read, bytes.
 MAX_FILE_BYTES = 16 * 2**20
 #: Deepest nesting of arrays and tables in a scenario file.
@@ -119,8 +127,23 @@ def _as_tuple(v: Any) -> Any:
 
 #: A TOML array of two numbers, as a tuple.
 pair = Annotated[tuple[float, float], BeforeValidator(_as_tuple)]
+_T = TypeVar("_T")
+#: A TOML array of three values of one (constrained) type, as a tuple.
+Triple = Annotated[tuple[_T, _T, _T], BeforeValidator(_as_tuple)]
 #: A TOML array of three numbers, as a tuple.
-triple = Annotated[tuple[float, float, float], BeforeValidator(_as_tuple)]
+triple = Triple[float]
+
+#: ``[vessel]`` keys of an imported database (``hydro = "file"``) that the file may lack, shared by
+#: kinds dp, fdi_campaign, hydro and capability (:func:`marine.hydro.vessel.mass_matrix`).
+HydroMass = Annotated[float | None, Field(gt=0, le=1e12, description="kg, when the database has no inertia")]
+HydroCog = Annotated[
+    list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None,
+    Field(min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"),
+]
+HydroRadii = Annotated[
+    list[Annotated[float, Field(gt=0, le=1e4)]] | None, Field(min_length=3, max_length=3, description="about the CG, m")
+]
+SymmetryTol = Annotated[float, Field(gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")]
 
 
 _EXPECT = {

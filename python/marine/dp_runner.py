@@ -54,7 +54,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -64,9 +64,14 @@ from marine.config import (
     MAX_LIST,
     MAX_POSITION,
     MAX_STEPS,
+    MAX_THRUSTERS,
     ConfigModel,
     CurrentSection,
+    HydroCog,
+    HydroMass,
+    HydroRadii,
     RunSection,
+    SymmetryTol,
     SystemSection,
     WindSection,
     check_wind_areas,
@@ -76,9 +81,12 @@ from marine.config import (
 from marine.dp import DpLoop
 from marine.errors import ConfigError, NumericalError
 from marine.metrics import declare, pick
-from marine.results import RunOutput, RunResult
+from marine.results import RunOutput, RunResult, save_figure
 from marine.sim import BasicEnvironment, Pid, SensorSpec, SimResult, simulate
 from marine.vessels import Thrusters, Vessel3, thrusters_for
+
+if TYPE_CHECKING:
+    from marine.hydro.fdi import FdiThruster, FdiVesselSection
 
 __all__ = [
     "METRICS",
@@ -91,10 +99,6 @@ __all__ = [
     "run_batch",
     "validate_scenario",
 ]
-
-
-#: Most thrusters of a custom layout.
-MAX_THRUSTERS = 64
 
 
 class VesselSection(ConfigModel):
@@ -123,14 +127,10 @@ class VesselSection(ConfigModel):
         max_length=3,
         description="user linear damping added to B(low_frequency): [X_u N s/m, Y_v N s/m, N_r N m s/rad]",
     )
-    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia")
-    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
-    )
-    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="about the CG, m"
-    )
-    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
+    mass: HydroMass = None
+    cog: HydroCog = None
+    radii_of_gyration: HydroRadii = None
+    symmetry_tol: SymmetryTol = 5e-2
     eta0: list[Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[N m, E m, psi]"
     )
@@ -356,8 +356,9 @@ class DpScenario(ConfigModel):
         return v
 
 
-def imported_vessel(v: VesselSection, source: str | None) -> Vessel3:
-    """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel)."""
+def imported_vessel(v: VesselSection | FdiVesselSection, source: str | Path | None) -> Vessel3:
+    """The 3-DOF projection of ``[vessel] hydro`` (marine.hydro.vessel.horizontal_vessel) of kind
+    ``dp`` and of the fault campaign."""
     from marine.hydro.vessel import horizontal_vessel, hydro_path, load_hydro, mass_matrix
 
     assert v.hydro is not None and v.length is not None
@@ -381,23 +382,38 @@ def _thrusters(sc: DpScenario) -> Thrusters:
     if th.layout == "default":
         bank = thrusters_for(sc.vessel.model, np.deg2rad(th.azimuth_angles_deg))
     else:
-        c = th.custom
-        bank = Thrusters.from_lists(
-            [e.name for e in c],
-            [e.kind for e in c],
-            [e.x for e in c],
-            [e.y for e in c],
-            [e.f_min for e in c],
-            [e.f_max for e in c],
-            [e.time_constant for e in c],
-            [math.radians(e.alpha_deg) for e in c],
-            [math.radians(e.alpha_min_deg if e.kind == "azimuth" else e.alpha_deg) for e in c],
-            [math.radians(e.alpha_max_deg if e.kind == "azimuth" else e.alpha_deg) for e in c],
-            [math.radians(e.rate_max_deg_s) for e in c],
-        )
+        bank = custom_thrusters(th.custom)
     for f in sc.faults:  # the core names the entry: faults[k].<field>
         bank.add_fault(f.thruster, f.kind, f.t_start, math.inf if f.t_end is None else f.t_end, f.value)
     return bank
+
+
+def custom_thrusters(rows: Sequence[ThrusterEntry | FdiThruster]) -> Thrusters:
+    """The bank of ``[[thrusters.custom]]`` (kind ``dp``) or ``[[vessel.thrusters]]`` (the fault
+    campaign's, fixed-direction) rows: each at ``alpha_deg``, an azimuth row of kind ``dp`` within
+    [alpha_min_deg, alpha_max_deg] at rate_max_deg_s."""
+
+    def limits(e: ThrusterEntry | FdiThruster) -> tuple[float, float, float]:
+        if not isinstance(e, ThrusterEntry):
+            return e.alpha_deg, e.alpha_deg, 0.0
+        if e.kind == "azimuth":
+            return e.alpha_min_deg, e.alpha_max_deg, e.rate_max_deg_s
+        return e.alpha_deg, e.alpha_deg, e.rate_max_deg_s
+
+    lo, hi, rate = zip(*(limits(e) for e in rows), strict=True)
+    return Thrusters.from_lists(
+        [e.name for e in rows],
+        [e.kind for e in rows],
+        [e.x for e in rows],
+        [e.y for e in rows],
+        [e.f_min for e in rows],
+        [e.f_max for e in rows],
+        [e.time_constant for e in rows],
+        [math.radians(e.alpha_deg) for e in rows],
+        [math.radians(a) for a in lo],
+        [math.radians(a) for a in hi],
+        [math.radians(a) for a in rate],
+    )
 
 
 def _controller(sc: DpScenario, vessel: Vessel3) -> Pid:
@@ -614,10 +630,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{title}: trajectory (n-e)")
-    p = out / "trajectory.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "trajectory.png", 120))
 
     t = res.t
     fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
@@ -632,10 +645,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     axs[0].legend(loc="best", fontsize=8)
     axs[-1].set_xlabel("t [s]")
     axs[0].set_title(f"{title}: position and heading")
-    p = out / "heading.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "heading.png", 120))
 
     fig, ax = plt.subplots(figsize=(9, 4))
     for n in res.names:
@@ -646,10 +656,7 @@ def _plots(res: SimResult, out: Path, title: str) -> list[Path]:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8, ncol=2)
     ax.set_title(f"{title}: thrusts")
-    p = out / "thrusts.png"
-    fig.savefig(p, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, out / "thrusts.png", 120))
     return files
 
 

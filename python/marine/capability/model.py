@@ -98,8 +98,13 @@ from marine.config import (
     MAX_LIST,
     MAX_SEEDS,
     MAX_STEPS,
+    MAX_THRUSTERS,
     SEED_MAX,
     ConfigModel,
+    HydroCog,
+    HydroMass,
+    HydroRadii,
+    SymmetryTol,
     check_steps,
     load_toml,
     pair,
@@ -158,8 +163,6 @@ def pm_peak_period(hs: float) -> float:
     return max(1.0, 2.0 * math.pi / 0.877 * math.sqrt(hs / (0.21 * G)))
 
 
-#: Most thrusters of a capability file.
-MAX_THRUSTERS = 64
 #: Most failure groups (each is one more polar).
 MAX_FAILURE_GROUPS = 256
 #: Most gust or wave components of a time-domain run.
@@ -190,14 +193,10 @@ class VesselSection(ConfigModel):
         description="imported vessel: Capytaine .nc file or WAMIT stem, relative to the scenario file "
         "(gives the mean wave drift; docs/decisions/hydro.md, 'Capability of an imported vessel')",
     )
-    mass: float | None = Field(None, gt=0, le=1e12, description="kg, when the database has no inertia (WAMIT)")
-    cog: list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"
-    )
-    radii_of_gyration: list[Annotated[float, Field(gt=0, le=1e4)]] | None = Field(
-        None, min_length=3, max_length=3, description="about the CG, m"
-    )
-    symmetry_tol: float = Field(5e-2, gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")
+    mass: HydroMass = None
+    cog: HydroCog = None
+    radii_of_gyration: HydroRadii = None
+    symmetry_tol: SymmetryTol = 5e-2
 
     @model_validator(mode="after")
     def _centroid(self) -> VesselSection:

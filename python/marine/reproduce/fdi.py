@@ -161,17 +161,11 @@ def table_4_4_failures(df: pd.DataFrame) -> dict[str, int]:
     no Leu row, partner (a single Leu row of the other thruster)."""
     f14 = df[df["thruster"].between(0, 3)]
     bad = f14[f14["table_isolated_normalised"] != f14["thruster"]]
-    bits = bad["table_alm_normalised"].to_numpy()
-    psa = bits & 7
-    leu = (bits >> 3) & 3
-    group = np.isin(psa, (1, 2, 4))
+    cats = [failure_category(int(b)) for b in bad["table_alm_normalised"]]
     return {
         "runs": len(f14),
         "failed": len(bad),
-        "no_psa_group": int(np.count_nonzero(~group)),
-        "both_leu": int(np.count_nonzero(group & (leu == 3))),
-        "no_leu": int(np.count_nonzero(group & (leu == 0))),
-        "partner": int(np.count_nonzero(group & np.isin(leu, (1, 2)))),
+        **{c.replace(" ", "_").lower(): cats.count(c) for c in ("no PSA group", "both Leu", "no Leu", "partner")},
         "main_losses": int(np.count_nonzero((bad["thruster"] <= 1) & (bad["kind"] == "loss"))),
         "tunnels": int(np.count_nonzero(bad["thruster"].between(2, 3))),
     }
@@ -206,10 +200,6 @@ def predicted_rate_per_h(design: dict[str, Any], sigma_lr: list[float], h_scale:
         arl_one = fdi.siegmund_arl(-nu / (2 * s), h_scale * h * sigma**2 / (nu * s))
         rate += 2.0 / arl_one * 3600.0 / design["h"]
     return rate
-
-
-def _threads() -> int:
-    return max(1, int(os.environ.get("MARINE_THREADS", "2")))
 
 
 def _summary_table(report: Report, s: pd.DataFrame) -> None:
@@ -370,7 +360,7 @@ def _law_row(name: str, df: pd.DataFrame) -> list[Any]:
 
 
 def _law_comparison(report: Report, df: pd.DataFrame, spec: dict[str, Any]) -> None:
-    pid, _ = fdi.campaign({**spec, "law": "pid"}, threads=_threads())
+    pid, _ = fdi.campaign({**spec, "law": "pid"})
     report.heading("DTVSC vs PID (same faults, seeds and FDI)")
     report.table(
         [
@@ -405,7 +395,7 @@ def _table_4_4_section(report: Report, df: pd.DataFrame, design: dict[str, Any])
         rows.append(
             [
                 int(thr) + 1,
-                "loss" if kind == "loss" else f"stall {stall / 1e3:+.1f} kN",
+                _class_label(kind, stall),
                 len(g),
                 f"{100 * (g['table_isolated_normalised'] == g['thruster']).mean():.0f} %",
                 f"{100 * (g['table_isolated_sign'] == g['thruster']).mean():.0f} %",
@@ -634,7 +624,7 @@ def run(report: Report) -> None:
     spec = campaign_spec()
     seeds = int(spec["n_seeds"])
     t0 = time.perf_counter()
-    df, design = fdi.campaign(spec, threads=_threads())
+    df, design = fdi.campaign(spec)
     wall = time.perf_counter() - t0
     faulty = df[df["thruster"] >= 0]
     free = df[df["thruster"] < 0]
@@ -642,7 +632,7 @@ def run(report: Report) -> None:
     report.text(
         f"{len(df)} runs ({len(faulty)} faulty x 2 with/without reconfiguration, {len(free)} fault-free, "
         f"{seeds} seeds per fault) of {spec['duration']:g} s at a {spec['dt']:g} s plant step and "
-        f"{spec['control_dt']:g} s control/FDI sample in {wall:.1f} s on {_threads()} threads (scenario "
+        f"{spec['control_dt']:g} s control/FDI sample in {wall:.1f} s on {fdi.default_threads()} threads (scenario "
         f"`{SCENARIO}`). DP law {law} + EKF; FDI on the measured velocity and the thrust command passed "
         "through the nominal actuator model; CUSUM design from fault-free calibration runs "
         f"for {DESIGN_FA_PER_H:g} false alarms per hour (Siegmund, short-lag long-run sigma). "
