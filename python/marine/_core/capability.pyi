@@ -5,7 +5,7 @@ from typing import final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Vessel3
+from marine._core.vessel import Vessel3
 
 _F64 = npt.NDArray[np.float64]
 _Table = tuple[list[float], list[float], list[float], list[float]] | None

@@ -6,7 +6,7 @@ from typing import Literal, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Vessel3
+from marine._core.vessel import Vessel3
 
 _F64 = npt.NDArray[np.float64]
 _Gain3 = float | Sequence[float] | Sequence[Sequence[float]] | _F64

@@ -6,8 +6,8 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Thrusters, Vessel3
 from marine._core.control import Pid
+from marine._core.vessel import Thrusters, Vessel3
 
 _F64 = npt.NDArray[np.float64]
 _DpOut = tuple[_F64, _F64, _F64]

@@ -5,7 +5,9 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import Thrusters, Vessel3, WaveField, WindLoadModel
+from marine._core.vessel import Thrusters, Vessel3
+from marine._core.waves import WaveField
+from marine._core.wind import WindLoadModel
 
 _F64 = npt.NDArray[np.float64]
 

@@ -7,7 +7,8 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core import DpLoop, Pid
+from marine._core.control import Pid
+from marine._core.dpsystem import DpLoop
 from marine._core.vessel import Thrusters, Vessel3
 
 _F64 = npt.NDArray[np.float64]
