@@ -572,15 +572,15 @@ def _simulate_jobs(
     """One core DP job per scenario, simulated and reduced to :data:`METRICS` in Rust (GIL
     released); per job its metrics and, if ``record``, its trajectory.
 
-    The core answers one dict per job (metric name -> value, ``names`` and ``data`` of a recorded
-    trajectory): this is the one place that reads it.
+    The core answers one frozen ``DpJobRun`` per job (``metrics`` with one attribute per metric,
+    ``names`` and ``data`` of a recorded trajectory or None).
     """
     jobs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
         args, kwargs = _parts(sc, seed, source)
         jobs.append(_core.sim.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
     return [
-        (pick(o, METRICS), SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None)
+        (pick(o.metrics, METRICS), None if o.names is None else SimResult(tuple(o.names), np.asarray(o.data)))
         for o in _core.sim.simulate_dp_batch(jobs, threads)
     ]
 

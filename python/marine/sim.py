@@ -411,6 +411,6 @@ def simulate_batch(
     ]
     outs = _core.sim.simulate_dp_batch(jobs, threads)
     names = tuple(_core.sim.DP_METRIC_NAMES)
-    values = np.array([[o[k] for k in names] for o in outs], dtype=np.float64).reshape(n, len(names))
-    trajs = tuple(SimResult(tuple(o["names"]), np.asarray(o["data"])) if "data" in o else None for o in outs)
+    values = np.array([[getattr(o.metrics, k) for k in names] for o in outs], dtype=np.float64).reshape(n, len(names))
+    trajs = tuple(None if o.names is None else SimResult(tuple(o.names), np.asarray(o.data)) for o in outs)
     return BatchResult(names, values, s.astype(np.uint64), trajs)

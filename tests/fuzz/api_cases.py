@@ -81,6 +81,8 @@ SKIP = {
     "AutopilotMetrics",
     "AutopilotRun",
     "FinRudderMetrics",
+    "DpRunMetrics",
+    "DpJobRun",
     "FinRudderRun",
     "AllocResult",
     "AllocRun",

@@ -650,30 +650,47 @@ impl PyDpJob {
     }
 }
 
-/// Runs DP jobs on `threads` threads with the GIL released; one dict per job (in order) with the
-/// metrics of `DP_METRIC_NAMES` and, for `record = True` jobs, `names` and `data` (rows, channels).
+crate::convert::f64_record! {
+    /// Metrics of one DP job over ``t >= t0`` (``marine_core::batch::DpRunMetrics``, names
+    /// ``DP_METRIC_NAMES``): ``ise_north``, ``ise_east`` (m^2), ``ise_psi`` (rad^2), ``rms_north``,
+    /// ``rms_east``, ``max_excursion`` (m), ``rms_psi``, ``max_heading_error`` (rad), ``rms_thrust``
+    /// (N), ``max_thrust_ratio`` (-).
+    PyDpRunMetrics = "DpRunMetrics" in "marine._core.sim" from marine_core::batch::DpRunMetrics {
+        ise_north, ise_east, ise_psi, rms_north, rms_east, rms_psi, max_excursion, max_heading_error,
+        rms_thrust, max_thrust_ratio,
+    }
+}
+
+/// One DP job's answer: its ``metrics`` and, for a ``record = True`` job, the trajectory's channel
+/// ``names`` and ``data`` (rows x channels); both None otherwise.
+#[pyclass(name = "DpJobRun", module = "marine._core.sim", frozen, get_all)]
+struct PyDpJobRun {
+    metrics: Py<PyDpRunMetrics>,
+    names: Option<Vec<String>>,
+    data: Option<Py<PyArray2<f64>>>,
+}
+
+/// Runs DP jobs on `threads` threads with the GIL released; one `DpJobRun` per job, in order.
 #[pyfunction]
 fn simulate_dp_batch<'py>(
     py: Python<'py>,
     jobs: Vec<PyDpJob>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-) -> PyResult<Vec<Bound<'py, PyDict>>> {
+) -> PyResult<Vec<PyDpJobRun>> {
     let jobs: Vec<DpJob> = jobs.into_iter().map(|j| j.job).collect();
     let outs = py.detach(move || run_dp_batch(&jobs, threads)).py()?;
-    let mut res = Vec::with_capacity(outs.len());
-    for o in outs {
-        let d = PyDict::new(py);
-        for (k, v) in DP_METRIC_NAMES.iter().zip(o.metrics.to_array()) {
-            d.set_item(*k, v)?;
-        }
-        if let Some(t) = o.trajectory {
-            let cols = t.names.len();
-            d.set_item("names", t.names)?;
-            d.set_item("data", trajectory_to_py2(py, t.rows, cols, t.data)?)?;
-        }
-        res.push(d);
-    }
-    Ok(res)
+    outs.into_iter()
+        .map(|o| {
+            let (names, data) = match o.trajectory {
+                Some(t) => {
+                    let cols = t.names.len();
+                    (Some(t.names), Some(trajectory_to_py2(py, t.rows, cols, t.data)?.unbind()))
+                }
+                None => (None, None),
+            };
+            Ok(PyDpJobRun { metrics: Py::new(py, PyDpRunMetrics::from(&o.metrics))?, names, data })
+        })
+        .collect()
 }
 
 /// ISE = 1/(t_f - t_0) int e^2 dt (trapezoidal; thesis Ch. 5).
@@ -726,6 +743,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDpJob>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_dp_batch, m)?)?;
+    m.add_class::<PyDpRunMetrics>()?;
+    m.add_class::<PyDpJobRun>()?;
     m.add("DP_METRIC_NAMES", DP_METRIC_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(ise, m)?)?;
     m.add_function(wrap_pyfunction!(rms, m)?)?;

@@ -2,14 +2,13 @@
 //! thruster-fault campaign (design, the campaign, one run, the spec check and defaults).
 
 use marine_core::fdi::{self};
-use numpy::ndarray::Array1;
 use numpy::IntoPyArray;
+use numpy::ndarray::Array1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::to_py1_nan;
 use crate::errors::{IntoPyResult, config_err};
-
 
 use crate::fdi::cusum_from;
 use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, EkfTuning, FaultCase, SeaState};
@@ -248,7 +247,6 @@ fn design_to_py<'py>(py: Python<'py>, c: &fdi::FdiChainConfig) -> PyResult<Bound
     d.set_item("leu_reading", c.leu_reading.name())?;
     Ok(d)
 }
-
 
 pub(crate) fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
     let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
