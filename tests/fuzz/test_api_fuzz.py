@@ -116,9 +116,8 @@ REGRESSIONS = {
     ),
     "dp run of 1e10 steps": (
         "j = api_cases._dp_job()\n"
-        "result = _core.sim.simulate(_core.vessel.Vessel3.builtin('supply'),"
-        " _core.vessel.Thrusters.supply_table_4_1(0.0, 0.0),"
-        " make['Pid'](), _core.sim.BasicEnvironment(), np.zeros((1, 4)), dt=1e-3, control_dt=1e-3,"
+        "result = _core.simulate(_core.Vessel3.builtin('supply'), _core.Thrusters.supply_table_4_1(0.0, 0.0),"
+        " make['Pid'](), _core.BasicEnvironment(), np.zeros((1, 4)), dt=1e-3, control_dt=1e-3,"
         " duration=1e7)",
         "ConfigError",
         "run.duration",
@@ -157,11 +156,7 @@ REGRESSIONS = {
         "NumericalError",
         "returned values",
     ),
-    "thread count 2^31": (
-        "result = _core.sim.simulate_dp_batch([api_cases._dp_job()], 2**31)",
-        "ConfigError",
-        "threads",
-    ),
+    "thread count 2^31": ("result = _core.simulate_dp_batch([api_cases._dp_job()], 2**31)", "ConfigError", "threads"),
 }
 
 
