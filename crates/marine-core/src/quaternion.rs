@@ -24,6 +24,10 @@ pub type Quaternion = Vector4<f64>;
 /// Tolerance on `|1 - |q||` for a quaternion to count as unit length.
 pub const UNIT_TOL: f64 = 1e-6;
 
+/// The normalisation feedback gain of [`q_dot`] when none is given (the binding's `None`): no
+/// feedback.
+pub const GAMMA: f64 = 0.0;
+
 /// `q` must be finite with `| |q| - 1 | <= UNIT_TOL`; returns it unchanged.
 pub fn check_unit(field: &str, q: &Quaternion) -> Result<Quaternion> {
     let n = q.norm();

@@ -43,7 +43,7 @@ fn bias_gauss_markov<'py>(
 
 /// Second-order WF motion (eq 4.4) for surge, sway, yaw: (n, 3) eta_WF after each step h (s).
 #[pyfunction]
-#[pyo3(signature = (w0, lam, sigma_w, h, n, seed, stationary = true))]
+#[pyo3(signature = (w0, lam, sigma_w, h, n, seed, stationary))]
 fn wave_frequency_motion<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::w0)] w0: PyReadonlyArray1<'py, f64>,

@@ -194,8 +194,16 @@ impl LuenbergerResidual {
     }
 }
 
-fn direction(s: &str) -> PyResult<fdi::Direction> {
-    match s {
+/// The directional isolator's `(yaw_scale_m, max_sine)`, None = the core's constants.
+fn directional(yaw_scale_m: Option<f64>, max_sine: Option<f64>) -> (f64, f64) {
+    (
+        yaw_scale_m.unwrap_or(fdi::DirectionalIsolator::YAW_SCALE_M),
+        max_sine.unwrap_or(fdi::DirectionalIsolator::MAX_SINE),
+    )
+}
+
+fn direction(s: Option<&str>) -> PyResult<fdi::Direction> {
+    match s.unwrap_or("both") {
         "up" => Ok(fdi::Direction::Up),
         "down" => Ok(fdi::Direction::Down),
         "both" => Ok(fdi::Direction::Both),
@@ -203,7 +211,8 @@ fn direction(s: &str) -> PyResult<fdi::Direction> {
     }
 }
 
-/// CUSUM of eq (4.62) (standard Page form), reset after alarm.
+/// CUSUM of eq (4.62) (standard Page form), reset after alarm. `direction`: "up", "down" or
+/// "both"; None is the core's `Direction::default()` (both).
 #[pyclass(module = "marine._core.fdi")]
 struct Cusum {
     inner: fdi::Cusum,
@@ -212,13 +221,13 @@ struct Cusum {
 #[pymethods]
 impl Cusum {
     #[new]
-    #[pyo3(signature = (mu0, sigma, nu, h, direction = "both"))]
+    #[pyo3(signature = (mu0, sigma, nu, h, direction = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::mu0)] mu0: f64,
         #[pyo3(from_py_with = crate::convert::arg::sigma)] sigma: f64,
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: f64,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        direction: &str,
+        direction: Option<&str>,
     ) -> PyResult<Self> {
         Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, self::direction(direction)?).py()? })
     }
@@ -337,17 +346,19 @@ fn isolate_table(#[pyo3(from_py_with = crate::convert::arg::alm)] alm: [bool; 5]
     fdi::TableIsolator::default().isolate(&alm)
 }
 
-/// Directional isolation: zero-based index among `candidates` (indices) or None.
+/// Directional isolation: zero-based index among `candidates` (indices) or None. `yaw_scale_m` (m)
+/// and `max_sine` None are the core's `DirectionalIsolator::YAW_SCALE_M` (10 m) and `MAX_SINE` (0.25).
 #[pyfunction]
-#[pyo3(signature = (t_bar, r, candidates = None, yaw_scale_m = 10.0, max_sine = 0.25))]
+#[pyo3(signature = (t_bar, r, candidates = None, yaw_scale_m = None, max_sine = None))]
 fn isolate_directional(
     #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::candidates)] candidates: Option<Vec<usize>>,
-    #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: f64,
-    #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: f64,
+    #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
 ) -> PyResult<Option<usize>> {
-    let iso = fdi::DirectionalIsolator::new(&tbar(&t_bar)?, yaw_scale_m, max_sine).py()?;
+    let (yaw, sine) = directional(yaw_scale_m, max_sine);
+    let iso = fdi::DirectionalIsolator::new(&tbar(&t_bar)?, yaw, sine).py()?;
     let mask = match candidates {
         None => 0b11_1111,
         Some(c) => {
@@ -364,17 +375,19 @@ fn isolate_directional(
     Ok(iso.isolate(&svec("r", &r)?, mask))
 }
 
-/// Detectability / isolability of a signature matrix (residuals x faults).
+/// Detectability / isolability of a signature matrix (residuals x faults). `rel_tol` and `sin_tol`
+/// None are the core's `fdi::structural::REL_TOL` (1e-9) and `SIN_TOL` (1e-6).
 #[pyfunction]
-#[pyo3(signature = (signature, rel_tol = 1e-9, sin_tol = 1e-6))]
+#[pyo3(signature = (signature, rel_tol = None, sin_tol = None))]
 fn structural_analysis<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::signature)] signature: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::rel_tol)] rel_tol: f64,
-    #[pyo3(from_py_with = crate::convert::arg::sin_tol)] sin_tol: f64,
+    #[pyo3(from_py_with = crate::convert::arg::rel_tol)] rel_tol: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::sin_tol)] sin_tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s: DMatrix<f64> = dmat("signature", &signature)?;
-    let rep = fdi::analyse(&s, rel_tol, sin_tol);
+    let rep =
+        fdi::analyse(&s, rel_tol.unwrap_or(fdi::structural::REL_TOL), sin_tol.unwrap_or(fdi::structural::SIN_TOL));
     let d = PyDict::new(py);
     let (r, c) = rep.dependency.shape();
     d.set_item("dependency", Array2::from_shape_fn((r, c), |(i, j)| rep.dependency[(i, j)]).into_pyarray(py))?;
@@ -384,7 +397,8 @@ fn structural_analysis<'py>(
     Ok(d)
 }
 
-/// Residuals -> CUSUM -> latched alarms -> isolation (Fig 4.4).
+/// Residuals -> CUSUM -> latched alarms -> isolation (Fig 4.4). `yaw_scale_m` (m) and `max_sine`
+/// None are the core's `DirectionalIsolator::YAW_SCALE_M` (10 m) and `MAX_SINE` (0.25).
 #[pyclass(module = "marine._core.fdi")]
 struct FdiChain {
     inner: fdi::FdiChain,
@@ -393,7 +407,7 @@ struct FdiChain {
 #[pymethods]
 impl FdiChain {
     #[new]
-    #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = 10.0, max_sine = 0.25, leu_reading = None))]
+    #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = None, max_sine = None, leu_reading = None))]
     #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
@@ -405,14 +419,15 @@ impl FdiChain {
         #[pyo3(from_py_with = crate::convert::arg::psa)] psa: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu)] leu: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::window)] window: usize,
-        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: f64,
-        #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: f64,
+        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
         let m: Matrix3<f64> = smat("M", &M)?;
         let d: Matrix3<f64> = smat("D", &D)?;
         let l: Vector3<f64> = svec("lam", &lam)?;
         let p: nalgebra::SMatrix<f64, 3, 4> = smat("psa", &psa)?;
+        let (yaw_scale_m, max_sine) = directional(yaw_scale_m, max_sine);
         let rowp = |i: usize| cusum_from(&format!("psa[{i}]"), &[p[(i, 0)], p[(i, 1)], p[(i, 2)], p[(i, 3)]]);
         let cfg = fdi::FdiChainConfig {
             a,
@@ -468,7 +483,8 @@ impl FdiChain {
     }
 }
 
-/// Reconfiguration bank c0..c6 (Sec 4.5.5, eq 4.63).
+/// Reconfiguration bank c0..c6 (Sec 4.5.5, eq 4.63). `yaw_scale_m` (m) None is the core's
+/// `Reconfigurator::YAW_SCALE_M` (76.2 m).
 #[pyclass(module = "marine._core.fdi", frozen)]
 struct Reconfigurator {
     inner: fdi::Reconfigurator,
@@ -477,15 +493,16 @@ struct Reconfigurator {
 #[pymethods]
 impl Reconfigurator {
     #[new]
-    #[pyo3(signature = (t_bar, u_min, u_max, yaw_scale_m = 76.2))]
+    #[pyo3(signature = (t_bar, u_min, u_max, yaw_scale_m = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: f64,
+        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
     ) -> PyResult<Self> {
         let cfg = fdi::ThrusterConfig::new(tbar(&t_bar)?, &arr6("u_min", &u_min)?, &arr6("u_max", &u_max)?).py()?;
-        Ok(Self { inner: fdi::Reconfigurator::new(cfg, yaw_scale_m).py()? })
+        let yaw = yaw_scale_m.unwrap_or(fdi::Reconfigurator::YAW_SCALE_M);
+        Ok(Self { inner: fdi::Reconfigurator::new(cfg, yaw).py()? })
     }
 
     /// Law c0 (fault=None) or c_{fault+1}: returns (u (6,), tau_achieved (3,), exact). `stall`

@@ -16,8 +16,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
-use crate::waves::PyWaveField;
 use crate::errors::{IntoPyResult, config_err};
+use crate::waves::PyWaveField;
 
 fn flat(name: &str, a: &[f64]) -> PyResult<Vec<f64>> {
     if let Some(i) = a.iter().position(|x| !x.is_finite()) {

@@ -8,9 +8,10 @@ use pyo3::prelude::*;
 use crate::convert::{dmat, rows_to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-/// Integrates the linear system x_dot = A x with fixed step h: returns (n_steps + 1, n) states.
+/// Integrates the linear system x_dot = A x with fixed step h: returns (n_steps + 1, n) states;
+/// `method` "rk4" or "euler", None is RK4.
 #[pyfunction(name = "linear")]
-#[pyo3(signature = (A, x0, h, n_steps, method = "rk4"))]
+#[pyo3(signature = (A, x0, h, n_steps, method = None))]
 #[allow(non_snake_case)]
 fn integrate_linear<'py>(
     py: Python<'py>,
@@ -18,7 +19,7 @@ fn integrate_linear<'py>(
     #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
-    method: &str,
+    method: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = dmat("A", &A)?;
     let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
@@ -29,7 +30,7 @@ fn integrate_linear<'py>(
     if !(h.is_finite() && h > 0.0) {
         return Err(config_err("h", h, "a finite step > 0"));
     }
-    let rk4 = match method {
+    let rk4 = match method.unwrap_or("rk4") {
         "rk4" => true,
         "euler" => false,
         other => return Err(config_err("method", other, "'rk4' or 'euler'")),

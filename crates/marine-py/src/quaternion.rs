@@ -85,15 +85,17 @@ fn quatconj<'py>(
     to_py1(py, q::quatconj(&quat("q", &quaternion)?).as_slice().to_vec())
 }
 
-/// q_dot = T(q) omega + gamma/2 (1 - q^T q) q.
+/// q_dot = T(q) omega + gamma/2 (1 - q^T q) q; `gamma` None is the core's `quaternion::GAMMA` (0, no
+/// normalisation feedback).
 #[pyfunction]
-#[pyo3(signature = (quaternion, omega, gamma = 0.0))]
+#[pyo3(signature = (quaternion, omega, gamma = None))]
 fn q_dot<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: f64,
+    #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let gamma = gamma.unwrap_or(q::GAMMA);
     if !(gamma.is_finite() && gamma >= 0.0) {
         return Err(config_err("gamma", gamma, "a finite number >= 0"));
     }

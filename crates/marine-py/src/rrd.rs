@@ -7,7 +7,8 @@ use pyo3::prelude::*;
 use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-/// Discrete-time LTI system x[k+1] = Ad x + Bd y, u = Cd x + Dd y (discretised from continuous A, B, C, D).
+/// Discrete-time LTI system x[k+1] = Ad x + Bd y, u = Cd x + Dd y (discretised from continuous A, B, C, D;
+/// `method` "zoh", "tustin" or "bilinear", None is the core's `Discretisation::default()`, ZOH).
 #[pyclass(module = "marine._core.rrd")]
 pub struct DiscreteLti {
     pub(crate) inner: CoreLti,
@@ -16,7 +17,7 @@ pub struct DiscreteLti {
 #[pymethods]
 impl DiscreteLti {
     #[new]
-    #[pyo3(signature = (A, B, C, D, ts, method = "zoh"))]
+    #[pyo3(signature = (A, B, C, D, ts, method = None))]
     #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'_, f64>,
@@ -24,9 +25,9 @@ impl DiscreteLti {
         #[pyo3(from_py_with = crate::convert::arg::C)] C: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::ts)] ts: f64,
-        method: &str,
+        method: Option<&str>,
     ) -> PyResult<Self> {
-        let m = Discretisation::parse(method).py()?;
+        let m = method.map_or(Ok(Discretisation::default()), Discretisation::parse).py()?;
         let inner =
             CoreLti::from_continuous(&dmat("A", &A)?, &dmat("B", &B)?, &dmat("C", &C)?, &dmat("D", &D)?, ts, m).py()?;
         Ok(Self { inner })

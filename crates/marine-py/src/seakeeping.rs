@@ -20,7 +20,7 @@ fn roll_zeta_from_speed(#[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -
 
 /// Linear roll coefficients from hull data (eqs 3.8-3.10): returns (a, b, c, w0, zeta, K).
 #[pyfunction]
-#[pyo3(signature = (gm_t, boa, volume, zeta, rho = 1025.0))]
+#[pyo3(signature = (gm_t, boa, volume, zeta, rho))]
 fn linear_roll_from_hull(
     #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
     #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
@@ -122,7 +122,7 @@ fn roll_time_series<'py>(
 /// Integrates the (nonlinear) roll ODE with RK4 forced by the wave slope of the given components
 /// (f = c * sin(chi) * slope): returns (n, 2) rows [phi, p], t_k = k h.
 #[pyfunction]
-#[pyo3(signature = (a, b, c, h, n, phi0 = 0.0, p0 = 0.0, k_p_abs = 0.0, k_phi3 = 0.0, omega = None, amp = None, eps = None, chi = None, u = None))]
+#[pyo3(signature = (a, b, c, h, n, phi0, p0, k_p_abs, k_phi3, omega = None, amp = None, eps = None, chi = None, u = None))]
 fn roll_ode<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,

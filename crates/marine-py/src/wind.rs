@@ -152,7 +152,7 @@ fn gust_spectrum_of(kind: &str, u10: f64, kappa: f64, length: f64, z: f64) -> Py
 
 /// Gust spectrum S(omega) ((m/s)^2 s/rad) at omega (rad/s); kind 'harris' or 'norsok'.
 #[pyfunction]
-#[pyo3(signature = (kind, omega, u10, kappa = 0.0026, length = 1800.0, z = 10.0))]
+#[pyo3(signature = (kind, omega, u10, kappa, length, z))]
 fn gust_spectrum<'py>(
     py: Python<'py>,
     kind: &str,
@@ -169,7 +169,7 @@ fn gust_spectrum<'py>(
 
 /// Gusting wind speed at times t (s): returns (speed (m/s), synthesised gust variance (m/s)^2).
 #[pyfunction]
-#[pyo3(signature = (kind, u10, t, omega_min, omega_max, n, seed, kappa = 0.0026, length = 1800.0, z = 10.0))]
+#[pyo3(signature = (kind, u10, t, omega_min, omega_max, n, seed, kappa, length, z))]
 fn gusting_wind<'py>(
     py: Python<'py>,
     kind: &str,

@@ -20,10 +20,12 @@ def isolate_directional(
     t_bar: _F64,
     r: _F64,
     candidates: list[int] | None = None,
-    yaw_scale_m: float = 10.0,
-    max_sine: float = 0.25,
+    yaw_scale_m: float | None = None,
+    max_sine: float | None = None,
 ) -> int | None: ...
-def structural_analysis(signature: _F64, rel_tol: float = 1e-9, sin_tol: float = 1e-6) -> dict[str, object]: ...
+def structural_analysis(
+    signature: _F64, rel_tol: float | None = None, sin_tol: float | None = None
+) -> dict[str, object]: ...
 
 @final
 class ParityResidual:
@@ -47,7 +49,7 @@ class Cusum:
         sigma: float,
         nu: float,
         h: float,
-        direction: Literal["up", "down", "both"] = "both",
+        direction: Literal["up", "down", "both"] | None = None,
     ) -> Cusum: ...
     def step(self, r: float) -> tuple[float, float, bool, bool]: ...
     def run(self, r: _F64) -> tuple[_F64, _F64, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]: ...
@@ -68,8 +70,8 @@ class FdiChain:
         psa: _F64,
         leu: _F64,
         window: int,
-        yaw_scale_m: float = 10.0,
-        max_sine: float = 0.25,
+        yaw_scale_m: float | None = None,
+        max_sine: float | None = None,
         leu_reading: str | None = None,
     ) -> FdiChain: ...
     def run(self, nu: _F64, u: _F64) -> dict[str, npt.NDArray[np.generic]]: ...
@@ -77,5 +79,5 @@ class FdiChain:
 
 @final
 class Reconfigurator:
-    def __new__(cls, t_bar: _F64, u_min: _F64, u_max: _F64, yaw_scale_m: float = 76.2) -> Reconfigurator: ...
+    def __new__(cls, t_bar: _F64, u_min: _F64, u_max: _F64, yaw_scale_m: float | None = None) -> Reconfigurator: ...
     def allocate(self, tau: _F64, fault: int | None = None, stall: float | None = None) -> tuple[_F64, _F64, bool]: ...

@@ -11,7 +11,7 @@ TABLE_3_1_ZETA: list[float]
 
 def roll_zeta_from_speed(u: float) -> float: ...
 def linear_roll_from_hull(
-    gm_t: float, boa: float, volume: float, zeta: float, rho: float = 1025.0
+    gm_t: float, boa: float, volume: float, zeta: float, rho: float
 ) -> tuple[float, float, float, float, float, float]: ...
 def roll_rao(omega: _F64, chi: float, u: float, w0: float, zeta: float) -> npt.NDArray[np.complex128]: ...
 def roll_spectrum(
@@ -26,10 +26,10 @@ def roll_ode(
     c: float,
     h: float,
     n: int,
-    phi0: float = 0.0,
-    p0: float = 0.0,
-    k_p_abs: float = 0.0,
-    k_phi3: float = 0.0,
+    phi0: float,
+    p0: float,
+    k_p_abs: float,
+    k_phi3: float,
     omega: _F64 | None = None,
     amp: _F64 | None = None,
     eps: _F64 | None = None,

@@ -26,9 +26,7 @@ class WindLoadModel:
     def loads(self, rho_a: float, speed: _F64, gamma: _F64) -> _F64: ...
     def loads_on_ship(self, rho_a: float, u: float, v: float, psi: float, v_w: float, beta_w: float) -> _F64: ...
 
-def gust_spectrum(
-    kind: str, omega: _F64, u10: float, kappa: float = 0.0026, length: float = 1800.0, z: float = 10.0
-) -> _F64: ...
+def gust_spectrum(kind: str, omega: _F64, u10: float, kappa: float, length: float, z: float) -> _F64: ...
 def gusting_wind(
     kind: str,
     u10: float,
@@ -37,7 +35,7 @@ def gusting_wind(
     omega_max: float,
     n: int,
     seed: int,
-    kappa: float = 0.0026,
-    length: float = 1800.0,
-    z: float = 10.0,
+    kappa: float,
+    length: float,
+    z: float,
 ) -> tuple[_F64, float]: ...

@@ -18,13 +18,14 @@
 use crate::error::{MarineError, Result, check};
 
 /// Which changes a [`Cusum`] watches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Direction {
     /// Upward change of the mean (g+ only).
     Up,
     /// Downward change (g- only).
     Down,
-    /// Both (two-sided: g+ and g-).
+    /// Both (two-sided: g+ and g-), the default.
+    #[default]
     Both,
 }
 

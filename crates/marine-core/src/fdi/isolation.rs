@@ -108,6 +108,12 @@ pub struct DirectionalIsolator {
 }
 
 impl DirectionalIsolator {
+    /// The yaw moment-to-force scale (m) when none is given (the binding's `None`).
+    pub const YAW_SCALE_M: f64 = 10.0;
+    /// The largest sine between a residual and a fault direction accepted as a match when none is
+    /// given (the binding's `None`).
+    pub const MAX_SINE: f64 = 0.25;
+
     /// Directions are the columns of `t_bar` with the yaw row divided by `yaw_scale_m` (m, so that
     /// forces and moments are compared on a common scale); a candidate is accepted when the sine of
     /// its angle to r is <= `max_sine` and every other candidate's sine is larger than `max_sine`.

@@ -65,6 +65,9 @@ struct Unknown {
 }
 
 impl Reconfigurator {
+    /// The yaw moment-to-force scale (m) of the allocation when none is given (the binding's `None`).
+    pub const YAW_SCALE_M: f64 = 76.2;
+
     /// Bank for `cfg`; `yaw_scale_m` (m) is L of the weighting `S = diag(1, 1, 1/L)` used only when
     /// limits are active.
     pub fn new(cfg: ThrusterConfig, yaw_scale_m: f64) -> Result<Self> {

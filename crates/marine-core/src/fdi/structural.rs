@@ -26,6 +26,11 @@ pub struct StructuralReport {
     pub collinear: Vec<(usize, usize)>,
 }
 
+/// The relative dependency tolerance of [`analyse`] when none is given (the binding's `None`).
+pub const REL_TOL: f64 = 1e-9;
+/// The collinearity sine tolerance of [`analyse`] when none is given (the binding's `None`).
+pub const SIN_TOL: f64 = 1e-6;
+
 /// Analyses signature matrix `s` (residuals x faults): entries with `|s_ij| > rel_tol * max_i |s_ij|`
 /// count as dependencies; columns whose angle has `|sin| <= sin_tol` count as collinear (the sine
 /// comes from `1 - cos^2`, so use `sin_tol >= 1e-7`).

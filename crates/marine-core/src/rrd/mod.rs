@@ -11,9 +11,10 @@ use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 use crate::error::{MarineError, Result, check};
 
 /// Continuous-to-discrete mapping of [`DiscreteLti::from_continuous`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Discretisation {
-    /// Zero-order hold on the input: `A_d = exp(A ts)`, `B_d = int_0^ts exp(A s) ds B`, `C_d = C`, `D_d = D`.
+    /// Zero-order hold on the input (the default): `A_d = exp(A ts)`, `B_d = int_0^ts exp(A s) ds B`, `C_d = C`, `D_d = D`.
+    #[default]
     Zoh,
     /// Tustin (bilinear, `s = 2/ts (z - 1)/(z + 1)`), in the state-space form of
     /// `scipy.signal.cont2discrete(method = "bilinear")`: with `M = I - A ts/2`,

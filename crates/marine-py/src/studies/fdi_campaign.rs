@@ -2,14 +2,13 @@
 //! thruster-fault campaign (design, the campaign, one run, the spec check and defaults).
 
 use marine_core::fdi::{self};
-use numpy::ndarray::Array1;
 use numpy::IntoPyArray;
+use numpy::ndarray::Array1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::to_py1_nan;
 use crate::errors::{IntoPyResult, config_err};
-
 
 use crate::fdi::cusum_from;
 use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, EkfTuning, FaultCase, SeaState};
@@ -249,7 +248,6 @@ fn design_to_py<'py>(py: Python<'py>, c: &fdi::FdiChainConfig) -> PyResult<Bound
     Ok(d)
 }
 
-
 pub(crate) fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
     let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
         d.get_item(k)?.ok_or_else(|| config_err(&format!("design.{k}"), "missing", "a key of fdi_campaign_design()"))
@@ -300,10 +298,11 @@ fn bools<'py>(py: Python<'py>, v: &[bool]) -> Bound<'py, numpy::PyArray1<bool>> 
     Array1::from(v.to_vec()).into_pyarray(py)
 }
 
-/// CUSUM design of the campaign from fault-free calibration runs: dict with keys a, lambda, h,
+/// CUSUM design of the campaign from fault-free calibration runs (`spec` None: the core's
+/// `CampaignSpec::default()`; `threads` rayon threads): dict with keys a, lambda, h,
 /// psa (3 x [mu0, sigma, nu, h]), leu ([mu0, sigma, nu, h]), window, yaw_scale_m, max_sine.
 #[pyfunction]
-#[pyo3(signature = (spec = None, threads = 1, plant = None))]
+#[pyo3(signature = (spec, threads, plant = None))]
 fn fdi_campaign_design<'py>(
     py: Python<'py>,
     spec: Option<&Bound<'py, PyDict>>,
@@ -315,9 +314,10 @@ fn fdi_campaign_design<'py>(
     design_to_py(py, &c)
 }
 
-/// Full fault campaign (Rust, rayon over runs, GIL released): returns (table columns dict, design dict).
+/// Full fault campaign (Rust, rayon over `threads` threads, GIL released; `spec` None: the core's
+/// `CampaignSpec::default()`): returns (table columns dict, design dict).
 #[pyfunction]
-#[pyo3(signature = (spec = None, threads = 1, design = None, plant = None))]
+#[pyo3(signature = (spec, threads, design = None, plant = None))]
 fn fdi_campaign<'py>(
     py: Python<'py>,
     spec: Option<&Bound<'py, PyDict>>,
@@ -364,9 +364,10 @@ fn fdi_campaign<'py>(
 }
 
 /// One campaign run: returns (trajectory columns dict, outcome dict). `thruster = None` is a
-/// fault-free run; `stall = None` a complete loss; `design = None` designs the CUSUMs first.
+/// fault-free run; `stall = None` a complete loss; `reconfigure` switches to the fault's law on
+/// isolation; `spec = None` is `CampaignSpec::default()`; `design = None` designs the CUSUMs first.
 #[pyfunction]
-#[pyo3(signature = (seed, thruster = None, stall = None, reconfigure = true, spec = None, design = None, plant = None))]
+#[pyo3(signature = (seed, thruster, stall, reconfigure, spec, design = None, plant = None))]
 #[allow(clippy::too_many_arguments)]
 fn fdi_campaign_run<'py>(
     py: Python<'py>,

@@ -122,7 +122,6 @@ impl PyFinRudderSpec {
     }
 }
 
-
 /// One recorded fin/rudder run (a frozen result), at ``1 / (h record_every)`` Hz: ``t`` (s), ``x``
 /// (n, 5) [v m/s, p rad/s, r rad/s, phi rad, psi rad], ``psi_d`` (rad), ``u`` / ``u_cmd`` (n, 2)
 /// [rudder rad, fin force N], ``w`` (n, 2) disturbance, ``s`` / ``k`` / ``eps`` (n, 2) sliding

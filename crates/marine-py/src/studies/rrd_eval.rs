@@ -12,13 +12,16 @@ type Series<'py> = Bound<'py, PyArray1<f64>>;
 
 /// Time-domain RRD run on the nonlinear naval vessel (marine_core::studies::rrd_eval::simulate):
 /// returns (t, phi, phi_wave, delta, delta_rate, psi); autopilot only when controller is None;
-/// feedback = "rate" (roll rate) or "angle" (roll angle) fed to the controller.
+/// feedback = "rate" (roll rate) or "angle" (roll angle) fed to the controller. Every setting
+/// given as None is the core's `RrdEvalConfig::default()` value (15 kn, Hs 1 m, T1 7.5 s,
+/// w0 0.95718 rad/s, zeta 0.122, 400 components on [0.2, 3.0] rad/s, 600 s, h 0.02 s, ts 0.1 s,
+/// autopilot k_p 1, k_d 10 s, `RudderMachinery::default()`: 40 deg, 20 deg/s, 0.1 s; roll rate).
 #[pyfunction]
 #[pyo3(signature = (
-    chi, seed, controller = None, speed = 15.0 * 1852.0 / 3600.0, hs = 1.0, t1 = 7.5, w0 = 0.95718,
-    zeta = 0.122, n_components = 400, omega_min = 0.2, omega_max = 3.0, duration = 600.0, h = 0.02,
-    ts = 0.1, autopilot_kp = 1.0, autopilot_kd = 10.0, max_angle = 40f64.to_radians(),
-    max_rate = 20f64.to_radians(), time_constant = 0.1, feedback = "rate"
+    chi, seed, controller = None, speed = None, hs = None, t1 = None, w0 = None, zeta = None,
+    n_components = None, omega_min = None, omega_max = None, duration = None, h = None, ts = None,
+    autopilot_kp = None, autopilot_kd = None, max_angle = None, max_rate = None, time_constant = None,
+    feedback = None
 ))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn rrd_evaluate<'py>(
@@ -26,42 +29,49 @@ fn rrd_evaluate<'py>(
     chi: f64,
     seed: u64,
     controller: Option<PyRefMut<'py, DiscreteLti>>,
-    speed: f64,
-    hs: f64,
-    t1: f64,
-    w0: f64,
-    zeta: f64,
-    n_components: usize,
-    omega_min: f64,
-    omega_max: f64,
-    duration: f64,
-    h: f64,
-    ts: f64,
-    autopilot_kp: f64,
-    autopilot_kd: f64,
-    max_angle: f64,
-    max_rate: f64,
-    time_constant: f64,
-    feedback: &str,
+    speed: Option<f64>,
+    hs: Option<f64>,
+    t1: Option<f64>,
+    w0: Option<f64>,
+    zeta: Option<f64>,
+    n_components: Option<usize>,
+    omega_min: Option<f64>,
+    omega_max: Option<f64>,
+    duration: Option<f64>,
+    h: Option<f64>,
+    ts: Option<f64>,
+    autopilot_kp: Option<f64>,
+    autopilot_kd: Option<f64>,
+    max_angle: Option<f64>,
+    max_rate: Option<f64>,
+    time_constant: Option<f64>,
+    feedback: Option<&str>,
 ) -> PyResult<(Series<'py>, Series<'py>, Series<'py>, Series<'py>, Series<'py>, Series<'py>)> {
-    use marine_core::studies::rrd_eval::{RrdEvalConfig, simulate};
-    let machinery = marine_core::naval::RudderMachinery::new(max_angle, max_rate, time_constant).py()?;
+    use marine_core::studies::rrd_eval::{Feedback, RrdEvalConfig, simulate};
+    let d = RrdEvalConfig::default();
+    let dm = d.machinery;
+    let machinery = marine_core::naval::RudderMachinery::new(
+        max_angle.unwrap_or(dm.max_angle),
+        max_rate.unwrap_or(dm.max_rate),
+        time_constant.unwrap_or(dm.time_constant),
+    )
+    .py()?;
     let cfg = RrdEvalConfig {
-        speed,
-        hs,
-        t1,
+        speed: speed.unwrap_or(d.speed),
+        hs: hs.unwrap_or(d.hs),
+        t1: t1.unwrap_or(d.t1),
         chi,
-        w0,
-        zeta,
-        n_components,
-        omega_range: (omega_min, omega_max),
-        duration,
-        h,
-        ts,
-        autopilot_kp,
-        autopilot_kd,
+        w0: w0.unwrap_or(d.w0),
+        zeta: zeta.unwrap_or(d.zeta),
+        n_components: n_components.unwrap_or(d.n_components),
+        omega_range: (omega_min.unwrap_or(d.omega_range.0), omega_max.unwrap_or(d.omega_range.1)),
+        duration: duration.unwrap_or(d.duration),
+        h: h.unwrap_or(d.h),
+        ts: ts.unwrap_or(d.ts),
+        autopilot_kp: autopilot_kp.unwrap_or(d.autopilot_kp),
+        autopilot_kd: autopilot_kd.unwrap_or(d.autopilot_kd),
         machinery,
-        feedback: marine_core::studies::rrd_eval::Feedback::parse(feedback).py()?,
+        feedback: feedback.map_or(Ok(d.feedback), Feedback::parse).py()?,
         seed,
     };
     let vessel = marine_core::naval::NavalVessel::mss();
