@@ -103,22 +103,28 @@ impl PySpectrum {
         Ok(Self { inner })
     }
 
-    /// JONSWAP; normalisation in {"none", "dnv", "exact"}.
+    /// JONSWAP; normalisation in {"none", "dnv", "exact"}. None is the core's value:
+    /// `Spectrum::JONSWAP_GAMMA` (3.3), `JONSWAP_SIGMA_A` (0.07), `JONSWAP_SIGMA_B` (0.09),
+    /// `JonswapNormalisation::default()` (DNV).
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, gamma = 3.3, sigma_a = 0.07, sigma_b = 0.09, normalisation = "dnv"))]
+    #[pyo3(signature = (hs, tp, gamma = None, sigma_a = None, sigma_b = None, normalisation = None))]
     fn jonswap(
         #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: f64,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_a)] sigma_a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_b)] sigma_b: f64,
-        normalisation: &str,
+        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::sigma_a)] sigma_a: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::sigma_b)] sigma_b: Option<f64>,
+        normalisation: Option<&str>,
     ) -> PyResult<Self> {
+        let gamma = gamma.unwrap_or(Spectrum::JONSWAP_GAMMA);
+        let (sigma_a, sigma_b) =
+            (sigma_a.unwrap_or(Spectrum::JONSWAP_SIGMA_A), sigma_b.unwrap_or(Spectrum::JONSWAP_SIGMA_B));
         let n = match normalisation {
-            "none" => JonswapNormalisation::None,
-            "dnv" => JonswapNormalisation::Dnv,
-            "exact" => JonswapNormalisation::Exact,
-            other => return Err(config_err("wave.normalisation", other, "'none', 'dnv' or 'exact'")),
+            None => JonswapNormalisation::default(),
+            Some("none") => JonswapNormalisation::None,
+            Some("dnv") => JonswapNormalisation::Dnv,
+            Some("exact") => JonswapNormalisation::Exact,
+            Some(other) => return Err(config_err("wave.normalisation", other, "'none', 'dnv' or 'exact'")),
         };
         Ok(Self { inner: Spectrum::jonswap(hs, tp, gamma, sigma_a, sigma_b, n).py()? })
     }
@@ -126,13 +132,13 @@ impl PySpectrum {
     /// Torsethaugen double-peaked spectrum: model "2004" (Torsethaugen & Haver 2004 simplified,
     /// DNV-RP-C205 3.5.7; default) or "1996" (Torsethaugen 1996, SINTEF STF22 A96204, full model).
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, model = "2004".to_owned()))]
+    #[pyo3(signature = (hs, tp, model = None))]
     fn torsethaugen(
         #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::model)] model: String,
+        #[pyo3(from_py_with = crate::convert::arg::model)] model: Option<String>,
     ) -> PyResult<Self> {
-        let m = torsethaugen_model(&model)?;
+        let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), torsethaugen_model)?;
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
     }
 
@@ -328,20 +334,22 @@ fn wave_frequencies<'py>(
     to_py1(py, waves::wave_frequencies(omega_e, u, chi).py()?)
 }
 
-/// Pairwise encounter spectrum: (omega_e, S_e, singular mask, w* or None).
+/// Pairwise encounter spectrum: (omega_e, S_e, singular mask, w* or None); `jacobian_floor` None
+/// is the core's `encounter::JACOBIAN_FLOOR` (1e-6).
 #[pyfunction]
-#[pyo3(signature = (omega, s_omega, u, chi, jacobian_floor = 1e-6))]
+#[pyo3(signature = (omega, s_omega, u, chi, jacobian_floor = None))]
 fn encounter_spectrum<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
     #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: f64,
+    #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Option<f64>)> {
     let w = vec_finite("omega", &omega)?;
     let s = vec_finite("s_omega", &s_omega)?;
-    let e = waves::encounter_spectrum(&w, &s, u, chi, jacobian_floor).py()?;
+    let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
+    let e = waves::encounter_spectrum(&w, &s, u, chi, floor).py()?;
     Ok((
         to_py1(py, e.omega_e)?,
         to_py1_nan(py, e.density), // NaN at the flagged singular frequencies (eq 2.22 is unbounded there)
@@ -401,27 +409,32 @@ type Series<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<
 
 #[pymethods]
 impl PyWaveField {
-    /// Synthesise `spectrum`; discretisation in {"uniform", "random_in_band", "equal_energy"}.
+    /// Synthesise `spectrum`; discretisation in {"uniform", "random_in_band", "equal_energy"}. None
+    /// is the core's `SynthesisOptions::default()` (200 random-in-band components on [0.1, 3.0]
+    /// rad/s, beta 0, long-crested, seed 0); `n_directions` None is 1.
     #[new]
-    #[pyo3(signature = (spectrum, n_components = 200, omega_min = 0.1, omega_max = 3.0,
-        discretisation = "random_in_band", beta = 0.0, spreading_s = None, n_directions = 1, seed = 0))]
+    #[pyo3(signature = (spectrum, n_components = None, omega_min = None, omega_max = None,
+        discretisation = None, beta = None, spreading_s = None, n_directions = None, seed = None))]
     fn new(
         py: Python<'_>,
         spectrum: &PySpectrum,
-        #[pyo3(from_py_with = crate::convert::arg::n_components)] n_components: usize,
-        #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: f64,
-        #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: f64,
-        discretisation: &str,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::n_components)] n_components: Option<usize>,
+        #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: Option<f64>,
+        discretisation: Option<&str>,
+        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::spreading_s)] spreading_s: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::n_directions)] n_directions: usize,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+        #[pyo3(from_py_with = crate::convert::arg::n_directions)] n_directions: Option<usize>,
+        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
     ) -> PyResult<Self> {
+        let d = SynthesisOptions::default();
+        let n_directions = n_directions.unwrap_or(1);
         let discretisation = match discretisation {
-            "uniform" => Discretisation::Uniform,
-            "random_in_band" => Discretisation::RandomInBand,
-            "equal_energy" => Discretisation::EqualEnergy,
-            other => {
+            None => d.discretisation,
+            Some("uniform") => Discretisation::Uniform,
+            Some("random_in_band") => Discretisation::RandomInBand,
+            Some("equal_energy") => Discretisation::EqualEnergy,
+            Some(other) => {
                 return Err(config_err("wave.discretisation", other, "'uniform', 'random_in_band' or 'equal_energy'"));
             }
         };
@@ -430,7 +443,15 @@ impl PyWaveField {
             None if n_directions == 1 => None,
             None => return Err(config_err("wave.spreading.s", "None", "a spreading exponent when n_directions > 1")),
         };
-        let o = SynthesisOptions { n_components, omega_min, omega_max, discretisation, beta, spreading, seed };
+        let o = SynthesisOptions {
+            n_components: n_components.unwrap_or(d.n_components),
+            omega_min: omega_min.unwrap_or(d.omega_min),
+            omega_max: omega_max.unwrap_or(d.omega_max),
+            discretisation,
+            beta: beta.unwrap_or(d.beta),
+            spreading,
+            seed: seed.unwrap_or(d.seed),
+        };
         let spec = spectrum.inner.clone();
         let inner = py.detach(move || WaveField::new(&spec, &o)).py()?;
         Ok(Self { inner })
@@ -495,16 +516,17 @@ impl PyWaveField {
         self.inner.len()
     }
 
-    /// Elevation and slopes (d/dx, d/dy) at points (x_j, y_j, t_j).
-    #[pyo3(signature = (x, y, t, with_slope = true))]
+    /// Elevation and slopes (d/dx, d/dy) at points (x_j, y_j, t_j); `with_slope` None is True.
+    #[pyo3(signature = (x, y, t, with_slope = None))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
-        with_slope: bool,
+        with_slope: Option<bool>,
     ) -> PyResult<Series<'py>> {
+        let with_slope = with_slope.unwrap_or(true);
         let (x, y, t) = (vec_finite("x", &x)?, vec_finite("y", &y)?, vec_finite("t", &t)?);
         let f = &self.inner;
         let s = py.detach(|| f.sample(&x, &y, &t, with_slope)).py()?;
@@ -519,16 +541,16 @@ impl PyWaveField {
     ///     Sample interval, s (> 0).
     /// n : int
     ///     Number of samples.
-    /// x0, y0 : float
-    ///     Start of the point, m (NED north, east).
-    /// vx, vy : float
-    ///     Velocity of the point, m/s (NED).
-    /// t0 : float
-    ///     Time of the first sample, s.
-    /// with_slope : bool
-    ///     Also the slopes d eta / dx, d eta / dy (rad); otherwise they are ``None``.
-    /// recurrence : bool
-    ///     Rotation recurrence (fast) instead of direct sin/cos per sample.
+    /// x0, y0 : float or None
+    ///     Start of the point, m (NED north, east); None is 0.
+    /// vx, vy : float or None
+    ///     Velocity of the point, m/s (NED); None is 0.
+    /// t0 : float or None
+    ///     Time of the first sample, s; None is 0.
+    /// with_slope : bool or None
+    ///     Also the slopes d eta / dx, d eta / dy (rad); otherwise (and for None) they are ``None``.
+    /// recurrence : bool or None
+    ///     Rotation recurrence (fast; also for None) instead of direct sin/cos per sample.
     ///
     /// Returns
     /// -------
@@ -542,20 +564,22 @@ impl PyWaveField {
     /// >>> s = waves.wave_field(waves.spectrum("jonswap", 2.0, tp=8.0), seed=1).time_series(0.5, 4)
     /// >>> len(s), s.slope_x is None
     /// (4, True)
-    #[pyo3(signature = (dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0, with_slope = false, recurrence = true))]
+    #[pyo3(signature = (dt, n, x0 = None, y0 = None, vx = None, vy = None, t0 = None, with_slope = None, recurrence = None))]
     fn time_series(
         &self,
         py: Python<'_>,
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::vx)] vx: f64,
-        #[pyo3(from_py_with = crate::convert::arg::vy)] vy: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-        with_slope: bool,
-        recurrence: bool,
+        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+        with_slope: Option<bool>,
+        recurrence: Option<bool>,
     ) -> PyResult<PyWaveSeries> {
+        let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
+        let (with_slope, recurrence) = (with_slope.unwrap_or(false), recurrence.unwrap_or(true));
         let f = &self.inner;
         let s = py.detach(|| f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence)).py()?;
         crate::convert::finite_result(s.elevation.iter().chain(&s.slope_x).chain(&s.slope_y).copied())?;
@@ -724,17 +748,21 @@ pub struct PyRaoTable {
 #[pymethods]
 impl PyRaoTable {
     /// Complex RAO: amplitude and phase arrays of shape (n_omega, n_heading, n_dof);
-    /// ``interpolation`` "amplitude_phase" (default) or "real_imaginary".
+    /// ``interpolation`` "amplitude_phase" or "real_imaginary"; None is the core's
+    /// ``RaoInterpolation::default()`` (amplitude and phase).
     #[new]
-    #[pyo3(signature = (omega, heading, amplitude, phase, interpolation = "amplitude_phase".to_owned()))]
+    #[pyo3(signature = (omega, heading, amplitude, phase, interpolation = None))]
     fn new(
         #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::interpolation)] interpolation: String,
+        #[pyo3(from_py_with = crate::convert::arg::interpolation)] interpolation: Option<String>,
     ) -> PyResult<Self> {
-        let mode = RaoInterpolation::parse("rao.interpolation", &interpolation).py()?;
+        let mode = match interpolation {
+            None => RaoInterpolation::default(),
+            Some(i) => RaoInterpolation::parse("rao.interpolation", &i).py()?,
+        };
         let w = vec_finite("rao.omega", &omega)?;
         let h = vec_finite("rao.heading", &heading)?;
         let (a, shape) = flat3("rao.amplitude", &amplitude, None)?;
@@ -792,18 +820,33 @@ impl PyRaoTable {
     }
 }
 
-fn outside(s: &str) -> PyResult<Outside> {
+/// The point's start (m), velocity (m/s) and first time (s) of a series; None is 0 (the origin,
+/// at rest, t = 0).
+fn track(
+    x0: Option<f64>,
+    y0: Option<f64>,
+    vx: Option<f64>,
+    vy: Option<f64>,
+    t0: Option<f64>,
+) -> ((f64, f64), (f64, f64), f64) {
+    let z = |v: Option<f64>| v.unwrap_or(0.0);
+    ((z(x0), z(y0)), (z(vx), z(vy)), z(t0))
+}
+
+/// `outside` "error" or "zero"; None is the core's `Outside::default()` (error).
+fn outside(s: Option<&str>) -> PyResult<Outside> {
     match s {
-        "error" => Ok(Outside::Error),
-        "zero" => Ok(Outside::Zero),
-        other => Err(config_err("outside", other, "'error' or 'zero'")),
+        None => Ok(Outside::default()),
+        Some("error") => Ok(Outside::Error),
+        Some("zero") => Ok(Outside::Zero),
+        Some(other) => Err(config_err("outside", other, "'error' or 'zero'")),
     }
 }
 
 /// First-order loads / motions (eq 2.16 first term): array (n, n_dof).
 #[pyfunction]
-#[pyo3(signature = (table, field, psi, scale, dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
-    outside = "error", recurrence = true))]
+#[pyo3(signature = (table, field, psi, scale, dt, n, x0 = None, y0 = None, vx = None, vy = None, t0 = None,
+    outside = None, recurrence = None))]
 fn first_order_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
@@ -812,14 +855,16 @@ fn first_order_series<'py>(
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
     #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-    outside: &str,
-    recurrence: bool,
+    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    outside: Option<&str>,
+    recurrence: Option<bool>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
+    let recurrence = recurrence.unwrap_or(true);
     let o = self::outside(outside)?;
     let (r, f) = (&table.inner, &field.inner);
     let out =
@@ -830,8 +875,8 @@ fn first_order_series<'py>(
 /// Wave-frequency velocities (order 1) or accelerations (order 2) from motion RAOs (order 0:
 /// positions, exact sin/cos per sample): array (n, n_dof).
 #[pyfunction]
-#[pyo3(signature = (table, field, psi, scale, dt, n, order, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
-    outside = "error".to_owned()))]
+#[pyo3(signature = (table, field, psi, scale, dt, n, order, x0 = None, y0 = None, vx = None, vy = None, t0 = None,
+    outside = None))]
 fn first_order_derivative_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
@@ -841,14 +886,15 @@ fn first_order_derivative_series<'py>(
     #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
     #[pyo3(from_py_with = crate::convert::arg::order)] order: u32,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::outside)] outside: String,
+    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let o = self::outside(&outside)?;
+    let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
+    let o = self::outside(outside.as_deref())?;
     let (r, f) = (&table.inner, &field.inner);
     let out = py
         .detach(|| waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order))
@@ -858,14 +904,14 @@ fn first_order_derivative_series<'py>(
 
 /// Mean drift per DOF: scale * sum D(w_k, chi_k) A_k^2.
 #[pyfunction]
-#[pyo3(signature = (table, field, psi, scale, outside = "error"))]
+#[pyo3(signature = (table, field, psi, scale, outside = None))]
 fn mean_drift<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    outside: &str,
+    outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let o = self::outside(outside)?;
     to_py1(py, waves::mean_drift(&table.inner, &field.inner, psi, scale, o).py()?)
@@ -873,8 +919,8 @@ fn mean_drift<'py>(
 
 /// Slowly-varying drift (Newman's approximation): array (n, n_dof).
 #[pyfunction]
-#[pyo3(signature = (table, field, psi, scale, dt, n, x0 = 0.0, y0 = 0.0, vx = 0.0, vy = 0.0, t0 = 0.0,
-    outside = "error"))]
+#[pyo3(signature = (table, field, psi, scale, dt, n, x0 = None, y0 = None, vx = None, vy = None, t0 = None,
+    outside = None))]
 fn slowly_varying_drift_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
@@ -883,13 +929,14 @@ fn slowly_varying_drift_series<'py>(
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
     #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
     #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: f64,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-    outside: &str,
+    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = self::outside(outside)?;
     let (r, f) = (&table.inner, &field.inner);
     let out =

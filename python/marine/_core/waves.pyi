@@ -24,13 +24,13 @@ class Spectrum:
     def jonswap(
         hs: float,
         tp: float,
-        gamma: float = 3.3,
-        sigma_a: float = 0.07,
-        sigma_b: float = 0.09,
-        normalisation: str = "dnv",
+        gamma: float | None = None,
+        sigma_a: float | None = None,
+        sigma_b: float | None = None,
+        normalisation: str | None = None,
     ) -> Spectrum: ...
     @staticmethod
-    def torsethaugen(hs: float, tp: float, model: str = ...) -> Spectrum: ...
+    def torsethaugen(hs: float, tp: float, model: str | None = None) -> Spectrum: ...
     @property
     def kind(self) -> str: ...
     @property
@@ -62,7 +62,7 @@ def singular_frequency(u: float, chi: float) -> float | None: ...
 def max_encounter_frequency(u: float, chi: float) -> float | None: ...
 def wave_frequencies(omega_e: float, u: float, chi: float) -> _F64: ...
 def encounter_spectrum(
-    omega: _F64, s_omega: _F64, u: float, chi: float, jacobian_floor: float = 1e-6
+    omega: _F64, s_omega: _F64, u: float, chi: float, jacobian_floor: float | None = None
 ) -> tuple[_F64, _F64, _B, float | None]: ...
 def sea_state_code(hs: float) -> tuple[int, str, float, float]: ...
 def wmo_sea_states() -> list[tuple[int, str, float, float]]: ...
@@ -72,14 +72,14 @@ class WaveField:
     def __new__(
         cls,
         spectrum: Spectrum,
-        n_components: int = 200,
-        omega_min: float = 0.1,
-        omega_max: float = 3.0,
-        discretisation: str = "random_in_band",
-        beta: float = 0.0,
+        n_components: int | None = None,
+        omega_min: float | None = None,
+        omega_max: float | None = None,
+        discretisation: str | None = None,
+        beta: float | None = None,
         spreading_s: float | None = None,
-        n_directions: int = 1,
-        seed: int = 0,
+        n_directions: int | None = None,
+        seed: int | None = None,
     ) -> WaveField: ...
     @staticmethod
     def from_components(omega: _F64, amplitude: _F64, beta: _F64, phase: _F64) -> WaveField: ...
@@ -97,18 +97,18 @@ class WaveField:
     def repetition_period(self) -> float | None: ...
     def check_duration(self, duration: float) -> None: ...
     def __len__(self) -> int: ...
-    def sample(self, x: _F64, y: _F64, t: _F64, with_slope: bool = True) -> tuple[_F64, _F64, _F64]: ...
+    def sample(self, x: _F64, y: _F64, t: _F64, with_slope: bool | None = None) -> tuple[_F64, _F64, _F64]: ...
     def time_series(
         self,
         dt: float,
         n: int,
-        x0: float = 0.0,
-        y0: float = 0.0,
-        vx: float = 0.0,
-        vy: float = 0.0,
-        t0: float = 0.0,
-        with_slope: bool = False,
-        recurrence: bool = True,
+        x0: float | None = None,
+        y0: float | None = None,
+        vx: float | None = None,
+        vy: float | None = None,
+        t0: float | None = None,
+        with_slope: bool | None = None,
+        recurrence: bool | None = None,
     ) -> WaveSeries: ...
 
 @final
@@ -134,7 +134,7 @@ class WaveSeries:
 @final
 class RaoTable:
     def __new__(
-        cls, omega: _F64, heading: _F64, amplitude: _F64, phase: _F64, interpolation: str = ...
+        cls, omega: _F64, heading: _F64, amplitude: _F64, phase: _F64, interpolation: str | None = None
     ) -> RaoTable: ...
     @staticmethod
     def drift(omega: _F64, heading: _F64, coefficient: _F64) -> RaoTable: ...
@@ -151,13 +151,13 @@ def first_order_series(
     scale: float,
     dt: float,
     n: int,
-    x0: float = 0.0,
-    y0: float = 0.0,
-    vx: float = 0.0,
-    vy: float = 0.0,
-    t0: float = 0.0,
-    outside: str = "error",
-    recurrence: bool = True,
+    x0: float | None = None,
+    y0: float | None = None,
+    vx: float | None = None,
+    vy: float | None = None,
+    t0: float | None = None,
+    outside: str | None = None,
+    recurrence: bool | None = None,
 ) -> _F64: ...
 def first_order_derivative_series(
     table: RaoTable,
@@ -167,14 +167,14 @@ def first_order_derivative_series(
     dt: float,
     n: int,
     order: int,
-    x0: float = 0.0,
-    y0: float = 0.0,
-    vx: float = 0.0,
-    vy: float = 0.0,
-    t0: float = 0.0,
-    outside: str = ...,
+    x0: float | None = None,
+    y0: float | None = None,
+    vx: float | None = None,
+    vy: float | None = None,
+    t0: float | None = None,
+    outside: str | None = None,
 ) -> _F64: ...
-def mean_drift(table: RaoTable, field: WaveField, psi: float, scale: float, outside: str = "error") -> _F64: ...
+def mean_drift(table: RaoTable, field: WaveField, psi: float, scale: float, outside: str | None = None) -> _F64: ...
 def slowly_varying_drift_series(
     table: RaoTable,
     field: WaveField,
@@ -182,12 +182,12 @@ def slowly_varying_drift_series(
     scale: float,
     dt: float,
     n: int,
-    x0: float = 0.0,
-    y0: float = 0.0,
-    vx: float = 0.0,
-    vy: float = 0.0,
-    t0: float = 0.0,
-    outside: str = "error",
+    x0: float | None = None,
+    y0: float | None = None,
+    vx: float | None = None,
+    vy: float | None = None,
+    t0: float | None = None,
+    outside: str | None = None,
 ) -> _F64: ...
 
 # sea-state relations (marine_core::waves::seastate)

@@ -87,6 +87,9 @@ pub struct EncounterSpectrum {
     pub singular_frequency: Option<f64>,
 }
 
+/// The `jacobian_floor` of [`encounter_spectrum`] when none is given.
+pub const JACOBIAN_FLOOR: f64 = 1e-6;
+
 /// Maps `s_omega = S(omega_i)` (any spectrum sampled on `omega`) onto encounter frequencies
 /// pairwise, as Sec 3.1.2 recommends (compute on the wave-frequency grid, map the frequencies).
 /// Points with `|d w_e/d w| < jacobian_floor` are flagged in `singular`.

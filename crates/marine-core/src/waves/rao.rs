@@ -38,9 +38,10 @@ use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
 /// What to do with wave components outside the table's frequency range.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Outside {
     /// Configuration error naming the frequency (default).
+    #[default]
     Error,
     /// Zero response outside the table.
     Zero,

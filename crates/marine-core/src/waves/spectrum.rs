@@ -30,11 +30,13 @@ const GAMMA_1_4: f64 = 3.6256099082219083119;
 pub const MOMENT_REL_TOL: f64 = 1e-11;
 
 /// Normalisation of the JONSWAP spectrum.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum JonswapNormalisation {
     /// `alpha = 1`: the PM shape times the peak enhancement (Hm0 > Hs for gamma > 1).
     None,
-    /// `alpha = 1 - 0.287 ln(gamma)` (DNV-RP-C205 eq 3.5.5); Hm0 within ~1 % of Hs for 1 <= gamma <= 7.
+    /// `alpha = 1 - 0.287 ln(gamma)` (DNV-RP-C205 eq 3.5.5); Hm0 within ~1 % of Hs for 1 <= gamma <= 7
+    /// (default).
+    #[default]
     Dnv,
     /// `alpha` computed by quadrature so that `4 sqrt(m0) = Hs` to the quadrature tolerance.
     Exact,
@@ -60,10 +62,11 @@ pub struct Jonswap {
 }
 
 /// Which published parameterisation of the Torsethaugen double-peaked spectrum.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TorsethaugenModel {
     /// Torsethaugen & Haver (2004) simplified model as in DNV-RP-C205 Sec 3.5.7 (default):
     /// parts with `N = M = 4`, `G0 = 3.26`, `A_gamma = (1 + 1.1 ln(gamma)^1.19)/gamma`.
+    #[default]
     Simplified2004,
     /// Torsethaugen (1996), SINTEF report STF22 A96204: parts with `N = 0.5 sqrt(Hs) + 3.2`,
     /// `M = 4` (the secondary wind sea of a swell-dominated sea `M = 4 (1 - 0.7 exp(-Hs/3))`),
@@ -314,6 +317,13 @@ fn torsethaugen_inputs(hs: f64, tp: f64) -> Result<()> {
 }
 
 impl Spectrum {
+    /// JONSWAP peak enhancement `gamma` when none is given (DNV-RP-C205 / thesis, North Sea).
+    pub const JONSWAP_GAMMA: f64 = 3.3;
+    /// JONSWAP spectral width below the peak when none is given.
+    pub const JONSWAP_SIGMA_A: f64 = 0.07;
+    /// JONSWAP spectral width above the peak when none is given.
+    pub const JONSWAP_SIGMA_B: f64 = 0.09;
+
     // ------------------------------------------------------------------ constructors
 
     /// ITTC / MPM from `Hs` (m) and the mean period `T1` (s), eq (2.7) exactly as printed:

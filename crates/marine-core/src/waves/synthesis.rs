@@ -76,6 +76,21 @@ pub struct SynthesisOptions {
     pub seed: u64,
 }
 
+impl Default for SynthesisOptions {
+    /// 200 random-in-band components on [0.1, 3.0] rad/s, long-crested towards north, seed 0.
+    fn default() -> Self {
+        Self {
+            n_components: 200,
+            omega_min: 0.1,
+            omega_max: 3.0,
+            discretisation: Discretisation::RandomInBand,
+            beta: 0.0,
+            spreading: None,
+            seed: 0,
+        }
+    }
+}
+
 /// Output of [`WaveField::time_series`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct WaveSeries {
