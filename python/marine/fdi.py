@@ -275,7 +275,7 @@ def stall_value(thruster: int, fraction: float) -> float:
 
 
 def campaign_design(
-    spec: dict[str, Any] | None = None, threads: int | None = None, plant: _core.hydro.FdiPlant | None = None
+    spec: dict[str, Any] | None = None, threads: int | None = None, plant: _core.studies.FdiPlant | None = None
 ) -> dict[str, Any]:
     """CUSUM design of the campaign from its fault-free calibration runs (of ``plant``, default
     the supply vessel: see :func:`campaign`).
@@ -291,7 +291,7 @@ def campaign(
     spec: dict[str, Any] | None = None,
     threads: int | None = None,
     design: dict[str, Any] | None = None,
-    plant: _core.hydro.FdiPlant | None = None,
+    plant: _core.studies.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Runs the fault campaign in Rust (rayon over runs; bit-identical for any ``threads``).
 
@@ -316,7 +316,7 @@ def campaign(
         Rayon threads (default ``MARINE_THREADS`` or 2).
     design : dict, optional
         CUSUM design from :func:`campaign_design` (default: designed from the spec).
-    plant : marine._core.hydro.FdiPlant, optional
+    plant : marine._core.studies.FdiPlant, optional
         Another vessel with six fixed-direction thrusters in the pairs of eq (4.7) (default: the
         supply vessel of Table 4.1; the sea and EKF tuning are the spec's ``sea`` and ``ekf``), e.g.
         an imported hydrodynamic database (:func:`marine.hydro.fdi.fdi_plant`).
@@ -353,7 +353,7 @@ def campaign_run(
     reconfigure: bool = True,
     spec: dict[str, Any] | None = None,
     design: dict[str, Any] | None = None,
-    plant: _core.hydro.FdiPlant | None = None,
+    plant: _core.studies.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One campaign run: time history (one row per control sample) and its outcome (on
     ``plant``, default the supply vessel: see :func:`campaign`).

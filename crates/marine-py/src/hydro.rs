@@ -543,32 +543,7 @@ impl PyCumminsVessel {
     }
 }
 
-// ---- the FDI campaign on an imported vessel (studies::fdi_campaign::Plant, issue 18) ------------
-
-use marine_core::studies::fdi_campaign::Plant;
-
-/// The vessel and six fixed-direction thrusters of a fault campaign on a vessel other than the
-/// supply vessel (``studies::fdi_campaign::Plant``; the ``plant`` argument of ``fdi_campaign``,
-/// ``fdi_campaign_design`` and ``fdi_campaign_run``). The campaign's sea and EKF tuning are the
-/// spec's ``sea`` and ``ekf`` (the scenario's ``[sea]`` and ``[ekf]``).
-#[pyclass(module = "marine._core.hydro", name = "FdiPlant", frozen)]
-pub struct PyFdiPlant {
-    pub(crate) plant: Plant,
-}
-
-#[pymethods]
-impl PyFdiPlant {
-    #[new]
-    fn new(
-        vessel: PyRef<'_, crate::vessel::PyVessel3>,
-        thrusters: PyRef<'_, crate::vessel::PyThrusters>,
-    ) -> PyResult<Self> {
-        Ok(Self { plant: Plant::new(vessel.inner.clone(), thrusters.inner.clone()).py()? })
-    }
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyFdiPlant>()?;
     m.add_class::<PyHydroData>()?;
     m.add_class::<PyFluidMemory>()?;
     m.add_class::<PyCumminsVessel>()?;

@@ -5,15 +5,10 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core.vessel import Thrusters, Vessel3
 from marine._core.waves import WaveField
 from marine._core.wind import WindLoadModel
 
 _F64 = npt.NDArray[np.float64]
-
-@final
-class FdiPlant:
-    def __new__(cls, vessel: Vessel3, thrusters: Thrusters) -> FdiPlant: ...
 
 @final
 class HydroData:

@@ -6,8 +6,8 @@ from typing import Any, Literal, final
 import numpy as np
 import numpy.typing as npt
 
-from marine._core.hydro import FdiPlant
 from marine._core.rrd import DiscreteLti
+from marine._core.vessel import Thrusters, Vessel3
 
 _F64 = npt.NDArray[np.float64]
 
@@ -243,6 +243,10 @@ def rrd_evaluate(
 ) -> tuple[_F64, _F64, _F64, _F64, _F64, _F64]: ...
 
 # ---- fault campaign (studies/fdi_campaign.rs)
+@final
+class FdiPlant:
+    def __new__(cls, vessel: Vessel3, thrusters: Thrusters) -> FdiPlant: ...
+
 def fdi_campaign_design(spec: dict[str, Any] | None, threads: int, plant: FdiPlant | None = None) -> dict[str, Any]: ...
 def fdi_campaign(
     spec: dict[str, Any] | None,

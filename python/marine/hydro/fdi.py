@@ -78,7 +78,7 @@ class FdiVesselSection(ConfigModel):
         return self
 
 
-def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.hydro.FdiPlant | None:
+def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.studies.FdiPlant | None:
     """The campaign plant of ``v`` (None: the supply vessel): the database's surge/sway/yaw
     projection and the six thrusters; ``hydro`` resolved against the scenario file."""
     if v.hydro is None:
@@ -87,4 +87,4 @@ def fdi_plant(v: FdiVesselSection, source: str | Path | None) -> _core.hydro.Fdi
 
     vessel = imported_vessel(v, source)
     bank = custom_thrusters(v.thrusters)
-    return _core.hydro.FdiPlant(vessel, bank)
+    return _core.studies.FdiPlant(vessel, bank)

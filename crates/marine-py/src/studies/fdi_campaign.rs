@@ -217,10 +217,10 @@ pub(crate) fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignS
 }
 
 /// The campaign spec and plant: the supply vessel's, or `plant`'s vessel and thrusters
-/// (`crate::hydro::PyFdiPlant`, an imported vessel).
+/// (`PyFdiPlant`, an imported vessel).
 fn spec_and_plant(
     spec: Option<&Bound<'_, PyDict>>,
-    plant: Option<PyRef<'_, crate::hydro::PyFdiPlant>>,
+    plant: Option<PyRef<'_, PyFdiPlant>>,
 ) -> PyResult<(CampaignSpec, camp::Plant)> {
     let s = campaign_spec(spec)?;
     let p = match plant {
@@ -307,7 +307,7 @@ fn fdi_campaign_design<'py>(
     py: Python<'py>,
     spec: Option<&Bound<'py, PyDict>>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
+    plant: Option<PyRef<'py, PyFdiPlant>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (s, p) = spec_and_plant(spec, plant)?;
     let c = py.detach(|| camp::design_fdi_on(&p, &s, threads)).py()?;
@@ -323,7 +323,7 @@ fn fdi_campaign<'py>(
     spec: Option<&Bound<'py, PyDict>>,
     #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
     design: Option<&Bound<'py, PyDict>>,
-    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
+    plant: Option<PyRef<'py, PyFdiPlant>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let (s, p) = spec_and_plant(spec, plant)?;
     let given = design.map(design_from).transpose()?;
@@ -377,7 +377,7 @@ fn fdi_campaign_run<'py>(
     reconfigure: bool,
     spec: Option<&Bound<'py, PyDict>>,
     design: Option<&Bound<'py, PyDict>>,
-    plant: Option<PyRef<'py, crate::hydro::PyFdiPlant>>,
+    plant: Option<PyRef<'py, PyFdiPlant>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let imported = plant.is_some();
     let (s, p) = spec_and_plant(spec, plant)?;
@@ -447,7 +447,28 @@ fn fdi_stall_value(
     Ok(camp::stall_value(thruster as usize, fraction))
 }
 
+/// The vessel and six fixed-direction thrusters of a fault campaign on a vessel other than the
+/// supply vessel (``studies::fdi_campaign::Plant``; the ``plant`` argument of ``fdi_campaign``,
+/// ``fdi_campaign_design`` and ``fdi_campaign_run``). The campaign's sea and EKF tuning are the
+/// spec's ``sea`` and ``ekf`` (the scenario's ``[sea]`` and ``[ekf]``).
+#[pyclass(module = "marine._core.studies", name = "FdiPlant", frozen)]
+pub struct PyFdiPlant {
+    pub(crate) plant: camp::Plant,
+}
+
+#[pymethods]
+impl PyFdiPlant {
+    #[new]
+    fn new(
+        vessel: PyRef<'_, crate::vessel::PyVessel3>,
+        thrusters: PyRef<'_, crate::vessel::PyThrusters>,
+    ) -> PyResult<Self> {
+        Ok(Self { plant: camp::Plant::new(vessel.inner.clone(), thrusters.inner.clone()).py()? })
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyFdiPlant>()?;
     m.add_function(wrap_pyfunction!(fdi_campaign_design, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
