@@ -1,6 +1,6 @@
 """Thrust allocation for azimuth thrusters (thesis Sec 4.6, eqs 4.64-4.76; Ch. 5 eqs 5.1-5.3).
 
-The allocators are the Rust classes of ``marine._core`` (``help(QpAllocator)`` gives their
+The allocators are the Rust classes of ``marine._core.alloc`` (``help(QpAllocator)`` gives their
 parameters). Forces in N, moments in N m, angles in rad, lengths in m. Every allocator returns an
 :class:`AllocResult` holding the achieved generalised force and the unmet part (slack):
 saturation is reported, never silent.

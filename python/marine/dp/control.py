@@ -2,7 +2,7 @@
 
 Velocities in m/s and rad/s, forces in N and N m, angles in rad. ``tau_bar`` of the DTVSC is a
 velocity increment per sample; the controllers return the force demand for allocation.
-:class:`Dtvsc`, :class:`ReferenceFilter` and :class:`Pid` are the Rust classes of ``marine._core``
+:class:`Dtvsc`, :class:`ReferenceFilter` and :class:`Pid` are the Rust classes of ``marine._core.control``
 (``help(Dtvsc)`` gives their parameters).
 """
 
