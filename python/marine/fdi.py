@@ -22,7 +22,9 @@ thruster i is index i - 1). Faults are additive (eq 4.8): ``tau = T_bar (u + f)`
 
 from __future__ import annotations
 
+import inspect
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, cast
 
@@ -43,6 +45,8 @@ from marine._core.fdi import (
     siegmund_arl,
     structural_analysis,
 )
+from marine._core.studies import CampaignSpec, EkfTuning, FdiDesign, SeaState
+from marine.errors import ConfigError
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -50,7 +54,14 @@ if TYPE_CHECKING:
 F64 = npt.NDArray[np.float64]
 
 __all__ = [
+    "DESIGN_KEYS",
     "KIND_NAMES",
+    "OUTCOME_FIELDS",
+    "TABLE_COLUMNS",
+    "CampaignSpec",
+    "EkfTuning",
+    "FdiDesign",
+    "SeaState",
     "Cusum",
     "FdiChain",
     "LuenbergerResidual",
@@ -61,18 +72,22 @@ __all__ = [
     "campaign_design",
     "campaign_run",
     "campaign_seed",
+    "campaign_spec",
     "campaign_summary",
     "check_campaign",
     "cusum_arl",
     "cusum_threshold_for_arl",
     "default_threads",
     "design_cusum",
+    "design_dict",
     "design_fdi_chain",
+    "design_of",
     "estimate_noise",
     "isolate_directional",
     "isolate_table",
     "psa_alarms",
     "siegmund_arl",
+    "spec_dict",
     "stall_value",
     "structural_analysis",
     "supply_mass_damping",
@@ -256,10 +271,139 @@ def default_threads() -> int:
     return _threads(None)
 
 
-def check_campaign(spec: dict[str, Any] | None = None) -> None:
+#: Columns of the campaign table, in order (the fields of ``_core.studies.CampaignTable``).
+TABLE_COLUMNS = (
+    "run",
+    "seed",
+    "thruster",
+    "kind",
+    "stall_value",
+    "t_fault",
+    "detected",
+    "detection_delay",
+    "isolated",
+    "table_isolated",
+    "table_isolated_sign",
+    "table_isolated_normalised",
+    "table_alm_sign",
+    "table_alm_normalised",
+    "false_alarms",
+    "stall_estimate",
+    "max_pos_before",
+    "max_pos_reconf",
+    "max_psi_reconf",
+    "max_pos_noreconf",
+    "max_psi_noreconf",
+    "monitored",
+)
+
+#: Keys of a run's outcome dict (:func:`campaign_run`), the fields of ``_core.studies.CampaignOutcome``.
+OUTCOME_FIELDS = (
+    "t_fault",
+    "detected",
+    "detection_delay",
+    "isolated",
+    "table_isolated",
+    "table_isolated_sign",
+    "table_isolated_normalised",
+    "table_alm_sign",
+    "table_alm_normalised",
+    "false_alarms",
+    "stall_estimate",
+    "reconfigured",
+    "max_pos_before",
+    "max_pos",
+    "max_psi",
+)
+
+#: Keys of a design dict (:func:`campaign_design`) and the :class:`FdiDesign` argument of each.
+DESIGN_KEYS = {
+    "a": "a",
+    "lambda": "lam",
+    "h": "h",
+    "psa": "psa",
+    "leu": "leu",
+    "window": "window",
+    "yaw_scale_m": "yaw_scale_m",
+    "max_sine": "max_sine",
+    "leu_reading": "leu_reading",
+}
+
+
+def _fields(cls: type) -> tuple[str, ...]:
+    """Keyword arguments of a campaign config class (its fields, in order)."""
+    return tuple(inspect.signature(cls).parameters)
+
+
+def _checked(name: str, d: object, accepted: Sequence[str]) -> dict[str, Any]:
+    """``d`` as a dict of ``accepted`` keys; a :class:`marine.ConfigError` names ``name.<key>``."""
+    if not isinstance(d, Mapping):
+        raise ConfigError(f"{name}: expected a table (dict), got {d!r}")
+    for k in d:
+        if k not in accepted:
+            raise ConfigError(f"{name}.{k}: expected one of {list(accepted)}, got unknown key")
+    return dict(d)
+
+
+def campaign_spec(spec: Mapping[str, Any] | CampaignSpec | None = None) -> CampaignSpec:
+    """The typed spec (:class:`CampaignSpec`) of a spec dict (the keys of :func:`campaign`).
+
+    A key left out or None takes the core's default; ``sea`` and ``ekf`` are dicts of the
+    :class:`SeaState` and :class:`EkfTuning` fields (or those objects). An unknown key or a bad
+    value is a :class:`marine.ConfigError` naming ``campaign.<key>`` (``campaign.sea.<key>``, ...);
+    a :class:`CampaignSpec` is returned as it is.
+    """
+    if spec is None:
+        return CampaignSpec()
+    if isinstance(spec, CampaignSpec):
+        return spec
+    kw = _checked("campaign", spec, _fields(CampaignSpec))
+    for key, cls in (("sea", SeaState), ("ekf", EkfTuning)):
+        if isinstance(kw.get(key), Mapping):
+            kw[key] = cls(**_checked(f"campaign.{key}", kw[key], _fields(cls)))
+    return CampaignSpec(**kw)
+
+
+def _plain(v: Any) -> Any:
+    return list(v) if isinstance(v, tuple) else v
+
+
+def spec_dict(spec: CampaignSpec) -> dict[str, Any]:
+    """The spec dict of every field of ``spec`` (the inverse of :func:`campaign_spec`): triples
+    as lists, ``sea`` and ``ekf`` as dicts."""
+    d = {k: _plain(getattr(spec, k)) for k in _fields(CampaignSpec)}
+    for key in ("sea", "ekf"):
+        sub = d[key]
+        d[key] = {k: _plain(getattr(sub, k)) for k in _fields(type(sub))}
+    return d
+
+
+def design_of(design: Mapping[str, Any] | FdiDesign) -> FdiDesign:
+    """The :class:`FdiDesign` of a design dict (every key of :data:`DESIGN_KEYS`, as
+    :func:`campaign_design` returns it); a missing or unknown key or a bad value is a
+    :class:`marine.ConfigError` naming ``design.<key>``."""
+    if isinstance(design, FdiDesign):
+        return design
+    d = _checked("design", design, list(DESIGN_KEYS))
+    for k in DESIGN_KEYS:
+        if k not in d:
+            raise ConfigError(f"design.{k}: expected a key of campaign_design(), got missing")
+    return FdiDesign(**{arg: d[k] for k, arg in DESIGN_KEYS.items()})
+
+
+def design_dict(design: FdiDesign) -> dict[str, Any]:
+    """The design dict of ``design`` (keys :data:`DESIGN_KEYS`; ``lambda``, ``psa`` and ``leu`` as lists)."""
+    d = {k: getattr(design, arg) for k, arg in DESIGN_KEYS.items()}
+    d["lambda"] = list(d["lambda"])
+    d["psa"] = [list(row) for row in d["psa"]]
+    d["leu"] = list(d["leu"])
+    return d
+
+
+def check_campaign(spec: Mapping[str, Any] | CampaignSpec | None = None) -> None:
     """Validates a campaign ``spec`` (keys of :func:`campaign`) without running it; a
     :class:`marine.ConfigError` names the field."""
-    _core.studies.fdi_campaign_check(spec)
+    campaign_spec(spec)
 
 
 def campaign_seed(master: int, index: int) -> int:
@@ -275,30 +419,38 @@ def stall_value(thruster: int, fraction: float) -> float:
 
 
 def campaign_design(
-    spec: dict[str, Any] | None = None, threads: int | None = None, plant: _core.studies.FdiPlant | None = None
+    spec: Mapping[str, Any] | CampaignSpec | None = None,
+    threads: int | None = None,
+    plant: _core.studies.FdiPlant | None = None,
 ) -> dict[str, Any]:
     """CUSUM design of the campaign from its fault-free calibration runs (of ``plant``, default
     the supply vessel: see :func:`campaign`).
 
-    Returns a dict: ``a`` (parity pole, rad/s), ``lambda`` (Luenberger poles, rad/s), ``h`` (s),
-    ``psa`` (3 x [mu0, sigma, nu, h] for r_psa in N, N, N m s), ``leu`` ([mu0, sigma, nu, h] of the
-    yaw Luenberger residual, rad/s), ``window``, ``yaw_scale_m`` (m), ``max_sine``, ``leu_reading``.
+    Returns a dict (:func:`design_dict` of the core's :class:`FdiDesign`): ``a`` (parity pole,
+    rad/s), ``lambda`` (Luenberger poles, rad/s), ``h`` (s), ``psa`` (3 x [mu0, sigma, nu, h] for
+    r_psa in N, N, N m), ``leu`` ([mu0, sigma, nu, h] of the yaw Luenberger residual, rad/s),
+    ``window``, ``yaw_scale_m`` (m), ``max_sine``, ``leu_reading``.
     """
-    return _core.studies.fdi_campaign_design(spec, _threads(threads), plant)
+    return design_dict(_core.studies.fdi_campaign_design(campaign_spec(spec), _threads(threads), plant))
+
+
+def _design(design: Mapping[str, Any] | FdiDesign | None) -> FdiDesign | None:
+    return None if design is None else design_of(design)
 
 
 def campaign(
-    spec: dict[str, Any] | None = None,
+    spec: Mapping[str, Any] | CampaignSpec | None = None,
     threads: int | None = None,
-    design: dict[str, Any] | None = None,
+    design: Mapping[str, Any] | FdiDesign | None = None,
     plant: _core.studies.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Runs the fault campaign in Rust (rayon over runs; bit-identical for any ``threads``).
 
     Parameters
     ----------
-    spec : dict, optional
-        Overrides of the defaults (unknown keys raise :class:`marine.ConfigError`): ``duration``,
+    spec : dict or CampaignSpec, optional
+        Overrides of the defaults (:func:`campaign_spec`; unknown keys raise
+        :class:`marine.ConfigError`): ``duration``,
         ``dt``, ``control_dt``, ``t_arm``, ``t_fault_min``, ``t_fault_max`` (s); ``thrusters``
         (zero-based indices); ``stall_fractions`` (fractions of the rating, default
         [-0.25, -0.1, 0.35]); ``n_seeds`` (per fault case), ``n_fault_free``, ``master_seed``;
@@ -311,10 +463,10 @@ def campaign(
         ``bias_time_constant`` s, ``current_speed`` m/s, ``current_direction`` rad) and ``ekf`` (a
         dict: ``wf_damping``, ``q_b`` and ``q_nu`` N^2/s, N^2/s, N^2 m^2/s, ``r_pos`` m,
         ``r_heading`` rad, ``p0_pose``, ``p0_bias_std`` N, N, N m); a key left out takes the
-        core's default (``_core.studies.fdi_campaign_defaults()``).
+        core's default (the attributes of ``CampaignSpec()``).
     threads : int, optional
         Rayon threads (default ``MARINE_THREADS`` or 2).
-    design : dict, optional
+    design : dict or FdiDesign, optional
         CUSUM design from :func:`campaign_design` (default: designed from the spec).
     plant : marine._core.studies.FdiPlant, optional
         Another vessel with six fixed-direction thrusters in the pairs of eq (4.7) (default: the
@@ -334,15 +486,16 @@ def campaign(
         ``isolated_correct``, ``false_alarms``, ``stall_estimate`` (N), ``max_pos_before`` (m),
         ``max_pos_reconf``, ``max_psi_reconf`` (m, rad; with reconfiguration),
         ``max_pos_noreconf``, ``max_psi_noreconf`` (c0 kept), ``monitored`` (false-alarm exposure,
-        s: armed time before the onset, or after arming for fault-free runs); and the design.
+        s: armed time before the onset, or after arming for fault-free runs); and the design
+        (:func:`campaign_design`'s dict).
     """
     import pandas as pd
 
-    cols, des = _core.studies.fdi_campaign(spec, _threads(threads), design, plant)
-    df = pd.DataFrame(cols)
+    table, des = _core.studies.fdi_campaign(campaign_spec(spec), _threads(threads), _design(design), plant)
+    df = pd.DataFrame({c: getattr(table, c) for c in TABLE_COLUMNS})
     df["kind"] = df["kind"].map(KIND_NAMES)
     df["isolated_correct"] = (df["thruster"] >= 0) & (df["isolated"] == df["thruster"])
-    return df, des
+    return df, design_dict(des)
 
 
 def campaign_run(
@@ -351,8 +504,8 @@ def campaign_run(
     stall: float | None = None,
     *,
     reconfigure: bool = True,
-    spec: dict[str, Any] | None = None,
-    design: dict[str, Any] | None = None,
+    spec: Mapping[str, Any] | CampaignSpec | None = None,
+    design: Mapping[str, Any] | FdiDesign | None = None,
     plant: _core.studies.FdiPlant | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One campaign run: time history (one row per control sample) and its outcome (on
@@ -363,12 +516,15 @@ def campaign_run(
     ``psi``, thrusts ``f_*``, ...) and the controller's ``ctrl_r_psa_x/y/n``, ``ctrl_g_pos_*``,
     ``ctrl_g_neg_*``, ``ctrl_g_leu_up/down`` (CUSUM statistics **before** the reset that follows an
     alarm, so the alarm sample shows the threshold crossing), ``ctrl_detected``, ``ctrl_t_detect``,
-    ``ctrl_isolated``, ...
+    ``ctrl_isolated``, ... The outcome is a dict of :data:`OUTCOME_FIELDS` (the fields of the
+    core's ``CampaignOutcome``).
     """
     import pandas as pd
 
-    cols, out = _core.studies.fdi_campaign_run(int(seed), thruster, stall, reconfigure, spec, design, plant)
-    return pd.DataFrame(cols), out
+    cols, out = _core.studies.fdi_campaign_run(
+        int(seed), thruster, stall, reconfigure, campaign_spec(spec), _design(design), plant
+    )
+    return pd.DataFrame(cols), {k: getattr(out, k) for k in OUTCOME_FIELDS}
 
 
 def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:

@@ -30,9 +30,10 @@ defaults live there, once). Sections (unknown keys are errors)::
                 p0_pose, p0_bias_std (N, N, N m): the wave-filtering EKF (its WF model takes the
                 sea's w0 and wf_std)
 
-The ``[sea]`` and ``[ekf]`` defaults are the core's (``SeaState::moderate``,
-``EkfTuning::default``, read once at import through ``_core.studies.fdi_campaign_defaults``), so the
-models below show the values a file that leaves a key out runs with.
+The ``[sea]`` and ``[ekf]`` defaults are the core's (``SeaState::default``, the moderate sea, and
+``EkfTuning::default``, read once at import from ``_core.studies.SeaState()`` and ``EkfTuning()``),
+so the models below show the values a file that leaves a key out runs with. The file becomes the
+core's typed ``CampaignSpec`` field by field (:func:`core_spec`).
 """
 
 from __future__ import annotations
@@ -46,14 +47,24 @@ import numpy as np
 import pandas as pd
 from pydantic import Field, model_validator
 
-from marine import _core, fdi
+from marine import fdi
+from marine._core.studies import CampaignSpec, EkfTuning, SeaState
 from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, Triple, validate
 from marine.hydro.fdi import FdiVesselSection as VesselSection
 from marine.hydro.fdi import fdi_plant
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
 
-__all__ = ["METRICS", "FdiCampaignScenario", "campaign_spec", "check", "run", "run_batch", "validate_scenario"]
+__all__ = [
+    "METRICS",
+    "FdiCampaignScenario",
+    "campaign_spec",
+    "check",
+    "core_spec",
+    "run",
+    "run_batch",
+    "validate_scenario",
+]
 
 #: Thrusters of the campaign's vessel (Table 4.1).
 N_THRUSTERS = 6
@@ -121,12 +132,7 @@ class TuningSection(ConfigModel):
 
 
 #: The core's defaults of ``[sea]`` and ``[ekf]`` (stated once, in ``studies::fdi_campaign``).
-_DEFAULTS: dict[str, dict[str, Any]] = _core.studies.fdi_campaign_defaults()
-
-
-def _default(section: str, key: str) -> Any:
-    v = _DEFAULTS[section][key]
-    return tuple(v) if isinstance(v, list) else v
+_SEA, _EKF = SeaState(), EkfTuning()
 
 
 _WfStds = Triple[Annotated[float, Field(ge=0, le=10)]]
@@ -139,30 +145,30 @@ _Densities = Triple[Annotated[float, Field(ge=0, le=1e16)]]
 class SeaSection(ConfigModel):
     """``[sea]``: the campaign's environment (WF motion, NED bias, current)."""
 
-    w0: float = Field(_default("sea", "w0"), gt=0, le=10, description="WF peak frequency of eq (4.4), rad/s")
-    wf_damping: float = Field(_default("sea", "wf_damping"), gt=0, le=1, description="WF relative damping")
-    wf_std: _WfStds = Field(_default("sea", "wf_std"), description="stationary WF std, m, m, rad")
-    bias_mean: _Forces = Field(_default("sea", "bias_mean"), description="mean NED bias b0, N, N, N m")
-    bias_std: _ForceStds = Field(_default("sea", "bias_std"), description="std of the bias variation, N, N, N m")
+    w0: float = Field(_SEA.w0, gt=0, le=10, description="WF peak frequency of eq (4.4), rad/s")
+    wf_damping: float = Field(_SEA.wf_damping, gt=0, le=1, description="WF relative damping")
+    wf_std: _WfStds = Field(_SEA.wf_std, description="stationary WF std, m, m, rad")
+    bias_mean: _Forces = Field(_SEA.bias_mean, description="mean NED bias b0, N, N, N m")
+    bias_std: _ForceStds = Field(_SEA.bias_std, description="std of the bias variation, N, N, N m")
     bias_time_constant: float = Field(
-        _default("sea", "bias_time_constant"), gt=0, le=1e6, description="bias variation time constant, s"
+        _SEA.bias_time_constant, gt=0, le=1e6, description="bias variation time constant, s"
     )
-    current_speed: float = Field(_default("sea", "current_speed"), ge=0, le=5, description="current speed, m/s")
+    current_speed: float = Field(_SEA.current_speed, ge=0, le=5, description="current speed, m/s")
     current_direction: float = Field(
-        _default("sea", "current_direction"), ge=-2 * math.pi, le=2 * math.pi, description="current towards, rad"
+        _SEA.current_direction, ge=-2 * math.pi, le=2 * math.pi, description="current towards, rad"
     )
 
 
 class EkfSection(ConfigModel):
     """``[ekf]``: the campaign's wave-filtering EKF (WF model: the sea's ``w0`` and ``wf_std``)."""
 
-    wf_damping: float = Field(_default("ekf", "wf_damping"), gt=0, le=1, description="EKF WF relative damping")
-    q_b: _Densities = Field(_default("ekf", "q_b"), description="bias spectral densities, N^2/s, N^2/s, N^2 m^2/s")
-    q_nu: _Densities = Field(_default("ekf", "q_nu"), description="velocity process noise, N^2/s, N^2/s, N^2 m^2/s")
-    r_pos: float = Field(_default("ekf", "r_pos"), gt=0, le=100, description="position measurement std, m")
-    r_heading: float = Field(_default("ekf", "r_heading"), gt=0, le=1, description="heading measurement std, rad")
-    p0_pose: float = Field(_default("ekf", "p0_pose"), gt=0, le=1e6, description="initial pose/velocity/WF variance")
-    p0_bias_std: _PositiveForceStds = Field(_default("ekf", "p0_bias_std"), description="initial bias std, N, N, N m")
+    wf_damping: float = Field(_EKF.wf_damping, gt=0, le=1, description="EKF WF relative damping")
+    q_b: _Densities = Field(_EKF.q_b, description="bias spectral densities, N^2/s, N^2/s, N^2 m^2/s")
+    q_nu: _Densities = Field(_EKF.q_nu, description="velocity process noise, N^2/s, N^2/s, N^2 m^2/s")
+    r_pos: float = Field(_EKF.r_pos, gt=0, le=100, description="position measurement std, m")
+    r_heading: float = Field(_EKF.r_heading, gt=0, le=1, description="heading measurement std, rad")
+    p0_pose: float = Field(_EKF.p0_pose, gt=0, le=1e6, description="initial pose/velocity/WF variance")
+    p0_bias_std: _PositiveForceStds = Field(_EKF.p0_bias_std, description="initial bias std, N, N, N m")
 
 
 class FdiCampaignScenario(ConfigModel):
@@ -203,28 +209,44 @@ def validate_scenario(data: dict[str, Any]) -> FdiCampaignScenario:
     return validate(FdiCampaignScenario, data)
 
 
-def campaign_spec(sc: FdiCampaignScenario, seed: int | None = None) -> dict[str, Any]:
-    """The ``spec`` dict of :func:`marine.fdi.campaign` for the file (its stated keys only; the core
-    checks the combination, e.g. ``t_arm <= t_fault_min <= t_fault_max < duration``); ``seed``
-    replaces ``run.seed``."""
-    spec: dict[str, Any] = {}
+def core_spec(sc: FdiCampaignScenario, seed: int | None = None) -> CampaignSpec:
+    """The core's :class:`~marine.fdi.CampaignSpec` of the file, field by field (a key the file
+    leaves out is None: the core's default; the core checks the combination, e.g.
+    ``t_arm <= t_fault_min <= t_fault_max <= duration``); ``seed`` replaces ``run.seed``."""
     r, f, d, t = sc.run, sc.faults, sc.fdi, sc.tuning
-    for k in ("duration", "dt", "control_dt"):
-        spec[k] = getattr(r, k)
-    spec["master_seed"] = r.seed if seed is None else seed
-    for k in ("thrusters", "stall_fractions", "t_fault_min", "t_fault_max", "n_seeds", "n_fault_free"):
-        spec[k] = getattr(f, k)
-    for k in ("t_arm", "false_alarms_per_hour", "change_sigmas", "parity_pole", "window", "confirm"):
-        spec[k] = getattr(d, k)
-    spec["n_calibration"] = d.n_calibration
-    spec["leu_reading"] = d.leu_reading
-    spec["velocity_noise"] = None if d.velocity_noise is None else list(d.velocity_noise)
-    spec["law"] = sc.system.law
-    for k in ("k_p", "pid_w_n", "track_time"):
-        spec[k] = getattr(t, k)
-    spec["sea"] = {k: list(v) if isinstance(v, tuple) else v for k, v in sc.sea.model_dump().items()}
-    spec["ekf"] = {k: list(v) if isinstance(v, tuple) else v for k, v in sc.ekf.model_dump().items()}
-    return {k: v for k, v in spec.items() if v is not None}
+    return CampaignSpec(
+        duration=r.duration,
+        dt=r.dt,
+        control_dt=r.control_dt,
+        master_seed=r.seed if seed is None else seed,
+        thrusters=f.thrusters,
+        stall_fractions=f.stall_fractions,
+        t_fault_min=f.t_fault_min,
+        t_fault_max=f.t_fault_max,
+        n_seeds=f.n_seeds,
+        n_fault_free=f.n_fault_free,
+        t_arm=d.t_arm,
+        false_alarms_per_hour=d.false_alarms_per_hour,
+        change_sigmas=d.change_sigmas,
+        parity_pole=d.parity_pole,
+        window=d.window,
+        confirm=d.confirm,
+        n_calibration=d.n_calibration,
+        leu_reading=d.leu_reading,
+        velocity_noise=d.velocity_noise,
+        law=sc.system.law,
+        k_p=t.k_p,
+        pid_w_n=t.pid_w_n,
+        track_time=t.track_time,
+        sea=SeaState(**sc.sea.model_dump()),
+        ekf=EkfTuning(**sc.ekf.model_dump()),
+    )
+
+
+def campaign_spec(sc: FdiCampaignScenario, seed: int | None = None) -> dict[str, Any]:
+    """The ``spec`` dict of :func:`marine.fdi.campaign` for the file: every field of
+    :func:`core_spec` (:func:`marine.fdi.spec_dict`); ``seed`` replaces ``run.seed``."""
+    return fdi.spec_dict(core_spec(sc, seed))
 
 
 def metrics(df: pd.DataFrame, reconfigure: bool) -> dict[str, float]:
@@ -250,7 +272,7 @@ def metrics(df: pd.DataFrame, reconfigure: bool) -> dict[str, float]:
 
 def check(sc: FdiCampaignScenario, seed: int | None, source: str) -> None:
     """``marine validate``: the core validates the campaign spec (no run)."""
-    fdi.check_campaign(campaign_spec(sc, seed))
+    core_spec(sc, seed)
     fdi_plant(sc.vessel, source)
 
 
@@ -261,8 +283,7 @@ def _cell(v: float) -> str:
 
 def run(sc: FdiCampaignScenario, out: Path, seed: int | None, source: str) -> RunResult:
     """``marine run``: the campaign table (Parquet), the CUSUM design and the metrics."""
-    spec = campaign_spec(sc, seed)
-    df, design = fdi.campaign(spec, plant=fdi_plant(sc.vessel, source))
+    df, design = fdi.campaign(core_spec(sc, seed), plant=fdi_plant(sc.vessel, source))
     m = metrics(df, sc.fdi.reconfigure)
     out.mkdir(parents=True, exist_ok=True)
     p = out / "campaign.parquet"
@@ -299,7 +320,7 @@ def run_batch(
     outs = []
     for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
         plant = fdi_plant(sc.vessel, None)  # the sweep resolved [vessel] hydro already
-        df, _ = fdi.campaign(campaign_spec(sc, seed), threads=threads, plant=plant)
+        df, _ = fdi.campaign(core_spec(sc, seed), threads=threads, plant=plant)
         series = {str(c): np.asarray(df[c], dtype=np.float64)[::decimate] for c in df if df[c].dtype != object}
         outs.append(RunOutput(metrics(df, sc.fdi.reconfigure), series if rec else None))
     return outs

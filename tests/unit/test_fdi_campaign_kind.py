@@ -114,7 +114,7 @@ def _toml(d: dict[str, Any]) -> str:
 
 
 def test_the_sea_and_ekf_defaults_are_the_core_s_and_the_bundled_file_states_them() -> None:
-    core = marine._core.studies.fdi_campaign_defaults()
+    core = fdi.spec_dict(fdi.campaign_spec())
     default = fdi_runner.validate_scenario({"kind": "fdi_campaign"})
     bundled = fdi_runner.validate_scenario(_bundled())
     for section in ("sea", "ekf"):
@@ -205,7 +205,7 @@ def test_stepping_a_campaign_run_s_measurements_reproduces_its_commands() -> Non
     stall = fdi.stall_value(1, 0.35)
     tr, out = fdi.campaign_run(3, thruster=1, stall=stall, spec=spec, design=design)
     assert out["detected"] and out["reconfigured"], out
-    dp = DpLoop.fdi_campaign(spec, design, t_fault=out["t_fault"])
+    dp = DpLoop.fdi_campaign(fdi.campaign_spec(spec), fdi.design_of(design), t_fault=out["t_fault"])
     assert dp.estimator == "ekf" and dp.n_thrusters == 6
     names = dp.log_names()
     assert names[:3] == ["tau_cmd_x", "tau_cmd_y", "tau_cmd_n"] and "isolated" in names
@@ -230,7 +230,7 @@ def test_stepping_a_campaign_run_s_measurements_reproduces_its_commands() -> Non
 
 
 def test_an_fdi_loop_needs_the_measured_velocity() -> None:
-    dp = DpLoop.fdi_campaign({"n_calibration": 1})
+    dp = DpLoop.fdi_campaign(fdi.campaign_spec({"n_calibration": 1}))
     with pytest.raises(marine.ConfigError, match="^nu_m:"):
         dp.step([0.0, 0.0, 0.0], eta_m=[0.0, 0.0, 0.0])
     b = marine.dp.DpLoopBatch(dp, 2)
@@ -268,7 +268,7 @@ def test_a_batch_of_fdi_loops_equals_single_loops_for_any_thread_count() -> None
                 "t": float(runs[0][0].iloc[j]["t"]),
             }
         )
-    singles = [DpLoop.fdi_campaign(spec, design, t_fault=t) for t in onsets]
+    singles = [DpLoop.fdi_campaign(fdi.campaign_spec(spec), fdi.design_of(design), t_fault=t) for t in onsets]
     names = singles[0].log_names()
     want_out = np.empty((steps, n, 3 + 2 * 6))
     want_log = np.empty((steps, n, len(names)))
@@ -279,7 +279,7 @@ def test_a_batch_of_fdi_loops_equals_single_loops_for_any_thread_count() -> None
             )
             want_out[j, i] = np.concatenate(out)
             want_log[j, i] = s.log()
-    proto = DpLoop.fdi_campaign(spec, design)
+    proto = DpLoop.fdi_campaign(fdi.campaign_spec(spec), fdi.design_of(design))
     for threads in (1, 2, 3):
         b = marine.dp.DpLoopBatch(proto, n, threads=threads, t_fault=onsets)
         assert b.log_names() == names

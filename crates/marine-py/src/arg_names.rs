@@ -6,7 +6,7 @@ named!(
     available, b, b0, b_hat, beta, beta_c, beta_w, bias, bias_mean, bias_noise, bias_time_constant, boa, c,
     candidates, case, changes, channels, chi, chis, cmd, coefficient, compass_every, compass_sigma, control_dt,
     controlled, controller, coriolis, coupling_threshold, current, current_direction, current_offset,
-    current_speed, d_lin, d_quad, damping, dcl_dalpha, decimate, delta, delta0, depth, direction,
+    current_speed, d_lin, d_quad, damping, dcl_dalpha, decimate, delta, delta0, depth, design, direction,
     direction_from, direction_sigma, directions, disturbance, dls_lambda, dof, drift, drift_scale, dropouts, dt,
     duration, dynamic_allowance, e, east, east_ref, ekf_lambda, ekf_q_b, ekf_q_r, ekf_r, ekf_wave, eps,
     estimate_d, eta, eta0, eta_d, eta_d_dot, eta_m, eta_max, eta_new, eta_ref, every, excitation_im,

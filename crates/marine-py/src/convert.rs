@@ -277,7 +277,7 @@ impl<'py, T: Arg<'py>, const N: usize> Arg<'py> for [T; N] {
         let what = format!("a sequence of length {N}");
         let xs = items(name, ob, &what)?;
         if xs.len() != N {
-            return Err(config_err(name, format!("length {}", xs.len()), &what));
+            return Err(config_err(name, format!("{} (length {})", describe(ob), xs.len()), &what));
         }
         let v: Vec<T> =
             xs.iter().enumerate().map(|(i, x)| T::extract_arg(&format!("{name}[{i}]"), x)).collect::<PyResult<_>>()?;
@@ -456,6 +456,24 @@ pub mod arg {
     }
     include!("arg_names.rs");
 }
+
+/// Extractors like [`arg`]'s whose error names the argument `<prefix>.<name>` (the fields of a
+/// config class: `named_in!(campaign = "campaign": duration, dt)` defines `campaign::duration`
+/// reporting `campaign.duration`, and `campaign::dt`).
+macro_rules! named_in {
+    ($m:ident = $prefix:literal: $($n:ident),* $(,)?) => {
+        mod $m {
+            use pyo3::prelude::*;
+            $(
+                #[allow(dead_code)]
+                pub fn $n<'py, T: $crate::convert::Arg<'py>>(ob: &Bound<'py, PyAny>) -> PyResult<T> {
+                    T::extract_arg(concat!($prefix, ".", stringify!($n)), ob)
+                }
+            )*
+        }
+    };
+}
+pub(crate) use named_in;
 
 /// A frozen Python class with one `f64` attribute per field of a core result struct of `f64`s
 /// (`get_all`: no hand-written getters) and `From<&Core>`; `repr` lists the fields.

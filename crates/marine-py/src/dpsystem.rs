@@ -15,11 +15,11 @@ use marine_core::vessel::Vessel3;
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::control::Pid;
 use crate::convert::Fast3;
 use crate::errors::{IntoPyResult, config_err};
+use crate::studies::fdi_campaign::{PyCampaignSpec, PyFdiDesign};
 use crate::vessel::{PyThrusters, PyVessel3};
 
 /// What a system reads from the measurements (by its estimator).
@@ -472,9 +472,11 @@ impl PyDpLoop {
     /// The fault-tolerant DP loop of a fault-campaign run (``marine.fdi.campaign_run``, scenario
     /// kind ``fdi_campaign``): EKF -> DTVSC or PID -> the reconfiguration bank c0..c6 of eq (4.63)
     /// of the supply vessel's six thrusters, with the FDI chain of thesis Ch. 4 as its supervisor
-    /// (``studies::fdi_campaign::FdiSupervisor``), built from the same ``spec`` (keys of
-    /// ``marine.fdi.campaign``) and CUSUM ``design`` (``marine.fdi.campaign_design``; None: designed
-    /// here from the spec's calibration runs). ``t_fault`` (s) only classifies alarms as false
+    /// (``studies::fdi_campaign::FdiSupervisor``), built from the same ``spec`` (a
+    /// ``studies.CampaignSpec``, e.g. ``marine.fdi.campaign_spec(d)`` of a spec dict; None:
+    /// ``CampaignSpec::default()``) and CUSUM ``design`` (a ``studies.FdiDesign``, e.g.
+    /// ``marine.fdi.design_of(d)`` of a design dict; None: designed here from the
+    /// spec's calibration runs). ``t_fault`` (s) only classifies alarms as false
     /// (``inf``, None: a fault-free run); ``reconfigure = False`` keeps c0 (None: True). ``step`` then needs
     /// ``eta_m``, ``eta_new``, the measured velocity ``nu_m`` and the run's sample time ``t``:
     /// stepping it on a campaign run's logged measurements reproduces the run's commands, and
@@ -483,18 +485,18 @@ impl PyDpLoop {
     #[pyo3(signature = (spec = None, design = None, *, t_fault = None, reconfigure = None))]
     fn fdi_campaign(
         py: Python<'_>,
-        spec: Option<&Bound<'_, PyDict>>,
-        design: Option<&Bound<'_, PyDict>>,
+        #[pyo3(from_py_with = crate::convert::arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
+        #[pyo3(from_py_with = crate::convert::arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
         #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<f64>,
         reconfigure: Option<bool>,
     ) -> PyResult<Self> {
         let (t_fault, reconfigure) = (t_fault.unwrap_or(f64::INFINITY), reconfigure.unwrap_or(true));
-        let campaign = crate::studies::fdi_campaign::campaign_spec(spec)?;
+        let campaign = crate::studies::fdi_campaign::spec_of(spec);
         if t_fault.is_nan() {
             return Err(config_err("t_fault", t_fault, "a fault onset in s (inf: a fault-free run)"));
         }
         let design = match design {
-            Some(d) => crate::studies::fdi_campaign::design_from(d)?,
+            Some(d) => d.inner.clone(),
             None => py.detach(|| fdi_campaign::design_fdi(&campaign, 1)).py()?,
         };
         let bank = ThrusterBank::supply().py()?;

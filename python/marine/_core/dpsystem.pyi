@@ -1,12 +1,13 @@
 # Stubs of marine._core.dpsystem (crates/marine-py/src/dpsystem.rs): a whole DP loop stepped from Python.
 
 from collections.abc import Sequence
-from typing import Any, final
+from typing import final
 
 import numpy as np
 import numpy.typing as npt
 
 from marine._core.control import Pid
+from marine._core.studies import CampaignSpec, FdiDesign
 from marine._core.vessel import Thrusters, Vessel3
 
 _F64 = npt.NDArray[np.float64]
@@ -47,8 +48,8 @@ class DpLoop:
     ) -> DpLoop: ...
     @staticmethod
     def fdi_campaign(
-        spec: dict[str, Any] | None = None,
-        design: dict[str, Any] | None = None,
+        spec: CampaignSpec | None = None,
+        design: FdiDesign | None = None,
         *,
         t_fault: float | None = None,
         reconfigure: bool | None = None,

@@ -206,7 +206,7 @@ pub struct CusumParams {
     pub h: f64,
 }
 
-/// Configuration of [`FdiChain`].
+/// Configuration of [`FdiChain`] (defaults: [`FdiChainConfig::default`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FdiChainConfig {
     /// Parity filter pole a (rad/s).
@@ -227,6 +227,61 @@ pub struct FdiChainConfig {
     pub max_sine: f64,
     /// Reading of the Leu1 / Leu2 rows used for `alm` and `table_fault`.
     pub leu_reading: LeuReading,
+}
+
+impl CusumParams {
+    /// A CUSUM that never alarms (mu0 = 0, sigma = nu = 1, h = 1e300): the chain of a calibration
+    /// run, before the thresholds are designed.
+    pub const SILENT: Self = Self { mu0: 0.0, sigma: 1.0, nu: 1.0, h: 1e300 };
+
+    /// Checks the parameters as [`Cusum::new`] does (errors name `{name}.mu0`, `.sigma`, `.nu`, `.h`).
+    pub fn validate(&self, name: &str) -> Result<()> {
+        check::finite(&format!("{name}.mu0"), self.mu0)?;
+        check::positive(&format!("{name}.sigma"), self.sigma)?;
+        check::positive(&format!("{name}.nu"), self.nu)?;
+        check::positive(&format!("{name}.h"), self.h)?;
+        Ok(())
+    }
+}
+
+impl Default for FdiChainConfig {
+    /// The chain before its CUSUM design: parity pole 0.2 rad/s, Luenberger poles 0.2 rad/s,
+    /// sample time 0.5 s, window 60 samples (the fault campaign's values), the directional
+    /// isolator's [`DirectionalIsolator::YAW_SCALE_M`] and [`DirectionalIsolator::MAX_SINE`], the
+    /// default [`LeuReading`], and [`CusumParams::SILENT`] CUSUMs.
+    fn default() -> Self {
+        Self {
+            a: 0.2,
+            lambda: [0.2; 3],
+            h: 0.5,
+            psa: [CusumParams::SILENT; 3],
+            leu: CusumParams::SILENT,
+            window: 60,
+            yaw_scale_m: DirectionalIsolator::YAW_SCALE_M,
+            max_sine: DirectionalIsolator::MAX_SINE,
+            leu_reading: LeuReading::default(),
+        }
+    }
+}
+
+impl FdiChainConfig {
+    /// Checks every field that does not depend on the model (errors name `design.<field>`, the
+    /// value and what was expected): the checks [`FdiChain::new`] makes on them, and the window cap.
+    pub fn validate(&self) -> Result<()> {
+        check::positive("design.a", self.a)?;
+        for (i, &l) in self.lambda.iter().enumerate() {
+            check::positive(&format!("design.lambda[{i}]"), l)?;
+        }
+        check::positive("design.h", self.h)?;
+        for (i, p) in self.psa.iter().enumerate() {
+            p.validate(&format!("design.psa[{i}]"))?;
+        }
+        self.leu.validate("design.leu")?;
+        crate::caps::at_most("design.window", self.window, crate::caps::MAX_STEPS as usize)?;
+        check::positive("design.yaw_scale_m", self.yaw_scale_m)?;
+        check::in_range("design.max_sine", self.max_sine, 0.0, 1.0)?;
+        Ok(())
+    }
 }
 
 /// Output of one [`FdiChain`] sample.
@@ -666,5 +721,28 @@ mod tests {
             }
         }
         assert_eq!(iso.isolate(&Vector3::zeros(), 0b11_1111), None);
+    }
+
+    #[test]
+    fn the_default_config_is_valid_and_validate_names_each_bad_field() {
+        let d = FdiChainConfig::default();
+        d.validate().unwrap();
+        // the directional isolator's own defaults, and CUSUMs that Cusum::new accepts
+        assert_eq!((d.yaw_scale_m, d.max_sine), (DirectionalIsolator::YAW_SCALE_M, DirectionalIsolator::MAX_SINE));
+        let p = CusumParams::SILENT;
+        Cusum::new(p.mu0, p.sigma, p.nu, p.h, Direction::Both).unwrap();
+        let bad = [
+            (FdiChainConfig { a: 0.0, ..d.clone() }, "design.a"),
+            (FdiChainConfig { lambda: [0.2, -0.1, 0.2], ..d.clone() }, "design.lambda[1]"),
+            (FdiChainConfig { h: f64::NAN, ..d.clone() }, "design.h"),
+            (FdiChainConfig { psa: [p, CusumParams { sigma: 0.0, ..p }, p], ..d.clone() }, "design.psa[1].sigma"),
+            (FdiChainConfig { leu: CusumParams { mu0: f64::INFINITY, ..p }, ..d.clone() }, "design.leu.mu0"),
+            (FdiChainConfig { max_sine: 1.5, ..d.clone() }, "design.max_sine"),
+            (FdiChainConfig { yaw_scale_m: -1.0, ..d.clone() }, "design.yaw_scale_m"),
+        ];
+        for (c, field) in bad {
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.starts_with(&format!("{field}: expected")), "{e}");
+        }
     }
 }

@@ -106,6 +106,13 @@ impl CampaignLaw {
             other => Err(MarineError::config("campaign.law", other, "\"dtvsc\" or \"pid\"")),
         }
     }
+    /// The name accepted by [`CampaignLaw::parse`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dtvsc => "dtvsc",
+            Self::Pid => "pid",
+        }
+    }
 }
 
 /// Environment of the campaign (file section `[sea]` of the kind `fdi_campaign`; the defaults,
@@ -128,6 +135,13 @@ pub struct SeaState {
     pub current_speed: f64,
     /// Direction the current flows towards (rad, NED).
     pub current_direction: f64,
+}
+
+impl Default for SeaState {
+    /// [`SeaState::moderate`].
+    fn default() -> Self {
+        Self::moderate()
+    }
 }
 
 impl SeaState {
@@ -418,6 +432,16 @@ pub fn stall_value(thruster: usize, fraction: f64) -> f64 {
     if fraction >= 0.0 { fraction * SUPPLY_U_MAX[thruster] } else { -fraction * SUPPLY_U_MIN[thruster] }
 }
 
+/// [`stall_value`] with its arguments checked: `thruster` in 0..5 (`fault.thruster`), `fraction`
+/// in [-1, 1] (`fault.fraction`).
+pub fn checked_stall_value(thruster: usize, fraction: f64) -> Result<f64> {
+    if thruster >= N_THR {
+        return Err(MarineError::config("fault.thruster", thruster, "a thruster index 0..5"));
+    }
+    check::in_range("fault.fraction", fraction, -1.0, 1.0)?;
+    Ok(stall_value(thruster, fraction))
+}
+
 /// Per-run outcome.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunOutcome {
@@ -638,7 +662,9 @@ impl Plant {
         if fraction >= 0.0 { fraction * c.u_max[thruster] } else { -fraction * c.u_min[thruster] }
     }
 
-    fn check_case(&self, case: &FaultCase) -> Result<()> {
+    /// Checks `case` against this plant: a thruster index 0..5 (`fault.thruster`), a stall only
+    /// with a thruster and within its limits (`fault.stall`).
+    pub fn check_case(&self, case: &FaultCase) -> Result<()> {
         match (case.thruster, case.stall) {
             (None, Some(_)) => Err(MarineError::config("fault.stall", "a stall value", "no stall without a thruster")),
             (Some(i), _) if i >= N_THR => Err(MarineError::config("fault.thruster", i, "a thruster index 0..5")),
@@ -1061,17 +1087,12 @@ pub fn threshold_long_run(arl0: f64, sigma: f64, sigma_lr: f64, nu: f64) -> Resu
 
 /// Placeholder chain configuration (thresholds so high that no alarm fires) for calibration.
 fn calibration_config(spec: &CampaignSpec) -> FdiChainConfig {
-    let p = CusumParams { mu0: 0.0, sigma: 1.0, nu: 1.0, h: 1e300 };
     FdiChainConfig {
         a: spec.parity_pole,
-        lambda: [0.2; 3],
         h: spec.control_dt,
-        psa: [p; 3],
-        leu: p,
         window: spec.window,
-        yaw_scale_m: 10.0,
-        max_sine: 0.25,
         leu_reading: spec.leu_reading,
+        ..FdiChainConfig::default()
     }
 }
 
@@ -1309,6 +1330,16 @@ mod tests {
             assert_eq!(t, fault_time(&spec, run_seed(1, i)));
         }
         assert_ne!(fault_time(&spec, 1), fault_time(&spec, 2));
+    }
+
+    #[test]
+    fn checked_stall_values_refuse_a_bad_thruster_or_fraction() {
+        // Table 4.1: main propellers [-250, 400] kN, tunnels +-150 kN
+        assert_eq!(checked_stall_value(0, -0.25).unwrap(), -62.5e3);
+        assert_eq!(checked_stall_value(2, 0.5).unwrap(), 75e3);
+        assert!(checked_stall_value(6, 0.5).unwrap_err().to_string().starts_with("fault.thruster:"));
+        assert!(checked_stall_value(0, 1.5).unwrap_err().to_string().starts_with("fault.fraction:"));
+        assert!(checked_stall_value(0, f64::NAN).unwrap_err().to_string().starts_with("fault.fraction:"));
     }
 
     #[test]

@@ -1,333 +1,623 @@
 //! Bindings of `marine_core::studies::fdi_campaign` (in `marine._core.studies`): the closed-loop
-//! thruster-fault campaign (design, the campaign, one run, the spec check and defaults).
+//! thruster-fault campaign (design, the campaign, one run, the stall value).
+//!
+//! The configuration crosses the boundary as frozen classes built field by field: `CampaignSpec`
+//! (with `SeaState` and `EkfTuning`) and the CUSUM design `FdiDesign` (`fdi::FdiChainConfig`);
+//! every constructor argument left None is the core's `Default`, and the constructor runs the
+//! core's `validate`. Results come back as a `CampaignTable` of numpy columns and a
+//! `CampaignOutcome`; only a run's trajectory stays a dict of columns.
 
-use marine_core::fdi::{self};
-use numpy::IntoPyArray;
+use marine_core::fdi::{CusumParams, FdiChainConfig, LeuReading};
+use marine_core::studies::fdi_campaign::{
+    self as camp, CampaignLaw, CampaignSpec, EkfTuning, FaultCase, RunOutcome, SeaState,
+};
 use numpy::ndarray::Array1;
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::to_py1_nan;
-use crate::errors::{IntoPyResult, config_err};
+use crate::convert::{arg, named_in, to_py1_nan};
+use crate::errors::IntoPyResult;
 
-use crate::fdi::cusum_from;
-use marine_core::studies::fdi_campaign::{self as camp, CampaignLaw, CampaignSpec, EkfTuning, FaultCase, SeaState};
+named_in!(campaign = "campaign": duration, dt, control_dt, t_arm, t_fault_min, t_fault_max, thrusters,
+    stall_fractions, n_seeds, n_fault_free, master_seed, false_alarms_per_hour, change_sigmas, parity_pole, window,
+    confirm, law, n_calibration, velocity_noise, k_p, pid_w_n, track_time, leu_reading, sea, ekf);
+named_in!(sea = "campaign.sea": w0, wf_damping, wf_std, bias_mean, bias_std, bias_time_constant, current_speed,
+    current_direction);
+named_in!(ekf = "campaign.ekf": wf_damping, q_b, q_nu, r_pos, r_heading, p0_pose, p0_bias_std);
+named_in!(design = "design": a, lam, h, psa, leu, window, yaw_scale_m, max_sine, leu_reading);
+named_in!(fault = "fault": thruster, stall, fraction);
 
-/// Keys accepted by the campaign spec dict (all optional; defaults of `CampaignSpec::default`).
-const CAMPAIGN_KEYS: [&str; 25] = [
-    "duration",
-    "dt",
-    "control_dt",
-    "t_arm",
-    "t_fault_min",
-    "t_fault_max",
-    "thrusters",
-    "stall_fractions",
-    "n_seeds",
-    "n_fault_free",
-    "master_seed",
-    "false_alarms_per_hour",
-    "change_sigmas",
-    "parity_pole",
-    "window",
-    "confirm",
-    "law",
-    "n_calibration",
-    "velocity_noise",
-    "k_p",
-    "pid_w_n",
-    "track_time",
-    "leu_reading",
-    "sea",
-    "ekf",
-];
+fn tri(v: [f64; 3]) -> (f64, f64, f64) {
+    (v[0], v[1], v[2])
+}
 
-/// Keys of the spec's `sea` table (`SeaState`): scalars, then triples.
-const SEA_KEYS: ([&str; 5], [&str; 3]) = (
-    ["w0", "wf_damping", "bias_time_constant", "current_speed", "current_direction"],
-    ["wf_std", "bias_mean", "bias_std"],
+/// `[mu0, sigma, nu, h]` of a CUSUM.
+type Row4 = (f64, f64, f64, f64);
+
+fn cusum_row(p: &CusumParams) -> Row4 {
+    (p.mu0, p.sigma, p.nu, p.h)
+}
+
+fn cusum_of([mu0, sigma, nu, h]: [f64; 4]) -> CusumParams {
+    CusumParams { mu0, sigma, nu, h }
+}
+
+/// The `#[pymethods]` of a frozen config class wrapping its core struct in `inner`: the items
+/// given (the constructor), one getter per `field: Type = expr` (the core struct is `$s`) and a
+/// `__repr__` of the getters.
+macro_rules! config_methods {
+    ($py:ident $name:literal, |$s:ident| { $($f:ident: $t:ty = $e:expr),* $(,)? } $($items:tt)*) => {
+        #[pymethods]
+        impl $py {
+            $($items)*
+            $(
+                #[getter]
+                fn $f(&self) -> $t {
+                    let $s = &self.inner;
+                    $e
+                }
+            )*
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                let fields: Vec<String> = vec![
+                    $(format!("{}={}", stringify!($f), self.$f().into_pyobject(py)?.repr()?)),*
+                ];
+                Ok(format!("{}({})", $name, fields.join(", ")))
+            }
+        }
+    };
+}
+
+/// Environment of a fault campaign (``studies::fdi_campaign::SeaState``; the scenario's ``[sea]``).
+///
+/// Keyword-only; an argument left None takes the core's ``SeaState::default()`` (the moderate sea
+/// of the campaign, ``SeaState::moderate``). The fields are read-only attributes of the same names.
+///
+/// Parameters
+/// ----------
+/// w0 : float, optional
+///     Dominating wave frequency of the WF motion of eq (4.4), rad/s (> 0).
+/// wf_damping : float, optional
+///     Relative damping of the WF motion (> 0).
+/// wf_std : (3,) floats, optional
+///     Stationary std of the WF motion added to the measured pose, m, m, rad (>= 0).
+/// bias_mean : (3,) floats, optional
+///     Mean NED bias b0 of eq (4.3) (wind + mean wave drift), N, N, N m.
+/// bias_std : (3,) floats, optional
+///     Stationary std of the Gauss-Markov bias variation, N, N, N m (>= 0).
+/// bias_time_constant : float, optional
+///     Time constant of the bias variation, s (> 0).
+/// current_speed : float, optional
+///     Current speed, m/s (>= 0).
+/// current_direction : float, optional
+///     Direction the current flows towards, rad (NED).
+///
+/// Raises
+/// ------
+/// marine.ConfigError
+///     Naming ``campaign.sea.<field>``, the value and what was expected.
+#[pyclass(module = "marine._core.studies", name = "SeaState", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PySeaState {
+    inner: SeaState,
+}
+
+config_methods!(PySeaState "SeaState", |s| {
+    w0: f64 = s.w0,
+    wf_damping: f64 = s.wf_damping,
+    wf_std: (f64, f64, f64) = tri(s.wf_std),
+    bias_mean: (f64, f64, f64) = tri(s.bias_mean),
+    bias_std: (f64, f64, f64) = tri(s.bias_std),
+    bias_time_constant: f64 = s.bias_time_constant,
+    current_speed: f64 = s.current_speed,
+    current_direction: f64 = s.current_direction,
+}
+    #[new]
+    #[pyo3(signature = (*, w0 = None, wf_damping = None, wf_std = None, bias_mean = None, bias_std = None,
+                        bias_time_constant = None, current_speed = None, current_direction = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = sea::w0)] w0: Option<f64>,
+        #[pyo3(from_py_with = sea::wf_damping)] wf_damping: Option<f64>,
+        #[pyo3(from_py_with = sea::wf_std)] wf_std: Option<[f64; 3]>,
+        #[pyo3(from_py_with = sea::bias_mean)] bias_mean: Option<[f64; 3]>,
+        #[pyo3(from_py_with = sea::bias_std)] bias_std: Option<[f64; 3]>,
+        #[pyo3(from_py_with = sea::bias_time_constant)] bias_time_constant: Option<f64>,
+        #[pyo3(from_py_with = sea::current_speed)] current_speed: Option<f64>,
+        #[pyo3(from_py_with = sea::current_direction)] current_direction: Option<f64>,
+    ) -> PyResult<Self> {
+        let d = SeaState::default();
+        let inner = SeaState {
+            w0: w0.unwrap_or(d.w0),
+            wf_damping: wf_damping.unwrap_or(d.wf_damping),
+            wf_std: wf_std.unwrap_or(d.wf_std),
+            bias_mean: bias_mean.unwrap_or(d.bias_mean),
+            bias_std: bias_std.unwrap_or(d.bias_std),
+            bias_time_constant: bias_time_constant.unwrap_or(d.bias_time_constant),
+            current_speed: current_speed.unwrap_or(d.current_speed),
+            current_direction: current_direction.unwrap_or(d.current_direction),
+        };
+        inner.validate().py()?;
+        Ok(Self { inner })
+    }
 );
 
-/// Keys of the spec's `ekf` table (`EkfTuning`): scalars, then triples.
-const EKF_KEYS: ([&str; 4], [&str; 3]) =
-    (["wf_damping", "r_pos", "r_heading", "p0_pose"], ["q_b", "q_nu", "p0_bias_std"]);
+/// Tuning of a fault campaign's wave-filtering EKF (``studies::fdi_campaign::EkfTuning``; the
+/// scenario's ``[ekf]``). Its WF model takes the sea's ``w0`` and ``wf_std`` with its own damping.
+///
+/// Keyword-only; an argument left None takes the core's ``EkfTuning::default()``. The fields are
+/// read-only attributes of the same names.
+///
+/// Parameters
+/// ----------
+/// wf_damping : float, optional
+///     Relative damping of the EKF's WF model (> 0).
+/// q_b : (3,) floats, optional
+///     Bias spectral densities, N^2/s, N^2/s, N^2 m^2/s (>= 0).
+/// q_nu : (3,) floats, optional
+///     Velocity process-noise densities, N^2/s, N^2/s, N^2 m^2/s (>= 0).
+/// r_pos : float, optional
+///     Position measurement std, m (> 0).
+/// r_heading : float, optional
+///     Heading measurement std, rad (> 0).
+/// p0_pose : float, optional
+///     Initial variance of the pose, velocity and WF states, SI units squared (> 0).
+/// p0_bias_std : (3,) floats, optional
+///     Initial std of the bias states, N, N, N m (> 0).
+///
+/// Raises
+/// ------
+/// marine.ConfigError
+///     Naming ``campaign.ekf.<field>``, the value and what was expected.
+#[pyclass(module = "marine._core.studies", name = "EkfTuning", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PyEkfTuning {
+    inner: EkfTuning,
+}
 
-/// Fills the scalars and triples of a sub-table `campaign.<name>` (unknown keys are errors).
-fn table<const S: usize, const T: usize>(
-    d: &Bound<'_, PyDict>,
-    name: &str,
-    keys: ([&str; S], [&str; T]),
-    scalars: [&mut f64; S],
-    triples: [&mut [f64; 3]; T],
-) -> PyResult<()> {
-    let Some(v) = d.get_item(name)? else { return Ok(()) };
-    let t = v.cast::<PyDict>().map_err(|_| config_err(&format!("campaign.{name}"), &v, "a table (dict)"))?;
-    for k in t.keys() {
-        let ks: String = k.extract()?;
-        if !keys.0.contains(&ks.as_str()) && !keys.1.contains(&ks.as_str()) {
-            let all: Vec<&str> = keys.0.iter().chain(&keys.1).copied().collect();
-            return Err(config_err(&format!("campaign.{name}.{ks}"), "unknown key", &format!("one of {all:?}")));
+config_methods!(PyEkfTuning "EkfTuning", |s| {
+    wf_damping: f64 = s.wf_damping,
+    q_b: (f64, f64, f64) = tri(s.q_b),
+    q_nu: (f64, f64, f64) = tri(s.q_nu),
+    r_pos: f64 = s.r_pos,
+    r_heading: f64 = s.r_heading,
+    p0_pose: f64 = s.p0_pose,
+    p0_bias_std: (f64, f64, f64) = tri(s.p0_bias_std),
+}
+    #[new]
+    #[pyo3(signature = (*, wf_damping = None, q_b = None, q_nu = None, r_pos = None, r_heading = None,
+                        p0_pose = None, p0_bias_std = None))]
+    fn new(
+        #[pyo3(from_py_with = ekf::wf_damping)] wf_damping: Option<f64>,
+        #[pyo3(from_py_with = ekf::q_b)] q_b: Option<[f64; 3]>,
+        #[pyo3(from_py_with = ekf::q_nu)] q_nu: Option<[f64; 3]>,
+        #[pyo3(from_py_with = ekf::r_pos)] r_pos: Option<f64>,
+        #[pyo3(from_py_with = ekf::r_heading)] r_heading: Option<f64>,
+        #[pyo3(from_py_with = ekf::p0_pose)] p0_pose: Option<f64>,
+        #[pyo3(from_py_with = ekf::p0_bias_std)] p0_bias_std: Option<[f64; 3]>,
+    ) -> PyResult<Self> {
+        let d = EkfTuning::default();
+        let inner = EkfTuning {
+            wf_damping: wf_damping.unwrap_or(d.wf_damping),
+            q_b: q_b.unwrap_or(d.q_b),
+            q_nu: q_nu.unwrap_or(d.q_nu),
+            r_pos: r_pos.unwrap_or(d.r_pos),
+            r_heading: r_heading.unwrap_or(d.r_heading),
+            p0_pose: p0_pose.unwrap_or(d.p0_pose),
+            p0_bias_std: p0_bias_std.unwrap_or(d.p0_bias_std),
+        };
+        inner.validate().py()?;
+        Ok(Self { inner })
+    }
+);
+
+/// Configuration of a fault campaign (``studies::fdi_campaign::CampaignSpec``), built field by
+/// field by :func:`marine.fdi.campaign_spec` (from a spec dict) and
+/// :func:`marine.fdi_runner.core_spec` (from a scenario file).
+///
+/// Keyword-only; an argument left None takes the core's ``CampaignSpec::default()``, so
+/// ``CampaignSpec()`` is the default campaign and its attributes (read-only, the same names) show
+/// the default values. The whole spec is validated here (``CampaignSpec::validate``).
+///
+/// Parameters
+/// ----------
+/// duration, dt, control_dt : float, optional
+///     Run duration, plant (RK4) step and control / FDI sample time, s (``control_dt`` an integer
+///     multiple of ``dt``).
+/// t_arm, t_fault_min, t_fault_max : float, optional
+///     The CUSUMs are armed from ``t_arm``; fault onsets are uniform in
+///     ``[t_fault_min, t_fault_max]``, s (``t_arm <= t_fault_min <= t_fault_max <= duration``).
+/// thrusters : list of int, optional
+///     Faulty thrusters, zero-based 0..5.
+/// stall_fractions : list of float, optional
+///     Stall levels as fractions of the rating, each in [-1, 1] (``f > 0``: ``f u_max``,
+///     ``f < 0``: ``|f| u_min``); a complete loss is always a case too.
+/// n_seeds, n_fault_free : int, optional
+///     Seeds per fault case; fault-free runs.
+/// master_seed : int, optional
+///     Master seed: run ``i`` gets ``run_seed(master_seed, i)``.
+/// false_alarms_per_hour : float, optional
+///     Design false-alarm rate of the detector, 1/h.
+/// change_sigmas : float, optional
+///     Expected change of each CUSUM in residual standard deviations.
+/// parity_pole : float, optional
+///     Parity filter pole a, rad/s.
+/// window, confirm : int, optional
+///     Longest isolation window and confirming samples of an early decision (>= 1), samples.
+/// law : {"dtvsc", "pid"}, optional
+///     DP law.
+/// n_calibration : int, optional
+///     Fault-free calibration runs of the CUSUM design (>= 1).
+/// velocity_noise : (3,) floats, optional
+///     White-noise std of the velocity measurement, m/s, m/s, rad/s.
+/// k_p : float, optional
+///     DTVSC position feedback gain of the velocity reference, 1/s.
+/// pid_w_n : float, optional
+///     PID pole-placement natural frequency, rad/s.
+/// track_time : float, optional
+///     Time constant of the FDI environment-load tracker after arming, s.
+/// leu_reading : {"normalised", "sign"}, optional
+///     Reading of Table 4.4's Leu1 / Leu2 rows for ``table_isolated`` (docs/decisions/fdi.md).
+/// sea : SeaState, optional
+///     Environment.
+/// ekf : EkfTuning, optional
+///     EKF tuning.
+///
+/// Raises
+/// ------
+/// marine.ConfigError
+///     Naming ``campaign.<field>``, the value and what was expected.
+#[pyclass(module = "marine._core.studies", name = "CampaignSpec", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PyCampaignSpec {
+    pub(crate) inner: CampaignSpec,
+}
+
+config_methods!(PyCampaignSpec "CampaignSpec", |s| {
+    duration: f64 = s.duration,
+    dt: f64 = s.dt,
+    control_dt: f64 = s.control_dt,
+    t_arm: f64 = s.t_arm,
+    t_fault_min: f64 = s.t_fault_min,
+    t_fault_max: f64 = s.t_fault_max,
+    thrusters: Vec<usize> = s.thrusters.clone(),
+    stall_fractions: Vec<f64> = s.stall_fractions.clone(),
+    n_seeds: usize = s.n_seeds,
+    n_fault_free: usize = s.n_fault_free,
+    master_seed: u64 = s.master_seed,
+    false_alarms_per_hour: f64 = s.false_alarms_per_hour,
+    change_sigmas: f64 = s.change_sigmas,
+    parity_pole: f64 = s.parity_pole,
+    window: usize = s.window,
+    confirm: usize = s.confirm,
+    law: &'static str = s.law.name(),
+    n_calibration: usize = s.n_calibration,
+    velocity_noise: (f64, f64, f64) = tri(s.velocity_noise),
+    k_p: f64 = s.tuning.k_p,
+    pid_w_n: f64 = s.tuning.pid_w_n,
+    track_time: f64 = s.tuning.track_time,
+    leu_reading: &'static str = s.leu_reading.name(),
+    sea: PySeaState = PySeaState { inner: s.sea },
+    ekf: PyEkfTuning = PyEkfTuning { inner: s.ekf },
+}
+    #[new]
+    #[pyo3(signature = (*, duration = None, dt = None, control_dt = None, t_arm = None, t_fault_min = None,
+                        t_fault_max = None, thrusters = None, stall_fractions = None, n_seeds = None,
+                        n_fault_free = None, master_seed = None, false_alarms_per_hour = None, change_sigmas = None,
+                        parity_pole = None, window = None, confirm = None, law = None, n_calibration = None,
+                        velocity_noise = None, k_p = None, pid_w_n = None, track_time = None, leu_reading = None,
+                        sea = None, ekf = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = campaign::duration)] duration: Option<f64>,
+        #[pyo3(from_py_with = campaign::dt)] dt: Option<f64>,
+        #[pyo3(from_py_with = campaign::control_dt)] control_dt: Option<f64>,
+        #[pyo3(from_py_with = campaign::t_arm)] t_arm: Option<f64>,
+        #[pyo3(from_py_with = campaign::t_fault_min)] t_fault_min: Option<f64>,
+        #[pyo3(from_py_with = campaign::t_fault_max)] t_fault_max: Option<f64>,
+        #[pyo3(from_py_with = campaign::thrusters)] thrusters: Option<Vec<usize>>,
+        #[pyo3(from_py_with = campaign::stall_fractions)] stall_fractions: Option<Vec<f64>>,
+        #[pyo3(from_py_with = campaign::n_seeds)] n_seeds: Option<usize>,
+        #[pyo3(from_py_with = campaign::n_fault_free)] n_fault_free: Option<usize>,
+        #[pyo3(from_py_with = campaign::master_seed)] master_seed: Option<u64>,
+        #[pyo3(from_py_with = campaign::false_alarms_per_hour)] false_alarms_per_hour: Option<f64>,
+        #[pyo3(from_py_with = campaign::change_sigmas)] change_sigmas: Option<f64>,
+        #[pyo3(from_py_with = campaign::parity_pole)] parity_pole: Option<f64>,
+        #[pyo3(from_py_with = campaign::window)] window: Option<usize>,
+        #[pyo3(from_py_with = campaign::confirm)] confirm: Option<usize>,
+        #[pyo3(from_py_with = campaign::law)] law: Option<String>,
+        #[pyo3(from_py_with = campaign::n_calibration)] n_calibration: Option<usize>,
+        #[pyo3(from_py_with = campaign::velocity_noise)] velocity_noise: Option<[f64; 3]>,
+        #[pyo3(from_py_with = campaign::k_p)] k_p: Option<f64>,
+        #[pyo3(from_py_with = campaign::pid_w_n)] pid_w_n: Option<f64>,
+        #[pyo3(from_py_with = campaign::track_time)] track_time: Option<f64>,
+        #[pyo3(from_py_with = campaign::leu_reading)] leu_reading: Option<String>,
+        #[pyo3(from_py_with = campaign::sea)] sea: Option<PyRef<'_, PySeaState>>,
+        #[pyo3(from_py_with = campaign::ekf)] ekf: Option<PyRef<'_, PyEkfTuning>>,
+    ) -> PyResult<Self> {
+        let mut s = CampaignSpec::default();
+        s.duration = duration.unwrap_or(s.duration);
+        s.dt = dt.unwrap_or(s.dt);
+        s.control_dt = control_dt.unwrap_or(s.control_dt);
+        s.t_arm = t_arm.unwrap_or(s.t_arm);
+        s.t_fault_min = t_fault_min.unwrap_or(s.t_fault_min);
+        s.t_fault_max = t_fault_max.unwrap_or(s.t_fault_max);
+        s.thrusters = thrusters.unwrap_or(s.thrusters);
+        s.stall_fractions = stall_fractions.unwrap_or(s.stall_fractions);
+        s.n_seeds = n_seeds.unwrap_or(s.n_seeds);
+        s.n_fault_free = n_fault_free.unwrap_or(s.n_fault_free);
+        s.master_seed = master_seed.unwrap_or(s.master_seed);
+        s.false_alarms_per_hour = false_alarms_per_hour.unwrap_or(s.false_alarms_per_hour);
+        s.change_sigmas = change_sigmas.unwrap_or(s.change_sigmas);
+        s.parity_pole = parity_pole.unwrap_or(s.parity_pole);
+        s.window = window.unwrap_or(s.window);
+        s.confirm = confirm.unwrap_or(s.confirm);
+        s.law = law.map_or(Ok(s.law), |v| CampaignLaw::parse(&v)).py()?;
+        s.n_calibration = n_calibration.unwrap_or(s.n_calibration);
+        s.velocity_noise = velocity_noise.unwrap_or(s.velocity_noise);
+        s.tuning.k_p = k_p.unwrap_or(s.tuning.k_p);
+        s.tuning.pid_w_n = pid_w_n.unwrap_or(s.tuning.pid_w_n);
+        s.tuning.track_time = track_time.unwrap_or(s.tuning.track_time);
+        s.leu_reading = leu_reading.map_or(Ok(s.leu_reading), |v| LeuReading::parse(&v)).py()?;
+        s.sea = sea.map_or(s.sea, |v| v.inner);
+        s.ekf = ekf.map_or(s.ekf, |v| v.inner);
+        s.validate().py()?;
+        Ok(Self { inner: s })
+    }
+);
+
+/// CUSUM design of a fault campaign's FDI chain (``fdi::FdiChainConfig``): what
+/// :func:`fdi_campaign_design` returns and :func:`fdi_campaign` / :func:`fdi_campaign_run` take.
+///
+/// Keyword-only; an argument left None takes the core's ``FdiChainConfig::default()`` (the chain
+/// before its design: the campaign's poles, sample time and window, the directional isolator's
+/// ``YAW_SCALE_M`` and ``MAX_SINE``, and CUSUMs that never alarm, ``CusumParams::SILENT``). The
+/// fields are read-only attributes of the same names; the design is validated here
+/// (``FdiChainConfig::validate``).
+///
+/// Parameters
+/// ----------
+/// a : float, optional
+///     Parity filter pole, rad/s (> 0).
+/// lam : (3,) floats, optional
+///     Luenberger poles, rad/s (> 0).
+/// h : float, optional
+///     Sample time, s (> 0).
+/// psa : (3, 4) floats, optional
+///     ``[mu0, sigma, nu, h]`` of the two-sided CUSUMs on r_psa_1..3 (mu0, sigma, nu in N, N,
+///     N m; the threshold h dimensionless; sigma, nu, h > 0).
+/// leu : (4,) floats, optional
+///     ``[mu0, sigma, nu, h]`` of the CUSUM on the yaw Luenberger residual (rad/s).
+/// window : int, optional
+///     Samples after the first alarm during which alarms are collected before isolating.
+/// yaw_scale_m : float, optional
+///     Yaw moment-to-force scale of the directional isolator, m (> 0).
+/// max_sine : float, optional
+///     Largest sine between a residual and a fault direction accepted as a match, in [0, 1].
+/// leu_reading : {"normalised", "sign"}, optional
+///     Reading of Table 4.4's Leu1 / Leu2 rows.
+///
+/// Raises
+/// ------
+/// marine.ConfigError
+///     Naming ``design.<field>``, the value and what was expected.
+#[pyclass(module = "marine._core.studies", name = "FdiDesign", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PyFdiDesign {
+    pub(crate) inner: FdiChainConfig,
+}
+
+config_methods!(PyFdiDesign "FdiDesign", |s| {
+    a: f64 = s.a,
+    lam: (f64, f64, f64) = tri(s.lambda),
+    h: f64 = s.h,
+    psa: (Row4, Row4, Row4) = (cusum_row(&s.psa[0]), cusum_row(&s.psa[1]), cusum_row(&s.psa[2])),
+    leu: Row4 = cusum_row(&s.leu),
+    window: usize = s.window,
+    yaw_scale_m: f64 = s.yaw_scale_m,
+    max_sine: f64 = s.max_sine,
+    leu_reading: &'static str = s.leu_reading.name(),
+}
+    #[new]
+    #[pyo3(signature = (*, a = None, lam = None, h = None, psa = None, leu = None, window = None, yaw_scale_m = None,
+                        max_sine = None, leu_reading = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        #[pyo3(from_py_with = design::a)] a: Option<f64>,
+        #[pyo3(from_py_with = design::lam)] lam: Option<[f64; 3]>,
+        #[pyo3(from_py_with = design::h)] h: Option<f64>,
+        #[pyo3(from_py_with = design::psa)] psa: Option<[[f64; 4]; 3]>,
+        #[pyo3(from_py_with = design::leu)] leu: Option<[f64; 4]>,
+        #[pyo3(from_py_with = design::window)] window: Option<usize>,
+        #[pyo3(from_py_with = design::yaw_scale_m)] yaw_scale_m: Option<f64>,
+        #[pyo3(from_py_with = design::max_sine)] max_sine: Option<f64>,
+        #[pyo3(from_py_with = design::leu_reading)] leu_reading: Option<String>,
+    ) -> PyResult<Self> {
+        let d = FdiChainConfig::default();
+        let inner = FdiChainConfig {
+            a: a.unwrap_or(d.a),
+            lambda: lam.unwrap_or(d.lambda),
+            h: h.unwrap_or(d.h),
+            psa: psa.map_or(d.psa, |p| p.map(cusum_of)),
+            leu: leu.map_or(d.leu, cusum_of),
+            window: window.unwrap_or(d.window),
+            yaw_scale_m: yaw_scale_m.unwrap_or(d.yaw_scale_m),
+            max_sine: max_sine.unwrap_or(d.max_sine),
+            leu_reading: leu_reading.map_or(Ok(d.leu_reading), |v| LeuReading::parse(&v)).py()?,
+        };
+        inner.validate().py()?;
+        Ok(Self { inner })
+    }
+);
+
+/// The columns of a fault campaign (a frozen result; ``studies::fdi_campaign::CampaignTable``),
+/// one entry per run in run order (NaN: not applicable). ``run``, ``seed`` (uint64); ``thruster``
+/// (-1: fault-free), ``kind`` (0 none, 1 loss, 2 stall; int64); ``stall_value`` (N), ``t_fault``
+/// (s); ``detected`` (bool); ``detection_delay`` (s); ``isolated``, ``table_isolated``,
+/// ``table_isolated_sign``, ``table_isolated_normalised`` (thruster or -1), ``table_alm_sign``,
+/// ``table_alm_normalised`` (alarm bits PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2), ``false_alarms``
+/// (int64); ``stall_estimate`` (N); ``max_pos_before``, ``max_pos_reconf``, ``max_pos_noreconf``
+/// (m); ``max_psi_reconf``, ``max_psi_noreconf`` (rad); ``monitored`` (false-alarm exposure, s).
+#[pyclass(module = "marine._core.studies", name = "CampaignTable", frozen, get_all)]
+pub struct PyCampaignTable {
+    run: Py<PyArray1<u64>>,
+    seed: Py<PyArray1<u64>>,
+    thruster: Py<PyArray1<i64>>,
+    kind: Py<PyArray1<i64>>,
+    stall_value: Py<PyArray1<f64>>,
+    t_fault: Py<PyArray1<f64>>,
+    detected: Py<PyArray1<bool>>,
+    detection_delay: Py<PyArray1<f64>>,
+    isolated: Py<PyArray1<i64>>,
+    table_isolated: Py<PyArray1<i64>>,
+    table_isolated_sign: Py<PyArray1<i64>>,
+    table_isolated_normalised: Py<PyArray1<i64>>,
+    table_alm_sign: Py<PyArray1<i64>>,
+    table_alm_normalised: Py<PyArray1<i64>>,
+    false_alarms: Py<PyArray1<i64>>,
+    stall_estimate: Py<PyArray1<f64>>,
+    max_pos_before: Py<PyArray1<f64>>,
+    max_pos_reconf: Py<PyArray1<f64>>,
+    max_psi_reconf: Py<PyArray1<f64>>,
+    max_pos_noreconf: Py<PyArray1<f64>>,
+    max_psi_noreconf: Py<PyArray1<f64>>,
+    monitored: Py<PyArray1<f64>>,
+}
+
+fn col<T: numpy::Element + Clone>(py: Python<'_>, v: &[T]) -> Py<PyArray1<T>> {
+    Array1::from(v.to_vec()).into_pyarray(py).unbind()
+}
+
+fn col_i64<T: Copy + Into<i64>>(py: Python<'_>, v: &[T]) -> Py<PyArray1<i64>> {
+    col(py, &v.iter().map(|&k| k.into()).collect::<Vec<i64>>())
+}
+
+impl PyCampaignTable {
+    fn new(py: Python<'_>, t: camp::CampaignTable) -> Self {
+        let f = |v: Vec<f64>| to_py1_nan(py, v).unbind();
+        Self {
+            run: col(py, &t.run),
+            seed: col(py, &t.seed),
+            thruster: col(py, &t.thruster),
+            kind: col_i64(py, &t.kind),
+            stall_value: f(t.stall_value),
+            t_fault: f(t.t_fault),
+            detected: col(py, &t.detected),
+            detection_delay: f(t.detection_delay),
+            isolated: col(py, &t.isolated),
+            table_isolated: col(py, &t.table_isolated),
+            table_isolated_sign: col(py, &t.table_isolated_sign),
+            table_isolated_normalised: col(py, &t.table_isolated_normalised),
+            table_alm_sign: col(py, &t.table_alm_sign),
+            table_alm_normalised: col(py, &t.table_alm_normalised),
+            false_alarms: col_i64(py, &t.false_alarms),
+            stall_estimate: f(t.stall_estimate),
+            max_pos_before: f(t.max_pos_before),
+            max_pos_reconf: f(t.max_pos_reconf),
+            max_psi_reconf: f(t.max_psi_reconf),
+            max_pos_noreconf: f(t.max_pos_noreconf),
+            max_psi_noreconf: f(t.max_psi_noreconf),
+            monitored: f(t.monitored),
         }
     }
-    for (k, x) in keys.0.iter().zip(scalars) {
-        if let Some(v) = t.get_item(k)? {
-            *x = v.extract().map_err(|_| config_err(&format!("campaign.{name}.{k}"), &v, "a float"))?;
+}
+
+/// The outcome of one campaign run (a frozen result; ``studies::fdi_campaign::RunOutcome``):
+/// ``t_fault`` (s, NaN fault-free), ``detected``, ``detection_delay`` (s, NaN if not detected),
+/// ``isolated`` (directional isolator, -1: none), ``table_isolated`` (Table 4.4 in the design's
+/// Leu reading), ``table_isolated_sign``, ``table_isolated_normalised``, ``table_alm_sign``,
+/// ``table_alm_normalised`` (alarm bits, -1: no decision), ``false_alarms``, ``stall_estimate``
+/// (N, NaN if none), ``reconfigured``, ``max_pos_before`` (m, before the onset), ``max_pos`` (m),
+/// ``max_psi`` (rad; after the onset, fault-free: after arming).
+#[pyclass(module = "marine._core.studies", name = "CampaignOutcome", frozen, get_all)]
+pub struct PyCampaignOutcome {
+    t_fault: f64,
+    detected: bool,
+    detection_delay: f64,
+    isolated: i64,
+    table_isolated: i64,
+    table_isolated_sign: i64,
+    table_isolated_normalised: i64,
+    table_alm_sign: i64,
+    table_alm_normalised: i64,
+    false_alarms: u32,
+    stall_estimate: f64,
+    reconfigured: bool,
+    max_pos_before: f64,
+    max_pos: f64,
+    max_psi: f64,
+}
+
+impl From<&RunOutcome> for PyCampaignOutcome {
+    fn from(o: &RunOutcome) -> Self {
+        Self {
+            t_fault: o.t_fault,
+            detected: o.detected,
+            detection_delay: o.detection_delay,
+            isolated: o.isolated,
+            table_isolated: o.table_isolated,
+            table_isolated_sign: o.table_isolated_by_reading[0],
+            table_isolated_normalised: o.table_isolated_by_reading[1],
+            table_alm_sign: o.table_alm[0],
+            table_alm_normalised: o.table_alm[1],
+            false_alarms: o.false_alarms,
+            stall_estimate: o.stall_estimate,
+            reconfigured: o.reconfigured,
+            max_pos_before: o.max_pos_before,
+            max_pos: o.max_pos,
+            max_psi: o.max_psi,
         }
     }
-    for (k, x) in keys.1.iter().zip(triples) {
-        if let Some(v) = t.get_item(k)? {
-            *x = v.extract().map_err(|_| config_err(&format!("campaign.{name}.{k}"), &v, "a list of 3 floats"))?;
-        }
-    }
-    Ok(())
 }
 
-fn sea_table(d: &Bound<'_, PyDict>, s: &mut SeaState) -> PyResult<()> {
-    let SeaState { w0, wf_damping, wf_std, bias_mean, bias_std, bias_time_constant, current_speed, current_direction } =
-        s;
-    table(
-        d,
-        "sea",
-        SEA_KEYS,
-        [w0, wf_damping, bias_time_constant, current_speed, current_direction],
-        [wf_std, bias_mean, bias_std],
-    )
-}
-
-fn ekf_table(d: &Bound<'_, PyDict>, e: &mut EkfTuning) -> PyResult<()> {
-    let EkfTuning { wf_damping, q_b, q_nu, r_pos, r_heading, p0_pose, p0_bias_std } = e;
-    table(d, "ekf", EKF_KEYS, [wf_damping, r_pos, r_heading, p0_pose], [q_b, q_nu, p0_bias_std])
-}
-
-fn sea_dict<'py>(py: Python<'py>, s: &SeaState) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let [a, b, c, e, f] = SEA_KEYS.0;
-    for (k, v) in
-        [(a, s.w0), (b, s.wf_damping), (c, s.bias_time_constant), (e, s.current_speed), (f, s.current_direction)]
-    {
-        d.set_item(k, v)?;
-    }
-    for (k, v) in SEA_KEYS.1.iter().zip([s.wf_std, s.bias_mean, s.bias_std]) {
-        d.set_item(k, v.to_vec())?;
-    }
-    Ok(d)
-}
-
-fn ekf_dict<'py>(py: Python<'py>, e: &EkfTuning) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (k, v) in EKF_KEYS.0.iter().zip([e.wf_damping, e.r_pos, e.r_heading, e.p0_pose]) {
-        d.set_item(k, v)?;
-    }
-    for (k, v) in EKF_KEYS.1.iter().zip([e.q_b, e.q_nu, e.p0_bias_std]) {
-        d.set_item(k, v.to_vec())?;
-    }
-    Ok(d)
-}
-
-/// The core's defaults of the campaign's sea state and EKF tuning (`SeaState::moderate`,
-/// `EkfTuning::default`): `{"sea": {...}, "ekf": {...}}`, the keys of the spec's `sea` and `ekf`
-/// tables (SI: rad/s, m, rad, N, N m, s).
-#[pyfunction]
-fn fdi_campaign_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let s = CampaignSpec::default();
-    let d = PyDict::new(py);
-    d.set_item("sea", sea_dict(py, &s.sea)?)?;
-    d.set_item("ekf", ekf_dict(py, &s.ekf)?)?;
-    Ok(d)
-}
-
-fn item<'py, T: for<'a> FromPyObject<'a, 'py>>(d: &Bound<'py, PyDict>, k: &str, what: &str) -> PyResult<Option<T>> {
-    match d.get_item(k)? {
-        Some(v) => v.extract::<T>().map(Some).map_err(|_| config_err(&format!("campaign.{k}"), &v, what)),
-        None => Ok(None),
-    }
-}
-
-fn count(d: &Bound<'_, PyDict>, k: &str, default: usize) -> PyResult<usize> {
-    match item::<i64>(d, k, "an integer")? {
-        Some(v) if v < 0 => Err(config_err(&format!("campaign.{k}"), v, "an integer >= 0")),
-        Some(v) => Ok(v as usize),
-        None => Ok(default),
-    }
-}
-
-/// Builds a validated `CampaignSpec` from a flat dict (unknown keys are errors).
-pub(crate) fn campaign_spec(d: Option<&Bound<'_, PyDict>>) -> PyResult<CampaignSpec> {
-    let mut s = CampaignSpec::default();
-    let Some(d) = d else { return Ok(s) };
-    for k in d.keys() {
-        let ks: String = k.extract()?;
-        if !CAMPAIGN_KEYS.contains(&ks.as_str()) {
-            return Err(config_err(&format!("campaign.{ks}"), "unknown key", &format!("one of {CAMPAIGN_KEYS:?}")));
-        }
-    }
-    let f = |k: &str, x: &mut f64| -> PyResult<()> {
-        if let Some(v) = item::<f64>(d, k, "a float")? {
-            *x = v;
-        }
-        Ok(())
-    };
-    f("duration", &mut s.duration)?;
-    f("dt", &mut s.dt)?;
-    f("control_dt", &mut s.control_dt)?;
-    f("t_arm", &mut s.t_arm)?;
-    f("t_fault_min", &mut s.t_fault_min)?;
-    f("t_fault_max", &mut s.t_fault_max)?;
-    f("false_alarms_per_hour", &mut s.false_alarms_per_hour)?;
-    f("change_sigmas", &mut s.change_sigmas)?;
-    f("parity_pole", &mut s.parity_pole)?;
-    f("k_p", &mut s.tuning.k_p)?;
-    f("pid_w_n", &mut s.tuning.pid_w_n)?;
-    f("track_time", &mut s.tuning.track_time)?;
-    if let Some(v) = item::<Vec<i64>>(d, "thrusters", "a list of thruster indices")? {
-        s.thrusters = Vec::with_capacity(v.len());
-        for (k, i) in v.into_iter().enumerate() {
-            if !(0..6).contains(&i) {
-                return Err(config_err(&format!("campaign.thrusters[{k}]"), i, "a thruster index 0..5"));
-            }
-            s.thrusters.push(i as usize);
-        }
-    }
-    if let Some(v) = item::<Vec<f64>>(d, "stall_fractions", "a list of floats")? {
-        s.stall_fractions = v;
-    }
-    if let Some(v) = item::<Vec<f64>>(d, "velocity_noise", "a list of 3 floats")? {
-        s.velocity_noise = v
-            .try_into()
-            .map_err(|v: Vec<f64>| config_err("campaign.velocity_noise", format!("length {}", v.len()), "length 3"))?;
-    }
-    s.n_seeds = count(d, "n_seeds", s.n_seeds)?;
-    s.n_fault_free = count(d, "n_fault_free", s.n_fault_free)?;
-    s.window = count(d, "window", s.window)?;
-    s.confirm = count(d, "confirm", s.confirm)?;
-    s.n_calibration = count(d, "n_calibration", s.n_calibration)?;
-    if let Some(v) = item::<u64>(d, "master_seed", "an integer in [0, 2^64)")? {
-        s.master_seed = v;
-    }
-    if let Some(v) = item::<String>(d, "leu_reading", "\"sign\" or \"normalised\"")? {
-        s.leu_reading = fdi::LeuReading::parse(&v).py()?;
-    }
-    if let Some(v) = item::<String>(d, "law", "\"dtvsc\" or \"pid\"")? {
-        s.law = CampaignLaw::parse(&v).py()?;
-    }
-    sea_table(d, &mut s.sea)?;
-    ekf_table(d, &mut s.ekf)?;
-    s.validate().py()?;
-    Ok(s)
+/// The spec (None: `CampaignSpec::default()`).
+pub(crate) fn spec_of(spec: Option<PyRef<'_, PyCampaignSpec>>) -> CampaignSpec {
+    spec.map_or_else(CampaignSpec::default, |s| s.inner.clone())
 }
 
 /// The campaign spec and plant: the supply vessel's, or `plant`'s vessel and thrusters
 /// (`PyFdiPlant`, an imported vessel).
 fn spec_and_plant(
-    spec: Option<&Bound<'_, PyDict>>,
+    spec: Option<PyRef<'_, PyCampaignSpec>>,
     plant: Option<PyRef<'_, PyFdiPlant>>,
 ) -> PyResult<(CampaignSpec, camp::Plant)> {
-    let s = campaign_spec(spec)?;
     let p = match plant {
         Some(p) => p.plant.clone(),
         None => camp::Plant::supply().py()?,
     };
-    Ok((s, p))
+    Ok((spec_of(spec), p))
 }
 
-fn cusum_row(p: &fdi::CusumParams) -> Vec<f64> {
-    vec![p.mu0, p.sigma, p.nu, p.h]
-}
-
-fn design_to_py<'py>(py: Python<'py>, c: &fdi::FdiChainConfig) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("a", c.a)?;
-    d.set_item("lambda", c.lambda.to_vec())?;
-    d.set_item("h", c.h)?;
-    d.set_item("psa", c.psa.iter().map(cusum_row).collect::<Vec<_>>())?;
-    d.set_item("leu", cusum_row(&c.leu))?;
-    d.set_item("window", c.window)?;
-    d.set_item("yaw_scale_m", c.yaw_scale_m)?;
-    d.set_item("max_sine", c.max_sine)?;
-    d.set_item("leu_reading", c.leu_reading.name())?;
-    Ok(d)
-}
-
-pub(crate) fn design_from(d: &Bound<'_, PyDict>) -> PyResult<fdi::FdiChainConfig> {
-    let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
-        d.get_item(k)?.ok_or_else(|| config_err(&format!("design.{k}"), "missing", "a key of fdi_campaign_design()"))
-    };
-    let ex = |k: &str| -> PyResult<f64> {
-        let v = get(k)?;
-        v.extract::<f64>().map_err(|_| config_err(&format!("design.{k}"), &v, "a float"))
-    };
-    let lam: Vec<f64> = get("lambda")?.extract().map_err(|_| config_err("design.lambda", "?", "3 floats"))?;
-    let lam: [f64; 3] = lam.try_into().map_err(|_| config_err("design.lambda", "wrong length", "3 floats"))?;
-    let psa: Vec<Vec<f64>> = get("psa")?.extract().map_err(|_| config_err("design.psa", "?", "3 x 4 floats"))?;
-    if psa.len() != 3 {
-        return Err(config_err("design.psa", format!("{} rows", psa.len()), "3 rows"));
-    }
-    let leu: Vec<f64> = get("leu")?.extract().map_err(|_| config_err("design.leu", "?", "4 floats"))?;
-    let window: usize = get("window")?.extract().map_err(|_| config_err("design.window", "?", "an integer >= 0"))?;
-    let reading: String = get("leu_reading")?
-        .extract()
-        .map_err(|_| config_err("design.leu_reading", "?", "\"sign\" or \"normalised\""))?;
-    let leu_reading = fdi::LeuReading::parse(&reading)
-        .map_err(|_| config_err("design.leu_reading", &reading, "\"sign\" or \"normalised\""))?;
-    Ok(fdi::FdiChainConfig {
-        a: ex("a")?,
-        lambda: lam,
-        h: ex("h")?,
-        psa: [
-            cusum_from("design.psa[0]", &psa[0])?,
-            cusum_from("design.psa[1]", &psa[1])?,
-            cusum_from("design.psa[2]", &psa[2])?,
-        ],
-        leu: cusum_from("design.leu", &leu)?,
-        window,
-        yaw_scale_m: ex("yaw_scale_m")?,
-        max_sine: ex("max_sine")?,
-        leu_reading,
-    })
-}
-
-fn u64s<'py>(py: Python<'py>, v: &[u64]) -> Bound<'py, numpy::PyArray1<u64>> {
-    Array1::from(v.to_vec()).into_pyarray(py)
-}
-
-fn i64s<'py>(py: Python<'py>, v: &[i64]) -> Bound<'py, numpy::PyArray1<i64>> {
-    Array1::from(v.to_vec()).into_pyarray(py)
-}
-
-fn bools<'py>(py: Python<'py>, v: &[bool]) -> Bound<'py, numpy::PyArray1<bool>> {
-    Array1::from(v.to_vec()).into_pyarray(py)
-}
-
-/// CUSUM design of the campaign from fault-free calibration runs (`spec` None: the core's
-/// `CampaignSpec::default()`; `threads` rayon threads): dict with keys a, lambda, h,
-/// psa (3 x [mu0, sigma, nu, h]), leu ([mu0, sigma, nu, h]), window, yaw_scale_m, max_sine.
+/// CUSUM design of the campaign from fault-free calibration runs (``spec`` None: the core's
+/// ``CampaignSpec::default()``; ``threads`` rayon threads, GIL released; ``plant`` None: the
+/// supply vessel): an :class:`FdiDesign`.
 #[pyfunction]
 #[pyo3(signature = (spec, threads, plant = None))]
-fn fdi_campaign_design<'py>(
-    py: Python<'py>,
-    spec: Option<&Bound<'py, PyDict>>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-    plant: Option<PyRef<'py, PyFdiPlant>>,
-) -> PyResult<Bound<'py, PyDict>> {
+fn fdi_campaign_design(
+    py: Python<'_>,
+    #[pyo3(from_py_with = arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
+    #[pyo3(from_py_with = arg::plant)] plant: Option<PyRef<'_, PyFdiPlant>>,
+) -> PyResult<PyFdiDesign> {
     let (s, p) = spec_and_plant(spec, plant)?;
-    let c = py.detach(|| camp::design_fdi_on(&p, &s, threads)).py()?;
-    design_to_py(py, &c)
+    let inner = py.detach(|| camp::design_fdi_on(&p, &s, threads)).py()?;
+    Ok(PyFdiDesign { inner })
 }
 
-/// Full fault campaign (Rust, rayon over `threads` threads, GIL released; `spec` None: the core's
-/// `CampaignSpec::default()`): returns (table columns dict, design dict).
+/// Full fault campaign (Rust, rayon over ``threads`` threads, GIL released; ``spec`` None: the
+/// core's ``CampaignSpec::default()``; ``design`` None: designed from the spec first; ``plant``
+/// None: the supply vessel): returns ``(CampaignTable, FdiDesign)``.
 #[pyfunction]
 #[pyo3(signature = (spec, threads, design = None, plant = None))]
-fn fdi_campaign<'py>(
-    py: Python<'py>,
-    spec: Option<&Bound<'py, PyDict>>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
-    design: Option<&Bound<'py, PyDict>>,
-    plant: Option<PyRef<'py, PyFdiPlant>>,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+fn fdi_campaign(
+    py: Python<'_>,
+    #[pyo3(from_py_with = arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
+    #[pyo3(from_py_with = arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
+    #[pyo3(from_py_with = arg::plant)] plant: Option<PyRef<'_, PyFdiPlant>>,
+) -> PyResult<(PyCampaignTable, PyFdiDesign)> {
     let (s, p) = spec_and_plant(spec, plant)?;
-    let given = design.map(design_from).transpose()?;
-    // campaign table: NaN marks "not applicable" (no fault in the run, not detected, not estimated)
+    let given = design.map(|d| d.inner.clone());
     let (t, c) = py
         .detach(|| -> marine_core::error::Result<_> {
             let c = match given {
@@ -337,60 +627,30 @@ fn fdi_campaign<'py>(
             Ok((camp::run_campaign_on(&p, &s, &c, threads)?, c))
         })
         .py()?;
-    let d = PyDict::new(py);
-    d.set_item("run", u64s(py, &t.run))?;
-    d.set_item("seed", u64s(py, &t.seed))?;
-    d.set_item("thruster", i64s(py, &t.thruster))?;
-    d.set_item("kind", i64s(py, &t.kind.iter().map(|&k| i64::from(k)).collect::<Vec<_>>()))?;
-    d.set_item("stall_value", to_py1_nan(py, t.stall_value))?;
-    d.set_item("t_fault", to_py1_nan(py, t.t_fault))?;
-    d.set_item("detected", bools(py, &t.detected))?;
-    d.set_item("detection_delay", to_py1_nan(py, t.detection_delay))?;
-    d.set_item("isolated", i64s(py, &t.isolated))?;
-    d.set_item("table_isolated", i64s(py, &t.table_isolated))?;
-    d.set_item("table_isolated_sign", i64s(py, &t.table_isolated_sign))?;
-    d.set_item("table_isolated_normalised", i64s(py, &t.table_isolated_normalised))?;
-    d.set_item("table_alm_sign", i64s(py, &t.table_alm_sign))?;
-    d.set_item("table_alm_normalised", i64s(py, &t.table_alm_normalised))?;
-    d.set_item("false_alarms", i64s(py, &t.false_alarms.iter().map(|&k| i64::from(k)).collect::<Vec<_>>()))?;
-    d.set_item("stall_estimate", to_py1_nan(py, t.stall_estimate))?;
-    d.set_item("max_pos_before", to_py1_nan(py, t.max_pos_before))?;
-    d.set_item("max_pos_reconf", to_py1_nan(py, t.max_pos_reconf))?;
-    d.set_item("max_psi_reconf", to_py1_nan(py, t.max_psi_reconf))?;
-    d.set_item("max_pos_noreconf", to_py1_nan(py, t.max_pos_noreconf))?;
-    d.set_item("max_psi_noreconf", to_py1_nan(py, t.max_psi_noreconf))?;
-    d.set_item("monitored", to_py1_nan(py, t.monitored))?;
-    Ok((d, design_to_py(py, &c)?))
+    Ok((PyCampaignTable::new(py, t), PyFdiDesign { inner: c }))
 }
 
-/// One campaign run: returns (trajectory columns dict, outcome dict). `thruster = None` is a
-/// fault-free run; `stall = None` a complete loss; `reconfigure` switches to the fault's law on
-/// isolation; `spec = None` is `CampaignSpec::default()`; `design = None` designs the CUSUMs first.
+/// One campaign run: returns ``(trajectory columns dict, CampaignOutcome)``. ``thruster`` None is
+/// a fault-free run; ``stall`` None a complete loss (else the stall thrust, N); ``reconfigure``
+/// switches to the fault's law on isolation; ``spec`` None is ``CampaignSpec::default()``;
+/// ``design`` None designs the CUSUMs first; ``plant`` None is the supply vessel.
 #[pyfunction]
 #[pyo3(signature = (seed, thruster, stall, reconfigure, spec, design = None, plant = None))]
 #[allow(clippy::too_many_arguments)]
 fn fdi_campaign_run<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-    #[pyo3(from_py_with = crate::convert::arg::thruster)] thruster: Option<i64>,
-    #[pyo3(from_py_with = crate::convert::arg::stall)] stall: Option<f64>,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
+    #[pyo3(from_py_with = fault::thruster)] thruster: Option<usize>,
+    #[pyo3(from_py_with = fault::stall)] stall: Option<f64>,
     reconfigure: bool,
-    spec: Option<&Bound<'py, PyDict>>,
-    design: Option<&Bound<'py, PyDict>>,
-    plant: Option<PyRef<'py, PyFdiPlant>>,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let imported = plant.is_some();
+    #[pyo3(from_py_with = arg::spec)] spec: Option<PyRef<'py, PyCampaignSpec>>,
+    #[pyo3(from_py_with = arg::design)] design: Option<PyRef<'py, PyFdiDesign>>,
+    #[pyo3(from_py_with = arg::plant)] plant: Option<PyRef<'py, PyFdiPlant>>,
+) -> PyResult<(Bound<'py, PyDict>, PyCampaignOutcome)> {
     let (s, p) = spec_and_plant(spec, plant)?;
-    let thruster = match thruster {
-        Some(i) if !(0..6).contains(&i) => return Err(config_err("fault.thruster", i, "a thruster index 0..5")),
-        Some(i) => Some(i as usize),
-        None => None,
-    };
     let case = FaultCase { thruster, stall };
-    if !imported {
-        case.validate().py()?; // the plant's own limits are checked by simulate_run_on
-    }
-    let given = design.map(design_from).transpose()?;
+    p.check_case(&case).py()?; // before a design's calibration runs
+    let given = design.map(|d| d.inner.clone());
     let (traj, o) = py
         .detach(|| -> marine_core::error::Result<_> {
             let c = match given {
@@ -406,45 +666,17 @@ fn fdi_campaign_run<'py>(
         let c: Vec<f64> = (0..traj.rows).map(|r| traj.data[r * n + j]).collect();
         cols.set_item(name, to_py1_nan(py, c))?;
     }
-    let d = PyDict::new(py);
-    d.set_item("t_fault", o.t_fault)?;
-    d.set_item("detected", o.detected)?;
-    d.set_item("detection_delay", o.detection_delay)?;
-    d.set_item("isolated", o.isolated)?;
-    d.set_item("table_isolated", o.table_isolated)?;
-    d.set_item("table_isolated_sign", o.table_isolated_by_reading[0])?;
-    d.set_item("table_isolated_normalised", o.table_isolated_by_reading[1])?;
-    d.set_item("table_alm_sign", o.table_alm[0])?;
-    d.set_item("table_alm_normalised", o.table_alm[1])?;
-    d.set_item("false_alarms", o.false_alarms)?;
-    d.set_item("stall_estimate", o.stall_estimate)?;
-    d.set_item("reconfigured", o.reconfigured)?;
-    d.set_item("max_pos_before", o.max_pos_before)?;
-    d.set_item("max_pos", o.max_pos)?;
-    d.set_item("max_psi", o.max_psi)?;
-    Ok((cols, d))
+    Ok((cols, PyCampaignOutcome::from(&o)))
 }
 
-/// Validates a campaign spec dict (the checks of `fdi_campaign`, nothing run).
-#[pyfunction]
-#[pyo3(signature = (spec = None))]
-fn fdi_campaign_check(spec: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
-    campaign_spec(spec).map(|_| ())
-}
-
-/// Stall thrust (N) of thruster `i` at `fraction` of its rating.
+/// Stall thrust (N) of thruster ``thruster`` (zero-based 0..5) at ``fraction`` (in [-1, 1]) of
+/// its rating (``checked_stall_value``).
 #[pyfunction]
 fn fdi_stall_value(
-    #[pyo3(from_py_with = crate::convert::arg::thruster)] thruster: i64,
-    #[pyo3(from_py_with = crate::convert::arg::fraction)] fraction: f64,
+    #[pyo3(from_py_with = fault::thruster)] thruster: usize,
+    #[pyo3(from_py_with = fault::fraction)] fraction: f64,
 ) -> PyResult<f64> {
-    if !(0..6).contains(&thruster) {
-        return Err(config_err("fault.thruster", thruster, "a thruster index 0..5"));
-    }
-    if !(-1.0..=1.0).contains(&fraction) {
-        return Err(config_err("fault.fraction", fraction, "a fraction in [-1, 1]"));
-    }
-    Ok(camp::stall_value(thruster as usize, fraction))
+    camp::checked_stall_value(thruster, fraction).py()
 }
 
 /// The vessel and six fixed-direction thrusters of a fault campaign on a vessel other than the
@@ -469,11 +701,15 @@ impl PyFdiPlant {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFdiPlant>()?;
+    m.add_class::<PySeaState>()?;
+    m.add_class::<PyEkfTuning>()?;
+    m.add_class::<PyCampaignSpec>()?;
+    m.add_class::<PyFdiDesign>()?;
+    m.add_class::<PyCampaignTable>()?;
+    m.add_class::<PyCampaignOutcome>()?;
     m.add_function(wrap_pyfunction!(fdi_campaign_design, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
     m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_check, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_defaults, m)?)?;
     Ok(())
 }
