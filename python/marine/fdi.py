@@ -346,12 +346,26 @@ def _checked(name: str, d: object, accepted: Sequence[str]) -> dict[str, Any]:
 
 
 def campaign_spec(spec: Mapping[str, Any] | CampaignSpec | None = None) -> CampaignSpec:
-    """The typed spec (:class:`CampaignSpec`) of a spec dict (the keys of :func:`campaign`).
+    """The typed spec (:class:`CampaignSpec`) of a spec dict.
 
-    A key left out or None takes the core's default; ``sea`` and ``ekf`` are dicts of the
-    :class:`SeaState` and :class:`EkfTuning` fields (or those objects). An unknown key or a bad
-    value is a :class:`marine.ConfigError` naming ``campaign.<key>`` (``campaign.sea.<key>``, ...);
-    a :class:`CampaignSpec` is returned as it is.
+    Parameters
+    ----------
+    spec : dict, CampaignSpec or None
+        The keys of :func:`campaign` (SI units); a key left out or None takes the core's default
+        (``CampaignSpec::default``), ``sea`` and ``ekf`` are dicts of the :class:`SeaState` and
+        :class:`EkfTuning` fields (or those objects). A :class:`CampaignSpec` is returned as it
+        is; None is ``CampaignSpec()``.
+
+    Returns
+    -------
+    CampaignSpec
+        Validated by the core.
+
+    Raises
+    ------
+    marine.ConfigError
+        An unknown key (naming ``campaign.<key>``, ``campaign.sea.<key>`` or ``campaign.ekf.<key>``
+        and the accepted keys) or a bad value (naming the field, the value and what was expected).
     """
     if spec is None:
         return CampaignSpec()
@@ -369,8 +383,19 @@ def _plain(v: Any) -> Any:
 
 
 def spec_dict(spec: CampaignSpec) -> dict[str, Any]:
-    """The spec dict of every field of ``spec`` (the inverse of :func:`campaign_spec`): triples
-    as lists, ``sea`` and ``ekf`` as dicts."""
+    """The spec dict of every field of ``spec`` (the inverse of :func:`campaign_spec`).
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        A typed spec.
+
+    Returns
+    -------
+    dict
+        Every key of :func:`campaign` with the spec's value (SI units): triples as lists, ``sea``
+        and ``ekf`` as dicts of their fields.
+    """
     d = {k: _plain(getattr(spec, k)) for k in _fields(CampaignSpec)}
     for key in ("sea", "ekf"):
         sub = d[key]
@@ -379,9 +404,24 @@ def spec_dict(spec: CampaignSpec) -> dict[str, Any]:
 
 
 def design_of(design: Mapping[str, Any] | FdiDesign) -> FdiDesign:
-    """The :class:`FdiDesign` of a design dict (every key of :data:`DESIGN_KEYS`, as
-    :func:`campaign_design` returns it); a missing or unknown key or a bad value is a
-    :class:`marine.ConfigError` naming ``design.<key>``."""
+    """The :class:`FdiDesign` of a design dict.
+
+    Parameters
+    ----------
+    design : dict or FdiDesign
+        Every key of :data:`DESIGN_KEYS` (as :func:`campaign_design` returns it; ``lambda`` is the
+        design's ``lam``); an :class:`FdiDesign` is returned as it is.
+
+    Returns
+    -------
+    FdiDesign
+        Validated by the core.
+
+    Raises
+    ------
+    marine.ConfigError
+        A missing or unknown key (naming ``design.<key>``) or a bad value (naming the field).
+    """
     if isinstance(design, FdiDesign):
         return design
     d = _checked("design", design, list(DESIGN_KEYS))
@@ -392,7 +432,20 @@ def design_of(design: Mapping[str, Any] | FdiDesign) -> FdiDesign:
 
 
 def design_dict(design: FdiDesign) -> dict[str, Any]:
-    """The design dict of ``design`` (keys :data:`DESIGN_KEYS`; ``lambda``, ``psa`` and ``leu`` as lists)."""
+    """The design dict of ``design``.
+
+    Parameters
+    ----------
+    design : FdiDesign
+        A CUSUM design.
+
+    Returns
+    -------
+    dict
+        Keys :data:`DESIGN_KEYS` (``lambda`` rad/s, ``psa`` 3 x [mu0, sigma, nu, h], ``leu`` as
+        lists; ``a`` rad/s, ``h`` s, ``window`` samples, ``yaw_scale_m`` m, ``max_sine``,
+        ``leu_reading``), the form :func:`campaign_design` returns.
+    """
     d = {k: getattr(design, arg) for k, arg in DESIGN_KEYS.items()}
     d["lambda"] = list(d["lambda"])
     d["psa"] = [list(row) for row in d["psa"]]
