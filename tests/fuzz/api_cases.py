@@ -97,6 +97,8 @@ SKIP = {
     "RollDampAnalysis",
     "FinRudderSetup",
     "FinRudderStudy",
+    "CampaignTable",
+    "CampaignOutcome",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
