@@ -487,3 +487,100 @@ macro_rules! f64_record {
     };
 }
 pub(crate) use f64_record;
+
+/// A fixed-size nalgebra argument: for `C == 1` a 1-D array of length `R` (a vector, checked by
+/// [`svec`]), otherwise an `R x C` 2-D array (checked by [`smat`]); the same conversion and the
+/// same messages as extracting the array and calling those, in one place.
+impl<'py, const R: usize, const C: usize> Arg<'py> for SMatrix<f64, R, C> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if C == 1 {
+            let v: SVector<f64, R> = svec(name, &PyReadonlyArray1::<f64>::extract_arg(name, ob)?)?;
+            Ok(Self::from_column_slice(v.as_slice()))
+        } else {
+            smat(name, &PyReadonlyArray2::<f64>::extract_arg(name, ob)?)
+        }
+    }
+}
+
+/// A 2-D array argument as a `DMatrix` of finite entries ([`dmat`]).
+impl<'py> Arg<'py> for DMatrix<f64> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        dmat(name, &PyReadonlyArray2::<f64>::extract_arg(name, ob)?)
+    }
+}
+
+/// A 1-D array argument copied into a `Vec<f64>` of finite entries ([`vec_finite`]); derefs to
+/// the `Vec`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Floats(pub Vec<f64>);
+
+impl std::ops::Deref for Floats {
+    type Target = Vec<f64>;
+    fn deref(&self) -> &Vec<f64> {
+        &self.0
+    }
+}
+
+impl<'py> Arg<'py> for Floats {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        vec_finite(name, &PyReadonlyArray1::<f64>::extract_arg(name, ob)?).map(Self)
+    }
+}
+
+/// `#[pymethods] impl T { .. }` whose first items are getters generated one per line: under
+/// `fields`, `name: Type` returns the `Copy` field `self.inner.name`; under `calls`, the value of
+/// the accessor `self.inner.name()`; each may carry its doc comment. The block's own items follow
+/// unchanged. Replaces hand-written four-line getters that only read `inner`.
+macro_rules! pymethods_with_getters {
+    (
+        impl $ty:ty {
+            fields { $($(#[$fm:meta])* $f:ident: $ft:ty),* $(,)? }
+            calls { $($(#[$cm:meta])* $c:ident: $ct:ty),* $(,)? }
+            $($item:tt)*
+        }
+    ) => {
+        #[pymethods]
+        impl $ty {
+            $($(#[$fm])* #[getter] fn $f(&self) -> $ft { self.inner.$f })*
+            $($(#[$cm])* #[getter] fn $c(&self) -> $ct { self.inner.$c() })*
+            $($item)*
+        }
+    };
+    (impl $ty:ty { fields { $($fs:tt)* } $($item:tt)* }) => {
+        $crate::convert::pymethods_with_getters! { impl $ty { fields { $($fs)* } calls {} $($item)* } }
+    };
+    (impl $ty:ty { calls { $($cs:tt)* } $($item:tt)* }) => {
+        $crate::convert::pymethods_with_getters! { impl $ty { fields {} calls { $($cs)* } $($item)* } }
+    };
+}
+pub(crate) use pymethods_with_getters;
+
+/// An optional input table of `rows x cols` (row-major, finite), zeros when None: a wrong shape
+/// or a non-finite entry is a `ConfigError` naming `name` (and the entry).
+pub fn table_or_zeros(
+    name: &str,
+    a: Option<PyReadonlyArray2<'_, f64>>,
+    rows: usize,
+    cols: usize,
+) -> PyResult<Vec<f64>> {
+    let Some(a) = a else { return Ok(vec![0.0; rows * cols]) };
+    if a.shape() != [rows, cols] {
+        return Err(config_err(name, format!("shape {:?}", a.shape()), &format!("shape ({rows}, {cols})")));
+    }
+    let v: Vec<f64> = a.as_array().iter().copied().collect();
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(config_err(&format!("{name}[{}, {}]", i / cols, i % cols), v[i], "a finite number"));
+    }
+    Ok(v)
+}
+
+/// An optional input series of `n` finite values, zeros when None ([`vec_finite`], then the
+/// length).
+pub fn series_or_zeros(name: &str, a: Option<PyReadonlyArray1<'_, f64>>, n: usize) -> PyResult<Vec<f64>> {
+    let Some(a) = a else { return Ok(vec![0.0; n]) };
+    let v = vec_finite(name, &a)?;
+    if v.len() != n {
+        return Err(config_err(name, format!("shape ({},)", v.len()), &format!("shape ({n},)")));
+    }
+    Ok(v)
+}

@@ -5,11 +5,11 @@ use std::collections::HashMap;
 
 use marine_core::naval as nv;
 use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{Floats, arg, pymethods_with_getters, series_or_zeros, table_or_zeros};
+use crate::convert::{rows_to_py2, to_py1, to_py1_raw, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The MSS parameters with `params` (MSS name -> value) set and the `restoring` model ("linear"
@@ -17,8 +17,8 @@ use crate::errors::{IntoPyResult, config_err};
 fn build_params(
     params: Option<HashMap<String, f64>>,
     restoring: Option<&str>,
-    gz_phi: Option<PyReadonlyArray1<'_, f64>>,
-    gz: Option<PyReadonlyArray1<'_, f64>>,
+    gz_phi: Option<Floats>,
+    gz: Option<Floats>,
 ) -> PyResult<nv::NavalParams> {
     let mut p = nv::NavalParams::default();
     if let Some(map) = params {
@@ -28,17 +28,7 @@ fn build_params(
             p.set(k, map[k]).py()?;
         }
     }
-    p.restoring = match restoring.unwrap_or("linear") {
-        "linear" => nv::Restoring::Linear,
-        "wall_sided" => nv::Restoring::WallSided,
-        "table" => {
-            let (Some(a), Some(b)) = (gz_phi, gz) else {
-                return Err(config_err("gz_phi, gz", "None", "both arrays when restoring = 'table'"));
-            };
-            nv::Restoring::Table { phi: vec_finite("gz_phi", &a)?, gz: vec_finite("gz", &b)? }
-        }
-        other => return Err(config_err("restoring", other, "'linear', 'wall_sided' or 'table'")),
-    };
+    p.restoring = nv::Restoring::parse(restoring, gz_phi.map(|a| a.0), gz.map(|a| a.0)).py()?;
     p.validate().py()?;
     Ok(p)
 }
@@ -58,8 +48,9 @@ pub struct PyRudderGeometry {
     pub inner: nv::RudderGeometry,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyRudderGeometry {
+    fields { area: f64, dcl_dalpha: f64, x_r: f64, z_r: f64 }
     #[new]
     #[pyo3(signature = (area = None, dcl_dalpha = None, x_r = None, z_r = None))]
     fn new(
@@ -77,22 +68,6 @@ impl PyRudderGeometry {
         )
         .py()?;
         Ok(Self { inner: g })
-    }
-    #[getter]
-    fn area(&self) -> f64 {
-        self.inner.area
-    }
-    #[getter]
-    fn dcl_dalpha(&self) -> f64 {
-        self.inner.dcl_dalpha
-    }
-    #[getter]
-    fn x_r(&self) -> f64 {
-        self.inner.x_r
-    }
-    #[getter]
-    fn z_r(&self) -> f64 {
-        self.inner.z_r
     }
     /// Lift per rad, 0.5 rho U|U| A dCL/dalpha (N/rad).
     fn lift_gain(
@@ -120,6 +95,7 @@ impl PyRudderGeometry {
         format!("{:?}", self.inner)
     }
 }
+}
 
 /// Fin-pair geometry and lift curve (eq 3.52).
 #[pyclass(name = "FinGeometry", module = "marine._core.naval", frozen, from_py_object)]
@@ -128,8 +104,9 @@ pub struct PyFinGeometry {
     pub inner: nv::FinGeometry,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyFinGeometry {
+    fields { r_fins: f64, x_fins: f64, tilt: f64, area: f64, dcl_dalpha: f64, stall_angle: f64 }
     #[new]
     #[pyo3(signature = (r_fins = None, x_fins = None, tilt = None, area = None, dcl_dalpha = None, stall_angle = None))]
     fn new(
@@ -151,30 +128,6 @@ impl PyFinGeometry {
         )
         .py()?;
         Ok(Self { inner: g })
-    }
-    #[getter]
-    fn r_fins(&self) -> f64 {
-        self.inner.r_fins
-    }
-    #[getter]
-    fn x_fins(&self) -> f64 {
-        self.inner.x_fins
-    }
-    #[getter]
-    fn tilt(&self) -> f64 {
-        self.inner.tilt
-    }
-    #[getter]
-    fn area(&self) -> f64 {
-        self.inner.area
-    }
-    #[getter]
-    fn dcl_dalpha(&self) -> f64 {
-        self.inner.dcl_dalpha
-    }
-    #[getter]
-    fn stall_angle(&self) -> f64 {
-        self.inner.stall_angle
     }
     /// [sin(tilt), 2 r_fins, x_fins sin(tilt)].
     fn column<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -207,6 +160,7 @@ impl PyFinGeometry {
         format!("{:?}", self.inner)
     }
 }
+}
 
 /// Rudder servo (first-order lag, angle and rate saturation).
 #[pyclass(name = "RudderMachinery", module = "marine._core.naval", frozen, from_py_object)]
@@ -215,8 +169,9 @@ pub struct PyRudderMachinery {
     pub inner: nv::RudderMachinery,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyRudderMachinery {
+    fields { max_angle: f64, max_rate: f64, time_constant: f64 }
     #[new]
     #[pyo3(signature = (max_angle = None, max_rate = None, time_constant = None))]
     fn new(
@@ -232,18 +187,6 @@ impl PyRudderMachinery {
         )
         .py()?;
         Ok(Self { inner: m })
-    }
-    #[getter]
-    fn max_angle(&self) -> f64 {
-        self.inner.max_angle
-    }
-    #[getter]
-    fn max_rate(&self) -> f64 {
-        self.inner.max_rate
-    }
-    #[getter]
-    fn time_constant(&self) -> f64 {
-        self.inner.time_constant
     }
     fn step(
         &self,
@@ -263,15 +206,15 @@ impl PyRudderMachinery {
     fn response<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::cmd)] cmd: Floats,
         #[pyo3(from_py_with = arg::h)] h: f64,
         #[pyo3(from_py_with = arg::delta0)] delta0: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let c = vec_finite("cmd", &cmd)?;
         let m = self.inner;
-        let out = py.detach(move || m.response(delta0.unwrap_or(0.0), &c, h)).py()?;
+        let out = py.detach(move || m.response(delta0.unwrap_or(0.0), &cmd, h)).py()?;
         to_py1(py, out)
     }
+}
 }
 
 /// Fin servo acting on the fin normal force N_fins, with angle- or force-based limits.
@@ -281,8 +224,9 @@ pub struct PyFinMachinery {
     pub inner: nv::FinMachinery,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyFinMachinery {
+    fields { time_constant: f64, rho: f64 }
     #[new]
     #[pyo3(signature = (limits = None, max_angle = None, max_rate = None, max_force = None, max_force_rate = None, time_constant = None, geometry = None, rho = None))]
     fn new(
@@ -297,45 +241,16 @@ impl PyFinMachinery {
     ) -> PyResult<Self> {
         let d = nv::FinMachinery::default();
         let geo = geometry.map_or(d.geometry, |g| g.inner);
-        let lim = match limits.as_deref().unwrap_or("angle") {
-            "angle" => {
-                if max_force.is_some() || max_force_rate.is_some() {
-                    return Err(config_err("max_force", "given", "None with limits = 'angle'"));
-                }
-                nv::FinLimits::Angle {
-                    // default: the stall angle of the fin (28.8 deg for the default geometry)
-                    max_angle: max_angle.unwrap_or(geo.stall_angle),
-                    max_rate: max_rate.unwrap_or(23f64.to_radians()),
-                }
-            }
-            "force" => {
-                if max_angle.is_some() || max_rate.is_some() {
-                    return Err(config_err("max_angle", "given", "None with limits = 'force'"));
-                }
-                nv::FinLimits::Force {
-                    max_force: max_force.unwrap_or(1.0e7),
-                    max_force_rate: max_force_rate.unwrap_or(1.5e5),
-                }
-            }
-            other => return Err(config_err("limits", other, "'angle' or 'force'")),
-        };
+        // default angle: the stall angle of the fin (28.8 deg for the default geometry)
+        let lim =
+            nv::FinLimits::parse(limits.as_deref(), max_angle, max_rate, max_force, max_force_rate, geo.stall_angle)
+                .py()?;
         let m = nv::FinMachinery::new(lim, time_constant.unwrap_or(d.time_constant), geo, rho.unwrap_or(d.rho)).py()?;
         Ok(Self { inner: m })
     }
     #[getter]
     fn limits(&self) -> &'static str {
-        match self.inner.limits {
-            nv::FinLimits::Angle { .. } => "angle",
-            nv::FinLimits::Force { .. } => "force",
-        }
-    }
-    #[getter]
-    fn time_constant(&self) -> f64 {
-        self.inner.time_constant
-    }
-    #[getter]
-    fn rho(&self) -> f64 {
-        self.inner.rho
+        self.inner.limits.kind()
     }
     #[getter]
     fn geometry(&self) -> PyFinGeometry {
@@ -361,14 +276,13 @@ impl PyFinMachinery {
     fn response<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::cmd)] cmd: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::cmd)] cmd: Floats,
         #[pyo3(from_py_with = arg::speed)] speed: f64,
         #[pyo3(from_py_with = arg::h)] h: f64,
         #[pyo3(from_py_with = arg::n0)] n0: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let c = vec_finite("cmd", &cmd)?;
         let m = self.inner;
-        let out = py.detach(move || m.response(n0.unwrap_or(0.0), &c, speed, h)).py()?;
+        let out = py.detach(move || m.response(n0.unwrap_or(0.0), &cmd, speed, h)).py()?;
         to_py1(py, out)
     }
     fn angle(
@@ -378,6 +292,7 @@ impl PyFinMachinery {
     ) -> PyResult<f64> {
         self.inner.angle(n, speed).py()
     }
+}
 }
 
 /// An open-loop seaway run (a frozen result): ``channels`` names, ``data`` (rows x channels;
@@ -455,8 +370,8 @@ impl PyNavalVessel {
         rudder: Option<PyRudderGeometry>,
         fins: Option<PyFinGeometry>,
         #[pyo3(from_py_with = arg::restoring)] restoring: Option<String>,
-        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<Floats>,
+        #[pyo3(from_py_with = arg::gz)] gz: Option<Floats>,
     ) -> PyResult<Self> {
         let p = build_params(params, restoring.as_deref(), gz_phi, gz)?;
         let inner = nv::NavalVessel::new(
@@ -485,18 +400,16 @@ impl PyNavalVessel {
     fn hydrodynamic_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: Vector4<f64>,
         #[pyo3(from_py_with = arg::phi)] phi: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let nu: Vector4<f64> = svec("nu", &nu)?;
         to_py1(py, self.inner.hydrodynamic_forces(&nu, phi).as_slice().to_vec())
     }
     fn coriolis_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: Vector4<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let nu: Vector4<f64> = svec("nu", &nu)?;
         to_py1(py, self.inner.coriolis_forces(&nu).as_slice().to_vec())
     }
     fn control_forces<'py>(
@@ -512,15 +425,13 @@ impl PyNavalVessel {
     fn state_derivative<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Floats,
+        #[pyo3(from_py_with = arg::tau)] tau: Vector4<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau: Vector4<f64> = svec("tau", &tau)?;
-        let xs = vec_finite("x", &x)?;
-        match xs.len() {
-            6 => to_py1(py, self.inner.state_derivative(&Vector6::from_column_slice(&xs), &tau).as_slice().to_vec()),
+        match x.len() {
+            6 => to_py1(py, self.inner.state_derivative(&Vector6::from_column_slice(&x), &tau).as_slice().to_vec()),
             8 => {
-                to_py1(py, self.inner.state_derivative8(&nv::Vector8::from_column_slice(&xs), &tau).as_slice().to_vec())
+                to_py1(py, self.inner.state_derivative8(&nv::Vector8::from_column_slice(&x), &tau).as_slice().to_vec())
             }
             n => Err(config_err("x", format!("shape ({n},)"), "shape (6,) or (8,)")),
         }
@@ -528,12 +439,10 @@ impl PyNavalVessel {
     fn rk4_step<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector6<f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: Vector4<f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x: Vector6<f64> = svec("x", &x)?;
-        let tau: Vector4<f64> = svec("tau", &tau)?;
         to_py1(py, self.inner.rk4_step(&x, &tau, h).as_slice().to_vec())
     }
     /// RK4 simulation from x0 = [u v p r phi psi n e]; tau (n_steps, 4), delta and n_fins
@@ -542,46 +451,19 @@ impl PyNavalVessel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: nv::Vector8,
         #[pyo3(from_py_with = arg::h)] h: f64,
         #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
         #[pyo3(from_py_with = arg::tau)] tau: Option<PyReadonlyArray2<'py, f64>>,
         #[pyo3(from_py_with = arg::delta)] delta: Option<PyReadonlyArray1<'py, f64>>,
         #[pyo3(from_py_with = arg::n_fins)] n_fins: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let x0: nv::Vector8 = svec("x0", &x0)?;
         // the core's caps, before the input buffers below are allocated
         marine_core::caps::count("n_steps", n_steps, marine_core::caps::MAX_STEPS as usize).py()?;
         marine_core::caps::elements("n_steps", n_steps.saturating_add(1), 8).py()?;
-        let tau_v = match tau {
-            None => vec![0.0; 4 * n_steps],
-            Some(t) => {
-                if t.shape() != [n_steps, 4] {
-                    return Err(config_err("tau", format!("shape {:?}", t.shape()), &format!("shape ({n_steps}, 4)")));
-                }
-                let a = t.as_array();
-                let v: Vec<f64> = a.iter().copied().collect();
-                if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(config_err(&format!("tau[{}, {}]", i / 4, i % 4), v[i], "a finite number"));
-                }
-                v
-            }
-        };
-        let series = |name: &str, a: Option<PyReadonlyArray1<'py, f64>>| -> PyResult<Vec<f64>> {
-            match a {
-                None => Ok(vec![0.0; n_steps]),
-                Some(a) => {
-                    let v = vec_finite(name, &a)?;
-                    if v.len() == n_steps {
-                        Ok(v)
-                    } else {
-                        Err(config_err(name, format!("shape ({},)", v.len()), &format!("shape ({n_steps},)")))
-                    }
-                }
-            }
-        };
-        let d = series("delta", delta)?;
-        let nf = series("n_fins", n_fins)?;
+        let tau_v = table_or_zeros("tau", tau, n_steps, 4)?;
+        let d = series_or_zeros("delta", delta, n_steps)?;
+        let nf = series_or_zeros("n_fins", n_fins, n_steps)?;
         let model = &self.inner;
         let out = py
             .detach(|| {
@@ -601,8 +483,9 @@ pub struct PySisoTf {
     inner: nv::SisoTf,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PySisoTf {
+    fields { gain: f64, dc_gain: f64 }
     #[getter]
     fn num<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.num.clone())
@@ -618,14 +501,6 @@ impl PySisoTf {
     #[getter]
     fn zeros<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<numpy::Complex64>> {
         c64_to_py(py, &self.inner.zeros)
-    }
-    #[getter]
-    fn gain(&self) -> f64 {
-        self.inner.gain
-    }
-    #[getter]
-    fn dc_gain(&self) -> f64 {
-        self.inner.dc_gain
     }
     /// Largest positive real zero q1 (None if minimum phase).
     fn rhp_zero(&self) -> Option<f64> {
@@ -646,6 +521,7 @@ impl PySisoTf {
         Ok(pyo3::types::PyComplex::from_doubles(py, c.re, c.im))
     }
 }
+}
 
 /// Reduced sway-roll-yaw affine model at constant speed, x = [v, p, r, phi, psi_tilde].
 #[pyclass(name = "ReducedModel", module = "marine._core.naval", frozen)]
@@ -653,8 +529,9 @@ pub struct PyReducedModel {
     inner: nv::ReducedModel,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyReducedModel {
+    calls { speed: f64 }
     #[new]
     #[pyo3(signature = (speed, params = None, rudder = None, fins = None, restoring = None, gz_phi = None, gz = None))]
     fn new(
@@ -663,8 +540,8 @@ impl PyReducedModel {
         rudder: Option<PyRudderGeometry>,
         fins: Option<PyFinGeometry>,
         #[pyo3(from_py_with = arg::restoring)] restoring: Option<String>,
-        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = arg::gz)] gz: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::gz_phi)] gz_phi: Option<Floats>,
+        #[pyo3(from_py_with = arg::gz)] gz: Option<Floats>,
     ) -> PyResult<Self> {
         let p = build_params(params, restoring.as_deref(), gz_phi, gz)?;
         let inner = nv::ReducedModel::new(
@@ -675,10 +552,6 @@ impl PyReducedModel {
         )
         .py()?;
         Ok(Self { inner })
-    }
-    #[getter]
-    fn speed(&self) -> f64 {
-        self.inner.speed()
     }
     #[getter]
     fn rudder(&self) -> PyRudderGeometry {
@@ -694,9 +567,8 @@ impl PyReducedModel {
     fn f<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.f(&x).as_slice().to_vec())
     }
     fn g<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -705,17 +577,15 @@ impl PyReducedModel {
     fn h<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.h(&x).as_slice().to_vec())
     }
     fn jacobian_f<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
         to_py2(py, &self.inner.jacobian_f(&x))
     }
     fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -724,17 +594,15 @@ impl PyReducedModel {
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
         to_py2(py, &self.inner.coriolis_matrix(&x))
     }
     fn t_hyd<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
         to_py1(py, self.inner.t_hyd(&x).as_slice().to_vec())
     }
     fn t_cs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -744,16 +612,11 @@ impl PyReducedModel {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::w_h)] w_h: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
+        #[pyo3(from_py_with = arg::u)] u: Vector2<f64>,
+        #[pyo3(from_py_with = arg::w_h)] w_h: Option<Vector2<f64>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x: Vector5<f64> = svec("x", &x)?;
-        let u: Vector2<f64> = svec("u", &u)?;
-        let w: Vector2<f64> = match w_h {
-            Some(w) => svec("w_h", &w)?,
-            None => Vector2::zeros(),
-        };
+        let w = w_h.unwrap_or_else(Vector2::zeros);
         to_py1(py, self.inner.derivative(&x, &u, &w).as_slice().to_vec())
     }
     /// (A, B, C, D) at x0 (default 0).
@@ -762,17 +625,14 @@ impl PyReducedModel {
     fn linearise<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x0)] x0: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<Vector5<f64>>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray2<f64>>,
     )> {
-        let x0: Vector5<f64> = match x0 {
-            Some(x) => svec("x0", &x)?,
-            None => Vector5::zeros(),
-        };
+        let x0 = x0.unwrap_or_else(Vector5::zeros);
         let (A, B, C, D) = self.inner.linearise(&x0);
         Ok((to_py2(py, &A)?, to_py2(py, &B)?, to_py2(py, &C)?, to_py2(py, &D)?))
     }
@@ -785,37 +645,17 @@ impl PyReducedModel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: Vector5<f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
         #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
         #[pyo3(from_py_with = arg::u)] u: Option<PyReadonlyArray2<'py, f64>>,
         #[pyo3(from_py_with = arg::w_h)] w_h: Option<PyReadonlyArray2<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let x0: Vector5<f64> = svec("x0", &x0)?;
         // the core's caps, before the input buffers below are allocated
         marine_core::caps::count("n_steps", n_steps, marine_core::caps::MAX_STEPS as usize).py()?;
         marine_core::caps::elements("n_steps", n_steps.saturating_add(1), 8).py()?;
-        let take = |name: &str, a: Option<PyReadonlyArray2<'py, f64>>| -> PyResult<Vec<f64>> {
-            match a {
-                None => Ok(vec![0.0; 2 * n_steps]),
-                Some(a) => {
-                    if a.shape() != [n_steps, 2] {
-                        return Err(config_err(
-                            name,
-                            format!("shape {:?}", a.shape()),
-                            &format!("shape ({n_steps}, 2)"),
-                        ));
-                    }
-                    let v: Vec<f64> = a.as_array().iter().copied().collect();
-                    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                        return Err(config_err(&format!("{name}[{}, {}]", i / 2, i % 2), v[i], "a finite number"));
-                    }
-                    Ok(v)
-                }
-            }
-        };
-        let uv = take("u", u)?;
-        let wv = take("w_h", w_h)?;
+        let uv = table_or_zeros("u", u, n_steps, 2)?;
+        let wv = table_or_zeros("w_h", w_h, n_steps, 2)?;
         let model = &self.inner;
         let out = py
             .detach(|| {
@@ -827,6 +667,7 @@ impl PyReducedModel {
         let flat: Vec<f64> = out.iter().flat_map(|x| x.iter().copied()).collect();
         rows_to_py2(py, n_steps + 1, 5, flat)
     }
+}
 }
 
 /// MSS default parameter values by name.

@@ -143,6 +143,53 @@ pub enum FinLimits {
     },
 }
 
+impl FinLimits {
+    /// Default angle-rate limit of [`FinLimits::Angle`], 23 deg/s (Sec 3.2.8), rad/s.
+    pub const DEFAULT_MAX_RATE: f64 = 23.0 * (std::f64::consts::PI / 180.0);
+
+    /// The limits of kind `limits`, "angle" (None) or "force", from the values of that kind
+    /// (None: `stall_angle` and [`Self::DEFAULT_MAX_RATE`] for "angle", the printed
+    /// [`FinMachinery::THESIS_FORCE_LIMITS`] for "force"); a value of the other kind is an error.
+    pub fn parse(
+        limits: Option<&str>,
+        max_angle: Option<f64>,
+        max_rate: Option<f64>,
+        max_force: Option<f64>,
+        max_force_rate: Option<f64>,
+        stall_angle: f64,
+    ) -> Result<Self> {
+        match limits.unwrap_or("angle") {
+            "angle" => {
+                if max_force.is_some() || max_force_rate.is_some() {
+                    return Err(MarineError::config("max_force", "given", "None with limits = 'angle'"));
+                }
+                Ok(Self::Angle {
+                    max_angle: max_angle.unwrap_or(stall_angle),
+                    max_rate: max_rate.unwrap_or(Self::DEFAULT_MAX_RATE),
+                })
+            }
+            "force" => {
+                if max_angle.is_some() || max_rate.is_some() {
+                    return Err(MarineError::config("max_angle", "given", "None with limits = 'force'"));
+                }
+                let Self::Force { max_force: f, max_force_rate: r } = FinMachinery::THESIS_FORCE_LIMITS else {
+                    unreachable!("THESIS_FORCE_LIMITS is force-based")
+                };
+                Ok(Self::Force { max_force: max_force.unwrap_or(f), max_force_rate: max_force_rate.unwrap_or(r) })
+            }
+            other => Err(MarineError::config("limits", other, "'angle' or 'force'")),
+        }
+    }
+
+    /// The kind name: "angle" or "force".
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Angle { .. } => "angle",
+            Self::Force { .. } => "force",
+        }
+    }
+}
+
 /// Fin servo: first-order lag with angle/rate (or force/force-rate) saturation, acting on the
 /// normal force `N_fins` (the model input).
 ///
@@ -254,6 +301,22 @@ impl FinMachinery {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fin_limits_parse_defaults_and_kinds() {
+        // the default rate is 23 deg/s exactly as `to_radians` computes it
+        assert_eq!(FinLimits::DEFAULT_MAX_RATE, 23f64.to_radians());
+        let a = FinLimits::parse(None, None, None, None, None, 0.5).unwrap();
+        assert_eq!(a, FinLimits::Angle { max_angle: 0.5, max_rate: 23f64.to_radians() });
+        assert_eq!(
+            FinLimits::parse(Some("force"), None, None, None, None, 0.5).unwrap(),
+            FinMachinery::THESIS_FORCE_LIMITS
+        );
+        assert!(FinLimits::parse(Some("force"), Some(0.1), None, None, None, 0.5).is_err());
+        assert!(FinLimits::parse(Some("angle"), None, None, Some(1.0), None, 0.5).is_err());
+        assert!(FinLimits::parse(Some("torque"), None, None, None, None, 0.5).is_err());
+        assert_eq!(a.kind(), "angle");
+    }
 
     #[test]
     fn stall_force_at_7_m_s() {

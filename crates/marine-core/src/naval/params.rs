@@ -206,6 +206,20 @@ pub enum Restoring {
 }
 
 impl Restoring {
+    /// The restoring model named `kind`: "linear" (None), "wall_sided" or "table" with the
+    /// table's heel angles `gz_phi` (rad) and righting arms `gz` (m), both required then.
+    pub fn parse(kind: Option<&str>, gz_phi: Option<Vec<f64>>, gz: Option<Vec<f64>>) -> Result<Self> {
+        match kind.unwrap_or("linear") {
+            "linear" => Ok(Self::Linear),
+            "wall_sided" => Ok(Self::WallSided),
+            "table" => match (gz_phi, gz) {
+                (Some(phi), Some(gz)) => Ok(Self::Table { phi, gz }),
+                _ => Err(MarineError::config("gz_phi, gz", "None", "both arrays when restoring = 'table'")),
+            },
+            other => Err(MarineError::config("restoring", other, "'linear', 'wall_sided' or 'table'")),
+        }
+    }
+
     /// Righting arm GZ(phi), m.
     #[inline]
     pub fn gz(&self, gm: f64, bm: f64, phi: f64) -> f64 {
