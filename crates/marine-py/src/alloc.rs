@@ -10,6 +10,8 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::pymethods_with_getters;
+
 use crate::convert::arg;
 use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
@@ -146,11 +148,10 @@ fn a_matrix<'py>(
 fn dls<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::T)] T: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::tau)] tau: Vector3<f64>,
     #[pyo3(from_py_with = arg::lam)] lam: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let t = dmat("T", &T)?;
-    let tau: Vector3<f64> = svec("tau", &tau)?;
     let mut f = vec![0.0; t.ncols()];
     dls_pinv_apply(&t, &tau, lam, &mut f).py()?;
     to_py1(py, f)
@@ -524,8 +525,12 @@ struct FixedQpAllocator {
     inner: CoreFixedQp,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl FixedQpAllocator {
+    calls {
+        /// Number of independent unknowns after the pair elimination.
+        n_groups: usize,
+    }
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
@@ -598,11 +603,6 @@ impl FixedQpAllocator {
         self.inner.last_solve()
     }
 
-    /// Number of independent unknowns after the pair elimination.
-    #[getter]
-    fn n_groups(&self) -> usize {
-        self.inner.n_groups()
-    }
 
     /// Generalised-force normalisation sigma (N, N, N m).
     #[getter]
@@ -620,6 +620,7 @@ impl FixedQpAllocator {
     fn reset(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.reset(&vec_finite("u", &u)?).py()
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -13,6 +13,8 @@ use marine_core::naval::{NavalVessel, RudderMachinery};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::pymethods_with_getters;
+
 use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -193,8 +195,12 @@ struct HeadingSmc {
     inner: CoreSmc,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl HeadingSmc {
+    calls {
+        /// Sliding variable of the last step (rad/s).
+        surface: f64,
+    }
     #[new]
     #[pyo3(signature = (k, t, lam, k_d, k_sigma, phi, h, max_angle = None))]
     fn new(
@@ -247,17 +253,13 @@ impl HeadingSmc {
         to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
     }
 
-    /// Sliding variable of the last step (rad/s).
-    #[getter]
-    fn surface(&self) -> f64 {
-        self.inner.surface()
-    }
 
     /// Closed-loop poles inside the boundary layer (1/s).
     fn boundary_layer_poles(&self) -> (f64, f64, f64) {
         let p = self.inner.boundary_layer_poles();
         (p[0], p[1], p[2])
     }
+}
 }
 
 /// A zig-zag test (a frozen result): ``channels`` names, ``data`` (rows x channels),

@@ -2,10 +2,10 @@
 
 use marine_core::current::{self, SlowCurrent};
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{rows_to_py2, svec, to_py1};
+use crate::convert::{rows_to_py2, to_py1};
 use crate::errors::IntoPyResult;
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
@@ -25,12 +25,11 @@ fn current_body(
 #[pyfunction]
 fn relative_velocity<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Vector3<f64>,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
     #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
     #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
 ) -> PyResult<(Arr1<'py>, f64, f64)> {
-    let nu: Vector3<f64> = svec("nu", &nu)?;
     let r = current::relative_velocity(&nu, psi, v_c, beta_c).py()?;
     Ok((to_py1(py, r.nu_r.as_slice().to_vec())?, r.speed, r.beta_r))
 }

@@ -46,16 +46,14 @@ fn bias_gauss_markov<'py>(
 #[pyo3(signature = (w0, lam, sigma_w, h, n, seed, stationary))]
 fn wave_frequency_motion<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Vector3<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
     #[pyo3(from_py_with = crate::convert::arg::sigma_w)] sigma_w: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
     #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
     stationary: bool,
 ) -> PyResult<Arr2<'py>> {
-    let w0: Vector3<f64> = svec("w0", &w0)?;
-    let lam: Vector3<f64> = svec("lam", &lam)?;
     let sw: Vector3<f64> = svec("sigma_w", &sigma_w)?;
     let p = |j: usize| WfParams { w0: w0[j], lambda: lam[j], sigma_w: sw[j] };
     let mut m = WaveFrequencyModel::new([p(0), p(1), p(2)], h, seed, stationary).py()?;

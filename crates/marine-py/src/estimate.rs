@@ -11,6 +11,9 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::pymethods_with_getters;
+
+use crate::convert::Floats;
 use crate::convert::arg;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
@@ -119,8 +122,12 @@ struct Ekf {
     inner: CoreEkf,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl Ekf {
+    calls {
+        /// State dimension N = 15 + n_d.
+        n: usize,
+    }
     #[new]
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
@@ -180,11 +187,6 @@ impl Ekf {
         Ok(Self { inner: CoreEkf::new(cfg, &x0, &p0).py()? })
     }
 
-    /// State dimension N = 15 + n_d.
-    #[getter]
-    fn n(&self) -> usize {
-        self.inner.n()
-    }
 
     /// Time update with the input u (n_u,), held over the sample.
     fn predict(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
@@ -207,11 +209,10 @@ impl Ekf {
     fn step(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::u)] u: Floats,
         #[pyo3(from_py_with = arg::z)] z: [f64; 3],
         #[pyo3(from_py_with = arg::available)] available: [bool; 3],
     ) -> PyResult<UpdateReport> {
-        let u = vec_finite("u", &u)?;
         let r = self.inner.step(&u, &z, &available).py()?;
         report(py, &r)
     }
@@ -287,6 +288,7 @@ impl Ekf {
         let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
         self.inner.reset(&x0, &dmat("p0", &p0)?).py()
     }
+}
 }
 
 /// Exact ZOH pair (A_d, Q_d) by power series (falls back on Van Loan if ||A h||_1 > 1).
@@ -445,9 +447,8 @@ FirstOrderFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
         to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
     }
 
@@ -482,9 +483,8 @@ NotchFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
         to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
     }
 
@@ -532,9 +532,8 @@ WaveFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
         to_py1(py, self.inner.run(&u).py()?)
     }
 
@@ -671,8 +670,12 @@ struct WaveFreqObserver {
     inner: CoreObserver,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl WaveFreqObserver {
+    calls {
+        /// Current estimate, rad/s.
+        omega: f64,
+    }
     #[new]
     #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
     fn new(
@@ -706,24 +709,19 @@ impl WaveFreqObserver {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let y = vec_finite("y", &y)?;
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)
     }
 
-    /// Current estimate, rad/s.
-    #[getter]
-    fn omega(&self) -> f64 {
-        self.inner.omega()
-    }
 
     /// Whether the last update was held at a bound.
     #[getter]
     fn at_bound(&self) -> bool {
         self.inner.at_bound()
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -7,6 +7,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::convert::Floats;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use marine_core::error::check;
@@ -243,20 +244,19 @@ impl Cusum {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::r)] r: Floats,
     ) -> PyResult<(
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<bool>>,
     )> {
-        let r = vec_finite("r", &r)?;
         let inner = &mut self.inner;
         let (gp, gn, au, ad) = py.detach(move || {
             let n = r.len();
             let (mut gp, mut gn, mut au, mut ad) =
                 (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
-            for &x in &r {
+            for &x in r.iter() {
                 let s = inner.step(x).expect("finite input checked");
                 gp.push(s.g_pos);
                 gn.push(s.g_neg);

@@ -13,8 +13,11 @@ use numpy::{
     IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
+
+use crate::convert::pymethods_with_getters;
 use pyo3::types::PyDict;
 
+use crate::convert::Floats;
 use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::waves::PyWaveField;
@@ -72,8 +75,9 @@ pub struct PyHydroData {
     pub inner: HydroData,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyHydroData {
+    calls { rho: f64, g: f64, depth: f64 }
     #[new]
     #[pyo3(signature = (omega, heading, added_mass, damping, added_mass_inf, hydrostatic, m_rb, excitation_re, excitation_im, drift = None, rho = None, g = None, depth = None, reference_point = None, symmetry_tol = None, negative_damping_tol = None))]
     fn new(
@@ -179,18 +183,6 @@ impl PyHydroData {
         Ok(Some(a.into_pyarray(py)))
     }
     #[getter]
-    fn rho(&self) -> f64 {
-        self.inner.rho()
-    }
-    #[getter]
-    fn g(&self) -> f64 {
-        self.inner.g()
-    }
-    #[getter]
-    fn depth(&self) -> f64 {
-        self.inner.depth()
-    }
-    #[getter]
     fn reference_point(&self) -> (f64, f64, f64) {
         let r = self.inner.reference_point();
         (r[0], r[1], r[2])
@@ -202,12 +194,9 @@ impl PyHydroData {
     fn motion_rao<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<Matrix6<f64>>,
     ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
-        let d: Matrix6<f64> = match d_lin {
-            Some(a) => smat("d_lin", &a)?,
-            None => Matrix6::zeros(),
-        };
+        let d = d_lin.unwrap_or_else(Matrix6::zeros);
         let (nw, nh) = (self.inner.omega().len(), self.inner.heading().len());
         let mut re = Array3::zeros((nw, nh, 6));
         let mut im = Array3::zeros((nw, nh, 6));
@@ -233,6 +222,7 @@ impl PyHydroData {
         Ok(natural_frequency(&self.inner, dof))
     }
 }
+}
 
 /// Rigid-body mass matrix at the reference point from mass (kg), CG `r_g` (m, body) and the
 /// inertia tensor about the CG (kg m^2).
@@ -255,8 +245,9 @@ pub struct PyFluidMemory {
     pub inner: FluidMemory,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyFluidMemory {
+    calls { n_states: usize, max_pole_real_part: f64, min_passivity_eigenvalue: f64 }
     #[new]
     #[pyo3(signature = (data, max_order = None, tol = None, max_iterations = None, coupling_threshold = None))]
     fn new(
@@ -281,18 +272,6 @@ impl PyFluidMemory {
     fn pairs(&self) -> Vec<(usize, usize, usize, f64)> {
         self.inner.pairs().iter().map(|p| (p.i, p.j, p.order, p.rel_error)).collect()
     }
-    #[getter]
-    fn n_states(&self) -> usize {
-        self.inner.n_states()
-    }
-    #[getter]
-    fn max_pole_real_part(&self) -> f64 {
-        self.inner.max_pole_real_part()
-    }
-    #[getter]
-    fn min_passivity_eigenvalue(&self) -> f64 {
-        self.inner.min_passivity_eigenvalue()
-    }
 
     /// Fitted kernel K(jw) at `omega`: (real, imag), each (n, 6, 6).
     fn kernel<'py>(
@@ -312,13 +291,13 @@ impl PyFluidMemory {
     fn retardation<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let t = vec_finite("t", &t)?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 36).py()?;
         let ks = t.iter().map(|&x| self.inner.retardation(x)).collect::<marine_core::Result<Vec<_>>>().py()?;
         out3(py, ks.into_iter(), t.len())
     }
+}
 }
 
 fn rows<'py>(py: Python<'py>, v: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -336,8 +315,9 @@ pub struct PyCumminsVessel {
     data: HydroData,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyCumminsVessel {
+    calls { n_memory_states: usize }
     /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
     #[new]
     #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = None, coriolis = None, current = None, wind = None, wind_speed = None, wind_direction = None, rho_a = None, stiffness = None))]
@@ -388,10 +368,6 @@ impl PyCumminsVessel {
         Ok(Self { inner, data: data.inner.clone() })
     }
 
-    #[getter]
-    fn n_memory_states(&self) -> usize {
-        self.inner.n_memory_states()
-    }
 
     /// Simulates `n_steps` of `h` s (RK4) from `eta0`, `nu0` under the wave `field` (optional;
     /// first-order loads and mean drift at the mean position `(x0, y0)` and heading `psi0`) plus
@@ -404,8 +380,8 @@ impl PyCumminsVessel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Vector6<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Vector6<f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
         #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
@@ -413,7 +389,7 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<Vector6<f64>>,
         #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
         #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
         #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: Option<bool>,
@@ -427,12 +403,7 @@ impl PyCumminsVessel {
         let slow_drift = slow_drift.unwrap_or(false);
         let first_order = first_order.unwrap_or(true);
         let drift = drift.unwrap_or(true);
-        let eta0: Vector6<f64> = svec("eta0", &eta0)?;
-        let nu0: Vector6<f64> = svec("nu0", &nu0)?;
-        let tau: Vector6<f64> = match tau {
-            Some(t) => svec("tau", &t)?,
-            None => Vector6::zeros(),
-        };
+        let tau = tau.unwrap_or_else(Vector6::zeros);
         let loads = match field {
             Some(f) => {
                 let mut l =
@@ -467,7 +438,7 @@ impl PyCumminsVessel {
         &self,
         py: Python<'py>,
         field: &PyWaveField,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
@@ -481,7 +452,6 @@ impl PyCumminsVessel {
         let slow_drift = slow_drift.unwrap_or(false);
         let outside = outside_of(outside.as_deref())?;
         let part = part.unwrap_or_else(|| "total".to_owned());
-        let t = vec_finite("t", &t)?;
         let (first, second) = match part.as_str() {
             "total" => (true, true),
             "first" => (true, false),
@@ -517,7 +487,7 @@ impl PyCumminsVessel {
         &self,
         py: Python<'py>,
         field: &PyWaveField,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
         #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
@@ -527,7 +497,6 @@ impl PyCumminsVessel {
         let y0 = y0.unwrap_or(0.0);
         let psi0 = psi0.unwrap_or(0.0);
         let outside = outside_of(outside.as_deref())?;
-        let t = vec_finite("t", &t)?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let o = self.inner.options();
         let m = WaveLoads::motions(&self.data, &field.inner, x0, y0, psi0, outside, &o.d_lin, &o.stiffness).py()?;
@@ -541,6 +510,7 @@ impl PyCumminsVessel {
         });
         rows_to_py2(py, t.len(), 6, flat)
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, svec, to_py1, to_py2};
+use crate::convert::{dmat, to_py1, to_py2};
 use crate::errors::IntoPyResult;
 
 /// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).
@@ -43,9 +43,8 @@ fn tzyx<'py>(
 #[pyfunction]
 fn smtrx<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::a)] a: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::a)] a: Vector3<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let a: Vector3<f64> = svec("a", &a)?;
     to_py2(py, &math::smtrx(&a))
 }
 

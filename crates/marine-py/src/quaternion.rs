@@ -152,9 +152,8 @@ fn quat_integrate<'py>(
 #[pyfunction]
 fn hmtrx<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::r)] r: Vector3<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let r: Vector3<f64> = svec("r", &r)?;
     to_py2(py, &q::hmtrx(&r))
 }
 

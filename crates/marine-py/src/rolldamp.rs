@@ -6,10 +6,10 @@ use marine_core::naval::ReducedModel;
 use marine_core::rolldamp::disturbance::roll_spectral_rms;
 use marine_core::rolldamp::zero_dynamics::simulate_zero_output;
 use nalgebra::Vector5;
-use numpy::{PyArray2, PyReadonlyArray1};
+use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::convert::{arg, rows_to_py2, svec};
+use crate::convert::{arg, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Simulates the vessel held on `y = 0` by the zeroing input of the normal form (eq 3.78),
@@ -18,12 +18,11 @@ use crate::errors::{IntoPyResult, config_err};
 fn rolldamp_zero_output_sim<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::speed)] speed: f64,
-    #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::x0)] x0: Vector5<f64>,
     #[pyo3(from_py_with = arg::h)] h: f64,
     #[pyo3(from_py_with = arg::n)] n: usize,
     #[pyo3(from_py_with = arg::pole)] pole: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let x0: Vector5<f64> = svec("x0", &x0)?;
     if !(h.is_finite() && h > 0.0) {
         return Err(config_err("h", h, "a finite step > 0"));
     }

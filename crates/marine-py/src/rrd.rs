@@ -1,10 +1,13 @@
 //! Bindings of `marine_core::rrd` (submodule `marine._core.rrd`): the discrete-time LTI roll-damping controller.
 
 use marine_core::rrd::{DiscreteLti as CoreLti, Discretisation};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw, vec_finite};
+use crate::convert::pymethods_with_getters;
+
+use crate::convert::Floats;
+use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Discrete-time LTI system x[k+1] = Ad x + Bd y, u = Cd x + Dd y (discretised from continuous A, B, C, D;
@@ -14,8 +17,14 @@ pub struct DiscreteLti {
     pub(crate) inner: CoreLti,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl DiscreteLti {
+    calls {
+        /// Sampling time, s.
+        ts: f64,
+        /// (n_states, n_in, n_out).
+        dims: (usize, usize, usize),
+    }
     #[new]
     #[pyo3(signature = (A, B, C, D, ts, method = None))]
     #[allow(non_snake_case)]
@@ -42,9 +51,8 @@ impl DiscreteLti {
     fn step_vec<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let y = vec_finite("y", &y)?;
         let mut u = vec![0.0; self.inner.dims().2];
         self.inner.step_into(&y, &mut u).py()?;
         to_py1(py, u)
@@ -81,11 +89,7 @@ impl DiscreteLti {
     }
 
     /// Sets the state vector.
-    fn set_state(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<()> {
-        let x = vec_finite("x", &x)?;
+    fn set_state(&mut self, #[pyo3(from_py_with = crate::convert::arg::x)] x: Floats) -> PyResult<()> {
         self.inner.set_state(&x).py()
     }
 
@@ -95,17 +99,7 @@ impl DiscreteLti {
         to_py1_raw(py, self.inner.state().to_vec())
     }
 
-    /// Sampling time, s.
-    #[getter]
-    fn ts(&self) -> f64 {
-        self.inner.ts()
-    }
 
-    /// (n_states, n_in, n_out).
-    #[getter]
-    fn dims(&self) -> (usize, usize, usize) {
-        self.inner.dims()
-    }
 
     /// Discrete matrices (Ad, Bd, Cd, Dd).
     #[allow(clippy::type_complexity)]
@@ -117,6 +111,7 @@ impl DiscreteLti {
         let (a, b, c, d) = self.inner.matrices();
         (to_py2_raw(py, a), to_py2_raw(py, b), to_py2_raw(py, c), to_py2_raw(py, d))
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

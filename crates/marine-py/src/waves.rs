@@ -8,6 +8,8 @@ use marine_core::waves::{
 };
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+
+use crate::convert::pymethods_with_getters;
 use pyo3::types::PyDict;
 
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
@@ -55,8 +57,14 @@ pub struct PySpectrum {
     pub inner: Spectrum,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PySpectrum {
+    calls {
+        /// Formula name.
+        kind: &'static str,
+        /// Hs parameter given to the constructor, m.
+        hs: f64,
+    }
     /// ITTC / Modified Pierson-Moskowitz (eq 2.7) from Hs and exactly one of t1, tz, tp, w0.
     #[staticmethod]
     #[pyo3(signature = (hs, *, t1 = None, tz = None, tp = None, w0 = None))]
@@ -142,17 +150,7 @@ impl PySpectrum {
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
     }
 
-    /// Formula name.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        self.inner.kind()
-    }
 
-    /// Hs parameter given to the constructor, m.
-    #[getter]
-    fn hs(&self) -> f64 {
-        self.inner.hs()
-    }
 
     /// (A, B) of eq (2.7) for mpm / pm, else None.
     fn mpm_coefficients(&self) -> Option<(f64, f64)> {
@@ -280,6 +278,7 @@ impl PySpectrum {
     fn __repr__(&self) -> String {
         format!("Spectrum.{}(hs={}, tp={:.6})", self.inner.kind(), self.inner.hs(), self.inner.peak_period())
     }
+}
 }
 
 /// Encounter frequency w - w^2 U cos(chi)/g (eq 2.19), rad/s.
@@ -745,8 +744,12 @@ pub struct PyRaoTable {
     pub inner: RaoTable,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyRaoTable {
+    calls {
+        /// Number of DOF.
+        n_dof: usize,
+    }
     /// Complex RAO: amplitude and phase arrays of shape (n_omega, n_heading, n_dof);
     /// ``interpolation`` "amplitude_phase" or "real_imaginary"; None is the core's
     /// ``RaoInterpolation::default()`` (amplitude and phase).
@@ -797,11 +800,6 @@ impl PyRaoTable {
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
     }
 
-    /// Number of DOF.
-    #[getter]
-    fn n_dof(&self) -> usize {
-        self.inner.n_dof()
-    }
 
     /// Interpolation convention: "amplitude_phase" or "real_imaginary".
     #[getter]
@@ -818,6 +816,7 @@ impl PyRaoTable {
     ) -> PyResult<Option<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>> {
         self.inner.interpolate(omega, chi).map(|(a, p)| Ok((to_py1(py, a)?, to_py1(py, p)?))).transpose()
     }
+}
 }
 
 /// The point's start (m), velocity (m/s) and first time (s) of a series; None is 0 (the origin,

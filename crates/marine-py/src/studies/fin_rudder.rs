@@ -11,10 +11,10 @@ use marine_core::rolldamp::smc::SmcParams;
 use marine_core::studies::fin_rudder::{DisturbanceKind, NavalStudy, StudyConfig, analyse};
 use marine_core::studies::fin_rudder_case::{CaseRun, HeadingReferenceSpec, Servo, Timeline};
 use nalgebra::Vector5;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{arg, rows_to_py2, svec, to_py1};
+use crate::convert::{arg, rows_to_py2, to_py1};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The fin/rudder case-study configuration (``marine_core::studies::fin_rudder::StudyConfig``), SI
@@ -216,11 +216,10 @@ pub struct PyStudy {
 fn fin_rudder_analyse(
     py: Python<'_>,
     #[pyo3(from_py_with = arg::speed)] speed: f64,
-    #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::x0)] x0: Vector5<f64>,
     #[pyo3(from_py_with = arg::eta_max)] eta_max: f64,
     #[pyo3(from_py_with = arg::n)] n: usize,
 ) -> PyResult<PyAnalysis> {
-    let x0: Vector5<f64> = svec("x0", &x0)?;
     let model = ReducedModel::mss(speed).py()?;
     let a = py.detach(|| analyse(&model, &x0, eta_max, n)).py()?;
     let (z, g) = (a.zero_dynamics, model.g());
