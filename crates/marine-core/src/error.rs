@@ -125,6 +125,20 @@ pub enum ErrorKind {
 pub mod check {
     use super::{MarineError, Result};
 
+    /// `name` must be one of the names of `choices`: its value, or a config error on `field`
+    /// listing the names (`'a', 'b' or 'c'`). The one parser of the string-named options.
+    pub fn one_of<T: Copy>(field: &str, name: &str, choices: &[(&str, T)]) -> Result<T> {
+        if let Some(&(_, v)) = choices.iter().find(|(n, _)| *n == name) {
+            return Ok(v);
+        }
+        let names: Vec<String> = choices.iter().map(|(n, _)| format!("'{n}'")).collect();
+        let expected = match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => names.concat(),
+        };
+        Err(MarineError::config(field, name, expected))
+    }
+
     /// `x` must be finite.
     pub fn finite(field: &str, x: f64) -> Result<f64> {
         if x.is_finite() { Ok(x) } else { Err(MarineError::config(field, x, "a finite number")) }
@@ -188,6 +202,16 @@ pub mod check {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_of_names_the_choices() {
+        let c = [("a", 1), ("b", 2), ("c", 3)];
+        assert_eq!(check::one_of("f", "b", &c).unwrap(), 2);
+        let e = check::one_of("f", "d", &c).unwrap_err().to_string();
+        assert!(e.contains("'a', 'b' or 'c'") && e.contains('d') && e.contains('f'), "{e}");
+        let e2 = check::one_of("f", "x", &c[..2]).unwrap_err().to_string();
+        assert!(e2.contains("'a' or 'b'"), "{e2}");
+    }
 
     #[test]
     fn config_message_names_field_value_expectation() {

@@ -152,16 +152,8 @@ impl Ekf {
         #[pyo3(from_py_with = arg::linearise_at)] linearise_at: Option<String>,
     ) -> PyResult<Self> {
         let estimate_d = estimate_d.unwrap_or(false);
-        let gain_form = match gain_form.as_deref().unwrap_or("exact") {
-            "exact" => GainForm::Exact,
-            "delta" => GainForm::Delta,
-            other => return Err(config_err("gain_form", other, "'exact' or 'delta'")),
-        };
-        let linearise_at = match linearise_at.as_deref().unwrap_or("prior") {
-            "prior" => LinearisePoint::Prior,
-            "posterior" => LinearisePoint::Posterior,
-            other => return Err(config_err("linearise_at", other, "'prior' or 'posterior'")),
-        };
+        let gain_form = GainForm::parse(gain_form.as_deref()).py()?;
+        let linearise_at = LinearisePoint::parse(linearise_at.as_deref()).py()?;
         let m: Matrix3<f64> = smat("M", &M)?;
         let d: Matrix3<f64> = smat("D", &D)?;
         let cfg = EkfConfig {

@@ -1,6 +1,7 @@
 //! Bindings of `marine_core::hydro`: the hydrodynamic database, the fluid-memory fit and the
 //! 6-DOF Cummins vessel.
 
+use marine_core::error::check;
 use marine_core::hydro::cummins::natural_frequency;
 use marine_core::hydro::{
     CumminsOptions, CumminsVessel, CumminsWind, FitOptions, FluidMemory, HydroData, HydroInput, Kinematics,
@@ -54,15 +55,6 @@ fn out3<'py>(
     }
     finite_result(v.iter().copied())?;
     Ok(Array3::from_shape_vec((n, 6, 6), v).expect("n x 6 x 6").into_pyarray(py))
-}
-
-/// `outside` of a wave-load method: "error" (None) or "zero" for components outside the database.
-fn outside_of(outside: Option<&str>) -> PyResult<Outside> {
-    match outside.unwrap_or("error") {
-        "error" => Ok(Outside::Error),
-        "zero" => Ok(Outside::Zero),
-        other => Err(config_err("outside", other, "'error' or 'zero'")),
-    }
 }
 
 /// A validated hydrodynamic database (SI, body axes x fwd / y stbd / z down, DOF order surge..yaw,
@@ -336,17 +328,12 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::stiffness)] stiffness: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<Self> {
-        let kinematics = kinematics.unwrap_or_else(|| "euler".to_owned());
         let coriolis = coriolis.unwrap_or(CumminsOptions::default().coriolis);
         let current = current.unwrap_or((0.0, 0.0, 0.0));
         let wind_speed = wind_speed.unwrap_or(0.0);
         let wind_direction = wind_direction.unwrap_or(0.0);
         let rho_a = rho_a.unwrap_or(marine_core::RHO_AIR);
-        let kinematics = match kinematics.as_str() {
-            "euler" => Kinematics::Euler,
-            "quaternion" => Kinematics::Quaternion,
-            other => return Err(config_err("kinematics", other, "'euler' or 'quaternion'")),
-        };
+        let kinematics = Kinematics::parse(kinematics.as_deref()).py()?;
         let m6 = |name: &str, a: Option<PyReadonlyArray2<'_, f64>>| -> PyResult<Matrix6<f64>> {
             a.map_or(Ok(Matrix6::zeros()), |a| smat(name, &a))
         };
@@ -399,7 +386,7 @@ impl PyCumminsVessel {
         let x0 = x0.unwrap_or(0.0);
         let y0 = y0.unwrap_or(0.0);
         let psi0 = psi0.unwrap_or(0.0);
-        let outside = outside_of(outside.as_deref())?;
+        let outside = Outside::parse(outside.as_deref()).py()?;
         let slow_drift = slow_drift.unwrap_or(false);
         let first_order = first_order.unwrap_or(true);
         let drift = drift.unwrap_or(true);
@@ -450,14 +437,9 @@ impl PyCumminsVessel {
         let y0 = y0.unwrap_or(0.0);
         let psi0 = psi0.unwrap_or(0.0);
         let slow_drift = slow_drift.unwrap_or(false);
-        let outside = outside_of(outside.as_deref())?;
-        let part = part.unwrap_or_else(|| "total".to_owned());
-        let (first, second) = match part.as_str() {
-            "total" => (true, true),
-            "first" => (true, false),
-            "second" => (false, true),
-            other => return Err(config_err("part", other, "'total', 'first' or 'second'")),
-        };
+        let outside = Outside::parse(outside.as_deref()).py()?;
+        let parts = [("total", (true, true)), ("first", (true, false)), ("second", (false, true))];
+        let (first, second) = check::one_of("part", part.as_deref().unwrap_or("total"), &parts).py()?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let loads = WaveLoads::new(&self.data, &field.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift);
         let flat: Vec<f64> = py.detach(|| {
@@ -496,7 +478,7 @@ impl PyCumminsVessel {
         let x0 = x0.unwrap_or(0.0);
         let y0 = y0.unwrap_or(0.0);
         let psi0 = psi0.unwrap_or(0.0);
-        let outside = outside_of(outside.as_deref())?;
+        let outside = Outside::parse(outside.as_deref()).py()?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let o = self.inner.options();
         let m = WaveLoads::motions(&self.data, &field.inner, x0, y0, psi0, outside, &o.d_lin, &o.stiffness).py()?;

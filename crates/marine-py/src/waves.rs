@@ -15,14 +15,6 @@ use pyo3::types::PyDict;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-fn torsethaugen_model(s: &str) -> PyResult<TorsethaugenModel> {
-    match s {
-        "2004" => Ok(TorsethaugenModel::Simplified2004),
-        "1996" => Ok(TorsethaugenModel::Full1996),
-        other => Err(config_err("wave.torsethaugen_model", other, "'2004' (simplified, default) or '1996' (full)")),
-    }
-}
-
 fn map1<'py>(
     py: Python<'py>,
     a: &PyReadonlyArray1<'py, f64>,
@@ -127,13 +119,7 @@ impl PySpectrum {
         let gamma = gamma.unwrap_or(Spectrum::JONSWAP_GAMMA);
         let (sigma_a, sigma_b) =
             (sigma_a.unwrap_or(Spectrum::JONSWAP_SIGMA_A), sigma_b.unwrap_or(Spectrum::JONSWAP_SIGMA_B));
-        let n = match normalisation {
-            None => JonswapNormalisation::default(),
-            Some("none") => JonswapNormalisation::None,
-            Some("dnv") => JonswapNormalisation::Dnv,
-            Some("exact") => JonswapNormalisation::Exact,
-            Some(other) => return Err(config_err("wave.normalisation", other, "'none', 'dnv' or 'exact'")),
-        };
+        let n = JonswapNormalisation::parse(normalisation).py()?;
         Ok(Self { inner: Spectrum::jonswap(hs, tp, gamma, sigma_a, sigma_b, n).py()? })
     }
 
@@ -146,7 +132,7 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
         #[pyo3(from_py_with = crate::convert::arg::model)] model: Option<String>,
     ) -> PyResult<Self> {
-        let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), torsethaugen_model)?;
+        let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), TorsethaugenModel::parse).py()?;
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
     }
 
@@ -428,15 +414,7 @@ impl PyWaveField {
     ) -> PyResult<Self> {
         let d = SynthesisOptions::default();
         let n_directions = n_directions.unwrap_or(1);
-        let discretisation = match discretisation {
-            None => d.discretisation,
-            Some("uniform") => Discretisation::Uniform,
-            Some("random_in_band") => Discretisation::RandomInBand,
-            Some("equal_energy") => Discretisation::EqualEnergy,
-            Some(other) => {
-                return Err(config_err("wave.discretisation", other, "'uniform', 'random_in_band' or 'equal_energy'"));
-            }
-        };
+        let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
         let spreading = match spreading_s {
             Some(s) => Some(Spreading { s, n_directions }),
             None if n_directions == 1 => None,
@@ -832,16 +810,6 @@ fn track(
     ((z(x0), z(y0)), (z(vx), z(vy)), z(t0))
 }
 
-/// `outside` "error" or "zero"; None is the core's `Outside::default()` (error).
-fn outside(s: Option<&str>) -> PyResult<Outside> {
-    match s {
-        None => Ok(Outside::default()),
-        Some("error") => Ok(Outside::Error),
-        Some("zero") => Ok(Outside::Zero),
-        Some(other) => Err(config_err("outside", other, "'error' or 'zero'")),
-    }
-}
-
 /// First-order loads / motions (eq 2.16 first term): array (n, n_dof).
 #[pyfunction]
 #[pyo3(signature = (table, field, psi, scale, dt, n, x0 = None, y0 = None, vx = None, vy = None, t0 = None,
@@ -864,7 +832,7 @@ fn first_order_series<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let recurrence = recurrence.unwrap_or(true);
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)).py()?;
@@ -893,7 +861,7 @@ fn first_order_derivative_series<'py>(
     #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
-    let o = self::outside(outside.as_deref())?;
+    let o = Outside::parse(outside.as_deref()).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out = py
         .detach(|| waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order))
@@ -912,7 +880,7 @@ fn mean_drift<'py>(
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     to_py1(py, waves::mean_drift(&table.inner, &field.inner, psi, scale, o).py()?)
 }
 
@@ -936,7 +904,7 @@ fn slowly_varying_drift_series<'py>(
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::slowly_varying_drift_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o)).py()?;

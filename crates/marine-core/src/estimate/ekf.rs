@@ -56,6 +56,24 @@ pub enum GainForm {
     Delta,
 }
 
+impl LinearisePoint {
+    /// By name: "prior" (None) or "posterior".
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        check::one_of(
+            "linearise_at",
+            name.unwrap_or("prior"),
+            &[("prior", Self::Prior), ("posterior", Self::Posterior)],
+        )
+    }
+}
+
+impl GainForm {
+    /// By name: "exact" (None) or "delta".
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        check::one_of("gain_form", name.unwrap_or("exact"), &[("exact", Self::Exact), ("delta", Self::Delta)])
+    }
+}
+
 /// Configuration of [`Ekf`]. SI units; body frame for nu, NED for eta and b.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EkfConfig {

@@ -39,6 +39,17 @@ pub enum Kinematics {
     Quaternion,
 }
 
+impl Kinematics {
+    /// By name: "euler" (None) or "quaternion".
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        check::one_of(
+            "kinematics",
+            name.unwrap_or("euler"),
+            &[("euler", Self::Euler), ("quaternion", Self::Quaternion)],
+        )
+    }
+}
+
 /// Mean wind on the 6-DOF vessel: the project's wind-load models ([`WindModel`], eqs 2.26-2.27)
 /// from the relative wind of the body velocities `u`, `v` and the heading `psi`, giving
 /// `[X, Y, K, N]` on surge, sway, roll and yaw (the same load as the 3-DOF vessels' wind).

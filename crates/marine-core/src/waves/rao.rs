@@ -47,6 +47,15 @@ pub enum Outside {
     Zero,
 }
 
+impl Outside {
+    /// By name: "error" or "zero"; None is the default (error).
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        name.map_or(Ok(Self::default()), |n| {
+            check::one_of("outside", n, &[("error", Self::Error), ("zero", Self::Zero)])
+        })
+    }
+}
+
 /// How the complex RAO value is interpolated between table nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RaoInterpolation {

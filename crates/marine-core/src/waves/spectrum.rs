@@ -42,6 +42,14 @@ pub enum JonswapNormalisation {
     Exact,
 }
 
+impl JonswapNormalisation {
+    /// By name: "none", "dnv" or "exact"; None is the default (DNV).
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        let choices = [("none", Self::None), ("dnv", Self::Dnv), ("exact", Self::Exact)];
+        name.map_or(Ok(Self::default()), |n| check::one_of("wave.normalisation", n, &choices))
+    }
+}
+
 /// ITTC / MPM parameters `S = A w^-5 exp(-B w^-4)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mpm {
@@ -73,6 +81,21 @@ pub enum TorsethaugenModel {
     /// exact `G0(N, M)`, the fitted `A_gamma(N, M, gamma)`, `gamma` with the `1 + 3.5 exp(-Hs)`
     /// factor and the wind-sea peak period of a swell-dominated sea from its high-frequency tail.
     Full1996,
+}
+
+impl TorsethaugenModel {
+    /// By name: "2004" (simplified, the default) or "1996" (full).
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "2004" => Ok(Self::Simplified2004),
+            "1996" => Ok(Self::Full1996),
+            other => Err(MarineError::config(
+                "wave.torsethaugen_model",
+                other,
+                "'2004' (simplified, default) or '1996' (full)",
+            )),
+        }
+    }
 }
 
 /// One component of the Torsethaugen spectrum: a generalised JONSWAP

@@ -48,6 +48,15 @@ pub enum Discretisation {
     EqualEnergy,
 }
 
+impl Discretisation {
+    /// By name: "uniform", "random_in_band" or "equal_energy".
+    pub fn parse(name: &str) -> Result<Self> {
+        let choices =
+            [("uniform", Self::Uniform), ("random_in_band", Self::RandomInBand), ("equal_energy", Self::EqualEnergy)];
+        check::one_of("wave.discretisation", name, &choices)
+    }
+}
+
 /// Directional spreading `cos^(2s)((theta - beta0)/2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spreading {
