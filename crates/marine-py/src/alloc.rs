@@ -147,13 +147,12 @@ fn a_matrix<'py>(
 #[allow(non_snake_case)]
 fn dls<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = arg::T)] T: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::T)] T: nalgebra::DMatrix<f64>,
     #[pyo3(from_py_with = arg::tau)] tau: Vector3<f64>,
     #[pyo3(from_py_with = arg::lam)] lam: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let t = dmat("T", &T)?;
-    let mut f = vec![0.0; t.ncols()];
-    dls_pinv_apply(&t, &tau, lam, &mut f).py()?;
+    let mut f = vec![0.0; T.ncols()];
+    dls_pinv_apply(&T, &tau, lam, &mut f).py()?;
     to_py1(py, f)
 }
 
@@ -535,7 +534,7 @@ impl FixedQpAllocator {
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: nalgebra::DMatrix<f64>,
         #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
@@ -550,11 +549,10 @@ impl FixedQpAllocator {
         #[pyo3(from_py_with = arg::tol_gap)] tol_gap: Option<f64>,
         #[pyo3(from_py_with = arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
-        let t = dmat("t_bar", &t_bar)?;
         // limits: finiteness checked by the core (named fields)
         let lo: Vec<f64> = u_min.as_array().iter().copied().collect();
         let hi: Vec<f64> = u_max.as_array().iter().copied().collect();
-        let mut cfg = FixedQpConfig::new(t, &lo, &hi, h);
+        let mut cfg = FixedQpConfig::new(t_bar, &lo, &hi, h);
         if let Some(p) = pairs {
             cfg.pairs = p.into_iter().map(|(a, b)| [a, b]).collect();
         }

@@ -52,13 +52,11 @@ struct DtvscStep {
 #[allow(non_snake_case)]
 fn dtvsc_control_model<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+    #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
     #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
-    let m: Matrix3<f64> = smat("M", &M)?;
-    let d: Matrix3<f64> = smat("D", &D)?;
-    let (f, g0) = control::control_model(&m, &d, h).py()?;
+    let (f, g0) = control::control_model(&M, &D, h).py()?;
     Ok((to_py2(py, &f)?, to_py2(py, &g0)?))
 }
 

@@ -521,6 +521,14 @@ impl std::ops::Deref for Floats {
     }
 }
 
+impl<'a> IntoIterator for &'a Floats {
+    type Item = &'a f64;
+    type IntoIter = std::slice::Iter<'a, f64>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
 impl<'py> Arg<'py> for Floats {
     fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
         vec_finite(name, &PyReadonlyArray1::<f64>::extract_arg(name, ob)?).map(Self)
@@ -583,4 +591,11 @@ pub fn series_or_zeros(name: &str, a: Option<PyReadonlyArray1<'_, f64>>, n: usiz
         return Err(config_err(name, format!("shape ({},)", v.len()), &format!("shape ({n},)")));
     }
     Ok(v)
+}
+
+/// A 1-D array argument as a `DVector` of finite entries ([`vec_finite`]).
+impl<'py> Arg<'py> for nalgebra::DVector<f64> {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        Floats::extract_arg(name, ob).map(|v| Self::from_vec(v.0))
+    }
 }

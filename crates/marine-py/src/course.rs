@@ -15,6 +15,7 @@ use pyo3::prelude::*;
 
 use crate::convert::pymethods_with_getters;
 
+use crate::convert::Floats;
 use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -87,14 +88,13 @@ impl HeadingReference {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: Floats,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let r = vec_finite("psi_ref", &psi_ref)?;
-        let mut out = Vec::with_capacity(3 * r.len());
-        for &x in &r {
+        let mut out = Vec::with_capacity(3 * psi_ref.len());
+        for &x in &psi_ref {
             out.extend_from_slice(self.inner.step(x).as_slice());
         }
-        rows_to_py2(py, r.len(), 3, out)
+        rows_to_py2(py, psi_ref.len(), 3, out)
     }
 }
 

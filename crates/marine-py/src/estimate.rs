@@ -15,7 +15,7 @@ use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
 use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 /// What one measurement update did (a frozen result).
@@ -132,8 +132,8 @@ impl Ekf {
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::omega0)] omega0: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::zeta)] zeta: PyReadonlyArray1<'_, f64>,
@@ -143,8 +143,8 @@ impl Ekf {
         #[pyo3(from_py_with = arg::q_nu)] q_nu: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: DMatrix<f64>,
         #[pyo3(from_py_with = arg::estimate_d)] estimate_d: Option<bool>,
         #[pyo3(from_py_with = arg::q_d)] q_d: Option<PyReadonlyArray1<'_, f64>>,
         #[pyo3(from_py_with = arg::gain_form)] gain_form: Option<String>,
@@ -154,11 +154,9 @@ impl Ekf {
         let estimate_d = estimate_d.unwrap_or(false);
         let gain_form = GainForm::parse(gain_form.as_deref()).py()?;
         let linearise_at = LinearisePoint::parse(linearise_at.as_deref()).py()?;
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
         let cfg = EkfConfig {
-            m,
-            d,
+            m: M,
+            d: D,
             t_bar: dmat("t_bar", &t_bar)?,
             estimate_d,
             omega0: svec("omega0", &omega0)?,
@@ -174,8 +172,6 @@ impl Ekf {
             gate_probability,
             linearise_at,
         };
-        let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
-        let p0 = dmat("p0", &p0)?;
         Ok(Self { inner: CoreEkf::new(cfg, &x0, &p0).py()? })
     }
 
@@ -216,12 +212,11 @@ impl Ekf {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::u)] u: DMatrix<f64>,
         #[pyo3(from_py_with = arg::z)] z: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::available)] available: PyReadonlyArray2<'_, bool>,
         #[pyo3(from_py_with = arg::return_p)] return_p: Option<bool>,
     ) -> PyResult<EkfRun> {
-        let u = dmat("u", &u)?;
         let (za, aa) = (z.as_array(), available.as_array());
         if za.ncols() != 3 || aa.ncols() != 3 {
             return Err(config_err("z/available", format!("{:?}/{:?}", za.shape(), aa.shape()), "3 columns"));
@@ -274,10 +269,9 @@ impl Ekf {
     /// Sets the state (N,) and covariance (N, N).
     fn reset(
         &mut self,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
         #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<()> {
-        let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
         self.inner.reset(&x0, &dmat("p0", &p0)?).py()
     }
 }
@@ -612,16 +606,14 @@ impl HeadingEkf {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: Floats,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
         #[pyo3(from_py_with = crate::convert::arg::every)] every: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let every = every.unwrap_or(1);
-        let d = vec_finite("delta", &delta)?;
-        let yy = vec_finite("y", &y)?;
         let inner = &mut self.inner;
-        let out = py.detach(|| inner.run(&d, &yy, every)).py()?;
-        rows_to_py2(py, d.len(), 5, out)
+        let out = py.detach(|| inner.run(&delta, &y, every)).py()?;
+        rows_to_py2(py, delta.len(), 5, out)
     }
 
     /// Current state estimate.

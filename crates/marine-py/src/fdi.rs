@@ -104,15 +104,13 @@ impl ParityResidual {
     #[pyo3(signature = (M, D, t_bar, a, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        Ok(Self { inner: fdi::ParityResidual::new(&m, &d, &tbar(&t_bar)?, a, h).py()? })
+        Ok(Self { inner: fdi::ParityResidual::new(&M, &D, &tbar(&t_bar)?, a, h).py()? })
     }
 
     /// One sample: r_k (N, N, N m) from nu_k (3,) and the held command u_k (6,).
@@ -155,16 +153,13 @@ impl LuenbergerResidual {
     #[pyo3(signature = (M, D, t_bar, lam, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        let l: Vector3<f64> = svec("lam", &lam)?;
-        Ok(Self { inner: fdi::LuenbergerResidual::new(&m, &d, &tbar(&t_bar)?, &[l[0], l[1], l[2]], h).py()? })
+        Ok(Self { inner: fdi::LuenbergerResidual::new(&M, &D, &tbar(&t_bar)?, &[lam[0], lam[1], lam[2]], h).py()? })
     }
 
     /// One sample: r_k = nu_k - nu_hat_k (units of nu).
@@ -410,11 +405,11 @@ impl FdiChain {
     #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = None, max_sine = None, leu_reading = None))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         #[pyo3(from_py_with = crate::convert::arg::psa)] psa: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu)] leu: PyReadonlyArray1<'_, f64>,
@@ -423,15 +418,12 @@ impl FdiChain {
         #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        let l: Vector3<f64> = svec("lam", &lam)?;
         let p: nalgebra::SMatrix<f64, 3, 4> = smat("psa", &psa)?;
         let (yaw_scale_m, max_sine) = directional(yaw_scale_m, max_sine);
         let rowp = |i: usize| cusum_from(&format!("psa[{i}]"), &[p[(i, 0)], p[(i, 1)], p[(i, 2)], p[(i, 3)]]);
         let cfg = fdi::FdiChainConfig {
             a,
-            lambda: [l[0], l[1], l[2]],
+            lambda: [lam[0], lam[1], lam[2]],
             h,
             psa: [rowp(0)?, rowp(1)?, rowp(2)?],
             leu: cusum_from("leu", &vec_finite("leu", &leu)?)?,
@@ -440,7 +432,7 @@ impl FdiChain {
             max_sine,
             leu_reading: leu_reading.as_deref().map_or(Ok(fdi::LeuReading::Normalised), fdi::LeuReading::parse).py()?,
         };
-        Ok(Self { inner: fdi::FdiChain::new(&m, &d, &tbar(&t_bar)?, &cfg).py()? })
+        Ok(Self { inner: fdi::FdiChain::new(&M, &D, &tbar(&t_bar)?, &cfg).py()? })
     }
 
     /// Runs over (n, 3) measurements and (n, 6) commands. Returns a dict of per-sample arrays:

@@ -2,10 +2,10 @@
 
 use marine_core::caps;
 use nalgebra::DVector;
-use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, rows_to_py2, vec_finite};
+use crate::convert::{dmat, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Integrates the linear system x_dot = A x with fixed step h: returns (n_steps + 1, n) states;
@@ -16,13 +16,12 @@ use crate::errors::{IntoPyResult, config_err};
 fn integrate_linear<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: DVector<f64>,
     #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
     method: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = dmat("A", &A)?;
-    let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
     let n = x0.len();
     if a.shape() != (n, n) {
         return Err(config_err("A", format!("shape {:?}", a.shape()), &format!("shape ({n}, {n}) to match x0")));

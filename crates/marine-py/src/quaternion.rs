@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3, Vector4};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{rows_to_py2, smat, svec, to_py1, to_py2};
+use crate::convert::{rows_to_py2, svec, to_py1, to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 fn quat(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Vector4<f64>> {
@@ -60,10 +60,9 @@ fn tquat<'py>(
 #[allow(non_snake_case)]
 fn rot2q<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::R)] R: PyReadonlyArray2<'_, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::R)] R: Matrix3<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let r: Matrix3<f64> = smat("R", &R)?;
-    to_py1(py, q::rot2q(&r).py()?.as_slice().to_vec())
+    to_py1(py, q::rot2q(&R).py()?.as_slice().to_vec())
 }
 
 /// Hamilton product a * b.
@@ -162,10 +161,9 @@ fn hmtrx<'py>(
 #[allow(non_snake_case)]
 fn vex<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::S)] S: PyReadonlyArray2<'_, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::S)] S: Matrix3<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let s: Matrix3<f64> = smat("S", &S)?;
-    to_py1(py, q::vex(&s).as_slice().to_vec())
+    to_py1(py, q::vex(&S).as_slice().to_vec())
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -12,6 +12,7 @@ use pyo3::prelude::*;
 use crate::convert::pymethods_with_getters;
 use pyo3::types::PyDict;
 
+use crate::convert::Floats;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -326,15 +327,14 @@ fn wave_frequencies<'py>(
 fn encounter_spectrum<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: Floats,
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
     #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
     #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Option<f64>)> {
     let w = vec_finite("omega", &omega)?;
-    let s = vec_finite("s_omega", &s_omega)?;
     let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
-    let e = waves::encounter_spectrum(&w, &s, u, chi, floor).py()?;
+    let e = waves::encounter_spectrum(&w, &s_omega, u, chi, floor).py()?;
     Ok((
         to_py1(py, e.omega_e)?,
         to_py1_nan(py, e.density), // NaN at the flagged singular frequencies (eq 2.22 is unbounded there)

@@ -6,6 +6,7 @@ use marine_core::wind::{
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::Floats;
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -156,15 +157,14 @@ fn gust_spectrum_of(kind: &str, u10: f64, kappa: f64, length: f64, z: f64) -> Py
 fn gust_spectrum<'py>(
     py: Python<'py>,
     kind: &str,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Floats,
     #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
     #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
     #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
     #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
 ) -> PyResult<Arr1<'py>> {
     let s = gust_spectrum_of(kind, u10, kappa, length, z)?;
-    let w = vec_finite("omega", &omega)?;
-    to_py1(py, w.iter().map(|&x| s.s_omega(x)).collect())
+    to_py1(py, omega.iter().map(|&x| s.s_omega(x)).collect())
 }
 
 /// Gusting wind speed at times t (s): returns (speed (m/s), synthesised gust variance (m/s)^2).
