@@ -68,15 +68,7 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
-        let inner = match (t1, tz, tp, w0) {
-            (Some(t), None, None, None) => Spectrum::mpm_t1(hs, t),
-            (None, Some(t), None, None) => Spectrum::mpm_tz(hs, t),
-            (None, None, Some(t), None) => Spectrum::mpm_tp(hs, t),
-            (None, None, None, Some(w)) => Spectrum::mpm_w0(hs, w),
-            _ => return Err(config_err("wave", "several or no periods", "exactly one of t1, tz, tp, w0")),
-        }
-        .py()?;
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::mpm(hs, t1, tz, tp, w0).py()? })
     }
 
     /// ITTC / MPM from the coefficients A [m^2 s^-4] and B [s^-4] of eq (2.7).
@@ -87,21 +79,13 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::A)] A: f64,
         #[pyo3(from_py_with = crate::convert::arg::B)] B: f64,
     ) -> PyResult<Self> {
-        let inner = Spectrum::mpm_ab(A, B).py()?;
-        if !inner.hs().is_finite() {
-            return Err(config_err("A", A, "coefficients with a finite significant wave height"));
-        }
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::mpm_ab(A, B).py()? })
     }
 
     /// Pierson-Moskowitz fully developed sea for the wind speed at 19.5 m (m/s).
     #[staticmethod]
     fn pierson_moskowitz(#[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
-        let inner = Spectrum::pierson_moskowitz(wind_speed).py()?;
-        if !inner.hs().is_finite() {
-            return Err(config_err("wind_speed", wind_speed, "a wind speed with a finite significant wave height"));
-        }
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::pierson_moskowitz(wind_speed).py()? })
     }
 
     /// JONSWAP; normalisation in {"none", "dnv", "exact"}. None is the core's value:
@@ -413,13 +397,8 @@ impl PyWaveField {
         #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
     ) -> PyResult<Self> {
         let d = SynthesisOptions::default();
-        let n_directions = n_directions.unwrap_or(1);
         let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
-        let spreading = match spreading_s {
-            Some(s) => Some(Spreading { s, n_directions }),
-            None if n_directions == 1 => None,
-            None => return Err(config_err("wave.spreading.s", "None", "a spreading exponent when n_directions > 1")),
-        };
+        let spreading = Spreading::optional(spreading_s, n_directions).py()?;
         let o = SynthesisOptions {
             n_components: n_components.unwrap_or(d.n_components),
             omega_min: omega_min.unwrap_or(d.omega_min),
@@ -716,6 +695,25 @@ fn flat3(name: &str, a: &PyReadonlyArray3<'_, f64>, shape: Option<[usize; 3]>) -
     Ok((v, got))
 }
 
+/// The grid `rao.omega`, `rao.heading` and a table `name` of shape (n_omega, n_heading, n_dof) on
+/// it, checked and flattened: (omega, heading, table, shape).
+type RaoGrid = (Vec<f64>, Vec<f64>, Vec<f64>, [usize; 3]);
+fn rao_grid(
+    omega: &PyReadonlyArray1<'_, f64>,
+    heading: &PyReadonlyArray1<'_, f64>,
+    name: &str,
+    table: &PyReadonlyArray3<'_, f64>,
+) -> PyResult<RaoGrid> {
+    let w = vec_finite("rao.omega", omega)?;
+    let h = vec_finite("rao.heading", heading)?;
+    let (v, shape) = flat3(name, table, None)?;
+    if shape[0] != w.len() || shape[1] != h.len() {
+        let want = format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len());
+        return Err(config_err(name, format!("shape {shape:?}"), &want));
+    }
+    Ok((w, h, v, shape))
+}
+
 /// RAO (or drift-coefficient) table over frequency x heading x DOF.
 #[pyclass(frozen, name = "RaoTable", module = "marine._core.waves")]
 pub struct PyRaoTable {
@@ -744,16 +742,7 @@ impl PyRaoTable {
             None => RaoInterpolation::default(),
             Some(i) => RaoInterpolation::parse("rao.interpolation", &i).py()?,
         };
-        let w = vec_finite("rao.omega", &omega)?;
-        let h = vec_finite("rao.heading", &heading)?;
-        let (a, shape) = flat3("rao.amplitude", &amplitude, None)?;
-        if shape[0] != w.len() || shape[1] != h.len() {
-            return Err(config_err(
-                "rao.amplitude",
-                format!("shape {shape:?}"),
-                &format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len()),
-            ));
-        }
+        let (w, h, a, shape) = rao_grid(&omega, &heading, "rao.amplitude", &amplitude)?;
         let (p, _) = flat3("rao.phase", &phase, Some(shape))?;
         Ok(Self { inner: RaoTable::new(&w, &h, shape[2], &a, &p).py()?.with_interpolation(mode) })
     }
@@ -765,16 +754,7 @@ impl PyRaoTable {
         #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
     ) -> PyResult<Self> {
-        let w = vec_finite("rao.omega", &omega)?;
-        let h = vec_finite("rao.heading", &heading)?;
-        let (c, shape) = flat3("rao.coefficient", &coefficient, None)?;
-        if shape[0] != w.len() || shape[1] != h.len() {
-            return Err(config_err(
-                "rao.coefficient",
-                format!("shape {shape:?}"),
-                &format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len()),
-            ));
-        }
+        let (w, h, c, shape) = rao_grid(&omega, &heading, "rao.coefficient", &coefficient)?;
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
     }
 

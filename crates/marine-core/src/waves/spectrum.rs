@@ -385,7 +385,23 @@ impl Spectrum {
     pub fn mpm_ab(a: f64, b: f64) -> Result<Self> {
         check::positive("wave.A", a)?;
         check::positive("wave.B", b)?;
-        Ok(Self::Mpm(Mpm { hs: (4.0 * a / b).sqrt(), b }))
+        let hs = (4.0 * a / b).sqrt();
+        if !hs.is_finite() {
+            return Err(MarineError::config("A", a, "coefficients with a finite significant wave height"));
+        }
+        Ok(Self::Mpm(Mpm { hs, b }))
+    }
+
+    /// ITTC / MPM from `Hs` (m) and exactly one of the periods `t1`, `tz`, `tp` (s) or the peak
+    /// frequency `w0` (rad/s): [`Self::mpm_t1`], [`Self::mpm_tz`], [`Self::mpm_tp`] or [`Self::mpm_w0`].
+    pub fn mpm(hs: f64, t1: Option<f64>, tz: Option<f64>, tp: Option<f64>, w0: Option<f64>) -> Result<Self> {
+        match (t1, tz, tp, w0) {
+            (Some(t), None, None, None) => Self::mpm_t1(hs, t),
+            (None, Some(t), None, None) => Self::mpm_tz(hs, t),
+            (None, None, Some(t), None) => Self::mpm_tp(hs, t),
+            (None, None, None, Some(w)) => Self::mpm_w0(hs, w),
+            _ => Err(MarineError::config("wave", "several or no periods", "exactly one of t1, tz, tp, w0")),
+        }
     }
 
     /// Pierson-Moskowitz (1964) fully developed sea for the wind speed `u19_5` (m/s) at 19.5 m
@@ -394,7 +410,11 @@ impl Spectrum {
         check::positive("wave.wind_speed", u19_5)?;
         let a = 8.1e-3 * G * G;
         let b = 0.74 * (G / u19_5).powi(4);
-        Ok(Self::PiersonMoskowitz { mpm: Mpm { hs: (4.0 * a / b).sqrt(), b }, u19_5 })
+        let hs = (4.0 * a / b).sqrt();
+        if !hs.is_finite() {
+            return Err(MarineError::config("wind_speed", u19_5, "a wind speed with a finite significant wave height"));
+        }
+        Ok(Self::PiersonMoskowitz { mpm: Mpm { hs, b }, u19_5 })
     }
 
     /// JONSWAP from `Hs` (m), `Tp` (s), `gamma` in [1, 20], widths `sigma_a`, `sigma_b`
@@ -768,6 +788,19 @@ impl Spectrum {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mpm_takes_exactly_one_period_and_a_finite_hs() {
+        // the one-period forms are the named constructors
+        assert_eq!(Spectrum::mpm(2.0, None, None, Some(9.0), None).unwrap(), Spectrum::mpm_tp(2.0, 9.0).unwrap());
+        assert_eq!(Spectrum::mpm(2.0, Some(8.0), None, None, None).unwrap(), Spectrum::mpm_t1(2.0, 8.0).unwrap());
+        assert!(Spectrum::mpm(2.0, Some(8.0), None, Some(9.0), None).is_err());
+        assert!(Spectrum::mpm(2.0, None, None, None, None).is_err());
+        // 4 A / B overflows: Hs = sqrt(inf) is refused, not returned
+        let e = Spectrum::mpm_ab(1e308, 1e-308).unwrap_err().to_string();
+        assert!(e.contains("finite significant wave height"), "{e}");
+        assert!(Spectrum::pierson_moskowitz(1e160).is_err());
+    }
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()

@@ -66,6 +66,19 @@ pub struct Spreading {
     pub n_directions: usize,
 }
 
+impl Spreading {
+    /// The spreading of exponent `s` over `n_directions` (None: 1), or None for a long-crested
+    /// sea (`s` None and one direction); `s` None with several directions is an error.
+    pub fn optional(s: Option<f64>, n_directions: Option<usize>) -> Result<Option<Self>> {
+        let n_directions = n_directions.unwrap_or(1);
+        match s {
+            Some(s) => Ok(Some(Self { s, n_directions })),
+            None if n_directions == 1 => Ok(None),
+            None => Err(MarineError::config("wave.spreading.s", "None", "a spreading exponent when n_directions > 1")),
+        }
+    }
+}
+
 /// Options of [`WaveField::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SynthesisOptions {
@@ -529,6 +542,13 @@ fn equal_energy_edges(spec: &Spectrum, lo: f64, hi: f64, n: usize) -> Result<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spreading_optional_needs_an_exponent_for_several_directions() {
+        assert_eq!(Spreading::optional(None, None).unwrap(), None);
+        assert_eq!(Spreading::optional(Some(2.0), Some(5)).unwrap(), Some(Spreading { s: 2.0, n_directions: 5 }));
+        assert!(Spreading::optional(None, Some(3)).is_err());
+    }
 
     fn opts(n: usize, d: Discretisation, seed: u64) -> SynthesisOptions {
         SynthesisOptions {
