@@ -419,6 +419,25 @@ pub enum WindModel {
 }
 
 impl WindModel {
+    /// The model named `kind` from its parameters `p` in declaration order: "isherwood" with the
+    /// 8 of [`Isherwood::new`] or "blendermann" with the 5 of [`BlendermannParams`] then the 5
+    /// of [`Blendermann::new`].
+    pub fn from_params(kind: &str, p: &[f64]) -> Result<Self> {
+        match (kind, p.len()) {
+            ("isherwood", 8) => Ok(Self::Isherwood(Isherwood::new(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7])?)),
+            ("blendermann", 10) => {
+                let bp =
+                    BlendermannParams { cd_t: p[0], cd_l_af_bow: p[1], cd_l_af_stern: p[2], delta: p[3], kappa: p[4] };
+                Ok(Self::Blendermann(Blendermann::new(bp, p[5], p[6], p[7], p[8], p[9])?))
+            }
+            (k, n) => Err(MarineError::config(
+                "loads.wind_model",
+                format!("{k} with {n} parameters"),
+                "'isherwood' with 8 or 'blendermann' with 10 parameters",
+            )),
+        }
+    }
+
     /// Coefficients at angle of attack `gamma` (rad).
     pub fn coefficients(&self, gamma: f64) -> WindCoefficients {
         match self {
@@ -490,6 +509,17 @@ pub enum GustSpectrum {
         /// Height above the sea (m).
         z: f64,
     },
+}
+
+impl GustSpectrum {
+    /// By name, validated: "harris" (`kappa`, `length` m) or "norsok" (height `z` m), at the mean
+    /// speed `u10` (m/s).
+    pub fn parse(name: &str, u10: f64, kappa: f64, length: f64, z: f64) -> Result<Self> {
+        let choices = [("harris", Self::Harris { u10, kappa, length }), ("norsok", Self::Norsok { u10, z })];
+        let s = check::one_of("gust.spectrum", name, &choices)?;
+        s.validate()?;
+        Ok(s)
+    }
 }
 
 impl GustSpectrum {

@@ -1,13 +1,14 @@
 //! Bindings of `marine_core::capability` (static DP capability, consequence check, time-domain
 //! capability).
 
-use marine_core::actuator::{ThrusterKind, ThrusterSpec};
 use marine_core::capability::timedomain::Feedback;
 use marine_core::capability::timedomain::{Footprint, Gust, SeedStatistic, TdConfig, TdEnvironmentSpec, TimeDomain};
-use marine_core::capability::{Capability, EnvRelation, EnvironmentModel, LoadTable};
+use marine_core::capability::{
+    Capability, EnvRelation, EnvironmentModel, LoadTable, static_thrusters, thruster_by_kind,
+};
 use marine_core::vessel::Vessel3;
 use marine_core::waves::RaoTable;
-use marine_core::wind::{Blendermann, BlendermannParams, Isherwood, WindModel};
+use marine_core::wind::WindModel;
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -52,35 +53,7 @@ impl CapabilityProblem {
         current_vessel: Option<String>,
         drift_levels: Option<Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>>,
     ) -> PyResult<Self> {
-        let n = names.len();
-        for (field, len) in [
-            ("kinds", kinds.len()),
-            ("x", x.len()),
-            ("y", y.len()),
-            ("f_min", f_min.len()),
-            ("f_max", f_max.len()),
-            ("alpha", alpha.len()),
-            ("forbidden", forbidden.len()),
-            ("reduced", reduced.len()),
-        ] {
-            if len != n {
-                return Err(config_err(&format!("thrusters.{field}"), format!("length {len}"), &format!("length {n}")));
-            }
-        }
-        let mut th = Vec::with_capacity(n);
-        for i in 0..n {
-            th.push(match kinds[i].as_str() {
-                "azimuth" => ThrusterSpec {
-                    forbidden: forbidden[i].clone(),
-                    reduced: reduced[i].clone(),
-                    ..ThrusterSpec::azimuth(&names[i], x[i], y[i], 0.0, f_max[i], 0.0, 0.0)
-                },
-                "fixed" => {
-                    ThrusterSpec::fixed(&names[i], ThrusterKind::Azimuth, x[i], y[i], alpha[i], f_min[i], f_max[i], 0.0)
-                }
-                other => return Err(config_err(&format!("thrusters[{i}].kind"), other, "'azimuth' or 'fixed'")),
-            });
-        }
+        let th = static_thrusters(&names, &kinds, &x, &y, &f_min, &f_max, &alpha, &forbidden, &reduced).py()?;
         let env = EnvironmentModel {
             wind: table("wind", wind)?,
             drift: table("drift", drift)?,
@@ -195,36 +168,6 @@ type TdThruster = (String, String, f64, f64, f64, f64, f64, f64, f64);
 /// (north, east) positions of a footprint.
 type Positions<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
-fn td_thruster(i: usize, t: TdThruster) -> PyResult<ThrusterSpec> {
-    let (name, kind, x, y, alpha, f_min, f_max, tc, rate) = t;
-    Ok(match kind.as_str() {
-        "main" => ThrusterSpec::fixed(&name, ThrusterKind::MainPropeller, x, y, alpha, f_min, f_max, tc),
-        "tunnel" => ThrusterSpec::fixed(&name, ThrusterKind::Tunnel, x, y, alpha, f_min, f_max, tc),
-        "fixed" => ThrusterSpec::fixed(&name, ThrusterKind::Azimuth, x, y, alpha, f_min, f_max, tc),
-        "azimuth" => ThrusterSpec::azimuth(&name, x, y, 0.0, f_max, tc, rate),
-        other => {
-            return Err(config_err(&format!("thrusters[{i}].kind"), other, "'main', 'tunnel', 'fixed' or 'azimuth'"));
-        }
-    })
-}
-
-fn wind_model(kind: &str, p: &[f64]) -> PyResult<WindModel> {
-    match (kind, p.len()) {
-        ("isherwood", 8) => {
-            Ok(WindModel::Isherwood(Isherwood::new(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]).py()?))
-        }
-        ("blendermann", 10) => {
-            let bp = BlendermannParams { cd_t: p[0], cd_l_af_bow: p[1], cd_l_af_stern: p[2], delta: p[3], kappa: p[4] };
-            Ok(WindModel::Blendermann(Blendermann::new(bp, p[5], p[6], p[7], p[8], p[9]).py()?))
-        }
-        (k, n) => Err(config_err(
-            "loads.wind_model",
-            format!("{k} with {n} parameters"),
-            "'isherwood' with 8 or 'blendermann' with 10 parameters",
-        )),
-    }
-}
-
 fn footprint_tuple<'py>(py: Python<'py>, f: Footprint) -> (f64, f64, f64, Positions<'py>) {
     (f.max_radius, f.radius95, f.max_heading, (PyArray1::from_vec(py, f.north), PyArray1::from_vec(py, f.east)))
 }
@@ -283,21 +226,16 @@ impl TimeDomainProblem {
                 Err(_) => return Err(config_err("vessel", vessel.repr()?, "a built-in hull name or a Vessel3")),
             },
         };
-        let specs = thrusters.into_iter().enumerate().map(|(i, t)| td_thruster(i, t)).collect::<PyResult<Vec<_>>>()?;
-        let wind = wind.map(|(k, p)| wind_model(&k, &p)).transpose()?;
-        let gust = match gust.0.as_str() {
-            "none" => Gust::None,
-            "harris" => Gust::Harris { kappa: gust.1, length: gust.2 },
-            "norsok" => Gust::Norsok { z: gust.1 },
-            other => return Err(config_err("time_domain.gust", other, "'none', 'harris' or 'norsok'")),
-        };
+        let specs = (thrusters.iter().enumerate())
+            .map(|(i, (name, kind, x, y, alpha, f_min, f_max, tc, rate))| {
+                thruster_by_kind(i, name, kind, *x, *y, *alpha, *f_min, *f_max, *tc, *rate)
+            })
+            .collect::<marine_core::Result<Vec<_>>>()
+            .py()?;
+        let wind = wind.map(|(k, p)| WindModel::from_params(&k, &p)).transpose().py()?;
+        let gust = Gust::parse(&gust.0, gust.1, gust.2).py()?;
         let drift = drift.map(|(w, h, c)| RaoTable::drift(&w, &h, 3, &c)).transpose().py()?;
-        let (feedback, ekf) = match feedback.as_str() {
-            "state" => (Feedback::State, false),
-            "measured" => (Feedback::Measured, false),
-            "ekf" => (Feedback::State, true),
-            other => return Err(config_err("time_domain.feedback", other, "'state', 'measured' or 'ekf'")),
-        };
+        let (feedback, ekf) = Feedback::parse(&feedback).py()?;
         let env = TdEnvironmentSpec {
             wind,
             rho_a,

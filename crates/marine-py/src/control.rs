@@ -123,15 +123,7 @@ impl Dtvsc {
         #[pyo3(from_py_with = arg::integral)] integral: Option<String>,
         #[pyo3(from_py_with = arg::k_i)] k_i: Option<PerDof<3>>,
     ) -> PyResult<Self> {
-        let integral = match (integral.as_deref().unwrap_or("none"), k_i) {
-            ("none", None) => IntegralMode::None,
-            ("velocity", Some(k)) => IntegralMode::Velocity(k.vector()),
-            ("bias", None) => IntegralMode::Bias,
-            ("velocity", None) => return Err(config_err("k_i", "None", "gains (3,) for integral='velocity'")),
-            (other, _) => {
-                return Err(config_err("integral", other, "'none', 'velocity' (with k_i) or 'bias' (without k_i)"));
-            }
-        };
+        let integral = IntegralMode::parse(integral.as_deref(), k_i.map(|k| k.vector())).py()?;
         let cfg = DtvscConfig {
             m: smat("M", &M)?,
             d: smat("D", &D)?,

@@ -78,9 +78,6 @@ impl HeadingReference {
         py: Python<'py>,
         #[pyo3(from_py_with = arg::psi_ref)] psi_ref: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        if !psi_ref.is_finite() {
-            return Err(config_err("psi_ref", psi_ref, "a finite angle (rad)"));
-        }
         to_py1(py, self.inner.step(psi_ref).as_slice().to_vec())
     }
 
@@ -98,23 +95,9 @@ impl HeadingReference {
     }
 }
 
-fn setpoint(psi_d: f64, r_d: f64, a_d: f64) -> PyResult<HeadingSetpoint> {
-    for (n, v) in [("psi_d", psi_d), ("r_d", r_d), ("a_d", a_d)] {
-        if !v.is_finite() {
-            return Err(config_err(n, v, "a finite number"));
-        }
-    }
-    Ok(HeadingSetpoint { psi_d, r_d, a_d })
-}
-
-fn finite2(psi: f64, r: f64) -> PyResult<()> {
-    if !psi.is_finite() {
-        return Err(config_err("psi", psi, "a finite angle (rad)"));
-    }
-    if !r.is_finite() {
-        return Err(config_err("r", r, "a finite rate (rad/s)"));
-    }
-    Ok(())
+/// The set-point of finite scalars (the `arg` extractors refuse non-finite ones); None rates 0.
+fn setpoint(psi_d: f64, r_d: Option<f64>, a_d: Option<f64>) -> HeadingSetpoint {
+    HeadingSetpoint { psi_d, r_d: r_d.unwrap_or(0.0), a_d: a_d.unwrap_or(0.0) }
 }
 
 /// PID heading autopilot with reference feed-forward, gains by pole placement on the Nomoto
@@ -155,8 +138,7 @@ impl PidHeading {
         #[pyo3(from_py_with = arg::r_d)] r_d: Option<f64>,
         #[pyo3(from_py_with = arg::a_d)] a_d: Option<f64>,
     ) -> PyResult<f64> {
-        finite2(psi, r)?;
-        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d.unwrap_or(0.0), a_d.unwrap_or(0.0))?))
+        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d, a_d)))
     }
 
     /// Batch of commands over equal-length series.
@@ -229,8 +211,7 @@ impl HeadingSmc {
         #[pyo3(from_py_with = arg::r_d)] r_d: Option<f64>,
         #[pyo3(from_py_with = arg::a_d)] a_d: Option<f64>,
     ) -> PyResult<f64> {
-        finite2(psi, r)?;
-        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d.unwrap_or(0.0), a_d.unwrap_or(0.0))?))
+        Ok(self.inner.step(psi, r, &setpoint(psi_d, r_d, a_d)))
     }
 
     /// Batch of commands over equal-length series.
@@ -380,29 +361,10 @@ impl PyAutopilotSpec {
         #[pyo3(from_py_with = arg::t_metrics)] t_metrics: f64,
         #[pyo3(from_py_with = arg::decimate)] decimate: usize,
     ) -> PyResult<Self> {
-        let plant = match plant.as_str() {
-            "naval" => PlantKind::Naval,
-            "nomoto" => PlantKind::Nomoto { k: nomoto_k, t: nomoto_t },
-            other => return Err(config_err("plant", other, "'naval' or 'nomoto'")),
-        };
-        let controller = match controller.as_str() {
-            "pid" => ControllerKind::Pid { w_n, zeta, integral_ratio },
-            "smc" => ControllerKind::Smc(HeadingSmcGains {
-                lambda: smc_lambda,
-                k_d: smc_k_d,
-                k_sigma: smc_k_sigma,
-                phi: smc_phi,
-            }),
-            other => return Err(config_err("controller", other, "'pid' or 'smc'")),
-        };
-        let filter = match filter.as_str() {
-            "none" => FilterKind::None,
-            "notch" | "adaptive_notch" => {
-                FilterKind::NotchLowPass { zeta: notch_zeta, t_lp, adaptive: filter == "adaptive_notch" }
-            }
-            "ekf" => FilterKind::Ekf { lambda: ekf_lambda, q: [ekf_q_r, ekf_q_b] },
-            other => return Err(config_err("filter", other, "'none', 'notch', 'adaptive_notch' or 'ekf'")),
-        };
+        let plant = PlantKind::parse(&plant, nomoto_k, nomoto_t).py()?;
+        let smc = HeadingSmcGains { lambda: smc_lambda, k_d: smc_k_d, k_sigma: smc_k_sigma, phi: smc_phi };
+        let controller = ControllerKind::parse(&controller, w_n, zeta, integral_ratio, smc).py()?;
+        let filter = FilterKind::parse(&filter, notch_zeta, t_lp, ekf_lambda, [ekf_q_r, ekf_q_b]).py()?;
         let inner = AutopilotConfig {
             plant,
             speed,

@@ -370,9 +370,6 @@ macro_rules! filter_methods {
         impl $t {
             /// Output for input u, then one step.
             fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
-                if !u.is_finite() {
-                    return Err(config_err("u", u, "a finite number"));
-                }
                 Ok(self.inner.step(u))
             }
 

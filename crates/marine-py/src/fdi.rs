@@ -198,15 +198,6 @@ fn directional(yaw_scale_m: Option<f64>, max_sine: Option<f64>) -> (f64, f64) {
     )
 }
 
-fn direction(s: Option<&str>) -> PyResult<fdi::Direction> {
-    match s.unwrap_or("both") {
-        "up" => Ok(fdi::Direction::Up),
-        "down" => Ok(fdi::Direction::Down),
-        "both" => Ok(fdi::Direction::Both),
-        other => Err(config_err("direction", other, "'up', 'down' or 'both'")),
-    }
-}
-
 /// CUSUM of eq (4.62) (standard Page form), reset after alarm. `direction`: "up", "down" or
 /// "both"; None is the core's `Direction::default()` (both).
 #[pyclass(module = "marine._core.fdi")]
@@ -225,7 +216,7 @@ impl Cusum {
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         direction: Option<&str>,
     ) -> PyResult<Self> {
-        Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, self::direction(direction)?).py()? })
+        Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, fdi::Direction::parse(direction).py()?).py()? })
     }
 
     /// One sample: (g_pos, g_neg, alarm_up, alarm_down), g before reset.
@@ -251,7 +242,7 @@ impl Cusum {
             let n = r.len();
             let (mut gp, mut gn, mut au, mut ad) =
                 (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
-            for &x in r.iter() {
+            for &x in &r {
                 let s = inner.step(x).expect("finite input checked");
                 gp.push(s.g_pos);
                 gn.push(s.g_neg);

@@ -183,6 +183,7 @@ impl PyHydroData {
     /// Frequency-domain motion RAO per m amplitude, (real, imag) each (n_omega, n_heading, 6),
     /// with extra linear damping `d_lin` (6x6, default 0).
     #[pyo3(signature = (d_lin = None))]
+    #[allow(clippy::large_types_passed_by_value)] // a pyo3 argument is taken by value
     fn motion_rao<'py>(
         &self,
         py: Python<'py>,

@@ -20,11 +20,6 @@ fn euler2q<'py>(
     #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    for (n, v) in [("phi", phi), ("theta", theta), ("psi", psi)] {
-        if !v.is_finite() {
-            return Err(config_err(n, v, "a finite angle (rad)"));
-        }
-    }
     to_py1(py, q::euler2q(phi, theta, psi).as_slice().to_vec())
 }
 

@@ -141,16 +141,6 @@ impl WindLoadModel {
     }
 }
 
-fn gust_spectrum_of(kind: &str, u10: f64, kappa: f64, length: f64, z: f64) -> PyResult<GustSpectrum> {
-    let s = match kind {
-        "harris" => GustSpectrum::Harris { u10, kappa, length },
-        "norsok" => GustSpectrum::Norsok { u10, z },
-        other => return Err(config_err("gust.spectrum", other, "'harris' or 'norsok'")),
-    };
-    s.validate().py()?;
-    Ok(s)
-}
-
 /// Gust spectrum S(omega) ((m/s)^2 s/rad) at omega (rad/s); kind 'harris' or 'norsok'.
 #[pyfunction]
 #[pyo3(signature = (kind, omega, u10, kappa, length, z))]
@@ -163,7 +153,7 @@ fn gust_spectrum<'py>(
     #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
     #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
 ) -> PyResult<Arr1<'py>> {
-    let s = gust_spectrum_of(kind, u10, kappa, length, z)?;
+    let s = GustSpectrum::parse(kind, u10, kappa, length, z).py()?;
     to_py1(py, omega.iter().map(|&x| s.s_omega(x)).collect())
 }
 
@@ -183,7 +173,7 @@ fn gusting_wind<'py>(
     #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
     #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
 ) -> PyResult<(Arr1<'py>, f64)> {
-    let s = gust_spectrum_of(kind, u10, kappa, length, z)?;
+    let s = GustSpectrum::parse(kind, u10, kappa, length, z).py()?;
     let ts = vec_finite("t", &t)?;
     let g = GustingWind::new(&s, omega_min, omega_max, n, seed).py()?;
     let v = py.detach(|| ts.iter().map(|&x| g.speed(x)).collect::<Vec<f64>>());

@@ -28,7 +28,7 @@ use rayon::prelude::*;
 pub use solve::{Balance, S_CAP, max_scale};
 pub use thrusters::{CapThruster, ForceSet, Piece};
 
-use crate::actuator::ThrusterSpec;
+use crate::actuator::{ThrusterKind, ThrusterSpec};
 use crate::error::{MarineError, Result, check};
 use crate::vessel::Vessel3;
 
@@ -231,6 +231,83 @@ pub struct CapabilityPolar {
     pub limited: Vec<bool>,
     /// Thrust utilisation |t_i| / f_max of each thruster at the limiting level, per direction.
     pub utilisation: Vec<Vec<f64>>,
+}
+
+/// Thrusters of a static capability problem given column-wise (one entry per thruster): kind
+/// "azimuth" (`f_max` N, with `forbidden` sectors and `reduced` zones) or "fixed" (at angle
+/// `alpha` rad, `f_min`..`f_max` N); every column as long as `names`.
+#[allow(clippy::too_many_arguments)]
+pub fn static_thrusters(
+    names: &[String],
+    kinds: &[String],
+    x: &[f64],
+    y: &[f64],
+    f_min: &[f64],
+    f_max: &[f64],
+    alpha: &[f64],
+    forbidden: &[Vec<(f64, f64)>],
+    reduced: &[Vec<(f64, f64, f64)>],
+) -> Result<Vec<ThrusterSpec>> {
+    let n = names.len();
+    for (field, len) in [
+        ("kinds", kinds.len()),
+        ("x", x.len()),
+        ("y", y.len()),
+        ("f_min", f_min.len()),
+        ("f_max", f_max.len()),
+        ("alpha", alpha.len()),
+        ("forbidden", forbidden.len()),
+        ("reduced", reduced.len()),
+    ] {
+        if len != n {
+            return Err(MarineError::config(
+                format!("thrusters.{field}"),
+                format!("length {len}"),
+                format!("length {n}"),
+            ));
+        }
+    }
+    (0..n)
+        .map(|i| match kinds[i].as_str() {
+            "azimuth" => Ok(ThrusterSpec {
+                forbidden: forbidden[i].clone(),
+                reduced: reduced[i].clone(),
+                ..ThrusterSpec::azimuth(&names[i], x[i], y[i], 0.0, f_max[i], 0.0, 0.0)
+            }),
+            "fixed" => {
+                Ok(ThrusterSpec::fixed(&names[i], ThrusterKind::Azimuth, x[i], y[i], alpha[i], f_min[i], f_max[i], 0.0))
+            }
+            other => Err(MarineError::config(format!("thrusters[{i}].kind"), other, "'azimuth' or 'fixed'")),
+        })
+        .collect()
+}
+
+/// Thruster `i` of a time-domain problem by kind: "main", "tunnel", "fixed" (at angle `alpha`
+/// rad, `f_min`..`f_max` N, time constant `tc` s) or "azimuth" (`f_max` N, `tc` s, turn `rate`
+/// rad/s).
+#[allow(clippy::too_many_arguments)]
+pub fn thruster_by_kind(
+    i: usize,
+    name: &str,
+    kind: &str,
+    x: f64,
+    y: f64,
+    alpha: f64,
+    f_min: f64,
+    f_max: f64,
+    tc: f64,
+    rate: f64,
+) -> Result<ThrusterSpec> {
+    let fixed = |k| ThrusterSpec::fixed(name, k, x, y, alpha, f_min, f_max, tc);
+    match kind {
+        "main" => Ok(fixed(ThrusterKind::MainPropeller)),
+        "tunnel" => Ok(fixed(ThrusterKind::Tunnel)),
+        "fixed" => Ok(fixed(ThrusterKind::Azimuth)),
+        "azimuth" => Ok(ThrusterSpec::azimuth(name, x, y, 0.0, f_max, tc, rate)),
+        other => {
+            Err(MarineError::config(format!("thrusters[{i}].kind"), other, "'main', 'tunnel', 'fixed' or 'azimuth'"))
+        }
+    }
 }
 
 /// A static capability problem: thrusters plus environment model.

@@ -171,6 +171,16 @@ pub struct TdConfig {
     pub ekf: bool,
 }
 
+impl Gust {
+    /// By name: "none", "harris" (parameters `kappa`, `length` m) or "norsok" (height `z` m, the
+    /// first parameter).
+    pub fn parse(name: &str, a: f64, b: f64) -> Result<Self> {
+        let choices =
+            [("none", Self::None), ("harris", Self::Harris { kappa: a, length: b }), ("norsok", Self::Norsok { z: a })];
+        check::one_of("time_domain.gust", name, &choices)
+    }
+}
+
 /// Signals the built-in PID uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Feedback {
@@ -179,6 +189,16 @@ pub enum Feedback {
     /// Measured eta through a first-order low-pass of time constant `filter_time_constant`
     /// ([`EstimatorSpec::LowPass`]).
     Measured,
+}
+
+impl Feedback {
+    /// By name, with whether the EKF closes the loop: "state", "measured" or "ekf" (the state
+    /// feedback of the EKF estimate).
+    pub fn parse(name: &str) -> Result<(Self, bool)> {
+        let choices =
+            [("state", (Self::State, false)), ("measured", (Self::Measured, false)), ("ekf", (Self::State, true))];
+        check::one_of("time_domain.feedback", name, &choices)
+    }
 }
 
 /// Footprint of one run.

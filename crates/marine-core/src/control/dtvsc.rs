@@ -98,6 +98,21 @@ pub enum IntegralMode {
     Bias,
 }
 
+impl IntegralMode {
+    /// By name: "none" (None), "velocity" with the gains `k_i` (1/s) or "bias" (without `k_i`).
+    pub fn parse(name: Option<&str>, k_i: Option<Vector3<f64>>) -> Result<Self> {
+        match (name.unwrap_or("none"), k_i) {
+            ("none", None) => Ok(Self::None),
+            ("velocity", Some(k)) => Ok(Self::Velocity(k)),
+            ("bias", None) => Ok(Self::Bias),
+            ("velocity", None) => Err(MarineError::config("k_i", "None", "gains (3,) for integral='velocity'")),
+            (other, _) => {
+                Err(MarineError::config("integral", other, "'none', 'velocity' (with k_i) or 'bias' (without k_i)"))
+            }
+        }
+    }
+}
+
 /// Configuration of [`Dtvsc`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DtvscConfig {

@@ -47,6 +47,13 @@ pub enum PlantKind {
     },
 }
 
+impl PlantKind {
+    /// By name: "naval" or "nomoto" (with `K` 1/s and `T` s).
+    pub fn parse(name: &str, k: f64, t: f64) -> Result<Self> {
+        check::one_of("plant", name, &[("naval", Self::Naval), ("nomoto", Self::Nomoto { k, t })])
+    }
+}
+
 /// The heading controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ControllerKind {
@@ -61,6 +68,14 @@ pub enum ControllerKind {
     },
     /// Integral sliding mode.
     Smc(HeadingSmcGains),
+}
+
+impl ControllerKind {
+    /// By name: "pid" (natural frequency `w_n` rad/s, damping `zeta`, `integral_ratio`) or "smc"
+    /// (the gains `smc`).
+    pub fn parse(name: &str, w_n: f64, zeta: f64, integral_ratio: f64, smc: HeadingSmcGains) -> Result<Self> {
+        check::one_of("controller", name, &[("pid", Self::Pid { w_n, zeta, integral_ratio }), ("smc", Self::Smc(smc))])
+    }
 }
 
 /// The wave filter / observer between the compass and the controller.
@@ -86,6 +101,21 @@ pub enum FilterKind {
         /// Process noise of r and b, `[q_r, q_b]`.
         q: [f64; 2],
     },
+}
+
+impl FilterKind {
+    /// By name: "none", "notch" or "adaptive_notch" (depth `notch_zeta`, low-pass `t_lp` s) or
+    /// "ekf" (`ekf_lambda`, process noise `q`).
+    pub fn parse(name: &str, notch_zeta: f64, t_lp: f64, ekf_lambda: f64, q: [f64; 2]) -> Result<Self> {
+        let notch = |adaptive| Self::NotchLowPass { zeta: notch_zeta, t_lp, adaptive };
+        let choices = [
+            ("none", Self::None),
+            ("notch", notch(false)),
+            ("adaptive_notch", notch(true)),
+            ("ekf", Self::Ekf { lambda: ekf_lambda, q }),
+        ];
+        check::one_of("filter", name, &choices)
+    }
 }
 
 /// Configuration of [`autopilot_run`].

@@ -29,6 +29,17 @@ pub enum Direction {
     Both,
 }
 
+impl Direction {
+    /// By name: "up", "down" or "both" (None).
+    pub fn parse(name: Option<&str>) -> Result<Self> {
+        check::one_of(
+            "direction",
+            name.unwrap_or("both"),
+            &[("up", Self::Up), ("down", Self::Down), ("both", Self::Both)],
+        )
+    }
+}
+
 /// Output of one CUSUM sample: decision functions before reset and the alarms.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CusumStep {

@@ -155,6 +155,15 @@ pub enum DisturbanceKind {
     },
 }
 
+impl DisturbanceKind {
+    /// By name: "filter" (`lambda`, `yaw_rate_ratio`) or "rao" (`n` components on
+    /// [`w_min`, `w_max`] rad/s).
+    pub fn parse(name: &str, lambda: f64, yaw_rate_ratio: f64, n: usize, w_min: f64, w_max: f64) -> Result<Self> {
+        let choices = [("filter", Self::Filter { lambda, yaw_rate_ratio }), ("rao", Self::Rao { n, w_min, w_max })];
+        check::one_of("disturbance", name, &choices)
+    }
+}
+
 /// Configuration of the fin/rudder study (defaults: [`StudyConfig::thesis`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyConfig {

@@ -15,7 +15,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::convert::{arg, rows_to_py2, to_py1};
-use crate::errors::{IntoPyResult, config_err};
+use crate::errors::IntoPyResult;
 
 /// The fin/rudder case-study configuration (``marine_core::studies::fin_rudder::StudyConfig``), SI
 /// units and radians, every field given: :class:`marine.rolldamp.StudyConfig` holds the defaults
@@ -78,16 +78,13 @@ impl PyFinRudderSpec {
         #[pyo3(from_py_with = arg::pid)] pid: (f64, f64, f64),
         #[pyo3(from_py_with = arg::fin_pd)] fin_pd: (f64, f64),
     ) -> PyResult<Self> {
-        let fin_limits = match fin_limits.as_str() {
-            "angle" => FinLimits::Angle { max_angle: fin_max_angle, max_rate: fin_max_rate },
-            "force" => FinLimits::Force { max_force: fin_max_force, max_force_rate: fin_max_force_rate },
-            other => return Err(config_err("fin_limits", other, "'angle' or 'force'")),
-        };
-        let disturbance = match disturbance.as_str() {
-            "filter" => DisturbanceKind::Filter { lambda: filter_lambda, yaw_rate_ratio },
-            "rao" => DisturbanceKind::Rao { n: rao_n, w_min: rao_w_min, w_max: rao_w_max },
-            other => return Err(config_err("disturbance", other, "'filter' or 'rao'")),
-        };
+        let limits = [
+            ("angle", FinLimits::Angle { max_angle: fin_max_angle, max_rate: fin_max_rate }),
+            ("force", FinLimits::Force { max_force: fin_max_force, max_force_rate: fin_max_force_rate }),
+        ];
+        let fin_limits = marine_core::error::check::one_of("fin_limits", &fin_limits, &limits).py()?;
+        let disturbance =
+            DisturbanceKind::parse(&disturbance, filter_lambda, yaw_rate_ratio, rao_n, rao_w_min, rao_w_max).py()?;
         let heading_reference =
             heading_reference.map(|[w, zeta, r_max, a_max]| HeadingReferenceSpec { w, zeta, r_max, a_max });
         let inner = StudyConfig {
