@@ -10,6 +10,8 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::Out2;
+
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::arg;
@@ -126,11 +128,10 @@ fn t_matrix<'py>(
 /// Extended-thrust matrix A, shape (3, 2n), eq (5.2): tau = A t (lx, ly in m).
 #[pyfunction]
 fn a_matrix<'py>(
-    py: Python<'py>,
     #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &geometry(&lx, &ly)?.a_matrix())
+) -> PyResult<Out2> {
+    Ok(Out2::from(&geometry(&lx, &ly)?.a_matrix()))
 }
 
 /// Damped-least-squares thrusts f = T^T (T T^T + lam^2 I)^-1 tau, eq (4.76).

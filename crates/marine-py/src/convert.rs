@@ -599,3 +599,46 @@ impl<'py> Arg<'py> for nalgebra::DVector<f64> {
         Floats::extract_arg(name, ob).map(|v| Self::from_vec(v.0))
     }
 }
+
+/// A returned 1-D float array (a method returns `PyResult<Out1>`): numpy on the way out, finite
+/// entries only (`marine.NumericalError` otherwise), exactly as [`to_py1`]; no `py` argument
+/// to thread through.
+pub struct Out1(pub Vec<f64>);
+
+impl<R: nalgebra::Dim, S: nalgebra::RawStorage<f64, R>> From<&nalgebra::Matrix<f64, R, nalgebra::U1, S>> for Out1 {
+    fn from(v: &nalgebra::Matrix<f64, R, nalgebra::U1, S>) -> Self {
+        Self(v.iter().copied().collect())
+    }
+}
+
+impl<'py> IntoPyObject<'py> for Out1 {
+    type Target = PyArray1<f64>;
+    type Output = Bound<'py, PyArray1<f64>>;
+    type Error = PyErr;
+    fn into_pyobject(self, py: Python<'py>) -> PyResult<Self::Output> {
+        to_py1(py, self.0)
+    }
+}
+
+/// A returned 2-D float array (`PyResult<Out2>`) of a nalgebra matrix: finite entries only,
+/// exactly as [`to_py2`].
+pub struct Out2(Array2<f64>);
+
+impl<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>> From<&nalgebra::Matrix<f64, R, C, S>>
+    for Out2
+{
+    fn from(m: &nalgebra::Matrix<f64, R, C, S>) -> Self {
+        let (r, c) = m.shape();
+        Self(Array2::from_shape_fn((r, c), |(i, j)| m[(i, j)]))
+    }
+}
+
+impl<'py> IntoPyObject<'py> for Out2 {
+    type Target = PyArray2<f64>;
+    type Output = Bound<'py, PyArray2<f64>>;
+    type Error = PyErr;
+    fn into_pyobject(self, py: Python<'py>) -> PyResult<Self::Output> {
+        finite_result(self.0.iter().copied())?;
+        Ok(self.0.into_pyarray(py))
+    }
+}

@@ -13,6 +13,8 @@ use marine_core::naval::{NavalVessel, RudderMachinery};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::Out1;
+
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
@@ -73,12 +75,8 @@ impl HeadingReference {
     }
 
     /// [psi_d, r_d, a_d] now, then one step towards psi_ref (rad).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi_ref)] psi_ref: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.step(psi_ref).as_slice().to_vec())
+    fn step(&mut self, #[pyo3(from_py_with = arg::psi_ref)] psi_ref: f64) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.step(psi_ref)))
     }
 
     /// Batch: (n, 3) of [psi_d, r_d, a_d] for the targets psi_ref (n,).

@@ -11,6 +11,8 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::Out1;
+
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
@@ -427,12 +429,11 @@ FirstOrderFilter {
     }
 
     /// Filters a series (one sample per step).
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+    ) -> PyResult<Out1> {
+        Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
     /// (A_d, B_d) of the low-pass state.
@@ -463,12 +464,11 @@ NotchFilter {
     }
 
     /// Filters a series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+    ) -> PyResult<Out1> {
+        Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
     /// (A_d (2x2), B_d (2,)).

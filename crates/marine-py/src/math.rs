@@ -2,31 +2,29 @@
 
 use marine_core::math;
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, to_py1, to_py2};
+use crate::convert::{Out1, Out2};
+
+use crate::convert::{dmat, to_py2};
 use crate::errors::IntoPyResult;
 
 /// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).
 #[pyfunction]
-fn ssa<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::angle)] angle: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn ssa<'py>(#[pyo3(from_py_with = crate::convert::arg::angle)] angle: PyReadonlyArray1<'py, f64>) -> PyResult<Out1> {
     let v: Vec<f64> = angle.as_array().iter().map(|&a| math::ssa(a)).collect();
-    to_py1(py, v)
+    Ok(Out1(v))
 }
 
 /// Rotation matrix R_b^n (zyx Euler angles, rad).
 #[pyfunction]
-fn rzyx<'py>(
-    py: Python<'py>,
+fn rzyx(
     #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
     #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &math::rzyx(phi, theta, psi))
+) -> PyResult<Out2> {
+    Ok(Out2::from(&math::rzyx(phi, theta, psi)))
 }
 
 /// Attitude transformation T(Theta) (zyx Euler angles, rad).
@@ -41,20 +39,14 @@ fn tzyx<'py>(
 
 /// Skew-symmetric matrix S(a), S(a) b = a x b.
 #[pyfunction]
-fn smtrx<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::a)] a: Vector3<f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &math::smtrx(&a))
+fn smtrx(#[pyo3(from_py_with = crate::convert::arg::a)] a: Vector3<f64>) -> PyResult<Out2> {
+    Ok(Out2::from(&math::smtrx(&a)))
 }
 
 /// 3-DOF rotation R(psi) of eq (4.2).
 #[pyfunction]
-fn rot_z<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &math::rot_z(psi))
+fn rot_z(#[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64) -> PyResult<Out2> {
+    Ok(Out2::from(&math::rot_z(psi)))
 }
 
 /// Zero-order-hold discretisation (Van Loan): returns (A_d, B_d).

@@ -8,6 +8,8 @@ use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::{Out1, Out2};
+
 use crate::convert::{Floats, arg, pymethods_with_getters, series_or_zeros, table_or_zeros};
 use crate::convert::{rows_to_py2, to_py1, to_py1_raw, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
@@ -82,14 +84,13 @@ impl PyRudderGeometry {
         to_py1_raw(py, self.inner.column().as_slice().to_vec())
     }
     /// tau_rud = [Y, K, N] for rudder angle delta (rad).
-    fn tau<'py>(
+    fn tau(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::rho)] rho: f64,
         #[pyo3(from_py_with = arg::speed)] speed: f64,
         #[pyo3(from_py_with = arg::delta)] delta: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.tau(rho, speed, delta).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.tau(rho, speed, delta)))
     }
     fn __repr__(&self) -> String {
         format!("{:?}", self.inner)
@@ -397,53 +398,43 @@ impl PyNavalVessel {
     fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.mass_matrix())
     }
-    fn hydrodynamic_forces<'py>(
+    fn hydrodynamic_forces(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::nu)] nu: Vector4<f64>,
         #[pyo3(from_py_with = arg::phi)] phi: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.hydrodynamic_forces(&nu, phi).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.hydrodynamic_forces(&nu, phi)))
     }
-    fn coriolis_forces<'py>(
-        &self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::nu)] nu: Vector4<f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.coriolis_forces(&nu).as_slice().to_vec())
+    fn coriolis_forces(&self, #[pyo3(from_py_with = arg::nu)] nu: Vector4<f64>) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.coriolis_forces(&nu)))
     }
-    fn control_forces<'py>(
+    fn control_forces(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::u)] u: f64,
         #[pyo3(from_py_with = arg::delta)] delta: f64,
         #[pyo3(from_py_with = arg::n_fins)] n_fins: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.control_forces(u, delta, n_fins).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.control_forces(u, delta, n_fins)))
     }
     /// x_dot for x of length 6 ([u v p r phi psi]) or 8 (+ [n e]).
-    fn state_derivative<'py>(
+    fn state_derivative(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Floats,
         #[pyo3(from_py_with = arg::tau)] tau: Vector4<f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    ) -> PyResult<Out1> {
         match x.len() {
-            6 => to_py1(py, self.inner.state_derivative(&Vector6::from_column_slice(&x), &tau).as_slice().to_vec()),
-            8 => {
-                to_py1(py, self.inner.state_derivative8(&nv::Vector8::from_column_slice(&x), &tau).as_slice().to_vec())
-            }
+            6 => Ok(Out1::from(&self.inner.state_derivative(&Vector6::from_column_slice(&x), &tau))),
+            8 => Ok(Out1::from(&self.inner.state_derivative8(&nv::Vector8::from_column_slice(&x), &tau))),
             n => Err(config_err("x", format!("shape ({n},)"), "shape (6,) or (8,)")),
         }
     }
-    fn rk4_step<'py>(
+    fn rk4_step(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector6<f64>,
         #[pyo3(from_py_with = arg::tau)] tau: Vector4<f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.rk4_step(&x, &tau, h).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.rk4_step(&x, &tau, h)))
     }
     /// RK4 simulation from x0 = [u v p r phi psi n e]; tau (n_steps, 4), delta and n_fins
     /// (n_steps,) held over each step (None = zero). Returns (n_steps + 1, 8).
@@ -564,60 +555,54 @@ impl PyReducedModel {
     fn params(&self) -> HashMap<String, f64> {
         params_dict(self.inner.params())
     }
-    fn f<'py>(
+    fn f(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.f(&x).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.f(&x)))
     }
     fn g<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.g())
     }
-    fn h<'py>(
+    fn h(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.h(&x).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.h(&x)))
     }
-    fn jacobian_f<'py>(
+    fn jacobian_f(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        to_py2(py, &self.inner.jacobian_f(&x))
+    ) -> PyResult<Out2> {
+        Ok(Out2::from(&self.inner.jacobian_f(&x)))
     }
     fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.mass_matrix())
     }
-    fn coriolis_matrix<'py>(
+    fn coriolis_matrix(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        to_py2(py, &self.inner.coriolis_matrix(&x))
+    ) -> PyResult<Out2> {
+        Ok(Out2::from(&self.inner.coriolis_matrix(&x)))
     }
-    fn t_hyd<'py>(
+    fn t_hyd(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        to_py1(py, self.inner.t_hyd(&x).as_slice().to_vec())
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.t_hyd(&x)))
     }
     fn t_cs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.t_cs())
     }
     #[pyo3(signature = (x, u, w_h = None))]
-    fn derivative<'py>(
+    fn derivative(
         &self,
-        py: Python<'py>,
         #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
         #[pyo3(from_py_with = arg::u)] u: Vector2<f64>,
         #[pyo3(from_py_with = arg::w_h)] w_h: Option<Vector2<f64>>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    ) -> PyResult<Out1> {
         let w = w_h.unwrap_or_else(Vector2::zeros);
-        to_py1(py, self.inner.derivative(&x, &u, &w).as_slice().to_vec())
+        Ok(Out1::from(&self.inner.derivative(&x, &u, &w)))
     }
     /// (A, B, C, D) at x0 (default 0).
     #[pyo3(signature = (x0 = None))]

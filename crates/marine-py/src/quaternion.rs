@@ -5,6 +5,8 @@ use nalgebra::{Matrix3, Vector3, Vector4};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use crate::convert::{Out1, Out2};
+
 use crate::convert::{rows_to_py2, svec, to_py1, to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -14,13 +16,12 @@ fn quat(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Vector4<f64>> {
 
 /// Unit quaternion [eta, eps1, eps2, eps3] of zyx Euler angles (rad), eta >= 0.
 #[pyfunction]
-fn euler2q<'py>(
-    py: Python<'py>,
+fn euler2q(
     #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
     #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    to_py1(py, q::euler2q(phi, theta, psi).as_slice().to_vec())
+) -> PyResult<Out1> {
+    Ok(Out1::from(&q::euler2q(phi, theta, psi)))
 }
 
 /// zyx Euler angles (phi, theta, psi) of a unit quaternion (rad).
@@ -43,11 +44,10 @@ fn rquat<'py>(
 
 /// T(q) (4x3) of q_dot = T(q) omega.
 #[pyfunction]
-fn tquat<'py>(
-    py: Python<'py>,
+fn tquat(
     #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &q::tquat(&quat("q", &quaternion)?))
+) -> PyResult<Out2> {
+    Ok(Out2::from(&q::tquat(&quat("q", &quaternion)?)))
 }
 
 /// Unit quaternion of a rotation matrix (Shepperd), eta >= 0.
@@ -62,39 +62,36 @@ fn rot2q<'py>(
 
 /// Hamilton product a * b.
 #[pyfunction]
-fn quatprod<'py>(
-    py: Python<'py>,
+fn quatprod(
     #[pyo3(from_py_with = crate::convert::arg::a)] a: PyReadonlyArray1<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::b)] b: PyReadonlyArray1<'_, f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    to_py1(py, q::quatprod(&quat("a", &a)?, &quat("b", &b)?).as_slice().to_vec())
+) -> PyResult<Out1> {
+    Ok(Out1::from(&q::quatprod(&quat("a", &a)?, &quat("b", &b)?)))
 }
 
 /// Conjugate [eta, -eps].
 #[pyfunction]
-fn quatconj<'py>(
-    py: Python<'py>,
+fn quatconj(
     #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    to_py1(py, q::quatconj(&quat("q", &quaternion)?).as_slice().to_vec())
+) -> PyResult<Out1> {
+    Ok(Out1::from(&q::quatconj(&quat("q", &quaternion)?)))
 }
 
 /// q_dot = T(q) omega + gamma/2 (1 - q^T q) q; `gamma` None is the core's `quaternion::GAMMA` (0, no
 /// normalisation feedback).
 #[pyfunction]
 #[pyo3(signature = (quaternion, omega, gamma = None))]
-fn q_dot<'py>(
-    py: Python<'py>,
+fn q_dot(
     #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+) -> PyResult<Out1> {
     let gamma = gamma.unwrap_or(q::GAMMA);
     if !(gamma.is_finite() && gamma >= 0.0) {
         return Err(config_err("gamma", gamma, "a finite number >= 0"));
     }
     let w: Vector3<f64> = svec("omega", &omega)?;
-    to_py1(py, q::q_dot(&quat("q", &quaternion)?, &w, gamma).as_slice().to_vec())
+    Ok(Out1::from(&q::q_dot(&quat("q", &quaternion)?, &w, gamma)))
 }
 
 /// Exact step of the quaternion kinematics with omega constant over h, normalised.
@@ -144,21 +141,15 @@ fn quat_integrate<'py>(
 
 /// H(r) = [I, S(r)^T; 0, I] (6x6).
 #[pyfunction]
-fn hmtrx<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::r)] r: Vector3<f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &q::hmtrx(&r))
+fn hmtrx(#[pyo3(from_py_with = crate::convert::arg::r)] r: Vector3<f64>) -> PyResult<Out2> {
+    Ok(Out2::from(&q::hmtrx(&r)))
 }
 
 /// vex(S(a)) = a.
 #[pyfunction]
 #[allow(non_snake_case)]
-fn vex<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::S)] S: Matrix3<f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    to_py1(py, q::vex(&S).as_slice().to_vec())
+fn vex(#[pyo3(from_py_with = crate::convert::arg::S)] S: Matrix3<f64>) -> PyResult<Out1> {
+    Ok(Out1::from(&q::vex(&S)))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
