@@ -602,7 +602,6 @@ impl FixedQpAllocator {
         self.inner.last_solve()
     }
 
-
     /// Generalised-force normalisation sigma (N, N, N m).
     #[getter]
     fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -232,7 +232,6 @@ impl HeadingSmc {
         to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
     }
 
-
     /// Closed-loop poles inside the boundary layer (1/s).
     fn boundary_layer_poles(&self) -> (f64, f64, f64) {
         let p = self.inner.boundary_layer_poles();

@@ -177,7 +177,6 @@ impl Ekf {
         Ok(Self { inner: CoreEkf::new(cfg, &x0, &p0).py()? })
     }
 
-
     /// Time update with the input u (n_u,), held over the sample.
     fn predict(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.predict(&vec_finite("u", &u)?).py()
@@ -695,7 +694,6 @@ impl WaveFreqObserver {
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)
     }
-
 
     /// Whether the last update was held at a bound.
     #[getter]

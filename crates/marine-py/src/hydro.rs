@@ -356,7 +356,6 @@ impl PyCumminsVessel {
         Ok(Self { inner, data: data.inner.clone() })
     }
 
-
     /// Simulates `n_steps` of `h` s (RK4) from `eta0`, `nu0` under the wave `field` (optional;
     /// first-order loads and mean drift at the mean position `(x0, y0)` and heading `psi0`) plus
     /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the

@@ -99,8 +99,6 @@ impl DiscreteLti {
         to_py1_raw(py, self.inner.state().to_vec())
     }
 
-
-
     /// Discrete matrices (Ad, Bd, Cd, Dd).
     #[allow(clippy::type_complexity)]
     fn matrices<'py>(

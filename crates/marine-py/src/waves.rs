@@ -121,8 +121,6 @@ impl PySpectrum {
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
     }
 
-
-
     /// (A, B) of eq (2.7) for mpm / pm, else None.
     fn mpm_coefficients(&self) -> Option<(f64, f64)> {
         self.inner.mpm_coefficients()
@@ -757,7 +755,6 @@ impl PyRaoTable {
         let (w, h, c, shape) = rao_grid(&omega, &heading, "rao.coefficient", &coefficient)?;
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
     }
-
 
     /// Interpolation convention: "amplitude_phase" or "real_imaginary".
     #[getter]
