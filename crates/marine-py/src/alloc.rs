@@ -10,6 +10,10 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::Out2;
+
+use crate::convert::pymethods_with_getters;
+
 use crate::convert::arg;
 use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
@@ -124,11 +128,10 @@ fn t_matrix<'py>(
 /// Extended-thrust matrix A, shape (3, 2n), eq (5.2): tau = A t (lx, ly in m).
 #[pyfunction]
 fn a_matrix<'py>(
-    py: Python<'py>,
     #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    to_py2(py, &geometry(&lx, &ly)?.a_matrix())
+) -> PyResult<Out2> {
+    Ok(Out2::from(&geometry(&lx, &ly)?.a_matrix()))
 }
 
 /// Damped-least-squares thrusts f = T^T (T T^T + lam^2 I)^-1 tau, eq (4.76).
@@ -145,14 +148,12 @@ fn a_matrix<'py>(
 #[allow(non_snake_case)]
 fn dls<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = arg::T)] T: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::T)] T: nalgebra::DMatrix<f64>,
+    #[pyo3(from_py_with = arg::tau)] tau: Vector3<f64>,
     #[pyo3(from_py_with = arg::lam)] lam: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let t = dmat("T", &T)?;
-    let tau: Vector3<f64> = svec("tau", &tau)?;
-    let mut f = vec![0.0; t.ncols()];
-    dls_pinv_apply(&t, &tau, lam, &mut f).py()?;
+    let mut f = vec![0.0; T.ncols()];
+    dls_pinv_apply(&T, &tau, lam, &mut f).py()?;
     to_py1(py, f)
 }
 
@@ -524,13 +525,17 @@ struct FixedQpAllocator {
     inner: CoreFixedQp,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl FixedQpAllocator {
+    calls {
+        /// Number of independent unknowns after the pair elimination.
+        n_groups: usize,
+    }
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: nalgebra::DMatrix<f64>,
         #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
@@ -545,11 +550,10 @@ impl FixedQpAllocator {
         #[pyo3(from_py_with = arg::tol_gap)] tol_gap: Option<f64>,
         #[pyo3(from_py_with = arg::solver)] solver: Option<String>,
     ) -> PyResult<Self> {
-        let t = dmat("t_bar", &t_bar)?;
         // limits: finiteness checked by the core (named fields)
         let lo: Vec<f64> = u_min.as_array().iter().copied().collect();
         let hi: Vec<f64> = u_max.as_array().iter().copied().collect();
-        let mut cfg = FixedQpConfig::new(t, &lo, &hi, h);
+        let mut cfg = FixedQpConfig::new(t_bar, &lo, &hi, h);
         if let Some(p) = pairs {
             cfg.pairs = p.into_iter().map(|(a, b)| [a, b]).collect();
         }
@@ -598,12 +602,6 @@ impl FixedQpAllocator {
         self.inner.last_solve()
     }
 
-    /// Number of independent unknowns after the pair elimination.
-    #[getter]
-    fn n_groups(&self) -> usize {
-        self.inner.n_groups()
-    }
-
     /// Generalised-force normalisation sigma (N, N, N m).
     #[getter]
     fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -620,6 +618,7 @@ impl FixedQpAllocator {
     fn reset(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.reset(&vec_finite("u", &u)?).py()
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -52,13 +52,11 @@ struct DtvscStep {
 #[allow(non_snake_case)]
 fn dtvsc_control_model<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+    #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
     #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
-    let m: Matrix3<f64> = smat("M", &M)?;
-    let d: Matrix3<f64> = smat("D", &D)?;
-    let (f, g0) = control::control_model(&m, &d, h).py()?;
+    let (f, g0) = control::control_model(&M, &D, h).py()?;
     Ok((to_py2(py, &f)?, to_py2(py, &g0)?))
 }
 
@@ -125,15 +123,7 @@ impl Dtvsc {
         #[pyo3(from_py_with = arg::integral)] integral: Option<String>,
         #[pyo3(from_py_with = arg::k_i)] k_i: Option<PerDof<3>>,
     ) -> PyResult<Self> {
-        let integral = match (integral.as_deref().unwrap_or("none"), k_i) {
-            ("none", None) => IntegralMode::None,
-            ("velocity", Some(k)) => IntegralMode::Velocity(k.vector()),
-            ("bias", None) => IntegralMode::Bias,
-            ("velocity", None) => return Err(config_err("k_i", "None", "gains (3,) for integral='velocity'")),
-            (other, _) => {
-                return Err(config_err("integral", other, "'none', 'velocity' (with k_i) or 'bias' (without k_i)"));
-            }
-        };
+        let integral = IntegralMode::parse(integral.as_deref(), k_i.map(|k| k.vector())).py()?;
         let cfg = DtvscConfig {
             m: smat("M", &M)?,
             d: smat("D", &D)?,

@@ -11,8 +11,13 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::Out1;
+
+use crate::convert::pymethods_with_getters;
+
+use crate::convert::Floats;
 use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 /// What one measurement update did (a frozen result).
@@ -119,14 +124,18 @@ struct Ekf {
     inner: CoreEkf,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl Ekf {
+    calls {
+        /// State dimension N = 15 + n_d.
+        n: usize,
+    }
     #[new]
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::omega0)] omega0: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::zeta)] zeta: PyReadonlyArray1<'_, f64>,
@@ -136,8 +145,8 @@ impl Ekf {
         #[pyo3(from_py_with = arg::q_nu)] q_nu: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::h)] h: f64,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: DMatrix<f64>,
         #[pyo3(from_py_with = arg::estimate_d)] estimate_d: Option<bool>,
         #[pyo3(from_py_with = arg::q_d)] q_d: Option<PyReadonlyArray1<'_, f64>>,
         #[pyo3(from_py_with = arg::gain_form)] gain_form: Option<String>,
@@ -145,21 +154,11 @@ impl Ekf {
         #[pyo3(from_py_with = arg::linearise_at)] linearise_at: Option<String>,
     ) -> PyResult<Self> {
         let estimate_d = estimate_d.unwrap_or(false);
-        let gain_form = match gain_form.as_deref().unwrap_or("exact") {
-            "exact" => GainForm::Exact,
-            "delta" => GainForm::Delta,
-            other => return Err(config_err("gain_form", other, "'exact' or 'delta'")),
-        };
-        let linearise_at = match linearise_at.as_deref().unwrap_or("prior") {
-            "prior" => LinearisePoint::Prior,
-            "posterior" => LinearisePoint::Posterior,
-            other => return Err(config_err("linearise_at", other, "'prior' or 'posterior'")),
-        };
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
+        let gain_form = GainForm::parse(gain_form.as_deref()).py()?;
+        let linearise_at = LinearisePoint::parse(linearise_at.as_deref()).py()?;
         let cfg = EkfConfig {
-            m,
-            d,
+            m: M,
+            d: D,
             t_bar: dmat("t_bar", &t_bar)?,
             estimate_d,
             omega0: svec("omega0", &omega0)?,
@@ -175,15 +174,7 @@ impl Ekf {
             gate_probability,
             linearise_at,
         };
-        let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
-        let p0 = dmat("p0", &p0)?;
         Ok(Self { inner: CoreEkf::new(cfg, &x0, &p0).py()? })
-    }
-
-    /// State dimension N = 15 + n_d.
-    #[getter]
-    fn n(&self) -> usize {
-        self.inner.n()
     }
 
     /// Time update with the input u (n_u,), held over the sample.
@@ -207,11 +198,10 @@ impl Ekf {
     fn step(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::u)] u: Floats,
         #[pyo3(from_py_with = arg::z)] z: [f64; 3],
         #[pyo3(from_py_with = arg::available)] available: [bool; 3],
     ) -> PyResult<UpdateReport> {
-        let u = vec_finite("u", &u)?;
         let r = self.inner.step(&u, &z, &available).py()?;
         report(py, &r)
     }
@@ -223,12 +213,11 @@ impl Ekf {
     fn run(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::u)] u: DMatrix<f64>,
         #[pyo3(from_py_with = arg::z)] z: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::available)] available: PyReadonlyArray2<'_, bool>,
         #[pyo3(from_py_with = arg::return_p)] return_p: Option<bool>,
     ) -> PyResult<EkfRun> {
-        let u = dmat("u", &u)?;
         let (za, aa) = (z.as_array(), available.as_array());
         if za.ncols() != 3 || aa.ncols() != 3 {
             return Err(config_err("z/available", format!("{:?}/{:?}", za.shape(), aa.shape()), "3 columns"));
@@ -281,12 +270,12 @@ impl Ekf {
     /// Sets the state (N,) and covariance (N, N).
     fn reset(
         &mut self,
-        #[pyo3(from_py_with = arg::x0)] x0: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
         #[pyo3(from_py_with = arg::p0)] p0: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<()> {
-        let x0 = DVector::from_vec(vec_finite("x0", &x0)?);
         self.inner.reset(&x0, &dmat("p0", &p0)?).py()
     }
+}
 }
 
 /// Exact ZOH pair (A_d, Q_d) by power series (falls back on Van Loan if ||A h||_1 > 1).
@@ -382,9 +371,6 @@ macro_rules! filter_methods {
         impl $t {
             /// Output for input u, then one step.
             fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
-                if !u.is_finite() {
-                    return Err(config_err("u", u, "a finite number"));
-                }
                 Ok(self.inner.step(u))
             }
 
@@ -442,13 +428,11 @@ FirstOrderFilter {
     }
 
     /// Filters a series (one sample per step).
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
-        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
     /// (A_d, B_d) of the low-pass state.
@@ -479,13 +463,11 @@ NotchFilter {
     }
 
     /// Filters a series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
-        to_py1(py, u.iter().map(|&x| self.inner.step(x)).collect())
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
     /// (A_d (2x2), B_d (2,)).
@@ -532,9 +514,8 @@ WaveFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = vec_finite("u", &u)?;
         to_py1(py, self.inner.run(&u).py()?)
     }
 
@@ -621,16 +602,14 @@ impl HeadingEkf {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: Floats,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
         #[pyo3(from_py_with = crate::convert::arg::every)] every: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let every = every.unwrap_or(1);
-        let d = vec_finite("delta", &delta)?;
-        let yy = vec_finite("y", &y)?;
         let inner = &mut self.inner;
-        let out = py.detach(|| inner.run(&d, &yy, every)).py()?;
-        rows_to_py2(py, d.len(), 5, out)
+        let out = py.detach(|| inner.run(&delta, &y, every)).py()?;
+        rows_to_py2(py, delta.len(), 5, out)
     }
 
     /// Current state estimate.
@@ -671,8 +650,12 @@ struct WaveFreqObserver {
     inner: CoreObserver,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl WaveFreqObserver {
+    calls {
+        /// Current estimate, rad/s.
+        omega: f64,
+    }
     #[new]
     #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
     fn new(
@@ -706,17 +689,10 @@ impl WaveFreqObserver {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let y = vec_finite("y", &y)?;
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)
-    }
-
-    /// Current estimate, rad/s.
-    #[getter]
-    fn omega(&self) -> f64 {
-        self.inner.omega()
     }
 
     /// Whether the last update was held at a bound.
@@ -724,6 +700,7 @@ impl WaveFreqObserver {
     fn at_bound(&self) -> bool {
         self.inner.at_bound()
     }
+}
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -7,6 +7,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::convert::Floats;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use marine_core::error::check;
@@ -103,15 +104,13 @@ impl ParityResidual {
     #[pyo3(signature = (M, D, t_bar, a, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        Ok(Self { inner: fdi::ParityResidual::new(&m, &d, &tbar(&t_bar)?, a, h).py()? })
+        Ok(Self { inner: fdi::ParityResidual::new(&M, &D, &tbar(&t_bar)?, a, h).py()? })
     }
 
     /// One sample: r_k (N, N, N m) from nu_k (3,) and the held command u_k (6,).
@@ -154,16 +153,13 @@ impl LuenbergerResidual {
     #[pyo3(signature = (M, D, t_bar, lam, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        let l: Vector3<f64> = svec("lam", &lam)?;
-        Ok(Self { inner: fdi::LuenbergerResidual::new(&m, &d, &tbar(&t_bar)?, &[l[0], l[1], l[2]], h).py()? })
+        Ok(Self { inner: fdi::LuenbergerResidual::new(&M, &D, &tbar(&t_bar)?, &[lam[0], lam[1], lam[2]], h).py()? })
     }
 
     /// One sample: r_k = nu_k - nu_hat_k (units of nu).
@@ -202,15 +198,6 @@ fn directional(yaw_scale_m: Option<f64>, max_sine: Option<f64>) -> (f64, f64) {
     )
 }
 
-fn direction(s: Option<&str>) -> PyResult<fdi::Direction> {
-    match s.unwrap_or("both") {
-        "up" => Ok(fdi::Direction::Up),
-        "down" => Ok(fdi::Direction::Down),
-        "both" => Ok(fdi::Direction::Both),
-        other => Err(config_err("direction", other, "'up', 'down' or 'both'")),
-    }
-}
-
 /// CUSUM of eq (4.62) (standard Page form), reset after alarm. `direction`: "up", "down" or
 /// "both"; None is the core's `Direction::default()` (both).
 #[pyclass(module = "marine._core.fdi")]
@@ -229,7 +216,7 @@ impl Cusum {
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         direction: Option<&str>,
     ) -> PyResult<Self> {
-        Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, self::direction(direction)?).py()? })
+        Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, fdi::Direction::parse(direction).py()?).py()? })
     }
 
     /// One sample: (g_pos, g_neg, alarm_up, alarm_down), g before reset.
@@ -243,14 +230,13 @@ impl Cusum {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::r)] r: Floats,
     ) -> PyResult<(
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<bool>>,
     )> {
-        let r = vec_finite("r", &r)?;
         let inner = &mut self.inner;
         let (gp, gn, au, ad) = py.detach(move || {
             let n = r.len();
@@ -410,11 +396,11 @@ impl FdiChain {
     #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = None, max_sine = None, leu_reading = None))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
         #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
         #[pyo3(from_py_with = crate::convert::arg::psa)] psa: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu)] leu: PyReadonlyArray1<'_, f64>,
@@ -423,15 +409,12 @@ impl FdiChain {
         #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
-        let m: Matrix3<f64> = smat("M", &M)?;
-        let d: Matrix3<f64> = smat("D", &D)?;
-        let l: Vector3<f64> = svec("lam", &lam)?;
         let p: nalgebra::SMatrix<f64, 3, 4> = smat("psa", &psa)?;
         let (yaw_scale_m, max_sine) = directional(yaw_scale_m, max_sine);
         let rowp = |i: usize| cusum_from(&format!("psa[{i}]"), &[p[(i, 0)], p[(i, 1)], p[(i, 2)], p[(i, 3)]]);
         let cfg = fdi::FdiChainConfig {
             a,
-            lambda: [l[0], l[1], l[2]],
+            lambda: [lam[0], lam[1], lam[2]],
             h,
             psa: [rowp(0)?, rowp(1)?, rowp(2)?],
             leu: cusum_from("leu", &vec_finite("leu", &leu)?)?,
@@ -440,7 +423,7 @@ impl FdiChain {
             max_sine,
             leu_reading: leu_reading.as_deref().map_or(Ok(fdi::LeuReading::Normalised), fdi::LeuReading::parse).py()?,
         };
-        Ok(Self { inner: fdi::FdiChain::new(&m, &d, &tbar(&t_bar)?, &cfg).py()? })
+        Ok(Self { inner: fdi::FdiChain::new(&M, &D, &tbar(&t_bar)?, &cfg).py()? })
     }
 
     /// Runs over (n, 3) measurements and (n, 6) commands. Returns a dict of per-sample arrays:

@@ -8,18 +8,13 @@ use marine_core::waves::{
 };
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+
+use crate::convert::pymethods_with_getters;
 use pyo3::types::PyDict;
 
+use crate::convert::Floats;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
-
-fn torsethaugen_model(s: &str) -> PyResult<TorsethaugenModel> {
-    match s {
-        "2004" => Ok(TorsethaugenModel::Simplified2004),
-        "1996" => Ok(TorsethaugenModel::Full1996),
-        other => Err(config_err("wave.torsethaugen_model", other, "'2004' (simplified, default) or '1996' (full)")),
-    }
-}
 
 fn map1<'py>(
     py: Python<'py>,
@@ -55,8 +50,14 @@ pub struct PySpectrum {
     pub inner: Spectrum,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PySpectrum {
+    calls {
+        /// Formula name.
+        kind: &'static str,
+        /// Hs parameter given to the constructor, m.
+        hs: f64,
+    }
     /// ITTC / Modified Pierson-Moskowitz (eq 2.7) from Hs and exactly one of t1, tz, tp, w0.
     #[staticmethod]
     #[pyo3(signature = (hs, *, t1 = None, tz = None, tp = None, w0 = None))]
@@ -67,15 +68,7 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Option<f64>,
         #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
-        let inner = match (t1, tz, tp, w0) {
-            (Some(t), None, None, None) => Spectrum::mpm_t1(hs, t),
-            (None, Some(t), None, None) => Spectrum::mpm_tz(hs, t),
-            (None, None, Some(t), None) => Spectrum::mpm_tp(hs, t),
-            (None, None, None, Some(w)) => Spectrum::mpm_w0(hs, w),
-            _ => return Err(config_err("wave", "several or no periods", "exactly one of t1, tz, tp, w0")),
-        }
-        .py()?;
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::mpm(hs, t1, tz, tp, w0).py()? })
     }
 
     /// ITTC / MPM from the coefficients A [m^2 s^-4] and B [s^-4] of eq (2.7).
@@ -86,21 +79,13 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::A)] A: f64,
         #[pyo3(from_py_with = crate::convert::arg::B)] B: f64,
     ) -> PyResult<Self> {
-        let inner = Spectrum::mpm_ab(A, B).py()?;
-        if !inner.hs().is_finite() {
-            return Err(config_err("A", A, "coefficients with a finite significant wave height"));
-        }
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::mpm_ab(A, B).py()? })
     }
 
     /// Pierson-Moskowitz fully developed sea for the wind speed at 19.5 m (m/s).
     #[staticmethod]
     fn pierson_moskowitz(#[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
-        let inner = Spectrum::pierson_moskowitz(wind_speed).py()?;
-        if !inner.hs().is_finite() {
-            return Err(config_err("wind_speed", wind_speed, "a wind speed with a finite significant wave height"));
-        }
-        Ok(Self { inner })
+        Ok(Self { inner: Spectrum::pierson_moskowitz(wind_speed).py()? })
     }
 
     /// JONSWAP; normalisation in {"none", "dnv", "exact"}. None is the core's value:
@@ -119,13 +104,7 @@ impl PySpectrum {
         let gamma = gamma.unwrap_or(Spectrum::JONSWAP_GAMMA);
         let (sigma_a, sigma_b) =
             (sigma_a.unwrap_or(Spectrum::JONSWAP_SIGMA_A), sigma_b.unwrap_or(Spectrum::JONSWAP_SIGMA_B));
-        let n = match normalisation {
-            None => JonswapNormalisation::default(),
-            Some("none") => JonswapNormalisation::None,
-            Some("dnv") => JonswapNormalisation::Dnv,
-            Some("exact") => JonswapNormalisation::Exact,
-            Some(other) => return Err(config_err("wave.normalisation", other, "'none', 'dnv' or 'exact'")),
-        };
+        let n = JonswapNormalisation::parse(normalisation).py()?;
         Ok(Self { inner: Spectrum::jonswap(hs, tp, gamma, sigma_a, sigma_b, n).py()? })
     }
 
@@ -138,20 +117,8 @@ impl PySpectrum {
         #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
         #[pyo3(from_py_with = crate::convert::arg::model)] model: Option<String>,
     ) -> PyResult<Self> {
-        let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), torsethaugen_model)?;
+        let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), TorsethaugenModel::parse).py()?;
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
-    }
-
-    /// Formula name.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        self.inner.kind()
-    }
-
-    /// Hs parameter given to the constructor, m.
-    #[getter]
-    fn hs(&self) -> f64 {
-        self.inner.hs()
     }
 
     /// (A, B) of eq (2.7) for mpm / pm, else None.
@@ -281,6 +248,7 @@ impl PySpectrum {
         format!("Spectrum.{}(hs={}, tp={:.6})", self.inner.kind(), self.inner.hs(), self.inner.peak_period())
     }
 }
+}
 
 /// Encounter frequency w - w^2 U cos(chi)/g (eq 2.19), rad/s.
 #[pyfunction]
@@ -341,15 +309,14 @@ fn wave_frequencies<'py>(
 fn encounter_spectrum<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: Floats,
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
     #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
     #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Option<f64>)> {
     let w = vec_finite("omega", &omega)?;
-    let s = vec_finite("s_omega", &s_omega)?;
     let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
-    let e = waves::encounter_spectrum(&w, &s, u, chi, floor).py()?;
+    let e = waves::encounter_spectrum(&w, &s_omega, u, chi, floor).py()?;
     Ok((
         to_py1(py, e.omega_e)?,
         to_py1_nan(py, e.density), // NaN at the flagged singular frequencies (eq 2.22 is unbounded there)
@@ -428,21 +395,8 @@ impl PyWaveField {
         #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
     ) -> PyResult<Self> {
         let d = SynthesisOptions::default();
-        let n_directions = n_directions.unwrap_or(1);
-        let discretisation = match discretisation {
-            None => d.discretisation,
-            Some("uniform") => Discretisation::Uniform,
-            Some("random_in_band") => Discretisation::RandomInBand,
-            Some("equal_energy") => Discretisation::EqualEnergy,
-            Some(other) => {
-                return Err(config_err("wave.discretisation", other, "'uniform', 'random_in_band' or 'equal_energy'"));
-            }
-        };
-        let spreading = match spreading_s {
-            Some(s) => Some(Spreading { s, n_directions }),
-            None if n_directions == 1 => None,
-            None => return Err(config_err("wave.spreading.s", "None", "a spreading exponent when n_directions > 1")),
-        };
+        let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
+        let spreading = Spreading::optional(spreading_s, n_directions).py()?;
         let o = SynthesisOptions {
             n_components: n_components.unwrap_or(d.n_components),
             omega_min: omega_min.unwrap_or(d.omega_min),
@@ -739,14 +693,37 @@ fn flat3(name: &str, a: &PyReadonlyArray3<'_, f64>, shape: Option<[usize; 3]>) -
     Ok((v, got))
 }
 
+/// The grid `rao.omega`, `rao.heading` and a table `name` of shape (n_omega, n_heading, n_dof) on
+/// it, checked and flattened: (omega, heading, table, shape).
+type RaoGrid = (Vec<f64>, Vec<f64>, Vec<f64>, [usize; 3]);
+fn rao_grid(
+    omega: &PyReadonlyArray1<'_, f64>,
+    heading: &PyReadonlyArray1<'_, f64>,
+    name: &str,
+    table: &PyReadonlyArray3<'_, f64>,
+) -> PyResult<RaoGrid> {
+    let w = vec_finite("rao.omega", omega)?;
+    let h = vec_finite("rao.heading", heading)?;
+    let (v, shape) = flat3(name, table, None)?;
+    if shape[0] != w.len() || shape[1] != h.len() {
+        let want = format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len());
+        return Err(config_err(name, format!("shape {shape:?}"), &want));
+    }
+    Ok((w, h, v, shape))
+}
+
 /// RAO (or drift-coefficient) table over frequency x heading x DOF.
 #[pyclass(frozen, name = "RaoTable", module = "marine._core.waves")]
 pub struct PyRaoTable {
     pub inner: RaoTable,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyRaoTable {
+    calls {
+        /// Number of DOF.
+        n_dof: usize,
+    }
     /// Complex RAO: amplitude and phase arrays of shape (n_omega, n_heading, n_dof);
     /// ``interpolation`` "amplitude_phase" or "real_imaginary"; None is the core's
     /// ``RaoInterpolation::default()`` (amplitude and phase).
@@ -763,16 +740,7 @@ impl PyRaoTable {
             None => RaoInterpolation::default(),
             Some(i) => RaoInterpolation::parse("rao.interpolation", &i).py()?,
         };
-        let w = vec_finite("rao.omega", &omega)?;
-        let h = vec_finite("rao.heading", &heading)?;
-        let (a, shape) = flat3("rao.amplitude", &amplitude, None)?;
-        if shape[0] != w.len() || shape[1] != h.len() {
-            return Err(config_err(
-                "rao.amplitude",
-                format!("shape {shape:?}"),
-                &format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len()),
-            ));
-        }
+        let (w, h, a, shape) = rao_grid(&omega, &heading, "rao.amplitude", &amplitude)?;
         let (p, _) = flat3("rao.phase", &phase, Some(shape))?;
         Ok(Self { inner: RaoTable::new(&w, &h, shape[2], &a, &p).py()?.with_interpolation(mode) })
     }
@@ -784,23 +752,8 @@ impl PyRaoTable {
         #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = crate::convert::arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
     ) -> PyResult<Self> {
-        let w = vec_finite("rao.omega", &omega)?;
-        let h = vec_finite("rao.heading", &heading)?;
-        let (c, shape) = flat3("rao.coefficient", &coefficient, None)?;
-        if shape[0] != w.len() || shape[1] != h.len() {
-            return Err(config_err(
-                "rao.coefficient",
-                format!("shape {shape:?}"),
-                &format!("shape ({}, {}, n_dof) (n_omega, n_heading, n_dof)", w.len(), h.len()),
-            ));
-        }
+        let (w, h, c, shape) = rao_grid(&omega, &heading, "rao.coefficient", &coefficient)?;
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
-    }
-
-    /// Number of DOF.
-    #[getter]
-    fn n_dof(&self) -> usize {
-        self.inner.n_dof()
     }
 
     /// Interpolation convention: "amplitude_phase" or "real_imaginary".
@@ -819,6 +772,7 @@ impl PyRaoTable {
         self.inner.interpolate(omega, chi).map(|(a, p)| Ok((to_py1(py, a)?, to_py1(py, p)?))).transpose()
     }
 }
+}
 
 /// The point's start (m), velocity (m/s) and first time (s) of a series; None is 0 (the origin,
 /// at rest, t = 0).
@@ -831,16 +785,6 @@ fn track(
 ) -> ((f64, f64), (f64, f64), f64) {
     let z = |v: Option<f64>| v.unwrap_or(0.0);
     ((z(x0), z(y0)), (z(vx), z(vy)), z(t0))
-}
-
-/// `outside` "error" or "zero"; None is the core's `Outside::default()` (error).
-fn outside(s: Option<&str>) -> PyResult<Outside> {
-    match s {
-        None => Ok(Outside::default()),
-        Some("error") => Ok(Outside::Error),
-        Some("zero") => Ok(Outside::Zero),
-        Some(other) => Err(config_err("outside", other, "'error' or 'zero'")),
-    }
 }
 
 /// First-order loads / motions (eq 2.16 first term): array (n, n_dof).
@@ -865,7 +809,7 @@ fn first_order_series<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let recurrence = recurrence.unwrap_or(true);
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)).py()?;
@@ -894,7 +838,7 @@ fn first_order_derivative_series<'py>(
     #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
-    let o = self::outside(outside.as_deref())?;
+    let o = Outside::parse(outside.as_deref()).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out = py
         .detach(|| waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order))
@@ -913,7 +857,7 @@ fn mean_drift<'py>(
     #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     to_py1(py, waves::mean_drift(&table.inner, &field.inner, psi, scale, o).py()?)
 }
 
@@ -937,7 +881,7 @@ fn slowly_varying_drift_series<'py>(
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
-    let o = self::outside(outside)?;
+    let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
     let out =
         py.detach(|| waves::slowly_varying_drift_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o)).py()?;
