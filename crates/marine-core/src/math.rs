@@ -46,6 +46,12 @@ pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
 #[inline]
 pub fn rot_z(psi: f64) -> Matrix3<f64> {
     let (s, c) = psi.sin_cos();
+    rot_z_sc(s, c)
+}
+
+/// [`rot_z`] from `s = sin psi`, `c = cos psi` (a caller that already has them).
+#[inline]
+pub fn rot_z_sc(s: f64, c: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 

@@ -303,6 +303,8 @@ pub struct ThrusterBank {
     lag_dt: f64,
     /// `1 - exp(-dt / T_i)` for `lag_dt` (first-order thrust response).
     lag_a: Vec<f64>,
+    /// `specs[i].steerable()` (the specs do not change).
+    steerable: Vec<bool>,
 }
 
 impl ThrusterBank {
@@ -319,7 +321,6 @@ impl ThrusterBank {
         let alpha: Vec<f64> = specs.iter().map(|s| s.alpha0).collect();
         let cols = specs.iter().zip(&alpha).map(|(s, &a)| config_column(a, s.l_x, s.l_y)).collect();
         Ok(Self {
-            specs,
             f: vec![0.0; n],
             f_eff: vec![0.0; n],
             alpha,
@@ -328,6 +329,8 @@ impl ThrusterBank {
             cols,
             lag_dt: f64::NAN,
             lag_a: vec![0.0; n],
+            steerable: specs.iter().map(ThrusterSpec::steerable).collect(),
+            specs,
         })
     }
 
@@ -429,11 +432,20 @@ impl ThrusterBank {
     /// azimuth angle towards `sat(alpha_cmd)` by at most `alpha_rate_max dt`; then applies the
     /// faults active at `t + dt`. Non-finite commands are a [`MarineError::Numerical`].
     pub fn step(&mut self, t: f64, dt: f64, f_cmd: &[f64], alpha_cmd: &[f64]) -> Result<()> {
-        if f_cmd.len() != self.len() || alpha_cmd.len() != self.len() {
+        let n = self.len();
+        if f_cmd.len() != n || alpha_cmd.len() != n {
             return Err(MarineError::config(
                 "thruster commands",
                 format!("lengths {} and {}", f_cmd.len(), alpha_cmd.len()),
-                format!("length {} (one per thruster)", self.len()),
+                format!("length {n} (one per thruster)"),
+            ));
+        }
+        // the commands are checked before any state changes, in one branch-free pass
+        if !f_cmd.iter().zip(alpha_cmd).fold(true, |ok, (f, a)| ok & f.is_finite() & a.is_finite()) {
+            let i = (0..n).find(|&i| !(f_cmd[i].is_finite() && alpha_cmd[i].is_finite())).unwrap_or(0);
+            return Err(MarineError::numerical(
+                "thrusters.step",
+                format!("non-finite command for thruster {i} at t = {t}: f = {}, alpha = {}", f_cmd[i], alpha_cmd[i]),
             ));
         }
         if dt.to_bits() != self.lag_dt.to_bits() {
@@ -442,27 +454,21 @@ impl ThrusterBank {
             }
             self.lag_dt = dt;
         }
-        for i in 0..self.len() {
-            if !f_cmd[i].is_finite() || !alpha_cmd[i].is_finite() {
-                return Err(MarineError::numerical(
-                    "thrusters.step",
-                    format!(
-                        "non-finite command for thruster {i} at t = {t}: f = {}, alpha = {}",
-                        f_cmd[i], alpha_cmd[i]
-                    ),
-                ));
-            }
-            let s = &self.specs[i];
+        let no_faults = self.faults.is_empty();
+        for (i, s) in self.specs.iter().enumerate().take(n) {
+            let f = &mut self.f[i];
             let target = f_cmd[i].clamp(s.f_min, s.f_max);
             if s.time_constant > 0.0 {
-                let a = self.lag_a[i];
-                self.f[i] += a * (target - self.f[i]);
+                *f += self.lag_a[i] * (target - *f);
                 // guard against rounding outside the box
-                self.f[i] = self.f[i].clamp(s.f_min, s.f_max);
+                *f = f.clamp(s.f_min, s.f_max);
             } else {
-                self.f[i] = target;
+                *f = target;
             }
-            if s.steerable() {
+            if no_faults {
+                self.f_eff[i] = *f;
+            }
+            if self.steerable[i] {
                 let alpha_old = self.alpha[i];
                 let max_step = s.alpha_rate_max * dt;
                 if s.unlimited_rotation() {
@@ -478,7 +484,9 @@ impl ThrusterBank {
                 }
             }
         }
-        self.apply_faults(t + dt);
+        if !no_faults {
+            self.apply_faults(t + dt);
+        }
         Ok(())
     }
 

@@ -16,14 +16,23 @@ use crate::error::{MarineError, Result};
 /// to its limits (the pseudo-inverse does not know them).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PinvAllocator {
-    /// (n_ext x 3) weighted pseudo-inverse.
-    pinv: DMatrix<f64>,
-    /// For each thruster: index of its first column, and whether it is steerable.
-    map: Vec<(usize, bool)>,
-    f_min: Vec<f64>,
-    f_max: Vec<f64>,
-    alpha_fixed: Vec<f64>,
-    t: Vec<f64>,
+    /// Rows of the (n_ext x 3) weighted pseudo-inverse.
+    pinv: Vec<[f64; 3]>,
+    /// Per thruster, in order.
+    lanes: Vec<Lane>,
+    /// Whether any thruster is steerable.
+    steerable: bool,
+}
+
+/// One thruster of [`PinvAllocator`]: its first extended-thrust row, whether it is steerable,
+/// its thrust limits and fixed angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lane {
+    row: usize,
+    steer: bool,
+    f_min: f64,
+    f_max: f64,
+    alpha_fixed: f64,
 }
 
 impl PinvAllocator {
@@ -59,33 +68,53 @@ impl PinvAllocator {
                 },
             )?;
         let pinv = &wm * a.transpose() * inv;
+        let lanes: Vec<Lane> = map
+            .iter()
+            .zip(specs)
+            .map(|(&(row, steer), s)| Lane { row, steer, f_min: s.f_min, f_max: s.f_max, alpha_fixed: s.alpha0 })
+            .collect();
         Ok(Self {
-            t: vec![0.0; pinv.nrows()],
-            pinv,
-            map,
-            f_min: specs.iter().map(|s| s.f_min).collect(),
-            f_max: specs.iter().map(|s| s.f_max).collect(),
-            alpha_fixed: specs.iter().map(|s| s.alpha0).collect(),
+            pinv: (0..pinv.nrows()).map(|j| [pinv[(j, 0)], pinv[(j, 1)], pinv[(j, 2)]]).collect(),
+            steerable: lanes.iter().any(|l| l.steer),
+            lanes,
         })
+    }
+
+    /// Number of thrusters.
+    pub fn len(&self) -> usize {
+        self.lanes.len()
+    }
+
+    /// Always false (the layout spans three DOFs).
+    pub fn is_empty(&self) -> bool {
+        self.lanes.is_empty()
+    }
+
+    /// Whether a thruster is steerable (then [`PinvAllocator::allocate`] keeps the previous
+    /// angle in `alpha` at (almost) no demand; otherwise it writes every angle).
+    pub fn has_steerable(&self) -> bool {
+        self.steerable
     }
 
     /// Allocates `tau` (N, N, N m) into thrusts `f` and angles `alpha` (steerable azimuths keep
     /// their previous angle in `alpha` when their demanded thrust is below 1e-9 f_max).
-    pub fn allocate(&mut self, tau: &Vector3<f64>, f: &mut [f64], alpha: &mut [f64]) {
-        for j in 0..self.t.len() {
-            self.t[j] = self.pinv[(j, 0)] * tau[0] + self.pinv[(j, 1)] * tau[1] + self.pinv[(j, 2)] * tau[2];
-        }
-        for (i, &(c, steer)) in self.map.iter().enumerate() {
-            if steer {
-                let (tx, ty) = (self.t[c], self.t[c + 1]);
+    /// `f` and `alpha` have one entry per thruster (extra entries are left alone).
+    pub fn allocate(&self, tau: &Vector3<f64>, f: &mut [f64], alpha: &mut [f64]) {
+        let t = |j: usize| {
+            let p = &self.pinv[j];
+            p[0] * tau[0] + p[1] * tau[1] + p[2] * tau[2]
+        };
+        for ((lane, f), alpha) in self.lanes.iter().zip(f.iter_mut()).zip(alpha.iter_mut()) {
+            if lane.steer {
+                let (tx, ty) = (t(lane.row), t(lane.row + 1));
                 let mag = tx.hypot(ty);
-                if mag > 1e-9 * self.f_max[i].abs() {
-                    alpha[i] = ty.atan2(tx);
+                if mag > 1e-9 * lane.f_max.abs() {
+                    *alpha = ty.atan2(tx);
                 }
-                f[i] = mag.clamp(self.f_min[i], self.f_max[i]);
+                *f = mag.clamp(lane.f_min, lane.f_max);
             } else {
-                alpha[i] = self.alpha_fixed[i];
-                f[i] = self.t[c].clamp(self.f_min[i], self.f_max[i]);
+                *alpha = lane.alpha_fixed;
+                *f = t(lane.row).clamp(lane.f_min, lane.f_max);
             }
         }
     }

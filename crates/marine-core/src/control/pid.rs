@@ -6,7 +6,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{MarineError, Result, check};
-use crate::math::{rot_z, ssa};
+use crate::math::{rot_z_sc, ssa};
 
 /// PID gain matrices (body frame): `K_p`, `K_d`, `K_i`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,6 +147,9 @@ pub struct PidConfig {
 pub struct Pid {
     cfg: PidConfig,
     z: Vector3<f64>,
+    /// [`PidForm::Body`]: the bound of the integral per DOF, `integral_limit_i / K_i,ii` (used
+    /// where `K_i,ii > 0`; computed once, the same division as per step).
+    z_lim: Vector3<f64>,
 }
 
 impl Pid {
@@ -159,7 +162,16 @@ impl Pid {
         for (name, k) in [("pid.kp", &cfg.gains.kp), ("pid.kd", &cfg.gains.kd), ("pid.ki", &cfg.gains.ki)] {
             check::all_finite(name, k.as_slice())?;
         }
-        Ok(Self { cfg, z: Vector3::zeros() })
+        let mut z_lim = Vector3::repeat(f64::INFINITY);
+        if let PidForm::Body { integral_limit } = cfg.form {
+            for i in 0..3 {
+                let ki = cfg.gains.ki[(i, i)];
+                if ki > 0.0 {
+                    z_lim[i] = integral_limit[i] / ki;
+                }
+            }
+        }
+        Ok(Self { cfg, z: Vector3::zeros(), z_lim })
     }
 
     /// One step: returns the force demand (N, N, N m, body frame). `tau_wind_hat`: wind load
@@ -172,6 +184,18 @@ impl Pid {
         eta_d_dot: &Vector3<f64>,
         tau_wind_hat: &Vector3<f64>,
     ) -> Result<Vector3<f64>> {
+        Self::check_inputs(eta, nu, eta_d, eta_d_dot, tau_wind_hat)?;
+        self.step_finite(eta, nu, eta_d, eta_d_dot, tau_wind_hat, eta[2].sin_cos())
+    }
+
+    /// The input checks of [`Pid::step`]: every entry finite (errors name `pid.eta` etc.).
+    pub fn check_inputs(
+        eta: &Vector3<f64>,
+        nu: &Vector3<f64>,
+        eta_d: &Vector3<f64>,
+        eta_d_dot: &Vector3<f64>,
+        tau_wind_hat: &Vector3<f64>,
+    ) -> Result<()> {
         for (name, v) in [
             ("pid.eta", eta),
             ("pid.nu", nu),
@@ -181,7 +205,23 @@ impl Pid {
         ] {
             check::all_finite(name, v.as_slice())?;
         }
-        let r = rot_z(eta[2]);
+        Ok(())
+    }
+
+    /// [`Pid::step`] for inputs the caller knows to be finite (checked by [`Pid::check_inputs`] or
+    /// guaranteed, e.g. the engine's checked plant state), with `psi_sin_cos = eta[2].sin_cos()`
+    /// given (the engine's plant step has it): the same arithmetic, so the same demand bit for bit.
+    /// The demand is still checked (a non-finite one is a [`MarineError::Numerical`]).
+    pub fn step_finite(
+        &mut self,
+        eta: &Vector3<f64>,
+        nu: &Vector3<f64>,
+        eta_d: &Vector3<f64>,
+        eta_d_dot: &Vector3<f64>,
+        tau_wind_hat: &Vector3<f64>,
+        psi_sin_cos: (f64, f64),
+    ) -> Result<Vector3<f64>> {
+        let r = rot_z_sc(psi_sin_cos.0, psi_sin_cos.1);
         let g = &self.cfg.gains;
         let tau = match self.cfg.form {
             PidForm::Ned => {
@@ -193,13 +233,12 @@ impl Pid {
                 self.z += e * self.cfg.h;
                 tau
             }
-            PidForm::Body { integral_limit } => {
+            PidForm::Body { .. } => {
                 let d = Vector3::new(eta[0] - eta_d[0], eta[1] - eta_d[1], ssa(eta[2] - eta_d[2]));
                 let e = r.transpose() * d;
                 for i in 0..3 {
-                    let ki = g.ki[(i, i)];
-                    if ki > 0.0 {
-                        let lim = integral_limit[i] / ki;
+                    if g.ki[(i, i)] > 0.0 {
+                        let lim = self.z_lim[i];
                         self.z[i] = (self.z[i] + e[i] * self.cfg.h).clamp(-lim, lim);
                     }
                 }

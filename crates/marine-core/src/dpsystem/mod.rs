@@ -39,7 +39,7 @@ use crate::control::{Dtvsc, Pid, ReferenceFilter, velocity_reference};
 use crate::error::{MarineError, Result};
 use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
 use crate::fdi::{Reconfigurator, ThrusterFault};
-use crate::math::{rot_z, ssa};
+use crate::math::{rot_z, rot_z_sc, ssa};
 use crate::sim::{Commands, Controller, Measurements};
 use crate::vessel::Vessel3;
 
@@ -194,7 +194,7 @@ pub struct DpSystem {
     tau_prev: Vector3<f64>,
     log_names: Vec<String>,
     log: [f64; 24],
-    f_buf: Vec<f64>,
+    /// The pseudo-inverse allocation's angles (a steerable azimuth at no demand keeps its own).
     a_buf: Vec<f64>,
     /// Reference feed-forward of the PID ([`LawSpec::PidFeedforward`]): `(M, D)` of the design model.
     pid_ff: Option<(Matrix3<f64>, Matrix3<f64>)>,
@@ -233,7 +233,6 @@ impl DpSystem {
             tau_prev: Vector3::zeros(),
             log_names: LOG_NAMES.iter().map(|s| (*s).to_owned()).collect(),
             log: [0.0; 24],
-            f_buf: vec![0.0; n_thrusters],
             a_buf: vec![0.0; n_thrusters],
             pid_ff: None,
             pid_bias_ff: false,
@@ -268,9 +267,20 @@ impl DpSystem {
             Allocation::Static(a) => copy(a.step(tau)?, cmd),
             Allocation::Qp(a) => copy(a.allocate(tau)?, cmd),
             Allocation::Pinv(a) => {
-                a.allocate(tau, &mut self.f_buf, &mut self.a_buf);
-                cmd.thrust.copy_from_slice(&self.f_buf);
-                cmd.alpha.copy_from_slice(&self.a_buf);
+                if a.len() != n || cmd.alpha.len() != n || self.a_buf.len() != n {
+                    return Err(MarineError::config(
+                        "dp.allocation",
+                        format!("{} thrusters", a.len()),
+                        format!("the vessel's {n} thrusters"),
+                    ));
+                }
+                if a.has_steerable() {
+                    // a steerable azimuth at (almost) no demand keeps the allocator's previous angle
+                    a.allocate(tau, &mut cmd.thrust, &mut self.a_buf);
+                    cmd.alpha.copy_from_slice(&self.a_buf);
+                } else {
+                    a.allocate(tau, &mut cmd.thrust, &mut cmd.alpha);
+                }
                 Ok(*tau)
             }
             Allocation::FixedQp(a, alpha) => {
@@ -315,6 +325,45 @@ impl DpSystem {
 
 impl Controller for DpSystem {
     fn step(&mut self, _k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
+        self.step_sc(t, meas, None, cmd)
+    }
+
+    fn step_in_engine(
+        &mut self,
+        _k: u64,
+        t: f64,
+        meas: &Measurements,
+        psi_sin_cos: (f64, f64),
+        cmd: &mut Commands,
+    ) -> Result<()> {
+        self.step_sc(t, meas, Some(psi_sin_cos), cmd)
+    }
+
+    fn log_names(&self) -> &[String] {
+        &self.log_names
+    }
+
+    fn log(&self, out: &mut [f64]) {
+        let n = self.n_own_log;
+        out[..n].copy_from_slice(&self.log[..n]);
+        if let Some(s) = &self.supervisor {
+            s.log(&mut out[n..]);
+        }
+    }
+}
+
+impl DpSystem {
+    /// [`Controller::step`]; `engine`: `Some(meas.eta[2].sin_cos())` when called by the engine
+    /// ([`Controller::step_in_engine`]: `meas.eta`, `meas.nu`, `meas.eta_ref` finite). With state
+    /// feedback the estimate is `meas.eta`, so that `sin_cos` is the law's, and without a reference
+    /// filter the PID's inputs are then known finite (not checked again). Same arithmetic either way.
+    fn step_sc(&mut self, t: f64, meas: &Measurements, engine: Option<(f64, f64)>, cmd: &mut Commands) -> Result<()> {
+        // sin/cos of psi_hat when known (state feedback: psi_hat = meas.eta[2])
+        let psi_sc = match self.est {
+            Estimator::State => engine,
+            _ => None,
+        };
+        let inputs_finite = psi_sc.is_some() && self.reference.is_none();
         let (eta_d, eta_d_dot, eta_d_ddot) = match &mut self.reference {
             Some(r) => r.step(&meas.eta_ref)?,
             None => (meas.eta_ref, Vector3::zeros(), Vector3::zeros()),
@@ -340,10 +389,11 @@ impl Controller for DpSystem {
             Law::Pid(pid) => {
                 // reference feed-forward `M nu_d_dot + D nu_d` with `nu_d = R(psi)^T eta_d_dot`,
                 // `nu_d_dot = R^T eta_d_ddot - S(r) R^T eta_d_dot`, passed as a negative "wind" load
+                let rot = || psi_sc.map_or_else(|| rot_z(eta_hat[2]), |(s, c)| rot_z_sc(s, c));
                 let ff = match &self.pid_ff {
-                    _ if self.pid_bias_ff => rot_z(eta_hat[2]).transpose() * b_hat,
+                    _ if self.pid_bias_ff => rot().transpose() * b_hat,
                     Some((m, d)) => {
-                        let rt = rot_z(eta_hat[2]).transpose();
+                        let rt = rot().transpose();
                         let nu_d = rt * eta_d_dot;
                         let r = nu_hat[2];
                         let nu_d_dot = rt * eta_d_ddot - Vector3::new(-r * nu_d[1], r * nu_d[0], 0.0);
@@ -351,7 +401,11 @@ impl Controller for DpSystem {
                     }
                     None => Vector3::zeros(),
                 };
-                let tau = pid.step(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff)?;
+                if !inputs_finite {
+                    Pid::check_inputs(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff)?;
+                }
+                let sc = psi_sc.unwrap_or_else(|| eta_hat[2].sin_cos());
+                let tau = pid.step_finite(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff, sc)?;
                 (tau, Vector3::zeros(), Vector3::zeros())
             }
         };
@@ -371,7 +425,11 @@ impl Controller for DpSystem {
             l[0..3].copy_from_slice(tau_c.as_slice());
             return Ok(());
         }
-        let nu_d = if let Law::Pid(_) = self.law { rot_z(eta_hat[2]).transpose() * eta_d_dot } else { nu_d };
+        let nu_d = if let Law::Pid(_) = self.law {
+            psi_sc.map_or_else(|| rot_z(eta_hat[2]), |(s, c)| rot_z_sc(s, c)).transpose() * eta_d_dot
+        } else {
+            nu_d
+        };
         l[0..3].copy_from_slice(eta_d.as_slice());
         l[3..6].copy_from_slice(eta_hat.as_slice());
         l[6..9].copy_from_slice(nu_hat.as_slice());
@@ -383,18 +441,6 @@ impl Controller for DpSystem {
         l[22] = nu_d[0];
         l[23] = nu_d[1];
         Ok(())
-    }
-
-    fn log_names(&self) -> &[String] {
-        &self.log_names
-    }
-
-    fn log(&self, out: &mut [f64]) {
-        let n = self.n_own_log;
-        out[..n].copy_from_slice(&self.log[..n]);
-        if let Some(s) = &self.supervisor {
-            s.log(&mut out[n..]);
-        }
     }
 }
 

@@ -73,6 +73,22 @@ pub struct Commands {
 pub trait Controller: Send {
     /// Computes the commands from the measurements. Errors abort the run.
     fn step(&mut self, k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()>;
+    /// [`Controller::step`] as the engine calls it, with what the engine guarantees: `meas.eta`,
+    /// `meas.nu` and `meas.eta_ref` are finite (the plant state is checked after every step, the
+    /// set-points before the loop) and `psi_sin_cos == meas.eta[2].sin_cos()` (the plant step's).
+    /// A controller may skip its own checks of those inputs and the `sin_cos`; the result must be
+    /// that of `step`. The default calls `step`.
+    fn step_in_engine(
+        &mut self,
+        k: u64,
+        t: f64,
+        meas: &Measurements,
+        psi_sin_cos: (f64, f64),
+        cmd: &mut Commands,
+    ) -> Result<()> {
+        let _ = psi_sin_cos;
+        self.step(k, t, meas, cmd)
+    }
     /// Names of the extra channels the controller logs (fixed for a run).
     fn log_names(&self) -> &[String];
     /// Writes the current values of the log channels into `out` (`out.len() == log_names().len()`).
@@ -137,13 +153,20 @@ impl Setpoints {
         if times[0] > 0.0 {
             return Err(MarineError::config("setpoints[0].t_start", times[0], "<= 0 (a set-point from the start)"));
         }
-        // one pass, no allocation; the field name is only formatted for the first bad entry
+        let sp = Self { times, values };
+        sp.check_finite()?;
+        Ok(sp)
+    }
+
+    /// Every value finite (one pass, no allocation; the field name is only formatted for the
+    /// first bad entry).
+    fn check_finite(&self) -> Result<()> {
         if let Some((i, j)) =
-            values.iter().enumerate().find_map(|(i, v)| v.iter().position(|x| !x.is_finite()).map(|j| (i, j)))
+            self.values.iter().enumerate().find_map(|(i, v)| v.iter().position(|x| !x.is_finite()).map(|j| (i, j)))
         {
-            return Err(MarineError::config(format!("setpoints[{i}][{j}]"), values[i][j], "a finite number"));
+            return Err(MarineError::config(format!("setpoints[{i}][{j}]"), self.values[i][j], "a finite number"));
         }
-        Ok(Self { times, values })
+        Ok(())
     }
 
     /// A single set-point for the whole run.
@@ -286,7 +309,7 @@ impl Recording {
     }
 }
 
-/// Rows staged per channel before they are copied to the channel-major buffer (see [`Sink::Cols`]).
+/// Rows staged before they are copied to the channel-major buffer (see [`Sink::Cols`]).
 const STAGE_ROWS: usize = 64;
 
 /// Where the engine writes a recorded row.
@@ -295,7 +318,8 @@ enum Sink {
     Rows(Vec<f64>),
     /// Channel-major, `cols` channels of `rows` rows in the reserved (not yet initialised)
     /// capacity of `data`: channel `jj` is the full row's entry `sel[jj]` (`None`: `jj` itself).
-    /// Rows are first staged in `stage` (`cols x block`, channel-major, `staged` rows) and
+    /// Rows are first staged in `stage` (`block` rows of `cols`, row-major, `staged` rows; with
+    /// all channels the engine writes each row straight into its stage slot, [`Sink::slot`]) and
     /// copied out in runs of `block` contiguous values per channel: writing each row straight
     /// into the `cols` channels is one store per channel into `cols` streams far apart, which the
     /// memory system handles badly (the 600 s case with 46 channels spent ~9 ms of 25 there). `r`
@@ -320,29 +344,49 @@ impl Sink {
         Self::Cols { data, sel, cols, rows, r: 0, stage: vec![0.0; cols * block], block, staged: 0 }
     }
 
+    /// Whether the next row has room (the engine pushes exactly `rows` rows and full stages are
+    /// flushed, so always).
+    #[inline]
+    fn room(r: usize, staged: usize, rows: usize, block: usize) -> bool {
+        r + staged < rows && staged < block
+    }
+
+    /// Where the engine writes the next full row (all channels, in order): the stage's next slot
+    /// when it records every channel in order, else `row` (the engine's scratch row, selected
+    /// from by [`Sink::push`]).
+    #[inline]
+    fn slot<'a>(&'a mut self, row: &'a mut [f64]) -> &'a mut [f64] {
+        match self {
+            Self::Cols { sel: None, cols, rows, r, stage, block, staged, .. }
+                if Self::room(*r, *staged, *rows, *block) && row.len() == *cols =>
+            {
+                &mut stage[*staged * *cols..(*staged + 1) * *cols]
+            }
+            _ => row,
+        }
+    }
+
+    /// Records the row just written into [`Sink::slot`] (`row`: the scratch row given to it).
     #[inline]
     fn push(&mut self, row: &[f64]) {
         match self {
             Self::Rows(d) => d.extend_from_slice(row),
             Self::Cols { sel, cols, rows, r, stage, block, staged, .. } => {
-                let (b, block) = (*staged, *block);
-                if *r + b >= *rows || b >= block {
+                let (b, cols) = (*staged, *cols);
+                if !Self::room(*r, b, *rows, *block) {
                     return; // unreachable: the engine pushes exactly `rows` rows and flushes full stages
                 }
                 match sel {
-                    None => {
-                        for (jj, &v) in row[..*cols].iter().enumerate() {
-                            stage[jj * block + b] = v;
-                        }
-                    }
+                    None if row.len() == cols => {} // written in place by `slot`
+                    None => stage[b * cols..(b + 1) * cols].copy_from_slice(&row[..cols]),
                     Some(sel) => {
-                        for (jj, &j) in sel.iter().enumerate() {
-                            stage[jj * block + b] = row[j];
+                        for (d, &j) in stage[b * cols..(b + 1) * cols].iter_mut().zip(sel.iter()) {
+                            *d = row[j];
                         }
                     }
                 }
                 *staged = b + 1;
-                if *staged == block {
+                if *staged == *block {
                     self.flush();
                 }
             }
@@ -351,14 +395,14 @@ impl Sink {
 
     /// Copies the staged rows to the end of each channel's written rows.
     fn flush(&mut self) {
-        if let Self::Cols { data, cols, rows, r, stage, block, staged, .. } = self {
-            let (rows, r0, nb, block) = (*rows, *r, *staged, *block);
+        if let Self::Cols { data, cols, rows, r, stage, staged, .. } = self {
+            let (rows, r0, nb, cols) = (*rows, *r, *staged, *cols);
             // every cell (jj, r0 + i), jj < cols, i < nb, written once: no zeroing of the buffer beforehand
             let spare = data.spare_capacity_mut();
-            for jj in 0..*cols {
+            for jj in 0..cols {
                 let dst = &mut spare[jj * rows + r0..jj * rows + r0 + nb];
-                for (d, &v) in dst.iter_mut().zip(&stage[jj * block..jj * block + nb]) {
-                    d.write(v);
+                for (d, src) in dst.iter_mut().zip(stage.chunks_exact(cols)) {
+                    d.write(src[jj]);
                 }
             }
             *r = r0 + nb;
@@ -589,6 +633,9 @@ impl Simulation {
     fn run_into(mut self, mut sink: Sink) -> Result<Sink> {
         let cfg = self.config.clone();
         let (n_steps, ratio) = cfg.grid()?;
+        // the controller is told the set-points are finite (`Controller::step_in_engine`); a
+        // table from `Setpoints::new` is checked already, a constant one is checked here
+        self.setpoints.check_finite()?;
         let dt = cfg.dt;
         let nt = self.thrusters.len();
         let mut gnss = Sensor::new(self.sensors.gnss.clone(), 2, dt, cfg.seed, 1)?;
@@ -600,7 +647,7 @@ impl Simulation {
         let n_env = self.environment.log_names().len();
         let n_ctrl = self.controller.log_names().len();
         let n_cols = 22 + 3 * nt + n_env + n_ctrl;
-        let mut row = vec![0.0; n_cols];
+        let mut scratch = vec![0.0; n_cols];
 
         let mut x = Vector6::new(cfg.eta0[0], cfg.eta0[1], cfg.eta0[2], cfg.nu0[0], cfg.nu0[1], cfg.nu0[2]);
         let mut cmd = Commands { thrust: vec![0.0; nt], alpha: self.thrusters.alpha().to_vec() };
@@ -663,7 +710,7 @@ impl Simulation {
                 meas.eta_ref = eta_ref;
                 meas.thrust.copy_from_slice(self.thrusters.thrust_delivered());
                 meas.alpha.copy_from_slice(self.thrusters.alpha());
-                self.controller.step(k_ctrl, t, &meas, &mut cmd)?;
+                self.controller.step_in_engine(k_ctrl, t, &meas, sc, &mut cmd)?;
                 k_ctrl += 1;
                 meas.eta_new = [false; 3];
                 meas.nu_new = [false; 3];
@@ -671,6 +718,7 @@ impl Simulation {
             let tau_thr = self.thrusters.tau();
             if due(&mut to_rec, decimate) {
                 let tau_env = self.environment.tau_env_exact_sc(t, &eta, &nu, sc.0, sc.1);
+                let row = sink.slot(&mut scratch);
                 let head = &mut row[..22];
                 head[0] = t;
                 head[1..7].copy_from_slice(x.as_slice());
@@ -689,7 +737,7 @@ impl Simulation {
                 self.environment.log(&mut row[c..c + n_env]);
                 c += n_env;
                 self.controller.log(&mut row[c..c + n_ctrl]);
-                sink.push(&row);
+                sink.push(&scratch);
             }
             if k == n_steps {
                 break;
