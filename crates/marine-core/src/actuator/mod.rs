@@ -11,6 +11,7 @@
 //! held when the fault starts), `f_i = (k - 1) u_i` (loss of effectiveness, factor k in [0, 1]).
 
 use nalgebra::{DMatrix, Vector3};
+use std::sync::Arc;
 
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
@@ -289,7 +290,9 @@ pub fn configuration_matrix(alpha: &[f64], l_x: &[f64], l_y: &[f64]) -> Result<D
 /// A set of thrusters with their dynamic state (thrust and azimuth angle) and faults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThrusterBank {
-    specs: Vec<ThrusterSpec>,
+    /// Shared by clones (a bank's specs never change; a simulation's copy of a bank then
+    /// allocates only its state).
+    specs: Arc<[ThrusterSpec]>,
     /// Thrust produced by the healthy dynamics (the `u` of eq 4.8), N.
     f: Vec<f64>,
     /// Thrust actually delivered (`u + f_fault`), N.
@@ -303,8 +306,43 @@ pub struct ThrusterBank {
     lag_dt: f64,
     /// `1 - exp(-dt / T_i)` for `lag_dt` (first-order thrust response).
     lag_a: Vec<f64>,
-    /// `specs[i].steerable()` (the specs do not change).
-    steerable: Vec<bool>,
+    /// What [`ThrusterBank::step`] reads of each spec, packed (the specs do not change).
+    lanes: Vec<Lane>,
+    /// Whether any thruster is steerable (else the step moves no angle).
+    any_steerable: bool,
+}
+
+/// The fields of a [`ThrusterSpec`] the thruster step reads, with `steerable()` and
+/// `unlimited_rotation()` evaluated once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lane {
+    f_min: f64,
+    f_max: f64,
+    time_constant: f64,
+    steerable: bool,
+    unlimited: bool,
+    alpha_min: f64,
+    alpha_max: f64,
+    alpha_rate_max: f64,
+    l_x: f64,
+    l_y: f64,
+}
+
+impl Lane {
+    fn of(s: &ThrusterSpec) -> Self {
+        Self {
+            f_min: s.f_min,
+            f_max: s.f_max,
+            time_constant: s.time_constant,
+            steerable: s.steerable(),
+            unlimited: s.unlimited_rotation(),
+            alpha_min: s.alpha_min,
+            alpha_max: s.alpha_max,
+            alpha_rate_max: s.alpha_rate_max,
+            l_x: s.l_x,
+            l_y: s.l_y,
+        }
+    }
 }
 
 impl ThrusterBank {
@@ -329,8 +367,9 @@ impl ThrusterBank {
             cols,
             lag_dt: f64::NAN,
             lag_a: vec![0.0; n],
-            steerable: specs.iter().map(ThrusterSpec::steerable).collect(),
-            specs,
+            lanes: specs.iter().map(Lane::of).collect(),
+            any_steerable: specs.iter().any(ThrusterSpec::steerable),
+            specs: specs.into(),
         })
     }
 
@@ -449,38 +488,41 @@ impl ThrusterBank {
             ));
         }
         if dt.to_bits() != self.lag_dt.to_bits() {
-            for (a, s) in self.lag_a.iter_mut().zip(&self.specs) {
+            for (a, s) in self.lag_a.iter_mut().zip(&self.lanes) {
                 *a = if s.time_constant > 0.0 { -(-dt / s.time_constant).exp_m1() } else { 1.0 };
             }
             self.lag_dt = dt;
         }
         let no_faults = self.faults.is_empty();
-        for (i, s) in self.specs.iter().enumerate().take(n) {
-            let f = &mut self.f[i];
-            let target = f_cmd[i].clamp(s.f_min, s.f_max);
+        let thrust = self.lanes.iter().zip(&mut self.f).zip(&self.lag_a).zip(f_cmd).zip(&mut self.f_eff);
+        for ((((s, f), &a), &fc), fe) in thrust {
+            let target = fc.clamp(s.f_min, s.f_max);
             if s.time_constant > 0.0 {
-                *f += self.lag_a[i] * (target - *f);
+                *f += a * (target - *f);
                 // guard against rounding outside the box
                 *f = f.clamp(s.f_min, s.f_max);
             } else {
                 *f = target;
             }
             if no_faults {
-                self.f_eff[i] = *f;
+                *fe = *f;
             }
-            if self.steerable[i] {
-                let alpha_old = self.alpha[i];
+        }
+        if self.any_steerable {
+            let azimuths = self.lanes.iter().zip(&mut self.alpha).zip(&mut self.cols).zip(alpha_cmd);
+            for (((s, alpha), col), &ac) in azimuths.filter(|(((s, _), _), _)| s.steerable) {
+                let alpha_old = *alpha;
                 let max_step = s.alpha_rate_max * dt;
-                if s.unlimited_rotation() {
-                    let delta = ssa(alpha_cmd[i] - self.alpha[i]).clamp(-max_step, max_step);
-                    self.alpha[i] = ssa(self.alpha[i] + delta);
+                if s.unlimited {
+                    let delta = ssa(ac - *alpha).clamp(-max_step, max_step);
+                    *alpha = ssa(*alpha + delta);
                 } else {
-                    let goal = alpha_cmd[i].clamp(s.alpha_min, s.alpha_max);
-                    let delta = (goal - self.alpha[i]).clamp(-max_step, max_step);
-                    self.alpha[i] = (self.alpha[i] + delta).clamp(s.alpha_min, s.alpha_max);
+                    let goal = ac.clamp(s.alpha_min, s.alpha_max);
+                    let delta = (goal - *alpha).clamp(-max_step, max_step);
+                    *alpha = (*alpha + delta).clamp(s.alpha_min, s.alpha_max);
                 }
-                if self.alpha[i].to_bits() != alpha_old.to_bits() {
-                    self.cols[i] = config_column(self.alpha[i], s.l_x, s.l_y);
+                if alpha.to_bits() != alpha_old.to_bits() {
+                    *col = config_column(*alpha, s.l_x, s.l_y);
                 }
             }
         }

@@ -16,19 +16,17 @@ use crate::error::{MarineError, Result};
 /// to its limits (the pseudo-inverse does not know them).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PinvAllocator {
-    /// Rows of the (n_ext x 3) weighted pseudo-inverse.
-    pinv: Vec<[f64; 3]>,
     /// Per thruster, in order.
     lanes: Vec<Lane>,
     /// Whether any thruster is steerable.
     steerable: bool,
 }
 
-/// One thruster of [`PinvAllocator`]: its first extended-thrust row, whether it is steerable,
-/// its thrust limits and fixed angle.
+/// One thruster of [`PinvAllocator`]: its rows of the (n_ext x 3) weighted pseudo-inverse (the
+/// second only for a steerable azimuth), whether it is steerable, its thrust limits and fixed angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Lane {
-    row: usize,
+    rows: [[f64; 3]; 2],
     steer: bool,
     f_min: f64,
     f_max: f64,
@@ -68,16 +66,19 @@ impl PinvAllocator {
                 },
             )?;
         let pinv = &wm * a.transpose() * inv;
+        let row = |j: usize| [pinv[(j, 0)], pinv[(j, 1)], pinv[(j, 2)]];
         let lanes: Vec<Lane> = map
             .iter()
             .zip(specs)
-            .map(|(&(row, steer), s)| Lane { row, steer, f_min: s.f_min, f_max: s.f_max, alpha_fixed: s.alpha0 })
+            .map(|(&(j, steer), s)| Lane {
+                rows: [row(j), if steer { row(j + 1) } else { [0.0; 3] }],
+                steer,
+                f_min: s.f_min,
+                f_max: s.f_max,
+                alpha_fixed: s.alpha0,
+            })
             .collect();
-        Ok(Self {
-            pinv: (0..pinv.nrows()).map(|j| [pinv[(j, 0)], pinv[(j, 1)], pinv[(j, 2)]]).collect(),
-            steerable: lanes.iter().any(|l| l.steer),
-            lanes,
-        })
+        Ok(Self { steerable: lanes.iter().any(|l| l.steer), lanes })
     }
 
     /// Number of thrusters.
@@ -100,13 +101,10 @@ impl PinvAllocator {
     /// their previous angle in `alpha` when their demanded thrust is below 1e-9 f_max).
     /// `f` and `alpha` have one entry per thruster (extra entries are left alone).
     pub fn allocate(&self, tau: &Vector3<f64>, f: &mut [f64], alpha: &mut [f64]) {
-        let t = |j: usize| {
-            let p = &self.pinv[j];
-            p[0] * tau[0] + p[1] * tau[1] + p[2] * tau[2]
-        };
+        let t = |p: &[f64; 3]| p[0] * tau[0] + p[1] * tau[1] + p[2] * tau[2];
         for ((lane, f), alpha) in self.lanes.iter().zip(f.iter_mut()).zip(alpha.iter_mut()) {
             if lane.steer {
-                let (tx, ty) = (t(lane.row), t(lane.row + 1));
+                let (tx, ty) = (t(&lane.rows[0]), t(&lane.rows[1]));
                 let mag = tx.hypot(ty);
                 if mag > 1e-9 * lane.f_max.abs() {
                     *alpha = ty.atan2(tx);
@@ -114,7 +112,7 @@ impl PinvAllocator {
                 *f = mag.clamp(lane.f_min, lane.f_max);
             } else {
                 *alpha = lane.alpha_fixed;
-                *f = t(lane.row).clamp(lane.f_min, lane.f_max);
+                *f = t(&lane.rows[0]).clamp(lane.f_min, lane.f_max);
             }
         }
     }

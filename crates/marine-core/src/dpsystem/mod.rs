@@ -215,6 +215,19 @@ impl DpSystem {
         reference: Option<ReferenceFilter>,
         n_thrusters: usize,
     ) -> Result<Self> {
+        Self::with_log(law, alloc, est, reference, n_thrusters, true)
+    }
+
+    /// [`DpSystem::new`] logging [`LOG_NAMES`] (`full_log`) or [`DEMAND_LOG_NAMES`] (the names
+    /// made once, for the log kept).
+    fn with_log(
+        law: Law,
+        alloc: Allocation,
+        est: Estimator,
+        reference: Option<ReferenceFilter>,
+        n_thrusters: usize,
+        full_log: bool,
+    ) -> Result<Self> {
         if let Estimator::Ekf(e) = &est
             && e.n_u() != 3
         {
@@ -229,15 +242,18 @@ impl DpSystem {
             alloc,
             est,
             reference,
-            full_log: true,
+            full_log,
             tau_prev: Vector3::zeros(),
-            log_names: LOG_NAMES.iter().map(|s| (*s).to_owned()).collect(),
+            log_names: if full_log { &LOG_NAMES[..] } else { &DEMAND_LOG_NAMES[..] }
+                .iter()
+                .map(|s| (*s).to_owned())
+                .collect(),
             log: [0.0; 24],
             a_buf: vec![0.0; n_thrusters],
             pid_ff: None,
             pid_bias_ff: false,
             supervisor: None,
-            n_own_log: LOG_NAMES.len(),
+            n_own_log: if full_log { LOG_NAMES.len() } else { DEMAND_LOG_NAMES.len() },
         })
     }
 
@@ -267,20 +283,7 @@ impl DpSystem {
             Allocation::Static(a) => copy(a.step(tau)?, cmd),
             Allocation::Qp(a) => copy(a.allocate(tau)?, cmd),
             Allocation::Pinv(a) => {
-                if a.len() != n || cmd.alpha.len() != n || self.a_buf.len() != n {
-                    return Err(MarineError::config(
-                        "dp.allocation",
-                        format!("{} thrusters", a.len()),
-                        format!("the vessel's {n} thrusters"),
-                    ));
-                }
-                if a.has_steerable() {
-                    // a steerable azimuth at (almost) no demand keeps the allocator's previous angle
-                    a.allocate(tau, &mut cmd.thrust, &mut self.a_buf);
-                    cmd.alpha.copy_from_slice(&self.a_buf);
-                } else {
-                    a.allocate(tau, &mut cmd.thrust, &mut cmd.alpha);
-                }
+                pinv_into(a, &mut self.a_buf, tau, cmd)?;
                 Ok(*tau)
             }
             Allocation::FixedQp(a, alpha) => {
@@ -310,16 +313,6 @@ impl DpSystem {
     /// `tau_a_*` log channel; the EKF's input at the next sample).
     pub fn tau_achieved(&self) -> Vector3<f64> {
         self.tau_prev
-    }
-
-    /// Logs only the force demand, as [`DEMAND_LOG_NAMES`] (the built-in station keeping).
-    fn log_demand_only(&mut self) {
-        self.full_log = false;
-        self.log_names = DEMAND_LOG_NAMES.iter().map(|s| (*s).to_owned()).collect();
-        self.n_own_log = DEMAND_LOG_NAMES.len();
-        if let Some(s) = &self.supervisor {
-            self.log_names.extend(s.log_names().iter().cloned());
-        }
     }
 }
 
@@ -358,6 +351,24 @@ impl DpSystem {
     /// feedback the estimate is `meas.eta`, so that `sin_cos` is the law's, and without a reference
     /// filter the PID's inputs are then known finite (not checked again). Same arithmetic either way.
     fn step_sc(&mut self, t: f64, meas: &Measurements, engine: Option<(f64, f64)>, cmd: &mut Commands) -> Result<()> {
+        // the built-in station keeping in the engine (state feedback, no reference filter, PID
+        // without feed-forward, pseudo-inverse, demand log, no supervisor): the general path below
+        // with its constant choices made (same arithmetic)
+        if let Some(sc) = engine
+            && !self.full_log
+            && self.reference.is_none()
+            && self.supervisor.is_none()
+            && self.pid_ff.is_none()
+            && !self.pid_bias_ff
+            && let (Estimator::State, Law::Pid(pid), Allocation::Pinv(a)) = (&self.est, &mut self.law, &self.alloc)
+        {
+            let z = Vector3::zeros();
+            let tau_c = pid.step_finite(&meas.eta, &meas.nu, &meas.eta_ref, &z, &z, sc)?;
+            pinv_into(a, &mut self.a_buf, &tau_c, cmd)?;
+            self.tau_prev = tau_c;
+            self.log[0..3].copy_from_slice(tau_c.as_slice());
+            return Ok(());
+        }
         // sin/cos of psi_hat when known (state feedback: psi_hat = meas.eta[2])
         let psi_sc = match self.est {
             Estimator::State => engine,
@@ -442,6 +453,26 @@ impl DpSystem {
         l[23] = nu_d[1];
         Ok(())
     }
+}
+
+/// The pseudo-inverse allocation of `tau` written into `cmd` (`a_buf`: the allocator's angles).
+fn pinv_into(a: &PinvAllocator, a_buf: &mut [f64], tau: &Vector3<f64>, cmd: &mut Commands) -> Result<()> {
+    let n = cmd.thrust.len();
+    if a.len() != n || cmd.alpha.len() != n || a_buf.len() != n {
+        return Err(MarineError::config(
+            "dp.allocation",
+            format!("{} thrusters", a.len()),
+            format!("the vessel's {n} thrusters"),
+        ));
+    }
+    if a.has_steerable() {
+        // a steerable azimuth at (almost) no demand keeps the allocator's previous angle
+        a.allocate(tau, &mut cmd.thrust, a_buf);
+        cmd.alpha.copy_from_slice(a_buf);
+    } else {
+        a.allocate(tau, &mut cmd.thrust, &mut cmd.alpha);
+    }
+    Ok(())
 }
 
 /// Initial EKF state for a vessel at rest at `eta0` (all other states zero).

@@ -560,7 +560,7 @@ impl DpSystem {
             Some(r) => Some(ReferenceFilter::new(&r.omega, &r.zeta, h, None, &Vector3::zeros())?),
             None => None,
         };
-        let mut sys = Self::new(law, alloc, est, reference, thrusters.len())?;
+        let mut sys = Self::with_log(law, alloc, est, reference, thrusters.len(), spec.log != DpLog::Demand)?;
         match spec.law {
             LawSpec::PidFeedforward { .. } => sys.pid_ff = Some((*v.M(), v.linearised_damping())),
             LawSpec::PidBiasFeedforward { .. } => sys.pid_bias_ff = true,
@@ -569,9 +569,6 @@ impl DpSystem {
         // a steerable azimuth with (almost) no demand keeps its angle: start from the bank's
         for (a, s) in sys.a_buf.iter_mut().zip(thrusters) {
             *a = s.alpha0;
-        }
-        if spec.log == DpLog::Demand {
-            sys.log_demand_only();
         }
         Ok(sys)
     }

@@ -638,10 +638,19 @@ impl Simulation {
         self.setpoints.check_finite()?;
         let dt = cfg.dt;
         let nt = self.thrusters.len();
-        let mut gnss = Sensor::new(self.sensors.gnss.clone(), 2, dt, cfg.seed, 1)?;
-        let mut compass = Sensor::new(self.sensors.compass.clone(), 1, dt, cfg.seed, 2)?;
-        let mut velocity = match &self.sensors.velocity {
-            Some(s) => Some(Sensor::new(s.clone(), 3, dt, cfg.seed, 3)?),
+        // the run consumes the simulation: its sensor specs move into the sensors (no copies)
+        let unused = || SensorSpec {
+            name: String::new(),
+            rate_hz: 1.0,
+            noise_std: Vec::new(),
+            bias: Vec::new(),
+            random_walk: Vec::new(),
+            dropouts: Vec::new(),
+        };
+        let mut gnss = Sensor::new(std::mem::replace(&mut self.sensors.gnss, unused()), 2, dt, cfg.seed, 1)?;
+        let mut compass = Sensor::new(std::mem::replace(&mut self.sensors.compass, unused()), 1, dt, cfg.seed, 2)?;
+        let mut velocity = match self.sensors.velocity.take() {
+            Some(s) => Some(Sensor::new(s, 3, dt, cfg.seed, 3)?),
             None => None,
         };
         let n_env = self.environment.log_names().len();
