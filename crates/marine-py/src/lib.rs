@@ -9,6 +9,10 @@
 
 use pyo3::prelude::*;
 
+/// The extension's allocator (docs/decisions/performance.md, "Allocator").
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod convert;
 mod errors;
 
