@@ -676,4 +676,21 @@ mod tests {
         assert!(b.add_fault(Fault { thruster: 6, kind: FaultKind::Loss, t_start: 0.0, t_end: 1.0 }).is_err());
         assert!(b.add_fault(Fault { thruster: 0, kind: FaultKind::StallAt(1e9), t_start: 0.0, t_end: 1.0 }).is_err());
     }
+
+    #[test]
+    fn non_finite_command_is_numerical_error_and_moves_no_thruster() {
+        let mut b = ThrusterBank::supply_table_4_1(0.5, -0.5).unwrap();
+        b.step(0.0, 0.1, &[1e5; 6], &[0.0; 6]).unwrap();
+        let before = b.clone();
+        let mut cmd = [2e5; 6];
+        cmd[3] = f64::NAN;
+        let e = b.step(0.1, 0.1, &cmd, &[0.0; 6]).unwrap_err();
+        assert!(matches!(e, MarineError::Numerical { .. }), "{e}");
+        assert!(e.to_string().contains("thruster 3"), "{e}");
+        let mut alpha = [0.0; 6];
+        alpha[5] = f64::INFINITY;
+        assert!(b.step(0.1, 0.1, &[2e5; 6], &alpha).unwrap_err().to_string().contains("thruster 5"));
+        // thrusters 0-2 come before the bad command: none of them moved
+        assert_eq!(b, before);
+    }
 }

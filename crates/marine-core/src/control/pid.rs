@@ -270,3 +270,48 @@ impl Pid {
         &self.cfg.gains
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_finite_with_the_heading_sin_cos_equals_step_bit_for_bit() {
+        // the engine's entry (no input checks, sin/cos given) against the checked one, both forms
+        let g = PidGains {
+            kp: Matrix3::new(1e5, 2e3, 0.0, -1e3, 2e5, 5e2, 0.0, 1e2, 3e7),
+            kd: Matrix3::from_diagonal(&Vector3::new(1e6, 2e6, 4e8)),
+            ki: Matrix3::from_diagonal(&Vector3::new(1e3, 2e3, 1e5)),
+        };
+        let diag = PidGains::diagonal(&g.kp.diagonal(), &g.kd.diagonal(), &g.ki.diagonal());
+        let forms =
+            [(g, PidForm::Ned), (diag, PidForm::Body { integral_limit: Vector3::new(5e2, 1e3, f64::INFINITY) })];
+        for (gains, form) in forms {
+            let mut a = Pid::new(PidConfig { gains, h: 0.1, form }).unwrap();
+            let mut b = a.clone();
+            for k in 0..50 {
+                let x = f64::from(k);
+                let eta = Vector3::new(3.0 * (0.1 * x).sin(), -2.0 + 0.05 * x, 3.0 - 0.13 * x);
+                let nu = Vector3::new(0.1 * (0.2 * x).cos(), -0.05, 0.01 * (0.3 * x).sin());
+                let (eta_d, eta_d_dot) = (Vector3::new(1.0, -1.0, 0.5), Vector3::new(0.01, 0.0, -0.001));
+                let w = Vector3::new(1e3, -2e3, 5e4);
+                let ta = a.step(&eta, &nu, &eta_d, &eta_d_dot, &w).unwrap();
+                let tb = b.step_finite(&eta, &nu, &eta_d, &eta_d_dot, &w, eta[2].sin_cos()).unwrap();
+                assert_eq!(ta.map(f64::to_bits), tb.map(f64::to_bits), "{form:?} k {k}");
+            }
+            assert_eq!(a, b);
+        }
+        assert!(
+            Pid::check_inputs(
+                &Vector3::zeros(),
+                &Vector3::new(0.0, f64::NAN, 0.0),
+                &Vector3::zeros(),
+                &Vector3::zeros(),
+                &Vector3::zeros()
+            )
+            .unwrap_err()
+            .to_string()
+            .starts_with("pid.nu")
+        );
+    }
+}

@@ -981,4 +981,14 @@ mod tests {
         s.config.control_dt = 0.075;
         assert!(s.run().unwrap_err().to_string().starts_with("run.control_dt"));
     }
+
+    #[test]
+    fn non_finite_constant_setpoint_is_config_error() {
+        // the controller is told the set-points are finite, so a constant table is checked at the run
+        let mut s = supply_sim(1);
+        s.setpoints = Setpoints::constant(Vector3::new(0.0, f64::NAN, 0.0));
+        let e = s.run().unwrap_err();
+        assert!(matches!(e, MarineError::Config { .. }), "{e}");
+        assert!(e.to_string().starts_with("setpoints[0][1]"), "{e}");
+    }
 }
