@@ -11,6 +11,7 @@
 //! held when the fault starts), `f_i = (k - 1) u_i` (loss of effectiveness, factor k in [0, 1]).
 
 use nalgebra::{DMatrix, Vector3};
+use std::sync::Arc;
 
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
@@ -289,7 +290,9 @@ pub fn configuration_matrix(alpha: &[f64], l_x: &[f64], l_y: &[f64]) -> Result<D
 /// A set of thrusters with their dynamic state (thrust and azimuth angle) and faults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThrusterBank {
-    specs: Vec<ThrusterSpec>,
+    /// Shared by clones (a bank's specs never change; a simulation's copy of a bank then
+    /// allocates only its state).
+    specs: Arc<[ThrusterSpec]>,
     /// Thrust produced by the healthy dynamics (the `u` of eq 4.8), N.
     f: Vec<f64>,
     /// Thrust actually delivered (`u + f_fault`), N.
@@ -303,6 +306,43 @@ pub struct ThrusterBank {
     lag_dt: f64,
     /// `1 - exp(-dt / T_i)` for `lag_dt` (first-order thrust response).
     lag_a: Vec<f64>,
+    /// What [`ThrusterBank::step`] reads of each spec, packed (the specs do not change).
+    lanes: Vec<Lane>,
+    /// Whether any thruster is steerable (else the step moves no angle).
+    any_steerable: bool,
+}
+
+/// The fields of a [`ThrusterSpec`] the thruster step reads, with `steerable()` and
+/// `unlimited_rotation()` evaluated once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lane {
+    f_min: f64,
+    f_max: f64,
+    time_constant: f64,
+    steerable: bool,
+    unlimited: bool,
+    alpha_min: f64,
+    alpha_max: f64,
+    alpha_rate_max: f64,
+    l_x: f64,
+    l_y: f64,
+}
+
+impl Lane {
+    fn of(s: &ThrusterSpec) -> Self {
+        Self {
+            f_min: s.f_min,
+            f_max: s.f_max,
+            time_constant: s.time_constant,
+            steerable: s.steerable(),
+            unlimited: s.unlimited_rotation(),
+            alpha_min: s.alpha_min,
+            alpha_max: s.alpha_max,
+            alpha_rate_max: s.alpha_rate_max,
+            l_x: s.l_x,
+            l_y: s.l_y,
+        }
+    }
 }
 
 impl ThrusterBank {
@@ -319,7 +359,6 @@ impl ThrusterBank {
         let alpha: Vec<f64> = specs.iter().map(|s| s.alpha0).collect();
         let cols = specs.iter().zip(&alpha).map(|(s, &a)| config_column(a, s.l_x, s.l_y)).collect();
         Ok(Self {
-            specs,
             f: vec![0.0; n],
             f_eff: vec![0.0; n],
             alpha,
@@ -328,6 +367,9 @@ impl ThrusterBank {
             cols,
             lag_dt: f64::NAN,
             lag_a: vec![0.0; n],
+            lanes: specs.iter().map(Lane::of).collect(),
+            any_steerable: specs.iter().any(ThrusterSpec::steerable),
+            specs: specs.into(),
         })
     }
 
@@ -429,56 +471,64 @@ impl ThrusterBank {
     /// azimuth angle towards `sat(alpha_cmd)` by at most `alpha_rate_max dt`; then applies the
     /// faults active at `t + dt`. Non-finite commands are a [`MarineError::Numerical`].
     pub fn step(&mut self, t: f64, dt: f64, f_cmd: &[f64], alpha_cmd: &[f64]) -> Result<()> {
-        if f_cmd.len() != self.len() || alpha_cmd.len() != self.len() {
+        let n = self.len();
+        if f_cmd.len() != n || alpha_cmd.len() != n {
             return Err(MarineError::config(
                 "thruster commands",
                 format!("lengths {} and {}", f_cmd.len(), alpha_cmd.len()),
-                format!("length {} (one per thruster)", self.len()),
+                format!("length {n} (one per thruster)"),
+            ));
+        }
+        // the commands are checked before any state changes, in one branch-free pass
+        if !f_cmd.iter().zip(alpha_cmd).fold(true, |ok, (f, a)| ok & f.is_finite() & a.is_finite()) {
+            let i = (0..n).find(|&i| !(f_cmd[i].is_finite() && alpha_cmd[i].is_finite())).unwrap_or(0);
+            return Err(MarineError::numerical(
+                "thrusters.step",
+                format!("non-finite command for thruster {i} at t = {t}: f = {}, alpha = {}", f_cmd[i], alpha_cmd[i]),
             ));
         }
         if dt.to_bits() != self.lag_dt.to_bits() {
-            for (a, s) in self.lag_a.iter_mut().zip(&self.specs) {
+            for (a, s) in self.lag_a.iter_mut().zip(&self.lanes) {
                 *a = if s.time_constant > 0.0 { -(-dt / s.time_constant).exp_m1() } else { 1.0 };
             }
             self.lag_dt = dt;
         }
-        for i in 0..self.len() {
-            if !f_cmd[i].is_finite() || !alpha_cmd[i].is_finite() {
-                return Err(MarineError::numerical(
-                    "thrusters.step",
-                    format!(
-                        "non-finite command for thruster {i} at t = {t}: f = {}, alpha = {}",
-                        f_cmd[i], alpha_cmd[i]
-                    ),
-                ));
-            }
-            let s = &self.specs[i];
-            let target = f_cmd[i].clamp(s.f_min, s.f_max);
+        let no_faults = self.faults.is_empty();
+        let thrust = self.lanes.iter().zip(&mut self.f).zip(&self.lag_a).zip(f_cmd).zip(&mut self.f_eff);
+        for ((((s, f), &a), &fc), fe) in thrust {
+            let target = fc.clamp(s.f_min, s.f_max);
             if s.time_constant > 0.0 {
-                let a = self.lag_a[i];
-                self.f[i] += a * (target - self.f[i]);
+                *f += a * (target - *f);
                 // guard against rounding outside the box
-                self.f[i] = self.f[i].clamp(s.f_min, s.f_max);
+                *f = f.clamp(s.f_min, s.f_max);
             } else {
-                self.f[i] = target;
+                *f = target;
             }
-            if s.steerable() {
-                let alpha_old = self.alpha[i];
+            if no_faults {
+                *fe = *f;
+            }
+        }
+        if self.any_steerable {
+            let azimuths = self.lanes.iter().zip(&mut self.alpha).zip(&mut self.cols).zip(alpha_cmd);
+            for (((s, alpha), col), &ac) in azimuths.filter(|(((s, _), _), _)| s.steerable) {
+                let alpha_old = *alpha;
                 let max_step = s.alpha_rate_max * dt;
-                if s.unlimited_rotation() {
-                    let delta = ssa(alpha_cmd[i] - self.alpha[i]).clamp(-max_step, max_step);
-                    self.alpha[i] = ssa(self.alpha[i] + delta);
+                if s.unlimited {
+                    let delta = ssa(ac - *alpha).clamp(-max_step, max_step);
+                    *alpha = ssa(*alpha + delta);
                 } else {
-                    let goal = alpha_cmd[i].clamp(s.alpha_min, s.alpha_max);
-                    let delta = (goal - self.alpha[i]).clamp(-max_step, max_step);
-                    self.alpha[i] = (self.alpha[i] + delta).clamp(s.alpha_min, s.alpha_max);
+                    let goal = ac.clamp(s.alpha_min, s.alpha_max);
+                    let delta = (goal - *alpha).clamp(-max_step, max_step);
+                    *alpha = (*alpha + delta).clamp(s.alpha_min, s.alpha_max);
                 }
-                if self.alpha[i].to_bits() != alpha_old.to_bits() {
-                    self.cols[i] = config_column(self.alpha[i], s.l_x, s.l_y);
+                if alpha.to_bits() != alpha_old.to_bits() {
+                    *col = config_column(*alpha, s.l_x, s.l_y);
                 }
             }
         }
-        self.apply_faults(t + dt);
+        if !no_faults {
+            self.apply_faults(t + dt);
+        }
         Ok(())
     }
 
@@ -625,5 +675,22 @@ mod tests {
         }
         assert!(b.add_fault(Fault { thruster: 6, kind: FaultKind::Loss, t_start: 0.0, t_end: 1.0 }).is_err());
         assert!(b.add_fault(Fault { thruster: 0, kind: FaultKind::StallAt(1e9), t_start: 0.0, t_end: 1.0 }).is_err());
+    }
+
+    #[test]
+    fn non_finite_command_is_numerical_error_and_moves_no_thruster() {
+        let mut b = ThrusterBank::supply_table_4_1(0.5, -0.5).unwrap();
+        b.step(0.0, 0.1, &[1e5; 6], &[0.0; 6]).unwrap();
+        let before = b.clone();
+        let mut cmd = [2e5; 6];
+        cmd[3] = f64::NAN;
+        let e = b.step(0.1, 0.1, &cmd, &[0.0; 6]).unwrap_err();
+        assert!(matches!(e, MarineError::Numerical { .. }), "{e}");
+        assert!(e.to_string().contains("thruster 3"), "{e}");
+        let mut alpha = [0.0; 6];
+        alpha[5] = f64::INFINITY;
+        assert!(b.step(0.1, 0.1, &[2e5; 6], &alpha).unwrap_err().to_string().contains("thruster 5"));
+        // thrusters 0-2 come before the bad command: none of them moved
+        assert_eq!(b, before);
     }
 }

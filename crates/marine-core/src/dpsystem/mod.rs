@@ -39,7 +39,7 @@ use crate::control::{Dtvsc, Pid, ReferenceFilter, velocity_reference};
 use crate::error::{MarineError, Result};
 use crate::estimate::{Ekf, EkfConfig, GainForm, LinearisePoint};
 use crate::fdi::{Reconfigurator, ThrusterFault};
-use crate::math::{rot_z, ssa};
+use crate::math::{rot_z, rot_z_sc, ssa};
 use crate::sim::{Commands, Controller, Measurements};
 use crate::vessel::Vessel3;
 
@@ -194,7 +194,7 @@ pub struct DpSystem {
     tau_prev: Vector3<f64>,
     log_names: Vec<String>,
     log: [f64; 24],
-    f_buf: Vec<f64>,
+    /// The pseudo-inverse allocation's angles (a steerable azimuth at no demand keeps its own).
     a_buf: Vec<f64>,
     /// Reference feed-forward of the PID ([`LawSpec::PidFeedforward`]): `(M, D)` of the design model.
     pid_ff: Option<(Matrix3<f64>, Matrix3<f64>)>,
@@ -215,6 +215,19 @@ impl DpSystem {
         reference: Option<ReferenceFilter>,
         n_thrusters: usize,
     ) -> Result<Self> {
+        Self::with_log(law, alloc, est, reference, n_thrusters, true)
+    }
+
+    /// [`DpSystem::new`] logging [`LOG_NAMES`] (`full_log`) or [`DEMAND_LOG_NAMES`] (the names
+    /// made once, for the log kept).
+    fn with_log(
+        law: Law,
+        alloc: Allocation,
+        est: Estimator,
+        reference: Option<ReferenceFilter>,
+        n_thrusters: usize,
+        full_log: bool,
+    ) -> Result<Self> {
         if let Estimator::Ekf(e) = &est
             && e.n_u() != 3
         {
@@ -229,16 +242,18 @@ impl DpSystem {
             alloc,
             est,
             reference,
-            full_log: true,
+            full_log,
             tau_prev: Vector3::zeros(),
-            log_names: LOG_NAMES.iter().map(|s| (*s).to_owned()).collect(),
+            log_names: if full_log { &LOG_NAMES[..] } else { &DEMAND_LOG_NAMES[..] }
+                .iter()
+                .map(|s| (*s).to_owned())
+                .collect(),
             log: [0.0; 24],
-            f_buf: vec![0.0; n_thrusters],
             a_buf: vec![0.0; n_thrusters],
             pid_ff: None,
             pid_bias_ff: false,
             supervisor: None,
-            n_own_log: LOG_NAMES.len(),
+            n_own_log: if full_log { LOG_NAMES.len() } else { DEMAND_LOG_NAMES.len() },
         })
     }
 
@@ -268,9 +283,7 @@ impl DpSystem {
             Allocation::Static(a) => copy(a.step(tau)?, cmd),
             Allocation::Qp(a) => copy(a.allocate(tau)?, cmd),
             Allocation::Pinv(a) => {
-                a.allocate(tau, &mut self.f_buf, &mut self.a_buf);
-                cmd.thrust.copy_from_slice(&self.f_buf);
-                cmd.alpha.copy_from_slice(&self.a_buf);
+                pinv_into(a, &mut self.a_buf, tau, cmd)?;
                 Ok(*tau)
             }
             Allocation::FixedQp(a, alpha) => {
@@ -301,20 +314,67 @@ impl DpSystem {
     pub fn tau_achieved(&self) -> Vector3<f64> {
         self.tau_prev
     }
-
-    /// Logs only the force demand, as [`DEMAND_LOG_NAMES`] (the built-in station keeping).
-    fn log_demand_only(&mut self) {
-        self.full_log = false;
-        self.log_names = DEMAND_LOG_NAMES.iter().map(|s| (*s).to_owned()).collect();
-        self.n_own_log = DEMAND_LOG_NAMES.len();
-        if let Some(s) = &self.supervisor {
-            self.log_names.extend(s.log_names().iter().cloned());
-        }
-    }
 }
 
 impl Controller for DpSystem {
     fn step(&mut self, _k: u64, t: f64, meas: &Measurements, cmd: &mut Commands) -> Result<()> {
+        self.step_sc(t, meas, None, cmd)
+    }
+
+    fn step_in_engine(
+        &mut self,
+        _k: u64,
+        t: f64,
+        meas: &Measurements,
+        psi_sin_cos: (f64, f64),
+        cmd: &mut Commands,
+    ) -> Result<()> {
+        self.step_sc(t, meas, Some(psi_sin_cos), cmd)
+    }
+
+    fn log_names(&self) -> &[String] {
+        &self.log_names
+    }
+
+    fn log(&self, out: &mut [f64]) {
+        let n = self.n_own_log;
+        out[..n].copy_from_slice(&self.log[..n]);
+        if let Some(s) = &self.supervisor {
+            s.log(&mut out[n..]);
+        }
+    }
+}
+
+impl DpSystem {
+    /// [`Controller::step`]; `engine`: `Some(meas.eta[2].sin_cos())` when called by the engine
+    /// ([`Controller::step_in_engine`]: `meas.eta`, `meas.nu`, `meas.eta_ref` finite). With state
+    /// feedback the estimate is `meas.eta`, so that `sin_cos` is the law's, and without a reference
+    /// filter the PID's inputs are then known finite (not checked again). Same arithmetic either way.
+    fn step_sc(&mut self, t: f64, meas: &Measurements, engine: Option<(f64, f64)>, cmd: &mut Commands) -> Result<()> {
+        // the built-in station keeping in the engine (state feedback, no reference filter, PID
+        // without feed-forward, pseudo-inverse, demand log, no supervisor): the general path below
+        // with its constant choices made (same arithmetic)
+        if let Some(sc) = engine
+            && !self.full_log
+            && self.reference.is_none()
+            && self.supervisor.is_none()
+            && self.pid_ff.is_none()
+            && !self.pid_bias_ff
+            && let (Estimator::State, Law::Pid(pid), Allocation::Pinv(a)) = (&self.est, &mut self.law, &self.alloc)
+        {
+            let z = Vector3::zeros();
+            let tau_c = pid.step_finite(&meas.eta, &meas.nu, &meas.eta_ref, &z, &z, sc)?;
+            pinv_into(a, &mut self.a_buf, &tau_c, cmd)?;
+            self.tau_prev = tau_c;
+            self.log[0..3].copy_from_slice(tau_c.as_slice());
+            return Ok(());
+        }
+        // sin/cos of psi_hat when known (state feedback: psi_hat = meas.eta[2])
+        let psi_sc = match self.est {
+            Estimator::State => engine,
+            _ => None,
+        };
+        let inputs_finite = psi_sc.is_some() && self.reference.is_none();
         let (eta_d, eta_d_dot, eta_d_ddot) = match &mut self.reference {
             Some(r) => r.step(&meas.eta_ref)?,
             None => (meas.eta_ref, Vector3::zeros(), Vector3::zeros()),
@@ -340,10 +400,11 @@ impl Controller for DpSystem {
             Law::Pid(pid) => {
                 // reference feed-forward `M nu_d_dot + D nu_d` with `nu_d = R(psi)^T eta_d_dot`,
                 // `nu_d_dot = R^T eta_d_ddot - S(r) R^T eta_d_dot`, passed as a negative "wind" load
+                let rot = || psi_sc.map_or_else(|| rot_z(eta_hat[2]), |(s, c)| rot_z_sc(s, c));
                 let ff = match &self.pid_ff {
-                    _ if self.pid_bias_ff => rot_z(eta_hat[2]).transpose() * b_hat,
+                    _ if self.pid_bias_ff => rot().transpose() * b_hat,
                     Some((m, d)) => {
-                        let rt = rot_z(eta_hat[2]).transpose();
+                        let rt = rot().transpose();
                         let nu_d = rt * eta_d_dot;
                         let r = nu_hat[2];
                         let nu_d_dot = rt * eta_d_ddot - Vector3::new(-r * nu_d[1], r * nu_d[0], 0.0);
@@ -351,7 +412,11 @@ impl Controller for DpSystem {
                     }
                     None => Vector3::zeros(),
                 };
-                let tau = pid.step(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff)?;
+                if !inputs_finite {
+                    Pid::check_inputs(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff)?;
+                }
+                let sc = psi_sc.unwrap_or_else(|| eta_hat[2].sin_cos());
+                let tau = pid.step_finite(&eta_hat, &nu_hat, &eta_d, &eta_d_dot, &ff, sc)?;
                 (tau, Vector3::zeros(), Vector3::zeros())
             }
         };
@@ -371,7 +436,11 @@ impl Controller for DpSystem {
             l[0..3].copy_from_slice(tau_c.as_slice());
             return Ok(());
         }
-        let nu_d = if let Law::Pid(_) = self.law { rot_z(eta_hat[2]).transpose() * eta_d_dot } else { nu_d };
+        let nu_d = if let Law::Pid(_) = self.law {
+            psi_sc.map_or_else(|| rot_z(eta_hat[2]), |(s, c)| rot_z_sc(s, c)).transpose() * eta_d_dot
+        } else {
+            nu_d
+        };
         l[0..3].copy_from_slice(eta_d.as_slice());
         l[3..6].copy_from_slice(eta_hat.as_slice());
         l[6..9].copy_from_slice(nu_hat.as_slice());
@@ -384,18 +453,26 @@ impl Controller for DpSystem {
         l[23] = nu_d[1];
         Ok(())
     }
+}
 
-    fn log_names(&self) -> &[String] {
-        &self.log_names
+/// The pseudo-inverse allocation of `tau` written into `cmd` (`a_buf`: the allocator's angles).
+fn pinv_into(a: &PinvAllocator, a_buf: &mut [f64], tau: &Vector3<f64>, cmd: &mut Commands) -> Result<()> {
+    let n = cmd.thrust.len();
+    if a.len() != n || cmd.alpha.len() != n || a_buf.len() != n {
+        return Err(MarineError::config(
+            "dp.allocation",
+            format!("{} thrusters", a.len()),
+            format!("the vessel's {n} thrusters"),
+        ));
     }
-
-    fn log(&self, out: &mut [f64]) {
-        let n = self.n_own_log;
-        out[..n].copy_from_slice(&self.log[..n]);
-        if let Some(s) = &self.supervisor {
-            s.log(&mut out[n..]);
-        }
+    if a.has_steerable() {
+        // a steerable azimuth at (almost) no demand keeps the allocator's previous angle
+        a.allocate(tau, &mut cmd.thrust, a_buf);
+        cmd.alpha.copy_from_slice(a_buf);
+    } else {
+        a.allocate(tau, &mut cmd.thrust, &mut cmd.alpha);
     }
+    Ok(())
 }
 
 /// Initial EKF state for a vessel at rest at `eta0` (all other states zero).
