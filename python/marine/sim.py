@@ -168,10 +168,6 @@ def _arr(name: str, x: npt.ArrayLike) -> _F:
         raise ConfigError(f"{name}: expected an array of numbers, got {type(x).__name__}") from None
 
 
-def _f64(name: str, x: npt.ArrayLike | None) -> _F | None:
-    return None if x is None else _arr(name, x)
-
-
 def simulate(
     vessel: Vessel3,
     thrusters: Thrusters,
@@ -235,28 +231,64 @@ def simulate(
     >>> float(r["tau_env_x"][-1])
     20000.0
     """
-    names, data = _core.sim.simulate(
-        vessel,
-        thrusters,
-        controller,
-        environment,
-        None if setpoints is None else np.atleast_2d(_arr("setpoints", setpoints)),
-        dt=dt,
-        control_dt=control_dt,
-        duration=duration,
-        decimate=decimate,
-        seed=seed,
-        eta0=_f64("eta0", eta0),
-        nu0=_f64("nu0", nu0),
-        gnss=gnss,
-        compass=compass,
-        velocity=velocity,
-        channels=None if channels is None else list(channels),
-        tau_ext=_f64("tau_ext", tau_ext),
-        tau_ext_t=_f64("tau_ext_t", tau_ext_t),
-    )
-    # columnar (channels, rows) from Rust; the transpose is a view (each channel contiguous)
-    return SimResult(tuple(names), data.T)
+    sp = None if setpoints is None else np.atleast_2d(_arr("setpoints", setpoints))
+    if (
+        eta0 is None
+        and nu0 is None
+        and gnss is None
+        and compass is None
+        and velocity is None
+        and channels is None
+        and tau_ext is None
+        and tau_ext_t is None
+    ):
+        # the common call: the arguments left at None are not passed (each passed keyword costs
+        # the binding a name match)
+        names, data = _core_simulate(
+            vessel,
+            thrusters,
+            controller,
+            environment,
+            sp,
+            dt=dt,
+            control_dt=control_dt,
+            duration=duration,
+            decimate=decimate,
+            seed=seed,
+        )
+    else:
+        names, data = _core_simulate(
+            vessel,
+            thrusters,
+            controller,
+            environment,
+            sp,
+            dt=dt,
+            control_dt=control_dt,
+            duration=duration,
+            decimate=decimate,
+            seed=seed,
+            eta0=None if eta0 is None else _arr("eta0", eta0),
+            nu0=None if nu0 is None else _arr("nu0", nu0),
+            gnss=gnss,
+            compass=compass,
+            velocity=velocity,
+            channels=None if channels is None else list(channels),
+            tau_ext=None if tau_ext is None else _arr("tau_ext", tau_ext),
+            tau_ext_t=None if tau_ext_t is None else _arr("tau_ext_t", tau_ext_t),
+        )
+    # columnar (channels, rows) from Rust; the transpose is a view (each channel contiguous). The
+    # frozen dataclass's fields set directly: what its __init__ does, without the Python frame
+    r = _new_object(SimResult)
+    _set_field(r, "names", tuple(names))
+    _set_field(r, "data", data.T)
+    return r
+
+
+# the binding's entry point and the two object methods `simulate` uses per call, looked up once
+_core_simulate = _core.sim.simulate
+_new_object = object.__new__
+_set_field = object.__setattr__
 
 
 @dataclass(frozen=True)

@@ -451,6 +451,9 @@ fn run_parts(
     Ok((setpoints, config, sensors))
 }
 
+/// Plant steps up to which `simulate` runs with the GIL held (a Python controller: always).
+const HOLD_GIL_STEPS: f64 = 64.0;
+
 /// Runs a closed-loop DP simulation; returns (channel names, data (channels, rows)), columnar:
 /// `data[j]` is channel `names[j]`. `channels` selects and orders the recorded channels (default
 /// all); `tau_ext` (rows, 3) is an external body-frame load, on the plant grid (`duration/dt + 1`
@@ -532,6 +535,9 @@ fn simulate<'py>(
             "a marine.dp.Pid, a marine.dp.DpLoop or a callable f(meas) -> (thrust, alpha)",
         ));
     };
+    // a short run (at most `HOLD_GIL_STEPS` plant steps, microseconds) keeps the GIL: releasing
+    // and retaking it costs more than the run (the fixed cost of a one-step call)
+    let hold_gil = py_ctrl || duration <= HOLD_GIL_STEPS * dt;
     let sim = Simulation::new(vessel.inner.clone(), bank, sensors, env, ctrl, setpoints, config);
     let fail = |e: MarineError| match err_slot.lock().ok().and_then(|mut s| s.take()) {
         Some(pe) => pe,
@@ -540,7 +546,7 @@ fn simulate<'py>(
     // a Python controller runs with the GIL held throughout (it takes it at every control sample:
     // releasing it in between cost more than the rest of the hook); otherwise the run releases it
     if let Some(channels) = channels {
-        let rec = if py_ctrl {
+        let rec = if hold_gil {
             sim.run_columns(Some(&channels))
         } else {
             py.detach(move || sim.run_columns(Some(&channels)))
@@ -551,37 +557,46 @@ fn simulate<'py>(
     }
     let names = channel_names_tuple(py, &sim)?;
     let (data, rows) =
-        if py_ctrl { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
+        if hold_gil { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
     let cols = names.len();
     Ok((names, trajectory_to_py2(py, cols, rows, data)?))
 }
 
-/// The channel names of the last `simulate` call with all channels, as Rust strings and as the
-/// Python tuple handed out (immutable, so shared between results).
-static CHANNEL_NAMES: Mutex<Option<(Vec<String>, Py<PyTuple>)>> = Mutex::new(None);
+/// The channel names of the last `simulate` call with all channels: what they were made of
+/// (`Simulation::channel_name_parts`: thruster names, environment and controller log names; the
+/// base channels are fixed) and the Python tuple handed out (immutable, so shared between results).
+struct NamesCache {
+    thrusters: Vec<String>,
+    env: Vec<String>,
+    ctrl: Vec<String>,
+    tuple: Py<PyTuple>,
+}
+static CHANNEL_NAMES: Mutex<Option<NamesCache>> = Mutex::new(None);
 
 /// `sim`'s channel names as a tuple of str: the tuple of the previous call when the names are the
-/// same (compared without allocating; a repeated run of one configuration builds no strings),
-/// else a new one (then kept for the next call).
+/// same (the few strings they are made of compared, without allocating: a repeated run of one
+/// configuration builds no strings), else a new one (then kept for the next call).
 fn channel_names_tuple<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyTuple>> {
     let mut cache =
         CHANNEL_NAMES.lock().map_err(|_| config_err("simulate", "a poisoned lock", "an unpoisoned lock"))?;
-    if let Some((names, tuple)) = cache.as_ref() {
-        let (mut i, mut same) = (0, names.len() == sim.n_channels());
-        sim.visit_channel_names(|prefix, name| {
-            same = same
-                && names.get(i).is_some_and(|n| {
-                    n.len() == prefix.len() + name.len() && n.starts_with(prefix) && n.ends_with(name)
-                });
-            i += 1;
-        });
+    let (specs, env, ctrl) = sim.channel_name_parts();
+    if let Some(c) = cache.as_ref() {
+        let same = c.thrusters.len() == specs.len()
+            && c.thrusters.iter().zip(specs).all(|(a, s)| *a == s.name)
+            && c.env.as_slice() == env
+            && c.ctrl.as_slice() == ctrl;
         if same {
-            return Ok(tuple.bind(py).clone());
+            return Ok(c.tuple.bind(py).clone());
         }
     }
     let names = sim.channel_names();
     let tuple = PyTuple::new(py, &names)?;
-    *cache = Some((names, tuple.clone().unbind()));
+    *cache = Some(NamesCache {
+        thrusters: specs.iter().map(|s| s.name.clone()).collect(),
+        env: env.to_vec(),
+        ctrl: ctrl.to_vec(),
+        tuple: tuple.clone().unbind(),
+    });
     Ok(tuple)
 }
 

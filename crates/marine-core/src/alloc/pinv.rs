@@ -36,9 +36,10 @@ struct Lane {
 impl PinvAllocator {
     /// Builds the allocator; the layout must span surge, sway and yaw.
     pub fn new(specs: &[ThrusterSpec]) -> Result<Self> {
-        let mut cols: Vec<Vector3<f64>> = Vec::new();
-        let mut w = Vec::new();
-        let mut map = Vec::new();
+        // at most two columns per thruster (a steerable one has two): sized once, no regrowth
+        let mut cols: Vec<Vector3<f64>> = Vec::with_capacity(2 * specs.len());
+        let mut w = Vec::with_capacity(2 * specs.len());
+        let mut map = Vec::with_capacity(specs.len());
         for s in specs {
             map.push((cols.len(), s.steerable()));
             let wi = s.f_max.abs().max(s.f_min.abs()).powi(2);

@@ -23,7 +23,7 @@ pub mod external;
 
 use nalgebra::{Vector2, Vector3, Vector6};
 
-use crate::actuator::ThrusterBank;
+use crate::actuator::{ThrusterBank, ThrusterSpec};
 use crate::error::{MarineError, Result, check};
 use crate::sensor::{Sensor, SensorSpec};
 use crate::vessel::Vessel3;
@@ -519,6 +519,14 @@ impl Simulation {
         for n in self.controller.log_names() {
             f("ctrl_", n);
         }
+    }
+
+    /// What [`Simulation::channel_names`] is made of besides the fixed [`BASE_CHANNELS`]: the
+    /// thrusters' specs (their names), the environment's and the controller's log names. Equal
+    /// parts give equal channel names (a caller holding the names of an earlier run compares
+    /// these few strings instead of every channel).
+    pub fn channel_name_parts(&self) -> (&[ThrusterSpec], &[String], &[String]) {
+        (self.thrusters.specs(), self.environment.log_names(), self.controller.log_names())
     }
 
     /// Number of channels of [`Simulation::channel_names`].
