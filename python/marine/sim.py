@@ -278,17 +278,16 @@ def simulate(
             tau_ext_t=None if tau_ext_t is None else _arr("tau_ext_t", tau_ext_t),
         )
     # columnar (channels, rows) from Rust; the transpose is a view (each channel contiguous). The
-    # frozen dataclass's fields set directly: what its __init__ does, without the Python frame
+    # frozen dataclass's two fields go straight into the instance dict: the state its __init__
+    # makes, without its Python frame and two object.__setattr__ calls (half the cost)
     r = _new_object(SimResult)
-    _set_field(r, "names", tuple(names))
-    _set_field(r, "data", data.T)
+    r.__dict__.update(names=tuple(names), data=data.T)
     return r
 
 
-# the binding's entry point and the two object methods `simulate` uses per call, looked up once
+# the binding's entry point and object.__new__, looked up once (`simulate` calls them every run)
 _core_simulate = _core.sim.simulate
 _new_object = object.__new__
-_set_field = object.__setattr__
 
 
 @dataclass(frozen=True)
