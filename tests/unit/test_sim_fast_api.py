@@ -113,6 +113,24 @@ def test_channel_selection_equals_the_full_run() -> None:
         _pid_case(channels=["t", "no_such_channel"])
 
 
+def test_channel_names_follow_each_run_whatever_ran_before() -> None:
+    # the binding reuses the previous all-channel run's name tuple when the names are the same:
+    # runs of other banks in between must not leak their thruster names, and a repeated
+    # configuration gets the names (and the record width) of its first run
+    def run(vessel: str) -> tuple[Any, list[str]]:
+        v, th = Vessel3.builtin(vessel), thrusters_for(vessel)
+        r = simulate(v, th, Pid.from_bandwidth(v, 0.05, 0.9), dt=0.1, control_dt=0.1, duration=0.2)
+        return r, th.names
+
+    first: dict[str, tuple[str, ...]] = {}
+    for vessel in ["supply", "cybership3", "osv", "supply", "cybership3"]:
+        r, thr = run(vessel)
+        assert [k[len("f_cmd_") :] for k in r.names if k.startswith("f_cmd_")] == thr
+        assert [k[len("alpha_") :] for k in r.names if k.startswith("alpha_")] == thr
+        assert r.data.shape == (3, len(r.names))
+        assert first.setdefault(vessel, r.names) == r.names
+
+
 def test_controller_views_are_reused_and_current() -> None:
     v = supply()
     th = thrusters_for("supply")
