@@ -141,8 +141,25 @@ pub fn to_py1_nan<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>
     v.into_pyarray(py)
 }
 
-/// A logged trajectory, row-major `(rows, cols)`, in which NaN marks a channel with no value at
-/// that step (e.g. the estimate channels of a run without an estimator); infinities are refused.
+/// Log rows, row-major `(rows, cols)`, in which NaN marks a channel with no value yet (the FDI
+/// supervisor's `stall_estimate` before a stall is estimated, `t_first` before an alarm);
+/// infinities are refused.
+pub fn log_to_py2<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & !x.is_infinite())) {
+        finite_result(data.iter().copied().filter(|x| !x.is_nan()))?;
+    }
+    Array2::from_shape_vec((rows, cols), data)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
+}
+
+/// A logged trajectory, row-major `(rows, cols)`, every entry finite (a channel without a value,
+/// such as `nis` without an EKF, is not logged): a NaN or an infinity is a `NumericalError`.
 pub fn trajectory_to_py2<'py>(
     py: Python<'py>,
     rows: usize,
@@ -150,8 +167,8 @@ pub fn trajectory_to_py2<'py>(
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     // branch-free pass first (vectorises), the indexed search only to name the first bad entry
-    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & !x.is_infinite())) {
-        finite_result(data.iter().copied().filter(|x| !x.is_nan()))?;
+    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
+        finite_result(data.iter().copied())?;
     }
     Array2::from_shape_vec((rows, cols), data)
         .map(|a| a.into_pyarray(py))

@@ -593,8 +593,8 @@ impl PyDpLoop {
         self.slot.sys.log_names().to_vec()
     }
 
-    /// The system's log channels after the last step (NaN where a channel has no value, e.g.
-    /// ``nis`` without an EKF).
+    /// The system's log channels after the last step (NaN where a channel has no value yet: the
+    /// FDI supervisor's ``stall_estimate`` before a stall is estimated).
     fn log<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let mut v = vec![0.0; self.slot.sys.log_names().len()];
         self.slot.sys.log(&mut v);
@@ -819,14 +819,15 @@ impl PyDpLoopBatch {
         self.slots.first().map(|s| s.sys.log_names().to_vec()).unwrap_or_default()
     }
 
-    /// Every system's log channels after the last step, (N, channels) (NaN: no value).
+    /// Every system's log channels after the last step, (N, channels) (NaN: no value yet, as in
+    /// ``DpLoop.log``).
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let c = self.log_names().len();
         let mut v = vec![0.0; self.slots.len() * c];
         for (i, s) in self.slots.iter().enumerate() {
             s.sys.log(&mut v[i * c..(i + 1) * c]);
         }
-        crate::convert::trajectory_to_py2(py, self.slots.len(), c, v)
+        crate::convert::log_to_py2(py, self.slots.len(), c, v)
     }
 }
 

@@ -153,7 +153,8 @@ impl LowPass {
     }
 }
 
-/// Channels logged by [`DpSystem`].
+/// Channels logged by [`DpSystem`] (`nis`, the EKF's normalised innovation squared, only with
+/// the EKF estimator).
 pub const LOG_NAMES: [&str; 24] = [
     "north_d",
     "east_d",
@@ -237,6 +238,10 @@ impl DpSystem {
                 "an EKF built with T_bar = I_3 (generalised-force input)",
             ));
         }
+        // the innovation statistic exists only with the EKF: without it the channel is left out
+        // (no all-NaN column)
+        let nis = matches!(est, Estimator::Ekf(_));
+        let log_names = if full_log { &LOG_NAMES[..] } else { &DEMAND_LOG_NAMES[..] };
         Ok(Self {
             law,
             alloc,
@@ -244,16 +249,13 @@ impl DpSystem {
             reference,
             full_log,
             tau_prev: Vector3::zeros(),
-            log_names: if full_log { &LOG_NAMES[..] } else { &DEMAND_LOG_NAMES[..] }
-                .iter()
-                .map(|s| (*s).to_owned())
-                .collect(),
+            log_names: log_names.iter().filter(|s| nis || **s != "nis").map(|s| (*s).to_owned()).collect(),
             log: [0.0; 24],
             a_buf: vec![0.0; n_thrusters],
             pid_ff: None,
             pid_bias_ff: false,
             supervisor: None,
-            n_own_log: if full_log { LOG_NAMES.len() } else { DEMAND_LOG_NAMES.len() },
+            n_own_log: log_names.len() - usize::from(full_log && !nis),
         })
     }
 
@@ -379,16 +381,17 @@ impl DpSystem {
             Some(r) => r.step(&meas.eta_ref)?,
             None => (meas.eta_ref, Vector3::zeros(), Vector3::zeros()),
         };
+        // nis: the EKF's innovation statistic (None without an EKF: no log channel)
         let (eta_hat, nu_hat, b_hat, nis) = match &mut self.est {
-            Estimator::State => (meas.eta, meas.nu, Vector3::zeros(), f64::NAN),
+            Estimator::State => (meas.eta, meas.nu, Vector3::zeros(), None),
             Estimator::LowPass(f) => {
                 let (eta, nu) = f.step(&meas.eta_m);
-                (eta, nu, Vector3::zeros(), f64::NAN)
+                (eta, nu, Vector3::zeros(), None)
             }
             Estimator::Ekf(ekf) => {
                 let z = [meas.eta_m[0], meas.eta_m[1], meas.eta_m[2]];
                 let rep = ekf.step(self.tau_prev.as_slice(), &z, &meas.eta_new)?;
-                (ekf.eta_lf(), ekf.nu_lf(), ekf.bias(), rep.nis)
+                (ekf.eta_lf(), ekf.nu_lf(), ekf.bias(), Some(rep.nis))
             }
         };
         let (tau_c, s, nu_d) = match &mut self.law {
@@ -448,9 +451,15 @@ impl DpSystem {
         l[12..15].copy_from_slice(tau_c.as_slice());
         l[15..18].copy_from_slice(tau_a.as_slice());
         l[18..21].copy_from_slice(s.as_slice());
-        l[21] = nis;
-        l[22] = nu_d[0];
-        l[23] = nu_d[1];
+        let k = match nis {
+            Some(x) => {
+                l[21] = x;
+                22
+            }
+            None => 21,
+        };
+        l[k] = nu_d[0];
+        l[k + 1] = nu_d[1];
         Ok(())
     }
 }

@@ -40,7 +40,8 @@ pub struct DpSystemSpec {
 /// Channels a [`DpSystem`] logs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DpLog {
-    /// The 24 channels of [`super::LOG_NAMES`] (reference, estimate, demand, achieved force, surface).
+    /// The channels of [`super::LOG_NAMES`] (reference, estimate, demand, achieved force, surface;
+    /// 24 with the EKF, 23 without: `nis` only with the EKF).
     Full,
     /// Only the force demand, [`super::DEMAND_LOG_NAMES`] (cheaper in long sweeps).
     Demand,
@@ -726,5 +727,53 @@ mod tests {
             assert!((out[0] - expect).abs() <= 1e-9 * 1e4, "k {k}: {} vs {expect}", out[0]);
         }
         assert_eq!(sys.log_names(), super::super::DEMAND_LOG_NAMES.map(String::from));
+    }
+
+    #[test]
+    fn the_full_log_has_nis_only_with_the_ekf_and_every_logged_value_is_finite() {
+        // a 1 m north offset: the demand is the law's, the estimate the state (no NaN "no value")
+        let v = Vessel3::supply().unwrap();
+        let bank = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
+        let g = PidGains::diagonal(&Vector3::repeat(1e4), &Vector3::repeat(1e5), &Vector3::repeat(0.0));
+        let ekf = EstimatorSpec::Ekf(EkfSpec::Scaled {
+            w0: 0.8,
+            lambda: 0.1,
+            wf_std: Vector3::new(0.5, 0.5, 0.01),
+            r: Vector3::new(0.25, 0.25, 1e-4),
+        });
+        for (est, with_nis) in
+            [(EstimatorSpec::State, false), (EstimatorSpec::LowPass { time_constant: 10.0 }, false), (ekf, true)]
+        {
+            let mut s =
+                DpSystemSpec::station_keeping(PidGainSpec::Gains(g.clone()), Vector3::repeat(f64::INFINITY), est, 0.5);
+            s.log = DpLog::Full;
+            let mut sys = DpSystem::build(&s, &v, bank.specs()).unwrap();
+            let names: Vec<&str> =
+                super::super::LOG_NAMES.iter().copied().filter(|n| with_nis || *n != "nis").collect();
+            assert_eq!(sys.log_names(), names.iter().map(|n| (*n).to_owned()).collect::<Vec<_>>());
+            let meas = Measurements {
+                t: 0.0,
+                eta_m: Vector3::new(1.0, 0.0, 0.0),
+                eta_new: [true; 3],
+                nu_m: Vector3::zeros(),
+                nu_new: [false; 3],
+                eta: Vector3::new(1.0, 0.0, 0.0),
+                nu: Vector3::zeros(),
+                eta_ref: Vector3::zeros(),
+                thrust: vec![0.0; 6],
+                alpha: vec![0.0; 6],
+            };
+            let mut cmd = Commands { thrust: vec![0.0; 6], alpha: vec![0.0; 6] };
+            let mut out = vec![0.0; names.len()];
+            for k in 0..4u32 {
+                sys.step(u64::from(k), 0.5 * f64::from(k), &meas, &mut cmd).unwrap();
+                sys.log(&mut out);
+                assert!(out.iter().all(|x| x.is_finite()), "{names:?}: {out:?}");
+                let at = |n: &str| out[names.iter().position(|m| *m == n).unwrap()];
+                // the logged demand is the system's demand; no reference filter: nu_d = 0
+                assert_eq!(Vector3::new(at("tau_c_x"), at("tau_c_y"), at("tau_c_n")), sys.demand());
+                assert_eq!((at("u_d"), at("v_d")), (0.0, 0.0));
+            }
+        }
     }
 }
