@@ -29,8 +29,11 @@ if TYPE_CHECKING:
 from marine._core.naval import (
     FinGeometry,
     FinMachinery,
+    NavalParams,
     NavalVessel,
+    OscillatoryMode,
     ReducedModel,
+    ReducedStateSpace,
     RudderGeometry,
     RudderMachinery,
     SisoTf,
@@ -42,8 +45,11 @@ F64 = npt.NDArray[np.float64]
 __all__ = [
     "FinGeometry",
     "FinMachinery",
+    "NavalParams",
     "NavalVessel",
+    "OscillatoryMode",
     "ReducedModel",
+    "ReducedStateSpace",
     "RhpZeroTable",
     "SeawayRun",
     "RudderGeometry",

@@ -75,8 +75,8 @@ def test_free_decay_heave_period_from_python() -> None:
     tn = 2 * np.pi / wn
     h = tn / 200
     out = v.simulate(np.array([0, 0, 0.1, 0, 0, 0.0]), np.zeros(6), h, int(6 * tn / h))
-    z = out["eta"][:, 2]
-    t = out["t"]
+    z = out.eta[:, 2]
+    t = out.t
     up = [t[k - 1] - z[k - 1] * (t[k] - t[k - 1]) / (z[k] - z[k - 1]) for k in range(1, z.size) if z[k - 1] < 0 <= z[k]]
     tp = (up[-1] - up[0]) / (len(up) - 1)
     assert tp == pytest.approx(tn, rel=0.01)

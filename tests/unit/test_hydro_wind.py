@@ -37,7 +37,7 @@ def test_wind_load_is_the_3dof_wind_model_on_the_horizontal_dofs(
     speed, h = 15.0, 1e-4
     v = _core.hydro.CumminsVessel(d, fm, wind=wm, wind_speed=speed, wind_direction=beta)
     eta0 = np.array([0.0, 0.0, 0.0, 0.0, 0.0, psi])
-    nu1 = v.simulate(eta0, np.zeros(6), h, 1)["nu"][1]
+    nu1 = v.simulate(eta0, np.zeros(6), h, 1).nu[1]
     m = np.asarray(d.m_rb) + 0.5 * (np.asarray(d.added_mass_inf) + np.asarray(d.added_mass_inf).T)
     tau = m @ nu1 / h
     x, y, k, n = wm.loads_on_ship(_core.RHO_AIR, 0.0, 0.0, psi, speed, beta)
@@ -47,7 +47,7 @@ def test_wind_load_is_the_3dof_wind_model_on_the_horizontal_dofs(
     np.testing.assert_allclose(tau, want, rtol=1e-3, atol=1e-3 * scale)
     # no wind: no motion from rest
     still = _core.hydro.CumminsVessel(d, fm, wind=wm, wind_speed=0.0, wind_direction=beta)
-    assert np.all(still.simulate(eta0, np.zeros(6), h, 1)["nu"][1] == 0.0)
+    assert np.all(still.simulate(eta0, np.zeros(6), h, 1).nu[1] == 0.0)
 
 
 def test_bad_wind_names_the_field(

@@ -163,7 +163,7 @@ def test_bundled_parameters_equal_embedded_defaults() -> None:
     loaded = naval.load_parameters()
     defaults = naval.naval_default_params()
     for k, v in loaded.items():
-        assert defaults[k] == pytest.approx(v, rel=1e-15, abs=0), k
+        assert getattr(defaults, k) == pytest.approx(v, rel=1e-15, abs=0), k
 
 
 def test_mass_matrix_against_json_and_positive_definite() -> None:
@@ -243,7 +243,9 @@ def test_linearisation_matches_spec_numbers_at_15kn() -> None:
     p = np.sort_complex(tf.poles)
     np.testing.assert_allclose(p.real, [-0.42524852807580044, -0.1071, -0.1071, -0.04014966266374291], atol=1e-4)
     np.testing.assert_allclose(sorted(p.imag), [-1.1384, 0, 0, 1.1384], atol=1e-4)
-    w, z = tf.oscillatory_mode()
+    mode = tf.oscillatory_mode()
+    assert mode is not None
+    w, z = mode.wn, mode.zeta
     assert w == pytest.approx(1.1434412851013496, rel=1e-9)
     assert z == pytest.approx(0.09363033807563921, rel=1e-9)
 
@@ -334,7 +336,8 @@ def test_jacobian_against_central_differences(xt: tuple[float, ...]) -> None:
 
 def test_linearise_state_space() -> None:
     model = naval.mss_reduced(KN15)
-    A, B, C, D = model.linearise()
+    ss = model.linearise()
+    A, B, C, D = ss.A, ss.B, ss.C, ss.D
     A4, b4 = np_reduced_a_b(KN15, 2.97)
     kr = 0.5 * P["rho_water"] * KN15**2 * 1.5 * np.degrees(0.054)
     np.testing.assert_allclose(A[:4, :4], A4, rtol=1e-12, atol=1e-15)

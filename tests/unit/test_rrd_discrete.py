@@ -27,7 +27,8 @@ def test_matrices_and_response_match_scipy(method: str, seed: int) -> None:
     ts = 0.1
     ref = cont2discrete((A, B, C, D), ts, method="zoh" if method == "zoh" else "bilinear")
     ctrl = DiscreteController(A, B, C, D, ts, method)  # type: ignore[arg-type]
-    for got, want in zip(ctrl.matrices(), ref[:4], strict=True):
+    m = ctrl.matrices()
+    for got, want in zip((m.A, m.B, m.C, m.D), ref[:4], strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12)
     rng = np.random.default_rng(seed + 10)
     u = rng.normal(size=(300, 2))

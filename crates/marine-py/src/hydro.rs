@@ -11,12 +11,12 @@ use marine_core::waves::Outside;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
-    IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
+    PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 
 use crate::convert::pymethods_with_getters;
-use pyo3::types::PyDict;
 
 use crate::convert::Floats;
 use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
@@ -293,6 +293,31 @@ impl PyFluidMemory {
 }
 }
 
+/// A 6-DOF Cummins run (a frozen result of :meth:`CumminsVessel.simulate`), one row per kept
+/// step.
+///
+/// Attributes
+/// ----------
+/// t : numpy.ndarray, shape (n,)
+///     Time, s.
+/// eta : numpy.ndarray, shape (n, 6)
+///     Position and Euler angles (x, y, z m; phi, theta, psi rad), earth frame.
+/// nu : numpy.ndarray, shape (n, 6)
+///     Body velocities (u, v, w m/s; p, q, r rad/s).
+#[pyclass(module = "marine._core.hydro", frozen, get_all)]
+pub struct CumminsRun {
+    t: Py<PyArray1<f64>>,
+    eta: Py<PyArray2<f64>>,
+    nu: Py<PyArray2<f64>>,
+}
+
+#[pymethods]
+impl CumminsRun {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("CumminsRun(n={})", self.t.bind(py).len())
+    }
+}
+
 fn rows<'py>(py: Python<'py>, v: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = Array2::from_shape_fn((v.len(), 6), |(i, j)| v[i][j]);
     finite_result(a.iter().copied())?;
@@ -360,8 +385,8 @@ impl PyCumminsVessel {
     /// first-order loads and mean drift at the mean position `(x0, y0)` and heading `psi0`) plus
     /// the constant body load `tau`; `outside` in {"error", "zero"} for components outside the
     /// database; `first_order = False` leaves out the first-order loads (the low-frequency model
-    /// of motion-RAO superposition), `drift = False` the second-order ones. Returns
-    /// {t, eta (n, 6), nu (n, 6)} every `decimate` steps. `None`: decimate 1, x0 = y0 = psi0 = 0,
+    /// of motion-RAO superposition), `drift = False` the second-order ones. Returns a
+    /// :class:`CumminsRun` (t, eta (n, 6), nu (n, 6)) every `decimate` steps. `None`: decimate 1, x0 = y0 = psi0 = 0,
     /// no field or tau, outside "error", slow_drift off, first_order and drift on.
     #[pyo3(signature = (eta0, nu0, h, n_steps, decimate = None, field = None, x0 = None, y0 = None, psi0 = None, tau = None, outside = None, slow_drift = None, first_order = None, drift = None))]
     fn simulate<'py>(
@@ -381,7 +406,7 @@ impl PyCumminsVessel {
         #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
         #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: Option<bool>,
         #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<bool>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<CumminsRun> {
         let decimate = decimate.unwrap_or(1);
         let x0 = x0.unwrap_or(0.0);
         let y0 = y0.unwrap_or(0.0);
@@ -407,11 +432,11 @@ impl PyCumminsVessel {
         };
         let v = &self.inner;
         let traj = py.detach(|| v.simulate(&eta0, &nu0, loads.as_ref(), &tau, h, n_steps, decimate)).py()?;
-        let d = PyDict::new(py);
-        d.set_item("t", to_py1(py, traj.t)?)?;
-        d.set_item("eta", rows(py, &traj.eta)?)?;
-        d.set_item("nu", rows(py, &traj.nu)?)?;
-        Ok(d)
+        Ok(CumminsRun {
+            t: to_py1(py, traj.t)?.unbind(),
+            eta: rows(py, &traj.eta)?.unbind(),
+            nu: rows(py, &traj.nu)?.unbind(),
+        })
     }
 
     /// Wave loads (n, 6) of `field` at times `t` (s): first order plus the mean drift, or plus
@@ -499,6 +524,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyHydroData>()?;
     m.add_class::<PyFluidMemory>()?;
     m.add_class::<PyCumminsVessel>()?;
+    m.add_class::<CumminsRun>()?;
     m.add_function(wrap_pyfunction!(rigid_body_mass_matrix, m)?)?;
     Ok(())
 }

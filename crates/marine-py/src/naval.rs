@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use marine_core::naval as nv;
 use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{Out1, Out2};
@@ -35,8 +35,211 @@ fn build_params(
     Ok(p)
 }
 
-fn params_dict(p: &nv::NavalParams) -> HashMap<String, f64> {
-    p.pairs().into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+/// The naval-vessel model parameters (a frozen result of :meth:`NavalVessel.params`,
+/// :meth:`ReducedModel.params` and :func:`default_params`), by MSS name, SI units; the names
+/// accepted by ``params=`` of :class:`NavalVessel` and :class:`ReducedModel`.
+///
+/// Attributes
+/// ----------
+/// rho_water : float
+///     Water density [const.rho_water], kg/m^3 (MSS uses 1014, not 1025).
+/// g : float
+///     Gravity [const.g], m/s^2.
+/// m : float
+///     Mass [h.m] = disp * rho_water, kg.
+/// Ixx : float
+///     Roll moment of inertia about the body x axis [h.Ixx], kg m^2.
+/// Izz : float
+///     Yaw moment of inertia [h.Izz], kg m^2.
+/// xG : float
+///     x of the CG in the body frame [h.xG], m.
+/// zG : float
+///     z of the CG in the body frame [h.zG] (negative: above the waterline origin), m.
+/// disp : float
+///     Volume displacement [h.disp], m^3.
+/// gm : float
+///     Transverse metacentric height GM_t [h.gm], m.
+/// bm : float
+///     Metacentric radius BM = KM - KB [h.bm], m (used only by the wall-sided GZ curve).
+/// Xudot : float
+///     X_{udot} [h.Xudot], kg.
+/// Xuau : float
+///     X_{u|u|} [h.Xuau], kg/m.
+/// Xvr : float
+///     X_{vr} [h.Xvr] = 0.33 m, kg.
+/// Yvdot : float
+///     Y_{vdot} [h.Yvdot], kg.
+/// Ypdot : float
+///     Y_{pdot} [h.Ypdot], kg m.
+/// Yrdot : float
+///     Y_{rdot} [h.Yrdot], kg m.
+/// Yauv : float
+///     Y_{|u|v} [h.Yauv], kg/m.
+/// Yur : float
+///     Y_{ur} [h.Yur], kg.
+/// Yvav : float
+///     Y_{v|v|} [h.Yvav], kg/m.
+/// Yrar : float
+///     Y_{r|r|} [h.Yrar], kg m (0 in MSS; kept so every term of §2.4 has a coefficient).
+/// Yvar : float
+///     Y_{v|r|} [h.Yvar], kg.
+/// Yrav : float
+///     Y_{r|v|} [h.Yrav], kg.
+/// Ybauv : float
+///     Y_{phi|uv|} [h.Ybauv], kg/m.
+/// Ybaur : float
+///     Y_{phi|ur|} [h.Ybaur], kg.
+/// Ybuu : float
+///     Y_{phi uu} [h.Ybuu], kg/m.
+/// Kvdot : float
+///     K_{vdot} [h.Kvdot], kg m.
+/// Kpdot : float
+///     K_{pdot} [h.Kpdot], kg m^2.
+/// Krdot : float
+///     K_{rdot} [h.Krdot], kg m^2.
+/// Kauv : float
+///     K_{|u|v} [h.Kauv], kg.
+/// Kur : float
+///     K_{ur} [h.Kur], kg m.
+/// Kvav : float
+///     K_{v|v|} [h.Kvav], kg.
+/// Krar : float
+///     K_{r|r|} [h.Krar], kg m^2 (0 in MSS).
+/// Kvar : float
+///     K_{v|r|} [h.Kvar], kg m.
+/// Krav : float
+///     K_{r|v|} [h.Krav], kg m.
+/// Kbauv : float
+///     K_{phi|uv|} [h.Kbauv], kg.
+/// Kbaur : float
+///     K_{phi|ur|} [h.Kbaur], kg m.
+/// Kbuu : float
+///     K_{phi uu} [h.Kbuu], kg.
+/// Kaup : float
+///     K_{|u|p} [h.Kaup], kg m.
+/// Kpap : float
+///     K_{p|p|} [h.Kpap], kg m^2.
+/// Kp : float
+///     K_p [h.Kp], kg m^2/s.
+/// Kbbb : float
+///     K_{phi^3} [h.Kbbb] = -0.325 m g, N m.
+/// Nvdot : float
+///     N_{vdot} [h.Nvdot], kg m.
+/// Npdot : float
+///     N_{pdot} [h.Npdot], kg m^2.
+/// Nrdot : float
+///     N_{rdot} [h.Nrdot], kg m^2.
+/// Nauv : float
+///     N_{|u|v} [h.Nauv], kg.
+/// Naur : float
+///     N_{|u|r} [h.Naur], kg m.
+/// Nvav : float
+///     N_{v|v|} [h.Nvav], kg (0 in MSS).
+/// Nrar : float
+///     N_{r|r|} [h.Nrar], kg m^2.
+/// Nvar : float
+///     N_{v|r|} [h.Nvar], kg m (0 in MSS).
+/// Nrav : float
+///     N_{r|v|} [h.Nrav], kg m.
+/// Nbauv : float
+///     N_{phi|uv|} [h.Nbauv], kg. Multiplies ``phi |u v|`` as named and as in §2.4 (MSS codes
+///     ``phi |u phi|``; see ``Nbauv_mss_form``).
+/// Nbuar : float
+///     N_{phi u|r|} [h.Nbuar], kg m.
+/// Nbuau : float
+///     N_{phi u|u|} [h.Nbuau], kg.
+/// Np : float
+///     N_p (§2.4 lists it; not in MSS, default 0), kg m^2/s.
+/// Npap : float
+///     N_{|p|p} (§2.4; not in MSS, default 0), kg m^2.
+/// Naup : float
+///     N_{|u|p} (§2.4; not in MSS, default 0), kg m.
+/// Nbauv_mss_form : float
+///     1.0 = evaluate the N_{phi|uv|} term as MSS codes it, ``phi |u phi|``; 0.0 (default) = as
+///     named and printed in §2.4, ``phi |u v|``.
+#[pyclass(name = "NavalParams", module = "marine._core.naval", frozen)]
+pub struct PyNavalParams {
+    inner: nv::NavalParams,
+}
+
+/// The getters of [`PyNavalParams`] (Python name = MSS name) and its `__repr__`.
+macro_rules! naval_params_getters {
+    ($($field:ident = $name:literal),+ $(,)?) => {
+        #[pymethods]
+        impl PyNavalParams {
+            $(
+                #[getter]
+                #[pyo3(name = $name)]
+                fn $field(&self) -> f64 {
+                    self.inner.$field
+                }
+            )+
+            fn __repr__(&self) -> String {
+                let fields: Vec<String> = vec![$(format!("{}={:?}", $name, self.inner.$field)),+];
+                format!("NavalParams({})", fields.join(", "))
+            }
+        }
+    };
+}
+
+naval_params_getters! {
+    rho = "rho_water",
+    g = "g",
+    m = "m",
+    ixx = "Ixx",
+    izz = "Izz",
+    x_g = "xG",
+    z_g = "zG",
+    disp = "disp",
+    gm = "gm",
+    bm = "bm",
+    x_udot = "Xudot",
+    x_uau = "Xuau",
+    x_vr = "Xvr",
+    y_vdot = "Yvdot",
+    y_pdot = "Ypdot",
+    y_rdot = "Yrdot",
+    y_auv = "Yauv",
+    y_ur = "Yur",
+    y_vav = "Yvav",
+    y_rar = "Yrar",
+    y_var = "Yvar",
+    y_rav = "Yrav",
+    y_bauv = "Ybauv",
+    y_baur = "Ybaur",
+    y_buu = "Ybuu",
+    k_vdot = "Kvdot",
+    k_pdot = "Kpdot",
+    k_rdot = "Krdot",
+    k_auv = "Kauv",
+    k_ur = "Kur",
+    k_vav = "Kvav",
+    k_rar = "Krar",
+    k_var = "Kvar",
+    k_rav = "Krav",
+    k_bauv = "Kbauv",
+    k_baur = "Kbaur",
+    k_buu = "Kbuu",
+    k_aup = "Kaup",
+    k_pap = "Kpap",
+    k_p = "Kp",
+    k_bbb = "Kbbb",
+    n_vdot = "Nvdot",
+    n_pdot = "Npdot",
+    n_rdot = "Nrdot",
+    n_auv = "Nauv",
+    n_aur = "Naur",
+    n_vav = "Nvav",
+    n_rar = "Nrar",
+    n_var = "Nvar",
+    n_rav = "Nrav",
+    n_bauv = "Nbauv",
+    n_buar = "Nbuar",
+    n_buau = "Nbuau",
+    n_p = "Np",
+    n_pap = "Npap",
+    n_aup = "Naup",
+    nbauv_mss_form = "Nbauv_mss_form",
 }
 
 fn c64_to_py<'py>(py: Python<'py>, v: &[Complex<f64>]) -> Bound<'py, PyArray1<numpy::Complex64>> {
@@ -383,9 +586,9 @@ impl PyNavalVessel {
         .py()?;
         Ok(Self { inner })
     }
-    /// Parameter values by MSS name.
-    fn params(&self) -> HashMap<String, f64> {
-        params_dict(self.inner.params())
+    /// The :class:`NavalParams` (values by MSS name).
+    fn params(&self) -> PyNavalParams {
+        PyNavalParams { inner: self.inner.params().clone() }
     }
     #[getter]
     fn rudder(&self) -> PyRudderGeometry {
@@ -468,6 +671,60 @@ impl PyNavalVessel {
     }
 }
 
+/// The lightly damped pole pair of a transfer function (a frozen result of
+/// :meth:`SisoTf.oscillatory_mode`).
+///
+/// Attributes
+/// ----------
+/// wn : float
+///     Natural frequency ``|p|``, rad/s.
+/// zeta : float
+///     Damping ratio ``-Re(p) / |p|``, dimensionless.
+#[pyclass(module = "marine._core.naval", frozen, get_all)]
+pub struct OscillatoryMode {
+    wn: f64,
+    zeta: f64,
+}
+
+#[pymethods]
+impl OscillatoryMode {
+    fn __repr__(&self) -> String {
+        format!("OscillatoryMode(wn={:?}, zeta={:?})", self.wn, self.zeta)
+    }
+}
+
+/// Linearisation of the reduced model (a frozen result of :meth:`ReducedModel.linearise`):
+/// ``dx/dt = A x + B u``, ``y = C x + D u`` with x = [v, p, r, phi, psi_tilde], u = [rudder angle
+/// (rad), fin force (N)], y = [phi, psi_tilde].
+///
+/// Attributes
+/// ----------
+/// A : numpy.ndarray, shape (5, 5)
+///     State matrix ``df/dx`` at x0 (each entry in its row's derivative units per its column's
+///     state units, SI).
+/// B : numpy.ndarray, shape (5, 2)
+///     Input matrix ``g``, state derivative per unit input.
+/// C : numpy.ndarray, shape (2, 5)
+///     Output matrix ``dh/dx`` (rad/rad, 0/1 selections).
+/// D : numpy.ndarray, shape (2, 2)
+///     Feedthrough (zero).
+#[pyclass(module = "marine._core.naval", frozen, get_all)]
+#[allow(non_snake_case)]
+pub struct ReducedStateSpace {
+    A: Py<PyArray2<f64>>,
+    B: Py<PyArray2<f64>>,
+    C: Py<PyArray2<f64>>,
+    D: Py<PyArray2<f64>>,
+}
+
+#[pymethods]
+impl ReducedStateSpace {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let (a, b, c) = (self.A.bind(py).shape(), self.B.bind(py).shape(), self.C.bind(py).shape());
+        format!("ReducedStateSpace(n_states={}, n_in={}, n_out={})", a[0], b[1], c[0])
+    }
+}
+
 /// Transfer function G(s) = gain prod(s - z) / prod(s - p).
 #[pyclass(name = "SisoTf", module = "marine._core.naval", frozen)]
 pub struct PySisoTf {
@@ -497,9 +754,10 @@ impl PySisoTf {
     fn rhp_zero(&self) -> Option<f64> {
         self.inner.rhp_zero()
     }
-    /// (w_n, zeta) of the complex pole pair with the largest imaginary part.
-    fn oscillatory_mode(&self) -> Option<(f64, f64)> {
-        self.inner.oscillatory_mode()
+    /// The :class:`OscillatoryMode` (w_n, zeta) of the complex pole pair with the largest
+    /// imaginary part (None without one).
+    fn oscillatory_mode(&self) -> Option<OscillatoryMode> {
+        self.inner.oscillatory_mode().map(|(wn, zeta)| OscillatoryMode { wn, zeta })
     }
     /// G(j w).
     fn eval<'py>(
@@ -552,8 +810,9 @@ impl PyReducedModel {
     fn fins(&self) -> PyFinGeometry {
         PyFinGeometry { inner: *self.inner.fins() }
     }
-    fn params(&self) -> HashMap<String, f64> {
-        params_dict(self.inner.params())
+    /// The :class:`NavalParams` (values by MSS name).
+    fn params(&self) -> PyNavalParams {
+        PyNavalParams { inner: self.inner.params().clone() }
     }
     fn f(
         &self,
@@ -604,22 +863,22 @@ impl PyReducedModel {
         let w = w_h.unwrap_or_else(Vector2::zeros);
         Ok(Out1::from(&self.inner.derivative(&x, &u, &w)))
     }
-    /// (A, B, C, D) at x0 (default 0).
+    /// The :class:`ReducedStateSpace` (A, B, C, D) at x0 (default 0).
     #[pyo3(signature = (x0 = None))]
     #[allow(non_snake_case)]
-    fn linearise<'py>(
+    fn linearise(
         &self,
-        py: Python<'py>,
+        py: Python<'_>,
         #[pyo3(from_py_with = arg::x0)] x0: Option<Vector5<f64>>,
-    ) -> PyResult<(
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray2<f64>>,
-    )> {
+    ) -> PyResult<ReducedStateSpace> {
         let x0 = x0.unwrap_or_else(Vector5::zeros);
         let (A, B, C, D) = self.inner.linearise(&x0);
-        Ok((to_py2(py, &A)?, to_py2(py, &B)?, to_py2(py, &C)?, to_py2(py, &D)?))
+        Ok(ReducedStateSpace {
+            A: to_py2(py, &A)?.unbind(),
+            B: to_py2(py, &B)?.unbind(),
+            C: to_py2(py, &C)?.unbind(),
+            D: to_py2(py, &D)?.unbind(),
+        })
     }
     /// Input j (0 rudder angle, 1 fin force) -> roll transfer function at x = 0.
     fn input_to_roll(&self, #[pyo3(from_py_with = arg::input)] input: usize) -> PyResult<PySisoTf> {
@@ -655,10 +914,10 @@ impl PyReducedModel {
 }
 }
 
-/// MSS default parameter values by name.
+/// The MSS default :class:`NavalParams`.
 #[pyfunction(name = "default_params")]
-fn naval_default_params() -> HashMap<String, f64> {
-    params_dict(&nv::NavalParams::default())
+fn naval_default_params() -> PyNavalParams {
+    PyNavalParams { inner: nv::NavalParams::default() }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -670,6 +929,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyNavalVessel>()?;
     m.add_class::<PyReducedModel>()?;
     m.add_class::<PySisoTf>()?;
+    m.add_class::<OscillatoryMode>()?;
+    m.add_class::<PyNavalParams>()?;
+    m.add_class::<ReducedStateSpace>()?;
     m.add_function(wrap_pyfunction!(naval_default_params, m)?)?;
     Ok(())
 }

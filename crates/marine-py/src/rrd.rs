@@ -10,6 +10,36 @@ use crate::convert::Floats;
 use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
+/// The discrete matrices of a :class:`DiscreteLti` (a frozen result of
+/// :meth:`DiscreteLti.matrices`): ``x[k+1] = A x[k] + B y[k]``, ``u[k] = C x[k] + D y[k]``.
+///
+/// Attributes
+/// ----------
+/// A : numpy.ndarray, shape (n_states, n_states)
+///     Discrete state matrix Ad (dimensionless: state per state over one sample).
+/// B : numpy.ndarray, shape (n_states, n_in)
+///     Discrete input matrix Bd (state per unit input).
+/// C : numpy.ndarray, shape (n_out, n_states)
+///     Output matrix Cd (output per state).
+/// D : numpy.ndarray, shape (n_out, n_in)
+///     Feedthrough Dd (output per unit input).
+#[pyclass(module = "marine._core.rrd", frozen, get_all)]
+#[allow(non_snake_case)]
+pub struct DiscreteMatrices {
+    A: Py<PyArray2<f64>>,
+    B: Py<PyArray2<f64>>,
+    C: Py<PyArray2<f64>>,
+    D: Py<PyArray2<f64>>,
+}
+
+#[pymethods]
+impl DiscreteMatrices {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let (a, b, c) = (self.A.bind(py).shape(), self.B.bind(py).shape(), self.C.bind(py).shape());
+        format!("DiscreteMatrices(n_states={}, n_in={}, n_out={})", a[0], b[1], c[0])
+    }
+}
+
 /// Discrete-time LTI system x[k+1] = Ad x + Bd y, u = Cd x + Dd y (discretised from continuous A, B, C, D;
 /// `method` "zoh", "tustin" or "bilinear", None is the core's `Discretisation::default()`, ZOH).
 #[pyclass(module = "marine._core.rrd")]
@@ -99,20 +129,21 @@ impl DiscreteLti {
         to_py1_raw(py, self.inner.state().to_vec())
     }
 
-    /// Discrete matrices (Ad, Bd, Cd, Dd).
-    #[allow(clippy::type_complexity)]
-    fn matrices<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)
-    {
+    /// The :class:`DiscreteMatrices` (Ad, Bd, Cd, Dd).
+    fn matrices(&self, py: Python<'_>) -> DiscreteMatrices {
         let (a, b, c, d) = self.inner.matrices();
-        (to_py2_raw(py, a), to_py2_raw(py, b), to_py2_raw(py, c), to_py2_raw(py, d))
+        DiscreteMatrices {
+            A: to_py2_raw(py, a).unbind(),
+            B: to_py2_raw(py, b).unbind(),
+            C: to_py2_raw(py, c).unbind(),
+            D: to_py2_raw(py, d).unbind(),
+        }
     }
 }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DiscreteLti>()?;
+    m.add_class::<DiscreteMatrices>()?;
     Ok(())
 }

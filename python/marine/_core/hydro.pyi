@@ -1,6 +1,6 @@
 # Stubs of marine._core.hydro (crates/marine-py/src/hydro.rs): BEM databases and the 6-DOF Cummins vessel.
 
-from typing import Any, final
+from typing import final
 
 import numpy as np
 import numpy.typing as npt
@@ -86,6 +86,15 @@ class FluidMemory:
     def retardation(self, t: _F64) -> _F64: ...
 
 @final
+class CumminsRun:
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def eta(self) -> _F64: ...
+    @property
+    def nu(self) -> _F64: ...
+
+@final
 class CumminsVessel:
     def __new__(
         cls,
@@ -120,7 +129,7 @@ class CumminsVessel:
         slow_drift: bool | None = None,
         first_order: bool | None = None,
         drift: bool | None = None,
-    ) -> dict[str, Any]: ...
+    ) -> CumminsRun: ...
     def wave_loads(
         self,
         field: WaveField,

@@ -8,6 +8,17 @@ import numpy.typing as npt
 _F64 = npt.NDArray[np.float64]
 
 @final
+class DiscreteMatrices:
+    @property
+    def A(self) -> _F64: ...  # noqa: N802
+    @property
+    def B(self) -> _F64: ...  # noqa: N802
+    @property
+    def C(self) -> _F64: ...  # noqa: N802
+    @property
+    def D(self) -> _F64: ...  # noqa: N802
+
+@final
 class DiscreteLti:
     def __new__(
         cls, A: _F64, B: _F64, C: _F64, D: _F64, ts: float, method: Literal["zoh", "tustin", "bilinear"] | None = None
@@ -23,4 +34,4 @@ class DiscreteLti:
     def ts(self) -> float: ...
     @property
     def dims(self) -> tuple[int, int, int]: ...
-    def matrices(self) -> tuple[_F64, _F64, _F64, _F64]: ...
+    def matrices(self) -> DiscreteMatrices: ...

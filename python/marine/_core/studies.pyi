@@ -220,6 +220,21 @@ def fin_rudder_batch(
 ) -> list[FinRudderRun]: ...
 
 # ---- RRD evaluation (studies/rrd_eval.rs)
+@final
+class RrdRun:
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def phi(self) -> _F64: ...
+    @property
+    def phi_wave(self) -> _F64: ...
+    @property
+    def delta(self) -> _F64: ...
+    @property
+    def delta_rate(self) -> _F64: ...
+    @property
+    def psi(self) -> _F64: ...
+
 def rrd_evaluate(
     chi: float,
     seed: int,
@@ -241,7 +256,7 @@ def rrd_evaluate(
     max_rate: float | None = None,
     time_constant: float | None = None,
     feedback: Literal["rate", "angle"] | None = None,
-) -> tuple[_F64, _F64, _F64, _F64, _F64, _F64]: ...
+) -> RrdRun: ...
 
 # ---- fault campaign (studies/fdi_campaign.rs)
 @final

@@ -414,9 +414,9 @@ def _simulate(sc: HydroScenario, seed: int | None, source: str | None) -> tuple[
             drift=sc.wave_loads.drift != "none",
         )
     traj = b.vessel.simulate(b.eta0, np.zeros(6), dt, n_steps, decimate=dec, **kw)
-    t = np.asarray(traj["t"])
-    eta = np.array(traj["eta"])
-    nu = np.asarray(traj["nu"])
+    t = np.asarray(traj.t)
+    eta = np.array(traj.eta)
+    nu = np.asarray(traj.nu)
     if motion:
         assert b.field is not None
         if b.rao_table is None:

@@ -13,13 +13,14 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
+from marine._core.rrd import DiscreteMatrices
 from marine.errors import ConfigError
 from marine.rrd.imc import RrdController
 from marine.rrd.tf import LtiLike, as_transfer_function
 
 F64 = npt.NDArray[np.float64]
 
-__all__ = ["DiscreteController"]
+__all__ = ["DiscreteController", "DiscreteMatrices"]
 
 Method = Literal["zoh", "tustin"]
 
@@ -96,6 +97,13 @@ class DiscreteController:
         """Sampling time, s."""
         return self._lti.ts
 
-    def matrices(self) -> tuple[F64, F64, F64, F64]:
-        """Discrete (Ad, Bd, Cd, Dd)."""
+    def matrices(self) -> DiscreteMatrices:
+        """Discrete matrices of the controller.
+
+        Returns
+        -------
+        DiscreteMatrices
+            Frozen result with ``A``, ``B``, ``C``, ``D``: the discrete (Ad, Bd, Cd, Dd),
+            ``x[k+1] = A x[k] + B y[k]``, ``u[k] = C x[k] + D y[k]``.
+        """
         return self._lti.matrices()

@@ -11,37 +11,19 @@ RR(phi) = 100 (1 - rms(phi_cl) / rms(phi_ol)), open loop = same seed with the au
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from marine import _core
+from marine._core.studies import RrdRun
 from marine.rrd.discrete import DiscreteController
 from marine.seakeeping import KNOT, WAVE_OMEGA_MAX
 
 F64 = npt.NDArray[np.float64]
 
 __all__ = ["RrdRun", "roll_reduction", "run_rrd", "rms"]
-
-
-@dataclass(frozen=True)
-class RrdRun:
-    """One time-domain run; arrays sampled every integration step.
-
-    Attributes
-    ----------
-    t : s. phi : total roll, rad. phi_wave : wave-induced roll alone, rad. delta : rudder angle, rad.
-    delta_rate : rudder rate, rad/s. psi : heading, rad.
-    """
-
-    t: F64
-    phi: F64
-    phi_wave: F64
-    delta: F64
-    delta_rate: F64
-    psi: F64
 
 
 def rms(x: npt.ArrayLike) -> float:
@@ -95,9 +77,15 @@ def run_rrd(
     max_angle, max_rate, time_constant : rudder machinery (rad, rad/s, s).
     feedback : measurement fed to the controller, total roll rate (``"rate"``, for
         ``from_controller(..., feedback="rate")``) or roll angle (``"angle"``).
+
+    Returns
+    -------
+    RrdRun
+        Frozen result with ``t`` (s), ``phi``, ``phi_wave``, ``delta`` (rad), ``delta_rate``
+        (rad/s) and ``psi`` (rad), one sample per integration step.
     """
     lti = None if controller is None else controller._lti  # noqa: SLF001 - same package
-    out = _core.studies.rrd_evaluate(
+    return _core.studies.rrd_evaluate(
         chi,
         seed,
         lti,
@@ -118,4 +106,3 @@ def run_rrd(
         time_constant=time_constant,
         feedback=feedback,
     )
-    return RrdRun(*out)

@@ -1,17 +1,49 @@
 //! Bindings of `marine_core::studies::rrd_eval` (in `marine._core.studies`): the time-domain RRD
 //! run on the nonlinear naval vessel.
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::to_py1;
 use crate::errors::IntoPyResult;
 use crate::rrd::DiscreteLti;
 
-type Series<'py> = Bound<'py, PyArray1<f64>>;
+/// One time-domain RRD run (a frozen result of :func:`rrd_evaluate`), sampled every integration
+/// step.
+///
+/// Attributes
+/// ----------
+/// t : numpy.ndarray, shape (n,)
+///     Time, s.
+/// phi : numpy.ndarray, shape (n,)
+///     Total roll angle, rad.
+/// phi_wave : numpy.ndarray, shape (n,)
+///     Wave-induced roll alone, rad.
+/// delta : numpy.ndarray, shape (n,)
+///     Rudder angle, rad.
+/// delta_rate : numpy.ndarray, shape (n,)
+///     Rudder rate, rad/s.
+/// psi : numpy.ndarray, shape (n,)
+///     Heading, rad.
+#[pyclass(module = "marine._core.studies", frozen, get_all)]
+pub struct RrdRun {
+    t: Py<PyArray1<f64>>,
+    phi: Py<PyArray1<f64>>,
+    phi_wave: Py<PyArray1<f64>>,
+    delta: Py<PyArray1<f64>>,
+    delta_rate: Py<PyArray1<f64>>,
+    psi: Py<PyArray1<f64>>,
+}
+
+#[pymethods]
+impl RrdRun {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("RrdRun(n={})", self.t.bind(py).len())
+    }
+}
 
 /// Time-domain RRD run on the nonlinear naval vessel (marine_core::studies::rrd_eval::simulate):
-/// returns (t, phi, phi_wave, delta, delta_rate, psi); autopilot only when controller is None;
+/// returns an :class:`RrdRun` (t, phi, phi_wave, delta, delta_rate, psi); autopilot only when controller is None;
 /// feedback = "rate" (roll rate) or "angle" (roll angle) fed to the controller. Every setting
 /// given as None is the core's `RrdEvalConfig::default()` value (15 kn, Hs 1 m, T1 7.5 s,
 /// w0 0.95718 rad/s, zeta 0.122, 400 components on [0.2, 3.0] rad/s, 600 s, h 0.02 s, ts 0.1 s,
@@ -23,7 +55,7 @@ type Series<'py> = Bound<'py, PyArray1<f64>>;
     autopilot_kp = None, autopilot_kd = None, max_angle = None, max_rate = None, time_constant = None,
     feedback = None
 ))]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[allow(clippy::too_many_arguments)]
 fn rrd_evaluate<'py>(
     py: Python<'py>,
     chi: f64,
@@ -46,7 +78,7 @@ fn rrd_evaluate<'py>(
     max_rate: Option<f64>,
     time_constant: Option<f64>,
     feedback: Option<&str>,
-) -> PyResult<(Series<'py>, Series<'py>, Series<'py>, Series<'py>, Series<'py>, Series<'py>)> {
+) -> PyResult<RrdRun> {
     use marine_core::studies::rrd_eval::{Feedback, RrdEvalConfig, simulate};
     let d = RrdEvalConfig::default();
     let dm = d.machinery;
@@ -81,17 +113,18 @@ fn rrd_evaluate<'py>(
     if let (Some(c), Some(l)) = (controller.as_mut(), lti) {
         c.inner = l;
     }
-    Ok((
-        to_py1(py, r.t)?,
-        to_py1(py, r.phi)?,
-        to_py1(py, r.phi_wave)?,
-        to_py1(py, r.delta)?,
-        to_py1(py, r.delta_rate)?,
-        to_py1(py, r.psi)?,
-    ))
+    Ok(RrdRun {
+        t: to_py1(py, r.t)?.unbind(),
+        phi: to_py1(py, r.phi)?.unbind(),
+        phi_wave: to_py1(py, r.phi_wave)?.unbind(),
+        delta: to_py1(py, r.delta)?.unbind(),
+        delta_rate: to_py1(py, r.delta_rate)?.unbind(),
+        psi: to_py1(py, r.psi)?.unbind(),
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<RrdRun>()?;
     m.add_function(wrap_pyfunction!(rrd_evaluate, m)?)?;
     Ok(())
 }
