@@ -62,7 +62,7 @@ def test_capytaine_import_matches_hydrostatics_and_long_waves(barge: tuple[objec
     # Diagonal kernels only: with the surge-pitch / sway-roll couplings of this coarse mesh the
     # coupled kernel fails the matrix passivity check (eigenvalue -2.5e-2, a known open item).
     fm = FluidMemory(d, tol=0.05, coupling_threshold=1.0)
-    assert [p[:2] for p in fm.pairs] == [(k, k) for k in range(6)]
+    assert [(p.i, p.j) for p in fm.pairs] == [(k, k) for k in range(6)]
     assert fm.max_pole_real_part < 0.0
     assert fm.min_passivity_eigenvalue >= -1e-6
     CumminsVessel(d, fm)

@@ -43,7 +43,7 @@ def test_couplings_are_fitted_within_tolerance_of_the_data(
     fit: tuple[_core.hydro.HydroData, _core.hydro.FluidMemory],
 ) -> None:
     d, fm = fit
-    pairs = {(i, j): err for i, j, _, err in fm.pairs}
+    pairs = {(p.i, p.j): p.rel_error for p in fm.pairs}
     assert (0, 4) in pairs and (1, 3) in pairs
     w = np.asarray(d.omega)
     re, im = (np.asarray(x) for x in fm.kernel(w))

@@ -231,6 +231,33 @@ fn rigid_body_mass_matrix<'py>(
     to_py2(py, &MassProperties { mass, r_g: r, inertia_cg: i }.m_rb().py()?)
 }
 
+/// One fitted DOF pair of a :class:`FluidMemory` (a frozen result of :attr:`FluidMemory.pairs`).
+///
+/// Attributes
+/// ----------
+/// i : int
+///     Influenced DOF (0..6).
+/// j : int
+///     Radiating DOF (0..6).
+/// order : int
+///     Order of the fitted state-space model (number of states).
+/// rel_error : float
+///     Error of the fit relative to max ``|K|`` over the band (dimensionless).
+#[pyclass(module = "marine._core.hydro", frozen, get_all)]
+pub struct PairFit {
+    i: usize,
+    j: usize,
+    order: usize,
+    rel_error: f64,
+}
+
+#[pymethods]
+impl PairFit {
+    fn __repr__(&self) -> String {
+        format!("PairFit(i={}, j={}, order={}, rel_error={:?})", self.i, self.j, self.order, self.rel_error)
+    }
+}
+
 /// The fluid-memory model fitted to a database; ``None`` arguments take ``FitOptions::default()``
 /// (max_order 10, tol 0.01, max_iterations 50, coupling_threshold 1e-3).
 #[pyclass(frozen, name = "FluidMemory", module = "marine._core.hydro")]
@@ -260,10 +287,10 @@ impl PyFluidMemory {
         Ok(Self { inner: py.detach(move || FluidMemory::fit(&d, &o)).py()? })
     }
 
-    /// (i, j, order, relative error) of each fitted pair.
+    /// A :class:`PairFit` (i, j, order, relative error) per fitted pair.
     #[getter]
-    fn pairs(&self) -> Vec<(usize, usize, usize, f64)> {
-        self.inner.pairs().iter().map(|p| (p.i, p.j, p.order, p.rel_error)).collect()
+    fn pairs(&self) -> Vec<PairFit> {
+        self.inner.pairs().iter().map(|p| PairFit { i: p.i, j: p.j, order: p.order, rel_error: p.rel_error }).collect()
     }
 
     /// Fitted kernel K(jw) at `omega`: (real, imag), each (n, 6, 6).
@@ -525,6 +552,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFluidMemory>()?;
     m.add_class::<PyCumminsVessel>()?;
     m.add_class::<CumminsRun>()?;
+    m.add_class::<PairFit>()?;
     m.add_function(wrap_pyfunction!(rigid_body_mass_matrix, m)?)?;
     Ok(())
 }

@@ -563,7 +563,7 @@ def run(sc: HydroScenario, out: Path, seed: int | None, source: str) -> RunResul
         "",
         f"Scenario `{source}`, seed {b.seed}, imported vessel `{sc.vessel.hydro}` in 6 DOF (Cummins, "
         f"{b.memory.n_states} fluid-memory states, fit pairs "
-        + ", ".join(f"{names[i]}-{names[j]} order {o} error {e:.3g}" for i, j, o, e in b.memory.pairs)
+        + ", ".join(f"{names[p.i]}-{names[p.j]} order {p.order} error {p.rel_error:.3g}" for p in b.memory.pairs)
         + f"), RK4 at dt = {dt} s for {sc.run.duration} s; wave response `{sc.wave_loads.response}`"
         + (
             f" (motion RAOs of `{b.rao_file.name}` as printed: [vessel] damping and mooring not in them)"

@@ -263,7 +263,7 @@ def write_import_report(
         fig, axs = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
         for i, ax in enumerate(axs.ravel()):
             ax.plot(w, vals[:, i, i], "o", ms=3, label="source data")
-            fitted = any(p[0] == i and p[1] == i for p in pairs)
+            fitted = any(p.i == i and p.j == i for p in pairs)
             if fitted:
                 model = a_inf[i, i] + k_im[:, i, i] / wg if key == "added_mass" else k_re[:, i, i]
                 ax.plot(wg, model, "-", lw=1, label="fluid-memory fit")
@@ -295,7 +295,8 @@ def write_import_report(
 
     # fitted kernel K(jw) vs the data K = B + jw (A - A(inf))
     fig, axs = plt.subplots(len(pairs), 2, figsize=(10, 2.6 * max(len(pairs), 1)), squeeze=False)
-    for r, (i, j, order, err) in enumerate(pairs):
+    for r, pair in enumerate(pairs):
+        i, j, order, err = pair.i, pair.j, pair.order, pair.rel_error
         bij = 0.5 * (b[:, i, j] + b[:, j, i])
         aij = 0.5 * (a[:, i, j] + a[:, j, i]) - 0.5 * (a_inf[i, j] + a_inf[j, i])
         axs[r, 0].plot(w, bij, "o", ms=3, label="data Re K = B")
@@ -344,7 +345,7 @@ def write_import_report(
         "| pair | order | max error / max abs K |",
         "|---|---|---|",
     ]
-    lines += [f"| {names[i]}-{names[j]} | {order} | {err:.4g} |" for i, j, order, err in pairs]
+    lines += [f"| {names[q.i]}-{names[q.j]} | {q.order} | {q.rel_error:.4g} |" for q in pairs]
     lines += ["", "Files: " + ", ".join(f"`{f.name}`" for f in files), ""]
     p = out / "summary.md"
     p.write_text("\n".join(lines), encoding="utf-8")
