@@ -99,6 +99,13 @@ SKIP = {
     "FinRudderStudy",
     "CampaignTable",
     "CampaignOutcome",
+    "RrdRun",
+    "CumminsRun",
+    "PairFit",
+    "NavalParams",
+    "OscillatoryMode",
+    "ReducedStateSpace",
+    "DiscreteMatrices",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]
