@@ -1,6 +1,6 @@
 # Stubs of marine._core.hydro (crates/marine-py/src/hydro.rs): BEM databases and the 6-DOF Cummins vessel.
 
-from typing import Any, final
+from typing import final
 
 import numpy as np
 import numpy.typing as npt
@@ -65,6 +65,17 @@ class HydroData:
 def rigid_body_mass_matrix(mass: float, r_g: _F64, inertia_cg: _F64) -> _F64: ...
 
 @final
+class PairFit:
+    @property
+    def i(self) -> int: ...
+    @property
+    def j(self) -> int: ...
+    @property
+    def order(self) -> int: ...
+    @property
+    def rel_error(self) -> float: ...
+
+@final
 class FluidMemory:
     def __new__(
         cls,
@@ -75,7 +86,7 @@ class FluidMemory:
         coupling_threshold: float | None = None,
     ) -> FluidMemory: ...
     @property
-    def pairs(self) -> list[tuple[int, int, int, float]]: ...
+    def pairs(self) -> list[PairFit]: ...
     @property
     def n_states(self) -> int: ...
     @property
@@ -84,6 +95,15 @@ class FluidMemory:
     def min_passivity_eigenvalue(self) -> float: ...
     def kernel(self, omega: _F64) -> tuple[_F64, _F64]: ...
     def retardation(self, t: _F64) -> _F64: ...
+
+@final
+class CumminsRun:
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def eta(self) -> _F64: ...
+    @property
+    def nu(self) -> _F64: ...
 
 @final
 class CumminsVessel:
@@ -120,7 +140,7 @@ class CumminsVessel:
         slow_drift: bool | None = None,
         first_order: bool | None = None,
         drift: bool | None = None,
-    ) -> dict[str, Any]: ...
+    ) -> CumminsRun: ...
     def wave_loads(
         self,
         field: WaveField,
