@@ -744,8 +744,7 @@ mod tests {
         for (est, with_nis) in
             [(EstimatorSpec::State, false), (EstimatorSpec::LowPass { time_constant: 10.0 }, false), (ekf, true)]
         {
-            let mut s =
-                DpSystemSpec::station_keeping(PidGainSpec::Gains(g.clone()), Vector3::repeat(f64::INFINITY), est, 0.5);
+            let mut s = DpSystemSpec::station_keeping(PidGainSpec::Gains(g), Vector3::repeat(f64::INFINITY), est, 0.5);
             s.log = DpLog::Full;
             let mut sys = DpSystem::build(&s, &v, bank.specs()).unwrap();
             let names: Vec<&str> =
