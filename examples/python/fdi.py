@@ -27,7 +27,8 @@ def main() -> None:
     for j, sigma in enumerate([500.0, 500.0, 1.0e4]):  # N, N, N m: the noise the detectors are designed for
         nu = 4.0 * sigma
         cusum = fdi.Cusum(0.0, sigma, nu, fdi.cusum_threshold_for_arl(2.0e4, sigma, nu), "both")
-        _, _, up, down = cusum.run(np.ascontiguousarray(r[:, j]))
+        run = cusum.run(np.ascontiguousarray(r[:, j]))
+        up, down = run.alarm_up, run.alarm_down
         hits = np.flatnonzero(up | down)
         first_alarm.append(int(hits[0]) if hits.size else None)
     t_end = (n - 1) * h

@@ -25,7 +25,6 @@ from __future__ import annotations
 import inspect
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
@@ -34,16 +33,23 @@ import numpy.typing as npt
 from marine import _core
 from marine._core.fdi import (
     Cusum,
+    CusumRun,
+    CusumStep,
     FdiChain,
+    FdiRun,
     LuenbergerResidual,
     ParityResidual,
+    ReconfigAllocation,
     Reconfigurator,
+    StructuralReport,
+    ThrusterConfig,
     cusum_arl,
     cusum_threshold_for_arl,
     estimate_noise,
     psa_alarms,
     siegmund_arl,
     structural_analysis,
+    supply_six_thrusters,
 )
 from marine._core.studies import CampaignSpec, EkfTuning, FdiDesign, SeaState
 from marine.errors import ConfigError
@@ -63,10 +69,15 @@ __all__ = [
     "FdiDesign",
     "SeaState",
     "Cusum",
+    "CusumRun",
+    "CusumStep",
     "FdiChain",
+    "FdiRun",
     "LuenbergerResidual",
     "ParityResidual",
+    "ReconfigAllocation",
     "Reconfigurator",
+    "StructuralReport",
     "ThrusterConfig",
     "campaign",
     "campaign_design",
@@ -94,42 +105,6 @@ __all__ = [
     "supply_six_thrusters",
     "table_4_4",
 ]
-
-
-@dataclass(frozen=True)
-class ThrusterConfig:
-    """Six-thruster configuration of Table 4.1.
-
-    Attributes
-    ----------
-    t_bar : (3, 6) array
-        Thruster configuration matrix of eq (4.6): rows X (N), Y (N), N (N m) per N of thrust.
-    u_min, u_max : (6,) arrays
-        Thrust limits (N).
-    x, y : (6,) arrays
-        Thruster positions (m, body frame: x forward of amidships, y starboard).
-    alpha : (6,) array
-        Thrust directions (rad, from x towards starboard).
-    """
-
-    t_bar: F64
-    u_min: F64
-    u_max: F64
-    x: F64
-    y: F64
-    alpha: F64
-
-
-def supply_six_thrusters() -> ThrusterConfig:
-    """Supply-vessel thruster layout of Table 4.1 with the chosen arms and azimuth angles.
-
-    Main propellers at (-33, -/+5) m, bow tunnel at x = 32 m, aft tunnel at x = -30 m, bow
-    azimuth at x = 24 m (alpha5 = +45 deg), aft azimuth at x = -26 m (alpha6 = -45 deg); the
-    thesis does not give them (spec §8 #19-20). Its zero pattern is Table 4.3.
-    """
-    t_bar, u_min, u_max = _core.fdi.supply_six_thrusters()
-    x, y, alpha = _core.fdi.supply_thruster_geometry()
-    return ThrusterConfig(t_bar, u_min, u_max, x, y, alpha)
 
 
 def supply_mass_damping() -> tuple[F64, F64]:

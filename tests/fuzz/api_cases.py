@@ -494,7 +494,9 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "StaticAllocator": lambda: c.StaticAllocator(*geom(), 0.1),
         "DynamicAllocator": lambda: c.DynamicAllocator(*geom(), 0.1, np.ones(3), np.ones(3), np.full(3, 0.7)),
         "QpAllocator": lambda: c.QpAllocator(*geom(), 0.1),
-        "FixedQpAllocator": lambda: c.FixedQpAllocator(*c.supply_six_thrusters(), 0.1),
+        "FixedQpAllocator": lambda: (lambda s: c.FixedQpAllocator(s.t_bar, s.u_min, s.u_max, 0.1))(
+            c.supply_six_thrusters()
+        ),
         "CapabilityProblem": cap,
         "HydroData": hydro,
         "FluidMemory": memory,

@@ -38,7 +38,8 @@ def siegmund(drift: float, h_norm: float) -> float:
 def test_reference_sequence_of_the_specification() -> None:
     # spec §5: mu0 = 0, sigma = 0.5, nu = 1, h = 3
     r = np.array([0, 0.2, -0.1, 1.5, 1.2, 0.9, 1.1, 1.3])
-    g, _, up, down = fdi.Cusum(0.0, 0.5, 1.0, 3.0, "up").run(r)
+    run = fdi.Cusum(0.0, 0.5, 1.0, 3.0, "up").run(r)
+    g, up, down = run.g_pos, run.alarm_up, run.alarm_down
     np.testing.assert_allclose(g, [0, 0, 0, 4.0, 2.8, 4.4, 2.4, 5.6], atol=1e-12)
     assert np.flatnonzero(up).tolist() == [3, 5, 7]
     assert not down.any()
@@ -55,7 +56,8 @@ def test_reference_sequence_of_the_specification() -> None:
 def test_two_sided_matches_numpy_page_form(seed: int, mu0: float, sigma: float, nu: float, h: float) -> None:
     rng = np.random.default_rng(seed)
     r = mu0 + sigma * rng.standard_normal(300) + np.where(np.arange(300) > 150, nu, 0.0)
-    gp, gn, up, down = fdi.Cusum(mu0, sigma, nu, h, "both").run(r)
+    run = fdi.Cusum(mu0, sigma, nu, h, "both").run(r)
+    gp, gn, up, down = run.g_pos, run.g_neg, run.alarm_up, run.alarm_down
     g_ref, a_ref = page_cusum_up(r, mu0, sigma, nu, h)
     np.testing.assert_allclose(gp, g_ref, rtol=1e-12, atol=1e-12)
     assert (up == a_ref).all()
@@ -78,7 +80,7 @@ def test_false_alarm_rate_matches_the_design(arl0: float, sigma: float, nu: floa
     assert siegmund(-delta / 2, h / delta) == pytest.approx(arl0, rel=1e-9)
     n = 400_000
     rng = np.random.default_rng(20261213)
-    _, _, up, _ = fdi.Cusum(0.0, sigma, nu, h, "up").run(sigma * rng.standard_normal(n))
+    up = fdi.Cusum(0.0, sigma, nu, h, "up").run(sigma * rng.standard_normal(n)).alarm_up
     count = int(up.sum())
     expected = n / arl0
     # alarms of a renewal process ~ Poisson(n / ARL0): 4 sd, plus 6 % for Siegmund's approximation error
@@ -90,7 +92,8 @@ def test_two_sided_design_halves_the_one_sided_arl() -> None:
     # 2e5 fault-free samples: mu0, sigma estimated to ~0.2 % of sigma, i.e. ~2 % on the ARL
     c = fdi.design_cusum(0.3 + 0.5 * rng.standard_normal(200_000), nu=1.0, arl0=300.0, direction="both")
     n = 300_000
-    _, _, up, down = c.run(0.3 + 0.5 * rng.standard_normal(n))
+    run = c.run(0.3 + 0.5 * rng.standard_normal(n))
+    up, down = run.alarm_up, run.alarm_down
     count = int(up.sum() + down.sum())
     expected = n / 300.0
     assert abs(count - expected) < 4 * np.sqrt(expected) + 0.08 * expected, (count, expected)
@@ -104,7 +107,7 @@ def test_detection_delay_matches_siegmund(shift: float) -> None:
     c = fdi.Cusum(0.0, sigma, nu, h, "up")
     # with reset-after-alarm, a permanent shift gives i.i.d. run lengths: mean inter-alarm time = delay
     n = 200_000
-    _, _, up, _ = c.run(shift + sigma * rng.standard_normal(n))
+    up = c.run(shift + sigma * rng.standard_normal(n)).alarm_up
     delay_sim = n / up.sum()
     delta = nu / sigma
     delay_th = siegmund(shift / sigma - delta / 2, h / delta)

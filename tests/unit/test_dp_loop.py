@@ -163,7 +163,8 @@ def test_bad_inputs_are_config_errors_naming_the_field() -> None:
 
 
 def test_fixed_qp_allocator_solvers_agree() -> None:
-    t_bar, u_min, u_max = _core.fdi.supply_six_thrusters()
+    cfg = _core.fdi.supply_six_thrusters()
+    t_bar, u_min, u_max = cfg.t_bar, cfg.u_min, cfg.u_max
     c = np.maximum(np.abs(u_min), np.abs(u_max))
     a = marine.dp.FixedQpAllocator(t_bar, u_min, u_max, 0.1, w_change=0.1)
     b = marine.dp.FixedQpAllocator(t_bar, u_min, u_max, 0.1, w_change=0.1, solver="clarabel")

@@ -105,11 +105,11 @@ def test_luenberger_residual_response() -> None:
 
 def test_structural_analysis_of_tables_4_3_and_4_4() -> None:
     rep = fdi.structural_analysis(T)
-    assert rep["classes"] == [[0, 1], [2, 3], [4, 5]]  # zero pattern separates only the pairs
-    assert rep["collinear"] == []  # ... but no two columns are collinear: directional isolation works
-    assert np.asarray(rep["detectable"]).all()
+    assert rep.classes == [[0, 1], [2, 3], [4, 5]]  # zero pattern separates only the pairs
+    assert rep.collinear == []  # ... but no two columns are collinear: directional isolation works
+    assert np.asarray(rep.detectable).all()
     rep4 = fdi.structural_analysis(TABLE_4_4.astype(float), 0.5)
-    assert rep4["classes"] == [[0], [1], [2], [3], [4, 5]]  # f5, f6 not isolable by Table 4.4
+    assert rep4.classes == [[0], [1], [2], [3], [4, 5]]  # f5, f6 not isolable by Table 4.4
     assert (fdi.table_4_4() == TABLE_4_4).all()
 
 
@@ -160,19 +160,19 @@ def test_chain_isolates_every_thruster_loss(i: int, tunnel_sign: float) -> None:
     out = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50, leu_reading="sign").run(nu, u)
     # normalised reading (default): Table 4.4 isolates thrusters 1-4 whatever the fault's sign
     norm = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50).run(nu, u)
-    assert norm["table_fault"][-1] == (i if i < 4 else -1)
-    np.testing.assert_array_equal(norm["table_fault_sign"], out["table_fault"])
-    assert not out["detected"][:k_f].any(), "false alarm before the fault"
-    assert out["detected"][k_f + 20], "not detected within 2 s"
+    assert norm.table_fault[-1] == (i if i < 4 else -1)
+    np.testing.assert_array_equal(norm.table_fault_sign, out.table_fault)
+    assert not out.detected[:k_f].any(), "false alarm before the fault"
+    assert out.detected[k_f + 20], "not detected within 2 s"
     # beyond the thesis: the directional test isolates all six, including the azimuths
-    assert out["fault"][-1] == i
+    assert out.fault[-1] == i
     # expected Table 4.4 alarm vector: PSA rows from Table 4.3, Leu from the sign of the
     # Luenberger yaw residual (M^-1 T f)_3 computed here independently
     yaw = np.linalg.solve(M, T[:, i] * f[-1, i])[2]
     alm = fdi.psa_alarms(TABLE_4_3[:, i].tolist()) + [bool(yaw > 0), bool(yaw < 0)]
-    assert out["alm"][-1].tolist() == alm
+    assert out.alm[-1].tolist() == alm
     matches = [j for j in range(6) if TABLE_4_4[:, j].tolist() == alm]
-    assert out["table_fault"][-1] == (matches[0] if len(matches) == 1 else -1)
+    assert out.table_fault[-1] == (matches[0] if len(matches) == 1 else -1)
 
 
 @pytest.mark.parametrize("i", range(6))
@@ -188,8 +188,8 @@ def test_chain_isolates_a_stall(i: int) -> None:
     f[k_f:, i] = 1.6 * u[k_f, i] - u[k_f:, i]  # stuck at 160 % of the thrust at the fault instant
     nu = simulate(u, f, np.zeros(3), noise, 200 + i)
     out = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50).run(nu, u)
-    assert not out["detected"][:k_f].any()
-    assert out["fault"][-1] == i
+    assert not out.detected[:k_f].any()
+    assert out.fault[-1] == i
 
 
 def test_table_logic_depends_on_the_operating_sign() -> None:
@@ -216,8 +216,8 @@ def test_chain_quiet_without_faults() -> None:
     u = np.tile([8e4, 8e4, 5e4, 5e4, 5e4, 5e4], (n, 1)) * (1 + 0.1 * np.sin(0.05 * np.arange(n) * H))[:, None]
     nu = simulate(u, np.zeros((n, 6)), np.zeros(3), noise, 77)
     out = fdi.FdiChain(M, D, T, a, lam, H, psa, leu, window=50).run(nu, u)
-    assert not out["detected"].any()
-    assert (out["fault"] == -1).all()
+    assert not out.detected.any()
+    assert (out.fault == -1).all()
 
 
 RECONF = fdi.Reconfigurator(CFG.t_bar, CFG.u_min, CFG.u_max)
@@ -228,7 +228,8 @@ taus = st.tuples(st.floats(-3e5, 3e5), st.floats(-1.5e5, 1.5e5), st.floats(-4e6,
 @settings(deadline=None, max_examples=100)
 @given(taus)
 def test_c0_reproduces_tau_with_equal_pairs(tau: np.ndarray) -> None:
-    u, achieved, exact = RECONF.allocate(tau)
+    res = RECONF.allocate(tau)
+    u, achieved, exact = res.u, res.tau_achieved, res.exact
     v = np.linalg.solve(T @ P, tau)  # eq (4.63) with the pair constraints, solved by numpy
     feasible = bool(np.all(P @ v >= CFG.u_min) and np.all(P @ v <= CFG.u_max))
     assert exact == feasible
@@ -242,7 +243,8 @@ def test_c0_reproduces_tau_with_equal_pairs(tau: np.ndarray) -> None:
 @settings(deadline=None, max_examples=60)
 @given(taus, st.integers(0, 5), st.sampled_from([None, 3e4, -2e4]))
 def test_ci_fixes_u_i_and_matches_bounded_least_squares(tau: np.ndarray, i: int, stall: float | None) -> None:
-    u, _, exact = RECONF.allocate(tau, i, stall)
+    res = RECONF.allocate(tau, i, stall)
+    u, exact = res.u, res.exact
     fixed = 0.0 if stall is None else stall
     assert abs(u[i] - fixed) < 1e-9
     # reduced problem built here: partner of i free, other pairs equal
@@ -294,5 +296,5 @@ def test_designed_chain_isolates_the_bow_azimuth() -> None:
     f = np.zeros((n, 6))
     f[k_f:, 4] = -u[k_f:, 4]
     out = chain.run(simulate(u, f, np.zeros(3), noise, 6), u)
-    assert not out["detected"][:k_f].any()
-    assert out["fault"][-1] == 4 and out["table_fault"][-1] == -1
+    assert not out.detected[:k_f].any()
+    assert out.fault[-1] == 4 and out.table_fault[-1] == -1

@@ -660,3 +660,25 @@ impl<'py> IntoPyObject<'py> for Out2 {
         Ok(self.0.into_pyarray(py))
     }
 }
+
+/// A frozen Python result class of named fields of any Python-convertible type (`get_all`: no
+/// hand-written getters; numpy arrays as `Py<PyArray..>`) whose `repr` lists each field's Python
+/// repr: `py_record! { /// doc  Rust = "Name" in "marine._core.<sub>" { field: Type, .. } }`.
+macro_rules! py_record {
+    ($(#[$doc:meta])* $py:ident = $name:literal in $module:literal { $($f:ident: $t:ty),* $(,)? }) => {
+        $(#[$doc])*
+        #[pyclass(name = $name, module = $module, frozen, get_all)]
+        pub struct $py {
+            $(pub $f: $t,)*
+        }
+
+        #[pymethods]
+        impl $py {
+            fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+                let fields: Vec<String> = vec![$(format!("{}={}", stringify!($f), slf.getattr(stringify!($f))?.repr()?)),*];
+                Ok(format!("{}({})", $name, fields.join(", ")))
+            }
+        }
+    };
+}
+pub(crate) use py_record;

@@ -5,7 +5,6 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::convert::Floats;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
@@ -73,23 +72,51 @@ fn run_residual<'py>(
     rows_to_py2(py, r.len(), 3, r.iter().flat_map(|x| x.iter().copied()).collect())
 }
 
-/// Six-thruster supply configuration of Table 4.1: returns (t_bar (3, 6), u_min (6,), u_max (6,)) in N.
-#[pyfunction]
-fn supply_six_thrusters<'py>(py: Python<'py>) -> (Py2<'py>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-    let c = fdi::supply_six_thrusters();
-    (to_py2_raw(py, &c.t_bar), to_py1_raw(py, c.u_min.to_vec()), to_py1_raw(py, c.u_max.to_vec()))
+type Arr1 = Py<PyArray1<f64>>;
+type Arr2 = Py<PyArray2<f64>>;
+type Bools1 = Py<PyArray1<bool>>;
+type Bools2 = Py<PyArray2<bool>>;
+type Ints1 = Py<PyArray1<i64>>;
+
+crate::convert::py_record! {
+    /// Six-thruster configuration of Table 4.1 (a frozen result).
+    ///
+    /// Attributes
+    /// ----------
+    /// t_bar : numpy.ndarray, shape (3, 6)
+    ///     Thruster configuration matrix of eq (4.6): rows X (N), Y (N), N (N m) per N of thrust.
+    /// u_min, u_max : numpy.ndarray, shape (6,)
+    ///     Thrust limits (N).
+    /// x, y : numpy.ndarray, shape (6,)
+    ///     Thruster positions (m, body frame: x forward of amidships, y starboard).
+    /// alpha : numpy.ndarray, shape (6,)
+    ///     Thrust directions (rad, from x towards starboard).
+    ThrusterConfig = "ThrusterConfig" in "marine._core.fdi" {
+        t_bar: Arr2, u_min: Arr1, u_max: Arr1, x: Arr1, y: Arr1, alpha: Arr1,
+    }
 }
 
-/// Thruster geometry chosen for the supply vessel: (x (6,), y (6,), alpha (6,)) in m, m, rad.
+/// Supply-vessel thruster layout of Table 4.1 with the chosen arms and azimuth angles.
+///
+/// Main propellers at (-33, -/+5) m, bow tunnel at x = 32 m, aft tunnel at x = -30 m, bow
+/// azimuth at x = 24 m (alpha5 = +45 deg), aft azimuth at x = -26 m (alpha6 = -45 deg); the
+/// thesis does not give them (spec §8 #19-20). Its zero pattern is Table 4.3.
+///
+/// Returns
+/// -------
+/// ThrusterConfig
+///     ``t_bar`` (3, 6), ``u_min``, ``u_max`` (N), ``x``, ``y`` (m), ``alpha`` (rad).
 #[pyfunction]
-fn supply_thruster_geometry<'py>(
-    py: Python<'py>,
-) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-    (
-        to_py1_raw(py, fdi::config::SUPPLY_X.to_vec()),
-        to_py1_raw(py, fdi::config::SUPPLY_Y.to_vec()),
-        to_py1_raw(py, fdi::config::SUPPLY_ALPHA_DEG.map(f64::to_radians).to_vec()),
-    )
+fn supply_six_thrusters(py: Python<'_>) -> ThrusterConfig {
+    let c = fdi::supply_six_thrusters();
+    ThrusterConfig {
+        t_bar: to_py2_raw(py, &c.t_bar).unbind(),
+        u_min: to_py1_raw(py, c.u_min.to_vec()).unbind(),
+        u_max: to_py1_raw(py, c.u_max.to_vec()).unbind(),
+        x: to_py1_raw(py, fdi::config::SUPPLY_X.to_vec()).unbind(),
+        y: to_py1_raw(py, fdi::config::SUPPLY_Y.to_vec()).unbind(),
+        alpha: to_py1_raw(py, fdi::config::SUPPLY_ALPHA_DEG.map(f64::to_radians).to_vec()).unbind(),
+    }
 }
 
 /// Parity-space residual generator (eqs 4.55-4.58), exact at the samples.
@@ -198,6 +225,33 @@ fn directional(yaw_scale_m: Option<f64>, max_sine: Option<f64>) -> (f64, f64) {
     )
 }
 
+crate::convert::py_record! {
+    /// One CUSUM sample (a frozen result of :meth:`Cusum.step`).
+    ///
+    /// Attributes
+    /// ----------
+    /// g_pos, g_neg : float
+    ///     Upward and downward decision functions g+_k, g-_k before the reset after an alarm
+    ///     (dimensionless log-likelihood units, those of the threshold ``h``; 0 when that side
+    ///     is off).
+    /// alarm_up, alarm_down : bool
+    ///     g+_k > h, g-_k > h.
+    CusumStep = "CusumStep" in "marine._core.fdi" { g_pos: f64, g_neg: f64, alarm_up: bool, alarm_down: bool }
+}
+
+crate::convert::py_record! {
+    /// A CUSUM run over n samples (a frozen result of :meth:`Cusum.run`).
+    ///
+    /// Attributes
+    /// ----------
+    /// g_pos, g_neg : numpy.ndarray, shape (n,)
+    ///     Decision functions g+_k, g-_k per sample before the reset after an alarm
+    ///     (dimensionless, as ``h``).
+    /// alarm_up, alarm_down : numpy.ndarray of bool, shape (n,)
+    ///     g+_k > h, g-_k > h per sample.
+    CusumRun = "CusumRun" in "marine._core.fdi" { g_pos: Arr1, g_neg: Arr1, alarm_up: Bools1, alarm_down: Bools1 }
+}
+
 /// CUSUM of eq (4.62) (standard Page form), reset after alarm. `direction`: "up", "down" or
 /// "both"; None is the core's `Direction::default()` (both).
 #[pyclass(module = "marine._core.fdi")]
@@ -219,24 +273,14 @@ impl Cusum {
         Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, fdi::Direction::parse(direction).py()?).py()? })
     }
 
-    /// One sample: (g_pos, g_neg, alarm_up, alarm_down), g before reset.
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::r)] r: f64) -> PyResult<(f64, f64, bool, bool)> {
+    /// One sample: a :class:`CusumStep` (g before reset).
+    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::r)] r: f64) -> PyResult<CusumStep> {
         let s = self.inner.step(r).py()?;
-        Ok((s.g_pos, s.g_neg, s.alarm_up, s.alarm_down))
+        Ok(CusumStep { g_pos: s.g_pos, g_neg: s.g_neg, alarm_up: s.alarm_up, alarm_down: s.alarm_down })
     }
 
-    /// Runs over r (n,): returns (g_pos, g_neg, alarm_up, alarm_down) arrays of length n.
-    #[allow(clippy::type_complexity)]
-    fn run<'py>(
-        &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Floats,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<bool>>,
-        Bound<'py, PyArray1<bool>>,
-    )> {
+    /// Runs over r (n,): a :class:`CusumRun` of arrays of length n.
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = crate::convert::arg::r)] r: Floats) -> PyResult<CusumRun> {
         let inner = &mut self.inner;
         let (gp, gn, au, ad) = py.detach(move || {
             let n = r.len();
@@ -251,7 +295,12 @@ impl Cusum {
             }
             (gp, gn, au, ad)
         });
-        Ok((to_py1(py, gp)?, to_py1(py, gn)?, au.into_pyarray(py), ad.into_pyarray(py)))
+        Ok(CusumRun {
+            g_pos: to_py1(py, gp)?.unbind(),
+            g_neg: to_py1(py, gn)?.unbind(),
+            alarm_up: au.into_pyarray(py).unbind(),
+            alarm_down: ad.into_pyarray(py).unbind(),
+        })
     }
 
     /// Average run length at residual mean mu (Siegmund), samples.
@@ -361,26 +410,83 @@ fn isolate_directional(
     Ok(iso.isolate(&svec("r", &r)?, mask))
 }
 
-/// Detectability / isolability of a signature matrix (residuals x faults). `rel_tol` and `sin_tol`
-/// None are the core's `fdi::structural::REL_TOL` (1e-9) and `SIN_TOL` (1e-6).
+crate::convert::py_record! {
+    /// Structural analysis of a signature matrix (a frozen result of :func:`structural_analysis`).
+    ///
+    /// Attributes
+    /// ----------
+    /// dependency : numpy.ndarray of bool, shape (residuals, faults)
+    ///     Boolean dependency matrix (nonzero entries of the signature).
+    /// detectable : numpy.ndarray of bool, shape (faults,)
+    ///     Faults with a nonzero column.
+    /// classes : list of list of int
+    ///     Classes of faults with identical Boolean signatures (each sorted, zero-based): a class
+    ///     with more than one member is not structurally isolable.
+    /// collinear : list of tuple of int
+    ///     Pairs (i, j), i < j, whose numeric columns are collinear within ``sin_tol`` (not
+    ///     directionally isolable).
+    StructuralReport = "StructuralReport" in "marine._core.fdi" {
+        dependency: Bools2, detectable: Bools1, classes: Vec<Vec<usize>>, collinear: Vec<(usize, usize)>,
+    }
+}
+
+/// Detectability / isolability of a signature matrix (residuals x faults): a
+/// :class:`StructuralReport`. `rel_tol` and `sin_tol` None are the core's
+/// `fdi::structural::REL_TOL` (1e-9) and `SIN_TOL` (1e-6).
 #[pyfunction]
 #[pyo3(signature = (signature, rel_tol = None, sin_tol = None))]
-fn structural_analysis<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::signature)] signature: PyReadonlyArray2<'py, f64>,
+fn structural_analysis(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::convert::arg::signature)] signature: PyReadonlyArray2<'_, f64>,
     #[pyo3(from_py_with = crate::convert::arg::rel_tol)] rel_tol: Option<f64>,
     #[pyo3(from_py_with = crate::convert::arg::sin_tol)] sin_tol: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<StructuralReport> {
     let s: DMatrix<f64> = dmat("signature", &signature)?;
     let rep =
         fdi::analyse(&s, rel_tol.unwrap_or(fdi::structural::REL_TOL), sin_tol.unwrap_or(fdi::structural::SIN_TOL));
-    let d = PyDict::new(py);
     let (r, c) = rep.dependency.shape();
-    d.set_item("dependency", Array2::from_shape_fn((r, c), |(i, j)| rep.dependency[(i, j)]).into_pyarray(py))?;
-    d.set_item("detectable", Array1::from(rep.detectable).into_pyarray(py))?;
-    d.set_item("classes", rep.classes)?;
-    d.set_item("collinear", rep.collinear)?;
-    Ok(d)
+    Ok(StructuralReport {
+        dependency: Array2::from_shape_fn((r, c), |(i, j)| rep.dependency[(i, j)]).into_pyarray(py).unbind(),
+        detectable: Array1::from(rep.detectable).into_pyarray(py).unbind(),
+        classes: rep.classes,
+        collinear: rep.collinear,
+    })
+}
+
+crate::convert::py_record! {
+    /// Per-sample outputs of an FDI chain run over n samples (a frozen result of
+    /// :meth:`FdiChain.run`).
+    ///
+    /// Attributes
+    /// ----------
+    /// r_psa : numpy.ndarray, shape (n, 3)
+    ///     Parity residual (N, N, N m).
+    /// r_lue : numpy.ndarray, shape (n, 3)
+    ///     Luenberger residual (m/s, m/s, rad/s).
+    /// raw : numpy.ndarray of bool, shape (n, 3)
+    ///     Raw CUSUM alarms on r_psa_1..3 at each sample.
+    /// leu_raw : numpy.ndarray of bool, shape (n, 2)
+    ///     Raw Leu1 (up), Leu2 (down) alarms at each sample.
+    /// alm : numpy.ndarray of bool, shape (n, 5)
+    ///     Latched alarm vector [PSA1, PSA2, PSA3, Leu1, Leu2] (Table 4.4 order), Leu rows in the
+    ///     chain's Leu reading.
+    /// detected, decided : numpy.ndarray of bool, shape (n,)
+    ///     A fault detected (some alarm since the last reset); the isolation decision taken.
+    /// table_fault : numpy.ndarray of int64, shape (n,)
+    ///     Table 4.4 decision in the chain's Leu reading (zero-based thruster, -1 = none).
+    /// table_fault_sign, table_fault_normalised : numpy.ndarray of int64, shape (n,)
+    ///     Table 4.4 decision in each reading (-1 = none).
+    /// g_psa : numpy.ndarray, shape (n, 6)
+    ///     [g+, g-] of r_psa_1..3 before reset (dimensionless, as the thresholds).
+    /// g_leu : numpy.ndarray, shape (n, 2)
+    ///     [g+, g-] of r_Lue,3 before reset (dimensionless).
+    /// fault : numpy.ndarray of int64, shape (n,)
+    ///     Directional isolator's decision (zero-based thruster, -1 = none).
+    FdiRun = "FdiRun" in "marine._core.fdi" {
+        r_psa: Arr2, r_lue: Arr2, raw: Bools2, leu_raw: Bools2, alm: Bools2, detected: Bools1, decided: Bools1,
+        table_fault: Ints1, table_fault_sign: Ints1, table_fault_normalised: Ints1, g_psa: Arr2, g_leu: Arr2,
+        fault: Ints1,
+    }
 }
 
 /// Residuals -> CUSUM -> latched alarms -> isolation (Fig 4.4). `yaw_scale_m` (m) and `max_sine`
@@ -426,44 +532,56 @@ impl FdiChain {
         Ok(Self { inner: fdi::FdiChain::new(&M, &D, &tbar(&t_bar)?, &cfg).py()? })
     }
 
-    /// Runs over (n, 3) measurements and (n, 6) commands. Returns a dict of per-sample arrays:
-    /// r_psa (n, 3), r_lue (n, 3), raw (n, 3) bool, leu_raw (n, 2) bool, alm (n, 5) bool,
-    /// detected (n,) bool, decided (n,) bool, table_fault (n,) int (-1 = none; the chain's Leu reading),
-    /// table_fault_sign / table_fault_normalised (n,) int (each reading), fault (n,) int (-1 = none),
-    /// g_psa (n, 6) = [g+, g-] of r_psa_1..3 and g_leu (n, 2) = [g+, g-] of r_Lue,3, before reset.
+    /// Runs over (n, 3) measurements and (n, 6) commands: an :class:`FdiRun` of per-sample arrays.
     fn run<'py>(
         &mut self,
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<FdiRun> {
         let inner = &mut self.inner;
         let o = run_rows(py, &nu, &u, |y, u| inner.step(y, u))?;
         let n = o.len();
-        let idx = |x: Option<usize>| x.map_or(-1, |i| i as i64);
-        let d = PyDict::new(py);
-        d.set_item("r_psa", Array2::from_shape_fn((n, 3), |(k, j)| o[k].r_psa[j]).into_pyarray(py))?;
-        d.set_item("r_lue", Array2::from_shape_fn((n, 3), |(k, j)| o[k].r_lue[j]).into_pyarray(py))?;
-        d.set_item("raw", Array2::from_shape_fn((n, 3), |(k, j)| o[k].raw[j]).into_pyarray(py))?;
-        d.set_item("leu_raw", Array2::from_shape_fn((n, 2), |(k, j)| o[k].leu_raw[j]).into_pyarray(py))?;
-        d.set_item("alm", Array2::from_shape_fn((n, 5), |(k, j)| o[k].alm[j]).into_pyarray(py))?;
-        d.set_item("detected", Array1::from_iter(o.iter().map(|x| x.detected)).into_pyarray(py))?;
-        d.set_item("decided", Array1::from_iter(o.iter().map(|x| x.decided)).into_pyarray(py))?;
-        d.set_item("table_fault", Array1::from_iter(o.iter().map(|x| idx(x.table_fault))).into_pyarray(py))?;
-        for (r, key) in ["table_fault_sign", "table_fault_normalised"].iter().enumerate() {
-            d.set_item(key, Array1::from_iter(o.iter().map(|x| idx(x.table_fault_by_reading[r]))).into_pyarray(py))?;
-        }
+        let idx = |f: &dyn Fn(&fdi::FdiOutput) -> Option<usize>| -> Ints1 {
+            Array1::from_iter(o.iter().map(|x| f(x).map_or(-1, |i| i as i64))).into_pyarray(py).unbind()
+        };
         let g: Vec<f64> = o.iter().flat_map(|x| x.g_psa.iter().flatten().copied()).collect();
-        d.set_item("g_psa", rows_to_py2(py, n, 6, g)?)?;
-        d.set_item("g_leu", rows_to_py2(py, n, 2, o.iter().flat_map(|x| x.g_leu).collect())?)?;
-        d.set_item("fault", Array1::from_iter(o.iter().map(|x| idx(x.fault))).into_pyarray(py))?;
-        Ok(d)
+        Ok(FdiRun {
+            r_psa: Array2::from_shape_fn((n, 3), |(k, j)| o[k].r_psa[j]).into_pyarray(py).unbind(),
+            r_lue: Array2::from_shape_fn((n, 3), |(k, j)| o[k].r_lue[j]).into_pyarray(py).unbind(),
+            raw: Array2::from_shape_fn((n, 3), |(k, j)| o[k].raw[j]).into_pyarray(py).unbind(),
+            leu_raw: Array2::from_shape_fn((n, 2), |(k, j)| o[k].leu_raw[j]).into_pyarray(py).unbind(),
+            alm: Array2::from_shape_fn((n, 5), |(k, j)| o[k].alm[j]).into_pyarray(py).unbind(),
+            detected: Array1::from_iter(o.iter().map(|x| x.detected)).into_pyarray(py).unbind(),
+            decided: Array1::from_iter(o.iter().map(|x| x.decided)).into_pyarray(py).unbind(),
+            table_fault: idx(&|x| x.table_fault),
+            table_fault_sign: idx(&|x| x.table_fault_by_reading[0]),
+            table_fault_normalised: idx(&|x| x.table_fault_by_reading[1]),
+            g_psa: rows_to_py2(py, n, 6, g)?.unbind(),
+            g_leu: rows_to_py2(py, n, 2, o.iter().flat_map(|x| x.g_leu).collect())?.unbind(),
+            fault: idx(&|x| x.fault),
+        })
     }
 
     /// Clears alarms, decision and CUSUM states.
     fn reset_decision(&mut self) {
         self.inner.reset_decision();
     }
+}
+
+crate::convert::py_record! {
+    /// One allocation of the reconfiguration bank (a frozen result of
+    /// :meth:`Reconfigurator.allocate`).
+    ///
+    /// Attributes
+    /// ----------
+    /// u : numpy.ndarray, shape (6,)
+    ///     Thrust of each thruster (N), within its limits.
+    /// tau_achieved : numpy.ndarray, shape (3,)
+    ///     Achieved generalised force ``T_bar u`` (N, N, N m).
+    /// exact : bool
+    ///     The demand was met exactly (no limit active).
+    ReconfigAllocation = "ReconfigAllocation" in "marine._core.fdi" { u: Arr1, tau_achieved: Arr1, exact: bool }
 }
 
 /// Reconfiguration bank c0..c6 (Sec 4.5.5, eq 4.63). `yaw_scale_m` (m) None is the core's
@@ -488,8 +606,8 @@ impl Reconfigurator {
         Ok(Self { inner: fdi::Reconfigurator::new(cfg, yaw).py()? })
     }
 
-    /// Law c0 (fault=None) or c_{fault+1}: returns (u (6,), tau_achieved (3,), exact). `stall`
-    /// (N) fixes the faulty thruster at that thrust instead of 0.
+    /// Law c0 (fault=None) or c_{fault+1}: a :class:`ReconfigAllocation`. `stall` (N) fixes the
+    /// faulty thruster at that thrust instead of 0.
     #[pyo3(signature = (tau, fault = None, stall = None))]
     fn allocate<'py>(
         &self,
@@ -497,14 +615,18 @@ impl Reconfigurator {
         #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::fault)] fault: Option<usize>,
         #[pyo3(from_py_with = crate::convert::arg::stall)] stall: Option<f64>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, bool)> {
+    ) -> PyResult<ReconfigAllocation> {
         let f = match (fault, stall) {
             (None, None) => None,
             (None, Some(_)) => return Err(config_err("stall", "given", "a fault index together with stall")),
             (Some(i), s) => Some(ThrusterFault { index: i, kind: s.map_or(FaultKind::Loss, FaultKind::Stall) }),
         };
         let a = self.inner.allocate(&svec("tau", &tau)?, f).py()?;
-        Ok((to_py1(py, a.u.as_slice().to_vec())?, to_py1(py, a.tau.as_slice().to_vec())?, a.exact))
+        Ok(ReconfigAllocation {
+            u: to_py1(py, a.u.as_slice().to_vec())?.unbind(),
+            tau_achieved: to_py1(py, a.tau.as_slice().to_vec())?.unbind(),
+            exact: a.exact,
+        })
     }
 }
 
@@ -517,7 +639,6 @@ pub(crate) fn cusum_from(name: &str, v: &[f64]) -> PyResult<fdi::CusumParams> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(supply_six_thrusters, m)?)?;
-    m.add_function(wrap_pyfunction!(supply_thruster_geometry, m)?)?;
     m.add_function(wrap_pyfunction!(siegmund_arl, m)?)?;
     m.add_function(wrap_pyfunction!(cusum_arl, m)?)?;
     m.add_function(wrap_pyfunction!(cusum_threshold_for_arl, m)?)?;
@@ -532,5 +653,11 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Cusum>()?;
     m.add_class::<FdiChain>()?;
     m.add_class::<Reconfigurator>()?;
+    m.add_class::<ThrusterConfig>()?;
+    m.add_class::<CusumStep>()?;
+    m.add_class::<CusumRun>()?;
+    m.add_class::<StructuralReport>()?;
+    m.add_class::<FdiRun>()?;
+    m.add_class::<ReconfigAllocation>()?;
     Ok(())
 }

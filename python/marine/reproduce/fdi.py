@@ -578,7 +578,8 @@ def _false_alarm_section(report: Report, df: pd.DataFrame, design: dict[str, Any
             m0, sigma, nu, h = design["psa"][j]
             for r in x[:, :, j]:
                 c = fdi.Cusum(m0, sigma, nu, frac * h, "both")
-                _, _, up, down = c.run(np.ascontiguousarray(r))
+                run = c.run(np.ascontiguousarray(r))
+                up, down = run.alarm_up, run.alarm_down
                 count += int(np.count_nonzero(up | down))
         s2 = [long_run_sigma(xc[:, :, j], 2) for j in range(3)]
         s40 = [long_run_sigma(xc[:, :, j], 40) for j in range(3)]
