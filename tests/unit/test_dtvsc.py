@@ -134,7 +134,8 @@ def test_reference_filter_is_the_third_order_model() -> None:
     w, z = 0.2, 0.9
     rf = dp.ReferenceFilter(w, z, H)
     r = np.array([10.0, 5.0, 0.3])
-    eta_d, v_d, _ = rf.run(np.tile(r, (500, 1)))
+    ref = rf.run(np.tile(r, (500, 1)))
+    eta_d, v_d = ref.eta_d, ref.eta_d_dot
     t = np.arange(0, 501) * H
     _, y = ct_step(([w**3], [1.0, (2 * z + 1) * w, (2 * z + 1) * w**2, w**3]), T=t)
     _, yd = ct_step(([w**3, 0.0], [1.0, (2 * z + 1) * w, (2 * z + 1) * w**2, w**3]), T=t)
@@ -143,13 +144,13 @@ def test_reference_filter_is_the_third_order_model() -> None:
         np.testing.assert_allclose(eta_d[:, j], r[j] * y, atol=1e-9 * abs(r[j]) + 1e-12)
         np.testing.assert_allclose(v_d[:, j], r[j] * yd, atol=1e-9 * abs(r[j]) + 1e-12)
     rf2 = dp.ReferenceFilter(w, z, H, v_max=0.05)
-    _, v2, _ = rf2.run(np.tile(r, (500, 1)))
+    v2 = rf2.run(np.tile(r, (500, 1))).eta_d_dot
     assert np.abs(v2).max() <= 0.05 + 1e-15
 
 
 def test_reference_filter_turns_the_short_way() -> None:
     rf = dp.ReferenceFilter(0.5, 1.0, H, eta0=(0.0, 0.0, np.pi - 0.1))
-    eta_d, _, _ = rf.run(np.tile([0.0, 0.0, -np.pi + 0.1], (400, 1)))
+    eta_d = rf.run(np.tile([0.0, 0.0, -np.pi + 0.1], (400, 1))).eta_d
     assert eta_d[-1, 2] == pytest.approx(np.pi + 0.1, abs=1e-6)
 
 
@@ -172,7 +173,8 @@ def test_design_gains_place_the_closed_loop_poles(h: float, w_v: float, z: float
     nu* = 0, gamma = 0): its eigenvalues are {exp(-w_v h), z, z} (design_gains' claim)."""
     from marine import _core
 
-    l1, l2, lu, ki = _core.control.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, z), np.full(3, 0.02))
+    g = _core.control.dtvsc_design_gains(h, np.full(3, w_v), np.full(3, z), np.full(3, 0.02))
+    l1, l2, lu, ki = g.lambda1, g.lambda2, g.lambda_u, g.k_i
     assert ki[0] == pytest.approx(0.02 * h, rel=1e-15)
     m, d = M[0, 0], D[0, 0]
     f = np.exp(-d / m * h)

@@ -201,10 +201,11 @@ def test_dp_blocks_take_the_same_per_dof_shapes() -> None:
     from marine.dp import Pid, ReferenceFilter, pid_pole_placement
 
     M, D = np.diag([6e6, 8e6, 4e9]), np.diag([5e4, 2e5, 6e7])  # noqa: N806
-    for a, b in zip(pid_pole_placement(M, D, 0.1, 0.9), pid_pole_placement(M, D, [0.1] * 3, [0.9] * 3), strict=True):
-        np.testing.assert_array_equal(a, b)
+    ga, gb = pid_pole_placement(M, D, 0.1, 0.9), pid_pole_placement(M, D, [0.1] * 3, [0.9] * 3)
+    for f in ("kp", "ki", "kd"):
+        np.testing.assert_array_equal(getattr(ga, f), getattr(gb, f))
     # m s^3 + (d + Kd) s^2 + Kp s + Ki = m (s^2 + 2 zeta w s + w^2)(s + r w): Kp = m w^2 (1 + 2 zeta r)
-    kp = np.diag(pid_pole_placement(M, D, 0.1, 0.9)[0])
+    kp = np.diag(pid_pole_placement(M, D, 0.1, 0.9).kp)
     np.testing.assert_allclose(kp, np.diag(M) * 0.01 * (1 + 2 * 0.9 * 0.1), rtol=1e-12)
     z, e = np.zeros(3), np.array([1.0, -2.0, 0.1])
     scalar = Pid(1e4, 10.0, [2e5, 2e5, 2e5], h=0.1, form="ned").step(e, z, z)
@@ -212,7 +213,7 @@ def test_dp_blocks_take_the_same_per_dof_shapes() -> None:
     np.testing.assert_array_equal(scalar, matrix)
     a = ReferenceFilter(0.1, 0.9, 0.1).run(np.ones((5, 3)))
     b = ReferenceFilter([0.1] * 3, [0.9] * 3, 0.1).run(np.ones((5, 3)))
-    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a.eta_d, b.eta_d)
     for call, field in [
         (lambda: pid_pole_placement(M, D, [0.1, 0.1], 0.9), "w_n"),
         (lambda: Pid([1.0, 2.0], 1.0, 1.0, h=0.1), "kp"),

@@ -21,7 +21,8 @@ def test_pole_placement_closed_loop_eigenvalues() -> None:
     wn = np.array([0.1, 0.12, 0.15])
     zeta = np.array([0.8, 0.9, 1.0])
     ratio = 0.1
-    kp, kd, ki = dp.pid_pole_placement(M, D, wn, zeta, ratio)
+    g = dp.pid_pole_placement(M, D, wn, zeta, ratio)
+    kp, kd, ki = g.kp, g.kd, g.ki
     # linearised closed loop at psi = 0: z' = e, e' = nu, M nu' = -D nu - Kp e - Kd nu - Ki z
     mi = np.linalg.inv(M)
     a = np.block(
@@ -42,7 +43,8 @@ def test_pole_placement_closed_loop_eigenvalues() -> None:
 def test_pid_law_formula(v: list[float]) -> None:
     a = np.array(v)
     eta, nu, eta_d, eta_d_dot, w = a[:3], a[3:6], a[6:9], a[9:12], a[12:15]
-    kp, kd, ki = dp.pid_pole_placement(M, D, 0.1, 0.9, 0.1)
+    g = dp.pid_pole_placement(M, D, 0.1, 0.9, 0.1)
+    kp, kd, ki = g.kp, g.kd, g.ki
     pid = dp.Pid(kp, ki, kd, h=0.1, form="ned")
     e = eta - eta_d
     e[2] = np.angle(np.exp(1j * e[2]))

@@ -60,9 +60,24 @@ fn dtvsc_control_model<'py>(
     Ok((to_py2(py, &f)?, to_py2(py, &g0)?))
 }
 
-/// DTVSC gains from continuous-time targets for the sample time h: (lambda1, lambda2, lambda_u, K_I)
-/// with `lambda_u = exp(-omega_v h)`, surface roots `z` (`lambda1 = -2 z`, `lambda2 = z^2`),
-/// `K_I = omega_i h` (`marine_core::control::design_gains`).
+crate::convert::py_record! {
+    /// DTVSC gains for a sample time (a frozen result of :func:`dtvsc_design_gains`).
+    ///
+    /// Attributes
+    /// ----------
+    /// lambda1, lambda2 : numpy.ndarray, shape (3,)
+    ///     Sliding-surface coefficients per DOF (-): ``lambda1 = -2 z``, ``lambda2 = z^2`` for the
+    ///     surface roots z.
+    /// lambda_u : numpy.ndarray, shape (3,)
+    ///     Velocity-error pole per DOF (-): ``exp(-omega_v h)``.
+    /// k_i : numpy.ndarray, shape (3,)
+    ///     Integral gain per DOF (-, per sample): ``omega_i h``.
+    DtvscGains = "DtvscGains" in "marine._core.control" { lambda1: Arr1, lambda2: Arr1, lambda_u: Arr1, k_i: Arr1 }
+}
+
+/// DTVSC gains from continuous-time targets for the sample time h: a :class:`DtvscGains` with
+/// `lambda_u = exp(-omega_v h)`, surface roots `z` (`lambda1 = -2 z`, `lambda2 = z^2`),
+/// `k_i = omega_i h` (`marine_core::control::design_gains`).
 #[pyfunction]
 fn dtvsc_design_gains<'py>(
     py: Python<'py>,
@@ -70,14 +85,19 @@ fn dtvsc_design_gains<'py>(
     #[pyo3(from_py_with = arg::omega_v)] omega_v: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::surface_root)] surface_root: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::omega_i)] omega_i: PyReadonlyArray1<'py, f64>,
-) -> PyResult<DesignOut<'py>> {
+) -> PyResult<DtvscGains> {
     let (a, b, c) = (svec("omega_v", &omega_v)?, svec("surface_root", &surface_root)?, svec("omega_i", &omega_i)?);
     let (l1, l2, lu, ki) = control::design_gains(h, &a, &b, &c).py()?;
-    Ok((v3(py, &l1)?, v3(py, &l2)?, v3(py, &lu)?, v3(py, &ki)?))
+    Ok(DtvscGains {
+        lambda1: v3(py, &l1)?.unbind(),
+        lambda2: v3(py, &l2)?.unbind(),
+        lambda_u: v3(py, &lu)?.unbind(),
+        k_i: v3(py, &ki)?.unbind(),
+    })
 }
 
-type DesignOut<'py> =
-    (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+type Arr1 = Py<PyArray1<f64>>;
+type Arr2 = Py<PyArray2<f64>>;
 
 /// Discrete-time variable-structure controller (Theorem 1, eqs 4.26-4.34) with integral action.
 ///
@@ -215,22 +235,22 @@ impl ReferenceFilter {
         Ok(Self { inner: CoreRef::new(&omega.vector(), &zeta.vector(), h, v_max.map(|v| v.vector()), &eta0).py()? })
     }
 
-    /// Advances towards the set-point r (m, m, rad): returns (eta_d, eta_d_dot, eta_d_ddot).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::r)] r: Fast3,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    /// Advances towards the set-point r (m, m, rad): a :class:`ReferenceState` of (3,) arrays.
+    fn step(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::r)] r: Fast3) -> PyResult<ReferenceState> {
         let (a, b, c) = self.inner.step(&Vector3::from(r.0)).py()?;
-        Ok((v3(py, &a)?, v3(py, &b)?, v3(py, &c)?))
+        Ok(ReferenceState {
+            eta_d: v3(py, &a)?.into_any().unbind(),
+            eta_d_dot: v3(py, &b)?.into_any().unbind(),
+            eta_d_ddot: v3(py, &c)?.into_any().unbind(),
+        })
     }
 
-    /// Filters a set-point record r (T, 3): returns (eta_d, eta_d_dot, eta_d_ddot), each (T, 3).
-    fn run<'py>(
+    /// Filters a set-point record r (T, 3): a :class:`ReferenceState` of (T, 3) arrays.
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+        py: Python<'_>,
+        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<ReferenceState> {
         let rm = crate::convert::dmat("r", &r)?;
         if rm.ncols() != 3 {
             return Err(config_err("r", format!("{} columns", rm.ncols()), "3 columns"));
@@ -238,14 +258,30 @@ impl ReferenceFilter {
         let rs: Vec<Vector3<f64>> = rm.row_iter().map(|x| Vector3::new(x[0], x[1], x[2])).collect();
         let [a, b, c] = self.inner.run(&rs).py()?;
         let k = rs.len();
-        let rows = |v| crate::convert::rows_to_py2(py, k, 3, v);
-        Ok((rows(a)?, rows(b)?, rows(c)?))
+        let rows = |v| crate::convert::rows_to_py2(py, k, 3, v).map(|a| a.into_any().unbind());
+        Ok(ReferenceState { eta_d: rows(a)?, eta_d_dot: rows(b)?, eta_d_ddot: rows(c)? })
     }
 
     /// Restarts at rest at eta0 (m, m, rad).
     fn reset(&mut self, #[pyo3(from_py_with = arg::eta0)] eta0: Fast3) {
         self.inner.reset(&Vector3::from(eta0.0));
     }
+}
+
+crate::convert::py_record! {
+    /// Desired motion from the reference filter (a frozen result of :meth:`ReferenceFilter.step`,
+    /// arrays of shape (3,), and :meth:`ReferenceFilter.run`, shape (T, 3)).
+    ///
+    /// Attributes
+    /// ----------
+    /// eta_d : numpy.ndarray
+    ///     Desired position and heading (m, m, rad).
+    /// eta_d_dot : numpy.ndarray
+    ///     Its rate (m/s, m/s, rad/s).
+    /// eta_d_ddot : numpy.ndarray
+    ///     Its acceleration (m/s^2, m/s^2, rad/s^2).
+    #[allow(clippy::struct_field_names)] // the Python names eta_d, eta_d_dot, eta_d_ddot
+    ReferenceState = "ReferenceState" in "marine._core.control" { eta_d: Py<PyAny>, eta_d_dot: Py<PyAny>, eta_d_ddot: Py<PyAny> }
 }
 
 /// nu* = R(psi)^T (eta_d_dot + K_p (eta_d - eta)), heading error wrapped.
@@ -266,7 +302,21 @@ fn velocity_reference<'py>(
     v3(py, &v)
 }
 
-/// Pole-placement PID gains (Kp, Kd, Ki) for M, D, w_n, zeta and integral pole ratio.
+crate::convert::py_record! {
+    /// PID gain matrices (a frozen result of :func:`pid_pole_placement`).
+    ///
+    /// Attributes
+    /// ----------
+    /// kp : numpy.ndarray, shape (3, 3)
+    ///     Proportional gain (N/m, N/m, N m/rad).
+    /// ki : numpy.ndarray, shape (3, 3)
+    ///     Integral gain (N/(m s), N/(m s), N m/(rad s)).
+    /// kd : numpy.ndarray, shape (3, 3)
+    ///     Derivative gain (N s/m, N s/m, N m s/rad).
+    PidGainsOut = "PidGains" in "marine._core.control" { kp: Arr2, ki: Arr2, kd: Arr2 }
+}
+
+/// Pole-placement PID gains (a :class:`PidGains`) for M, D, w_n, zeta and integral pole ratio.
 #[pyfunction]
 #[allow(non_snake_case)]
 fn pid_pole_placement<'py>(
@@ -276,7 +326,7 @@ fn pid_pole_placement<'py>(
     #[pyo3(from_py_with = arg::w_n)] w_n: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::zeta)] zeta: PyReadonlyArray1<'py, f64>,
     #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: f64,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<PidGainsOut> {
     let g = PidGains::pole_placement(
         &smat("M", &M)?,
         &smat("D", &D)?,
@@ -285,7 +335,11 @@ fn pid_pole_placement<'py>(
         integral_ratio,
     )
     .py()?;
-    Ok((to_py2(py, &g.kp)?, to_py2(py, &g.kd)?, to_py2(py, &g.ki)?))
+    Ok(PidGainsOut {
+        kp: to_py2(py, &g.kp)?.unbind(),
+        ki: to_py2(py, &g.ki)?.unbind(),
+        kd: to_py2(py, &g.kd)?.unbind(),
+    })
 }
 
 /// `"body"` (station keeping with anti-windup) or `"ned"` (the thesis' nonlinear MIMO PID).
@@ -597,6 +651,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pid_pole_placement, m)?)?;
     m.add_class::<Dtvsc>()?;
     m.add_class::<DtvscStep>()?;
+    m.add_class::<DtvscGains>()?;
+    m.add_class::<ReferenceState>()?;
+    m.add_class::<PidGainsOut>()?;
     m.add_class::<ReferenceFilter>()?;
     m.add_class::<Pid>()?;
     Ok(())

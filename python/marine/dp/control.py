@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import _core
-from marine._core.control import Dtvsc, DtvscStep, ReferenceFilter
+from marine._core.control import Dtvsc, DtvscStep, PidGains, ReferenceFilter, ReferenceState
 from marine.config import per_dof
 
 F64 = npt.NDArray[np.float64]
@@ -21,7 +21,9 @@ __all__ = [
     "Dtvsc",
     "DtvscStep",
     "Pid",
+    "PidGains",
     "ReferenceFilter",
+    "ReferenceState",
     "control_model",
     "pid_pole_placement",
     "velocity_reference",
@@ -48,8 +50,23 @@ def pid_pole_placement(
     w_n: npt.ArrayLike,
     zeta: npt.ArrayLike,
     integral_ratio: float = 0.1,
-) -> tuple[F64, F64, F64]:
-    """PID gains (Kp, Kd, Ki) placing per-DOF poles at (s^2 + 2 zeta w_n s + w_n^2)(s + integral_ratio w_n)."""
+) -> PidGains:
+    """PID gains placing per-DOF poles at (s^2 + 2 zeta w_n s + w_n^2)(s + integral_ratio w_n).
+
+    Parameters
+    ----------
+    M, D : array_like, shape (3, 3)
+        Mass (kg, kg m, kg m^2) and linear damping matrices (SI).
+    w_n, zeta : float or array_like, shape (3,)
+        Natural frequency (rad/s) and damping ratio (-) per DOF.
+    integral_ratio : float
+        Integral pole over ``w_n`` (-).
+
+    Returns
+    -------
+    PidGains
+        ``kp``, ``ki``, ``kd`` (3, 3): N/m, N/(m s), N s/m (N m/rad, ... in yaw).
+    """
     return _core.control.pid_pole_placement(
         _arr(M), _arr(D), per_dof("w_n", w_n), per_dof("zeta", zeta), float(integral_ratio)
     )
