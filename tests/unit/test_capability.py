@@ -60,11 +60,13 @@ def test_limit_is_exactly_saturated() -> None:
     sc = validate(CapabilityScenario, load_toml(resolve_scenario("capability_osv")))
     prob = build_problem(sc)
     beta = math.radians(60.0)
-    lev, limited, _ = prob.polar([beta], [], 1e-8)
+    polar = prob.polar([beta], [], 1e-8)
+    lev, limited = polar.level, polar.limited
     assert limited[0]
-    s_at, thrust = prob.balance(beta, float(lev[0]))
+    at = prob.balance(beta, float(lev[0]))
+    s_at, thrust = at.scale, at.thrust
     assert abs(s_at - 1.0) < 1e-5
-    s_above, _ = prob.balance(beta, float(lev[0]) + 1e-3)
+    s_above = prob.balance(beta, float(lev[0]) + 1e-3).scale
     assert s_above < 1.0
     # at the limit the thrusts balance the load: sum T_i t_i = -tau_env
     tau = prob.tau_env(beta, float(lev[0]))
@@ -124,7 +126,7 @@ def test_consequence_check_flags_the_critical_failures() -> None:
     sc = validate(CapabilityScenario, load_toml(resolve_scenario("capability_osv")))
     prob = build_problem(sc)
     beta = math.radians(90.0)
-    lev_worst = min(float(prob.polar([beta], [i], 1e-6)[0][0]) for i in range(4))
+    lev_worst = min(float(prob.polar([beta], [i], 1e-6).level[0]) for i in range(4))
     groups = [[i] for i in range(4)]
     s_ok = prob.consequence(beta, lev_worst - 0.1, groups)
     assert min(s_ok) >= 1.0

@@ -81,9 +81,9 @@ def test_search_result_agrees_with_the_criterion(td_result: marine.capability.Ti
             continue
         beta, lev = math.radians(float(d)), float(td_result.level[k])
         at = prob.footprints(beta, lev, threads=2)
-        assert max(f[0] for f in at) <= lim_r and max(f[2] for f in at) <= lim_h
+        assert max(f.max_radius for f in at) <= lim_r and max(f.max_heading for f in at) <= lim_h
         above = prob.footprints(beta, lev + 0.5, threads=2)
-        assert max(f[0] for f in above) > lim_r or max(f[2] for f in above) > lim_h
+        assert max(f.max_radius for f in above) > lim_r or max(f.max_heading for f in above) > lim_h
 
 
 def test_footprints_converge_as_seeds_are_added() -> None:
@@ -91,11 +91,11 @@ def test_footprints_converge_as_seeds_are_added() -> None:
     prob = build_time_domain(validate(CapabilityScenario, short_supply(seeds=list(range(1, 9)))))
     for deg in (0.0, 90.0):
         fps = prob.footprints(math.radians(deg), 5.0, threads=2)
-        r = np.array([f[0] for f in fps])
+        r = np.array([f.max_radius for f in fps])
         q4, q8 = np.quantile(r[:4], 0.75), np.quantile(r, 0.75)
         assert abs(q8 - q4) < 0.15 * q8, (deg, r)
         # the 95 % radius of a run never exceeds its maximum
-        assert all(f[1] <= f[0] + 1e-12 for f in fps)
+        assert all(f.radius95 <= f.max_radius + 1e-12 for f in fps)
 
 
 def test_runs_are_bit_identical_for_any_thread_count() -> None:
@@ -103,9 +103,9 @@ def test_runs_are_bit_identical_for_any_thread_count() -> None:
     a = prob.footprints(0.7, 6.0, keep=True, threads=1)
     b = prob.footprints(0.7, 6.0, keep=True, threads=2)
     for x, y in zip(a, b, strict=True):
-        assert x[:3] == y[:3]
-        np.testing.assert_array_equal(x[3][0], y[3][0])
-        np.testing.assert_array_equal(x[3][1], y[3][1])
+        assert (x.max_radius, x.radius95, x.max_heading) == (y.max_radius, y.radius95, y.max_heading)
+        np.testing.assert_array_equal(x.north, y.north)
+        np.testing.assert_array_equal(x.east, y.east)
 
 
 def test_report_has_both_polars_a_table_and_a_footprint(

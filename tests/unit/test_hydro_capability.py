@@ -67,7 +67,7 @@ def test_barge_polar_matches_the_static_balance_by_hand() -> None:
     prob = build_problem(validate(CapabilityScenario, data), str(SCENARIO))
     tau = prob.tau_env(0.0, 10.0)
     assert tau == pytest.approx([-head * 100.0, 0.0, 0.0], rel=1e-9, abs=1e-6 * head)
-    s, _ = prob.balance(0.0, 10.0)
+    s = prob.balance(0.0, 10.0).scale
     assert s == pytest.approx(f_total / (head * 100.0), rel=1e-5)
     assert prob.tau_env(math.pi / 2, 4.0) == pytest.approx([0.0, -beam * 16.0, 0.0], abs=1e-6 * beam * 16)
 

@@ -18,6 +18,48 @@ use crate::convert::rows_to_py2;
 use crate::errors::{IntoPyResult, config_err};
 
 type Table = Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>;
+type Arr1 = Py<PyArray1<f64>>;
+type Arr2 = Py<PyArray2<f64>>;
+
+crate::convert::py_record! {
+    /// Static balance at one direction and level (a frozen result of
+    /// :meth:`CapabilityProblem.balance`).
+    ///
+    /// Attributes
+    /// ----------
+    /// scale : float
+    ///     Largest attainable scale s of the load (-; 1 = exactly the load, >= 1: it is held).
+    /// thrust : numpy.ndarray, shape (n_active, 2)
+    ///     Force (t_x, t_y) of each active thruster in the body plane, N.
+    CapabilityBalance = "CapabilityBalance" in "marine._core.capability" { scale: f64, thrust: Arr2 }
+}
+
+crate::convert::py_record! {
+    /// Static capability polar (a frozen result of :meth:`CapabilityProblem.polar`).
+    ///
+    /// Attributes
+    /// ----------
+    /// level : numpy.ndarray, shape (n_dir,)
+    ///     Limiting environment level per direction (capped at the top of the relation).
+    /// limited : list of bool
+    ///     Per direction, the level is limited by the thrusters (False: the top is held).
+    /// utilisation : numpy.ndarray, shape (n_dir, n_thrusters)
+    ///     Thrust over its maximum, ``|t_i| / f_max`` (-), of each thruster at the limit.
+    CapabilityPolar = "CapabilityPolar" in "marine._core.capability" { level: Arr1, limited: Vec<bool>, utilisation: Arr2 }
+}
+
+crate::convert::py_record! {
+    /// Consequence margins along a load history (a frozen result of
+    /// :meth:`CapabilityProblem.consequence_series`).
+    ///
+    /// Attributes
+    /// ----------
+    /// margin : numpy.ndarray, shape (n,)
+    ///     Smallest balance scale over the failure groups per sample (-; < 1: not held).
+    /// worst_group : list of int
+    ///     Index (into the groups) of the group giving that minimum, per sample.
+    ConsequenceSeries = "ConsequenceSeries" in "marine._core.capability" { margin: Arr1, worst_group: Vec<usize> }
+}
 
 /// Static DP capability problem: thrusters + environmental load model.
 #[pyclass(frozen, module = "marine._core.capability")]
@@ -85,8 +127,8 @@ impl CapabilityProblem {
         PyArray1::from_vec(py, vec![t[0], t[1], t[2]])
     }
 
-    /// Largest attainable scale s of the load at (beta, level) with `failed` thrusters removed,
-    /// and the thrust vectors (n_active, 2); `failed` None: none.
+    /// Largest attainable scale of the load at (beta, level) with `failed` thrusters removed and
+    /// the thrust vectors: a :class:`CapabilityBalance`; `failed` None: none.
     #[pyo3(signature = (beta, level, failed=None))]
     fn balance<'py>(
         &self,
@@ -94,16 +136,15 @@ impl CapabilityProblem {
         #[pyo3(from_py_with = arg::beta)] beta: f64,
         #[pyo3(from_py_with = arg::level)] level: f64,
         #[pyo3(from_py_with = arg::failed)] failed: Option<Vec<usize>>,
-    ) -> PyResult<(f64, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<CapabilityBalance> {
         let failed = failed.unwrap_or_default();
         let b = py.detach(|| self.inner.balance(beta, level, &failed)).py()?;
         let n = b.thrust.len();
         let flat: Vec<f64> = b.thrust.iter().flat_map(|(a, c)| [*a, *c]).collect();
-        Ok((b.s, rows_to_py2(py, n, 2, flat)?))
+        Ok(CapabilityBalance { scale: b.s, thrust: rows_to_py2(py, n, 2, flat)?.unbind() })
     }
 
-    /// Limiting level per direction: (level, limited, utilisation (n_dir, n_thrusters)), on a
-    /// pool of `threads` rayon threads (None: 1; results independent of the thread count);
+    /// Limiting level per direction: a :class:`CapabilityPolar`, on a pool of `threads` rayon threads (None: 1; results independent of the thread count);
     /// `failed` None: none; `tol` the level tolerance (None: `Capability::POLAR_TOL`, 1e-4).
     #[pyo3(signature = (directions, failed=None, tol=None, threads=None))]
     fn polar<'py>(
@@ -113,13 +154,17 @@ impl CapabilityProblem {
         #[pyo3(from_py_with = arg::failed)] failed: Option<Vec<usize>>,
         #[pyo3(from_py_with = arg::tol)] tol: Option<f64>,
         #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<bool>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<CapabilityPolar> {
         let (failed, tol) = (failed.unwrap_or_default(), tol.unwrap_or(Capability::POLAR_TOL));
         let pool = pool(threads.unwrap_or(1))?;
         let p = py.detach(|| pool.install(|| self.inner.polar(&directions, &failed, tol))).py()?;
         let nt = self.inner.thrusters().len();
         let flat: Vec<f64> = p.utilisation.iter().flatten().copied().collect();
-        Ok((PyArray1::from_vec(py, p.level), p.limited, rows_to_py2(py, directions.len(), nt, flat)?))
+        Ok(CapabilityPolar {
+            level: PyArray1::from_vec(py, p.level).unbind(),
+            limited: p.limited,
+            utilisation: rows_to_py2(py, directions.len(), nt, flat)?.unbind(),
+        })
     }
 
     /// Consequence check: balance scale s after each failure group at (beta, level).
@@ -134,14 +179,15 @@ impl CapabilityProblem {
     }
 
     /// Consequence check along a load history `tau` (n, 3) (body frame, N, N, N m): per sample the
-    /// smallest balance scale over the failure `groups` and the index of that group.
+    /// smallest balance scale over the failure `groups` and the index of that group: a
+    /// :class:`ConsequenceSeries`.
     fn consequence_series<'py>(
         &self,
         py: Python<'py>,
         #[pyo3(from_py_with = arg::tau)] tau: numpy::PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = arg::groups)] groups: Vec<Vec<usize>>,
         #[pyo3(from_py_with = arg::threads)] threads: usize,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<usize>)> {
+    ) -> PyResult<ConsequenceSeries> {
         let a = tau.as_array();
         if a.ncols() != 3 {
             return Err(config_err("tau", format!("{} columns", a.ncols()), "3 columns (X, Y, N)"));
@@ -149,7 +195,7 @@ impl CapabilityProblem {
         let rows: Vec<Vector3<f64>> = a.rows().into_iter().map(|r| Vector3::new(r[0], r[1], r[2])).collect();
         let pool = pool(threads)?;
         let c = py.detach(|| pool.install(|| self.inner.consequence_series(&rows, &groups))).py()?;
-        Ok((PyArray1::from_vec(py, c.margin), c.worst_group))
+        Ok(ConsequenceSeries { margin: PyArray1::from_vec(py, c.margin).unbind(), worst_group: c.worst_group })
     }
 
     /// Number of thrusters.
@@ -165,11 +211,69 @@ fn pool(threads: usize) -> PyResult<rayon::ThreadPool> {
 
 /// One thruster for the time domain: (name, kind, x, y, alpha, f_min, f_max, time constant, rate).
 type TdThruster = (String, String, f64, f64, f64, f64, f64, f64, f64);
-/// (north, east) positions of a footprint.
-type Positions<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+crate::convert::py_record! {
+    /// One seed's footprint (a frozen result of :meth:`TimeDomainProblem.footprints`).
+    ///
+    /// Attributes
+    /// ----------
+    /// max_radius : float
+    ///     Largest radius of the low-frequency position from the set-point, m.
+    /// radius95 : float
+    ///     95 % quantile of that radius, m.
+    /// max_heading : float
+    ///     Largest heading deviation ``|psi - psi_d|``, rad.
+    /// north, east : numpy.ndarray
+    ///     Positions over the footprint window, m (empty unless kept).
+    PyFootprint = "Footprint" in "marine._core.capability" {
+        max_radius: f64, radius95: f64, max_heading: f64, north: Arr1, east: Arr1,
+    }
+}
 
-fn footprint_tuple<'py>(py: Python<'py>, f: Footprint) -> (f64, f64, f64, Positions<'py>) {
-    (f.max_radius, f.radius95, f.max_heading, (PyArray1::from_vec(py, f.north), PyArray1::from_vec(py, f.east)))
+fn footprint(py: Python<'_>, f: Footprint) -> PyFootprint {
+    PyFootprint {
+        max_radius: f.max_radius,
+        radius95: f.radius95,
+        max_heading: f.max_heading,
+        north: PyArray1::from_vec(py, f.north).unbind(),
+        east: PyArray1::from_vec(py, f.east).unbind(),
+    }
+}
+
+crate::convert::py_record! {
+    /// Time-domain limit for one direction (a frozen result of :meth:`TimeDomainProblem.limit`).
+    ///
+    /// Attributes
+    /// ----------
+    /// level : float
+    ///     Largest level found to pass (the bottom of the relation if even that fails).
+    /// limited : bool
+    ///     The level is limited (False: the top of the relation passes).
+    /// radius : float
+    ///     Seed statistic of the maximum radius at ``level``, m.
+    /// heading : float
+    ///     Seed statistic of the maximum heading deviation at ``level``, rad.
+    /// evaluations : int
+    ///     Number of levels simulated (each with every seed).
+    PyTdLimit = "TdLimit" in "marine._core.capability" {
+        level: f64, limited: bool, radius: f64, heading: f64, evaluations: usize,
+    }
+}
+
+crate::convert::py_record! {
+    /// Environment intensities at a level (a frozen result of
+    /// :meth:`TimeDomainProblem.intensities`).
+    ///
+    /// Attributes
+    /// ----------
+    /// wind_speed : float
+    ///     Mean wind speed V_w, m/s.
+    /// hs : float
+    ///     Significant wave height H_s, m.
+    /// current_speed : float
+    ///     Current speed V_c, m/s.
+    /// tp : float
+    ///     Peak wave period T_p, s.
+    TdIntensities = "TdIntensities" in "marine._core.capability" { wind_speed: f64, hs: f64, current_speed: f64, tp: f64 }
 }
 
 /// Time-domain (DNV Level-3 style) capability: closed-loop runs, footprints, binary search.
@@ -285,9 +389,8 @@ impl TimeDomainProblem {
         Ok(Self { inner: TimeDomain::new(v, specs, env, config).py()? })
     }
 
-    /// Footprints of every seed at (beta, level): list of (max radius m, 95 % radius m, max
-    /// heading deviation rad, (north, east) positions if `keep` (None: False)), on `threads`
-    /// rayon threads (None: 1).
+    /// Footprints of every seed at (beta, level): a list of :class:`Footprint` (positions kept
+    /// if `keep`, None: False), on `threads` rayon threads (None: 1).
     #[pyo3(signature = (beta, level, keep=None, threads=None))]
     fn footprints<'py>(
         &self,
@@ -296,35 +399,47 @@ impl TimeDomainProblem {
         #[pyo3(from_py_with = arg::level)] level: f64,
         #[pyo3(from_py_with = arg::keep)] keep: Option<bool>,
         #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
-    ) -> PyResult<Vec<(f64, f64, f64, Positions<'py>)>> {
+    ) -> PyResult<Vec<PyFootprint>> {
         let keep = keep.unwrap_or(false);
         let pool = pool(threads.unwrap_or(1))?;
         let f = py.detach(|| pool.install(|| self.inner.footprints(beta, level, keep))).py()?;
-        Ok(f.into_iter().map(|x| footprint_tuple(py, x)).collect())
+        Ok(f.into_iter().map(|x| footprint(py, x)).collect())
     }
 
-    /// Limiting level for one direction: (level, limited, radius statistic m, heading statistic
-    /// rad, number of levels simulated).
+    /// Limiting level for one direction: a :class:`TdLimit`.
     fn limit(
         &self,
         py: Python<'_>,
         #[pyo3(from_py_with = arg::beta)] beta: f64,
         #[pyo3(from_py_with = arg::tol)] tol: f64,
         #[pyo3(from_py_with = arg::threads)] threads: usize,
-    ) -> PyResult<(f64, bool, f64, f64, usize)> {
+    ) -> PyResult<PyTdLimit> {
         let pool = pool(threads)?;
         let l = py.detach(|| pool.install(|| self.inner.limit(beta, tol))).py()?;
-        Ok((l.level, l.limited, l.radius, l.heading, l.evaluations))
+        Ok(PyTdLimit {
+            level: l.level,
+            limited: l.limited,
+            radius: l.radius,
+            heading: l.heading,
+            evaluations: l.evaluations,
+        })
     }
 
-    /// `(wind speed m/s, Hs m, current m/s, Tp s)` at a level.
-    fn intensities(&self, #[pyo3(from_py_with = arg::level)] level: f64) -> (f64, f64, f64, f64) {
-        self.inner.intensities(level)
+    /// Wind speed, Hs, current speed and Tp at a level: a :class:`TdIntensities`.
+    fn intensities(&self, #[pyo3(from_py_with = arg::level)] level: f64) -> TdIntensities {
+        let (wind_speed, hs, current_speed, tp) = self.inner.intensities(level);
+        TdIntensities { wind_speed, hs, current_speed, tp }
     }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<CapabilityProblem>()?;
     m.add_class::<TimeDomainProblem>()?;
+    m.add_class::<CapabilityBalance>()?;
+    m.add_class::<CapabilityPolar>()?;
+    m.add_class::<ConsequenceSeries>()?;
+    m.add_class::<PyFootprint>()?;
+    m.add_class::<PyTdLimit>()?;
+    m.add_class::<TdIntensities>()?;
     Ok(())
 }

@@ -93,8 +93,8 @@ def consequence_alarm(
     n_avg = max(1, round(window / dt)) if window > 0 else 1
     tau = np.column_stack([_moving_average(cols[c], n_avg) for c in COLUMNS])
     idx = np.arange(0, t.size, stride)
-    margin_s, worst_s = build_problem(sc).consequence_series(np.ascontiguousarray(tau[idx]), groups, threads)
+    series = build_problem(sc).consequence_series(np.ascontiguousarray(tau[idx]), groups, threads)
     hold = np.searchsorted(idx, np.arange(t.size), side="right") - 1
-    margin = np.asarray(margin_s)[hold]
-    worst = np.asarray(worst_s, dtype=np.int64)[hold]
+    margin = np.asarray(series.margin)[hold]
+    worst = np.asarray(series.worst_group, dtype=np.int64)[hold]
     return pd.DataFrame({"t": t, "margin": margin, "worst_group": worst, "alarm": margin < 1.0})

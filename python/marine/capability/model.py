@@ -811,13 +811,14 @@ def run_capability(
     dirs_deg = np.arange(0.0, 360.0 - 1e-9, step)
     dirs = np.radians(dirs_deg).tolist()
     tol = sc.analysis.tolerance
-    lev, _, util = prob.polar(dirs, [], tol, threads)
+    intact = prob.polar(dirs, [], tol, threads)
+    lev, util = intact.level, intact.utilisation
     res = CapabilityResult(dirs_deg, lev, utilisation=util)
     if failures:
         for i, t in enumerate(sc.thrusters):
-            res.single[t.name] = prob.polar(dirs, [i], tol, threads)[0]
+            res.single[t.name] = prob.polar(dirs, [i], tol, threads).level
         for g in sc.analysis.failure_groups:
-            res.groups["+".join(sc.thrusters[i].name for i in g)] = prob.polar(dirs, list(g), tol, threads)[0]
+            res.groups["+".join(sc.thrusters[i].name for i in g)] = prob.polar(dirs, list(g), tol, threads).level
     return res
 
 

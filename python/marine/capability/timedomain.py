@@ -280,7 +280,7 @@ def footprint_positions(
     prob: _core.capability.TimeDomainProblem, beta: float, level: float, threads: int = 1
 ) -> list[tuple[F64, F64]]:
     """Per-seed (north, east) low-frequency positions (m) over the footprint window."""
-    return [pos for *_, pos in prob.footprints(beta, level, keep=True, threads=threads)]
+    return [(f.north, f.east) for f in prob.footprints(beta, level, keep=True, threads=threads)]
 
 
 def run_time_domain(
@@ -312,14 +312,14 @@ def run_time_domain(
         rows.append(prob.limit(math.radians(float(d)), td.tolerance, threads))
         if progress is not None:
             progress(k + 1, len(dirs_deg))
-    static = build_problem(sc, src).polar(np.radians(dirs_deg).tolist(), [], sc.analysis.tolerance, threads)[0]
+    static = build_problem(sc, src).polar(np.radians(dirs_deg).tolist(), [], sc.analysis.tolerance, threads).level
     res = TimeDomainResult(
         directions_deg=dirs_deg,
-        level=np.array([r[0] for r in rows]),
-        limited=[r[1] for r in rows],
-        radius=np.array([r[2] for r in rows]),
-        heading_deg=np.degrees([r[3] for r in rows]),
-        evaluations=[r[4] for r in rows],
+        level=np.array([r.level for r in rows]),
+        limited=[r.limited for r in rows],
+        radius=np.array([r.radius for r in rows]),
+        heading_deg=np.degrees([r.heading for r in rows]),
+        evaluations=[r.evaluations for r in rows],
         static=np.asarray(static, dtype=np.float64),
         seeds=list(seeds if seeds is not None else td.seeds),
     )
