@@ -19,11 +19,12 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from marine._core.vessel import Thruster, Thrusters, Vessel3, configuration_matrix, froude_scale
+from marine._core.vessel import Thruster, Thrusters, ThrustersRun, Vessel3, configuration_matrix, froude_scale
 
 __all__ = [
     "Thruster",
     "Thrusters",
+    "ThrustersRun",
     "Vessel3",
     "configuration_matrix",
     "cybership3",

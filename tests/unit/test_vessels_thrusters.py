@@ -42,7 +42,8 @@ def test_supply_layout_matches_table_4_1_structure() -> None:
 def test_first_order_thrust_response() -> None:
     th = Thrusters.from_lists(["m"], ["main"], [0.0], [0.0], [-1e3], [2e3], [4.0], [0.0], [0.0], [0.0], [0.0])
     n, dt = 500, 0.02
-    u, fe, _ = th.run_commands(0.0, dt, np.full((n, 1), 1e3), np.zeros((n, 1)))
+    run = th.run_commands(0.0, dt, np.full((n, 1), 1e3), np.zeros((n, 1)))
+    u, fe = run.thrust, run.thrust_delivered
     t = dt * np.arange(1, n + 1)
     np.testing.assert_allclose(u[:, 0], 1e3 * (1 - np.exp(-t / 4.0)), rtol=1e-12)
     np.testing.assert_array_equal(fe, u)
@@ -69,7 +70,8 @@ def test_limits_and_rates_never_exceeded(f_cmd: np.ndarray, a_cmd: np.ndarray, t
         [np.pi, 1.0, np.pi / 2],
         [rate, rate, 0.0],
     )
-    u, fe, al = th.run_commands(0.0, dt, f_cmd, a_cmd)
+    run = th.run_commands(0.0, dt, f_cmd, a_cmd)
+    u, fe, al = run.thrust, run.thrust_delivered, run.alpha
     lo, hi = np.array([0.0, -5.0, -20.0]), np.array([21.9, 10.0, 30.0])
     assert np.all(u >= lo) and np.all(u <= hi)
     assert np.all(fe >= lo) and np.all(fe <= hi)
@@ -100,8 +102,8 @@ def test_fault_changes_exactly_the_target(target: int, kind: str, value: float, 
         faulty.add_fault(target, "effectiveness", t_start, value=value)
     else:
         faulty.add_fault(target, "loss", t_start)
-    uh, fh, _ = healthy.run_commands(0.0, 0.1, cmd, ang)
-    uf, ff, _ = faulty.run_commands(0.0, 0.1, cmd, ang)
+    rh, rf = healthy.run_commands(0.0, 0.1, cmd, ang), faulty.run_commands(0.0, 0.1, cmd, ang)
+    uh, fh, uf, ff = rh.thrust, rh.thrust_delivered, rf.thrust, rf.thrust_delivered
     np.testing.assert_array_equal(uh, uf)  # the fault is additive: u is unchanged (eq 4.8)
     others = [i for i in range(6) if i != target]
     np.testing.assert_array_equal(fh[:, others], ff[:, others])

@@ -703,9 +703,8 @@ impl PyThrusters {
         self.inner.step(t, dt, &f, &a).py()
     }
 
-    /// Applies command rows (n_steps, n) with step dt from t0; returns (thrust u, delivered
-    /// u + f, alpha), each (n_steps, n), the state after every step.
-    #[allow(clippy::type_complexity)]
+    /// Applies command rows (n_steps, n) with step dt from t0: a :class:`ThrustersRun` of the
+    /// state after every step.
     fn run_commands<'py>(
         &mut self,
         py: Python<'py>,
@@ -713,7 +712,7 @@ impl PyThrusters {
         #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
         #[pyo3(from_py_with = crate::convert::arg::f_cmd)] f_cmd: PyReadonlyArray2<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::alpha_cmd)] alpha_cmd: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<ThrustersRun> {
         let n = self.inner.len();
         if f_cmd.shape()[1] != n || alpha_cmd.shape() != f_cmd.shape() {
             return Err(config_err(
@@ -747,7 +746,11 @@ impl PyThrusters {
                 Ok((u, fe, al))
             })
             .py()?;
-        Ok((rows_to_py2(py, steps, n, u)?, rows_to_py2(py, steps, n, fe)?, rows_to_py2(py, steps, n, al)?))
+        Ok(ThrustersRun {
+            thrust: rows_to_py2(py, steps, n, u)?.unbind(),
+            thrust_delivered: rows_to_py2(py, steps, n, fe)?.unbind(),
+            alpha: rows_to_py2(py, steps, n, al)?.unbind(),
+        })
     }
 
     /// Healthy thrust state u (N).
@@ -783,8 +786,26 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVessel3>()?;
     m.add_class::<PyThruster>()?;
     m.add_class::<PyThrusters>()?;
+    m.add_class::<ThrustersRun>()?;
     m.add_class::<PyVesselBatch>()?;
     m.add_function(wrap_pyfunction!(configuration_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(froude_scale, m)?)?;
     Ok(())
+}
+
+crate::convert::py_record! {
+    /// States of a thruster bank after every step of :meth:`Thrusters.run_commands` (a frozen
+    /// result).
+    ///
+    /// Attributes
+    /// ----------
+    /// thrust : numpy.ndarray, shape (n_steps, n)
+    ///     Healthy thrust state u, N.
+    /// thrust_delivered : numpy.ndarray, shape (n_steps, n)
+    ///     Delivered thrust u + f (faults applied), N.
+    /// alpha : numpy.ndarray, shape (n_steps, n)
+    ///     Azimuth angles, rad.
+    ThrustersRun = "ThrustersRun" in "marine._core.vessel" {
+        thrust: Py<PyArray2<f64>>, thrust_delivered: Py<PyArray2<f64>>, alpha: Py<PyArray2<f64>>,
+    }
 }
