@@ -283,6 +283,7 @@ def test_qp_errors() -> None:
     # a solve within the iteration limit needs no backup solver
     q = qp()
     q.allocate([5.0, 2.0, 1.0])
-    assert q.fallback_use() == (False, 0)
+    fb = q.fallback_use()
+    assert (fb.last_step, fb.steps) == (False, 0)
     with pytest.raises(marine.ConfigError):
         dp.StaticAllocator(LX, LY[:2], FMAX, 0.1)

@@ -63,6 +63,30 @@ struct AllocRun {
     saturated: Py<PyArray2<bool>>,
 }
 
+crate::convert::py_record! {
+    /// The last QP solve (a frozen result of ``last_solve()``).
+    ///
+    /// Attributes
+    /// ----------
+    /// status : str
+    ///     Solver status (Clarabel's name, e.g. ``"Solved"``).
+    /// iterations : int
+    ///     Iterations of that solve.
+    SolveStatus = "SolveStatus" in "marine._core.alloc" { status: String, iterations: u32 }
+}
+
+crate::convert::py_record! {
+    /// Use of the backup solver (a frozen result of :meth:`QpAllocator.fallback_use`).
+    ///
+    /// Attributes
+    /// ----------
+    /// last_step : bool
+    ///     The last step needed the backup solver.
+    /// steps : int
+    ///     Number of steps that needed it since construction.
+    FallbackUse = "FallbackUse" in "marine._core.alloc" { last_step: bool, steps: u64 }
+}
+
 fn geometry(lx: &PyReadonlyArray1<'_, f64>, ly: &PyReadonlyArray1<'_, f64>) -> PyResult<AzimuthGeometry> {
     AzimuthGeometry::new(&vec_finite("lx", lx)?, &vec_finite("ly", ly)?).py()
 }
@@ -279,10 +303,10 @@ impl DynamicAllocator {
         result(py, self.inner.step(&Vector3::from(tau.0)).py()?)
     }
 
-    /// (alpha_bar, f_bar) of the last step's LP part (rad, N), before superposition.
-    fn static_part<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-        let o = self.inner.static_part();
-        (to_py1_raw(py, o.alpha.as_slice().to_vec()), to_py1_raw(py, o.f.as_slice().to_vec()))
+    /// The last step's static (LP) part before superposition: an :class:`AllocResult` whose
+    /// ``alpha`` (rad) and ``f`` (N) are alpha_bar and f_bar.
+    fn static_part(&self, py: Python<'_>) -> PyResult<AllocResult> {
+        result(py, self.inner.static_part())
     }
 
     /// Band-pass gains K_i in use.
@@ -422,14 +446,17 @@ impl QpAllocator {
         self.inner.last_sector(i).ok_or_else(|| config_err("i", i, &format!("a thruster index < {}", self.n)))
     }
 
-    /// (Clarabel status, iterations) of the last solve.
-    fn last_solve(&self) -> (String, u32) {
-        self.inner.last_solve()
+    /// Clarabel status and iterations of the last solve: a :class:`SolveStatus`.
+    fn last_solve(&self) -> SolveStatus {
+        let (status, iterations) = self.inner.last_solve();
+        SolveStatus { status, iterations }
     }
 
-    /// (whether the last step needed the backup solver, number of steps that did so).
-    fn fallback_use(&self) -> (bool, u64) {
-        self.inner.fallback_use()
+    /// Whether the last step needed the backup solver and how many steps did so: a
+    /// :class:`FallbackUse`.
+    fn fallback_use(&self) -> FallbackUse {
+        let (last_step, steps) = self.inner.fallback_use();
+        FallbackUse { last_step, steps }
     }
 
     /// Current azimuth angles, rad.
@@ -597,9 +624,10 @@ impl FixedQpAllocator {
         })
     }
 
-    /// (Clarabel status, iterations) of the last solve.
-    fn last_solve(&self) -> (String, u32) {
-        self.inner.last_solve()
+    /// Clarabel status and iterations of the last solve: a :class:`SolveStatus`.
+    fn last_solve(&self) -> SolveStatus {
+        let (status, iterations) = self.inner.last_solve();
+        SolveStatus { status, iterations }
     }
 
     /// Generalised-force normalisation sigma (N, N, N m).
@@ -633,5 +661,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<AllocRun>()?;
     m.add_class::<FixedQpResult>()?;
     m.add_class::<FixedQpRun>()?;
+    m.add_class::<SolveStatus>()?;
+    m.add_class::<FallbackUse>()?;
     Ok(())
 }
