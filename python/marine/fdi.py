@@ -51,7 +51,7 @@ from marine._core.fdi import (
     structural_analysis,
     supply_six_thrusters,
 )
-from marine._core.studies import CampaignSpec, EkfTuning, FdiDesign, SeaState
+from marine._core.studies import CampaignOutcome, CampaignSpec, EkfTuning, FdiDesign, SeaState
 from marine.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -64,6 +64,7 @@ __all__ = [
     "KIND_NAMES",
     "OUTCOME_FIELDS",
     "TABLE_COLUMNS",
+    "CampaignOutcome",
     "CampaignSpec",
     "EkfTuning",
     "FdiDesign",
@@ -272,7 +273,7 @@ TABLE_COLUMNS = (
     "monitored",
 )
 
-#: Keys of a run's outcome dict (:func:`campaign_run`), the fields of ``_core.studies.CampaignOutcome``.
+#: Fields of a run's outcome (:func:`campaign_run`), a :class:`CampaignOutcome`.
 OUTCOME_FIELDS = (
     "t_fault",
     "detected",
@@ -535,7 +536,7 @@ def campaign_run(
     spec: Mapping[str, Any] | CampaignSpec | None = None,
     design: Mapping[str, Any] | FdiDesign | None = None,
     plant: _core.studies.FdiPlant | None = None,
-) -> tuple[pd.DataFrame, dict[str, Any]]:
+) -> tuple[pd.DataFrame, CampaignOutcome]:
     """One campaign run: time history (one row per control sample) and its outcome (on
     ``plant``, default the supply vessel: see :func:`campaign`).
 
@@ -544,15 +545,34 @@ def campaign_run(
     ``psi``, thrusts ``f_*``, ...) and the controller's ``ctrl_r_psa_x/y/n``, ``ctrl_g_pos_*``,
     ``ctrl_g_neg_*``, ``ctrl_g_leu_up/down`` (CUSUM statistics **before** the reset that follows an
     alarm, so the alarm sample shows the threshold crossing), ``ctrl_detected``, ``ctrl_t_detect``,
-    ``ctrl_isolated``, ... The outcome is a dict of :data:`OUTCOME_FIELDS` (the fields of the
-    core's ``CampaignOutcome``).
+    ``ctrl_isolated``, ...
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the run (noise, sea, fault onset).
+    thruster : int, optional
+        Faulty thruster (zero-based); None: fault-free.
+    stall : float, optional
+        Stall thrust (N); None: a complete loss.
+    reconfigure : bool
+        Switch to the reconfiguration law on isolation (False: c0 kept).
+    spec, design, plant
+        As for :func:`campaign`.
+
+    Returns
+    -------
+    (DataFrame, CampaignOutcome)
+        The time history and the run's outcome (fields :data:`OUTCOME_FIELDS`: ``t_fault`` s,
+        ``detected``, ``detection_delay`` s, ``isolated`` (-1 = none), ..., ``max_pos`` m,
+        ``max_psi`` rad).
     """
     import pandas as pd
 
     cols, out = _core.studies.fdi_campaign_run(
         int(seed), thruster, stall, reconfigure, campaign_spec(spec), _design(design), plant
     )
-    return pd.DataFrame(cols), {k: getattr(out, k) for k in OUTCOME_FIELDS}
+    return pd.DataFrame(cols), out
 
 
 def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:

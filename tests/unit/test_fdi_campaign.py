@@ -103,7 +103,7 @@ def test_campaign_is_bit_identical_for_1_and_2_threads() -> None:
 def test_detection_time_matches_a_numpy_cusum_on_the_logged_residuals() -> None:
     design = fdi.campaign_design({"n_calibration": 2})
     tr, out = fdi.campaign_run(11, thruster=1, stall=fdi.stall_value(1, 0.5), design=design, spec={"n_calibration": 2})
-    assert out["detected"] and out["false_alarms"] == 0
+    assert out.detected and out.false_alarms == 0
     t = tr["t"].to_numpy()
     r = tr[["ctrl_r_psa_x", "ctrl_r_psa_y", "ctrl_r_psa_n"]].to_numpy()
     first = math.inf
@@ -117,9 +117,9 @@ def test_detection_time_matches_a_numpy_cusum_on_the_logged_residuals() -> None:
             if gp > h or gn > h:
                 first = min(first, t[k])
                 break
-    assert first == pytest.approx(out["t_fault"] + out["detection_delay"], abs=1e-9)
+    assert first == pytest.approx(out.t_fault + out.detection_delay, abs=1e-9)
     # the residual is quiet before the onset: |r - mu0| < 6 sigma
-    pre = (t > 150.0) & (t < out["t_fault"])
+    pre = (t > 150.0) & (t < out.t_fault)
     for j in range(3):
         mu0, sigma = design["psa"][j][:2]
         assert np.abs(r[pre, j] - mu0).max() < 6 * sigma
@@ -255,14 +255,14 @@ def test_figure_case_is_a_campaign_case_and_its_cusum_crosses_the_threshold_at_t
     thr, frac = rep.FIGURE_CASE
     assert int(row["thruster"]) == thr and row["stall_value"] == pytest.approx(fdi.stall_value(thr, frac))
     # the same run as the campaign row
-    assert out["t_fault"] == row["t_fault"]
-    assert out["detection_delay"] == pytest.approx(row["detection_delay"], abs=1e-12)
-    assert out["isolated"] == row["isolated"] == thr
+    assert out.t_fault == row["t_fault"]
+    assert out.detection_delay == pytest.approx(row["detection_delay"], abs=1e-12)
+    assert out.isolated == row["isolated"] == thr
     t = tr["t"].to_numpy()
     g = np.column_stack(
         [np.maximum(tr[f"ctrl_g_pos_{c}"], tr[f"ctrl_g_neg_{c}"]) / design["psa"][j][3] for j, c in enumerate("xyn")]
     ).max(axis=1)
-    t_alarm = out["t_fault"] + out["detection_delay"]
+    t_alarm = out.t_fault + out.detection_delay
     k = int(np.argmin(np.abs(t - t_alarm)))
     assert abs(t[k] - t_alarm) < 1e-9
     assert g[k] > 1.0

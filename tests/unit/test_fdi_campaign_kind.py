@@ -204,8 +204,8 @@ def test_stepping_a_campaign_run_s_measurements_reproduces_its_commands() -> Non
     design = fdi.campaign_design(spec, threads=1)
     stall = fdi.stall_value(1, 0.35)
     tr, out = fdi.campaign_run(3, thruster=1, stall=stall, spec=spec, design=design)
-    assert out["detected"] and out["reconfigured"], out
-    dp = DpLoop.fdi_campaign(fdi.campaign_spec(spec), fdi.design_of(design), t_fault=out["t_fault"])
+    assert out.detected and out.reconfigured, out
+    dp = DpLoop.fdi_campaign(fdi.campaign_spec(spec), fdi.design_of(design), t_fault=out.t_fault)
     assert dp.estimator == "ekf" and dp.n_thrusters == 6
     names = dp.log_names()
     assert names[:3] == ["tau_cmd_x", "tau_cmd_y", "tau_cmd_n"] and "isolated" in names
@@ -250,7 +250,7 @@ def test_a_batch_of_fdi_loops_equals_single_loops_for_any_thread_count() -> None
     design = fdi.campaign_design(spec, threads=1)
     stall = fdi.stall_value(1, 0.35)
     runs = [fdi.campaign_run(seed, thruster=1, stall=stall, spec=spec, design=design) for seed in (3, 4, 5)]
-    onsets = [out["t_fault"] for _, out in runs]
+    onsets = [out.t_fault for _, out in runs]
     assert len(set(onsets)) == 3  # three different onsets: each supervisor classifies by its own
     n, steps = len(runs), len(runs[0][0]) - 1
 

@@ -86,13 +86,13 @@ def test_a_thruster_loss_on_the_barge_is_detected_isolated_and_reconfigured(
     u_i = float(df[f"f_{th[thruster].name}"].to_numpy()[np.searchsorted(t, T_FAULT) - 1])
     assert abs(u_i) > 2e3, f"thruster {thruster} nearly idle before the fault ({u_i} N): not a test of detection"
     bound = _delay_bound(design, t_bar, thruster, u_i, th[thruster].time_constant, spec["control_dt"])
-    assert out["t_fault"] == pytest.approx(T_FAULT)
-    assert out["detected"], out
-    assert out["false_alarms"] == 0, out
-    assert out["isolated"] == thruster, out
-    assert 0.0 <= out["detection_delay"] <= bound, (out["detection_delay"], bound)
-    assert out["reconfigured"]
-    assert out["max_pos"] <= STATION_M, out
+    assert out.t_fault == pytest.approx(T_FAULT)
+    assert out.detected, out
+    assert out.false_alarms == 0, out
+    assert out.isolated == thruster, out
+    assert 0.0 <= out.detection_delay <= bound, (out.detection_delay, bound)
+    assert out.reconfigured
+    assert out.max_pos <= STATION_M, out
 
 
 def test_the_fault_free_barge_run_of_the_same_seed_raises_no_alarm(
@@ -100,8 +100,8 @@ def test_the_fault_free_barge_run_of_the_same_seed_raises_no_alarm(
 ) -> None:
     _sc, plant, spec, design = setup
     _df, out = fdi.campaign_run(SEED, None, spec=spec, design=design, plant=plant)
-    assert not out["detected"] and out["false_alarms"] == 0 and out["isolated"] == -1, out
-    assert out["max_pos"] <= STATION_M
+    assert not out.detected and out.false_alarms == 0 and out.isolated == -1, out
+    assert out.max_pos <= STATION_M
 
 
 def test_an_imported_fdi_vessel_needs_six_thrusters_and_its_sea() -> None:

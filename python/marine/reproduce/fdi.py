@@ -116,8 +116,8 @@ def failure_evidence(df: pd.DataFrame, design: dict[str, Any], only_failed: bool
             int(row["seed"]), thruster=thr, stall=stall, reconfigure=False, spec=campaign_spec(), design=design
         )
         t = tr["t"].to_numpy()
-        t_alarm = float(out["t_fault"]) + float(out["detection_delay"])
-        pre = (t >= float(out["t_fault"]) - PRE_FAULT_S) & (t < float(out["t_fault"]))
+        t_alarm = float(out.t_fault) + float(out.detection_delay)
+        pre = (t >= float(out.t_fault) - PRE_FAULT_S) & (t < float(out.t_fault))
         win = (t >= t_alarm) & (t < t_alarm + int(design["window"]) * h)
         name = THRUSTER_NAMES[thr]
         effect = (0.0 if stall is None else stall) - tr[f"f_cmd_{name}"].to_numpy()[win]
@@ -246,7 +246,7 @@ def figure_case(df: pd.DataFrame) -> pd.Series:
     return rows.iloc[0]
 
 
-def figure_run(df: pd.DataFrame, design: dict[str, Any]) -> tuple[pd.DataFrame, dict[str, Any], pd.Series]:
+def figure_run(df: pd.DataFrame, design: dict[str, Any]) -> tuple[pd.DataFrame, fdi.CampaignOutcome, pd.Series]:
     """Time history (with reconfiguration) of the figure's campaign case, its outcome and its row."""
     row = figure_case(df)
     tr, out = fdi.campaign_run(
@@ -272,7 +272,7 @@ def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) ->
         design=design,
     )
     t = with_r["t"].to_numpy()
-    t_alarm = out["t_fault"] + out["detection_delay"]
+    t_alarm = out.t_fault + out.detection_delay
     fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
     for c, lab, sc in (("x", "r_psa,1 [kN s]", 1e-3), ("y", "r_psa,2 [kN s]", 1e-3), ("n", "r_psa,3 [MN m s]", 1e-6)):
         ax[0].plot(t, with_r[f"ctrl_r_psa_{c}"] * sc, label=lab, lw=0.8)
@@ -301,7 +301,7 @@ def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) ->
     ax[3].set_ylabel("heading [deg]")
     ax[3].set_xlabel("t [s]")
     for a in ax:
-        a.axvline(out["t_fault"], color="r", lw=0.8)
+        a.axvline(out.t_fault, color="r", lw=0.8)
         a.grid(True)
     ax[2].legend()
     thr, frac = FIGURE_CASE
@@ -309,11 +309,11 @@ def _history_figure(report: Report, df: pd.DataFrame, design: dict[str, Any]) ->
         fig,
         "fdi_time_history",
         f"Campaign case: thruster {thr + 1} (starboard main propeller) stalled at +{100 * frac:.0f} % of its rating "
-        f"({row['stall_value'] / 1e3:.0f} kN) at t = {out['t_fault']:.1f} s "
+        f"({row['stall_value'] / 1e3:.0f} kN) at t = {out.t_fault:.1f} s "
         f"(run {int(row['run'])}, seed {int(row['seed'])}): "
         f"residuals, CUSUM statistics before reset / threshold (the crossing at the first alarm is drawn), excursion "
-        f"with and without reconfiguration; detected after {out['detection_delay']:.1f} s, isolated thruster "
-        f"{out['isolated'] + 1} (campaign row: delay {row['detection_delay']:.1f} s, "
+        f"with and without reconfiguration; detected after {out.detection_delay:.1f} s, isolated thruster "
+        f"{out.isolated + 1} (campaign row: delay {row['detection_delay']:.1f} s, "
         f"isolated {int(row['isolated']) + 1})",
     )
 
