@@ -25,7 +25,6 @@ from __future__ import annotations
 import inspect
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
@@ -34,18 +33,25 @@ import numpy.typing as npt
 from marine import _core
 from marine._core.fdi import (
     Cusum,
+    CusumRun,
+    CusumStep,
     FdiChain,
+    FdiRun,
     LuenbergerResidual,
     ParityResidual,
+    ReconfigAllocation,
     Reconfigurator,
+    StructuralReport,
+    ThrusterConfig,
     cusum_arl,
     cusum_threshold_for_arl,
     estimate_noise,
     psa_alarms,
     siegmund_arl,
     structural_analysis,
+    supply_six_thrusters,
 )
-from marine._core.studies import CampaignSpec, EkfTuning, FdiDesign, SeaState
+from marine._core.studies import CampaignOutcome, CampaignSpec, EkfTuning, FdiDesign, SeaState
 from marine.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -58,15 +64,21 @@ __all__ = [
     "KIND_NAMES",
     "OUTCOME_FIELDS",
     "TABLE_COLUMNS",
+    "CampaignOutcome",
     "CampaignSpec",
     "EkfTuning",
     "FdiDesign",
     "SeaState",
     "Cusum",
+    "CusumRun",
+    "CusumStep",
     "FdiChain",
+    "FdiRun",
     "LuenbergerResidual",
     "ParityResidual",
+    "ReconfigAllocation",
     "Reconfigurator",
+    "StructuralReport",
     "ThrusterConfig",
     "campaign",
     "campaign_design",
@@ -94,42 +106,6 @@ __all__ = [
     "supply_six_thrusters",
     "table_4_4",
 ]
-
-
-@dataclass(frozen=True)
-class ThrusterConfig:
-    """Six-thruster configuration of Table 4.1.
-
-    Attributes
-    ----------
-    t_bar : (3, 6) array
-        Thruster configuration matrix of eq (4.6): rows X (N), Y (N), N (N m) per N of thrust.
-    u_min, u_max : (6,) arrays
-        Thrust limits (N).
-    x, y : (6,) arrays
-        Thruster positions (m, body frame: x forward of amidships, y starboard).
-    alpha : (6,) array
-        Thrust directions (rad, from x towards starboard).
-    """
-
-    t_bar: F64
-    u_min: F64
-    u_max: F64
-    x: F64
-    y: F64
-    alpha: F64
-
-
-def supply_six_thrusters() -> ThrusterConfig:
-    """Supply-vessel thruster layout of Table 4.1 with the chosen arms and azimuth angles.
-
-    Main propellers at (-33, -/+5) m, bow tunnel at x = 32 m, aft tunnel at x = -30 m, bow
-    azimuth at x = 24 m (alpha5 = +45 deg), aft azimuth at x = -26 m (alpha6 = -45 deg); the
-    thesis does not give them (spec §8 #19-20). Its zero pattern is Table 4.3.
-    """
-    t_bar, u_min, u_max = _core.fdi.supply_six_thrusters()
-    x, y, alpha = _core.fdi.supply_thruster_geometry()
-    return ThrusterConfig(t_bar, u_min, u_max, x, y, alpha)
 
 
 def supply_mass_damping() -> tuple[F64, F64]:
@@ -297,7 +273,7 @@ TABLE_COLUMNS = (
     "monitored",
 )
 
-#: Keys of a run's outcome dict (:func:`campaign_run`), the fields of ``_core.studies.CampaignOutcome``.
+#: Fields of a run's outcome (:func:`campaign_run`), a :class:`CampaignOutcome`.
 OUTCOME_FIELDS = (
     "t_fault",
     "detected",
@@ -560,7 +536,7 @@ def campaign_run(
     spec: Mapping[str, Any] | CampaignSpec | None = None,
     design: Mapping[str, Any] | FdiDesign | None = None,
     plant: _core.studies.FdiPlant | None = None,
-) -> tuple[pd.DataFrame, dict[str, Any]]:
+) -> tuple[pd.DataFrame, CampaignOutcome]:
     """One campaign run: time history (one row per control sample) and its outcome (on
     ``plant``, default the supply vessel: see :func:`campaign`).
 
@@ -569,15 +545,34 @@ def campaign_run(
     ``psi``, thrusts ``f_*``, ...) and the controller's ``ctrl_r_psa_x/y/n``, ``ctrl_g_pos_*``,
     ``ctrl_g_neg_*``, ``ctrl_g_leu_up/down`` (CUSUM statistics **before** the reset that follows an
     alarm, so the alarm sample shows the threshold crossing), ``ctrl_detected``, ``ctrl_t_detect``,
-    ``ctrl_isolated``, ... The outcome is a dict of :data:`OUTCOME_FIELDS` (the fields of the
-    core's ``CampaignOutcome``).
+    ``ctrl_isolated``, ...
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the run (noise, sea, fault onset).
+    thruster : int, optional
+        Faulty thruster (zero-based); None: fault-free.
+    stall : float, optional
+        Stall thrust (N); None: a complete loss.
+    reconfigure : bool
+        Switch to the reconfiguration law on isolation (False: c0 kept).
+    spec, design, plant
+        As for :func:`campaign`.
+
+    Returns
+    -------
+    (DataFrame, CampaignOutcome)
+        The time history and the run's outcome (fields :data:`OUTCOME_FIELDS`: ``t_fault`` s,
+        ``detected``, ``detection_delay`` s, ``isolated`` (-1 = none), ..., ``max_pos`` m,
+        ``max_psi`` rad).
     """
     import pandas as pd
 
     cols, out = _core.studies.fdi_campaign_run(
         int(seed), thruster, stall, reconfigure, campaign_spec(spec), _design(design), plant
     )
-    return pd.DataFrame(cols), {k: getattr(out, k) for k in OUTCOME_FIELDS}
+    return pd.DataFrame(cols), out
 
 
 def campaign_summary(df: pd.DataFrame) -> pd.DataFrame:
