@@ -39,7 +39,15 @@ import pyarrow.parquet as pq
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine._core.course import HeadingReference, HeadingSmc, PidHeading, nomoto_from_naval, pid_heading_gains
+from marine._core.course import (
+    HeadingReference,
+    HeadingSmc,
+    Nomoto,
+    PidHeading,
+    PidHeadingGains,
+    nomoto_from_naval,
+    pid_heading_gains,
+)
 from marine.config import ConfigModel, pair, validate
 from marine.metrics import declare, pick
 from marine.results import Result, RunOutput, RunResult, save_figure
@@ -50,7 +58,9 @@ __all__ = [
     "AutopilotScenario",
     "HeadingReference",
     "HeadingSmc",
+    "Nomoto",
     "PidHeading",
+    "PidHeadingGains",
     "ZigZagResult",
     "core_config",
     "nomoto_from_naval",

@@ -21,7 +21,6 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -34,8 +33,11 @@ from marine.errors import ConfigError
 __all__ = [
     "RHO_WATER",
     "G",
+    "MpmCoefficients",
     "RaoTable",
+    "RaoValue",
     "WaveField",
+    "WaveSample",
     "WaveSeries",
     "drift_table",
     "first_order_derivative",
@@ -74,6 +76,18 @@ WaveField = _core.waves.WaveField
 WaveSeries = _core.waves.WaveSeries
 #: The Rust RAO / drift table class (build it with :func:`rao_table` / :func:`drift_table`).
 RaoTable = _core.waves.RaoTable
+#: A row of Table 2.2 (WMO sea-state codes): ``code``, ``description``, Hs interval
+#: ``[hs_min, hs_max)`` in m (the Rust class ``WmoSeaState``).
+SeaState = _core.waves.WmoSeaState
+#: What :func:`encounter_spectrum` returns (eq 2.22): ``omega``, ``omega_e`` (rad/s), ``density``
+#: (m^2 s, NaN where ``singular``), ``singular`` mask, ``singular_frequency`` (rad/s or None).
+EncounterSpectrum = _core.waves.EncounterSpectrum
+#: What ``WaveField.sample`` returns: ``elevation`` (m), ``slope_x`` / ``slope_y`` (rad).
+WaveSample = _core.waves.WaveSample
+#: What ``Spectrum.mpm_coefficients()`` returns: ``a`` (m^2 s^-4), ``b`` (s^-4) of eq (2.7).
+MpmCoefficients = _core.waves.MpmCoefficients
+#: What ``RaoTable.interpolate`` returns: ``amplitude`` and ``phase`` (rad) per DOF.
+RaoValue = _core.waves.RaoValue
 
 SpectrumKind = Literal["mpm", "pm", "jonswap", "torsethaugen"]
 #: Torsethaugen parameterisation: ``"2004"`` (simplified, DNV-RP-C205; default) or ``"1996"`` (full).
@@ -165,7 +179,7 @@ def spectrum(
         # B of the MPM form from the period (unit Hs: B does not depend on Hs), then U from B = 0.74 (g/U)^4
         b = _core.waves.Spectrum.mpm(1.0, **{k: float(v) for k, v in periods.items()}).mpm_coefficients()
         assert b is not None
-        return _core.waves.Spectrum.pierson_moskowitz(G * (0.74 / b[1]) ** 0.25)
+        return _core.waves.Spectrum.pierson_moskowitz(G * (0.74 / b.b) ** 0.25)
     if kind == "jonswap":
         if tp is None or len(periods) != 1:
             raise ConfigError(f"wave: expected only tp for spectrum 'jonswap', got {sorted(periods)}")
@@ -243,56 +257,62 @@ def wave_frequencies(omega_e: float, u: float, chi: float) -> F64:
     return _core.waves.wave_frequencies(float(omega_e), float(u), float(chi))
 
 
-@dataclass(frozen=True)
-class EncounterSpectrum:
-    """Encounter spectrum mapped pairwise from a wave-frequency grid (eq 2.22).
-
-    Attributes
-    ----------
-    omega : wave frequencies, rad/s
-    omega_e : signed encounter frequencies, rad/s
-    density : S(omega)/|1 - 2 omega U cos(chi)/g|, m^2 s (inf where the Jacobian is exactly 0)
-    singular : mask of points with |Jacobian| below the floor (density unusable there)
-    singular_frequency : w* = g/(2 U cos chi) or None
-    """
-
-    omega: F64
-    omega_e: F64
-    density: F64
-    singular: npt.NDArray[np.bool_]
-    singular_frequency: float | None
-
-
 def encounter_spectrum(
     spec: Spectrum, omega: npt.ArrayLike, u: float, chi: float, jacobian_floor: float = 1e-6
 ) -> EncounterSpectrum:
-    """Map ``spec`` sampled on the wave-frequency grid ``omega`` to encounter frequencies (eq 2.22)."""
+    """Map ``spec`` sampled on the wave-frequency grid ``omega`` to encounter frequencies (eq 2.22).
+
+    Parameters
+    ----------
+    spec
+        The wave spectrum.
+    omega
+        Wave frequencies, rad/s (flattened).
+    u
+        Forward speed, m/s.
+    chi
+        Encounter angle, rad (0 following seas, pi head seas).
+    jacobian_floor
+        Points with ``|d w_e / d w|`` below it are flagged ``singular``.
+
+    Returns
+    -------
+    EncounterSpectrum
+        ``omega``, ``omega_e`` (rad/s), ``density`` (m^2 s), ``singular`` mask and
+        ``singular_frequency`` (rad/s or None).
+    """
     w = _arr(omega).reshape(-1)
-    we, se, mask, ws = _core.waves.encounter_spectrum(w, spec.density(w), float(u), float(chi), float(jacobian_floor))
-    return EncounterSpectrum(w, we, se, mask, ws)
+    return _core.waves.encounter_spectrum(w, spec.density(w), float(u), float(chi), float(jacobian_floor))
 
 
 # --------------------------------------------------------------------------- WMO codes
 
 
-@dataclass(frozen=True)
-class SeaState:
-    """A row of Table 2.2 (WMO sea-state codes), Hs interval ``[hs_min, hs_max)`` in m."""
-
-    code: int
-    description: str
-    hs_min: float
-    hs_max: float
-
-
 def sea_state_code(hs: float) -> SeaState:
-    """WMO sea-state code of a significant wave height ``hs`` (m), lower-inclusive intervals (§8 #9)."""
-    return SeaState(*_core.waves.sea_state_code(float(hs)))
+    """WMO sea-state code of a significant wave height ``hs`` (m), lower-inclusive intervals (§8 #9).
+
+    Parameters
+    ----------
+    hs
+        Significant wave height, m (>= 0).
+
+    Returns
+    -------
+    SeaState
+        The row of Table 2.2: ``code``, ``description``, ``[hs_min, hs_max)`` in m.
+    """
+    return _core.waves.sea_state_code(float(hs))
 
 
 def wmo_table() -> list[SeaState]:
-    """Table 2.2, codes 0..9."""
-    return [SeaState(*r) for r in _core.waves.wmo_sea_states()]
+    """Table 2.2, codes 0..9.
+
+    Returns
+    -------
+    list of SeaState
+        The ten rows, in code order.
+    """
+    return _core.waves.wmo_sea_states()
 
 
 # --------------------------------------------------------------------------- synthesis

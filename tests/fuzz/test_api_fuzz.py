@@ -29,8 +29,8 @@ N_CASES = 2500
 # Documented non-finite values in results: a table bound that is genuinely unbounded.
 NONFINITE_OK = {
     # WMO Table 2.2: the last code ("phenomenal", Hs > 14 m) has no upper bound
-    "wmo_sea_states": re.compile(r"result\[9\]\[3\]"),
-    "sea_state_code": re.compile(r"result\[3\]"),
+    "wmo_sea_states": re.compile(r"result\[9\]\.hs_max"),
+    "sea_state_code": re.compile(r"result\.hs_max"),
     # infinite water depth is deep water: the default and Capytaine's own value for it
     "HydroData.__new__": re.compile(r"result\.depth"),
 }

@@ -112,7 +112,7 @@ def test_runner_moving_probe_short_crested(tmp_path: Path) -> None:
     assert f is not None and len(f) == 250
     t = 0.5 * np.arange(801)
     c = 5.0 / np.sqrt(2.0)
-    ref, _, _ = f.sample(c * t, c * t, t, with_slope=False)
+    ref = f.sample(c * t, c * t, t, with_slope=False).elevation
     np.testing.assert_allclose(e, ref, atol=1e-9)
     assert res.summary["n_components"] == 250
 

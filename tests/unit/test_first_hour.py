@@ -160,7 +160,8 @@ def test_time_series_is_a_readable_record() -> None:
     assert list(slopes.to_pandas().columns) == ["t", "elevation", "slope_x", "slope_y"]
     np.testing.assert_array_equal(slopes.elevation, plain.elevation)
     # the record equals the field sampled at the same points
-    e, sx, _ = f.sample(np.zeros(20), np.zeros(20), plain.t)
+    at = f.sample(np.zeros(20), np.zeros(20), plain.t)
+    e, sx = at.elevation, at.slope_x
     np.testing.assert_allclose(plain.elevation, e, atol=1e-9)
     assert slopes.slope_x is not None
     np.testing.assert_allclose(slopes.slope_x, sx, atol=1e-9)

@@ -120,11 +120,13 @@ def test_frequency_observer_finds_the_sinusoid() -> None:
 
 def test_pid_gains_place_the_nomoto_closed_loop_poles() -> None:
     k, t, wn, z = -0.08, 25.0, 0.1, 0.8
-    kp, kd, ki = pid_heading_gains(k, t, wn, zeta=z, integral_ratio=0.1)
+    g = pid_heading_gains(k, t, wn, zeta=z, integral_ratio=0.1)
+    kp, kd, ki = g.kp, g.kd, g.ki
     roots = np.sort_complex(np.roots([t, 1 + k * kd, k * kp, k * ki]))
     want = np.sort_complex(np.roots(np.polymul([1, 2 * z * wn, wn**2], [1, wn / 10])))
     np.testing.assert_allclose(roots, want, rtol=1e-9)
-    assert PidHeading(k, t, wn, 0.1, zeta=z).gains == pytest.approx((kp, kd, ki), rel=1e-15)
+    pg = PidHeading(k, t, wn, 0.1, zeta=z).gains
+    assert (pg.kp, pg.kd, pg.ki) == pytest.approx((kp, kd, ki), rel=1e-15)
 
 
 def test_nomoto_zigzag_first_overshoot_is_analytic() -> None:
@@ -187,8 +189,8 @@ def test_jonswap_fetch_is_the_hasselmann_spectrum() -> None:
     sig = np.where(w <= wp, 0.07, 0.09)
     r = np.exp(-((w - wp) ** 2) / (2 * sig**2 * wp**2))
     expect = alpha * g**2 * w**-5 * np.exp(-1.25 * (wp / w) ** 4) * 3.3**r
-    np.testing.assert_allclose(out["s_omega"], expect, rtol=1e-12)
-    assert out["alpha"] == pytest.approx(alpha, rel=1e-15) and out["wp"] == pytest.approx(wp, rel=1e-15)
+    np.testing.assert_allclose(out.s_omega, expect, rtol=1e-12)
+    assert out.alpha == pytest.approx(alpha, rel=1e-15) and out.wp == pytest.approx(wp, rel=1e-15)
 
 
 def test_a_discrete_response_without_a_finite_angle_is_refused_by_name() -> None:

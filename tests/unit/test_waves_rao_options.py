@@ -40,7 +40,7 @@ def test_velocity_of_one_component_is_i_we_times_the_amplitude() -> None:
     w_e = 0.9 - k * (vel[0] * math.cos(2.0) + vel[1] * math.sin(2.0))
     res = t.interpolate(0.9, 2.0 - psi)
     assert res is not None
-    amp, ph = res
+    amp, ph = res.amplitude, res.phase
     tt = dt * np.arange(n)
     for d in range(2):
         c = 1.3 * amp[d] * np.exp(1j * (ph[d] + 0.4))
@@ -87,11 +87,11 @@ def test_interpolations_agree_at_nodes_and_differ_between() -> None:
         for h in np.radians([0.0, 90.0, 180.0, 270.0]):
             a0, a1 = ap.interpolate(float(w), float(h)), ri.interpolate(float(w), float(h))
             assert a0 is not None and a1 is not None
-            np.testing.assert_array_equal(a0[0], a1[0])
-            np.testing.assert_array_equal(a0[1], a1[1])
+            np.testing.assert_array_equal(a0.amplitude, a1.amplitude)
+            np.testing.assert_array_equal(a0.phase, a1.phase)
     b0, b1 = ap.interpolate(0.7, 0.4), ri.interpolate(0.7, 0.4)
     assert b0 is not None and b1 is not None
-    assert np.abs(b0[0] - b1[0]).max() > 1e-3
+    assert np.abs(b0.amplitude - b1.amplitude).max() > 1e-3
 
 
 def test_real_imaginary_is_exact_for_a_linear_complex_rao() -> None:
@@ -102,8 +102,8 @@ def test_real_imaginary_is_exact_for_a_linear_complex_rao() -> None:
     for w in np.linspace(0.4, 2.2, 37):
         res = table.interpolate(float(w), 0.0)
         assert res is not None
-        assert res[0][0] == pytest.approx(abs(h(w)), abs=1e-14)
-        assert math.remainder(res[1][0] - np.angle(h(w)), 2 * math.pi) == pytest.approx(0.0, abs=1e-13)
+        assert res.amplitude[0] == pytest.approx(abs(h(w)), abs=1e-14)
+        assert math.remainder(res.phase[0] - np.angle(h(w)), 2 * math.pi) == pytest.approx(0.0, abs=1e-13)
 
 
 def test_amplitude_phase_is_exact_for_linear_amplitude_and_phase_across_pi() -> None:
@@ -113,8 +113,8 @@ def test_amplitude_phase_is_exact_for_linear_amplitude_and_phase_across_pi() -> 
     for w in np.linspace(0.4, 2.2, 37):
         res = table.interpolate(float(w), 0.0)
         assert res is not None
-        assert res[0][0] == pytest.approx(0.5 + 2.0 * w, abs=1e-14)
-        assert math.remainder(res[1][0] - (2.5 + 1.5 * w), 2 * math.pi) == pytest.approx(0.0, abs=1e-14)
+        assert res.amplitude[0] == pytest.approx(0.5 + 2.0 * w, abs=1e-14)
+        assert math.remainder(res.phase[0] - (2.5 + 1.5 * w), 2 * math.pi) == pytest.approx(0.0, abs=1e-14)
 
 
 def test_bad_interpolation_names_the_field() -> None:

@@ -69,8 +69,8 @@ def test_reference_table(row: tuple[float, ...]) -> None:
     s = waves.spectrum("mpm", hs=hs, t1=t1)
     coef = s.mpm_coefficients()
     assert coef is not None
-    assert coef[0] == pytest.approx(a, rel=2e-5)
-    assert coef[1] == pytest.approx(b, rel=2e-5)
+    assert coef.a == pytest.approx(a, rel=2e-5)
+    assert coef.b == pytest.approx(b, rel=2e-5)
     assert s.peak_frequency() == pytest.approx(wp, rel=2e-5)
     assert s.density(np.array([wp]))[0] == pytest.approx(swp, rel=2e-5)
     assert s.slope_peak_frequency() == pytest.approx(wsl, rel=2e-5)
@@ -83,10 +83,14 @@ def test_period_conventions_are_exact_conversions() -> None:
     base = waves.spectrum("mpm", hs=3.0, t1=9.0)
     for kw in ({"tz": base.zero_crossing_period()}, {"tp": base.peak_period()}, {"w0": base.peak_frequency()}):
         other = waves.spectrum("mpm", hs=3.0, **kw)
-        np.testing.assert_allclose(other.mpm_coefficients(), base.mpm_coefficients(), rtol=1e-12, atol=1e-30)
+        oc, bc = other.mpm_coefficients(), base.mpm_coefficients()
+        assert oc is not None and bc is not None
+        np.testing.assert_allclose((oc.a, oc.b), (bc.a, bc.b), rtol=1e-12, atol=1e-30)
     # modal form A = 5/16 Hs^2 w0^4, B = 5/4 w0^4 (Ch. 5 Table 5.2: w0 = 1.1109 -> T1 = 4.365 s)
     s = waves.spectrum("mpm", hs=0.1, w0=1.1109)
-    np.testing.assert_allclose(s.mpm_coefficients(), (5 / 16 * 0.01 * 1.1109**4, 1.25 * 1.1109**4), rtol=1e-14)
+    sc = s.mpm_coefficients()
+    assert sc is not None
+    np.testing.assert_allclose((sc.a, sc.b), (5 / 16 * 0.01 * 1.1109**4, 1.25 * 1.1109**4), rtol=1e-14)
     assert 4.848886 / 1.1109 == pytest.approx(4.365, abs=1e-3)
 
 

@@ -94,7 +94,8 @@ def test_recurrence_matches_direct_and_numpy() -> None:
     assert rec.slope_x is not None
     np.testing.assert_allclose(rec.elevation[::997], zeta, atol=1e-9)
     np.testing.assert_allclose(rec.slope_x[::997], sx, atol=1e-9)
-    e2, sx2, _ = f.sample(x, y, t)
+    at = f.sample(x, y, t)
+    e2, sx2 = at.elevation, at.slope_x
     np.testing.assert_allclose(e2, zeta, atol=1e-10)
     np.testing.assert_allclose(sx2, sx, atol=1e-10)
 
@@ -176,7 +177,7 @@ def test_rao_interpolation_wraps_around() -> None:
     for w, chi_deg in [(0.55, 345.0), (1.2, -10.0), (2.9, 359.9), (0.1, 0.0), (1.7, 715.0), (3.0, 180.0)]:
         res = t.interpolate(w, math.radians(chi_deg))
         assert res is not None
-        a, p = res
+        a, p = res.amplitude, res.phase
         for d in range(3):
             ra, rp = interp_ref(omega, heading, amp[:, :, d], ph[:, :, d], w, math.radians(chi_deg))
             assert a[d] == pytest.approx(ra, abs=1e-12)

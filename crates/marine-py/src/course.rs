@@ -21,11 +21,36 @@ use crate::convert::Floats;
 use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
-/// Nomoto (K, T) of the MSS naval vessel at speed (m/s), from the linearised model.
+crate::convert::f64_record! {
+    /// A first-order Nomoto model ``T r' + r = K delta`` (a frozen result).
+    ///
+    /// Attributes
+    /// ----------
+    /// k : float
+    ///     Gain K, 1/s.
+    /// t : float
+    ///     Time constant T, s.
+    PyNomoto = "Nomoto" in "marine._core.course" from Nomoto { k, t }
+}
+
+crate::convert::f64_record! {
+    /// PID heading autopilot gains (a frozen result of the pole placement on a Nomoto model).
+    ///
+    /// Attributes
+    /// ----------
+    /// kp : float
+    ///     Proportional gain K_p, rad/rad.
+    /// kd : float
+    ///     Derivative gain K_d, s.
+    /// ki : float
+    ///     Integral gain K_i, 1/s.
+    PyPidHeadingGains = "PidHeadingGains" in "marine._core.course" from PidHeadingGains { kp, kd, ki }
+}
+
+/// Nomoto (K 1/s, T s) of the MSS naval vessel at speed (m/s), from the linearised model.
 #[pyfunction]
-fn nomoto_from_naval(#[pyo3(from_py_with = arg::speed)] speed: f64) -> PyResult<(f64, f64)> {
-    let n = course::nomoto_from_naval(&NavalVessel::mss(), speed).py()?;
-    Ok((n.k, n.t))
+fn nomoto_from_naval(#[pyo3(from_py_with = arg::speed)] speed: f64) -> PyResult<PyNomoto> {
+    Ok(PyNomoto::from(&course::nomoto_from_naval(&NavalVessel::mss(), speed).py()?))
 }
 
 /// PID heading gains (kp, kd, ki) by exact pole placement on the Nomoto model (k 1/s, t s):
@@ -39,10 +64,9 @@ fn pid_heading_gains(
     #[pyo3(from_py_with = arg::w_n)] w_n: f64,
     #[pyo3(from_py_with = arg::zeta)] zeta: Option<f64>,
     #[pyo3(from_py_with = arg::integral_ratio)] integral_ratio: Option<f64>,
-) -> PyResult<(f64, f64, f64)> {
+) -> PyResult<PyPidHeadingGains> {
     let (zeta, ratio) = (zeta.unwrap_or(PID_ZETA), integral_ratio.unwrap_or(PID_INTEGRAL_RATIO));
-    let g = PidHeadingGains::pole_placement(&Nomoto::new(k, t).py()?, w_n, zeta, ratio).py()?;
-    Ok((g.kp, g.kd, g.ki))
+    Ok(PyPidHeadingGains::from(&PidHeadingGains::pole_placement(&Nomoto::new(k, t).py()?, w_n, zeta, ratio).py()?))
 }
 
 /// Damping ratio and integral pole ratio of the PID heading pole placement when none is given.
@@ -159,11 +183,10 @@ impl PidHeading {
         to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
     }
 
-    /// (kp, kd, ki).
+    /// The gains (kp rad/rad, kd s, ki 1/s).
     #[getter]
-    fn gains(&self) -> (f64, f64, f64) {
-        let g = self.inner.gains();
-        (g.kp, g.kd, g.ki)
+    fn gains(&self) -> PyPidHeadingGains {
+        PyPidHeadingGains::from(&self.inner.gains())
     }
 }
 
@@ -445,6 +468,8 @@ fn autopilot_batch<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyNomoto>()?;
+    m.add_class::<PyPidHeadingGains>()?;
     m.add_function(wrap_pyfunction!(nomoto_from_naval, m)?)?;
     m.add_function(wrap_pyfunction!(pid_heading_gains, m)?)?;
     m.add_function(wrap_pyfunction!(zigzag, m)?)?;

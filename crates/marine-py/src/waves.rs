@@ -10,7 +10,6 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3,
 use pyo3::prelude::*;
 
 use crate::convert::pymethods_with_getters;
-use pyo3::types::PyDict;
 
 use crate::convert::Floats;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
@@ -22,6 +21,48 @@ fn map1<'py>(
     f: impl Fn(f64) -> f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, vec_finite("omega", a)?.into_iter().map(f).collect())
+}
+
+/// The coefficients of the MPM / PM form ``S = A w^-5 exp(-B w^-4)``, eq (2.7) (a frozen result).
+///
+/// Attributes
+/// ----------
+/// a : float
+///     A, m^2 s^-4.
+/// b : float
+///     B, s^-4.
+#[pyclass(name = "MpmCoefficients", module = "marine._core.waves", frozen, get_all)]
+struct PyMpmCoefficients {
+    a: f64,
+    b: f64,
+}
+
+#[pymethods]
+impl PyMpmCoefficients {
+    fn __repr__(&self) -> String {
+        format!("MpmCoefficients(a={:?}, b={:?})", self.a, self.b)
+    }
+}
+
+/// The interpolated RAO of every DOF at one (omega, chi) (a frozen result of ``RaoTable.interpolate``).
+///
+/// Attributes
+/// ----------
+/// amplitude : numpy.ndarray, shape (n_dof,)
+///     |F| per DOF, in the table's unit (per unit wave amplitude; per amplitude squared for drift).
+/// phase : numpy.ndarray, shape (n_dof,)
+///     arg F per DOF, rad.
+#[pyclass(name = "RaoValue", module = "marine._core.waves", frozen, get_all)]
+struct PyRaoValue {
+    amplitude: Py<PyArray1<f64>>,
+    phase: Py<PyArray1<f64>>,
+}
+
+#[pymethods]
+impl PyRaoValue {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("RaoValue(n_dof={})", self.amplitude.bind(py).len())
+    }
 }
 
 /// A validated one-sided wave spectrum S(omega), m^2 s, of the frequency omega, rad/s.
@@ -122,8 +163,8 @@ impl PySpectrum {
     }
 
     /// (A, B) of eq (2.7) for mpm / pm, else None.
-    fn mpm_coefficients(&self) -> Option<(f64, f64)> {
-        self.inner.mpm_coefficients()
+    fn mpm_coefficients(&self) -> Option<PyMpmCoefficients> {
+        self.inner.mpm_coefficients().map(|(a, b)| PyMpmCoefficients { a, b })
     }
 
     /// JONSWAP normalisation factor alpha (None for other spectra).
@@ -302,8 +343,40 @@ fn wave_frequencies<'py>(
     to_py1(py, waves::wave_frequencies(omega_e, u, chi).py()?)
 }
 
-/// Pairwise encounter spectrum: (omega_e, S_e, singular mask, w* or None); `jacobian_floor` None
-/// is the core's `encounter::JACOBIAN_FLOOR` (1e-6).
+/// Encounter spectrum mapped pairwise from a wave-frequency grid, eq (2.22) (a frozen result).
+///
+/// Attributes
+/// ----------
+/// omega : numpy.ndarray, shape (n,)
+///     Wave frequencies, rad/s.
+/// omega_e : numpy.ndarray, shape (n,)
+///     Signed encounter frequencies, rad/s.
+/// density : numpy.ndarray, shape (n,)
+///     S(omega) / |1 - 2 omega U cos(chi) / g|, m^2 s; NaN at the points flagged ``singular``
+///     (eq 2.22 is unbounded there).
+/// singular : numpy.ndarray of bool, shape (n,)
+///     Points whose |Jacobian| is below the floor (density unusable there).
+/// singular_frequency : float or None
+///     w* = g / (2 U cos chi), rad/s, or None when U cos chi <= 0.
+#[pyclass(name = "EncounterSpectrum", module = "marine._core.waves", frozen, get_all)]
+struct PyEncounterSpectrum {
+    omega: Py<PyArray1<f64>>,
+    omega_e: Py<PyArray1<f64>>,
+    density: Py<PyArray1<f64>>,
+    singular: Py<PyArray1<bool>>,
+    singular_frequency: Option<f64>,
+}
+
+#[pymethods]
+impl PyEncounterSpectrum {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let ws = self.singular_frequency.map_or("None".to_owned(), |w| format!("{w:?}"));
+        format!("EncounterSpectrum(n={}, singular_frequency={ws})", self.omega.bind(py).len())
+    }
+}
+
+/// Pairwise encounter spectrum of the density ``s_omega`` (m^2 s) on the wave frequencies
+/// ``omega`` (rad/s); ``jacobian_floor`` None is the core's ``encounter::JACOBIAN_FLOOR`` (1e-6).
 #[pyfunction]
 #[pyo3(signature = (omega, s_omega, u, chi, jacobian_floor = None))]
 fn encounter_spectrum<'py>(
@@ -313,29 +386,66 @@ fn encounter_spectrum<'py>(
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
     #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
     #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Option<f64>)> {
+) -> PyResult<PyEncounterSpectrum> {
     let w = vec_finite("omega", &omega)?;
     let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
     let e = waves::encounter_spectrum(&w, &s_omega, u, chi, floor).py()?;
-    Ok((
-        to_py1(py, e.omega_e)?,
-        to_py1_nan(py, e.density), // NaN at the flagged singular frequencies (eq 2.22 is unbounded there)
-        e.singular.into_pyarray(py),
-        e.singular_frequency.filter(|w| w.is_finite()),
-    ))
+    Ok(PyEncounterSpectrum {
+        omega: to_py1(py, e.omega)?.unbind(),
+        omega_e: to_py1(py, e.omega_e)?.unbind(),
+        density: to_py1_nan(py, e.density).unbind(),
+        singular: e.singular.into_pyarray(py).unbind(),
+        singular_frequency: e.singular_frequency.filter(|w| w.is_finite()),
+    })
 }
 
-/// WMO sea-state code of hs (Table 2.2): (code, description, hs_min, hs_max).
-#[pyfunction]
-fn sea_state_code(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<(u8, &'static str, f64, f64)> {
-    let c = waves::sea_state_code(hs).py()?;
-    Ok((c.code, c.description, c.hs_min, c.hs_max))
+/// A row of Table 2.2 (WMO sea-state codes) (a frozen result; ``marine.waves.SeaState``).
+///
+/// Attributes
+/// ----------
+/// code : int
+///     WMO sea-state code, 0..9.
+/// description : str
+///     Its name ("Calm (glassy)" ... "Phenomenal").
+/// hs_min : float
+///     Lower bound of the significant wave height, m (inclusive).
+/// hs_max : float
+///     Upper bound, m (exclusive; inf for code 9).
+#[pyclass(name = "WmoSeaState", module = "marine._core.waves", frozen, eq, get_all)]
+#[derive(PartialEq)]
+struct PyWmoSeaState {
+    code: u8,
+    description: &'static str,
+    hs_min: f64,
+    hs_max: f64,
 }
 
-/// Table 2.2 rows: (code, description, hs_min, hs_max).
+impl From<&waves::SeaStateCode> for PyWmoSeaState {
+    fn from(c: &waves::SeaStateCode) -> Self {
+        Self { code: c.code, description: c.description, hs_min: c.hs_min, hs_max: c.hs_max }
+    }
+}
+
+#[pymethods]
+impl PyWmoSeaState {
+    fn __repr__(&self) -> String {
+        format!(
+            "SeaState(code={}, description='{}', hs_min={:?}, hs_max={:?})",
+            self.code, self.description, self.hs_min, self.hs_max
+        )
+    }
+}
+
+/// WMO sea-state code of hs (m), Table 2.2, lower-inclusive intervals.
 #[pyfunction]
-fn wmo_sea_states() -> Vec<(u8, &'static str, f64, f64)> {
-    waves::WMO_SEA_STATES.iter().map(|c| (c.code, c.description, c.hs_min, c.hs_max)).collect()
+fn sea_state_code(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<PyWmoSeaState> {
+    Ok(PyWmoSeaState::from(&waves::sea_state_code(hs).py()?))
+}
+
+/// Table 2.2 rows, codes 0..9.
+#[pyfunction]
+fn wmo_sea_states() -> Vec<PyWmoSeaState> {
+    waves::WMO_SEA_STATES.iter().map(PyWmoSeaState::from).collect()
 }
 
 // ------------------------------------------------------------------------------- synthesis
@@ -372,7 +482,27 @@ pub struct PyWaveField {
     pub inner: WaveField,
 }
 
-type Series<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+/// The sea at points ``(x_j, y_j, t_j)`` (a frozen result of ``WaveField.sample``).
+///
+/// Attributes
+/// ----------
+/// elevation : numpy.ndarray, shape (n,)
+///     Surface elevation, m.
+/// slope_x, slope_y : numpy.ndarray, shape (n,)
+///     Slopes d eta / dx, d eta / dy (NED north, east), rad; zeros when sampled without slopes.
+#[pyclass(name = "WaveSample", module = "marine._core.waves", frozen, get_all)]
+struct PyWaveSample {
+    elevation: Py<PyArray1<f64>>,
+    slope_x: Py<PyArray1<f64>>,
+    slope_y: Py<PyArray1<f64>>,
+}
+
+#[pymethods]
+impl PyWaveSample {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("WaveSample(n={})", self.elevation.bind(py).len())
+    }
+}
 
 #[pymethods]
 impl PyWaveField {
@@ -479,12 +609,16 @@ impl PyWaveField {
         #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
         #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
         with_slope: Option<bool>,
-    ) -> PyResult<Series<'py>> {
+    ) -> PyResult<PyWaveSample> {
         let with_slope = with_slope.unwrap_or(true);
         let (x, y, t) = (vec_finite("x", &x)?, vec_finite("y", &y)?, vec_finite("t", &t)?);
         let f = &self.inner;
         let s = py.detach(|| f.sample(&x, &y, &t, with_slope)).py()?;
-        Ok((to_py1(py, s.elevation)?, to_py1(py, s.slope_x)?, to_py1(py, s.slope_y)?))
+        Ok(PyWaveSample {
+            elevation: to_py1(py, s.elevation)?.unbind(),
+            slope_x: to_py1(py, s.slope_x)?.unbind(),
+            slope_y: to_py1(py, s.slope_y)?.unbind(),
+        })
     }
 
     /// Time series at ``t0 + m dt``, ``m < n``, at a point moving with constant velocity.
@@ -768,8 +902,11 @@ impl PyRaoTable {
         py: Python<'py>,
         #[pyo3(from_py_with = crate::convert::arg::omega)] omega: f64,
         #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    ) -> PyResult<Option<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>> {
-        self.inner.interpolate(omega, chi).map(|(a, p)| Ok((to_py1(py, a)?, to_py1(py, p)?))).transpose()
+    ) -> PyResult<Option<PyRaoValue>> {
+        self.inner
+            .interpolate(omega, chi)
+            .map(|(a, p)| Ok(PyRaoValue { amplitude: to_py1(py, a)?.unbind(), phase: to_py1(py, p)?.unbind() }))
+            .transpose()
     }
 }
 }
@@ -908,7 +1045,35 @@ fn peak_frequency_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19
     finite_f64(waves::seastate::peak_frequency_fully_developed(u19_5).py()?)
 }
 
-/// Fetch-limited JONSWAP for wind speed u10 (m/s at 10 m) and fetch (m): {alpha, wp, hs[, s_omega]}.
+/// A fetch-limited JONSWAP sea, Hasselmann et al. (1973) (a frozen result of ``jonswap_fetch``).
+///
+/// Attributes
+/// ----------
+/// alpha : float
+///     Phillips constant, ``0.076 (U10^2 / (F g))^0.22``, dimensionless.
+/// wp : float
+///     Peak frequency, ``22 (g^2 / (U10 F))^(1/3)``, rad/s.
+/// hs : float
+///     Significant wave height 4 sqrt(m0), m.
+/// s_omega : numpy.ndarray or None
+///     The spectrum S(omega) at the given frequencies, m^2 s (None when none were given).
+#[pyclass(name = "FetchSea", module = "marine._core.waves", frozen, get_all)]
+struct PyFetchSea {
+    alpha: f64,
+    wp: f64,
+    hs: f64,
+    s_omega: Option<Py<PyArray1<f64>>>,
+}
+
+#[pymethods]
+impl PyFetchSea {
+    fn __repr__(&self) -> String {
+        format!("FetchSea(alpha={:?}, wp={:?}, hs={:?})", self.alpha, self.wp, self.hs)
+    }
+}
+
+/// Fetch-limited JONSWAP for wind speed u10 (m/s at 10 m) and fetch (m), its density at omega
+/// (rad/s) if given.
 #[pyfunction]
 #[pyo3(signature = (u10, fetch, omega = None))]
 fn jonswap_fetch<'py>(
@@ -916,17 +1081,14 @@ fn jonswap_fetch<'py>(
     #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
     #[pyo3(from_py_with = crate::convert::arg::fetch)] fetch: f64,
     #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyFetchSea> {
     let sea = waves::seastate::jonswap_fetch(u10, fetch).py()?;
-    let d = PyDict::new(py);
-    d.set_item("alpha", finite_f64(sea.alpha)?)?;
-    d.set_item("wp", finite_f64(sea.wp)?)?;
-    d.set_item("hs", finite_f64(sea.hs)?)?;
-    if let Some(w) = omega {
-        let w = vec_finite("omega", &w)?;
-        d.set_item("s_omega", to_py1(py, sea.spectrum.densities(&w))?)?;
-    }
-    Ok(d)
+    let (alpha, wp, hs) = (finite_f64(sea.alpha)?, finite_f64(sea.wp)?, finite_f64(sea.hs)?);
+    let s_omega = match omega {
+        Some(w) => Some(to_py1(py, sea.spectrum.densities(&vec_finite("omega", &w)?))?.unbind()),
+        None => None,
+    };
+    Ok(PyFetchSea { alpha, wp, hs, s_omega })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -934,6 +1096,12 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWaveField>()?;
     m.add_class::<PyWaveSeries>()?;
     m.add_class::<PyRaoTable>()?;
+    m.add_class::<PyEncounterSpectrum>()?;
+    m.add_class::<PyWmoSeaState>()?;
+    m.add_class::<PyWaveSample>()?;
+    m.add_class::<PyFetchSea>()?;
+    m.add_class::<PyMpmCoefficients>()?;
+    m.add_class::<PyRaoValue>()?;
     m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
     m.add_function(wrap_pyfunction!(first_order_derivative_series, m)?)?;
     m.add_function(wrap_pyfunction!(mean_drift, m)?)?;

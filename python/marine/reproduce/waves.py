@@ -99,8 +99,8 @@ def _fig_2_6(report: Report) -> None:
         coef = sp.mpm_coefficients()
         assert coef is not None
         conv = f"spec §1.3 ({sid})"
-        report.compare(f"A (Hs {hs}, T1 {t1})", coef[0], a, conv, "m^2 s^-4")
-        report.compare(f"B (Hs {hs}, T1 {t1})", coef[1], b, conv, "s^-4")
+        report.compare(f"A (Hs {hs}, T1 {t1})", coef.a, a, conv, "m^2 s^-4")
+        report.compare(f"B (Hs {hs}, T1 {t1})", coef.b, b, conv, "s^-4")
         report.compare(f"w_p (Hs {hs}, T1 {t1})", sp.peak_frequency(), wp, conv, "rad/s")
         report.compare(f"S(w_p) (Hs {hs}, T1 {t1})", float(sp.density(np.array([wp]))[0]), swp, conv, "m^2 s")
         report.compare(f"slope peak w (T1 {t1})", sp.slope_peak_frequency(), wsl, conv, "rad/s")
