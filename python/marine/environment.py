@@ -13,8 +13,6 @@ Direction conventions (DESIGN.md §3):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import numpy.typing as npt
 
@@ -24,6 +22,9 @@ from marine.errors import ConfigError
 F64 = npt.NDArray[np.float64]
 
 __all__ = [
+    "BlendermannParams",
+    "GustingWind",
+    "RelativeVelocity",
     "RelativeWind",
     "WindLoadModel",
     "bias_gauss_markov",
@@ -42,27 +43,18 @@ __all__ = [
 ]
 
 WindLoadModel = _core.wind.WindLoadModel
+#: What :func:`relative_wind` returns (eq 2.26): ``u_rw``, ``v_rw``, ``speed`` (m/s), ``gamma`` (rad).
+RelativeWind = _core.wind.RelativeWind
+#: What :func:`blendermann_params` returns: ``cd_t``, ``cd_l_af_bow``, ``cd_l_af_stern``, ``delta``, ``kappa``.
+BlendermannParams = _core.wind.BlendermannParams
+#: What :func:`gusting_wind` returns: ``speed`` (m/s) and the gust ``variance`` ((m/s)^2).
+GustingWind = _core.wind.GustingWind
+#: What :func:`relative_velocity` returns (eq 2.29): ``nu_r``, ``speed`` (m/s), ``beta_r`` (rad).
+RelativeVelocity = _core.current.RelativeVelocity
 
 
 def _arr(x: npt.ArrayLike) -> F64:
     return np.ascontiguousarray(np.atleast_1d(np.asarray(x, dtype=np.float64)))
-
-
-@dataclass(frozen=True)
-class RelativeWind:
-    """Relative wind of eq (2.26).
-
-    Attributes
-    ----------
-    u_rw, v_rw : ship velocity relative to the air, body frame, m/s
-    speed : relative wind speed V_rw, m/s
-    gamma : angle of attack gamma_rw = -atan2(v_rw, u_rw), rad
-    """
-
-    u_rw: float
-    v_rw: float
-    speed: float
-    gamma: float
 
 
 def relative_wind(u: float, v: float, psi: float, v_w: float, beta_w: float) -> RelativeWind:
@@ -74,8 +66,14 @@ def relative_wind(u: float, v: float, psi: float, v_w: float, beta_w: float) -> 
     psi : heading, rad
     v_w : wind speed, m/s (>= 0)
     beta_w : direction the wind flows towards, rad (NED, clockwise from north)
+
+    Returns
+    -------
+    RelativeWind
+        ``u_rw``, ``v_rw`` (ship velocity relative to the air, body frame), ``speed`` V_rw (m/s)
+        and the angle of attack ``gamma`` = -atan2(v_rw, u_rw) (rad).
     """
-    return RelativeWind(*_core.wind.relative_wind(float(u), float(v), float(psi), float(v_w), float(beta_w)))
+    return _core.wind.relative_wind(float(u), float(v), float(psi), float(v_w), float(beta_w))
 
 
 def wind_flow_direction_from_met(direction_from: float) -> float:
@@ -88,8 +86,19 @@ def blendermann_ship_types() -> list[str]:
     return _core.wind.blendermann_ship_types()
 
 
-def blendermann_params(ship_type: str) -> tuple[float, float, float, float, float]:
-    """Published (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa) of a Blendermann ship type."""
+def blendermann_params(ship_type: str) -> BlendermannParams:
+    """Published Blendermann (1994) coefficients of a ship type.
+
+    Parameters
+    ----------
+    ship_type : one of :func:`blendermann_ship_types`
+
+    Returns
+    -------
+    BlendermannParams
+        ``cd_t``, ``cd_l_af_bow`` (CD_l_AF(0)), ``cd_l_af_stern`` (CD_l_AF(pi)), ``delta``,
+        ``kappa``; ``WindLoadModel.blendermann`` takes it (or the five floats in that order).
+    """
     return _core.wind.blendermann_params(ship_type)
 
 
@@ -121,13 +130,23 @@ def gusting_wind(
     kappa: float = 0.0026,
     length: float = 1800.0,
     z: float = 10.0,
-) -> tuple[F64, float]:
+) -> GustingWind:
     """Gusting wind speed (mean + gust) at times ``t`` (s), by seeded sums of sinusoids.
+
+    Parameters
+    ----------
+    kind : ``"harris"`` or ``"norsok"`` (see :func:`gust_spectrum`)
+    u10 : mean wind speed 10 m above the sea, m/s
+    t : times, s
+    omega_min, omega_max : frequency band of the components, rad/s
+    n : number of components
+    seed : random seed
+    kappa, length, z : spectrum parameters (see :func:`gust_spectrum`)
 
     Returns
     -------
-    speed : wind speed, m/s
-    variance : variance of the synthesised gust, sum a_i^2 / 2, (m/s)^2
+    GustingWind
+        ``speed`` (m/s) at ``t`` and the ``variance`` of the synthesised gust, sum a_i^2 / 2, (m/s)^2.
     """
     return _core.wind.gusting_wind(
         kind, float(u10), _arr(t), float(omega_min), float(omega_max), int(n), int(seed), kappa, length, z
@@ -139,7 +158,7 @@ def current_body(v_c: float, beta_c: float, psi: float) -> tuple[float, float]:
     return _core.current.current_body(float(v_c), float(beta_c), float(psi))
 
 
-def relative_velocity(nu: npt.ArrayLike, psi: float, v_c: float, beta_c: float) -> tuple[F64, float, float]:
+def relative_velocity(nu: npt.ArrayLike, psi: float, v_c: float, beta_c: float) -> RelativeVelocity:
     """Velocity relative to the water (eq 2.29).
 
     Parameters
@@ -151,9 +170,8 @@ def relative_velocity(nu: npt.ArrayLike, psi: float, v_c: float, beta_c: float) 
 
     Returns
     -------
-    nu_r : [u - u_c, v - v_c, r]
-    speed : U_cr, m/s
-    beta_r : atan2(v_r, u_r), rad
+    RelativeVelocity
+        ``nu_r`` = [u - u_c, v - v_c, r], ``speed`` U_cr (m/s), ``beta_r`` = atan2(v_r, u_r) (rad).
     """
     return _core.current.relative_velocity(_arr(nu), float(psi), float(v_c), float(beta_c))
 

@@ -19,7 +19,8 @@ def test_relative_velocity_eqs_2_28_2_29(vc: float, beta: float, psi: float, u: 
     u_c, v_c = env.current_body(vc, beta, psi)
     assert u_c == pytest.approx(vc * np.cos(beta - psi), abs=1e-12)
     assert v_c == pytest.approx(vc * np.sin(beta - psi), abs=1e-12)
-    nu_r, speed, beta_r = env.relative_velocity([u, v, r], psi, vc, beta)
+    rel = env.relative_velocity([u, v, r], psi, vc, beta)
+    nu_r, speed, beta_r = rel.nu_r, rel.speed, rel.beta_r
     np.testing.assert_allclose(nu_r, [u - u_c, v - v_c, r], atol=1e-12)
     assert speed == pytest.approx(np.hypot(u - u_c, v - v_c), abs=1e-12)
     assert beta_r == pytest.approx(np.arctan2(v - v_c, u - u_c), abs=1e-12)
@@ -29,7 +30,7 @@ def test_relative_velocity_eqs_2_28_2_29(vc: float, beta: float, psi: float, u: 
 
 def test_ship_drifting_with_the_current_has_zero_relative_velocity() -> None:
     # current 1 m/s flowing east; ship heading east at 1 m/s over ground
-    nu_r, speed, _ = env.relative_velocity([1.0, 0.0, 0.0], np.pi / 2, 1.0, np.pi / 2)
+    speed = env.relative_velocity([1.0, 0.0, 0.0], np.pi / 2, 1.0, np.pi / 2).speed
     assert speed == pytest.approx(0.0, abs=1e-15)
 
 

@@ -43,7 +43,8 @@ def _per_level_squared(data: dict[str, Any]) -> tuple[float, float]:
     v, ld, t = data["vessel"], data["loads"], data["environment"]["table"]
     kw = t["wind_speed"][1] / t["level"][1]
     kc = t["current_speed"][1] / t["level"][1]
-    cd_t, cd_bow, *_ = _core.wind.blendermann_params(ld["blendermann_type"])
+    bp = _core.wind.blendermann_params(ld["blendermann_type"])
+    cd_t, cd_bow = bp.cd_t, bp.cd_l_af_bow
     qa, qc = 0.5 * RHO_A * kw**2, 0.5 * RHO_W * kc**2
     head = qa * v["frontal_wind_area"] * cd_bow + qc * v["beam"] * v["draft"] * ld["current_cx"]
     beam = qa * v["lateral_wind_area"] * cd_t + qc * v["length"] * v["draft"] * ld["current_cy"]

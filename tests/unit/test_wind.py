@@ -84,7 +84,8 @@ def test_isherwood_head_wind_is_resistance() -> None:
 )
 def test_blendermann_table_entries(name: str, row: tuple[float, ...]) -> None:
     # Blendermann (1994) as tabulated in Fossen (2021) Table 10.x
-    assert env.blendermann_params(name) == pytest.approx(row, abs=1e-15)
+    p = env.blendermann_params(name)
+    assert (p.cd_t, p.cd_l_af_bow, p.cd_l_af_stern, p.delta, p.kappa) == pytest.approx(row, abs=1e-15)
 
 
 def test_blendermann_unknown_type_is_config_error() -> None:
@@ -113,11 +114,14 @@ def test_blendermann_matches_the_formulas() -> None:
     args = (160.7, 553.5, 76.2, 7.0, 3.0)
     m = env.WindLoadModel.blendermann(p, *args)
     gam = np.radians(np.linspace(-179.0, 179.0, 73))
-    np.testing.assert_allclose(m.coefficients(gam), blendermann_numpy(gam, p, *args), rtol=1e-12, atol=1e-14)
+    row = (p.cd_t, p.cd_l_af_bow, p.cd_l_af_stern, p.delta, p.kappa)
+    np.testing.assert_allclose(m.coefficients(gam), blendermann_numpy(gam, row, *args), rtol=1e-12, atol=1e-14)
+    # the five floats in the documented order build the same model as the record
+    np.testing.assert_array_equal(env.WindLoadModel.blendermann(row, *args).coefficients(gam), m.coefficients(gam))
     c = m.coefficients(np.array([0.0, np.pi / 2, np.pi]))
-    assert c[0, 0] == pytest.approx(-p[1], abs=1e-15)  # C_X(0) = -CD_l_AF(0)
-    assert c[1, 1] == pytest.approx(p[0], abs=1e-15)  # C_Y(pi/2) = CD_t
-    assert c[2, 0] == pytest.approx(p[2], abs=1e-15)  # C_X(pi) = CD_l_AF(pi)
+    assert c[0, 0] == pytest.approx(-p.cd_l_af_bow, abs=1e-15)  # C_X(0) = -CD_l_AF(0)
+    assert c[1, 1] == pytest.approx(p.cd_t, abs=1e-15)  # C_Y(pi/2) = CD_t
+    assert c[2, 0] == pytest.approx(p.cd_l_af_stern, abs=1e-15)  # C_X(pi) = CD_l_AF(pi)
 
 
 @settings(deadline=None, max_examples=50)
@@ -200,11 +204,12 @@ def test_gust_synthesis_variance_matches_spectrum_integral(kind: str) -> None:
     u10, wmin, wmax = 10.0, 0.01, 2.0
     integral, _ = quad(lambda w: float(env.gust_spectrum(kind, np.array([w]), u10)[0]), wmin, wmax, limit=200)
     t = np.arange(0.0, 100_000.0, 0.5)
-    v, var = env.gusting_wind(kind, u10, t, wmin, wmax, 500, seed=11)
+    gust = env.gusting_wind(kind, u10, t, wmin, wmax, 500, seed=11)
+    v, var = gust.speed, gust.variance
     # sum of a_i^2/2 with one random frequency per bin: a Riemann sum of the integral
     assert var == pytest.approx(integral, rel=0.01)
     # time-averaged variance of a long record (cross terms decay as 1/(d omega T))
     assert np.var(v) == pytest.approx(var, rel=0.03)
     assert np.mean(v) == pytest.approx(u10, abs=0.05 * np.sqrt(var))
-    v2, _ = env.gusting_wind(kind, u10, t[:100], wmin, wmax, 500, seed=11)
+    v2 = env.gusting_wind(kind, u10, t[:100], wmin, wmax, 500, seed=11).speed
     np.testing.assert_array_equal(v2, v[:100])

@@ -2,13 +2,12 @@
 
 use marine_core::current::{self, SlowCurrent};
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{rows_to_py2, to_py1};
 use crate::errors::IntoPyResult;
 
-type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 
 /// Body-frame current (u_c, v_c) (m/s), eq (2.28); beta_c = direction the current flows towards (rad).
@@ -21,7 +20,33 @@ fn current_body(
     current::current_body(v_c, beta_c, psi)
 }
 
-/// Relative velocity (eq 2.29): returns (nu_r = [u_r, v_r, r], U_cr, beta_r).
+/// Velocity relative to the water, eq (2.29) (a frozen result).
+///
+/// Attributes
+/// ----------
+/// nu_r : numpy.ndarray, shape (3,)
+///     [u - u_c, v - v_c, r], (m/s, m/s, rad/s).
+/// speed : float
+///     Speed through the water U_cr = hypot(u_r, v_r), m/s.
+/// beta_r : float
+///     Drift angle atan2(v_r, u_r), rad.
+#[pyclass(name = "RelativeVelocity", module = "marine._core.current", frozen, get_all)]
+struct PyRelativeVelocity {
+    nu_r: Py<PyArray1<f64>>,
+    speed: f64,
+    beta_r: f64,
+}
+
+#[pymethods]
+impl PyRelativeVelocity {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let nu: Vec<f64> = self.nu_r.bind(py).to_vec().unwrap_or_default();
+        format!("RelativeVelocity(nu_r={nu:?}, speed={:?}, beta_r={:?})", self.speed, self.beta_r)
+    }
+}
+
+/// Relative velocity (eq 2.29) of body velocities nu = [u, v, r] (m/s, m/s, rad/s) at heading psi
+/// (rad) in a current v_c (m/s) flowing towards beta_c (rad).
 #[pyfunction]
 fn relative_velocity<'py>(
     py: Python<'py>,
@@ -29,9 +54,9 @@ fn relative_velocity<'py>(
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
     #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
     #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
-) -> PyResult<(Arr1<'py>, f64, f64)> {
+) -> PyResult<PyRelativeVelocity> {
     let r = current::relative_velocity(&nu, psi, v_c, beta_c).py()?;
-    Ok((to_py1(py, r.nu_r.as_slice().to_vec())?, r.speed, r.beta_r))
+    Ok(PyRelativeVelocity { nu_r: to_py1(py, r.nu_r.as_slice().to_vec())?.unbind(), speed: r.speed, beta_r: r.beta_r })
 }
 
 /// Slowly varying current: (n, 2) rows (V_c m/s, beta_c rad) after each step h (s).
@@ -56,6 +81,7 @@ fn slow_current<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(current_body, m)?)?;
+    m.add_class::<PyRelativeVelocity>()?;
     m.add_function(wrap_pyfunction!(relative_velocity, m)?)?;
     m.add_function(wrap_pyfunction!(slow_current, m)?)?;
     Ok(())

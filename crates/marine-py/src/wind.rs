@@ -13,7 +13,22 @@ use crate::errors::{IntoPyResult, config_err};
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 
-/// Relative wind (eq 2.26): returns (u_rw, v_rw, V_rw, gamma_rw); beta_w = direction the wind flows towards (rad).
+crate::convert::f64_record! {
+    /// Relative wind of eq (2.26) (a frozen result; ``marine.environment.RelativeWind``).
+    ///
+    /// Attributes
+    /// ----------
+    /// u_rw, v_rw : float
+    ///     Ship velocity relative to the air, body frame, m/s.
+    /// speed : float
+    ///     Relative wind speed V_rw, m/s.
+    /// gamma : float
+    ///     Angle of attack gamma_rw = -atan2(v_rw, u_rw), rad (0 = head wind).
+    PyRelativeWind = "RelativeWind" in "marine._core.wind" from wind::RelativeWind { u_rw, v_rw, speed, gamma }
+}
+
+/// Relative wind (eq 2.26) of a ship (u, v m/s body frame; psi rad) in wind v_w (m/s) flowing
+/// towards beta_w (rad).
 #[pyfunction]
 fn relative_wind(
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
@@ -21,9 +36,8 @@ fn relative_wind(
     #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
     #[pyo3(from_py_with = crate::convert::arg::v_w)] v_w: f64,
     #[pyo3(from_py_with = crate::convert::arg::beta_w)] beta_w: f64,
-) -> PyResult<(f64, f64, f64, f64)> {
-    let r = wind::relative_wind(u, v, psi, v_w, beta_w).py()?;
-    Ok((r.u_rw, r.v_rw, r.speed, r.gamma))
+) -> PyResult<PyRelativeWind> {
+    Ok(PyRelativeWind::from(&wind::relative_wind(u, v, psi, v_w, beta_w).py()?))
 }
 
 /// Wind direction "flows towards" (rad) from the meteorological "comes from" direction (rad).
@@ -40,11 +54,49 @@ fn blendermann_ship_types() -> Vec<&'static str> {
     ShipType::ALL.iter().map(|t| t.name()).collect()
 }
 
+crate::convert::f64_record! {
+    /// The published Blendermann (1994) coefficients of a ship type (a frozen result).
+    ///
+    /// Attributes
+    /// ----------
+    /// cd_t : float
+    ///     Transverse drag coefficient CD_t, dimensionless.
+    /// cd_l_af_bow : float
+    ///     Longitudinal drag coefficient CD_l_AF(0) (wind from ahead), dimensionless.
+    /// cd_l_af_stern : float
+    ///     Longitudinal drag coefficient CD_l_AF(pi) (wind from astern), dimensionless.
+    /// delta : float
+    ///     Cross-force parameter delta, dimensionless.
+    /// kappa : float
+    ///     Rolling-moment factor kappa, dimensionless.
+    PyBlendermannParams = "BlendermannParams" in "marine._core.wind" from BlendermannParams {
+        cd_t, cd_l_af_bow, cd_l_af_stern, delta, kappa,
+    }
+}
+
+/// ``WindLoadModel.blendermann``'s ``params``: a ``BlendermannParams`` or the five floats
+/// (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa).
+impl<'py> crate::convert::Arg<'py> for BlendermannParams {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if let Ok(p) = ob.cast::<PyBlendermannParams>() {
+            let p = p.get();
+            return Ok(Self {
+                cd_t: p.cd_t,
+                cd_l_af_bow: p.cd_l_af_bow,
+                cd_l_af_stern: p.cd_l_af_stern,
+                delta: p.delta,
+                kappa: p.kappa,
+            });
+        }
+        let [cd_t, cd_l_af_bow, cd_l_af_stern, delta, kappa] = <[f64; 5]>::extract_arg(name, ob)?;
+        Ok(Self { cd_t, cd_l_af_bow, cd_l_af_stern, delta, kappa })
+    }
+}
+
 /// Published Blendermann parameters (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa) of a ship type.
 #[pyfunction]
-fn blendermann_params(ship_type: &str) -> PyResult<(f64, f64, f64, f64, f64)> {
-    let p = ShipType::from_name(ship_type).py()?.params();
-    Ok((p.cd_t, p.cd_l_af_bow, p.cd_l_af_stern, p.delta, p.kappa))
+fn blendermann_params(ship_type: &str) -> PyResult<PyBlendermannParams> {
+    Ok(PyBlendermannParams::from(&ShipType::from_name(ship_type).py()?.params()))
 }
 
 /// Wind load model (Isherwood 1972 or Blendermann 1994) with the ship's areas.
@@ -70,24 +122,18 @@ impl WindLoadModel {
         Ok(Self { inner: WindModel::Isherwood(Isherwood::new(l_oa, b, a_l, a_f, a_ss, s, c, m).py()?) })
     }
 
-    /// Blendermann (1994) model: params = (CD_t, CD_l_AF(0), CD_l_AF(pi), delta, kappa).
+    /// Blendermann (1994) model: params = ``BlendermannParams`` or (CD_t, CD_l_AF(0), CD_l_AF(pi),
+    /// delta, kappa).
     #[staticmethod]
     fn blendermann(
-        #[pyo3(from_py_with = crate::convert::arg::params)] params: [f64; 5],
+        #[pyo3(from_py_with = crate::convert::arg::params)] params: BlendermannParams,
         #[pyo3(from_py_with = crate::convert::arg::a_f)] a_f: f64,
         #[pyo3(from_py_with = crate::convert::arg::a_l)] a_l: f64,
         #[pyo3(from_py_with = crate::convert::arg::l_oa)] l_oa: f64,
         #[pyo3(from_py_with = crate::convert::arg::s_h)] s_h: f64,
         #[pyo3(from_py_with = crate::convert::arg::s_l)] s_l: f64,
     ) -> PyResult<Self> {
-        let p = BlendermannParams {
-            cd_t: params[0],
-            cd_l_af_bow: params[1],
-            cd_l_af_stern: params[2],
-            delta: params[3],
-            kappa: params[4],
-        };
-        Ok(Self { inner: WindModel::Blendermann(Blendermann::new(p, a_f, a_l, l_oa, s_h, s_l).py()?) })
+        Ok(Self { inner: WindModel::Blendermann(Blendermann::new(params, a_f, a_l, l_oa, s_h, s_l).py()?) })
     }
 
     /// Coefficients (n, 4): columns C_X, C_Y, C_K, C_N at angles of attack gamma (rad).
@@ -157,7 +203,29 @@ fn gust_spectrum<'py>(
     to_py1(py, omega.iter().map(|&x| s.s_omega(x)).collect())
 }
 
-/// Gusting wind speed at times t (s): returns (speed (m/s), synthesised gust variance (m/s)^2).
+/// A synthesised gusting wind record (a frozen result of ``gusting_wind``).
+///
+/// Attributes
+/// ----------
+/// speed : numpy.ndarray, shape (n,)
+///     Wind speed (mean + gust) at the times t, m/s.
+/// variance : float
+///     Variance of the synthesised gust, sum a_i^2 / 2, (m/s)^2.
+#[pyclass(name = "GustingWind", module = "marine._core.wind", frozen, get_all)]
+struct PyGustingWind {
+    speed: Py<PyArray1<f64>>,
+    variance: f64,
+}
+
+#[pymethods]
+impl PyGustingWind {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        use numpy::PyUntypedArrayMethods;
+        format!("GustingWind(n={}, variance={:?})", self.speed.bind(py).len(), self.variance)
+    }
+}
+
+/// Gusting wind speed (m/s) at times t (s) and the synthesised gust variance ((m/s)^2).
 #[pyfunction]
 #[pyo3(signature = (kind, u10, t, omega_min, omega_max, n, seed, kappa, length, z))]
 fn gusting_wind<'py>(
@@ -172,21 +240,24 @@ fn gusting_wind<'py>(
     #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
     #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
     #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
-) -> PyResult<(Arr1<'py>, f64)> {
+) -> PyResult<PyGustingWind> {
     let s = GustSpectrum::parse(kind, u10, kappa, length, z).py()?;
     let ts = vec_finite("t", &t)?;
     let g = GustingWind::new(&s, omega_min, omega_max, n, seed).py()?;
     let v = py.detach(|| ts.iter().map(|&x| g.speed(x)).collect::<Vec<f64>>());
-    Ok((to_py1(py, v)?, g.variance()))
+    Ok(PyGustingWind { speed: to_py1(py, v)?.unbind(), variance: g.variance() })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRelativeWind>()?;
     m.add_function(wrap_pyfunction!(relative_wind, m)?)?;
     m.add_function(wrap_pyfunction!(wind_flow_direction_from_met, m)?)?;
     m.add_function(wrap_pyfunction!(blendermann_ship_types, m)?)?;
+    m.add_class::<PyBlendermannParams>()?;
     m.add_function(wrap_pyfunction!(blendermann_params, m)?)?;
     m.add_class::<WindLoadModel>()?;
     m.add_function(wrap_pyfunction!(gust_spectrum, m)?)?;
+    m.add_class::<PyGustingWind>()?;
     m.add_function(wrap_pyfunction!(gusting_wind, m)?)?;
     Ok(())
 }

@@ -462,7 +462,8 @@ def wind_model(sc: CapabilityScenario) -> tuple[str, list[float]] | None:
     """
     v, ld = sc.vessel, sc.loads
     if ld.wind_model == "blendermann":
-        params = list(_core.wind.blendermann_params(ld.blendermann_type))
+        bp = _core.wind.blendermann_params(ld.blendermann_type)
+        params = [bp.cd_t, bp.cd_l_af_bow, bp.cd_l_af_stern, bp.delta, bp.kappa]
         s_h = v.lateral_centroid_height
         if s_h is None:
             s_h = 0.5 * v.lateral_wind_area / v.length
