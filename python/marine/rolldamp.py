@@ -297,7 +297,7 @@ def roll_spectral_rms(
     zeta: float,
     w_max: float = WAVE_OMEGA_MAX,
     n: int = 20001,
-) -> tuple[float, float]:
+) -> _core.rolldamp.RollRms:
     """RMS of roll (rad) and roll rate (rad/s) of the RAO model (eqs 3.1, 3.16, MPM slope spectrum).
 
     Parameters
@@ -311,5 +311,10 @@ def roll_spectral_rms(
     w_max : upper wave frequency of the quadrature, rad/s (the shared cut-off
         :data:`marine.seakeeping.WAVE_OMEGA_MAX` by default)
     n : quadrature points
+
+    Returns
+    -------
+    RollRms
+        ``roll`` (rad) and ``roll_rate`` (rad/s) RMS.
     """
     return _core.rolldamp.roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n)

@@ -18,14 +18,11 @@ Conventions (see also DESIGN.md §4 "weather"):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import numpy.typing as npt
 
 from marine import _core
 from marine.errors import ConfigError
-from marine.waves import RHO_WATER
 
 F64 = npt.NDArray[np.float64]
 C128 = npt.NDArray[np.complex128]
@@ -37,6 +34,7 @@ __all__ = [
     "TABLE_3_1_ZETA",
     "WAVE_OMEGA_MAX",
     "LinearRoll",
+    "RollSpectrum",
     "components_from_spectrum",
     "encounter_frequency",
     "roll_ode",
@@ -65,6 +63,14 @@ TABLE_3_1_ZETA = tuple(_core.seakeeping.TABLE_3_1_ZETA)
 #: between 2.5 and 5 rad/s (2.734 / 1.179 deg).
 WAVE_OMEGA_MAX = 2.5
 
+#: Linear roll model ``a phi'' + b phi' + c phi = f`` (eq 3.6): ``LinearRoll(a, b, c)`` or
+#: ``LinearRoll.from_hull(gm_t, boa, volume, zeta, rho)`` (eqs 3.8-3.10; ``rho`` 1025 kg/m^3 by
+#: default, the MSS file's 1014 does not change w0); ``a`` (kg m^2), ``b`` (N m s/rad), ``c``
+#: (N m/rad), ``w0`` (rad/s), ``zeta``, ``gain`` (rad/(N m)).
+LinearRoll = _core.seakeeping.LinearRoll
+#: What :func:`roll_spectrum` returns: ``omega_e`` (rad/s), ``s_phi_wave``, ``s_phi_enc`` (rad^2 s/rad).
+RollSpectrum = _core.seakeeping.RollSpectrum
+
 
 def _arr(x: npt.ArrayLike) -> F64:
     return np.ascontiguousarray(np.atleast_1d(np.asarray(x, dtype=np.float64)))
@@ -85,54 +91,6 @@ def encounter_frequency(omega: npt.ArrayLike, u: float, chi: float) -> F64:
     return waves.encounter_frequency(omega, u, chi)
 
 
-@dataclass(frozen=True)
-class LinearRoll:
-    """Linear roll model ``a phi'' + b phi' + c phi = f`` (eq 3.6).
-
-    Attributes
-    ----------
-    a : inertia incl. added inertia, kg m^2
-    b : linear damping, N m s/rad
-    c : restoring rho g Vol GM_t, N m/rad
-    """
-
-    a: float
-    b: float
-    c: float
-
-    @classmethod
-    def from_hull(cls, gm_t: float, boa: float, volume: float, zeta: float, rho: float = RHO_WATER) -> LinearRoll:
-        """Coefficients from hull data (eqs 3.8-3.10).
-
-        Parameters
-        ----------
-        gm_t : transverse metacentric height, m
-        boa : beam overall, m
-        volume : displaced volume, m^3
-        zeta : damping ratio (e.g. :func:`zeta_from_speed`)
-        rho : water density, kg/m^3 (1025 assumed; the MSS file has 1014, which does not change w0)
-        """
-        a, b, c, *_ = _core.seakeeping.linear_roll_from_hull(
-            float(gm_t), float(boa), float(volume), float(zeta), float(rho)
-        )
-        return cls(a, b, c)
-
-    @property
-    def w0(self) -> float:
-        """Natural frequency sqrt(c/a), rad/s (eq 3.8)."""
-        return float(np.sqrt(self.c / self.a))
-
-    @property
-    def zeta(self) -> float:
-        """Damping ratio b / (2 sqrt(c a)) (eq 3.8)."""
-        return float(self.b / (2.0 * np.sqrt(self.c * self.a)))
-
-    @property
-    def gain(self) -> float:
-        """Static gain K = 1/c, rad/(N m) (eq 3.8)."""
-        return 1.0 / self.c
-
-
 def roll_rao(omega: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float) -> C128:
     """Roll RAO per unit wave slope (eq 3.16) at wave frequencies ``omega`` (rad/s), complex."""
     return _core.seakeeping.roll_rao(_arr(omega), float(chi), float(u), float(w0), float(zeta))
@@ -140,19 +98,24 @@ def roll_rao(omega: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float)
 
 def roll_spectrum(
     omega: npt.ArrayLike, s_elev: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float
-) -> tuple[F64, F64, F64]:
+) -> RollSpectrum:
     """Roll spectrum (eq 3.1) on the wave-frequency grid.
 
     Parameters
     ----------
     omega : wave frequencies, rad/s
     s_elev : elevation spectrum S(omega), m^2 s/rad
+    chi : encounter angle, rad (0 = following seas)
+    u : forward speed, m/s
+    w0 : natural roll frequency, rad/s
+    zeta : roll damping ratio
 
     Returns
     -------
-    w_e : encounter frequencies, rad/s (signed)
-    s_phi_wave : |R|^2 S_slope per unit wave frequency, rad^2 s/rad (integrates to the variance)
-    s_phi_enc : the same per unit encounter frequency, ``s_phi_wave / |dw_e/domega|``
+    RollSpectrum
+        ``omega_e``: encounter frequencies, rad/s (signed); ``s_phi_wave``: |R|^2 S_slope per unit
+        wave frequency, rad^2 s/rad (integrates to the variance); ``s_phi_enc``: the same per unit
+        encounter frequency, ``s_phi_wave / |dw_e/domega|``.
     """
     return _core.seakeeping.roll_spectrum(_arr(omega), _arr(s_elev), float(chi), float(u), float(w0), float(zeta))
 
@@ -160,7 +123,7 @@ def roll_spectrum(
 def roll_rms(omega: npt.ArrayLike, s_elev: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float) -> float:
     """Spectral roll RMS, rad: ``sqrt(int |R|^2 S_slope d omega)`` by the trapezoidal rule on ``omega``."""
     w = _arr(omega)
-    _, s_phi, _ = roll_spectrum(w, s_elev, chi, u, w0, zeta)
+    s_phi = roll_spectrum(w, s_elev, chi, u, w0, zeta).s_phi_wave
     return float(np.sqrt(np.trapezoid(s_phi, w)))
 
 

@@ -97,7 +97,8 @@ def _rao_rms_numpy(
 def test_rao_roll_rms_matches_numpy_and_spec(chi_deg: float) -> None:
     u = 15 * 1852 / 3600
     chi = math.radians(chi_deg)
-    ours = rd.roll_spectral_rms(1.0, 7.5, chi, u, 0.9571779259247462, 0.122, w_max=5.0)  # the spec's cut-off
+    rms = rd.roll_spectral_rms(1.0, 7.5, chi, u, 0.9571779259247462, 0.122, w_max=5.0)  # the spec's cut-off
+    ours = (rms.roll, rms.roll_rate)
     ref = _rao_rms_numpy(1.0, 7.5, chi, u, 0.9571779259247462, 0.122)
     assert ours == pytest.approx(ref, rel=1e-9)
     spec = {45.0: 1.574, 90.0: 2.736, 135.0: 1.179}[chi_deg]  # THESIS_SPEC section 2.2

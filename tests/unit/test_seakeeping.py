@@ -100,7 +100,8 @@ def test_spectral_roll_rms_of_the_spec(chi_deg: float, rms_deg: float) -> None:
 def test_roll_spectrum_encounter_density_preserves_variance() -> None:
     # head seas: w_e is monotone in w, so int S_enc dw_e = int S_wave dw
     w = np.linspace(0.05, 3.0, 20000)
-    we, s_w, s_e = sk.roll_spectrum(w, mpm(w, 1.0, 10.0), np.radians(180.0), U15, 0.95718, 0.122)
+    spec = sk.roll_spectrum(w, mpm(w, 1.0, 10.0), np.radians(180.0), U15, 0.95718, 0.122)
+    we, s_w, s_e = spec.omega_e, spec.s_phi_wave, spec.s_phi_enc
     assert np.all(np.diff(we) > 0)
     assert np.trapezoid(s_e, we) == pytest.approx(np.trapezoid(s_w, w), rel=1e-6)
     r2 = np.abs(sk.roll_rao(w, np.pi, U15, 0.95718, 0.122)) ** 2

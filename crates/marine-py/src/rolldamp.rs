@@ -32,6 +32,27 @@ fn rolldamp_zero_output_sim<'py>(
     rows_to_py2(py, xs.len(), 5, data)
 }
 
+/// Spectral RMS of the roll of the RAO model, eqs (3.1, 3.16) (a frozen result).
+///
+/// Attributes
+/// ----------
+/// roll : float
+///     RMS roll angle, rad.
+/// roll_rate : float
+///     RMS roll rate, rad/s.
+#[pyclass(name = "RollRms", module = "marine._core.rolldamp", frozen, get_all)]
+struct PyRollRms {
+    roll: f64,
+    roll_rate: f64,
+}
+
+#[pymethods]
+impl PyRollRms {
+    fn __repr__(&self) -> String {
+        format!("RollRms(roll={:?}, roll_rate={:?})", self.roll, self.roll_rate)
+    }
+}
+
 /// Spectral RMS of roll (rad) and roll rate (rad/s) of the RAO model (eqs 3.1, 3.16).
 #[pyfunction(name = "roll_spectral_rms")]
 fn rolldamp_roll_spectral_rms(
@@ -43,12 +64,14 @@ fn rolldamp_roll_spectral_rms(
     #[pyo3(from_py_with = arg::zeta)] zeta: f64,
     #[pyo3(from_py_with = arg::w_max)] w_max: f64,
     #[pyo3(from_py_with = arg::n)] n: usize,
-) -> PyResult<(f64, f64)> {
-    crate::convert::finite(roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n))
+) -> PyResult<PyRollRms> {
+    let (roll, roll_rate) = crate::convert::finite(roll_spectral_rms(hs, t1, chi, speed, w0, zeta, w_max, n))?;
+    Ok(PyRollRms { roll, roll_rate })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rolldamp_zero_output_sim, m)?)?;
+    m.add_class::<PyRollRms>()?;
     m.add_function(wrap_pyfunction!(rolldamp_roll_spectral_rms, m)?)?;
     Ok(())
 }

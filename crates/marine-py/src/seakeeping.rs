@@ -3,7 +3,7 @@
 
 use marine_core::error::MarineError;
 use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveResponse};
-use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
@@ -18,18 +18,89 @@ fn roll_zeta_from_speed(#[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -
     seakeeping::zeta_from_speed(u).py()
 }
 
-/// Linear roll coefficients from hull data (eqs 3.8-3.10): returns (a, b, c, w0, zeta, K).
-#[pyfunction]
-#[pyo3(signature = (gm_t, boa, volume, zeta, rho))]
-fn linear_roll_from_hull(
-    #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
-    #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
-    #[pyo3(from_py_with = crate::convert::arg::volume)] volume: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::rho)] rho: f64,
-) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
-    let l = LinearRoll::from_hull(&RollHull { gm_t, boa, volume, rho }, zeta).py()?;
-    crate::convert::finite(Ok((l.a, l.b, l.c, l.w0(), l.zeta(), l.gain())))
+/// Linear roll model ``a phi'' + b phi' + c phi = f`` (eq 3.6) (a frozen value).
+///
+/// ``LinearRoll(a, b, c)`` from the coefficients (``a``, ``c`` > 0, ``b`` >= 0) or
+/// ``LinearRoll.from_hull(gm_t, boa, volume, zeta, rho)`` from hull data (eqs 3.8-3.10).
+///
+/// Attributes
+/// ----------
+/// a : float
+///     Inertia including added inertia, kg m^2.
+/// b : float
+///     Linear damping, N m s/rad.
+/// c : float
+///     Restoring rho g Vol GM_t, N m/rad.
+/// w0 : float
+///     Natural frequency sqrt(c / a), rad/s (eq 3.8).
+/// zeta : float
+///     Damping ratio b / (2 sqrt(c a)) (eq 3.8).
+/// gain : float
+///     Static gain K = 1 / c, rad/(N m) (eq 3.8).
+#[pyclass(name = "LinearRoll", module = "marine._core.seakeeping", frozen, eq)]
+#[derive(PartialEq)]
+struct PyLinearRoll {
+    inner: LinearRoll,
+}
+
+#[pymethods]
+impl PyLinearRoll {
+    #[new]
+    fn new(
+        #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
+        #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
+        #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
+    ) -> PyResult<Self> {
+        Ok(Self { inner: LinearRoll::new(a, b, c).py()? })
+    }
+
+    /// Coefficients from hull data (eqs 3.8-3.10): transverse metacentric height gm_t (m), beam
+    /// overall boa (m), displaced volume (m^3), damping ratio zeta, water density rho (kg/m^3;
+    /// None: 1025).
+    #[staticmethod]
+    #[pyo3(signature = (gm_t, boa, volume, zeta, rho = None))]
+    fn from_hull(
+        #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
+        #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
+        #[pyo3(from_py_with = crate::convert::arg::volume)] volume: f64,
+        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
+    ) -> PyResult<Self> {
+        let rho = rho.unwrap_or(marine_core::RHO_WATER);
+        let l = LinearRoll::from_hull(&RollHull { gm_t, boa, volume, rho }, zeta).py()?;
+        crate::convert::finite(Ok((l.a, l.b, l.c, l.w0(), l.zeta(), l.gain())))?;
+        Ok(Self { inner: l })
+    }
+
+    #[getter]
+    fn a(&self) -> f64 {
+        self.inner.a
+    }
+    #[getter]
+    fn b(&self) -> f64 {
+        self.inner.b
+    }
+    #[getter]
+    fn c(&self) -> f64 {
+        self.inner.c
+    }
+    #[getter]
+    fn w0(&self) -> f64 {
+        self.inner.w0()
+    }
+    #[getter]
+    fn zeta(&self) -> f64 {
+        self.inner.zeta()
+    }
+    #[getter]
+    fn gain(&self) -> f64 {
+        self.inner.gain()
+    }
+
+    fn __repr__(&self) -> String {
+        let l = &self.inner;
+        format!("LinearRoll(a={:?}, b={:?}, c={:?})", l.a, l.b, l.c)
+    }
 }
 
 /// Roll RAO per unit wave slope (eq 3.16) at wave frequencies omega (rad/s): complex array.
@@ -58,7 +129,32 @@ fn roll_rao<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// Roll spectrum (eq 3.1) on the wave grid: returns (w_e, S_phi per wave freq, S_phi per encounter freq).
+/// Roll spectrum of eq (3.1) on a wave-frequency grid (a frozen result).
+///
+/// Attributes
+/// ----------
+/// omega_e : numpy.ndarray, shape (n,)
+///     Signed encounter frequencies, rad/s.
+/// s_phi_wave : numpy.ndarray, shape (n,)
+///     |R|^2 S_slope per unit wave frequency, rad^2 s/rad (integrates over omega to the variance).
+/// s_phi_enc : numpy.ndarray, shape (n,)
+///     The same per unit encounter frequency, ``s_phi_wave / |d omega_e / d omega|``, rad^2 s/rad.
+#[pyclass(name = "RollSpectrum", module = "marine._core.seakeeping", frozen, get_all)]
+struct PyRollSpectrum {
+    omega_e: Py<PyArray1<f64>>,
+    s_phi_wave: Py<PyArray1<f64>>,
+    s_phi_enc: Py<PyArray1<f64>>,
+}
+
+#[pymethods]
+impl PyRollSpectrum {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("RollSpectrum(n={})", self.omega_e.bind(py).len())
+    }
+}
+
+/// Roll spectrum (eq 3.1) of the elevation spectrum s_elev (m^2 s) on the wave frequencies omega
+/// (rad/s) at encounter angle chi (rad) and speed u (m/s), roll w0 (rad/s) and zeta.
 #[pyfunction]
 fn roll_spectrum<'py>(
     py: Python<'py>,
@@ -68,11 +164,15 @@ fn roll_spectrum<'py>(
     #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
     #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
     #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-) -> PyResult<(Arr1<'py>, Arr1<'py>, Arr1<'py>)> {
+) -> PyResult<PyRollSpectrum> {
     let (we, sw, se) =
         seakeeping::roll_spectrum(&vec_finite("omega", &omega)?, &vec_finite("s_elev", &s_elev)?, chi, u, w0, zeta)
             .py()?;
-    Ok((to_py1(py, we)?, to_py1(py, sw)?, to_py1(py, se)?))
+    Ok(PyRollSpectrum {
+        omega_e: to_py1(py, we)?.unbind(),
+        s_phi_wave: to_py1(py, sw)?.unbind(),
+        s_phi_enc: to_py1(py, se)?.unbind(),
+    })
 }
 
 fn samples(name: &str, a: &PyReadonlyArray1<'_, f64>, n: usize) -> PyResult<Vec<f64>> {
@@ -169,7 +269,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TABLE_3_1_SPEED_KN", seakeeping::TABLE_3_1_SPEED_KN.to_vec())?;
     m.add("TABLE_3_1_ZETA", seakeeping::TABLE_3_1_ZETA.to_vec())?;
     m.add_function(wrap_pyfunction!(roll_zeta_from_speed, m)?)?;
-    m.add_function(wrap_pyfunction!(linear_roll_from_hull, m)?)?;
+    m.add_class::<PyLinearRoll>()?;
+    m.add_class::<PyRollSpectrum>()?;
     m.add_function(wrap_pyfunction!(roll_rao, m)?)?;
     m.add_function(wrap_pyfunction!(roll_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(roll_time_series, m)?)?;

@@ -114,7 +114,8 @@ Encounter angle chi: 0 = following, 90 deg = beam, 180 deg = head seas (Fig 2.8)
         s_elev = waves.spectrum("mpm", 1.0, t1=t1).density(OMEGA)
         for chi_deg in CHI_DEG:
             chi = np.radians(chi_deg)
-            we, s_w, _ = sk.roll_spectrum(OMEGA, s_elev, chi, U, w0, zeta)
+            spec = sk.roll_spectrum(OMEGA, s_elev, chi, U, w0, zeta)
+            we, s_w = spec.omega_e, spec.s_phi_wave
             ax.plot(we, np.degrees(np.degrees(s_w)), label=f"chi = {chi_deg:.0f} deg")
             rows.append([f"({tag}) T1 = {t1} s", chi_deg, np.degrees(sk.roll_rms(OMEGA, s_elev, chi, U, w0, zeta))])
         ax.set_title(f"({tag}) Hs = 1 m, T1 = {t1} s")
