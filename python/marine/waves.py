@@ -50,6 +50,7 @@ __all__ = [
     "EncounterSpectrum",
     "SeaState",
     "Spectrum",
+    "TorsethaugenPart",
     "encounter_frequency",
     "encounter_jacobian",
     "encounter_spectrum",
@@ -88,6 +89,9 @@ WaveSample = _core.waves.WaveSample
 MpmCoefficients = _core.waves.MpmCoefficients
 #: What ``RaoTable.interpolate`` returns: ``amplitude`` and ``phase`` (rad) per DOF.
 RaoValue = _core.waves.RaoValue
+#: One part of a Torsethaugen spectrum (``Spectrum.torsethaugen_parts()``): ``hs`` (m), ``tp`` (s),
+#: ``gamma`` and the shape constants ``n``, ``m``, ``g0``, ``a_gamma``.
+TorsethaugenPart = _core.waves.TorsethaugenPart
 
 SpectrumKind = Literal["mpm", "pm", "jonswap", "torsethaugen"]
 #: Torsethaugen parameterisation: ``"2004"`` (simplified, DNV-RP-C205; default) or ``"1996"`` (full).

@@ -143,9 +143,9 @@ def test_torsethaugen_formulas() -> None:
     h1 = rw * hs
     parts = s.torsethaugen_parts()
     assert parts is not None
-    assert parts[0][0] == pytest.approx(h1, rel=1e-13)
-    assert parts[0][2] == pytest.approx(35 * (2 * math.pi * h1 / (G * tp**2)) ** (6 / 7), rel=1e-13)
-    assert parts[1][1] == pytest.approx(tpf + 2.0, rel=1e-13)
+    assert parts[0].hs == pytest.approx(h1, rel=1e-13)
+    assert parts[0].gamma == pytest.approx(35 * (2 * math.pi * h1 / (G * tp**2)) ** (6 / 7), rel=1e-13)
+    assert parts[1].tp == pytest.approx(tpf + 2.0, rel=1e-13)
 
     def part(w: np.ndarray, h: float, t: float, g: float) -> np.ndarray:
         f = w * t / (2 * np.pi)
@@ -164,7 +164,7 @@ def test_torsethaugen_formulas() -> None:
         )
 
     w = np.linspace(0.2, 2.5, 300)
-    ref = sum(part(w, *p) for p in parts)
+    ref = sum(part(w, p.hs, p.tp, p.gamma) for p in parts)
     np.testing.assert_allclose(s.density(w), ref, rtol=1e-12, atol=1e-30)
     assert s.hm0() == pytest.approx(hs, rel=0.03)
     # swell dominated branch
@@ -216,7 +216,7 @@ def test_torsethaugen_1996_against_the_published_formulas(hs: float, tp: float) 
     # m0 = Hs^2/16 within the fit of A_gamma (documented: Hm0 within 2.3 %)
     assert s.hm0() == pytest.approx(hs, rel=0.023)
     parts = s.torsethaugen_parts()
-    assert parts is not None and parts[0][1] == tp  # the primary peak is the given Tp
+    assert parts is not None and parts[0].tp == tp  # the primary peak is the given Tp
 
 
 def test_torsethaugen_model_choice_and_errors() -> None:
@@ -224,7 +224,7 @@ def test_torsethaugen_model_choice_and_errors() -> None:
     assert old.torsethaugen_model() == "2004"
     assert waves.spectrum("jonswap", hs=3.0, tp=9.0).torsethaugen_model() is None
     shapes = waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1996").torsethaugen_shapes()
-    assert shapes is not None and shapes[0][0] == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
+    assert shapes is not None and shapes[0].n == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
     with pytest.raises(marine.ConfigError, match=r"wave\.torsethaugen_model.*1997"):
         waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1997")  # type: ignore[arg-type]
     with pytest.raises(marine.ConfigError, match=r"wave\.tp"):

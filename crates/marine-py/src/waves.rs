@@ -65,6 +65,30 @@ impl PyRaoValue {
     }
 }
 
+crate::convert::f64_record! {
+    /// One part of a Torsethaugen spectrum (a frozen result of ``Spectrum.torsethaugen_parts``).
+    ///
+    /// Attributes
+    /// ----------
+    /// hs : float
+    ///     Significant wave height of the part, m.
+    /// tp : float
+    ///     Its peak period, s.
+    /// gamma : float
+    ///     Its peak enhancement, dimensionless.
+    /// n : float
+    ///     High-frequency exponent N, dimensionless.
+    /// m : float
+    ///     Spectral-width exponent M, dimensionless.
+    /// g0 : float
+    ///     Shape normalisation G0, dimensionless.
+    /// a_gamma : float
+    ///     Peak-enhancement normalisation A_gamma actually applied, dimensionless.
+    PyTorsethaugenPart = "TorsethaugenPart" in "marine._core.waves" from waves::spectrum::TorsethaugenPart {
+        hs, tp, gamma, n, m, g0, a_gamma,
+    }
+}
+
 /// A validated one-sided wave spectrum S(omega), m^2 s, of the frequency omega, rad/s.
 ///
 /// Build one with ``marine.waves.spectrum(kind, hs, tp=...)`` or the static constructors
@@ -184,18 +208,17 @@ impl PySpectrum {
         }
     }
 
-    /// Torsethaugen part exponents and normalisations [(N, M, G0, A_gamma), ...] (None for other spectra).
-    fn torsethaugen_shapes(&self) -> Option<Vec<(f64, f64, f64, f64)>> {
-        match &self.inner {
-            Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(|p| (p.n, p.m, p.g0, p.a_gamma)).collect()),
-            _ => None,
-        }
+    /// The Torsethaugen parts (primary peak first) with their exponents and normalisations
+    /// ``n``, ``m``, ``g0``, ``a_gamma``: the same records as ``torsethaugen_parts`` (None for other
+    /// spectra).
+    fn torsethaugen_shapes(&self) -> Option<Vec<PyTorsethaugenPart>> {
+        self.torsethaugen_parts()
     }
 
-    /// Torsethaugen parts [(hs, tp, gamma), (hs, tp, gamma)] (None for other spectra).
-    fn torsethaugen_parts(&self) -> Option<Vec<(f64, f64, f64)>> {
+    /// The two Torsethaugen parts, primary peak first (None for other spectra).
+    fn torsethaugen_parts(&self) -> Option<Vec<PyTorsethaugenPart>> {
         match &self.inner {
-            Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(|p| (p.hs, p.tp, p.gamma)).collect()),
+            Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(PyTorsethaugenPart::from).collect()),
             _ => None,
         }
     }
@@ -489,7 +512,8 @@ pub struct PyWaveField {
 /// elevation : numpy.ndarray, shape (n,)
 ///     Surface elevation, m.
 /// slope_x, slope_y : numpy.ndarray, shape (n,)
-///     Slopes d eta / dx, d eta / dy (NED north, east), rad; zeros when sampled without slopes.
+///     Slopes d eta / dx, d eta / dy (NED north, east), rad; empty when sampled with
+///     ``with_slope=False``.
 #[pyclass(name = "WaveSample", module = "marine._core.waves", frozen, get_all)]
 struct PyWaveSample {
     elevation: Py<PyArray1<f64>>,
@@ -1102,6 +1126,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFetchSea>()?;
     m.add_class::<PyMpmCoefficients>()?;
     m.add_class::<PyRaoValue>()?;
+    m.add_class::<PyTorsethaugenPart>()?;
     m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
     m.add_function(wrap_pyfunction!(first_order_derivative_series, m)?)?;
     m.add_function(wrap_pyfunction!(mean_drift, m)?)?;
