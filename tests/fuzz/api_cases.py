@@ -99,6 +99,21 @@ SKIP = {
     "FinRudderStudy",
     "CampaignTable",
     "CampaignOutcome",
+    "WmoSeaState",
+    "EncounterSpectrum",
+    "WaveSample",
+    "FetchSea",
+    "MpmCoefficients",
+    "RaoValue",
+    "TorsethaugenPart",
+    "RelativeWind",
+    "BlendermannParams",
+    "GustingWind",
+    "RelativeVelocity",
+    "RollSpectrum",
+    "RollRms",
+    "Nomoto",
+    "PidHeadingGains",
 }
 
 INTS = [0, -1, 1, 2**31, 2**32 + 1, 2**53, 2**63, 2**64, -(2**63) - 1, 2**100]

@@ -206,6 +206,9 @@ def test_nonlinear_terms() -> None:
 def test_bad_roll_input() -> None:
     with pytest.raises(marine.ConfigError, match="roll.gm_t"):
         sk.LinearRoll.from_hull(-1.0, 8.6, 357.0, 0.1)
+    # c > 0 but 1/c overflows: refused by name instead of an infinite gain
+    with pytest.raises(marine.ConfigError, match="roll: expected coefficients"):
+        sk.LinearRoll(1.0, 0.0, 5e-324)
     with pytest.raises(marine.ConfigError, match="omega"):
         sk.roll_time_series([0.5, -0.1], [1, 1], [0, 0], 1.0, 0.1, 0.1, 10, [1.0], [0.0])
     with pytest.raises(marine.ConfigError, match="chi"):

@@ -51,7 +51,12 @@ impl PyLinearRoll {
         #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
         #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
     ) -> PyResult<Self> {
-        Ok(Self { inner: LinearRoll::new(a, b, c).py()? })
+        let l = LinearRoll::new(a, b, c).py()?;
+        if ![l.w0(), l.zeta(), l.gain()].iter().all(|x| x.is_finite()) {
+            let got = format!("a = {a:e}, b = {b:e}, c = {c:e}");
+            return Err(config_err("roll", got, "coefficients whose w0, zeta and gain 1/c are finite"));
+        }
+        Ok(Self { inner: l })
     }
 
     /// Coefficients from hull data (eqs 3.8-3.10): transverse metacentric height gm_t (m), beam
