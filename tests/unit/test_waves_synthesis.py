@@ -185,6 +185,13 @@ def test_rao_interpolation_wraps_around() -> None:
     assert t.interpolate(3.5, 0.0) is None
 
 
+def test_from_components_refuses_an_overflowing_wave_number() -> None:
+    # omega = 1e300 rad/s is positive and finite but k = omega^2/g overflows (found by the API fuzz)
+    ones = np.ones(2)
+    with pytest.raises(marine.ConfigError, match=r"omega\[0\]: expected a frequency whose wave number"):
+        waves.WaveField.from_components(np.array([1e300, 1.0]), 0.1 * ones, 0 * ones, 0 * ones)
+
+
 def test_first_order_loads_vs_numpy() -> None:
     rng = np.random.default_rng(1)
     omega, heading, amp, ph = make_rao(rng)

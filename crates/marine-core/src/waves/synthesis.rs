@@ -262,6 +262,13 @@ impl WaveField {
         check::len("phase", phase.len(), n)?;
         for (i, &w) in omega.iter().enumerate() {
             check::positive(&format!("omega[{i}]"), w)?;
+            if !(w * w / G).is_finite() {
+                return Err(MarineError::config(
+                    format!("omega[{i}]"),
+                    w,
+                    "a frequency whose wave number omega^2/g is finite",
+                ));
+            }
         }
         for (i, &a) in amplitude.iter().enumerate() {
             check::non_negative(&format!("amplitude[{i}]"), a)?;
