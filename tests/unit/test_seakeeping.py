@@ -100,7 +100,8 @@ def test_spectral_roll_rms_of_the_spec(chi_deg: float, rms_deg: float) -> None:
 def test_roll_spectrum_encounter_density_preserves_variance() -> None:
     # head seas: w_e is monotone in w, so int S_enc dw_e = int S_wave dw
     w = np.linspace(0.05, 3.0, 20000)
-    we, s_w, s_e = sk.roll_spectrum(w, mpm(w, 1.0, 10.0), np.radians(180.0), U15, 0.95718, 0.122)
+    spec = sk.roll_spectrum(w, mpm(w, 1.0, 10.0), np.radians(180.0), U15, 0.95718, 0.122)
+    we, s_w, s_e = spec.omega_e, spec.s_phi_wave, spec.s_phi_enc
     assert np.all(np.diff(we) > 0)
     assert np.trapezoid(s_e, we) == pytest.approx(np.trapezoid(s_w, w), rel=1e-6)
     r2 = np.abs(sk.roll_rao(w, np.pi, U15, 0.95718, 0.122)) ** 2
@@ -205,6 +206,9 @@ def test_nonlinear_terms() -> None:
 def test_bad_roll_input() -> None:
     with pytest.raises(marine.ConfigError, match="roll.gm_t"):
         sk.LinearRoll.from_hull(-1.0, 8.6, 357.0, 0.1)
+    # c > 0 but 1/c overflows: refused by name instead of an infinite gain
+    with pytest.raises(marine.ConfigError, match="roll: expected coefficients"):
+        sk.LinearRoll(1.0, 0.0, 5e-324)
     with pytest.raises(marine.ConfigError, match="omega"):
         sk.roll_time_series([0.5, -0.1], [1, 1], [0, 0], 1.0, 0.1, 0.1, 10, [1.0], [0.0])
     with pytest.raises(marine.ConfigError, match="chi"):

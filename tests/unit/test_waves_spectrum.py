@@ -69,8 +69,8 @@ def test_reference_table(row: tuple[float, ...]) -> None:
     s = waves.spectrum("mpm", hs=hs, t1=t1)
     coef = s.mpm_coefficients()
     assert coef is not None
-    assert coef[0] == pytest.approx(a, rel=2e-5)
-    assert coef[1] == pytest.approx(b, rel=2e-5)
+    assert coef.a == pytest.approx(a, rel=2e-5)
+    assert coef.b == pytest.approx(b, rel=2e-5)
     assert s.peak_frequency() == pytest.approx(wp, rel=2e-5)
     assert s.density(np.array([wp]))[0] == pytest.approx(swp, rel=2e-5)
     assert s.slope_peak_frequency() == pytest.approx(wsl, rel=2e-5)
@@ -83,10 +83,14 @@ def test_period_conventions_are_exact_conversions() -> None:
     base = waves.spectrum("mpm", hs=3.0, t1=9.0)
     for kw in ({"tz": base.zero_crossing_period()}, {"tp": base.peak_period()}, {"w0": base.peak_frequency()}):
         other = waves.spectrum("mpm", hs=3.0, **kw)
-        np.testing.assert_allclose(other.mpm_coefficients(), base.mpm_coefficients(), rtol=1e-12, atol=1e-30)
+        oc, bc = other.mpm_coefficients(), base.mpm_coefficients()
+        assert oc is not None and bc is not None
+        np.testing.assert_allclose((oc.a, oc.b), (bc.a, bc.b), rtol=1e-12, atol=1e-30)
     # modal form A = 5/16 Hs^2 w0^4, B = 5/4 w0^4 (Ch. 5 Table 5.2: w0 = 1.1109 -> T1 = 4.365 s)
     s = waves.spectrum("mpm", hs=0.1, w0=1.1109)
-    np.testing.assert_allclose(s.mpm_coefficients(), (5 / 16 * 0.01 * 1.1109**4, 1.25 * 1.1109**4), rtol=1e-14)
+    sc = s.mpm_coefficients()
+    assert sc is not None
+    np.testing.assert_allclose((sc.a, sc.b), (5 / 16 * 0.01 * 1.1109**4, 1.25 * 1.1109**4), rtol=1e-14)
     assert 4.848886 / 1.1109 == pytest.approx(4.365, abs=1e-3)
 
 
@@ -139,9 +143,9 @@ def test_torsethaugen_formulas() -> None:
     h1 = rw * hs
     parts = s.torsethaugen_parts()
     assert parts is not None
-    assert parts[0][0] == pytest.approx(h1, rel=1e-13)
-    assert parts[0][2] == pytest.approx(35 * (2 * math.pi * h1 / (G * tp**2)) ** (6 / 7), rel=1e-13)
-    assert parts[1][1] == pytest.approx(tpf + 2.0, rel=1e-13)
+    assert parts[0].hs == pytest.approx(h1, rel=1e-13)
+    assert parts[0].gamma == pytest.approx(35 * (2 * math.pi * h1 / (G * tp**2)) ** (6 / 7), rel=1e-13)
+    assert parts[1].tp == pytest.approx(tpf + 2.0, rel=1e-13)
 
     def part(w: np.ndarray, h: float, t: float, g: float) -> np.ndarray:
         f = w * t / (2 * np.pi)
@@ -160,7 +164,7 @@ def test_torsethaugen_formulas() -> None:
         )
 
     w = np.linspace(0.2, 2.5, 300)
-    ref = sum(part(w, *p) for p in parts)
+    ref = sum(part(w, p.hs, p.tp, p.gamma) for p in parts)
     np.testing.assert_allclose(s.density(w), ref, rtol=1e-12, atol=1e-30)
     assert s.hm0() == pytest.approx(hs, rel=0.03)
     # swell dominated branch
@@ -212,7 +216,7 @@ def test_torsethaugen_1996_against_the_published_formulas(hs: float, tp: float) 
     # m0 = Hs^2/16 within the fit of A_gamma (documented: Hm0 within 2.3 %)
     assert s.hm0() == pytest.approx(hs, rel=0.023)
     parts = s.torsethaugen_parts()
-    assert parts is not None and parts[0][1] == tp  # the primary peak is the given Tp
+    assert parts is not None and parts[0].tp == tp  # the primary peak is the given Tp
 
 
 def test_torsethaugen_model_choice_and_errors() -> None:
@@ -220,7 +224,7 @@ def test_torsethaugen_model_choice_and_errors() -> None:
     assert old.torsethaugen_model() == "2004"
     assert waves.spectrum("jonswap", hs=3.0, tp=9.0).torsethaugen_model() is None
     shapes = waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1996").torsethaugen_shapes()
-    assert shapes is not None and shapes[0][0] == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
+    assert shapes is not None and shapes[0].n == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
     with pytest.raises(marine.ConfigError, match=r"wave\.torsethaugen_model.*1997"):
         waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1997")  # type: ignore[arg-type]
     with pytest.raises(marine.ConfigError, match=r"wave\.tp"):
