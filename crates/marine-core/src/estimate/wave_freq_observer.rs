@@ -74,8 +74,13 @@ impl WaveFreqObserver {
         check::positive("wave_freq_observer.mu", cfg.mu)?;
         check::positive("wave_freq_observer.w_min", cfg.w_min)?;
         check::positive("wave_freq_observer.h", cfg.h)?;
-        if !(cfg.w_max.is_finite() && cfg.w_max > cfg.w_min) {
-            return Err(MarineError::config("wave_freq_observer.w_max", cfg.w_max, format!("> w_min = {}", cfg.w_min)));
+        // the observer adapts theta = w^2 in [w_min^2, w_max^2]: w_max^2 must be finite too
+        if !(cfg.w_max > cfg.w_min && (cfg.w_max * cfg.w_max).is_finite()) {
+            return Err(MarineError::config(
+                "wave_freq_observer.w_max",
+                cfg.w_max,
+                format!("> w_min = {} with a finite w_max^2", cfg.w_min),
+            ));
         }
         check::in_range("wave_freq_observer.w0", cfg.w0, cfg.w_min, cfg.w_max)?;
         if cfg.gamma * cfg.h > 0.5 {
@@ -190,6 +195,12 @@ mod tests {
         assert_relative_eq!(peak, w / (1.0 + w * w).powf(1.5), max_relative = 1e-2);
         let bad = WaveFreqObserverConfig { w0: 5.0, ..Default::default() };
         assert!(WaveFreqObserver::new(bad).is_err());
+        // finite bounds whose square overflows would make the estimate infinite (found by the API fuzz)
+        let huge = WaveFreqObserverConfig { w_max: 1e300, w0: 1e300, ..Default::default() };
+        let e = WaveFreqObserver::new(huge).unwrap_err().to_string();
+        assert!(e.starts_with("wave_freq_observer.w_max:") && e.contains("finite w_max^2"), "{e}");
+        let big = WaveFreqObserverConfig { w_max: 1e150, w0: 1e150, ..Default::default() };
+        assert_eq!(WaveFreqObserver::new(big).unwrap().omega(), 1e150);
         let mut o = WaveFreqObserver::new(WaveFreqObserverConfig::default()).unwrap();
         assert!(o.step(f64::NAN).is_err());
     }
