@@ -51,7 +51,7 @@ from marine._core.fdi import (
     structural_analysis,
     supply_six_thrusters,
 )
-from marine._core.studies import CampaignOutcome, CampaignSpec, EkfTuning, FdiDesign, SeaState
+from marine._core.studies import CampaignOutcome, CampaignSpec, CampaignTable, EkfTuning, FdiDesign, SeaState
 from marine.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -247,50 +247,12 @@ def default_threads() -> int:
     return _threads(None)
 
 
-#: Columns of the campaign table, in order (the fields of ``_core.studies.CampaignTable``).
-TABLE_COLUMNS = (
-    "run",
-    "seed",
-    "thruster",
-    "kind",
-    "stall_value",
-    "t_fault",
-    "detected",
-    "detection_delay",
-    "isolated",
-    "table_isolated",
-    "table_isolated_sign",
-    "table_isolated_normalised",
-    "table_alm_sign",
-    "table_alm_normalised",
-    "false_alarms",
-    "stall_estimate",
-    "max_pos_before",
-    "max_pos_reconf",
-    "max_psi_reconf",
-    "max_pos_noreconf",
-    "max_psi_noreconf",
-    "monitored",
-)
+#: Columns of the campaign table, in order: the fields of ``_core.studies.CampaignTable``
+#: (its ``FIELDS``, declared once in the binding).
+TABLE_COLUMNS: tuple[str, ...] = tuple(CampaignTable.FIELDS)
 
-#: Fields of a run's outcome (:func:`campaign_run`), a :class:`CampaignOutcome`.
-OUTCOME_FIELDS = (
-    "t_fault",
-    "detected",
-    "detection_delay",
-    "isolated",
-    "table_isolated",
-    "table_isolated_sign",
-    "table_isolated_normalised",
-    "table_alm_sign",
-    "table_alm_normalised",
-    "false_alarms",
-    "stall_estimate",
-    "reconfigured",
-    "max_pos_before",
-    "max_pos",
-    "max_psi",
-)
+#: Fields of a run's outcome (:func:`campaign_run`), a :class:`CampaignOutcome` (its ``FIELDS``).
+OUTCOME_FIELDS: tuple[str, ...] = tuple(CampaignOutcome.FIELDS)
 
 #: Keys of a design dict (:func:`campaign_design`) and the :class:`FdiDesign` argument of each.
 DESIGN_KEYS = {

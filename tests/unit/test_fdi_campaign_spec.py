@@ -115,3 +115,17 @@ def test_a_spec_or_design_dict_with_a_wrong_key_names_it() -> None:
         fdi.design_of(d)
     with pytest.raises(marine.ConfigError, match=r"^design\.lam: expected one of"):
         fdi.design_of({**fdi.design_dict(FdiDesign()), "lam": [0.2] * 3})
+
+
+def test_the_table_columns_and_outcome_fields_are_the_result_classes_fields() -> None:
+    # one declaration (the binding's struct) gives the attributes and the column order
+    import inspect
+
+    from marine._core.studies import CampaignOutcome, CampaignTable
+
+    for cls, names in ((CampaignTable, fdi.TABLE_COLUMNS), (CampaignOutcome, fdi.OUTCOME_FIELDS)):
+        attrs = {
+            n for n, v in inspect.getmembers(cls) if inspect.isgetsetdescriptor(v) or inspect.ismemberdescriptor(v)
+        }
+        assert set(names) == attrs and len(names) == len(attrs)
+    assert fdi.TABLE_COLUMNS[:3] == ("run", "seed", "thruster")

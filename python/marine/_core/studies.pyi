@@ -1,7 +1,7 @@
 # Stubs of marine._core.studies (crates/marine-py/src/studies/): the thesis experiments.
 
 from collections.abc import Sequence
-from typing import Literal, final
+from typing import ClassVar, Literal, final
 
 import numpy as np
 import numpy.typing as npt
@@ -444,6 +444,7 @@ class FdiDesign:
 
 @final
 class CampaignTable:
+    FIELDS: ClassVar[list[str]]
     @property
     def run(self) -> npt.NDArray[np.uint64]: ...
     @property
@@ -491,6 +492,7 @@ class CampaignTable:
 
 @final
 class CampaignOutcome:
+    FIELDS: ClassVar[list[str]]
     @property
     def t_fault(self) -> float: ...
     @property

@@ -450,38 +450,58 @@ config_methods!(PyFdiDesign "FdiDesign", |s| {
     }
 );
 
-/// The columns of a fault campaign (a frozen result; ``studies::fdi_campaign::CampaignTable``),
-/// one entry per run in run order (NaN: not applicable). ``run``, ``seed`` (uint64); ``thruster``
-/// (-1: fault-free), ``kind`` (0 none, 1 loss, 2 stall; int64); ``stall_value`` (N), ``t_fault``
-/// (s); ``detected`` (bool); ``detection_delay`` (s); ``isolated``, ``table_isolated``,
-/// ``table_isolated_sign``, ``table_isolated_normalised`` (thruster or -1), ``table_alm_sign``,
-/// ``table_alm_normalised`` (alarm bits PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2), ``false_alarms``
-/// (int64); ``stall_estimate`` (N); ``max_pos_before``, ``max_pos_reconf``, ``max_pos_noreconf``
-/// (m); ``max_psi_reconf``, ``max_psi_noreconf`` (rad); ``monitored`` (false-alarm exposure, s).
-#[pyclass(module = "marine._core.studies", name = "CampaignTable", frozen, get_all)]
-pub struct PyCampaignTable {
-    run: Py<PyArray1<u64>>,
-    seed: Py<PyArray1<u64>>,
-    thruster: Py<PyArray1<i64>>,
-    kind: Py<PyArray1<i64>>,
-    stall_value: Py<PyArray1<f64>>,
-    t_fault: Py<PyArray1<f64>>,
-    detected: Py<PyArray1<bool>>,
-    detection_delay: Py<PyArray1<f64>>,
-    isolated: Py<PyArray1<i64>>,
-    table_isolated: Py<PyArray1<i64>>,
-    table_isolated_sign: Py<PyArray1<i64>>,
-    table_isolated_normalised: Py<PyArray1<i64>>,
-    table_alm_sign: Py<PyArray1<i64>>,
-    table_alm_normalised: Py<PyArray1<i64>>,
-    false_alarms: Py<PyArray1<i64>>,
-    stall_estimate: Py<PyArray1<f64>>,
-    max_pos_before: Py<PyArray1<f64>>,
-    max_pos_reconf: Py<PyArray1<f64>>,
-    max_psi_reconf: Py<PyArray1<f64>>,
-    max_pos_noreconf: Py<PyArray1<f64>>,
-    max_psi_noreconf: Py<PyArray1<f64>>,
-    monitored: Py<PyArray1<f64>>,
+/// A frozen result class of `marine._core.studies` whose field names, in declaration order, are
+/// also its class attribute `FIELDS` (the campaign table's column order, read by `marine.fdi`).
+macro_rules! columns {
+    ($(#[$doc:meta])* $py:ident = $name:literal { $($f:ident: $t:ty),* $(,)? }) => {
+        $(#[$doc])*
+        #[pyclass(module = "marine._core.studies", name = $name, frozen, get_all)]
+        pub struct $py {
+            $($f: $t,)*
+        }
+
+        #[pymethods]
+        impl $py {
+            /// The field names in declaration order.
+            #[classattr]
+            const FIELDS: &'static [&'static str] = &[$(stringify!($f)),*];
+        }
+    };
+}
+
+columns! {
+    /// The columns of a fault campaign (a frozen result; ``studies::fdi_campaign::CampaignTable``),
+    /// one entry per run in run order (NaN: not applicable). ``run``, ``seed`` (uint64); ``thruster``
+    /// (-1: fault-free), ``kind`` (0 none, 1 loss, 2 stall; int64); ``stall_value`` (N), ``t_fault``
+    /// (s); ``detected`` (bool); ``detection_delay`` (s); ``isolated``, ``table_isolated``,
+    /// ``table_isolated_sign``, ``table_isolated_normalised`` (thruster or -1), ``table_alm_sign``,
+    /// ``table_alm_normalised`` (alarm bits PSA1 + 2 PSA2 + 4 PSA3 + 8 Leu1 + 16 Leu2), ``false_alarms``
+    /// (int64); ``stall_estimate`` (N); ``max_pos_before``, ``max_pos_reconf``, ``max_pos_noreconf``
+    /// (m); ``max_psi_reconf``, ``max_psi_noreconf`` (rad); ``monitored`` (false-alarm exposure, s).
+    PyCampaignTable = "CampaignTable" {
+        run: Py<PyArray1<u64>>,
+        seed: Py<PyArray1<u64>>,
+        thruster: Py<PyArray1<i64>>,
+        kind: Py<PyArray1<i64>>,
+        stall_value: Py<PyArray1<f64>>,
+        t_fault: Py<PyArray1<f64>>,
+        detected: Py<PyArray1<bool>>,
+        detection_delay: Py<PyArray1<f64>>,
+        isolated: Py<PyArray1<i64>>,
+        table_isolated: Py<PyArray1<i64>>,
+        table_isolated_sign: Py<PyArray1<i64>>,
+        table_isolated_normalised: Py<PyArray1<i64>>,
+        table_alm_sign: Py<PyArray1<i64>>,
+        table_alm_normalised: Py<PyArray1<i64>>,
+        false_alarms: Py<PyArray1<i64>>,
+        stall_estimate: Py<PyArray1<f64>>,
+        max_pos_before: Py<PyArray1<f64>>,
+        max_pos_reconf: Py<PyArray1<f64>>,
+        max_psi_reconf: Py<PyArray1<f64>>,
+        max_pos_noreconf: Py<PyArray1<f64>>,
+        max_psi_noreconf: Py<PyArray1<f64>>,
+        monitored: Py<PyArray1<f64>>,
+    }
 }
 
 fn col<T: numpy::Element + Clone>(py: Python<'_>, v: &[T]) -> Py<PyArray1<T>> {
@@ -522,30 +542,31 @@ impl PyCampaignTable {
     }
 }
 
-/// The outcome of one campaign run (a frozen result; ``studies::fdi_campaign::RunOutcome``):
-/// ``t_fault`` (s, NaN fault-free), ``detected``, ``detection_delay`` (s, NaN if not detected),
-/// ``isolated`` (directional isolator, -1: none), ``table_isolated`` (Table 4.4 in the design's
-/// Leu reading), ``table_isolated_sign``, ``table_isolated_normalised``, ``table_alm_sign``,
-/// ``table_alm_normalised`` (alarm bits, -1: no decision), ``false_alarms``, ``stall_estimate``
-/// (N, NaN if none), ``reconfigured``, ``max_pos_before`` (m, before the onset), ``max_pos`` (m),
-/// ``max_psi`` (rad; after the onset, fault-free: after arming).
-#[pyclass(module = "marine._core.studies", name = "CampaignOutcome", frozen, get_all)]
-pub struct PyCampaignOutcome {
-    t_fault: f64,
-    detected: bool,
-    detection_delay: f64,
-    isolated: i64,
-    table_isolated: i64,
-    table_isolated_sign: i64,
-    table_isolated_normalised: i64,
-    table_alm_sign: i64,
-    table_alm_normalised: i64,
-    false_alarms: u32,
-    stall_estimate: f64,
-    reconfigured: bool,
-    max_pos_before: f64,
-    max_pos: f64,
-    max_psi: f64,
+columns! {
+    /// The outcome of one campaign run (a frozen result; ``studies::fdi_campaign::RunOutcome``):
+    /// ``t_fault`` (s, NaN fault-free), ``detected``, ``detection_delay`` (s, NaN if not detected),
+    /// ``isolated`` (directional isolator, -1: none), ``table_isolated`` (Table 4.4 in the design's
+    /// Leu reading), ``table_isolated_sign``, ``table_isolated_normalised``, ``table_alm_sign``,
+    /// ``table_alm_normalised`` (alarm bits, -1: no decision), ``false_alarms``, ``stall_estimate``
+    /// (N, NaN if none), ``reconfigured``, ``max_pos_before`` (m, before the onset), ``max_pos`` (m),
+    /// ``max_psi`` (rad; after the onset, fault-free: after arming).
+    PyCampaignOutcome = "CampaignOutcome" {
+        t_fault: f64,
+        detected: bool,
+        detection_delay: f64,
+        isolated: i64,
+        table_isolated: i64,
+        table_isolated_sign: i64,
+        table_isolated_normalised: i64,
+        table_alm_sign: i64,
+        table_alm_normalised: i64,
+        false_alarms: u32,
+        stall_estimate: f64,
+        reconfigured: bool,
+        max_pos_before: f64,
+        max_pos: f64,
+        max_psi: f64,
+    }
 }
 
 impl From<&RunOutcome> for PyCampaignOutcome {
