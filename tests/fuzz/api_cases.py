@@ -692,8 +692,11 @@ def invoke(target: str, seed: int) -> Any:
     return fn(*pos, **kw)
 
 
-def non_finite(x: Any, path: str = "result") -> str | None:
-    """Path of the first non-finite float inside a result, or None."""
+def non_finite(x: Any, path: str = "result", depth: int = 0) -> str | None:
+    """Path of the first non-finite float inside a result, or None (the worker's rule: the fields
+    of the module's result classes are read too)."""
+    if depth > 4:
+        return None
     if isinstance(x, bool | int | str | bytes) or x is None:
         return None
     if isinstance(x, float | complex):
@@ -703,18 +706,29 @@ def non_finite(x: Any, path: str = "result") -> str | None:
             return f"{path} has non-finite entries"
         return None
     if isinstance(x, np.generic):
-        return non_finite(x.item(), path)
+        return non_finite(x.item(), path, depth + 1)
     if isinstance(x, dict):
         for k, v in x.items():
-            if (r := non_finite(v, f"{path}[{k!r}]")) is not None:
+            if (r := non_finite(v, f"{path}[{k!r}]", depth + 1)) is not None:
                 return r
         return None
     if isinstance(x, list | tuple):
         for i, v in enumerate(x):
-            if (r := non_finite(v, f"{path}[{i}]")) is not None:
+            if (r := non_finite(v, f"{path}[{i}]", depth + 1)) is not None:
                 return r
         return None
-    return None  # instances of the module's classes
+    if (getattr(type(x), "__module__", "") or "").startswith("marine"):
+        # pyclasses expose results as getters: read the public, non-callable attributes
+        for name in dir(x):
+            if name.startswith("_"):
+                continue
+            try:
+                attr = getattr(x, name)
+            except Exception:  # noqa: BLE001 - a failing getter is not a non-finite value
+                continue
+            if not callable(attr) and (r := non_finite(attr, f"{path}.{name}", depth + 1)) is not None:
+                return r
+    return None
 
 
 def run_case(target: str, seed: int) -> str | None:
