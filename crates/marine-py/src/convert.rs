@@ -158,24 +158,9 @@ pub fn log_to_py2<'py>(
         .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
 }
 
-/// A logged trajectory, row-major `(rows, cols)`, every entry finite (a channel without a value,
-/// such as `nis` without an EKF, is not logged): a NaN or an infinity is a `NumericalError`.
-pub fn trajectory_to_py2<'py>(
-    py: Python<'py>,
-    rows: usize,
-    cols: usize,
-    data: Vec<f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    // branch-free pass first (vectorises), the indexed search only to name the first bad entry
-    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
-        finite_result(data.iter().copied())?;
-    }
-    Array2::from_shape_vec((rows, cols), data)
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
-}
-
-/// Row-major `(rows, cols)` buffer into a 2-D numpy array (buffer moved, no copy; finite only).
+/// Row-major `(rows, cols)` buffer into a 2-D numpy array (buffer moved, no copy; finite only:
+/// a NaN or an infinity is a `NumericalError`). Also every logged trajectory: a channel without a
+/// value, such as `nis` without an EKF, is not logged.
 pub fn rows_to_py2<'py>(
     py: Python<'py>,
     rows: usize,

@@ -22,7 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::control::Pid;
-use crate::convert::{PerDof, svec, trajectory_to_py2, vec_finite};
+use crate::convert::{PerDof, rows_to_py2, svec, vec_finite};
 use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
@@ -553,13 +553,13 @@ fn simulate<'py>(
         }
         .map_err(fail)?;
         let cols = rec.names.len();
-        return Ok((PyTuple::new(py, rec.names)?, trajectory_to_py2(py, cols, rec.rows, rec.data)?));
+        return Ok((PyTuple::new(py, rec.names)?, rows_to_py2(py, cols, rec.rows, rec.data)?));
     }
     let names = channel_names_tuple(py, &sim)?;
     let (data, rows) =
         if hold_gil { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
     let cols = names.len();
-    Ok((names, trajectory_to_py2(py, cols, rows, data)?))
+    Ok((names, rows_to_py2(py, cols, rows, data)?))
 }
 
 /// The channel names of the last `simulate` call with all channels: what they were made of
@@ -699,7 +699,7 @@ fn simulate_dp_batch<'py>(
             let (names, data) = match o.trajectory {
                 Some(t) => {
                     let cols = t.names.len();
-                    (Some(t.names), Some(trajectory_to_py2(py, t.rows, cols, t.data)?.unbind()))
+                    (Some(t.names), Some(rows_to_py2(py, t.rows, cols, t.data)?.unbind()))
                 }
                 None => (None, None),
             };

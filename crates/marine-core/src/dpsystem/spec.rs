@@ -695,6 +695,23 @@ mod tests {
         assert_eq!(cmd.alpha, alpha);
     }
 
+    /// The supply vessel at rest 1 m north of a set-point at the origin (six thrusters idle), with
+    /// the measured pose `eta_m` (new in every DOF when `eta_new`).
+    fn north_offset(eta_m: Vector3<f64>, eta_new: bool) -> Measurements {
+        Measurements {
+            t: 0.0,
+            eta_m,
+            eta_new: [eta_new; 3],
+            nu_m: Vector3::zeros(),
+            nu_new: [false; 3],
+            eta: Vector3::new(1.0, 0.0, 0.0),
+            nu: Vector3::zeros(),
+            eta_ref: Vector3::zeros(),
+            thrust: vec![0.0; 6],
+            alpha: vec![0.0; 6],
+        }
+    }
+
     #[test]
     fn body_pid_integral_never_exceeds_its_bound() {
         // constant 1 m north offset: K_i int e grows by K_i e h per sample until it reaches the bound
@@ -705,18 +722,7 @@ mod tests {
         let mut s = DpSystemSpec::station_keeping(PidGainSpec::Gains(g), limit, EstimatorSpec::State, 0.5);
         s.log = DpLog::Demand;
         let mut sys = DpSystem::build(&s, &v, bank.specs()).unwrap();
-        let meas = Measurements {
-            t: 0.0,
-            eta_m: Vector3::zeros(),
-            eta_new: [false; 3],
-            nu_m: Vector3::zeros(),
-            nu_new: [false; 3],
-            eta: Vector3::new(1.0, 0.0, 0.0),
-            nu: Vector3::zeros(),
-            eta_ref: Vector3::zeros(),
-            thrust: vec![0.0; 6],
-            alpha: vec![0.0; 6],
-        };
+        let meas = north_offset(Vector3::zeros(), false);
         let mut cmd = Commands { thrust: vec![0.0; 6], alpha: vec![0.0; 6] };
         let mut out = [0.0; 3];
         for k in 0..400u32 {
@@ -750,18 +756,7 @@ mod tests {
             let names: Vec<&str> =
                 super::super::LOG_NAMES.iter().copied().filter(|n| with_nis || *n != "nis").collect();
             assert_eq!(sys.log_names(), names.iter().map(|n| (*n).to_owned()).collect::<Vec<_>>());
-            let meas = Measurements {
-                t: 0.0,
-                eta_m: Vector3::new(1.0, 0.0, 0.0),
-                eta_new: [true; 3],
-                nu_m: Vector3::zeros(),
-                nu_new: [false; 3],
-                eta: Vector3::new(1.0, 0.0, 0.0),
-                nu: Vector3::zeros(),
-                eta_ref: Vector3::zeros(),
-                thrust: vec![0.0; 6],
-                alpha: vec![0.0; 6],
-            };
+            let meas = north_offset(Vector3::new(1.0, 0.0, 0.0), true);
             let mut cmd = Commands { thrust: vec![0.0; 6], alpha: vec![0.0; 6] };
             let mut out = vec![0.0; names.len()];
             for k in 0..4u32 {

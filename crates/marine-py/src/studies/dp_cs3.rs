@@ -110,7 +110,7 @@ fn run_cs3_case<'py>(
     }
     let traj = py.detach(|| dp_cs3::run_case(&opts)).py()?;
     let cols = traj.names.len();
-    Ok((traj.names, crate::convert::trajectory_to_py2(py, traj.rows, cols, traj.data)?))
+    Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

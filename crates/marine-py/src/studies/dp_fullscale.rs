@@ -36,7 +36,7 @@ fn run_fullscale_case<'py>(
     };
     let traj = py.detach(|| run(&opts)).py()?;
     let cols = traj.names.len();
-    Ok((traj.names, crate::convert::trajectory_to_py2(py, traj.rows, cols, traj.data)?))
+    Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
