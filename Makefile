@@ -36,8 +36,8 @@ rust-test:
 py-test: develop
 	$(BIN)/python -m pytest -m "not benchmark" -q --ignore=tests/docs/test_code_blocks.py
 	$(BIN)/python -m mypy.stubtest marine._core --allowlist .stubtest-allowlist
-	$(BIN)/ruff check python tests
-	$(BIN)/ruff format --check python tests
+	$(BIN)/ruff check python tests benches examples
+	$(BIN)/ruff format --check python tests benches examples
 	$(BIN)/python -m mypy
 
 # The documentation site into build/site; warnings are errors (docs/development.md).

@@ -65,7 +65,18 @@ def _median_ns(target: Path, bench_id: str) -> float:
 
 
 def _measure(tree: Path, target: Path, bench: str, bench_id: str, quick: bool, boost: bool) -> float:
-    cmd = (["nice", "-n", "-15"] if boost else []) + ["cargo", "bench", "-q", "-p", "marine-benches", "--bench", bench, "--", "--exact", bench_id]
+    cmd = (["nice", "-n", "-15"] if boost else []) + [
+        "cargo",
+        "bench",
+        "-q",
+        "-p",
+        "marine-benches",
+        "--bench",
+        bench,
+        "--",
+        "--exact",
+        bench_id,
+    ]
     if quick:
         cmd += ["--warm-up-time", "1", "--measurement-time", "3"]
     out = _run(cmd, tree, target)
@@ -119,7 +130,9 @@ def main(argv: list[str] | None = None) -> int:
             for bench, bench_id in pairs:
                 for name, (tree, target) in trees.items():
                     print(f"round {r + 1}/{args.rounds} {name} {bench}:{bench_id}", file=sys.stderr, flush=True)
-                    results[(bench, bench_id)][name].append(_measure(tree, target, bench, bench_id, args.quick, args.boost))
+                    results[(bench, bench_id)][name].append(
+                        _measure(tree, target, bench, bench_id, args.quick, args.boost)
+                    )
     finally:
         subprocess.run(["git", "worktree", "remove", "--force", str(base_tree)], cwd=here, check=False)
         shutil.rmtree(work, ignore_errors=True)

@@ -7,6 +7,8 @@ Run each case twice under callgrind with different call counts and difference th
 
 (instructions per call = (Ir(2000) - Ir(0)) / 2000, read from the ``summary:`` line of each file).
 The set-up (imports, construction, one warm-up call) is the same in both runs.
+Set ``OPENBLAS_NUM_THREADS=1`` (and ``PYTHONHASHSEED=0``): OpenBLAS's idle worker threads otherwise
+add millions of instructions that differ from run to run.
 
 Cases: ``zeros3`` (``np.zeros(3)``, for scale), ``rk4`` (``Vessel3.rk4_step``), ``dploop_state``
 (supply PID + pinv, state feedback), ``dploop_ekf`` (CyberShip 3 EKF + DTVSC + dynamic allocation),

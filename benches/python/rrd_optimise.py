@@ -2,8 +2,8 @@
 
 ``marine.rrd.optimise.optimise_rrd`` with the default settings (64 Sobol starts, SLSQP, 400-point
 grid) on the 15 kn naval-vessel plant, for alpha = 1 (OPT-RRD) and ``cew_settings()``
-(OPT-RRD-CEW: alpha = CEW_ALPHA, lead-lag box, CEW_STARTS starts). Medians of ``--repeats`` runs; the baseline in the same process is a single-start
-design, so the ratio shows the cost per start.
+(OPT-RRD-CEW: alpha = CEW_ALPHA, lead-lag box, CEW_STARTS starts). Medians of ``--repeats`` runs;
+the baseline in the same process is a single-start design, so the ratio shows the cost per start.
 
 Usage::
 

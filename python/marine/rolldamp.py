@@ -30,6 +30,7 @@ from marine.seakeeping import WAVE_OMEGA_MAX
 __all__ = [
     "LAWS",
     "THESIS_HEADING_REFERENCE",
+    "RollRms",
     "StudyConfig",
     "analyse",
     "from_scenario",
@@ -40,6 +41,9 @@ __all__ = [
     "summarise",
     "zero_output_simulation",
 ]
+
+#: RMS of roll and roll rate (the result of :func:`roll_spectral_rms`).
+RollRms = _core.rolldamp.RollRms
 
 #: Controller names by index.
 LAWS: tuple[str, ...] = ("mimo_smc", "rudder_pid", "fin_pd", "open")
@@ -297,7 +301,7 @@ def roll_spectral_rms(
     zeta: float,
     w_max: float = WAVE_OMEGA_MAX,
     n: int = 20001,
-) -> _core.rolldamp.RollRms:
+) -> RollRms:
     """RMS of roll (rad) and roll rate (rad/s) of the RAO model (eqs 3.1, 3.16, MPM slope spectrum).
 
     Parameters

@@ -223,7 +223,7 @@ def test_torsethaugen_model_choice_and_errors() -> None:
     old = waves.spectrum("torsethaugen", hs=3.0, tp=9.0)
     assert old.torsethaugen_model() == "2004"
     assert waves.spectrum("jonswap", hs=3.0, tp=9.0).torsethaugen_model() is None
-    shapes = waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1996").torsethaugen_shapes()
+    shapes = waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1996").torsethaugen_parts()
     assert shapes is not None and shapes[0].n == pytest.approx(0.5 * math.sqrt(3.0) + 3.2, rel=1e-15)
     with pytest.raises(marine.ConfigError, match=r"wave\.torsethaugen_model.*1997"):
         waves.spectrum("torsethaugen", hs=3.0, tp=9.0, torsethaugen_model="1997")  # type: ignore[arg-type]

@@ -208,14 +208,8 @@ impl PySpectrum {
         }
     }
 
-    /// The Torsethaugen parts (primary peak first) with their exponents and normalisations
-    /// ``n``, ``m``, ``g0``, ``a_gamma``: the same records as ``torsethaugen_parts`` (None for other
-    /// spectra).
-    fn torsethaugen_shapes(&self) -> Option<Vec<PyTorsethaugenPart>> {
-        self.torsethaugen_parts()
-    }
-
-    /// The two Torsethaugen parts, primary peak first (None for other spectra).
+    /// The two Torsethaugen parts, primary peak first, with their exponents and normalisations
+    /// ``n``, ``m``, ``g0``, ``a_gamma`` (None for other spectra).
     fn torsethaugen_parts(&self) -> Option<Vec<PyTorsethaugenPart>> {
         match &self.inner {
             Spectrum::Torsethaugen { parts, .. } => Some(parts.iter().map(PyTorsethaugenPart::from).collect()),
