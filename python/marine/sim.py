@@ -242,19 +242,10 @@ def simulate(
         and tau_ext is None
         and tau_ext_t is None
     ):
-        # the common call: the arguments left at None are not passed (each passed keyword costs
-        # the binding a name match)
+        # the common call: the arguments left at None are not passed, the others by position
+        # (each passed keyword costs the binding a name match)
         names, data = _core_simulate(
-            vessel,
-            thrusters,
-            controller,
-            environment,
-            sp,
-            dt=dt,
-            control_dt=control_dt,
-            duration=duration,
-            decimate=decimate,
-            seed=seed,
+            vessel, thrusters, controller, environment, sp, dt, control_dt, duration, decimate, seed
         )
     else:
         names, data = _core_simulate(
@@ -263,11 +254,11 @@ def simulate(
             controller,
             environment,
             sp,
-            dt=dt,
-            control_dt=control_dt,
-            duration=duration,
-            decimate=decimate,
-            seed=seed,
+            dt,
+            control_dt,
+            duration,
+            decimate,
+            seed,
             eta0=None if eta0 is None else _arr("eta0", eta0),
             nu0=None if nu0 is None else _arr("nu0", nu0),
             gnss=gnss,
@@ -277,11 +268,13 @@ def simulate(
             tau_ext=None if tau_ext is None else _arr("tau_ext", tau_ext),
             tau_ext_t=None if tau_ext_t is None else _arr("tau_ext_t", tau_ext_t),
         )
-    # columnar (channels, rows) from Rust; the transpose is a view (each channel contiguous). The
-    # frozen dataclass's two fields go straight into the instance dict: the state its __init__
-    # makes, without its Python frame and two object.__setattr__ calls (half the cost)
+    # (rows, channels) in Fortran order from Rust: each channel contiguous. The frozen
+    # dataclass's two fields go straight into the instance dict: the state its __init__ makes,
+    # without its Python frame and two object.__setattr__ calls (`names` is already a tuple)
     r = _new_object(SimResult)
-    r.__dict__.update(names=tuple(names), data=data.T)
+    d = r.__dict__
+    d["names"] = names
+    d["data"] = data
     return r
 
 

@@ -177,6 +177,22 @@ pub fn rows_to_py2<'py>(
         .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
 }
 
+/// A channel-major buffer (`cols` runs of `rows` values) as a `(rows, cols)` Fortran-order array
+/// without a copy (each column contiguous), refusing non-finite values as [`rows_to_py2`] does.
+pub fn columns_to_py2<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
+        finite_result(data.iter().copied())?;
+    }
+    Array2::from_shape_vec(numpy::ndarray::ShapeBuilder::f((rows, cols)), data)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
+}
+
 /// Named argument extraction: every `#[pyfunction]`/`#[pymethods]` argument that is a number
 /// array, an integer or a list is annotated `#[pyo3(from_py_with = crate::convert::arg::NAME)]`,
 /// so a wrong dimension, dtype, length, sign or an integer beyond the target type becomes a

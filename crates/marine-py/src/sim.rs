@@ -22,7 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::control::Pid;
-use crate::convert::{PerDof, rows_to_py2, svec, vec_finite};
+use crate::convert::{PerDof, columns_to_py2, rows_to_py2, svec, vec_finite};
 use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};
@@ -454,14 +454,14 @@ fn run_parts(
 /// Plant steps up to which `simulate` runs with the GIL held (a Python controller: always).
 const HOLD_GIL_STEPS: f64 = 64.0;
 
-/// Runs a closed-loop DP simulation; returns (channel names, data (channels, rows)), columnar:
-/// `data[j]` is channel `names[j]`. `channels` selects and orders the recorded channels (default
+/// Runs a closed-loop DP simulation; returns (channel names, data (rows, channels)), columnar
+/// (Fortran order: `data[:, j]`, channel `names[j]`, is contiguous). `channels` selects and orders the recorded channels (default
 /// all); `tau_ext` (rows, 3) is an external body-frame load, on the plant grid (`duration/dt + 1`
 /// rows) or at the times `tau_ext_t`, interpolated linearly and added to `tau_env`. `decimate`
 /// None: every step (`SimConfig::EVERY_STEP`); `seed` None: 0 (`SimConfig::DEFAULT_SEED`).
 #[pyfunction]
-#[pyo3(signature = (vessel, thrusters, controller, environment = None, setpoints = None, *, dt, control_dt, duration,
-                    decimate = None, seed = None, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None,
+#[pyo3(signature = (vessel, thrusters, controller, environment = None, setpoints = None, dt = None, control_dt = None,
+                    duration = None, decimate = None, seed = None, *, eta0 = None, nu0 = None, gnss = None, compass = None, velocity = None,
                     channels = None, tau_ext = None, tau_ext_t = None))]
 fn simulate<'py>(
     py: Python<'py>,
@@ -470,9 +470,9 @@ fn simulate<'py>(
     controller: &Bound<'py, PyAny>,
     environment: Option<&PyEnvironment>,
     #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: Option<PyReadonlyArray2<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
+    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
+    #[pyo3(from_py_with = crate::convert::arg::duration)] duration: Option<f64>,
     #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
     #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
     #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<PyReadonlyArray1<'py, f64>>,
@@ -484,6 +484,11 @@ fn simulate<'py>(
     #[pyo3(from_py_with = crate::convert::arg::tau_ext)] tau_ext: Option<PyReadonlyArray2<'py, f64>>,
     #[pyo3(from_py_with = crate::convert::arg::tau_ext_t)] tau_ext_t: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyArray2<f64>>)> {
+    // required, but positional-or-keyword (the Python wrapper passes them by position: a keyword
+    // costs pyo3 a name match), so they follow the optional environment and set-points
+    let required = |name: &str, v: Option<f64>| v.ok_or_else(|| config_err(name, "None", "a number (required)"));
+    let (dt, control_dt, duration) =
+        (required("dt", dt)?, required("control_dt", control_dt)?, required("duration", duration)?);
     let (setpoints, config, sensors) =
         run_parts(setpoints.as_ref(), dt, control_dt, duration, decimate, seed, eta0, nu0, gnss, compass, velocity)?;
     let spec = match environment {
@@ -553,13 +558,13 @@ fn simulate<'py>(
         }
         .map_err(fail)?;
         let cols = rec.names.len();
-        return Ok((PyTuple::new(py, rec.names)?, rows_to_py2(py, cols, rec.rows, rec.data)?));
+        return Ok((PyTuple::new(py, rec.names)?, columns_to_py2(py, rec.rows, cols, rec.data)?));
     }
     let names = channel_names_tuple(py, &sim)?;
     let (data, rows) =
         if hold_gil { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
     let cols = names.len();
-    Ok((names, rows_to_py2(py, cols, rows, data)?))
+    Ok((names, columns_to_py2(py, rows, cols, data)?))
 }
 
 /// The channel names of the last `simulate` call with all channels: what they were made of
