@@ -246,3 +246,20 @@ def test_batch_rejects_bad_inputs() -> None:
         simulate_batch(v, thrusters_for("supply"), pid, seeds=[1, 2], eta0=np.zeros((3, 3)), **kw)
     with pytest.raises(marine.ConfigError, match="vessel"):
         simulate_batch([v, v, v], thrusters_for("supply"), pid, seeds=[1, 2], **kw)
+
+
+def test_simulate_table_is_columnar_and_the_binding_names_a_missing_grid_argument() -> None:
+    # each channel is one contiguous column of the (rows, channels) table, and a view of it
+    v = supply()
+    th = thrusters_for("supply")
+    pid = Pid.from_bandwidth(v, 0.05, 0.9)
+    r = simulate(v, th, pid, dt=0.1, control_dt=0.1, duration=2.0)
+    assert r.data.shape == (21, len(r.names)) and r.data.flags.f_contiguous
+    north = r["north"]
+    assert north.flags.c_contiguous and np.shares_memory(north, r.data)
+    # the binding takes dt, control_dt and duration by position or keyword; None is "not given"
+    for i, name in enumerate(("dt", "control_dt", "duration")):
+        grid: list[float | None] = [0.1, 0.1, 2.0]
+        grid[i] = None
+        with pytest.raises(marine.ConfigError, match=rf"^{name}: .*required"):
+            marine._core.sim.simulate(v, th, pid, None, None, *grid)
