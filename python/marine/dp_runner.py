@@ -26,7 +26,8 @@ Sections (unknown keys are errors; degrees only in keys ending ``_deg``)::
                      (marine.config.WindSection; mean wind load of eqs 2.26-2.27, model of helper "weather")
     [bias]           mean = [N, N, N m] in n; noise (per sqrt(s)); time_constant (s, 0 = Wiener)
     [wave_motion]    w0 (rad/s), damping, sigma_north (m), sigma_east (m), sigma_yaw_deg
-    [output]         parquet, csv, plots (bool), csv_decimate
+    [output]         parquet, csv, plots (bool), csv_decimate; animation (bool, default false: trajectory.gif,
+                     marine.animation.animate), animation_frames (1 .. 2000, default 200)
 
 The built-in environment stands for wind, drift and current as eq (4.3)-(4.4) describe them
 (bias + second-order wave-frequency motion superposed on the output, Fig 2.1).
@@ -60,6 +61,7 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from marine import _core
+from marine.animation import MAX_FRAMES
 from marine.config import (
     MAX_LIST,
     MAX_POSITION,
@@ -284,6 +286,12 @@ class OutputSection(ConfigModel):
     csv: bool = True
     plots: bool = True
     csv_decimate: int = Field(10, ge=1, le=MAX_STEPS)
+    animation: bool = Field(
+        False, description="write trajectory.gif: hull, thrust arrows, track and set-point (marine.animation)"
+    )
+    animation_frames: int = Field(
+        200, ge=1, le=MAX_FRAMES, description="frames of trajectory.gif, spread evenly over the recorded rows"
+    )
 
 
 class DpScenario(ConfigModel):
@@ -575,10 +583,21 @@ def _simulate_jobs(
     The core answers one frozen ``DpJobRun`` per job (``metrics`` with one attribute per metric,
     ``names`` and ``data`` of a recorded trajectory or None).
     """
-    jobs = []
-    for sc, seed, rec in zip(scenarios, seeds, record, strict=True):
-        args, kwargs = _parts(sc, seed, source)
-        jobs.append(_core.sim.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec))
+    parts = [_parts(sc, seed, source) for sc, seed in zip(scenarios, seeds, strict=True)]
+    return _run_jobs(scenarios, parts, record, threads)
+
+
+def _run_jobs(
+    scenarios: Sequence[DpScenario],
+    parts: Sequence[tuple[tuple[Any, ...], dict[str, Any]]],
+    record: Sequence[bool],
+    threads: int,
+) -> list[tuple[dict[str, float], SimResult | None]]:
+    """:func:`_simulate_jobs` of the :func:`_parts` already built."""
+    jobs = [
+        _core.sim.DpJob(*args, **kwargs, t0=metric_window_start(sc), record=rec)
+        for sc, (args, kwargs), rec in zip(scenarios, parts, record, strict=True)
+    ]
     return [
         (pick(o.metrics, METRICS), None if o.names is None else SimResult(tuple(o.names), np.asarray(o.data)))
         for o in _core.sim.simulate_dp_batch(jobs, threads)
@@ -667,13 +686,15 @@ def check(sc: DpScenario, seed: int | None, source: str) -> None:
 
 
 def run(sc: DpScenario, out: Path, seed: int | None, source: str) -> RunResult:
-    """Simulate a validated ``dp`` scenario, write tables, plots and ``summary.md`` into ``out``.
+    """Simulate a validated ``dp`` scenario, write tables, plots (``trajectory.gif`` with
+    ``[output] animation = true``) and ``summary.md`` into ``out``.
 
     The run is the sweep's job (one core call: trajectory and :data:`METRICS`), so a sweep run
     with the same values and seed reports the same numbers.
     """
     s = sc.run.seed if seed is None else seed
-    m, res = _simulate_jobs([sc], [s], [True], 1, source)[0]
+    parts = _parts(sc, s, source)
+    m, res = _run_jobs([sc], [parts], [True], 1)[0]
     assert res is not None  # recorded
     out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
@@ -683,6 +704,13 @@ def run(sc: DpScenario, out: Path, seed: int | None, source: str) -> RunResult:
         files.append(res.to_csv(out / "timeseries.csv", decimate=sc.output.csv_decimate))
     if sc.output.plots:
         files.extend(_plots(res, out, sc.title))
+    if sc.output.animation:
+        from marine.animation import animate
+
+        vessel, bank = parts[0][0], parts[0][1]
+        p = out / "trajectory.gif"
+        animate(res, bank, length=vessel.length, frames=sc.output.animation_frames, path=p, title=sc.title)
+        files.append(p)
     t_settle = metric_window_start(sc)
     bad = [k for k, v in m.items() if not math.isfinite(v)]
     if bad:

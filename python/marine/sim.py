@@ -50,6 +50,7 @@ from marine.results import Result
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.animation import FuncAnimation
 
 __all__ = [
     "BasicEnvironment",
@@ -159,6 +160,27 @@ class SimResult(Result, Mapping[str, _F]):
         d = self.data[:: max(1, int(decimate))]
         np.savetxt(p, d, delimiter=",", header=",".join(self.names), comments="", fmt="%.10g")
         return p
+
+    def animate(self, thrusters: Thrusters | None = None, *, length: float, **kwargs: Any) -> FuncAnimation:
+        """The run as an animation in the north-east plane (:func:`marine.animation.animate`).
+
+        Parameters
+        ----------
+        thrusters : marine.vessels.Thrusters, optional
+            The bank of the run: its thrust arrows are drawn.
+        length : float
+            Hull length, m (``Vessel3.length``).
+        **kwargs
+            The other keywords of :func:`marine.animation.animate` (``beam``, ``frames``, ``fps``,
+            ``trail``, ``arrow_scale``, ``path`` ending in ``.gif``, ``dpi``, ``title``).
+
+        Returns
+        -------
+        matplotlib.animation.FuncAnimation
+        """
+        from marine.animation import animate
+
+        return animate(self, thrusters, length=length, **kwargs)
 
 
 def _arr(name: str, x: npt.ArrayLike) -> _F:
