@@ -458,8 +458,8 @@ def animate(
 def _write_gif(
     fig: Any, ax: Any, draw: Any, moving: list[Any], idx: npt.NDArray[np.int64], fps: float, p: Path
 ) -> None:
-    """Every frame blitted over the static background drawn once, quantised to an adaptive
-    palette and written by Pillow's GIF encoder with the arguments of matplotlib's
+    """Every frame blitted over the static background drawn once, quantised to its own 256-colour
+    palette (fast octree) and written by Pillow's GIF encoder with the arguments of matplotlib's
     ``PillowWriter`` (``save_all``, ``duration = 1000 / fps`` ms, ``loop = 0``), which instead
     redraws the whole figure for every frame (docs/decisions/animation.md)."""
     from PIL import Image
@@ -468,12 +468,16 @@ def _write_gif(
     canvas.draw()  # the static part: axes, grid, labels, legend (animated artists left out)
     background = canvas.copy_from_bbox(fig.bbox)
     size = canvas.get_width_height()
-    images = []
-    for i in idx.tolist():
+
+    def frame(i: int) -> Any:
         canvas.restore_region(background)
         draw(i)
         for a in moving:
             ax.draw_artist(a)
         rgba = Image.frombuffer("RGBA", size, bytes(canvas.buffer_rgba()), "raw", "RGBA", 0, 1)
-        images.append(rgba.convert("RGB").convert("P", palette=Image.Palette.ADAPTIVE))
-    images[0].save(p, save_all=True, append_images=images[1:], duration=int(1000.0 / fps), loop=0)
+        return rgba.convert("RGB").quantize(256, method=Image.Quantize.FASTOCTREE)  # 2 ms/frame, median cut 16
+
+    rows = idx.tolist()
+    # the frames are drawn as the encoder asks for them (it keeps its own copy of each)
+    first = frame(rows[0])
+    first.save(p, save_all=True, append_images=(frame(i) for i in rows[1:]), duration=int(1000.0 / fps), loop=0)

@@ -106,7 +106,8 @@ def run(
         bool, typer.Option("--force", help="Replace a non-empty --out folder once the new results are complete.")
     ] = False,
 ) -> None:
-    """Run one scenario: writes tables (Parquet/CSV), PNG plots and summary.md into --out.
+    """Run one scenario: writes tables (Parquet/CSV), PNG plots (and a GIF animation where the file's
+    [output] asks for one) and summary.md into --out.
 
     The results are written into a hidden sibling folder and renamed to --out at the end: a refused
     or failed run leaves nothing, and --out is never half-written.

@@ -180,6 +180,10 @@ def test_animation_and_gif_frame_counts(supply_run: Any, tmp_path: Path) -> None
         assert im.n_frames == 4
         assert im.size == (int(6 * 40), int(6 * 40))
         assert im.info["duration"] == 200  # ms per frame at 5 frames/s
+    p1 = tmp_path / "one.gif"
+    animation.animate(r, th, length=v.length, frames=1, path=p1, dpi=30)
+    with Image.open(p1) as im:
+        assert im.n_frames == 1
     p2 = tmp_path / "all.GIF"
     animation.animate(r, None, length=v.length, frames=1000, path=p2, dpi=30, trail=False)
     with Image.open(p2) as im:
