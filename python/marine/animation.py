@@ -254,7 +254,7 @@ def _bank(thrusters: Thrusters, result: SimResult) -> dict[str, Any]:
     names = list(spec["name"])
     # the result's thrusters: every f_<name> that has its f_cmd_<name> (the engine logs both)
     logged = [n[2:] for n in result.names if n.startswith("f_") and f"f_cmd_{n[2:]}" in result.names]
-    if sorted(names) != sorted(logged):
+    if logged and sorted(names) != sorted(logged):  # without f_cmd_ channels: the f_/alpha_ check names them
         raise ConfigError(
             f"thrusters: expected the bank of the run (its f_ channels name {logged}), got thrusters {names}"
         )

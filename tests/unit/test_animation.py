@@ -247,8 +247,20 @@ def test_missing_and_non_finite_channels(supply_run: Any) -> None:
         channels=["t", "north", "east", "psi", "north_ref", "east_ref", "psi_ref"],
     )
     animation.animate(no_thrust, length=v.length, frames=2)  # no bank: no thrust channels needed
-    with pytest.raises(marine.ConfigError, match="thrusters"):
+    with pytest.raises(marine.ConfigError, match="f_port_main, alpha_port_main"):
         animation.animate(no_thrust, th, length=v.length, frames=2)
+    # a run recorded with the thrust channels but not the commands: the bank is matched by name
+    only = simulate(
+        v,
+        th,
+        Pid.from_bandwidth(v, 0.08),
+        dt=0.1,
+        control_dt=0.5,
+        duration=1.0,
+        channels=["t", "north", "east", "psi", "north_ref", "east_ref", "psi_ref"]
+        + [f"{p}{n}" for n in th.names for p in ("f_", "alpha_")],
+    )
+    assert len(list(animation.animate(only, th, length=v.length, frames=3).new_frame_seq())) == 3
     data = r.data.copy()
     data[3, r.names.index("north")] = math.nan
     with pytest.raises(marine.ConfigError, match=r"result\['north'\].*row 3"):
