@@ -3,7 +3,7 @@
 #![allow(dead_code)] // shared helpers: not every domain uses every one
 
 use nalgebra::{DMatrix, SMatrix, SVector};
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array2, ShapeBuilder};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
@@ -167,28 +167,31 @@ pub fn rows_to_py2<'py>(
     cols: usize,
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    // branch-free pass first (vectorises; the simulation tables are millions of values), the
-    // indexed search only to name the first bad entry
-    if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
-        finite_result(data.iter().copied())?;
-    }
-    Array2::from_shape_vec((rows, cols), data)
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
+    finite_table(py, (rows, cols), data)
 }
 
 /// A channel-major buffer (`cols` runs of `rows` values) as a `(rows, cols)` Fortran-order array
-/// without a copy (each column contiguous), refusing non-finite values as [`rows_to_py2`] does.
+/// (buffer moved, no copy: each column contiguous), finite only as [`rows_to_py2`].
 pub fn columns_to_py2<'py>(
     py: Python<'py>,
     rows: usize,
     cols: usize,
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    finite_table(py, (rows, cols).f(), data)
+}
+
+fn finite_table<'py, S: Into<numpy::ndarray::StrideShape<numpy::ndarray::Ix2>>>(
+    py: Python<'py>,
+    shape: S,
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    // branch-free pass first (vectorises; the simulation tables are millions of values), the
+    // indexed search only to name the first bad entry
     if !data.chunks(64).all(|c| c.iter().fold(true, |ok, x| ok & x.is_finite())) {
         finite_result(data.iter().copied())?;
     }
-    Array2::from_shape_vec(numpy::ndarray::ShapeBuilder::f((rows, cols)), data)
+    Array2::from_shape_vec(shape, data)
         .map(|a| a.into_pyarray(py))
         .map_err(|e| crate::errors::config_err("array", e, "a consistent shape"))
 }
