@@ -369,38 +369,23 @@ impl Capability {
         let active = self.active(failed)?;
         let (lo0, hi0) = self.env.relation.range();
         crate::capability::timedomain::check_tolerance("tol", tol, lo0, hi0)?;
-        let s_at = |l: f64| max_scale(&active, &self.env.tau(beta, l), &Vector3::zeros());
-        let top = s_at(hi0)?;
-        if top.s >= 1.0 {
-            return Ok((hi0, false, top));
-        }
-        let bottom = s_at(lo0)?;
-        if bottom.s < 1.0 {
-            return Ok((lo0, true, bottom));
-        }
-        let (mut lo, mut hi) = (lo0, hi0);
-        let mut best = bottom;
-        let mut iterations = 0;
-        while hi - lo > tol {
-            iterations += 1;
-            if iterations > crate::caps::MAX_BISECTIONS {
-                return Err(MarineError::solver(
-                    "bisection",
-                    "max iterations",
-                    crate::caps::MAX_BISECTIONS,
-                    format!("capability level bracket [{lo}, {hi}] still wider than tol = {tol}"),
-                ));
-            }
-            let mid = 0.5 * (lo + hi);
-            let b = s_at(mid)?;
-            if b.s >= 1.0 {
-                lo = mid;
-                best = b;
+        // the balance returned: that of the last level that passed, or of the last evaluated when
+        // none did (the lowest level fails)
+        let (mut passed, mut failed_last) = (None, None);
+        let (level, limited) = crate::capability::timedomain::bisect_level(lo0, hi0, tol, |l| {
+            let b = max_scale(&active, &self.env.tau(beta, l), &Vector3::zeros())?;
+            let pass = b.s >= 1.0;
+            if pass {
+                passed = Some(b);
             } else {
-                hi = mid;
+                failed_last = Some(b);
             }
-        }
-        Ok((lo, true, best))
+            Ok(pass)
+        })?;
+        let best = passed
+            .or(failed_last)
+            .ok_or_else(|| MarineError::numerical("capability limit", "the bisection evaluated no level"))?;
+        Ok((level, limited, best))
     }
 
     /// Level tolerance of [`Capability::polar`] when the caller names none.

@@ -240,20 +240,26 @@ impl PidHeading {
     /// Batch form: commands for series of `psi`, `r` and set-points (`psi_d`, `r_d`, `a_d`), all
     /// of one length.
     pub fn run(&mut self, psi: &[f64], r: &[f64], psi_d: &[f64], r_d: &[f64], a_d: &[f64]) -> Result<Vec<f64>> {
-        batch_check(psi, r, psi_d, r_d, a_d)?;
-        Ok((0..psi.len())
-            .map(|k| self.step(psi[k], r[k], &HeadingSetpoint { psi_d: psi_d[k], r_d: r_d[k], a_d: a_d[k] }))
-            .collect())
+        run_batch(psi, r, psi_d, r_d, a_d, |psi, r, sp| self.step(psi, r, sp))
     }
 }
 
-pub(crate) fn batch_check(psi: &[f64], r: &[f64], psi_d: &[f64], r_d: &[f64], a_d: &[f64]) -> Result<()> {
+/// The batch form of a heading law's `step` (the autopilot's and the SMC's `run`): the series
+/// checked for equal length and finite values, then one `step` per sample in order.
+pub(crate) fn run_batch(
+    psi: &[f64],
+    r: &[f64],
+    psi_d: &[f64],
+    r_d: &[f64],
+    a_d: &[f64],
+    mut step: impl FnMut(f64, f64, &HeadingSetpoint) -> f64,
+) -> Result<Vec<f64>> {
     let n = psi.len();
     for (name, s) in [("psi", psi), ("r", r), ("psi_d", psi_d), ("r_d", r_d), ("a_d", a_d)] {
         check::len(name, s.len(), n)?;
         check::all_finite(name, s)?;
     }
-    Ok(())
+    Ok((0..n).map(|k| step(psi[k], r[k], &HeadingSetpoint { psi_d: psi_d[k], r_d: r_d[k], a_d: a_d[k] })).collect())
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@
 //! the surface `r = r_d`). The switching function is the saturation (linear boundary layer);
 //! MSS uses `tanh(s/phi)`, which differs only inside the layer.
 
-use crate::control::autopilot::{HeadingSetpoint, Nomoto, batch_check};
+use crate::control::autopilot::{HeadingSetpoint, Nomoto, run_batch};
 use crate::error::{Result, check};
 use crate::math::ssa;
 
@@ -95,10 +95,7 @@ impl HeadingSmc {
 
     /// Batch form of [`HeadingSmc::step`] over equal-length series.
     pub fn run(&mut self, psi: &[f64], r: &[f64], psi_d: &[f64], r_d: &[f64], a_d: &[f64]) -> Result<Vec<f64>> {
-        batch_check(psi, r, psi_d, r_d, a_d)?;
-        Ok((0..psi.len())
-            .map(|k| self.step(psi[k], r[k], &HeadingSetpoint { psi_d: psi_d[k], r_d: r_d[k], a_d: a_d[k] }))
-            .collect())
+        run_batch(psi, r, psi_d, r_d, a_d, |psi, r, sp| self.step(psi, r, sp))
     }
 }
 
