@@ -703,3 +703,24 @@ macro_rules! py_record {
     };
 }
 pub(crate) use py_record;
+
+/// A frozen result class of equal-length series (numpy arrays, one row per sample) whose repr
+/// gives the row count of `$rows` (`Name(n=...)`) instead of the arrays: the doc comment carries the
+/// numpydoc "Attributes" section.
+macro_rules! series_record {
+    ($(#[$doc:meta])* $py:ident = $name:literal in $module:literal, rows $rows:ident { $($f:ident: $t:ty),* $(,)? }) => {
+        $(#[$doc])*
+        #[pyclass(name = $name, module = $module, frozen, get_all)]
+        pub struct $py {
+            $($f: $t,)*
+        }
+
+        #[pymethods]
+        impl $py {
+            fn __repr__(&self, py: Python<'_>) -> String {
+                format!("{}(n={})", $name, numpy::PyUntypedArrayMethods::len(self.$rows.bind(py)))
+            }
+        }
+    };
+}
+pub(crate) use series_record;

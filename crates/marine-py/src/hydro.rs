@@ -320,28 +320,22 @@ impl PyFluidMemory {
 }
 }
 
-/// A 6-DOF Cummins run (a frozen result of :meth:`CumminsVessel.simulate`), one row per kept
-/// step.
-///
-/// Attributes
-/// ----------
-/// t : numpy.ndarray, shape (n,)
-///     Time, s.
-/// eta : numpy.ndarray, shape (n, 6)
-///     Position and Euler angles (x, y, z m; phi, theta, psi rad), earth frame.
-/// nu : numpy.ndarray, shape (n, 6)
-///     Body velocities (u, v, w m/s; p, q, r rad/s).
-#[pyclass(module = "marine._core.hydro", frozen, get_all)]
-pub struct CumminsRun {
-    t: Py<PyArray1<f64>>,
-    eta: Py<PyArray2<f64>>,
-    nu: Py<PyArray2<f64>>,
-}
-
-#[pymethods]
-impl CumminsRun {
-    fn __repr__(&self, py: Python<'_>) -> String {
-        format!("CumminsRun(n={})", self.t.bind(py).len())
+crate::convert::series_record! {
+    /// A 6-DOF Cummins run (a frozen result of :meth:`CumminsVessel.simulate`), one row per kept
+    /// step.
+    ///
+    /// Attributes
+    /// ----------
+    /// t : numpy.ndarray, shape (n,)
+    ///     Time, s.
+    /// eta : numpy.ndarray, shape (n, 6)
+    ///     Position and Euler angles (x, y, z m; phi, theta, psi rad), earth frame.
+    /// nu : numpy.ndarray, shape (n, 6)
+    ///     Body velocities (u, v, w m/s; p, q, r rad/s).
+    CumminsRun = "CumminsRun" in "marine._core.hydro", rows t {
+        t: Py<PyArray1<f64>>,
+        eta: Py<PyArray2<f64>>,
+        nu: Py<PyArray2<f64>>,
     }
 }
 

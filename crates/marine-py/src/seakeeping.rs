@@ -3,7 +3,7 @@
 
 use marine_core::error::MarineError;
 use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveResponse};
-use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
@@ -134,27 +134,21 @@ fn roll_rao<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// Roll spectrum of eq (3.1) on a wave-frequency grid (a frozen result).
-///
-/// Attributes
-/// ----------
-/// omega_e : numpy.ndarray, shape (n,)
-///     Signed encounter frequencies, rad/s.
-/// s_phi_wave : numpy.ndarray, shape (n,)
-///     |R|^2 S_slope per unit wave frequency, rad^2 s/rad (integrates over omega to the variance).
-/// s_phi_enc : numpy.ndarray, shape (n,)
-///     The same per unit encounter frequency, ``s_phi_wave / |d omega_e / d omega|``, rad^2 s/rad.
-#[pyclass(name = "RollSpectrum", module = "marine._core.seakeeping", frozen, get_all)]
-struct PyRollSpectrum {
-    omega_e: Py<PyArray1<f64>>,
-    s_phi_wave: Py<PyArray1<f64>>,
-    s_phi_enc: Py<PyArray1<f64>>,
-}
-
-#[pymethods]
-impl PyRollSpectrum {
-    fn __repr__(&self, py: Python<'_>) -> String {
-        format!("RollSpectrum(n={})", self.omega_e.bind(py).len())
+crate::convert::series_record! {
+    /// Roll spectrum of eq (3.1) on a wave-frequency grid (a frozen result).
+    ///
+    /// Attributes
+    /// ----------
+    /// omega_e : numpy.ndarray, shape (n,)
+    ///     Signed encounter frequencies, rad/s.
+    /// s_phi_wave : numpy.ndarray, shape (n,)
+    ///     |R|^2 S_slope per unit wave frequency, rad^2 s/rad (integrates over omega to the variance).
+    /// s_phi_enc : numpy.ndarray, shape (n,)
+    ///     The same per unit encounter frequency, ``s_phi_wave / |d omega_e / d omega|``, rad^2 s/rad.
+    PyRollSpectrum = "RollSpectrum" in "marine._core.seakeeping", rows omega_e {
+        omega_e: Py<PyArray1<f64>>,
+        s_phi_wave: Py<PyArray1<f64>>,
+        s_phi_enc: Py<PyArray1<f64>>,
     }
 }
 

@@ -499,26 +499,20 @@ pub struct PyWaveField {
     pub inner: WaveField,
 }
 
-/// The sea at points ``(x_j, y_j, t_j)`` (a frozen result of ``WaveField.sample``).
-///
-/// Attributes
-/// ----------
-/// elevation : numpy.ndarray, shape (n,)
-///     Surface elevation, m.
-/// slope_x, slope_y : numpy.ndarray, shape (n,)
-///     Slopes d eta / dx, d eta / dy (NED north, east), rad; empty when sampled with
-///     ``with_slope=False``.
-#[pyclass(name = "WaveSample", module = "marine._core.waves", frozen, get_all)]
-struct PyWaveSample {
-    elevation: Py<PyArray1<f64>>,
-    slope_x: Py<PyArray1<f64>>,
-    slope_y: Py<PyArray1<f64>>,
-}
-
-#[pymethods]
-impl PyWaveSample {
-    fn __repr__(&self, py: Python<'_>) -> String {
-        format!("WaveSample(n={})", self.elevation.bind(py).len())
+crate::convert::series_record! {
+    /// The sea at points ``(x_j, y_j, t_j)`` (a frozen result of ``WaveField.sample``).
+    ///
+    /// Attributes
+    /// ----------
+    /// elevation : numpy.ndarray, shape (n,)
+    ///     Surface elevation, m.
+    /// slope_x, slope_y : numpy.ndarray, shape (n,)
+    ///     Slopes d eta / dx, d eta / dy (NED north, east), rad; empty when sampled with
+    ///     ``with_slope=False``.
+    PyWaveSample = "WaveSample" in "marine._core.waves", rows elevation {
+        elevation: Py<PyArray1<f64>>,
+        slope_x: Py<PyArray1<f64>>,
+        slope_y: Py<PyArray1<f64>>,
     }
 }
 

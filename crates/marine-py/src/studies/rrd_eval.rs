@@ -1,44 +1,38 @@
 //! Bindings of `marine_core::studies::rrd_eval` (in `marine._core.studies`): the time-domain RRD
 //! run on the nonlinear naval vessel.
 
-use numpy::{PyArray1, PyUntypedArrayMethods};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::convert::to_py1;
 use crate::errors::IntoPyResult;
 use crate::rrd::DiscreteLti;
 
-/// One time-domain RRD run (a frozen result of :func:`rrd_evaluate`), sampled every integration
-/// step.
-///
-/// Attributes
-/// ----------
-/// t : numpy.ndarray, shape (n,)
-///     Time, s.
-/// phi : numpy.ndarray, shape (n,)
-///     Total roll angle, rad.
-/// phi_wave : numpy.ndarray, shape (n,)
-///     Wave-induced roll alone, rad.
-/// delta : numpy.ndarray, shape (n,)
-///     Rudder angle, rad.
-/// delta_rate : numpy.ndarray, shape (n,)
-///     Rudder rate, rad/s.
-/// psi : numpy.ndarray, shape (n,)
-///     Heading, rad.
-#[pyclass(module = "marine._core.studies", frozen, get_all)]
-pub struct RrdRun {
-    t: Py<PyArray1<f64>>,
-    phi: Py<PyArray1<f64>>,
-    phi_wave: Py<PyArray1<f64>>,
-    delta: Py<PyArray1<f64>>,
-    delta_rate: Py<PyArray1<f64>>,
-    psi: Py<PyArray1<f64>>,
-}
-
-#[pymethods]
-impl RrdRun {
-    fn __repr__(&self, py: Python<'_>) -> String {
-        format!("RrdRun(n={})", self.t.bind(py).len())
+crate::convert::series_record! {
+    /// One time-domain RRD run (a frozen result of :func:`rrd_evaluate`), sampled every integration
+    /// step.
+    ///
+    /// Attributes
+    /// ----------
+    /// t : numpy.ndarray, shape (n,)
+    ///     Time, s.
+    /// phi : numpy.ndarray, shape (n,)
+    ///     Total roll angle, rad.
+    /// phi_wave : numpy.ndarray, shape (n,)
+    ///     Wave-induced roll alone, rad.
+    /// delta : numpy.ndarray, shape (n,)
+    ///     Rudder angle, rad.
+    /// delta_rate : numpy.ndarray, shape (n,)
+    ///     Rudder rate, rad/s.
+    /// psi : numpy.ndarray, shape (n,)
+    ///     Heading, rad.
+    RrdRun = "RrdRun" in "marine._core.studies", rows t {
+        t: Py<PyArray1<f64>>,
+        phi: Py<PyArray1<f64>>,
+        phi_wave: Py<PyArray1<f64>>,
+        delta: Py<PyArray1<f64>>,
+        delta_rate: Py<PyArray1<f64>>,
+        psi: Py<PyArray1<f64>>,
     }
 }
 
