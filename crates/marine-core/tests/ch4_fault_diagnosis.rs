@@ -7,22 +7,15 @@
 //! Checked against independent truths: before the fault the residual vanishes (the generator is
 //! exact for the sampled linear model, up to the plant's RK4 error); after it, the residual points
 //! along the lost thruster's column of `T_bar` (eq 4.6), has the zero pattern of Table 4.3 (the
-//! thesis' table, written out below), and the directional isolator names the injected thruster.
+//! thesis' table, `fdi::TABLE_4_3`), and the directional isolator names the injected thruster.
 
 use marine_core::actuator::{Fault, FaultKind, ThrusterBank, ThrusterSpec};
 use marine_core::fdi::isolation::DirectionalIsolator;
 use marine_core::fdi::residual::ParityResidual;
-use marine_core::fdi::{Thrust, ThrusterConfig};
+use marine_core::fdi::{TABLE_4_3, Thrust, ThrusterConfig};
 use marine_core::vessel::Vessel3;
 use marine_core::vessel::catalogue::SUPPLY_ALPHA_DEG;
 use nalgebra::{Vector2, Vector3, Vector6};
-
-/// Table 4.3 of the thesis: which residual components (rows X, Y, N) a fault of thruster f1..f6 moves.
-const TABLE_4_3: [[bool; 6]; 3] = [
-    [true, true, false, false, true, true],
-    [false, false, true, true, true, true],
-    [true, true, true, true, true, true],
-];
 
 /// Residuals at every FDI sample (0.5 s) of a 200 s run with thruster `lost` failing at 100 s.
 fn run(lost: usize) -> (Vec<f64>, Vec<Vector3<f64>>, ThrusterConfig) {

@@ -145,13 +145,7 @@ pub fn supply_six_thrusters() -> ThrusterConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Table 4.3 of the thesis (rows r1, r2, r3; columns f1..f6).
-    const TABLE_4_3: [[bool; 6]; 3] = [
-        [true, true, false, false, true, true],
-        [false, false, true, true, true, true],
-        [true, true, true, true, true, true],
-    ];
+    use crate::fdi::isolation::TABLE_4_3;
 
     #[test]
     fn zero_pattern_reproduces_table_4_3() {

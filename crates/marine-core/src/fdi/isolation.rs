@@ -36,6 +36,14 @@ use super::cusum::{Cusum, Direction};
 use super::residual::{LuenbergerResidual, ParityResidual};
 use crate::error::{MarineError, Result, check};
 
+/// Table 4.3 of the thesis: which residual components (rows X, Y, N) a fault of thruster
+/// f1..f6 moves (the zero pattern of `T_bar`, eq 4.6, for the supply layout of Table 4.1).
+pub const TABLE_4_3: [[bool; N_THR]; 3] = [
+    [true, true, false, false, true, true],
+    [false, false, true, true, true, true],
+    [true, true, true, true, true, true],
+];
+
 /// Table 4.4 of the thesis: rows PSA1, PSA2, PSA3, Leu1, Leu2; columns f1..f6.
 pub const TABLE_4_4: [[bool; N_THR]; 5] = [
     [true, true, false, false, false, false],
@@ -539,13 +547,6 @@ impl FdiChain {
 mod tests {
     use super::*;
     use crate::fdi::config::supply_six_thrusters;
-
-    /// Table 4.3 (rows r1..r3, columns f1..f6).
-    const TABLE_4_3: [[bool; 6]; 3] = [
-        [true, true, false, false, true, true],
-        [false, false, true, true, true, true],
-        [true, true, true, true, true, true],
-    ];
 
     #[test]
     fn psa_derivation_maps_table_4_3_onto_rows_1_3_of_table_4_4() {

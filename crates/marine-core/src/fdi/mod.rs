@@ -19,8 +19,8 @@ pub mod structural;
 pub use config::{N_THR, PAIRS, TBar, Thrust, ThrusterConfig, supply_six_thrusters};
 pub use cusum::{Cusum, CusumStep, Direction, arl_one_sided, estimate_noise, siegmund_arl, threshold_for_arl};
 pub use isolation::{
-    CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, FdiOutput, LeuReading, TABLE_4_4, TableIsolator,
-    psa_alarms, psa_group,
+    CusumParams, DirectionalIsolator, FdiChain, FdiChainConfig, FdiOutput, LeuReading, TABLE_4_3, TABLE_4_4,
+    TableIsolator, psa_alarms, psa_group,
 };
 pub use reconfig::{Allocation, FaultKind, Reconfigurator, ThrusterFault};
 pub use residual::{LuenbergerResidual, ParityResidual};
