@@ -574,36 +574,8 @@ mod tests {
     }
 
     #[test]
-    #[allow(non_snake_case)]
     fn chain_isolates_an_aft_azimuth_loss_that_table_4_4_cannot() {
-        use nalgebra::{DMatrix, Matrix3};
-        let M = Matrix3::new(6764400.0, 0.0, 0.0, 0.0, 11341200.0, -34015680.0, 0.0, -34015680.0, 4452378192.0);
-        let D = Matrix3::new(77071.05, 0.0, 0.0, 0.0, 254678.9, -2034159.1, 0.0, -672584.9, 385007267.6);
-        let cfg = supply_six_thrusters();
-        let h = 0.1;
-        // noise-free plant sampled exactly by the Van Loan ZOH of (A, M^-1 T_bar) (the Python tests
-        // simulate with scipy's expm instead, independently of crate::math)
-        let a = -M.try_inverse().unwrap() * D;
-        let b = M.try_inverse().unwrap() * cfg.t_bar;
-        let (ad, bd) = crate::math::zoh(
-            &DMatrix::from_column_slice(3, 3, a.as_slice()),
-            &DMatrix::from_column_slice(3, 6, b.as_slice()),
-            h,
-        )
-        .unwrap();
-        let p = CusumParams { mu0: 0.0, sigma: 1e3, nu: 5e3, h: 20.0 };
-        let chain_cfg = FdiChainConfig {
-            a: 0.5,
-            lambda: [0.2; 3],
-            h,
-            psa: [p, p, CusumParams { sigma: 1e4, nu: 5e4, ..p }],
-            leu: CusumParams { mu0: 0.0, sigma: 1e-6, nu: 5e-6, h: 20.0 },
-            window: 30,
-            yaw_scale_m: 10.0,
-            max_sine: 0.25,
-            leu_reading: LeuReading::Sign,
-        };
-        let mut chain = FdiChain::new(&M, &D, &cfg.t_bar, &chain_cfg).unwrap();
+        let (ad, bd, mut chain) = plant_and_chain(LeuReading::Sign);
         let u = Thrust::from_column_slice(&[8e4, 8e4, 5e4, 5e4, 5e4, 5e4]);
         let mut nu = nalgebra::DVector::<f64>::zeros(3);
         let mut last = None;
@@ -624,10 +596,11 @@ mod tests {
         assert_eq!(out.fault, Some(5));
     }
 
-    /// Noise-free plant sampled by the Van Loan ZOH; fault `f` (N, constant) on thruster `i` from
-    /// sample 200 under the commands `u`; returns the last output after 400 samples.
+    /// The supply vessel's noise-free 3-DOF plant (M, D of eq 4.1) sampled exactly at h = 0.1 s by
+    /// the Van Loan ZOH of `(A, M^-1 T_bar)` (the Python tests simulate with scipy's expm instead,
+    /// independently of crate::math), and the FDI chain on it with the Leu reading `reading`.
     #[allow(non_snake_case)]
-    fn run_fault(u: &Thrust, i: usize, f: f64, reading: LeuReading) -> FdiOutput {
+    fn plant_and_chain(reading: LeuReading) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>, FdiChain) {
         use nalgebra::{DMatrix, Matrix3};
         let M = Matrix3::new(6764400.0, 0.0, 0.0, 0.0, 11341200.0, -34015680.0, 0.0, -34015680.0, 4452378192.0);
         let D = Matrix3::new(77071.05, 0.0, 0.0, 0.0, 254678.9, -2034159.1, 0.0, -672584.9, 385007267.6);
@@ -653,7 +626,13 @@ mod tests {
             max_sine: 0.25,
             leu_reading: reading,
         };
-        let mut chain = FdiChain::new(&M, &D, &cfg.t_bar, &chain_cfg).unwrap();
+        (ad, bd, FdiChain::new(&M, &D, &cfg.t_bar, &chain_cfg).unwrap())
+    }
+
+    /// The plant and chain of [`plant_and_chain`]; fault `f` (N, constant) on thruster `i` from
+    /// sample 200 under the commands `u`; returns the last output after 400 samples.
+    fn run_fault(u: &Thrust, i: usize, f: f64, reading: LeuReading) -> FdiOutput {
+        let (ad, bd, mut chain) = plant_and_chain(reading);
         let mut nu = nalgebra::DVector::<f64>::zeros(3);
         let mut out = None;
         for k in 0..400 {
