@@ -549,7 +549,7 @@ impl Ekf {
     }
 
     /// `P <- A_D P A_D^T + Q_D` with the stored `A_D` (WF block constant, LF block of the last
-    /// discretisation) and `Q_D` (dense products; used only when the discretisation is reused).
+    /// discretisation) and `Q_D` (dense products: the reused discretisation and the dense path).
     fn propagate_with_stored(&mut self) {
         let nl = 9 + self.nd;
         self.a_d.transpose_to(&mut self.a_dt);
@@ -581,20 +581,7 @@ impl Ekf {
                 self.a_d[(6 + i, 6 + j)] = self.a_ld[(i, j)];
             }
         }
-        // P <- A_D P A_D^T + Q_D
-        self.a_d.transpose_to(&mut self.a_dt);
-        self.a_d.mul_to(&self.p, &mut self.tmp);
-        self.tmp.mul_to(&self.a_dt, &mut self.p);
-        for i in 0..6 {
-            for j in 0..6 {
-                self.p[(i, j)] += self.q_wd[(i, j)];
-            }
-        }
-        for i in 0..nl {
-            for j in 0..nl {
-                self.p[(6 + i, 6 + j)] += self.q_ld[(i, j)];
-            }
-        }
+        self.propagate_with_stored();
         Ok(())
     }
 
