@@ -294,13 +294,9 @@ impl RaoTable {
     }
 }
 
+/// [`synthesis::check_track`](super::synthesis::check_track), then `psi` and `scale` finite.
 fn check_track(start: (f64, f64), velocity: (f64, f64), t0: f64, dt: f64, psi: f64, scale: f64) -> Result<()> {
-    check::finite("x0", start.0)?;
-    check::finite("y0", start.1)?;
-    check::finite("vx", velocity.0)?;
-    check::finite("vy", velocity.1)?;
-    check::finite("t0", t0)?;
-    check::positive("dt", dt)?;
+    super::synthesis::check_track(start, velocity, t0, dt)?;
     check::finite("psi", psi)?;
     check::finite("scale", scale)?;
     Ok(())
@@ -336,50 +332,7 @@ pub fn first_order_series(
     outside: Outside,
     recurrence: bool,
 ) -> Result<Vec<f64>> {
-    check_track(start, velocity, t0, dt, psi, scale)?;
-    let nd = rao.n_dof;
-    let (amp, ph) = rao.per_component(field, psi, outside)?;
-    let (p0, rate) = phases(field, start, velocity, t0);
-    let nc = field.len();
-    // complex coefficient c = scale |F| A e^{j arg F}; response = Re(c z), z = e^{j phi}
-    let mut c_re = vec![0.0; nc * nd];
-    let mut c_im = vec![0.0; nc * nd];
-    for k in 0..nc {
-        let a = scale * field.amplitude()[k];
-        for d in 0..nd {
-            let (s, c) = ph[k * nd + d].sin_cos();
-            c_re[k * nd + d] = a * amp[k * nd + d] * c;
-            c_im[k * nd + d] = a * amp[k * nd + d] * s;
-        }
-    }
-    let rot: Vec<(f64, f64)> = rate.iter().map(|r| (r * dt).sin_cos()).collect();
-    let mut zr = vec![0.0; nc];
-    let mut zi = vec![0.0; nc];
-    let mut out = vec![0.0; n * nd];
-    for m in 0..n {
-        if !recurrence || m % REANCHOR_STEPS == 0 {
-            let tm = m as f64 * dt;
-            for k in 0..nc {
-                let (s, c) = (p0[k] + rate[k] * tm).sin_cos();
-                zr[k] = c;
-                zi[k] = s;
-            }
-        } else {
-            for k in 0..nc {
-                let (s, c) = rot[k];
-                let re = zr[k] * c - zi[k] * s;
-                zi[k] = zr[k] * s + zi[k] * c;
-                zr[k] = re;
-            }
-        }
-        let row = &mut out[m * nd..(m + 1) * nd];
-        for k in 0..nc {
-            for d in 0..nd {
-                row[d] += c_re[k * nd + d] * zr[k] - c_im[k * nd + d] * zi[k];
-            }
-        }
-    }
-    Ok(out)
+    phasor_series(rao, field, psi, scale, start, velocity, t0, dt, n, outside, recurrence, 0)
 }
 
 /// Wave-frequency velocities (`order = 1`) or accelerations (`order = 2`) from motion RAOs:
@@ -404,36 +357,74 @@ pub fn first_order_derivative_series(
     if order > 2 {
         return Err(MarineError::config("order", order, "0 (position), 1 (velocity) or 2 (acceleration)"));
     }
+    phasor_series(rao, field, psi, scale, start, velocity, t0, dt, n, outside, false, order)
+}
+
+/// The sum `Re(sum_k c_k (j w_e,k)^order e^{j phi_k(t)})` of [`first_order_series`] (`order = 0`)
+/// and [`first_order_derivative_series`] (`order` 1 or 2, `recurrence = false`).
+fn phasor_series(
+    rao: &RaoTable,
+    field: &WaveField,
+    psi: f64,
+    scale: f64,
+    start: (f64, f64),
+    velocity: (f64, f64),
+    t0: f64,
+    dt: f64,
+    n: usize,
+    outside: Outside,
+    recurrence: bool,
+    order: u32,
+) -> Result<Vec<f64>> {
     check_track(start, velocity, t0, dt, psi, scale)?;
     let nd = rao.n_dof;
     let (amp, ph) = rao.per_component(field, psi, outside)?;
     let (p0, rate) = phases(field, start, velocity, t0);
     let nc = field.len();
+    // complex coefficient c = scale |F| A e^{j arg F} (j w_e)^order; response = Re(c z), z = e^{j phi}
     let mut c_re = vec![0.0; nc * nd];
     let mut c_im = vec![0.0; nc * nd];
     for k in 0..nc {
         let a = scale * field.amplitude()[k];
-        // (j w_e)^order
-        let (m_re, m_im) = match order {
-            0 => (1.0, 0.0),
-            1 => (0.0, rate[k]),
-            _ => (-rate[k] * rate[k], 0.0),
-        };
         for d in 0..nd {
-            let (s, c) = ph[k * nd + d].sin_cos();
-            let (re, im) = (a * amp[k * nd + d] * c, a * amp[k * nd + d] * s);
-            c_re[k * nd + d] = m_re * re - m_im * im;
-            c_im[k * nd + d] = m_re * im + m_im * re;
+            let i = k * nd + d;
+            let (s, c) = ph[i].sin_cos();
+            let (re, im) = (a * amp[i] * c, a * amp[i] * s);
+            // (m_re + j m_im) (re + j im) with m = (j w_e)^order
+            (c_re[i], c_im[i]) = match order {
+                0 => (re, im),
+                1 => (0.0 * re - rate[k] * im, 0.0 * im + rate[k] * re),
+                _ => {
+                    let m_re = -rate[k] * rate[k];
+                    (m_re * re - 0.0 * im, m_re * im + 0.0 * re)
+                }
+            };
         }
     }
+    let rot: Vec<(f64, f64)> = if recurrence { rate.iter().map(|r| (r * dt).sin_cos()).collect() } else { Vec::new() };
+    let mut zr = vec![0.0; nc];
+    let mut zi = vec![0.0; nc];
     let mut out = vec![0.0; n * nd];
     for m in 0..n {
-        let tm = m as f64 * dt;
+        if !recurrence || m % REANCHOR_STEPS == 0 {
+            let tm = m as f64 * dt;
+            for k in 0..nc {
+                let (s, c) = (p0[k] + rate[k] * tm).sin_cos();
+                zr[k] = c;
+                zi[k] = s;
+            }
+        } else {
+            for k in 0..nc {
+                let (s, c) = rot[k];
+                let re = zr[k] * c - zi[k] * s;
+                zi[k] = zr[k] * s + zi[k] * c;
+                zr[k] = re;
+            }
+        }
         let row = &mut out[m * nd..(m + 1) * nd];
         for k in 0..nc {
-            let (zi, zr) = (p0[k] + rate[k] * tm).sin_cos();
             for d in 0..nd {
-                row[d] += c_re[k * nd + d] * zr - c_im[k * nd + d] * zi;
+                row[d] += c_re[k * nd + d] * zr[k] - c_im[k * nd + d] * zi[k];
             }
         }
     }

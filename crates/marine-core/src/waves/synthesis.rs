@@ -393,16 +393,23 @@ impl WaveField {
         with_slope: bool,
         recurrence: bool,
     ) -> Result<WaveSeries> {
-        check::finite("x0", start.0)?;
-        check::finite("y0", start.1)?;
-        check::finite("vx", velocity.0)?;
-        check::finite("vy", velocity.1)?;
-        check::finite("t0", t0)?;
-        check::positive("dt", dt)?;
+        check_track(start, velocity, t0, dt)?;
         crate::caps::elements("n", n, if with_slope { 3 } else { 1 })?;
         let p = Phasors::new(self, start, velocity, t0, dt);
         Ok(p.run(n, with_slope, recurrence))
     }
+}
+
+/// The checks of a moving sample point: `start` (m) and `velocity` (m/s) finite (errors name
+/// `x0`, `y0`, `vx`, `vy`), `t0` finite, `dt > 0`.
+pub(crate) fn check_track(start: (f64, f64), velocity: (f64, f64), t0: f64, dt: f64) -> Result<()> {
+    check::finite("x0", start.0)?;
+    check::finite("y0", start.1)?;
+    check::finite("vx", velocity.0)?;
+    check::finite("vy", velocity.1)?;
+    check::finite("t0", t0)?;
+    check::positive("dt", dt)?;
+    Ok(())
 }
 
 /// One block of `LANES` components: coefficients and rotation (struct of small arrays, so the
