@@ -171,6 +171,21 @@ pub struct TdConfig {
     pub ekf: bool,
 }
 
+impl TdConfig {
+    /// The engine settings of one run with `seed`: this grid, starting at rest at the origin.
+    fn sim_config(&self, seed: u64) -> SimConfig {
+        SimConfig {
+            dt: self.dt,
+            control_dt: self.control_dt,
+            duration: self.duration,
+            decimate: self.decimate,
+            seed,
+            eta0: Vector3::zeros(),
+            nu0: Vector3::zeros(),
+        }
+    }
+}
+
 impl Gust {
     /// By name: "none", "harris" (parameters `kappa`, `length` m) or "norsok" (height `z` m, the
     /// first parameter).
@@ -465,16 +480,7 @@ impl TimeDomain {
         }
         // controller and grid
         DpSystem::build(&Self::station_keeping(c), &vessel, &thrusters)?;
-        let probe = SimConfig {
-            dt: c.dt,
-            control_dt: c.control_dt,
-            duration: c.duration,
-            decimate: c.decimate,
-            seed: 0,
-            eta0: Vector3::zeros(),
-            nu0: Vector3::zeros(),
-        };
-        probe.grid()?;
+        c.sim_config(0).grid()?;
         Ok(Self { vessel, thrusters, env, config })
     }
 
@@ -534,16 +540,7 @@ impl TimeDomain {
                 mix(seed ^ 0x6057_6057),
             )?),
         };
-        let (n_steps, _) = SimConfig {
-            dt: c.dt,
-            control_dt: c.control_dt,
-            duration: c.duration,
-            decimate: c.decimate,
-            seed,
-            eta0: Vector3::zeros(),
-            nu0: Vector3::zeros(),
-        }
-        .grid()?;
+        let (n_steps, _) = c.sim_config(seed).grid()?;
         let drift = match &e.drift {
             Some(table) if hs > 0.0 => {
                 let spec = Spectrum::jonswap(hs, tp, e.jonswap_gamma, 0.07, 0.09, JonswapNormalisation::Dnv)?;
@@ -632,15 +629,7 @@ impl TimeDomain {
         let env = self.environment(beta, level, seed)?;
         let spec = if c.ekf { self.ekf_spec(&env) } else { Self::station_keeping(c) };
         let ctrl = Box::new(DpSystem::build(&spec, &self.vessel, &self.thrusters)?);
-        let cfg = SimConfig {
-            dt: c.dt,
-            control_dt: c.control_dt,
-            duration: c.duration,
-            decimate: c.decimate,
-            seed,
-            eta0: Vector3::zeros(),
-            nu0: Vector3::zeros(),
-        };
+        let cfg = c.sim_config(seed);
         let sim = Simulation::new(
             self.vessel.clone(),
             ThrusterBank::new(self.thrusters.clone())?,
