@@ -5,21 +5,13 @@
 //! 36-heading database <= 1 s (the fluid-memory fit of that database is timed separately).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use marine_benches::hydro::database;
-use marine_core::hydro::{CumminsOptions, CumminsVessel, FitOptions, FluidMemory, HydroData, Tolerances, WaveLoads};
-use marine_core::waves::{Discretisation, JonswapNormalisation, Outside, Spectrum, SynthesisOptions, WaveField};
+use marine_benches::hydro::{cummins_vessel, database, wave_loads};
+use marine_core::hydro::{FitOptions, FluidMemory, HydroData, Tolerances};
 use nalgebra::Vector6;
 use std::hint::black_box;
 
-fn vessel() -> (HydroData, CumminsVessel) {
-    let data = HydroData::new(&database(80, 12), &Tolerances::default()).unwrap();
-    let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
-    let v = CumminsVessel::new(&data, &fm, &CumminsOptions::default()).unwrap();
-    (data, v)
-}
-
 fn step(c: &mut Criterion) {
-    let (_, v) = vessel();
+    let (_, v) = cummins_vessel();
     let mut x = v.initial_state(&Vector6::new(0.0, 0.0, 0.1, 0.02, 0.01, 0.0), &Vector6::zeros()).unwrap();
     let mut work = v.work();
     let tau = Vector6::zeros();
@@ -29,19 +21,8 @@ fn step(c: &mut Criterion) {
 }
 
 fn run_1000s(c: &mut Criterion) {
-    let (data, v) = vessel();
-    let s = Spectrum::jonswap(3.0, 9.0, 3.3, 0.07, 0.09, JonswapNormalisation::Dnv).unwrap();
-    let o = SynthesisOptions {
-        n_components: 100,
-        omega_min: 0.2,
-        omega_max: 2.5,
-        discretisation: Discretisation::RandomInBand,
-        beta: 2.5,
-        spreading: None,
-        seed: 7,
-    };
-    let field = WaveField::new(&s, &o).unwrap();
-    let loads = WaveLoads::new(&data, &field, 0.0, 0.0, 0.0, Outside::Error).unwrap();
+    let (data, v) = cummins_vessel();
+    let loads = wave_loads(&data);
     let mut g = c.benchmark_group("hydro_run");
     g.sample_size(10);
     g.bench_function("1000s_20Hz_100_components", |b| {

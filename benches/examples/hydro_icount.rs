@@ -5,9 +5,7 @@
 //! with steps = 0 and N and difference the totals. Prints a checksum of the final state (equal
 //! checksums before and after a change: the same results).
 
-use marine_benches::hydro::database;
-use marine_core::hydro::{CumminsOptions, CumminsVessel, FitOptions, FluidMemory, HydroData, Tolerances, WaveLoads};
-use marine_core::waves::{Discretisation, JonswapNormalisation, Outside, Spectrum, SynthesisOptions, WaveField};
+use marine_benches::hydro::{cummins_vessel, wave_loads};
 use nalgebra::Vector6;
 
 #[allow(clippy::print_stdout)] // a command-line driver: its output is the report
@@ -15,9 +13,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let case = args.get(1).map_or("step", String::as_str);
     let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    let data = HydroData::new(&database(80, 12), &Tolerances::default()).unwrap();
-    let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
-    let v = CumminsVessel::new(&data, &fm, &CumminsOptions::default()).unwrap();
+    let (data, v) = cummins_vessel();
     let (eta, nu) = match case {
         "step" => {
             let mut x = v.initial_state(&Vector6::new(0.0, 0.0, 0.1, 0.02, 0.01, 0.0), &Vector6::zeros()).unwrap();
@@ -29,18 +25,7 @@ fn main() {
             v.unpack(&x).unwrap()
         }
         "run" => {
-            let s = Spectrum::jonswap(3.0, 9.0, 3.3, 0.07, 0.09, JonswapNormalisation::Dnv).unwrap();
-            let o = SynthesisOptions {
-                n_components: 100,
-                omega_min: 0.2,
-                omega_max: 2.5,
-                discretisation: Discretisation::RandomInBand,
-                beta: 2.5,
-                spreading: None,
-                seed: 7,
-            };
-            let field = WaveField::new(&s, &o).unwrap();
-            let loads = WaveLoads::new(&data, &field, 0.0, 0.0, 0.0, Outside::Error).unwrap();
+            let loads = wave_loads(&data);
             let tr = v
                 .simulate(&Vector6::zeros(), &Vector6::zeros(), Some(&loads), &Vector6::zeros(), 0.05, steps.max(1), 1)
                 .unwrap();

@@ -1,8 +1,38 @@
 //! Shared inputs of the benchmarks and instruction-count drivers: the synthetic hydrodynamic
-//! database of the BEM-import vessel (issue 18).
+//! database of the BEM-import vessel (issue 18), its Cummins vessel and the wave loads of the
+//! `1000s_20Hz_100_components` case.
 
-use marine_core::hydro::{HydroInput, MassProperties};
+use marine_core::hydro::{
+    CumminsOptions, CumminsVessel, FitOptions, FluidMemory, HydroData, HydroInput, MassProperties, Tolerances,
+    WaveLoads,
+};
+use marine_core::waves::{Discretisation, JonswapNormalisation, Outside, Spectrum, SynthesisOptions, WaveField};
 use nalgebra::{Complex, Matrix3, Matrix6, Vector3, Vector6};
+
+/// The validated 80-frequency x 12-heading [`database`] and its Cummins vessel (default fit).
+pub fn cummins_vessel() -> (HydroData, CumminsVessel) {
+    let data = HydroData::new(&database(80, 12), &Tolerances::default()).unwrap();
+    let fm = FluidMemory::fit(&data, &FitOptions::default()).unwrap();
+    let v = CumminsVessel::new(&data, &fm, &CumminsOptions::default()).unwrap();
+    (data, v)
+}
+
+/// First-order wave loads on `data` of 100 random-in-band components of a JONSWAP sea
+/// (H_s = 3 m, T_p = 9 s, 0.2-2.5 rad/s, from 2.5 rad, seed 7), vessel at rest at the origin.
+pub fn wave_loads(data: &HydroData) -> WaveLoads {
+    let s = Spectrum::jonswap(3.0, 9.0, 3.3, 0.07, 0.09, JonswapNormalisation::Dnv).unwrap();
+    let o = SynthesisOptions {
+        n_components: 100,
+        omega_min: 0.2,
+        omega_max: 2.5,
+        discretisation: Discretisation::RandomInBand,
+        beta: 2.5,
+        spreading: None,
+        seed: 7,
+    };
+    let field = WaveField::new(&s, &o).unwrap();
+    WaveLoads::new(data, &field, 0.0, 0.0, 0.0, Outside::Error).unwrap()
+}
 
 /// A Kramers-Kronig-consistent database: per DOF two terms c s / (s^2 + 2 z w0 s + w0^2).
 pub fn database(n_omega: usize, n_heading: usize) -> HydroInput {
