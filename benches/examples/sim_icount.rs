@@ -12,45 +12,14 @@
 //! value of the 600 s case and of variants with a bias load and noise, WF motion, a current and
 //! decimation 3 (compare before/after a change meant to leave the arithmetic alone).
 
-use marine_core::actuator::ThrusterBank;
-use marine_core::control::PidGains;
-use marine_core::dpsystem::{DpSystem, DpSystemSpec, EstimatorSpec, PidGainSpec};
-use marine_core::sensor::SensorSpec;
-use marine_core::sim::{
-    BasicEnvironment, BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, Simulation, WfDof,
-};
+use marine_benches::sim::supply_dp;
+use marine_core::sim::{BasicEnvironmentSpec, Simulation, WfDof};
 use marine_core::vessel::Vessel3;
 use nalgebra::Vector3;
 use std::hint::black_box;
 
 fn case(duration: f64, env: BasicEnvironmentSpec, decimate: usize, seed: u64) -> Simulation {
-    let dt = 0.02;
-    let v = Vessel3::supply().unwrap();
-    let th = ThrusterBank::supply_table_4_1(0.7, -0.7).unwrap();
-    let gains = PidGains::from_bandwidth(v.M(), &v.linearised_damping(), &Vector3::new(0.05, 0.05, 0.06), 0.9);
-    let spec = DpSystemSpec::station_keeping(
-        PidGainSpec::Gains(gains),
-        Vector3::repeat(f64::INFINITY),
-        EstimatorSpec::State,
-        dt,
-    );
-    let ctrl = DpSystem::build(&spec, &v, th.specs()).unwrap();
-    let env = BasicEnvironment::new(env, dt, seed, 10).unwrap();
-    let sensors = SensorSuiteSpec {
-        gnss: SensorSpec::white("gnss", 1.0, &[0.5, 0.5]),
-        compass: SensorSpec::white("compass", 10.0, &[0.1_f64.to_radians()]),
-        velocity: None,
-    };
-    let cfg = SimConfig {
-        dt,
-        control_dt: dt,
-        duration,
-        decimate,
-        seed,
-        eta0: Vector3::new(2.0, -1.0, 0.1),
-        nu0: Vector3::zeros(),
-    };
-    Simulation::new(v, th, sensors, Box::new(env), Box::new(ctrl), Setpoints::constant(Vector3::zeros()), cfg)
+    supply_dp(duration, env, decimate, seed, Vector3::new(2.0, -1.0, 0.1))
 }
 
 #[allow(clippy::print_stdout)] // a command-line driver: its output is the report
