@@ -172,30 +172,57 @@ impl NavalVessel {
     where
         F: FnMut(usize) -> (Vector4<f64>, f64, f64),
     {
-        check::positive("h", h)?;
-        check::all_finite("x0", x0.as_slice())?;
-        crate::caps::count("n_steps", n_steps, crate::caps::MAX_STEPS as usize)?;
-        crate::caps::elements("n_steps", n_steps.saturating_add(1), 8)?;
-        let mut out = crate::caps::reserve("n_steps", n_steps + 1)?;
-        let mut x = *x0;
-        out.push(x);
-        for k in 0..n_steps {
+        simulate_checked("naval.simulate", x0, h, n_steps, |k, x| {
             let (tau, delta, n_fins) = inputs(k);
-            let mut f = |_t: f64, x: &Vector8| {
-                let t = tau + self.control_forces(x[0], delta, n_fins);
-                self.state_derivative8(x, &t)
-            };
-            x = crate::integrate::rk4_step(&mut f, 0.0, &x, h);
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(MarineError::numerical(
-                    "naval.simulate",
-                    format!("non-finite state at step {} (t = {} s): {:?}", k + 1, (k + 1) as f64 * h, x.as_slice()),
-                ));
-            }
-            out.push(x);
-        }
-        Ok(out)
+            self.rk4_step8(x, &tau, delta, n_fins, h)
+        })
     }
+
+    /// One RK4 step of `h` of [`NavalVessel::state_derivative8`] under the external force `tau`
+    /// plus the rudder (`delta`, rad) and fin (`n_fins`, N) forces at the current surge speed.
+    #[inline]
+    pub(crate) fn rk4_step8(&self, x: &Vector8, tau: &Vector4<f64>, delta: f64, n_fins: f64, h: f64) -> Vector8 {
+        let mut f = |_t: f64, x: &Vector8| {
+            let t = tau + self.control_forces(x[0], delta, n_fins);
+            self.state_derivative8(x, &t)
+        };
+        crate::integrate::rk4_step(&mut f, 0.0, x, h)
+    }
+}
+
+/// `n_steps` steps `x <- step(k, x)` of `h` (s, > 0) from the finite `x0`, all states returned
+/// (`n_steps + 1`, caps on the count); a non-finite state is a `Numerical` error at `site`.
+pub(crate) fn simulate_checked<const N: usize>(
+    site: &str,
+    x0: &SVector<f64, N>,
+    h: f64,
+    n_steps: usize,
+    mut step: impl FnMut(usize, &SVector<f64, N>) -> SVector<f64, N>,
+) -> Result<Vec<SVector<f64, N>>> {
+    check::positive("h", h)?;
+    check::all_finite("x0", x0.as_slice())?;
+    crate::caps::count("n_steps", n_steps, crate::caps::MAX_STEPS as usize)?;
+    crate::caps::elements("n_steps", n_steps.saturating_add(1), 8)?;
+    let mut out = crate::caps::reserve("n_steps", n_steps + 1)?;
+    let mut x = *x0;
+    out.push(x);
+    for k in 0..n_steps {
+        x = step(k, &x);
+        check_state(site, k, h, &x)?;
+        out.push(x);
+    }
+    Ok(out)
+}
+
+/// A `Numerical` error at `site` naming step `k + 1` of `h` (s) if the state `x` is not finite.
+pub(crate) fn check_state<const N: usize>(site: &str, k: usize, h: f64, x: &SVector<f64, N>) -> Result<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Err(MarineError::numerical(
+        site,
+        format!("non-finite state at step {} (t = {} s): {:?}", k + 1, (k + 1) as f64 * h, x.as_slice()),
+    ))
 }
 
 /// `M = M_RB - M_A` over `[u, v, p, r]`.

@@ -17,7 +17,7 @@
 use nalgebra::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Vector2, Vector3, Vector5};
 
 use super::fins::FinGeometry;
-use super::model::{hydro, hydro_sc, mass_matrix_4};
+use super::model::{hydro, hydro_sc, mass_matrix_4, simulate_checked};
 use super::params::NavalParams;
 use super::rudder::RudderGeometry;
 use crate::error::{MarineError, Result, check};
@@ -236,25 +236,10 @@ impl ReducedModel {
     where
         F: FnMut(usize, &Vector5<f64>) -> (Vector2<f64>, Vector2<f64>),
     {
-        check::positive("h", h)?;
-        check::all_finite("x0", x0.as_slice())?;
-        crate::caps::count("n_steps", n_steps, crate::caps::MAX_STEPS as usize)?;
-        crate::caps::elements("n_steps", n_steps.saturating_add(1), 8)?;
-        let mut out = crate::caps::reserve("n_steps", n_steps + 1)?;
-        let mut x = *x0;
-        out.push(x);
-        for k in 0..n_steps {
-            let (u, w) = input(k, &x);
-            x = self.rk4_step(&x, &u, &w, h);
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(MarineError::numerical(
-                    "naval.reduced.simulate",
-                    format!("non-finite state at step {}: {:?}", k + 1, x.as_slice()),
-                ));
-            }
-            out.push(x);
-        }
-        Ok(out)
+        simulate_checked("naval.reduced.simulate", x0, h, n_steps, |k, x| {
+            let (u, w) = input(k, x);
+            self.rk4_step(x, &u, &w, h)
+        })
     }
 }
 

@@ -13,7 +13,7 @@
 //! slightly through the `X_{vr} v r` coupling). Rudder angle and fin force are held constant.
 //! State `[u, v, p, r, phi, psi, n, e]`, start `[U, 0, 0, 0, 0, 0, 0, 0]`.
 
-use super::model::{NavalVessel, Vector8};
+use super::model::{NavalVessel, Vector8, check_state};
 use crate::error::{MarineError, Result, check};
 use crate::seakeeping::RaoMoment;
 
@@ -145,17 +145,8 @@ pub fn open_loop_run(vessel: &NavalVessel, cfg: &SeawayConfig) -> Result<SeawayR
         s_phi += x[4] * x[4];
         s_p += x[2] * x[2];
         let tau = nalgebra::Vector4::new(x_p, 0.0, k_wave, 0.0);
-        let mut f = |_t: f64, xx: &Vector8| {
-            let t = tau + vessel.control_forces(xx[0], cfg.rudder, cfg.fin_force);
-            vessel.state_derivative8(xx, &t)
-        };
-        x = crate::integrate::rk4_step(&mut f, 0.0, &x, h);
-        if !x.iter().all(|v| v.is_finite()) {
-            return Err(MarineError::numerical(
-                "naval.open_loop_run",
-                format!("non-finite state at step {} (t = {} s): {:?}", k + 1, (k + 1) as f64 * h, x.as_slice()),
-            ));
-        }
+        x = vessel.rk4_step8(&x, &tau, cfg.rudder, cfg.fin_force, h);
+        check_state("naval.open_loop_run", k, h, &x)?;
     }
     let n = n_steps as f64;
     Ok(SeawayRun {
