@@ -46,6 +46,17 @@ pub fn steps(field: &str, ratio: f64) -> Result<usize> {
     }
 }
 
+/// Steps `round(duration / h)` of a fixed-step run: `duration` finite, the count in `[1, max]`
+/// (the error names `field`, the duration and the bound in steps of `h`).
+pub fn steps_of(field: &str, duration: f64, h: f64, max: f64) -> Result<usize> {
+    let n = (duration / h).round();
+    if duration.is_finite() && (1.0..=max).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(MarineError::config(field, duration, format!("between h and {max:e} h (h = {h})")))
+    }
+}
+
 /// Elements of a `rows x cols` buffer: checked product, at most [`MAX_ELEMENTS`].
 pub fn elements(field: &str, rows: usize, cols: usize) -> Result<usize> {
     match rows.checked_mul(cols) {

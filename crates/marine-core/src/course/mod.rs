@@ -196,15 +196,7 @@ pub fn zigzag<P: YawPlant>(
     if cfg.decimate == 0 {
         return Err(MarineError::config("zigzag.decimate", 0, "an integer >= 1"));
     }
-    let n = (cfg.duration / cfg.h).round();
-    if !(cfg.duration.is_finite() && (1.0..=1e8).contains(&n)) {
-        return Err(MarineError::config(
-            "zigzag.duration",
-            cfg.duration,
-            format!("between h and 1e8 h (h = {})", cfg.h),
-        ));
-    }
-    let n = n as usize;
+    let n = crate::caps::steps_of("zigzag.duration", cfg.duration, cfg.h, 1e8)?;
     let psi0 = plant.psi();
     let mut dir = 1.0_f64;
     let mut delta = 0.0;

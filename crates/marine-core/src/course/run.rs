@@ -274,14 +274,7 @@ impl AutopilotConfig {
         if self.n_components < 2 || self.n_components > 100_000 {
             return Err(MarineError::config("n_components", self.n_components, "2 to 100000 components"));
         }
-        let n = (self.duration / self.h).round();
-        if !(self.duration.is_finite() && (1.0..=1e8).contains(&n)) {
-            return Err(MarineError::config(
-                "duration",
-                self.duration,
-                format!("between h and 1e8 h (h = {})", self.h),
-            ));
-        }
+        let n = crate::caps::steps_of("duration", self.duration, self.h, 1e8)?;
         if self.t_metrics >= self.duration {
             return Err(MarineError::config("t_metrics", self.t_metrics, format!("< duration = {}", self.duration)));
         }
@@ -292,7 +285,7 @@ impl AutopilotConfig {
                 return Err(MarineError::config(format!("changes[{i}].t"), t, "time-ordered course changes"));
             }
         }
-        Ok(n as usize)
+        Ok(n)
     }
 }
 

@@ -78,15 +78,7 @@ impl SeawayConfig {
         if self.decimate == 0 {
             return Err(MarineError::config("decimate", 0, "an integer >= 1"));
         }
-        let n = (self.duration / self.h).round();
-        if !(self.duration.is_finite() && (1.0..=1e9).contains(&n)) {
-            return Err(MarineError::config(
-                "duration",
-                self.duration,
-                format!("between h and 1e9 h (h = {})", self.h),
-            ));
-        }
-        Ok(n as usize)
+        crate::caps::steps_of("duration", self.duration, self.h, 1e9)
     }
 }
 
