@@ -40,7 +40,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::active_set::{self, BlockSum, DualFailure};
-use super::{QpSolver, check_qp_weights, clarabel_settings, solver_err};
+use super::{QpSolver, check_qp_weights, clarabel_settings, slack_columns, solver_err};
 use crate::error::{MarineError, Result, check};
 
 /// Settings of [`FixedQpAllocator`]. Thrusts in N, rates in N/s.
@@ -326,14 +326,7 @@ impl FixedQpAllocator {
             vals.extend_from_slice(&[-1.0, 1.0]);
             colptr.push(rows.len());
         }
-        for j in 0..3 {
-            rows.extend_from_slice(&[j, r_slk + 1 + j]);
-            vals.extend_from_slice(&[1.0, -1.0]);
-            colptr.push(rows.len());
-        }
-        rows.push(r_slk);
-        vals.push(-1.0);
-        colptr.push(rows.len());
+        slack_columns(r_slk, &mut colptr, &mut rows, &mut vals);
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
         let mut q = vec![0.0; nx];

@@ -116,6 +116,20 @@ fn check_qp_weights(prefix: &str, w_change: f64, rho_slack: f64, w_slack: f64, h
     Ok(())
 }
 
+/// The constraint columns (CSC) of the QP slack `z` (3) and its bound `e` shared by the QP
+/// allocators: `z_j` in equality row `j` (+1) and in cone row `r_slk + 1 + j` (-1), `e` in cone
+/// row `r_slk` (-1), so that `(e, z)` lies in the second-order cone.
+fn slack_columns(r_slk: usize, colptr: &mut Vec<usize>, rows: &mut Vec<usize>, vals: &mut Vec<f64>) {
+    for j in 0..3 {
+        rows.extend_from_slice(&[j, r_slk + 1 + j]);
+        vals.extend_from_slice(&[1.0, -1.0]);
+        colptr.push(rows.len());
+    }
+    rows.push(r_slk);
+    vals.push(-1.0);
+    colptr.push(rows.len());
+}
+
 /// A Clarabel failure as [`MarineError::Solver`] with its status and iteration count.
 fn solver_err(status: clarabel::solver::SolverStatus, iterations: u32, detail: impl Into<String>) -> MarineError {
     MarineError::solver("clarabel", format!("{status:?}"), iterations, detail)

@@ -64,7 +64,7 @@ use nalgebra::{DVector, Matrix3, Vector3};
 use std::f64::consts::PI;
 
 use super::active_set::{self, BlockSum, DualFailure};
-use super::{AllocOutput, AzimuthGeometry, QpSolver, check_qp_weights, clarabel_settings, solver_err};
+use super::{AllocOutput, AzimuthGeometry, QpSolver, check_qp_weights, clarabel_settings, slack_columns, solver_err};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -267,14 +267,7 @@ impl QpAllocator {
             vals.push(-1.0);
             colptr.push(rows.len());
         }
-        for j in 0..3 {
-            rows.extend_from_slice(&[j, r_slk + 1 + j]);
-            vals.extend_from_slice(&[1.0, -1.0]);
-            colptr.push(rows.len());
-        }
-        rows.push(r_slk);
-        vals.push(-1.0);
-        colptr.push(rows.len());
+        slack_columns(r_slk, &mut colptr, &mut rows, &mut vals);
         let a_nz = vals.clone();
         let A = CscMatrix::new(m, nx, colptr, rows, vals);
 
