@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, to_py1};
 use crate::errors::IntoPyResult;
 
@@ -13,9 +14,9 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 /// Body-frame current (u_c, v_c) (m/s), eq (2.28); beta_c = direction the current flows towards (rad).
 #[pyfunction]
 fn current_body(
-    #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
-    #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::v_c)] v_c: f64,
+    #[pyo3(from_py_with = arg::beta_c)] beta_c: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
 ) -> (f64, f64) {
     current::current_body(v_c, beta_c, psi)
 }
@@ -50,10 +51,10 @@ impl PyRelativeVelocity {
 #[pyfunction]
 fn relative_velocity<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Vector3<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::v_c)] v_c: f64,
-    #[pyo3(from_py_with = crate::convert::arg::beta_c)] beta_c: f64,
+    #[pyo3(from_py_with = arg::nu)] nu: Vector3<f64>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::v_c)] v_c: f64,
+    #[pyo3(from_py_with = arg::beta_c)] beta_c: f64,
 ) -> PyResult<PyRelativeVelocity> {
     let r = current::relative_velocity(&nu, psi, v_c, beta_c).py()?;
     Ok(PyRelativeVelocity { nu_r: to_py1(py, r.nu_r.as_slice().to_vec())?.unbind(), speed: r.speed, beta_r: r.beta_r })
@@ -64,14 +65,14 @@ fn relative_velocity<'py>(
 #[pyo3(signature = (speed, speed_sigma, direction, direction_sigma, time_constant, h, n, seed))]
 fn slow_current<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::speed)] speed: f64,
-    #[pyo3(from_py_with = crate::convert::arg::speed_sigma)] speed_sigma: f64,
-    #[pyo3(from_py_with = crate::convert::arg::direction)] direction: f64,
-    #[pyo3(from_py_with = crate::convert::arg::direction_sigma)] direction_sigma: f64,
-    #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::speed)] speed: f64,
+    #[pyo3(from_py_with = arg::speed_sigma)] speed_sigma: f64,
+    #[pyo3(from_py_with = arg::direction)] direction: f64,
+    #[pyo3(from_py_with = arg::direction_sigma)] direction_sigma: f64,
+    #[pyo3(from_py_with = arg::time_constant)] time_constant: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<Arr2<'py>> {
     let mut c = SlowCurrent::new(speed, speed_sigma, direction, direction_sigma, time_constant, seed).py()?;
     let rows = py.detach(move || c.simulate(h, n)).py()?;

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, svec};
 use crate::errors::IntoPyResult;
 
@@ -14,11 +15,11 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 #[pyfunction]
 fn bias_wiener<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::b0)] b0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::b0)] b0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<Arr2<'py>> {
     let mut m = BiasModel::wiener(svec("q_b", &q_b)?, svec("b0", &b0)?, seed).py()?;
     let out = py.detach(move || m.simulate(h, n)).py()?;
@@ -29,12 +30,12 @@ fn bias_wiener<'py>(
 #[pyfunction]
 fn bias_gauss_markov<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t_b)] t_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::b0)] b0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::t_b)] t_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::b0)] b0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<Arr2<'py>> {
     let mut m = BiasModel::gauss_markov(svec("q_b", &q_b)?, svec("t_b", &t_b)?, svec("b0", &b0)?, seed).py()?;
     let out = py.detach(move || m.simulate(h, n)).py()?;
@@ -46,12 +47,12 @@ fn bias_gauss_markov<'py>(
 #[pyo3(signature = (w0, lam, sigma_w, h, n, seed, stationary))]
 fn wave_frequency_motion<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Vector3<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::sigma_w)] sigma_w: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::w0)] w0: Vector3<f64>,
+    #[pyo3(from_py_with = arg::lam)] lam: Vector3<f64>,
+    #[pyo3(from_py_with = arg::sigma_w)] sigma_w: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
     stationary: bool,
 ) -> PyResult<Arr2<'py>> {
     let sw: Vector3<f64> = svec("sigma_w", &sigma_w)?;

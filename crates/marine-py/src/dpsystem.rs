@@ -18,6 +18,7 @@ use pyo3::prelude::*;
 
 use crate::control::Pid;
 use crate::convert::Fast3;
+use crate::convert::arg;
 use crate::errors::{IntoPyResult, config_err};
 use crate::studies::fdi_campaign::{PyCampaignSpec, PyFdiDesign};
 use crate::vessel::{PyThrusters, PyVessel3};
@@ -343,16 +344,16 @@ impl PyDpLoop {
         py: Python<'_>,
         vessel: &Bound<'_, PyAny>,
         thrusters: Option<&PyThrusters>,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: f64,
         law: Option<&Bound<'_, PyAny>>,
         estimator: Option<&str>,
         allocation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::reference_omega)] reference_omega: Option<f64>,
+        #[pyo3(from_py_with = arg::reference_omega)] reference_omega: Option<f64>,
         qp_solver: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
-        #[pyo3(from_py_with = crate::convert::arg::ekf_r)] ekf_r: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: Option<f64>,
+        #[pyo3(from_py_with = arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
+        #[pyo3(from_py_with = arg::ekf_r)] ekf_r: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let (v, bank) = if let Ok(name) = vessel.extract::<String>() {
             let v = Vessel3::by_name(&name).map_err(|_| {
@@ -435,15 +436,15 @@ impl PyDpLoop {
     #[allow(clippy::too_many_arguments)]
     fn cs3_case(
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::case)] case: u8,
+        #[pyo3(from_py_with = arg::case)] case: u8,
         law: &str,
         estimator: Option<&str>,
         allocation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: Option<f64>,
         gains: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_v)] omega_v: Option<f64>,
+        #[pyo3(from_py_with = arg::surface_root)] surface_root: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_i)] omega_i: Option<f64>,
         setting: Option<&str>,
         qp_solver: Option<&str>,
     ) -> PyResult<Self> {
@@ -485,9 +486,9 @@ impl PyDpLoop {
     #[pyo3(signature = (spec = None, design = None, *, t_fault = None, reconfigure = None))]
     fn fdi_campaign(
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
-        #[pyo3(from_py_with = crate::convert::arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
-        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<f64>,
+        #[pyo3(from_py_with = arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
+        #[pyo3(from_py_with = arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
+        #[pyo3(from_py_with = arg::t_fault)] t_fault: Option<f64>,
         reconfigure: Option<bool>,
     ) -> PyResult<Self> {
         let (t_fault, reconfigure) = (t_fault.unwrap_or(f64::INFINITY), reconfigure.unwrap_or(true));
@@ -521,13 +522,13 @@ impl PyDpLoop {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: Fast3,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<[bool; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
+        #[pyo3(from_py_with = arg::eta_ref)] eta_ref: Fast3,
+        #[pyo3(from_py_with = arg::eta)] eta: Option<Fast3>,
+        #[pyo3(from_py_with = arg::nu)] nu: Option<Fast3>,
+        #[pyo3(from_py_with = arg::eta_m)] eta_m: Option<Fast3>,
+        #[pyo3(from_py_with = arg::eta_new)] eta_new: Option<[bool; 3]>,
+        #[pyo3(from_py_with = arg::nu_m)] nu_m: Option<Fast3>,
+        #[pyo3(from_py_with = arg::t)] t: Option<f64>,
     ) -> PyResult<Out1<'py>> {
         let (pose, nu, flags) = needed(self.feed, eta, nu, eta_m, eta_new)?;
         let nu_m = match (&self.recipe.fdi, nu_m) {
@@ -677,9 +678,9 @@ impl PyDpLoopBatch {
     fn new(
         py: Python<'_>,
         dp_loop: PyRef<'_, PyDpLoop>,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<Vec<f64>>,
+        #[pyo3(from_py_with = arg::n)] n: usize,
+        #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+        #[pyo3(from_py_with = arg::t_fault)] t_fault: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, 100_000).py()?;
         let threads = threads.unwrap_or(1);
@@ -731,13 +732,13 @@ impl PyDpLoopBatch {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
+        #[pyo3(from_py_with = arg::eta_ref)] eta_ref: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::eta)] eta: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
+        #[pyo3(from_py_with = arg::nu_m)] nu_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::t)] t: Option<f64>,
     ) -> PyResult<Out2<'py>> {
         let n = self.slots.len();
         let feed = self.feed;

@@ -370,7 +370,7 @@ macro_rules! filter_methods {
         #[pymethods]
         impl $t {
             /// Output for input u, then one step.
-            fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+            fn step(&mut self, #[pyo3(from_py_with = arg::u)] u: f64) -> PyResult<f64> {
                 Ok(self.inner.step(u))
             }
 
@@ -378,7 +378,7 @@ macro_rules! filter_methods {
             fn response<'py>(
                 &self,
                 py: Python<'py>,
-                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
+                #[pyo3(from_py_with = arg::w)] w: PyReadonlyArray1<'py, f64>,
             ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
                 Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
             }
@@ -387,8 +387,8 @@ macro_rules! filter_methods {
             fn response_discrete<'py>(
                 &self,
                 py: Python<'py>,
-                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
-                #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+                #[pyo3(from_py_with = arg::w)] w: PyReadonlyArray1<'py, f64>,
+                #[pyo3(from_py_with = arg::h)] h: f64,
             ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
                 let (w, h) = discrete_grid(&w, h)?;
                 Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
@@ -412,10 +412,10 @@ FirstOrderFilter {
     #[new]
     #[pyo3(signature = (t, h, kind = None, x0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
         kind: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
     ) -> PyResult<Self> {
         let x0 = x0.unwrap_or(0.0);
         let inner = match kind.unwrap_or("low") {
@@ -428,10 +428,7 @@ FirstOrderFilter {
     }
 
     /// Filters a series (one sample per step).
-    fn run(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Out1> {
+    fn run(&mut self, #[pyo3(from_py_with = arg::u)] u: Floats) -> PyResult<Out1> {
         Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
@@ -454,19 +451,16 @@ NotchFilter {
     #[new]
     #[pyo3(signature = (w_n, zeta, h, u0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::u0)] u0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: Notch::new(w_n, zeta, h, u0.unwrap_or(0.0)).py()? })
     }
 
     /// Filters a series.
-    fn run(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Out1> {
+    fn run(&mut self, #[pyo3(from_py_with = arg::u)] u: Floats) -> PyResult<Out1> {
         Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
@@ -477,7 +471,7 @@ NotchFilter {
     }
 
     /// Retunes the notch frequency (rad/s), keeping the state.
-    fn set_frequency(&mut self, #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64) -> PyResult<()> {
+    fn set_frequency(&mut self, #[pyo3(from_py_with = arg::w_n)] w_n: f64) -> PyResult<()> {
         self.inner.set_frequency(w_n).py()
     }
 
@@ -501,11 +495,11 @@ WaveFilter {
     #[new]
     #[pyo3(signature = (w_n, zeta, h, t_lp = None, u0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t_lp)] t_lp: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+        #[pyo3(from_py_with = arg::w_n)] w_n: Vec<f64>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::t_lp)] t_lp: Option<f64>,
+        #[pyo3(from_py_with = arg::u0)] u0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: CoreWaveFilter::new(&w_n, zeta, t_lp, h, u0.unwrap_or(0.0)).py()? })
     }
@@ -514,7 +508,7 @@ WaveFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
+        #[pyo3(from_py_with = arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.run(&u).py()?)
     }
@@ -522,8 +516,8 @@ WaveFilter {
     /// Retunes notch i (rad/s).
     fn set_notch_frequency(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::i)] i: usize,
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::i)] i: usize,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
     ) -> PyResult<()> {
         self.inner.set_notch_frequency(i, w_n).py()
     }
@@ -546,17 +540,17 @@ impl HeadingEkf {
     #[pyo3(signature = (k, t, omega0, h, n3 = None, lam = None, k_w = None, q = None, r = None, psi0 = None, p0 = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::omega0)] omega0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n3)] n3: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::k_w)] k_w: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::q)] q: Option<(f64, f64, f64)>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::p0)] p0: Option<[f64; 5]>,
+        #[pyo3(from_py_with = arg::k)] k: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::omega0)] omega0: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n3)] n3: Option<f64>,
+        #[pyo3(from_py_with = arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = arg::k_w)] k_w: Option<f64>,
+        #[pyo3(from_py_with = arg::q)] q: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = arg::r)] r: Option<f64>,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: Option<[f64; 5]>,
     ) -> PyResult<Self> {
         let d = HeadingEkfConfig::default();
         let cfg = HeadingEkfConfig {
@@ -580,19 +574,19 @@ impl HeadingEkf {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Option<f64>,
+        #[pyo3(from_py_with = arg::delta)] delta: f64,
+        #[pyo3(from_py_with = arg::y)] y: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.step(delta, y).py()?.x_hat.as_slice().to_vec())
     }
 
     /// Compass correction; returns the innovation (rad).
-    fn correct(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn correct(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.correct(y).py()
     }
 
     /// Prediction over one step with delta held.
-    fn predict(&mut self, #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64) -> PyResult<()> {
+    fn predict(&mut self, #[pyo3(from_py_with = arg::delta)] delta: f64) -> PyResult<()> {
         self.inner.predict(delta).py()
     }
 
@@ -602,9 +596,9 @@ impl HeadingEkf {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::every)] every: Option<usize>,
+        #[pyo3(from_py_with = arg::delta)] delta: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::every)] every: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let every = every.unwrap_or(1);
         let inner = &mut self.inner;
@@ -635,7 +629,7 @@ impl HeadingEkf {
     fn transition<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
+        #[pyo3(from_py_with = arg::r)] r: Option<f64>,
     ) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.transition(r.unwrap_or(0.0)))
     }
@@ -659,13 +653,13 @@ impl WaveFreqObserver {
     #[new]
     #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::mu)] mu: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_min)] w_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_max)] w_max: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = arg::mu)] mu: Option<f64>,
+        #[pyo3(from_py_with = arg::w_min)] w_min: Option<f64>,
+        #[pyo3(from_py_with = arg::w_max)] w_max: Option<f64>,
+        #[pyo3(from_py_with = arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
         let d = WaveFreqObserverConfig::default();
         let cfg = WaveFreqObserverConfig {
@@ -681,7 +675,7 @@ impl WaveFreqObserver {
     }
 
     /// Takes a sample, returns the frequency estimate (rad/s).
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn step(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.step(y).py()
     }
 
@@ -689,7 +683,7 @@ impl WaveFreqObserver {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)

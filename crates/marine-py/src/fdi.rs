@@ -7,6 +7,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 
 use crate::convert::Floats;
+use crate::convert::arg;
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use marine_core::error::check;
@@ -131,11 +132,11 @@ impl ParityResidual {
     #[pyo3(signature = (M, D, t_bar, a, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::a)] a: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: fdi::ParityResidual::new(&M, &D, &tbar(&t_bar)?, a, h).py()? })
     }
@@ -144,8 +145,8 @@ impl ParityResidual {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let r = self.inner.step(&svec("nu", &nu)?, &svec("u", &u)?).py()?;
         to_py1(py, r.as_slice().to_vec())
@@ -155,8 +156,8 @@ impl ParityResidual {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Py2<'py>> {
         let inner = &mut self.inner;
         run_residual(py, &nu, &u, |y, u| inner.step(y, u))
@@ -180,11 +181,11 @@ impl LuenbergerResidual {
     #[pyo3(signature = (M, D, t_bar, lam, h))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::lam)] lam: Vector3<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: fdi::LuenbergerResidual::new(&M, &D, &tbar(&t_bar)?, &[lam[0], lam[1], lam[2]], h).py()? })
     }
@@ -193,8 +194,8 @@ impl LuenbergerResidual {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let r = self.inner.step(&svec("nu", &nu)?, &svec("u", &u)?).py()?;
         to_py1(py, r.as_slice().to_vec())
@@ -204,8 +205,8 @@ impl LuenbergerResidual {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Py2<'py>> {
         let inner = &mut self.inner;
         run_residual(py, &nu, &u, |y, u| inner.step(y, u))
@@ -264,23 +265,23 @@ impl Cusum {
     #[new]
     #[pyo3(signature = (mu0, sigma, nu, h, direction = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::mu0)] mu0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::sigma)] sigma: f64,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::mu0)] mu0: f64,
+        #[pyo3(from_py_with = arg::sigma)] sigma: f64,
+        #[pyo3(from_py_with = arg::nu)] nu: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
         direction: Option<&str>,
     ) -> PyResult<Self> {
         Ok(Self { inner: fdi::Cusum::new(mu0, sigma, nu, h, fdi::Direction::parse(direction).py()?).py()? })
     }
 
     /// One sample: a :class:`CusumStep` (g before reset).
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::r)] r: f64) -> PyResult<CusumStep> {
+    fn step(&mut self, #[pyo3(from_py_with = arg::r)] r: f64) -> PyResult<CusumStep> {
         let s = self.inner.step(r).py()?;
         Ok(CusumStep { g_pos: s.g_pos, g_neg: s.g_neg, alarm_up: s.alarm_up, alarm_down: s.alarm_down })
     }
 
     /// Runs over r (n,): a :class:`CusumRun` of arrays of length n.
-    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = crate::convert::arg::r)] r: Floats) -> PyResult<CusumRun> {
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::r)] r: Floats) -> PyResult<CusumRun> {
         let inner = &mut self.inner;
         let (gp, gn, au, ad) = py.detach(move || {
             let n = r.len();
@@ -304,7 +305,7 @@ impl Cusum {
     }
 
     /// Average run length at residual mean mu (Siegmund), samples.
-    fn arl(&self, #[pyo3(from_py_with = crate::convert::arg::mu)] mu: f64) -> PyResult<f64> {
+    fn arl(&self, #[pyo3(from_py_with = arg::mu)] mu: f64) -> PyResult<f64> {
         crate::convert::finite_f64(self.inner.arl(mu))
     }
 
@@ -322,8 +323,8 @@ impl Cusum {
 /// Siegmund's ARL of a CUSUM with N(drift, 1) increments and normalised threshold h_norm.
 #[pyfunction]
 fn siegmund_arl(
-    #[pyo3(from_py_with = crate::convert::arg::drift)] drift: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h_norm)] h_norm: f64,
+    #[pyo3(from_py_with = arg::drift)] drift: f64,
+    #[pyo3(from_py_with = arg::h_norm)] h_norm: f64,
 ) -> PyResult<f64> {
     check::finite("drift", drift).py()?;
     check::non_negative("h_norm", h_norm).py()?;
@@ -333,10 +334,10 @@ fn siegmund_arl(
 /// ARL (samples) of the one-sided upward CUSUM (4.62) after a mean shift `shift`.
 #[pyfunction]
 fn cusum_arl(
-    #[pyo3(from_py_with = crate::convert::arg::shift)] shift: f64,
-    #[pyo3(from_py_with = crate::convert::arg::sigma)] sigma: f64,
-    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::shift)] shift: f64,
+    #[pyo3(from_py_with = arg::sigma)] sigma: f64,
+    #[pyo3(from_py_with = arg::nu)] nu: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<f64> {
     check::finite("shift", shift).py()?;
     check::positive("sigma", sigma).py()?;
@@ -348,24 +349,22 @@ fn cusum_arl(
 /// Threshold h giving the one-sided in-control ARL0 (samples) by Siegmund's approximation.
 #[pyfunction]
 fn cusum_threshold_for_arl(
-    #[pyo3(from_py_with = crate::convert::arg::arl0)] arl0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::sigma)] sigma: f64,
-    #[pyo3(from_py_with = crate::convert::arg::nu)] nu: f64,
+    #[pyo3(from_py_with = arg::arl0)] arl0: f64,
+    #[pyo3(from_py_with = arg::sigma)] sigma: f64,
+    #[pyo3(from_py_with = arg::nu)] nu: f64,
 ) -> PyResult<f64> {
     fdi::threshold_for_arl(arl0, sigma, nu).py()
 }
 
 /// (mu0, sigma) of fault-free samples (mean, unbiased standard deviation).
 #[pyfunction]
-fn estimate_noise(
-    #[pyo3(from_py_with = crate::convert::arg::samples)] samples: PyReadonlyArray1<'_, f64>,
-) -> PyResult<(f64, f64)> {
+fn estimate_noise(#[pyo3(from_py_with = arg::samples)] samples: PyReadonlyArray1<'_, f64>) -> PyResult<(f64, f64)> {
     crate::convert::finite(fdi::estimate_noise(&vec_finite("samples", &samples)?))
 }
 
 /// PSA alarms [PSA1, PSA2, PSA3] of Table 4.4 from the raw parity alarms [a1, a2, a3].
 #[pyfunction]
-fn psa_alarms(#[pyo3(from_py_with = crate::convert::arg::a)] a: [bool; 3]) -> [bool; 3] {
+fn psa_alarms(#[pyo3(from_py_with = arg::a)] a: [bool; 3]) -> [bool; 3] {
     fdi::psa_alarms(a)
 }
 
@@ -377,7 +376,7 @@ fn table_4_4(py: Python<'_>) -> Bound<'_, PyArray2<bool>> {
 
 /// Table 4.4 exact-match isolation: zero-based fault index or None (no or several matches).
 #[pyfunction]
-fn isolate_table(#[pyo3(from_py_with = crate::convert::arg::alm)] alm: [bool; 5]) -> Option<usize> {
+fn isolate_table(#[pyo3(from_py_with = arg::alm)] alm: [bool; 5]) -> Option<usize> {
     fdi::TableIsolator::default().isolate(&alm)
 }
 
@@ -386,11 +385,11 @@ fn isolate_table(#[pyo3(from_py_with = crate::convert::arg::alm)] alm: [bool; 5]
 #[pyfunction]
 #[pyo3(signature = (t_bar, r, candidates = None, yaw_scale_m = None, max_sine = None))]
 fn isolate_directional(
-    #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::r)] r: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::candidates)] candidates: Option<Vec<usize>>,
-    #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
+    #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+    #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::candidates)] candidates: Option<Vec<usize>>,
+    #[pyo3(from_py_with = arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
+    #[pyo3(from_py_with = arg::max_sine)] max_sine: Option<f64>,
 ) -> PyResult<Option<usize>> {
     let (yaw, sine) = directional(yaw_scale_m, max_sine);
     let iso = fdi::DirectionalIsolator::new(&tbar(&t_bar)?, yaw, sine).py()?;
@@ -437,9 +436,9 @@ crate::convert::py_record! {
 #[pyo3(signature = (signature, rel_tol = None, sin_tol = None))]
 fn structural_analysis(
     py: Python<'_>,
-    #[pyo3(from_py_with = crate::convert::arg::signature)] signature: PyReadonlyArray2<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::rel_tol)] rel_tol: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::sin_tol)] sin_tol: Option<f64>,
+    #[pyo3(from_py_with = arg::signature)] signature: PyReadonlyArray2<'_, f64>,
+    #[pyo3(from_py_with = arg::rel_tol)] rel_tol: Option<f64>,
+    #[pyo3(from_py_with = arg::sin_tol)] sin_tol: Option<f64>,
 ) -> PyResult<StructuralReport> {
     let s: DMatrix<f64> = dmat("signature", &signature)?;
     let rep =
@@ -502,18 +501,18 @@ impl FdiChain {
     #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = None, max_sine = None, leu_reading = None))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: Matrix3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psa)] psa: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::leu)] leu: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::window)] window: usize,
-        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_sine)] max_sine: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::leu_reading)] leu_reading: Option<String>,
+        #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::a)] a: f64,
+        #[pyo3(from_py_with = arg::lam)] lam: Vector3<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::psa)] psa: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::leu)] leu: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::window)] window: usize,
+        #[pyo3(from_py_with = arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
+        #[pyo3(from_py_with = arg::max_sine)] max_sine: Option<f64>,
+        #[pyo3(from_py_with = arg::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
         let p: nalgebra::SMatrix<f64, 3, 4> = smat("psa", &psa)?;
         let (yaw_scale_m, max_sine) = directional(yaw_scale_m, max_sine);
@@ -536,8 +535,8 @@ impl FdiChain {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<FdiRun> {
         let inner = &mut self.inner;
         let o = run_rows(py, &nu, &u, |y, u| inner.step(y, u))?;
@@ -596,10 +595,10 @@ impl Reconfigurator {
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, yaw_scale_m = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
+        #[pyo3(from_py_with = arg::t_bar)] t_bar: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::u_max)] u_max: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::yaw_scale_m)] yaw_scale_m: Option<f64>,
     ) -> PyResult<Self> {
         let cfg = fdi::ThrusterConfig::new(tbar(&t_bar)?, &arr6("u_min", &u_min)?, &arr6("u_max", &u_max)?).py()?;
         let yaw = yaw_scale_m.unwrap_or(fdi::Reconfigurator::YAW_SCALE_M);
@@ -612,9 +611,9 @@ impl Reconfigurator {
     fn allocate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::fault)] fault: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::stall)] stall: Option<f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::fault)] fault: Option<usize>,
+        #[pyo3(from_py_with = arg::stall)] stall: Option<f64>,
     ) -> PyResult<ReconfigAllocation> {
         let f = match (fault, stall) {
             (None, None) => None,

@@ -19,6 +19,7 @@ use pyo3::prelude::*;
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
+use crate::convert::arg;
 use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use crate::waves::PyWaveField;
@@ -73,22 +74,22 @@ impl PyHydroData {
     #[new]
     #[pyo3(signature = (omega, heading, added_mass, damping, added_mass_inf, hydrostatic, m_rb, excitation_re, excitation_im, drift = None, rho = None, g = None, depth = None, reference_point = None, symmetry_tol = None, negative_damping_tol = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::added_mass)] added_mass: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::damping)] damping: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::added_mass_inf)] added_mass_inf: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hydrostatic)] hydrostatic: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::m_rb)] m_rb: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::excitation_re)] excitation_re: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::excitation_im)] excitation_im: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<PyReadonlyArray3<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::g)] g: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::depth)] depth: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::reference_point)] reference_point: Option<(f64, f64, f64)>,
-        #[pyo3(from_py_with = crate::convert::arg::symmetry_tol)] symmetry_tol: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::negative_damping_tol)] negative_damping_tol: Option<f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::added_mass)] added_mass: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::damping)] damping: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::added_mass_inf)] added_mass_inf: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::hydrostatic)] hydrostatic: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::m_rb)] m_rb: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::excitation_re)] excitation_re: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::excitation_im)] excitation_im: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::drift)] drift: Option<PyReadonlyArray3<'_, f64>>,
+        #[pyo3(from_py_with = arg::rho)] rho: Option<f64>,
+        #[pyo3(from_py_with = arg::g)] g: Option<f64>,
+        #[pyo3(from_py_with = arg::depth)] depth: Option<f64>,
+        #[pyo3(from_py_with = arg::reference_point)] reference_point: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = arg::symmetry_tol)] symmetry_tol: Option<f64>,
+        #[pyo3(from_py_with = arg::negative_damping_tol)] negative_damping_tol: Option<f64>,
     ) -> PyResult<Self> {
         let rho = rho.unwrap_or(marine_core::RHO_WATER);
         let g = g.unwrap_or(marine_core::G);
@@ -187,7 +188,7 @@ impl PyHydroData {
     fn motion_rao<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<Matrix6<f64>>,
+        #[pyo3(from_py_with = arg::d_lin)] d_lin: Option<Matrix6<f64>>,
     ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
         let d = d_lin.unwrap_or_else(Matrix6::zeros);
         let (nw, nh) = (self.inner.omega().len(), self.inner.heading().len());
@@ -208,7 +209,7 @@ impl PyHydroData {
 
     /// Undamped natural frequency of DOF `dof` (0..6), rad/s, by the fixed point
     /// w = sqrt(C/(M_RB + A(w))); None without restoring or outside the grid.
-    fn natural_frequency(&self, #[pyo3(from_py_with = crate::convert::arg::dof)] dof: usize) -> PyResult<Option<f64>> {
+    fn natural_frequency(&self, #[pyo3(from_py_with = arg::dof)] dof: usize) -> PyResult<Option<f64>> {
         if dof >= 6 {
             return Err(config_err("dof", dof, "a DOF index in 0..6"));
         }
@@ -222,9 +223,9 @@ impl PyHydroData {
 #[pyfunction]
 fn rigid_body_mass_matrix<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::mass)] mass: f64,
-    #[pyo3(from_py_with = crate::convert::arg::r_g)] r_g: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::inertia_cg)] inertia_cg: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::mass)] mass: f64,
+    #[pyo3(from_py_with = arg::r_g)] r_g: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::inertia_cg)] inertia_cg: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let r: Vector3<f64> = svec("r_g", &r_g)?;
     let i: Matrix3<f64> = smat("inertia_cg", &inertia_cg)?;
@@ -273,10 +274,10 @@ impl PyFluidMemory {
     fn new(
         py: Python<'_>,
         data: &PyHydroData,
-        #[pyo3(from_py_with = crate::convert::arg::max_order)] max_order: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::tol)] tol: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::max_iterations)] max_iterations: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::coupling_threshold)] coupling_threshold: Option<f64>,
+        #[pyo3(from_py_with = arg::max_order)] max_order: Option<usize>,
+        #[pyo3(from_py_with = arg::tol)] tol: Option<f64>,
+        #[pyo3(from_py_with = arg::max_iterations)] max_iterations: Option<usize>,
+        #[pyo3(from_py_with = arg::coupling_threshold)] coupling_threshold: Option<f64>,
     ) -> PyResult<Self> {
         let max_order = max_order.unwrap_or(FitOptions::default().max_order);
         let tol = tol.unwrap_or(FitOptions::default().tol);
@@ -297,7 +298,7 @@ impl PyFluidMemory {
     fn kernel<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
         let w = vec_finite("omega", &omega)?;
         marine_core::caps::at_most("omega", w.len(), marine_core::caps::MAX_ELEMENTS / 36).py()?;
@@ -311,7 +312,7 @@ impl PyFluidMemory {
     fn retardation<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
+        #[pyo3(from_py_with = arg::t)] t: Floats,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 36).py()?;
         let ks = t.iter().map(|&x| self.inner.retardation(x)).collect::<marine_core::Result<Vec<_>>>().py()?;
@@ -364,16 +365,16 @@ impl PyCumminsVessel {
     fn new(
         data: &PyHydroData,
         memory: &PyFluidMemory,
-        #[pyo3(from_py_with = crate::convert::arg::d_lin)] d_lin: Option<PyReadonlyArray2<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::d_quad)] d_quad: Option<PyReadonlyArray2<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::kinematics)] kinematics: Option<String>,
-        #[pyo3(from_py_with = crate::convert::arg::coriolis)] coriolis: Option<bool>,
-        #[pyo3(from_py_with = crate::convert::arg::current)] current: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = arg::d_lin)] d_lin: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = arg::d_quad)] d_quad: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = arg::kinematics)] kinematics: Option<String>,
+        #[pyo3(from_py_with = arg::coriolis)] coriolis: Option<bool>,
+        #[pyo3(from_py_with = arg::current)] current: Option<(f64, f64, f64)>,
         wind: Option<PyRef<'_, crate::wind::WindLoadModel>>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_direction)] wind_direction: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::stiffness)] stiffness: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = arg::wind_speed)] wind_speed: Option<f64>,
+        #[pyo3(from_py_with = arg::wind_direction)] wind_direction: Option<f64>,
+        #[pyo3(from_py_with = arg::rho_a)] rho_a: Option<f64>,
+        #[pyo3(from_py_with = arg::stiffness)] stiffness: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<Self> {
         let coriolis = coriolis.unwrap_or(CumminsOptions::default().coriolis);
         let current = current.unwrap_or((0.0, 0.0, 0.0));
@@ -413,20 +414,20 @@ impl PyCumminsVessel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Vector6<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Vector6<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
+        #[pyo3(from_py_with = arg::eta0)] eta0: Vector6<f64>,
+        #[pyo3(from_py_with = arg::nu0)] nu0: Vector6<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
+        #[pyo3(from_py_with = arg::decimate)] decimate: Option<usize>,
         field: Option<&PyWaveField>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: Option<Vector6<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
-        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
-        #[pyo3(from_py_with = crate::convert::arg::first_order)] first_order: Option<bool>,
-        #[pyo3(from_py_with = crate::convert::arg::drift)] drift: Option<bool>,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: Option<Vector6<f64>>,
+        #[pyo3(from_py_with = arg::outside)] outside: Option<String>,
+        #[pyo3(from_py_with = arg::slow_drift)] slow_drift: Option<bool>,
+        #[pyo3(from_py_with = arg::first_order)] first_order: Option<bool>,
+        #[pyo3(from_py_with = arg::drift)] drift: Option<bool>,
     ) -> PyResult<CumminsRun> {
         let decimate = decimate.unwrap_or(1);
         let x0 = x0.unwrap_or(0.0);
@@ -471,13 +472,13 @@ impl PyCumminsVessel {
         &self,
         py: Python<'py>,
         field: &PyWaveField,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::slow_drift)] slow_drift: Option<bool>,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
-        #[pyo3(from_py_with = crate::convert::arg::part)] part: Option<String>,
+        #[pyo3(from_py_with = arg::t)] t: Floats,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = arg::slow_drift)] slow_drift: Option<bool>,
+        #[pyo3(from_py_with = arg::outside)] outside: Option<String>,
+        #[pyo3(from_py_with = arg::part)] part: Option<String>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0 = x0.unwrap_or(0.0);
         let y0 = y0.unwrap_or(0.0);
@@ -515,11 +516,11 @@ impl PyCumminsVessel {
         &self,
         py: Python<'py>,
         field: &PyWaveField,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
+        #[pyo3(from_py_with = arg::t)] t: Floats,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = arg::outside)] outside: Option<String>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x0 = x0.unwrap_or(0.0);
         let y0 = y0.unwrap_or(0.0);

@@ -5,6 +5,7 @@ use nalgebra::DVector;
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{dmat, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -15,10 +16,10 @@ use crate::errors::{IntoPyResult, config_err};
 #[allow(non_snake_case)]
 fn integrate_linear<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: DVector<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
+    #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
     method: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = dmat("A", &A)?;

@@ -5,6 +5,7 @@ use nalgebra::Vector6;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{svec, to_py2};
 use crate::errors::IntoPyResult;
 
@@ -12,7 +13,7 @@ use crate::errors::IntoPyResult;
 #[pyfunction]
 fn j_6dof<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::eta)] eta: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eta)] eta: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let eta: Vector6<f64> = svec("eta", &eta)?;
     to_py2(py, &kinematics::j_6dof(&eta).py()?)

@@ -7,12 +7,13 @@ use pyo3::prelude::*;
 
 use crate::convert::{Out1, Out2};
 
+use crate::convert::arg;
 use crate::convert::{dmat, to_py2};
 use crate::errors::IntoPyResult;
 
 /// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).
 #[pyfunction]
-fn ssa<'py>(#[pyo3(from_py_with = crate::convert::arg::angle)] angle: PyReadonlyArray1<'py, f64>) -> PyResult<Out1> {
+fn ssa<'py>(#[pyo3(from_py_with = arg::angle)] angle: PyReadonlyArray1<'py, f64>) -> PyResult<Out1> {
     let v: Vec<f64> = angle.as_array().iter().map(|&a| math::ssa(a)).collect();
     Ok(Out1(v))
 }
@@ -20,9 +21,9 @@ fn ssa<'py>(#[pyo3(from_py_with = crate::convert::arg::angle)] angle: PyReadonly
 /// Rotation matrix R_b^n (zyx Euler angles, rad).
 #[pyfunction]
 fn rzyx(
-    #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::phi)] phi: f64,
+    #[pyo3(from_py_with = arg::theta)] theta: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
 ) -> PyResult<Out2> {
     Ok(Out2::from(&math::rzyx(phi, theta, psi)))
 }
@@ -31,21 +32,21 @@ fn rzyx(
 #[pyfunction]
 fn tzyx<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
+    #[pyo3(from_py_with = arg::phi)] phi: f64,
+    #[pyo3(from_py_with = arg::theta)] theta: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     to_py2(py, &math::tzyx(phi, theta).py()?)
 }
 
 /// Skew-symmetric matrix S(a), S(a) b = a x b.
 #[pyfunction]
-fn smtrx(#[pyo3(from_py_with = crate::convert::arg::a)] a: Vector3<f64>) -> PyResult<Out2> {
+fn smtrx(#[pyo3(from_py_with = arg::a)] a: Vector3<f64>) -> PyResult<Out2> {
     Ok(Out2::from(&math::smtrx(&a)))
 }
 
 /// 3-DOF rotation R(psi) of eq (4.2).
 #[pyfunction]
-fn rot_z(#[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64) -> PyResult<Out2> {
+fn rot_z(#[pyo3(from_py_with = arg::psi)] psi: f64) -> PyResult<Out2> {
     Ok(Out2::from(&math::rot_z(psi)))
 }
 
@@ -54,9 +55,9 @@ fn rot_z(#[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64) -> PyResult<
 #[allow(non_snake_case)]
 fn zoh<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::B)] B: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::B)] B: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
     let (ad, bd) = math::zoh(&dmat("A", &A)?, &dmat("B", &B)?, h).py()?;
     Ok((to_py2(py, &ad)?, to_py2(py, &bd)?))

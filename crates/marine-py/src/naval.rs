@@ -814,40 +814,25 @@ impl PyReducedModel {
     fn params(&self) -> PyNavalParams {
         PyNavalParams { inner: self.inner.params().clone() }
     }
-    fn f(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn f(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.f(&x)))
     }
     fn g<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.g())
     }
-    fn h(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn h(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.h(&x)))
     }
-    fn jacobian_f(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out2> {
+    fn jacobian_f(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out2> {
         Ok(Out2::from(&self.inner.jacobian_f(&x)))
     }
     fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.mass_matrix())
     }
-    fn coriolis_matrix(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out2> {
+    fn coriolis_matrix(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out2> {
         Ok(Out2::from(&self.inner.coriolis_matrix(&x)))
     }
-    fn t_hyd(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn t_hyd(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.t_hyd(&x)))
     }
     fn t_cs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -1,5 +1,6 @@
 //! Bindings of `marine_core::parallel`: the seed rule of a batch.
 
+use crate::convert::arg;
 use marine_core::parallel;
 use pyo3::prelude::*;
 
@@ -8,8 +9,8 @@ use pyo3::prelude::*;
 /// `marine.sweep` and the FDI campaign.
 #[pyfunction]
 fn run_seed(
-    #[pyo3(from_py_with = crate::convert::arg::root_seed)] root_seed: u64,
-    #[pyo3(from_py_with = crate::convert::arg::index)] index: u64,
+    #[pyo3(from_py_with = arg::root_seed)] root_seed: u64,
+    #[pyo3(from_py_with = arg::index)] index: u64,
 ) -> u64 {
     parallel::run_seed(root_seed, index)
 }

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 use crate::convert::{Out1, Out2};
 
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, svec, to_py1, to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -17,18 +18,16 @@ fn quat(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Vector4<f64>> {
 /// Unit quaternion [eta, eps1, eps2, eps3] of zyx Euler angles (rad), eta >= 0.
 #[pyfunction]
 fn euler2q(
-    #[pyo3(from_py_with = crate::convert::arg::phi)] phi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::theta)] theta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::phi)] phi: f64,
+    #[pyo3(from_py_with = arg::theta)] theta: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
 ) -> PyResult<Out1> {
     Ok(Out1::from(&q::euler2q(phi, theta, psi)))
 }
 
 /// zyx Euler angles (phi, theta, psi) of a unit quaternion (rad).
 #[pyfunction]
-fn q2euler(
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-) -> PyResult<(f64, f64, f64)> {
+fn q2euler(#[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>) -> PyResult<(f64, f64, f64)> {
     q::q2euler(&quat("q", &quaternion)?).py()
 }
 
@@ -36,7 +35,7 @@ fn q2euler(
 #[pyfunction]
 fn rquat<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let v = q::check_unit("q", &quat("q", &quaternion)?).py()?;
     to_py2(py, &q::rquat(&v))
@@ -44,36 +43,29 @@ fn rquat<'py>(
 
 /// T(q) (4x3) of q_dot = T(q) omega.
 #[pyfunction]
-fn tquat(
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-) -> PyResult<Out2> {
+fn tquat(#[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>) -> PyResult<Out2> {
     Ok(Out2::from(&q::tquat(&quat("q", &quaternion)?)))
 }
 
 /// Unit quaternion of a rotation matrix (Shepperd), eta >= 0.
 #[pyfunction]
 #[allow(non_snake_case)]
-fn rot2q<'py>(
-    py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::R)] R: Matrix3<f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn rot2q<'py>(py: Python<'py>, #[pyo3(from_py_with = arg::R)] R: Matrix3<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, q::rot2q(&R).py()?.as_slice().to_vec())
 }
 
 /// Hamilton product a * b.
 #[pyfunction]
 fn quatprod(
-    #[pyo3(from_py_with = crate::convert::arg::a)] a: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::b)] b: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::a)] a: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::b)] b: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<Out1> {
     Ok(Out1::from(&q::quatprod(&quat("a", &a)?, &quat("b", &b)?)))
 }
 
 /// Conjugate [eta, -eps].
 #[pyfunction]
-fn quatconj(
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-) -> PyResult<Out1> {
+fn quatconj(#[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>) -> PyResult<Out1> {
     Ok(Out1::from(&q::quatconj(&quat("q", &quaternion)?)))
 }
 
@@ -82,9 +74,9 @@ fn quatconj(
 #[pyfunction]
 #[pyo3(signature = (quaternion, omega, gamma = None))]
 fn q_dot(
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
+    #[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::gamma)] gamma: Option<f64>,
 ) -> PyResult<Out1> {
     let gamma = gamma.unwrap_or(q::GAMMA);
     if !(gamma.is_finite() && gamma >= 0.0) {
@@ -98,9 +90,9 @@ fn q_dot(
 #[pyfunction]
 fn quat_step<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let w: Vector3<f64> = svec("omega", &omega)?;
     to_py1(py, q::quat_step(&quat("q", &quaternion)?, &w, h).py()?.as_slice().to_vec())
@@ -110,9 +102,9 @@ fn quat_step<'py>(
 #[pyfunction]
 fn quat_integrate<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::q0)] q0: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray2<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::q0)] q0: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray2<'_, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let shape = omega.shape();
     if shape[1] != 3 {
@@ -141,14 +133,14 @@ fn quat_integrate<'py>(
 
 /// H(r) = [I, S(r)^T; 0, I] (6x6).
 #[pyfunction]
-fn hmtrx(#[pyo3(from_py_with = crate::convert::arg::r)] r: Vector3<f64>) -> PyResult<Out2> {
+fn hmtrx(#[pyo3(from_py_with = arg::r)] r: Vector3<f64>) -> PyResult<Out2> {
     Ok(Out2::from(&q::hmtrx(&r)))
 }
 
 /// vex(S(a)) = a.
 #[pyfunction]
 #[allow(non_snake_case)]
-fn vex(#[pyo3(from_py_with = crate::convert::arg::S)] S: Matrix3<f64>) -> PyResult<Out1> {
+fn vex(#[pyo3(from_py_with = arg::S)] S: Matrix3<f64>) -> PyResult<Out1> {
     Ok(Out1::from(&q::vex(&S)))
 }
 

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
+use crate::convert::arg;
 use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -59,11 +60,11 @@ impl DiscreteLti {
     #[pyo3(signature = (A, B, C, D, ts, method = None))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::B)] B: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::C)] C: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ts)] ts: f64,
+        #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::B)] B: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::C)] C: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::ts)] ts: f64,
         method: Option<&str>,
     ) -> PyResult<Self> {
         let m = method.map_or(Ok(Discretisation::default()), Discretisation::parse).py()?;
@@ -73,7 +74,7 @@ impl DiscreteLti {
     }
 
     /// SISO sample: u = step(y).
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn step(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.step_siso(y).py()
     }
 
@@ -81,7 +82,7 @@ impl DiscreteLti {
     fn step_vec<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut u = vec![0.0; self.inner.dims().2];
         self.inner.step_into(&y, &mut u).py()?;
@@ -92,7 +93,7 @@ impl DiscreteLti {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::y)] y: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let shape = y.shape();
         let (_, n_in, n_out) = self.inner.dims();
@@ -119,7 +120,7 @@ impl DiscreteLti {
     }
 
     /// Sets the state vector.
-    fn set_state(&mut self, #[pyo3(from_py_with = crate::convert::arg::x)] x: Floats) -> PyResult<()> {
+    fn set_state(&mut self, #[pyo3(from_py_with = arg::x)] x: Floats) -> PyResult<()> {
         self.inner.set_state(&x).py()
     }
 

@@ -6,6 +6,7 @@ use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveRes
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -14,7 +15,7 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 
 /// Roll damping ratio at speed u (m/s), linear interpolation in Table 3.1.
 #[pyfunction]
-fn roll_zeta_from_speed(#[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+fn roll_zeta_from_speed(#[pyo3(from_py_with = arg::u)] u: f64) -> PyResult<f64> {
     seakeeping::zeta_from_speed(u).py()
 }
 
@@ -47,9 +48,9 @@ struct PyLinearRoll {
 impl PyLinearRoll {
     #[new]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
-        #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
+        #[pyo3(from_py_with = arg::a)] a: f64,
+        #[pyo3(from_py_with = arg::b)] b: f64,
+        #[pyo3(from_py_with = arg::c)] c: f64,
     ) -> PyResult<Self> {
         let l = LinearRoll::new(a, b, c).py()?;
         if ![l.w0(), l.zeta(), l.gain()].iter().all(|x| x.is_finite()) {
@@ -65,11 +66,11 @@ impl PyLinearRoll {
     #[staticmethod]
     #[pyo3(signature = (gm_t, boa, volume, zeta, rho = None))]
     fn from_hull(
-        #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
-        #[pyo3(from_py_with = crate::convert::arg::volume)] volume: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
+        #[pyo3(from_py_with = arg::gm_t)] gm_t: f64,
+        #[pyo3(from_py_with = arg::boa)] boa: f64,
+        #[pyo3(from_py_with = arg::volume)] volume: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: Option<f64>,
     ) -> PyResult<Self> {
         let rho = rho.unwrap_or(marine_core::RHO_WATER);
         let l = LinearRoll::from_hull(&RollHull { gm_t, boa, volume, rho }, zeta).py()?;
@@ -112,11 +113,11 @@ impl PyLinearRoll {
 #[pyfunction]
 fn roll_rao<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
 ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
     // same argument checks as the spectrum
     let w = vec_finite("omega", &omega)?;
@@ -157,12 +158,12 @@ crate::convert::series_record! {
 #[pyfunction]
 fn roll_spectrum<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_elev)] s_elev: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::s_elev)] s_elev: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
 ) -> PyResult<PyRollSpectrum> {
     let (we, sw, se) =
         seakeeping::roll_spectrum(&vec_finite("omega", &omega)?, &vec_finite("s_elev", &s_elev)?, chi, u, w0, zeta)
@@ -189,15 +190,15 @@ fn samples(name: &str, a: &PyReadonlyArray1<'_, f64>, n: usize) -> PyResult<Vec<
 #[pyfunction]
 fn roll_time_series<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::amp)] amp: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eps)] eps: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::chi)] chi: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Arr1<'py>> {
     let chi = samples("chi", &chi, n)?;
     let u = samples("u", &u, n)?;
@@ -224,20 +225,20 @@ fn roll_time_series<'py>(
 #[pyo3(signature = (a, b, c, h, n, phi0, p0, k_p_abs, k_phi3, omega = None, amp = None, eps = None, chi = None, u = None))]
 fn roll_ode<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-    #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
-    #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::phi0)] phi0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::p0)] p0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::k_p_abs)] k_p_abs: f64,
-    #[pyo3(from_py_with = crate::convert::arg::k_phi3)] k_phi3: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::a)] a: f64,
+    #[pyo3(from_py_with = arg::b)] b: f64,
+    #[pyo3(from_py_with = arg::c)] c: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::phi0)] phi0: f64,
+    #[pyo3(from_py_with = arg::p0)] p0: f64,
+    #[pyo3(from_py_with = arg::k_p_abs)] k_p_abs: f64,
+    #[pyo3(from_py_with = arg::k_phi3)] k_phi3: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::amp)] amp: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::eps)] eps: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::chi)] chi: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::u)] u: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<Arr2<'py>> {
     if n == 0 {
         return Err(config_err("n", n, "at least 1 sample"));

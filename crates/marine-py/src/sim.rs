@@ -22,6 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::control::Pid;
+use crate::convert::arg;
 use crate::convert::{PerDof, columns_to_py2, rows_to_py2, svec, vec_finite};
 use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
@@ -165,18 +166,18 @@ impl PyEnvironment {
                         bias_time_constant = None, wf_w0 = None, wf_lambda = None, wf_sigma = None,
                         wind_speed = None, wind_direction_from = None, wind_ship_type = None, wind_areas = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::current_speed)] current_speed: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::current_direction)] current_direction: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::bias_mean)] bias_mean: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::bias_noise)] bias_noise: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::bias_time_constant)] bias_time_constant: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_w0)] wf_w0: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_lambda)] wf_lambda: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::wf_sigma)] wf_sigma: Option<PerDof<3>>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_direction_from)] wind_direction_from: Option<f64>,
+        #[pyo3(from_py_with = arg::current_speed)] current_speed: Option<f64>,
+        #[pyo3(from_py_with = arg::current_direction)] current_direction: Option<f64>,
+        #[pyo3(from_py_with = arg::bias_mean)] bias_mean: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::bias_noise)] bias_noise: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::bias_time_constant)] bias_time_constant: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::wf_w0)] wf_w0: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::wf_lambda)] wf_lambda: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::wf_sigma)] wf_sigma: Option<PerDof<3>>,
+        #[pyo3(from_py_with = arg::wind_speed)] wind_speed: Option<f64>,
+        #[pyo3(from_py_with = arg::wind_direction_from)] wind_direction_from: Option<f64>,
         wind_ship_type: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::wind_areas)] wind_areas: Option<Vec<f64>>,
+        #[pyo3(from_py_with = arg::wind_areas)] wind_areas: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let calm = BasicEnvironmentSpec::default();
         let wind_speed = wind_speed.unwrap_or(0.0);
@@ -226,11 +227,11 @@ impl PySensorSpec {
     #[pyo3(signature = (name, rate_hz, noise_std, bias = None, random_walk = None, dropouts = None))]
     fn new(
         name: &str,
-        #[pyo3(from_py_with = crate::convert::arg::rate_hz)] rate_hz: f64,
-        #[pyo3(from_py_with = crate::convert::arg::noise_std)] noise_std: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::bias)] bias: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::random_walk)] random_walk: Option<Vec<f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::dropouts)] dropouts: Option<Vec<(f64, f64)>>,
+        #[pyo3(from_py_with = arg::rate_hz)] rate_hz: f64,
+        #[pyo3(from_py_with = arg::noise_std)] noise_std: Vec<f64>,
+        #[pyo3(from_py_with = arg::bias)] bias: Option<Vec<f64>>,
+        #[pyo3(from_py_with = arg::random_walk)] random_walk: Option<Vec<f64>>,
+        #[pyo3(from_py_with = arg::dropouts)] dropouts: Option<Vec<(f64, f64)>>,
     ) -> PyResult<Self> {
         let n = noise_std.len();
         let spec = SensorSpec {
@@ -469,20 +470,20 @@ fn simulate<'py>(
     thrusters: &PyThrusters,
     controller: &Bound<'py, PyAny>,
     environment: Option<&PyEnvironment>,
-    #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: Option<PyReadonlyArray2<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::duration)] duration: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
-    #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::setpoints)] setpoints: Option<PyReadonlyArray2<'py, f64>>,
+    #[pyo3(from_py_with = arg::dt)] dt: Option<f64>,
+    #[pyo3(from_py_with = arg::control_dt)] control_dt: Option<f64>,
+    #[pyo3(from_py_with = arg::duration)] duration: Option<f64>,
+    #[pyo3(from_py_with = arg::decimate)] decimate: Option<usize>,
+    #[pyo3(from_py_with = arg::seed)] seed: Option<u64>,
+    #[pyo3(from_py_with = arg::eta0)] eta0: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::nu0)] nu0: Option<PyReadonlyArray1<'py, f64>>,
     gnss: Option<PySensorSpec>,
     compass: Option<PySensorSpec>,
     velocity: Option<PySensorSpec>,
-    #[pyo3(from_py_with = crate::convert::arg::channels)] channels: Option<Vec<String>>,
-    #[pyo3(from_py_with = crate::convert::arg::tau_ext)] tau_ext: Option<PyReadonlyArray2<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::tau_ext_t)] tau_ext_t: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::channels)] channels: Option<Vec<String>>,
+    #[pyo3(from_py_with = arg::tau_ext)] tau_ext: Option<PyReadonlyArray2<'py, f64>>,
+    #[pyo3(from_py_with = arg::tau_ext_t)] tau_ext_t: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyArray2<f64>>)> {
     // required, but positional-or-keyword (the Python wrapper passes them by position: a keyword
     // costs pyo3 a name match), so they follow the optional environment and set-points
@@ -627,18 +628,18 @@ impl PyDpJob {
         thrusters: &PyThrusters,
         controller: &Bound<'_, PyAny>,
         environment: &PyEnvironment,
-        #[pyo3(from_py_with = crate::convert::arg::setpoints)] setpoints: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64,
-        #[pyo3(from_py_with = crate::convert::arg::decimate)] decimate: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
-        #[pyo3(from_py_with = crate::convert::arg::eta0)] eta0: Option<PyReadonlyArray1<'_, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::nu0)] nu0: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::setpoints)] setpoints: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: f64,
+        #[pyo3(from_py_with = arg::duration)] duration: f64,
+        #[pyo3(from_py_with = arg::decimate)] decimate: Option<usize>,
+        #[pyo3(from_py_with = arg::seed)] seed: Option<u64>,
+        #[pyo3(from_py_with = arg::eta0)] eta0: Option<PyReadonlyArray1<'_, f64>>,
+        #[pyo3(from_py_with = arg::nu0)] nu0: Option<PyReadonlyArray1<'_, f64>>,
         gnss: Option<PySensorSpec>,
         compass: Option<PySensorSpec>,
         velocity: Option<PySensorSpec>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+        #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
         record: Option<bool>,
     ) -> PyResult<Self> {
         let t0 = t0.unwrap_or(DpJob::WHOLE_RUN);
@@ -695,7 +696,7 @@ struct PyDpJobRun {
 fn simulate_dp_batch<'py>(
     py: Python<'py>,
     jobs: Vec<PyDpJob>,
-    #[pyo3(from_py_with = crate::convert::arg::threads)] threads: usize,
+    #[pyo3(from_py_with = arg::threads)] threads: usize,
 ) -> PyResult<Vec<PyDpJobRun>> {
     let jobs: Vec<DpJob> = jobs.into_iter().map(|j| j.job).collect();
     let outs = py.detach(move || run_dp_batch(&jobs, threads)).py()?;
@@ -716,23 +717,23 @@ fn simulate_dp_batch<'py>(
 /// ISE = 1/(t_f - t_0) int e^2 dt (trapezoidal; thesis Ch. 5).
 #[pyfunction]
 fn ise(
-    #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::e)] e: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::t)] t: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::e)] e: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<f64> {
     crate::convert::finite(metrics::ise(&vec_finite("t", &t)?, &vec_finite("e", &e)?))
 }
 
 /// Root mean square.
 #[pyfunction]
-fn rms(#[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+fn rms(#[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
     crate::convert::finite(metrics::rms(&vec_finite("x", &x)?))
 }
 
 /// 100 (1 - rms(controlled)/rms(uncontrolled)) in percent (RR, RSR eq 3.86).
 #[pyfunction]
 fn roll_reduction(
-    #[pyo3(from_py_with = crate::convert::arg::controlled)] controlled: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::uncontrolled)] uncontrolled: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::controlled)] controlled: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::uncontrolled)] uncontrolled: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<f64> {
     crate::convert::finite(metrics::roll_reduction(
         &vec_finite("controlled", &controlled)?,
@@ -743,10 +744,10 @@ fn roll_reduction(
 /// max_k of the horizontal distance to the reference, m.
 #[pyfunction]
 fn max_excursion(
-    #[pyo3(from_py_with = crate::convert::arg::north)] north: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::east)] east: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::north_ref)] north_ref: PyReadonlyArray1<'_, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::east_ref)] east_ref: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::north)] north: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::east)] east: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::north_ref)] north_ref: PyReadonlyArray1<'_, f64>,
+    #[pyo3(from_py_with = arg::east_ref)] east_ref: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<f64> {
     metrics::max_excursion(
         &vec_finite("north", &north)?,

@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use crate::convert::arg;
 use crate::convert::{FastVec, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -50,9 +51,9 @@ impl PyVessel3 {
     #[allow(non_snake_case)]
     fn new(
         name: &str,
-        #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::length)] length: f64,
+        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<Self> {
         let m: Matrix3<f64> = smat(&format!("{name}.M"), &M)?;
         let d: Matrix3<f64> = smat(&format!("{name}.D"), &D)?;
@@ -63,10 +64,7 @@ impl PyVessel3 {
     /// (sigma = exp(-5 u^2), default) or "tanh" (sigma = 1 - tanh(u/2)).
     #[staticmethod]
     #[pyo3(signature = (name, surge_blend = None))]
-    fn builtin(
-        name: &str,
-        #[pyo3(from_py_with = crate::convert::arg::surge_blend)] surge_blend: Option<String>,
-    ) -> PyResult<Self> {
+    fn builtin(name: &str, #[pyo3(from_py_with = arg::surge_blend)] surge_blend: Option<String>) -> PyResult<Self> {
         match surge_blend {
             None => Ok(Self { inner: Vessel3::by_name(name).py()? }),
             Some(b) if name == "osv" => {
@@ -132,9 +130,9 @@ impl PyVessel3 {
     fn state_dot<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector6<f64> = svec("x", &x)?;
         let tau: Vector3<f64> = svec("tau", &tau)?;
@@ -152,10 +150,10 @@ impl PyVessel3 {
     fn rk4_step<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: FastVec<6>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: FastVec<3>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<FastVec<2>>,
+        #[pyo3(from_py_with = arg::x)] x: FastVec<6>,
+        #[pyo3(from_py_with = arg::tau)] tau: FastVec<3>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<FastVec<2>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if h.is_nan() || h <= 0.0 {
             return Err(config_err("h", h, "a step > 0 s"));
@@ -174,7 +172,7 @@ impl PyVessel3 {
     fn hydro_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_r)] nu_r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu_r)] nu_r: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let nu_r: Vector3<f64> = svec("nu_r", &nu_r)?;
         to_py1(py, self.inner.hydro_forces(&nu_r).as_slice().to_vec())
@@ -203,7 +201,7 @@ pub struct PyVesselBatch {
 #[pymethods]
 impl PyVesselBatch {
     #[new]
-    fn new(vessel: &PyVessel3, #[pyo3(from_py_with = crate::convert::arg::n)] n: usize) -> PyResult<Self> {
+    fn new(vessel: &PyVessel3, #[pyo3(from_py_with = arg::n)] n: usize) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, marine_core::caps::MAX_ELEMENTS / 6).py()?;
         Ok(Self { vessel: vessel.inner.clone(), n, buf: std::sync::Mutex::new(vec![0.0; 6 * n]) })
     }
@@ -222,9 +220,9 @@ impl PyVesselBatch {
         &self,
         py: Python<'_>,
         x: &Bound<'_, PyAny>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<()> {
         if h.is_nan() || h <= 0.0 {
             return Err(config_err("h", h, "a step > 0 s"));
@@ -294,9 +292,9 @@ impl PyVesselBatch {
 #[pyfunction]
 fn configuration_matrix<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::l_x)] l_x: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::l_y)] l_y: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let t = core_tmat(&vec_finite("alpha", &alpha)?, &vec_finite("l_x", &l_x)?, &vec_finite("l_y", &l_y)?).py()?;
     to_py2(py, &t)
@@ -306,8 +304,8 @@ fn configuration_matrix<'py>(
 #[pyfunction]
 fn froude_scale<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::mat)] mat: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: f64,
+    #[pyo3(from_py_with = arg::mat)] mat: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::lam)] lam: f64,
     is_damping: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let m: Matrix3<f64> = smat("mat", &mat)?;
@@ -380,15 +378,15 @@ impl PyThruster {
     fn new(
         name: String,
         kind: &str,
-        #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: f64,
-        #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: Option<f64>,
+        #[pyo3(from_py_with = arg::l_x)] l_x: f64,
+        #[pyo3(from_py_with = arg::l_y)] l_y: f64,
+        #[pyo3(from_py_with = arg::f_min)] f_min: f64,
+        #[pyo3(from_py_with = arg::f_max)] f_max: f64,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha0)] alpha0: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_min)] alpha_min: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_max)] alpha_max: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_rate_max)] alpha_rate_max: Option<f64>,
     ) -> PyResult<Self> {
         let kind = ThrusterKind::parse(&format!("thruster {name:?}.kind"), kind).py()?;
         let alpha0 = alpha0.unwrap_or_else(|| ThrusterSpec::default_alpha0(kind));
@@ -530,7 +528,7 @@ fn list_len(field: &str, got: usize, n: usize) -> PyResult<()> {
 #[pymethods]
 impl PyThrusters {
     #[new]
-    fn new(#[pyo3(from_py_with = crate::convert::arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
         if thrusters.len() > marine_core::caps::MAX_THRUSTERS {
             return Err(config_err(
                 "thrusters",
@@ -548,15 +546,15 @@ impl PyThrusters {
     fn from_lists(
         names: Vec<String>,
         kinds: Vec<String>,
-        #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::l_x)] l_x: Vec<f64>,
+        #[pyo3(from_py_with = arg::l_y)] l_y: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_min)] f_min: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha0)] alpha0: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_min)] alpha_min: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_max)] alpha_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_rate_max)] alpha_rate_max: Vec<f64>,
     ) -> PyResult<Self> {
         let n = names.len();
         for (f, l) in [
@@ -608,8 +606,8 @@ impl PyThrusters {
     /// Six-thruster supply-vessel layout of Table 4.1, azimuths fixed at alpha5, alpha6 (rad).
     #[staticmethod]
     fn supply_table_4_1(
-        #[pyo3(from_py_with = crate::convert::arg::alpha5)] alpha5: f64,
-        #[pyo3(from_py_with = crate::convert::arg::alpha6)] alpha6: f64,
+        #[pyo3(from_py_with = arg::alpha5)] alpha5: f64,
+        #[pyo3(from_py_with = arg::alpha6)] alpha6: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: ThrusterBank::supply_table_4_1(alpha5, alpha6).py()? })
     }
@@ -669,11 +667,11 @@ impl PyThrusters {
     #[pyo3(signature = (thruster, kind, t_start, t_end = None, value = None))]
     fn add_fault(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::thruster)] thruster: usize,
+        #[pyo3(from_py_with = arg::thruster)] thruster: usize,
         kind: &str,
-        #[pyo3(from_py_with = crate::convert::arg::t_start)] t_start: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t_end)] t_end: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::value)] value: Option<f64>,
+        #[pyo3(from_py_with = arg::t_start)] t_start: f64,
+        #[pyo3(from_py_with = arg::t_end)] t_end: Option<f64>,
+        #[pyo3(from_py_with = arg::value)] value: Option<f64>,
     ) -> PyResult<()> {
         let k = match (kind, value) {
             ("loss", _) => FaultKind::Loss,
@@ -690,10 +688,10 @@ impl PyThrusters {
     /// Advances every thruster over dt towards the commands (one step).
     fn step(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_cmd)] f_cmd: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_cmd)] alpha_cmd: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::f_cmd)] f_cmd: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::alpha_cmd)] alpha_cmd: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(config_err("dt", dt, "a finite step > 0"));
@@ -708,10 +706,10 @@ impl PyThrusters {
     fn run_commands<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_cmd)] f_cmd: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_cmd)] alpha_cmd: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::t0)] t0: f64,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::f_cmd)] f_cmd: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::alpha_cmd)] alpha_cmd: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<ThrustersRun> {
         let n = self.inner.len();
         if f_cmd.shape()[1] != n || alpha_cmd.shape() != f_cmd.shape() {

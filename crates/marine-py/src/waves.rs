@@ -12,6 +12,7 @@ use pyo3::prelude::*;
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
+use crate::convert::arg;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -127,11 +128,11 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, *, t1 = None, tz = None, tp = None, w0 = None))]
     fn mpm(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t1)] t1: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tz)] tz: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::t1)] t1: Option<f64>,
+        #[pyo3(from_py_with = arg::tz)] tz: Option<f64>,
+        #[pyo3(from_py_with = arg::tp)] tp: Option<f64>,
+        #[pyo3(from_py_with = arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::mpm(hs, t1, tz, tp, w0).py()? })
     }
@@ -140,16 +141,13 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(name = "mpm_ab")]
     #[allow(non_snake_case)]
-    fn mpm_ab(
-        #[pyo3(from_py_with = crate::convert::arg::A)] A: f64,
-        #[pyo3(from_py_with = crate::convert::arg::B)] B: f64,
-    ) -> PyResult<Self> {
+    fn mpm_ab(#[pyo3(from_py_with = arg::A)] A: f64, #[pyo3(from_py_with = arg::B)] B: f64) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::mpm_ab(A, B).py()? })
     }
 
     /// Pierson-Moskowitz fully developed sea for the wind speed at 19.5 m (m/s).
     #[staticmethod]
-    fn pierson_moskowitz(#[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
+    fn pierson_moskowitz(#[pyo3(from_py_with = arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::pierson_moskowitz(wind_speed).py()? })
     }
 
@@ -159,11 +157,11 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, tp, gamma = None, sigma_a = None, sigma_b = None, normalisation = None))]
     fn jonswap(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_a)] sigma_a: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_b)] sigma_b: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::tp)] tp: f64,
+        #[pyo3(from_py_with = arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = arg::sigma_a)] sigma_a: Option<f64>,
+        #[pyo3(from_py_with = arg::sigma_b)] sigma_b: Option<f64>,
         normalisation: Option<&str>,
     ) -> PyResult<Self> {
         let gamma = gamma.unwrap_or(Spectrum::JONSWAP_GAMMA);
@@ -178,9 +176,9 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, tp, model = None))]
     fn torsethaugen(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::model)] model: Option<String>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::tp)] tp: f64,
+        #[pyo3(from_py_with = arg::model)] model: Option<String>,
     ) -> PyResult<Self> {
         let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), TorsethaugenModel::parse).py()?;
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
@@ -230,7 +228,7 @@ impl PySpectrum {
         let a = np.call_method1("asarray", (omega, "float64"))?;
         let shape = a.getattr("shape")?;
         let flat = np.call_method1("ascontiguousarray", (a.call_method1("reshape", (-1,))?,))?;
-        let flat: PyReadonlyArray1<'py, f64> = crate::convert::arg::omega(&flat)?;
+        let flat: PyReadonlyArray1<'py, f64> = arg::omega(&flat)?;
         map1(py, &flat, |w| self.inner.density(w))?.call_method1("reshape", (shape,))
     }
 
@@ -238,7 +236,7 @@ impl PySpectrum {
     fn density<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map1(py, &omega, |w| self.inner.density(w))
     }
@@ -247,22 +245,22 @@ impl PySpectrum {
     fn slope_density<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map1(py, &omega, |w| self.inner.slope_density(w))
     }
 
     /// Spectral moment m_n, n in 0..=3.
-    fn moment(&self, #[pyo3(from_py_with = crate::convert::arg::n)] n: u32) -> PyResult<f64> {
+    fn moment(&self, #[pyo3(from_py_with = arg::n)] n: u32) -> PyResult<f64> {
         self.inner.moment(n).py()
     }
 
     /// Band moment of order n over [lo, hi].
     fn moment_band(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: i32,
-        #[pyo3(from_py_with = crate::convert::arg::lo)] lo: f64,
-        #[pyo3(from_py_with = crate::convert::arg::hi)] hi: f64,
+        #[pyo3(from_py_with = arg::n)] n: i32,
+        #[pyo3(from_py_with = arg::lo)] lo: f64,
+        #[pyo3(from_py_with = arg::hi)] hi: f64,
     ) -> PyResult<f64> {
         self.inner.moment_band(n, lo, hi).py()
     }
@@ -298,7 +296,7 @@ impl PySpectrum {
     }
 
     /// Slope variance up to omega_max, rad^2.
-    fn slope_variance(&self, #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: f64) -> PyResult<f64> {
+    fn slope_variance(&self, #[pyo3(from_py_with = arg::omega_max)] omega_max: f64) -> PyResult<f64> {
         self.inner.slope_variance(omega_max).py()
     }
 
@@ -312,9 +310,9 @@ impl PySpectrum {
 #[pyfunction]
 fn encounter_frequency<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     map1(py, &omega, |w| waves::encounter_frequency(w, u, chi))
 }
@@ -323,19 +321,16 @@ fn encounter_frequency<'py>(
 #[pyfunction]
 fn encounter_jacobian<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     map1(py, &omega, |w| waves::encounter_jacobian(w, u, chi))
 }
 
 /// w* = g/(2 U cos chi) or None.
 #[pyfunction]
-fn singular_frequency(
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-) -> Option<f64> {
+fn singular_frequency(#[pyo3(from_py_with = arg::u)] u: f64, #[pyo3(from_py_with = arg::chi)] chi: f64) -> Option<f64> {
     // a frequency beyond f64 (u -> 0) is no singular frequency at all
     waves::singular_frequency(u, chi).filter(|w| w.is_finite())
 }
@@ -343,8 +338,8 @@ fn singular_frequency(
 /// g/(4 U cos chi) or None.
 #[pyfunction]
 fn max_encounter_frequency(
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> Option<f64> {
     waves::max_encounter_frequency(u, chi).filter(|w| w.is_finite())
 }
@@ -353,9 +348,9 @@ fn max_encounter_frequency(
 #[pyfunction]
 fn wave_frequencies<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega_e)] omega_e: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega_e)] omega_e: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, waves::wave_frequencies(omega_e, u, chi).py()?)
 }
@@ -398,11 +393,11 @@ impl PyEncounterSpectrum {
 #[pyo3(signature = (omega, s_omega, u, chi, jacobian_floor = None))]
 fn encounter_spectrum<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: Floats,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::s_omega)] s_omega: Floats,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::jacobian_floor)] jacobian_floor: Option<f64>,
 ) -> PyResult<PyEncounterSpectrum> {
     let w = vec_finite("omega", &omega)?;
     let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
@@ -455,7 +450,7 @@ impl PyWmoSeaState {
 
 /// WMO sea-state code of hs (m), Table 2.2, lower-inclusive intervals.
 #[pyfunction]
-fn sea_state_code(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<PyWmoSeaState> {
+fn sea_state_code(#[pyo3(from_py_with = arg::hs)] hs: f64) -> PyResult<PyWmoSeaState> {
     Ok(PyWmoSeaState::from(&waves::sea_state_code(hs).py()?))
 }
 
@@ -527,14 +522,14 @@ impl PyWaveField {
     fn new(
         py: Python<'_>,
         spectrum: &PySpectrum,
-        #[pyo3(from_py_with = crate::convert::arg::n_components)] n_components: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: Option<f64>,
+        #[pyo3(from_py_with = arg::n_components)] n_components: Option<usize>,
+        #[pyo3(from_py_with = arg::omega_min)] omega_min: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_max)] omega_max: Option<f64>,
         discretisation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::spreading_s)] spreading_s: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::n_directions)] n_directions: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
+        #[pyo3(from_py_with = arg::beta)] beta: Option<f64>,
+        #[pyo3(from_py_with = arg::spreading_s)] spreading_s: Option<f64>,
+        #[pyo3(from_py_with = arg::n_directions)] n_directions: Option<usize>,
+        #[pyo3(from_py_with = arg::seed)] seed: Option<u64>,
     ) -> PyResult<Self> {
         let d = SynthesisOptions::default();
         let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
@@ -556,10 +551,10 @@ impl PyWaveField {
     /// A field from explicit components (rad/s, m, rad, rad).
     #[staticmethod]
     fn from_components(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::amplitude)] amplitude: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::beta)] beta: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::phase)] phase: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<Self> {
         let inner = WaveField::from_components(
             &vec_finite("omega", &omega)?,
@@ -605,7 +600,7 @@ impl PyWaveField {
         self.inner.repetition_period()
     }
     /// ConfigError if `duration` exceeds the repetition period.
-    fn check_duration(&self, #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64) -> PyResult<()> {
+    fn check_duration(&self, #[pyo3(from_py_with = arg::duration)] duration: f64) -> PyResult<()> {
         self.inner.check_duration(duration).py()
     }
     fn __len__(&self) -> usize {
@@ -617,9 +612,9 @@ impl PyWaveField {
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::t)] t: PyReadonlyArray1<'py, f64>,
         with_slope: Option<bool>,
     ) -> PyResult<PyWaveSample> {
         let with_slope = with_slope.unwrap_or(true);
@@ -668,13 +663,13 @@ impl PyWaveField {
     fn time_series(
         &self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::n)] n: usize,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+        #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+        #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
         with_slope: Option<bool>,
         recurrence: Option<bool>,
     ) -> PyResult<PyWaveSeries> {
@@ -876,11 +871,11 @@ impl PyRaoTable {
     #[new]
     #[pyo3(signature = (omega, heading, amplitude, phase, interpolation = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::interpolation)] interpolation: Option<String>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::phase)] phase: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::interpolation)] interpolation: Option<String>,
     ) -> PyResult<Self> {
         let mode = match interpolation {
             None => RaoInterpolation::default(),
@@ -894,9 +889,9 @@ impl PyRaoTable {
     /// Signed drift coefficients of shape (n_omega, n_heading, n_dof).
     #[staticmethod]
     fn drift(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
     ) -> PyResult<Self> {
         let (w, h, c, shape) = rao_grid(&omega, &heading, "rao.coefficient", &coefficient)?;
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
@@ -912,8 +907,8 @@ impl PyRaoTable {
     fn interpolate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: f64,
-        #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+        #[pyo3(from_py_with = arg::omega)] omega: f64,
+        #[pyo3(from_py_with = arg::chi)] chi: f64,
     ) -> PyResult<Option<PyRaoValue>> {
         self.inner
             .interpolate(omega, chi)
@@ -944,15 +939,15 @@ fn first_order_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
     outside: Option<&str>,
     recurrence: Option<bool>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -974,17 +969,17 @@ fn first_order_derivative_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::order)] order: u32,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::order)] order: u32,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::outside)] outside: Option<String>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside.as_deref()).py()?;
@@ -1002,8 +997,8 @@ fn mean_drift<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let o = Outside::parse(outside).py()?;
@@ -1018,15 +1013,15 @@ fn slowly_varying_drift_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
@@ -1041,19 +1036,19 @@ fn slowly_varying_drift_series<'py>(
 
 /// Significant wave height (m) of the fully developed sea for wind speed at 19.5 m (m/s).
 #[pyfunction]
-fn hs_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+fn hs_fully_developed(#[pyo3(from_py_with = arg::u19_5)] u19_5: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::hs_fully_developed(u19_5).py()?)
 }
 
 /// Wind speed at 19.5 m (m/s) of the fully developed sea with significant height hs (m).
 #[pyfunction]
-fn wind_speed_fully_developed(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<f64> {
+fn wind_speed_fully_developed(#[pyo3(from_py_with = arg::hs)] hs: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::wind_speed_fully_developed(hs).py()?)
 }
 
 /// Peak frequency (rad/s) of the fully developed sea.
 #[pyfunction]
-fn peak_frequency_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+fn peak_frequency_fully_developed(#[pyo3(from_py_with = arg::u19_5)] u19_5: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::peak_frequency_fully_developed(u19_5).py()?)
 }
 
@@ -1090,9 +1085,9 @@ impl PyFetchSea {
 #[pyo3(signature = (u10, fetch, omega = None))]
 fn jonswap_fetch<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
-    #[pyo3(from_py_with = crate::convert::arg::fetch)] fetch: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::u10)] u10: f64,
+    #[pyo3(from_py_with = arg::fetch)] fetch: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<PyFetchSea> {
     let sea = waves::seastate::jonswap_fetch(u10, fetch).py()?;
     let (alpha, wp, hs) = (finite_f64(sea.alpha)?, finite_f64(sea.wp)?, finite_f64(sea.hs)?);

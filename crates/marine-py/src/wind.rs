@@ -7,6 +7,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
 use crate::convert::Floats;
+use crate::convert::arg;
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -31,20 +32,18 @@ crate::convert::f64_record! {
 /// towards beta_w (rad).
 #[pyfunction]
 fn relative_wind(
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::v)] v: f64,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::v_w)] v_w: f64,
-    #[pyo3(from_py_with = crate::convert::arg::beta_w)] beta_w: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::v)] v: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::v_w)] v_w: f64,
+    #[pyo3(from_py_with = arg::beta_w)] beta_w: f64,
 ) -> PyResult<PyRelativeWind> {
     Ok(PyRelativeWind::from(&wind::relative_wind(u, v, psi, v_w, beta_w).py()?))
 }
 
 /// Wind direction "flows towards" (rad) from the meteorological "comes from" direction (rad).
 #[pyfunction(name = "flow_direction_from_met")]
-fn wind_flow_direction_from_met(
-    #[pyo3(from_py_with = crate::convert::arg::direction_from)] direction_from: f64,
-) -> f64 {
+fn wind_flow_direction_from_met(#[pyo3(from_py_with = arg::direction_from)] direction_from: f64) -> f64 {
     wind::flow_direction_from_met(direction_from)
 }
 
@@ -110,14 +109,14 @@ impl WindLoadModel {
     /// Isherwood (1972) model from ship data (m, m^2).
     #[staticmethod]
     fn isherwood(
-        #[pyo3(from_py_with = crate::convert::arg::l_oa)] l_oa: f64,
-        #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_l)] a_l: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_f)] a_f: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_ss)] a_ss: f64,
-        #[pyo3(from_py_with = crate::convert::arg::s)] s: f64,
-        #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
-        #[pyo3(from_py_with = crate::convert::arg::m)] m: f64,
+        #[pyo3(from_py_with = arg::l_oa)] l_oa: f64,
+        #[pyo3(from_py_with = arg::b)] b: f64,
+        #[pyo3(from_py_with = arg::a_l)] a_l: f64,
+        #[pyo3(from_py_with = arg::a_f)] a_f: f64,
+        #[pyo3(from_py_with = arg::a_ss)] a_ss: f64,
+        #[pyo3(from_py_with = arg::s)] s: f64,
+        #[pyo3(from_py_with = arg::c)] c: f64,
+        #[pyo3(from_py_with = arg::m)] m: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: WindModel::Isherwood(Isherwood::new(l_oa, b, a_l, a_f, a_ss, s, c, m).py()?) })
     }
@@ -126,12 +125,12 @@ impl WindLoadModel {
     /// delta, kappa).
     #[staticmethod]
     fn blendermann(
-        #[pyo3(from_py_with = crate::convert::arg::params)] params: BlendermannParams,
-        #[pyo3(from_py_with = crate::convert::arg::a_f)] a_f: f64,
-        #[pyo3(from_py_with = crate::convert::arg::a_l)] a_l: f64,
-        #[pyo3(from_py_with = crate::convert::arg::l_oa)] l_oa: f64,
-        #[pyo3(from_py_with = crate::convert::arg::s_h)] s_h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::s_l)] s_l: f64,
+        #[pyo3(from_py_with = arg::params)] params: BlendermannParams,
+        #[pyo3(from_py_with = arg::a_f)] a_f: f64,
+        #[pyo3(from_py_with = arg::a_l)] a_l: f64,
+        #[pyo3(from_py_with = arg::l_oa)] l_oa: f64,
+        #[pyo3(from_py_with = arg::s_h)] s_h: f64,
+        #[pyo3(from_py_with = arg::s_l)] s_l: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: WindModel::Blendermann(Blendermann::new(params, a_f, a_l, l_oa, s_h, s_l).py()?) })
     }
@@ -140,7 +139,7 @@ impl WindLoadModel {
     fn coefficients<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Arr2<'py>> {
         let g = vec_finite("gamma", &gamma)?;
         let mut out = Vec::with_capacity(4 * g.len());
@@ -155,9 +154,9 @@ impl WindLoadModel {
     fn loads<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::speed)] speed: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = arg::speed)] speed: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::gamma)] gamma: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Arr2<'py>> {
         let v = vec_finite("speed", &speed)?;
         let g = vec_finite("gamma", &gamma)?;
@@ -175,12 +174,12 @@ impl WindLoadModel {
     fn loads_on_ship<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::rho_a)] rho_a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v)] v: f64,
-        #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_w)] v_w: f64,
-        #[pyo3(from_py_with = crate::convert::arg::beta_w)] beta_w: f64,
+        #[pyo3(from_py_with = arg::rho_a)] rho_a: f64,
+        #[pyo3(from_py_with = arg::u)] u: f64,
+        #[pyo3(from_py_with = arg::v)] v: f64,
+        #[pyo3(from_py_with = arg::psi)] psi: f64,
+        #[pyo3(from_py_with = arg::v_w)] v_w: f64,
+        #[pyo3(from_py_with = arg::beta_w)] beta_w: f64,
     ) -> PyResult<Arr1<'py>> {
         let t = self.inner.loads_on_ship(rho_a, u, v, psi, v_w, beta_w).py()?;
         to_py1(py, t.as_slice().to_vec())
@@ -193,11 +192,11 @@ impl WindLoadModel {
 fn gust_spectrum<'py>(
     py: Python<'py>,
     kind: &str,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Floats,
-    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
-    #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
-    #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
-    #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: Floats,
+    #[pyo3(from_py_with = arg::u10)] u10: f64,
+    #[pyo3(from_py_with = arg::kappa)] kappa: f64,
+    #[pyo3(from_py_with = arg::length)] length: f64,
+    #[pyo3(from_py_with = arg::z)] z: f64,
 ) -> PyResult<Arr1<'py>> {
     let s = GustSpectrum::parse(kind, u10, kappa, length, z).py()?;
     to_py1(py, omega.iter().map(|&x| s.s_omega(x)).collect())
@@ -231,15 +230,15 @@ impl PyGustingWind {
 fn gusting_wind<'py>(
     py: Python<'py>,
     kind: &str,
-    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
-    #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
-    #[pyo3(from_py_with = crate::convert::arg::kappa)] kappa: f64,
-    #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
-    #[pyo3(from_py_with = crate::convert::arg::z)] z: f64,
+    #[pyo3(from_py_with = arg::u10)] u10: f64,
+    #[pyo3(from_py_with = arg::t)] t: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::omega_min)] omega_min: f64,
+    #[pyo3(from_py_with = arg::omega_max)] omega_max: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::kappa)] kappa: f64,
+    #[pyo3(from_py_with = arg::length)] length: f64,
+    #[pyo3(from_py_with = arg::z)] z: f64,
 ) -> PyResult<PyGustingWind> {
     let s = GustSpectrum::parse(kind, u10, kappa, length, z).py()?;
     let ts = vec_finite("t", &t)?;
