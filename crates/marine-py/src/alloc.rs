@@ -649,19 +649,7 @@ impl FixedQpAllocator {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(t_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(a_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(dls, m)?)?;
-    m.add_class::<StaticAllocator>()?;
-    m.add_class::<DynamicAllocator>()?;
-    m.add_class::<QpAllocator>()?;
-    m.add_class::<FixedQpAllocator>()?;
-    m.add_class::<AllocResult>()?;
-    m.add_class::<AllocRun>()?;
-    m.add_class::<FixedQpResult>()?;
-    m.add_class::<FixedQpRun>()?;
-    m.add_class::<SolveStatus>()?;
-    m.add_class::<FallbackUse>()?;
-    Ok(())
+crate::convert::register! {
+    fn t_matrix, fn a_matrix, fn dls, StaticAllocator, DynamicAllocator, QpAllocator, FixedQpAllocator, AllocResult,
+    AllocRun, FixedQpResult, FixedQpRun, SolveStatus, FallbackUse
 }

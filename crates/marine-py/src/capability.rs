@@ -432,14 +432,7 @@ impl TimeDomainProblem {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<CapabilityProblem>()?;
-    m.add_class::<TimeDomainProblem>()?;
-    m.add_class::<CapabilityBalance>()?;
-    m.add_class::<CapabilityPolar>()?;
-    m.add_class::<ConsequenceSeries>()?;
-    m.add_class::<PyFootprint>()?;
-    m.add_class::<PyTdLimit>()?;
-    m.add_class::<TdIntensities>()?;
-    Ok(())
+crate::convert::register! {
+    CapabilityProblem, TimeDomainProblem, CapabilityBalance, CapabilityPolar, ConsequenceSeries, PyFootprint,
+    PyTdLimit, TdIntensities
 }

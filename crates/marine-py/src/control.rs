@@ -644,17 +644,7 @@ impl Pid {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(dtvsc_control_model, m)?)?;
-    m.add_function(wrap_pyfunction!(dtvsc_design_gains, m)?)?;
-    m.add_function(wrap_pyfunction!(velocity_reference, m)?)?;
-    m.add_function(wrap_pyfunction!(pid_pole_placement, m)?)?;
-    m.add_class::<Dtvsc>()?;
-    m.add_class::<DtvscStep>()?;
-    m.add_class::<DtvscGains>()?;
-    m.add_class::<ReferenceState>()?;
-    m.add_class::<PidGainsOut>()?;
-    m.add_class::<ReferenceFilter>()?;
-    m.add_class::<Pid>()?;
-    Ok(())
+crate::convert::register! {
+    fn dtvsc_control_model, fn dtvsc_design_gains, fn velocity_reference, fn pid_pole_placement, Dtvsc, DtvscStep,
+    DtvscGains, ReferenceState, PidGainsOut, ReferenceFilter, Pid
 }

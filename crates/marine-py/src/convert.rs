@@ -576,13 +576,17 @@ impl<'py> Arg<'py> for Floats {
 
 /// `#[pymethods] impl T { .. }` whose first items are getters generated one per line: under
 /// `fields`, `name: Type` returns the `Copy` field `self.inner.name`; under `calls`, the value of
-/// the accessor `self.inner.name()`; each may carry its doc comment. The block's own items follow
-/// unchanged. Replaces hand-written four-line getters that only read `inner`.
+/// the accessor `self.inner.name()`; under `arrays`, `name` returns the float sequence
+/// `self.inner.name()` (a slice or a nalgebra vector) as a new 1-D numpy array, unchecked as
+/// [`to_py1_raw`] (stored, validated state). Each may carry its doc comment; each section is
+/// optional, in this order. The block's own items follow unchanged. Replaces hand-written
+/// four-line getters that only read `inner`.
 macro_rules! pymethods_with_getters {
     (
         impl $ty:ty {
             fields { $($(#[$fm:meta])* $f:ident: $ft:ty),* $(,)? }
             calls { $($(#[$cm:meta])* $c:ident: $ct:ty),* $(,)? }
+            arrays { $($(#[$am:meta])* $a:ident),* $(,)? }
             $($item:tt)*
         }
     ) => {
@@ -590,14 +594,31 @@ macro_rules! pymethods_with_getters {
         impl $ty {
             $($(#[$fm])* #[getter] fn $f(&self) -> $ft { self.inner.$f })*
             $($(#[$cm])* #[getter] fn $c(&self) -> $ct { self.inner.$c() })*
+            $(
+                $(#[$am])*
+                #[getter]
+                fn $a<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+                    $crate::convert::to_py1_raw(py, self.inner.$a().iter().copied().collect())
+                }
+            )*
             $($item)*
         }
     };
+    // the missing sections, empty
+    (impl $ty:ty { fields { $($fs:tt)* } calls { $($cs:tt)* } $($item:tt)* }) => {
+        $crate::convert::pymethods_with_getters! { impl $ty { fields { $($fs)* } calls { $($cs)* } arrays {} $($item)* } }
+    };
+    (impl $ty:ty { fields { $($fs:tt)* } arrays { $($as:tt)* } $($item:tt)* }) => {
+        $crate::convert::pymethods_with_getters! { impl $ty { fields { $($fs)* } calls {} arrays { $($as)* } $($item)* } }
+    };
     (impl $ty:ty { fields { $($fs:tt)* } $($item:tt)* }) => {
-        $crate::convert::pymethods_with_getters! { impl $ty { fields { $($fs)* } calls {} $($item)* } }
+        $crate::convert::pymethods_with_getters! { impl $ty { fields { $($fs)* } calls {} arrays {} $($item)* } }
     };
     (impl $ty:ty { calls { $($cs:tt)* } $($item:tt)* }) => {
         $crate::convert::pymethods_with_getters! { impl $ty { fields {} calls { $($cs)* } $($item)* } }
+    };
+    (impl $ty:ty { arrays { $($as:tt)* } $($item:tt)* }) => {
+        $crate::convert::pymethods_with_getters! { impl $ty { fields {} calls {} arrays { $($as)* } $($item)* } }
     };
 }
 pub(crate) use pymethods_with_getters;
@@ -724,3 +745,29 @@ macro_rules! series_record {
     };
 }
 pub(crate) use series_record;
+
+/// The `register` function of a binding file: adds, in the order written, each class (`Name`),
+/// each `#[pyfunction]` (`fn name`) and each constant (`"NAME" = value`) to the submodule
+/// `m`: `register! { QpAllocator, AllocResult, fn t_matrix, "KNOT" = seakeeping::KNOT }`.
+macro_rules! register {
+    (@add $m:ident;) => {};
+    (@add $m:ident; fn $f:ident $(, $($rest:tt)*)?) => {
+        $m.add_function(pyo3::wrap_pyfunction!($f, $m)?)?;
+        $crate::convert::register!(@add $m; $($($rest)*)?);
+    };
+    (@add $m:ident; $k:literal = $v:expr $(, $($rest:tt)*)?) => {
+        $m.add($k, $v)?;
+        $crate::convert::register!(@add $m; $($($rest)*)?);
+    };
+    (@add $m:ident; $c:ident $(, $($rest:tt)*)?) => {
+        $m.add_class::<$c>()?;
+        $crate::convert::register!(@add $m; $($($rest)*)?);
+    };
+    ($($items:tt)*) => {
+        pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            $crate::convert::register!(@add m; $($items)*);
+            Ok(())
+        }
+    };
+}
+pub(crate) use register;

@@ -467,20 +467,8 @@ fn autopilot_batch<'py>(
     runs.into_iter().map(|r| run_out(py, r)).collect()
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyNomoto>()?;
-    m.add_class::<PyPidHeadingGains>()?;
-    m.add_function(wrap_pyfunction!(nomoto_from_naval, m)?)?;
-    m.add_function(wrap_pyfunction!(pid_heading_gains, m)?)?;
-    m.add_function(wrap_pyfunction!(zigzag, m)?)?;
-    m.add_function(wrap_pyfunction!(autopilot_run, m)?)?;
-    m.add_function(wrap_pyfunction!(autopilot_batch, m)?)?;
-    m.add_class::<HeadingReference>()?;
-    m.add_class::<PidHeading>()?;
-    m.add_class::<HeadingSmc>()?;
-    m.add_class::<PyAutopilotSpec>()?;
-    m.add_class::<PyAutopilotMetrics>()?;
-    m.add_class::<PyAutopilotRun>()?;
-    m.add_class::<PyZigZag>()?;
-    Ok(())
+crate::convert::register! {
+    PyNomoto, PyPidHeadingGains, fn nomoto_from_naval, fn pid_heading_gains, fn zigzag, fn autopilot_run,
+    fn autopilot_batch, HeadingReference, PidHeading, HeadingSmc, PyAutopilotSpec, PyAutopilotMetrics, PyAutopilotRun,
+    PyZigZag
 }

@@ -80,10 +80,6 @@ fn slow_current<'py>(
     rows_to_py2(py, n, 2, flat)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(current_body, m)?)?;
-    m.add_class::<PyRelativeVelocity>()?;
-    m.add_function(wrap_pyfunction!(relative_velocity, m)?)?;
-    m.add_function(wrap_pyfunction!(slow_current, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn current_body, PyRelativeVelocity, fn relative_velocity, fn slow_current
 }

@@ -62,9 +62,6 @@ fn wave_frequency_motion<'py>(
     rows_to_py2(py, n, 3, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(bias_wiener, m)?)?;
-    m.add_function(wrap_pyfunction!(bias_gauss_markov, m)?)?;
-    m.add_function(wrap_pyfunction!(wave_frequency_motion, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn bias_wiener, fn bias_gauss_markov, fn wave_frequency_motion
 }

@@ -832,8 +832,6 @@ impl PyDpLoopBatch {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyDpLoop>()?;
-    m.add_class::<PyDpLoopBatch>()?;
-    Ok(())
+crate::convert::register! {
+    PyDpLoop, PyDpLoopBatch
 }

@@ -697,17 +697,7 @@ impl WaveFreqObserver {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<Ekf>()?;
-    m.add_class::<UpdateReport>()?;
-    m.add_class::<EkfRun>()?;
-    m.add_function(wrap_pyfunction!(ekf_discretise, m)?)?;
-    m.add_function(wrap_pyfunction!(q_d_thesis_series, m)?)?;
-    m.add_function(wrap_pyfunction!(chi2_quantile, m)?)?;
-    m.add_class::<FirstOrderFilter>()?;
-    m.add_class::<NotchFilter>()?;
-    m.add_class::<WaveFilter>()?;
-    m.add_class::<HeadingEkf>()?;
-    m.add_class::<WaveFreqObserver>()?;
-    Ok(())
+crate::convert::register! {
+    Ekf, UpdateReport, EkfRun, fn ekf_discretise, fn q_d_thesis_series, fn chi2_quantile, FirstOrderFilter,
+    NotchFilter, WaveFilter, HeadingEkf, WaveFreqObserver
 }

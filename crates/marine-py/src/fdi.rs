@@ -636,27 +636,9 @@ pub(crate) fn cusum_from(name: &str, v: &[f64]) -> PyResult<fdi::CusumParams> {
     Ok(fdi::CusumParams { mu0: v[0], sigma: v[1], nu: v[2], h: v[3] })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(supply_six_thrusters, m)?)?;
-    m.add_function(wrap_pyfunction!(siegmund_arl, m)?)?;
-    m.add_function(wrap_pyfunction!(cusum_arl, m)?)?;
-    m.add_function(wrap_pyfunction!(cusum_threshold_for_arl, m)?)?;
-    m.add_function(wrap_pyfunction!(estimate_noise, m)?)?;
-    m.add_function(wrap_pyfunction!(psa_alarms, m)?)?;
-    m.add_function(wrap_pyfunction!(table_4_4, m)?)?;
-    m.add_function(wrap_pyfunction!(isolate_table, m)?)?;
-    m.add_function(wrap_pyfunction!(isolate_directional, m)?)?;
-    m.add_function(wrap_pyfunction!(structural_analysis, m)?)?;
-    m.add_class::<ParityResidual>()?;
-    m.add_class::<LuenbergerResidual>()?;
-    m.add_class::<Cusum>()?;
-    m.add_class::<FdiChain>()?;
-    m.add_class::<Reconfigurator>()?;
-    m.add_class::<ThrusterConfig>()?;
-    m.add_class::<CusumStep>()?;
-    m.add_class::<CusumRun>()?;
-    m.add_class::<StructuralReport>()?;
-    m.add_class::<FdiRun>()?;
-    m.add_class::<ReconfigAllocation>()?;
-    Ok(())
+crate::convert::register! {
+    fn supply_six_thrusters, fn siegmund_arl, fn cusum_arl, fn cusum_threshold_for_arl, fn estimate_noise,
+    fn psa_alarms, fn table_4_4, fn isolate_table, fn isolate_directional, fn structural_analysis, ParityResidual,
+    LuenbergerResidual, Cusum, FdiChain, Reconfigurator, ThrusterConfig, CusumStep, CusumRun, StructuralReport, FdiRun,
+    ReconfigAllocation
 }

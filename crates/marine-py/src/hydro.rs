@@ -542,12 +542,6 @@ impl PyCumminsVessel {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyHydroData>()?;
-    m.add_class::<PyFluidMemory>()?;
-    m.add_class::<PyCumminsVessel>()?;
-    m.add_class::<CumminsRun>()?;
-    m.add_class::<PairFit>()?;
-    m.add_function(wrap_pyfunction!(rigid_body_mass_matrix, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyHydroData, PyFluidMemory, PyCumminsVessel, CumminsRun, PairFit, fn rigid_body_mass_matrix
 }

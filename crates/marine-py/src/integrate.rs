@@ -61,7 +61,6 @@ fn integrate_linear<'py>(
     rows_to_py2(py, n_steps + 1, n, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(integrate_linear, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn integrate_linear
 }

@@ -19,7 +19,6 @@ fn j_6dof<'py>(
     to_py2(py, &kinematics::j_6dof(&eta).py()?)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(j_6dof, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn j_6dof
 }

@@ -63,12 +63,6 @@ fn zoh<'py>(
     Ok((to_py2(py, &ad)?, to_py2(py, &bd)?))
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(ssa, m)?)?;
-    m.add_function(wrap_pyfunction!(rzyx, m)?)?;
-    m.add_function(wrap_pyfunction!(tzyx, m)?)?;
-    m.add_function(wrap_pyfunction!(smtrx, m)?)?;
-    m.add_function(wrap_pyfunction!(rot_z, m)?)?;
-    m.add_function(wrap_pyfunction!(zoh, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn ssa, fn rzyx, fn tzyx, fn smtrx, fn rot_z, fn zoh
 }

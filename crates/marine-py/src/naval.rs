@@ -905,18 +905,7 @@ fn naval_default_params() -> PyNavalParams {
     PyNavalParams { inner: nv::NavalParams::default() }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyRudderGeometry>()?;
-    m.add_class::<PySeawayRun>()?;
-    m.add_class::<PyFinGeometry>()?;
-    m.add_class::<PyRudderMachinery>()?;
-    m.add_class::<PyFinMachinery>()?;
-    m.add_class::<PyNavalVessel>()?;
-    m.add_class::<PyReducedModel>()?;
-    m.add_class::<PySisoTf>()?;
-    m.add_class::<OscillatoryMode>()?;
-    m.add_class::<PyNavalParams>()?;
-    m.add_class::<ReducedStateSpace>()?;
-    m.add_function(wrap_pyfunction!(naval_default_params, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyRudderGeometry, PySeawayRun, PyFinGeometry, PyRudderMachinery, PyFinMachinery, PyNavalVessel, PyReducedModel,
+    PySisoTf, OscillatoryMode, PyNavalParams, ReducedStateSpace, fn naval_default_params
 }

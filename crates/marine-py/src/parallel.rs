@@ -15,7 +15,6 @@ fn run_seed(
     parallel::run_seed(root_seed, index)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run_seed, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn run_seed
 }

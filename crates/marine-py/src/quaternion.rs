@@ -144,18 +144,7 @@ fn vex(#[pyo3(from_py_with = arg::S)] S: Matrix3<f64>) -> PyResult<Out1> {
     Ok(Out1::from(&q::vex(&S)))
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(euler2q, m)?)?;
-    m.add_function(wrap_pyfunction!(q2euler, m)?)?;
-    m.add_function(wrap_pyfunction!(rquat, m)?)?;
-    m.add_function(wrap_pyfunction!(tquat, m)?)?;
-    m.add_function(wrap_pyfunction!(rot2q, m)?)?;
-    m.add_function(wrap_pyfunction!(quatprod, m)?)?;
-    m.add_function(wrap_pyfunction!(quatconj, m)?)?;
-    m.add_function(wrap_pyfunction!(q_dot, m)?)?;
-    m.add_function(wrap_pyfunction!(quat_step, m)?)?;
-    m.add_function(wrap_pyfunction!(quat_integrate, m)?)?;
-    m.add_function(wrap_pyfunction!(hmtrx, m)?)?;
-    m.add_function(wrap_pyfunction!(vex, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn euler2q, fn q2euler, fn rquat, fn tquat, fn rot2q, fn quatprod, fn quatconj, fn q_dot, fn quat_step,
+    fn quat_integrate, fn hmtrx, fn vex
 }

@@ -69,9 +69,6 @@ fn rolldamp_roll_spectral_rms(
     Ok(PyRollRms { roll, roll_rate })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(rolldamp_zero_output_sim, m)?)?;
-    m.add_class::<PyRollRms>()?;
-    m.add_function(wrap_pyfunction!(rolldamp_roll_spectral_rms, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn rolldamp_zero_output_sim, PyRollRms, fn rolldamp_roll_spectral_rms
 }

@@ -143,8 +143,6 @@ impl DiscreteLti {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<DiscreteLti>()?;
-    m.add_class::<DiscreteMatrices>()?;
-    Ok(())
+crate::convert::register! {
+    DiscreteLti, DiscreteMatrices
 }

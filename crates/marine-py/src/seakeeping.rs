@@ -264,16 +264,8 @@ fn roll_ode<'py>(
     rows_to_py2(py, n, 2, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("KNOT", seakeeping::KNOT)?;
-    m.add("TABLE_3_1_SPEED_KN", seakeeping::TABLE_3_1_SPEED_KN.to_vec())?;
-    m.add("TABLE_3_1_ZETA", seakeeping::TABLE_3_1_ZETA.to_vec())?;
-    m.add_function(wrap_pyfunction!(roll_zeta_from_speed, m)?)?;
-    m.add_class::<PyLinearRoll>()?;
-    m.add_class::<PyRollSpectrum>()?;
-    m.add_function(wrap_pyfunction!(roll_rao, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_spectrum, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_time_series, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_ode, m)?)?;
-    Ok(())
+crate::convert::register! {
+    "KNOT" = seakeeping::KNOT, "TABLE_3_1_SPEED_KN" = seakeeping::TABLE_3_1_SPEED_KN.to_vec(),
+    "TABLE_3_1_ZETA" = seakeeping::TABLE_3_1_ZETA.to_vec(), fn roll_zeta_from_speed, PyLinearRoll, PyRollSpectrum,
+    fn roll_rao, fn roll_spectrum, fn roll_time_series, fn roll_ode
 }

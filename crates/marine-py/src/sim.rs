@@ -758,18 +758,7 @@ fn max_excursion(
     .py()
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyEnvironment>()?;
-    m.add_class::<PySensorSpec>()?;
-    m.add_class::<PyDpJob>()?;
-    m.add_function(wrap_pyfunction!(simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_dp_batch, m)?)?;
-    m.add_class::<PyDpRunMetrics>()?;
-    m.add_class::<PyDpJobRun>()?;
-    m.add("DP_METRIC_NAMES", DP_METRIC_NAMES.to_vec())?;
-    m.add_function(wrap_pyfunction!(ise, m)?)?;
-    m.add_function(wrap_pyfunction!(rms, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_reduction, m)?)?;
-    m.add_function(wrap_pyfunction!(max_excursion, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyEnvironment, PySensorSpec, PyDpJob, fn simulate, fn simulate_dp_batch, PyDpRunMetrics, PyDpJobRun,
+    "DP_METRIC_NAMES" = DP_METRIC_NAMES.to_vec(), fn ise, fn rms, fn roll_reduction, fn max_excursion
 }

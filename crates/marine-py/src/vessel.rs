@@ -780,15 +780,8 @@ impl PyThrusters {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyVessel3>()?;
-    m.add_class::<PyThruster>()?;
-    m.add_class::<PyThrusters>()?;
-    m.add_class::<ThrustersRun>()?;
-    m.add_class::<PyVesselBatch>()?;
-    m.add_function(wrap_pyfunction!(configuration_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(froude_scale, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyVessel3, PyThruster, PyThrusters, ThrustersRun, PyVesselBatch, fn configuration_matrix, fn froude_scale
 }
 
 crate::convert::py_record! {

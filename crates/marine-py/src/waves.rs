@@ -1098,33 +1098,11 @@ fn jonswap_fetch<'py>(
     Ok(PyFetchSea { alpha, wp, hs, s_omega })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PySpectrum>()?;
-    m.add_class::<PyWaveField>()?;
-    m.add_class::<PyWaveSeries>()?;
-    m.add_class::<PyRaoTable>()?;
-    m.add_class::<PyEncounterSpectrum>()?;
-    m.add_class::<PyWmoSeaState>()?;
-    m.add_class::<PyWaveSample>()?;
-    m.add_class::<PyFetchSea>()?;
-    m.add_class::<PyMpmCoefficients>()?;
-    m.add_class::<PyRaoValue>()?;
-    m.add_class::<PyTorsethaugenPart>()?;
-    m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
-    m.add_function(wrap_pyfunction!(first_order_derivative_series, m)?)?;
-    m.add_function(wrap_pyfunction!(mean_drift, m)?)?;
-    m.add_function(wrap_pyfunction!(slowly_varying_drift_series, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_jacobian, m)?)?;
-    m.add_function(wrap_pyfunction!(singular_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(max_encounter_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(wave_frequencies, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_spectrum, m)?)?;
-    m.add_function(wrap_pyfunction!(sea_state_code, m)?)?;
-    m.add_function(wrap_pyfunction!(wmo_sea_states, m)?)?;
-    m.add_function(wrap_pyfunction!(hs_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(wind_speed_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(peak_frequency_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(jonswap_fetch, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PySpectrum, PyWaveField, PyWaveSeries, PyRaoTable, PyEncounterSpectrum, PyWmoSeaState, PyWaveSample, PyFetchSea,
+    PyMpmCoefficients, PyRaoValue, PyTorsethaugenPart, fn first_order_series, fn first_order_derivative_series,
+    fn mean_drift, fn slowly_varying_drift_series, fn encounter_frequency, fn encounter_jacobian,
+    fn singular_frequency, fn max_encounter_frequency, fn wave_frequencies, fn encounter_spectrum, fn sea_state_code,
+    fn wmo_sea_states, fn hs_fully_developed, fn wind_speed_fully_developed, fn peak_frequency_fully_developed,
+    fn jonswap_fetch
 }

@@ -247,16 +247,7 @@ fn gusting_wind<'py>(
     Ok(PyGustingWind { speed: to_py1(py, v)?.unbind(), variance: g.variance() })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyRelativeWind>()?;
-    m.add_function(wrap_pyfunction!(relative_wind, m)?)?;
-    m.add_function(wrap_pyfunction!(wind_flow_direction_from_met, m)?)?;
-    m.add_function(wrap_pyfunction!(blendermann_ship_types, m)?)?;
-    m.add_class::<PyBlendermannParams>()?;
-    m.add_function(wrap_pyfunction!(blendermann_params, m)?)?;
-    m.add_class::<WindLoadModel>()?;
-    m.add_function(wrap_pyfunction!(gust_spectrum, m)?)?;
-    m.add_class::<PyGustingWind>()?;
-    m.add_function(wrap_pyfunction!(gusting_wind, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyRelativeWind, fn relative_wind, fn wind_flow_direction_from_met, fn blendermann_ship_types, PyBlendermannParams,
+    fn blendermann_params, WindLoadModel, fn gust_spectrum, PyGustingWind, fn gusting_wind
 }

@@ -39,7 +39,6 @@ fn run_fullscale_case<'py>(
     Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run_fullscale_case, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn run_fullscale_case
 }

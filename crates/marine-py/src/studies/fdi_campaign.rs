@@ -720,17 +720,7 @@ impl PyFdiPlant {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyFdiPlant>()?;
-    m.add_class::<PySeaState>()?;
-    m.add_class::<PyEkfTuning>()?;
-    m.add_class::<PyCampaignSpec>()?;
-    m.add_class::<PyFdiDesign>()?;
-    m.add_class::<PyCampaignTable>()?;
-    m.add_class::<PyCampaignOutcome>()?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_design, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyFdiPlant, PySeaState, PyEkfTuning, PyCampaignSpec, PyFdiDesign, PyCampaignTable, PyCampaignOutcome,
+    fn fdi_campaign_design, fn fdi_campaign, fn fdi_campaign_run, fn fdi_stall_value
 }

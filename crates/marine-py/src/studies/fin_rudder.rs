@@ -338,15 +338,7 @@ fn fin_rudder_study<'py>(
     })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(fin_rudder_analyse, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_setups, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_run, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_study, m)?)?;
-    m.add_class::<PyFinRudderSpec>()?;
-    m.add_class::<PyFinRudderSeries>()?;
-    m.add_class::<PyAnalysis>()?;
-    m.add_class::<PySetup>()?;
-    m.add_class::<PyStudy>()?;
-    Ok(())
+crate::convert::register! {
+    fn fin_rudder_analyse, fn fin_rudder_setups, fn fin_rudder_run, fn fin_rudder_study, PyFinRudderSpec,
+    PyFinRudderSeries, PyAnalysis, PySetup, PyStudy
 }

@@ -60,9 +60,6 @@ fn fin_rudder_batch<'py>(
         .collect()
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(fin_rudder_batch, m)?)?;
-    m.add_class::<PyFinRudderMetrics>()?;
-    m.add_class::<PyFinRudderRun>()?;
-    Ok(())
+crate::convert::register! {
+    fn fin_rudder_batch, PyFinRudderMetrics, PyFinRudderRun
 }

@@ -117,8 +117,6 @@ fn rrd_evaluate<'py>(
     })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<RrdRun>()?;
-    m.add_function(wrap_pyfunction!(rrd_evaluate, m)?)?;
-    Ok(())
+crate::convert::register! {
+    RrdRun, fn rrd_evaluate
 }
