@@ -558,6 +558,12 @@ impl FixedQpAllocator {
         /// Number of independent unknowns after the pair elimination.
         n_groups: usize,
     }
+    arrays {
+        /// Generalised-force normalisation sigma (N, N, N m).
+        slack_scale,
+        /// Previous-step thrusts, N.
+        u,
+    }
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
     #[allow(clippy::too_many_arguments)]
@@ -628,18 +634,6 @@ impl FixedQpAllocator {
     fn last_solve(&self) -> SolveStatus {
         let (status, iterations) = self.inner.last_solve();
         SolveStatus { status, iterations }
-    }
-
-    /// Generalised-force normalisation sigma (N, N, N m).
-    #[getter]
-    fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.slack_scale().as_slice().to_vec())
-    }
-
-    /// Previous-step thrusts, N.
-    #[getter]
-    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.u().to_vec())
     }
 
     /// Sets the previous thrusts (N; within limits, equal within pairs).

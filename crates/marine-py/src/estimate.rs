@@ -130,6 +130,10 @@ impl Ekf {
         /// State dimension N = 15 + n_d.
         n: usize,
     }
+    arrays {
+        /// State estimate, shape (N,).
+        x,
+    }
     #[new]
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
@@ -236,12 +240,6 @@ impl Ekf {
             nis: to_py1(py, h.nis)?.unbind(),
             gated: g.map_err(shape)?.into_pyarray(py).unbind(),
         })
-    }
-
-    /// State estimate, shape (N,).
-    #[getter]
-    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.x().as_slice().to_vec())
     }
 
     /// Covariance, shape (N, N).
@@ -649,6 +647,8 @@ impl WaveFreqObserver {
     calls {
         /// Current estimate, rad/s.
         omega: f64,
+        /// Whether the last update was held at a bound.
+        at_bound: bool,
     }
     #[new]
     #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
@@ -687,12 +687,6 @@ impl WaveFreqObserver {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)
-    }
-
-    /// Whether the last update was held at a bound.
-    #[getter]
-    fn at_bound(&self) -> bool {
-        self.inner.at_bound()
     }
 }
 }

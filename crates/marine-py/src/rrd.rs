@@ -8,7 +8,7 @@ use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
 use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw};
+use crate::convert::{dmat, rows_to_py2, to_py1, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The discrete matrices of a :class:`DiscreteLti` (a frozen result of
@@ -55,6 +55,10 @@ impl DiscreteLti {
         ts: f64,
         /// (n_states, n_in, n_out).
         dims: (usize, usize, usize),
+    }
+    arrays {
+        /// Current state.
+        state,
     }
     #[new]
     #[pyo3(signature = (A, B, C, D, ts, method = None))]
@@ -122,12 +126,6 @@ impl DiscreteLti {
     /// Sets the state vector.
     fn set_state(&mut self, #[pyo3(from_py_with = arg::x)] x: Floats) -> PyResult<()> {
         self.inner.set_state(&x).py()
-    }
-
-    /// Current state.
-    #[getter]
-    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.state().to_vec())
     }
 
     /// The :class:`DiscreteMatrices` (Ad, Bd, Cd, Dd).

@@ -7,6 +7,7 @@ use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
 use crate::convert::arg;
+use crate::convert::pymethods_with_getters;
 use crate::convert::{rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -44,8 +45,18 @@ struct PyLinearRoll {
     inner: LinearRoll,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyLinearRoll {
+    fields {
+        a: f64,
+        b: f64,
+        c: f64,
+    }
+    calls {
+        w0: f64,
+        zeta: f64,
+        gain: f64,
+    }
     #[new]
     fn new(
         #[pyo3(from_py_with = arg::a)] a: f64,
@@ -78,35 +89,11 @@ impl PyLinearRoll {
         Ok(Self { inner: l })
     }
 
-    #[getter]
-    fn a(&self) -> f64 {
-        self.inner.a
-    }
-    #[getter]
-    fn b(&self) -> f64 {
-        self.inner.b
-    }
-    #[getter]
-    fn c(&self) -> f64 {
-        self.inner.c
-    }
-    #[getter]
-    fn w0(&self) -> f64 {
-        self.inner.w0()
-    }
-    #[getter]
-    fn zeta(&self) -> f64 {
-        self.inner.zeta()
-    }
-    #[getter]
-    fn gain(&self) -> f64 {
-        self.inner.gain()
-    }
-
     fn __repr__(&self) -> String {
         let l = &self.inner;
         format!("LinearRoll(a={:?}, b={:?}, c={:?})", l.a, l.b, l.c)
     }
+}
 }
 
 /// Roll RAO per unit wave slope (eq 3.16) at wave frequencies omega (rad/s): complex array.

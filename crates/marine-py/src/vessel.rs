@@ -9,6 +9,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArra
 use pyo3::prelude::*;
 
 use crate::convert::arg;
+use crate::convert::pymethods_with_getters;
 use crate::convert::{FastVec, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -357,7 +358,7 @@ fn kind_name(k: ThrusterKind) -> &'static str {
 #[pyclass(module = "marine._core.vessel", name = "Thruster", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyThruster {
-    pub spec: ThrusterSpec,
+    pub inner: ThrusterSpec,
 }
 
 impl<'py> crate::convert::Arg<'py> for PyThruster {
@@ -369,8 +370,28 @@ impl<'py> crate::convert::Arg<'py> for PyThruster {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyThruster {
+    fields {
+        /// Longitudinal position, m (forward).
+        l_x: f64,
+        /// Lateral position, m (starboard).
+        l_y: f64,
+        /// Lowest thrust, N.
+        f_min: f64,
+        /// Highest thrust, N.
+        f_max: f64,
+        /// Thrust time constant, s.
+        time_constant: f64,
+        /// Fixed or initial angle, rad.
+        alpha0: f64,
+        /// Lower azimuth limit, rad.
+        alpha_min: f64,
+        /// Upper azimuth limit, rad.
+        alpha_max: f64,
+        /// Azimuth rate limit, rad/s.
+        alpha_rate_max: f64,
+    }
     #[new]
     #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = None, alpha0 = None,
                         alpha_min = None, alpha_max = None, alpha_rate_max = None))]
@@ -411,71 +432,25 @@ impl PyThruster {
         };
         // the bank checks every invariant of one thruster
         ThrusterBank::new(vec![spec.clone()]).py()?;
-        Ok(Self { spec })
+        Ok(Self { inner: spec })
     }
 
     /// Name.
     #[getter]
     fn name(&self) -> String {
-        self.spec.name.clone()
+        self.inner.name.clone()
     }
     /// "main", "tunnel" or "azimuth".
     #[getter]
     fn kind(&self) -> &'static str {
-        kind_name(self.spec.kind)
+        kind_name(self.inner.kind)
     }
-    /// Longitudinal position, m (forward).
-    #[getter]
-    fn l_x(&self) -> f64 {
-        self.spec.l_x
-    }
-    /// Lateral position, m (starboard).
-    #[getter]
-    fn l_y(&self) -> f64 {
-        self.spec.l_y
-    }
-    /// Lowest thrust, N.
-    #[getter]
-    fn f_min(&self) -> f64 {
-        self.spec.f_min
-    }
-    /// Highest thrust, N.
-    #[getter]
-    fn f_max(&self) -> f64 {
-        self.spec.f_max
-    }
-    /// Thrust time constant, s.
-    #[getter]
-    fn time_constant(&self) -> f64 {
-        self.spec.time_constant
-    }
-    /// Fixed or initial angle, rad.
-    #[getter]
-    fn alpha0(&self) -> f64 {
-        self.spec.alpha0
-    }
-    /// Lower azimuth limit, rad.
-    #[getter]
-    fn alpha_min(&self) -> f64 {
-        self.spec.alpha_min
-    }
-    /// Upper azimuth limit, rad.
-    #[getter]
-    fn alpha_max(&self) -> f64 {
-        self.spec.alpha_max
-    }
-    /// Azimuth rate limit, rad/s.
-    #[getter]
-    fn alpha_rate_max(&self) -> f64 {
-        self.spec.alpha_rate_max
-    }
-
     fn __eq__(&self, other: &Self) -> bool {
-        self.spec == other.spec
+        self.inner == other.inner
     }
 
     fn __repr__(&self) -> String {
-        let s = &self.spec;
+        let s = &self.inner;
         format!(
             "Thruster({:?}, {:?}, l_x={}, l_y={}, f_min={}, f_max={}, time_constant={}, alpha0={}, \
              alpha_min={}, alpha_max={}, alpha_rate_max={})",
@@ -492,6 +467,7 @@ impl PyThruster {
             s.alpha_rate_max
         )
     }
+}
 }
 
 /// A bank of thrusters with first-order thrust dynamics, limits, azimuth rates and faults.
@@ -525,8 +501,16 @@ fn list_len(field: &str, got: usize, n: usize) -> PyResult<()> {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyThrusters {
+    arrays {
+        /// Healthy thrust state u (N).
+        thrust,
+        /// Delivered thrust u + f (N).
+        thrust_delivered,
+        /// Azimuth angles (rad).
+        alpha,
+    }
     #[new]
     fn new(#[pyo3(from_py_with = arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
         if thrusters.len() > marine_core::caps::MAX_THRUSTERS {
@@ -536,7 +520,7 @@ impl PyThrusters {
                 &format!("at most {}", marine_core::caps::MAX_THRUSTERS),
             ));
         }
-        Ok(Self { inner: ThrusterBank::new(thrusters.into_iter().map(|t| t.spec).collect()).py()? })
+        Ok(Self { inner: ThrusterBank::new(thrusters.into_iter().map(|t| t.inner).collect()).py()? })
     }
 
     /// Thrusters from one list per field (SI units, radians), in the order of :class:`Thruster`.
@@ -595,7 +579,7 @@ impl PyThrusters {
     /// One :class:`Thruster` record per thruster.
     #[getter]
     fn thrusters(&self) -> Vec<PyThruster> {
-        self.inner.specs().iter().map(|s| PyThruster { spec: s.clone() }).collect()
+        self.inner.specs().iter().map(|s| PyThruster { inner: s.clone() }).collect()
     }
 
     fn __repr__(&self) -> String {
@@ -751,24 +735,6 @@ impl PyThrusters {
         })
     }
 
-    /// Healthy thrust state u (N).
-    #[getter]
-    fn thrust<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.thrust().to_vec())
-    }
-
-    /// Delivered thrust u + f (N).
-    #[getter]
-    fn thrust_delivered<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.thrust_delivered().to_vec())
-    }
-
-    /// Azimuth angles (rad).
-    #[getter]
-    fn alpha<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.alpha().to_vec())
-    }
-
     /// tau = T(alpha)(u + f) (N, N, N m).
     fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.tau().as_slice().to_vec())
@@ -778,6 +744,7 @@ impl PyThrusters {
     fn configuration_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.configuration_matrix())
     }
+}
 }
 
 crate::convert::register! {

@@ -511,8 +511,20 @@ crate::convert::series_record! {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyWaveField {
+    arrays {
+        /// Component frequencies, rad/s.
+        omega,
+        /// Component amplitudes, m.
+        amplitude,
+        /// Wave numbers, rad/m.
+        wave_number,
+        /// Propagation directions, rad.
+        direction,
+        /// Phases, rad.
+        phase,
+    }
     /// Synthesise `spectrum`; discretisation in {"uniform", "random_in_band", "equal_energy"}. None
     /// is the core's `SynthesisOptions::default()` (200 random-in-band components on [0.1, 3.0]
     /// rad/s, beta 0, long-crested, seed 0); `n_directions` None is 1.
@@ -566,31 +578,6 @@ impl PyWaveField {
         Ok(Self { inner })
     }
 
-    /// Component frequencies, rad/s.
-    #[getter]
-    fn omega<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.omega().to_vec())
-    }
-    /// Component amplitudes, m.
-    #[getter]
-    fn amplitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.amplitude().to_vec())
-    }
-    /// Wave numbers, rad/m.
-    #[getter]
-    fn wave_number<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.wave_number().to_vec())
-    }
-    /// Propagation directions, rad.
-    #[getter]
-    fn direction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.direction().to_vec())
-    }
-    /// Phases, rad.
-    #[getter]
-    fn phase<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.phase().to_vec())
-    }
     /// sum zeta_i^2/2, m^2.
     fn variance(&self) -> f64 {
         self.inner.variance()
@@ -681,6 +668,7 @@ impl PyWaveField {
         let (slope_x, slope_y) = if with_slope { (Some(s.slope_x), Some(s.slope_y)) } else { (None, None) };
         Ok(PyWaveSeries { t0, dt, elevation: s.elevation, slope_x, slope_y })
     }
+}
 }
 
 /// Wave elevation (and, if asked for, slopes) sampled at ``t0 + m dt`` at one moving point.
