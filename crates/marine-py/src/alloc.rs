@@ -109,13 +109,18 @@ fn bools2(py: Python<'_>, steps: usize, n: usize, v: Vec<bool>) -> PyResult<Py<P
     Ok(a.into_pyarray(py).unbind())
 }
 
-/// The rows of `tau` (steps, 3) as demands.
-fn taus(tau: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Vector3<f64>>> {
-    let m = dmat("tau", tau)?;
-    if m.ncols() != 3 {
-        return Err(config_err("tau", format!("shape ({}, {})", m.nrows(), m.ncols()), "shape (steps, 3)"));
+/// A `tau` argument of shape (steps, 3): the demands (N, N, N m), one per row; a non-finite
+/// entry or another shape is a `ConfigError` naming it.
+struct Taus(Vec<Vector3<f64>>);
+
+impl<'py> crate::convert::Arg<'py> for Taus {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let m = dmat(name, &PyReadonlyArray2::<f64>::extract_arg(name, ob)?)?;
+        if m.ncols() != 3 {
+            return Err(config_err(name, format!("shape ({}, {})", m.nrows(), m.ncols()), "shape (steps, 3)"));
+        }
+        Ok(Self((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect()))
     }
-    Ok((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect())
 }
 
 /// The histories of a batch allocation as numpy arrays.
@@ -223,12 +228,8 @@ impl StaticAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3) (one demand of shape (3,) is one row): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
@@ -316,12 +317,8 @@ impl DynamicAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 }
@@ -432,12 +429,8 @@ impl QpAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
@@ -614,12 +607,8 @@ impl FixedQpAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): a :class:`FixedQpRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<FixedQpRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<FixedQpRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         let h = py.detach(|| inner.run(&ts)).py()?;
         let (k, n) = (h.steps, h.n);
         Ok(FixedQpRun {

@@ -10,7 +10,7 @@ use marine_core::course::{
     ZIGZAG_CHANNELS, ZigZagConfig,
 };
 use marine_core::naval::{NavalVessel, RudderMachinery};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::PyArray2;
 use pyo3::prelude::*;
 
 use crate::convert::Out1;
@@ -18,7 +18,7 @@ use crate::convert::Out1;
 use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
-use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
+use crate::convert::{arg, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 crate::convert::f64_record! {
@@ -164,23 +164,15 @@ impl PidHeading {
     }
 
     /// Batch of commands over equal-length series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b, c, d, e) = (
-            vec_finite("psi", &psi)?,
-            vec_finite("r", &r)?,
-            vec_finite("psi_d", &psi_d)?,
-            vec_finite("r_d", &r_d)?,
-            vec_finite("a_d", &a_d)?,
-        );
-        to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
+        #[pyo3(from_py_with = arg::psi)] psi: Floats,
+        #[pyo3(from_py_with = arg::r)] r: Floats,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: Floats,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Floats,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(self.inner.run(&psi, &r, &psi_d, &r_d, &a_d).py()?))
     }
 
     /// The gains (kp rad/rad, kd s, ki 1/s).
@@ -236,23 +228,15 @@ impl HeadingSmc {
     }
 
     /// Batch of commands over equal-length series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b, c, d, e) = (
-            vec_finite("psi", &psi)?,
-            vec_finite("r", &r)?,
-            vec_finite("psi_d", &psi_d)?,
-            vec_finite("r_d", &r_d)?,
-            vec_finite("a_d", &a_d)?,
-        );
-        to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
+        #[pyo3(from_py_with = arg::psi)] psi: Floats,
+        #[pyo3(from_py_with = arg::r)] r: Floats,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: Floats,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Floats,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(self.inner.run(&psi, &r, &psi_d, &r_d, &a_d).py()?))
     }
 
     /// Closed-loop poles inside the boundary layer (1/s).

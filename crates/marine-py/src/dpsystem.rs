@@ -20,6 +20,7 @@ use crate::control::Pid;
 use crate::convert::Fast3;
 use crate::convert::arg;
 use crate::errors::{IntoPyResult, config_err};
+use crate::studies::dp_cs3::{Cs3Args, cs3_options};
 use crate::studies::fdi_campaign::{PyCampaignSpec, PyFdiDesign};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -448,20 +449,9 @@ impl PyDpLoop {
         setting: Option<&str>,
         qp_solver: Option<&str>,
     ) -> PyResult<Self> {
-        let opts = crate::studies::dp_cs3::cs3_options(
-            case,
-            law,
-            0,
-            estimator,
-            allocation,
-            control_dt,
-            gains,
-            omega_v,
-            surface_root,
-            omega_i,
-            setting,
-            qp_solver,
-        )?;
+        let a =
+            Cs3Args { estimator, allocation, control_dt, gains, omega_v, surface_root, omega_i, setting, qp_solver };
+        let opts = cs3_options(case, law, 0, &a)?;
         let spec = opts.system_spec().py()?;
         let bank = opts.bank().py()?;
         Self::from_recipe(

@@ -1,13 +1,13 @@
 //! Bindings of `marine_core::fdi` (submodule `marine._core.fdi`): residual generators, CUSUM, isolation, reconfiguration (thesis Sec 4.5).
 
 use marine_core::fdi::{self, FaultKind, ThrusterFault};
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::Floats;
 use crate::convert::arg;
+use crate::convert::{Floats, Out1};
 use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use marine_core::error::check;
@@ -142,14 +142,12 @@ impl ParityResidual {
     }
 
     /// One sample: r_k (N, N, N m) from nu_k (3,) and the held command u_k (6,).
-    fn step<'py>(
+    fn step(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let r = self.inner.step(&svec("nu", &nu)?, &svec("u", &u)?).py()?;
-        to_py1(py, r.as_slice().to_vec())
+        #[pyo3(from_py_with = arg::nu)] nu: Vector3<f64>,
+        #[pyo3(from_py_with = arg::u)] u: Vector6<f64>,
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.step(&nu, &u).py()?))
     }
 
     /// Runs over (n, 3) measurements and (n, 6) commands: returns (n, 3) residuals.
@@ -191,14 +189,12 @@ impl LuenbergerResidual {
     }
 
     /// One sample: r_k = nu_k - nu_hat_k (units of nu).
-    fn step<'py>(
+    fn step(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::nu)] nu: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let r = self.inner.step(&svec("nu", &nu)?, &svec("u", &u)?).py()?;
-        to_py1(py, r.as_slice().to_vec())
+        #[pyo3(from_py_with = arg::nu)] nu: Vector3<f64>,
+        #[pyo3(from_py_with = arg::u)] u: Vector6<f64>,
+    ) -> PyResult<Out1> {
+        Ok(Out1::from(&self.inner.step(&nu, &u).py()?))
     }
 
     /// Runs over (n, 3) measurements and (n, 6) commands: returns (n, 3) residuals.

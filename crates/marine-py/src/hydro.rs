@@ -489,21 +489,16 @@ impl PyCumminsVessel {
         let (first, second) = check::one_of("part", part.as_deref().unwrap_or("total"), &parts).py()?;
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let loads = WaveLoads::new(&self.data, &field.inner, x0, y0, psi0, outside).py()?.with_slow_drift(slow_drift);
-        let flat: Vec<f64> = py.detach(|| {
-            t.iter()
-                .flat_map(|&s| {
-                    let mut f = Vector6::zeros();
-                    if first {
-                        f += loads.first_order(s);
-                    }
-                    if second {
-                        f += loads.second_order(s);
-                    }
-                    [f[0], f[1], f[2], f[3], f[4], f[5]]
-                })
-                .collect()
-        });
-        rows_to_py2(py, t.len(), 6, flat)
+        per_time(py, &t, |s| {
+            let mut f = Vector6::zeros();
+            if first {
+                f += loads.first_order(s);
+            }
+            if second {
+                f += loads.second_order(s);
+            }
+            f
+        })
     }
 
     /// First-order wave-frequency motions (n, 6) `[x, y, z, phi, theta, psi]` of `field` at times
@@ -529,17 +524,20 @@ impl PyCumminsVessel {
         marine_core::caps::at_most("t", t.len(), marine_core::caps::MAX_ELEMENTS / 6).py()?;
         let o = self.inner.options();
         let m = WaveLoads::motions(&self.data, &field.inner, x0, y0, psi0, outside, &o.d_lin, &o.stiffness).py()?;
-        let flat: Vec<f64> = py.detach(|| {
-            t.iter()
-                .flat_map(|&s| {
-                    let f = m.first_order(s);
-                    [f[0], f[1], f[2], f[3], f[4], f[5]]
-                })
-                .collect()
-        });
-        rows_to_py2(py, t.len(), 6, flat)
+        per_time(py, &t, |s| m.first_order(s))
     }
 }
+}
+
+/// The six-DOF values `f(t_k)` at the times `t` as an (n, 6) array (GIL released; finite
+/// entries only, as [`rows_to_py2`]).
+fn per_time<'py>(
+    py: Python<'py>,
+    t: &[f64],
+    f: impl Fn(f64) -> Vector6<f64> + Sync,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat: Vec<f64> = py.detach(|| t.iter().flat_map(|&s| <[f64; 6]>::from(f(s))).collect());
+    rows_to_py2(py, t.len(), 6, flat)
 }
 
 crate::convert::register! {

@@ -7,50 +7,50 @@ use pyo3::prelude::*;
 
 use crate::errors::{IntoPyResult, config_err};
 
-/// The CyberShip 3 case-study options of `run_cs3_case` and `DpLoop.cs3_case` (one reading of
-/// the arguments for both): `None` takes the setting's value.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn cs3_options(
-    case: u8,
-    law: &str,
-    seed: u64,
-    estimator: Option<&str>,
-    allocation: Option<&str>,
-    control_dt: Option<f64>,
-    gains: Option<&str>,
-    omega_v: Option<f64>,
-    surface_root: Option<f64>,
-    omega_i: Option<f64>,
-    setting: Option<&str>,
-    qp_solver: Option<&str>,
-) -> PyResult<dp_cs3::Cs3Options> {
+/// The optional arguments of the CyberShip 3 case study shared by `run_cs3_case` and
+/// `DpLoop.cs3_case`: `None` takes the setting's value.
+pub(crate) struct Cs3Args<'a> {
+    pub estimator: Option<&'a str>,
+    pub allocation: Option<&'a str>,
+    pub control_dt: Option<f64>,
+    pub gains: Option<&'a str>,
+    pub omega_v: Option<f64>,
+    pub surface_root: Option<f64>,
+    pub omega_i: Option<f64>,
+    pub setting: Option<&'a str>,
+    pub qp_solver: Option<&'a str>,
+}
+
+/// The case-study options of `run_cs3_case` and `DpLoop.cs3_case` (one reading of the arguments
+/// for both).
+pub(crate) fn cs3_options(case: u8, law: &str, seed: u64, a: &Cs3Args<'_>) -> PyResult<dp_cs3::Cs3Options> {
     use dp_cs3::{Cs3Options, DtvscDesign};
     let d = DtvscDesign::default();
-    let dtvsc = match gains.unwrap_or("designed") {
+    let dtvsc = match a.gains.unwrap_or("designed") {
         "designed" => Some(DtvscDesign {
-            omega_v: omega_v.unwrap_or(d.omega_v),
-            surface_root: surface_root.unwrap_or(d.surface_root),
-            omega_i: omega_i.unwrap_or(d.omega_i),
+            omega_v: a.omega_v.unwrap_or(d.omega_v),
+            surface_root: a.surface_root.unwrap_or(d.surface_root),
+            omega_i: a.omega_i.unwrap_or(d.omega_i),
         }),
         "fixed" => None,
         other => return Err(config_err("gains", other, "\"designed\" or \"fixed\"")),
     };
-    let mut opts = match setting.unwrap_or("extension") {
+    let mut opts = match a.setting.unwrap_or("extension") {
         "extension" => Cs3Options::new(case, law, seed),
         "thesis" => Cs3Options::thesis(case, law, seed),
         other => return Err(config_err("setting", other, "\"extension\" or \"thesis\"")),
     };
-    if let Some(e) = estimator {
+    if let Some(e) = a.estimator {
         e.clone_into(&mut opts.estimator);
     }
-    if let Some(a) = allocation {
-        a.clone_into(&mut opts.allocation);
+    if let Some(s) = a.allocation {
+        s.clone_into(&mut opts.allocation);
     }
-    if let Some(h) = control_dt {
+    if let Some(h) = a.control_dt {
         opts.control_dt = h;
     }
     opts.dtvsc = dtvsc;
-    opts.qp_solver = qp_solver.map_or(Ok(QpSolver::default()), |s| QpSolver::parse("qp_solver", s)).py()?;
+    opts.qp_solver = a.qp_solver.map_or(Ok(QpSolver::default()), |s| QpSolver::parse("qp_solver", s)).py()?;
     Ok(opts)
 }
 
@@ -88,20 +88,8 @@ fn run_cs3_case<'py>(
     slow_loads: Option<bool>,
     qp_solver: Option<&str>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    let mut opts = cs3_options(
-        case,
-        law,
-        seed,
-        estimator,
-        allocation,
-        control_dt,
-        gains,
-        omega_v,
-        surface_root,
-        omega_i,
-        setting,
-        qp_solver,
-    )?;
+    let a = Cs3Args { estimator, allocation, control_dt, gains, omega_v, surface_root, omega_i, setting, qp_solver };
+    let mut opts = cs3_options(case, law, seed, &a)?;
     if let Some(t) = duration {
         opts.duration = t;
     }
