@@ -771,3 +771,14 @@ macro_rules! register {
     };
 }
 pub(crate) use register;
+
+/// A core struct literal built from constructor arguments that are `Option`s named as its
+/// fields: `or_default!(Type from d { a, b; c: expr, h })` is `Type { a: a.unwrap_or(d.a), b:
+/// b.unwrap_or(d.b), c: expr, h }` (None takes the field of `d`, the core's default; the fields
+/// after `;` are written out, shorthand allowed).
+macro_rules! or_default {
+    ($t:ident from $d:ident { $($f:ident),* $(,)? $(; $($g:ident $(: $e:expr)?),* $(,)?)? }) => {
+        $t { $($f: $f.unwrap_or($d.$f),)* $($($g $(: $e)?,)*)? }
+    };
+}
+pub(crate) use or_default;

@@ -17,6 +17,7 @@ use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
 use crate::convert::arg;
+use crate::convert::or_default;
 use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -551,19 +552,9 @@ impl HeadingEkf {
         #[pyo3(from_py_with = arg::p0)] p0: Option<[f64; 5]>,
     ) -> PyResult<Self> {
         let d = HeadingEkfConfig::default();
-        let cfg = HeadingEkfConfig {
-            k,
-            t,
-            n3: n3.unwrap_or(d.n3),
-            omega0,
-            lambda: lam.unwrap_or(d.lambda),
-            k_w: k_w.unwrap_or(d.k_w),
-            q: q.map_or(d.q, |q| [q.0, q.1, q.2]),
-            r: r.unwrap_or(d.r),
-            h,
-            psi0: psi0.unwrap_or(d.psi0),
-            p0: p0.unwrap_or(d.p0),
-        };
+        let cfg = or_default!(HeadingEkfConfig from d { n3, k_w, r, psi0, p0;
+            k, t, omega0, h, lambda: lam.unwrap_or(d.lambda), q: q.map_or(d.q, |q| [q.0, q.1, q.2])
+        });
         Ok(Self { inner: CoreHeadingEkf::new(cfg).py()? })
     }
 
@@ -662,15 +653,9 @@ impl WaveFreqObserver {
         #[pyo3(from_py_with = arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
         let d = WaveFreqObserverConfig::default();
-        let cfg = WaveFreqObserverConfig {
-            lambda: lam.unwrap_or(d.lambda),
-            gamma: gamma.unwrap_or(d.gamma),
-            mu: mu.unwrap_or(d.mu),
-            w_min: w_min.unwrap_or(d.w_min),
-            w_max: w_max.unwrap_or(d.w_max),
-            w0: w0.unwrap_or(d.w0),
-            h,
-        };
+        let cfg = or_default!(WaveFreqObserverConfig from d {
+            gamma, mu, w_min, w_max, w0; lambda: lam.unwrap_or(d.lambda), h
+        });
         Ok(Self { inner: CoreObserver::new(cfg).py()? })
     }
 

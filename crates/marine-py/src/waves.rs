@@ -13,6 +13,7 @@ use crate::convert::pymethods_with_getters;
 
 use crate::convert::Floats;
 use crate::convert::arg;
+use crate::convert::or_default;
 use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
@@ -546,15 +547,9 @@ impl PyWaveField {
         let d = SynthesisOptions::default();
         let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
         let spreading = Spreading::optional(spreading_s, n_directions).py()?;
-        let o = SynthesisOptions {
-            n_components: n_components.unwrap_or(d.n_components),
-            omega_min: omega_min.unwrap_or(d.omega_min),
-            omega_max: omega_max.unwrap_or(d.omega_max),
-            discretisation,
-            beta: beta.unwrap_or(d.beta),
-            spreading,
-            seed: seed.unwrap_or(d.seed),
-        };
+        let o = or_default!(SynthesisOptions from d {
+            n_components, omega_min, omega_max, beta, seed; discretisation, spreading
+        });
         let spec = spectrum.inner.clone();
         let inner = py.detach(move || WaveField::new(&spec, &o)).py()?;
         Ok(Self { inner })

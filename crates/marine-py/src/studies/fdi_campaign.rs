@@ -16,7 +16,7 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{arg, named_in, to_py1_nan};
+use crate::convert::{arg, named_in, or_default, to_py1_nan};
 use crate::errors::IntoPyResult;
 
 named_in!(campaign = "campaign": duration, dt, control_dt, t_arm, t_fault_min, t_fault_max, thrusters,
@@ -127,16 +127,9 @@ config_methods!(PySeaState "SeaState", |s| {
         #[pyo3(from_py_with = sea::current_direction)] current_direction: Option<f64>,
     ) -> PyResult<Self> {
         let d = SeaState::default();
-        let inner = SeaState {
-            w0: w0.unwrap_or(d.w0),
-            wf_damping: wf_damping.unwrap_or(d.wf_damping),
-            wf_std: wf_std.unwrap_or(d.wf_std),
-            bias_mean: bias_mean.unwrap_or(d.bias_mean),
-            bias_std: bias_std.unwrap_or(d.bias_std),
-            bias_time_constant: bias_time_constant.unwrap_or(d.bias_time_constant),
-            current_speed: current_speed.unwrap_or(d.current_speed),
-            current_direction: current_direction.unwrap_or(d.current_direction),
-        };
+        let inner = or_default!(SeaState from d {
+            w0, wf_damping, wf_std, bias_mean, bias_std, bias_time_constant, current_speed, current_direction
+        });
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -197,15 +190,7 @@ config_methods!(PyEkfTuning "EkfTuning", |s| {
         #[pyo3(from_py_with = ekf::p0_bias_std)] p0_bias_std: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let d = EkfTuning::default();
-        let inner = EkfTuning {
-            wf_damping: wf_damping.unwrap_or(d.wf_damping),
-            q_b: q_b.unwrap_or(d.q_b),
-            q_nu: q_nu.unwrap_or(d.q_nu),
-            r_pos: r_pos.unwrap_or(d.r_pos),
-            r_heading: r_heading.unwrap_or(d.r_heading),
-            p0_pose: p0_pose.unwrap_or(d.p0_pose),
-            p0_bias_std: p0_bias_std.unwrap_or(d.p0_bias_std),
-        };
+        let inner = or_default!(EkfTuning from d { wf_damping, q_b, q_nu, r_pos, r_heading, p0_pose, p0_bias_std });
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -434,17 +419,12 @@ config_methods!(PyFdiDesign "FdiDesign", |s| {
         #[pyo3(from_py_with = design::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
         let d = FdiChainConfig::default();
-        let inner = FdiChainConfig {
-            a: a.unwrap_or(d.a),
+        let inner = or_default!(FdiChainConfig from d { a, h, window, yaw_scale_m, max_sine;
             lambda: lam.unwrap_or(d.lambda),
-            h: h.unwrap_or(d.h),
             psa: psa.map_or(d.psa, |p| p.map(cusum_of)),
             leu: leu.map_or(d.leu, cusum_of),
-            window: window.unwrap_or(d.window),
-            yaw_scale_m: yaw_scale_m.unwrap_or(d.yaw_scale_m),
-            max_sine: max_sine.unwrap_or(d.max_sine),
             leu_reading: leu_reading.map_or(Ok(d.leu_reading), |v| LeuReading::parse(&v)).py()?,
-        };
+        });
         inner.validate().py()?;
         Ok(Self { inner })
     }

@@ -4,7 +4,7 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::convert::to_py1;
+use crate::convert::{or_default, to_py1};
 use crate::errors::IntoPyResult;
 use crate::rrd::DiscreteLti;
 
@@ -82,24 +82,14 @@ fn rrd_evaluate<'py>(
         time_constant.unwrap_or(dm.time_constant),
     )
     .py()?;
-    let cfg = RrdEvalConfig {
-        speed: speed.unwrap_or(d.speed),
-        hs: hs.unwrap_or(d.hs),
-        t1: t1.unwrap_or(d.t1),
+    let cfg = or_default!(RrdEvalConfig from d {
+        speed, hs, t1, w0, zeta, n_components, duration, h, ts, autopilot_kp, autopilot_kd;
         chi,
-        w0: w0.unwrap_or(d.w0),
-        zeta: zeta.unwrap_or(d.zeta),
-        n_components: n_components.unwrap_or(d.n_components),
         omega_range: (omega_min.unwrap_or(d.omega_range.0), omega_max.unwrap_or(d.omega_range.1)),
-        duration: duration.unwrap_or(d.duration),
-        h: h.unwrap_or(d.h),
-        ts: ts.unwrap_or(d.ts),
-        autopilot_kp: autopilot_kp.unwrap_or(d.autopilot_kp),
-        autopilot_kd: autopilot_kd.unwrap_or(d.autopilot_kd),
         machinery,
         feedback: feedback.map_or(Ok(d.feedback), Feedback::parse).py()?,
         seed,
-    };
+    });
     let vessel = marine_core::naval::NavalVessel::mss();
     let mut controller = controller;
     let mut lti = controller.as_mut().map(|c| c.inner.clone());
