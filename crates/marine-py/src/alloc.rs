@@ -174,7 +174,6 @@ fn a_matrix<'py>(
 /// lam : float
 ///     Damping (>= 0); 0 gives the pseudo-inverse (NumericalError if T is rank deficient).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn dls<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::T)] T: nalgebra::DMatrix<f64>,
@@ -272,7 +271,6 @@ struct DynamicAllocator {
 impl DynamicAllocator {
     #[new]
     #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant = None, hp_omega_n = None, hp_zeta = None, hp_gain = None, dls_lambda = None, jacobian_lambda = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -390,7 +388,6 @@ macro_rules! qp_common {
 impl QpAllocator {
     #[new]
     #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -559,7 +556,6 @@ impl FixedQpAllocator {
     }
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::t_bar)] t_bar: nalgebra::DMatrix<f64>,
         #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,

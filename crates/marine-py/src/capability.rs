@@ -75,7 +75,6 @@ fn table(field: &str, t: Table) -> PyResult<Option<LoadTable>> {
 impl CapabilityProblem {
     #[new]
     #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=None, dynamic_allowance=None, current_vessel=None, drift_levels=None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         names: Vec<String>,
         kinds: Vec<String>,
@@ -286,7 +285,6 @@ pub struct TimeDomainProblem {
 impl TimeDomainProblem {
     #[new]
     #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind, rho_a, gust, gust_components, gust_band, drift, drift_scale, wave_components, wave_band, jonswap_gamma, wf_std_per_hs, wf_lambda, current, current_offset, cross_flow, ramp, dt, control_dt, duration, transient, decimate, radius_limit, heading_limit, seeds, quantile, omega_n, zeta, feedback, filter_time_constant))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &Bound<'_, PyAny>,
         thrusters: Vec<TdThruster>,

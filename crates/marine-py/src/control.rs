@@ -49,7 +49,6 @@ struct DtvscStep {
 
 /// ZOH control model of eqs (4.21)-(4.23): (F, G_0).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn dtvsc_control_model<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
@@ -131,7 +130,6 @@ struct Dtvsc {
 impl Dtvsc {
     #[new]
     #[pyo3(signature = (M, D, h, lambda1, lambda2, lambda_u, gamma, integral = None, k_i = None))]
-    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
@@ -318,7 +316,6 @@ crate::convert::py_record! {
 
 /// Pole-placement PID gains (a :class:`PidGains`) for M, D, w_n, zeta and integral pole ratio.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn pid_pole_placement<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
@@ -444,7 +441,6 @@ impl Pid {
     #[new]
     #[pyo3(signature = (kp, ki, kd, *, h = None, form = None, integral_limit = None, feedback = None,
                         filter_time_constant = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::kp)] kp: Gain3,
         #[pyo3(from_py_with = arg::ki)] ki: Gain3,
@@ -528,10 +524,8 @@ impl Pid {
     /// >>> Pid.pole_placement(np.eye(3), np.zeros((3, 3)), 0.3, 1.0, h=0.1).form
     /// 'ned'
     #[staticmethod]
-    #[allow(non_snake_case)]
     #[pyo3(signature = (M, D, w_n, zeta, *, h = None, integral_ratio = None, feedback = None,
                         filter_time_constant = None))]
-    #[allow(clippy::too_many_arguments)]
     fn pole_placement(
         #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,

@@ -322,7 +322,6 @@ impl PyAutopilotSpec {
                         ref_zeta, r_max, a_max, changes, hs, t1, chi, yaw_rao, n_components, w_min, w_max,
                         roll_waves, compass_sigma, compass_every, max_angle, max_rate, time_constant, h, duration,
                         t_metrics, decimate))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::plant)] plant: String,
         #[pyo3(from_py_with = arg::nomoto_k)] nomoto_k: f64,

@@ -117,7 +117,6 @@ impl Slot {
 
     /// One control sample `k` at `t` (default `k h`); `pose` is `eta` (state feedback) or
     /// `eta_m`; `nu_m` the measured velocity (a supervisor's input).
-    #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
         k: u64,
@@ -340,7 +339,6 @@ impl PyDpLoop {
     #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = None,
                         reference_omega = None, qp_solver = None, filter_time_constant = None, hs = None,
                         ekf_wave = None, ekf_r = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         vessel: &Bound<'_, PyAny>,
@@ -434,7 +432,6 @@ impl PyDpLoop {
     #[staticmethod]
     #[pyo3(signature = (case, law, *, estimator = None, allocation = None, control_dt = None, gains = None,
                         omega_v = None, surface_root = None, omega_i = None, setting = None, qp_solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn cs3_case(
         py: Python<'_>,
         #[pyo3(from_py_with = arg::case)] case: u8,
@@ -508,7 +505,6 @@ impl PyDpLoop {
     /// s; default ``samples * control_dt``). Arguments the loop does not read are ignored.
     /// Returns the reused ``(tau, thrust, alpha)`` arrays.
     #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
-    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -718,7 +714,6 @@ impl PyDpLoopBatch {
     /// ``nu_m`` (N, 3), the measured body velocity, is read by an FDI supervisor (needed then);
     /// ``t`` is the sample's time (s, every system's; default ``k * control_dt``).
     #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
-    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,

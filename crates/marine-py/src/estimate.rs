@@ -137,7 +137,6 @@ impl Ekf {
     }
     #[new]
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
-    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
         #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
@@ -279,7 +278,6 @@ impl Ekf {
 
 /// Exact ZOH pair (A_d, Q_d) by power series (falls back on Van Loan if ||A h||_1 > 1).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn ekf_discretise<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
@@ -305,7 +303,6 @@ fn ekf_discretise<'py>(
 
 /// The thesis' three-term approximation (4.17) of Q_d.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn q_d_thesis_series<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
@@ -537,7 +534,6 @@ struct HeadingEkf {
 impl HeadingEkf {
     #[new]
     #[pyo3(signature = (k, t, omega0, h, n3 = None, lam = None, k_w = None, q = None, r = None, psi0 = None, p0 = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::k)] k: f64,
         #[pyo3(from_py_with = arg::t)] t: f64,

@@ -130,7 +130,6 @@ struct ParityResidual {
 impl ParityResidual {
     #[new]
     #[pyo3(signature = (M, D, t_bar, a, h))]
-    #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
         #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
@@ -177,7 +176,6 @@ struct LuenbergerResidual {
 impl LuenbergerResidual {
     #[new]
     #[pyo3(signature = (M, D, t_bar, lam, h))]
-    #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
         #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
@@ -495,7 +493,6 @@ struct FdiChain {
 impl FdiChain {
     #[new]
     #[pyo3(signature = (M, D, t_bar, a, lam, h, psa, leu, window, yaw_scale_m = None, max_sine = None, leu_reading = None))]
-    #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
         #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,

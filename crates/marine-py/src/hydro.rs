@@ -361,7 +361,6 @@ impl PyCumminsVessel {
     /// `kinematics` in {"euler", "quaternion"}; `current` NED (m/s).
     #[new]
     #[pyo3(signature = (data, memory, d_lin = None, d_quad = None, kinematics = None, coriolis = None, current = None, wind = None, wind_speed = None, wind_direction = None, rho_a = None, stiffness = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         data: &PyHydroData,
         memory: &PyFluidMemory,
@@ -467,7 +466,6 @@ impl PyCumminsVessel {
     /// second order only). `None`: x0 = y0 = psi0 = 0, slow_drift off, outside "error", part
     /// "total".
     #[pyo3(signature = (field, t, x0 = None, y0 = None, psi0 = None, slow_drift = None, outside = None, part = None))]
-    #[allow(clippy::too_many_arguments)]
     fn wave_loads<'py>(
         &self,
         py: Python<'py>,
@@ -506,7 +504,6 @@ impl PyCumminsVessel {
     /// frequency with this vessel's `d_lin` and `stiffness` (docs/decisions/hydro.md). `None`:
     /// x0 = y0 = psi0 = 0, outside "error".
     #[pyo3(signature = (field, t, x0 = None, y0 = None, psi0 = None, outside = None))]
-    #[allow(clippy::too_many_arguments)]
     fn wave_motions<'py>(
         &self,
         py: Python<'py>,

@@ -13,7 +13,6 @@ use crate::errors::{IntoPyResult, config_err};
 /// `method` "rk4" or "euler", None is RK4.
 #[pyfunction(name = "linear")]
 #[pyo3(signature = (A, x0, h, n_steps, method = None))]
-#[allow(non_snake_case)]
 fn integrate_linear<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,

@@ -6,6 +6,8 @@
 
 // pyo3 signatures take arrays by value and return PyResult by convention.
 #![allow(clippy::needless_pass_by_value, clippy::unnecessary_wraps)]
+// Arguments and fields keep their Python (thesis) names: `M`, `D`, `A`, `Qc`.
+#![allow(non_snake_case)]
 
 use pyo3::prelude::*;
 

@@ -52,7 +52,6 @@ fn rot_z(#[pyo3(from_py_with = arg::psi)] psi: f64) -> PyResult<Out2> {
 
 /// Zero-order-hold discretisation (Van Loan): returns (A_d, B_d).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn zoh<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,

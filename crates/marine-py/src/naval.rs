@@ -478,7 +478,6 @@ impl PyNavalVessel {
     /// constant rudder (rad) and fin_force (N): a :class:`NavalSeawayRun`.
     #[pyo3(signature = (*, speed, hs, t1, chi, n_components, w_min, w_max, seed, h, duration, decimate, rudder,
                         fin_force))]
-    #[allow(clippy::too_many_arguments)]
     fn open_loop_run<'py>(
         &self,
         py: Python<'py>,
@@ -663,7 +662,6 @@ impl OscillatoryMode {
 /// D : numpy.ndarray, shape (2, 2)
 ///     Feedthrough (zero).
 #[pyclass(module = "marine._core.naval", frozen, get_all)]
-#[allow(non_snake_case)]
 pub struct ReducedStateSpace {
     A: Py<PyArray2<f64>>,
     B: Py<PyArray2<f64>>,
@@ -804,7 +802,6 @@ impl PyReducedModel {
     }
     /// The :class:`ReducedStateSpace` (A, B, C, D) at x0 (default 0).
     #[pyo3(signature = (x0 = None))]
-    #[allow(non_snake_case)]
     fn linearise(
         &self,
         py: Python<'_>,

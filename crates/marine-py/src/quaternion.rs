@@ -49,7 +49,6 @@ fn tquat(#[pyo3(from_py_with = arg::quaternion)] quaternion: PyReadonlyArray1<'_
 
 /// Unit quaternion of a rotation matrix (Shepperd), eta >= 0.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn rot2q<'py>(py: Python<'py>, #[pyo3(from_py_with = arg::R)] R: Matrix3<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, q::rot2q(&R).py()?.as_slice().to_vec())
 }
@@ -139,7 +138,6 @@ fn hmtrx(#[pyo3(from_py_with = arg::r)] r: Vector3<f64>) -> PyResult<Out2> {
 
 /// vex(S(a)) = a.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn vex(#[pyo3(from_py_with = arg::S)] S: Matrix3<f64>) -> PyResult<Out1> {
     Ok(Out1::from(&q::vex(&S)))
 }

@@ -25,7 +25,6 @@ use crate::errors::{IntoPyResult, config_err};
 /// D : numpy.ndarray, shape (n_out, n_in)
 ///     Feedthrough Dd (output per unit input).
 #[pyclass(module = "marine._core.rrd", frozen, get_all)]
-#[allow(non_snake_case)]
 pub struct DiscreteMatrices {
     A: Py<PyArray2<f64>>,
     B: Py<PyArray2<f64>>,
@@ -62,7 +61,6 @@ impl DiscreteLti {
     }
     #[new]
     #[pyo3(signature = (A, B, C, D, ts, method = None))]
-    #[allow(non_snake_case)]
     fn new(
         #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::B)] B: PyReadonlyArray2<'_, f64>,

@@ -395,7 +395,6 @@ impl Controller for PyCallableController {
 /// Validated set-points, time grid and sensors of one run (shared by `simulate` and `DpJob`).
 /// No set-points: hold the origin. No GNSS/compass spec: the defaults (GNSS 1 Hz 0.5 m, compass
 /// 10 Hz 0.1 deg), each at most 1/dt.
-#[allow(clippy::too_many_arguments)]
 fn run_parts(
     setpoints: Option<&PyReadonlyArray2<'_, f64>>,
     dt: f64,
@@ -622,7 +621,6 @@ impl PyDpJob {
     #[pyo3(signature = (vessel, thrusters, controller, environment, setpoints, *, dt, control_dt, duration,
                         decimate = None, seed = None, eta0 = None, nu0 = None, gnss = None, compass = None,
                         velocity = None, t0 = None, record = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &PyVessel3,
         thrusters: &PyThrusters,

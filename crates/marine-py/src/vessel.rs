@@ -49,7 +49,6 @@ impl PyVessel3 {
     /// A linear model M nu_r_dot + D nu_r = tau (eq 4.1) with user matrices.
     #[new]
     #[pyo3(signature = (name, length, M, D))]
-    #[allow(non_snake_case)]
     fn new(
         name: &str,
         #[pyo3(from_py_with = arg::length)] length: f64,
@@ -103,14 +102,12 @@ impl PyVessel3 {
 
     /// Mass matrix M (3, 3).
     #[getter]
-    #[allow(non_snake_case)]
     fn M<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.M())
     }
 
     /// Linear damping D (3, 3).
     #[getter]
-    #[allow(non_snake_case)]
     fn D<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.D())
     }
@@ -395,7 +392,6 @@ impl PyThruster {
     #[new]
     #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = None, alpha0 = None,
                         alpha_min = None, alpha_max = None, alpha_rate_max = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         name: String,
         kind: &str,
@@ -526,7 +522,6 @@ impl PyThrusters {
     /// Thrusters from one list per field (SI units, radians), in the order of :class:`Thruster`.
     #[staticmethod]
     #[pyo3(signature = (names, kinds, l_x, l_y, f_min, f_max, time_constant, alpha0, alpha_min, alpha_max, alpha_rate_max))]
-    #[allow(clippy::too_many_arguments)]
     fn from_lists(
         names: Vec<String>,
         kinds: Vec<String>,

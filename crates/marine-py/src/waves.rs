@@ -141,7 +141,6 @@ impl PySpectrum {
     /// ITTC / MPM from the coefficients A [m^2 s^-4] and B [s^-4] of eq (2.7).
     #[staticmethod]
     #[pyo3(name = "mpm_ab")]
-    #[allow(non_snake_case)]
     fn mpm_ab(#[pyo3(from_py_with = arg::A)] A: f64, #[pyo3(from_py_with = arg::B)] B: f64) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::mpm_ab(A, B).py()? })
     }

@@ -70,7 +70,6 @@ pub(crate) fn cs3_options(case: u8, law: &str, seed: u64, a: &Cs3Args<'_>) -> Py
     gains = None, omega_v = None, surface_root = None, omega_i = None, setting = None,
     slow_loads = None, qp_solver = None
 ))]
-#[allow(clippy::too_many_arguments)]
 fn run_cs3_case<'py>(
     py: Python<'py>,
     case: u8,

@@ -13,7 +13,6 @@ use crate::errors::IntoPyResult;
 /// fixed azimuths).
 #[pyfunction]
 #[pyo3(signature = (vessel, law, seed, duration = None, hs = None, wind_speed = None, current_speed = None, free_azimuths = None))]
-#[allow(clippy::too_many_arguments)]
 fn run_fullscale_case<'py>(
     py: Python<'py>,
     vessel: &str,

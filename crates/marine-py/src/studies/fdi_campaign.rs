@@ -115,7 +115,6 @@ config_methods!(PySeaState "SeaState", |s| {
     #[new]
     #[pyo3(signature = (*, w0 = None, wf_damping = None, wf_std = None, bias_mean = None, bias_std = None,
                         bias_time_constant = None, current_speed = None, current_direction = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = sea::w0)] w0: Option<f64>,
         #[pyo3(from_py_with = sea::wf_damping)] wf_damping: Option<f64>,
@@ -292,7 +291,6 @@ config_methods!(PyCampaignSpec "CampaignSpec", |s| {
                         parity_pole = None, window = None, confirm = None, law = None, n_calibration = None,
                         velocity_noise = None, k_p = None, pid_w_n = None, track_time = None, leu_reading = None,
                         sea = None, ekf = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = campaign::duration)] duration: Option<f64>,
         #[pyo3(from_py_with = campaign::dt)] dt: Option<f64>,
@@ -406,7 +404,6 @@ config_methods!(PyFdiDesign "FdiDesign", |s| {
     #[new]
     #[pyo3(signature = (*, a = None, lam = None, h = None, psa = None, leu = None, window = None, yaw_scale_m = None,
                         max_sine = None, leu_reading = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = design::a)] a: Option<f64>,
         #[pyo3(from_py_with = design::lam)] lam: Option<[f64; 3]>,
@@ -637,7 +634,6 @@ fn fdi_campaign(
 /// ``design`` None designs the CUSUMs first; ``plant`` None is the supply vessel.
 #[pyfunction]
 #[pyo3(signature = (seed, thruster, stall, reconfigure, spec, design = None, plant = None))]
-#[allow(clippy::too_many_arguments)]
 fn fdi_campaign_run<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::seed)] seed: u64,

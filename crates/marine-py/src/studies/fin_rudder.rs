@@ -36,7 +36,6 @@ impl PyFinRudderSpec {
                         disturbance, filter_lambda, yaw_rate_ratio, rao_n, rao_w_min, rao_w_max, smc_lambda,
                         smc_epsilon, smc_bandwidth, smc_eta, smc_rho_f, smc_d_f, smc_delta_g, w_sigma_factor,
                         nominal_delta_f, nominal_delta_g, pid, fin_pd))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::speed)] speed: f64,
         #[pyo3(from_py_with = arg::seas)] seas: Vec<(f64, f64)>,

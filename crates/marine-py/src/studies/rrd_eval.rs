@@ -49,7 +49,6 @@ crate::convert::series_record! {
     autopilot_kp = None, autopilot_kd = None, max_angle = None, max_rate = None, time_constant = None,
     feedback = None
 ))]
-#[allow(clippy::too_many_arguments)]
 fn rrd_evaluate<'py>(
     py: Python<'py>,
     chi: f64,
