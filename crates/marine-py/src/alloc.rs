@@ -10,12 +10,9 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::Out2;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::arg;
-use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
+use crate::convert::{
+    Fast3, Out2, arg, dmat, pymethods_with_getters, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// One allocation step (a frozen result).

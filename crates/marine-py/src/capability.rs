@@ -13,8 +13,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::rows_to_py2;
+use crate::convert::{arg, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 type Table = Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>;

@@ -9,8 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{Fast3, Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
+use crate::convert::{Fast3, Gain3, PerDof, arg, smat, svec, to_py1, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::PyVessel3;
 

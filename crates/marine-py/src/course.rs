@@ -13,12 +13,7 @@ use marine_core::naval::{NavalVessel, RudderMachinery};
 use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::convert::Out1;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::{arg, rows_to_py2};
+use crate::convert::{Floats, Out1, arg, pymethods_with_getters, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 crate::convert::f64_record! {

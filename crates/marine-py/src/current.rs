@@ -5,8 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{rows_to_py2, to_py1};
+use crate::convert::{arg, rows_to_py2, to_py1};
 use crate::errors::IntoPyResult;
 
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;

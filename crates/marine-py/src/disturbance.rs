@@ -5,8 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{rows_to_py2, svec};
+use crate::convert::{arg, rows_to_py2, svec};
 use crate::errors::IntoPyResult;
 
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;

@@ -17,8 +17,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArray
 use pyo3::prelude::*;
 
 use crate::control::Pid;
-use crate::convert::Fast3;
-use crate::convert::arg;
+use crate::convert::{Fast3, arg};
 use crate::errors::{IntoPyResult, config_err};
 use crate::studies::dp_cs3::{Cs3Args, cs3_options};
 use crate::studies::fdi_campaign::{PyCampaignSpec, PyFdiDesign};

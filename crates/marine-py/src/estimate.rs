@@ -11,14 +11,10 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::Out1;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::or_default;
-use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{
+    Floats, Out1, arg, dmat, or_default, pymethods_with_getters, rows_to_py2, svec, to_py1, to_py1_raw, to_py2,
+    to_py2_raw, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// What one measurement update did (a frozen result).

@@ -6,9 +6,7 @@ use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{Floats, Out1};
-use crate::convert::{dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
+use crate::convert::{Floats, Out1, arg, dmat, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2_raw, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 use marine_core::error::check;
 

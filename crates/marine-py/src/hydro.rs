@@ -16,11 +16,9 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::{finite_result, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite};
+use crate::convert::{
+    Floats, arg, finite_result, pymethods_with_getters, rows_to_py2, smat, svec, to_py1, to_py2, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 use crate::waves::PyWaveField;
 

@@ -5,8 +5,7 @@ use nalgebra::DVector;
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2};
+use crate::convert::{arg, dmat, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Integrates the linear system x_dot = A x with fixed step h: returns (n_steps + 1, n) states;

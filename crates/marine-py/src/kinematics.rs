@@ -5,8 +5,7 @@ use nalgebra::Vector6;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{svec, to_py2};
+use crate::convert::{arg, svec, to_py2};
 use crate::errors::IntoPyResult;
 
 /// 6-DOF J(eta) = blockdiag(R_zyx, T_zyx).

@@ -5,10 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{Out1, Out2};
-
-use crate::convert::arg;
-use crate::convert::{dmat, to_py2};
+use crate::convert::{Out1, Out2, arg, dmat, to_py2};
 use crate::errors::IntoPyResult;
 
 /// Smallest signed angle of every entry, wrapped to [-pi, pi) (rad).

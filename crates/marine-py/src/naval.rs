@@ -8,10 +8,10 @@ use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{Out1, Out2};
-
-use crate::convert::{Floats, arg, pymethods_with_getters, series_or_zeros, table_or_zeros};
-use crate::convert::{rows_to_py2, to_py1, to_py1_raw, to_py2, to_py2_raw};
+use crate::convert::{
+    Floats, Out1, Out2, arg, pymethods_with_getters, rows_to_py2, series_or_zeros, table_or_zeros, to_py1, to_py1_raw,
+    to_py2, to_py2_raw,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The MSS parameters with `params` (MSS name -> value) set and the `restoring` model ("linear"

@@ -5,10 +5,7 @@ use nalgebra::{Matrix3, Vector3, Vector4};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{Out1, Out2};
-
-use crate::convert::arg;
-use crate::convert::{rows_to_py2, svec, to_py1, to_py2};
+use crate::convert::{Out1, Out2, arg, rows_to_py2, svec, to_py1, to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 fn quat(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Vector4<f64>> {

@@ -4,11 +4,7 @@ use marine_core::rrd::{DiscreteLti as CoreLti, Discretisation};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2, to_py1, to_py2_raw};
+use crate::convert::{Floats, arg, dmat, pymethods_with_getters, rows_to_py2, to_py1, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The discrete matrices of a :class:`DiscreteLti` (a frozen result of

@@ -6,9 +6,7 @@ use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveRes
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::pymethods_with_getters;
-use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::convert::{arg, pymethods_with_getters, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;

@@ -22,8 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::control::Pid;
-use crate::convert::arg;
-use crate::convert::{PerDof, columns_to_py2, rows_to_py2, svec, vec_finite};
+use crate::convert::{PerDof, arg, columns_to_py2, rows_to_py2, svec, vec_finite};
 use crate::dpsystem::PyDpLoop;
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::{PyThrusters, PyVessel3};

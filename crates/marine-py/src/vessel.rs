@@ -8,9 +8,9 @@ use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::pymethods_with_getters;
-use crate::convert::{FastVec, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{
+    FastVec, arg, pymethods_with_getters, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// A validated 3-DOF DP vessel model (surge, sway, yaw).

@@ -9,12 +9,10 @@ use marine_core::waves::{
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::or_default;
-use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
+use crate::convert::{
+    Floats, arg, finite_f64, or_default, pymethods_with_getters, rows_to_py2, to_py1, to_py1_nan, to_py1_raw,
+    vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 fn map1<'py>(

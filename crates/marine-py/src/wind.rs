@@ -6,9 +6,7 @@ use marine_core::wind::{
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::convert::{Floats, arg, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
