@@ -772,13 +772,20 @@ macro_rules! register {
 }
 pub(crate) use register;
 
-/// A core struct literal built from constructor arguments that are `Option`s named as its
-/// fields: `or_default!(Type from d { a, b; c: expr, h })` is `Type { a: a.unwrap_or(d.a), b:
-/// b.unwrap_or(d.b), c: expr, h }` (None takes the field of `d`, the core's default; the fields
-/// after `;` are written out, shorthand allowed).
+/// A core value built from constructor arguments that are `Option`s named as its fields (None
+/// takes the field of `d`, the core's default): `or_default!(Type from d { a, b; c: expr, h })`
+/// is the literal `Type { a: a.unwrap_or(d.a), b: b.unwrap_or(d.b), c: expr, h }` (the fields
+/// after `;` written out, shorthand allowed; `..d` may close it), and
+/// `or_default!(Type::new from d (a, b))` the call `Type::new(a.unwrap_or(d.a), b.unwrap_or(d.b))`.
 macro_rules! or_default {
+    ($t:ident from $d:ident { $($f:ident),* , .. $base:ident }) => {
+        $t { $($f: $f.unwrap_or($d.$f),)* ..$base }
+    };
     ($t:ident from $d:ident { $($f:ident),* $(,)? $(; $($g:ident $(: $e:expr)?),* $(,)?)? }) => {
         $t { $($f: $f.unwrap_or($d.$f),)* $($($g $(: $e)?,)*)? }
+    };
+    ($($call:ident)::+ from $d:ident ($($f:ident),* $(,)?)) => {
+        $($call)::+($($f.unwrap_or($d.$f)),*)
     };
 }
 pub(crate) use or_default;

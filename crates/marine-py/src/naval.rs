@@ -9,8 +9,8 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 
 use crate::convert::{
-    Floats, Out1, Out2, arg, pymethods_with_getters, rows_to_py2, series_or_zeros, table_or_zeros, to_py1, to_py1_raw,
-    to_py2, to_py2_raw,
+    Floats, Out1, Out2, arg, or_default, pymethods_with_getters, rows_to_py2, series_or_zeros, table_or_zeros, to_py1,
+    to_py1_raw, to_py2, to_py2_raw,
 };
 use crate::errors::{IntoPyResult, config_err};
 
@@ -219,14 +219,7 @@ impl PyRudderGeometry {
         #[pyo3(from_py_with = arg::z_r)] z_r: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderGeometry::default();
-        let g = nv::RudderGeometry::new(
-            area.unwrap_or(d.area),
-            dcl_dalpha.unwrap_or(d.dcl_dalpha),
-            x_r.unwrap_or(d.x_r),
-            z_r.unwrap_or(d.z_r),
-        )
-        .py()?;
-        Ok(Self { inner: g })
+        Ok(Self { inner: or_default!(nv::RudderGeometry::new from d (area, dcl_dalpha, x_r, z_r)).py()? })
     }
     /// Lift per rad, 0.5 rho U|U| A dCL/dalpha (N/rad).
     fn lift_gain(
@@ -276,16 +269,8 @@ impl PyFinGeometry {
         #[pyo3(from_py_with = arg::stall_angle)] stall_angle: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::FinGeometry::default();
-        let g = nv::FinGeometry::new(
-            r_fins.unwrap_or(d.r_fins),
-            x_fins.unwrap_or(d.x_fins),
-            tilt.unwrap_or(d.tilt),
-            area.unwrap_or(d.area),
-            dcl_dalpha.unwrap_or(d.dcl_dalpha),
-            stall_angle.unwrap_or(d.stall_angle),
-        )
-        .py()?;
-        Ok(Self { inner: g })
+        let g = or_default!(nv::FinGeometry::new from d (r_fins, x_fins, tilt, area, dcl_dalpha, stall_angle));
+        Ok(Self { inner: g.py()? })
     }
     /// [sin(tilt), 2 r_fins, x_fins sin(tilt)].
     fn column<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -338,13 +323,7 @@ impl PyRudderMachinery {
         #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderMachinery::default();
-        let m = nv::RudderMachinery::new(
-            max_angle.unwrap_or(d.max_angle),
-            max_rate.unwrap_or(d.max_rate),
-            time_constant.unwrap_or(d.time_constant),
-        )
-        .py()?;
-        Ok(Self { inner: m })
+        Ok(Self { inner: or_default!(nv::RudderMachinery::new from d (max_angle, max_rate, time_constant)).py()? })
     }
     fn step(
         &self,

@@ -4,7 +4,7 @@ use marine_core::studies::dp_fullscale::{FullScaleOptions, run};
 use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::convert::arg;
+use crate::convert::{arg, or_default};
 use crate::errors::IntoPyResult;
 
 /// Full-scale station keeping (supply vessel or OSV) in a moderate sea with the Ch. 5 DP loop
@@ -25,14 +25,7 @@ fn run_fullscale_case<'py>(
     free_azimuths: Option<bool>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let d = FullScaleOptions::new(vessel, law, seed);
-    let opts = FullScaleOptions {
-        duration: duration.unwrap_or(d.duration),
-        hs: hs.unwrap_or(d.hs),
-        wind_speed: wind_speed.unwrap_or(d.wind_speed),
-        current_speed: current_speed.unwrap_or(d.current_speed),
-        free_azimuths: free_azimuths.unwrap_or(d.free_azimuths),
-        ..d
-    };
+    let opts = or_default!(FullScaleOptions from d { duration, hs, wind_speed, current_speed, free_azimuths, ..d });
     let traj = py.detach(|| run(&opts)).py()?;
     let cols = traj.names.len();
     Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
