@@ -10,12 +10,9 @@ use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::Out2;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::arg;
-use crate::convert::{Fast3, dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite};
+use crate::convert::{
+    Fast3, Out2, arg, dmat, pymethods_with_getters, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// One allocation step (a frozen result).
@@ -109,13 +106,18 @@ fn bools2(py: Python<'_>, steps: usize, n: usize, v: Vec<bool>) -> PyResult<Py<P
     Ok(a.into_pyarray(py).unbind())
 }
 
-/// The rows of `tau` (steps, 3) as demands.
-fn taus(tau: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Vector3<f64>>> {
-    let m = dmat("tau", tau)?;
-    if m.ncols() != 3 {
-        return Err(config_err("tau", format!("shape ({}, {})", m.nrows(), m.ncols()), "shape (steps, 3)"));
+/// A `tau` argument of shape (steps, 3): the demands (N, N, N m), one per row; a non-finite
+/// entry or another shape is a `ConfigError` naming it.
+struct Taus(Vec<Vector3<f64>>);
+
+impl<'py> crate::convert::Arg<'py> for Taus {
+    fn extract_arg(name: &str, ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let m = dmat(name, &PyReadonlyArray2::<f64>::extract_arg(name, ob)?)?;
+        if m.ncols() != 3 {
+            return Err(config_err(name, format!("shape ({}, {})", m.nrows(), m.ncols()), "shape (steps, 3)"));
+        }
+        Ok(Self((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect()))
     }
-    Ok((0..m.nrows()).map(|k| Vector3::new(m[(k, 0)], m[(k, 1)], m[(k, 2)])).collect())
 }
 
 /// The histories of a batch allocation as numpy arrays.
@@ -169,7 +171,6 @@ fn a_matrix<'py>(
 /// lam : float
 ///     Damping (>= 0); 0 gives the pseudo-inverse (NumericalError if T is rank deficient).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn dls<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::T)] T: nalgebra::DMatrix<f64>,
@@ -223,12 +224,8 @@ impl StaticAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3) (one demand of shape (3,) is one row): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
@@ -271,7 +268,6 @@ struct DynamicAllocator {
 impl DynamicAllocator {
     #[new]
     #[pyo3(signature = (lx, ly, f_max, h, lp_time_constant = None, hp_omega_n = None, hp_zeta = None, hp_gain = None, dls_lambda = None, jacobian_lambda = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -316,12 +312,8 @@ impl DynamicAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 }
@@ -393,7 +385,6 @@ macro_rules! qp_common {
 impl QpAllocator {
     #[new]
     #[pyo3(signature = (lx, ly, f_max, h, rate_max = None, forbidden = None, alpha0 = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::lx)] lx: PyReadonlyArray1<'_, f64>,
         #[pyo3(from_py_with = arg::ly)] ly: PyReadonlyArray1<'_, f64>,
@@ -432,12 +423,8 @@ impl QpAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<AllocRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         history(py, py.detach(|| inner.run(&ts)).py()?)
     }
 
@@ -558,9 +545,14 @@ impl FixedQpAllocator {
         /// Number of independent unknowns after the pair elimination.
         n_groups: usize,
     }
+    arrays {
+        /// Generalised-force normalisation sigma (N, N, N m).
+        slack_scale,
+        /// Previous-step thrusts, N.
+        u,
+    }
     #[new]
     #[pyo3(signature = (t_bar, u_min, u_max, h, rate_max = None, pairs = None, w_thrust = None, w_change = None, rho_slack = None, w_slack = None, max_iter = None, tol = None, tol_gap = None, solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::t_bar)] t_bar: nalgebra::DMatrix<f64>,
         #[pyo3(from_py_with = arg::u_min)] u_min: PyReadonlyArray1<'_, f64>,
@@ -608,12 +600,8 @@ impl FixedQpAllocator {
     }
 
     /// Allocates each row of tau, shape (steps, 3): a :class:`FixedQpRun`.
-    fn run(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<FixedQpRun> {
-        let (ts, inner) = (taus(&tau)?, &mut self.inner);
+    fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<FixedQpRun> {
+        let (ts, inner) = (tau.0, &mut self.inner);
         let h = py.detach(|| inner.run(&ts)).py()?;
         let (k, n) = (h.steps, h.n);
         Ok(FixedQpRun {
@@ -630,18 +618,6 @@ impl FixedQpAllocator {
         SolveStatus { status, iterations }
     }
 
-    /// Generalised-force normalisation sigma (N, N, N m).
-    #[getter]
-    fn slack_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.slack_scale().as_slice().to_vec())
-    }
-
-    /// Previous-step thrusts, N.
-    #[getter]
-    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.u().to_vec())
-    }
-
     /// Sets the previous thrusts (N; within limits, equal within pairs).
     fn reset(&mut self, #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.reset(&vec_finite("u", &u)?).py()
@@ -649,19 +625,7 @@ impl FixedQpAllocator {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(t_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(a_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(dls, m)?)?;
-    m.add_class::<StaticAllocator>()?;
-    m.add_class::<DynamicAllocator>()?;
-    m.add_class::<QpAllocator>()?;
-    m.add_class::<FixedQpAllocator>()?;
-    m.add_class::<AllocResult>()?;
-    m.add_class::<AllocRun>()?;
-    m.add_class::<FixedQpResult>()?;
-    m.add_class::<FixedQpRun>()?;
-    m.add_class::<SolveStatus>()?;
-    m.add_class::<FallbackUse>()?;
-    Ok(())
+crate::convert::register! {
+    fn t_matrix, fn a_matrix, fn dls, StaticAllocator, DynamicAllocator, QpAllocator, FixedQpAllocator, AllocResult,
+    AllocRun, FixedQpResult, FixedQpRun, SolveStatus, FallbackUse
 }

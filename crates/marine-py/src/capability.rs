@@ -13,8 +13,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::rows_to_py2;
+use crate::convert::{arg, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 type Table = Option<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>;
@@ -75,7 +74,6 @@ fn table(field: &str, t: Table) -> PyResult<Option<LoadTable>> {
 impl CapabilityProblem {
     #[new]
     #[pyo3(signature = (names, kinds, x, y, f_min, f_max, alpha, forbidden, reduced, relation, wind=None, drift=None, current=None, current_offset=None, dynamic_allowance=None, current_vessel=None, drift_levels=None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         names: Vec<String>,
         kinds: Vec<String>,
@@ -286,7 +284,6 @@ pub struct TimeDomainProblem {
 impl TimeDomainProblem {
     #[new]
     #[pyo3(signature = (vessel, thrusters, relation, tp, *, wind, rho_a, gust, gust_components, gust_band, drift, drift_scale, wave_components, wave_band, jonswap_gamma, wf_std_per_hs, wf_lambda, current, current_offset, cross_flow, ramp, dt, control_dt, duration, transient, decimate, radius_limit, heading_limit, seeds, quantile, omega_n, zeta, feedback, filter_time_constant))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         vessel: &Bound<'_, PyAny>,
         thrusters: Vec<TdThruster>,
@@ -432,14 +429,7 @@ impl TimeDomainProblem {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<CapabilityProblem>()?;
-    m.add_class::<TimeDomainProblem>()?;
-    m.add_class::<CapabilityBalance>()?;
-    m.add_class::<CapabilityPolar>()?;
-    m.add_class::<ConsequenceSeries>()?;
-    m.add_class::<PyFootprint>()?;
-    m.add_class::<PyTdLimit>()?;
-    m.add_class::<TdIntensities>()?;
-    Ok(())
+crate::convert::register! {
+    CapabilityProblem, TimeDomainProblem, CapabilityBalance, CapabilityPolar, ConsequenceSeries, PyFootprint,
+    PyTdLimit, TdIntensities
 }

@@ -9,8 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::arg;
-use crate::convert::{Fast3, Gain3, PerDof, smat, svec, to_py1, to_py2, to_py2_raw};
+use crate::convert::{Fast3, Gain3, PerDof, arg, smat, svec, to_py1, to_py2, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 use crate::vessel::PyVessel3;
 
@@ -49,7 +48,6 @@ struct DtvscStep {
 
 /// ZOH control model of eqs (4.21)-(4.23): (F, G_0).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn dtvsc_control_model<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
@@ -131,7 +129,6 @@ struct Dtvsc {
 impl Dtvsc {
     #[new]
     #[pyo3(signature = (M, D, h, lambda1, lambda2, lambda_u, gamma, integral = None, k_i = None))]
-    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
@@ -318,7 +315,6 @@ crate::convert::py_record! {
 
 /// Pole-placement PID gains (a :class:`PidGains`) for M, D, w_n, zeta and integral pole ratio.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn pid_pole_placement<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'py, f64>,
@@ -444,7 +440,6 @@ impl Pid {
     #[new]
     #[pyo3(signature = (kp, ki, kd, *, h = None, form = None, integral_limit = None, feedback = None,
                         filter_time_constant = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::kp)] kp: Gain3,
         #[pyo3(from_py_with = arg::ki)] ki: Gain3,
@@ -528,10 +523,8 @@ impl Pid {
     /// >>> Pid.pole_placement(np.eye(3), np.zeros((3, 3)), 0.3, 1.0, h=0.1).form
     /// 'ned'
     #[staticmethod]
-    #[allow(non_snake_case)]
     #[pyo3(signature = (M, D, w_n, zeta, *, h = None, integral_ratio = None, feedback = None,
                         filter_time_constant = None))]
-    #[allow(clippy::too_many_arguments)]
     fn pole_placement(
         #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
         #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
@@ -644,17 +637,7 @@ impl Pid {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(dtvsc_control_model, m)?)?;
-    m.add_function(wrap_pyfunction!(dtvsc_design_gains, m)?)?;
-    m.add_function(wrap_pyfunction!(velocity_reference, m)?)?;
-    m.add_function(wrap_pyfunction!(pid_pole_placement, m)?)?;
-    m.add_class::<Dtvsc>()?;
-    m.add_class::<DtvscStep>()?;
-    m.add_class::<DtvscGains>()?;
-    m.add_class::<ReferenceState>()?;
-    m.add_class::<PidGainsOut>()?;
-    m.add_class::<ReferenceFilter>()?;
-    m.add_class::<Pid>()?;
-    Ok(())
+crate::convert::register! {
+    fn dtvsc_control_model, fn dtvsc_design_gains, fn velocity_reference, fn pid_pole_placement, Dtvsc, DtvscStep,
+    DtvscGains, ReferenceState, PidGainsOut, ReferenceFilter, Pid
 }

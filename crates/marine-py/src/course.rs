@@ -10,15 +10,10 @@ use marine_core::course::{
     ZIGZAG_CHANNELS, ZigZagConfig,
 };
 use marine_core::naval::{NavalVessel, RudderMachinery};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::convert::Out1;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::{arg, rows_to_py2, to_py1, vec_finite};
+use crate::convert::{Floats, Out1, arg, pymethods_with_getters, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 crate::convert::f64_record! {
@@ -164,23 +159,15 @@ impl PidHeading {
     }
 
     /// Batch of commands over equal-length series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b, c, d, e) = (
-            vec_finite("psi", &psi)?,
-            vec_finite("r", &r)?,
-            vec_finite("psi_d", &psi_d)?,
-            vec_finite("r_d", &r_d)?,
-            vec_finite("a_d", &a_d)?,
-        );
-        to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
+        #[pyo3(from_py_with = arg::psi)] psi: Floats,
+        #[pyo3(from_py_with = arg::r)] r: Floats,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: Floats,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Floats,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(self.inner.run(&psi, &r, &psi_d, &r_d, &a_d).py()?))
     }
 
     /// The gains (kp rad/rad, kd s, ki 1/s).
@@ -236,23 +223,15 @@ impl HeadingSmc {
     }
 
     /// Batch of commands over equal-length series.
-    fn run<'py>(
+    fn run(
         &mut self,
-        py: Python<'py>,
-        #[pyo3(from_py_with = arg::psi)] psi: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r)] r: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::psi_d)] psi_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::r_d)] r_d: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = arg::a_d)] a_d: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b, c, d, e) = (
-            vec_finite("psi", &psi)?,
-            vec_finite("r", &r)?,
-            vec_finite("psi_d", &psi_d)?,
-            vec_finite("r_d", &r_d)?,
-            vec_finite("a_d", &a_d)?,
-        );
-        to_py1(py, self.inner.run(&a, &b, &c, &d, &e).py()?)
+        #[pyo3(from_py_with = arg::psi)] psi: Floats,
+        #[pyo3(from_py_with = arg::r)] r: Floats,
+        #[pyo3(from_py_with = arg::psi_d)] psi_d: Floats,
+        #[pyo3(from_py_with = arg::r_d)] r_d: Floats,
+        #[pyo3(from_py_with = arg::a_d)] a_d: Floats,
+    ) -> PyResult<Out1> {
+        Ok(Out1(self.inner.run(&psi, &r, &psi_d, &r_d, &a_d).py()?))
     }
 
     /// Closed-loop poles inside the boundary layer (1/s).
@@ -338,7 +317,6 @@ impl PyAutopilotSpec {
                         ref_zeta, r_max, a_max, changes, hs, t1, chi, yaw_rao, n_components, w_min, w_max,
                         roll_waves, compass_sigma, compass_every, max_angle, max_rate, time_constant, h, duration,
                         t_metrics, decimate))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::plant)] plant: String,
         #[pyo3(from_py_with = arg::nomoto_k)] nomoto_k: f64,
@@ -467,20 +445,8 @@ fn autopilot_batch<'py>(
     runs.into_iter().map(|r| run_out(py, r)).collect()
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyNomoto>()?;
-    m.add_class::<PyPidHeadingGains>()?;
-    m.add_function(wrap_pyfunction!(nomoto_from_naval, m)?)?;
-    m.add_function(wrap_pyfunction!(pid_heading_gains, m)?)?;
-    m.add_function(wrap_pyfunction!(zigzag, m)?)?;
-    m.add_function(wrap_pyfunction!(autopilot_run, m)?)?;
-    m.add_function(wrap_pyfunction!(autopilot_batch, m)?)?;
-    m.add_class::<HeadingReference>()?;
-    m.add_class::<PidHeading>()?;
-    m.add_class::<HeadingSmc>()?;
-    m.add_class::<PyAutopilotSpec>()?;
-    m.add_class::<PyAutopilotMetrics>()?;
-    m.add_class::<PyAutopilotRun>()?;
-    m.add_class::<PyZigZag>()?;
-    Ok(())
+crate::convert::register! {
+    PyNomoto, PyPidHeadingGains, fn nomoto_from_naval, fn pid_heading_gains, fn zigzag, fn autopilot_run,
+    fn autopilot_batch, HeadingReference, PidHeading, HeadingSmc, PyAutopilotSpec, PyAutopilotMetrics, PyAutopilotRun,
+    PyZigZag
 }

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::{rows_to_py2, svec};
+use crate::convert::{arg, rows_to_py2, svec};
 use crate::errors::IntoPyResult;
 
 type Arr2<'py> = Bound<'py, PyArray2<f64>>;
@@ -14,11 +14,11 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 #[pyfunction]
 fn bias_wiener<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::b0)] b0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::b0)] b0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<Arr2<'py>> {
     let mut m = BiasModel::wiener(svec("q_b", &q_b)?, svec("b0", &b0)?, seed).py()?;
     let out = py.detach(move || m.simulate(h, n)).py()?;
@@ -29,12 +29,12 @@ fn bias_wiener<'py>(
 #[pyfunction]
 fn bias_gauss_markov<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t_b)] t_b: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::b0)] b0: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::q_b)] q_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::t_b)] t_b: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::b0)] b0: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<Arr2<'py>> {
     let mut m = BiasModel::gauss_markov(svec("q_b", &q_b)?, svec("t_b", &t_b)?, svec("b0", &b0)?, seed).py()?;
     let out = py.detach(move || m.simulate(h, n)).py()?;
@@ -46,12 +46,12 @@ fn bias_gauss_markov<'py>(
 #[pyo3(signature = (w0, lam, sigma_w, h, n, seed, stationary))]
 fn wave_frequency_motion<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Vector3<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Vector3<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::sigma_w)] sigma_w: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::seed)] seed: u64,
+    #[pyo3(from_py_with = arg::w0)] w0: Vector3<f64>,
+    #[pyo3(from_py_with = arg::lam)] lam: Vector3<f64>,
+    #[pyo3(from_py_with = arg::sigma_w)] sigma_w: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
     stationary: bool,
 ) -> PyResult<Arr2<'py>> {
     let sw: Vector3<f64> = svec("sigma_w", &sigma_w)?;
@@ -61,9 +61,6 @@ fn wave_frequency_motion<'py>(
     rows_to_py2(py, n, 3, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(bias_wiener, m)?)?;
-    m.add_function(wrap_pyfunction!(bias_gauss_markov, m)?)?;
-    m.add_function(wrap_pyfunction!(wave_frequency_motion, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn bias_wiener, fn bias_gauss_markov, fn wave_frequency_motion
 }

@@ -17,8 +17,9 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArray
 use pyo3::prelude::*;
 
 use crate::control::Pid;
-use crate::convert::Fast3;
+use crate::convert::{Fast3, arg};
 use crate::errors::{IntoPyResult, config_err};
+use crate::studies::dp_cs3::{Cs3Args, cs3_options};
 use crate::studies::fdi_campaign::{PyCampaignSpec, PyFdiDesign};
 use crate::vessel::{PyThrusters, PyVessel3};
 
@@ -115,7 +116,6 @@ impl Slot {
 
     /// One control sample `k` at `t` (default `k h`); `pose` is `eta` (state feedback) or
     /// `eta_m`; `nu_m` the measured velocity (a supervisor's input).
-    #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
         k: u64,
@@ -338,21 +338,20 @@ impl PyDpLoop {
     #[pyo3(signature = (vessel, thrusters = None, *, control_dt, law = None, estimator = None, allocation = None,
                         reference_omega = None, qp_solver = None, filter_time_constant = None, hs = None,
                         ekf_wave = None, ekf_r = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         vessel: &Bound<'_, PyAny>,
         thrusters: Option<&PyThrusters>,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: f64,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: f64,
         law: Option<&Bound<'_, PyAny>>,
         estimator: Option<&str>,
         allocation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::reference_omega)] reference_omega: Option<f64>,
+        #[pyo3(from_py_with = arg::reference_omega)] reference_omega: Option<f64>,
         qp_solver: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::filter_time_constant)] filter_time_constant: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
-        #[pyo3(from_py_with = crate::convert::arg::ekf_r)] ekf_r: Option<[f64; 3]>,
+        #[pyo3(from_py_with = arg::filter_time_constant)] filter_time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: Option<f64>,
+        #[pyo3(from_py_with = arg::ekf_wave)] ekf_wave: Option<(f64, f64, [f64; 3])>,
+        #[pyo3(from_py_with = arg::ekf_r)] ekf_r: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let (v, bank) = if let Ok(name) = vessel.extract::<String>() {
             let v = Vessel3::by_name(&name).map_err(|_| {
@@ -432,35 +431,23 @@ impl PyDpLoop {
     #[staticmethod]
     #[pyo3(signature = (case, law, *, estimator = None, allocation = None, control_dt = None, gains = None,
                         omega_v = None, surface_root = None, omega_i = None, setting = None, qp_solver = None))]
-    #[allow(clippy::too_many_arguments)]
     fn cs3_case(
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::case)] case: u8,
+        #[pyo3(from_py_with = arg::case)] case: u8,
         law: &str,
         estimator: Option<&str>,
         allocation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::control_dt)] control_dt: Option<f64>,
+        #[pyo3(from_py_with = arg::control_dt)] control_dt: Option<f64>,
         gains: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_v)] omega_v: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::surface_root)] surface_root: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_i)] omega_i: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_v)] omega_v: Option<f64>,
+        #[pyo3(from_py_with = arg::surface_root)] surface_root: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_i)] omega_i: Option<f64>,
         setting: Option<&str>,
         qp_solver: Option<&str>,
     ) -> PyResult<Self> {
-        let opts = crate::studies::dp_cs3::cs3_options(
-            case,
-            law,
-            0,
-            estimator,
-            allocation,
-            control_dt,
-            gains,
-            omega_v,
-            surface_root,
-            omega_i,
-            setting,
-            qp_solver,
-        )?;
+        let a =
+            Cs3Args { estimator, allocation, control_dt, gains, omega_v, surface_root, omega_i, setting, qp_solver };
+        let opts = cs3_options(case, law, 0, &a)?;
         let spec = opts.system_spec().py()?;
         let bank = opts.bank().py()?;
         Self::from_recipe(
@@ -485,9 +472,9 @@ impl PyDpLoop {
     #[pyo3(signature = (spec = None, design = None, *, t_fault = None, reconfigure = None))]
     fn fdi_campaign(
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
-        #[pyo3(from_py_with = crate::convert::arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
-        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<f64>,
+        #[pyo3(from_py_with = arg::spec)] spec: Option<PyRef<'_, PyCampaignSpec>>,
+        #[pyo3(from_py_with = arg::design)] design: Option<PyRef<'_, PyFdiDesign>>,
+        #[pyo3(from_py_with = arg::t_fault)] t_fault: Option<f64>,
         reconfigure: Option<bool>,
     ) -> PyResult<Self> {
         let (t_fault, reconfigure) = (t_fault.unwrap_or(f64::INFINITY), reconfigure.unwrap_or(true));
@@ -517,17 +504,16 @@ impl PyDpLoop {
     /// s; default ``samples * control_dt``). Arguments the loop does not read are ignored.
     /// Returns the reused ``(tau, thrust, alpha)`` arrays.
     #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
-    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: Fast3,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<[bool; 3]>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<Fast3>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
+        #[pyo3(from_py_with = arg::eta_ref)] eta_ref: Fast3,
+        #[pyo3(from_py_with = arg::eta)] eta: Option<Fast3>,
+        #[pyo3(from_py_with = arg::nu)] nu: Option<Fast3>,
+        #[pyo3(from_py_with = arg::eta_m)] eta_m: Option<Fast3>,
+        #[pyo3(from_py_with = arg::eta_new)] eta_new: Option<[bool; 3]>,
+        #[pyo3(from_py_with = arg::nu_m)] nu_m: Option<Fast3>,
+        #[pyo3(from_py_with = arg::t)] t: Option<f64>,
     ) -> PyResult<Out1<'py>> {
         let (pose, nu, flags) = needed(self.feed, eta, nu, eta_m, eta_new)?;
         let nu_m = match (&self.recipe.fdi, nu_m) {
@@ -677,9 +663,9 @@ impl PyDpLoopBatch {
     fn new(
         py: Python<'_>,
         dp_loop: PyRef<'_, PyDpLoop>,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::threads)] threads: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::t_fault)] t_fault: Option<Vec<f64>>,
+        #[pyo3(from_py_with = arg::n)] n: usize,
+        #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+        #[pyo3(from_py_with = arg::t_fault)] t_fault: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, 100_000).py()?;
         let threads = threads.unwrap_or(1);
@@ -727,17 +713,16 @@ impl PyDpLoopBatch {
     /// ``nu_m`` (N, 3), the measured body velocity, is read by an FDI supervisor (needed then);
     /// ``t`` is the sample's time (s, every system's; default ``k * control_dt``).
     #[pyo3(signature = (eta_ref, eta = None, nu = None, eta_m = None, eta_new = None, nu_m = None, t = None))]
-    #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_ref)] eta_ref: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::eta)] eta: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_m)] nu_m: Option<PyReadonlyArray2<'py, f64>>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: Option<f64>,
+        #[pyo3(from_py_with = arg::eta_ref)] eta_ref: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::eta)] eta: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::nu)] nu: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::eta_m)] eta_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::eta_new)] eta_new: Option<PyReadonlyArray2<'py, bool>>,
+        #[pyo3(from_py_with = arg::nu_m)] nu_m: Option<PyReadonlyArray2<'py, f64>>,
+        #[pyo3(from_py_with = arg::t)] t: Option<f64>,
     ) -> PyResult<Out2<'py>> {
         let n = self.slots.len();
         let feed = self.feed;
@@ -831,8 +816,6 @@ impl PyDpLoopBatch {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyDpLoop>()?;
-    m.add_class::<PyDpLoopBatch>()?;
-    Ok(())
+crate::convert::register! {
+    PyDpLoop, PyDpLoopBatch
 }

@@ -11,13 +11,10 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::Out1;
-
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::arg;
-use crate::convert::{dmat, rows_to_py2, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{
+    Floats, Out1, arg, dmat, or_default, pymethods_with_getters, rows_to_py2, svec, to_py1, to_py1_raw, to_py2,
+    to_py2_raw, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// What one measurement update did (a frozen result).
@@ -130,9 +127,12 @@ impl Ekf {
         /// State dimension N = 15 + n_d.
         n: usize,
     }
+    arrays {
+        /// State estimate, shape (N,).
+        x,
+    }
     #[new]
     #[pyo3(signature = (M, D, t_bar, omega0, zeta, sigma_w, q_w, q_b, q_nu, r, h, x0, p0, estimate_d = None, q_d = None, gain_form = None, gate_probability = None, linearise_at = None))]
-    #[allow(non_snake_case, clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::M)] M: Matrix3<f64>,
         #[pyo3(from_py_with = arg::D)] D: Matrix3<f64>,
@@ -238,12 +238,6 @@ impl Ekf {
         })
     }
 
-    /// State estimate, shape (N,).
-    #[getter]
-    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.x().as_slice().to_vec())
-    }
-
     /// Covariance, shape (N, N).
     #[getter]
     fn p<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -280,7 +274,6 @@ impl Ekf {
 
 /// Exact ZOH pair (A_d, Q_d) by power series (falls back on Van Loan if ||A h||_1 > 1).
 #[pyfunction]
-#[allow(non_snake_case)]
 fn ekf_discretise<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
@@ -306,7 +299,6 @@ fn ekf_discretise<'py>(
 
 /// The thesis' three-term approximation (4.17) of Q_d.
 #[pyfunction]
-#[allow(non_snake_case)]
 fn q_d_thesis_series<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
@@ -370,7 +362,7 @@ macro_rules! filter_methods {
         #[pymethods]
         impl $t {
             /// Output for input u, then one step.
-            fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+            fn step(&mut self, #[pyo3(from_py_with = arg::u)] u: f64) -> PyResult<f64> {
                 Ok(self.inner.step(u))
             }
 
@@ -378,7 +370,7 @@ macro_rules! filter_methods {
             fn response<'py>(
                 &self,
                 py: Python<'py>,
-                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
+                #[pyo3(from_py_with = arg::w)] w: PyReadonlyArray1<'py, f64>,
             ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
                 Ok(responses(py, &continuous_grid(&w)?, |x| self.inner.response(x)))
             }
@@ -387,8 +379,8 @@ macro_rules! filter_methods {
             fn response_discrete<'py>(
                 &self,
                 py: Python<'py>,
-                #[pyo3(from_py_with = crate::convert::arg::w)] w: PyReadonlyArray1<'py, f64>,
-                #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+                #[pyo3(from_py_with = arg::w)] w: PyReadonlyArray1<'py, f64>,
+                #[pyo3(from_py_with = arg::h)] h: f64,
             ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
                 let (w, h) = discrete_grid(&w, h)?;
                 Ok(responses(py, &w, |x| self.inner.response_discrete(x, h)))
@@ -412,10 +404,10 @@ FirstOrderFilter {
     #[new]
     #[pyo3(signature = (t, h, kind = None, x0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
         kind: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
     ) -> PyResult<Self> {
         let x0 = x0.unwrap_or(0.0);
         let inner = match kind.unwrap_or("low") {
@@ -428,10 +420,7 @@ FirstOrderFilter {
     }
 
     /// Filters a series (one sample per step).
-    fn run(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Out1> {
+    fn run(&mut self, #[pyo3(from_py_with = arg::u)] u: Floats) -> PyResult<Out1> {
         Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
@@ -454,19 +443,16 @@ NotchFilter {
     #[new]
     #[pyo3(signature = (w_n, zeta, h, u0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::u0)] u0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: Notch::new(w_n, zeta, h, u0.unwrap_or(0.0)).py()? })
     }
 
     /// Filters a series.
-    fn run(
-        &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
-    ) -> PyResult<Out1> {
+    fn run(&mut self, #[pyo3(from_py_with = arg::u)] u: Floats) -> PyResult<Out1> {
         Ok(Out1(u.iter().map(|&x| self.inner.step(x)).collect()))
     }
 
@@ -477,7 +463,7 @@ NotchFilter {
     }
 
     /// Retunes the notch frequency (rad/s), keeping the state.
-    fn set_frequency(&mut self, #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64) -> PyResult<()> {
+    fn set_frequency(&mut self, #[pyo3(from_py_with = arg::w_n)] w_n: f64) -> PyResult<()> {
         self.inner.set_frequency(w_n).py()
     }
 
@@ -501,11 +487,11 @@ WaveFilter {
     #[new]
     #[pyo3(signature = (w_n, zeta, h, t_lp = None, u0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t_lp)] t_lp: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::u0)] u0: Option<f64>,
+        #[pyo3(from_py_with = arg::w_n)] w_n: Vec<f64>,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::t_lp)] t_lp: Option<f64>,
+        #[pyo3(from_py_with = arg::u0)] u0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: CoreWaveFilter::new(&w_n, zeta, t_lp, h, u0.unwrap_or(0.0)).py()? })
     }
@@ -514,7 +500,7 @@ WaveFilter {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::u)] u: Floats,
+        #[pyo3(from_py_with = arg::u)] u: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.run(&u).py()?)
     }
@@ -522,8 +508,8 @@ WaveFilter {
     /// Retunes notch i (rad/s).
     fn set_notch_frequency(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::i)] i: usize,
-        #[pyo3(from_py_with = crate::convert::arg::w_n)] w_n: f64,
+        #[pyo3(from_py_with = arg::i)] i: usize,
+        #[pyo3(from_py_with = arg::w_n)] w_n: f64,
     ) -> PyResult<()> {
         self.inner.set_notch_frequency(i, w_n).py()
     }
@@ -544,34 +530,23 @@ struct HeadingEkf {
 impl HeadingEkf {
     #[new]
     #[pyo3(signature = (k, t, omega0, h, n3 = None, lam = None, k_w = None, q = None, r = None, psi0 = None, p0 = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::k)] k: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::omega0)] omega0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n3)] n3: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::k_w)] k_w: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::q)] q: Option<(f64, f64, f64)>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::psi0)] psi0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::p0)] p0: Option<[f64; 5]>,
+        #[pyo3(from_py_with = arg::k)] k: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::omega0)] omega0: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::n3)] n3: Option<f64>,
+        #[pyo3(from_py_with = arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = arg::k_w)] k_w: Option<f64>,
+        #[pyo3(from_py_with = arg::q)] q: Option<(f64, f64, f64)>,
+        #[pyo3(from_py_with = arg::r)] r: Option<f64>,
+        #[pyo3(from_py_with = arg::psi0)] psi0: Option<f64>,
+        #[pyo3(from_py_with = arg::p0)] p0: Option<[f64; 5]>,
     ) -> PyResult<Self> {
         let d = HeadingEkfConfig::default();
-        let cfg = HeadingEkfConfig {
-            k,
-            t,
-            n3: n3.unwrap_or(d.n3),
-            omega0,
-            lambda: lam.unwrap_or(d.lambda),
-            k_w: k_w.unwrap_or(d.k_w),
-            q: q.map_or(d.q, |q| [q.0, q.1, q.2]),
-            r: r.unwrap_or(d.r),
-            h,
-            psi0: psi0.unwrap_or(d.psi0),
-            p0: p0.unwrap_or(d.p0),
-        };
+        let cfg = or_default!(HeadingEkfConfig from d { n3, k_w, r, psi0, p0;
+            k, t, omega0, h, lambda: lam.unwrap_or(d.lambda), q: q.map_or(d.q, |q| [q.0, q.1, q.2])
+        });
         Ok(Self { inner: CoreHeadingEkf::new(cfg).py()? })
     }
 
@@ -580,19 +555,19 @@ impl HeadingEkf {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Option<f64>,
+        #[pyo3(from_py_with = arg::delta)] delta: f64,
+        #[pyo3(from_py_with = arg::y)] y: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         to_py1(py, self.inner.step(delta, y).py()?.x_hat.as_slice().to_vec())
     }
 
     /// Compass correction; returns the innovation (rad).
-    fn correct(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn correct(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.correct(y).py()
     }
 
     /// Prediction over one step with delta held.
-    fn predict(&mut self, #[pyo3(from_py_with = crate::convert::arg::delta)] delta: f64) -> PyResult<()> {
+    fn predict(&mut self, #[pyo3(from_py_with = arg::delta)] delta: f64) -> PyResult<()> {
         self.inner.predict(delta).py()
     }
 
@@ -602,9 +577,9 @@ impl HeadingEkf {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::delta)] delta: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
-        #[pyo3(from_py_with = crate::convert::arg::every)] every: Option<usize>,
+        #[pyo3(from_py_with = arg::delta)] delta: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::every)] every: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let every = every.unwrap_or(1);
         let inner = &mut self.inner;
@@ -635,7 +610,7 @@ impl HeadingEkf {
     fn transition<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::r)] r: Option<f64>,
+        #[pyo3(from_py_with = arg::r)] r: Option<f64>,
     ) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.transition(r.unwrap_or(0.0)))
     }
@@ -655,33 +630,29 @@ impl WaveFreqObserver {
     calls {
         /// Current estimate, rad/s.
         omega: f64,
+        /// Whether the last update was held at a bound.
+        at_bound: bool,
     }
     #[new]
     #[pyo3(signature = (h, lam = None, gamma = None, mu = None, w_min = None, w_max = None, w0 = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::lam)] lam: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::mu)] mu: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_min)] w_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w_max)] w_max: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::lam)] lam: Option<f64>,
+        #[pyo3(from_py_with = arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = arg::mu)] mu: Option<f64>,
+        #[pyo3(from_py_with = arg::w_min)] w_min: Option<f64>,
+        #[pyo3(from_py_with = arg::w_max)] w_max: Option<f64>,
+        #[pyo3(from_py_with = arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
         let d = WaveFreqObserverConfig::default();
-        let cfg = WaveFreqObserverConfig {
-            lambda: lam.unwrap_or(d.lambda),
-            gamma: gamma.unwrap_or(d.gamma),
-            mu: mu.unwrap_or(d.mu),
-            w_min: w_min.unwrap_or(d.w_min),
-            w_max: w_max.unwrap_or(d.w_max),
-            w0: w0.unwrap_or(d.w0),
-            h,
-        };
+        let cfg = or_default!(WaveFreqObserverConfig from d {
+            gamma, mu, w_min, w_max, w0; lambda: lam.unwrap_or(d.lambda), h
+        });
         Ok(Self { inner: CoreObserver::new(cfg).py()? })
     }
 
     /// Takes a sample, returns the frequency estimate (rad/s).
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn step(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.step(y).py()
     }
 
@@ -689,31 +660,15 @@ impl WaveFreqObserver {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let inner = &mut self.inner;
         to_py1(py, py.detach(|| inner.run(&y)).py()?)
     }
-
-    /// Whether the last update was held at a bound.
-    #[getter]
-    fn at_bound(&self) -> bool {
-        self.inner.at_bound()
-    }
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<Ekf>()?;
-    m.add_class::<UpdateReport>()?;
-    m.add_class::<EkfRun>()?;
-    m.add_function(wrap_pyfunction!(ekf_discretise, m)?)?;
-    m.add_function(wrap_pyfunction!(q_d_thesis_series, m)?)?;
-    m.add_function(wrap_pyfunction!(chi2_quantile, m)?)?;
-    m.add_class::<FirstOrderFilter>()?;
-    m.add_class::<NotchFilter>()?;
-    m.add_class::<WaveFilter>()?;
-    m.add_class::<HeadingEkf>()?;
-    m.add_class::<WaveFreqObserver>()?;
-    Ok(())
+crate::convert::register! {
+    Ekf, UpdateReport, EkfRun, fn ekf_discretise, fn q_d_thesis_series, fn chi2_quantile, FirstOrderFilter,
+    NotchFilter, WaveFilter, HeadingEkf, WaveFreqObserver
 }

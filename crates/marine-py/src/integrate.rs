@@ -5,20 +5,19 @@ use nalgebra::DVector;
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{dmat, rows_to_py2};
+use crate::convert::{arg, dmat, rows_to_py2};
 use crate::errors::{IntoPyResult, config_err};
 
 /// Integrates the linear system x_dot = A x with fixed step h: returns (n_steps + 1, n) states;
 /// `method` "rk4" or "euler", None is RK4.
 #[pyfunction(name = "linear")]
 #[pyo3(signature = (A, x0, h, n_steps, method = None))]
-#[allow(non_snake_case)]
 fn integrate_linear<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: DVector<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n_steps)] n_steps: usize,
+    #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::x0)] x0: DVector<f64>,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n_steps)] n_steps: usize,
     method: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = dmat("A", &A)?;
@@ -60,7 +59,6 @@ fn integrate_linear<'py>(
     rows_to_py2(py, n_steps + 1, n, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(integrate_linear, m)?)?;
-    Ok(())
+crate::convert::register! {
+    fn integrate_linear
 }

@@ -8,10 +8,10 @@ use nalgebra::{Complex, Vector2, Vector4, Vector5, Vector6};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{Out1, Out2};
-
-use crate::convert::{Floats, arg, pymethods_with_getters, series_or_zeros, table_or_zeros};
-use crate::convert::{rows_to_py2, to_py1, to_py1_raw, to_py2, to_py2_raw};
+use crate::convert::{
+    Floats, Out1, Out2, arg, or_default, pymethods_with_getters, rows_to_py2, series_or_zeros, table_or_zeros, to_py1,
+    to_py1_raw, to_py2, to_py2_raw,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The MSS parameters with `params` (MSS name -> value) set and the `restoring` model ("linear"
@@ -183,63 +183,17 @@ macro_rules! naval_params_getters {
 }
 
 naval_params_getters! {
-    rho = "rho_water",
-    g = "g",
-    m = "m",
-    ixx = "Ixx",
-    izz = "Izz",
-    x_g = "xG",
-    z_g = "zG",
-    disp = "disp",
-    gm = "gm",
+    rho = "rho_water", g = "g", m = "m", ixx = "Ixx", izz = "Izz", x_g = "xG", z_g = "zG", disp = "disp", gm = "gm",
     bm = "bm",
-    x_udot = "Xudot",
-    x_uau = "Xuau",
-    x_vr = "Xvr",
-    y_vdot = "Yvdot",
-    y_pdot = "Ypdot",
-    y_rdot = "Yrdot",
-    y_auv = "Yauv",
-    y_ur = "Yur",
-    y_vav = "Yvav",
-    y_rar = "Yrar",
-    y_var = "Yvar",
-    y_rav = "Yrav",
-    y_bauv = "Ybauv",
-    y_baur = "Ybaur",
-    y_buu = "Ybuu",
-    k_vdot = "Kvdot",
-    k_pdot = "Kpdot",
-    k_rdot = "Krdot",
-    k_auv = "Kauv",
-    k_ur = "Kur",
-    k_vav = "Kvav",
-    k_rar = "Krar",
-    k_var = "Kvar",
-    k_rav = "Krav",
-    k_bauv = "Kbauv",
-    k_baur = "Kbaur",
-    k_buu = "Kbuu",
-    k_aup = "Kaup",
-    k_pap = "Kpap",
-    k_p = "Kp",
-    k_bbb = "Kbbb",
-    n_vdot = "Nvdot",
-    n_pdot = "Npdot",
-    n_rdot = "Nrdot",
-    n_auv = "Nauv",
-    n_aur = "Naur",
-    n_vav = "Nvav",
-    n_rar = "Nrar",
-    n_var = "Nvar",
-    n_rav = "Nrav",
-    n_bauv = "Nbauv",
-    n_buar = "Nbuar",
-    n_buau = "Nbuau",
-    n_p = "Np",
-    n_pap = "Npap",
-    n_aup = "Naup",
-    nbauv_mss_form = "Nbauv_mss_form",
+    x_udot = "Xudot", x_uau = "Xuau", x_vr = "Xvr",
+    y_vdot = "Yvdot", y_pdot = "Ypdot", y_rdot = "Yrdot", y_auv = "Yauv", y_ur = "Yur", y_vav = "Yvav", y_rar = "Yrar",
+    y_var = "Yvar", y_rav = "Yrav", y_bauv = "Ybauv", y_baur = "Ybaur", y_buu = "Ybuu",
+    k_vdot = "Kvdot", k_pdot = "Kpdot", k_rdot = "Krdot", k_auv = "Kauv", k_ur = "Kur", k_vav = "Kvav", k_rar = "Krar",
+    k_var = "Kvar", k_rav = "Krav", k_bauv = "Kbauv", k_baur = "Kbaur", k_buu = "Kbuu", k_aup = "Kaup", k_pap = "Kpap",
+    k_p = "Kp", k_bbb = "Kbbb",
+    n_vdot = "Nvdot", n_pdot = "Npdot", n_rdot = "Nrdot", n_auv = "Nauv", n_aur = "Naur", n_vav = "Nvav",
+    n_rar = "Nrar", n_var = "Nvar", n_rav = "Nrav", n_bauv = "Nbauv", n_buar = "Nbuar", n_buau = "Nbuau", n_p = "Np",
+    n_pap = "Npap", n_aup = "Naup", nbauv_mss_form = "Nbauv_mss_form",
 }
 
 fn c64_to_py<'py>(py: Python<'py>, v: &[Complex<f64>]) -> Bound<'py, PyArray1<numpy::Complex64>> {
@@ -265,14 +219,7 @@ impl PyRudderGeometry {
         #[pyo3(from_py_with = arg::z_r)] z_r: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderGeometry::default();
-        let g = nv::RudderGeometry::new(
-            area.unwrap_or(d.area),
-            dcl_dalpha.unwrap_or(d.dcl_dalpha),
-            x_r.unwrap_or(d.x_r),
-            z_r.unwrap_or(d.z_r),
-        )
-        .py()?;
-        Ok(Self { inner: g })
+        Ok(Self { inner: or_default!(nv::RudderGeometry::new from d (area, dcl_dalpha, x_r, z_r)).py()? })
     }
     /// Lift per rad, 0.5 rho U|U| A dCL/dalpha (N/rad).
     fn lift_gain(
@@ -322,16 +269,8 @@ impl PyFinGeometry {
         #[pyo3(from_py_with = arg::stall_angle)] stall_angle: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::FinGeometry::default();
-        let g = nv::FinGeometry::new(
-            r_fins.unwrap_or(d.r_fins),
-            x_fins.unwrap_or(d.x_fins),
-            tilt.unwrap_or(d.tilt),
-            area.unwrap_or(d.area),
-            dcl_dalpha.unwrap_or(d.dcl_dalpha),
-            stall_angle.unwrap_or(d.stall_angle),
-        )
-        .py()?;
-        Ok(Self { inner: g })
+        let g = or_default!(nv::FinGeometry::new from d (r_fins, x_fins, tilt, area, dcl_dalpha, stall_angle));
+        Ok(Self { inner: g.py()? })
     }
     /// [sin(tilt), 2 r_fins, x_fins sin(tilt)].
     fn column<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -384,13 +323,7 @@ impl PyRudderMachinery {
         #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
     ) -> PyResult<Self> {
         let d = nv::RudderMachinery::default();
-        let m = nv::RudderMachinery::new(
-            max_angle.unwrap_or(d.max_angle),
-            max_rate.unwrap_or(d.max_rate),
-            time_constant.unwrap_or(d.time_constant),
-        )
-        .py()?;
-        Ok(Self { inner: m })
+        Ok(Self { inner: or_default!(nv::RudderMachinery::new from d (max_angle, max_rate, time_constant)).py()? })
     }
     fn step(
         &self,
@@ -524,7 +457,6 @@ impl PyNavalVessel {
     /// constant rudder (rad) and fin_force (N): a :class:`NavalSeawayRun`.
     #[pyo3(signature = (*, speed, hs, t1, chi, n_components, w_min, w_max, seed, h, duration, decimate, rudder,
                         fin_force))]
-    #[allow(clippy::too_many_arguments)]
     fn open_loop_run<'py>(
         &self,
         py: Python<'py>,
@@ -709,7 +641,6 @@ impl OscillatoryMode {
 /// D : numpy.ndarray, shape (2, 2)
 ///     Feedthrough (zero).
 #[pyclass(module = "marine._core.naval", frozen, get_all)]
-#[allow(non_snake_case)]
 pub struct ReducedStateSpace {
     A: Py<PyArray2<f64>>,
     B: Py<PyArray2<f64>>,
@@ -814,40 +745,25 @@ impl PyReducedModel {
     fn params(&self) -> PyNavalParams {
         PyNavalParams { inner: self.inner.params().clone() }
     }
-    fn f(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn f(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.f(&x)))
     }
     fn g<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.g())
     }
-    fn h(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn h(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.h(&x)))
     }
-    fn jacobian_f(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out2> {
+    fn jacobian_f(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out2> {
         Ok(Out2::from(&self.inner.jacobian_f(&x)))
     }
     fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, &self.inner.mass_matrix())
     }
-    fn coriolis_matrix(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out2> {
+    fn coriolis_matrix(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out2> {
         Ok(Out2::from(&self.inner.coriolis_matrix(&x)))
     }
-    fn t_hyd(
-        &self,
-        #[pyo3(from_py_with = arg::x)] x: Vector5<f64>,
-    ) -> PyResult<Out1> {
+    fn t_hyd(&self, #[pyo3(from_py_with = arg::x)] x: Vector5<f64>) -> PyResult<Out1> {
         Ok(Out1::from(&self.inner.t_hyd(&x)))
     }
     fn t_cs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -865,7 +781,6 @@ impl PyReducedModel {
     }
     /// The :class:`ReducedStateSpace` (A, B, C, D) at x0 (default 0).
     #[pyo3(signature = (x0 = None))]
-    #[allow(non_snake_case)]
     fn linearise(
         &self,
         py: Python<'_>,
@@ -920,18 +835,7 @@ fn naval_default_params() -> PyNavalParams {
     PyNavalParams { inner: nv::NavalParams::default() }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyRudderGeometry>()?;
-    m.add_class::<PySeawayRun>()?;
-    m.add_class::<PyFinGeometry>()?;
-    m.add_class::<PyRudderMachinery>()?;
-    m.add_class::<PyFinMachinery>()?;
-    m.add_class::<PyNavalVessel>()?;
-    m.add_class::<PyReducedModel>()?;
-    m.add_class::<PySisoTf>()?;
-    m.add_class::<OscillatoryMode>()?;
-    m.add_class::<PyNavalParams>()?;
-    m.add_class::<ReducedStateSpace>()?;
-    m.add_function(wrap_pyfunction!(naval_default_params, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyRudderGeometry, PySeawayRun, PyFinGeometry, PyRudderMachinery, PyFinMachinery, PyNavalVessel, PyReducedModel,
+    PySisoTf, OscillatoryMode, PyNavalParams, ReducedStateSpace, fn naval_default_params
 }

@@ -4,10 +4,7 @@ use marine_core::rrd::{DiscreteLti as CoreLti, Discretisation};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::{dmat, rows_to_py2, to_py1, to_py1_raw, to_py2_raw};
+use crate::convert::{Floats, arg, dmat, pymethods_with_getters, rows_to_py2, to_py1, to_py2_raw};
 use crate::errors::{IntoPyResult, config_err};
 
 /// The discrete matrices of a :class:`DiscreteLti` (a frozen result of
@@ -24,7 +21,6 @@ use crate::errors::{IntoPyResult, config_err};
 /// D : numpy.ndarray, shape (n_out, n_in)
 ///     Feedthrough Dd (output per unit input).
 #[pyclass(module = "marine._core.rrd", frozen, get_all)]
-#[allow(non_snake_case)]
 pub struct DiscreteMatrices {
     A: Py<PyArray2<f64>>,
     B: Py<PyArray2<f64>>,
@@ -55,15 +51,18 @@ impl DiscreteLti {
         /// (n_states, n_in, n_out).
         dims: (usize, usize, usize),
     }
+    arrays {
+        /// Current state.
+        state,
+    }
     #[new]
     #[pyo3(signature = (A, B, C, D, ts, method = None))]
-    #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::A)] A: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::B)] B: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::C)] C: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::ts)] ts: f64,
+        #[pyo3(from_py_with = arg::A)] A: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::B)] B: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::C)] C: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::ts)] ts: f64,
         method: Option<&str>,
     ) -> PyResult<Self> {
         let m = method.map_or(Ok(Discretisation::default()), Discretisation::parse).py()?;
@@ -73,7 +72,7 @@ impl DiscreteLti {
     }
 
     /// SISO sample: u = step(y).
-    fn step(&mut self, #[pyo3(from_py_with = crate::convert::arg::y)] y: f64) -> PyResult<f64> {
+    fn step(&mut self, #[pyo3(from_py_with = arg::y)] y: f64) -> PyResult<f64> {
         self.inner.step_siso(y).py()
     }
 
@@ -81,7 +80,7 @@ impl DiscreteLti {
     fn step_vec<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: Floats,
+        #[pyo3(from_py_with = arg::y)] y: Floats,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut u = vec![0.0; self.inner.dims().2];
         self.inner.step_into(&y, &mut u).py()?;
@@ -92,7 +91,7 @@ impl DiscreteLti {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::y)] y: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let shape = y.shape();
         let (_, n_in, n_out) = self.inner.dims();
@@ -119,14 +118,8 @@ impl DiscreteLti {
     }
 
     /// Sets the state vector.
-    fn set_state(&mut self, #[pyo3(from_py_with = crate::convert::arg::x)] x: Floats) -> PyResult<()> {
+    fn set_state(&mut self, #[pyo3(from_py_with = arg::x)] x: Floats) -> PyResult<()> {
         self.inner.set_state(&x).py()
-    }
-
-    /// Current state.
-    #[getter]
-    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.state().to_vec())
     }
 
     /// The :class:`DiscreteMatrices` (Ad, Bd, Cd, Dd).
@@ -142,8 +135,6 @@ impl DiscreteLti {
 }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<DiscreteLti>()?;
-    m.add_class::<DiscreteMatrices>()?;
-    Ok(())
+crate::convert::register! {
+    DiscreteLti, DiscreteMatrices
 }

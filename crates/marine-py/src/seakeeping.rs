@@ -6,7 +6,7 @@ use marine_core::seakeeping::{self, LinearRoll, RollHull, RollModel, RollWaveRes
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::convert::{rows_to_py2, to_py1, vec_finite};
+use crate::convert::{arg, pymethods_with_getters, rows_to_py2, to_py1, vec_finite};
 use crate::errors::{IntoPyResult, config_err};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
@@ -14,7 +14,7 @@ type Arr2<'py> = Bound<'py, PyArray2<f64>>;
 
 /// Roll damping ratio at speed u (m/s), linear interpolation in Table 3.1.
 #[pyfunction]
-fn roll_zeta_from_speed(#[pyo3(from_py_with = crate::convert::arg::u)] u: f64) -> PyResult<f64> {
+fn roll_zeta_from_speed(#[pyo3(from_py_with = arg::u)] u: f64) -> PyResult<f64> {
     seakeeping::zeta_from_speed(u).py()
 }
 
@@ -43,13 +43,23 @@ struct PyLinearRoll {
     inner: LinearRoll,
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyLinearRoll {
+    fields {
+        a: f64,
+        b: f64,
+        c: f64,
+    }
+    calls {
+        w0: f64,
+        zeta: f64,
+        gain: f64,
+    }
     #[new]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-        #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
-        #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
+        #[pyo3(from_py_with = arg::a)] a: f64,
+        #[pyo3(from_py_with = arg::b)] b: f64,
+        #[pyo3(from_py_with = arg::c)] c: f64,
     ) -> PyResult<Self> {
         let l = LinearRoll::new(a, b, c).py()?;
         if ![l.w0(), l.zeta(), l.gain()].iter().all(|x| x.is_finite()) {
@@ -65,11 +75,11 @@ impl PyLinearRoll {
     #[staticmethod]
     #[pyo3(signature = (gm_t, boa, volume, zeta, rho = None))]
     fn from_hull(
-        #[pyo3(from_py_with = crate::convert::arg::gm_t)] gm_t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::boa)] boa: f64,
-        #[pyo3(from_py_with = crate::convert::arg::volume)] volume: f64,
-        #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-        #[pyo3(from_py_with = crate::convert::arg::rho)] rho: Option<f64>,
+        #[pyo3(from_py_with = arg::gm_t)] gm_t: f64,
+        #[pyo3(from_py_with = arg::boa)] boa: f64,
+        #[pyo3(from_py_with = arg::volume)] volume: f64,
+        #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+        #[pyo3(from_py_with = arg::rho)] rho: Option<f64>,
     ) -> PyResult<Self> {
         let rho = rho.unwrap_or(marine_core::RHO_WATER);
         let l = LinearRoll::from_hull(&RollHull { gm_t, boa, volume, rho }, zeta).py()?;
@@ -77,46 +87,22 @@ impl PyLinearRoll {
         Ok(Self { inner: l })
     }
 
-    #[getter]
-    fn a(&self) -> f64 {
-        self.inner.a
-    }
-    #[getter]
-    fn b(&self) -> f64 {
-        self.inner.b
-    }
-    #[getter]
-    fn c(&self) -> f64 {
-        self.inner.c
-    }
-    #[getter]
-    fn w0(&self) -> f64 {
-        self.inner.w0()
-    }
-    #[getter]
-    fn zeta(&self) -> f64 {
-        self.inner.zeta()
-    }
-    #[getter]
-    fn gain(&self) -> f64 {
-        self.inner.gain()
-    }
-
     fn __repr__(&self) -> String {
         let l = &self.inner;
         format!("LinearRoll(a={:?}, b={:?}, c={:?})", l.a, l.b, l.c)
     }
+}
 }
 
 /// Roll RAO per unit wave slope (eq 3.16) at wave frequencies omega (rad/s): complex array.
 #[pyfunction]
 fn roll_rao<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
 ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
     // same argument checks as the spectrum
     let w = vec_finite("omega", &omega)?;
@@ -157,12 +143,12 @@ crate::convert::series_record! {
 #[pyfunction]
 fn roll_spectrum<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_elev)] s_elev: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::s_elev)] s_elev: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
 ) -> PyResult<PyRollSpectrum> {
     let (we, sw, se) =
         seakeeping::roll_spectrum(&vec_finite("omega", &omega)?, &vec_finite("s_elev", &s_elev)?, chi, u, w0, zeta)
@@ -189,15 +175,15 @@ fn samples(name: &str, a: &PyReadonlyArray1<'_, f64>, n: usize) -> PyResult<Vec<
 #[pyfunction]
 fn roll_time_series<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::w0)] w0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::zeta)] zeta: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::amp)] amp: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::eps)] eps: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::w0)] w0: f64,
+    #[pyo3(from_py_with = arg::zeta)] zeta: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::chi)] chi: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Arr1<'py>> {
     let chi = samples("chi", &chi, n)?;
     let u = samples("u", &u, n)?;
@@ -224,20 +210,20 @@ fn roll_time_series<'py>(
 #[pyo3(signature = (a, b, c, h, n, phi0, p0, k_p_abs, k_phi3, omega = None, amp = None, eps = None, chi = None, u = None))]
 fn roll_ode<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::a)] a: f64,
-    #[pyo3(from_py_with = crate::convert::arg::b)] b: f64,
-    #[pyo3(from_py_with = crate::convert::arg::c)] c: f64,
-    #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::phi0)] phi0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::p0)] p0: f64,
-    #[pyo3(from_py_with = crate::convert::arg::k_p_abs)] k_p_abs: f64,
-    #[pyo3(from_py_with = crate::convert::arg::k_phi3)] k_phi3: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::amp)] amp: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::eps)] eps: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: Option<PyReadonlyArray1<'py, f64>>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::a)] a: f64,
+    #[pyo3(from_py_with = arg::b)] b: f64,
+    #[pyo3(from_py_with = arg::c)] c: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::phi0)] phi0: f64,
+    #[pyo3(from_py_with = arg::p0)] p0: f64,
+    #[pyo3(from_py_with = arg::k_p_abs)] k_p_abs: f64,
+    #[pyo3(from_py_with = arg::k_phi3)] k_phi3: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::amp)] amp: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::eps)] eps: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::chi)] chi: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::u)] u: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<Arr2<'py>> {
     if n == 0 {
         return Err(config_err("n", n, "at least 1 sample"));
@@ -263,16 +249,8 @@ fn roll_ode<'py>(
     rows_to_py2(py, n, 2, out)
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("KNOT", seakeeping::KNOT)?;
-    m.add("TABLE_3_1_SPEED_KN", seakeeping::TABLE_3_1_SPEED_KN.to_vec())?;
-    m.add("TABLE_3_1_ZETA", seakeeping::TABLE_3_1_ZETA.to_vec())?;
-    m.add_function(wrap_pyfunction!(roll_zeta_from_speed, m)?)?;
-    m.add_class::<PyLinearRoll>()?;
-    m.add_class::<PyRollSpectrum>()?;
-    m.add_function(wrap_pyfunction!(roll_rao, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_spectrum, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_time_series, m)?)?;
-    m.add_function(wrap_pyfunction!(roll_ode, m)?)?;
-    Ok(())
+crate::convert::register! {
+    "KNOT" = seakeeping::KNOT, "TABLE_3_1_SPEED_KN" = seakeeping::TABLE_3_1_SPEED_KN.to_vec(),
+    "TABLE_3_1_ZETA" = seakeeping::TABLE_3_1_ZETA.to_vec(), fn roll_zeta_from_speed, PyLinearRoll, PyRollSpectrum,
+    fn roll_rao, fn roll_spectrum, fn roll_time_series, fn roll_ode
 }

@@ -8,7 +8,9 @@ use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{FastVec, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite};
+use crate::convert::{
+    FastVec, arg, pymethods_with_getters, rows_to_py2, smat, svec, to_py1, to_py1_raw, to_py2, to_py2_raw, vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 /// A validated 3-DOF DP vessel model (surge, sway, yaw).
@@ -47,12 +49,11 @@ impl PyVessel3 {
     /// A linear model M nu_r_dot + D nu_r = tau (eq 4.1) with user matrices.
     #[new]
     #[pyo3(signature = (name, length, M, D))]
-    #[allow(non_snake_case)]
     fn new(
         name: &str,
-        #[pyo3(from_py_with = crate::convert::arg::length)] length: f64,
-        #[pyo3(from_py_with = crate::convert::arg::M)] M: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::D)] D: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::length)] length: f64,
+        #[pyo3(from_py_with = arg::M)] M: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::D)] D: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<Self> {
         let m: Matrix3<f64> = smat(&format!("{name}.M"), &M)?;
         let d: Matrix3<f64> = smat(&format!("{name}.D"), &D)?;
@@ -63,10 +64,7 @@ impl PyVessel3 {
     /// (sigma = exp(-5 u^2), default) or "tanh" (sigma = 1 - tanh(u/2)).
     #[staticmethod]
     #[pyo3(signature = (name, surge_blend = None))]
-    fn builtin(
-        name: &str,
-        #[pyo3(from_py_with = crate::convert::arg::surge_blend)] surge_blend: Option<String>,
-    ) -> PyResult<Self> {
+    fn builtin(name: &str, #[pyo3(from_py_with = arg::surge_blend)] surge_blend: Option<String>) -> PyResult<Self> {
         match surge_blend {
             None => Ok(Self { inner: Vessel3::by_name(name).py()? }),
             Some(b) if name == "osv" => {
@@ -104,14 +102,12 @@ impl PyVessel3 {
 
     /// Mass matrix M (3, 3).
     #[getter]
-    #[allow(non_snake_case)]
     fn M<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.M())
     }
 
     /// Linear damping D (3, 3).
     #[getter]
-    #[allow(non_snake_case)]
     fn D<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         to_py2_raw(py, self.inner.D())
     }
@@ -132,9 +128,9 @@ impl PyVessel3 {
     fn state_dot<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x: Vector6<f64> = svec("x", &x)?;
         let tau: Vector3<f64> = svec("tau", &tau)?;
@@ -152,10 +148,10 @@ impl PyVessel3 {
     fn rk4_step<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: FastVec<6>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: FastVec<3>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<FastVec<2>>,
+        #[pyo3(from_py_with = arg::x)] x: FastVec<6>,
+        #[pyo3(from_py_with = arg::tau)] tau: FastVec<3>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<FastVec<2>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if h.is_nan() || h <= 0.0 {
             return Err(config_err("h", h, "a step > 0 s"));
@@ -174,7 +170,7 @@ impl PyVessel3 {
     fn hydro_forces<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::nu_r)] nu_r: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::nu_r)] nu_r: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let nu_r: Vector3<f64> = svec("nu_r", &nu_r)?;
         to_py1(py, self.inner.hydro_forces(&nu_r).as_slice().to_vec())
@@ -203,7 +199,7 @@ pub struct PyVesselBatch {
 #[pymethods]
 impl PyVesselBatch {
     #[new]
-    fn new(vessel: &PyVessel3, #[pyo3(from_py_with = crate::convert::arg::n)] n: usize) -> PyResult<Self> {
+    fn new(vessel: &PyVessel3, #[pyo3(from_py_with = arg::n)] n: usize) -> PyResult<Self> {
         let n = marine_core::caps::count("n", n, marine_core::caps::MAX_ELEMENTS / 6).py()?;
         Ok(Self { vessel: vessel.inner.clone(), n, buf: std::sync::Mutex::new(vec![0.0; 6 * n]) })
     }
@@ -222,9 +218,9 @@ impl PyVesselBatch {
         &self,
         py: Python<'_>,
         x: &Bound<'_, PyAny>,
-        #[pyo3(from_py_with = crate::convert::arg::tau)] tau: PyReadonlyArray2<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::h)] h: f64,
-        #[pyo3(from_py_with = crate::convert::arg::v_c_n)] v_c_n: Option<PyReadonlyArray2<'_, f64>>,
+        #[pyo3(from_py_with = arg::tau)] tau: PyReadonlyArray2<'_, f64>,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::v_c_n)] v_c_n: Option<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<()> {
         if h.is_nan() || h <= 0.0 {
             return Err(config_err("h", h, "a step > 0 s"));
@@ -294,9 +290,9 @@ impl PyVesselBatch {
 #[pyfunction]
 fn configuration_matrix<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::alpha)] alpha: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::l_x)] l_x: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::l_y)] l_y: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let t = core_tmat(&vec_finite("alpha", &alpha)?, &vec_finite("l_x", &l_x)?, &vec_finite("l_y", &l_y)?).py()?;
     to_py2(py, &t)
@@ -306,8 +302,8 @@ fn configuration_matrix<'py>(
 #[pyfunction]
 fn froude_scale<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::mat)] mat: PyReadonlyArray2<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::lam)] lam: f64,
+    #[pyo3(from_py_with = arg::mat)] mat: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = arg::lam)] lam: f64,
     is_damping: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let m: Matrix3<f64> = smat("mat", &mat)?;
@@ -359,7 +355,7 @@ fn kind_name(k: ThrusterKind) -> &'static str {
 #[pyclass(module = "marine._core.vessel", name = "Thruster", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyThruster {
-    pub spec: ThrusterSpec,
+    pub inner: ThrusterSpec,
 }
 
 impl<'py> crate::convert::Arg<'py> for PyThruster {
@@ -371,24 +367,43 @@ impl<'py> crate::convert::Arg<'py> for PyThruster {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyThruster {
+    fields {
+        /// Longitudinal position, m (forward).
+        l_x: f64,
+        /// Lateral position, m (starboard).
+        l_y: f64,
+        /// Lowest thrust, N.
+        f_min: f64,
+        /// Highest thrust, N.
+        f_max: f64,
+        /// Thrust time constant, s.
+        time_constant: f64,
+        /// Fixed or initial angle, rad.
+        alpha0: f64,
+        /// Lower azimuth limit, rad.
+        alpha_min: f64,
+        /// Upper azimuth limit, rad.
+        alpha_max: f64,
+        /// Azimuth rate limit, rad/s.
+        alpha_rate_max: f64,
+    }
     #[new]
     #[pyo3(signature = (name, kind, l_x, l_y, f_min, f_max, time_constant = None, alpha0 = None,
                         alpha_min = None, alpha_max = None, alpha_rate_max = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         name: String,
         kind: &str,
-        #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: f64,
-        #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: f64,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: Option<f64>,
+        #[pyo3(from_py_with = arg::l_x)] l_x: f64,
+        #[pyo3(from_py_with = arg::l_y)] l_y: f64,
+        #[pyo3(from_py_with = arg::f_min)] f_min: f64,
+        #[pyo3(from_py_with = arg::f_max)] f_max: f64,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha0)] alpha0: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_min)] alpha_min: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_max)] alpha_max: Option<f64>,
+        #[pyo3(from_py_with = arg::alpha_rate_max)] alpha_rate_max: Option<f64>,
     ) -> PyResult<Self> {
         let kind = ThrusterKind::parse(&format!("thruster {name:?}.kind"), kind).py()?;
         let alpha0 = alpha0.unwrap_or_else(|| ThrusterSpec::default_alpha0(kind));
@@ -413,71 +428,25 @@ impl PyThruster {
         };
         // the bank checks every invariant of one thruster
         ThrusterBank::new(vec![spec.clone()]).py()?;
-        Ok(Self { spec })
+        Ok(Self { inner: spec })
     }
 
     /// Name.
     #[getter]
     fn name(&self) -> String {
-        self.spec.name.clone()
+        self.inner.name.clone()
     }
     /// "main", "tunnel" or "azimuth".
     #[getter]
     fn kind(&self) -> &'static str {
-        kind_name(self.spec.kind)
+        kind_name(self.inner.kind)
     }
-    /// Longitudinal position, m (forward).
-    #[getter]
-    fn l_x(&self) -> f64 {
-        self.spec.l_x
-    }
-    /// Lateral position, m (starboard).
-    #[getter]
-    fn l_y(&self) -> f64 {
-        self.spec.l_y
-    }
-    /// Lowest thrust, N.
-    #[getter]
-    fn f_min(&self) -> f64 {
-        self.spec.f_min
-    }
-    /// Highest thrust, N.
-    #[getter]
-    fn f_max(&self) -> f64 {
-        self.spec.f_max
-    }
-    /// Thrust time constant, s.
-    #[getter]
-    fn time_constant(&self) -> f64 {
-        self.spec.time_constant
-    }
-    /// Fixed or initial angle, rad.
-    #[getter]
-    fn alpha0(&self) -> f64 {
-        self.spec.alpha0
-    }
-    /// Lower azimuth limit, rad.
-    #[getter]
-    fn alpha_min(&self) -> f64 {
-        self.spec.alpha_min
-    }
-    /// Upper azimuth limit, rad.
-    #[getter]
-    fn alpha_max(&self) -> f64 {
-        self.spec.alpha_max
-    }
-    /// Azimuth rate limit, rad/s.
-    #[getter]
-    fn alpha_rate_max(&self) -> f64 {
-        self.spec.alpha_rate_max
-    }
-
     fn __eq__(&self, other: &Self) -> bool {
-        self.spec == other.spec
+        self.inner == other.inner
     }
 
     fn __repr__(&self) -> String {
-        let s = &self.spec;
+        let s = &self.inner;
         format!(
             "Thruster({:?}, {:?}, l_x={}, l_y={}, f_min={}, f_max={}, time_constant={}, alpha0={}, \
              alpha_min={}, alpha_max={}, alpha_rate_max={})",
@@ -494,6 +463,7 @@ impl PyThruster {
             s.alpha_rate_max
         )
     }
+}
 }
 
 /// A bank of thrusters with first-order thrust dynamics, limits, azimuth rates and faults.
@@ -527,10 +497,18 @@ fn list_len(field: &str, got: usize, n: usize) -> PyResult<()> {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyThrusters {
+    arrays {
+        /// Healthy thrust state u (N).
+        thrust,
+        /// Delivered thrust u + f (N).
+        thrust_delivered,
+        /// Azimuth angles (rad).
+        alpha,
+    }
     #[new]
-    fn new(#[pyo3(from_py_with = crate::convert::arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = arg::thrusters)] thrusters: Vec<PyThruster>) -> PyResult<Self> {
         if thrusters.len() > marine_core::caps::MAX_THRUSTERS {
             return Err(config_err(
                 "thrusters",
@@ -538,25 +516,24 @@ impl PyThrusters {
                 &format!("at most {}", marine_core::caps::MAX_THRUSTERS),
             ));
         }
-        Ok(Self { inner: ThrusterBank::new(thrusters.into_iter().map(|t| t.spec).collect()).py()? })
+        Ok(Self { inner: ThrusterBank::new(thrusters.into_iter().map(|t| t.inner).collect()).py()? })
     }
 
     /// Thrusters from one list per field (SI units, radians), in the order of :class:`Thruster`.
     #[staticmethod]
     #[pyo3(signature = (names, kinds, l_x, l_y, f_min, f_max, time_constant, alpha0, alpha_min, alpha_max, alpha_rate_max))]
-    #[allow(clippy::too_many_arguments)]
     fn from_lists(
         names: Vec<String>,
         kinds: Vec<String>,
-        #[pyo3(from_py_with = crate::convert::arg::l_x)] l_x: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::l_y)] l_y: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_min)] f_min: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::f_max)] f_max: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::time_constant)] time_constant: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha0)] alpha0: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_min)] alpha_min: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_max)] alpha_max: Vec<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_rate_max)] alpha_rate_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::l_x)] l_x: Vec<f64>,
+        #[pyo3(from_py_with = arg::l_y)] l_y: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_min)] f_min: Vec<f64>,
+        #[pyo3(from_py_with = arg::f_max)] f_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::time_constant)] time_constant: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha0)] alpha0: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_min)] alpha_min: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_max)] alpha_max: Vec<f64>,
+        #[pyo3(from_py_with = arg::alpha_rate_max)] alpha_rate_max: Vec<f64>,
     ) -> PyResult<Self> {
         let n = names.len();
         for (f, l) in [
@@ -597,7 +574,7 @@ impl PyThrusters {
     /// One :class:`Thruster` record per thruster.
     #[getter]
     fn thrusters(&self) -> Vec<PyThruster> {
-        self.inner.specs().iter().map(|s| PyThruster { spec: s.clone() }).collect()
+        self.inner.specs().iter().map(|s| PyThruster { inner: s.clone() }).collect()
     }
 
     fn __repr__(&self) -> String {
@@ -608,8 +585,8 @@ impl PyThrusters {
     /// Six-thruster supply-vessel layout of Table 4.1, azimuths fixed at alpha5, alpha6 (rad).
     #[staticmethod]
     fn supply_table_4_1(
-        #[pyo3(from_py_with = crate::convert::arg::alpha5)] alpha5: f64,
-        #[pyo3(from_py_with = crate::convert::arg::alpha6)] alpha6: f64,
+        #[pyo3(from_py_with = arg::alpha5)] alpha5: f64,
+        #[pyo3(from_py_with = arg::alpha6)] alpha6: f64,
     ) -> PyResult<Self> {
         Ok(Self { inner: ThrusterBank::supply_table_4_1(alpha5, alpha6).py()? })
     }
@@ -669,11 +646,11 @@ impl PyThrusters {
     #[pyo3(signature = (thruster, kind, t_start, t_end = None, value = None))]
     fn add_fault(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::thruster)] thruster: usize,
+        #[pyo3(from_py_with = arg::thruster)] thruster: usize,
         kind: &str,
-        #[pyo3(from_py_with = crate::convert::arg::t_start)] t_start: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t_end)] t_end: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::value)] value: Option<f64>,
+        #[pyo3(from_py_with = arg::t_start)] t_start: f64,
+        #[pyo3(from_py_with = arg::t_end)] t_end: Option<f64>,
+        #[pyo3(from_py_with = arg::value)] value: Option<f64>,
     ) -> PyResult<()> {
         let k = match (kind, value) {
             ("loss", _) => FaultKind::Loss,
@@ -690,10 +667,10 @@ impl PyThrusters {
     /// Advances every thruster over dt towards the commands (one step).
     fn step(
         &mut self,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_cmd)] f_cmd: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_cmd)] alpha_cmd: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::t)] t: f64,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::f_cmd)] f_cmd: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::alpha_cmd)] alpha_cmd: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(config_err("dt", dt, "a finite step > 0"));
@@ -708,10 +685,10 @@ impl PyThrusters {
     fn run_commands<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: f64,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::f_cmd)] f_cmd: PyReadonlyArray2<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::alpha_cmd)] alpha_cmd: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::t0)] t0: f64,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::f_cmd)] f_cmd: PyReadonlyArray2<'py, f64>,
+        #[pyo3(from_py_with = arg::alpha_cmd)] alpha_cmd: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<ThrustersRun> {
         let n = self.inner.len();
         if f_cmd.shape()[1] != n || alpha_cmd.shape() != f_cmd.shape() {
@@ -753,24 +730,6 @@ impl PyThrusters {
         })
     }
 
-    /// Healthy thrust state u (N).
-    #[getter]
-    fn thrust<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.thrust().to_vec())
-    }
-
-    /// Delivered thrust u + f (N).
-    #[getter]
-    fn thrust_delivered<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.thrust_delivered().to_vec())
-    }
-
-    /// Azimuth angles (rad).
-    #[getter]
-    fn alpha<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.alpha().to_vec())
-    }
-
     /// tau = T(alpha)(u + f) (N, N, N m).
     fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_py1_raw(py, self.inner.tau().as_slice().to_vec())
@@ -781,16 +740,10 @@ impl PyThrusters {
         to_py2_raw(py, &self.inner.configuration_matrix())
     }
 }
+}
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyVessel3>()?;
-    m.add_class::<PyThruster>()?;
-    m.add_class::<PyThrusters>()?;
-    m.add_class::<ThrustersRun>()?;
-    m.add_class::<PyVesselBatch>()?;
-    m.add_function(wrap_pyfunction!(configuration_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(froude_scale, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyVessel3, PyThruster, PyThrusters, ThrustersRun, PyVesselBatch, fn configuration_matrix, fn froude_scale
 }
 
 crate::convert::py_record! {

@@ -9,10 +9,10 @@ use marine_core::waves::{
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::pymethods_with_getters;
-
-use crate::convert::Floats;
-use crate::convert::{finite_f64, rows_to_py2, to_py1, to_py1_nan, to_py1_raw, vec_finite};
+use crate::convert::{
+    Floats, arg, finite_f64, or_default, pymethods_with_getters, rows_to_py2, to_py1, to_py1_nan, to_py1_raw,
+    vec_finite,
+};
 use crate::errors::{IntoPyResult, config_err};
 
 fn map1<'py>(
@@ -127,11 +127,11 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, *, t1 = None, tz = None, tp = None, w0 = None))]
     fn mpm(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::t1)] t1: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tz)] tz: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::w0)] w0: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::t1)] t1: Option<f64>,
+        #[pyo3(from_py_with = arg::tz)] tz: Option<f64>,
+        #[pyo3(from_py_with = arg::tp)] tp: Option<f64>,
+        #[pyo3(from_py_with = arg::w0)] w0: Option<f64>,
     ) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::mpm(hs, t1, tz, tp, w0).py()? })
     }
@@ -139,17 +139,13 @@ impl PySpectrum {
     /// ITTC / MPM from the coefficients A [m^2 s^-4] and B [s^-4] of eq (2.7).
     #[staticmethod]
     #[pyo3(name = "mpm_ab")]
-    #[allow(non_snake_case)]
-    fn mpm_ab(
-        #[pyo3(from_py_with = crate::convert::arg::A)] A: f64,
-        #[pyo3(from_py_with = crate::convert::arg::B)] B: f64,
-    ) -> PyResult<Self> {
+    fn mpm_ab(#[pyo3(from_py_with = arg::A)] A: f64, #[pyo3(from_py_with = arg::B)] B: f64) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::mpm_ab(A, B).py()? })
     }
 
     /// Pierson-Moskowitz fully developed sea for the wind speed at 19.5 m (m/s).
     #[staticmethod]
-    fn pierson_moskowitz(#[pyo3(from_py_with = crate::convert::arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
+    fn pierson_moskowitz(#[pyo3(from_py_with = arg::wind_speed)] wind_speed: f64) -> PyResult<Self> {
         Ok(Self { inner: Spectrum::pierson_moskowitz(wind_speed).py()? })
     }
 
@@ -159,11 +155,11 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, tp, gamma = None, sigma_a = None, sigma_b = None, normalisation = None))]
     fn jonswap(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::gamma)] gamma: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_a)] sigma_a: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::sigma_b)] sigma_b: Option<f64>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::tp)] tp: f64,
+        #[pyo3(from_py_with = arg::gamma)] gamma: Option<f64>,
+        #[pyo3(from_py_with = arg::sigma_a)] sigma_a: Option<f64>,
+        #[pyo3(from_py_with = arg::sigma_b)] sigma_b: Option<f64>,
         normalisation: Option<&str>,
     ) -> PyResult<Self> {
         let gamma = gamma.unwrap_or(Spectrum::JONSWAP_GAMMA);
@@ -178,9 +174,9 @@ impl PySpectrum {
     #[staticmethod]
     #[pyo3(signature = (hs, tp, model = None))]
     fn torsethaugen(
-        #[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64,
-        #[pyo3(from_py_with = crate::convert::arg::tp)] tp: f64,
-        #[pyo3(from_py_with = crate::convert::arg::model)] model: Option<String>,
+        #[pyo3(from_py_with = arg::hs)] hs: f64,
+        #[pyo3(from_py_with = arg::tp)] tp: f64,
+        #[pyo3(from_py_with = arg::model)] model: Option<String>,
     ) -> PyResult<Self> {
         let m = model.as_deref().map_or(Ok(TorsethaugenModel::default()), TorsethaugenModel::parse).py()?;
         Ok(Self { inner: Spectrum::torsethaugen_with(hs, tp, m).py()? })
@@ -230,7 +226,7 @@ impl PySpectrum {
         let a = np.call_method1("asarray", (omega, "float64"))?;
         let shape = a.getattr("shape")?;
         let flat = np.call_method1("ascontiguousarray", (a.call_method1("reshape", (-1,))?,))?;
-        let flat: PyReadonlyArray1<'py, f64> = crate::convert::arg::omega(&flat)?;
+        let flat: PyReadonlyArray1<'py, f64> = arg::omega(&flat)?;
         map1(py, &flat, |w| self.inner.density(w))?.call_method1("reshape", (shape,))
     }
 
@@ -238,7 +234,7 @@ impl PySpectrum {
     fn density<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map1(py, &omega, |w| self.inner.density(w))
     }
@@ -247,22 +243,22 @@ impl PySpectrum {
     fn slope_density<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map1(py, &omega, |w| self.inner.slope_density(w))
     }
 
     /// Spectral moment m_n, n in 0..=3.
-    fn moment(&self, #[pyo3(from_py_with = crate::convert::arg::n)] n: u32) -> PyResult<f64> {
+    fn moment(&self, #[pyo3(from_py_with = arg::n)] n: u32) -> PyResult<f64> {
         self.inner.moment(n).py()
     }
 
     /// Band moment of order n over [lo, hi].
     fn moment_band(
         &self,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: i32,
-        #[pyo3(from_py_with = crate::convert::arg::lo)] lo: f64,
-        #[pyo3(from_py_with = crate::convert::arg::hi)] hi: f64,
+        #[pyo3(from_py_with = arg::n)] n: i32,
+        #[pyo3(from_py_with = arg::lo)] lo: f64,
+        #[pyo3(from_py_with = arg::hi)] hi: f64,
     ) -> PyResult<f64> {
         self.inner.moment_band(n, lo, hi).py()
     }
@@ -298,7 +294,7 @@ impl PySpectrum {
     }
 
     /// Slope variance up to omega_max, rad^2.
-    fn slope_variance(&self, #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: f64) -> PyResult<f64> {
+    fn slope_variance(&self, #[pyo3(from_py_with = arg::omega_max)] omega_max: f64) -> PyResult<f64> {
         self.inner.slope_variance(omega_max).py()
     }
 
@@ -312,9 +308,9 @@ impl PySpectrum {
 #[pyfunction]
 fn encounter_frequency<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     map1(py, &omega, |w| waves::encounter_frequency(w, u, chi))
 }
@@ -323,19 +319,16 @@ fn encounter_frequency<'py>(
 #[pyfunction]
 fn encounter_jacobian<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     map1(py, &omega, |w| waves::encounter_jacobian(w, u, chi))
 }
 
 /// w* = g/(2 U cos chi) or None.
 #[pyfunction]
-fn singular_frequency(
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-) -> Option<f64> {
+fn singular_frequency(#[pyo3(from_py_with = arg::u)] u: f64, #[pyo3(from_py_with = arg::chi)] chi: f64) -> Option<f64> {
     // a frequency beyond f64 (u -> 0) is no singular frequency at all
     waves::singular_frequency(u, chi).filter(|w| w.is_finite())
 }
@@ -343,8 +336,8 @@ fn singular_frequency(
 /// g/(4 U cos chi) or None.
 #[pyfunction]
 fn max_encounter_frequency(
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> Option<f64> {
     waves::max_encounter_frequency(u, chi).filter(|w| w.is_finite())
 }
@@ -353,9 +346,9 @@ fn max_encounter_frequency(
 #[pyfunction]
 fn wave_frequencies<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega_e)] omega_e: f64,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::omega_e)] omega_e: f64,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     to_py1(py, waves::wave_frequencies(omega_e, u, chi).py()?)
 }
@@ -398,11 +391,11 @@ impl PyEncounterSpectrum {
 #[pyo3(signature = (omega, s_omega, u, chi, jacobian_floor = None))]
 fn encounter_spectrum<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'py, f64>,
-    #[pyo3(from_py_with = crate::convert::arg::s_omega)] s_omega: Floats,
-    #[pyo3(from_py_with = crate::convert::arg::u)] u: f64,
-    #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::jacobian_floor)] jacobian_floor: Option<f64>,
+    #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'py, f64>,
+    #[pyo3(from_py_with = arg::s_omega)] s_omega: Floats,
+    #[pyo3(from_py_with = arg::u)] u: f64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::jacobian_floor)] jacobian_floor: Option<f64>,
 ) -> PyResult<PyEncounterSpectrum> {
     let w = vec_finite("omega", &omega)?;
     let floor = jacobian_floor.unwrap_or(waves::encounter::JACOBIAN_FLOOR);
@@ -455,7 +448,7 @@ impl PyWmoSeaState {
 
 /// WMO sea-state code of hs (m), Table 2.2, lower-inclusive intervals.
 #[pyfunction]
-fn sea_state_code(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<PyWmoSeaState> {
+fn sea_state_code(#[pyo3(from_py_with = arg::hs)] hs: f64) -> PyResult<PyWmoSeaState> {
     Ok(PyWmoSeaState::from(&waves::sea_state_code(hs).py()?))
 }
 
@@ -516,8 +509,20 @@ crate::convert::series_record! {
     }
 }
 
-#[pymethods]
+pymethods_with_getters! {
 impl PyWaveField {
+    arrays {
+        /// Component frequencies, rad/s.
+        omega,
+        /// Component amplitudes, m.
+        amplitude,
+        /// Wave numbers, rad/m.
+        wave_number,
+        /// Propagation directions, rad.
+        direction,
+        /// Phases, rad.
+        phase,
+    }
     /// Synthesise `spectrum`; discretisation in {"uniform", "random_in_band", "equal_energy"}. None
     /// is the core's `SynthesisOptions::default()` (200 random-in-band components on [0.1, 3.0]
     /// rad/s, beta 0, long-crested, seed 0); `n_directions` None is 1.
@@ -527,27 +532,21 @@ impl PyWaveField {
     fn new(
         py: Python<'_>,
         spectrum: &PySpectrum,
-        #[pyo3(from_py_with = crate::convert::arg::n_components)] n_components: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_min)] omega_min: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::omega_max)] omega_max: Option<f64>,
+        #[pyo3(from_py_with = arg::n_components)] n_components: Option<usize>,
+        #[pyo3(from_py_with = arg::omega_min)] omega_min: Option<f64>,
+        #[pyo3(from_py_with = arg::omega_max)] omega_max: Option<f64>,
         discretisation: Option<&str>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::spreading_s)] spreading_s: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::n_directions)] n_directions: Option<usize>,
-        #[pyo3(from_py_with = crate::convert::arg::seed)] seed: Option<u64>,
+        #[pyo3(from_py_with = arg::beta)] beta: Option<f64>,
+        #[pyo3(from_py_with = arg::spreading_s)] spreading_s: Option<f64>,
+        #[pyo3(from_py_with = arg::n_directions)] n_directions: Option<usize>,
+        #[pyo3(from_py_with = arg::seed)] seed: Option<u64>,
     ) -> PyResult<Self> {
         let d = SynthesisOptions::default();
         let discretisation = discretisation.map_or(Ok(d.discretisation), Discretisation::parse).py()?;
         let spreading = Spreading::optional(spreading_s, n_directions).py()?;
-        let o = SynthesisOptions {
-            n_components: n_components.unwrap_or(d.n_components),
-            omega_min: omega_min.unwrap_or(d.omega_min),
-            omega_max: omega_max.unwrap_or(d.omega_max),
-            discretisation,
-            beta: beta.unwrap_or(d.beta),
-            spreading,
-            seed: seed.unwrap_or(d.seed),
-        };
+        let o = or_default!(SynthesisOptions from d {
+            n_components, omega_min, omega_max, beta, seed; discretisation, spreading
+        });
         let spec = spectrum.inner.clone();
         let inner = py.detach(move || WaveField::new(&spec, &o)).py()?;
         Ok(Self { inner })
@@ -556,10 +555,10 @@ impl PyWaveField {
     /// A field from explicit components (rad/s, m, rad, rad).
     #[staticmethod]
     fn from_components(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::beta)] beta: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::amplitude)] amplitude: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::beta)] beta: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::phase)] phase: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<Self> {
         let inner = WaveField::from_components(
             &vec_finite("omega", &omega)?,
@@ -571,31 +570,6 @@ impl PyWaveField {
         Ok(Self { inner })
     }
 
-    /// Component frequencies, rad/s.
-    #[getter]
-    fn omega<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.omega().to_vec())
-    }
-    /// Component amplitudes, m.
-    #[getter]
-    fn amplitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.amplitude().to_vec())
-    }
-    /// Wave numbers, rad/m.
-    #[getter]
-    fn wave_number<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.wave_number().to_vec())
-    }
-    /// Propagation directions, rad.
-    #[getter]
-    fn direction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.direction().to_vec())
-    }
-    /// Phases, rad.
-    #[getter]
-    fn phase<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        to_py1_raw(py, self.inner.phase().to_vec())
-    }
     /// sum zeta_i^2/2, m^2.
     fn variance(&self) -> f64 {
         self.inner.variance()
@@ -605,7 +579,7 @@ impl PyWaveField {
         self.inner.repetition_period()
     }
     /// ConfigError if `duration` exceeds the repetition period.
-    fn check_duration(&self, #[pyo3(from_py_with = crate::convert::arg::duration)] duration: f64) -> PyResult<()> {
+    fn check_duration(&self, #[pyo3(from_py_with = arg::duration)] duration: f64) -> PyResult<()> {
         self.inner.check_duration(duration).py()
     }
     fn __len__(&self) -> usize {
@@ -617,9 +591,9 @@ impl PyWaveField {
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::x)] x: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y)] y: PyReadonlyArray1<'py, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t)] t: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::x)] x: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::y)] y: PyReadonlyArray1<'py, f64>,
+        #[pyo3(from_py_with = arg::t)] t: PyReadonlyArray1<'py, f64>,
         with_slope: Option<bool>,
     ) -> PyResult<PyWaveSample> {
         let with_slope = with_slope.unwrap_or(true);
@@ -668,13 +642,13 @@ impl PyWaveField {
     fn time_series(
         &self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-        #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-        #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+        #[pyo3(from_py_with = arg::dt)] dt: f64,
+        #[pyo3(from_py_with = arg::n)] n: usize,
+        #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+        #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+        #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+        #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+        #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
         with_slope: Option<bool>,
         recurrence: Option<bool>,
     ) -> PyResult<PyWaveSeries> {
@@ -686,6 +660,7 @@ impl PyWaveField {
         let (slope_x, slope_y) = if with_slope { (Some(s.slope_x), Some(s.slope_y)) } else { (None, None) };
         Ok(PyWaveSeries { t0, dt, elevation: s.elevation, slope_x, slope_y })
     }
+}
 }
 
 /// Wave elevation (and, if asked for, slopes) sampled at ``t0 + m dt`` at one moving point.
@@ -876,11 +851,11 @@ impl PyRaoTable {
     #[new]
     #[pyo3(signature = (omega, heading, amplitude, phase, interpolation = None))]
     fn new(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::phase)] phase: PyReadonlyArray3<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::interpolation)] interpolation: Option<String>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::amplitude)] amplitude: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::phase)] phase: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::interpolation)] interpolation: Option<String>,
     ) -> PyResult<Self> {
         let mode = match interpolation {
             None => RaoInterpolation::default(),
@@ -894,9 +869,9 @@ impl PyRaoTable {
     /// Signed drift coefficients of shape (n_omega, n_heading, n_dof).
     #[staticmethod]
     fn drift(
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::heading)] heading: PyReadonlyArray1<'_, f64>,
-        #[pyo3(from_py_with = crate::convert::arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
+        #[pyo3(from_py_with = arg::omega)] omega: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::heading)] heading: PyReadonlyArray1<'_, f64>,
+        #[pyo3(from_py_with = arg::coefficient)] coefficient: PyReadonlyArray3<'_, f64>,
     ) -> PyResult<Self> {
         let (w, h, c, shape) = rao_grid(&omega, &heading, "rao.coefficient", &coefficient)?;
         Ok(Self { inner: RaoTable::drift(&w, &h, shape[2], &c).py()? })
@@ -912,8 +887,8 @@ impl PyRaoTable {
     fn interpolate<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::convert::arg::omega)] omega: f64,
-        #[pyo3(from_py_with = crate::convert::arg::chi)] chi: f64,
+        #[pyo3(from_py_with = arg::omega)] omega: f64,
+        #[pyo3(from_py_with = arg::chi)] chi: f64,
     ) -> PyResult<Option<PyRaoValue>> {
         self.inner
             .interpolate(omega, chi)
@@ -944,15 +919,15 @@ fn first_order_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
     outside: Option<&str>,
     recurrence: Option<bool>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -974,17 +949,17 @@ fn first_order_derivative_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::order)] order: u32,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::outside)] outside: Option<String>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::order)] order: u32,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::outside)] outside: Option<String>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside.as_deref()).py()?;
@@ -1002,8 +977,8 @@ fn mean_drift<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let o = Outside::parse(outside).py()?;
@@ -1018,15 +993,15 @@ fn slowly_varying_drift_series<'py>(
     py: Python<'py>,
     table: &PyRaoTable,
     field: &PyWaveField,
-    #[pyo3(from_py_with = crate::convert::arg::psi)] psi: f64,
-    #[pyo3(from_py_with = crate::convert::arg::scale)] scale: f64,
-    #[pyo3(from_py_with = crate::convert::arg::dt)] dt: f64,
-    #[pyo3(from_py_with = crate::convert::arg::n)] n: usize,
-    #[pyo3(from_py_with = crate::convert::arg::x0)] x0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::y0)] y0: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vx)] vx: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::vy)] vy: Option<f64>,
-    #[pyo3(from_py_with = crate::convert::arg::t0)] t0: Option<f64>,
+    #[pyo3(from_py_with = arg::psi)] psi: f64,
+    #[pyo3(from_py_with = arg::scale)] scale: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::n)] n: usize,
+    #[pyo3(from_py_with = arg::x0)] x0: Option<f64>,
+    #[pyo3(from_py_with = arg::y0)] y0: Option<f64>,
+    #[pyo3(from_py_with = arg::vx)] vx: Option<f64>,
+    #[pyo3(from_py_with = arg::vy)] vy: Option<f64>,
+    #[pyo3(from_py_with = arg::t0)] t0: Option<f64>,
     outside: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
@@ -1041,19 +1016,19 @@ fn slowly_varying_drift_series<'py>(
 
 /// Significant wave height (m) of the fully developed sea for wind speed at 19.5 m (m/s).
 #[pyfunction]
-fn hs_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+fn hs_fully_developed(#[pyo3(from_py_with = arg::u19_5)] u19_5: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::hs_fully_developed(u19_5).py()?)
 }
 
 /// Wind speed at 19.5 m (m/s) of the fully developed sea with significant height hs (m).
 #[pyfunction]
-fn wind_speed_fully_developed(#[pyo3(from_py_with = crate::convert::arg::hs)] hs: f64) -> PyResult<f64> {
+fn wind_speed_fully_developed(#[pyo3(from_py_with = arg::hs)] hs: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::wind_speed_fully_developed(hs).py()?)
 }
 
 /// Peak frequency (rad/s) of the fully developed sea.
 #[pyfunction]
-fn peak_frequency_fully_developed(#[pyo3(from_py_with = crate::convert::arg::u19_5)] u19_5: f64) -> PyResult<f64> {
+fn peak_frequency_fully_developed(#[pyo3(from_py_with = arg::u19_5)] u19_5: f64) -> PyResult<f64> {
     finite_f64(waves::seastate::peak_frequency_fully_developed(u19_5).py()?)
 }
 
@@ -1090,9 +1065,9 @@ impl PyFetchSea {
 #[pyo3(signature = (u10, fetch, omega = None))]
 fn jonswap_fetch<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::convert::arg::u10)] u10: f64,
-    #[pyo3(from_py_with = crate::convert::arg::fetch)] fetch: f64,
-    #[pyo3(from_py_with = crate::convert::arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
+    #[pyo3(from_py_with = arg::u10)] u10: f64,
+    #[pyo3(from_py_with = arg::fetch)] fetch: f64,
+    #[pyo3(from_py_with = arg::omega)] omega: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<PyFetchSea> {
     let sea = waves::seastate::jonswap_fetch(u10, fetch).py()?;
     let (alpha, wp, hs) = (finite_f64(sea.alpha)?, finite_f64(sea.wp)?, finite_f64(sea.hs)?);
@@ -1103,33 +1078,11 @@ fn jonswap_fetch<'py>(
     Ok(PyFetchSea { alpha, wp, hs, s_omega })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PySpectrum>()?;
-    m.add_class::<PyWaveField>()?;
-    m.add_class::<PyWaveSeries>()?;
-    m.add_class::<PyRaoTable>()?;
-    m.add_class::<PyEncounterSpectrum>()?;
-    m.add_class::<PyWmoSeaState>()?;
-    m.add_class::<PyWaveSample>()?;
-    m.add_class::<PyFetchSea>()?;
-    m.add_class::<PyMpmCoefficients>()?;
-    m.add_class::<PyRaoValue>()?;
-    m.add_class::<PyTorsethaugenPart>()?;
-    m.add_function(wrap_pyfunction!(first_order_series, m)?)?;
-    m.add_function(wrap_pyfunction!(first_order_derivative_series, m)?)?;
-    m.add_function(wrap_pyfunction!(mean_drift, m)?)?;
-    m.add_function(wrap_pyfunction!(slowly_varying_drift_series, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_jacobian, m)?)?;
-    m.add_function(wrap_pyfunction!(singular_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(max_encounter_frequency, m)?)?;
-    m.add_function(wrap_pyfunction!(wave_frequencies, m)?)?;
-    m.add_function(wrap_pyfunction!(encounter_spectrum, m)?)?;
-    m.add_function(wrap_pyfunction!(sea_state_code, m)?)?;
-    m.add_function(wrap_pyfunction!(wmo_sea_states, m)?)?;
-    m.add_function(wrap_pyfunction!(hs_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(wind_speed_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(peak_frequency_fully_developed, m)?)?;
-    m.add_function(wrap_pyfunction!(jonswap_fetch, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PySpectrum, PyWaveField, PyWaveSeries, PyRaoTable, PyEncounterSpectrum, PyWmoSeaState, PyWaveSample, PyFetchSea,
+    PyMpmCoefficients, PyRaoValue, PyTorsethaugenPart, fn first_order_series, fn first_order_derivative_series,
+    fn mean_drift, fn slowly_varying_drift_series, fn encounter_frequency, fn encounter_jacobian,
+    fn singular_frequency, fn max_encounter_frequency, fn wave_frequencies, fn encounter_spectrum, fn sea_state_code,
+    fn wmo_sea_states, fn hs_fully_developed, fn wind_speed_fully_developed, fn peak_frequency_fully_developed,
+    fn jonswap_fetch
 }

@@ -16,7 +16,7 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{arg, named_in, to_py1_nan};
+use crate::convert::{arg, named_in, or_default, to_py1_nan};
 use crate::errors::IntoPyResult;
 
 named_in!(campaign = "campaign": duration, dt, control_dt, t_arm, t_fault_min, t_fault_max, thrusters,
@@ -115,7 +115,6 @@ config_methods!(PySeaState "SeaState", |s| {
     #[new]
     #[pyo3(signature = (*, w0 = None, wf_damping = None, wf_std = None, bias_mean = None, bias_std = None,
                         bias_time_constant = None, current_speed = None, current_direction = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = sea::w0)] w0: Option<f64>,
         #[pyo3(from_py_with = sea::wf_damping)] wf_damping: Option<f64>,
@@ -127,16 +126,9 @@ config_methods!(PySeaState "SeaState", |s| {
         #[pyo3(from_py_with = sea::current_direction)] current_direction: Option<f64>,
     ) -> PyResult<Self> {
         let d = SeaState::default();
-        let inner = SeaState {
-            w0: w0.unwrap_or(d.w0),
-            wf_damping: wf_damping.unwrap_or(d.wf_damping),
-            wf_std: wf_std.unwrap_or(d.wf_std),
-            bias_mean: bias_mean.unwrap_or(d.bias_mean),
-            bias_std: bias_std.unwrap_or(d.bias_std),
-            bias_time_constant: bias_time_constant.unwrap_or(d.bias_time_constant),
-            current_speed: current_speed.unwrap_or(d.current_speed),
-            current_direction: current_direction.unwrap_or(d.current_direction),
-        };
+        let inner = or_default!(SeaState from d {
+            w0, wf_damping, wf_std, bias_mean, bias_std, bias_time_constant, current_speed, current_direction
+        });
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -197,15 +189,7 @@ config_methods!(PyEkfTuning "EkfTuning", |s| {
         #[pyo3(from_py_with = ekf::p0_bias_std)] p0_bias_std: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let d = EkfTuning::default();
-        let inner = EkfTuning {
-            wf_damping: wf_damping.unwrap_or(d.wf_damping),
-            q_b: q_b.unwrap_or(d.q_b),
-            q_nu: q_nu.unwrap_or(d.q_nu),
-            r_pos: r_pos.unwrap_or(d.r_pos),
-            r_heading: r_heading.unwrap_or(d.r_heading),
-            p0_pose: p0_pose.unwrap_or(d.p0_pose),
-            p0_bias_std: p0_bias_std.unwrap_or(d.p0_bias_std),
-        };
+        let inner = or_default!(EkfTuning from d { wf_damping, q_b, q_nu, r_pos, r_heading, p0_pose, p0_bias_std });
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -307,7 +291,6 @@ config_methods!(PyCampaignSpec "CampaignSpec", |s| {
                         parity_pole = None, window = None, confirm = None, law = None, n_calibration = None,
                         velocity_noise = None, k_p = None, pid_w_n = None, track_time = None, leu_reading = None,
                         sea = None, ekf = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = campaign::duration)] duration: Option<f64>,
         #[pyo3(from_py_with = campaign::dt)] dt: Option<f64>,
@@ -421,7 +404,6 @@ config_methods!(PyFdiDesign "FdiDesign", |s| {
     #[new]
     #[pyo3(signature = (*, a = None, lam = None, h = None, psa = None, leu = None, window = None, yaw_scale_m = None,
                         max_sine = None, leu_reading = None))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = design::a)] a: Option<f64>,
         #[pyo3(from_py_with = design::lam)] lam: Option<[f64; 3]>,
@@ -434,17 +416,12 @@ config_methods!(PyFdiDesign "FdiDesign", |s| {
         #[pyo3(from_py_with = design::leu_reading)] leu_reading: Option<String>,
     ) -> PyResult<Self> {
         let d = FdiChainConfig::default();
-        let inner = FdiChainConfig {
-            a: a.unwrap_or(d.a),
+        let inner = or_default!(FdiChainConfig from d { a, h, window, yaw_scale_m, max_sine;
             lambda: lam.unwrap_or(d.lambda),
-            h: h.unwrap_or(d.h),
             psa: psa.map_or(d.psa, |p| p.map(cusum_of)),
             leu: leu.map_or(d.leu, cusum_of),
-            window: window.unwrap_or(d.window),
-            yaw_scale_m: yaw_scale_m.unwrap_or(d.yaw_scale_m),
-            max_sine: max_sine.unwrap_or(d.max_sine),
             leu_reading: leu_reading.map_or(Ok(d.leu_reading), |v| LeuReading::parse(&v)).py()?,
-        };
+        });
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -657,7 +634,6 @@ fn fdi_campaign(
 /// ``design`` None designs the CUSUMs first; ``plant`` None is the supply vessel.
 #[pyfunction]
 #[pyo3(signature = (seed, thruster, stall, reconfigure, spec, design = None, plant = None))]
-#[allow(clippy::too_many_arguments)]
 fn fdi_campaign_run<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = arg::seed)] seed: u64,
@@ -720,17 +696,7 @@ impl PyFdiPlant {
     }
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyFdiPlant>()?;
-    m.add_class::<PySeaState>()?;
-    m.add_class::<PyEkfTuning>()?;
-    m.add_class::<PyCampaignSpec>()?;
-    m.add_class::<PyFdiDesign>()?;
-    m.add_class::<PyCampaignTable>()?;
-    m.add_class::<PyCampaignOutcome>()?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_design, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_campaign_run, m)?)?;
-    m.add_function(wrap_pyfunction!(fdi_stall_value, m)?)?;
-    Ok(())
+crate::convert::register! {
+    PyFdiPlant, PySeaState, PyEkfTuning, PyCampaignSpec, PyFdiDesign, PyCampaignTable, PyCampaignOutcome,
+    fn fdi_campaign_design, fn fdi_campaign, fn fdi_campaign_run, fn fdi_stall_value
 }

@@ -36,7 +36,6 @@ impl PyFinRudderSpec {
                         disturbance, filter_lambda, yaw_rate_ratio, rao_n, rao_w_min, rao_w_max, smc_lambda,
                         smc_epsilon, smc_bandwidth, smc_eta, smc_rho_f, smc_d_f, smc_delta_g, w_sigma_factor,
                         nominal_delta_f, nominal_delta_g, pid, fin_pd))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::speed)] speed: f64,
         #[pyo3(from_py_with = arg::seas)] seas: Vec<(f64, f64)>,
@@ -338,15 +337,7 @@ fn fin_rudder_study<'py>(
     })
 }
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(fin_rudder_analyse, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_setups, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_run, m)?)?;
-    m.add_function(wrap_pyfunction!(fin_rudder_study, m)?)?;
-    m.add_class::<PyFinRudderSpec>()?;
-    m.add_class::<PyFinRudderSeries>()?;
-    m.add_class::<PyAnalysis>()?;
-    m.add_class::<PySetup>()?;
-    m.add_class::<PyStudy>()?;
-    Ok(())
+crate::convert::register! {
+    fn fin_rudder_analyse, fn fin_rudder_setups, fn fin_rudder_run, fn fin_rudder_study, PyFinRudderSpec,
+    PyFinRudderSeries, PyAnalysis, PySetup, PyStudy
 }
