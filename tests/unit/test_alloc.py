@@ -287,3 +287,22 @@ def test_qp_errors() -> None:
     assert (fb.last_step, fb.steps) == (False, 0)
     with pytest.raises(marine.ConfigError):
         dp.StaticAllocator(LX, LY[:2], FMAX, 0.1)
+
+
+@pytest.mark.parametrize("kind", ["static", "dynamic", "qp", "fixed_qp"])
+def test_every_allocator_run_names_a_bad_tau_table(kind: str) -> None:
+    """The four allocators' `run` share one `tau` reader: shape (steps, 3), finite entries."""
+    alloc = {
+        "static": lambda: dp.StaticAllocator(LX, LY, FMAX, 0.1),
+        "dynamic": lambda: dp.DynamicAllocator(LX, LY, FMAX, 0.1),
+        "qp": lambda: dp.QpAllocator(LX, LY, FMAX, 0.1),
+        "fixed_qp": lambda: dp.FixedQpAllocator(SUP_T, SUP_LO, SUP_HI, 0.1),
+    }[kind]()
+    with pytest.raises(marine.ConfigError, match=r"^tau: expected shape \(steps, 3\), got shape \(4, 2\)"):
+        alloc.run(np.zeros((4, 2)))
+    with pytest.raises(marine.ConfigError, match=r"^tau\[1, 2\]: expected a finite number, got inf"):
+        alloc.run(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, np.inf]]))
+    # a valid table gives one allocation per row; zero demand is met by zero force
+    achieved = alloc.run(np.zeros((5, 3))).tau_achieved
+    assert achieved.shape == (5, 3)
+    np.testing.assert_allclose(achieved, 0.0, atol=1e-9)

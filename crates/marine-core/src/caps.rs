@@ -102,6 +102,21 @@ mod tests {
     use super::*;
 
     #[test]
+    fn steps_of_rounds_the_duration_and_refuses_counts_outside_one_to_max() {
+        // 10 s at 0.1 s is 100 steps (10 / 0.1 = 99.999... rounds to 100); 0.25 s at 0.1 s rounds to 3
+        assert_eq!(steps_of("duration", 10.0, 0.1, 1e6).unwrap(), 100);
+        assert_eq!(steps_of("duration", 0.25, 0.1, 1e6).unwrap(), 3);
+        assert_eq!(steps_of("duration", 1e6, 1.0, 1e6).unwrap(), 1_000_000);
+        // below one step, above the bound, non-finite duration or step: errors naming the field
+        for (d, h) in
+            [(0.04, 0.1), (1e6 + 1.0, 1.0), (f64::INFINITY, 0.1), (f64::NAN, 0.1), (1.0, f64::NAN), (1.0, 0.0)]
+        {
+            let e = steps_of("run.duration", d, h, 1e6).unwrap_err().to_string();
+            assert!(e.starts_with("run.duration: expected between h and 1e6 h"), "{e}");
+        }
+    }
+
+    #[test]
     fn impossible_sizes_are_config_errors_not_aborts() {
         // 2^61 f64 = 16 EiB: the reservation fails and says so
         let e = reserve::<f64>("n", 1 << 61).unwrap_err();
