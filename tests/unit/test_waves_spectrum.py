@@ -331,3 +331,40 @@ def test_scaling_properties(hs: float, tp: float, gam: float) -> None:
     # MPM: B = 5/4 (2 pi/Tp)^4 and Tz = 2 pi (pi B)^(-1/4) give Tz/Tp = (4/(5 pi))^(1/4)
     m = waves.spectrum("mpm", hs=hs, tp=tp)
     assert m.zero_crossing_period() / tp == pytest.approx((4 / (5 * math.pi)) ** 0.25, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        waves.spectrum("mpm", 3.0, t1=9.0),
+        waves.spectrum("jonswap", 2.5, tp=10.0, gamma=3.3),
+        waves.spectrum("torsethaugen", 4.0, tp=11.0),
+    ],
+    ids=["mpm", "jonswap", "torsethaugen"],
+)
+def test_autocorrelation_is_the_fourier_cosine_transform_eq_2_6(spec: waves.Spectrum) -> None:
+    # R(lag) = int_0^inf S cos(w lag) dw by QUADPACK's Fourier-integral rule (QAWF), an
+    # independent algorithm; R(0) = m0 by plain quadrature. marine's bound: 1e-7 m0
+    m0 = quad_moment(spec, 0)
+    lags = np.array([0.0, 0.5, 2.0, 5.0, 12.0, 30.0, 100.0])
+    r = spec.autocorrelation(lags)
+    ref = [m0] + [
+        integrate.quad(lambda w: float(spec(float(w))), 1e-3, np.inf, weight="cos", wvar=lag, limlst=200)[0]
+        for lag in lags[1:]
+    ]
+    # the reference starts at 1e-3 rad/s (S there is below 1e-300) and QAWF's own error is ~1e-10
+    np.testing.assert_allclose(r, ref, rtol=0, atol=2e-7 * m0)
+    assert r[0] == pytest.approx(spec.hm0() ** 2 / 16, rel=1e-7)
+    # even, bounded by R(0), and the mirror image of a negative lag
+    np.testing.assert_array_equal(spec.autocorrelation(-lags), r)
+    assert np.all(np.abs(r) <= r[0])
+
+
+def test_autocorrelation_names_a_bad_lag() -> None:
+    spec = waves.spectrum("mpm", 2.0, tp=8.0)
+    with pytest.raises(marine.ConfigError, match=r"lag\[1\]"):
+        spec.autocorrelation([0.0, math.inf])
+    with pytest.raises(marine.ConfigError, match=r"lag\[0\].*half periods"):
+        spec.autocorrelation([1e9])
+    with pytest.raises(marine.ConfigError, match="lag"):
+        spec.autocorrelation(np.zeros((2, 2)))

@@ -261,3 +261,23 @@ def test_rao_shape_errors() -> None:
         waves.first_order_response(t, f, 0.0, 0.1, 10)
     out = waves.first_order_response(t, f, 0.0, 0.1, 10, outside="zero")
     assert out.shape == (10, 1) and np.all(np.isfinite(out))
+
+
+def test_field_autocorrelation_is_the_time_average_of_a_long_record() -> None:
+    # one realisation: the time average of eta(t) eta(t + lag) over T tends to
+    # sum a_i^2/2 cos(w_i lag) for distinct frequencies; the cross terms fall as 1/(T dw_ij):
+    # with 300 random-in-band frequencies on [0.2, 2.5] rad/s (dw ~ 7.7e-3) and T = 40,000 s
+    # they sum to 1.3e-3 - 2.6e-3 of m0 at the worst lag over seeds 0-7 (6e-3 allowed)
+    spec = waves.spectrum("mpm", 2.0, tp=9.0)
+    field = waves.wave_field(spec, n_components=300, omega_min=0.2, omega_max=2.5, seed=7)
+    dt, n = 0.5, 80_000
+    eta = field.time_series(dt, n).elevation
+    lags = np.arange(0, 121, 4)
+    sample = np.array([np.mean(eta[: n - k] * eta[k:]) for k in lags])
+    r = field.autocorrelation(lags * dt)
+    m0 = field.variance()
+    assert r[0] == m0
+    np.testing.assert_allclose(sample, r, rtol=0, atol=6e-3 * m0)
+    # and the field's R follows the spectrum's within the discretisation of 300 random-in-band
+    # frequencies (0.008 - 0.022 of m0 over seeds 0-7)
+    np.testing.assert_allclose(r, spec.autocorrelation(lags * dt), rtol=0, atol=0.03 * spec.moment(0))

@@ -16,7 +16,7 @@ named!(
     gm_t, groups, gust_components, gz, gz_phi, h, h_norm, heading, heading_limit, heading_reference, hi,
     hp_gain, hp_omega_n, hp_zeta, hs, hydrostatic, i, index, inertia_cg, input, integral, integral_limit,
     integral_ratio, interpolation, jacobian_floor, jacobian_lambda, jonswap_gamma, k, k_d, k_i, k_p, k_p_abs,
-    k_phi3, k_sigma, k_w, kappa, kd, keep, ki, kinematics, kp, l_oa, l_x, l_y, lam, lambda1, lambda2, lambda_u,
+    k_phi3, k_sigma, k_w, kappa, kd, keep, ki, kinematics, kp, l_oa, l_x, l_y, lag, lam, lambda1, lambda2, lambda_u,
     law, laws, length, leu, leu_reading, level, limits, linearise_at, lo, lp_time_constant, lx, ly, m, m_rb,
     mass, mat, max_angle, max_force, max_force_rate, max_iter, max_iterations, max_order, max_rate, max_sine,
     model, mu, mu0, n, n0, n3, n_components, n_directions, n_fins, n_steps, negative_damping_tol, noise_std,

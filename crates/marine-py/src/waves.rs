@@ -10,7 +10,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray3,
 use pyo3::prelude::*;
 
 use crate::convert::{
-    Floats, arg, finite_f64, or_default, pymethods_with_getters, rows_to_py2, to_py1, to_py1_nan, to_py1_raw,
+    Floats, Out1, arg, finite_f64, or_default, pymethods_with_getters, rows_to_py2, to_py1, to_py1_nan, to_py1_raw,
     vec_finite,
 };
 use crate::errors::{IntoPyResult, config_err};
@@ -293,6 +293,32 @@ impl PySpectrum {
         self.inner.slope_peak_frequency()
     }
 
+    /// Autocorrelation of the elevation, ``R(lag) = int_0^inf S(omega) cos(omega lag) d omega``
+    /// (eq 2.6, the Wiener-Khinchin pair of the one-sided spectrum: ``R(0) = m0``, even, ``|R| <= m0``).
+    ///
+    /// Parameters
+    /// ----------
+    /// lag : array_like of float
+    ///     Time lags, s (finite; ``|lag|`` at most about ``2e5 pi / W`` for the cut-off ``W`` of
+    ///     the integral, some 1e4 s for a sea of Tp ~ 10 s).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     ``R`` at each lag, m^2, within ``1e-7 m0`` (the dropped tail and the quadrature).
+    ///
+    /// Examples
+    /// --------
+    /// >>> from marine import waves
+    /// >>> s = waves.spectrum("mpm", 2.0, tp=8.0)
+    /// >>> r = s.autocorrelation([0.0, 4.0])
+    /// >>> abs(r[0] - 2.0**2 / 16) < 1e-7, bool(abs(r[1]) < r[0])
+    /// (True, True)
+    fn autocorrelation(&self, py: Python<'_>, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
+        let spec = &self.inner;
+        py.detach(|| spec.autocorrelation(&lag)).py().map(Out1)
+    }
+
     /// Slope variance up to omega_max, rad^2.
     fn slope_variance(&self, #[pyo3(from_py_with = arg::omega_max)] omega_max: f64) -> PyResult<f64> {
         self.inner.slope_variance(omega_max).py()
@@ -573,6 +599,25 @@ impl PyWaveField {
     /// sum zeta_i^2/2, m^2.
     fn variance(&self) -> f64 {
         self.inner.variance()
+    }
+    /// Autocorrelation of this field's elevation at a fixed point, ``sum_i zeta_i^2/2 cos(omega_i lag)``.
+    ///
+    /// The ensemble autocorrelation over the random phases (and the time average of one long
+    /// record when the frequencies are distinct): the discrete form of
+    /// ``Spectrum.autocorrelation`` (eq 2.6). A uniform grid repeats it after
+    /// ``repetition_period()``.
+    ///
+    /// Parameters
+    /// ----------
+    /// lag : array_like of float
+    ///     Time lags, s (finite).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     ``R`` at each lag, m^2; ``R(0)`` is ``variance()``.
+    fn autocorrelation(&self, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
+        self.inner.autocorrelation(&lag).py().map(Out1)
     }
     /// 2 pi/dw for a uniform grid, else None.
     fn repetition_period(&self) -> Option<f64> {

@@ -28,6 +28,12 @@ const GAMMA_3_4: f64 = 1.2254167024651776451;
 const GAMMA_1_4: f64 = 3.6256099082219083119;
 /// Relative tolerance of the numerical moments (documented accuracy; see `quad`).
 pub const MOMENT_REL_TOL: f64 = 1e-11;
+/// Absolute accuracy of [`Spectrum::autocorrelation`] as a fraction of `m0`: half is the bound
+/// on the dropped tail `int_W^inf S`, half the quadrature's.
+pub const AUTOCORRELATION_TOL: f64 = 1e-7;
+/// Most quadrature panels (half periods of `cos(omega lag)` up to the cut-off) of one lag of
+/// [`Spectrum::autocorrelation`]: the cap on `|lag|` (about 2e5 pi / W s for the cut-off `W`).
+pub const MAX_AUTOCORRELATION_PANELS: usize = 200_000;
 
 /// Normalisation of the JONSWAP spectrum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -703,6 +709,87 @@ impl Spectrum {
         Ok(total)
     }
 
+    /// Autocorrelation of the elevation `R(lag) = int_0^inf S(omega) cos(omega lag) d omega`, m^2,
+    /// at each lag (s): eq (2.6), the Wiener-Khinchin pair of the one-sided spectrum, so
+    /// `R(0) = m0`, `R(-lag) = R(lag)`, `|R| <= m0` and `R''(0) = -m2`.
+    ///
+    /// The integral is cut at a frequency `W = 8 omega_p 2^j` (`omega_p` the highest peak) whose
+    /// dropped tail is at most half of [`AUTOCORRELATION_TOL`]` m0`: bounded by `int_W^inf S`, and
+    /// for a lag by `2 S(W) / |lag|` as well (integration by parts; `S` decreases beyond 8 peak
+    /// frequencies for every family here), so long lags need a lower cut-off. Up to it, Gauss-Kronrod
+    /// panels no wider than half a period of `cos(omega lag)`, split at the peaks; the absolute
+    /// error is at most [`AUTOCORRELATION_TOL`]` m0`. A lag needing more than
+    /// [`MAX_AUTOCORRELATION_PANELS`] panels is a `Config` error naming it and the largest lag allowed.
+    pub fn autocorrelation(&self, lag: &[f64]) -> Result<Vec<f64>> {
+        let m0 = self.moment(0)?;
+        let tol = AUTOCORRELATION_TOL * m0;
+        let named = |e: MarineError| e.context(&format!("autocorrelation (Hs = {:e} m)", self.hs()));
+        let bp = self.breakpoints();
+        let mut edges = vec![0.0, 0.25 * bp[0]];
+        for &p in &bp {
+            edges.extend([0.8 * p, p, 1.25 * p]);
+        }
+        edges.sort_by(f64::total_cmp);
+        edges.dedup();
+        // candidate cut-offs W_j = 8 omega_p 2^j with their tails, until the tail alone is small
+        // enough (at most 64 doublings; every spectrum here decays as omega^-4 or faster)
+        let mut cuts: Vec<(f64, f64)> = Vec::new();
+        let mut w_cut = 8.0 * bp[bp.len() - 1];
+        for _ in 0..64 {
+            let tail = quad::integrate_to_inf(|w| self.density(w), w_cut, 0.0, 1e-6).map_err(named)?;
+            cuts.push((w_cut, tail));
+            if tail <= 0.5 * tol {
+                break;
+            }
+            w_cut *= 2.0;
+        }
+        let &(w_max, tail_max) = cuts.last().expect("at least one cut-off");
+        if tail_max > 0.5 * tol {
+            return Err(MarineError::numerical(
+                "autocorrelation",
+                format!("spectral tail {tail_max:e} m^2 beyond {w_max:e} rad/s above the bound {:e} m^2", 0.5 * tol),
+            ));
+        }
+        let mut out = Vec::with_capacity(lag.len());
+        for (i, &l) in lag.iter().enumerate() {
+            check::finite(&format!("lag[{i}]"), l)?;
+            let l = l.abs();
+            // the lowest cut-off whose tail bound is met at this lag
+            let j = cuts
+                .iter()
+                .position(|&(w, tail)| tail.min(2.0 * self.density(w) / l) <= 0.5 * tol)
+                .unwrap_or(cuts.len() - 1);
+            let w_l = cuts[j].0;
+            let max_lag = MAX_AUTOCORRELATION_PANELS as f64 * PI / w_l;
+            if l > max_lag {
+                return Err(MarineError::config(
+                    format!("lag[{i}]"),
+                    l,
+                    format!(
+                        "|lag| <= {max_lag:.6e} s for this spectrum ({MAX_AUTOCORRELATION_PANELS} half periods up to the cut-off {w_l:.6e} rad/s)"
+                    ),
+                ));
+            }
+            let f = |w: f64| self.density(w) * (w * l).cos();
+            let mut total = 0.0;
+            let bounds = edges.iter().copied().chain(cuts[..=j].iter().map(|c| c.0)).collect::<Vec<_>>();
+            for e in bounds.windows(2) {
+                let (a, b) = (e[0], e[1]);
+                // panels of at most half a period of cos(omega lag); at least one
+                let n = ((b - a) * l / PI).ceil().max(1.0) as usize;
+                let h = (b - a) / n as f64;
+                let abs_tol = 0.5 * tol * h / w_l;
+                for k in 0..n {
+                    let lo = a + k as f64 * h;
+                    let hi = if k + 1 == n { b } else { lo + h };
+                    total += quad::integrate(f, lo, hi, abs_tol, 0.0).map_err(named)?;
+                }
+            }
+            out.push(total);
+        }
+        Ok(out)
+    }
+
     /// Slope variance `int_0^omega_max S_slope d omega`, rad^2 (eq 2.8). The untruncated
     /// integral diverges logarithmically, so the cut-off `omega_max` (rad/s) is required.
     pub fn slope_variance(&self, omega_max: f64) -> Result<f64> {
@@ -788,6 +875,56 @@ impl Spectrum {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn autocorrelation_is_the_cosine_transform_of_eq_2_6() {
+        // MPM closed forms: m0 = Hs^2/16, m2 = (A/4) Gamma(1/2) B^-1/2
+        let s = Spectrum::mpm_t1(3.0, 9.0).unwrap();
+        let (a, b) = s.mpm_coefficients().unwrap();
+        let (m0, m2) = (9.0 / 16.0, 0.25 * a * PI.sqrt() / b.sqrt());
+        let h = 0.02;
+        let r = s.autocorrelation(&[0.0, h, -h, 7.0, -7.0, 300.0]).unwrap();
+        // R(0) = m0 within the documented bound
+        assert!((r[0] - m0).abs() <= AUTOCORRELATION_TOL * m0, "R(0) {} vs m0 {m0}", r[0]);
+        // even in the lag, and |R| <= R(0)
+        assert_eq!((r[1], r[3]), (r[2], r[4]));
+        assert!(r.iter().all(|v| v.abs() <= r[0]), "{r:?}");
+        // R''(0) = -m2: central difference; its truncation (the divergent m4 term, ~A h^4 ln(1/h))
+        // and the quadrature bound 2e-7 m0 / h^2 are each below 1e-3 of m2 at h = 0.02 s
+        let d2 = (r[1] - 2.0 * r[0] + r[2]) / (h * h);
+        assert!((-d2 - m2).abs() < 2e-3 * m2, "R''(0) {d2} vs -m2 {}", -m2);
+        // a 300 s lag is far beyond the correlation time of a 9 s sea: zero within the bound
+        assert!(r[5].abs() < AUTOCORRELATION_TOL * m0, "R(300 s) {}", r[5]);
+        // lags are checked: non-finite and beyond the panel cap are named errors
+        let e = s.autocorrelation(&[0.0, f64::NAN]).unwrap_err().to_string();
+        assert!(e.contains("lag[1]"), "{e}");
+        let e = s.autocorrelation(&[1e9]).unwrap_err().to_string();
+        assert!(e.contains("lag[0]") && e.contains("half periods"), "{e}");
+    }
+
+    #[test]
+    fn every_family_decreases_beyond_eight_peak_frequencies() {
+        // the premise of autocorrelation's tail bound 2 S(W) / lag for W >= 8 omega_p
+        let specs = [
+            Spectrum::mpm_tp(3.0, 6.0).unwrap(),
+            Spectrum::pierson_moskowitz(25.0).unwrap(),
+            Spectrum::jonswap(2.5, 8.0, 7.0, 0.07, 0.09, JonswapNormalisation::default()).unwrap(),
+            Spectrum::torsethaugen(4.0, 5.0).unwrap(),
+            Spectrum::torsethaugen(4.0, 16.0).unwrap(),
+            Spectrum::torsethaugen_1996(6.0, 9.0).unwrap(),
+        ];
+        for s in &specs {
+            let bp = s.breakpoints();
+            let w0 = 8.0 * bp[bp.len() - 1];
+            let mut prev = s.density(w0);
+            for k in 1..=4000 {
+                let w = w0 * 1.002_f64.powi(k);
+                let v = s.density(w);
+                assert!(v <= prev, "{} rises at {w} rad/s: {prev} -> {v}", s.kind());
+                prev = v;
+            }
+        }
+    }
 
     #[test]
     fn mpm_takes_exactly_one_period_and_a_finite_hs() {

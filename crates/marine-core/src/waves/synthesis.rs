@@ -317,6 +317,20 @@ impl WaveField {
     pub fn variance(&self) -> f64 {
         self.amplitude.iter().map(|a| 0.5 * a * a).sum()
     }
+    /// Autocorrelation of this realisation's elevation at a fixed point,
+    /// `R(lag) = sum_i zeta_i^2/2 cos(omega_i lag)`, m^2, at each lag (s): the ensemble
+    /// autocorrelation over the random phases (and the time average of one record for distinct
+    /// frequencies), the discrete counterpart of [`Spectrum::autocorrelation`] (eq 2.6);
+    /// `R(0)` is [`Self::variance`]. A uniform grid repeats it after [`Self::repetition_period`].
+    pub fn autocorrelation(&self, lag: &[f64]) -> Result<Vec<f64>> {
+        lag.iter()
+            .enumerate()
+            .map(|(i, &l)| {
+                check::finite(&format!("lag[{i}]"), l)?;
+                Ok(self.omega.iter().zip(&self.amplitude).map(|(w, a)| 0.5 * a * a * (w * l).cos()).sum())
+            })
+            .collect()
+    }
     /// Repetition period `2 pi/dw` of a uniform grid, s (None otherwise).
     pub fn repetition_period(&self) -> Option<f64> {
         self.repetition_period
@@ -574,6 +588,35 @@ mod tests {
             spreading: None,
             seed,
         }
+    }
+
+    #[test]
+    fn field_autocorrelation_is_the_riemann_sum_of_the_spectrum_and_repeats_on_a_uniform_grid() {
+        let s = Spectrum::mpm_t1(3.0, 9.0).unwrap();
+        // components on omega_k = k dw: a_k^2/2 = S(omega_k) dw, a Riemann sum of eq (2.6)
+        let dw = 0.002;
+        let omega: Vec<f64> = (1..=2000).map(|k| f64::from(k) * dw).collect();
+        let amp: Vec<f64> = omega.iter().map(|&w| (2.0 * s.density(w) * dw).sqrt()).collect();
+        let zeros = vec![0.0; omega.len()];
+        let f = WaveField::from_components(&omega, &amp, &zeros, &zeros).unwrap();
+        let period = TAU / dw;
+        let lags = [0.0, 3.0, 11.0, 40.0];
+        let shifted: Vec<f64> = lags.iter().map(|l| l + period).collect();
+        let r = f.autocorrelation(&lags).unwrap();
+        let r_shift = f.autocorrelation(&shifted).unwrap();
+        let m0 = s.moment(0).unwrap();
+        assert!((r[0] - f.variance()).abs() < 1e-15 * m0);
+        // exact repetition after 2 pi/dw (omega_k lag shifts by 2 pi k), to the rounding of cos at ~1e4 rad
+        for (x, y) in r.iter().zip(&r_shift) {
+            assert!((x - y).abs() < 1e-11 * m0, "{x} vs {y}");
+        }
+        // the continuous transform: the sum on [dw, 4 rad/s] misses the tail beyond W = 4 rad/s
+        // (B/W^4 = 4.1e-4 of m0) and has the rule's error (~dw^2 l^2, smooth integrand)
+        let rc = s.autocorrelation(&lags).unwrap();
+        for (l, (x, y)) in lags.iter().zip(r.iter().zip(&rc)) {
+            assert!((x - y).abs() < 1e-3 * m0, "lag {l}: field {x} vs spectrum {y}");
+        }
+        assert!(f.autocorrelation(&[f64::INFINITY]).unwrap_err().to_string().contains("lag[0]"));
     }
 
     #[test]
