@@ -71,6 +71,41 @@ def test_equation_index_is_not_empty() -> None:
     assert all(re.match(r"^(eqs? |Table |Theorem )", ref) for ref, _, _ in INDEX)
 
 
+#: The last equation of each chapter and its tables, in the thesis' own numbering ((2.29) closes
+#: Ch. 2, ..., Ch. 5 has (5.1)-(5.3); Tables 2.1-2.2, 3.1-3.4, 4.1-4.4, 5.1-5.3).
+LAST_EQUATION = {2: 29, 3: 86, 4: 76, 5: 3}
+LAST_TABLE = {2: 2, 3: 4, 4: 4, 5: 3}
+#: Table 2.1 is the SNAME nomenclature, a naming rule (docs/conventions.md), not code.
+NOT_CODE = {("Table", 2, 1)}
+
+
+def _numbers(ref: str) -> set[tuple[int, int]]:
+    """The (chapter, number) pairs a reference cell names: ``eq 2.1``, ``eqs 2.20, 2.22``, ``eqs 3.12-3.16``."""
+    out: set[tuple[int, int]] = set()
+    for m in re.finditer(r"(\d)\.(\d+)(?:\s*-\s*(?:(\d)\.)?(\d+))?", ref):
+        c, a = int(m.group(1)), int(m.group(2))
+        b = int(m.group(4)) if m.group(4) else a
+        assert m.group(3) is None or int(m.group(3)) == c, f"{ref}: a range across chapters"
+        out |= {(c, i) for i in range(a, b + 1)}
+    return out
+
+
+def test_equation_index_covers_every_equation_and_table() -> None:
+    named: dict[str, set[tuple[int, int]]] = {"eq": set(), "Table": set()}
+    for ref, _, _ in INDEX:
+        named["Table" if ref.startswith("Table") else "eq"] |= _numbers(ref)
+    for kind, last in (("eq", LAST_EQUATION), ("Table", LAST_TABLE)):
+        missing = [
+            f"{kind} {c}.{i}"
+            for c, n in last.items()
+            for i in range(1, n + 1)
+            if (c, i) not in named[kind] and (kind, c, i) not in NOT_CODE
+        ]
+        assert not missing, f"not in the equation index of docs/ARCHITECTURE.md: {missing}"
+        beyond = sorted(f"{kind} {c}.{i}" for c, i in named[kind] if i > last.get(c, 0))
+        assert not beyond, f"the index names numbers the thesis does not have: {beyond}"
+
+
 @pytest.mark.parametrize(("ref", "path", "item"), INDEX, ids=[f"{r}:{i}" for r, _, i in INDEX])
 def test_equation_index_entry_resolves(ref: str, path: str, item: str) -> None:
     f = ROOT / path
