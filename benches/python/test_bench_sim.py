@@ -23,6 +23,13 @@ Groups (compare the medians within a group):
   cost per call is (this - the PID run of 3,000 steps) / 3,000).
 
 Nothing is asserted about time; the baselines are checked to compute the same thing.
+
+Calls shorter than about 10 us (``rk4``, ``fixed``, ``dploop``) are timed as a Python loop of
+:data:`CALLS` direct calls per round, as a user's loop makes them: the median of such a round in
+us is the time per call in ns (``fixed``: per 100 calls, so us per call x 100). Left to itself,
+pytest-benchmark times them one call per round through ``target(*args, **kwargs)``: each sample then
+carries two timer reads and the argument-tuple call path (pyo3's slower tuple-and-dict entry
+instead of the vectorcall a direct call takes), about 0.15-0.2 us, as much as a ``rk4_step``.
 """
 
 from __future__ import annotations
@@ -67,15 +74,32 @@ def _float_rk4(x: list[float], tau: list[float], h: float) -> list[float]:
     return [x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in range(6)]
 
 
+#: Direct calls per round of the short benchmarks.
+CALLS = 1000
+
+
+def _rk4_calls(n: int) -> None:
+    step, x, tau = V.rk4_step, X0, TAU
+    for _ in range(n):
+        step(x, tau, 0.02)
+
+
+def _float_rk4_calls(n: int) -> None:
+    x, tau = X0.tolist(), TAU.tolist()
+    for _ in range(n):
+        _float_rk4(x, tau, 0.02)
+
+
 @pytest.mark.benchmark(group="rk4")
-def test_rk4_step_rust(benchmark: Any) -> None:
-    y = benchmark(V.rk4_step, X0, TAU, 0.02)
+def test_rk4_step_rust_1000_calls(benchmark: Any) -> None:
+    y = V.rk4_step(X0, TAU, 0.02)
     np.testing.assert_allclose(y, _float_rk4(X0.tolist(), TAU.tolist(), 0.02), rtol=1e-12, atol=1e-12)
+    benchmark.pedantic(_rk4_calls, args=(CALLS,), rounds=100, warmup_rounds=2)
 
 
 @pytest.mark.benchmark(group="rk4")
-def test_rk4_step_python_floats(benchmark: Any) -> None:
-    benchmark(_float_rk4, X0.tolist(), TAU.tolist(), 0.02)
+def test_rk4_step_python_floats_1000_calls(benchmark: Any) -> None:
+    benchmark.pedantic(_float_rk4_calls, args=(CALLS,), rounds=20, warmup_rounds=1)
 
 
 N = 1000
@@ -166,9 +190,14 @@ def test_closed_loop_numpy_3000_steps(benchmark: Any) -> None:
     benchmark.pedantic(_numpy_closed_loop, args=(3000,), rounds=3, warmup_rounds=0)
 
 
+def _one_step_calls(n: int) -> None:
+    for _ in range(n):
+        simulate(V, TH, PID, dt=0.02, control_dt=0.02, duration=0.02)
+
+
 @pytest.mark.benchmark(group="fixed")
-def test_simulate_one_step(benchmark: Any) -> None:
-    benchmark(_issue_case, 0.02)
+def test_simulate_one_step_100_calls(benchmark: Any) -> None:
+    benchmark.pedantic(_one_step_calls, args=(100,), rounds=100, warmup_rounds=2)
 
 
 def _trivial(meas: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
@@ -196,18 +225,28 @@ def _dp_loop() -> Any:
 
 
 @pytest.mark.benchmark(group="dploop")
-def test_dploop_step_rust(benchmark: Any) -> None:
+def test_dploop_step_rust_1000_calls(benchmark: Any) -> None:
     dp = _dp_loop()
-    benchmark(lambda: dp.step(DP_REF, eta=DP_ETA, nu=DP_NU))
+
+    def run() -> None:
+        for _ in range(CALLS):
+            dp.step(DP_REF, eta=DP_ETA, nu=DP_NU)
+
+    benchmark.pedantic(run, rounds=100, warmup_rounds=2)
 
 
 @pytest.mark.benchmark(group="dploop")
-def test_dploop_step_python_blocks(benchmark: Any) -> None:
+def test_dploop_step_python_blocks_1000_calls(benchmark: Any) -> None:
     """The sample composed in Python: Pid.step, then unweighted pseudo-inverse thrusts in numpy (the
     same work as the loop's weighted pseudo-inverse, not the same numbers)."""
     pid = Pid.from_bandwidth(V, [0.05, 0.05, 0.06], 0.9, h=0.1)
     pinv = np.linalg.pinv(TH.configuration_matrix())
-    benchmark(lambda: pinv @ pid.step(eta=DP_ETA, nu=DP_NU, eta_d=DP_REF))
+
+    def run() -> None:
+        for _ in range(CALLS):
+            pinv @ pid.step(eta=DP_ETA, nu=DP_NU, eta_d=DP_REF)
+
+    benchmark.pedantic(run, rounds=20, warmup_rounds=1)
 
 
 @pytest.mark.benchmark(group="dploop_batch")
