@@ -66,7 +66,7 @@ check-py:
 # The paired examples (examples/rust/<feature>.rs and examples/python/<feature>.py), short horizons.
 # `make check` runs the Rust ones (`examples-rust`, with the test profile that `cargo test` has already
 # built them with); pytest runs the Python ones (tests/docs/test_examples.py).
-EXAMPLES := waves allocation capability dp_loop fdi
+EXAMPLES := waves allocation capability dp_loop fdi hydro
 examples: develop examples-rust
 	for e in $(EXAMPLES); do $(BIN)/python examples/python/$$e.py > /dev/null || exit 1; done
 
