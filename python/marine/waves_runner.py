@@ -8,6 +8,8 @@ the elevation is recorded, possibly moving at constant speed). Outputs in ``out`
   (north / east components of the surface gradient, eq 2.5);
 * ``spectrum.png``: the target spectrum against the Welch periodogram of the record;
 * ``timeseries.png``: elevation and slope;
+* ``autocorrelation.png``: the record's autocorrelation (time average) against the components'
+  and the spectrum's (eq 2.6), at most 600 lags up to min(120 s, duration / 4, 15 Tp);
 * ``summary.md``: Hs from the record (4 std) vs the spectrum, zero-crossing period, etc.
 """
 
@@ -83,6 +85,14 @@ def _zero_upcrossing_period(e: np.ndarray, dt: float) -> float | None:
     x = e - e.mean()
     n_up = int(np.count_nonzero((x[:-1] < 0) & (x[1:] >= 0)))
     return (len(x) - 1) * dt / n_up if n_up else None
+
+
+def _sample_autocorrelation(e: np.ndarray, n_lags: int) -> np.ndarray:
+    """Time average ``mean(e[i] e[i + k])`` over the ``len(e) - k`` pairs, ``k < n_lags`` (by FFT)."""
+    m = len(e)
+    f = np.fft.rfft(e, 2 * m)
+    r: np.ndarray = np.fft.irfft(f * np.conj(f), 2 * m)[:n_lags] / (m - np.arange(n_lags))
+    return r
 
 
 def _prepare(
@@ -200,6 +210,32 @@ def run(sc: WavesScenario, out: Path, seed: int | None, source: str) -> RunResul
     files.append(out / "timeseries.png")
     fig.savefig(files[-1], dpi=110, bbox_inches="tight")
 
+    # autocorrelation (eq 2.6): the record's time average beside the components' and the spectrum's;
+    # lags within 15 peak periods (the spectrum's quadrature then costs the same for every Tp), at
+    # most 600 of them, the record's average over its first 2^21 samples at most
+    k_max = min(int(math.floor(min(120.0, duration / 4.0, 15.0 * spec.peak_period()) / dt + 1e-9)), n - 1)
+    k = np.unique(np.round(np.linspace(0, k_max, min(k_max + 1, 600))).astype(np.int64))
+    lags = np.asarray(dt * k, dtype=np.float64)
+    m_rec = min(n, 2**21)
+    r_rec = _sample_autocorrelation(e[:m_rec], k_max + 1)[k]
+    fig = Figure(figsize=(7, 4))
+    ax = fig.add_subplot()
+    ax.plot(lags, r_rec, "C1-", label="record (time average)" + ("" if m_rec == n else f", first {m_rec} samples"))
+    r_gap = None
+    if sc.probe.speed == 0:
+        r_field = field.autocorrelation(lags)
+        r_gap = float(np.max(np.abs(r_rec - r_field)))
+        ax.plot(lags, r_field, "C0--", label=f"the {len(field)} components")
+        ax.plot(lags, spec.autocorrelation(lags), "k:", label=f"{spec.kind} spectrum (eq 2.6)")
+    else:
+        ax.set_title("moving probe: the record's is the autocorrelation at encounter")
+    ax.set_xlabel("lag [s]")
+    ax.set_ylabel("R [m^2]")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    files.append(out / "autocorrelation.png")
+    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
+
     hs_rec = 4.0 * float(np.std(e))
     hs_spec = spec.hm0()
     tz_rec = _zero_upcrossing_period(e, dt)
@@ -236,7 +272,11 @@ def run(sc: WavesScenario, out: Path, seed: int | None, source: str) -> RunResul
         "",
         f"WMO sea state (Table 2.2): code {code.code}, {code.description}.",
         f"Repetition period: {'none (non-uniform grid)' if rep is None else f'{rep:.1f} s'}.",
-        "",
+        ""
+        if r_gap is None
+        else f"\nAutocorrelation (eq 2.6, `autocorrelation.png`): the record's time average is within "
+        f"{r_gap:.3g} m^2 ({r_gap / field.variance():.2%} of the components' variance) of the components' "
+        f"at lags up to {lags[-1]:g} s.\n",
         "The record's Hs differs from the spectrum's by the sampling variability of a finite record "
         "and by the energy outside the synthesis band; Tz of the record counts zero up-crossings.",
         "",

@@ -34,7 +34,14 @@ def test_runner_end_to_end(tmp_path: Path) -> None:
     p.write_text(SCENARIO)
     res = run_scenario(str(p), tmp_path / "out")
     names = {f.name for f in res.files}
-    assert {"waves.parquet", "waves.csv", "spectrum.png", "timeseries.png", "summary.md"} <= names
+    assert {
+        "waves.parquet",
+        "waves.csv",
+        "spectrum.png",
+        "timeseries.png",
+        "autocorrelation.png",
+        "summary.md",
+    } <= names
     for f in res.files:
         assert f.stat().st_size > 0
     t = pq.read_table(tmp_path / "out" / "waves.parquet")
@@ -127,3 +134,20 @@ def test_runner_head_seas_encounter_plot(tmp_path: Path) -> None:
     res = run_scenario(str(p), tmp_path / "out")
     assert (tmp_path / "out" / "spectrum.png").stat().st_size > 1000
     assert res.summary["hs_spectrum"] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_record_autocorrelation_by_fft_is_the_direct_time_average() -> None:
+    from marine.waves_runner import _sample_autocorrelation
+
+    e = np.random.default_rng(5).normal(size=1001)
+    r = _sample_autocorrelation(e, 40)
+    direct = [np.mean(e[: len(e) - k] * e[k:]) for k in range(40)]
+    np.testing.assert_allclose(r, direct, rtol=1e-10, atol=1e-13)
+
+
+def test_summary_states_the_record_autocorrelation_against_the_components(tmp_path: Path) -> None:
+    p = tmp_path / "s.toml"
+    p.write_text(SCENARIO)
+    run_scenario(str(p), tmp_path / "out")
+    text = (tmp_path / "out" / "summary.md").read_text()
+    assert "Autocorrelation (eq 2.6" in text and "lags up to 120 s" in text
