@@ -27,6 +27,7 @@ develop: venv
 rust-checks:
 	cargo fmt --all --check
 	+cargo clippy --workspace --all-targets -- -D warnings
+	+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps -q
 	! cargo tree -p marine-core -e normal | grep -q pyo3
 
 rust-test:

@@ -1,6 +1,6 @@
 //! Course keeping and manoeuvring of the naval vessel and of Nomoto models (issue 20): yaw
 //! plants, the Nomoto approximation of the naval vessel, zig-zag tests and the closed-loop
-//! autopilot run in a seaway ([`run`]).
+//! autopilot run in a seaway ([`autopilot_run`], [`autopilot_batch`]).
 //!
 //! Layering: this is a system-level module; it uses `naval` (physics), `control` and
 //! `estimate` (blocks), never the other way round.

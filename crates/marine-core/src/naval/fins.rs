@@ -9,12 +9,12 @@ use crate::error::{MarineError, Result, check};
 ///
 /// `tau_fins = [sin(alpha_tilt); 2 R_fins; FCG sin(alpha_tilt)] N_fins` (sway N, roll N m, yaw
 /// N m), `N_fins` the normal force of one fin (N, the control input of Sec 3.2.3). The signs of
-/// (3.52) are lost in the PDF (§2.4 [AMBIG]); they are taken as printed (all `+`), i.e. a
+/// (3.52) are lost in the PDF (§2.4 `[AMBIG]`); they are taken as printed (all `+`), i.e. a
 /// positive `N_fins` is the fin-pair action that produces a positive (starboard-down) roll moment.
 /// `FCG` is read as the signed x of the fin centre of pressure relative to the model origin
 /// (`x_fins`; same reasoning as for the rudder arms, see `RudderGeometry`).
 ///
-/// The thesis and MSS give no fin geometry; the defaults are [ASSUMED]: roll arm 4.0 m (fins at
+/// The thesis and MSS give no fin geometry; the defaults are `[ASSUMED]`: roll arm 4.0 m (fins at
 /// the bilge of the 8.6 m beam hull), `x_fins = x_G = -3.38 m` (at the CG), tilt 0, area
 /// 1.5 m^2 and lift slope 0.054/deg (the MSS rudder foil), stall 28.8 deg (Sec 3.2.8). With these,
 /// the stall force at 7 m/s is 5.8e4 N, matching the ~6e4 N peaks of Fig 3.12.
@@ -38,7 +38,7 @@ pub struct FinGeometry {
 }
 
 impl Default for FinGeometry {
-    /// The [ASSUMED] defaults listed in the type documentation.
+    /// The `[ASSUMED]` defaults listed in the type documentation.
     fn default() -> Self {
         Self {
             r_fins: 4.0,
@@ -201,7 +201,7 @@ impl FinLimits {
 pub struct FinMachinery {
     /// Limits.
     pub limits: FinLimits,
-    /// Lag time constant, s (not given; default 0.1 s [ASSUMED]); 0 = pure rate-limited servo.
+    /// Lag time constant, s (not given; default 0.1 s `[ASSUMED]`); 0 = pure rate-limited servo.
     pub time_constant: f64,
     /// Geometry (lift curve) used by the angle-based limits.
     pub geometry: FinGeometry,

@@ -102,7 +102,7 @@ pub struct RudderMachinery {
 }
 
 impl Default for RudderMachinery {
-    /// 40 deg, 20 deg/s (Sec 3.2.8), T_r = 0.1 s [ASSUMED].
+    /// 40 deg, 20 deg/s (Sec 3.2.8), T_r = 0.1 s `[ASSUMED]`.
     fn default() -> Self {
         Self { max_angle: 40f64.to_radians(), max_rate: 20f64.to_radians(), time_constant: 0.1 }
     }

@@ -1,5 +1,5 @@
 //! Built-in DP environment (used until the wave/wind/current models of `waves`, `wind`,
-//! `current`, `disturbance` are wired in behind [`Environment`](super::Environment)):
+//! `current`, `disturbance` are wired in behind [`Environment`]):
 //!
 //! * constant irrotational current `v_c^n = V_c [cos beta_c, sin beta_c]` (eq 2.28, direction
 //!   the current flows towards);

@@ -1,9 +1,9 @@
 //! Time-domain rudder-roll-damping evaluation on the nonlinear naval vessel (thesis Sec 3.1.8,
 //! Table 3.2, Fig 3.8).
 //!
-//! Set-up (choices where the thesis is silent are marked [ASSUMED]):
+//! Set-up (choices where the thesis is silent are marked `[ASSUMED]`):
 //! * Vessel: [`NavalVessel`] (4-DOF, MSS data) at `U` (15 kn), surge held by a constant thrust
-//!   `X = -X_hyd(U)` that balances the calm-water resistance at `U` [ASSUMED].
+//!   `X = -X_hyd(U)` that balances the calm-water resistance at `U` `[ASSUMED]`.
 //! * Waves: roll by **motion superposition** (thesis Fig 2.1): the wave-induced roll of the 1-DOF
 //!   seakeeping model, eq (3.19) with the RAO per unit slope of eq (3.16),
 //!   `phi_w(t) = sum_i |R(w_e,i)| k_i a_i cos(w_e,i t + arg R_i + eps_i)`, `k_i = omega_i^2/g`,
@@ -22,7 +22,7 @@
 //!   vessel, `x_r < 0`), sampled with the RRD controller; the rudder command is
 //!   `delta_c = delta_ap + delta_rrd`.
 //! * Rudder: [`RudderMachinery`] (40 deg, 20 deg/s, lag 0.1 s by default; the thesis gives no limits
-//!   for the RRD case, those of Sec 3.2.8 are used [ASSUMED]), stepped with the vessel (RK4, step
+//!   for the RRD case, those of Sec 3.2.8 are used `[ASSUMED]`), stepped with the vessel (RK4, step
 //!   `h`) so the limits hold at every integration step.
 //!
 //! Roll reduction (Sec 3.1.8): `RR = 100 (1 - rms(phi_cl) / rms(phi_ol))`, the open loop being the
