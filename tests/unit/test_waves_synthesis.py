@@ -281,3 +281,11 @@ def test_field_autocorrelation_is_the_time_average_of_a_long_record() -> None:
     # and the field's R follows the spectrum's within the discretisation of 300 random-in-band
     # frequencies (0.008 - 0.022 of m0 over seeds 0-7)
     np.testing.assert_allclose(r, spec.autocorrelation(lags * dt), rtol=0, atol=0.03 * spec.moment(0))
+
+
+def test_field_autocorrelation_names_a_bad_lag() -> None:
+    field = waves.wave_field(waves.spectrum("mpm", 2.0, tp=9.0), n_components=20, seed=1)
+    with pytest.raises(marine.ConfigError, match=r"lag\[2\]"):
+        field.autocorrelation(np.array([0.0, 1.0, math.nan]))
+    with pytest.raises(marine.ConfigError, match="lag"):
+        field.autocorrelation(np.zeros((2, 2)))

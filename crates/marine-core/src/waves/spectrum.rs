@@ -750,6 +750,10 @@ impl Spectrum {
                 format!("spectral tail {tail_max:e} m^2 beyond {w_max:e} rad/s above the bound {:e} m^2", 0.5 * tol),
             ));
         }
+        // the panel edges of every lag: the peaks' edges (all below 8 omega_p), then the cut-offs,
+        // so a lag cut at cuts[j] integrates over bounds[..=n_edges + j]
+        let n_edges = edges.len();
+        let bounds: Vec<f64> = edges.into_iter().chain(cuts.iter().map(|c| c.0)).collect();
         let mut out = Vec::with_capacity(lag.len());
         for (i, &l) in lag.iter().enumerate() {
             check::finite(&format!("lag[{i}]"), l)?;
@@ -772,8 +776,7 @@ impl Spectrum {
             }
             let f = |w: f64| self.density(w) * (w * l).cos();
             let mut total = 0.0;
-            let bounds = edges.iter().copied().chain(cuts[..=j].iter().map(|c| c.0)).collect::<Vec<_>>();
-            for e in bounds.windows(2) {
+            for e in bounds[..=n_edges + j].windows(2) {
                 let (a, b) = (e[0], e[1]);
                 // panels of at most half a period of cos(omega lag); at least one
                 let n = ((b - a) * l / PI).ceil().max(1.0) as usize;
