@@ -7,8 +7,15 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 export MPLBACKEND := Agg
 export CARGO_TERM_COLOR := never
+# Every pip install below (the venv, `make demo`, maturin's install of the extras, the wheel smoke) takes
+# the versions of constraints.txt, the set last run green (docs/decisions/reliability.md), so a new release
+# upstream cannot break a fresh clone. `make check CONSTRAINTS=` installs the newest releases instead.
+CONSTRAINTS ?= constraints.txt
+ifneq ($(strip $(CONSTRAINTS)),)
+export PIP_CONSTRAINT := $(abspath $(CONSTRAINTS))
+endif
 
-.PHONY: demo check check-rust check-py venv develop rust-checks rust-test py-test docs examples examples-rust lint bench reproduce wheel wheel-smoke
+.PHONY: demo check check-rust check-py venv develop rust-checks rust-test py-test docs examples examples-rust lint bench reproduce wheel wheel-smoke constraints
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -99,6 +106,23 @@ wheel-smoke: wheel
 		--rootdir=$(CURDIR) -o addopts="" $(CURDIR)/tests/docs/test_code_blocks.py \
 		$(CURDIR)/tests/unit/test_first_hour.py::test_readme_python_example_runs_outside_the_source_tree
 	rm -rf $(SMOKE)
+
+# Refresh constraints.txt from the newest releases allowed by pyproject.toml: a scratch venv, no
+# constraints, the dependencies of every extra (no build of marine itself); then `make check` must pass
+# before the new file is committed (docs/development.md).
+CVENV := build/constraints-venv
+constraints:
+	rm -rf $(CVENV)
+	$(PYTHON) -m venv $(CVENV)
+	env -u PIP_CONSTRAINT $(CVENV)/bin/pip install -q --upgrade pip "maturin>=1.9.4,<2"
+	$(CVENV)/bin/python -c "import tomllib; p = tomllib.load(open('pyproject.toml', 'rb'))['project']; \
+		print('\n'.join(p['dependencies'] + [r for e in p['optional-dependencies'].values() for r in e]))" \
+		> $(CVENV)/requirements.txt
+	env -u PIP_CONSTRAINT $(CVENV)/bin/pip install -q -r $(CVENV)/requirements.txt
+	{ sed -n '/^#/p' constraints.txt; $(CVENV)/bin/pip freeze --all --exclude-editable | grep -v -i '^setuptools=='; } \
+		> $(CVENV)/constraints.txt
+	mv $(CVENV)/constraints.txt constraints.txt
+	rm -rf $(CVENV)
 
 bench:
 	cargo bench -p marine-benches
