@@ -392,8 +392,6 @@ def _command() -> Any:
 
 def main(argv: Sequence[str] | None = None) -> None:
     """Entry point: run the app; marine errors, OS errors, usage errors and Ctrl-C end in one line."""
-    from marine.runners import describe_os_error
-
     args = list(sys.argv[1:] if argv is None else argv)
     try:
         code = _command()(args=args, prog_name="marine", standalone_mode=False)
@@ -419,6 +417,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     except OSError as err:
         if _DEBUG[0]:
             raise
+        from marine.runners import describe_os_error  # here: a Ctrl-C during the import is not caught above
+
         _fail(describe_os_error(err), 2)
     if code == 130:  # typer turns KeyboardInterrupt into Exit(130)
         _fail_interrupted()

@@ -64,6 +64,7 @@ from marine import _core
 from marine.animation import MAX_FRAMES
 from marine.config import (
     MAX_LIST,
+    MAX_OMEGA,
     MAX_POSITION,
     MAX_STEPS,
     MAX_THRUSTERS,
@@ -269,14 +270,21 @@ class BiasSection(ConfigModel):
         return self
 
 
+#: Largest relative damping of the wave-frequency motion model (eq 4.4): 0.05-0.2 in practice;
+#: with ``w0 <= MAX_OMEGA`` its discretisation stays finite.
+MAX_WF_DAMPING = 100.0
+#: Largest wave-frequency yaw intensity, deg.
+MAX_WF_SIGMA_YAW_DEG = 360.0
+
+
 class WaveMotionSection(ConfigModel):
     """``[wave_motion]``: eq (4.4) per DOF; stationary std = sigma sqrt(damping w0)."""
 
-    w0: float = Field(0.8, gt=0, description="rad/s")
-    damping: float = Field(0.1, gt=0)
-    sigma_north: float = Field(0.0, ge=0, description="m")
-    sigma_east: float = Field(0.0, ge=0, description="m")
-    sigma_yaw_deg: float = Field(0.0, ge=0)
+    w0: float = Field(0.8, gt=0, le=MAX_OMEGA, description="rad/s")
+    damping: float = Field(0.1, gt=0, le=MAX_WF_DAMPING)
+    sigma_north: float = Field(0.0, ge=0, le=MAX_POSITION, description="m")
+    sigma_east: float = Field(0.0, ge=0, le=MAX_POSITION, description="m")
+    sigma_yaw_deg: float = Field(0.0, ge=0, le=MAX_WF_SIGMA_YAW_DEG)
 
 
 class OutputSection(ConfigModel):

@@ -195,7 +195,14 @@ pub fn run_dp_job(job: &DpJob) -> Result<DpBatchOutput> {
 /// error is returned with its index in the message.
 pub fn run_dp_batch(jobs: &[DpJob], threads: usize) -> Result<Vec<DpBatchOutput>> {
     let pool = crate::parallel::pool(threads)?;
-    let results: Vec<Result<DpBatchOutput>> = pool.install(|| jobs.par_iter().map(run_dp_job).collect());
+    let results: Vec<Result<DpBatchOutput>> = pool.install(|| {
+        jobs.par_iter()
+            .map(|j| {
+                crate::parallel::check_interrupt("DP batch")?;
+                run_dp_job(j)
+            })
+            .collect()
+    });
     results.into_iter().enumerate().map(|(i, r)| r.map_err(|e| e.context(&format!("run {i} of the batch")))).collect()
 }
 

@@ -9,7 +9,8 @@
 //! * [`MarineError::Solver`]: an iterative solver (QP, root finder) did not converge.
 //!
 //! Modules may keep richer local enums and convert them with `From` into one of these
-//! families; what reaches Python is always one of the three.
+//! families; what reaches Python is always one of the three, or [`MarineError::Interrupted`]
+//! (Python's `KeyboardInterrupt`) when a long call was stopped by Ctrl-C.
 
 use std::fmt;
 
@@ -50,6 +51,13 @@ pub enum MarineError {
         /// Residuals or other numbers.
         detail: String,
     },
+    /// A long call stopped before its end because an interrupt was requested
+    /// ([`crate::parallel::request_interrupt`]; the Python binding requests one on Ctrl-C).
+    #[error("interrupted: {what}")]
+    Interrupted {
+        /// What was stopped, and where (`fdi campaign: run 12`).
+        what: String,
+    },
 }
 
 impl MarineError {
@@ -85,6 +93,7 @@ impl MarineError {
             Self::Solver { solver, status, iterations, detail } => {
                 Self::Solver { solver, status, iterations, detail: format!("{prefix}: {detail}") }
             }
+            Self::Interrupted { what } => Self::Interrupted { what: format!("{prefix}: {what}") },
         }
     }
 
@@ -94,6 +103,7 @@ impl MarineError {
             Self::Config { .. } => ErrorKind::Config,
             Self::Numerical { .. } => ErrorKind::Numerical,
             Self::Solver { .. } => ErrorKind::Solver,
+            Self::Interrupted { .. } => ErrorKind::Interrupted,
         }
     }
 }
@@ -119,6 +129,8 @@ pub enum ErrorKind {
     Numerical,
     /// `marine.SolverError`
     Solver,
+    /// Python's `KeyboardInterrupt`
+    Interrupted,
 }
 
 /// Validation helpers: each returns a [`MarineError::Config`] naming the field.

@@ -6,7 +6,44 @@
 //! seed rule of the project: the FDI campaign and the time-domain capability call it here,
 //! `marine.sweep` through `marine._core.run_seed`.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::error::{MarineError, Result};
+
+/// Set by [`request_interrupt`], read by [`check_interrupt`].
+static INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Asks every long call of the process to stop: from now on [`check_interrupt`] fails, so each
+/// batch stops before its next job and each long run at its next check (every
+/// [`INTERRUPT_CHECK_STEPS`] steps), returning [`MarineError::Interrupted`]. The Python binding
+/// calls it on Ctrl-C and [`clear_interrupt`] once the call has returned. The flag is one per
+/// process, like Ctrl-C itself: calls running at the same time in other threads stop too.
+pub fn request_interrupt() {
+    INTERRUPT.store(true, Ordering::Relaxed);
+}
+
+/// Withdraws [`request_interrupt`].
+pub fn clear_interrupt() {
+    INTERRUPT.store(false, Ordering::Relaxed);
+}
+
+/// Steps of a long run between two [`check_interrupt`] calls (a few milliseconds of any run here).
+pub const INTERRUPT_CHECK_STEPS: u64 = 4096;
+
+/// [`check_interrupt`] at every [`INTERRUPT_CHECK_STEPS`]-th `step` of a run, `Ok` at the others
+/// (a mask and a branch per step).
+#[inline]
+pub fn check_interrupt_at(step: u64, what: &str) -> Result<()> {
+    if step.is_multiple_of(INTERRUPT_CHECK_STEPS) { check_interrupt(what) } else { Ok(()) }
+}
+
+/// `Err(Interrupted)` naming `what` once [`request_interrupt`] has been called, else `Ok`: one
+/// relaxed atomic load, cheap enough for every job of a batch and every
+/// [`INTERRUPT_CHECK_STEPS`] steps of a run.
+#[inline]
+pub fn check_interrupt(what: &str) -> Result<()> {
+    if INTERRUPT.load(Ordering::Relaxed) { Err(MarineError::Interrupted { what: what.to_string() }) } else { Ok(()) }
+}
 
 /// A pool of exactly `threads` worker threads (`threads >= 1`, else a `Config` error naming
 /// `threads`).

@@ -155,7 +155,9 @@ impl CapabilityProblem {
     ) -> PyResult<CapabilityPolar> {
         let (failed, tol) = (failed.unwrap_or_default(), tol.unwrap_or(Capability::POLAR_TOL));
         let pool = pool(threads.unwrap_or(1))?;
-        let p = py.detach(|| pool.install(|| self.inner.polar(&directions, &failed, tol))).py()?;
+        let p =
+            crate::parallel::detach_interruptible(py, || pool.install(|| self.inner.polar(&directions, &failed, tol)))?
+                .py()?;
         let nt = self.inner.thrusters().len();
         let flat: Vec<f64> = p.utilisation.iter().flatten().copied().collect();
         Ok(CapabilityPolar {
@@ -192,7 +194,10 @@ impl CapabilityProblem {
         }
         let rows: Vec<Vector3<f64>> = a.rows().into_iter().map(|r| Vector3::new(r[0], r[1], r[2])).collect();
         let pool = pool(threads)?;
-        let c = py.detach(|| pool.install(|| self.inner.consequence_series(&rows, &groups))).py()?;
+        let c = crate::parallel::detach_interruptible(py, || {
+            pool.install(|| self.inner.consequence_series(&rows, &groups))
+        })?
+        .py()?;
         Ok(ConsequenceSeries { margin: PyArray1::from_vec(py, c.margin).unbind(), worst_group: c.worst_group })
     }
 
@@ -399,7 +404,9 @@ impl TimeDomainProblem {
     ) -> PyResult<Vec<PyFootprint>> {
         let keep = keep.unwrap_or(false);
         let pool = pool(threads.unwrap_or(1))?;
-        let f = py.detach(|| pool.install(|| self.inner.footprints(beta, level, keep))).py()?;
+        let f =
+            crate::parallel::detach_interruptible(py, || pool.install(|| self.inner.footprints(beta, level, keep)))?
+                .py()?;
         Ok(f.into_iter().map(|x| footprint(py, x)).collect())
     }
 
@@ -412,7 +419,7 @@ impl TimeDomainProblem {
         #[pyo3(from_py_with = arg::threads)] threads: usize,
     ) -> PyResult<PyTdLimit> {
         let pool = pool(threads)?;
-        let l = py.detach(|| pool.install(|| self.inner.limit(beta, tol))).py()?;
+        let l = crate::parallel::detach_interruptible(py, || pool.install(|| self.inner.limit(beta, tol)))?.py()?;
         Ok(PyTdLimit {
             level: l.level,
             limited: l.limited,

@@ -425,7 +425,7 @@ fn autopilot_run<'py>(
     #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<PyAutopilotRun> {
     let cfg = spec.inner.clone();
-    let r = py.detach(move || course::autopilot_run(&cfg, seed)).py()?;
+    let r = crate::parallel::detach_interruptible(py, move || course::autopilot_run(&cfg, seed))?.py()?;
     run_out(py, r)
 }
 
@@ -441,7 +441,7 @@ fn autopilot_batch<'py>(
         return Err(config_err("specs", specs.len(), "at most 1e6 runs per batch"));
     }
     let cfgs: Vec<AutopilotConfig> = specs.iter().map(|s| s.inner.clone()).collect();
-    let runs = py.detach(|| course::autopilot_batch(&cfgs, &seeds, threads)).py()?;
+    let runs = crate::parallel::detach_interruptible(py, || course::autopilot_batch(&cfgs, &seeds, threads))?.py()?;
     runs.into_iter().map(|r| run_out(py, r)).collect()
 }
 

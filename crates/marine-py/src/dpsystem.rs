@@ -484,7 +484,7 @@ impl PyDpLoop {
         }
         let design = match design {
             Some(d) => d.inner.clone(),
-            None => py.detach(|| fdi_campaign::design_fdi(&campaign, 1)).py()?,
+            None => crate::parallel::detach_interruptible(py, || fdi_campaign::design_fdi(&campaign, 1))?.py()?,
         };
         let bank = ThrusterBank::supply().py()?;
         let recipe = Recipe {

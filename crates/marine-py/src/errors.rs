@@ -14,6 +14,7 @@ pub fn to_py_err(e: MarineError) -> PyErr {
         ErrorKind::Config => ConfigError::new_err(msg),
         ErrorKind::Numerical => NumericalError::new_err(msg),
         ErrorKind::Solver => SolverError::new_err(msg),
+        ErrorKind::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(msg),
     }
 }
 

@@ -64,6 +64,10 @@ fn add_submodule(
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // rust-numpy loads NumPy's C API and its borrow-checking capsule on first use, running Python
+    // code, and panics if that fails: a Ctrl-C pending when the first array of the process was made
+    // (after a long run) became a PanicException. Load both here, at import.
+    drop(numpy::PyArrayMethods::readonly(&numpy::PyArray1::<f64>::zeros(m.py(), [0], false)));
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // physical constants: one home, the core
     m.add("G", marine_core::G)?;

@@ -490,7 +490,7 @@ impl PyNavalVessel {
             fin_force,
         };
         let model = &self.inner;
-        let run = py.detach(|| nv::open_loop_run(model, &cfg)).py()?;
+        let run = crate::parallel::detach_interruptible(py, || nv::open_loop_run(model, &cfg))?.py()?;
         Ok(PySeawayRun {
             channels: nv::SEAWAY_CHANNELS.to_vec(),
             data: rows_to_py2(py, run.rows, nv::SEAWAY_CHANNELS.len(), run.data)?.unbind(),
@@ -591,13 +591,12 @@ impl PyNavalVessel {
         let d = series_or_zeros("delta", delta, n_steps)?;
         let nf = series_or_zeros("n_fins", n_fins, n_steps)?;
         let model = &self.inner;
-        let out = py
-            .detach(|| {
-                model.simulate(&x0, h, n_steps, |k| {
-                    (Vector4::new(tau_v[4 * k], tau_v[4 * k + 1], tau_v[4 * k + 2], tau_v[4 * k + 3]), d[k], nf[k])
-                })
+        let out = crate::parallel::detach_interruptible(py, || {
+            model.simulate(&x0, h, n_steps, |k| {
+                (Vector4::new(tau_v[4 * k], tau_v[4 * k + 1], tau_v[4 * k + 2], tau_v[4 * k + 3]), d[k], nf[k])
             })
-            .py()?;
+        })?
+        .py()?;
         let flat: Vec<f64> = out.iter().flat_map(|x| x.iter().copied()).collect();
         rows_to_py2(py, n_steps + 1, 8, flat)
     }
@@ -816,12 +815,11 @@ impl PyReducedModel {
         let uv = table_or_zeros("u", u, n_steps, 2)?;
         let wv = table_or_zeros("w_h", w_h, n_steps, 2)?;
         let model = &self.inner;
-        let out = py
-            .detach(|| {
+        let out = crate::parallel::detach_interruptible(py, || {
                 model.simulate(&x0, h, n_steps, |k, _x| {
                     (Vector2::new(uv[2 * k], uv[2 * k + 1]), Vector2::new(wv[2 * k], wv[2 * k + 1]))
                 })
-            })
+            })?
             .py()?;
         let flat: Vec<f64> = out.iter().flat_map(|x| x.iter().copied()).collect();
         rows_to_py2(py, n_steps + 1, 5, flat)

@@ -553,15 +553,19 @@ fn simulate<'py>(
         let rec = if hold_gil {
             sim.run_columns(Some(&channels))
         } else {
-            py.detach(move || sim.run_columns(Some(&channels)))
+            crate::parallel::detach_interruptible(py, move || sim.run_columns(Some(&channels)))?
         }
         .map_err(fail)?;
         let cols = rec.names.len();
         return Ok((PyTuple::new(py, rec.names)?, columns_to_py2(py, rec.rows, cols, rec.data)?));
     }
     let names = channel_names_tuple(py, &sim)?;
-    let (data, rows) =
-        if hold_gil { sim.run_all_columns() } else { py.detach(move || sim.run_all_columns()) }.map_err(fail)?;
+    let (data, rows) = if hold_gil {
+        sim.run_all_columns()
+    } else {
+        crate::parallel::detach_interruptible(py, move || sim.run_all_columns())?
+    }
+    .map_err(fail)?;
     let cols = names.len();
     Ok((names, columns_to_py2(py, rows, cols, data)?))
 }
@@ -696,7 +700,7 @@ fn simulate_dp_batch<'py>(
     #[pyo3(from_py_with = arg::threads)] threads: usize,
 ) -> PyResult<Vec<PyDpJobRun>> {
     let jobs: Vec<DpJob> = jobs.into_iter().map(|j| j.job).collect();
-    let outs = py.detach(move || run_dp_batch(&jobs, threads)).py()?;
+    let outs = crate::parallel::detach_interruptible(py, move || run_dp_batch(&jobs, threads))?.py()?;
     outs.into_iter()
         .map(|o| {
             let (names, data) = match o.trajectory {

@@ -39,6 +39,7 @@ impl Capability {
         let rows: Vec<Result<(f64, usize)>> = tau
             .par_iter()
             .map(|t| {
+                crate::parallel::check_interrupt("capability consequence series")?;
                 let load = t * f;
                 let mut best = (S_CAP, 0);
                 for (j, a) in actives.iter().enumerate() {

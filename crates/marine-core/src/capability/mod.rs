@@ -399,6 +399,7 @@ impl Capability {
         let rows: Vec<Result<(f64, bool, Vec<f64>)>> = directions
             .par_iter()
             .map(|&beta| {
+                crate::parallel::check_interrupt("capability polar")?;
                 let (l, limited, b) = self.limit(beta, failed, tol)?;
                 let mut util = vec![0.0; self.thrusters.len()];
                 for (k, &i) in active_idx.iter().enumerate() {

@@ -663,7 +663,14 @@ impl TimeDomain {
 
     /// Runs every seed at `(beta, level)`, in parallel (in seed order).
     pub fn footprints(&self, beta: f64, level: f64, keep: bool) -> Result<Vec<Footprint>> {
-        self.config.seeds.par_iter().map(|&s| self.run(beta, level, s, keep)).collect()
+        self.config
+            .seeds
+            .par_iter()
+            .map(|&s| {
+                crate::parallel::check_interrupt("time-domain capability")?;
+                self.run(beta, level, s, keep)
+            })
+            .collect()
     }
 
     /// Seed statistic of the per-seed maximum radius and maximum heading deviation.

@@ -402,6 +402,7 @@ pub fn autopilot_run(cfg: &AutopilotConfig, seed: u64) -> Result<AutopilotRun> {
     let first_change = cfg.changes.first().copied();
     let mut overshoot = 0.0_f64;
     for k in 0..=n {
+        crate::parallel::check_interrupt_at(k as u64, "autopilot run")?;
         let t = k as f64 * h;
         while change < cfg.changes.len() && cfg.changes[change].0 <= t {
             psi_cmd = cfg.changes[change].1;
@@ -505,7 +506,10 @@ pub fn autopilot_batch(cfgs: &[AutopilotConfig], seeds: &[u64], threads: usize) 
         cfgs.par_iter()
             .zip(seeds.par_iter())
             .enumerate()
-            .map(|(i, (c, &s))| autopilot_run(c, s).map_err(|e| e.context(&format!("run {i}"))))
+            .map(|(i, (c, &s))| {
+                crate::parallel::check_interrupt("autopilot batch")?;
+                autopilot_run(c, s).map_err(|e| e.context(&format!("run {i}")))
+            })
             .collect()
     })
 }

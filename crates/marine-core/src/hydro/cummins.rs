@@ -423,6 +423,7 @@ impl CumminsVessel {
         };
         let mut t0 = sample(&mut phasors);
         for s in 1..=n_steps {
+            crate::parallel::check_interrupt_at(s as u64, "6-DOF simulation")?;
             if let Some(p) = phasors.as_mut() {
                 p.advance();
             }

@@ -207,6 +207,7 @@ pub(crate) fn simulate_checked<const N: usize>(
     let mut x = *x0;
     out.push(x);
     for k in 0..n_steps {
+        crate::parallel::check_interrupt_at(k as u64, site)?;
         x = step(k, &x);
         check_state(site, k, h, &x)?;
         out.push(x);

@@ -176,8 +176,13 @@ impl BasicEnvironment {
         let mut wf_ad = [Matrix2::zeros(); 3];
         let mut wf_l = [Matrix2::zeros(); 3];
         for (i, w) in spec.wf.iter().enumerate() {
-            if !(w.w0.is_finite() && w.w0 > 0.0) {
+            if !(w.w0.is_finite() && w.w0 > 0.0 && w.w0 <= crate::caps::MAX_WAVE_FREQUENCY) {
                 check::positive(&format!("wf[{i}].w0"), w.w0)?;
+                return Err(MarineError::config(
+                    format!("wf[{i}].w0"),
+                    w.w0,
+                    format!("a frequency <= {} rad/s (caps::MAX_WAVE_FREQUENCY)", crate::caps::MAX_WAVE_FREQUENCY),
+                ));
             }
             if !(w.lambda.is_finite() && w.lambda > 0.0) {
                 check::positive(&format!("wf[{i}].lambda"), w.lambda)?;
@@ -192,7 +197,12 @@ impl BasicEnvironment {
             let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0]);
             let kw = 2.0 * w.lambda * w.w0 * w.sigma;
             let qc = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, kw * kw]);
-            let (ad, qd) = van_loan_q(&a, &qc, dt)?;
+            let (ad, qd) = van_loan_q(&a, &qc, dt).map_err(|e| {
+                e.context(&format!(
+                    "environment.wf[{i}] (w0 = {} rad/s, lambda = {}, sigma = {}, dt = {dt} s)",
+                    w.w0, w.lambda, w.sigma
+                ))
+            })?;
             wf_ad[i] = Matrix2::from_fn(|r, c| ad[(r, c)]);
             let q2 = Matrix2::from_fn(|r, c| qd[(r, c)]);
             wf_l[i] = q2.cholesky().map(|c| c.l()).ok_or_else(|| {

@@ -690,6 +690,7 @@ impl Simulation {
         // a calm environment's stage loads and current are not evaluated (constant over the run)
         let calm = self.environment.loads_zero();
         for k in 0..=n_steps {
+            crate::parallel::check_interrupt_at(k, "simulation")?;
             let t = k as f64 * dt;
             // sin/cos of the heading at t_k: the recorded environment load and the RK4 step's first stage
             let sc = x[2].sin_cos();

@@ -104,6 +104,7 @@ pub fn run_batch(runs: &[BatchRun], threads: usize) -> Result<Vec<BatchOutput>> 
         let sims: Vec<Result<CaseRun>> = jobs
             .par_iter()
             .map(|&(i, controlled)| {
+                crate::parallel::check_interrupt("fin/rudder batch")?;
                 if controlled {
                     studies[i].run(0, runs[i].law, runs[i].seed)
                 } else {

@@ -252,6 +252,7 @@ where
     let mut reference = tl.heading_reference.map(|r| r.build(h, 0.0)).transpose()?;
     let (mut s_phi, mut s_p, mut n_win) = (0.0, 0.0, 0usize);
     for k in 0..n {
+        crate::parallel::check_interrupt_at(k as u64, "roll-damping run")?;
         let t = h * k as f64;
         let w = dist.next_value();
         let set_point = if t >= tl.t_step { tl.psi_ref } else { 0.0 };
@@ -401,6 +402,7 @@ where
     let runs: Vec<Result<CaseRun>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(c, sd, l)| {
+                crate::parallel::check_interrupt("roll-damping study")?;
                 let dist = make_dist(c, sd)?;
                 let law = l.map_or(&open, |i| &laws[c][i]);
                 run_case(plant, law, rudder, fins, dist, &tl, None)

@@ -95,7 +95,7 @@ fn run_cs3_case<'py>(
     if slow_loads == Some(false) {
         opts.bias_noise = [0.0; 3];
     }
-    let traj = py.detach(|| dp_cs3::run_case(&opts)).py()?;
+    let traj = crate::parallel::detach_interruptible(py, || dp_cs3::run_case(&opts))?.py()?;
     let cols = traj.names.len();
     Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
 }

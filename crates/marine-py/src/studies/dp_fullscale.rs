@@ -26,7 +26,7 @@ fn run_fullscale_case<'py>(
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
     let d = FullScaleOptions::new(vessel, law, seed);
     let opts = or_default!(FullScaleOptions from d { duration, hs, wind_speed, current_speed, free_azimuths, ..d });
-    let traj = py.detach(|| run(&opts)).py()?;
+    let traj = crate::parallel::detach_interruptible(py, || run(&opts))?.py()?;
     let cols = traj.names.len();
     Ok((traj.names, crate::convert::rows_to_py2(py, traj.rows, cols, traj.data)?))
 }

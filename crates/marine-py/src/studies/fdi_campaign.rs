@@ -598,7 +598,7 @@ fn fdi_campaign_design(
     #[pyo3(from_py_with = arg::plant)] plant: Option<PyRef<'_, PyFdiPlant>>,
 ) -> PyResult<PyFdiDesign> {
     let (s, p) = spec_and_plant(spec, plant)?;
-    let inner = py.detach(|| camp::design_fdi_on(&p, &s, threads)).py()?;
+    let inner = crate::parallel::detach_interruptible(py, || camp::design_fdi_on(&p, &s, threads))?.py()?;
     Ok(PyFdiDesign { inner })
 }
 
@@ -616,15 +616,14 @@ fn fdi_campaign(
 ) -> PyResult<(PyCampaignTable, PyFdiDesign)> {
     let (s, p) = spec_and_plant(spec, plant)?;
     let given = design.map(|d| d.inner.clone());
-    let (t, c) = py
-        .detach(|| -> marine_core::error::Result<_> {
-            let c = match given {
-                Some(c) => c,
-                None => camp::design_fdi_on(&p, &s, threads)?,
-            };
-            Ok((camp::run_campaign_on(&p, &s, &c, threads)?, c))
-        })
-        .py()?;
+    let (t, c) = crate::parallel::detach_interruptible(py, || -> marine_core::error::Result<_> {
+        let c = match given {
+            Some(c) => c,
+            None => camp::design_fdi_on(&p, &s, threads)?,
+        };
+        Ok((camp::run_campaign_on(&p, &s, &c, threads)?, c))
+    })?
+    .py()?;
     Ok((PyCampaignTable::new(py, t), PyFdiDesign { inner: c }))
 }
 
@@ -648,15 +647,14 @@ fn fdi_campaign_run<'py>(
     let case = FaultCase { thruster, stall };
     p.check_case(&case).py()?; // before a design's calibration runs
     let given = design.map(|d| d.inner.clone());
-    let (traj, o) = py
-        .detach(|| -> marine_core::error::Result<_> {
-            let c = match given {
-                Some(c) => c,
-                None => camp::design_fdi_on(&p, &s, 1)?,
-            };
-            camp::simulate_run_on(&p, &s, &c, &case, seed, reconfigure)
-        })
-        .py()?;
+    let (traj, o) = crate::parallel::detach_interruptible(py, || -> marine_core::error::Result<_> {
+        let c = match given {
+            Some(c) => c,
+            None => camp::design_fdi_on(&p, &s, 1)?,
+        };
+        camp::simulate_run_on(&p, &s, &c, &case, seed, reconfigure)
+    })?
+    .py()?;
     let cols = PyDict::new(py);
     let n = traj.names.len();
     for (j, name) in traj.names.iter().enumerate() {

@@ -297,13 +297,12 @@ fn fin_rudder_run<'py>(
     #[pyo3(from_py_with = arg::seed)] seed: u64,
 ) -> PyResult<PyFinRudderSeries> {
     let cfg = spec.inner.clone();
-    let (run, lim) = py
-        .detach(|| -> marine_core::Result<_> {
-            let st = NavalStudy::new(cfg)?;
-            let (r, f) = (st.rudder.limits(), st.fins.limits());
-            Ok((st.run(case, law, seed)?, [[r.0, r.1], [f.0, f.1]]))
-        })
-        .py()?;
+    let (run, lim) = crate::parallel::detach_interruptible(py, || -> marine_core::Result<_> {
+        let st = NavalStudy::new(cfg)?;
+        let (r, f) = (st.rudder.limits(), st.fins.limits());
+        Ok((st.run(case, law, seed)?, [[r.0, r.1], [f.0, f.1]]))
+    })?
+    .py()?;
     series(py, run, Some(lim))
 }
 
@@ -318,7 +317,7 @@ fn fin_rudder_study<'py>(
 ) -> PyResult<PyStudy> {
     use marine_core::studies::fin_rudder_case::StudyRow;
     let cfg = spec.inner.clone();
-    let rows = py.detach(|| NavalStudy::new(cfg)?.run_all(&seeds, threads)).py()?;
+    let rows = crate::parallel::detach_interruptible(py, || NavalStudy::new(cfg)?.run_all(&seeds, threads))?.py()?;
     let col = |f: &dyn Fn(&StudyRow) -> f64| to_py1(py, rows.iter().map(f).collect()).map(Bound::unbind);
     Ok(PyStudy {
         case: rows.iter().map(|r| r.case).collect(),

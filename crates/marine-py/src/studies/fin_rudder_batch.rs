@@ -51,7 +51,7 @@ fn fin_rudder_batch<'py>(
         .zip(laws.iter().zip(&seeds))
         .map(|(c, (&law, &seed))| BatchRun { config: c.inner.clone(), law, seed })
         .collect();
-    let outs = py.detach(|| run_batch(&runs, threads)).py()?;
+    let outs = crate::parallel::detach_interruptible(py, || run_batch(&runs, threads))?.py()?;
     outs.into_iter()
         .map(|o| {
             let series = o.series.map(|r| series(py, r, None).and_then(|s| Py::new(py, s))).transpose()?;

@@ -92,7 +92,7 @@ fn rrd_evaluate<'py>(
     let vessel = marine_core::naval::NavalVessel::mss();
     let mut controller = controller;
     let mut lti = controller.as_mut().map(|c| c.inner.clone());
-    let r = py.detach(|| simulate(&vessel, &cfg, lti.as_mut())).py()?;
+    let r = crate::parallel::detach_interruptible(py, || simulate(&vessel, &cfg, lti.as_mut()))?.py()?;
     if let (Some(c), Some(l)) = (controller.as_mut(), lti) {
         c.inner = l;
     }

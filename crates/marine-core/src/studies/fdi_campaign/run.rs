@@ -188,6 +188,7 @@ pub fn design_fdi_on(plant: &Plant, spec: &CampaignSpec, threads: usize) -> Resu
         (0..spec.n_calibration as u64)
             .into_par_iter()
             .map(|j| {
+                crate::parallel::check_interrupt("FDI calibration")?;
                 simulate_run_on(plant, spec, &base, &case, run_seed(spec.master_seed ^ 0xCA1B, j), false).map(|r| r.0)
             })
             .collect()
@@ -274,6 +275,7 @@ pub fn run_campaign_on(
     let results: Vec<Result<RunOutcome>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(i, rec)| {
+                crate::parallel::check_interrupt("FDI campaign")?;
                 simulate_run_on(plant, spec, design, &cases[i].0, run_seed(spec.master_seed, i as u64), rec)
                     .map(|r| r.1)
             })

@@ -1,0 +1,116 @@
+"""Ctrl-C during a long call (docs/decisions/reliability.md, "Ctrl-C").
+
+A long Rust call runs on a worker thread while the calling thread looks at Python's signals; on
+SIGINT the core is asked to stop, the call raises ``KeyboardInterrupt`` and the next call runs
+normally. Each case runs in a child process that receives a real SIGINT. Bounds: the interrupted
+call would run for minutes (1e8 plant steps, or a campaign of thousands of runs); the child gets
+60 s to finish after the signal, so only a call that ignored it can fail the test.
+"""
+
+from __future__ import annotations
+
+import re
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+#: seconds the child gets after the signal (the interrupted work would take minutes)
+AFTER_SIGNAL_S = 60.0
+
+LONG_SIMULATE = """
+import numpy as np
+from marine.dp import Pid
+from marine.sim import BasicEnvironment, simulate
+from marine.vessels import Thrusters, Vessel3
+
+v = Vessel3.builtin("supply")
+th = Thrusters.supply_table_4_1(0.0, 0.0)
+pid = Pid.from_bandwidth(v, 0.08, h=0.1)
+env = BasicEnvironment(current_speed=0.3)
+sp = np.array([[0.0, 5.0, -3.0, 0.2]])
+
+def run(duration, decimate):
+    return simulate(v, th, pid, env, sp, dt=0.01, control_dt=0.1, duration=duration, decimate=decimate,
+                    channels=["north"])
+
+short = run(50.0, 1)
+print("ready", flush=True)
+try:
+    run(1e6, 10_000)  # 1e8 steps: minutes
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+# the request to stop is withdrawn: the next call runs to the end, with the same numbers
+again = run(50.0, 1)
+print("same" if np.array_equal(again.data, short.data) else "different", flush=True)
+"""
+
+#: a fault campaign from the command line: the bundled one with 25x its seeds (~24,000 runs, minutes)
+CLI_CAMPAIGN = """
+import sys
+import marine.cli
+print("ready", flush=True)
+marine.cli.main(["run", sys.argv[1], "--out", sys.argv[2], "--force"])
+"""
+
+
+def _interrupt(code: str, *args: str, delay: float = 0.5) -> tuple[int, str, str]:
+    """Runs ``code`` in a child, sends SIGINT ``delay`` s after it prints ``ready``; (rc, out, err)."""
+    p = subprocess.Popen(
+        [sys.executable, "-c", textwrap.dedent(code), *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=ROOT,
+        # a child of a shell without job control would inherit SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert p.stdout is not None
+    lines = []
+    for line in p.stdout:
+        lines.append(line)
+        if line.strip() == "ready":
+            break
+    else:
+        p.wait()
+        pytest.fail(f"child ended before 'ready': {''.join(lines)} {p.stderr.read() if p.stderr else ''}")
+    time.sleep(delay)
+    p.send_signal(signal.SIGINT)
+    try:
+        out, err = p.communicate(timeout=AFTER_SIGNAL_S)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, err = p.communicate()
+        pytest.fail(f"the child ignored SIGINT for {AFTER_SIGNAL_S} s: {out} {err}")
+    return p.returncode, "".join(lines) + out, err
+
+
+def test_ctrl_c_stops_a_long_simulation_and_the_next_call_runs() -> None:
+    rc, out, err = _interrupt(LONG_SIMULATE)
+    assert rc == 0, err
+    assert out.split() == ["ready", "interrupted", "same"], (out, err)
+    assert "PanicException" not in err and "panicked" not in err, err
+
+
+@pytest.mark.parametrize("delay", [0.5, 4.0])
+def test_ctrl_c_during_a_campaign_ends_the_cli_with_interrupted(tmp_path: Path, delay: float) -> None:
+    # 0.5 s: in the command's imports and set-up; 4 s: in the Rust campaign. Before, the latter's
+    # pending KeyboardInterrupt surfaced in rust-numpy's first use of NumPy's C API after the
+    # campaign, as a PanicException with a traceback, and the former escaped main() as a traceback
+    from marine.config import bundled_scenarios
+
+    text = bundled_scenarios()["fdi_campaign"].read_text(encoding="utf-8")
+    big = tmp_path / "campaign.toml"
+    big.write_text(re.sub(r"(?m)^n_seeds = 20\b", "n_seeds = 500", text, count=1), encoding="utf-8")
+    assert "n_seeds = 500" in big.read_text(encoding="utf-8")
+    rc, out, err = _interrupt(CLI_CAMPAIGN, str(big), str(tmp_path / "out"), delay=delay)
+    assert rc == 130, (out, err)
+    assert "interrupted" in out + err
+    assert "Traceback" not in out + err and "Panic" not in out + err, (out, err)
