@@ -120,6 +120,19 @@ def test_wave_frequency_motion_variance() -> None:
     np.testing.assert_array_equal(r["wf_psi"], 0.0)
 
 
+@pytest.mark.parametrize("dt", [0.1, 1.0])
+def test_wave_frequency_motion_variance_beyond_van_loan(dt: float) -> None:
+    # 2 lambda w0 dt = 100 and 1000, far beyond WF_VAN_LOAN_MAX = 20: Van Loan's Q_d had a negative
+    # diagonal at 0.1 s and was not finite at 1 s (docs/decisions/vessels.md); the stationary form
+    # gives the same law, var(eta_WF) = lambda w0 sigma^2. Slow mode 1/(w0 (lambda - sqrt(lambda^2 - 1)))
+    # = 0.1 s: at 0.1 s, 40,000 samples ~20,000 independent -> rel sd ~0.01; at 1 s independent.
+    w0, lam, sig = 100.0, 5.0, 0.5
+    env = BasicEnvironment(wf_w0=w0, wf_lambda=lam, wf_sigma=[sig, 0.0, 0.0])
+    th = thrusters_for("supply")
+    r = simulate(supply(), th, _constant(np.zeros(6), th.alpha), env, dt=dt, control_dt=dt, duration=40000 * dt, seed=3)
+    assert np.var(r["wf_north"][10:]) == pytest.approx(lam * w0 * sig**2, rel=0.06)
+
+
 def test_python_controller_matches_rust_pid_structure_and_errors_propagate() -> None:
     v = supply()
     th = thrusters_for("supply")

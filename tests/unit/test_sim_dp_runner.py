@@ -42,6 +42,7 @@ def test_kind_registered() -> None:
         (("controller", "zeta"), 0.0, r"controller\.zeta: expected a number > 0"),
         (("sensors", "gnss", "noise_std"), -1.0, r"sensors\.gnss\.noise_std"),
         (("wave_motion", "w0"), "fast", r"wave_motion\.w0: expected a number"),
+        (("wave_motion", "w0"), 7025.0, r"wave_motion\.w0: expected a number <= 100"),
         (("current", "speed"), -1.0, r"current\.speed"),
         (("bias", "mean"), [1.0, 2.0], r"bias\.mean: expected an array of at least 3"),
     ],

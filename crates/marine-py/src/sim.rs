@@ -207,8 +207,8 @@ impl PyEnvironment {
             wf: [0, 1, 2].map(|i| WfDof { w0: w0[i], lambda: lam[i], sigma: sig[i] }),
             wind,
         };
-        // validate now (step 1 s, any seed)
-        BasicEnvironment::new(spec.clone(), 1.0, 0, 0).py()?;
+        // validate the fields now; the discretisation waits for the run's step
+        spec.validate().py()?;
         Ok(Self { spec, hull_wind })
     }
 }

@@ -137,22 +137,51 @@ pub struct BasicEnvironment {
     wf_on: [bool; 3],
 }
 
-impl BasicEnvironment {
-    /// Builds the environment for plant step `dt` (s), noise from `seed` on stream `stream`.
-    pub fn new(spec: BasicEnvironmentSpec, dt: f64, seed: u64, stream: u64) -> Result<Self> {
-        check::positive("dt", dt)?;
-        check::non_negative("current.speed", spec.current_speed)?;
-        check::finite("current.direction", spec.current_direction)?;
-        check::all_finite("bias.mean", spec.bias_mean.as_slice())?;
-        let mut b_phi = Vector3::zeros();
-        let mut b_std = Vector3::zeros();
+/// Largest `2 lambda w0 dt` of a WF DOF discretised by Van Loan's block exponential; beyond it
+/// [`wf_discretise`] takes the stationary form.
+pub const WF_VAN_LOAN_MAX: f64 = 20.0;
+
+/// `(A_d, Q_d)` of one WF DOF (eq 4.4) over the step `dt` (s). Van Loan's block exponential
+/// ([`van_loan_q`]) while `2 lambda w0 dt <= WF_VAN_LOAN_MAX`: every run here (`2 lambda w0 dt`
+/// ~1e-2). Beyond, the block's `exp(-A dt)` grows as `exp(2 lambda w0 dt)` and `Q_d` loses that
+/// many digits to cancellation (at `w0 = 100` rad/s, `lambda = 5`, `dt = 0.1` s it came out
+/// with a negative diagonal), so `Q_d = P - A_d P A_d^T` is used, exact for this stable system,
+/// with its stationary covariance `P = diag(K_w^2 / (4 lambda w0^3), K_w^2 / (4 lambda w0))`
+/// (`K_w = 2 lambda w0 sigma`) and `A_d = exp(A dt)`, which decays.
+pub fn wf_discretise(w: &WfDof, dt: f64) -> Result<(Matrix2<f64>, Matrix2<f64>)> {
+    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0]);
+    let kw = 2.0 * w.lambda * w.w0 * w.sigma;
+    if 2.0 * w.lambda * w.w0 * dt <= WF_VAN_LOAN_MAX {
+        let qc = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, kw * kw]);
+        let (ad, qd) = van_loan_q(&a, &qc, dt)?;
+        return Ok((Matrix2::from_fn(|r, c| ad[(r, c)]), Matrix2::from_fn(|r, c| qd[(r, c)])));
+    }
+    let ad = crate::math::expm("wf discretisation", &(a * dt))?;
+    let ad = Matrix2::from_fn(|r, c| ad[(r, c)]);
+    let p2 = kw * kw / (4.0 * w.lambda * w.w0);
+    let p = Matrix2::new(p2 / (w.w0 * w.w0), 0.0, 0.0, p2);
+    let qd = p - ad * p * ad.transpose();
+    let qd = (qd + qd.transpose()) * 0.5;
+    if qd.iter().any(|x| !x.is_finite()) {
+        return Err(MarineError::numerical("wf discretisation", format!("Q_d not finite: {qd:?}")));
+    }
+    Ok((ad, qd))
+}
+
+impl BasicEnvironmentSpec {
+    /// Checks every field (names as `bias.noise[1]`, `wf[0].w0`); what [`BasicEnvironment::new`]
+    /// checks besides its step `dt`.
+    pub fn validate(&self) -> Result<()> {
+        check::non_negative("current.speed", self.current_speed)?;
+        check::finite("current.direction", self.current_direction)?;
+        check::all_finite("bias.mean", self.bias_mean.as_slice())?;
         for i in 0..3 {
-            let q = spec.bias_noise[i];
+            let q = self.bias_noise[i];
             if !(q.is_finite() && q >= 0.0) {
                 // the field name is formatted only on failure (construction runs once per simulation)
                 check::non_negative(&format!("bias.noise[{i}]"), q)?;
             }
-            let tb = spec.bias_time_constant[i];
+            let tb = self.bias_time_constant[i];
             if tb.is_nan() || tb <= 0.0 {
                 return Err(MarineError::config(
                     format!("bias.time_constant[{i}]"),
@@ -160,22 +189,13 @@ impl BasicEnvironment {
                     "a time constant > 0 s (inf = Wiener)",
                 ));
             }
-            if tb.is_infinite() {
-                b_phi[i] = 1.0;
-                b_std[i] = q * dt.sqrt();
-            } else {
-                b_phi[i] = (-dt / tb).exp();
-                b_std[i] = q * (0.5 * tb * -(-2.0 * dt / tb).exp_m1()).sqrt();
-            }
         }
-        if let Some(w) = &spec.wind {
+        if let Some(w) = &self.wind {
             check::non_negative("wind.speed", w.speed)?;
             check::finite("wind.direction", w.beta_w)?;
             check::positive("wind.rho_a", w.rho_a)?;
         }
-        let mut wf_ad = [Matrix2::zeros(); 3];
-        let mut wf_l = [Matrix2::zeros(); 3];
-        for (i, w) in spec.wf.iter().enumerate() {
+        for (i, w) in self.wf.iter().enumerate() {
             if !(w.w0.is_finite() && w.w0 > 0.0 && w.w0 <= crate::caps::MAX_WAVE_FREQUENCY) {
                 check::positive(&format!("wf[{i}].w0"), w.w0)?;
                 return Err(MarineError::config(
@@ -190,26 +210,46 @@ impl BasicEnvironment {
             if !(w.sigma.is_finite() && w.sigma >= 0.0) {
                 check::non_negative(&format!("wf[{i}].sigma"), w.sigma)?;
             }
+        }
+        Ok(())
+    }
+}
+
+impl BasicEnvironment {
+    /// Builds the environment for plant step `dt` (s), noise from `seed` on stream `stream`
+    /// (the spec checked by [`BasicEnvironmentSpec::validate`]).
+    pub fn new(spec: BasicEnvironmentSpec, dt: f64, seed: u64, stream: u64) -> Result<Self> {
+        check::positive("dt", dt)?;
+        spec.validate()?;
+        let mut b_phi = Vector3::zeros();
+        let mut b_std = Vector3::zeros();
+        for i in 0..3 {
+            let (q, tb) = (spec.bias_noise[i], spec.bias_time_constant[i]);
+            if tb.is_infinite() {
+                b_phi[i] = 1.0;
+                b_std[i] = q * dt.sqrt();
+            } else {
+                b_phi[i] = (-dt / tb).exp();
+                b_std[i] = q * (0.5 * tb * -(-2.0 * dt / tb).exp_m1()).sqrt();
+            }
+        }
+        let mut wf_ad = [Matrix2::zeros(); 3];
+        let mut wf_l = [Matrix2::zeros(); 3];
+        for (i, w) in spec.wf.iter().enumerate() {
             if w.sigma == 0.0 {
                 // off: xi stays 0 (it starts at 0 and has no input), so no discretisation
                 continue;
             }
-            let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0]);
-            let kw = 2.0 * w.lambda * w.w0 * w.sigma;
-            let qc = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, kw * kw]);
-            let (ad, qd) = van_loan_q(&a, &qc, dt).map_err(|e| {
-                e.context(&format!(
+            let named = || {
+                format!(
                     "environment.wf[{i}] (w0 = {} rad/s, lambda = {}, sigma = {}, dt = {dt} s)",
                     w.w0, w.lambda, w.sigma
-                ))
-            })?;
-            wf_ad[i] = Matrix2::from_fn(|r, c| ad[(r, c)]);
-            let q2 = Matrix2::from_fn(|r, c| qd[(r, c)]);
-            wf_l[i] = q2.cholesky().map(|c| c.l()).ok_or_else(|| {
-                MarineError::numerical(
-                    "environment.wf",
-                    format!("discrete WF covariance of DOF {i} not positive definite: {q2:?}"),
                 )
+            };
+            let (ad, q2) = wf_discretise(w, dt).map_err(|e| e.context(&named()))?;
+            wf_ad[i] = ad;
+            wf_l[i] = q2.cholesky().map(|c| c.l()).ok_or_else(|| {
+                MarineError::numerical(named(), format!("discrete WF covariance not positive definite: {q2:?}"))
             })?;
         }
         let wf_on = [0, 1, 2].map(|i| spec.wf[i].sigma > 0.0);
@@ -335,6 +375,53 @@ mod tests {
     use crate::math::rot_z;
     use crate::wind::{Blendermann, ShipType};
     use approx::assert_relative_eq;
+
+    #[test]
+    fn wf_discretisation_is_one_map_on_both_sides_of_the_van_loan_limit() {
+        // 2 lambda w0 dt just above WF_VAN_LOAN_MAX: Van Loan still holds ~8 digits there, and the
+        // stationary form must give the same (A_d, Q_d)
+        let w = WfDof { w0: 100.0, lambda: 5.0, sigma: 1.3 };
+        let dt = 1.01 * WF_VAN_LOAN_MAX / (2.0 * w.lambda * w.w0);
+        let (ad_s, qd_s) = wf_discretise(&w, dt).unwrap();
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0]);
+        let kw = 2.0 * w.lambda * w.w0 * w.sigma;
+        let (ad_v, qd_v) = van_loan_q(&a, &DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, kw * kw]), dt).unwrap();
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((ad_s[(r, c)] - ad_v[(r, c)]).abs() <= 1e-9 * ad_v.amax(), "A_d ({r}, {c})");
+                assert!((qd_s[(r, c)] - qd_v[(r, c)]).abs() <= 1e-6 * qd_v.amax(), "Q_d ({r}, {c})");
+            }
+        }
+        // far beyond (Van Loan: Q_d with a negative diagonal at dt = 0.1 s, not finite at 1 s): the
+        // environment builds, and Q_d is the integral int_0^dt exp(A s) Qc exp(A^T s) ds, here by
+        // composite Simpson with panels of 2.5e-5 s (0.025 of the fast mode's 1 / 990 s; error ~1e-9)
+        let a2 = Matrix2::new(0.0, 1.0, -w.w0 * w.w0, -2.0 * w.lambda * w.w0);
+        let qc = Matrix2::new(0.0, 0.0, 0.0, kw * kw);
+        for dt in [0.1, 1.0] {
+            let mut spec = BasicEnvironmentSpec::default();
+            spec.wf[1] = w;
+            assert!(BasicEnvironment::new(spec, dt, 1, 10).is_ok(), "dt = {dt}");
+            let (_, qd) = wf_discretise(&w, dt).unwrap();
+            let n = (40_000.0 * dt).round() as usize;
+            let h = dt / n as f64;
+            let mut q = Matrix2::zeros();
+            for k in 0..=n {
+                let e = (a2 * (k as f64 * h)).exp();
+                let wk = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+                q += e * qc * e.transpose() * (wk * h / 3.0);
+            }
+            for r in 0..2 {
+                for c in 0..2 {
+                    assert!((qd[(r, c)] - q[(r, c)]).abs() <= 1e-7 * q.amax(), "dt = {dt}: {qd:?} vs {q:?}");
+                }
+            }
+        }
+        // fields are checked before any discretisation, and name the DOF
+        let mut spec = BasicEnvironmentSpec::default();
+        spec.wf[2] = WfDof { w0: 7025.0, lambda: 0.1, sigma: 1.0 };
+        let e = spec.validate().unwrap_err().to_string();
+        assert!(e.contains("wf[2].w0") && e.contains("100 rad/s"), "{e}");
+    }
 
     #[test]
     fn wind_load_equals_weather_model_on_ship() {
