@@ -21,6 +21,7 @@ capability   static DP capability polars, single failures, consequence check
 sweep        seeded, batched, resumable Monte Carlo sweeps (local or Dask)
 config       TOML scenario files validated with pydantic
 reproduce    regenerate the thesis' figures and tables (``marine reproduce``)
+progress     progress of long Rust calls (campaigns, batches, studies) for a bar; Ctrl-C stops them
 """
 
 from __future__ import annotations

@@ -110,11 +110,14 @@ def run(
     [output] asks for one) and summary.md into --out.
 
     The results are written into a hidden sibling folder and renamed to --out at the end: a refused
-    or failed run leaves nothing, and --out is never half-written.
+    or failed run leaves nothing, and --out is never half-written. Long batches (a fault campaign,
+    a study) show a bar of their jobs; Ctrl-C stops the run ("interrupted", exit code 130).
     """
+    from marine import progress
     from marine.runners import run_scenario
 
-    res = run_scenario(scenario, out, seed, force=force)
+    with progress.bar(console, "run"):
+        res = run_scenario(scenario, out, seed, force=force)
     _say(f"wrote {len(res.files)} files to {res.out}")
     for k, v in res.summary.items():
         # NaN: a metric over no runs (e.g. the isolation share of a thruster group with no fault)
@@ -147,7 +150,11 @@ def reproduce(
         for s in available_sections():
             typer.echo(f"{s.name:12s} {s.title}")
         return
-    for p in run_sections(list(sections or []), out):
+    from marine import progress
+
+    with progress.bar(console, "reproduce"):
+        written = run_sections(list(sections or []), out)
+    for p in written:
         _say(f"wrote {p}")
 
 

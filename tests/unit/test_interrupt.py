@@ -1,4 +1,4 @@
-"""Ctrl-C during a long call (docs/decisions/reliability.md, "Ctrl-C").
+"""Long calls: Ctrl-C and the progress display (docs/decisions/reliability.md, "Ctrl-C", "Progress").
 
 A long Rust call runs on a worker thread while the calling thread looks at Python's signals; on
 SIGINT the core is asked to stop, the call raises ``KeyboardInterrupt`` and the next call runs
@@ -16,7 +16,9 @@ import sys
 import textwrap
 import time
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -114,3 +116,69 @@ def test_ctrl_c_during_a_campaign_ends_the_cli_with_interrupted(tmp_path: Path, 
     assert rc == 130, (out, err)
     assert "interrupted" in out + err
     assert "Traceback" not in out + err and "Panic" not in out + err, (out, err)
+
+
+# ----------------------------------------------------------------- progress of long calls
+
+
+def _batch(n_seeds: int, duration: float) -> Any:
+    from marine.dp import Pid
+    from marine.sim import BasicEnvironment, simulate_batch
+    from marine.vessels import Thrusters, Vessel3
+
+    v = Vessel3.builtin("supply")
+    th = Thrusters.supply_table_4_1(0.0, 0.0)
+    env = BasicEnvironment(current_speed=0.3, bias_noise=[300.0, 300.0, 3e3])
+    return simulate_batch(
+        v,
+        th,
+        Pid.from_bandwidth(v, 0.08, h=0.5),
+        env,
+        np.array([[0.0, 5.0, -3.0, 0.2]]),
+        seeds=np.arange(n_seeds),
+        dt=0.1,
+        control_dt=0.5,
+        duration=duration,
+    )
+
+
+def test_progress_reports_every_job_of_a_batch_once_done() -> None:
+    from marine import progress
+
+    seen: list[tuple[int, int]] = []
+    with progress.report(lambda done, total: seen.append((done, total))):
+        _batch(64, 600.0)
+    # counts only grow, never past the 64 announced jobs, and the last report is all of them
+    assert seen and seen[-1] == (64, 64)
+    assert all(t == 64 and 0 <= d <= 64 for d, t in seen)
+    assert [d for d, _ in seen] == sorted({d for d, _ in seen})
+    # cleared on leaving the block
+    n = len(seen)
+    _batch(4, 60.0)
+    assert len(seen) == n
+
+
+def test_a_raising_progress_callback_stops_the_call_and_the_next_call_runs() -> None:
+    from marine import progress
+
+    class StopError(Exception):
+        pass
+
+    def stop(done: int, total: int) -> None:
+        raise StopError(f"{done}/{total}")
+
+    with pytest.raises(StopError), progress.report(stop):
+        _batch(64, 600.0)
+    # the request to stop is withdrawn with the call: the same batch runs to the end, as before
+    a, b = _batch(3, 60.0), _batch(3, 60.0)
+    assert a.values.shape == (3, len(a.names))
+    np.testing.assert_array_equal(a.values, b.values)
+
+
+def test_set_progress_takes_a_callable_or_none() -> None:
+    import marine
+    from marine import _core
+
+    with pytest.raises(marine.ConfigError, match="callback: expected a callable"):
+        _core.parallel.set_progress(3)  # type: ignore[arg-type]
+    _core.parallel.set_progress(None)

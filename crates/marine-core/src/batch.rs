@@ -195,10 +195,11 @@ pub fn run_dp_job(job: &DpJob) -> Result<DpBatchOutput> {
 /// error is returned with its index in the message.
 pub fn run_dp_batch(jobs: &[DpJob], threads: usize) -> Result<Vec<DpBatchOutput>> {
     let pool = crate::parallel::pool(threads)?;
+    crate::parallel::progress_expect(jobs.len());
     let results: Vec<Result<DpBatchOutput>> = pool.install(|| {
         jobs.par_iter()
             .map(|j| {
-                crate::parallel::check_interrupt("DP batch")?;
+                let _job = crate::parallel::job("DP batch")?;
                 run_dp_job(j)
             })
             .collect()

@@ -6,7 +6,7 @@
 //! seed rule of the project: the FDI campaign and the time-domain capability call it here,
 //! `marine.sweep` through `marine._core.run_seed`.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::error::{MarineError, Result};
 
@@ -25,6 +25,45 @@ pub fn request_interrupt() {
 /// Withdraws [`request_interrupt`].
 pub fn clear_interrupt() {
     INTERRUPT.store(false, Ordering::Relaxed);
+}
+
+/// Jobs finished and jobs announced by the batches since [`progress_reset`], for a progress display.
+static PROGRESS_DONE: AtomicUsize = AtomicUsize::new(0);
+static PROGRESS_TOTAL: AtomicUsize = AtomicUsize::new(0);
+
+/// Zeroes the counts of [`progress`] (the Python binding does it at the start of each long call).
+pub fn progress_reset() {
+    PROGRESS_DONE.store(0, Ordering::Relaxed);
+    PROGRESS_TOTAL.store(0, Ordering::Relaxed);
+}
+
+/// A batch announces its `jobs` before it starts them.
+pub fn progress_expect(jobs: usize) {
+    PROGRESS_TOTAL.fetch_add(jobs, Ordering::Relaxed);
+}
+
+/// `(jobs finished, jobs announced)` since [`progress_reset`], over every batch of the process
+/// (like the interrupt request, one count per process: what a display of the one long call shows).
+pub fn progress() -> (usize, usize) {
+    (PROGRESS_DONE.load(Ordering::Relaxed), PROGRESS_TOTAL.load(Ordering::Relaxed))
+}
+
+/// One job of a batch, started: `Err(Interrupted)` naming `what` once an interrupt is requested
+/// ([`check_interrupt`]), else a guard that counts the job as finished in [`progress`] when it
+/// is dropped (at the end of the job, whatever it returns).
+pub fn job(what: &str) -> Result<JobGuard> {
+    check_interrupt(what)?;
+    Ok(JobGuard(()))
+}
+
+/// Counts its job as finished when dropped ([`job`]).
+#[must_use = "the job counts as finished when the guard is dropped"]
+pub struct JobGuard(());
+
+impl Drop for JobGuard {
+    fn drop(&mut self) {
+        PROGRESS_DONE.fetch_add(1, Ordering::Relaxed);
+    }
 }
 
 /// Steps of a long run between two [`check_interrupt`] calls (a few milliseconds of any run here).

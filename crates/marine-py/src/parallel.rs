@@ -1,11 +1,20 @@
 //! Bindings of `marine_core::parallel`: the seed rule of a batch, and Ctrl-C for long calls.
 
+use std::sync::Mutex;
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
 use crate::convert::arg;
 use marine_core::parallel;
 use pyo3::prelude::*;
+
+/// The progress callback of [`set_progress`] (None: no display).
+static PROGRESS: Mutex<Option<Py<PyAny>>> = Mutex::new(None);
+
+/// The callback of [`set_progress`], if any (a poisoned lock is no callback: it is only a display).
+fn progress_callback(py: Python<'_>) -> Option<Py<PyAny>> {
+    PROGRESS.lock().ok().and_then(|g| g.as_ref().map(|cb| cb.clone_ref(py)))
+}
 
 /// How often a long call looks at Python's signals while it waits.
 const SIGNAL_POLL: Duration = Duration::from_millis(20);
@@ -27,6 +36,20 @@ where
     F: FnOnce() -> T + Send,
     T: Send,
 {
+    let callback = progress_callback(py);
+    parallel::progress_reset();
+    let mut shown = (0, 0);
+    // the callback sees each new (jobs finished, jobs announced), once the batches announced some
+    let mut report = |py: Python<'_>| -> PyResult<()> {
+        let now = parallel::progress();
+        match &callback {
+            Some(cb) if now != shown && now.1 > 0 => {
+                shown = now;
+                cb.call1(py, now).map(drop)
+            }
+            _ => Ok(()),
+        }
+    };
     std::thread::scope(|s| {
         let (done_tx, mut done) = mpsc::channel::<()>();
         let worker = std::thread::Builder::new()
@@ -46,7 +69,8 @@ where
             if !matches!(r, Err(RecvTimeoutError::Timeout)) {
                 break;
             }
-            if let Err(e) = py.check_signals() {
+            // a raising progress callback stops the call like Ctrl-C, with its exception
+            if let Err(e) = py.check_signals().and_then(|()| report(py)) {
                 parallel::request_interrupt();
                 let joined = py.detach(|| worker.join());
                 parallel::clear_interrupt();
@@ -56,8 +80,34 @@ where
                 return Err(e);
             }
         }
-        worker.join().map_err(|panic| std::panic::resume_unwind(panic))
+        let out = match worker.join() {
+            Ok(out) => out,
+            Err(panic) => std::panic::resume_unwind(panic),
+        };
+        report(py)?;
+        Ok(out)
     })
+}
+
+/// Sets (or with None clears) the progress display of long calls: ``callback(done, total)``
+/// with the jobs finished and announced by the batches of the call in progress (FDI campaign
+/// and calibration runs, DP and fin/rudder batches, studies, capability polars, autopilot
+/// batches), called from the calling thread at most every 20 ms while the call runs and once at
+/// its end, only when the counts changed. An exception it raises stops the call (like Ctrl-C)
+/// and propagates. ``marine.progress.report`` is the context manager around it.
+#[pyfunction]
+#[pyo3(signature = (callback))]
+fn set_progress(callback: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+    if let Some(cb) = &callback
+        && !cb.is_callable()
+    {
+        return Err(crate::errors::config_err("callback", "a non-callable object", "a callable f(done, total) or None"));
+    }
+    let mut slot = PROGRESS
+        .lock()
+        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("the progress callback's lock is poisoned"))?;
+    *slot = callback.map(Bound::unbind);
+    Ok(())
 }
 
 /// Seed of run `index` of a batch with root seed `root_seed` (both in [0, 2**64)): the SplitMix64
@@ -72,5 +122,5 @@ fn run_seed(
 }
 
 crate::convert::register! {
-    fn run_seed
+    fn run_seed, fn set_progress
 }

@@ -36,10 +36,11 @@ impl Capability {
         let actives: Vec<Vec<_>> = groups.iter().map(|g| self.active(g)).collect::<Result<_>>()?;
         let f = 1.0 + self.env.dynamic_allowance;
         let zero = Vector3::zeros();
+        crate::parallel::progress_expect(tau.len());
         let rows: Vec<Result<(f64, usize)>> = tau
             .par_iter()
             .map(|t| {
-                crate::parallel::check_interrupt("capability consequence series")?;
+                let _job = crate::parallel::job("capability consequence series")?;
                 let load = t * f;
                 let mut best = (S_CAP, 0);
                 for (j, a) in actives.iter().enumerate() {

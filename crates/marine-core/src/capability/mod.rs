@@ -396,10 +396,11 @@ impl Capability {
     pub fn polar(&self, directions: &[f64], failed: &[usize], tol: f64) -> Result<CapabilityPolar> {
         check::all_finite("directions", directions)?;
         let active_idx: Vec<usize> = (0..self.thrusters.len()).filter(|i| !failed.contains(i)).collect();
+        crate::parallel::progress_expect(directions.len());
         let rows: Vec<Result<(f64, bool, Vec<f64>)>> = directions
             .par_iter()
             .map(|&beta| {
-                crate::parallel::check_interrupt("capability polar")?;
+                let _job = crate::parallel::job("capability polar")?;
                 let (l, limited, b) = self.limit(beta, failed, tol)?;
                 let mut util = vec![0.0; self.thrusters.len()];
                 for (k, &i) in active_idx.iter().enumerate() {

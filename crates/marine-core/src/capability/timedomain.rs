@@ -663,11 +663,12 @@ impl TimeDomain {
 
     /// Runs every seed at `(beta, level)`, in parallel (in seed order).
     pub fn footprints(&self, beta: f64, level: f64, keep: bool) -> Result<Vec<Footprint>> {
+        crate::parallel::progress_expect(self.config.seeds.len());
         self.config
             .seeds
             .par_iter()
             .map(|&s| {
-                crate::parallel::check_interrupt("time-domain capability")?;
+                let _job = crate::parallel::job("time-domain capability")?;
                 self.run(beta, level, s, keep)
             })
             .collect()

@@ -502,12 +502,13 @@ pub fn autopilot_run(cfg: &AutopilotConfig, seed: u64) -> Result<AutopilotRun> {
 pub fn autopilot_batch(cfgs: &[AutopilotConfig], seeds: &[u64], threads: usize) -> Result<Vec<AutopilotRun>> {
     check::len("seeds", seeds.len(), cfgs.len())?;
     let pool = crate::parallel::pool(threads)?;
+    crate::parallel::progress_expect(cfgs.len());
     pool.install(|| {
         cfgs.par_iter()
             .zip(seeds.par_iter())
             .enumerate()
             .map(|(i, (c, &s))| {
-                crate::parallel::check_interrupt("autopilot batch")?;
+                let _job = crate::parallel::job("autopilot batch")?;
                 autopilot_run(c, s).map_err(|e| e.context(&format!("run {i}")))
             })
             .collect()

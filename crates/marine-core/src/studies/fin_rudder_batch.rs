@@ -101,10 +101,11 @@ pub fn run_batch(runs: &[BatchRun], threads: usize) -> Result<Vec<BatchOutput>> 
                 v
             })
             .collect();
+        crate::parallel::progress_expect(jobs.len());
         let sims: Vec<Result<CaseRun>> = jobs
             .par_iter()
             .map(|&(i, controlled)| {
-                crate::parallel::check_interrupt("fin/rudder batch")?;
+                let _job = crate::parallel::job("fin/rudder batch")?;
                 if controlled {
                     studies[i].run(0, runs[i].law, runs[i].seed)
                 } else {

@@ -399,10 +399,11 @@ where
             }
         }
     }
+    crate::parallel::progress_expect(jobs.len());
     let runs: Vec<Result<CaseRun>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(c, sd, l)| {
-                crate::parallel::check_interrupt("roll-damping study")?;
+                let _job = crate::parallel::job("roll-damping study")?;
                 let dist = make_dist(c, sd)?;
                 let law = l.map_or(&open, |i| &laws[c][i]);
                 run_case(plant, law, rudder, fins, dist, &tl, None)

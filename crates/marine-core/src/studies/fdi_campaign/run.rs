@@ -184,11 +184,12 @@ pub fn design_fdi_on(plant: &Plant, spec: &CampaignSpec, threads: usize) -> Resu
     let pool = crate::parallel::pool(threads)?;
     let base = calibration_config(spec);
     let case = FaultCase { thruster: None, stall: None };
+    crate::parallel::progress_expect(spec.n_calibration);
     let runs: Vec<Result<Trajectory>> = pool.install(|| {
         (0..spec.n_calibration as u64)
             .into_par_iter()
             .map(|j| {
-                crate::parallel::check_interrupt("FDI calibration")?;
+                let _job = crate::parallel::job("FDI calibration")?;
                 simulate_run_on(plant, spec, &base, &case, run_seed(spec.master_seed ^ 0xCA1B, j), false).map(|r| r.0)
             })
             .collect()
@@ -272,10 +273,11 @@ pub fn run_campaign_on(
         .flat_map(|(i, (c, _))| if c.thruster.is_some() { vec![(i, true), (i, false)] } else { vec![(i, true)] })
         .collect();
     let pool = crate::parallel::pool(threads)?;
+    crate::parallel::progress_expect(jobs.len());
     let results: Vec<Result<RunOutcome>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(i, rec)| {
-                crate::parallel::check_interrupt("FDI campaign")?;
+                let _job = crate::parallel::job("FDI campaign")?;
                 simulate_run_on(plant, spec, design, &cases[i].0, run_seed(spec.master_seed, i as u64), rec)
                     .map(|r| r.1)
             })

@@ -1,0 +1,64 @@
+"""Progress of long Rust calls: the jobs of the batches inside one call, for a progress bar.
+
+A long call of the core (an FDI campaign, a DP or fin/rudder batch, a study, a capability polar,
+an autopilot batch) counts the jobs its batches announce and finish; while it runs, the calling
+thread hands ``(done, total)`` to the callback set here, at most every 20 ms and only when the
+counts changed (``marine._core.parallel.set_progress``). The ``marine run`` and ``marine
+reproduce`` commands show it as a bar. A callback that raises stops the call, like Ctrl-C, and its
+exception propagates.
+
+>>> from marine import progress
+>>> seen = []
+>>> with progress.report(lambda done, total: seen.append((done, total))):
+...     pass  # long calls made here report into ``seen``
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import TYPE_CHECKING
+
+from marine import _core
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+__all__ = ["bar", "report"]
+
+
+@contextmanager
+def report(callback: Callable[[int, int], object]) -> Iterator[None]:
+    """Long calls made inside the block report ``callback(done, total)``; cleared on exit."""
+    _core.parallel.set_progress(callback)
+    try:
+        yield
+    finally:
+        _core.parallel.set_progress(None)
+
+
+@contextmanager
+def bar(console: Console, label: str) -> Iterator[None]:
+    """A transient rich bar ``label  [####   ] done/total  elapsed`` fed by :func:`report`; it
+    appears with the first long call that announces jobs (a short run shows nothing) and is
+    erased at the end, so the command's own output follows it."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn(f"[bold]{label}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("jobs"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+    ) as p:
+        task: list[TaskID] = []
+
+        def update(done: int, total: int) -> None:
+            if not task:
+                task.append(p.add_task(label, total=total))
+            p.update(task[0], completed=done, total=total)
+
+        with report(update):
+            yield
