@@ -101,7 +101,11 @@ fn set_progress(callback: Option<Bound<'_, PyAny>>) -> PyResult<()> {
     if let Some(cb) = &callback
         && !cb.is_callable()
     {
-        return Err(crate::errors::config_err("callback", "a non-callable object", "a callable f(done, total) or None"));
+        return Err(crate::errors::config_err(
+            "callback",
+            "a non-callable object",
+            "a callable f(done, total) or None",
+        ));
     }
     let mut slot = PROGRESS
         .lock()

@@ -407,7 +407,13 @@ mod tests {
             let mut q = Matrix2::zeros();
             for k in 0..=n {
                 let e = (a2 * (k as f64 * h)).exp();
-                let wk = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+                let wk = if k == 0 || k == n {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
                 q += e * qc * e.transpose() * (wk * h / 3.0);
             }
             for r in 0..2 {
