@@ -450,7 +450,7 @@ impl PyCumminsVessel {
             None => None,
         };
         let v = &self.inner;
-        let traj = crate::parallel::detach_interruptible(py, || v.simulate(&eta0, &nu0, loads.as_ref(), &tau, h, n_steps, decimate))?.py()?;
+        let traj = crate::parallel::detach_run(py, n_steps as f64, || v.simulate(&eta0, &nu0, loads.as_ref(), &tau, h, n_steps, decimate))?.py()?;
         Ok(CumminsRun {
             t: to_py1(py, traj.t)?.unbind(),
             eta: rows(py, &traj.eta)?.unbind(),

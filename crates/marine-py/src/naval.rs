@@ -591,7 +591,7 @@ impl PyNavalVessel {
         let d = series_or_zeros("delta", delta, n_steps)?;
         let nf = series_or_zeros("n_fins", n_fins, n_steps)?;
         let model = &self.inner;
-        let out = crate::parallel::detach_interruptible(py, || {
+        let out = crate::parallel::detach_run(py, n_steps as f64, || {
             model.simulate(&x0, h, n_steps, |k| {
                 (Vector4::new(tau_v[4 * k], tau_v[4 * k + 1], tau_v[4 * k + 2], tau_v[4 * k + 3]), d[k], nf[k])
             })
@@ -815,7 +815,7 @@ impl PyReducedModel {
         let uv = table_or_zeros("u", u, n_steps, 2)?;
         let wv = table_or_zeros("w_h", w_h, n_steps, 2)?;
         let model = &self.inner;
-        let out = crate::parallel::detach_interruptible(py, || {
+        let out = crate::parallel::detach_run(py, n_steps as f64, || {
                 model.simulate(&x0, h, n_steps, |k, _x| {
                     (Vector2::new(uv[2 * k], uv[2 * k + 1]), Vector2::new(wv[2 * k], wv[2 * k + 1]))
                 })

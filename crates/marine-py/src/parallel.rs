@@ -89,6 +89,20 @@ where
     })
 }
 
+/// Plant steps from which a single run goes through [`detach_interruptible`] (~30 ms of a DP
+/// run): its worker thread costs ~30-100 us (the more, the busier the machine), so a shorter run
+/// keeps `py.detach`; it ends before a Ctrl-C would matter.
+pub const INTERRUPTIBLE_STEPS: f64 = 1e5;
+
+/// [`detach_interruptible`] for a run of at least [`INTERRUPTIBLE_STEPS`] `steps`, else `py.detach`.
+pub fn detach_run<T, F>(py: Python<'_>, steps: f64, f: F) -> PyResult<T>
+where
+    F: FnOnce() -> T + Send,
+    T: Send,
+{
+    if steps >= INTERRUPTIBLE_STEPS { detach_interruptible(py, f) } else { Ok(py.detach(f)) }
+}
+
 /// Sets (or with None clears) the progress display of long calls: ``callback(done, total)``
 /// with the jobs finished and announced by the batches of the call in progress (FDI campaign
 /// and calibration runs, DP and fin/rudder batches, studies, capability polars, autopilot

@@ -553,7 +553,7 @@ fn simulate<'py>(
         let rec = if hold_gil {
             sim.run_columns(Some(&channels))
         } else {
-            crate::parallel::detach_interruptible(py, move || sim.run_columns(Some(&channels)))?
+            crate::parallel::detach_run(py, duration / dt, move || sim.run_columns(Some(&channels)))?
         }
         .map_err(fail)?;
         let cols = rec.names.len();
@@ -563,7 +563,7 @@ fn simulate<'py>(
     let (data, rows) = if hold_gil {
         sim.run_all_columns()
     } else {
-        crate::parallel::detach_interruptible(py, move || sim.run_all_columns())?
+        crate::parallel::detach_run(py, duration / dt, move || sim.run_all_columns())?
     }
     .map_err(fail)?;
     let cols = names.len();
