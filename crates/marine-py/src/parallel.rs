@@ -1,7 +1,8 @@
-//! Bindings of `marine_core::parallel`: the seed rule of a batch, and Ctrl-C for long calls.
+//! Bindings of `marine_core::parallel`: the seed rule of a batch, and Ctrl-C and the progress
+//! display of long calls.
 
-use std::sync::Mutex;
 use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::{Mutex, PoisonError};
 use std::time::Duration;
 
 use crate::convert::arg;
@@ -11,9 +12,10 @@ use pyo3::prelude::*;
 /// The progress callback of [`set_progress`] (None: no display).
 static PROGRESS: Mutex<Option<Py<PyAny>>> = Mutex::new(None);
 
-/// The callback of [`set_progress`], if any (a poisoned lock is no callback: it is only a display).
+/// The callback of [`set_progress`], if any (nothing panics while the lock is held; a poisoned
+/// lock still holds a valid slot).
 fn progress_callback(py: Python<'_>) -> Option<Py<PyAny>> {
-    PROGRESS.lock().ok().and_then(|g| g.as_ref().map(|cb| cb.clone_ref(py)))
+    PROGRESS.lock().unwrap_or_else(PoisonError::into_inner).as_ref().map(|cb| cb.clone_ref(py))
 }
 
 /// How often a long call looks at Python's signals while it waits.
@@ -29,8 +31,9 @@ const WORKER_STACK: usize = 8 << 20;
 /// for `f` to return, withdraws the request and raises the handler's exception; `f`'s result
 /// is dropped. Without it a Ctrl-C waited for the whole call and then surfaced wherever Python
 /// code ran next. For calls that can run long (batches, campaigns, studies, long runs): the
-/// worker thread costs ~20-50 us, so short calls keep `py.detach`. Off the main thread Python
-/// runs no signal handlers, and this only waits.
+/// worker thread costs 30-100 us, so short calls keep `py.detach` ([`detach_run`]). Off the main
+/// thread Python runs no signal handlers, and this only waits. If no thread can be started, `f`
+/// runs here without the GIL, as with `py.detach`.
 pub fn detach_interruptible<T, F>(py: Python<'_>, f: F) -> PyResult<T>
 where
     F: FnOnce() -> T + Send,
@@ -50,18 +53,28 @@ where
             _ => Ok(()),
         }
     };
+    // `f` waits here until the worker takes it: if no worker starts, this thread still has it
+    let slot = Mutex::new(Some(f));
     std::thread::scope(|s| {
         let (done_tx, mut done) = mpsc::channel::<()>();
-        let worker = std::thread::Builder::new()
-            .name("marine-call".into())
-            .stack_size(WORKER_STACK)
-            .spawn_scoped(s, move || {
-                let out = f();
+        let slot = &slot;
+        let spawned = std::thread::Builder::new().name("marine-call".into()).stack_size(WORKER_STACK).spawn_scoped(
+            s,
+            move || {
+                let f = slot.lock().unwrap_or_else(PoisonError::into_inner).take();
+                let out = f.map(|f| f());
                 // the waiting thread may have stopped listening: nothing to report then
                 let _ = done_tx.send(());
                 out
-            })
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("could not start a worker thread: {e}")))?;
+            },
+        );
+        let Ok(worker) = spawned else {
+            let f = slot.lock().unwrap_or_else(PoisonError::into_inner).take();
+            return match f {
+                Some(f) => Ok(py.detach(f)),
+                None => unreachable!("a worker that did not start took nothing"),
+            };
+        };
         loop {
             // a panic in `f` drops the sender: `Disconnected`, and the join below re-raises it
             let (r, back) = py.detach(move || (done.recv_timeout(SIGNAL_POLL), done));
@@ -81,7 +94,8 @@ where
             }
         }
         let out = match worker.join() {
-            Ok(out) => out,
+            Ok(Some(out)) => out,
+            Ok(None) => unreachable!("the worker that started took `f`"),
             Err(panic) => std::panic::resume_unwind(panic),
         };
         report(py)?;
@@ -121,10 +135,7 @@ fn set_progress(callback: Option<Bound<'_, PyAny>>) -> PyResult<()> {
             "a callable f(done, total) or None",
         ));
     }
-    let mut slot = PROGRESS
-        .lock()
-        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("the progress callback's lock is poisoned"))?;
-    *slot = callback.map(Bound::unbind);
+    *PROGRESS.lock().unwrap_or_else(PoisonError::into_inner) = callback.map(Bound::unbind);
     Ok(())
 }
 
