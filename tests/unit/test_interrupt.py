@@ -54,6 +54,28 @@ again = run(50.0, 1)
 print("same" if np.array_equal(again.data, short.data) else "different", flush=True)
 """
 
+#: wave synthesis: a record of 1e5 components x 1e6 samples with exact sin_cos (~1.5 h), and the
+#: spectrum's autocorrelation at 100,000 long lags (~minutes)
+LONG_WAVES = """
+import numpy as np
+from marine._core import waves
+
+spec = waves.Spectrum.jonswap(3.0, 9.0)
+field = waves.WaveField(spec, n_components=100_000, seed=1)
+short = field.time_series(0.1, 50, recurrence=False).elevation
+print("ready", flush=True)
+try:
+    if KIND == "time_series":
+        field.time_series(0.1, 1_000_000, recurrence=False)
+    else:
+        spec.autocorrelation(np.linspace(100.0, 3000.0, 100_000))
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+again = field.time_series(0.1, 50, recurrence=False).elevation
+print("same" if np.array_equal(again, short) else "different", flush=True)
+"""
+
 #: a fault campaign from the command line: the bundled one with 25x its seeds (~24,000 runs, minutes)
 CLI_CAMPAIGN = """
 import sys
@@ -99,6 +121,13 @@ def test_ctrl_c_stops_a_long_simulation_and_the_next_call_runs() -> None:
     assert rc == 0, err
     assert out.split() == ["ready", "interrupted", "same"], (out, err)
     assert "PanicException" not in err and "panicked" not in err, err
+
+
+@pytest.mark.parametrize("kind", ["time_series", "autocorrelation"])
+def test_ctrl_c_stops_wave_synthesis(kind: str) -> None:
+    rc, out, err = _interrupt(f"KIND = {kind!r}\n" + textwrap.dedent(LONG_WAVES))
+    assert rc == 0, err
+    assert out.split() == ["ready", "interrupted", "same"], (out, err)
 
 
 @pytest.mark.parametrize("delay", [0.5, 4.0])

@@ -76,6 +76,38 @@ pub fn check_interrupt_at(step: u64, what: &str) -> Result<()> {
     if step.is_multiple_of(INTERRUPT_CHECK_STEPS) { check_interrupt(what) } else { Ok(()) }
 }
 
+/// Units of work (component evaluations, quadrature panels) between two interrupt checks of an
+/// [`InterruptCheck`]: well under a millisecond of any loop here.
+pub const INTERRUPT_CHECK_WORK: usize = 1 << 18;
+
+/// A countdown to the next [`check_interrupt`] of a loop whose iterations cost `per_step` units
+/// of work each (one check per [`INTERRUPT_CHECK_WORK`] units, at least one per iteration): a
+/// decrement and a branch per iteration, no division. The first [`InterruptCheck::tick`] checks.
+#[derive(Debug, Clone, Copy)]
+pub struct InterruptCheck {
+    every: u64,
+    left: u64,
+}
+
+impl InterruptCheck {
+    /// For iterations of `per_step` units of work each.
+    pub fn per_work(per_step: usize) -> Self {
+        Self { every: (INTERRUPT_CHECK_WORK / per_step.max(1)).max(1) as u64, left: 0 }
+    }
+
+    /// Counts one iteration; checks at every `every`-th (the first included).
+    #[inline]
+    pub fn tick(&mut self, what: &str) -> Result<()> {
+        if self.left == 0 {
+            self.left = self.every - 1;
+            check_interrupt(what)
+        } else {
+            self.left -= 1;
+            Ok(())
+        }
+    }
+}
+
 /// `Err(Interrupted)` naming `what` once [`request_interrupt`] has been called, else `Ok`: one
 /// relaxed atomic load, cheap enough for every job of a batch and every
 /// [`INTERRUPT_CHECK_STEPS`] steps of a run.

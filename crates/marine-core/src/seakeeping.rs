@@ -356,7 +356,9 @@ impl RollWaveResponse {
     pub fn time_series(&mut self, h: f64, chi: &[f64], u: &[f64]) -> Result<Vec<f64>> {
         check::len("roll.speed", u.len(), chi.len())?;
         let mut out = Vec::with_capacity(chi.len());
+        let mut check = crate::parallel::InterruptCheck::per_work(self.omega.len());
         for k in 0..chi.len() {
+            check.tick("roll time series")?;
             if k > 0 {
                 self.advance(h, chi[k], u[k])?;
             } else {
@@ -393,7 +395,10 @@ pub fn simulate_roll_ode(
     let mut x = Vector2::new(x0[0], x0[1]);
     let mut out = Vec::with_capacity(2 * chi.len());
     out.extend_from_slice(x.as_slice());
+    // four slope evaluations of every wave component per step
+    let mut check = crate::parallel::InterruptCheck::per_work(4 * waves.omega.len());
     for k in 1..chi.len() {
+        check.tick("roll ODE")?;
         let w: &RollWaveResponse = waves;
         let mut f = |t: f64, s: &Vector2<f64>| model.rhs(s, c * w.slope(t));
         x = rk4_step(&mut f, 0.0, &x, h);

@@ -1,4 +1,5 @@
-//! `parallel::request_interrupt` stops a batch and a long run with `MarineError::Interrupted`, and
+//! `parallel::request_interrupt` stops a batch, a long run and the wave-synthesis loops with
+//! `MarineError::Interrupted`, and
 //! once withdrawn changes nothing: the same jobs give the same bits as before.
 //!
 //! The interrupt flag is one per process, so this file holds one test (cargo runs each
@@ -9,9 +10,12 @@ use marine_core::batch::{DpJob, run_dp_batch};
 use marine_core::control::PidGains;
 use marine_core::dpsystem::{DpSystemSpec, EstimatorSpec, PidGainSpec};
 use marine_core::error::ErrorKind;
-use marine_core::parallel::{INTERRUPT_CHECK_STEPS, check_interrupt_at, clear_interrupt, request_interrupt};
+use marine_core::parallel::{
+    INTERRUPT_CHECK_STEPS, INTERRUPT_CHECK_WORK, InterruptCheck, check_interrupt_at, clear_interrupt, request_interrupt,
+};
 use marine_core::sim::{BasicEnvironmentSpec, SensorSuiteSpec, Setpoints, SimConfig, WfDof};
 use marine_core::vessel::Vessel3;
+use marine_core::waves::{JonswapNormalisation, Spectrum, SynthesisOptions, WaveField};
 use nalgebra::Vector3;
 
 fn job(seed: u64, duration: f64) -> DpJob {
@@ -78,7 +82,21 @@ fn an_interrupt_stops_batches_and_runs_and_once_withdrawn_changes_nothing() {
     assert_eq!(e.kind(), ErrorKind::Interrupted, "{e}");
     assert!(e.to_string().contains("simulation"), "{e}");
 
+    // loops of work-proportional checks: the first iteration checks, then every `every`-th
+    let mut c = InterruptCheck::per_work(INTERRUPT_CHECK_WORK / 4);
+    let pattern: Vec<bool> = (0..9).map(|_| c.tick("x").is_err()).collect();
+    assert_eq!(pattern, [true, false, false, false, true, false, false, false, true]);
+    // a wave record and an autocorrelation stop too
+    let spec = Spectrum::jonswap(3.0, 9.0, 3.3, 0.07, 0.09, JonswapNormalisation::default()).unwrap();
+    let field = WaveField::new(&spec, &SynthesisOptions::default()).unwrap();
+    let e = field.time_series((0.0, 0.0), (0.0, 0.0), 0.0, 0.1, 100, false, true).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Interrupted, "{e}");
+    let e = spec.autocorrelation(&[0.0, 1.0]).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Interrupted, "{e}");
+
     // withdrawn: the same jobs, the same bits
     clear_interrupt();
     assert_eq!(bits(&run_dp_batch(&jobs, 1).unwrap()), before);
+    assert!(field.time_series((0.0, 0.0), (0.0, 0.0), 0.0, 0.1, 100, false, true).is_ok());
+    assert!(spec.autocorrelation(&[0.0, 1.0]).is_ok());
 }

@@ -114,7 +114,21 @@ where
     F: FnOnce() -> T + Send,
     T: Send,
 {
-    if steps >= INTERRUPTIBLE_STEPS { detach_interruptible(py, f) } else { Ok(py.detach(f)) }
+    detach_if(py, steps >= INTERRUPTIBLE_STEPS, f)
+}
+
+/// Component evaluations (samples x wave components x DOFs, lags x components) from which a
+/// wave-synthesis call goes through [`detach_interruptible`]: 3-50 ms of the cheapest (phasor
+/// recurrence, ~3 ns each) to the dearest (exact `sin_cos`, ~50 ns) loops.
+pub const INTERRUPTIBLE_WORK: f64 = 1e7;
+
+/// [`detach_interruptible`] when `long`, else `py.detach`.
+pub fn detach_if<T, F>(py: Python<'_>, long: bool, f: F) -> PyResult<T>
+where
+    F: FnOnce() -> T + Send,
+    T: Send,
+{
+    if long { detach_interruptible(py, f) } else { Ok(py.detach(f)) }
 }
 
 /// Sets (or with None clears) the progress display of long calls: ``callback(done, total)``

@@ -190,17 +190,13 @@ fn roll_time_series<'py>(
     if n == 0 {
         return Err(config_err("n", n, "at least 1 sample"));
     }
-    let mut r = RollWaveResponse::new(
-        &vec_finite("omega", &omega)?,
-        &vec_finite("amp", &amp)?,
-        &vec_finite("eps", &eps)?,
-        w0,
-        zeta,
-        chi[0],
-        u[0],
-    )
-    .py()?;
-    let out = py.detach(move || r.time_series(h, &chi, &u)).py()?;
+    let omega = vec_finite("omega", &omega)?;
+    let omega_len = omega.len();
+    let mut r =
+        RollWaveResponse::new(&omega, &vec_finite("amp", &amp)?, &vec_finite("eps", &eps)?, w0, zeta, chi[0], u[0])
+            .py()?;
+    let long = chi.len() as f64 * omega_len as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+    let out = crate::parallel::detach_if(py, long, move || r.time_series(h, &chi, &u))?.py()?;
     to_py1(py, out)
 }
 
@@ -245,7 +241,11 @@ fn roll_ode<'py>(
     let l = model.linear;
     // w0/zeta of the response only matter for its RAO output, unused by the ODE (over-damped ok)
     let mut waves = RollWaveResponse::new(&omega, &amp, &eps, l.w0(), l.zeta().min(1.0), chi[0], u[0]).py()?;
-    let out = py.detach(move || seakeeping::simulate_roll_ode(&model, &mut waves, [phi0, p0], h, &chi, &u)).py()?;
+    let long = 4.0 * chi.len() as f64 * omega.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+    let out = crate::parallel::detach_if(py, long, move || {
+        seakeeping::simulate_roll_ode(&model, &mut waves, [phi0, p0], h, &chi, &u)
+    })?
+    .py()?;
     rows_to_py2(py, n, 2, out)
 }
 

@@ -316,7 +316,8 @@ impl PySpectrum {
     /// (True, True)
     fn autocorrelation(&self, py: Python<'_>, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
         let spec = &self.inner;
-        py.detach(|| spec.autocorrelation(&lag)).py().map(Out1)
+        // each lag is at least a few milliseconds of quadrature
+        crate::parallel::detach_if(py, lag.len() >= 16, || spec.autocorrelation(&lag))?.py().map(Out1)
     }
 
     /// Slope variance up to omega_max, rad^2.
@@ -616,8 +617,12 @@ impl PyWaveField {
     /// -------
     /// numpy.ndarray
     ///     ``R`` at each lag, m^2; ``R(0)`` is ``variance()``.
-    fn autocorrelation(&self, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
-        self.inner.autocorrelation(&lag).py().map(Out1)
+    fn autocorrelation(&self, py: Python<'_>, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
+        let f = &self.inner;
+        let work = lag.len() as f64 * f.len() as f64;
+        crate::parallel::detach_if(py, work >= crate::parallel::INTERRUPTIBLE_WORK, || f.autocorrelation(&lag))?
+            .py()
+            .map(Out1)
     }
     /// 2 pi/dw for a uniform grid, else None.
     fn repetition_period(&self) -> Option<f64> {
@@ -644,7 +649,8 @@ impl PyWaveField {
         let with_slope = with_slope.unwrap_or(true);
         let (x, y, t) = (vec_finite("x", &x)?, vec_finite("y", &y)?, vec_finite("t", &t)?);
         let f = &self.inner;
-        let s = py.detach(|| f.sample(&x, &y, &t, with_slope)).py()?;
+        let long = x.len() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+        let s = crate::parallel::detach_if(py, long, || f.sample(&x, &y, &t, with_slope))?.py()?;
         Ok(PyWaveSample {
             elevation: to_py1(py, s.elevation)?.unbind(),
             slope_x: to_py1(py, s.slope_x)?.unbind(),
@@ -700,7 +706,9 @@ impl PyWaveField {
         let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
         let (with_slope, recurrence) = (with_slope.unwrap_or(false), recurrence.unwrap_or(true));
         let f = &self.inner;
-        let s = py.detach(|| f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence)).py()?;
+        let long = n as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+        let s = crate::parallel::detach_if(py, long, || f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence))?
+            .py()?;
         crate::convert::finite_result(s.elevation.iter().chain(&s.slope_x).chain(&s.slope_y).copied())?;
         let (slope_x, slope_y) = if with_slope { (Some(s.slope_x), Some(s.slope_y)) } else { (None, None) };
         Ok(PyWaveSeries { t0, dt, elevation: s.elevation, slope_x, slope_y })
@@ -980,8 +988,11 @@ fn first_order_series<'py>(
     let recurrence = recurrence.unwrap_or(true);
     let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let out =
-        py.detach(|| waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)).py()?;
+    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+    let out = crate::parallel::detach_if(py, long, || {
+        waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)
+    })?
+    .py()?;
     rows_to_py2(py, n, r.n_dof(), out)
 }
 
@@ -1009,9 +1020,11 @@ fn first_order_derivative_series<'py>(
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside.as_deref()).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let out = py
-        .detach(|| waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order))
-        .py()?;
+    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+    let out = crate::parallel::detach_if(py, long, || {
+        waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order)
+    })?
+    .py()?;
     rows_to_py2(py, n, r.n_dof(), out)
 }
 
@@ -1052,8 +1065,11 @@ fn slowly_varying_drift_series<'py>(
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let out =
-        py.detach(|| waves::slowly_varying_drift_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o)).py()?;
+    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
+    let out = crate::parallel::detach_if(py, long, || {
+        waves::slowly_varying_drift_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o)
+    })?
+    .py()?;
     rows_to_py2(py, n, r.n_dof(), out)
 }
 

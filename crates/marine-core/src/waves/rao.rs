@@ -405,7 +405,9 @@ fn phasor_series(
     let mut zr = vec![0.0; nc];
     let mut zi = vec![0.0; nc];
     let mut out = vec![0.0; n * nd];
+    let mut check = crate::parallel::InterruptCheck::per_work(nc * nd);
     for m in 0..n {
+        check.tick("first-order wave load series")?;
         if !recurrence || m % REANCHOR_STEPS == 0 {
             let tm = m as f64 * dt;
             for k in 0..nc {
@@ -467,7 +469,9 @@ pub fn slowly_varying_drift_series(
     let nc = field.len();
     let mut out = vec![0.0; n * nd];
     let mut acc = vec![[0.0_f64; 4]; nd]; // (re+, im+, re-, im-)
+    let mut check = crate::parallel::InterruptCheck::per_work(nc * nd);
     for m in 0..n {
+        check.tick("slowly-varying drift series")?;
         let tm = m as f64 * dt;
         acc.fill([0.0; 4]);
         for k in 0..nc {

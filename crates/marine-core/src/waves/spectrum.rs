@@ -756,6 +756,8 @@ impl Spectrum {
         let bounds: Vec<f64> = edges.into_iter().chain(cuts.iter().map(|c| c.0)).collect();
         let mut out = Vec::with_capacity(lag.len());
         for (i, &l) in lag.iter().enumerate() {
+            // a lag is at least a few panels of a Gauss-Kronrod rule: a check per lag
+            crate::parallel::check_interrupt("spectrum autocorrelation")?;
             check::finite(&format!("lag[{i}]"), l)?;
             let l = l.abs();
             // the lowest cut-off whose tail bound is met at this lag

@@ -323,9 +323,11 @@ impl WaveField {
     /// frequencies), the discrete counterpart of [`Spectrum::autocorrelation`] (eq 2.6);
     /// `R(0)` is [`Self::variance`]. A uniform grid repeats it after [`Self::repetition_period`].
     pub fn autocorrelation(&self, lag: &[f64]) -> Result<Vec<f64>> {
+        let mut check = crate::parallel::InterruptCheck::per_work(self.len());
         lag.iter()
             .enumerate()
             .map(|(i, &l)| {
+                check.tick("wave-field autocorrelation")?;
                 check::finite(&format!("lag[{i}]"), l)?;
                 Ok(self.omega.iter().zip(&self.amplitude).map(|(w, a)| 0.5 * a * a * (w * l).cos()).sum())
             })
@@ -382,7 +384,9 @@ impl WaveField {
         check::all_finite("y", y)?;
         check::all_finite("t", t)?;
         let mut out = WaveSeries { elevation: Vec::with_capacity(x.len()), ..WaveSeries::default() };
+        let mut check = crate::parallel::InterruptCheck::per_work(self.len());
         for j in 0..x.len() {
+            check.tick("wave sample")?;
             out.elevation.push(self.elevation(x[j], y[j], t[j]));
             if with_slope {
                 let (sx, sy) = self.slope(x[j], y[j], t[j]);
@@ -410,7 +414,7 @@ impl WaveField {
         check_track(start, velocity, t0, dt)?;
         crate::caps::elements("n", n, if with_slope { 3 } else { 1 })?;
         let p = Phasors::new(self, start, velocity, t0, dt);
-        Ok(p.run(n, with_slope, recurrence))
+        p.run(n, with_slope, recurrence)
     }
 }
 
@@ -465,8 +469,9 @@ impl Phasors {
         Self { dt, blocks }
     }
 
-    fn run(&self, steps: usize, with_slope: bool, recurrence: bool) -> WaveSeries {
+    fn run(&self, steps: usize, with_slope: bool, recurrence: bool) -> Result<WaveSeries> {
         let nb = self.blocks.len();
+        let mut check = crate::parallel::InterruptCheck::per_work(nb * LANES);
         let mut z = vec![([0.0; LANES], [0.0; LANES]); nb];
         let mut out = WaveSeries { elevation: Vec::with_capacity(steps), ..WaveSeries::default() };
         if with_slope {
@@ -474,6 +479,7 @@ impl Phasors {
             out.slope_y.reserve(steps);
         }
         for m in 0..steps {
+            check.tick("wave time series")?;
             let (e, sx, sy) = if !recurrence || m % REANCHOR_STEPS == 0 {
                 let tm = m as f64 * self.dt;
                 for (zb, bl) in z.iter_mut().zip(&self.blocks) {
@@ -495,7 +501,7 @@ impl Phasors {
                 out.slope_y.push(sy);
             }
         }
-        out
+        Ok(out)
     }
 }
 
