@@ -284,27 +284,14 @@ def capability(
     if not time_domain:
         return
     import numpy as np
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from marine import progress
     from marine.capability import run_time_domain, write_time_domain_report
 
     seed_list = list(range(1, seeds + 1)) if seeds is not None else None
-    with Progress(
-        TextColumn("[bold]time domain"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("directions"),
-        TimeElapsedColumn(),
-        console=console,
-        transient=True,
-    ) as bar:
-        task = bar.add_task("directions", total=None)
-
-        def progress(done: int, total: int) -> None:
-            bar.update(task, completed=done, total=total)
-
+    with progress.rich_bar(console, "time domain", "directions", eager=True) as update:
         td = run_time_domain(
-            sc, source=str(path), threads=threads, direction_step_deg=step_deg, seeds=seed_list, progress=progress
+            sc, source=str(path), threads=threads, direction_step_deg=step_deg, seeds=seed_list, progress=update
         )
     files = write_time_domain_report(td, out, title, sc.time_domain.radius_limit)
     _say(f"wrote {len(files)} time-domain files to {out}")

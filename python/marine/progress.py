@@ -24,7 +24,7 @@ from marine import _core
 if TYPE_CHECKING:
     from rich.console import Console
 
-__all__ = ["bar", "report"]
+__all__ = ["bar", "report", "rich_bar"]
 
 
 @contextmanager
@@ -38,27 +38,36 @@ def report(callback: Callable[[int, int], object]) -> Iterator[None]:
 
 
 @contextmanager
-def bar(console: Console, label: str) -> Iterator[None]:
-    """A transient rich bar ``label  [####   ] done/total  elapsed`` fed by :func:`report`; it
-    appears with the first long call that announces jobs (a short run shows nothing) and is
-    erased at the end, so the command's own output follows it."""
+def rich_bar(
+    console: Console, label: str, unit: str = "jobs", *, eager: bool = False
+) -> Iterator[Callable[[int, int], None]]:
+    """A transient rich bar ``label  [####   ] done/total unit  elapsed``; yields its
+    ``update(done, total)``. ``eager``: shown (without a total) from the start; else it appears
+    with the first update (a short call shows nothing). Erased at the end, so the command's own
+    output follows it."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
     with Progress(
         TextColumn(f"[bold]{label}"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn("jobs"),
+        TextColumn(unit),
         TimeElapsedColumn(),
         console=console,
         transient=True,
     ) as p:
-        task: list[TaskID] = []
+        task: list[TaskID] = [p.add_task(label, total=None)] if eager else []
 
         def update(done: int, total: int) -> None:
             if not task:
                 task.append(p.add_task(label, total=total))
             p.update(task[0], completed=done, total=total)
 
-        with report(update):
-            yield
+        yield update
+
+
+@contextmanager
+def bar(console: Console, label: str) -> Iterator[None]:
+    """:func:`rich_bar` fed by :func:`report`: the jobs of the long calls made inside the block."""
+    with rich_bar(console, label) as update, report(update):
+        yield
