@@ -76,6 +76,25 @@ again = field.time_series(0.1, 50, recurrence=False).elevation
 print("same" if np.array_equal(again, short) else "different", flush=True)
 """
 
+#: a QP allocation run over 1e7 demands (10-50 s; 240 MB of demands)
+LONG_ALLOCATION = """
+import numpy as np
+from marine import dp
+
+geometry = (np.array([-0.789, -0.789, 0.636]), np.array([-0.11, 0.11, 0.0]), np.array([21.9, 21.9, 10.0]))
+alloc = dp.QpAllocator(*geometry, 0.1)
+taus = np.tile([5.0, 2.0, 1.0], (10_000_000, 1))
+short = alloc.run(taus[:50]).f
+print("ready", flush=True)
+try:
+    alloc.run(taus)
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+again = dp.QpAllocator(*geometry, 0.1).run(taus[:50]).f
+print("same" if np.array_equal(again, short) else "different", flush=True)
+"""
+
 #: a fault campaign from the command line: the bundled one with 25x its seeds (~24,000 runs, minutes)
 CLI_CAMPAIGN = """
 import sys
@@ -126,6 +145,12 @@ def test_ctrl_c_stops_a_long_simulation_and_the_next_call_runs() -> None:
 @pytest.mark.parametrize("kind", ["time_series", "autocorrelation"])
 def test_ctrl_c_stops_wave_synthesis(kind: str) -> None:
     rc, out, err = _interrupt(f"KIND = {kind!r}\n" + textwrap.dedent(LONG_WAVES))
+    assert rc == 0, err
+    assert out.split() == ["ready", "interrupted", "same"], (out, err)
+
+
+def test_ctrl_c_stops_an_allocation_run() -> None:
+    rc, out, err = _interrupt(LONG_ALLOCATION)
     assert rc == 0, err
     assert out.split() == ["ready", "interrupted", "same"], (out, err)
 

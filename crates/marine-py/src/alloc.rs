@@ -15,6 +15,10 @@ use crate::convert::{
 };
 use crate::errors::{IntoPyResult, config_err};
 
+/// Demands from which an allocation run goes through `parallel::detach_interruptible` (1-5 us each:
+/// 10-50 ms).
+const ALLOC_LONG: usize = 10_000;
+
 /// One allocation step (a frozen result).
 ///
 /// Attributes
@@ -226,7 +230,7 @@ impl StaticAllocator {
     /// Allocates each row of tau, shape (steps, 3) (one demand of shape (3,) is one row): an :class:`AllocRun`.
     fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
         let (ts, inner) = (tau.0, &mut self.inner);
-        history(py, py.detach(|| inner.run(&ts)).py()?)
+        history(py, crate::parallel::detach_if(py, ts.len() >= ALLOC_LONG, || inner.run(&ts))?.py()?)
     }
 
     /// Sets the low-pass filter state (N, N, N m); ConfigError if the filter is disabled.
@@ -314,7 +318,7 @@ impl DynamicAllocator {
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
     fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
         let (ts, inner) = (tau.0, &mut self.inner);
-        history(py, py.detach(|| inner.run(&ts)).py()?)
+        history(py, crate::parallel::detach_if(py, ts.len() >= ALLOC_LONG, || inner.run(&ts))?.py()?)
     }
 }
 
@@ -425,7 +429,7 @@ impl QpAllocator {
     /// Allocates each row of tau, shape (steps, 3): an :class:`AllocRun`.
     fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<AllocRun> {
         let (ts, inner) = (tau.0, &mut self.inner);
-        history(py, py.detach(|| inner.run(&ts)).py()?)
+        history(py, crate::parallel::detach_if(py, ts.len() >= ALLOC_LONG, || inner.run(&ts))?.py()?)
     }
 
     /// Admissible interval (lo, hi) of thruster i at the last step, rad (unwrapped around the previous angle).
@@ -602,7 +606,7 @@ impl FixedQpAllocator {
     /// Allocates each row of tau, shape (steps, 3): a :class:`FixedQpRun`.
     fn run(&mut self, py: Python<'_>, #[pyo3(from_py_with = arg::tau)] tau: Taus) -> PyResult<FixedQpRun> {
         let (ts, inner) = (tau.0, &mut self.inner);
-        let h = py.detach(|| inner.run(&ts)).py()?;
+        let h = crate::parallel::detach_if(py, ts.len() >= ALLOC_LONG, || inner.run(&ts))?.py()?;
         let (k, n) = (h.steps, h.n);
         Ok(FixedQpRun {
             u: rows_to_py2(py, k, n, h.u)?.unbind(),

@@ -225,7 +225,9 @@ impl Ekf {
         let zs: Vec<[f64; 3]> = za.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
         let av: Vec<[bool; 3]> = aa.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
         let inner = &mut self.inner;
-        let h = py.detach(|| inner.run(&u, &zs, &av, return_p.unwrap_or(false))).py()?;
+        // ~10 us per step: the interruptible path from 1000 steps
+        let h = crate::parallel::detach_if(py, zs.len() >= 1000, || inner.run(&u, &zs, &av, return_p.unwrap_or(false)))?
+            .py()?;
         let (k, n) = (h.steps, h.n);
         let p = h.p.map(|p| numpy::ndarray::Array3::from_shape_vec((k, n, n), p).map(|a| a.into_pyarray(py).unbind()));
         let g = numpy::ndarray::Array2::from_shape_vec((k, 2), h.gated);

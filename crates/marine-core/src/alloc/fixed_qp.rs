@@ -391,7 +391,9 @@ impl FixedQpAllocator {
             slack: Vec::with_capacity(k * 3),
             at_limit: Vec::with_capacity(k * n),
         };
+        let mut check = crate::parallel::InterruptCheck::per_work(crate::parallel::INTERRUPT_CHECK_WORK / 64);
         for t in taus {
+            check.tick("allocation run")?;
             let o = self.allocate(t)?;
             h.u.extend_from_slice(o.u.as_slice());
             h.tau_achieved.extend_from_slice(o.tau_achieved.as_slice());

@@ -399,7 +399,10 @@ impl AllocHistory {
             slack: Vec::with_capacity(k * 3),
             saturated: Vec::with_capacity(k * n),
         };
+        // a step is microseconds (a QP): a check every 64 demands
+        let mut check = crate::parallel::InterruptCheck::per_work(crate::parallel::INTERRUPT_CHECK_WORK / 64);
         for t in taus {
+            check.tick("allocation run")?;
             let o = step(alloc, t)?;
             h.alpha.extend_from_slice(o.alpha.as_slice());
             h.f.extend_from_slice(o.f.as_slice());

@@ -885,7 +885,10 @@ impl Ekf {
             gated: Vec::with_capacity(steps * 2),
         };
         let mut uk = vec![0.0; u.ncols()];
+        // a step is ~10 us (prediction, update, discretisation): a check every 16 steps
+        let mut check = crate::parallel::InterruptCheck::per_work(crate::parallel::INTERRUPT_CHECK_WORK / 16);
         for k in 0..steps {
+            check.tick("EKF run")?;
             for (j, x) in uk.iter_mut().enumerate() {
                 *x = u[(k, j)];
             }
