@@ -40,6 +40,7 @@ __all__ = [
     "HydroMass",
     "HydroRadii",
     "SystemSection",
+    "MAX_CURRENT_SPEED",
     "MAX_DEPTH",
     "MAX_FILE_BYTES",
     "MAX_LIST",
@@ -53,6 +54,7 @@ __all__ = [
     "MAX_THRUSTERS",
     "MAX_WAVE_COMPONENTS",
     "MAX_WAVE_WORK",
+    "MAX_WIND_SPEED",
     "SEED_MAX",
     "ConfigModel",
     "CurrentSection",
@@ -91,6 +93,11 @@ MAX_WAVE_COMPONENTS = 100_000
 MAX_WAVE_WORK = 10_000_000_000
 #: Highest wave frequency, rad/s (a 0.06 s period; deep-water k = omega^2 / g = 1000 rad/m).
 MAX_OMEGA = 100.0
+#: Largest mean wind speed, m/s: above any sustained wind on record (~90 m/s); beyond it a DP run's
+#: state overflowed (1e6 m/s: inf after 0.3 s), an error naming no field.
+MAX_WIND_SPEED = 100.0
+#: Largest current speed, m/s: twice the strongest tidal races (~5 m/s).
+MAX_CURRENT_SPEED = 10.0
 #: Largest position (north, east) of a start pose or a set-point, m (half the Earth's circumference).
 MAX_POSITION = 2.0e7
 #: Most threads or workers of one command (rayon pools and executors).
@@ -501,7 +508,7 @@ class WaveSection(ConfigModel):
 class WindSection(ConfigModel):
     """``[wind]``: mean wind, its gust spectrum and the load coefficient model."""
 
-    speed: float = Field(0.0, ge=0, description="mean wind speed at 10 m, m/s")
+    speed: float = Field(0.0, ge=0, le=MAX_WIND_SPEED, description="mean wind speed at 10 m, m/s")
     direction_deg: float = Field(0.0, ge=-360, le=360, description="direction the wind comes from, deg")
     gust_spectrum: Literal["none", "harris", "norsok"] = "none"
     coefficients: Literal["isherwood", "blendermann"] = "isherwood"
@@ -511,7 +518,7 @@ class WindSection(ConfigModel):
 class CurrentSection(ConfigModel):
     """``[current]``: constant, irrotational ocean current (eqs 2.28-2.29)."""
 
-    speed: float = Field(0.0, ge=0, description="current speed, m/s")
+    speed: float = Field(0.0, ge=0, le=MAX_CURRENT_SPEED, description="current speed, m/s")
     direction_deg: float = Field(0.0, ge=-360, le=360, description="direction the current flows towards, deg")
 
 

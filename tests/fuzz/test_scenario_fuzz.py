@@ -397,7 +397,9 @@ def _check(res: Outcome, names: set[str], path: Path, ran: bool, out: Path | Non
         assert out is not None and (out / "summary.md").is_file(), "exit 0 without summary.md"
         for ln in res.stderr.splitlines():
             m = FINITE_LINE.match(ln)
-            if m:
+            # "n/a": the CLI's word for a metric with nothing to measure (a zigzag whose second
+            # overshoot never came, a share of an empty group), never printed as nan
+            if m and m.group(1) != "n/a":
                 assert math.isfinite(float(m.group(1))), f"non-finite result printed: {ln!r}"
 
 

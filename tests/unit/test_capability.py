@@ -163,3 +163,11 @@ def test_cli_writes_polar_table_and_report(tmp_path: Path) -> None:
     files = write_capability_report(res, tmp_path, "osv")
     assert {f.name for f in files} == {"capability.csv", "capability.parquet", "capability_polar.png", "report.md"}
     assert (tmp_path / "capability_polar.png").stat().st_size > 10_000
+
+
+def test_environment_table_speeds_and_heights_are_non_negative() -> None:
+    # a negative Hs reached the default peak period's square root (scenario fuzz, seed 20261221)
+    data = load_toml(resolve_scenario("capability_barge"))
+    data["environment"]["table"]["hs"][0] = -1.0
+    with pytest.raises(marine.ConfigError, match=r"environment\.table\.hs\[0\]: expected a number >= 0"):
+        validate(CapabilityScenario, data)

@@ -44,6 +44,8 @@ def test_kind_registered() -> None:
         (("wave_motion", "w0"), "fast", r"wave_motion\.w0: expected a number"),
         (("wave_motion", "w0"), 7025.0, r"wave_motion\.w0: expected a number <= 100"),
         (("current", "speed"), -1.0, r"current\.speed"),
+        (("current", "speed"), 1e3, r"current\.speed: expected a number <= 10"),
+        (("wind", "speed"), 1e6, r"wind\.speed: expected a number <= 100"),
         (("bias", "mean"), [1.0, 2.0], r"bias\.mean: expected an array of at least 3"),
     ],
 )

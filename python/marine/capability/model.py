@@ -310,10 +310,10 @@ class RelationTable(ConfigModel):
     """``[environment.table]``: level, wind speed, Hs, current speed (non-decreasing)."""
 
     level: list[float] = Field(min_length=1, max_length=MAX_LIST)
-    wind_speed: list[float] = Field(max_length=MAX_LIST)
-    hs: list[float] = Field(max_length=MAX_LIST)
-    current_speed: list[float] = Field(max_length=MAX_LIST)
-    tp: list[float] | None = Field(
+    wind_speed: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m/s")
+    hs: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m")
+    current_speed: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m/s")
+    tp: list[Annotated[float, Field(gt=0)]] | None = Field(
         None, max_length=MAX_LIST, description="peak period per level, s (default: PM of the Hs)"
     )
 
