@@ -171,3 +171,11 @@ def test_environment_table_speeds_and_heights_are_non_negative() -> None:
     data["environment"]["table"]["hs"][0] = -1.0
     with pytest.raises(marine.ConfigError, match=r"environment\.table\.hs\[0\]: expected a number >= 0"):
         validate(CapabilityScenario, data)
+
+
+def test_blendermann_type_is_named_as_the_file_key() -> None:
+    # the core's own name (blendermann.ship_type) is not a key of the file (scenario fuzz, seed 20261224)
+    data = load_toml(resolve_scenario("capability_cybership3"))
+    data["loads"]["blendermann_type"] = "yacht"
+    with pytest.raises(marine.ConfigError, match=r"^loads\.blendermann_type: expected one of \[.*'research_vessel'"):
+        validate(CapabilityScenario, data)

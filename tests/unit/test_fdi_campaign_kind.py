@@ -195,6 +195,13 @@ def test_the_core_checks_the_time_window_at_validate(tmp_path: Path) -> None:
     p.write_text(_toml(d))
     with pytest.raises(marine.ConfigError, match=r"campaign\.t_fault_max"):
         check_scenario(str(p))
+    # the bound it broke is named too: t_fault_min (scenario fuzz, seed 20261224, moved the minimum)
+    d["faults"].update(t_fault_min=400.0, t_fault_max=350.0)
+    p.write_text(_toml(d))
+    with pytest.raises(
+        marine.ConfigError, match=r"campaign\.t_fault_max: expected a time in \[t_fault_min = 400, duration = 600\] s"
+    ):
+        check_scenario(str(p))
 
 
 def test_stepping_a_campaign_run_s_measurements_reproduces_its_commands() -> None:

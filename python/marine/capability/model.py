@@ -91,14 +91,16 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from marine import _core
 from marine.config import (
+    MAX_CURRENT_SPEED,
     MAX_LIST,
     MAX_SEEDS,
     MAX_STEPS,
     MAX_THRUSTERS,
+    MAX_WIND_SPEED,
     SEED_MAX,
     ConfigModel,
     HydroCog,
@@ -167,6 +169,13 @@ def pm_peak_period(hs: float) -> float:
 MAX_FAILURE_GROUPS = 256
 #: Most gust or wave components of a time-domain run.
 MAX_COMPONENTS = 10_000
+#: Largest main dimension (length, beam, draft, centroid position) of a vessel, m; with the areas
+#: below, the loads of the largest wind and current stay far from overflow (1e152 m overflowed).
+MAX_DIMENSION = 1e4
+#: Largest wind area of a vessel, m^2.
+MAX_AREA = 1e7
+#: Largest significant wave height of an environment table, m (the highest measured are ~30 m).
+MAX_HS = 100.0
 #: Finest direction step, deg (3600 directions).
 MIN_DIRECTION_STEP_DEG = 0.1
 #: Finest bisection tolerance on the level (the bisection ends after ~log2(range / tolerance) steps).
@@ -177,15 +186,20 @@ class VesselSection(ConfigModel):
     """``[vessel]``: main dimensions and wind areas."""
 
     name: str = "vessel"
-    length: float = Field(gt=0, description="length overall, m")
-    beam: float = Field(gt=0, description="beam, m")
-    draft: float = Field(gt=0, description="draft, m")
-    frontal_wind_area: float = Field(gt=0, description="A_F, m^2")
-    lateral_wind_area: float = Field(gt=0, description="A_L, m^2")
+    length: float = Field(gt=0, le=MAX_DIMENSION, description="length overall, m")
+    beam: float = Field(gt=0, le=MAX_DIMENSION, description="beam, m")
+    draft: float = Field(gt=0, le=MAX_DIMENSION, description="draft, m")
+    frontal_wind_area: float = Field(gt=0, le=MAX_AREA, description="A_F, m^2")
+    lateral_wind_area: float = Field(gt=0, le=MAX_AREA, description="A_L, m^2")
     lateral_centroid_height: float | None = Field(
-        None, ge=0, description="s_H: height of the centroid of A_L above the waterline, m (default A_L / (2 L))"
+        None,
+        ge=0,
+        le=MAX_DIMENSION,
+        description="s_H: height of the centroid of A_L above the waterline, m (default A_L / (2 L))",
     )
-    lateral_centroid_x: float = Field(0.0, description="s_L: centroid of A_L forward of the main section, m")
+    lateral_centroid_x: float = Field(
+        0.0, ge=-MAX_DIMENSION, le=MAX_DIMENSION, description="s_L: centroid of A_L forward of the main section, m"
+    )
     hydro: str | None = Field(
         None,
         min_length=1,
@@ -284,7 +298,10 @@ class LoadsSection(ConfigModel):
     """``[loads]``: load models (see the module documentation), or tables that replace them."""
 
     wind_model: Literal["blendermann", "isherwood", "fossen_simplified"] = "blendermann"
-    blendermann_type: str = "offshore_supply_vessel"
+    blendermann_type: str = Field(
+        "offshore_supply_vessel",
+        description="ship type of Blendermann's table (marine.environment.blendermann_ship_types)",
+    )
     isherwood: IsherwoodSection | None = None
     current_model: Literal["auto", "vessel", "cross_flow"] = "auto"
     wind_cx: float = 0.7
@@ -305,15 +322,26 @@ class LoadsSection(ConfigModel):
     current: TableSection | None = None
     drift: TableSection | None = None
 
+    @field_validator("blendermann_type")
+    @classmethod
+    def _ship_type(cls, v: str) -> str:
+        # named here, as the file's key (the core would name its own blendermann.ship_type)
+        types = _core.wind.blendermann_ship_types()
+        if v not in types:
+            raise ValueError(f"one of {types}")
+        return v
+
 
 class RelationTable(ConfigModel):
     """``[environment.table]``: level, wind speed, Hs, current speed (non-decreasing)."""
 
     level: list[float] = Field(min_length=1, max_length=MAX_LIST)
-    wind_speed: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m/s")
-    hs: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m")
-    current_speed: list[Annotated[float, Field(ge=0)]] = Field(max_length=MAX_LIST, description="m/s")
-    tp: list[Annotated[float, Field(gt=0)]] | None = Field(
+    wind_speed: list[Annotated[float, Field(ge=0, le=MAX_WIND_SPEED)]] = Field(max_length=MAX_LIST, description="m/s")
+    hs: list[Annotated[float, Field(ge=0, le=MAX_HS)]] = Field(max_length=MAX_LIST, description="m")
+    current_speed: list[Annotated[float, Field(ge=0, le=MAX_CURRENT_SPEED)]] = Field(
+        max_length=MAX_LIST, description="m/s"
+    )
+    tp: list[Annotated[float, Field(gt=0, le=100.0)]] | None = Field(
         None, max_length=MAX_LIST, description="peak period per level, s (default: PM of the Hs)"
     )
 

@@ -289,9 +289,21 @@ impl CampaignSpec {
                 format!("an integer multiple of dt = {}", self.dt),
             ));
         }
-        check::in_range("campaign.t_arm", self.t_arm, 0.0, self.duration)?;
-        check::in_range("campaign.t_fault_min", self.t_fault_min, self.t_arm, self.duration)?;
-        check::in_range("campaign.t_fault_max", self.t_fault_max, self.t_fault_min, self.duration)?;
+        // t_arm <= t_fault_min <= t_fault_max <= duration; each error names the bounds it was held to
+        let ordered = |field: &str, x: f64, lo_name: &str, lo: f64| {
+            if x.is_finite() && x >= lo && x <= self.duration {
+                Ok(())
+            } else {
+                Err(MarineError::config(
+                    field,
+                    x,
+                    format!("a time in [{lo_name} = {lo}, duration = {}] s", self.duration),
+                ))
+            }
+        };
+        ordered("campaign.t_arm", self.t_arm, "0", 0.0)?;
+        ordered("campaign.t_fault_min", self.t_fault_min, "t_arm", self.t_arm)?;
+        ordered("campaign.t_fault_max", self.t_fault_max, "t_fault_min", self.t_fault_min)?;
         for (k, &i) in self.thrusters.iter().enumerate() {
             if i >= N_THR {
                 return Err(MarineError::config(format!("campaign.thrusters[{k}]"), i, "a thruster index 0..5"));
