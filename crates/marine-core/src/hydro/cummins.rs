@@ -351,22 +351,37 @@ impl CumminsVessel {
     }
 
     /// One RK4 step of `h` with loads at `t`, `t + h/2`, `t + h`; `work` holds 5 state-sized buffers.
+    /// A state that stops being finite, at a stage or at the end, is a `Numerical` error naming
+    /// the entry and the step (an explicit step too long for the hull's damping or stiffness),
+    /// not the load model that first met it.
     pub fn step(&self, x: &mut [f64], h: f64, tau: [&Vector6<f64>; 3], work: &mut StepWork) -> Result<()> {
+        let blown = |xs: &[f64], at: &str| {
+            xs.iter().position(|v| !v.is_finite()).map(|i| {
+                MarineError::numerical(
+                    "cummins.step",
+                    format!(
+                        "state[{i}] = {} {at} (h = {h} s: an explicit step this long diverges when the \
+                         damping or stiffness is large for the mass, or the loads are)",
+                        xs[i]
+                    ),
+                )
+            })
+        };
         let n = x.len();
         let StepWork { k1, k2, k3, k4, tmp } = work;
         self.rhs(x, tau[0], k1)?;
         for i in 0..n {
             tmp[i] = x[i] + 0.5 * h * k1[i];
         }
-        self.rhs(tmp, tau[1], k2)?;
+        self.rhs(tmp, tau[1], k2).map_err(|e| blown(tmp, "at the second RK4 stage").unwrap_or(e))?;
         for i in 0..n {
             tmp[i] = x[i] + 0.5 * h * k2[i];
         }
-        self.rhs(tmp, tau[1], k3)?;
+        self.rhs(tmp, tau[1], k3).map_err(|e| blown(tmp, "at the third RK4 stage").unwrap_or(e))?;
         for i in 0..n {
             tmp[i] = x[i] + h * k3[i];
         }
-        self.rhs(tmp, tau[2], k4)?;
+        self.rhs(tmp, tau[2], k4).map_err(|e| blown(tmp, "at the fourth RK4 stage").unwrap_or(e))?;
         for i in 0..n {
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -375,10 +390,10 @@ impl CumminsVessel {
             let qn = q / q.norm();
             x[3..7].copy_from_slice(qn.as_slice());
         }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(MarineError::numerical("cummins.step", format!("state[{i}] = {} (h = {h} s)", x[i])));
+        match blown(x, "after the step") {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Buffers of [`CumminsVessel::step`].
@@ -762,6 +777,23 @@ mod tests {
         let s = ata.lu().solve(&atb).unwrap();
         // x = Re(X e^{iwt}) = Re X cos - Im X sin
         Complex::new(s[2], -s[3])
+    }
+
+    #[test]
+    fn a_diverging_step_is_a_numerical_error_naming_the_step() {
+        // surge damping with a time constant of 1e-3 s against a 0.05 s RK4 step (stable only for
+        // h / T <= 2.79): the state blows up; the error says so, whichever stage meets it first
+        let (data, _) = vessel(false, Kinematics::Euler, &Matrix6::zeros());
+        let mut d = Matrix6::zeros();
+        d[(0, 0)] = (data.m_rb() + data.added_mass_inf())[(0, 0)] / 1e-3;
+        let (_, v) = vessel(false, Kinematics::Euler, &d);
+        let nu0 = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let e = v.simulate(&Vector6::zeros(), &nu0, None, &Vector6::zeros(), 0.05, 2000, 1).unwrap_err();
+        let msg = e.to_string();
+        assert_eq!(e.kind(), crate::error::ErrorKind::Numerical, "{msg}");
+        assert!(msg.contains("cummins.step") && msg.contains("h = 0.05 s") && msg.contains("damping"), "{msg}");
+        // the same hull at a step it can take runs to the end
+        assert!(v.simulate(&Vector6::zeros(), &nu0, None, &Vector6::zeros(), 1e-4, 200, 1).is_ok());
     }
 
     #[test]
