@@ -122,6 +122,16 @@ where
 /// recurrence, ~3 ns each) to the dearest (exact `sin_cos`, ~50 ns) loops.
 pub const INTERRUPTIBLE_WORK: f64 = 1e7;
 
+/// [`detach_interruptible`] for a wave-synthesis call of at least [`INTERRUPTIBLE_WORK`]
+/// component evaluations `work`, else `py.detach`.
+pub fn detach_work<T, F>(py: Python<'_>, work: f64, f: F) -> PyResult<T>
+where
+    F: FnOnce() -> T + Send,
+    T: Send,
+{
+    detach_if(py, work >= INTERRUPTIBLE_WORK, f)
+}
+
 /// [`detach_interruptible`] when `long`, else `py.detach`.
 pub fn detach_if<T, F>(py: Python<'_>, long: bool, f: F) -> PyResult<T>
 where

@@ -195,8 +195,9 @@ fn roll_time_series<'py>(
     let mut r =
         RollWaveResponse::new(&omega, &vec_finite("amp", &amp)?, &vec_finite("eps", &eps)?, w0, zeta, chi[0], u[0])
             .py()?;
-    let long = chi.len() as f64 * omega_len as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-    let out = crate::parallel::detach_if(py, long, move || r.time_series(h, &chi, &u))?.py()?;
+    let out =
+        crate::parallel::detach_work(py, chi.len() as f64 * omega_len as f64, move || r.time_series(h, &chi, &u))?
+            .py()?;
     to_py1(py, out)
 }
 
@@ -241,8 +242,7 @@ fn roll_ode<'py>(
     let l = model.linear;
     // w0/zeta of the response only matter for its RAO output, unused by the ODE (over-damped ok)
     let mut waves = RollWaveResponse::new(&omega, &amp, &eps, l.w0(), l.zeta().min(1.0), chi[0], u[0]).py()?;
-    let long = 4.0 * chi.len() as f64 * omega.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-    let out = crate::parallel::detach_if(py, long, move || {
+    let out = crate::parallel::detach_work(py, 4.0 * chi.len() as f64 * omega.len() as f64, move || {
         seakeeping::simulate_roll_ode(&model, &mut waves, [phi0, p0], h, &chi, &u)
     })?
     .py()?;

@@ -620,7 +620,7 @@ impl PyWaveField {
     fn autocorrelation(&self, py: Python<'_>, #[pyo3(from_py_with = arg::lag)] lag: Floats) -> PyResult<Out1> {
         let f = &self.inner;
         let work = lag.len() as f64 * f.len() as f64;
-        crate::parallel::detach_if(py, work >= crate::parallel::INTERRUPTIBLE_WORK, || f.autocorrelation(&lag))?
+        crate::parallel::detach_work(py, work, || f.autocorrelation(&lag))?
             .py()
             .map(Out1)
     }
@@ -649,8 +649,8 @@ impl PyWaveField {
         let with_slope = with_slope.unwrap_or(true);
         let (x, y, t) = (vec_finite("x", &x)?, vec_finite("y", &y)?, vec_finite("t", &t)?);
         let f = &self.inner;
-        let long = x.len() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-        let s = crate::parallel::detach_if(py, long, || f.sample(&x, &y, &t, with_slope))?.py()?;
+        let work = x.len() as f64 * f.len() as f64;
+        let s = crate::parallel::detach_work(py, work, || f.sample(&x, &y, &t, with_slope))?.py()?;
         Ok(PyWaveSample {
             elevation: to_py1(py, s.elevation)?.unbind(),
             slope_x: to_py1(py, s.slope_x)?.unbind(),
@@ -706,9 +706,11 @@ impl PyWaveField {
         let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
         let (with_slope, recurrence) = (with_slope.unwrap_or(false), recurrence.unwrap_or(true));
         let f = &self.inner;
-        let long = n as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-        let s = crate::parallel::detach_if(py, long, || f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence))?
-            .py()?;
+        let work = n as f64 * f.len() as f64;
+        let s = crate::parallel::detach_work(py, work, || {
+            f.time_series((x0, y0), (vx, vy), t0, dt, n, with_slope, recurrence)
+        })?
+        .py()?;
         crate::convert::finite_result(s.elevation.iter().chain(&s.slope_x).chain(&s.slope_y).copied())?;
         let (slope_x, slope_y) = if with_slope { (Some(s.slope_x), Some(s.slope_y)) } else { (None, None) };
         Ok(PyWaveSeries { t0, dt, elevation: s.elevation, slope_x, slope_y })
@@ -988,8 +990,7 @@ fn first_order_series<'py>(
     let recurrence = recurrence.unwrap_or(true);
     let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-    let out = crate::parallel::detach_if(py, long, || {
+    let out = crate::parallel::detach_work(py, n as f64 * r.n_dof() as f64 * f.len() as f64, || {
         waves::first_order_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, recurrence)
     })?
     .py()?;
@@ -1020,8 +1021,7 @@ fn first_order_derivative_series<'py>(
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside.as_deref()).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-    let out = crate::parallel::detach_if(py, long, || {
+    let out = crate::parallel::detach_work(py, n as f64 * r.n_dof() as f64 * f.len() as f64, || {
         waves::first_order_derivative_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o, order)
     })?
     .py()?;
@@ -1065,8 +1065,7 @@ fn slowly_varying_drift_series<'py>(
     let ((x0, y0), (vx, vy), t0) = track(x0, y0, vx, vy, t0);
     let o = Outside::parse(outside).py()?;
     let (r, f) = (&table.inner, &field.inner);
-    let long = n as f64 * r.n_dof() as f64 * f.len() as f64 >= crate::parallel::INTERRUPTIBLE_WORK;
-    let out = crate::parallel::detach_if(py, long, || {
+    let out = crate::parallel::detach_work(py, n as f64 * r.n_dof() as f64 * f.len() as f64, || {
         waves::slowly_varying_drift_series(r, f, psi, scale, (x0, y0), (vx, vy), t0, dt, n, o)
     })?
     .py()?;
