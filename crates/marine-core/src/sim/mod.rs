@@ -399,9 +399,31 @@ impl Sink {
             let (rows, r0, nb, cols) = (*rows, *r, *staged, *cols);
             // every cell (jj, r0 + i), jj < cols, i < nb, written once: no zeroing of the buffer beforehand
             let spare = data.spare_capacity_mut();
-            for jj in 0..cols {
+            let staged_rows = &stage[..nb * cols];
+            // four channels per pass over the staged rows: one row slice and one bounds check per
+            // four values (a pass per channel spent ~5 instructions per value on the iteration)
+            let mut jj = 0;
+            while jj + 4 <= cols {
+                let (c0, rest) = spare[jj * rows..(jj + 4) * rows].split_at_mut(rows);
+                let (c1, rest) = rest.split_at_mut(rows);
+                let (c2, c3) = rest.split_at_mut(rows);
+                let dst = c0[r0..r0 + nb]
+                    .iter_mut()
+                    .zip(&mut c1[r0..r0 + nb])
+                    .zip(&mut c2[r0..r0 + nb])
+                    .zip(&mut c3[r0..r0 + nb]);
+                for ((((d0, d1), d2), d3), src) in dst.zip(staged_rows.chunks_exact(cols)) {
+                    let s = &src[jj..jj + 4];
+                    d0.write(s[0]);
+                    d1.write(s[1]);
+                    d2.write(s[2]);
+                    d3.write(s[3]);
+                }
+                jj += 4;
+            }
+            for jj in jj..cols {
                 let dst = &mut spare[jj * rows + r0..jj * rows + r0 + nb];
-                for (d, src) in dst.iter_mut().zip(stage.chunks_exact(cols)) {
+                for (d, src) in dst.iter_mut().zip(staged_rows.chunks_exact(cols)) {
                     d.write(src[jj]);
                 }
             }
@@ -547,16 +569,34 @@ impl Simulation {
     fn plant_rk4(
         &self,
         x: &Vector6<f64>,
-        (s1, c1): (f64, f64),
+        sc: (f64, f64),
         tau_thr: &Vector3<f64>,
         t: f64,
         dt: f64,
         calm: bool,
     ) -> Vector6<f64> {
+        // one step body per case, so the stage function has no branch on `calm`
+        if calm {
+            self.plant_rk4_in::<true>(x, sc, tau_thr, t, dt)
+        } else {
+            self.plant_rk4_in::<false>(x, sc, tau_thr, t, dt)
+        }
+    }
+
+    /// [`Simulation::plant_rk4`] with `calm` fixed.
+    #[inline]
+    fn plant_rk4_in<const CALM: bool>(
+        &self,
+        x: &Vector6<f64>,
+        (s1, c1): (f64, f64),
+        tau_thr: &Vector3<f64>,
+        t: f64,
+        dt: f64,
+    ) -> Vector6<f64> {
         let env = &self.environment;
         let vessel = &self.vessel;
         let f = |ts: f64, xs: &Vector6<f64>, s: f64, c: f64| {
-            if calm {
+            if CALM {
                 return vessel.state_dot_sc(xs, s, c, tau_thr, &Vector2::zeros());
             }
             let e = Vector3::new(xs[0], xs[1], xs[2]);
@@ -905,6 +945,15 @@ mod tests {
         assert_eq!(sel.data.len(), 3 * full.rows);
         for name in &want {
             assert_eq!(sel.column(name).unwrap(), full.column(name).unwrap().as_slice(), "{name}");
+        }
+        // the flush moves channels four at a time: 4, 5 and 9 selected channels (groups and rest)
+        let many = ["r", "t", "tau_y", "alpha_bow_azimuth", "east_m", "psi", "u", "wf_psi", "north"];
+        for k in [4, 5, 9] {
+            let want: Vec<String> = many[..k].iter().map(|s| (*s).to_owned()).collect();
+            let sel = supply_sim(8).run_columns(Some(&want)).unwrap();
+            for name in &want {
+                assert_eq!(sel.column(name).unwrap(), full.column(name).unwrap().as_slice(), "{k} channels: {name}");
+            }
         }
         let e = supply_sim(8).run_columns(Some(&["nope".to_owned()])).err().unwrap().to_string();
         assert!(e.starts_with("channels[0]") && e.contains("nope"), "{e}");
