@@ -13,6 +13,8 @@ from marine.hydro.core import make_hydro_data
 
 RHO, G, L = 1000.0, 9.8, 2.0
 M_RB = np.diag([1e3, 1e3, 1e3, 1e4, 2e4, 2e4])
+BARGE = Path(__file__).resolve().parents[2] / "python" / "marine" / "data" / "hydro" / "box_barge.nc"
+SYM = 0.2  # the bundled barge is refused at the default 0.05 (test_hydro_import_cli: symmetry tolerance)
 
 
 def _wamit_files(stem: Path, drop_mode: int | None = None) -> None:
@@ -211,3 +213,116 @@ def test_from_source_heading_mirrors_not_shifts() -> None:
 def test_missing_file_is_a_config_error(tmp_path: Path) -> None:
     with pytest.raises(MarineError, match="existing"):
         read_wamit(tmp_path / "nope", m_rb=M_RB)
+
+
+# Damaged files (found by tests/fuzz/test_hydro_file_fuzz.py): each a ConfigError naming the file
+# and, for the text files, the line.
+
+
+def test_wamit_non_ascii_byte_names_the_line(tmp_path: Path) -> None:
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    raw = stem.with_suffix(".1").read_bytes().splitlines(keepends=True)
+    raw.insert(2, "1.0 1 1 \u00e9\n".encode("latin-1"))
+    stem.with_suffix(".1").write_bytes(b"".join(raw))
+    with pytest.raises(ConfigError, match=r"wamit\.body\.1:3: expected ASCII text .* 0xe9"):
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+
+
+@pytest.mark.parametrize(("ext", "period"), [(".3", "0.0"), (".3", "-1.0")])
+def test_wamit_excitation_at_a_non_positive_period_names_the_line(tmp_path: Path, ext: str, period: str) -> None:
+    # PER = 0 / -1 mark the infinite / zero frequency in the .1 file only: 2 pi / PER was a ZeroDivisionError
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    lines = stem.with_suffix(ext).read_text().splitlines()
+    parts = lines[4].split()
+    parts[0] = period
+    lines[4] = " ".join(parts)
+    stem.with_suffix(ext).write_text("\n".join(lines) + "\n")
+    with pytest.raises(ConfigError, match=rf"wamit\.body\{ext}:5: expected a positive PER .* got {float(period):g}"):
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+
+
+@pytest.mark.parametrize(("ext", "col"), [(".1", 1), (".3", 2), (".hst", 0)])
+def test_wamit_fractional_mode_is_rejected(tmp_path: Path, ext: str, col: int) -> None:
+    # int(1.5) would read mode 1.5 as mode 1
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    lines = stem.with_suffix(ext).read_text().splitlines()
+    parts = lines[0].split()
+    parts[col] = "1.5"
+    lines[0] = " ".join(parts)
+    stem.with_suffix(ext).write_text("\n".join(lines) + "\n")
+    with pytest.raises(ConfigError, match=rf"wamit\.body\{ext}:1: expected modes? I.* in 1\.\.6, got .*1\.5"):
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
+
+
+def test_capytaine_complex_dimension_without_im_is_rejected() -> None:
+    ds = _fake_capytaine(False).isel(complex=[0])  # type: ignore[attr-defined]
+    with pytest.raises(ConfigError, match=r"capytaine\.\w+\.complex: expected the labels 're' and 'im'"):
+        read_capytaine(ds)
+
+
+@pytest.mark.parametrize(
+    ("child", "expected"),
+    [
+        # the NetCDF library raises what it likes on damaged bytes behind a valid header (the fuzz
+        # met AttributeError "NetCDF: Can't open HDF5 attribute")
+        (
+            'import sys; sys.stderr.write("AttributeError: NetCDF: Can\'t open HDF5 attribute"); sys.exit(3)',
+            r"\(AttributeError: NetCDF: Can't open HDF5 attribute\)",
+        ),
+        # ... or loops for ever (16 zeroed bytes at offset 2358 of the barge's file) ...
+        ("import time; time.sleep(60)", r"did not finish reading it within 1 s"),
+        # ... or crashes the process
+        ("import os; os.abort()", r"crashed reading it \(signal 6\)"),
+    ],
+)
+def test_capytaine_library_failure_on_a_damaged_file_is_a_config_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, child: str, expected: str
+) -> None:
+    # the file is read in a child process under a time limit: whatever happens there names the file
+    import marine.hydro.capytaine as cap
+
+    path = tmp_path / "damaged.nc"
+    path.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(64))
+    monkeypatch.setattr(cap, "_READ_CHILD", child)
+    monkeypatch.setattr(cap, "NETCDF_READ_SECONDS", 1.0)
+    with pytest.raises(
+        ConfigError, match=r"capytaine\.file: expected a readable NetCDF dataset, got .*damaged\.nc.*" + expected
+    ):
+        read_capytaine(path)
+
+
+def test_capytaine_file_is_read_once_per_process(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    # a second read of an unchanged file comes from the cache (no child), a changed file is read again
+    import shutil
+
+    import marine.hydro.capytaine as cap
+
+    path = tmp_path / "barge.nc"
+    shutil.copy(BARGE, path)
+    first = read_capytaine(path, symmetry_tol=SYM)
+    monkeypatch.setattr(cap, "_READ_CHILD", "import sys; sys.exit(3)")
+    again = read_capytaine(path, symmetry_tol=SYM)
+    assert np.array_equal(np.asarray(again.added_mass), np.asarray(first.added_mass))
+    path.write_bytes(path.read_bytes() + b"\0")  # another size: not the cached file
+    with pytest.raises(ConfigError, match="exit code 3"):
+        read_capytaine(path, symmetry_tol=SYM)
+
+
+def test_capytaine_file_that_hangs_the_netcdf_library_is_a_config_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # found by the hydro file fuzz: 16 zeroed bytes at offset 2358 of the barge's file made the
+    # NetCDF library loop for ever inside open; whatever a library version does with them
+    # (loop, fail, crash), the reader ends with a ConfigError naming the file
+    import marine.hydro.capytaine as cap
+
+    raw = bytearray(BARGE.read_bytes())
+    raw[2358:2374] = bytes(16)
+    path = tmp_path / "zeroed.nc"
+    path.write_bytes(bytes(raw))
+    monkeypatch.setattr(cap, "NETCDF_READ_SECONDS", 3.0)
+    with pytest.raises(ConfigError, match=r"capytaine\.file: expected a readable NetCDF dataset, got .*zeroed\.nc"):
+        read_capytaine(path)

@@ -10,6 +10,11 @@ A(inf) and ``omega = 0`` is dropped, moments and the inertia matrix about the ro
 
 from __future__ import annotations
 
+import os
+import pickle
+import subprocess
+import sys
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +31,10 @@ def _complex(da: Any) -> Any:
     """A complex DataArray from Capytaine's real/imag ``complex`` dimension (if present)."""
     if "complex" in da.dims:
         labels = [str(v) for v in da.coords["complex"].values] if "complex" in da.coords else ["re", "im"]
+        if "re" not in labels or "im" not in labels or da.sizes["complex"] != len(labels):
+            raise ConfigError(
+                f"capytaine.{da.name}.complex: expected the labels 're' and 'im' (real, imaginary), got {labels}"
+            )
         re = da.isel(complex=labels.index("re"))
         im = da.isel(complex=labels.index("im"))
         return re + 1j * im
@@ -44,6 +53,71 @@ def _dofs(da: Any, name: str, dims: tuple[str, ...]) -> Any:
     return da
 
 
+#: Cap on the size of a NetCDF file read (bytes), checked before reading.
+MAX_FILE_BYTES = 500_000_000
+#: Time a NetCDF file may take to read (s): this plus one second per 5 MB.
+NETCDF_READ_SECONDS = 30.0
+
+# A damaged file behind a valid header can crash the NetCDF/HDF5 C library or make it loop for
+# ever (the fuzz met both), so a file is read in a child process of the same interpreter, under
+# a time limit, and the loaded dataset comes back pickled (xarray objects of numpy arrays).
+_READ_CHILD = r"""
+import pickle
+import sys
+
+import xarray as xr
+
+try:
+    with xr.open_dataset(sys.argv[1]) as src:  # closed here: a handle left to the GC crashed a later open
+        ds = src.load()
+except Exception as e:  # noqa: BLE001 - reported to the parent as one line
+    sys.stderr.write(f"{type(e).__name__}: {e}")
+    sys.exit(3)
+sys.stdout.buffer.write(pickle.dumps(ds, protocol=pickle.HIGHEST_PROTOCOL))
+"""
+# the last datasets read, by (resolved path, size, modification time): a file is read once per process
+_CACHE: OrderedDict[tuple[str, int, int], Any] = OrderedDict()
+_CACHE_SIZE = 4
+
+
+def _open_netcdf(path: Path) -> Any:
+    """The dataset of a NetCDF file, loaded into memory (see ``_READ_CHILD``)."""
+    if not path.is_file():
+        raise ConfigError(f"capytaine.file: expected an existing NetCDF file, got {str(path)!r}")
+    st = path.stat()
+    if st.st_size > MAX_FILE_BYTES:
+        raise ConfigError(f"capytaine.file: expected at most {MAX_FILE_BYTES} bytes, got {st.st_size} ({path})")
+    with path.open("rb") as f:
+        magic = f.read(8)
+    if not (magic[:3] == b"CDF" or magic == b"\x89HDF\r\n\x1a\n"):
+        raise ConfigError(
+            f"capytaine.file: expected a NetCDF dataset (CDF or HDF5 header), got {str(path)!r} starting with {magic!r}"
+        )
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key].copy(deep=True)
+    bad = f"capytaine.file: expected a readable NetCDF dataset, got {str(path)!r}"
+    limit = NETCDF_READ_SECONDS + st.st_size / 5e6
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", PYTHONWARNINGS="ignore")
+    try:
+        done = subprocess.run(  # noqa: S603 - this interpreter, our own script, the path as one argument
+            [sys.executable, "-c", _READ_CHILD, str(path)], capture_output=True, timeout=limit, env=env, check=False
+        )
+    except subprocess.TimeoutExpired:
+        raise ConfigError(f"{bad}: the NetCDF library did not finish reading it within {limit:.0f} s") from None
+    if done.returncode < 0:
+        raise ConfigError(f"{bad}: the NetCDF library crashed reading it (signal {-done.returncode})")
+    if done.returncode != 0:
+        why = done.stderr.decode("utf-8", errors="replace").strip().splitlines()
+        raise ConfigError(f"{bad} ({why[-1] if why else f'exit code {done.returncode}'})")
+    ds = pickle.loads(done.stdout)  # noqa: S301 - made by our own child from the loaded dataset
+    _CACHE[key] = ds
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return ds.copy(deep=True)
+
+
 def read_capytaine(
     source: str | Path | Any,
     *,
@@ -56,27 +130,7 @@ def read_capytaine(
     overriding the dataset's ``inertia_matrix`` (Capytaine's ``compute_rigid_body_inertia`` is
     wrong for a clipped hull whose rotation centre is below the waterline: give it explicitly).
     """
-    import xarray as xr
-
-    if isinstance(source, (str, Path)):
-        path = Path(source)
-        if not path.is_file():
-            raise ConfigError(f"capytaine.file: expected an existing NetCDF file, got {str(path)!r}")
-        with path.open("rb") as f:
-            magic = f.read(8)
-        # the netCDF C library can crash the process on a damaged file: only known headers reach it
-        if not (magic[:3] == b"CDF" or magic == b"\x89HDF\r\n\x1a\n"):
-            raise ConfigError(
-                f"capytaine.file: expected a NetCDF dataset (CDF or HDF5 header), got {str(path)!r} "
-                f"starting with {magic!r}"
-            )
-        try:
-            with xr.open_dataset(path) as src:  # closed here: a handle left to the GC crashed a later open
-                ds = src.load()
-        except (OSError, ValueError) as e:
-            raise ConfigError(f"capytaine.file: expected a NetCDF dataset, got {str(path)!r} ({e})") from None
-    else:
-        ds = source
+    ds = _open_netcdf(Path(source)) if isinstance(source, (str, Path)) else source
     present = sorted(str(v) for v in ds.data_vars)
     for v in ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness"):
         if v not in ds:

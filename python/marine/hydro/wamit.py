@@ -44,8 +44,16 @@ def _table(path: Path, min_cols: int) -> list[list[float]]:
         raise ConfigError(f"wamit.file: expected an existing file, got {str(path)!r}")
     if path.stat().st_size > MAX_FILE_BYTES:
         raise ConfigError(f"wamit.file: expected at most {MAX_FILE_BYTES} bytes, got {path.stat().st_size} ({path})")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:  # WAMIT writes ASCII: name the line and the byte
+        line_no = raw.count(b"\n", 0, e.start) + 1
+        raise ConfigError(
+            f"wamit.{path.name}:{line_no}: expected ASCII text (numbers), got the byte {raw[e.start]:#04x}"
+        ) from None
     rows = []
-    for n, line in enumerate(path.read_text().splitlines(), start=1):
+    for n, line in enumerate(text.splitlines(), start=1):
         parts = line.split()
         if not parts:
             continue
@@ -61,8 +69,15 @@ def _table(path: Path, min_cols: int) -> list[list[float]]:
     return rows
 
 
-def _omega(per: float, period_column: str) -> float:
+def _omega(per: float, period_column: str, where: str) -> float:
+    if not per > 0.0:
+        raise ConfigError(f"{where}: expected a positive PER (a period in s, or omega in rad/s), got {per:g}")
     return per if period_column == "omega" else 2.0 * np.pi / per
+
+
+def _mode(v: float) -> int:
+    """The 0-based index of a WAMIT mode number (-1, out of range, for a non-integer: 1.5 is no mode)."""
+    return int(v) - 1 if v == int(v) else -1
 
 
 def _key(w: float) -> float:
@@ -97,7 +112,7 @@ def read_wamit(
     a_inf = np.zeros((6, 6))
     have_inf = False
     for n, r in enumerate(_table(stem.with_suffix(".1"), 4), start=1):
-        per, i, j = r[0], int(r[1]) - 1, int(r[2]) - 1
+        per, i, j = r[0], _mode(r[1]), _mode(r[2])
         if not (0 <= i < 6 and 0 <= j < 6):
             raise ConfigError(f"wamit.{stem.name}.1:{n}: expected modes I, J in 1..6, got {r[1]:g}, {r[2]:g}")
         if ij_order == "capytaine":
@@ -111,7 +126,7 @@ def read_wamit(
             continue
         if len(r) < 5:
             raise ConfigError(f"wamit.{stem.name}.1:{n}: expected 5 columns (PER I J A B) at a finite period")
-        w = _omega(per, period_column)
+        w = _omega(per, period_column, f"wamit.{stem.name}.1:{n}")
         entry = rad.setdefault(_key(w), (w, np.zeros((6, 6)), np.zeros((6, 6))))
         entry[1][i, j] = r[3] * rho * ulen**k
         entry[2][i, j] = r[4] * rho * ulen**k * w
@@ -126,8 +141,8 @@ def read_wamit(
     betas = sorted({round(r[1], 9) for r in rows3})
     check_sizes("wamit", len(keys), len(betas))
     for n, r in enumerate(rows3, start=1):
-        w = _omega(r[0], period_column)
-        i = int(r[2]) - 1
+        w = _omega(r[0], period_column, f"wamit.{stem.name}.3:{n}")
+        i = _mode(r[2])
         if not 0 <= i < 6:
             raise ConfigError(f"wamit.{stem.name}.3:{n}: expected mode I in 1..6, got {r[2]:g}")
         key = (_key(w), round(r[1], 9))
@@ -148,7 +163,7 @@ def read_wamit(
     # .hst
     c = np.zeros((6, 6))
     for n, r in enumerate(_table(stem.with_suffix(".hst"), 3), start=1):
-        i, j = int(r[0]) - 1, int(r[1]) - 1
+        i, j = _mode(r[0]), _mode(r[1])
         if not (0 <= i < 6 and 0 <= j < 6):
             raise ConfigError(f"wamit.{stem.name}.hst:{n}: expected modes I, J in 1..6, got {r[0]:g}, {r[1]:g}")
         c[i, j] = r[2] * rho * g * ulen ** _k_pair(i, j, 2)
@@ -165,8 +180,8 @@ def read_wamit(
         for n, r in enumerate(_table(p, 8), start=1):
             if round(r[1], 9) != round(r[2], 9):
                 continue
-            w = _omega(r[0], period_column)
-            q, beta, i = _key(w), round(r[1], 9), int(r[3]) - 1
+            w = _omega(r[0], period_column, f"wamit.{p.name}:{n}")
+            q, beta, i = _key(w), round(r[1], 9), _mode(r[3])
             if q not in index or beta not in bindex or not 0 <= i < 6:
                 raise ConfigError(f"wamit.{p.name}:{n}: frequency/heading/mode not in the .1/.3 grid: {r[:4]}")
             d[index[q], bindex[beta], i] = r[6] * rho * g * ulen ** (1 + int(ROT[i]))
@@ -203,7 +218,7 @@ def read_wamit_rao(path: str | Path, *, ulen: float = 1.0, period_column: str = 
     rows = [r for r in _table(Path(path), 7) if r[0] > 0.0]
     if not rows:
         raise ConfigError(f"wamit.{name}: expected rows at finite frequencies (PER > 0), got none")
-    ws = sorted({_key(_omega(r[0], period_column)) for r in rows})
+    ws = sorted({_key(_omega(r[0], period_column, f"wamit.{name}")) for r in rows})
     betas = sorted({round(r[1], 9) for r in rows})
     check_sizes("wamit", len(ws), len(betas))
     out: C128 = np.zeros((len(ws), len(betas), 6), dtype=np.complex128)
@@ -211,10 +226,10 @@ def read_wamit_rao(path: str | Path, *, ulen: float = 1.0, period_column: str = 
     wi = {q: a for a, q in enumerate(ws)}
     bi = {b: k for k, b in enumerate(betas)}
     for n, r in enumerate(rows, start=1):
-        i = int(r[2]) - 1
+        i = _mode(r[2])
         if not 0 <= i < 6:
             raise ConfigError(f"wamit.{name}: expected mode I in 1..6, got {r[2]:g} (row {n})")
-        a, b = wi[_key(_omega(r[0], period_column))], bi[round(r[1], 9)]
+        a, b = wi[_key(_omega(r[0], period_column, f"wamit.{name}"))], bi[round(r[1], 9)]
         out[a, b, i] = (r[5] + 1j * r[6]) / ulen ** int(ROT[i])
         seen[a, b, i] = True
     if not seen.all():
