@@ -21,7 +21,8 @@ written as WAMIT output (``.1``, ``.3``, ``.hst``, ``.8``) by :func:`marine.hydr
 Each case runs in the isolated worker of :mod:`isolate` (3 GiB address-space limit, a time limit
 per case). The reader opens a NetCDF file in a child process under its own time limit
 (``marine.hydro.capytaine._open_netcdf``): found here, 16 zeroed bytes at offset 2358 of the
-barge's file make the NetCDF library loop for ever. Seeded: ``MARINE_FUZZ_SEED`` (default below); ``MARINE_FUZZ_HYDRO`` cases per test.
+barge's file make the NetCDF library loop for ever. Seeded: ``MARINE_FUZZ_SEED`` (default below);
+``MARINE_FUZZ_HYDRO`` cases per test.
 """
 
 from __future__ import annotations

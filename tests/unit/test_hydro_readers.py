@@ -326,3 +326,12 @@ def test_capytaine_file_that_hangs_the_netcdf_library_is_a_config_error(
     monkeypatch.setattr(cap, "NETCDF_READ_SECONDS", 3.0)
     with pytest.raises(ConfigError, match=r"capytaine\.file: expected a readable NetCDF dataset, got .*zeroed\.nc"):
         read_capytaine(path)
+
+
+def test_capytaine_file_without_the_hydro_extra_says_what_to_install(monkeypatch: pytest.MonkeyPatch) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "netCDF4" else real(name, *a))
+    with pytest.raises(ConfigError, match=r"expected the 'hydro' extra .*marine-gnc\[hydro\]"):
+        read_capytaine(BARGE)

@@ -10,6 +10,7 @@ A(inf) and ``omega = 0`` is dropped, moments and the inertia matrix about the ro
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import pickle
 import subprocess
@@ -93,6 +94,8 @@ def _open_netcdf(path: Path) -> Any:
         raise ConfigError(
             f"capytaine.file: expected a NetCDF dataset (CDF or HDF5 header), got {str(path)!r} starting with {magic!r}"
         )
+    if importlib.util.find_spec("xarray") is None or importlib.util.find_spec("netCDF4") is None:
+        raise ConfigError("capytaine.file: expected the 'hydro' extra to read NetCDF (pip install 'marine-gnc[hydro]')")
     key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
     if key in _CACHE:
         _CACHE.move_to_end(key)
