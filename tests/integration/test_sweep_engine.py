@@ -118,6 +118,17 @@ def test_resume_refuses_a_different_sweep(scenario: Path, tmp_path: Path) -> Non
         run_sweep(scenario, out, resume=True)
 
 
+def test_resume_refuses_a_foreign_table_in_the_batches_folder(scenario: Path, tmp_path: Path) -> None:
+    # a Parquet file of another tool where a batch belongs (no sweep hash, no 'run' column) is
+    # named, not a KeyError
+    out = tmp_path / "a"
+    run_sweep(scenario, out, summarise=False)
+    batch = sorted((out / "batches").glob("batch-*.parquet"))[0]
+    pq.write_table(pa.table({"x": [1.0, 2.0]}), batch)
+    with pytest.raises(marine.MarineError, match=rf"{batch.name}: holds no 'run' column of sweep \?"):
+        run_sweep(scenario, out, resume=True)
+
+
 def test_bad_cli_arguments(scenario: Path, tmp_path: Path) -> None:
     with pytest.raises(marine.ConfigError, match="--workers"):
         run_sweep(scenario, tmp_path / "x", workers=0)

@@ -176,10 +176,12 @@ def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> 
     table = read_table_or_none(path)
     if table is None:
         return "broken" if path.exists() else "missing"
-    got = (table.schema.metadata or {}).get(b"marine.sweep_hash", b"").decode()
-    if got != h or table.column("run").to_pylist() != runs:
+    got = (table.schema.metadata or {}).get(b"marine.sweep_hash", b"").decode(errors="replace")
+    held = table.column("run").to_pylist() if "run" in table.column_names else None
+    if got != h or held != runs:
+        what = f"runs {held[:3]}..." if held is not None else "no 'run' column"
         raise SweepIOError(
-            f"{path}: holds runs {table.column('run').to_pylist()[:3]}... of sweep {got[:12] or '?'}, "
+            f"{path}: holds {what} of sweep {got[:12] or '?'}, "
             f"expected runs {runs[:3]}... of sweep {h[:12]}; use a new --out for a different sweep"
         )
     if any(read_table_or_none(_ts_path(out, i)) is None for i in sorted(keep & set(runs))):
