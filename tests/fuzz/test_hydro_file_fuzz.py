@@ -2,13 +2,14 @@
 
 Property (issue 14, for the files of issue 18): reading a database and building what every hydro
 path builds from it (natural periods, the fluid-memory fit, the 3-DOF DP vessel, the mean drift
-in a sea state) either gives finite numbers or raises a ``MarineError``; ``marine vessel import``
-ends with exit code 0 or with exit code 2 and one ``error: ...`` line. A traceback, another
-exception type, a crash of the process (the NetCDF/HDF5 C library reads the damaged bytes), a hang
-or a non-finite number is a failure.
+in a sea state, the motion-RAO table of a ``.4``) either gives finite numbers or raises a
+``MarineError``; ``marine vessel import`` ends with exit code 0 or with exit code 2 and one
+``error: ...`` line. A traceback, another exception type, a crash of the process (the NetCDF/HDF5
+C library reads the damaged bytes), a hang or a non-finite number is a failure.
 
 Bases: the bundled Capytaine box barge (``marine/data/hydro/box_barge.nc``), and the same database
-written as WAMIT output (``.1``, ``.3``, ``.hst``, ``.8``) by :func:`marine.hydro.write_wamit`.
+written as WAMIT output (``.1``, ``.3``, ``.hst``, ``.8``) by :func:`marine.hydro.write_wamit`, with a
+``.4`` of its motion RAOs (read by the ``motion_rao_source = "file"`` path).
 
 * WAMIT: one to three text mutations of one file: a token replaced (non-finite, huge, tiny,
   fractional or out-of-range mode numbers, words, empty), a line deleted, duplicated, moved or cut
@@ -47,7 +48,7 @@ N_CASES = int(os.environ.get("MARINE_FUZZ_HYDRO", "60"))
 BARGE = Path(__file__).resolve().parents[2] / "python" / "marine" / "data" / "hydro" / "box_barge.nc"
 #: The barge's rigid-body mass as ``marine vessel import`` options (WAMIT files carry none).
 MASS_ARGS = ["--mass", "320000", "--cog", "0", "0", "0", "--radii-of-gyration", "3", "6", "6"]
-WAMIT_EXT = (".1", ".3", ".hst", ".8")
+WAMIT_EXT = (".1", ".3", ".hst", ".8", ".4")
 
 # what the worker builds from a database: the computations of every hydro path, no plots
 BUILD = """
@@ -63,7 +64,15 @@ w = np.asarray(data.omega)
 kernel = fm.kernel(np.geomspace(w[0], w[-1], 8))
 vessel = horizontal_vessel(data, length=20.0)
 drift = mean_drift_load(data, 2.0, 8.0) if data.drift is not None else None
-result = (periods, kernel, np.asarray(vessel.M), np.asarray(vessel.D), drift)
+rao = None
+if wamit:
+    from pathlib import Path
+
+    from marine.hydro.runner import motion_rao_table
+
+    table, _ = motion_rao_table(Path(path))
+    rao = [table.interpolate(x, chi) for x in (0.3, 0.8, 1.5) for chi in (0.0, 1.0, 3.0)]
+result = (periods, kernel, np.asarray(vessel.M), np.asarray(vessel.D), drift, rao)
 """
 
 
@@ -88,6 +97,17 @@ def _bases() -> dict[str, Any]:
             drift=drift, rho=b.rho, g=b.g, depth=b.depth, reference_point=b.reference_point, symmetry_tol=0.2,
         )  # fmt: skip
         write_wamit(with_drift, d / "barge")
+        # a .4 (motion RAO, WAMIT's axes and heading, ULEN = 1) of the barge's own solve
+        rao_re, rao_im = (np.asarray(x) for x in b.motion_rao(np.diag([1e4, 1e4, 1e5, 1e6, 1e7, 1e7])))
+        sign = np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
+        beta = np.degrees(np.mod(np.pi - np.asarray(b.heading), 2.0 * np.pi))
+        rows = []
+        for a, w in enumerate(np.asarray(b.omega)):
+            for k, bk in enumerate(beta):
+                for i in range(6):
+                    x = complex(rao_re[a, k, i], rao_im[a, k, i]) * sign[i]
+                    rows.append(f"{2 * np.pi / w:.17e} {bk:.17e} {i + 1} {abs(x):.17e} 0.0 {x.real:.17e} {x.imag:.17e}")
+        (d / "barge.4").write_text("\n".join(rows) + "\n")
         wamit = {ext: (d / f"barge{ext}").read_text() for ext in WAMIT_EXT if (d / f"barge{ext}").is_file()}
     assert set(wamit) == set(WAMIT_EXT), sorted(wamit)
     return {"wamit": wamit, "nc": BARGE.read_bytes()}
