@@ -106,10 +106,14 @@ def staged_output(out: Path, force: bool = False) -> Iterator[Path]:
     created: list[Path] = []
     tmp: Path | None = None
     try:
-        for d in reversed(missing):
-            d.mkdir()
-            created.append(d)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+        try:
+            for d in reversed(missing):
+                d.mkdir()
+                created.append(d)
+            tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+        except OSError as err:  # name the folder asked for, not the temporary sibling
+            err.filename = str(out)
+            raise
         yield tmp
         _refuse_out(out, force)  # again: something may have appeared while running
         if out.is_dir():

@@ -305,7 +305,9 @@ def test_out_below_a_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) ->
     blocker = _write(tmp_path, "x", "blocker")
     code, err = _marine(capsys, "run", str(_write(tmp_path, WAVES)), "--out", str(blocker / "res"))
     line = _one_error_line(err)
-    assert code == 2 and str(blocker) in line and "ENOTDIR" in line
+    assert code == 2 and "ENOTDIR" in line
+    # the folder asked for, not the temporary sibling the run would have written into
+    assert repr(str(blocker / "res")) in line and ".partial" not in line, line
 
 
 def test_non_empty_out_needs_force(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
