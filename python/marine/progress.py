@@ -27,14 +27,21 @@ if TYPE_CHECKING:
 __all__ = ["bar", "report", "rich_bar"]
 
 
+# the callbacks of the ``report`` blocks open now, innermost last (the core holds only the innermost)
+_ACTIVE: list[Callable[[int, int], object]] = []
+
+
 @contextmanager
 def report(callback: Callable[[int, int], object]) -> Iterator[None]:
-    """Long calls made inside the block report ``callback(done, total)``; cleared on exit."""
+    """Long calls made inside the block report ``callback(done, total)``; on exit the callback of
+    an enclosing block (if any) reports again, else none."""
+    _ACTIVE.append(callback)
     _core.parallel.set_progress(callback)
     try:
         yield
     finally:
-        _core.parallel.set_progress(None)
+        _ACTIVE.pop()
+        _core.parallel.set_progress(_ACTIVE[-1] if _ACTIVE else None)
 
 
 @contextmanager

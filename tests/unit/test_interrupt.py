@@ -212,6 +212,22 @@ def test_progress_reports_every_job_of_a_batch_once_done() -> None:
     assert len(seen) == n
 
 
+def test_nested_progress_blocks_restore_the_outer_callback() -> None:
+    from marine import progress
+
+    outer: list[tuple[int, int]] = []
+    inner: list[tuple[int, int]] = []
+    with progress.report(lambda d, t: outer.append((d, t))):
+        with progress.report(lambda d, t: inner.append((d, t))):
+            _batch(64, 600.0)
+        assert inner and inner[-1] == (64, 64) and not outer
+        _batch(32, 600.0)  # the outer block's callback reports again
+    assert outer and outer[-1][1] == 32
+    n = len(outer)
+    _batch(4, 60.0)
+    assert len(outer) == n
+
+
 def test_a_raising_progress_callback_stops_the_call_and_the_next_call_runs() -> None:
     from marine import progress
 
