@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -335,3 +336,23 @@ def test_capytaine_file_without_the_hydro_extra_says_what_to_install(monkeypatch
     monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "netCDF4" else real(name, *a))
     with pytest.raises(ConfigError, match=r"expected the 'hydro' extra .*marine-gnc\[hydro\]"):
         read_capytaine(BARGE)
+
+
+CAP = r"capytaine\."
+WRONG_FIELDS = [
+    (lambda d: d.assign_coords(forward_speed="fast"), CAP + r"forward_speed: expected numbers"),
+    (lambda d: d.assign_coords(rho=("omega", np.ones(4))), CAP + r"rho: expected one number, got 4"),
+    (lambda d: d.assign_coords(water_depth="deep"), CAP + r"water_depth: expected numbers"),
+    (lambda d: d.drop_vars("g"), CAP + r"g: expected the coordinate"),
+    (lambda d: d.assign(added_mass=d.added_mass.astype(str).where(False, "x")), CAP + r"added_mass: expected numbers"),
+    (lambda d: d.assign_coords(rotation_center=("space_coordinate", list("abc"))), CAP + "rotation_center: expected n"),
+    (lambda d: d.assign_coords(rotation_center=("p", [1.0, 2.0])), CAP + r"rotation_center: expected 3 coordinates"),
+]
+
+
+@pytest.mark.parametrize(("mutate", "expected"), WRONG_FIELDS)
+def test_capytaine_fields_of_the_wrong_type_or_shape_are_named(mutate: Any, expected: str) -> None:
+    # a dataset edited by hand or written by another tool: strings or arrays where numbers belong
+    # were ValueError / TypeError / UFuncTypeError / KeyError
+    with pytest.raises(ConfigError, match=expected):
+        read_capytaine(mutate(_fake_capytaine(False)))

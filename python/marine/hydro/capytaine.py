@@ -54,6 +54,28 @@ def _dofs(da: Any, name: str, dims: tuple[str, ...]) -> Any:
     return da
 
 
+def _numeric(da: Any, name: str) -> Any:
+    """``da`` with float64 values (complex ones kept); a ConfigError naming ``name`` when they are not numbers."""
+    if np.issubdtype(da.dtype, np.complexfloating):
+        return da
+    try:
+        return da.astype(np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"capytaine.{name}: expected numbers, got values of type {da.dtype}") from None
+
+
+def _scalar(ds: Any, name: str, default: float | None) -> float:
+    """The number ``ds[name]`` (``default`` when absent; None: required)."""
+    if name not in ds.coords and name not in ds:
+        if default is None:
+            raise ConfigError(f"capytaine.{name}: expected the coordinate in the dataset")
+        return default
+    v = np.asarray(_numeric(ds[name], name).values).ravel()
+    if v.size != 1:
+        raise ConfigError(f"capytaine.{name}: expected one number, got {v.size} values")
+    return float(v[0])
+
+
 #: Cap on the size of a NetCDF file read (bytes), checked before reading.
 MAX_FILE_BYTES = 500_000_000
 #: Time a NetCDF file may take to read (s): this plus one second per 5 MB.
@@ -142,9 +164,10 @@ def read_capytaine(
         raise ConfigError(f"capytaine.omega: expected 'omega' as a dimension, got dims {tuple(ds.dims)}")
     if "wave_direction" not in ds.dims:
         raise ConfigError("capytaine.wave_direction: expected 'wave_direction' as a dimension (excitation per heading)")
-    if float(ds["forward_speed"].values) != 0.0 if "forward_speed" in ds.coords else False:
-        raise ConfigError(f"capytaine.forward_speed: expected 0, got {float(ds['forward_speed'].values)}")
-    omega_all = np.asarray(ds["omega"].values, dtype=np.float64)
+    forward_speed = _scalar(ds, "forward_speed", 0.0)
+    if forward_speed != 0.0:
+        raise ConfigError(f"capytaine.forward_speed: expected 0, got {forward_speed}")
+    omega_all = np.asarray(_numeric(ds["omega"], "omega").values, dtype=np.float64)
     n_beta = int(ds.sizes["wave_direction"])
     check_sizes("capytaine", omega_all.size, n_beta)
     finite = np.isfinite(omega_all) & (omega_all > 0.0)
@@ -156,37 +179,47 @@ def read_capytaine(
     omega = omega_all[idx]
 
     s2 = np.outer(SIGN, SIGN)
-    am = _dofs(ds["added_mass"], "added_mass", ("influenced_dof", "radiating_dof"))
+    am = _dofs(_numeric(ds["added_mass"], "added_mass"), "added_mass", ("influenced_dof", "radiating_dof"))
     am = am.transpose("omega", "influenced_dof", "radiating_dof").values
-    bd = _dofs(ds["radiation_damping"], "radiation_damping", ("influenced_dof", "radiating_dof"))
+    bd = _dofs(
+        _numeric(ds["radiation_damping"], "radiation_damping"), "radiation_damping", ("influenced_dof", "radiating_dof")
+    )
     bd = bd.transpose("omega", "influenced_dof", "radiating_dof").values
     added_mass = am[idx] * s2
     damping = bd[idx] * s2
     added_mass_inf = am[i_inf] * s2
-    ex = _dofs(_complex(ds["excitation_force"]), "excitation_force", ("influenced_dof",))
+    ex = _dofs(_complex(_numeric(ds["excitation_force"], "excitation_force")), "excitation_force", ("influenced_dof",))
     ex = np.conj(ex.transpose("omega", "wave_direction", "influenced_dof").values[idx]) * SIGN
-    c = _dofs(ds["hydrostatic_stiffness"], "hydrostatic_stiffness", ("influenced_dof", "radiating_dof"))
+    c = _dofs(
+        _numeric(ds["hydrostatic_stiffness"], "hydrostatic_stiffness"),
+        "hydrostatic_stiffness",
+        ("influenced_dof", "radiating_dof"),
+    )
     c = c.transpose("influenced_dof", "radiating_dof").values * s2
     if m_rb is None:
         if "inertia_matrix" not in ds:
             raise ConfigError("capytaine.inertia_matrix: expected the variable, or pass m_rb")
-        mi = _dofs(ds["inertia_matrix"], "inertia_matrix", ("influenced_dof", "radiating_dof"))
+        mi = _dofs(
+            _numeric(ds["inertia_matrix"], "inertia_matrix"), "inertia_matrix", ("influenced_dof", "radiating_dof")
+        )
         m_rb = mi.transpose("influenced_dof", "radiating_dof").values * s2
     drift = None
     for name in ds.data_vars:
         da = ds[name]
         if "drift" in str(name) and "influenced_dof" in da.dims and "omega" in da.dims:
-            da = _complex(da)
+            da = _complex(_numeric(da, str(name)))
             if "wave_direction" in da.dims:
                 arr = _dofs(da, str(name), ("influenced_dof",)).transpose("omega", "wave_direction", "influenced_dof")
                 drift = np.real(arr.values[idx]) * SIGN
                 break
-    beta = np.asarray(ds["wave_direction"].values, dtype=np.float64)
+    beta = np.asarray(_numeric(ds["wave_direction"], "wave_direction").values, dtype=np.float64)
     rc = (0.0, 0.0, 0.0)
     if "rotation_center" in ds.coords or "rotation_center" in ds:
-        r = np.asarray(ds["rotation_center"].values, dtype=np.float64).ravel()
+        r = np.asarray(_numeric(ds["rotation_center"], "rotation_center").values, dtype=np.float64).ravel()
+        if r.size != 3:
+            raise ConfigError(f"capytaine.rotation_center: expected 3 coordinates, got {r.size}")
         rc = (float(r[0]), float(-r[1]), float(-r[2]))
-    depth = float(ds["water_depth"].values) if "water_depth" in ds.coords or "water_depth" in ds else float("inf")
+    depth = _scalar(ds, "water_depth", float("inf"))
     return make_hydro_data(
         omega=omega,
         heading=from_source_heading(beta),
@@ -197,8 +230,8 @@ def read_capytaine(
         m_rb=np.asarray(m_rb, dtype=np.float64),
         excitation=ex,
         drift=drift,
-        rho=float(ds["rho"].values),
-        g=float(ds["g"].values),
+        rho=_scalar(ds, "rho", None),
+        g=_scalar(ds, "g", None),
         depth=depth,
         reference_point=rc,
         symmetry_tol=symmetry_tol,
