@@ -15,7 +15,8 @@ written as WAMIT output (``.1``, ``.3``, ``.hst``, ``.8``) by :func:`marine.hydr
   fractional or out-of-range mode numbers, words, empty), a line deleted, duplicated, moved or cut
   short, columns added, a file emptied, truncated, replaced by random or non-UTF-8 bytes.
 * Capytaine: structural mutations through xarray (a variable dropped, non-finite or huge values,
-  frequencies negative, duplicated or unsorted, a DOF label renamed, a dimension cut to one entry)
+  words or arrays where numbers belong, frequencies negative, duplicated or unsorted, a DOF label
+  renamed, a dimension cut to one entry)
   written back with the same engine, and byte-level damage behind the header (flipped bytes, a
   zeroed block, truncation).
 
@@ -212,12 +213,12 @@ def nc_case(draw: st.DrawFn) -> tuple[str, Any]:
     var = draw(
         st.sampled_from(
             ["added_mass", "radiation_damping", "hydrostatic_stiffness", "inertia_matrix", "diffraction_force",
-             "Froude_Krylov_force", "omega", "wave_direction", "drift_force"]
+             "Froude_Krylov_force", "omega", "wave_direction", "drift_force", "rho", "g", "water_depth",
+             "forward_speed", "rotation_center"]
         )
     )  # fmt: skip
-    op = draw(
-        st.sampled_from(["drop", "nan", "inf", "huge", "negative", "zero", "duplicate", "reverse", "label", "cut"])
-    )
+    ops = ["drop", "nan", "inf", "huge", "negative", "zero", "duplicate", "reverse", "label", "cut", "string", "array"]
+    op = draw(st.sampled_from(ops))
     return "struct", (var, op, draw(st.integers(0, 10_000)))
 
 
@@ -283,7 +284,12 @@ with xr.open_dataset(src) as f:
     ds = f.load()
 var, op, k = case
 rng = np.random.default_rng(k)
-if var in ("omega", "wave_direction"):
+if op in ("string", "array"):  # words, or an array where a number or another shape belongs
+    if var in ds.variables:
+        da = ds[var]
+        new = (da.dims, np.full(da.shape, "x")) if op == "string" else (("extra",), np.ones(3))
+        ds = ds.assign_coords({var: new}) if var in ds.coords else ds.assign({var: new})
+elif var in ("omega", "wave_direction"):
     c = ds.coords[var].values.astype(float)
     if op == "drop" or op == "cut":
         ds = ds.isel({var: [int(rng.integers(len(c)))]})
