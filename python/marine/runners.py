@@ -57,7 +57,9 @@ def check_scenario(name_or_path: str, seed: int | None = None) -> str:
     return kind.name
 
 
-def run_scenario(name_or_path: str, out: Path, seed: int | None = None, force: bool = False) -> RunResult:
+def run_scenario(
+    name_or_path: str, out: str | os.PathLike[str], seed: int | None = None, force: bool = False
+) -> RunResult:
     """Load, validate and run a scenario file; results go into ``out`` (see :func:`staged_output`:
     ``out`` is checked before the file's sections are)."""
     path, kind, data = _load(name_or_path)

@@ -1,18 +1,17 @@
-"""``marine reproduce waves`` writes report.md and its figures."""
+"""``marine.reproduce.run_sections(["waves"], out)`` writes report.md and its figures (the other
+sections' tests go through the ``marine reproduce`` command)."""
 
 from __future__ import annotations
 
 import re
 from pathlib import Path
 
-from typer.testing import CliRunner
-
-from marine.cli import app
+from marine.reproduce import run_sections
 
 
 def test_reproduce_waves(tmp_path: Path) -> None:
-    res = CliRunner().invoke(app, ["reproduce", "waves", "--out", str(tmp_path)])
-    assert res.exit_code == 0, res.output
+    # a str path, as a user types it, is as good as a Path
+    assert run_sections(["waves"], str(tmp_path)) == [tmp_path / "waves" / "report.md"]
     report = (tmp_path / "waves" / "report.md").read_text()
     for png in ("fig2_5_mpm_spectra", "fig2_6_synthesis", "fig2_9_encounter"):
         assert (tmp_path / "waves" / f"{png}.png").stat().st_size > 1000

@@ -74,9 +74,10 @@ def table(out: Path) -> pa.Table:
 
 def test_same_results_with_one_or_two_workers_and_single_run_replay(scenario: Path, tmp_path: Path) -> None:
     r1 = run_sweep(scenario, tmp_path / "w1", workers=1)
-    r2 = run_sweep(scenario, tmp_path / "w2", workers=2, batch_size=5)
+    r2 = run_sweep(str(scenario), str(tmp_path / "w2"), workers=2, batch_size=5)  # str paths as well
     assert r1.n_runs == 12 and r1.n_batches == 4 and r2.n_batches == 3
-    t1, t2 = table(tmp_path / "w1"), table(tmp_path / "w2")
+    assert r2.out == tmp_path / "w2" and (tmp_path / "w2" / "summary.md").exists()
+    t1, t2 = table(tmp_path / "w1"), load_results(str(tmp_path / "w2")).replace_schema_metadata(None)
     assert t1.num_rows == 12 and t1.equals(t2)  # bitwise equal metrics, independent of batching/threads
     assert t1.column("run").to_pylist() == list(range(12))
     # re-running one run alone reproduces its row

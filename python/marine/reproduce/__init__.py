@@ -9,6 +9,7 @@ adding one is adding a file. Every number is written beside the thesis' value (f
 from __future__ import annotations
 
 import importlib
+import os
 import pkgutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,8 +55,9 @@ def available_sections() -> list[Section]:
     return sorted(secs, key=lambda s: s.name)
 
 
-def run_sections(names: list[str] | None, out: Path) -> list[Path]:
+def run_sections(names: list[str] | None, out: str | os.PathLike[str]) -> list[Path]:
     """Run the named sections (all if ``names`` is empty) into ``out``; returns report paths."""
+    out = Path(out)
     secs = {s.name: s for s in available_sections()}
     chosen = names or sorted(secs)
     unknown = [n for n in chosen if n not in secs]

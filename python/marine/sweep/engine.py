@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 import json
+import os
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -262,8 +263,8 @@ def _prepare_out(out: Path) -> None:
 
 
 def run_sweep(
-    scenario: str | Path,
-    out: Path,
+    scenario: str | os.PathLike[str],
+    out: str | os.PathLike[str],
     *,
     workers: int = 1,
     batch_size: int | None = None,
@@ -297,6 +298,7 @@ def run_sweep(
     no_worker_timeout : s; on Dask, fail if the scheduler has had no worker this long
     """
     t0 = time.perf_counter()
+    out = Path(out)
     path = resolve_scenario(str(scenario))
     data = load_toml(path)
     sweep, root = parse_sweep(data, str(path), _validator(str(data.get("kind"))))

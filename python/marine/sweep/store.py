@@ -194,8 +194,9 @@ def read_table_or_none(path: Path) -> pa.Table | None:
         return None
 
 
-def load_results(out: Path) -> pa.Table:
+def load_results(out: str | os.PathLike[str]) -> pa.Table:
     """All batches of a sweep folder as one table sorted by run index."""
+    out = Path(out)
     files = sorted((out / "batches").glob("batch-*.parquet"))
     if not files:
         raise ConfigError(f"sweep folder: expected batches/*.parquet in {out}, found none")

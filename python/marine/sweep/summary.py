@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -86,8 +87,9 @@ def sensitivity(df: pd.DataFrame, params: list[str], metrics: list[str]) -> pd.D
     return out
 
 
-def summarise(out: Path) -> list[Path]:
+def summarise(out: str | os.PathLike[str]) -> list[Path]:
     """Write ``summary.csv``, ``summary.md``, ``sensitivity.csv`` and PNG plots into ``out``."""
+    out = Path(out)
     import matplotlib.pyplot as plt
 
     df = load_results(out).to_pandas()
