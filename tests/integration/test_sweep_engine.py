@@ -130,6 +130,32 @@ def test_resume_refuses_a_foreign_table_in_the_batches_folder(scenario: Path, tm
         run_sweep(scenario, out, resume=True)
 
 
+def test_batches_this_sweep_does_not_write_are_named(scenario: Path, tmp_path: Path) -> None:
+    # a stray batch file beyond the sweep's 4 batches: resume refuses it before writing anything,
+    # and load_results names a table of other columns (was pyarrow's ArrowInvalid) and refuses a
+    # run held twice (was a table of 15 rows for 12 runs)
+    out = tmp_path / "a"
+    run_sweep(scenario, out, summarise=False)
+    batches = sorted((out / "batches").glob("batch-*.parquet"))
+    stray = out / "batches" / "batch-000007.parquet"
+    stray.write_bytes(batches[1].read_bytes())
+    before = {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()}
+    with pytest.raises(
+        marine.MarineError, match=r"holds \['batch-000007.parquet'\] \(1 files\), which this sweep of 4"
+    ):
+        run_sweep(scenario, out, resume=True)
+    assert {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()} == before
+    with pytest.raises(marine.MarineError, match="the batches hold a run index twice"):
+        load_results(out)
+    pq.write_table(pa.table({"run": [99], "y": ["a"]}), stray)
+    with pytest.raises(
+        marine.MarineError, match=r"batch-000007.parquet: a batch of sweep \? with columns \['run', 'y'\]"
+    ):
+        load_results(out)
+    stray.unlink()
+    assert table(out).num_rows == 12
+
+
 def test_bad_cli_arguments(scenario: Path, tmp_path: Path) -> None:
     with pytest.raises(marine.ConfigError, match="--workers"):
         run_sweep(scenario, tmp_path / "x", workers=0)

@@ -380,12 +380,19 @@ def _run_locked(
         "scenario": str(path),
     }
     _check_manifest(out, manifest, resume)
+    batches = _batches(sweep.n_runs, bs)
+    own = {_batch_path(out, b).name for b in range(len(batches))}
+    stray = sorted(f.name for f in (out / "batches").glob("batch-*.parquet") if f.name not in own)
+    if stray:
+        raise SweepIOError(
+            f"{out}/batches: holds {stray[:3]} ({len(stray)} files), which this sweep of {len(batches)} "
+            "batches does not write; remove them, or use a new --out"
+        )
     for sub in ("batches", "timeseries"):
         with io_errors(out / sub, "create the folder"):
             (out / sub).mkdir(exist_ok=True)
         remove_temporaries(out / sub)
     write_json(out / "manifest.json", manifest)
-    batches = _batches(sweep.n_runs, bs)
     keep = set(sweep.keep_timeseries)
     pending, repaired = [], []
     for b, runs in enumerate(batches):

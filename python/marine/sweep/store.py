@@ -200,10 +200,26 @@ def load_results(out: str | os.PathLike[str]) -> pa.Table:
     files = sorted((out / "batches").glob("batch-*.parquet"))
     if not files:
         raise ConfigError(f"sweep folder: expected batches/*.parquet in {out}, found none")
-    tables = []
+    tables: list[pa.Table] = []
+    first_hash = b""
     for f in files:
         t = read_table_or_none(f)
         if t is None:
             raise SweepIOError(f"{f}: unreadable batch (truncated?); rerun the sweep with --resume to recompute it")
+        got = (t.schema.metadata or {}).get(b"marine.sweep_hash", b"")
+        if not tables:
+            first_hash = got
+        elif got != first_hash or not t.schema.equals(tables[0].schema, check_metadata=False):
+            raise SweepIOError(
+                f"{f}: a batch of sweep {got.decode(errors='replace')[:12] or '?'} with columns "
+                f"{t.column_names[:4]}..., expected sweep {first_hash.decode(errors='replace')[:12] or '?'} "
+                f"with columns {tables[0].column_names[:4]}... as in {files[0].name}; "
+                "remove the files that are not of this sweep"
+            )
         tables.append(t)
-    return pa.concat_tables(tables).sort_by("run")
+    table = pa.concat_tables(tables).sort_by("run")
+    runs = table.column("run").to_pylist() if "run" in table.column_names else None
+    if runs is None or len(set(runs)) != len(runs):
+        what = "no 'run' column" if runs is None else "a run index twice"
+        raise SweepIOError(f"{out}/batches: the batches hold {what}; remove the files that are not of this sweep")
+    return table
