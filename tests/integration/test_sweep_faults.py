@@ -12,6 +12,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import struct
 import subprocess
 import sys
 import textwrap
@@ -217,6 +218,70 @@ def test_resume_recomputes_a_truncated_last_batch(scenario: Path, tmp_path: Path
     assert_same_as_reference(out, reference)
 
 
+def _silent_flip(path: Path, column: str) -> None:
+    """Flip the lowest mantissa bit of a stored value of ``column`` such that Parquet still reads
+    the file, and reads a different number (a damage Parquet itself does not see)."""
+    raw = path.read_bytes()
+    want = pq.read_table(path).column(column).to_pylist()
+    for v in want:
+        start = 0
+        while (at := raw.find(struct.pack("<d", v), start)) >= 0:
+            start = at + 1
+            damaged = bytearray(raw)
+            damaged[at] ^= 1
+            path.write_bytes(damaged)
+            try:
+                if pq.read_table(path).column(column).to_pylist() != want:
+                    return
+            except (OSError, pa.ArrowException):
+                pass
+    raise AssertionError(f"no silent flip of {column} found in {path}")
+
+
+def test_resume_recomputes_a_batch_whose_numbers_were_damaged(scenario: Path, tmp_path: Path, reference: Path) -> None:
+    # a flipped bit in a data page reads back as another number (Parquet has no check by default):
+    # the content digest written with the table finds it, so the batch is recomputed, not kept
+    out = tmp_path / "sw"
+    run_sweep(scenario, out, summarise=False)
+    metric = next(
+        c for c in pq.read_table(out / "batches" / "batch-000001.parquet").column_names if c.startswith("max")
+    )
+    _silent_flip(out / "batches" / "batch-000001.parquet", metric)
+    with pytest.raises(SweepIOError, match=r"batch-000001\.parquet: unreadable batch \(truncated or damaged\)"):
+        load_results(out)
+    res = run_sweep(scenario, out, resume=True, summarise=False)
+    assert res.batches_repaired == [1] and res.batches_run == 1
+    assert_same_as_reference(out, reference)
+
+
+def test_resume_recomputes_batches_whose_time_series_were_swapped(
+    scenario: Path, tmp_path: Path, reference: Path
+) -> None:
+    # each series is a whole, self-consistent table, but of the other run: the digests its batch
+    # table recorded say so; a damaged number in one is found by its own digest
+    out = tmp_path / "sw"
+    run_sweep(scenario, out, summarise=False)
+    a, b = out / "timeseries" / "run-000001.parquet", out / "timeseries" / "run-000004.parquet"
+    raw_a, raw_b = a.read_bytes(), b.read_bytes()
+    a.write_bytes(raw_b)
+    b.write_bytes(raw_a)
+    res = run_sweep(scenario, out, resume=True, summarise=False)
+    assert res.batches_repaired == [0, 2] and res.batches_run == 2
+    assert_same_as_reference(out, reference)
+    _silent_flip(b, "north")
+    res = run_sweep(scenario, out, resume=True, summarise=False)
+    assert res.batches_repaired == [2] and res.batches_run == 1
+    assert_same_as_reference(out, reference)
+
+
+def test_manifest_of_non_utf8_bytes_is_a_one_line_error(scenario: Path, tmp_path: Path) -> None:
+    out = tmp_path / "sw"
+    run_sweep(scenario, out, summarise=False)
+    (out / "manifest.json").write_bytes(b'{"hash": "\x8a\xff"}')
+    with pytest.raises(SweepIOError, match=r"manifest.json: unreadable manifest \('utf-8' codec can't decode"):
+        run_sweep(scenario, out, resume=True, summarise=False)
+
+
 def test_truncated_manifest_is_a_one_line_error(scenario: Path, tmp_path: Path, reference: Path) -> None:
     out = tmp_path / "sw"
     run_sweep(scenario, out, summarise=False)
@@ -245,7 +310,7 @@ def test_disk_full_is_a_one_line_error_and_resume_completes(
     scenario: Path, tmp_path: Path, reference: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """ENOSPC simulated in-process on the 4th file write (the real device is in the slow test)."""
-    import marine.sweep.engine as engine
+    import marine.sweep.store as store
 
     calls = []
     real = pq.write_table
@@ -257,13 +322,13 @@ def test_disk_full_is_a_one_line_error_and_resume_completes(
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
         real(table, where, **kw)
 
-    monkeypatch.setattr(engine.pq, "write_table", full)
+    monkeypatch.setattr(store.pq, "write_table", full)
     out = tmp_path / "sw"
     with pytest.raises(SweepIOError, match="No space left on device.*free space.*--resume") as exc:
         run_sweep(scenario, out, summarise=False)
     assert str(out) in str(exc.value) and "\n" not in str(exc.value)
     assert not list(out.rglob("*.tmp-*"))  # the partial file is removed
-    monkeypatch.setattr(engine.pq, "write_table", real)
+    monkeypatch.setattr(store.pq, "write_table", real)
     run_sweep(scenario, out, resume=True, summarise=False)
     assert_same_as_reference(out, reference)
 

@@ -24,7 +24,6 @@ from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
-import pyarrow.parquet as pq
 
 from marine import kinds
 from marine.config import load_toml, resolve_scenario, validate
@@ -49,10 +48,14 @@ from marine.sweep.store import (
     load_results,
     read_table_or_none,
     remove_temporaries,
-    write_atomic,
+    stored_digest,
     write_json,
+    write_table,
 )
 from marine.sweep.summary import summarise as summarise_folder
+
+#: Batch-table metadata key: JSON ``{run: content digest}`` of the batch's kept time series.
+TIMESERIES_KEY = b"marine.timeseries_sha256"
 
 #: s a Dask sweep waits with no worker at the scheduler before it fails (``no_worker_timeout``)
 NO_WORKER_TIMEOUT_S = 120.0
@@ -118,10 +121,6 @@ def _compute_batch(
     return batch_table(scenario, runs, outputs, meta), ts
 
 
-def _write_table(table: pa.Table, path: Path) -> None:
-    write_atomic(path, lambda tmp: pq.write_table(table, tmp))
-
-
 @dataclass(repr=False)
 class SweepResult(Result):
     """Where a sweep wrote its results, and what it did.
@@ -169,7 +168,9 @@ def _ts_path(out: Path, i: int) -> Path:
 
 def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> str:
     """``"done"`` if every artefact of batch ``b`` (its table and the time series of its kept runs)
-    is present and readable, ``"missing"`` if none was written, ``"broken"`` otherwise.
+    is present, readable and matches the content digest written with it (each series also the
+    digest its batch table recorded for that run), ``"missing"`` if none was written, ``"broken"``
+    otherwise.
 
     A readable table of another sweep or batching is an error, not a repair.
     """
@@ -185,8 +186,17 @@ def _batch_state(out: Path, b: int, runs: list[int], keep: set[int], h: str) -> 
             f"{path}: holds {what} of sweep {got[:12] or '?'}, "
             f"expected runs {runs[:3]}... of sweep {h[:12]}; use a new --out for a different sweep"
         )
-    if any(read_table_or_none(_ts_path(out, i)) is None for i in sorted(keep & set(runs))):
+    meta = table.schema.metadata or {}
+    try:  # the digests of the batch's kept time series, recorded when it was written
+        record = json.loads(meta[TIMESERIES_KEY].decode()) if TIMESERIES_KEY in meta else None
+    except ValueError:
         return "broken"
+    if record is not None and not isinstance(record, dict):
+        return "broken"
+    for i in sorted(keep & set(runs)):
+        series = read_table_or_none(_ts_path(out, i))
+        if series is None or (record is not None and record.get(str(i)) != stored_digest(series)):
+            return "broken"  # missing, unreadable, damaged, or another run's series
     return "done"
 
 
@@ -194,9 +204,9 @@ def _read_manifest(path: Path) -> dict[str, Any] | None:
     if not path.exists():
         return None
     with io_errors(path, "read the manifest"):
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     try:
-        old = json.loads(text)
+        old = json.loads(raw.decode("utf-8"))  # UnicodeDecodeError and JSONDecodeError are ValueErrors
         if not isinstance(old, dict):
             raise ValueError("not a JSON object")
     except ValueError as err:
@@ -368,7 +378,7 @@ def _run_locked(
     if idx is not None:
         table, _ = _compute_batch(data, sweep_data, root, idx, workers, meta)
         f = out / "only.parquet"
-        _write_table(table, f)
+        write_table(table, f)
         return SweepResult(out, len(idx), 1, 1, 0, time.perf_counter() - t0, [f])
 
     manifest = {
@@ -411,10 +421,10 @@ def _run_locked(
     def finish(b: int, table: pa.Table, ts: dict[int, dict[str, Any]]) -> None:
         # time series first, the batch table last: a batch table on disk means a complete batch
         nonlocal done_runs
-        for i, series in sorted(ts.items()):
-            _write_table(pa.table(series), _ts_path(out, i))
+        digests = {str(i): write_table(pa.table(series), _ts_path(out, i)) for i, series in sorted(ts.items())}
         p = _batch_path(out, b)
-        _write_table(table, p)
+        record = {TIMESERIES_KEY: json.dumps(digests, sort_keys=True).encode()}
+        write_table(table.replace_schema_metadata({**(table.schema.metadata or {}), **record}), p)
         files.append(p)
         done_runs += len(batches[b])
         if progress:

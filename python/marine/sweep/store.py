@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import errno
+import hashlib
 import json
 import os
 import socket
@@ -27,7 +28,18 @@ import pyarrow.parquet as pq
 
 from marine.errors import ConfigError, MarineError
 
-__all__ = ["SweepIOError", "SweepLock", "SweepLockedError", "io_errors", "remove_temporaries", "write_atomic"]
+__all__ = [
+    "SweepIOError",
+    "SweepLock",
+    "SweepLockedError",
+    "content_digest",
+    "io_errors",
+    "read_table_or_none",
+    "remove_temporaries",
+    "stored_digest",
+    "write_atomic",
+    "write_table",
+]
 
 
 class SweepIOError(MarineError, OSError):
@@ -184,14 +196,53 @@ class SweepLock:
         self.release()
 
 
+#: Schema-metadata key of the SHA-256 of a table's content (:func:`content_digest`).
+DIGEST_KEY = b"marine.content_sha256"
+
+
+def content_digest(table: pa.Table) -> str:
+    """SHA-256 (hex) of a table's columns: names, types and values, as one Arrow IPC stream of
+    the table without its schema metadata and with its chunks combined (so the same for the
+    table written and the table read back from Parquet)."""
+    t = table.replace_schema_metadata(None).combine_chunks()
+    sink = pa.BufferOutputStream()
+    with pa.ipc.new_stream(sink, t.schema) as writer:
+        for batch in t.to_batches():
+            writer.write_batch(batch)
+    return hashlib.sha256(sink.getvalue()).hexdigest()
+
+
+def write_table(table: pa.Table, path: Path) -> str:
+    """Write ``table`` to ``path`` as Parquet (atomically, :func:`write_atomic`), with its
+    :func:`content_digest` under :data:`DIGEST_KEY` in the schema metadata; returns the digest."""
+    digest = content_digest(table)
+    meta = dict(table.schema.metadata or {})
+    meta[DIGEST_KEY] = digest.encode()
+    write_atomic(path, lambda tmp: pq.write_table(table.replace_schema_metadata(meta), tmp))
+    return digest
+
+
+def stored_digest(table: pa.Table) -> str:
+    """The digest a table read by :func:`read_table_or_none` carries (checked against its content
+    there), or its :func:`content_digest` if it carries none."""
+    got = (table.schema.metadata or {}).get(DIGEST_KEY)
+    return got.decode(errors="replace") if got is not None else content_digest(table)
+
+
 def read_table_or_none(path: Path) -> pa.Table | None:
-    """The table in ``path``, or None if it is missing, truncated or otherwise unreadable."""
+    """The table in ``path``, or None if it is missing, truncated, otherwise unreadable, or damaged:
+    its content no longer matches the digest written with it (a file without a digest, from an
+    older marine, is taken as it reads)."""
     if not path.is_file():
         return None
     try:
-        return pq.read_table(path)
+        table = pq.read_table(path)
+        want = (table.schema.metadata or {}).get(DIGEST_KEY)
+        if want is not None and want != content_digest(table).encode():
+            return None
     except (OSError, pa.ArrowException):
         return None
+    return table
 
 
 def load_results(out: str | os.PathLike[str]) -> pa.Table:
@@ -205,7 +256,9 @@ def load_results(out: str | os.PathLike[str]) -> pa.Table:
     for f in files:
         t = read_table_or_none(f)
         if t is None:
-            raise SweepIOError(f"{f}: unreadable batch (truncated?); rerun the sweep with --resume to recompute it")
+            raise SweepIOError(
+                f"{f}: unreadable batch (truncated or damaged); rerun the sweep with --resume to recompute it"
+            )
         got = (t.schema.metadata or {}).get(b"marine.sweep_hash", b"")
         if not tables:
             first_hash = got
