@@ -98,6 +98,18 @@ def test_isherwood_without_hull_data_names_the_field() -> None:
         build_problem(validate(CapabilityScenario, data))
 
 
+def test_blendermann_centroid_default_of_a_subnormal_length_names_the_fields() -> None:
+    # s_H defaults to 0.5 A_L / L_oa: 60 / 5e-324 overflows (was "s_h: expected a finite number,
+    # got inf", a name the scenario does not have); a length of metres builds
+    data = bundled("capability_supply")
+    data["loads"] = {"wind_model": "blendermann"}
+    data["vessel"]["length"] = 5e-324
+    with pytest.raises(marine.ConfigError, match=r"^vessel\.lateral_centroid_height: its default .* / 4\.94066e-324 m"):
+        build_problem(validate(CapabilityScenario, data))
+    data["vessel"]["length"] = 1.0
+    build_problem(validate(CapabilityScenario, data))
+
+
 def only(data: dict[str, Any], keep: str) -> dict[str, Any]:
     d = copy.deepcopy(data)
     env = d.setdefault("environment", {})

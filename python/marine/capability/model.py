@@ -495,6 +495,12 @@ def wind_model(sc: CapabilityScenario) -> tuple[str, list[float]] | None:
         s_h = v.lateral_centroid_height
         if s_h is None:
             s_h = 0.5 * v.lateral_wind_area / v.length
+            if not math.isfinite(s_h):
+                raise ConfigError(
+                    f"vessel.lateral_centroid_height: its default 0.5 * vessel.lateral_wind_area / vessel.length = "
+                    f"0.5 * {v.lateral_wind_area:g} / {v.length:g} m is not finite; expected a vessel.length of "
+                    "metres, or vessel.lateral_centroid_height given"
+                )
         return "blendermann", [
             *params,
             v.frontal_wind_area,
