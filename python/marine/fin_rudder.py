@@ -28,7 +28,7 @@ from typing import Any, Literal
 
 import pyarrow as pa
 import pyarrow.parquet as pq
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from marine import _core
 from marine.config import MAX_STEPS, SEED_MAX, ConfigModel, check_steps, validate
@@ -110,6 +110,29 @@ class FinRudderScenario(ConfigModel):
     controller: ControllerSection = Field(default_factory=ControllerSection)
     heading: HeadingSection = Field(default_factory=HeadingSection)
     actuators: ActuatorSection = Field(default_factory=ActuatorSection)
+
+    @field_validator("sea")
+    @classmethod
+    def _roll_excited(cls, sea: SeaSection, info: ValidationInfo) -> SeaSection:
+        # the roll RAO is proportional to sin(chi): in following seas (and, its square
+        # underflowing, beside them) there is no roll disturbance to tune the wave filter to
+        # and no roll reduction to measure (the core refuses such a case too, naming chis[i])
+        vessel = info.data.get("vessel")
+        chi = math.radians(sea.encounter_deg)
+        if vessel is None or sea.hs * abs(math.sin(chi)) > 1e-100:  # the RMS roll is ~ hs |sin chi|
+            return sea  # (an invalid [vessel] is reported on its own)
+        cfg = StudyConfig()
+        zeta = _core.seakeeping.roll_zeta_from_speed(vessel.speed)
+        rms = _core.rolldamp.roll_spectral_rms(
+            sea.hs, sea.t1, chi, vessel.speed, cfg.rao_w0, zeta, cfg.roll_w_max, 20001
+        )
+        if not rms.roll * rms.roll > 0.0:
+            raise ValueError(
+                f"hs and encounter_deg at which the sea excites roll (hs = {sea.hs:g} m at encounter_deg = "
+                f"{sea.encounter_deg:g} give an RMS roll target of {rms.roll:.3g} rad: the roll RAO is proportional "
+                "to sin(chi), zero in following seas)"
+            )
+        return sea
 
 
 def validate_scenario(data: dict[str, Any]) -> FinRudderScenario:

@@ -156,6 +156,33 @@ def test_speed_outside_the_model_range_is_refused(tmp_path: Path, speed: str) ->
         run_scenario(str(p), tmp_path / "o")
 
 
+@pytest.mark.parametrize(("hs", "encounter_deg"), [("2.5", "0.0"), ("2.5", "1e-300"), ("5e-324", "90.0")])
+def test_a_sea_without_roll_excitation_is_refused(tmp_path: Path, hs: str, encounter_deg: str) -> None:
+    # the roll RAO ~ sin(chi) vanishes in following seas, and the RMS roll target ~ hs |sin chi|
+    # underflows beside them: no wave filter to tune, no roll reduction to measure (was the core's
+    # "target_phi: expected a finite number > 0", a name the scenario does not have)
+    p = tmp_path / "calm.toml"
+    p.write_text(
+        SHORT.replace("hs = 2.5\n", f"hs = {hs}\n").replace("encounter_deg = 45.0", f"encounter_deg = {encounter_deg}")
+    )
+    with pytest.raises(ConfigError, match=r"sea: expected hs and encounter_deg at which the sea excites roll .* 0 rad"):
+        run_scenario(str(p), tmp_path / "o")
+    # a sweep refuses such a drawn value before it writes anything
+    p.write_text(
+        SHORT.replace("values = [45.0, 135.0]", f"values = [45.0, {encounter_deg}]").replace(
+            "hs = 2.5\n", f"hs = {hs}\n"
+        )
+    )
+    if hs == "2.5":
+        with pytest.raises(ConfigError, match=r"sweep run 1 .*sea: expected hs and encounter_deg"):
+            run_sweep(p, tmp_path / "sw")
+        assert not (tmp_path / "sw" / "batches").exists()
+    # the next angles up are excited, as is the head sea (sin(pi) = 1.2e-16 in floating point)
+    for ok in ("1e-100", "180.0"):
+        p.write_text(SHORT.replace("encounter_deg = 45.0", f"encounter_deg = {ok}"))
+        assert run_scenario(str(p), tmp_path / f"ok{ok}").summary["target_rms_phi"] > 0.0
+
+
 def test_sweep_of_an_unknown_key_is_a_config_error(tmp_path: Path) -> None:
     p = tmp_path / "bad.toml"
     p.write_text(SHORT.replace('"sea.hs" = {', '"sea.wave_height" = {'))

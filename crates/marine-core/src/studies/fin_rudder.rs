@@ -313,9 +313,20 @@ impl NavalStudy {
         let b4: SMatrix<f64, 4, 2> = b5.fixed_view::<4, 2>(0, 0).into_owned();
         let zeta = zeta_from_speed(config.speed)?;
         let mut setups = Vec::new();
-        for (hs, t1, chi) in config.cases() {
+        for (c, (hs, t1, chi)) in config.cases().into_iter().enumerate() {
             let (target_phi, target_p) =
                 roll_spectral_rms(hs, t1, chi, config.speed, config.rao_w0, zeta, config.roll_w_max, 20001)?;
+            if !(target_phi * target_phi > 0.0) {
+                // the roll RAO vanishes at chi = 0 (and its square underflows next to it): no
+                // roll disturbance to tune a filter to, nor a roll reduction to measure
+                return Err(MarineError::config(
+                    format!("chis[{}]", c % config.chis.len()),
+                    chi,
+                    format!(
+                        "an encounter angle (rad) at which the sea excites roll (RMS roll target {target_phi:e} rad)"
+                    ),
+                ));
+            }
             let wp = 4.848886 / t1;
             let omega_e = encounter_frequency(wp, config.speed, chi).abs();
             let (gains, w_std) = match config.disturbance {
@@ -436,6 +447,20 @@ mod tests {
 
     fn model() -> ReducedModel {
         ReducedModel::mss(7.0).unwrap()
+    }
+
+    #[test]
+    fn an_encounter_angle_without_roll_excitation_is_a_config_error_naming_it() {
+        // the roll RAO is proportional to sin(chi): zero in following seas, and its square
+        // underflows at chi = 1e-300; beside them the thesis angles build
+        for (chi, bad) in [(0.0, true), (1e-300, true), (1e-6, false), (std::f64::consts::PI, false)] {
+            let config = StudyConfig { chis: vec![std::f64::consts::FRAC_PI_4, chi], ..StudyConfig::thesis() };
+            match NavalStudy::new(config) {
+                Err(MarineError::Config { field, .. }) if bad => assert_eq!(field, "chis[1]"),
+                Ok(study) if !bad => assert!(study.setups.iter().all(|s| s.target_phi > 0.0)),
+                other => panic!("chi = {chi}: {:?}", other.err()),
+            }
+        }
     }
 
     #[test]
