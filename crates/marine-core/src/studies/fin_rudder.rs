@@ -316,7 +316,8 @@ impl NavalStudy {
         for (c, (hs, t1, chi)) in config.cases().into_iter().enumerate() {
             let (target_phi, target_p) =
                 roll_spectral_rms(hs, t1, chi, config.speed, config.rao_w0, zeta, config.roll_w_max, 20001)?;
-            if !(target_phi * target_phi > 0.0) {
+            let phi2 = target_phi * target_phi;
+            if phi2.is_nan() || phi2 <= 0.0 {
                 // the roll RAO vanishes at chi = 0 (and its square underflows next to it): no
                 // roll disturbance to tune a filter to, nor a roll reduction to measure
                 return Err(MarineError::config(
