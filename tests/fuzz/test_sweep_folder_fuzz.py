@@ -43,40 +43,8 @@ pytestmark = pytest.mark.slow
 FUZZ_SEED = int(os.environ.get("MARINE_FUZZ_SEED", "20261216"))
 N_CASES = int(os.environ.get("MARINE_FUZZ_SWEEP", "10"))
 
-# 4 runs of 20 s in 2 batches of 2; runs 1 and 2 keep their time series (one in each batch)
-TINY = """
-kind = "dp"
-title = "tiny dp sweep for the folder fuzz"
-
-[run]
-duration = 20.0
-dt = 0.1
-control_dt = 0.5
-seed = 3
-decimate = 2
-
-[vessel]
-model = "supply"
-eta0 = [2.0, -1.0, 3.0]
-
-[wind]
-speed = 8.0
-direction_deg = 200.0
-coefficients = "blendermann"
-
-[output]
-plots = false
-
-[sweep]
-n_runs = 4
-root_seed = 5
-batch_size = 2
-keep_timeseries = [1, 2]
-timeseries_decimate = 2
-
-[sweep.vary]
-"wind.speed" = { dist = "uniform", low = 4.0, high = 12.0 }
-"""
+# the fault tests' sweep: 6 runs of 40 s in 3 batches of 2; runs 1 and 4 keep their time series
+TINY = (Path(__file__).resolve().parents[1] / "data" / "tiny_dp_sweep.toml").read_text()
 
 RESUME = """
 from pathlib import Path
@@ -102,7 +70,7 @@ differ = [name for name in want if got[name] != want[name]]
 if differ:
     raise AssertionError(f"resumed tables differ from the reference: {differ}")
 runs = load_results(out).column("run").to_pylist()
-if runs != list(range(4)):
+if runs != list(range(6)):
     raise AssertionError(f"load_results gives runs {runs}")
 result = None
 """
@@ -152,7 +120,7 @@ def damage(out: Path, op: str, pick: int, k: int) -> str:
         (out / "manifest.json").write_text(json.dumps(m))
         name = f"manifest.json[{key!r}] = {m[key]!r}"
     elif op in ("foreign", "copy"):
-        target = out / "batches" / f"batch-{k % 5:06d}.parquet"
+        target = out / "batches" / f"batch-{k % 6:06d}.parquet"
         if op == "foreign":
             pq.write_table(pa.table({"run": [k % 7], "y": ["a"]}), target)
         else:
@@ -199,7 +167,8 @@ def test_the_damage_reaches_every_kind_of_file(reference: tuple[Path, Path]) -> 
     assert names == [
         "batches/batch-000000.parquet",
         "batches/batch-000001.parquet",
+        "batches/batch-000002.parquet",
         "manifest.json",
         "timeseries/run-000001.parquet",
-        "timeseries/run-000002.parquet",
+        "timeseries/run-000004.parquet",
     ]

@@ -31,44 +31,7 @@ from marine.sweep.store import SweepIOError, SweepLockedError
 from marine.sweep.summary import histogram_bins, summarise
 
 # 6 runs of 40 s in 3 batches of 2; runs 1 and 4 keep their time series (in batches 0 and 2)
-TINY = """
-kind = "dp"
-title = "tiny dp sweep for fault tests"
-
-[run]
-duration = 40.0
-dt = 0.1
-control_dt = 0.5
-seed = 3
-decimate = 2
-
-[vessel]
-model = "supply"
-eta0 = [2.0, -1.0, 3.0]
-
-[current]
-speed = 0.3
-direction_deg = 30.0
-
-[wind]
-speed = 8.0
-direction_deg = 200.0
-coefficients = "blendermann"
-
-[output]
-plots = false
-
-[sweep]
-n_runs = 6
-root_seed = 5
-batch_size = 2
-keep_timeseries = [1, 4]
-timeseries_decimate = 2
-
-[sweep.vary]
-"wind.direction_deg" = { dist = "grid", values = [0.0, 180.0] }
-"wind.speed" = { dist = "uniform", low = 4.0, high = 12.0 }
-"""
+TINY = (Path(__file__).resolve().parents[1] / "data" / "tiny_dp_sweep.toml").read_text()
 
 
 @pytest.fixture
