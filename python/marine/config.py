@@ -100,6 +100,17 @@ MAX_WIND_SPEED = 100.0
 MAX_CURRENT_SPEED = 10.0
 #: Largest position (north, east) of a start pose or a set-point, m (half the Earth's circumference).
 MAX_POSITION = 2.0e7
+#: Largest main dimension of a vessel (length, beam, draft, radius of gyration, centroid
+#: position), m; with the capability's wind areas the loads stay far from overflow (1e152 m overflowed).
+MAX_DIMENSION = 1e4
+#: Smallest main dimension of a vessel (length, beam, draft, radius of gyration), m: a 1 cm model;
+#: below it (down to subnormal lengths, which made a default centroid height overflow) the numbers
+#: describe no vessel.
+MIN_DIMENSION = 1e-2
+#: Largest wind area of a vessel, m^2.
+MAX_AREA = 1e7
+#: Smallest wind area of a vessel, m^2 (1 cm^2).
+MIN_AREA = 1e-4
 #: Most threads or workers of one command (rayon pools and executors).
 MAX_THREADS = 256
 #: Most seeds of one list of seeds (time-domain capability, ``--seeds``).
@@ -144,11 +155,12 @@ triple = Triple[float]
 #: kinds dp, fdi_campaign, hydro and capability (:func:`marine.hydro.vessel.mass_matrix`).
 HydroMass = Annotated[float | None, Field(gt=0, le=1e12, description="kg, when the database has no inertia")]
 HydroCog = Annotated[
-    list[Annotated[float, Field(ge=-1e4, le=1e4)]] | None,
+    list[Annotated[float, Field(ge=-MAX_DIMENSION, le=MAX_DIMENSION)]] | None,
     Field(min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"),
 ]
 HydroRadii = Annotated[
-    list[Annotated[float, Field(gt=0, le=1e4)]] | None, Field(min_length=3, max_length=3, description="about the CG, m")
+    list[Annotated[float, Field(ge=MIN_DIMENSION, le=MAX_DIMENSION)]] | None,
+    Field(min_length=3, max_length=3, description="about the CG, m"),
 ]
 SymmetryTol = Annotated[float, Field(gt=0, le=1, description="accepted asymmetry of A and B (of the pair scale)")]
 
@@ -404,11 +416,16 @@ def per_dof(name: str, value: Any, n: int = 3) -> Any:
 
 def check_wind_areas(areas: list[float] | None) -> None:
     """``[vessel] wind_areas`` ``[A_F, A_L, L_oa, s_H, s_L]`` of every vessel section (ValueError if not
-    A_F, A_L, L_oa > 0, s_H >= 0 and s_L in [-L_oa, L_oa]); None passes (the model's default)."""
+    A_F, A_L in [MIN_AREA, MAX_AREA], L_oa in [MIN_DIMENSION, MAX_DIMENSION], s_H in [0, MAX_DIMENSION]
+    and s_L in [-L_oa, L_oa]); None passes (the model's default)."""
     if areas is not None:
         a_f, a_l, l_oa, s_h, s_l = areas
-        if not (a_f > 0 and a_l > 0 and l_oa > 0 and s_h >= 0 and -l_oa <= s_l <= l_oa):
-            raise ValueError(f"wind_areas = [A_F > 0, A_L > 0, L_oa > 0, s_H >= 0, s_L in [-L_oa, L_oa]] (got {areas})")
+        area, dim = MIN_AREA <= a_f <= MAX_AREA and MIN_AREA <= a_l <= MAX_AREA, MIN_DIMENSION <= l_oa <= MAX_DIMENSION
+        if not (area and dim and 0 <= s_h <= MAX_DIMENSION and -l_oa <= s_l <= l_oa):
+            raise ValueError(
+                f"wind_areas = [A_F m^2, A_L m^2 in [{MIN_AREA:g}, {MAX_AREA:g}], L_oa m in [{MIN_DIMENSION:g}, "
+                f"{MAX_DIMENSION:g}], s_H m in [0, {MAX_DIMENSION:g}], s_L m in [-L_oa, L_oa]] (got {areas})"
+            )
 
 
 def check_steps(duration: float, dt: float, decimate: int, where: str) -> None:

@@ -63,11 +63,13 @@ from pydantic import Field, field_validator, model_validator
 from marine import _core
 from marine.animation import MAX_FRAMES
 from marine.config import (
+    MAX_DIMENSION,
     MAX_LIST,
     MAX_OMEGA,
     MAX_POSITION,
     MAX_STEPS,
     MAX_THRUSTERS,
+    MIN_DIMENSION,
     ConfigModel,
     CurrentSection,
     HydroCog,
@@ -117,7 +119,7 @@ class VesselSection(ConfigModel):
         max_length=4096,
         description="Capytaine .nc file or WAMIT stem, relative to the scenario file (replaces model)",
     )
-    length: float | None = Field(None, gt=0, le=1e4, description="hull length, m (with hydro)")
+    length: float | None = Field(None, ge=MIN_DIMENSION, le=MAX_DIMENSION, description="hull length, m (with hydro)")
     added_mass: Literal["low_frequency", "infinite"] = Field(
         "low_frequency", description="A(low_frequency) or A(inf) in the 3-DOF mass matrix (with hydro)"
     )

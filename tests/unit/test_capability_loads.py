@@ -15,7 +15,7 @@ import marine
 from marine import _core
 from marine.capability import build_problem, load_tables
 from marine.capability.model import CapabilityScenario
-from marine.config import load_toml, validate
+from marine.config import MIN_DIMENSION, load_toml, validate
 from marine.runners import resolve_scenario
 
 RHO_A = 1.225
@@ -98,15 +98,37 @@ def test_isherwood_without_hull_data_names_the_field() -> None:
         build_problem(validate(CapabilityScenario, data))
 
 
-def test_blendermann_centroid_default_of_a_subnormal_length_names_the_fields() -> None:
-    # s_H defaults to 0.5 A_L / L_oa: 60 / 5e-324 overflows (was "s_h: expected a finite number,
-    # got inf", a name the scenario does not have); a length of metres builds
+def test_vessel_dimensions_below_a_centimetre_are_refused_naming_the_field() -> None:
+    # a subnormal length made the default s_H = 0.5 A_L / L_oa overflow (60 / 5e-324); lengths,
+    # beams and drafts below 1 cm and areas below 1 cm^2 describe no vessel
     data = bundled("capability_supply")
     data["loads"] = {"wind_model": "blendermann"}
-    data["vessel"]["length"] = 5e-324
-    with pytest.raises(marine.ConfigError, match=r"^vessel\.lateral_centroid_height: its default .* / 4\.94066e-324 m"):
+    cases = [
+        ("length", 5e-324, "0.01"),
+        ("beam", 1e-3, "0.01"),
+        ("draft", 0.0, "0.01"),
+        ("lateral_wind_area", 1e-5, "0.0001"),
+    ]
+    for key, low, bound in cases:
+        bad = copy.deepcopy(data)
+        bad["vessel"][key] = low
+        with pytest.raises(marine.ConfigError, match=rf"^vessel\.{key}: expected a number >= {bound}, got {low!r}$"):
+            validate(CapabilityScenario, bad)
+    data["vessel"].update(length=MIN_DIMENSION, lateral_centroid_height=5.0)  # the bound itself builds
+    build_problem(validate(CapabilityScenario, data))
+
+
+def test_blendermann_centroid_default_above_the_dimension_cap_names_the_fields() -> None:
+    # the default s_H = 0.5 A_L / L_oa of a 1 cm hull with 1e6 m^2 of lateral area is 5e7 m, above
+    # the cap a given s_H has; giving s_H builds the same vessel
+    data = bundled("capability_supply")
+    data["loads"] = {"wind_model": "blendermann"}
+    data["vessel"].update(length=MIN_DIMENSION, lateral_wind_area=1e6)
+    with pytest.raises(
+        marine.ConfigError, match=r"^vessel\.lateral_centroid_height: its default .* = 5e\+07 m is above 10000 m"
+    ):
         build_problem(validate(CapabilityScenario, data))
-    data["vessel"]["length"] = 1.0
+    data["vessel"]["lateral_centroid_height"] = 5.0
     build_problem(validate(CapabilityScenario, data))
 
 

@@ -416,6 +416,11 @@ def test_validate_accepts_every_bundled_scenario(capsys: pytest.CaptureFixture[s
             "vessel: expected lateral_centroid_x within [-length, length]",
         ),
         (DP + "[vessel]\nwind_areas = [300.0, 900.0, 76.2, 7.0, 100.0]\n", "vessel: expected wind_areas"),
+        # dimensions and areas that describe no vessel (a subnormal length, a 1e-300 m^2 area)
+        (DP + "[vessel]\nwind_areas = [300.0, 900.0, 5e-324, 7.0, 0.0]\n", "L_oa m in [0.01, 10000]"),
+        (DP + "[vessel]\nwind_areas = [1e-300, 900.0, 76.2, 7.0, 5.0]\n", "A_L m^2 in [0.0001, 1e+07]"),
+        (DP + "[vessel]\nwind_areas = [300.0, 900.0, 76.2, 1e5, 5.0]\n", "s_H m in [0, 10000]"),
+        (CAPABILITY.replace("length = 76.2", "length = 5e-324"), "vessel.length: expected a number >= 0.01"),
     ],
 )
 def test_inputs_that_gave_non_finite_results_are_refused(

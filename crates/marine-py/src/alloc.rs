@@ -285,7 +285,7 @@ impl DynamicAllocator {
         #[pyo3(from_py_with = arg::jacobian_lambda)] jacobian_lambda: Option<f64>,
     ) -> PyResult<Self> {
         let g = geometry(&lx, &ly)?;
-        let d = DynamicConfig::chapter5(h);
+        let d = DynamicConfig::chapter5();
         let cfg = DynamicConfig {
             lp_time_constant: lp_time_constant.map_or(d.lp_time_constant, Vector3::from),
             hp_omega_n: hp_omega_n.map_or(d.hp_omega_n, Vector3::from),
@@ -293,9 +293,8 @@ impl DynamicAllocator {
             hp_gain: hp_gain.map(Vector3::from),
             dls_lambda: dls_lambda.unwrap_or(d.dls_lambda),
             jacobian_lambda: jacobian_lambda.unwrap_or(d.jacobian_lambda),
-            h,
         };
-        Ok(Self { inner: CoreDynamic::new(g, &vec_finite("f_max", &f_max)?, &cfg).py()? })
+        Ok(Self { inner: CoreDynamic::new(g, &vec_finite("f_max", &f_max)?, &cfg, h).py()? })
     }
 
     /// Allocates one demand tau (N, N, N m): an :class:`AllocResult`.

@@ -95,12 +95,16 @@ from pydantic import Field, field_validator, model_validator
 
 from marine import _core
 from marine.config import (
+    MAX_AREA,
     MAX_CURRENT_SPEED,
+    MAX_DIMENSION,
     MAX_LIST,
     MAX_SEEDS,
     MAX_STEPS,
     MAX_THRUSTERS,
     MAX_WIND_SPEED,
+    MIN_AREA,
+    MIN_DIMENSION,
     SEED_MAX,
     ConfigModel,
     HydroCog,
@@ -169,11 +173,6 @@ def pm_peak_period(hs: float) -> float:
 MAX_FAILURE_GROUPS = 256
 #: Most gust or wave components of a time-domain run.
 MAX_COMPONENTS = 10_000
-#: Largest main dimension (length, beam, draft, centroid position) of a vessel, m; with the areas
-#: below, the loads of the largest wind and current stay far from overflow (1e152 m overflowed).
-MAX_DIMENSION = 1e4
-#: Largest wind area of a vessel, m^2.
-MAX_AREA = 1e7
 #: Largest significant wave height of an environment table, m (the highest measured are ~30 m).
 MAX_HS = 100.0
 #: Finest direction step, deg (3600 directions).
@@ -186,11 +185,11 @@ class VesselSection(ConfigModel):
     """``[vessel]``: main dimensions and wind areas."""
 
     name: str = "vessel"
-    length: float = Field(gt=0, le=MAX_DIMENSION, description="length overall, m")
-    beam: float = Field(gt=0, le=MAX_DIMENSION, description="beam, m")
-    draft: float = Field(gt=0, le=MAX_DIMENSION, description="draft, m")
-    frontal_wind_area: float = Field(gt=0, le=MAX_AREA, description="A_F, m^2")
-    lateral_wind_area: float = Field(gt=0, le=MAX_AREA, description="A_L, m^2")
+    length: float = Field(ge=MIN_DIMENSION, le=MAX_DIMENSION, description="length overall, m")
+    beam: float = Field(ge=MIN_DIMENSION, le=MAX_DIMENSION, description="beam, m")
+    draft: float = Field(ge=MIN_DIMENSION, le=MAX_DIMENSION, description="draft, m")
+    frontal_wind_area: float = Field(ge=MIN_AREA, le=MAX_AREA, description="A_F, m^2")
+    lateral_wind_area: float = Field(ge=MIN_AREA, le=MAX_AREA, description="A_L, m^2")
     lateral_centroid_height: float | None = Field(
         None,
         ge=0,
@@ -495,11 +494,11 @@ def wind_model(sc: CapabilityScenario) -> tuple[str, list[float]] | None:
         s_h = v.lateral_centroid_height
         if s_h is None:
             s_h = 0.5 * v.lateral_wind_area / v.length
-            if not math.isfinite(s_h):
+            if s_h > MAX_DIMENSION:  # the bound of a given s_H holds for the default too
                 raise ConfigError(
                     f"vessel.lateral_centroid_height: its default 0.5 * vessel.lateral_wind_area / vessel.length = "
-                    f"0.5 * {v.lateral_wind_area:g} / {v.length:g} m is not finite; expected a vessel.length of "
-                    "metres, or vessel.lateral_centroid_height given"
+                    f"0.5 * {v.lateral_wind_area:g} / {v.length:g} m = {s_h:g} m is above {MAX_DIMENSION:g} m; "
+                    "expected a lateral wind area and length of one vessel, or vessel.lateral_centroid_height given"
                 )
         return "blendermann", [
             *params,

@@ -23,7 +23,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import ConfigModel, HydroCog, HydroMass, HydroRadii, SymmetryTol
+from marine.config import MAX_DIMENSION, MIN_DIMENSION, ConfigModel, HydroCog, HydroMass, HydroRadii, SymmetryTol
 
 __all__ = ["FdiThruster", "FdiVesselSection", "fdi_plant"]
 
@@ -48,7 +48,7 @@ class FdiVesselSection(ConfigModel):
     hydro: str | None = Field(
         None, min_length=1, max_length=4096, description="Capytaine .nc or WAMIT stem (replaces model)"
     )
-    length: float | None = Field(None, gt=0, le=1e4, description="hull length, m (with hydro)")
+    length: float | None = Field(None, ge=MIN_DIMENSION, le=MAX_DIMENSION, description="hull length, m (with hydro)")
     added_mass: Literal["low_frequency", "infinite"] = "low_frequency"
     low_frequency: float | None = Field(None, gt=0, le=100, description="rad/s of A and B")
     damping: list[Annotated[float, Field(ge=0, le=1e12)]] = Field(

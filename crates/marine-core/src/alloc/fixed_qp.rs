@@ -40,7 +40,10 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::active_set::{self, BlockSum, DualFailure};
-use super::{QpSolver, check_qp_weights, clarabel_settings, slack_columns, solver_err};
+use super::{
+    QP_MAX_ITER, QP_RHO_SLACK, QP_TOL, QP_TOL_GAP, QP_W_SLACK, QpSolver, check_qp_weights, clarabel_settings,
+    slack_columns, solver_err,
+};
 use crate::error::{MarineError, Result, check};
 
 /// Settings of [`FixedQpAllocator`]. Thrusts in N, rates in N/s.
@@ -92,13 +95,13 @@ impl FixedQpConfig {
             pairs: Vec::new(),
             w_thrust: vec![1.0; n],
             w_change: 0.0,
-            rho_slack: 1e3,
-            w_slack: 1e4,
+            rho_slack: QP_RHO_SLACK,
+            w_slack: QP_W_SLACK,
             h,
             solver: QpSolver::ActiveSet,
-            max_iter: 50,
-            tol: 1e-10,
-            tol_gap: 1e-8,
+            max_iter: QP_MAX_ITER,
+            tol: QP_TOL,
+            tol_gap: QP_TOL_GAP,
         }
     }
 }

@@ -106,6 +106,15 @@ fn clarabel_settings(
         .map_err(|e| MarineError::config(format!("{prefix}.settings"), e, "valid Clarabel settings"))
 }
 
+/// Defaults shared by [`QpConfig::new`] and [`FixedQpConfig::new`] (one home): the slack's exact
+/// penalty `rho` and quadratic weight `w_s`, each solver's iteration limit, Clarabel's
+/// feasibility and duality-gap tolerances.
+const QP_RHO_SLACK: f64 = 1e3;
+const QP_W_SLACK: f64 = 1e4;
+const QP_MAX_ITER: u32 = 50;
+const QP_TOL: f64 = 1e-10;
+const QP_TOL_GAP: f64 = 1e-8;
+
 /// Checks the cost weights and the sample time shared by the allocation QPs: `w_change >= 0`,
 /// `rho_slack`, `w_slack`, `h > 0` (fields under `prefix`).
 fn check_qp_weights(prefix: &str, w_change: f64, rho_slack: f64, w_slack: f64, h: f64) -> Result<()> {
@@ -645,7 +654,7 @@ pub struct DynamicAllocator {
 }
 
 /// Settings of [`DynamicAllocator`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynamicConfig {
     /// Time constants of the LP demand filter (s), eq (4.70); Ch. 5: 10 s.
     pub lp_time_constant: Vector3<f64>,
@@ -659,14 +668,12 @@ pub struct DynamicConfig {
     pub dls_lambda: f64,
     /// DLS damping of the Jacobian inverse (needed when f_bar = 0 makes d(Tf)/d alpha vanish).
     pub jacobian_lambda: f64,
-    /// Sample time (s).
-    pub h: f64,
 }
 
 impl DynamicConfig {
-    /// The thesis Ch. 5 settings at sample time `h` (s): LP time constants 10 s, band-pass
-    /// w_n = 0.63 rad/s and zeta = 1 per DOF, gains `2 zeta w_n`, DLS dampings 0.1.
-    pub fn chapter5(h: f64) -> Self {
+    /// The thesis Ch. 5 settings: LP time constants 10 s, band-pass w_n = 0.63 rad/s and
+    /// zeta = 1 per DOF, gains `2 zeta w_n`, DLS dampings 0.1.
+    pub fn chapter5() -> Self {
         Self {
             lp_time_constant: Vector3::repeat(10.0),
             hp_omega_n: Vector3::repeat(0.63),
@@ -674,19 +681,18 @@ impl DynamicConfig {
             hp_gain: None,
             dls_lambda: 0.1,
             jacobian_lambda: 0.1,
-            h,
         }
     }
 }
 
 impl DynamicAllocator {
-    /// Builds the allocator; `f_max` (N) one per thruster.
-    pub fn new(geom: AzimuthGeometry, f_max: &[f64], cfg: &DynamicConfig) -> Result<Self> {
+    /// Builds the allocator sampled at `h` (s); `f_max` (N) one per thruster.
+    pub fn new(geom: AzimuthGeometry, f_max: &[f64], cfg: &DynamicConfig, h: f64) -> Result<Self> {
         let n = geom.n();
         check::non_negative("alloc.dls_lambda", cfg.dls_lambda)?;
         check::positive("alloc.jacobian_lambda", cfg.jacobian_lambda)?;
-        let stat = StaticAllocator::new(geom, f_max, Some(&cfg.lp_time_constant), cfg.h)?;
-        let hp = BandPass3::new(&cfg.hp_omega_n, &cfg.hp_zeta, cfg.hp_gain.as_ref(), cfg.h)?;
+        let stat = StaticAllocator::new(geom, f_max, Some(&cfg.lp_time_constant), h)?;
+        let hp = BandPass3::new(&cfg.hp_omega_n, &cfg.hp_zeta, cfg.hp_gain.as_ref(), h)?;
         Ok(Self {
             stat,
             hp,
@@ -865,10 +871,10 @@ mod tests {
         // property: a batch run equals stepping a fresh allocator through the same demands
         let taus: Vec<Vector3<f64>> =
             (0..20).map(|k| Vector3::new(5.0 * (0.3 * f64::from(k)).sin(), 2.0, 0.5)).collect();
-        let cfg = DynamicConfig::chapter5(0.1);
+        let cfg = DynamicConfig::chapter5();
         let f_max = [21.9, 21.9, 10.0];
-        let h = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap().run(&taus).unwrap();
-        let mut one = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();
+        let h = DynamicAllocator::new(cs3(), &f_max, &cfg, 0.1).unwrap().run(&taus).unwrap();
+        let mut one = DynamicAllocator::new(cs3(), &f_max, &cfg, 0.1).unwrap();
         assert_eq!((h.steps, h.n), (20, 3));
         for (k, t) in taus.iter().enumerate() {
             let o = one.step(t).unwrap();
@@ -885,10 +891,10 @@ mod tests {
     fn dynamic_lower_limit_active_set() {
         // demand opposite to the (LP) angles: the plain DLS thrusts go negative; with f_min = 0
         // every thrust is >= 0 and the free thrusters are the DLS solution on the reduced matrix
-        let cfg = DynamicConfig::chapter5(0.1);
+        let cfg = DynamicConfig::chapter5();
         let f_max = [21.9, 21.9, 10.0];
-        let mut plain = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();
-        let mut lim = DynamicAllocator::new(cs3(), &f_max, &cfg).unwrap();
+        let mut plain = DynamicAllocator::new(cs3(), &f_max, &cfg, 0.1).unwrap();
+        let mut lim = DynamicAllocator::new(cs3(), &f_max, &cfg, 0.1).unwrap();
         lim.set_thrust_min(&[0.0; 3]).unwrap();
         let ahead = Vector3::new(5.0, 0.0, 0.0);
         for _ in 0..300 {

@@ -64,7 +64,10 @@ use nalgebra::{DVector, Matrix3, Vector3};
 use std::f64::consts::PI;
 
 use super::active_set::{self, BlockSum, DualFailure};
-use super::{AllocOutput, AzimuthGeometry, QpSolver, check_qp_weights, clarabel_settings, slack_columns, solver_err};
+use super::{
+    AllocOutput, AzimuthGeometry, QP_MAX_ITER, QP_RHO_SLACK, QP_TOL, QP_TOL_GAP, QP_W_SLACK, QpSolver,
+    check_qp_weights, clarabel_settings, slack_columns, solver_err,
+};
 use crate::error::{MarineError, Result, check};
 use crate::math::ssa;
 
@@ -114,13 +117,13 @@ impl QpConfig {
             alpha0: vec![0.0; n],
             w_thrust: vec![1.0; n],
             w_change: 0.0,
-            rho_slack: 1e3,
-            w_slack: 1e4,
+            rho_slack: QP_RHO_SLACK,
+            w_slack: QP_W_SLACK,
             h,
             solver: QpSolver::ActiveSet,
-            max_iter: 50,
-            tol: 1e-10,
-            tol_gap: 1e-8,
+            max_iter: QP_MAX_ITER,
+            tol: QP_TOL,
+            tol_gap: QP_TOL_GAP,
         }
     }
 }

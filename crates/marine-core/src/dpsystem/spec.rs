@@ -248,39 +248,21 @@ pub enum AllocSpec {
     },
 }
 
-/// Parameters of the dynamic allocation (thesis Sec 4.6, [`DynamicConfig`] without `h`).
+/// The dynamic allocation (thesis Sec 4.6): its settings, with or without the thrusters' lower
+/// limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynamicSpec {
-    /// LP time constants, s.
-    pub lp_time_constant: Vector3<f64>,
-    /// Band-pass natural frequencies, rad/s.
-    pub hp_omega_n: Vector3<f64>,
-    /// Band-pass damping.
-    pub hp_zeta: Vector3<f64>,
-    /// Band-pass gains (`None`: unit gain at `w_n`).
-    pub hp_gain: Option<Vector3<f64>>,
-    /// DLS damping of eq (4.76).
-    pub dls_lambda: f64,
-    /// DLS damping of the Jacobian inverse.
-    pub jacobian_lambda: f64,
+    /// The filters and DLS dampings ([`DynamicConfig`], the one home of their Ch. 5 values).
+    pub config: DynamicConfig,
     /// Respect the thrusters' lower limits `f_min` (non-reversible azimuths).
     pub thrust_min: bool,
 }
 
 impl DynamicSpec {
-    /// The thesis Ch. 5 settings of [`DynamicConfig::chapter5`] (one home of those numbers), with
-    /// or without the thrusters' lower limits.
+    /// The thesis Ch. 5 settings of [`DynamicConfig::chapter5`], with or without the thrusters'
+    /// lower limits.
     pub fn chapter5(thrust_min: bool) -> Self {
-        let c = DynamicConfig::chapter5(1.0);
-        Self {
-            lp_time_constant: c.lp_time_constant,
-            hp_omega_n: c.hp_omega_n,
-            hp_zeta: c.hp_zeta,
-            hp_gain: c.hp_gain,
-            dls_lambda: c.dls_lambda,
-            jacobian_lambda: c.jacobian_lambda,
-            thrust_min,
-        }
+        Self { config: DynamicConfig::chapter5(), thrust_min }
     }
 }
 
@@ -499,16 +481,7 @@ impl AllocSpec {
             }
             AllocSpec::Dynamic(d) => {
                 let (geom, f_max) = azimuths(thrusters)?;
-                let cfg = DynamicConfig {
-                    lp_time_constant: d.lp_time_constant,
-                    hp_omega_n: d.hp_omega_n,
-                    hp_zeta: d.hp_zeta,
-                    hp_gain: d.hp_gain,
-                    dls_lambda: d.dls_lambda,
-                    jacobian_lambda: d.jacobian_lambda,
-                    h,
-                };
-                let mut a = DynamicAllocator::new(geom, &f_max, &cfg)?;
+                let mut a = DynamicAllocator::new(geom, &f_max, &d.config, h)?;
                 if d.thrust_min {
                     let f_min: Vec<f64> = thrusters.iter().map(|s| s.f_min).collect();
                     a.set_thrust_min(&f_min)?;
