@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from marine import checks
 from marine.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -83,6 +84,9 @@ FIGURE_INCHES = 6.0
 MAX_GIF_PIXELS = 500_000_000
 #: Highest frame rate, frames/s (GIF frame durations are whole hundredths of a second).
 MAX_FPS = 100.0
+#: Largest coordinate, length, thrust or rating the drawing helpers take (m or N; beyond it the
+#: arrows and outlines overflow).
+MAX_PLOT = 1e12
 #: Vertices per side of the tapered bow (the stem excluded).
 _BOW_POINTS = 6
 
@@ -155,7 +159,10 @@ def place(points: npt.ArrayLike, north: float, east: float, psi: float) -> _F:
         ``(n, 2)`` plot coordinates ``[east, north]``, m: ``north + x cos psi - y sin psi`` and
         ``east + x sin psi + y cos psi`` (the rotation R(psi) of the NED frame), east first.
     """
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p = checks.array("points", points, lo=-MAX_PLOT, hi=MAX_PLOT).reshape(-1, 2)
+    north = checks.number("north", north, -MAX_PLOT, MAX_PLOT)
+    east = checks.number("east", east, -MAX_PLOT, MAX_PLOT)
+    psi = checks.number("psi", psi)
     c, s = math.cos(psi), math.sin(psi)
     n = north + p[:, 0] * c - p[:, 1] * s
     e = east + p[:, 0] * s + p[:, 1] * c
@@ -199,9 +206,13 @@ def thrust_arrows(
         ``(k, 2)`` arrow components ``[d_east, d_north]``, m: ``scale * f / rating`` along
         ``psi + alpha``, i.e. ``[sin(psi + alpha), cos(psi + alpha)]`` times that length.
     """
-    lx, ly = np.asarray(l_x, dtype=np.float64), np.asarray(l_y, dtype=np.float64)
-    f, a = np.asarray(thrust, dtype=np.float64), np.asarray(alpha, dtype=np.float64)
-    r = np.asarray(rating, dtype=np.float64)
+    lx = checks.array("l_x", l_x, ndim=1, lo=-MAX_PLOT, hi=MAX_PLOT)
+    k = lx.size
+    ly = checks.array("l_y", l_y, ndim=1, size=k, lo=-MAX_PLOT, hi=MAX_PLOT)
+    f = checks.array("thrust", thrust, ndim=1, size=k, lo=-MAX_PLOT, hi=MAX_PLOT)
+    a = checks.array("alpha", alpha, ndim=1, size=k)
+    r = checks.array("rating", rating, ndim=1, size=k, lo=1.0 / MAX_PLOT, hi=MAX_PLOT)
+    scale = checks.number("scale", scale, 0.0, MAX_PLOT, lo_open=True)
     tails = place(np.column_stack([lx, ly]), north, east, psi)
     size = scale * f / r
     vectors = np.column_stack([size * np.sin(psi + a), size * np.cos(psi + a)])

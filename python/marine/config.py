@@ -402,6 +402,8 @@ def per_dof(name: str, value: Any, n: int = 3) -> Any:
     """
     import numpy as np
 
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_LIST:
+        raise ConfigError(f"n: expected an integer in [1, {MAX_LIST}], got {n!r}")
     what = f"a float or a sequence of {n} floats (one per DOF)"
     try:
         a = np.asarray(value, dtype=np.float64)

@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
-from marine.errors import ConfigError
+from marine import _core, checks
+from marine.config import MAX_OMEGA
 
 F64 = npt.NDArray[np.float64]
 
@@ -245,6 +245,7 @@ def wave_frequency_motion(
 
 def wf_stationary_variance(w0: float, lam: float, sigma_w: float) -> float:
     """Stationary variance of eta_WF of eq (4.4) with unit white noise: ``lambda w0 sigma_w^2``."""
-    if not (w0 > 0 and lam > 0 and sigma_w >= 0):
-        raise ConfigError(f"wf: expected w0 > 0, lam > 0, sigma_w >= 0, got {w0}, {lam}, {sigma_w}")
+    w0 = checks.number("w0", w0, 0.0, MAX_OMEGA, lo_open=True, unit="rad/s")
+    lam = checks.number("lam", lam, 0.0, 1.0, lo_open=True)
+    sigma_w = checks.number("sigma_w", sigma_w, 0.0, 1e100)
     return float(lam * w0 * sigma_w**2)

@@ -469,7 +469,7 @@ def campaign(
     (DataFrame, dict)
         One row per run: ``run``, ``seed``, ``thruster`` (-1 = fault-free), ``kind``
         ("none"/"loss"/"stall"), ``stall_value`` (N), ``t_fault`` (s), ``detected``,
-        ``detection_delay`` (s), ``isolated`` (directional isolator, index, -1 = none),
+        ``detection_delay`` (s; NaN: not detected), ``isolated`` (directional isolator, index, -1 = none),
         ``table_isolated`` (Table 4.4 logic in the design's Leu reading, scored at the end of the
         chain's own window in the run with c0 kept), ``table_isolated_sign`` /
         ``table_isolated_normalised`` (each reading), ``table_alm_sign`` / ``table_alm_normalised``
@@ -526,8 +526,8 @@ def campaign_run(
     -------
     (DataFrame, CampaignOutcome)
         The time history and the run's outcome (fields :data:`OUTCOME_FIELDS`: ``t_fault`` s,
-        ``detected``, ``detection_delay`` s, ``isolated`` (-1 = none), ..., ``max_pos`` m,
-        ``max_psi`` rad).
+        ``detected``, ``detection_delay`` s (NaN when nothing was detected after the onset),
+        ``isolated`` (-1 = none), ..., ``max_pos`` m, ``max_psi`` rad).
     """
     import pandas as pd
 

@@ -166,6 +166,8 @@ def rhp_zero_table(speeds: npt.ArrayLike, z_r: npt.ArrayLike, x_r: float = -23.7
     Returns
     -------
     RhpZeroTable
+        ``q1[i, j]`` and ``q2[i, j]`` (rad/s) at ``speed[i]``, ``z_r[j]``; NaN where the transfer
+        function has no such zero (no RHP zero, e.g. a rudder above the roll axis; no real LHP zero).
     """
     u = np.ascontiguousarray(speeds, dtype=np.float64).reshape(-1)
     z = np.ascontiguousarray(z_r, dtype=np.float64).reshape(-1)

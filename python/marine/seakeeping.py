@@ -21,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
+from marine import _core, checks
+from marine.config import MAX_OMEGA
 from marine.errors import ConfigError
 
 F64 = npt.NDArray[np.float64]
@@ -62,6 +63,8 @@ TABLE_3_1_ZETA = tuple(_core.seakeeping.TABLE_3_1_ZETA)
 #: thesis' own 45-deg realisation (Fig 3.4: 1.4475 deg); beam and bow seas change by < 0.1 %
 #: between 2.5 and 5 rad/s (2.734 / 1.179 deg).
 WAVE_OMEGA_MAX = 2.5
+#: Largest spectral density of an elevation spectrum, m^2 s/rad (a 100 m sea peaks below 1e5).
+MAX_DENSITY = 1e10
 
 #: Linear roll model ``a phi'' + b phi' + c phi = f`` (eq 3.6): ``LinearRoll(a, b, c)`` or
 #: ``LinearRoll.from_hull(gm_t, boa, volume, zeta, rho)`` (eqs 3.8-3.10; ``rho`` 1025 kg/m^3 by
@@ -122,8 +125,11 @@ def roll_spectrum(
 
 def roll_rms(omega: npt.ArrayLike, s_elev: npt.ArrayLike, chi: float, u: float, w0: float, zeta: float) -> float:
     """Spectral roll RMS, rad: ``sqrt(int |R|^2 S_slope d omega)`` by the trapezoidal rule on ``omega``."""
-    w = _arr(omega)
-    s_phi = roll_spectrum(w, s_elev, chi, u, w0, zeta).s_phi_wave
+    w = checks.array("omega", omega, ndim=1, min_size=2, lo=0.0, hi=MAX_OMEGA)
+    if np.any(np.diff(w) <= 0):
+        raise ConfigError(f"omega: expected increasing frequencies, got {w.tolist()!r:.200}")
+    s = checks.array("s_elev", s_elev, ndim=1, size=w.size, lo=0.0, hi=MAX_DENSITY)
+    s_phi = roll_spectrum(w, s, chi, u, w0, zeta).s_phi_wave
     return float(np.sqrt(np.trapezoid(s_phi, w)))
 
 
@@ -133,12 +139,11 @@ def components_from_spectrum(omega: npt.ArrayLike, s_elev: npt.ArrayLike, seed: 
     ``d omega_i`` are the widths of the cells around each ``omega_i`` (midpoint rule: half
     distances to the neighbours). Returns ``(amp m, eps rad)``.
     """
-    w = _arr(omega)
-    s = _arr(s_elev)
-    if w.shape != s.shape or w.size < 2 or np.any(np.diff(w) <= 0):
-        raise ConfigError(
-            f"omega: expected >= 2 increasing frequencies matching s_elev, got shapes {w.shape}, {s.shape}"
-        )
+    w = checks.array("omega", omega, ndim=1, min_size=2, lo=0.0, hi=MAX_OMEGA, lo_open=True)
+    s = checks.array("s_elev", s_elev, ndim=1, size=w.size, lo=0.0, hi=MAX_DENSITY)
+    seed = checks.integer("seed", seed)
+    if np.any(np.diff(w) <= 0):
+        raise ConfigError(f"omega: expected increasing frequencies, got {w.tolist()!r:.200}")
     edges = np.concatenate([[w[0] - (w[1] - w[0]) / 2], (w[1:] + w[:-1]) / 2, [w[-1] + (w[-1] - w[-2]) / 2]])
     dw = np.diff(edges)
     rng = np.random.default_rng(seed)

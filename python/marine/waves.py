@@ -26,7 +26,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
+from marine import _core, checks
 from marine.config import WaveSection
 from marine.errors import ConfigError
 
@@ -220,7 +220,8 @@ def spectrum_from_config(wave: WaveSection) -> Spectrum | None:
 
 def propagation_direction(direction_from_deg: float) -> float:
     """Propagation direction ``beta`` (rad, towards) from the scenario ``direction_deg`` (from)."""
-    return math.remainder(math.radians(direction_from_deg) + math.pi, 2 * math.pi)
+    deg = checks.number("direction_from_deg", direction_from_deg, -360.0, 360.0)  # as [wave] direction_deg
+    return math.remainder(math.radians(deg) + math.pi, 2 * math.pi)
 
 
 # --------------------------------------------------------------------------- encounter

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from marine import config, results, waves
+from marine import checks, config, results, waves
 from marine.autopilot import core_config, zigzag
 from marine.capability import CapabilityResult, TimeDomainResult, run_capability
 from marine.metrics import pick
@@ -79,6 +79,7 @@ def _examples() -> list[tuple[str, Any]]:
         ("core_config", core_config),
         ("zigzag", zigzag),
         ("metrics.pick", pick),
+        *((f"checks.{n}", getattr(checks, n)) for n in checks.__all__),
     ]
     return objs
 

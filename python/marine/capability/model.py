@@ -93,7 +93,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import Field, field_validator, model_validator
 
-from marine import _core
+from marine import _core, checks
 from marine.config import (
     MAX_AREA,
     MAX_CURRENT_SPEED,
@@ -166,6 +166,7 @@ def pm_peak_period(hs: float) -> float:
     ``Hs = 0.21 U^2 / g`` and ``w_p = 0.877 g / U`` give ``Tp = (2 pi/0.877) sqrt(Hs/(0.21 g))``;
     floored at 1 s (the period is irrelevant for a calm sea but must be positive).
     """
+    hs = checks.number("hs", hs, 0.0, MAX_HS, unit="m")
     return max(1.0, 2.0 * math.pi / 0.877 * math.sqrt(hs / (0.21 * G)))
 
 

@@ -36,8 +36,10 @@ import numpy.typing as npt
 from scipy.linalg import block_diag, solve_continuous_are
 from scipy.signal import ss2tf
 
+from marine import checks
 from marine.errors import ConfigError, NumericalError
 from marine.rrd.imc import RrdController
+from marine.rrd.limits import MAX_FREQUENCY, MIN_FREQUENCY
 from marine.rrd.plant import RollPlant
 from marine.rrd.tf import TransferFunction
 
@@ -71,6 +73,11 @@ class LqgDesign:
         return self.Ac, self.Bc, -self.Cc, np.zeros((1, 1))
 
 
+#: Range of the LQG weights and noise intensities (rho, V, W_u): beyond it the Riccati equations
+#: lose every digit.
+WEIGHT_RANGE = (1e-12, 1e12)
+
+
 def lqg_controller(
     plant: RollPlant,
     w0: float = 1.1135,
@@ -90,9 +97,11 @@ def lqg_controller(
     V : measurement-noise intensity, rad^2 s
     W_u : fictitious rudder-input noise intensity in the Kalman design, rad^2 s
     """
-    for name, v in (("w0", w0), ("lam", lam), ("rho", rho), ("V", V), ("W_u", W_u)):
-        if not (math.isfinite(v) and v > 0):
-            raise ConfigError(f"lqg_controller.{name}: expected a finite number > 0, got {v}")
+    # ranges of a roll-damping design (beyond them the Riccati data under- or overflow)
+    w0 = checks.number("lqg_controller.w0", w0, MIN_FREQUENCY, MAX_FREQUENCY, unit="rad/s")
+    lam = checks.number("lqg_controller.lam", lam, 1e-6, 10.0)
+    for name, v in (("rho", rho), ("V", V), ("W_u", W_u)):
+        checks.number(f"lqg_controller.{name}", v, WEIGHT_RANGE[0], WEIGHT_RANGE[1])
     Ap, Bp, Cp, _ = plant.ss()
     Kw = 1.0 / math.sqrt(lam * w0)
     Aw = np.array([[0.0, 1.0], [-(w0**2), -2 * lam * w0]])
@@ -177,9 +186,12 @@ def mv_controller(
 
     if not (math.isfinite(rate_rms_max) and rate_rms_max > 0):
         raise ConfigError(f"mv_controller.rate_rms_max: expected a finite number > 0 (rad/s), got {rate_rms_max}")
+    if not (WEIGHT_RANGE[0] <= rho_range[0] < rho_range[1] <= WEIGHT_RANGE[1]):
+        raise ConfigError(
+            f"mv_controller.rho_range: expected {WEIGHT_RANGE[0]:g} <= low < high <= {WEIGHT_RANGE[1]:g}, "
+            f"got {rho_range}"
+        )
     lo, hi = (math.log(v) for v in rho_range)
-    if not (rho_range[0] > 0 and lo < hi):
-        raise ConfigError(f"mv_controller.rho_range: expected 0 < low < high, got {rho_range}")
 
     def design(log_rho: float) -> tuple[LqgDesign, float]:
         d = lqg_controller(plant, w0=w0, lam=lam, rho=math.exp(log_rho), V=V, W_u=W_u)

@@ -16,8 +16,9 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
+from marine import _core, metrics
 from marine._core.studies import RrdRun
+from marine.metrics import rms
 from marine.rrd.discrete import DiscreteController
 from marine.seakeeping import KNOT, WAVE_OMEGA_MAX
 
@@ -26,15 +27,10 @@ F64 = npt.NDArray[np.float64]
 __all__ = ["RrdRun", "roll_reduction", "run_rrd", "rms"]
 
 
-def rms(x: npt.ArrayLike) -> float:
-    """Root mean square of ``x``."""
-    a = np.asarray(x, dtype=np.float64)
-    return float(np.sqrt(np.mean(a * a)))
-
-
 def roll_reduction(run_cl: RrdRun, run_ol: RrdRun) -> float:
-    """RR(phi) = 100 (1 - rms(phi_cl) / rms(phi_ol)), in percent (Sec 3.1.8)."""
-    return 100.0 * (1.0 - rms(run_cl.phi) / rms(run_ol.phi))
+    """RR(phi) = 100 (1 - rms(phi_cl) / rms(phi_ol)), in percent (Sec 3.1.8): the
+    :func:`marine.metrics.roll_reduction` of the two runs' roll."""
+    return metrics.roll_reduction(run_cl.phi, run_ol.phi)
 
 
 def run_rrd(

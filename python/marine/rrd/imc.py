@@ -31,7 +31,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize_scalar
 
+from marine import checks
 from marine.errors import ConfigError
+from marine.rrd.limits import MAX_FREQUENCY, MIN_FREQUENCY
 from marine.rrd.plant import RollPlant
 from marine.rrd.tf import LtiLike, TransferFunction, as_transfer_function, closed_loop_poles
 
@@ -64,8 +66,11 @@ def min_zeta_d(M1: float, M3: float, ws: float, w1: float, w2: float) -> float:
     """
     if not (0 < M3 < M1 < 1):
         raise ConfigError(f"M1, M3: expected 0 < M3 < M1 < 1, got M1 = {M1}, M3 = {M3}")
-    if not (0 < w1 < ws < w2 and math.isfinite(w2)):
-        raise ConfigError(f"band: expected 0 < w1 < ws < w2 (rad/s), got w1 = {w1}, ws = {ws}, w2 = {w2}")
+    if not (MIN_FREQUENCY <= w1 < ws < w2 <= MAX_FREQUENCY):
+        raise ConfigError(
+            f"band: expected {MIN_FREQUENCY:g} <= w1 < ws < w2 <= {MAX_FREQUENCY:g} rad/s, "
+            f"got w1 = {w1}, ws = {ws}, w2 = {w2}"
+        )
     xmax = max(abs(w1 / ws - ws / w1), abs(w2 / ws - ws / w2))
     return 0.5 * xmax * math.sqrt((1 - M1 * M1) / (M1 * M1 - M3 * M3))
 
@@ -117,12 +122,16 @@ class DesiredSensitivity:
         return np.asarray(2 * (self.zeta_d - self.zeta_s) * ws * sa / (sa * sa + 2 * self.zeta_s * ws * sa + ws * ws))
 
 
+#: Largest entry of a design vector x (gain, frequency, time constant, ratio).
+X_MAX = 1e6
+
+
 def _check_x(x: npt.ArrayLike) -> F64:
     xa = np.asarray(x, dtype=np.float64).reshape(-1)
     if xa.size != 4 or not np.all(np.isfinite(xa)):
         raise ConfigError(f"x: expected 4 finite numbers [x1, x2, x3, x4], got {xa}")
-    if xa[0] <= 0 or xa[1] <= 0 or xa[2] < 0 or xa[3] <= 0:
-        raise ConfigError(f"x: expected x1 > 0, x2 > 0, x3 >= 0, x4 > 0, got {xa}")
+    if not (0 < xa[0] <= X_MAX and 0 < xa[1] <= X_MAX and 0 <= xa[2] <= X_MAX and 0 < xa[3] <= X_MAX):
+        raise ConfigError(f"x: expected 0 < x1, x2, x4 <= {X_MAX:g} and 0 <= x3 <= {X_MAX:g}, got {xa}")
     return xa
 
 
@@ -131,7 +140,9 @@ def loop_gain(
 ) -> C128:
     """L(j w) = C_x G of eq (3.39): (S_des^-1 - 1) x1 (s/q1 - 1)/(1 + s/x2) (1 + x3 s)/(1 + x3 s/x4)/(1 + tau_h s)."""
     xa = _check_x(x)
-    s = 1j * np.asarray(w, dtype=np.float64)
+    s = 1j * checks.array("w", w, lo=0.0, hi=MAX_FREQUENCY)
+    q1 = checks.number("q1", q1, MIN_FREQUENCY, MAX_FREQUENCY, unit="rad/s")
+    tau_h = checks.number("tau_h", tau_h, 0.0, 1e3, unit="s")
     lead = (1 + xa[2] * s) / (1 + xa[2] / xa[3] * s)
     return np.asarray(sdes.inv_minus_one(s) * xa[0] * (s / q1 - 1) / (1 + s / xa[1]) * lead / (1 + tau_h * s))
 

@@ -27,13 +27,15 @@ ln M1 at w2 (a shape assumption). The rectangle bounds need only |S| <= M1 on th
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from marine.errors import ConfigError
+from marine import checks
+from marine.errors import ConfigError, NumericalError
 
 F64 = npt.NDArray[np.float64]
 
@@ -54,33 +56,51 @@ RectConvention = Literal["thesis", "rigorous"]
 TriVariant = Literal["printed", "corrected", "rigorous", "literal"]
 RECT_CONVENTIONS: tuple[RectConvention, ...] = ("thesis", "rigorous")
 TRI_VARIANTS: tuple[TriVariant, ...] = ("printed", "corrected", "rigorous", "literal")
+#: Range of the frequencies (RHP zero, band edges, notch), rad/s: roll damping works near 1 rad/s;
+#: beyond it the kernel and the bounds under- or overflow.
+MIN_FREQUENCY = 1e-6
+MAX_FREQUENCY = 1e3
 
 
 def poisson_kernel(q: float, w: npt.ArrayLike) -> F64:
     """Poisson kernel W(q, w) = q / (q^2 + w^2) of eq (3.22), 1/(rad/s)."""
-    wa = np.asarray(w, dtype=np.float64)
+    _check_q(q)
+    wa = checks.array("w", w, lo=-MAX_FREQUENCY, hi=MAX_FREQUENCY)
     return np.asarray(q / (q * q + wa * wa), dtype=np.float64)
 
 
 def theta_q(q: float, wa: float, wb: float) -> float:
     """Kernel mass Theta_q(wa, wb) = atan(wb/q) - atan(wa/q) of eq (3.24), rad (wb may be inf)."""
     _check_q(q)
+    wa = checks.number("wa", wa, -MAX_FREQUENCY, MAX_FREQUENCY, unit="rad/s")
+    if not (wb == math.inf or -MAX_FREQUENCY <= wb <= MAX_FREQUENCY):
+        raise ConfigError(f"wb: expected a frequency in [{-MAX_FREQUENCY:g}, {MAX_FREQUENCY:g}] rad/s or inf, got {wb}")
     return math.atan(wb / q) - math.atan(wa / q)
 
 
 def _check_q(q: float) -> None:
-    if not (math.isfinite(q) and q > 0):
-        raise ConfigError(f"q: expected a finite RHP zero > 0 (rad/s), got {q}")
+    if not (math.isfinite(q) and MIN_FREQUENCY <= q <= MAX_FREQUENCY):
+        raise ConfigError(f"q: expected an RHP zero in [{MIN_FREQUENCY:g}, {MAX_FREQUENCY:g}] rad/s, got {q}")
 
 
 def _check_band(w1: float, w2: float) -> None:
-    if not (math.isfinite(w1) and math.isfinite(w2) and 0 <= w1 < w2):
-        raise ConfigError(f"band: expected finite 0 <= w1 < w2 (rad/s), got w1 = {w1}, w2 = {w2}")
+    if not (math.isfinite(w1) and math.isfinite(w2) and 0 <= w1 < w2 <= MAX_FREQUENCY):
+        raise ConfigError(f"band: expected 0 <= w1 < w2 <= {MAX_FREQUENCY:g} rad/s, got w1 = {w1}, w2 = {w2}")
 
 
 def _check_m(name: str, m: float, upper: float = 1.0) -> None:
     if not (math.isfinite(m) and 0 < m < upper):
         raise ConfigError(f"{name}: expected 0 < {name} < {upper}, got {m}")
+
+
+def _exp_bound(context: str, log_bound: float) -> float:
+    """``exp(log_bound)``, a NumericalError when the bound is beyond floating point (a band or
+    notch so deep that no finite out-of-band peak satisfies the Poisson integral)."""
+    if not log_bound < math.log(sys.float_info.max):
+        raise NumericalError(
+            f"{context}: the bound exp({log_bound:.6g}) overflows: the specification admits no finite out-of-band peak"
+        )
+    return math.exp(log_bound)
 
 
 def rect_bound(M1: float, q: float, w1: float, w2: float, convention: RectConvention = "thesis") -> float:
@@ -93,10 +113,10 @@ def rect_bound(M1: float, q: float, w1: float, w2: float, convention: RectConven
     _check_band(w1, w2)
     _check_m("M1", M1)
     th = theta_q(q, w1, w2)
-    if convention == "thesis":
-        return float(M1 ** (-th / (math.pi - th)))
-    if convention == "rigorous":
-        return float(M1 ** (-th / (math.pi / 2 - th)))
+    if convention in RECT_CONVENTIONS:
+        e = -th / ((math.pi if convention == "thesis" else math.pi / 2) - th)
+        _exp_bound("rect_bound", e * math.log(M1))  # refuses a bound beyond floating point
+        return float(M1**e)
     raise ConfigError(f"convention: expected one of {RECT_CONVENTIONS}, got {convention!r}")
 
 
@@ -142,7 +162,7 @@ def triangle_bound(
     th = theta_q(q, w1, w2)
     integral = d1 * math.log(M1) + d2 * math.log(M3)
     denom = math.pi / 2 - th if variant == "rigorous" else math.pi - th
-    return float(math.exp(-integral / denom))
+    return _exp_bound("triangle_bound", -integral / denom)
 
 
 def band_m2_bound(q: float, w: npt.ArrayLike, mag: npt.ArrayLike, w1: float, w2: float) -> float:
@@ -154,15 +174,15 @@ def band_m2_bound(q: float, w: npt.ArrayLike, mag: npt.ArrayLike, w1: float, w2:
     """
     _check_q(q)
     _check_band(w1, w2)
-    wa = np.asarray(w, dtype=np.float64)
-    ma = np.asarray(mag, dtype=np.float64)
+    wa = checks.array("w", w, ndim=1, lo=0.0, hi=MAX_FREQUENCY)
+    ma = checks.array("mag", mag, ndim=1, size=wa.size, lo=0.0, hi=1e300, lo_open=True)
     inside = (wa >= w1) & (wa <= w2)
     if inside.sum() < 2:
         raise ConfigError(f"w: expected at least 2 samples inside [{w1}, {w2}], got {int(inside.sum())}")
     f = np.log(ma[inside]) * poisson_kernel(q, wa[inside])
     integral = float(np.trapezoid(f, wa[inside]))
     th = theta_q(q, float(wa[inside][0]), float(wa[inside][-1]))
-    return math.exp(-integral / (math.pi / 2 - th))
+    return _exp_bound("band_m2_bound", -integral / (math.pi / 2 - th))
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,7 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from marine.errors import ConfigError, SolverError
-from marine.rrd.imc import TAU_H_DEFAULT, DesiredSensitivity, RrdController, imc_controller
+from marine.rrd.imc import TAU_H_DEFAULT, DesiredSensitivity, RrdController, _check_x, imc_controller
 from marine.rrd.plant import RollPlant
 
 F64 = npt.NDArray[np.float64]
@@ -438,7 +438,7 @@ def cost_terms(plant: RollPlant, x: npt.ArrayLike, settings: OptSettings | None 
     """(||S_des - S_x||^2, ||C_x S_x||^2) of a design ``x`` on the settings' grid."""
     st = replace(settings or OptSettings(), alpha=0.5)
     sdes = DesiredSensitivity.from_spec(st.M1, st.M3, st.ws, *st.band)
-    js, _, jc, _ = _Problem(plant, sdes, st).cost_terms(np.asarray(x, dtype=np.float64))
+    js, _, jc, _ = _Problem(plant, sdes, st).cost_terms(_check_x(x))
     return js, jc
 
 

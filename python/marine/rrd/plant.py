@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from marine import checks
 from marine.errors import ConfigError
 from marine.seakeeping import KNOT
 
@@ -56,11 +57,13 @@ def k_roll_estimate(
     no K_roll. Only the control-effort cost (eq 3.41) and the LQG benchmark depend on it; the
     sensitivity of the IMC/optimised designs does not (spec §3.5).
     """
-    for name, v in (("speed", speed), ("rho", rho), ("rudder_area", rudder_area), ("z_r", z_r)):
-        if not (math.isfinite(v) and v > 0):
-            raise ConfigError(f"k_roll_estimate.{name}: expected a finite number > 0, got {v}")
-    if not (math.isfinite(roll_inertia) and roll_inertia > 0):
-        raise ConfigError(f"k_roll_estimate.roll_inertia: expected a finite number > 0, got {roll_inertia}")
+    # ranges of a ship (beyond them the product overflows or underflows)
+    speed = checks.number("k_roll_estimate.speed", speed, 0.0, 100.0, lo_open=True, unit="m/s")
+    rho = checks.number("k_roll_estimate.rho", rho, 0.0, 1e4, lo_open=True, unit="kg/m^3")
+    rudder_area = checks.number("k_roll_estimate.rudder_area", rudder_area, 1e-6, 1e4, unit="m^2")
+    dcl_per_deg = checks.number("k_roll_estimate.dcl_per_deg", dcl_per_deg, 0.0, 10.0, lo_open=True, unit="1/deg")
+    z_r = checks.number("k_roll_estimate.z_r", z_r, 1e-6, 1e4, unit="m")
+    roll_inertia = checks.number("k_roll_estimate.roll_inertia", roll_inertia, 1e-6, 1e15, unit="kg m^2")
     lift_per_rad = 0.5 * rho * speed**2 * rudder_area * dcl_per_deg * 180.0 / math.pi
     return lift_per_rad * z_r / roll_inertia
 

@@ -128,9 +128,7 @@ impl RrdEvalConfig {
         check::finite("rrd_eval.chi", self.chi)?;
         check::positive("rrd_eval.w0", self.w0)?;
         check::in_range("rrd_eval.zeta", self.zeta, 0.0, 1.0)?;
-        if self.n_components == 0 {
-            return Err(MarineError::config("rrd_eval.n_components", 0, ">= 1"));
-        }
+        crate::caps::count("rrd_eval.n_components", self.n_components, crate::caps::MAX_COMPONENTS)?;
         check::positive("rrd_eval.omega_range[0]", self.omega_range.0)?;
         if !(self.omega_range.1.is_finite() && self.omega_range.1 > self.omega_range.0) {
             return Err(MarineError::config(
@@ -385,6 +383,16 @@ mod tests {
             let v = WaveRoll::new(&c).unwrap().variance();
             let s = spectral_variance(&c);
             assert!((v / s - 1.0).abs() < 0.03, "chi {chi}: {v} vs {s}");
+        }
+    }
+
+    #[test]
+    fn a_component_count_beyond_the_cap_is_refused_before_allocating() {
+        // 2^63 components overflowed the capacity of the component vectors (a panic)
+        for n in [0, crate::caps::MAX_COMPONENTS + 1, 1 << 63] {
+            let c = RrdEvalConfig { n_components: n, ..cfg(90.0, 1) };
+            let e = WaveRoll::new(&c).unwrap_err();
+            assert!(e.to_string().starts_with("rrd_eval.n_components: expected an integer in [1, 1000000]"), "{e}");
         }
     }
 

@@ -404,7 +404,7 @@ fn phasor_series(
     let rot: Vec<(f64, f64)> = if recurrence { rate.iter().map(|r| (r * dt).sin_cos()).collect() } else { Vec::new() };
     let mut zr = vec![0.0; nc];
     let mut zi = vec![0.0; nc];
-    let mut out = vec![0.0; n * nd];
+    let mut out = crate::caps::zeros("n", crate::caps::elements("n", n, nd)?)?;
     let mut check = crate::parallel::InterruptCheck::per_work(nc * nd);
     for m in 0..n {
         check.tick("first-order wave load series")?;
@@ -467,7 +467,7 @@ pub fn slowly_varying_drift_series(
     let (d, _) = table.per_component(field, psi, outside)?;
     let (p0, rate) = phases(field, start, velocity, t0);
     let nc = field.len();
-    let mut out = vec![0.0; n * nd];
+    let mut out = crate::caps::zeros("n", crate::caps::elements("n", n, nd)?)?;
     let mut acc = vec![[0.0_f64; 4]; nd]; // (re+, im+, re-, im-)
     let mut check = crate::parallel::InterruptCheck::per_work(nc * nd);
     for m in 0..n {
@@ -609,6 +609,23 @@ mod tests {
         assert!(e.to_string().starts_with("rao.amplitude"), "{e}");
         assert!(RaoTable::new(&[0.5, 1.0], &[0.0, 7.0], 1, &[1.0; 4], &[0.0; 4]).is_err());
         assert!(RaoTable::drift(&[0.5, 1.0], &[0.0], 1, &[-1.0, 2.0]).is_ok());
+    }
+
+    #[test]
+    fn a_sample_count_beyond_the_array_cap_is_a_config_error_naming_n() {
+        // 2^63 samples overflowed `n * n_dof` (a panic); 1e12 aborted on the allocation
+        let f = WaveField::from_components(&[1.0], &[2.0], &[PI], &[0.3]).unwrap();
+        let (t, z) = (table(), (0.0, 0.0));
+        for n in [1_usize << 63, 1_000_000_000_000] {
+            let e = first_order_series(&t, &f, 0.0, 1.0, z, z, 0.0, 0.1, n, Outside::Error, true).unwrap_err();
+            assert!(e.to_string().starts_with("n: expected at most"), "{e}");
+            let e = first_order_derivative_series(&t, &f, 0.0, 1.0, z, z, 0.0, 0.1, n, Outside::Error, 1).unwrap_err();
+            assert!(e.to_string().starts_with("n: expected at most"), "{e}");
+            let d = RaoTable::drift(&[0.5, 1.5], &[0.0], 1, &[-1.0, 3.0]).unwrap();
+            let e = slowly_varying_drift_series(&d, &f, 0.0, 1.0, z, z, 0.0, 0.1, n, Outside::Error).unwrap_err();
+            assert!(e.to_string().starts_with("n: expected at most"), "{e}");
+        }
+        assert_eq!(first_order_series(&t, &f, 0.0, 1.0, z, z, 0.0, 0.1, 3, Outside::Error, true).unwrap().len(), 3);
     }
 
     #[test]

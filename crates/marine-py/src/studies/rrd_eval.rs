@@ -4,7 +4,7 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::convert::{or_default, to_py1};
+use crate::convert::{arg, or_default, to_py1};
 use crate::errors::IntoPyResult;
 use crate::rrd::DiscreteLti;
 
@@ -51,15 +51,15 @@ crate::convert::series_record! {
 ))]
 fn rrd_evaluate<'py>(
     py: Python<'py>,
-    chi: f64,
-    seed: u64,
+    #[pyo3(from_py_with = arg::chi)] chi: f64,
+    #[pyo3(from_py_with = arg::seed)] seed: u64,
     controller: Option<PyRefMut<'py, DiscreteLti>>,
     speed: Option<f64>,
     hs: Option<f64>,
     t1: Option<f64>,
     w0: Option<f64>,
     zeta: Option<f64>,
-    n_components: Option<usize>,
+    #[pyo3(from_py_with = arg::n_components)] n_components: Option<usize>,
     omega_min: Option<f64>,
     omega_max: Option<f64>,
     duration: Option<f64>,
