@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import operator
+from typing import Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -125,7 +126,10 @@ def array(
     return a
 
 
-def finite_result(context: str, value: _F) -> _F:
+_A = TypeVar("_A", bound="np.ndarray[Any, Any]")
+
+
+def finite_result(context: str, value: _A) -> _A:
     """``value`` unchanged when every entry is finite; otherwise a NumericalError naming ``context``
     and the first non-finite entry (an overflow of finite arguments).
 

@@ -415,7 +415,7 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
         "tau": lambda: np.ones((8, 3)),
         "v_c_n": lambda: np.zeros((8, 2)),
     },
-    "FdiChain.__new__": {"psa": lambda: np.ones((3, 3)), "leu": lambda: np.ones(3)},
+    "FdiChain.__new__": {"psa": lambda: np.ones((3, 4)), "leu": lambda: np.ones(3)},
     "StaticAllocator.run": {"tau": lambda: np.ones((5, 3))},
     "DynamicAllocator.run": {"tau": lambda: np.ones((5, 3))},
     "QpAllocator.run": {"tau": lambda: np.ones((5, 3))},
@@ -466,6 +466,22 @@ _MORE: dict[str, dict[str, Callable[[], Any]]] = {
         "outside": lambda: "zero",
     },
 }
+# baselines that work (the integer pass needs the call to get past the other arguments)
+for _t, _o in {
+    "roll_spectral_rms": {"n": lambda: 101},
+    "FluidMemory.__new__": {"max_order": lambda: 4},
+    "WaveFilter.set_notch_frequency": {"i": lambda: 0},
+    "simulate": {"dt": lambda: 0.1, "control_dt": lambda: 0.1, "duration": lambda: 1.0},
+    "zigzag": {"nomoto": lambda: (0.1, 30.0)},
+    "FdiChain.__new__": {"leu": lambda: np.ones(4), "leu_reading": lambda: "sign"},
+    "DpJob.__new__": {
+        "controller": lambda: _pid_spec(),
+        "dt": lambda: 0.1,
+        "control_dt": lambda: 0.1,
+        "duration": lambda: 5.0,
+    },
+}.items():
+    _MORE[_t] = {**_MORE.get(_t, {}), **_o}
 for _t, _o in _MORE.items():
     OVERRIDES[_t] = {**OVERRIDES.get(_t, {}), **_o}
 for _t in (
@@ -475,7 +491,8 @@ for _t in (
     "slowly_varying_drift_series",
     "RaoTable.interpolate",
 ):
-    OVERRIDES[_t] = {**OVERRIDES.get(_t, {})}
+    # the bundled field's band is wider than the test table: components outside give zero
+    OVERRIDES[_t] = {**OVERRIDES.get(_t, {}), "outside": lambda: "zero"}
 
 
 def _instances() -> dict[str, Callable[[], Any]]:
@@ -545,7 +562,9 @@ def _instances() -> dict[str, Callable[[], Any]]:
         "LuenbergerResidual": lambda: c.LuenbergerResidual(M3, D3, np.ones((3, 6)), np.ones(3), 0.1),
         "Cusum": lambda: c.Cusum(0.0, 1.0, 1.0, 5.0),
         "Reconfigurator": lambda: c.Reconfigurator(_T6(), -np.ones(6), np.ones(6)),
-        "FdiChain": lambda: c.FdiChain(M3, D3, _T6(), 0.5, np.ones(3), 0.1, np.ones((3, 3)), np.ones(3), 5),
+        "FdiChain": lambda: c.FdiChain(
+            M3, D3, _T6(), 0.5, np.ones(3), 0.1, np.ones((3, 4)), np.ones(4), 5, leu_reading="sign"
+        ),
         # heading control and wave filtering (Nomoto K = -0.318 1/s, T = 23.7 s: the naval vessel at 7 m/s)
         "FirstOrderFilter": lambda: c.FirstOrderFilter(2.0, 0.1),
         "NotchFilter": lambda: c.NotchFilter(0.8, 0.5, 0.1),
@@ -684,6 +703,47 @@ def build(target: str, seed: int) -> tuple[Callable[..., Any], list[Any], dict[s
             args[name] = tuple(value) if ann.startswith("tuple[") and isinstance(value, list) else value
             mutated.append(name)
     return fn, [], args, mutated
+
+
+def int_values(kind: str) -> list[Any]:
+    """Every extreme of an integer argument (``int``) or integer list (``int_list``)."""
+    if kind == "int":
+        return list(INTS)
+    if kind == "int_list":
+        return [[], [0, 0], list(range(5)), *([i] for i in INTS)]
+    return []
+
+
+def int_cases() -> list[tuple[str, str, int]]:
+    """Every ``(target, argument, k)``: each integer argument of each target set to its k-th
+    extreme (sizes, counts, indices and seeds: where a bad value becomes an allocation)."""
+    out = []
+    for t in targets():
+        for name, ann, _ in stub_signatures().get(t, []):
+            out += [(t, name, k) for k in range(len(int_values(_kind(ann))))]
+    return out
+
+
+def invoke_int(target: str, name: str, k: int) -> Any:
+    """The baseline call of ``target`` (its required arguments and those with an override) with
+    ``name`` at its k-th extreme (``k = -1``: at its baseline value)."""
+    rng = random.Random(f"{target}:int")
+    cls_name, _, meth = target.partition(".")
+    obj = getattr(flat_core(), cls_name)
+    if meth == "__new__":
+        fn: Callable[..., Any] = obj
+    elif meth:
+        static = isinstance(inspect.getattr_static(obj, meth), staticmethod)
+        fn = getattr(obj, meth) if static else getattr(instance_factories()[cls_name](), meth)
+    else:
+        fn = obj
+    args: dict[str, Any] = {}
+    for n, ann, has_default in stub_signatures().get(target, []):
+        if n == name:
+            args[n] = int_values(_kind(ann))[k] if k >= 0 else baseline(target, n, ann, rng)
+        elif not has_default or n in OVERRIDES.get(target, {}):
+            args[n] = baseline(target, n, ann, rng)
+    return fn(**args)
 
 
 def invoke(target: str, seed: int) -> Any:

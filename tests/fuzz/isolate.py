@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import re
 import resource
 import select
 import signal
@@ -198,6 +199,20 @@ class Isolated:
     def exec(self, code: str, timeout: float | None = None, **namespace: Any) -> Outcome:
         """Run ``code`` with ``namespace`` as globals; the value left in ``result`` is checked."""
         return self._submit("exec", {"code": code, "namespace": namespace}, timeout)
+
+
+def violation(outcome: Outcome, nonfinite_ok: re.Pattern[str] | None = None) -> str | None:
+    """Why an outcome breaks the API fuzz property (None if it holds): a finite result (or one
+    whose only non-finite value is at a path ``nonfinite_ok`` matches: a documented meaning), or
+    a MarineError whose message names a field (``"<field>: expected ..."``, or its context)."""
+    if outcome.status == "ok":
+        if outcome.nonfinite is None:
+            return None
+        ok = nonfinite_ok is not None and nonfinite_ok.fullmatch(outcome.nonfinite)
+        return None if ok else "silent non-finite value"
+    if outcome.status == "raised" and outcome.is_marine_error:
+        return None if re.match(r"^\S[^:]*:", outcome.message) else "MarineError without a field name"
+    return outcome.status
 
 
 def describe(case: object, outcome: Outcome) -> str:

@@ -331,6 +331,94 @@ OVERRIDE: dict[str, dict[str, Callable[[], Any]]] = {
 }
 
 
+def _controller() -> Any:
+    from marine.rrd.imc import imc_controller
+
+    return imc_controller(_plant(), _sdes())
+
+
+def _tf() -> Any:
+    from marine.rrd.tf import TransferFunction
+
+    return TransferFunction(np.array([1.0, 0.5]), np.array([1.0, 2.0, 1.0]))
+
+
+def _discrete() -> Any:
+    from marine.rrd.discrete import DiscreteController
+
+    return DiscreteController.from_transfer_function(_tf(), 0.1)
+
+
+# Python classes whose constructor, class methods and methods are targets too
+# (``module.Class``, ``module.Class.method``), with a factory of an instance for the methods.
+CLASSES: dict[str, Callable[[], Any]] = {
+    "marine.rrd.plant.RollPlant": _plant,
+    "marine.rrd.imc.DesiredSensitivity": _sdes,
+    "marine.rrd.imc.RrdController": _controller,
+    "marine.rrd.tf.TransferFunction": _tf,
+    "marine.rrd.discrete.DiscreteController": _discrete,
+    "marine.rrd.optimise.OptSettings": lambda: None,  # fields only
+}
+BASE.update(
+    k_roll=lambda: 0.14,
+    q2=lambda: 0.33,
+    p1=lambda: 0.42,
+    p2=lambda: 0.04,
+    w_phi=lambda: 1.14,
+    zeta_phi=lambda: 0.094,
+    zeta_s=lambda: 0.1,
+    zeta_d=lambda: 0.5,
+    poles=lambda: np.array([-0.4, -0.04, -0.1 + 1.1j, -0.1 - 1.1j]),
+    c_phi=_tf,
+    num=lambda: np.array([1.0, 0.5]),
+    den=lambda: np.array([1.0, 2.0, 1.0]),
+    tf=_tf,
+    ts=lambda: 0.1,
+    ctrl=_controller,
+    y=lambda: 0.1,
+    s=lambda: 1j * np.linspace(0.1, 3.0, 30),
+    C=lambda: np.array([[1.0, 0.0]]),
+)
+OVERRIDE.update(
+    {
+        "marine.rrd.discrete.DiscreteController": {"D": lambda: np.array([[0.0]])},
+        "marine.rrd.imc.DesiredSensitivity.from_spec": {"M1": lambda: 0.5, "M3": lambda: 0.2},
+        "marine.rrd.discrete.DiscreteController.run": {"y": lambda: np.sin(np.linspace(0.0, 5.0, 50))},
+    }
+)
+
+
+def _class_members(path: str) -> dict[str, Callable[..., Any]]:
+    """``path`` (the constructor) and ``path.name`` of each public class method and method."""
+    mn, cls_name = path.rsplit(".", 1)
+    cls = getattr(importlib.import_module(mn), cls_name)
+    out: dict[str, Callable[..., Any]] = {path: cls}
+    for name, v in vars(cls).items():
+        if name.startswith("_") or name in ("to_control", "to_scipy", "to_state_space", "describe"):
+            continue  # the conversions are tested by test_rrd_lti_interop
+        if isinstance(v, classmethod):
+            out[f"{path}.{name}"] = getattr(cls, name)
+        elif inspect.isfunction(v):
+            out[f"{path}.{name}"] = v
+    return out
+
+
+@cache
+def callables() -> dict[str, Callable[..., Any]]:
+    """The functions of :func:`functions` and the members of :data:`CLASSES`."""
+    out = dict(functions())
+    for path in CLASSES:
+        out.update(_class_members(path))
+    return out
+
+
+def _signature(target: str) -> list[inspect.Parameter]:
+    params = list(inspect.signature(callables()[target]).parameters.values())
+    if target.rsplit(".", 1)[0] in CLASSES and params and params[0].name == "self":
+        params = params[1:]
+    return params
+
+
 def _public_modules() -> list[str]:
     import marine
 
@@ -354,10 +442,9 @@ def functions() -> dict[str, Callable[..., Any]]:
 
 def baseline_factories(target: str) -> dict[str, Callable[[], Any]] | None:
     """The argument factories of a target's baseline call (None when an argument has none)."""
-    fn = functions()[target]
     over = OVERRIDE.get(target, {})
     args: dict[str, Callable[[], Any]] = {}
-    for p in inspect.signature(fn).parameters.values():
+    for p in _signature(target):
         if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
             continue
         if p.name in over:
@@ -374,20 +461,18 @@ def baseline_factories(target: str) -> dict[str, Callable[[], Any]] | None:
 @cache
 def targets() -> list[str]:
     """The fuzzed functions: every public one with a baseline, outside the skipped ones."""
-    return sorted(
-        t
-        for t in functions()
-        if t.rsplit(".", 1)[0] not in SKIP_MODULES and t not in SKIP and baseline_factories(t) is not None
-    )
+    funcs = [t for t in functions() if t.rsplit(".", 1)[0] not in SKIP_MODULES and t not in SKIP]
+    members = [t for path in CLASSES for t in _class_members(path)]
+    return sorted(t for t in funcs + members if baseline_factories(t) is not None)
 
 
 def fuzzed_arguments(target: str) -> list[str]:
     """The arguments a case may replace: the baseline's and the defaulted numbers and strings."""
-    fn = functions()[target]
     names = list(baseline_factories(target) or {})
-    for p in inspect.signature(fn).parameters.values():
+    for p in _signature(target):
         d = p.default
-        if p.name not in names and not isinstance(d, bool) and isinstance(d, int | float | str):
+        number_tuple = isinstance(d, tuple) and d and all(isinstance(v, float) for v in d)
+        if p.name not in names and not isinstance(d, bool) and (isinstance(d, int | float | str) or number_tuple):
             names.append(p.name)
     return names
 
@@ -404,6 +489,9 @@ def extremes(value: Any) -> list[Any]:
         return ["no_such_choice", ""]
     if isinstance(value, list):
         return [[math.nan] * len(value), [-1.0] * len(value), [], [1e308] * len(value)]
+    if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):
+        n = len(value)
+        return [(math.nan,) * n, (-1.0,) * n, value[::-1], (1e308,) * n, (0.0,) * n]
     if isinstance(value, np.ndarray) and value.dtype.kind in "fc":
         return [value * np.nan, -value, value[:0], value[:1], np.full_like(value, 1e308), value[..., None]]
     if isinstance(value, np.ndarray) and value.dtype.kind == "b":
@@ -412,8 +500,7 @@ def extremes(value: Any) -> list[Any]:
 
 
 def _defaults(target: str) -> dict[str, Any]:
-    fn = functions()[target]
-    return {p.name: p.default for p in inspect.signature(fn).parameters.values() if p.default is not p.empty}
+    return {p.name: p.default for p in _signature(target) if p.default is not p.empty}
 
 
 def cases() -> list[tuple[str, str, int]]:
@@ -428,7 +515,10 @@ def cases() -> list[tuple[str, str, int]]:
 
 def build(target: str, arg: str | None, k: int) -> tuple[Callable[..., Any], dict[str, Any]]:
     """The function and keyword arguments of one case (``arg`` None: the baseline call)."""
-    fn = functions()[target]
+    fn = callables()[target]
+    owner = target.rsplit(".", 1)[0]
+    if owner in CLASSES and inspect.isfunction(fn):
+        fn = getattr(CLASSES[owner](), target.rsplit(".", 1)[1])  # bound to a fresh instance
     kwargs = {name: f() for name, f in (baseline_factories(target) or {}).items()}
     if arg is not None:
         value = kwargs[arg] if arg in kwargs else _defaults(target)[arg]

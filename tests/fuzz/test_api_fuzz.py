@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 from . import api_cases
 from .isolate import Isolated, Outcome, describe
+from .isolate import violation as _violation
 
 pytestmark = pytest.mark.slow
 
@@ -36,19 +37,29 @@ NONFINITE_OK = {
 }
 
 CODE = "import api_cases\nresult = api_cases.invoke(target, seed)"
+INT_CODE = "import api_cases\nresult = api_cases.invoke_int(target, name, k)"
+# integer arguments whose baseline call is refused for another argument, with the reason
+INT_BASELINE_REFUSED = {
+    **dict.fromkeys(
+        ["AutopilotSpec.__new__.n_components", "AutopilotSpec.__new__.compass_every", "AutopilotSpec.__new__.decimate"],
+        "needs a list of scheduled changes (fuzzed through the autopilot scenario kind)",
+    ),
+    **dict.fromkeys(
+        ["FinRudderSpec.__new__.record_every", "FinRudderSpec.__new__.rao_n"],
+        "needs a list of seas (fuzzed through the fin_rudder scenario kind)",
+    ),
+    **dict.fromkeys(
+        ["autopilot_batch.seeds", "autopilot_batch.threads"],
+        "needs a list of AutopilotSpec (fuzzed through the autopilot sweep)",
+    ),
+    "CapabilityProblem.consequence_series.threads": "needs thruster groups and a trajectory",
+}
 
 
 def violation(target: str, outcome: Outcome) -> str | None:
-    """Why an outcome breaks the property (None if it holds)."""
-    if outcome.status == "ok":
-        if outcome.nonfinite is None:
-            return None
-        ok = NONFINITE_OK.get(target)
-        return None if ok is not None and ok.fullmatch(outcome.nonfinite) else "silent non-finite value"
-    if outcome.status == "raised" and outcome.is_marine_error:
-        # every MarineError message is "<field>: expected ..." or names its context/solver
-        return None if re.match(r"^\S[^:]*:", outcome.message) else "MarineError without a field name"
-    return outcome.status
+    """Why an outcome breaks the property (None if it holds): :func:`isolate.violation` with the
+    target's documented non-finite values."""
+    return _violation(outcome, NONFINITE_OK.get(target))
 
 
 def test_targets_cover_the_module() -> None:
@@ -77,6 +88,30 @@ def test_api_call_is_finite_or_a_marine_error(isolated: Isolated, target: str, s
     outcome = isolated.exec(CODE, target=target, seed=seed)
     why = violation(target, outcome)
     assert why is None, f"{why}: " + describe((target, seed), outcome)
+
+
+def test_every_integer_argument_at_every_extreme(isolated: Isolated) -> None:
+    # not sampled: each integer argument (sizes, counts, indices, seeds) of each callable at each
+    # extreme integer, where a bad value becomes an allocation; found a `capacity overflow` panic
+    # and an allocation abort (wave-load series of 2^63 and 1e12 samples) that the sampled cases
+    # above had not drawn
+    cases = api_cases.int_cases()
+    assert len(cases) > 500
+    assert ("first_order_series", "n", api_cases.INTS.index(2**63)) in cases
+    # the baselines get past the other arguments (else every case is a refusal of those)
+    refused = set()
+    for target, name in dict.fromkeys((t, n) for t, n, _ in cases):
+        out = isolated.exec(INT_CODE, target=target, name=name, k=-1)
+        if out.status != "ok":
+            refused.add(f"{target}.{name}")
+    assert refused == set(INT_BASELINE_REFUSED), sorted(refused ^ set(INT_BASELINE_REFUSED))
+    failures = []
+    for target, name, k in cases:
+        out = isolated.exec(INT_CODE, target=target, name=name, k=k)
+        why = violation(target, out)
+        if why is not None:
+            failures.append(f"{why}: " + describe((target, name, k), out).splitlines()[0][:300])
+    assert failures == [], f"{len(failures)} cases:\n" + "\n".join(failures)
 
 
 _SETUP = "import math, numpy as np, api_cases\n_core = api_cases.flat_core()\nmake = api_cases.instance_factories()\n"

@@ -1,9 +1,9 @@
-"""Fuzz of marine's public functions written in Python: every case of `py_api_cases`.
+"""Fuzz of marine's public functions (and design classes) written in Python: every case of `py_api_cases`.
 
 Property (as for `marine._core` in test_api_fuzz): each call with one argument made extreme
 returns finite numbers or raises a `marine.MarineError` whose message names a field; a numpy
 overflow or invalid-value warning, another exception type, a non-finite number in the result, a
-crash or a hang is a failure naming the case. Every case runs (no sampling: about 2,300 calls,
+crash or a hang is a failure naming the case. Every case runs (no sampling: about 2,900 calls,
 most of them refusals), in the isolated worker of :mod:`isolate`. Found here: a Rust panic
 (`capacity overflow`) or an abort from `first_order_response` / `first_order_derivative` /
 `slowly_varying_drift` with n = 2^63 or 1e12 samples and from `run_rrd` with 2^63 components;
@@ -27,11 +27,11 @@ import pytest
 
 from . import py_api_cases
 from .isolate import Isolated, Outcome, describe
+from .isolate import violation as _violation
 
 pytestmark = pytest.mark.slow
 
 CODE = "import py_api_cases\nresult = py_api_cases.invoke(target, arg, k)"
-FIELD = re.compile(r"^\S[^:]*:")
 
 # Documented non-finite values in results (each in the function's docstring).
 NONFINITE_OK = {
@@ -46,15 +46,9 @@ NONFINITE_OK = {
 
 
 def violation(target: str, outcome: Outcome) -> str | None:
-    """Why an outcome breaks the property (None if it holds)."""
-    if outcome.status == "ok":
-        if outcome.nonfinite is None:
-            return None
-        ok = NONFINITE_OK.get(target)
-        return None if ok is not None and ok.fullmatch(outcome.nonfinite) else "silent non-finite value"
-    if outcome.status == "raised" and outcome.is_marine_error:
-        return None if FIELD.match(outcome.message) else "MarineError without a field name"
-    return outcome.status
+    """Why an outcome breaks the property (None if it holds): :func:`isolate.violation` with the
+    target's documented non-finite values."""
+    return _violation(outcome, NONFINITE_OK.get(target))
 
 
 def test_every_public_function_is_fuzzed_or_skipped_with_a_reason() -> None:

@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
+from marine import _core, checks
 from marine._core.rrd import DiscreteMatrices
 from marine.errors import ConfigError
 from marine.rrd.imc import RrdController
@@ -61,6 +61,7 @@ class DiscreteController:
         ``StateSpace``, a scipy ``lti`` or a ``(num, den)`` pair (:func:`marine.rrd.tf.as_transfer_function`).
         """
         A, B, C, D = as_transfer_function(tf).ss()
+        gain = checks.number("gain", gain, -1e12, 1e12)
         return cls(A, B, gain * C, gain * D, ts, method)
 
     @classmethod
@@ -79,7 +80,9 @@ class DiscreteController:
 
     def run(self, y: npt.ArrayLike) -> F64:
         """Run over a sequence (n,) or (n, n_in) from the current state; returns (n,) or (n, n_out)."""
-        ya = np.asarray(y, dtype=np.float64)
+        ya = checks.array("y", y)
+        if ya.ndim not in (1, 2) or ya.shape[0] == 0:
+            raise ConfigError(f"y: expected a sequence (n,) or (n, n_in) with n >= 1, got shape {ya.shape}")
         out = self._lti.run(np.ascontiguousarray(ya.reshape(ya.shape[0], -1)))
         return out[:, 0] if ya.ndim == 1 and out.shape[1] == 1 else out
 

@@ -118,8 +118,13 @@ class DesiredSensitivity:
     def inv_minus_one(self, s: npt.ArrayLike) -> C128:
         """S_des^-1(s) - 1 = 2 (zeta_d - zeta_s) ws s / (s^2 + 2 zeta_s ws s + ws^2)."""
         sa = np.asarray(s, dtype=np.complex128)
+        if not np.all(np.isfinite(sa)):
+            i = tuple(int(j) for j in np.argwhere(~np.isfinite(sa))[0])
+            raise ConfigError(f"s{list(i) if i else ''}: expected finite complex frequencies, got {sa[i]!r}")
         ws = self.ws
-        return np.asarray(2 * (self.zeta_d - self.zeta_s) * ws * sa / (sa * sa + 2 * self.zeta_s * ws * sa + ws * ws))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            h = np.asarray(2 * (self.zeta_d - self.zeta_s) * ws * sa / (sa * sa + 2 * self.zeta_s * ws * sa + ws * ws))
+        return checks.finite_result("DesiredSensitivity.inv_minus_one", h)
 
 
 #: Largest entry of a design vector x (gain, frequency, time constant, ratio).
@@ -140,11 +145,13 @@ def loop_gain(
 ) -> C128:
     """L(j w) = C_x G of eq (3.39): (S_des^-1 - 1) x1 (s/q1 - 1)/(1 + s/x2) (1 + x3 s)/(1 + x3 s/x4)/(1 + tau_h s)."""
     xa = _check_x(x)
-    s = 1j * checks.array("w", w, lo=0.0, hi=MAX_FREQUENCY)
+    s = 1j * checks.array("w", w)
     q1 = checks.number("q1", q1, MIN_FREQUENCY, MAX_FREQUENCY, unit="rad/s")
     tau_h = checks.number("tau_h", tau_h, 0.0, 1e3, unit="s")
-    lead = (1 + xa[2] * s) / (1 + xa[2] / xa[3] * s)
-    return np.asarray(sdes.inv_minus_one(s) * xa[0] * (s / q1 - 1) / (1 + s / xa[1]) * lead / (1 + tau_h * s))
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        lead = (1 + xa[2] * s) / (1 + xa[2] / xa[3] * s)
+        h = np.asarray(sdes.inv_minus_one(s) * xa[0] * (s / q1 - 1) / (1 + s / xa[1]) * lead / (1 + tau_h * s))
+    return checks.finite_result("loop_gain", h)
 
 
 @dataclass(frozen=True)
@@ -197,7 +204,9 @@ class RrdController:
     def sensitivity(self, plant: RollPlant | LtiLike, w: npt.ArrayLike) -> C128:
         """S(j w) = 1/(1 + C_phi G); ``plant`` a :class:`RollPlant` or any SISO system."""
         g = plant.freqresp(w) if isinstance(plant, RollPlant) else as_transfer_function(plant).freqresp(w)
-        return np.asarray(1.0 / (1.0 + self.freqresp(w) * g))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            h = np.asarray(1.0 / (1.0 + self.freqresp(w) * g))
+        return checks.finite_result("RrdController.sensitivity", h)
 
     def closed_loop_poles(self, plant: RollPlant | LtiLike) -> C128:
         """Closed-loop poles from Dc Dg + Nc Ng (no cancellation); ``plant`` any SISO system."""

@@ -38,6 +38,7 @@ import numpy.typing as npt
 from scipy.optimize import minimize
 from scipy.stats import qmc
 
+from marine import checks
 from marine.errors import ConfigError, SolverError
 from marine.rrd.imc import TAU_H_DEFAULT, DesiredSensitivity, RrdController, _check_x, imc_controller
 from marine.rrd.plant import RollPlant
@@ -156,6 +157,10 @@ class OptSettings:
             raise ConfigError(
                 f"effort_w_max: expected in ({self.w_range[0]}, {self.w_range[1]}], got {self.effort_w_max}"
             )
+        checks.number("tau_h", self.tau_h, 0.0, 1e3, unit="s")
+        checks.number("ks_rho", self.ks_rho, 0.0, 1e6, lo_open=True)
+        checks.number("sigma_min", self.sigma_min, 0.0, 1.0, lo_open=True)
+        checks.number("ftol", self.ftol, 0.0, 1.0, lo_open=True)
         if not all(lo <= hi for lo, hi in zip(self.lower, self.upper, strict=True)) or self.lower[1] <= 0:
             raise ConfigError(f"lower, upper: expected lower <= upper and x2 > 0, got {self.lower}, {self.upper}")
 

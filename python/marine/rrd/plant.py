@@ -169,8 +169,10 @@ class RollPlant:
 
     def freqresp(self, w: npt.ArrayLike) -> C128:
         """G_phi(j w) for frequencies ``w`` (rad/s)."""
-        s = 1j * np.asarray(w, dtype=np.float64)
-        return np.asarray(np.polyval(self.num, s) / np.polyval(self.den, s), dtype=np.complex128)
+        s = 1j * checks.array("w", w)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            h = np.asarray(np.polyval(self.num, s) / np.polyval(self.den, s), dtype=np.complex128)
+        return checks.finite_result("RollPlant.freqresp", h)
 
     def to_control(self) -> Any:
         """G_phi as a python-control ``TransferFunction`` (needs the optional ``control`` package)."""

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from marine import checks
 from marine.errors import ConfigError
 
 F64 = npt.NDArray[np.float64]
@@ -75,7 +76,10 @@ class TransferFunction:
 
     def freqresp(self, w: npt.ArrayLike) -> C128:
         """G(j w), ``w`` in rad/s."""
-        return self(1j * np.asarray(w, dtype=np.float64))
+        s = 1j * checks.array("w", w)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            h = self(s)
+        return checks.finite_result("freqresp", h)
 
     def __mul__(self, other: TransferFunction) -> TransferFunction:
         return TransferFunction(
