@@ -26,7 +26,7 @@ import types
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -676,19 +676,22 @@ def extreme(kind: str, rng: random.Random, base: Any) -> Any:
     return base
 
 
+def callable_of(target: str) -> Callable[..., Any]:
+    """What a target names: a function, a constructor, a static method, or a method bound to a
+    fresh instance of its class."""
+    cls_name, _, meth = target.partition(".")
+    obj = getattr(flat_core(), cls_name)
+    if meth == "__new__" or not meth:
+        return cast("Callable[..., Any]", obj)
+    static = isinstance(inspect.getattr_static(obj, meth), staticmethod)
+    return cast("Callable[..., Any]", getattr(obj, meth) if static else getattr(instance_factories()[cls_name](), meth))
+
+
 def build(target: str, seed: int) -> tuple[Callable[..., Any], list[Any], dict[str, Any], list[str]]:
     """The callable and arguments of case `(target, seed)`, and the names of the mutated arguments."""
     rng = random.Random(f"{target}:{seed}")
-    cls_name, _, meth = target.partition(".")
     sig = stub_signatures().get(target, [])
-    obj = getattr(flat_core(), cls_name)
-    if meth == "__new__":
-        fn: Callable[..., Any] = obj
-    elif meth:
-        static = isinstance(inspect.getattr_static(obj, meth), staticmethod)
-        fn = getattr(obj, meth) if static else getattr(instance_factories()[cls_name](), meth)
-    else:
-        fn = obj
+    fn = callable_of(target)
     args: dict[str, Any] = {}
     for name, ann, has_default in sig:
         if has_default and rng.random() < 0.5:
@@ -728,15 +731,7 @@ def invoke_int(target: str, name: str, k: int) -> Any:
     """The baseline call of ``target`` (its required arguments and those with an override) with
     ``name`` at its k-th extreme (``k = -1``: at its baseline value)."""
     rng = random.Random(f"{target}:int")
-    cls_name, _, meth = target.partition(".")
-    obj = getattr(flat_core(), cls_name)
-    if meth == "__new__":
-        fn: Callable[..., Any] = obj
-    elif meth:
-        static = isinstance(inspect.getattr_static(obj, meth), staticmethod)
-        fn = getattr(obj, meth) if static else getattr(instance_factories()[cls_name](), meth)
-    else:
-        fn = obj
+    fn = callable_of(target)
     args: dict[str, Any] = {}
     for n, ann, has_default in stub_signatures().get(target, []):
         if n == name:
