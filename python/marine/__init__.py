@@ -27,6 +27,6 @@ progress     progress of long Rust calls (campaigns, batches, studies) for a bar
 from __future__ import annotations
 
 from marine._core import __version__
-from marine.errors import ConfigError, MarineError, NumericalError, SolverError
+from marine.errors import ConfigError, FileError, MarineError, NumericalError, SolverError
 
-__all__ = ["ConfigError", "MarineError", "NumericalError", "SolverError", "__version__"]
+__all__ = ["ConfigError", "FileError", "MarineError", "NumericalError", "SolverError", "__version__"]

@@ -40,7 +40,8 @@ import numpy as np
 import numpy.typing as npt
 
 from marine import checks
-from marine.errors import ConfigError
+from marine.config import MAX_DIMENSION, MIN_DIMENSION
+from marine.errors import ConfigError, file_errors
 
 if TYPE_CHECKING:
     from matplotlib.animation import FuncAnimation
@@ -317,7 +318,8 @@ def animate(
     thrusters : marine.vessels.Thrusters, optional
         The bank of the run (positions and ratings); its names must be those of the run.
     length : float
-        Hull length, m (``Vessel3.length``).
+        Hull length, m (``Vessel3.length``; within ``marine.config.MIN_DIMENSION`` ..
+        ``MAX_DIMENSION``, 1 cm .. 10 km).
     beam : float, optional
         Beam, m (0 < beam <= length); default ``length / DEFAULT_LENGTH_BEAM_RATIO`` (4.5).
     frames : int
@@ -328,7 +330,8 @@ def animate(
     trail : bool
         Draw the track so far.
     arrow_scale : float, optional
-        Arrow length of a thruster at its rating, m (default ``DEFAULT_ARROW_FRACTION * length``).
+        Arrow length of a thruster at its rating, m (0 < arrow_scale <= ``MAX_DIMENSION``; default
+        ``DEFAULT_ARROW_FRACTION * length``).
     path : str or pathlib.Path, optional
         Write the animation there as a looping GIF (Pillow); the name must end in ``.gif`` and
         its folder must exist.
@@ -349,6 +352,8 @@ def animate(
     marine.ConfigError
         A missing or non-finite channel, a bank that does not match the run, or a parameter out
         of range (the message names it).
+    marine.FileError
+        The GIF could not be written (permissions, a full disk).
 
     Examples
     --------
@@ -375,12 +380,12 @@ def animate(
             f"frames: expected frames * (6 dpi)^2 <= {MAX_GIF_PIXELS:.0e} pixels of GIF frames held in memory, "
             f"got {int(frames)} frames at dpi {int(dpi)} ({pixels:.3g} pixels; fewer frames or a lower dpi)"
         )
+    length = checks.number("length", length, MIN_DIMENSION, MAX_DIMENSION, unit="m (the hull length)")
     outline = hull_outline(length, beam)
-    length = float(length)
     scale = (
         DEFAULT_ARROW_FRACTION * length
         if arrow_scale is None
-        else _positive("arrow_scale", arrow_scale, "a finite arrow length > 0 m")
+        else checks.number("arrow_scale", arrow_scale, 0.0, MAX_DIMENSION, lo_open=True, unit="m")
     )
     gif = None if path is None else _gif_path(path)
     names = getattr(result, "names", None)
@@ -491,4 +496,5 @@ def _write_gif(
     rows = idx.tolist()
     # the frames are drawn as the encoder asks for them (it keeps its own copy of each)
     first = frame(rows[0])
-    first.save(p, save_all=True, append_images=(frame(i) for i in rows[1:]), duration=int(1000.0 / fps), loop=0)
+    with file_errors(p):
+        first.save(p, save_all=True, append_images=(frame(i) for i in rows[1:]), duration=int(1000.0 / fps), loop=0)

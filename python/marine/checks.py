@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 from marine.errors import ConfigError, NumericalError
 
-__all__ = ["array", "finite_result", "integer", "number"]
+__all__ = ["array", "complex_array", "finite_result", "integer", "number"]
 
 _F = npt.NDArray[np.float64]
 
@@ -123,6 +123,29 @@ def array(
         i = tuple(int(j) for j in np.argwhere(~ok)[0])
         where = f"{name}[{', '.join(map(str, i))}]" if i else name
         raise ConfigError(f"{where}: expected {_bounds(lo, hi, lo_open, False)}, got {a[i]!r}")
+    return a
+
+
+def complex_array(name: str, value: npt.ArrayLike, *, nonzero: bool = False) -> npt.NDArray[np.complex128]:
+    """``value`` as a complex128 array, every entry finite (real and imaginary part) and, with
+    ``nonzero``, not zero.
+
+    Examples
+    --------
+    >>> from marine.checks import complex_array
+    >>> complex_array("s", [0.5j, 1.0]).tolist()
+    [0.5j, (1+0j)]
+    """
+    try:
+        a = np.asarray(value, dtype=np.complex128)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name}: expected an array of finite complex numbers, got {value!r:.80}") from None
+    ok = np.isfinite(a) & (a != 0) if nonzero else np.isfinite(a)
+    if not np.all(ok):
+        i = tuple(int(j) for j in np.argwhere(~ok)[0])
+        where = f"{name}[{', '.join(map(str, i))}]" if i else name
+        what = "finite non-zero complex numbers" if nonzero else "finite complex numbers"
+        raise ConfigError(f"{where}: expected {what}, got {a[i]!r}")
     return a
 
 

@@ -31,7 +31,7 @@ from rich.console import Console
 from rich.text import Text
 
 from marine.config import MAX_SEEDS, MAX_THREADS, SEED_MAX
-from marine.errors import MarineError
+from marine.errors import MarineError, describe_os_error
 
 app = typer.Typer(
     name="marine",
@@ -411,8 +411,6 @@ def main(argv: Sequence[str] | None = None) -> None:
     except OSError as err:
         if _DEBUG[0]:
             raise
-        from marine.runners import describe_os_error  # here: a Ctrl-C during the import is not caught above
-
         _fail(describe_os_error(err), 2)
     if code == 130:  # typer turns KeyboardInterrupt into Exit(130)
         _fail_interrupted()

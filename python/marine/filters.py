@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from marine import checks
 from marine._core.estimate import FirstOrderFilter, HeadingEkf, NotchFilter, WaveFilter, WaveFreqObserver
-from marine.errors import ConfigError
 
 __all__ = [
     "FirstOrderFilter",
@@ -32,9 +32,7 @@ __all__ = [
 def magnitude_db(response: npt.NDArray[np.complex128]) -> npt.NDArray[np.float64]:
     """``20 log10 |h|`` of a frequency response (dB); every ``|h|`` finite and > 0 (a zero of the
     response has no decibel value)."""
-    mag = np.abs(np.asarray(response, dtype=np.complex128))
-    bad = ~(np.isfinite(mag) & (mag > 0))
-    if np.any(bad):
-        i = tuple(int(j) for j in np.argwhere(bad)[0])
-        raise ConfigError(f"response{list(i) if i else ''}: expected a finite non-zero response, got {mag[i]!r}")
+    h = checks.complex_array("response", response, nonzero=True)
+    with np.errstate(over="ignore"):
+        mag = checks.finite_result("magnitude_db |response|", np.abs(h))
     return np.asarray(20.0 * np.log10(mag), dtype=np.float64)

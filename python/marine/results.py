@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from marine.errors import ConfigError, file_errors
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -38,9 +40,12 @@ def plot_frame(df: pd.DataFrame, x: str | None = None, columns: list[str] | None
     import matplotlib.pyplot as plt
 
     if df.shape[1] == 0:
-        raise ValueError("nothing to plot: the result has no columns")
+        raise ConfigError("columns: nothing to plot, the result has no columns")
     x = df.columns[0] if x is None else x
     cols = columns if columns is not None else [c for c in df.columns if c != x and df[c].dtype.kind in "fiu"]
+    for name, c in [("x", x)] + [(f"columns[{i}]", c) for i, c in enumerate(cols)]:
+        if c not in df.columns:
+            raise ConfigError(f"{name}: expected one of the result's columns {list(map(str, df.columns))}, got {c!r}")
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4))
     for c in cols:
@@ -73,8 +78,11 @@ def save_figure(fig: Any, path: Path, dpi: int = 110) -> Path:
     """
     import matplotlib.pyplot as plt
 
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    try:
+        with file_errors(path):
+            fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
     return path
 
 

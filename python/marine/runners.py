@@ -15,7 +15,6 @@ complete.
 
 from __future__ import annotations
 
-import errno
 import os
 import shutil
 import tempfile
@@ -35,7 +34,6 @@ __all__ = [
     "RunResult",
     "bundled_scenarios",
     "check_scenario",
-    "describe_os_error",
     "resolve_scenario",
     "run_scenario",
     "staged_output",
@@ -134,28 +132,3 @@ def staged_output(out: Path, force: bool = False) -> Iterator[Path]:
                     d.rmdir()
                 except OSError:
                     break
-
-
-_ADVICE = {
-    errno.ENOSPC: "free some disk space, or choose --out on another disk",
-    errno.EDQUOT: "free some space within your quota, or choose --out on another disk",
-    errno.EACCES: "choose a folder you can write to, or fix its permissions",
-    errno.EPERM: "choose a folder you can write to, or fix its permissions",
-    errno.EROFS: "the file system is read-only: choose --out on a writable one",
-    errno.EEXIST: "a file is in the way: remove it or choose another path",
-    errno.ENOTDIR: "a part of the path is a file, not a folder: choose another path",
-    errno.EISDIR: "a folder is where a file is needed: choose another path",
-    errno.ENOENT: "check that the path exists",
-    errno.ENAMETOOLONG: "choose a shorter path",
-    errno.EMFILE: "too many open files: raise the limit (ulimit -n) or close other programs",
-}
-
-
-def describe_os_error(err: OSError) -> str:
-    """One line naming the path, the fault and what to do, for any :class:`OSError`."""
-    what = err.strerror or str(err) or type(err).__name__
-    names = [str(n) for n in (err.filename, err.filename2) if n is not None]
-    where = " -> ".join(repr(n) for n in names) if names else "(no path)"
-    code = errno.errorcode.get(err.errno or -1)
-    advice = _ADVICE.get(err.errno or -1, "check the path and try again")
-    return f"{where}: {what}{f' ({code})' if code else ''}: {advice}"

@@ -40,12 +40,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from marine import _core
+from marine import _core, checks
 from marine._core.control import Pid
 from marine._core.dpsystem import DpLoop
 from marine._core.sim import BasicEnvironment, SensorSpec
 from marine._core.vessel import Thrusters, Vessel3, VesselBatch
-from marine.errors import ConfigError
+from marine.errors import ConfigError, file_errors
 from marine.results import Result
 
 if TYPE_CHECKING:
@@ -106,6 +106,20 @@ class SimResult(Result, Mapping[str, _F]):
     names: tuple[str, ...]
     data: _F
 
+    def __post_init__(self) -> None:
+        # `simulate` makes its results without __init__ (their shape is the engine's); this checks
+        # the ones a user builds
+        if not (isinstance(self.names, tuple) and all(isinstance(n, str) for n in self.names)):
+            raise ConfigError(f"names: expected a tuple of channel names (str), got {self.names!r:.80}")
+        if len(set(self.names)) != len(self.names):
+            dup = next(n for n in self.names if self.names.count(n) > 1)
+            raise ConfigError(f"names: expected distinct channel names, got {dup!r} twice")
+        if not isinstance(self.data, np.ndarray) or self.data.ndim != 2 or self.data.shape[1] != len(self.names):
+            got = f"shape {self.data.shape}" if isinstance(self.data, np.ndarray) else type(self.data).__name__
+            raise ConfigError(
+                f"data: expected a numpy array of shape (rows, {len(self.names)}) (one column per name), got {got}"
+            )
+
     def __getitem__(self, key: str) -> _F:
         try:
             j = self.names.index(key)
@@ -137,28 +151,37 @@ class SimResult(Result, Mapping[str, _F]):
         return {"rows": self.data.shape[0], "channels": len(self.names), "t_end": float(t[-1])}
 
     def plot(self, ax: Any = None, columns: list[str] | None = None, **kwargs: Any) -> Any:
-        """``columns`` (default: ``north``, ``east`` and ``psi`` where logged) against ``t``; returns the axes."""
+        """``columns`` (default: ``north``, ``east`` and ``psi`` where logged) against ``t``; returns
+        the axes. An unknown column is a ConfigError naming it."""
         from marine.results import plot_frame
 
         cols: list[str] = columns if columns is not None else [c for c in ("north", "east", "psi") if c in self.names]
         return plot_frame(self.to_pandas(), x="t", columns=cols, ax=ax)
 
+    def _rows(self, decimate: int) -> _F:
+        step = checks.integer("decimate", decimate, 1, 2**63 - 1)
+        return self.data[::step]
+
     def to_parquet(self, path: str | Path, decimate: int = 1) -> Path:
-        """Writes the channels (every ``decimate``-th row) to a Parquet file with pyarrow."""
+        """Writes the channels (every ``decimate``-th row, ``decimate >= 1``) to a Parquet file
+        with pyarrow; a path that cannot be written is a :class:`marine.FileError`."""
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        d = self.data[:: max(1, int(decimate))]
+        d = self._rows(decimate)
         table = pa.table({n: np.ascontiguousarray(d[:, j]) for j, n in enumerate(self.names)})
         p = Path(path)
-        pq.write_table(table, p)
+        with file_errors(p):
+            pq.write_table(table, p)
         return p
 
     def to_csv(self, path: str | Path, decimate: int = 1) -> Path:
-        """Writes the channels (every ``decimate``-th row) to a CSV file with a header line."""
+        """Writes the channels (every ``decimate``-th row, ``decimate >= 1``) to a CSV file with a
+        header line; a path that cannot be written is a :class:`marine.FileError`."""
         p = Path(path)
-        d = self.data[:: max(1, int(decimate))]
-        np.savetxt(p, d, delimiter=",", header=",".join(self.names), comments="", fmt="%.10g")
+        d = self._rows(decimate)
+        with file_errors(p):
+            np.savetxt(p, d, delimiter=",", header=",".join(self.names), comments="", fmt="%.10g")
         return p
 
     def animate(self, thrusters: Thrusters | None = None, *, length: float, **kwargs: Any) -> FuncAnimation:

@@ -208,6 +208,9 @@ def _bad_cases(r: SimResult, th: Thrusters, v: Vessel3, tmp: Path) -> list[tuple
         ({"length": -5.0}, "length"),
         ({"length": math.nan}, "length"),
         ({"length": math.inf}, "length"),
+        ({"length": 1e308}, "length"),  # beyond MAX_DIMENSION: the axis ticks would overflow
+        ({"length": 5e-324}, "length"),
+        ({"arrow_scale": 1e308}, "arrow_scale"),
         ({"beam": 0.0}, "beam"),
         ({"beam": 2 * length}, "beam"),
         ({"arrow_scale": -1.0}, "arrow_scale"),

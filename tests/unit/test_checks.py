@@ -48,6 +48,21 @@ def test_array_names_the_first_bad_entry() -> None:
         checks.array("x", ["a"])
 
 
+def test_complex_array_checks_both_parts_and_zero() -> None:
+    a = checks.complex_array("s", [0.5j, 1.0])
+    assert a.dtype == np.complex128 and a.tolist() == [0.5j, 1.0 + 0j]
+    assert checks.complex_array("s", [0.0]).tolist() == [0j]  # zero allowed unless nonzero
+    for bad in (complex(1.0, math.nan), complex(math.inf, 0.0), complex(0.0, -math.inf)):
+        with pytest.raises(ConfigError, match=r"^s\[1\]: expected finite complex numbers, got "):
+            checks.complex_array("s", [1j, bad])
+    with pytest.raises(
+        ConfigError, match=r"^h\[0, 1\]: expected finite non-zero complex numbers, got np\.complex128\(0j\)$"
+    ):
+        checks.complex_array("h", [[1.0, 0.0]], nonzero=True)
+    with pytest.raises(ConfigError, match=r"^s: expected an array of finite complex numbers, got 'x'$"):
+        checks.complex_array("s", "x")
+
+
 def test_finite_result_passes_finite_and_names_the_overflow() -> None:
     ok = np.array([1.0, 2.0])
     assert checks.finite_result("rms", ok) is ok

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from marine.errors import ConfigError, MarineError
+from marine.errors import ConfigError, FileError, MarineError
 from marine.hydro import from_source_heading, read_capytaine, read_wamit, write_wamit
 from marine.hydro.core import make_hydro_data
 
@@ -124,6 +124,17 @@ def test_wamit_write_read_round_trip(tmp_path: Path, ulen: float) -> None:
     for name in ("omega", "heading", "added_mass", "damping", "added_mass_inf", "hydrostatic", "drift"):
         np.testing.assert_allclose(getattr(r, name), getattr(d, name), rtol=1e-12, atol=1e-9, err_msg=name)
     np.testing.assert_allclose(r.excitation, d.excitation, rtol=1e-12, atol=1e-9)  # type: ignore[attr-defined]
+
+
+def test_wamit_writer_refuses_bad_lengths_and_unwritable_paths(tmp_path: Path) -> None:
+    d = _random_data(3)
+    for bad in (0.0, -1.0, float("nan"), float("inf"), 1e-3, 1e5):
+        with pytest.raises(ConfigError, match=r"^ulen: expected a finite number in \[0\.01, 10000\] m, got "):
+            write_wamit(d, tmp_path / "x", ulen=bad)  # type: ignore[arg-type]
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(FileError, match=r"no_folder/x\.1'.*\(ENOENT\): ") as err:
+        write_wamit(d, tmp_path / "no_folder" / "x")  # type: ignore[arg-type]
+    assert isinstance(err.value, OSError)
 
 
 def _fake_capytaine(shuffle: bool) -> object:

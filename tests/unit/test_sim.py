@@ -209,6 +209,35 @@ def test_parquet_and_csv_roundtrip(tmp_path: Any) -> None:
     assert list(df.columns) == list(r.names)
 
 
+def test_writers_refuse_bad_decimation_and_unwritable_paths(tmp_path: Any) -> None:
+    r = _pid_run(2)
+    for write in (r.to_csv, r.to_parquet):
+        for bad in (0, -1, True, 1.5):
+            with pytest.raises(marine.ConfigError, match=r"^decimate: expected an integer in \[1, "):
+                write(tmp_path / "x.out", decimate=bad)  # type: ignore[arg-type]
+        assert not (tmp_path / "x.out").exists()
+        for path, code in ((tmp_path / "no_folder" / "x.out", "ENOENT"), (tmp_path, "EISDIR")):
+            with pytest.raises(marine.FileError, match=rf"^'{path}'.*\({code}\): ") as err:
+                write(path)
+            assert isinstance(err.value, OSError) and isinstance(err.value.__cause__, OSError)
+    with pytest.raises(marine.ConfigError, match=r"^columns\[1\]: expected one of the result's columns \['t', "):
+        r.plot(columns=["north", "no_such_channel"])
+
+
+def test_a_user_built_result_has_one_column_per_distinct_name() -> None:
+    ok = marine.sim.SimResult(("t", "north"), np.zeros((3, 2)))
+    assert ok["north"].shape == (3,)
+    for names, data, field in (
+        (("t",), np.zeros((3, 2)), "data"),
+        (("t", "north"), np.zeros(2), "data"),
+        (("t", "north"), [[0.0, 1.0]], "data"),
+        (("t", "t"), np.zeros((3, 2)), "names"),
+        (["t", "north"], np.zeros((3, 2)), "names"),
+    ):
+        with pytest.raises(marine.ConfigError, match=rf"^{field}: expected "):
+            marine.sim.SimResult(names, data)  # type: ignore[arg-type]
+
+
 @pytest.mark.parametrize(("name", "omega", "vc", "tol"), [("cybership3", 0.3, 0.05, 0.02), ("osv", 0.08, 0.4, 0.2)])
 def test_azimuth_vessels_reach_setpoint(name: str, omega: float, vc: float, tol: float) -> None:
     from marine.vessels import Vessel3

@@ -25,8 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+from marine import checks
 from marine._core.hydro import HydroData
-from marine.errors import ConfigError
+from marine.config import MAX_DIMENSION, MIN_DIMENSION
+from marine.errors import ConfigError, file_errors
 from marine.hydro.core import C128, F64, SIGN, check_sizes, from_source_heading, make_hydro_data
 from marine.waves import RHO_WATER, G
 
@@ -246,8 +248,13 @@ def read_wamit_rao(path: str | Path, *, ulen: float = 1.0, period_column: str = 
 
 def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None:
     """Writes ``stem.1``, ``.3``, ``.hst`` (and ``.8`` with drift) in WAMIT's documented layout and
-    non-dimensionalisation (z up, BETA towards in degrees, PER = period), 17 significant digits."""
+    non-dimensionalisation (z up, BETA towards in degrees, PER = period), 17 significant digits;
+    ``ulen`` (m) within ``marine.config.MIN_DIMENSION`` .. ``MAX_DIMENSION`` (1 cm .. 10 km, so
+    that ``ulen**5`` stays well inside float range). A file that cannot be written is a
+    :class:`marine.FileError`."""
     stem = Path(stem)
+    ulen = checks.number("ulen", ulen, MIN_DIMENSION, MAX_DIMENSION, unit="m")
+    texts: dict[str, str] = {}
     rho, g = data.rho, data.g
     s2 = np.outer(SIGN, SIGN)
     a, b, ainf = data.added_mass * s2, data.damping * s2, data.added_mass_inf * s2
@@ -264,7 +271,7 @@ def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None
             for j in range(6):
                 nd = rho * ulen ** _k_pair(i, j, 3)
                 lines.append(f"{per:.17e} {i + 1} {j + 1} {a[k, i, j] / nd:.17e} {b[k, i, j] / (nd * w):.17e}")
-    stem.with_suffix(".1").write_text("\n".join(lines) + "\n")
+    texts[".1"] = "\n".join(lines) + "\n"
     lines = []
     for k, w in enumerate(data.omega):
         per = 2.0 * np.pi / w
@@ -273,12 +280,12 @@ def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None
                 x = ex[k, h, i] / (rho * g * ulen ** (2 + int(ROT[i])))
                 pha = np.degrees(np.angle(x))
                 lines.append(f"{per:.17e} {bd:.17e} {i + 1} {abs(x):.17e} {pha:.17e} {x.real:.17e} {x.imag:.17e}")
-    stem.with_suffix(".3").write_text("\n".join(lines) + "\n")
+    texts[".3"] = "\n".join(lines) + "\n"
     c = data.hydrostatic * s2
     lines = [
         f"{i + 1} {j + 1} {c[i, j] / (rho * g * ulen ** _k_pair(i, j, 2)):.17e}" for i in range(6) for j in range(6)
     ]
-    stem.with_suffix(".hst").write_text("\n".join(lines) + "\n")
+    texts[".hst"] = "\n".join(lines) + "\n"
     drift = data.drift
     if drift is not None:
         dr = drift * SIGN
@@ -290,4 +297,7 @@ def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None
                     x = dr[k, h, i] / (rho * g * ulen ** (1 + int(ROT[i])))
                     pha = 0.0 if x >= 0 else 180.0
                     lines.append(f"{per:.17e} {bd:.17e} {bd:.17e} {i + 1} {abs(x):.17e} {pha} {x:.17e} 0.0")
-        stem.with_suffix(".8").write_text("\n".join(lines) + "\n")
+        texts[".8"] = "\n".join(lines) + "\n"
+    with file_errors():
+        for suffix, text in texts.items():
+            stem.with_suffix(suffix).write_text(text)

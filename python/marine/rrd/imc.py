@@ -117,10 +117,7 @@ class DesiredSensitivity:
 
     def inv_minus_one(self, s: npt.ArrayLike) -> C128:
         """S_des^-1(s) - 1 = 2 (zeta_d - zeta_s) ws s / (s^2 + 2 zeta_s ws s + ws^2)."""
-        sa = np.asarray(s, dtype=np.complex128)
-        if not np.all(np.isfinite(sa)):
-            i = tuple(int(j) for j in np.argwhere(~np.isfinite(sa))[0])
-            raise ConfigError(f"s{list(i) if i else ''}: expected finite complex frequencies, got {sa[i]!r}")
+        sa = checks.complex_array("s", s)
         ws = self.ws
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             h = np.asarray(2 * (self.zeta_d - self.zeta_s) * ws * sa / (sa * sa + 2 * self.zeta_s * ws * sa + ws * ws))

@@ -227,6 +227,11 @@ class OptResult:
         return rows
 
 
+#: Largest violation of a constraint (c1-c5, in their own units) with which a start's design is
+#: accepted as feasible.
+FEASIBILITY_TOL = 1e-6
+
+
 class _Problem:
     """Grid quantities and analytic derivatives of cost and constraints."""
 
@@ -370,7 +375,7 @@ class _Problem:
             jac[0, i] = (self.stability(xp)[0] - f0) / h
         return jac
 
-    def feasible(self, x: F64, tol: float = 1e-6) -> bool:
+    def feasible(self, x: F64, tol: float = FEASIBILITY_TOL) -> bool:
         return bool(np.all(self.ineq(x) >= -tol) and self.stability(x)[0] >= -tol)
 
 

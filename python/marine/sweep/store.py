@@ -26,7 +26,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from marine.errors import ConfigError, MarineError
+from marine.errors import ConfigError, FileError
 
 __all__ = [
     "SweepIOError",
@@ -42,7 +42,7 @@ __all__ = [
 ]
 
 
-class SweepIOError(MarineError, OSError):
+class SweepIOError(FileError):
     """A sweep could not read or write a file of its result folder; the message says what to do."""
 
 
