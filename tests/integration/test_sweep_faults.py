@@ -83,10 +83,10 @@ def cli(*args: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_histogram_bins_of_degenerate_columns() -> None:
-    # spread of 4e-16 on 0.69: numpy cannot make 50 distinct bin edges (ValueError in np.histogram)
+    # spread of 4e-16 on 0.69: a bin of 50 is narrower than one ulp, so no 50 distinct bin edges
+    # exist (np.histogram of numpy 2.4 raises "Too many bins"; numpy 2.0 returns one anyway)
     x = 0.69 + np.array([0.0, 4e-16, 2e-16, 0.0])
-    with pytest.raises(ValueError, match="Too many bins"):
-        np.histogram(x, bins=50)
+    assert np.ptp(x) / 50 < np.spacing(x.max())
     nb, (lo, hi) = histogram_bins(x, 50)  # type: ignore[misc]
     assert nb == 1 and lo < x.min() and hi > x.max()
     assert histogram_bins(np.array([0.0, 0.0]), 5) == (1, (-1.0, 1.0))
@@ -147,8 +147,7 @@ def test_fin_rudder_sweep_with_a_constant_metric_is_summarised(tmp_path: Path) -
     # the rudder rate saturates at its limit in every run: equal to rounding, numpy cannot bin it
     rate = load_results(tmp_path / "sw").column("max_rudder_rate").to_numpy()
     assert 0 < np.ptp(rate) < 1e-15 * np.max(rate)
-    with pytest.raises(ValueError, match="Too many bins"):
-        np.histogram(rate, bins=9)  # the bins the summary uses for 96 runs
+    assert np.ptp(rate) / 9 < np.spacing(np.max(rate))  # narrower than one ulp: the 9 bins of 96 runs
     s = pd.read_csv(tmp_path / "sw" / "summary.csv").set_index("metric")
     assert s.loc["max_rudder_rate", "n"] == 96 and s.loc["max_rudder_rate", "median"] == pytest.approx(np.pi / 9)
     assert (tmp_path / "sw" / "histograms.png").exists()
