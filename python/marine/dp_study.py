@@ -208,7 +208,7 @@ def run(sc: DpStudyScenario, out: Path, seed: int | None, source: str) -> RunRes
         *(f"| {k} | {v:.6g} |" for k, v in m.items()),
         "",
     ]
-    md.write_text("\n".join(lines))
+    md.write_text("\n".join(lines), encoding="utf-8")
     return RunResult(out, [p, md], m)
 
 

@@ -101,7 +101,7 @@ def load_parameters() -> dict[str, float]:
         ``{"rho_water": 1014.0, "m": 361998.0, "Yauv": -11800.0, ...}`` (SI, dimensional);
         the names accepted by :class:`NavalVessel` and :class:`ReducedModel` (``params=``).
     """
-    text = resources.files("marine.data").joinpath("vessels/navalvessel_parameters.json").read_text()
+    text = resources.files("marine.data").joinpath("vessels/navalvessel_parameters.json").read_text(encoding="utf-8")
     raw = json.loads(text)["parameters"]
     out: dict[str, float] = {}
     for key, entry in raw.items():
@@ -117,7 +117,7 @@ def load_rudder() -> RudderGeometry:
     The lever arms are not in the data; the defaults x_r = -23.79 m, z_r = 2.97 m are used
     (see :class:`RudderGeometry`).
     """
-    text = resources.files("marine.data").joinpath("vessels/navalvessel_parameters.json").read_text()
+    text = resources.files("marine.data").joinpath("vessels/navalvessel_parameters.json").read_text(encoding="utf-8")
     raw = json.loads(text)["parameters"]
     return RudderGeometry(
         area=float(raw["rudder.A"]["value"]), dcl_dalpha=float(np.degrees(raw["rudder.dCL"]["value"]))

@@ -181,7 +181,7 @@ class SimResult(Result, Mapping[str, _F]):
         p = Path(path)
         d = self._rows(decimate)
         with file_errors(p):
-            np.savetxt(p, d, delimiter=",", header=",".join(self.names), comments="", fmt="%.10g")
+            np.savetxt(p, d, delimiter=",", header=",".join(self.names), comments="", fmt="%.10g", encoding="utf-8")
         return p
 
     def animate(self, thrusters: Thrusters | None = None, *, length: float, **kwargs: Any) -> FuncAnimation:

@@ -100,7 +100,7 @@ def write_capability_report(res: CapabilityResult, out: Path, title: str, notes:
         v = df[col].to_numpy()
         k = int(np.argmin(v))
         lines.append(f"| {col} | {v[k]:.2f} | {df['direction_deg'][k]:.0f} | {np.mean(v):.2f} |")
-    files[3].write_text("\n".join(lines) + "\n")
+    files[3].write_text("\n".join(lines) + "\n", encoding="utf-8")
     return files
 
 
@@ -182,6 +182,6 @@ def write_time_domain_report(res: TimeDomainResult, out: Path, title: str, radiu
     for d in res.footprints:
         lines += ["", f"![footprint {d:.0f} deg](footprint_{d:.0f}.png)"]
     p = out / "report_time_domain.md"
-    p.write_text("\n".join(lines) + "\n")
+    p.write_text("\n".join(lines) + "\n", encoding="utf-8")
     files.append(p)
     return files

@@ -300,4 +300,4 @@ def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None
         texts[".8"] = "\n".join(lines) + "\n"
     with file_errors():
         for suffix, text in texts.items():
-            stem.with_suffix(suffix).write_text(text)
+            stem.with_suffix(suffix).write_text(text, encoding="utf-8")

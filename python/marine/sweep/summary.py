@@ -130,7 +130,7 @@ def summarise(out: str | os.PathLike[str]) -> list[Path]:
                 + " |"
             )
     p = out / "summary.md"
-    p.write_text("\n".join(lines) + "\n")
+    p.write_text("\n".join(lines) + "\n", encoding="utf-8")
     files.append(p)
 
     n = len(metrics)
