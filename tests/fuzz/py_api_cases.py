@@ -87,6 +87,8 @@ SKIP = {
         )
     },  # fmt: skip
     "marine.config.check_steps": "a pydantic validator's helper (ValueError inside validation)",
+    "marine.errors.describe_os_error": "formats an OSError (test_cli, test_sim's writer test)",
+    "marine.errors.file_errors": "a context manager around file writes (test_sim, test_hydro_readers)",
     "marine.config.format_validation_error": "formats a pydantic ValidationError",
     "marine.fdi.campaign_summary": "the table of a finished campaign",
     "marine.fdi.design_dict": "a design object to a dict",
