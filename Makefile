@@ -15,7 +15,7 @@ ifneq ($(strip $(CONSTRAINTS)),)
 export PIP_CONSTRAINT := $(abspath $(CONSTRAINTS))
 endif
 
-.PHONY: demo check check-rust check-py venv develop rust-checks rust-test py-test docs examples examples-rust lint bench reproduce wheel wheel-smoke constraints
+.PHONY: demo check check-rust check-py venv develop rust-checks rust-test py-test docs examples examples-rust lint bench reproduce wheel wheel-smoke constraints oldest
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -123,6 +123,21 @@ constraints:
 		> $(CVENV)/constraints.txt
 	mv $(CVENV)/constraints.txt constraints.txt
 	rm -rf $(CVENV)
+
+# The Python suite against the oldest releases pyproject.toml allows (uv's lowest-direct resolution of
+# the dependencies and the test extra), with the extension `make develop` built into python/marine: a
+# scratch venv, no constraints (docs/development.md). Not part of `make check` (~15 min more).
+OVENV := build/oldest-venv
+oldest: develop
+	rm -rf $(OVENV)
+	$(PYTHON) -m venv $(OVENV)
+	env -u PIP_CONSTRAINT $(OVENV)/bin/pip install -q uv
+	env -u PIP_CONSTRAINT $(OVENV)/bin/uv pip compile pyproject.toml --extra test --resolution lowest-direct \
+		--python-version 3.11 -q -o $(OVENV)/requirements.txt
+	env -u PIP_CONSTRAINT $(OVENV)/bin/uv pip install --python $(OVENV)/bin/python -q -r $(OVENV)/requirements.txt
+	echo "$(CURDIR)/python" > $$($(OVENV)/bin/python -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")/marine-src.pth
+	$(OVENV)/bin/python -c "import numpy, scipy, pandas; print('numpy', numpy.__version__, 'scipy', scipy.__version__, 'pandas', pandas.__version__)"
+	$(OVENV)/bin/python -m pytest -m "not benchmark" -q -p no:cacheprovider --ignore=tests/docs/test_code_blocks.py
 
 bench:
 	cargo bench -p marine-benches

@@ -64,6 +64,6 @@ def test_the_makefile_hands_the_file_to_pip() -> None:
     makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
     assert re.search(r"^CONSTRAINTS \?= constraints\.txt$", makefile, re.M)
     assert re.search(r"^export PIP_CONSTRAINT := \$\(abspath \$\(CONSTRAINTS\)\)$", makefile, re.M)
-    # the refresh target is the only place that runs pip without it
+    # the refresh target and the oldest-releases run are the only places that run pip without it
     unconstrained = [line for line in makefile.splitlines() if "env -u PIP_CONSTRAINT" in line]
-    assert unconstrained and all("$(CVENV)" in line for line in unconstrained)
+    assert unconstrained and all("$(CVENV)" in line or "$(OVENV)" in line for line in unconstrained)
