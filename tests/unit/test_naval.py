@@ -324,7 +324,13 @@ def test_reduced_f_g_against_numpy() -> None:
     np.testing.assert_allclose(model.derivative(x, u, w), model.f(x) + g @ (u + w), rtol=1e-14)
 
 
-@given(st.tuples(*[st.floats(-0.5, 0.5)] * 5).filter(lambda t: min(abs(t[0]), abs(t[2])) > 1e-3))
+# v and r at least 1e-3 from zero (the |u v| and |u r| terms are not differentiable there), drawn so
+# rather than filtered: hypothesis 6.100 (the oldest allowed) tries 0.0 so often that a filter fails
+# its health check
+_AWAY_FROM_ZERO = st.floats(1e-3, 0.5) | st.floats(-0.5, -1e-3)
+
+
+@given(st.tuples(_AWAY_FROM_ZERO, st.floats(-0.5, 0.5), _AWAY_FROM_ZERO, st.floats(-0.5, 0.5), st.floats(-0.5, 0.5)))
 def test_jacobian_against_central_differences(xt: tuple[float, ...]) -> None:
     model = naval.mss_reduced(7.0, fins=naval.FinGeometry(tilt=0.3))
     x = np.array(xt)
