@@ -86,6 +86,31 @@ def test_wamit_asymmetric_added_mass_is_rejected(tmp_path: Path) -> None:
         read_wamit(stem, m_rb=M_RB, ulen=L, rho=RHO, g=G)
 
 
+@pytest.mark.parametrize("ulen", [1e200, 1e-200, 0.0, float("nan")])
+def test_wamit_readers_refuse_a_length_outside_the_writers_range(tmp_path: Path, ulen: float) -> None:
+    # ulen**5 scales the rotation pairs: 1e200 overflowed Python's float power (OverflowError)
+    from marine.hydro.wamit import read_wamit_rao
+
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    with pytest.raises(ConfigError, match=r"^wamit\.ulen: expected a finite number in \[0\.01, 10000\] m, got "):
+        read_wamit(stem, m_rb=M_RB, ulen=ulen, rho=RHO, g=G)
+    with pytest.raises(ConfigError, match=r"^wamit\.ulen: "):
+        read_wamit_rao(stem.with_suffix(".4"), ulen=ulen)
+
+
+def test_a_tiny_density_is_refused_with_a_compact_message(tmp_path: Path) -> None:
+    # the asymmetry check sees every value times 1e-300: the message writes them as 1e-300, not as
+    # 300 zeros (the core's error messages compact long numbers wherever they appear)
+    stem = tmp_path / "body"
+    _wamit_files(stem)
+    text = stem.with_suffix(".1").read_text().replace(" 5 1 0.2 ", " 5 1 0.9 ")
+    stem.with_suffix(".1").write_text(text)
+    with pytest.raises(ConfigError, match=r"added_mass\[0\]\[surge\]\[pitch\]") as err:
+        read_wamit(stem, m_rb=M_RB, ulen=L, rho=1e-300, g=G)
+    assert len(str(err.value)) < 300 and "0000000000" not in str(err.value), str(err.value)
+
+
 def _random_data(seed: int) -> object:
     rng = np.random.default_rng(seed)
     nw, nh = 7, 5

@@ -59,6 +59,15 @@ def test_sweep_seeds_are_the_core_rule() -> None:
     [
         ({"n_runs": 0}, "sweep.n_runs: expected a number > 0"),
         ({"n_runs": 5, "vary": {"wave.hs": {"dist": "uniform", "low": 2.0, "high": 1.0}}}, "low < high"),
+        # numpy's uniform draws low + (high - low) u: a width past the float range is refused up front
+        (
+            {"n_runs": 5, "vary": {"wave.hs": {"dist": "uniform", "low": -1e308, "high": 1e308}}},
+            "sweep.vary.wave.hs.uniform: expected a finite width high - low",
+        ),
+        (
+            {"n_runs": 3, "vary": {"wave.hs": {"dist": "grid", "low": -1e308, "high": 1e308, "n": 3}}},
+            "sweep.vary.wave.hs.grid: expected a finite width high - low",
+        ),
         ({"n_runs": 5, "vary": {"wave.hz": {"dist": "uniform", "low": 1.0, "high": 2.0}}}, "sweep.vary.wave.hz"),
         ({"n_runs": 5, "vary": {"wave.hs": {"dist": "beta", "a": 1}}}, "sweep.vary.wave.hs"),
         ({"n_runs": 5, "vary": {"wave.hs": {"dist": "grid", "values": [1.0, 2.0]}}}, "multiple of the grid size 2"),

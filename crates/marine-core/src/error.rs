@@ -68,7 +68,7 @@ impl MarineError {
 
     /// A numerical error in `context` with `detail`.
     pub fn numerical(context: impl Into<String>, detail: impl Into<String>) -> Self {
-        Self::Numerical { context: context.into(), detail: detail.into() }
+        Self::Numerical { context: context.into(), detail: compact_number(detail.into()) }
     }
 
     /// A solver error.
@@ -108,16 +108,34 @@ impl MarineError {
     }
 }
 
-/// A number that `Display` wrote out digit by digit (`1e300` as 301 digits, `1e-300` as 300
-/// zeros) in scientific notation instead; any other text unchanged.
+/// Numbers that `Display` wrote out digit by digit (`1e300` as 301 digits, `1e-300` as 300
+/// zeros), alone or within a text (`"1e-300 vs transpose 2e-300"`, a `Vec` of them), in
+/// scientific notation instead; all other text unchanged. A number is a run of digits, signs,
+/// points and exponent letters longer than 24 characters that parses as a finite `f64`.
 fn compact_number(text: String) -> String {
-    if text.len() <= 24 {
+    const LONG: usize = 24;
+    if text.len() <= LONG {
         return text;
     }
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() => format!("{x:e}"),
-        _ => text,
+    let numeric = |c: char| c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E');
+    let mut out = String::with_capacity(text.len().min(256));
+    let mut rest = text.as_str();
+    while let Some(start) = rest.find(numeric) {
+        out.push_str(&rest[..start]);
+        let tail = &rest[start..];
+        let end = tail.find(|c: char| !numeric(c)).unwrap_or(tail.len());
+        let token = &tail[..end];
+        match token.parse::<f64>() {
+            Ok(x) if token.len() > LONG && x.is_finite() => {
+                // writing into a String cannot fail
+                let _ = fmt::Write::write_fmt(&mut out, format_args!("{x:e}"));
+            }
+            _ => out.push_str(token),
+        }
+        rest = &tail[end..];
     }
+    out.push_str(rest);
+    out
 }
 
 /// Error family (one Python exception class each).
@@ -249,6 +267,15 @@ mod tests {
         assert!(check::positive("x", -2.5).unwrap_err().to_string().ends_with("got -2.5"));
         let long_text = "a value that is not a number but is long";
         assert!(MarineError::config("f", long_text, "x").to_string().ends_with(long_text));
+        // numbers inside a text, and a numerical error's detail
+        let pair = format!("{} vs transpose {}", 1e-300_f64, -2.5e-301_f64);
+        assert_eq!(compact_number(pair), "1e-300 vs transpose -2.5e-301");
+        let list = format!("{:?}", [1e300_f64, 0.5, 3e-299]);
+        assert_eq!(compact_number(list.clone()), list, "Debug already writes extremes compactly");
+        let e = MarineError::numerical("run", format!("state {} at t = 1.5 s", 7e250_f64));
+        assert!(e.to_string().ends_with("state 7e250 at t = 1.5 s"), "{e}");
+        // a long run of digits that is no number stays as it is
+        assert_eq!(compact_number("1-2-3-4-5-6-7-8-9-10-11-12-13".into()), "1-2-3-4-5-6-7-8-9-10-11-12-13");
         // the parsed value is the same number: no information is lost
         assert_eq!(
             compact_number((1.234_567_890_123_456_7e200_f64).to_string()).parse::<f64>().unwrap(),

@@ -41,6 +41,12 @@ def _k_pair(i: int, j: int, base: int) -> int:
     return base + int(ROT[i]) + int(ROT[j])
 
 
+def _ulen(ulen: float) -> float:
+    """The length ``ulen`` within 1 cm .. 10 km (``MIN_DIMENSION`` .. ``MAX_DIMENSION``, as the
+    writer): ``ulen**5`` scales the rotation pairs and stays well inside float range."""
+    return checks.number("wamit.ulen", ulen, MIN_DIMENSION, MAX_DIMENSION, unit="m")
+
+
 def _table(path: Path, min_cols: int) -> list[list[float]]:
     if not path.is_file():
         raise ConfigError(f"wamit.file: expected an existing file, got {str(path)!r}")
@@ -105,7 +111,8 @@ def read_wamit(
         raise ConfigError(f"wamit.period_column: expected 'period' or 'omega', got {period_column!r}")
     if ij_order not in ("wamit", "capytaine"):
         raise ConfigError(f"wamit.ij_order: expected 'wamit' or 'capytaine', got {ij_order!r}")
-    for name, v in (("ulen", ulen), ("rho", rho), ("g", g)):
+    ulen = _ulen(ulen)
+    for name, v in (("rho", rho), ("g", g)):
         if not (np.isfinite(v) and v > 0):
             raise ConfigError(f"wamit.{name}: expected a finite number > 0, got {v}")
     stem = Path(stem)
@@ -214,8 +221,7 @@ def read_wamit_rao(path: str | Path, *, ulen: float = 1.0, period_column: str = 
     frequency (``PER`` -1 and 0) are dropped; every frequency and heading needs all 6 modes."""
     if period_column not in ("period", "omega"):
         raise ConfigError(f"wamit.period_column: expected 'period' or 'omega', got {period_column!r}")
-    if not (np.isfinite(ulen) and ulen > 0):
-        raise ConfigError(f"wamit.ulen: expected a finite number > 0, got {ulen}")
+    ulen = _ulen(ulen)
     name = Path(path).name
     rows = [r for r in _table(Path(path), 7) if r[0] > 0.0]
     if not rows:

@@ -108,6 +108,8 @@ class Uniform(ConfigModel):
     def _order(self) -> Uniform:
         if not self.low < self.high:
             raise ValueError(f"low < high (got low = {self.low}, high = {self.high})")
+        if not math.isfinite(self.high - self.low):
+            raise ValueError(f"a finite width high - low (got low = {self.low}, high = {self.high})")
         return self
 
 
@@ -170,6 +172,8 @@ class Grid(ConfigModel):
             raise ValueError(f"low < high (got low = {self.low}, high = {self.high})")
         if self.log and self.low <= 0:
             raise ValueError(f"low > 0 for a log grid (got {self.low})")
+        if not self.log and not math.isfinite(self.high - self.low):
+            raise ValueError(f"a finite width high - low (got low = {self.low}, high = {self.high})")
         return self
 
     def points(self) -> list[Any]:
