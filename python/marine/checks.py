@@ -122,7 +122,7 @@ def array(
     if not np.all(ok):
         i = tuple(int(j) for j in np.argwhere(~ok)[0])
         where = f"{name}[{', '.join(map(str, i))}]" if i else name
-        raise ConfigError(f"{where}: expected {_bounds(lo, hi, lo_open, False)}, got {a[i]!r}")
+        raise ConfigError(f"{where}: expected {_bounds(lo, hi, lo_open, False)}, got {a[i].item()!r}")
     return a
 
 
@@ -145,7 +145,7 @@ def complex_array(name: str, value: npt.ArrayLike, *, nonzero: bool = False) -> 
         i = tuple(int(j) for j in np.argwhere(~ok)[0])
         where = f"{name}[{', '.join(map(str, i))}]" if i else name
         what = "finite non-zero complex numbers" if nonzero else "finite complex numbers"
-        raise ConfigError(f"{where}: expected {what}, got {a[i]!r}")
+        raise ConfigError(f"{where}: expected {what}, got {a[i].item()!r}")
     return a
 
 
@@ -167,6 +167,6 @@ def finite_result(context: str, value: _A) -> _A:
     if not np.all(np.isfinite(a)):
         i = tuple(int(j) for j in np.argwhere(~np.isfinite(a))[0])
         raise NumericalError(
-            f"{context}: the result is not finite at {i or 'the scalar'} ({a[i]!r}); the arguments overflow it"
+            f"{context}: the result is not finite at {i or 'the scalar'} ({a[i].item()!r}); the arguments overflow it"
         )
     return value

@@ -107,6 +107,8 @@ MAX_DIMENSION = 1e4
 #: below it (down to subnormal lengths, which made a default centroid height overflow) the numbers
 #: describe no vessel.
 MIN_DIMENSION = 1e-2
+#: Largest mass of a vessel given by hand (a database without inertia), kg.
+MAX_MASS = 1e12
 #: Largest wind area of a vessel, m^2.
 MAX_AREA = 1e7
 #: Smallest wind area of a vessel, m^2 (1 cm^2).
@@ -153,7 +155,7 @@ triple = Triple[float]
 
 #: ``[vessel]`` keys of an imported database (``hydro = "file"``) that the file may lack, shared by
 #: kinds dp, fdi_campaign, hydro and capability (:func:`marine.hydro.vessel.mass_matrix`).
-HydroMass = Annotated[float | None, Field(gt=0, le=1e12, description="kg, when the database has no inertia")]
+HydroMass = Annotated[float | None, Field(gt=0, le=MAX_MASS, description="kg, when the database has no inertia")]
 HydroCog = Annotated[
     list[Annotated[float, Field(ge=-MAX_DIMENSION, le=MAX_DIMENSION)]] | None,
     Field(min_length=3, max_length=3, description="CG from the reference point, body axes z down, m"),

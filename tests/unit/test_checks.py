@@ -34,7 +34,7 @@ def test_integer_refuses_bools_floats_and_out_of_range() -> None:
 def test_array_names_the_first_bad_entry() -> None:
     a = checks.array("omega", [0.5, 1.0], ndim=1, lo=0.0, lo_open=True)
     assert a.dtype == np.float64 and a.flags.c_contiguous and a.tolist() == [0.5, 1.0]
-    with pytest.raises(ConfigError, match=r"^omega\[1\]: expected a finite number > 0, got np\.float64\(nan\)$"):
+    with pytest.raises(ConfigError, match=r"^omega\[1\]: expected a finite number > 0, got nan$"):
         checks.array("omega", [0.5, math.nan], lo=0.0, lo_open=True)
     with pytest.raises(ConfigError, match=r"^m\[1, 0\]: expected a finite number in \[0, 1\]"):
         checks.array("m", [[0.5, 0.5], [2.0, 0.5]], lo=0.0, hi=1.0)
@@ -55,9 +55,7 @@ def test_complex_array_checks_both_parts_and_zero() -> None:
     for bad in (complex(1.0, math.nan), complex(math.inf, 0.0), complex(0.0, -math.inf)):
         with pytest.raises(ConfigError, match=r"^s\[1\]: expected finite complex numbers, got "):
             checks.complex_array("s", [1j, bad])
-    with pytest.raises(
-        ConfigError, match=r"^h\[0, 1\]: expected finite non-zero complex numbers, got np\.complex128\(0j\)$"
-    ):
+    with pytest.raises(ConfigError, match=r"^h\[0, 1\]: expected finite non-zero complex numbers, got 0j$"):
         checks.complex_array("h", [[1.0, 0.0]], nonzero=True)
     with pytest.raises(ConfigError, match=r"^s: expected an array of finite complex numbers, got 'x'$"):
         checks.complex_array("s", "x")
@@ -66,5 +64,5 @@ def test_complex_array_checks_both_parts_and_zero() -> None:
 def test_finite_result_passes_finite_and_names_the_overflow() -> None:
     ok = np.array([1.0, 2.0])
     assert checks.finite_result("rms", ok) is ok
-    with pytest.raises(NumericalError, match=r"^rms: the result is not finite at \(1,\) \(np\.float64\(inf\)\)"):
+    with pytest.raises(NumericalError, match=r"^rms: the result is not finite at \(1,\) \(inf\)"):
         checks.finite_result("rms", np.array([1.0, math.inf]))

@@ -123,6 +123,15 @@ def test_wamit_stem_needs_mass_properties(capsys: pytest.CaptureFixture[str], tm
     [
         (["--mass", "1e5"], "vessel.cog: expected mass, cog and radii_of_gyration together, got only vessel.mass"),
         (["--mass", "1e5", "--cog", "0", "0", "0", "--radii-of-gyration", "1", "-1", "1"], "vessel.radii_of_gyration"),
+        # the scenario sections' bounds (a CG of 1e300 m overflowed m x_g^2: a NaN eigenvalue)
+        (
+            ["--mass", "1e5", "--cog", "1e300", "0", "0", "--radii-of-gyration", "1", "1", "1"],
+            "vessel.cog[0]: expected a finite number in [-10000, 10000], got 1e+300",
+        ),
+        (
+            ["--mass", "1e5", "--cog", "0", "0", "0", "--radii-of-gyration", "1e-300", "1", "1"],
+            "vessel.radii_of_gyration[0]: expected a finite number in [0.01, 10000], got 1e-300",
+        ),
         (["--tol", "2"], "expected a finite number in"),
         (["--max-order", "11"], "expected an integer in 2..10"),
     ],

@@ -12,8 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
+from marine import checks
 from marine._core.hydro import FluidMemory, HydroData, rigid_body_mass_matrix
 from marine._core.vessel import Vessel3
+from marine.config import MAX_DIMENSION, MAX_MASS, MIN_DIMENSION
 from marine.errors import ConfigError
 from marine.hydro.capytaine import read_capytaine
 from marine.hydro.core import F64
@@ -99,15 +101,14 @@ def mass_matrix(
             + ", ".join(f"vessel.{k}" for k, v in given.items() if v is not None)
         )
     assert mass is not None and cog is not None and radii_of_gyration is not None
-    if not (math.isfinite(mass) and mass > 0):
-        raise ConfigError(f"vessel.mass: expected a finite mass > 0 kg, got {mass}")
-    for name, vec in (("cog", cog), ("radii_of_gyration", radii_of_gyration)):
-        if len(vec) != 3 or not all(math.isfinite(x) for x in vec):
-            raise ConfigError(f"vessel.{name}: expected 3 finite numbers (m), got {list(vec)}")
-    if any(r <= 0 for r in radii_of_gyration):
-        raise ConfigError(f"vessel.radii_of_gyration: expected 3 numbers > 0 m, got {list(radii_of_gyration)}")
-    inertia = np.diag([mass * r * r for r in radii_of_gyration])
-    return np.asarray(rigid_body_mass_matrix(mass, np.asarray(cog, dtype=np.float64), inertia))
+    # the bounds of the scenario sections (HydroMass, HydroCog, HydroRadii), for the command line
+    # and Python callers too: a CG of 1e300 m overflowed m x_g^2 into a NaN eigenvalue
+    m = checks.number("vessel.mass", mass, 0.0, MAX_MASS, lo_open=True, unit="kg")
+    r_g = checks.array("vessel.cog", cog, ndim=1, size=3, lo=-MAX_DIMENSION, hi=MAX_DIMENSION)
+    radii = checks.array(
+        "vessel.radii_of_gyration", radii_of_gyration, ndim=1, size=3, lo=MIN_DIMENSION, hi=MAX_DIMENSION
+    )
+    return np.asarray(rigid_body_mass_matrix(m, r_g, np.diag(m * radii * radii)))
 
 
 def load_hydro(
