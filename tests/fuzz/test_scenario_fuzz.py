@@ -13,7 +13,8 @@ Cases:
   cleanly), and a minimal file per kind;
 * structural mutations, at a random path of the file or of the kind's ``model_json_schema`` (so
   optional keys absent from the bases are reached): wrong types, non-finite numbers, out-of-range
-  and huge integers and numbers, huge sizes, deleted keys, unknown keys, deep nesting;
+  and huge integers and numbers, two numbers of one table at opposite extremes, huge sizes,
+  deleted keys, unknown keys, deep nesting;
 * byte-level mutations: truncation, UTF-16 / Latin-1 re-encoding, random bytes, NUL.
 
 Cost (the file runs in < 4 minutes on a loaded 2-core machine): every case runs
@@ -193,6 +194,9 @@ NONFINITE = st.sampled_from([math.nan, math.inf, -math.inf])
 NUMBERS = st.sampled_from(
     [0, -1, 1, -1.0, 0.0, 1e-300, -1e-300, 1e300, -1e300, 5e-324, 2**31, 2**63, 2**64, 2**64 - 1, 10**30, -(10**30)]
 )
+# Pairs for two numbers of one table (a range's low and high, a spectrum's hs and tp): a uniform
+# draw on [-1e300, 1e300] overflowed numpy's high - low (OverflowError) although each end was valid.
+SIBLINGS = [(-1e300, 1e300), (1e300, -1e300), (5e-324, 1e300), (1e300, 5e-324), (0.0, 5e-324)]
 HUGE = st.sampled_from([10**6, 10**7, 10**9, 2**32, 2**53, 2**63 - 1, 10**12, 1e9, 1e15, 1e100])
 
 
@@ -290,8 +294,26 @@ def structural_case(draw: st.DrawFn, cheap: bool) -> tuple[str, dict[str, Any], 
     touched: set[str] = set()
     for _ in range(draw(st.integers(0, 3))):
         op = draw(
-            st.sampled_from(["set_leaf", "schema", "schema", "delete", "unknown", "nest", "kind", "scale", "scale"])
+            st.sampled_from(
+                ["set_leaf", "schema", "schema", "delete", "unknown", "nest", "kind", "scale", "scale", "siblings"]
+            )
         )
+        if op == "siblings":  # two numbers of one table at opposite extremes: each alone may pass
+            groups: dict[tuple[str | int, ...], list[tuple[str | int, ...]]] = {}
+            for p in _leaves(data):
+                if _is_number(_get(data, p)) and not (cheap and p[0] in ("run", "time_domain")):
+                    groups.setdefault(p[:-1], []).append(p)
+            pairs = [ps for ps in groups.values() if len(ps) >= 2]
+            if not pairs:
+                continue
+            members = draw(st.sampled_from(pairs))
+            a, b = draw(st.lists(st.sampled_from(members), min_size=2, max_size=2, unique=True))
+            va, vb = draw(st.sampled_from(SIBLINGS))
+            _set(data, a, va)
+            _set(data, b, vb)
+            touched |= {str(q) for q in (*a, *b) if isinstance(q, str)}
+            touched |= {f"[{q}]" for q in (*a, *b) if isinstance(q, int)}
+            continue
         if op == "scale":  # a plausible value: a number of the file scaled (most of these must run)
             nums = [p for p in _leaves(data) if _is_number(_get(data, p))]
             if cheap:
