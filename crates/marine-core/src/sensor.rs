@@ -5,7 +5,8 @@
 //!
 //! Measurement model of channel j sampled at `t_k` (period `h = 1/rate`):
 //! `y_j(t_k) = x_j(t_k) + b_j + w_j(k) + v_j(k)`, `v_j ~ N(0, sigma_j^2)`,
-//! `w_j(k) = w_j(k-1) + q_j sqrt(h) N(0, 1)` (random walk, `q_j` in unit/sqrt(s)), `w_j(0) = 0`.
+//! `w_j(k) = w_j(k-1) + q_j sqrt(h) N(0, 1)` (random walk, `q_j` in unit/sqrt(s)), `w_j(0) = 0`:
+//! `Var w_j(k) = q_j^2 k h`, `q_j^2 t` at the sample at `t = k h`.
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -164,10 +165,11 @@ impl Sensor {
         for j in 0..self.last.len() {
             let zw: f64 = self.rng.sample(StandardNormal);
             let zv: f64 = self.rng.sample(StandardNormal);
-            self.walk[j] += self.spec.random_walk[j] * sq * zw;
             if !dropout {
                 self.last[j] = x[j] + self.spec.bias[j] + self.walk[j] + self.spec.noise_std[j] * zv;
             }
+            // w(k + 1) = w(k) + q sqrt(h) N(0, 1) after the sample at t_k uses w(k): w(0) = 0
+            self.walk[j] += self.spec.random_walk[j] * sq * zw;
         }
         if !dropout {
             self.has_value = true;
@@ -196,6 +198,79 @@ mod tests {
         let e = Sensor::new(s, 2, 0.1, 1, 1).unwrap_err();
         assert!(e.to_string().starts_with("gnss.rate_hz"), "{e}");
         assert!(Sensor::new(SensorSpec::white("gnss", 1.0, &[1.0]), 2, 0.1, 1, 1).is_err());
+    }
+
+    /// `sensors` sensors of one channel (noise `sigma`, bias `b`, random walk `q`, 10 Hz on a
+    /// 0.1 s step), seeds 0.., each sampled `k_max` times at x = 0: the measurements per sample.
+    fn measured(sensors: u64, k_max: u64, sigma: f64, b: f64, q: f64) -> Vec<Vec<f64>> {
+        let spec = SensorSpec { bias: vec![b], random_walk: vec![q], ..SensorSpec::white("s", 10.0, &[sigma]) };
+        (0..sensors)
+            .map(|seed| {
+                let mut s = Sensor::new(spec.clone(), 1, 0.1, seed, 1).unwrap();
+                (0..k_max)
+                    .map(|k| {
+                        assert!(s.sample(k, k as f64 * 0.1, &[0.0]));
+                        s.last()[0]
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn mean_var(xs: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+        let n = xs.clone().count() as f64;
+        let m = xs.clone().sum::<f64>() / n;
+        (m, xs.map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0))
+    }
+
+    #[test]
+    fn bias_and_random_walk_follow_the_measurement_model() {
+        // no white noise: y(t_k) = b + w(k), w(0) = 0, Var w(k) = q^2 k h (independent increments)
+        let (m_sensors, b, q, h) = (4000, 1.5, 0.3, 0.1);
+        let runs = measured(m_sensors, 101, 0.0, b, q);
+        assert!(runs.iter().all(|r| r[0] == b), "the first sample carries the bias only: w(0) = 0");
+        let n = m_sensors as f64;
+        for k in [25_usize, 50, 100] {
+            let (mean, var) = mean_var(runs.iter().map(|r| r[k]));
+            let v = q * q * k as f64 * h;
+            // standard errors: of the mean sqrt(v / n), of the sample variance v sqrt(2 / n)
+            assert!((mean - b).abs() < 5.0 * (v / n).sqrt(), "k = {k}: mean {mean} vs {b}");
+            assert!((var - v).abs() < 5.0 * v * (2.0 / n).sqrt(), "k = {k}: variance {var} vs {v}");
+        }
+        // increments over disjoint windows are uncorrelated: covariance of w(50) and w(100) - w(50)
+        let cov = runs.iter().map(|r| (r[50] - b) * (r[100] - r[50])).sum::<f64>() / n;
+        let v50 = q * q * 50.0 * h;
+        assert!(cov.abs() < 5.0 * v50 / n.sqrt(), "covariance {cov}");
+    }
+
+    #[test]
+    fn white_noise_adds_to_the_bias_without_a_walk() {
+        let (m_sensors, sigma, b) = (20, 0.5, -2.0);
+        let runs = measured(m_sensors, 1000, sigma, b, 0.0);
+        let (mean, var) = mean_var(runs.iter().flatten().copied());
+        let n = (m_sensors * 1000) as f64;
+        assert!((mean - b).abs() < 5.0 * sigma / n.sqrt(), "mean {mean}");
+        assert!((var - sigma * sigma).abs() < 5.0 * sigma * sigma * (2.0 / n).sqrt(), "variance {var}");
+    }
+
+    #[test]
+    fn a_dropout_holds_the_last_value_and_leaves_the_sequence_after_it() {
+        let spec = SensorSpec { random_walk: vec![0.2], ..SensorSpec::white("gnss", 10.0, &[0.5]) };
+        let gappy = SensorSpec { dropouts: vec![(1.0, 2.0)], ..spec.clone() };
+        let mut a = Sensor::new(gappy, 1, 0.1, 3, 1).unwrap();
+        let mut b = Sensor::new(spec, 1, 0.1, 3, 1).unwrap();
+        let mut held = f64::NAN;
+        for k in 0..40_u64 {
+            let t = k as f64 * 0.1;
+            let new_a = a.sample(k, t, &[0.0]);
+            assert!(b.sample(k, t, &[0.0]));
+            if (1.0..2.0).contains(&t) {
+                assert!(!new_a && a.last()[0] == held, "t = {t}: the value before the dropout is held");
+            } else {
+                assert!(new_a && a.last()[0] == b.last()[0], "t = {t}: the same draws as without the dropout");
+                held = a.last()[0];
+            }
+        }
     }
 
     #[test]
