@@ -174,6 +174,21 @@ class ThrusterEntry(ConfigModel):
     alpha_max_deg: float = Field(180.0, ge=-360, le=360)
     rate_max_deg_s: float = Field(0.0, ge=0, description="azimuth rate limit, deg/s (0 = fixed)")
 
+    @model_validator(mode="after")
+    def _sector(self) -> ThrusterEntry:
+        # checked here in the file's degrees (the core would name its radians fields)
+        sector = {"alpha_min_deg", "alpha_max_deg"} & self.model_fields_set
+        if self.kind != "azimuth":
+            if sector:
+                raise ValueError(f"{sorted(sector)[0]} only for kind = 'azimuth' (a {self.kind} thruster is fixed)")
+            return self
+        lo, hi = self.alpha_min_deg, self.alpha_max_deg
+        if not lo <= hi:
+            raise ValueError(f"alpha_min_deg <= alpha_max_deg (got {lo} and {hi})")
+        if not lo <= self.alpha_deg <= hi:
+            raise ValueError(f"alpha_deg within [alpha_min_deg, alpha_max_deg] = [{lo}, {hi}] (got {self.alpha_deg})")
+        return self
+
 
 class ThrustersSection(ConfigModel):
     """``[thrusters]``: the vessel's default layout or a custom list."""

@@ -121,26 +121,8 @@ def test_wind_section(tmp_path: Path) -> None:
 
 
 def test_custom_thrusters_cybership3(tmp_path: Path) -> None:
-    # CS3 geometry of thesis Ch. 5 (dp_cybership3.toml) as a custom layout, with a fault
-    data = {
-        "kind": "dp",
-        "run": {"duration": 300.0, "dt": 0.05, "control_dt": 0.1, "seed": 1},
-        "vessel": {"model": "cybership3", "eta0": [0.5, -0.5, 10.0]},
-        "thrusters": {
-            "layout": "custom",
-            "custom": [
-                {"name": "t1", "kind": "azimuth", "x": -0.789, "y": -0.11, "f_min": 0.0, "f_max": 21.9,
-                 "time_constant": 0.2, "rate_max_deg_s": 60.0},
-                {"name": "t2", "kind": "azimuth", "x": -0.789, "y": 0.11, "f_min": 0.0, "f_max": 21.9,
-                 "time_constant": 0.2, "rate_max_deg_s": 60.0},
-                {"name": "t3", "kind": "azimuth", "x": 0.636, "y": 0.0, "f_min": 0.0, "f_max": 10.0,
-                 "time_constant": 0.2, "rate_max_deg_s": 60.0},
-            ],
-        },
-        "controller": {"omega_n": [0.3, 0.3, 0.3]},
-        "current": {"speed": 0.05, "direction_deg": 45.0},
-        "output": {"plots": False, "csv": False},
-    }  # fmt: skip
+    # CS3 geometry of thesis Ch. 5 (dp_cybership3.toml) as a custom layout
+    data = _cs3_custom()
     res = run(data, tmp_path, None, "cs3.toml")
     assert res.summary["rms_north"] < 0.1
     import pyarrow.parquet as pq
@@ -153,3 +135,106 @@ def test_custom_thrusters_cybership3(tmp_path: Path) -> None:
     bad["thrusters"]["custom"][0]["f_max"] = -1.0
     with pytest.raises(marine.ConfigError, match=r"thrusters\[0\]\.f_max"):
         run(bad, tmp_path, None, "cs3.toml")
+
+
+def _samples(tab: Any, rate_hz: float) -> Any:
+    """The rows of a sensor's sampling instants (t a multiple of 1 / rate_hz)."""
+    k = tab["t"].to_numpy() * rate_hz
+    return tab[np.abs(k - np.round(k)) < 1e-6]
+
+
+def test_sensor_bias_and_random_walk_reach_the_measurements(tmp_path: Path) -> None:
+    # [sensors] without white noise and without wave motion: at a sampling instant t_k the
+    # measurement minus the truth is bias + w(k), w(0) = 0, increments N(0, q^2 h) (q in unit/sqrt(s),
+    # h = 1 / rate_hz); the compass' degrees are radians in the run
+    import pyarrow.parquet as pq
+
+    d = copy.deepcopy(_base())
+    d.pop("wave_motion")
+    d["run"]["duration"] = 400.0
+    d["output"] = {"plots": False, "csv": False}
+    q_gnss, q_compass_deg = 0.05, 0.5
+    d["sensors"] = {
+        "gnss": {"rate_hz": 1.0, "noise_std": 0.0, "bias": [1.0, -2.0], "random_walk": q_gnss},
+        "compass": {"rate_hz": 10.0, "noise_std_deg": 0.0, "bias_deg": 2.0, "random_walk_deg": q_compass_deg},
+    }
+    run(d, tmp_path / "o", None, "s.toml")
+    tab = pq.read_table(tmp_path / "o" / "timeseries.parquet").to_pandas()
+    for col, rate, bias, q in (
+        ("north", 1.0, 1.0, q_gnss),
+        ("east", 1.0, -2.0, q_gnss),
+        ("psi", 10.0, np.radians(2.0), np.radians(q_compass_deg)),
+    ):
+        s = _samples(tab, rate)
+        err = (s[f"{col}_m"] - s[col]).to_numpy()
+        assert err[0] == pytest.approx(bias, abs=1e-12), col  # w(0) = 0: the bias alone
+        steps = np.diff(err)
+        n, sd = steps.size, q * np.sqrt(1.0 / rate)
+        assert n == 400 * rate
+        # the sample standard deviation of n normal steps: relative standard error 1 / sqrt(2 n)
+        assert np.std(steps, ddof=1) == pytest.approx(sd, rel=5.0 / np.sqrt(2 * n)), col
+        assert abs(steps.mean()) < 5.0 * sd / np.sqrt(n), col
+    # without the walk the error is the bias at every instant
+    d["sensors"]["gnss"]["random_walk"] = 0.0
+    run(d, tmp_path / "flat", None, "s.toml")
+    flat = _samples(pq.read_table(tmp_path / "flat" / "timeseries.parquet").to_pandas(), 1.0)
+    np.testing.assert_allclose(flat["north_m"] - flat["north"], 1.0, atol=1e-9)
+
+
+def _cs3_custom() -> dict[str, Any]:
+    def azimuth(name: str, x: float, y: float, f_max: float) -> dict[str, Any]:
+        return {"name": name, "kind": "azimuth", "x": x, "y": y, "f_min": 0.0, "f_max": f_max,
+                "time_constant": 0.2, "rate_max_deg_s": 60.0}  # fmt: skip
+
+    return {
+        "kind": "dp",
+        "run": {"duration": 300.0, "dt": 0.05, "control_dt": 0.1, "seed": 1},
+        "vessel": {"model": "cybership3", "eta0": [0.5, -0.5, 10.0]},
+        "thrusters": {
+            "layout": "custom",
+            "custom": [
+                azimuth("t1", -0.789, -0.11, 21.9),
+                azimuth("t2", -0.789, 0.11, 21.9),
+                azimuth("t3", 0.636, 0.0, 10.0),
+            ],
+        },  # fmt: skip
+        "controller": {"omega_n": [0.3, 0.3, 0.3]},
+        "current": {"speed": 0.05, "direction_deg": 45.0},
+        "output": {"plots": False, "csv": False},
+    }
+
+
+def test_custom_azimuth_sector_holds_the_angle(tmp_path: Path) -> None:
+    # the bow azimuth of the CS3 layout turns through +-178 deg when free; in a sector of
+    # [-30, 30] deg (radians in the run) it stays inside it and the vessel still keeps station
+    import pyarrow.parquet as pq
+
+    def alpha_deg(data: dict[str, Any], out: Path) -> Any:
+        run(data, out, None, "cs3.toml")
+        tab = pq.read_table(out / "timeseries.parquet")
+        return np.degrees(tab.column("alpha_t3").to_numpy()), tab.column("north").to_numpy()
+
+    free, _ = alpha_deg(_cs3_custom(), tmp_path / "free")
+    assert free.max() > 90.0 and free.min() < -90.0
+    d = _cs3_custom()
+    d["thrusters"]["custom"][2].update(alpha_min_deg=-30.0, alpha_max_deg=30.0)
+    held, north = alpha_deg(d, tmp_path / "held")
+    assert held.min() >= -30.0 - 1e-9 and held.max() <= 30.0 + 1e-9
+    assert held.max() > 29.0 or held.min() < -29.0  # the sector binds
+    assert np.abs(north).max() < 1.0
+
+
+@pytest.mark.parametrize(
+    ("entry", "needle"),
+    [
+        ({"alpha_min_deg": 30.0, "alpha_max_deg": -30.0}, "alpha_min_deg <= alpha_max_deg (got 30.0 and -30.0)"),
+        ({"alpha_min_deg": -30.0, "alpha_max_deg": 30.0, "alpha_deg": 90.0}, "alpha_deg within"),
+        ({"kind": "tunnel", "alpha_deg": 90.0, "alpha_max_deg": 100.0}, "alpha_max_deg only for kind = 'azimuth'"),
+    ],
+)
+def test_a_bad_azimuth_sector_names_the_degrees_field(tmp_path: Path, entry: dict[str, Any], needle: str) -> None:
+    d = _cs3_custom()
+    d["thrusters"]["custom"][2].update(entry)
+    with pytest.raises(marine.ConfigError, match=r"thrusters\.custom\[2\]") as err:
+        run(d, tmp_path, None, "cs3.toml")
+    assert needle in str(err.value)
