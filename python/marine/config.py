@@ -535,6 +535,12 @@ class WindSection(ConfigModel):
     coefficients: Literal["isherwood", "blendermann"] = "isherwood"
     n_gust_components: int = Field(100, gt=0, le=10_000)
 
+    @model_validator(mode="after")
+    def _gusts(self) -> WindSection:
+        if self.gust_spectrum == "none" and "n_gust_components" in self.model_fields_set:
+            raise ValueError("n_gust_components only with a gust_spectrum (got gust_spectrum 'none')")
+        return self
+
 
 class CurrentSection(ConfigModel):
     """``[current]``: constant, irrotational ocean current (eqs 2.28-2.29)."""

@@ -152,6 +152,8 @@ class VesselSection(ConfigModel):
             raise ValueError(f"surge_blend only with model = 'osv' (got model {self.model!r}, hydro {self.hydro!r})")
         if self.hydro is None:
             extra = [k for k in ("length", "low_frequency", "mass", "cog", "radii_of_gyration") if getattr(self, k)]
+            # options of an imported database, meaningless for a built-in model: given, not ignored
+            extra += [k for k in ("added_mass", "damping", "symmetry_tol") if k in self.model_fields_set]
             if extra:
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
         elif self.length is None:
@@ -261,6 +263,11 @@ class ControllerSection(ConfigModel):
             raise ValueError("all of kp, ki, kd when one is given")
         if all(explicit) and self.omega_n is not None:
             raise ValueError("either omega_n (pole placement) or kp/ki/kd, not both")
+        # options that the chosen form does not use: given, not ignored
+        if all(explicit) and "zeta" in self.model_fields_set:
+            raise ValueError("zeta only with pole placement (omega_n), not with kp/ki/kd")
+        if self.feedback != "measured" and "filter_time_constant" in self.model_fields_set:
+            raise ValueError(f"filter_time_constant only with feedback = 'measured' (got feedback {self.feedback!r})")
         return self
 
 

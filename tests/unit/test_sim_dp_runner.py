@@ -47,6 +47,11 @@ def test_kind_registered() -> None:
         (("current", "speed"), 1e3, r"current\.speed: expected a number <= 10"),
         (("wind", "speed"), 1e6, r"wind\.speed: expected a number <= 100"),
         (("bias", "mean"), [1.0, 2.0], r"bias\.mean: expected an array of at least 3"),
+        # options the run would not use are refused, not ignored
+        (("vessel", "symmetry_tol"), 0.2, r"vessel: expected symmetry_tol only with hydro = 'file'"),
+        (("vessel", "added_mass"), "infinite", r"vessel: expected added_mass only with hydro = 'file'"),
+        (("controller", "filter_time_constant"), 4.0, r"filter_time_constant only with feedback = 'measured'"),
+        (("wind", "n_gust_components"), 50, r"wind: expected n_gust_components only with a gust_spectrum"),
     ],
 )
 def test_bad_keys_raise_config_error_naming_the_key(
@@ -58,6 +63,13 @@ def test_bad_keys_raise_config_error_naming_the_key(
         node = node[k]
     node[path[-1]] = value
     with pytest.raises(marine.ConfigError, match=match):
+        run(d, tmp_path, None, "test.toml")
+
+
+def test_zeta_is_refused_with_explicit_gains(tmp_path: Path) -> None:
+    d = copy.deepcopy(_base())
+    d["controller"] = {"kp": [1e5, 1e5, 1e7], "ki": [1e2, 1e2, 1e4], "kd": [1e6, 1e6, 1e8], "zeta": 0.7}
+    with pytest.raises(marine.ConfigError, match=r"controller: expected zeta only with pole placement"):
         run(d, tmp_path, None, "test.toml")
 
 
