@@ -158,6 +158,10 @@ class VesselSection(ConfigModel):
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
         elif self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
+        elif "model" in self.model_fields_set:
+            raise ValueError(
+                f"either model or hydro (the imported vessel replaces the built-in), got both: {self.model!r}"
+            )
         return self
 
 

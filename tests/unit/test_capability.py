@@ -179,3 +179,38 @@ def test_blendermann_type_is_named_as_the_file_key() -> None:
     data["loads"]["blendermann_type"] = "yacht"
     with pytest.raises(marine.ConfigError, match=r"^loads\.blendermann_type: expected one of \[.*'research_vessel'"):
         validate(CapabilityScenario, data)
+
+
+@pytest.mark.parametrize(
+    ("loads", "needle"),
+    [
+        ({"wind_cx": 0.9}, "loads.wind_cx only with wind_model = 'fossen_simplified' (got 'blendermann')"),
+        ({"current_cy": 1.1}, "loads.current_cy only with the quadratic cross flow (the supply hull's own model"),
+        ({"current_model": "cross_flow", "current_cy": 1.1}, None),
+        ({"wind_model": "fossen_simplified", "wind_cn": 0.2}, None),
+    ],
+)
+def test_load_coefficients_the_models_would_not_use_are_refused(loads: dict[str, Any], needle: str | None) -> None:
+    # the bundled supply file: Blendermann wind, the supply hull's own current model
+    data = load_toml(resolve_scenario("capability_supply"))
+    data["loads"].update(loads)
+    if needle is None:  # the models that use them: accepted
+        validate(CapabilityScenario, data)
+        return
+    with pytest.raises(marine.ConfigError) as exc:
+        validate(CapabilityScenario, data)
+    assert needle in str(exc.value)
+
+
+def test_load_coefficients_change_the_polar_of_the_models_that_use_them() -> None:
+    # the other side of the refusals: where a coefficient is accepted, it acts (cross flow, simplified wind)
+    base = load_toml(resolve_scenario("capability_supply"))
+    base.pop("time_domain", None)
+    base["loads"].update(current_model="cross_flow", wind_model="fossen_simplified")
+    ref = run_capability(base, failures=False).intact
+    for key in ("wind_cy", "current_cy"):
+        d = load_toml(resolve_scenario("capability_supply"))
+        d.pop("time_domain", None)
+        d["loads"].update(current_model="cross_flow", wind_model="fossen_simplified", **{key: 2.0})
+        stronger = run_capability(d, failures=False).intact
+        assert np.all(stronger <= ref + 1e-9) and np.any(stronger < ref - 0.05), key

@@ -143,6 +143,7 @@ def test_drift_from_the_data_is_the_band_energy_of_the_sea(tmp_path: Path) -> No
         (lambda d: d["vessel"].update(mass=1e5), "vessel.cog: expected mass, cog and radii_of_gyration together"),
         (lambda d: d["vessel"].update(hydro="nowhere.nc"), "vessel.hydro: expected an existing Capytaine .nc file"),
         (lambda d: d["vessel"].update(hydro=None, mass=1e5), "mass only with hydro"),
+        (lambda d: d["vessel"].update(hydro=None), "symmetry_tol only with hydro"),
         (lambda d: d["loads"].update(drift_gamma=0.5), "loads.drift_gamma"),
     ],
 )

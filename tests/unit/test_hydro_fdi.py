@@ -123,6 +123,20 @@ def test_an_imported_fdi_vessel_needs_six_thrusters_and_its_sea() -> None:
         fdi_plant(validate_scenario(d).vessel, str(SCENARIO))
 
 
+def test_options_of_an_imported_fdi_vessel_are_refused_without_one() -> None:
+    # the supply vessel of Table 4.1 has no database: its options are errors, not ignored
+    with SCENARIO.open("rb") as f:
+        d = tomllib.load(f)
+    d["vessel"] = {"symmetry_tol": 0.2, "damping": [1.0, 2.0, 3.0]}
+    with pytest.raises(ConfigError, match=r"vessel: expected damping, symmetry_tol only with hydro = 'file'"):
+        validate_scenario(d)
+    with SCENARIO.open("rb") as f:
+        d = tomllib.load(f)
+    d["vessel"]["model"] = "supply"
+    with pytest.raises(ConfigError, match=r"vessel: expected either model or hydro .* got both: 'supply'"):
+        validate_scenario(d)
+
+
 def test_marine_run_of_the_bundled_barge_campaign_detects_and_isolates_every_loss(tmp_path: Any) -> None:
     # every injected loss (six thrusters x two seeds, random onsets in [250, 350] s) is detected
     # and isolated to the injected thruster, reconfiguration keeps station within STATION_M

@@ -66,6 +66,16 @@ def test_bad_keys_raise_config_error_naming_the_key(
         run(d, tmp_path, None, "test.toml")
 
 
+def test_a_built_in_model_beside_an_imported_hull_is_refused(tmp_path: Path) -> None:
+    p = bundled_scenarios()["dp_barge_station_keeping"]
+    with p.open("rb") as f:
+        d = tomllib.load(f)
+    d["vessel"]["hydro"] = str((p.parent / d["vessel"]["hydro"]).resolve())
+    d["vessel"]["model"] = "osv"
+    with pytest.raises(marine.ConfigError, match=r"vessel: expected either model or hydro .* got both: 'osv'"):
+        run(d, tmp_path, None, "test.toml")
+
+
 def test_zeta_is_refused_with_explicit_gains(tmp_path: Path) -> None:
     d = copy.deepcopy(_base())
     d["controller"] = {"kp": [1e5, 1e5, 1e7], "ki": [1e2, 1e2, 1e4], "kd": [1e6, 1e6, 1e8], "zeta": 0.7}

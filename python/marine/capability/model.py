@@ -218,6 +218,8 @@ class VesselSection(ConfigModel):
             extra = [k for k in ("mass", "cog", "radii_of_gyration") if getattr(self, k) is not None]
             if extra:
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
+            if "symmetry_tol" in self.model_fields_set:  # a database's option: given, not ignored
+                raise ValueError("symmetry_tol only with hydro = 'file' (an imported vessel)")
         if not -self.length <= self.lateral_centroid_x <= self.length:
             raise ValueError(
                 f"lateral_centroid_x within [-length, length] = [{-self.length:g}, {self.length:g}] m "
@@ -436,12 +438,44 @@ class CapabilityScenario(ConfigModel):
             )
         if self.vessel.hydro is not None:
             _check_imported(self)
+        _check_unused_loads(self)
         n = len(self.thrusters)
         for g in self.analysis.failure_groups:
             bad = [i for i in g if not 0 <= i < n]
             if bad:
                 raise ValueError(f"failure group indices in [0, {n}) (got {g})")
         return self
+
+
+def _check_unused_loads(sc: CapabilityScenario) -> None:
+    """Load coefficients that the chosen models would not use are refused, not ignored: the wind
+    coefficients belong to ``wind_model = 'fossen_simplified'``, the current ones to the quadratic
+    cross flow, the reflection to the drift bound of a hull without a database (each unless a
+    table replaces that load)."""
+    ld = sc.loads
+    given = ld.model_fields_set
+
+    def refuse(keys: tuple[str, ...], why: str) -> None:
+        extra = [k for k in keys if k in given]
+        if extra:
+            raise ValueError(f"loads.{extra[0]} only {why}")
+
+    if ld.wind is not None:
+        refuse(("wind_cx", "wind_cy", "wind_cn"), "without a [loads.wind] table (the table replaces them)")
+    elif ld.wind_model != "fossen_simplified":
+        refuse(("wind_cx", "wind_cy", "wind_cn"), f"with wind_model = 'fossen_simplified' (got {ld.wind_model!r})")
+    if ld.current is not None:
+        refuse(CURRENT_COEFFICIENTS, "without a [loads.current] table (the table replaces them)")
+    elif sc.vessel.hydro is None and current_vessel(sc) is not None:
+        refuse(
+            CURRENT_COEFFICIENTS,
+            f"with the quadratic cross flow (the {sc.vessel.name} hull's own model gives the current load; "
+            "current_model = 'cross_flow' to use them)",
+        )
+    if ld.drift is not None:
+        refuse(("drift_reflection",), "without a [loads.drift] table (the table replaces it)")
+    elif sc.vessel.hydro is not None:
+        refuse(("drift_reflection",), "for a hull without a database (the imported vessel's drift comes from it)")
 
 
 #: Quadratic current-drag coefficients an imported vessel must state (no default for a BEM hull).

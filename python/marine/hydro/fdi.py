@@ -64,6 +64,10 @@ class FdiVesselSection(ConfigModel):
     def _imported(self) -> FdiVesselSection:
         if self.hydro is None:
             given = [k for k in ("length", "mass", "cog", "radii_of_gyration") if getattr(self, k) is not None]
+            # options of an imported database, meaningless for the supply vessel: given, not ignored
+            given += [
+                k for k in ("added_mass", "low_frequency", "damping", "symmetry_tol") if k in self.model_fields_set
+            ]
             if self.thrusters:
                 given.append("thrusters")
             if given:
@@ -71,6 +75,10 @@ class FdiVesselSection(ConfigModel):
             return self
         if self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
+        if "model" in self.model_fields_set:
+            raise ValueError(
+                f"either model or hydro (the imported vessel replaces the built-in), got both: {self.model!r}"
+            )
         if len(self.thrusters) != 6:
             raise ValueError(
                 f"thrusters: expected six [[vessel.thrusters]] (the pairs of eq 4.7), got {len(self.thrusters)}"
