@@ -17,6 +17,9 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
@@ -34,6 +37,8 @@ from pydantic import (
 from marine.errors import ConfigError
 
 __all__ = [
+    "refuse_unused",
+    "sweep_run_validation",
     "AllocationName",
     "DtvscSection",
     "HydroCog",
@@ -388,6 +393,40 @@ class RunSection(ConfigModel):
         return self
 
 
+#: None: options a run would not use are refused; a list: they are collected (a sweep's runs)
+_UNUSED: ContextVar[list[str] | None] = ContextVar("marine_unused_options", default=None)
+
+
+def refuse_unused(given: Iterable[str], keys: Iterable[str], why: str) -> None:
+    """A model validator's refusal of an option the file gives but the run would not use:
+    ``ValueError("KEY only WHY")`` for the ``keys`` in ``given`` (a model's ``model_fields_set``),
+    so the user learns it instead of seeing it ignored. Within :func:`sweep_run_validation` the
+    message is collected instead: a sweep refuses an option that none of its runs uses."""
+    have = set(given)
+    extra = [k for k in keys if k in have]
+    if not extra:
+        return
+    msg = f"{', '.join(extra)} only {why}"
+    collected = _UNUSED.get()
+    if collected is None:
+        raise ValueError(msg)
+    collected.append(msg)
+
+
+@contextmanager
+def sweep_run_validation() -> Iterator[list[str]]:
+    """Validation of one run a sweep expands: the messages of :func:`refuse_unused` are collected
+    into the list yielded, not raised. A run whose varied choice leaves an option of the file
+    unused (``controller.feedback`` varied to ``"state"`` with a ``filter_time_constant`` for the
+    ``"measured"`` runs) is valid; the sweep refuses the option when every run leaves it unused."""
+    collected: list[str] = []
+    token = _UNUSED.set(collected)
+    try:
+        yield collected
+    finally:
+        _UNUSED.reset(token)
+
+
 def per_dof(name: str, value: Any, n: int = 3) -> Any:
     """``value`` as a float64 array of ``n`` entries: one number is used for every DOF, a sequence
     must have exactly ``n`` finite entries (the rule of every per-DOF argument, Python and Rust).
@@ -537,8 +576,10 @@ class WindSection(ConfigModel):
 
     @model_validator(mode="after")
     def _gusts(self) -> WindSection:
-        if self.gust_spectrum == "none" and "n_gust_components" in self.model_fields_set:
-            raise ValueError("n_gust_components only with a gust_spectrum (got gust_spectrum 'none')")
+        if self.gust_spectrum == "none":
+            refuse_unused(
+                self.model_fields_set, ("n_gust_components",), "with a gust_spectrum (got gust_spectrum 'none')"
+            )
         return self
 
 

@@ -81,6 +81,7 @@ from marine.config import (
     WindSection,
     check_wind_areas,
     pair,
+    refuse_unused,
     validate,
 )
 from marine.dp import DpLoop
@@ -152,15 +153,19 @@ class VesselSection(ConfigModel):
             raise ValueError(f"surge_blend only with model = 'osv' (got model {self.model!r}, hydro {self.hydro!r})")
         if self.hydro is None:
             extra = [k for k in ("length", "low_frequency", "mass", "cog", "radii_of_gyration") if getattr(self, k)]
-            # options of an imported database, meaningless for a built-in model: given, not ignored
-            extra += [k for k in ("added_mass", "damping", "symmetry_tol") if k in self.model_fields_set]
             if extra:
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
+            # options of an imported database, meaningless for a built-in model: given, not ignored
+            refuse_unused(
+                self.model_fields_set,
+                ("added_mass", "damping", "symmetry_tol"),
+                "with hydro = 'file' (an imported vessel)",
+            )
         elif self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
-        elif "model" in self.model_fields_set:
-            raise ValueError(
-                f"either model or hydro (the imported vessel replaces the built-in), got both: {self.model!r}"
+        else:
+            refuse_unused(
+                self.model_fields_set, ("model",), "without hydro (the imported vessel replaces the built-in)"
             )
         return self
 
@@ -183,10 +188,12 @@ class ThrusterEntry(ConfigModel):
     @model_validator(mode="after")
     def _sector(self) -> ThrusterEntry:
         # checked here in the file's degrees (the core would name its radians fields)
-        sector = {"alpha_min_deg", "alpha_max_deg"} & self.model_fields_set
         if self.kind != "azimuth":
-            if sector:
-                raise ValueError(f"{sorted(sector)[0]} only for kind = 'azimuth' (a {self.kind} thruster is fixed)")
+            refuse_unused(
+                self.model_fields_set,
+                ("alpha_min_deg", "alpha_max_deg"),
+                f"for kind = 'azimuth' (a {self.kind} thruster is fixed)",
+            )
             return self
         lo, hi = self.alpha_min_deg, self.alpha_max_deg
         if not lo <= hi:
@@ -268,10 +275,12 @@ class ControllerSection(ConfigModel):
         if all(explicit) and self.omega_n is not None:
             raise ValueError("either omega_n (pole placement) or kp/ki/kd, not both")
         # options that the chosen form does not use: given, not ignored
-        if all(explicit) and "zeta" in self.model_fields_set:
-            raise ValueError("zeta only with pole placement (omega_n), not with kp/ki/kd")
-        if self.feedback != "measured" and "filter_time_constant" in self.model_fields_set:
-            raise ValueError(f"filter_time_constant only with feedback = 'measured' (got feedback {self.feedback!r})")
+        if all(explicit):
+            refuse_unused(self.model_fields_set, ("zeta",), "with pole placement (omega_n), not with kp/ki/kd")
+        if self.feedback != "measured":
+            refuse_unused(
+                self.model_fields_set, ("filter_time_constant",), f"with feedback = 'measured' (got {self.feedback!r})"
+            )
         return self
 
 

@@ -146,3 +146,37 @@ def test_bad_definitions_name_the_field(tmp_path: Path, edit: tuple[str, str], f
     p.write_text(SHORT.replace(*edit))
     with pytest.raises(ConfigError, match=field.replace(".", r"\.")):
         run_sweep(p, tmp_path / "out", workers=1, summarise=False)
+
+
+def test_an_option_left_unused_by_a_varied_choice_is_accepted_in_the_runs(tmp_path: Path) -> None:
+    # the file is checked strictly (filter_time_constant with feedback = "state" is refused), but a
+    # sweep that varies the feedback runs the file's filter_time_constant in its "measured" runs and
+    # leaves it unused in its "state" runs, which therefore equal the same runs without it
+    base = SHORT.replace("[output]", '[controller]\nfeedback = "measured"\nfilter_time_constant = 5.0\n\n[output]')
+    swept = base.replace(
+        '"wind.speed" = { dist = "uniform", low = 4.0, high = 16.0 }',
+        '"controller.feedback" = { dist = "grid", values = ["state", "measured"] }',
+    )
+    p = tmp_path / "fb.toml"
+    p.write_text(swept)
+    run_sweep(p, tmp_path / "o", workers=1, summarise=False)
+    rows = load_results(tmp_path / "o").to_pandas().sort_values("run")
+    assert set(rows["param.controller.feedback"]) == {"state", "measured"}
+    # the "state" runs equal the same runs of a file without the option (and with feedback = "state")
+    plain = swept.replace('feedback = "measured"\nfilter_time_constant = 5.0\n', "")
+    (tmp_path / "plain.toml").write_text(plain)
+    run_sweep(tmp_path / "plain.toml", tmp_path / "p", workers=1, summarise=False)
+    ref = load_results(tmp_path / "p").to_pandas().sort_values("run")
+    state = rows["param.controller.feedback"].to_numpy() == "state"
+    assert state.any() and (~state).any()
+    metrics = [c for c in rows.columns if c.startswith(("rms_", "max_", "ise_"))]
+    assert metrics
+    for m in metrics:
+        np.testing.assert_array_equal(rows[m].to_numpy()[state], ref[m].to_numpy()[state], err_msg=m)
+    # and the "measured" runs use it (5 s instead of the default 10 s)
+    assert not np.array_equal(rows["rms_north"].to_numpy()[~state], ref["rms_north"].to_numpy()[~state])
+    # the file alone, with feedback = "state", is refused
+    strict = base.replace('feedback = "measured"', 'feedback = "state"')
+    (tmp_path / "strict.toml").write_text(strict)
+    with pytest.raises(ConfigError, match=r"filter_time_constant only with feedback = 'measured'"):
+        run_sweep(tmp_path / "strict.toml", tmp_path / "s", workers=1, summarise=False)

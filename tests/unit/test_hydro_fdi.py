@@ -133,7 +133,7 @@ def test_options_of_an_imported_fdi_vessel_are_refused_without_one() -> None:
     with SCENARIO.open("rb") as f:
         d = tomllib.load(f)
     d["vessel"]["model"] = "supply"
-    with pytest.raises(ConfigError, match=r"vessel: expected either model or hydro .* got both: 'supply'"):
+    with pytest.raises(ConfigError, match=r"vessel: expected model only without hydro"):
         validate_scenario(d)
 
 

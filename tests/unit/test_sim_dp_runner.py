@@ -72,7 +72,10 @@ def test_a_built_in_model_beside_an_imported_hull_is_refused(tmp_path: Path) -> 
         d = tomllib.load(f)
     d["vessel"]["hydro"] = str((p.parent / d["vessel"]["hydro"]).resolve())
     d["vessel"]["model"] = "osv"
-    with pytest.raises(marine.ConfigError, match=r"vessel: expected either model or hydro .* got both: 'osv'"):
+    with pytest.raises(
+        marine.ConfigError,
+        match=r"vessel: expected model only without hydro \(the imported vessel replaces the built-in\)",
+    ):
         run(d, tmp_path, None, "test.toml")
 
 

@@ -114,6 +114,7 @@ from marine.config import (
     check_steps,
     load_toml,
     pair,
+    refuse_unused,
     triple,
     validate,
 )
@@ -218,8 +219,8 @@ class VesselSection(ConfigModel):
             extra = [k for k in ("mass", "cog", "radii_of_gyration") if getattr(self, k) is not None]
             if extra:
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
-            if "symmetry_tol" in self.model_fields_set:  # a database's option: given, not ignored
-                raise ValueError("symmetry_tol only with hydro = 'file' (an imported vessel)")
+            # a database's option: given, not ignored
+            refuse_unused(self.model_fields_set, ("symmetry_tol",), "with hydro = 'file' (an imported vessel)")
         if not -self.length <= self.lateral_centroid_x <= self.length:
             raise ValueError(
                 f"lateral_centroid_x within [-length, length] = [{-self.length:g}, {self.length:g}] m "
@@ -453,12 +454,9 @@ def _check_unused_loads(sc: CapabilityScenario) -> None:
     cross flow, the reflection to the drift bound of a hull without a database (each unless a
     table replaces that load)."""
     ld = sc.loads
-    given = ld.model_fields_set
 
     def refuse(keys: tuple[str, ...], why: str) -> None:
-        extra = [k for k in keys if k in given]
-        if extra:
-            raise ValueError(f"loads.{extra[0]} only {why}")
+        refuse_unused({f"loads.{k}" for k in ld.model_fields_set}, [f"loads.{k}" for k in keys], why)
 
     if ld.wind is not None:
         refuse(("wind_cx", "wind_cy", "wind_cn"), "without a [loads.wind] table (the table replaces them)")

@@ -23,7 +23,16 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import MAX_DIMENSION, MIN_DIMENSION, ConfigModel, HydroCog, HydroMass, HydroRadii, SymmetryTol
+from marine.config import (
+    MAX_DIMENSION,
+    MIN_DIMENSION,
+    ConfigModel,
+    HydroCog,
+    HydroMass,
+    HydroRadii,
+    SymmetryTol,
+    refuse_unused,
+)
 
 __all__ = ["FdiThruster", "FdiVesselSection", "fdi_plant"]
 
@@ -64,21 +73,20 @@ class FdiVesselSection(ConfigModel):
     def _imported(self) -> FdiVesselSection:
         if self.hydro is None:
             given = [k for k in ("length", "mass", "cog", "radii_of_gyration") if getattr(self, k) is not None]
-            # options of an imported database, meaningless for the supply vessel: given, not ignored
-            given += [
-                k for k in ("added_mass", "low_frequency", "damping", "symmetry_tol") if k in self.model_fields_set
-            ]
             if self.thrusters:
                 given.append("thrusters")
             if given:
                 raise ValueError(f"{', '.join(given)} only with hydro = 'file' (an imported vessel)")
+            # options of an imported database, meaningless for the supply vessel: given, not ignored
+            refuse_unused(
+                self.model_fields_set,
+                ("added_mass", "low_frequency", "damping", "symmetry_tol"),
+                "with hydro = 'file' (an imported vessel)",
+            )
             return self
         if self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
-        if "model" in self.model_fields_set:
-            raise ValueError(
-                f"either model or hydro (the imported vessel replaces the built-in), got both: {self.model!r}"
-            )
+        refuse_unused(self.model_fields_set, ("model",), "without hydro (the imported vessel replaces the built-in)")
         if len(self.thrusters) != 6:
             raise ValueError(
                 f"thrusters: expected six [[vessel.thrusters]] (the pairs of eq 4.7), got {len(self.thrusters)}"

@@ -26,7 +26,7 @@ from typing import Any
 import pyarrow as pa
 
 from marine import kinds
-from marine.config import load_toml, resolve_scenario, validate
+from marine.config import load_toml, resolve_scenario, sweep_run_validation, validate
 from marine.errors import ConfigError
 from marine.results import Result, RunOutput
 from marine.sweep.distributed import DaskExecutor
@@ -111,7 +111,8 @@ def _compute_batch(
     runs = expand(sweep, root_seed, indices)
     keep = set(sweep.keep_timeseries) & set(indices)
     base = {k: v for k, v in scenario.items() if k != "sweep"}  # the kind's model has no [sweep]
-    scenarios = [kind.validate(apply_overrides(base, r.params, create=True)) for r in runs]
+    with sweep_run_validation():  # options a run leaves unused: judged over the whole sweep (_validate_runs)
+        scenarios = [kind.validate(apply_overrides(base, r.params, create=True)) for r in runs]
     outputs = kind.run_batch(
         scenarios, [r.seed for r in runs], [r.index in keep for r in runs], threads, sweep.timeseries_decimate
     )
@@ -258,11 +259,19 @@ def _validate_runs(data: dict[str, Any], sweep: SweepSection, root: int, indices
     """Expand every run and validate its scenario: an invalid drawn value fails before any write."""
     validator = _validator(str(data.get("kind")))
     base = {k: v for k, v in data.items() if k != "sweep"}
+    # options of the file that a run's varied choice leaves unused (config.refuse_unused): an error
+    # only when no run uses them, keyed by the text before the run's own "(got ...)"
+    everywhere: dict[str, str] | None = None
     for r in expand(sweep, root, indices):
         try:
-            validator(apply_overrides(base, r.params, create=True))
+            with sweep_run_validation() as unused:
+                validator(apply_overrides(base, r.params, create=True))
         except ConfigError as err:
             raise ConfigError(f"sweep run {r.index} (values {r.params}): {err}") from None
+        mine = {m.split(" (got")[0]: m for m in unused}
+        everywhere = mine if everywhere is None else {k: v for k, v in everywhere.items() if k in mine}
+    if everywhere:
+        raise ConfigError(f"sweep: expected {next(iter(everywhere.values()))}, in every run of the sweep")
 
 
 def _prepare_out(out: Path) -> None:

@@ -60,7 +60,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from marine._core.parallel import run_seed
-from marine.config import ConfigModel, validate
+from marine.config import ConfigModel, sweep_run_validation, validate
 from marine.errors import ConfigError
 
 __all__ = [
@@ -385,7 +385,8 @@ def parse_sweep(
         first = expand(sweep, root0, [0])[0]
         trial = apply_overrides({k: v for k, v in data.items() if k != "sweep"}, first.params, create=True)
         try:
-            validator(trial)
+            with sweep_run_validation():  # run 0 alone: options left unused are judged over the sweep
+                validator(trial)
         except ConfigError as err:
             raise ConfigError(
                 f"sweep.vary: the key paths {missing} are not keys of this scenario kind:\n{err}"
