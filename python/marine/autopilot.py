@@ -48,7 +48,7 @@ from marine._core.course import (
     nomoto_from_naval,
     pid_heading_gains,
 )
-from marine.config import ConfigModel, pair, validate
+from marine.config import ConfigModel, pair, refuse_unused, validate
 from marine.metrics import declare, pick
 from marine.results import Result, RunOutput, RunResult, save_figure
 
@@ -121,6 +121,14 @@ class VesselSection(ConfigModel):
     nomoto_k: float = Field(0.1, description="Nomoto K, 1/s (model = 'nomoto'; non-zero)")
     nomoto_t: float = Field(20.0, gt=0, le=1000.0, description="Nomoto T, s")
 
+    @model_validator(mode="after")
+    def _plant(self) -> VesselSection:
+        if self.model != "nomoto":  # the naval vessel's Nomoto model is identified from its hull
+            refuse_unused(
+                self.model_fields_set, ("nomoto_k", "nomoto_t"), f"with model = 'nomoto' (got {self.model!r})"
+            )
+        return self
+
 
 class SeaSection(ConfigModel):
     """``[sea]``: sea state, encounter angle and the wave-frequency yaw model."""
@@ -151,6 +159,15 @@ class ControllerSection(ConfigModel):
     k_d: float = Field(0.1, ge=0, le=10.0, description="SMC linear gain, 1/s")
     k_sigma: float = Field(0.001, ge=0, le=10.0, description="SMC switching gain, 1/s^2")
     phi: float = Field(0.01, gt=0, le=10.0, description="SMC boundary layer, rad/s")
+
+    @model_validator(mode="after")
+    def _gains(self) -> ControllerSection:
+        # the gains of the type not chosen (the wave filters' options all act: marine run compares them)
+        if self.type == "pid":
+            refuse_unused(self.model_fields_set, ("lam", "k_d", "k_sigma", "phi"), "with type = 'smc' (got 'pid')")
+        else:
+            refuse_unused(self.model_fields_set, ("w_n", "zeta", "integral_ratio"), "with type = 'pid' (got 'smc')")
+        return self
 
 
 class FilterSection(ConfigModel):

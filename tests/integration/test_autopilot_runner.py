@@ -86,3 +86,22 @@ def test_bad_key_is_a_config_error(tmp_path: Path) -> None:
     p.write_text(SHORT.replace("seed = 3", "seed = 3\nbogus = 1"))
     with pytest.raises(ConfigError, match="bogus"):
         run_scenario(str(p), tmp_path / "out")
+
+
+@pytest.mark.parametrize(
+    ("section", "needle"),
+    [
+        ("[vessel]\nnomoto_k = 0.2", "vessel: expected nomoto_k only with model = 'nomoto' (got 'naval')"),
+        ("[controller]\nk_sigma = 0.01", "controller: expected k_sigma only with type = 'smc' (got 'pid')"),
+        ('[controller]\ntype = "smc"\nw_n = 0.2', "controller: expected w_n only with type = 'pid' (got 'smc')"),
+    ],
+)
+def test_options_of_the_plant_or_controller_not_chosen_are_refused(tmp_path: Path, section: str, needle: str) -> None:
+    # the naval vessel's Nomoto model is identified from its hull, and one controller runs: the
+    # other's gains would be ignored (the wave filters' options all act: marine run compares them)
+    p = tmp_path / "a.toml"
+    p.write_text(SHORT.replace("[course]", section + "\n[course]"))
+    with pytest.raises(ConfigError) as err:
+        run_scenario(str(p), tmp_path / "out")
+    assert needle in str(err.value)
+    assert not (tmp_path / "out").exists()
