@@ -124,9 +124,7 @@ class VesselSection(ConfigModel):
     @model_validator(mode="after")
     def _plant(self) -> VesselSection:
         if self.model != "nomoto":  # the naval vessel's Nomoto model is identified from its hull
-            refuse_unused(
-                self.model_fields_set, ("nomoto_k", "nomoto_t"), f"with model = 'nomoto' (got {self.model!r})"
-            )
+            refuse_unused(self, ("nomoto_k", "nomoto_t"), f"with model = 'nomoto' (got {self.model!r})")
         return self
 
 
@@ -164,9 +162,9 @@ class ControllerSection(ConfigModel):
     def _gains(self) -> ControllerSection:
         # the gains of the type not chosen (the wave filters' options all act: marine run compares them)
         if self.type == "pid":
-            refuse_unused(self.model_fields_set, ("lam", "k_d", "k_sigma", "phi"), "with type = 'smc' (got 'pid')")
+            refuse_unused(self, ("lam", "k_d", "k_sigma", "phi"), "with type = 'smc' (got 'pid')")
         else:
-            refuse_unused(self.model_fields_set, ("w_n", "zeta", "integral_ratio"), "with type = 'pid' (got 'smc')")
+            refuse_unused(self, ("w_n", "zeta", "integral_ratio"), "with type = 'pid' (got 'smc')")
         return self
 
 

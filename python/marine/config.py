@@ -37,6 +37,7 @@ from pydantic import (
 from marine.errors import ConfigError
 
 __all__ = [
+    "given",
     "refuse_unused",
     "sweep_run_validation",
     "AllocationName",
@@ -397,13 +398,22 @@ class RunSection(ConfigModel):
 _UNUSED: ContextVar[list[str] | None] = ContextVar("marine_unused_options", default=None)
 
 
-def refuse_unused(given: Iterable[str], keys: Iterable[str], why: str) -> None:
+def given(model: BaseModel, key: str) -> bool:
+    """Whether the file gives ``model.key`` a value other than its default (``model_fields_set``
+    alone would also count the default written out, as a ``model_dump()`` round trip does)."""
+    if key not in model.model_fields_set:
+        return False
+    return bool(getattr(model, key) != type(model).model_fields[key].get_default(call_default_factory=True))
+
+
+def refuse_unused(model: BaseModel, keys: Iterable[str], why: str, prefix: str = "") -> None:
     """A model validator's refusal of an option the file gives but the run would not use:
-    ``ValueError("KEY only WHY")`` for the ``keys`` in ``given`` (a model's ``model_fields_set``),
-    so the user learns it instead of seeing it ignored. Within :func:`sweep_run_validation` the
-    message is collected instead: a sweep refuses an option that none of its runs uses."""
-    have = set(given)
-    extra = [k for k in keys if k in have]
+    ``ValueError("KEY only WHY")`` for the ``keys`` of ``model`` given (``model_fields_set``)
+    with a value other than the default, so the user learns it instead of seeing it ignored (the
+    default given again, as a ``model_dump()`` round trip does, is no error); ``prefix`` goes
+    before each key. Within :func:`sweep_run_validation` the message is collected instead: a
+    sweep refuses an option that none of its runs uses."""
+    extra = [prefix + k for k in keys if given(model, k)]
     if not extra:
         return
     msg = f"{', '.join(extra)} only {why}"
@@ -577,9 +587,7 @@ class WindSection(ConfigModel):
     @model_validator(mode="after")
     def _gusts(self) -> WindSection:
         if self.gust_spectrum == "none":
-            refuse_unused(
-                self.model_fields_set, ("n_gust_components",), "with a gust_spectrum (got gust_spectrum 'none')"
-            )
+            refuse_unused(self, ("n_gust_components",), "with a gust_spectrum (got gust_spectrum 'none')")
         return self
 
 
@@ -631,7 +639,7 @@ class SystemSection(ConfigModel):
 
     @model_validator(mode="after")
     def _solver(self) -> SystemSection:
-        if "qp_solver" in self.model_fields_set and self.allocation not in ("qp", "fixed_qp"):
+        if given(self, "qp_solver") and self.allocation not in ("qp", "fixed_qp"):
             raise ValueError(
                 f"system.qp_solver: a QP solver applies to allocation = 'qp' or 'fixed_qp' only, "
                 f"got allocation = {self.allocation!r}"

@@ -80,6 +80,7 @@ from marine.config import (
     SystemSection,
     WindSection,
     check_wind_areas,
+    given,
     pair,
     refuse_unused,
     validate,
@@ -157,16 +158,14 @@ class VesselSection(ConfigModel):
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
             # options of an imported database, meaningless for a built-in model: given, not ignored
             refuse_unused(
-                self.model_fields_set,
+                self,
                 ("added_mass", "damping", "symmetry_tol"),
                 "with hydro = 'file' (an imported vessel)",
             )
         elif self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
         else:
-            refuse_unused(
-                self.model_fields_set, ("model",), "without hydro (the imported vessel replaces the built-in)"
-            )
+            refuse_unused(self, ("model",), "without hydro (the imported vessel replaces the built-in)")
         return self
 
 
@@ -190,7 +189,7 @@ class ThrusterEntry(ConfigModel):
         # checked here in the file's degrees (the core would name its radians fields)
         if self.kind != "azimuth":
             refuse_unused(
-                self.model_fields_set,
+                self,
                 ("alpha_min_deg", "alpha_max_deg"),
                 f"for kind = 'azimuth' (a {self.kind} thruster is fixed)",
             )
@@ -276,11 +275,9 @@ class ControllerSection(ConfigModel):
             raise ValueError("either omega_n (pole placement) or kp/ki/kd, not both")
         # options that the chosen form does not use: given, not ignored
         if all(explicit):
-            refuse_unused(self.model_fields_set, ("zeta",), "with pole placement (omega_n), not with kp/ki/kd")
+            refuse_unused(self, ("zeta",), "with pole placement (omega_n), not with kp/ki/kd")
         if self.feedback != "measured":
-            refuse_unused(
-                self.model_fields_set, ("filter_time_constant",), f"with feedback = 'measured' (got {self.feedback!r})"
-            )
+            refuse_unused(self, ("filter_time_constant",), f"with feedback = 'measured' (got {self.feedback!r})")
         return self
 
 
@@ -378,18 +375,18 @@ class DpScenario(ConfigModel):
             ("control_dt", "kind 'dp' samples the DP system every run.control_dt"),
             ("dtvsc", "the DTVSC gains of kind 'dp' follow the vessel's hull"),
         ):
-            if k in sy.model_fields_set:
+            if given(sy, k):
                 raise ValueError(f"system.{k}: {why} (remove system.{k})")
-        if "feedback" in c.model_fields_set or "filter_time_constant" in c.model_fields_set:
+        if given(c, "feedback") or given(c, "filter_time_constant"):
             raise ValueError(
                 "controller.feedback: with [system] the estimator is system.estimator ('state' or 'ekf'; "
                 "remove controller.feedback and controller.filter_time_constant)"
             )
         if sy.law == "dtvsc":
-            given = sorted(c.model_fields_set - {"type"})
-            if given:
+            gains = sorted(k for k in c.model_fields_set - {"type"} if given(c, k))
+            if gains:
                 raise ValueError(
-                    f"controller.{given[0]}: the [controller] PID gains apply to system.law = 'pid', got 'dtvsc'"
+                    f"controller.{gains[0]}: the [controller] PID gains apply to system.law = 'pid', got 'dtvsc'"
                 )
         if sy.estimator == "ekf":
             g, cp = self.sensors.gnss, self.sensors.compass

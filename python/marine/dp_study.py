@@ -38,7 +38,7 @@ import pyarrow.parquet as pq
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import ConfigModel, SystemSection, validate
+from marine.config import ConfigModel, SystemSection, given, validate
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
 
@@ -114,7 +114,7 @@ class DpStudyScenario(ConfigModel):
             raise ValueError(f"system.setting: the full-scale study ({st.vessel}) has no {sy.setting!r} setting")
         if not st.slow_loads:
             raise ValueError(f"study.slow_loads: the full-scale study ({st.vessel}) keeps its slowly varying loads")
-        if "dtvsc" in sy.model_fields_set:
+        if given(sy, "dtvsc"):
             raise ValueError(
                 "system.dtvsc: the full-scale DTVSC gains follow the vessel's hull (remove [system.dtvsc])"
             )

@@ -49,7 +49,7 @@ from pydantic import Field, model_validator
 
 from marine import fdi
 from marine._core.studies import CampaignSpec, EkfTuning, SeaState
-from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, Triple, validate
+from marine.config import MAX_SEEDS, SEED_MAX, ConfigModel, SystemSection, Triple, given, validate
 from marine.hydro.fdi import FdiVesselSection as VesselSection
 from marine.hydro.fdi import fdi_plant
 from marine.metrics import declare
@@ -192,7 +192,7 @@ class FdiCampaignScenario(ConfigModel):
             if getattr(sy, k) not in (None, v):
                 raise ValueError(f"system.{k}: the fault campaign runs {k} = {v!r} only, got {getattr(sy, k)!r}")
         for k in ("setting", "control_dt", "dtvsc", "qp_solver"):
-            if k in sy.model_fields_set:
+            if given(sy, k):
                 raise ValueError(f"system.{k}: not a choice of the fault campaign (control_dt is run.control_dt)")
         if self.vessel.hydro is not None:
             for k in ("sea", "ekf"):

@@ -130,11 +130,6 @@ def test_options_of_an_imported_fdi_vessel_are_refused_without_one() -> None:
     d["vessel"] = {"symmetry_tol": 0.2, "damping": [1.0, 2.0, 3.0]}
     with pytest.raises(ConfigError, match=r"vessel: expected damping, symmetry_tol only with hydro = 'file'"):
         validate_scenario(d)
-    with SCENARIO.open("rb") as f:
-        d = tomllib.load(f)
-    d["vessel"]["model"] = "supply"
-    with pytest.raises(ConfigError, match=r"vessel: expected model only without hydro"):
-        validate_scenario(d)
 
 
 def test_marine_run_of_the_bundled_barge_campaign_detects_and_isolates_every_loss(tmp_path: Any) -> None:

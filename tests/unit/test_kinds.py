@@ -223,3 +223,19 @@ def test_a_validation_error_names_the_scenario_file(kind: str, tmp_path: Path) -
     lines = str(exc.value).splitlines()
     assert lines[0] == f"invalid scenario {path}:"
     assert any(line.startswith("not_a_section:") for line in lines[1:])
+
+
+@pytest.mark.parametrize("exclude_none", [True, False])
+def test_every_bundled_scenario_survives_a_model_dump_round_trip(exclude_none: bool) -> None:
+    # validation is idempotent: a validated model written out (defaults included) validates back to
+    # an equal model; a check that counted keys the file gives refused the defaults written out
+    # (system.qp_solver of the dp_study and fault-campaign files)
+    from marine.config import load_toml
+
+    for name, path in sorted(bundled_scenarios().items()):
+        data = load_toml(path)
+        data.pop("sweep", None)
+        kind = KINDS[data["kind"]]
+        model = kind.validate(data, str(path))
+        again = kind.validate(model.model_dump(exclude_none=exclude_none), str(path))
+        assert again == model, name

@@ -220,7 +220,7 @@ class VesselSection(ConfigModel):
             if extra:
                 raise ValueError(f"{', '.join(extra)} only with hydro = 'file' (an imported vessel)")
             # a database's option: given, not ignored
-            refuse_unused(self.model_fields_set, ("symmetry_tol",), "with hydro = 'file' (an imported vessel)")
+            refuse_unused(self, ("symmetry_tol",), "with hydro = 'file' (an imported vessel)")
         if not -self.length <= self.lateral_centroid_x <= self.length:
             raise ValueError(
                 f"lateral_centroid_x within [-length, length] = [{-self.length:g}, {self.length:g}] m "
@@ -456,7 +456,7 @@ def _check_unused_loads(sc: CapabilityScenario) -> None:
     ld = sc.loads
 
     def refuse(keys: tuple[str, ...], why: str) -> None:
-        refuse_unused({f"loads.{k}" for k in ld.model_fields_set}, [f"loads.{k}" for k in keys], why)
+        refuse_unused(ld, keys, why, prefix="loads.")
 
     if ld.wind is not None:
         refuse(("wind_cx", "wind_cy", "wind_cn"), "without a [loads.wind] table (the table replaces them)")

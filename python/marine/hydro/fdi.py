@@ -79,14 +79,13 @@ class FdiVesselSection(ConfigModel):
                 raise ValueError(f"{', '.join(given)} only with hydro = 'file' (an imported vessel)")
             # options of an imported database, meaningless for the supply vessel: given, not ignored
             refuse_unused(
-                self.model_fields_set,
+                self,
                 ("added_mass", "low_frequency", "damping", "symmetry_tol"),
                 "with hydro = 'file' (an imported vessel)",
             )
             return self
         if self.length is None:
             raise ValueError("length (m) of the hull with hydro = 'file'")
-        refuse_unused(self.model_fields_set, ("model",), "without hydro (the imported vessel replaces the built-in)")
         if len(self.thrusters) != 6:
             raise ValueError(
                 f"thrusters: expected six [[vessel.thrusters]] (the pairs of eq 4.7), got {len(self.thrusters)}"
