@@ -61,6 +61,7 @@ SKIP = {
     "marine.capability.model.as_scenario": "scenario files (scenario fuzz)",
     "marine.capability.model.run_capability": "scenario files (scenario fuzz)",
     "marine.config.load_toml": "scenario files (scenario fuzz)",
+    "marine.config.given": "a validator's test of a model field (scenario fuzz, test_kinds round trip)",
     "marine.config.refuse_unused": "a validator's refusal of a given option (scenario fuzz, test_sim_dp_runner)",
     "marine.config.resolve_scenario": "scenario files (scenario fuzz)",
     "marine.config.validate": "scenario validation (scenario fuzz)",
