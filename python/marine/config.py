@@ -37,9 +37,6 @@ from pydantic import (
 from marine.errors import ConfigError
 
 __all__ = [
-    "given",
-    "refuse_unused",
-    "sweep_run_validation",
     "AllocationName",
     "DtvscSection",
     "HydroCog",
@@ -72,10 +69,13 @@ __all__ = [
     "bundled_scenarios",
     "check_steps",
     "format_validation_error",
+    "given",
     "load_toml",
     "pair",
     "per_dof",
+    "refuse_unused",
     "resolve_scenario",
+    "sweep_run_validation",
     "triple",
     "validate",
 ]
