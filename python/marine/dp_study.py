@@ -38,7 +38,7 @@ import pyarrow.parquet as pq
 from pydantic import Field, model_validator
 
 from marine import _core
-from marine.config import ConfigModel, SystemSection, given, validate
+from marine.config import ConfigModel, SystemSection, given, refuse_unused, validate
 from marine.metrics import declare
 from marine.results import RunOutput, RunResult
 
@@ -117,6 +117,15 @@ class DpStudyScenario(ConfigModel):
         if given(sy, "dtvsc"):
             raise ValueError(
                 "system.dtvsc: the full-scale DTVSC gains follow the vessel's hull (remove [system.dtvsc])"
+            )
+        # options of the other studies: given, not ignored
+        refuse_unused(st, ("case",), f"with vessel = 'cybership3' (the Ch. 5 cases; got {st.vessel!r})", "study.")
+        if st.vessel != "osv" and self.sea is not None:
+            refuse_unused(
+                self.sea,
+                ("free_azimuths",),
+                f"with vessel = 'osv' (the {st.vessel} azimuths are fixed; got {st.vessel!r})",
+                "sea.",
             )
         return self
 

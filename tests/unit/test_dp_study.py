@@ -110,3 +110,31 @@ def test_marine_sweep_runs_the_cs3_file_with_switched_laws(tmp_path: Path) -> No
         names, data = _core.studies.run_cs3_case(2, row["param.system.law"], row["seed"], duration=60.0)
         last = data[-1]
         assert row["final_error_north"] == last[names.index("north_ref")] - last[names.index("north")]
+
+
+@pytest.mark.parametrize(
+    ("name", "change", "needle"),
+    [
+        ("dp_supply_fullscale", {"study": {"case": 2}}, "<root>: expected study.case only with vessel = 'cybership3'"),
+        (
+            "dp_supply_fullscale",
+            {"sea": {"free_azimuths": True}},
+            "<root>: expected sea.free_azimuths only with vessel = 'osv'",
+        ),
+        ("dp_osv_fullscale", {"sea": {"free_azimuths": True}}, None),
+    ],
+)
+def test_options_of_the_other_studies_are_refused(
+    name: str, change: dict[str, dict[str, object]], needle: str | None
+) -> None:
+    # the Ch. 5 case numbers belong to the CyberShip 3 study, the rotating azimuths to the osv's
+    # (the supply vessel's are fixed, Table 4.1): elsewhere they would be ignored
+    data = load_toml(resolve_scenario(name))
+    for k, v in change.items():
+        data.setdefault(k, {}).update(v)
+    if needle is None:
+        assert validate_scenario(data).sea is not None
+        return
+    with pytest.raises(ConfigError) as e:
+        validate_scenario(data)
+    assert needle in str(e.value)
