@@ -41,10 +41,10 @@ def _k_pair(i: int, j: int, base: int) -> int:
     return base + int(ROT[i]) + int(ROT[j])
 
 
-def _ulen(ulen: float) -> float:
-    """The length ``ulen`` within 1 cm .. 10 km (``MIN_DIMENSION`` .. ``MAX_DIMENSION``, as the
-    writer): ``ulen**5`` scales the rotation pairs and stays well inside float range."""
-    return checks.number("wamit.ulen", ulen, MIN_DIMENSION, MAX_DIMENSION, unit="m")
+def _ulen(ulen: float, name: str = "wamit.ulen") -> float:
+    """The length ``ulen`` within 1 cm .. 10 km (``MIN_DIMENSION`` .. ``MAX_DIMENSION``, for the
+    readers and the writer): ``ulen**5`` scales the rotation pairs and stays well inside float range."""
+    return checks.number(name, ulen, MIN_DIMENSION, MAX_DIMENSION, unit="m")
 
 
 def _table(path: Path, min_cols: int) -> list[list[float]]:
@@ -259,7 +259,7 @@ def write_wamit(data: HydroData, stem: str | Path, *, ulen: float = 1.0) -> None
     that ``ulen**5`` stays well inside float range). A file that cannot be written is a
     :class:`marine.FileError`."""
     stem = Path(stem)
-    ulen = checks.number("ulen", ulen, MIN_DIMENSION, MAX_DIMENSION, unit="m")
+    ulen = _ulen(ulen, "ulen")
     texts: dict[str, str] = {}
     rho, g = data.rho, data.g
     s2 = np.outer(SIGN, SIGN)
